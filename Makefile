@@ -1,0 +1,100 @@
+# gesopt - groove elastic support optimiser for high-speed cylindrical roller
+# bearings.  `make run` and `make test` set everything up on a fresh Debian 12
+# machine: the deps step installs the Debian packages the build and the tests
+# need (apt-get, only the missing ones) and says which.
+#
+# Switches:
+#   make SAN=1 ...     build with -fsanitize=address,undefined (check-asan)
+#   make CC=clang ...  build with clang
+#   make OPT=-O0 ...   change the optimisation level
+
+CC      ?= gcc
+OPT     ?= -O2
+BUILD   ?= build
+SAN     ?=
+
+PACKAGES := build-essential pkg-config libnlopt-dev libsundials-dev \
+            libsuitesparse-dev liblapack-dev liblapacke-dev libfftw3-dev \
+            libyaml-dev libjansson-dev libsqlite3-dev libcriterion-dev \
+            gnuplot-nox libopenmpi-dev openmpi-bin clang valgrind
+
+WARN    := -Wall -Wextra -Wshadow -Wconversion -Wdouble-promotion \
+           -Wstrict-prototypes -Wmissing-prototypes \
+           -Werror=implicit-function-declaration
+MPI_CFLAGS = $(shell pkg-config --cflags ompi-c 2>/dev/null)
+MPI_LIBS   = $(shell pkg-config --libs ompi-c 2>/dev/null)
+CPPFLAGS := -Isrc -Ioptim -I/usr/include/suitesparse -D_DEFAULT_SOURCE
+CFLAGS  := -std=c17 $(OPT) -g $(WARN) -fopenmp
+ifeq ($(SAN),1)
+  CFLAGS  += -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
+  LDFLAGS += -fsanitize=address,undefined
+  BUILD   := build-asan
+endif
+LDLIBS  := -lsundials_cvode -lsundials_kinsol -lsundials_nvecserial \
+           -lsundials_sunlinsoldense -lsundials_sunmatrixdense \
+           -lsundials_sunlinsolklu -lsundials_sunmatrixsparse \
+           -lsundials_sunnonlinsolnewton -lklu -lamd -lcolamd -lbtf \
+           -lsuitesparseconfig \
+           -lnlopt -lfftw3 -lyaml -ljansson -lsqlite3 -llapacke -llapack \
+           -lm -fopenmp
+
+LIB_SRC  := $(wildcard src/*.c) $(wildcard optim/*.c)
+CLI_SRC  := $(wildcard src/cli/*.c)
+TEST_SRC := $(wildcard tests/test_*.c)
+BENCH_SRC:= $(wildcard bench/*.c)
+
+LIB_OBJ  := $(LIB_SRC:%.c=$(BUILD)/%.o)
+CLI_OBJ  := $(CLI_SRC:%.c=$(BUILD)/%.o)
+TEST_OBJ := $(TEST_SRC:%.c=$(BUILD)/%.o)
+BENCH_OBJ:= $(BENCH_SRC:%.c=$(BUILD)/%.o)
+CLI_NOMAIN := $(filter-out $(BUILD)/src/cli/main.o,$(CLI_OBJ))
+
+STAMP := .deps-installed
+
+.PHONY: all deps run test check-asan bench results fuzz clean
+
+all: $(BUILD)/gesopt
+
+# Install whatever Debian packages are missing; `apt-get update` once.
+deps: $(STAMP)
+$(STAMP):
+	@missing=""; for p in $(PACKAGES); do \
+	  dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
+	if [ -n "$$missing" ]; then \
+	  echo "deps: installing:$$missing"; \
+	  SUDO=""; [ "$$(id -u)" -ne 0 ] && SUDO=sudo; \
+	  $$SUDO apt-get update -qq && \
+	  DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq $$missing >/dev/null \
+	  || { echo "deps: apt-get install failed"; exit 1; }; \
+	else echo "deps: all packages present"; fi
+	@touch $@
+
+$(BUILD)/%.o: %.c | $(STAMP)
+	@mkdir -p $(dir $@)
+	$(CC) $(CPPFLAGS) $(MPI_CFLAGS) $(CFLAGS) -MMD -MP -c $< -o $@
+
+$(BUILD)/gesopt: $(CLI_OBJ) $(LIB_OBJ)
+	$(CC) $(LDFLAGS) $^ -o $@ $(LDLIBS) $(MPI_LIBS)
+
+$(BUILD)/gesopt_tests: $(TEST_OBJ) $(CLI_NOMAIN) $(LIB_OBJ)
+	$(CC) $(LDFLAGS) $^ -o $@ $(LDLIBS) $(MPI_LIBS) -lcriterion
+
+$(BUILD)/gesopt_bench: $(BENCH_OBJ) $(LIB_OBJ)
+	$(CC) $(LDFLAGS) $^ -o $@ $(LDLIBS) $(MPI_LIBS)
+
+run: $(BUILD)/gesopt
+	./$(BUILD)/gesopt stiffness configs/default.yaml
+
+test: $(BUILD)/gesopt $(BUILD)/gesopt_tests
+	GESOPT=./$(BUILD)/gesopt ./$(BUILD)/gesopt_tests --jobs 2
+
+check-asan:
+	$(MAKE) SAN=1 test
+
+bench: $(BUILD)/gesopt_bench
+	./$(BUILD)/gesopt_bench
+
+clean:
+	rm -rf build build-asan
+
+-include $(LIB_OBJ:.o=.d) $(CLI_OBJ:.o=.d) $(TEST_OBJ:.o=.d) $(BENCH_OBJ:.o=.d)

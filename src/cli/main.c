@@ -1,0 +1,55 @@
+/*
+ * main.c - gesopt command dispatcher.
+ *
+ * gesopt designs the groove elastic support (GES) of a high-speed cylindrical
+ * roller bearing: `stiffness` (static GES calculator), `static`
+ * (quasi-static bearing equilibrium), `simulate` (one dynamic run to steady
+ * state), `optimise` (the NLopt outer loop over a duty envelope), `config`
+ * (the resolved config).  Exit status: 0 success, 1 a failed run, 2 bad usage
+ * or input.
+ */
+#include "cli.h"
+
+#include <stdio.h>
+#include <string.h>
+
+typedef struct command {
+  const char *name;
+  int (*run)(int argc, char **argv);
+  const char *summary;
+} command;
+
+static const command commands[] = {
+  {"config", cmd_config, "print the resolved config (defaults filled) as JSON"},
+  {"stiffness", cmd_stiffness, "GES beam and support stiffness, stress, ring modes"},
+  {"static", cmd_static, "quasi-static equilibrium of the bearing at one operating point"},
+  {"simulate", cmd_simulate, "dynamic simulation to steady state: level, spectrum, cage slip"},
+  {"optimise", cmd_optimise, "optimise n, H, H', alpha over the duty envelope"},
+};
+
+static void usage(FILE *f)
+{
+  fprintf(f, "usage: gesopt COMMAND FILE [options]\n\ncommands:\n");
+  for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
+    fprintf(f, "  %-10s %s\n", commands[i].name, commands[i].summary);
+  fprintf(f, "\n`gesopt COMMAND --help` for the options of one command.\n"
+             "exit status: 0 success, 1 a failed run, 2 bad usage or input\n");
+}
+
+int main(int argc, char **argv)
+{
+  if (argc < 2) {
+    usage(stderr);
+    return 2;
+  }
+  if (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0 ||
+      strcmp(argv[1], "help") == 0) {
+    usage(stdout);
+    return 0;
+  }
+  for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
+    if (strcmp(argv[1], commands[i].name) == 0) return commands[i].run(argc - 1, argv + 1);
+  fprintf(stderr, "gesopt: unknown command '%s'\n", argv[1]);
+  usage(stderr);
+  return 2;
+}
