@@ -16,7 +16,8 @@ SAN     ?=
 PACKAGES := build-essential pkg-config libnlopt-dev libsundials-dev \
             libsuitesparse-dev liblapack-dev liblapacke-dev libfftw3-dev \
             libyaml-dev libjansson-dev libsqlite3-dev libcriterion-dev \
-            gnuplot-nox libopenmpi-dev openmpi-bin clang valgrind
+            gnuplot-nox libopenmpi-dev openmpi-bin clang libclang-rt-14-dev \
+            valgrind
 
 WARN    := -Wall -Wextra -Wshadow -Wconversion -Wdouble-promotion \
            -Wstrict-prototypes -Wmissing-prototypes \
@@ -51,7 +52,7 @@ CLI_NOMAIN := $(filter-out $(BUILD)/src/cli/main.o,$(CLI_OBJ))
 
 STAMP := .deps-installed
 
-.PHONY: all deps run test check-asan bench results fuzz clean
+.PHONY: all deps run test check-asan bench results fuzz fuzz-short clean
 
 all: $(BUILD)/gesopt
 
@@ -81,6 +82,24 @@ $(BUILD)/gesopt_tests: $(TEST_OBJ) $(CLI_NOMAIN) $(LIB_OBJ)
 
 $(BUILD)/gesopt_bench: $(BENCH_OBJ) $(LIB_OBJ)
 	$(CC) $(LDFLAGS) $^ -o $@ $(LDLIBS) $(MPI_LIBS)
+
+# libFuzzer harness over the config loader and the --set parser.
+FUZZ_SRC := tests/fuzz/fuzz_config.c src/config.c src/err.c
+FUZZ_TIME ?= 300
+build/fuzz_config: $(FUZZ_SRC) $(wildcard src/*.h) | $(STAMP)
+	@mkdir -p build
+	clang -std=c17 -O1 -g -fsanitize=fuzzer,address,undefined $(CPPFLAGS) $(FUZZ_SRC) \
+	  -o $@ -lyaml -ljansson -lm
+
+fuzz-short: build/fuzz_config
+	@mkdir -p build/fuzz-corpus
+	./build/fuzz_config -max_total_time=8 -rss_limit_mb=2048 build/fuzz-corpus tests/fuzz/corpus \
+	  2>build/fuzz.log || { tail -40 build/fuzz.log; exit 1; }
+	@grep -E "^Done|DONE" build/fuzz.log | tail -1
+
+fuzz: build/fuzz_config
+	@mkdir -p build/fuzz-corpus
+	./build/fuzz_config -max_total_time=$(FUZZ_TIME) build/fuzz-corpus tests/fuzz/corpus
 
 run: $(BUILD)/gesopt
 	./$(BUILD)/gesopt stiffness configs/default.yaml
