@@ -1,0 +1,212 @@
+/* cmd_stiffness.c - `gesopt stiffness FILE [--set key=value ...] [--json]`:
+ * the groove elastic support of a config at a glance (shared/MODEL.md
+ * sections 8 and 9): one beam (radius, span, elastic centre, flexibilities,
+ * chord/bisector and radial/tangential stiffness), the support of n beams on
+ * a rigid ring (closed form against the summed matrix), the static
+ * deflection, beam stress and travel margin at the operating load and at the
+ * largest envelope load, the free and the beam-supported ring frequencies,
+ * and the nominal roller pass frequency f_vc = Z f_c at the operating speed
+ * (f_c = (f_i/2)(1 - D/d_m)), so the modes can be read against f_vc. */
+#include "cli.h"
+#include "ges.h"
+#include "ring.h"
+
+#include <getopt.h>
+#include <math.h>
+#include <stdio.h>
+
+static const char usage_line[] = "gesopt stiffness FILE [--set key=value ...] [--json]";
+
+/* Everything the command reports, in SI. */
+typedef struct stiffness_report {
+  ges_beam beam;
+  double K[2][2];          /* summed support matrix, N/m          */
+  double k_closed;         /* (n/2)(k_x + k_y), N/m               */
+  double k_summed;         /* trace(K)/2, N/m                     */
+  double k_rel_diff;       /* largest |K - k_closed I| / k_closed */
+  double load_op;          /* N                                   */
+  ges_static op;
+  double load_max;         /* largest envelope load, N            */
+  ges_static env;
+  ring_modes ring;
+  double free_Hz[GS_MAX_MODES + 1]; /* index k                     */
+  double supported_Hz[2 * GS_MAX_MODES];
+  int nsupported;
+  double f_c, f_vc;        /* Hz                                  */
+} stiffness_report;
+
+static gs_status stiffness_compute(const gs_params *p, stiffness_report *s, gs_error *err)
+{
+  const ges_params *g = &p->ges;
+  gs_status st = ges_beam_init(g, &s->beam, err);
+  if (st != GS_OK) return st;
+  ges_support_stiffness(g, &s->beam, s->K);
+  s->k_closed = ges_radial_stiffness_closed(&s->beam, g->arc_count);
+  s->k_summed = 0.5 * (s->K[0][0] + s->K[1][1]);
+  s->k_rel_diff = fmax(fmax(fabs(s->K[0][0] - s->k_closed), fabs(s->K[1][1] - s->k_closed)),
+                       fabs(s->K[0][1])) / s->k_closed;
+
+  s->load_op = p->operating.radial_load;
+  st = ges_static_load(g, s->load_op, p->operating.load_angle, &s->op, err);
+  if (st != GS_OK) return st;
+  s->load_max = s->load_op;
+  for (int i = 0; i < p->envelope.count; i++)
+    if (p->envelope.point[i].radial_load > s->load_max) s->load_max = p->envelope.point[i].radial_load;
+  st = ges_static_load(g, s->load_max, p->operating.load_angle, &s->env, err);
+  if (st != GS_OK) return st;
+
+  st = ring_init(p, &s->ring, err);
+  if (st != GS_OK) return st;
+  for (int k = 0; k <= GS_MAX_MODES; k++) s->free_Hz[k] = s->ring.omega_free[k] / (2.0 * M_PI);
+  st = ring_supported_modes(&s->ring, g, &s->beam, s->supported_Hz, &s->nsupported, err);
+  if (st != GS_OK) return st;
+
+  const double f_i = p->operating.speed / (2.0 * M_PI);
+  s->f_c = 0.5 * f_i * (1.0 - p->bearing.roller_diameter / p->bearing.pitch_diameter);
+  s->f_vc = p->bearing.roller_count * s->f_c;
+  return GS_OK;
+}
+
+static json_t *static_json(double load, const ges_static *st, const gs_params *p)
+{
+  json_t *o = json_object();
+  json_object_set_new(o, "load_N", json_real(load));
+  json_object_set_new(o, "deflection_um", json_real(st->deflection * 1e6));
+  json_object_set_new(o, "max_stress_MPa", json_real(st->stress_max * 1e-6));
+  json_object_set_new(o, "design_stress_MPa",
+                      json_real(st->stress_max * p->design.dynamic_factor * 1e-6));
+  json_object_set_new(o, "travel_margin", json_real(st->travel_margin));
+  json_object_set_new(o, "closing_max_um", json_real(st->closing_max * 1e6));
+  return o;
+}
+
+static json_t *stiffness_json(const gs_params *p, const stiffness_report *s)
+{
+  const ges_beam *b = &s->beam;
+  json_t *j = json_object();
+  json_t *beam = json_object();
+  json_object_set_new(beam, "radius_mm", json_real(b->R * 1e3));
+  json_object_set_new(beam, "span_deg", json_real(b->phi * 180.0 / M_PI));
+  json_object_set_new(beam, "elastic_centre_mm", json_real(b->ys * 1e3));
+  json_object_set_new(beam, "d11_per_N_m", json_real(b->d11));
+  json_object_set_new(beam, "d22_m_per_N", json_real(b->d22));
+  json_object_set_new(beam, "d33_m_per_N", json_real(b->d33));
+  json_object_set_new(beam, "k_chord_N_per_m", json_real(b->k_chord));
+  json_object_set_new(beam, "k_bisector_N_per_m", json_real(b->k_bisector));
+  json_t *krt = json_array();
+  for (int i = 0; i < 2; i++) {
+    json_t *row = json_array();
+    for (int k = 0; k < 2; k++) json_array_append_new(row, json_real(b->K_rt[i][k]));
+    json_array_append_new(krt, row);
+  }
+  json_object_set_new(beam, "K_rt_N_per_m", krt);
+  json_object_set_new(j, "beam", beam);
+
+  json_object_set_new(j, "arc_count", json_integer(p->ges.arc_count));
+  json_object_set_new(j, "k_radial_N_per_m", json_real(s->k_closed));
+  json_object_set_new(j, "k_radial_summed_N_per_m", json_real(s->k_summed));
+  json_object_set_new(j, "k_radial_rel_diff", json_real(s->k_rel_diff));
+  json_object_set_new(j, "groove_gap_um", json_real(p->ges.groove_gap * 1e6));
+  json_object_set_new(j, "load_N", json_real(s->load_op));
+  json_object_set_new(j, "deflection_um", json_real(s->op.deflection * 1e6));
+  json_object_set_new(j, "max_stress_MPa", json_real(s->op.stress_max * 1e-6));
+  json_object_set_new(j, "travel_margin", json_real(s->op.travel_margin));
+  json_object_set_new(j, "closing_max_um", json_real(s->op.closing_max * 1e6));
+  json_object_set_new(j, "at_max_envelope_load", static_json(s->load_max, &s->env, p));
+  json_object_set_new(j, "allowable_stress_MPa", json_real(p->ges.allowable_stress * 1e-6));
+
+  json_t *ring = json_object();
+  json_object_set_new(ring, "modes", json_integer(s->ring.K));
+  json_object_set_new(ring, "mean_radius_mm", json_real(s->ring.Rm * 1e3));
+  json_object_set_new(ring, "thickness_mm", json_real(s->ring.h * 1e3));
+  json_object_set_new(ring, "mass_kg", json_real(s->ring.mass));
+  json_object_set_new(j, "ring", ring);
+  json_t *fr = json_array();
+  for (int k = 2; k <= s->ring.K; k++) json_array_append_new(fr, json_real(s->free_Hz[k]));
+  json_object_set_new(j, "ring_free_modes_Hz", fr);
+  json_t *fs = json_array();
+  for (int i = 0; i < s->nsupported; i++) json_array_append_new(fs, json_real(s->supported_Hz[i]));
+  json_object_set_new(j, "ring_supported_modes_Hz", fs);
+  json_object_set_new(j, "f_c_Hz", json_real(s->f_c));
+  json_object_set_new(j, "f_vc_Hz", json_real(s->f_vc));
+  return j;
+}
+
+static void stiffness_print(const gs_params *p, const stiffness_report *s)
+{
+  const ges_beam *b = &s->beam;
+  printf("GES: n = %d, H = %.3f mm, H' = %.3f mm, alpha = %.3f deg, b = %.2f mm\n",
+         p->ges.arc_count, p->ges.beam_thickness * 1e3, p->ges.groove_gap * 1e3,
+         p->ges.transition_angle * 180.0 / M_PI, p->ges.width * 1e3);
+  printf("beam\n");
+  printf("  radius                 %12.4f mm\n", b->R * 1e3);
+  printf("  span                   %12.4f deg\n", b->phi * 180.0 / M_PI);
+  printf("  elastic centre         %12.4f mm\n", b->ys * 1e3);
+  printf("  d11 d22 d33            %12.4e 1/(N m) %.4e m/N %.4e m/N\n", b->d11, b->d22, b->d33);
+  printf("  k_chord k_bisector     %12.4e %.4e N/m\n", b->k_chord, b->k_bisector);
+  printf("  K_rt                   [%.4e %.4e; %.4e %.4e] N/m\n", b->K_rt[0][0], b->K_rt[0][1],
+         b->K_rt[1][0], b->K_rt[1][1]);
+  printf("support (rigid ring)\n");
+  printf("  k_radial closed form   %12.4e N/m\n", s->k_closed);
+  printf("  k_radial summed        %12.4e N/m (rel. diff %.1e)\n", s->k_summed, s->k_rel_diff);
+  printf("  %-22s %10s %10s %10s %10s\n", "load", "defl um", "close um", "sigma MPa", "margin");
+  printf("  operating %8.1f N   %10.3f %10.3f %10.2f %10.4f\n", s->load_op,
+         s->op.deflection * 1e6, s->op.closing_max * 1e6, s->op.stress_max * 1e-6,
+         s->op.travel_margin);
+  printf("  envelope max %5.1f N   %10.3f %10.3f %10.2f %10.4f\n", s->load_max,
+         s->env.deflection * 1e6, s->env.closing_max * 1e6, s->env.stress_max * 1e-6,
+         s->env.travel_margin);
+  if (p->ges.allowable_stress > 0.0)
+    printf("  allowable stress       %12.1f MPa (x dynamic factor %.2f, safety factor %.2f)\n",
+           p->ges.allowable_stress * 1e-6, p->design.dynamic_factor, p->design.safety_factor);
+  printf("outer ring: R_m = %.3f mm, h = %.3f mm, mass = %.4f kg, K = %d\n", s->ring.Rm * 1e3,
+         s->ring.h * 1e3, s->ring.mass, s->ring.K);
+  printf("  free modes (Hz)       ");
+  for (int k = 2; k <= s->ring.K && k <= 8; k++) printf(" k%d %.0f", k, s->free_Hz[k]);
+  printf("%s\n", s->ring.K > 8 ? " ..." : "");
+  printf("  on the beams (Hz)     ");
+  for (int i = 0; i < s->nsupported && i < 10; i++) printf(" %.0f", s->supported_Hz[i]);
+  printf("%s\n", s->nsupported > 10 ? " ..." : "");
+  printf("f_c = %.2f Hz, f_vc = Z f_c = %.1f Hz at %.0f r/min\n", s->f_c, s->f_vc,
+         p->operating.speed * 60.0 / (2.0 * M_PI));
+}
+
+int cmd_stiffness(int argc, char **argv)
+{
+  static const struct option opts[] = {
+    {"set", required_argument, NULL, 's'},
+    {"json", no_argument, NULL, 'j'},
+    {"help", no_argument, NULL, 'h'},
+    {NULL, 0, NULL, 0},
+  };
+  cli_common c = {0};
+  int ch;
+  optind = 1;
+  opterr = 0;
+  while ((ch = getopt_long(argc, argv, "s:jh", opts, NULL)) != -1) {
+    switch (ch) {
+    case 's':
+      if (cli_add_set("stiffness", &c, optarg)) return 2;
+      break;
+    case 'j': c.json = 1; break;
+    case 'h': printf("usage: %s\n", usage_line); return 0;
+    default:
+      return cli_usage_error("stiffness", usage_line, "unknown or incomplete option '%s'",
+                             argv[optind - 1]);
+    }
+  }
+  if (optind != argc - 1)
+    return cli_usage_error("stiffness", usage_line, "expected one config FILE");
+  c.file = argv[optind];
+  gs_params p;
+  int rc = cli_load("stiffness", &c, &p);
+  if (rc) return rc;
+
+  stiffness_report s;
+  gs_error err;
+  gs_error_clear(&err);
+  if (stiffness_compute(&p, &s, &err) != GS_OK) return cli_report("stiffness", &err);
+  if (c.json) return cli_print_json(stiffness_json(&p, &s));
+  stiffness_print(&p, &s);
+  return fflush(stdout) == 0 ? 0 : 1;
+}
