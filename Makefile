@@ -8,7 +8,9 @@
 #   make CC=clang ...  build with clang
 #   make OPT=-O0 ...   change the optimisation level
 
-CC      ?= gcc
+ifeq ($(origin CC),default)
+  CC := gcc
+endif
 OPT     ?= -O2
 BUILD   ?= build
 SAN     ?=

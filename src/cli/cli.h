@@ -58,5 +58,9 @@ int cmd_stiffness(int argc, char **argv);
 int cmd_static(int argc, char **argv);
 int cmd_simulate(int argc, char **argv);
 int cmd_optimise(int argc, char **argv);
+int cmd_sweep(int argc, char **argv);
+int cmd_envelope(int argc, char **argv);
+int cmd_robust(int argc, char **argv);
+int cmd_report(int argc, char **argv);
 
 #endif
