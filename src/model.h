@@ -78,4 +78,65 @@ int model_rhs(model *m, double t, const double *y, double *ydot);
 /* Loads, accelerations and report quantities at a state. */
 void model_probe_state(model *m, double t, const double *y, model_probe *out);
 
+/* ---- additions for the quasi-static solver, tests and the inner loop ---- */
+
+/* Masses the model uses (from geometry unless given in the parameters). */
+typedef struct model_masses {
+  double roller;              /* m_b = rho pi D^2 l / 4, kg                */
+  double roller_inertia;      /* J_b = m_b D^2 / 8, kg m^2                 */
+  double inner;               /* inner ring (bore..R_ir annulus or given)
+                                 plus the shaft share, kg                  */
+  double outer;               /* outer ring + sleeve (ring.h), kg; 0 BRS   */
+  double cage;                /* kg                                        */
+  double cage_inertia;        /* kg m^2                                    */
+  double modal[GS_MAX_MODES + 1]; /* M_k of the flexural modes, kg (index k)*/
+} model_masses;
+
+void model_get_masses(const model *m, model_masses *out);
+
+/* Evaluation modes (model_set_flags).  MODEL_QUASISTATIC keeps only the
+ * elastic normal roller contacts, the beams, the travel stop, gravity and
+ * the radial load: no contact damping, traction, pocket, land, drag,
+ * windage or unbalance.  It is what src/static.c balances; the cage
+ * derivatives are then zero. */
+#define MODEL_QUASISTATIC 1u
+void model_set_flags(model *m, unsigned flags);
+unsigned model_get_flags(const model *m);
+
+/* Scale the radial load F_r by s (load continuation of the static solver;
+ * default 1). */
+void model_set_load_scale(model *m, double s);
+
+/* Generalized forces on the rings at the state y (what model_rhs divides by
+ * the masses), N: f[0..1] inner ring (y, z); on the GES support f[2..3]
+ * outer ring (y, z) and f[4 + 2 (k-2)], f[5 + 2 (k-2)] the modal forces of
+ * a_k, b_k.  f needs 2 + 2 + 2 (K - 1) entries (2 on BRS).  Returns as
+ * model_rhs. */
+int model_ring_forces(model *m, double t, const double *y, double *f);
+
+/* Radial force on roller j from its two elastic normal contacts and gravity
+ * (N, outward +), without the inertial term m_b r thetadot^2; *dfdr (may be
+ * NULL) gets its derivative in r_j (N/m).  For the quasi-static balance
+ * F + m_b r thetadot^2 = 0. */
+double model_roller_radial_force(model *m, const double *y, int j, double *dfdr);
+
+/* Mechanical energy at y (J): kinetic (rollers incl. spin, cage, rings,
+ * modes) and potential (slice contacts, pocket contacts, land contact,
+ * beams, ring flexure, travel stop, minus the work potential of F_r and
+ * gravity).  Conserved by model_rhs when damping, traction, friction,
+ * drag, windage, the land film, the Martin force and unbalance are off. */
+void model_energy(model *m, const double *y, double *kinetic, double *potential);
+
+/* Sparsity pattern of the Jacobian d(ydot)/dy (a superset of the
+ * structural non-zeros): roller rows couple to the roller itself, the
+ * cage, the inner ring and the outer ring with its modes; cage rows to all
+ * rollers, the cage and the outer ring translation (land); inner ring rows
+ * to all rollers and itself; outer ring and mode rows to all rollers, the
+ * cage and the ring; position rows only to their own rate.  Entries are in
+ * column-major order (columns ascending, rows ascending within a column:
+ * ready for compressed-sparse-column).  Returns the number of non-zeros;
+ * rows[] and cols[] are written only when both are non-NULL and max_nnz is
+ * at least that number. */
+int model_jacobian_pattern(const model *m, int *rows, int *cols, int max_nnz);
+
 #endif

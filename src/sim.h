@@ -13,7 +13,10 @@
 #include "err.h"
 #include "params.h"
 
+#include <jansson.h>
+
 #define SIM_PEAKS 5
+#define SIM_AZIMUTH_BINS 36       /* roller loads by azimuth, 10 deg bins */
 
 typedef struct sim_result {
   int steady;                  /* 1 only when the level below is valid     */
@@ -37,13 +40,48 @@ typedef struct sim_result {
   int windows;                 /* steady-state windows integrated          */
   long steps, rhs_evals, jac_evals, lin_setups, lin_solves;
   long nonlin_iters, nonlin_fails, err_test_fails;
+  /* added by the inner-loop task (fields below; see sim.c for definitions) */
+  long lin_rhs_evals;          /* rhs evals of the FD Jacobian (included in
+                                  rhs_evals)                               */
+  double outer_level_dB;       /* outer ring acceleration level; NaN on BRS */
+  double housing_a_rms;        /* transmitted force / outer ring mass, m/s^2*/
+  double cage_speed;           /* mean thetadot_c, rad/s                   */
+  double cage_speed_nominal;   /* omega_c0, rad/s                          */
+  double f_c;                  /* simulated cage frequency, Hz             */
+  double q_max;                /* largest inner load in the window, N      */
+  double qs_q_max;             /* quasi-static q_max at the same point, N  */
+  int qs_loaded;               /* quasi-static loaded rollers              */
+  double flexure_max;          /* largest |w_o| in the window, m           */
+  double measure_s;            /* measurement window length, s             */
+  double df;                   /* spectrum bin spacing, Hz                 */
+  double last_change;          /* largest relative window change at the end*/
+  int    last_change_metric;   /* which (steady.h order), -1 if none       */
+  int    samples;              /* samples in the measurement window        */
+  char linear_solver[96];      /* what ran, e.g. "dense, CVODE DQ Jacobian"*/
 } sim_result;
+
+/* Reported once per steady-state window and once after the measurement. */
+typedef struct sim_progress {
+  double t;                    /* simulated time, s                        */
+  double t_cap;                /* simulated-time cap, s                    */
+  int window;                  /* windows completed                        */
+  int measuring;               /* 1 during / after the measurement window  */
+  double a_rms;                /* a_rms of the last window, m/s^2          */
+  double change;               /* its largest relative change (NaN first)  */
+  double cage_speed_rpm;       /* mean cage speed of the last window       */
+  long steps;                  /* CVODE steps so far                       */
+  double wall_s;               /* wall time so far, s                      */
+} sim_progress;
 
 typedef struct sim_options {
   const char *out_dir;         /* write CSV/JSON files here, NULL = none   */
-  int progress;                /* 1: progress lines on stderr (the CLI
-                                  sets this only when stderr is a tty)     */
+  int progress;                /* kept for the CLI: sim_run ignores it and
+                                  calls on_progress whenever that is set   */
   volatile int *cancel;        /* set non-zero to stop (signals), or NULL  */
+  /* Progress callback (nothing below the CLI prints: the CLI prints).
+   * Called from the thread that runs sim_run. */
+  void (*on_progress)(void *ctx, const sim_progress *p);
+  void *progress_ctx;
 } sim_options;
 
 /* Run one simulation.  Returns GS_OK when the run produced a result (steady
@@ -52,5 +90,14 @@ typedef struct sim_options {
  * opt may be NULL. */
 gs_status sim_run(const gs_params *p, const sim_options *opt, sim_result *r,
                   gs_error *err);
+
+/* The result as JSON (new reference; NULL on allocation failure): the keys
+ * of `gesopt simulate --json` (see cmd_simulate.c).  Values that are not
+ * valid (run not steady, or NaN) are JSON null, never numbers. */
+json_t *sim_result_json(const sim_result *r);
+
+/* Nominal (no-slip) cage speed omega_c0 = (omega_i / 2)(1 - D / d_m), rad/s
+ * (shared/MODEL.md section 3). */
+double sim_nominal_cage_speed(const gs_params *p);
 
 #endif
