@@ -1,0 +1,20 @@
+# gesopt quick end-to-end config: the default bearing and GES
+# (configs/default.yaml lists every key with its meaning and unit), a
+# two-point envelope and coarse settings, so that a whole optimisation runs
+# in minutes.  Levels from it are for smoke tests, not for ranking designs
+# (shared/MODEL.md section 16: converge slices and windows first).
+
+envelope:
+  points:
+    - {radial_load_N: 1000, speed_rpm: 6000, weight: 1}
+    - {radial_load_N: 1000, speed_rpm: 10000, weight: 1}
+
+model:
+  slices: 6                 # slices per roller contact (default 10)
+
+steady:
+  max_revolutions: 20       # simulated-time cap [cage revolutions] (default 40)
+  measure_revolutions: 2    # measurement window [cage revolutions] (default 4)
+
+design:
+  max_evaluations: 12       # objective evaluation budget (default 200)

@@ -1,0 +1,1 @@
+# fixture: comments only, no mapping
