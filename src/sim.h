@@ -6,6 +6,24 @@
  * Thread-safe: each run owns its SUNContext, so runs may go in parallel
  * threads.  The operating point and support are p->operating and
  * p->model.support.
+ *
+ * Definitions (details in sim.c's header):
+ *   - windows of one nominal cage revolution T_c = 2 pi / omega_c0; steady
+ *     when k = steady.windows consecutive window-to-window relative changes
+ *     of the window a_rms, mean cage speed and |mean inner ring offset| are
+ *     all below steady.tolerance (steady.h); steady.max_revolutions caps
+ *     the whole simulated time, the measurement window included;
+ *   - level_dB = 20 log10(a_rms / 9.81e-3), a_rms of the inner ring radial
+ *     acceleration vector (both components, mean removed, optional band);
+ *   - housing_level_dB: the force passed to the housing (roller normal loads
+ *     on the outer race minus the outer ring's inertia force) divided by the
+ *     outer ring mass: defined on both supports (on BRS it is the contact
+ *     force resultant / m_o); outer_level_dB is the outer ring's own
+ *     acceleration (NaN on BRS);
+ *   - cage_slip = (omega_c0 - mean thetadot_c) / omega_c0; f_vc = Z f_c;
+ *     peaks[k-1] = Hann amplitude of the (y, z) spectrum, combined per bin as
+ *     sqrt(A_y^2 + A_z^2), at k f_vc (largest bin within +-1).
+ * Every measured field is NaN unless r->steady.
  */
 #ifndef GS_SIM_H
 #define GS_SIM_H

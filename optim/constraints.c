@@ -1,0 +1,78 @@
+/*
+ * constraints.c - design constraints of shared/MODEL.md section 13 (see
+ * constraints.h for the normalised forms).
+ */
+#include "constraints.h"
+
+#include "ges.h"
+
+#include <math.h>
+
+const char *con_name(int i)
+{
+  static const char *const names[CON_COUNT] = {"stress", "deflection", "k_min", "k_max",
+                                               "fit", "span", "gap", "thickness"};
+  return (i >= 0 && i < CON_COUNT) ? names[i] : "unknown";
+}
+
+static void con_put(con_values *c, int i, double g)
+{
+  c->g[i] = g;
+  c->set[i] = 1;
+  if (g > 0.0) c->violation += g;
+  if (g > 0.0 || (i == CON_SPAN && g >= 0.0) || !isfinite(g)) c->feasible = 0;
+}
+
+gs_status con_evaluate(const gs_params *p, double max_load, opt_static_fn fn, void *ctx,
+                       con_values *c, gs_error *err)
+{
+  const design_params *d = &p->design;
+  const ges_params *g = &p->ges;
+  for (int i = 0; i < CON_COUNT; i++) {
+    c->g[i] = 0.0;
+    c->set[i] = 0;
+  }
+  c->feasible = 1;
+  c->static_done = 0;
+  c->violation = 0.0;
+  c->st.k_radial = c->st.deflection = c->st.stress_max = 0.0;
+
+  /* geometry first: the static model needs phi > 0 and a beam that fits */
+  double R = g->bore / 2.0 + g->sleeve_thickness + g->groove_gap + g->beam_thickness / 2.0;
+  double room = (g->outside_diameter - g->bore) / 2.0;
+  if (room <= 0.0) room = 1.0;
+  con_put(c, CON_FIT, (R + g->beam_thickness / 2.0 + g->groove_gap -
+                       (g->outside_diameter / 2.0 - d->min_wall)) / room);
+  con_put(c, CON_SPAN, g->arc_count > 0 ? g->transition_angle * g->arc_count / (2.0 * M_PI) - 1.0
+                                        : 1.0);
+  if (d->min_gap > 0.0) con_put(c, CON_GAP, 1.0 - g->groove_gap / d->min_gap);
+  if (d->min_thickness > 0.0) con_put(c, CON_THICKNESS, 1.0 - g->beam_thickness / d->min_thickness);
+  if (!c->feasible) return GS_OK;
+
+  gs_status st = fn(ctx, p, max_load, &c->st, err);
+  if (st != GS_OK) return st;
+  c->static_done = 1;
+  double allow = d->safety_factor > 0.0 ? g->allowable_stress / d->safety_factor
+                                        : g->allowable_stress;
+  double dyn = d->dynamic_factor > 0.0 ? d->dynamic_factor : 1.0;
+  if (allow > 0.0) con_put(c, CON_STRESS, dyn * c->st.stress_max / allow - 1.0);
+  double travel = g->groove_gap * (1.0 - d->deflection_margin);
+  if (travel > 0.0) con_put(c, CON_DEFLECTION, c->st.deflection / travel - 1.0);
+  else con_put(c, CON_DEFLECTION, 1.0);
+  if (d->k_min > 0.0) con_put(c, CON_K_MIN, 1.0 - c->st.k_radial / d->k_min);
+  if (d->k_max > 0.0) con_put(c, CON_K_MAX, c->st.k_radial / d->k_max - 1.0);
+  return GS_OK;
+}
+
+gs_status opt_static_ges(void *ctx, const gs_params *p, double load, opt_static *s,
+                         gs_error *err)
+{
+  (void)ctx;
+  ges_static gst;
+  gs_status st = ges_static_load(&p->ges, load, p->operating.load_angle, &gst, err);
+  if (st != GS_OK) return st;
+  s->k_radial = gst.k_radial;
+  s->deflection = gst.deflection;
+  s->stress_max = gst.stress_max;
+  return GS_OK;
+}

@@ -1,0 +1,72 @@
+/*
+ * constraints.h - the design constraints of shared/MODEL.md section 13, each
+ * written as a normalised g <= 0 (g = 0.1 means 10% over the limit, its
+ * negative is the margin reported in best.json):
+ *
+ *   CON_STRESS      dynamic_factor sigma_qs(F_max) / (allowable/safety) - 1
+ *   CON_DEFLECTION  delta_static(F_max) / (H' (1 - deflection_margin)) - 1
+ *   CON_K_MIN       1 - k_radial / k_min             (only when k_min > 0)
+ *   CON_K_MAX       k_radial / k_max - 1             (only when k_max > 0)
+ *   CON_FIT         (R + H/2 + H' - (D_o/2 - min_wall)) / ((D_o - D_i)/2),
+ *                   R = D_i/2 + t_s + H' + H/2 (MODEL.md section 9)
+ *   CON_SPAN        alpha n / (2 pi) - 1   (phi = 2 pi/n - alpha > 0; this
+ *                   one must be strictly negative)
+ *   CON_GAP         1 - H'/min_gap                   (when min_gap > 0)
+ *   CON_THICKNESS   1 - H/min_thickness              (when min_thickness > 0)
+ *
+ * F_max is the largest radial load of the envelope.  The geometric ones
+ * (fit, span, gap, thickness) are checked first; only when they hold is the
+ * static evaluator called (quasi-static rigid ring on the n beams,
+ * ges_static_load), which gives k_radial, delta_static and sigma_qs.  All of
+ * them are checked before any simulation: an infeasible design is never
+ * simulated (the optimiser gives it a penalty, see opt.h).
+ *
+ * The static evaluator is a function pointer so that tests plug analytic
+ * ones through the same code path; opt_static_ges() is the real one.
+ */
+#ifndef GS_CONSTRAINTS_H
+#define GS_CONSTRAINTS_H
+
+#include "err.h"
+#include "params.h"
+
+typedef enum con_index {
+  CON_STRESS = 0, CON_DEFLECTION, CON_K_MIN, CON_K_MAX, CON_FIT, CON_SPAN,
+  CON_GAP, CON_THICKNESS, CON_COUNT
+} con_index;
+
+typedef struct opt_static {
+  double k_radial;     /* support radial stiffness, N/m                     */
+  double deflection;   /* static deflection under the load, m               */
+  double stress_max;   /* quasi-static beam stress (no dynamic factor), Pa  */
+} opt_static;
+
+/* Static response of the design in p (p->ges) to a radial load (N) along
+ * p->operating.load_angle.  Returns GS_OK or an error with a message. */
+typedef gs_status (*opt_static_fn)(void *ctx, const gs_params *p, double load,
+                                   opt_static *s, gs_error *err);
+
+typedef struct con_values {
+  double g[CON_COUNT];  /* normalised constraint values (dimensionless)      */
+  int set[CON_COUNT];   /* 1 where g was evaluated (limit set and reached)   */
+  int feasible;         /* 1 when every evaluated g holds                    */
+  int static_done;      /* 1 when the static evaluator ran                   */
+  double violation;     /* sum of max(0, g) over the evaluated ones          */
+  opt_static st;        /* static response (valid when static_done)          */
+} con_values;
+
+/* Evaluate the constraints of the design in p (already applied to p->ges)
+ * for the largest envelope load max_load (N).  A failing static evaluator
+ * returns its status (the design counts as failed, see opt.h). */
+gs_status con_evaluate(const gs_params *p, double max_load, opt_static_fn fn, void *ctx,
+                       con_values *c, gs_error *err);
+
+/* Short name: "stress", "deflection", "k_min", "k_max", "fit", "span",
+ * "gap", "thickness". */
+const char *con_name(int i);
+
+/* The real static evaluator: ges_static_load() on p->ges (ctx unused). */
+gs_status opt_static_ges(void *ctx, const gs_params *p, double load, opt_static *s,
+                         gs_error *err);
+
+#endif

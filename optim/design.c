@@ -1,0 +1,140 @@
+/*
+ * design.c - design vector, bounds, quantisation and unit scaling of the
+ * outer loop (see design.h; shared/MODEL.md section 13).
+ */
+#include "design.h"
+
+#include <math.h>
+
+#define DESIGN_LEN_Q   1e-7                    /* 0.1 um, m              */
+#define DESIGN_ANG_Q   (1e-4 * M_PI / 180.0)   /* 1e-4 deg, rad          */
+
+static double clampd(double v, double lo, double hi)
+{
+  return v < lo ? lo : (v > hi ? hi : v);
+}
+
+gs_status design_space_init(const gs_params *p, opt_space *s, gs_error *err)
+{
+  const design_params *d = &p->design;
+  s->lo[OPT_N] = (double)d->n_min;
+  s->hi[OPT_N] = (double)d->n_max;
+  s->lo[OPT_H] = d->H_min > d->min_thickness ? d->H_min : d->min_thickness;
+  s->hi[OPT_H] = d->H_max;
+  s->lo[OPT_HP] = d->Hp_min > d->min_gap ? d->Hp_min : d->min_gap;
+  s->hi[OPT_HP] = d->Hp_max;
+  s->lo[OPT_ALPHA] = d->alpha_min;
+  s->hi[OPT_ALPHA] = d->alpha_max;
+  s->fixed[OPT_N] = d->fix_n;
+  s->fixed[OPT_H] = d->fix_H;
+  s->fixed[OPT_HP] = d->fix_Hp;
+  s->fixed[OPT_ALPHA] = d->fix_alpha;
+
+  static const char *const names[OPT_NVAR] = {"arc count n", "beam thickness H",
+                                              "groove gap H'", "transition angle alpha"};
+  gs_error_clear(err);
+  if (d->n_min < 1 && !d->fix_n)
+    gs_error_add(err, GS_EINPUT, "design: n_min must be >= 1, found %d", d->n_min);
+  for (int v = 0; v < OPT_NVAR; v++) {
+    if (s->fixed[v]) continue;
+    if (!isfinite(s->lo[v]) || !isfinite(s->hi[v]) || s->lo[v] > s->hi[v])
+      gs_error_add(err, GS_EINPUT,
+                   "design: bounds of the %s are empty or not finite "
+                   "(lower %g, upper %g SI, manufacturing minimum included)",
+                   names[v], s->lo[v], s->hi[v]);
+    if (v != OPT_N && s->lo[v] <= 0.0 && v != OPT_ALPHA)
+      gs_error_add(err, GS_EINPUT, "design: lower bound of the %s must be > 0", names[v]);
+  }
+  if (err && err->code != GS_OK) return err->code;
+
+  s->start.n = p->ges.arc_count;
+  s->start.H = p->ges.beam_thickness;
+  s->start.Hp = p->ges.groove_gap;
+  s->start.alpha = p->ges.transition_angle;
+  s->nfree = 0;
+  for (int v = 0; v < OPT_NVAR; v++) {
+    if (!s->fixed[v] && s->lo[v] == s->hi[v]) s->fixed[v] = 1;
+    if (s->fixed[v]) continue;
+    design_set(&s->start, v, clampd(design_get(&s->start, v), s->lo[v], s->hi[v]));
+    s->free_var[s->nfree++] = v;
+  }
+  return GS_OK;
+}
+
+opt_key design_key(const opt_design *d)
+{
+  opt_key k;
+  k.n = d->n;
+  k.H = llround(d->H / DESIGN_LEN_Q);
+  k.Hp = llround(d->Hp / DESIGN_LEN_Q);
+  k.alpha = llround(d->alpha / DESIGN_ANG_Q);
+  return k;
+}
+
+opt_design design_from_key(const opt_key *k)
+{
+  opt_design d;
+  d.n = k->n;
+  d.H = (double)k->H * DESIGN_LEN_Q;
+  d.Hp = (double)k->Hp * DESIGN_LEN_Q;
+  d.alpha = (double)k->alpha * DESIGN_ANG_Q;
+  return d;
+}
+
+int design_key_equal(const opt_key *a, const opt_key *b)
+{
+  return a->n == b->n && a->H == b->H && a->Hp == b->Hp && a->alpha == b->alpha;
+}
+
+double design_get(const opt_design *d, int var)
+{
+  switch (var) {
+  case OPT_N: return (double)d->n;
+  case OPT_H: return d->H;
+  case OPT_HP: return d->Hp;
+  default: return d->alpha;
+  }
+}
+
+void design_set(opt_design *d, int var, double value)
+{
+  switch (var) {
+  case OPT_N: d->n = (int)lround(value); break;
+  case OPT_H: d->H = value; break;
+  case OPT_HP: d->Hp = value; break;
+  default: d->alpha = value; break;
+  }
+}
+
+double design_to_unit(const opt_space *s, int var, double value)
+{
+  double w = s->hi[var] - s->lo[var];
+  if (w <= 0.0) return 0.5;
+  if (var == OPT_N) {
+    double cells = w + 1.0;
+    return clampd((round(value) - s->lo[var] + 0.5) / cells, 0.0, 1.0);
+  }
+  return clampd((value - s->lo[var]) / w, 0.0, 1.0);
+}
+
+double design_from_unit(const opt_space *s, int var, double u)
+{
+  double w = s->hi[var] - s->lo[var];
+  u = clampd(isfinite(u) ? u : 0.5, 0.0, 1.0);
+  if (var == OPT_N) {
+    double cells = w + 1.0;
+    double k = floor(u * cells);
+    if (k > w) k = w;
+    return s->lo[var] + k;
+  }
+  return s->lo[var] + u * w;
+}
+
+void design_apply(const gs_params *base, const opt_design *d, gs_params *out)
+{
+  *out = *base;
+  out->ges.arc_count = d->n;
+  out->ges.beam_thickness = d->H;
+  out->ges.groove_gap = d->Hp;
+  out->ges.transition_angle = d->alpha;
+}

@@ -1,0 +1,32 @@
+/*
+ * objective.h - aggregation of the levels of one design over the duty
+ * envelope (shared/MODEL.md section 13).  With weights w_i >= 0 and levels
+ * L_i in dB (points with w_i = 0 are left out):
+ *
+ *   OBJ_ENERGY_MEAN  10 log10( sum w_i 10^(L_i/10) / sum w_i )   (default;
+ *                    the level of the weighted mean acceleration power)
+ *   OBJ_WORST        max_i L_i  (over the points with w_i > 0)
+ *   OBJ_MEAN         m = sum w_i L_i / sum w_i
+ *   OBJ_MEAN_STD     m + kappa s,  s = sqrt( sum w_i (L_i - m)^2 / sum w_i )
+ *                    (the weighted population standard deviation)
+ *
+ * With design.relative_to_rigid the optimiser hands in L_i = L_GES,i -
+ * L_rigid,i (dB); the formulas are the same.  The energy mean is evaluated
+ * as L_max + 10 log10(sum w 10^((L-L_max)/10) / sum w) so it never
+ * overflows.
+ */
+#ifndef GS_OBJECTIVE_H
+#define GS_OBJECTIVE_H
+
+#include "err.h"
+#include "params.h"
+
+/* Aggregate count levels L (dB) with weights w.  GS_EINPUT when no point has
+ * a positive weight, a weight is negative, or a level is not finite. */
+gs_status obj_aggregate(objective_kind kind, double kappa, int count, const double *L,
+                        const double *w, double *out, gs_error *err);
+
+/* "energy_mean", "worst", "mean", "mean_std". */
+const char *obj_kind_name(objective_kind kind);
+
+#endif

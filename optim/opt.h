@@ -1,0 +1,166 @@
+/*
+ * opt.h - the NLopt outer loop (shared/MODEL.md section 13): search n, H, H'
+ * and alpha to minimise the aggregated vibration level over the duty
+ * envelope, subject to the constraints of constraints.h.
+ *
+ * One evaluation of a design x (NLopt works in unit coordinates, design.h):
+ *   1. round x to its store key and evaluate at the key's design (so every
+ *      number is reproducible from the store); a design already evaluated in
+ *      this run is answered from memory (no budget used);
+ *   2. apply it to a COPY of the base gs_params;
+ *   3. constraints, static ones included, BEFORE any simulation.  An
+ *      infeasible design is never simulated; its objective is
+ *          OPT_PENALTY_DB + OPT_PENALTY_SLOPE_DB * sum max(0, g_i)
+ *      (dB; g_i normalised, constraints.h): far above every feasible value
+ *      and growing with the violation, so a derivative-free method is pushed
+ *      back towards the feasible side.  The penalty is used for every
+ *      algorithm (constraints are not handed to NLopt: COBYLA / ISRES /
+ *      AUGLAG would still ask for the objective at infeasible points, which
+ *      must not be simulated);
+ *   4. the envelope points (load, speed, weight; an empty envelope means the
+ *      single point p->operating with weight 1): each is looked up in the
+ *      store and simulated only when absent (in parallel, par.h); new
+ *      results are stored in one transaction after the parallel loop;
+ *   5. aggregation (objective.h), per point L_GES or, with
+ *      design.relative_to_rigid, L_GES - L_rigid.  A point that failed or
+ *      did not become steady gets the largest steady level of the same design
+ *      plus design.failure_penalty dB; a design with no steady point gets
+ *      OPT_PENALTY_DB + failure_penalty.  NLopt never sees a NaN.
+ * The rigid-support levels are design independent: they are simulated (or
+ * served from the store) once per point at the start of every run, used for
+ * relative_to_rigid and reported in best.json; a point whose rigid run fails
+ * is left out of a relative objective.
+ *
+ * Integer n (design.strategy):
+ *   INT_SWEEP (default): f(n) = the optimum of a continuous NLopt problem
+ *     in the free ones of (H, H', alpha) at fixed n, warm-started from the
+ *     optimum of the nearest n already solved (the start values for the
+ *     first).  n is searched by golden section over [n_min, n_max] (f(n)
+ *     assumed unimodal: the seed's level falls then rises with n, minimum
+ *     near 24), the last bracket (<= 4 values) is solved outright, and then
+ *     the neighbours of the best n are solved until the best n beats both
+ *     (so a wrong unimodality guess is corrected locally).  Budget-aware:
+ *     with N values of n about log_1.618(N) + 3 problems are solved (7 for
+ *     n = 16..32, instead of 17 for a full sweep); each may simulate at most
+ *     max(4 (m + 1), remaining / problems left) designs (m free continuous
+ *     variables, remaining = what is left of max_evaluations).  When only n
+ *     is free, every n is evaluated (a scan).
+ *   INT_GLOBAL: one global NLopt problem over all free variables with n
+ *     decoded from its unit coordinate inside the objective (equal cells).
+ * Algorithms: design.algorithm (default LN_SBPLX for INT_SWEEP, GN_DIRECT_L
+ * for INT_GLOBAL), design.local_algorithm for MLSL / AUGLAG (default
+ * LN_SBPLX), names as NLopt writes them (nlopt_algorithm_from_string);
+ * gradient-based ones (LD_*, GD_*) are refused.  NLopt's random algorithms
+ * are seeded with design.seed (nlopt_srand) before every problem.
+ * Stopping: design.xtol_rel (in unit coordinates, also used as an absolute
+ * tolerance there), design.ftol_abs (dB), design.max_evaluations (designs
+ * simulated, counted over the whole run; infeasible and repeated designs are
+ * free), design.max_time (s of simulation time: the sum of the points' wall
+ * times divided by the number of parallel workers, as recorded in the store,
+ * so a resumed run stops where an uninterrupted one would).
+ * design.initial_step is relative to the bound widths: keep it well above
+ * the objective's noise (the simulated level is noisy at about 0.05-0.1 dB:
+ * a step of 0.1-0.25 of the range moves the level by much more than that).
+ *
+ * Resume: with a store that already holds results, the run replays from the
+ * start; the optimiser is deterministic (same config, same seed) and every
+ * result found in the store is served from it, so a killed and resumed run
+ * ends with the same best design as an uninterrupted one and re-simulates
+ * nothing that was stored.
+ */
+#ifndef GS_OPT_H
+#define GS_OPT_H
+
+#include "constraints.h"
+#include "design.h"
+#include "err.h"
+#include "par.h"
+#include "params.h"
+#include "store.h"
+
+#define OPT_PENALTY_DB 200.0        /* objective floor of infeasible designs, dB */
+#define OPT_PENALTY_SLOPE_DB 100.0  /* dB per unit of normalised violation       */
+
+typedef struct opt_progress {
+  int evaluations;          /* distinct designs evaluated so far              */
+  int simulated_designs;    /* of those, feasible ones (the budget's count)   */
+  int max_evaluations;      /* budget                                         */
+  int simulations;          /* point simulations run by this process          */
+  int served;               /* point results served from the store            */
+  double best;              /* best objective so far, dB                      */
+  int best_feasible;
+  opt_design best_design;
+  double last;              /* last objective, dB                             */
+  opt_design last_design;
+  double sec_per_eval;      /* wall s per simulated design (this process)     */
+  double elapsed_s;         /* wall s since opt_solve began                   */
+  double time_left_s;       /* estimate against the budget (evals or time)    */
+  const char *phase;        /* "rigid", "scan", "sweep n=23", "global"        */
+} opt_progress;
+
+typedef void (*opt_progress_fn)(void *ctx, const opt_progress *p);
+typedef void (*opt_log_fn)(void *ctx, const char *line);
+
+typedef struct opt_setup {
+  const gs_params *base;    /* base config (copied; design applied to copies) */
+  opt_point_fn point_fn;    /* point evaluator (opt_point_sim or a test one)  */
+  void *point_ctx;
+  opt_static_fn static_fn;  /* static evaluator (opt_static_ges or a test one)*/
+  void *static_ctx;
+  opt_store *store;         /* evaluation store, or NULL (memory only)        */
+  int jobs;                 /* OpenMP threads for the points of a design      */
+  volatile int *cancel;     /* non-zero: stop after the current point         */
+  opt_progress_fn progress; /* may be NULL; called after every evaluation     */
+  opt_log_fn log;           /* may be NULL; one line per event                */
+  void *cb_ctx;             /* for progress and log                           */
+} opt_setup;
+
+typedef struct opt_point_report {
+  double load;              /* N                                              */
+  double speed;             /* rad/s                                          */
+  double weight;
+  double level_dB;          /* best design (NaN when it failed)               */
+  int steady;
+  double rigid_level_dB;    /* rigid support (NaN when it failed)             */
+  int rigid_steady;
+} opt_point_report;
+
+typedef struct opt_result {
+  int found;                /* 1 when at least one design was evaluated       */
+  opt_design best;          /* best design (the store key's value)            */
+  double objective;         /* its objective, dB                              */
+  int feasible;             /* 0 when no feasible design was found            */
+  con_values con;           /* its constraints                                */
+  char status[128];         /* its evaluation status                          */
+  int evaluations;          /* distinct designs                               */
+  int simulated_designs;    /* feasible designs (budget count)                */
+  int simulations;          /* point simulations run by this process          */
+  int served;               /* point results served from the store            */
+  int interrupted;          /* 1 when stopped by *cancel (resumable)          */
+  char stop_reason[128];
+  int point_count;
+  opt_point_report point[GS_MAX_ENVELOPE];
+} opt_result;
+
+typedef struct opt_run opt_run;
+
+/* Validate the design space, algorithm names and envelope; allocate.
+ * GS_EINPUT for bad settings. */
+gs_status opt_create(const opt_setup *s, opt_run **out, gs_error *err);
+void opt_destroy(opt_run *o);
+
+/* Run the optimisation.  GS_OK at a normal end (budget, tolerance),
+ * GS_EINTR when *cancel stopped it (res holds the best so far), another
+ * status for a failure that is not a result (store, memory, MPI). */
+gs_status opt_solve(opt_run *o, opt_result *res, gs_error *err);
+
+/* history.csv: every evaluation of this run in order (index, n, H_mm,
+ * Hp_mm, alpha_deg, objective_dB, g_<constraint>..., feasible, status). */
+gs_status opt_write_history(const opt_run *o, const char *path, gs_error *err);
+
+/* best.json: design, objective, counts, per point level and rigid level,
+ * constraint values and margins. */
+gs_status opt_write_best(const opt_run *o, const opt_result *res, const char *path,
+                         gs_error *err);
+
+#endif

@@ -1,0 +1,460 @@
+/*
+ * store.c - the SQLite evaluation store of an optimisation run (see
+ * store.h for the schema and the safety rules).
+ */
+#include "store.h"
+
+#include <math.h>
+#include <sqlite3.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+struct opt_store {
+  sqlite3 *db;
+  sqlite3_stmt *find_point;
+  sqlite3_stmt *put_point;
+  sqlite3_stmt *put_eval;
+  sqlite3_stmt *find_eval;
+  char hash[17];          /* model hash, 16 hex digits                      */
+  char path[1024];
+  int busy_ms;
+};
+
+static gs_status store_fail(const opt_store *s, sqlite3 *db, int rc, gs_error *err,
+                            const char *what)
+{
+  int prim = rc & 0xff;
+  const char *msg = db ? sqlite3_errmsg(db) : sqlite3_errstr(rc);
+  if (prim == SQLITE_BUSY || prim == SQLITE_LOCKED)
+    return gs_error_set(err, GS_ESTORE,
+                        "store %s: %s: locked by another process (waited %d ms); is another "
+                        "`gesopt optimise` using this run folder?",
+                        s->path, what, s->busy_ms);
+  if (prim == SQLITE_NOTADB || prim == SQLITE_CORRUPT)
+    return gs_error_set(err, GS_ESTORE,
+                        "store %s: %s: not a valid evaluation store (corrupt or not an SQLite "
+                        "file: %s); it was left unchanged - move it away or choose another --out",
+                        s->path, what, msg);
+  return gs_error_set(err, GS_ESTORE, "store %s: %s: %s", s->path, what, msg);
+}
+
+static int exec_sql(sqlite3 *db, const char *sql)
+{
+  return sqlite3_exec(db, sql, NULL, NULL, NULL);
+}
+
+/* One integer from a query, rc SQLITE_OK / SQLITE_ROW semantics hidden. */
+static int query_int(sqlite3 *db, const char *sql, long long *out)
+{
+  sqlite3_stmt *st = NULL;
+  int rc = sqlite3_prepare_v2(db, sql, -1, &st, NULL);
+  if (rc != SQLITE_OK) return rc;
+  rc = sqlite3_step(st);
+  if (rc == SQLITE_ROW) {
+    *out = sqlite3_column_int64(st, 0);
+    rc = SQLITE_OK;
+  } else if (rc == SQLITE_DONE) {
+    *out = 0;
+    rc = SQLITE_OK;
+  }
+  sqlite3_finalize(st);
+  return rc;
+}
+
+static const char schema_sql[] =
+  "CREATE TABLE meta(key TEXT PRIMARY KEY, value TEXT NOT NULL);"
+  "CREATE TABLE runs(id INTEGER PRIMARY KEY AUTOINCREMENT, started TEXT, model_hash TEXT,"
+  " schema_version INTEGER, config_json TEXT, resumed INTEGER);"
+  "CREATE TABLE evaluations(idx INTEGER PRIMARY KEY, n INTEGER, H_q INTEGER, Hp_q INTEGER,"
+  " alpha_q INTEGER, objective REAL, g_stress REAL, g_deflection REAL, g_k_min REAL,"
+  " g_k_max REAL, g_fit REAL, g_span REAL, g_gap REAL, g_thickness REAL, k_radial REAL,"
+  " deflection REAL, stress_max REAL, feasible INTEGER, status TEXT, wall_s REAL,"
+  " UNIQUE(n, H_q, Hp_q, alpha_q));"
+  "CREATE TABLE points(n INTEGER, H_q INTEGER, Hp_q INTEGER, alpha_q INTEGER, load REAL,"
+  " speed REAL, support INTEGER, model_hash TEXT, level_dB REAL, a_rms REAL,"
+  " housing_level_dB REAL, cage_speed_rpm REAL, cage_slip REAL, f_vc REAL,"
+  " ges_deflection REAL, beam_stress_max REAL, steady INTEGER, status INTEGER, reason TEXT,"
+  " simulated_s REAL, wall_s REAL, windows INTEGER, steps INTEGER, rhs_evals INTEGER,"
+  " jac_evals INTEGER, nonlin_fails INTEGER, err_test_fails INTEGER,"
+  " PRIMARY KEY(n, H_q, Hp_q, alpha_q, load, speed, support, model_hash));";
+
+#define POINT_COLS "level_dB, a_rms, housing_level_dB, cage_speed_rpm, cage_slip, f_vc," \
+  " ges_deflection, beam_stress_max, steady, status, reason, simulated_s, wall_s, windows," \
+  " steps, rhs_evals, jac_evals, nonlin_fails, err_test_fails"
+
+static const char find_point_sql[] =
+  "SELECT " POINT_COLS " FROM points WHERE n=?1 AND H_q=?2 AND Hp_q=?3 AND alpha_q=?4"
+  " AND load=?5 AND speed=?6 AND support=?7 AND model_hash=?8";
+static const char put_point_sql[] =
+  "INSERT OR REPLACE INTO points(n, H_q, Hp_q, alpha_q, load, speed, support, model_hash, "
+  POINT_COLS ") VALUES(?1,?2,?3,?4,?5,?6,?7,?8,?9,?10,?11,?12,?13,?14,?15,?16,?17,?18,?19,"
+  "?20,?21,?22,?23,?24,?25,?26,?27)";
+static const char put_eval_sql[] =
+  "INSERT OR IGNORE INTO evaluations(idx, n, H_q, Hp_q, alpha_q, objective, g_stress,"
+  " g_deflection, g_k_min, g_k_max, g_fit, g_span, g_gap, g_thickness, k_radial, deflection,"
+  " stress_max, feasible, status, wall_s) VALUES(?1,?2,?3,?4,?5,?6,?7,?8,?9,?10,?11,?12,?13,"
+  "?14,?15,?16,?17,?18,?19,?20)";
+static const char find_eval_sql[] =
+  "SELECT idx, objective, g_stress, g_deflection, g_k_min, g_k_max, g_fit, g_span, g_gap,"
+  " g_thickness, k_radial, deflection, stress_max, feasible, status, wall_s FROM evaluations"
+  " WHERE n=?1 AND H_q=?2 AND Hp_q=?3 AND alpha_q=?4";
+
+static double col_double(sqlite3_stmt *st, int i)
+{
+  return sqlite3_column_type(st, i) == SQLITE_NULL ? (double)NAN : sqlite3_column_double(st, i);
+}
+
+static void bind_key(sqlite3_stmt *st, const opt_key *k)
+{
+  sqlite3_bind_int(st, 1, k->n);
+  sqlite3_bind_int64(st, 2, (sqlite3_int64)k->H);
+  sqlite3_bind_int64(st, 3, (sqlite3_int64)k->Hp);
+  sqlite3_bind_int64(st, 4, (sqlite3_int64)k->alpha);
+}
+
+static void bind_real(sqlite3_stmt *st, int i, double v)
+{
+  if (isfinite(v)) sqlite3_bind_double(st, i, v);
+  else sqlite3_bind_null(st, i);
+}
+
+gs_status store_open(const char *path, int must_exist, unsigned long long model_hash,
+                     const char *config_json, int busy_ms, opt_store **out, gs_error *err)
+{
+  gs_status status = GS_OK;
+  int rc;
+  *out = NULL;
+  opt_store *s = calloc(1, sizeof *s);
+  if (!s) return gs_error_set(err, GS_ENOMEM, "store: out of memory");
+  snprintf(s->path, sizeof s->path, "%s", path);
+  snprintf(s->hash, sizeof s->hash, "%016llx", model_hash);
+  s->busy_ms = busy_ms;
+
+  if (must_exist && access(path, F_OK) != 0) {
+    status = gs_error_set(err, GS_ESTORE, "store %s: not found: nothing to resume", path);
+    goto cleanup;
+  }
+  if (!must_exist && access(path, F_OK) == 0) {
+    status = gs_error_set(err, GS_ESTORE,
+                          "store %s: already exists; pass --resume to continue that run or "
+                          "choose another --out",
+                          path);
+    goto cleanup;
+  }
+  rc = sqlite3_open_v2(path, &s->db,
+                       SQLITE_OPEN_READWRITE | (must_exist ? 0 : SQLITE_OPEN_CREATE), NULL);
+  if (rc != SQLITE_OK) {
+    status = store_fail(s, s->db, rc, err, "open");
+    goto cleanup;
+  }
+  sqlite3_extended_result_codes(s->db, 1);
+  sqlite3_busy_timeout(s->db, busy_ms);
+
+  /* read-only probe: nothing is written until the file is known to be ours */
+  long long ntables = 0, version = 0;
+  rc = query_int(s->db, "SELECT count(*) FROM sqlite_master WHERE type='table'", &ntables);
+  if (rc != SQLITE_OK) {
+    status = store_fail(s, s->db, rc, err, "reading the schema");
+    goto cleanup;
+  }
+  rc = query_int(s->db, "PRAGMA user_version", &version);
+  if (rc != SQLITE_OK) {
+    status = store_fail(s, s->db, rc, err, "reading the schema version");
+    goto cleanup;
+  }
+  if (ntables == 0) {
+    if (must_exist) {
+      status = gs_error_set(err, GS_ESTORE, "store %s: empty (no run recorded): nothing to resume",
+                            path);
+      goto cleanup;
+    }
+    char sql[sizeof schema_sql + 256];
+    snprintf(sql, sizeof sql,
+             "BEGIN IMMEDIATE;%sPRAGMA user_version=%d;"
+             "INSERT INTO meta VALUES('schema_version','%d');"
+             "INSERT INTO meta VALUES('model_hash','%s');COMMIT;",
+             schema_sql, STORE_SCHEMA_VERSION, STORE_SCHEMA_VERSION, s->hash);
+    rc = exec_sql(s->db, sql);
+    if (rc != SQLITE_OK) {
+      status = store_fail(s, s->db, rc, err, "creating the schema");
+      exec_sql(s->db, "ROLLBACK");
+      goto cleanup;
+    }
+  } else {
+    if (version != STORE_SCHEMA_VERSION) {
+      status = gs_error_set(err, GS_ESTORE,
+                            "store %s: schema version %lld, this gesopt reads version %d; it "
+                            "was left unchanged - start a new run with another --out",
+                            path, version, STORE_SCHEMA_VERSION);
+      goto cleanup;
+    }
+    sqlite3_stmt *st = NULL;
+    rc = sqlite3_prepare_v2(s->db, "SELECT value FROM meta WHERE key='model_hash'", -1, &st, NULL);
+    if (rc == SQLITE_OK) rc = sqlite3_step(st);
+    if (rc != SQLITE_ROW) {
+      if (rc == SQLITE_DONE) rc = SQLITE_CORRUPT;
+      status = store_fail(s, s->db, rc, err, "reading the model hash");
+      sqlite3_finalize(st);
+      goto cleanup;
+    }
+    const unsigned char *h = sqlite3_column_text(st, 0);
+    int same = h && strcmp((const char *)h, s->hash) == 0;
+    char found[64];
+    snprintf(found, sizeof found, "%s", h ? (const char *)h : "(none)");
+    sqlite3_finalize(st);
+    if (!same) {
+      status = gs_error_set(err, GS_ESTORE,
+                            "store %s: was made with another model (model hash %s, this config "
+                            "has %s): its results do not apply; it was left unchanged - start a "
+                            "new run with another --out",
+                            path, found, s->hash);
+      goto cleanup;
+    }
+  }
+  rc = exec_sql(s->db, "PRAGMA journal_mode=WAL");
+  if (rc == SQLITE_OK) rc = exec_sql(s->db, "PRAGMA synchronous=NORMAL");
+  if (rc != SQLITE_OK) {
+    status = store_fail(s, s->db, rc, err, "setting the journal");
+    goto cleanup;
+  }
+  {
+    sqlite3_stmt *st = NULL;
+    rc = sqlite3_prepare_v2(s->db,
+                            "INSERT INTO runs(started, model_hash, schema_version, config_json,"
+                            " resumed) VALUES(?1, ?2, ?3, ?4, ?5)",
+                            -1, &st, NULL);
+    if (rc == SQLITE_OK) {
+      char when[64];
+      time_t now = time(NULL);
+      struct tm tmv;
+      gmtime_r(&now, &tmv);
+      strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%SZ", &tmv);
+      sqlite3_bind_text(st, 1, when, -1, SQLITE_TRANSIENT);
+      sqlite3_bind_text(st, 2, s->hash, -1, SQLITE_TRANSIENT);
+      sqlite3_bind_int(st, 3, STORE_SCHEMA_VERSION);
+      if (config_json) sqlite3_bind_text(st, 4, config_json, -1, SQLITE_TRANSIENT);
+      else sqlite3_bind_null(st, 4);
+      sqlite3_bind_int(st, 5, must_exist);
+      rc = sqlite3_step(st);
+      if (rc == SQLITE_DONE) rc = SQLITE_OK;
+    }
+    sqlite3_finalize(st);
+    if (rc != SQLITE_OK) {
+      status = store_fail(s, s->db, rc, err, "recording the run");
+      goto cleanup;
+    }
+  }
+  rc = sqlite3_prepare_v2(s->db, find_point_sql, -1, &s->find_point, NULL);
+  if (rc == SQLITE_OK) rc = sqlite3_prepare_v2(s->db, put_point_sql, -1, &s->put_point, NULL);
+  if (rc == SQLITE_OK) rc = sqlite3_prepare_v2(s->db, put_eval_sql, -1, &s->put_eval, NULL);
+  if (rc == SQLITE_OK) rc = sqlite3_prepare_v2(s->db, find_eval_sql, -1, &s->find_eval, NULL);
+  if (rc != SQLITE_OK) {
+    status = store_fail(s, s->db, rc, err, "preparing statements");
+    goto cleanup;
+  }
+
+cleanup:
+  if (status != GS_OK) {
+    store_close(s);
+    return status;
+  }
+  *out = s;
+  return GS_OK;
+}
+
+void store_close(opt_store *s)
+{
+  if (!s) return;
+  sqlite3_finalize(s->find_point);
+  sqlite3_finalize(s->put_point);
+  sqlite3_finalize(s->put_eval);
+  sqlite3_finalize(s->find_eval);
+  sqlite3_close(s->db);
+  free(s);
+}
+
+gs_status store_find_point(opt_store *s, const opt_key *key, double load, double speed,
+                           int support, store_point *out, int *found, gs_error *err)
+{
+  sqlite3_stmt *st = s->find_point;
+  *found = 0;
+  sqlite3_reset(st);
+  sqlite3_clear_bindings(st);
+  bind_key(st, key);
+  sqlite3_bind_double(st, 5, load);
+  sqlite3_bind_double(st, 6, speed);
+  sqlite3_bind_int(st, 7, support);
+  sqlite3_bind_text(st, 8, s->hash, -1, SQLITE_STATIC);
+  int rc = sqlite3_step(st);
+  if (rc == SQLITE_DONE) {
+    sqlite3_reset(st);
+    return GS_OK;
+  }
+  if (rc != SQLITE_ROW) {
+    gs_status e = store_fail(s, s->db, rc, err, "reading a point");
+    sqlite3_reset(st);
+    return e;
+  }
+  memset(out, 0, sizeof *out);
+  out->key = *key;
+  out->load = load;
+  out->speed = speed;
+  out->support = support;
+  sim_result *r = &out->r;
+  r->level_dB = col_double(st, 0);
+  r->a_rms = col_double(st, 1);
+  r->housing_level_dB = col_double(st, 2);
+  r->cage_speed_rpm = col_double(st, 3);
+  r->cage_slip = col_double(st, 4);
+  r->f_vc = col_double(st, 5);
+  r->ges_deflection = col_double(st, 6);
+  r->beam_stress_max = col_double(st, 7);
+  r->steady = sqlite3_column_int(st, 8);
+  r->status = (gs_status)sqlite3_column_int(st, 9);
+  const unsigned char *reason = sqlite3_column_text(st, 10);
+  snprintf(r->reason, sizeof r->reason, "%s", reason ? (const char *)reason : "");
+  r->simulated_s = col_double(st, 11);
+  out->wall_s = col_double(st, 12);
+  r->wall_s = out->wall_s;
+  r->windows = sqlite3_column_int(st, 13);
+  r->steps = (long)sqlite3_column_int64(st, 14);
+  r->rhs_evals = (long)sqlite3_column_int64(st, 15);
+  r->jac_evals = (long)sqlite3_column_int64(st, 16);
+  r->nonlin_fails = (long)sqlite3_column_int64(st, 17);
+  r->err_test_fails = (long)sqlite3_column_int64(st, 18);
+  sqlite3_reset(st);
+  *found = 1;
+  return GS_OK;
+}
+
+gs_status store_put_points(opt_store *s, const store_point *pts, int count, gs_error *err)
+{
+  if (count <= 0) return GS_OK;
+  int rc = exec_sql(s->db, "BEGIN IMMEDIATE");
+  if (rc != SQLITE_OK) return store_fail(s, s->db, rc, err, "starting a transaction");
+  sqlite3_stmt *st = s->put_point;
+  for (int i = 0; i < count && rc == SQLITE_OK; i++) {
+    const store_point *p = &pts[i];
+    const sim_result *r = &p->r;
+    sqlite3_reset(st);
+    sqlite3_clear_bindings(st);
+    bind_key(st, &p->key);
+    sqlite3_bind_double(st, 5, p->load);
+    sqlite3_bind_double(st, 6, p->speed);
+    sqlite3_bind_int(st, 7, p->support);
+    sqlite3_bind_text(st, 8, s->hash, -1, SQLITE_STATIC);
+    bind_real(st, 9, r->level_dB);
+    bind_real(st, 10, r->a_rms);
+    bind_real(st, 11, r->housing_level_dB);
+    bind_real(st, 12, r->cage_speed_rpm);
+    bind_real(st, 13, r->cage_slip);
+    bind_real(st, 14, r->f_vc);
+    bind_real(st, 15, r->ges_deflection);
+    bind_real(st, 16, r->beam_stress_max);
+    sqlite3_bind_int(st, 17, r->steady);
+    sqlite3_bind_int(st, 18, (int)r->status);
+    sqlite3_bind_text(st, 19, r->reason, -1, SQLITE_TRANSIENT);
+    bind_real(st, 20, r->simulated_s);
+    bind_real(st, 21, p->wall_s);
+    sqlite3_bind_int(st, 22, r->windows);
+    sqlite3_bind_int64(st, 23, r->steps);
+    sqlite3_bind_int64(st, 24, r->rhs_evals);
+    sqlite3_bind_int64(st, 25, r->jac_evals);
+    sqlite3_bind_int64(st, 26, r->nonlin_fails);
+    sqlite3_bind_int64(st, 27, r->err_test_fails);
+    rc = sqlite3_step(st);
+    if (rc == SQLITE_DONE) rc = SQLITE_OK;
+  }
+  sqlite3_reset(st);
+  if (rc == SQLITE_OK) rc = exec_sql(s->db, "COMMIT");
+  if (rc != SQLITE_OK) {
+    gs_status e = store_fail(s, s->db, rc, err, "writing points");
+    exec_sql(s->db, "ROLLBACK");
+    return e;
+  }
+  return GS_OK;
+}
+
+gs_status store_put_eval(opt_store *s, const store_eval *e, gs_error *err)
+{
+  sqlite3_stmt *st = s->put_eval;
+  sqlite3_reset(st);
+  sqlite3_clear_bindings(st);
+  sqlite3_bind_int(st, 1, e->index);
+  sqlite3_bind_int(st, 2, e->key.n);
+  sqlite3_bind_int64(st, 3, (sqlite3_int64)e->key.H);
+  sqlite3_bind_int64(st, 4, (sqlite3_int64)e->key.Hp);
+  sqlite3_bind_int64(st, 5, (sqlite3_int64)e->key.alpha);
+  bind_real(st, 6, e->objective);
+  for (int i = 0; i < CON_COUNT; i++) {
+    if (e->con.set[i]) bind_real(st, 7 + i, e->con.g[i]);
+    else sqlite3_bind_null(st, 7 + i);
+  }
+  if (e->con.static_done) {
+    bind_real(st, 15, e->con.st.k_radial);
+    bind_real(st, 16, e->con.st.deflection);
+    bind_real(st, 17, e->con.st.stress_max);
+  }
+  sqlite3_bind_int(st, 18, e->feasible);
+  sqlite3_bind_text(st, 19, e->status, -1, SQLITE_TRANSIENT);
+  bind_real(st, 20, e->wall_s);
+  int rc = sqlite3_step(st);
+  sqlite3_reset(st);
+  if (rc != SQLITE_DONE) return store_fail(s, s->db, rc, err, "writing an evaluation");
+  return GS_OK;
+}
+
+gs_status store_find_eval(opt_store *s, const opt_key *key, store_eval *out, int *found,
+                          gs_error *err)
+{
+  sqlite3_stmt *st = s->find_eval;
+  *found = 0;
+  sqlite3_reset(st);
+  sqlite3_clear_bindings(st);
+  bind_key(st, key);
+  int rc = sqlite3_step(st);
+  if (rc == SQLITE_DONE) {
+    sqlite3_reset(st);
+    return GS_OK;
+  }
+  if (rc != SQLITE_ROW) {
+    gs_status e = store_fail(s, s->db, rc, err, "reading an evaluation");
+    sqlite3_reset(st);
+    return e;
+  }
+  memset(out, 0, sizeof *out);
+  out->key = *key;
+  out->index = sqlite3_column_int(st, 0);
+  out->objective = col_double(st, 1);
+  out->con.feasible = 1;
+  for (int i = 0; i < CON_COUNT; i++) {
+    out->con.set[i] = sqlite3_column_type(st, 2 + i) != SQLITE_NULL;
+    out->con.g[i] = out->con.set[i] ? sqlite3_column_double(st, 2 + i) : 0.0;
+  }
+  out->con.static_done = sqlite3_column_type(st, 10) != SQLITE_NULL;
+  out->con.st.k_radial = col_double(st, 10);
+  out->con.st.deflection = col_double(st, 11);
+  out->con.st.stress_max = col_double(st, 12);
+  out->feasible = sqlite3_column_int(st, 13);
+  out->con.feasible = out->feasible;
+  const unsigned char *txt = sqlite3_column_text(st, 14);
+  snprintf(out->status, sizeof out->status, "%s", txt ? (const char *)txt : "");
+  out->wall_s = col_double(st, 15);
+  sqlite3_reset(st);
+  *found = 1;
+  return GS_OK;
+}
+
+gs_status store_counts(opt_store *s, int *evaluations, int *points, gs_error *err)
+{
+  long long ne = 0, np = 0;
+  int rc = query_int(s->db, "SELECT count(*) FROM evaluations", &ne);
+  if (rc == SQLITE_OK) rc = query_int(s->db, "SELECT count(*) FROM points", &np);
+  if (rc != SQLITE_OK) return store_fail(s, s->db, rc, err, "counting");
+  *evaluations = (int)ne;
+  *points = (int)np;
+  return GS_OK;
+}

@@ -1,0 +1,88 @@
+/*
+ * store.h - the evaluation store: one SQLite file per optimisation run
+ * (store.sqlite in the run folder), WAL journal, writes in transactions.
+ *
+ * Tables (schema STORE_SCHEMA_VERSION, also kept in PRAGMA user_version):
+ *   meta(key, value)        schema_version, model_hash (16 hex digits,
+ *                           cfg_model_hash of the config that created it)
+ *   runs(id, started, model_hash, schema_version, config_json, resumed)
+ *                           one row per start or resume of the run
+ *   evaluations(idx, n, H_q, Hp_q, alpha_q, objective, g_<constraint>...,
+ *               feasible, status, wall_s)
+ *                           one row per distinct design, idx = order of first
+ *                           evaluation; the design key is unique
+ *   points(n, H_q, Hp_q, alpha_q, load, speed, support, model_hash,
+ *          level_dB, a_rms, housing_level_dB, cage_speed_rpm, cage_slip,
+ *          f_vc, ges_deflection, beam_stress_max, steady, status, reason,
+ *          simulated_s, wall_s, windows, steps, rhs_evals, jac_evals,
+ *          nonlin_fails, err_test_fails)
+ *                           one row per simulation; the key is the design
+ *                           key (0,0,0,0 for the rigid support), the
+ *                           operating point (N, rad/s, stored exactly as
+ *                           REAL), the support kind and the model hash.
+ *
+ * Safety: opening never writes before the file is known to be an SQLite
+ * database of this schema and model, so a corrupt or foreign file is left
+ * untouched and refused with GS_ESTORE and a message that says what to do.
+ * A store locked by another process is waited for busy_ms, then refused.
+ */
+#ifndef GS_STORE_H
+#define GS_STORE_H
+
+#include "constraints.h"
+#include "design.h"
+#include "err.h"
+#include "sim.h"
+
+#define STORE_SCHEMA_VERSION 1
+#define STORE_BUSY_MS 5000
+
+typedef struct opt_store opt_store;
+
+typedef struct store_point {
+  opt_key key;          /* design key (zeros for the rigid support)         */
+  double load;          /* radial load, N                                   */
+  double speed;         /* inner ring speed, rad/s                          */
+  int support;          /* support_kind                                     */
+  sim_result r;         /* result (the stored subset of its fields)          */
+  double wall_s;        /* wall time of the evaluation, s                   */
+} store_point;
+
+typedef struct store_eval {
+  int index;            /* order of first evaluation, 0-based               */
+  opt_key key;
+  double objective;     /* dB (penalised where infeasible or failed)        */
+  con_values con;       /* g and set flags are stored                       */
+  int feasible;
+  char status[128];     /* "ok", "infeasible: stress", "failed: ..."         */
+  double wall_s;        /* s                                                */
+} store_eval;
+
+/* Open (must_exist = 1) or create the store at path for a model hash.
+ * config_json (may be NULL) is recorded in runs.  GS_ESTORE when the file is
+ * not an SQLite database, has another schema version or model hash, is
+ * locked longer than busy_ms, or cannot be written. */
+gs_status store_open(const char *path, int must_exist, unsigned long long model_hash,
+                     const char *config_json, int busy_ms, opt_store **out, gs_error *err);
+
+/* NULL is a no-op. */
+void store_close(opt_store *s);
+
+/* Look a point up; *found = 0 when absent.  Fields not stored are zero. */
+gs_status store_find_point(opt_store *s, const opt_key *key, double load, double speed,
+                           int support, store_point *out, int *found, gs_error *err);
+
+/* Insert (or replace) count points in one transaction. */
+gs_status store_put_points(opt_store *s, const store_point *pts, int count, gs_error *err);
+
+/* Insert an evaluation (ignored when its key is already there). */
+gs_status store_put_eval(opt_store *s, const store_eval *e, gs_error *err);
+
+/* Look an evaluation up by key. */
+gs_status store_find_eval(opt_store *s, const opt_key *key, store_eval *out, int *found,
+                          gs_error *err);
+
+/* Number of evaluations and of points stored. */
+gs_status store_counts(opt_store *s, int *evaluations, int *points, gs_error *err);
+
+#endif

@@ -1,0 +1,67 @@
+/*
+ * testfn.c - analytic stand-in for the simulator and the static model, with
+ * a known optimum (see testfn.h).
+ */
+#include "testfn.h"
+
+#include <math.h>
+#include <string.h>
+
+static double load_term(double load)
+{
+  return 10.0 * log10((load > 1.0 ? load : 1.0) / 1000.0);
+}
+
+double opt_test_level(int n, double H, double Hp, double alpha, double load, double speed)
+{
+  double dn = (double)n - 23.0;
+  double dH = (H - 0.43e-3) / 0.1e-3;
+  double dHp = (Hp - 0.9e-3) / 0.4e-3;
+  double da = (alpha - 2.7 * M_PI / 180.0) / (M_PI / 180.0);
+  return 70.0 + 0.05 * dn * dn + dH * dH + 0.5 * dHp * dHp + 0.3 * da * da + load_term(load) +
+         2.0 * speed / 1000.0;
+}
+
+gs_status opt_test_point(void *ctx, const gs_params *p, sim_result *r, gs_error *err)
+{
+  (void)err;
+  opt_test_ctx *t = ctx;
+  long c;
+#pragma omp atomic capture
+  c = ++t->calls;
+  memset(r, 0, sizeof *r);
+  const operating_params *op = &p->operating;
+  const ges_params *g = &p->ges;
+  r->status = GS_OK;
+  r->steady = 1;
+  if (p->model.support == SUPPORT_RIGID) {
+    r->level_dB = 75.0 + load_term(op->radial_load) + 2.0 * op->speed / 1000.0;
+  } else if (t->fail_Hp_above > 0.0 && g->groove_gap > t->fail_Hp_above &&
+             op->speed > t->fail_speed_above) {
+    r->steady = 0;
+    r->status = GS_ENOTSTEADY;
+    r->level_dB = (double)NAN;
+    strcpy(r->reason, "test: not steady above the H' limit");
+  } else {
+    r->level_dB = opt_test_level(g->arc_count, g->beam_thickness, g->groove_gap,
+                                 g->transition_angle, op->radial_load, op->speed);
+  }
+  r->a_rms = isfinite(r->level_dB) ? 9.81e-3 * pow(10.0, r->level_dB / 20.0) : 0.0;
+  r->steps = 100 + (long)g->arc_count;
+  if (t->cancel_after > 0 && c >= t->cancel_after && t->cancel) *t->cancel = 1;
+  return GS_OK;
+}
+
+gs_status opt_test_static(void *ctx, const gs_params *p, double load, opt_static *s,
+                          gs_error *err)
+{
+  (void)ctx;
+  const ges_params *g = &p->ges;
+  if (g->arc_count < 1 || g->beam_thickness <= 0.0)
+    return gs_error_set(err, GS_EINPUT, "test static: bad design");
+  double h = g->beam_thickness / 0.4e-3;
+  s->k_radial = 1e7 * ((double)g->arc_count / 24.0) * h * h * h;
+  s->deflection = load / s->k_radial;
+  s->stress_max = 100e6 * (load / 1000.0) * (24.0 / (double)g->arc_count) / (h * h);
+  return GS_OK;
+}

@@ -1,0 +1,45 @@
+/*
+ * testfn.h - an analytic stand-in for the simulator and the static GES
+ * model, with a known optimum, for the optimiser's tests and for the hidden
+ * CLI switch GESOPT_TEST_OBJECTIVE=1 (used to test `gesopt optimise` end to
+ * end, e.g. under mpirun, without the dynamic model).  It goes through the
+ * same code path as the real evaluators (opt_point_fn, opt_static_fn).
+ *
+ * Level of a GES design at load F (N) and speed w (rad/s), dB:
+ *   L = 70 + 0.05 (n - 23)^2 + ((H - 0.43 mm)/0.1 mm)^2
+ *          + 0.5 ((H' - 0.9 mm)/0.4 mm)^2 + 0.3 ((alpha - 2.7 deg)/1 deg)^2
+ *          + 10 log10(F / 1000 N) + 2 w / (1000 rad/s)
+ *   unconstrained optimum n = 23, H = 0.43 mm, H' = 0.9 mm, alpha = 2.7 deg;
+ * rigid support: L = 75 + 10 log10(F / 1000 N) + 2 w / (1000 rad/s).
+ * Static model:
+ *   k_radial  = 1e7 N/m (n/24) (H / 0.4 mm)^3
+ *   deflection = F / k_radial
+ *   stress    = 100 MPa (F / 1000 N) (24 / n) (0.4 mm / H)^2
+ * so a stress limit S at F_max gives H >= 0.4 mm sqrt(100 MPa F_max 24 /
+ * (1000 N n S)), which moves the optimum (e.g. S = 100 MPa, F_max = 1500 N:
+ * H_c(n) = 2.4 mm / sqrt(n), best n = 24, H = 0.48990 mm).
+ */
+#ifndef GS_TESTFN_H
+#define GS_TESTFN_H
+
+#include "constraints.h"
+#include "err.h"
+#include "params.h"
+#include "sim.h"
+
+typedef struct opt_test_ctx {
+  long calls;              /* point evaluations so far (atomic)             */
+  long cancel_after;       /* > 0: set *cancel after this many calls        */
+  volatile int *cancel;
+  double fail_Hp_above;    /* m, > 0: GES points with H' above are not steady */
+  double fail_speed_above; /* rad/s: ... and speed above this (0: any)       */
+} opt_test_ctx;
+
+gs_status opt_test_point(void *ctx, const gs_params *p, sim_result *r, gs_error *err);
+gs_status opt_test_static(void *ctx, const gs_params *p, double load, opt_static *s,
+                          gs_error *err);
+
+/* The analytic GES level (the formula above) for a design and point. */
+double opt_test_level(int n, double H, double Hp, double alpha, double load, double speed);
+
+#endif

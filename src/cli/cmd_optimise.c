@@ -1,0 +1,312 @@
+/*
+ * cmd_optimise.c - `gesopt optimise FILE [--out DIR] [--resume] [--jobs N]
+ * [--set key=value ...]`: the NLopt outer loop over the duty envelope
+ * (shared/MODEL.md section 13; optim/opt.h for the method).
+ *
+ * Output in DIR (default runs/<config stem>):
+ *   best.json     best design (arc_count, beam_thickness_mm, groove_gap_mm,
+ *                 transition_angle_deg), objective_dB, counts, per envelope
+ *                 point the level of the best design and of the rigid
+ *                 support, constraint values and margins;
+ *   history.csv   every evaluation in order;
+ *   store.sqlite  the evaluation store (optim/store.h);
+ *   log.txt       one line per evaluation and event (appended on resume).
+ * A progress line goes to stderr after every evaluation (rewritten in place
+ * on a terminal, one line each otherwise).
+ *
+ * --resume replays the run from the start against DIR/store.sqlite; every
+ * stored result is served from it (nothing is simulated twice), so the run
+ * ends as an uninterrupted one would.  Without --resume an existing store is
+ * refused (nothing is overwritten).
+ *
+ * --jobs N: N OpenMP threads over the envelope points of one design.
+ * MPI: under `mpirun -np N gesopt optimise ...` rank 0 drives the optimiser
+ * and owns the store; ranks 1..N-1 simulate points (optim/par.h).  As root:
+ *   OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 \
+ *     mpirun --oversubscribe -np 2 gesopt optimise FILE ...
+ *
+ * SIGINT / SIGTERM: the current simulation stops (sim_options.cancel), the
+ * store and outputs are flushed, the resume command is printed, exit 1.
+ *
+ * Hidden test switch: GESOPT_TEST_OBJECTIVE=1 in the environment replaces
+ * the simulator and the static GES model by the analytic problem of
+ * optim/testfn.h (for end-to-end tests of this command, MPI included); its
+ * store gets a different model hash, so it never mixes with real results.
+ *
+ * Exit status: 0 finished, 1 failed, interrupted, or no design with a steady
+ * level, 2 bad usage or input.
+ */
+#include "cli.h"
+#include "opt.h"
+#include "par.h"
+#include "sim.h"
+#include "store.h"
+#include "testfn.h"
+
+#include <errno.h>
+#include <getopt.h>
+#include <math.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+static const char usage_line[] =
+    "gesopt optimise FILE [--out DIR] [--resume] [--jobs N] [--set key=value ...]";
+
+/* The one mutable file-scope object of the command: a signal handler can
+ * reach nothing else.  Passed down as sim_options.cancel / opt_setup.cancel
+ * (sig_atomic_t is int here, which the pointer assignments check). */
+static volatile sig_atomic_t stop_requested;
+
+static void on_signal(int sig)
+{
+  (void)sig;
+  stop_requested = 1;
+}
+
+typedef struct cb_ctx {
+  FILE *log;
+  int tty;
+} cb_ctx;
+
+static void on_log(void *ctx, const char *line)
+{
+  cb_ctx *c = ctx;
+  if (c->log) {
+    fprintf(c->log, "%s\n", line);
+    fflush(c->log);
+  }
+}
+
+static void on_progress(void *ctx, const opt_progress *p)
+{
+  cb_ctx *c = ctx;
+  double left = p->time_left_s;
+  fprintf(stderr,
+          "%s[%s] eval %d (%d/%d simulated)  best %.4f dB%s (n=%d H=%.4f H'=%.4f alpha=%.3f)  "
+          "last %.4f  %.2f s/eval  ~%.0f min left%s",
+          c->tty ? "\r" : "", p->phase, p->evaluations, p->simulated_designs, p->max_evaluations,
+          p->best, p->best_feasible ? "" : " (infeasible)", p->best_design.n,
+          p->best_design.H * 1e3, p->best_design.Hp * 1e3, p->best_design.alpha * 180.0 / M_PI,
+          p->last, p->sec_per_eval, left / 60.0, c->tty ? "   " : "\n");
+  fflush(stderr);
+}
+
+static int mkdir_p(const char *dir)
+{
+  char buf[1024];
+  snprintf(buf, sizeof buf, "%s", dir);
+  for (char *s = buf + 1; *s; s++) {
+    if (*s != '/') continue;
+    *s = '\0';
+    if (mkdir(buf, 0777) != 0 && errno != EEXIST) return -1;
+    *s = '/';
+  }
+  if (mkdir(buf, 0777) != 0 && errno != EEXIST) return -1;
+  return 0;
+}
+
+static void default_out(const char *file, char *out, size_t len)
+{
+  const char *base = strrchr(file, '/');
+  base = base ? base + 1 : file;
+  char stem[256];
+  snprintf(stem, sizeof stem, "%s", base);
+  char *dot = strrchr(stem, '.');
+  if (dot && dot != stem) *dot = '\0';
+  snprintf(out, len, "runs/%s", stem);
+}
+
+int cmd_optimise(int argc, char **argv)
+{
+  static const struct option opts[] = {
+    {"out", required_argument, NULL, 'o'},
+    {"resume", no_argument, NULL, 'r'},
+    {"jobs", required_argument, NULL, 'j'},
+    {"set", required_argument, NULL, 's'},
+    {"help", no_argument, NULL, 'h'},
+    {NULL, 0, NULL, 0},
+  };
+  int rank = 0, size = 1;
+  gs_error err;
+  gs_error_clear(&err);
+  if (par_mpi_init(&argc, &argv, &rank, &size, &err) != GS_OK) return cli_report("optimise", &err);
+
+  cli_common c = {0};
+  const char *out = NULL;
+  int resume = 0, jobs = 1, rc = 0, ch;
+  optind = 1;
+  opterr = 0;
+  while ((ch = getopt_long(argc, argv, "o:rj:s:h", opts, NULL)) != -1) {
+    switch (ch) {
+    case 'o': out = optarg; break;
+    case 'r': resume = 1; break;
+    case 'j': {
+      char *end = NULL;
+      long v = strtol(optarg, &end, 10);
+      if (end == optarg || *end || v < 1 || v > 1024) {
+        rc = cli_usage_error("optimise", usage_line, "--jobs: expected 1..1024, found '%s'",
+                             optarg);
+        goto finish;
+      }
+      jobs = (int)v;
+      break;
+    }
+    case 's':
+      if (cli_add_set("optimise", &c, optarg)) {
+        rc = 2;
+        goto finish;
+      }
+      break;
+    case 'h':
+      if (rank == 0) printf("usage: %s\n", usage_line);
+      goto finish;
+    default:
+      rc = cli_usage_error("optimise", usage_line, "unknown or incomplete option '%s'",
+                           argv[optind - 1]);
+      goto finish;
+    }
+  }
+  if (optind != argc - 1) {
+    rc = cli_usage_error("optimise", usage_line, "expected one config FILE");
+    goto finish;
+  }
+  c.file = argv[optind];
+
+  gs_params *p = malloc(sizeof *p);
+  opt_result *res = calloc(1, sizeof *res);
+  opt_store *store = NULL;
+  opt_run *run = NULL;
+  FILE *logf = NULL;
+  if (!p || !res) {
+    fprintf(stderr, "gesopt optimise: out of memory\n");
+    rc = 1;
+    goto cleanup;
+  }
+  rc = cli_load("optimise", &c, p);
+  if (rc) goto cleanup;
+
+  struct sigaction sa;
+  memset(&sa, 0, sizeof sa);
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, NULL);
+  sigaction(SIGTERM, &sa, NULL);
+
+  const char *test = getenv("GESOPT_TEST_OBJECTIVE");
+  int use_test = test && *test && strcmp(test, "0") != 0;
+  opt_test_ctx tctx;
+  memset(&tctx, 0, sizeof tctx);
+  sim_options so;
+  memset(&so, 0, sizeof so);
+  so.cancel = &stop_requested;
+  opt_point_fn point_fn = use_test ? opt_test_point : opt_point_sim;
+  void *point_ctx = use_test ? (void *)&tctx : (void *)&so;
+
+  if (rank != 0) {
+    gs_status st = par_mpi_worker(p, point_fn, point_ctx, &stop_requested, &err);
+    if (st != GS_OK) rc = cli_report("optimise", &err);
+    goto cleanup;
+  }
+
+  char dir[1024], path[1200];
+  if (out) snprintf(dir, sizeof dir, "%s", out);
+  else default_out(c.file, dir, sizeof dir);
+  if (mkdir_p(dir) != 0) {
+    fprintf(stderr, "gesopt optimise: --out %s: cannot create the folder: %s\n", dir,
+            strerror(errno));
+    rc = 1;
+    goto cleanup;
+  }
+  unsigned long long hash = cfg_model_hash(p);
+  if (use_test) hash ^= 0x7e57f00d7e57f00dULL;
+  json_t *cj = cfg_to_json(p);
+  char *cjs = cj ? json_dumps(cj, JSON_COMPACT | JSON_SORT_KEYS) : NULL;
+  json_decref(cj);
+  snprintf(path, sizeof path, "%s/store.sqlite", dir);
+  gs_status st = store_open(path, resume, hash, cjs, STORE_BUSY_MS, &store, &err);
+  free(cjs);
+  if (st != GS_OK) {
+    rc = cli_report("optimise", &err);
+    goto cleanup;
+  }
+  snprintf(path, sizeof path, "%s/log.txt", dir);
+  logf = fopen(path, resume ? "a" : "w");
+  if (!logf) {
+    fprintf(stderr, "gesopt optimise: %s: cannot write: %s\n", path, strerror(errno));
+    rc = 1;
+    goto cleanup;
+  }
+  fprintf(logf, "gesopt optimise %s%s: model hash %016llx, %d %s\n", c.file,
+          resume ? " --resume" : "", hash, size > 1 ? size - 1 : jobs,
+          size > 1 ? "MPI worker ranks" : "OpenMP threads");
+
+  cb_ctx cb = {logf, isatty(STDERR_FILENO)};
+  opt_setup setup;
+  memset(&setup, 0, sizeof setup);
+  setup.base = p;
+  setup.point_fn = point_fn;
+  setup.point_ctx = point_ctx;
+  setup.static_fn = use_test ? opt_test_static : opt_static_ges;
+  setup.store = store;
+  setup.jobs = jobs;
+  setup.cancel = &stop_requested;
+  setup.progress = on_progress;
+  setup.log = on_log;
+  setup.cb_ctx = &cb;
+  st = opt_create(&setup, &run, &err);
+  if (st != GS_OK) {
+    rc = cli_report("optimise", &err);
+    goto cleanup;
+  }
+  st = opt_solve(run, res, &err);
+  if (cb.tty) fputc('\n', stderr);
+  gs_error werr;
+  gs_error_clear(&werr);
+  snprintf(path, sizeof path, "%s/history.csv", dir);
+  gs_status wst = opt_write_history(run, path, &werr);
+  snprintf(path, sizeof path, "%s/best.json", dir);
+  if (wst == GS_OK && res->found) wst = opt_write_best(run, res, path, &werr);
+  if (wst != GS_OK) cli_report("optimise", &werr);
+
+  if (res->found) {
+    printf("best design: n = %d, H = %.4f mm, H' = %.4f mm, alpha = %.4f deg%s\n", res->best.n,
+           res->best.H * 1e3, res->best.Hp * 1e3, res->best.alpha * 180.0 / M_PI,
+           res->feasible ? "" : " (INFEASIBLE: no feasible design found)");
+    printf("objective: %.4f dB (%s); %d evaluations, %d simulations, %d served from the store\n",
+           res->objective, res->stop_reason, res->evaluations, res->simulations, res->served);
+    printf("results in %s/\n", dir);
+  }
+  if (st == GS_EINTR) {
+    fprintf(stderr, "gesopt optimise: interrupted; everything done so far is in %s/store.sqlite\n"
+                    "gesopt optimise: resume with: gesopt optimise %s --out %s --resume",
+            dir, c.file, dir);
+    for (int i = 0; i < c.nsets; i++) fprintf(stderr, " --set '%s'", c.sets[i]);
+    if (jobs > 1) fprintf(stderr, " --jobs %d", jobs);
+    fputc('\n', stderr);
+    rc = 1;
+  } else if (st != GS_OK) {
+    rc = cli_report("optimise", &err);
+  } else if (wst != GS_OK) {
+    rc = 1;
+  } else if (!res->found || strncmp(res->status, "failed", 6) == 0 ||
+             strncmp(res->status, "static failed", 13) == 0) {
+    fprintf(stderr, "gesopt optimise: no design produced a steady level (best: %s); see %s/log.txt\n",
+            res->found ? res->status : "nothing evaluated", dir);
+    rc = 1;
+  }
+
+cleanup:
+  opt_destroy(run);
+  store_close(store);
+  if (logf) fclose(logf);
+  free(res);
+  free(p);
+finish:
+  if (rank == 0) par_mpi_stop_workers();
+  par_mpi_finalize();
+  return rc;
+}

@@ -1,0 +1,318 @@
+/*
+ * cmd_simulate.c - `gesopt simulate FILE [--fr N] [--speed RPM]
+ * [--support rigid|ges|both] [--out DIR] [--set key=value ...] [--json]
+ * [--convergence]`: one dynamic run (or one per support) to steady state
+ * with the level, spectrum peaks, cage slip and CVODE counters
+ * (shared/MODEL.md sections 11, 12; src/sim.h).
+ *
+ * --support both runs the rigid (BRS) and the GES (BES) support at the same
+ * point and reports the reduction of the GES against the rigid support:
+ *   reduction_dB      = L_rigid - L_ges                (positive: GES quieter)
+ *   reduction_percent = 100 (a_rms_rigid - a_rms_ges) / a_rms_rigid
+ * (the seed's "16.4 %" is a reduction of this percent kind).
+ *
+ * --convergence runs the point at the given settings and once each with
+ * rtol / 10, twice the slices, twice the sample rate and twice the
+ * measurement window, and reports how far the level, the cage slip and f_vc
+ * move (section 16: a level used to rank designs must be converged within
+ * about 0.1 dB).
+ *
+ * Exit status: 0 every run steady, 1 a run not steady or failed (reason on
+ * stderr), 2 bad usage or input.  Progress lines go to stderr only when it
+ * is a terminal.  SIGINT/SIGTERM stop the run cleanly (reported as not
+ * steady: interrupted).
+ */
+#include "cli.h"
+#include "sim.h"
+
+#include <errno.h>
+#include <getopt.h>
+#include <math.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+static const char usage_line[] =
+    "gesopt simulate FILE [--fr N] [--speed RPM] [--support rigid|ges|both] [--out DIR] "
+    "[--set key=value ...] [--json] [--convergence]";
+
+/* The one mutable file-scope object of the command: a signal handler can
+ * reach nothing else.  sim_run polls it through sim_options.cancel. */
+static volatile int stop_requested;
+
+static void on_signal(int sig)
+{
+  (void)sig;
+  stop_requested = 1;
+}
+
+typedef struct prog_ctx {
+  const char *label;
+} prog_ctx;
+
+static void print_progress(void *ctx, const sim_progress *p)
+{
+  const prog_ctx *c = ctx;
+  fprintf(stderr, "\r%s t = %.4f s  window %d%s  a_rms %.4g m/s^2  change %s%.2g%%  cage %.1f rpm  "
+                  "steps %ld  %.1f s   ",
+          c->label, p->t, p->window, p->measuring ? " (measuring)" : "", p->a_rms,
+          isfinite(p->change) ? "" : "-", isfinite(p->change) ? 100.0 * p->change : 0.0,
+          p->cage_speed_rpm, p->steps, p->wall_s);
+  if (p->measuring && p->a_rms > 0.0) fputc('\n', stderr);
+  fflush(stderr);
+}
+
+/* Run one point; returns the exit status of sim_run's own error (0 when the
+ * run produced a result, steady or not). */
+static int run_one(const gs_params *p, const char *label, const char *out_dir, int progress,
+                   sim_result *r)
+{
+  sim_options o;
+  memset(&o, 0, sizeof o);
+  prog_ctx pc = {label};
+  o.out_dir = out_dir;
+  o.progress = progress;
+  o.cancel = &stop_requested;
+  if (progress) {
+    o.on_progress = print_progress;
+    o.progress_ctx = &pc;
+  }
+  gs_error err;
+  gs_error_clear(&err);
+  gs_status st = sim_run(p, &o, r, &err);
+  if (progress) fputc('\n', stderr);
+  if (st != GS_OK) return cli_report("simulate", &err);
+  return 0;
+}
+
+static void print_text(const char *label, const sim_result *r)
+{
+  printf("%s:\n", label);
+  if (!r->steady) {
+    printf("  not steady: %s\n", r->reason);
+  } else {
+    printf("  acceleration level    %.2f dB (a_rms %.4g m/s^2)\n", r->level_dB, r->a_rms);
+    printf("  housing level         %.2f dB\n", r->housing_level_dB);
+    printf("  cage speed            %.1f rpm (slip %.3f %%)\n", r->cage_speed_rpm, 100.0 * r->cage_slip);
+    printf("  f_vc                  %.1f Hz\n", r->f_vc);
+    printf("  peaks at k f_vc       ");
+    for (int k = 0; k < SIM_PEAKS; k++) printf("%.4g%s", r->peaks[k], k + 1 < SIM_PEAKS ? ", " : " m/s^2\n");
+    printf("  mean q_max            %.1f N (quasi-static %.1f N)\n", r->mean_q_max, r->qs_q_max);
+    printf("  loaded rollers        %.2f\n", r->loaded_mean);
+  }
+  printf("  simulated             %.4f s in %d windows, wall %.2f s\n", r->simulated_s, r->windows,
+         r->wall_s);
+  printf("  CVODE                 %ld steps, %ld rhs, %ld Jacobians, %ld setups, %ld Newton iters, "
+         "%ld conv fails, %ld error-test fails\n",
+         r->steps, r->rhs_evals, r->jac_evals, r->lin_setups, r->nonlin_iters, r->nonlin_fails,
+         r->err_test_fails);
+}
+
+static json_t *jnum(double v)
+{
+  return isfinite(v) ? json_real(v) : json_null();
+}
+
+typedef struct refine {
+  const char *name;
+  gs_params p;
+  sim_result r;
+} refine;
+
+/* --convergence at one support. */
+static int convergence(const gs_params *base, const char *label, int progress, json_t **out,
+                       int *all_steady)
+{
+  static const char *const names[] = {"base", "rtol/10", "slices x2", "sample_rate x2",
+                                      "measure x2"};
+  enum { NREF = 5 };
+  refine *rf = calloc(NREF, sizeof *rf);
+  if (!rf) return 1;
+  int rc = 0;
+  for (int i = 0; i < NREF; i++) {
+    rf[i].name = names[i];
+    rf[i].p = *base;
+  }
+  rf[1].p.solver.rtol /= 10.0;
+  rf[2].p.model.slices = base->model.slices * 2 > GS_MAX_SLICES ? GS_MAX_SLICES : base->model.slices * 2;
+  rf[3].p.steady.sample_rate *= 2.0;
+  rf[4].p.steady.measure_revolutions *= 2.0;
+  json_t *arr = json_array();
+  for (int i = 0; i < NREF && rc == 0; i++) {
+    char lab[96];
+    snprintf(lab, sizeof lab, "%s %s", label, rf[i].name);
+    rc = run_one(&rf[i].p, lab, NULL, progress, &rf[i].r);
+    if (rc) break;
+    if (!rf[i].r.steady) {
+      *all_steady = 0;
+      fprintf(stderr, "gesopt simulate: %s: not steady: %s\n", lab, rf[i].r.reason);
+    }
+    const sim_result *r0 = &rf[0].r, *r = &rf[i].r;
+    json_t *o = json_object();
+    json_object_set_new(o, "run", json_string(rf[i].name));
+    json_object_set_new(o, "steady", json_boolean(r->steady));
+    json_object_set_new(o, "acceleration_level_dB", jnum(r->steady ? r->level_dB : (double)NAN));
+    json_object_set_new(o, "cage_slip", jnum(r->steady ? r->cage_slip : (double)NAN));
+    json_object_set_new(o, "f_vc_Hz", jnum(r->steady ? r->f_vc : (double)NAN));
+    int both = r0->steady && r->steady;
+    json_object_set_new(o, "delta_level_dB", jnum(both ? r->level_dB - r0->level_dB : (double)NAN));
+    json_object_set_new(o, "delta_cage_slip", jnum(both ? r->cage_slip - r0->cage_slip : (double)NAN));
+    json_object_set_new(o, "delta_f_vc_Hz", jnum(both ? r->f_vc - r0->f_vc : (double)NAN));
+    json_object_set_new(o, "wall_s", json_real(r->wall_s));
+    json_object_set_new(o, "steps", json_integer(r->steps));
+    json_array_append_new(arr, o);
+  }
+  double worst = 0.0;
+  int valid = rc == 0;
+  for (int i = 1; i < NREF && valid; i++) {
+    if (!rf[0].r.steady || !rf[i].r.steady) valid = 0;
+    else worst = fmax(worst, fabs(rf[i].r.level_dB - rf[0].r.level_dB));
+  }
+  json_t *j = json_object();
+  json_object_set_new(j, "runs", arr);
+  json_object_set_new(j, "max_abs_delta_level_dB", valid ? json_real(worst) : json_null());
+  *out = j;
+  free(rf);
+  return rc;
+}
+
+int cmd_simulate(int argc, char **argv)
+{
+  static const struct option opts[] = {
+    {"fr", required_argument, NULL, 'f'},
+    {"speed", required_argument, NULL, 'n'},
+    {"support", required_argument, NULL, 'S'},
+    {"out", required_argument, NULL, 'o'},
+    {"set", required_argument, NULL, 's'},
+    {"json", no_argument, NULL, 'j'},
+    {"convergence", no_argument, NULL, 'c'},
+    {"help", no_argument, NULL, 'h'},
+    {NULL, 0, NULL, 0},
+  };
+  cli_common c;
+  memset(&c, 0, sizeof c);
+  double fr = 0.0, rpm = 0.0;
+  int have_fr = 0, have_rpm = 0, conv = 0, both = 0, have_support = 0;
+  support_kind support = SUPPORT_RIGID;
+  const char *out_dir = NULL;
+  int ch;
+  optind = 1;
+  opterr = 0;
+  while ((ch = getopt_long(argc, argv, "f:n:S:o:s:jch", opts, NULL)) != -1) {
+    switch (ch) {
+    case 'f':
+      if (cli_parse_positive("simulate", "--fr", optarg, &fr)) return 2;
+      have_fr = 1;
+      break;
+    case 'n':
+      if (cli_parse_positive("simulate", "--speed", optarg, &rpm)) return 2;
+      have_rpm = 1;
+      break;
+    case 'S':
+      if (strcmp(optarg, "both") == 0) both = 1;
+      else if (cli_parse_support("simulate", optarg, &support)) return 2;
+      else both = 0;
+      have_support = 1;
+      break;
+    case 'o': out_dir = optarg; break;
+    case 's':
+      if (cli_add_set("simulate", &c, optarg)) return 2;
+      break;
+    case 'j': c.json = 1; break;
+    case 'c': conv = 1; break;
+    case 'h': printf("usage: %s\n", usage_line); return 0;
+    default:
+      return cli_usage_error("simulate", usage_line, "unknown or incomplete option '%s'",
+                             argv[optind - 1]);
+    }
+  }
+  if (optind != argc - 1) return cli_usage_error("simulate", usage_line, "expected one config FILE");
+  c.file = argv[optind];
+  gs_params p;
+  int rc = cli_load("simulate", &c, &p);
+  if (rc) return rc;
+  if (have_fr) p.operating.radial_load = fr;
+  if (have_rpm) p.operating.speed = rpm * 2.0 * M_PI / 60.0;
+  if (!have_support) support = p.model.support;
+  if (have_fr || have_rpm) {
+    gs_error e;
+    gs_error_clear(&e);
+    if (cfg_check(&p, &e) != GS_OK) return cli_report("simulate", &e);
+  }
+
+  int progress = isatty(STDERR_FILENO);
+  struct sigaction sa;
+  memset(&sa, 0, sizeof sa);
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, NULL);
+  sigaction(SIGTERM, &sa, NULL);
+
+  support_kind kinds[2] = {support, SUPPORT_GES};
+  const char *labels[2] = {support == SUPPORT_RIGID ? "rigid" : "ges", "ges"};
+  int nrun = 1;
+  if (both) {
+    kinds[0] = SUPPORT_RIGID;
+    labels[0] = "rigid";
+    nrun = 2;
+  }
+  if (out_dir && (both || conv) && mkdir(out_dir, 0777) != 0 && errno != EEXIST) {
+    fprintf(stderr, "gesopt simulate: cannot create %s: %s\n", out_dir, strerror(errno));
+    return 1;
+  }
+
+  sim_result res[2];
+  json_t *js[2] = {NULL, NULL};
+  int all_steady = 1;
+  for (int i = 0; i < nrun && rc == 0; i++) {
+    gs_params q = p;
+    q.model.support = kinds[i];
+    if (conv) {
+      rc = convergence(&q, labels[i], progress, &js[i], &all_steady);
+      continue;
+    }
+    char dir[4096];
+    const char *od = out_dir;
+    if (out_dir && both) {
+      snprintf(dir, sizeof dir, "%s/%s", out_dir, labels[i]);
+      od = dir;
+    }
+    rc = run_one(&q, labels[i], od, progress, &res[i]);
+    if (rc) break;
+    if (!res[i].steady) {
+      all_steady = 0;
+      fprintf(stderr, "gesopt simulate: %s: not steady: %s\n", labels[i], res[i].reason);
+    }
+    if (c.json) js[i] = sim_result_json(&res[i]);
+    else print_text(labels[i], &res[i]);
+  }
+  if (rc) {
+    json_decref(js[0]);
+    json_decref(js[1]);
+    return rc;
+  }
+  if (conv || c.json) {
+    json_t *out;
+    if (nrun == 1) {
+      out = js[0];
+    } else {
+      out = json_object();
+      json_object_set_new(out, "rigid", js[0]);
+      json_object_set_new(out, "ges", js[1]);
+      if (!conv) {
+        int ok = res[0].steady && res[1].steady;
+        json_object_set_new(out, "reduction_dB", jnum(ok ? res[0].level_dB - res[1].level_dB : (double)NAN));
+        json_object_set_new(out, "reduction_percent",
+                            jnum(ok ? 100.0 * (res[0].a_rms - res[1].a_rms) / res[0].a_rms : (double)NAN));
+      }
+    }
+    if (cli_print_json(out)) return 1;
+  } else if (nrun == 2 && res[0].steady && res[1].steady) {
+    printf("reduction of the GES against the rigid support: %.2f dB (a_rms %.1f %%)\n",
+           res[0].level_dB - res[1].level_dB, 100.0 * (res[0].a_rms - res[1].a_rms) / res[0].a_rms);
+  }
+  return all_steady ? 0 : 1;
+}

@@ -1,0 +1,762 @@
+/*
+ * sim.c - the inner loop: one dynamic run of the bearing model with SUNDIALS
+ * CVODE 6 (BDF, Newton, dense direct linear solver with CVODE's difference-
+ * quotient Jacobian) from the quasi-static state to steady state, then a
+ * measurement window (shared/MODEL.md sections 11, 12, 16).
+ *
+ * Procedure
+ *   1. qs_solve() at the operating point; model_create(); the initial state
+ *      from qs_initial_state() (rollers at their quasi-static radii and
+ *      no-slip speeds: section 16 explains why not the pitch circle).
+ *   2. CVODE in one-step mode.  After each internal step the samples on the
+ *      fixed grid t_k = k / f_s (f_s = steady.sample_rate) that the step
+ *      passed are taken from the dense output (CVodeGetDky, order 0) and
+ *      probed (model_probe_state: accelerations from the force balance at
+ *      the interpolated state).  Samples never depend on the step sizes.
+ *   3. Settling: windows of one nominal cage revolution T_c = 2 pi / omega_c0,
+ *      omega_c0 = (omega_i / 2)(1 - D / d_m).  Per window: a_rms of the inner
+ *      ring radial acceleration, mean cage speed, |mean inner ring offset|;
+ *      the steady detector (steady.h) decides.  Cap: steady.max_revolutions
+ *      windows.
+ *   4. Measurement: the next floor(steady.measure_revolutions T_c f_s)
+ *      samples.
+ *
+ * Results (section 11)
+ *   a_rms = sqrt(mean |a - mean a|^2), a = (ydd_i, zdd_i) over the window;
+ *   with a band (steady.band_low/high) the mean-square of each component is
+ *   taken from the spectrum (sig_band_ms, Parseval).  L = 20 log10(a_rms/a0),
+ *   a0 = 9.81e-3 m/s^2.
+ *   Housing level: the force the support passes to the housing, divided by
+ *   the outer ring mass m_o (ring_init), i.e. h = F_c / m_o - a_o with
+ *   F_c = sum_j Q_o,j n_j the roller normal loads on the outer race
+ *   (n_j from the outer ring centre to roller j) and a_o the outer ring
+ *   acceleration (0 on BRS).  It follows from m_o a_o = F_c + F_support; it
+ *   is defined on both supports, so BRS and BES compare on the same footing.
+ *   It omits the tangential raceway traction (mu ~ 0.01-0.07 of Q) and
+ *   the cage land forces.  The plain outer ring acceleration level is
+ *   outer_level_dB (NaN on BRS, where the ring does not move).
+ *   Spectrum: single-sided Hann amplitude of the vector (y, z), combined per
+ *   bin; peaks at k f_vc (k = 1..5) with f_vc = Z f_c, f_c the simulated
+ *   mean cage speed / 2 pi.  Cage slip S_c = (omega_c0 - mean thetadot_c) /
+ *   omega_c0.
+ *
+ * Failure is a result: r->steady = 0, r->status (GS_ENOTSTEADY, GS_ESOLVER,
+ * GS_EMODEL, GS_EINTR) and r->reason; every measured field is NaN.
+ * sim_run's own return value is an error only for what is no result (bad
+ * parameters, memory, unwritable out_dir).
+ *
+ * CVODE counters: rhs_evals includes the FD Jacobian's evaluations
+ * (lin_rhs_evals); lin_solves = Newton iterations (one direct solve each).
+ * Step budget: solver.max_steps is the budget of the whole run (one-step
+ * mode makes CVODE's own per-call mxstep moot, so sim.c enforces it).
+ *
+ * Thread safety: each run owns its SUNContext, CVODE memory, model and
+ * buffers; CVODE's error handler writes into the run, never to stderr.
+ */
+#include "sim.h"
+
+#include "model.h"
+#include "ring.h"
+#include "sig.h"
+#include "static.h"
+#include "steady.h"
+
+#include <cvode/cvode.h>
+#include <errno.h>
+#include <math.h>
+#include <nvector/nvector_serial.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
+
+#define RPM_PER_RAD_S (60.0 / (2.0 * M_PI))
+
+/* Everything one run owns. */
+typedef struct run {
+  const gs_params *p;
+  const sim_options *opt;
+  model *m;
+  const model_layout *L;
+  SUNContext sun;
+  void *cv;
+  N_Vector y, yi, atol;
+  SUNMatrix A;
+  SUNLinearSolver LS;
+  char cvmsg[400];            /* last CVODE error message (handler)      */
+  model_probe pr;
+  qs_result qs;
+  double Tc;                  /* nominal cage period, s                  */
+  double fs;                  /* sample rate, Hz                         */
+  double omega_c0;            /* rad/s                                   */
+  double m_outer;             /* outer ring mass, kg (NaN if unknown)    */
+  double t0_wall;
+  /* settling window */
+  double *wy, *wz;            /* inner ring acceleration of the window   */
+  size_t wcap, wn;
+  double wcage, wiy, wiz;     /* sums of cage speed, inner offset y, z   */
+  /* measurement window, mcap samples */
+  size_t mcap, mn;
+  double *mt, *ay, *az, *oay, *oaz, *iy, *iz, *oy, *oz, *cs, *cy, *cz, *hy, *hz;
+  double *amp, *amp_tmp;
+  sig_fft *fft;
+  double bin_qi[SIM_AZIMUTH_BINS], bin_qo[SIM_AZIMUTH_BINS];
+  long bin_n[SIM_AZIMUTH_BINS];
+  double sum_qmax, sum_loaded, max_qmax, max_pmax, min_film, sum_defl, max_stress, max_flex;
+} run;
+
+static double wall_now(void)
+{
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+double sim_nominal_cage_speed(const gs_params *p)
+{
+  return 0.5 * p->operating.speed * (1.0 - p->bearing.roller_diameter / p->bearing.pitch_diameter);
+}
+
+static int rhs_cb(sunrealtype t, N_Vector y, N_Vector ydot, void *ud)
+{
+  run *R = ud;
+  return model_rhs(R->m, t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
+}
+
+/* CVODE's messages go into the run (never stderr).  Warnings (code > 0)
+ * are not kept: the last error is what a failed run reports. */
+static void err_cb(int code, const char *module, const char *function, char *msg, void *ud)
+{
+  run *R = ud;
+  if (code > 0) return;
+  snprintf(R->cvmsg, sizeof R->cvmsg, "%s (%s): %s", function ? function : "?",
+           module ? module : "CVODE", msg ? msg : "");
+}
+
+static void result_nan(sim_result *r)
+{
+  double nan = (double)NAN;
+  r->level_dB = r->a_rms = r->housing_level_dB = r->cage_speed_rpm = r->cage_slip = nan;
+  r->f_vc = r->mean_q_max = r->loaded_mean = r->p_max = r->film_min = nan;
+  r->ges_deflection = r->beam_stress_max = nan;
+  for (int k = 0; k < SIM_PEAKS; k++) r->peaks[k] = nan;
+  r->outer_level_dB = r->housing_a_rms = r->cage_speed = r->f_c = r->q_max = nan;
+  r->flexure_max = r->df = nan;
+}
+
+/* Absolute tolerances from the layout (model.h): positions, velocities,
+ * angles, rates. */
+static void fill_atol(const run *R, double *a)
+{
+  const solver_params *s = &R->p->solver;
+  const model_layout *L = R->L;
+  for (int i = 0; i < L->n; i++) a[i] = s->atol_position;
+  for (int j = 0; j < L->rollers; j++) {
+    int o = L->roller0 + 5 * j;
+    a[o + 0] = s->atol_position;
+    a[o + 1] = s->atol_velocity;
+    a[o + 2] = s->atol_angle;
+    a[o + 3] = s->atol_rate;
+    a[o + 4] = s->atol_rate;
+  }
+  int c = L->cage;
+  a[c + 0] = a[c + 1] = s->atol_position;
+  a[c + 2] = a[c + 3] = s->atol_velocity;
+  a[c + 4] = s->atol_angle;
+  a[c + 5] = s->atol_rate;
+  int i = L->inner;
+  a[i + 0] = a[i + 1] = s->atol_position;
+  a[i + 2] = a[i + 3] = s->atol_velocity;
+  if (L->outer >= 0) {
+    int o = L->outer;
+    a[o + 0] = a[o + 1] = s->atol_position;
+    a[o + 2] = a[o + 3] = s->atol_velocity;
+  }
+  for (int k = 0; L->modes >= 0 && k < L->nmodes; k++) {
+    int o = L->modes + 4 * k;
+    a[o + 0] = a[o + 1] = s->atol_position;
+    a[o + 2] = a[o + 3] = s->atol_velocity;
+  }
+}
+
+static gs_status check_params(const gs_params *p, gs_error *err)
+{
+  const steady_params *s = &p->steady;
+  const solver_params *v = &p->solver;
+  if (!(p->operating.speed > 0.0) || !isfinite(p->operating.speed))
+    return gs_error_set(err, GS_EINPUT, "simulate: operating speed must be > 0");
+  if (!(v->rtol > 0.0) || !(v->atol_position > 0.0) || !(v->atol_velocity > 0.0) ||
+      !(v->atol_angle > 0.0) || !(v->atol_rate > 0.0))
+    return gs_error_set(err, GS_EINPUT, "simulate: solver tolerances must be > 0");
+  if (v->max_steps < 1) return gs_error_set(err, GS_EINPUT, "simulate: solver.max_steps must be >= 1");
+  if (!(s->sample_rate > 0.0) || !(s->tolerance > 0.0) || s->windows < 1 ||
+      !(s->measure_revolutions > 0.0) || !(s->max_revolutions >= s->measure_revolutions + 1.0))
+    return gs_error_set(err, GS_EINPUT,
+                        "simulate: steady needs sample_rate > 0, tolerance > 0, windows >= 1, "
+                        "measure_revolutions > 0 and max_revolutions >= measure_revolutions + 1 "
+                        "(the cap includes the measurement window)");
+  if (s->band_high > 0.0 && s->band_low >= s->band_high)
+    return gs_error_set(err, GS_EINPUT, "simulate: steady.band_low must be below band_high");
+  return GS_OK;
+}
+
+static gs_status alloc_buffers(run *R, gs_error *err)
+{
+  R->wcap = (size_t)ceil(R->Tc * R->fs) + 2;
+  R->mcap = (size_t)floor(R->p->steady.measure_revolutions * R->Tc * R->fs);
+  if (R->wcap < 10 || R->mcap < 16)
+    return gs_error_set(err, GS_EINPUT,
+                        "simulate: steady.sample_rate %g Hz gives %zu samples per cage revolution and "
+                        "%zu in the measurement window (need >= 8 and >= 16)",
+                        R->fs, R->wcap - 2, R->mcap);
+  R->wy = malloc(R->wcap * sizeof(double));
+  R->wz = malloc(R->wcap * sizeof(double));
+  double **arr[] = {&R->mt, &R->ay, &R->az, &R->oay, &R->oaz, &R->iy, &R->iz,
+                    &R->oy, &R->oz, &R->cs, &R->cy, &R->cz, &R->hy, &R->hz};
+  int ok = R->wy && R->wz;
+  for (size_t i = 0; i < sizeof arr / sizeof arr[0]; i++) {
+    *arr[i] = malloc(R->mcap * sizeof(double));
+    ok = ok && *arr[i];
+  }
+  if (!ok) return gs_error_set(err, GS_ENOMEM, "simulate: out of memory (%zu samples)", R->mcap);
+  gs_status st = sig_fft_create(R->mcap, R->fs, &R->fft, err);
+  if (st) return st;
+  size_t nb = sig_fft_bins(R->fft);
+  R->amp = malloc(nb * sizeof(double));
+  R->amp_tmp = malloc(nb * sizeof(double));
+  if (!R->amp || !R->amp_tmp) return gs_error_set(err, GS_ENOMEM, "simulate: out of memory");
+  return GS_OK;
+}
+
+static void free_run(run *R)
+{
+  if (R->cv) CVodeFree(&R->cv);
+  if (R->LS) SUNLinSolFree(R->LS);
+  if (R->A) SUNMatDestroy(R->A);
+  if (R->y) N_VDestroy(R->y);
+  if (R->yi) N_VDestroy(R->yi);
+  if (R->atol) N_VDestroy(R->atol);
+  if (R->sun) SUNContext_Free(&R->sun);
+  model_destroy(R->m);
+  free(R->wy);
+  free(R->wz);
+  double *arr[] = {R->mt, R->ay, R->az, R->oay, R->oaz, R->iy, R->iz,
+                   R->oy, R->oz, R->cs, R->cy, R->cz, R->hy, R->hz};
+  for (size_t i = 0; i < sizeof arr / sizeof arr[0]; i++) free(arr[i]);
+  free(R->amp);
+  free(R->amp_tmp);
+  sig_fft_destroy(R->fft);
+}
+
+static gs_status setup_cvode(run *R, sim_result *r, gs_error *err)
+{
+  const solver_params *s = &R->p->solver;
+  sunindextype n = (sunindextype)R->L->n;
+  if (SUNContext_Create(NULL, &R->sun) != 0)
+    return gs_error_set(err, GS_ENOMEM, "simulate: SUNContext_Create failed");
+  R->y = N_VNew_Serial(n, R->sun);
+  R->yi = N_VNew_Serial(n, R->sun);
+  R->atol = N_VNew_Serial(n, R->sun);
+  if (!R->y || !R->yi || !R->atol) return gs_error_set(err, GS_ENOMEM, "simulate: out of memory");
+  gs_status st = qs_initial_state(R->m, &R->qs, N_VGetArrayPointer(R->y), err);
+  if (st) return st;
+  fill_atol(R, N_VGetArrayPointer(R->atol));
+  R->cv = CVodeCreate(CV_BDF, R->sun);
+  if (!R->cv) return gs_error_set(err, GS_ENOMEM, "simulate: CVodeCreate failed");
+  int f = CVodeSetErrHandlerFn(R->cv, err_cb, R);
+  f = f ? f : CVodeInit(R->cv, rhs_cb, 0.0, R->y);
+  f = f ? f : CVodeSVtolerances(R->cv, s->rtol, R->atol);
+  f = f ? f : CVodeSetUserData(R->cv, R);
+  f = f ? f : CVodeSetMaxNumSteps(R->cv, s->max_steps);
+  if (!f && s->max_order >= 1) f = CVodeSetMaxOrd(R->cv, s->max_order < 5 ? s->max_order : 5);
+  if (!f && s->max_step > 0.0) f = CVodeSetMaxStep(R->cv, s->max_step);
+  f = f ? f : CVodeSetStabLimDet(R->cv, s->stability_limit ? SUNTRUE : SUNFALSE);
+  if (f) return gs_error_set(err, GS_EINPUT, "simulate: CVODE set-up failed: %s", R->cvmsg);
+  /* The structured path (KLU with a coloured Jacobian) is not built yet:
+   * model_jacobian_pattern() gives dense cage and ring rows, so plain
+   * column colouring saves no evaluations; it needs per-roller
+   * contributions from the model (later performance task).  Until then
+   * every request runs dense + CVODE's DQ Jacobian, and the result says so
+   * (r->linear_solver). */
+  snprintf(r->linear_solver, sizeof r->linear_solver, "dense, CVODE DQ Jacobian%s",
+           (s->linear_solver != 0 || s->jacobian != 0)
+               ? " (klu/coloured requested: not implemented yet)" : "");
+  R->A = SUNDenseMatrix(n, n, R->sun);
+  if (!R->A) return gs_error_set(err, GS_ENOMEM, "simulate: out of memory (dense %ld x %ld)",
+                                 (long)n, (long)n);
+  R->LS = SUNLinSol_Dense(R->y, R->A, R->sun);
+  if (!R->LS) return gs_error_set(err, GS_ENOMEM, "simulate: SUNLinSol_Dense failed");
+  if (CVodeSetLinearSolver(R->cv, R->LS, R->A) != CVLS_SUCCESS)
+    return gs_error_set(err, GS_EINTERNAL, "simulate: CVodeSetLinearSolver failed: %s", R->cvmsg);
+  return GS_OK;
+}
+
+/* Transmitted-force acceleration (see the file header) at the probed state. */
+static void housing_acc(const run *R, const double *y, double *h)
+{
+  const model_layout *L = R->L;
+  const model_probe *pr = &R->pr;
+  double Fy = 0.0, Fz = 0.0;
+  for (int j = 0; j < L->rollers; j++) {
+    double r = y[L->roller0 + 5 * j], th = y[L->roller0 + 5 * j + 2];
+    double dy = r * cos(th) - pr->outer_pos[0], dz = r * sin(th) - pr->outer_pos[1];
+    double d = hypot(dy, dz);
+    if (d > 0.0) {
+      Fy += pr->q_outer[j] * dy / d;
+      Fz += pr->q_outer[j] * dz / d;
+    }
+  }
+  h[0] = Fy / R->m_outer - pr->outer_acc[0];
+  h[1] = Fz / R->m_outer - pr->outer_acc[1];
+}
+
+static void measure_sample(run *R, double t, const double *y)
+{
+  const model_probe *pr = &R->pr;
+  size_t i = R->mn++;
+  R->mt[i] = t;
+  R->ay[i] = pr->inner_acc[0];
+  R->az[i] = pr->inner_acc[1];
+  R->oay[i] = pr->outer_acc[0];
+  R->oaz[i] = pr->outer_acc[1];
+  R->iy[i] = pr->inner_pos[0];
+  R->iz[i] = pr->inner_pos[1];
+  R->oy[i] = pr->outer_pos[0];
+  R->oz[i] = pr->outer_pos[1];
+  R->cs[i] = pr->cage_speed;
+  R->cy[i] = pr->cage_pos[0];
+  R->cz[i] = pr->cage_pos[1];
+  double h[2] = {(double)NAN, (double)NAN};
+  if (isfinite(R->m_outer)) housing_acc(R, y, h);
+  R->hy[i] = h[0];
+  R->hz[i] = h[1];
+  for (int j = 0; j < R->L->rollers; j++) {
+    double az = pr->roller_azimuth[j];
+    int b = (int)floor(az / (2.0 * M_PI) * SIM_AZIMUTH_BINS);
+    b = b < 0 ? 0 : (b >= SIM_AZIMUTH_BINS ? SIM_AZIMUTH_BINS - 1 : b);
+    R->bin_qi[b] += pr->q_inner[j];
+    R->bin_qo[b] += pr->q_outer[j];
+    R->bin_n[b]++;
+  }
+  R->sum_qmax += pr->q_max;
+  R->sum_loaded += pr->loaded;
+  R->max_qmax = fmax(R->max_qmax, pr->q_max);
+  R->max_pmax = fmax(R->max_pmax, pr->p_max);
+  R->min_film = fmin(R->min_film, pr->film_min);
+  R->sum_defl += pr->ges_deflection;
+  R->max_stress = fmax(R->max_stress, pr->beam_stress_max);
+  R->max_flex = fmax(R->max_flex, pr->flexure_max);
+}
+
+/* Mean square of a component, in the band when one is set. */
+static double comp_ms(run *R, const double *x)
+{
+  const steady_params *s = &R->p->steady;
+  if (s->band_low > 0.0 || s->band_high > 0.0) return sig_band_ms(R->fft, x, s->band_low, s->band_high);
+  double r = sig_rms(x, R->mn);
+  return r * r;
+}
+
+static void finish_measurement(run *R, sim_result *r)
+{
+  size_t n = R->mn;
+  r->samples = (int)n;
+  r->measure_s = (double)n / R->fs;
+  r->a_rms = sqrt(comp_ms(R, R->ay) + comp_ms(R, R->az));
+  r->level_dB = sig_level_dB(r->a_rms);
+  if (R->L->outer >= 0) r->outer_level_dB = sig_level_dB(sqrt(comp_ms(R, R->oay) + comp_ms(R, R->oaz)));
+  if (isfinite(R->m_outer)) {
+    r->housing_a_rms = sqrt(comp_ms(R, R->hy) + comp_ms(R, R->hz));
+    r->housing_level_dB = sig_level_dB(r->housing_a_rms);
+  }
+  double cs = 0.0;
+  for (size_t i = 0; i < n; i++) cs += R->cs[i];
+  cs /= (double)n;
+  r->cage_speed = cs;
+  r->cage_speed_rpm = cs * RPM_PER_RAD_S;
+  r->cage_slip = (R->omega_c0 - cs) / R->omega_c0;
+  r->f_c = cs / (2.0 * M_PI);
+  r->f_vc = R->L->rollers * r->f_c;
+  size_t nb = sig_fft_bins(R->fft);
+  r->df = sig_fft_df(R->fft);
+  sig_amplitude(R->fft, R->ay, R->amp, 0);
+  sig_amplitude(R->fft, R->az, R->amp, 1);
+  for (int k = 0; k < SIM_PEAKS; k++) r->peaks[k] = sig_peak_at(R->amp, nb, r->df, (k + 1) * r->f_vc);
+  r->mean_q_max = R->sum_qmax / (double)n;
+  r->loaded_mean = R->sum_loaded / (double)n;
+  r->q_max = R->max_qmax;
+  r->p_max = R->max_pmax;
+  r->film_min = R->min_film;
+  r->ges_deflection = R->sum_defl / (double)n;
+  r->beam_stress_max = R->max_stress;
+  r->flexure_max = R->max_flex;
+}
+
+static void fill_counters(run *R, sim_result *r)
+{
+  long v = 0;
+  if (!R->cv) return;
+  if (CVodeGetNumSteps(R->cv, &v) == CV_SUCCESS) r->steps = v;
+  long fe = 0, fels = 0;
+  CVodeGetNumRhsEvals(R->cv, &fe);
+  CVodeGetNumLinRhsEvals(R->cv, &fels);
+  r->rhs_evals = fe + fels;
+  r->lin_rhs_evals = fels;
+  if (CVodeGetNumJacEvals(R->cv, &v) == CV_SUCCESS) r->jac_evals = v;
+  if (CVodeGetNumLinSolvSetups(R->cv, &v) == CV_SUCCESS) r->lin_setups = v;
+  if (CVodeGetNumNonlinSolvIters(R->cv, &v) == CV_SUCCESS) r->nonlin_iters = v;
+  r->lin_solves = r->nonlin_iters; /* direct solver: one solve per Newton iteration */
+  if (CVodeGetNumNonlinSolvConvFails(R->cv, &v) == CV_SUCCESS) r->nonlin_fails = v;
+  if (CVodeGetNumErrTestFails(R->cv, &v) == CV_SUCCESS) r->err_test_fails = v;
+}
+
+static void progress(run *R, double t, int windows, int measuring, double a_rms, double change,
+                     double cage)
+{
+  if (!R->opt || !R->opt->on_progress) return;
+  sim_progress pg;
+  pg.t = t;
+  pg.t_cap = R->p->steady.max_revolutions * R->Tc;
+  pg.window = windows;
+  pg.measuring = measuring;
+  pg.a_rms = a_rms;
+  pg.change = change;
+  pg.cage_speed_rpm = cage * RPM_PER_RAD_S;
+  pg.steps = 0;
+  CVodeGetNumSteps(R->cv, &pg.steps);
+  pg.wall_s = wall_now() - R->t0_wall;
+  R->opt->on_progress(R->opt->progress_ctx, &pg);
+}
+
+/* ---- output files ---------------------------------------------------- */
+
+typedef struct afile {
+  FILE *f;
+  char tmp[4096], dst[4096];
+} afile;
+
+static gs_status af_open(afile *a, const char *dir, const char *name, gs_error *err)
+{
+  int n1 = snprintf(a->dst, sizeof a->dst, "%s/%s", dir, name);
+  int n2 = snprintf(a->tmp, sizeof a->tmp, "%s/.%s.tmp", dir, name);
+  if (n1 < 0 || n2 < 0 || (size_t)n1 >= sizeof a->dst || (size_t)n2 >= sizeof a->tmp)
+    return gs_error_set(err, GS_EIO, "simulate: output path too long: %s", dir);
+  a->f = fopen(a->tmp, "w");
+  if (!a->f) return gs_error_set(err, GS_EIO, "simulate: cannot write %s: %s", a->tmp, strerror(errno));
+  return GS_OK;
+}
+
+/* flush, fsync, close, rename: a reader sees the old file or the whole new
+ * one, never half of it. */
+static gs_status af_close(afile *a, gs_error *err)
+{
+  int bad = ferror(a->f) || fflush(a->f) != 0 || fsync(fileno(a->f)) != 0;
+  bad = (fclose(a->f) != 0) || bad;
+  a->f = NULL;
+  if (bad || rename(a->tmp, a->dst) != 0) {
+    int e = errno;
+    remove(a->tmp);
+    return gs_error_set(err, GS_EIO, "simulate: cannot write %s: %s", a->dst, strerror(e));
+  }
+  return GS_OK;
+}
+
+static gs_status write_outputs(run *R, const sim_result *r, const char *dir, gs_error *err)
+{
+  if (mkdir(dir, 0777) != 0 && errno != EEXIST)
+    return gs_error_set(err, GS_EIO, "simulate: cannot create %s: %s", dir, strerror(errno));
+  afile a;
+  gs_status st;
+  const double um = 1e6;
+  if (R->mn > 0) {
+    if ((st = af_open(&a, dir, "timeseries.csv", err))) return st;
+    fprintf(a.f, "t_s,inner_acc_y_m_s2,inner_acc_z_m_s2,inner_disp_y_um,inner_disp_z_um,"
+                 "outer_acc_y_m_s2,outer_acc_z_m_s2,outer_disp_y_um,outer_disp_z_um,"
+                 "housing_acc_y_m_s2,housing_acc_z_m_s2,cage_speed_rpm,cage_y_um,cage_z_um\n");
+    for (size_t i = 0; i < R->mn; i++)
+      fprintf(a.f, "%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n",
+              R->mt[i], R->ay[i], R->az[i], R->iy[i] * um, R->iz[i] * um, R->oay[i], R->oaz[i],
+              R->oy[i] * um, R->oz[i] * um, R->hy[i], R->hz[i], R->cs[i] * RPM_PER_RAD_S,
+              R->cy[i] * um, R->cz[i] * um);
+    if ((st = af_close(&a, err))) return st;
+
+    if ((st = af_open(&a, dir, "spectrum.csv", err))) return st;
+    fprintf(a.f, "f_Hz,amplitude_m_s2\n");
+    size_t nb = sig_fft_bins(R->fft);
+    for (size_t k = 0; k < nb; k++) fprintf(a.f, "%.9g,%.9g\n", (double)k * r->df, R->amp[k]);
+    if ((st = af_close(&a, err))) return st;
+
+    if ((st = af_open(&a, dir, "rollers.csv", err))) return st;
+    fprintf(a.f, "azimuth_deg,inner_load_N,outer_load_N,samples\n");
+    for (int b = 0; b < SIM_AZIMUTH_BINS; b++) {
+      double c = (b + 0.5) * 360.0 / SIM_AZIMUTH_BINS;
+      double n = (double)R->bin_n[b];
+      fprintf(a.f, "%.6g,%.9g,%.9g,%ld\n", c, n > 0 ? R->bin_qi[b] / n : 0.0,
+              n > 0 ? R->bin_qo[b] / n : 0.0, R->bin_n[b]);
+    }
+    if ((st = af_close(&a, err))) return st;
+
+    if ((st = af_open(&a, dir, "cage_orbit.csv", err))) return st;
+    fprintf(a.f, "t_s,y_um,z_um\n");
+    for (size_t i = 0; i < R->mn; i++)
+      fprintf(a.f, "%.9g,%.9g,%.9g\n", R->mt[i], R->cy[i] * um, R->cz[i] * um);
+    if ((st = af_close(&a, err))) return st;
+  }
+  json_t *j = sim_result_json(r);
+  if (!j) return gs_error_set(err, GS_ENOMEM, "simulate: out of memory (summary)");
+  if ((st = af_open(&a, dir, "summary.json", err))) {
+    json_decref(j);
+    return st;
+  }
+  int jr = json_dumpf(j, a.f, JSON_INDENT(2) | JSON_REAL_PRECISION(10));
+  json_decref(j);
+  if (jr != 0) {
+    fclose(a.f);
+    remove(a.tmp);
+    return gs_error_set(err, GS_EIO, "simulate: cannot write %s", a.dst);
+  }
+  fputc('\n', a.f);
+  return af_close(&a, err);
+}
+
+/* ---- the run ------------------------------------------------------------ */
+
+typedef enum phase { PH_SETTLE, PH_MEASURE, PH_DONE } phase;
+
+gs_status sim_run(const gs_params *p, const sim_options *opt, sim_result *r, gs_error *err)
+{
+  run R;
+  memset(&R, 0, sizeof R);
+  memset(r, 0, sizeof *r);
+  result_nan(r);
+  r->status = GS_EINTERNAL;
+  r->last_change = (double)NAN;
+  r->last_change_metric = -1;
+  R.p = p;
+  R.opt = opt;
+  R.t0_wall = wall_now();
+  R.min_film = (double)INFINITY;
+  R.m_outer = (double)NAN;
+  gs_status st = check_params(p, err);
+  if (st) goto cleanup;
+  R.omega_c0 = sim_nominal_cage_speed(p);
+  R.Tc = 2.0 * M_PI / R.omega_c0;
+  R.fs = p->steady.sample_rate;
+  r->cage_speed_nominal = R.omega_c0;
+  {
+    ring_modes rm;
+    gs_error e2;
+    gs_error_clear(&e2);
+    if (ring_init(p, &rm, &e2) == GS_OK && rm.mass > 0.0) R.m_outer = rm.mass;
+  }
+
+  st = qs_solve(p, &R.qs, err);
+  if (st == GS_ESOLVER || (st == GS_OK && !R.qs.converged)) {
+    r->status = GS_ESOLVER;
+    snprintf(r->reason, sizeof r->reason, "quasi-static equilibrium did not converge: %.200s",
+             st ? err->msg : "no convergence");
+    gs_error_clear(err);
+    st = GS_OK;
+    goto cleanup;
+  }
+  if (st) goto cleanup;
+  r->qs_q_max = R.qs.q_max;
+  r->qs_loaded = R.qs.loaded;
+
+  if ((st = model_create(p, &R.m, err))) goto cleanup;
+  R.L = model_get_layout(R.m);
+  if ((st = alloc_buffers(&R, err))) goto cleanup;
+  if ((st = setup_cvode(&R, r, err))) goto cleanup;
+
+  steady_detector det;
+  {
+    double fl[STEADY_METRICS] = {SIG_A0, 1e-3 * R.omega_c0, 1e-7};
+    steady_init(&det, p->steady.windows, p->steady.tolerance, fl);
+  }
+  /* steady.max_revolutions caps the whole simulated time, measurement
+   * window included (as config.c checks it) */
+  int max_windows = (int)floor(p->steady.max_revolutions - p->steady.measure_revolutions + 1e-9);
+  double t_cap = (p->steady.max_revolutions + 1.0) * R.Tc;
+  long k = 0;                 /* next sample index */
+  long cur_window = 0;
+  int windows = 0;
+  phase ph = PH_SETTLE;
+  double t = 0.0;
+  double *yi = N_VGetArrayPointer(R.yi);
+  r->status = GS_OK;
+
+  while (ph != PH_DONE) {
+    int flag = CVode(R.cv, t_cap, R.y, &t, CV_ONE_STEP);
+    if (flag < 0) {
+      char *name = CVodeGetReturnFlagName(flag);
+      r->status = (flag == CV_RHSFUNC_FAIL || flag == CV_FIRST_RHSFUNC_ERR ||
+                   flag == CV_REPTD_RHSFUNC_ERR || flag == CV_UNREC_RHSFUNC_ERR)
+                      ? GS_EMODEL : GS_ESOLVER;
+      snprintf(r->reason, sizeof r->reason, "CVODE %s at t = %.6g s (window %d): %.150s",
+               name ? name : "failure", t, windows + 1, R.cvmsg);
+      free(name);
+      break;
+    }
+    long nst = 0;
+    CVodeGetNumSteps(R.cv, &nst);
+    while (ph != PH_DONE && (double)k / R.fs <= t) {
+      double tk = (double)k / R.fs;
+      if (CVodeGetDky(R.cv, tk, 0, R.yi) != CV_SUCCESS) {
+        r->status = GS_EINTERNAL;
+        snprintf(r->reason, sizeof r->reason, "CVodeGetDky failed at t = %.6g s: %.150s", tk, R.cvmsg);
+        ph = PH_DONE;
+        break;
+      }
+      model_probe_state(R.m, tk, yi, &R.pr);
+      if (ph == PH_SETTLE) {
+        long w = (long)floor(tk / R.Tc);
+        if (w > cur_window) {
+          double n = (double)R.wn;
+          double mtr[STEADY_METRICS] = {sig_rms2(R.wy, R.wz, R.wn), R.wcage / n,
+                                        hypot(R.wiy / n, R.wiz / n)};
+          windows++;
+          int s = steady_push(&det, mtr);
+          progress(&R, tk, windows, s, mtr[0], det.worst, mtr[1]);
+          R.wn = 0;
+          R.wcage = R.wiy = R.wiz = 0.0;
+          cur_window = w;
+          if (s) ph = PH_MEASURE;
+          else if (windows >= max_windows) {
+            r->status = GS_ENOTSTEADY;
+            if (det.worst_metric >= 0)
+              snprintf(r->reason, sizeof r->reason,
+                       "not steady after %d cage revolutions: %s changed %.3g%% in the last window "
+                       "(tolerance %.3g%% over %d windows; cap %g revolutions incl. %g measured)",
+                       windows, steady_metric_name(det.worst_metric), 100.0 * det.worst,
+                       100.0 * p->steady.tolerance, p->steady.windows, p->steady.max_revolutions,
+                       p->steady.measure_revolutions);
+            else
+              snprintf(r->reason, sizeof r->reason,
+                       "not steady after %d cage revolution%s (steady.max_revolutions = %g incl. %g "
+                       "measured): at least %d windows are needed",
+                       windows, windows == 1 ? "" : "s", p->steady.max_revolutions,
+                       p->steady.measure_revolutions, p->steady.windows + 1);
+            ph = PH_DONE;
+            break;
+          }
+        }
+      }
+      if (ph == PH_SETTLE) {
+        if (R.wn < R.wcap) {
+          R.wy[R.wn] = R.pr.inner_acc[0];
+          R.wz[R.wn] = R.pr.inner_acc[1];
+          R.wn++;
+        }
+        R.wcage += R.pr.cage_speed;
+        R.wiy += R.pr.inner_pos[0];
+        R.wiz += R.pr.inner_pos[1];
+      } else if (ph == PH_MEASURE) {
+        measure_sample(&R, tk, yi);
+        if (R.mn >= R.mcap) ph = PH_DONE;
+      }
+      k++;
+    }
+    if (ph != PH_DONE && nst >= p->solver.max_steps) {
+      r->status = GS_ESOLVER;
+      snprintf(r->reason, sizeof r->reason,
+               "CVODE: step budget spent (solver.max_steps = %ld) at t = %.6g s, window %d%s",
+               p->solver.max_steps, t, windows + 1, ph == PH_MEASURE ? " (measuring)" : "");
+      ph = PH_DONE;
+    }
+    if (ph != PH_DONE && opt && opt->cancel && *opt->cancel) {
+      r->status = GS_EINTR;
+      snprintf(r->reason, sizeof r->reason, "interrupted at t = %.6g s", t);
+      ph = PH_DONE;
+    }
+  }
+  r->windows = windows;
+  r->simulated_s = t;
+  r->last_change = det.worst;
+  r->last_change_metric = det.worst_metric;
+  fill_counters(&R, r);
+  if (r->status == GS_OK) {
+    finish_measurement(&R, r);
+    if (!isfinite(r->level_dB)) {
+      r->status = GS_EMODEL;
+      snprintf(r->reason, sizeof r->reason, "acceleration level is not finite (a_rms = %g m/s^2)",
+               r->a_rms);
+    } else {
+      r->steady = 1;
+    }
+    progress(&R, t, windows, 1, r->a_rms, det.worst, r->cage_speed);
+  }
+  if (!r->steady) result_nan(r);
+  r->wall_s = wall_now() - R.t0_wall;
+  if (opt && opt->out_dir) st = write_outputs(&R, r, opt->out_dir, err);
+
+cleanup:
+  if (st != GS_OK && r->status == GS_EINTERNAL && r->reason[0] == '\0') {
+    /* no run took place: the error is the result's reason too */
+    r->status = st;
+    snprintf(r->reason, sizeof r->reason, "%.250s", err ? err->msg : gs_status_name(st));
+  }
+  if (r->wall_s == 0.0) r->wall_s = wall_now() - R.t0_wall;
+  free_run(&R);
+  return st;
+}
+
+/* ---- JSON ------------------------------------------------------------------ */
+
+static json_t *num(double v, int valid)
+{
+  return valid && isfinite(v) ? json_real(v) : json_null();
+}
+
+json_t *sim_result_json(const sim_result *r)
+{
+  json_t *j = json_object();
+  if (!j) return NULL;
+  int ok = r->steady;
+  json_object_set_new(j, "steady", json_boolean(r->steady));
+  json_object_set_new(j, "status", json_string(gs_status_name(r->status)));
+  if (!r->steady) json_object_set_new(j, "reason", json_string(r->reason));
+  json_object_set_new(j, "acceleration_level_dB", num(r->level_dB, ok));
+  json_object_set_new(j, "a_rms_m_s2", num(r->a_rms, ok));
+  json_object_set_new(j, "housing_acceleration_level_dB", num(r->housing_level_dB, ok));
+  json_object_set_new(j, "housing_a_rms_m_s2", num(r->housing_a_rms, ok));
+  json_object_set_new(j, "outer_ring_level_dB", num(r->outer_level_dB, ok));
+  json_object_set_new(j, "cage_speed_rpm", num(r->cage_speed_rpm, ok));
+  json_object_set_new(j, "cage_speed_nominal_rpm", num(r->cage_speed_nominal * RPM_PER_RAD_S, 1));
+  json_object_set_new(j, "cage_slip", num(r->cage_slip, ok));
+  json_object_set_new(j, "f_vc_Hz", num(r->f_vc, ok));
+  json_t *pk = json_array();
+  for (int k = 0; k < SIM_PEAKS; k++) json_array_append_new(pk, num(r->peaks[k], ok));
+  json_object_set_new(j, "spectrum_peaks", pk);
+  json_object_set_new(j, "spectrum_df_Hz", num(r->df, ok));
+  json_object_set_new(j, "mean_q_max_N", num(r->mean_q_max, ok));
+  json_object_set_new(j, "q_max_N", num(r->q_max, ok));
+  json_object_set_new(j, "qs_q_max_N", num(r->qs_q_max, r->qs_q_max > 0.0));
+  json_object_set_new(j, "loaded_rollers_mean", num(r->loaded_mean, ok));
+  json_object_set_new(j, "p_max_MPa", num(r->p_max * 1e-6, ok));
+  json_object_set_new(j, "film_min_um", num(r->film_min * 1e6, ok));
+  json_object_set_new(j, "ges_deflection_um", num(r->ges_deflection * 1e6, ok));
+  json_object_set_new(j, "beam_stress_max_MPa", num(r->beam_stress_max * 1e-6, ok));
+  json_object_set_new(j, "flexure_max_um", num(r->flexure_max * 1e6, ok));
+  json_object_set_new(j, "windows", json_integer(r->windows));
+  json_object_set_new(j, "measure_s", num(r->measure_s, ok));
+  json_object_set_new(j, "simulated_s", json_real(r->simulated_s));
+  json_object_set_new(j, "wall_s", json_real(r->wall_s));
+  json_t *c = json_object();
+  json_object_set_new(c, "steps", json_integer(r->steps));
+  json_object_set_new(c, "rhs_evals", json_integer(r->rhs_evals));
+  json_object_set_new(c, "lin_rhs_evals", json_integer(r->lin_rhs_evals));
+  json_object_set_new(c, "jac_evals", json_integer(r->jac_evals));
+  json_object_set_new(c, "lin_setups", json_integer(r->lin_setups));
+  json_object_set_new(c, "lin_solves", json_integer(r->lin_solves));
+  json_object_set_new(c, "nonlin_iters", json_integer(r->nonlin_iters));
+  json_object_set_new(c, "nonlin_fails", json_integer(r->nonlin_fails));
+  json_object_set_new(c, "err_test_fails", json_integer(r->err_test_fails));
+  json_object_set_new(j, "cvode", c);
+  json_object_set_new(j, "linear_solver", json_string(r->linear_solver));
+  return j;
+}
