@@ -630,17 +630,19 @@ gs_status sim_run(const gs_params *p, const sim_options *opt, sim_result *r, gs_
             r->status = GS_ENOTSTEADY;
             if (det.worst_metric >= 0)
               snprintf(r->reason, sizeof r->reason,
-                       "not steady after %d cage revolutions: %s changed %.3g%% in the last window "
-                       "(tolerance %.3g%% over %d windows; cap %g revolutions incl. %g measured)",
+                       "not steady after %d cage revolutions: %s differs by %.3g%% between the last "
+                       "two blocks of %d windows (allowed %.3g%%: tolerance %.3g%% or the scatter; "
+                       "cap %g revolutions incl. %g measured)",
                        windows, steady_metric_name(det.worst_metric), 100.0 * det.worst,
-                       100.0 * p->steady.tolerance, p->steady.windows, p->steady.max_revolutions,
+                       p->steady.windows, 100.0 * det.allowance[det.worst_metric],
+                       100.0 * p->steady.tolerance, p->steady.max_revolutions,
                        p->steady.measure_revolutions);
             else
               snprintf(r->reason, sizeof r->reason,
                        "not steady after %d cage revolution%s (steady.max_revolutions = %g incl. %g "
                        "measured): at least %d windows are needed",
                        windows, windows == 1 ? "" : "s", p->steady.max_revolutions,
-                       p->steady.measure_revolutions, p->steady.windows + 1);
+                       p->steady.measure_revolutions, steady_min_windows(&det));
             ph = PH_DONE;
             break;
           }

@@ -8,30 +8,48 @@
  * the mean cage speed (rad/s), the magnitude of the mean inner ring offset
  * (m).
  *
- * Relative change of metric j at window i:
- *     c_ij = |m_ij - m_(i-1)j| / max(|m_ij|, |m_(i-1)j|, floor_j)
- * (floor_j > 0 keeps a metric that is near zero from looking unsteady; 0 =
- * none).  The run is steady at window i when the last k changes
- * c_(i-k+1..i),j of every metric are all below the tolerance: k + 1
- * windows whose consecutive values agree.  A non-finite metric is never
- * steady and restarts the count.
+ * Why not "consecutive windows agree within 1%": the bearing's steady state
+ * is statistically stationary, not periodic.  The cage rattles in its
+ * pocket and land clearances at frequencies incommensurate with the roller
+ * pass, so the window a_rms of a fully settled run still scatters by 5-10%
+ * from one cage revolution to the next (measured, docs/validation.md).  A
+ * window-to-window test then never passes, or passes by chance.  The test
+ * here separates a trend (the transient) from scatter:
+ *
+ *   over the last 2k windows, A = mean of the older k, B = mean of the newer
+ *   k, s = pooled standard deviation of the windows about their half means;
+ *   metric j is steady when
+ *       |B - A| <= max(tol * max(|A|, |B|, floor_j),  z s sqrt(2/k)),
+ *   z = STEADY_Z = 2 (a two-sigma test on the difference of the means).
+ *
+ * A linear drift b per window gives |B - A| = b k against z s sqrt(2/k) =
+ * 2 b sqrt((k^2 - 1)/12) sqrt(2/k): the ratio is 4.0 for k = 2 and 4.5 for
+ * k = 3, so a transient is never mistaken for scatter; a decaying transient
+ * is steady once its decay over k windows is within tol or lost in the
+ * scatter.  The run is steady when every metric is.  A non-finite metric
+ * restarts the count.
+ *
+ * `worst` is the largest relative difference |B - A| / max(|A|, |B|,
+ * floor) of the last test, `worst_metric` its index, for messages.
  */
 #ifndef GS_STEADY_H
 #define GS_STEADY_H
 
 #define STEADY_METRICS 3
-#define STEADY_MAX_K 64
+#define STEADY_MAX_K 32
+#define STEADY_Z 2.0
 
 typedef struct steady_detector {
-  int k;                          /* changes that must agree             */
+  int k;                          /* windows per half of the test        */
   double tol;                     /* relative tolerance (fraction)       */
   double floor[STEADY_METRICS];   /* absolute floors of the denominators */
-  int windows;                    /* windows pushed so far               */
-  int agreeing;                   /* consecutive changes below tol       */
-  double last[STEADY_METRICS];    /* metrics of the previous window      */
-  double change[STEADY_METRICS];  /* relative changes of the last window */
-  double worst;                   /* largest change of the last window   */
-  int worst_metric;               /* its index (-1 before two windows)   */
+  int windows;                    /* finite windows in the history       */
+  double hist[2 * STEADY_MAX_K][STEADY_METRICS]; /* last 2k windows, ring */
+  int head;                       /* next slot of hist                   */
+  double change[STEADY_METRICS];  /* relative |B - A| of the last test   */
+  double allowance[STEADY_METRICS]; /* relative allowance of that test   */
+  double worst;                   /* largest change of the last test     */
+  int worst_metric;               /* its index (-1 before 2k windows)    */
   int steady;                     /* 1 once steady                       */
 } steady_detector;
 
@@ -40,6 +58,9 @@ void steady_init(steady_detector *d, int k, double tol, const double *floor);
 
 /* Add the metrics of one window; returns 1 when steady (and stays 1). */
 int steady_push(steady_detector *d, const double m[STEADY_METRICS]);
+
+/* Windows needed before the first test can pass: 2 k. */
+int steady_min_windows(const steady_detector *d);
 
 /* Name of metric j ("window a_rms", "mean cage speed", "mean inner ring
  * offset") for messages. */
