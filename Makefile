@@ -76,6 +76,9 @@ $(BUILD)/%.o: %.c | $(STAMP)
 	@mkdir -p $(dir $@)
 	$(CC) $(CPPFLAGS) $(MPI_CFLAGS) $(CFLAGS) -MMD -MP -c $< -o $@
 
+# tests drive the commands too (cmd_* from src/cli/cli.h)
+$(TEST_OBJ): CPPFLAGS += -Isrc/cli
+
 $(BUILD)/gesopt: $(CLI_OBJ) $(LIB_OBJ)
 	$(CC) $(LDFLAGS) $^ -o $@ $(LDLIBS) $(MPI_LIBS)
 

@@ -37,6 +37,8 @@
  * level, 2 bad usage or input.
  */
 #include "cli.h"
+#include "report.h"
+#include "study.h"
 #include "opt.h"
 #include "par.h"
 #include "sim.h"
@@ -270,6 +272,13 @@ int cmd_optimise(int argc, char **argv)
   gs_status wst = opt_write_history(run, path, &werr);
   snprintf(path, sizeof path, "%s/best.json", dir);
   if (wst == GS_OK && res->found) wst = opt_write_best(run, res, path, &werr);
+  if (wst == GS_OK) wst = study_write_config(p, dir, &werr);
+  if (wst == GS_OK && res->found) {
+    /* the report is a convenience: a failure to draw it is told, not fatal */
+    gs_error rerr;
+    gs_error_clear(&rerr);
+    if (report_write(dir, &rerr) != GS_OK) cli_report("optimise", &rerr);
+  }
   if (wst != GS_OK) cli_report("optimise", &werr);
 
   if (res->found) {

@@ -25,6 +25,10 @@ static const command commands[] = {
   {"static", cmd_static, "quasi-static equilibrium of the bearing at one operating point"},
   {"simulate", cmd_simulate, "dynamic simulation to steady state: level, spectrum, cage slip"},
   {"optimise", cmd_optimise, "optimise n, H, H', alpha over the duty envelope"},
+  {"sweep", cmd_sweep, "one-factor and grid studies of any config key"},
+  {"envelope", cmd_envelope, "level over a load x speed grid on both supports"},
+  {"robust", cmd_robust, "tolerance Monte Carlo and sensitivity ranking"},
+  {"report", cmd_report, "self-contained HTML design report of a run folder"},
 };
 
 static void usage(FILE *f)
