@@ -139,4 +139,16 @@ void model_energy(model *m, const double *y, double *kinetic, double *potential)
  * at least that number. */
 int model_jacobian_pattern(const model *m, int *rows, int *cols, int max_nnz);
 
+/* Finite-difference Jacobian d(ydot)/dy at (t, y), structured: a roller's
+ * state changes only that roller's derivatives and its own loads on the
+ * cage and the rings, so each roller column costs one evaluation of one
+ * roller (5 Z roller evaluations, about 5 right-hand sides, for all roller
+ * columns); the cage and ring columns (6 + 4 + 4 + 4 (K - 1)) take one full
+ * evaluation each.  Increments 1e-8 (|y_i| + typical size of that kind of
+ * state).  f0 = model_rhs(t, y) if the caller has it, or NULL.  J is dense,
+ * column-major, n x n (leading dimension n, as SUNDenseMatrix); entries
+ * outside model_jacobian_pattern are zero.  Allocates nothing.  Returns as
+ * model_rhs. */
+int model_jacobian(model *m, double t, const double *y, const double *f0, double *J);
+
 #endif

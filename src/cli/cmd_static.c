@@ -1,0 +1,146 @@
+/* cmd_static.c - `gesopt static FILE [--fr N] [--speed RPM] [--support
+ * rigid|ges] [--set key=value ...] [--json]`: the quasi-static equilibrium
+ * of the bearing at one operating point (src/static.h).  Exit 1 when the
+ * solution does not converge, with the reason; 2 for bad usage or input. */
+#include "cli.h"
+#include "static.h"
+
+#include <getopt.h>
+#include <math.h>
+#include <stdio.h>
+
+static const char usage_line[] =
+    "gesopt static FILE [--fr N] [--speed RPM] [--support rigid|ges] "
+    "[--set key=value ...] [--json]";
+
+static json_t *result_json(const gs_params *p, const qs_result *r)
+{
+  const double la = p->operating.load_angle;
+  const double ey = cos(la), ez = sin(la);
+  json_t *j = json_object();
+  json_t *rollers = json_array();
+  for (int k = 0; k < p->bearing.roller_count; k++) {
+    double a = fmod(r->roller_theta[k], 2.0 * M_PI);
+    if (a < 0.0) a += 2.0 * M_PI;
+    json_array_append_new(rollers, json_pack("{s:f, s:f, s:f, s:f}", "azimuth_deg",
+                                             a * 180.0 / M_PI, "q_inner_N", r->q_inner[k],
+                                             "q_outer_N", r->q_outer[k], "radius_mm",
+                                             r->roller_r[k] * 1e3));
+  }
+  json_object_set_new(j, "support",
+                      json_string(p->model.support == SUPPORT_GES ? "ges" : "rigid"));
+  json_object_set_new(j, "radial_load_N", json_real(p->operating.radial_load));
+  json_object_set_new(j, "speed_rpm", json_real(p->operating.speed * 30.0 / M_PI));
+  json_object_set_new(j, "converged", json_boolean(r->converged));
+  json_object_set_new(j, "iterations", json_integer(r->iterations));
+  json_object_set_new(j, "residual", json_real(r->residual));
+  json_object_set_new(j, "inner_ring_displacement_um",
+                      json_real(1e6 * (r->inner_disp[0] * ey + r->inner_disp[1] * ez)));
+  json_object_set_new(j, "inner_ring_yz_um",
+                      json_pack("[f, f]", 1e6 * r->inner_disp[0], 1e6 * r->inner_disp[1]));
+  json_object_set_new(j, "outer_ring_yz_um",
+                      json_pack("[f, f]", 1e6 * r->outer_disp[0], 1e6 * r->outer_disp[1]));
+  json_object_set_new(j, "q_max_N", json_real(r->q_max));
+  json_object_set_new(j, "loaded_rollers", json_integer(r->loaded));
+  json_object_set_new(j, "p_max_MPa", json_real(r->p_max * 1e-6));
+  json_object_set_new(j, "film_thickness_um", json_real(r->film_min * 1e6));
+  json_object_set_new(j, "outer_ring_flexure_um", json_real(r->flexure_max * 1e6));
+  json_object_set_new(j, "ges_deflection_um", json_real(r->ges_deflection * 1e6));
+  json_object_set_new(j, "beam_stress_MPa", json_real(r->beam_stress_max * 1e-6));
+  json_object_set_new(j, "cage_speed_rpm", json_real(r->cage_speed * 30.0 / M_PI));
+  json_object_set_new(j, "f_vc_Hz", json_real(r->f_vc));
+  json_object_set_new(j, "rollers", rollers);
+  return j;
+}
+
+static void result_table(const gs_params *p, const qs_result *r)
+{
+  const double la = p->operating.load_angle;
+  printf("quasi-static equilibrium: %s support, F_r = %.6g N, %.6g rpm\n",
+         p->model.support == SUPPORT_GES ? "GES" : "rigid", p->operating.radial_load,
+         p->operating.speed * 30.0 / M_PI);
+  printf("  converged               %s (%d iterations, residual %.3g of F_r)\n",
+         r->converged ? "yes" : "NO", r->iterations, r->residual);
+  printf("  inner ring displacement %10.4f um along the load\n",
+         1e6 * (r->inner_disp[0] * cos(la) + r->inner_disp[1] * sin(la)));
+  printf("  largest roller load     %10.3f N (%d rollers loaded)\n", r->q_max, r->loaded);
+  printf("  largest Hertz pressure  %10.2f MPa\n", r->p_max * 1e-6);
+  printf("  thinnest film (DH)      %10.4f um\n", r->film_min * 1e6);
+  printf("  GES deflection          %10.4f um\n", r->ges_deflection * 1e6);
+  printf("  outer ring flexure      %10.4f um (largest |w|)\n", r->flexure_max * 1e6);
+  printf("  beam stress             %10.2f MPa\n", r->beam_stress_max * 1e-6);
+  printf("  cage speed (kinematic)  %10.2f rpm, f_vc = %.2f Hz\n", r->cage_speed * 30.0 / M_PI,
+         r->f_vc);
+  printf("\n  roller  azimuth_deg   q_inner_N   q_outer_N\n");
+  for (int k = 0; k < p->bearing.roller_count; k++) {
+    double a = fmod(r->roller_theta[k], 2.0 * M_PI);
+    if (a < 0.0) a += 2.0 * M_PI;
+    printf("  %6d  %11.2f  %10.3f  %10.3f\n", k, a * 180.0 / M_PI, r->q_inner[k], r->q_outer[k]);
+  }
+}
+
+int cmd_static(int argc, char **argv)
+{
+  static const struct option opts[] = {
+    {"fr", required_argument, NULL, 'f'},
+    {"speed", required_argument, NULL, 'n'},
+    {"support", required_argument, NULL, 'S'},
+    {"set", required_argument, NULL, 's'},
+    {"json", no_argument, NULL, 'j'},
+    {"help", no_argument, NULL, 'h'},
+    {NULL, 0, NULL, 0},
+  };
+  cli_common c = {0};
+  double fr = 0.0, rpm = 0.0;
+  int have_fr = 0, have_speed = 0, have_support = 0;
+  support_kind support = SUPPORT_RIGID;
+  int ch;
+  optind = 1;
+  opterr = 0;
+  while ((ch = getopt_long(argc, argv, "f:n:S:s:jh", opts, NULL)) != -1) {
+    switch (ch) {
+    case 'f':
+      if (cli_parse_positive("static", "--fr", optarg, &fr)) return 2;
+      have_fr = 1;
+      break;
+    case 'n':
+      if (cli_parse_positive("static", "--speed", optarg, &rpm)) return 2;
+      have_speed = 1;
+      break;
+    case 'S':
+      if (cli_parse_support("static", optarg, &support)) return 2;
+      have_support = 1;
+      break;
+    case 's':
+      if (cli_add_set("static", &c, optarg)) return 2;
+      break;
+    case 'j': c.json = 1; break;
+    case 'h': printf("usage: %s\n", usage_line); return 0;
+    default:
+      return cli_usage_error("static", usage_line, "unknown or incomplete option '%s'",
+                             argv[optind - 1]);
+    }
+  }
+  if (optind != argc - 1)
+    return cli_usage_error("static", usage_line, "expected one config FILE");
+  c.file = argv[optind];
+  gs_params p;
+  int rc = cli_load("static", &c, &p);
+  if (rc) return rc;
+  if (have_fr) p.operating.radial_load = fr;
+  if (have_speed) p.operating.speed = rpm * M_PI / 30.0;
+  if (have_support) p.model.support = support;
+
+  qs_result r;
+  gs_error err;
+  gs_error_clear(&err);
+  const gs_status st = qs_solve(&p, &r, &err);
+  if (st != GS_OK && st != GS_ESOLVER) return cli_report("static", &err);
+  if (c.json) {
+    if (cli_print_json(result_json(&p, &r))) return 1;
+  } else {
+    result_table(&p, &r);
+  }
+  if (st != GS_OK) return cli_report("static", &err);
+  return 0;
+}

@@ -1,0 +1,3 @@
+# cli fixture: a YAML sequence where the mapping of sections belongs
+- bearing
+- ges
