@@ -118,6 +118,9 @@ check-asan:
 bench: $(BUILD)/gesopt_bench
 	./$(BUILD)/gesopt_bench
 
+results: $(BUILD)/gesopt
+	scripts/results.sh 2
+
 clean:
 	rm -rf build build-asan
 
