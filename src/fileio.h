@@ -16,6 +16,9 @@
  * file gets 0644 (mkstemp creates 0600 and the process umask cannot be read
  * without changing it, which is not thread-safe).
  *
+ * A symbolic link at PATH is replaced by the new file (rename(2) does not
+ * follow it).
+ *
  * Nothing here prints or exits.  The functions are safe to call from
  * several threads on different paths (no shared state).
  */

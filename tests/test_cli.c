@@ -593,7 +593,7 @@ Test(cli_out, simulate_bad_config_leaves_out_dir_untouched, .timeout = 60)
 Test(cli_out, simulate_unwritable_out_fails_before_simulating, .timeout = 30)
 {
   /* --out under a regular file cannot work: the command must say so at
-   * once, not after a full run (default settings simulate for minutes) */
+   * once, not after a full run */
   char base[] = "/tmp/gs_cli_out_XXXXXX", file[64], out[80];
   cr_assert_not_null(mkdtemp(base));
   snprintf(file, sizeof file, "%s/plain", base);
@@ -603,7 +603,13 @@ Test(cli_out, simulate_unwritable_out_fails_before_simulating, .timeout = 30)
   fclose(f);
   snprintf(out, sizeof out, "%s/run", file);
   cli_run r;
-  cli_exec_limit(&r, ARGS("simulate", DEFAULT_CFG, "--support", "rigid", "--out", out), 10.0);
+  /* a tolerance no run meets and a long cap: simulating first would take
+   * many minutes, far beyond the 10 s limit */
+  cli_exec_limit(&r,
+                 ARGS("simulate", DEFAULT_CFG, "--support", "rigid", "--set",
+                      "steady.tolerance=1e-9", "--set", "steady.max_revolutions=5000", "--out",
+                      out),
+                 10.0);
   cr_expect_eq(r.timed_out, 0, "simulate --out %s ran the simulation instead of failing at once",
                out);
   cr_expect(r.status == 1 || r.status == 2, "exit status %d", r.status);

@@ -9,11 +9,12 @@
 # when the command's own exit status is not the expected one (0 success,
 # 1 run not steady, 2 bad input).  "Still reachable" and "possibly lost"
 # blocks are not errors: libgomp keeps its thread pool and OpenMPI its
-# state until exit.  Should a library report more than that, add its
-# frames to tests/valgrind.supp (used when present; see that file).
+# state until exit.  No suppression is needed so far (valgrind 3.19,
+# Debian 12); should a library report more than that, put its frames in
+# tests/valgrind.supp, which is passed to valgrind when it exists.
 #
-# Usage (from anywhere):  tests/valgrind.sh            the quick set (~3-5 min)
-#                         VALGRIND_FULL=1 tests/valgrind.sh   adds a GES run
+# Usage (from anywhere):  tests/valgrind.sh            the quick set (~2-3 min)
+#                         VALGRIND_FULL=1 tests/valgrind.sh   adds a GES run (~5 min more)
 # The binary is $GESOPT, else ./build/gesopt.  Exit 0 when every case
 # passes, 1 otherwise, 77 when valgrind or the binary is missing.
 set -u
@@ -32,9 +33,11 @@ trap 'rm -rf "$WORK"' EXIT INT TERM
 export OMP_NUM_THREADS=${OMP_NUM_THREADS:-2}
 
 # coarse but complete dynamic run: reaches steady state and writes every
-# output file (2 slices, 2 windows of 0.5 cage revolutions, 8192 Hz)
+# output file (2 slices, 2 windows of 0.5 cage revolutions, 8192 Hz; the
+# steady test needs windows + 2 windows inside the cap).  Exit 1 (not
+# steady) is accepted: the memory check still holds, the PASS line says it.
 COARSE="--set model.slices=2 --set steady.windows=2 --set steady.tolerance=0.5
-        --set steady.measure_revolutions=0.5 --set steady.max_revolutions=3.5
+        --set steady.measure_revolutions=0.5 --set steady.max_revolutions=5.5
         --set steady.sample_rate_Hz=8192 --speed 6000"
 
 fails=0
