@@ -54,7 +54,7 @@ CLI_NOMAIN := $(filter-out $(BUILD)/src/cli/main.o,$(CLI_OBJ))
 
 STAMP := .deps-installed
 
-.PHONY: all deps run test check-asan bench results fuzz fuzz-short clean
+.PHONY: all deps run test check-asan check-valgrind bench results fuzz fuzz-short clean
 
 all: $(BUILD)/gesopt
 
@@ -114,6 +114,10 @@ test: $(BUILD)/gesopt $(BUILD)/gesopt_tests
 
 check-asan:
 	$(MAKE) SAN=1 test
+
+# valgrind on short runs of the binary: no errors, no leaks
+check-valgrind: $(BUILD)/gesopt
+	GESOPT=./$(BUILD)/gesopt tests/valgrind.sh
 
 bench: $(BUILD)/gesopt_bench
 	./$(BUILD)/gesopt_bench

@@ -56,6 +56,10 @@
 #include "lube.h"
 #include "ring.h"
 
+/* Tilt or skew beyond which a roller counts as having left the bearing
+ * (the pocket clearance allows a few milliradians), rad. */
+#define MODEL_ANGLE_MAX 0.2
+
 /* A nonzero of the constant ring stiffness / damping matrices. */
 typedef struct ring_entry {
   int i, j;         /* row, column in the ring coordinates               */
@@ -70,6 +74,10 @@ struct model {
   double load_scale;           /* multiplies F_r (static continuation)    */
   int Z, K, nm;                /* rollers, highest mode, K - 1 (GES)       */
   int ges;                     /* 1: outer ring states exist              */
+  int sp;                      /* 1: spatial model (tilt and skew states) */
+  int stride;                  /* states per roller: 5 or 9               */
+  double mis;                  /* inner ring misalignment gamma_m, rad    */
+  double cla, sla;             /* cos, sin of the load angle lambda       */
   int dimr;                    /* ring coordinates 2 + 2 nm (GES)          */
   /* geometry, m */
   double D, len, dm, R_ir, R_or, halfD;
@@ -131,6 +139,60 @@ static int all_finite(const double *v, int n)
   for (int i = 0; i < n; i++)
     if (!isfinite(v[i])) return 0;
   return 1;
+}
+
+/* -- spatial slices ------------------------------------------------- */
+
+/* Sums over the slices of one tilted contact: slice approach
+ * d_k = delta + tau x_k - c(x_k), q_k = f <d_k>^(10/9), f = K_l/N_s. */
+typedef struct slice_sums {
+  double Q;   /* sum q_k, N                                          */
+  double M;   /* sum q_k x_k, N m (dQ/dtau)                           */
+  double A;   /* sum dq_k/dd_k, N/m (dQ/ddelta)                       */
+  double B;   /* sum dq_k/dd_k x_k, N (dM/ddelta = dQ/dtau)            */
+  double C;   /* sum dq_k/dd_k x_k^2, N m (dM/dtau)                    */
+} slice_sums;
+
+/* The odd sums (M, B) are taken pairwise over mirrored slices
+ * (x_{N-1-k} = -x_k exactly, contact_line_init), so an untilted, aligned
+ * contact gives M = B = 0 exactly and the spatial model reduces to the
+ * planar one.  q (NULL or N_s values) gets the slice loads. */
+static void slice_eval(const contact_line *c, double delta, double tau, slice_sums *o, double *q)
+{
+  const int n = c->slices;
+  const double f = c->K / (double)n;
+  double Q = 0.0, M = 0.0, A = 0.0, B = 0.0, C = 0.0;
+  for (int k = 0; k < n / 2; k++) {
+    const int kk = n - 1 - k;
+    const double x = c->x[k];
+    double d1, d2;
+    const double q1 = f * contact_pow109(delta + tau * x - c->crown[k], &d1);
+    const double q2 = f * contact_pow109(delta - tau * x - c->crown[kk], &d2);
+    d1 *= f;
+    d2 *= f;
+    Q += q1 + q2;
+    M += (q1 - q2) * x;
+    A += d1 + d2;
+    B += (d1 - d2) * x;
+    C += (d1 + d2) * x * x;
+    if (q) {
+      q[k] = q1;
+      q[kk] = q2;
+    }
+  }
+  if (n & 1) {
+    const int k = n / 2;
+    double d1;
+    const double q1 = f * contact_pow109(delta + tau * c->x[k] - c->crown[k], &d1);
+    Q += q1;
+    A += f * d1;
+    if (q) q[k] = q1;
+  }
+  o->Q = Q;
+  o->M = M;
+  o->A = A;
+  o->B = B;
+  o->C = C;
 }
 
 /* -- construction --------------------------------------------------- */
@@ -255,10 +317,13 @@ gs_status model_create(const gs_params *p, model **out, gs_error *err)
   m->load_scale = 1.0;
   const bearing_params *b = &p->bearing;
 
-  if (p->model.dof != DOF_PLANAR) {
-    st = gs_error_set(err, GS_EINPUT, "model: only the planar model (model.dof = planar) exists");
+  if (p->model.dof != DOF_PLANAR && p->model.dof != DOF_SPATIAL) {
+    st = gs_error_set(err, GS_EINPUT, "model: model.dof must be planar or spatial");
     goto cleanup;
   }
+  m->sp = p->model.dof == DOF_SPATIAL;
+  m->stride = m->sp ? 9 : 5;
+  m->mis = m->sp ? p->operating.misalignment : 0.0;
   m->Z = b->roller_count;
   if (m->Z < 3 || m->Z > GS_MAX_ROLLERS) {
     st = gs_error_set(err, GS_EINPUT, "model: roller count %d outside 3..%d", m->Z,
@@ -299,6 +364,7 @@ gs_status model_create(const gs_params *p, model **out, gs_error *err)
   model_masses *ms = &m->mass;
   ms->roller = b->density * M_PI * m->D * m->D * m->len / 4.0;
   ms->roller_inertia = ms->roller * m->D * m->D / 8.0;
+  ms->roller_inertia_diametral = ms->roller * (m->D * m->D / 16.0 + m->len * m->len / 12.0);
   const double rb = 0.5 * b->bore;
   ms->inner = (b->inner_ring_mass > 0.0
                    ? b->inner_ring_mass
@@ -314,6 +380,8 @@ gs_status model_create(const gs_params *p, model **out, gs_error *err)
   m->g_y = op->gravity * cos(op->gravity_angle);
   m->g_z = op->gravity * sin(op->gravity_angle);
   m->w_i = op->speed;
+  m->cla = cos(op->load_angle);
+  m->sla = sin(op->load_angle);
   m->unbalance = op->unbalance;
 
   /* contacts */
@@ -338,7 +406,8 @@ gs_status model_create(const gs_params *p, model **out, gs_error *err)
   model_layout *L = &m->L;
   L->rollers = m->Z;
   L->roller0 = 0;
-  L->cage = 5 * m->Z;
+  L->roller_stride = m->stride;
+  L->cage = m->stride * m->Z;
   L->inner = L->cage + 6;
   if (m->ges) {
     if ((st = ring_init(p, &m->ring, err)) != GS_OK) goto cleanup;
@@ -447,7 +516,9 @@ typedef struct border {
 /* What one roller does: its derivatives and the loads it puts on the
  * other bodies. */
 typedef struct roller_res {
-  double yd[5];        /* r', r'', theta', theta'', omega'             */
+  double yd[9];        /* r', r'', theta', theta'', omega' (spatial:
+                          beta', beta'', psi', psi'')                 */
+  double tilt_i;       /* relative inner tilt tau_i (spatial), rad     */
   double fi[2];        /* force on the inner ring, N                   */
   double fo[2];        /* force on the outer ring translation, N       */
   double fc[3];        /* force (N) and torque (N m) on the cage       */
@@ -456,6 +527,66 @@ typedef struct roller_res {
   double ubar_i, ubar_o; /* entrainment speeds, m/s                    */
   double pocket;       /* |pocket contact force|, N                    */
 } roller_res;
+
+/* One race of a roller in the spatial model. */
+typedef struct race_out {
+  double F;    /* total normal force (elastic + damping, >= 0), N           */
+  double T;    /* tangential traction on the roller along +t, N             */
+  double Tx;   /* axial traction on the roller along +X, N                  */
+  double Mel;  /* elastic slice moment sum q_k x_k, N m                     */
+  double Mq;   /* Mel plus the tilt damping c_rot tau', N m                 */
+  double Ms;   /* skew moment sum x_k T_k of the slice tractions, N m       */
+} race_out;
+
+/* Tilted contact: centre approach delta (m) and its rate, relative tilt
+ * tau (rad, slice approach delta + tau x_k - c_k) and its rate, slip du
+ * (m/s, race minus roller along t) and entrainment ubar, axial slip dux
+ * (race minus roller along X), skew rate psid (slice k's surface moves
+ * x_k psid further along t).  Normal damping as the planar contact (fade
+ * on the leading-end approach delta + |tau| max|x_k|, which is delta when
+ * untilted); tilt damping c_rot = 2 zeta sqrt(dM/dtau J_d).  Slice
+ * traction T_k = mu(|s_k|) (s_t,k, s_x)/|s_k| q_k F/Q with s_t,k =
+ * (du - x_k psid)/u', s_x = dux/u' (u' of lube_slide_roll): one traction
+ * curve for the vector slip; at zero skew rate and axial slip T = mu(s) F
+ * as the planar contact. */
+static void spatial_race(const model *m, double delta, double ddot, double tau, double taud,
+                         double du, double ubar, double dux, double psid, int traction,
+                         double zeta, race_out *o)
+{
+  const contact_line *ln = &m->line;
+  slice_sums ss;
+  double q[GS_MAX_SLICES];
+  memset(o, 0, sizeof *o);
+  slice_eval(ln, delta, tau, &ss, traction ? q : NULL);
+  if (!(ss.Q > 0.0)) return;
+  const double lead = delta + fabs(tau) * fabs(ln->x[0]);
+  o->F = contact_damped(ss.Q, ss.A, lead, ddot, m->mass.roller, zeta, m->smooth);
+  o->Mel = ss.M;
+  o->Mq = ss.M;
+  if (zeta > 0.0 && ss.C > 0.0)
+    o->Mq += 2.0 * zeta * sqrt(ss.C * m->mass.roller_inertia_diametral) * taud;
+  if (!traction || !(o->F > 0.0)) return;
+  const lube_params *lu = &m->p.lube;
+  const double umin = lu->min_entrainment;
+  const double sc = o->F / ss.Q;
+  const double sx = lube_slide_roll(dux, ubar, umin);
+  const double slope0 = lube_traction_slope(lu, 0.0);
+  double T = 0.0, Tx = 0.0, Ms = 0.0;
+  for (int k = 0; k < ln->slices; k++) {
+    const double qk = q[k] * sc;
+    if (!(qk > 0.0)) continue;
+    const double st = lube_slide_roll(du - ln->x[k] * psid, ubar, umin);
+    const double sn = sqrt(st * st + sx * sx);
+    const double ratio = sn > 0.0 ? lube_traction(lu, sn) / sn : slope0;
+    const double tk = ratio * st * qk;
+    T += tk;
+    Tx += ratio * sx * qk;
+    Ms += ln->x[k] * tk;
+  }
+  o->T = T;
+  o->Tx = Tx;
+  o->Ms = Ms;
+}
 
 /* Roller j with state yr[0..4] against the border states B.  qm (2 nm,
  * written) receives its generalized loads on the outer ring modes.  ds
@@ -477,9 +608,14 @@ static int roller_contrib(model *m, int j, const double *yr, const border *B, ro
   const double *xr = B->xr, *vr = B->vr;
 
   const double r = yr[0], rd = yr[1], th = yr[2], thd = yr[3], om = yr[4];
+  const int sp = m->sp;
+  const double be = sp ? yr[5] : 0.0, bed = sp ? yr[6] : 0.0;
+  const double ps = sp ? yr[7] : 0.0, psd = sp ? yr[8] : 0.0;
+  double Mb = 0.0, Mp = 0.0; /* generalized moments on beta and psi, N m */
   memset(o, 0, sizeof *o);
   for (int q = 0; q < 2 * nm; q++) qm[q] = 0.0;
   if (!(fabs(r - 0.5 * m->dm) <= hD)) return 1;
+  if (sp && !(fabs(be) <= MODEL_ANGLE_MAX && fabs(ps) <= MODEL_ANGLE_MAX)) return 1;
   const double c = cos(th), s = sin(th);
   const double py = r * c, pz = r * s;
   const double vy = rd * c - r * thd * s, vz = rd * s + r * thd * c;
@@ -493,7 +629,32 @@ static int roller_contrib(model *m, int j, const double *yr, const border *B, ro
     const double rho = sqrt(dy * dy + dz * dz);
     const double ny = dy / rho, nz = dz / rho;
     o->del_i = m->R_ir + hD - rho;
-    if (o->del_i > 0.0) {
+    if (sp) {
+      /* cos, sin (theta - lambda): the misaligned raceway sits
+       * x gamma_m cos(theta - lambda) further out at axial x */
+      const double cl = c * m->cla + s * m->sla, sl = s * m->cla - c * m->sla;
+      const double tau = m->mis * cl - be, taud = -m->mis * sl * thd - bed;
+      o->tilt_i = tau;
+      const double ddot = -(ny * (vy - B->vi_y) + nz * (vz - B->vi_z));
+      const double ty = -nz, tz = ny;
+      const double ur = (B->vi_y - vy) * ty + (B->vi_z - vz) * tz + m->w_i * m->R_ir;
+      const double ub = -om * hD;
+      o->ubar_i = 0.5 * (ur + ub);
+      const double dux = m->w_i * m->R_ir * m->mis * sl - hD * (om * ps + bed);
+      race_out ro;
+      spatial_race(m, o->del_i, ddot, tau, taud, ur - ub, o->ubar_i, dux, psd, !qs, zeta, &ro);
+      const double F = ro.F, T = ro.T;
+      o->Fin = F;
+      const double fy = F * ny + T * ty, fz = F * nz + T * tz;
+      Fy += fy;
+      Fz += fz;
+      o->fi[0] = -fy;
+      o->fi[1] = -fz;
+      Mz -= hD * T;
+      Mb += ro.Mq + hD * ro.Tx;
+      Mp += ro.Ms;
+      Ft_extra += ro.Mel * m->mis * sl / r; /* -dV/dtheta of the misalignment */
+    } else if (o->del_i > 0.0) {
       double kl;
       const double Q = contact_line_load(&m->line, o->del_i, &kl, NULL);
       const double ddot = -(ny * (vy - B->vi_y) + nz * (vz - B->vi_z));
@@ -539,20 +700,30 @@ static int roller_contrib(model *m, int j, const double *yr, const border *B, ro
     const double rho = sqrt(dy * dy + dz * dz);
     const double ny = dy / rho, nz = dz / rho;
     o->del_o = rho + hD - m->R_or - w;
-    if (o->del_o > 0.0) {
-      double kl;
-      const double Q = contact_line_load(&m->line, o->del_o, &kl, NULL);
+    if (o->del_o > 0.0 || sp) {
       const double ddot = ny * (vy - B->vo_y) + nz * (vz - B->vo_z) - wd - wp * thd;
-      const double F = contact_damped(Q, kl, o->del_o, ddot, mb, zeta, m->smooth);
-      o->Fon = F;
       const double ty = -nz, tz = ny;
       /* race surface: ring translation plus the tangential flexural speed
        * v'(th) along e_t */
       const double ur = (B->vo_y - vy) * ty + (B->vo_z - vz) * tz + vd * (-s * ty + c * tz);
       const double ub = om * hD;
       o->ubar_o = 0.5 * (ur + ub);
-      double T = 0.0;
-      if (!qs && F > 0.0) T = lube_traction(lu, lube_slide_roll(ur - ub, o->ubar_o, umin)) * F;
+      double F, T = 0.0;
+      if (sp) {
+        race_out ro;
+        spatial_race(m, o->del_o, ddot, be, bed, ur - ub, o->ubar_o, hD * (om * ps + bed), psd,
+                     !qs, zeta, &ro);
+        F = ro.F;
+        T = ro.T;
+        Mb -= ro.Mq + hD * ro.Tx;
+        Mp += ro.Ms;
+      } else {
+        double kl;
+        const double Q = contact_line_load(&m->line, o->del_o, &kl, NULL);
+        F = contact_damped(Q, kl, o->del_o, ddot, mb, zeta, m->smooth);
+        if (!qs && F > 0.0) T = lube_traction(lu, lube_slide_roll(ur - ub, o->ubar_o, umin)) * F;
+      }
+      o->Fon = F;
       const double fy = -F * ny + T * ty, fz = -F * nz + T * tz;
       Fy += fy;
       Fz += fz;
@@ -582,8 +753,24 @@ static int roller_contrib(model *m, int j, const double *yr, const border *B, ro
     const double arm_r = ay * ery + az * erz;
     const double thcd = B->thcd;
     const double sjd = (vy - B->vc_y) * ety + (vz - B->vc_z) * etz - thcd * arm_r;
-    const double P = cage_pocket_force(sj, cp->pocket_clearance, m->Kp, sjd, mb,
-                                       cp->contact_damping_ratio, m->smooth);
+    double P;
+    if (sp) {
+      /* the roller ends sit (l/2) psi ahead / behind: two half-length
+       * contacts (K_p/2, m_b/2 each: their sum is the planar force at
+       * psi = 0) with the skew moment (l/2)(P_+ - P_-) */
+      const double hl = 0.5 * m->len;
+      const double Pp = cage_pocket_force(sj + hl * ps, cp->pocket_clearance, 0.5 * m->Kp,
+                                          sjd + hl * psd, 0.5 * mb, cp->contact_damping_ratio,
+                                          m->smooth);
+      const double Pm = cage_pocket_force(sj - hl * ps, cp->pocket_clearance, 0.5 * m->Kp,
+                                          sjd - hl * psd, 0.5 * mb, cp->contact_damping_ratio,
+                                          m->smooth);
+      P = Pp + Pm;
+      Mp += hl * (Pp - Pm);
+    } else {
+      P = cage_pocket_force(sj, cp->pocket_clearance, m->Kp, sjd, mb, cp->contact_damping_ratio,
+                            m->smooth);
+    }
     double Ph = 0.0;
     if (cp->hydrodynamic_pocket) {
       const double ubp = 0.25 * fabs(om - thcd) * D;
@@ -630,6 +817,16 @@ static int roller_contrib(model *m, int j, const double *yr, const border *B, ro
   o->yd[2] = thd;
   o->yd[3] = (Ftan / mb - 2.0 * rd * thd) / r;
   o->yd[4] = Mz / Jb;
+  if (sp) {
+    /* small-angle Euler equations of the roller (axis X + beta e_r +
+     * psi e_t, frame turning at thetadot): gyroscopic J_x omega and
+     * rotating-frame J_d terms (docs/model.md section 12) */
+    const double Jd = m->mass.roller_inertia_diametral;
+    o->yd[5] = bed;
+    o->yd[6] = (Mb - Jb * om * (psd + thd * be) + Jd * thd * (2.0 * psd + thd * be)) / Jd;
+    o->yd[7] = psd;
+    o->yd[8] = (Mp + Jb * om * (bed - thd * ps) - Jd * thd * (2.0 * bed - thd * ps)) / Jd;
+  }
   return 0;
 }
 
@@ -698,12 +895,18 @@ static int eval(model *m, double t, const double *y, double *yd, model_probe *pr
     pr->p_max = 0.0;
     pr->film_min = 0.0;
     pr->pocket_force_max = 0.0;
+    pr->max_roller_tilt = 0.0;
+    pr->max_roller_skew = 0.0;
+    pr->slice_roller = 0;
+    pr->slices = m->line.slices;
   }
+  const int sr = m->stride;
+  double del_top = -INFINITY, tilt_top = 0.0; /* inner contact of the most loaded */
 
   for (int j = 0; j < Z; j++) {
     roller_res o;
-    if (roller_contrib(m, j, y + L->roller0 + 5 * j, &B, &o, m->qm, NULL)) return 1;
-    for (int i = 0; i < 5; i++) yd[L->roller0 + 5 * j + i] = o.yd[i];
+    if (roller_contrib(m, j, y + L->roller0 + sr * j, &B, &o, m->qm, NULL)) return 1;
+    for (int i = 0; i < sr; i++) yd[L->roller0 + sr * j + i] = o.yd[i];
     Fi_y += o.fi[0];
     Fi_z += o.fi[1];
     Fc_y += o.fc[0];
@@ -717,14 +920,33 @@ static int eval(model *m, double t, const double *y, double *yd, model_probe *pr
     if (pr) {
       pr->q_inner[j] = o.Fin;
       pr->q_outer[j] = o.Fon;
-      double a = fmod(y[L->roller0 + 5 * j + 2], 2.0 * M_PI);
+      double a = fmod(y[L->roller0 + sr * j + 2], 2.0 * M_PI);
       if (a < 0.0) a += 2.0 * M_PI;
       pr->roller_azimuth[j] = a;
+      if (o.Fin > pr->q_max || j == 0) {
+        pr->slice_roller = j;
+        del_top = o.del_i;
+        tilt_top = o.tilt_i;
+      }
       if (o.Fin > pr->q_max) pr->q_max = o.Fin;
+      if (m->sp) {
+        pr->max_roller_tilt = fmax(pr->max_roller_tilt, fabs(y[L->roller0 + sr * j + 5]));
+        pr->max_roller_skew = fmax(pr->max_roller_skew, fabs(y[L->roller0 + sr * j + 7]));
+      }
       if (o.Fin > 0.0) pr->loaded++;
       if (o.pocket > pr->pocket_force_max) pr->pocket_force_max = o.pocket;
       probe_contact(m, pr, o.del_i, o.Fin, m->Rx_i, o.ubar_i);
       probe_contact(m, pr, o.del_o, o.Fon, m->Rx_o, o.ubar_o);
+    }
+  }
+
+  if (pr) {
+    /* elastic slice loads of the most loaded roller's inner contact */
+    if (m->sp) {
+      slice_sums ss;
+      slice_eval(&m->line, del_top, tilt_top, &ss, pr->q_slices);
+    } else {
+      (void)contact_line_load(&m->line, del_top, NULL, pr->q_slices);
     }
   }
 
@@ -848,7 +1070,13 @@ int model_ring_forces(model *m, double t, const double *y, double *f)
 double model_roller_radial_force(model *m, const double *y, int j, double *dfdr)
 {
   const model_layout *L = &m->L;
-  const double *yr = y + L->roller0 + 5 * j;
+  if (m->sp) {
+    double g[2], H[2][2];
+    model_roller_tilt_balance(m, y, j, g, H);
+    if (dfdr) *dfdr = H[0][0];
+    return g[0];
+  }
+  const double *yr = y + L->roller0 + m->stride * j;
   const double r = yr[0], th = yr[2];
   const double c = cos(th), s = sin(th);
   const double py = r * c, pz = r * s;
@@ -891,6 +1119,74 @@ double model_roller_radial_force(model *m, const double *y, int j, double *dfdr)
   }
   if (dfdr) *dfdr = dF;
   return F;
+}
+
+void model_roller_tilt_balance(model *m, const double *y, int j, double g[2], double H[2][2])
+{
+  const model_layout *L = &m->L;
+  if (!m->sp) {
+    double d;
+    g[0] = model_roller_radial_force(m, y, j, &d);
+    g[1] = 0.0;
+    if (H) {
+      H[0][0] = d;
+      H[0][1] = H[1][0] = H[1][1] = 0.0;
+    }
+    return;
+  }
+  const double *yr = y + L->roller0 + m->stride * j;
+  const double r = yr[0], th = yr[2], thd = yr[3], om = yr[4], be = yr[5];
+  const double c = cos(th), s = sin(th);
+  const double py = r * c, pz = r * s;
+  const double kg = m->mass.roller_inertia_diametral * thd * thd - m->mass.roller_inertia * om * thd;
+  double F = m->mass.roller * (m->g_y * c + m->g_z * s), Frr = 0.0, Frb = 0.0;
+  double M = kg * be, Mbb = kg;
+  {
+    const double dy = py - y[L->inner], dz = pz - y[L->inner + 1];
+    const double rho = sqrt(dy * dy + dz * dz);
+    const double nr = (dy * c + dz * s) / rho;
+    const double del = m->R_ir + m->halfD - rho;
+    const double cl = c * m->cla + s * m->sla;
+    slice_sums ss;
+    slice_eval(&m->line, del, m->mis * cl - be, &ss, NULL);
+    F += ss.Q * nr;
+    Frr += -ss.A * nr * nr + ss.Q * (1.0 - nr * nr) / rho;
+    Frb -= ss.B * nr;
+    M += ss.M;
+    Mbb -= ss.C;
+  }
+  {
+    double oy = 0.0, oz = 0.0, w = 0.0;
+    if (m->ges) {
+      oy = y[L->outer];
+      oz = y[L->outer + 1];
+      if (m->nm > 0) {
+        trig_fill(c, s, m->nm, m->ck, m->sk);
+        for (int q = 0; q < m->nm; q++) {
+          const double *ym = y + L->modes + 4 * q;
+          w += ym[0] * m->ck[q] + ym[1] * m->sk[q];
+        }
+      }
+    }
+    const double dy = py - oy, dz = pz - oz;
+    const double rho = sqrt(dy * dy + dz * dz);
+    const double nr = (dy * c + dz * s) / rho;
+    const double del = rho + m->halfD - m->R_or - w;
+    slice_sums ss;
+    slice_eval(&m->line, del, be, &ss, NULL);
+    F -= ss.Q * nr;
+    Frr += -ss.A * nr * nr - ss.Q * (1.0 - nr * nr) / rho;
+    Frb -= ss.B * nr;
+    M -= ss.M;
+    Mbb -= ss.C;
+  }
+  g[0] = F;
+  g[1] = M;
+  if (H) {
+    H[0][0] = Frr;
+    H[0][1] = H[1][0] = Frb;
+    H[1][1] = Mbb;
+  }
 }
 
 /* Sleeve displacement (u_r, u_t) at azimuth e from the GES ring state. */
@@ -961,9 +1257,20 @@ void model_energy(model *m, const double *y, double *kinetic, double *potential)
   double T = 0.0, V = 0.0;
   const double f = m->line.K / (double)m->line.slices;
   for (int j = 0; j < m->Z; j++) {
-    const double *yr = y + L->roller0 + 5 * j;
+    const double *yr = y + L->roller0 + m->stride * j;
     const double r = yr[0], rd = yr[1], th = yr[2], thd = yr[3], om = yr[4];
     T += 0.5 * ms->roller * (rd * rd + r * r * thd * thd) + 0.5 * ms->roller_inertia * om * om;
+    double ti = 0.0, to = 0.0, ps = 0.0;
+    if (m->sp) {
+      const double Jd = ms->roller_inertia_diametral, be = yr[5], bed = yr[6];
+      const double psd = yr[8];
+      ps = yr[7];
+      const double kg = Jd * thd * thd - ms->roller_inertia * om * thd;
+      T += 0.5 * Jd * (bed * bed + psd * psd);
+      V -= 0.5 * kg * (be * be + ps * ps);
+      ti = m->mis * (cos(th) * m->cla + sin(th) * m->sla) - be;
+      to = be;
+    }
     const double py = r * cos(th), pz = r * sin(th);
     V -= ms->roller * (m->g_y * py + m->g_z * pz);
     const double di = m->R_ir + m->halfD - hypot(py - y[L->inner], pz - y[L->inner + 1]);
@@ -974,12 +1281,24 @@ void model_energy(model *m, const double *y, double *kinetic, double *potential)
       if (m->nm > 0) w = ring_radial_state(&m->ring, y + L->modes, th);
     }
     const double dout = hypot(py - oy, pz - oz) + m->halfD - m->R_or - w;
-    for (int k = 0; k < m->line.slices; k++)
-      V += f * (pot109(di - m->line.crown[k]) + pot109(dout - m->line.crown[k]));
+    if (m->sp) {
+      for (int k = 0; k < m->line.slices; k++) {
+        const double x = m->line.x[k];
+        V += f * (pot109(di + ti * x - m->line.crown[k]) + pot109(dout + to * x - m->line.crown[k]));
+      }
+    } else {
+      for (int k = 0; k < m->line.slices; k++)
+        V += f * (pot109(di - m->line.crown[k]) + pot109(dout - m->line.crown[k]));
+    }
     /* pocket */
     const double psi = y[L->cage + 4] + 2.0 * M_PI * (double)j / (double)m->Z;
     const double sj = -(py - y[L->cage]) * sin(psi) + (pz - y[L->cage + 1]) * cos(psi);
-    V += m->Kp * pot109(fabs(sj) - 0.5 * m->p.cage.pocket_clearance);
+    if (m->sp) {
+      const double hl = 0.5 * m->len, hc = 0.5 * m->p.cage.pocket_clearance;
+      V += 0.5 * m->Kp * (pot109(fabs(sj + hl * ps) - hc) + pot109(fabs(sj - hl * ps) - hc));
+    } else {
+      V += m->Kp * pot109(fabs(sj) - 0.5 * m->p.cage.pocket_clearance);
+    }
   }
   const double *yc = y + L->cage;
   T += 0.5 * ms->cage * (yc[2] * yc[2] + yc[3] * yc[3]) + 0.5 * ms->cage_inertia * yc[5] * yc[5];
@@ -1032,8 +1351,8 @@ static int state_group(const model *m, int i, int *local, int *body)
   const model_layout *L = &m->L;
   *body = 0;
   if (i < L->cage) {
-    *body = i / 5;
-    *local = i % 5;
+    *body = i / m->stride;
+    *local = i % m->stride;
     return 0;
   }
   if (i < L->inner) {
@@ -1060,7 +1379,8 @@ static int depends(const model *m, int row, int col)
   const int gr = state_group(m, row, &lr, &br);
   const int gc = state_group(m, col, &lc, &bc);
   /* kinematic rows: position' = velocity */
-  if (gr == 0 && (lr == 0 || lr == 2)) return gc == 0 && bc == br && lc == lr + 1;
+  if (gr == 0 && (lr == 0 || lr == 2 || lr == 5 || lr == 7))
+    return gc == 0 && bc == br && lc == lr + 1;
   if (gr == 1 && (lr == 0 || lr == 1 || lr == 4))
     return gc == 1 && lc == (lr == 4 ? 5 : lr + 2);
   if ((gr == 2 || gr == 3) && lr < 2) return gc == gr && lc == lr + 2;
@@ -1103,8 +1423,9 @@ static double fd_increment(const model *m, int i, double yi)
   const model_layout *L = &m->L;
   double typ;
   if (i < L->cage) {
-    static const double roller_typ[5] = {1e-2, 1.0, 1.0, 100.0, 1000.0};
-    typ = roller_typ[i % 5];
+    /* r, r', theta, theta', omega, beta, beta', psi, psi' */
+    static const double roller_typ[9] = {1e-2, 1.0, 1.0, 100.0, 1000.0, 1e-3, 1.0, 1e-3, 1.0};
+    typ = roller_typ[i % m->stride];
   } else if (i < L->inner) {
     static const double cage_typ[6] = {1e-3, 1e-3, 1.0, 1.0, 1.0, 100.0};
     typ = cage_typ[i - L->cage];
@@ -1132,22 +1453,29 @@ int model_jacobian(model *m, double t, const double *y, const double *f0, double
   get_border(m, y, &B);
   const double mi = m->mass.inner, mc = m->mass.cage, Jc = m->mass.cage_inertia;
   const double mo = m->mass.outer;
+  const int sr = m->stride, sp = m->sp;
   for (int j = 0; j < Z; j++) {
-    const int r0 = L->roller0 + 5 * j;
+    const int r0 = L->roller0 + sr * j;
     roller_res base, o;
     if (roller_contrib(m, j, y + r0, &B, &base, m->qm, NULL)) return 1;
-    for (int c = 0; c < 5; c++) {
-      double yr[5];
-      memcpy(yr, y + r0, sizeof yr);
+    for (int c = 0; c < sr; c++) {
+      double yr[9];
+      memcpy(yr, y + r0, (size_t)sr * sizeof *yr);
       const double h = fd_increment(m, r0 + c, yr[c]);
       yr[c] += h;
       if (roller_contrib(m, j, yr, &B, &o, m->qm2, NULL)) return 1;
       double *col = J + (size_t)(r0 + c) * (size_t)n;
       if (c == 1) col[r0] = 1.0;     /* r' = rdot */
       if (c == 3) col[r0 + 2] = 1.0; /* theta' = thetadot */
+      if (c == 6) col[r0 + 5] = 1.0; /* beta' = betadot */
+      if (c == 8) col[r0 + 7] = 1.0; /* psi' = psidot */
       col[r0 + 1] = (o.yd[1] - base.yd[1]) / h;
       col[r0 + 3] = (o.yd[3] - base.yd[3]) / h;
       col[r0 + 4] = (o.yd[4] - base.yd[4]) / h;
+      if (sp) {
+        col[r0 + 6] = (o.yd[6] - base.yd[6]) / h;
+        col[r0 + 8] = (o.yd[8] - base.yd[8]) / h;
+      }
       col[L->inner + 2] = (o.fi[0] - base.fi[0]) / (h * mi);
       col[L->inner + 3] = (o.fi[1] - base.fi[1]) / (h * mi);
       if (!qs) {
@@ -1170,7 +1498,7 @@ int model_jacobian(model *m, double t, const double *y, const double *f0, double
      * ones.  Rows: the roller, the outer ring translation and the modes
      * (the inner ring and the cage do not see the flexure). */
     if (nm > 0) {
-      double dres[4][5 + 2 + 2 * GS_MAX_MODES];
+      double dres[4][5 + 2 + 2 * GS_MAX_MODES + 2];
       for (int a = 0; a < 4; a++) {
         double ds[4] = {0.0, 0.0, 0.0, 0.0};
         const double h = 1e-8 * (a < 2 ? 1e-3 : 1.0);
@@ -1184,10 +1512,14 @@ int model_jacobian(model *m, double t, const double *y, const double *f0, double
         d[4] = (o.fo[1] - base.fo[1]) / (h * mo);
         for (int q = 0; q < 2 * nm; q++)
           d[5 + q] = (m->qm2[q] - m->qm[q]) / (h * m->mass.modal[q / 2 + 2]);
+        if (sp) {
+          d[5 + 2 * nm] = (o.yd[6] - base.yd[6]) / h;
+          d[6 + 2 * nm] = (o.yd[8] - base.yd[8]) / h;
+        }
       }
       const double th = y[r0 + 2];
       trig_fill(cos(th), sin(th), nm, m->ck, m->sk);
-      const int nd = 5 + 2 * nm;
+      const int nd = 5 + 2 * nm + (sp ? 2 : 0);
       for (int q = 0; q < nm; q++) {
         const double k = (double)(q + 2), ck = m->ck[q], sk = m->sk[q];
         /* d/da_k, d/db_k, d/dadot_k, d/dbdot_k as combinations of the four */
@@ -1195,7 +1527,7 @@ int model_jacobian(model *m, double t, const double *y, const double *f0, double
         for (int v = 0; v < 4; v++) {
           const int c = L->modes + 4 * q + v;
           const double *d0 = dres[v < 2 ? 0 : 2], *d1 = dres[v < 2 ? 1 : 3];
-          double dc[5 + 2 + 2 * GS_MAX_MODES];
+          double dc[5 + 2 + 2 * GS_MAX_MODES + 2];
           for (int i = 0; i < nd; i++) dc[i] = wts[v][0] * d0[i] + wts[v][1] * d1[i];
           double *col = J + (size_t)c * (size_t)n;
           col[r0 + 1] += dc[0];
@@ -1204,6 +1536,10 @@ int model_jacobian(model *m, double t, const double *y, const double *f0, double
           col[L->outer + 2] += dc[3];
           col[L->outer + 3] += dc[4];
           for (int i = 0; i < 2 * nm; i++) col[L->modes + 4 * (i / 2) + 2 + (i & 1)] += dc[5 + i];
+          if (sp) {
+            col[r0 + 6] += dc[5 + 2 * nm];
+            col[r0 + 8] += dc[6 + 2 * nm];
+          }
         }
       }
     }

@@ -1,8 +1,8 @@
 /*
- * model.h - planar dynamics of a cylindrical roller bearing on a rigid (BRS)
- * or groove elastic (GES/BES) support with a flexible outer ring
+ * model.h - planar or spatial dynamics of a cylindrical roller bearing on a
+ * rigid (BRS) or groove elastic (GES/BES) support with a flexible outer ring
  * (shared/MODEL.md sections 2-10; docs/model.md for the equations as
- * implemented).
+ * implemented, section 12 for the spatial model).
  *
  * A model is built once per simulation from validated gs_params (the
  * operating point and support kind are taken from p->operating and
@@ -12,9 +12,14 @@
  * its step), < 0 fatal.
  *
  * State layout (SI):
- *   roller j, j = 0..Z-1, at roller0 + 5 j:
+ *   roller j, j = 0..Z-1, at roller0 + roller_stride j (stride 5 planar,
+ *   9 spatial: one contiguous block per roller):
  *       r_j [m], rdot_j [m/s], theta_j [rad], thetadot_j [rad/s],
  *       omega_j [rad/s]  (absolute spin about +X; negative at no slip)
+ *       spatial only, then: beta_j [rad], betadot_j [rad/s] (tilt about
+ *       e_t: slice k at axial x_k sits x_k beta further out), psi_j [rad],
+ *       psidot_j [rad/s] (skew about -e_r: slice k sits x_k psi ahead
+ *       along e_t)
  *   cage at cage:   y_c, z_c [m], ydot_c, zdot_c [m/s], theta_c [rad],
  *                   thetadot_c [rad/s]
  *   inner ring at inner: y_i, z_i [m], ydot_i, zdot_i [m/s]
@@ -33,12 +38,14 @@ typedef struct model model;
 typedef struct model_layout {
   int n;             /* total number of states                           */
   int rollers;       /* Z                                                */
-  int roller0;       /* first roller state; roller j at roller0 + 5 j     */
+  int roller0;       /* first roller state; roller j at roller0 +
+                        roller_stride j                                  */
   int cage;          /* first cage state                                 */
   int inner;         /* first inner ring state                           */
   int outer;         /* first outer ring state, -1 on the rigid support  */
   int modes;         /* first flexural mode state, -1 if none            */
   int nmodes;        /* number of flexural modes (K - 1), 0 if none       */
+  int roller_stride; /* states per roller: 5 planar, 9 spatial            */
 } model_layout;
 
 /* What one state looks like, for outputs (computed, not integrated). */
@@ -60,6 +67,13 @@ typedef struct model_probe {
   double beam_stress_max;     /* largest beam stress from deflection, Pa   */
   double flexure_max;         /* largest |w_o| of the ring flexure, m      */
   double pocket_force_max;    /* largest roller-cage force, N              */
+  /* spatial model (zero / the planar slice loads in the planar model) */
+  double max_roller_tilt;     /* largest |beta_j|, rad                     */
+  double max_roller_skew;     /* largest |psi_j|, rad                      */
+  int slice_roller;           /* roller with the largest inner load        */
+  int slices;                 /* N_s                                       */
+  double q_slices[GS_MAX_SLICES]; /* its inner-race slice loads q_k, N,
+                                 slice k at x_k = -l/2 + (k + 1/2) l/N_s   */
 } model_probe;
 
 /* Build the model and its workspace.  Returns GS_EINPUT for parameters the
@@ -90,6 +104,7 @@ typedef struct model_masses {
   double cage;                /* kg                                        */
   double cage_inertia;        /* kg m^2                                    */
   double modal[GS_MAX_MODES + 1]; /* M_k of the flexural modes, kg (index k)*/
+  double roller_inertia_diametral; /* J_d = m_b (D^2/16 + l^2/12), kg m^2 */
 } model_masses;
 
 void model_get_masses(const model *m, model_masses *out);
@@ -120,11 +135,25 @@ int model_ring_forces(model *m, double t, const double *y, double *f);
  * F + m_b r thetadot^2 = 0. */
 double model_roller_radial_force(model *m, const double *y, int j, double *dfdr);
 
+/* Spatial model: the quasi-static balance of roller j in r_j and beta_j.
+ * g[0] = radial force as model_roller_radial_force (tilt and misalignment
+ * included, N), g[1] = tilt moment (N m): the slice moments of the inner
+ * and outer race plus the inertial stiffness (J_d thetadot^2 - J_x omega
+ * thetadot) beta_j at the current thetadot_j, omega_j (so g[1] = J_d
+ * betaddot at rest in the tilt).  H (may be NULL) gets [dg0/dr, dg0/dbeta;
+ * dg1/dr, dg1/dbeta] (symmetric: the Hessian of the contact potential plus
+ * the diagonal inertial term).  Planar model: g[1] = 0 and H[.][1] = 0. */
+void model_roller_tilt_balance(model *m, const double *y, int j, double g[2], double H[2][2]);
+
 /* Mechanical energy at y (J): kinetic (rollers incl. spin, cage, rings,
  * modes) and potential (slice contacts, pocket contacts, land contact,
  * beams, ring flexure, travel stop, minus the work potential of F_r and
  * gravity).  Conserved by model_rhs when damping, traction, friction,
- * drag, windage, the land film, the Martin force and unbalance are off. */
+ * drag, windage, the land film, the Martin force and unbalance are off.
+ * Spatial model: plus (J_d/2)(betadot^2 + psidot^2) and the rotating-frame
+ * potential -(J_d thetadot^2 - J_x omega thetadot)(beta^2 + psi^2)/2 at
+ * the current speeds (exact while thetadot_j, omega_j stay constant,
+ * second order in the angles otherwise; docs/model.md section 12). */
 void model_energy(model *m, const double *y, double *kinetic, double *potential);
 
 /* Sparsity pattern of the Jacobian d(ydot)/dy (a superset of the
@@ -142,7 +171,7 @@ int model_jacobian_pattern(const model *m, int *rows, int *cols, int max_nnz);
 /* Finite-difference Jacobian d(ydot)/dy at (t, y), structured: a roller's
  * state changes only that roller's derivatives and its own loads on the
  * cage and the rings, so each roller column costs one evaluation of one
- * roller (5 Z roller evaluations, about 5 right-hand sides, for all roller
+ * roller (stride Z roller evaluations, about stride right-hand sides, for all roller
  * columns); the cage and ring columns (6 + 4 + 4 + 4 (K - 1)) take one full
  * evaluation each.  Increments 1e-8 (|y_i| + typical size of that kind of
  * state).  f0 = model_rhs(t, y) if the caller has it, or NULL.  J is dense,

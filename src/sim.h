@@ -76,7 +76,20 @@ typedef struct sim_result {
   int    last_change_metric;   /* which (steady.h order), -1 if none       */
   int    samples;              /* samples in the measurement window        */
   char linear_solver[96];      /* what ran, e.g. "dense, CVODE DQ Jacobian"*/
+  /* added by the performance task: where the wall time went (sim.c) */
+  double time_rhs_s;           /* right-hand sides outside the Jacobian, s */
+  double time_jac_s;           /* Jacobian evaluations (their rhs incl.), s*/
+  double time_linsol_s;        /* linear solver setups and solves, s       */
+  double time_sample_s;        /* dense output and probes of the samples, s*/
+  long jac_rhs_equiv;          /* Jacobian cost in full rhs evaluations    */
 } sim_result;
+
+/* solver.linear_solver values (params.h solver_params.linear_solver) */
+#define SIM_LINSOL_DENSE 0     /* SUNLinSol_Dense on a SUNDenseMatrix      */
+#define SIM_LINSOL_KLU 1       /* SUNLinSol_KLU (SuiteSparse) on a CSC
+                                  SUNSparseMatrix of the model's pattern   */
+#define SIM_LINSOL_ARROW 2     /* block-arrowhead Schur complement
+                                  (linsol_arrow.h) on the same CSC matrix  */
 
 /* Reported once per steady-state window and once after the measurement. */
 typedef struct sim_progress {

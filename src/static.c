@@ -46,11 +46,13 @@
 #define QS_MAX_IT 60      /* Newton iterations per load step               */
 #define QS_STEP_MAX 20e-6 /* largest ring step of one iteration, m         */
 #define QS_FD_H 1e-9      /* central-difference step, m                    */
+#define QS_TILT_STEP_MAX 1e-3 /* largest roller tilt step, rad              */
 
 typedef struct qs_ctx {
   model *m;
   const model_layout *L;
   int Z, nx;          /* rollers, ring unknowns                              */
+  int stride;         /* states per roller (5 planar, 9 spatial)             */
   double *y;          /* full state                                         */
   double *x, *R, *Rt, *J, *dx, *xt; /* Newton work                          */
   double w_i, R_ir, D, mb, Fref;
@@ -76,9 +78,9 @@ static void put_rings(qs_ctx *c, const double *x)
 /* Radial balance of roller j: solve g(r) = F(r) + m_b w_i^2 R_ir^2/(4 r) = 0
  * (g decreasing in r) by Newton safeguarded by bisection, from the current
  * r_j. */
-static void solve_roller(qs_ctx *c, int j)
+static void solve_radius(qs_ctx *c, int j)
 {
-  double *yr = c->y + c->L->roller0 + 5 * j;
+  double *yr = c->y + c->L->roller0 + c->stride * j;
   const double dm2 = 0.5 * model_get_params(c->m)->bearing.pitch_diameter;
   const double cen = c->mb * c->w_i * c->w_i * c->R_ir * c->R_ir / 4.0;
   double lo = dm2 - 0.49 * c->D, hi = dm2 + 0.49 * c->D;
@@ -102,6 +104,44 @@ static void solve_roller(qs_ctx *c, int j)
   yr[0] = r;
   yr[3] = c->w_i * c->R_ir / (2.0 * r);
   yr[4] = -c->w_i * c->R_ir / c->D;
+}
+
+/* Spatial model: roller j in (r_j, beta_j).  The tilt moment g1 (slice
+ * moments of both races plus the inertial stiffness, model.h) is driven to
+ * zero by Newton on the reduced function g1(r(beta), beta): r is solved
+ * exactly for each beta (solve_radius), the slope is the Schur complement
+ * dg1/dbeta - (dg1/dr)(dg0/dbeta)/(dg0/dr) (dg0/dr with the centrifugal
+ * term).  A roller without tilt stiffness (both contacts open) keeps its
+ * tilt.  At zero misalignment g1 = 0 exactly at beta = 0 (model.c takes
+ * the odd slice sums pairwise), so the planar solution is reproduced. */
+static void solve_roller_spatial(qs_ctx *c, int j)
+{
+  double *yr = c->y + c->L->roller0 + c->stride * j;
+  const double cen = c->mb * c->w_i * c->w_i * c->R_ir * c->R_ir / 4.0;
+  const double len = model_get_params(c->m)->bearing.roller_length;
+  const double mtol = 1e-13 * c->Fref * len;
+  for (int it = 0; it < 60; it++) {
+    solve_radius(c, j);
+    double g[2], H[2][2];
+    model_roller_tilt_balance(c->m, c->y, j, g, H);
+    if (fabs(g[1]) <= mtol) return;
+    const double r = yr[0];
+    const double drr = H[0][0] - cen / (r * r);
+    const double schur = drr < 0.0 ? H[1][1] - H[1][0] * H[0][1] / drr : H[1][1];
+    if (!(schur < 0.0)) break;
+    double db = -g[1] / schur;
+    if (db > QS_TILT_STEP_MAX) db = QS_TILT_STEP_MAX;
+    if (db < -QS_TILT_STEP_MAX) db = -QS_TILT_STEP_MAX;
+    yr[5] += db;
+    if (fabs(db) <= 1e-16) break;
+  }
+  solve_radius(c, j);
+}
+
+static void solve_roller(qs_ctx *c, int j)
+{
+  if (c->stride == 9) solve_roller_spatial(c, j);
+  else solve_radius(c, j);
 }
 
 /* Residual R(x) (N): ring generalized forces after the roller balance. */
@@ -269,6 +309,7 @@ gs_status qs_solve(const gs_params *p, qs_result *r, gs_error *err)
   c.L = model_get_layout(c.m);
   const model_layout *L = c.L;
   c.Z = L->rollers;
+  c.stride = L->roller_stride;
   c.nx = 2 + (L->outer >= 0 ? 2 + 2 * L->nmodes : 0);
   const int n = c.nx;
   c.y = calloc((size_t)L->n, sizeof(double));
@@ -295,7 +336,7 @@ gs_status qs_solve(const gs_params *p, qs_result *r, gs_error *err)
   const double la = p->operating.load_angle;
   const double wc = c.w_i * c.R_ir / (2.0 * c.R_ir + c.D);
   for (int j = 0; j < c.Z; j++) {
-    double *yr = c.y + L->roller0 + 5 * j;
+    double *yr = c.y + L->roller0 + c.stride * j;
     yr[0] = 0.5 * b->pitch_diameter;
     yr[2] = la + 2.0 * M_PI * (double)j / (double)c.Z;
     yr[3] = wc;
@@ -346,12 +387,19 @@ gs_status qs_solve(const gs_params *p, qs_result *r, gs_error *err)
     }
   }
   for (int j = 0; j < c.Z; j++) {
-    r->roller_r[j] = c.y[L->roller0 + 5 * j];
-    r->roller_theta[j] = c.y[L->roller0 + 5 * j + 2];
+    r->roller_r[j] = c.y[L->roller0 + c.stride * j];
+    r->roller_theta[j] = c.y[L->roller0 + c.stride * j + 2];
+    if (c.stride == 9) {
+      r->roller_tilt[j] = c.y[L->roller0 + c.stride * j + 5];
+      r->tilt_max = fmax(r->tilt_max, fabs(r->roller_tilt[j]));
+    }
     r->q_inner[j] = pr.q_inner[j];
     r->q_outer[j] = pr.q_outer[j];
   }
   r->q_max = pr.q_max;
+  r->slice_roller = pr.slice_roller;
+  r->slices = pr.slices;
+  memcpy(r->q_slices, pr.q_slices, sizeof r->q_slices);
   r->loaded = pr.loaded;
   r->p_max = pr.p_max;
   r->film_min = pr.film_min;
@@ -386,7 +434,7 @@ gs_status qs_initial_state(const model *m, const qs_result *r, double *y, gs_err
   memset(y, 0, (size_t)L->n * sizeof *y);
   double wsum = 0.0;
   for (int j = 0; j < L->rollers; j++) {
-    double *yr = y + L->roller0 + 5 * j;
+    double *yr = y + L->roller0 + L->roller_stride * j;
     const double rj = r->roller_r[j];
     if (!(rj > 0.0))
       return gs_error_set(err, GS_EINPUT, "static: result has no radius for roller %d", j);
@@ -395,6 +443,7 @@ gs_status qs_initial_state(const model *m, const qs_result *r, double *y, gs_err
     yr[2] = r->roller_theta[j];
     yr[3] = w_i * R_ir / (2.0 * rj); /* du = 0 at both races */
     yr[4] = -w_i * R_ir / D;
+    if (L->roller_stride == 9) yr[5] = r->roller_tilt[j]; /* at rest, no skew */
     wsum += yr[3];
   }
   /* cage centred on the outer ring, pockets on the rollers, at the mean

@@ -1,7 +1,8 @@
 /*
  * static.h - quasi-static equilibrium of the bearing at an operating point
  * (rings, rollers with centrifugal force, outer ring flexure, support
- * deflection), rollers and cage at their no-slip speeds.  It is the answer of
+ * deflection), rollers and cage at their no-slip speeds; in the spatial
+ * model also each roller's tilt (moment balance of its slice loads).  It is the answer of
  * `gesopt static` and the initial state of every dynamic run.
  */
 #ifndef GS_STATIC_H
@@ -32,6 +33,12 @@ typedef struct qs_result {
   double beam_stress_max;      /* Pa                                        */
   double cage_speed;           /* kinematic cage speed, rad/s               */
   double f_vc;                 /* Z x cage frequency, Hz                    */
+  /* spatial model (zero in the planar one, except the slice loads) */
+  double roller_tilt[GS_MAX_ROLLERS]; /* beta_j, rad (model.h sign)      */
+  double tilt_max;             /* largest |beta_j|, rad                     */
+  int slice_roller;            /* roller with the largest inner load        */
+  int slices;                  /* N_s                                       */
+  double q_slices[GS_MAX_SLICES]; /* its inner-race slice loads, N        */
 } qs_result;
 
 /* Solve the equilibrium at p->operating on p->model.support.  GS_ESOLVER with
