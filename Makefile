@@ -111,6 +111,9 @@ run: $(BUILD)/gesopt
 
 test: $(BUILD)/gesopt $(BUILD)/gesopt_tests
 	GESOPT=./$(BUILD)/gesopt ./$(BUILD)/gesopt_tests --jobs 2
+ifneq ($(SAN),1)
+	$(MAKE) --no-print-directory fuzz-short
+endif
 
 check-asan:
 	$(MAKE) SAN=1 test
