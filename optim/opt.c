@@ -6,6 +6,7 @@
 #include "opt.h"
 
 #include "objective.h"
+#include "fileio.h"
 
 #include <jansson.h>
 #include <math.h>
@@ -865,8 +866,10 @@ static void csv_real(FILE *f, double v)
 
 gs_status opt_write_history(const opt_run *o, const char *path, gs_error *err)
 {
-  FILE *f = fopen(path, "w");
-  if (!f) return gs_error_set(err, GS_EIO, "%s: cannot write", path);
+  /* atomic (src/fileio.h): a failed write leaves the previous file whole */
+  fio_atomic *a = fio_open(path, err);
+  if (!a) return err ? err->code : GS_EIO;
+  FILE *f = fio_file(a);
   fputs("index,n,H_mm,Hp_mm,alpha_deg,objective_dB", f);
   for (int i = 0; i < CON_COUNT; i++) fprintf(f, ",g_%s", con_name(i));
   fputs(",k_radial_N_per_m,deflection_um,stress_MPa,feasible,status\n", f);
@@ -887,8 +890,7 @@ gs_status opt_write_history(const opt_run *o, const char *path, gs_error *err)
     }
     fputs("\"\n", f);
   }
-  if (fclose(f) != 0) return gs_error_set(err, GS_EIO, "%s: write failed", path);
-  return GS_OK;
+  return fio_commit(a, err);
 }
 
 static json_t *jreal(double v)
@@ -950,8 +952,18 @@ gs_status opt_write_best(const opt_run *o, const opt_result *res, const char *pa
     json_object_set_new(c, "quasi_static_stress_MPa", jreal(res->con.st.stress_max * 1e-6));
   }
   json_object_set_new(j, "constraints", c);
-  int rc = json_dump_file(j, path, JSON_INDENT(2) | JSON_REAL_PRECISION(17));
+  /* atomic (src/fileio.h): an earlier best.json stays whole when this
+   * write fails (full disk, unwritable folder, a folder in the way) */
+  fio_atomic *a = fio_open(path, err);
+  if (!a) {
+    json_decref(j);
+    return err ? err->code : GS_EIO;
+  }
+  int rc = json_dumpf(j, fio_file(a), JSON_INDENT(2) | JSON_REAL_PRECISION(17));
   json_decref(j);
-  if (rc != 0) return gs_error_set(err, GS_EIO, "%s: cannot write", path);
-  return GS_OK;
+  if (rc != 0 || fputc('\n', fio_file(a)) == EOF) {
+    fio_abort(a);
+    return gs_error_set(err, GS_EIO, "%s: cannot write", path);
+  }
+  return fio_commit(a, err);
 }

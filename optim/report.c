@@ -15,6 +15,7 @@
 
 #include "config.h"
 #include "constraints.h"
+#include "fileio.h"
 #include "ges.h"
 #include "params.h"
 
@@ -220,6 +221,7 @@ typedef struct rp_ctx {
   char config_note[1024];
   char *config_text;       /* the config JSON as read (owned), or NULL      */
   char config_source[64];  /* "config.json" or "store.sqlite (runs table)"  */
+  fio_atomic *fig_a[4];    /* figure files being written (atomic)           */
 } rp_ctx;
 
 static void esc(FILE *h, const char *s)
@@ -354,11 +356,35 @@ static void gnuplot_init(rp_ctx *c)
   c->gnuplot = 1;
 }
 
+/* Figure data and scripts are written atomically (src/fileio.h) like every
+ * output: fig_open starts one, fig_close commits it (a failed write leaves
+ * the earlier file whole and counts as a failed figure). */
 static FILE *fig_open(rp_ctx *c, const char *name, const char *ext)
 {
   char path[RP_PATH];
   pj(path, sizeof path, "%s/%s.%s", c->figdir, name, ext);
-  return fopen(path, "w");
+  for (size_t i = 0; i < sizeof c->fig_a / sizeof c->fig_a[0]; i++) {
+    if (c->fig_a[i]) continue;
+    gs_error e;
+    gs_error_clear(&e);
+    c->fig_a[i] = fio_open(path, &e);
+    return c->fig_a[i] ? fio_file(c->fig_a[i]) : NULL;
+  }
+  return NULL;
+}
+
+/* Commit the figure file f; 0 ok, -1 when it could not be written. */
+static int fig_close(rp_ctx *c, FILE *f)
+{
+  for (size_t i = 0; i < sizeof c->fig_a / sizeof c->fig_a[0]; i++) {
+    if (!c->fig_a[i] || fio_file(c->fig_a[i]) != f) continue;
+    gs_error e;
+    gs_error_clear(&e);
+    gs_status st = fio_commit(c->fig_a[i], &e);
+    c->fig_a[i] = NULL;
+    return st == GS_OK ? 0 : -1;
+  }
+  return -1;
 }
 
 /* Script preamble; the body follows; fig_finish closes the script, runs
@@ -389,7 +415,7 @@ static void fig_finish(rp_ctx *c, FILE *g, const char *name, const char *caption
              "if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) {\n"
              "  set terminal pngcairo size 960,560 noenhanced font 'Helvetica,11' background rgb 'white'\n"
              "  set output '%s.png'\n  replot\n  set output\n}\n", name);
-  int bad = fclose(g) != 0;
+  int bad = fig_close(c, g) != 0;
   char svg[RP_PATH], script[RP_PATH], log[RP_PATH];
   pj(svg, sizeof svg, "%s/%s.svg", c->figdir, name);
   snprintf(script, sizeof script, "%s.gp", name);
@@ -610,7 +636,7 @@ static void bar_chart(rp_ctx *c, const char *name, const char *caption, int n, c
   if (!d) return;
   fprintf(d, "# point %s %s\n", ta, tb ? tb : "");
   for (int i = 0; i < n; i++) fprintf(d, "\"%s\" %.10g %.10g\n", labels[i], a[i], b ? b[i] : 0.0);
-  fclose(d);
+  fig_close(c, d);
   FILE *g = fig_script(c, name, 760, 400);
   if (!g) return;
   fprintf(g, "set style data histograms\nset style histogram clustered gap 1\n"
@@ -705,7 +731,7 @@ static void section_optimise(rp_ctx *c, json_t *best)
           fprintf(d, "%.10g %.10g %.10g\n", csv_val(hist, r, ci), v, bestv);
           shown++;
         }
-        fclose(d);
+        fig_close(c, d);
       }
       if (left) fprintf(h, "<p class=\"note\">%d infeasible or failed designs (penalised) are not plotted.</p>\n", left);
       FILE *g = shown > 0 ? fig_script(c, "history", 760, 400) : NULL;
@@ -819,7 +845,7 @@ static void section_sweep(rp_ctx *c)
           }
           fputs("\n\n", d);
         }
-        fclose(d);
+        fig_close(c, d);
         FILE *g = fig_script(c, "sweep", 800, 440);
         if (g) {
           fputs("set xlabel ", g);
@@ -871,7 +897,7 @@ static void heat_map(rp_ctx *c, const char *name, const char *caption, const csv
     double v = csv_val(t, r, col);
     fprintf(d, "%d %d %.10g\n", is, il, isfinite(v) ? v : (double)NAN);
   }
-  fclose(d);
+  fig_close(c, d);
   FILE *g = fig_script(c, name, 640, 440);
   if (!g) return;
   fputs("set xlabel 'inner ring speed (rpm)'\nset ylabel 'radial load (N)'\nset xtics (", g);
@@ -1004,7 +1030,7 @@ static void section_robust(rp_ctx *c)
       if (d) {
         fputs("# bin_centre_dB count\n", d);
         for (int b = 0; b < nb; b++) fprintf(d, "%.10g %d\n", lo + (b + 0.5) * w, count[b]);
-        fclose(d);
+        fig_close(c, d);
         FILE *g = fig_script(c, "robust_hist", 700, 400);
         if (g) {
           fprintf(g, "set style fill solid 0.7 border -1\nset boxwidth %.10g\nset xlabel 'objective (dB)'\n"
@@ -1086,7 +1112,7 @@ static void spectrum_fig(rp_ctx *c, const char *sub, const char *label, double f
       fprintf(d, "%.10g %.10g\n", f, a);
       if (f > fmax) fmax = f;
     }
-    fclose(d);
+    fig_close(c, d);
   }
   csv_free(t);
   if (!d) return;
@@ -1321,7 +1347,8 @@ gs_status report_write(const char *dir, gs_error *err)
   gs_status st = GS_OK;
   rp_ctx *c = calloc(1, sizeof *c);
   json_t *best = NULL;
-  char path[RP_PATH], tmp[RP_PATH];
+  char path[RP_PATH];
+  fio_atomic *ha = NULL;
   if (!c) return gs_error_set(err, GS_ENOMEM, "report: out of memory");
   c->dir = dir;
   struct stat sb;
@@ -1378,12 +1405,14 @@ gs_status report_write(const char *dir, gs_error *err)
   }
 
   pj(path, sizeof path, "%s/report.html", dir);
-  pj(tmp, sizeof tmp, "%s/.report.html.tmp", dir);
-  c->h = fopen(tmp, "w");
-  if (!c->h) {
-    st = gs_error_set(err, GS_EIO, "report: cannot write %s: %s", tmp, strerror(errno));
+  /* atomic (src/fileio.h): an earlier report.html stays whole until the
+   * new one is complete and synced */
+  ha = fio_open(path, err);
+  if (!ha) {
+    st = err ? err->code : GS_EIO;
     goto cleanup;
   }
+  c->h = fio_file(ha);
   FILE *h = c->h;
   fputs("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>gesopt report: ", h);
   esc(h, dir);
@@ -1419,15 +1448,13 @@ gs_status report_write(const char *dir, gs_error *err)
     fprintf(h, "<p class=\"warn\">%d figure(s) could not be drawn by gnuplot (see figures/*.log).</p>\n",
             c->nfig_failed);
   fputs("</body>\n</html>\n", h);
-  int bad = ferror(h);
-  bad = fclose(h) != 0 || bad;
   c->h = NULL;
-  if (bad || rename(tmp, path) != 0) {
-    remove(tmp);
-    st = gs_error_set(err, GS_EIO, "report: cannot write %s", path);
-  }
+  st = fio_commit(ha, err);
+  ha = NULL;
 cleanup:
-  if (c && c->h) fclose(c->h);
+  fio_abort(ha);
+  if (c)
+    for (size_t i = 0; i < sizeof c->fig_a / sizeof c->fig_a[0]; i++) fio_abort(c->fig_a[i]);
   json_decref(best);
   if (c) free(c->config_text);
   free(c);

@@ -19,6 +19,7 @@
 #include "study.h"
 
 #include "config.h"
+#include "fileio.h"
 #include "objective.h"
 #include "store.h"
 
@@ -87,9 +88,7 @@ unsigned long long study_hash(const gs_params *p)
 
 gs_status study_mkdir(const char *dir, gs_error *err)
 {
-  if (mkdir(dir, 0777) != 0 && errno != EEXIST)
-    return gs_error_set(err, GS_EIO, "cannot create %s: %s", dir, strerror(errno));
-  return GS_OK;
+  return fio_mkdir_p(dir, err);
 }
 
 static opt_key req_key(const study_req *q)
@@ -222,7 +221,9 @@ static gs_status eval_group(const study_setup *s, unsigned long long hash,
     int np = 0;
     for (int i = 0; i < nb; i++) {
       study_req *q = &req[idx[uniq[b0 + i]]];
-      if (!res[i].done) continue;
+      /* a run stopped by the cancel flag is no result: leave it unanswered
+       * (not stored), so that re-running the study simulates it */
+      if (!res[i].done || res[i].status == GS_EINTR || res[i].r.status == GS_EINTR) continue;
       q->done = 1;
       q->served = 0;
       q->status = res[i].status;
@@ -495,19 +496,20 @@ static void csv_text(FILE *f, const char *s)
   fputc('"', f);
 }
 
-static gs_status close_file(FILE *f, const char *path, gs_error *err)
+/* Output files are written atomically (src/fileio.h): a reader, or a
+ * failed write (full disk, unwritable folder), never leaves a truncated
+ * file behind; an earlier complete file stays until the new one is whole. */
+static gs_status close_file(fio_atomic *a, gs_error *err)
 {
-  int bad = ferror(f);
-  if (fclose(f) != 0 || bad) return gs_error_set(err, GS_EIO, "%s: write failed", path);
-  return GS_OK;
+  return fio_commit(a, err);
 }
 
-static FILE *open_out(const char *dir, const char *name, char *path, size_t size, gs_error *err)
+static FILE *open_out(const char *dir, const char *name, char *path, size_t size,
+                      fio_atomic **a, gs_error *err)
 {
   snprintf(path, size, "%s/%s", dir, name);
-  FILE *f = fopen(path, "w");
-  if (!f) gs_error_set(err, GS_EIO, "cannot write %s: %s", path, strerror(errno));
-  return f;
+  *a = fio_open(path, err);
+  return *a ? fio_file(*a) : NULL;
 }
 
 static json_t *jnum(double v)
@@ -520,10 +522,18 @@ static gs_status write_json(json_t *j, const char *dir, const char *name, gs_err
   char path[4096];
   snprintf(path, sizeof path, "%s/%s", dir, name);
   if (!j) return gs_error_set(err, GS_ENOMEM, "%s: out of memory", path);
-  int rc = json_dump_file(j, path, JSON_INDENT(2) | JSON_REAL_PRECISION(10));
+  fio_atomic *a = fio_open(path, err);
+  if (!a) {
+    json_decref(j);
+    return err ? err->code : GS_EIO;
+  }
+  int rc = json_dumpf(j, fio_file(a), JSON_INDENT(2) | JSON_REAL_PRECISION(10));
   json_decref(j);
-  if (rc != 0) return gs_error_set(err, GS_EIO, "cannot write %s", path);
-  return GS_OK;
+  if (rc != 0) {
+    fio_abort(a);
+    return gs_error_set(err, GS_EIO, "%s: cannot write: %s", path, strerror(errno));
+  }
+  return fio_commit(a, err);
 }
 
 gs_status study_write_config(const gs_params *base, const char *dir, gs_error *err)
@@ -664,7 +674,8 @@ cleanup:
 gs_status study_sweep_write(const study_sweep *sw, const char *dir, gs_error *err)
 {
   char path[4096];
-  FILE *f = open_out(dir, "sweep.csv", path, sizeof path, err);
+  fio_atomic *fa = NULL;
+  FILE *f = open_out(dir, "sweep.csv", path, sizeof path, &fa, err);
   if (!f) return GS_EIO;
   fputs("point", f);
   for (int a = 0; a < sw->naxes; a++) fprintf(f, ",%s", sw->axis[a].key);
@@ -713,7 +724,7 @@ gs_status study_sweep_write(const study_sweep *sw, const char *dir, gs_error *er
     json_object_set_new(jr, "reason", json_string(row->reason));
     json_array_append_new(rows, jr);
   }
-  gs_status st = close_file(f, path, err);
+  gs_status st = close_file(fa, err);
   if (st != GS_OK) {
     json_decref(rows);
     return st;
@@ -873,7 +884,8 @@ static double req_housing(const study_req *q)
 gs_status study_envelope_write(const study_envelope *e, const char *dir, gs_error *err)
 {
   char path[4096];
-  FILE *f = open_out(dir, "envelope.csv", path, sizeof path, err);
+  fio_atomic *fa = NULL;
+  FILE *f = open_out(dir, "envelope.csv", path, sizeof path, &fa, err);
   if (!f) return GS_EIO;
   fputs("radial_load_N,speed_rpm,rigid_level_dB,ges_level_dB,reduction_dB,"
         "rigid_housing_level_dB,ges_housing_level_dB,rigid_steady,ges_steady,reason\n", f);
@@ -897,7 +909,7 @@ gs_status study_envelope_write(const study_envelope *e, const char *dir, gs_erro
       csv_text(f, both);
       fputc('\n', f);
     }
-  return close_file(f, path, err);
+  return close_file(fa, err);
 }
 
 /* ------------------------------------------------------------------------ */
@@ -1287,7 +1299,8 @@ static void stats_row(FILE *f, const char *name, const study_stats *s)
 gs_status study_robust_write(const study_robust *r, const char *dir, gs_error *err)
 {
   char path[4096];
-  FILE *f = open_out(dir, "robust.csv", path, sizeof path, err);
+  fio_atomic *fa = NULL;
+  FILE *f = open_out(dir, "robust.csv", path, sizeof path, &fa, err);
   if (!f) return GS_EIO;
   fputs("sample,n,H_mm,Hp_mm,alpha_deg,objective_dB", f);
   for (int k = 0; k < r->npts; k++) fprintf(f, ",L%d_dB", k);
@@ -1299,9 +1312,9 @@ gs_status study_robust_write(const study_robust *r, const char *dir, gs_error *e
     for (int k = 0; k < r->npts; k++) csv_num(f, r->level[i * r->npts + k]);
     fputc('\n', f);
   }
-  gs_status st = close_file(f, path, err);
+  gs_status st = close_file(fa, err);
   if (st != GS_OK) return st;
-  f = open_out(dir, "robust_stats.csv", path, sizeof path, err);
+  f = open_out(dir, "robust_stats.csv", path, sizeof path, &fa, err);
   if (!f) return GS_EIO;
   fputs("quantity,count,mean_dB,std_dB,min_dB,max_dB,p05_dB,p50_dB,p95_dB\n", f);
   stats_row(f, "objective", &r->obj_stats);
@@ -1310,7 +1323,7 @@ gs_status study_robust_write(const study_robust *r, const char *dir, gs_error *e
     snprintf(name, sizeof name, "L%d (%.0f N; %.0f rpm)", k, r->load[k], r->speed[k] * RPM_PER_RAD_S);
     stats_row(f, name, &r->pt_stats[k]);
   }
-  st = close_file(f, path, err);
+  st = close_file(fa, err);
   if (st != GS_OK) return st;
   json_t *j = json_object();
   json_object_set_new(j, "study", json_string("robust"));
@@ -1500,7 +1513,8 @@ gs_status study_fd(const opt_design *center, const double h[OPT_NVAR], study_des
 gs_status study_sens_write(const study_sens *s, const char *dir, gs_error *err)
 {
   char path[4096];
-  FILE *f = open_out(dir, "sensitivity.csv", path, sizeof path, err);
+  fio_atomic *fa = NULL;
+  FILE *f = open_out(dir, "sensitivity.csv", path, sizeof path, &fa, err);
   if (!f) return GS_EIO;
   fputs("variable,step,effect_dB,mu_dB,sigma_dB,used,rank,method\n", f);
   int rank_of[OPT_NVAR];
@@ -1527,5 +1541,5 @@ gs_status study_sens_write(const study_sens *s, const char *dir, gs_error *err)
     csv_num(f, s->sigma[i]);
     fprintf(f, ",%d,%d,%s\n", s->used[i], rank_of[i], s->method == STUDY_FD ? "fd" : "morris");
   }
-  return close_file(f, path, err);
+  return close_file(fa, err);
 }

@@ -30,7 +30,14 @@
  * (libyaml marks, reported 1-based).  --set problems start with
  * "--set key=value: ".  Unknown keys get the nearest valid key (Levenshtein
  * over the full dotted names and over the key within its section).  All have
- * code GS_EINPUT, unreadable files included.
+ * code GS_EINPUT, unreadable files included.  Only a regular file is read:
+ * a directory is "FILE: cannot read: Is a directory", a FIFO, device or
+ * socket "FILE: not a regular file (a named pipe)" (opened with O_NONBLOCK
+ * and fstat-ed first, so a FIFO without a writer does not hang the load).
+ *
+ * Consistency (cfg_check) also mirrors every parameter refusal of sim_run
+ * and model_create (src/sim.c check_params / alloc_buffers, src/model.c):
+ * a set that passes cfg_check is never refused later as bad input.
  *
  * Model hash.  cfg_model_hash() is FNV-1a 64 over (key name, SI value) of
  * every key EXCEPT: the design variables ges.arc_count, ges.beam_thickness_mm,
@@ -46,6 +53,7 @@
 #include <yaml.h>
 
 #include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -53,6 +61,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #define CFG_PI 3.14159265358979323846
 #define MM 1e-3
@@ -1450,6 +1460,15 @@ static void check_all(ctx *c, const gs_params *p)
         "C_p + 0.1 D = %.4g mm)",
         Z, D * mm, dm * mm, gap * mm, need * mm);
   }
+  /* model_create (src/model.c) needs d_m > D and P_d > -D */
+  CHK(c, dm > D,
+      "bearing.pitch_diameter_mm, bearing.roller_diameter_mm: pitch diameter %.6g mm is not "
+      "above the roller diameter %.6g mm",
+      dm * mm, D * mm);
+  CHK(c, Pd > -D,
+      "bearing.diametral_clearance_um, bearing.roller_diameter_mm: preload %.6g um is not "
+      "below the roller diameter",
+      -Pd * 1e6);
   double Rir = (dm - D) / 2 - Pd / 4, Ror = (dm + D) / 2 + Pd / 4;
   if (Rir <= 0)
     report(c, NULL,
@@ -1516,10 +1535,40 @@ static void check_all(ctx *c, const gs_params *p)
 
   /* steady state and band */
   const steady_params *s = &p->steady;
-  CHK(c, s->measure_revolutions < s->max_revolutions,
-      "steady.measure_revolutions, steady.max_revolutions: the measurement window (%.6g) does "
-      "not fit in the cap (%.6g)",
-      s->measure_revolutions, s->max_revolutions);
+  /* sim_run (src/sim.c, check_params) needs max_revolutions >=
+   * measure_revolutions + 1: the cap covers a settling revolution and the
+   * measurement window */
+  CHK(c, s->max_revolutions >= s->measure_revolutions + 1.0,
+      "steady.measure_revolutions, steady.max_revolutions: the cap (%.6g revolutions) must "
+      "hold the measurement window (%.6g) plus one settling revolution "
+      "(max_revolutions >= measure_revolutions + 1)",
+      s->max_revolutions, s->measure_revolutions);
+  /* sim_run (alloc_buffers) needs >= 8 samples per nominal cage revolution
+   * and >= 16 in the measurement window at every speed it is run at: the
+   * operating point and each envelope point.  Nominal cage speed as
+   * sim_nominal_cage_speed: omega_c = omega_i (1 - D/d_m) / 2. */
+  if (dm > D && D > 0) {
+    const envelope_params *ev = &p->envelope;
+    int ne = ev->count >= 0 && ev->count <= GS_MAX_ENVELOPE ? ev->count : 0;
+    for (int i = -1; i < ne; i++) {
+      double w = i < 0 ? p->operating.speed : ev->point[i].speed;
+      if (!(w > 0) || !isfinite(w)) continue; /* refused by its range check */
+      double Tc = 2 * CFG_PI / (0.5 * w * (1 - D / dm));
+      double per_rev = ceil(Tc * s->sample_rate);
+      double in_window = floor(s->measure_revolutions * Tc * s->sample_rate);
+      char where[64];
+      if (i < 0) snprintf(where, sizeof where, "operating.speed_rpm");
+      else snprintf(where, sizeof where, "envelope.points[%d].speed_rpm", i);
+      if (per_rev < 8 || in_window < 16) {
+        report(c, NULL,
+               "steady.sample_rate_Hz, steady.measure_revolutions, %s: %.6g Hz at %.6g rpm gives "
+               "%.0f samples per cage revolution and %.0f in the measurement window (the "
+               "simulation needs >= 8 and >= 16)",
+               where, s->sample_rate, w / RPM, per_rev, in_window);
+        break;
+      }
+    }
+  }
   if (s->band_low > 0 && s->band_high > 0)
     CHK(c, s->band_low < s->band_high,
         "steady.band_low_Hz, steady.band_high_Hz: band %.6g..%.6g Hz is empty", s->band_low,
@@ -1609,9 +1658,44 @@ gs_status cfg_load(const char *path, const char *const *sets, int nsets, gs_para
   gs_status st = GS_OK;
   char *buf = NULL;
   size_t len = 0, cap = 0;
-  FILE *f = fopen(path, "rb");
+  FILE *f = NULL;
+  /* Only a regular file is a config: a FIFO, a terminal or a device would
+   * block fopen or fread (or never end).  Open without blocking (a FIFO
+   * with no writer would block in open(2) otherwise), fstat the very file
+   * opened (no race with a rename), then read it normally. */
+  int fd = path ? open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY) : -1;
+  if (fd < 0) {
+    st = gs_error_set(err, GS_EINPUT, "%s: cannot read: %s", path ? path : "(null)",
+                      path ? strerror(errno) : "no file name");
+    goto cleanup;
+  }
+  struct stat sb;
+  if (fstat(fd, &sb) != 0) {
+    st = gs_error_set(err, GS_EINPUT, "%s: cannot read: %s", path, strerror(errno));
+    close(fd);
+    goto cleanup;
+  }
+  if (S_ISDIR(sb.st_mode) || !S_ISREG(sb.st_mode)) {
+    if (S_ISDIR(sb.st_mode))
+      st = gs_error_set(err, GS_EINPUT, "%s: cannot read: %s", path, strerror(EISDIR));
+    else
+      st = gs_error_set(err, GS_EINPUT, "%s: not a regular file (%s)", path,
+                        S_ISFIFO(sb.st_mode)   ? "a named pipe"
+                        : S_ISCHR(sb.st_mode)  ? "a character device"
+                        : S_ISBLK(sb.st_mode)  ? "a block device"
+                        : S_ISSOCK(sb.st_mode) ? "a socket"
+                                               : "an unknown kind");
+    close(fd);
+    goto cleanup;
+  }
+  {
+    int fl = fcntl(fd, F_GETFL);
+    if (fl >= 0) (void)fcntl(fd, F_SETFL, fl & ~O_NONBLOCK);
+  }
+  f = fdopen(fd, "rb");
   if (!f) {
     st = gs_error_set(err, GS_EINPUT, "%s: cannot read: %s", path, strerror(errno));
+    close(fd);
     goto cleanup;
   }
   for (;;) {

@@ -337,7 +337,7 @@ Test(static_cli, json_and_exit_status, .timeout = 60)
     json_decref(j);
   }
   char cmd[1024];
-  snprintf(cmd, sizeof cmd, "%s static configs/default.yaml --fr 3e9 >/dev/null 2>&1", g);
+  snprintf(cmd, sizeof cmd, "%s static configs/default.yaml --fr 9e6 >/dev/null 2>&1", g);
   int st = system(cmd);
   cr_assert(WIFEXITED(st));
   cr_assert_eq(WEXITSTATUS(st), 1);

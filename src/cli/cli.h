@@ -52,6 +52,31 @@ int cli_parse_support(const char *cmd, const char *arg, support_kind *support);
 int cli_parse_positive(const char *cmd, const char *option, const char *arg,
                        double *value);
 
+/* Apply an option that stands for a config key (--fr -> operating.
+ * radial_load_N, --speed -> operating.speed_rpm): cfg_set(p, "KEY=VALUE")
+ * with OPTION as the origin, so the value meets the key's own range and its
+ * message names both ("--speed operating.speed_rpm=3e6: operating.speed_rpm:
+ * expected ..."); run cli_check afterwards.  0, or 2 after printing. */
+int cli_apply_option(const char *cmd, gs_params *p, const char *option, const char *key,
+                     const char *value);
+
+/* cfg_check(p), every problem printed; 0 or 2. */
+int cli_check(const char *cmd, const gs_params *p);
+
+/* Make --out DIR usable before any work: fio_mkdir_p (parents included).
+ * An unusable DIR is bad usage: "gesopt CMD: --out DIR: why", returns 2. */
+int cli_prepare_out(const char *cmd, const char *dir);
+
+/* --support with the choices of one command: "rigid" | "ges", and "both"
+ * when both != NULL (*both set to 1 for it, else 0).  The message lists
+ * exactly the command's choices.  0 ok, 2 after printing. */
+int cli_parse_support_choice(const char *cmd, const char *arg, support_kind *support, int *both);
+
+/* After an interrupted study: "gesopt CMD: interrupted; ... re-run the same
+ * command to resume: gesopt ARGV..." (argv[0] = command name; points
+ * already answered are served from DIR's store). */
+void cli_print_resume(const char *cmd, const char *dir, int argc, char **argv);
+
 /* Commands. */
 int cmd_config(int argc, char **argv);
 int cmd_stiffness(int argc, char **argv);

@@ -98,16 +98,35 @@ int cmd_envelope(int argc, char **argv)
   }
   if (optind != argc - 1) return cli_usage_error("envelope", usage_line, "expected one config FILE");
   c.file = argv[optind];
-  for (int i = 0; i < ns; i++) speeds[i] *= M_PI / 30.0; /* rpm -> rad/s */
 
-  gs_params *p = malloc(sizeof *p);
+  gs_params *p = malloc(sizeof *p), *chk = malloc(sizeof *chk);
   study_envelope *e = NULL;
   int rc = 0, mpi_root = 0;
-  if (!p) {
+  if (!p || !chk) {
     fprintf(stderr, "gesopt envelope: out of memory\n");
+    free(p);
+    free(chk);
     return 1;
   }
   if ((rc = cli_load("envelope", &c, p)) != 0) goto cleanup;
+  /* --loads / --speeds are operating.radial_load_N / speed_rpm values: the
+   * same ranges and checks as in the config (bad input, exit 2) */
+  for (int i = 0; i < nl && rc == 0; i++) {
+    char v[64];
+    snprintf(v, sizeof v, "%.17g", loads[i]);
+    *chk = *p;
+    rc = cli_apply_option("envelope", chk, "--loads", "operating.radial_load_N", v);
+    if (rc == 0) rc = cli_check("envelope", chk);
+  }
+  for (int i = 0; i < ns && rc == 0; i++) {
+    char v[64];
+    snprintf(v, sizeof v, "%.17g", speeds[i]);
+    *chk = *p;
+    rc = cli_apply_option("envelope", chk, "--speeds", "operating.speed_rpm", v);
+    if (rc == 0) rc = cli_check("envelope", chk);
+  }
+  if (rc) goto cleanup;
+  for (int i = 0; i < ns; i++) speeds[i] *= M_PI / 30.0; /* rpm -> rad/s */
   struct sigaction sa;
   memset(&sa, 0, sizeof sa);
   sa.sa_handler = on_signal;
@@ -145,7 +164,9 @@ int cmd_envelope(int argc, char **argv)
   }
   mpi_root = size > 1;
   s.mpi_base = mpi_root ? p : NULL;
-  if (study_mkdir(out_dir, &err) != GS_OK || study_write_config(p, out_dir, &err) != GS_OK) {
+  /* --out is made usable before anything is simulated (cli.c) */
+  if ((rc = cli_prepare_out("envelope", out_dir)) != 0) goto cleanup;
+  if (study_write_config(p, out_dir, &err) != GS_OK) {
     rc = cli_report("envelope", &err);
     goto cleanup;
   }
@@ -196,7 +217,12 @@ int cmd_envelope(int argc, char **argv)
     if (both) printf(", mean reduction %.2f dB", sum / both);
     printf("\nwrote %s/envelope.csv, report.html\n", out_dir);
   }
-  if (st == GS_EINTR) rc = cli_report("envelope", &err);
+  if (st == GS_EINTR) {
+    /* SIGINT / SIGTERM: the answered points are in the store, the outputs
+     * above hold them; re-running the same command resumes */
+    cli_print_resume("envelope", out_dir, argc, argv);
+    rc = 1;
+  }
 cleanup:
   if (mpi_root) {
     par_mpi_stop_workers();
@@ -204,5 +230,6 @@ cleanup:
   }
   study_envelope_free(e);
   free(p);
+  free(chk);
   return rc;
 }

@@ -97,20 +97,6 @@ static void on_progress(void *ctx, const opt_progress *p)
   fflush(stderr);
 }
 
-static int mkdir_p(const char *dir)
-{
-  char buf[1024];
-  snprintf(buf, sizeof buf, "%s", dir);
-  for (char *s = buf + 1; *s; s++) {
-    if (*s != '/') continue;
-    *s = '\0';
-    if (mkdir(buf, 0777) != 0 && errno != EEXIST) return -1;
-    *s = '/';
-  }
-  if (mkdir(buf, 0777) != 0 && errno != EEXIST) return -1;
-  return 0;
-}
-
 static void default_out(const char *file, char *out, size_t len)
 {
   const char *base = strrchr(file, '/');
@@ -217,12 +203,8 @@ int cmd_optimise(int argc, char **argv)
   char dir[1024], path[1200];
   if (out) snprintf(dir, sizeof dir, "%s", out);
   else default_out(c.file, dir, sizeof dir);
-  if (mkdir_p(dir) != 0) {
-    fprintf(stderr, "gesopt optimise: --out %s: cannot create the folder: %s\n", dir,
-            strerror(errno));
-    rc = 1;
-    goto cleanup;
-  }
+  /* made usable before anything runs; unusable is bad usage (cli.c) */
+  if ((rc = cli_prepare_out("optimise", dir)) != 0) goto cleanup;
   unsigned long long hash = cfg_model_hash(p);
   if (use_test) hash ^= 0x7e57f00d7e57f00dULL;
   json_t *cj = cfg_to_json(p);

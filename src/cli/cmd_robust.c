@@ -204,7 +204,9 @@ int cmd_robust(int argc, char **argv)
   }
   mpi_root = size > 1;
   s.mpi_base = mpi_root ? p : NULL;
-  if (study_mkdir(out_dir, &err) != GS_OK || study_write_config(p, out_dir, &err) != GS_OK) {
+  /* --out is made usable before anything is simulated (cli.c) */
+  if ((rc = cli_prepare_out("robust", out_dir)) != 0) goto cleanup;
+  if (study_write_config(p, out_dir, &err) != GS_OK) {
     rc = cli_report("robust", &err);
     goto cleanup;
   }
@@ -288,7 +290,12 @@ int cmd_robust(int argc, char **argv)
     printf("wrote %s/robust.csv, robust_stats.csv%s, report.html\n", out_dir,
            have_sens ? ", sensitivity.csv" : "");
   }
-  if (st == GS_EINTR) rc = cli_report("robust", &err);
+  if (st == GS_EINTR) {
+    /* SIGINT / SIGTERM: the answered points are in the store, the outputs
+     * above hold them; re-running the same command resumes */
+    cli_print_resume("robust", out_dir, argc, argv);
+    rc = 1;
+  }
 cleanup:
   if (mpi_root) {
     par_mpi_stop_workers();

@@ -17,6 +17,11 @@
  * move (section 16: a level used to rank designs must be converged within
  * about 0.1 dB).
  *
+ * --fr / --speed are operating.radial_load_N / operating.speed_rpm applied
+ * through the config schema (cli_apply_option + cfg_check): out of range is
+ * bad input like in the file.  --out DIR is created (with its parents)
+ * before anything is simulated; an unusable DIR is bad usage (cli.c).
+ *
  * Exit status: 0 every run steady, 1 a run not steady or failed (reason on
  * stderr), 2 bad usage or input.  Progress lines go to stderr only when it
  * is a terminal.  SIGINT/SIGTERM stop the run cleanly (reported as not
@@ -195,7 +200,8 @@ int cmd_simulate(int argc, char **argv)
   cli_common c;
   memset(&c, 0, sizeof c);
   double fr = 0.0, rpm = 0.0;
-  int have_fr = 0, have_rpm = 0, conv = 0, both = 0, have_support = 0;
+  const char *fr_arg = NULL, *speed_arg = NULL;
+  int conv = 0, both = 0, have_support = 0;
   support_kind support = SUPPORT_RIGID;
   const char *out_dir = NULL;
   int ch;
@@ -205,16 +211,14 @@ int cmd_simulate(int argc, char **argv)
     switch (ch) {
     case 'f':
       if (cli_parse_positive("simulate", "--fr", optarg, &fr)) return 2;
-      have_fr = 1;
+      fr_arg = optarg;
       break;
     case 'n':
       if (cli_parse_positive("simulate", "--speed", optarg, &rpm)) return 2;
-      have_rpm = 1;
+      speed_arg = optarg;
       break;
     case 'S':
-      if (strcmp(optarg, "both") == 0) both = 1;
-      else if (cli_parse_support("simulate", optarg, &support)) return 2;
-      else both = 0;
+      if (cli_parse_support_choice("simulate", optarg, &support, &both)) return 2;
       have_support = 1;
       break;
     case 'o': out_dir = optarg; break;
@@ -234,14 +238,13 @@ int cmd_simulate(int argc, char **argv)
   gs_params p;
   int rc = cli_load("simulate", &c, &p);
   if (rc) return rc;
-  if (have_fr) p.operating.radial_load = fr;
-  if (have_rpm) p.operating.speed = rpm * 2.0 * M_PI / 60.0;
+  if (fr_arg && cli_apply_option("simulate", &p, "--fr", "operating.radial_load_N", fr_arg))
+    return 2;
+  if (speed_arg && cli_apply_option("simulate", &p, "--speed", "operating.speed_rpm", speed_arg))
+    return 2;
   if (!have_support) support = p.model.support;
-  if (have_fr || have_rpm) {
-    gs_error e;
-    gs_error_clear(&e);
-    if (cfg_check(&p, &e) != GS_OK) return cli_report("simulate", &e);
-  }
+  if ((fr_arg || speed_arg) && cli_check("simulate", &p)) return 2;
+  if (out_dir && cli_prepare_out("simulate", out_dir)) return 2;
 
   int progress = isatty(STDERR_FILENO);
   struct sigaction sa;
@@ -258,10 +261,6 @@ int cmd_simulate(int argc, char **argv)
     kinds[0] = SUPPORT_RIGID;
     labels[0] = "rigid";
     nrun = 2;
-  }
-  if (out_dir && (both || conv) && mkdir(out_dir, 0777) != 0 && errno != EEXIST) {
-    fprintf(stderr, "gesopt simulate: cannot create %s: %s\n", out_dir, strerror(errno));
-    return 1;
   }
 
   sim_result res[2];

@@ -1,7 +1,10 @@
 /* cmd_static.c - `gesopt static FILE [--fr N] [--speed RPM] [--support
  * rigid|ges] [--set key=value ...] [--json]`: the quasi-static equilibrium
  * of the bearing at one operating point (src/static.h).  Exit 1 when the
- * solution does not converge, with the reason; 2 for bad usage or input. */
+ * solution does not converge, with the reason; 2 for bad usage or input.
+ * --fr and --speed are operating.radial_load_N and operating.speed_rpm set
+ * through the config schema (cli_apply_option), so they meet the same
+ * ranges and checks as the file. */
 #include "cli.h"
 #include "static.h"
 
@@ -92,7 +95,8 @@ int cmd_static(int argc, char **argv)
   };
   cli_common c = {0};
   double fr = 0.0, rpm = 0.0;
-  int have_fr = 0, have_speed = 0, have_support = 0;
+  const char *fr_arg = NULL, *speed_arg = NULL;
+  int have_support = 0;
   support_kind support = SUPPORT_RIGID;
   int ch;
   optind = 1;
@@ -101,11 +105,11 @@ int cmd_static(int argc, char **argv)
     switch (ch) {
     case 'f':
       if (cli_parse_positive("static", "--fr", optarg, &fr)) return 2;
-      have_fr = 1;
+      fr_arg = optarg;
       break;
     case 'n':
       if (cli_parse_positive("static", "--speed", optarg, &rpm)) return 2;
-      have_speed = 1;
+      speed_arg = optarg;
       break;
     case 'S':
       if (cli_parse_support("static", optarg, &support)) return 2;
@@ -127,9 +131,11 @@ int cmd_static(int argc, char **argv)
   gs_params p;
   int rc = cli_load("static", &c, &p);
   if (rc) return rc;
-  if (have_fr) p.operating.radial_load = fr;
-  if (have_speed) p.operating.speed = rpm * M_PI / 30.0;
+  if (fr_arg && cli_apply_option("static", &p, "--fr", "operating.radial_load_N", fr_arg)) return 2;
+  if (speed_arg && cli_apply_option("static", &p, "--speed", "operating.speed_rpm", speed_arg))
+    return 2;
   if (have_support) p.model.support = support;
+  if ((fr_arg || speed_arg) && cli_check("static", &p)) return 2;
 
   qs_result r;
   gs_error err;

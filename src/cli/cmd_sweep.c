@@ -167,7 +167,9 @@ int cmd_sweep(int argc, char **argv)
   }
   mpi_root = size > 1;
   s.mpi_base = mpi_root ? p : NULL;
-  if (study_mkdir(out_dir, &err) != GS_OK || study_write_config(p, out_dir, &err) != GS_OK) {
+  /* --out is made usable before anything is simulated (cli.c) */
+  if ((rc = cli_prepare_out("sweep", out_dir)) != 0) goto cleanup;
+  if (study_write_config(p, out_dir, &err) != GS_OK) {
     rc = cli_report("sweep", &err);
     goto cleanup;
   }
@@ -205,7 +207,12 @@ int cmd_sweep(int argc, char **argv)
            "wrote %s/sweep.csv, sweep.json, report.html\n",
            sw->npoints, sw->nrows, valid, steady, served, out_dir);
   }
-  if (st == GS_EINTR) rc = cli_report("sweep", &err);
+  if (st == GS_EINTR) {
+    /* SIGINT / SIGTERM: the answered points are in the store, the outputs
+     * above hold them; re-running the same command resumes */
+    cli_print_resume("sweep", out_dir, argc, argv);
+    rc = 1;
+  }
 
 cleanup:
   if (mpi_root) {
