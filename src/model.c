@@ -1,8 +1,21 @@
 /*
- * model.c - planar dynamics of a cylindrical roller bearing on a rigid
- * (BRS) or groove elastic (GES) support with a flexible outer ring
+ * model.c - planar or spatial dynamics of a cylindrical roller bearing on a
+ * rigid (BRS) or groove elastic (GES) support with a flexible outer ring
  * (shared/MODEL.md sections 2-10; docs/model.md gives the equations as
  * implemented, the sign conventions and every deviation from MODEL.md).
+ *
+ * Spatial model (model.dof = spatial, docs/model.md section 12): each
+ * roller's block adds tilt beta (about e_t: slice k at x_k sits x_k beta
+ * further out) and skew psi (about -e_r: slice k sits x_k psi ahead) and
+ * their rates (stride 9).  Slice approaches inner delta_i + x_k tau_i - c_k,
+ * tau_i = gamma_m cos(theta - lambda) - beta (inner ring misaligned by
+ * gamma_m about e_t(lambda)), outer delta_o + x_k beta - c_k; tilt moment
+ * M_i - M_o (M = sum q_k x_k) + tilt damping + (D/2)(T_x,i - T_x,o); skew
+ * moment sum x_k T_k (slice tractions with vector slip, axial slip from
+ * skew) + the two-ended pocket (l/2)(P+ - P-); Euler terms
+ *   J_d beta'' = M_b - J_x w (psi' + th' beta) + J_d th' (2 psi' + th' beta)
+ *   J_d psi''  = M_p + J_x w (beta' - th' psi) - J_d th' (2 beta' - th' psi)
+ * with J_d = m_b (D^2/16 + l^2/12).  The planar code path is unchanged.
  *
  * Bodies and equations (SI; azimuth from +Y towards +Z, e_r = (cos, sin),
  * e_t = (-sin, cos); forces ON the body named):
@@ -489,12 +502,17 @@ cleanup:
 /* -- the force evaluation ------------------------------------------- */
 
 /* Hertz peak pressure of the most loaded slice and the film of a contact. */
-static void probe_contact(const model *m, model_probe *pr, double delta, double F, double Rx,
-                          double ubar)
+static void probe_contact(const model *m, model_probe *pr, double delta, double tau, double F,
+                          double Rx, double ubar)
 {
   if (!(F > 0.0)) return;
   double q[GS_MAX_SLICES];
-  (void)contact_line_load(&m->line, delta, NULL, q);
+  if (m->sp) {
+    slice_sums ss;
+    slice_eval(&m->line, delta, tau, &ss, q);
+  } else {
+    (void)contact_line_load(&m->line, delta, NULL, q);
+  }
   double qmax = 0.0;
   for (int k = 0; k < m->line.slices; k++) qmax = fmax(qmax, q[k]);
   double pmax = 0.0;
@@ -518,7 +536,7 @@ typedef struct border {
 typedef struct roller_res {
   double yd[9];        /* r', r'', theta', theta'', omega' (spatial:
                           beta', beta'', psi', psi'')                 */
-  double tilt_i;       /* relative inner tilt tau_i (spatial), rad     */
+  double tilt_i, tilt_o; /* relative tilts tau_i, tau_o (spatial), rad */
   double fi[2];        /* force on the inner ring, N                   */
   double fo[2];        /* force on the outer ring translation, N       */
   double fc[3];        /* force (N) and torque (N m) on the cage       */
@@ -715,6 +733,7 @@ static int roller_contrib(model *m, int j, const double *yr, const border *B, ro
                      !qs, zeta, &ro);
         F = ro.F;
         T = ro.T;
+        o->tilt_o = be;
         Mb -= ro.Mq + hD * ro.Tx;
         Mp += ro.Ms;
       } else {
@@ -935,8 +954,8 @@ static int eval(model *m, double t, const double *y, double *yd, model_probe *pr
       }
       if (o.Fin > 0.0) pr->loaded++;
       if (o.pocket > pr->pocket_force_max) pr->pocket_force_max = o.pocket;
-      probe_contact(m, pr, o.del_i, o.Fin, m->Rx_i, o.ubar_i);
-      probe_contact(m, pr, o.del_o, o.Fon, m->Rx_o, o.ubar_o);
+      probe_contact(m, pr, o.del_i, o.tilt_i, o.Fin, m->Rx_i, o.ubar_i);
+      probe_contact(m, pr, o.del_o, o.tilt_o, o.Fon, m->Rx_o, o.ubar_o);
     }
   }
 

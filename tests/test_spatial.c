@@ -1,0 +1,533 @@
+/* test_spatial.c - the spatial bearing model (roller tilt and skew, inner
+ * ring misalignment; src/model.c, src/static.c, docs/model.md section 12):
+ * reduction to the planar model at zero misalignment, edge loading of a
+ * misaligned ring against a slice sum and a tilt balance solved here by
+ * bisection, crown relief, a damped dynamic run (RK4 written here) whose
+ * tilt disturbance decays, energy conservation of the undamped model, and
+ * the structured Jacobian of the 9-state roller block. */
+#include "config.h"
+#include "contact.h"
+#include "model.h"
+#include "static.h"
+
+#include <criterion/criterion.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+static gs_params sp_defaults(support_kind s, dof_kind d)
+{
+  gs_params p;
+  cfg_defaults(&p);
+  p.model.support = s;
+  p.model.dof = d;
+  return p;
+}
+
+static void sp_solve(const gs_params *p, qs_result *r)
+{
+  gs_error e;
+  gs_error_clear(&e);
+  cr_assert_eq(qs_solve(p, r, &e), GS_OK, "%s", e.msg);
+  cr_assert(r->converged);
+}
+
+static double *sp_state(model *m, const qs_result *r)
+{
+  gs_error e;
+  gs_error_clear(&e);
+  const model_layout *L = model_get_layout(m);
+  double *y = calloc((size_t)L->n, sizeof *y);
+  cr_assert_eq(qs_initial_state(m, r, y, &e), GS_OK, "%s", e.msg);
+  return y;
+}
+
+Test(spatial_layout, stride_and_sizes)
+{
+  for (int s = 0; s < 2; s++) {
+    gs_params pp = sp_defaults(s ? SUPPORT_GES : SUPPORT_RIGID, DOF_PLANAR);
+    gs_params ps = pp;
+    ps.model.dof = DOF_SPATIAL;
+    model *mp = NULL, *ms = NULL;
+    gs_error e;
+    cr_assert_eq(model_create(&pp, &mp, &e), GS_OK, "%s", e.msg);
+    cr_assert_eq(model_create(&ps, &ms, &e), GS_OK, "%s", e.msg);
+    const model_layout *Lp = model_get_layout(mp), *Ls = model_get_layout(ms);
+    const int Z = pp.bearing.roller_count;
+    cr_assert_eq(Lp->roller_stride, 5);
+    cr_assert_eq(Ls->roller_stride, 9);
+    cr_assert_eq(Lp->cage, 5 * Z);
+    cr_assert_eq(Ls->cage, 9 * Z);
+    cr_assert_eq(Ls->n - Lp->n, 4 * Z);
+    cr_assert_eq(Ls->n - Ls->cage, Lp->n - Lp->cage);
+    model_masses mm;
+    model_get_masses(ms, &mm);
+    const double D = pp.bearing.roller_diameter, l = pp.bearing.roller_length;
+    const double mb = pp.bearing.density * M_PI * D * D * l / 4.0;
+    cr_assert_lt(fabs(mm.roller_inertia_diametral - mb * (D * D / 16.0 + l * l / 12.0)),
+                 1e-12 * mm.roller_inertia_diametral);
+    model_destroy(mp);
+    model_destroy(ms);
+  }
+}
+
+/* Zero misalignment: the spatial quasi-static solution is the planar one
+ * (no tilt), and the dynamic right-hand side there agrees with the planar
+ * one in the shared rows, with the tilt and skew accelerations zero. */
+Test(spatial_static, zero_misalignment_equals_planar, .timeout = 30)
+{
+  for (int s = 0; s < 2; s++) {
+    gs_params pp = sp_defaults(s ? SUPPORT_GES : SUPPORT_RIGID, DOF_PLANAR);
+    pp.operating.radial_load = 1137.0;
+    pp.operating.speed = 9311.0 * M_PI / 30.0;
+    gs_params ps = pp;
+    ps.model.dof = DOF_SPATIAL;
+    qs_result rp, rs;
+    sp_solve(&pp, &rp);
+    sp_solve(&ps, &rs);
+    cr_assert_lt(fabs(rs.q_max - rp.q_max), 1e-6 * rp.q_max, "q_max %.12g vs %.12g", rs.q_max,
+                 rp.q_max);
+    cr_assert_lt(rs.tilt_max, 1e-15, "tilt %g", rs.tilt_max);
+    cr_assert_lt(fabs(rs.inner_disp[0] - rp.inner_disp[0]), 1e-9 * fabs(rp.inner_disp[0]));
+    for (int k = 0; k < rs.slices; k++)
+      cr_assert_lt(fabs(rs.q_slices[k] - rp.q_slices[k]), 1e-6 * rp.q_max);
+
+    model *mp = NULL, *ms = NULL;
+    gs_error e;
+    cr_assert_eq(model_create(&pp, &mp, &e), GS_OK, "%s", e.msg);
+    cr_assert_eq(model_create(&ps, &ms, &e), GS_OK, "%s", e.msg);
+    const model_layout *Lp = model_get_layout(mp), *Ls = model_get_layout(ms);
+    double *yp = sp_state(mp, &rp), *ys = sp_state(ms, &rs);
+    /* some slip and a cage offset so that traction and pockets act */
+    for (int j = 0; j < Lp->rollers; j++) {
+      yp[5 * j + 4] *= 1.0 + 0.0071 * cos(j);
+      ys[9 * j + 4] *= 1.0 + 0.0071 * cos(j);
+    }
+    yp[Lp->cage + 4] += 3.37e-3; /* 0.11 mm at the pitch radius */
+    ys[Ls->cage + 4] += 3.37e-3;
+    double *fp = calloc((size_t)Lp->n, sizeof *fp), *fs = calloc((size_t)Ls->n, sizeof *fs);
+    cr_assert_eq(model_rhs(mp, 0.0, yp, fp), 0);
+    cr_assert_eq(model_rhs(ms, 0.0, ys, fs), 0);
+    model_probe pr;
+    model_probe_state(ms, 0.0, ys, &pr);
+    cr_assert_gt(pr.pocket_force_max, 0.1, "no pocket contact");
+    double worst = 0.0;
+    for (int j = 0; j < Lp->rollers; j++)
+      for (int i = 0; i < 5; i++) {
+        const double a = fp[5 * j + i], b = fs[9 * j + i];
+        worst = fmax(worst, fabs(a - b) / fmax(fabs(a), 1.0));
+      }
+    for (int i = 0; i < Lp->n - Lp->cage; i++) {
+      const double a = fp[Lp->cage + i], b = fs[Ls->cage + i];
+      worst = fmax(worst, fabs(a - b) / fmax(fabs(a), 1e-3));
+    }
+    cr_log_info("support %d: q_max %.12g vs planar %.12g, shared rows within %.3g", s, rs.q_max,
+                rp.q_max, worst);
+    cr_assert_lt(worst, 1e-8, "support %d: shared rows differ by %g", s, worst);
+    /* tilt and skew: zero rates, and accelerations far below what 1 urad
+     * of tilt gives (about 1e5 rad/s^2 for the default roller) */
+    for (int j = 0; j < Lp->rollers; j++) {
+      cr_assert_eq(fs[9 * j + 5], 0.0);
+      cr_assert_eq(fs[9 * j + 7], 0.0);
+      cr_assert_lt(fabs(fs[9 * j + 6]), 1e-1, "roller %d beta'' %g", j, fs[9 * j + 6]);
+      cr_assert_lt(fabs(fs[9 * j + 8]), 1e-1, "roller %d psi'' %g", j, fs[9 * j + 8]);
+    }
+    free(fp);
+    free(fs);
+    free(yp);
+    free(ys);
+    model_destroy(mp);
+    model_destroy(ms);
+  }
+}
+
+/* A free roller (both races and the pocket open) turning rigidly with
+ * the frame, omega = thetadot, tilted by beta: a tilted body of revolution
+ * spinning about a fixed axis needs the moment Omega x J Omega =
+ * (J_x - J_d) thetadot^2 beta about e_t; without it
+ * J_d beta'' = (J_d - J_x) thetadot^2 beta.  A tilt rate with spin couples
+ * into skew: J_d psi'' = J_x omega betadot - 2 J_d thetadot betadot. */
+Test(spatial_dynamics, free_roller_euler_terms)
+{
+  gs_params p = sp_defaults(SUPPORT_RIGID, DOF_SPATIAL);
+  p.operating.radial_load = 0.0;
+  p.operating.speed = 0.0;
+  model *m = NULL;
+  gs_error e;
+  cr_assert_eq(model_create(&p, &m, &e), GS_OK, "%s", e.msg);
+  const model_layout *L = model_get_layout(m);
+  double *y = calloc((size_t)L->n, sizeof *y), *yd = calloc((size_t)L->n, sizeof *yd);
+  const double r = 0.5 * p.bearing.pitch_diameter; /* P_d/4 = 5 um from both races */
+  for (int j = 0; j < L->rollers; j++) {
+    y[9 * j] = r;
+    y[9 * j + 2] = 2.0 * M_PI * j / L->rollers;
+  }
+  const double thd = 413.7, beta = 2.13e-4, betad = 0.731;
+  y[3] = thd;
+  y[4] = thd;
+  y[5] = beta;
+  y[9 + 3] = thd;
+  y[9 + 4] = -3.71 * thd;
+  y[9 + 6] = betad;
+  y[L->cage + 5] = thd;
+  cr_assert_eq(model_rhs(m, 0.0, y, yd), 0);
+  model_probe pr;
+  model_probe_state(m, 0.0, y, &pr);
+  cr_assert_eq(pr.pocket_force_max, 0.0);
+  cr_assert_eq(pr.q_max, 0.0);
+  const double D = p.bearing.roller_diameter, l = p.bearing.roller_length;
+  const double mb = p.bearing.density * M_PI * D * D * l / 4.0;
+  const double Jx = mb * D * D / 8.0, Jd = mb * (D * D / 16.0 + l * l / 12.0);
+  const double want0 = (Jd - Jx) * thd * thd * beta / Jd;
+  cr_assert_lt(fabs(yd[6] - want0), 1e-12 * fabs(want0), "beta'' %.12g vs %.12g", yd[6], want0);
+  cr_assert_lt(fabs(yd[8]), 1e-12 * fabs(want0));
+  const double om = -3.71 * thd;
+  const double want1 = (Jx * om - 2.0 * Jd * thd) * betad / Jd;
+  cr_assert_lt(fabs(yd[9 + 8] - want1), 1e-12 * fabs(want1), "psi'' %.12g vs %.12g", yd[9 + 8], want1);
+  free(y);
+  free(yd);
+  model_destroy(m);
+}
+
+/* Independent slice sum of a straight roller: sum_k f <d + tau x_k>^(10/9)
+ * x_k, f = K_l/N, K_l = 0.356 E' l^(8/9), x_k = -l/2 + (k + 1/2) l/N. */
+static double hand_moment(double K, double l, int N, double d, double tau)
+{
+  double M = 0.0;
+  for (int k = 0; k < N; k++) {
+    const double x = -0.5 * l + ((double)k + 0.5) * l / (double)N;
+    const double a = d + tau * x;
+    if (a > 0.0) M += K / (double)N * pow(a, 10.0 / 9.0) * x;
+  }
+  return M;
+}
+
+typedef struct edge_case {
+  double q[GS_MAX_SLICES];
+  int N;
+  double beta_top, beta_hand, gamma, q_end_ratio, p_max;
+  double qhand[GS_MAX_SLICES];
+} edge_case;
+
+/* Rigid support, misaligned inner ring (0.0537 deg about the axis normal
+ * to the load): the top roller (theta = load angle) and its tilt balance
+ * redone by hand from the solved radius and ring offset. */
+static void edge_run(crown_profile crown, double mis_deg, edge_case *ec)
+{
+  gs_params p = sp_defaults(SUPPORT_RIGID, DOF_SPATIAL);
+  p.bearing.crown = crown;
+  p.model.slices = 12;
+  p.operating.radial_load = 1237.0;
+  p.operating.speed = 7311.0 * M_PI / 30.0;
+  p.operating.misalignment = mis_deg * M_PI / 180.0;
+  qs_result r;
+  sp_solve(&p, &r);
+  ec->p_max = r.p_max;
+  if (!(mis_deg != 0.0)) return;
+  cr_assert_eq(r.slice_roller, 0, "most loaded roller %d", r.slice_roller);
+  ec->N = r.slices;
+  memcpy(ec->q, r.q_slices, sizeof ec->q);
+  ec->beta_top = r.roller_tilt[0];
+  ec->gamma = p.operating.misalignment;
+  ec->q_end_ratio = r.q_slices[r.slices - 1] / (r.q_max / (double)r.slices);
+  if (crown != CROWN_STRAIGHT) return;
+  /* hand calculation: approaches from the geometry, tilt from the moment
+   * balance M_i(gamma - beta) - M_o(beta) + k_g beta = 0 by bisection */
+  const bearing_params *b = &p.bearing;
+  const double D = b->roller_diameter, l = b->roller_length, dm = b->pitch_diameter;
+  const double Rir = 0.5 * (dm - D) - 0.25 * b->clearance, Ror = 0.5 * (dm + D) + 0.25 * b->clearance;
+  const double rr = r.roller_r[0], th = r.roller_theta[0];
+  const double py = rr * cos(th), pz = rr * sin(th);
+  const double di = Rir + 0.5 * D - hypot(py - r.inner_disp[0], pz - r.inner_disp[1]);
+  const double dout = rr + 0.5 * D - Ror;
+  const double Ep = b->E / (1.0 - b->nu * b->nu);
+  const double K = 0.356 * Ep * pow(l, 8.0 / 9.0);
+  const double mb = b->density * M_PI * D * D * l / 4.0;
+  const double thd = p.operating.speed * Rir / (2.0 * rr), om = -p.operating.speed * Rir / D;
+  const double kg = mb * (D * D / 16.0 + l * l / 12.0) * thd * thd - mb * D * D / 8.0 * om * thd;
+  const double g = ec->gamma * cos(th - p.operating.load_angle);
+  double lo = -g, hi = 2.0 * g;
+  for (int it = 0; it < 200; it++) {
+    const double bm = 0.5 * (lo + hi);
+    const double f = hand_moment(K, l, ec->N, di, g - bm) - hand_moment(K, l, ec->N, dout, bm) + kg * bm;
+    if (f > 0.0) lo = bm; /* f decreases in beta */
+    else hi = bm;
+  }
+  ec->beta_hand = 0.5 * (lo + hi);
+  for (int k = 0; k < ec->N; k++) {
+    const double x = -0.5 * l + ((double)k + 0.5) * l / (double)ec->N;
+    const double a = di + (g - ec->beta_hand) * x;
+    ec->qhand[k] = a > 0.0 ? K / (double)ec->N * pow(a, 10.0 / 9.0) : 0.0;
+  }
+}
+
+Test(spatial_misalignment, edge_load_matches_hand_calculation, .timeout = 30)
+{
+  edge_case ec, ea;
+  edge_run(CROWN_STRAIGHT, 0.0537, &ec);
+  edge_run(CROWN_STRAIGHT, 0.0, &ea);
+  /* the reported peak pressure sees the edge: p ~ sqrt(q), end slice 2.09 x
+   * the mean against the uniform load of the aligned roller */
+  cr_log_info("p_max misaligned %.4g MPa, aligned %.4g MPa", ec.p_max * 1e-6, ea.p_max * 1e-6);
+  cr_assert_gt(ec.p_max, 1.3 * ea.p_max);
+  cr_log_info("straight: beta %.6g rad (hand %.6g), gamma %.6g, q_end/q_mean %.4g", ec.beta_top,
+              ec.beta_hand, ec.gamma, ec.q_end_ratio);
+  /* the +x end carries more, monotonically */
+  for (int k = 0; k + 1 < ec.N; k++)
+    cr_assert_gt(ec.q[k + 1], ec.q[k], "slice %d: %g then %g", k, ec.q[k], ec.q[k + 1]);
+  /* the roller follows the ring part of the way: 0 < beta < gamma */
+  cr_assert_gt(ec.beta_top, 0.05 * ec.gamma);
+  cr_assert_lt(ec.beta_top, 0.95 * ec.gamma);
+  cr_assert_lt(fabs(ec.beta_top - ec.beta_hand), 1e-6 * ec.gamma, "beta %.10g vs hand %.10g",
+               ec.beta_top, ec.beta_hand);
+  double qm = 0.0;
+  for (int k = 0; k < ec.N; k++) qm = fmax(qm, ec.qhand[k]);
+  for (int k = 0; k < ec.N; k++)
+    cr_assert_lt(fabs(ec.q[k] - ec.qhand[k]), 1e-6 * qm, "slice %d: %.10g vs hand %.10g", k,
+                 ec.q[k], ec.qhand[k]);
+}
+
+/* A crowned (logarithmic, default drop) roller relieves the edge. */
+Test(spatial_misalignment, crown_relieves_edge_load, .timeout = 30)
+{
+  edge_case es, ecr;
+  edge_run(CROWN_STRAIGHT, 0.0537, &es);
+  edge_run(CROWN_LOG, 0.0537, &ecr);
+  cr_log_info("end slice / mean slice load: straight %.4g, crowned %.4g", es.q_end_ratio,
+              ecr.q_end_ratio);
+  cr_assert_gt(es.q_end_ratio, 1.3, "straight roller not edge loaded: %g", es.q_end_ratio);
+  cr_assert_lt(ecr.q_end_ratio, 0.8 * es.q_end_ratio, "crown %g vs straight %g", ecr.q_end_ratio,
+               es.q_end_ratio);
+  /* the crowned roller still leans towards the +x end */
+  cr_assert_gt(ecr.q[ecr.N - 1], ecr.q[0]);
+}
+
+/* RK4 step written here (independent of the project's integrator). */
+static void sp_rk4(model *m, double t, double h, double *y, int n, double *k1, double *k2,
+                   double *k3, double *k4, double *yt)
+{
+  cr_assert_eq(model_rhs(m, t, y, k1), 0);
+  for (int i = 0; i < n; i++) yt[i] = y[i] + 0.5 * h * k1[i];
+  cr_assert_eq(model_rhs(m, t + 0.5 * h, yt, k2), 0);
+  for (int i = 0; i < n; i++) yt[i] = y[i] + 0.5 * h * k2[i];
+  cr_assert_eq(model_rhs(m, t + 0.5 * h, yt, k3), 0);
+  for (int i = 0; i < n; i++) yt[i] = y[i] + h * k3[i];
+  cr_assert_eq(model_rhs(m, t + h, yt, k4), 0);
+  for (int i = 0; i < n; i++) y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+}
+
+/* Damped model (defaults), misaligned ring: every roller is tilted 23 urad
+ * off its static tilt; the disturbance decays, skew stays small. */
+Test(spatial_dynamics, tilt_disturbance_decays, .timeout = 60)
+{
+  gs_params p = sp_defaults(SUPPORT_GES, DOF_SPATIAL);
+  p.ring.modes = 4;
+  p.model.slices = 6;
+  p.operating.misalignment = 0.0;
+  qs_result r;
+  sp_solve(&p, &r);
+  model *m = NULL;
+  gs_error e;
+  cr_assert_eq(model_create(&p, &m, &e), GS_OK, "%s", e.msg);
+  const model_layout *L = model_get_layout(m);
+  const int n = L->n, Z = L->rollers;
+  double *y = sp_state(m, &r);
+  for (int j = 0; j < Z; j++) y[9 * j + 5] += 23e-6 * (j & 1 ? 1.0 : -1.0);
+  double *k1 = malloc((size_t)n * sizeof *k1), *k2 = malloc((size_t)n * sizeof *k2);
+  double *k3 = malloc((size_t)n * sizeof *k3), *k4 = malloc((size_t)n * sizeof *k4);
+  double *yt = malloc((size_t)n * sizeof *yt);
+  const double h = 2.5e-8;
+  const int steps = 24000; /* 0.6 ms */
+  double early = 0.0, late = 0.0, skew = 0.0;
+  for (int it = 0; it < steps; it++) {
+    sp_rk4(m, it * h, h, y, n, k1, k2, k3, k4, yt);
+    for (int j = 0; j < Z; j++) {
+      const double d = fabs(y[9 * j + 5] - r.roller_tilt[j]);
+      if (it < steps / 10) early = fmax(early, d);
+      if (it >= steps - steps / 10) late = fmax(late, d);
+      skew = fmax(skew, fabs(y[9 * j + 7]));
+    }
+  }
+  model_probe pr;
+  model_probe_state(m, steps * h, y, &pr);
+  cr_log_info("tilt disturbance early %.4g rad, late %.4g rad; max skew %.4g rad; probe tilt %.4g", early,
+              late, skew, pr.max_roller_tilt);
+  cr_assert_gt(early, 15e-6);
+  cr_assert_lt(late, 0.25 * early, "tilt disturbance %g -> %g", early, late);
+  cr_assert_lt(skew, 5e-3, "skew %g rad", skew);
+  cr_assert(isfinite(pr.q_max) && pr.q_max > 0.0);
+  free(k1);
+  free(k2);
+  free(k3);
+  free(k4);
+  free(yt);
+  free(y);
+  model_destroy(m);
+}
+
+/* Undamped, traction-free model with a misaligned ring (RK4, h = 25 ns,
+ * 0.3 ms): kinetic (with (J_d/2)(beta'^2 + psi'^2)) + tilted-slice,
+ * two-ended pocket and rotating-frame potentials is conserved.  The
+ * rotating-frame potential is exact only at constant orbital speed
+ * (docs/model.md section 12), so the pocket is reached by skew at rest, and
+ * at speed the cage kick alone touches the pockets. */
+static void sp_energy_run(double rpm, double skew, double cage_kick, double *drift, double *exch)
+{
+  gs_params p = sp_defaults(SUPPORT_RIGID, DOF_SPATIAL);
+  p.lube.traction_A = p.lube.traction_B = p.lube.traction_D = 0.0;
+  p.lube.film_damping_ratio = 0.0;
+  p.lube.drag_coefficient = 0.0;
+  p.lube.viscosity = 0.0;
+  p.lube.oil_fraction = 0.0;
+  p.lube.air_density = 0.0;
+  p.cage.contact_damping_ratio = 0.0;
+  p.cage.pocket_friction = 0.0;
+  p.cage.land_friction = 0.0;
+  p.cage.hydrodynamic_pocket = 0;
+  p.operating.unbalance = 0.0;
+  p.operating.speed = rpm * M_PI / 30.0;
+  p.operating.radial_load = 873.0;
+  p.operating.misalignment = 0.0411 * M_PI / 180.0;
+  p.model.slices = 5;
+  qs_result r;
+  sp_solve(&p, &r);
+  model *m = NULL;
+  gs_error e;
+  cr_assert_eq(model_create(&p, &m, &e), GS_OK, "%s", e.msg);
+  const model_layout *L = model_get_layout(m);
+  const int n = L->n, Z = L->rollers;
+  double *y = sp_state(m, &r);
+  y[L->inner + 2] = 0.0213;
+  y[L->cage + 2] = cage_kick;
+  for (int j = 0; j < Z; j++) {
+    y[9 * j + 6] = 0.37 * sin(1.7 * j); /* tilt rates, rad/s */
+    y[9 * j + 7] = skew * cos(0.9 * j); /* (l/2) psi up to 0.1007 mm */
+    y[9 * j + 8] = 0.53 * cos(2.3 * j);
+  }
+  double *k1 = malloc((size_t)n * sizeof *k1), *k2 = malloc((size_t)n * sizeof *k2);
+  double *k3 = malloc((size_t)n * sizeof *k3), *k4 = malloc((size_t)n * sizeof *k4);
+  double *yt = malloc((size_t)n * sizeof *yt);
+  double T0, V0;
+  model_energy(m, y, &T0, &V0);
+  const double E0 = T0 + V0;
+  double Vmin = V0, Vmax = V0, dmax = 0.0;
+  const double h = 2.5e-8;
+  for (int it = 0; it < 12000; it++) {
+    sp_rk4(m, it * h, h, y, n, k1, k2, k3, k4, yt);
+    double T, V;
+    model_energy(m, y, &T, &V);
+    Vmin = fmin(Vmin, V);
+    Vmax = fmax(Vmax, V);
+    dmax = fmax(dmax, fabs(T + V - E0));
+  }
+  *drift = dmax;
+  *exch = Vmax - Vmin;
+  free(k1);
+  free(k2);
+  free(k3);
+  free(k4);
+  free(yt);
+  free(y);
+  model_destroy(m);
+}
+
+Test(spatial_energy, conserved_at_rest_with_skew_in_the_pocket, .timeout = 60)
+{
+  double drift, exch;
+  sp_energy_run(0.0, 0.0265, 0.0, &drift, &exch);
+  cr_log_info("at rest: energy drift %.4g J of exchanged %.4g J", drift, exch);
+  cr_assert_gt(exch, 5e-5, "no exchange %g J", exch);
+  cr_assert_lt(drift, 2e-6 * exch, "drift %g J of exchanged %g J", drift, exch);
+}
+
+Test(spatial_energy, conserved_at_speed, .timeout = 60)
+{
+  double drift, exch;
+  sp_energy_run(3217.0, 0.0, 0.31, &drift, &exch);
+  cr_log_info("3217 rpm: energy drift %.4g J of exchanged %.4g J", drift, exch);
+  cr_assert_gt(exch, 1e-5, "no exchange %g J", exch);
+  cr_assert_lt(drift, 1e-6 * exch, "drift %g J of exchanged %g J", drift, exch);
+}
+
+/* The structured Jacobian of the 9-state roller blocks against a plain
+ * forward-difference Jacobian with the same increments, every entry inside
+ * the pattern; rollers tilted, skewed into the pocket, slipping. */
+Test(spatial_assembly, structured_jacobian_matches_plain_fd, .timeout = 60)
+{
+  for (int s = 0; s < 2; s++) {
+    gs_params p = sp_defaults(s ? SUPPORT_GES : SUPPORT_RIGID, DOF_SPATIAL);
+    p.ring.modes = 4;
+    p.operating.misalignment = 0.0537 * M_PI / 180.0;
+    qs_result r;
+    sp_solve(&p, &r);
+    model *m = NULL;
+    gs_error e;
+    cr_assert_eq(model_create(&p, &m, &e), GS_OK, "%s", e.msg);
+    const model_layout *L = model_get_layout(m);
+    const int n = L->n;
+    double *y = sp_state(m, &r);
+    y[L->cage] += 0.041e-3;
+    y[L->cage + 4] += 0.062e-3 / (0.5 * p.bearing.pitch_diameter);
+    for (int j = 0; j < L->rollers; j++) {
+      y[9 * j + 1] = 1.3e-3 * sin(j);
+      y[9 * j + 4] *= 1.0 + 0.01 * cos(j);
+      y[9 * j + 6] = 0.21 * cos(j);
+      y[9 * j + 7] = 0.017 * sin(1.3 * j);
+      y[9 * j + 8] = 0.43 * sin(j);
+    }
+    model_probe pr;
+    model_probe_state(m, 0.0, y, &pr);
+    cr_assert_gt(pr.pocket_force_max, 1.0);
+    double *J = malloc((size_t)(n * n) * sizeof *J), *f0 = malloc((size_t)n * sizeof *f0);
+    double *fp = malloc((size_t)n * sizeof *fp);
+    cr_assert_eq(model_rhs(m, 0.0, y, f0), 0);
+    cr_assert_eq(model_jacobian(m, 0.0, y, f0, J), 0);
+    const int nnz = model_jacobian_pattern(m, NULL, NULL, 0);
+    int *rows = malloc((size_t)nnz * sizeof *rows), *cols = malloc((size_t)nnz * sizeof *cols);
+    model_jacobian_pattern(m, rows, cols, nnz);
+    char *in = calloc((size_t)(n * n), 1);
+    for (int k = 0; k < nnz; k++) in[cols[k] * n + rows[k]] = 1;
+    double worst = 0.0, wd = 0.0;
+    int wi = -1, wc = -1, outside = 0;
+    for (int c = 0; c < n; c++) {
+      static const double roller_typ[9] = {1e-2, 1.0, 1.0, 100.0, 1000.0, 1e-3, 1.0, 1e-3, 1.0};
+      static const double cage_typ[6] = {1e-3, 1e-3, 1.0, 1.0, 1.0, 100.0};
+      const int ring_local = (c - L->inner) % 4;
+      const double typ = c < L->cage    ? roller_typ[c % 9]
+                         : c < L->inner ? cage_typ[c - L->cage]
+                                        : (ring_local < 2 ? 1e-3 : 1.0);
+      const double y0 = y[c];
+      const double h = 1e-8 * (fabs(y0) + typ);
+      y[c] = y0 + h;
+      cr_assert_eq(model_rhs(m, 0.0, y, fp), 0);
+      y[c] = y0;
+      double cmax = 0.0;
+      for (int i = 0; i < n; i++) cmax = fmax(cmax, fabs(fp[i] - f0[i]) / h);
+      for (int i = 0; i < n; i++) {
+        const double d = (fp[i] - f0[i]) / h;
+        if (!in[c * n + i] && (J[c * n + i] != 0.0 || fp[i] != f0[i])) outside++;
+        /* less the rounding noise of the plain difference of a large
+         * derivative (about 45 eps |f_i| / h) */
+        const double ex = fabs(J[c * n + i] - d) - 1e-14 * fabs(f0[i]) / h;
+        if (cmax > 0.0 && ex / cmax > worst) {
+          worst = ex / cmax;
+          wi = i;
+          wc = c;
+          wd = d;
+        }
+      }
+    }
+    cr_log_info("support %d: worst %g at (%d, %d): J %g, plain %g", s, worst, wi, wc, J[wc * n + wi], wd);
+    cr_assert_eq(outside, 0, "%d entries outside the pattern", outside);
+    cr_assert_lt(worst, 1e-5, "support %d: column-relative difference %g at (%d, %d)", s, worst,
+                 wi, wc);
+    free(in);
+    free(rows);
+    free(cols);
+    free(J);
+    free(f0);
+    free(fp);
+    free(y);
+    model_destroy(m);
+  }
+}
