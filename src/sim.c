@@ -106,6 +106,7 @@ typedef struct run {
   int *diagpos;               /* CSC position of each diagonal entry      */
   long njac;                  /* Jacobian evaluations (linsys_cb)         */
   double *ftmp;               /* rhs scratch (plain FD)                   */
+  double *ydl;                /* rhs scratch (settle_probe)               */
   /* time shares (monotonic clock), s, and Jacobian cost */
   double t_rhs, t_jac, t_lin, t_sample;
   long jac_rhs_equiv;
@@ -633,6 +634,8 @@ static gs_status alloc_buffers(run *R, gs_error *err)
                         "simulate: steady.sample_rate %g Hz gives %zu samples per cage revolution and "
                         "%zu in the measurement window (need >= 8 and >= 16)",
                         R->fs, R->wcap - 2, R->mcap);
+  R->ydl = malloc((size_t)R->L->n * sizeof(double));
+  if (!R->ydl) return gs_error_set(err, GS_ENOMEM, "simulate: out of memory");
   R->wy = malloc(R->wcap * sizeof(double));
   R->wz = malloc(R->wcap * sizeof(double));
   double **arr[] = {&R->mt, &R->ay, &R->az, &R->oay, &R->oaz, &R->iy, &R->iz,
@@ -665,6 +668,7 @@ static void free_run(run *R)
   free(R->diagpos);
   if (R->ewv) N_VDestroy(R->ewv);
   free(R->ftmp);
+  free(R->ydl);
   if (R->y) N_VDestroy(R->y);
   if (R->yi) N_VDestroy(R->yi);
   if (R->atol) N_VDestroy(R->atol);
@@ -823,7 +827,29 @@ static gs_status setup_cvode(run *R, sim_result *r, gs_error *err)
   f = f ? f : CVodeSetStabLimDet(R->cv, s->stability_limit ? SUNTRUE : SUNFALSE);
   if (f) return gs_error_set(err, GS_EINPUT, "simulate: CVODE set-up failed: %s", R->cvmsg);
   if ((st = setup_linear_solver(R, r, err))) return st;
+  { /* DEV ONLY: remove */
+    const char *e1 = getenv("GESOPT_DEV_MSBP"), *e2 = getenv("GESOPT_DEV_MSBJ"), *e3 = getenv("GESOPT_DEV_DGMAX");
+    if (e1) CVodeSetLSetupFrequency(R->cv, atol(e1));
+    if (e2) CVodeSetJacEvalFrequency(R->cv, atol(e2));
+    if (e3) CVodeSetDeltaGammaMaxLSetup(R->cv, atof(e3));
+  }
   return GS_OK;
+}
+
+/* What the settling windows use (inner ring acceleration and position, cage
+ * speed), from one right-hand side: model_probe_state computes the same
+ * accelerations (the same force balance) plus the report quantities (beam
+ * stresses, the ring flexure at 256 azimuths), which cost 20 rhs on the GES
+ * support and are needed only in the measurement window. */
+static void settle_probe(run *R, double t, const double *y)
+{
+  const model_layout *L = R->L;
+  (void)model_rhs(R->m, t, y, R->ydl);
+  R->pr.inner_acc[0] = R->ydl[L->inner + 2];
+  R->pr.inner_acc[1] = R->ydl[L->inner + 3];
+  R->pr.inner_pos[0] = y[L->inner];
+  R->pr.inner_pos[1] = y[L->inner + 1];
+  R->pr.cage_speed = y[L->cage + 5];
 }
 
 /* Transmitted-force acceleration (see the file header) at the probed state. */
@@ -1168,7 +1194,9 @@ gs_status sim_run(const gs_params *p, const sim_options *opt, sim_result *r, gs_
         ph = PH_DONE;
         break;
       }
-      model_probe_state(R.m, tk, yi, &R.pr);
+      int light = ph == PH_SETTLE;
+      if (light) settle_probe(&R, tk, yi);
+      else model_probe_state(R.m, tk, yi, &R.pr);
       if (ph == PH_SETTLE) {
         long w = (long)floor(tk / R.Tc);
         if (w > cur_window) {
@@ -1214,6 +1242,7 @@ gs_status sim_run(const gs_params *p, const sim_options *opt, sim_result *r, gs_
         R.wiy += R.pr.inner_pos[0];
         R.wiz += R.pr.inner_pos[1];
       } else if (ph == PH_MEASURE) {
+        if (light) model_probe_state(R.m, tk, yi, &R.pr); /* the window just became steady */
         measure_sample(&R, tk, yi);
         if (R.mn >= R.mcap) ph = PH_DONE;
       }
