@@ -115,8 +115,9 @@ ifneq ($(SAN),1)
 	$(MAKE) --no-print-directory fuzz-short
 endif
 
+# LSan: Criterion's runner keeps a few allocations until exit (tests/lsan.supp)
 check-asan:
-	$(MAKE) SAN=1 test
+	LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp:print_suppressions=0 $(MAKE) SAN=1 test
 
 # valgrind on short runs of the binary: no errors, no leaks
 check-valgrind: $(BUILD)/gesopt

@@ -582,6 +582,10 @@ Test(optim_cli, mpirun_equals_serial, .timeout = 120)
   snprintf(cmd, sizeof cmd,
            "cd %s && GESOPT_TEST_OBJECTIVE=1 %s optimise t.yaml --out serial >serial.out 2>&1 && "
            "GESOPT_TEST_OBJECTIVE=1 OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 "
+           /* OpenMPI's runtime keeps its allocations until exit: under the
+            * sanitizer build, leak checking of the MPI run would report
+            * OpenMPI, not gesopt (the serial run above is still checked) */
+           "ASAN_OPTIONS=detect_leaks=0 "
            "OMPI_MCA_rmaps_base_oversubscribe=1 mpirun --oversubscribe -np 2 %s optimise t.yaml "
            "--out mpi >mpi.out 2>&1",
            dir, bin, bin);

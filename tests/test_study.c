@@ -409,6 +409,10 @@ Test(study_lhs, robust_designs_reproducible_and_bounded)
   opt_design nom = {22, 0.4137e-3, 1.0913e-3, 2.537 * DEG};
   const int n = 40;
   opt_design a[41], b[41], c[41];
+  /* memcmp below compares whole structs: clear the padding after n */
+  memset(a, 0, sizeof a);
+  memset(b, 0, sizeof b);
+  memset(c, 0, sizeof c);
   gs_error e;
   gs_error_clear(&e);
   const double tH = 0.011e-3, tP = 0.023e-3, tA = 0.13 * DEG;
