@@ -15,17 +15,21 @@
  *   regular file, not writable, ...) is bad usage: "gesopt CMD: --out DIR:
  *   why", exit 2.
  *
- *   SIGINT / SIGTERM stop the current simulation (sim_options.cancel, the
- *   par/study cancel flag); what was answered is already in DIR's store and
+ *   SIGINT / SIGTERM stop the current simulation (cli_catch_stop: one flag
+ *   per process, given as sim_options.cancel and the par/study/opt cancel
+ *   flag); what was answered is already in DIR's store and
  *   the outputs are written from it; the command prints how to resume
  *   (re-run the same command; stored points are served, not re-simulated)
  *   and exits 1.
  */
 #include "cli.h"
 #include "fileio.h"
+#include "par.h"
 
 #include <errno.h>
+#include <getopt.h>
 #include <math.h>
+#include <signal.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -84,6 +88,11 @@ int cli_print_json(json_t *j)
   json_decref(j);
   if (rc != 0 || fputc('\n', stdout) == EOF || fflush(stdout) != 0) return 1;
   return 0;
+}
+
+json_t *cli_jnum(double v)
+{
+  return isfinite(v) ? json_real(v) : json_null();
 }
 
 int cli_parse_support(const char *cmd, const char *arg, support_kind *support)
@@ -197,4 +206,143 @@ void cli_print_resume(const char *cmd, const char *dir, int argc, char **argv)
     print_shell_word(stderr, argv[i]);
   }
   fputc('\n', stderr);
+}
+
+int cli_bad_option(const char *cmd, const char *usage, char **argv)
+{
+  return cli_usage_error(cmd, usage, "unknown or incomplete option '%s'", argv[optind - 1]);
+}
+
+int cli_common_option(const char *cmd, const char *usage, int ch, char **argv, cli_common *c)
+{
+  switch (ch) {
+  case 's': return cli_add_set(cmd, c, optarg) ? 2 : CLI_GO;
+  case 'j': c->json = 1; return CLI_GO;
+  case 'h': printf("usage: %s\n", usage); return 0;
+  default: return cli_bad_option(cmd, usage, argv);
+  }
+}
+
+int cli_take_file(const char *cmd, const char *usage, int argc, char **argv, cli_common *c)
+{
+  if (optind != argc - 1) return cli_usage_error(cmd, usage, "expected one config FILE");
+  c->file = argv[optind];
+  return 0;
+}
+
+int cli_parse_config_only(const char *cmd, const char *usage, int argc, char **argv,
+                          cli_common *c, gs_params *p)
+{
+  static const struct option opts[] = {
+    CLI_COMMON_LONGOPTS,
+  };
+  int ch, rc;
+  optind = 1;
+  opterr = 0;
+  while ((ch = getopt_long(argc, argv, CLI_COMMON_SHORTOPTS, opts, NULL)) != -1)
+    if ((rc = cli_common_option(cmd, usage, ch, argv, c)) != CLI_GO) return rc;
+  if (cli_take_file(cmd, usage, argc, argv, c)) return 2;
+  rc = cli_load(cmd, c, p);
+  return rc ? rc : CLI_GO;
+}
+
+int cli_parse_count(const char *cmd, const char *usage, const char *option, const char *arg,
+                    long lo, long hi, long *value)
+{
+  char *end = NULL;
+  errno = 0;
+  long v = strtol(arg, &end, 10);
+  if (end == arg || *end || errno || v < lo || v > hi) {
+    if (usage)
+      return cli_usage_error(cmd, usage, "%s: expected a whole number %ld..%ld, found '%s'",
+                             option, lo, hi, arg);
+    fprintf(stderr, "gesopt %s: %s: expected a whole number %ld..%ld, found '%s'\n", cmd, option,
+            lo, hi, arg);
+    return 2;
+  }
+  *value = v;
+  return 0;
+}
+
+/* The one mutable file-scope object of the front end: what a signal handler
+ * can reach.  sig_atomic_t is int here, which cli_catch_stop's return
+ * checks. */
+static volatile sig_atomic_t stop_requested;
+
+static void on_signal(int sig)
+{
+  (void)sig;
+  stop_requested = 1;
+}
+
+volatile int *cli_catch_stop(void)
+{
+  struct sigaction sa;
+  memset(&sa, 0, sizeof sa);
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, NULL);
+  sigaction(SIGTERM, &sa, NULL);
+  return &stop_requested;
+}
+
+static void print_study_progress(void *ctx, const study_progress *p)
+{
+  (void)ctx;
+  fprintf(stderr, "\r%s: %d/%d answered (%d from the store, %d simulated, %d not steady)  %.1f s   ",
+          p->phase, p->done, p->total, p->served, p->simulated, p->failed, p->elapsed_s);
+  if (p->done == p->total) fputc('\n', stderr);
+}
+
+int cli_study_begin(const char *cmd, cli_study *st, const gs_params *p, const char *out_dir,
+                    int jobs, int *argc, char ***argv)
+{
+  volatile int *stop = cli_catch_stop();
+  st->so.cancel = stop;
+  const char *test = getenv("GESOPT_TEST_OBJECTIVE");
+  int use_test = test && strcmp(test, "1") == 0;
+  study_setup *s = &st->s;
+  s->point_fn = use_test ? opt_test_point : opt_point_sim;
+  s->point_ctx = use_test ? (void *)&st->tc : (void *)&st->so;
+  s->out_dir = out_dir;
+  s->jobs = jobs;
+  s->cancel = stop;
+  s->progress = isatty(STDERR_FILENO) ? print_study_progress : NULL;
+
+  /* under mpirun: ranks >= 1 evaluate what rank 0 sends and write nothing */
+  gs_error err;
+  gs_error_clear(&err);
+  int rank = 0, size = 1;
+  if (par_mpi_init(argc, argv, &rank, &size, &err) != GS_OK) return cli_report(cmd, &err);
+  if (rank > 0) {
+    gs_status ws = par_mpi_worker(p, s->point_fn, s->point_ctx, stop, &err);
+    par_mpi_finalize();
+    st->worker = 1;
+    return ws == GS_OK ? 0 : cli_report(cmd, &err);
+  }
+  st->mpi_root = size > 1;
+  s->mpi_base = st->mpi_root ? p : NULL;
+  /* --out is made usable before anything is simulated (see the top of this file) */
+  int rc = cli_prepare_out(cmd, out_dir);
+  if (rc) return rc;
+  if (study_write_config(p, out_dir, &err) != GS_OK) return cli_report(cmd, &err);
+  return 0;
+}
+
+int cli_study_interrupted(const char *cmd, gs_status status, const char *out_dir, int argc,
+                          char **argv, int rc)
+{
+  if (status != GS_EINTR) return rc;
+  /* SIGINT / SIGTERM: the answered points are in the store, the outputs
+   * hold them; re-running the same command resumes */
+  cli_print_resume(cmd, out_dir, argc, argv);
+  return 1;
+}
+
+void cli_study_close(cli_study *st)
+{
+  if (!st || !st->mpi_root) return;
+  par_mpi_stop_workers();
+  par_mpi_finalize();
+  st->mpi_root = 0;
 }

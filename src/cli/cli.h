@@ -11,7 +11,11 @@
 #include "config.h"
 #include "err.h"
 #include "params.h"
+#include "sim.h"
+#include "study.h"
+#include "testfn.h"
 
+#include <getopt.h>
 #include <jansson.h>
 
 #define CLI_MAX_SETS 128
@@ -43,6 +47,9 @@ int cli_load(const char *cmd, const cli_common *c, gs_params *p);
 /* Print j (stolen) as indented JSON on stdout followed by a newline.  0 or 1
  * when writing fails. */
 int cli_print_json(json_t *j);
+
+/* A number for JSON output: json_real(v), or null when v is not finite. */
+json_t *cli_jnum(double v);
 
 /* Parse "rigid" | "ges" into *support; 0 ok, 2 after printing an error. */
 int cli_parse_support(const char *cmd, const char *arg, support_kind *support);
@@ -76,6 +83,83 @@ int cli_parse_support_choice(const char *cmd, const char *arg, support_kind *sup
  * command to resume: gesopt ARGV..." (argv[0] = command name; points
  * already answered are served from DIR's store). */
 void cli_print_resume(const char *cmd, const char *dir, int argc, char **argv);
+
+/* What getopt_long found that no command knows: "gesopt CMD: unknown or
+ * incomplete option 'ARG'" (ARG = argv[optind - 1]) and the usage line; 2. */
+int cli_bad_option(const char *cmd, const char *usage, char **argv);
+
+/* Those options in a command's getopt_long tables: CLI_COMMON_LONGOPTS ends
+ * its struct option array (terminator included), CLI_COMMON_SHORTOPTS ends
+ * its short-option string. */
+#define CLI_COMMON_LONGOPTS                                                    \
+  {"set", required_argument, NULL, 's'}, {"json", no_argument, NULL, 'j'},     \
+      {"help", no_argument, NULL, 'h'}, { NULL, 0, NULL, 0 }
+#define CLI_COMMON_SHORTOPTS "s:jh"
+
+/* The options every config-reading command shares, for the default branch
+ * of its getopt_long switch (short names 's' --set, 'j' --json, 'h'
+ * --help): --set is added (cli_add_set), --json sets c->json, --help prints
+ * the usage line on stdout, anything else is cli_bad_option.  Returns
+ * CLI_GO to go on parsing, else the exit status to return at once (0 after
+ * --help, 2 for bad usage). */
+#define CLI_GO (-1)
+int cli_common_option(const char *cmd, const char *usage, int ch, char **argv, cli_common *c);
+
+/* After getopt_long: exactly one operand, the config FILE, into c->file;
+ * 0, or 2 after "gesopt CMD: expected one config FILE" and the usage. */
+int cli_take_file(const char *cmd, const char *usage, int argc, char **argv, cli_common *c);
+
+/* The options of a command that only reads a config: FILE [--set key=value
+ * ...] [--json] [--help].  Parses argv (getopt_long from argv[1]), loads
+ * the config into *p (cli_load) and returns CLI_GO to go on, else the exit
+ * status to return at once (0 after --help, 2 for bad usage or input). */
+int cli_parse_config_only(const char *cmd, const char *usage, int argc, char **argv,
+                          cli_common *c, gs_params *p);
+
+/* Parse a whole number LO..HI (decimal, nothing after it) from an option
+ * (--jobs, --samples, ...).  0 ok, else 2 after printing "gesopt CMD:
+ * OPTION: expected a whole number LO..HI, found 'ARG'", followed by the
+ * usage line when usage != NULL. */
+int cli_parse_count(const char *cmd, const char *usage, const char *option, const char *arg,
+                    long lo, long hi, long *value);
+
+/* Make SIGINT and SIGTERM set the process's one stop flag (sigaction; the
+ * handler does nothing else) and return the flag, for sim_options.cancel,
+ * study_setup.cancel, opt_setup.cancel and par_mpi_worker: a run polls it
+ * and stops cleanly.  The flag is never cleared. */
+volatile int *cli_catch_stop(void);
+
+/* The set-up every study command (sweep, envelope, robust) shares.  Lives
+ * in the caller's frame: s points into so and tc. */
+typedef struct cli_study {
+  sim_options so;    /* the simulator's options: cancel = the stop flag    */
+  opt_test_ctx tc;   /* the analytic evaluator's (GESOPT_TEST_OBJECTIVE=1) */
+  study_setup s;     /* what study_*_run gets                              */
+  int worker;        /* 1: this was an MPI rank >= 1; its work is done      */
+  int mpi_root;      /* 1: rank 0 of several ranks (cli_study_close stops)  */
+} cli_study;
+
+/* Begin a study of config p into out_dir with jobs threads: catch SIGINT /
+ * SIGTERM (cli_catch_stop), choose the evaluator (opt_point_sim, or
+ * opt_test_point when GESOPT_TEST_OBJECTIVE=1), a progress line on stderr
+ * when it is a terminal, MPI (par_mpi_init with argc / argv; a rank >= 1
+ * serves rank 0 until told to stop, then st->worker = 1), then, on rank 0,
+ * --out made usable (cli_prepare_out) and DIR/config.json written.
+ * Returns 0 or the exit status after printing; the caller stops (to its
+ * cleanup, which calls cli_study_close) on non-zero or st->worker.  st must
+ * be zeroed before the call (memset) so that cli_study_close is safe. */
+int cli_study_begin(const char *cmd, cli_study *st, const gs_params *p, const char *out_dir,
+                    int jobs, int *argc, char ***argv);
+
+/* End of a study run whose outputs are written: status GS_EINTR (SIGINT /
+ * SIGTERM; the answered points are in the store, the outputs hold them)
+ * prints the resume hint (cli_print_resume) and returns 1; else returns rc. */
+int cli_study_interrupted(const char *cmd, gs_status status, const char *out_dir, int argc,
+                          char **argv, int rc);
+
+/* Release what cli_study_begin took: on the MPI root, stop the workers and
+ * finalise MPI.  Safe on a zeroed cli_study. */
+void cli_study_close(cli_study *st);
 
 /* Commands. */
 int cmd_config(int argc, char **argv);

@@ -48,7 +48,6 @@
 #include <errno.h>
 #include <getopt.h>
 #include <math.h>
-#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -57,17 +56,6 @@
 
 static const char usage_line[] =
     "gesopt optimise FILE [--out DIR] [--resume] [--jobs N] [--set key=value ...]";
-
-/* The one mutable file-scope object of the command: a signal handler can
- * reach nothing else.  Passed down as sim_options.cancel / opt_setup.cancel
- * (sig_atomic_t is int here, which the pointer assignments check). */
-static volatile sig_atomic_t stop_requested;
-
-static void on_signal(int sig)
-{
-  (void)sig;
-  stop_requested = 1;
-}
 
 typedef struct cb_ctx {
   FILE *log;
@@ -153,8 +141,7 @@ int cmd_optimise(int argc, char **argv)
       if (rank == 0) printf("usage: %s\n", usage_line);
       goto finish;
     default:
-      rc = cli_usage_error("optimise", usage_line, "unknown or incomplete option '%s'",
-                           argv[optind - 1]);
+      rc = cli_bad_option("optimise", usage_line, argv);
       goto finish;
     }
   }
@@ -177,12 +164,8 @@ int cmd_optimise(int argc, char **argv)
   rc = cli_load("optimise", &c, p);
   if (rc) goto cleanup;
 
-  struct sigaction sa;
-  memset(&sa, 0, sizeof sa);
-  sa.sa_handler = on_signal;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, NULL);
-  sigaction(SIGTERM, &sa, NULL);
+  /* SIGINT / SIGTERM: passed down as sim_options.cancel / opt_setup.cancel */
+  volatile int *stop = cli_catch_stop();
 
   const char *test = getenv("GESOPT_TEST_OBJECTIVE");
   int use_test = test && *test && strcmp(test, "0") != 0;
@@ -190,12 +173,12 @@ int cmd_optimise(int argc, char **argv)
   memset(&tctx, 0, sizeof tctx);
   sim_options so;
   memset(&so, 0, sizeof so);
-  so.cancel = &stop_requested;
+  so.cancel = stop;
   opt_point_fn point_fn = use_test ? opt_test_point : opt_point_sim;
   void *point_ctx = use_test ? (void *)&tctx : (void *)&so;
 
   if (rank != 0) {
-    gs_status st = par_mpi_worker(p, point_fn, point_ctx, &stop_requested, &err);
+    gs_status st = par_mpi_worker(p, point_fn, point_ctx, stop, &err);
     if (st != GS_OK) rc = cli_report("optimise", &err);
     goto cleanup;
   }
@@ -237,7 +220,7 @@ int cmd_optimise(int argc, char **argv)
   setup.static_fn = use_test ? opt_test_static : opt_static_ges;
   setup.store = store;
   setup.jobs = jobs;
-  setup.cancel = &stop_requested;
+  setup.cancel = stop;
   setup.progress = on_progress;
   setup.log = on_log;
   setup.cb_ctx = &cb;

@@ -19,72 +19,31 @@
  * robust_stats.csv, sensitivity.csv, report.html.  Exit 0 / 1 / 2.
  * GESOPT_TEST_OBJECTIVE=1: analytic test evaluator (optim/testfn.h). */
 #include "cli.h"
-#include "par.h"
 #include "report.h"
-#include "sim.h"
 #include "study.h"
-#include "testfn.h"
 
-#include <errno.h>
 #include <getopt.h>
 #include <math.h>
-#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 static const char usage_line[] =
     "gesopt robust FILE [--samples N] [--seed S] [--dist normal|uniform] "
     "[--method morris|fd|none] [--trajectories R] [--out DIR] [--jobs N] "
     "[--set key=value ...] [--json]";
 
-static volatile int stop_requested;
-
-static void on_signal(int sig)
-{
-  (void)sig;
-  stop_requested = 1;
-}
-
-static void print_progress(void *ctx, const study_progress *p)
-{
-  (void)ctx;
-  fprintf(stderr, "\r%s: %d/%d answered (%d from the store, %d simulated, %d not steady)  %.1f s   ",
-          p->phase, p->done, p->total, p->served, p->simulated, p->failed, p->elapsed_s);
-  if (p->done == p->total) fputc('\n', stderr);
-}
-
-static int parse_count(const char *option, const char *arg, long lo, long hi, long *v)
-{
-  char *end = NULL;
-  errno = 0;
-  long x = strtol(arg, &end, 10);
-  if (end == arg || *end || errno || x < lo || x > hi) {
-    fprintf(stderr, "gesopt robust: %s: expected a whole number %ld..%ld, found '%s'\n", option, lo,
-            hi, arg);
-    return 2;
-  }
-  *v = x;
-  return 0;
-}
-
-static json_t *jnum(double v)
-{
-  return isfinite(v) ? json_real(v) : json_null();
-}
-
 static json_t *stats_json(const study_stats *s)
 {
   json_t *o = json_object();
   json_object_set_new(o, "count", json_integer(s->count));
-  json_object_set_new(o, "mean_dB", jnum(s->mean));
-  json_object_set_new(o, "std_dB", jnum(s->std));
-  json_object_set_new(o, "min_dB", jnum(s->min));
-  json_object_set_new(o, "max_dB", jnum(s->max));
-  json_object_set_new(o, "p05_dB", jnum(s->p05));
-  json_object_set_new(o, "p50_dB", jnum(s->p50));
-  json_object_set_new(o, "p95_dB", jnum(s->p95));
+  json_object_set_new(o, "mean_dB", cli_jnum(s->mean));
+  json_object_set_new(o, "std_dB", cli_jnum(s->std));
+  json_object_set_new(o, "min_dB", cli_jnum(s->min));
+  json_object_set_new(o, "max_dB", cli_jnum(s->max));
+  json_object_set_new(o, "p05_dB", cli_jnum(s->p05));
+  json_object_set_new(o, "p50_dB", cli_jnum(s->p50));
+  json_object_set_new(o, "p95_dB", cli_jnum(s->p95));
   return o;
 }
 
@@ -98,10 +57,7 @@ int cmd_robust(int argc, char **argv)
     {"trajectories", required_argument, NULL, 't'},
     {"out", required_argument, NULL, 'o'},
     {"jobs", required_argument, NULL, 'J'},
-    {"set", required_argument, NULL, 's'},
-    {"json", no_argument, NULL, 'j'},
-    {"help", no_argument, NULL, 'h'},
-    {NULL, 0, NULL, 0},
+    CLI_COMMON_LONGOPTS,
   };
   static const char *const var_names[OPT_NVAR] = {"n", "H", "H'", "alpha"};
   cli_common c;
@@ -110,16 +66,16 @@ int cmd_robust(int argc, char **argv)
   study_dist dist = STUDY_NORMAL;
   int method = 0; /* 0 morris, 1 fd, 2 none */
   const char *out_dir = "robust";
-  int ch;
+  int ch, opt_rc;
   optind = 1;
   opterr = 0;
-  while ((ch = getopt_long(argc, argv, "n:r:d:m:t:o:J:s:jh", opts, NULL)) != -1) {
+  while ((ch = getopt_long(argc, argv, "n:r:d:m:t:o:J:" CLI_COMMON_SHORTOPTS, opts, NULL)) != -1) {
     switch (ch) {
     case 'n':
-      if (parse_count("--samples", optarg, 1, 4096, &samples)) return 2;
+      if (cli_parse_count("robust", NULL, "--samples", optarg, 1, 4096, &samples)) return 2;
       break;
     case 'r':
-      if (parse_count("--seed", optarg, 0, 2147483647L, &seed)) return 2;
+      if (cli_parse_count("robust", NULL, "--seed", optarg, 0, 2147483647L, &seed)) return 2;
       break;
     case 'd':
       if (strcmp(optarg, "normal") == 0) dist = STUDY_NORMAL;
@@ -133,29 +89,26 @@ int cmd_robust(int argc, char **argv)
       else return cli_usage_error("robust", usage_line, "--method: expected morris, fd or none, found '%s'", optarg);
       break;
     case 't':
-      if (parse_count("--trajectories", optarg, 1, 200, &traj)) return 2;
+      if (cli_parse_count("robust", NULL, "--trajectories", optarg, 1, 200, &traj)) return 2;
       break;
     case 'o': out_dir = optarg; break;
     case 'J':
-      if (parse_count("--jobs", optarg, 1, 4096, &jobs)) return 2;
+      if (cli_parse_count("robust", NULL, "--jobs", optarg, 1, 4096, &jobs)) return 2;
       break;
-    case 's':
-      if (cli_add_set("robust", &c, optarg)) return 2;
-      break;
-    case 'j': c.json = 1; break;
-    case 'h': printf("usage: %s\n", usage_line); return 0;
-    default:
-      return cli_usage_error("robust", usage_line, "unknown or incomplete option '%s'", argv[optind - 1]);
+    default: /* --set, --json, --help, unknown */
+      opt_rc = cli_common_option("robust", usage_line, ch, argv, &c);
+      if (opt_rc != CLI_GO) return opt_rc;
     }
   }
-  if (optind != argc - 1) return cli_usage_error("robust", usage_line, "expected one config FILE");
-  c.file = argv[optind];
+  if (cli_take_file("robust", usage_line, argc, argv, &c)) return 2;
 
   gs_error err;
   gs_error_clear(&err);
   gs_params *p = malloc(sizeof *p);
   study_robust *rb = NULL;
-  int rc = 0, mpi_root = 0;
+  cli_study cs;
+  memset(&cs, 0, sizeof cs);
+  int rc = 0;
   if (!p) {
     fprintf(stderr, "gesopt robust: out of memory\n");
     return 1;
@@ -167,51 +120,10 @@ int cmd_robust(int argc, char **argv)
     rc = cli_usage_error("robust", usage_line, "--samples: design.robust_samples is %ld; give --samples N >= 1", samples);
     goto cleanup;
   }
-  struct sigaction sa;
-  memset(&sa, 0, sizeof sa);
-  sa.sa_handler = on_signal;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, NULL);
-  sigaction(SIGTERM, &sa, NULL);
-
-  sim_options so;
-  memset(&so, 0, sizeof so);
-  so.cancel = &stop_requested;
-  opt_test_ctx tc;
-  memset(&tc, 0, sizeof tc);
-  const char *test = getenv("GESOPT_TEST_OBJECTIVE");
-  int use_test = test && strcmp(test, "1") == 0;
-  study_setup s;
-  memset(&s, 0, sizeof s);
-  s.point_fn = use_test ? opt_test_point : opt_point_sim;
-  s.point_ctx = use_test ? (void *)&tc : (void *)&so;
-  s.out_dir = out_dir;
-  s.jobs = (int)jobs;
-  s.cancel = &stop_requested;
-  s.progress = isatty(STDERR_FILENO) ? print_progress : NULL;
-
-  /* under mpirun: ranks >= 1 evaluate what rank 0 sends and write nothing */
-  int rank = 0, size = 1;
-  if (par_mpi_init(&argc, &argv, &rank, &size, &err) != GS_OK) {
-    rc = cli_report("robust", &err);
+  if ((rc = cli_study_begin("robust", &cs, p, out_dir, (int)jobs, &argc, &argv)) != 0 || cs.worker)
     goto cleanup;
-  }
-  if (rank > 0) {
-    gs_status ws = par_mpi_worker(p, s.point_fn, s.point_ctx, &stop_requested, &err);
-    par_mpi_finalize();
-    rc = ws == GS_OK ? 0 : cli_report("robust", &err);
-    goto cleanup;
-  }
-  mpi_root = size > 1;
-  s.mpi_base = mpi_root ? p : NULL;
-  /* --out is made usable before anything is simulated (cli.c) */
-  if ((rc = cli_prepare_out("robust", out_dir)) != 0) goto cleanup;
-  if (study_write_config(p, out_dir, &err) != GS_OK) {
-    rc = cli_report("robust", &err);
-    goto cleanup;
-  }
 
-  gs_status st = study_robust_run(p, (int)samples, (uint64_t)seed, dist, &s, &rb, &err);
+  gs_status st = study_robust_run(p, (int)samples, (uint64_t)seed, dist, &cs.s, &rb, &err);
   if (st != GS_OK && st != GS_EINTR) {
     rc = cli_report("robust", &err);
     goto cleanup;
@@ -226,7 +138,7 @@ int cmd_robust(int argc, char **argv)
   memset(&sens, 0, sizeof sens);
   int have_sens = 0;
   if (st == GS_OK && method != 2) {
-    study_design_ctx dc = {p, &s, rb->rigid, 0};
+    study_design_ctx dc = {p, &cs.s, rb->rigid, 0};
     if (method == 0) {
       const double lo[OPT_NVAR] = {(double)p->design.n_min, p->design.H_min, p->design.Hp_min, p->design.alpha_min};
       const double hi[OPT_NVAR] = {(double)p->design.n_max, p->design.H_max, p->design.Hp_max, p->design.alpha_max};
@@ -259,7 +171,7 @@ int cmd_robust(int argc, char **argv)
     json_object_set_new(j, "seed", json_integer(seed));
     json_object_set_new(j, "distribution", json_string(dist == STUDY_UNIFORM ? "uniform" : "normal"));
     json_object_set_new(j, "failed_samples", json_integer(rb->failed));
-    json_object_set_new(j, "nominal_objective_dB", jnum(rb->objective[0]));
+    json_object_set_new(j, "nominal_objective_dB", cli_jnum(rb->objective[0]));
     json_object_set_new(j, "objective", stats_json(&rb->obj_stats));
     if (have_sens) {
       json_t *rk = json_array();
@@ -267,7 +179,7 @@ int cmd_robust(int argc, char **argv)
         json_t *q = json_object();
         int v = sens.rank[k];
         json_object_set_new(q, "variable", json_string(var_names[v]));
-        json_object_set_new(q, "effect_dB", jnum(sens.effect[v]));
+        json_object_set_new(q, "effect_dB", cli_jnum(sens.effect[v]));
         json_array_append_new(rk, q);
       }
       json_object_set_new(j, "sensitivity_method", json_string(sens.method == STUDY_FD ? "fd" : "morris"));
@@ -290,17 +202,9 @@ int cmd_robust(int argc, char **argv)
     printf("wrote %s/robust.csv, robust_stats.csv%s, report.html\n", out_dir,
            have_sens ? ", sensitivity.csv" : "");
   }
-  if (st == GS_EINTR) {
-    /* SIGINT / SIGTERM: the answered points are in the store, the outputs
-     * above hold them; re-running the same command resumes */
-    cli_print_resume("robust", out_dir, argc, argv);
-    rc = 1;
-  }
+  rc = cli_study_interrupted("robust", st, out_dir, argc, argv, rc);
 cleanup:
-  if (mpi_root) {
-    par_mpi_stop_workers();
-    par_mpi_finalize();
-  }
+  cli_study_close(&cs);
   study_robust_free(rb);
   free(p);
   return rc;

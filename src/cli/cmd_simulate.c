@@ -33,7 +33,6 @@
 #include <errno.h>
 #include <getopt.h>
 #include <math.h>
-#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -43,16 +42,6 @@
 static const char usage_line[] =
     "gesopt simulate FILE [--fr N] [--speed RPM] [--support rigid|ges|both] [--out DIR] "
     "[--set key=value ...] [--json] [--convergence]";
-
-/* The one mutable file-scope object of the command: a signal handler can
- * reach nothing else.  sim_run polls it through sim_options.cancel. */
-static volatile int stop_requested;
-
-static void on_signal(int sig)
-{
-  (void)sig;
-  stop_requested = 1;
-}
 
 typedef struct prog_ctx {
   const char *label;
@@ -71,16 +60,16 @@ static void print_progress(void *ctx, const sim_progress *p)
 }
 
 /* Run one point; returns the exit status of sim_run's own error (0 when the
- * run produced a result, steady or not). */
+ * run produced a result, steady or not).  stop: cli_catch_stop's flag. */
 static int run_one(const gs_params *p, const char *label, const char *out_dir, int progress,
-                   sim_result *r)
+                   volatile int *stop, sim_result *r)
 {
   sim_options o;
   memset(&o, 0, sizeof o);
   prog_ctx pc = {label};
   o.out_dir = out_dir;
   o.progress = progress;
-  o.cancel = &stop_requested;
+  o.cancel = stop;
   if (progress) {
     o.on_progress = print_progress;
     o.progress_ctx = &pc;
@@ -116,11 +105,6 @@ static void print_text(const char *label, const sim_result *r)
          r->err_test_fails);
 }
 
-static json_t *jnum(double v)
-{
-  return isfinite(v) ? json_real(v) : json_null();
-}
-
 typedef struct refine {
   const char *name;
   gs_params p;
@@ -128,8 +112,8 @@ typedef struct refine {
 } refine;
 
 /* --convergence at one support. */
-static int convergence(const gs_params *base, const char *label, int progress, json_t **out,
-                       int *all_steady)
+static int convergence(const gs_params *base, const char *label, int progress,
+                       volatile int *stop, json_t **out, int *all_steady)
 {
   static const char *const names[] = {"base", "rtol/10", "slices x2", "sample_rate x2",
                                       "measure x2"};
@@ -149,7 +133,7 @@ static int convergence(const gs_params *base, const char *label, int progress, j
   for (int i = 0; i < NREF && rc == 0; i++) {
     char lab[96];
     snprintf(lab, sizeof lab, "%s %s", label, rf[i].name);
-    rc = run_one(&rf[i].p, lab, NULL, progress, &rf[i].r);
+    rc = run_one(&rf[i].p, lab, NULL, progress, stop, &rf[i].r);
     if (rc) break;
     if (!rf[i].r.steady) {
       *all_steady = 0;
@@ -159,13 +143,13 @@ static int convergence(const gs_params *base, const char *label, int progress, j
     json_t *o = json_object();
     json_object_set_new(o, "run", json_string(rf[i].name));
     json_object_set_new(o, "steady", json_boolean(r->steady));
-    json_object_set_new(o, "acceleration_level_dB", jnum(r->steady ? r->level_dB : (double)NAN));
-    json_object_set_new(o, "cage_slip", jnum(r->steady ? r->cage_slip : (double)NAN));
-    json_object_set_new(o, "f_vc_Hz", jnum(r->steady ? r->f_vc : (double)NAN));
+    json_object_set_new(o, "acceleration_level_dB", cli_jnum(r->steady ? r->level_dB : (double)NAN));
+    json_object_set_new(o, "cage_slip", cli_jnum(r->steady ? r->cage_slip : (double)NAN));
+    json_object_set_new(o, "f_vc_Hz", cli_jnum(r->steady ? r->f_vc : (double)NAN));
     int both = r0->steady && r->steady;
-    json_object_set_new(o, "delta_level_dB", jnum(both ? r->level_dB - r0->level_dB : (double)NAN));
-    json_object_set_new(o, "delta_cage_slip", jnum(both ? r->cage_slip - r0->cage_slip : (double)NAN));
-    json_object_set_new(o, "delta_f_vc_Hz", jnum(both ? r->f_vc - r0->f_vc : (double)NAN));
+    json_object_set_new(o, "delta_level_dB", cli_jnum(both ? r->level_dB - r0->level_dB : (double)NAN));
+    json_object_set_new(o, "delta_cage_slip", cli_jnum(both ? r->cage_slip - r0->cage_slip : (double)NAN));
+    json_object_set_new(o, "delta_f_vc_Hz", cli_jnum(both ? r->f_vc - r0->f_vc : (double)NAN));
     json_object_set_new(o, "wall_s", json_real(r->wall_s));
     json_object_set_new(o, "steps", json_integer(r->steps));
     json_array_append_new(arr, o);
@@ -191,11 +175,8 @@ int cmd_simulate(int argc, char **argv)
     {"speed", required_argument, NULL, 'n'},
     {"support", required_argument, NULL, 'S'},
     {"out", required_argument, NULL, 'o'},
-    {"set", required_argument, NULL, 's'},
-    {"json", no_argument, NULL, 'j'},
     {"convergence", no_argument, NULL, 'c'},
-    {"help", no_argument, NULL, 'h'},
-    {NULL, 0, NULL, 0},
+    CLI_COMMON_LONGOPTS,
   };
   cli_common c;
   memset(&c, 0, sizeof c);
@@ -204,10 +185,10 @@ int cmd_simulate(int argc, char **argv)
   int conv = 0, both = 0, have_support = 0;
   support_kind support = SUPPORT_RIGID;
   const char *out_dir = NULL;
-  int ch;
+  int ch, opt_rc;
   optind = 1;
   opterr = 0;
-  while ((ch = getopt_long(argc, argv, "f:n:S:o:s:jch", opts, NULL)) != -1) {
+  while ((ch = getopt_long(argc, argv, "f:n:S:o:c" CLI_COMMON_SHORTOPTS, opts, NULL)) != -1) {
     switch (ch) {
     case 'f':
       if (cli_parse_positive("simulate", "--fr", optarg, &fr)) return 2;
@@ -222,19 +203,13 @@ int cmd_simulate(int argc, char **argv)
       have_support = 1;
       break;
     case 'o': out_dir = optarg; break;
-    case 's':
-      if (cli_add_set("simulate", &c, optarg)) return 2;
-      break;
-    case 'j': c.json = 1; break;
     case 'c': conv = 1; break;
-    case 'h': printf("usage: %s\n", usage_line); return 0;
-    default:
-      return cli_usage_error("simulate", usage_line, "unknown or incomplete option '%s'",
-                             argv[optind - 1]);
+    default: /* --set, --json, --help, unknown */
+      opt_rc = cli_common_option("simulate", usage_line, ch, argv, &c);
+      if (opt_rc != CLI_GO) return opt_rc;
     }
   }
-  if (optind != argc - 1) return cli_usage_error("simulate", usage_line, "expected one config FILE");
-  c.file = argv[optind];
+  if (cli_take_file("simulate", usage_line, argc, argv, &c)) return 2;
   gs_params p;
   int rc = cli_load("simulate", &c, &p);
   if (rc) return rc;
@@ -247,12 +222,7 @@ int cmd_simulate(int argc, char **argv)
   if (out_dir && cli_prepare_out("simulate", out_dir)) return 2;
 
   int progress = isatty(STDERR_FILENO);
-  struct sigaction sa;
-  memset(&sa, 0, sizeof sa);
-  sa.sa_handler = on_signal;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, NULL);
-  sigaction(SIGTERM, &sa, NULL);
+  volatile int *stop = cli_catch_stop(); /* SIGINT / SIGTERM stop the run */
 
   support_kind kinds[2] = {support, SUPPORT_GES};
   const char *labels[2] = {support == SUPPORT_RIGID ? "rigid" : "ges", "ges"};
@@ -270,7 +240,7 @@ int cmd_simulate(int argc, char **argv)
     gs_params q = p;
     q.model.support = kinds[i];
     if (conv) {
-      rc = convergence(&q, labels[i], progress, &js[i], &all_steady);
+      rc = convergence(&q, labels[i], progress, stop, &js[i], &all_steady);
       continue;
     }
     char dir[4096];
@@ -279,7 +249,7 @@ int cmd_simulate(int argc, char **argv)
       snprintf(dir, sizeof dir, "%s/%s", out_dir, labels[i]);
       od = dir;
     }
-    rc = run_one(&q, labels[i], od, progress, &res[i]);
+    rc = run_one(&q, labels[i], od, progress, stop, &res[i]);
     if (rc) break;
     if (!res[i].steady) {
       all_steady = 0;
@@ -303,9 +273,9 @@ int cmd_simulate(int argc, char **argv)
       json_object_set_new(out, "ges", js[1]);
       if (!conv) {
         int ok = res[0].steady && res[1].steady;
-        json_object_set_new(out, "reduction_dB", jnum(ok ? res[0].level_dB - res[1].level_dB : (double)NAN));
+        json_object_set_new(out, "reduction_dB", cli_jnum(ok ? res[0].level_dB - res[1].level_dB : (double)NAN));
         json_object_set_new(out, "reduction_percent",
-                            jnum(ok ? 100.0 * (res[0].a_rms - res[1].a_rms) / res[0].a_rms : (double)NAN));
+                            cli_jnum(ok ? 100.0 * (res[0].a_rms - res[1].a_rms) / res[0].a_rms : (double)NAN));
       }
     }
     if (cli_print_json(out)) return 1;

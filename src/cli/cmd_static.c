@@ -88,20 +88,17 @@ int cmd_static(int argc, char **argv)
     {"fr", required_argument, NULL, 'f'},
     {"speed", required_argument, NULL, 'n'},
     {"support", required_argument, NULL, 'S'},
-    {"set", required_argument, NULL, 's'},
-    {"json", no_argument, NULL, 'j'},
-    {"help", no_argument, NULL, 'h'},
-    {NULL, 0, NULL, 0},
+    CLI_COMMON_LONGOPTS,
   };
   cli_common c = {0};
   double fr = 0.0, rpm = 0.0;
   const char *fr_arg = NULL, *speed_arg = NULL;
   int have_support = 0;
   support_kind support = SUPPORT_RIGID;
-  int ch;
+  int ch, opt_rc;
   optind = 1;
   opterr = 0;
-  while ((ch = getopt_long(argc, argv, "f:n:S:s:jh", opts, NULL)) != -1) {
+  while ((ch = getopt_long(argc, argv, "f:n:S:" CLI_COMMON_SHORTOPTS, opts, NULL)) != -1) {
     switch (ch) {
     case 'f':
       if (cli_parse_positive("static", "--fr", optarg, &fr)) return 2;
@@ -115,19 +112,12 @@ int cmd_static(int argc, char **argv)
       if (cli_parse_support("static", optarg, &support)) return 2;
       have_support = 1;
       break;
-    case 's':
-      if (cli_add_set("static", &c, optarg)) return 2;
-      break;
-    case 'j': c.json = 1; break;
-    case 'h': printf("usage: %s\n", usage_line); return 0;
-    default:
-      return cli_usage_error("static", usage_line, "unknown or incomplete option '%s'",
-                             argv[optind - 1]);
+    default: /* --set, --json, --help, unknown */
+      opt_rc = cli_common_option("static", usage_line, ch, argv, &c);
+      if (opt_rc != CLI_GO) return opt_rc;
     }
   }
-  if (optind != argc - 1)
-    return cli_usage_error("static", usage_line, "expected one config FILE");
-  c.file = argv[optind];
+  if (cli_take_file("static", usage_line, argc, argv, &c)) return 2;
   gs_params p;
   int rc = cli_load("static", &c, &p);
   if (rc) return rc;

@@ -11,7 +11,6 @@
 #include "ges.h"
 #include "ring.h"
 
-#include <getopt.h>
 #include <math.h>
 #include <stdio.h>
 
@@ -173,34 +172,10 @@ static void stiffness_print(const gs_params *p, const stiffness_report *s)
 
 int cmd_stiffness(int argc, char **argv)
 {
-  static const struct option opts[] = {
-    {"set", required_argument, NULL, 's'},
-    {"json", no_argument, NULL, 'j'},
-    {"help", no_argument, NULL, 'h'},
-    {NULL, 0, NULL, 0},
-  };
   cli_common c = {0};
-  int ch;
-  optind = 1;
-  opterr = 0;
-  while ((ch = getopt_long(argc, argv, "s:jh", opts, NULL)) != -1) {
-    switch (ch) {
-    case 's':
-      if (cli_add_set("stiffness", &c, optarg)) return 2;
-      break;
-    case 'j': c.json = 1; break;
-    case 'h': printf("usage: %s\n", usage_line); return 0;
-    default:
-      return cli_usage_error("stiffness", usage_line, "unknown or incomplete option '%s'",
-                             argv[optind - 1]);
-    }
-  }
-  if (optind != argc - 1)
-    return cli_usage_error("stiffness", usage_line, "expected one config FILE");
-  c.file = argv[optind];
   gs_params p;
-  int rc = cli_load("stiffness", &c, &p);
-  if (rc) return rc;
+  int rc = cli_parse_config_only("stiffness", usage_line, argc, argv, &c, &p);
+  if (rc != CLI_GO) return rc;
 
   stiffness_report s;
   gs_error err;
