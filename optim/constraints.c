@@ -3,6 +3,7 @@
  * constraints.h for the normalised forms).
  */
 #include "constraints.h"
+#include "static.h"
 
 #include "ges.h"
 
@@ -68,11 +69,34 @@ gs_status opt_static_ges(void *ctx, const gs_params *p, double load, opt_static 
                          gs_error *err)
 {
   (void)ctx;
+  /* The support stiffness is the rigid-ring one (the closed form the
+   * stiffness window is written for).  Stress and groove closing are taken
+   * from the bearing's quasi-static equilibrium on the flexible ring at this
+   * load (and the config's speed): the ring bends between the beams, which
+   * loads the beams near the load zone well above the rigid-ring share
+   * (default design at 1000 N: 110 MPa against 45 MPa).  The larger of the
+   * two estimates is used, so the check is never weaker than the rigid-ring
+   * one. */
   ges_static gst;
   gs_status st = ges_static_load(&p->ges, load, p->operating.load_angle, &gst, err);
   if (st != GS_OK) return st;
   s->k_radial = gst.k_radial;
   s->deflection = gst.deflection;
   s->stress_max = gst.stress_max;
+
+  gs_params q = *p;
+  q.operating.radial_load = load;
+  q.model.support = SUPPORT_GES;
+  qs_result r;
+  st = qs_solve(&q, &r, err);
+  if (st != GS_OK) return st;
+  if (!r.converged)
+    return gs_error_set(err, GS_ESOLVER, "static constraint check: quasi-static equilibrium at "
+                        "%.6g N did not converge", load);
+  /* largest groove closing: ring translation plus its largest flexure (an
+   * upper bound of the radial sleeve displacement at any beam end) */
+  const double closing = r.ges_deflection + r.flexure_max;
+  if (closing > s->deflection) s->deflection = closing;
+  if (r.beam_stress_max > s->stress_max) s->stress_max = r.beam_stress_max;
   return GS_OK;
 }

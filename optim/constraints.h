@@ -22,7 +22,10 @@
  * simulated (the optimiser gives it a penalty, see opt.h).
  *
  * The static evaluator is a function pointer so that tests plug analytic
- * ones through the same code path; opt_static_ges() is the real one.
+ * ones through the same code path; opt_static_ges() is the real one: the
+ * stiffness from the rigid ring on the n beams (ges_static_load), stress and
+ * groove closing the larger of that and the bearing's quasi-static solution
+ * on the flexible ring (qs_solve), which bends between the beams.
  */
 #ifndef GS_CONSTRAINTS_H
 #define GS_CONSTRAINTS_H
