@@ -14,6 +14,7 @@ endif
 OPT     ?= -O2
 BUILD   ?= build
 SAN     ?=
+BENCH_ARGS ?=
 
 PACKAGES := build-essential pkg-config libnlopt-dev libsundials-dev \
             libsuitesparse-dev liblapack-dev liblapacke-dev libfftw3-dev \
@@ -124,7 +125,7 @@ check-valgrind: $(BUILD)/gesopt
 	GESOPT=./$(BUILD)/gesopt tests/valgrind.sh
 
 bench: $(BUILD)/gesopt_bench
-	./$(BUILD)/gesopt_bench
+	./$(BUILD)/gesopt_bench $(BENCH_ARGS)
 
 results: $(BUILD)/gesopt
 	scripts/results.sh 2

@@ -90,7 +90,7 @@ operating:
   misalignment_deg: 0                        # inner ring tilt (spatial model only) [deg]
 
 model:
-  slices: 10                                 # number N_s of slices per roller contact [-]
+  slices: 48                                 # number N_s of slices per roller contact [-]
   support: ges                               # support: rigid (BRS) | ges (BES)
   dof: planar                                # degrees of freedom: planar | spatial
   contact_smoothing_um: 0.1                  # approach over which contact damping fades in [um]
@@ -105,14 +105,14 @@ solver:
   max_order: 5                               # BDF maximum order [-]
   max_step_us: 0                             # largest step (0 = no limit) [us]
   stability_limit: true                      # BDF stability limit detection (lightly damped oscillations)
-  linear_solver: klu                         # linear solver: dense | klu (sparse / structured)
-  jacobian: analytic                         # Jacobian: fd (dense finite differences) | analytic (analytic / coloured)
+  linear_solver: arrow                       # linear solver: dense | klu (SuiteSparse KLU) | arrow (block-arrowhead Schur complement, the fast path)
+  jacobian: structured                       # Jacobian: fd (finite differences, all columns) | structured (per-roller finite differences)
 
 steady:
   tolerance: 0.01                            # relative change allowed between the last windows [-]
   windows: 3                                 # number k of windows that must agree [-]
   max_revolutions: 40                        # simulated-time cap, in nominal cage revolutions [revolutions]
-  measure_revolutions: 4                     # measurement window, in cage revolutions [revolutions]
+  measure_revolutions: 8                     # measurement window, in cage revolutions [revolutions]
   sample_rate_Hz: 51200                      # output sample rate f_s [Hz]
   band_low_Hz: 0                             # lower edge of the level's frequency band (0 = none) [Hz]
   band_high_Hz: 0                            # upper edge of the level's frequency band (0 = none) [Hz]

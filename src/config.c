@@ -114,8 +114,8 @@ typedef struct cfg_key {
 static const char *const crown_names[] = {"straight", "circular", "logarithmic", NULL};
 static const char *const support_names[] = {"rigid", "ges", NULL};
 static const char *const dof_names[] = {"planar", "spatial", NULL};
-static const char *const linsol_names[] = {"dense", "klu", NULL};
-static const char *const jac_names[] = {"fd", "analytic", NULL};
+static const char *const linsol_names[] = {"dense", "klu", "arrow", NULL};
+static const char *const jac_names[] = {"fd", "structured", NULL};
 static const char *const objective_names[] = {"energy_mean", "worst", "mean", "mean_std", NULL};
 static const char *const strategy_names[] = {"sweep", "global", NULL};
 
@@ -290,7 +290,7 @@ static const cfg_key schema[] = {
      "inner ring tilt (spatial model only)"),
 
   /* --- model ------------------------------------------------------------ */
-  KI("model.slices", 1, GS_MAX_SLICES, 0, model.slices, 10,
+  KI("model.slices", 1, GS_MAX_SLICES, 0, model.slices, 48,
      "number N_s of slices per roller contact"),
   KE("model.support", support_names, NOHASH, model.support, SUPPORT_GES,
      "support: rigid (BRS) | ges (BES)"),
@@ -315,10 +315,12 @@ static const cfg_key schema[] = {
      "largest step (0 = no limit)"),
   KB("solver.stability_limit", 0, solver.stability_limit, 1,
      "BDF stability limit detection (lightly damped oscillations)"),
-  KE("solver.linear_solver", linsol_names, 0, solver.linear_solver, 1,
-     "linear solver: dense | klu (sparse / structured)"),
+  KE("solver.linear_solver", linsol_names, 0, solver.linear_solver, 2,
+     "linear solver: dense (LAPACK-style dense LU) | klu (SuiteSparse KLU, sparse) | "
+     "arrow (block-arrowhead Schur complement, docs/performance.md)"),
   KE("solver.jacobian", jac_names, 0, solver.jacobian, 1,
-     "Jacobian: fd (dense finite differences) | analytic (analytic / coloured)"),
+     "Jacobian: fd (finite differences over all columns) | structured (per-roller "
+     "finite differences, model_jacobian)"),
 
   /* --- steady state, MODEL.md section 12 -------------------------------- */
   KD("steady.tolerance", "", 1.0, 0, 1, LO_OPEN | HI_OPEN, steady.tolerance, 0.01,
@@ -327,7 +329,7 @@ static const cfg_key schema[] = {
   KD("steady.max_revolutions", "revolutions", 1.0, 0, 1e5, LO_OPEN, steady.max_revolutions, 40,
      "simulated-time cap, in nominal cage revolutions"),
   KD("steady.measure_revolutions", "revolutions", 1.0, 0, 1e4, LO_OPEN,
-     steady.measure_revolutions, 4, "measurement window, in cage revolutions"),
+     steady.measure_revolutions, 8, "measurement window, in cage revolutions"),
   KD("steady.sample_rate_Hz", "Hz", 1.0, 0, 1e8, LO_OPEN, steady.sample_rate, 51200,
      "output sample rate f_s"),
   KD("steady.band_low_Hz", "Hz", 1.0, 0, 1e8, 0, steady.band_low, 0,

@@ -2,23 +2,32 @@
  * linsol_arrow.c - block-arrowhead Schur-complement direct solver (see
  * linsol_arrow.h for the structure and the elimination order).
  *
- * Storage (all column-major, allocated once):
- *   D_j  bs x bs         block j, LU in place after setup (piv_j)
- *   B_j  bs x ns         block rows, shared columns (B'_j after setup)
- *   C_j  ns x bs         shared rows, block columns
- *   S    ns x ns         shared rows and columns (S' after setup)
- *   E_j  bs x |R|        D_j^-1 restricted to the coupled block rows R
- *   Sv   |V| x |V|       the Schur complement, LU in place (pivv)
- * Shared states are numbered 0..ns-1 in index order; V and P (the
- * kinematic rows) are lists of shared numbers.
+ * Storage (allocated once; "work" is zeroed once and then written only at
+ * the pattern's positions by the scatter, so it needs no clearing):
+ *   work = D | B | C | S, the scattered matrix, read-only after the scatter:
+ *     D_j  bs x bs   block j (column-major)
+ *     B_j  bs x ns   block rows, shared columns (column-major)
+ *     C_j  ns x bs   shared rows, block columns (column-major)
+ *     S    ns x ns   shared rows and columns (column-major)
+ *   per block, written by setup:
+ *     Di_j bs x bs   D_j^-1 (explicit: the solve is then two 5 x 5 products)
+ *     BR_j nr x nv   B'_j[R, V] = B_j[R, V] with the kinematic columns
+ *                    folded in (row-major)
+ *     BP_j nr x np   B_j[R, P] (row-major)
+ *     CT_j nt x bs   C_j[T, :] (column-major: the solve's axpy)
+ *   SVP nv x np = S[V, P]; Sv nv x nv the Schur complement, LU in place;
+ *   W nt x (nb nr), ST nt x nv: the update ST = W BR as one product.
+ * Shared states are numbered 0..ns-1 in index order; V and P (the kinematic
+ * rows, partner k_q, diagonal d_q, partner entry a_q) are lists of shared
+ * numbers, R local block rows, T shared rows (T is part of V).
  *
- * Setup:  scatter A -> D, B, C, S (through a map built from the pattern);
- *         eliminate P from B and S (column k_i -= column i a_i / d_i);
- *         per block: LU of D_j, E_j = D_j^-1 e_R, W = C_j[T,:] E_j,
- *         S[T,V] -= W B_j[R,V];  pack S[V,V], LU.
- * Solve:  bP = b_P / d;  b_j[R] -= B_j[R,P] bP;  b_V -= S[V,P] bP;
- *         z_j = D_j^-1 b_j;  b_V[T] -= C_j[T,:] z_j;  x_V = Sv^-1 b_V;
- *         x_j = z_j - E_j (B_j[R,V] x_V);  x_P = (b_P - a x_k) / d.
+ * Setup:  scatter A; Sv = S[V,V] with column k_q -= S[V,P_q] a_q / d_q;
+ *         per block: Di_j, BR_j (same folding), BP_j, CT_j,
+ *         W[:, j nr + r] = C_j[T,:] Di_j[:, R_r];
+ *         Sv[T, V] -= W BR;  LU of Sv.
+ * Solve:  bP = b_P / d;  b_V -= S[V,P] bP;  per block: t = b_j - B_j[:,P] bP
+ *         (rows R), z_j = Di_j t, b_V[T] -= C_j[T,:] z_j;  x_V = Sv^-1 b_V;
+ *         x_j = z_j - Di_j[:, R] (BR_j x_V);  x_P = (b_P - a x_k) / d.
  */
 #include "linsol_arrow.h"
 
@@ -45,7 +54,7 @@ typedef struct arrow {
   size_t nwork;
   double *D, *B, *C, *S;
   double *dP, *aP;           /* diagonal and partner entry of P rows        */
-  double *E, *Wt, *Sv, *bV, *bP, *z, *tv;
+  double *Sv, *bV, *bP, *bT, *ST, *W;
   /* compact copies for the solve (setup writes them), per block j:
    *   Di_j  bs x bs     D_j^-1 (column-major)
    *   BR_j  nr x nv     B'_j[R, V] (row-major)
@@ -54,7 +63,7 @@ typedef struct arrow {
    * SVP nv x np = S[V, P] (row-major); tpos[t] = position of T[t] in V */
   double *Di, *BR, *BP, *CT, *SVP;
   int *tpos;
-  int *piv, *pivv;
+  int *pivv;
   const sunindextype *seen_ptr; /* last sparse pattern verified (pointer)  */
   long lastflag;
 } arrow;
@@ -84,8 +93,9 @@ static sunindextype ar_lastflag(SUNLinearSolver S) { return (sunindextype)AR(S)-
 static int ar_space(SUNLinearSolver S, long *lrw, long *liw)
 {
   const arrow *a = AR(S);
-  *lrw = (long)a->nwork + (long)(a->nb * a->bs * a->nr) + (long)a->nv * a->nv + 3L * a->ns + 2L * a->bs;
-  *liw = 2L * a->nnz + 4L * a->n + 2L * a->ns;
+  const long bs = a->bs, ns = a->ns;
+  *lrw = (long)a->nwork + (long)a->nb * (bs * bs + 3L * bs * ns) + 3L * ns * ns + 5L * ns;
+  *liw = 2L * a->nnz + 3L * a->n + 8L * ns + bs;
   return SUNLS_SUCCESS;
 }
 
@@ -107,20 +117,18 @@ static void arrow_free_content(arrow *a)
   free(a->work);
   free(a->dP);
   free(a->aP);
-  free(a->E);
   free(a->Di);
   free(a->BR);
   free(a->BP);
   free(a->CT);
   free(a->SVP);
   free(a->tpos);
-  free(a->Wt);
   free(a->Sv);
+  free(a->bT);
+  free(a->ST);
+  free(a->W);
   free(a->bV);
   free(a->bP);
-  free(a->z);
-  free(a->tv);
-  free(a->piv);
   free(a->pivv);
   free(a);
 }
@@ -212,11 +220,46 @@ static double dot(const double *x, const double *y, int m)
   return (s0 + s1) + (s2 + s3);
 }
 
+/* C (m x p, row-major, ldc p) = A (m x k, row-major) B (k x p, row-major),
+ * in 4 x 4 tiles with 16 independent accumulators (the plain triple loop
+ * runs at one dependent add per cycle). */
+static void gemm_rm(int m, int p, int k, const double *A, const double *B, double *C)
+{
+  int i = 0;
+  for (; i + 4 <= m; i += 4) {
+    int j = 0;
+    for (; j + 4 <= p; j += 4) {
+      double c[4][4] = {{0.0}};
+      for (int q = 0; q < k; q++) {
+        const double *b = B + (size_t)q * (size_t)p + (size_t)j;
+        for (int ii = 0; ii < 4; ii++) {
+          const double aq = A[(size_t)(i + ii) * (size_t)k + (size_t)q];
+          for (int jj = 0; jj < 4; jj++) c[ii][jj] += aq * b[jj];
+        }
+      }
+      for (int ii = 0; ii < 4; ii++)
+        for (int jj = 0; jj < 4; jj++) C[(size_t)(i + ii) * (size_t)p + (size_t)(j + jj)] = c[ii][jj];
+    }
+    for (; j < p; j++)
+      for (int ii = 0; ii < 4; ii++) {
+        double c = 0.0;
+        for (int q = 0; q < k; q++)
+          c += A[(size_t)(i + ii) * (size_t)k + (size_t)q] * B[(size_t)q * (size_t)p + (size_t)j];
+        C[(size_t)(i + ii) * (size_t)p + (size_t)j] = c;
+      }
+  }
+  for (; i < m; i++)
+    for (int j = 0; j < p; j++) {
+      double c = 0.0;
+      for (int q = 0; q < k; q++) c += A[(size_t)i * (size_t)k + (size_t)q] * B[(size_t)q * (size_t)p + (size_t)j];
+      C[(size_t)i * (size_t)p + (size_t)j] = c;
+    }
+}
+
 /* Values of the pattern entries from A (dense, or sparse with the same
  * pattern), scattered into D, B, C, S.  0 ok, -1 wrong matrix. */
 static int scatter(arrow *a, SUNMatrix A)
 {
-  memset(a->work, 0, a->nwork * sizeof *a->work);
   const int n = a->n;
   if (SUNMatGetID(A) == SUNMATRIX_SPARSE) {
     if (SUNSparseMatrix_SparseType(A) != CSC_MAT || SUNSparseMatrix_Columns(A) != n) return -1;
@@ -250,46 +293,44 @@ static int scatter(arrow *a, SUNMatrix A)
 static int ar_setup(SUNLinearSolver S, SUNMatrix A)
 {
   arrow *a = AR(S);
-  const int bs = a->bs, ns = a->ns, nv = a->nv, nr = a->nr, nt = a->nt;
+  const int bs = a->bs, ns = a->ns, nv = a->nv, nr = a->nr, nt = a->nt, np = a->np;
   if (scatter(a, A) != 0) {
     a->lastflag = SUNLS_PACKAGE_FAIL_UNREC;
     return SUNLS_PACKAGE_FAIL_UNREC;
   }
-  /* kinematic rows: fold column i into column k_i of every other row */
-  for (int q = 0; q < a->np; q++) {
+  /* The scattered D, B, C, S are only read from here on (the pattern's
+   * positions are rewritten by every scatter, all others stay zero). */
+  for (int q = 0; q < np; q++) {
     const int i = a->P[q], k = a->kP[q];
     const double d = a->S[(size_t)i * (size_t)ns + (size_t)i];
-    const double av = a->S[(size_t)k * (size_t)ns + (size_t)i];
     if (d == 0.0) {
-      a->lastflag = 1;
+      a->lastflag = (long)a->sidx[i] + 1;
       return SUNLS_LUFACT_FAIL;
     }
     a->dP[q] = d;
-    a->aP[q] = av;
-    const double f = av / d;
-    const double *si = a->S + (size_t)i * (size_t)ns;
-    double *sk = a->S + (size_t)k * (size_t)ns;
-    for (int v = 0; v < nv; v++) sk[a->V[v]] -= si[a->V[v]] * f;
-    for (int j = 0; j < a->nb; j++) {
-      const double *bi = a->B + ((size_t)j * (size_t)ns + (size_t)i) * (size_t)bs;
-      double *bk = a->B + ((size_t)j * (size_t)ns + (size_t)k) * (size_t)bs;
-      for (int r = 0; r < nr; r++) bk[a->R[r]] -= bi[a->R[r]] * f;
-    }
+    a->aP[q] = a->S[(size_t)k * (size_t)ns + (size_t)i];
   }
-  /* S[V, P] for the solve, and S'[V, V] into Sv */
+  /* S[V, P] (solve) and S'[V, V]: column k_q -= column P_q a_q / d_q */
   for (int v = 0; v < nv; v++)
-    for (int q = 0; q < a->np; q++)
-      a->SVP[(size_t)v * (size_t)a->np + (size_t)q] =
+    for (int q = 0; q < np; q++)
+      a->SVP[(size_t)v * (size_t)np + (size_t)q] =
           a->S[(size_t)a->P[q] * (size_t)ns + (size_t)a->V[v]];
   for (int c = 0; c < nv; c++)
     for (int r = 0; r < nv; r++)
       a->Sv[(size_t)c * (size_t)nv + (size_t)r] = a->S[(size_t)a->V[c] * (size_t)ns + (size_t)a->V[r]];
-  /* blocks: D_j^-1, compact B and C rows, Sv[T, V] -= C_j[T,:] D_j^-1[:,R] B'_j[R,V] */
-  const int np = a->np;
+  for (int q = 0; q < np; q++) {
+    const double f = a->aP[q] / a->dP[q];
+    double *col = a->Sv + (size_t)a->vpos[a->kP[q]] * (size_t)nv;
+    for (int v = 0; v < nv; v++) col[v] -= a->SVP[(size_t)v * (size_t)np + (size_t)q] * f;
+  }
+  /* ST (nt x nv, row-major) = sum over blocks of C_j[T,:] D_j^-1[:,R] B'_j[R,V]
+   *                         = W (nt x nb nr) BR (nb nr x nv), one product */
+  const int K = a->nb * nr;
+  double lu[256];
+  int piv[16];
   for (int j = 0; j < a->nb; j++) {
-    double *Dj = a->D + (size_t)j * (size_t)(bs * bs);
-    int *pj = a->piv + (size_t)j * (size_t)bs;
-    int rc = lu_factor(Dj, bs, pj);
+    memcpy(lu, a->D + (size_t)j * (size_t)(bs * bs), (size_t)(bs * bs) * sizeof *lu);
+    int rc = lu_factor(lu, bs, piv);
     if (rc) {
       a->lastflag = (long)(a->b0 + bs * j + rc);
       return SUNLS_LUFACT_FAIL;
@@ -299,47 +340,38 @@ static int ar_setup(SUNLinearSolver S, SUNMatrix A)
       double *e = Di + (size_t)l * (size_t)bs;
       for (int i = 0; i < bs; i++) e[i] = 0.0;
       e[l] = 1.0;
-      lu_solve(Dj, bs, pj, e);
+      lu_solve(lu, bs, piv, e);
     }
     const double *Bj = a->B + (size_t)j * (size_t)(ns * bs);
     double *BR = a->BR + (size_t)j * (size_t)(nr * nv);
     double *BP = a->BP + (size_t)j * (size_t)(nr * np);
     for (int r = 0; r < nr; r++) {
-      for (int v = 0; v < nv; v++)
-        BR[(size_t)r * (size_t)nv + (size_t)v] = Bj[(size_t)a->V[v] * (size_t)bs + (size_t)a->R[r]];
-      for (int q = 0; q < np; q++)
-        BP[(size_t)r * (size_t)np + (size_t)q] = Bj[(size_t)a->P[q] * (size_t)bs + (size_t)a->R[r]];
+      double *br = BR + (size_t)r * (size_t)nv, *bp = BP + (size_t)r * (size_t)np;
+      for (int v = 0; v < nv; v++) br[v] = Bj[(size_t)a->V[v] * (size_t)bs + (size_t)a->R[r]];
+      for (int q = 0; q < np; q++) {
+        bp[q] = Bj[(size_t)a->P[q] * (size_t)bs + (size_t)a->R[r]];
+        br[a->vpos[a->kP[q]]] -= bp[q] * a->aP[q] / a->dP[q];
+      }
     }
     const double *Cj = a->C + (size_t)j * (size_t)(ns * bs);
-    double *CT = a->CT + (size_t)j * (size_t)(nt * bs);
-    for (int t = 0; t < nt; t++)
-      for (int l = 0; l < bs; l++)
-        CT[(size_t)t * (size_t)bs + (size_t)l] = Cj[(size_t)l * (size_t)ns + (size_t)a->T[t]];
-    /* Wt[t][r] = C_j[T_t, :] . D_j^-1[:, R_r] */
+    double *CT = a->CT + (size_t)j * (size_t)(nt * bs); /* column-major nt x bs */
+    for (int l = 0; l < bs; l++)
+      for (int t = 0; t < nt; t++)
+        CT[(size_t)l * (size_t)nt + (size_t)t] = Cj[(size_t)l * (size_t)ns + (size_t)a->T[t]];
+    /* W[t][j nr + r] = C_j[T_t, :] . D_j^-1[:, R_r] */
     for (int t = 0; t < nt; t++)
       for (int r = 0; r < nr; r++) {
         const double *e = Di + (size_t)a->R[r] * (size_t)bs;
-        const double *c = CT + (size_t)t * (size_t)bs;
         double w = 0.0;
-        for (int l = 0; l < bs; l++) w += c[l] * e[l];
-        a->Wt[(size_t)t * (size_t)nr + (size_t)r] = w;
+        for (int l = 0; l < bs; l++) w += CT[(size_t)l * (size_t)nt + (size_t)t] * e[l];
+        a->W[(size_t)t * (size_t)K + (size_t)(j * nr + r)] = w;
       }
-    for (int v = 0; v < nv; v++) {
-      double br[8];
-      int any = 0;
-      for (int r = 0; r < nr; r++) {
-        br[r] = BR[(size_t)r * (size_t)nv + (size_t)v];
-        any |= br[r] != 0.0;
-      }
-      if (!any) continue;
-      double *scol = a->Sv + (size_t)v * (size_t)nv;
-      for (int t = 0; t < nt; t++) {
-        const double *w = a->Wt + (size_t)t * (size_t)nr;
-        double acc = 0.0;
-        for (int r = 0; r < nr; r++) acc += w[r] * br[r];
-        scol[a->tpos[t]] -= acc;
-      }
-    }
+  }
+  gemm_rm(nt, nv, K, a->W, a->BR, a->ST);
+  for (int t = 0; t < nt; t++) {
+    const double *st = a->ST + (size_t)t * (size_t)nv;
+    const size_t row = (size_t)a->tpos[t];
+    for (int v = 0; v < nv; v++) a->Sv[(size_t)v * (size_t)nv + row] -= st[v];
   }
   int rc = lu_factor(a->Sv, nv, a->pivv);
   if (rc) {
@@ -360,32 +392,33 @@ static int ar_solve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, sunr
   double *xx = N_VGetArrayPointer(x);
   if (xx != bb) memcpy(xx, bb, (size_t)a->n * sizeof *xx);
   /* x holds the right-hand side from here on, and the solution at the end */
-  double *bP = a->bP, *bV = a->bV;
+  double *bP = a->bP, *bV = a->bV, *bT = a->bT;
   for (int q = 0; q < np; q++) bP[q] = xx[a->sidx[a->P[q]]] / a->dP[q];
-  for (int v = 0; v < nv; v++) {
+  for (int v = 0; v < nv; v++)
     bV[v] = xx[a->sidx[a->V[v]]] - dot(a->SVP + (size_t)v * (size_t)np, bP, np);
-  }
-  double t5[16], z[16];
+  for (int t = 0; t < nt; t++) bT[t] = 0.0;
+  double t5[16];
   for (int j = 0; j < a->nb; j++) {
     double *xj = xx + a->b0 + bs * j;
     const double *BP = a->BP + (size_t)j * (size_t)(nr * np);
     for (int l = 0; l < bs; l++) t5[l] = xj[l];
     for (int r = 0; r < nr; r++) t5[a->R[r]] -= dot(BP + (size_t)r * (size_t)np, bP, np);
     const double *Di = a->Di + (size_t)j * (size_t)(bs * bs);
-    for (int l = 0; l < bs; l++) z[l] = 0.0;
+    for (int l = 0; l < bs; l++) xj[l] = 0.0;
     for (int c = 0; c < bs; c++) {
       const double *col = Di + (size_t)c * (size_t)bs;
-      for (int l = 0; l < bs; l++) z[l] += col[l] * t5[c];
+      for (int l = 0; l < bs; l++) xj[l] += col[l] * t5[c];
     }
+    /* bT += C_j[T, :] z_j, column by column (an axpy: vectorises) */
     const double *CT = a->CT + (size_t)j * (size_t)(nt * bs);
-    for (int t = 0; t < nt; t++) {
-      const double *row = CT + (size_t)t * (size_t)bs;
-      double acc = 0.0;
-      for (int l = 0; l < bs; l++) acc += row[l] * z[l];
-      bV[a->tpos[t]] -= acc;
+    for (int l = 0; l < bs; l++) {
+      const double zl = xj[l];
+      if (zl == 0.0) continue;
+      const double *col = CT + (size_t)l * (size_t)nt;
+      for (int t = 0; t < nt; t++) bT[t] += col[t] * zl;
     }
-    for (int l = 0; l < bs; l++) xj[l] = z[l];
   }
+  for (int t = 0; t < nt; t++) bV[a->tpos[t]] -= bT[t];
   lu_solve(a->Sv, nv, a->pivv, bV);
   for (int v = 0; v < nv; v++) xx[a->sidx[a->V[v]]] = bV[v];
   for (int j = 0; j < a->nb; j++) {
@@ -536,28 +569,27 @@ gs_status linsol_arrow_create(N_Vector y, int n, int nblk, int bs, int b0, const
   a->R = malloc((size_t)bs * sizeof *a->R);
   a->T = malloc(ns1 * sizeof *a->T);
   a->nwork = (size_t)nblk * (size_t)(bs * bs + 2 * bs * ns) + (size_t)ns * (size_t)ns;
-  a->work = malloc((a->nwork > 0 ? a->nwork : 1) * sizeof *a->work);
+  /* zero once: the scatter writes only the pattern's positions */
+  a->work = calloc(a->nwork > 0 ? a->nwork : 1, sizeof *a->work);
   a->dP = malloc(ns1 * sizeof *a->dP);
   a->aP = malloc(ns1 * sizeof *a->aP);
   const size_t nb1 = (size_t)(nblk > 0 ? nblk : 1);
-  a->E = malloc(nb1 * (size_t)(bs * bs) * sizeof *a->E);
   a->Di = malloc(nb1 * (size_t)(bs * bs) * sizeof *a->Di);
   a->BR = malloc(nb1 * (size_t)bs * ns1 * sizeof *a->BR);
   a->BP = malloc(nb1 * (size_t)bs * ns1 * sizeof *a->BP);
   a->CT = malloc(nb1 * (size_t)bs * ns1 * sizeof *a->CT);
   a->SVP = malloc(ns1 * ns1 * sizeof *a->SVP);
   a->tpos = malloc(ns1 * sizeof *a->tpos);
-  a->Wt = malloc(ns1 * (size_t)bs * sizeof *a->Wt);
+  a->bT = malloc(ns1 * sizeof *a->bT);
+  a->ST = malloc(ns1 * ns1 * sizeof *a->ST);
+  a->W = malloc(ns1 * nb1 * (size_t)bs * sizeof *a->W);
   a->Sv = malloc(ns1 * ns1 * sizeof *a->Sv);
   a->bV = malloc(ns1 * sizeof *a->bV);
   a->bP = malloc(ns1 * sizeof *a->bP);
-  a->z = malloc((size_t)bs * sizeof *a->z);
-  a->tv = malloc((size_t)bs * sizeof *a->tv);
-  a->piv = malloc((size_t)(nblk > 0 ? nblk : 1) * (size_t)bs * sizeof *a->piv);
   a->pivv = malloc(ns1 * sizeof *a->pivv);
   if (!a->colptr || !a->rowind || !a->dst || !a->blk || !a->loc || !a->sidx || !a->P || !a->kP ||
-      !a->V || !a->vpos || !a->R || !a->T || !a->work || !a->dP || !a->aP || !a->E || !a->Wt ||
-      !a->Sv || !a->bV || !a->bP || !a->z || !a->tv || !a->piv || !a->pivv || !a->Di || !a->BR ||
+      !a->V || !a->vpos || !a->R || !a->T || !a->work || !a->dP || !a->aP || !a->bT || !a->ST || !a->W ||
+      !a->Sv || !a->bV || !a->bP || !a->pivv || !a->Di || !a->BR ||
       !a->BP || !a->CT || !a->SVP || !a->tpos) {
     st = gs_error_set(err, GS_ENOMEM, "linsol_arrow: out of memory (n = %d)", n);
     goto cleanup;

@@ -1,8 +1,35 @@
 /*
  * sim.c - the inner loop: one dynamic run of the bearing model with SUNDIALS
- * CVODE 6 (BDF, Newton, dense direct linear solver with CVODE's difference-
- * quotient Jacobian) from the quasi-static state to steady state, then a
- * measurement window (shared/MODEL.md sections 11, 12, 16).
+ * CVODE 6 (BDF, Newton, a direct linear solver) from the quasi-static state
+ * to steady state, then a measurement window (shared/MODEL.md sections 11,
+ * 12, 16).
+ *
+ * Linear solver and Jacobian (solver.linear_solver / solver.jacobian;
+ * docs/performance.md has the measurements):
+ *   dense + fd        SUNLinSol_Dense with CVODE's difference-quotient
+ *                     Jacobian: the baseline, CVODE as shipped;
+ *   dense + structured SUNLinSol_Dense with the structured finite-difference
+ *                     Jacobian model_jacobian ("structured" in the config
+ *                     names that: per-roller contributions, about 25 rhs
+ *                     instead of n);
+ *   klu               SUNLinSol_KLU (SuiteSparse) on a CSC SUNSparseMatrix
+ *                     of model_jacobian_pattern plus the diagonal;
+ *   arrow (value 2, SIM_LINSOL_ARROW)  the block-arrowhead Schur-complement
+ *                     solver of linsol_arrow.h on the same CSC matrix: the
+ *                     fastest (O(Z)).
+ *   With the structured Jacobian a linear-system callback (CVodeSetLinSysFn)
+ *   forms I - gamma J from the saved J itself, J is renewed every 200
+ *   steps and the Newton matrix every 50 (CVODE: 51 and 20), see
+ *   setup_cvode.  With klu/arrow and fd, J is plain forward differences
+ *   over all columns (CVODE has no DQ Jacobian for sparse matrices).
+ *   r->linear_solver names what ran.
+ * Performance (not numerics): every path but the baseline gets -O2 vector
+ * operations (the Debian SUNDIALS is built -O0); the settling windows read
+ * the inner ring acceleration from one rhs instead of model_probe_state
+ * (same numbers, test_perf_paths.c); wall-clock accumulators give
+ * r->time_rhs_s, time_jac_s, time_linsol_s, time_sample_s (CVODE's DQ
+ * Jacobian calls the rhs itself: its share of the rhs time, lin_rhs_evals
+ * of rhs_evals, is booked as Jacobian time).
  *
  * Procedure
  *   1. qs_solve() at the operating point; model_create(); the initial state
@@ -45,8 +72,10 @@
  * sim_run's own return value is an error only for what is no result (bad
  * parameters, memory, unwritable out_dir).
  *
- * CVODE counters: rhs_evals includes the FD Jacobian's evaluations
- * (lin_rhs_evals); lin_solves = Newton iterations (one direct solve each).
+ * CVODE counters: rhs_evals includes CVODE's DQ Jacobian evaluations
+ * (lin_rhs_evals); a user Jacobian's cost is jac_rhs_equiv (full-rhs
+ * equivalents; jac_evals counted by sim.c then); lin_solves = Newton
+ * iterations (one direct solve each).
  * Step budget: solver.max_steps is the budget of the whole run (one-step
  * mode makes CVODE's own per-call mxstep moot, so sim.c enforces it).
  *
@@ -77,9 +106,6 @@
 #include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
-#if defined(__SSE2__)
-#include <xmmintrin.h>
-#endif
 
 #define RPM_PER_RAD_S (60.0 / (2.0 * M_PI))
 
@@ -152,15 +178,37 @@ double sim_nominal_cage_speed(const gs_params *p)
  * instead (same definitions as nvector_serial.c; every clone inherits the
  * table, N_VCopyOps).  The data layout stays NVECTOR_SERIAL's. */
 
-#define VD(v) N_VGetArrayPointer(v)
-#define VN(v) ((size_t)N_VGetLength(v))
+/* the serial content directly (NV_DATA_S, NV_LENGTH_S): the accessor
+ * functions are calls into the -O0 library */
+#define VD(v) NV_DATA_S(v)
+#define VN(v) ((size_t)NV_LENGTH_S(v))
+
+/* z = a z + b y and z = a x + b y with the pointers declared unaliased, so
+ * that the loops vectorise: CVODE mostly calls the in-place form (z = x,
+ * cvPredict), where gcc's run-time alias check would fall back to the
+ * scalar loop. */
+static void axpby_inplace(size_t n, double a, double *restrict z, double b,
+                          const double *restrict y)
+{
+  for (size_t i = 0; i < n; i++) z[i] = a * z[i] + b * y[i];
+}
+
+static void axpby(size_t n, double a, const double *restrict x, double b, const double *restrict y,
+                  double *restrict z)
+{
+  for (size_t i = 0; i < n; i++) z[i] = a * x[i] + b * y[i];
+}
 
 static void fv_linearsum(sunrealtype a, N_Vector x, sunrealtype b, N_Vector y, N_Vector z)
 {
   const double *xd = VD(x), *yd = VD(y);
   double *zd = VD(z);
   const size_t n = VN(x);
-  for (size_t i = 0; i < n; i++) zd[i] = a * xd[i] + b * yd[i];
+  if (zd == xd && zd == yd)
+    for (size_t i = 0; i < n; i++) zd[i] = (a + b) * zd[i];
+  else if (zd == xd) axpby_inplace(n, a, zd, b, yd);
+  else if (zd == yd) axpby_inplace(n, b, zd, a, xd);
+  else axpby(n, a, xd, b, yd, zd);
 }
 
 static void fv_const(sunrealtype c, N_Vector z)
@@ -186,12 +234,19 @@ static void fv_div(N_Vector x, N_Vector y, N_Vector z)
   for (size_t i = 0; i < n; i++) zd[i] = xd[i] / yd[i];
 }
 
+static void scale_to(size_t n, double c, const double *restrict x, double *restrict z)
+{
+  for (size_t i = 0; i < n; i++) z[i] = c * x[i];
+}
+
 static void fv_scale(sunrealtype c, N_Vector x, N_Vector z)
 {
   const double *xd = VD(x);
   double *zd = VD(z);
   const size_t n = VN(x);
-  for (size_t i = 0; i < n; i++) zd[i] = c * xd[i];
+  if (zd == xd)
+    for (size_t i = 0; i < n; i++) zd[i] *= c;
+  else scale_to(n, c, xd, zd);
 }
 
 static void fv_abs(N_Vector x, N_Vector z)
@@ -322,12 +377,10 @@ static int fv_linearcombination(int nv, sunrealtype *c, N_Vector *X, N_Vector z)
     return 0;
   }
   const double *x0 = VD(X[0]), *x1 = VD(X[1]);
-  for (size_t i = 0; i < n; i++) zd[i] = c[0] * x0[i] + c[1] * x1[i];
-  for (int k = 2; k < nv; k++) {
-    const double *xk = VD(X[k]);
-    const double ck = c[k];
-    for (size_t i = 0; i < n; i++) zd[i] += ck * xk[i];
-  }
+  if (zd == x1) axpby_inplace(n, c[1], zd, c[0], x0);
+  else if (zd == x0) axpby_inplace(n, c[0], zd, c[1], x1);
+  else axpby(n, c[0], x0, c[1], x1, zd);
+  for (int k = 2; k < nv; k++) axpby_inplace(n, 1.0, zd, c[k], VD(X[k]));
   return 0;
 }
 
@@ -337,10 +390,10 @@ static int fv_scaleaddmulti(int nv, sunrealtype *a, N_Vector x, N_Vector *Y, N_V
   const double *xd = VD(x);
   const size_t n = VN(x);
   for (int k = 0; k < nv; k++) {
-    const double *yd = VD(Y[k]);
     double *zd = VD(Z[k]);
-    const double ak = a[k];
-    for (size_t i = 0; i < n; i++) zd[i] = ak * xd[i] + yd[i];
+    const double *yd = VD(Y[k]);
+    if (zd == yd) axpby_inplace(n, 1.0, zd, a[k], xd);
+    else axpby(n, a[k], xd, 1.0, yd, zd);
   }
   return 0;
 }
@@ -383,7 +436,7 @@ static int rhs_cb(sunrealtype t, N_Vector y, N_Vector ydot, void *ud)
 {
   run *R = ud;
   const double t0 = wall_now();
-  int rc = model_rhs(R->m, t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
+  int rc = model_rhs(R->m, t, NV_DATA_S(y), NV_DATA_S(ydot));
   R->t_rhs += wall_now() - t0;
   return rc;
 }
@@ -419,7 +472,7 @@ static int jac_plain_fd(run *R, double t, N_Vector yv, N_Vector fy)
 }
 
 /* J at (t, y) into R->Jd (dense, column-major), and for a sparse A its
- * pattern's values into R->Jv.  solver.jacobian = analytic: the structured
+ * pattern's values into R->Jv.  solver.jacobian = structured: the structured
  * finite-difference Jacobian of the model (model_jacobian); = fd with a
  * sparse matrix: jac_plain_fd. */
 static int eval_jacobian(run *R, double t, N_Vector y, N_Vector fy)
@@ -727,8 +780,8 @@ cleanup:
 /* The linear solver and the Jacobian (docs/performance.md):
  *   dense + fd        SUNLinSol_Dense, CVODE's difference-quotient Jacobian
  *                     (the baseline);
- *   dense + analytic  SUNLinSol_Dense, model_jacobian (the structured FD
- *                     Jacobian: "analytic" in the config means that);
+ *   dense + structured SUNLinSol_Dense, model_jacobian (the structured FD
+ *                     Jacobian: "structured" in the config means that);
  *   klu / arrow       a CSC SUNSparseMatrix of the model's pattern with
  *                     SUNLinSol_KLU or the arrowhead Schur-complement solver
  *                     (linsol_arrow.h); Jacobian model_jacobian, or plain
@@ -738,8 +791,7 @@ static gs_status setup_linear_solver(run *R, sim_result *r, gs_error *err)
 {
   const solver_params *s = &R->p->solver;
   const int n = R->L->n;
-  int kind = s->linear_solver;
-  if (getenv("GESOPT_DEV_ARROW") && kind == 1) kind = 2; /* DEV ONLY: remove */
+  const int kind = s->linear_solver;
   const int structured = s->jacobian != 0;
   const char *what = NULL;
   if (kind == SIM_LINSOL_DENSE) {
@@ -827,11 +879,17 @@ static gs_status setup_cvode(run *R, sim_result *r, gs_error *err)
   f = f ? f : CVodeSetStabLimDet(R->cv, s->stability_limit ? SUNTRUE : SUNFALSE);
   if (f) return gs_error_set(err, GS_EINPUT, "simulate: CVODE set-up failed: %s", R->cvmsg);
   if ((st = setup_linear_solver(R, r, err))) return st;
-  { /* DEV ONLY: remove */
-    const char *e1 = getenv("GESOPT_DEV_MSBP"), *e2 = getenv("GESOPT_DEV_MSBJ"), *e3 = getenv("GESOPT_DEV_DGMAX");
-    if (e1) CVodeSetLSetupFrequency(R->cv, atol(e1));
-    if (e2) CVodeSetJacEvalFrequency(R->cv, atol(e2));
-    if (e3) CVodeSetDeltaGammaMaxLSetup(R->cv, atof(e3));
+  /* Reuse (docs/performance.md, measured at the reference point): with the
+   * structured Jacobian a new J every 200 steps instead of CVODE's 51
+   * (msbj) and a new Newton matrix every 50 steps instead of 20 (msbp)
+   * cut the Jacobians by 3.5x and the setups by a third with no more
+   * Newton iterations; CVODE still renews both after a convergence
+   * failure, and whenever gamma moved by more than 30 %.  The baseline
+   * keeps CVODE's defaults. */
+  if (R->jac_kind != 0) {
+    int f2 = CVodeSetJacEvalFrequency(R->cv, 200);
+    f2 = f2 ? f2 : CVodeSetLSetupFrequency(R->cv, 50);
+    if (f2) return gs_error_set(err, GS_EINTERNAL, "simulate: CVODE reuse set-up failed: %s", R->cvmsg);
   }
   return GS_OK;
 }
@@ -1104,15 +1162,7 @@ gs_status sim_run(const gs_params *p, const sim_options *opt, sim_result *r, gs_
 {
   run R;
   memset(&R, 0, sizeof R);
-#if defined(__SSE2__)
-  /* Flush subnormals to zero (FTZ) and read them as zero (DAZ) in this
-   * thread for the run: tiny Newton corrections and contact terms reach
-   * the subnormal range (< 2.2e-308), where every operation costs ~100
-   * cycles; CVODE's vector norms spent 20 % of the run there.  Values that
-   * small are zero at any tolerance.  The caller's mode is restored. */
-  const unsigned int mxcsr_saved = _mm_getcsr();
-  _mm_setcsr(mxcsr_saved | 0x8040u);
-#endif
+
   memset(r, 0, sizeof *r);
   result_nan(r);
   r->status = GS_EINTERNAL;
@@ -1290,9 +1340,6 @@ cleanup:
   }
   if (r->wall_s == 0.0) r->wall_s = wall_now() - R.t0_wall;
   free_run(&R);
-#if defined(__SSE2__)
-  _mm_setcsr(mxcsr_saved);
-#endif
   return st;
 }
 
