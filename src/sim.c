@@ -156,6 +156,9 @@ typedef struct run {
   double bin_qi[SIM_AZIMUTH_BINS], bin_qo[SIM_AZIMUTH_BINS];
   long bin_n[SIM_AZIMUTH_BINS];
   double sum_qmax, sum_loaded, max_qmax, max_pmax, min_film, sum_defl, max_stress, max_flex;
+  double max_tilt, max_skew;      /* spatial model, rad                     */
+  double qsl[GS_MAX_SLICES];      /* slice loads at the largest q_max, N    */
+  int nsl;
 } run;
 
 static double wall_now(void)
@@ -630,12 +633,17 @@ static void fill_atol(const run *R, double *a)
   const model_layout *L = R->L;
   for (int i = 0; i < L->n; i++) a[i] = s->atol_position;
   for (int j = 0; j < L->rollers; j++) {
-    int o = L->roller0 + 5 * j;
+    int o = L->roller0 + L->roller_stride * j;
     a[o + 0] = s->atol_position;
     a[o + 1] = s->atol_velocity;
     a[o + 2] = s->atol_angle;
     a[o + 3] = s->atol_rate;
     a[o + 4] = s->atol_rate;
+    /* spatial model: tilt, tilt rate, skew, skew rate (model.h) */
+    for (int q = 5; q + 1 < L->roller_stride; q += 2) {
+      a[o + q] = s->atol_angle;
+      a[o + q + 1] = s->atol_rate;
+    }
   }
   int c = L->cage;
   a[c + 0] = a[c + 1] = s->atol_position;
@@ -830,7 +838,7 @@ static gs_status setup_linear_solver(run *R, sim_result *r, gs_error *err)
       R->LSin = SUNLinSol_KLU(R->y, R->A, R->sun);
       what = "KLU sparse LU (SUNLinSol_KLU)";
     } else {
-      st = linsol_arrow_create(R->y, n, R->L->rollers, 5, R->L->roller0, R->colptr, R->rowind,
+      st = linsol_arrow_create(R->y, n, R->L->rollers, R->L->roller_stride, R->L->roller0, R->colptr, R->rowind,
                                R->sun, &R->LSin, err);
       if (st) return st;
       what = "arrowhead Schur complement (linsol_arrow)";
@@ -917,7 +925,8 @@ static void housing_acc(const run *R, const double *y, double *h)
   const model_probe *pr = &R->pr;
   double Fy = 0.0, Fz = 0.0;
   for (int j = 0; j < L->rollers; j++) {
-    double r = y[L->roller0 + 5 * j], th = y[L->roller0 + 5 * j + 2];
+    const double *yr = y + L->roller0 + L->roller_stride * j;
+    double r = yr[0], th = yr[2];
     double dy = r * cos(th) - pr->outer_pos[0], dz = r * sin(th) - pr->outer_pos[1];
     double d = hypot(dy, dz);
     if (d > 0.0) {
@@ -959,7 +968,13 @@ static void measure_sample(run *R, double t, const double *y)
   }
   R->sum_qmax += pr->q_max;
   R->sum_loaded += pr->loaded;
+  if (pr->q_max > R->max_qmax && pr->slices > 0) {
+    R->nsl = pr->slices;
+    memcpy(R->qsl, pr->q_slices, (size_t)pr->slices * sizeof R->qsl[0]);
+  }
   R->max_qmax = fmax(R->max_qmax, pr->q_max);
+  R->max_tilt = fmax(R->max_tilt, pr->max_roller_tilt);
+  R->max_skew = fmax(R->max_skew, pr->max_roller_skew);
   R->max_pmax = fmax(R->max_pmax, pr->p_max);
   R->min_film = fmin(R->min_film, pr->film_min);
   R->sum_defl += pr->ges_deflection;
@@ -1009,6 +1024,10 @@ static void finish_measurement(run *R, sim_result *r)
   r->ges_deflection = R->sum_defl / (double)n;
   r->beam_stress_max = R->max_stress;
   r->flexure_max = R->max_flex;
+  r->max_roller_tilt = R->max_tilt;
+  r->max_roller_skew = R->max_skew;
+  r->slices = R->nsl;
+  memcpy(r->q_slices, R->qsl, (size_t)R->nsl * sizeof r->q_slices[0]);
 }
 
 static void fill_counters(run *R, sim_result *r)
@@ -1380,6 +1399,13 @@ json_t *sim_result_json(const sim_result *r)
   json_object_set_new(j, "ges_deflection_um", num(r->ges_deflection * 1e6, ok));
   json_object_set_new(j, "beam_stress_max_MPa", num(r->beam_stress_max * 1e-6, ok));
   json_object_set_new(j, "flexure_max_um", num(r->flexure_max * 1e6, ok));
+  json_object_set_new(j, "max_roller_tilt_deg", num(r->max_roller_tilt * 180.0 / M_PI, ok));
+  json_object_set_new(j, "max_roller_skew_deg", num(r->max_roller_skew * 180.0 / M_PI, ok));
+  if (ok && r->slices > 0) {
+    json_t *qs = json_array();
+    for (int k = 0; k < r->slices; k++) json_array_append_new(qs, json_real(r->q_slices[k]));
+    json_object_set_new(j, "slice_loads_N", qs);
+  }
   json_object_set_new(j, "windows", json_integer(r->windows));
   json_object_set_new(j, "measure_s", num(r->measure_s, ok));
   json_object_set_new(j, "simulated_s", json_real(r->simulated_s));

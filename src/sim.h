@@ -82,6 +82,13 @@ typedef struct sim_result {
   double time_linsol_s;        /* linear solver setups and solves, s       */
   double time_sample_s;        /* dense output and probes of the samples, s*/
   long jac_rhs_equiv;          /* Jacobian cost in full rhs evaluations    */
+  /* spatial model (model.dof = spatial; zero in the planar model) */
+  double max_roller_tilt;      /* largest |beta_j| in the window, rad      */
+  double max_roller_skew;      /* largest |psi_j| in the window, rad       */
+  int slices;                  /* slices of the distribution below         */
+  double q_slices[GS_MAX_SLICES]; /* inner-race slice loads of the most
+                                  loaded roller at the window's largest
+                                  q_max (edge loading), N                  */
 } sim_result;
 
 /* solver.linear_solver values (params.h solver_params.linear_solver) */
