@@ -107,8 +107,16 @@ fuzz: build/fuzz_config
 	@mkdir -p build/fuzz-corpus
 	./build/fuzz_config -max_total_time=$(FUZZ_TIME) build/fuzz-corpus tests/fuzz/corpus
 
+# The main job: the default optimisation, on a budget a new user waits for
+# (RUN_EVALS designs, a few minutes on 2 cores); the full study is
+# `gesopt optimise configs/default.yaml --jobs N` (design.max_evaluations
+# from the config) or the same under mpirun (README).
+RUN_EVALS ?= 12
+RUN_JOBS  ?= 2
 run: $(BUILD)/gesopt
 	./$(BUILD)/gesopt stiffness configs/default.yaml
+	./$(BUILD)/gesopt optimise configs/default.yaml --out runs/default --jobs $(RUN_JOBS) \
+	  --set design.max_evaluations=$(RUN_EVALS) $(if $(wildcard runs/default/store.sqlite),--resume)
 
 test: $(BUILD)/gesopt $(BUILD)/gesopt_tests
 	GESOPT=./$(BUILD)/gesopt ./$(BUILD)/gesopt_tests --jobs 2

@@ -154,7 +154,7 @@ design:
   max_evaluations: 200                       # objective evaluation budget [-]
   max_time_s: 0                              # wall-time budget (0 = none) [s]
   xtol_rel: 0.001                            # relative tolerance on the design variables [-]
-  ftol_abs_dB: 0.01                          # absolute tolerance on the objective [dB]
+  ftol_abs_dB: 0.3                           # absolute tolerance on the objective [dB] (about the level's scatter, docs/validation.md)
   seed: 1                                    # random seed [-]
   initial_step: 0.25                         # initial step, relative to the bound width [-]
   failure_penalty_dB: 10                     # added to the objective for a failed point [dB]

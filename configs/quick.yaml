@@ -10,11 +10,11 @@ envelope:
     - {radial_load_N: 1000, speed_rpm: 10000, weight: 1}
 
 model:
-  slices: 6                 # slices per roller contact (default 10)
+  slices: 6                 # slices per roller contact (default 48)
 
 steady:
   max_revolutions: 20       # simulated-time cap [cage revolutions] (default 40)
-  measure_revolutions: 2    # measurement window [cage revolutions] (default 4)
+  measure_revolutions: 2    # measurement window [cage revolutions] (default 8)
 
 design:
   max_evaluations: 12       # objective evaluation budget (default 200)

@@ -389,7 +389,7 @@ static const cfg_key schema[] = {
      "wall-time budget (0 = none)"),
   KD("design.xtol_rel", "", 1.0, 0, 1, NOHASH, design.xtol_rel, 1e-3,
      "relative tolerance on the design variables"),
-  KD("design.ftol_abs_dB", "dB", 1.0, 0, 100, NOHASH, design.ftol_abs, 0.01,
+  KD("design.ftol_abs_dB", "dB", 1.0, 0, 100, NOHASH, design.ftol_abs, 0.3,
      "absolute tolerance on the objective"),
   KU("design.seed", 0, 4294967295.0, NOHASH, design.seed, 1, "random seed"),
   KD("design.initial_step", "", 1.0, 0, 1, LO_OPEN | NOHASH, design.initial_step, 0.25,
