@@ -10,7 +10,7 @@ envelope:
     - {radial_load_N: 1000, speed_rpm: 10000, weight: 1}
 
 model:
-  slices: 6                 # slices per roller contact (default 48)
+  slices: 6                 # slices per roller contact (default 16)
 
 steady:
   max_revolutions: 20       # simulated-time cap [cage revolutions] (default 40)

@@ -290,7 +290,7 @@ static const cfg_key schema[] = {
      "inner ring tilt (spatial model only)"),
 
   /* --- model ------------------------------------------------------------ */
-  KI("model.slices", 1, GS_MAX_SLICES, 0, model.slices, 48,
+  KI("model.slices", 1, GS_MAX_SLICES, 0, model.slices, 16,
      "number N_s of slices per roller contact"),
   KE("model.support", support_names, NOHASH, model.support, SUPPORT_GES,
      "support: rigid (BRS) | ges (BES)"),

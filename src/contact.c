@@ -93,32 +93,143 @@ void contact_line_init(contact_line *c, const bearing_params *b, int slices,
       c->crown[k] = contact_crown(b, c->x[k]);
     }
   }
+  /* Nodes: the slice edges x_j = -l/2 + j w (left half computed, right
+   * half mirrored, so the set is exactly even).  Each node value is the
+   * crown lowered by the chord excess of its slices (contact.h):
+   *   e_k = (c(x_k) + c(x_{k+1}))/2 - mean_k c   (Gauss, 8 points/slice),
+   *   node_crown_j = c(x_j) - (e_{j-1} + e_j)/2   (one-sided at the ends),
+   * so the chords keep the slice means of c (exactly for a quadratic c). */
+  static const double gx[4] = {0.1834346424956498, 0.5255324099163290,
+                               0.7966664774136267, 0.9602898564975363};
+  static const double gw[4] = {0.3626837833783620, 0.3137066458778873,
+                               0.2223810344533745, 0.1012285362903763};
+  const int nodes = slices + 1;
+  const int Hn = slices / 2;                   /* last left-half node      */
+  c->nodes = nodes;
+  for (int j = 0; j < GS_MAX_SLICES + 2; ++j) {
+    c->node_x[j] = 0.0;
+    c->node_crown[j] = 0.0;
+  }
+  double ex_prev = 0.0;
+  for (int j = 0; j <= Hn; ++j) {
+    const double xj = 2 * j == slices ? 0.0
+                                      : -0.5 * c->length + (double)j * c->width;
+    const double cj = contact_crown(b, xj);
+    /* excess of slice j (to the right of node j), by symmetry that of
+     * slice N-1-j; the central slice of an odd N is slice Hn */
+    double ex = 0.0;
+    if (j < slices) {
+      const double xm = xj + 0.5 * c->width, hw = 0.5 * c->width;
+      double mean = 0.0;
+      for (int g = 0; g < 4; ++g)
+        mean += 0.5 * gw[g] *
+                (contact_crown(b, xm - hw * gx[g]) +
+                 contact_crown(b, xm + hw * gx[g]));
+      ex = 0.5 * (cj + contact_crown(b, xj + c->width)) - mean;
+    }
+    double e;
+    if (j == 0)
+      e = ex;
+    else if (2 * j == slices)                  /* centre node, even N      */
+      e = ex_prev;                             /* both sides: mirror       */
+    else
+      e = 0.5 * (ex_prev + ex);
+    ex_prev = ex;
+    c->node_x[j] = xj;
+    c->node_crown[j] = cj - e;
+    c->node_x[nodes - 1 - j] = -xj;
+    c->node_crown[nodes - 1 - j] = cj - e;
+  }
+}
+
+/* One node of the exact slice integral at approach a (m):
+ * G = <a>^(10/9), D = dG/da = (10/9) <a>^(1/9), P = (9/19) <a>^(19/9)
+ * (int G da), U = (9/28) <a>^(28/9) (int a G da).  One log and one exp. */
+typedef struct node_val {
+  double a;                        /* approach, m                          */
+  double G;                        /* m^(10/9)                             */
+  double D;                        /* m^(1/9)                              */
+  double P;                        /* m^(19/9)                             */
+  double U;                        /* m^(28/9)                             */
+} node_val;
+
+static void node_eval(double a, node_val *v)
+{
+  v->a = a;
+  if (!(a > 0.0)) {
+    v->G = v->D = v->P = v->U = 0.0;
+    return;
+  }
+  const double r = exp(log(a) / 9.0);
+  v->G = a * r;
+  v->D = (10.0 / 9.0) * r;
+  v->P = (9.0 / 19.0) * a * v->G;
+  v->U = (9.0 / 28.0) * a * a * v->G;
+}
+
+/* Relative width of a segment's approach range below which the edge
+ * averages replace the divided differences (cancellation ~ eps/t against
+ * the averages' error ~ t^2: balanced near eps^(1/3)). */
+#define CONTACT_SEG_TOL 1e-5
+#define CONTACT_MOM_TOL 1e-4
+
+/* Means over a segment with the approach linear from L->a to R->a:
+ * *mG = mean <a>^(10/9), *mD = mean d<a>^(10/9)/da. */
+static void seg_mean(const node_val *L, const node_val *R, double *mG,
+                     double *mD)
+{
+  const double d = R->a - L->a;
+  if (fabs(d) > CONTACT_SEG_TOL * (fabs(L->a) + fabs(R->a))) {
+    *mG = (R->P - L->P) / d;
+    *mD = (R->G - L->G) / d;
+  } else {
+    *mG = 0.5 * (L->G + R->G);
+    *mD = 0.5 * (L->D + R->D);
+  }
+}
+
+/* (1/w) int xi <a>^(10/9) dx over a segment of width w (m), xi from the
+ * segment centre; mD its mean slope from seg_mean. */
+static double seg_moment(const node_val *L, const node_val *R, double w,
+                         double mD)
+{
+  const double d = R->a - L->a;
+  if (fabs(d) > CONTACT_MOM_TOL * (fabs(L->a) + fabs(R->a))) {
+    const double am = 0.5 * (L->a + R->a);
+    return w * ((R->U - L->U) - am * (R->P - L->P)) / (d * d);
+  }
+  return w * d * mD / 12.0;                    /* linear G across it       */
 }
 
 double contact_line_load(const contact_line *c, double delta,
                          double *dQ_ddelta, double *q_slices)
 {
-  /* The crown is even and contact_line_init makes crown[] exactly
-   * symmetric, so slices k and N-1-k carry the same load: evaluate half. */
-  const int n = c->slices;
+  /* Nodes and crown are exactly mirror-symmetric (contact_line_init), so
+   * slices k and N-1-k carry the same load: walk the left half of the
+   * nodes, each node evaluated once and shared by its two slices.  The
+   * central slice of an odd N has equal end values (a constant chord). */
+  const int n = c->slices, h = n / 2;
   const double f = c->K / (double)n;           /* (w/l) K_l                */
   double Q = 0.0, dQ = 0.0;
-  for (int k = 0; k < n / 2; ++k) {
-    double d;
-    const double q = f * contact_pow109(delta - c->crown[k], &d);
+  node_val L, R;
+  node_eval(delta - c->node_crown[0], &L);
+  for (int j = 0; j < h; ++j) {
+    node_eval(delta - c->node_crown[j + 1], &R);
+    double mG, mD;
+    seg_mean(&L, &R, &mG, &mD);
+    const double q = f * mG;
     Q += 2.0 * q;
-    dQ += 2.0 * f * d;
+    dQ += 2.0 * f * mD;
     if (q_slices)
-      q_slices[k] = q_slices[n - 1 - k] = q;
+      q_slices[j] = q_slices[n - 1 - j] = q;
+    L = R;
   }
   if (n % 2) {
-    double d;
-    const int m = n / 2;
-    const double q = f * contact_pow109(delta - c->crown[m], &d);
+    const double q = f * L.G;
     Q += q;
-    dQ += f * d;
+    dQ += f * L.D;
     if (q_slices)
-      q_slices[m] = q;
+      q_slices[h] = q;
   }
   if (dQ_ddelta)
     *dQ_ddelta = dQ;
@@ -129,17 +240,21 @@ double contact_line_load_tilt(const contact_line *c, double delta,
                               double tilt, double *dQ_ddelta, double *moment,
                               double *q_slices)
 {
-  const double f = c->K / (double)c->slices;
+  const double f = c->K / (double)c->slices, w = c->width;
   double Q = 0.0, dQ = 0.0, M = 0.0;
+  node_val L, R;
+  node_eval(delta + tilt * c->node_x[0] - c->node_crown[0], &L);
   for (int k = 0; k < c->slices; ++k) {
-    double d;
-    const double q =
-        f * contact_pow109(delta + tilt * c->x[k] - c->crown[k], &d);
+    node_eval(delta + tilt * c->node_x[k + 1] - c->node_crown[k + 1], &R);
+    double mG, mD;
+    seg_mean(&L, &R, &mG, &mD);
+    const double q = f * mG;
     Q += q;
-    dQ += f * d;
-    M += q * c->x[k];
+    dQ += f * mD;
+    M += f * (c->x[k] * mG + seg_moment(&L, &R, w, mD));
     if (q_slices)
       q_slices[k] = q;
+    L = R;
   }
   if (dQ_ddelta)
     *dQ_ddelta = dQ;
@@ -148,14 +263,33 @@ double contact_line_load_tilt(const contact_line *c, double delta,
   return Q;
 }
 
+double contact_line_potential(const contact_line *c, double delta,
+                              double tilt)
+{
+  const double f = c->K / (double)c->slices;
+  double V = 0.0;
+  node_val L, R;
+  node_eval(delta + tilt * c->node_x[0] - c->node_crown[0], &L);
+  for (int k = 0; k < c->slices; ++k) {
+    node_eval(delta + tilt * c->node_x[k + 1] - c->node_crown[k + 1], &R);
+    const double d = R.a - L.a;
+    /* mean of P over the slice: int P da = (9/19) U */
+    V += f * (fabs(d) > CONTACT_SEG_TOL * (fabs(L.a) + fabs(R.a))
+                  ? (9.0 / 19.0) * (R.U - L.U) / d
+                  : 0.5 * (L.P + R.P));
+    L = R;
+  }
+  return V;
+}
+
 double contact_line_approach(const contact_line *c, double Q)
 {
-  double cmin = c->crown[0], cmax = c->crown[0];
-  for (int k = 1; k < c->slices; ++k) {
-    if (c->crown[k] < cmin)
-      cmin = c->crown[k];
-    if (c->crown[k] > cmax)
-      cmax = c->crown[k];
+  double cmin = c->node_crown[0], cmax = c->node_crown[0];
+  for (int j = 1; j < c->nodes; ++j) {
+    if (c->node_crown[j] < cmin)
+      cmin = c->node_crown[j];
+    if (c->node_crown[j] > cmax)
+      cmax = c->node_crown[j];
   }
   if (!(Q > 0.0))
     return cmin;

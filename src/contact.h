@@ -16,11 +16,38 @@
  *         226 GPa: the two agree to about 0.3 %, 0.356 being Palmgren's
  *         rounded constant; Harris & Kotzalas, Rolling Bearing Analysis,
  *         5th ed., vol. 1, ch. 6)
- *   slice k of N (width w = l/N at x_k, crown drop c(x_k)):
- *       q_k = (w/l) K_l <delta - c(x_k)>^(10/9)
- *   so the slices of a straight roller sum to Palmgren's law exactly
- *   (a slice law K w^(8/9) per slice does not; Gupta, Advanced Dynamics of
- *   Rolling Elements, ch. 2, discusses the same point).
+ *   slice k of N (width w = l/N from x_a to x_b = x_a + w): its exact
+ *   share of the continuous law with the crown taken linear across the
+ *   slice, from c_a at x_a to c_b at x_b (node values below), approach
+ *   a = delta - c:
+ *       q_k = (K_l/l) int_{x_a}^{x_b} <a(x)>^(10/9) dx
+ *           = (K_l/N) [P(a_a) - P(a_b)] / (a_a - a_b),
+ *       P(a) = (9/19) <a>^(19/9)   (antiderivative of <a>^(10/9)),
+ *       dq_k/ddelta = (K_l/N) [<a_a>^(10/9) - <a_b>^(10/9)] / (a_a - a_b),
+ *   and for |a_a - a_b| <= 1e-5 (|a_a| + |a_b|) the edge average
+ *   (K_l/N) (<a_a>^(10/9) + <a_b>^(10/9))/2 (error ~1e-12 relative; exact
+ *   for a_a = a_b).  The formula is symmetric in a and b, so the sign of
+ *   the crown slope needs no case.  Both q_k and dq_k/ddelta are
+ *   continuous as a slice engages (no stiffness step; docs/validation.md
+ *   section 1.3): near first touch q_k ~ <delta - c_min>^(19/9).  One
+ *   x^(1/9) per node, shared by the two slices that meet there.  (The
+ *   former rule, the crown at the slice centre,
+ *   q_k = (w/l) K_l <delta - c(x_k)>^(10/9), switched each slice on with a
+ *   stiffness step.)
+ *   Node values: the chord of c lies above a convex crown (mean excess
+ *   ~ c'' w^2/12, an 11 % load deficit at 6 slices), so each node is
+ *   lowered by the mean chord excess of its two slices,
+ *       e_k = (c(x_a) + c(x_b))/2 - mean_slice c   (Gauss, 8 points),
+ *       node_crown_j = c(x_j) - (e_{j-1} + e_j)/2  (e_0, e_{N-1} at ends),
+ *   which keeps every slice's mean crown (exactly for a quadratic c; the
+ *   centre node of an even N goes slightly negative).  For odd N the
+ *   central slice has equal node values: a constant chord at its mean
+ *   crown, which engages with the 1/9-power onset of a flat roller.
+ *   The slices of a straight roller (c_a = c_b = 0) sum to Palmgren's law
+ *   exactly (a slice law K w^(8/9) per slice does not; Gupta, Advanced
+ *   Dynamics of Rolling Elements, ch. 2, discusses the same point).
+ *   The only approximation left is the chord of the crown across a slice
+ *   (error ~ c'' w^2/12 in the mean crown, O(1/N^2)).
  *
  * Crown profiles c(x), x measured from the roller centre, |x| <= l/2,
  * c_e = crown_drop (drop at the roller end x = l/2), u = 2|x|/l:
@@ -77,6 +104,12 @@ typedef struct contact_line {
   double crown[GS_MAX_SLICES];     /* c(x_k), m                            */
   double Eprime;                   /* E', Pa                               */
   double K;                        /* K_l = 0.356 E' l^(8/9), N/m^(10/9)   */
+  /* Crown nodes of the exact slice integral: the slice edges
+   * x_j = -l/2 + j w (j = 0..N_s), mirror-symmetric exactly; node_crown
+   * is c(x_j) lowered by the mean chord excess (see above). */
+  int nodes;                       /* N_s + 1                              */
+  double node_x[GS_MAX_SLICES + 2];     /* node positions, m              */
+  double node_crown[GS_MAX_SLICES + 2]; /* chord crown at node_x, m       */
 } contact_line;
 
 /* Fill c for the roller of b with `slices` slices (clamped to
@@ -92,10 +125,13 @@ void contact_line_init(contact_line *c, const bearing_params *b, int slices,
 double contact_line_load(const contact_line *c, double delta,
                          double *dQ_ddelta, double *q_slices);
 
-/* Tilted contact (spatial model): slice approach delta + tilt x_k - c(x_k),
+/* Tilted contact (spatial model): approach a(x) = delta + tilt x - c(x),
  * tilt (rad) the relative inclination of roller and raceway in the plane of
- * the contact.  Returns Q (N); *dQ_ddelta (N/m), *moment = sum q_k x_k (N m,
- * about the roller centre, positive where +x carries more) and q_slices are
+ * the contact; a(x) is linear across each slice (tilt x exactly, the crown
+ * by its chord) and integrated exactly as in contact_line_load.  Returns
+ * Q (N); *dQ_ddelta (N/m), *moment (N m) = (K_l/l) int x <a(x)>^(10/9) dx
+ * (about the roller centre, positive where +x carries more; exact, with a
+ * series form for |a_a - a_b| <= 1e-4 (|a_a| + |a_b|)) and q_slices are
  * optional.  Equals contact_line_load at tilt = 0 (to rounding). */
 double contact_line_load_tilt(const contact_line *c, double delta,
                               double tilt, double *dQ_ddelta, double *moment,
@@ -104,9 +140,15 @@ double contact_line_load_tilt(const contact_line *c, double delta,
 /* Inverse of contact_line_load: the approach (m) that carries Q (N).
  * Closed form for a straight roller, Newton from above otherwise (monotone
  * convergence: Q(delta) is convex and increasing).  For Q <= 0 returns the
- * largest approach that still carries nothing, min_k c(x_k) (0 for a
- * straight roller). */
+ * largest approach that still carries nothing, the least node crown
+ * (0 for a straight roller and for the even crown profiles here). */
 double contact_line_approach(const contact_line *c, double Q);
+
+/* Elastic potential (J) of the line contact at approach delta (m) and tilt
+ * (rad): V = (K_l/l) int P(delta + tilt x - c(x)) dx with the same chords,
+ * so dV/ddelta = contact_line_load_tilt's Q and dV/dtilt its moment. */
+double contact_line_potential(const contact_line *c, double delta,
+                              double tilt);
 
 /* Total normal force (N, >= 0) of a contact with elastic force Q (N) at
  * approach delta (m), approach rate delta_dot (m/s, > 0 closing), linear

@@ -172,40 +172,22 @@ typedef struct slice_sums {
  * planar one.  q (NULL or N_s values) gets the slice loads. */
 static void slice_eval(const contact_line *c, double delta, double tau, slice_sums *o, double *q)
 {
-  const int n = c->slices;
-  const double f = c->K / (double)n;
-  double Q = 0.0, M = 0.0, A = 0.0, B = 0.0, C = 0.0;
-  for (int k = 0; k < n / 2; k++) {
-    const int kk = n - 1 - k;
-    const double x = c->x[k];
-    double d1, d2;
-    const double q1 = f * contact_pow109(delta + tau * x - c->crown[k], &d1);
-    const double q2 = f * contact_pow109(delta - tau * x - c->crown[kk], &d2);
-    d1 *= f;
-    d2 *= f;
-    Q += q1 + q2;
-    M += (q1 - q2) * x;
-    A += d1 + d2;
-    B += (d1 - d2) * x;
-    C += (d1 + d2) * x * x;
-    if (q) {
-      q[k] = q1;
-      q[kk] = q2;
-    }
-  }
-  if (n & 1) {
-    const int k = n / 2;
-    double d1;
-    const double q1 = f * contact_pow109(delta + tau * c->x[k] - c->crown[k], &d1);
-    Q += q1;
-    A += f * d1;
-    if (q) q[k] = q1;
-  }
+  /* The load, its approach derivative and the tilting moment come from the
+   * exact per-slice integral of the contact law (contact.h), the same law as
+   * the planar model, so a spatial roller at zero tilt carries exactly the
+   * planar load.  The tilt derivatives B = dQ/dtau = dM/ddelta and
+   * C = dM/dtau by central differences in tau (the law is C1 in tau; h x
+   * stays below 1e-5 of a typical approach). */
+  double A = 0.0, M = 0.0, Mp = 0.0, Mm = 0.0, dummy = 0.0;
+  const double Q = contact_line_load_tilt(c, delta, tau, &A, &M, q);
+  const double h = 1e-9;
+  const double Qp = contact_line_load_tilt(c, delta, tau + h, &dummy, &Mp, NULL);
+  const double Qm = contact_line_load_tilt(c, delta, tau - h, &dummy, &Mm, NULL);
   o->Q = Q;
   o->M = M;
   o->A = A;
-  o->B = B;
-  o->C = C;
+  o->B = (Qp - Qm) / (2.0 * h);
+  o->C = (Mp - Mm) / (2.0 * h);
 }
 
 /* -- construction --------------------------------------------------- */
@@ -1274,7 +1256,6 @@ void model_energy(model *m, const double *y, double *kinetic, double *potential)
   const model_layout *L = &m->L;
   const model_masses *ms = &m->mass;
   double T = 0.0, V = 0.0;
-  const double f = m->line.K / (double)m->line.slices;
   for (int j = 0; j < m->Z; j++) {
     const double *yr = y + L->roller0 + m->stride * j;
     const double r = yr[0], rd = yr[1], th = yr[2], thd = yr[3], om = yr[4];
@@ -1300,15 +1281,11 @@ void model_energy(model *m, const double *y, double *kinetic, double *potential)
       if (m->nm > 0) w = ring_radial_state(&m->ring, y + L->modes, th);
     }
     const double dout = hypot(py - oy, pz - oz) + m->halfD - m->R_or - w;
-    if (m->sp) {
-      for (int k = 0; k < m->line.slices; k++) {
-        const double x = m->line.x[k];
-        V += f * (pot109(di + ti * x - m->line.crown[k]) + pot109(dout + to * x - m->line.crown[k]));
-      }
-    } else {
-      for (int k = 0; k < m->line.slices; k++)
-        V += f * (pot109(di - m->line.crown[k]) + pot109(dout - m->line.crown[k]));
-    }
+    /* the potential of the same exact per-slice law as the forces */
+    if (m->sp)
+      V += contact_line_potential(&m->line, di, ti) + contact_line_potential(&m->line, dout, to);
+    else
+      V += contact_line_potential(&m->line, di, 0.0) + contact_line_potential(&m->line, dout, 0.0);
     /* pocket */
     const double psi = y[L->cage + 4] + 2.0 * M_PI * (double)j / (double)m->Z;
     const double sj = -(py - y[L->cage]) * sin(psi) + (pz - y[L->cage + 1]) * cos(psi);

@@ -238,10 +238,254 @@ Test(contact_line, tilt_consistent_and_moment)
   const double Qp = contact_line_load_tilt(&c, d, 1.7e-3, NULL, &Mp, NULL);
   const double Qm = contact_line_load_tilt(&c, d, -1.7e-3, NULL, &Mm, NULL);
   cr_assert(Mp > 0.0 && relerr(Mm, -Mp) < 1e-12 && relerr(Qm, Qp) < 1e-12);
-  /* moment by hand from the slice loads */
+  /* The moment is the exact integral of x q(x) (not sum q_k x_k): it lies
+   * within the slice-centre sum's error of it, and it is the tilt
+   * derivative of the potential (finite differences, below). */
   double q[GS_MAX_SLICES], Ms = 0.0;
   contact_line_load_tilt(&c, d, 1.7e-3, NULL, NULL, q);
   for (int k = 0; k < 19; ++k)
     Ms += q[k] * (-3.8e-3 + ((double)k + 0.5) * 7.6e-3 / 19.0);
-  cr_assert(relerr(Mp, Ms) < 1e-9);
+  cr_assert(relerr(Mp, Ms) < 1e-2, "M %g, centre sum %g", Mp, Ms);
+  const double ht = 1e-7, hd = 1e-6 * d;
+  const double Mfd = (contact_line_potential(&c, d, 1.7e-3 + ht) -
+                      contact_line_potential(&c, d, 1.7e-3 - ht)) /
+                     (2.0 * ht);
+  const double Qfd = (contact_line_potential(&c, d + hd, 1.7e-3) -
+                      contact_line_potential(&c, d - hd, 1.7e-3)) /
+                     (2.0 * hd);
+  cr_assert(relerr(Mfd, Mp) < 1e-6, "M %.10g vs dV/dtilt %.10g", Mp, Mfd);
+  cr_assert(relerr(Qfd, Qp) < 1e-6, "Q %.10g vs dV/ddelta %.10g", Qp, Qfd);
+}
+
+/* -- exact slice integrals ------------------------------------------ */
+
+/* Composite Simpson (n even) of K/l <d0 + s (x - x0)>^(10/9) over [xa, xb]
+ * for an approach linear in x, split at its root so that each piece is
+ * smooth inside (the x^(10/9) endpoint costs ~ h^(19/9): 1e-11 here). */
+static double quad_linear(double K, double l, double xa, double xb,
+                          double aa, double ab)
+{
+  double lo = xa, hi = xb;
+  if (aa <= 0.0 && ab <= 0.0)
+    return 0.0;
+  if (aa < 0.0)
+    lo = xa + (xb - xa) * (-aa) / (ab - aa);
+  if (ab < 0.0)
+    hi = xa + (xb - xa) * aa / (aa - ab);
+  const int n = 200000;
+  const double h = (hi - lo) / n;
+  double sum = 0.0;
+  for (int i = 0; i <= n; ++i) {
+    const double x = lo + h * i;
+    const double a = aa + (ab - aa) * (x - xa) / (xb - xa);
+    const double g = a > 0.0 ? pow(a, 10.0 / 9.0) : 0.0;
+    sum += g * (i == 0 || i == n ? 1.0 : (i % 2 ? 4.0 : 2.0));
+  }
+  return K / l * sum * h / 3.0;
+}
+
+Test(contact_exact, slice_load_matches_quadrature)
+{
+  /* each slice against Simpson on its chord (the node values) */
+  const crown_profile prof[2] = {CROWN_LOG, CROWN_CIRCULAR};
+  const int counts[2] = {7, 8};
+  const double deltas[2] = {4.33e-6, 1.171e-5};
+  const double tilts[2] = {0.0, 1.3e-3};
+  for (int p = 0; p < 2; ++p)
+    for (int ic = 0; ic < 2; ++ic)
+      for (int id = 0; id < 2; ++id)
+        for (int it = 0; it < 2; ++it) {
+          bearing_params b = roller(prof[p]);
+          const int N = counts[ic];
+          contact_line c;
+          contact_line_init(&c, &b, N, 2.2637e11);
+          cr_assert(c.nodes == N + 1);
+          double q[GS_MAX_SLICES], qt[GS_MAX_SLICES];
+          const double d = deltas[id], l = b.roller_length, w = l / N;
+          const double t = tilts[it];
+          double Q = contact_line_load(&c, d, NULL, q);
+          Q = contact_line_load_tilt(&c, d, t, NULL, NULL, qt);
+          double sum = 0.0;
+          int touching = 0;
+          for (int k = 0; k < N; ++k) {
+            const double xa = -0.5 * l + k * w, xb = xa + w;
+            cr_assert(fabs(c.node_x[k] - xa) < 1e-15);
+            const double qq =
+                quad_linear(c.K, l, xa, xb, d + t * xa - c.node_crown[k],
+                            d + t * xb - c.node_crown[k + 1]);
+            if (qq > 0.0) {
+              ++touching;
+              cr_assert(relerr(qt[k], qq) < 1e-9,
+                        "p %d N %d k %d t %g: %.12g vs %.12g", p, N, k, t,
+                        qt[k], qq);
+              if (t == 0.0)
+                cr_assert(relerr(q[k], qq) < 1e-9);
+            } else {
+              cr_assert(qt[k] == 0.0);
+            }
+            sum += qt[k];
+          }
+          cr_assert(relerr(sum, Q) < 1e-13);
+          cr_assert(touching >= 2);
+        }
+}
+
+Test(contact_exact, nodes_keep_slice_mean_crown)
+{
+  /* (c_a + c_b)/2 = mean of c over the slice, by a fine midpoint rule:
+   * exact for a quadratic, so the log crown misses by O(w^4) */
+  bearing_params b = roller(CROWN_LOG);
+  const int N = 10;
+  contact_line c;
+  contact_line_init(&c, &b, N, 2.2637e11);
+  const double l = b.roller_length, w = l / N;
+  for (int k = 0; k < N; ++k) {
+    double mean = 0.0;
+    for (int i = 0; i < 20000; ++i)
+      mean += contact_crown(&b, -0.5 * l + k * w + (i + 0.5) * w / 20000) /
+              20000;
+    const double chord = 0.5 * (c.node_crown[k] + c.node_crown[k + 1]);
+    /* the end slices (one-sided correction, steepest crown) less so */
+    const int edge = k <= 1 || k >= N - 2;
+    const double tol = edge ? 1e-2 : 1e-3;
+    cr_assert(fabs(chord - mean) < tol * b.crown_drop, "k %d: %g vs %g", k,
+              chord, mean);
+    /* the plain chord of c is off by about c'' w^2/12 > 0 */
+    const double plain = 0.5 * (contact_crown(&b, -0.5 * l + k * w) +
+                                contact_crown(&b, -0.5 * l + (k + 1) * w));
+    if (!edge)
+      cr_assert(plain - mean > 3.0 * fabs(chord - mean), "k %d", k);
+  }
+}
+
+/* Continuous law (K/l) int <delta - c(x)>^(10/9) dx over the whole roller
+ * with the true crown (midpoint rule, 4e5 points), and the former slice
+ * rule (K/N) sum <delta - c(x_k)>^(10/9) at the slice centres. */
+static double load_continuous(const bearing_params *b, double K, double d)
+{
+  const int M = 400000;
+  const double l = b->roller_length;
+  double s = 0.0;
+  for (int i = 0; i < M; ++i) {
+    const double a = d - contact_crown(b, -0.5 * l + (i + 0.5) * l / M);
+    if (a > 0.0)
+      s += pow(a, 10.0 / 9.0);
+  }
+  return K * s / M;
+}
+
+static double load_midpoint(const bearing_params *b, double K, int N,
+                            double d)
+{
+  const double l = b->roller_length;
+  double s = 0.0;
+  for (int k = 0; k < N; ++k) {
+    const double a = d - contact_crown(b, -0.5 * l + (k + 0.5) * l / N);
+    if (a > 0.0)
+      s += pow(a, 10.0 / 9.0);
+  }
+  return K * s / N;
+}
+
+Test(contact_exact, crowned_total_converges_with_slices)
+{
+  /* validation study's case (docs/validation.md 1.3): log crown 5 um,
+   * l = 7.6 mm, the most loaded roller at about 1.06 um; plus a lighter
+   * roller at 0.47 um */
+  bearing_params b = roller(CROWN_LOG);
+  b.crown_drop = 5e-6;
+  const double dl[2] = {1.063e-6, 0.471e-6};
+  for (int i = 0; i < 2; ++i) {
+    const double d = dl[i];
+    contact_line c6, c48;
+    contact_line_init(&c6, &b, 6, 2.2637e11);
+    contact_line_init(&c48, &b, 48, 2.2637e11);
+    const double K = c6.K;
+    const double Qc = load_continuous(&b, K, d);
+    const double Q6 = contact_line_load(&c6, d, NULL, NULL);
+    const double Q48 = contact_line_load(&c48, d, NULL, NULL);
+    const double M6 = load_midpoint(&b, K, 6, d);
+    const double M48 = load_midpoint(&b, K, 48, d);
+    cr_log_info("delta %g: continuous %.6g; exact-slice 6: %.6g (%+.2e) "
+                "48: %.6g (%+.2e); midpoint 6: %.6g (%+.2e) 48: %.6g "
+                "(%+.2e); 6 vs 48: exact %.2e, midpoint %.2e",
+                d, Qc, Q6, Q6 / Qc - 1, Q48, Q48 / Qc - 1, M6, M6 / Qc - 1,
+                M48, M48 / Qc - 1, relerr(Q6, Q48), relerr(M6, M48));
+    contact_line c10, c16;
+    contact_line_init(&c10, &b, 10, 2.2637e11);
+    contact_line_init(&c16, &b, 16, 2.2637e11);
+    const double Q10 = contact_line_load(&c10, d, NULL, NULL);
+    const double Q16 = contact_line_load(&c16, d, NULL, NULL);
+    const double M10 = load_midpoint(&b, K, 10, d);
+    const double M16 = load_midpoint(&b, K, 16, d);
+    cr_log_info("  vs continuous: exact 10 %+.2e 16 %+.2e; midpoint 10 "
+                "%+.2e 16 %+.2e",
+                Q10 / Qc - 1, Q16 / Qc - 1, M10 / Qc - 1, M16 / Qc - 1);
+    /* second order in w: 48 slices within 1e-4 of the continuous law,
+     * where the midpoint rule is off by 3e-4 (1.063 um) */
+    cr_assert(relerr(Q48, Qc) < 1e-4, "48: %g vs %g", Q48, Qc);
+    cr_assert(relerr(Q16, Qc) < 2e-3, "16: %g", relerr(Q16, Qc));
+    cr_assert(relerr(Q10, Qc) < 1e-3 && relerr(Q10, Qc) < 0.5 * relerr(M10, Qc),
+              "10: %g", relerr(Q10, Qc));
+    /* 6 slices: the crown's contact spans about three of them */
+    cr_assert(relerr(Q6, Q48) < 6e-2 && relerr(Q6, Q48) < relerr(M6, M48),
+              "6 vs 48: %g", relerr(Q6, Q48));
+  }
+}
+
+
+Test(contact_exact, stiffness_continuous_at_slice_engagement)
+{
+  /* delta* = the node crown where slice 2 (and its mirror) first touches,
+   * 10 slices of the 5 um log crown: one-sided difference quotients of Q
+   * on both sides of delta* agree with dQ/ddelta there (the new slice
+   * adds ~ h^(19/9)), whereas the former rule, engaged at its slice's
+   * centre crown c_k, jumps by (K/N) 2 h^(1/9) in the same quotients. */
+  bearing_params b = roller(CROWN_LOG);
+  b.crown_drop = 5e-6;
+  const int N = 10;
+  contact_line c;
+  contact_line_init(&c, &b, N, 2.2637e11);
+  const double ds = c.node_crown[2], h = 1e-12;
+  cr_assert(ds > c.node_crown[3] && ds < c.node_crown[1]);
+  double k0, km, kp;
+  const double Q0 = contact_line_load(&c, ds, &k0, NULL);
+  const double fl = (Q0 - contact_line_load(&c, ds - h, &km, NULL)) / h;
+  const double fr = (contact_line_load(&c, ds + h, &kp, NULL) - Q0) / h;
+  cr_assert(relerr(fl, k0) < 1e-5 && relerr(fr, k0) < 1e-5,
+            "left %.10g right %.10g dQ %.10g", fl, fr, k0);
+  cr_assert(relerr(kp, km) < 1e-5, "dQ %.10g -> %.10g", km, kp);
+  /* the former midpoint law at delta = c(x_2) */
+  const double K = c.K, cm = contact_crown(&b, c.x[2]);
+  const double Mm = load_midpoint(&b, K, N, cm - h);
+  const double M0 = load_midpoint(&b, K, N, cm);
+  const double Mp = load_midpoint(&b, K, N, cm + h);
+  const double jump = ((Mp - M0) - (M0 - Mm)) / h;
+  /* two mirrored slices switching on: 2 (K/N) h^(1/9) */
+  const double expect = 2.0 * K / N * pow(h, 1.0 / 9.0);
+  cr_assert(relerr(jump, expect) < 0.05, "jump %g expect %g", jump, expect);
+  cr_assert(jump > 0.02 * (M0 - Mm) / h, "jump %g of %g", jump,
+            (M0 - Mm) / h);
+}
+
+Test(contact_exact, straight_roller_still_palmgren)
+{
+  bearing_params b = roller(CROWN_STRAIGHT);
+  const int counts[3] = {1, 12, 48};
+  for (int i = 0; i < 3; ++i) {
+    contact_line c;
+    contact_line_init(&c, &b, counts[i], 2.2637e11);
+    const double d = 3.19e-6;
+    double dQ, dQt, M, q[GS_MAX_SLICES];
+    const double Q = contact_line_load(&c, d, &dQ, q);
+    const double Qt = contact_line_load_tilt(&c, d, 0.0, &dQt, &M, NULL);
+    const double QK = c.K * pow(d, 10.0 / 9.0);
+    cr_assert(relerr(Q, QK) < 1e-13 && relerr(Qt, QK) < 1e-13);
+    cr_assert(relerr(dQ, (10.0 / 9.0) * QK / d) < 1e-13);
+    cr_assert(fabs(M) < 1e-13 * Q * 3.8e-3);
+    for (int k = 0; k < counts[i]; ++k)
+      cr_assert(relerr(q[k], QK / counts[i]) < 1e-13);
+    cr_assert(relerr(contact_line_potential(&c, d, 0.0),
+                     (9.0 / 19.0) * QK * d) < 1e-13);
+  }
 }

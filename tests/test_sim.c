@@ -24,7 +24,7 @@ static void coarse(gs_params *p, support_kind s, double rpm, double fr)
 {
   cfg_defaults(p);
   p->model.support = s;
-  p->model.slices = 4;
+  p->model.slices = 6; /* 4 crowned slices collapse the step at 2000 rpm, 2000 N (docs/validation.md) */
   p->operating.speed = rpm * RPM;
   p->operating.radial_load = fr;
   p->solver.rtol = 1e-4;
@@ -171,7 +171,7 @@ Test(sim_cli, exit_status, .timeout = 60)
   char cmd[1024];
   snprintf(cmd, sizeof cmd,
            "%s simulate configs/default.yaml --set steady.max_revolutions=2 "
-           "--set steady.measure_revolutions=1 --set model.slices=4 "
+           "--set steady.measure_revolutions=1 --set model.slices=6 "
            "--json >/tmp/gesopt_sim_cli.out 2>/tmp/gesopt_sim_cli.err",
            g);
   int st = system(cmd);

@@ -64,15 +64,20 @@ static double slice_dev(int N)
   return sqrt(s2 / cnt);
 }
 
-Test(validation_slices, crowned_stiffness_converges_slowly)
+Test(validation_slices, crowned_stiffness_converges_with_exact_slices)
 {
+  /* The rms deviation of the crowned contact's stiffness dQ/ddelta from the
+   * continuous law over light to moderate approaches.  With the centre-point
+   * slice rule each slice switched on as a step (docs/validation.md 1.3):
+   * 0.143 at N = 10, 0.055 at 24, first order in 1/N.  The exact per-slice
+   * integral (contact.h) makes the stiffness continuous; what remains is
+   * the linear crown across a slice: second order. */
   const double d10 = slice_dev(10), d24 = slice_dev(24), d48 = slice_dev(48);
-  cr_assert_float_eq(d10, 0.143, 0.005, "N = 10: %g", d10);
-  cr_assert_float_eq(d24, 0.055, 0.003, "N = 24: %g", d24);
+  cr_log_info("stiffness rms deviation: N=10 %g, 24 %g, 48 %g", d10, d24, d48);
+  cr_assert_lt(d10, 0.143 / 4.0, "N = 10: %g", d10);
   cr_assert(d48 < d24 && d24 < d10);
-  /* first order in 1/N, not faster: halving the slice width (24 -> 48)
-   * cuts the deviation by about 2x (0.0255 by the same rule) */
-  cr_assert(d48 > 0.4 * d24 && d48 < 0.6 * d24, "N = 48: %g", d48);
+  /* faster than first order: halving the slice width cuts it by > 2.5x */
+  cr_assert_lt(d48, d24 / 2.5, "N = 24: %g, N = 48: %g", d24, d48);
 }
 
 static ges_params design(double H, double Hp, double alpha_deg, int n, double Di)
