@@ -90,7 +90,7 @@ operating:
   misalignment_deg: 0                        # inner ring tilt (spatial model only) [deg]
 
 model:
-  slices: 16                                 # number N_s of slices per roller contact [-] (converged within ~0.2 dB of 48: docs/validation.md)
+  slices: 16                                 # number N_s of slices per roller contact [-] (GES within ~0.2 dB of 48 slices, rigid ~0.5 dB: docs/validation.md)
   support: ges                               # support: rigid (BRS) | ges (BES)
   dof: planar                                # degrees of freedom: planar | spatial
   contact_smoothing_um: 0.1                  # approach over which contact damping fades in [um]
