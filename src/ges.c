@@ -21,7 +21,6 @@
 
 #include <math.h>
 
-#define GES_SAMPLES 181
 
 /* f1 = phi/2 + sin(phi)/2 - 4 sin^2(phi/2)/phi and f2 = (phi - sin phi)/2
  * lose all their digits to cancellation as phi -> 0 (f1 ~ phi^5/720 from
@@ -115,6 +114,11 @@ gs_status ges_beam_init(const ges_params *g, ges_beam *b, gs_error *err)
   b->K_rt[0][1] = (b->k_bisector - b->k_chord) * s2 * c2;
   b->K_rt[1][0] = b->K_rt[0][1];
   b->K_rt[1][1] = b->k_chord * c2 * c2 + b->k_bisector * s2 * s2;
+  for (int i = 0; i < GES_SAMPLES; i++) {
+    const double psi = -0.5 * b->phi + b->phi * (double)i / (double)(GES_SAMPLES - 1);
+    b->cpsi[i] = cos(psi);
+    b->spsi[i] = sin(psi);
+  }
   return GS_OK;
 }
 
@@ -149,7 +153,7 @@ void ges_beam_internal(const ges_beam *b, const ges_params *g, double u_r, doubl
   out->theta_at_max = 0.0;
   for (int i = 0; i < GES_SAMPLES; i++) {
     const double psi = -0.5 * b->phi + b->phi * (double)i / (double)(GES_SAMPLES - 1);
-    const double cp = cos(psi), sp = sin(psi);
+    const double cp = b->cpsi[i], sp = b->spsi[i];
     const double M = X2 * (R * cp - b->ys) - X3 * R * sp;
     const double N = X2 * cp - X3 * sp;
     const double Q = X2 * sp + X3 * cp;

@@ -58,6 +58,9 @@
 #include "err.h"
 #include "params.h"
 
+/* Stations along a beam where the internal forces are evaluated. */
+#define GES_SAMPLES 181
+
 typedef struct ges_beam {
   int n;               /* number of beams                                  */
   double R;            /* mean radius of the beam, m                       */
@@ -82,6 +85,11 @@ typedef struct ges_beam {
    *   K_rt = K_tr = (k_bisector - k_chord) s c
    *   K_tt = k_chord c^2 + k_bisector s^2                                 */
   double K_rt[2][2];
+  /* cos and sin of the GES_SAMPLES stations psi_i in [-phi/2, phi/2] where
+   * ges_beam_internal scans the internal forces (built once by
+   * ges_beam_init: the scan runs at every output sample of a simulation) */
+  double cpsi[GES_SAMPLES];
+  double spsi[GES_SAMPLES];
 } ges_beam;
 
 /* Beam properties from the GES parameters.  GS_EINPUT (with the reason)
