@@ -90,7 +90,7 @@ $(BUILD)/gesopt_bench: $(BENCH_OBJ) $(LIB_OBJ)
 	$(CC) $(LDFLAGS) $^ -o $@ $(LDLIBS) $(MPI_LIBS)
 
 # libFuzzer harness over the config loader and the --set parser.
-FUZZ_SRC := tests/fuzz/fuzz_config.c src/config.c src/err.c
+FUZZ_SRC := tests/fuzz/fuzz_config.c src/config.c src/err.c src/util.c
 FUZZ_TIME ?= 300
 build/fuzz_config: $(FUZZ_SRC) $(wildcard src/*.h) | $(STAMP)
 	@mkdir -p build

@@ -4,6 +4,7 @@
  * strategies, and the run's outputs (see opt.h; shared/MODEL.md section 13).
  */
 #include "opt.h"
+#include "util.h"
 
 #include "objective.h"
 #include "fileio.h"
@@ -66,12 +67,6 @@ struct opt_run {
   nlopt_opt cur;
 };
 
-static double now_s(void)
-{
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 static void logf_(opt_run *o, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 static void logf_(opt_run *o, const char *fmt, ...)
@@ -265,9 +260,9 @@ static int run_points(opt_run *o, int count, const opt_key *keys)
     set_fatal(o, GS_ENOMEM, &e);
     return 0;
   }
-  double t0 = now_s();
+  double t0 = gs_monotonic_s();
   gs_status st = par_evaluate(o->par, ntodo, todo_items, tr, &e);
-  o->sim_wall += now_s() - t0;
+  o->sim_wall += gs_monotonic_s() - t0;
   if (st != GS_OK) {
     free(tr);
     set_fatal(o, st, &e);
@@ -378,7 +373,7 @@ static void report_progress(opt_run *o, const opt_eval_rec *last)
   }
   p.last = last->e.objective;
   p.last_design = last->d;
-  p.elapsed_s = now_s() - o->t0;
+  p.elapsed_s = gs_monotonic_s() - o->t0;
   int simulated = o->simulations > 0 ? o->sim_designs : 0;
   p.sec_per_eval = simulated > 0 ? o->sim_wall / simulated : 0.0;
   double left_evals = (double)(o->max_evals - o->sim_designs) * p.sec_per_eval;
@@ -458,7 +453,7 @@ static double eval_design(opt_run *o, const opt_design *raw)
     return OPT_PENALTY_DB;
   }
 
-  double t0 = now_s();
+  double t0 = gs_monotonic_s();
   gs_error e;
   gs_error_clear(&e);
   design_apply(&o->base, &d, o->dp);
@@ -517,7 +512,7 @@ static double eval_design(opt_run *o, const opt_design *raw)
   rec->e.con = con;
   rec->e.feasible = feasible;
   snprintf(rec->e.status, sizeof rec->e.status, "%s", status);
-  rec->e.wall_s = now_s() - t0;
+  rec->e.wall_s = gs_monotonic_s() - t0;
   o->nevals++;
   if (o->s.store) {
     st = store_put_eval(o->s.store, &rec->e, &e);
@@ -809,7 +804,7 @@ static const char *stop_text(int stop)
 gs_status opt_solve(opt_run *o, opt_result *res, gs_error *err)
 {
   memset(res, 0, sizeof *res);
-  o->t0 = now_s();
+  o->t0 = gs_monotonic_s();
   gs_status st = rigid_baseline(o);
   if (st == GS_OK) {
     if (o->base.design.strategy == INT_GLOBAL) strategy_global(o);

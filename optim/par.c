@@ -3,6 +3,7 @@
  * (see par.h).
  */
 #include "par.h"
+#include "util.h"
 
 #include <mpi.h>
 #include <omp.h>
@@ -34,12 +35,6 @@ typedef struct par_msg_result {
   par_result res;
 } par_msg_result;
 
-static double now_s(void)
-{
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 void par_item_params(const gs_params *base, const par_item *it, gs_params *out)
 {
@@ -58,9 +53,9 @@ static void eval_one(opt_point_fn fn, void *fn_ctx, const gs_params *base,
   gs_error_clear(&e);
   memset(res, 0, sizeof *res);
   par_item_params(base, it, p);
-  double t0 = now_s();
+  double t0 = gs_monotonic_s();
   res->status = fn(fn_ctx, p, &res->r, &e);
-  res->wall_s = now_s() - t0;
+  res->wall_s = gs_monotonic_s() - t0;
   res->done = 1;
   if (res->status != GS_OK) snprintf(res->msg, sizeof res->msg, "%.511s", e.msg);
 }

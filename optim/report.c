@@ -12,6 +12,7 @@
  * (drawn up) towards +Z (drawn right).
  */
 #include "report.h"
+#include "util.h"
 
 #include "config.h"
 #include "constraints.h"
@@ -1187,14 +1188,10 @@ gs_status report_file_hash(const char *path, unsigned long long *hash, gs_error 
 {
   FILE *f = fopen(path, "rb");
   if (!f) return gs_error_set(err, GS_EIO, "%s: cannot read: %s", path, strerror(errno));
-  unsigned long long h = 14695981039346656037ULL;
+  unsigned long long h = GS_FNV_OFFSET;
   unsigned char buf[65536];
   size_t n;
-  while ((n = fread(buf, 1, sizeof buf, f)) > 0)
-    for (size_t i = 0; i < n; i++) {
-      h ^= buf[i];
-      h *= 1099511628211ULL;
-    }
+  while ((n = fread(buf, 1, sizeof buf, f)) > 0) h = gs_fnv1a(h, buf, n);
   int bad = ferror(f);
   fclose(f);
   if (bad) return gs_error_set(err, GS_EIO, "%s: read error", path);

@@ -17,6 +17,7 @@
  *   & Saltelli 2007), sigma = sample std of EE.
  */
 #include "study.h"
+#include "util.h"
 
 #include "config.h"
 #include "fileio.h"
@@ -35,26 +36,11 @@
 #define STUDY_PI 3.14159265358979323846
 #define RPM_PER_RAD_S (30.0 / STUDY_PI)
 
-static double wall_now(void)
-{
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 /* ------------------------------------------------------------------------ */
 /* Hash and engine                                                          */
 /* ------------------------------------------------------------------------ */
 
-static unsigned long long fnv_bytes(unsigned long long h, const void *data, size_t n)
-{
-  const unsigned char *b = data;
-  for (size_t i = 0; i < n; i++) {
-    h ^= b[i];
-    h *= 1099511628211ULL;
-  }
-  return h;
-}
 
 static unsigned long long fnv_double(unsigned long long h, double v)
 {
@@ -63,7 +49,7 @@ static unsigned long long fnv_double(unsigned long long h, double v)
   memcpy(&bits, &v, sizeof bits);
   unsigned char le[8];
   for (int i = 0; i < 8; i++) le[i] = (unsigned char)(bits >> (8 * i));
-  return fnv_bytes(h, le, 8);
+  return gs_fnv1a(h, le, 8);
 }
 
 unsigned long long study_hash(const gs_params *p)
@@ -76,7 +62,7 @@ unsigned long long study_hash(const gs_params *p)
   unsigned long long m = 14695981039346656037ULL;
   for (int i = 0; i < 8; i++) {
     unsigned char c = (unsigned char)(h >> (8 * i));
-    m = fnv_bytes(m, &c, 1);
+    m = gs_fnv1a(m, &c, 1);
   }
   m = fnv_double(m, o->load_angle);
   m = fnv_double(m, o->gravity);
@@ -126,7 +112,7 @@ static void report_progress(const study_setup *s, const char *phase, int count,
     else pr.simulated++;
     if (req[i].status != GS_OK || !req[i].r.steady) pr.failed++;
   }
-  pr.elapsed_s = wall_now() - t0;
+  pr.elapsed_s = gs_monotonic_s() - t0;
   s->progress(s->cb_ctx, &pr);
 }
 
@@ -283,7 +269,7 @@ gs_status study_evaluate(const study_setup *s, unsigned long long base_hash, con
 {
   if (count <= 0) return GS_OK;
   gs_status st = GS_OK;
-  double t0 = wall_now();
+  double t0 = gs_monotonic_s();
   unsigned long long *h = malloc((size_t)count * sizeof *h);
   int *grouped = calloc((size_t)count, sizeof *grouped);
   int *idx = malloc((size_t)count * sizeof *idx);

@@ -49,6 +49,7 @@
  * changes when a key is added, renamed or its unit changed (as it should).
  */
 #include "config.h"
+#include "util.h"
 
 #include <yaml.h>
 
@@ -1819,22 +1820,12 @@ fail:
   return NULL;
 }
 
-/* FNV-1a 64 */
-static unsigned long long fnv(unsigned long long h, const void *data, size_t n)
-{
-  const unsigned char *b = data;
-  for (size_t i = 0; i < n; i++) {
-    h ^= b[i];
-    h *= 1099511628211ULL;
-  }
-  return h;
-}
-
+/* FNV-1a 64 (util.h) of a 64-bit value */
 static unsigned long long fnv_u64(unsigned long long h, uint64_t v)
 {
   unsigned char b[8];
   for (int i = 0; i < 8; i++) b[i] = (unsigned char)(v >> (8 * i));
-  return fnv(h, b, sizeof b);
+  return gs_fnv1a(h, b, sizeof b);
 }
 
 unsigned long long cfg_model_hash(const gs_params *p)
@@ -1843,7 +1834,7 @@ unsigned long long cfg_model_hash(const gs_params *p)
   for (size_t i = 0; i < NKEYS; i++) {
     const cfg_key *k = &schema[i];
     if (k->flags & NOHASH) continue;
-    h = fnv(h, k->name, strlen(k->name) + 1);
+    h = gs_fnv1a(h, k->name, strlen(k->name) + 1);
     if (k->type == KT_DOUBLE) {
       double d = get_si(p, k);
       if (d == 0.0) d = 0.0; /* -0 -> +0 */
@@ -1852,7 +1843,7 @@ unsigned long long cfg_model_hash(const gs_params *p)
       h = fnv_u64(h, bits);
     } else if (k->type == KT_STRING) {
       const char *s = (const char *)p + k->offset;
-      h = fnv(h, s, strnlen(s, k->size) + 1);
+      h = gs_fnv1a(h, s, strnlen(s, k->size) + 1);
     } else {
       h = fnv_u64(h, (uint64_t)(int64_t)get_si(p, k));
     }

@@ -83,6 +83,7 @@
  * buffers; CVODE's error handler writes into the run, never to stderr.
  */
 #include "sim.h"
+#include "util.h"
 
 #include "linsol_arrow.h"
 #include "model.h"
@@ -161,12 +162,6 @@ typedef struct run {
   int nsl;
 } run;
 
-static double wall_now(void)
-{
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 double sim_nominal_cage_speed(const gs_params *p)
 {
@@ -438,9 +433,9 @@ static void fast_vector_ops(N_Vector v)
 static int rhs_cb(sunrealtype t, N_Vector y, N_Vector ydot, void *ud)
 {
   run *R = ud;
-  const double t0 = wall_now();
+  const double t0 = gs_monotonic_s();
   int rc = model_rhs(R->m, t, NV_DATA_S(y), NV_DATA_S(ydot));
-  R->t_rhs += wall_now() - t0;
+  R->t_rhs += gs_monotonic_s() - t0;
   return rc;
 }
 
@@ -480,7 +475,7 @@ static int jac_plain_fd(run *R, double t, N_Vector yv, N_Vector fy)
  * sparse matrix: jac_plain_fd. */
 static int eval_jacobian(run *R, double t, N_Vector y, N_Vector fy)
 {
-  const double t0 = wall_now();
+  const double t0 = gs_monotonic_s();
   int rc;
   if (R->jac_kind == 2) {
     rc = jac_plain_fd(R, t, y, fy);
@@ -498,7 +493,7 @@ static int eval_jacobian(run *R, double t, N_Vector y, N_Vector fy)
         R->Jv[k] = R->Jd[(size_t)c * n + (size_t)R->rowind[k]];
   }
   R->njac++;
-  R->t_jac += wall_now() - t0;
+  R->t_jac += gs_monotonic_s() - t0;
   return rc;
 }
 
@@ -521,7 +516,7 @@ static int linsys_cb(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix A, sunboo
   } else {
     *jcur = SUNFALSE;
   }
-  const double t0 = wall_now();
+  const double t0 = gs_monotonic_s();
   const int n = R->L->n;
   if (R->sparse) {
     double *v = SUNSparseMatrix_Data(A);
@@ -533,7 +528,7 @@ static int linsys_cb(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix A, sunboo
     for (size_t k = 0; k < nn; k++) a[k] = -gamma * R->Jd[k];
     for (int c = 0; c < n; c++) a[(size_t)c * (size_t)n + (size_t)c] += 1.0;
   }
-  R->t_lin += wall_now() - t0;
+  R->t_lin += gs_monotonic_s() - t0;
   return 0;
 }
 
@@ -557,17 +552,17 @@ static int tls_space(SUNLinearSolver S, long *lrw, long *liw)
 
 static int tls_setup(SUNLinearSolver S, SUNMatrix A)
 {
-  const double t0 = wall_now();
+  const double t0 = gs_monotonic_s();
   int rc = SUNLinSolSetup(TLS(S)->in, A);
-  *TLS(S)->acc += wall_now() - t0;
+  *TLS(S)->acc += gs_monotonic_s() - t0;
   return rc;
 }
 
 static int tls_solve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, sunrealtype tol)
 {
-  const double t0 = wall_now();
+  const double t0 = gs_monotonic_s();
   int rc = SUNLinSolSolve(TLS(S)->in, A, x, b, tol);
-  *TLS(S)->acc += wall_now() - t0;
+  *TLS(S)->acc += gs_monotonic_s() - t0;
   return rc;
 }
 
@@ -1078,7 +1073,7 @@ static void progress(run *R, double t, int windows, int measuring, double a_rms,
   pg.cage_speed_rpm = cage * RPM_PER_RAD_S;
   pg.steps = 0;
   CVodeGetNumSteps(R->cv, &pg.steps);
-  pg.wall_s = wall_now() - R->t0_wall;
+  pg.wall_s = gs_monotonic_s() - R->t0_wall;
   R->opt->on_progress(R->opt->progress_ctx, &pg);
 }
 
@@ -1189,7 +1184,7 @@ gs_status sim_run(const gs_params *p, const sim_options *opt, sim_result *r, gs_
   r->last_change_metric = -1;
   R.p = p;
   R.opt = opt;
-  R.t0_wall = wall_now();
+  R.t0_wall = gs_monotonic_s();
   R.min_film = (double)INFINITY;
   R.m_outer = (double)NAN;
   gs_status st = check_params(p, err);
@@ -1254,7 +1249,7 @@ gs_status sim_run(const gs_params *p, const sim_options *opt, sim_result *r, gs_
     }
     long nst = 0;
     CVodeGetNumSteps(R.cv, &nst);
-    const double ts0 = wall_now();
+    const double ts0 = gs_monotonic_s();
     while (ph != PH_DONE && (double)k / R.fs <= t) {
       double tk = (double)k / R.fs;
       if (CVodeGetDky(R.cv, tk, 0, R.yi) != CV_SUCCESS) {
@@ -1317,7 +1312,7 @@ gs_status sim_run(const gs_params *p, const sim_options *opt, sim_result *r, gs_
       }
       k++;
     }
-    R.t_sample += wall_now() - ts0;
+    R.t_sample += gs_monotonic_s() - ts0;
     if (ph != PH_DONE && nst >= p->solver.max_steps) {
       r->status = GS_ESOLVER;
       snprintf(r->reason, sizeof r->reason,
@@ -1348,7 +1343,7 @@ gs_status sim_run(const gs_params *p, const sim_options *opt, sim_result *r, gs_
     progress(&R, t, windows, 1, r->a_rms, det.worst, r->cage_speed);
   }
   if (!r->steady) result_nan(r);
-  r->wall_s = wall_now() - R.t0_wall;
+  r->wall_s = gs_monotonic_s() - R.t0_wall;
   if (opt && opt->out_dir) st = write_outputs(&R, r, opt->out_dir, err);
 
 cleanup:
@@ -1357,7 +1352,7 @@ cleanup:
     r->status = st;
     snprintf(r->reason, sizeof r->reason, "%.250s", err ? err->msg : gs_status_name(st));
   }
-  if (r->wall_s == 0.0) r->wall_s = wall_now() - R.t0_wall;
+  if (r->wall_s == 0.0) r->wall_s = gs_monotonic_s() - R.t0_wall;
   free_run(&R);
   return st;
 }

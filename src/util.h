@@ -1,0 +1,20 @@
+/*
+ * util.h - two small helpers several modules share: a monotonic wall clock
+ * (timings in results and progress lines) and the FNV-1a 64-bit hash (model
+ * hashes of configs, design keys of studies, fingerprints of store files in
+ * reports).  Pure, thread-safe, no allocation.
+ */
+#ifndef GS_UTIL_H
+#define GS_UTIL_H
+
+#include <stddef.h>
+
+#define GS_FNV_OFFSET 14695981039346656037ULL /* FNV-1a 64 offset basis */
+
+/* Seconds on CLOCK_MONOTONIC (only differences mean anything). */
+double gs_monotonic_s(void);
+
+/* FNV-1a 64 of n bytes, continuing from h (start with GS_FNV_OFFSET). */
+unsigned long long gs_fnv1a(unsigned long long h, const void *data, size_t n);
+
+#endif
