@@ -1068,6 +1068,28 @@ int model_ring_forces(model *m, double t, const double *y, double *f)
   return rc;
 }
 
+/* Outer ring centre (*oy, *oz; 0 on the rigid support) and the outward
+ * flexure w_o of its raceway at the azimuth whose cos and sin are c, s, m
+ * (for the quasi-static balances; uses the model's cos/sin k theta scratch). */
+static double outer_raceway(model *m, const double *y, double c, double s, double *oy,
+                            double *oz)
+{
+  const model_layout *L = &m->L;
+  double w = 0.0;
+  *oy = *oz = 0.0;
+  if (!m->ges) return 0.0;
+  *oy = y[L->outer];
+  *oz = y[L->outer + 1];
+  if (m->nm > 0) {
+    trig_fill(c, s, m->nm, m->ck, m->sk);
+    for (int q = 0; q < m->nm; q++) {
+      const double *ym = y + L->modes + 4 * q;
+      w += ym[0] * m->ck[q] + ym[1] * m->sk[q];
+    }
+  }
+  return w;
+}
+
 double model_roller_radial_force(model *m, const double *y, int j, double *dfdr)
 {
   const model_layout *L = &m->L;
@@ -1095,18 +1117,8 @@ double model_roller_radial_force(model *m, const double *y, int j, double *dfdr)
     }
   }
   {
-    double oy = 0.0, oz = 0.0, w = 0.0;
-    if (m->ges) {
-      oy = y[L->outer];
-      oz = y[L->outer + 1];
-      if (m->nm > 0) {
-        trig_fill(c, s, m->nm, m->ck, m->sk);
-        for (int q = 0; q < m->nm; q++) {
-          const double *ym = y + L->modes + 4 * q;
-          w += ym[0] * m->ck[q] + ym[1] * m->sk[q];
-        }
-      }
-    }
+    double oy, oz;
+    const double w = outer_raceway(m, y, c, s, &oy, &oz);
     const double dy = py - oy, dz = pz - oz;
     const double rho = sqrt(dy * dy + dz * dz);
     const double nr = (dy * c + dz * s) / rho;
@@ -1157,18 +1169,8 @@ void model_roller_tilt_balance(model *m, const double *y, int j, double g[2], do
     Mbb -= ss.C;
   }
   {
-    double oy = 0.0, oz = 0.0, w = 0.0;
-    if (m->ges) {
-      oy = y[L->outer];
-      oz = y[L->outer + 1];
-      if (m->nm > 0) {
-        trig_fill(c, s, m->nm, m->ck, m->sk);
-        for (int q = 0; q < m->nm; q++) {
-          const double *ym = y + L->modes + 4 * q;
-          w += ym[0] * m->ck[q] + ym[1] * m->sk[q];
-        }
-      }
-    }
+    double oy, oz;
+    const double w = outer_raceway(m, y, c, s, &oy, &oz);
     const double dy = py - oy, dz = pz - oz;
     const double rho = sqrt(dy * dy + dz * dz);
     const double nr = (dy * c + dz * s) / rho;
