@@ -7,11 +7,16 @@
 #   make SAN=1 ...     build with -fsanitize=address,undefined (check-asan)
 #   make CC=clang ...  build with clang
 #   make OPT=-O0 ...   change the optimisation level
+#   make ARCH= ...     a portable binary (default: tuned for the build
+#                      machine; results are the same bit for bit, since
+#                      -ffp-contract=off keeps the compiler from fusing
+#                      multiply-adds: docs/performance.md)
 
 ifeq ($(origin CC),default)
   CC := gcc
 endif
-OPT     ?= -O2
+OPT     ?= -O3
+ARCH    ?= -march=native
 BUILD   ?= build
 SAN     ?=
 BENCH_ARGS ?=
@@ -28,7 +33,7 @@ WARN    := -Wall -Wextra -Wshadow -Wconversion -Wdouble-promotion \
 MPI_CFLAGS = $(shell pkg-config --cflags ompi-c 2>/dev/null)
 MPI_LIBS   = $(shell pkg-config --libs ompi-c 2>/dev/null)
 CPPFLAGS := -Isrc -Ioptim -I/usr/include/suitesparse -D_DEFAULT_SOURCE
-CFLAGS  := -std=c17 $(OPT) -g $(WARN) -fopenmp
+CFLAGS  := -std=c17 $(OPT) $(ARCH) -ffp-contract=off -g $(WARN) -fopenmp
 ifeq ($(SAN),1)
   CFLAGS  += -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
   LDFLAGS += -fsanitize=address,undefined
