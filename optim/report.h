@@ -29,6 +29,20 @@
  *                   chart);
  *   simulation      summary.json and spectrum.csv in dir, dir/rigid,
  *                   dir/ges (spectrum with the k f_vc harmonics marked);
+ *   slice loads     inner-race slice loads q_k of the most loaded roller
+ *                   along the roller, slice k at x_k = -l/2 + (k + 1/2) l/N_s
+ *                   (MODEL.md section 4): from the summary.json files above
+ *                   (slice_loads_N, max_roller_tilt_deg, max_roller_skew_deg
+ *                   of the dynamic run), else, with a config, the
+ *                   quasi-static equilibrium (static.h) of the design on the
+ *                   GES and on the rigid support at the operating point (the
+ *                   evaluation store and best.json keep no slice loads).
+ *                   Table: N_s, mean, largest and end slice loads, the
+ *                   edge-to-mean ratio max(q_0, q_{N_s-1}) / mean, max tilt
+ *                   and skew; the model dof and misalignment of the config;
+ *                   chart figures/slices.* (one row per slice: x_mm, x/l,
+ *                   one q column per set) with the mean lines; every slice
+ *                   in a table;
  *   reproducibility config JSON, GESOPT_VERSION, model hash, solver and
  *                   steady-state settings, FNV-1a 64 of every store*.sqlite
  *                   (offset basis 14695981039346656037, prime

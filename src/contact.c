@@ -140,6 +140,23 @@ void contact_line_init(contact_line *c, const bearing_params *b, int slices,
     c->node_x[nodes - 1 - j] = -xj;
     c->node_crown[nodes - 1 - j] = cj - e;
   }
+  c->onset = c->node_crown[0];
+  for (int j = 1; j < nodes; ++j)
+    if (c->node_crown[j] < c->onset)
+      c->onset = c->node_crown[j];
+}
+
+double contact_line_lead(const contact_line *c, double delta, double tilt)
+{
+  if (tilt == 0.0)
+    return delta - c->onset;
+  double lead = delta + tilt * c->node_x[0] - c->node_crown[0];
+  for (int j = 1; j < c->nodes; ++j) {
+    const double a = delta + tilt * c->node_x[j] - c->node_crown[j];
+    if (a > lead)
+      lead = a;
+  }
+  return lead;
 }
 
 /* One node of the exact slice integral at approach a (m):
@@ -284,15 +301,12 @@ double contact_line_potential(const contact_line *c, double delta,
 
 double contact_line_approach(const contact_line *c, double Q)
 {
-  double cmin = c->node_crown[0], cmax = c->node_crown[0];
-  for (int j = 1; j < c->nodes; ++j) {
-    if (c->node_crown[j] < cmin)
-      cmin = c->node_crown[j];
+  double cmax = c->node_crown[0];
+  for (int j = 1; j < c->nodes; ++j)
     if (c->node_crown[j] > cmax)
       cmax = c->node_crown[j];
-  }
   if (!(Q > 0.0))
-    return cmin;
+    return c->onset;
   /* Straight-roller approach: delta0 = (Q/K)^(9/10). */
   const double d0 = exp(0.9 * log(Q / c->K));
   if (cmax == 0.0)

@@ -110,6 +110,12 @@ typedef struct contact_line {
   int nodes;                       /* N_s + 1                              */
   double node_x[GS_MAX_SLICES + 2];     /* node positions, m              */
   double node_crown[GS_MAX_SLICES + 2]; /* chord crown at node_x, m       */
+  /* Least node crown, m: the centre approach at which the first node
+   * engages.  Negative when the chord correction lowers a node below the
+   * profile (the flat centre of a crowned roller: -1.5e-7 m at 4 slices,
+   * -8.3e-9 m at 16 for the default log crown), so Q > 0 already for
+   * onset < delta <= 0. */
+  double onset;
 } contact_line;
 
 /* Fill c for the roller of b with `slices` slices (clamped to
@@ -137,6 +143,13 @@ double contact_line_load_tilt(const contact_line *c, double delta,
                               double tilt, double *dQ_ddelta, double *moment,
                               double *q_slices);
 
+/* Approach (m) of the deepest node of a contact at centre approach delta
+ * (m) and tilt (rad): max_j (delta + tilt x_j - node_crown_j), so that the
+ * contact carries load exactly when it is > 0 (contact_line_load and
+ * contact_line_load_tilt are 0 otherwise).  At tilt 0 it is delta - onset.
+ * This, not delta, is the approach to give contact_damped. */
+double contact_line_lead(const contact_line *c, double delta, double tilt);
+
 /* Inverse of contact_line_load: the approach (m) that carries Q (N).
  * Closed form for a straight roller, Newton from above otherwise (monotone
  * convergence: Q(delta) is convex and increasing).  For Q <= 0 returns the
@@ -154,7 +167,10 @@ double contact_line_potential(const contact_line *c, double delta,
  * approach delta (m), approach rate delta_dot (m/s, > 0 closing), linear
  * stiffness k_lin (N/m, normally dQ/ddelta), effective mass (kg), damping
  * ratio zeta and damping onset width smooth (m; <= 0 means a sharp onset
- * at delta = 0, still continuous because Q(0) = 0). */
+ * at delta = 0, still continuous because Q(0) = 0).  Zero for delta <= 0:
+ * for a line contact pass the lead approach (contact_line_lead), at which
+ * Q vanishes; the centre approach is wrong where onset < 0 (the force
+ * would jump by Q(0): 1.5 N at 4 slices). */
 double contact_damped(double Q, double k_lin, double delta, double delta_dot,
                       double mass, double zeta, double smooth);
 

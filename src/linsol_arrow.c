@@ -177,7 +177,9 @@ static int lu_factor(double *a, int m, int *piv)
 }
 
 /* Solve with the factors of lu_factor, b overwritten by x. */
-static void lu_solve(const double *a, int m, const int *piv, double *b)
+static inline __attribute__((always_inline)) void lu_solve(const double *restrict a, int m,
+                                                           const int *restrict piv,
+                                                           double *restrict b)
 {
   /* all interchanges first: lu_factor swaps whole rows, the stored L too */
   for (int k = 0; k < m; k++) {
@@ -206,7 +208,8 @@ static void lu_solve(const double *a, int m, const int *piv, double *b)
 /* x . y with four partial sums: the single-chain loop is latency-bound
  * (one dependent add per element, no reassociation without -ffast-math);
  * the order of the additions is fixed, so results are reproducible. */
-static double dot(const double *x, const double *y, int m)
+static inline __attribute__((always_inline)) double dot(const double *restrict x,
+                                                        const double *restrict y, int m)
 {
   double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
   int i = 0;

@@ -489,3 +489,46 @@ Test(contact_exact, straight_roller_still_palmgren)
                      (9.0 / 19.0) * QK * d) < 1e-13);
   }
 }
+
+Test(contact_exact, lead_approach_is_where_the_load_starts)
+{
+  /* 4 slices of the default 5 um log crown (flat 3.8 of 7.6 mm): the
+   * chord correction puts the centre node below the profile, so the
+   * contact carries load at a negative centre approach.  The lead approach
+   * is zero exactly where Q starts, and a damped force fed with it is
+   * continuous; fed with the centre approach it would jump by Q(0). */
+  bearing_params b = roller(CROWN_LOG);
+  b.crown_drop = 5e-6;
+  contact_line c;
+  contact_line_init(&c, &b, 4, 2.2637e11);
+  double mn = c.node_crown[0];
+  for (int j = 1; j < c.nodes; j++)
+    mn = fmin(mn, c.node_crown[j]);
+  cr_assert_eq(c.onset, mn);
+  cr_assert_lt(c.onset, 0.0, "centre node crown %g", c.onset);
+  const double Q0 = contact_line_load(&c, 0.0, NULL, NULL);
+  cr_assert_gt(Q0, 0.1, "Q(0) = %g N", Q0);
+  const double h = 1e-13;
+  cr_assert_eq(contact_line_load(&c, c.onset - h, NULL, NULL), 0.0);
+  cr_assert_gt(contact_line_load(&c, c.onset + h, NULL, NULL), 0.0);
+  cr_assert_eq(contact_line_lead(&c, 0.0, 0.0), -c.onset);
+  /* damped force, closing at 0.013 m/s, 1.1 g roller, zeta 0.07, 10 nm
+   * fade: continuous at the onset, and at delta = 0 it carries Q(0) plus
+   * the faded damping, not 0 */
+  double k;
+  const double d = 1e-12;
+  const double Qd = contact_line_load(&c, c.onset + d, &k, NULL);
+  const double Fd = contact_damped(Qd, k, contact_line_lead(&c, c.onset + d, 0.0), 0.013, 1.1e-3,
+                                   0.07, 1e-8);
+  cr_assert_lt(Fd, 1e-9, "force just past the onset %g N", Fd);
+  const double F0 = contact_damped(Q0, 1.0, contact_line_lead(&c, 0.0, 0.0), 0.0, 1.1e-3, 0.07,
+                                   1e-8);
+  cr_assert_eq(F0, Q0);
+  /* tilted: the lead is the deepest node, found by hand at the +x end */
+  const double tilt = 3.1e-5;
+  double lead = -1.0;
+  for (int j = 0; j < c.nodes; j++)
+    lead = fmax(lead, 2e-7 + tilt * c.node_x[j] - c.node_crown[j]);
+  cr_assert_eq(contact_line_lead(&c, 2e-7, tilt), lead);
+  cr_assert_eq(contact_line_load_tilt(&c, -lead + 2e-7 - 1e-13, tilt, NULL, NULL, NULL), 0.0);
+}

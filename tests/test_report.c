@@ -4,7 +4,10 @@
  * folder first): expected sections, figure SVGs inlined, well-formed HTML
  * (doctype, balanced tags for every tag the report emits, no external
  * URLs), the report without gnuplot (tables and the warning), the FNV-1a
- * store hash against the published test vectors, and the error paths.
+ * store hash against the published test vectors, the error paths, and the
+ * slice loads along the roller (edge-to-mean ratio by hand, the chart data
+ * at x_k = -l/2 + (k + 1/2) l / N_s, symmetry of the planar quasi-static
+ * distribution).
  */
 #include <criterion/criterion.h>
 
@@ -12,6 +15,7 @@
 #include "report.h"
 #include "store.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -131,8 +135,9 @@ Test(report_html, optimise_folder_sections_and_figures)
   /* the best design replaces the config's: n = 22 from best.json */
   cr_assert(strstr(html, "Design from best.json"));
   cr_assert(strstr(html, "<th>arc count n</th><td class=\"n\">22</td>"));
-  /* the cross-section + the points bar chart + the convergence plot */
-  cr_assert_eq(count(html, "<svg"), 3, "%d svgs", count(html, "<svg"));
+  /* the cross-section + the points bar chart + the convergence plot + the
+   * slice loads */
+  cr_assert_eq(count(html, "<svg"), 4, "%d svgs", count(html, "<svg"));
   cr_assert(strstr(html, "<svg class=\"xs\""));
   cr_assert(exists(dir, "figures/points.svg") && exists(dir, "figures/history.svg"));
   cr_assert(exists(dir, "figures/history.gp") && exists(dir, "figures/history.dat"));
@@ -156,8 +161,8 @@ Test(report_html, studies_folder_sweep_envelope_robust)
   cr_assert(strstr(html, "<section id=\"envelope\">"));
   cr_assert(strstr(html, "<section id=\"robustness\">"));
   cr_assert_eq(count(html, "class=\"warn\""), 0, "unexpected warning in a complete report");
-  /* xs + sweep + 3 heat maps + bars + histogram + sensitivity */
-  cr_assert_eq(count(html, "<svg"), 8, "%d svgs", count(html, "<svg"));
+  /* xs + sweep + 3 heat maps + bars + histogram + sensitivity + slices */
+  cr_assert_eq(count(html, "<svg"), 9, "%d svgs", count(html, "<svg"));
   const char *figs[] = {"sweep", "env_rigid", "env_ges", "env_reduction", "env_bars", "robust_hist",
                         "sensitivity"};
   for (size_t i = 0; i < sizeof figs / sizeof figs[0]; i++) {
@@ -285,5 +290,155 @@ Test(report_html, config_from_the_store_when_no_config_json)
   cr_assert(strstr(html, "<th>arc count n</th><td class=\"n\">22</td>"), "design section from the stored config");
   cr_assert(strstr(html, "FNV-1a 64 of store.sqlite"));
   free(cfg);
+  free(html);
+}
+
+/* ---- slice loads along the roller ---------------------------------------- */
+
+/* Non-round slice loads (N) of a simulate --support both --out folder: the
+ * GES set is edge loaded (61.3 at x < 0), the rigid one is not. */
+static const double sl_ges[7] = {61.3, 44.0, 40.2, 39.5, 40.8, 45.1, 58.7};
+static const double sl_rigid[7] = {12.3, 60.1, 74.8, 78.2, 71.5, 55.0, 18.9};
+
+static void write_summary(const char *dir, const char *sub, const double *q, int n, double tilt,
+                          double skew)
+{
+  char path[512];
+  snprintf(path, sizeof path, "%s/%s", dir, sub);
+  cr_assert_eq(mkdir(path, 0777), 0);
+  snprintf(path, sizeof path, "%s/%s/summary.json", dir, sub);
+  FILE *f = fopen(path, "wb");
+  cr_assert_not_null(f);
+  fprintf(f, "{\"steady\": true, \"status\": \"ok\", \"acceleration_level_dB\": 71.3, "
+             "\"max_roller_tilt_deg\": %.6g, \"max_roller_skew_deg\": %.6g, \"slice_loads_N\": [",
+          tilt, skew);
+  for (int k = 0; k < n; k++) fprintf(f, "%s%.10g", k ? ", " : "", q[k]);
+  fputs("]}\n", f);
+  fclose(f);
+}
+
+/* A simulate --support both folder with the optimise fixture's config
+ * (l = 7.6 mm, planar, misalignment 0). */
+static void slices_fixture(char *dir, size_t size)
+{
+  const char *files[] = {"config.json"};
+  fixture("optimise", files, 1, dir, size);
+  write_summary(dir, "ges", sl_ges, 7, 0.0173, 0.00412);
+  write_summary(dir, "rigid", sl_rigid, 7, 0.0, 0.0);
+}
+
+/* Data rows (lines not starting with '#') of a figure .dat. */
+static int dat_rows(const char *dat, double x[][4], int max)
+{
+  int n = 0;
+  for (const char *line = dat; line && *line;) {
+    const char *nl = strchr(line, '\n');
+    if (*line != '#' && *line != '\n') {
+      if (n < max) cr_assert_eq(sscanf(line, "%lf %lf %lf %lf", &x[n][0], &x[n][1], &x[n][2], &x[n][3]), 4);
+      n++;
+    }
+    line = nl ? nl + 1 : NULL;
+  }
+  return n;
+}
+
+Test(report_slices, dynamic_edge_ratio_and_chart_rows)
+{
+  if (!have_gnuplot()) cr_skip_test("gnuplot is not installed");
+  setenv("GESOPT_GNUPLOT", "gnuplot", 1);
+  char dir[64];
+  slices_fixture(dir, sizeof dir);
+  char *html = report_of(dir);
+  assert_balanced(html);
+  cr_assert(strstr(html, "<section id=\"slices\">"));
+  cr_assert(strstr(html, "<h2>Slice loads along the roller</h2>"));
+  cr_assert(strstr(html, "of the dynamic run (summary.json"));
+  cr_assert(strstr(html, "Model: planar"), "the dof used is named");
+  cr_assert(strstr(html, "misalignment 0 deg"));
+  /* by hand: GES mean 329.6 / 7 = 47.0857 N, larger end 61.3 -> 1.3019;
+   * rigid mean 370.8 / 7 = 52.9714 N, larger end 18.9 -> 0.3568 */
+  double m = 0.0;
+  for (int k = 0; k < 7; k++) m += sl_ges[k] / 7.0;
+  cr_assert_float_eq(fmax(sl_ges[0], sl_ges[6]) / m, 1.301881068, 1e-8);
+  cr_assert(strstr(html, "<tr><th>edge-to-mean ratio (larger end / mean)</th><td class=\"n\">1.3019</td>"
+                         "<td class=\"n\">0.3568</td><td></td></tr>"),
+            "edge-to-mean ratio row");
+  cr_assert(strstr(html, "<tr><th>mean slice load</th><td class=\"n\">47.09</td><td class=\"n\">52.97</td>"));
+  cr_assert(strstr(html, "<tr><th>max roller tilt</th><td class=\"n\">0.0173</td><td class=\"n\">0</td>"));
+  cr_assert(strstr(html, "<tr><th>max roller skew</th><td class=\"n\">0.00412</td><td class=\"n\">0</td>"));
+  cr_assert(exists(dir, "figures/slices.svg") && exists(dir, "figures/slices.gp"));
+  char path[512];
+  snprintf(path, sizeof path, "%s/figures/slices.dat", dir);
+  char *dat = slurp(path);
+  cr_assert_not_null(dat);
+  double row[16][4];
+  cr_assert_eq(dat_rows(dat, row, 16), 7, "one row per slice");
+  for (int k = 0; k < 7; k++) {
+    double xk = -3.8 + (k + 0.5) * 7.6 / 7.0; /* mm */
+    cr_assert_float_eq(row[k][0], xk, 1e-9, "x_%d = %g, expected %g", k, row[k][0], xk);
+    cr_assert_float_eq(row[k][1], xk / 7.6, 1e-9);
+    cr_assert_float_eq(row[k][2], sl_ges[k], 1e-12);
+    cr_assert_float_eq(row[k][3], sl_rigid[k], 1e-12);
+  }
+  /* the mean lines in the script: 329.6 / 7 and 370.8 / 7 */
+  snprintf(path, sizeof path, "%s/figures/slices.gp", dir);
+  char *gp = slurp(path);
+  cr_assert_not_null(gp);
+  cr_assert(strstr(gp, "47.08571429 with lines"), "GES mean line");
+  cr_assert(strstr(gp, "52.97142857 with lines"), "rigid mean line");
+  free(gp);
+  free(dat);
+  free(html);
+}
+
+Test(report_slices, without_gnuplot_table_and_slices)
+{
+  setenv("GESOPT_GNUPLOT", "none", 1);
+  char dir[64];
+  slices_fixture(dir, sizeof dir);
+  char *html = report_of(dir);
+  assert_balanced(html);
+  cr_assert(strstr(html, "<b>Warning:</b> no gnuplot figures"));
+  cr_assert(strstr(html, "<p class=\"warn\">No figure (slice loads)"));
+  cr_assert(strstr(html, "<td class=\"n\">1.3019</td>"));
+  /* per-slice table: slice 0 at -3.2571 mm (= -3.8 + 0.5 x 7.6/7), slice 6 at +3.2571 */
+  cr_assert(strstr(html, "<tr><td class=\"n\">0</td><td class=\"n\">-0.4286</td><td class=\"n\">-3.2571</td>"
+                         "<td class=\"n\">61.3</td><td class=\"n\">12.3</td></tr>"));
+  cr_assert(strstr(html, "<tr><td class=\"n\">6</td><td class=\"n\">0.4286</td><td class=\"n\">3.2571</td>"
+                         "<td class=\"n\">58.7</td><td class=\"n\">18.9</td></tr>"));
+  cr_assert(!exists(dir, "figures/slices.dat"));
+  free(html);
+}
+
+/* No simulation in the folder: the quasi-static distribution of the
+ * design at the operating point, symmetric in the planar model. */
+Test(report_slices, quasi_static_planar_symmetric)
+{
+  if (!have_gnuplot()) cr_skip_test("gnuplot is not installed");
+  setenv("GESOPT_GNUPLOT", "gnuplot", 1);
+  const char *files[] = {"config.json", "best.json"};
+  char dir[64];
+  fixture("optimise", files, 2, dir, sizeof dir);
+  char *html = report_of(dir);
+  cr_assert(strstr(html, "quasi-static equilibrium of the design above at the operating point (1000 N, 10000 rpm"));
+  cr_assert(strstr(html, "the distribution is symmetric about the roller centre"));
+  char path[512];
+  snprintf(path, sizeof path, "%s/figures/slices.dat", dir);
+  char *dat = slurp(path);
+  cr_assert_not_null(dat);
+  double row[64][4];
+  int n = dat_rows(dat, row, 64);
+  cr_assert_eq(n, 10, "model.slices of the fixture: %d rows", n);
+  double sum_g = 0.0;
+  for (int k = 0; k < n; k++) {
+    cr_assert_float_eq(row[k][0], -3.8 + (k + 0.5) * 0.76, 1e-9);
+    for (int c = 2; c < 4; c++)
+      cr_assert_float_eq(row[k][c], row[n - 1 - k][c], 1e-9 * (1.0 + row[k][c]), "q_%d vs q_%d", k, n - 1 - k);
+    sum_g += row[k][2];
+  }
+  cr_assert(sum_g > 0.0, "the most loaded roller carries load");
+  /* the crowned roller carries least at its ends: ratio < 1 on both */
+  cr_assert(row[0][2] < sum_g / n && row[0][3] < row[4][3]);
+  free(dat);
   free(html);
 }

@@ -20,7 +20,8 @@
  * --fr / --speed are operating.radial_load_N / operating.speed_rpm applied
  * through the config schema (cli_apply_option + cfg_check): out of range is
  * bad input like in the file.  --out DIR is created (with its parents)
- * before anything is simulated; an unusable DIR is bad usage (cli.c).
+ * before anything is simulated, with DIR/config.json (the resolved config,
+ * for `gesopt report DIR`); an unusable DIR is bad usage (cli.c).
  *
  * Exit status: 0 every run steady, 1 a run not steady or failed (reason on
  * stderr), 2 bad usage or input.  Progress lines go to stderr only when it
@@ -29,6 +30,7 @@
  */
 #include "cli.h"
 #include "sim.h"
+#include "study.h"
 
 #include <errno.h>
 #include <getopt.h>
@@ -220,6 +222,12 @@ int cmd_simulate(int argc, char **argv)
   if (!have_support) support = p.model.support;
   if ((fr_arg || speed_arg) && cli_check("simulate", &p)) return 2;
   if (out_dir && cli_prepare_out("simulate", out_dir)) return 2;
+  if (out_dir) {
+    /* the resolved config beside the results: `gesopt report DIR` reads
+     * the geometry (roller length, model, misalignment) from it */
+    gs_error werr = {0};
+    if (study_write_config(&p, out_dir, &werr) != GS_OK) return cli_report("simulate", &werr);
+  }
 
   int progress = isatty(STDERR_FILENO);
   volatile int *stop = cli_catch_stop(); /* SIGINT / SIGTERM stop the run */
