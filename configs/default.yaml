@@ -24,6 +24,10 @@ bearing:
   width_mm: 16                               # ring width [mm]
   inner_ring_mass_kg: 0                      # inner ring mass (0 = from the ring geometry) [kg]
   shaft_mass_kg: 0                           # effective share of the shaft mass carried by the inner ring [kg]
+  flange_clearance_um: 20                    # total axial end clearance s_e of a roller between the outer ring ribs (spatial model) [um]
+  flange_contact_height_mm: 3.2              # height h_f of the roller end / rib contact above the roller axis [mm]
+  flange_end_radius_mm: 20                   # equivalent sphere radius R_f of the roller end face against the rib [mm]
+  flange_friction: 0.05                      # friction coefficient mu_f of the roller end / rib contact [-]
 
 cage:
   mass_kg: 0.03                              # cage mass [kg]

@@ -176,6 +176,24 @@ static const cfg_key schema[] = {
      "inner ring mass (0 = from the ring geometry)"),
   KD("bearing.shaft_mass_kg", "kg", 1.0, 0, 10000, 0, bearing.shaft_mass, 0,
      "effective share of the shaft mass carried by the inner ring"),
+  /* Roller-end / rib contacts of the NU type (spatial model only; ribs on
+   * the outer ring, src/flange.h, docs/model.md section 12).  End clearance:
+   * 20 um total, the order of a ground roller's length tolerance plus the
+   * rib spacing of a precision bearing (an assumption, not a catalogue
+   * value).  Contact height: the outer rib spans 3.0..4.0 mm above the
+   * roller axis (rib bore = cage land diameter 71 mm, outer raceway 73 mm,
+   * roller axis at d_m/2) and the end face is flat up to ~3.5 mm (0.5 mm
+   * end chamfer): contact at 3.2 mm = 0.4 D.  End-face radius: a slightly
+   * convex end, 20 mm = 2.5 D (sphere on plane).  Friction: 0.05, mixed-
+   * lubricated sliding steel-steel (typical, not measured). */
+  KD("bearing.flange_clearance_um", "um", UM, 0, 1000, 0, bearing.flange_clearance, 20,
+     "total axial end clearance s_e of a roller between the outer ring ribs"),
+  KD("bearing.flange_contact_height_mm", "mm", MM, 0, 250, 0, bearing.flange_height, 3.2,
+     "height h_f of the roller end / rib contact above the roller axis"),
+  KD("bearing.flange_end_radius_mm", "mm", MM, 0, 1e5, LO_OPEN, bearing.flange_end_radius, 20,
+     "equivalent sphere radius R_f of the roller end face against the rib"),
+  KD("bearing.flange_friction", "", 1.0, 0, 1, 0, bearing.flange_friction, 0.05,
+     "friction coefficient mu_f of the roller end / rib contact"),
 
   /* --- cage: outer-land guided machined brass (CuZn40Pb2) cage ---------
    * Mass: two side rings 1.5 mm wide plus 20 bars 2 mm x 7.8 mm, 4 mm

@@ -7,7 +7,8 @@
  * Spatial model (model.dof = spatial, docs/model.md section 12): each
  * roller's block adds tilt beta (about e_t: slice k at x_k sits x_k beta
  * further out) and skew psi (about -e_r: slice k sits x_k psi ahead) and
- * their rates (stride 9).  Slice approaches inner delta_i + x_k tau_i - c_k,
+ * their rates, then x_a, xdot_a (stride 11).  Slice approaches inner
+ * delta_i + x_a gamma_m cos(theta - lambda) + x_k tau_i - c_k,
  * tau_i = gamma_m cos(theta - lambda) - beta (inner ring misaligned by
  * gamma_m about e_t(lambda)), outer delta_o + x_k beta - c_k; tilt moment
  * M_i - M_o (M = sum q_k x_k) + tilt damping + (D/2)(T_x,i - T_x,o); skew
@@ -15,7 +16,13 @@
  * skew) + the two-ended pocket (l/2)(P+ - P-); Euler terms
  *   J_d beta'' = M_b - J_x w (psi' + th' beta) + J_d th' (2 psi' + th' beta)
  *   J_d psi''  = M_p + J_x w (beta' - th' psi) - J_d th' (2 beta' - th' psi)
- * with J_d = m_b (D^2/16 + l^2/12).  The planar code path is unchanged.
+ * with J_d = m_b (D^2/16 + l^2/12).  Axial motion x_a, xdot_a (stride 11):
+ *   m_b x_a'' = T_x,i + T_x,o - F_i gamma_m cos(theta - lambda) - F_+ + F_-
+ * (slice tractions with the axial slip, the misaligned raceway's leaning
+ * normal, the roller-end / rib contacts of src/flange.h: d_+- = +-(x_a -
+ * h_f beta) - s_e/2, tilt moment h_f (F_+ - F_-), rib friction on the
+ * radial/tangential, spin, tilt and skew equations, its reaction on the
+ * outer ring translation).  The planar code path is unchanged.
  *
  * Bodies and equations (SI; azimuth from +Y towards +Z, e_r = (cos, sin),
  * e_t = (-sin, cos); forces ON the body named):
@@ -65,12 +72,14 @@
 
 #include "cage.h"
 #include "contact.h"
+#include "flange.h"
 #include "ges.h"
 #include "lube.h"
 #include "ring.h"
 
 /* Tilt or skew beyond which a roller counts as having left the bearing
- * (the pocket clearance allows a few milliradians), rad. */
+ * (the pocket clearance allows a few milliradians), rad; likewise an axial
+ * position beyond l/2 (the ribs stop it at s_e/2). */
 #define MODEL_ANGLE_MAX 0.2
 
 /* A nonzero of the constant ring stiffness / damping matrices. */
@@ -88,7 +97,7 @@ struct model {
   int Z, K, nm;                /* rollers, highest mode, K - 1 (GES)       */
   int ges;                     /* 1: outer ring states exist              */
   int sp;                      /* 1: spatial model (tilt and skew states) */
-  int stride;                  /* states per roller: 5 or 9               */
+  int stride;                  /* states per roller: 5 or 11              */
   double mis;                  /* inner ring misalignment gamma_m, rad    */
   double cla, sla;             /* cos, sin of the load angle lambda       */
   int dimr;                    /* ring coordinates 2 + 2 nm (GES)          */
@@ -105,6 +114,10 @@ struct model {
   contact_line line;           /* roller-raceway slices (steel-steel)     */
   double Rx_i, Rx_o;           /* reduced radii for film and Hertz, m     */
   double Kp;                   /* roller-cage pocket stiffness             */
+  double Kf;                   /* roller end / rib Hertz constant K_f,
+                                  N/m^1.5 (spatial; flange.h)             */
+  double hf, se2;              /* contact height h_f, half end clearance
+                                  s_e/2, m                                */
   double zeta_c, smooth;       /* film damping ratio, onset width m       */
   double cage_ri;              /* cage face inner radius (windage), m     */
   double cos_pocket[GS_MAX_ROLLERS], sin_pocket[GS_MAX_ROLLERS];
@@ -317,7 +330,7 @@ gs_status model_create(const gs_params *p, model **out, gs_error *err)
     goto cleanup;
   }
   m->sp = p->model.dof == DOF_SPATIAL;
-  m->stride = m->sp ? 9 : 5;
+  m->stride = m->sp ? 11 : 5;
   m->mis = m->sp ? p->operating.misalignment : 0.0;
   m->Z = b->roller_count;
   if (m->Z < 3 || m->Z > GS_MAX_ROLLERS) {
@@ -348,6 +361,15 @@ gs_status model_create(const gs_params *p, model **out, gs_error *err)
     st = gs_error_set(err, GS_EINPUT,
                       "model: inner raceway radius %g m not outside the bore radius %g m",
                       m->R_ir, 0.5 * b->bore);
+    goto cleanup;
+  }
+  if (m->sp && !(b->flange_height >= 0.0 && b->flange_height <= m->halfD &&
+                 b->flange_clearance >= 0.0 && b->flange_end_radius > 0.0 &&
+                 b->flange_friction >= 0.0)) {
+    st = gs_error_set(err, GS_EINPUT,
+                      "model: flange contact needs 0 <= h_f <= D/2, s_e >= 0, R_f > 0, "
+                      "mu_f >= 0 (h_f = %g m, s_e = %g m, R_f = %g m)",
+                      b->flange_height, b->flange_clearance, b->flange_end_radius);
     goto cleanup;
   }
   if (!(p->cage.mass > 0.0) || !(p->cage.inertia > 0.0)) {
@@ -386,6 +408,11 @@ gs_status model_create(const gs_params *p, model **out, gs_error *err)
   {
     const double Ec = p->cage.E > 0.0 ? p->cage.E : b->E;
     m->Kp = contact_line_stiffness(contact_eprime(b->E, b->nu, Ec, p->cage.nu), m->len);
+  }
+  if (m->sp) {
+    m->Kf = flange_stiffness(contact_eprime(b->E, b->nu, b->E, b->nu), b->flange_end_radius);
+    m->hf = b->flange_height;
+    m->se2 = 0.5 * b->flange_clearance;
   }
   m->zeta_c = p->lube.film_damping_ratio;
   m->smooth = p->model.contact_smoothing;
@@ -516,8 +543,8 @@ typedef struct border {
 /* What one roller does: its derivatives and the loads it puts on the
  * other bodies. */
 typedef struct roller_res {
-  double yd[9];        /* r', r'', theta', theta'', omega' (spatial:
-                          beta', beta'', psi', psi'')                 */
+  double yd[11];       /* r', r'', theta', theta'', omega' (spatial:
+                          beta', beta'', psi', psi'', x_a', x_a'')    */
   double tilt_i, tilt_o; /* relative tilts tau_i, tau_o (spatial), rad */
   double fi[2];        /* force on the inner ring, N                   */
   double fo[2];        /* force on the outer ring translation, N       */
@@ -526,11 +553,13 @@ typedef struct roller_res {
   double del_i, del_o; /* approaches, m                                */
   double ubar_i, ubar_o; /* entrainment speeds, m/s                    */
   double pocket;       /* |pocket contact force|, N                    */
+  double flange;       /* larger rib normal force of the two ends, N   */
 } roller_res;
 
 /* One race of a roller in the spatial model. */
 typedef struct race_out {
   double F;    /* total normal force (elastic + damping, >= 0), N           */
+  double Qel;  /* elastic normal force sum q_k, N                           */
   double T;    /* tangential traction on the roller along +t, N             */
   double Tx;   /* axial traction on the roller along +X, N                  */
   double Mel;  /* elastic slice moment sum q_k x_k, N m                     */
@@ -543,8 +572,8 @@ typedef struct race_out {
  * (m/s, race minus roller along t) and entrainment ubar, axial slip dux
  * (race minus roller along X), skew rate psid (slice k's surface moves
  * x_k psid further along t).  Normal damping as the planar contact (fade
- * on the leading-end approach delta + |tau| max|x_k|, which is delta when
- * untilted); tilt damping c_rot = 2 zeta sqrt(dM/dtau J_d).  Slice
+ * on the approach of the deepest node, contact_line_lead, which is
+ * delta - onset when untilted); tilt damping c_rot = 2 zeta sqrt(dM/dtau J_d).  Slice
  * traction T_k = mu(|s_k|) (s_t,k, s_x)/|s_k| q_k F/Q with s_t,k =
  * (du - x_k psid)/u', s_x = dux/u' (u' of lube_slide_roll): one traction
  * curve for the vector slip; at zero skew rate and axial slip T = mu(s) F
@@ -559,8 +588,9 @@ static void spatial_race(const model *m, double delta, double ddot, double tau, 
   memset(o, 0, sizeof *o);
   slice_eval(ln, delta, tau, &ss, traction ? q : NULL);
   if (!(ss.Q > 0.0)) return;
-  const double lead = delta + fabs(tau) * fabs(ln->x[0]);
+  const double lead = contact_line_lead(ln, delta, tau);
   o->F = contact_damped(ss.Q, ss.A, lead, ddot, m->mass.roller, zeta, m->smooth);
+  o->Qel = ss.Q;
   o->Mel = ss.M;
   o->Mq = ss.M;
   if (zeta > 0.0 && ss.C > 0.0)
@@ -611,11 +641,15 @@ static int roller_contrib(model *m, int j, const double *yr, const border *B, ro
   const int sp = m->sp;
   const double be = sp ? yr[5] : 0.0, bed = sp ? yr[6] : 0.0;
   const double ps = sp ? yr[7] : 0.0, psd = sp ? yr[8] : 0.0;
+  const double xa = sp ? yr[9] : 0.0, xad = sp ? yr[10] : 0.0;
   double Mb = 0.0, Mp = 0.0; /* generalized moments on beta and psi, N m */
+  double Fx = 0.0;           /* axial force on the roller along +X, N    */
   memset(o, 0, sizeof *o);
   for (int q = 0; q < 2 * nm; q++) qm[q] = 0.0;
   if (!(fabs(r - 0.5 * m->dm) <= hD)) return 1;
-  if (sp && !(fabs(be) <= MODEL_ANGLE_MAX && fabs(ps) <= MODEL_ANGLE_MAX)) return 1;
+  if (sp && !(fabs(be) <= MODEL_ANGLE_MAX && fabs(ps) <= MODEL_ANGLE_MAX &&
+              fabs(xa) <= 0.5 * m->len))
+    return 1;
   const double c = cos(th), s = sin(th);
   const double py = r * c, pz = r * s;
   const double vy = rd * c - r * thd * s, vz = rd * s + r * thd * c;
@@ -635,14 +669,19 @@ static int roller_contrib(model *m, int j, const double *yr, const border *B, ro
       const double cl = c * m->cla + s * m->sla, sl = s * m->cla - c * m->sla;
       const double tau = m->mis * cl - be, taud = -m->mis * sl * thd - bed;
       o->tilt_i = tau;
+      /* the roller's slices sit at X = x_a + x_k on the misaligned
+       * raceway: approach + x_a gamma_m cos(theta - lambda) */
+      o->del_i += m->mis * cl * xa;
+      const double dsh = m->mis * (cl * xad - sl * thd * xa);
       const double ddot = -(ny * (vy - B->vi_y) + nz * (vz - B->vi_z));
       const double ty = -nz, tz = ny;
       const double ur = (B->vi_y - vy) * ty + (B->vi_z - vz) * tz + m->w_i * m->R_ir;
       const double ub = -om * hD;
       o->ubar_i = 0.5 * (ur + ub);
-      const double dux = m->w_i * m->R_ir * m->mis * sl - hD * (om * ps + bed);
+      const double dux = m->w_i * m->R_ir * m->mis * sl - hD * (om * ps + bed) - xad;
       race_out ro;
-      spatial_race(m, o->del_i, ddot, tau, taud, ur - ub, o->ubar_i, dux, psd, !qs, zeta, &ro);
+      spatial_race(m, o->del_i, ddot + dsh, tau, taud, ur - ub, o->ubar_i, dux, psd, !qs, zeta,
+                   &ro);
       const double F = ro.F, T = ro.T;
       o->Fin = F;
       const double fy = F * ny + T * ty, fz = F * nz + T * tz;
@@ -653,12 +692,15 @@ static int roller_contrib(model *m, int j, const double *yr, const border *B, ro
       Mz -= hD * T;
       Mb += ro.Mq + hD * ro.Tx;
       Mp += ro.Ms;
-      Ft_extra += ro.Mel * m->mis * sl / r; /* -dV/dtheta of the misalignment */
-    } else if (o->del_i > 0.0) {
+      /* -dV/dtheta and -dV/dx_a of the misalignment (the raceway normal
+       * leans by gamma_m cos(theta - lambda) towards -X) */
+      Ft_extra += (ro.Mel + ro.Qel * xa) * m->mis * sl / r;
+      Fx += ro.Tx - F * m->mis * cl;
+    } else if (o->del_i > m->line.onset) {
       double kl;
       const double Q = contact_line_load(&m->line, o->del_i, &kl, NULL);
       const double ddot = -(ny * (vy - B->vi_y) + nz * (vz - B->vi_z));
-      const double F = contact_damped(Q, kl, o->del_i, ddot, mb, zeta, m->smooth);
+      const double F = contact_damped(Q, kl, o->del_i - m->line.onset, ddot, mb, zeta, m->smooth);
       o->Fin = F;
       const double ty = -nz, tz = ny;
       const double ur = (B->vi_y - vy) * ty + (B->vi_z - vz) * tz + m->w_i * m->R_ir;
@@ -700,7 +742,7 @@ static int roller_contrib(model *m, int j, const double *yr, const border *B, ro
     const double rho = sqrt(dy * dy + dz * dz);
     const double ny = dy / rho, nz = dz / rho;
     o->del_o = rho + hD - m->R_or - w;
-    if (o->del_o > 0.0 || sp) {
+    if (o->del_o > m->line.onset || sp) {
       const double ddot = ny * (vy - B->vo_y) + nz * (vz - B->vo_z) - wd - wp * thd;
       const double ty = -nz, tz = ny;
       /* race surface: ring translation plus the tangential flexural speed
@@ -711,17 +753,18 @@ static int roller_contrib(model *m, int j, const double *yr, const border *B, ro
       double F, T = 0.0;
       if (sp) {
         race_out ro;
-        spatial_race(m, o->del_o, ddot, be, bed, ur - ub, o->ubar_o, hD * (om * ps + bed), psd,
-                     !qs, zeta, &ro);
+        spatial_race(m, o->del_o, ddot, be, bed, ur - ub, o->ubar_o, hD * (om * ps + bed) - xad,
+                     psd, !qs, zeta, &ro);
         F = ro.F;
         T = ro.T;
         o->tilt_o = be;
         Mb -= ro.Mq + hD * ro.Tx;
+        Fx += ro.Tx;
         Mp += ro.Ms;
       } else {
         double kl;
         const double Q = contact_line_load(&m->line, o->del_o, &kl, NULL);
-        F = contact_damped(Q, kl, o->del_o, ddot, mb, zeta, m->smooth);
+        F = contact_damped(Q, kl, o->del_o - m->line.onset, ddot, mb, zeta, m->smooth);
         if (!qs && F > 0.0) T = lube_traction(lu, lube_slide_roll(ur - ub, o->ubar_o, umin)) * F;
       }
       o->Fon = F;
@@ -740,6 +783,43 @@ static int roller_contrib(model *m, int j, const double *yr, const border *B, ro
         const double k = (double)(q + 2);
         qm[2 * q] = Rr * m->ck[q] - Tt * m->sk[q] / k;
         qm[2 * q + 1] = Rr * m->sk[q] + Tt * m->ck[q] / k;
+      }
+    }
+  }
+
+  /* roller ends against the outer ring ribs (flange.h): penetrations
+   * d_+- = +-u - s_e/2 of the end-face contact points, u = x_a - h_f beta;
+   * friction against the in-plane sliding of the point (radial rdot +-
+   * (l/2) betadot, tangential r thetadot + omega h_f +- (l/2) psidot,
+   * relative to the outer ring translation).  Generalized forces by
+   * virtual work: x_a -F_+ + F_-, beta h_f (F_+ - F_-) + (+-l/2) f_r,
+   * psi (+-l/2) f_t, spin h_f f_t; the friction's reaction goes into the
+   * outer ring translation, the axial reaction into the housing. */
+  if (sp) {
+    const double u = xa - m->hf * be, ud = xad - m->hf * bed;
+    const double zf = qs ? 0.0 : m->zeta_c, muf = qs ? 0.0 : m->p.bearing.flange_friction;
+    const double hl = 0.5 * m->len;
+    for (int e = -1; e <= 1; e += 2) {
+      const double sg = (double)e;
+      const double Fe = flange_normal(m->Kf, sg * u - m->se2, sg * ud, mb, zf, m->smooth);
+      if (!(Fe > 0.0)) continue;
+      Fx -= sg * Fe;
+      Mb += sg * m->hf * Fe;
+      if (Fe > o->flange) o->flange = Fe;
+      if (muf > 0.0) {
+        const double vrel_y = vy - B->vo_y, vrel_z = vz - B->vo_z;
+        const double vsr = vrel_y * c + vrel_z * s + sg * hl * bed;
+        const double vst = -vrel_y * s + vrel_z * c + om * m->hf + sg * hl * psd;
+        double fr, ft;
+        flange_friction(muf, Fe, vsr, vst, &fr, &ft);
+        const double fy = fr * c - ft * s, fz = fr * s + ft * c;
+        Fy += fy;
+        Fz += fz;
+        o->fo[0] -= fy;
+        o->fo[1] -= fz;
+        Mz += m->hf * ft;
+        Mb += sg * hl * fr;
+        Mp += sg * hl * ft;
       }
     }
   }
@@ -827,6 +907,8 @@ static int roller_contrib(model *m, int j, const double *yr, const border *B, ro
     o->yd[6] = (Mb - Jb * om * (psd + thd * be) + Jd * thd * (2.0 * psd + thd * be)) / Jd;
     o->yd[7] = psd;
     o->yd[8] = (Mp + Jb * om * (bed - thd * ps) - Jd * thd * (2.0 * bed - thd * ps)) / Jd;
+    o->yd[9] = xad;
+    o->yd[10] = Fx / mb;
   }
   return 0;
 }
@@ -898,6 +980,8 @@ static int eval(model *m, double t, const double *y, double *yd, model_probe *pr
     pr->pocket_force_max = 0.0;
     pr->max_roller_tilt = 0.0;
     pr->max_roller_skew = 0.0;
+    pr->max_roller_axial = 0.0;
+    pr->flange_force_max = 0.0;
     pr->slice_roller = 0;
     pr->slices = m->line.slices;
   }
@@ -933,6 +1017,8 @@ static int eval(model *m, double t, const double *y, double *yd, model_probe *pr
       if (m->sp) {
         pr->max_roller_tilt = fmax(pr->max_roller_tilt, fabs(y[L->roller0 + sr * j + 5]));
         pr->max_roller_skew = fmax(pr->max_roller_skew, fabs(y[L->roller0 + sr * j + 7]));
+        pr->max_roller_axial = fmax(pr->max_roller_axial, fabs(y[L->roller0 + sr * j + 9]));
+        pr->flange_force_max = fmax(pr->flange_force_max, o.flange);
       }
       if (o.Fin > 0.0) pr->loaded++;
       if (o.pocket > pr->pocket_force_max) pr->pocket_force_max = o.pocket;
@@ -1109,7 +1195,7 @@ double model_roller_radial_force(model *m, const double *y, int j, double *dfdr)
     const double rho = sqrt(dy * dy + dz * dz);
     const double nr = (dy * c + dz * s) / rho;
     const double del = m->R_ir + m->halfD - rho;
-    if (del > 0.0) {
+    if (del > m->line.onset) {
       double k;
       const double Q = contact_line_load(&m->line, del, &k, NULL);
       F += Q * nr;
@@ -1123,7 +1209,7 @@ double model_roller_radial_force(model *m, const double *y, int j, double *dfdr)
     const double rho = sqrt(dy * dy + dz * dz);
     const double nr = (dy * c + dz * s) / rho;
     const double del = rho + m->halfD - m->R_or - w;
-    if (del > 0.0) {
+    if (del > m->line.onset) {
       double k;
       const double Q = contact_line_load(&m->line, del, &k, NULL);
       F -= Q * nr;
@@ -1161,7 +1247,7 @@ void model_roller_tilt_balance(model *m, const double *y, int j, double g[2], do
     const double del = m->R_ir + m->halfD - rho;
     const double cl = c * m->cla + s * m->sla;
     slice_sums ss;
-    slice_eval(&m->line, del, m->mis * cl - be, &ss, NULL);
+    slice_eval(&m->line, del + m->mis * cl * yr[9], m->mis * cl - be, &ss, NULL);
     F += ss.Q * nr;
     Frr += -ss.A * nr * nr + ss.Q * (1.0 - nr * nr) / rho;
     Frb -= ss.B * nr;
@@ -1182,6 +1268,15 @@ void model_roller_tilt_balance(model *m, const double *y, int j, double g[2], do
     Frb -= ss.B * nr;
     M -= ss.M;
     Mbb -= ss.C;
+  }
+  {
+    /* the elastic rib contacts (flange.h): moment h_f (F_+ - F_-) */
+    const double u = yr[9] - m->hf * be;
+    double kp, km;
+    const double Fp = flange_elastic(m->Kf, u - m->se2, &kp);
+    const double Fm = flange_elastic(m->Kf, -u - m->se2, &km);
+    M += m->hf * (Fp - Fm);
+    Mbb -= m->hf * m->hf * (kp + km);
   }
   g[0] = F;
   g[1] = M;
@@ -1262,20 +1357,24 @@ void model_energy(model *m, const double *y, double *kinetic, double *potential)
     const double *yr = y + L->roller0 + m->stride * j;
     const double r = yr[0], rd = yr[1], th = yr[2], thd = yr[3], om = yr[4];
     T += 0.5 * ms->roller * (rd * rd + r * r * thd * thd) + 0.5 * ms->roller_inertia * om * om;
-    double ti = 0.0, to = 0.0, ps = 0.0;
+    double ti = 0.0, to = 0.0, ps = 0.0, dsh = 0.0;
     if (m->sp) {
       const double Jd = ms->roller_inertia_diametral, be = yr[5], bed = yr[6];
-      const double psd = yr[8];
+      const double psd = yr[8], xa = yr[9], xad = yr[10];
       ps = yr[7];
       const double kg = Jd * thd * thd - ms->roller_inertia * om * thd;
-      T += 0.5 * Jd * (bed * bed + psd * psd);
+      const double cl = cos(th) * m->cla + sin(th) * m->sla;
+      T += 0.5 * Jd * (bed * bed + psd * psd) + 0.5 * ms->roller * xad * xad;
       V -= 0.5 * kg * (be * be + ps * ps);
-      ti = m->mis * (cos(th) * m->cla + sin(th) * m->sla) - be;
+      ti = m->mis * cl - be;
       to = be;
+      dsh = m->mis * cl * xa;
+      const double u = xa - m->hf * be;
+      V += flange_potential(m->Kf, u - m->se2) + flange_potential(m->Kf, -u - m->se2);
     }
     const double py = r * cos(th), pz = r * sin(th);
     V -= ms->roller * (m->g_y * py + m->g_z * pz);
-    const double di = m->R_ir + m->halfD - hypot(py - y[L->inner], pz - y[L->inner + 1]);
+    const double di = m->R_ir + m->halfD - hypot(py - y[L->inner], pz - y[L->inner + 1]) + dsh;
     double oy = 0.0, oz = 0.0, w = 0.0;
     if (m->ges) {
       oy = y[L->outer];
@@ -1377,7 +1476,7 @@ static int depends(const model *m, int row, int col)
   const int gr = state_group(m, row, &lr, &br);
   const int gc = state_group(m, col, &lc, &bc);
   /* kinematic rows: position' = velocity */
-  if (gr == 0 && (lr == 0 || lr == 2 || lr == 5 || lr == 7))
+  if (gr == 0 && (lr == 0 || lr == 2 || lr == 5 || lr == 7 || lr == 9))
     return gc == 0 && bc == br && lc == lr + 1;
   if (gr == 1 && (lr == 0 || lr == 1 || lr == 4))
     return gc == 1 && lc == (lr == 4 ? 5 : lr + 2);
@@ -1421,8 +1520,9 @@ static double fd_increment(const model *m, int i, double yi)
   const model_layout *L = &m->L;
   double typ;
   if (i < L->cage) {
-    /* r, r', theta, theta', omega, beta, beta', psi, psi' */
-    static const double roller_typ[9] = {1e-2, 1.0, 1.0, 100.0, 1000.0, 1e-3, 1.0, 1e-3, 1.0};
+    /* r, r', theta, theta', omega, beta, beta', psi, psi', x_a, x_a' */
+    static const double roller_typ[11] = {1e-2, 1.0,  1.0, 100.0, 1000.0, 1e-3,
+                                          1.0,  1e-3, 1.0, 1e-4,  1.0};
     typ = roller_typ[i % m->stride];
   } else if (i < L->inner) {
     static const double cage_typ[6] = {1e-3, 1e-3, 1.0, 1.0, 1.0, 100.0};
@@ -1457,7 +1557,7 @@ int model_jacobian(model *m, double t, const double *y, const double *f0, double
     roller_res base, o;
     if (roller_contrib(m, j, y + r0, &B, &base, m->qm, NULL)) return 1;
     for (int c = 0; c < sr; c++) {
-      double yr[9];
+      double yr[11];
       memcpy(yr, y + r0, (size_t)sr * sizeof *yr);
       const double h = fd_increment(m, r0 + c, yr[c]);
       yr[c] += h;
@@ -1467,12 +1567,14 @@ int model_jacobian(model *m, double t, const double *y, const double *f0, double
       if (c == 3) col[r0 + 2] = 1.0; /* theta' = thetadot */
       if (c == 6) col[r0 + 5] = 1.0; /* beta' = betadot */
       if (c == 8) col[r0 + 7] = 1.0; /* psi' = psidot */
+      if (c == 10) col[r0 + 9] = 1.0; /* x_a' = x_adot */
       col[r0 + 1] = (o.yd[1] - base.yd[1]) / h;
       col[r0 + 3] = (o.yd[3] - base.yd[3]) / h;
       col[r0 + 4] = (o.yd[4] - base.yd[4]) / h;
       if (sp) {
         col[r0 + 6] = (o.yd[6] - base.yd[6]) / h;
         col[r0 + 8] = (o.yd[8] - base.yd[8]) / h;
+        col[r0 + 10] = (o.yd[10] - base.yd[10]) / h;
       }
       col[L->inner + 2] = (o.fi[0] - base.fi[0]) / (h * mi);
       col[L->inner + 3] = (o.fi[1] - base.fi[1]) / (h * mi);
@@ -1496,7 +1598,7 @@ int model_jacobian(model *m, double t, const double *y, const double *f0, double
      * ones.  Rows: the roller, the outer ring translation and the modes
      * (the inner ring and the cage do not see the flexure). */
     if (nm > 0) {
-      double dres[4][5 + 2 + 2 * GS_MAX_MODES + 2];
+      double dres[4][5 + 2 + 2 * GS_MAX_MODES + 3];
       for (int a = 0; a < 4; a++) {
         double ds[4] = {0.0, 0.0, 0.0, 0.0};
         const double h = 1e-8 * (a < 2 ? 1e-3 : 1.0);
@@ -1513,11 +1615,12 @@ int model_jacobian(model *m, double t, const double *y, const double *f0, double
         if (sp) {
           d[5 + 2 * nm] = (o.yd[6] - base.yd[6]) / h;
           d[6 + 2 * nm] = (o.yd[8] - base.yd[8]) / h;
+          d[7 + 2 * nm] = (o.yd[10] - base.yd[10]) / h;
         }
       }
       const double th = y[r0 + 2];
       trig_fill(cos(th), sin(th), nm, m->ck, m->sk);
-      const int nd = 5 + 2 * nm + (sp ? 2 : 0);
+      const int nd = 5 + 2 * nm + (sp ? 3 : 0);
       for (int q = 0; q < nm; q++) {
         const double k = (double)(q + 2), ck = m->ck[q], sk = m->sk[q];
         /* d/da_k, d/db_k, d/dadot_k, d/dbdot_k as combinations of the four */
@@ -1525,7 +1628,7 @@ int model_jacobian(model *m, double t, const double *y, const double *f0, double
         for (int v = 0; v < 4; v++) {
           const int c = L->modes + 4 * q + v;
           const double *d0 = dres[v < 2 ? 0 : 2], *d1 = dres[v < 2 ? 1 : 3];
-          double dc[5 + 2 + 2 * GS_MAX_MODES + 2];
+          double dc[5 + 2 + 2 * GS_MAX_MODES + 3];
           for (int i = 0; i < nd; i++) dc[i] = wts[v][0] * d0[i] + wts[v][1] * d1[i];
           double *col = J + (size_t)c * (size_t)n;
           col[r0 + 1] += dc[0];
@@ -1537,6 +1640,7 @@ int model_jacobian(model *m, double t, const double *y, const double *f0, double
           if (sp) {
             col[r0 + 6] += dc[5 + 2 * nm];
             col[r0 + 8] += dc[6 + 2 * nm];
+            col[r0 + 10] += dc[7 + 2 * nm];
           }
         }
       }

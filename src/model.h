@@ -13,13 +13,15 @@
  *
  * State layout (SI):
  *   roller j, j = 0..Z-1, at roller0 + roller_stride j (stride 5 planar,
- *   9 spatial: one contiguous block per roller):
+ *   11 spatial: one contiguous block per roller):
  *       r_j [m], rdot_j [m/s], theta_j [rad], thetadot_j [rad/s],
  *       omega_j [rad/s]  (absolute spin about +X; negative at no slip)
  *       spatial only, then: beta_j [rad], betadot_j [rad/s] (tilt about
  *       e_t: slice k at axial x_k sits x_k beta further out), psi_j [rad],
  *       psidot_j [rad/s] (skew about -e_r: slice k sits x_k psi ahead
- *       along e_t)
+ *       along e_t), x_a_j [m], xdot_a_j [m/s] (axial position of the
+ *       roller centre along +X; the ends meet the outer ring ribs at
+ *       +-s_e/2, src/flange.h)
  *   cage at cage:   y_c, z_c [m], ydot_c, zdot_c [m/s], theta_c [rad],
  *                   thetadot_c [rad/s]
  *   inner ring at inner: y_i, z_i [m], ydot_i, zdot_i [m/s]
@@ -45,7 +47,7 @@ typedef struct model_layout {
   int outer;         /* first outer ring state, -1 on the rigid support  */
   int modes;         /* first flexural mode state, -1 if none            */
   int nmodes;        /* number of flexural modes (K - 1), 0 if none       */
-  int roller_stride; /* states per roller: 5 planar, 9 spatial            */
+  int roller_stride; /* states per roller: 5 planar, 11 spatial           */
 } model_layout;
 
 /* What one state looks like, for outputs (computed, not integrated). */
@@ -74,6 +76,8 @@ typedef struct model_probe {
   int slices;                 /* N_s                                       */
   double q_slices[GS_MAX_SLICES]; /* its inner-race slice loads q_k, N,
                                  slice k at x_k = -l/2 + (k + 1/2) l/N_s   */
+  double max_roller_axial;    /* largest |x_a,j|, m (spatial; else 0)      */
+  double flange_force_max;    /* largest roller end / rib normal force, N  */
 } model_probe;
 
 /* Build the model and its workspace.  Returns GS_EINPUT for parameters the
@@ -135,7 +139,8 @@ int model_ring_forces(model *m, double t, const double *y, double *f);
  * F + m_b r thetadot^2 = 0. */
 double model_roller_radial_force(model *m, const double *y, int j, double *dfdr);
 
-/* Spatial model: the quasi-static balance of roller j in r_j and beta_j.
+/* Spatial model: the quasi-static balance of roller j in r_j and beta_j
+ * (at its current x_a, normally 0; the elastic rib contacts included).
  * g[0] = radial force as model_roller_radial_force (tilt and misalignment
  * included, N), g[1] = tilt moment (N m): the slice moments of the inner
  * and outer race plus the inertial stiffness (J_d thetadot^2 - J_x omega
@@ -150,7 +155,8 @@ void model_roller_tilt_balance(model *m, const double *y, int j, double g[2], do
  * beams, ring flexure, travel stop, minus the work potential of F_r and
  * gravity).  Conserved by model_rhs when damping, traction, friction,
  * drag, windage, the land film, the Martin force and unbalance are off.
- * Spatial model: plus (J_d/2)(betadot^2 + psidot^2) and the rotating-frame
+ * Spatial model: plus (J_d/2)(betadot^2 + psidot^2) + m_b xdot_a^2/2, the
+ * rib contact potentials (2/5) K_f <d_+->^(5/2) (flange.h) and the rotating-frame
  * potential -(J_d thetadot^2 - J_x omega thetadot)(beta^2 + psi^2)/2 at
  * the current speeds (exact while thetadot_j, omega_j stay constant,
  * second order in the angles otherwise; docs/model.md section 12). */

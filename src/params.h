@@ -48,6 +48,16 @@ typedef struct bearing_params {
   double width;              /* ring width, m                              */
   double inner_ring_mass;    /* kg; 0 = from geometry                      */
   double shaft_mass;         /* effective shaft share on the inner ring, kg*/
+  /* roller-end / flange (rib) contacts, NU type: ribs on the outer ring
+   * (spatial model only; src/flange.h) */
+  double flange_clearance;   /* s_e, total axial end clearance of a roller
+                                between the two ribs, m                    */
+  double flange_height;      /* h_f, height of the end-face contact point
+                                above the roller axis (towards the outer
+                                race), m                                   */
+  double flange_end_radius;  /* R_f, equivalent sphere radius of the roller
+                                end face against the plane rib, m          */
+  double flange_friction;    /* mu_f, roller end / rib friction coefficient*/
 } bearing_params;
 
 typedef struct cage_params {

@@ -158,6 +158,7 @@ typedef struct run {
   long bin_n[SIM_AZIMUTH_BINS];
   double sum_qmax, sum_loaded, max_qmax, max_pmax, min_film, sum_defl, max_stress, max_flex;
   double max_tilt, max_skew;      /* spatial model, rad                     */
+  double max_axial, max_flange;   /* spatial model, m and N                 */
   double qsl[GS_MAX_SLICES];      /* slice loads at the largest q_max, N    */
   int nsl;
 } run;
@@ -634,10 +635,15 @@ static void fill_atol(const run *R, double *a)
     a[o + 2] = s->atol_angle;
     a[o + 3] = s->atol_rate;
     a[o + 4] = s->atol_rate;
-    /* spatial model: tilt, tilt rate, skew, skew rate (model.h) */
-    for (int q = 5; q + 1 < L->roller_stride; q += 2) {
+    /* spatial model: tilt, tilt rate, skew, skew rate, then the axial
+     * position and its rate (model.h) */
+    for (int q = 5; q + 1 < L->roller_stride && q < 9; q += 2) {
       a[o + q] = s->atol_angle;
       a[o + q + 1] = s->atol_rate;
+    }
+    if (L->roller_stride > 10) {
+      a[o + 9] = s->atol_position;
+      a[o + 10] = s->atol_velocity;
     }
   }
   int c = L->cage;
@@ -970,6 +976,8 @@ static void measure_sample(run *R, double t, const double *y)
   R->max_qmax = fmax(R->max_qmax, pr->q_max);
   R->max_tilt = fmax(R->max_tilt, pr->max_roller_tilt);
   R->max_skew = fmax(R->max_skew, pr->max_roller_skew);
+  R->max_axial = fmax(R->max_axial, pr->max_roller_axial);
+  R->max_flange = fmax(R->max_flange, pr->flange_force_max);
   R->max_pmax = fmax(R->max_pmax, pr->p_max);
   R->min_film = fmin(R->min_film, pr->film_min);
   R->sum_defl += pr->ges_deflection;
@@ -1021,6 +1029,8 @@ static void finish_measurement(run *R, sim_result *r)
   r->flexure_max = R->max_flex;
   r->max_roller_tilt = R->max_tilt;
   r->max_roller_skew = R->max_skew;
+  r->max_roller_axial = R->max_axial;
+  r->flange_force_max = R->max_flange;
   r->slices = R->nsl;
   memcpy(r->q_slices, R->qsl, (size_t)R->nsl * sizeof r->q_slices[0]);
 }
@@ -1396,6 +1406,8 @@ json_t *sim_result_json(const sim_result *r)
   json_object_set_new(j, "flexure_max_um", num(r->flexure_max * 1e6, ok));
   json_object_set_new(j, "max_roller_tilt_deg", num(r->max_roller_tilt * 180.0 / M_PI, ok));
   json_object_set_new(j, "max_roller_skew_deg", num(r->max_roller_skew * 180.0 / M_PI, ok));
+  json_object_set_new(j, "max_roller_axial_um", num(r->max_roller_axial * 1e6, ok));
+  json_object_set_new(j, "flange_force_max_N", num(r->flange_force_max, ok));
   if (ok && r->slices > 0) {
     json_t *qs = json_array();
     for (int k = 0; k < r->slices; k++) json_array_append_new(qs, json_real(r->q_slices[k]));

@@ -85,6 +85,8 @@ typedef struct sim_result {
   /* spatial model (model.dof = spatial; zero in the planar model) */
   double max_roller_tilt;      /* largest |beta_j| in the window, rad      */
   double max_roller_skew;      /* largest |psi_j| in the window, rad       */
+  double max_roller_axial;     /* largest |x_a,j| in the window, m         */
+  double flange_force_max;     /* largest roller end / rib force, N        */
   int slices;                  /* slices of the distribution below         */
   double q_slices[GS_MAX_SLICES]; /* inner-race slice loads of the most
                                   loaded roller at the window's largest

@@ -52,7 +52,7 @@ typedef struct qs_ctx {
   model *m;
   const model_layout *L;
   int Z, nx;          /* rollers, ring unknowns                              */
-  int stride;         /* states per roller (5 planar, 9 spatial)             */
+  int stride;         /* states per roller (5 planar, 11 spatial)            */
   double *y;          /* full state                                         */
   double *x, *R, *Rt, *J, *dx, *xt; /* Newton work                          */
   double w_i, R_ir, D, mb, Fref;
@@ -140,7 +140,7 @@ static void solve_roller_spatial(qs_ctx *c, int j)
 
 static void solve_roller(qs_ctx *c, int j)
 {
-  if (c->stride == 9) solve_roller_spatial(c, j);
+  if (c->stride > 5) solve_roller_spatial(c, j);
   else solve_radius(c, j);
 }
 
@@ -389,7 +389,7 @@ gs_status qs_solve(const gs_params *p, qs_result *r, gs_error *err)
   for (int j = 0; j < c.Z; j++) {
     r->roller_r[j] = c.y[L->roller0 + c.stride * j];
     r->roller_theta[j] = c.y[L->roller0 + c.stride * j + 2];
-    if (c.stride == 9) {
+    if (c.stride > 5) {
       r->roller_tilt[j] = c.y[L->roller0 + c.stride * j + 5];
       r->tilt_max = fmax(r->tilt_max, fabs(r->roller_tilt[j]));
     }
@@ -443,7 +443,7 @@ gs_status qs_initial_state(const model *m, const qs_result *r, double *y, gs_err
     yr[2] = r->roller_theta[j];
     yr[3] = w_i * R_ir / (2.0 * rj); /* du = 0 at both races */
     yr[4] = -w_i * R_ir / D;
-    if (L->roller_stride == 9) yr[5] = r->roller_tilt[j]; /* at rest, no skew */
+    if (L->roller_stride > 5) yr[5] = r->roller_tilt[j]; /* at rest, no skew, x_a = 0 */
     wsum += yr[3];
   }
   /* cage centred on the outer ring, pockets on the rollers, at the mean

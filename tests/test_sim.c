@@ -24,7 +24,7 @@ static void coarse(gs_params *p, support_kind s, double rpm, double fr)
 {
   cfg_defaults(p);
   p->model.support = s;
-  p->model.slices = 6; /* 4 crowned slices collapse the step at 2000 rpm, 2000 N (docs/validation.md) */
+  p->model.slices = 6;
   p->operating.speed = rpm * RPM;
   p->operating.radial_load = fr;
   p->solver.rtol = 1e-4;
@@ -98,6 +98,32 @@ Test(sim_run, slow_heavy_rigid_kinematics, .timeout = 240)
   snprintf(path, sizeof path, "%s/spectrum.csv", dir);
   remove(path);
   rmdir(dir);
+}
+
+/* Regression: 4 crowned slices at 2000 rpm / 2000 N.  The chords put the
+ * centre node 0.15 um below the profile, so the contact carries 1.5 N at a
+ * zero centre approach; while the force was gated on the centre approach it
+ * jumped by that much at every onset and CVODE's step collapsed (the step
+ * budget below was spent within 2 ms).  Gated on the lead approach
+ * (contact_line_lead) the run is steady in about 120k steps. */
+Test(sim_regression, four_slices_low_speed_runs, .timeout = 120)
+{
+  gs_params p;
+  coarse(&p, SUPPORT_RIGID, 2000.0, 2000.0);
+  p.model.slices = 4;
+  p.steady.measure_revolutions = 2.0;
+  p.steady.tolerance = 0.3;
+  p.solver.max_steps = 400000;
+  sim_result r = run(&p, NULL);
+  cr_assert(r.steady, "not steady: %s", r.reason);
+  cr_assert_lt(r.steps, 250000, "%ld steps", r.steps);
+  cr_assert(r.cage_slip > -0.005 && r.cage_slip < 0.03, "cage slip %g", r.cage_slip);
+  qs_result q;
+  gs_error e;
+  gs_error_clear(&e);
+  cr_assert_eq(qs_solve(&p, &q, &e), GS_OK, "%s", e.msg);
+  cr_assert(fabs(r.mean_q_max - q.q_max) < 0.05 * q.q_max, "mean q_max %g, quasi-static %g",
+            r.mean_q_max, q.q_max);
 }
 
 /* Both supports at the reference point reach steady state, with finite

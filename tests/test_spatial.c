@@ -4,16 +4,24 @@
  * misaligned ring against a slice sum and a tilt balance solved here by
  * bisection, crown relief, a damped dynamic run (RK4 written here) whose
  * tilt disturbance decays, energy conservation of the undamped model, and
- * the structured Jacobian of the 9-state roller block. */
+ * the structured Jacobian of the 11-state roller block, the roller-end /
+ * rib contacts (axial traction against the ribs, energy with the ribs
+ * engaged) and the spatial model against the planar one at the simulate
+ * level. */
 #include "config.h"
 #include "contact.h"
+#include "flange.h"
 #include "model.h"
+#include "sim.h"
 #include "static.h"
 
 #include <criterion/criterion.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+
+/* states per roller in the spatial model (model.h) */
+#define SR 11
 
 static gs_params sp_defaults(support_kind s, dof_kind d)
 {
@@ -55,10 +63,10 @@ Test(spatial_layout, stride_and_sizes)
     const model_layout *Lp = model_get_layout(mp), *Ls = model_get_layout(ms);
     const int Z = pp.bearing.roller_count;
     cr_assert_eq(Lp->roller_stride, 5);
-    cr_assert_eq(Ls->roller_stride, 9);
+    cr_assert_eq(Ls->roller_stride, SR);
     cr_assert_eq(Lp->cage, 5 * Z);
-    cr_assert_eq(Ls->cage, 9 * Z);
-    cr_assert_eq(Ls->n - Lp->n, 4 * Z);
+    cr_assert_eq(Ls->cage, SR * Z);
+    cr_assert_eq(Ls->n - Lp->n, (SR - 5) * Z);
     cr_assert_eq(Ls->n - Ls->cage, Lp->n - Lp->cage);
     model_masses mm;
     model_get_masses(ms, &mm);
@@ -101,7 +109,7 @@ Test(spatial_static, zero_misalignment_equals_planar, .timeout = 30)
     /* some slip and a cage offset so that traction and pockets act */
     for (int j = 0; j < Lp->rollers; j++) {
       yp[5 * j + 4] *= 1.0 + 0.0071 * cos(j);
-      ys[9 * j + 4] *= 1.0 + 0.0071 * cos(j);
+      ys[SR * j + 4] *= 1.0 + 0.0071 * cos(j);
     }
     yp[Lp->cage + 4] += 3.37e-3; /* 0.11 mm at the pitch radius */
     ys[Ls->cage + 4] += 3.37e-3;
@@ -114,7 +122,7 @@ Test(spatial_static, zero_misalignment_equals_planar, .timeout = 30)
     double worst = 0.0;
     for (int j = 0; j < Lp->rollers; j++)
       for (int i = 0; i < 5; i++) {
-        const double a = fp[5 * j + i], b = fs[9 * j + i];
+        const double a = fp[5 * j + i], b = fs[SR * j + i];
         worst = fmax(worst, fabs(a - b) / fmax(fabs(a), 1.0));
       }
     for (int i = 0; i < Lp->n - Lp->cage; i++) {
@@ -131,10 +139,10 @@ Test(spatial_static, zero_misalignment_equals_planar, .timeout = 30)
     /* tilt and skew: zero rates, and accelerations far below what 1 urad
      * of tilt gives (about 1e5 rad/s^2 for the default roller) */
     for (int j = 0; j < Lp->rollers; j++) {
-      cr_assert_eq(fs[9 * j + 5], 0.0);
-      cr_assert_eq(fs[9 * j + 7], 0.0);
-      cr_assert_lt(fabs(fs[9 * j + 6]), 1e-1, "roller %d beta'' %g", j, fs[9 * j + 6]);
-      cr_assert_lt(fabs(fs[9 * j + 8]), 1e-1, "roller %d psi'' %g", j, fs[9 * j + 8]);
+      cr_assert_eq(fs[SR * j + 5], 0.0);
+      cr_assert_eq(fs[SR * j + 7], 0.0);
+      cr_assert_lt(fabs(fs[SR * j + 6]), 1e-1, "roller %d beta'' %g", j, fs[SR * j + 6]);
+      cr_assert_lt(fabs(fs[SR * j + 8]), 1e-1, "roller %d psi'' %g", j, fs[SR * j + 8]);
     }
     free(fp);
     free(fs);
@@ -163,16 +171,16 @@ Test(spatial_dynamics, free_roller_euler_terms)
   double *y = calloc((size_t)L->n, sizeof *y), *yd = calloc((size_t)L->n, sizeof *yd);
   const double r = 0.5 * p.bearing.pitch_diameter; /* P_d/4 = 5 um from both races */
   for (int j = 0; j < L->rollers; j++) {
-    y[9 * j] = r;
-    y[9 * j + 2] = 2.0 * M_PI * j / L->rollers;
+    y[SR * j] = r;
+    y[SR * j + 2] = 2.0 * M_PI * j / L->rollers;
   }
   const double thd = 413.7, beta = 2.13e-4, betad = 0.731;
   y[3] = thd;
   y[4] = thd;
   y[5] = beta;
-  y[9 + 3] = thd;
-  y[9 + 4] = -3.71 * thd;
-  y[9 + 6] = betad;
+  y[SR + 3] = thd;
+  y[SR + 4] = -3.71 * thd;
+  y[SR + 6] = betad;
   y[L->cage + 5] = thd;
   cr_assert_eq(model_rhs(m, 0.0, y, yd), 0);
   model_probe pr;
@@ -187,7 +195,7 @@ Test(spatial_dynamics, free_roller_euler_terms)
   cr_assert_lt(fabs(yd[8]), 1e-12 * fabs(want0));
   const double om = -3.71 * thd;
   const double want1 = (Jx * om - 2.0 * Jd * thd) * betad / Jd;
-  cr_assert_lt(fabs(yd[9 + 8] - want1), 1e-12 * fabs(want1), "psi'' %.12g vs %.12g", yd[9 + 8], want1);
+  cr_assert_lt(fabs(yd[SR + 8] - want1), 1e-12 * fabs(want1), "psi'' %.12g vs %.12g", yd[SR + 8], want1);
   free(y);
   free(yd);
   model_destroy(m);
@@ -346,7 +354,7 @@ Test(spatial_dynamics, tilt_disturbance_decays, .timeout = 60)
   const model_layout *L = model_get_layout(m);
   const int n = L->n, Z = L->rollers;
   double *y = sp_state(m, &r);
-  for (int j = 0; j < Z; j++) y[9 * j + 5] += 23e-6 * (j & 1 ? 1.0 : -1.0);
+  for (int j = 0; j < Z; j++) y[SR * j + 5] += 23e-6 * (j & 1 ? 1.0 : -1.0);
   double *k1 = malloc((size_t)n * sizeof *k1), *k2 = malloc((size_t)n * sizeof *k2);
   double *k3 = malloc((size_t)n * sizeof *k3), *k4 = malloc((size_t)n * sizeof *k4);
   double *yt = malloc((size_t)n * sizeof *yt);
@@ -356,10 +364,10 @@ Test(spatial_dynamics, tilt_disturbance_decays, .timeout = 60)
   for (int it = 0; it < steps; it++) {
     sp_rk4(m, it * h, h, y, n, k1, k2, k3, k4, yt);
     for (int j = 0; j < Z; j++) {
-      const double d = fabs(y[9 * j + 5] - r.roller_tilt[j]);
+      const double d = fabs(y[SR * j + 5] - r.roller_tilt[j]);
       if (it < steps / 10) early = fmax(early, d);
       if (it >= steps - steps / 10) late = fmax(late, d);
-      skew = fmax(skew, fabs(y[9 * j + 7]));
+      skew = fmax(skew, fabs(y[SR * j + 7]));
     }
   }
   model_probe pr;
@@ -385,7 +393,8 @@ Test(spatial_dynamics, tilt_disturbance_decays, .timeout = 60)
  * rotating-frame potential is exact only at constant orbital speed
  * (docs/model.md section 12), so the pocket is reached by skew at rest, and
  * at speed the cage kick alone touches the pockets. */
-static void sp_energy_run(double rpm, double skew, double cage_kick, double *drift, double *exch)
+static void sp_energy_run(double rpm, double skew, double cage_kick, double axial, double *drift,
+                          double *exch, double *rib_max)
 {
   gs_params p = sp_defaults(SUPPORT_RIGID, DOF_SPATIAL);
   p.lube.traction_A = p.lube.traction_B = p.lube.traction_D = 0.0;
@@ -398,6 +407,7 @@ static void sp_energy_run(double rpm, double skew, double cage_kick, double *dri
   p.cage.pocket_friction = 0.0;
   p.cage.land_friction = 0.0;
   p.cage.hydrodynamic_pocket = 0;
+  p.bearing.flange_friction = 0.0;
   p.operating.unbalance = 0.0;
   p.operating.speed = rpm * M_PI / 30.0;
   p.operating.radial_load = 873.0;
@@ -414,9 +424,16 @@ static void sp_energy_run(double rpm, double skew, double cage_kick, double *dri
   y[L->inner + 2] = 0.0213;
   y[L->cage + 2] = cage_kick;
   for (int j = 0; j < Z; j++) {
-    y[9 * j + 6] = 0.37 * sin(1.7 * j); /* tilt rates, rad/s */
-    y[9 * j + 7] = skew * cos(0.9 * j); /* (l/2) psi up to 0.1007 mm */
-    y[9 * j + 8] = 0.53 * cos(2.3 * j);
+    y[SR * j + 6] = 0.37 * sin(1.7 * j); /* tilt rates, rad/s */
+    y[SR * j + 7] = skew * cos(0.9 * j); /* (l/2) psi up to 0.1007 mm */
+    y[SR * j + 8] = 0.53 * cos(2.3 * j);
+    /* axial: start 2 um short of alternate ribs, moving towards them */
+    const double sg = (j & 1) ? 1.0 : -1.0;
+    if (axial != 0.0) {
+      y[SR * j + 9] = sg * (0.5 * p.bearing.flange_clearance - 2e-6) +
+                      p.bearing.flange_height * y[SR * j + 5];
+      y[SR * j + 10] = sg * axial * (1.0 + 0.3 * cos(1.1 * j));
+    }
   }
   double *k1 = malloc((size_t)n * sizeof *k1), *k2 = malloc((size_t)n * sizeof *k2);
   double *k3 = malloc((size_t)n * sizeof *k3), *k4 = malloc((size_t)n * sizeof *k4);
@@ -424,7 +441,7 @@ static void sp_energy_run(double rpm, double skew, double cage_kick, double *dri
   double T0, V0;
   model_energy(m, y, &T0, &V0);
   const double E0 = T0 + V0;
-  double Vmin = V0, Vmax = V0, dmax = 0.0;
+  double Vmin = V0, Vmax = V0, dmax = 0.0, fmaxr = 0.0;
   const double h = 2.5e-8;
   for (int it = 0; it < 12000; it++) {
     sp_rk4(m, it * h, h, y, n, k1, k2, k3, k4, yt);
@@ -433,9 +450,15 @@ static void sp_energy_run(double rpm, double skew, double cage_kick, double *dri
     Vmin = fmin(Vmin, V);
     Vmax = fmax(Vmax, V);
     dmax = fmax(dmax, fabs(T + V - E0));
+    if (it % 20 == 0) {
+      model_probe pr;
+      model_probe_state(m, it * h, y, &pr);
+      fmaxr = fmax(fmaxr, pr.flange_force_max);
+    }
   }
   *drift = dmax;
   *exch = Vmax - Vmin;
+  *rib_max = fmaxr;
   free(k1);
   free(k2);
   free(k3);
@@ -447,8 +470,9 @@ static void sp_energy_run(double rpm, double skew, double cage_kick, double *dri
 
 Test(spatial_energy, conserved_at_rest_with_skew_in_the_pocket, .timeout = 60)
 {
-  double drift, exch;
-  sp_energy_run(0.0, 0.0265, 0.0, &drift, &exch);
+  double drift, exch, rib;
+  sp_energy_run(0.0, 0.0265, 0.0, 0.0, &drift, &exch, &rib);
+  cr_assert_eq(rib, 0.0);
   cr_log_info("at rest: energy drift %.4g J of exchanged %.4g J", drift, exch);
   cr_assert_gt(exch, 5e-5, "no exchange %g J", exch);
   cr_assert_lt(drift, 2e-6 * exch, "drift %g J of exchanged %g J", drift, exch);
@@ -456,14 +480,30 @@ Test(spatial_energy, conserved_at_rest_with_skew_in_the_pocket, .timeout = 60)
 
 Test(spatial_energy, conserved_at_speed, .timeout = 60)
 {
-  double drift, exch;
-  sp_energy_run(3217.0, 0.0, 0.31, &drift, &exch);
+  double drift, exch, rib;
+  sp_energy_run(3217.0, 0.0, 0.31, 0.0, &drift, &exch, &rib);
+  cr_assert_eq(rib, 0.0);
   cr_log_info("3217 rpm: energy drift %.4g J of exchanged %.4g J", drift, exch);
   cr_assert_gt(exch, 1e-5, "no exchange %g J", exch);
   cr_assert_lt(drift, 1e-6 * exch, "drift %g J of exchanged %g J", drift, exch);
 }
 
-/* The structured Jacobian of the 9-state roller blocks against a plain
+/* Roller ends thrown against the ribs (axial rates 0.05-0.1 m/s, 2 um
+ * from alternate ribs), tilt and skew rates kicked, misaligned ring, rib
+ * friction off: the rib contacts (potential (2/5) K_f d^(5/2), the tilt
+ * lever h_f) conserve energy with the rest. */
+Test(spatial_energy, conserved_with_the_ribs_engaged, .timeout = 60)
+{
+  double drift, exch, rib;
+  sp_energy_run(3217.0, 0.0, 0.31, 0.0713, &drift, &exch, &rib);
+  cr_log_info("ribs engaged: energy drift %.4g J of exchanged %.4g J, rib force up to %.4g N", drift,
+              exch, rib);
+  cr_assert_gt(rib, 1.0, "ribs not reached: %g N", rib);
+  cr_assert_gt(exch, 1e-5, "no exchange %g J", exch);
+  cr_assert_lt(drift, 1e-6 * exch, "drift %g J of exchanged %g J", drift, exch);
+}
+
+/* The structured Jacobian of the 11-state roller blocks against a plain
  * forward-difference Jacobian with the same increments, every entry inside
  * the pattern; rollers tilted, skewed into the pocket, slipping. */
 Test(spatial_assembly, structured_jacobian_matches_plain_fd, .timeout = 60)
@@ -483,15 +523,22 @@ Test(spatial_assembly, structured_jacobian_matches_plain_fd, .timeout = 60)
     y[L->cage] += 0.041e-3;
     y[L->cage + 4] += 0.062e-3 / (0.5 * p.bearing.pitch_diameter);
     for (int j = 0; j < L->rollers; j++) {
-      y[9 * j + 1] = 1.3e-3 * sin(j);
-      y[9 * j + 4] *= 1.0 + 0.01 * cos(j);
-      y[9 * j + 6] = 0.21 * cos(j);
-      y[9 * j + 7] = 0.017 * sin(1.3 * j);
-      y[9 * j + 8] = 0.43 * sin(j);
+      y[SR * j + 1] = 1.3e-3 * sin(j);
+      y[SR * j + 4] *= 1.0 + 0.01 * cos(j);
+      y[SR * j + 6] = 0.21 * cos(j);
+      y[SR * j + 7] = 0.017 * sin(1.3 * j);
+      y[SR * j + 8] = 0.43 * sin(j);
+      /* every third roller pressed 0.41 um into a rib (friction on) */
+      const double sg = (j & 1) ? 1.0 : -1.0;
+      if (j % 3 == 0)
+        y[SR * j + 9] = sg * (0.5 * p.bearing.flange_clearance + 0.41e-6) +
+                        p.bearing.flange_height * y[SR * j + 5];
+      y[SR * j + 10] = 0.013 * sin(j + 0.5);
     }
     model_probe pr;
     model_probe_state(m, 0.0, y, &pr);
     cr_assert_gt(pr.pocket_force_max, 1.0);
+    cr_assert_gt(pr.flange_force_max, 1.0);
     double *J = malloc((size_t)(n * n) * sizeof *J), *f0 = malloc((size_t)n * sizeof *f0);
     double *fp = malloc((size_t)n * sizeof *fp);
     cr_assert_eq(model_rhs(m, 0.0, y, f0), 0);
@@ -504,10 +551,11 @@ Test(spatial_assembly, structured_jacobian_matches_plain_fd, .timeout = 60)
     double worst = 0.0, wd = 0.0;
     int wi = -1, wc = -1, outside = 0;
     for (int c = 0; c < n; c++) {
-      static const double roller_typ[9] = {1e-2, 1.0, 1.0, 100.0, 1000.0, 1e-3, 1.0, 1e-3, 1.0};
+      static const double roller_typ[SR] = {1e-2, 1.0, 1.0, 100.0, 1000.0, 1e-3,
+                                            1.0,  1e-3, 1.0, 1e-4,  1.0};
       static const double cage_typ[6] = {1e-3, 1e-3, 1.0, 1.0, 1.0, 100.0};
       const int ring_local = (c - L->inner) % 4;
-      const double typ = c < L->cage    ? roller_typ[c % 9]
+      const double typ = c < L->cage    ? roller_typ[c % SR]
                          : c < L->inner ? cage_typ[c - L->cage]
                                         : (ring_local < 2 ? 1e-3 : 1.0);
       const double y0 = y[c];
@@ -544,4 +592,205 @@ Test(spatial_assembly, structured_jacobian_matches_plain_fd, .timeout = 60)
     free(y);
     model_destroy(m);
   }
+}
+
+/* ---- roller ends and ribs (src/flange.h) ------------------------------ */
+
+/* Traction curve mu(s) = sign(s) [(A + B|s|) exp(-C|s|) + D] (MODEL.md
+ * section 5), written here. */
+static double hand_mu(const lube_params *l, double s)
+{
+  const double a = fabs(s);
+  const double v = (l->traction_A + l->traction_B * a) * exp(-l->traction_C * a) + l->traction_D;
+  return s < 0.0 ? -v : v;
+}
+
+/* Net axial traction (N, along +X) on roller j at rest in its pocket with
+ * skew psi and no tilt, axial or skew rate: at each race the race-minus-
+ * roller slip (s_t, s_x) = (du, dux)/sqrt(ubar^2 + u_min^2) with
+ * dux = -+(D/2) omega psi (inner, outer: the spinning, skewed roller's
+ * surface moves axially), T_x = mu(|s|) s_x/|s| F. */
+static double hand_axial(const gs_params *p, const model_layout *L, const double *y, int j,
+                         double Fi, double Fo)
+{
+  const bearing_params *b = &p->bearing;
+  const lube_params *lu = &p->lube;
+  const double *yr = y + SR * j;
+  const double r = yr[0], th = yr[2], thd = yr[3], om = yr[4], ps = yr[7];
+  const double hD = 0.5 * b->roller_diameter;
+  const double Rir = 0.5 * (b->pitch_diameter - b->roller_diameter) - 0.25 * b->clearance;
+  const double c = cos(th), s = sin(th);
+  const double vy = -r * thd * s, vz = r * thd * c;
+  double Tx = 0.0;
+  for (int race = 0; race < 2; race++) {
+    const double cy = race == 0 ? y[L->inner] : (L->outer >= 0 ? y[L->outer] : 0.0);
+    const double cz = race == 0 ? y[L->inner + 1] : (L->outer >= 0 ? y[L->outer + 1] : 0.0);
+    const double dy = r * c - cy, dz = r * s - cz, rho = hypot(dy, dz);
+    const double ty = -dz / rho, tz = dy / rho;
+    const double ur = -(vy * ty + vz * tz) + (race == 0 ? p->operating.speed * Rir : 0.0);
+    const double ub = race == 0 ? -om * hD : om * hD;
+    const double up = sqrt(0.25 * (ur + ub) * (ur + ub) + lu->min_entrainment * lu->min_entrainment);
+    const double st = (ur - ub) / up, sx = (race == 0 ? -1.0 : 1.0) * hD * om * ps / up;
+    const double sn = hypot(st, sx);
+    Tx += hand_mu(lu, sn) * sx / sn * (race == 0 ? Fi : Fo);
+  }
+  return Tx;
+}
+
+/* A skewed roller (GES support, modes 2..4, aligned ring, 7,311 r/min,
+ * 1,237 N, at rest in its pocket): its net axial traction equals the hand value above
+ * and, for psi > 0 with the outer load larger (centrifugal force), pushes
+ * it towards -X.  Placed where the -X rib carries exactly that force by
+ * Hertz (x_a = -(s_e/2 + (|F_x|/K_f)^(2/3)), K_f = (2/3) E' sqrt(R_f)
+ * written here), the axial acceleration vanishes; the rib's tilt moment is
+ * -h_f F and its friction torque on the spin h_f f_t with f_t = -mu_f F
+ * tanh(v_t/v_reg), v_t = r thetadot + omega h_f, whose reaction the outer
+ * ring takes. */
+Test(spatial_flange, skewed_roller_pushed_into_the_rib_hand_calculation, .timeout = 30)
+{
+  gs_params p = sp_defaults(SUPPORT_GES, DOF_SPATIAL);
+  p.ring.modes = 4;
+  p.model.slices = 6;
+  p.operating.radial_load = 1237.0;
+  p.operating.speed = 7311.0 * M_PI / 30.0;
+  qs_result r;
+  sp_solve(&p, &r);
+  model *m = NULL;
+  gs_error e;
+  cr_assert_eq(model_create(&p, &m, &e), GS_OK, "%s", e.msg);
+  const model_layout *L = model_get_layout(m);
+  double *y = sp_state(m, &r), *f = calloc((size_t)L->n, sizeof *f);
+  const double psi = 1.73e-3;
+  y[7] = psi;
+  model_masses ms;
+  model_get_masses(m, &ms);
+  cr_assert_eq(model_rhs(m, 0.0, y, f), 0);
+  model_probe pr;
+  model_probe_state(m, 0.0, y, &pr);
+  cr_assert_eq(pr.flange_force_max, 0.0);
+  cr_assert_eq(pr.pocket_force_max, 0.0);
+  const double Fx = ms.roller * f[10];
+  const double Fh = hand_axial(&p, L, y, 0, pr.q_inner[0], pr.q_outer[0]);
+  cr_log_info("psi %.4g rad: F_x %.6g N (hand %.6g), Q_i %.5g N, Q_o %.5g N", psi, Fx, Fh,
+              pr.q_inner[0], pr.q_outer[0]);
+  cr_assert_lt(Fx, 0.0, "roller 0 should be pushed to -X: %g N", Fx);
+  cr_assert_lt(fabs(Fx - Fh), 1e-9 * fabs(Fh), "F_x %.12g vs hand %.12g", Fx, Fh);
+  /* the rib that balances it */
+  const bearing_params *b = &p.bearing;
+  const double Kf = (2.0 / 3.0) * b->E / (1.0 - b->nu * b->nu) * sqrt(b->flange_end_radius);
+  const double d = pow(fabs(Fx) / Kf, 2.0 / 3.0);
+  const double bd0 = f[6], od0 = f[4], pd0 = f[8], td0 = f[3];
+  double ring0[4 + 2 * GS_MAX_MODES], ring1[4 + 2 * GS_MAX_MODES];
+  cr_assert_eq(model_ring_forces(m, 0.0, y, ring0), 0);
+  y[9] = -(0.5 * b->flange_clearance + d) + b->flange_height * y[5];
+  cr_assert_eq(model_rhs(m, 0.0, y, f), 0);
+  model_probe_state(m, 0.0, y, &pr);
+  cr_log_info("rib at x_a = %.6g um: penetration %.4g um, force %.6g N, x_a'' %.3g m/s^2 "
+              "(F_x/m_b = %.4g)", y[9] * 1e6, d * 1e6, pr.flange_force_max, f[10],
+              Fx / ms.roller);
+  cr_assert_lt(fabs(pr.flange_force_max - fabs(Fx)), 1e-9 * fabs(Fx));
+  cr_assert_lt(fabs(ms.roller * f[10]), 1e-6 * fabs(Fx), "net axial %g N", ms.roller * f[10]);
+  const double Jd = ms.roller_inertia_diametral, Jb = ms.roller_inertia;
+  const double dMb = Jd * (f[6] - bd0);
+  cr_assert_lt(fabs(dMb + b->flange_height * fabs(Fx)), 1e-6 * b->flange_height * fabs(Fx),
+               "rib tilt moment %g vs %g", dMb, -b->flange_height * fabs(Fx));
+  const double vt = y[0] * y[3] + y[4] * b->flange_height;
+  const double ft = -b->flange_friction * fabs(Fx) * tanh(fabs(vt) / FLANGE_V_REG) * (vt > 0 ? 1 : -1);
+  const double dMz = Jb * (f[4] - od0);
+  cr_assert_lt(fabs(dMz - b->flange_height * ft), 1e-6 * fabs(b->flange_height * ft),
+               "rib spin torque %g vs %g", dMz, b->flange_height * ft);
+  /* the friction at the -X end (lever -l/2) skews the roller further
+   * (f_t < 0: +psi) and brakes its orbit (force f_t along e_t) */
+  const double dMp = Jd * (f[8] - pd0), want_p = -0.5 * b->roller_length * ft;
+  cr_assert_gt(want_p, 0.0);
+  cr_assert_lt(fabs(dMp - want_p), 1e-6 * want_p, "rib skew moment %g vs %g", dMp, want_p);
+  const double dFt = ms.roller * y[0] * (f[3] - td0);
+  cr_assert_lt(fabs(dFt - ft), 1e-6 * fabs(ft), "rib tangential force %g vs %g", dFt, ft);
+  /* the outer ring takes the reaction -f_t e_t(theta_0) */
+  cr_assert_eq(model_ring_forces(m, 0.0, y, ring1), 0);
+  const double c0 = cos(y[2]), s0 = sin(y[2]);
+  cr_assert_lt(fabs(ring1[2] - ring0[2] - ft * s0), 1e-6 * fabs(ft));
+  cr_assert_lt(fabs(ring1[3] - ring0[3] + ft * c0), 1e-6 * fabs(ft), "outer ring z %g vs %g",
+               ring1[3] - ring0[3], -ft * c0);
+  free(f);
+  free(y);
+  model_destroy(m);
+}
+
+/* Default ribs at the reference point (GES, 10,000 r/min, 1,000 N),
+ * aligned ring: at the static state (no skew) nothing pushes a roller
+ * axially (x_a'' = 0 exactly, ribs open).  In a simulation the rollers'
+ * skew is neutrally stable against the races and drifts to the pocket
+ * limit (l/2) psi = C_p/2 (1.51 deg in `gesopt simulate`); with every
+ * roller there, its net axial traction (the hand value) is the rib force
+ * it settles against: light. */
+Test(spatial_flange, default_ribs_lightly_loaded_at_zero_misalignment, .timeout = 30)
+{
+  gs_params p = sp_defaults(SUPPORT_GES, DOF_SPATIAL);
+  qs_result r;
+  sp_solve(&p, &r);
+  model *m = NULL;
+  gs_error e;
+  cr_assert_eq(model_create(&p, &m, &e), GS_OK, "%s", e.msg);
+  const model_layout *L = model_get_layout(m);
+  double *y = sp_state(m, &r), *f = calloc((size_t)L->n, sizeof *f);
+  cr_assert_eq(model_rhs(m, 0.0, y, f), 0);
+  model_probe pr;
+  model_probe_state(m, 0.0, y, &pr);
+  cr_assert_eq(pr.flange_force_max, 0.0);
+  for (int j = 0; j < L->rollers; j++) cr_assert_eq(f[SR * j + 10], 0.0, "roller %d", j);
+  const double psi = 0.999 * p.cage.pocket_clearance / p.bearing.roller_length;
+  for (int j = 0; j < L->rollers; j++) y[SR * j + 7] = psi;
+  cr_assert_eq(model_rhs(m, 0.0, y, f), 0);
+  model_probe_state(m, 0.0, y, &pr);
+  model_masses ms;
+  model_get_masses(m, &ms);
+  double worst = 0.0, Fmax = 0.0;
+  for (int j = 0; j < L->rollers; j++) {
+    const double Fx = ms.roller * f[SR * j + 10];
+    const double Fh = hand_axial(&p, L, y, j, pr.q_inner[j], pr.q_outer[j]);
+    worst = fmax(worst, fabs(Fx - Fh) / fabs(Fh));
+    Fmax = fmax(Fmax, fabs(Fx));
+  }
+  cr_log_info("skew %.4g deg: largest net axial traction (rib force) %.4g N, hand within %.3g; "
+              "q_max %.4g N", psi * 180.0 / M_PI, Fmax, worst, pr.q_max);
+  cr_assert_lt(worst, 1e-9);
+  cr_assert_gt(Fmax, 0.1);
+  cr_assert_lt(Fmax, 0.02 * pr.q_max, "rib force %g N", Fmax);
+  free(f);
+  free(y);
+  model_destroy(m);
+}
+
+/* The issue's acceptance check at the simulate level: GES support at the
+ * reference point (10,000 r/min, 1,000 N), aligned ring, reduced settings
+ * (6 slices, modes 2..4, rtol 1e-4, 8 measured cage revolutions: the
+ * window level of one revolution wanders by 0.5-1 dB): the spatial model's
+ * inner ring level within 0.5 dB of the planar one and the same cage slip
+ * within 0.002 (0.2 % of the cage speed). */
+Test(spatial_sim, level_and_cage_slip_agree_with_planar, .timeout = 180)
+{
+  sim_result res[2];
+  for (int d = 0; d < 2; d++) {
+    gs_params p = sp_defaults(SUPPORT_GES, d ? DOF_SPATIAL : DOF_PLANAR);
+    p.model.slices = 6;
+    p.ring.modes = 4;
+    p.solver.rtol = 1e-4;
+    p.steady.sample_rate = 25600.0;
+    p.steady.measure_revolutions = 8.0;
+    p.steady.max_revolutions = 30.0;
+    p.steady.windows = 2;
+    p.steady.tolerance = 0.15;
+    gs_error e;
+    gs_error_clear(&e);
+    cr_assert_eq(sim_run(&p, NULL, &res[d], &e), GS_OK, "%s", e.msg);
+    cr_assert(res[d].steady, "%s not steady: %s", d ? "spatial" : "planar", res[d].reason);
+  }
+  cr_log_info("planar L %.4f dB slip %.5f (%.1f s); spatial L %.4f dB slip %.5f (%.1f s)",
+              res[0].level_dB, res[0].cage_slip, res[0].wall_s, res[1].level_dB,
+              res[1].cage_slip, res[1].wall_s);
+  cr_assert_lt(fabs(res[1].level_dB - res[0].level_dB), 0.5, "level %g vs %g dB",
+               res[1].level_dB, res[0].level_dB);
+  cr_assert_lt(fabs(res[1].cage_slip - res[0].cage_slip), 2e-3, "cage slip %g vs %g",
+               res[1].cage_slip, res[0].cage_slip);
 }
