@@ -170,6 +170,23 @@ void ges_beam_internal(const ges_beam *b, const ges_params *g, double u_r, doubl
   }
 }
 
+double ges_beam_stress_max(const ges_beam *b, double u_r, double u_t)
+{
+  const double c = cos(0.5 * b->phi), s = sin(0.5 * b->phi);
+  const double ux = -s * u_r + c * u_t, uy = c * u_r + s * u_t;
+  const double X2 = ux * b->k_chord, X3 = uy * b->k_bisector;
+  const double R = b->R, half_h = 0.5 * b->H;
+  double smax = 0.0;
+  for (int i = 0; i < GES_SAMPLES; i++) {
+    const double cp = b->cpsi[i], sp = b->spsi[i];
+    const double M = X2 * (R * cp - b->ys) - X3 * R * sp;
+    const double N = X2 * cp - X3 * sp;
+    const double sigma = fabs(N) / b->A + fabs(M) * half_h / b->Isec;
+    smax = sigma > smax ? sigma : smax;
+  }
+  return smax;
+}
+
 double ges_radial_stiffness_closed(const ges_beam *b, int n)
 {
   return 0.5 * (double)n * (b->k_chord + b->k_bisector);

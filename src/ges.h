@@ -124,6 +124,12 @@ typedef struct ges_forces {
 void ges_beam_internal(const ges_beam *b, const ges_params *g, double u_r,
                        double u_t, ges_forces *out);
 
+/* out->stress_max of ges_beam_internal alone (Pa), the same stations and
+ * the same arithmetic (equal to the last bit), without the other maxima:
+ * a branch-free scan for the outputs that need only the stress (the
+ * simulation's probe, at every output sample). */
+double ges_beam_stress_max(const ges_beam *b, double u_r, double u_t);
+
 /* Closed-form isotropic stiffness of n >= 3 beams on a rigid ring,
  * (n/2)(k_chord + k_bisector), N/m. */
 double ges_radial_stiffness_closed(const ges_beam *b, int n);

@@ -137,6 +137,8 @@ struct model {
   double *ck, *sk;             /* cos k th, sin k th of one roller [nm]   */
   double *qm, *qm2;            /* modal loads of one roller [2 nm]        */
   double *ydot_ws;             /* a scratch derivative vector [n]         */
+  int flex_ns;                 /* azimuths of the flexure maximum (probe) */
+  double *flex_tab;            /* their cos/sin k theta [2 nm flex_ns]    */
   double inner_force[2];       /* last total force on the inner ring, N   */
   double *jy, *jf0, *jf1;      /* Jacobian workspace [n]                  */
 };
@@ -227,6 +229,7 @@ void model_destroy(model *m)
   free(m->qm2);
   free(m->sk);
   free(m->ydot_ws);
+  free(m->flex_tab);
   free(m->jy);
   free(m->jf0);
   free(m->jf1);
@@ -499,6 +502,15 @@ gs_status model_create(const gs_params *p, model **out, gs_error *err)
         !m->jf1) {
       st = gs_error_set(err, GS_ENOMEM, "model: out of memory");
       goto cleanup;
+    }
+    if (m->nm > 0) {
+      m->flex_ns = 16 * m->K > 256 ? 16 * m->K : 256;
+      m->flex_tab = malloc((size_t)m->flex_ns * 2 * nmm * sizeof(double));
+      if (!m->flex_tab) {
+        st = gs_error_set(err, GS_ENOMEM, "model: out of memory");
+        goto cleanup;
+      }
+      ring_azimuth_table(&m->ring, m->flex_ns, m->flex_tab);
     }
   }
   *out = m;
@@ -1323,21 +1335,12 @@ void model_probe_state(model *m, double t, const double *y, model_probe *out)
     for (int p = 0; p < m->nbeam; p++) {
       double ur, ut;
       sleeve_displacement(m, y, m->beam_eps[p], &ur, &ut);
-      ges_forces f;
-      ges_beam_internal(&m->beam, &m->p.ges, ur, ut, &f);
-      if (f.stress_max > smax) smax = f.stress_max;
+      const double sb = ges_beam_stress_max(&m->beam, ur, ut);
+      if (sb > smax) smax = sb;
     }
     out->beam_stress_max = smax;
-    double wmax = 0.0;
-    if (m->nm > 0) {
-      const int ns = 16 * m->K > 256 ? 16 * m->K : 256;
-      for (int i = 0; i < ns; i++) {
-        const double w =
-            ring_radial_state(&m->ring, y + L->modes, 2.0 * M_PI * (double)i / (double)ns);
-        if (fabs(w) > wmax) wmax = fabs(w);
-      }
-    }
-    out->flexure_max = wmax;
+    out->flexure_max =
+        m->nm > 0 ? ring_flexure_max_state(&m->ring, y + L->modes, m->flex_ns, m->flex_tab) : 0.0;
   }
 }
 

@@ -160,6 +160,35 @@ double ring_radial_state(const ring_modes *r, const double *ym, double theta)
   return w;
 }
 
+void ring_azimuth_table(const ring_modes *r, int ns, double *tab)
+{
+  const int nk = r->K - 1;
+  for (int i = 0; i < ns; i++) {
+    ring_trig t;
+    trig_start(&t, 2.0 * M_PI * (double)i / (double)ns);
+    double *row = tab + (size_t)i * (size_t)(2 * nk);
+    for (int k = 2; k <= r->K; k++, trig_next(&t)) {
+      row[2 * (k - 2)] = t.c1;
+      row[2 * (k - 2) + 1] = t.s1;
+    }
+  }
+}
+
+double ring_flexure_max_state(const ring_modes *r, const double *ym, int ns, const double *tab)
+{
+  const int nk = r->K - 1;
+  double wmax = 0.0;
+  for (int i = 0; i < ns; i++) {
+    const double *row = tab + (size_t)i * (size_t)(2 * nk);
+    double w = 0.0;
+    for (int q = 0; q < nk; q++)
+      w += ym[4 * q] * row[2 * q] + ym[4 * q + 1] * row[2 * q + 1];
+    const double aw = fabs(w);
+    wmax = aw > wmax ? aw : wmax;
+  }
+  return wmax;
+}
+
 void ring_modal_load_state(const ring_modes *r, double theta, double Fr, double Ft, double *Q)
 {
   ring_trig t;

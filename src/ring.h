@@ -83,6 +83,13 @@ double ring_tangential(const ring_modes *r, const double *a, const double *b,
 void ring_displacement_state(const ring_modes *r, const double *ym, double theta,
                              double *w, double *v);
 double ring_radial_state(const ring_modes *r, const double *ym, double theta);
+/* The largest |w| over ns equally spaced azimuths 2 pi i / ns, from a
+ * table tab (2 (K - 1) ns doubles) filled once by ring_azimuth_table:
+ * equal to the last bit to the largest |ring_radial_state| over the same
+ * azimuths (the table holds the same cos/sin values, summed in the same
+ * order). */
+void ring_azimuth_table(const ring_modes *r, int ns, double *tab);
+double ring_flexure_max_state(const ring_modes *r, const double *ym, int ns, const double *tab);
 /* Add the generalized forces of (Fr, Ft) at theta to Q (packed as
  * Q[2(k-2)] for a_k, Q[2(k-2)+1] for b_k, N). */
 void ring_modal_load_state(const ring_modes *r, double theta, double Fr,

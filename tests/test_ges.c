@@ -225,6 +225,27 @@ Test(ges_beam, bisector_stress_closed_form)
   cr_assert(f.theta_at_max < 1e-12 || fabs(f.theta_at_max - b.phi) < 1e-12);
 }
 
+/* The stress-only scan equals ges_beam_internal's stress_max to the bit,
+ * and the closed form of the pure bisector translation above. */
+Test(ges_beam, stress_scan_equals_internal_forces)
+{
+  ges_params g = default_design();
+  ges_beam b;
+  gs_error e;
+  cr_assert_eq(ges_beam_init(&g, &b, &e), GS_OK);
+  const double u[][2] = {{3.1e-6, -1.7e-6}, {-2.3e-7, 4.9e-6}, {1.3e-5, 0.0}, {0.0, -8.6e-7}};
+  for (int k = 0; k < 4; k++) {
+    ges_forces f;
+    ges_beam_internal(&b, &g, u[k][0], u[k][1], &f);
+    cr_assert_eq(ges_beam_stress_max(&b, u[k][0], u[k][1]), f.stress_max, "case %d", k);
+    cr_assert_gt(f.stress_max, 0.0);
+  }
+  const double uy = 4.33e-5, c = cos(0.5 * b.phi), s = sin(0.5 * b.phi);
+  const double X3 = b.k_bisector * uy;
+  const double ref = X3 * s * (1.0 / b.A + b.R * 0.5 * b.H / b.Isec);
+  cr_assert_lt(rel(ges_beam_stress_max(&b, c * uy, s * uy), ref), 1e-10);
+}
+
 /* For n >= 3 the summed matrix is isotropic and equals (n/2)(k_x + k_y). */
 Test(ges_support, isotropy_and_closed_form)
 {

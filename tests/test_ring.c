@@ -6,6 +6,7 @@
 
 #include <criterion/criterion.h>
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 /* Default bearing (MODEL.md section 14) filled by hand: only the fields the
@@ -204,6 +205,37 @@ Test(ring_modes, packed_layout)
     cr_assert_lt(fabs(yd[4 * (k - 2) + 2]), 1e-6, "k=%d", k);
     cr_assert_lt(fabs(yd[4 * (k - 2) + 3]), 1e-6);
   }
+}
+
+/* The tabulated flexure maximum equals the scan of ring_radial_state over
+ * the same azimuths to the bit, and a single k = 3 mode's maximum is its
+ * amplitude sqrt(a^2 + b^2) to the scan's resolution. */
+Test(ring_modes, flexure_table_equals_scan)
+{
+  gs_params p = ring_test_params(9);
+  ring_modes r;
+  gs_error e;
+  cr_assert_eq(ring_init(&p, &r, &e), GS_OK);
+  enum { NS = 256 };
+  double *tab = malloc(sizeof(double) * 2 * (size_t)(r.K - 1) * NS);
+  cr_assert_not_null(tab);
+  ring_azimuth_table(&r, NS, tab);
+  double ym[4 * GS_MAX_MODES] = {0};
+  for (int k = 2; k <= r.K; k++) {
+    ym[4 * (k - 2)] = 1e-6 * sin(1.3 * k);
+    ym[4 * (k - 2) + 1] = 1e-6 * cos(0.7 * k + 0.2);
+  }
+  double scan = 0.0;
+  for (int i = 0; i < NS; i++)
+    scan = fmax(scan, fabs(ring_radial_state(&r, ym, 2.0 * M_PI * (double)i / (double)NS)));
+  cr_assert_eq(ring_flexure_max_state(&r, ym, NS, tab), scan);
+  double y3[4 * GS_MAX_MODES] = {0};
+  y3[4] = 2.1e-6;
+  y3[5] = -0.9e-6;
+  const double amp = hypot(2.1e-6, 0.9e-6), got = ring_flexure_max_state(&r, y3, NS, tab);
+  /* 256 azimuths on a 3-lobe shape: within 1 - cos(3 pi / 256) */
+  cr_assert(got <= amp * (1.0 + 1e-15) && got >= amp * cos(3.0 * M_PI / NS), "%g vs %g", got, amp);
+  free(tab);
 }
 
 /* Beams of zero stiffness: two zero rigid-body frequencies and every free
