@@ -10,8 +10,10 @@
  *      process one after the other: wall time to steady state and of the
  *      measurement window, thread CPU time, simulated seconds per wall
  *      second, CVODE counters, and the shares of f, J, linear solver and
- *      sampling (sim_result.time_*); the speed-up against the baseline
- *      (dense LU, CVODE's difference-quotient Jacobian);
+ *      sampling (sim_result.time_*); the fast path (arrow + structured)
+ *      five times (three with --quick): the machine's speed drifts, so
+ *      min / median / max, and the speed-up of the median against the
+ *      baseline (dense LU, CVODE's difference-quotient Jacobian);
  *   2. scaling of the cost per step and per rhs at a fixed simulated time
  *      (one nominal cage revolution, about 13.7 ms: not steady, on
  *      purpose) in the rollers Z (10, 20, 40, roller diameter 4 mm so that
@@ -147,6 +149,14 @@ static void ref_row(const char *sup, const char *name, const bench_run *b)
   if (!r->steady) printf("       (%s: %s)\n", gs_status_name(r->status), r->reason);
 }
 
+enum { REPEATS = 5 };
+
+static int cmp_double(const void *a, const void *b)
+{
+  const double x = *(const double *)a, y = *(const double *)b;
+  return (x > y) - (x < y);
+}
+
 static int reference(int quick)
 {
   int bad = 0;
@@ -171,12 +181,32 @@ static int reference(int quick)
       bad |= !b.ok;
       ref_row(sup, PATHS[k].name, &b);
       if (k == 0) {
-        fast = b.wall;
-        fast_cpu = b.cpu;
+        /* the fast path again: this machine's speed drifts by up to 30 %
+         * from minute to minute (a shared VM), so one run is one sample */
+        const int nrep = quick ? 3 : REPEATS;
+        double wr[REPEATS], cr[REPEATS];
+        wr[0] = b.wall;
+        cr[0] = b.cpu;
+        for (int i = 1; i < nrep; i++) {
+          bench_run bi = run_one(&p);
+          bad |= !bi.ok;
+          if (bi.r.steps != b.r.steps || bi.r.level_dB != b.r.level_dB) {
+            printf("       (repeat %d differs: %ld steps, %.6f dB)\n", i, bi.r.steps, bi.r.level_dB);
+            bad = 1;
+          }
+          wr[i] = bi.wall;
+          cr[i] = bi.cpu;
+        }
+        qsort(wr, (size_t)nrep, sizeof wr[0], cmp_double);
+        qsort(cr, (size_t)nrep, sizeof cr[0], cmp_double);
+        fast = wr[nrep / 2];
+        fast_cpu = cr[nrep / 2];
+        printf("%-6s arrow+struct %d runs, identical results: wall min %.2f median %.2f max %.2f s\n",
+               sup, nrep, wr[0], fast, wr[nrep - 1]);
       }
       if (k == 3)
-        printf("%-6s speed-up of arrow+struct over the baseline: %.1fx wall, %.1fx cpu\n", sup,
-               b.wall / fast, b.cpu / fast_cpu);
+        printf("%-6s speed-up of arrow+struct (median) over the baseline: %.1fx wall, %.1fx cpu\n",
+               sup, b.wall / fast, b.cpu / fast_cpu);
     }
   }
   return bad;
