@@ -149,8 +149,11 @@ check-asan:
 	LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp:print_suppressions=0 $(MAKE) SAN=1 test
 
 # valgrind on short runs of the binary: no errors, no leaks
-check-valgrind: $(BUILD)/gesopt
-	GESOPT=./$(BUILD)/gesopt tests/valgrind.sh
+# (a portable build: valgrind 3.19 does not decode AVX-512, which
+# -march=native may emit on this machine)
+check-valgrind:
+	$(MAKE) --no-print-directory ARCH= BUILD=build-valgrind build-valgrind/gesopt
+	GESOPT=./build-valgrind/gesopt tests/valgrind.sh
 
 bench: $(BUILD)/gesopt_bench
 	./$(BUILD)/gesopt_bench $(BENCH_ARGS)
@@ -159,6 +162,6 @@ results: $(BUILD)/gesopt
 	scripts/results.sh 2
 
 clean:
-	rm -rf build build-asan
+	rm -rf build build-asan build-valgrind
 
 -include $(LIB_OBJ:.o=.d) $(CLI_OBJ:.o=.d) $(TEST_OBJ:.o=.d) $(BENCH_OBJ:.o=.d)

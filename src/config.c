@@ -194,6 +194,13 @@ static const cfg_key schema[] = {
      "equivalent sphere radius R_f of the roller end face against the rib"),
   KD("bearing.flange_friction", "", 1.0, 0, 1, 0, bearing.flange_friction, 0.05,
      "friction coefficient mu_f of the roller end / rib contact"),
+  /* Rib band half-width: the flat end face (radius 3.5 mm inside the
+   * 0.5 mm chamfer) cuts the line at h_f = 3.2 mm in a chord of half-length
+   * sqrt(3.5^2 - 3.2^2) = 1.42 mm; two points at 1.42/sqrt(3) = 0.82 mm
+   * (two-point Gauss rule) give a uniform band's second moment, i.e. its
+   * skew stiffness: 0.8 mm. */
+  KD("bearing.flange_band_halfwidth_mm", "mm", MM, 0, 250, 0, bearing.flange_band_halfwidth, 0.8,
+     "half-width b_f along e_t of the roller end / rib contact band (two points at +-b_f)"),
 
   /* --- cage: outer-land guided machined brass (CuZn40Pb2) cage ---------
    * Mass: two side rings 1.5 mm wide plus 20 bars 2 mm x 7.8 mm, 4 mm

@@ -14,6 +14,11 @@ double flange_stiffness(double Eprime, double R)
   return (2.0 / 3.0) * Eprime * sqrt(R);
 }
 
+double flange_depth(double e, double u, double y, double psi, double se2)
+{
+  return e * (u - y * psi) - se2;
+}
+
 double flange_elastic(double K, double d, double *dF)
 {
   if (!(d > 0.0)) {

@@ -17,12 +17,13 @@
  *   J_d beta'' = M_b - J_x w (psi' + th' beta) + J_d th' (2 psi' + th' beta)
  *   J_d psi''  = M_p + J_x w (beta' - th' psi) - J_d th' (2 beta' - th' psi)
  * with J_d = m_b (D^2/16 + l^2/12).  Axial motion x_a, xdot_a (stride 11):
- *   m_b x_a'' = T_x,i + T_x,o - F_i gamma_m cos(theta - lambda) - F_+ + F_-
+ *   m_b x_a'' = T_x,i + T_x,o - F_i gamma_m cos(theta - lambda) - sum e F_(e,y)
  * (slice tractions with the axial slip, the misaligned raceway's leaning
- * normal, the roller-end / rib contacts of src/flange.h: d_+- = +-(x_a -
- * h_f beta) - s_e/2, tilt moment h_f (F_+ - F_-), rib friction on the
- * radial/tangential, spin, tilt and skew equations, its reaction on the
- * outer ring translation).  The planar code path is unchanged.
+ * normal, the roller-end / rib contacts of src/flange.h: two points per
+ * end at y = +-b_f, d = e (x_a - h_f beta - y psi) - s_e/2, K_f/2 each,
+ * tilt moment h_f sum e F, skew-guiding couple sum e y F, rib friction per
+ * point on the radial/tangential, spin, tilt and skew equations, its
+ * reaction on the outer ring translation).  The planar code path is unchanged.
  *
  * Bodies and equations (SI; azimuth from +Y towards +Z, e_r = (cos, sin),
  * e_t = (-sin, cos); forces ON the body named):
@@ -118,6 +119,8 @@ struct model {
                                   N/m^1.5 (spatial; flange.h)             */
   double hf, se2;              /* contact height h_f, half end clearance
                                   s_e/2, m                                */
+  double bf;                   /* rib band half-width b_f (points at
+                                  y = +-b_f on each end face), m          */
   double zeta_c, smooth;       /* film damping ratio, onset width m       */
   double cage_ri;              /* cage face inner radius (windage), m     */
   double cos_pocket[GS_MAX_ROLLERS], sin_pocket[GS_MAX_ROLLERS];
@@ -368,11 +371,14 @@ gs_status model_create(const gs_params *p, model **out, gs_error *err)
   }
   if (m->sp && !(b->flange_height >= 0.0 && b->flange_height <= m->halfD &&
                  b->flange_clearance >= 0.0 && b->flange_end_radius > 0.0 &&
-                 b->flange_friction >= 0.0)) {
+                 b->flange_friction >= 0.0 && b->flange_band_halfwidth >= 0.0 &&
+                 b->flange_band_halfwidth <= m->halfD)) {
     st = gs_error_set(err, GS_EINPUT,
                       "model: flange contact needs 0 <= h_f <= D/2, s_e >= 0, R_f > 0, "
-                      "mu_f >= 0 (h_f = %g m, s_e = %g m, R_f = %g m)",
-                      b->flange_height, b->flange_clearance, b->flange_end_radius);
+                      "mu_f >= 0, 0 <= b_f <= D/2 (h_f = %g m, s_e = %g m, R_f = %g m, "
+                      "b_f = %g m)",
+                      b->flange_height, b->flange_clearance, b->flange_end_radius,
+                      b->flange_band_halfwidth);
     goto cleanup;
   }
   if (!(p->cage.mass > 0.0) || !(p->cage.inertia > 0.0)) {
@@ -416,6 +422,7 @@ gs_status model_create(const gs_params *p, model **out, gs_error *err)
     m->Kf = flange_stiffness(contact_eprime(b->E, b->nu, b->E, b->nu), b->flange_end_radius);
     m->hf = b->flange_height;
     m->se2 = 0.5 * b->flange_clearance;
+    m->bf = b->flange_band_halfwidth;
   }
   m->zeta_c = p->lube.film_damping_ratio;
   m->smooth = p->model.contact_smoothing;
@@ -799,40 +806,50 @@ static int roller_contrib(model *m, int j, const double *yr, const border *B, ro
     }
   }
 
-  /* roller ends against the outer ring ribs (flange.h): penetrations
-   * d_+- = +-u - s_e/2 of the end-face contact points, u = x_a - h_f beta;
-   * friction against the in-plane sliding of the point (radial rdot +-
-   * (l/2) betadot, tangential r thetadot + omega h_f +- (l/2) psidot,
-   * relative to the outer ring translation).  Generalized forces by
-   * virtual work: x_a -F_+ + F_-, beta h_f (F_+ - F_-) + (+-l/2) f_r,
-   * psi (+-l/2) f_t, spin h_f f_t; the friction's reaction goes into the
-   * outer ring translation, the axial reaction into the housing. */
+  /* roller ends against the outer ring ribs (flange.h): two points per
+   * end face at the tangential offsets y = -b_f, +b_f, penetrations
+   * d = e (u - y psi) - s_e/2, u = x_a - h_f beta, K_f/2 each (damping on
+   * m_b/2); friction per point against its in-plane sliding (radial rdot
+   * + e (l/2) betadot - omega y, tangential r thetadot + omega h_f +
+   * e (l/2) psidot, relative to the outer ring translation).  Generalized
+   * forces by virtual work: x_a -e F, beta e h_f F + e (l/2) f_r, psi
+   * e y F (the skew-guiding couple) + e (l/2) f_t, spin h_f f_t - y f_r;
+   * the friction's reaction goes into the outer ring translation, the
+   * axial reaction into the housing. */
   if (sp) {
     const double u = xa - m->hf * be, ud = xad - m->hf * bed;
     const double zf = qs ? 0.0 : m->zeta_c, muf = qs ? 0.0 : m->p.bearing.flange_friction;
-    const double hl = 0.5 * m->len;
+    const double hl = 0.5 * m->len, Kh = 0.5 * m->Kf, mh = 0.5 * mb;
+    const double vrel_y = vy - B->vo_y, vrel_z = vz - B->vo_z;
+    const double vr0 = vrel_y * c + vrel_z * s, vt0 = -vrel_y * s + vrel_z * c + om * m->hf;
     for (int e = -1; e <= 1; e += 2) {
       const double sg = (double)e;
-      const double Fe = flange_normal(m->Kf, sg * u - m->se2, sg * ud, mb, zf, m->smooth);
-      if (!(Fe > 0.0)) continue;
-      Fx -= sg * Fe;
-      Mb += sg * m->hf * Fe;
-      if (Fe > o->flange) o->flange = Fe;
-      if (muf > 0.0) {
-        const double vrel_y = vy - B->vo_y, vrel_z = vz - B->vo_z;
-        const double vsr = vrel_y * c + vrel_z * s + sg * hl * bed;
-        const double vst = -vrel_y * s + vrel_z * c + om * m->hf + sg * hl * psd;
-        double fr, ft;
-        flange_friction(muf, Fe, vsr, vst, &fr, &ft);
-        const double fy = fr * c - ft * s, fz = fr * s + ft * c;
-        Fy += fy;
-        Fz += fz;
-        o->fo[0] -= fy;
-        o->fo[1] -= fz;
-        Mz += m->hf * ft;
-        Mb += sg * hl * fr;
-        Mp += sg * hl * ft;
+      double Fend = 0.0;
+      for (int k = -1; k <= 1; k += 2) {
+        const double yk = (double)k * m->bf;
+        const double Fe = flange_normal(Kh, flange_depth(sg, u, yk, ps, m->se2),
+                                        sg * (ud - yk * psd), mh, zf, m->smooth);
+        if (!(Fe > 0.0)) continue;
+        Fend += Fe;
+        Fx -= sg * Fe;
+        Mb += sg * m->hf * Fe;
+        Mp += sg * yk * Fe;
+        if (muf > 0.0) {
+          const double vsr = vr0 + sg * hl * bed - om * yk;
+          const double vst = vt0 + sg * hl * psd;
+          double fr, ft;
+          flange_friction(muf, Fe, vsr, vst, &fr, &ft);
+          const double fy = fr * c - ft * s, fz = fr * s + ft * c;
+          Fy += fy;
+          Fz += fz;
+          o->fo[0] -= fy;
+          o->fo[1] -= fz;
+          Mz += m->hf * ft - yk * fr;
+          Mb += sg * hl * fr;
+          Mp += sg * hl * ft;
+        }
       }
+      if (Fend > o->flange) o->flange = Fend;
     }
   }
 
@@ -1282,13 +1299,18 @@ void model_roller_tilt_balance(model *m, const double *y, int j, double g[2], do
     Mbb -= ss.C;
   }
   {
-    /* the elastic rib contacts (flange.h): moment h_f (F_+ - F_-) */
-    const double u = yr[9] - m->hf * be;
-    double kp, km;
-    const double Fp = flange_elastic(m->Kf, u - m->se2, &kp);
-    const double Fm = flange_elastic(m->Kf, -u - m->se2, &km);
-    M += m->hf * (Fp - Fm);
-    Mbb -= m->hf * m->hf * (kp + km);
+    /* the elastic rib contacts (flange.h): two points per end at y =
+     * +-b_f, K_f/2 each, moment h_f sum e F (psi = yr[7], 0 in the
+     * quasi-static solution: then the single-point force exactly) */
+    const double u = yr[9] - m->hf * be, Kh = 0.5 * m->Kf;
+    for (int e = -1; e <= 1; e += 2)
+      for (int k = -1; k <= 1; k += 2) {
+        double kk;
+        const double Fe =
+            flange_elastic(Kh, flange_depth((double)e, u, (double)k * m->bf, yr[7], m->se2), &kk);
+        M += (double)e * m->hf * Fe;
+        Mbb -= m->hf * m->hf * kk;
+      }
   }
   g[0] = F;
   g[1] = M;
@@ -1373,7 +1395,10 @@ void model_energy(model *m, const double *y, double *kinetic, double *potential)
       to = be;
       dsh = m->mis * cl * xa;
       const double u = xa - m->hf * be;
-      V += flange_potential(m->Kf, u - m->se2) + flange_potential(m->Kf, -u - m->se2);
+      for (int e = -1; e <= 1; e += 2)
+        for (int k = -1; k <= 1; k += 2)
+          V += flange_potential(0.5 * m->Kf,
+                                flange_depth((double)e, u, (double)k * m->bf, ps, m->se2));
     }
     const double py = r * cos(th), pz = r * sin(th);
     V -= ms->roller * (m->g_y * py + m->g_z * pz);

@@ -156,7 +156,7 @@ void model_roller_tilt_balance(model *m, const double *y, int j, double g[2], do
  * gravity).  Conserved by model_rhs when damping, traction, friction,
  * drag, windage, the land film, the Martin force and unbalance are off.
  * Spatial model: plus (J_d/2)(betadot^2 + psidot^2) + m_b xdot_a^2/2, the
- * rib contact potentials (2/5) K_f <d_+->^(5/2) (flange.h) and the rotating-frame
+ * rib corner contact potentials (2/5)(K_f/2) <d>^(5/2) (flange.h) and the rotating-frame
  * potential -(J_d thetadot^2 - J_x omega thetadot)(beta^2 + psi^2)/2 at
  * the current speeds (exact while thetadot_j, omega_j stay constant,
  * second order in the angles otherwise; docs/model.md section 12). */

@@ -58,6 +58,9 @@ typedef struct bearing_params {
   double flange_end_radius;  /* R_f, equivalent sphere radius of the roller
                                 end face against the plane rib, m          */
   double flange_friction;    /* mu_f, roller end / rib friction coefficient*/
+  double flange_band_halfwidth; /* b_f, half-width along e_t of the rib
+                                contact band on an end face: two points at
+                                y = +-b_f per end (skew couple), m         */
 } bearing_params;
 
 typedef struct cage_params {

@@ -1,7 +1,8 @@
 /* test_flange.c - the roller-end / rib contact law (src/flange.c): Hertz
  * sphere-on-plane against Johnson's closed form at a hand-computed point,
  * the potential as the force's integral, zero inside the clearance, a C1
- * onset, and the regularised friction's direction and magnitude. */
+ * onset, the regularised friction's direction and magnitude, and the
+ * two-point rib band's penetrations and skew couple (-dV/dpsi). */
 #include "contact.h"
 #include "flange.h"
 
@@ -95,4 +96,52 @@ Test(flange_law, friction_sign_and_magnitude)
   cr_assert_eq(fr + ft, 0.0);
   flange_friction(0.0, F, 1.0, 1.0, &fr, &ft);
   cr_assert_eq(fr + ft, 0.0);
+}
+
+/* The two-point rib band (flange.h): penetration d = e (u - y psi) - s_e/2
+ * at hand values, and the generalized forces of the four points' potential
+ * V = sum (2/5)(K/2) <d>^(5/2) against central differences: -dV/dpsi =
+ * sum e y F (the skew couple), -dV/du = -sum e F; for psi > 0 at u = 0 the
+ * couple is negative (restoring) and the axial force zero. */
+Test(flange_law, band_depth_and_skew_couple)
+{
+  /* +X end, trailing corner y = -0.83 mm, psi = 13.7 mrad, u = 1.19 um,
+   * s_e/2 = 9.7 um: d = 1.19 + 11.371 - 9.7 = 2.861 um (hand) */
+  const double se2 = 9.7e-6, b = 0.83e-3, K = 2.137e10;
+  cr_assert_lt(fabs(flange_depth(1.0, 1.19e-6, -b, 13.7e-3, se2) - 2.861e-6), 1e-18);
+  /* -X end, leading corner: d = -(1.19 - 11.371) - 9.7 = 0.481 um */
+  cr_assert_lt(fabs(flange_depth(-1.0, 1.19e-6, b, 13.7e-3, se2) - 0.481e-6), 1e-18);
+  cr_assert_lt(flange_depth(1.0, 1.19e-6, b, 13.7e-3, se2), 0.0);
+  cr_assert_lt(flange_depth(-1.0, 1.19e-6, -b, 13.7e-3, se2), 0.0);
+  for (int c = 0; c < 2; c++) {
+    const double u = c ? 0.0 : 1.19e-6, psi = 13.7e-3;
+    double V[2][2], Mpsi = 0.0, Fu = 0.0;
+    for (int e = -1; e <= 1; e += 2)
+      for (int k = -1; k <= 1; k += 2) {
+        const double F = flange_elastic(0.5 * K, flange_depth(e, u, k * b, psi, se2), NULL);
+        Mpsi += (double)e * (double)k * b * F;
+        Fu -= (double)e * F;
+      }
+    for (int q = 0; q < 2; q++)
+      for (int sgn = 0; sgn < 2; sgn++) {
+        const double hp = sgn ? 1e-9 : -1e-9, hu = sgn ? 1e-12 : -1e-12;
+        double v = 0.0;
+        for (int e = -1; e <= 1; e += 2)
+          for (int k = -1; k <= 1; k += 2)
+            v += flange_potential(0.5 * K, q ? flange_depth(e, u + hu, k * b, psi, se2)
+                                             : flange_depth(e, u, k * b, psi + hp, se2));
+        V[q][sgn] = v;
+      }
+    const double dVp = (V[0][1] - V[0][0]) / 2e-9, dVu = (V[1][1] - V[1][0]) / 2e-12;
+    cr_assert_lt(fabs(-dVp - Mpsi), 1e-6 * fabs(Mpsi), "-dV/dpsi %.10g vs %.10g", -dVp, Mpsi);
+    cr_assert_lt(Mpsi, 0.0, "the couple must restore psi > 0: %g", Mpsi);
+    if (c) {
+      cr_assert_eq(Fu, 0.0);
+      /* u = 0: the two touching corners at b psi - s_e/2 = 1.671 um */
+      const double F1 = 0.5 * K * pow(b * psi - se2, 1.5);
+      cr_assert_lt(fabs(Mpsi + 2.0 * b * F1), 1e-12 * b * F1);
+    } else {
+      cr_assert_lt(fabs(-dVu - Fu), 1e-6 * fabs(Fu), "-dV/du %.10g vs %.10g", -dVu, Fu);
+    }
+  }
 }

@@ -283,9 +283,11 @@ Test(rel_signal, sigterm_stops_a_sweep_cleanly_and_it_resumes, .timeout = 120)
   char out[600];
   snprintf(out, sizeof out, "%s/sweep", dir);
   const char *const *args =
-      RARGS("sweep", CFG, "--vary", "operating.speed_rpm=6000,6500,7000,7500,8000,8500,9000,9500",
-            SWEEP_SETS, "--out", out, "--json");
-  /* about 0.4 s per real (coarse) point: 8 points take > 3 s */
+      RARGS("sweep", CFG, "--vary", "operating.speed_rpm=6000:9750:250", SWEEP_SETS, "--out", out,
+            "--json");
+  /* about 0.2-0.25 s per coarse point on this machine: 16 points take
+   * 3.5-4 s, so the signal at 1.6 s falls well inside the sweep (8 points
+   * finished in 1.7-2.0 s, a race with the signal) */
   pid_t pid = rel_spawn(dir, args);
   const struct timespec wait = {1, 600000000};
   nanosleep(&wait, NULL);
@@ -314,7 +316,7 @@ Test(rel_signal, sigterm_stops_a_sweep_cleanly_and_it_resumes, .timeout = 120)
   int nev = 0, npts = 0;
   cr_assert_eq(store_counts(s, &nev, &npts, &e), GS_OK, "%s", e.msg);
   store_close(s);
-  cr_expect_lt(npts, 8, "the sweep finished before the signal (%d points)", npts);
+  cr_expect_lt(npts, 16, "the sweep finished before the signal (%d points)", npts);
   cr_expect_gt(npts, 0, "nothing stored before the signal: the resume check is empty");
 
   /* re-run: completes, the stored points are served (not simulated) */
@@ -324,7 +326,7 @@ Test(rel_signal, sigterm_stops_a_sweep_cleanly_and_it_resumes, .timeout = 120)
   json_t *j = json_loads(r.out, 0, &je);
   cr_assert_not_null(j, "%s:\n%s", je.text, r.out);
   cr_expect_eq(json_integer_value(json_object_get(j, "served_from_store")), npts);
-  cr_expect_eq(json_integer_value(json_object_get(j, "rows")), 8);
+  cr_expect_eq(json_integer_value(json_object_get(j, "rows")), 16);
   cr_expect(json_is_false(json_object_get(j, "interrupted")));
   json_decref(j);
   rel_free(&r);

@@ -5,9 +5,9 @@
  * bisection, crown relief, a damped dynamic run (RK4 written here) whose
  * tilt disturbance decays, energy conservation of the undamped model, and
  * the structured Jacobian of the 11-state roller block, the roller-end /
- * rib contacts (axial traction against the ribs, energy with the ribs
- * engaged) and the spatial model against the planar one at the simulate
- * level. */
+ * rib contacts (axial traction against the ribs, the skew-guiding couple
+ * of the two-point rib band by hand, energy with the ribs engaged) and the
+ * spatial model against the planar one at the simulate level. */
 #include "config.h"
 #include "contact.h"
 #include "flange.h"
@@ -393,10 +393,11 @@ Test(spatial_dynamics, tilt_disturbance_decays, .timeout = 60)
  * rotating-frame potential is exact only at constant orbital speed
  * (docs/model.md section 12), so the pocket is reached by skew at rest, and
  * at speed the cage kick alone touches the pockets. */
-static void sp_energy_run(double rpm, double skew, double cage_kick, double axial, double *drift,
-                          double *exch, double *rib_max)
+static void sp_energy_run(double rpm, double skew, double cage_kick, double axial, double bf,
+                          double *drift, double *exch, double *rib_max)
 {
   gs_params p = sp_defaults(SUPPORT_RIGID, DOF_SPATIAL);
+  p.bearing.flange_band_halfwidth = bf;
   p.lube.traction_A = p.lube.traction_B = p.lube.traction_D = 0.0;
   p.lube.film_damping_ratio = 0.0;
   p.lube.drag_coefficient = 0.0;
@@ -471,7 +472,9 @@ static void sp_energy_run(double rpm, double skew, double cage_kick, double axia
 Test(spatial_energy, conserved_at_rest_with_skew_in_the_pocket, .timeout = 60)
 {
   double drift, exch, rib;
-  sp_energy_run(0.0, 0.0265, 0.0, 0.0, &drift, &exch, &rib);
+  /* b_f = 0: one point per end on the radial line, no skew couple, so
+   * the skew reaches the pocket */
+  sp_energy_run(0.0, 0.0265, 0.0, 0.0, 0.0, &drift, &exch, &rib);
   cr_assert_eq(rib, 0.0);
   cr_log_info("at rest: energy drift %.4g J of exchanged %.4g J", drift, exch);
   cr_assert_gt(exch, 5e-5, "no exchange %g J", exch);
@@ -481,7 +484,7 @@ Test(spatial_energy, conserved_at_rest_with_skew_in_the_pocket, .timeout = 60)
 Test(spatial_energy, conserved_at_speed, .timeout = 60)
 {
   double drift, exch, rib;
-  sp_energy_run(3217.0, 0.0, 0.31, 0.0, &drift, &exch, &rib);
+  sp_energy_run(3217.0, 0.0, 0.31, 0.0, 0.8e-3, &drift, &exch, &rib);
   cr_assert_eq(rib, 0.0);
   cr_log_info("3217 rpm: energy drift %.4g J of exchanged %.4g J", drift, exch);
   cr_assert_gt(exch, 1e-5, "no exchange %g J", exch);
@@ -495,10 +498,28 @@ Test(spatial_energy, conserved_at_speed, .timeout = 60)
 Test(spatial_energy, conserved_with_the_ribs_engaged, .timeout = 60)
 {
   double drift, exch, rib;
-  sp_energy_run(3217.0, 0.0, 0.31, 0.0713, &drift, &exch, &rib);
+  sp_energy_run(3217.0, 0.0, 0.31, 0.0713, 0.8e-3, &drift, &exch, &rib);
   cr_log_info("ribs engaged: energy drift %.4g J of exchanged %.4g J, rib force up to %.4g N", drift,
               exch, rib);
   cr_assert_gt(rib, 1.0, "ribs not reached: %g N", rib);
+  cr_assert_gt(exch, 1e-5, "no exchange %g J", exch);
+  cr_assert_lt(drift, 1e-6 * exch, "drift %g J of exchanged %g J", drift, exch);
+}
+
+/* The skew-guiding couple (two points per end at y = +-b_f, b_f =
+ * 0.8 mm): skew up to 16.1 mrad (b_f psi up to 12.9 um > s_e/2 = 10 um)
+ * at rest, so skewed rollers press one corner of each end into the ribs
+ * while they also move axially (thrown at 0.05-0.1 m/s, 2 um from
+ * alternate ribs) and tilt; rib friction off: V of the corner contacts,
+ * (2/5)(K_f/2) d^(5/2) with d = e (x_a - h_f beta - y psi) - s_e/2,
+ * conserves energy with the rest. */
+Test(spatial_energy, conserved_with_the_skew_couple, .timeout = 60)
+{
+  double drift, exch, rib;
+  sp_energy_run(0.0, 0.0161, 0.0, 0.0713, 0.8e-3, &drift, &exch, &rib);
+  cr_log_info("skew couple: energy drift %.4g J of exchanged %.4g J, rib force up to %.4g N", drift,
+              exch, rib);
+  cr_assert_gt(rib, 5.0, "ribs not reached: %g N", rib);
   cr_assert_gt(exch, 1e-5, "no exchange %g J", exch);
   cr_assert_lt(drift, 1e-6 * exch, "drift %g J of exchanged %g J", drift, exch);
 }
@@ -637,15 +658,34 @@ static double hand_axial(const gs_params *p, const model_layout *L, const double
   return Tx;
 }
 
+/* Regularised Coulomb friction f = -mu F tanh(|v|/v_reg) v/|v| of a rib
+ * contact point sliding at (vr, vt), written here. */
+static void hand_rib_friction(double mu, double F, double vr, double vt, double *fr, double *ft)
+{
+  const double v = hypot(vr, vt), g = mu * F * tanh(v / FLANGE_V_REG) / v;
+  *fr = -g * vr;
+  *ft = -g * vt;
+}
+
+/* Rib Hertz constant K_f = (2/3) E' sqrt(R_f), E' = E/(1 - nu^2) for
+ * steel on steel, written here. */
+static double hand_Kf(const bearing_params *b)
+{
+  return (2.0 / 3.0) * b->E / (1.0 - b->nu * b->nu) * sqrt(b->flange_end_radius);
+}
+
 /* A skewed roller (GES support, modes 2..4, aligned ring, 7,311 r/min,
  * 1,237 N, at rest in its pocket): its net axial traction equals the hand value above
  * and, for psi > 0 with the outer load larger (centrifugal force), pushes
- * it towards -X.  Placed where the -X rib carries exactly that force by
- * Hertz (x_a = -(s_e/2 + (|F_x|/K_f)^(2/3)), K_f = (2/3) E' sqrt(R_f)
- * written here), the axial acceleration vanishes; the rib's tilt moment is
- * -h_f F and its friction torque on the spin h_f f_t with f_t = -mu_f F
- * tanh(v_t/v_reg), v_t = r thetadot + omega h_f, whose reaction the outer
- * ring takes. */
+ * it towards -X.  Placed where the -X rib's two points (y = +-b_f,
+ * penetrations D0 +- b_f psi, K_f/2 each, K_f written here; D0 found here
+ * by bisection; here only the y = +b_f corner touches) carry exactly that
+ * force, the axial acceleration
+ * vanishes; the rib's tilt moment is -h_f F, its skew moment the couple
+ * -b_f (F_+b - F_-b) (restoring) plus the friction's -(l/2) sum f_t, its
+ * spin torque sum (h_f f_t - y f_r) with each point's friction on its own
+ * force and sliding velocity (v_r = -omega y, v_t = r thetadot + omega h_f),
+ * whose reaction the outer ring takes. */
 Test(spatial_flange, skewed_roller_pushed_into_the_rib_hand_calculation, .timeout = 30)
 {
   gs_params p = sp_defaults(SUPPORT_GES, DOF_SPATIAL);
@@ -675,55 +715,172 @@ Test(spatial_flange, skewed_roller_pushed_into_the_rib_hand_calculation, .timeou
               pr.q_inner[0], pr.q_outer[0]);
   cr_assert_lt(Fx, 0.0, "roller 0 should be pushed to -X: %g N", Fx);
   cr_assert_lt(fabs(Fx - Fh), 1e-9 * fabs(Fh), "F_x %.12g vs hand %.12g", Fx, Fh);
-  /* the rib that balances it */
+  /* the rib that balances it: -X end, points y = +b (depth D0 + eps) and
+   * y = -b (D0 - eps), eps = b_f psi */
   const bearing_params *b = &p.bearing;
-  const double Kf = (2.0 / 3.0) * b->E / (1.0 - b->nu * b->nu) * sqrt(b->flange_end_radius);
-  const double d = pow(fabs(Fx) / Kf, 2.0 / 3.0);
+  const double Kh = 0.5 * hand_Kf(b), eps = b->flange_band_halfwidth * psi;
+  double lo = -eps, hi = 1e-5;
+  for (int it = 0; it < 200; it++) {
+    const double mid = 0.5 * (lo + hi);
+    const double Fs = Kh * (pow(mid + eps, 1.5) + (mid > eps ? pow(mid - eps, 1.5) : 0.0));
+    if (Fs > fabs(Fx)) hi = mid;
+    else lo = mid;
+  }
+  const double D0 = 0.5 * (lo + hi);
+  /* a light push (0.064 N, ~0.03 um) against b_f psi = 1.38 um: only the
+   * leading corner y = +b_f touches */
+  cr_assert_lt(D0, eps, "D0 %g, eps %g", D0, eps);
+  const double Fpb = Kh * pow(D0 + eps, 1.5), Fmb = D0 > eps ? Kh * pow(D0 - eps, 1.5) : 0.0;
   const double bd0 = f[6], od0 = f[4], pd0 = f[8], td0 = f[3];
   double ring0[4 + 2 * GS_MAX_MODES], ring1[4 + 2 * GS_MAX_MODES];
   cr_assert_eq(model_ring_forces(m, 0.0, y, ring0), 0);
-  y[9] = -(0.5 * b->flange_clearance + d) + b->flange_height * y[5];
+  y[9] = -(0.5 * b->flange_clearance + D0) + b->flange_height * y[5];
   cr_assert_eq(model_rhs(m, 0.0, y, f), 0);
   model_probe_state(m, 0.0, y, &pr);
-  cr_log_info("rib at x_a = %.6g um: penetration %.4g um, force %.6g N, x_a'' %.3g m/s^2 "
-              "(F_x/m_b = %.4g)", y[9] * 1e6, d * 1e6, pr.flange_force_max, f[10],
-              Fx / ms.roller);
+  cr_log_info("rib at x_a = %.6g um: depth %.4g um +- %.4g nm, force %.6g N (%.5g + %.5g), "
+              "x_a'' %.3g m/s^2 (F_x/m_b = %.4g)", y[9] * 1e6, D0 * 1e6, eps * 1e9,
+              pr.flange_force_max, Fpb, Fmb, f[10], Fx / ms.roller);
   cr_assert_lt(fabs(pr.flange_force_max - fabs(Fx)), 1e-9 * fabs(Fx));
   cr_assert_lt(fabs(ms.roller * f[10]), 1e-6 * fabs(Fx), "net axial %g N", ms.roller * f[10]);
   const double Jd = ms.roller_inertia_diametral, Jb = ms.roller_inertia;
-  const double dMb = Jd * (f[6] - bd0);
-  cr_assert_lt(fabs(dMb + b->flange_height * fabs(Fx)), 1e-6 * b->flange_height * fabs(Fx),
-               "rib tilt moment %g vs %g", dMb, -b->flange_height * fabs(Fx));
+  /* per-point friction: v_r = -omega y, v_t = r thetadot + omega h_f */
+  const double bf = b->flange_band_halfwidth;
   const double vt = y[0] * y[3] + y[4] * b->flange_height;
-  const double ft = -b->flange_friction * fabs(Fx) * tanh(fabs(vt) / FLANGE_V_REG) * (vt > 0 ? 1 : -1);
+  double frp, ftp, frm, ftm;
+  hand_rib_friction(b->flange_friction, Fpb, -y[4] * bf, vt, &frp, &ftp);
+  frm = ftm = 0.0;
+  if (Fmb > 0.0) hand_rib_friction(b->flange_friction, Fmb, y[4] * bf, vt, &frm, &ftm);
+  const double ft = ftp + ftm, fr = frp + frm;
+  /* tilt: -h_f F of the normal force, -(l/2) f_r of the radial friction
+   * (the spinning end face slides radially at -omega y) */
+  const double dMb = Jd * (f[6] - bd0);
+  const double want_b = -b->flange_height * fabs(Fx) - 0.5 * b->roller_length * fr;
+  cr_assert_lt(fabs(dMb - want_b), 1e-6 * fabs(want_b), "rib tilt moment %g vs %g", dMb, want_b);
+  const double mz = b->flange_height * ft - bf * frp + bf * frm;
   const double dMz = Jb * (f[4] - od0);
-  cr_assert_lt(fabs(dMz - b->flange_height * ft), 1e-6 * fabs(b->flange_height * ft),
-               "rib spin torque %g vs %g", dMz, b->flange_height * ft);
-  /* the friction at the -X end (lever -l/2) skews the roller further
-   * (f_t < 0: +psi) and brakes its orbit (force f_t along e_t) */
-  const double dMp = Jd * (f[8] - pd0), want_p = -0.5 * b->roller_length * ft;
-  cr_assert_gt(want_p, 0.0);
-  cr_assert_lt(fabs(dMp - want_p), 1e-6 * want_p, "rib skew moment %g vs %g", dMp, want_p);
+  cr_assert_lt(fabs(dMz - mz), 1e-6 * fabs(mz), "rib spin torque %g vs %g", dMz, mz);
+  /* skew: the couple -b_f (F_+b - F_-b) < 0 restores psi > 0; the friction
+   * at the -X end (lever -l/2, f_t < 0) skews it further */
+  const double couple = -bf * (Fpb - Fmb), want_p = couple - 0.5 * b->roller_length * ft;
+  cr_assert_lt(couple, 0.0);
+  const double dMp = Jd * (f[8] - pd0);
+  cr_log_info("skew moment %.6g N m: couple %.6g, friction %.6g (hand)", dMp, couple,
+              -0.5 * b->roller_length * ft);
+  cr_assert_lt(fabs(dMp - want_p), 1e-6 * fabs(want_p), "rib skew moment %g vs %g", dMp, want_p);
   const double dFt = ms.roller * y[0] * (f[3] - td0);
   cr_assert_lt(fabs(dFt - ft), 1e-6 * fabs(ft), "rib tangential force %g vs %g", dFt, ft);
-  /* the outer ring takes the reaction -f_t e_t(theta_0) */
+  /* the outer ring takes the reaction -(f_r e_r + f_t e_t)(theta_0) */
   cr_assert_eq(model_ring_forces(m, 0.0, y, ring1), 0);
   const double c0 = cos(y[2]), s0 = sin(y[2]);
-  cr_assert_lt(fabs(ring1[2] - ring0[2] - ft * s0), 1e-6 * fabs(ft));
-  cr_assert_lt(fabs(ring1[3] - ring0[3] + ft * c0), 1e-6 * fabs(ft), "outer ring z %g vs %g",
-               ring1[3] - ring0[3], -ft * c0);
+  const double fy = fr * c0 - ft * s0, fz = fr * s0 + ft * c0;
+  cr_assert_lt(fabs(ring1[2] - ring0[2] + fy), 1e-6 * fabs(ft), "outer ring y %g vs %g",
+               ring1[2] - ring0[2], -fy);
+  cr_assert_lt(fabs(ring1[3] - ring0[3] + fz), 1e-6 * fabs(ft), "outer ring z %g vs %g",
+               ring1[3] - ring0[3], -fz);
   free(f);
   free(y);
   model_destroy(m);
 }
 
+/* The skew-guiding couple by hand: one roller (GES, aligned, 7,311 r/min,
+ * 1,237 N), tilt beta = 2.9e-5 rad, skew psi = 17.3 mrad, x_a = 1.37 um,
+ * at rest in the frame (no rates).  Against the same model with the ribs
+ * moved away (s_e = 1 mm) the rib contributions are: with u = x_a -
+ * h_f beta the corners (+X, y = -b_f) at d1 = u + b_f psi - s_e/2 =
+ * 5.117 um and (-X, y = +b_f) at d2 = -u + b_f psi - s_e/2 = 2.563 um
+ * touch, the others are open; F = (K_f/2) d^(3/2) (K_f written here);
+ * skew moment F1 y1 (+1) + F2 y2 (-1) = -b_f (F1 + F2) (restoring),
+ * axial force -F1 + F2, tilt moment h_f (F1 - F2).  At x_a = 0 and
+ * b_f psi = 0.98 s_e/2 nothing touches (right-hand side identical to the
+ * ribless one); at 1.02 s_e/2 both ends touch and the couple restores. */
+Test(spatial_flange, skew_couple_by_hand, .timeout = 30)
+{
+  gs_params p = sp_defaults(SUPPORT_GES, DOF_SPATIAL);
+  p.ring.modes = 4;
+  p.model.slices = 6;
+  p.operating.radial_load = 1237.0;
+  p.operating.speed = 7311.0 * M_PI / 30.0;
+  p.bearing.flange_friction = 0.0;
+  qs_result r;
+  sp_solve(&p, &r);
+  gs_params p0 = p;
+  p0.bearing.flange_clearance = 1e-3;
+  model *m = NULL, *m0 = NULL;
+  gs_error e;
+  cr_assert_eq(model_create(&p, &m, &e), GS_OK, "%s", e.msg);
+  cr_assert_eq(model_create(&p0, &m0, &e), GS_OK, "%s", e.msg);
+  const model_layout *L = model_get_layout(m);
+  const int n = L->n;
+  double *y = sp_state(m, &r), *f = calloc((size_t)n, sizeof *f),
+         *f0 = calloc((size_t)n, sizeof *f0);
+  model_masses ms;
+  model_get_masses(m, &ms);
+  const bearing_params *b = &p.bearing;
+  const double Jd = ms.roller_inertia_diametral, bf = b->flange_band_halfwidth;
+  const double hf = b->flange_height, se2 = 0.5 * b->flange_clearance;
+  const double Kh = 0.5 * hand_Kf(b);
+  const int j = 3, o = SR * j;
+  y[o + 5] = 2.9e-5;
+  y[o + 7] = 17.3e-3;
+  y[o + 9] = 1.37e-6;
+  cr_assert_eq(model_rhs(m, 0.0, y, f), 0);
+  cr_assert_eq(model_rhs(m0, 0.0, y, f0), 0);
+  const double u = 1.37e-6 - hf * 2.9e-5;
+  const double d1 = u + bf * 17.3e-3 - se2, d2 = -u + bf * 17.3e-3 - se2;
+  cr_assert_gt(d1, 0.0);
+  cr_assert_gt(d2, 0.0);
+  cr_assert_lt(u - bf * 17.3e-3 - se2, 0.0);
+  const double F1 = Kh * pow(d1, 1.5), F2 = Kh * pow(d2, 1.5);
+  const double Mh = F1 * (-bf) * 1.0 + F2 * bf * -1.0;
+  const double dMp = Jd * (f[o + 8] - f0[o + 8]), dFx = ms.roller * (f[o + 10] - f0[o + 10]);
+  const double dMb = Jd * (f[o + 6] - f0[o + 6]);
+  cr_log_info("d1 %.5g um, d2 %.5g um: F1 %.6g N, F2 %.6g N; skew moment %.8g N m (hand %.8g), "
+              "axial %.6g N (hand %.6g), tilt %.6g N m (hand %.6g)", d1 * 1e6, d2 * 1e6, F1, F2,
+              dMp, Mh, dFx, F2 - F1, dMb, hf * (F1 - F2));
+  cr_assert_lt(Mh, 0.0);
+  cr_assert_lt(fabs(dMp - Mh), 1e-7 * fabs(Mh), "skew moment %.10g vs %.10g", dMp, Mh);
+  cr_assert_lt(fabs(dFx - (F2 - F1)), 1e-7 * (F1 + F2), "axial %.10g vs %.10g", dFx, F2 - F1);
+  cr_assert_lt(fabs(dMb - hf * (F1 - F2)), 1e-7 * hf * (F1 + F2), "tilt %.10g vs %.10g", dMb,
+               hf * (F1 - F2));
+  /* the other rollers and the rings see nothing of it */
+  for (int i = 0; i < n; i++)
+    if (i < o || i >= o + SR) cr_assert_eq(f[i], f0[i], "row %d", i);
+  model_probe pr;
+  model_probe_state(m, 0.0, y, &pr);
+  cr_assert_lt(fabs(pr.flange_force_max - F1), 1e-9 * F1);
+  /* centred, untilted, inside the rib limit s_e/(2 b_f): nothing touches */
+  y[o + 5] = 0.0;
+  y[o + 9] = 0.0;
+  y[o + 7] = 0.98 * se2 / bf;
+  cr_assert_eq(model_rhs(m, 0.0, y, f), 0);
+  cr_assert_eq(model_rhs(m0, 0.0, y, f0), 0);
+  for (int i = 0; i < n; i++) cr_assert_eq(f[i], f0[i], "row %d", i);
+  model_probe_state(m, 0.0, y, &pr);
+  cr_assert_eq(pr.flange_force_max, 0.0);
+  /* just beyond it both ends touch with one corner each: equal forces,
+   * no net axial force, restoring couple -2 b_f F */
+  y[o + 7] = 1.02 * se2 / bf;
+  cr_assert_eq(model_rhs(m, 0.0, y, f), 0);
+  cr_assert_eq(model_rhs(m0, 0.0, y, f0), 0);
+  const double Fc = Kh * pow(bf * y[o + 7] - se2, 1.5);
+  const double dM2 = Jd * (f[o + 8] - f0[o + 8]);
+  cr_assert_lt(fabs(dM2 + 2.0 * bf * Fc), 1e-7 * bf * Fc, "couple %g vs %g", dM2, -2.0 * bf * Fc);
+  cr_assert_lt(fabs(ms.roller * (f[o + 10] - f0[o + 10])), 1e-9 * Fc);
+  free(f);
+  free(f0);
+  free(y);
+  model_destroy(m);
+  model_destroy(m0);
+}
+
 /* Default ribs at the reference point (GES, 10,000 r/min, 1,000 N),
  * aligned ring: at the static state (no skew) nothing pushes a roller
  * axially (x_a'' = 0 exactly, ribs open).  In a simulation the rollers'
- * skew is neutrally stable against the races and drifts to the pocket
- * limit (l/2) psi = C_p/2 (1.51 deg in `gesopt simulate`); with every
- * roller there, its net axial traction (the hand value) is the rib force
- * it settles against: light. */
+ * skew is neutrally stable against the races and drifts to the rib limit
+ * b_f psi = s_e/2 (0.716 deg; 0.764 deg in `gesopt simulate` with the
+ * corner compliance), where the skew couple stops it; with every roller
+ * just inside it (ribs still open), its net axial traction (the hand
+ * value) is the axial force a roller presses a rib with: light. */
 Test(spatial_flange, default_ribs_lightly_loaded_at_zero_misalignment, .timeout = 30)
 {
   gs_params p = sp_defaults(SUPPORT_GES, DOF_SPATIAL);
@@ -739,10 +896,12 @@ Test(spatial_flange, default_ribs_lightly_loaded_at_zero_misalignment, .timeout 
   model_probe_state(m, 0.0, y, &pr);
   cr_assert_eq(pr.flange_force_max, 0.0);
   for (int j = 0; j < L->rollers; j++) cr_assert_eq(f[SR * j + 10], 0.0, "roller %d", j);
-  const double psi = 0.999 * p.cage.pocket_clearance / p.bearing.roller_length;
+  /* at the rib limit b_f psi = s_e/2 (0.716 deg): the ribs still open */
+  const double psi = 0.999 * 0.5 * p.bearing.flange_clearance / p.bearing.flange_band_halfwidth;
   for (int j = 0; j < L->rollers; j++) y[SR * j + 7] = psi;
   cr_assert_eq(model_rhs(m, 0.0, y, f), 0);
   model_probe_state(m, 0.0, y, &pr);
+  cr_assert_eq(pr.flange_force_max, 0.0);
   model_masses ms;
   model_get_masses(m, &ms);
   double worst = 0.0, Fmax = 0.0;
