@@ -1199,9 +1199,12 @@ typedef struct rp_slice_set {
   double q[GS_MAX_SLICES];  /* slice loads, N                               */
   double tilt_deg;          /* largest |roller tilt|, deg (NaN: not known)  */
   double skew_deg;          /* largest |roller skew|, deg (NaN: not known)  */
+  double axial_um;          /* largest |axial roller travel|, um (NaN)      */
+  double rib_N;             /* largest roller end / rib force, N (NaN)      */
 } rp_slice_set;
 
-/* slice_loads_N, max_roller_tilt_deg, max_roller_skew_deg of a summary.json
+/* slice_loads_N, max_roller_tilt_deg, max_roller_skew_deg,
+ * max_roller_axial_um, flange_force_max_N of a summary.json
  * (sim_result_json); 0 when it has no slice loads. */
 static int slices_from_summary(const json_t *s, const char *label, rp_slice_set *out)
 {
@@ -1218,6 +1221,8 @@ static int slices_from_summary(const json_t *s, const char *label, rp_slice_set 
   }
   out->tilt_deg = jget(s, "max_roller_tilt_deg");
   out->skew_deg = jget(s, "max_roller_skew_deg");
+  out->axial_um = jget(s, "max_roller_axial_um");
+  out->rib_N = jget(s, "flange_force_max_N");
   return 1;
 }
 
@@ -1239,6 +1244,8 @@ static int slices_from_static(const gs_params *p, support_kind support, const ch
     memcpy(out->q, r->q_slices, (size_t)r->slices * sizeof out->q[0]);
     out->tilt_deg = q.model.dof == DOF_SPATIAL ? r->tilt_max * RP_DEG : 0.0;
     out->skew_deg = (double)NAN; /* skew is a dynamic quantity */
+    out->axial_um = (double)NAN; /* so are axial travel and rib force */
+    out->rib_N = (double)NAN;
     ok = 1;
   }
   free(r);
@@ -1278,7 +1285,9 @@ static void slice_row(FILE *h, const char *name, const char *unit, const rp_slic
     case 4: v = s->q[s->n - 1]; break;
     case 5: v = slice_edge_ratio(s); break;
     case 6: v = s->tilt_deg; break;
-    default: v = s->skew_deg; break;
+    case 7: v = s->skew_deg; break;
+    case 8: v = s->axial_um; break;
+    default: v = s->rib_N; break;
     }
     num_cell(h, v, fmt);
   }
@@ -1358,6 +1367,8 @@ static void section_slices(rp_ctx *c)
   slice_row(h, "edge-to-mean ratio (larger end / mean)", "", set, ns, 5, "%.4f");
   slice_row(h, "max roller tilt", "deg", set, ns, 6, "%.4g");
   slice_row(h, "max roller skew", "deg", set, ns, 7, "%.4g");
+  slice_row(h, "max axial roller travel", "um", set, ns, 8, "%.4g");
+  slice_row(h, "max roller end / rib force", "N", set, ns, 9, "%.4g");
   fputs("</table>\n", h);
   if (!dynamic) fputs("<p class=\"note\">Skew is a dynamic quantity: none in the quasi-static equilibrium.</p>\n", h);
 

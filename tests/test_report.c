@@ -310,8 +310,9 @@ static void write_summary(const char *dir, const char *sub, const double *q, int
   FILE *f = fopen(path, "wb");
   cr_assert_not_null(f);
   fprintf(f, "{\"steady\": true, \"status\": \"ok\", \"acceleration_level_dB\": 71.3, "
-             "\"max_roller_tilt_deg\": %.6g, \"max_roller_skew_deg\": %.6g, \"slice_loads_N\": [",
-          tilt, skew);
+             "\"max_roller_tilt_deg\": %.6g, \"max_roller_skew_deg\": %.6g, "
+             "\"max_roller_axial_um\": %.6g, \"flange_force_max_N\": %.6g, \"slice_loads_N\": [",
+          tilt, skew, 371.0 * skew, 1.9e3 * tilt);
   for (int k = 0; k < n; k++) fprintf(f, "%s%.10g", k ? ", " : "", q[k]);
   fputs("]}\n", f);
   fclose(f);
@@ -366,6 +367,9 @@ Test(report_slices, dynamic_edge_ratio_and_chart_rows)
   cr_assert(strstr(html, "<tr><th>mean slice load</th><td class=\"n\">47.09</td><td class=\"n\">52.97</td>"));
   cr_assert(strstr(html, "<tr><th>max roller tilt</th><td class=\"n\">0.0173</td><td class=\"n\">0</td>"));
   cr_assert(strstr(html, "<tr><th>max roller skew</th><td class=\"n\">0.00412</td><td class=\"n\">0</td>"));
+  /* written as 371 x skew um and 1900 x tilt N by write_summary */
+  cr_assert(strstr(html, "<tr><th>max axial roller travel</th><td class=\"n\">1.529</td><td class=\"n\">0</td>"));
+  cr_assert(strstr(html, "<tr><th>max roller end / rib force</th><td class=\"n\">32.87</td><td class=\"n\">0</td>"));
   cr_assert(exists(dir, "figures/slices.svg") && exists(dir, "figures/slices.gp"));
   char path[512];
   snprintf(path, sizeof path, "%s/figures/slices.dat", dir);
