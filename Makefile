@@ -8,9 +8,9 @@
 #   make CC=clang ...  build with clang
 #   make OPT=-O0 ...   change the optimisation level
 #   make ARCH= ...     a portable binary (default: tuned for the build
-#                      machine; results are the same bit for bit, since
-#                      -ffp-contract=off keeps the compiler from fusing
-#                      multiply-adds: docs/performance.md)
+#                      machine; the planar model's results are the same
+#                      bit for bit, since -ffp-contract=off keeps the
+#                      compiler from fusing multiply-adds: docs/performance.md)
 
 ifeq ($(origin CC),default)
   CC := gcc

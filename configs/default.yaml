@@ -28,7 +28,7 @@ bearing:
   flange_contact_height_mm: 3.2              # height h_f of the roller end / rib contact above the roller axis [mm]
   flange_end_radius_mm: 20                   # equivalent sphere radius R_f of the roller end face against the rib [mm]
   flange_friction: 0.05                      # friction coefficient mu_f of the roller end / rib contact [-]
-  flange_band_halfwidth_mm: 0.8              # half-width b_f of the roller end / rib contact band along e_t (two points at +-b_f, spatial model) [mm]
+  flange_band_halfwidth_mm: 0                # half-width b_f of the roller end / rib contact band along e_t: two points at +-b_f give the ribs' skew couple (0.8 for this roller; 0: one point, docs/model.md sec. 12) [mm]
 
 cage:
   mass_kg: 0.03                              # cage mass [kg]

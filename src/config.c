@@ -198,8 +198,11 @@ static const cfg_key schema[] = {
    * 0.5 mm chamfer) cuts the line at h_f = 3.2 mm in a chord of half-length
    * sqrt(3.5^2 - 3.2^2) = 1.42 mm; two points at 1.42/sqrt(3) = 0.82 mm
    * (two-point Gauss rule) give a uniform band's second moment, i.e. its
-   * skew stiffness: 0.8 mm. */
-  KD("bearing.flange_band_halfwidth_mm", "mm", MM, 0, 250, 0, bearing.flange_band_halfwidth, 0.8,
+   * skew stiffness: 0.8 mm for this roller.  Default 0 (one point per
+   * end, no skew couple): with the couple on, the spatial level comes out
+   * 0.5-1.2 dB below the planar one at zero misalignment for a reason not
+   * yet established (docs/model.md section 12), so it is opt-in. */
+  KD("bearing.flange_band_halfwidth_mm", "mm", MM, 0, 250, 0, bearing.flange_band_halfwidth, 0,
      "half-width b_f along e_t of the roller end / rib contact band (two points at +-b_f)"),
 
   /* --- cage: outer-land guided machined brass (CuZn40Pb2) cage ---------

@@ -22,6 +22,9 @@
 
 /* states per roller in the spatial model (model.h) */
 #define SR 11
+/* rib band half-width of the default roller when the skew couple is on
+ * (config.c: 0.8 mm; the default is 0, one point per end) */
+#define SP_BAND 0.8e-3
 
 static gs_params sp_defaults(support_kind s, dof_kind d)
 {
@@ -531,6 +534,7 @@ Test(spatial_assembly, structured_jacobian_matches_plain_fd, .timeout = 60)
 {
   for (int s = 0; s < 2; s++) {
     gs_params p = sp_defaults(s ? SUPPORT_GES : SUPPORT_RIGID, DOF_SPATIAL);
+    p.bearing.flange_band_halfwidth = SP_BAND; /* the rib corners engaged */
     p.ring.modes = 4;
     p.operating.misalignment = 0.0537 * M_PI / 180.0;
     qs_result r;
@@ -689,6 +693,7 @@ static double hand_Kf(const bearing_params *b)
 Test(spatial_flange, skewed_roller_pushed_into_the_rib_hand_calculation, .timeout = 30)
 {
   gs_params p = sp_defaults(SUPPORT_GES, DOF_SPATIAL);
+  p.bearing.flange_band_halfwidth = SP_BAND; /* the skew couple on */
   p.ring.modes = 4;
   p.model.slices = 6;
   p.operating.radial_load = 1237.0;
@@ -796,6 +801,7 @@ Test(spatial_flange, skewed_roller_pushed_into_the_rib_hand_calculation, .timeou
 Test(spatial_flange, skew_couple_by_hand, .timeout = 30)
 {
   gs_params p = sp_defaults(SUPPORT_GES, DOF_SPATIAL);
+  p.bearing.flange_band_halfwidth = SP_BAND; /* the skew couple on */
   p.ring.modes = 4;
   p.model.slices = 6;
   p.operating.radial_load = 1237.0;
@@ -884,6 +890,7 @@ Test(spatial_flange, skew_couple_by_hand, .timeout = 30)
 Test(spatial_flange, default_ribs_lightly_loaded_at_zero_misalignment, .timeout = 30)
 {
   gs_params p = sp_defaults(SUPPORT_GES, DOF_SPATIAL);
+  p.bearing.flange_band_halfwidth = SP_BAND; /* the skew couple on */
   qs_result r;
   sp_solve(&p, &r);
   model *m = NULL;
