@@ -879,10 +879,11 @@ Test(spatial_flange, skew_couple_by_hand, .timeout = 30)
   model_destroy(m0);
 }
 
-/* Default ribs at the reference point (GES, 10,000 r/min, 1,000 N),
- * aligned ring: at the static state (no skew) nothing pushes a roller
- * axially (x_a'' = 0 exactly, ribs open).  In a simulation the rollers'
- * skew is neutrally stable against the races and drifts to the rib limit
+/* The default ribs with the skew couple on (b_f = 0.8 mm) at the
+ * reference point (GES, 10,000 r/min, 1,000 N), aligned ring: at the
+ * static state (no skew) nothing pushes a roller axially (x_a'' = 0
+ * exactly, ribs open).  In a simulation the rollers' skew is neutrally
+ * stable against the races and drifts to the rib limit
  * b_f psi = s_e/2 (0.716 deg; 0.764 deg in `gesopt simulate` with the
  * corner compliance), where the skew couple stops it; with every roller
  * just inside it (ribs still open), its net axial traction (the hand
