@@ -619,3 +619,50 @@ Test(cli_out, simulate_unwritable_out_fails_before_simulating, .timeout = 30)
   unlink(file);
   rmdir(base);
 }
+
+/* optimise ends with a dynamic run of the chosen design at the operating
+ * point on both supports (ges/, rigid/ beside best.json, for the design
+ * report).  The simulation is deterministic, so it must reproduce the
+ * levels (to the 10 digits summary.json prints) the optimisation stored for that design at the same envelope
+ * point (1000 N, 10000 rpm is both the operating point and envelope point
+ * 2 of quick.yaml); coarse settings and one design keep it short. */
+Test(cli_optimise, design_run_reproduces_the_stored_levels, .timeout = 120)
+{
+  char base[] = "/tmp/gs_cli_opt_XXXXXX", out[80], path[128];
+  cr_assert_not_null(mkdtemp(base));
+  snprintf(out, sizeof out, "%s/run", base);
+  cli_run r;
+  cli_exec_limit(&r,
+                 ARGS("optimise", "configs/quick.yaml", "--out", out, "--jobs", "2", "--set",
+                      "design.max_evaluations=1", "--set", "model.slices=4", "--set",
+                      "solver.rtol=1e-4", "--set", "steady.measure_revolutions=1", "--set",
+                      "steady.max_revolutions=12", "--set", "steady.sample_rate_Hz=25600"),
+                 100.0);
+  cr_assert_eq(r.status, 0, "exit %d:\n%s", r.status, r.err);
+  cr_expect_not_null(strstr(r.out, "design run at the operating point: GES "), "%s", r.out);
+  json_error_t je;
+  snprintf(path, sizeof path, "%s/best.json", out);
+  json_t *best = json_load_file(path, 0, &je);
+  cr_assert_not_null(best, "%s", je.text);
+  const json_t *pt = json_array_get(json_object_get(best, "points"), 1);
+  cr_assert_float_eq(json_number_value(json_object_get(pt, "speed_rpm")), 10000.0, 1e-9);
+  const char *sub[2] = {"ges", "rigid"}, *key[2] = {"level_dB", "rigid_level_dB"};
+  for (int i = 0; i < 2; i++) {
+    snprintf(path, sizeof path, "%s/%s/summary.json", out, sub[i]);
+    json_t *s = json_load_file(path, 0, &je);
+    cr_assert_not_null(s, "%s: %s", path, je.text);
+    const double stored = json_number_value(json_object_get(pt, key[i]));
+    const double again = json_number_value(json_object_get(s, "acceleration_level_dB"));
+    cr_expect(json_is_true(json_object_get(s, "steady")), "%s not steady", sub[i]);
+    /* summary.json prints 10 significant digits, best.json 17 */
+    cr_expect_lt(fabs(again - stored), 1e-8 * fabs(stored), "%s: design run %.12g dB, stored %.12g dB",
+                 sub[i], again, stored);
+    cr_expect_gt(json_array_size(json_object_get(s, "slice_loads_N")), 0);
+    json_decref(s);
+  }
+  json_decref(best);
+  cli_free(&r);
+  char cmd[128];
+  snprintf(cmd, sizeof cmd, "rm -rf '%s'", base);
+  cr_expect_eq(system(cmd), 0);
+}

@@ -10,7 +10,13 @@
  *                 support, constraint values and margins;
  *   history.csv   every evaluation in order;
  *   store.sqlite  the evaluation store (optim/store.h);
- *   log.txt       one line per evaluation and event (appended on resume).
+ *   log.txt       one line per evaluation and event (appended on resume);
+ *   ges/, rigid/  the chosen design at the config's operating point on both
+ *                 supports, as `gesopt simulate --support both --out`
+ *                 writes them (time series, spectrum, slice loads,
+ *                 summary.json), for the design report: two simulations
+ *                 after the optimisation has finished (not when it was
+ *                 interrupted, nor with the analytic test objective).
  * A progress line goes to stderr after every evaluation (rewritten in place
  * on a terminal, one line each otherwise).
  *
@@ -53,6 +59,52 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <unistd.h>
+
+/* The chosen design at p's operating point on the GES and the rigid
+ * support, written to DIR/ges and DIR/rigid by sim_run.  A failure is told
+ * on stderr and in the log, not fatal: the optimisation's results stand. */
+static void design_run(const gs_params *p, const opt_design *best, const char *dir,
+                       volatile int *stop, FILE *logf)
+{
+  static const support_kind kinds[2] = {SUPPORT_GES, SUPPORT_RIGID};
+  static const char *const subs[2] = {"ges", "rigid"};
+  gs_params *q = malloc(sizeof *q);
+  sim_result *r = malloc(sizeof *r);
+  double level[2] = {(double)NAN, (double)NAN};
+  int done = 0;
+  if (!q || !r) {
+    fprintf(stderr, "gesopt optimise: design run: out of memory\n");
+    goto cleanup;
+  }
+  design_apply(p, best, q);
+  for (int i = 0; i < 2 && !(stop && *stop); i++) {
+    char out[4096];
+    snprintf(out, sizeof out, "%s/%s", dir, subs[i]);
+    q->model.support = kinds[i];
+    sim_options o;
+    memset(&o, 0, sizeof o);
+    o.out_dir = out;
+    o.cancel = stop;
+    gs_error e;
+    gs_error_clear(&e);
+    if (sim_run(q, &o, r, &e) != GS_OK) {
+      fprintf(stderr, "gesopt optimise: design run (%s): %s\n", subs[i], e.msg);
+      if (logf) fprintf(logf, "design run %s: failed: %s\n", subs[i], e.msg);
+      goto cleanup;
+    }
+    if (r->steady) level[i] = r->level_dB;
+    if (logf)
+      fprintf(logf, "design run %s: %s, level %.4f dB\n", subs[i], r->steady ? "steady" : r->reason,
+              r->level_dB);
+    done++;
+  }
+  if (done == 2)
+    printf("design run at the operating point: GES %.2f dB, rigid %.2f dB (%s/ges, %s/rigid)\n",
+           level[0], level[1], dir, dir);
+cleanup:
+  free(q);
+  free(r);
+}
 
 static const char usage_line[] =
     "gesopt optimise FILE [--out DIR] [--resume] [--jobs N] [--set key=value ...]";
@@ -238,6 +290,7 @@ int cmd_optimise(int argc, char **argv)
   snprintf(path, sizeof path, "%s/best.json", dir);
   if (wst == GS_OK && res->found) wst = opt_write_best(run, res, path, &werr);
   if (wst == GS_OK) wst = study_write_config(p, dir, &werr);
+  if (wst == GS_OK && st == GS_OK && res->found && !use_test) design_run(p, &res->best, dir, stop, logf);
   if (wst == GS_OK && res->found) {
     /* the report is a convenience: a failure to draw it is told, not fatal */
     gs_error rerr;
