@@ -118,25 +118,21 @@ fuzz: build/fuzz_config
 # from the config) or the same under mpirun (README).
 RUN_EVALS ?= 12
 RUN_JOBS  ?= 2
+RUN_OPT = ./$(BUILD)/gesopt optimise configs/default.yaml --out runs/default \
+          --jobs $(RUN_JOBS) --set design.max_evaluations=$(RUN_EVALS)
+
 run: $(BUILD)/gesopt
 	./$(BUILD)/gesopt stiffness configs/default.yaml
 	@# an earlier runs/default is resumed; one made with another model (its
 	@# store refuses this config) is moved aside to runs/default.old, not lost
-	@if [ -f runs/default/store.sqlite ] && ! ./$(BUILD)/gesopt optimise configs/default.yaml \
-	    --out runs/default --jobs $(RUN_JOBS) --set design.max_evaluations=$(RUN_EVALS) \
-	    --resume 2>runs/.resume.err; then \
+	@if [ -f runs/default/store.sqlite ] && ! $(RUN_OPT) --resume 2>runs/.resume.err; then \
 	  cat runs/.resume.err >&2; \
 	  if grep -q "was made with another model" runs/.resume.err; then \
 	    rm -rf runs/default.old && mv runs/default runs/default.old && \
 	    echo "make run: runs/default was made with another model: moved to runs/default.old" >&2; \
 	  else rm -f runs/.resume.err; exit 1; fi; \
 	fi; rm -f runs/.resume.err
-	@if [ ! -f runs/default/best.json ]; then \
-	  echo ./$(BUILD)/gesopt optimise configs/default.yaml --out runs/default --jobs $(RUN_JOBS) \
-	    --set design.max_evaluations=$(RUN_EVALS); \
-	  ./$(BUILD)/gesopt optimise configs/default.yaml --out runs/default --jobs $(RUN_JOBS) \
-	    --set design.max_evaluations=$(RUN_EVALS); \
-	fi
+	@if [ ! -f runs/default/best.json ]; then echo $(RUN_OPT); $(RUN_OPT); fi
 
 test: $(BUILD)/gesopt $(BUILD)/gesopt_tests
 	GESOPT=./$(BUILD)/gesopt ./$(BUILD)/gesopt_tests --jobs 2

@@ -139,25 +139,42 @@ void ges_beam_stiffness_global(const ges_beam *b, double eps_p, double K[2][2])
     for (int j = 0; j < 2; j++) K[i][j] = T[i][0] * Q[j][0] + T[i][1] * Q[j][1];
 }
 
+/* The end forces of a translation (u_r, u_t) of end B: X2 along the chord
+ * e_t(mid), X3 along the bisector e_r(mid), N. */
+static void end_forces(const ges_beam *b, double u_r, double u_t, double *X2, double *X3)
+{
+  const double c = cos(0.5 * b->phi), s = sin(0.5 * b->phi);
+  const double ux = -s * u_r + c * u_t; /* along e_t(mid), the chord */
+  const double uy = c * u_r + s * u_t;  /* along e_r(mid), the bisector */
+  *X2 = ux * b->k_chord;
+  *X3 = uy * b->k_bisector;
+}
+
+/* Bending moment *M (N m), normal force *N (N) and the combined stress
+ * |N|/A + |M| (H/2)/I (Pa, returned) at station i. */
+static inline double station_stress(const ges_beam *b, double X2, double X3, int i, double *M,
+                                    double *N)
+{
+  const double cp = b->cpsi[i], sp = b->spsi[i];
+  *M = X2 * (b->R * cp - b->ys) - X3 * b->R * sp;
+  *N = X2 * cp - X3 * sp;
+  return fabs(*N) / b->A + fabs(*M) * (0.5 * b->H) / b->Isec;
+}
+
 void ges_beam_internal(const ges_beam *b, const ges_params *g, double u_r, double u_t,
                        ges_forces *out)
 {
   (void)g;
-  const double c = cos(0.5 * b->phi), s = sin(0.5 * b->phi);
-  const double ux = -s * u_r + c * u_t; /* along e_t(mid), the chord */
-  const double uy = c * u_r + s * u_t;  /* along e_r(mid), the bisector */
-  const double X2 = ux * b->k_chord, X3 = uy * b->k_bisector;
-  const double R = b->R, half_h = 0.5 * b->H;
+  double X2, X3;
+  end_forces(b, u_r, u_t, &X2, &X3);
 
   out->N_max = out->M_max = out->Q_max = out->stress_max = 0.0;
   out->theta_at_max = 0.0;
   for (int i = 0; i < GES_SAMPLES; i++) {
     const double psi = -0.5 * b->phi + b->phi * (double)i / (double)(GES_SAMPLES - 1);
-    const double cp = b->cpsi[i], sp = b->spsi[i];
-    const double M = X2 * (R * cp - b->ys) - X3 * R * sp;
-    const double N = X2 * cp - X3 * sp;
-    const double Q = X2 * sp + X3 * cp;
-    const double sigma = fabs(N) / b->A + fabs(M) * half_h / b->Isec;
+    double M, N;
+    const double sigma = station_stress(b, X2, X3, i, &M, &N);
+    const double Q = X2 * b->spsi[i] + X3 * b->cpsi[i];
     if (i == 0) out->M_B = M;
     if (i == GES_SAMPLES - 1) out->M_A = M;
     if (fabs(N) > out->N_max) out->N_max = fabs(N);
@@ -172,16 +189,12 @@ void ges_beam_internal(const ges_beam *b, const ges_params *g, double u_r, doubl
 
 double ges_beam_stress_max(const ges_beam *b, double u_r, double u_t)
 {
-  const double c = cos(0.5 * b->phi), s = sin(0.5 * b->phi);
-  const double ux = -s * u_r + c * u_t, uy = c * u_r + s * u_t;
-  const double X2 = ux * b->k_chord, X3 = uy * b->k_bisector;
-  const double R = b->R, half_h = 0.5 * b->H;
+  double X2, X3;
+  end_forces(b, u_r, u_t, &X2, &X3);
   double smax = 0.0;
   for (int i = 0; i < GES_SAMPLES; i++) {
-    const double cp = b->cpsi[i], sp = b->spsi[i];
-    const double M = X2 * (R * cp - b->ys) - X3 * R * sp;
-    const double N = X2 * cp - X3 * sp;
-    const double sigma = fabs(N) / b->A + fabs(M) * half_h / b->Isec;
+    double M, N;
+    const double sigma = station_stress(b, X2, X3, i, &M, &N);
     smax = sigma > smax ? sigma : smax;
   }
   return smax;

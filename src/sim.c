@@ -635,13 +635,11 @@ static void fill_atol(const run *R, double *a)
     a[o + 2] = s->atol_angle;
     a[o + 3] = s->atol_rate;
     a[o + 4] = s->atol_rate;
-    /* spatial model: tilt, tilt rate, skew, skew rate, then the axial
-     * position and its rate (model.h) */
-    for (int q = 5; q + 1 < L->roller_stride && q < 9; q += 2) {
-      a[o + q] = s->atol_angle;
-      a[o + q + 1] = s->atol_rate;
-    }
-    if (L->roller_stride > 10) {
+    /* spatial model (stride 11, model.h): tilt, tilt rate, skew, skew
+     * rate, axial position, axial velocity */
+    if (L->roller_stride > 5) {
+      a[o + 5] = a[o + 7] = s->atol_angle;
+      a[o + 6] = a[o + 8] = s->atol_rate;
       a[o + 9] = s->atol_position;
       a[o + 10] = s->atol_velocity;
     }
