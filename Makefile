@@ -32,7 +32,7 @@ WARN    := -Wall -Wextra -Wshadow -Wconversion -Wdouble-promotion \
            -Werror=implicit-function-declaration
 MPI_CFLAGS = $(shell pkg-config --cflags ompi-c 2>/dev/null)
 MPI_LIBS   = $(shell pkg-config --libs ompi-c 2>/dev/null)
-CPPFLAGS := -Isrc -Ioptim -I/usr/include/suitesparse -D_DEFAULT_SOURCE
+CPPFLAGS := -Isrc -I. -I/usr/include/suitesparse -D_DEFAULT_SOURCE
 CFLAGS  := -std=c17 $(OPT) $(ARCH) -ffp-contract=off -g $(WARN) -fopenmp
 ifeq ($(SAN),1)
   CFLAGS  += -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
@@ -47,7 +47,9 @@ LDLIBS  := -lsundials_cvode -lsundials_kinsol -lsundials_nvecserial \
            -lnlopt -lfftw3 -lyaml -ljansson -lsqlite3 -llapacke -llapack \
            -lm -fopenmp
 
-LIB_SRC  := $(wildcard src/*.c) $(wildcard optim/*.c)
+ENGINE   := base io physics solve signal
+LIB_SRC  := $(foreach d,$(ENGINE),$(wildcard src/$(d)/*.c)) \
+            $(wildcard optim/*.c) $(wildcard studies/*.c) $(wildcard report/*.c)
 CLI_SRC  := $(wildcard src/cli/*.c)
 TEST_SRC := $(wildcard tests/test_*.c)
 BENCH_SRC:= $(wildcard bench/*.c)
@@ -82,8 +84,7 @@ $(BUILD)/%.o: %.c | $(STAMP)
 	@mkdir -p $(dir $@)
 	$(CC) $(CPPFLAGS) $(MPI_CFLAGS) $(CFLAGS) -MMD -MP -c $< -o $@
 
-# tests drive the commands too (cmd_* from src/cli/cli.h)
-$(TEST_OBJ): CPPFLAGS += -Isrc/cli
+# tests drive the commands too (cmd_* from src/cli/cli.h, included as cli/cli.h)
 
 $(BUILD)/gesopt: $(CLI_OBJ) $(LIB_OBJ)
 	$(CC) $(LDFLAGS) $^ -o $@ $(LDLIBS) $(MPI_LIBS)
@@ -95,9 +96,9 @@ $(BUILD)/gesopt_bench: $(BENCH_OBJ) $(LIB_OBJ)
 	$(CC) $(LDFLAGS) $^ -o $@ $(LDLIBS) $(MPI_LIBS)
 
 # libFuzzer harness over the config loader and the --set parser.
-FUZZ_SRC := tests/fuzz/fuzz_config.c src/config.c src/err.c src/util.c
+FUZZ_SRC := tests/fuzz/fuzz_config.c src/io/config.c src/base/err.c src/base/util.c
 FUZZ_TIME ?= 300
-build/fuzz_config: $(FUZZ_SRC) $(wildcard src/*.h) | $(STAMP)
+build/fuzz_config: $(FUZZ_SRC) $(wildcard src/*/*.h) | $(STAMP)
 	@mkdir -p build
 	clang -std=c17 -O1 -g -fsanitize=fuzzer,address,undefined $(CPPFLAGS) $(FUZZ_SRC) \
 	  -o $@ -lyaml -ljansson -lm

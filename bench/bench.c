@@ -29,10 +29,10 @@
  *
  * Prints a table to stdout; exit status 0, or 1 when a run failed to run.
  */
-#include "config.h"
-#include "objective.h"
-#include "par.h"
-#include "sim.h"
+#include "io/config.h"
+#include "optim/objective.h"
+#include "optim/par.h"
+#include "solve/sim.h"
 
 #include <math.h>
 #include <stdio.h>

@@ -2,10 +2,10 @@
  * constraints.c - design constraints of shared/MODEL.md section 13 (see
  * constraints.h for the normalised forms).
  */
-#include "constraints.h"
-#include "static.h"
+#include "optim/constraints.h"
+#include "solve/static.h"
 
-#include "ges.h"
+#include "physics/ges.h"
 
 #include <math.h>
 

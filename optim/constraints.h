@@ -30,8 +30,8 @@
 #ifndef GS_CONSTRAINTS_H
 #define GS_CONSTRAINTS_H
 
-#include "err.h"
-#include "params.h"
+#include "base/err.h"
+#include "physics/params.h"
 
 typedef enum con_index {
   CON_STRESS = 0, CON_DEFLECTION, CON_K_MIN, CON_K_MAX, CON_FIT, CON_SPAN,

@@ -2,7 +2,7 @@
  * design.c - design vector, bounds, quantisation and unit scaling of the
  * outer loop (see design.h; shared/MODEL.md section 13).
  */
-#include "design.h"
+#include "optim/design.h"
 
 #include <math.h>
 

@@ -26,8 +26,8 @@
 #ifndef GS_DESIGN_H
 #define GS_DESIGN_H
 
-#include "err.h"
-#include "params.h"
+#include "base/err.h"
+#include "physics/params.h"
 
 #define OPT_NVAR 4
 

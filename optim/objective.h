@@ -18,8 +18,8 @@
 #ifndef GS_OBJECTIVE_H
 #define GS_OBJECTIVE_H
 
-#include "err.h"
-#include "params.h"
+#include "base/err.h"
+#include "physics/params.h"
 
 /* Aggregate count levels L (dB) with weights w.  GS_EINPUT when no point has
  * a positive weight, a weight is negative, or a level is not finite. */

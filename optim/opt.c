@@ -3,11 +3,11 @@
  * store and parallel point simulations, the INT_SWEEP and INT_GLOBAL
  * strategies, and the run's outputs (see opt.h; shared/MODEL.md section 13).
  */
-#include "opt.h"
-#include "util.h"
+#include "optim/opt.h"
+#include "base/util.h"
 
-#include "objective.h"
-#include "fileio.h"
+#include "optim/objective.h"
+#include "io/fileio.h"
 
 #include <jansson.h>
 #include <math.h>
@@ -861,7 +861,7 @@ static void csv_real(FILE *f, double v)
 
 gs_status opt_write_history(const opt_run *o, const char *path, gs_error *err)
 {
-  /* atomic (src/fileio.h): a failed write leaves the previous file whole */
+  /* atomic (src/io/fileio.h): a failed write leaves the previous file whole */
   fio_atomic *a = fio_open(path, err);
   if (!a) return err ? err->code : GS_EIO;
   FILE *f = fio_file(a);
@@ -947,7 +947,7 @@ gs_status opt_write_best(const opt_run *o, const opt_result *res, const char *pa
     json_object_set_new(c, "quasi_static_stress_MPa", jreal(res->con.st.stress_max * 1e-6));
   }
   json_object_set_new(j, "constraints", c);
-  /* atomic (src/fileio.h): an earlier best.json stays whole when this
+  /* atomic (src/io/fileio.h): an earlier best.json stays whole when this
    * write fails (full disk, unwritable folder, a folder in the way) */
   fio_atomic *a = fio_open(path, err);
   if (!a) {

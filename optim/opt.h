@@ -71,12 +71,12 @@
 #ifndef GS_OPT_H
 #define GS_OPT_H
 
-#include "constraints.h"
-#include "design.h"
-#include "err.h"
-#include "par.h"
-#include "params.h"
-#include "store.h"
+#include "optim/constraints.h"
+#include "optim/design.h"
+#include "base/err.h"
+#include "optim/par.h"
+#include "physics/params.h"
+#include "optim/store.h"
 
 #define OPT_PENALTY_DB 200.0        /* objective floor of infeasible designs, dB */
 #define OPT_PENALTY_SLOPE_DB 100.0  /* dB per unit of normalised violation       */

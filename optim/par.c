@@ -2,8 +2,8 @@
  * par.c - serial, OpenMP and MPI evaluation of the points of one design
  * (see par.h).
  */
-#include "par.h"
-#include "util.h"
+#include "optim/par.h"
+#include "base/util.h"
 
 #include <mpi.h>
 #include <omp.h>

@@ -24,10 +24,10 @@
 #ifndef GS_PAR_H
 #define GS_PAR_H
 
-#include "design.h"
-#include "err.h"
-#include "params.h"
-#include "sim.h"
+#include "optim/design.h"
+#include "base/err.h"
+#include "physics/params.h"
+#include "solve/sim.h"
 
 /* One point evaluation: the real one calls sim_run (opt_point_sim), tests
  * plug analytic ones.  Same contract as sim_run: GS_OK when r holds a

@@ -2,7 +2,7 @@
  * store.c - the SQLite evaluation store of an optimisation run (see
  * store.h for the schema and the safety rules).
  */
-#include "store.h"
+#include "optim/store.h"
 
 #include <math.h>
 #include <sqlite3.h>

@@ -29,10 +29,10 @@
 #ifndef GS_STORE_H
 #define GS_STORE_H
 
-#include "constraints.h"
-#include "design.h"
-#include "err.h"
-#include "sim.h"
+#include "optim/constraints.h"
+#include "optim/design.h"
+#include "base/err.h"
+#include "solve/sim.h"
 
 #define STORE_SCHEMA_VERSION 1
 #define STORE_BUSY_MS 5000

@@ -2,7 +2,7 @@
  * testfn.c - analytic stand-in for the simulator and the static model, with
  * a known optimum (see testfn.h).
  */
-#include "testfn.h"
+#include "optim/testfn.h"
 
 #include <math.h>
 #include <string.h>

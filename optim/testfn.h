@@ -22,10 +22,10 @@
 #ifndef GS_TESTFN_H
 #define GS_TESTFN_H
 
-#include "constraints.h"
-#include "err.h"
-#include "params.h"
-#include "sim.h"
+#include "optim/constraints.h"
+#include "base/err.h"
+#include "physics/params.h"
+#include "solve/sim.h"
 
 typedef struct opt_test_ctx {
   long calls;              /* point evaluations so far (atomic)             */

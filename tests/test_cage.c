@@ -1,14 +1,14 @@
 /*
  * test_cage.c - pocket force, Martin force, Ocvirk land forces (against a
  * direct quadrature of the short-bearing pressure), land contact, drag and
- * windage (src/cage.h).
+ * windage (src/physics/cage.h).
  */
 #include <criterion/criterion.h>
 #include <math.h>
 #include <string.h>
 
-#include "cage.h"
-#include "lube.h"
+#include "physics/cage.h"
+#include "physics/lube.h"
 
 static double relerr(double a, double b) { return fabs(a - b) / fabs(b); }
 

@@ -4,7 +4,7 @@
  * Each case runs the binary (path from $GESOPT, set by `make test`; else
  * ./build/gesopt) with posix_spawn, stdout and stderr redirected to files
  * in a private mkdtemp folder, stdin from /dev/null, and checks what a user
- * sees: the exit status (2 = bad usage or input, src/err.h), that the
+ * sees: the exit status (2 = bad usage or input, src/base/err.h), that the
  * message names the place (FILE:LINE:COL, the file, or the option) and the
  * key path, and that nothing at all went to stdout (no partial output).  A
  * crash shows as status 128 + signal and fails every check.

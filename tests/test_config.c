@@ -1,5 +1,5 @@
 /*
- * test_config.c - the YAML config loader (src/config.c).
+ * test_config.c - the YAML config loader (src/io/config.c).
  *
  * Known answers: unit conversions against hand-computed SI values, the
  * default file against the built-in defaults (bit for bit), the JSON dump
@@ -8,7 +8,7 @@
  * FILE:LINE:COL and key path checked.  Paths are relative to the repository
  * root (where `make test` runs the suite).
  */
-#include "config.h"
+#include "io/config.h"
 
 #include <criterion/criterion.h>
 

@@ -3,10 +3,10 @@
  * the rigid ring on the n beams (ges_static_load) for the stiffness, and the
  * bearing's quasi-static solution on the flexible ring (qs_solve) for the
  * stress and the groove closing. */
-#include "config.h"
-#include "constraints.h"
-#include "ges.h"
-#include "static.h"
+#include "io/config.h"
+#include "optim/constraints.h"
+#include "physics/ges.h"
+#include "solve/static.h"
 
 #include <criterion/criterion.h>
 

@@ -1,5 +1,5 @@
 /*
- * test_contact.c - slice-method line contact (src/contact.h) against
+ * test_contact.c - slice-method line contact (src/physics/contact.h) against
  * Palmgren's law, hand-computed crown profiles, finite differences and the
  * inverse.
  */
@@ -7,7 +7,7 @@
 #include <math.h>
 #include <string.h>
 
-#include "contact.h"
+#include "physics/contact.h"
 
 /* NU1010-class roller, non-round crown numbers. */
 static bearing_params roller(crown_profile crown)

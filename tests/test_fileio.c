@@ -1,5 +1,5 @@
 /*
- * test_fileio.c - atomic output files (src/fileio.h).
+ * test_fileio.c - atomic output files (src/io/fileio.h).
  *
  * Each test works in its own mkdtemp folder and checks the observable
  * contract: the destination holds either the old or the whole new content,
@@ -9,7 +9,7 @@
  * fio_mkdir_p needs a non-root user (root ignores the mode bits) and is
  * skipped as root.
  */
-#include "fileio.h"
+#include "io/fileio.h"
 
 #include <criterion/criterion.h>
 #include <dirent.h>

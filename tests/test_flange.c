@@ -1,10 +1,10 @@
-/* test_flange.c - the roller-end / rib contact law (src/flange.c): Hertz
+/* test_flange.c - the roller-end / rib contact law (src/physics/flange.c): Hertz
  * sphere-on-plane against Johnson's closed form at a hand-computed point,
  * the potential as the force's integral, zero inside the clearance, a C1
  * onset, the regularised friction's direction and magnitude, and the
  * two-point rib band's penetrations and skew couple (-dV/dpsi). */
-#include "contact.h"
-#include "flange.h"
+#include "physics/contact.h"
+#include "physics/flange.h"
 
 #include <criterion/criterion.h>
 #include <math.h>

@@ -1,8 +1,8 @@
-/* test_ges.c - GES beam and support (src/ges.c) against the MODEL.md
+/* test_ges.c - GES beam and support (src/physics/ges.c) against the MODEL.md
  * section 9 check values, straight-beam limits, an independent cantilever
  * compliance by quadrature, isotropy of the assembled support, the static
  * load case and the error paths. */
-#include "ges.h"
+#include "physics/ges.h"
 
 #include <criterion/criterion.h>
 #include <math.h>

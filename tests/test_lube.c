@@ -1,12 +1,12 @@
 /*
  * test_lube.c - traction curve, slide-to-roll ratio, Dowson-Higginson film,
- * Hertz line contact and mixture (src/lube.h) against hand calculations.
+ * Hertz line contact and mixture (src/physics/lube.h) against hand calculations.
  */
 #include <criterion/criterion.h>
 #include <math.h>
 #include <string.h>
 
-#include "lube.h"
+#include "physics/lube.h"
 
 static lube_params oil(void)
 {

@@ -1,12 +1,12 @@
-/* test_model.c - assembly of the bearing model (src/model.c): no-slip
+/* test_model.c - assembly of the bearing model (src/physics/model.c): no-slip
  * kinematics, energy conservation of the undamped model (RK4 written here),
  * symmetry of the contact stiffness, agreement with the quasi-static
  * solution, the Jacobian pattern against finite differences, and the
  * error paths.  The force laws themselves are tested in test_contact.c,
  * test_lube.c, test_cage.c, test_ges.c and test_ring.c. */
-#include "config.h"
-#include "model.h"
-#include "static.h"
+#include "io/config.h"
+#include "physics/model.h"
+#include "solve/static.h"
 
 #include <criterion/criterion.h>
 #include <math.h>

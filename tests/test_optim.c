@@ -7,12 +7,12 @@
  */
 #include <criterion/criterion.h>
 
-#include "constraints.h"
-#include "design.h"
-#include "objective.h"
-#include "opt.h"
-#include "store.h"
-#include "testfn.h"
+#include "optim/constraints.h"
+#include "optim/design.h"
+#include "optim/objective.h"
+#include "optim/opt.h"
+#include "optim/store.h"
+#include "optim/testfn.h"
 
 #include <math.h>
 #include <stdio.h>

@@ -15,11 +15,11 @@
  *     CVODE DQ agree on the level and the cage slip within the natural
  *     scatter of the level (measured: docs/performance.md).
  */
-#include "config.h"
-#include "linsol_arrow.h"
-#include "model.h"
-#include "sim.h"
-#include "static.h"
+#include "io/config.h"
+#include "solve/linsol_arrow.h"
+#include "physics/model.h"
+#include "solve/sim.h"
+#include "solve/static.h"
 
 #include <criterion/criterion.h>
 #include <cvode/cvode.h>

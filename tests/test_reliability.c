@@ -11,14 +11,14 @@
  * and runs from the repository root.  Failed writes are made with
  * RLIMIT_FSIZE (EFBIG), which also works as root (chmod does not).
  */
-#include "cli.h"
-#include "config.h"
-#include "fileio.h"
-#include "opt.h"
-#include "sim.h"
-#include "store.h"
-#include "study.h"
-#include "testfn.h"
+#include "cli/cli.h"
+#include "io/config.h"
+#include "io/fileio.h"
+#include "optim/opt.h"
+#include "solve/sim.h"
+#include "optim/store.h"
+#include "studies/study.h"
+#include "optim/testfn.h"
 
 #include <criterion/criterion.h>
 #include <fcntl.h>

@@ -1,5 +1,5 @@
 /*
- * test_report.c - the HTML design report (optim/report.h) from the small
+ * test_report.c - the HTML design report (report/report.h) from the small
  * fixture run folders in tests/fixtures/report/ (copied to a temporary
  * folder first): expected sections, figure SVGs inlined, well-formed HTML
  * (doctype, balanced tags for every tag the report emits, no external
@@ -11,9 +11,9 @@
  */
 #include <criterion/criterion.h>
 
-#include "cli.h"
-#include "report.h"
-#include "store.h"
+#include "cli/cli.h"
+#include "report/report.h"
+#include "optim/store.h"
 
 #include <math.h>
 #include <stdio.h>

@@ -1,8 +1,8 @@
-/* test_ring.c - thin outer ring (src/ring.c): classical ring frequencies,
+/* test_ring.c - thin outer ring (src/physics/ring.c): classical ring frequencies,
  * the pinched ring through the modal series, Maxwell-Betti reciprocity of
  * the modal loads, packed and indexed layouts, and the ring on the GES
  * beams (free limit, rigid-ring limit). */
-#include "ring.h"
+#include "physics/ring.h"
 
 #include <criterion/criterion.h>
 #include <math.h>

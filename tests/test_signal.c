@@ -1,7 +1,7 @@
 /* test_signal.c - level, Hann amplitude spectrum, band rms, peaks (sig.h)
  * against closed forms: rms of a sine A/sqrt(2), Hann bin response
  * |W(d)| / W(0) = |sinc(d) / (1 - d^2)|, Parseval. */
-#include "sig.h"
+#include "signal/sig.h"
 
 #include <criterion/criterion.h>
 #include <math.h>

@@ -6,9 +6,9 @@
  * Coarse settings keep the suite short (slices 4, rtol 1e-4, 25.6 kHz,
  * 1-2 measured revolutions); convergence is `gesopt simulate --convergence`.
  */
-#include "config.h"
-#include "sim.h"
-#include "static.h"
+#include "io/config.h"
+#include "solve/sim.h"
+#include "solve/static.h"
 
 #include <criterion/criterion.h>
 #include <math.h>

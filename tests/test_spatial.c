@@ -1,5 +1,5 @@
 /* test_spatial.c - the spatial bearing model (roller tilt and skew, inner
- * ring misalignment; src/model.c, src/static.c, docs/model.md section 12):
+ * ring misalignment; src/physics/model.c, src/solve/static.c, docs/model.md section 12):
  * reduction to the planar model at zero misalignment, edge loading of a
  * misaligned ring against a slice sum and a tilt balance solved here by
  * bisection, crown relief, a damped dynamic run (RK4 written here) whose
@@ -8,12 +8,12 @@
  * rib contacts (axial traction against the ribs, the skew-guiding couple
  * of the two-point rib band by hand, energy with the ribs engaged) and the
  * spatial model against the planar one at the simulate level. */
-#include "config.h"
-#include "contact.h"
-#include "flange.h"
-#include "model.h"
-#include "sim.h"
-#include "static.h"
+#include "io/config.h"
+#include "physics/contact.h"
+#include "physics/flange.h"
+#include "physics/model.h"
+#include "solve/sim.h"
+#include "solve/static.h"
 
 #include <criterion/criterion.h>
 #include <math.h>
@@ -619,7 +619,7 @@ Test(spatial_assembly, structured_jacobian_matches_plain_fd, .timeout = 60)
   }
 }
 
-/* ---- roller ends and ribs (src/flange.h) ------------------------------ */
+/* ---- roller ends and ribs (src/physics/flange.h) ------------------------------ */
 
 /* Traction curve mu(s) = sign(s) [(A + B|s|) exp(-C|s|) + D] (MODEL.md
  * section 5), written here. */

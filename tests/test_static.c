@@ -1,13 +1,13 @@
-/* test_static.c - quasi-static equilibrium (src/static.c): Stribeck's load
+/* test_static.c - quasi-static equilibrium (src/solve/static.c): Stribeck's load
  * distribution and Palmgren's deflection, slices of a straight roller,
  * residual and symmetry, rotation of the load, the GES on a rigid ring
  * against the closed-form support stiffness, the whole envelope on both
  * supports, the `gesopt static` command, and the failure path. */
-#include "config.h"
-#include "contact.h"
-#include "ges.h"
-#include "ring.h"
-#include "static.h"
+#include "io/config.h"
+#include "physics/contact.h"
+#include "physics/ges.h"
+#include "physics/ring.h"
+#include "solve/static.h"
 
 #include <criterion/criterion.h>
 #include <jansson.h>

@@ -1,9 +1,9 @@
-/* test_steady.c - steady-state detector (src/steady.h) on synthetic window
+/* test_steady.c - steady-state detector (src/solve/steady.h) on synthetic window
  * sequences whose answer was worked out independently (a separate
  * two-block-test script over the same sequences): a noise-free geometric
  * transient, a slower metric, a pure drift, stationary scatter, a decaying
  * transient under scatter, an alternating sequence, and non-finite input. */
-#include "steady.h"
+#include "solve/steady.h"
 
 #include <criterion/criterion.h>
 #include <math.h>

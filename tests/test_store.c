@@ -5,7 +5,7 @@
  */
 #include <criterion/criterion.h>
 
-#include "store.h"
+#include "optim/store.h"
 
 #include <math.h>
 #include <sqlite3.h>

@@ -1,6 +1,6 @@
 /*
  * test_study.c - sweeps, envelope maps, tolerance sampling and sensitivity
- * ranking (optim/study.h) through the same path as the real runs (params
+ * ranking (studies/study.h) through the same path as the real runs (params
  * copies -> store -> par -> store) with analytic evaluators:
  *   - --vary parsing (lists, FROM:TO:STEP both ways, every bad input named);
  *   - grid product count and row-major order;
@@ -14,10 +14,10 @@
  */
 #include <criterion/criterion.h>
 
-#include "cli.h"
-#include "config.h"
-#include "study.h"
-#include "testfn.h"
+#include "cli/cli.h"
+#include "io/config.h"
+#include "studies/study.h"
+#include "optim/testfn.h"
 
 #include <dirent.h>
 #include <math.h>

@@ -3,7 +3,7 @@
  * study of docs/validation.md (no dynamic simulation: those are the studies
  * in results/).
  *
- * 1. Slice convergence of a crowned roller (src/contact.h, MODEL.md
+ * 1. Slice convergence of a crowned roller (src/physics/contact.h, MODEL.md
  *    section 4): the contact stiffness k(delta) = dQ/ddelta of N slices
  *    against the continuous slice law, written out here as a 4000-point
  *    midpoint rule of (K_l / l) int <delta - c(x)>^(10/9) dx with the
@@ -14,19 +14,19 @@
  *    (docs/validation.md section 1).  Independent numbers, from
  *    results/convergence/slice_stiffness.py: 0.143 (N = 10), 0.055 (24),
  *    0.019 (64).
- * 2. The GES stiffness trends (src/ges.h, MODEL.md section 9) used to
+ * 2. The GES stiffness trends (src/physics/ges.h, MODEL.md section 9) used to
  *    explain the H, H', alpha studies: H' enters only through the beam
  *    radius R = D_i/2 + t_s + H' + H/2 (moving H' by d and D_i by -2 d
  *    leaves the beam unchanged), and over the design box the radial
  *    stiffness ratio is ranked H > alpha > H' (seed: H matters more than
  *    alpha, alpha more than H').
- * 3. The first ring mode on the beams rises with n (src/ring.h).
+ * 3. The first ring mode on the beams rises with n (src/physics/ring.h).
  */
-#include "config.h"
-#include "contact.h"
-#include "ges.h"
-#include "params.h"
-#include "ring.h"
+#include "io/config.h"
+#include "physics/contact.h"
+#include "physics/ges.h"
+#include "physics/params.h"
+#include "physics/ring.h"
 
 #include <criterion/criterion.h>
 #include <math.h>

@@ -22,9 +22,9 @@
  *   (re-run the same command; stored points are served, not re-simulated)
  *   and exits 1.
  */
-#include "cli.h"
-#include "fileio.h"
-#include "par.h"
+#include "cli/cli.h"
+#include "io/fileio.h"
+#include "optim/par.h"
 
 #include <errno.h>
 #include <getopt.h>

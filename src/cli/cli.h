@@ -8,12 +8,12 @@
 #ifndef GS_CLI_H
 #define GS_CLI_H
 
-#include "config.h"
-#include "err.h"
-#include "params.h"
-#include "sim.h"
-#include "study.h"
-#include "testfn.h"
+#include "io/config.h"
+#include "base/err.h"
+#include "physics/params.h"
+#include "solve/sim.h"
+#include "studies/study.h"
+#include "optim/testfn.h"
 
 #include <getopt.h>
 #include <jansson.h>

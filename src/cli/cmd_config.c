@@ -1,6 +1,6 @@
 /* cmd_config.c - `gesopt config FILE [--set key=value ...] [--json]`: the
  * resolved config, defaults filled, in the config's own units. */
-#include "cli.h"
+#include "cli/cli.h"
 
 static const char usage_line[] = "gesopt config FILE [--set key=value ...] [--json]";
 

@@ -1,7 +1,7 @@
 /* cmd_envelope.c - `gesopt envelope FILE [--loads LIST] [--speeds LIST]
  * [--out DIR] [--jobs N] [--set key=value ...] [--json]`: the level of the
  * config's design over a load x speed grid on both supports and the
- * reduction map L_rigid - L_GES (optim/study.h).
+ * reduction map L_rigid - L_GES (studies/study.h).
  *
  * The grid is --loads (N) x --speeds (rpm), each a comma list or
  * FROM:TO:STEP, or else the distinct loads and speeds of the config's
@@ -9,9 +9,9 @@
  * Writes DIR/config.json, DIR/envelope.csv and DIR/report.html (heat maps).
  * Exit 0 when the map is complete, 1 failed or interrupted, 2 bad usage.
  * GESOPT_TEST_OBJECTIVE=1: analytic test evaluator (optim/testfn.h). */
-#include "cli.h"
-#include "report.h"
-#include "study.h"
+#include "cli/cli.h"
+#include "report/report.h"
+#include "studies/study.h"
 
 #include <getopt.h>
 #include <math.h>

@@ -42,14 +42,14 @@
  * Exit status: 0 finished, 1 failed, interrupted, or no design with a steady
  * level, 2 bad usage or input.
  */
-#include "cli.h"
-#include "report.h"
-#include "study.h"
-#include "opt.h"
-#include "par.h"
-#include "sim.h"
-#include "store.h"
-#include "testfn.h"
+#include "cli/cli.h"
+#include "report/report.h"
+#include "studies/study.h"
+#include "optim/opt.h"
+#include "optim/par.h"
+#include "solve/sim.h"
+#include "optim/store.h"
+#include "optim/testfn.h"
 
 #include <errno.h>
 #include <getopt.h>

@@ -1,11 +1,11 @@
 /* cmd_report.c - `gesopt report DIR`: write DIR/report.html, a
  * self-contained offline design report of any run folder (optimise, sweep,
  * envelope, robust, simulate --out), with gnuplot figures in DIR/figures
- * (optim/report.h).  GESOPT_GNUPLOT names the gnuplot program ("none": no
+ * (report/report.h).  GESOPT_GNUPLOT names the gnuplot program ("none": no
  * figures, the report says so).  Exit 0, 1 (cannot write), 2 (not a run
  * folder, bad usage). */
-#include "cli.h"
-#include "report.h"
+#include "cli/cli.h"
+#include "report/report.h"
 
 #include <getopt.h>
 #include <stdio.h>

@@ -2,7 +2,7 @@
  * [--dist normal|uniform] [--method morris|fd|none] [--trajectories R]
  * [--out DIR] [--jobs N] [--set key=value ...] [--json]`: manufacturing
  * tolerance study of the config's design and sensitivity ranking of the
- * four design variables (optim/study.h).
+ * four design variables (studies/study.h).
  *
  * Tolerances design.tol_H_mm, tol_Hp_mm, tol_alpha_deg are one standard
  * deviation of a normal distribution (--dist normal, the default) or the
@@ -18,9 +18,9 @@
  * DIR/store*.sqlite.  Writes DIR/config.json, robust.csv,
  * robust_stats.csv, sensitivity.csv, report.html.  Exit 0 / 1 / 2.
  * GESOPT_TEST_OBJECTIVE=1: analytic test evaluator (optim/testfn.h). */
-#include "cli.h"
-#include "report.h"
-#include "study.h"
+#include "cli/cli.h"
+#include "report/report.h"
+#include "studies/study.h"
 
 #include <getopt.h>
 #include <math.h>

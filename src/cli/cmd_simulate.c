@@ -3,7 +3,7 @@
  * [--support rigid|ges|both] [--out DIR] [--set key=value ...] [--json]
  * [--convergence]`: one dynamic run (or one per support) to steady state
  * with the level, spectrum peaks, cage slip and CVODE counters
- * (shared/MODEL.md sections 11, 12; src/sim.h).
+ * (shared/MODEL.md sections 11, 12; src/solve/sim.h).
  *
  * --support both runs the rigid (BRS) and the GES (BES) support at the same
  * point and reports the reduction of the GES against the rigid support:
@@ -28,9 +28,9 @@
  * is a terminal.  SIGINT/SIGTERM stop the run cleanly (reported as not
  * steady: interrupted).
  */
-#include "cli.h"
-#include "sim.h"
-#include "study.h"
+#include "cli/cli.h"
+#include "solve/sim.h"
+#include "studies/study.h"
 
 #include <errno.h>
 #include <getopt.h>

@@ -7,9 +7,9 @@
  * largest envelope load, the free and the beam-supported ring frequencies,
  * and the nominal roller pass frequency f_vc = Z f_c at the operating speed
  * (f_c = (f_i/2)(1 - D/d_m)), so the modes can be read against f_vc. */
-#include "cli.h"
-#include "ges.h"
-#include "ring.h"
+#include "cli/cli.h"
+#include "physics/ges.h"
+#include "physics/ring.h"
 
 #include <math.h>
 #include <stdio.h>

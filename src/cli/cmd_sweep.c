@@ -1,6 +1,6 @@
 /* cmd_sweep.c - `gesopt sweep FILE --vary KEY=LIST|FROM:TO:STEP [--vary ...]
  * [--support rigid|ges|both] [--out DIR] [--jobs N] [--set key=value ...]
- * [--json]`: one-factor or grid study of any config key (optim/study.h).
+ * [--json]`: one-factor or grid study of any config key (studies/study.h).
  *
  * Each grid point (cartesian product of every --vary, the last one fastest)
  * is the config with the values set (in the key's config unit), checked for
@@ -14,9 +14,9 @@
  * results), 1 for a failed or interrupted run (run it again to resume), 2
  * for bad usage.  GESOPT_TEST_OBJECTIVE=1 replaces the simulator by the
  * analytic test function of optim/testfn.h (for tests). */
-#include "cli.h"
-#include "report.h"
-#include "study.h"
+#include "cli/cli.h"
+#include "report/report.h"
+#include "studies/study.h"
 
 #include <getopt.h>
 #include <stdio.h>

@@ -8,7 +8,7 @@
  * (the resolved config).  Exit status: 0 success, 1 a failed run, 2 bad usage
  * or input.
  */
-#include "cli.h"
+#include "cli/cli.h"
 
 #include <stdio.h>
 #include <string.h>

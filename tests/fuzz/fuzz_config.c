@@ -8,7 +8,7 @@
  * the loader must return a status and a message, never crash, leak or read
  * out of bounds; a failure must have a non-empty message.
  */
-#include "config.h"
+#include "io/config.h"
 
 #include <stdint.h>
 #include <stdlib.h>

@@ -1,0 +1,265 @@
+/*
+ * fileio.c - atomic output files and folder creation (see fileio.h).
+ *
+ * The atomic write follows the usual POSIX recipe: write a temporary in the
+ * same folder (so rename(2) stays on one file system and is atomic), make
+ * its data durable (fflush + fsync) before the rename, then fsync the
+ * folder so that the rename itself survives a crash.  Each step's return
+ * value is checked; the first failure is the one reported.
+ */
+#include "io/fileio.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+struct fio_atomic {
+  FILE *f;      /* stream written by the caller              */
+  int tmp_fd;   /* fd of the temporary when f does not own it */
+  char *path;   /* destination                                */
+  char *tmp;    /* PATH.XXXXXX                                */
+};
+
+static void atomic_free(fio_atomic *a)
+{
+  if (!a) return;
+  free(a->path);
+  free(a->tmp);
+  free(a);
+}
+
+/* Duplicate the folder part of PATH ("." when it has none). */
+static char *dir_of(const char *path)
+{
+  const char *slash = strrchr(path, '/');
+  if (!slash) return strdup(".");
+  if (slash == path) return strdup("/");
+  size_t n = (size_t)(slash - path);
+  char *d = malloc(n + 1);
+  if (!d) return NULL;
+  memcpy(d, path, n);
+  d[n] = '\0';
+  return d;
+}
+
+/* fsync the folder that holds PATH.  File systems that cannot sync a
+ * folder (EINVAL, ENOTSUP) are not an error: the rename is then as durable
+ * as the file system makes it. */
+static int sync_dir(const char *path)
+{
+  char *d = dir_of(path);
+  if (!d) return ENOMEM;
+  int e = 0;
+  int fd = open(d, O_RDONLY | O_DIRECTORY);
+  if (fd < 0) {
+    e = errno;
+  } else {
+    if (fsync(fd) != 0 && errno != EINVAL && errno != ENOTSUP) e = errno;
+    close(fd);
+  }
+  free(d);
+  return e;
+}
+
+static fio_atomic *open_impl(const char *path, FILE *stream, gs_error *err)
+{
+  fio_atomic *a = NULL;
+  int fd = -1;
+  if (!path || !*path) {
+    gs_error_set(err, GS_EIO, "(empty path): cannot create a file");
+    goto fail;
+  }
+  struct stat st;
+  mode_t mode = 0644;
+  if (stat(path, &st) == 0) {
+    if (S_ISDIR(st.st_mode)) {
+      gs_error_set(err, GS_EIO, "%s: cannot write: %s", path, strerror(EISDIR));
+      goto fail;
+    }
+    mode = st.st_mode & 07777;
+  }
+  a = calloc(1, sizeof *a);
+  size_t n = strlen(path);
+  if (a) {
+    a->tmp_fd = -1;
+    a->path = strdup(path);
+    a->tmp = malloc(n + 8);
+  }
+  if (!a || !a->path || !a->tmp) {
+    gs_error_set(err, GS_ENOMEM, "%s: out of memory opening the file", path);
+    goto fail;
+  }
+  memcpy(a->tmp, path, n);
+  memcpy(a->tmp + n, ".XXXXXX", 8);
+  fd = mkstemp(a->tmp);
+  if (fd < 0) {
+    gs_error_set(err, GS_EIO, "%s: cannot create a temporary file %s: %s", path, a->tmp,
+                 strerror(errno));
+    goto fail;
+  }
+  if (fchmod(fd, mode) != 0) {
+    gs_error_set(err, GS_EIO, "%s: cannot set the mode of %s: %s", path, a->tmp, strerror(errno));
+    goto fail_unlink;
+  }
+  if (stream) {
+    a->f = stream;
+    a->tmp_fd = fd;
+    return a;
+  }
+  a->f = fdopen(fd, "w");
+  if (!a->f) {
+    gs_error_set(err, GS_EIO, "%s: cannot open %s: %s", path, a->tmp, strerror(errno));
+    goto fail_unlink;
+  }
+  return a;
+
+fail_unlink:
+  close(fd);
+  unlink(a->tmp);
+fail:
+  if (stream) fclose(stream);
+  atomic_free(a);
+  return NULL;
+}
+
+fio_atomic *fio_open(const char *path, gs_error *err)
+{
+  return open_impl(path, NULL, err);
+}
+
+fio_atomic *fio_open_stream(const char *path, FILE *stream, gs_error *err)
+{
+  if (!stream) {
+    gs_error_set(err, GS_EINTERNAL, "%s: fio_open_stream without a stream", path ? path : "");
+    return NULL;
+  }
+  return open_impl(path, stream, err);
+}
+
+FILE *fio_file(fio_atomic *a)
+{
+  return a ? a->f : NULL;
+}
+
+const char *fio_temp_path(const fio_atomic *a)
+{
+  return a ? a->tmp : NULL;
+}
+
+gs_status fio_commit(fio_atomic *a, gs_error *err)
+{
+  if (!a) return gs_error_set(err, GS_EINTERNAL, "fio_commit: no file");
+  gs_status st = GS_OK;
+  const char *what = "cannot write";
+  int e = 0;
+  /* fflush first: it reports the errno of the failing write.  A stream
+   * whose error flag is already set lost data earlier (errno unknown now). */
+  if (fflush(a->f) != 0) e = errno;
+  else if (ferror(a->f)) e = EIO;
+  if (!e && fsync(fileno(a->f)) != 0) {
+    e = errno;
+    what = "cannot sync";
+  }
+  if (fclose(a->f) != 0 && !e) {
+    e = errno;
+    what = "cannot close";
+  }
+  a->f = NULL;
+  if (a->tmp_fd >= 0) close(a->tmp_fd);
+  a->tmp_fd = -1;
+  if (!e && rename(a->tmp, a->path) != 0) {
+    e = errno;
+    what = "cannot rename the temporary over it";
+  }
+  if (e) {
+    unlink(a->tmp);
+    st = gs_error_set(err, GS_EIO, "%s: %s: %s", a->path, what, strerror(e));
+    goto cleanup;
+  }
+  e = sync_dir(a->path);
+  if (e) st = gs_error_set(err, GS_EIO, "%s: cannot sync its folder: %s", a->path, strerror(e));
+
+cleanup:
+  atomic_free(a);
+  return st;
+}
+
+void fio_abort(fio_atomic *a)
+{
+  if (!a) return;
+  if (a->f) fclose(a->f);
+  if (a->tmp_fd >= 0) close(a->tmp_fd);
+  unlink(a->tmp);
+  atomic_free(a);
+}
+
+gs_status fio_write_file(const char *path, const char *data, size_t len, gs_error *err)
+{
+  fio_atomic *a = fio_open(path, err);
+  if (!a) return err ? err->code : GS_EIO;
+  if (len > 0 && fwrite(data, 1, len, a->f) != len) {
+    int e = errno;
+    fio_abort(a);
+    return gs_error_set(err, GS_EIO, "%s: cannot write: %s", path, strerror(e));
+  }
+  return fio_commit(a, err);
+}
+
+/* The state of one existing path: 0 folder, ENOTDIR not a folder, or the
+ * errno of stat. */
+static int dir_state(const char *p)
+{
+  struct stat st;
+  if (stat(p, &st) != 0) return errno;
+  return S_ISDIR(st.st_mode) ? 0 : ENOTDIR;
+}
+
+gs_status fio_mkdir_p(const char *dir, gs_error *err)
+{
+  if (!dir || !*dir) return gs_error_set(err, GS_EIO, "(empty path): cannot create the folder");
+  gs_status st = GS_OK;
+  char *buf = strdup(dir);
+  if (!buf) return gs_error_set(err, GS_ENOMEM, "%s: out of memory", dir);
+  size_t n = strlen(buf);
+  while (n > 1 && buf[n - 1] == '/') buf[--n] = '\0';
+
+  /* every prefix ending before a '/', then the whole path */
+  for (char *s = buf + 1;; s++) {
+    int last = *s == '\0';
+    if (!last && *s != '/') continue;
+    if (!last && s[-1] == '/') continue; /* "a//b" */
+    char saved = *s;
+    *s = '\0';
+    if (mkdir(buf, 0777) != 0 && errno != EEXIST) {
+      int e = errno;
+      /* a parent that exists but is not a folder reports ENOTDIR here */
+      if (last) st = gs_error_set(err, GS_EIO, "%s: cannot create the folder: %s", dir, strerror(e));
+      else
+        st = gs_error_set(err, GS_EIO, "%s: cannot create the folder %s: %s", dir, buf, strerror(e));
+      goto cleanup;
+    }
+    int ds = dir_state(buf);
+    if (ds == ENOTDIR) {
+      if (last) st = gs_error_set(err, GS_EIO, "%s: not a folder (a file of that name exists)", dir);
+      else
+        st = gs_error_set(err, GS_EIO, "%s: cannot create the folder: %s is a file, not a folder",
+                          dir, buf);
+      goto cleanup;
+    }
+    if (ds != 0) {
+      st = gs_error_set(err, GS_EIO, "%s: cannot create the folder %s: %s", dir, buf, strerror(ds));
+      goto cleanup;
+    }
+    *s = saved;
+    if (last) break;
+  }
+  if (access(buf, W_OK | X_OK) != 0)
+    st = gs_error_set(err, GS_EIO, "%s: folder not writable: %s", dir, strerror(errno));
+
+cleanup:
+  free(buf);
+  return st;
+}

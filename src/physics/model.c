@@ -1,0 +1,1740 @@
+/*
+ * model.c - planar or spatial dynamics of a cylindrical roller bearing on a
+ * rigid (BRS) or groove elastic (GES) support with a flexible outer ring
+ * (shared/MODEL.md sections 2-10; docs/model.md gives the equations as
+ * implemented, the sign conventions and every deviation from MODEL.md).
+ *
+ * Spatial model (model.dof = spatial, docs/model.md section 12): each
+ * roller's block adds tilt beta (about e_t: slice k at x_k sits x_k beta
+ * further out) and skew psi (about -e_r: slice k sits x_k psi ahead) and
+ * their rates, then x_a, xdot_a (stride 11).  Slice approaches inner
+ * delta_i + x_a gamma_m cos(theta - lambda) + x_k tau_i - c_k,
+ * tau_i = gamma_m cos(theta - lambda) - beta (inner ring misaligned by
+ * gamma_m about e_t(lambda)), outer delta_o + x_k beta - c_k; tilt moment
+ * M_i - M_o (M = sum q_k x_k) + tilt damping + (D/2)(T_x,i - T_x,o); skew
+ * moment sum x_k T_k (slice tractions with vector slip, axial slip from
+ * skew) + the two-ended pocket (l/2)(P+ - P-); Euler terms
+ *   J_d beta'' = M_b - J_x w (psi' + th' beta) + J_d th' (2 psi' + th' beta)
+ *   J_d psi''  = M_p + J_x w (beta' - th' psi) - J_d th' (2 beta' - th' psi)
+ * with J_d = m_b (D^2/16 + l^2/12).  Axial motion x_a, xdot_a (stride 11):
+ *   m_b x_a'' = T_x,i + T_x,o - F_i gamma_m cos(theta - lambda) - sum e F_(e,y)
+ * (slice tractions with the axial slip, the misaligned raceway's leaning
+ * normal, the roller-end / rib contacts of src/physics/flange.h: two points per
+ * end at y = +-b_f, d = e (x_a - h_f beta - y psi) - s_e/2, K_f/2 each,
+ * tilt moment h_f sum e F, skew-guiding couple sum e y F, rib friction per
+ * point on the radial/tangential, spin, tilt and skew equations, its
+ * reaction on the outer ring translation).  The planar code path is unchanged.
+ *
+ * Bodies and equations (SI; azimuth from +Y towards +Z, e_r = (cos, sin),
+ * e_t = (-sin, cos); forces ON the body named):
+ *
+ *   roller j (polar, centrifugal force from the polar form):
+ *     m_b (r'' - r th'^2) = F_r,   m_b (r th'' + 2 r' th') = F_t,
+ *     J_b w' = M;   m_b = rho pi D^2 l / 4,  J_b = m_b D^2 / 8
+ *   inner ring: m_i c_i'' = F_r (cos la, sin la) + m_i g + m_u e_u w_i^2
+ *     (cos w_i t, sin w_i t) - sum (inner contact forces on the rollers)
+ *   outer ring (GES only): m_o c_o'' = contacts + land reaction + beams +
+ *     stop + m_o g;  modes k = 2..K: M_k a_k'' + C_k a_k' + K_k a_k = Qa_k
+ *     (ring.h), the beam forces -K_rt [u_r, u_t] at every end B_p folded
+ *     into one constant stiffness matrix of the ring coordinates
+ *     (y_o, z_o, a_2, b_2, ..) built once in model_create.
+ *   cage: m_c c_c'' = pocket + land forces, J_c th_c'' = their torques +
+ *     windage.
+ *
+ * Contacts (MODEL.md section 4).  p_j = r (cos th, sin th).  Inner:
+ *   n_i = (p_j - c_i)/|p_j - c_i|, delta_i = R_ir + D/2 - |p_j - c_i|,
+ *   force on the roller +F_i n_i.  Outer: n_o = (p_j - c_o)/|.|,
+ *   delta_o = |p_j - c_o| + D/2 - R_or - w_o(th_j), force on the roller
+ *   -F_o n_o plus F_o w_o'(th_j)/r along e_t (the gradient of delta_o in
+ *   th_j: the normal of the flexed raceway), on the ring +F_o n_o and the
+ *   modal loads F_o (cos k th_j, sin k th_j): every normal force is minus the
+ *   gradient of the slice potential, so the undamped model conserves energy
+ *   (tests/test_model.c).  F = max(0, Q + c_n delta' fade) (contact.h).
+ * Traction (section 5): t = (-n_z, n_y); race speed u_r = (v_ring - v_j).t
+ *   + w_ring R_race (+ flexural tangential speed at the outer race), roller
+ *   u_b = -w_j D/2 (inner), +w_j D/2 (outer); du = u_r - u_b, ubar mean,
+ *   s = du / smooth max(|ubar|, u_min); T = mu(s) F along +t on the roller,
+ *   -T t on the race; spin moments -(D/2) T_i and +(D/2) T_o.
+ *   At no slip (r th' = w_i R_ir - r th', w_j = -2 r th'/D) du = 0 at both.
+ * Pocket (section 6), land (7), drag and windage (7): cage.h.
+ *
+ * The same code runs the quasi-static mode (MODEL_QUASISTATIC: normal
+ * elastic contact forces, beams, stop, gravity and the radial load only)
+ * that src/solve/static.c solves, so the static and dynamic models agree by
+ * construction.  model_rhs allocates nothing and does no I/O; it returns
+ * 1 (recoverable) for non-finite states or results and for a roller that
+ * left the bearing (|r - d_m/2| > D/2).
+ */
+#include "physics/model.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "physics/cage.h"
+#include "physics/contact.h"
+#include "physics/flange.h"
+#include "physics/ges.h"
+#include "physics/lube.h"
+#include "physics/ring.h"
+
+/* Tilt or skew beyond which a roller counts as having left the bearing
+ * (the pocket clearance allows a few milliradians), rad; likewise an axial
+ * position beyond l/2 (the ribs stop it at s_e/2). */
+#define MODEL_ANGLE_MAX 0.2
+
+/* A nonzero of the constant ring stiffness / damping matrices. */
+typedef struct ring_entry {
+  int i, j;         /* row, column in the ring coordinates               */
+  double k;         /* stiffness, N/m                                    */
+  double c;         /* damping, N s/m                                    */
+} ring_entry;
+
+struct model {
+  gs_params p;                 /* private copy of the parameters          */
+  model_layout L;
+  unsigned flags;              /* MODEL_QUASISTATIC, ...                  */
+  double load_scale;           /* multiplies F_r (static continuation)    */
+  int Z, K, nm;                /* rollers, highest mode, K - 1 (GES)       */
+  int ges;                     /* 1: outer ring states exist              */
+  int sp;                      /* 1: spatial model (tilt and skew states) */
+  int stride;                  /* states per roller: 5 or 11              */
+  double mis;                  /* inner ring misalignment gamma_m, rad    */
+  double cla, sla;             /* cos, sin of the load angle lambda       */
+  int dimr;                    /* ring coordinates 2 + 2 nm (GES)          */
+  /* geometry, m */
+  double D, len, dm, R_ir, R_or, halfD;
+  /* masses */
+  model_masses mass;
+  /* loads */
+  double Fr_y, Fr_z;           /* radial load components, N              */
+  double g_y, g_z;             /* gravity, m/s^2                          */
+  double w_i;                  /* inner ring speed, rad/s                 */
+  double unbalance;            /* m_u e_u, kg m                           */
+  /* contacts */
+  contact_line line;           /* roller-raceway slices (steel-steel)     */
+  double Rx_i, Rx_o;           /* reduced radii for film and Hertz, m     */
+  double Kp;                   /* roller-cage pocket stiffness             */
+  double Kf;                   /* roller end / rib Hertz constant K_f,
+                                  N/m^1.5 (spatial; flange.h)             */
+  double hf, se2;              /* contact height h_f, half end clearance
+                                  s_e/2, m                                */
+  double bf;                   /* rib band half-width b_f (points at
+                                  y = +-b_f on each end face), m          */
+  double zeta_c, smooth;       /* film damping ratio, onset width m       */
+  double cage_ri;              /* cage face inner radius (windage), m     */
+  double cos_pocket[GS_MAX_ROLLERS], sin_pocket[GS_MAX_ROLLERS];
+  /* ring and support */
+  ring_modes ring;
+  ges_beam beam;
+  int nbeam;
+  double beam_eps[GS_MAX_ARCS];
+  double *ends_c;              /* cos k e at the 2n beam ends, [2n][nm]   */
+  double *ends_s;              /* sin k e                                  */
+  double ends_cos1[2 * GS_MAX_ARCS], ends_sin1[2 * GS_MAX_ARCS];
+  ring_entry *kc;              /* nonzeros of the ring K and C matrices   */
+  int nkc;
+  double beta;                 /* stiffness-proportional beam damping, s  */
+  /* rhs workspace */
+  double *xr, *vr, *fr;        /* ring coordinates, rates, forces [dimr]  */
+  double *ck, *sk;             /* cos k th, sin k th of one roller [nm]   */
+  double *qm, *qm2;            /* modal loads of one roller [2 nm]        */
+  double *ydot_ws;             /* a scratch derivative vector [n]         */
+  int flex_ns;                 /* azimuths of the flexure maximum (probe) */
+  double *flex_tab;            /* their cos/sin k theta [2 nm flex_ns]    */
+  double inner_force[2];       /* last total force on the inner ring, N   */
+  double *jy, *jf0, *jf1;      /* Jacobian workspace [n]                  */
+};
+
+/* -- small helpers -------------------------------------------------- */
+
+/* cos k th, sin k th for k = 2..K+... into c[k-2], s[k-2] by the Chebyshev
+ * recurrence from (c1, s1) = (cos th, sin th). */
+static void trig_fill(double c1, double s1, int nm, double *c, double *s)
+{
+  double cp = 1.0, sp = 0.0, cc = c1, sc = s1;
+  const double two = 2.0 * c1;
+  for (int q = 0; q < nm; q++) {
+    const double cn = two * cc - cp, sn = two * sc - sp;
+    cp = cc;
+    sp = sc;
+    cc = cn;
+    sc = sn;
+    c[q] = cc;
+    s[q] = sc;
+  }
+}
+
+static int all_finite(const double *v, int n)
+{
+  for (int i = 0; i < n; i++)
+    if (!isfinite(v[i])) return 0;
+  return 1;
+}
+
+/* -- spatial slices ------------------------------------------------- */
+
+/* Sums over the slices of one tilted contact: slice approach
+ * d_k = delta + tau x_k - c(x_k), q_k = f <d_k>^(10/9), f = K_l/N_s. */
+typedef struct slice_sums {
+  double Q;   /* sum q_k, N                                          */
+  double M;   /* sum q_k x_k, N m (dQ/dtau)                           */
+  double A;   /* sum dq_k/dd_k, N/m (dQ/ddelta)                       */
+  double B;   /* sum dq_k/dd_k x_k, N (dM/ddelta = dQ/dtau)            */
+  double C;   /* sum dq_k/dd_k x_k^2, N m (dM/dtau)                    */
+} slice_sums;
+
+/* The odd sums (M, B) are taken pairwise over mirrored slices
+ * (x_{N-1-k} = -x_k exactly, contact_line_init), so an untilted, aligned
+ * contact gives M = B = 0 exactly and the spatial model reduces to the
+ * planar one.  q (NULL or N_s values) gets the slice loads. */
+static void slice_eval(const contact_line *c, double delta, double tau, slice_sums *o, double *q)
+{
+  /* The load, its approach derivative and the tilting moment come from the
+   * exact per-slice integral of the contact law (contact.h), the same law as
+   * the planar model, so a spatial roller at zero tilt carries exactly the
+   * planar load.  The tilt derivatives B = dQ/dtau = dM/ddelta and
+   * C = dM/dtau by central differences in tau (the law is C1 in tau; h x
+   * stays below 1e-5 of a typical approach). */
+  double A = 0.0, M = 0.0, Mp = 0.0, Mm = 0.0, dummy = 0.0;
+  const double Q = contact_line_load_tilt(c, delta, tau, &A, &M, q);
+  const double h = 1e-9;
+  const double Qp = contact_line_load_tilt(c, delta, tau + h, &dummy, &Mp, NULL);
+  const double Qm = contact_line_load_tilt(c, delta, tau - h, &dummy, &Mm, NULL);
+  o->Q = Q;
+  o->M = M;
+  o->A = A;
+  o->B = (Qp - Qm) / (2.0 * h);
+  o->C = (Mp - Mm) / (2.0 * h);
+}
+
+/* -- construction --------------------------------------------------- */
+
+
+const model_layout *model_get_layout(const model *m) { return &m->L; }
+const gs_params *model_get_params(const model *m) { return &m->p; }
+void model_get_masses(const model *m, model_masses *out) { *out = m->mass; }
+void model_set_flags(model *m, unsigned flags) { m->flags = flags; }
+unsigned model_get_flags(const model *m) { return m->flags; }
+void model_set_load_scale(model *m, double s) { m->load_scale = s; }
+
+void model_destroy(model *m)
+{
+  if (!m) return;
+  free(m->ends_c);
+  free(m->ends_s);
+  free(m->kc);
+  free(m->xr);
+  free(m->vr);
+  free(m->fr);
+  free(m->ck);
+  free(m->qm);
+  free(m->qm2);
+  free(m->sk);
+  free(m->ydot_ws);
+  free(m->flex_tab);
+  free(m->jy);
+  free(m->jf0);
+  free(m->jf1);
+  free(m);
+}
+
+/* Row r (0: u_r, 1: u_t) of the map from ring coordinates to the sleeve
+ * displacement at azimuth e, written into row[dimr]. */
+static void ring_map_row(const model *m, double e, int r, double *row)
+{
+  const double c = cos(e), s = sin(e);
+  row[0] = r == 0 ? c : -s;
+  row[1] = r == 0 ? s : c;
+  for (int q = 0; q < m->nm; q++) {
+    const double k = (double)(q + 2);
+    const double ck = cos(k * e), sk = sin(k * e);
+    row[2 + 2 * q] = r == 0 ? ck : -sk / k;
+    row[3 + 2 * q] = r == 0 ? sk : ck / k;
+  }
+}
+
+/* Constant ring + beam matrices as a list of nonzeros. */
+static gs_status build_ring_matrices(model *m, gs_error *err)
+{
+  gs_status st = GS_OK;
+  const int d = m->dimr;
+  double *Kd = calloc((size_t)(d * d), sizeof *Kd);
+  double *Cd = calloc((size_t)(d * d), sizeof *Cd);
+  double *B = calloc((size_t)(2 * d), sizeof *B);
+  if (!Kd || !Cd || !B) {
+    st = gs_error_set(err, GS_ENOMEM, "model: out of memory (ring matrices)");
+    goto cleanup;
+  }
+  for (int p = 0; p < m->nbeam; p++) {
+    ring_map_row(m, m->beam_eps[p], 0, B);
+    ring_map_row(m, m->beam_eps[p], 1, B + d);
+    for (int i = 0; i < d; i++)
+      for (int j = 0; j < d; j++) {
+        double v = 0.0;
+        for (int a = 0; a < 2; a++)
+          for (int b = 0; b < 2; b++) v += B[a * d + i] * m->beam.K_rt[a][b] * B[b * d + j];
+        Kd[i * d + j] += v;
+      }
+  }
+  for (int i = 0; i < d * d; i++) Cd[i] = m->beta * Kd[i];
+  for (int q = 0; q < m->nm; q++) {
+    const int k = q + 2;
+    for (int a = 0; a < 2; a++) {
+      const int i = 2 + 2 * q + a;
+      Kd[i * d + i] += m->ring.Kk[k];
+      Cd[i * d + i] += m->ring.C[k];
+    }
+  }
+  /* entries that vanish by the symmetry of the equally spaced beams come
+   * out as rounding noise: drop them relative to the largest entry */
+  double kmax = 0.0, cmax = 0.0;
+  for (int i = 0; i < d * d; i++) {
+    kmax = fmax(kmax, fabs(Kd[i]));
+    cmax = fmax(cmax, fabs(Cd[i]));
+  }
+  const double ktol = 1e-13 * kmax, ctol = 1e-13 * cmax;
+  int cnt = 0;
+  for (int i = 0; i < d * d; i++)
+    if (fabs(Kd[i]) > ktol || fabs(Cd[i]) > ctol) cnt++;
+  m->kc = malloc((size_t)(cnt > 0 ? cnt : 1) * sizeof *m->kc);
+  if (!m->kc) {
+    st = gs_error_set(err, GS_ENOMEM, "model: out of memory (ring matrices)");
+    goto cleanup;
+  }
+  m->nkc = 0;
+  for (int i = 0; i < d; i++)
+    for (int j = 0; j < d; j++) {
+      const double kv = Kd[i * d + j], cv = Cd[i * d + j];
+      if (fabs(kv) > ktol || fabs(cv) > ctol) {
+        m->kc[m->nkc].i = i;
+        m->kc[m->nkc].j = j;
+        m->kc[m->nkc].k = fabs(kv) > ktol ? kv : 0.0;
+        m->kc[m->nkc].c = fabs(cv) > ctol ? cv : 0.0;
+        m->nkc++;
+      }
+    }
+cleanup:
+  free(Kd);
+  free(Cd);
+  free(B);
+  return st;
+}
+
+gs_status model_create(const gs_params *p, model **out, gs_error *err)
+{
+  gs_status st = GS_OK;
+  *out = NULL;
+  model *m = calloc(1, sizeof *m);
+  if (!m) return gs_error_set(err, GS_ENOMEM, "model: out of memory");
+  m->p = *p;
+  m->load_scale = 1.0;
+  const bearing_params *b = &p->bearing;
+
+  if (p->model.dof != DOF_PLANAR && p->model.dof != DOF_SPATIAL) {
+    st = gs_error_set(err, GS_EINPUT, "model: model.dof must be planar or spatial");
+    goto cleanup;
+  }
+  m->sp = p->model.dof == DOF_SPATIAL;
+  m->stride = m->sp ? 11 : 5;
+  m->mis = m->sp ? p->operating.misalignment : 0.0;
+  m->Z = b->roller_count;
+  if (m->Z < 3 || m->Z > GS_MAX_ROLLERS) {
+    st = gs_error_set(err, GS_EINPUT, "model: roller count %d outside 3..%d", m->Z,
+                      GS_MAX_ROLLERS);
+    goto cleanup;
+  }
+  m->D = b->roller_diameter;
+  m->len = b->roller_length;
+  m->dm = b->pitch_diameter;
+  m->halfD = 0.5 * m->D;
+  if (!(m->D > 0.0) || !(m->len > 0.0) || !(m->dm > m->D) || !(b->E > 0.0) ||
+      !(b->density > 0.0) || !(b->clearance > -m->D)) {
+    st = gs_error_set(err, GS_EINPUT,
+                      "model: need D > 0, l > 0, d_m > D, E > 0, density > 0 "
+                      "(D = %g m, l = %g m, d_m = %g m)",
+                      m->D, m->len, m->dm);
+    goto cleanup;
+  }
+  if (p->model.slices < 1 || p->model.slices > GS_MAX_SLICES) {
+    st = gs_error_set(err, GS_EINPUT, "model: slices %d outside 1..%d", p->model.slices,
+                      GS_MAX_SLICES);
+    goto cleanup;
+  }
+  m->R_ir = 0.5 * (m->dm - m->D) - 0.25 * b->clearance;
+  m->R_or = 0.5 * (m->dm + m->D) + 0.25 * b->clearance;
+  if (!(m->R_ir > 0.5 * b->bore)) {
+    st = gs_error_set(err, GS_EINPUT,
+                      "model: inner raceway radius %g m not outside the bore radius %g m",
+                      m->R_ir, 0.5 * b->bore);
+    goto cleanup;
+  }
+  if (m->sp && !(b->flange_height >= 0.0 && b->flange_height <= m->halfD &&
+                 b->flange_clearance >= 0.0 && b->flange_end_radius > 0.0 &&
+                 b->flange_friction >= 0.0 && b->flange_band_halfwidth >= 0.0 &&
+                 b->flange_band_halfwidth <= m->halfD)) {
+    st = gs_error_set(err, GS_EINPUT,
+                      "model: flange contact needs 0 <= h_f <= D/2, s_e >= 0, R_f > 0, "
+                      "mu_f >= 0, 0 <= b_f <= D/2 (h_f = %g m, s_e = %g m, R_f = %g m, "
+                      "b_f = %g m)",
+                      b->flange_height, b->flange_clearance, b->flange_end_radius,
+                      b->flange_band_halfwidth);
+    goto cleanup;
+  }
+  if (!(p->cage.mass > 0.0) || !(p->cage.inertia > 0.0)) {
+    st = gs_error_set(err, GS_EINPUT, "model: cage mass and inertia must be > 0");
+    goto cleanup;
+  }
+
+  /* masses */
+  model_masses *ms = &m->mass;
+  ms->roller = b->density * M_PI * m->D * m->D * m->len / 4.0;
+  ms->roller_inertia = ms->roller * m->D * m->D / 8.0;
+  ms->roller_inertia_diametral = ms->roller * (m->D * m->D / 16.0 + m->len * m->len / 12.0);
+  const double rb = 0.5 * b->bore;
+  ms->inner = (b->inner_ring_mass > 0.0
+                   ? b->inner_ring_mass
+                   : b->density * M_PI * (m->R_ir * m->R_ir - rb * rb) * b->width) +
+              (b->shaft_mass > 0.0 ? b->shaft_mass : 0.0);
+  ms->cage = p->cage.mass;
+  ms->cage_inertia = p->cage.inertia;
+
+  /* loads */
+  const operating_params *op = &p->operating;
+  m->Fr_y = op->radial_load * cos(op->load_angle);
+  m->Fr_z = op->radial_load * sin(op->load_angle);
+  m->g_y = op->gravity * cos(op->gravity_angle);
+  m->g_z = op->gravity * sin(op->gravity_angle);
+  m->w_i = op->speed;
+  m->cla = cos(op->load_angle);
+  m->sla = sin(op->load_angle);
+  m->unbalance = op->unbalance;
+
+  /* contacts */
+  contact_line_init(&m->line, b, p->model.slices, contact_eprime(b->E, b->nu, b->E, b->nu));
+  m->Rx_i = m->D * (m->dm - m->D) / (2.0 * m->dm);
+  m->Rx_o = m->D * (m->dm + m->D) / (2.0 * m->dm);
+  {
+    const double Ec = p->cage.E > 0.0 ? p->cage.E : b->E;
+    m->Kp = contact_line_stiffness(contact_eprime(b->E, b->nu, Ec, p->cage.nu), m->len);
+  }
+  if (m->sp) {
+    m->Kf = flange_stiffness(contact_eprime(b->E, b->nu, b->E, b->nu), b->flange_end_radius);
+    m->hf = b->flange_height;
+    m->se2 = 0.5 * b->flange_clearance;
+    m->bf = b->flange_band_halfwidth;
+  }
+  m->zeta_c = p->lube.film_damping_ratio;
+  m->smooth = p->model.contact_smoothing;
+  m->cage_ri = 0.5 * (m->dm - m->D);
+  for (int j = 0; j < m->Z; j++) {
+    const double a = 2.0 * M_PI * (double)j / (double)m->Z;
+    m->cos_pocket[j] = cos(a);
+    m->sin_pocket[j] = sin(a);
+  }
+
+  /* ring, support and layout */
+  m->ges = p->model.support == SUPPORT_GES;
+  model_layout *L = &m->L;
+  L->rollers = m->Z;
+  L->roller0 = 0;
+  L->roller_stride = m->stride;
+  L->cage = m->stride * m->Z;
+  L->inner = L->cage + 6;
+  if (m->ges) {
+    if ((st = ring_init(p, &m->ring, err)) != GS_OK) goto cleanup;
+    if ((st = ges_beam_init(&p->ges, &m->beam, err)) != GS_OK) goto cleanup;
+    m->K = m->ring.K;
+    m->nm = m->K - 1;
+    m->nbeam = p->ges.arc_count;
+    if (m->nbeam > GS_MAX_ARCS) {
+      st = gs_error_set(err, GS_EINPUT, "model: arc count %d above %d", m->nbeam, GS_MAX_ARCS);
+      goto cleanup;
+    }
+    m->dimr = 2 + 2 * m->nm;
+    L->outer = L->inner + 4;
+    L->modes = m->nm > 0 ? L->outer + 4 : -1;
+    L->nmodes = m->nm;
+    L->n = L->outer + 4 + 4 * m->nm;
+    ms->outer = m->ring.mass;
+    for (int k = 2; k <= m->K; k++) ms->modal[k] = m->ring.M[k];
+    for (int q = 0; q < m->nbeam; q++) m->beam_eps[q] = ges_beam_azimuth(&p->ges, q);
+    /* Structural damping proportional to the beam stiffness: beta = 2
+     * zeta / omega_s with omega_s = sqrt(k_radial / m_o), the rigid ring's
+     * translation frequency on the support, which then has damping ratio
+     * zeta exactly (c = 2 zeta sqrt(k m)). */
+    const double krad = ges_radial_stiffness_closed(&m->beam, m->nbeam);
+    m->beta = (krad > 0.0 && ms->outer > 0.0)
+                  ? 2.0 * p->ges.damping_ratio / sqrt(krad / ms->outer)
+                  : 0.0;
+    const int ne = 2 * m->nbeam, nmm = m->nm > 0 ? m->nm : 1;
+    m->ends_c = malloc((size_t)(ne * nmm) * sizeof(double));
+    m->ends_s = malloc((size_t)(ne * nmm) * sizeof(double));
+    if (!m->ends_c || !m->ends_s) {
+      st = gs_error_set(err, GS_ENOMEM, "model: out of memory");
+      goto cleanup;
+    }
+    for (int e = 0; e < ne; e++) {
+      const double az = m->beam_eps[e / 2] + ((e & 1) ? m->beam.phi : 0.0);
+      m->ends_cos1[e] = cos(az);
+      m->ends_sin1[e] = sin(az);
+      trig_fill(m->ends_cos1[e], m->ends_sin1[e], m->nm, m->ends_c + e * nmm,
+                m->ends_s + e * nmm);
+    }
+    if ((st = build_ring_matrices(m, err)) != GS_OK) goto cleanup;
+  } else {
+    m->K = 1;
+    m->nm = 0;
+    m->dimr = 0;
+    L->outer = -1;
+    L->modes = -1;
+    L->nmodes = 0;
+    L->n = L->inner + 4;
+  }
+  {
+    const size_t dr = (size_t)(m->dimr > 0 ? m->dimr : 1);
+    const size_t nmm = (size_t)(m->nm > 0 ? m->nm : 1);
+    m->xr = calloc(dr, sizeof(double));
+    m->vr = calloc(dr, sizeof(double));
+    m->fr = calloc(dr, sizeof(double));
+    m->ck = calloc(nmm, sizeof(double));
+    m->sk = calloc(nmm, sizeof(double));
+    m->qm = calloc(2 * nmm, sizeof(double));
+    m->qm2 = calloc(2 * nmm, sizeof(double));
+    m->ydot_ws = calloc((size_t)L->n, sizeof(double));
+    m->jy = calloc((size_t)L->n, sizeof(double));
+    m->jf0 = calloc((size_t)L->n, sizeof(double));
+    m->jf1 = calloc((size_t)L->n, sizeof(double));
+    if (!m->xr || !m->vr || !m->fr || !m->ck || !m->sk || !m->qm || !m->qm2 || !m->ydot_ws || !m->jy || !m->jf0 ||
+        !m->jf1) {
+      st = gs_error_set(err, GS_ENOMEM, "model: out of memory");
+      goto cleanup;
+    }
+    if (m->nm > 0) {
+      m->flex_ns = 16 * m->K > 256 ? 16 * m->K : 256;
+      m->flex_tab = malloc((size_t)m->flex_ns * 2 * nmm * sizeof(double));
+      if (!m->flex_tab) {
+        st = gs_error_set(err, GS_ENOMEM, "model: out of memory");
+        goto cleanup;
+      }
+      ring_azimuth_table(&m->ring, m->flex_ns, m->flex_tab);
+    }
+  }
+  *out = m;
+  return GS_OK;
+cleanup:
+  model_destroy(m);
+  return st;
+}
+
+/* -- the force evaluation ------------------------------------------- */
+
+/* Hertz peak pressure of the most loaded slice and the film of a contact. */
+static void probe_contact(const model *m, model_probe *pr, double delta, double tau, double F,
+                          double Rx, double ubar)
+{
+  if (!(F > 0.0)) return;
+  double q[GS_MAX_SLICES];
+  if (m->sp) {
+    slice_sums ss;
+    slice_eval(&m->line, delta, tau, &ss, q);
+  } else {
+    (void)contact_line_load(&m->line, delta, NULL, q);
+  }
+  double qmax = 0.0;
+  for (int k = 0; k < m->line.slices; k++) qmax = fmax(qmax, q[k]);
+  double pmax = 0.0;
+  lube_hertz_line(qmax / m->line.width, Rx, m->line.Eprime, NULL, &pmax);
+  if (pmax > pr->p_max) pr->p_max = pmax;
+  const double h = lube_film_dh(&m->p.lube, ubar, Rx, m->line.Eprime, F / m->len);
+  if (h > 0.0 && (pr->film_min <= 0.0 || h < pr->film_min)) pr->film_min = h;
+}
+
+/* The states other than the rollers, as one roller sees them. */
+typedef struct border {
+  double ci_y, ci_z, vi_y, vi_z;   /* inner ring centre and velocity     */
+  double co_y, co_z, vo_y, vo_z;   /* outer ring (0 on BRS)              */
+  double cc_y, cc_z, vc_y, vc_z;   /* cage centre and velocity           */
+  double thcd, cthc, sthc;         /* cage speed, cos/sin theta_c        */
+  const double *xr, *vr;           /* ring coordinates and rates [dimr]  */
+} border;
+
+/* What one roller does: its derivatives and the loads it puts on the
+ * other bodies. */
+typedef struct roller_res {
+  double yd[11];       /* r', r'', theta', theta'', omega' (spatial:
+                          beta', beta'', psi', psi'', x_a', x_a'')    */
+  double tilt_i, tilt_o; /* relative tilts tau_i, tau_o (spatial), rad */
+  double fi[2];        /* force on the inner ring, N                   */
+  double fo[2];        /* force on the outer ring translation, N       */
+  double fc[3];        /* force (N) and torque (N m) on the cage       */
+  double Fin, Fon;     /* normal forces, N                             */
+  double del_i, del_o; /* approaches, m                                */
+  double ubar_i, ubar_o; /* entrainment speeds, m/s                    */
+  double pocket;       /* |pocket contact force|, N                    */
+  double flange;       /* larger rib normal force of the two ends, N   */
+} roller_res;
+
+/* One race of a roller in the spatial model. */
+typedef struct race_out {
+  double F;    /* total normal force (elastic + damping, >= 0), N           */
+  double Qel;  /* elastic normal force sum q_k, N                           */
+  double T;    /* tangential traction on the roller along +t, N             */
+  double Tx;   /* axial traction on the roller along +X, N                  */
+  double Mel;  /* elastic slice moment sum q_k x_k, N m                     */
+  double Mq;   /* Mel plus the tilt damping c_rot tau', N m                 */
+  double Ms;   /* skew moment sum x_k T_k of the slice tractions, N m       */
+} race_out;
+
+/* Tilted contact: centre approach delta (m) and its rate, relative tilt
+ * tau (rad, slice approach delta + tau x_k - c_k) and its rate, slip du
+ * (m/s, race minus roller along t) and entrainment ubar, axial slip dux
+ * (race minus roller along X), skew rate psid (slice k's surface moves
+ * x_k psid further along t).  Normal damping as the planar contact (fade
+ * on the approach of the deepest node, contact_line_lead, which is
+ * delta - onset when untilted); tilt damping c_rot = 2 zeta sqrt(dM/dtau J_d).  Slice
+ * traction T_k = mu(|s_k|) (s_t,k, s_x)/|s_k| q_k F/Q with s_t,k =
+ * (du - x_k psid)/u', s_x = dux/u' (u' of lube_slide_roll): one traction
+ * curve for the vector slip; at zero skew rate and axial slip T = mu(s) F
+ * as the planar contact. */
+static void spatial_race(const model *m, double delta, double ddot, double tau, double taud,
+                         double du, double ubar, double dux, double psid, int traction,
+                         double zeta, race_out *o)
+{
+  const contact_line *ln = &m->line;
+  slice_sums ss;
+  double q[GS_MAX_SLICES];
+  memset(o, 0, sizeof *o);
+  slice_eval(ln, delta, tau, &ss, traction ? q : NULL);
+  if (!(ss.Q > 0.0)) return;
+  const double lead = contact_line_lead(ln, delta, tau);
+  o->F = contact_damped(ss.Q, ss.A, lead, ddot, m->mass.roller, zeta, m->smooth);
+  o->Qel = ss.Q;
+  o->Mel = ss.M;
+  o->Mq = ss.M;
+  if (zeta > 0.0 && ss.C > 0.0)
+    o->Mq += 2.0 * zeta * sqrt(ss.C * m->mass.roller_inertia_diametral) * taud;
+  if (!traction || !(o->F > 0.0)) return;
+  const lube_params *lu = &m->p.lube;
+  const double umin = lu->min_entrainment;
+  const double sc = o->F / ss.Q;
+  const double sx = lube_slide_roll(dux, ubar, umin);
+  const double slope0 = lube_traction_slope(lu, 0.0);
+  double T = 0.0, Tx = 0.0, Ms = 0.0;
+  for (int k = 0; k < ln->slices; k++) {
+    const double qk = q[k] * sc;
+    if (!(qk > 0.0)) continue;
+    const double st = lube_slide_roll(du - ln->x[k] * psid, ubar, umin);
+    const double sn = sqrt(st * st + sx * sx);
+    const double ratio = sn > 0.0 ? lube_traction(lu, sn) / sn : slope0;
+    const double tk = ratio * st * qk;
+    T += tk;
+    Tx += ratio * sx * qk;
+    Ms += ln->x[k] * tk;
+  }
+  o->T = T;
+  o->Tx = Tx;
+  o->Ms = Ms;
+}
+
+/* Roller j with state yr[0..4] against the border states B.  qm (2 nm,
+ * written) receives its generalized loads on the outer ring modes.  ds
+ * (NULL or 4 values) is added to the raceway flexure seen by the roller,
+ * (w, dw/dtheta, dw/dt, dv/dt) at theta_j: the roller depends on the modes
+ * only through these four (used by model_jacobian).  Returns 1 when the
+ * roller has left the bearing. */
+static int roller_contrib(model *m, int j, const double *yr, const border *B, roller_res *o,
+                          double *qm, const double *ds)
+{
+  const int nm = m->nm;
+  const int qs = (m->flags & MODEL_QUASISTATIC) != 0;
+  const double D = m->D, hD = m->halfD;
+  const double mb = m->mass.roller, Jb = m->mass.roller_inertia;
+  const lube_params *lu = &m->p.lube;
+  const cage_params *cp = &m->p.cage;
+  const double umin = lu->min_entrainment;
+  const double zeta = qs ? 0.0 : m->zeta_c;
+  const double *xr = B->xr, *vr = B->vr;
+
+  const double r = yr[0], rd = yr[1], th = yr[2], thd = yr[3], om = yr[4];
+  const int sp = m->sp;
+  const double be = sp ? yr[5] : 0.0, bed = sp ? yr[6] : 0.0;
+  const double ps = sp ? yr[7] : 0.0, psd = sp ? yr[8] : 0.0;
+  const double xa = sp ? yr[9] : 0.0, xad = sp ? yr[10] : 0.0;
+  double Mb = 0.0, Mp = 0.0; /* generalized moments on beta and psi, N m */
+  double Fx = 0.0;           /* axial force on the roller along +X, N    */
+  memset(o, 0, sizeof *o);
+  for (int q = 0; q < 2 * nm; q++) qm[q] = 0.0;
+  if (!(fabs(r - 0.5 * m->dm) <= hD)) return 1;
+  if (sp && !(fabs(be) <= MODEL_ANGLE_MAX && fabs(ps) <= MODEL_ANGLE_MAX &&
+              fabs(xa) <= 0.5 * m->len))
+    return 1;
+  const double c = cos(th), s = sin(th);
+  const double py = r * c, pz = r * s;
+  const double vy = rd * c - r * thd * s, vz = rd * s + r * thd * c;
+  double Fy = 0.0, Fz = 0.0; /* Cartesian force on the roller */
+  double Ft_extra = 0.0;     /* tangential force not in (Fy, Fz) */
+  double Mz = 0.0;           /* spin moment */
+
+  /* inner race */
+  {
+    const double dy = py - B->ci_y, dz = pz - B->ci_z;
+    const double rho = sqrt(dy * dy + dz * dz);
+    const double ny = dy / rho, nz = dz / rho;
+    o->del_i = m->R_ir + hD - rho;
+    if (sp) {
+      /* cos, sin (theta - lambda): the misaligned raceway sits
+       * x gamma_m cos(theta - lambda) further out at axial x */
+      const double cl = c * m->cla + s * m->sla, sl = s * m->cla - c * m->sla;
+      const double tau = m->mis * cl - be, taud = -m->mis * sl * thd - bed;
+      o->tilt_i = tau;
+      /* the roller's slices sit at X = x_a + x_k on the misaligned
+       * raceway: approach + x_a gamma_m cos(theta - lambda) */
+      o->del_i += m->mis * cl * xa;
+      const double dsh = m->mis * (cl * xad - sl * thd * xa);
+      const double ddot = -(ny * (vy - B->vi_y) + nz * (vz - B->vi_z));
+      const double ty = -nz, tz = ny;
+      const double ur = (B->vi_y - vy) * ty + (B->vi_z - vz) * tz + m->w_i * m->R_ir;
+      const double ub = -om * hD;
+      o->ubar_i = 0.5 * (ur + ub);
+      const double dux = m->w_i * m->R_ir * m->mis * sl - hD * (om * ps + bed) - xad;
+      race_out ro;
+      spatial_race(m, o->del_i, ddot + dsh, tau, taud, ur - ub, o->ubar_i, dux, psd, !qs, zeta,
+                   &ro);
+      const double F = ro.F, T = ro.T;
+      o->Fin = F;
+      const double fy = F * ny + T * ty, fz = F * nz + T * tz;
+      Fy += fy;
+      Fz += fz;
+      o->fi[0] = -fy;
+      o->fi[1] = -fz;
+      Mz -= hD * T;
+      Mb += ro.Mq + hD * ro.Tx;
+      Mp += ro.Ms;
+      /* -dV/dtheta and -dV/dx_a of the misalignment (the raceway normal
+       * leans by gamma_m cos(theta - lambda) towards -X) */
+      Ft_extra += (ro.Mel + ro.Qel * xa) * m->mis * sl / r;
+      Fx += ro.Tx - F * m->mis * cl;
+    } else if (o->del_i > m->line.onset) {
+      double kl;
+      const double Q = contact_line_load(&m->line, o->del_i, &kl, NULL);
+      const double ddot = -(ny * (vy - B->vi_y) + nz * (vz - B->vi_z));
+      const double F = contact_damped(Q, kl, o->del_i - m->line.onset, ddot, mb, zeta, m->smooth);
+      o->Fin = F;
+      const double ty = -nz, tz = ny;
+      const double ur = (B->vi_y - vy) * ty + (B->vi_z - vz) * tz + m->w_i * m->R_ir;
+      const double ub = -om * hD;
+      o->ubar_i = 0.5 * (ur + ub);
+      double T = 0.0;
+      if (!qs && F > 0.0) T = lube_traction(lu, lube_slide_roll(ur - ub, o->ubar_i, umin)) * F;
+      const double fy = F * ny + T * ty, fz = F * nz + T * tz;
+      Fy += fy;
+      Fz += fz;
+      o->fi[0] = -fy;
+      o->fi[1] = -fz;
+      Mz -= hD * T;
+    }
+  }
+
+  /* outer race */
+  {
+    double w = 0.0, wp = 0.0, wd = 0.0, vd = 0.0;
+    if (nm > 0) {
+      trig_fill(c, s, nm, m->ck, m->sk);
+      for (int q = 0; q < nm; q++) {
+        const double k = (double)(q + 2);
+        const double a = xr[2 + 2 * q], bb = xr[3 + 2 * q];
+        const double ad = vr[2 + 2 * q], bd = vr[3 + 2 * q];
+        w += a * m->ck[q] + bb * m->sk[q];
+        wp += k * (-a * m->sk[q] + bb * m->ck[q]);
+        wd += ad * m->ck[q] + bd * m->sk[q];
+        vd += (-ad * m->sk[q] + bd * m->ck[q]) / k;
+      }
+    }
+    if (ds) {
+      w += ds[0];
+      wp += ds[1];
+      wd += ds[2];
+      vd += ds[3];
+    }
+    const double dy = py - B->co_y, dz = pz - B->co_z;
+    const double rho = sqrt(dy * dy + dz * dz);
+    const double ny = dy / rho, nz = dz / rho;
+    o->del_o = rho + hD - m->R_or - w;
+    if (o->del_o > m->line.onset || sp) {
+      const double ddot = ny * (vy - B->vo_y) + nz * (vz - B->vo_z) - wd - wp * thd;
+      const double ty = -nz, tz = ny;
+      /* race surface: ring translation plus the tangential flexural speed
+       * v'(th) along e_t */
+      const double ur = (B->vo_y - vy) * ty + (B->vo_z - vz) * tz + vd * (-s * ty + c * tz);
+      const double ub = om * hD;
+      o->ubar_o = 0.5 * (ur + ub);
+      double F, T = 0.0;
+      if (sp) {
+        race_out ro;
+        spatial_race(m, o->del_o, ddot, be, bed, ur - ub, o->ubar_o, hD * (om * ps + bed) - xad,
+                     psd, !qs, zeta, &ro);
+        F = ro.F;
+        T = ro.T;
+        o->tilt_o = be;
+        Mb -= ro.Mq + hD * ro.Tx;
+        Fx += ro.Tx;
+        Mp += ro.Ms;
+      } else {
+        double kl;
+        const double Q = contact_line_load(&m->line, o->del_o, &kl, NULL);
+        F = contact_damped(Q, kl, o->del_o - m->line.onset, ddot, mb, zeta, m->smooth);
+        if (!qs && F > 0.0) T = lube_traction(lu, lube_slide_roll(ur - ub, o->ubar_o, umin)) * F;
+      }
+      o->Fon = F;
+      const double fy = -F * ny + T * ty, fz = -F * nz + T * tz;
+      Fy += fy;
+      Fz += fz;
+      Ft_extra += F * wp / r;
+      Mz += hD * T;
+      o->fo[0] = -fy;
+      o->fo[1] = -fz;
+      /* modal loads: the normal force radially at th (gradient of
+       * delta_o), the traction by its radial/tangential components */
+      const double Tr = -T * (ty * c + tz * s), Tt = -T * (-ty * s + tz * c);
+      const double Rr = F + Tr;
+      for (int q = 0; q < nm; q++) {
+        const double k = (double)(q + 2);
+        qm[2 * q] = Rr * m->ck[q] - Tt * m->sk[q] / k;
+        qm[2 * q + 1] = Rr * m->sk[q] + Tt * m->ck[q] / k;
+      }
+    }
+  }
+
+  /* roller ends against the outer ring ribs (flange.h): two points per
+   * end face at the tangential offsets y = -b_f, +b_f, penetrations
+   * d = e (u - y psi) - s_e/2, u = x_a - h_f beta, K_f/2 each (damping on
+   * m_b/2); friction per point against its in-plane sliding (radial rdot
+   * + e (l/2) betadot - omega y, tangential r thetadot + omega h_f +
+   * e (l/2) psidot, relative to the outer ring translation).  Generalized
+   * forces by virtual work: x_a -e F, beta e h_f F + e (l/2) f_r, psi
+   * e y F (the skew-guiding couple) + e (l/2) f_t, spin h_f f_t - y f_r;
+   * the friction's reaction goes into the outer ring translation, the
+   * axial reaction into the housing. */
+  if (sp) {
+    const double u = xa - m->hf * be, ud = xad - m->hf * bed;
+    const double zf = qs ? 0.0 : m->zeta_c, muf = qs ? 0.0 : m->p.bearing.flange_friction;
+    const double hl = 0.5 * m->len, Kh = 0.5 * m->Kf, mh = 0.5 * mb;
+    const double vrel_y = vy - B->vo_y, vrel_z = vz - B->vo_z;
+    const double vr0 = vrel_y * c + vrel_z * s, vt0 = -vrel_y * s + vrel_z * c + om * m->hf;
+    for (int e = -1; e <= 1; e += 2) {
+      const double sg = (double)e;
+      double Fend = 0.0;
+      for (int k = -1; k <= 1; k += 2) {
+        const double yk = (double)k * m->bf;
+        const double Fe = flange_normal(Kh, flange_depth(sg, u, yk, ps, m->se2),
+                                        sg * (ud - yk * psd), mh, zf, m->smooth);
+        if (!(Fe > 0.0)) continue;
+        Fend += Fe;
+        Fx -= sg * Fe;
+        Mb += sg * m->hf * Fe;
+        Mp += sg * yk * Fe;
+        if (muf > 0.0) {
+          const double vsr = vr0 + sg * hl * bed - om * yk;
+          const double vst = vt0 + sg * hl * psd;
+          double fr, ft;
+          flange_friction(muf, Fe, vsr, vst, &fr, &ft);
+          const double fy = fr * c - ft * s, fz = fr * s + ft * c;
+          Fy += fy;
+          Fz += fz;
+          o->fo[0] -= fy;
+          o->fo[1] -= fz;
+          Mz += m->hf * ft - yk * fr;
+          Mb += sg * hl * fr;
+          Mp += sg * hl * ft;
+        }
+      }
+      if (Fend > o->flange) o->flange = Fend;
+    }
+  }
+
+  /* cage pocket, drag, windage */
+  if (!qs) {
+    const double cpj = m->cos_pocket[j], spj = m->sin_pocket[j];
+    const double cpsi = B->cthc * cpj - B->sthc * spj, spsi = B->sthc * cpj + B->cthc * spj;
+    const double ery = cpsi, erz = spsi, ety = -spsi, etz = cpsi;
+    const double ay = py - B->cc_y, az = pz - B->cc_z; /* arm from cage centre */
+    const double sj = ay * ety + az * etz;
+    const double arm_r = ay * ery + az * erz;
+    const double thcd = B->thcd;
+    const double sjd = (vy - B->vc_y) * ety + (vz - B->vc_z) * etz - thcd * arm_r;
+    double P;
+    if (sp) {
+      /* the roller ends sit (l/2) psi ahead / behind: two half-length
+       * contacts (K_p/2, m_b/2 each: their sum is the planar force at
+       * psi = 0) with the skew moment (l/2)(P_+ - P_-) */
+      const double hl = 0.5 * m->len;
+      const double Pp = cage_pocket_force(sj + hl * ps, cp->pocket_clearance, 0.5 * m->Kp,
+                                          sjd + hl * psd, 0.5 * mb, cp->contact_damping_ratio,
+                                          m->smooth);
+      const double Pm = cage_pocket_force(sj - hl * ps, cp->pocket_clearance, 0.5 * m->Kp,
+                                          sjd - hl * psd, 0.5 * mb, cp->contact_damping_ratio,
+                                          m->smooth);
+      P = Pp + Pm;
+      Mp += hl * (Pp - Pm);
+    } else {
+      P = cage_pocket_force(sj, cp->pocket_clearance, m->Kp, sjd, mb, cp->contact_damping_ratio,
+                            m->smooth);
+    }
+    double Ph = 0.0;
+    if (cp->hydrodynamic_pocket) {
+      const double ubp = 0.25 * fabs(om - thcd) * D;
+      Ph = cage_pocket_hydro_force(sj, cp->pocket_clearance, lu->viscosity, ubp, D, m->len);
+    }
+    const double Pt = P + Ph; /* signed, on the roller along e_t(psi) */
+    double fry = Pt * ety, frz = Pt * etz;
+    double Mc = 0.0;
+    if (P != 0.0 && cp->pocket_friction > 0.0) {
+      /* contact point on the bar the roller presses: sigma = sign(s) */
+      const double sig = sj > 0.0 ? 1.0 : -1.0;
+      const double army = sig * hD * ety, armz = sig * hD * etz;
+      const double vry = vy - om * armz, vrz = vz + om * army;            /* roller surface */
+      const double xcy = ay + army, xcz = az + armz;                       /* from cage centre */
+      const double vcy = B->vc_y - thcd * xcz, vcz = B->vc_z + thcd * xcy; /* cage material */
+      const double vs = (vry - vcy) * ery + (vrz - vcz) * erz;
+      const double f = -cp->pocket_friction * fabs(P) * tanh(vs / CAGE_FRICTION_V_REG);
+      const double ffy = f * ery, ffz = f * erz;
+      fry += ffy;
+      frz += ffz;
+      Mz += army * ffz - armz * ffy;
+      Mc -= xcy * ffz - xcz * ffy;
+    }
+    Fy += fry;
+    Fz += frz;
+    /* bar reaction: minus the force on the roller; the torque of its
+     * normal part about the cage centre (friction torque added above) */
+    o->fc[0] = -fry;
+    o->fc[1] = -frz;
+    o->fc[2] = Mc - (ay * (Pt * etz) - az * (Pt * ety));
+    o->pocket = fabs(P);
+    Ft_extra += cage_roller_drag(lu, D, m->len, thd * 0.5 * m->dm);
+    Mz += cage_windage_torque(lu, om, hD, 0.0);
+  }
+
+  /* gravity */
+  Fy += mb * m->g_y;
+  Fz += mb * m->g_z;
+
+  const double Frad = Fy * c + Fz * s;
+  const double Ftan = -Fy * s + Fz * c + Ft_extra;
+  o->yd[0] = rd;
+  o->yd[1] = Frad / mb + r * thd * thd;
+  o->yd[2] = thd;
+  o->yd[3] = (Ftan / mb - 2.0 * rd * thd) / r;
+  o->yd[4] = Mz / Jb;
+  if (sp) {
+    /* small-angle Euler equations of the roller (axis X + beta e_r +
+     * psi e_t, frame turning at thetadot): gyroscopic J_x omega and
+     * rotating-frame J_d terms (docs/model.md section 12) */
+    const double Jd = m->mass.roller_inertia_diametral;
+    o->yd[5] = bed;
+    o->yd[6] = (Mb - Jb * om * (psd + thd * be) + Jd * thd * (2.0 * psd + thd * be)) / Jd;
+    o->yd[7] = psd;
+    o->yd[8] = (Mp + Jb * om * (bed - thd * ps) - Jd * thd * (2.0 * bed - thd * ps)) / Jd;
+    o->yd[9] = xad;
+    o->yd[10] = Fx / mb;
+  }
+  return 0;
+}
+
+/* Fill the border states from y (the ring coordinates into m->xr, m->vr). */
+static void get_border(model *m, const double *y, border *B)
+{
+  const model_layout *L = &m->L;
+  memset(B, 0, sizeof *B);
+  const double *yi = y + L->inner;
+  B->ci_y = yi[0];
+  B->ci_z = yi[1];
+  B->vi_y = yi[2];
+  B->vi_z = yi[3];
+  const double *yc = y + L->cage;
+  B->cc_y = yc[0];
+  B->cc_z = yc[1];
+  B->vc_y = yc[2];
+  B->vc_z = yc[3];
+  B->thcd = yc[5];
+  B->cthc = 1.0;
+  B->sthc = 0.0;
+  if (!(m->flags & MODEL_QUASISTATIC)) {
+    B->cthc = cos(yc[4]);
+    B->sthc = sin(yc[4]);
+  }
+  B->xr = m->xr;
+  B->vr = m->vr;
+  if (m->ges) {
+    const double *yo = y + L->outer;
+    B->co_y = m->xr[0] = yo[0];
+    B->co_z = m->xr[1] = yo[1];
+    B->vo_y = m->vr[0] = yo[2];
+    B->vo_z = m->vr[1] = yo[3];
+    for (int q = 0; q < m->nm; q++) {
+      const double *ym = y + L->modes + 4 * q;
+      m->xr[2 + 2 * q] = ym[0];
+      m->xr[3 + 2 * q] = ym[1];
+      m->vr[2 + 2 * q] = ym[2];
+      m->vr[3 + 2 * q] = ym[3];
+    }
+  }
+}
+
+/* Derivatives yd of the state y at time t; when pr is not NULL also the
+ * report values.  Returns 0, or 1 for a non-finite state/result or a
+ * roller outside the bearing. */
+static int eval(model *m, double t, const double *y, double *yd, model_probe *pr)
+{
+  const model_layout *L = &m->L;
+  const int Z = m->Z, nm = m->nm, dimr = m->dimr;
+  const int qs = (m->flags & MODEL_QUASISTATIC) != 0;
+  const int ges = m->ges;
+  const cage_params *cp = &m->p.cage;
+  const lube_params *lu = &m->p.lube;
+
+  if (!all_finite(y, L->n)) return 1;
+  border B;
+  get_border(m, y, &B);
+  double *fr = m->fr;
+  for (int i = 0; i < dimr; i++) fr[i] = 0.0;
+  double Fi_y = 0.0, Fi_z = 0.0, Fc_y = 0.0, Fc_z = 0.0, Mc = 0.0;
+
+  if (pr) {
+    pr->q_max = 0.0;
+    pr->loaded = 0;
+    pr->p_max = 0.0;
+    pr->film_min = 0.0;
+    pr->pocket_force_max = 0.0;
+    pr->max_roller_tilt = 0.0;
+    pr->max_roller_skew = 0.0;
+    pr->max_roller_axial = 0.0;
+    pr->flange_force_max = 0.0;
+    pr->slice_roller = 0;
+    pr->slices = m->line.slices;
+  }
+  const int sr = m->stride;
+  double del_top = -INFINITY, tilt_top = 0.0; /* inner contact of the most loaded */
+
+  for (int j = 0; j < Z; j++) {
+    roller_res o;
+    if (roller_contrib(m, j, y + L->roller0 + sr * j, &B, &o, m->qm, NULL)) return 1;
+    for (int i = 0; i < sr; i++) yd[L->roller0 + sr * j + i] = o.yd[i];
+    Fi_y += o.fi[0];
+    Fi_z += o.fi[1];
+    Fc_y += o.fc[0];
+    Fc_z += o.fc[1];
+    Mc += o.fc[2];
+    if (ges) {
+      fr[0] += o.fo[0];
+      fr[1] += o.fo[1];
+      for (int q = 0; q < 2 * nm; q++) fr[2 + q] += m->qm[q];
+    }
+    if (pr) {
+      pr->q_inner[j] = o.Fin;
+      pr->q_outer[j] = o.Fon;
+      double a = fmod(y[L->roller0 + sr * j + 2], 2.0 * M_PI);
+      if (a < 0.0) a += 2.0 * M_PI;
+      pr->roller_azimuth[j] = a;
+      if (o.Fin > pr->q_max || j == 0) {
+        pr->slice_roller = j;
+        del_top = o.del_i;
+        tilt_top = o.tilt_i;
+      }
+      if (o.Fin > pr->q_max) pr->q_max = o.Fin;
+      if (m->sp) {
+        pr->max_roller_tilt = fmax(pr->max_roller_tilt, fabs(y[L->roller0 + sr * j + 5]));
+        pr->max_roller_skew = fmax(pr->max_roller_skew, fabs(y[L->roller0 + sr * j + 7]));
+        pr->max_roller_axial = fmax(pr->max_roller_axial, fabs(y[L->roller0 + sr * j + 9]));
+        pr->flange_force_max = fmax(pr->flange_force_max, o.flange);
+      }
+      if (o.Fin > 0.0) pr->loaded++;
+      if (o.pocket > pr->pocket_force_max) pr->pocket_force_max = o.pocket;
+      probe_contact(m, pr, o.del_i, o.tilt_i, o.Fin, m->Rx_i, o.ubar_i);
+      probe_contact(m, pr, o.del_o, o.tilt_o, o.Fon, m->Rx_o, o.ubar_o);
+    }
+  }
+
+  if (pr) {
+    /* elastic slice loads of the most loaded roller's inner contact */
+    if (m->sp) {
+      slice_sums ss;
+      slice_eval(&m->line, del_top, tilt_top, &ss, pr->q_slices);
+    } else {
+      (void)contact_line_load(&m->line, del_top, NULL, pr->q_slices);
+    }
+  }
+
+  /* cage: land guidance relative to the outer ring, windage */
+  double *ydc = yd + L->cage;
+  if (!qs) {
+    cage_land land;
+    double Fgy = 0.0, Fgz = 0.0;
+    cage_land_forces(cp, lu, B.cc_y - B.co_y, B.cc_z - B.co_z, B.vc_y - B.vo_y, B.vc_z - B.vo_z,
+                     B.thcd, 0.0, &land, &Fgy, &Fgz);
+    Fc_y += Fgy + m->mass.cage * m->g_y;
+    Fc_z += Fgz + m->mass.cage * m->g_z;
+    Mc += land.torque;
+    Mc += cage_windage_torque(lu, B.thcd, 0.5 * cp->face_outer_diameter, m->cage_ri);
+    if (ges) {
+      fr[0] -= Fgy;
+      fr[1] -= Fgz;
+      if (nm > 0) {
+        /* reaction at the azimuth of the eccentricity */
+        const double ey = B.cc_y - B.co_y, ez = B.cc_z - B.co_z, e = sqrt(ey * ey + ez * ez);
+        const double ce = e > 0.0 ? ey / e : 1.0, se = e > 0.0 ? ez / e : 0.0;
+        const double Rr = -(Fgy * ce + Fgz * se), Rt = -(-Fgy * se + Fgz * ce);
+        trig_fill(ce, se, nm, m->ck, m->sk);
+        for (int q = 0; q < nm; q++) {
+          const double k = (double)(q + 2);
+          fr[2 + 2 * q] += Rr * m->ck[q] - Rt * m->sk[q] / k;
+          fr[3 + 2 * q] += Rr * m->sk[q] + Rt * m->ck[q] / k;
+        }
+      }
+    }
+    ydc[0] = B.vc_y;
+    ydc[1] = B.vc_z;
+    ydc[2] = Fc_y / m->mass.cage;
+    ydc[3] = Fc_z / m->mass.cage;
+    ydc[4] = B.thcd;
+    ydc[5] = Mc / m->mass.cage_inertia;
+  } else {
+    for (int i = 0; i < 6; i++) ydc[i] = 0.0;
+  }
+
+  /* inner ring */
+  {
+    double fy = m->load_scale * m->Fr_y + m->mass.inner * m->g_y + Fi_y;
+    double fz = m->load_scale * m->Fr_z + m->mass.inner * m->g_z + Fi_z;
+    if (!qs && m->unbalance != 0.0) {
+      const double u = m->unbalance * m->w_i * m->w_i;
+      fy += u * cos(m->w_i * t);
+      fz += u * sin(m->w_i * t);
+    }
+    double *ydi = yd + L->inner;
+    ydi[0] = B.vi_y;
+    ydi[1] = B.vi_z;
+    ydi[2] = fy / m->mass.inner;
+    ydi[3] = fz / m->mass.inner;
+    m->inner_force[0] = fy;
+    m->inner_force[1] = fz;
+  }
+
+  /* outer ring: beams (constant matrices), travel stop, gravity */
+  if (ges) {
+    const double *xr = m->xr, *vr = m->vr;
+    for (int e = 0; e < m->nkc; e++) {
+      const ring_entry *E = &m->kc[e];
+      fr[E->i] -= E->k * xr[E->j] + E->c * vr[E->j];
+    }
+    fr[0] += m->mass.outer * m->g_y;
+    fr[1] += m->mass.outer * m->g_z;
+    double flex_bound = 0.0;
+    for (int q = 0; q < 2 * nm; q++) flex_bound += fabs(xr[2 + q]);
+    const double Hp = m->p.ges.groove_gap;
+    if (sqrt(B.co_y * B.co_y + B.co_z * B.co_z) + flex_bound > Hp) {
+      const int ne = 2 * m->nbeam, nmm = nm > 0 ? nm : 1;
+      for (int e = 0; e < ne; e++) {
+        const double *ce = m->ends_c + e * nmm, *se = m->ends_s + e * nmm;
+        double ur = B.co_y * m->ends_cos1[e] + B.co_z * m->ends_sin1[e];
+        for (int q = 0; q < nm; q++) ur += xr[2 + 2 * q] * ce[q] + xr[3 + 2 * q] * se[q];
+        const double Fs = ges_stop_force(&m->p.ges, ges_groove_closing(ur), NULL);
+        if (Fs > 0.0) {
+          fr[0] -= Fs * m->ends_cos1[e];
+          fr[1] -= Fs * m->ends_sin1[e];
+          for (int q = 0; q < nm; q++) {
+            fr[2 + 2 * q] -= Fs * ce[q];
+            fr[3 + 2 * q] -= Fs * se[q];
+          }
+        }
+      }
+    }
+    double *ydo = yd + L->outer;
+    ydo[0] = B.vo_y;
+    ydo[1] = B.vo_z;
+    ydo[2] = fr[0] / m->mass.outer;
+    ydo[3] = fr[1] / m->mass.outer;
+    for (int q = 0; q < nm; q++) {
+      double *ydm = yd + L->modes + 4 * q;
+      const double M = m->mass.modal[q + 2];
+      ydm[0] = vr[2 + 2 * q];
+      ydm[1] = vr[3 + 2 * q];
+      ydm[2] = fr[2 + 2 * q] / M;
+      ydm[3] = fr[3 + 2 * q] / M;
+    }
+  }
+
+  if (!all_finite(yd, L->n)) return 1;
+  return 0;
+}
+
+int model_rhs(model *m, double t, const double *y, double *ydot)
+{
+  return eval(m, t, y, ydot, NULL);
+}
+
+int model_ring_forces(model *m, double t, const double *y, double *f)
+{
+  const int rc = eval(m, t, y, m->ydot_ws, NULL);
+  f[0] = m->inner_force[0];
+  f[1] = m->inner_force[1];
+  for (int i = 0; i < m->dimr; i++) f[2 + i] = m->fr[i];
+  return rc;
+}
+
+/* Outer ring centre (*oy, *oz; 0 on the rigid support) and the outward
+ * flexure w_o of its raceway at the azimuth whose cos and sin are c, s, m
+ * (for the quasi-static balances; uses the model's cos/sin k theta scratch). */
+static double outer_raceway(model *m, const double *y, double c, double s, double *oy,
+                            double *oz)
+{
+  const model_layout *L = &m->L;
+  double w = 0.0;
+  *oy = *oz = 0.0;
+  if (!m->ges) return 0.0;
+  *oy = y[L->outer];
+  *oz = y[L->outer + 1];
+  if (m->nm > 0) {
+    trig_fill(c, s, m->nm, m->ck, m->sk);
+    for (int q = 0; q < m->nm; q++) {
+      const double *ym = y + L->modes + 4 * q;
+      w += ym[0] * m->ck[q] + ym[1] * m->sk[q];
+    }
+  }
+  return w;
+}
+
+double model_roller_radial_force(model *m, const double *y, int j, double *dfdr)
+{
+  const model_layout *L = &m->L;
+  if (m->sp) {
+    double g[2], H[2][2];
+    model_roller_tilt_balance(m, y, j, g, H);
+    if (dfdr) *dfdr = H[0][0];
+    return g[0];
+  }
+  const double *yr = y + L->roller0 + m->stride * j;
+  const double r = yr[0], th = yr[2];
+  const double c = cos(th), s = sin(th);
+  const double py = r * c, pz = r * s;
+  double F = m->mass.roller * (m->g_y * c + m->g_z * s), dF = 0.0;
+  {
+    const double dy = py - y[L->inner], dz = pz - y[L->inner + 1];
+    const double rho = sqrt(dy * dy + dz * dz);
+    const double nr = (dy * c + dz * s) / rho;
+    const double del = m->R_ir + m->halfD - rho;
+    if (del > m->line.onset) {
+      double k;
+      const double Q = contact_line_load(&m->line, del, &k, NULL);
+      F += Q * nr;
+      dF += -k * nr * nr + Q * (1.0 - nr * nr) / rho;
+    }
+  }
+  {
+    double oy, oz;
+    const double w = outer_raceway(m, y, c, s, &oy, &oz);
+    const double dy = py - oy, dz = pz - oz;
+    const double rho = sqrt(dy * dy + dz * dz);
+    const double nr = (dy * c + dz * s) / rho;
+    const double del = rho + m->halfD - m->R_or - w;
+    if (del > m->line.onset) {
+      double k;
+      const double Q = contact_line_load(&m->line, del, &k, NULL);
+      F -= Q * nr;
+      dF += -k * nr * nr - Q * (1.0 - nr * nr) / rho;
+    }
+  }
+  if (dfdr) *dfdr = dF;
+  return F;
+}
+
+void model_roller_tilt_balance(model *m, const double *y, int j, double g[2], double H[2][2])
+{
+  const model_layout *L = &m->L;
+  if (!m->sp) {
+    double d;
+    g[0] = model_roller_radial_force(m, y, j, &d);
+    g[1] = 0.0;
+    if (H) {
+      H[0][0] = d;
+      H[0][1] = H[1][0] = H[1][1] = 0.0;
+    }
+    return;
+  }
+  const double *yr = y + L->roller0 + m->stride * j;
+  const double r = yr[0], th = yr[2], thd = yr[3], om = yr[4], be = yr[5];
+  const double c = cos(th), s = sin(th);
+  const double py = r * c, pz = r * s;
+  const double kg = m->mass.roller_inertia_diametral * thd * thd - m->mass.roller_inertia * om * thd;
+  double F = m->mass.roller * (m->g_y * c + m->g_z * s), Frr = 0.0, Frb = 0.0;
+  double M = kg * be, Mbb = kg;
+  {
+    const double dy = py - y[L->inner], dz = pz - y[L->inner + 1];
+    const double rho = sqrt(dy * dy + dz * dz);
+    const double nr = (dy * c + dz * s) / rho;
+    const double del = m->R_ir + m->halfD - rho;
+    const double cl = c * m->cla + s * m->sla;
+    slice_sums ss;
+    slice_eval(&m->line, del + m->mis * cl * yr[9], m->mis * cl - be, &ss, NULL);
+    F += ss.Q * nr;
+    Frr += -ss.A * nr * nr + ss.Q * (1.0 - nr * nr) / rho;
+    Frb -= ss.B * nr;
+    M += ss.M;
+    Mbb -= ss.C;
+  }
+  {
+    double oy, oz;
+    const double w = outer_raceway(m, y, c, s, &oy, &oz);
+    const double dy = py - oy, dz = pz - oz;
+    const double rho = sqrt(dy * dy + dz * dz);
+    const double nr = (dy * c + dz * s) / rho;
+    const double del = rho + m->halfD - m->R_or - w;
+    slice_sums ss;
+    slice_eval(&m->line, del, be, &ss, NULL);
+    F -= ss.Q * nr;
+    Frr += -ss.A * nr * nr - ss.Q * (1.0 - nr * nr) / rho;
+    Frb -= ss.B * nr;
+    M -= ss.M;
+    Mbb -= ss.C;
+  }
+  {
+    /* the elastic rib contacts (flange.h): two points per end at y =
+     * +-b_f, K_f/2 each, moment h_f sum e F (psi = yr[7], 0 in the
+     * quasi-static solution: then the single-point force exactly) */
+    const double u = yr[9] - m->hf * be, Kh = 0.5 * m->Kf;
+    for (int e = -1; e <= 1; e += 2)
+      for (int k = -1; k <= 1; k += 2) {
+        double kk;
+        const double Fe =
+            flange_elastic(Kh, flange_depth((double)e, u, (double)k * m->bf, yr[7], m->se2), &kk);
+        M += (double)e * m->hf * Fe;
+        Mbb -= m->hf * m->hf * kk;
+      }
+  }
+  g[0] = F;
+  g[1] = M;
+  if (H) {
+    H[0][0] = Frr;
+    H[0][1] = H[1][0] = Frb;
+    H[1][1] = Mbb;
+  }
+}
+
+/* Sleeve displacement (u_r, u_t) at azimuth e from the GES ring state. */
+static void sleeve_displacement(const model *m, const double *y, double e, double *ur,
+                                double *ut)
+{
+  const model_layout *L = &m->L;
+  const double c = cos(e), s = sin(e);
+  const double oy = y[L->outer], oz = y[L->outer + 1];
+  double w = 0.0, v = 0.0;
+  if (m->nm > 0) ring_displacement_state(&m->ring, y + L->modes, e, &w, &v);
+  *ur = oy * c + oz * s + w;
+  *ut = -oy * s + oz * c + v;
+}
+
+void model_probe_state(model *m, double t, const double *y, model_probe *out)
+{
+  const model_layout *L = &m->L;
+  memset(out, 0, sizeof *out);
+  (void)eval(m, t, y, m->ydot_ws, out);
+  const double *yd = m->ydot_ws;
+  out->inner_acc[0] = yd[L->inner + 2];
+  out->inner_acc[1] = yd[L->inner + 3];
+  out->inner_pos[0] = y[L->inner];
+  out->inner_pos[1] = y[L->inner + 1];
+  out->cage_pos[0] = y[L->cage];
+  out->cage_pos[1] = y[L->cage + 1];
+  out->cage_speed = y[L->cage + 5];
+  if (m->ges) {
+    out->outer_acc[0] = yd[L->outer + 2];
+    out->outer_acc[1] = yd[L->outer + 3];
+    out->outer_pos[0] = y[L->outer];
+    out->outer_pos[1] = y[L->outer + 1];
+    out->ges_deflection = hypot(y[L->outer], y[L->outer + 1]);
+    double smax = 0.0;
+    for (int p = 0; p < m->nbeam; p++) {
+      double ur, ut;
+      sleeve_displacement(m, y, m->beam_eps[p], &ur, &ut);
+      const double sb = ges_beam_stress_max(&m->beam, ur, ut);
+      if (sb > smax) smax = sb;
+    }
+    out->beam_stress_max = smax;
+    out->flexure_max =
+        m->nm > 0 ? ring_flexure_max_state(&m->ring, y + L->modes, m->flex_ns, m->flex_tab) : 0.0;
+  }
+}
+
+/* x^(19/9) / (19/9): the potential of the 10/9 law. */
+static double pot109(double x)
+{
+  if (!(x > 0.0)) return 0.0;
+  return x * x * exp(log(x) / 9.0) * (9.0 / 19.0);
+}
+
+void model_energy(model *m, const double *y, double *kinetic, double *potential)
+{
+  const model_layout *L = &m->L;
+  const model_masses *ms = &m->mass;
+  double T = 0.0, V = 0.0;
+  for (int j = 0; j < m->Z; j++) {
+    const double *yr = y + L->roller0 + m->stride * j;
+    const double r = yr[0], rd = yr[1], th = yr[2], thd = yr[3], om = yr[4];
+    T += 0.5 * ms->roller * (rd * rd + r * r * thd * thd) + 0.5 * ms->roller_inertia * om * om;
+    double ti = 0.0, to = 0.0, ps = 0.0, dsh = 0.0;
+    if (m->sp) {
+      const double Jd = ms->roller_inertia_diametral, be = yr[5], bed = yr[6];
+      const double psd = yr[8], xa = yr[9], xad = yr[10];
+      ps = yr[7];
+      const double kg = Jd * thd * thd - ms->roller_inertia * om * thd;
+      const double cl = cos(th) * m->cla + sin(th) * m->sla;
+      T += 0.5 * Jd * (bed * bed + psd * psd) + 0.5 * ms->roller * xad * xad;
+      V -= 0.5 * kg * (be * be + ps * ps);
+      ti = m->mis * cl - be;
+      to = be;
+      dsh = m->mis * cl * xa;
+      const double u = xa - m->hf * be;
+      for (int e = -1; e <= 1; e += 2)
+        for (int k = -1; k <= 1; k += 2)
+          V += flange_potential(0.5 * m->Kf,
+                                flange_depth((double)e, u, (double)k * m->bf, ps, m->se2));
+    }
+    const double py = r * cos(th), pz = r * sin(th);
+    V -= ms->roller * (m->g_y * py + m->g_z * pz);
+    const double di = m->R_ir + m->halfD - hypot(py - y[L->inner], pz - y[L->inner + 1]) + dsh;
+    double oy = 0.0, oz = 0.0, w = 0.0;
+    if (m->ges) {
+      oy = y[L->outer];
+      oz = y[L->outer + 1];
+      if (m->nm > 0) w = ring_radial_state(&m->ring, y + L->modes, th);
+    }
+    const double dout = hypot(py - oy, pz - oz) + m->halfD - m->R_or - w;
+    /* the potential of the same exact per-slice law as the forces */
+    if (m->sp)
+      V += contact_line_potential(&m->line, di, ti) + contact_line_potential(&m->line, dout, to);
+    else
+      V += contact_line_potential(&m->line, di, 0.0) + contact_line_potential(&m->line, dout, 0.0);
+    /* pocket */
+    const double psi = y[L->cage + 4] + 2.0 * M_PI * (double)j / (double)m->Z;
+    const double sj = -(py - y[L->cage]) * sin(psi) + (pz - y[L->cage + 1]) * cos(psi);
+    if (m->sp) {
+      const double hl = 0.5 * m->len, hc = 0.5 * m->p.cage.pocket_clearance;
+      V += 0.5 * m->Kp * (pot109(fabs(sj + hl * ps) - hc) + pot109(fabs(sj - hl * ps) - hc));
+    } else {
+      V += m->Kp * pot109(fabs(sj) - 0.5 * m->p.cage.pocket_clearance);
+    }
+  }
+  const double *yc = y + L->cage;
+  T += 0.5 * ms->cage * (yc[2] * yc[2] + yc[3] * yc[3]) + 0.5 * ms->cage_inertia * yc[5] * yc[5];
+  V -= ms->cage * (m->g_y * yc[0] + m->g_z * yc[1]);
+  const double *yi = y + L->inner;
+  T += 0.5 * ms->inner * (yi[2] * yi[2] + yi[3] * yi[3]);
+  V -= (m->load_scale * m->Fr_y + ms->inner * m->g_y) * yi[0] +
+       (m->load_scale * m->Fr_z + ms->inner * m->g_z) * yi[1];
+  double oy = 0.0, oz = 0.0;
+  if (m->ges) {
+    const double *yo = y + L->outer;
+    oy = yo[0];
+    oz = yo[1];
+    T += 0.5 * ms->outer * (yo[2] * yo[2] + yo[3] * yo[3]);
+    V -= ms->outer * (m->g_y * oy + m->g_z * oz);
+    for (int q = 0; q < m->nm; q++) {
+      const double *ym = y + L->modes + 4 * q;
+      const int k = q + 2;
+      T += 0.5 * ms->modal[k] * (ym[2] * ym[2] + ym[3] * ym[3]);
+      V += 0.5 * m->ring.Kk[k] * (ym[0] * ym[0] + ym[1] * ym[1]);
+    }
+    const double Hp = m->p.ges.groove_gap, ks = m->p.ges.stop_stiffness;
+    for (int p = 0; p < m->nbeam; p++) {
+      double ur, ut;
+      sleeve_displacement(m, y, m->beam_eps[p], &ur, &ut);
+      const double (*K)[2] = m->beam.K_rt;
+      V += 0.5 * (K[0][0] * ur * ur + 2.0 * K[0][1] * ur * ut + K[1][1] * ut * ut);
+      for (int e = 0; e < 2; e++) {
+        double u = ur, dummy;
+        if (e == 1) sleeve_displacement(m, y, m->beam_eps[p] + m->beam.phi, &u, &dummy);
+        const double over = ges_groove_closing(u) - Hp;
+        if (over > 0.0) V += 0.5 * ks * over * over;
+      }
+    }
+  }
+  /* land contact */
+  {
+    const double cg = 0.5 * m->p.cage.guide_clearance;
+    const double d = hypot(yc[0] - oy, yc[1] - oz) - cg;
+    if (d > 0.0) V += 0.5 * m->p.cage.land_contact_stiffness * d * d;
+  }
+  *kinetic = T;
+  *potential = V;
+}
+
+/* Group of a state index: 0 roller (and which), 1 cage, 2 inner, 3 outer
+ * translation, 4 mode; *local = index inside its body, *body = roller j. */
+static int state_group(const model *m, int i, int *local, int *body)
+{
+  const model_layout *L = &m->L;
+  *body = 0;
+  if (i < L->cage) {
+    *body = i / m->stride;
+    *local = i % m->stride;
+    return 0;
+  }
+  if (i < L->inner) {
+    *local = i - L->cage;
+    return 1;
+  }
+  if (i < L->inner + 4) {
+    *local = i - L->inner;
+    return 2;
+  }
+  if (i < L->outer + 4) {
+    *local = i - L->outer;
+    return 3;
+  }
+  *local = (i - L->modes) % 4;
+  *body = (i - L->modes) / 4;
+  return 4;
+}
+
+/* 1 when d(ydot[row])/d(y[col]) may be non-zero. */
+static int depends(const model *m, int row, int col)
+{
+  int lr, br, lc, bc;
+  const int gr = state_group(m, row, &lr, &br);
+  const int gc = state_group(m, col, &lc, &bc);
+  /* kinematic rows: position' = velocity */
+  if (gr == 0 && (lr == 0 || lr == 2 || lr == 5 || lr == 7 || lr == 9))
+    return gc == 0 && bc == br && lc == lr + 1;
+  if (gr == 1 && (lr == 0 || lr == 1 || lr == 4))
+    return gc == 1 && lc == (lr == 4 ? 5 : lr + 2);
+  if ((gr == 2 || gr == 3) && lr < 2) return gc == gr && lc == lr + 2;
+  if (gr == 4 && lr < 2) return gc == 4 && bc == br && lc == lr + 2;
+  /* dynamic rows */
+  switch (gr) {
+  case 0: /* roller: itself, cage, inner, outer ring and modes */
+    return gc == 0 ? bc == br : 1;
+  case 1: /* cage: all rollers, itself, outer translation (land) */
+    return gc == 0 || gc == 1 || gc == 3;
+  case 2: /* inner ring: all rollers, itself */
+    return gc == 0 || gc == 2;
+  default: /* outer ring and modes: rollers, cage (land), ring */
+    return gc == 0 || gc == 1 || gc == 3 || gc == 4;
+  }
+}
+
+int model_jacobian_pattern(const model *m, int *rows, int *cols, int max_nnz)
+{
+  const int n = m->L.n;
+  int nnz = 0;
+  for (int c = 0; c < n; c++)
+    for (int r = 0; r < n; r++)
+      if (depends(m, r, c)) nnz++;
+  if (!rows || !cols || nnz > max_nnz) return nnz;
+  int k = 0;
+  for (int c = 0; c < n; c++)
+    for (int r = 0; r < n; r++)
+      if (depends(m, r, c)) {
+        rows[k] = r;
+        cols[k] = c;
+        k++;
+      }
+  return nnz;
+}
+
+/* Finite-difference increment of state i: 1e-8 (|y_i| + typical size). */
+static double fd_increment(const model *m, int i, double yi)
+{
+  const model_layout *L = &m->L;
+  double typ;
+  if (i < L->cage) {
+    /* r, r', theta, theta', omega, beta, beta', psi, psi', x_a, x_a' */
+    static const double roller_typ[11] = {1e-2, 1.0,  1.0, 100.0, 1000.0, 1e-3,
+                                          1.0,  1e-3, 1.0, 1e-4,  1.0};
+    typ = roller_typ[i % m->stride];
+  } else if (i < L->inner) {
+    static const double cage_typ[6] = {1e-3, 1e-3, 1.0, 1.0, 1.0, 100.0};
+    typ = cage_typ[i - L->cage];
+  } else {
+    /* ring positions, modal amplitudes and their rates */
+    const int local = i < L->outer + 4 || L->outer < 0 ? (i - L->inner) % 4 : (i - L->modes) % 4;
+    typ = local < 2 ? 1e-3 : 1.0;
+  }
+  return 1e-8 * (fabs(yi) + typ);
+}
+
+int model_jacobian(model *m, double t, const double *y, const double *f0, double *J)
+{
+  const model_layout *L = &m->L;
+  const int n = L->n, Z = m->Z, nm = m->nm;
+  const int qs = (m->flags & MODEL_QUASISTATIC) != 0;
+  double *yt = m->jy, *fb = m->jf0, *f1 = m->jf1;
+  int rc = 0;
+  if (f0) memcpy(fb, f0, (size_t)n * sizeof *fb);
+  else if ((rc = eval(m, t, y, fb, NULL)) != 0) return rc;
+  for (int i = 0; i < n * n; i++) J[i] = 0.0;
+
+  /* roller columns: only roller j's own contribution changes */
+  border B;
+  get_border(m, y, &B);
+  const double mi = m->mass.inner, mc = m->mass.cage, Jc = m->mass.cage_inertia;
+  const double mo = m->mass.outer;
+  const int sr = m->stride, sp = m->sp;
+  for (int j = 0; j < Z; j++) {
+    const int r0 = L->roller0 + sr * j;
+    roller_res base, o;
+    if (roller_contrib(m, j, y + r0, &B, &base, m->qm, NULL)) return 1;
+    for (int c = 0; c < sr; c++) {
+      double yr[11];
+      memcpy(yr, y + r0, (size_t)sr * sizeof *yr);
+      const double h = fd_increment(m, r0 + c, yr[c]);
+      yr[c] += h;
+      if (roller_contrib(m, j, yr, &B, &o, m->qm2, NULL)) return 1;
+      double *col = J + (size_t)(r0 + c) * (size_t)n;
+      if (c == 1) col[r0] = 1.0;     /* r' = rdot */
+      if (c == 3) col[r0 + 2] = 1.0; /* theta' = thetadot */
+      if (c == 6) col[r0 + 5] = 1.0; /* beta' = betadot */
+      if (c == 8) col[r0 + 7] = 1.0; /* psi' = psidot */
+      if (c == 10) col[r0 + 9] = 1.0; /* x_a' = x_adot */
+      col[r0 + 1] = (o.yd[1] - base.yd[1]) / h;
+      col[r0 + 3] = (o.yd[3] - base.yd[3]) / h;
+      col[r0 + 4] = (o.yd[4] - base.yd[4]) / h;
+      if (sp) {
+        col[r0 + 6] = (o.yd[6] - base.yd[6]) / h;
+        col[r0 + 8] = (o.yd[8] - base.yd[8]) / h;
+        col[r0 + 10] = (o.yd[10] - base.yd[10]) / h;
+      }
+      col[L->inner + 2] = (o.fi[0] - base.fi[0]) / (h * mi);
+      col[L->inner + 3] = (o.fi[1] - base.fi[1]) / (h * mi);
+      if (!qs) {
+        col[L->cage + 2] = (o.fc[0] - base.fc[0]) / (h * mc);
+        col[L->cage + 3] = (o.fc[1] - base.fc[1]) / (h * mc);
+        col[L->cage + 5] = (o.fc[2] - base.fc[2]) / (h * Jc);
+      }
+      if (m->ges) {
+        col[L->outer + 2] = (o.fo[0] - base.fo[0]) / (h * mo);
+        col[L->outer + 3] = (o.fo[1] - base.fo[1]) / (h * mo);
+        for (int q = 0; q < nm; q++) {
+          const double M = m->mass.modal[q + 2];
+          col[L->modes + 4 * q + 2] = (m->qm2[2 * q] - m->qm[2 * q]) / (h * M);
+          col[L->modes + 4 * q + 3] = (m->qm2[2 * q + 1] - m->qm[2 * q + 1]) / (h * M);
+        }
+      }
+    }
+    /* modal columns by the chain rule through (w, w', wdot, vdot) at
+     * theta_j: four evaluations of this roller instead of 4 (K - 1) full
+     * ones.  Rows: the roller, the outer ring translation and the modes
+     * (the inner ring and the cage do not see the flexure). */
+    if (nm > 0) {
+      double dres[4][5 + 2 + 2 * GS_MAX_MODES + 3];
+      for (int a = 0; a < 4; a++) {
+        double ds[4] = {0.0, 0.0, 0.0, 0.0};
+        const double h = 1e-8 * (a < 2 ? 1e-3 : 1.0);
+        ds[a] = h;
+        if (roller_contrib(m, j, y + r0, &B, &o, m->qm2, ds)) return 1;
+        double *d = dres[a];
+        d[0] = (o.yd[1] - base.yd[1]) / h;
+        d[1] = (o.yd[3] - base.yd[3]) / h;
+        d[2] = (o.yd[4] - base.yd[4]) / h;
+        d[3] = (o.fo[0] - base.fo[0]) / (h * mo);
+        d[4] = (o.fo[1] - base.fo[1]) / (h * mo);
+        for (int q = 0; q < 2 * nm; q++)
+          d[5 + q] = (m->qm2[q] - m->qm[q]) / (h * m->mass.modal[q / 2 + 2]);
+        if (sp) {
+          d[5 + 2 * nm] = (o.yd[6] - base.yd[6]) / h;
+          d[6 + 2 * nm] = (o.yd[8] - base.yd[8]) / h;
+          d[7 + 2 * nm] = (o.yd[10] - base.yd[10]) / h;
+        }
+      }
+      const double th = y[r0 + 2];
+      trig_fill(cos(th), sin(th), nm, m->ck, m->sk);
+      const int nd = 5 + 2 * nm + (sp ? 3 : 0);
+      for (int q = 0; q < nm; q++) {
+        const double k = (double)(q + 2), ck = m->ck[q], sk = m->sk[q];
+        /* d/da_k, d/db_k, d/dadot_k, d/dbdot_k as combinations of the four */
+        const double wts[4][2] = {{ck, -k * sk}, {sk, k * ck}, {ck, -sk / k}, {sk, ck / k}};
+        for (int v = 0; v < 4; v++) {
+          const int c = L->modes + 4 * q + v;
+          const double *d0 = dres[v < 2 ? 0 : 2], *d1 = dres[v < 2 ? 1 : 3];
+          double dc[5 + 2 + 2 * GS_MAX_MODES + 3];
+          for (int i = 0; i < nd; i++) dc[i] = wts[v][0] * d0[i] + wts[v][1] * d1[i];
+          double *col = J + (size_t)c * (size_t)n;
+          col[r0 + 1] += dc[0];
+          col[r0 + 3] += dc[1];
+          col[r0 + 4] += dc[2];
+          col[L->outer + 2] += dc[3];
+          col[L->outer + 3] += dc[4];
+          for (int i = 0; i < 2 * nm; i++) col[L->modes + 4 * (i / 2) + 2 + (i & 1)] += dc[5 + i];
+          if (sp) {
+            col[r0 + 6] += dc[5 + 2 * nm];
+            col[r0 + 8] += dc[6 + 2 * nm];
+            col[r0 + 10] += dc[7 + 2 * nm];
+          }
+        }
+      }
+    }
+  }
+
+  /* modal columns, ring part: kinematic identities, the constant beam and
+   * ring matrices, and the travel stop (piecewise linear) */
+  if (nm > 0) {
+    const int dimr = m->dimr;
+    /* ring coordinate i -> its acceleration row and mass */
+    for (int e = 0; e < m->nkc; e++) {
+      const ring_entry *E = &m->kc[e];
+      if (E->j < 2) continue; /* translation columns: full evaluations below */
+      const int q = (E->j - 2) / 2, ab = (E->j - 2) & 1;
+      const int cpos = L->modes + 4 * q + ab, cvel = cpos + 2;
+      const int row = E->i < 2 ? L->outer + 2 + E->i
+                               : L->modes + 4 * ((E->i - 2) / 2) + 2 + ((E->i - 2) & 1);
+      const double mass = E->i < 2 ? mo : m->mass.modal[(E->i - 2) / 2 + 2];
+      J[(size_t)cpos * (size_t)n + (size_t)row] -= E->k / mass;
+      J[(size_t)cvel * (size_t)n + (size_t)row] -= E->c / mass;
+    }
+    for (int q = 0; q < nm; q++)
+      for (int ab = 0; ab < 2; ab++) {
+        const int cpos = L->modes + 4 * q + ab;
+        J[(size_t)(cpos + 2) * (size_t)n + (size_t)cpos] = 1.0;
+      }
+    const int ne = 2 * m->nbeam;
+    const double *xr = m->xr;
+    get_border(m, y, &B);
+    for (int e = 0; e < ne; e++) {
+      const double *ce = m->ends_c + e * nm, *se = m->ends_s + e * nm;
+      double ur = B.co_y * m->ends_cos1[e] + B.co_z * m->ends_sin1[e];
+      for (int q = 0; q < nm; q++) ur += xr[2 + 2 * q] * ce[q] + xr[3 + 2 * q] * se[q];
+      double kst = 0.0;
+      (void)ges_stop_force(&m->p.ges, ges_groove_closing(ur), &kst);
+      if (!(kst > 0.0)) continue;
+      /* generalized stop force -k_s (u_r - H') g, g = (cos, sin, ce, se):
+       * its derivative in the modal coordinates is -k_s g g^T */
+      for (int qc = 0; qc < 2 * nm; qc++) {
+        const double gc = (qc & 1) ? se[qc / 2] : ce[qc / 2];
+        double *col = J + (size_t)(L->modes + 4 * (qc / 2) + (qc & 1)) * (size_t)n;
+        col[L->outer + 2] -= kst * m->ends_cos1[e] * gc / mo;
+        col[L->outer + 3] -= kst * m->ends_sin1[e] * gc / mo;
+        for (int qr = 0; qr < 2 * nm; qr++) {
+          const double gr = (qr & 1) ? se[qr / 2] : ce[qr / 2];
+          col[L->modes + 4 * (qr / 2) + 2 + (qr & 1)] -=
+              kst * gr * gc / m->mass.modal[qr / 2 + 2];
+        }
+      }
+    }
+    (void)dimr;
+  }
+
+  /* cage, inner ring and outer ring translation columns touch every
+   * roller: full evaluations */
+  memcpy(yt, y, (size_t)n * sizeof *yt);
+  const int cend = L->modes > 0 ? L->modes : n;
+  for (int c = L->cage; c < cend; c++) {
+    const double h = fd_increment(m, c, y[c]);
+    yt[c] = y[c] + h;
+    rc = eval(m, t, yt, f1, NULL);
+    yt[c] = y[c];
+    if (rc != 0) return rc;
+    double *col = J + (size_t)c * (size_t)n;
+    for (int i = 0; i < n; i++) col[i] = (f1[i] - fb[i]) / h;
+  }
+  return 0;
+}

@@ -1,0 +1,238 @@
+/*
+ * params.h - validated model parameters, all in SI units.
+ *
+ * This is the contract between the config loader (src/io/config.c), which fills
+ * it from YAML and converts engineering units to SI in one place, and every
+ * physics module, which reads it and never writes it.  Lengths are metres,
+ * angles radians, speeds rad/s, forces newtons, moduli pascals, masses kg.
+ *
+ * A design change (optimiser, sweep) is applied to a *copy* of a gs_params;
+ * nothing holds a pointer into a shared one while it changes.
+ *
+ * Frames (shared/MODEL.md section 1): X is the bearing axis, the radial
+ * plane is Y-Z, azimuth theta from +Y towards +Z, the radial load pushes the
+ * inner ring towards +Y (load zone centred at theta = 0 when load_angle = 0).
+ */
+#ifndef GS_PARAMS_H
+#define GS_PARAMS_H
+
+#define GS_MAX_ROLLERS   64
+#define GS_MAX_SLICES    64
+#define GS_MAX_MODES     48   /* ring flexural modes k = 2..K, K <= 48   */
+#define GS_MAX_ARCS      96
+#define GS_MAX_ENVELOPE  256  /* operating points of one duty envelope  */
+
+typedef enum crown_profile {
+  CROWN_STRAIGHT = 0,   /* no crown                                        */
+  CROWN_CIRCULAR,       /* flat centre of crown_flat_length, circular ends */
+  CROWN_LOG             /* Johns-Gohar logarithmic profile                 */
+} crown_profile;
+
+typedef enum support_kind { SUPPORT_RIGID = 0, SUPPORT_GES } support_kind;
+typedef enum dof_kind { DOF_PLANAR = 0, DOF_SPATIAL } dof_kind;
+
+typedef struct bearing_params {
+  int roller_count;          /* Z                                          */
+  double roller_diameter;    /* D, m                                       */
+  double roller_length;      /* l, effective length, m                     */
+  double pitch_diameter;     /* d_m, m                                     */
+  double clearance;          /* P_d, diametral clearance, m                */
+  crown_profile crown;       /* crown profile                              */
+  double crown_drop;         /* crown drop at the roller end, m            */
+  double crown_flat_length;  /* flat length (CROWN_CIRCULAR), m            */
+  double E;                  /* rings and rollers elastic modulus, Pa      */
+  double nu;                 /* Poisson ratio                              */
+  double density;            /* kg/m^3                                     */
+  double bore;               /* inner ring bore, m                         */
+  double outside_diameter;   /* outer ring outside diameter, m             */
+  double width;              /* ring width, m                              */
+  double inner_ring_mass;    /* kg; 0 = from geometry                      */
+  double shaft_mass;         /* effective shaft share on the inner ring, kg*/
+  /* roller-end / flange (rib) contacts, NU type: ribs on the outer ring
+   * (spatial model only; src/physics/flange.h) */
+  double flange_clearance;   /* s_e, total axial end clearance of a roller
+                                between the two ribs, m                    */
+  double flange_height;      /* h_f, height of the end-face contact point
+                                above the roller axis (towards the outer
+                                race), m                                   */
+  double flange_end_radius;  /* R_f, equivalent sphere radius of the roller
+                                end face against the plane rib, m          */
+  double flange_friction;    /* mu_f, roller end / rib friction coefficient*/
+  double flange_band_halfwidth; /* b_f, half-width along e_t of the rib
+                                contact band on an end face: two points at
+                                y = +-b_f per end (skew couple), m         */
+} bearing_params;
+
+typedef struct cage_params {
+  double mass;               /* kg                                         */
+  double inertia;            /* polar moment about X, kg m^2               */
+  double pocket_clearance;   /* C_p, total circumferential, m              */
+  double guide_clearance;    /* diametral land clearance (c_g = half), m   */
+  double land_diameter;      /* guiding land diameter (outer ring), m      */
+  double land_width;         /* L_g, total land width, m                   */
+  double face_outer_diameter;/* for windage, m                             */
+  double E;                  /* cage material modulus, Pa                  */
+  double nu;
+  double pocket_friction;    /* mu_p                                       */
+  double land_friction;      /* friction at land contact                   */
+  double land_contact_stiffness; /* N/m, elastic land contact              */
+  int hydrodynamic_pocket;   /* 1: Martin force in the pocket clearance    */
+  double contact_damping_ratio;  /* pocket / land contact damping ratio    */
+} cage_params;
+
+typedef struct lube_params {
+  double viscosity;          /* eta_0, Pa s                                */
+  double pressure_viscosity; /* alpha, 1/Pa                                */
+  double density;            /* oil, kg/m^3                                */
+  double air_density;        /* kg/m^3                                     */
+  double oil_fraction;       /* X of the oil-air mixture                   */
+  double traction_A;         /* mu(s) = sign(s)[(A+B|s|)exp(-C|s|)+D]       */
+  double traction_B;
+  double traction_C;
+  double traction_D;
+  double min_entrainment;    /* u_min in s = du/max(|u|,u_min), m/s        */
+  double drag_coefficient;   /* C_D of roller orbital drag                 */
+  double film_damping_ratio; /* zeta_c of roller-raceway contacts          */
+  double roughness;          /* composite rms roughness for lambda, m      */
+} lube_params;
+
+typedef struct ges_params {
+  int arc_count;             /* n                                          */
+  double beam_thickness;     /* H, m                                       */
+  double groove_gap;         /* H', m                                      */
+  double transition_angle;   /* alpha, rad                                 */
+  double bore;               /* D_i, m                                     */
+  double outside_diameter;   /* D_o, m                                     */
+  double width;              /* b, m                                       */
+  double sleeve_thickness;   /* t_s, m                                     */
+  double E;                  /* Pa                                         */
+  double nu;
+  double density;            /* kg/m^3                                     */
+  double first_azimuth;      /* epsilon_1, azimuth of end B_1, rad         */
+  double shear_coefficient;  /* mu = 1.2 for a rectangle                   */
+  double damping_ratio;      /* structural damping of the beams            */
+  double stop_stiffness;     /* travel stop contact stiffness, N/m         */
+  double allowable_stress;   /* Pa                                         */
+} ges_params;
+
+typedef struct ring_params {
+  int modes;                 /* K: flexural modes 2..K; 1 = rigid ring     */
+  double damping_ratio;      /* zeta_k of each flexural mode               */
+  double outer_ring_mass;    /* kg; 0 = from geometry                      */
+  int sleeve_integrated;     /* 1: GES sleeve adds to the ring section     */
+} ring_params;
+
+typedef struct operating_params {
+  double radial_load;        /* F_r, N                                     */
+  double speed;              /* omega_i, rad/s                             */
+  double load_angle;         /* direction of F_r from +Y, rad              */
+  double gravity;            /* m/s^2 (0 = off)                            */
+  double gravity_angle;      /* direction of gravity from +Y, rad          */
+  double unbalance;          /* m_u e_u, kg m                              */
+  double misalignment;       /* inner ring tilt, rad (spatial model)       */
+} operating_params;
+
+typedef struct model_params {
+  int slices;                /* N_s                                        */
+  support_kind support;      /* rigid (BRS) or GES (BES)                   */
+  dof_kind dof;              /* planar (default) or spatial                */
+  double contact_smoothing;  /* onset width of contact damping, m          */
+} model_params;
+
+typedef struct solver_params {
+  double rtol;               /* CVODE relative tolerance                   */
+  double atol_position;      /* absolute tolerance on positions, m         */
+  double atol_velocity;      /* on velocities, m/s                         */
+  double atol_angle;         /* on angles, rad                             */
+  double atol_rate;          /* on angular rates, rad/s                    */
+  long max_steps;            /* CVODE step budget of one run               */
+  int max_order;             /* BDF maximum order (1..5)                   */
+  double max_step;           /* s, 0 = no limit                            */
+  int stability_limit;       /* 1: BDF stability-limit detection           */
+  int linear_solver;         /* 0 dense, 1 KLU / structured (see sim.h)    */
+  int jacobian;              /* 0 finite difference, 1 analytic/coloured   */
+} solver_params;
+
+typedef struct steady_params {
+  double tolerance;          /* relative change allowed between windows    */
+  int windows;               /* k windows that must agree                  */
+  double max_revolutions;    /* simulated-time cap, nominal cage revs      */
+  double measure_revolutions;/* measurement window, cage revolutions       */
+  double sample_rate;        /* f_s, Hz                                    */
+  double band_low;           /* Hz, 0 = none                               */
+  double band_high;          /* Hz, 0 = none                               */
+} steady_params;
+
+typedef struct envelope_point {
+  double radial_load;        /* N                                          */
+  double speed;              /* rad/s                                      */
+  double weight;             /* relative weight                            */
+} envelope_point;
+
+typedef struct envelope_params {
+  int count;
+  envelope_point point[GS_MAX_ENVELOPE];
+} envelope_params;
+
+typedef enum objective_kind {
+  OBJ_ENERGY_MEAN = 0,       /* 10 log10(sum w 10^(L/10) / sum w)          */
+  OBJ_WORST,                 /* max L                                      */
+  OBJ_MEAN,                  /* sum w L / sum w                            */
+  OBJ_MEAN_STD               /* mean + kappa std                           */
+} objective_kind;
+
+typedef enum integer_strategy {
+  INT_SWEEP = 0,             /* one continuous problem per n, warm-started */
+  INT_GLOBAL                 /* global algorithm, n rounded in objective   */
+} integer_strategy;
+
+typedef struct design_params {
+  /* bounds (SI) and fixed flags of the four design variables */
+  int n_min, n_max;
+  double H_min, H_max;
+  double Hp_min, Hp_max;
+  double alpha_min, alpha_max;
+  int fix_n, fix_H, fix_Hp, fix_alpha;
+  /* objective */
+  objective_kind objective;
+  double kappa;
+  int relative_to_rigid;
+  /* constraints (shared/MODEL.md section 13) */
+  double safety_factor;      /* on ges.allowable_stress                    */
+  double dynamic_factor;     /* on the quasi-static beam stress            */
+  double deflection_margin;  /* static deflection <= H'(1 - margin)        */
+  double k_min, k_max;       /* support stiffness window, N/m (0 = none)   */
+  double min_wall;           /* m, body wall outside the outer groove      */
+  double min_gap;            /* manufacturable minimum H', m               */
+  double min_thickness;      /* manufacturable minimum H, m                */
+  /* optimiser */
+  char algorithm[32];        /* NLopt algorithm name, e.g. "LN_SBPLX"      */
+  char local_algorithm[32];  /* local solver for MLSL / AUGLAG             */
+  integer_strategy strategy;
+  int max_evaluations;
+  double max_time;           /* s, 0 = none                                */
+  double xtol_rel;
+  double ftol_abs;           /* dB                                         */
+  unsigned seed;
+  double initial_step;       /* relative to the bound width                */
+  double failure_penalty;    /* dB added for a failed point                */
+  /* tolerances for robustness studies (1-sigma or half-range, SI) */
+  double tol_H, tol_Hp, tol_alpha;
+  int robust_samples;
+} design_params;
+
+typedef struct gs_params {
+  bearing_params bearing;
+  cage_params cage;
+  lube_params lube;
+  ges_params ges;
+  ring_params ring;
+  operating_params operating;
+  model_params model;
+  solver_params solver;
+  steady_params steady;
+  envelope_params envelope;
+  design_params design;
+} gs_params;
+
+#endif

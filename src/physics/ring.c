@@ -1,0 +1,275 @@
+/*
+ * ring.c - thin in-plane outer ring: modal properties, modal loads,
+ * displacements, and the natural frequencies of the ring on the GES beams
+ * (shared/MODEL.md sections 8 and 9; equations and layouts in ring.h).
+ *
+ * Mass.  The moving mass is the outer ring (bearing.density times the
+ * annulus R_or..D/2 of width bearing.width, or ring.outer_ring_mass when
+ * that is > 0) plus the GES sleeve (ges.density times the annulus
+ * D_i/2..D_i/2 + t_s of width ges.width), which always moves with the ring.
+ * The modal masses use the same total spread uniformly over the mean circle,
+ * mass_per_length = mass / (2 pi R_m), so M_k = mass_per_length pi R_m
+ * (1 + 1/k^2) = (mass/2)(1 + 1/k^2); for the bare ring this is exactly
+ * rho A pi R_m (1 + 1/k^2) because pi (R_out^2 - R_or^2) = 2 pi R_m h.
+ *
+ * Ring-on-beams coupling (ring_supported_modes).  The beam end B_p moves
+ * with the sleeve by the ring displacement at eps_p (rigid translation plus
+ * w, v of the mean line: thin-ring approximation, the offset of the sleeve
+ * from R_m and the clamping moment of the beam on the section rotation are
+ * neglected).
+ *
+ * cos k theta, sin k theta for k = 2..K come from the Chebyshev recurrence
+ * c_{k+1} = 2 cos(theta) c_k - c_{k-1} (and likewise for s_k); its rounding
+ * error grows linearly in k, ~1e-14 at K = 48.
+ */
+#include "physics/ring.h"
+
+#include <lapacke.h>
+#include <math.h>
+#include <stdlib.h>
+
+gs_status ring_init(const gs_params *p, ring_modes *r, gs_error *err)
+{
+  const bearing_params *bp = &p->bearing;
+  const int K = p->ring.modes;
+  if (K < 1 || K > GS_MAX_MODES)
+    return gs_error_set(err, GS_EINPUT, "ring: modes K = %d outside 1..%d", K, GS_MAX_MODES);
+  if (!(bp->width > 0.0) || !(bp->E > 0.0) || !(bp->density > 0.0))
+    return gs_error_set(err, GS_EINPUT,
+                        "ring: width %g m, modulus %g Pa and density %g kg/m^3 must be > 0",
+                        bp->width, bp->E, bp->density);
+  const double R_or = 0.5 * (bp->pitch_diameter + bp->roller_diameter) + 0.25 * bp->clearance;
+  const double R_out = 0.5 * bp->outside_diameter;
+  const double ts = p->ges.sleeve_thickness > 0.0 ? p->ges.sleeve_thickness : 0.0;
+  const double h = R_out - R_or + (p->ring.sleeve_integrated ? ts : 0.0);
+  if (!(h > 0.0) || !(R_or > 0.0))
+    return gs_error_set(err, GS_EINPUT,
+                        "ring: section thickness h = %g m (outer raceway radius %g m, "
+                        "outside radius %g m) must be > 0",
+                        h, R_or, R_out);
+
+  r->K = K;
+  r->h = h;
+  r->b = bp->width;
+  r->Rm = R_or + 0.5 * h;
+  r->A = r->b * h;
+  r->Isec = r->b * h * h * h / 12.0;
+  r->E = bp->E;
+  r->rho = bp->density;
+  r->zeta = p->ring.damping_ratio;
+
+  const double ring_mass = p->ring.outer_ring_mass > 0.0
+                               ? p->ring.outer_ring_mass
+                               : bp->density * M_PI * (R_out * R_out - R_or * R_or) * bp->width;
+  const double rho_s = p->ges.density > 0.0 ? p->ges.density : bp->density;
+  const double Ri = 0.5 * p->ges.bore;
+  r->sleeve_mass = ts > 0.0 ? rho_s * M_PI * ((Ri + ts) * (Ri + ts) - Ri * Ri) * p->ges.width : 0.0;
+  r->mass = ring_mass + r->sleeve_mass;
+  r->mass_per_length = r->mass / (2.0 * M_PI * r->Rm);
+
+  for (int k = 0; k <= GS_MAX_MODES; k++) {
+    r->M[k] = r->Kk[k] = r->C[k] = r->omega_free[k] = 0.0;
+  }
+  const double EI = r->E * r->Isec, R3 = r->Rm * r->Rm * r->Rm;
+  for (int k = 2; k <= K; k++) {
+    const double kk = (double)k * (double)k;
+    r->M[k] = r->mass_per_length * M_PI * r->Rm * (1.0 + 1.0 / kk);
+    r->Kk[k] = M_PI * EI * (kk - 1.0) * (kk - 1.0) / R3;
+    r->C[k] = 2.0 * r->zeta * sqrt(r->Kk[k] * r->M[k]);
+    r->omega_free[k] = sqrt(r->Kk[k] / r->M[k]);
+  }
+  return GS_OK;
+}
+
+/* Chebyshev step: given (c_{k-1}, s_{k-1}) and (c_k, s_k), advance to k+1. */
+typedef struct ring_trig {
+  double c0, s0, c1, s1, twoc;
+} ring_trig;
+
+static void trig_start(ring_trig *t, double theta)
+{
+  const double c = cos(theta), s = sin(theta);
+  t->twoc = 2.0 * c;
+  t->c0 = c; /* k = 1 */
+  t->s0 = s;
+  t->c1 = 2.0 * c * c - 1.0; /* k = 2 */
+  t->s1 = 2.0 * s * c;
+}
+
+static void trig_next(ring_trig *t)
+{
+  const double c2 = t->twoc * t->c1 - t->c0, s2 = t->twoc * t->s1 - t->s0;
+  t->c0 = t->c1;
+  t->s0 = t->s1;
+  t->c1 = c2;
+  t->s1 = s2;
+}
+
+void ring_modal_load(const ring_modes *r, double theta, double Fr, double Ft, double *Qa,
+                     double *Qb)
+{
+  ring_trig t;
+  trig_start(&t, theta);
+  for (int k = 2; k <= r->K; k++, trig_next(&t)) {
+    const double fk = Ft / (double)k;
+    Qa[k] += Fr * t.c1 - fk * t.s1;
+    Qb[k] += Fr * t.s1 + fk * t.c1;
+  }
+}
+
+double ring_radial(const ring_modes *r, const double *a, const double *b, double theta)
+{
+  double w = 0.0;
+  ring_trig t;
+  trig_start(&t, theta);
+  for (int k = 2; k <= r->K; k++, trig_next(&t)) w += a[k] * t.c1 + b[k] * t.s1;
+  return w;
+}
+
+double ring_tangential(const ring_modes *r, const double *a, const double *b, double theta)
+{
+  double v = 0.0;
+  ring_trig t;
+  trig_start(&t, theta);
+  for (int k = 2; k <= r->K; k++, trig_next(&t)) v += (-a[k] * t.s1 + b[k] * t.c1) / (double)k;
+  return v;
+}
+
+void ring_displacement_state(const ring_modes *r, const double *ym, double theta, double *w,
+                             double *v)
+{
+  double ww = 0.0, vv = 0.0;
+  ring_trig t;
+  trig_start(&t, theta);
+  for (int k = 2; k <= r->K; k++, trig_next(&t)) {
+    const double a = ym[4 * (k - 2)], b = ym[4 * (k - 2) + 1];
+    ww += a * t.c1 + b * t.s1;
+    vv += (-a * t.s1 + b * t.c1) / (double)k;
+  }
+  if (w) *w = ww;
+  if (v) *v = vv;
+}
+
+double ring_radial_state(const ring_modes *r, const double *ym, double theta)
+{
+  double w = 0.0;
+  ring_trig t;
+  trig_start(&t, theta);
+  for (int k = 2; k <= r->K; k++, trig_next(&t))
+    w += ym[4 * (k - 2)] * t.c1 + ym[4 * (k - 2) + 1] * t.s1;
+  return w;
+}
+
+void ring_azimuth_table(const ring_modes *r, int ns, double *tab)
+{
+  const int nk = r->K - 1;
+  for (int i = 0; i < ns; i++) {
+    ring_trig t;
+    trig_start(&t, 2.0 * M_PI * (double)i / (double)ns);
+    double *row = tab + (size_t)i * (size_t)(2 * nk);
+    for (int k = 2; k <= r->K; k++, trig_next(&t)) {
+      row[2 * (k - 2)] = t.c1;
+      row[2 * (k - 2) + 1] = t.s1;
+    }
+  }
+}
+
+double ring_flexure_max_state(const ring_modes *r, const double *ym, int ns, const double *tab)
+{
+  const int nk = r->K - 1;
+  double wmax = 0.0;
+  for (int i = 0; i < ns; i++) {
+    const double *row = tab + (size_t)i * (size_t)(2 * nk);
+    double w = 0.0;
+    for (int q = 0; q < nk; q++)
+      w += ym[4 * q] * row[2 * q] + ym[4 * q + 1] * row[2 * q + 1];
+    const double aw = fabs(w);
+    wmax = aw > wmax ? aw : wmax;
+  }
+  return wmax;
+}
+
+void ring_modal_load_state(const ring_modes *r, double theta, double Fr, double Ft, double *Q)
+{
+  ring_trig t;
+  trig_start(&t, theta);
+  for (int k = 2; k <= r->K; k++, trig_next(&t)) {
+    const double fk = Ft / (double)k;
+    Q[2 * (k - 2)] += Fr * t.c1 - fk * t.s1;
+    Q[2 * (k - 2) + 1] += Fr * t.s1 + fk * t.c1;
+  }
+}
+
+void ring_modal_rhs(const ring_modes *r, const double *ym, const double *Q, double *ydm)
+{
+  for (int k = 2; k <= r->K; k++) {
+    const double *y = ym + 4 * (k - 2);
+    double *d = ydm + 4 * (k - 2);
+    const double Qa = Q[2 * (k - 2)], Qb = Q[2 * (k - 2) + 1];
+    d[0] = y[2];
+    d[1] = y[3];
+    d[2] = (Qa - r->C[k] * y[2] - r->Kk[k] * y[0]) / r->M[k];
+    d[3] = (Qb - r->C[k] * y[3] - r->Kk[k] * y[1]) / r->M[k];
+  }
+}
+
+gs_status ring_supported_modes(const ring_modes *r, const ges_params *g, const ges_beam *b,
+                               double *freq_Hz, int *count, gs_error *err)
+{
+  const int nd = 2 * r->K; /* y, z and (a_k, b_k) for k = 2..K */
+  gs_status st = GS_OK;
+  double *Km = calloc((size_t)(nd * nd), sizeof *Km);
+  double *Mm = calloc((size_t)(nd * nd), sizeof *Mm);
+  double *Gr = malloc((size_t)nd * sizeof *Gr);
+  double *Gt = malloc((size_t)nd * sizeof *Gt);
+  double *lam = malloc((size_t)nd * sizeof *lam);
+  *count = 0;
+  if (!Km || !Mm || !Gr || !Gt || !lam) {
+    st = gs_error_set(err, GS_ENOMEM, "ring: out of memory for %d x %d eigenproblem", nd, nd);
+    goto cleanup;
+  }
+  /* Column-major, full symmetric. */
+  Mm[0] = Mm[nd + 1] = r->mass;
+  for (int k = 2; k <= r->K; k++) {
+    const int i = 2 * (k - 1);
+    Mm[i * nd + i] = Mm[(i + 1) * nd + i + 1] = r->M[k];
+    Km[i * nd + i] = Km[(i + 1) * nd + i + 1] = r->Kk[k];
+  }
+  for (int p = 0; p < g->arc_count; p++) {
+    const double e = ges_beam_azimuth(g, p);
+    ring_trig t;
+    trig_start(&t, e);
+    Gr[0] = t.c0;
+    Gr[1] = t.s0;
+    Gt[0] = -t.s0;
+    Gt[1] = t.c0;
+    for (int k = 2; k <= r->K; k++, trig_next(&t)) {
+      const int i = 2 * (k - 1);
+      Gr[i] = t.c1;
+      Gr[i + 1] = t.s1;
+      Gt[i] = -t.s1 / (double)k;
+      Gt[i + 1] = t.c1 / (double)k;
+    }
+    /* K += G^T K_rt G with G = [Gr; Gt]. */
+    for (int j = 0; j < nd; j++) {
+      const double fr = b->K_rt[0][0] * Gr[j] + b->K_rt[0][1] * Gt[j];
+      const double ft = b->K_rt[1][0] * Gr[j] + b->K_rt[1][1] * Gt[j];
+      for (int i = 0; i < nd; i++) Km[j * nd + i] += Gr[i] * fr + Gt[i] * ft;
+    }
+  }
+  lapack_int info = LAPACKE_dsygv(LAPACK_COL_MAJOR, 1, 'N', 'U', (lapack_int)nd, Km,
+                                  (lapack_int)nd, Mm, (lapack_int)nd, lam);
+  if (info != 0) {
+    st = gs_error_set(err, GS_ESOLVER, "ring: LAPACKE_dsygv failed (info %d)", (int)info);
+    goto cleanup;
+  }
+  for (int i = 0; i < nd; i++) freq_Hz[i] = sqrt(lam[i] > 0.0 ? lam[i] : 0.0) / (2.0 * M_PI);
+  *count = nd;
+cleanup:
+  free(Km);
+  free(Mm);
+  free(Gr);
+  free(Gt);
+  free(lam);
+  return st;
+}

@@ -1,0 +1,52 @@
+/*
+ * static.h - quasi-static equilibrium of the bearing at an operating point
+ * (rings, rollers with centrifugal force, outer ring flexure, support
+ * deflection), rollers and cage at their no-slip speeds; in the spatial
+ * model also each roller's tilt (moment balance of its slice loads).  It is the answer of
+ * `gesopt static` and the initial state of every dynamic run.
+ */
+#ifndef GS_STATIC_H
+#define GS_STATIC_H
+
+#include "base/err.h"
+#include "physics/model.h"
+#include "physics/params.h"
+
+typedef struct qs_result {
+  int converged;               /* 1 when the convergence test passed        */
+  int iterations;
+  double residual;             /* final scaled residual norm                */
+  double inner_disp[2];        /* inner ring (y, z), m                      */
+  double outer_disp[2];        /* outer ring (y, z), m (0 on BRS)           */
+  double modes_a[GS_MAX_MODES + 1]; /* a_k, b_k of the ring flexure, m      */
+  double modes_b[GS_MAX_MODES + 1]; /* (index k; 0 and 1 unused)            */
+  double roller_r[GS_MAX_ROLLERS];  /* roller centre radius, m              */
+  double roller_theta[GS_MAX_ROLLERS]; /* roller azimuth, rad               */
+  double q_inner[GS_MAX_ROLLERS];   /* N                                    */
+  double q_outer[GS_MAX_ROLLERS];   /* N                                    */
+  double q_max;                /* largest inner load, N                     */
+  int loaded;                  /* rollers with inner load > 0               */
+  double p_max;                /* Pa                                        */
+  double film_min;             /* m                                         */
+  double flexure_max;          /* m                                         */
+  double ges_deflection;       /* m                                         */
+  double beam_stress_max;      /* Pa                                        */
+  double cage_speed;           /* kinematic cage speed, rad/s               */
+  double f_vc;                 /* Z x cage frequency, Hz                    */
+  /* spatial model (zero in the planar one, except the slice loads) */
+  double roller_tilt[GS_MAX_ROLLERS]; /* beta_j, rad (model.h sign)      */
+  double tilt_max;             /* largest |beta_j|, rad                     */
+  int slice_roller;            /* roller with the largest inner load        */
+  int slices;                  /* N_s                                       */
+  double q_slices[GS_MAX_SLICES]; /* its inner-race slice loads, N        */
+} qs_result;
+
+/* Solve the equilibrium at p->operating on p->model.support.  GS_ESOLVER with
+ * a reason when it does not converge (r->converged = 0). */
+gs_status qs_solve(const gs_params *p, qs_result *r, gs_error *err);
+
+/* Write the dynamic initial state of model m from a converged result. */
+gs_status qs_initial_state(const model *m, const qs_result *r, double *y,
+                           gs_error *err);
+
+#endif
