@@ -29,6 +29,8 @@
  *
  * Prints a table to stdout; exit status 0, or 1 when a run failed to run.
  */
+#include "base/alloc.h"
+#include "base/units.h"
 #include "io/config.h"
 #include "optim/objective.h"
 #include "optim/par.h"
@@ -42,7 +44,6 @@
 #include <time.h>
 #include <unistd.h>
 
-#define RPM (2.0 * M_PI / 60.0)
 
 static double now_s(clockid_t c)
 {
@@ -164,7 +165,7 @@ static int reference(int quick)
   cfg_defaults(&d);
   printf("\n1. reference point %.0f rpm / %.0f N, %d slices, quasi-static start -> steady -> %g "
          "measured revolutions (times in s)\n",
-         d.operating.speed / RPM, d.operating.radial_load, d.model.slices,
+         d.operating.speed / GS_RPM, d.operating.radial_load, d.model.slices,
          d.steady.measure_revolutions);
   ref_header();
   for (int s = 0; s < 2; s++) {
@@ -297,7 +298,7 @@ static int envelope(int quick)
     items[i].speed = base.envelope.point[i].speed;
     items[i].support = SUPPORT_GES;
   }
-  par_result *res = calloc((size_t)count, sizeof *res);
+  par_result *res = gs_calloc((size_t)count, sizeof *res);
   sim_options so;
   memset(&so, 0, sizeof so);
   double T[3] = {0.0, 0.0, 0.0}, C[3] = {0.0, 0.0, 0.0}, obj = (double)NAN;
@@ -337,7 +338,7 @@ static int envelope(int quick)
       printf("   levels:");
       for (int i = 0; i < count; i++)
         printf(" %.0f/%.0f:%.2f", base.envelope.point[i].radial_load,
-               base.envelope.point[i].speed / RPM, L[i]);
+               base.envelope.point[i].speed / GS_RPM, L[i]);
       printf(" (N/rpm:dB)\n");
       gs_error e2;
       gs_error_clear(&e2);
@@ -355,7 +356,7 @@ static int envelope(int quick)
     printf("   CPU use on 2 threads %.2f of 2 CPUs; work (CPU s) 2 threads / 1 thread = %.2f\n",
            C[2] / T[2], C[2] / C[1]);
   }
-  free(res);
+  gs_free(res);
   return bad;
 }
 

@@ -10,6 +10,9 @@ void gs_error_clear(gs_error *e)
   if (!e) return;
   e->code = GS_OK;
   e->nlines = 0;
+  e->func = NULL;
+  e->file = NULL;
+  e->line = 0;
   e->msg[0] = '\0';
 }
 
@@ -24,15 +27,35 @@ static void append_v(gs_error *e, const char *fmt, va_list ap)
   e->nlines++;
 }
 
+static void set_v(gs_error *e, gs_status code, const char *func, const char *file, int line,
+                  const char *fmt, va_list ap)
+{
+  e->code = code;
+  e->nlines = 0;
+  e->func = func;
+  e->file = file;
+  e->line = line;
+  e->msg[0] = '\0';
+  append_v(e, fmt, ap);
+}
+
 gs_status gs_error_set(gs_error *e, gs_status code, const char *fmt, ...)
 {
   if (!e) return code;
-  e->code = code;
-  e->nlines = 0;
-  e->msg[0] = '\0';
   va_list ap;
   va_start(ap, fmt);
-  append_v(e, fmt, ap);
+  set_v(e, code, NULL, NULL, 0, fmt, ap);
+  va_end(ap);
+  return code;
+}
+
+gs_status gs_error_fail(gs_error *e, gs_status code, const char *func, const char *file,
+                        int line, const char *fmt, ...)
+{
+  if (!e) return code;
+  va_list ap;
+  va_start(ap, fmt);
+  set_v(e, code, func, file, line, fmt, ap);
   va_end(ap);
   return code;
 }

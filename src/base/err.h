@@ -12,6 +12,12 @@
  *
  * A gs_error may carry several lines (all errors of one config file are
  * reported together); gs_error_add() appends one more line.
+ *
+ * Where an error arose: GS_FAIL(err, code, fmt, ...) is gs_error_set() that
+ * also records the function, file and line of the call (as SUNDIALS'
+ * cvProcessError records its caller).  The location is kept beside the
+ * message, never inside it, so the text a user sees is the same whichever
+ * of the two set it; gs_error_set() leaves the location empty.
  */
 #ifndef GS_ERR_H
 #define GS_ERR_H
@@ -36,6 +42,9 @@ typedef enum gs_status {
 typedef struct gs_error {
   gs_status code;             /* GS_OK when nothing went wrong          */
   int nlines;                 /* number of message lines                */
+  const char *func;           /* function that set the error, or NULL   */
+  const char *file;           /* its source file, or NULL               */
+  int line;                   /* its line, 0 when unknown               */
   char msg[GS_ERR_MSG_MAX];   /* '\n'-separated lines, NUL-terminated  */
 } gs_error;
 
@@ -46,6 +55,15 @@ void gs_error_clear(gs_error *e);
  * e may be NULL (the message is dropped, the code still returned). */
 gs_status gs_error_set(gs_error *e, gs_status code, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));
+
+/* gs_error_set() with the caller's location; use through GS_FAIL. */
+gs_status gs_error_fail(gs_error *e, gs_status code, const char *func, const char *file,
+                        int line, const char *fmt, ...) __attribute__((format(printf, 6, 7)));
+
+/* Fail with a message and record where: returns code, so a function can
+ * `return GS_FAIL(err, GS_EINPUT, "...", ...)`.  err may be NULL. */
+#define GS_FAIL(err, code, ...) \
+  gs_error_fail((err), (code), __func__, __FILE__, __LINE__, __VA_ARGS__)
 
 /* Append one line (keeps the first non-OK code). */
 gs_status gs_error_add(gs_error *e, gs_status code, const char *fmt, ...)

@@ -4,6 +4,7 @@
  * conventions in cage.h.
  */
 #include "physics/cage.h"
+#include "base/units.h"
 
 #include <math.h>
 
@@ -87,10 +88,10 @@ void cage_land_forces(const cage_params *c, const lube_params *l,
     const double sq = sqrt(q);
     const double q2 = q * q;
     Fr = -S * ((e2 * ws - 2.0 * eps * eOm) / q2 +
-               M_PI * (1.0 + 2.0 * e2) * vr / (2.0 * cg * q2 * sq));
-    Ft = S * (M_PI * (eps * ws - 2.0 * eOm) / (4.0 * q * sq) +
+               GS_PI * (1.0 + 2.0 * e2) * vr / (2.0 * cg * q2 * sq));
+    Ft = S * (GS_PI * (eps * ws - 2.0 * eOm) / (4.0 * q * sq) +
               2.0 * eps * vr / (cg * q2));
-    torque = -2.0 * M_PI * eta * Rg * Rg * Rg * Lg *
+    torque = -2.0 * GS_PI * eta * Rg * Rg * Rg * Lg *
              (omega_cage - omega_land) / (cg * sq);
   }
 

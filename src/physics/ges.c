@@ -18,6 +18,7 @@
  * flexibilities and the stress come from one set of expressions.
  */
 #include "physics/ges.h"
+#include "base/units.h"
 
 #include <math.h>
 
@@ -51,33 +52,33 @@ static double ges_f2(double phi)
 
 gs_status ges_beam_init(const ges_params *g, ges_beam *b, gs_error *err)
 {
-  const double two_pi = 2.0 * M_PI;
+  const double two_pi = 2.0 * GS_PI;
   if (g->arc_count < 1)
-    return gs_error_set(err, GS_EINPUT, "ges: arc count n = %d, expected >= 1", g->arc_count);
+    return GS_FAIL(err, GS_EINPUT, "ges: arc count n = %d, expected >= 1", g->arc_count);
   double phi = two_pi / g->arc_count - g->transition_angle;
   if (!(phi > 0.0))
-    return gs_error_set(err, GS_EINPUT,
+    return GS_FAIL(err, GS_EINPUT,
                         "ges: beam span 2 pi/n - alpha = %g deg is not positive "
                         "(n = %d, alpha = %g deg)",
-                        phi * 180.0 / M_PI, g->arc_count, g->transition_angle * 180.0 / M_PI);
+                        phi * 180.0 / GS_PI, g->arc_count, g->transition_angle * 180.0 / GS_PI);
   if (!(g->beam_thickness > 0.0))
-    return gs_error_set(err, GS_EINPUT, "ges: beam thickness H = %g m, expected > 0",
+    return GS_FAIL(err, GS_EINPUT, "ges: beam thickness H = %g m, expected > 0",
                         g->beam_thickness);
   if (!(g->groove_gap > 0.0))
-    return gs_error_set(err, GS_EINPUT, "ges: groove gap H' = %g m, expected > 0", g->groove_gap);
+    return GS_FAIL(err, GS_EINPUT, "ges: groove gap H' = %g m, expected > 0", g->groove_gap);
   if (!(g->width > 0.0))
-    return gs_error_set(err, GS_EINPUT, "ges: width b = %g m, expected > 0", g->width);
+    return GS_FAIL(err, GS_EINPUT, "ges: width b = %g m, expected > 0", g->width);
   if (!(g->bore > 0.0))
-    return gs_error_set(err, GS_EINPUT, "ges: bore D_i = %g m, expected > 0", g->bore);
+    return GS_FAIL(err, GS_EINPUT, "ges: bore D_i = %g m, expected > 0", g->bore);
   if (!(g->E > 0.0))
-    return gs_error_set(err, GS_EINPUT, "ges: modulus E = %g Pa, expected > 0", g->E);
+    return GS_FAIL(err, GS_EINPUT, "ges: modulus E = %g Pa, expected > 0", g->E);
   if (!(g->nu > -1.0 && g->nu < 0.5))
-    return gs_error_set(err, GS_EINPUT, "ges: Poisson ratio %g outside (-1, 0.5)", g->nu);
+    return GS_FAIL(err, GS_EINPUT, "ges: Poisson ratio %g outside (-1, 0.5)", g->nu);
   if (!(g->shear_coefficient >= 0.0))
-    return gs_error_set(err, GS_EINPUT, "ges: shear coefficient %g, expected >= 0",
+    return GS_FAIL(err, GS_EINPUT, "ges: shear coefficient %g, expected >= 0",
                         g->shear_coefficient);
   if (!(g->sleeve_thickness >= 0.0))
-    return gs_error_set(err, GS_EINPUT, "ges: sleeve thickness %g m, expected >= 0",
+    return GS_FAIL(err, GS_EINPUT, "ges: sleeve thickness %g m, expected >= 0",
                         g->sleeve_thickness);
 
   const double H = g->beam_thickness;
@@ -124,7 +125,7 @@ gs_status ges_beam_init(const ges_params *g, ges_beam *b, gs_error *err)
 
 double ges_beam_azimuth(const ges_params *g, int p)
 {
-  return g->first_azimuth + 2.0 * M_PI * (double)p / (double)g->arc_count;
+  return g->first_azimuth + 2.0 * GS_PI * (double)p / (double)g->arc_count;
 }
 
 void ges_beam_stiffness_global(const ges_beam *b, double eps_p, double K[2][2])
@@ -239,7 +240,7 @@ gs_status ges_static_load(const ges_params *g, double Fr, double load_angle, ges
   ges_support_stiffness(g, &b, K);
   const double det = K[0][0] * K[1][1] - K[0][1] * K[1][0];
   if (!(det > 0.0))
-    return gs_error_set(err, GS_EINTERNAL, "ges: support stiffness matrix not positive (det %g)",
+    return GS_FAIL(err, GS_EINTERNAL, "ges: support stiffness matrix not positive (det %g)",
                         det);
   /* The bearing load Fr pushes the ring; the beams answer with -K u. */
   const double F[2] = {Fr * cos(load_angle), Fr * sin(load_angle)};

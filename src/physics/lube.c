@@ -4,6 +4,7 @@
  * equations, sources and conventions in lube.h.
  */
 #include "physics/lube.h"
+#include "base/units.h"
 
 #include <math.h>
 
@@ -53,8 +54,8 @@ void lube_hertz_line(double wl, double Rx, double Eprime, double *half_width,
 {
   double b = 0.0, p = 0.0;
   if (wl > 0.0 && Rx > 0.0 && Eprime > 0.0) {
-    b = sqrt(8.0 * wl * Rx / (M_PI * Eprime));
-    p = 2.0 * wl / (M_PI * b);
+    b = sqrt(8.0 * wl * Rx / (GS_PI * Eprime));
+    p = 2.0 * wl / (GS_PI * b);
   }
   if (half_width)
     *half_width = b;

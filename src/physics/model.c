@@ -66,11 +66,13 @@
  * left the bearing (|r - d_m/2| > D/2).
  */
 #include "physics/model.h"
+#include "base/units.h"
 
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "base/alloc.h"
 #include "physics/cage.h"
 #include "physics/contact.h"
 #include "physics/flange.h"
@@ -221,22 +223,22 @@ void model_set_load_scale(model *m, double s) { m->load_scale = s; }
 void model_destroy(model *m)
 {
   if (!m) return;
-  free(m->ends_c);
-  free(m->ends_s);
-  free(m->kc);
-  free(m->xr);
-  free(m->vr);
-  free(m->fr);
-  free(m->ck);
-  free(m->qm);
-  free(m->qm2);
-  free(m->sk);
-  free(m->ydot_ws);
-  free(m->flex_tab);
-  free(m->jy);
-  free(m->jf0);
-  free(m->jf1);
-  free(m);
+  gs_free(m->ends_c);
+  gs_free(m->ends_s);
+  gs_free(m->kc);
+  gs_free(m->xr);
+  gs_free(m->vr);
+  gs_free(m->fr);
+  gs_free(m->ck);
+  gs_free(m->qm);
+  gs_free(m->qm2);
+  gs_free(m->sk);
+  gs_free(m->ydot_ws);
+  gs_free(m->flex_tab);
+  gs_free(m->jy);
+  gs_free(m->jf0);
+  gs_free(m->jf1);
+  gs_free(m);
 }
 
 /* Row r (0: u_r, 1: u_t) of the map from ring coordinates to the sleeve
@@ -259,11 +261,11 @@ static gs_status build_ring_matrices(model *m, gs_error *err)
 {
   gs_status st = GS_OK;
   const int d = m->dimr;
-  double *Kd = calloc((size_t)(d * d), sizeof *Kd);
-  double *Cd = calloc((size_t)(d * d), sizeof *Cd);
-  double *B = calloc((size_t)(2 * d), sizeof *B);
+  double *Kd = gs_calloc((size_t)(d * d), sizeof *Kd);
+  double *Cd = gs_calloc((size_t)(d * d), sizeof *Cd);
+  double *B = gs_calloc((size_t)(2 * d), sizeof *B);
   if (!Kd || !Cd || !B) {
-    st = gs_error_set(err, GS_ENOMEM, "model: out of memory (ring matrices)");
+    st = GS_FAIL(err, GS_ENOMEM, "model: out of memory (ring matrices)");
     goto cleanup;
   }
   for (int p = 0; p < m->nbeam; p++) {
@@ -297,9 +299,9 @@ static gs_status build_ring_matrices(model *m, gs_error *err)
   int cnt = 0;
   for (int i = 0; i < d * d; i++)
     if (fabs(Kd[i]) > ktol || fabs(Cd[i]) > ctol) cnt++;
-  m->kc = malloc((size_t)(cnt > 0 ? cnt : 1) * sizeof *m->kc);
+  m->kc = gs_malloc((size_t)(cnt > 0 ? cnt : 1) * sizeof *m->kc);
   if (!m->kc) {
-    st = gs_error_set(err, GS_ENOMEM, "model: out of memory (ring matrices)");
+    st = GS_FAIL(err, GS_ENOMEM, "model: out of memory (ring matrices)");
     goto cleanup;
   }
   m->nkc = 0;
@@ -315,9 +317,9 @@ static gs_status build_ring_matrices(model *m, gs_error *err)
       }
     }
 cleanup:
-  free(Kd);
-  free(Cd);
-  free(B);
+  gs_free(Kd);
+  gs_free(Cd);
+  gs_free(B);
   return st;
 }
 
@@ -325,14 +327,14 @@ gs_status model_create(const gs_params *p, model **out, gs_error *err)
 {
   gs_status st = GS_OK;
   *out = NULL;
-  model *m = calloc(1, sizeof *m);
-  if (!m) return gs_error_set(err, GS_ENOMEM, "model: out of memory");
+  model *m = gs_calloc(1, sizeof *m);
+  if (!m) return GS_FAIL(err, GS_ENOMEM, "model: out of memory");
   m->p = *p;
   m->load_scale = 1.0;
   const bearing_params *b = &p->bearing;
 
   if (p->model.dof != DOF_PLANAR && p->model.dof != DOF_SPATIAL) {
-    st = gs_error_set(err, GS_EINPUT, "model: model.dof must be planar or spatial");
+    st = GS_FAIL(err, GS_EINPUT, "model: model.dof must be planar or spatial");
     goto cleanup;
   }
   m->sp = p->model.dof == DOF_SPATIAL;
@@ -340,7 +342,7 @@ gs_status model_create(const gs_params *p, model **out, gs_error *err)
   m->mis = m->sp ? p->operating.misalignment : 0.0;
   m->Z = b->roller_count;
   if (m->Z < 3 || m->Z > GS_MAX_ROLLERS) {
-    st = gs_error_set(err, GS_EINPUT, "model: roller count %d outside 3..%d", m->Z,
+    st = GS_FAIL(err, GS_EINPUT, "model: roller count %d outside 3..%d", m->Z,
                       GS_MAX_ROLLERS);
     goto cleanup;
   }
@@ -350,21 +352,21 @@ gs_status model_create(const gs_params *p, model **out, gs_error *err)
   m->halfD = 0.5 * m->D;
   if (!(m->D > 0.0) || !(m->len > 0.0) || !(m->dm > m->D) || !(b->E > 0.0) ||
       !(b->density > 0.0) || !(b->clearance > -m->D)) {
-    st = gs_error_set(err, GS_EINPUT,
+    st = GS_FAIL(err, GS_EINPUT,
                       "model: need D > 0, l > 0, d_m > D, E > 0, density > 0 "
                       "(D = %g m, l = %g m, d_m = %g m)",
                       m->D, m->len, m->dm);
     goto cleanup;
   }
   if (p->model.slices < 1 || p->model.slices > GS_MAX_SLICES) {
-    st = gs_error_set(err, GS_EINPUT, "model: slices %d outside 1..%d", p->model.slices,
+    st = GS_FAIL(err, GS_EINPUT, "model: slices %d outside 1..%d", p->model.slices,
                       GS_MAX_SLICES);
     goto cleanup;
   }
   m->R_ir = 0.5 * (m->dm - m->D) - 0.25 * b->clearance;
   m->R_or = 0.5 * (m->dm + m->D) + 0.25 * b->clearance;
   if (!(m->R_ir > 0.5 * b->bore)) {
-    st = gs_error_set(err, GS_EINPUT,
+    st = GS_FAIL(err, GS_EINPUT,
                       "model: inner raceway radius %g m not outside the bore radius %g m",
                       m->R_ir, 0.5 * b->bore);
     goto cleanup;
@@ -373,7 +375,7 @@ gs_status model_create(const gs_params *p, model **out, gs_error *err)
                  b->flange_clearance >= 0.0 && b->flange_end_radius > 0.0 &&
                  b->flange_friction >= 0.0 && b->flange_band_halfwidth >= 0.0 &&
                  b->flange_band_halfwidth <= m->halfD)) {
-    st = gs_error_set(err, GS_EINPUT,
+    st = GS_FAIL(err, GS_EINPUT,
                       "model: flange contact needs 0 <= h_f <= D/2, s_e >= 0, R_f > 0, "
                       "mu_f >= 0, 0 <= b_f <= D/2 (h_f = %g m, s_e = %g m, R_f = %g m, "
                       "b_f = %g m)",
@@ -382,19 +384,19 @@ gs_status model_create(const gs_params *p, model **out, gs_error *err)
     goto cleanup;
   }
   if (!(p->cage.mass > 0.0) || !(p->cage.inertia > 0.0)) {
-    st = gs_error_set(err, GS_EINPUT, "model: cage mass and inertia must be > 0");
+    st = GS_FAIL(err, GS_EINPUT, "model: cage mass and inertia must be > 0");
     goto cleanup;
   }
 
   /* masses */
   model_masses *ms = &m->mass;
-  ms->roller = b->density * M_PI * m->D * m->D * m->len / 4.0;
+  ms->roller = b->density * GS_PI * m->D * m->D * m->len / 4.0;
   ms->roller_inertia = ms->roller * m->D * m->D / 8.0;
   ms->roller_inertia_diametral = ms->roller * (m->D * m->D / 16.0 + m->len * m->len / 12.0);
   const double rb = 0.5 * b->bore;
   ms->inner = (b->inner_ring_mass > 0.0
                    ? b->inner_ring_mass
-                   : b->density * M_PI * (m->R_ir * m->R_ir - rb * rb) * b->width) +
+                   : b->density * GS_PI * (m->R_ir * m->R_ir - rb * rb) * b->width) +
               (b->shaft_mass > 0.0 ? b->shaft_mass : 0.0);
   ms->cage = p->cage.mass;
   ms->cage_inertia = p->cage.inertia;
@@ -428,7 +430,7 @@ gs_status model_create(const gs_params *p, model **out, gs_error *err)
   m->smooth = p->model.contact_smoothing;
   m->cage_ri = 0.5 * (m->dm - m->D);
   for (int j = 0; j < m->Z; j++) {
-    const double a = 2.0 * M_PI * (double)j / (double)m->Z;
+    const double a = 2.0 * GS_PI * (double)j / (double)m->Z;
     m->cos_pocket[j] = cos(a);
     m->sin_pocket[j] = sin(a);
   }
@@ -448,7 +450,7 @@ gs_status model_create(const gs_params *p, model **out, gs_error *err)
     m->nm = m->K - 1;
     m->nbeam = p->ges.arc_count;
     if (m->nbeam > GS_MAX_ARCS) {
-      st = gs_error_set(err, GS_EINPUT, "model: arc count %d above %d", m->nbeam, GS_MAX_ARCS);
+      st = GS_FAIL(err, GS_EINPUT, "model: arc count %d above %d", m->nbeam, GS_MAX_ARCS);
       goto cleanup;
     }
     m->dimr = 2 + 2 * m->nm;
@@ -468,10 +470,10 @@ gs_status model_create(const gs_params *p, model **out, gs_error *err)
                   ? 2.0 * p->ges.damping_ratio / sqrt(krad / ms->outer)
                   : 0.0;
     const int ne = 2 * m->nbeam, nmm = m->nm > 0 ? m->nm : 1;
-    m->ends_c = malloc((size_t)(ne * nmm) * sizeof(double));
-    m->ends_s = malloc((size_t)(ne * nmm) * sizeof(double));
+    m->ends_c = gs_malloc((size_t)(ne * nmm) * sizeof(double));
+    m->ends_s = gs_malloc((size_t)(ne * nmm) * sizeof(double));
     if (!m->ends_c || !m->ends_s) {
-      st = gs_error_set(err, GS_ENOMEM, "model: out of memory");
+      st = GS_FAIL(err, GS_ENOMEM, "model: out of memory");
       goto cleanup;
     }
     for (int e = 0; e < ne; e++) {
@@ -494,27 +496,27 @@ gs_status model_create(const gs_params *p, model **out, gs_error *err)
   {
     const size_t dr = (size_t)(m->dimr > 0 ? m->dimr : 1);
     const size_t nmm = (size_t)(m->nm > 0 ? m->nm : 1);
-    m->xr = calloc(dr, sizeof(double));
-    m->vr = calloc(dr, sizeof(double));
-    m->fr = calloc(dr, sizeof(double));
-    m->ck = calloc(nmm, sizeof(double));
-    m->sk = calloc(nmm, sizeof(double));
-    m->qm = calloc(2 * nmm, sizeof(double));
-    m->qm2 = calloc(2 * nmm, sizeof(double));
-    m->ydot_ws = calloc((size_t)L->n, sizeof(double));
-    m->jy = calloc((size_t)L->n, sizeof(double));
-    m->jf0 = calloc((size_t)L->n, sizeof(double));
-    m->jf1 = calloc((size_t)L->n, sizeof(double));
+    m->xr = gs_calloc(dr, sizeof(double));
+    m->vr = gs_calloc(dr, sizeof(double));
+    m->fr = gs_calloc(dr, sizeof(double));
+    m->ck = gs_calloc(nmm, sizeof(double));
+    m->sk = gs_calloc(nmm, sizeof(double));
+    m->qm = gs_calloc(2 * nmm, sizeof(double));
+    m->qm2 = gs_calloc(2 * nmm, sizeof(double));
+    m->ydot_ws = gs_calloc((size_t)L->n, sizeof(double));
+    m->jy = gs_calloc((size_t)L->n, sizeof(double));
+    m->jf0 = gs_calloc((size_t)L->n, sizeof(double));
+    m->jf1 = gs_calloc((size_t)L->n, sizeof(double));
     if (!m->xr || !m->vr || !m->fr || !m->ck || !m->sk || !m->qm || !m->qm2 || !m->ydot_ws || !m->jy || !m->jf0 ||
         !m->jf1) {
-      st = gs_error_set(err, GS_ENOMEM, "model: out of memory");
+      st = GS_FAIL(err, GS_ENOMEM, "model: out of memory");
       goto cleanup;
     }
     if (m->nm > 0) {
       m->flex_ns = 16 * m->K > 256 ? 16 * m->K : 256;
-      m->flex_tab = malloc((size_t)m->flex_ns * 2 * nmm * sizeof(double));
+      m->flex_tab = gs_malloc((size_t)m->flex_ns * 2 * nmm * sizeof(double));
       if (!m->flex_tab) {
-        st = gs_error_set(err, GS_ENOMEM, "model: out of memory");
+        st = GS_FAIL(err, GS_ENOMEM, "model: out of memory");
         goto cleanup;
       }
       ring_azimuth_table(&m->ring, m->flex_ns, m->flex_tab);
@@ -1034,8 +1036,8 @@ static int eval(model *m, double t, const double *y, double *yd, model_probe *pr
     if (pr) {
       pr->q_inner[j] = o.Fin;
       pr->q_outer[j] = o.Fon;
-      double a = fmod(y[L->roller0 + sr * j + 2], 2.0 * M_PI);
-      if (a < 0.0) a += 2.0 * M_PI;
+      double a = fmod(y[L->roller0 + sr * j + 2], 2.0 * GS_PI);
+      if (a < 0.0) a += 2.0 * GS_PI;
       pr->roller_azimuth[j] = a;
       if (o.Fin > pr->q_max || j == 0) {
         pr->slice_roller = j;
@@ -1416,7 +1418,7 @@ void model_energy(model *m, const double *y, double *kinetic, double *potential)
     else
       V += contact_line_potential(&m->line, di, 0.0) + contact_line_potential(&m->line, dout, 0.0);
     /* pocket */
-    const double psi = y[L->cage + 4] + 2.0 * M_PI * (double)j / (double)m->Z;
+    const double psi = y[L->cage + 4] + 2.0 * GS_PI * (double)j / (double)m->Z;
     const double sj = -(py - y[L->cage]) * sin(psi) + (pz - y[L->cage + 1]) * cos(psi);
     if (m->sp) {
       const double hl = 0.5 * m->len, hc = 0.5 * m->p.cage.pocket_clearance;

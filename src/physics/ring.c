@@ -23,6 +23,8 @@
  * error grows linearly in k, ~1e-14 at K = 48.
  */
 #include "physics/ring.h"
+#include "base/units.h"
+#include "base/alloc.h"
 
 #include <lapacke.h>
 #include <math.h>
@@ -33,9 +35,9 @@ gs_status ring_init(const gs_params *p, ring_modes *r, gs_error *err)
   const bearing_params *bp = &p->bearing;
   const int K = p->ring.modes;
   if (K < 1 || K > GS_MAX_MODES)
-    return gs_error_set(err, GS_EINPUT, "ring: modes K = %d outside 1..%d", K, GS_MAX_MODES);
+    return GS_FAIL(err, GS_EINPUT, "ring: modes K = %d outside 1..%d", K, GS_MAX_MODES);
   if (!(bp->width > 0.0) || !(bp->E > 0.0) || !(bp->density > 0.0))
-    return gs_error_set(err, GS_EINPUT,
+    return GS_FAIL(err, GS_EINPUT,
                         "ring: width %g m, modulus %g Pa and density %g kg/m^3 must be > 0",
                         bp->width, bp->E, bp->density);
   const double R_or = 0.5 * (bp->pitch_diameter + bp->roller_diameter) + 0.25 * bp->clearance;
@@ -43,7 +45,7 @@ gs_status ring_init(const gs_params *p, ring_modes *r, gs_error *err)
   const double ts = p->ges.sleeve_thickness > 0.0 ? p->ges.sleeve_thickness : 0.0;
   const double h = R_out - R_or + (p->ring.sleeve_integrated ? ts : 0.0);
   if (!(h > 0.0) || !(R_or > 0.0))
-    return gs_error_set(err, GS_EINPUT,
+    return GS_FAIL(err, GS_EINPUT,
                         "ring: section thickness h = %g m (outer raceway radius %g m, "
                         "outside radius %g m) must be > 0",
                         h, R_or, R_out);
@@ -60,12 +62,12 @@ gs_status ring_init(const gs_params *p, ring_modes *r, gs_error *err)
 
   const double ring_mass = p->ring.outer_ring_mass > 0.0
                                ? p->ring.outer_ring_mass
-                               : bp->density * M_PI * (R_out * R_out - R_or * R_or) * bp->width;
+                               : bp->density * GS_PI * (R_out * R_out - R_or * R_or) * bp->width;
   const double rho_s = p->ges.density > 0.0 ? p->ges.density : bp->density;
   const double Ri = 0.5 * p->ges.bore;
-  r->sleeve_mass = ts > 0.0 ? rho_s * M_PI * ((Ri + ts) * (Ri + ts) - Ri * Ri) * p->ges.width : 0.0;
+  r->sleeve_mass = ts > 0.0 ? rho_s * GS_PI * ((Ri + ts) * (Ri + ts) - Ri * Ri) * p->ges.width : 0.0;
   r->mass = ring_mass + r->sleeve_mass;
-  r->mass_per_length = r->mass / (2.0 * M_PI * r->Rm);
+  r->mass_per_length = r->mass / (2.0 * GS_PI * r->Rm);
 
   for (int k = 0; k <= GS_MAX_MODES; k++) {
     r->M[k] = r->Kk[k] = r->C[k] = r->omega_free[k] = 0.0;
@@ -73,8 +75,8 @@ gs_status ring_init(const gs_params *p, ring_modes *r, gs_error *err)
   const double EI = r->E * r->Isec, R3 = r->Rm * r->Rm * r->Rm;
   for (int k = 2; k <= K; k++) {
     const double kk = (double)k * (double)k;
-    r->M[k] = r->mass_per_length * M_PI * r->Rm * (1.0 + 1.0 / kk);
-    r->Kk[k] = M_PI * EI * (kk - 1.0) * (kk - 1.0) / R3;
+    r->M[k] = r->mass_per_length * GS_PI * r->Rm * (1.0 + 1.0 / kk);
+    r->Kk[k] = GS_PI * EI * (kk - 1.0) * (kk - 1.0) / R3;
     r->C[k] = 2.0 * r->zeta * sqrt(r->Kk[k] * r->M[k]);
     r->omega_free[k] = sqrt(r->Kk[k] / r->M[k]);
   }
@@ -165,7 +167,7 @@ void ring_azimuth_table(const ring_modes *r, int ns, double *tab)
   const int nk = r->K - 1;
   for (int i = 0; i < ns; i++) {
     ring_trig t;
-    trig_start(&t, 2.0 * M_PI * (double)i / (double)ns);
+    trig_start(&t, 2.0 * GS_PI * (double)i / (double)ns);
     double *row = tab + (size_t)i * (size_t)(2 * nk);
     for (int k = 2; k <= r->K; k++, trig_next(&t)) {
       row[2 * (k - 2)] = t.c1;
@@ -218,14 +220,14 @@ gs_status ring_supported_modes(const ring_modes *r, const ges_params *g, const g
 {
   const int nd = 2 * r->K; /* y, z and (a_k, b_k) for k = 2..K */
   gs_status st = GS_OK;
-  double *Km = calloc((size_t)(nd * nd), sizeof *Km);
-  double *Mm = calloc((size_t)(nd * nd), sizeof *Mm);
-  double *Gr = malloc((size_t)nd * sizeof *Gr);
-  double *Gt = malloc((size_t)nd * sizeof *Gt);
-  double *lam = malloc((size_t)nd * sizeof *lam);
+  double *Km = gs_calloc((size_t)(nd * nd), sizeof *Km);
+  double *Mm = gs_calloc((size_t)(nd * nd), sizeof *Mm);
+  double *Gr = gs_malloc((size_t)nd * sizeof *Gr);
+  double *Gt = gs_malloc((size_t)nd * sizeof *Gt);
+  double *lam = gs_malloc((size_t)nd * sizeof *lam);
   *count = 0;
   if (!Km || !Mm || !Gr || !Gt || !lam) {
-    st = gs_error_set(err, GS_ENOMEM, "ring: out of memory for %d x %d eigenproblem", nd, nd);
+    st = GS_FAIL(err, GS_ENOMEM, "ring: out of memory for %d x %d eigenproblem", nd, nd);
     goto cleanup;
   }
   /* Column-major, full symmetric. */
@@ -260,16 +262,16 @@ gs_status ring_supported_modes(const ring_modes *r, const ges_params *g, const g
   lapack_int info = LAPACKE_dsygv(LAPACK_COL_MAJOR, 1, 'N', 'U', (lapack_int)nd, Km,
                                   (lapack_int)nd, Mm, (lapack_int)nd, lam);
   if (info != 0) {
-    st = gs_error_set(err, GS_ESOLVER, "ring: LAPACKE_dsygv failed (info %d)", (int)info);
+    st = GS_FAIL(err, GS_ESOLVER, "ring: LAPACKE_dsygv failed (info %d)", (int)info);
     goto cleanup;
   }
-  for (int i = 0; i < nd; i++) freq_Hz[i] = sqrt(lam[i] > 0.0 ? lam[i] : 0.0) / (2.0 * M_PI);
+  for (int i = 0; i < nd; i++) freq_Hz[i] = sqrt(lam[i] > 0.0 ? lam[i] : 0.0) / (2.0 * GS_PI);
   *count = nd;
 cleanup:
-  free(Km);
-  free(Mm);
-  free(Gr);
-  free(Gt);
-  free(lam);
+  gs_free(Km);
+  gs_free(Mm);
+  gs_free(Gr);
+  gs_free(Gt);
+  gs_free(lam);
   return st;
 }

@@ -10,6 +10,8 @@
  * (no timing measurements, deterministic plan, microseconds to make).
  */
 #include "signal/sig.h"
+#include "base/units.h"
+#include "base/alloc.h"
 
 #include <fftw3.h>
 #include <math.h>
@@ -66,32 +68,32 @@ gs_status sig_fft_create(size_t n, double fs, sig_fft **out, gs_error *err)
 {
   *out = NULL;
   if (n < 2 || !(fs > 0.0) || !isfinite(fs) || n > (size_t)1 << 30)
-    return gs_error_set(err, GS_EINPUT, "spectrum: need >= 2 samples and fs > 0 (n = %zu, fs = %g)",
+    return GS_FAIL(err, GS_EINPUT, "spectrum: need >= 2 samples and fs > 0 (n = %zu, fs = %g)",
                         n, fs);
   gs_status st = GS_OK;
-  sig_fft *f = calloc(1, sizeof *f);
-  if (!f) return gs_error_set(err, GS_ENOMEM, "spectrum: out of memory");
+  sig_fft *f = gs_calloc(1, sizeof *f);
+  if (!f) return GS_FAIL(err, GS_ENOMEM, "spectrum: out of memory");
   f->n = n;
   f->bins = n / 2 + 1;
   f->fs = fs;
-  f->w = malloc(n * sizeof *f->w);
+  f->w = gs_malloc(n * sizeof *f->w);
   f->in = fftw_malloc(n * sizeof *f->in);
   f->out = fftw_malloc(f->bins * sizeof *f->out);
   if (!f->w || !f->in || !f->out) {
-    st = gs_error_set(err, GS_ENOMEM, "spectrum: out of memory (%zu samples)", n);
+    st = GS_FAIL(err, GS_ENOMEM, "spectrum: out of memory (%zu samples)", n);
     goto cleanup;
   }
   /* periodic Hann: w_i = 0.5 (1 - cos(2 pi i / n)), sum = n / 2 */
   f->wsum = 0.0;
   for (size_t i = 0; i < n; i++) {
-    f->w[i] = 0.5 * (1.0 - cos(2.0 * M_PI * (double)i / (double)n));
+    f->w[i] = 0.5 * (1.0 - cos(2.0 * GS_PI * (double)i / (double)n));
     f->wsum += f->w[i];
   }
   pthread_mutex_lock(&fftw_planner_lock);
   f->plan = fftw_plan_dft_r2c_1d((int)n, f->in, f->out, FFTW_ESTIMATE);
   pthread_mutex_unlock(&fftw_planner_lock);
   if (!f->plan) {
-    st = gs_error_set(err, GS_ENOMEM, "spectrum: FFTW could not make a plan for %zu samples", n);
+    st = GS_FAIL(err, GS_ENOMEM, "spectrum: FFTW could not make a plan for %zu samples", n);
     goto cleanup;
   }
   *out = f;
@@ -111,8 +113,8 @@ void sig_fft_destroy(sig_fft *f)
   }
   fftw_free(f->in);
   fftw_free(f->out);
-  free(f->w);
-  free(f);
+  gs_free(f->w);
+  gs_free(f);
 }
 
 size_t sig_fft_bins(const sig_fft *f) { return f->bins; }

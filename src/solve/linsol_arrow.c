@@ -30,6 +30,7 @@
  *         x_j = z_j - Di_j[:, R] (BR_j x_V);  x_P = (b_P - a x_k) / d.
  */
 #include "solve/linsol_arrow.h"
+#include "base/alloc.h"
 
 #include <math.h>
 #include <nvector/nvector_serial.h>
@@ -102,35 +103,35 @@ static int ar_space(SUNLinearSolver S, long *lrw, long *liw)
 static void arrow_free_content(arrow *a)
 {
   if (!a) return;
-  free(a->colptr);
-  free(a->rowind);
-  free(a->dst);
-  free(a->blk);
-  free(a->loc);
-  free(a->sidx);
-  free(a->P);
-  free(a->kP);
-  free(a->V);
-  free(a->vpos);
-  free(a->R);
-  free(a->T);
-  free(a->work);
-  free(a->dP);
-  free(a->aP);
-  free(a->Di);
-  free(a->BR);
-  free(a->BP);
-  free(a->CT);
-  free(a->SVP);
-  free(a->tpos);
-  free(a->Sv);
-  free(a->bT);
-  free(a->ST);
-  free(a->W);
-  free(a->bV);
-  free(a->bP);
-  free(a->pivv);
-  free(a);
+  gs_free(a->colptr);
+  gs_free(a->rowind);
+  gs_free(a->dst);
+  gs_free(a->blk);
+  gs_free(a->loc);
+  gs_free(a->sidx);
+  gs_free(a->P);
+  gs_free(a->kP);
+  gs_free(a->V);
+  gs_free(a->vpos);
+  gs_free(a->R);
+  gs_free(a->T);
+  gs_free(a->work);
+  gs_free(a->dP);
+  gs_free(a->aP);
+  gs_free(a->Di);
+  gs_free(a->BR);
+  gs_free(a->BP);
+  gs_free(a->CT);
+  gs_free(a->SVP);
+  gs_free(a->tpos);
+  gs_free(a->Sv);
+  gs_free(a->bT);
+  gs_free(a->ST);
+  gs_free(a->W);
+  gs_free(a->bV);
+  gs_free(a->bP);
+  gs_free(a->pivv);
+  gs_free(a);
 }
 
 static int ar_free(SUNLinearSolver S)
@@ -446,15 +447,15 @@ static int ar_solve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, sunr
 static gs_status analyse(arrow *a, gs_error *err)
 {
   const int n = a->n, bs = a->bs, ns = a->ns;
-  int *rowcount = calloc((size_t)n, sizeof *rowcount);
-  int *partner = malloc((size_t)n * sizeof *partner);
-  int *hasdiag = calloc((size_t)n, sizeof *hasdiag);
-  int *rmark = calloc((size_t)bs, sizeof *rmark);
-  int *tmark = calloc((size_t)ns, sizeof *tmark);
-  int *cand = calloc((size_t)ns, sizeof *cand);
+  int *rowcount = gs_calloc((size_t)n, sizeof *rowcount);
+  int *partner = gs_malloc((size_t)n * sizeof *partner);
+  int *hasdiag = gs_calloc((size_t)n, sizeof *hasdiag);
+  int *rmark = gs_calloc((size_t)bs, sizeof *rmark);
+  int *tmark = gs_calloc((size_t)ns, sizeof *tmark);
+  int *cand = gs_calloc((size_t)ns, sizeof *cand);
   gs_status st = GS_OK;
   if (!rowcount || !partner || !hasdiag || !rmark || !tmark || !cand) {
-    st = gs_error_set(err, GS_ENOMEM, "linsol_arrow: out of memory");
+    st = GS_FAIL(err, GS_ENOMEM, "linsol_arrow: out of memory");
     goto cleanup;
   }
   for (int i = 0; i < n; i++) partner[i] = -1;
@@ -465,7 +466,7 @@ static gs_status analyse(arrow *a, gs_error *err)
     for (int k = a->colptr[c]; k < a->colptr[c + 1]; k++) {
       const int r = a->rowind[k];
       if (r < 0 || r >= n || (k > a->colptr[c] && r <= a->rowind[k - 1])) {
-        st = gs_error_set(err, GS_EINPUT, "linsol_arrow: pattern column %d is not ascending", c);
+        st = GS_FAIL(err, GS_EINPUT, "linsol_arrow: pattern column %d is not ascending", c);
         goto cleanup;
       }
       rowcount[r]++;
@@ -475,7 +476,7 @@ static gs_status analyse(arrow *a, gs_error *err)
       size_t d;
       if (br >= 0 && bc >= 0) {
         if (br != bc) {
-          st = gs_error_set(err, GS_EINPUT,
+          st = GS_FAIL(err, GS_EINPUT,
                             "linsol_arrow: pattern couples blocks %d and %d (entry %d, %d)", br, bc,
                             r, c);
           goto cleanup;
@@ -523,17 +524,17 @@ static gs_status analyse(arrow *a, gs_error *err)
       a->T[a->nt++] = s;
     }
   if (a->nr > 8 || bs > 16) {
-    st = gs_error_set(err, GS_EINPUT, "linsol_arrow: blocks of %d states with %d coupled rows "
+    st = GS_FAIL(err, GS_EINPUT, "linsol_arrow: blocks of %d states with %d coupled rows "
                       "(at most 16 and 8)", bs, a->nr);
     goto cleanup;
   }
 cleanup:
-  free(rowcount);
-  free(partner);
-  free(hasdiag);
-  free(rmark);
-  free(tmark);
-  free(cand);
+  gs_free(rowcount);
+  gs_free(partner);
+  gs_free(hasdiag);
+  gs_free(rmark);
+  gs_free(tmark);
+  gs_free(cand);
   return st;
 }
 
@@ -544,13 +545,13 @@ gs_status linsol_arrow_create(N_Vector y, int n, int nblk, int bs, int b0, const
   *out = NULL;
   if (n < 1 || nblk < 0 || bs < 1 || b0 < 0 || b0 + nblk * bs > n || !colptr || !rowind ||
       (y && N_VGetLength(y) != n))
-    return gs_error_set(err, GS_EINPUT,
+    return GS_FAIL(err, GS_EINPUT,
                         "linsol_arrow: inconsistent sizes (n %d, %d blocks of %d from %d)", n, nblk,
                         bs, b0);
-  arrow *a = calloc(1, sizeof *a);
+  arrow *a = gs_calloc(1, sizeof *a);
   SUNLinearSolver S = NULL;
   gs_status st = GS_OK;
-  if (!a) return gs_error_set(err, GS_ENOMEM, "linsol_arrow: out of memory");
+  if (!a) return GS_FAIL(err, GS_ENOMEM, "linsol_arrow: out of memory");
   a->n = n;
   a->nb = nblk;
   a->bs = bs;
@@ -558,43 +559,43 @@ gs_status linsol_arrow_create(N_Vector y, int n, int nblk, int bs, int b0, const
   a->ns = n - nblk * bs;
   a->nnz = colptr[n];
   const int ns = a->ns, nnz = a->nnz;
-  a->colptr = malloc((size_t)(n + 1) * sizeof *a->colptr);
-  a->rowind = malloc((size_t)(nnz > 0 ? nnz : 1) * sizeof *a->rowind);
-  a->dst = malloc((size_t)(nnz > 0 ? nnz : 1) * sizeof *a->dst);
-  a->blk = malloc((size_t)n * sizeof *a->blk);
-  a->loc = malloc((size_t)n * sizeof *a->loc);
+  a->colptr = gs_malloc((size_t)(n + 1) * sizeof *a->colptr);
+  a->rowind = gs_malloc((size_t)(nnz > 0 ? nnz : 1) * sizeof *a->rowind);
+  a->dst = gs_malloc((size_t)(nnz > 0 ? nnz : 1) * sizeof *a->dst);
+  a->blk = gs_malloc((size_t)n * sizeof *a->blk);
+  a->loc = gs_malloc((size_t)n * sizeof *a->loc);
   const size_t ns1 = (size_t)(ns > 0 ? ns : 1);
-  a->sidx = malloc(ns1 * sizeof *a->sidx);
-  a->P = malloc(ns1 * sizeof *a->P);
-  a->kP = malloc(ns1 * sizeof *a->kP);
-  a->V = malloc(ns1 * sizeof *a->V);
-  a->vpos = malloc(ns1 * sizeof *a->vpos);
-  a->R = malloc((size_t)bs * sizeof *a->R);
-  a->T = malloc(ns1 * sizeof *a->T);
+  a->sidx = gs_malloc(ns1 * sizeof *a->sidx);
+  a->P = gs_malloc(ns1 * sizeof *a->P);
+  a->kP = gs_malloc(ns1 * sizeof *a->kP);
+  a->V = gs_malloc(ns1 * sizeof *a->V);
+  a->vpos = gs_malloc(ns1 * sizeof *a->vpos);
+  a->R = gs_malloc((size_t)bs * sizeof *a->R);
+  a->T = gs_malloc(ns1 * sizeof *a->T);
   a->nwork = (size_t)nblk * (size_t)(bs * bs + 2 * bs * ns) + (size_t)ns * (size_t)ns;
   /* zero once: the scatter writes only the pattern's positions */
-  a->work = calloc(a->nwork > 0 ? a->nwork : 1, sizeof *a->work);
-  a->dP = malloc(ns1 * sizeof *a->dP);
-  a->aP = malloc(ns1 * sizeof *a->aP);
+  a->work = gs_calloc(a->nwork > 0 ? a->nwork : 1, sizeof *a->work);
+  a->dP = gs_malloc(ns1 * sizeof *a->dP);
+  a->aP = gs_malloc(ns1 * sizeof *a->aP);
   const size_t nb1 = (size_t)(nblk > 0 ? nblk : 1);
-  a->Di = malloc(nb1 * (size_t)(bs * bs) * sizeof *a->Di);
-  a->BR = malloc(nb1 * (size_t)bs * ns1 * sizeof *a->BR);
-  a->BP = malloc(nb1 * (size_t)bs * ns1 * sizeof *a->BP);
-  a->CT = malloc(nb1 * (size_t)bs * ns1 * sizeof *a->CT);
-  a->SVP = malloc(ns1 * ns1 * sizeof *a->SVP);
-  a->tpos = malloc(ns1 * sizeof *a->tpos);
-  a->bT = malloc(ns1 * sizeof *a->bT);
-  a->ST = malloc(ns1 * ns1 * sizeof *a->ST);
-  a->W = malloc(ns1 * nb1 * (size_t)bs * sizeof *a->W);
-  a->Sv = malloc(ns1 * ns1 * sizeof *a->Sv);
-  a->bV = malloc(ns1 * sizeof *a->bV);
-  a->bP = malloc(ns1 * sizeof *a->bP);
-  a->pivv = malloc(ns1 * sizeof *a->pivv);
+  a->Di = gs_malloc(nb1 * (size_t)(bs * bs) * sizeof *a->Di);
+  a->BR = gs_malloc(nb1 * (size_t)bs * ns1 * sizeof *a->BR);
+  a->BP = gs_malloc(nb1 * (size_t)bs * ns1 * sizeof *a->BP);
+  a->CT = gs_malloc(nb1 * (size_t)bs * ns1 * sizeof *a->CT);
+  a->SVP = gs_malloc(ns1 * ns1 * sizeof *a->SVP);
+  a->tpos = gs_malloc(ns1 * sizeof *a->tpos);
+  a->bT = gs_malloc(ns1 * sizeof *a->bT);
+  a->ST = gs_malloc(ns1 * ns1 * sizeof *a->ST);
+  a->W = gs_malloc(ns1 * nb1 * (size_t)bs * sizeof *a->W);
+  a->Sv = gs_malloc(ns1 * ns1 * sizeof *a->Sv);
+  a->bV = gs_malloc(ns1 * sizeof *a->bV);
+  a->bP = gs_malloc(ns1 * sizeof *a->bP);
+  a->pivv = gs_malloc(ns1 * sizeof *a->pivv);
   if (!a->colptr || !a->rowind || !a->dst || !a->blk || !a->loc || !a->sidx || !a->P || !a->kP ||
       !a->V || !a->vpos || !a->R || !a->T || !a->work || !a->dP || !a->aP || !a->bT || !a->ST || !a->W ||
       !a->Sv || !a->bV || !a->bP || !a->pivv || !a->Di || !a->BR ||
       !a->BP || !a->CT || !a->SVP || !a->tpos) {
-    st = gs_error_set(err, GS_ENOMEM, "linsol_arrow: out of memory (n = %d)", n);
+    st = GS_FAIL(err, GS_ENOMEM, "linsol_arrow: out of memory (n = %d)", n);
     goto cleanup;
   }
   memcpy(a->colptr, colptr, (size_t)(n + 1) * sizeof *colptr);
@@ -616,7 +617,7 @@ gs_status linsol_arrow_create(N_Vector y, int n, int nblk, int bs, int b0, const
   if ((st = analyse(a, err))) goto cleanup;
   S = SUNLinSolNewEmpty(sun);
   if (!S) {
-    st = gs_error_set(err, GS_ENOMEM, "linsol_arrow: SUNLinSolNewEmpty failed");
+    st = GS_FAIL(err, GS_ENOMEM, "linsol_arrow: SUNLinSolNewEmpty failed");
     goto cleanup;
   }
   S->ops->gettype = ar_gettype;

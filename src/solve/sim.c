@@ -83,6 +83,8 @@
  * buffers; CVODE's error handler writes into the run, never to stderr.
  */
 #include "solve/sim.h"
+#include "base/units.h"
+#include "base/alloc.h"
 #include "base/util.h"
 
 #include "solve/linsol_arrow.h"
@@ -108,7 +110,6 @@
 #include <time.h>
 #include <unistd.h>
 
-#define RPM_PER_RAD_S (60.0 / (2.0 * M_PI))
 
 /* Everything one run owns. */
 typedef struct run {
@@ -571,7 +572,7 @@ static int tls_solve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, sun
 static int tls_free(SUNLinearSolver S)
 {
   if (!S) return 0;
-  free(S->content);
+  gs_free(S->content);
   S->content = NULL;
   SUNLinSolFreeEmpty(S);
   return 0;
@@ -580,9 +581,9 @@ static int tls_free(SUNLinearSolver S)
 static SUNLinearSolver timed_ls_create(SUNLinearSolver in, double *acc, SUNContext sun)
 {
   SUNLinearSolver S = SUNLinSolNewEmpty(sun);
-  timed_ls *c = malloc(sizeof *c);
+  timed_ls *c = gs_malloc(sizeof *c);
   if (!S || !c) {
-    free(c);
+    gs_free(c);
     if (S) SUNLinSolFreeEmpty(S);
     return NULL;
   }
@@ -669,19 +670,19 @@ static gs_status check_params(const gs_params *p, gs_error *err)
   const steady_params *s = &p->steady;
   const solver_params *v = &p->solver;
   if (!(p->operating.speed > 0.0) || !isfinite(p->operating.speed))
-    return gs_error_set(err, GS_EINPUT, "simulate: operating speed must be > 0");
+    return GS_FAIL(err, GS_EINPUT, "simulate: operating speed must be > 0");
   if (!(v->rtol > 0.0) || !(v->atol_position > 0.0) || !(v->atol_velocity > 0.0) ||
       !(v->atol_angle > 0.0) || !(v->atol_rate > 0.0))
-    return gs_error_set(err, GS_EINPUT, "simulate: solver tolerances must be > 0");
-  if (v->max_steps < 1) return gs_error_set(err, GS_EINPUT, "simulate: solver.max_steps must be >= 1");
+    return GS_FAIL(err, GS_EINPUT, "simulate: solver tolerances must be > 0");
+  if (v->max_steps < 1) return GS_FAIL(err, GS_EINPUT, "simulate: solver.max_steps must be >= 1");
   if (!(s->sample_rate > 0.0) || !(s->tolerance > 0.0) || s->windows < 1 ||
       !(s->measure_revolutions > 0.0) || !(s->max_revolutions >= s->measure_revolutions + 1.0))
-    return gs_error_set(err, GS_EINPUT,
+    return GS_FAIL(err, GS_EINPUT,
                         "simulate: steady needs sample_rate > 0, tolerance > 0, windows >= 1, "
                         "measure_revolutions > 0 and max_revolutions >= measure_revolutions + 1 "
                         "(the cap includes the measurement window)");
   if (s->band_high > 0.0 && s->band_low >= s->band_high)
-    return gs_error_set(err, GS_EINPUT, "simulate: steady.band_low must be below band_high");
+    return GS_FAIL(err, GS_EINPUT, "simulate: steady.band_low must be below band_high");
   return GS_OK;
 }
 
@@ -690,28 +691,28 @@ static gs_status alloc_buffers(run *R, gs_error *err)
   R->wcap = (size_t)ceil(R->Tc * R->fs) + 2;
   R->mcap = (size_t)floor(R->p->steady.measure_revolutions * R->Tc * R->fs);
   if (R->wcap < 10 || R->mcap < 16)
-    return gs_error_set(err, GS_EINPUT,
+    return GS_FAIL(err, GS_EINPUT,
                         "simulate: steady.sample_rate %g Hz gives %zu samples per cage revolution and "
                         "%zu in the measurement window (need >= 8 and >= 16)",
                         R->fs, R->wcap - 2, R->mcap);
-  R->ydl = malloc((size_t)R->L->n * sizeof(double));
-  if (!R->ydl) return gs_error_set(err, GS_ENOMEM, "simulate: out of memory");
-  R->wy = malloc(R->wcap * sizeof(double));
-  R->wz = malloc(R->wcap * sizeof(double));
+  R->ydl = gs_malloc((size_t)R->L->n * sizeof(double));
+  if (!R->ydl) return GS_FAIL(err, GS_ENOMEM, "simulate: out of memory");
+  R->wy = gs_malloc(R->wcap * sizeof(double));
+  R->wz = gs_malloc(R->wcap * sizeof(double));
   double **arr[] = {&R->mt, &R->ay, &R->az, &R->oay, &R->oaz, &R->iy, &R->iz,
                     &R->oy, &R->oz, &R->cs, &R->cy, &R->cz, &R->hy, &R->hz};
   int ok = R->wy && R->wz;
   for (size_t i = 0; i < sizeof arr / sizeof arr[0]; i++) {
-    *arr[i] = malloc(R->mcap * sizeof(double));
+    *arr[i] = gs_malloc(R->mcap * sizeof(double));
     ok = ok && *arr[i];
   }
-  if (!ok) return gs_error_set(err, GS_ENOMEM, "simulate: out of memory (%zu samples)", R->mcap);
+  if (!ok) return GS_FAIL(err, GS_ENOMEM, "simulate: out of memory (%zu samples)", R->mcap);
   gs_status st = sig_fft_create(R->mcap, R->fs, &R->fft, err);
   if (st) return st;
   size_t nb = sig_fft_bins(R->fft);
-  R->amp = malloc(nb * sizeof(double));
-  R->amp_tmp = malloc(nb * sizeof(double));
-  if (!R->amp || !R->amp_tmp) return gs_error_set(err, GS_ENOMEM, "simulate: out of memory");
+  R->amp = gs_malloc(nb * sizeof(double));
+  R->amp_tmp = gs_malloc(nb * sizeof(double));
+  if (!R->amp || !R->amp_tmp) return GS_FAIL(err, GS_ENOMEM, "simulate: out of memory");
   return GS_OK;
 }
 
@@ -721,26 +722,26 @@ static void free_run(run *R)
   if (R->LS) SUNLinSolFree(R->LS);
   if (R->LSin) SUNLinSolFree(R->LSin);
   if (R->A) SUNMatDestroy(R->A);
-  free(R->colptr);
-  free(R->rowind);
-  free(R->Jd);
-  free(R->Jv);
-  free(R->diagpos);
+  gs_free(R->colptr);
+  gs_free(R->rowind);
+  gs_free(R->Jd);
+  gs_free(R->Jv);
+  gs_free(R->diagpos);
   if (R->ewv) N_VDestroy(R->ewv);
-  free(R->ftmp);
-  free(R->ydl);
+  gs_free(R->ftmp);
+  gs_free(R->ydl);
   if (R->y) N_VDestroy(R->y);
   if (R->yi) N_VDestroy(R->yi);
   if (R->atol) N_VDestroy(R->atol);
   if (R->sun) SUNContext_Free(&R->sun);
   model_destroy(R->m);
-  free(R->wy);
-  free(R->wz);
+  gs_free(R->wy);
+  gs_free(R->wz);
   double *arr[] = {R->mt, R->ay, R->az, R->oay, R->oaz, R->iy, R->iz,
                    R->oy, R->oz, R->cs, R->cy, R->cz, R->hy, R->hz};
-  for (size_t i = 0; i < sizeof arr / sizeof arr[0]; i++) free(arr[i]);
-  free(R->amp);
-  free(R->amp_tmp);
+  for (size_t i = 0; i < sizeof arr / sizeof arr[0]; i++) gs_free(arr[i]);
+  gs_free(R->amp);
+  gs_free(R->amp_tmp);
   sig_fft_destroy(R->fft);
 }
 
@@ -750,16 +751,16 @@ static gs_status build_pattern(run *R, gs_error *err)
 {
   const int n = R->L->n;
   const int nz = model_jacobian_pattern(R->m, NULL, NULL, 0);
-  int *rows = malloc((size_t)nz * sizeof *rows), *cols = malloc((size_t)nz * sizeof *cols);
-  R->colptr = calloc((size_t)n + 1, sizeof *R->colptr);
-  R->rowind = malloc(((size_t)nz + (size_t)n) * sizeof *R->rowind);
+  int *rows = gs_malloc((size_t)nz * sizeof *rows), *cols = gs_malloc((size_t)nz * sizeof *cols);
+  R->colptr = gs_calloc((size_t)n + 1, sizeof *R->colptr);
+  R->rowind = gs_malloc(((size_t)nz + (size_t)n) * sizeof *R->rowind);
   gs_status st = GS_OK;
   if (!rows || !cols || !R->colptr || !R->rowind) {
-    st = gs_error_set(err, GS_ENOMEM, "simulate: out of memory (pattern, %d non-zeros)", nz);
+    st = GS_FAIL(err, GS_ENOMEM, "simulate: out of memory (pattern, %d non-zeros)", nz);
     goto cleanup;
   }
   if (model_jacobian_pattern(R->m, rows, cols, nz) != nz) {
-    st = gs_error_set(err, GS_EINTERNAL, "simulate: Jacobian pattern changed size");
+    st = GS_FAIL(err, GS_EINTERNAL, "simulate: Jacobian pattern changed size");
     goto cleanup;
   }
   int k = 0, q = 0;
@@ -779,8 +780,8 @@ static gs_status build_pattern(run *R, gs_error *err)
   R->colptr[n] = k;
   R->nnz = k;
 cleanup:
-  free(rows);
-  free(cols);
+  gs_free(rows);
+  gs_free(cols);
   return st;
 }
 
@@ -803,25 +804,25 @@ static gs_status setup_linear_solver(run *R, sim_result *r, gs_error *err)
   const char *what = NULL;
   if (kind == SIM_LINSOL_DENSE) {
     R->A = SUNDenseMatrix(n, n, R->sun);
-    if (!R->A) return gs_error_set(err, GS_ENOMEM, "simulate: out of memory (dense %d x %d)", n, n);
+    if (!R->A) return GS_FAIL(err, GS_ENOMEM, "simulate: out of memory (dense %d x %d)", n, n);
     R->LSin = SUNLinSol_Dense(R->y, R->A, R->sun);
     R->jac_kind = structured ? 1 : 0;
     if (structured) {
-      R->Jd = malloc((size_t)n * (size_t)n * sizeof *R->Jd);
-      if (!R->Jd) return gs_error_set(err, GS_ENOMEM, "simulate: out of memory (dense %d x %d)", n, n);
+      R->Jd = gs_malloc((size_t)n * (size_t)n * sizeof *R->Jd);
+      if (!R->Jd) return GS_FAIL(err, GS_ENOMEM, "simulate: out of memory (dense %d x %d)", n, n);
     }
     what = "dense LU (SUNLinSol_Dense)";
   } else if (kind == SIM_LINSOL_KLU || kind == SIM_LINSOL_ARROW) {
     gs_status st = build_pattern(R, err);
     if (st) return st;
     R->A = SUNSparseMatrix(n, n, R->nnz, CSC_MAT, R->sun);
-    R->Jd = malloc((size_t)n * (size_t)n * sizeof *R->Jd);
-    R->Jv = calloc((size_t)R->nnz, sizeof *R->Jv);
-    R->diagpos = malloc((size_t)n * sizeof *R->diagpos);
+    R->Jd = gs_malloc((size_t)n * (size_t)n * sizeof *R->Jd);
+    R->Jv = gs_calloc((size_t)R->nnz, sizeof *R->Jv);
+    R->diagpos = gs_malloc((size_t)n * sizeof *R->diagpos);
     R->ewv = N_VClone(R->y);
-    R->ftmp = malloc((size_t)n * sizeof *R->ftmp);
+    R->ftmp = gs_malloc((size_t)n * sizeof *R->ftmp);
     if (!R->A || !R->Jd || !R->Jv || !R->diagpos || !R->ewv || !R->ftmp)
-      return gs_error_set(err, GS_ENOMEM, "simulate: out of memory (sparse %d x %d, %d non-zeros)",
+      return GS_FAIL(err, GS_ENOMEM, "simulate: out of memory (sparse %d x %d, %d non-zeros)",
                           n, n, R->nnz);
     R->sparse = 1;
     sunindextype *cp = SUNSparseMatrix_IndexPointers(R->A);
@@ -843,15 +844,15 @@ static gs_status setup_linear_solver(run *R, sim_result *r, gs_error *err)
       what = "arrowhead Schur complement (linsol_arrow)";
     }
   } else {
-    return gs_error_set(err, GS_EINPUT, "simulate: unknown solver.linear_solver %d", kind);
+    return GS_FAIL(err, GS_EINPUT, "simulate: unknown solver.linear_solver %d", kind);
   }
-  if (!R->LSin) return gs_error_set(err, GS_ENOMEM, "simulate: linear solver creation failed");
+  if (!R->LSin) return GS_FAIL(err, GS_ENOMEM, "simulate: linear solver creation failed");
   R->LS = timed_ls_create(R->LSin, &R->t_lin, R->sun);
-  if (!R->LS) return gs_error_set(err, GS_ENOMEM, "simulate: out of memory (linear solver)");
+  if (!R->LS) return GS_FAIL(err, GS_ENOMEM, "simulate: out of memory (linear solver)");
   if (CVodeSetLinearSolver(R->cv, R->LS, R->A) != CVLS_SUCCESS)
-    return gs_error_set(err, GS_EINTERNAL, "simulate: CVodeSetLinearSolver failed: %s", R->cvmsg);
+    return GS_FAIL(err, GS_EINTERNAL, "simulate: CVodeSetLinearSolver failed: %s", R->cvmsg);
   if (R->jac_kind != 0 && CVodeSetLinSysFn(R->cv, linsys_cb) != CVLS_SUCCESS)
-    return gs_error_set(err, GS_EINTERNAL, "simulate: CVodeSetLinSysFn failed: %s", R->cvmsg);
+    return GS_FAIL(err, GS_EINTERNAL, "simulate: CVodeSetLinSysFn failed: %s", R->cvmsg);
   static const char *const jac_names[] = {"CVODE DQ Jacobian", "structured FD Jacobian (model_jacobian)",
                                           "plain FD Jacobian (all columns)"};
   snprintf(r->linear_solver, sizeof r->linear_solver, "%s, %s", what, jac_names[R->jac_kind]);
@@ -863,19 +864,19 @@ static gs_status setup_cvode(run *R, sim_result *r, gs_error *err)
   const solver_params *s = &R->p->solver;
   sunindextype n = (sunindextype)R->L->n;
   if (SUNContext_Create(NULL, &R->sun) != 0)
-    return gs_error_set(err, GS_ENOMEM, "simulate: SUNContext_Create failed");
+    return GS_FAIL(err, GS_ENOMEM, "simulate: SUNContext_Create failed");
   R->y = N_VNew_Serial(n, R->sun);
-  if (!R->y) return gs_error_set(err, GS_ENOMEM, "simulate: out of memory");
+  if (!R->y) return GS_FAIL(err, GS_ENOMEM, "simulate: out of memory");
   if (R->p->solver.linear_solver != SIM_LINSOL_DENSE || R->p->solver.jacobian != 0)
     fast_vector_ops(R->y); /* the dense + DQ baseline keeps the library's */
   R->yi = N_VClone(R->y);
   R->atol = N_VClone(R->y);
-  if (!R->yi || !R->atol) return gs_error_set(err, GS_ENOMEM, "simulate: out of memory");
+  if (!R->yi || !R->atol) return GS_FAIL(err, GS_ENOMEM, "simulate: out of memory");
   gs_status st = qs_initial_state(R->m, &R->qs, N_VGetArrayPointer(R->y), err);
   if (st) return st;
   fill_atol(R, N_VGetArrayPointer(R->atol));
   R->cv = CVodeCreate(CV_BDF, R->sun);
-  if (!R->cv) return gs_error_set(err, GS_ENOMEM, "simulate: CVodeCreate failed");
+  if (!R->cv) return GS_FAIL(err, GS_ENOMEM, "simulate: CVodeCreate failed");
   int f = CVodeSetErrHandlerFn(R->cv, err_cb, R);
   f = f ? f : CVodeInit(R->cv, rhs_cb, 0.0, R->y);
   f = f ? f : CVodeSVtolerances(R->cv, s->rtol, R->atol);
@@ -884,7 +885,7 @@ static gs_status setup_cvode(run *R, sim_result *r, gs_error *err)
   if (!f && s->max_order >= 1) f = CVodeSetMaxOrd(R->cv, s->max_order < 5 ? s->max_order : 5);
   if (!f && s->max_step > 0.0) f = CVodeSetMaxStep(R->cv, s->max_step);
   f = f ? f : CVodeSetStabLimDet(R->cv, s->stability_limit ? SUNTRUE : SUNFALSE);
-  if (f) return gs_error_set(err, GS_EINPUT, "simulate: CVODE set-up failed: %s", R->cvmsg);
+  if (f) return GS_FAIL(err, GS_EINPUT, "simulate: CVODE set-up failed: %s", R->cvmsg);
   if ((st = setup_linear_solver(R, r, err))) return st;
   /* Reuse (docs/performance.md, measured at the reference point): with the
    * structured Jacobian a new J every 200 steps instead of CVODE's 51
@@ -896,7 +897,7 @@ static gs_status setup_cvode(run *R, sim_result *r, gs_error *err)
   if (R->jac_kind != 0) {
     int f2 = CVodeSetJacEvalFrequency(R->cv, 200);
     f2 = f2 ? f2 : CVodeSetLSetupFrequency(R->cv, 50);
-    if (f2) return gs_error_set(err, GS_EINTERNAL, "simulate: CVODE reuse set-up failed: %s", R->cvmsg);
+    if (f2) return GS_FAIL(err, GS_EINTERNAL, "simulate: CVODE reuse set-up failed: %s", R->cvmsg);
   }
   return GS_OK;
 }
@@ -959,7 +960,7 @@ static void measure_sample(run *R, double t, const double *y)
   R->hz[i] = h[1];
   for (int j = 0; j < R->L->rollers; j++) {
     double az = pr->roller_azimuth[j];
-    int b = (int)floor(az / (2.0 * M_PI) * SIM_AZIMUTH_BINS);
+    int b = (int)floor(az / (2.0 * GS_PI) * SIM_AZIMUTH_BINS);
     b = b < 0 ? 0 : (b >= SIM_AZIMUTH_BINS ? SIM_AZIMUTH_BINS - 1 : b);
     R->bin_qi[b] += pr->q_inner[j];
     R->bin_qo[b] += pr->q_outer[j];
@@ -1008,9 +1009,9 @@ static void finish_measurement(run *R, sim_result *r)
   for (size_t i = 0; i < n; i++) cs += R->cs[i];
   cs /= (double)n;
   r->cage_speed = cs;
-  r->cage_speed_rpm = cs * RPM_PER_RAD_S;
+  r->cage_speed_rpm = cs * GS_RPM_PER_RAD_S;
   r->cage_slip = (R->omega_c0 - cs) / R->omega_c0;
-  r->f_c = cs / (2.0 * M_PI);
+  r->f_c = cs / (2.0 * GS_PI);
   r->f_vc = R->L->rollers * r->f_c;
   size_t nb = sig_fft_bins(R->fft);
   r->df = sig_fft_df(R->fft);
@@ -1078,7 +1079,7 @@ static void progress(run *R, double t, int windows, int measuring, double a_rms,
   pg.measuring = measuring;
   pg.a_rms = a_rms;
   pg.change = change;
-  pg.cage_speed_rpm = cage * RPM_PER_RAD_S;
+  pg.cage_speed_rpm = cage * GS_RPM_PER_RAD_S;
   pg.steps = 0;
   CVodeGetNumSteps(R->cv, &pg.steps);
   pg.wall_s = gs_monotonic_s() - R->t0_wall;
@@ -1097,9 +1098,9 @@ static gs_status af_open(afile *a, const char *dir, const char *name, gs_error *
   int n1 = snprintf(a->dst, sizeof a->dst, "%s/%s", dir, name);
   int n2 = snprintf(a->tmp, sizeof a->tmp, "%s/.%s.tmp", dir, name);
   if (n1 < 0 || n2 < 0 || (size_t)n1 >= sizeof a->dst || (size_t)n2 >= sizeof a->tmp)
-    return gs_error_set(err, GS_EIO, "simulate: output path too long: %s", dir);
+    return GS_FAIL(err, GS_EIO, "simulate: output path too long: %s", dir);
   a->f = fopen(a->tmp, "w");
-  if (!a->f) return gs_error_set(err, GS_EIO, "simulate: cannot write %s: %s", a->tmp, strerror(errno));
+  if (!a->f) return GS_FAIL(err, GS_EIO, "simulate: cannot write %s: %s", a->tmp, strerror(errno));
   return GS_OK;
 }
 
@@ -1113,7 +1114,7 @@ static gs_status af_close(afile *a, gs_error *err)
   if (bad || rename(a->tmp, a->dst) != 0) {
     int e = errno;
     remove(a->tmp);
-    return gs_error_set(err, GS_EIO, "simulate: cannot write %s: %s", a->dst, strerror(e));
+    return GS_FAIL(err, GS_EIO, "simulate: cannot write %s: %s", a->dst, strerror(e));
   }
   return GS_OK;
 }
@@ -1121,7 +1122,7 @@ static gs_status af_close(afile *a, gs_error *err)
 static gs_status write_outputs(run *R, const sim_result *r, const char *dir, gs_error *err)
 {
   if (mkdir(dir, 0777) != 0 && errno != EEXIST)
-    return gs_error_set(err, GS_EIO, "simulate: cannot create %s: %s", dir, strerror(errno));
+    return GS_FAIL(err, GS_EIO, "simulate: cannot create %s: %s", dir, strerror(errno));
   afile a;
   gs_status st;
   const double um = 1e6;
@@ -1133,7 +1134,7 @@ static gs_status write_outputs(run *R, const sim_result *r, const char *dir, gs_
     for (size_t i = 0; i < R->mn; i++)
       fprintf(a.f, "%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n",
               R->mt[i], R->ay[i], R->az[i], R->iy[i] * um, R->iz[i] * um, R->oay[i], R->oaz[i],
-              R->oy[i] * um, R->oz[i] * um, R->hy[i], R->hz[i], R->cs[i] * RPM_PER_RAD_S,
+              R->oy[i] * um, R->oz[i] * um, R->hy[i], R->hz[i], R->cs[i] * GS_RPM_PER_RAD_S,
               R->cy[i] * um, R->cz[i] * um);
     if ((st = af_close(&a, err))) return st;
 
@@ -1160,7 +1161,7 @@ static gs_status write_outputs(run *R, const sim_result *r, const char *dir, gs_
     if ((st = af_close(&a, err))) return st;
   }
   json_t *j = sim_result_json(r);
-  if (!j) return gs_error_set(err, GS_ENOMEM, "simulate: out of memory (summary)");
+  if (!j) return GS_FAIL(err, GS_ENOMEM, "simulate: out of memory (summary)");
   if ((st = af_open(&a, dir, "summary.json", err))) {
     json_decref(j);
     return st;
@@ -1170,7 +1171,7 @@ static gs_status write_outputs(run *R, const sim_result *r, const char *dir, gs_
   if (jr != 0) {
     fclose(a.f);
     remove(a.tmp);
-    return gs_error_set(err, GS_EIO, "simulate: cannot write %s", a.dst);
+    return GS_FAIL(err, GS_EIO, "simulate: cannot write %s", a.dst);
   }
   fputc('\n', a.f);
   return af_close(&a, err);
@@ -1198,7 +1199,7 @@ gs_status sim_run(const gs_params *p, const sim_options *opt, sim_result *r, gs_
   gs_status st = check_params(p, err);
   if (st) goto cleanup;
   R.omega_c0 = sim_nominal_cage_speed(p);
-  R.Tc = 2.0 * M_PI / R.omega_c0;
+  R.Tc = 2.0 * GS_PI / R.omega_c0;
   R.fs = p->steady.sample_rate;
   r->cage_speed_nominal = R.omega_c0;
   {
@@ -1252,7 +1253,7 @@ gs_status sim_run(const gs_params *p, const sim_options *opt, sim_result *r, gs_
                       ? GS_EMODEL : GS_ESOLVER;
       snprintf(r->reason, sizeof r->reason, "CVODE %s at t = %.6g s (window %d): %.150s",
                name ? name : "failure", t, windows + 1, R.cvmsg);
-      free(name);
+      free(name); /* CVODE allocated it */
       break;
     }
     long nst = 0;
@@ -1386,7 +1387,7 @@ json_t *sim_result_json(const sim_result *r)
   json_object_set_new(j, "housing_a_rms_m_s2", num(r->housing_a_rms, ok));
   json_object_set_new(j, "outer_ring_level_dB", num(r->outer_level_dB, ok));
   json_object_set_new(j, "cage_speed_rpm", num(r->cage_speed_rpm, ok));
-  json_object_set_new(j, "cage_speed_nominal_rpm", num(r->cage_speed_nominal * RPM_PER_RAD_S, 1));
+  json_object_set_new(j, "cage_speed_nominal_rpm", num(r->cage_speed_nominal * GS_RPM_PER_RAD_S, 1));
   json_object_set_new(j, "cage_slip", num(r->cage_slip, ok));
   json_object_set_new(j, "f_vc_Hz", num(r->f_vc, ok));
   json_t *pk = json_array();
@@ -1402,8 +1403,8 @@ json_t *sim_result_json(const sim_result *r)
   json_object_set_new(j, "ges_deflection_um", num(r->ges_deflection * 1e6, ok));
   json_object_set_new(j, "beam_stress_max_MPa", num(r->beam_stress_max * 1e-6, ok));
   json_object_set_new(j, "flexure_max_um", num(r->flexure_max * 1e6, ok));
-  json_object_set_new(j, "max_roller_tilt_deg", num(r->max_roller_tilt * 180.0 / M_PI, ok));
-  json_object_set_new(j, "max_roller_skew_deg", num(r->max_roller_skew * 180.0 / M_PI, ok));
+  json_object_set_new(j, "max_roller_tilt_deg", num(r->max_roller_tilt * 180.0 / GS_PI, ok));
+  json_object_set_new(j, "max_roller_skew_deg", num(r->max_roller_skew * 180.0 / GS_PI, ok));
   json_object_set_new(j, "max_roller_axial_um", num(r->max_roller_axial * 1e6, ok));
   json_object_set_new(j, "flange_force_max_N", num(r->flange_force_max, ok));
   if (ok && r->slices > 0) {

@@ -33,11 +33,13 @@
  * ||R||_inf / F_ref.
  */
 #include "solve/static.h"
+#include "base/units.h"
 
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "base/alloc.h"
 #include "physics/contact.h"
 #include "physics/ges.h"
 
@@ -312,16 +314,16 @@ gs_status qs_solve(const gs_params *p, qs_result *r, gs_error *err)
   c.stride = L->roller_stride;
   c.nx = 2 + (L->outer >= 0 ? 2 + 2 * L->nmodes : 0);
   const int n = c.nx;
-  c.y = calloc((size_t)L->n, sizeof(double));
-  c.x = calloc((size_t)n, sizeof(double));
-  c.R = calloc((size_t)(2 + n), sizeof(double));
-  c.Rt = calloc((size_t)(2 + n), sizeof(double));
-  c.J = calloc((size_t)(n * n), sizeof(double));
-  c.dx = calloc((size_t)n, sizeof(double));
-  c.xt = calloc((size_t)n, sizeof(double));
-  x0 = calloc((size_t)n, sizeof(double));
+  c.y = gs_calloc((size_t)L->n, sizeof(double));
+  c.x = gs_calloc((size_t)n, sizeof(double));
+  c.R = gs_calloc((size_t)(2 + n), sizeof(double));
+  c.Rt = gs_calloc((size_t)(2 + n), sizeof(double));
+  c.J = gs_calloc((size_t)(n * n), sizeof(double));
+  c.dx = gs_calloc((size_t)n, sizeof(double));
+  c.xt = gs_calloc((size_t)n, sizeof(double));
+  x0 = gs_calloc((size_t)n, sizeof(double));
   if (!c.y || !c.x || !c.R || !c.Rt || !c.J || !c.dx || !c.xt || !x0) {
-    st = gs_error_set(err, GS_ENOMEM, "static: out of memory");
+    st = GS_FAIL(err, GS_ENOMEM, "static: out of memory");
     goto cleanup;
   }
   const bearing_params *b = &p->bearing;
@@ -338,7 +340,7 @@ gs_status qs_solve(const gs_params *p, qs_result *r, gs_error *err)
   for (int j = 0; j < c.Z; j++) {
     double *yr = c.y + L->roller0 + c.stride * j;
     yr[0] = 0.5 * b->pitch_diameter;
-    yr[2] = la + 2.0 * M_PI * (double)j / (double)c.Z;
+    yr[2] = la + 2.0 * GS_PI * (double)j / (double)c.Z;
     yr[3] = wc;
     yr[4] = -c.w_i * c.R_ir / c.D;
   }
@@ -365,11 +367,11 @@ gs_status qs_solve(const gs_params *p, qs_result *r, gs_error *err)
   r->residual = res;
   r->converged = ok;
   if (!ok) {
-    st = gs_error_set(err, GS_ESOLVER,
+    st = GS_FAIL(err, GS_ESOLVER,
                       "static: Newton did not converge at F_r = %g N, %g rpm (%s support) "
                       "after %d iterations: residual %.3g of F_r (tolerance %g), last step "
                       "%.3g m (tolerance %g m)",
-                      p->operating.radial_load, p->operating.speed * 30.0 / M_PI,
+                      p->operating.radial_load, p->operating.speed * 30.0 / GS_PI,
                       L->outer >= 0 ? "GES" : "rigid", iters, res, QS_TOL_F, last, QS_TOL_X);
   }
   /* fill the result from the final state (also when not converged) */
@@ -407,17 +409,17 @@ gs_status qs_solve(const gs_params *p, qs_result *r, gs_error *err)
   r->ges_deflection = pr.ges_deflection;
   r->beam_stress_max = pr.beam_stress_max;
   r->cage_speed = 0.5 * c.w_i * (1.0 - b->roller_diameter / b->pitch_diameter);
-  r->f_vc = (double)c.Z * r->cage_speed / (2.0 * M_PI);
+  r->f_vc = (double)c.Z * r->cage_speed / (2.0 * GS_PI);
 
 cleanup:
-  free(x0);
-  free(c.y);
-  free(c.x);
-  free(c.R);
-  free(c.Rt);
-  free(c.J);
-  free(c.dx);
-  free(c.xt);
+  gs_free(x0);
+  gs_free(c.y);
+  gs_free(c.x);
+  gs_free(c.R);
+  gs_free(c.Rt);
+  gs_free(c.J);
+  gs_free(c.dx);
+  gs_free(c.xt);
   model_destroy(c.m);
   return st;
 }
@@ -425,7 +427,7 @@ cleanup:
 gs_status qs_initial_state(const model *m, const qs_result *r, double *y, gs_error *err)
 {
   if (!r->converged)
-    return gs_error_set(err, GS_EINPUT, "static: initial state from a result that did not converge");
+    return GS_FAIL(err, GS_EINPUT, "static: initial state from a result that did not converge");
   const model_layout *L = model_get_layout(m);
   const gs_params *p = model_get_params(m);
   const bearing_params *b = &p->bearing;
@@ -437,7 +439,7 @@ gs_status qs_initial_state(const model *m, const qs_result *r, double *y, gs_err
     double *yr = y + L->roller0 + L->roller_stride * j;
     const double rj = r->roller_r[j];
     if (!(rj > 0.0))
-      return gs_error_set(err, GS_EINPUT, "static: result has no radius for roller %d", j);
+      return GS_FAIL(err, GS_EINPUT, "static: result has no radius for roller %d", j);
     yr[0] = rj;
     yr[1] = 0.0;
     yr[2] = r->roller_theta[j];
