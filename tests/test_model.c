@@ -6,6 +6,7 @@
  * test_lube.c, test_cage.c, test_ges.c and test_ring.c. */
 #include "io/config.h"
 #include "physics/model.h"
+#include "solve/model_jac.h"
 #include "solve/static.h"
 
 #include <criterion/criterion.h>

@@ -12,6 +12,7 @@
 #include "physics/contact.h"
 #include "physics/flange.h"
 #include "physics/model.h"
+#include "solve/model_jac.h"
 #include "solve/sim.h"
 #include "solve/static.h"
 

@@ -58,12 +58,12 @@ gs_status ges_beam_init(const ges_params *g, ges_beam *b, gs_error *err)
   double phi = two_pi / g->arc_count - g->transition_angle;
   if (!(phi > 0.0))
     return GS_FAIL(err, GS_EINPUT,
-                        "ges: beam span 2 pi/n - alpha = %g deg is not positive "
-                        "(n = %d, alpha = %g deg)",
-                        phi * 180.0 / GS_PI, g->arc_count, g->transition_angle * 180.0 / GS_PI);
+                   "ges: beam span 2 pi/n - alpha = %g deg is not positive "
+                   "(n = %d, alpha = %g deg)",
+                   phi * 180.0 / GS_PI, g->arc_count, g->transition_angle * 180.0 / GS_PI);
   if (!(g->beam_thickness > 0.0))
     return GS_FAIL(err, GS_EINPUT, "ges: beam thickness H = %g m, expected > 0",
-                        g->beam_thickness);
+                   g->beam_thickness);
   if (!(g->groove_gap > 0.0))
     return GS_FAIL(err, GS_EINPUT, "ges: groove gap H' = %g m, expected > 0", g->groove_gap);
   if (!(g->width > 0.0))
@@ -76,10 +76,10 @@ gs_status ges_beam_init(const ges_params *g, ges_beam *b, gs_error *err)
     return GS_FAIL(err, GS_EINPUT, "ges: Poisson ratio %g outside (-1, 0.5)", g->nu);
   if (!(g->shear_coefficient >= 0.0))
     return GS_FAIL(err, GS_EINPUT, "ges: shear coefficient %g, expected >= 0",
-                        g->shear_coefficient);
+                   g->shear_coefficient);
   if (!(g->sleeve_thickness >= 0.0))
     return GS_FAIL(err, GS_EINPUT, "ges: sleeve thickness %g m, expected >= 0",
-                        g->sleeve_thickness);
+                   g->sleeve_thickness);
 
   const double H = g->beam_thickness;
   const double R = 0.5 * g->bore + g->sleeve_thickness + g->groove_gap + 0.5 * H;
@@ -241,7 +241,7 @@ gs_status ges_static_load(const ges_params *g, double Fr, double load_angle, ges
   const double det = K[0][0] * K[1][1] - K[0][1] * K[1][0];
   if (!(det > 0.0))
     return GS_FAIL(err, GS_EINTERNAL, "ges: support stiffness matrix not positive (det %g)",
-                        det);
+                   det);
   /* The bearing load Fr pushes the ring; the beams answer with -K u. */
   const double F[2] = {Fr * cos(load_angle), Fr * sin(load_angle)};
   out->u[0] = (K[1][1] * F[0] - K[0][1] * F[1]) / det;

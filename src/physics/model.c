@@ -66,6 +66,7 @@
  * left the bearing (|r - d_m/2| > D/2).
  */
 #include "physics/model.h"
+#include "physics/model_impl.h"
 #include "base/units.h"
 
 #include <math.h>
@@ -85,87 +86,7 @@
  * position beyond l/2 (the ribs stop it at s_e/2). */
 #define MODEL_ANGLE_MAX 0.2
 
-/* A nonzero of the constant ring stiffness / damping matrices. */
-typedef struct ring_entry {
-  int i, j;         /* row, column in the ring coordinates               */
-  double k;         /* stiffness, N/m                                    */
-  double c;         /* damping, N s/m                                    */
-} ring_entry;
-
-struct model {
-  gs_params p;                 /* private copy of the parameters          */
-  model_layout L;
-  unsigned flags;              /* MODEL_QUASISTATIC, ...                  */
-  double load_scale;           /* multiplies F_r (static continuation)    */
-  int Z, K, nm;                /* rollers, highest mode, K - 1 (GES)       */
-  int ges;                     /* 1: outer ring states exist              */
-  int sp;                      /* 1: spatial model (tilt and skew states) */
-  int stride;                  /* states per roller: 5 or 11              */
-  double mis;                  /* inner ring misalignment gamma_m, rad    */
-  double cla, sla;             /* cos, sin of the load angle lambda       */
-  int dimr;                    /* ring coordinates 2 + 2 nm (GES)          */
-  /* geometry, m */
-  double D, len, dm, R_ir, R_or, halfD;
-  /* masses */
-  model_masses mass;
-  /* loads */
-  double Fr_y, Fr_z;           /* radial load components, N              */
-  double g_y, g_z;             /* gravity, m/s^2                          */
-  double w_i;                  /* inner ring speed, rad/s                 */
-  double unbalance;            /* m_u e_u, kg m                           */
-  /* contacts */
-  contact_line line;           /* roller-raceway slices (steel-steel)     */
-  double Rx_i, Rx_o;           /* reduced radii for film and Hertz, m     */
-  double Kp;                   /* roller-cage pocket stiffness             */
-  double Kf;                   /* roller end / rib Hertz constant K_f,
-                                  N/m^1.5 (spatial; flange.h)             */
-  double hf, se2;              /* contact height h_f, half end clearance
-                                  s_e/2, m                                */
-  double bf;                   /* rib band half-width b_f (points at
-                                  y = +-b_f on each end face), m          */
-  double zeta_c, smooth;       /* film damping ratio, onset width m       */
-  double cage_ri;              /* cage face inner radius (windage), m     */
-  double cos_pocket[GS_MAX_ROLLERS], sin_pocket[GS_MAX_ROLLERS];
-  /* ring and support */
-  ring_modes ring;
-  ges_beam beam;
-  int nbeam;
-  double beam_eps[GS_MAX_ARCS];
-  double *ends_c;              /* cos k e at the 2n beam ends, [2n][nm]   */
-  double *ends_s;              /* sin k e                                  */
-  double ends_cos1[2 * GS_MAX_ARCS], ends_sin1[2 * GS_MAX_ARCS];
-  ring_entry *kc;              /* nonzeros of the ring K and C matrices   */
-  int nkc;
-  double beta;                 /* stiffness-proportional beam damping, s  */
-  /* rhs workspace */
-  double *xr, *vr, *fr;        /* ring coordinates, rates, forces [dimr]  */
-  double *ck, *sk;             /* cos k th, sin k th of one roller [nm]   */
-  double *qm, *qm2;            /* modal loads of one roller [2 nm]        */
-  double *ydot_ws;             /* a scratch derivative vector [n]         */
-  int flex_ns;                 /* azimuths of the flexure maximum (probe) */
-  double *flex_tab;            /* their cos/sin k theta [2 nm flex_ns]    */
-  double inner_force[2];       /* last total force on the inner ring, N   */
-  double *jy, *jf0, *jf1;      /* Jacobian workspace [n]                  */
-};
-
 /* -- small helpers -------------------------------------------------- */
-
-/* cos k th, sin k th for k = 2..K+... into c[k-2], s[k-2] by the Chebyshev
- * recurrence from (c1, s1) = (cos th, sin th). */
-static void trig_fill(double c1, double s1, int nm, double *c, double *s)
-{
-  double cp = 1.0, sp = 0.0, cc = c1, sc = s1;
-  const double two = 2.0 * c1;
-  for (int q = 0; q < nm; q++) {
-    const double cn = two * cc - cp, sn = two * sc - sp;
-    cp = cc;
-    sp = sc;
-    cc = cn;
-    sc = sn;
-    c[q] = cc;
-    s[q] = sc;
-  }
-}
 
 static int all_finite(const double *v, int n)
 {
@@ -323,28 +244,22 @@ cleanup:
   return st;
 }
 
-gs_status model_create(const gs_params *p, model **out, gs_error *err)
+/* The model's dimensions and the checks of what it cannot use: kind,
+ * roller count, geometry, slices, raceway radii, rib contact, cage. */
+static gs_status create_geometry(model *m, gs_error *err)
 {
-  gs_status st = GS_OK;
-  *out = NULL;
-  model *m = gs_calloc(1, sizeof *m);
-  if (!m) return GS_FAIL(err, GS_ENOMEM, "model: out of memory");
-  m->p = *p;
-  m->load_scale = 1.0;
+  const gs_params *p = &m->p;
   const bearing_params *b = &p->bearing;
-
   if (p->model.dof != DOF_PLANAR && p->model.dof != DOF_SPATIAL) {
-    st = GS_FAIL(err, GS_EINPUT, "model: model.dof must be planar or spatial");
-    goto cleanup;
+    return GS_FAIL(err, GS_EINPUT, "model: model.dof must be planar or spatial");
   }
   m->sp = p->model.dof == DOF_SPATIAL;
   m->stride = m->sp ? 11 : 5;
   m->mis = m->sp ? p->operating.misalignment : 0.0;
   m->Z = b->roller_count;
   if (m->Z < 3 || m->Z > GS_MAX_ROLLERS) {
-    st = GS_FAIL(err, GS_EINPUT, "model: roller count %d outside 3..%d", m->Z,
-                      GS_MAX_ROLLERS);
-    goto cleanup;
+    return GS_FAIL(err, GS_EINPUT, "model: roller count %d outside 3..%d", m->Z,
+                   GS_MAX_ROLLERS);
   }
   m->D = b->roller_diameter;
   m->len = b->roller_length;
@@ -352,43 +267,44 @@ gs_status model_create(const gs_params *p, model **out, gs_error *err)
   m->halfD = 0.5 * m->D;
   if (!(m->D > 0.0) || !(m->len > 0.0) || !(m->dm > m->D) || !(b->E > 0.0) ||
       !(b->density > 0.0) || !(b->clearance > -m->D)) {
-    st = GS_FAIL(err, GS_EINPUT,
-                      "model: need D > 0, l > 0, d_m > D, E > 0, density > 0 "
-                      "(D = %g m, l = %g m, d_m = %g m)",
-                      m->D, m->len, m->dm);
-    goto cleanup;
+    return GS_FAIL(err, GS_EINPUT,
+                   "model: need D > 0, l > 0, d_m > D, E > 0, density > 0 "
+                   "(D = %g m, l = %g m, d_m = %g m)",
+                   m->D, m->len, m->dm);
   }
   if (p->model.slices < 1 || p->model.slices > GS_MAX_SLICES) {
-    st = GS_FAIL(err, GS_EINPUT, "model: slices %d outside 1..%d", p->model.slices,
-                      GS_MAX_SLICES);
-    goto cleanup;
+    return GS_FAIL(err, GS_EINPUT, "model: slices %d outside 1..%d", p->model.slices,
+                   GS_MAX_SLICES);
   }
   m->R_ir = 0.5 * (m->dm - m->D) - 0.25 * b->clearance;
   m->R_or = 0.5 * (m->dm + m->D) + 0.25 * b->clearance;
   if (!(m->R_ir > 0.5 * b->bore)) {
-    st = GS_FAIL(err, GS_EINPUT,
-                      "model: inner raceway radius %g m not outside the bore radius %g m",
-                      m->R_ir, 0.5 * b->bore);
-    goto cleanup;
+    return GS_FAIL(err, GS_EINPUT,
+                   "model: inner raceway radius %g m not outside the bore radius %g m",
+                   m->R_ir, 0.5 * b->bore);
   }
   if (m->sp && !(b->flange_height >= 0.0 && b->flange_height <= m->halfD &&
                  b->flange_clearance >= 0.0 && b->flange_end_radius > 0.0 &&
                  b->flange_friction >= 0.0 && b->flange_band_halfwidth >= 0.0 &&
                  b->flange_band_halfwidth <= m->halfD)) {
-    st = GS_FAIL(err, GS_EINPUT,
-                      "model: flange contact needs 0 <= h_f <= D/2, s_e >= 0, R_f > 0, "
-                      "mu_f >= 0, 0 <= b_f <= D/2 (h_f = %g m, s_e = %g m, R_f = %g m, "
-                      "b_f = %g m)",
-                      b->flange_height, b->flange_clearance, b->flange_end_radius,
-                      b->flange_band_halfwidth);
-    goto cleanup;
+    return GS_FAIL(err, GS_EINPUT,
+                   "model: flange contact needs 0 <= h_f <= D/2, s_e >= 0, R_f > 0, "
+                   "mu_f >= 0, 0 <= b_f <= D/2 (h_f = %g m, s_e = %g m, R_f = %g m, "
+                   "b_f = %g m)",
+                   b->flange_height, b->flange_clearance, b->flange_end_radius,
+                   b->flange_band_halfwidth);
   }
   if (!(p->cage.mass > 0.0) || !(p->cage.inertia > 0.0)) {
-    st = GS_FAIL(err, GS_EINPUT, "model: cage mass and inertia must be > 0");
-    goto cleanup;
+    return GS_FAIL(err, GS_EINPUT, "model: cage mass and inertia must be > 0");
   }
+  return GS_OK;
+}
 
-  /* masses */
+/* Masses of the rollers, the inner ring and the cage (model_masses). */
+static void create_masses(model *m)
+{
+  const gs_params *p = &m->p;
+  const bearing_params *b = &p->bearing;
   model_masses *ms = &m->mass;
   ms->roller = b->density * GS_PI * m->D * m->D * m->len / 4.0;
   ms->roller_inertia = ms->roller * m->D * m->D / 8.0;
@@ -400,9 +316,12 @@ gs_status model_create(const gs_params *p, model **out, gs_error *err)
               (b->shaft_mass > 0.0 ? b->shaft_mass : 0.0);
   ms->cage = p->cage.mass;
   ms->cage_inertia = p->cage.inertia;
+}
 
-  /* loads */
-  const operating_params *op = &p->operating;
+/* Radial load and gravity components, shaft speed, unbalance. */
+static void create_loads(model *m)
+{
+  const operating_params *op = &m->p.operating;
   m->Fr_y = op->radial_load * cos(op->load_angle);
   m->Fr_z = op->radial_load * sin(op->load_angle);
   m->g_y = op->gravity * cos(op->gravity_angle);
@@ -411,8 +330,14 @@ gs_status model_create(const gs_params *p, model **out, gs_error *err)
   m->cla = cos(op->load_angle);
   m->sla = sin(op->load_angle);
   m->unbalance = op->unbalance;
+}
 
-  /* contacts */
+/* Line contact of the raceways, reduced radii, pocket and rib contact
+ * constants, damping and smoothing, the pocket azimuths. */
+static void create_contacts(model *m)
+{
+  const gs_params *p = &m->p;
+  const bearing_params *b = &p->bearing;
   contact_line_init(&m->line, b, p->model.slices, contact_eprime(b->E, b->nu, b->E, b->nu));
   m->Rx_i = m->D * (m->dm - m->D) / (2.0 * m->dm);
   m->Rx_o = m->D * (m->dm + m->D) / (2.0 * m->dm);
@@ -434,8 +359,15 @@ gs_status model_create(const gs_params *p, model **out, gs_error *err)
     m->cos_pocket[j] = cos(a);
     m->sin_pocket[j] = sin(a);
   }
+}
 
-  /* ring, support and layout */
+/* State layout, and on the GES support the ring modes, the beams, their
+ * end azimuths and the constant ring matrices. */
+static gs_status create_support(model *m, gs_error *err)
+{
+  gs_status st = GS_OK;
+  const gs_params *p = &m->p;
+  model_masses *ms = &m->mass;
   m->ges = p->model.support == SUPPORT_GES;
   model_layout *L = &m->L;
   L->rollers = m->Z;
@@ -444,14 +376,13 @@ gs_status model_create(const gs_params *p, model **out, gs_error *err)
   L->cage = m->stride * m->Z;
   L->inner = L->cage + 6;
   if (m->ges) {
-    if ((st = ring_init(p, &m->ring, err)) != GS_OK) goto cleanup;
-    if ((st = ges_beam_init(&p->ges, &m->beam, err)) != GS_OK) goto cleanup;
+    if ((st = ring_init(p, &m->ring, err)) != GS_OK) return st;
+    if ((st = ges_beam_init(&p->ges, &m->beam, err)) != GS_OK) return st;
     m->K = m->ring.K;
     m->nm = m->K - 1;
     m->nbeam = p->ges.arc_count;
     if (m->nbeam > GS_MAX_ARCS) {
-      st = GS_FAIL(err, GS_EINPUT, "model: arc count %d above %d", m->nbeam, GS_MAX_ARCS);
-      goto cleanup;
+      return GS_FAIL(err, GS_EINPUT, "model: arc count %d above %d", m->nbeam, GS_MAX_ARCS);
     }
     m->dimr = 2 + 2 * m->nm;
     L->outer = L->inner + 4;
@@ -473,8 +404,7 @@ gs_status model_create(const gs_params *p, model **out, gs_error *err)
     m->ends_c = gs_malloc((size_t)(ne * nmm) * sizeof(double));
     m->ends_s = gs_malloc((size_t)(ne * nmm) * sizeof(double));
     if (!m->ends_c || !m->ends_s) {
-      st = GS_FAIL(err, GS_ENOMEM, "model: out of memory");
-      goto cleanup;
+      return GS_FAIL(err, GS_ENOMEM, "model: out of memory");
     }
     for (int e = 0; e < ne; e++) {
       const double az = m->beam_eps[e / 2] + ((e & 1) ? m->beam.phi : 0.0);
@@ -483,7 +413,7 @@ gs_status model_create(const gs_params *p, model **out, gs_error *err)
       trig_fill(m->ends_cos1[e], m->ends_sin1[e], m->nm, m->ends_c + e * nmm,
                 m->ends_s + e * nmm);
     }
-    if ((st = build_ring_matrices(m, err)) != GS_OK) goto cleanup;
+    if ((st = build_ring_matrices(m, err)) != GS_OK) return st;
   } else {
     m->K = 1;
     m->nm = 0;
@@ -493,35 +423,55 @@ gs_status model_create(const gs_params *p, model **out, gs_error *err)
     L->nmodes = 0;
     L->n = L->inner + 4;
   }
-  {
-    const size_t dr = (size_t)(m->dimr > 0 ? m->dimr : 1);
-    const size_t nmm = (size_t)(m->nm > 0 ? m->nm : 1);
-    m->xr = gs_calloc(dr, sizeof(double));
-    m->vr = gs_calloc(dr, sizeof(double));
-    m->fr = gs_calloc(dr, sizeof(double));
-    m->ck = gs_calloc(nmm, sizeof(double));
-    m->sk = gs_calloc(nmm, sizeof(double));
-    m->qm = gs_calloc(2 * nmm, sizeof(double));
-    m->qm2 = gs_calloc(2 * nmm, sizeof(double));
-    m->ydot_ws = gs_calloc((size_t)L->n, sizeof(double));
-    m->jy = gs_calloc((size_t)L->n, sizeof(double));
-    m->jf0 = gs_calloc((size_t)L->n, sizeof(double));
-    m->jf1 = gs_calloc((size_t)L->n, sizeof(double));
-    if (!m->xr || !m->vr || !m->fr || !m->ck || !m->sk || !m->qm || !m->qm2 || !m->ydot_ws || !m->jy || !m->jf0 ||
-        !m->jf1) {
-      st = GS_FAIL(err, GS_ENOMEM, "model: out of memory");
-      goto cleanup;
-    }
-    if (m->nm > 0) {
-      m->flex_ns = 16 * m->K > 256 ? 16 * m->K : 256;
-      m->flex_tab = gs_malloc((size_t)m->flex_ns * 2 * nmm * sizeof(double));
-      if (!m->flex_tab) {
-        st = GS_FAIL(err, GS_ENOMEM, "model: out of memory");
-        goto cleanup;
-      }
-      ring_azimuth_table(&m->ring, m->flex_ns, m->flex_tab);
-    }
+  return GS_OK;
+}
+
+/* The right-hand side and Jacobian workspace (allocated once here). */
+static gs_status create_workspace(model *m, gs_error *err)
+{
+  const model_layout *L = &m->L;
+  const size_t dr = (size_t)(m->dimr > 0 ? m->dimr : 1);
+  const size_t nmm = (size_t)(m->nm > 0 ? m->nm : 1);
+  m->xr = gs_calloc(dr, sizeof(double));
+  m->vr = gs_calloc(dr, sizeof(double));
+  m->fr = gs_calloc(dr, sizeof(double));
+  m->ck = gs_calloc(nmm, sizeof(double));
+  m->sk = gs_calloc(nmm, sizeof(double));
+  m->qm = gs_calloc(2 * nmm, sizeof(double));
+  m->qm2 = gs_calloc(2 * nmm, sizeof(double));
+  m->ydot_ws = gs_calloc((size_t)L->n, sizeof(double));
+  m->jy = gs_calloc((size_t)L->n, sizeof(double));
+  m->jf0 = gs_calloc((size_t)L->n, sizeof(double));
+  m->jf1 = gs_calloc((size_t)L->n, sizeof(double));
+  if (!m->xr || !m->vr || !m->fr || !m->ck || !m->sk || !m->qm || !m->qm2 || !m->ydot_ws || !m->jy || !m->jf0 ||
+      !m->jf1) {
+    return GS_FAIL(err, GS_ENOMEM, "model: out of memory");
   }
+  if (m->nm > 0) {
+    m->flex_ns = 16 * m->K > 256 ? 16 * m->K : 256;
+    m->flex_tab = gs_malloc((size_t)m->flex_ns * 2 * nmm * sizeof(double));
+    if (!m->flex_tab) {
+      return GS_FAIL(err, GS_ENOMEM, "model: out of memory");
+    }
+    ring_azimuth_table(&m->ring, m->flex_ns, m->flex_tab);
+  }
+  return GS_OK;
+}
+
+gs_status model_create(const gs_params *p, model **out, gs_error *err)
+{
+  gs_status st = GS_OK;
+  *out = NULL;
+  model *m = gs_calloc(1, sizeof *m);
+  if (!m) return GS_FAIL(err, GS_ENOMEM, "model: out of memory");
+  m->p = *p;
+  m->load_scale = 1.0;
+  if ((st = create_geometry(m, err)) != GS_OK) goto cleanup;
+  create_masses(m);
+  create_loads(m);
+  create_contacts(m);
+  if ((st = create_support(m, err)) != GS_OK) goto cleanup;
+  if ((st = create_workspace(m, err)) != GS_OK) goto cleanup;
   *out = m;
   return GS_OK;
 cleanup:
@@ -552,30 +502,6 @@ static void probe_contact(const model *m, model_probe *pr, double delta, double 
   if (h > 0.0 && (pr->film_min <= 0.0 || h < pr->film_min)) pr->film_min = h;
 }
 
-/* The states other than the rollers, as one roller sees them. */
-typedef struct border {
-  double ci_y, ci_z, vi_y, vi_z;   /* inner ring centre and velocity     */
-  double co_y, co_z, vo_y, vo_z;   /* outer ring (0 on BRS)              */
-  double cc_y, cc_z, vc_y, vc_z;   /* cage centre and velocity           */
-  double thcd, cthc, sthc;         /* cage speed, cos/sin theta_c        */
-  const double *xr, *vr;           /* ring coordinates and rates [dimr]  */
-} border;
-
-/* What one roller does: its derivatives and the loads it puts on the
- * other bodies. */
-typedef struct roller_res {
-  double yd[11];       /* r', r'', theta', theta'', omega' (spatial:
-                          beta', beta'', psi', psi'', x_a', x_a'')    */
-  double tilt_i, tilt_o; /* relative tilts tau_i, tau_o (spatial), rad */
-  double fi[2];        /* force on the inner ring, N                   */
-  double fo[2];        /* force on the outer ring translation, N       */
-  double fc[3];        /* force (N) and torque (N m) on the cage       */
-  double Fin, Fon;     /* normal forces, N                             */
-  double del_i, del_o; /* approaches, m                                */
-  double ubar_i, ubar_o; /* entrainment speeds, m/s                    */
-  double pocket;       /* |pocket contact force|, N                    */
-  double flange;       /* larger rib normal force of the two ends, N   */
-} roller_res;
 
 /* One race of a roller in the spatial model. */
 typedef struct race_out {
@@ -639,32 +565,339 @@ static void spatial_race(const model *m, double delta, double ddot, double tau, 
   o->Ms = Ms;
 }
 
-/* Roller j with state yr[0..4] against the border states B.  qm (2 nm,
- * written) receives its generalized loads on the outer ring modes.  ds
- * (NULL or 4 values) is added to the raceway flexure seen by the roller,
- * (w, dw/dtheta, dw/dt, dv/dt) at theta_j: the roller depends on the modes
- * only through these four (used by model_jacobian).  Returns 1 when the
- * roller has left the bearing. */
-static int roller_contrib(model *m, int j, const double *yr, const border *B, roller_res *o,
-                          double *qm, const double *ds)
+/* One roller's state, unpacked once for its contact sections: polar
+ * position and rates, spin, and (spatial model; 0 in the planar one) tilt,
+ * skew and axial position with their rates; the centre p = r (cos, sin)
+ * and its velocity in (Y, Z). */
+typedef struct roller_kin {
+  double r, rd, th, thd, om;   /* m, m/s, rad, rad/s, rad/s              */
+  double be, bed, ps, psd;     /* beta, beta' , psi, psi' (rad, rad/s)   */
+  double xa, xad;              /* x_a (m), x_a' (m/s)                    */
+  double c, s;                 /* cos theta, sin theta                   */
+  double py, pz, vy, vz;       /* centre (m) and its velocity (m/s)      */
+  int qs;                      /* 1: MODEL_QUASISTATIC                   */
+  double zeta;                 /* film damping ratio (0 quasi-static)    */
+} roller_kin;
+
+/* The generalized forces on one roller, summed by the sections in a fixed
+ * order (inner race, outer race, ribs, cage, gravity): the order of the
+ * floating-point sums is part of the results. */
+typedef struct roller_sum {
+  double Fy, Fz;     /* Cartesian force on the roller, N                 */
+  double Ft_extra;   /* tangential force not in (Fy, Fz), N              */
+  double Mz;         /* spin moment, N m                                 */
+  double Mb, Mp;     /* generalized moments on beta and psi, N m         */
+  double Fx;         /* axial force on the roller along +X, N            */
+} roller_sum;
+
+/* The inner contact's normal force F along n = (ny, nz) and traction T
+ * along t = (ty, tz) on the roller, their reaction on the inner ring, and
+ * the traction's spin moment. */
+static void inner_load(roller_sum *acc, roller_res *o, double F, double T, double ny, double nz,
+                       double ty, double tz, double hD)
+{
+  const double fy = F * ny + T * ty, fz = F * nz + T * tz;
+  acc->Fy += fy;
+  acc->Fz += fz;
+  o->fi[0] = -fy;
+  o->fi[1] = -fz;
+  acc->Mz -= hD * T;
+}
+
+/* Inner race (contact with the inner ring at c_i): the slice contact of
+ * the spatial model (misaligned raceway, tilt, axial traction) or the
+ * planar line contact, with its traction and spin moment; o gets the
+ * approach, the normal force, the entrainment speed and the force on the
+ * inner ring. */
+static void inner_race(model *m, const roller_kin *rk, const border *B, roller_res *o,
+                       roller_sum *acc)
+{
+  const double hD = m->halfD, mb = m->mass.roller;
+  const lube_params *lu = &m->p.lube;
+  const double umin = lu->min_entrainment;
+  const int sp = m->sp, qs = rk->qs;
+  const double zeta = rk->zeta;
+  const double r = rk->r, thd = rk->thd, om = rk->om, c = rk->c, s = rk->s;
+  const double be = rk->be, bed = rk->bed, ps = rk->ps, psd = rk->psd, xa = rk->xa, xad = rk->xad;
+  const double py = rk->py, pz = rk->pz, vy = rk->vy, vz = rk->vz;
+  const double dy = py - B->ci_y, dz = pz - B->ci_z;
+  const double rho = sqrt(dy * dy + dz * dz);
+  const double ny = dy / rho, nz = dz / rho;
+  o->del_i = m->R_ir + hD - rho;
+  if (sp) {
+    /* cos, sin (theta - lambda): the misaligned raceway sits
+     * x gamma_m cos(theta - lambda) further out at axial x */
+    const double cl = c * m->cla + s * m->sla, sl = s * m->cla - c * m->sla;
+    const double tau = m->mis * cl - be, taud = -m->mis * sl * thd - bed;
+    o->tilt_i = tau;
+    /* the roller's slices sit at X = x_a + x_k on the misaligned
+     * raceway: approach + x_a gamma_m cos(theta - lambda) */
+    o->del_i += m->mis * cl * xa;
+    const double dsh = m->mis * (cl * xad - sl * thd * xa);
+    const double ddot = -(ny * (vy - B->vi_y) + nz * (vz - B->vi_z));
+    const double ty = -nz, tz = ny;
+    const double ur = (B->vi_y - vy) * ty + (B->vi_z - vz) * tz + m->w_i * m->R_ir;
+    const double ub = -om * hD;
+    o->ubar_i = 0.5 * (ur + ub);
+    const double dux = m->w_i * m->R_ir * m->mis * sl - hD * (om * ps + bed) - xad;
+    race_out ro;
+    spatial_race(m, o->del_i, ddot + dsh, tau, taud, ur - ub, o->ubar_i, dux, psd, !qs, zeta,
+                 &ro);
+    const double F = ro.F, T = ro.T;
+    o->Fin = F;
+    inner_load(acc, o, F, T, ny, nz, ty, tz, hD);
+    acc->Mb += ro.Mq + hD * ro.Tx;
+    acc->Mp += ro.Ms;
+    /* -dV/dtheta and -dV/dx_a of the misalignment (the raceway normal
+     * leans by gamma_m cos(theta - lambda) towards -X) */
+    acc->Ft_extra += (ro.Mel + ro.Qel * xa) * m->mis * sl / r;
+    acc->Fx += ro.Tx - F * m->mis * cl;
+  } else if (o->del_i > m->line.onset) {
+    double kl;
+    const double Q = contact_line_load(&m->line, o->del_i, &kl, NULL);
+    const double ddot = -(ny * (vy - B->vi_y) + nz * (vz - B->vi_z));
+    const double F = contact_damped(Q, kl, o->del_i - m->line.onset, ddot, mb, zeta, m->smooth);
+    o->Fin = F;
+    const double ty = -nz, tz = ny;
+    const double ur = (B->vi_y - vy) * ty + (B->vi_z - vz) * tz + m->w_i * m->R_ir;
+    const double ub = -om * hD;
+    o->ubar_i = 0.5 * (ur + ub);
+    double T = 0.0;
+    if (!qs && F > 0.0) T = lube_traction(lu, lube_slide_roll(ur - ub, o->ubar_i, umin)) * F;
+    inner_load(acc, o, F, T, ny, nz, ty, tz, hD);
+  }
+}
+
+/* Outer race (contact with the flexed outer raceway): the flexure w_o and
+ * its derivatives at theta_j (plus ds, model_roller_eval), the normal
+ * force along the flexed raceway's normal, traction; o gets the force on
+ * the outer ring translation, qm the modal loads (2 nm). */
+static void outer_race(model *m, const roller_kin *rk, const border *B, roller_res *o,
+                       roller_sum *acc, double *qm, const double *ds)
+{
+  const int nm = m->nm;
+  const double hD = m->halfD, mb = m->mass.roller;
+  const lube_params *lu = &m->p.lube;
+  const double umin = lu->min_entrainment;
+  const int sp = m->sp, qs = rk->qs;
+  const double zeta = rk->zeta;
+  const double *xr = B->xr, *vr = B->vr;
+  const double r = rk->r, thd = rk->thd, om = rk->om, c = rk->c, s = rk->s;
+  const double be = rk->be, bed = rk->bed, ps = rk->ps, psd = rk->psd, xad = rk->xad;
+  const double py = rk->py, pz = rk->pz, vy = rk->vy, vz = rk->vz;
+  double w = 0.0, wp = 0.0, wd = 0.0, vd = 0.0;
+  if (nm > 0) {
+    trig_fill(c, s, nm, m->ck, m->sk);
+    for (int q = 0; q < nm; q++) {
+      const double k = (double)(q + 2);
+      const double a = xr[2 + 2 * q], bb = xr[3 + 2 * q];
+      const double ad = vr[2 + 2 * q], bd = vr[3 + 2 * q];
+      w += a * m->ck[q] + bb * m->sk[q];
+      wp += k * (-a * m->sk[q] + bb * m->ck[q]);
+      wd += ad * m->ck[q] + bd * m->sk[q];
+      vd += (-ad * m->sk[q] + bd * m->ck[q]) / k;
+    }
+  }
+  if (ds) {
+    w += ds[0];
+    wp += ds[1];
+    wd += ds[2];
+    vd += ds[3];
+  }
+  const double dy = py - B->co_y, dz = pz - B->co_z;
+  const double rho = sqrt(dy * dy + dz * dz);
+  const double ny = dy / rho, nz = dz / rho;
+  o->del_o = rho + hD - m->R_or - w;
+  if (o->del_o > m->line.onset || sp) {
+    const double ddot = ny * (vy - B->vo_y) + nz * (vz - B->vo_z) - wd - wp * thd;
+    const double ty = -nz, tz = ny;
+    /* race surface: ring translation plus the tangential flexural speed
+     * v'(th) along e_t */
+    const double ur = (B->vo_y - vy) * ty + (B->vo_z - vz) * tz + vd * (-s * ty + c * tz);
+    const double ub = om * hD;
+    o->ubar_o = 0.5 * (ur + ub);
+    double F, T = 0.0;
+    if (sp) {
+      race_out ro;
+      spatial_race(m, o->del_o, ddot, be, bed, ur - ub, o->ubar_o, hD * (om * ps + bed) - xad,
+                   psd, !qs, zeta, &ro);
+      F = ro.F;
+      T = ro.T;
+      o->tilt_o = be;
+      acc->Mb -= ro.Mq + hD * ro.Tx;
+      acc->Fx += ro.Tx;
+      acc->Mp += ro.Ms;
+    } else {
+      double kl;
+      const double Q = contact_line_load(&m->line, o->del_o, &kl, NULL);
+      F = contact_damped(Q, kl, o->del_o - m->line.onset, ddot, mb, zeta, m->smooth);
+      if (!qs && F > 0.0) T = lube_traction(lu, lube_slide_roll(ur - ub, o->ubar_o, umin)) * F;
+    }
+    o->Fon = F;
+    const double fy = -F * ny + T * ty, fz = -F * nz + T * tz;
+    acc->Fy += fy;
+    acc->Fz += fz;
+    acc->Ft_extra += F * wp / r;
+    acc->Mz += hD * T;
+    o->fo[0] = -fy;
+    o->fo[1] = -fz;
+    /* modal loads: the normal force radially at th (gradient of
+     * delta_o), the traction by its radial/tangential components */
+    const double Tr = -T * (ty * c + tz * s), Tt = -T * (-ty * s + tz * c);
+    const double Rr = F + Tr;
+    for (int q = 0; q < nm; q++) {
+      const double k = (double)(q + 2);
+      qm[2 * q] = Rr * m->ck[q] - Tt * m->sk[q] / k;
+      qm[2 * q + 1] = Rr * m->sk[q] + Tt * m->ck[q] / k;
+    }
+  }
+}
+
+/* roller ends against the outer ring ribs (flange.h): two points per
+ * end face at the tangential offsets y = -b_f, +b_f, penetrations
+ * d = e (u - y psi) - s_e/2, u = x_a - h_f beta, K_f/2 each (damping on
+ * m_b/2); friction per point against its in-plane sliding (radial rdot
+ * + e (l/2) betadot - omega y, tangential r thetadot + omega h_f +
+ * e (l/2) psidot, relative to the outer ring translation).  Generalized
+ * forces by virtual work: x_a -e F, beta e h_f F + e (l/2) f_r, psi
+ * e y F (the skew-guiding couple) + e (l/2) f_t, spin h_f f_t - y f_r;
+ * the friction's reaction goes into the outer ring translation, the
+ * axial reaction into the housing. */
+static void flange_ends(const model *m, const roller_kin *rk, const border *B, roller_res *o,
+                        roller_sum *acc)
+{
+  const double mb = m->mass.roller;
+  const int qs = rk->qs;
+  const double c = rk->c, s = rk->s, om = rk->om;
+  const double be = rk->be, bed = rk->bed, ps = rk->ps, psd = rk->psd, xa = rk->xa, xad = rk->xad;
+  const double vy = rk->vy, vz = rk->vz;
+  const double u = xa - m->hf * be, ud = xad - m->hf * bed;
+  const double zf = qs ? 0.0 : m->zeta_c, muf = qs ? 0.0 : m->p.bearing.flange_friction;
+  const double hl = 0.5 * m->len, Kh = 0.5 * m->Kf, mh = 0.5 * mb;
+  const double vrel_y = vy - B->vo_y, vrel_z = vz - B->vo_z;
+  const double vr0 = vrel_y * c + vrel_z * s, vt0 = -vrel_y * s + vrel_z * c + om * m->hf;
+  for (int e = -1; e <= 1; e += 2) {
+    const double sg = (double)e;
+    double Fend = 0.0;
+    for (int k = -1; k <= 1; k += 2) {
+      const double yk = (double)k * m->bf;
+      const double Fe = flange_normal(Kh, flange_depth(sg, u, yk, ps, m->se2),
+                                      sg * (ud - yk * psd), mh, zf, m->smooth);
+      if (!(Fe > 0.0)) continue;
+      Fend += Fe;
+      acc->Fx -= sg * Fe;
+      acc->Mb += sg * m->hf * Fe;
+      acc->Mp += sg * yk * Fe;
+      if (muf > 0.0) {
+        const double vsr = vr0 + sg * hl * bed - om * yk;
+        const double vst = vt0 + sg * hl * psd;
+        double fr, ft;
+        flange_friction(muf, Fe, vsr, vst, &fr, &ft);
+        const double fy = fr * c - ft * s, fz = fr * s + ft * c;
+        acc->Fy += fy;
+        acc->Fz += fz;
+        o->fo[0] -= fy;
+        o->fo[1] -= fz;
+        acc->Mz += m->hf * ft - yk * fr;
+        acc->Mb += sg * hl * fr;
+        acc->Mp += sg * hl * ft;
+      }
+    }
+    if (Fend > o->flange) o->flange = Fend;
+  }
+}
+
+/* Cage pocket of roller j (one contact, or two half-length ones in the
+ * spatial model with their skew moment), the hydrodynamic pocket force,
+ * pocket friction, the roller's drag and windage; o gets the force and
+ * torque on the cage.  Not in the quasi-static mode. */
+static void cage_pocket(const model *m, int j, const roller_kin *rk, const border *B,
+                        roller_res *o, roller_sum *acc)
+{
+  const double D = m->D, hD = m->halfD, mb = m->mass.roller;
+  const lube_params *lu = &m->p.lube;
+  const cage_params *cp = &m->p.cage;
+  const int sp = m->sp;
+  const double thd = rk->thd, om = rk->om, ps = rk->ps, psd = rk->psd;
+  const double py = rk->py, pz = rk->pz, vy = rk->vy, vz = rk->vz;
+  const double cpj = m->cos_pocket[j], spj = m->sin_pocket[j];
+  const double cpsi = B->cthc * cpj - B->sthc * spj, spsi = B->sthc * cpj + B->cthc * spj;
+  const double ery = cpsi, erz = spsi, ety = -spsi, etz = cpsi;
+  const double ay = py - B->cc_y, az = pz - B->cc_z; /* arm from cage centre */
+  const double sj = ay * ety + az * etz;
+  const double arm_r = ay * ery + az * erz;
+  const double thcd = B->thcd;
+  const double sjd = (vy - B->vc_y) * ety + (vz - B->vc_z) * etz - thcd * arm_r;
+  double P;
+  if (sp) {
+    /* the roller ends sit (l/2) psi ahead / behind: two half-length
+     * contacts (K_p/2, m_b/2 each: their sum is the planar force at
+     * psi = 0) with the skew moment (l/2)(P_+ - P_-) */
+    const double hl = 0.5 * m->len;
+    const double Pp = cage_pocket_force(sj + hl * ps, cp->pocket_clearance, 0.5 * m->Kp,
+                                        sjd + hl * psd, 0.5 * mb, cp->contact_damping_ratio,
+                                        m->smooth);
+    const double Pm = cage_pocket_force(sj - hl * ps, cp->pocket_clearance, 0.5 * m->Kp,
+                                        sjd - hl * psd, 0.5 * mb, cp->contact_damping_ratio,
+                                        m->smooth);
+    P = Pp + Pm;
+    acc->Mp += hl * (Pp - Pm);
+  } else {
+    P = cage_pocket_force(sj, cp->pocket_clearance, m->Kp, sjd, mb, cp->contact_damping_ratio,
+                          m->smooth);
+  }
+  double Ph = 0.0;
+  if (cp->hydrodynamic_pocket) {
+    const double ubp = 0.25 * fabs(om - thcd) * D;
+    Ph = cage_pocket_hydro_force(sj, cp->pocket_clearance, lu->viscosity, ubp, D, m->len);
+  }
+  const double Pt = P + Ph; /* signed, on the roller along e_t(psi) */
+  double fry = Pt * ety, frz = Pt * etz;
+  double Mc = 0.0;
+  if (P != 0.0 && cp->pocket_friction > 0.0) {
+    /* contact point on the bar the roller presses: sigma = sign(s) */
+    const double sig = sj > 0.0 ? 1.0 : -1.0;
+    const double army = sig * hD * ety, armz = sig * hD * etz;
+    const double vry = vy - om * armz, vrz = vz + om * army;            /* roller surface */
+    const double xcy = ay + army, xcz = az + armz;                       /* from cage centre */
+    const double vcy = B->vc_y - thcd * xcz, vcz = B->vc_z + thcd * xcy; /* cage material */
+    const double vs = (vry - vcy) * ery + (vrz - vcz) * erz;
+    const double f = -cp->pocket_friction * fabs(P) * tanh(vs / CAGE_FRICTION_V_REG);
+    const double ffy = f * ery, ffz = f * erz;
+    fry += ffy;
+    frz += ffz;
+    acc->Mz += army * ffz - armz * ffy;
+    Mc -= xcy * ffz - xcz * ffy;
+  }
+  acc->Fy += fry;
+  acc->Fz += frz;
+  /* bar reaction: minus the force on the roller; the torque of its
+   * normal part about the cage centre (friction torque added above) */
+  o->fc[0] = -fry;
+  o->fc[1] = -frz;
+  o->fc[2] = Mc - (ay * (Pt * etz) - az * (Pt * ety));
+  o->pocket = fabs(P);
+  acc->Ft_extra += cage_roller_drag(lu, D, m->len, thd * 0.5 * m->dm);
+  acc->Mz += cage_windage_torque(lu, om, hD, 0.0);
+}
+
+/* One roller against the border states (contract in model_impl.h). */
+int model_roller_eval(model *m, int j, const double *yr, const border *B, roller_res *o,
+                      double *qm, const double *ds)
 {
   const int nm = m->nm;
   const int qs = (m->flags & MODEL_QUASISTATIC) != 0;
-  const double D = m->D, hD = m->halfD;
+  const double hD = m->halfD;
   const double mb = m->mass.roller, Jb = m->mass.roller_inertia;
-  const lube_params *lu = &m->p.lube;
-  const cage_params *cp = &m->p.cage;
-  const double umin = lu->min_entrainment;
   const double zeta = qs ? 0.0 : m->zeta_c;
-  const double *xr = B->xr, *vr = B->vr;
 
   const double r = yr[0], rd = yr[1], th = yr[2], thd = yr[3], om = yr[4];
   const int sp = m->sp;
   const double be = sp ? yr[5] : 0.0, bed = sp ? yr[6] : 0.0;
   const double ps = sp ? yr[7] : 0.0, psd = sp ? yr[8] : 0.0;
   const double xa = sp ? yr[9] : 0.0, xad = sp ? yr[10] : 0.0;
-  double Mb = 0.0, Mp = 0.0; /* generalized moments on beta and psi, N m */
-  double Fx = 0.0;           /* axial force on the roller along +X, N    */
+  roller_sum sum = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+  roller_sum *acc = &sum;
   memset(o, 0, sizeof *o);
   for (int q = 0; q < 2 * nm; q++) qm[q] = 0.0;
   if (!(fabs(r - 0.5 * m->dm) <= hD)) return 1;
@@ -674,278 +907,43 @@ static int roller_contrib(model *m, int j, const double *yr, const border *B, ro
   const double c = cos(th), s = sin(th);
   const double py = r * c, pz = r * s;
   const double vy = rd * c - r * thd * s, vz = rd * s + r * thd * c;
-  double Fy = 0.0, Fz = 0.0; /* Cartesian force on the roller */
-  double Ft_extra = 0.0;     /* tangential force not in (Fy, Fz) */
-  double Mz = 0.0;           /* spin moment */
+  const roller_kin rk = {r, rd, th, thd, om, be, bed, ps, psd, xa, xad,
+                         c, s, py, pz, vy, vz, qs, zeta};
 
-  /* inner race */
-  {
-    const double dy = py - B->ci_y, dz = pz - B->ci_z;
-    const double rho = sqrt(dy * dy + dz * dz);
-    const double ny = dy / rho, nz = dz / rho;
-    o->del_i = m->R_ir + hD - rho;
-    if (sp) {
-      /* cos, sin (theta - lambda): the misaligned raceway sits
-       * x gamma_m cos(theta - lambda) further out at axial x */
-      const double cl = c * m->cla + s * m->sla, sl = s * m->cla - c * m->sla;
-      const double tau = m->mis * cl - be, taud = -m->mis * sl * thd - bed;
-      o->tilt_i = tau;
-      /* the roller's slices sit at X = x_a + x_k on the misaligned
-       * raceway: approach + x_a gamma_m cos(theta - lambda) */
-      o->del_i += m->mis * cl * xa;
-      const double dsh = m->mis * (cl * xad - sl * thd * xa);
-      const double ddot = -(ny * (vy - B->vi_y) + nz * (vz - B->vi_z));
-      const double ty = -nz, tz = ny;
-      const double ur = (B->vi_y - vy) * ty + (B->vi_z - vz) * tz + m->w_i * m->R_ir;
-      const double ub = -om * hD;
-      o->ubar_i = 0.5 * (ur + ub);
-      const double dux = m->w_i * m->R_ir * m->mis * sl - hD * (om * ps + bed) - xad;
-      race_out ro;
-      spatial_race(m, o->del_i, ddot + dsh, tau, taud, ur - ub, o->ubar_i, dux, psd, !qs, zeta,
-                   &ro);
-      const double F = ro.F, T = ro.T;
-      o->Fin = F;
-      const double fy = F * ny + T * ty, fz = F * nz + T * tz;
-      Fy += fy;
-      Fz += fz;
-      o->fi[0] = -fy;
-      o->fi[1] = -fz;
-      Mz -= hD * T;
-      Mb += ro.Mq + hD * ro.Tx;
-      Mp += ro.Ms;
-      /* -dV/dtheta and -dV/dx_a of the misalignment (the raceway normal
-       * leans by gamma_m cos(theta - lambda) towards -X) */
-      Ft_extra += (ro.Mel + ro.Qel * xa) * m->mis * sl / r;
-      Fx += ro.Tx - F * m->mis * cl;
-    } else if (o->del_i > m->line.onset) {
-      double kl;
-      const double Q = contact_line_load(&m->line, o->del_i, &kl, NULL);
-      const double ddot = -(ny * (vy - B->vi_y) + nz * (vz - B->vi_z));
-      const double F = contact_damped(Q, kl, o->del_i - m->line.onset, ddot, mb, zeta, m->smooth);
-      o->Fin = F;
-      const double ty = -nz, tz = ny;
-      const double ur = (B->vi_y - vy) * ty + (B->vi_z - vz) * tz + m->w_i * m->R_ir;
-      const double ub = -om * hD;
-      o->ubar_i = 0.5 * (ur + ub);
-      double T = 0.0;
-      if (!qs && F > 0.0) T = lube_traction(lu, lube_slide_roll(ur - ub, o->ubar_i, umin)) * F;
-      const double fy = F * ny + T * ty, fz = F * nz + T * tz;
-      Fy += fy;
-      Fz += fz;
-      o->fi[0] = -fy;
-      o->fi[1] = -fz;
-      Mz -= hD * T;
-    }
-  }
+  inner_race(m, &rk, B, o, acc);
+  outer_race(m, &rk, B, o, acc, qm, ds);
+  if (sp) flange_ends(m, &rk, B, o, acc);
+  if (!qs) cage_pocket(m, j, &rk, B, o, acc);
 
-  /* outer race */
-  {
-    double w = 0.0, wp = 0.0, wd = 0.0, vd = 0.0;
-    if (nm > 0) {
-      trig_fill(c, s, nm, m->ck, m->sk);
-      for (int q = 0; q < nm; q++) {
-        const double k = (double)(q + 2);
-        const double a = xr[2 + 2 * q], bb = xr[3 + 2 * q];
-        const double ad = vr[2 + 2 * q], bd = vr[3 + 2 * q];
-        w += a * m->ck[q] + bb * m->sk[q];
-        wp += k * (-a * m->sk[q] + bb * m->ck[q]);
-        wd += ad * m->ck[q] + bd * m->sk[q];
-        vd += (-ad * m->sk[q] + bd * m->ck[q]) / k;
-      }
-    }
-    if (ds) {
-      w += ds[0];
-      wp += ds[1];
-      wd += ds[2];
-      vd += ds[3];
-    }
-    const double dy = py - B->co_y, dz = pz - B->co_z;
-    const double rho = sqrt(dy * dy + dz * dz);
-    const double ny = dy / rho, nz = dz / rho;
-    o->del_o = rho + hD - m->R_or - w;
-    if (o->del_o > m->line.onset || sp) {
-      const double ddot = ny * (vy - B->vo_y) + nz * (vz - B->vo_z) - wd - wp * thd;
-      const double ty = -nz, tz = ny;
-      /* race surface: ring translation plus the tangential flexural speed
-       * v'(th) along e_t */
-      const double ur = (B->vo_y - vy) * ty + (B->vo_z - vz) * tz + vd * (-s * ty + c * tz);
-      const double ub = om * hD;
-      o->ubar_o = 0.5 * (ur + ub);
-      double F, T = 0.0;
-      if (sp) {
-        race_out ro;
-        spatial_race(m, o->del_o, ddot, be, bed, ur - ub, o->ubar_o, hD * (om * ps + bed) - xad,
-                     psd, !qs, zeta, &ro);
-        F = ro.F;
-        T = ro.T;
-        o->tilt_o = be;
-        Mb -= ro.Mq + hD * ro.Tx;
-        Fx += ro.Tx;
-        Mp += ro.Ms;
-      } else {
-        double kl;
-        const double Q = contact_line_load(&m->line, o->del_o, &kl, NULL);
-        F = contact_damped(Q, kl, o->del_o - m->line.onset, ddot, mb, zeta, m->smooth);
-        if (!qs && F > 0.0) T = lube_traction(lu, lube_slide_roll(ur - ub, o->ubar_o, umin)) * F;
-      }
-      o->Fon = F;
-      const double fy = -F * ny + T * ty, fz = -F * nz + T * tz;
-      Fy += fy;
-      Fz += fz;
-      Ft_extra += F * wp / r;
-      Mz += hD * T;
-      o->fo[0] = -fy;
-      o->fo[1] = -fz;
-      /* modal loads: the normal force radially at th (gradient of
-       * delta_o), the traction by its radial/tangential components */
-      const double Tr = -T * (ty * c + tz * s), Tt = -T * (-ty * s + tz * c);
-      const double Rr = F + Tr;
-      for (int q = 0; q < nm; q++) {
-        const double k = (double)(q + 2);
-        qm[2 * q] = Rr * m->ck[q] - Tt * m->sk[q] / k;
-        qm[2 * q + 1] = Rr * m->sk[q] + Tt * m->ck[q] / k;
-      }
-    }
-  }
-
-  /* roller ends against the outer ring ribs (flange.h): two points per
-   * end face at the tangential offsets y = -b_f, +b_f, penetrations
-   * d = e (u - y psi) - s_e/2, u = x_a - h_f beta, K_f/2 each (damping on
-   * m_b/2); friction per point against its in-plane sliding (radial rdot
-   * + e (l/2) betadot - omega y, tangential r thetadot + omega h_f +
-   * e (l/2) psidot, relative to the outer ring translation).  Generalized
-   * forces by virtual work: x_a -e F, beta e h_f F + e (l/2) f_r, psi
-   * e y F (the skew-guiding couple) + e (l/2) f_t, spin h_f f_t - y f_r;
-   * the friction's reaction goes into the outer ring translation, the
-   * axial reaction into the housing. */
-  if (sp) {
-    const double u = xa - m->hf * be, ud = xad - m->hf * bed;
-    const double zf = qs ? 0.0 : m->zeta_c, muf = qs ? 0.0 : m->p.bearing.flange_friction;
-    const double hl = 0.5 * m->len, Kh = 0.5 * m->Kf, mh = 0.5 * mb;
-    const double vrel_y = vy - B->vo_y, vrel_z = vz - B->vo_z;
-    const double vr0 = vrel_y * c + vrel_z * s, vt0 = -vrel_y * s + vrel_z * c + om * m->hf;
-    for (int e = -1; e <= 1; e += 2) {
-      const double sg = (double)e;
-      double Fend = 0.0;
-      for (int k = -1; k <= 1; k += 2) {
-        const double yk = (double)k * m->bf;
-        const double Fe = flange_normal(Kh, flange_depth(sg, u, yk, ps, m->se2),
-                                        sg * (ud - yk * psd), mh, zf, m->smooth);
-        if (!(Fe > 0.0)) continue;
-        Fend += Fe;
-        Fx -= sg * Fe;
-        Mb += sg * m->hf * Fe;
-        Mp += sg * yk * Fe;
-        if (muf > 0.0) {
-          const double vsr = vr0 + sg * hl * bed - om * yk;
-          const double vst = vt0 + sg * hl * psd;
-          double fr, ft;
-          flange_friction(muf, Fe, vsr, vst, &fr, &ft);
-          const double fy = fr * c - ft * s, fz = fr * s + ft * c;
-          Fy += fy;
-          Fz += fz;
-          o->fo[0] -= fy;
-          o->fo[1] -= fz;
-          Mz += m->hf * ft - yk * fr;
-          Mb += sg * hl * fr;
-          Mp += sg * hl * ft;
-        }
-      }
-      if (Fend > o->flange) o->flange = Fend;
-    }
-  }
-
-  /* cage pocket, drag, windage */
-  if (!qs) {
-    const double cpj = m->cos_pocket[j], spj = m->sin_pocket[j];
-    const double cpsi = B->cthc * cpj - B->sthc * spj, spsi = B->sthc * cpj + B->cthc * spj;
-    const double ery = cpsi, erz = spsi, ety = -spsi, etz = cpsi;
-    const double ay = py - B->cc_y, az = pz - B->cc_z; /* arm from cage centre */
-    const double sj = ay * ety + az * etz;
-    const double arm_r = ay * ery + az * erz;
-    const double thcd = B->thcd;
-    const double sjd = (vy - B->vc_y) * ety + (vz - B->vc_z) * etz - thcd * arm_r;
-    double P;
-    if (sp) {
-      /* the roller ends sit (l/2) psi ahead / behind: two half-length
-       * contacts (K_p/2, m_b/2 each: their sum is the planar force at
-       * psi = 0) with the skew moment (l/2)(P_+ - P_-) */
-      const double hl = 0.5 * m->len;
-      const double Pp = cage_pocket_force(sj + hl * ps, cp->pocket_clearance, 0.5 * m->Kp,
-                                          sjd + hl * psd, 0.5 * mb, cp->contact_damping_ratio,
-                                          m->smooth);
-      const double Pm = cage_pocket_force(sj - hl * ps, cp->pocket_clearance, 0.5 * m->Kp,
-                                          sjd - hl * psd, 0.5 * mb, cp->contact_damping_ratio,
-                                          m->smooth);
-      P = Pp + Pm;
-      Mp += hl * (Pp - Pm);
-    } else {
-      P = cage_pocket_force(sj, cp->pocket_clearance, m->Kp, sjd, mb, cp->contact_damping_ratio,
-                            m->smooth);
-    }
-    double Ph = 0.0;
-    if (cp->hydrodynamic_pocket) {
-      const double ubp = 0.25 * fabs(om - thcd) * D;
-      Ph = cage_pocket_hydro_force(sj, cp->pocket_clearance, lu->viscosity, ubp, D, m->len);
-    }
-    const double Pt = P + Ph; /* signed, on the roller along e_t(psi) */
-    double fry = Pt * ety, frz = Pt * etz;
-    double Mc = 0.0;
-    if (P != 0.0 && cp->pocket_friction > 0.0) {
-      /* contact point on the bar the roller presses: sigma = sign(s) */
-      const double sig = sj > 0.0 ? 1.0 : -1.0;
-      const double army = sig * hD * ety, armz = sig * hD * etz;
-      const double vry = vy - om * armz, vrz = vz + om * army;            /* roller surface */
-      const double xcy = ay + army, xcz = az + armz;                       /* from cage centre */
-      const double vcy = B->vc_y - thcd * xcz, vcz = B->vc_z + thcd * xcy; /* cage material */
-      const double vs = (vry - vcy) * ery + (vrz - vcz) * erz;
-      const double f = -cp->pocket_friction * fabs(P) * tanh(vs / CAGE_FRICTION_V_REG);
-      const double ffy = f * ery, ffz = f * erz;
-      fry += ffy;
-      frz += ffz;
-      Mz += army * ffz - armz * ffy;
-      Mc -= xcy * ffz - xcz * ffy;
-    }
-    Fy += fry;
-    Fz += frz;
-    /* bar reaction: minus the force on the roller; the torque of its
-     * normal part about the cage centre (friction torque added above) */
-    o->fc[0] = -fry;
-    o->fc[1] = -frz;
-    o->fc[2] = Mc - (ay * (Pt * etz) - az * (Pt * ety));
-    o->pocket = fabs(P);
-    Ft_extra += cage_roller_drag(lu, D, m->len, thd * 0.5 * m->dm);
-    Mz += cage_windage_torque(lu, om, hD, 0.0);
-  }
 
   /* gravity */
-  Fy += mb * m->g_y;
-  Fz += mb * m->g_z;
+  acc->Fy += mb * m->g_y;
+  acc->Fz += mb * m->g_z;
 
-  const double Frad = Fy * c + Fz * s;
-  const double Ftan = -Fy * s + Fz * c + Ft_extra;
+  const double Frad = acc->Fy * c + acc->Fz * s;
+  const double Ftan = -acc->Fy * s + acc->Fz * c + acc->Ft_extra;
   o->yd[0] = rd;
   o->yd[1] = Frad / mb + r * thd * thd;
   o->yd[2] = thd;
   o->yd[3] = (Ftan / mb - 2.0 * rd * thd) / r;
-  o->yd[4] = Mz / Jb;
+  o->yd[4] = acc->Mz / Jb;
   if (sp) {
     /* small-angle Euler equations of the roller (axis X + beta e_r +
      * psi e_t, frame turning at thetadot): gyroscopic J_x omega and
      * rotating-frame J_d terms (docs/model.md section 12) */
     const double Jd = m->mass.roller_inertia_diametral;
     o->yd[5] = bed;
-    o->yd[6] = (Mb - Jb * om * (psd + thd * be) + Jd * thd * (2.0 * psd + thd * be)) / Jd;
+    o->yd[6] = (acc->Mb - Jb * om * (psd + thd * be) + Jd * thd * (2.0 * psd + thd * be)) / Jd;
     o->yd[7] = psd;
-    o->yd[8] = (Mp + Jb * om * (bed - thd * ps) - Jd * thd * (2.0 * bed - thd * ps)) / Jd;
+    o->yd[8] = (acc->Mp + Jb * om * (bed - thd * ps) - Jd * thd * (2.0 * bed - thd * ps)) / Jd;
     o->yd[9] = xad;
-    o->yd[10] = Fx / mb;
+    o->yd[10] = acc->Fx / mb;
   }
   return 0;
 }
 
-/* Fill the border states from y (the ring coordinates into m->xr, m->vr). */
-static void get_border(model *m, const double *y, border *B)
+/* The border states of y (model_impl.h). */
+void model_fill_border(model *m, const double *y, border *B)
 {
   const model_layout *L = &m->L;
   memset(B, 0, sizeof *B);
@@ -984,107 +982,100 @@ static void get_border(model *m, const double *y, border *B)
   }
 }
 
-/* Derivatives yd of the state y at time t; when pr is not NULL also the
- * report values.  Returns 0, or 1 for a non-finite state/result or a
- * roller outside the bearing. */
-static int eval(model *m, double t, const double *y, double *yd, model_probe *pr)
+/* Loads of the rollers on the inner ring and the cage, summed over the
+ * rollers in index order (the order is part of the results). */
+typedef struct body_sums {
+  double Fi_y, Fi_z;   /* force on the inner ring, N               */
+  double Fc_y, Fc_z;   /* force on the cage, N                     */
+  double Mc;           /* torque on the cage, N m                  */
+} body_sums;
+
+/* The probe's maxima and counters, reset before the roller loop. */
+static void probe_reset(const model *m, model_probe *pr)
+{
+  pr->q_max = 0.0;
+  pr->loaded = 0;
+  pr->p_max = 0.0;
+  pr->film_min = 0.0;
+  pr->pocket_force_max = 0.0;
+  pr->max_roller_tilt = 0.0;
+  pr->max_roller_skew = 0.0;
+  pr->max_roller_axial = 0.0;
+  pr->flange_force_max = 0.0;
+  pr->slice_roller = 0;
+  pr->slices = m->line.slices;
+}
+
+/* Roller j's loads, azimuth, angles and contacts into the probe; the
+ * approach and tilt of the most loaded inner contact so far into
+ * *del_top, *tilt_top. */
+static void probe_roller(const model *m, model_probe *pr, int j, const double *y,
+                         const roller_res *o, double *del_top, double *tilt_top)
 {
   const model_layout *L = &m->L;
-  const int Z = m->Z, nm = m->nm, dimr = m->dimr;
+  const int sr = m->stride;
+  pr->q_inner[j] = o->Fin;
+  pr->q_outer[j] = o->Fon;
+  double a = fmod(y[L->roller0 + sr * j + 2], 2.0 * GS_PI);
+  if (a < 0.0) a += 2.0 * GS_PI;
+  pr->roller_azimuth[j] = a;
+  if (o->Fin > pr->q_max || j == 0) {
+    pr->slice_roller = j;
+    *del_top = o->del_i;
+    *tilt_top = o->tilt_i;
+  }
+  if (o->Fin > pr->q_max) pr->q_max = o->Fin;
+  if (m->sp) {
+    pr->max_roller_tilt = fmax(pr->max_roller_tilt, fabs(y[L->roller0 + sr * j + 5]));
+    pr->max_roller_skew = fmax(pr->max_roller_skew, fabs(y[L->roller0 + sr * j + 7]));
+    pr->max_roller_axial = fmax(pr->max_roller_axial, fabs(y[L->roller0 + sr * j + 9]));
+    pr->flange_force_max = fmax(pr->flange_force_max, o->flange);
+  }
+  if (o->Fin > 0.0) pr->loaded++;
+  if (o->pocket > pr->pocket_force_max) pr->pocket_force_max = o->pocket;
+  probe_contact(m, pr, o->del_i, o->tilt_i, o->Fin, m->Rx_i, o->ubar_i);
+  probe_contact(m, pr, o->del_o, o->tilt_o, o->Fon, m->Rx_o, o->ubar_o);
+}
+
+/* Elastic slice loads of the most loaded roller's inner contact. */
+static void probe_slices(const model *m, model_probe *pr, double del_top, double tilt_top)
+{
+  if (m->sp) {
+    slice_sums ss;
+    slice_eval(&m->line, del_top, tilt_top, &ss, pr->q_slices);
+  } else {
+    (void)contact_line_load(&m->line, del_top, NULL, pr->q_slices);
+  }
+}
+
+/* Cage: land guidance relative to the outer ring (its reaction on the
+ * outer ring and, at the eccentricity's azimuth, on the modes), gravity,
+ * windage; the cage derivatives are zero in the quasi-static mode. */
+static void cage_rhs(model *m, const border *B, double *yd, body_sums *S)
+{
+  const model_layout *L = &m->L;
+  const int nm = m->nm;
   const int qs = (m->flags & MODEL_QUASISTATIC) != 0;
   const int ges = m->ges;
   const cage_params *cp = &m->p.cage;
   const lube_params *lu = &m->p.lube;
-
-  if (!all_finite(y, L->n)) return 1;
-  border B;
-  get_border(m, y, &B);
   double *fr = m->fr;
-  for (int i = 0; i < dimr; i++) fr[i] = 0.0;
-  double Fi_y = 0.0, Fi_z = 0.0, Fc_y = 0.0, Fc_z = 0.0, Mc = 0.0;
-
-  if (pr) {
-    pr->q_max = 0.0;
-    pr->loaded = 0;
-    pr->p_max = 0.0;
-    pr->film_min = 0.0;
-    pr->pocket_force_max = 0.0;
-    pr->max_roller_tilt = 0.0;
-    pr->max_roller_skew = 0.0;
-    pr->max_roller_axial = 0.0;
-    pr->flange_force_max = 0.0;
-    pr->slice_roller = 0;
-    pr->slices = m->line.slices;
-  }
-  const int sr = m->stride;
-  double del_top = -INFINITY, tilt_top = 0.0; /* inner contact of the most loaded */
-
-  for (int j = 0; j < Z; j++) {
-    roller_res o;
-    if (roller_contrib(m, j, y + L->roller0 + sr * j, &B, &o, m->qm, NULL)) return 1;
-    for (int i = 0; i < sr; i++) yd[L->roller0 + sr * j + i] = o.yd[i];
-    Fi_y += o.fi[0];
-    Fi_z += o.fi[1];
-    Fc_y += o.fc[0];
-    Fc_z += o.fc[1];
-    Mc += o.fc[2];
-    if (ges) {
-      fr[0] += o.fo[0];
-      fr[1] += o.fo[1];
-      for (int q = 0; q < 2 * nm; q++) fr[2 + q] += m->qm[q];
-    }
-    if (pr) {
-      pr->q_inner[j] = o.Fin;
-      pr->q_outer[j] = o.Fon;
-      double a = fmod(y[L->roller0 + sr * j + 2], 2.0 * GS_PI);
-      if (a < 0.0) a += 2.0 * GS_PI;
-      pr->roller_azimuth[j] = a;
-      if (o.Fin > pr->q_max || j == 0) {
-        pr->slice_roller = j;
-        del_top = o.del_i;
-        tilt_top = o.tilt_i;
-      }
-      if (o.Fin > pr->q_max) pr->q_max = o.Fin;
-      if (m->sp) {
-        pr->max_roller_tilt = fmax(pr->max_roller_tilt, fabs(y[L->roller0 + sr * j + 5]));
-        pr->max_roller_skew = fmax(pr->max_roller_skew, fabs(y[L->roller0 + sr * j + 7]));
-        pr->max_roller_axial = fmax(pr->max_roller_axial, fabs(y[L->roller0 + sr * j + 9]));
-        pr->flange_force_max = fmax(pr->flange_force_max, o.flange);
-      }
-      if (o.Fin > 0.0) pr->loaded++;
-      if (o.pocket > pr->pocket_force_max) pr->pocket_force_max = o.pocket;
-      probe_contact(m, pr, o.del_i, o.tilt_i, o.Fin, m->Rx_i, o.ubar_i);
-      probe_contact(m, pr, o.del_o, o.tilt_o, o.Fon, m->Rx_o, o.ubar_o);
-    }
-  }
-
-  if (pr) {
-    /* elastic slice loads of the most loaded roller's inner contact */
-    if (m->sp) {
-      slice_sums ss;
-      slice_eval(&m->line, del_top, tilt_top, &ss, pr->q_slices);
-    } else {
-      (void)contact_line_load(&m->line, del_top, NULL, pr->q_slices);
-    }
-  }
-
-  /* cage: land guidance relative to the outer ring, windage */
   double *ydc = yd + L->cage;
   if (!qs) {
     cage_land land;
     double Fgy = 0.0, Fgz = 0.0;
-    cage_land_forces(cp, lu, B.cc_y - B.co_y, B.cc_z - B.co_z, B.vc_y - B.vo_y, B.vc_z - B.vo_z,
-                     B.thcd, 0.0, &land, &Fgy, &Fgz);
-    Fc_y += Fgy + m->mass.cage * m->g_y;
-    Fc_z += Fgz + m->mass.cage * m->g_z;
-    Mc += land.torque;
-    Mc += cage_windage_torque(lu, B.thcd, 0.5 * cp->face_outer_diameter, m->cage_ri);
+    cage_land_forces(cp, lu, B->cc_y - B->co_y, B->cc_z - B->co_z, B->vc_y - B->vo_y,
+                     B->vc_z - B->vo_z, B->thcd, 0.0, &land, &Fgy, &Fgz);
+    S->Fc_y += Fgy + m->mass.cage * m->g_y;
+    S->Fc_z += Fgz + m->mass.cage * m->g_z;
+    S->Mc += land.torque;
+    S->Mc += cage_windage_torque(lu, B->thcd, 0.5 * cp->face_outer_diameter, m->cage_ri);
     if (ges) {
       fr[0] -= Fgy;
       fr[1] -= Fgz;
       if (nm > 0) {
         /* reaction at the azimuth of the eccentricity */
-        const double ey = B.cc_y - B.co_y, ez = B.cc_z - B.co_z, e = sqrt(ey * ey + ez * ez);
+        const double ey = B->cc_y - B->co_y, ez = B->cc_z - B->co_z, e = sqrt(ey * ey + ez * ez);
         const double ce = e > 0.0 ? ey / e : 1.0, se = e > 0.0 ? ez / e : 0.0;
         const double Rr = -(Fgy * ce + Fgz * se), Rt = -(-Fgy * se + Fgz * ce);
         trig_fill(ce, se, nm, m->ck, m->sk);
@@ -1095,77 +1086,129 @@ static int eval(model *m, double t, const double *y, double *yd, model_probe *pr
         }
       }
     }
-    ydc[0] = B.vc_y;
-    ydc[1] = B.vc_z;
-    ydc[2] = Fc_y / m->mass.cage;
-    ydc[3] = Fc_z / m->mass.cage;
-    ydc[4] = B.thcd;
-    ydc[5] = Mc / m->mass.cage_inertia;
+    ydc[0] = B->vc_y;
+    ydc[1] = B->vc_z;
+    ydc[2] = S->Fc_y / m->mass.cage;
+    ydc[3] = S->Fc_z / m->mass.cage;
+    ydc[4] = B->thcd;
+    ydc[5] = S->Mc / m->mass.cage_inertia;
   } else {
     for (int i = 0; i < 6; i++) ydc[i] = 0.0;
   }
+}
 
-  /* inner ring */
-  {
-    double fy = m->load_scale * m->Fr_y + m->mass.inner * m->g_y + Fi_y;
-    double fz = m->load_scale * m->Fr_z + m->mass.inner * m->g_z + Fi_z;
-    if (!qs && m->unbalance != 0.0) {
-      const double u = m->unbalance * m->w_i * m->w_i;
-      fy += u * cos(m->w_i * t);
-      fz += u * sin(m->w_i * t);
-    }
-    double *ydi = yd + L->inner;
-    ydi[0] = B.vi_y;
-    ydi[1] = B.vi_z;
-    ydi[2] = fy / m->mass.inner;
-    ydi[3] = fz / m->mass.inner;
-    m->inner_force[0] = fy;
-    m->inner_force[1] = fz;
+/* Inner ring: radial load (times the load scale), gravity, the rollers'
+ * loads and the unbalance m_u e_u w_i^2 turning with the shaft. */
+static void inner_rhs(model *m, double t, const border *B, double *yd, const body_sums *S)
+{
+  const model_layout *L = &m->L;
+  const int qs = (m->flags & MODEL_QUASISTATIC) != 0;
+  double fy = m->load_scale * m->Fr_y + m->mass.inner * m->g_y + S->Fi_y;
+  double fz = m->load_scale * m->Fr_z + m->mass.inner * m->g_z + S->Fi_z;
+  if (!qs && m->unbalance != 0.0) {
+    const double u = m->unbalance * m->w_i * m->w_i;
+    fy += u * cos(m->w_i * t);
+    fz += u * sin(m->w_i * t);
   }
+  double *ydi = yd + L->inner;
+  ydi[0] = B->vi_y;
+  ydi[1] = B->vi_z;
+  ydi[2] = fy / m->mass.inner;
+  ydi[3] = fz / m->mass.inner;
+  m->inner_force[0] = fy;
+  m->inner_force[1] = fz;
+}
 
-  /* outer ring: beams (constant matrices), travel stop, gravity */
-  if (ges) {
-    const double *xr = m->xr, *vr = m->vr;
-    for (int e = 0; e < m->nkc; e++) {
-      const ring_entry *E = &m->kc[e];
-      fr[E->i] -= E->k * xr[E->j] + E->c * vr[E->j];
-    }
-    fr[0] += m->mass.outer * m->g_y;
-    fr[1] += m->mass.outer * m->g_z;
-    double flex_bound = 0.0;
-    for (int q = 0; q < 2 * nm; q++) flex_bound += fabs(xr[2 + q]);
-    const double Hp = m->p.ges.groove_gap;
-    if (sqrt(B.co_y * B.co_y + B.co_z * B.co_z) + flex_bound > Hp) {
-      const int ne = 2 * m->nbeam, nmm = nm > 0 ? nm : 1;
-      for (int e = 0; e < ne; e++) {
-        const double *ce = m->ends_c + e * nmm, *se = m->ends_s + e * nmm;
-        double ur = B.co_y * m->ends_cos1[e] + B.co_z * m->ends_sin1[e];
-        for (int q = 0; q < nm; q++) ur += xr[2 + 2 * q] * ce[q] + xr[3 + 2 * q] * se[q];
-        const double Fs = ges_stop_force(&m->p.ges, ges_groove_closing(ur), NULL);
-        if (Fs > 0.0) {
-          fr[0] -= Fs * m->ends_cos1[e];
-          fr[1] -= Fs * m->ends_sin1[e];
-          for (int q = 0; q < nm; q++) {
-            fr[2 + 2 * q] -= Fs * ce[q];
-            fr[3 + 2 * q] -= Fs * se[q];
-          }
+/* Outer ring and its modes (GES support): the rollers' loads already in
+ * m->fr, the constant beam and ring matrices, gravity, the travel stop at
+ * the beam ends. */
+static void outer_rhs(model *m, const border *B, double *yd)
+{
+  const model_layout *L = &m->L;
+  const int nm = m->nm;
+  double *fr = m->fr;
+  const double *xr = m->xr, *vr = m->vr;
+  for (int e = 0; e < m->nkc; e++) {
+    const ring_entry *E = &m->kc[e];
+    fr[E->i] -= E->k * xr[E->j] + E->c * vr[E->j];
+  }
+  fr[0] += m->mass.outer * m->g_y;
+  fr[1] += m->mass.outer * m->g_z;
+  double flex_bound = 0.0;
+  for (int q = 0; q < 2 * nm; q++) flex_bound += fabs(xr[2 + q]);
+  const double Hp = m->p.ges.groove_gap;
+  if (sqrt(B->co_y * B->co_y + B->co_z * B->co_z) + flex_bound > Hp) {
+    const int ne = 2 * m->nbeam, nmm = nm > 0 ? nm : 1;
+    for (int e = 0; e < ne; e++) {
+      const double *ce = m->ends_c + e * nmm, *se = m->ends_s + e * nmm;
+      double ur = B->co_y * m->ends_cos1[e] + B->co_z * m->ends_sin1[e];
+      for (int q = 0; q < nm; q++) ur += xr[2 + 2 * q] * ce[q] + xr[3 + 2 * q] * se[q];
+      const double Fs = ges_stop_force(&m->p.ges, ges_groove_closing(ur), NULL);
+      if (Fs > 0.0) {
+        fr[0] -= Fs * m->ends_cos1[e];
+        fr[1] -= Fs * m->ends_sin1[e];
+        for (int q = 0; q < nm; q++) {
+          fr[2 + 2 * q] -= Fs * ce[q];
+          fr[3 + 2 * q] -= Fs * se[q];
         }
       }
     }
-    double *ydo = yd + L->outer;
-    ydo[0] = B.vo_y;
-    ydo[1] = B.vo_z;
-    ydo[2] = fr[0] / m->mass.outer;
-    ydo[3] = fr[1] / m->mass.outer;
-    for (int q = 0; q < nm; q++) {
-      double *ydm = yd + L->modes + 4 * q;
-      const double M = m->mass.modal[q + 2];
-      ydm[0] = vr[2 + 2 * q];
-      ydm[1] = vr[3 + 2 * q];
-      ydm[2] = fr[2 + 2 * q] / M;
-      ydm[3] = fr[3 + 2 * q] / M;
-    }
   }
+  double *ydo = yd + L->outer;
+  ydo[0] = B->vo_y;
+  ydo[1] = B->vo_z;
+  ydo[2] = fr[0] / m->mass.outer;
+  ydo[3] = fr[1] / m->mass.outer;
+  for (int q = 0; q < nm; q++) {
+    double *ydm = yd + L->modes + 4 * q;
+    const double M = m->mass.modal[q + 2];
+    ydm[0] = vr[2 + 2 * q];
+    ydm[1] = vr[3 + 2 * q];
+    ydm[2] = fr[2 + 2 * q] / M;
+    ydm[3] = fr[3 + 2 * q] / M;
+  }
+}
+
+/* The whole right-hand side, with or without the probe (model_impl.h). */
+int model_eval(model *m, double t, const double *y, double *yd, model_probe *pr)
+{
+  const model_layout *L = &m->L;
+  const int Z = m->Z, nm = m->nm, dimr = m->dimr;
+  const int ges = m->ges;
+
+  if (!all_finite(y, L->n)) return 1;
+  border B;
+  model_fill_border(m, y, &B);
+  double *fr = m->fr;
+  for (int i = 0; i < dimr; i++) fr[i] = 0.0;
+  body_sums S = {0.0, 0.0, 0.0, 0.0, 0.0};
+
+  if (pr) probe_reset(m, pr);
+  const int sr = m->stride;
+  double del_top = -INFINITY, tilt_top = 0.0; /* inner contact of the most loaded */
+
+  for (int j = 0; j < Z; j++) {
+    roller_res o;
+    if (model_roller_eval(m, j, y + L->roller0 + sr * j, &B, &o, m->qm, NULL)) return 1;
+    for (int i = 0; i < sr; i++) yd[L->roller0 + sr * j + i] = o.yd[i];
+    S.Fi_y += o.fi[0];
+    S.Fi_z += o.fi[1];
+    S.Fc_y += o.fc[0];
+    S.Fc_z += o.fc[1];
+    S.Mc += o.fc[2];
+    if (ges) {
+      fr[0] += o.fo[0];
+      fr[1] += o.fo[1];
+      for (int q = 0; q < 2 * nm; q++) fr[2 + q] += m->qm[q];
+    }
+    if (pr) probe_roller(m, pr, j, y, &o, &del_top, &tilt_top);
+  }
+
+  if (pr) probe_slices(m, pr, del_top, tilt_top);
+
+  cage_rhs(m, &B, yd, &S);
+  inner_rhs(m, t, &B, yd, &S);
+  if (ges) outer_rhs(m, &B, yd);
 
   if (!all_finite(yd, L->n)) return 1;
   return 0;
@@ -1173,12 +1216,12 @@ static int eval(model *m, double t, const double *y, double *yd, model_probe *pr
 
 int model_rhs(model *m, double t, const double *y, double *ydot)
 {
-  return eval(m, t, y, ydot, NULL);
+  return model_eval(m, t, y, ydot, NULL);
 }
 
 int model_ring_forces(model *m, double t, const double *y, double *f)
 {
-  const int rc = eval(m, t, y, m->ydot_ws, NULL);
+  const int rc = model_eval(m, t, y, m->ydot_ws, NULL);
   f[0] = m->inner_force[0];
   f[1] = m->inner_force[1];
   for (int i = 0; i < m->dimr; i++) f[2 + i] = m->fr[i];
@@ -1340,7 +1383,7 @@ void model_probe_state(model *m, double t, const double *y, model_probe *out)
 {
   const model_layout *L = &m->L;
   memset(out, 0, sizeof *out);
-  (void)eval(m, t, y, m->ydot_ws, out);
+  (void)model_eval(m, t, y, m->ydot_ws, out);
   const double *yd = m->ydot_ws;
   out->inner_acc[0] = yd[L->inner + 2];
   out->inner_acc[1] = yd[L->inner + 3];
@@ -1469,274 +1512,4 @@ void model_energy(model *m, const double *y, double *kinetic, double *potential)
   }
   *kinetic = T;
   *potential = V;
-}
-
-/* Group of a state index: 0 roller (and which), 1 cage, 2 inner, 3 outer
- * translation, 4 mode; *local = index inside its body, *body = roller j. */
-static int state_group(const model *m, int i, int *local, int *body)
-{
-  const model_layout *L = &m->L;
-  *body = 0;
-  if (i < L->cage) {
-    *body = i / m->stride;
-    *local = i % m->stride;
-    return 0;
-  }
-  if (i < L->inner) {
-    *local = i - L->cage;
-    return 1;
-  }
-  if (i < L->inner + 4) {
-    *local = i - L->inner;
-    return 2;
-  }
-  if (i < L->outer + 4) {
-    *local = i - L->outer;
-    return 3;
-  }
-  *local = (i - L->modes) % 4;
-  *body = (i - L->modes) / 4;
-  return 4;
-}
-
-/* 1 when d(ydot[row])/d(y[col]) may be non-zero. */
-static int depends(const model *m, int row, int col)
-{
-  int lr, br, lc, bc;
-  const int gr = state_group(m, row, &lr, &br);
-  const int gc = state_group(m, col, &lc, &bc);
-  /* kinematic rows: position' = velocity */
-  if (gr == 0 && (lr == 0 || lr == 2 || lr == 5 || lr == 7 || lr == 9))
-    return gc == 0 && bc == br && lc == lr + 1;
-  if (gr == 1 && (lr == 0 || lr == 1 || lr == 4))
-    return gc == 1 && lc == (lr == 4 ? 5 : lr + 2);
-  if ((gr == 2 || gr == 3) && lr < 2) return gc == gr && lc == lr + 2;
-  if (gr == 4 && lr < 2) return gc == 4 && bc == br && lc == lr + 2;
-  /* dynamic rows */
-  switch (gr) {
-  case 0: /* roller: itself, cage, inner, outer ring and modes */
-    return gc == 0 ? bc == br : 1;
-  case 1: /* cage: all rollers, itself, outer translation (land) */
-    return gc == 0 || gc == 1 || gc == 3;
-  case 2: /* inner ring: all rollers, itself */
-    return gc == 0 || gc == 2;
-  default: /* outer ring and modes: rollers, cage (land), ring */
-    return gc == 0 || gc == 1 || gc == 3 || gc == 4;
-  }
-}
-
-int model_jacobian_pattern(const model *m, int *rows, int *cols, int max_nnz)
-{
-  const int n = m->L.n;
-  int nnz = 0;
-  for (int c = 0; c < n; c++)
-    for (int r = 0; r < n; r++)
-      if (depends(m, r, c)) nnz++;
-  if (!rows || !cols || nnz > max_nnz) return nnz;
-  int k = 0;
-  for (int c = 0; c < n; c++)
-    for (int r = 0; r < n; r++)
-      if (depends(m, r, c)) {
-        rows[k] = r;
-        cols[k] = c;
-        k++;
-      }
-  return nnz;
-}
-
-/* Finite-difference increment of state i: 1e-8 (|y_i| + typical size). */
-static double fd_increment(const model *m, int i, double yi)
-{
-  const model_layout *L = &m->L;
-  double typ;
-  if (i < L->cage) {
-    /* r, r', theta, theta', omega, beta, beta', psi, psi', x_a, x_a' */
-    static const double roller_typ[11] = {1e-2, 1.0,  1.0, 100.0, 1000.0, 1e-3,
-                                          1.0,  1e-3, 1.0, 1e-4,  1.0};
-    typ = roller_typ[i % m->stride];
-  } else if (i < L->inner) {
-    static const double cage_typ[6] = {1e-3, 1e-3, 1.0, 1.0, 1.0, 100.0};
-    typ = cage_typ[i - L->cage];
-  } else {
-    /* ring positions, modal amplitudes and their rates */
-    const int local = i < L->outer + 4 || L->outer < 0 ? (i - L->inner) % 4 : (i - L->modes) % 4;
-    typ = local < 2 ? 1e-3 : 1.0;
-  }
-  return 1e-8 * (fabs(yi) + typ);
-}
-
-int model_jacobian(model *m, double t, const double *y, const double *f0, double *J)
-{
-  const model_layout *L = &m->L;
-  const int n = L->n, Z = m->Z, nm = m->nm;
-  const int qs = (m->flags & MODEL_QUASISTATIC) != 0;
-  double *yt = m->jy, *fb = m->jf0, *f1 = m->jf1;
-  int rc = 0;
-  if (f0) memcpy(fb, f0, (size_t)n * sizeof *fb);
-  else if ((rc = eval(m, t, y, fb, NULL)) != 0) return rc;
-  for (int i = 0; i < n * n; i++) J[i] = 0.0;
-
-  /* roller columns: only roller j's own contribution changes */
-  border B;
-  get_border(m, y, &B);
-  const double mi = m->mass.inner, mc = m->mass.cage, Jc = m->mass.cage_inertia;
-  const double mo = m->mass.outer;
-  const int sr = m->stride, sp = m->sp;
-  for (int j = 0; j < Z; j++) {
-    const int r0 = L->roller0 + sr * j;
-    roller_res base, o;
-    if (roller_contrib(m, j, y + r0, &B, &base, m->qm, NULL)) return 1;
-    for (int c = 0; c < sr; c++) {
-      double yr[11];
-      memcpy(yr, y + r0, (size_t)sr * sizeof *yr);
-      const double h = fd_increment(m, r0 + c, yr[c]);
-      yr[c] += h;
-      if (roller_contrib(m, j, yr, &B, &o, m->qm2, NULL)) return 1;
-      double *col = J + (size_t)(r0 + c) * (size_t)n;
-      if (c == 1) col[r0] = 1.0;     /* r' = rdot */
-      if (c == 3) col[r0 + 2] = 1.0; /* theta' = thetadot */
-      if (c == 6) col[r0 + 5] = 1.0; /* beta' = betadot */
-      if (c == 8) col[r0 + 7] = 1.0; /* psi' = psidot */
-      if (c == 10) col[r0 + 9] = 1.0; /* x_a' = x_adot */
-      col[r0 + 1] = (o.yd[1] - base.yd[1]) / h;
-      col[r0 + 3] = (o.yd[3] - base.yd[3]) / h;
-      col[r0 + 4] = (o.yd[4] - base.yd[4]) / h;
-      if (sp) {
-        col[r0 + 6] = (o.yd[6] - base.yd[6]) / h;
-        col[r0 + 8] = (o.yd[8] - base.yd[8]) / h;
-        col[r0 + 10] = (o.yd[10] - base.yd[10]) / h;
-      }
-      col[L->inner + 2] = (o.fi[0] - base.fi[0]) / (h * mi);
-      col[L->inner + 3] = (o.fi[1] - base.fi[1]) / (h * mi);
-      if (!qs) {
-        col[L->cage + 2] = (o.fc[0] - base.fc[0]) / (h * mc);
-        col[L->cage + 3] = (o.fc[1] - base.fc[1]) / (h * mc);
-        col[L->cage + 5] = (o.fc[2] - base.fc[2]) / (h * Jc);
-      }
-      if (m->ges) {
-        col[L->outer + 2] = (o.fo[0] - base.fo[0]) / (h * mo);
-        col[L->outer + 3] = (o.fo[1] - base.fo[1]) / (h * mo);
-        for (int q = 0; q < nm; q++) {
-          const double M = m->mass.modal[q + 2];
-          col[L->modes + 4 * q + 2] = (m->qm2[2 * q] - m->qm[2 * q]) / (h * M);
-          col[L->modes + 4 * q + 3] = (m->qm2[2 * q + 1] - m->qm[2 * q + 1]) / (h * M);
-        }
-      }
-    }
-    /* modal columns by the chain rule through (w, w', wdot, vdot) at
-     * theta_j: four evaluations of this roller instead of 4 (K - 1) full
-     * ones.  Rows: the roller, the outer ring translation and the modes
-     * (the inner ring and the cage do not see the flexure). */
-    if (nm > 0) {
-      double dres[4][5 + 2 + 2 * GS_MAX_MODES + 3];
-      for (int a = 0; a < 4; a++) {
-        double ds[4] = {0.0, 0.0, 0.0, 0.0};
-        const double h = 1e-8 * (a < 2 ? 1e-3 : 1.0);
-        ds[a] = h;
-        if (roller_contrib(m, j, y + r0, &B, &o, m->qm2, ds)) return 1;
-        double *d = dres[a];
-        d[0] = (o.yd[1] - base.yd[1]) / h;
-        d[1] = (o.yd[3] - base.yd[3]) / h;
-        d[2] = (o.yd[4] - base.yd[4]) / h;
-        d[3] = (o.fo[0] - base.fo[0]) / (h * mo);
-        d[4] = (o.fo[1] - base.fo[1]) / (h * mo);
-        for (int q = 0; q < 2 * nm; q++)
-          d[5 + q] = (m->qm2[q] - m->qm[q]) / (h * m->mass.modal[q / 2 + 2]);
-        if (sp) {
-          d[5 + 2 * nm] = (o.yd[6] - base.yd[6]) / h;
-          d[6 + 2 * nm] = (o.yd[8] - base.yd[8]) / h;
-          d[7 + 2 * nm] = (o.yd[10] - base.yd[10]) / h;
-        }
-      }
-      const double th = y[r0 + 2];
-      trig_fill(cos(th), sin(th), nm, m->ck, m->sk);
-      const int nd = 5 + 2 * nm + (sp ? 3 : 0);
-      for (int q = 0; q < nm; q++) {
-        const double k = (double)(q + 2), ck = m->ck[q], sk = m->sk[q];
-        /* d/da_k, d/db_k, d/dadot_k, d/dbdot_k as combinations of the four */
-        const double wts[4][2] = {{ck, -k * sk}, {sk, k * ck}, {ck, -sk / k}, {sk, ck / k}};
-        for (int v = 0; v < 4; v++) {
-          const int c = L->modes + 4 * q + v;
-          const double *d0 = dres[v < 2 ? 0 : 2], *d1 = dres[v < 2 ? 1 : 3];
-          double dc[5 + 2 + 2 * GS_MAX_MODES + 3];
-          for (int i = 0; i < nd; i++) dc[i] = wts[v][0] * d0[i] + wts[v][1] * d1[i];
-          double *col = J + (size_t)c * (size_t)n;
-          col[r0 + 1] += dc[0];
-          col[r0 + 3] += dc[1];
-          col[r0 + 4] += dc[2];
-          col[L->outer + 2] += dc[3];
-          col[L->outer + 3] += dc[4];
-          for (int i = 0; i < 2 * nm; i++) col[L->modes + 4 * (i / 2) + 2 + (i & 1)] += dc[5 + i];
-          if (sp) {
-            col[r0 + 6] += dc[5 + 2 * nm];
-            col[r0 + 8] += dc[6 + 2 * nm];
-            col[r0 + 10] += dc[7 + 2 * nm];
-          }
-        }
-      }
-    }
-  }
-
-  /* modal columns, ring part: kinematic identities, the constant beam and
-   * ring matrices, and the travel stop (piecewise linear) */
-  if (nm > 0) {
-    const int dimr = m->dimr;
-    /* ring coordinate i -> its acceleration row and mass */
-    for (int e = 0; e < m->nkc; e++) {
-      const ring_entry *E = &m->kc[e];
-      if (E->j < 2) continue; /* translation columns: full evaluations below */
-      const int q = (E->j - 2) / 2, ab = (E->j - 2) & 1;
-      const int cpos = L->modes + 4 * q + ab, cvel = cpos + 2;
-      const int row = E->i < 2 ? L->outer + 2 + E->i
-                               : L->modes + 4 * ((E->i - 2) / 2) + 2 + ((E->i - 2) & 1);
-      const double mass = E->i < 2 ? mo : m->mass.modal[(E->i - 2) / 2 + 2];
-      J[(size_t)cpos * (size_t)n + (size_t)row] -= E->k / mass;
-      J[(size_t)cvel * (size_t)n + (size_t)row] -= E->c / mass;
-    }
-    for (int q = 0; q < nm; q++)
-      for (int ab = 0; ab < 2; ab++) {
-        const int cpos = L->modes + 4 * q + ab;
-        J[(size_t)(cpos + 2) * (size_t)n + (size_t)cpos] = 1.0;
-      }
-    const int ne = 2 * m->nbeam;
-    const double *xr = m->xr;
-    get_border(m, y, &B);
-    for (int e = 0; e < ne; e++) {
-      const double *ce = m->ends_c + e * nm, *se = m->ends_s + e * nm;
-      double ur = B.co_y * m->ends_cos1[e] + B.co_z * m->ends_sin1[e];
-      for (int q = 0; q < nm; q++) ur += xr[2 + 2 * q] * ce[q] + xr[3 + 2 * q] * se[q];
-      double kst = 0.0;
-      (void)ges_stop_force(&m->p.ges, ges_groove_closing(ur), &kst);
-      if (!(kst > 0.0)) continue;
-      /* generalized stop force -k_s (u_r - H') g, g = (cos, sin, ce, se):
-       * its derivative in the modal coordinates is -k_s g g^T */
-      for (int qc = 0; qc < 2 * nm; qc++) {
-        const double gc = (qc & 1) ? se[qc / 2] : ce[qc / 2];
-        double *col = J + (size_t)(L->modes + 4 * (qc / 2) + (qc & 1)) * (size_t)n;
-        col[L->outer + 2] -= kst * m->ends_cos1[e] * gc / mo;
-        col[L->outer + 3] -= kst * m->ends_sin1[e] * gc / mo;
-        for (int qr = 0; qr < 2 * nm; qr++) {
-          const double gr = (qr & 1) ? se[qr / 2] : ce[qr / 2];
-          col[L->modes + 4 * (qr / 2) + 2 + (qr & 1)] -=
-              kst * gr * gc / m->mass.modal[qr / 2 + 2];
-        }
-      }
-    }
-    (void)dimr;
-  }
-
-  /* cage, inner ring and outer ring translation columns touch every
-   * roller: full evaluations */
-  memcpy(yt, y, (size_t)n * sizeof *yt);
-  const int cend = L->modes > 0 ? L->modes : n;
-  for (int c = L->cage; c < cend; c++) {
-    const double h = fd_increment(m, c, y[c]);
-    yt[c] = y[c] + h;
-    rc = eval(m, t, yt, f1, NULL);
-    yt[c] = y[c];
-    if (rc != 0) return rc;
-    double *col = J + (size_t)c * (size_t)n;
-    for (int i = 0; i < n; i++) col[i] = (f1[i] - fb[i]) / h;
-  }
-  return 0;
 }

@@ -38,17 +38,17 @@ gs_status ring_init(const gs_params *p, ring_modes *r, gs_error *err)
     return GS_FAIL(err, GS_EINPUT, "ring: modes K = %d outside 1..%d", K, GS_MAX_MODES);
   if (!(bp->width > 0.0) || !(bp->E > 0.0) || !(bp->density > 0.0))
     return GS_FAIL(err, GS_EINPUT,
-                        "ring: width %g m, modulus %g Pa and density %g kg/m^3 must be > 0",
-                        bp->width, bp->E, bp->density);
+                   "ring: width %g m, modulus %g Pa and density %g kg/m^3 must be > 0",
+                   bp->width, bp->E, bp->density);
   const double R_or = 0.5 * (bp->pitch_diameter + bp->roller_diameter) + 0.25 * bp->clearance;
   const double R_out = 0.5 * bp->outside_diameter;
   const double ts = p->ges.sleeve_thickness > 0.0 ? p->ges.sleeve_thickness : 0.0;
   const double h = R_out - R_or + (p->ring.sleeve_integrated ? ts : 0.0);
   if (!(h > 0.0) || !(R_or > 0.0))
     return GS_FAIL(err, GS_EINPUT,
-                        "ring: section thickness h = %g m (outer raceway radius %g m, "
-                        "outside radius %g m) must be > 0",
-                        h, R_or, R_out);
+                   "ring: section thickness h = %g m (outer raceway radius %g m, "
+                   "outside radius %g m) must be > 0",
+                   h, R_or, R_out);
 
   r->K = K;
   r->h = h;

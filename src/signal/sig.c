@@ -69,7 +69,7 @@ gs_status sig_fft_create(size_t n, double fs, sig_fft **out, gs_error *err)
   *out = NULL;
   if (n < 2 || !(fs > 0.0) || !isfinite(fs) || n > (size_t)1 << 30)
     return GS_FAIL(err, GS_EINPUT, "spectrum: need >= 2 samples and fs > 0 (n = %zu, fs = %g)",
-                        n, fs);
+                   n, fs);
   gs_status st = GS_OK;
   sig_fft *f = gs_calloc(1, sizeof *f);
   if (!f) return GS_FAIL(err, GS_ENOMEM, "spectrum: out of memory");

@@ -477,8 +477,8 @@ static gs_status analyse(arrow *a, gs_error *err)
       if (br >= 0 && bc >= 0) {
         if (br != bc) {
           st = GS_FAIL(err, GS_EINPUT,
-                            "linsol_arrow: pattern couples blocks %d and %d (entry %d, %d)", br, bc,
-                            r, c);
+                       "linsol_arrow: pattern couples blocks %d and %d (entry %d, %d)", br, bc,
+                       r, c);
           goto cleanup;
         }
         d = (size_t)br * (size_t)(bs * bs) + (size_t)lc * (size_t)bs + (size_t)lr;
@@ -525,7 +525,7 @@ static gs_status analyse(arrow *a, gs_error *err)
     }
   if (a->nr > 8 || bs > 16) {
     st = GS_FAIL(err, GS_EINPUT, "linsol_arrow: blocks of %d states with %d coupled rows "
-                      "(at most 16 and 8)", bs, a->nr);
+                 "(at most 16 and 8)", bs, a->nr);
     goto cleanup;
   }
 cleanup:
@@ -546,8 +546,8 @@ gs_status linsol_arrow_create(N_Vector y, int n, int nblk, int bs, int b0, const
   if (n < 1 || nblk < 0 || bs < 1 || b0 < 0 || b0 + nblk * bs > n || !colptr || !rowind ||
       (y && N_VGetLength(y) != n))
     return GS_FAIL(err, GS_EINPUT,
-                        "linsol_arrow: inconsistent sizes (n %d, %d blocks of %d from %d)", n, nblk,
-                        bs, b0);
+                   "linsol_arrow: inconsistent sizes (n %d, %d blocks of %d from %d)", n, nblk,
+                   bs, b0);
   arrow *a = gs_calloc(1, sizeof *a);
   SUNLinearSolver S = NULL;
   gs_status st = GS_OK;

@@ -88,6 +88,7 @@
 #include "base/util.h"
 
 #include "solve/linsol_arrow.h"
+#include "solve/model_jac.h"
 #include "physics/model.h"
 #include "physics/ring.h"
 #include "signal/sig.h"
@@ -678,9 +679,9 @@ static gs_status check_params(const gs_params *p, gs_error *err)
   if (!(s->sample_rate > 0.0) || !(s->tolerance > 0.0) || s->windows < 1 ||
       !(s->measure_revolutions > 0.0) || !(s->max_revolutions >= s->measure_revolutions + 1.0))
     return GS_FAIL(err, GS_EINPUT,
-                        "simulate: steady needs sample_rate > 0, tolerance > 0, windows >= 1, "
-                        "measure_revolutions > 0 and max_revolutions >= measure_revolutions + 1 "
-                        "(the cap includes the measurement window)");
+                   "simulate: steady needs sample_rate > 0, tolerance > 0, windows >= 1, "
+                   "measure_revolutions > 0 and max_revolutions >= measure_revolutions + 1 "
+                   "(the cap includes the measurement window)");
   if (s->band_high > 0.0 && s->band_low >= s->band_high)
     return GS_FAIL(err, GS_EINPUT, "simulate: steady.band_low must be below band_high");
   return GS_OK;
@@ -692,9 +693,9 @@ static gs_status alloc_buffers(run *R, gs_error *err)
   R->mcap = (size_t)floor(R->p->steady.measure_revolutions * R->Tc * R->fs);
   if (R->wcap < 10 || R->mcap < 16)
     return GS_FAIL(err, GS_EINPUT,
-                        "simulate: steady.sample_rate %g Hz gives %zu samples per cage revolution and "
-                        "%zu in the measurement window (need >= 8 and >= 16)",
-                        R->fs, R->wcap - 2, R->mcap);
+                   "simulate: steady.sample_rate %g Hz gives %zu samples per cage revolution and "
+                   "%zu in the measurement window (need >= 8 and >= 16)",
+                   R->fs, R->wcap - 2, R->mcap);
   R->ydl = gs_malloc((size_t)R->L->n * sizeof(double));
   if (!R->ydl) return GS_FAIL(err, GS_ENOMEM, "simulate: out of memory");
   R->wy = gs_malloc(R->wcap * sizeof(double));
@@ -823,7 +824,7 @@ static gs_status setup_linear_solver(run *R, sim_result *r, gs_error *err)
     R->ftmp = gs_malloc((size_t)n * sizeof *R->ftmp);
     if (!R->A || !R->Jd || !R->Jv || !R->diagpos || !R->ewv || !R->ftmp)
       return GS_FAIL(err, GS_ENOMEM, "simulate: out of memory (sparse %d x %d, %d non-zeros)",
-                          n, n, R->nnz);
+                     n, n, R->nnz);
     R->sparse = 1;
     sunindextype *cp = SUNSparseMatrix_IndexPointers(R->A);
     sunindextype *ri = SUNSparseMatrix_IndexValues(R->A);

@@ -368,11 +368,11 @@ gs_status qs_solve(const gs_params *p, qs_result *r, gs_error *err)
   r->converged = ok;
   if (!ok) {
     st = GS_FAIL(err, GS_ESOLVER,
-                      "static: Newton did not converge at F_r = %g N, %g rpm (%s support) "
-                      "after %d iterations: residual %.3g of F_r (tolerance %g), last step "
-                      "%.3g m (tolerance %g m)",
-                      p->operating.radial_load, p->operating.speed * 30.0 / GS_PI,
-                      L->outer >= 0 ? "GES" : "rigid", iters, res, QS_TOL_F, last, QS_TOL_X);
+                 "static: Newton did not converge at F_r = %g N, %g rpm (%s support) "
+                 "after %d iterations: residual %.3g of F_r (tolerance %g), last step "
+                 "%.3g m (tolerance %g m)",
+                 p->operating.radial_load, p->operating.speed * 30.0 / GS_PI,
+                 L->outer >= 0 ? "GES" : "rigid", iters, res, QS_TOL_F, last, QS_TOL_X);
   }
   /* fill the result from the final state (also when not converged) */
   (void)residual(&c, c.x, c.R);

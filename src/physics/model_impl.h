@@ -1,0 +1,149 @@
+/*
+ * model_impl.h - the inside of a model, shared by the right-hand side
+ * (src/physics/model.c) and its finite-difference Jacobian
+ * (src/solve/model_jac.c).  Nothing else includes it.
+ *
+ * The invariant: model_create() fills every field once from the validated
+ * parameters, and after that only the workspace block at the end changes
+ * (ring coordinates and forces, the cos/sin k theta and modal-load scratch
+ * of one roller, the scratch derivative vectors, the last inner ring
+ * force).  An evaluation therefore depends on (t, y), the flags and the
+ * load scale alone, never on an earlier evaluation; but two threads must
+ * not evaluate one model at the same time (each simulation builds its own).
+ *
+ * The roller evaluation model_roller_eval() is the seam both files use: a
+ * roller's derivatives depend on its own state and on the border states
+ * (rings, cage) only, and it returns its loads on those bodies instead of
+ * adding them, so the Jacobian can perturb one roller at a time.
+ */
+#ifndef GS_MODEL_IMPL_H
+#define GS_MODEL_IMPL_H
+
+#include "physics/contact.h"
+#include "physics/ges.h"
+#include "physics/model.h"
+#include "physics/ring.h"
+
+/* A nonzero of the constant ring stiffness / damping matrices. */
+typedef struct ring_entry {
+  int i, j;         /* row, column in the ring coordinates               */
+  double k;         /* stiffness, N/m                                    */
+  double c;         /* damping, N s/m                                    */
+} ring_entry;
+
+struct model {
+  gs_params p;                 /* private copy of the parameters          */
+  model_layout L;
+  unsigned flags;              /* MODEL_QUASISTATIC, ...                  */
+  double load_scale;           /* multiplies F_r (static continuation)    */
+  int Z, K, nm;                /* rollers, highest mode, K - 1 (GES)       */
+  int ges;                     /* 1: outer ring states exist              */
+  int sp;                      /* 1: spatial model (tilt and skew states) */
+  int stride;                  /* states per roller: 5 or 11              */
+  double mis;                  /* inner ring misalignment gamma_m, rad    */
+  double cla, sla;             /* cos, sin of the load angle lambda       */
+  int dimr;                    /* ring coordinates 2 + 2 nm (GES)          */
+  /* geometry, m */
+  double D, len, dm, R_ir, R_or, halfD;
+  /* masses */
+  model_masses mass;
+  /* loads */
+  double Fr_y, Fr_z;           /* radial load components, N              */
+  double g_y, g_z;             /* gravity, m/s^2                          */
+  double w_i;                  /* inner ring speed, rad/s                 */
+  double unbalance;            /* m_u e_u, kg m                           */
+  /* contacts */
+  contact_line line;           /* roller-raceway slices (steel-steel)     */
+  double Rx_i, Rx_o;           /* reduced radii for film and Hertz, m     */
+  double Kp;                   /* roller-cage pocket stiffness             */
+  double Kf;                   /* roller end / rib Hertz constant K_f,
+                                  N/m^1.5 (spatial; flange.h)             */
+  double hf, se2;              /* contact height h_f, half end clearance
+                                  s_e/2, m                                */
+  double bf;                   /* rib band half-width b_f (points at
+                                  y = +-b_f on each end face), m          */
+  double zeta_c, smooth;       /* film damping ratio, onset width m       */
+  double cage_ri;              /* cage face inner radius (windage), m     */
+  double cos_pocket[GS_MAX_ROLLERS], sin_pocket[GS_MAX_ROLLERS];
+  /* ring and support */
+  ring_modes ring;
+  ges_beam beam;
+  int nbeam;
+  double beam_eps[GS_MAX_ARCS];
+  double *ends_c;              /* cos k e at the 2n beam ends, [2n][nm]   */
+  double *ends_s;              /* sin k e                                  */
+  double ends_cos1[2 * GS_MAX_ARCS], ends_sin1[2 * GS_MAX_ARCS];
+  ring_entry *kc;              /* nonzeros of the ring K and C matrices   */
+  int nkc;
+  double beta;                 /* stiffness-proportional beam damping, s  */
+  /* rhs workspace */
+  double *xr, *vr, *fr;        /* ring coordinates, rates, forces [dimr]  */
+  double *ck, *sk;             /* cos k th, sin k th of one roller [nm]   */
+  double *qm, *qm2;            /* modal loads of one roller [2 nm]        */
+  double *ydot_ws;             /* a scratch derivative vector [n]         */
+  int flex_ns;                 /* azimuths of the flexure maximum (probe) */
+  double *flex_tab;            /* their cos/sin k theta [2 nm flex_ns]    */
+  double inner_force[2];       /* last total force on the inner ring, N   */
+  double *jy, *jf0, *jf1;      /* Jacobian workspace [n]                  */
+};
+
+/* cos k th, sin k th for k = 2..K+... into c[k-2], s[k-2] by the Chebyshev
+ * recurrence from (c1, s1) = (cos th, sin th). */
+static inline void trig_fill(double c1, double s1, int nm, double *c, double *s)
+{
+  double cp = 1.0, sp = 0.0, cc = c1, sc = s1;
+  const double two = 2.0 * c1;
+  for (int q = 0; q < nm; q++) {
+    const double cn = two * cc - cp, sn = two * sc - sp;
+    cp = cc;
+    sp = sc;
+    cc = cn;
+    sc = sn;
+    c[q] = cc;
+    s[q] = sc;
+  }
+}
+
+/* The states other than the rollers, as one roller sees them. */
+typedef struct border {
+  double ci_y, ci_z, vi_y, vi_z;   /* inner ring centre and velocity     */
+  double co_y, co_z, vo_y, vo_z;   /* outer ring (0 on BRS)              */
+  double cc_y, cc_z, vc_y, vc_z;   /* cage centre and velocity           */
+  double thcd, cthc, sthc;         /* cage speed, cos/sin theta_c        */
+  const double *xr, *vr;           /* ring coordinates and rates [dimr]  */
+} border;
+
+/* What one roller does: its derivatives and the loads it puts on the
+ * other bodies. */
+typedef struct roller_res {
+  double yd[11];       /* r', r'', theta', theta'', omega' (spatial:
+                          beta', beta'', psi', psi'', x_a', x_a'')    */
+  double tilt_i, tilt_o; /* relative tilts tau_i, tau_o (spatial), rad */
+  double fi[2];        /* force on the inner ring, N                   */
+  double fo[2];        /* force on the outer ring translation, N       */
+  double fc[3];        /* force (N) and torque (N m) on the cage       */
+  double Fin, Fon;     /* normal forces, N                             */
+  double del_i, del_o; /* approaches, m                                */
+  double ubar_i, ubar_o; /* entrainment speeds, m/s                    */
+  double pocket;       /* |pocket contact force|, N                    */
+  double flange;       /* larger rib normal force of the two ends, N   */
+} roller_res;
+
+/* Fill the border states from y (the ring coordinates into m->xr, m->vr). */
+void model_fill_border(model *m, const double *y, border *B);
+
+/* Roller j with state yr[0..stride-1] against the border states B.  qm
+ * (2 nm, written) receives its generalized loads on the outer ring modes.
+ * ds (NULL or 4 values) is added to the raceway flexure seen by the
+ * roller, (w, dw/dtheta, dw/dt, dv/dt) at theta_j: the roller depends on
+ * the modes only through these four (used by model_jacobian).  Returns 1
+ * when the roller has left the bearing, else 0. */
+int model_roller_eval(model *m, int j, const double *yr, const border *B, roller_res *o,
+                      double *qm, const double *ds);
+
+/* Derivatives yd of the state y at time t; when pr is not NULL also the
+ * report values.  Returns 0, or 1 for a non-finite state/result or a
+ * roller outside the bearing. */
+int model_eval(model *m, double t, const double *y, double *yd, model_probe *pr);
+
+#endif
