@@ -4,6 +4,10 @@
  * to steady state, then a measurement window (shared/MODEL.md sections 11,
  * 12, 16).
  *
+ * The run loop is here; the run's state (sim_impl.h) is shared with
+ * sim_linsys.c (Newton matrix, Jacobian, linear solver), sim_nvec.c
+ * (optimised vector operations) and sim_output.c (JSON and output files).
+ *
  * Linear solver and Jacobian (solver.linear_solver / solver.jacobian;
  * docs/performance.md has the measurements):
  *   dense + fd        SUNLinSol_Dense with CVODE's difference-quotient
@@ -83,354 +87,24 @@
  * buffers; CVODE's error handler writes into the run, never to stderr.
  */
 #include "solve/sim.h"
-#include "base/units.h"
-#include "base/alloc.h"
-#include "base/util.h"
+#include "solve/sim_impl.h"
 
-#include "solve/linsol_arrow.h"
-#include "solve/model_jac.h"
-#include "physics/model.h"
+#include "base/alloc.h"
+#include "base/units.h"
+#include "base/util.h"
 #include "physics/ring.h"
-#include "signal/sig.h"
-#include "solve/static.h"
 #include "solve/steady.h"
 
 #include <cvode/cvode.h>
-#include <errno.h>
 #include <math.h>
 #include <nvector/nvector_serial.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sundials/sundials_context.h>
-#include <sunlinsol/sunlinsol_dense.h>
-#include <sunlinsol/sunlinsol_klu.h>
-#include <sunmatrix/sunmatrix_dense.h>
-#include <sunmatrix/sunmatrix_sparse.h>
-#include <sys/stat.h>
-#include <time.h>
-#include <unistd.h>
-
-
-/* Everything one run owns. */
-typedef struct run {
-  const gs_params *p;
-  const sim_options *opt;
-  model *m;
-  const model_layout *L;
-  SUNContext sun;
-  void *cv;
-  N_Vector y, yi, atol;
-  SUNMatrix A;
-  SUNLinearSolver LS;         /* what CVODE calls: the timing wrapper     */
-  SUNLinearSolver LSin;       /* the solver it wraps                      */
-  int sparse;                 /* A is the CSC SUNSparseMatrix             */
-  int jac_kind;               /* 0 CVODE DQ, 1 structured (model_jacobian),
-                                 2 plain forward differences (sim.c)      */
-  int *colptr, *rowind;       /* CSC pattern of A (diagonal included)     */
-  int nnz;
-  double *Jd;                 /* dense n x n Jacobian scratch (sparse A)  */
-  N_Vector ewv;               /* error weights scratch (plain FD)         */
-  double *Jv;                 /* saved J: CSC values (sparse A)           */
-  int *diagpos;               /* CSC position of each diagonal entry      */
-  long njac;                  /* Jacobian evaluations (linsys_cb)         */
-  double *ftmp;               /* rhs scratch (plain FD)                   */
-  double *ydl;                /* rhs scratch (settle_probe)               */
-  /* time shares (monotonic clock), s, and Jacobian cost */
-  double t_rhs, t_jac, t_lin, t_sample;
-  long jac_rhs_equiv;
-  char cvmsg[400];            /* last CVODE error message (handler)      */
-  model_probe pr;
-  qs_result qs;
-  double Tc;                  /* nominal cage period, s                  */
-  double fs;                  /* sample rate, Hz                         */
-  double omega_c0;            /* rad/s                                   */
-  double m_outer;             /* outer ring mass, kg (NaN if unknown)    */
-  double t0_wall;
-  /* settling window */
-  double *wy, *wz;            /* inner ring acceleration of the window   */
-  size_t wcap, wn;
-  double wcage, wiy, wiz;     /* sums of cage speed, inner offset y, z   */
-  /* measurement window, mcap samples */
-  size_t mcap, mn;
-  double *mt, *ay, *az, *oay, *oaz, *iy, *iz, *oy, *oz, *cs, *cy, *cz, *hy, *hz;
-  double *amp, *amp_tmp;
-  sig_fft *fft;
-  double bin_qi[SIM_AZIMUTH_BINS], bin_qo[SIM_AZIMUTH_BINS];
-  long bin_n[SIM_AZIMUTH_BINS];
-  double sum_qmax, sum_loaded, max_qmax, max_pmax, min_film, sum_defl, max_stress, max_flex;
-  double max_tilt, max_skew;      /* spatial model, rad                     */
-  double max_axial, max_flange;   /* spatial model, m and N                 */
-  double qsl[GS_MAX_SLICES];      /* slice loads at the largest q_max, N    */
-  int nsl;
-} run;
-
 
 double sim_nominal_cage_speed(const gs_params *p)
 {
   return 0.5 * p->operating.speed * (1.0 - p->bearing.roller_diameter / p->bearing.pitch_diameter);
-}
-
-/* ---- vector operations ----------------------------------------------------
- * The Debian SUNDIALS 6.4 libraries are built without optimisation (-O0:
- * every element of N_VWSqrSumLocal_Serial goes through the stack), and
- * CVODE's vector operations on n = 110..160 states took a third of a run.
- * The serial vectors of a run get these -O2 versions of the hot operations
- * instead (same definitions as nvector_serial.c; every clone inherits the
- * table, N_VCopyOps).  The data layout stays NVECTOR_SERIAL's. */
-
-/* the serial content directly (NV_DATA_S, NV_LENGTH_S): the accessor
- * functions are calls into the -O0 library */
-#define VD(v) NV_DATA_S(v)
-#define VN(v) ((size_t)NV_LENGTH_S(v))
-
-/* z = a z + b y and z = a x + b y with the pointers declared unaliased, so
- * that the loops vectorise: CVODE mostly calls the in-place form (z = x,
- * cvPredict), where gcc's run-time alias check would fall back to the
- * scalar loop. */
-static void axpby_inplace(size_t n, double a, double *restrict z, double b,
-                          const double *restrict y)
-{
-  for (size_t i = 0; i < n; i++) z[i] = a * z[i] + b * y[i];
-}
-
-static void axpby(size_t n, double a, const double *restrict x, double b, const double *restrict y,
-                  double *restrict z)
-{
-  for (size_t i = 0; i < n; i++) z[i] = a * x[i] + b * y[i];
-}
-
-static void fv_linearsum(sunrealtype a, N_Vector x, sunrealtype b, N_Vector y, N_Vector z)
-{
-  const double *xd = VD(x), *yd = VD(y);
-  double *zd = VD(z);
-  const size_t n = VN(x);
-  if (zd == xd && zd == yd)
-    for (size_t i = 0; i < n; i++) zd[i] = (a + b) * zd[i];
-  else if (zd == xd) axpby_inplace(n, a, zd, b, yd);
-  else if (zd == yd) axpby_inplace(n, b, zd, a, xd);
-  else axpby(n, a, xd, b, yd, zd);
-}
-
-static void fv_const(sunrealtype c, N_Vector z)
-{
-  double *zd = VD(z);
-  const size_t n = VN(z);
-  for (size_t i = 0; i < n; i++) zd[i] = c;
-}
-
-static void fv_prod(N_Vector x, N_Vector y, N_Vector z)
-{
-  const double *xd = VD(x), *yd = VD(y);
-  double *zd = VD(z);
-  const size_t n = VN(x);
-  for (size_t i = 0; i < n; i++) zd[i] = xd[i] * yd[i];
-}
-
-static void fv_div(N_Vector x, N_Vector y, N_Vector z)
-{
-  const double *xd = VD(x), *yd = VD(y);
-  double *zd = VD(z);
-  const size_t n = VN(x);
-  for (size_t i = 0; i < n; i++) zd[i] = xd[i] / yd[i];
-}
-
-static void scale_to(size_t n, double c, const double *restrict x, double *restrict z)
-{
-  for (size_t i = 0; i < n; i++) z[i] = c * x[i];
-}
-
-static void fv_scale(sunrealtype c, N_Vector x, N_Vector z)
-{
-  const double *xd = VD(x);
-  double *zd = VD(z);
-  const size_t n = VN(x);
-  if (zd == xd)
-    for (size_t i = 0; i < n; i++) zd[i] *= c;
-  else scale_to(n, c, xd, zd);
-}
-
-static void fv_abs(N_Vector x, N_Vector z)
-{
-  const double *xd = VD(x);
-  double *zd = VD(z);
-  const size_t n = VN(x);
-  for (size_t i = 0; i < n; i++) zd[i] = fabs(xd[i]);
-}
-
-static void fv_inv(N_Vector x, N_Vector z)
-{
-  const double *xd = VD(x);
-  double *zd = VD(z);
-  const size_t n = VN(x);
-  for (size_t i = 0; i < n; i++) zd[i] = 1.0 / xd[i];
-}
-
-static void fv_addconst(N_Vector x, sunrealtype b, N_Vector z)
-{
-  const double *xd = VD(x);
-  double *zd = VD(z);
-  const size_t n = VN(x);
-  for (size_t i = 0; i < n; i++) zd[i] = xd[i] + b;
-}
-
-static sunrealtype fv_dotprod(N_Vector x, N_Vector y)
-{
-  const double *xd = VD(x), *yd = VD(y);
-  const size_t n = VN(x);
-  double s = 0.0;
-  for (size_t i = 0; i < n; i++) s += xd[i] * yd[i];
-  return s;
-}
-
-static sunrealtype fv_maxnorm(N_Vector x)
-{
-  const double *xd = VD(x);
-  const size_t n = VN(x);
-  double m = 0.0;
-  for (size_t i = 0; i < n; i++) m = fmax(m, fabs(xd[i]));
-  return m;
-}
-
-static sunrealtype fv_wsqrsum(N_Vector x, N_Vector w)
-{
-  const double *xd = VD(x), *wd = VD(w);
-  const size_t n = VN(x);
-  double s = 0.0;
-  for (size_t i = 0; i < n; i++) {
-    const double p = xd[i] * wd[i];
-    s += p * p;
-  }
-  return s;
-}
-
-static sunrealtype fv_wrmsnorm(N_Vector x, N_Vector w)
-{
-  return sqrt(fv_wsqrsum(x, w) / (double)VN(x));
-}
-
-static sunrealtype fv_wsqrsummask(N_Vector x, N_Vector w, N_Vector id)
-{
-  const double *xd = VD(x), *wd = VD(w), *idd = VD(id);
-  const size_t n = VN(x);
-  double s = 0.0;
-  for (size_t i = 0; i < n; i++)
-    if (idd[i] > 0.0) {
-      const double p = xd[i] * wd[i];
-      s += p * p;
-    }
-  return s;
-}
-
-static sunrealtype fv_wrmsnormmask(N_Vector x, N_Vector w, N_Vector id)
-{
-  return sqrt(fv_wsqrsummask(x, w, id) / (double)VN(x));
-}
-
-static sunrealtype fv_min(N_Vector x)
-{
-  const double *xd = VD(x);
-  const size_t n = VN(x);
-  double m = xd[0];
-  for (size_t i = 1; i < n; i++) m = fmin(m, xd[i]);
-  return m;
-}
-
-static sunrealtype fv_wl2norm(N_Vector x, N_Vector w) { return sqrt(fv_wsqrsum(x, w)); }
-
-static sunrealtype fv_l1norm(N_Vector x)
-{
-  const double *xd = VD(x);
-  const size_t n = VN(x);
-  double s = 0.0;
-  for (size_t i = 0; i < n; i++) s += fabs(xd[i]);
-  return s;
-}
-
-static void fv_compare(sunrealtype c, N_Vector x, N_Vector z)
-{
-  const double *xd = VD(x);
-  double *zd = VD(z);
-  const size_t n = VN(x);
-  for (size_t i = 0; i < n; i++) zd[i] = fabs(xd[i]) >= c ? 1.0 : 0.0;
-}
-
-static sunbooleantype fv_invtest(N_Vector x, N_Vector z)
-{
-  const double *xd = VD(x);
-  double *zd = VD(z);
-  const size_t n = VN(x);
-  sunbooleantype ok = SUNTRUE;
-  for (size_t i = 0; i < n; i++) {
-    if (xd[i] == 0.0) ok = SUNFALSE;
-    else zd[i] = 1.0 / xd[i];
-  }
-  return ok;
-}
-
-/* z = sum_k c_k X_k (z may be X_0) */
-static int fv_linearcombination(int nv, sunrealtype *c, N_Vector *X, N_Vector z)
-{
-  double *zd = VD(z);
-  const size_t n = VN(z);
-  if (nv == 1) {
-    fv_scale(c[0], X[0], z);
-    return 0;
-  }
-  const double *x0 = VD(X[0]), *x1 = VD(X[1]);
-  if (zd == x1) axpby_inplace(n, c[1], zd, c[0], x0);
-  else if (zd == x0) axpby_inplace(n, c[0], zd, c[1], x1);
-  else axpby(n, c[0], x0, c[1], x1, zd);
-  for (int k = 2; k < nv; k++) axpby_inplace(n, 1.0, zd, c[k], VD(X[k]));
-  return 0;
-}
-
-/* Z_k = a_k x + Y_k (Z_k may be Y_k) */
-static int fv_scaleaddmulti(int nv, sunrealtype *a, N_Vector x, N_Vector *Y, N_Vector *Z)
-{
-  const double *xd = VD(x);
-  const size_t n = VN(x);
-  for (int k = 0; k < nv; k++) {
-    double *zd = VD(Z[k]);
-    const double *yd = VD(Y[k]);
-    if (zd == yd) axpby_inplace(n, 1.0, zd, a[k], xd);
-    else axpby(n, a[k], xd, 1.0, yd, zd);
-  }
-  return 0;
-}
-
-#undef VD
-#undef VN
-
-static void fast_vector_ops(N_Vector v)
-{
-  N_Vector_Ops o = v->ops;
-  o->nvlinearsum = fv_linearsum;
-  o->nvconst = fv_const;
-  o->nvprod = fv_prod;
-  o->nvdiv = fv_div;
-  o->nvscale = fv_scale;
-  o->nvabs = fv_abs;
-  o->nvinv = fv_inv;
-  o->nvaddconst = fv_addconst;
-  o->nvdotprod = fv_dotprod;
-  o->nvmaxnorm = fv_maxnorm;
-  o->nvwrmsnorm = fv_wrmsnorm;
-  o->nvwrmsnormmask = fv_wrmsnormmask;
-  o->nvmin = fv_min;
-  o->nvwl2norm = fv_wl2norm;
-  o->nvl1norm = fv_l1norm;
-  o->nvcompare = fv_compare;
-  o->nvinvtest = fv_invtest;
-  o->nvlinearcombination = fv_linearcombination;
-  o->nvscaleaddmulti = fv_scaleaddmulti;
-  o->nvdotprodlocal = fv_dotprod;
-  o->nvmaxnormlocal = fv_maxnorm;
-  o->nvminlocal = fv_min;
-  o->nvl1normlocal = fv_l1norm;
-  o->nvinvtestlocal = fv_invtest;
-  o->nvwsqrsumlocal = fv_wsqrsum;
-  o->nvwsqrsummasklocal = fv_wsqrsummask;
 }
 
 static int rhs_cb(sunrealtype t, N_Vector y, N_Vector ydot, void *ud)
@@ -440,166 +114,6 @@ static int rhs_cb(sunrealtype t, N_Vector y, N_Vector ydot, void *ud)
   int rc = model_rhs(R->m, t, NV_DATA_S(y), NV_DATA_S(ydot));
   R->t_rhs += gs_monotonic_s() - t0;
   return rc;
-}
-
-/* Plain forward differences over all n columns with CVODE's increments
- * (cvLsDenseDQJac: inc_j = max(sqrt(u) |y_j|, minInc / ewt_j), minInc =
- * 1000 |h| u n ||f||_wrms): what solver.jacobian = fd means on a sparse
- * matrix, where CVODE has no difference-quotient Jacobian of its own. */
-static int jac_plain_fd(run *R, double t, N_Vector yv, N_Vector fy)
-{
-  const int n = R->L->n;
-  double *y = N_VGetArrayPointer(yv);
-  const double *f0 = N_VGetArrayPointer(fy);
-  if (CVodeGetErrWeights(R->cv, R->ewv) != CV_SUCCESS) return -1;
-  const double *ewt = N_VGetArrayPointer(R->ewv);
-  double h = 0.0;
-  CVodeGetCurrentStep(R->cv, &h);
-  const double u = SUN_UNIT_ROUNDOFF, srur = sqrt(u);
-  const double fnorm = N_VWrmsNorm(fy, R->ewv);
-  int rc = 0;
-  const double minInc = fnorm != 0.0 ? 1000.0 * fabs(h) * u * (double)n * fnorm : 1.0;
-  for (int j = 0; j < n; j++) {
-    const double ys = y[j];
-    const double inc = fmax(srur * fabs(ys), minInc / ewt[j]);
-    y[j] = ys + inc;
-    rc = model_rhs(R->m, t, y, R->ftmp);
-    y[j] = ys;
-    if (rc != 0) return rc;
-    double *col = R->Jd + (size_t)j * (size_t)n;
-    for (int i = 0; i < n; i++) col[i] = (R->ftmp[i] - f0[i]) / inc;
-  }
-  return 0;
-}
-
-/* J at (t, y) into R->Jd (dense, column-major), and for a sparse A its
- * pattern's values into R->Jv.  solver.jacobian = structured: the structured
- * finite-difference Jacobian of the model (model_jacobian); = fd with a
- * sparse matrix: jac_plain_fd. */
-static int eval_jacobian(run *R, double t, N_Vector y, N_Vector fy)
-{
-  const double t0 = gs_monotonic_s();
-  int rc;
-  if (R->jac_kind == 2) {
-    rc = jac_plain_fd(R, t, y, fy);
-    R->jac_rhs_equiv += R->L->n;
-  } else {
-    rc = model_jacobian(R->m, t, N_VGetArrayPointer(y), N_VGetArrayPointer(fy), R->Jd);
-    /* full evaluations: cage, inner and outer translation columns; the
-     * roller columns cost about 9 roller sweeps (model.h) */
-    R->jac_rhs_equiv += (R->L->modes > 0 ? R->L->modes : R->L->n) - R->L->cage + 9;
-  }
-  if (rc == 0 && R->sparse) {
-    const size_t n = (size_t)R->L->n;
-    for (int c = 0; c < R->L->n; c++)
-      for (int k = R->colptr[c]; k < R->colptr[c + 1]; k++)
-        R->Jv[k] = R->Jd[(size_t)c * n + (size_t)R->rowind[k]];
-  }
-  R->njac++;
-  R->t_jac += gs_monotonic_s() - t0;
-  return rc;
-}
-
-/* CVODE's linear-system callback: A = I - gamma J with J re-evaluated only
- * when CVODE says it is stale (jok false), else the saved one (the same
- * reuse rule as CVODE's own cvLsLinSys, without its copy of J and the
- * unoptimised SUNMatCopy / SUNMatScaleAddI of the library). */
-static int linsys_cb(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix A, sunbooleantype jok,
-                     sunbooleantype *jcur, sunrealtype gamma, void *ud, N_Vector t1, N_Vector t2,
-                     N_Vector t3)
-{
-  (void)t1;
-  (void)t2;
-  (void)t3;
-  run *R = ud;
-  if (!jok) {
-    int rc = eval_jacobian(R, t, y, fy);
-    if (rc != 0) return rc;
-    *jcur = SUNTRUE;
-  } else {
-    *jcur = SUNFALSE;
-  }
-  const double t0 = gs_monotonic_s();
-  const int n = R->L->n;
-  if (R->sparse) {
-    double *v = SUNSparseMatrix_Data(A);
-    for (int k = 0; k < R->nnz; k++) v[k] = -gamma * R->Jv[k];
-    for (int c = 0; c < n; c++) v[R->diagpos[c]] += 1.0;
-  } else {
-    double *a = SUNDenseMatrix_Data(A);
-    const size_t nn = (size_t)n * (size_t)n;
-    for (size_t k = 0; k < nn; k++) a[k] = -gamma * R->Jd[k];
-    for (int c = 0; c < n; c++) a[(size_t)c * (size_t)n + (size_t)c] += 1.0;
-  }
-  R->t_lin += gs_monotonic_s() - t0;
-  return 0;
-}
-
-/* ---- a timing wrapper around the linear solver -------------------------- */
-
-typedef struct timed_ls {
-  SUNLinearSolver in;
-  double *acc;                /* seconds accumulator (run's t_lin)        */
-} timed_ls;
-
-#define TLS(S) ((timed_ls *)(S)->content)
-
-static SUNLinearSolver_Type tls_gettype(SUNLinearSolver S) { return SUNLinSolGetType(TLS(S)->in); }
-static SUNLinearSolver_ID tls_getid(SUNLinearSolver S) { return SUNLinSolGetID(TLS(S)->in); }
-static int tls_initialize(SUNLinearSolver S) { return SUNLinSolInitialize(TLS(S)->in); }
-static sunindextype tls_lastflag(SUNLinearSolver S) { return SUNLinSolLastFlag(TLS(S)->in); }
-static int tls_space(SUNLinearSolver S, long *lrw, long *liw)
-{
-  return SUNLinSolSpace(TLS(S)->in, lrw, liw);
-}
-
-static int tls_setup(SUNLinearSolver S, SUNMatrix A)
-{
-  const double t0 = gs_monotonic_s();
-  int rc = SUNLinSolSetup(TLS(S)->in, A);
-  *TLS(S)->acc += gs_monotonic_s() - t0;
-  return rc;
-}
-
-static int tls_solve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, sunrealtype tol)
-{
-  const double t0 = gs_monotonic_s();
-  int rc = SUNLinSolSolve(TLS(S)->in, A, x, b, tol);
-  *TLS(S)->acc += gs_monotonic_s() - t0;
-  return rc;
-}
-
-/* Frees the wrapper only; the run frees the wrapped solver. */
-static int tls_free(SUNLinearSolver S)
-{
-  if (!S) return 0;
-  gs_free(S->content);
-  S->content = NULL;
-  SUNLinSolFreeEmpty(S);
-  return 0;
-}
-
-static SUNLinearSolver timed_ls_create(SUNLinearSolver in, double *acc, SUNContext sun)
-{
-  SUNLinearSolver S = SUNLinSolNewEmpty(sun);
-  timed_ls *c = gs_malloc(sizeof *c);
-  if (!S || !c) {
-    gs_free(c);
-    if (S) SUNLinSolFreeEmpty(S);
-    return NULL;
-  }
-  c->in = in;
-  c->acc = acc;
-  S->content = c;
-  S->ops->gettype = tls_gettype;
-  S->ops->getid = tls_getid;
-  S->ops->initialize = tls_initialize;
-  S->ops->setup = tls_setup;
-  S->ops->solve = tls_solve;
-  S->ops->lastflag = tls_lastflag;
-  S->ops->space = tls_space;
-  S->ops->free = tls_free;
-  return S;
 }
 
 /* CVODE's messages go into the run (never stderr).  Warnings (code > 0)
@@ -746,120 +260,6 @@ static void free_run(run *R)
   sig_fft_destroy(R->fft);
 }
 
-/* CSC pattern of the Newton matrix: model_jacobian_pattern plus the
- * diagonal (I - gamma J has it; SUNMatScaleAddI then works in place). */
-static gs_status build_pattern(run *R, gs_error *err)
-{
-  const int n = R->L->n;
-  const int nz = model_jacobian_pattern(R->m, NULL, NULL, 0);
-  int *rows = gs_malloc((size_t)nz * sizeof *rows), *cols = gs_malloc((size_t)nz * sizeof *cols);
-  R->colptr = gs_calloc((size_t)n + 1, sizeof *R->colptr);
-  R->rowind = gs_malloc(((size_t)nz + (size_t)n) * sizeof *R->rowind);
-  gs_status st = GS_OK;
-  if (!rows || !cols || !R->colptr || !R->rowind) {
-    st = GS_FAIL(err, GS_ENOMEM, "simulate: out of memory (pattern, %d non-zeros)", nz);
-    goto cleanup;
-  }
-  if (model_jacobian_pattern(R->m, rows, cols, nz) != nz) {
-    st = GS_FAIL(err, GS_EINTERNAL, "simulate: Jacobian pattern changed size");
-    goto cleanup;
-  }
-  int k = 0, q = 0;
-  for (int c = 0; c < n; c++) {
-    int diag = 0;
-    R->colptr[c] = k;
-    for (; q < nz && cols[q] == c; q++) {
-      if (!diag && rows[q] > c) {
-        R->rowind[k++] = c;
-        diag = 1;
-      }
-      if (rows[q] == c) diag = 1;
-      R->rowind[k++] = rows[q];
-    }
-    if (!diag) R->rowind[k++] = c;
-  }
-  R->colptr[n] = k;
-  R->nnz = k;
-cleanup:
-  gs_free(rows);
-  gs_free(cols);
-  return st;
-}
-
-/* The linear solver and the Jacobian (docs/performance.md):
- *   dense + fd        SUNLinSol_Dense, CVODE's difference-quotient Jacobian
- *                     (the baseline);
- *   dense + structured SUNLinSol_Dense, model_jacobian (the structured FD
- *                     Jacobian: "structured" in the config means that);
- *   klu / arrow       a CSC SUNSparseMatrix of the model's pattern with
- *                     SUNLinSol_KLU or the arrowhead Schur-complement solver
- *                     (linsol_arrow.h); Jacobian model_jacobian, or plain
- *                     forward differences over all columns for fd.
- * Every solver runs inside a timing wrapper (time_linsol_s). */
-static gs_status setup_linear_solver(run *R, sim_result *r, gs_error *err)
-{
-  const solver_params *s = &R->p->solver;
-  const int n = R->L->n;
-  const int kind = s->linear_solver;
-  const int structured = s->jacobian != 0;
-  const char *what = NULL;
-  if (kind == SIM_LINSOL_DENSE) {
-    R->A = SUNDenseMatrix(n, n, R->sun);
-    if (!R->A) return GS_FAIL(err, GS_ENOMEM, "simulate: out of memory (dense %d x %d)", n, n);
-    R->LSin = SUNLinSol_Dense(R->y, R->A, R->sun);
-    R->jac_kind = structured ? 1 : 0;
-    if (structured) {
-      R->Jd = gs_malloc((size_t)n * (size_t)n * sizeof *R->Jd);
-      if (!R->Jd) return GS_FAIL(err, GS_ENOMEM, "simulate: out of memory (dense %d x %d)", n, n);
-    }
-    what = "dense LU (SUNLinSol_Dense)";
-  } else if (kind == SIM_LINSOL_KLU || kind == SIM_LINSOL_ARROW) {
-    gs_status st = build_pattern(R, err);
-    if (st) return st;
-    R->A = SUNSparseMatrix(n, n, R->nnz, CSC_MAT, R->sun);
-    R->Jd = gs_malloc((size_t)n * (size_t)n * sizeof *R->Jd);
-    R->Jv = gs_calloc((size_t)R->nnz, sizeof *R->Jv);
-    R->diagpos = gs_malloc((size_t)n * sizeof *R->diagpos);
-    R->ewv = N_VClone(R->y);
-    R->ftmp = gs_malloc((size_t)n * sizeof *R->ftmp);
-    if (!R->A || !R->Jd || !R->Jv || !R->diagpos || !R->ewv || !R->ftmp)
-      return GS_FAIL(err, GS_ENOMEM, "simulate: out of memory (sparse %d x %d, %d non-zeros)",
-                     n, n, R->nnz);
-    R->sparse = 1;
-    sunindextype *cp = SUNSparseMatrix_IndexPointers(R->A);
-    sunindextype *ri = SUNSparseMatrix_IndexValues(R->A);
-    for (int c = 0; c <= n; c++) cp[c] = R->colptr[c];
-    for (int q = 0; q < R->nnz; q++) ri[q] = R->rowind[q];
-    for (int c = 0; c < n; c++)
-      for (int q = R->colptr[c]; q < R->colptr[c + 1]; q++)
-        if (R->rowind[q] == c) R->diagpos[c] = q;
-    memset(SUNSparseMatrix_Data(R->A), 0, (size_t)R->nnz * sizeof(double));
-    R->jac_kind = structured ? 1 : 2;
-    if (kind == SIM_LINSOL_KLU) {
-      R->LSin = SUNLinSol_KLU(R->y, R->A, R->sun);
-      what = "KLU sparse LU (SUNLinSol_KLU)";
-    } else {
-      st = linsol_arrow_create(R->y, n, R->L->rollers, R->L->roller_stride, R->L->roller0, R->colptr, R->rowind,
-                               R->sun, &R->LSin, err);
-      if (st) return st;
-      what = "arrowhead Schur complement (linsol_arrow)";
-    }
-  } else {
-    return GS_FAIL(err, GS_EINPUT, "simulate: unknown solver.linear_solver %d", kind);
-  }
-  if (!R->LSin) return GS_FAIL(err, GS_ENOMEM, "simulate: linear solver creation failed");
-  R->LS = timed_ls_create(R->LSin, &R->t_lin, R->sun);
-  if (!R->LS) return GS_FAIL(err, GS_ENOMEM, "simulate: out of memory (linear solver)");
-  if (CVodeSetLinearSolver(R->cv, R->LS, R->A) != CVLS_SUCCESS)
-    return GS_FAIL(err, GS_EINTERNAL, "simulate: CVodeSetLinearSolver failed: %s", R->cvmsg);
-  if (R->jac_kind != 0 && CVodeSetLinSysFn(R->cv, linsys_cb) != CVLS_SUCCESS)
-    return GS_FAIL(err, GS_EINTERNAL, "simulate: CVodeSetLinSysFn failed: %s", R->cvmsg);
-  static const char *const jac_names[] = {"CVODE DQ Jacobian", "structured FD Jacobian (model_jacobian)",
-                                          "plain FD Jacobian (all columns)"};
-  snprintf(r->linear_solver, sizeof r->linear_solver, "%s, %s", what, jac_names[R->jac_kind]);
-  return GS_OK;
-}
-
 static gs_status setup_cvode(run *R, sim_result *r, gs_error *err)
 {
   const solver_params *s = &R->p->solver;
@@ -869,7 +269,7 @@ static gs_status setup_cvode(run *R, sim_result *r, gs_error *err)
   R->y = N_VNew_Serial(n, R->sun);
   if (!R->y) return GS_FAIL(err, GS_ENOMEM, "simulate: out of memory");
   if (R->p->solver.linear_solver != SIM_LINSOL_DENSE || R->p->solver.jacobian != 0)
-    fast_vector_ops(R->y); /* the dense + DQ baseline keeps the library's */
+    sim_nvec_fast_ops(R->y); /* the dense + DQ baseline keeps the library's */
   R->yi = N_VClone(R->y);
   R->atol = N_VClone(R->y);
   if (!R->yi || !R->atol) return GS_FAIL(err, GS_ENOMEM, "simulate: out of memory");
@@ -887,7 +287,7 @@ static gs_status setup_cvode(run *R, sim_result *r, gs_error *err)
   if (!f && s->max_step > 0.0) f = CVodeSetMaxStep(R->cv, s->max_step);
   f = f ? f : CVodeSetStabLimDet(R->cv, s->stability_limit ? SUNTRUE : SUNFALSE);
   if (f) return GS_FAIL(err, GS_EINPUT, "simulate: CVODE set-up failed: %s", R->cvmsg);
-  if ((st = setup_linear_solver(R, r, err))) return st;
+  if ((st = sim_linsys_setup(R, r, err))) return st;
   /* Reuse (docs/performance.md, measured at the reference point): with the
    * structured Jacobian a new J every 200 steps instead of CVODE's 51
    * (msbj) and a new Newton matrix every 50 steps instead of 20 (msbp)
@@ -1087,100 +487,238 @@ static void progress(run *R, double t, int windows, int measuring, double a_rms,
   R->opt->on_progress(R->opt->progress_ctx, &pg);
 }
 
-/* ---- output files ---------------------------------------------------- */
-
-typedef struct afile {
-  FILE *f;
-  char tmp[4096], dst[4096];
-} afile;
-
-static gs_status af_open(afile *a, const char *dir, const char *name, gs_error *err)
-{
-  int n1 = snprintf(a->dst, sizeof a->dst, "%s/%s", dir, name);
-  int n2 = snprintf(a->tmp, sizeof a->tmp, "%s/.%s.tmp", dir, name);
-  if (n1 < 0 || n2 < 0 || (size_t)n1 >= sizeof a->dst || (size_t)n2 >= sizeof a->tmp)
-    return GS_FAIL(err, GS_EIO, "simulate: output path too long: %s", dir);
-  a->f = fopen(a->tmp, "w");
-  if (!a->f) return GS_FAIL(err, GS_EIO, "simulate: cannot write %s: %s", a->tmp, strerror(errno));
-  return GS_OK;
-}
-
-/* flush, fsync, close, rename: a reader sees the old file or the whole new
- * one, never half of it. */
-static gs_status af_close(afile *a, gs_error *err)
-{
-  int bad = ferror(a->f) || fflush(a->f) != 0 || fsync(fileno(a->f)) != 0;
-  bad = (fclose(a->f) != 0) || bad;
-  a->f = NULL;
-  if (bad || rename(a->tmp, a->dst) != 0) {
-    int e = errno;
-    remove(a->tmp);
-    return GS_FAIL(err, GS_EIO, "simulate: cannot write %s: %s", a->dst, strerror(e));
-  }
-  return GS_OK;
-}
-
-static gs_status write_outputs(run *R, const sim_result *r, const char *dir, gs_error *err)
-{
-  if (mkdir(dir, 0777) != 0 && errno != EEXIST)
-    return GS_FAIL(err, GS_EIO, "simulate: cannot create %s: %s", dir, strerror(errno));
-  afile a;
-  gs_status st;
-  const double um = 1e6;
-  if (R->mn > 0) {
-    if ((st = af_open(&a, dir, "timeseries.csv", err))) return st;
-    fprintf(a.f, "t_s,inner_acc_y_m_s2,inner_acc_z_m_s2,inner_disp_y_um,inner_disp_z_um,"
-                 "outer_acc_y_m_s2,outer_acc_z_m_s2,outer_disp_y_um,outer_disp_z_um,"
-                 "housing_acc_y_m_s2,housing_acc_z_m_s2,cage_speed_rpm,cage_y_um,cage_z_um\n");
-    for (size_t i = 0; i < R->mn; i++)
-      fprintf(a.f, "%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n",
-              R->mt[i], R->ay[i], R->az[i], R->iy[i] * um, R->iz[i] * um, R->oay[i], R->oaz[i],
-              R->oy[i] * um, R->oz[i] * um, R->hy[i], R->hz[i], R->cs[i] * GS_RPM_PER_RAD_S,
-              R->cy[i] * um, R->cz[i] * um);
-    if ((st = af_close(&a, err))) return st;
-
-    if ((st = af_open(&a, dir, "spectrum.csv", err))) return st;
-    fprintf(a.f, "f_Hz,amplitude_m_s2\n");
-    size_t nb = sig_fft_bins(R->fft);
-    for (size_t k = 0; k < nb; k++) fprintf(a.f, "%.9g,%.9g\n", (double)k * r->df, R->amp[k]);
-    if ((st = af_close(&a, err))) return st;
-
-    if ((st = af_open(&a, dir, "rollers.csv", err))) return st;
-    fprintf(a.f, "azimuth_deg,inner_load_N,outer_load_N,samples\n");
-    for (int b = 0; b < SIM_AZIMUTH_BINS; b++) {
-      double c = (b + 0.5) * 360.0 / SIM_AZIMUTH_BINS;
-      double n = (double)R->bin_n[b];
-      fprintf(a.f, "%.6g,%.9g,%.9g,%ld\n", c, n > 0 ? R->bin_qi[b] / n : 0.0,
-              n > 0 ? R->bin_qo[b] / n : 0.0, R->bin_n[b]);
-    }
-    if ((st = af_close(&a, err))) return st;
-
-    if ((st = af_open(&a, dir, "cage_orbit.csv", err))) return st;
-    fprintf(a.f, "t_s,y_um,z_um\n");
-    for (size_t i = 0; i < R->mn; i++)
-      fprintf(a.f, "%.9g,%.9g,%.9g\n", R->mt[i], R->cy[i] * um, R->cz[i] * um);
-    if ((st = af_close(&a, err))) return st;
-  }
-  json_t *j = sim_result_json(r);
-  if (!j) return GS_FAIL(err, GS_ENOMEM, "simulate: out of memory (summary)");
-  if ((st = af_open(&a, dir, "summary.json", err))) {
-    json_decref(j);
-    return st;
-  }
-  int jr = json_dumpf(j, a.f, JSON_INDENT(2) | JSON_REAL_PRECISION(10));
-  json_decref(j);
-  if (jr != 0) {
-    fclose(a.f);
-    remove(a.tmp);
-    return GS_FAIL(err, GS_EIO, "simulate: cannot write %s", a.dst);
-  }
-  fputc('\n', a.f);
-  return af_close(&a, err);
-}
-
 /* ---- the run ------------------------------------------------------------ */
 
 typedef enum phase { PH_SETTLE, PH_MEASURE, PH_DONE } phase;
+
+/* Where the sampling loop stands. */
+typedef struct loop_state {
+  steady_detector det;  /* the settling windows' steady detector          */
+  int max_windows;      /* settling windows allowed                       */
+  double t_cap;         /* CVODE's stop time, s                           */
+  long k;               /* next sample index: t_k = k / f_s               */
+  long cur_window;      /* settling window of the last sample             */
+  int windows;          /* settling windows closed                        */
+  phase ph;
+  double t;             /* CVODE's time after its last step, s            */
+} loop_state;
+
+/* Procedure step 1 (file header): checks, the nominal cage period, the
+ * outer ring mass, the quasi-static state, the model, the buffers and
+ * CVODE.  *go = 1 when the integration can start; a quasi-static solve
+ * that does not converge is a result (r->status, r->reason; GS_OK, *go 0). */
+static gs_status run_prepare(run *R, sim_result *r, gs_error *err, int *go)
+{
+  const gs_params *p = R->p;
+  *go = 0;
+  gs_status st = check_params(p, err);
+  if (st) return st;
+  R->omega_c0 = sim_nominal_cage_speed(p);
+  R->Tc = 2.0 * GS_PI / R->omega_c0;
+  R->fs = p->steady.sample_rate;
+  r->cage_speed_nominal = R->omega_c0;
+  {
+    ring_modes rm;
+    gs_error e2;
+    gs_error_clear(&e2);
+    if (ring_init(p, &rm, &e2) == GS_OK && rm.mass > 0.0) R->m_outer = rm.mass;
+  }
+
+  st = qs_solve(p, &R->qs, err);
+  if (st == GS_ESOLVER || (st == GS_OK && !R->qs.converged)) {
+    r->status = GS_ESOLVER;
+    snprintf(r->reason, sizeof r->reason, "quasi-static equilibrium did not converge: %.200s",
+             st ? err->msg : "no convergence");
+    gs_error_clear(err);
+    return GS_OK;
+  }
+  if (st) return st;
+  r->qs_q_max = R->qs.q_max;
+  r->qs_loaded = R->qs.loaded;
+
+  if ((st = model_create(p, &R->m, err))) return st;
+  R->L = model_get_layout(R->m);
+  if ((st = alloc_buffers(R, err))) return st;
+  if ((st = setup_cvode(R, r, err))) return st;
+  *go = 1;
+  return GS_OK;
+}
+
+static void loop_init(const run *R, loop_state *S)
+{
+  const gs_params *p = R->p;
+  {
+    double fl[STEADY_METRICS] = {SIG_A0, 1e-3 * R->omega_c0, 1e-7};
+    steady_init(&S->det, p->steady.windows, p->steady.tolerance, fl);
+  }
+  /* steady.max_revolutions caps the whole simulated time, measurement
+   * window included (as config.c checks it) */
+  S->max_windows = (int)floor(p->steady.max_revolutions - p->steady.measure_revolutions + 1e-9);
+  S->t_cap = (p->steady.max_revolutions + 1.0) * R->Tc;
+  S->k = 0;
+  S->cur_window = 0;
+  S->windows = 0;
+  S->ph = PH_SETTLE;
+  S->t = 0.0;
+}
+
+/* The reason of a run that did not become steady within its cap. */
+static void not_steady_reason(const run *R, sim_result *r, const loop_state *S)
+{
+  const gs_params *p = R->p;
+  const steady_detector *det = &S->det;
+  const int windows = S->windows;
+  if (det->worst_metric >= 0)
+    snprintf(r->reason, sizeof r->reason,
+             "not steady after %d cage revolutions: %s differs by %.3g%% between the last "
+             "two blocks of %d windows (allowed %.3g%%: tolerance %.3g%% or the scatter; "
+             "cap %g revolutions incl. %g measured)",
+             windows, steady_metric_name(det->worst_metric), 100.0 * det->worst,
+             p->steady.windows, 100.0 * det->allowance[det->worst_metric],
+             100.0 * p->steady.tolerance, p->steady.max_revolutions,
+             p->steady.measure_revolutions);
+  else
+    snprintf(r->reason, sizeof r->reason,
+             "not steady after %d cage revolution%s (steady.max_revolutions = %g incl. %g "
+             "measured): at least %d windows are needed",
+             windows, windows == 1 ? "" : "s", p->steady.max_revolutions,
+             p->steady.measure_revolutions, steady_min_windows(det));
+}
+
+/* Procedure step 3: close settling window w (the sample at tk is the first
+ * of the next one) and ask the detector; steady starts the measurement,
+ * the last allowed window without it ends the run (GS_ENOTSTEADY). */
+static void close_window(run *R, sim_result *r, loop_state *S, double tk, long w)
+{
+  double n = (double)R->wn;
+  double mtr[STEADY_METRICS] = {sig_rms2(R->wy, R->wz, R->wn), R->wcage / n,
+                                hypot(R->wiy / n, R->wiz / n)};
+  S->windows++;
+  int s = steady_push(&S->det, mtr);
+  progress(R, tk, S->windows, s, mtr[0], S->det.worst, mtr[1]);
+  R->wn = 0;
+  R->wcage = R->wiy = R->wiz = 0.0;
+  S->cur_window = w;
+  if (s) S->ph = PH_MEASURE;
+  else if (S->windows >= S->max_windows) {
+    r->status = GS_ENOTSTEADY;
+    not_steady_reason(R, r, S);
+    S->ph = PH_DONE;
+  }
+}
+
+/* The sample at tk (state in R->yi): the light probe while settling, the
+ * full one in the measurement window (procedure steps 2-4). */
+static void take_sample(run *R, sim_result *r, loop_state *S, double tk)
+{
+  double *yi = N_VGetArrayPointer(R->yi);
+  int light = S->ph == PH_SETTLE;
+  if (light) settle_probe(R, tk, yi);
+  else model_probe_state(R->m, tk, yi, &R->pr);
+  if (S->ph == PH_SETTLE) {
+    long w = (long)floor(tk / R->Tc);
+    if (w > S->cur_window) {
+      close_window(R, r, S, tk, w);
+      if (S->ph == PH_DONE) return;
+    }
+  }
+  if (S->ph == PH_SETTLE) {
+    if (R->wn < R->wcap) {
+      R->wy[R->wn] = R->pr.inner_acc[0];
+      R->wz[R->wn] = R->pr.inner_acc[1];
+      R->wn++;
+    }
+    R->wcage += R->pr.cage_speed;
+    R->wiy += R->pr.inner_pos[0];
+    R->wiz += R->pr.inner_pos[1];
+  } else if (S->ph == PH_MEASURE) {
+    if (light) model_probe_state(R->m, tk, yi, &R->pr); /* the window just became steady */
+    measure_sample(R, tk, yi);
+    if (R->mn >= R->mcap) S->ph = PH_DONE;
+  }
+}
+
+/* The samples t_k <= t that CVODE's last step passed, from its dense
+ * output. */
+static void take_samples(run *R, sim_result *r, loop_state *S)
+{
+  while (S->ph != PH_DONE && (double)S->k / R->fs <= S->t) {
+    double tk = (double)S->k / R->fs;
+    if (CVodeGetDky(R->cv, tk, 0, R->yi) != CV_SUCCESS) {
+      r->status = GS_EINTERNAL;
+      snprintf(r->reason, sizeof r->reason, "CVodeGetDky failed at t = %.6g s: %.150s", tk, R->cvmsg);
+      S->ph = PH_DONE;
+      return;
+    }
+    take_sample(R, r, S, tk);
+    S->k++;
+  }
+}
+
+/* CVODE in one-step mode until the measurement window is full or the run
+ * ends otherwise: a CVODE failure (GS_EMODEL for the right-hand side,
+ * GS_ESOLVER), the step budget, an interrupt (GS_EINTR). */
+static void integrate(run *R, sim_result *r, loop_state *S)
+{
+  const gs_params *p = R->p;
+  const sim_options *opt = R->opt;
+  while (S->ph != PH_DONE) {
+    int flag = CVode(R->cv, S->t_cap, R->y, &S->t, CV_ONE_STEP);
+    if (flag < 0) {
+      char *name = CVodeGetReturnFlagName(flag);
+      r->status = (flag == CV_RHSFUNC_FAIL || flag == CV_FIRST_RHSFUNC_ERR ||
+                   flag == CV_REPTD_RHSFUNC_ERR || flag == CV_UNREC_RHSFUNC_ERR)
+                      ? GS_EMODEL : GS_ESOLVER;
+      snprintf(r->reason, sizeof r->reason, "CVODE %s at t = %.6g s (window %d): %.150s",
+               name ? name : "failure", S->t, S->windows + 1, R->cvmsg);
+      free(name); /* CVODE allocated it */
+      break;
+    }
+    long nst = 0;
+    CVodeGetNumSteps(R->cv, &nst);
+    const double ts0 = gs_monotonic_s();
+    take_samples(R, r, S);
+    R->t_sample += gs_monotonic_s() - ts0;
+    if (S->ph != PH_DONE && nst >= p->solver.max_steps) {
+      r->status = GS_ESOLVER;
+      snprintf(r->reason, sizeof r->reason,
+               "CVODE: step budget spent (solver.max_steps = %ld) at t = %.6g s, window %d%s",
+               p->solver.max_steps, S->t, S->windows + 1, S->ph == PH_MEASURE ? " (measuring)" : "");
+      S->ph = PH_DONE;
+    }
+    if (S->ph != PH_DONE && opt && opt->cancel && *opt->cancel) {
+      r->status = GS_EINTR;
+      snprintf(r->reason, sizeof r->reason, "interrupted at t = %.6g s", S->t);
+      S->ph = PH_DONE;
+    }
+  }
+}
+
+/* Counters, the measured results of a steady run (else NaN), the output
+ * files. */
+static gs_status run_finish(run *R, sim_result *r, const loop_state *S, gs_error *err)
+{
+  r->windows = S->windows;
+  r->simulated_s = S->t;
+  r->last_change = S->det.worst;
+  r->last_change_metric = S->det.worst_metric;
+  fill_counters(R, r);
+  if (r->status == GS_OK) {
+    finish_measurement(R, r);
+    if (!isfinite(r->level_dB)) {
+      r->status = GS_EMODEL;
+      snprintf(r->reason, sizeof r->reason, "acceleration level is not finite (a_rms = %g m/s^2)",
+               r->a_rms);
+    } else {
+      r->steady = 1;
+    }
+    progress(R, S->t, S->windows, 1, r->a_rms, S->det.worst, r->cage_speed);
+  }
+  if (!r->steady) result_nan(r);
+  r->wall_s = gs_monotonic_s() - R->t0_wall;
+  if (R->opt && R->opt->out_dir) return sim_output_write(R, r, R->opt->out_dir, err);
+  return GS_OK;
+}
 
 gs_status sim_run(const gs_params *p, const sim_options *opt, sim_result *r, gs_error *err)
 {
@@ -1197,166 +735,15 @@ gs_status sim_run(const gs_params *p, const sim_options *opt, sim_result *r, gs_
   R.t0_wall = gs_monotonic_s();
   R.min_film = (double)INFINITY;
   R.m_outer = (double)NAN;
-  gs_status st = check_params(p, err);
-  if (st) goto cleanup;
-  R.omega_c0 = sim_nominal_cage_speed(p);
-  R.Tc = 2.0 * GS_PI / R.omega_c0;
-  R.fs = p->steady.sample_rate;
-  r->cage_speed_nominal = R.omega_c0;
-  {
-    ring_modes rm;
-    gs_error e2;
-    gs_error_clear(&e2);
-    if (ring_init(p, &rm, &e2) == GS_OK && rm.mass > 0.0) R.m_outer = rm.mass;
+  int go = 0;
+  gs_status st = run_prepare(&R, r, err, &go);
+  if (st == GS_OK && go) {
+    loop_state S;
+    loop_init(&R, &S);
+    r->status = GS_OK;
+    integrate(&R, r, &S);
+    st = run_finish(&R, r, &S, err);
   }
-
-  st = qs_solve(p, &R.qs, err);
-  if (st == GS_ESOLVER || (st == GS_OK && !R.qs.converged)) {
-    r->status = GS_ESOLVER;
-    snprintf(r->reason, sizeof r->reason, "quasi-static equilibrium did not converge: %.200s",
-             st ? err->msg : "no convergence");
-    gs_error_clear(err);
-    st = GS_OK;
-    goto cleanup;
-  }
-  if (st) goto cleanup;
-  r->qs_q_max = R.qs.q_max;
-  r->qs_loaded = R.qs.loaded;
-
-  if ((st = model_create(p, &R.m, err))) goto cleanup;
-  R.L = model_get_layout(R.m);
-  if ((st = alloc_buffers(&R, err))) goto cleanup;
-  if ((st = setup_cvode(&R, r, err))) goto cleanup;
-
-  steady_detector det;
-  {
-    double fl[STEADY_METRICS] = {SIG_A0, 1e-3 * R.omega_c0, 1e-7};
-    steady_init(&det, p->steady.windows, p->steady.tolerance, fl);
-  }
-  /* steady.max_revolutions caps the whole simulated time, measurement
-   * window included (as config.c checks it) */
-  int max_windows = (int)floor(p->steady.max_revolutions - p->steady.measure_revolutions + 1e-9);
-  double t_cap = (p->steady.max_revolutions + 1.0) * R.Tc;
-  long k = 0;                 /* next sample index */
-  long cur_window = 0;
-  int windows = 0;
-  phase ph = PH_SETTLE;
-  double t = 0.0;
-  double *yi = N_VGetArrayPointer(R.yi);
-  r->status = GS_OK;
-
-  while (ph != PH_DONE) {
-    int flag = CVode(R.cv, t_cap, R.y, &t, CV_ONE_STEP);
-    if (flag < 0) {
-      char *name = CVodeGetReturnFlagName(flag);
-      r->status = (flag == CV_RHSFUNC_FAIL || flag == CV_FIRST_RHSFUNC_ERR ||
-                   flag == CV_REPTD_RHSFUNC_ERR || flag == CV_UNREC_RHSFUNC_ERR)
-                      ? GS_EMODEL : GS_ESOLVER;
-      snprintf(r->reason, sizeof r->reason, "CVODE %s at t = %.6g s (window %d): %.150s",
-               name ? name : "failure", t, windows + 1, R.cvmsg);
-      free(name); /* CVODE allocated it */
-      break;
-    }
-    long nst = 0;
-    CVodeGetNumSteps(R.cv, &nst);
-    const double ts0 = gs_monotonic_s();
-    while (ph != PH_DONE && (double)k / R.fs <= t) {
-      double tk = (double)k / R.fs;
-      if (CVodeGetDky(R.cv, tk, 0, R.yi) != CV_SUCCESS) {
-        r->status = GS_EINTERNAL;
-        snprintf(r->reason, sizeof r->reason, "CVodeGetDky failed at t = %.6g s: %.150s", tk, R.cvmsg);
-        ph = PH_DONE;
-        break;
-      }
-      int light = ph == PH_SETTLE;
-      if (light) settle_probe(&R, tk, yi);
-      else model_probe_state(R.m, tk, yi, &R.pr);
-      if (ph == PH_SETTLE) {
-        long w = (long)floor(tk / R.Tc);
-        if (w > cur_window) {
-          double n = (double)R.wn;
-          double mtr[STEADY_METRICS] = {sig_rms2(R.wy, R.wz, R.wn), R.wcage / n,
-                                        hypot(R.wiy / n, R.wiz / n)};
-          windows++;
-          int s = steady_push(&det, mtr);
-          progress(&R, tk, windows, s, mtr[0], det.worst, mtr[1]);
-          R.wn = 0;
-          R.wcage = R.wiy = R.wiz = 0.0;
-          cur_window = w;
-          if (s) ph = PH_MEASURE;
-          else if (windows >= max_windows) {
-            r->status = GS_ENOTSTEADY;
-            if (det.worst_metric >= 0)
-              snprintf(r->reason, sizeof r->reason,
-                       "not steady after %d cage revolutions: %s differs by %.3g%% between the last "
-                       "two blocks of %d windows (allowed %.3g%%: tolerance %.3g%% or the scatter; "
-                       "cap %g revolutions incl. %g measured)",
-                       windows, steady_metric_name(det.worst_metric), 100.0 * det.worst,
-                       p->steady.windows, 100.0 * det.allowance[det.worst_metric],
-                       100.0 * p->steady.tolerance, p->steady.max_revolutions,
-                       p->steady.measure_revolutions);
-            else
-              snprintf(r->reason, sizeof r->reason,
-                       "not steady after %d cage revolution%s (steady.max_revolutions = %g incl. %g "
-                       "measured): at least %d windows are needed",
-                       windows, windows == 1 ? "" : "s", p->steady.max_revolutions,
-                       p->steady.measure_revolutions, steady_min_windows(&det));
-            ph = PH_DONE;
-            break;
-          }
-        }
-      }
-      if (ph == PH_SETTLE) {
-        if (R.wn < R.wcap) {
-          R.wy[R.wn] = R.pr.inner_acc[0];
-          R.wz[R.wn] = R.pr.inner_acc[1];
-          R.wn++;
-        }
-        R.wcage += R.pr.cage_speed;
-        R.wiy += R.pr.inner_pos[0];
-        R.wiz += R.pr.inner_pos[1];
-      } else if (ph == PH_MEASURE) {
-        if (light) model_probe_state(R.m, tk, yi, &R.pr); /* the window just became steady */
-        measure_sample(&R, tk, yi);
-        if (R.mn >= R.mcap) ph = PH_DONE;
-      }
-      k++;
-    }
-    R.t_sample += gs_monotonic_s() - ts0;
-    if (ph != PH_DONE && nst >= p->solver.max_steps) {
-      r->status = GS_ESOLVER;
-      snprintf(r->reason, sizeof r->reason,
-               "CVODE: step budget spent (solver.max_steps = %ld) at t = %.6g s, window %d%s",
-               p->solver.max_steps, t, windows + 1, ph == PH_MEASURE ? " (measuring)" : "");
-      ph = PH_DONE;
-    }
-    if (ph != PH_DONE && opt && opt->cancel && *opt->cancel) {
-      r->status = GS_EINTR;
-      snprintf(r->reason, sizeof r->reason, "interrupted at t = %.6g s", t);
-      ph = PH_DONE;
-    }
-  }
-  r->windows = windows;
-  r->simulated_s = t;
-  r->last_change = det.worst;
-  r->last_change_metric = det.worst_metric;
-  fill_counters(&R, r);
-  if (r->status == GS_OK) {
-    finish_measurement(&R, r);
-    if (!isfinite(r->level_dB)) {
-      r->status = GS_EMODEL;
-      snprintf(r->reason, sizeof r->reason, "acceleration level is not finite (a_rms = %g m/s^2)",
-               r->a_rms);
-    } else {
-      r->steady = 1;
-    }
-    progress(&R, t, windows, 1, r->a_rms, det.worst, r->cage_speed);
-  }
-  if (!r->steady) result_nan(r);
-  r->wall_s = gs_monotonic_s() - R.t0_wall;
-  if (opt && opt->out_dir) st = write_outputs(&R, r, opt->out_dir, err);
-
-cleanup:
   if (st != GS_OK && r->status == GS_EINTERNAL && r->reason[0] == '\0') {
     /* no run took place: the error is the result's reason too */
     r->status = st;
@@ -1365,76 +752,4 @@ cleanup:
   if (r->wall_s == 0.0) r->wall_s = gs_monotonic_s() - R.t0_wall;
   free_run(&R);
   return st;
-}
-
-/* ---- JSON ------------------------------------------------------------------ */
-
-static json_t *num(double v, int valid)
-{
-  return valid && isfinite(v) ? json_real(v) : json_null();
-}
-
-json_t *sim_result_json(const sim_result *r)
-{
-  json_t *j = json_object();
-  if (!j) return NULL;
-  int ok = r->steady;
-  json_object_set_new(j, "steady", json_boolean(r->steady));
-  json_object_set_new(j, "status", json_string(gs_status_name(r->status)));
-  if (!r->steady) json_object_set_new(j, "reason", json_string(r->reason));
-  json_object_set_new(j, "acceleration_level_dB", num(r->level_dB, ok));
-  json_object_set_new(j, "a_rms_m_s2", num(r->a_rms, ok));
-  json_object_set_new(j, "housing_acceleration_level_dB", num(r->housing_level_dB, ok));
-  json_object_set_new(j, "housing_a_rms_m_s2", num(r->housing_a_rms, ok));
-  json_object_set_new(j, "outer_ring_level_dB", num(r->outer_level_dB, ok));
-  json_object_set_new(j, "cage_speed_rpm", num(r->cage_speed_rpm, ok));
-  json_object_set_new(j, "cage_speed_nominal_rpm", num(r->cage_speed_nominal * GS_RPM_PER_RAD_S, 1));
-  json_object_set_new(j, "cage_slip", num(r->cage_slip, ok));
-  json_object_set_new(j, "f_vc_Hz", num(r->f_vc, ok));
-  json_t *pk = json_array();
-  for (int k = 0; k < SIM_PEAKS; k++) json_array_append_new(pk, num(r->peaks[k], ok));
-  json_object_set_new(j, "spectrum_peaks", pk);
-  json_object_set_new(j, "spectrum_df_Hz", num(r->df, ok));
-  json_object_set_new(j, "mean_q_max_N", num(r->mean_q_max, ok));
-  json_object_set_new(j, "q_max_N", num(r->q_max, ok));
-  json_object_set_new(j, "qs_q_max_N", num(r->qs_q_max, r->qs_q_max > 0.0));
-  json_object_set_new(j, "loaded_rollers_mean", num(r->loaded_mean, ok));
-  json_object_set_new(j, "p_max_MPa", num(r->p_max * 1e-6, ok));
-  json_object_set_new(j, "film_min_um", num(r->film_min * 1e6, ok));
-  json_object_set_new(j, "ges_deflection_um", num(r->ges_deflection * 1e6, ok));
-  json_object_set_new(j, "beam_stress_max_MPa", num(r->beam_stress_max * 1e-6, ok));
-  json_object_set_new(j, "flexure_max_um", num(r->flexure_max * 1e6, ok));
-  json_object_set_new(j, "max_roller_tilt_deg", num(r->max_roller_tilt * 180.0 / GS_PI, ok));
-  json_object_set_new(j, "max_roller_skew_deg", num(r->max_roller_skew * 180.0 / GS_PI, ok));
-  json_object_set_new(j, "max_roller_axial_um", num(r->max_roller_axial * 1e6, ok));
-  json_object_set_new(j, "flange_force_max_N", num(r->flange_force_max, ok));
-  if (ok && r->slices > 0) {
-    json_t *qs = json_array();
-    for (int k = 0; k < r->slices; k++) json_array_append_new(qs, json_real(r->q_slices[k]));
-    json_object_set_new(j, "slice_loads_N", qs);
-  }
-  json_object_set_new(j, "windows", json_integer(r->windows));
-  json_object_set_new(j, "measure_s", num(r->measure_s, ok));
-  json_object_set_new(j, "simulated_s", json_real(r->simulated_s));
-  json_object_set_new(j, "wall_s", json_real(r->wall_s));
-  json_t *c = json_object();
-  json_object_set_new(c, "steps", json_integer(r->steps));
-  json_object_set_new(c, "rhs_evals", json_integer(r->rhs_evals));
-  json_object_set_new(c, "lin_rhs_evals", json_integer(r->lin_rhs_evals));
-  json_object_set_new(c, "jac_evals", json_integer(r->jac_evals));
-  json_object_set_new(c, "lin_setups", json_integer(r->lin_setups));
-  json_object_set_new(c, "lin_solves", json_integer(r->lin_solves));
-  json_object_set_new(c, "nonlin_iters", json_integer(r->nonlin_iters));
-  json_object_set_new(c, "nonlin_fails", json_integer(r->nonlin_fails));
-  json_object_set_new(c, "err_test_fails", json_integer(r->err_test_fails));
-  json_object_set_new(c, "jac_rhs_equiv", json_integer(r->jac_rhs_equiv));
-  json_object_set_new(j, "cvode", c);
-  json_t *tm = json_object();
-  json_object_set_new(tm, "rhs_s", json_real(r->time_rhs_s));
-  json_object_set_new(tm, "jacobian_s", json_real(r->time_jac_s));
-  json_object_set_new(tm, "linear_solver_s", json_real(r->time_linsol_s));
-  json_object_set_new(tm, "sampling_s", json_real(r->time_sample_s));
-  json_object_set_new(j, "time_shares", tm);
-  json_object_set_new(j, "linear_solver", json_string(r->linear_solver));
-  return j;
 }
