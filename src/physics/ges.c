@@ -18,6 +18,7 @@
  * flexibilities and the stress come from one set of expressions.
  */
 #include "physics/ges.h"
+#include "physics/geometry.h"
 #include "base/units.h"
 
 #include <math.h>
@@ -82,7 +83,7 @@ gs_status ges_beam_init(const ges_params *g, ges_beam *b, gs_error *err)
                    g->sleeve_thickness);
 
   const double H = g->beam_thickness;
-  const double R = 0.5 * g->bore + g->sleeve_thickness + g->groove_gap + 0.5 * H;
+  const double R = geometry_beam_radius(g);
   const double A = g->width * H;
   const double I = g->width * H * H * H / 12.0;
   const double G = g->E / (2.0 * (1.0 + g->nu));

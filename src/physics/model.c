@@ -66,6 +66,7 @@
  * left the bearing (|r - d_m/2| > D/2).
  */
 #include "physics/model.h"
+#include "physics/geometry.h"
 #include "physics/model_impl.h"
 #include "base/units.h"
 
@@ -276,8 +277,8 @@ static gs_status create_geometry(model *m, gs_error *err)
     return GS_FAIL(err, GS_EINPUT, "model: slices %d outside 1..%d", p->model.slices,
                    GS_MAX_SLICES);
   }
-  m->R_ir = 0.5 * (m->dm - m->D) - 0.25 * b->clearance;
-  m->R_or = 0.5 * (m->dm + m->D) + 0.25 * b->clearance;
+  m->R_ir = geometry_inner_raceway_radius(b);
+  m->R_or = geometry_outer_raceway_radius(b);
   if (!(m->R_ir > 0.5 * b->bore)) {
     return GS_FAIL(err, GS_EINPUT,
                    "model: inner raceway radius %g m not outside the bore radius %g m",

@@ -23,6 +23,7 @@
  * error grows linearly in k, ~1e-14 at K = 48.
  */
 #include "physics/ring.h"
+#include "physics/geometry.h"
 #include "base/units.h"
 #include "base/alloc.h"
 
@@ -40,7 +41,7 @@ gs_status ring_init(const gs_params *p, ring_modes *r, gs_error *err)
     return GS_FAIL(err, GS_EINPUT,
                    "ring: width %g m, modulus %g Pa and density %g kg/m^3 must be > 0",
                    bp->width, bp->E, bp->density);
-  const double R_or = 0.5 * (bp->pitch_diameter + bp->roller_diameter) + 0.25 * bp->clearance;
+  const double R_or = geometry_outer_raceway_radius(bp);
   const double R_out = 0.5 * bp->outside_diameter;
   const double ts = p->ges.sleeve_thickness > 0.0 ? p->ges.sleeve_thickness : 0.0;
   const double h = R_out - R_or + (p->ring.sleeve_integrated ? ts : 0.0);

@@ -33,6 +33,7 @@
  * ||R||_inf / F_ref.
  */
 #include "solve/static.h"
+#include "physics/geometry.h"
 #include "base/units.h"
 
 #include <math.h>
@@ -329,7 +330,7 @@ gs_status qs_solve(const gs_params *p, qs_result *r, gs_error *err)
   const bearing_params *b = &p->bearing;
   c.w_i = p->operating.speed;
   c.D = b->roller_diameter;
-  c.R_ir = 0.5 * (b->pitch_diameter - b->roller_diameter) - 0.25 * b->clearance;
+  c.R_ir = geometry_inner_raceway_radius(b);
   model_masses ms;
   model_get_masses(c.m, &ms);
   c.mb = ms.roller;
@@ -432,7 +433,7 @@ gs_status qs_initial_state(const model *m, const qs_result *r, double *y, gs_err
   const gs_params *p = model_get_params(m);
   const bearing_params *b = &p->bearing;
   const double w_i = p->operating.speed, D = b->roller_diameter;
-  const double R_ir = 0.5 * (b->pitch_diameter - D) - 0.25 * b->clearance;
+  const double R_ir = geometry_inner_raceway_radius(b);
   memset(y, 0, (size_t)L->n * sizeof *y);
   double wsum = 0.0;
   for (int j = 0; j < L->rollers; j++) {

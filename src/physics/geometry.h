@@ -1,0 +1,39 @@
+/*
+ * geometry.h - derived geometry of the bearing and of the groove elastic
+ * support, computed in one place (shared/MODEL.md sections 2 and 3;
+ * docs/model.md).  Lengths in m.
+ *
+ *   raceway radii   R_ir = (d_m - D)/2 - P_d/4,  R_or = (d_m + D)/2 + P_d/4
+ *                   (the diametral clearance P_d shared evenly by the two
+ *                   raceways: a centred roller has P_d/4 play on each);
+ *   beam radius     R = D_i/2 + t_s + H' + H/2, the centre line of the GES
+ *                   beams: bore, sleeve, groove gap, half the beam.
+ *
+ * Written as in the code that computed them before (halving by 0.5 * and
+ * division by 2 round alike), so every caller gets the same double.
+ * Pure functions of the parameters.
+ */
+#ifndef GS_GEOMETRY_H
+#define GS_GEOMETRY_H
+
+#include "physics/params.h"
+
+/* Inner raceway radius R_ir, m. */
+static inline double geometry_inner_raceway_radius(const bearing_params *b)
+{
+  return 0.5 * (b->pitch_diameter - b->roller_diameter) - 0.25 * b->clearance;
+}
+
+/* Outer raceway radius R_or, m. */
+static inline double geometry_outer_raceway_radius(const bearing_params *b)
+{
+  return 0.5 * (b->pitch_diameter + b->roller_diameter) + 0.25 * b->clearance;
+}
+
+/* Radius R of the GES beams' centre line, m. */
+static inline double geometry_beam_radius(const ges_params *g)
+{
+  return 0.5 * g->bore + g->sleeve_thickness + g->groove_gap + 0.5 * g->beam_thickness;
+}
+
+#endif
