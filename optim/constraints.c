@@ -3,7 +3,7 @@
  * constraints.h for the normalised forms).
  */
 #include "optim/constraints.h"
-#include "solve/static.h"
+#include "solve/qs.h"
 
 #include "physics/ges.h"
 

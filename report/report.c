@@ -24,7 +24,7 @@
 #include "io/fileio.h"
 #include "physics/ges.h"
 #include "physics/params.h"
-#include "solve/static.h"
+#include "solve/qs.h"
 
 #include <jansson.h>
 #include <sqlite3.h>

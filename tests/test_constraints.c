@@ -6,7 +6,7 @@
 #include "io/config.h"
 #include "optim/constraints.h"
 #include "physics/ges.h"
-#include "solve/static.h"
+#include "solve/qs.h"
 
 #include <criterion/criterion.h>
 

@@ -7,7 +7,7 @@
 #include "io/config.h"
 #include "physics/model.h"
 #include "solve/model_jac.h"
-#include "solve/static.h"
+#include "solve/qs.h"
 
 #include <criterion/criterion.h>
 #include <math.h>

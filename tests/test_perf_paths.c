@@ -20,7 +20,7 @@
 #include "physics/model.h"
 #include "solve/model_jac.h"
 #include "solve/sim.h"
-#include "solve/static.h"
+#include "solve/qs.h"
 
 #include <criterion/criterion.h>
 #include <cvode/cvode.h>

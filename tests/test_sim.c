@@ -8,7 +8,7 @@
  */
 #include "io/config.h"
 #include "solve/sim.h"
-#include "solve/static.h"
+#include "solve/qs.h"
 
 #include <criterion/criterion.h>
 #include <math.h>

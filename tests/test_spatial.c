@@ -1,5 +1,5 @@
 /* test_spatial.c - the spatial bearing model (roller tilt and skew, inner
- * ring misalignment; src/physics/model.c, src/solve/static.c, docs/model.md section 12):
+ * ring misalignment; src/physics/model.c, src/solve/qs.c, docs/model.md section 12):
  * reduction to the planar model at zero misalignment, edge loading of a
  * misaligned ring against a slice sum and a tilt balance solved here by
  * bisection, crown relief, a damped dynamic run (RK4 written here) whose
@@ -14,7 +14,7 @@
 #include "physics/model.h"
 #include "solve/model_jac.h"
 #include "solve/sim.h"
-#include "solve/static.h"
+#include "solve/qs.h"
 
 #include <criterion/criterion.h>
 #include <math.h>

@@ -1,4 +1,4 @@
-/* test_static.c - quasi-static equilibrium (src/solve/static.c): Stribeck's load
+/* test_static.c - quasi-static equilibrium (src/solve/qs.c): Stribeck's load
  * distribution and Palmgren's deflection, slices of a straight roller,
  * residual and symmetry, rotation of the load, the GES on a rigid ring
  * against the closed-form support stiffness, the whole envelope on both
@@ -7,7 +7,7 @@
 #include "physics/contact.h"
 #include "physics/ges.h"
 #include "physics/ring.h"
-#include "solve/static.h"
+#include "solve/qs.h"
 
 #include <criterion/criterion.h>
 #include <jansson.h>

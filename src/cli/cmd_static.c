@@ -1,12 +1,12 @@
 /* cmd_static.c - `gesopt static FILE [--fr N] [--speed RPM] [--support
  * rigid|ges] [--set key=value ...] [--json]`: the quasi-static equilibrium
- * of the bearing at one operating point (src/solve/static.h).  Exit 1 when the
+ * of the bearing at one operating point (src/solve/qs.h).  Exit 1 when the
  * solution does not converge, with the reason; 2 for bad usage or input.
  * --fr and --speed are operating.radial_load_N and operating.speed_rpm set
  * through the config schema (cli_apply_option), so they meet the same
  * ranges and checks as the file. */
 #include "cli/cli.h"
-#include "solve/static.h"
+#include "solve/qs.h"
 
 #include <getopt.h>
 #include <math.h>

@@ -60,7 +60,7 @@
  *
  * The same code runs the quasi-static mode (MODEL_QUASISTATIC: normal
  * elastic contact forces, beams, stop, gravity and the radial load only)
- * that src/solve/static.c solves, so the static and dynamic models agree by
+ * that src/solve/qs.c solves, so the static and dynamic models agree by
  * construction.  model_rhs allocates nothing and does no I/O; it returns
  * 1 (recoverable) for non-finite states or results and for a roller that
  * left the bearing (|r - d_m/2| > D/2).

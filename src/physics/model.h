@@ -116,7 +116,7 @@ void model_get_masses(const model *m, model_masses *out);
 /* Evaluation modes (model_set_flags).  MODEL_QUASISTATIC keeps only the
  * elastic normal roller contacts, the beams, the travel stop, gravity and
  * the radial load: no contact damping, traction, pocket, land, drag,
- * windage or unbalance.  It is what src/solve/static.c balances; the cage
+ * windage or unbalance.  It is what src/solve/qs.c balances; the cage
  * derivatives are then zero. */
 #define MODEL_QUASISTATIC 1u
 void model_set_flags(model *m, unsigned flags);

@@ -17,7 +17,7 @@
 #include "physics/model.h"
 #include "signal/sig.h"
 #include "solve/sim.h"
-#include "solve/static.h"
+#include "solve/qs.h"
 
 #include <sundials/sundials_context.h>
 #include <sundials/sundials_linearsolver.h>

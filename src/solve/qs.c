@@ -1,5 +1,5 @@
 /*
- * static.c - quasi-static equilibrium of the bearing at one operating point
+ * qs.c - quasi-static equilibrium of the bearing at one operating point
  * (shared/MODEL.md sections 3, 4, 8, 9 and 16; docs/model.md section
  * "Quasi-static solution").
  *
@@ -32,7 +32,7 @@
  * (continuation in F_r) from 10 % upwards.  result->residual is the final
  * ||R||_inf / F_ref.
  */
-#include "solve/static.h"
+#include "solve/qs.h"
 #include "physics/geometry.h"
 #include "base/units.h"
 

@@ -1,12 +1,17 @@
 /*
- * static.h - quasi-static equilibrium of the bearing at an operating point
+ * qs.h - quasi-static equilibrium of the bearing at an operating point
  * (rings, rollers with centrifugal force, outer ring flexure, support
  * deflection), rollers and cage at their no-slip speeds; in the spatial
- * model also each roller's tilt (moment balance of its slice loads).  It is the answer of
- * `gesopt static` and the initial state of every dynamic run.
+ * model also each roller's tilt (moment balance of its slice loads).  It
+ * is the answer of `gesopt static` and the initial state of every dynamic
+ * run.
+ *
+ * Module qs (quasi-static): file name and the prefix of every symbol, as
+ * the results already name it (qs_q_max_N, qs_loaded); a static_ prefix
+ * would read as the C keyword.
  */
-#ifndef GS_STATIC_H
-#define GS_STATIC_H
+#ifndef GS_QS_H
+#define GS_QS_H
 
 #include "base/err.h"
 #include "physics/model.h"
