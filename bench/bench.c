@@ -307,7 +307,7 @@ static int envelope(int quick)
     par_ctx *c = NULL;
     gs_error e;
     gs_error_clear(&e);
-    if (par_create(&base, opt_point_sim, &so, jobs, NULL, &c, &e) != GS_OK) {
+    if (par_create(&base, par_point_sim, &so, jobs, NULL, &c, &e) != GS_OK) {
       fprintf(stderr, "bench: par_create: %s\n", e.msg);
       bad = 1;
       break;

@@ -862,9 +862,9 @@ static void csv_real(FILE *f, double v)
 gs_status opt_write_history(const opt_run *o, const char *path, gs_error *err)
 {
   /* atomic (src/io/fileio.h): a failed write leaves the previous file whole */
-  fio_atomic *a = fio_open(path, err);
+  fileio_atomic *a = fileio_open(path, err);
   if (!a) return err ? err->code : GS_EIO;
-  FILE *f = fio_file(a);
+  FILE *f = fileio_file(a);
   fputs("index,n,H_mm,Hp_mm,alpha_deg,objective_dB", f);
   for (int i = 0; i < CON_COUNT; i++) fprintf(f, ",g_%s", con_name(i));
   fputs(",k_radial_N_per_m,deflection_um,stress_MPa,feasible,status\n", f);
@@ -885,7 +885,7 @@ gs_status opt_write_history(const opt_run *o, const char *path, gs_error *err)
     }
     fputs("\"\n", f);
   }
-  return fio_commit(a, err);
+  return fileio_commit(a, err);
 }
 
 static json_t *jreal(double v)
@@ -949,16 +949,16 @@ gs_status opt_write_best(const opt_run *o, const opt_result *res, const char *pa
   json_object_set_new(j, "constraints", c);
   /* atomic (src/io/fileio.h): an earlier best.json stays whole when this
    * write fails (full disk, unwritable folder, a folder in the way) */
-  fio_atomic *a = fio_open(path, err);
+  fileio_atomic *a = fileio_open(path, err);
   if (!a) {
     json_decref(j);
     return err ? err->code : GS_EIO;
   }
-  int rc = json_dumpf(j, fio_file(a), JSON_INDENT(2) | JSON_REAL_PRECISION(17));
+  int rc = json_dumpf(j, fileio_file(a), JSON_INDENT(2) | JSON_REAL_PRECISION(17));
   json_decref(j);
-  if (rc != 0 || fputc('\n', fio_file(a)) == EOF) {
-    fio_abort(a);
+  if (rc != 0 || fputc('\n', fileio_file(a)) == EOF) {
+    fileio_abort(a);
     return gs_error_set(err, GS_EIO, "%s: cannot write", path);
   }
-  return fio_commit(a, err);
+  return fileio_commit(a, err);
 }

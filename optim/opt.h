@@ -103,7 +103,7 @@ typedef void (*opt_log_fn)(void *ctx, const char *line);
 
 typedef struct opt_setup {
   const gs_params *base;    /* base config (copied; design applied to copies) */
-  opt_point_fn point_fn;    /* point evaluator (opt_point_sim or a test one)  */
+  par_point_fn point_fn;    /* point evaluator (par_point_sim or a test one)  */
   void *point_ctx;
   opt_static_fn static_fn;  /* static evaluator (opt_static_ges or a test one)*/
   void *static_ctx;

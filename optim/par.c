@@ -17,7 +17,7 @@
 
 struct par_ctx {
   const gs_params *base;
-  opt_point_fn fn;
+  par_point_fn fn;
   void *fn_ctx;
   int jobs;                /* OpenMP threads                               */
   int mpi_size;            /* > 1: MPI mode (this is rank 0)               */
@@ -46,7 +46,7 @@ void par_item_params(const gs_params *base, const par_item *it, gs_params *out)
 }
 
 /* Evaluate one item into res with the parameter workspace p. */
-static void eval_one(opt_point_fn fn, void *fn_ctx, const gs_params *base,
+static void eval_one(par_point_fn fn, void *fn_ctx, const gs_params *base,
                      const par_item *it, gs_params *p, par_result *res)
 {
   gs_error e;
@@ -60,7 +60,7 @@ static void eval_one(opt_point_fn fn, void *fn_ctx, const gs_params *base,
   if (res->status != GS_OK) snprintf(res->msg, sizeof res->msg, "%.511s", e.msg);
 }
 
-gs_status par_create(const gs_params *base, opt_point_fn fn, void *fn_ctx, int jobs,
+gs_status par_create(const gs_params *base, par_point_fn fn, void *fn_ctx, int jobs,
                      volatile int *cancel, par_ctx **out, gs_error *err)
 {
   *out = NULL;
@@ -170,7 +170,7 @@ gs_status par_evaluate(par_ctx *c, int count, const par_item *items, par_result 
   return GS_OK;
 }
 
-gs_status opt_point_sim(void *ctx, const gs_params *p, sim_result *r, gs_error *err)
+gs_status par_point_sim(void *ctx, const gs_params *p, sim_result *r, gs_error *err)
 {
   return sim_run(p, (const sim_options *)ctx, r, err);
 }
@@ -202,7 +202,7 @@ void par_mpi_finalize(void)
   if (init && !fin) MPI_Finalize();
 }
 
-gs_status par_mpi_worker(const gs_params *base, opt_point_fn fn, void *fn_ctx,
+gs_status par_mpi_worker(const gs_params *base, par_point_fn fn, void *fn_ctx,
                          volatile int *cancel, gs_error *err)
 {
   (void)cancel; /* passed to the evaluator through fn_ctx (sim_options) */

@@ -29,11 +29,11 @@
 #include "physics/params.h"
 #include "solve/sim.h"
 
-/* One point evaluation: the real one calls sim_run (opt_point_sim), tests
+/* One point evaluation: the real one calls sim_run (par_point_sim), tests
  * plug analytic ones.  Same contract as sim_run: GS_OK when r holds a
  * result (steady or not); an error status for what is not a result.  Must be
  * thread-safe (it is called from OpenMP threads). */
-typedef gs_status (*opt_point_fn)(void *ctx, const gs_params *p, sim_result *r,
+typedef gs_status (*par_point_fn)(void *ctx, const gs_params *p, sim_result *r,
                                   gs_error *err);
 
 typedef struct par_item {
@@ -56,7 +56,7 @@ typedef struct par_ctx par_ctx;
 /* jobs: OpenMP threads (>= 1).  The MPI mode is chosen when MPI is
  * initialised with more than one rank and this is rank 0.  cancel may be
  * NULL. */
-gs_status par_create(const gs_params *base, opt_point_fn fn, void *fn_ctx, int jobs,
+gs_status par_create(const gs_params *base, par_point_fn fn, void *fn_ctx, int jobs,
                      volatile int *cancel, par_ctx **out, gs_error *err);
 void par_destroy(par_ctx *c);
 
@@ -72,7 +72,7 @@ gs_status par_evaluate(par_ctx *c, int count, const par_item *items, par_result 
 void par_item_params(const gs_params *base, const par_item *it, gs_params *out);
 
 /* The real evaluator: sim_run(p, (const sim_options *)ctx, r, err). */
-gs_status opt_point_sim(void *ctx, const gs_params *p, sim_result *r, gs_error *err);
+gs_status par_point_sim(void *ctx, const gs_params *p, sim_result *r, gs_error *err);
 
 /* MPI.  par_mpi_init initialises MPI only when the process was started by
  * an MPI launcher (OMPI_COMM_WORLD_SIZE, PMI_SIZE or PMIX_RANK in the
@@ -82,7 +82,7 @@ gs_status par_mpi_init(int *argc, char ***argv, int *rank, int *size, gs_error *
 void par_mpi_finalize(void);
 /* Worker loop of ranks >= 1: evaluate items from rank 0 until it sends
  * stop.  base must be the same config as rank 0's. */
-gs_status par_mpi_worker(const gs_params *base, opt_point_fn fn, void *fn_ctx,
+gs_status par_mpi_worker(const gs_params *base, par_point_fn fn, void *fn_ctx,
                          volatile int *cancel, gs_error *err);
 /* Rank 0: tell every worker to leave par_mpi_worker (no-op without MPI). */
 void par_mpi_stop_workers(void);

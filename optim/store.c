@@ -258,14 +258,14 @@ gs_status store_open(const char *path, int must_exist, unsigned long long model_
 
 cleanup:
   if (status != GS_OK) {
-    store_close(s);
+    store_destroy(s);
     return status;
   }
   *out = s;
   return GS_OK;
 }
 
-void store_close(opt_store *s)
+void store_destroy(opt_store *s)
 {
   if (!s) return;
   sqlite3_finalize(s->find_point);

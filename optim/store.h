@@ -66,7 +66,7 @@ gs_status store_open(const char *path, int must_exist, unsigned long long model_
                      const char *config_json, int busy_ms, opt_store **out, gs_error *err);
 
 /* NULL is a no-op. */
-void store_close(opt_store *s);
+void store_destroy(opt_store *s);
 
 /* Look a point up; *found = 0 when absent.  Fields not stored are zero. */
 gs_status store_find_point(opt_store *s, const opt_key *key, double load, double speed,

@@ -3,7 +3,7 @@
  * model, with a known optimum, for the optimiser's tests and for the hidden
  * CLI switch GESOPT_TEST_OBJECTIVE=1 (used to test `gesopt optimise` end to
  * end, e.g. under mpirun, without the dynamic model).  It goes through the
- * same code path as the real evaluators (opt_point_fn, opt_static_fn).
+ * same code path as the real evaluators (par_point_fn, opt_static_fn).
  *
  * Level of a GES design at load F (N) and speed w (rad/s), dB:
  *   L = 70 + 0.05 (n - 23)^2 + ((H - 0.43 mm)/0.1 mm)^2

@@ -228,7 +228,7 @@ typedef struct rp_ctx {
   char config_note[1024];
   char *config_text;       /* the config JSON as read (owned), or NULL      */
   char config_source[64];  /* "config.json" or "store.sqlite (runs table)"  */
-  fio_atomic *fig_a[4];    /* figure files being written (atomic)           */
+  fileio_atomic *fig_a[4];    /* figure files being written (atomic)           */
 } rp_ctx;
 
 static void esc(FILE *h, const char *s)
@@ -374,8 +374,8 @@ static FILE *fig_open(rp_ctx *c, const char *name, const char *ext)
     if (c->fig_a[i]) continue;
     gs_error e;
     gs_error_clear(&e);
-    c->fig_a[i] = fio_open(path, &e);
-    return c->fig_a[i] ? fio_file(c->fig_a[i]) : NULL;
+    c->fig_a[i] = fileio_open(path, &e);
+    return c->fig_a[i] ? fileio_file(c->fig_a[i]) : NULL;
   }
   return NULL;
 }
@@ -384,10 +384,10 @@ static FILE *fig_open(rp_ctx *c, const char *name, const char *ext)
 static int fig_close(rp_ctx *c, FILE *f)
 {
   for (size_t i = 0; i < sizeof c->fig_a / sizeof c->fig_a[0]; i++) {
-    if (!c->fig_a[i] || fio_file(c->fig_a[i]) != f) continue;
+    if (!c->fig_a[i] || fileio_file(c->fig_a[i]) != f) continue;
     gs_error e;
     gs_error_clear(&e);
-    gs_status st = fio_commit(c->fig_a[i], &e);
+    gs_status st = fileio_commit(c->fig_a[i], &e);
     c->fig_a[i] = NULL;
     return st == GS_OK ? 0 : -1;
   }
@@ -1602,7 +1602,7 @@ gs_status report_write(const char *dir, gs_error *err)
   rp_ctx *c = calloc(1, sizeof *c);
   json_t *best = NULL;
   char path[RP_PATH];
-  fio_atomic *ha = NULL;
+  fileio_atomic *ha = NULL;
   if (!c) return gs_error_set(err, GS_ENOMEM, "report: out of memory");
   c->dir = dir;
   struct stat sb;
@@ -1661,12 +1661,12 @@ gs_status report_write(const char *dir, gs_error *err)
   pj(path, sizeof path, "%s/report.html", dir);
   /* atomic (src/io/fileio.h): an earlier report.html stays whole until the
    * new one is complete and synced */
-  ha = fio_open(path, err);
+  ha = fileio_open(path, err);
   if (!ha) {
     st = err ? err->code : GS_EIO;
     goto cleanup;
   }
-  c->h = fio_file(ha);
+  c->h = fileio_file(ha);
   FILE *h = c->h;
   fputs("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>gesopt report: ", h);
   esc(h, dir);
@@ -1705,12 +1705,12 @@ gs_status report_write(const char *dir, gs_error *err)
             c->nfig_failed);
   fputs("</body>\n</html>\n", h);
   c->h = NULL;
-  st = fio_commit(ha, err);
+  st = fileio_commit(ha, err);
   ha = NULL;
 cleanup:
-  fio_abort(ha);
+  fileio_abort(ha);
   if (c)
-    for (size_t i = 0; i < sizeof c->fig_a / sizeof c->fig_a[0]; i++) fio_abort(c->fig_a[i]);
+    for (size_t i = 0; i < sizeof c->fig_a / sizeof c->fig_a[0]; i++) fileio_abort(c->fig_a[i]);
   json_decref(best);
   if (c) free(c->config_text);
   free(c);

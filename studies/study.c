@@ -74,7 +74,7 @@ unsigned long long study_hash(const gs_params *p)
 
 gs_status study_mkdir(const char *dir, gs_error *err)
 {
-  return fio_mkdir_p(dir, err);
+  return fileio_mkdir_p(dir, err);
 }
 
 static opt_key req_key(const study_req *q)
@@ -253,7 +253,7 @@ static gs_status eval_group(const study_setup *s, unsigned long long hash,
 
 cleanup:
   par_destroy(par);
-  store_close(store);
+  store_destroy(store);
   free(cfg_json);
   free(key);
   free(rep);
@@ -485,17 +485,17 @@ static void csv_text(FILE *f, const char *s)
 /* Output files are written atomically (src/io/fileio.h): a reader, or a
  * failed write (full disk, unwritable folder), never leaves a truncated
  * file behind; an earlier complete file stays until the new one is whole. */
-static gs_status close_file(fio_atomic *a, gs_error *err)
+static gs_status close_file(fileio_atomic *a, gs_error *err)
 {
-  return fio_commit(a, err);
+  return fileio_commit(a, err);
 }
 
 static FILE *open_out(const char *dir, const char *name, char *path, size_t size,
-                      fio_atomic **a, gs_error *err)
+                      fileio_atomic **a, gs_error *err)
 {
   snprintf(path, size, "%s/%s", dir, name);
-  *a = fio_open(path, err);
-  return *a ? fio_file(*a) : NULL;
+  *a = fileio_open(path, err);
+  return *a ? fileio_file(*a) : NULL;
 }
 
 static json_t *jnum(double v)
@@ -508,18 +508,18 @@ static gs_status write_json(json_t *j, const char *dir, const char *name, gs_err
   char path[4096];
   snprintf(path, sizeof path, "%s/%s", dir, name);
   if (!j) return gs_error_set(err, GS_ENOMEM, "%s: out of memory", path);
-  fio_atomic *a = fio_open(path, err);
+  fileio_atomic *a = fileio_open(path, err);
   if (!a) {
     json_decref(j);
     return err ? err->code : GS_EIO;
   }
-  int rc = json_dumpf(j, fio_file(a), JSON_INDENT(2) | JSON_REAL_PRECISION(10));
+  int rc = json_dumpf(j, fileio_file(a), JSON_INDENT(2) | JSON_REAL_PRECISION(10));
   json_decref(j);
   if (rc != 0) {
-    fio_abort(a);
+    fileio_abort(a);
     return gs_error_set(err, GS_EIO, "%s: cannot write: %s", path, strerror(errno));
   }
-  return fio_commit(a, err);
+  return fileio_commit(a, err);
 }
 
 gs_status study_write_config(const gs_params *base, const char *dir, gs_error *err)
@@ -545,7 +545,7 @@ static void req_reason(const study_req *q, char *out, size_t size)
 /* Sweep                                                                    */
 /* ------------------------------------------------------------------------ */
 
-void study_sweep_free(study_sweep *sw)
+void study_sweep_destroy(study_sweep *sw)
 {
   if (!sw) return;
   free(sw->axis);
@@ -650,7 +650,7 @@ gs_status study_sweep_run(const gs_params *base, const study_axis *ax, int naxes
   }
 
 cleanup:
-  study_sweep_free(sw);
+  study_sweep_destroy(sw);
   free(pp);
   free(req);
   free(link);
@@ -660,7 +660,7 @@ cleanup:
 gs_status study_sweep_write(const study_sweep *sw, const char *dir, gs_error *err)
 {
   char path[4096];
-  fio_atomic *fa = NULL;
+  fileio_atomic *fa = NULL;
   FILE *f = open_out(dir, "sweep.csv", path, sizeof path, &fa, err);
   if (!f) return GS_EIO;
   fputs("point", f);
@@ -771,7 +771,7 @@ static int distinct(const double *v, int n, double *out, int max)
   return m;
 }
 
-void study_envelope_free(study_envelope *e)
+void study_envelope_destroy(study_envelope *e)
 {
   if (!e) return;
   free(e->req[0]);
@@ -851,7 +851,7 @@ gs_status study_envelope_run(const gs_params *base, const double *loads, int nl,
     e = NULL;
   }
 cleanup:
-  study_envelope_free(e);
+  study_envelope_destroy(e);
   free(pp);
   free(all);
   return st;
@@ -870,7 +870,7 @@ static double req_housing(const study_req *q)
 gs_status study_envelope_write(const study_envelope *e, const char *dir, gs_error *err)
 {
   char path[4096];
-  fio_atomic *fa = NULL;
+  fileio_atomic *fa = NULL;
   FILE *f = open_out(dir, "envelope.csv", path, sizeof path, &fa, err);
   if (!f) return GS_EIO;
   fputs("radial_load_N,speed_rpm,rigid_level_dB,ges_level_dB,reduction_dB,"
@@ -1164,7 +1164,7 @@ cleanup:
   return st;
 }
 
-void study_robust_free(study_robust *r)
+void study_robust_destroy(study_robust *r)
 {
   if (!r) return;
   free(r->design);
@@ -1261,7 +1261,7 @@ gs_status study_robust_run(const gs_params *base, int nsamples, uint64_t seed, s
     r = NULL;
   }
 cleanup:
-  study_robust_free(r);
+  study_robust_destroy(r);
   free(pp);
   free(req);
   free(col);
@@ -1285,7 +1285,7 @@ static void stats_row(FILE *f, const char *name, const study_stats *s)
 gs_status study_robust_write(const study_robust *r, const char *dir, gs_error *err)
 {
   char path[4096];
-  fio_atomic *fa = NULL;
+  fileio_atomic *fa = NULL;
   FILE *f = open_out(dir, "robust.csv", path, sizeof path, &fa, err);
   if (!f) return GS_EIO;
   fputs("sample,n,H_mm,Hp_mm,alpha_deg,objective_dB", f);
@@ -1499,7 +1499,7 @@ gs_status study_fd(const opt_design *center, const double h[OPT_NVAR], study_des
 gs_status study_sens_write(const study_sens *s, const char *dir, gs_error *err)
 {
   char path[4096];
-  fio_atomic *fa = NULL;
+  fileio_atomic *fa = NULL;
   FILE *f = open_out(dir, "sensitivity.csv", path, sizeof path, &fa, err);
   if (!f) return GS_EIO;
   fputs("variable,step,effect_dB,mu_dB,sigma_dB,used,rank,method\n", f);

@@ -11,7 +11,7 @@
  * kind).  Requests go through the same machinery as the optimiser: the
  * evaluation store (store.h) first, then the parallel evaluator (par.h,
  * OpenMP threads or MPI ranks) with the point function of the setup
- * (opt_point_sim for real runs, an analytic one in the tests), then the
+ * (par_point_sim for real runs, an analytic one in the tests), then the
  * store again.  Requests are grouped by their "study hash" (below); each
  * group shares one par context (base = the group's first parameter set, the
  * items carry the design, load, speed and support) and one store file, and
@@ -81,7 +81,7 @@ typedef void (*study_progress_fn)(void *ctx, const study_progress *p);
 
 /* How points are evaluated. */
 typedef struct study_setup {
-  opt_point_fn point_fn;  /* opt_point_sim with a sim_options, or a test one */
+  par_point_fn point_fn;  /* par_point_sim with a sim_options, or a test one */
   void *point_ctx;
   const char *out_dir;    /* folder of the store files; NULL: no store     */
   int jobs;               /* OpenMP threads (>= 1)                         */
@@ -179,11 +179,11 @@ typedef struct study_sweep {
 } study_sweep;
 
 /* Run a sweep over the axes ax[0..naxes-1] (copied) of base.  *out is
- * allocated (study_sweep_free).  Status as study_evaluate; GS_EINPUT for a
+ * allocated (study_sweep_destroy).  Status as study_evaluate; GS_EINPUT for a
  * bad axis key (unknown key: the cfg_set message) or too many points. */
 gs_status study_sweep_run(const gs_params *base, const study_axis *ax, int naxes, int supports,
                           const study_setup *s, study_sweep **out, gs_error *err);
-void study_sweep_free(study_sweep *sw);
+void study_sweep_destroy(study_sweep *sw);
 
 /* DIR/sweep.csv and DIR/sweep.json.  CSV columns: point, one column per
  * axis (header = key, value as given), support (rigid|ges), valid, steady,
@@ -209,7 +209,7 @@ typedef struct study_envelope {
 gs_status study_envelope_run(const gs_params *base, const double *loads, int nl,
                              const double *speeds, int ns, const study_setup *s,
                              study_envelope **out, gs_error *err);
-void study_envelope_free(study_envelope *e);
+void study_envelope_destroy(study_envelope *e);
 
 /* DIR/envelope.csv: radial_load_N, speed_rpm, rigid_level_dB, ges_level_dB,
  * reduction_dB (= rigid - GES), rigid_housing_level_dB,
@@ -297,7 +297,7 @@ typedef struct study_robust {
  * point with weight 1 when it is empty).  Status as study_evaluate. */
 gs_status study_robust_run(const gs_params *base, int nsamples, uint64_t seed, study_dist dist,
                            const study_setup *s, study_robust **out, gs_error *err);
-void study_robust_free(study_robust *r);
+void study_robust_destroy(study_robust *r);
 
 /* DIR/robust.csv: sample, n, H_mm, Hp_mm, alpha_deg, objective_dB,
  * L<i>_dB per envelope point (i = 0..npts-1); sample 0 is the nominal

@@ -5,8 +5,8 @@
  * contract: the destination holds either the old or the whole new content,
  * no temporary is left behind, and every failure is GS_EIO with a message
  * naming the path and the system's reason.  A full disk is simulated with
- * the fio_open_stream hook on /dev/full.  The "folder not writable" case of
- * fio_mkdir_p needs a non-root user (root ignores the mode bits) and is
+ * the fileio_open_stream hook on /dev/full.  The "folder not writable" case of
+ * fileio_mkdir_p needs a non-root user (root ignores the mode bits) and is
  * skipped as root.
  */
 #include "io/fileio.h"
@@ -82,15 +82,15 @@ Test(fileio, commit_creates_a_new_file_with_the_content_and_no_temporary)
   join(p, sizeof p, &t, "out.csv");
   gs_error err;
   gs_error_clear(&err);
-  fio_atomic *a = fio_open(p, &err);
+  fileio_atomic *a = fileio_open(p, &err);
   cr_assert_not_null(a, "%s", err.msg);
   /* the temporary sits beside the destination: PATH.XXXXXX */
-  const char *tmp = fio_temp_path(a);
+  const char *tmp = fileio_temp_path(a);
   cr_assert_eq(strncmp(tmp, p, strlen(p)), 0);
   cr_assert_eq(strlen(tmp), strlen(p) + 7);
   cr_assert_eq(access(p, F_OK), -1, "destination exists before the commit");
-  fprintf(fio_file(a), "x,y\n%.3f,%d\n", 2.385, 17);
-  cr_assert_eq(fio_commit(a, &err), GS_OK, "%s", err.msg);
+  fprintf(fileio_file(a), "x,y\n%.3f,%d\n", 2.385, 17);
+  cr_assert_eq(fileio_commit(a, &err), GS_OK, "%s", err.msg);
   cr_assert_eq(slurp(p, buf, sizeof buf), (long)strlen("x,y\n2.385,17\n"));
   cr_assert_str_eq(buf, "x,y\n2.385,17\n");
   cr_assert_eq(count_entries(t.path), 1);
@@ -110,15 +110,15 @@ Test(fileio, commit_replaces_the_old_content_only_at_the_rename)
   cr_assert_eq(chmod(p, 0640), 0);
   gs_error err;
   gs_error_clear(&err);
-  fio_atomic *a = fio_open(p, &err);
+  fileio_atomic *a = fileio_open(p, &err);
   cr_assert_not_null(a, "%s", err.msg);
-  fputs("{\"new\": 2.718}\n", fio_file(a));
-  cr_assert_eq(fflush(fio_file(a)), 0);
+  fputs("{\"new\": 2.718}\n", fileio_file(a));
+  cr_assert_eq(fflush(fileio_file(a)), 0);
   /* written and flushed but not committed: a reader still sees the old file */
   cr_assert_eq(slurp(p, buf, sizeof buf), 11);
   cr_assert_str_eq(buf, "{\"old\": 1}\n");
   cr_assert_eq(count_entries(t.path), 2);
-  cr_assert_eq(fio_commit(a, &err), GS_OK, "%s", err.msg);
+  cr_assert_eq(fileio_commit(a, &err), GS_OK, "%s", err.msg);
   cr_assert_eq(slurp(p, buf, sizeof buf), 15);
   cr_assert_str_eq(buf, "{\"new\": 2.718}\n");
   cr_assert_eq(count_entries(t.path), 1);
@@ -137,19 +137,19 @@ Test(fileio, abort_keeps_the_old_file_and_removes_the_temporary)
   put(p, "old content 3.1416\n");
   gs_error err;
   gs_error_clear(&err);
-  fio_atomic *a = fio_open(p, &err);
+  fileio_atomic *a = fileio_open(p, &err);
   cr_assert_not_null(a, "%s", err.msg);
-  snprintf(tmp, sizeof tmp, "%s", fio_temp_path(a));
-  fputs("half a file", fio_file(a));
-  fflush(fio_file(a));
+  snprintf(tmp, sizeof tmp, "%s", fileio_temp_path(a));
+  fputs("half a file", fileio_file(a));
+  fflush(fileio_file(a));
   cr_assert_eq(access(tmp, F_OK), 0, "temporary exists while writing");
-  fio_abort(a);
+  fileio_abort(a);
   cr_assert_eq(access(tmp, F_OK), -1, "temporary removed by abort");
   cr_assert_eq(slurp(p, buf, sizeof buf), 19);
   cr_assert_str_eq(buf, "old content 3.1416\n");
   cr_assert_eq(count_entries(t.path), 1);
-  fio_abort(NULL); /* no-op */
-  cr_assert_eq(fio_commit(NULL, &err), GS_EINTERNAL);
+  fileio_abort(NULL); /* no-op */
+  cr_assert_eq(fileio_commit(NULL, &err), GS_EINTERNAL);
   tdir_remove(&t);
 }
 
@@ -163,13 +163,13 @@ Test(fileio, a_path_under_a_regular_file_is_an_io_error_naming_it)
   snprintf(p, sizeof p, "%s/x.csv", f);
   gs_error err;
   gs_error_clear(&err);
-  fio_atomic *a = fio_open(p, &err);
+  fileio_atomic *a = fileio_open(p, &err);
   cr_assert_null(a);
   cr_assert_eq(err.code, GS_EIO);
   cr_assert_eq(strncmp(err.msg, p, strlen(p)), 0, "message starts with the path: %s", err.msg);
   cr_assert_not_null(strstr(err.msg, "Not a directory"), "%s", err.msg);
   gs_error_clear(&err);
-  cr_assert_eq(fio_write_file(p, "1\n", 2, &err), GS_EIO);
+  cr_assert_eq(fileio_write_file(p, "1\n", 2, &err), GS_EIO);
   cr_assert_not_null(strstr(err.msg, "somefile/x.csv"), "%s", err.msg);
   cr_assert_eq(count_entries(t.path), 1);
   tdir_remove(&t);
@@ -181,7 +181,7 @@ Test(fileio, a_folder_as_destination_is_refused_before_writing)
   tdir_make(&t);
   gs_error err;
   gs_error_clear(&err);
-  cr_assert_eq(fio_write_file(t.path, "abc", 3, &err), GS_EIO);
+  cr_assert_eq(fileio_write_file(t.path, "abc", 3, &err), GS_EIO);
   cr_assert_not_null(strstr(err.msg, "Is a directory"), "%s", err.msg);
   cr_assert_eq(count_entries(t.path), 0);
   /* nothing created beside the folder either */
@@ -200,10 +200,10 @@ Test(fileio, write_file_writes_exact_bytes_including_nul_and_empty)
   const char data[7] = {'a', '\0', 'b', '\n', '\xff', 'c', 'd'};
   gs_error err;
   gs_error_clear(&err);
-  cr_assert_eq(fio_write_file(p, data, sizeof data, &err), GS_OK, "%s", err.msg);
+  cr_assert_eq(fileio_write_file(p, data, sizeof data, &err), GS_OK, "%s", err.msg);
   cr_assert_eq(slurp(p, buf, sizeof buf), 7);
   cr_assert_eq(memcmp(buf, data, 7), 0);
-  cr_assert_eq(fio_write_file(p, "", 0, &err), GS_OK, "%s", err.msg);
+  cr_assert_eq(fileio_write_file(p, "", 0, &err), GS_OK, "%s", err.msg);
   cr_assert_eq(slurp(p, buf, sizeof buf), 0);
   cr_assert_eq(count_entries(t.path), 1);
   tdir_remove(&t);
@@ -221,11 +221,11 @@ static void full_disk_case(size_t bytes)
   put(p, "t_s,a\n0.125,9.81\n");
   gs_error err;
   gs_error_clear(&err);
-  fio_atomic *a = fio_open_stream(p, full, &err);
+  fileio_atomic *a = fileio_open_stream(p, full, &err);
   cr_assert_not_null(a, "%s", err.msg);
-  snprintf(tmp, sizeof tmp, "%s", fio_temp_path(a));
-  for (size_t i = 0; i < bytes / 16; i++) fprintf(fio_file(a), "%.6f,%.6f\n", 0.001 * (double)i, 1.5);
-  cr_assert_eq(fio_commit(a, &err), GS_EIO);
+  snprintf(tmp, sizeof tmp, "%s", fileio_temp_path(a));
+  for (size_t i = 0; i < bytes / 16; i++) fprintf(fileio_file(a), "%.6f,%.6f\n", 0.001 * (double)i, 1.5);
+  cr_assert_eq(fileio_commit(a, &err), GS_EIO);
   cr_assert_eq(strncmp(err.msg, p, strlen(p)), 0, "%s", err.msg);
   if (bytes < BUFSIZ)
     cr_assert_not_null(strstr(err.msg, "No space left on device"), "%s", err.msg);
@@ -254,14 +254,14 @@ Test(fileio, mkdir_p_creates_nested_folders_and_accepts_existing_ones)
   join(p, sizeof p, &t, "runs//quick/ges/");
   gs_error err;
   gs_error_clear(&err);
-  cr_assert_eq(fio_mkdir_p(p, &err), GS_OK, "%s", err.msg);
+  cr_assert_eq(fileio_mkdir_p(p, &err), GS_OK, "%s", err.msg);
   struct stat st;
   char q[300];
   join(q, sizeof q, &t, "runs/quick/ges");
   cr_assert_eq(stat(q, &st), 0);
   cr_assert(S_ISDIR(st.st_mode));
-  cr_assert_eq(fio_mkdir_p(q, &err), GS_OK, "existing folder: %s", err.msg);
-  cr_assert_eq(fio_mkdir_p(t.path, &err), GS_OK, "%s", err.msg);
+  cr_assert_eq(fileio_mkdir_p(q, &err), GS_OK, "existing folder: %s", err.msg);
+  cr_assert_eq(fileio_mkdir_p(t.path, &err), GS_OK, "%s", err.msg);
   tdir_remove(&t);
 }
 
@@ -275,14 +275,14 @@ Test(fileio, mkdir_p_under_a_file_or_onto_a_file_is_a_clear_error)
   snprintf(p, sizeof p, "%s/sub/dir", f);
   gs_error err;
   gs_error_clear(&err);
-  cr_assert_eq(fio_mkdir_p(p, &err), GS_EIO);
+  cr_assert_eq(fileio_mkdir_p(p, &err), GS_EIO);
   cr_assert_eq(strncmp(err.msg, p, strlen(p)), 0, "%s", err.msg);
   cr_assert_not_null(strstr(err.msg, "is a file, not a folder"), "%s", err.msg);
   gs_error_clear(&err);
-  cr_assert_eq(fio_mkdir_p(f, &err), GS_EIO);
+  cr_assert_eq(fileio_mkdir_p(f, &err), GS_EIO);
   cr_assert_not_null(strstr(err.msg, "not a folder"), "%s", err.msg);
   gs_error_clear(&err);
-  cr_assert_eq(fio_mkdir_p("", &err), GS_EIO);
+  cr_assert_eq(fileio_mkdir_p("", &err), GS_EIO);
   tdir_remove(&t);
 }
 
@@ -296,11 +296,11 @@ Test(fileio, mkdir_p_refuses_a_folder_that_is_not_writable)
   cr_assert_eq(mkdir(p, 0555), 0);
   gs_error err;
   gs_error_clear(&err);
-  cr_assert_eq(fio_mkdir_p(p, &err), GS_EIO);
+  cr_assert_eq(fileio_mkdir_p(p, &err), GS_EIO);
   cr_assert_not_null(strstr(err.msg, "not writable"), "%s", err.msg);
   char q[320];
   snprintf(q, sizeof q, "%s/below", p);
-  cr_assert_eq(fio_mkdir_p(q, &err), GS_EIO);
+  cr_assert_eq(fileio_mkdir_p(q, &err), GS_EIO);
   cr_assert_not_null(strstr(err.msg, "Permission denied"), "%s", err.msg);
   chmod(p, 0755);
   tdir_remove(&t);

@@ -450,7 +450,7 @@ Test(optim_resume, killed_and_resumed_equals_uninterrupted)
   opt_store *s0 = open_store(dir, "full.sqlite", 0, hash);
   run_out full;
   run_opt(&p, s0, 1, &t0, NULL, &full);
-  store_close(s0);
+  store_destroy(s0);
   cr_assert_eq(full.status, GS_OK, "%s", full.err.msg);
 
   /* interrupted after k point evaluations (mid-design: k odd) */
@@ -462,7 +462,7 @@ Test(optim_resume, killed_and_resumed_equals_uninterrupted)
   opt_store *s1 = open_store(dir, "cut.sqlite", 0, hash);
   run_out cut;
   run_opt(&p, s1, 1, &t1, &cancel, &cut);
-  store_close(s1);
+  store_destroy(s1);
   cr_assert_eq(cut.status, GS_EINTR, "status %d", (int)cut.status);
   cr_assert_eq(cut.calls, k);
   cr_assert(cut.res->interrupted);
@@ -476,7 +476,7 @@ Test(optim_resume, killed_and_resumed_equals_uninterrupted)
   int ne = 0, np = 0;
   gs_error e;
   cr_assert_eq(store_counts(s2, &ne, &np, &e), GS_OK);
-  store_close(s2);
+  store_destroy(s2);
   cr_assert_eq(res.status, GS_OK, "%s", res.err.msg);
   cr_assert_eq(res.calls, full.calls - k, "resumed calls %ld, total %ld, k %ld", res.calls,
                full.calls, k);

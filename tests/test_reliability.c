@@ -315,7 +315,7 @@ Test(rel_signal, sigterm_stops_a_sweep_cleanly_and_it_resumes, .timeout = 120)
                "store not valid after SIGTERM: %s", e.msg);
   int nev = 0, npts = 0;
   cr_assert_eq(store_counts(s, &nev, &npts, &e), GS_OK, "%s", e.msg);
-  store_close(s);
+  store_destroy(s);
   cr_expect_lt(npts, 16, "the sweep finished before the signal (%d points)", npts);
   cr_expect_gt(npts, 0, "nothing stored before the signal: the resume check is empty");
 
@@ -474,7 +474,7 @@ static gs_status erroring_point(void *ctx, const gs_params *p, sim_result *r, gs
   return gs_error_set(err, GS_ESOLVER, "CVODE: test failure at t = 0.001 s");
 }
 
-static void penalised_run(opt_point_fn fn, const char *want_reason)
+static void penalised_run(par_point_fn fn, const char *want_reason)
 {
   gs_params p;
   rel_params(&p);
@@ -521,7 +521,7 @@ static void penalised_run(opt_point_fn fn, const char *want_reason)
   cr_expect_not_null(strstr(sp.r.reason, want_reason), "%s", sp.r.reason);
   free(res);
   opt_destroy(o);
-  store_close(store);
+  store_destroy(store);
   rel_rmrf(dir);
 }
 

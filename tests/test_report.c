@@ -283,7 +283,7 @@ Test(report_html, config_from_the_store_when_no_config_json)
   gs_error e;
   gs_error_clear(&e);
   cr_assert_eq(store_open(path, 0, 0x1234abcdULL, cfg, STORE_BUSY_MS, &st, &e), GS_OK, "%s", e.msg);
-  store_close(st);
+  store_destroy(st);
   char *html = report_of(dir);
   assert_balanced(html);
   cr_assert(strstr(html, "Resolved configuration (store.sqlite (runs table))"));

@@ -71,7 +71,7 @@ Test(store_roundtrip, points_and_evaluations)
   snprintf(ev.status, sizeof ev.status, "ok");
   cr_assert_eq(store_put_eval(s, &ev, &e), GS_OK, "%s", e.msg);
   cr_assert_eq(store_put_eval(s, &ev, &e), GS_OK, "a repeated key is ignored");
-  store_close(s);
+  store_destroy(s);
 
   cr_assert_eq(store_open(path, 1, 0xfeedfacecafebeefULL, "{}", 1000, &s, &e), GS_OK, "%s", e.msg);
   store_point r;
@@ -107,7 +107,7 @@ Test(store_roundtrip, points_and_evaluations)
   cr_assert_eq(store_counts(s, &ne, &np, &e), GS_OK);
   cr_assert_eq(ne, 1);
   cr_assert_eq(np, 2);
-  store_close(s);
+  store_destroy(s);
   free(dir);
 }
 
@@ -118,7 +118,7 @@ Test(store_refuse, other_model_hash_and_schema)
   opt_store *s = NULL;
   gs_error e;
   cr_assert_eq(store_open(path, 0, 0x1111222233334444ULL, NULL, 1000, &s, &e), GS_OK);
-  store_close(s);
+  store_destroy(s);
   cr_assert_eq(store_open(path, 1, 0x1111222233334445ULL, NULL, 1000, &s, &e), GS_ESTORE);
   cr_assert_null(s);
   cr_assert(strstr(e.msg, "another model"), "%s", e.msg);
@@ -182,7 +182,7 @@ Test(store_locked, busy_then_clear_error)
   opt_store *s = NULL;
   gs_error e;
   cr_assert_eq(store_open(path, 0, 7ULL, NULL, 1000, &s, &e), GS_OK);
-  store_close(s);
+  store_destroy(s);
   sqlite3 *db = NULL;
   cr_assert_eq(sqlite3_open(path, &db), SQLITE_OK);
   cr_assert_eq(sqlite3_exec(db, "BEGIN EXCLUSIVE", NULL, NULL, NULL), SQLITE_OK);
@@ -192,6 +192,6 @@ Test(store_locked, busy_then_clear_error)
   sqlite3_close(db);
   /* nothing lost: the store opens once the lock is gone */
   cr_assert_eq(store_open(path, 1, 7ULL, NULL, 150, &s, &e), GS_OK, "%s", e.msg);
-  store_close(s);
+  store_destroy(s);
   free(dir);
 }

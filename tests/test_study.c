@@ -262,7 +262,7 @@ Test(study_sweep, rows_store_and_rigid_once)
   cr_assert_eq(commas, 1 + 2 + 4 + 5 + 5 + 1 - 1, "columns: %d commas", commas);
   cr_assert(exists(dir, "sweep.json"));
   cr_assert(exists(dir, "store.sqlite"));
-  study_sweep_free(sw);
+  study_sweep_destroy(sw);
 
   /* the same sweep again: everything from the store */
   cc.calls = 0;
@@ -272,7 +272,7 @@ Test(study_sweep, rows_store_and_rigid_once)
     cr_assert(sw->row[i].served);
     cr_assert(isnan(sw->row[i].r.peaks[0]), "peaks are not stored: NaN when served");
   }
-  study_sweep_free(sw);
+  study_sweep_destroy(sw);
   free(ax);
 }
 
@@ -294,7 +294,7 @@ Test(study_sweep, invalid_points_are_recorded_not_run)
   cr_assert_eq(cc.calls, 2);
   cr_assert(sw->row[0].valid && !sw->row[1].valid && sw->row[2].valid);
   cr_assert(strncmp(sw->row[1].reason, "invalid:", 8) == 0, "reason: %s", sw->row[1].reason);
-  study_sweep_free(sw);
+  study_sweep_destroy(sw);
 }
 
 Test(study_sweep, non_design_keys_get_their_own_store)
@@ -338,12 +338,12 @@ Test(study_sweep, non_design_keys_get_their_own_store)
   q.operating.unbalance = 1e-6;
   cr_assert_neq(study_hash(&q), study_hash(&p), "unbalance must change the study hash");
   cr_assert_eq(cfg_model_hash(&q), cfg_model_hash(&p), "(it is outside the model hash)");
-  study_sweep_free(sw);
+  study_sweep_destroy(sw);
 
   cc.calls = 0;
   cr_assert_eq(study_sweep_run(&p, ax, 2, STUDY_RIGID, &s, &sw, &e), GS_OK, "%s", e.msg);
   cr_assert_eq(cc.calls, 0);
-  study_sweep_free(sw);
+  study_sweep_destroy(sw);
 }
 
 /* ---- random numbers, LHS, quantiles, statistics ----------------------------- */
@@ -604,7 +604,7 @@ Test(study_envelope, map_and_reduction)
   char path[256];
   snprintf(path, sizeof path, "%s/envelope.csv", dir);
   cr_assert_eq(count_lines(path), 10);
-  study_envelope_free(env);
+  study_envelope_destroy(env);
 }
 
 Test(study_robust, objective_distribution_reproducible)
@@ -637,8 +637,8 @@ Test(study_robust, objective_distribution_reproducible)
    * (optimum 0.43 mm): the spread follows tol_H: |dJ/dH| tol_H =
    * 2 (0.03/0.1) (0.01/0.1) = 0.06 dB, plus H', alpha terms */
   cr_assert(a->obj_stats.std > 0.02 && a->obj_stats.std < 0.2, "std %g", a->obj_stats.std);
-  study_robust_free(a);
-  study_robust_free(b);
+  study_robust_destroy(a);
+  study_robust_destroy(b);
 }
 
 Test(study_cli, sweep_envelope_robust_end_to_end)

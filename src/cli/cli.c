@@ -9,7 +9,7 @@
  *   an out-of-range value is refused exactly like the same value in the
  *   file: exit 2, the option and the key path named, nothing on stdout.
  *
- *   --out DIR is made usable (created with its parents, fio_mkdir_p, and
+ *   --out DIR is made usable (created with its parents, fileio_mkdir_p, and
  *   checked writable) right after the config is validated and BEFORE any
  *   simulation; a bad config creates nothing.  An unusable DIR (under a
  *   regular file, not writable, ...) is bad usage: "gesopt CMD: --out DIR:
@@ -152,7 +152,7 @@ int cli_prepare_out(const char *cmd, const char *dir)
     fprintf(stderr, "gesopt %s: --out: expected a folder name, found ''\n", cmd);
     return 2;
   }
-  if (fio_mkdir_p(dir, &err) == GS_OK) return 0;
+  if (fileio_mkdir_p(dir, &err) == GS_OK) return 0;
   /* fio's message starts with "DIR: " already */
   size_t dl = strlen(dir);
   const char *why = err.msg;
@@ -302,7 +302,7 @@ int cli_study_begin(const char *cmd, cli_study *st, const gs_params *p, const ch
   const char *test = getenv("GESOPT_TEST_OBJECTIVE");
   int use_test = test && strcmp(test, "1") == 0;
   study_setup *s = &st->s;
-  s->point_fn = use_test ? opt_test_point : opt_point_sim;
+  s->point_fn = use_test ? opt_test_point : par_point_sim;
   s->point_ctx = use_test ? (void *)&st->tc : (void *)&st->so;
   s->out_dir = out_dir;
   s->jobs = jobs;
@@ -339,7 +339,7 @@ int cli_study_interrupted(const char *cmd, gs_status status, const char *out_dir
   return 1;
 }
 
-void cli_study_close(cli_study *st)
+void cli_study_destroy(cli_study *st)
 {
   if (!st || !st->mpi_root) return;
   par_mpi_stop_workers();

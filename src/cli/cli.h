@@ -70,7 +70,7 @@ int cli_apply_option(const char *cmd, gs_params *p, const char *option, const ch
 /* cfg_check(p), every problem printed; 0 or 2. */
 int cli_check(const char *cmd, const gs_params *p);
 
-/* Make --out DIR usable before any work: fio_mkdir_p (parents included).
+/* Make --out DIR usable before any work: fileio_mkdir_p (parents included).
  * An unusable DIR is bad usage: "gesopt CMD: --out DIR: why", returns 2. */
 int cli_prepare_out(const char *cmd, const char *dir);
 
@@ -136,18 +136,18 @@ typedef struct cli_study {
   opt_test_ctx tc;   /* the analytic evaluator's (GESOPT_TEST_OBJECTIVE=1) */
   study_setup s;     /* what study_*_run gets                              */
   int worker;        /* 1: this was an MPI rank >= 1; its work is done      */
-  int mpi_root;      /* 1: rank 0 of several ranks (cli_study_close stops)  */
+  int mpi_root;      /* 1: rank 0 of several ranks (cli_study_destroy stops)  */
 } cli_study;
 
 /* Begin a study of config p into out_dir with jobs threads: catch SIGINT /
- * SIGTERM (cli_catch_stop), choose the evaluator (opt_point_sim, or
+ * SIGTERM (cli_catch_stop), choose the evaluator (par_point_sim, or
  * opt_test_point when GESOPT_TEST_OBJECTIVE=1), a progress line on stderr
  * when it is a terminal, MPI (par_mpi_init with argc / argv; a rank >= 1
  * serves rank 0 until told to stop, then st->worker = 1), then, on rank 0,
  * --out made usable (cli_prepare_out) and DIR/config.json written.
  * Returns 0 or the exit status after printing; the caller stops (to its
- * cleanup, which calls cli_study_close) on non-zero or st->worker.  st must
- * be zeroed before the call (memset) so that cli_study_close is safe. */
+ * cleanup, which calls cli_study_destroy) on non-zero or st->worker.  st must
+ * be zeroed before the call (memset) so that cli_study_destroy is safe. */
 int cli_study_begin(const char *cmd, cli_study *st, const gs_params *p, const char *out_dir,
                     int jobs, int *argc, char ***argv);
 
@@ -159,7 +159,7 @@ int cli_study_interrupted(const char *cmd, gs_status status, const char *out_dir
 
 /* Release what cli_study_begin took: on the MPI root, stop the workers and
  * finalise MPI.  Safe on a zeroed cli_study. */
-void cli_study_close(cli_study *st);
+void cli_study_destroy(cli_study *st);
 
 /* Commands. */
 int cmd_config(int argc, char **argv);

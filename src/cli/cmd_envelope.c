@@ -145,8 +145,8 @@ int cmd_envelope(int argc, char **argv)
   }
   rc = cli_study_interrupted("envelope", st, out_dir, argc, argv, rc);
 cleanup:
-  cli_study_close(&cs);
-  study_envelope_free(e);
+  cli_study_destroy(&cs);
+  study_envelope_destroy(e);
   free(p);
   free(chk);
   return rc;

@@ -226,7 +226,7 @@ int cmd_optimise(int argc, char **argv)
   sim_options so;
   memset(&so, 0, sizeof so);
   so.cancel = stop;
-  opt_point_fn point_fn = use_test ? opt_test_point : opt_point_sim;
+  par_point_fn point_fn = use_test ? opt_test_point : par_point_sim;
   void *point_ctx = use_test ? (void *)&tctx : (void *)&so;
 
   if (rank != 0) {
@@ -328,7 +328,7 @@ int cmd_optimise(int argc, char **argv)
 
 cleanup:
   opt_destroy(run);
-  store_close(store);
+  store_destroy(store);
   if (logf) fclose(logf);
   free(res);
   free(p);

@@ -204,8 +204,8 @@ int cmd_robust(int argc, char **argv)
   }
   rc = cli_study_interrupted("robust", st, out_dir, argc, argv, rc);
 cleanup:
-  cli_study_close(&cs);
-  study_robust_free(rb);
+  cli_study_destroy(&cs);
+  study_robust_destroy(rb);
   free(p);
   return rc;
 }

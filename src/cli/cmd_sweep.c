@@ -127,8 +127,8 @@ int cmd_sweep(int argc, char **argv)
   rc = cli_study_interrupted("sweep", st, out_dir, argc, argv, rc);
 
 cleanup:
-  cli_study_close(&cs);
-  study_sweep_free(sw);
+  cli_study_destroy(&cs);
+  study_sweep_destroy(sw);
   free(ax);
   free(p);
   return rc;

@@ -16,14 +16,14 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-struct fio_atomic {
+struct fileio_atomic {
   FILE *f;      /* stream written by the caller              */
   int tmp_fd;   /* fd of the temporary when f does not own it */
   char *path;   /* destination                                */
   char *tmp;    /* PATH.XXXXXX                                */
 };
 
-static void atomic_free(fio_atomic *a)
+static void atomic_free(fileio_atomic *a)
 {
   if (!a) return;
   free(a->path);
@@ -64,9 +64,9 @@ static int sync_dir(const char *path)
   return e;
 }
 
-static fio_atomic *open_impl(const char *path, FILE *stream, gs_error *err)
+static fileio_atomic *open_impl(const char *path, FILE *stream, gs_error *err)
 {
-  fio_atomic *a = NULL;
+  fileio_atomic *a = NULL;
   int fd = -1;
   if (!path || !*path) {
     gs_error_set(err, GS_EIO, "(empty path): cannot create a file");
@@ -125,33 +125,33 @@ fail:
   return NULL;
 }
 
-fio_atomic *fio_open(const char *path, gs_error *err)
+fileio_atomic *fileio_open(const char *path, gs_error *err)
 {
   return open_impl(path, NULL, err);
 }
 
-fio_atomic *fio_open_stream(const char *path, FILE *stream, gs_error *err)
+fileio_atomic *fileio_open_stream(const char *path, FILE *stream, gs_error *err)
 {
   if (!stream) {
-    gs_error_set(err, GS_EINTERNAL, "%s: fio_open_stream without a stream", path ? path : "");
+    gs_error_set(err, GS_EINTERNAL, "%s: fileio_open_stream without a stream", path ? path : "");
     return NULL;
   }
   return open_impl(path, stream, err);
 }
 
-FILE *fio_file(fio_atomic *a)
+FILE *fileio_file(fileio_atomic *a)
 {
   return a ? a->f : NULL;
 }
 
-const char *fio_temp_path(const fio_atomic *a)
+const char *fileio_temp_path(const fileio_atomic *a)
 {
   return a ? a->tmp : NULL;
 }
 
-gs_status fio_commit(fio_atomic *a, gs_error *err)
+gs_status fileio_commit(fileio_atomic *a, gs_error *err)
 {
-  if (!a) return gs_error_set(err, GS_EINTERNAL, "fio_commit: no file");
+  if (!a) return gs_error_set(err, GS_EINTERNAL, "fileio_commit: no file");
   gs_status st = GS_OK;
   const char *what = "cannot write";
   int e = 0;
@@ -187,7 +187,7 @@ cleanup:
   return st;
 }
 
-void fio_abort(fio_atomic *a)
+void fileio_abort(fileio_atomic *a)
 {
   if (!a) return;
   if (a->f) fclose(a->f);
@@ -196,16 +196,16 @@ void fio_abort(fio_atomic *a)
   atomic_free(a);
 }
 
-gs_status fio_write_file(const char *path, const char *data, size_t len, gs_error *err)
+gs_status fileio_write_file(const char *path, const char *data, size_t len, gs_error *err)
 {
-  fio_atomic *a = fio_open(path, err);
+  fileio_atomic *a = fileio_open(path, err);
   if (!a) return err ? err->code : GS_EIO;
   if (len > 0 && fwrite(data, 1, len, a->f) != len) {
     int e = errno;
-    fio_abort(a);
+    fileio_abort(a);
     return gs_error_set(err, GS_EIO, "%s: cannot write: %s", path, strerror(e));
   }
-  return fio_commit(a, err);
+  return fileio_commit(a, err);
 }
 
 /* The state of one existing path: 0 folder, ENOTDIR not a folder, or the
@@ -217,7 +217,7 @@ static int dir_state(const char *p)
   return S_ISDIR(st.st_mode) ? 0 : ENOTDIR;
 }
 
-gs_status fio_mkdir_p(const char *dir, gs_error *err)
+gs_status fileio_mkdir_p(const char *dir, gs_error *err)
 {
   if (!dir || !*dir) return gs_error_set(err, GS_EIO, "(empty path): cannot create the folder");
   gs_status st = GS_OK;

@@ -3,12 +3,12 @@
  *
  * Every result file gesopt writes (summaries, CSV series, best.json, ...)
  * goes through an atomic writer: the data is written to a temporary file
- * PATH.XXXXXX in the same folder (mkstemp), then fio_commit() flushes it,
+ * PATH.XXXXXX in the same folder (mkstemp), then fileio_commit() flushes it,
  * fsyncs it, closes it, renames it over PATH and fsyncs the folder.  A
  * reader therefore sees either the old PATH or the whole new one, never
  * half of it, also when the process is killed or the disk fills up.
  *
- * Write errors are never lost: fio_commit() checks ferror, fflush, fsync
+ * Write errors are never lost: fileio_commit() checks ferror, fflush, fsync
  * and fclose; on any failure the temporary is removed, PATH is left as it
  * was and GS_EIO is returned with "PATH: what: strerror(errno)".
  *
@@ -30,44 +30,44 @@
 #include <stddef.h>
 #include <stdio.h>
 
-typedef struct fio_atomic fio_atomic;
+typedef struct fileio_atomic fileio_atomic;
 
 /* Start writing PATH atomically: creates PATH.XXXXXX in PATH's folder and
- * returns a handle whose stream (fio_file) writes to it.  NULL on failure,
+ * returns a handle whose stream (fileio_file) writes to it.  NULL on failure,
  * with GS_EIO ("PATH: cannot create a temporary file ...: strerror", also
  * when PATH is a directory) or GS_ENOMEM in *err.  The handle must be
- * finished by exactly one of fio_commit or fio_abort. */
-fio_atomic *fio_open(const char *path, gs_error *err);
+ * finished by exactly one of fileio_commit or fileio_abort. */
+fileio_atomic *fileio_open(const char *path, gs_error *err);
 
-/* Test hook: like fio_open, but the data goes to STREAM (ownership taken,
+/* Test hook: like fileio_open, but the data goes to STREAM (ownership taken,
  * closed by commit/abort, also on failure) instead of the temporary, which
  * is still created and removed.  With STREAM = fopen("/dev/full", "w") this
  * simulates a full disk.  Not for production use. */
-fio_atomic *fio_open_stream(const char *path, FILE *stream, gs_error *err);
+fileio_atomic *fileio_open_stream(const char *path, FILE *stream, gs_error *err);
 
 /* The stream to write to; valid until commit/abort. */
-FILE *fio_file(fio_atomic *a);
+FILE *fileio_file(fileio_atomic *a);
 
 /* The temporary's path (for tests and messages); valid until commit/abort. */
-const char *fio_temp_path(const fio_atomic *a);
+const char *fileio_temp_path(const fileio_atomic *a);
 
 /* Finish: fflush, fsync, fclose, rename over PATH, fsync the folder.
  * Frees a in every case.  GS_OK, or GS_EIO with the temporary removed and
  * PATH untouched ("PATH: cannot write: No space left on device", ...).
  * a == NULL returns GS_EINTERNAL. */
-gs_status fio_commit(fio_atomic *a, gs_error *err);
+gs_status fileio_commit(fileio_atomic *a, gs_error *err);
 
 /* Give up: close and remove the temporary, PATH untouched, free a.
  * NULL is a no-op. */
-void fio_abort(fio_atomic *a);
+void fileio_abort(fileio_atomic *a);
 
 /* Write LEN bytes of DATA to PATH atomically (open, write, commit). */
-gs_status fio_write_file(const char *path, const char *data, size_t len, gs_error *err);
+gs_status fileio_write_file(const char *path, const char *data, size_t len, gs_error *err);
 
 /* Create DIR and its missing parents (mode 0777 less the umask).  GS_OK
  * when DIR exists (or was created) and is a writable folder; GS_EIO with
  * "DIR: cannot create the folder[ PART]: strerror", "DIR: not a folder"
  * or "DIR: folder not writable: strerror" otherwise. */
-gs_status fio_mkdir_p(const char *dir, gs_error *err);
+gs_status fileio_mkdir_p(const char *dir, gs_error *err);
 
 #endif

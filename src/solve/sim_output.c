@@ -20,7 +20,7 @@
 
 /* One output file being written: the atomic writer, its stream, its path. */
 typedef struct out_file {
-  fio_atomic *a;
+  fileio_atomic *a;
   FILE *f;
   char path[4096];
 } out_file;
@@ -30,16 +30,16 @@ static gs_status out_open(out_file *o, const char *dir, const char *name, gs_err
   int n = snprintf(o->path, sizeof o->path, "%s/%s", dir, name);
   if (n < 0 || (size_t)n >= sizeof o->path)
     return GS_FAIL(err, GS_EIO, "simulate: output path too long: %s", dir);
-  o->a = fio_open(o->path, err);
+  o->a = fileio_open(o->path, err);
   if (!o->a) return err ? err->code : GS_EIO;
-  o->f = fio_file(o->a);
+  o->f = fileio_file(o->a);
   return GS_OK;
 }
 
-/* flush, fsync, close, rename, fsync the folder (fio_commit). */
+/* flush, fsync, close, rename, fsync the folder (fileio_commit). */
 static gs_status out_commit(out_file *o, gs_error *err)
 {
-  gs_status st = fio_commit(o->a, err);
+  gs_status st = fileio_commit(o->a, err);
   o->a = NULL;
   o->f = NULL;
   return st;
@@ -95,7 +95,7 @@ gs_status sim_output_write(const run *R, const sim_result *r, const char *dir, g
   int jr = json_dumpf(j, a.f, JSON_INDENT(2) | JSON_REAL_PRECISION(10));
   json_decref(j);
   if (jr != 0) {
-    fio_abort(a.a);
+    fileio_abort(a.a);
     return GS_FAIL(err, GS_EIO, "simulate: cannot write %s", a.path);
   }
   fputc('\n', a.f);
