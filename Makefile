@@ -48,8 +48,11 @@ LDLIBS  := -lsundials_cvode -lsundials_kinsol -lsundials_nvecserial \
            -lm -fopenmp
 
 ENGINE   := base io physics solve signal
-LIB_SRC  := $(foreach d,$(ENGINE),$(wildcard src/$(d)/*.c)) \
-            $(wildcard optim/*.c) $(wildcard studies/*.c) $(wildcard report/*.c)
+# test-only code (the analytic test problem) is in the test build only
+TESTONLY_SRC := optim/testfn.c
+LIB_SRC  := $(filter-out $(TESTONLY_SRC), \
+            $(foreach d,$(ENGINE),$(wildcard src/$(d)/*.c)) \
+            $(wildcard optim/*.c) $(wildcard studies/*.c) $(wildcard report/*.c))
 CLI_SRC  := $(wildcard src/cli/*.c)
 TEST_SRC := $(wildcard tests/test_*.c)
 BENCH_SRC:= $(wildcard bench/*.c)
@@ -58,7 +61,12 @@ LIB_OBJ  := $(LIB_SRC:%.c=$(BUILD)/%.o)
 CLI_OBJ  := $(CLI_SRC:%.c=$(BUILD)/%.o)
 TEST_OBJ := $(TEST_SRC:%.c=$(BUILD)/%.o)
 BENCH_OBJ:= $(BENCH_SRC:%.c=$(BUILD)/%.o)
-CLI_NOMAIN := $(filter-out $(BUILD)/src/cli/main.o,$(CLI_OBJ))
+# The test build of the program: the command line compiled with -DGS_TESTING
+# (the GESOPT_TEST_OBJECTIVE switch, src/cli/cli.h cli_eval) and the
+# test-only code; the release binary has neither.
+TCLI_OBJ := $(CLI_SRC:%.c=$(BUILD)/testing/%.o)
+TONLY_OBJ:= $(TESTONLY_SRC:%.c=$(BUILD)/testing/%.o)
+TCLI_NOMAIN := $(filter-out $(BUILD)/testing/src/cli/main.o,$(TCLI_OBJ))
 
 STAMP := .deps-installed
 
@@ -80,16 +88,25 @@ $(STAMP):
 	else echo "deps: all packages present"; fi
 	@touch $@
 
+$(BUILD)/testing/%.o: %.c | $(STAMP)
+	@mkdir -p $(dir $@)
+	$(CC) $(CPPFLAGS) -DGS_TESTING $(MPI_CFLAGS) $(CFLAGS) -MMD -MP -c $< -o $@
+
 $(BUILD)/%.o: %.c | $(STAMP)
 	@mkdir -p $(dir $@)
 	$(CC) $(CPPFLAGS) $(MPI_CFLAGS) $(CFLAGS) -MMD -MP -c $< -o $@
+
+$(TEST_OBJ): CPPFLAGS += -DGS_TESTING
 
 # tests drive the commands too (cmd_* from src/cli/cli.h, included as cli/cli.h)
 
 $(BUILD)/gesopt: $(CLI_OBJ) $(LIB_OBJ)
 	$(CC) $(LDFLAGS) $^ -o $@ $(LDLIBS) $(MPI_LIBS)
 
-$(BUILD)/gesopt_tests: $(TEST_OBJ) $(CLI_NOMAIN) $(LIB_OBJ)
+$(BUILD)/gesopt_test: $(TCLI_OBJ) $(TONLY_OBJ) $(LIB_OBJ)
+	$(CC) $(LDFLAGS) $^ -o $@ $(LDLIBS) $(MPI_LIBS)
+
+$(BUILD)/gesopt_tests: $(TEST_OBJ) $(TCLI_NOMAIN) $(TONLY_OBJ) $(LIB_OBJ)
 	$(CC) $(LDFLAGS) $^ -o $@ $(LDLIBS) $(MPI_LIBS) -lcriterion
 
 $(BUILD)/gesopt_bench: $(BENCH_OBJ) $(LIB_OBJ)
@@ -135,8 +152,8 @@ run: $(BUILD)/gesopt
 	fi; rm -f runs/.resume.err
 	@if [ ! -f runs/default/best.json ]; then echo $(RUN_OPT); $(RUN_OPT); fi
 
-test: $(BUILD)/gesopt $(BUILD)/gesopt_tests
-	GESOPT=./$(BUILD)/gesopt ./$(BUILD)/gesopt_tests --jobs 2
+test: $(BUILD)/gesopt $(BUILD)/gesopt_test $(BUILD)/gesopt_tests
+	GESOPT=./$(BUILD)/gesopt_test ./$(BUILD)/gesopt_tests --jobs 2
 ifneq ($(SAN),1)
 	$(MAKE) --no-print-directory fuzz-short
 endif
@@ -161,4 +178,5 @@ results: $(BUILD)/gesopt
 clean:
 	rm -rf build build-asan build-valgrind
 
--include $(LIB_OBJ:.o=.d) $(CLI_OBJ:.o=.d) $(TEST_OBJ:.o=.d) $(BENCH_OBJ:.o=.d)
+-include $(LIB_OBJ:.o=.d) $(CLI_OBJ:.o=.d) $(TEST_OBJ:.o=.d) $(BENCH_OBJ:.o=.d) \
+         $(TCLI_OBJ:.o=.d) $(TONLY_OBJ:.o=.d)

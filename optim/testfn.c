@@ -12,7 +12,7 @@ static double load_term(double load)
   return 10.0 * log10((load > 1.0 ? load : 1.0) / 1000.0);
 }
 
-double opt_test_level(int n, double H, double Hp, double alpha, double load, double speed)
+double testfn_level(int n, double H, double Hp, double alpha, double load, double speed)
 {
   double dn = (double)n - 23.0;
   double dH = (H - 0.43e-3) / 0.1e-3;
@@ -22,10 +22,10 @@ double opt_test_level(int n, double H, double Hp, double alpha, double load, dou
          2.0 * speed / 1000.0;
 }
 
-gs_status opt_test_point(void *ctx, const gs_params *p, sim_result *r, gs_error *err)
+gs_status testfn_point(void *ctx, const gs_params *p, sim_result *r, gs_error *err)
 {
   (void)err;
-  opt_test_ctx *t = ctx;
+  testfn_ctx *t = ctx;
   long c;
 #pragma omp atomic capture
   c = ++t->calls;
@@ -43,7 +43,7 @@ gs_status opt_test_point(void *ctx, const gs_params *p, sim_result *r, gs_error 
     r->level_dB = (double)NAN;
     strcpy(r->reason, "test: not steady above the H' limit");
   } else {
-    r->level_dB = opt_test_level(g->arc_count, g->beam_thickness, g->groove_gap,
+    r->level_dB = testfn_level(g->arc_count, g->beam_thickness, g->groove_gap,
                                  g->transition_angle, op->radial_load, op->speed);
   }
   r->a_rms = isfinite(r->level_dB) ? 9.81e-3 * pow(10.0, r->level_dB / 20.0) : 0.0;
@@ -52,7 +52,7 @@ gs_status opt_test_point(void *ctx, const gs_params *p, sim_result *r, gs_error 
   return GS_OK;
 }
 
-gs_status opt_test_static(void *ctx, const gs_params *p, double load, opt_static *s,
+gs_status testfn_static(void *ctx, const gs_params *p, double load, opt_static *s,
                           gs_error *err)
 {
   (void)ctx;

@@ -1,8 +1,9 @@
 /*
  * testfn.h - an analytic stand-in for the simulator and the static GES
- * model, with a known optimum, for the optimiser's tests and for the hidden
- * CLI switch GESOPT_TEST_OBJECTIVE=1 (used to test `gesopt optimise` end to
- * end, e.g. under mpirun, without the dynamic model).  It goes through the
+ * model, with a known optimum, for the optimiser's tests and for the test
+ * build of the program (build/gesopt_test, -DGS_TESTING), whose switch
+ * GESOPT_TEST_OBJECTIVE=1 tests the commands end to end, e.g. under mpirun,
+ * without the dynamic model.  Not in the release binary.  It goes through the
  * same code path as the real evaluators (par_point_fn, opt_static_fn).
  *
  * Level of a GES design at load F (N) and speed w (rad/s), dB:
@@ -27,19 +28,19 @@
 #include "physics/params.h"
 #include "solve/sim.h"
 
-typedef struct opt_test_ctx {
+typedef struct testfn_ctx {
   long calls;              /* point evaluations so far (atomic)             */
   long cancel_after;       /* > 0: set *cancel after this many calls        */
   volatile int *cancel;
   double fail_Hp_above;    /* m, > 0: GES points with H' above are not steady */
   double fail_speed_above; /* rad/s: ... and speed above this (0: any)       */
-} opt_test_ctx;
+} testfn_ctx;
 
-gs_status opt_test_point(void *ctx, const gs_params *p, sim_result *r, gs_error *err);
-gs_status opt_test_static(void *ctx, const gs_params *p, double load, opt_static *s,
+gs_status testfn_point(void *ctx, const gs_params *p, sim_result *r, gs_error *err);
+gs_status testfn_static(void *ctx, const gs_params *p, double load, opt_static *s,
                           gs_error *err);
 
 /* The analytic GES level (the formula above) for a design and point. */
-double opt_test_level(int n, double H, double Hp, double alpha, double load, double speed);
+double testfn_level(int n, double H, double Hp, double alpha, double load, double speed);
 
 #endif

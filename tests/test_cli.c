@@ -2,7 +2,7 @@
  * test_cli.c - end-to-end tests of the gesopt binary on bad input.
  *
  * Each case runs the binary (path from $GESOPT, set by `make test`; else
- * ./build/gesopt) with posix_spawn, stdout and stderr redirected to files
+ * ./build/gesopt_test) with posix_spawn, stdout and stderr redirected to files
  * in a private mkdtemp folder, stdin from /dev/null, and checks what a user
  * sees: the exit status (2 = bad usage or input, src/base/err.h), that the
  * message names the place (FILE:LINE:COL, the file, or the option) and the
@@ -48,7 +48,7 @@ typedef struct cli_run {
 static const char *gesopt_path(void)
 {
   const char *g = getenv("GESOPT");
-  return g && *g ? g : "./build/gesopt";
+  return g && *g ? g : "./build/gesopt_test";
 }
 
 static char *slurp(const char *path, size_t *len)

@@ -76,7 +76,7 @@ static double analytic_energy_mean(const gs_params *p, int n, double H, double H
   double num = 0.0, den = 0.0;
   for (int i = 0; i < p->envelope.count; i++) {
     const envelope_point *e = &p->envelope.point[i];
-    double L = opt_test_level(n, H, Hp, a, e->radial_load, e->speed);
+    double L = testfn_level(n, H, Hp, a, e->radial_load, e->speed);
     num += e->weight * pow(10.0, L / 10.0);
     den += e->weight;
   }
@@ -90,15 +90,15 @@ typedef struct run_out {
   gs_error err;
 } run_out;
 
-static void run_opt(const gs_params *p, opt_store *store, int jobs, opt_test_ctx *tc,
+static void run_opt(const gs_params *p, opt_store *store, int jobs, testfn_ctx *tc,
                     volatile int *cancel, run_out *out)
 {
   opt_setup s;
   memset(&s, 0, sizeof s);
   s.base = p;
-  s.point_fn = opt_test_point;
+  s.point_fn = testfn_point;
   s.point_ctx = tc;
-  s.static_fn = opt_test_static;
+  s.static_fn = testfn_static;
   s.store = store;
   s.jobs = jobs;
   s.cancel = cancel;
@@ -215,7 +215,7 @@ Test(optim_constraints, hand_values)
   p.design.min_gap = 0.5e-3;
   con_values c;
   gs_error e;
-  cr_assert_eq(con_evaluate(&p, 1700.0, opt_test_static, NULL, &c, &e), GS_OK);
+  cr_assert_eq(con_evaluate(&p, 1700.0, testfn_static, NULL, &c, &e), GS_OK);
   /* stress = 100 MPa 1.7 (24/20) (0.8)^2 = 130.56 MPa; x1.5 / 200 MPa - 1 */
   cr_assert_float_eq(c.g[CON_STRESS], 1.5 * 130.56e6 / 200e6 - 1.0, 1e-12);
   /* k = 1e7 (20/24) 1.25^3 = 1.6276e7; defl = 1700/k; H'(1-0.5) = 0.55 mm */
@@ -233,7 +233,7 @@ Test(optim_constraints, hand_values)
   cr_assert_float_eq(c.violation, 1.0 - k / 2e7, 1e-12);
   /* a span of zero or less is infeasible and skips the static model */
   p.ges.transition_angle = 18.0 * DEG;
-  cr_assert_eq(con_evaluate(&p, 1700.0, opt_test_static, NULL, &c, &e), GS_OK);
+  cr_assert_eq(con_evaluate(&p, 1700.0, testfn_static, NULL, &c, &e), GS_OK);
   cr_assert_eq(c.feasible, 0);
   cr_assert_eq(c.static_done, 0);
   cr_assert_eq(c.set[CON_STRESS], 0);
@@ -245,7 +245,7 @@ Test(optim_sweep, unconstrained_optimum)
 {
   gs_params p;
   test_params(&p);
-  opt_test_ctx tc = {0};
+  testfn_ctx tc = {0};
   run_out r;
   run_opt(&p, NULL, 1, &tc, NULL, &r);
   cr_assert_eq(r.status, GS_OK, "%s", r.err.msg);
@@ -262,7 +262,7 @@ Test(optim_sweep, unconstrained_optimum)
   cr_assert_eq(r.calls, 2L * (r.res->simulated_designs + 1));
   /* best.json point levels are the analytic ones */
   cr_assert_float_eq(r.res->point[1].level_dB,
-                     opt_test_level(r.res->best.n, r.res->best.H, r.res->best.Hp,
+                     testfn_level(r.res->best.n, r.res->best.H, r.res->best.Hp,
                                     r.res->best.alpha, 1500.0, 1200.0), 1e-9);
   cr_assert_float_eq(r.res->point[0].rigid_level_dB, 75.0 + 1.6, 1e-9);
   free(r.res);
@@ -274,7 +274,7 @@ Test(optim_sweep, active_stress_constraint_moves_optimum)
   test_params(&p);
   /* stress limit 100 MPa at F_max = 1500 N: H >= 2.4 mm / sqrt(n) */
   p.ges.allowable_stress = 100e6;
-  opt_test_ctx tc = {0};
+  testfn_ctx tc = {0};
   run_out r;
   run_opt(&p, NULL, 1, &tc, NULL, &r);
   cr_assert_eq(r.status, GS_OK, "%s", r.err.msg);
@@ -293,7 +293,7 @@ Test(optim_sweep, fixed_n_and_small_budget)
   p.design.fix_n = 1;
   p.ges.arc_count = 19;
   p.design.max_evaluations = 23;
-  opt_test_ctx tc = {0};
+  testfn_ctx tc = {0};
   run_out r;
   run_opt(&p, NULL, 1, &tc, NULL, &r);
   cr_assert_eq(r.status, GS_OK, "%s", r.err.msg);
@@ -309,7 +309,7 @@ Test(optim_global, direct_finds_n)
   p.design.strategy = INT_GLOBAL;
   snprintf(p.design.algorithm, sizeof p.design.algorithm, "GN_DIRECT_L");
   p.design.max_evaluations = 600;
-  opt_test_ctx tc = {0};
+  testfn_ctx tc = {0};
   run_out r;
   run_opt(&p, NULL, 1, &tc, NULL, &r);
   cr_assert_eq(r.status, GS_OK, "%s", r.err.msg);
@@ -326,7 +326,7 @@ Test(optim_global, mlsl_with_local_and_bad_names)
   p.design.strategy = INT_GLOBAL;
   snprintf(p.design.algorithm, sizeof p.design.algorithm, "G_MLSL_LDS");
   p.design.max_evaluations = 500;
-  opt_test_ctx tc = {0};
+  testfn_ctx tc = {0};
   run_out r;
   run_opt(&p, NULL, 1, &tc, NULL, &r);
   cr_assert_eq(r.status, GS_OK, "%s", r.err.msg);
@@ -336,9 +336,9 @@ Test(optim_global, mlsl_with_local_and_bad_names)
 
   opt_setup s = {0};
   s.base = &p;
-  s.point_fn = opt_test_point;
+  s.point_fn = testfn_point;
   s.point_ctx = &tc;
-  s.static_fn = opt_test_static;
+  s.static_fn = testfn_static;
   opt_run *o = NULL;
   gs_error e;
   snprintf(p.design.algorithm, sizeof p.design.algorithm, "LN_SBPLEX");
@@ -366,13 +366,13 @@ Test(optim_penalty, failed_points_and_infeasible_design)
   test_params(&p);
   one_design(&p, 21, 0.47e-3, 1.3e-3, 3.1 * DEG);
   /* point 2 (1200 rad/s) is not steady: its level := point 1's + 10 dB */
-  opt_test_ctx tc = {0};
+  testfn_ctx tc = {0};
   tc.fail_Hp_above = 1.0e-3;
   tc.fail_speed_above = 1000.0;
   run_out r;
   run_opt(&p, NULL, 1, &tc, NULL, &r);
   cr_assert_eq(r.status, GS_OK, "%s", r.err.msg);
-  double L1 = opt_test_level(21, 0.47e-3, 1.3e-3, 3.1 * DEG, 1000.0, 800.0);
+  double L1 = testfn_level(21, 0.47e-3, 1.3e-3, 3.1 * DEG, 1000.0, 800.0);
   double L2 = L1 + 10.0;
   double f = 10.0 * log10((pow(10.0, L1 / 10.0) + 3.0 * pow(10.0, L2 / 10.0)) / 4.0);
   cr_assert_float_eq(r.res->objective, f, 1e-9);
@@ -404,7 +404,7 @@ Test(optim_relative, relative_to_rigid_and_forms)
   one_design(&p, 25, 0.41e-3, 0.8e-3, 2.2 * DEG);
   p.design.relative_to_rigid = 1;
   p.design.objective = OBJ_WORST;
-  opt_test_ctx tc = {0};
+  testfn_ctx tc = {0};
   run_out r;
   run_opt(&p, NULL, 1, &tc, NULL, &r);
   /* L_GES - L_rigid = Q - 5 dB at both points, Q the design's excess */
@@ -415,8 +415,8 @@ Test(optim_relative, relative_to_rigid_and_forms)
   p.design.kappa = 2.3;
   p.design.relative_to_rigid = 0;
   run_opt(&p, NULL, 1, &tc, NULL, &r);
-  double L1 = opt_test_level(25, 0.41e-3, 0.8e-3, 2.2 * DEG, 1000.0, 800.0);
-  double L2 = opt_test_level(25, 0.41e-3, 0.8e-3, 2.2 * DEG, 1500.0, 1200.0);
+  double L1 = testfn_level(25, 0.41e-3, 0.8e-3, 2.2 * DEG, 1000.0, 800.0);
+  double L2 = testfn_level(25, 0.41e-3, 0.8e-3, 2.2 * DEG, 1500.0, 1200.0);
   double m = (L1 + 3.0 * L2) / 4.0;
   double sd = sqrt(((L1 - m) * (L1 - m) + 3.0 * (L2 - m) * (L2 - m)) / 4.0);
   cr_assert_float_eq(r.res->objective, m + 2.3 * sd, 1e-9);
@@ -446,7 +446,7 @@ Test(optim_resume, killed_and_resumed_equals_uninterrupted)
   char *dir = tmpdir();
   const unsigned long long hash = 0x1234abcd5678ef01ULL;
 
-  opt_test_ctx t0 = {0};
+  testfn_ctx t0 = {0};
   opt_store *s0 = open_store(dir, "full.sqlite", 0, hash);
   run_out full;
   run_opt(&p, s0, 1, &t0, NULL, &full);
@@ -456,7 +456,7 @@ Test(optim_resume, killed_and_resumed_equals_uninterrupted)
   /* interrupted after k point evaluations (mid-design: k odd) */
   const long k = 77;
   volatile int cancel = 0;
-  opt_test_ctx t1 = {0};
+  testfn_ctx t1 = {0};
   t1.cancel_after = k;
   t1.cancel = &cancel;
   opt_store *s1 = open_store(dir, "cut.sqlite", 0, hash);
@@ -469,7 +469,7 @@ Test(optim_resume, killed_and_resumed_equals_uninterrupted)
 
   /* resume: replay, nothing stored is simulated again */
   cancel = 0;
-  opt_test_ctx t2 = {0};
+  testfn_ctx t2 = {0};
   opt_store *s2 = open_store(dir, "cut.sqlite", 1, hash);
   run_out res;
   run_opt(&p, s2, 1, &t2, &cancel, &res);
@@ -503,7 +503,7 @@ Test(optim_parallel, openmp_equals_serial)
   for (int i = 0; i < 5; i++)
     p.envelope.point[i] = (envelope_point){600.0 + 310.0 * i, 700.0 + 97.0 * i, 1.0 + 0.3 * i};
   p.design.max_evaluations = 80;
-  opt_test_ctx t1 = {0}, t4 = {0};
+  testfn_ctx t1 = {0}, t4 = {0};
   run_out a, b;
   run_opt(&p, NULL, 1, &t1, NULL, &a);
   run_opt(&p, NULL, 4, &t4, NULL, &b);
@@ -524,12 +524,12 @@ Test(optim_output, history_and_best_files)
   test_params(&p);
   p.design.max_evaluations = 40;
   char *dir = tmpdir();
-  opt_test_ctx tc = {0};
+  testfn_ctx tc = {0};
   opt_setup s = {0};
   s.base = &p;
-  s.point_fn = opt_test_point;
+  s.point_fn = testfn_point;
   s.point_ctx = &tc;
-  s.static_fn = opt_test_static;
+  s.static_fn = testfn_static;
   s.jobs = 2;
   opt_run *o = NULL;
   gs_error e;

@@ -7,7 +7,7 @@
  * (an earlier best.json survives a failed write), and solver/model failures
  * reported as results (simulate --json, optimiser penalty and store).
  *
- * The binary comes from $GESOPT (set by `make test`; else ./build/gesopt)
+ * The binary comes from $GESOPT (set by `make test`; else ./build/gesopt_test)
  * and runs from the repository root.  Failed writes are made with
  * RLIMIT_FSIZE (EFBIG), which also works as root (chmod does not).
  */
@@ -48,7 +48,7 @@ typedef struct rel_run {
 static const char *rel_bin(void)
 {
   const char *g = getenv("GESOPT");
-  return g && *g ? g : "./build/gesopt";
+  return g && *g ? g : "./build/gesopt_test";
 }
 
 static char *rel_slurp(const char *path, size_t *len)
@@ -397,14 +397,14 @@ Test(rel_atomic, failed_write_leaves_the_earlier_best_json, .timeout = 30)
 {
   gs_params p;
   rel_params(&p);
-  opt_test_ctx tc;
+  testfn_ctx tc;
   memset(&tc, 0, sizeof tc);
   opt_setup s;
   memset(&s, 0, sizeof s);
   s.base = &p;
-  s.point_fn = opt_test_point;
+  s.point_fn = testfn_point;
   s.point_ctx = &tc;
-  s.static_fn = opt_test_static;
+  s.static_fn = testfn_static;
   s.jobs = 1;
   opt_run *o = NULL;
   gs_error e;
@@ -456,7 +456,7 @@ Test(rel_atomic, failed_write_leaves_the_earlier_best_json, .timeout = 30)
  * 0, status GS_ESOLVER, reason).  Rigid runs: analytic. */
 static gs_status failing_point(void *ctx, const gs_params *p, sim_result *r, gs_error *err)
 {
-  gs_status st = opt_test_point(ctx, p, r, err);
+  gs_status st = testfn_point(ctx, p, r, err);
   if (st != GS_OK || p->model.support != SUPPORT_GES || p->operating.speed < 1000.0) return st;
   r->steady = 0;
   r->status = GS_ESOLVER;
@@ -469,7 +469,7 @@ static gs_status failing_point(void *ctx, const gs_params *p, sim_result *r, gs_
  * as a CVODE failure that is no result). */
 static gs_status erroring_point(void *ctx, const gs_params *p, sim_result *r, gs_error *err)
 {
-  gs_status st = opt_test_point(ctx, p, r, err);
+  gs_status st = testfn_point(ctx, p, r, err);
   if (st != GS_OK || p->model.support != SUPPORT_GES || p->operating.speed < 1000.0) return st;
   return gs_error_set(err, GS_ESOLVER, "CVODE: test failure at t = 0.001 s");
 }
@@ -485,14 +485,14 @@ static void penalised_run(par_point_fn fn, const char *want_reason)
   gs_error e;
   cr_assert_eq(store_open(path, 0, 0x1234abcdULL, NULL, STORE_BUSY_MS, &store, &e), GS_OK, "%s",
                e.msg);
-  opt_test_ctx tc;
+  testfn_ctx tc;
   memset(&tc, 0, sizeof tc);
   opt_setup s;
   memset(&s, 0, sizeof s);
   s.base = &p;
   s.point_fn = fn;
   s.point_ctx = &tc;
-  s.static_fn = opt_test_static;
+  s.static_fn = testfn_static;
   s.store = store;
   s.jobs = 1;
   opt_run *o = NULL;
@@ -502,7 +502,7 @@ static void penalised_run(par_point_fn fn, const char *want_reason)
   cr_assert_eq(opt_solve(o, res, &e), GS_OK, "%s", e.msg);
   /* opt.h: a failed point gets the largest steady level of the design
    * plus design.failure_penalty (10 dB); energy mean with weights 1, 3 */
-  double L1 = opt_test_level(21, 0.47e-3, 1.3e-3, 3.1 * M_PI / 180.0, 1000.0, 800.0);
+  double L1 = testfn_level(21, 0.47e-3, 1.3e-3, 3.1 * M_PI / 180.0, 1000.0, 800.0);
   double L2 = L1 + 10.0;
   double f = 10.0 * log10((pow(10.0, L1 / 10.0) + 3.0 * pow(10.0, L2 / 10.0)) / 4.0);
   cr_expect_float_eq(res->objective, f, 1e-9, "objective %.12g, expected %.12g", res->objective,

@@ -192,7 +192,7 @@ Test(sim_run, forced_failures_are_results, .timeout = 60)
 Test(sim_cli, exit_status, .timeout = 60)
 {
   const char *g = getenv("GESOPT");
-  if (!g) g = "./build/gesopt";
+  if (!g) g = "./build/gesopt_test";
   cr_assert_eq(access(g, X_OK), 0, "GESOPT binary %s not found", g);
   char cmd[1024];
   snprintf(cmd, sizeof cmd,

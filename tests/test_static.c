@@ -316,7 +316,7 @@ Test(static_initial_state, layout_and_speeds)
 Test(static_cli, json_and_exit_status, .timeout = 60)
 {
   const char *g = getenv("GESOPT");
-  if (!g) g = "./build/gesopt";
+  if (!g) g = "./build/gesopt_test";
   cr_assert_eq(access(g, X_OK), 0, "GESOPT binary %s not found", g);
   static const char *cases[] = {"--fr 200 --speed 2000 --support rigid",
                                 "--fr 2000 --speed 14000 --support ges"};

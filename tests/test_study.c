@@ -575,11 +575,11 @@ Test(study_envelope, map_and_reduction)
 {
   gs_params p;
   cfg_defaults(&p);
-  opt_test_ctx tc;
+  testfn_ctx tc;
   memset(&tc, 0, sizeof tc);
   study_setup s;
   memset(&s, 0, sizeof s);
-  s.point_fn = opt_test_point;
+  s.point_fn = testfn_point;
   s.point_ctx = &tc;
   s.jobs = 2;
   study_envelope *env = NULL;
@@ -593,7 +593,7 @@ Test(study_envelope, map_and_reduction)
   const ges_params *g = &p.ges;
   for (int k = 0; k < 9; k++) {
     double F = env->load[k / 3], w = env->speed[k % 3];
-    double Lg = opt_test_level(g->arc_count, g->beam_thickness, g->groove_gap, g->transition_angle, F, w);
+    double Lg = testfn_level(g->arc_count, g->beam_thickness, g->groove_gap, g->transition_angle, F, w);
     double Lr = 75.0 + 10.0 * log10(F / 1000.0) + 2.0 * w / 1000.0;
     cr_assert_float_eq(env->req[1][k].r.level_dB, Lg, 1e-9);
     cr_assert_float_eq(env->req[0][k].r.level_dB, Lr, 1e-9);
@@ -611,11 +611,11 @@ Test(study_robust, objective_distribution_reproducible)
 {
   gs_params p;
   cfg_defaults(&p);
-  opt_test_ctx tc;
+  testfn_ctx tc;
   memset(&tc, 0, sizeof tc);
   study_setup s;
   memset(&s, 0, sizeof s);
-  s.point_fn = opt_test_point;
+  s.point_fn = testfn_point;
   s.point_ctx = &tc;
   s.jobs = 2;
   study_robust *a = NULL, *b = NULL;
@@ -630,7 +630,7 @@ Test(study_robust, objective_distribution_reproducible)
   double sum = 0.0;
   const ges_params *g = &p.ges;
   for (int k = 0; k < 9; k++)
-    sum += pow(10.0, opt_test_level(g->arc_count, g->beam_thickness, g->groove_gap, g->transition_angle,
+    sum += pow(10.0, testfn_level(g->arc_count, g->beam_thickness, g->groove_gap, g->transition_angle,
                                     a->load[k], a->speed[k]) / 10.0);
   cr_assert_float_eq(a->objective[0], 10.0 * log10(sum / 9.0), 1e-9);
   /* the default design (H 0.4 mm) sits on the slope of the analytic bowl

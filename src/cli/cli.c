@@ -294,16 +294,32 @@ static void print_study_progress(void *ctx, const study_progress *p)
   if (p->done == p->total) fputc('\n', stderr);
 }
 
+void cli_eval_choose(cli_eval *e, volatile int *stop)
+{
+  memset(e, 0, sizeof *e);
+  e->so.cancel = stop;
+  e->point_fn = par_point_sim;
+  e->point_ctx = &e->so;
+  e->static_fn = opt_static_ges;
+#ifdef GS_TESTING
+  const char *test = getenv("GESOPT_TEST_OBJECTIVE");
+  if (test && strcmp(test, "1") == 0) {
+    e->point_fn = testfn_point;
+    e->point_ctx = &e->tc;
+    e->static_fn = testfn_static;
+    e->test = 1;
+  }
+#endif
+}
+
 int cli_study_begin(const char *cmd, cli_study *st, const gs_params *p, const char *out_dir,
                     int jobs, int *argc, char ***argv)
 {
   volatile int *stop = cli_catch_stop();
-  st->so.cancel = stop;
-  const char *test = getenv("GESOPT_TEST_OBJECTIVE");
-  int use_test = test && strcmp(test, "1") == 0;
+  cli_eval_choose(&st->ev, stop);
   study_setup *s = &st->s;
-  s->point_fn = use_test ? opt_test_point : par_point_sim;
-  s->point_ctx = use_test ? (void *)&st->tc : (void *)&st->so;
+  s->point_fn = st->ev.point_fn;
+  s->point_ctx = st->ev.point_ctx;
   s->out_dir = out_dir;
   s->jobs = jobs;
   s->cancel = stop;

@@ -9,11 +9,15 @@
 #define GS_CLI_H
 
 #include "io/config.h"
+#include "optim/constraints.h"
+#include "optim/par.h"
 #include "base/err.h"
 #include "physics/params.h"
 #include "solve/sim.h"
 #include "studies/study.h"
+#ifdef GS_TESTING
 #include "optim/testfn.h"
+#endif
 
 #include <getopt.h>
 #include <jansson.h>
@@ -129,19 +133,38 @@ int cli_parse_count(const char *cmd, const char *usage, const char *option, cons
  * and stops cleanly.  The flag is never cleared. */
 volatile int *cli_catch_stop(void);
 
+/* The evaluators a command runs.  The release build always has the
+ * simulator: par_point_sim with so as its context, and opt_static_ges.  The
+ * test build (compiled with -DGS_TESTING: build/gesopt_test, `make test`)
+ * takes the analytic problem of optim/testfn.h instead when the environment
+ * has GESOPT_TEST_OBJECTIVE=1 (end-to-end tests of the commands, MPI
+ * included, without the dynamic model).  Lives in the caller's frame:
+ * point_ctx points into it. */
+typedef struct cli_eval {
+  sim_options so;           /* the simulator's options: cancel = the stop flag */
+#ifdef GS_TESTING
+  testfn_ctx tc;            /* the analytic evaluator's context                */
+#endif
+  par_point_fn point_fn;    /* the point evaluator                             */
+  void *point_ctx;          /* its context: &so or &tc                         */
+  opt_static_fn static_fn;  /* the static GES model                            */
+  int test;                 /* 1: the analytic test problem is chosen          */
+} cli_eval;
+
+/* Zero e and choose its evaluators (above); stop becomes so.cancel. */
+void cli_eval_choose(cli_eval *e, volatile int *stop);
+
 /* The set-up every study command (sweep, envelope, robust) shares.  Lives
- * in the caller's frame: s points into so and tc. */
+ * in the caller's frame: s points into ev. */
 typedef struct cli_study {
-  sim_options so;    /* the simulator's options: cancel = the stop flag    */
-  opt_test_ctx tc;   /* the analytic evaluator's (GESOPT_TEST_OBJECTIVE=1) */
+  cli_eval ev;       /* the evaluator (cli_eval_choose)                    */
   study_setup s;     /* what study_*_run gets                              */
   int worker;        /* 1: this was an MPI rank >= 1; its work is done      */
-  int mpi_root;      /* 1: rank 0 of several ranks (cli_study_destroy stops)  */
+  int mpi_root;      /* 1: rank 0 of several ranks (cli_study_destroy stops) */
 } cli_study;
 
 /* Begin a study of config p into out_dir with jobs threads: catch SIGINT /
- * SIGTERM (cli_catch_stop), choose the evaluator (par_point_sim, or
- * opt_test_point when GESOPT_TEST_OBJECTIVE=1), a progress line on stderr
+ * SIGTERM (cli_catch_stop), choose the evaluator (cli_eval_choose), a progress line on stderr
  * when it is a terminal, MPI (par_mpi_init with argc / argv; a rank >= 1
  * serves rank 0 until told to stop, then st->worker = 1), then, on rank 0,
  * --out made usable (cli_prepare_out) and DIR/config.json written.

@@ -8,7 +8,8 @@
  * envelope.  Simulations go through DIR/store*.sqlite and run in parallel.
  * Writes DIR/config.json, DIR/envelope.csv and DIR/report.html (heat maps).
  * Exit 0 when the map is complete, 1 failed or interrupted, 2 bad usage.
- * GESOPT_TEST_OBJECTIVE=1: analytic test evaluator (optim/testfn.h). */
+ * Test build: GESOPT_TEST_OBJECTIVE=1 runs the analytic test evaluator
+ * (optim/testfn.h; cli_eval in cli.h). */
 #include "cli/cli.h"
 #include "report/report.h"
 #include "studies/study.h"

@@ -34,10 +34,10 @@
  * SIGINT / SIGTERM: the current simulation stops (sim_options.cancel), the
  * store and outputs are flushed, the resume command is printed, exit 1.
  *
- * Hidden test switch: GESOPT_TEST_OBJECTIVE=1 in the environment replaces
- * the simulator and the static GES model by the analytic problem of
- * optim/testfn.h (for end-to-end tests of this command, MPI included); its
- * store gets a different model hash, so it never mixes with real results.
+ * Test build only (cli_eval in cli.h): GESOPT_TEST_OBJECTIVE=1 replaces the
+ * simulator and the static GES model by the analytic problem of
+ * optim/testfn.h; its store gets a different model hash, so it never mixes
+ * with real results.
  *
  * Exit status: 0 finished, 1 failed, interrupted, or no design with a steady
  * level, 2 bad usage or input.
@@ -49,7 +49,6 @@
 #include "optim/par.h"
 #include "solve/sim.h"
 #include "optim/store.h"
-#include "optim/testfn.h"
 
 #include <errno.h>
 #include <getopt.h>
@@ -219,15 +218,11 @@ int cmd_optimise(int argc, char **argv)
   /* SIGINT / SIGTERM: passed down as sim_options.cancel / opt_setup.cancel */
   volatile int *stop = cli_catch_stop();
 
-  const char *test = getenv("GESOPT_TEST_OBJECTIVE");
-  int use_test = test && *test && strcmp(test, "0") != 0;
-  opt_test_ctx tctx;
-  memset(&tctx, 0, sizeof tctx);
-  sim_options so;
-  memset(&so, 0, sizeof so);
-  so.cancel = stop;
-  par_point_fn point_fn = use_test ? opt_test_point : par_point_sim;
-  void *point_ctx = use_test ? (void *)&tctx : (void *)&so;
+  cli_eval ev;
+  cli_eval_choose(&ev, stop);
+  int use_test = ev.test;
+  par_point_fn point_fn = ev.point_fn;
+  void *point_ctx = ev.point_ctx;
 
   if (rank != 0) {
     gs_status st = par_mpi_worker(p, point_fn, point_ctx, stop, &err);
@@ -269,7 +264,7 @@ int cmd_optimise(int argc, char **argv)
   setup.base = p;
   setup.point_fn = point_fn;
   setup.point_ctx = point_ctx;
-  setup.static_fn = use_test ? opt_test_static : opt_static_ges;
+  setup.static_fn = ev.static_fn;
   setup.store = store;
   setup.jobs = jobs;
   setup.cancel = stop;

@@ -17,7 +17,8 @@
  * H' 0.2 mm, alpha 0.5 deg (9 designs), or none.  Everything goes through
  * DIR/store*.sqlite.  Writes DIR/config.json, robust.csv,
  * robust_stats.csv, sensitivity.csv, report.html.  Exit 0 / 1 / 2.
- * GESOPT_TEST_OBJECTIVE=1: analytic test evaluator (optim/testfn.h). */
+ * Test build: GESOPT_TEST_OBJECTIVE=1 runs the analytic test evaluator
+ * (optim/testfn.h; cli_eval in cli.h). */
 #include "cli/cli.h"
 #include "report/report.h"
 #include "studies/study.h"

@@ -12,8 +12,9 @@
  * DIR/sweep.csv, DIR/sweep.json and DIR/report.html with its figures.
  * Exit 0 when the sweep completed (invalid or non-steady points are
  * results), 1 for a failed or interrupted run (run it again to resume), 2
- * for bad usage.  GESOPT_TEST_OBJECTIVE=1 replaces the simulator by the
- * analytic test function of optim/testfn.h (for tests). */
+ * for bad usage.  In the test build, GESOPT_TEST_OBJECTIVE=1 replaces the
+ * simulator by the analytic test function of optim/testfn.h (cli_eval in
+ * cli.h). */
 #include "cli/cli.h"
 #include "report/report.h"
 #include "studies/study.h"
