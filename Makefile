@@ -7,6 +7,8 @@
 #   make SAN=1 ...     build with -fsanitize=address,undefined (check-asan)
 #   make CC=clang ...  build with clang
 #   make OPT=-O0 ...   change the optimisation level
+#   make WERROR=1 ...  warnings are errors (-Werror)
+#   make DEPS=0 ...    skip the package step (deps: no dpkg / apt-get)
 #   make ARCH= ...     a portable binary (default: tuned for the build
 #                      machine; the planar model's results are the same
 #                      bit for bit, since -ffp-contract=off keeps the
@@ -19,6 +21,8 @@ OPT     ?= -O3
 ARCH    ?= -march=native
 BUILD   ?= build
 SAN     ?=
+WERROR  ?=
+DEPS    ?= 1
 BENCH_ARGS ?=
 
 PACKAGES := build-essential pkg-config libnlopt-dev libsundials-dev \
@@ -33,6 +37,9 @@ WARN    := -Wall -Wextra -Wshadow -Wconversion -Wdouble-promotion \
 MPI_CFLAGS = $(shell pkg-config --cflags ompi-c 2>/dev/null)
 MPI_LIBS   = $(shell pkg-config --libs ompi-c 2>/dev/null)
 CPPFLAGS := -Isrc -I. -I/usr/include/suitesparse -D_DEFAULT_SOURCE
+ifeq ($(WERROR),1)
+  WARN  += -Werror
+endif
 CFLAGS  := -std=c17 $(OPT) $(ARCH) -ffp-contract=off -g $(WARN) -fopenmp
 ifeq ($(SAN),1)
   CFLAGS  += -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
@@ -68,15 +75,19 @@ TCLI_OBJ := $(CLI_SRC:%.c=$(BUILD)/testing/%.o)
 TONLY_OBJ:= $(TESTONLY_SRC:%.c=$(BUILD)/testing/%.o)
 TCLI_NOMAIN := $(filter-out $(BUILD)/testing/src/cli/main.o,$(TCLI_OBJ))
 
-STAMP := .deps-installed
+ifeq ($(DEPS),0)
+  STAMP :=
+else
+  STAMP := .deps-installed
+endif
 
 .PHONY: all deps run test check-asan check-valgrind bench results fuzz fuzz-short clean
 
 all: $(BUILD)/gesopt
 
 # Install whatever Debian packages are missing; `apt-get update` once.
-deps: $(STAMP)
-$(STAMP):
+deps: .deps-installed
+.deps-installed:
 	@missing=""; for p in $(PACKAGES); do \
 	  dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
 	if [ -n "$$missing" ]; then \
@@ -134,23 +145,12 @@ fuzz: build/fuzz_config
 # (RUN_EVALS designs, a few minutes on 2 cores); the full study is
 # `gesopt optimise configs/default.yaml --jobs N` (design.max_evaluations
 # from the config) or the same under mpirun (README).
+# scripts/run.sh resumes an earlier runs/default.
 RUN_EVALS ?= 12
 RUN_JOBS  ?= 2
-RUN_OPT = ./$(BUILD)/gesopt optimise configs/default.yaml --out runs/default \
-          --jobs $(RUN_JOBS) --set design.max_evaluations=$(RUN_EVALS)
 
 run: $(BUILD)/gesopt
-	./$(BUILD)/gesopt stiffness configs/default.yaml
-	@# an earlier runs/default is resumed; one made with another model (its
-	@# store refuses this config) is moved aside to runs/default.old, not lost
-	@if [ -f runs/default/store.sqlite ] && ! $(RUN_OPT) --resume 2>runs/.resume.err; then \
-	  cat runs/.resume.err >&2; \
-	  if grep -q "was made with another model" runs/.resume.err; then \
-	    rm -rf runs/default.old && mv runs/default runs/default.old && \
-	    echo "make run: runs/default was made with another model: moved to runs/default.old" >&2; \
-	  else rm -f runs/.resume.err; exit 1; fi; \
-	fi; rm -f runs/.resume.err
-	@if [ ! -f runs/default/best.json ]; then echo $(RUN_OPT); $(RUN_OPT); fi
+	scripts/run.sh ./$(BUILD)/gesopt $(RUN_EVALS) $(RUN_JOBS)
 
 test: $(BUILD)/gesopt $(BUILD)/gesopt_test $(BUILD)/gesopt_tests
 	GESOPT=./$(BUILD)/gesopt_test ./$(BUILD)/gesopt_tests --jobs 2
