@@ -61,7 +61,7 @@ LIB_SRC  := $(filter-out $(TESTONLY_SRC), \
             $(foreach d,$(ENGINE),$(wildcard src/$(d)/*.c)) \
             $(wildcard optim/*.c) $(wildcard studies/*.c) $(wildcard report/*.c))
 CLI_SRC  := $(wildcard src/cli/*.c)
-TEST_SRC := $(wildcard tests/test_*.c)
+TEST_SRC := $(wildcard tests/test_*.c) tests/helpers.c
 BENCH_SRC:= $(wildcard bench/*.c)
 
 LIB_OBJ  := $(LIB_SRC:%.c=$(BUILD)/%.o)

@@ -3,6 +3,7 @@
  * direct quadrature of the short-bearing pressure), land contact, drag and
  * windage (src/physics/cage.h).
  */
+#include "helpers.h"
 #include <criterion/criterion.h>
 #include <math.h>
 #include <string.h>
@@ -10,7 +11,6 @@
 #include "physics/cage.h"
 #include "physics/lube.h"
 
-static double relerr(double a, double b) { return fabs(a - b) / fabs(b); }
 
 static lube_params oil(void)
 {
@@ -47,16 +47,16 @@ Test(cage_pocket, clearance_sign_magnitude)
   cr_assert(cage_pocket_force(-0.99e-4, Cp, Kp, -3.1, m, z, sm) == 0.0);
   /* beyond: d = 1.37e-4 - 1e-4 = 3.7e-5, P = Kp d^(10/9) opposing s */
   const double P = Kp * pow(3.7e-5, 10.0 / 9.0);
-  cr_assert(relerr(cage_pocket_force(1.37e-4, Cp, Kp, 0.0, m, z, sm), -P) <
+  cr_assert(helpers_relerr(cage_pocket_force(1.37e-4, Cp, Kp, 0.0, m, z, sm), -P) <
             1e-13);
-  cr_assert(relerr(cage_pocket_force(-1.37e-4, Cp, Kp, 0.0, m, z, sm), P) <
+  cr_assert(helpers_relerr(cage_pocket_force(-1.37e-4, Cp, Kp, 0.0, m, z, sm), P) <
             1e-13);
   /* damping while penetrating further: + 2 zeta sqrt(k m) |s_dot| */
   const double k = (10.0 / 9.0) * Kp * pow(3.7e-5, 1.0 / 9.0);
   const double Pd = P + 2.0 * z * sqrt(k * m) * 0.0213;
-  cr_assert(relerr(cage_pocket_force(1.37e-4, Cp, Kp, 0.0213, m, z, sm),
+  cr_assert(helpers_relerr(cage_pocket_force(1.37e-4, Cp, Kp, 0.0213, m, z, sm),
                    -Pd) < 1e-13);
-  cr_assert(relerr(cage_pocket_force(-1.37e-4, Cp, Kp, -0.0213, m, z, sm),
+  cr_assert(helpers_relerr(cage_pocket_force(-1.37e-4, Cp, Kp, -0.0213, m, z, sm),
                    Pd) < 1e-13);
   /* fast return into the pocket: never pulls */
   cr_assert(cage_pocket_force(1.37e-4, Cp, Kp, -1e3, m, z, sm) == 0.0);
@@ -69,12 +69,12 @@ Test(cage_pocket, clearance_sign_magnitude)
 Test(cage_pocket, martin_by_hand)
 {
   /* 4.9 * 0.005 * 7.3 * 4e-3 * 7.6e-3 / 5.3e-5 = 0.1025857 N */
-  cr_assert(relerr(cage_martin_force(0.005, 7.3, 8e-3, 7.6e-3, 5.3e-5),
+  cr_assert(helpers_relerr(cage_martin_force(0.005, 7.3, 8e-3, 7.6e-3, 5.3e-5),
                    0.1025857) < 1e-6);
-  cr_assert(relerr(cage_martin_force(0.005, -7.3, 8e-3, 7.6e-3, 5.3e-5),
+  cr_assert(helpers_relerr(cage_martin_force(0.005, -7.3, 8e-3, 7.6e-3, 5.3e-5),
                    0.1025857) < 1e-6);
   /* floored film */
-  cr_assert(relerr(cage_martin_force(0.005, 7.3, 8e-3, 7.6e-3, 0.0),
+  cr_assert(helpers_relerr(cage_martin_force(0.005, 7.3, 8e-3, 7.6e-3, 0.0),
                    0.1025857 * 5.3e-5 / CAGE_MARTIN_H_MIN) < 1e-6);
   /* net pocket force restoring, zero at the centre */
   cr_assert(fabs(cage_pocket_hydro_force(0.0, 2e-4, 0.005, 7.3, 8e-3,
@@ -83,8 +83,8 @@ Test(cage_pocket, martin_by_hand)
                                            7.6e-3);
   /* h- = 1.47e-4, h+ = 5.3e-5: F = K (1/1.47e-4 - 1/5.3e-5), K = 0.1025857 *
    * 5.3e-5 = 5.437042e-6 N m  ->  F = -0.0655996 N */
-  cr_assert(relerr(f, -0.0655996) < 1e-5, "f %g", f);
-  cr_assert(relerr(cage_pocket_hydro_force(-4.7e-5, 2e-4, 0.005, 7.3, 8e-3,
+  cr_assert(helpers_relerr(f, -0.0655996) < 1e-5, "f %g", f);
+  cr_assert(helpers_relerr(cage_pocket_hydro_force(-4.7e-5, 2e-4, 0.005, 7.3, 8e-3,
                                            7.6e-3), 0.0655996) < 1e-5);
 }
 
@@ -139,15 +139,15 @@ Test(cage_land, ocvirk_matches_quadrature)
     cr_assert(fabs(Fy - qy) < 1e-8 * mag && fabs(Fz - qz) < 1e-8 * mag,
               "case %d: (%g, %g) vs quadrature (%g, %g)", k, Fy, Fz, qy, qz);
     cr_assert(out.contact == 0.0);
-    cr_assert(relerr(out.eps, 0.53) < 1e-14);
+    cr_assert(helpers_relerr(out.eps, 0.53) < 1e-14);
   }
   /* pure spin, by hand (S = eta R L^3 / c^2 = 7.016602e-4 N s):
    * Fr = -S eps^2 w/(1-eps^2)^2 = -0.1993433 N,
    * Ft = S pi eps w /(4 (1-eps^2)^1.5) = +0.2505015 N */
   cage_land out;
   cage_land_forces(&c, &l, ey, ez, 0.0, 0.0, 523.0, 0.0, &out, NULL, NULL);
-  cr_assert(relerr(out.Fr, -0.1993433) < 1e-6, "Fr %g", out.Fr);
-  cr_assert(relerr(out.Ft, 0.2505015) < 1e-6, "Ft %g", out.Ft);
+  cr_assert(helpers_relerr(out.Fr, -0.1993433) < 1e-6, "Fr %g", out.Fr);
+  cr_assert(helpers_relerr(out.Ft, 0.2505015) < 1e-6, "Ft %g", out.Ft);
   /* half-frequency whirl (Omega = w_s/2, no squeeze): no film force */
   const double Om = 0.5 * 523.0;
   cage_land_forces(&c, &l, ey, ez, -Om * ez, Om * ey, 523.0, 0.0, &out, NULL,
@@ -170,19 +170,19 @@ Test(cage_land, centred_journal_petroff_and_no_nan)
   /* Petroff: M = -2 pi eta R^3 L w / c
    *   = -2 pi 0.0047 * 4.743793e-5 * 5.3e-3 * 523 / 1.9e-4 = -0.0204375 N m
    *   (R^3 = 0.0362^3 = 4.743793e-5) */
-  cr_assert(relerr(out.torque, -0.0204375) < 1e-5, "M %g", out.torque);
+  cr_assert(helpers_relerr(out.torque, -0.0204375) < 1e-5, "M %g", out.torque);
   /* centred but moving: isotropic squeeze damper F = -(pi S/(2 c)) v,
    * S/c = 7.016602e-4/1.9e-4 */
   const double C = M_PI * 7.016602e-4 / (2.0 * 1.9e-4);
   cage_land_forces(&c, &l, 0.0, 0.0, 0.0117, -0.0031, 523.0, 0.0, &out, &Fy,
                    &Fz);
   cr_assert(isfinite(Fy) && isfinite(Fz) && isfinite(out.torque));
-  cr_assert(relerr(Fy, -C * 0.0117) < 1e-6, "Fy %g vs %g", Fy, -C * 0.0117);
-  cr_assert(relerr(Fz, C * 0.0031) < 1e-6, "Fz %g", Fz);
+  cr_assert(helpers_relerr(Fy, -C * 0.0117) < 1e-6, "Fy %g vs %g", Fy, -C * 0.0117);
+  cr_assert(helpers_relerr(Fz, C * 0.0031) < 1e-6, "Fz %g", Fz);
   /* the limit |e| -> 0 is the same damper (no jump at the origin) */
   cage_land_forces(&c, &l, 1e-13, -2e-13, 0.0117, -0.0031, 523.0, 0.0, &out,
                    &Fy, &Fz);
-  cr_assert(relerr(Fy, -C * 0.0117) < 1e-5 && relerr(Fz, C * 0.0031) < 1e-5);
+  cr_assert(helpers_relerr(Fy, -C * 0.0117) < 1e-5 && helpers_relerr(Fz, C * 0.0031) < 1e-5);
 }
 
 Test(cage_land, contact_beyond_clearance)
@@ -199,14 +199,14 @@ Test(cage_land, contact_beyond_clearance)
   c0.land_contact_stiffness = 0.0;
   cage_land_forces(&c0, &l, ey, ez, 0.0, 0.0, 523.0, 0.0, &film, NULL, NULL);
   const double N = 2.3e7 * 0.043 * 1.9e-4;     /* k d = 187.91 N           */
-  cr_assert(relerr(with.contact, N) < 1e-12, "N %g", with.contact);
-  cr_assert(relerr(with.Fr - film.Fr, -N) < 1e-12);
+  cr_assert(helpers_relerr(with.contact, N) < 1e-12, "N %g", with.contact);
+  cr_assert(helpers_relerr(with.Fr - film.Fr, -N) < 1e-12);
   /* friction opposes the cage sliding forward (omega_c R_g > 0): -mu N */
-  cr_assert(relerr(with.Ft - film.Ft, -0.11 * N) < 1e-9);
-  cr_assert(relerr(with.torque - film.torque, -0.11 * N * 0.0362) < 1e-9);
+  cr_assert(helpers_relerr(with.Ft - film.Ft, -0.11 * N) < 1e-9);
+  cr_assert(helpers_relerr(with.torque - film.torque, -0.11 * N * 0.0362) < 1e-9);
   /* Y-Z resolution */
-  cr_assert(relerr(Fy, with.Fr * cos(ph) - with.Ft * sin(ph)) < 1e-12);
-  cr_assert(relerr(Fz, with.Fr * sin(ph) + with.Ft * cos(ph)) < 1e-12);
+  cr_assert(helpers_relerr(Fy, with.Fr * cos(ph) - with.Ft * sin(ph)) < 1e-12);
+  cr_assert(helpers_relerr(Fz, with.Fr * sin(ph) + with.Ft * cos(ph)) < 1e-12);
   /* eccentricity ratio capped below 0.95, smooth and finite far out */
   cr_assert(film.eps < CAGE_EPS_MAX && film.eps > CAGE_EPS_KNEE);
   cage_land_forces(&c, &l, 3.0 * cg, 0.0, 0.0, 0.0, 523.0, 0.0, &with, &Fy,
@@ -227,9 +227,9 @@ Test(cage_drag, roller_drag_by_hand)
   lube_params l = oil();
   /* rho_e = 0.0137*950 + 0.9863*1.177 = 14.1758751 kg/m^3;
    * F = 1/2 * 1.07 * 14.1758751 * 8e-3 * 7.6e-3 * 21.7^2 = 0.2171334 N */
-  cr_assert(relerr(cage_roller_drag(&l, 8e-3, 7.6e-3, 21.7), -0.2171334) <
+  cr_assert(helpers_relerr(cage_roller_drag(&l, 8e-3, 7.6e-3, 21.7), -0.2171334) <
             1e-6);
-  cr_assert(relerr(cage_roller_drag(&l, 8e-3, 7.6e-3, -21.7), 0.2171334) <
+  cr_assert(helpers_relerr(cage_roller_drag(&l, 8e-3, 7.6e-3, -21.7), 0.2171334) <
             1e-6);
   cr_assert(cage_roller_drag(&l, 8e-3, 7.6e-3, 0.0) == 0.0);
 }
@@ -242,25 +242,25 @@ Test(cage_windage, laminar_turbulent_and_continuity)
    * laminar: w 523.6 rad/s, r 21 mm: Re = 14.17588*523.6*4.41e-4/8.62534e-5
    * = 37950; C_m = 3.87/sqrt(37950) = 0.0198658;
    * T = 1/2 C_m rho w^2 r^5 = 1.576597e-4 N m */
-  cr_assert(relerr(cage_windage_torque(&l, 523.6, 0.021, 0.0), -1.576597e-4) <
+  cr_assert(helpers_relerr(cage_windage_torque(&l, 523.6, 0.021, 0.0), -1.576597e-4) <
             1e-6);
-  cr_assert(relerr(cage_windage_torque(&l, -523.6, 0.021, 0.0), 1.576597e-4) <
+  cr_assert(helpers_relerr(cage_windage_torque(&l, -523.6, 0.021, 0.0), 1.576597e-4) <
             1e-6);
   /* turbulent annulus: w 1466, r 50 / 36.5 mm: Re = 602348,
    * C_m = 0.146 Re^-0.2 = 0.0101949; T = 1/2 C_m rho w^2 (r_o^5 - r_i^5)
    * = 0.03847035 N m */
-  cr_assert(relerr(cage_windage_torque(&l, 1466.0, 0.05, 0.0365),
+  cr_assert(helpers_relerr(cage_windage_torque(&l, 1466.0, 0.05, 0.0365),
                    -0.03847035) < 1e-6);
   cr_assert(cage_windage_torque(&l, 0.0, 0.05, 0.0) == 0.0);
   /* C_m continuous through the blend (steps of 0.1 % in Re change C_m by
    * less than 0.2 %), and the pure laws outside it */
   double prev = cage_windage_coefficient(1.5e5);
-  cr_assert(relerr(prev, 3.87 / sqrt(1.5e5)) < 1e-14);
+  cr_assert(helpers_relerr(prev, 3.87 / sqrt(1.5e5)) < 1e-14);
   for (double Re = 1.5e5 * 1.001; Re < 6e5; Re *= 1.001) {
     const double cm = cage_windage_coefficient(Re);
     cr_assert(fabs(cm - prev) < 2e-3 * prev, "jump at Re %g", Re);
     prev = cm;
   }
-  cr_assert(relerr(cage_windage_coefficient(6e5), 0.146 * pow(6e5, -0.2)) <
+  cr_assert(helpers_relerr(cage_windage_coefficient(6e5), 0.146 * pow(6e5, -0.2)) <
             1e-14);
 }

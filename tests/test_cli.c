@@ -17,12 +17,13 @@
  * The unreadable-file case (chmod 000) is skipped when the tests run as
  * root, since root reads such a file anyway.
  */
+#include "helpers.h"
+
 #include <criterion/criterion.h>
 #include <dirent.h>
 #include <fcntl.h>
 #include <jansson.h>
 #include <math.h>
-#include <spawn.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -32,7 +33,6 @@
 #include <time.h>
 #include <unistd.h>
 
-extern char **environ;
 
 #define FIX "tests/cli/"
 #define DEFAULT_CFG "configs/default.yaml"
@@ -45,34 +45,6 @@ typedef struct cli_run {
   int timed_out;     /* killed after the time limit         */
 } cli_run;
 
-static const char *gesopt_path(void)
-{
-  const char *g = getenv("GESOPT");
-  return g && *g ? g : "./build/gesopt_test";
-}
-
-static char *slurp(const char *path, size_t *len)
-{
-  FILE *f = fopen(path, "rb");
-  cr_assert_not_null(f, "cannot read back %s", path);
-  size_t cap = 4096, n = 0;
-  char *buf = malloc(cap);
-  cr_assert_not_null(buf);
-  size_t got;
-  while ((got = fread(buf + n, 1, cap - n - 1, f)) > 0) {
-    n += got;
-    if (cap - n - 1 == 0) {
-      cap *= 2;
-      buf = realloc(buf, cap);
-      cr_assert_not_null(buf);
-    }
-  }
-  fclose(f);
-  buf[n] = '\0';
-  *len = n;
-  return buf;
-}
-
 /* Run gesopt with ARGS (NULL-terminated, without argv[0]); a run still
  * going after LIMIT_S seconds is killed (status 128 + SIGKILL, timed_out),
  * so that a hang fails the test instead of leaving an orphan behind. */
@@ -81,51 +53,15 @@ static void cli_exec_limit(cli_run *r, const char *const *args, double limit_s)
   memset(r, 0, sizeof *r);
   snprintf(r->dir, sizeof r->dir, "/tmp/gs_cli_XXXXXX");
   cr_assert_not_null(mkdtemp(r->dir));
-  const char *bin = gesopt_path();
-  cr_assert_eq(access(bin, X_OK), 0,
-               "gesopt binary '%s' not found or not executable: build it (make build/gesopt) "
-               "or set GESOPT",
-               bin);
+  pid_t pid = helpers_spawn(r->dir, args);
+  r->status = helpers_wait(pid, limit_s, &r->timed_out);
   char outp[96], errp[96];
   snprintf(outp, sizeof outp, "%s/stdout", r->dir);
   snprintf(errp, sizeof errp, "%s/stderr", r->dir);
-
-  const char *argv[64];
-  int n = 0;
-  argv[n++] = bin;
-  for (int i = 0; args[i]; i++) {
-    cr_assert_lt(n, 63);
-    argv[n++] = args[i];
-  }
-  argv[n] = NULL;
-
-  posix_spawn_file_actions_t fa;
-  cr_assert_eq(posix_spawn_file_actions_init(&fa), 0);
-  posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&fa, 1, outp, O_WRONLY | O_CREAT | O_TRUNC, 0600);
-  posix_spawn_file_actions_addopen(&fa, 2, errp, O_WRONLY | O_CREAT | O_TRUNC, 0600);
-  pid_t pid;
-  int rc = posix_spawn(&pid, bin, &fa, NULL, (char *const *)argv, environ);
-  posix_spawn_file_actions_destroy(&fa);
-  cr_assert_eq(rc, 0, "posix_spawn %s: %s", bin, strerror(rc));
-  int ws = 0;
-  const struct timespec tick = {0, 10 * 1000 * 1000};
-  double waited = 0.0;
-  pid_t w;
-  while ((w = waitpid(pid, &ws, WNOHANG)) == 0) {
-    if (waited > limit_s) {
-      kill(pid, SIGKILL);
-      r->timed_out = 1;
-      w = waitpid(pid, &ws, 0);
-      break;
-    }
-    nanosleep(&tick, NULL);
-    waited += 0.01;
-  }
-  cr_assert_eq(w, pid);
-  r->status = WIFEXITED(ws) ? WEXITSTATUS(ws) : 128 + (WIFSIGNALED(ws) ? WTERMSIG(ws) : 0);
-  r->out = slurp(outp, &r->out_len);
-  r->err = slurp(errp, &r->err_len);
+  r->out = helpers_slurp(outp, &r->out_len);
+  cr_assert_not_null(r->out, "cannot read back %s", outp);
+  r->err = helpers_slurp(errp, &r->err_len);
+  cr_assert_not_null(r->err, "cannot read back %s", errp);
 }
 
 static void cli_exec(cli_run *r, const char *const *args)

@@ -3,6 +3,7 @@
  * Palmgren's law, hand-computed crown profiles, finite differences and the
  * inverse.
  */
+#include "helpers.h"
 #include <criterion/criterion.h>
 #include <math.h>
 #include <string.h>
@@ -24,16 +25,15 @@ static bearing_params roller(crown_profile crown)
   return b;
 }
 
-static double relerr(double a, double b) { return fabs(a - b) / fabs(b); }
 
 Test(contact_eprime, steel_on_steel)
 {
   /* E' = E/(1 - nu^2) for equal bodies: 206e9/0.91 = 2.263736e11 Pa. */
-  cr_assert(relerr(contact_eprime(206e9, 0.3, 206e9, 0.3), 2.2637363e11) <
+  cr_assert(helpers_relerr(contact_eprime(206e9, 0.3, 206e9, 0.3), 2.2637363e11) <
             1e-7);
   /* steel on brass (E 105 GPa, nu 0.34): 2/(0.91/206e9 + 0.8844/105e9)
    * = 2/(4.41748e-12 + 8.42286e-12) = 1.55759e11 Pa. */
-  cr_assert(relerr(contact_eprime(206e9, 0.3, 105e9, 0.34), 1.55759e11) <
+  cr_assert(helpers_relerr(contact_eprime(206e9, 0.3, 105e9, 0.34), 1.55759e11) <
             1e-5);
 }
 
@@ -48,8 +48,8 @@ Test(contact_line, straight_matches_palmgren)
    * Q = (delta_mm l_mm^0.8 / 3.84e-5)^(1/0.9)   (= 2081.86 N here). */
   const double Qp = pow(7.35e-3 * pow(7.6, 0.8) / 3.84e-5, 1.0 / 0.9);
   const double Q = contact_line_load(&c, delta, NULL, NULL);
-  cr_assert(relerr(Q, Qp) < 0.01, "Q %g vs Palmgren %g", Q, Qp);
-  cr_assert(relerr(Qp, 2081.86) < 1e-5);
+  cr_assert(helpers_relerr(Q, Qp) < 0.01, "Q %g vs Palmgren %g", Q, Qp);
+  cr_assert(helpers_relerr(Qp, 2081.86) < 1e-5);
 }
 
 Test(contact_line, straight_slices_sum_exactly)
@@ -59,36 +59,36 @@ Test(contact_line, straight_slices_sum_exactly)
   contact_line c;
   contact_line_init(&c, &b, 31, Ep);
   const double K = 0.356 * Ep * pow(7.6e-3, 8.0 / 9.0);
-  cr_assert(relerr(c.K, K) < 1e-13);
+  cr_assert(helpers_relerr(c.K, K) < 1e-13);
   double q[GS_MAX_SLICES];
   const double delta = 4.17e-6;
   const double Q = contact_line_load(&c, delta, NULL, q);
   const double QK = K * pow(delta, 10.0 / 9.0);
-  cr_assert(relerr(Q, QK) < 1e-12, "Q %.17g vs %.17g", Q, QK);
+  cr_assert(helpers_relerr(Q, QK) < 1e-12, "Q %.17g vs %.17g", Q, QK);
   double sum = 0.0;
   for (int k = 0; k < 31; ++k) {
-    cr_assert(relerr(q[k], QK / 31.0) < 1e-12);
+    cr_assert(helpers_relerr(q[k], QK / 31.0) < 1e-12);
     sum += q[k];
   }
-  cr_assert(relerr(sum, Q) < 1e-14);
+  cr_assert(helpers_relerr(sum, Q) < 1e-14);
   /* widths and centres */
-  cr_assert(relerr(c.width, 7.6e-3 / 31.0) < 1e-14);
+  cr_assert(helpers_relerr(c.width, 7.6e-3 / 31.0) < 1e-14);
   cr_assert(fabs(c.x[15]) < 1e-18);
-  cr_assert(relerr(c.x[30], 0.5 * 7.6e-3 - 0.5 * 7.6e-3 / 31.0) < 1e-13);
+  cr_assert(helpers_relerr(c.x[30], 0.5 * 7.6e-3 - 0.5 * 7.6e-3 / 31.0) < 1e-13);
 }
 
 Test(contact_crown, logarithmic_by_hand)
 {
   bearing_params b = roller(CROWN_LOG);
   cr_assert(fabs(contact_crown(&b, 0.0)) < 1e-20);
-  cr_assert(relerr(contact_crown(&b, 3.8e-3), 1.37e-5) < 1e-13);
-  cr_assert(relerr(contact_crown(&b, -3.8e-3), 1.37e-5) < 1e-13);
+  cr_assert(helpers_relerr(contact_crown(&b, 3.8e-3), 1.37e-5) < 1e-13);
+  cr_assert(helpers_relerr(contact_crown(&b, -3.8e-3), 1.37e-5) < 1e-13);
   /* x = 2.85 mm, u = 0.75: c = 1.37e-5 ln(1/(1 - 0.6321206 * 0.5625))
    * = 1.37e-5 ln(1/0.6444321) = 1.37e-5 * 0.4393857 = 6.019584e-6 m. */
-  cr_assert(relerr(contact_crown(&b, 2.85e-3), 6.019584e-6) < 1e-6);
-  cr_assert(relerr(contact_crown(&b, -2.85e-3), 6.019584e-6) < 1e-6);
+  cr_assert(helpers_relerr(contact_crown(&b, 2.85e-3), 6.019584e-6) < 1e-6);
+  cr_assert(helpers_relerr(contact_crown(&b, -2.85e-3), 6.019584e-6) < 1e-6);
   /* beyond the end: the end value */
-  cr_assert(relerr(contact_crown(&b, 4.1e-3), 1.37e-5) < 1e-13);
+  cr_assert(helpers_relerr(contact_crown(&b, 4.1e-3), 1.37e-5) < 1e-13);
 }
 
 Test(contact_crown, circular_by_hand)
@@ -97,12 +97,12 @@ Test(contact_crown, circular_by_hand)
   /* flat |x| <= 1.9 mm */
   cr_assert(fabs(contact_crown(&b, 0.0)) < 1e-20);
   cr_assert(fabs(contact_crown(&b, 1.83e-3)) < 1e-20);
-  cr_assert(relerr(contact_crown(&b, 3.8e-3), 1.37e-5) < 1e-12);
+  cr_assert(helpers_relerr(contact_crown(&b, 3.8e-3), 1.37e-5) < 1e-12);
   /* a = 1.9 mm, R = (a^2 + c^2)/(2c) = (3.61e-6 + 1.8769e-10)/2.74e-5
    * = 0.1317587 m; x = 2.85 mm, xi = 0.95 mm:
    * c = R - sqrt(R^2 - xi^2) = 3.424866e-6 m. */
-  cr_assert(relerr(contact_crown(&b, 2.85e-3), 3.424866e-6) < 1e-6);
-  cr_assert(relerr(contact_crown(&b, -2.85e-3), 3.424866e-6) < 1e-6);
+  cr_assert(helpers_relerr(contact_crown(&b, 2.85e-3), 3.424866e-6) < 1e-6);
+  cr_assert(helpers_relerr(contact_crown(&b, -2.85e-3), 3.424866e-6) < 1e-6);
   /* straight */
   b.crown = CROWN_STRAIGHT;
   cr_assert(contact_crown(&b, 3.7e-3) == 0.0);
@@ -129,7 +129,7 @@ Test(contact_line, crowned_carries_less_and_derivative)
       const double fd = (contact_line_load(&c, d + h, NULL, NULL) -
                          contact_line_load(&c, d - h, NULL, NULL)) /
                         (2.0 * h);
-      cr_assert(relerr(dQ, fd) < 1e-6, "dQ %g fd %g", dQ, fd);
+      cr_assert(helpers_relerr(dQ, fd) < 1e-6, "dQ %g fd %g", dQ, fd);
     }
     /* no load at or below zero approach */
     double dQ = 1.0;
@@ -149,7 +149,7 @@ Test(contact_line, approach_round_trip)
     for (int i = 0; i < 4; ++i) {
       const double d = contact_line_approach(&c, loads[i]);
       const double Q = contact_line_load(&c, d, NULL, NULL);
-      cr_assert(relerr(Q, loads[i]) < 1e-10, "profile %d Q %g got %g", p,
+      cr_assert(helpers_relerr(Q, loads[i]) < 1e-10, "profile %d Q %g got %g", p,
                 loads[i], Q);
     }
     cr_assert(contact_line_load(&c, contact_line_approach(&c, 0.0), NULL,
@@ -159,7 +159,7 @@ Test(contact_line, approach_round_trip)
   bearing_params b = roller(CROWN_STRAIGHT);
   contact_line c;
   contact_line_init(&c, &b, 5, 2.2637e11);
-  cr_assert(relerr(contact_line_approach(&c, 412.9), pow(412.9 / c.K, 0.9)) <
+  cr_assert(helpers_relerr(contact_line_approach(&c, 412.9), pow(412.9 / c.K, 0.9)) <
             1e-13);
 }
 
@@ -199,13 +199,13 @@ Test(contact_damped, continuous_and_never_tensile)
   /* full damping beyond the onset: Q + 2 zeta sqrt(k m) v, by hand */
   const double v = 0.0213;
   const double expect = Q + 2.0 * zeta * sqrt(K * dk * m) * v;
-  cr_assert(relerr(contact_damped(Q, K * dk, d, v, m, zeta, smooth), expect) <
+  cr_assert(helpers_relerr(contact_damped(Q, K * dk, d, v, m, zeta, smooth), expect) <
             1e-14);
   /* half-way in the onset the fade is 1/2 */
   const double dh = 0.5 * smooth;
   const double Qh = K * contact_pow109(dh, &dk);
   const double eh = Qh + 0.5 * 2.0 * zeta * sqrt(K * dk * m) * v;
-  cr_assert(relerr(contact_damped(Qh, K * dk, dh, v, m, zeta, smooth), eh) <
+  cr_assert(helpers_relerr(contact_damped(Qh, K * dk, dh, v, m, zeta, smooth), eh) <
             1e-14);
   cr_assert(contact_damped(0.0, 0.0, -2e-7, 5.0, m, zeta, smooth) == 0.0);
 }
@@ -213,9 +213,9 @@ Test(contact_damped, continuous_and_never_tensile)
 Test(contact_pow109, values)
 {
   double d;
-  cr_assert(relerr(contact_pow109(3.71e-6, &d), pow(3.71e-6, 10.0 / 9.0)) <
+  cr_assert(helpers_relerr(contact_pow109(3.71e-6, &d), pow(3.71e-6, 10.0 / 9.0)) <
             1e-14);
-  cr_assert(relerr(d, (10.0 / 9.0) * pow(3.71e-6, 1.0 / 9.0)) < 1e-14);
+  cr_assert(helpers_relerr(d, (10.0 / 9.0) * pow(3.71e-6, 1.0 / 9.0)) < 1e-14);
   cr_assert(contact_pow109(0.0, &d) == 0.0 && d == 0.0);
   cr_assert(contact_pow109(-1.0, NULL) == 0.0);
 }
@@ -231,13 +231,13 @@ Test(contact_line, tilt_consistent_and_moment)
   const double d = 1.13e-5;
   const double Q0 = contact_line_load(&c, d, &dQ0, NULL);
   const double Q1 = contact_line_load_tilt(&c, d, 0.0, &dQ1, &M, NULL);
-  cr_assert(relerr(Q1, Q0) < 1e-13 && relerr(dQ1, dQ0) < 1e-13);
+  cr_assert(helpers_relerr(Q1, Q0) < 1e-13 && helpers_relerr(dQ1, dQ0) < 1e-13);
   cr_assert(fabs(M) < 1e-12 * Q0 * 3.8e-3);
   /* a positive tilt loads the +x end: positive moment, mirror image of -tilt */
   double Mp, Mm;
   const double Qp = contact_line_load_tilt(&c, d, 1.7e-3, NULL, &Mp, NULL);
   const double Qm = contact_line_load_tilt(&c, d, -1.7e-3, NULL, &Mm, NULL);
-  cr_assert(Mp > 0.0 && relerr(Mm, -Mp) < 1e-12 && relerr(Qm, Qp) < 1e-12);
+  cr_assert(Mp > 0.0 && helpers_relerr(Mm, -Mp) < 1e-12 && helpers_relerr(Qm, Qp) < 1e-12);
   /* The moment is the exact integral of x q(x) (not sum q_k x_k): it lies
    * within the slice-centre sum's error of it, and it is the tilt
    * derivative of the potential (finite differences, below). */
@@ -245,7 +245,7 @@ Test(contact_line, tilt_consistent_and_moment)
   contact_line_load_tilt(&c, d, 1.7e-3, NULL, NULL, q);
   for (int k = 0; k < 19; ++k)
     Ms += q[k] * (-3.8e-3 + ((double)k + 0.5) * 7.6e-3 / 19.0);
-  cr_assert(relerr(Mp, Ms) < 1e-2, "M %g, centre sum %g", Mp, Ms);
+  cr_assert(helpers_relerr(Mp, Ms) < 1e-2, "M %g, centre sum %g", Mp, Ms);
   const double ht = 1e-7, hd = 1e-6 * d;
   const double Mfd = (contact_line_potential(&c, d, 1.7e-3 + ht) -
                       contact_line_potential(&c, d, 1.7e-3 - ht)) /
@@ -253,8 +253,8 @@ Test(contact_line, tilt_consistent_and_moment)
   const double Qfd = (contact_line_potential(&c, d + hd, 1.7e-3) -
                       contact_line_potential(&c, d - hd, 1.7e-3)) /
                      (2.0 * hd);
-  cr_assert(relerr(Mfd, Mp) < 1e-6, "M %.10g vs dV/dtilt %.10g", Mp, Mfd);
-  cr_assert(relerr(Qfd, Qp) < 1e-6, "Q %.10g vs dV/ddelta %.10g", Qp, Qfd);
+  cr_assert(helpers_relerr(Mfd, Mp) < 1e-6, "M %.10g vs dV/dtilt %.10g", Mp, Mfd);
+  cr_assert(helpers_relerr(Qfd, Qp) < 1e-6, "Q %.10g vs dV/ddelta %.10g", Qp, Qfd);
 }
 
 /* -- exact slice integrals ------------------------------------------ */
@@ -315,17 +315,17 @@ Test(contact_exact, slice_load_matches_quadrature)
                             d + t * xb - c.node_crown[k + 1]);
             if (qq > 0.0) {
               ++touching;
-              cr_assert(relerr(qt[k], qq) < 1e-9,
+              cr_assert(helpers_relerr(qt[k], qq) < 1e-9,
                         "p %d N %d k %d t %g: %.12g vs %.12g", p, N, k, t,
                         qt[k], qq);
               if (t == 0.0)
-                cr_assert(relerr(q[k], qq) < 1e-9);
+                cr_assert(helpers_relerr(q[k], qq) < 1e-9);
             } else {
               cr_assert(qt[k] == 0.0);
             }
             sum += qt[k];
           }
-          cr_assert(relerr(sum, Q) < 1e-13);
+          cr_assert(helpers_relerr(sum, Q) < 1e-13);
           cr_assert(touching >= 2);
         }
 }
@@ -410,7 +410,7 @@ Test(contact_exact, crowned_total_converges_with_slices)
                 "48: %.6g (%+.2e); midpoint 6: %.6g (%+.2e) 48: %.6g "
                 "(%+.2e); 6 vs 48: exact %.2e, midpoint %.2e",
                 d, Qc, Q6, Q6 / Qc - 1, Q48, Q48 / Qc - 1, M6, M6 / Qc - 1,
-                M48, M48 / Qc - 1, relerr(Q6, Q48), relerr(M6, M48));
+                M48, M48 / Qc - 1, helpers_relerr(Q6, Q48), helpers_relerr(M6, M48));
     contact_line c10, c16;
     contact_line_init(&c10, &b, 10, 2.2637e11);
     contact_line_init(&c16, &b, 16, 2.2637e11);
@@ -423,13 +423,13 @@ Test(contact_exact, crowned_total_converges_with_slices)
                 Q10 / Qc - 1, Q16 / Qc - 1, M10 / Qc - 1, M16 / Qc - 1);
     /* second order in w: 48 slices within 1e-4 of the continuous law,
      * where the midpoint rule is off by 3e-4 (1.063 um) */
-    cr_assert(relerr(Q48, Qc) < 1e-4, "48: %g vs %g", Q48, Qc);
-    cr_assert(relerr(Q16, Qc) < 2e-3, "16: %g", relerr(Q16, Qc));
-    cr_assert(relerr(Q10, Qc) < 1e-3 && relerr(Q10, Qc) < 0.5 * relerr(M10, Qc),
-              "10: %g", relerr(Q10, Qc));
+    cr_assert(helpers_relerr(Q48, Qc) < 1e-4, "48: %g vs %g", Q48, Qc);
+    cr_assert(helpers_relerr(Q16, Qc) < 2e-3, "16: %g", helpers_relerr(Q16, Qc));
+    cr_assert(helpers_relerr(Q10, Qc) < 1e-3 && helpers_relerr(Q10, Qc) < 0.5 * helpers_relerr(M10, Qc),
+              "10: %g", helpers_relerr(Q10, Qc));
     /* 6 slices: the crown's contact spans about three of them */
-    cr_assert(relerr(Q6, Q48) < 6e-2 && relerr(Q6, Q48) < relerr(M6, M48),
-              "6 vs 48: %g", relerr(Q6, Q48));
+    cr_assert(helpers_relerr(Q6, Q48) < 6e-2 && helpers_relerr(Q6, Q48) < helpers_relerr(M6, M48),
+              "6 vs 48: %g", helpers_relerr(Q6, Q48));
   }
 }
 
@@ -452,9 +452,9 @@ Test(contact_exact, stiffness_continuous_at_slice_engagement)
   const double Q0 = contact_line_load(&c, ds, &k0, NULL);
   const double fl = (Q0 - contact_line_load(&c, ds - h, &km, NULL)) / h;
   const double fr = (contact_line_load(&c, ds + h, &kp, NULL) - Q0) / h;
-  cr_assert(relerr(fl, k0) < 1e-5 && relerr(fr, k0) < 1e-5,
+  cr_assert(helpers_relerr(fl, k0) < 1e-5 && helpers_relerr(fr, k0) < 1e-5,
             "left %.10g right %.10g dQ %.10g", fl, fr, k0);
-  cr_assert(relerr(kp, km) < 1e-5, "dQ %.10g -> %.10g", km, kp);
+  cr_assert(helpers_relerr(kp, km) < 1e-5, "dQ %.10g -> %.10g", km, kp);
   /* the former midpoint law at delta = c(x_2) */
   const double K = c.K, cm = contact_crown(&b, c.x[2]);
   const double Mm = load_midpoint(&b, K, N, cm - h);
@@ -463,7 +463,7 @@ Test(contact_exact, stiffness_continuous_at_slice_engagement)
   const double jump = ((Mp - M0) - (M0 - Mm)) / h;
   /* two mirrored slices switching on: 2 (K/N) h^(1/9) */
   const double expect = 2.0 * K / N * pow(h, 1.0 / 9.0);
-  cr_assert(relerr(jump, expect) < 0.05, "jump %g expect %g", jump, expect);
+  cr_assert(helpers_relerr(jump, expect) < 0.05, "jump %g expect %g", jump, expect);
   cr_assert(jump > 0.02 * (M0 - Mm) / h, "jump %g of %g", jump,
             (M0 - Mm) / h);
 }
@@ -480,12 +480,12 @@ Test(contact_exact, straight_roller_still_palmgren)
     const double Q = contact_line_load(&c, d, &dQ, q);
     const double Qt = contact_line_load_tilt(&c, d, 0.0, &dQt, &M, NULL);
     const double QK = c.K * pow(d, 10.0 / 9.0);
-    cr_assert(relerr(Q, QK) < 1e-13 && relerr(Qt, QK) < 1e-13);
-    cr_assert(relerr(dQ, (10.0 / 9.0) * QK / d) < 1e-13);
+    cr_assert(helpers_relerr(Q, QK) < 1e-13 && helpers_relerr(Qt, QK) < 1e-13);
+    cr_assert(helpers_relerr(dQ, (10.0 / 9.0) * QK / d) < 1e-13);
     cr_assert(fabs(M) < 1e-13 * Q * 3.8e-3);
     for (int k = 0; k < counts[i]; ++k)
-      cr_assert(relerr(q[k], QK / counts[i]) < 1e-13);
-    cr_assert(relerr(contact_line_potential(&c, d, 0.0),
+      cr_assert(helpers_relerr(q[k], QK / counts[i]) < 1e-13);
+    cr_assert(helpers_relerr(contact_line_potential(&c, d, 0.0),
                      (9.0 / 19.0) * QK * d) < 1e-13);
   }
 }

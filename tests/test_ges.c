@@ -2,6 +2,7 @@
  * section 9 check values, straight-beam limits, an independent cantilever
  * compliance by quadrature, isotropy of the assembled support, the static
  * load case and the error paths. */
+#include "helpers.h"
 #include "physics/ges.h"
 
 #include <criterion/criterion.h>
@@ -48,7 +49,6 @@ static ges_params default_design(void)
   return g;
 }
 
-static double rel(double a, double b) { return fabs(a - b) / fabs(b); }
 
 Test(ges_beam, check_values)
 {
@@ -56,13 +56,13 @@ Test(ges_beam, check_values)
   ges_beam b;
   gs_error e;
   cr_assert_eq(ges_beam_init(&g, &b, &e), GS_OK);
-  cr_assert_lt(rel(b.R, 60e-3), 1e-12);
-  cr_assert_lt(rel(b.phi, 40.0 * M_PI / 180.0), 1e-12);
+  cr_assert_lt(helpers_relerr(b.R, 60e-3), 1e-12);
+  cr_assert_lt(helpers_relerr(b.phi, 40.0 * M_PI / 180.0), 1e-12);
   /* MODEL.md section 9: k_x = 4.2897e7 N/m, k_y = 4.5629e5 N/m. */
-  cr_assert_lt(rel(b.k_chord, 4.2897e7), 2e-5, "k_chord %.6e", b.k_chord);
-  cr_assert_lt(rel(b.k_bisector, 4.5629e5), 2e-5, "k_bisector %.6e", b.k_bisector);
+  cr_assert_lt(helpers_relerr(b.k_chord, 4.2897e7), 2e-5, "k_chord %.6e", b.k_chord);
+  cr_assert_lt(helpers_relerr(b.k_bisector, 4.5629e5), 2e-5, "k_bisector %.6e", b.k_bisector);
   /* elastic centre = centroid of the arc */
-  cr_assert_lt(rel(b.ys, 2.0 * 60e-3 * sin(20.0 * M_PI / 180.0) / (40.0 * M_PI / 180.0)), 1e-12);
+  cr_assert_lt(helpers_relerr(b.ys, 2.0 * 60e-3 * sin(20.0 * M_PI / 180.0) / (40.0 * M_PI / 180.0)), 1e-12);
 }
 
 /* The beam matrix in B's frame and in the global frame against the
@@ -138,8 +138,8 @@ Test(ges_beam, series_handover_continuous)
     gs_error e;
     cr_assert_eq(ges_beam_init(&g, &b[i], &e), GS_OK);
   }
-  cr_assert_lt(rel(b[0].k_chord, b[1].k_chord), 1e-9);
-  cr_assert_lt(rel(b[0].k_bisector, b[1].k_bisector), 1e-9);
+  cr_assert_lt(helpers_relerr(b[0].k_chord, b[1].k_chord), 1e-9);
+  cr_assert_lt(helpers_relerr(b[0].k_bisector, b[1].k_bisector), 1e-9);
 }
 
 /* Independent check: the cantilever compliance of the arc (fixed at A,
@@ -183,8 +183,8 @@ Test(ges_beam, cantilever_quadrature)
       const int i1 = (j + 1) % 3, i2 = (j + 2) % 3, j1 = (i + 1) % 3, j2 = (i + 2) % 3;
       Kc[i][j] = (C[i1][j1] * C[i2][j2] - C[i1][j2] * C[i2][j1]) / det;
     }
-  cr_assert_lt(rel(Kc[0][0], b.k_chord), 1e-8, "%.8e vs %.8e", Kc[0][0], b.k_chord);
-  cr_assert_lt(rel(Kc[1][1], b.k_bisector), 1e-8, "%.8e vs %.8e", Kc[1][1], b.k_bisector);
+  cr_assert_lt(helpers_relerr(Kc[0][0], b.k_chord), 1e-8, "%.8e vs %.8e", Kc[0][0], b.k_chord);
+  cr_assert_lt(helpers_relerr(Kc[1][1], b.k_bisector), 1e-8, "%.8e vs %.8e", Kc[1][1], b.k_bisector);
   cr_assert_lt(fabs(Kc[0][1]), 1e-8 * b.k_bisector);
 
   /* a translation of B given in the local frame, converted to B's
@@ -219,9 +219,9 @@ Test(ges_beam, bisector_stress_closed_form)
   ges_beam_internal(&b, &g, c * uy, s * uy, &f);
   const double X3 = b.k_bisector * uy;
   const double ref = X3 * s * (1.0 / b.A + b.R * 0.5 * b.H / b.Isec);
-  cr_assert_lt(rel(f.stress_max, ref), 1e-10, "%g vs %g", f.stress_max, ref);
-  cr_assert_lt(rel(f.M_max, X3 * b.R * s), 1e-10);
-  cr_assert_lt(rel(f.Q_max, X3), 1e-10); /* Q = X3 cos psi, largest at psi = 0 */
+  cr_assert_lt(helpers_relerr(f.stress_max, ref), 1e-10, "%g vs %g", f.stress_max, ref);
+  cr_assert_lt(helpers_relerr(f.M_max, X3 * b.R * s), 1e-10);
+  cr_assert_lt(helpers_relerr(f.Q_max, X3), 1e-10); /* Q = X3 cos psi, largest at psi = 0 */
   cr_assert(f.theta_at_max < 1e-12 || fabs(f.theta_at_max - b.phi) < 1e-12);
 }
 
@@ -243,7 +243,7 @@ Test(ges_beam, stress_scan_equals_internal_forces)
   const double uy = 4.33e-5, c = cos(0.5 * b.phi), s = sin(0.5 * b.phi);
   const double X3 = b.k_bisector * uy;
   const double ref = X3 * s * (1.0 / b.A + b.R * 0.5 * b.H / b.Isec);
-  cr_assert_lt(rel(ges_beam_stress_max(&b, c * uy, s * uy), ref), 1e-10);
+  cr_assert_lt(helpers_relerr(ges_beam_stress_max(&b, c * uy, s * uy), ref), 1e-10);
 }
 
 /* For n >= 3 the summed matrix is isotropic and equals (n/2)(k_x + k_y). */
@@ -260,8 +260,8 @@ Test(ges_support, isotropy_and_closed_form)
     double K[2][2];
     ges_support_stiffness(&g, &b, K);
     const double k = ges_radial_stiffness_closed(&b, ns[i]);
-    cr_assert_lt(rel(K[0][0], k), 1e-9, "n=%d", ns[i]);
-    cr_assert_lt(rel(K[1][1], k), 1e-9, "n=%d", ns[i]);
+    cr_assert_lt(helpers_relerr(K[0][0], k), 1e-9, "n=%d", ns[i]);
+    cr_assert_lt(helpers_relerr(K[1][1], k), 1e-9, "n=%d", ns[i]);
     cr_assert_lt(fabs(K[0][1]) / k, 1e-9, "n=%d", ns[i]);
     cr_assert_lt(fabs(K[1][0] - K[0][1]) / k, 1e-12);
   }
@@ -287,10 +287,10 @@ Test(ges_support, static_load)
   const double F = 1037.0, ang = 0.4129;
   cr_assert_eq(ges_static_load(&g, F, ang, &s1, &e), GS_OK);
   cr_assert_eq(ges_static_load(&g, 2.0 * F, ang, &s2, &e), GS_OK);
-  cr_assert_lt(rel(s1.deflection, F / s1.k_radial), 1e-9);
+  cr_assert_lt(helpers_relerr(s1.deflection, F / s1.k_radial), 1e-9);
   cr_assert_lt(fabs(atan2(s1.u[1], s1.u[0]) - ang), 1e-9);
   cr_assert_lt(fabs(s1.travel_margin - (1.0 - s1.deflection / g.groove_gap)), 1e-15);
-  cr_assert_lt(rel(s2.stress_max, 2.0 * s1.stress_max), 1e-9);
+  cr_assert_lt(helpers_relerr(s2.stress_max, 2.0 * s1.stress_max), 1e-9);
   cr_assert_leq(s1.closing_max, s1.deflection * (1.0 + 1e-12));
   cr_assert_geq(s1.closing_max, s1.deflection * cos(M_PI / g.arc_count));
   /* stress of the worst beam reproduced from its own end translation */
@@ -300,7 +300,7 @@ Test(ges_support, static_load)
   ges_forces f;
   ges_beam_internal(&b, &g, s1.u[0] * cos(ep) + s1.u[1] * sin(ep),
                     -s1.u[0] * sin(ep) + s1.u[1] * cos(ep), &f);
-  cr_assert_lt(rel(f.stress_max, s1.stress_max), 1e-12);
+  cr_assert_lt(helpers_relerr(f.stress_max, s1.stress_max), 1e-12);
 }
 
 Test(ges_support, azimuths)
@@ -317,7 +317,7 @@ Test(ges_support, stop_force)
   cr_assert_eq(ges_stop_force(&g, 0.9 * g.groove_gap, &d), 0.0);
   cr_assert_eq(d, 0.0);
   const double over = 3.3e-6;
-  cr_assert_lt(rel(ges_stop_force(&g, g.groove_gap + over, &d), g.stop_stiffness * over), 1e-6);
+  cr_assert_lt(helpers_relerr(ges_stop_force(&g, g.groove_gap + over, &d), g.stop_stiffness * over), 1e-6);
   cr_assert_eq(d, g.stop_stiffness);
   cr_assert_eq(ges_stop_force(&g, g.groove_gap, NULL), 0.0);
   cr_assert_eq(ges_groove_closing(-2e-6), 0.0);

@@ -11,6 +11,7 @@
  * and runs from the repository root.  Failed writes are made with
  * RLIMIT_FSIZE (EFBIG), which also works as root (chmod does not).
  */
+#include "helpers.h"
 #include "cli/cli.h"
 #include "io/config.h"
 #include "io/fileio.h"
@@ -24,7 +25,6 @@
 #include <fcntl.h>
 #include <math.h>
 #include <signal.h>
-#include <spawn.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -34,7 +34,6 @@
 #include <time.h>
 #include <unistd.h>
 
-extern char **environ;
 
 #define CFG "configs/default.yaml"
 #define RARGS(...) ((const char *const[]){__VA_ARGS__, NULL})
@@ -45,92 +44,23 @@ typedef struct rel_run {
   char *out, *err; /* captured, NUL-terminated      */
 } rel_run;
 
-static const char *rel_bin(void)
-{
-  const char *g = getenv("GESOPT");
-  return g && *g ? g : "./build/gesopt_test";
-}
-
-static char *rel_slurp(const char *path, size_t *len)
-{
-  FILE *f = fopen(path, "rb");
-  if (!f) {
-    if (len) *len = 0;
-    return NULL;
-  }
-  size_t cap = 1 << 16, n = 0, got;
-  char *b = malloc(cap + 1);
-  cr_assert_not_null(b);
-  while ((got = fread(b + n, 1, cap - n, f)) > 0) {
-    n += got;
-    if (n == cap) {
-      cap *= 2;
-      b = realloc(b, cap + 1);
-      cr_assert_not_null(b);
-    }
-  }
-  fclose(f);
-  b[n] = '\0';
-  if (len) *len = n;
-  return b;
-}
-
-/* Spawn gesopt ARGS with stdout/stderr into files under DIR; returns pid. */
-static pid_t rel_spawn(const char *dir, const char *const *args)
-{
-  const char *bin = rel_bin();
-  cr_assert_eq(access(bin, X_OK), 0, "gesopt binary '%s' not found: build it or set GESOPT", bin);
-  const char *argv[64];
-  int n = 0;
-  argv[n++] = bin;
-  for (int i = 0; args[i]; i++) argv[n++] = args[i];
-  argv[n] = NULL;
-  char o[512], e[512];
-  snprintf(o, sizeof o, "%s/stdout", dir);
-  snprintf(e, sizeof e, "%s/stderr", dir);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&fa, 1, o, O_WRONLY | O_CREAT | O_TRUNC, 0600);
-  posix_spawn_file_actions_addopen(&fa, 2, e, O_WRONLY | O_CREAT | O_TRUNC, 0600);
-  pid_t pid;
-  int rc = posix_spawn(&pid, bin, &fa, NULL, (char *const *)argv, environ);
-  posix_spawn_file_actions_destroy(&fa);
-  cr_assert_eq(rc, 0, "posix_spawn: %s", strerror(rc));
-  return pid;
-}
-
+/* Wait for the gesopt started by helpers_spawn into DIR and read back what
+ * it wrote ("" for an unreadable file). */
 static void rel_wait(rel_run *r, const char *dir, pid_t pid, double limit_s)
 {
-  int ws = 0;
-  double waited = 0;
-  const struct timespec tick = {0, 10000000};
-  pid_t w;
-  r->timed_out = 0;
-  while ((w = waitpid(pid, &ws, WNOHANG)) == 0) {
-    if (waited > limit_s) {
-      kill(pid, SIGKILL);
-      r->timed_out = 1;
-      w = waitpid(pid, &ws, 0);
-      break;
-    }
-    nanosleep(&tick, NULL);
-    waited += 0.01;
-  }
-  cr_assert_eq(w, pid);
-  r->status = WIFEXITED(ws) ? WEXITSTATUS(ws) : 128 + (WIFSIGNALED(ws) ? WTERMSIG(ws) : 0);
+  r->status = helpers_wait(pid, limit_s, &r->timed_out);
   char o[512], e[512];
   snprintf(o, sizeof o, "%s/stdout", dir);
   snprintf(e, sizeof e, "%s/stderr", dir);
-  r->out = rel_slurp(o, NULL);
-  r->err = rel_slurp(e, NULL);
+  r->out = helpers_slurp(o, NULL);
+  r->err = helpers_slurp(e, NULL);
   if (!r->out) r->out = strdup("");
   if (!r->err) r->err = strdup("");
 }
 
 static void rel_exec(rel_run *r, const char *dir, const char *const *args, double limit_s)
 {
-  rel_wait(r, dir, rel_spawn(dir, args), limit_s);
+  rel_wait(r, dir, helpers_spawn(dir, args), limit_s);
 }
 
 static void rel_free(rel_run *r)
@@ -288,7 +218,7 @@ Test(rel_signal, sigterm_stops_a_sweep_cleanly_and_it_resumes, .timeout = 120)
   /* about 0.2-0.25 s per coarse point on this machine: 16 points take
    * 3.5-4 s, so the signal at 1.6 s falls well inside the sweep (8 points
    * finished in 1.7-2.0 s, a race with the signal) */
-  pid_t pid = rel_spawn(dir, args);
+  pid_t pid = helpers_spawn(dir, args);
   const struct timespec wait = {1, 600000000};
   nanosleep(&wait, NULL);
   cr_assert_eq(kill(pid, SIGTERM), 0);
@@ -348,7 +278,7 @@ Test(rel_store, resume_with_another_model_is_refused_and_untouched, .timeout = 6
   cr_assert_eq(r.status, 0, "%s", r.err);
   rel_free(&r);
   size_t n0 = 0, n1 = 0;
-  char *before = rel_slurp(store, &n0);
+  char *before = helpers_slurp(store, &n0);
   cr_assert_not_null(before);
   rel_exec(&r, dir,
            RARGS("optimise", CFG, "--out", out, "--resume", "--set", "design.max_evaluations=12",
@@ -358,7 +288,7 @@ Test(rel_store, resume_with_another_model_is_refused_and_untouched, .timeout = 6
   cr_expect_not_null(strstr(r.err, "another model"), "%s", r.err);
   cr_expect_not_null(strstr(r.err, "store.sqlite"), "%s", r.err);
   rel_free(&r);
-  char *after = rel_slurp(store, &n1);
+  char *after = helpers_slurp(store, &n1);
   cr_assert_not_null(after);
   cr_expect(n0 == n1 && memcmp(before, after, n0) == 0, "the store changed (%zu -> %zu bytes)",
             n0, n1);
@@ -418,7 +348,7 @@ Test(rel_atomic, failed_write_leaves_the_earlier_best_json, .timeout = 30)
   snprintf(hp, sizeof hp, "%s/history.csv", dir);
   cr_assert_eq(opt_write_best(o, res, bp, &e), GS_OK, "%s", e.msg);
   size_t n0 = 0, n1 = 0;
-  char *before = rel_slurp(bp, &n0);
+  char *before = helpers_slurp(bp, &n0);
   cr_assert_gt(n0, 200);
 
   /* a file-size limit below the file's size: every write of it fails (EFBIG,
@@ -438,7 +368,7 @@ Test(rel_atomic, failed_write_leaves_the_earlier_best_json, .timeout = 30)
   cr_expect_eq(sth, GS_EIO);
   cr_expect_eq(stc, GS_EIO);
   cr_expect_not_null(strstr(e.msg, "config.json"), "%s", e.msg);
-  char *after = rel_slurp(bp, &n1);
+  char *after = helpers_slurp(bp, &n1);
   cr_assert_not_null(after);
   cr_expect(n0 == n1 && memcmp(before, after, n0) == 0, "best.json changed by a failed write");
   cr_expect(count_entries(dir), "temporaries or partial files left in %s", dir);

@@ -2,6 +2,7 @@
  * the pinched ring through the modal series, Maxwell-Betti reciprocity of
  * the modal loads, packed and indexed layouts, and the ring on the GES
  * beams (free limit, rigid-ring limit). */
+#include "helpers.h"
 #include "physics/ring.h"
 
 #include <criterion/criterion.h>
@@ -43,7 +44,6 @@ static gs_params ring_test_params(int K)
   return p;
 }
 
-static double rel(double a, double b) { return fabs(a - b) / fabs(b); }
 
 Test(ring_modes, geometry_and_mass)
 {
@@ -52,29 +52,29 @@ Test(ring_modes, geometry_and_mass)
   gs_error e;
   cr_assert_eq(ring_init(&p, &r, &e), GS_OK);
   const double R_or = 0.5 * (65e-3 + 8e-3) + 0.25 * 20e-6; /* 36.505 mm */
-  cr_assert_lt(rel(r.h, 40e-3 - R_or), 1e-12);
-  cr_assert_lt(rel(r.Rm, 0.5 * (R_or + 40e-3)), 1e-12);
+  cr_assert_lt(helpers_relerr(r.h, 40e-3 - R_or), 1e-12);
+  cr_assert_lt(helpers_relerr(r.Rm, 0.5 * (R_or + 40e-3)), 1e-12);
   const double m = 7850.0 * M_PI * (40e-3 * 40e-3 - R_or * R_or) * 16e-3;
-  cr_assert_lt(rel(r.mass, m), 1e-12);
+  cr_assert_lt(helpers_relerr(r.mass, m), 1e-12);
   /* M_k = rho A pi R_m (1 + 1/k^2) for the bare ring */
-  cr_assert_lt(rel(r.M[3], 7850.0 * r.A * M_PI * r.Rm * (1.0 + 1.0 / 9.0)), 1e-12);
-  cr_assert_lt(rel(r.C[4], 2.0 * 0.02 * sqrt(r.Kk[4] * r.M[4])), 1e-12);
+  cr_assert_lt(helpers_relerr(r.M[3], 7850.0 * r.A * M_PI * r.Rm * (1.0 + 1.0 / 9.0)), 1e-12);
+  cr_assert_lt(helpers_relerr(r.C[4], 2.0 * 0.02 * sqrt(r.Kk[4] * r.M[4])), 1e-12);
   /* a sleeve of 1.3 mm moves with the ring (mass), and stiffens it only
    * when integrated */
   p.ges.sleeve_thickness = 1.3e-3;
   ring_modes r2;
   cr_assert_eq(ring_init(&p, &r2, &e), GS_OK);
   const double ms = 7850.0 * M_PI * (41.3e-3 * 41.3e-3 - 40e-3 * 40e-3) * 16e-3;
-  cr_assert_lt(rel(r2.mass, m + ms), 1e-12);
-  cr_assert_lt(rel(r2.h, r.h), 1e-12);
+  cr_assert_lt(helpers_relerr(r2.mass, m + ms), 1e-12);
+  cr_assert_lt(helpers_relerr(r2.h, r.h), 1e-12);
   p.ring.sleeve_integrated = 1;
   cr_assert_eq(ring_init(&p, &r2, &e), GS_OK);
-  cr_assert_lt(rel(r2.h, r.h + 1.3e-3), 1e-12);
+  cr_assert_lt(helpers_relerr(r2.h, r.h + 1.3e-3), 1e-12);
   /* user-given ring mass */
   p.ges.sleeve_thickness = 0.0;
   p.ring.outer_ring_mass = 0.1234;
   cr_assert_eq(ring_init(&p, &r2, &e), GS_OK);
-  cr_assert_lt(rel(r2.mass, 0.1234), 1e-12);
+  cr_assert_lt(helpers_relerr(r2.mass, 0.1234), 1e-12);
 }
 
 /* omega_k^2 = E I k^2 (k^2 - 1)^2 / (rho A R^4 (k^2 + 1)); and the default
@@ -90,7 +90,7 @@ Test(ring_modes, classical_frequencies)
   for (int k = 2; k <= 12; k++) {
     const double k2 = (double)(k * k);
     const double w2 = EI_rhoA * k2 * (k2 - 1.0) * (k2 - 1.0) / (pow(Rm, 4) * (k2 + 1.0));
-    cr_assert_lt(rel(r.omega_free[k], sqrt(w2)), 1e-10, "k=%d", k);
+    cr_assert_lt(helpers_relerr(r.omega_free[k], sqrt(w2)), 1e-10, "k=%d", k);
   }
   const double f2 = r.omega_free[2] / (2.0 * M_PI);
   cr_assert(f2 > 1450.0 && f2 < 1560.0, "f2 = %g Hz", f2);
@@ -115,13 +115,13 @@ Test(ring_modes, pinched_ring)
   }
   const double dD = ring_radial(&r, a, b, th0) + ring_radial(&r, a, b, th0 + M_PI);
   const double ref = -(M_PI / 4.0 - 2.0 / M_PI) * P * pow(r.Rm, 3) / (r.E * r.Isec);
-  cr_assert_lt(rel(dD, ref), 1e-4, "dD %g vs %g", dD, ref);
+  cr_assert_lt(helpers_relerr(dD, ref), 1e-4, "dD %g vs %g", dD, ref);
   /* symmetry: no tangential motion under the loads */
   cr_assert_lt(fabs(ring_tangential(&r, a, b, th0)), 1e-9 * fabs(ref));
   /* the perpendicular diameter grows by (2/pi - 1/2) P R^3/EI (Roark) */
   const double dD90 =
       ring_radial(&r, a, b, th0 + 0.5 * M_PI) + ring_radial(&r, a, b, th0 + 1.5 * M_PI);
-  cr_assert_lt(rel(dD90, (2.0 / M_PI - 0.5) * P * pow(r.Rm, 3) / (r.E * r.Isec)), 1e-4,
+  cr_assert_lt(helpers_relerr(dD90, (2.0 / M_PI - 0.5) * P * pow(r.Rm, 3) / (r.E * r.Isec)), 1e-4,
                "dD90 %g", dD90);
 }
 
@@ -256,8 +256,8 @@ Test(ring_supported, zero_beams_equal_free)
   cr_assert_lt(f[1], 1e-6);
   for (int k = 2; k <= 10; k++) {
     const double fk = r.omega_free[k] / (2.0 * M_PI);
-    cr_assert_lt(rel(f[2 * (k - 1)], fk), 1e-9, "k=%d", k);
-    cr_assert_lt(rel(f[2 * (k - 1) + 1], fk), 1e-9, "k=%d", k);
+    cr_assert_lt(helpers_relerr(f[2 * (k - 1)], fk), 1e-9, "k=%d", k);
+    cr_assert_lt(helpers_relerr(f[2 * (k - 1) + 1], fk), 1e-9, "k=%d", k);
   }
 }
 
@@ -278,16 +278,16 @@ Test(ring_supported, rigid_body_frequency)
   int n = 0;
   cr_assert_eq(ring_supported_modes(&r, &p.ges, &b, f, &n, &e), GS_OK);
   cr_assert_eq(n, 2);
-  cr_assert_lt(rel(f[0], f0), 1e-9);
-  cr_assert_lt(rel(f[1], f0), 1e-9);
+  cr_assert_lt(helpers_relerr(f[0], f0), 1e-9);
+  cr_assert_lt(helpers_relerr(f[1], f0), 1e-9);
 
   p.ring.modes = 16;
   p.bearing.E = 206e13;
   cr_assert_eq(ring_init(&p, &r, &e), GS_OK);
   cr_assert_eq(ring_supported_modes(&r, &p.ges, &b, f, &n, &e), GS_OK);
   cr_assert_eq(n, 32);
-  cr_assert_lt(rel(f[0], f0), 2e-3, "%g vs %g", f[0], f0);
-  cr_assert_lt(rel(f[1], f0), 2e-3);
+  cr_assert_lt(helpers_relerr(f[0], f0), 2e-3, "%g vs %g", f[0], f0);
+  cr_assert_lt(helpers_relerr(f[1], f0), 2e-3);
   /* flexural modes stiffened by the beams: above the free ones */
   cr_assert_gt(f[2], r.omega_free[2] / (2.0 * M_PI));
 }
@@ -324,7 +324,7 @@ Test(ring_supported, closed_form_without_aliasing)
   int n = 0;
   cr_assert_eq(ring_supported_modes(&r, &p.ges, &b, f, &n, &e), GS_OK);
   cr_assert_eq(n, nd);
-  for (int i = 0; i < nd; i++) cr_assert_lt(rel(f[i], ref[i]), 1e-9, "%d: %g vs %g", i, f[i], ref[i]);
+  for (int i = 0; i < nd; i++) cr_assert_lt(helpers_relerr(f[i], ref[i]), 1e-9, "%d: %g vs %g", i, f[i], ref[i]);
 }
 
 /* One beam on a rigid ring: the two frequencies are sqrt(eig(K)/m). */
@@ -342,8 +342,8 @@ Test(ring_supported, single_beam_rigid_ring)
   int n = 0;
   cr_assert_eq(ring_supported_modes(&r, &p.ges, &b, f, &n, &e), GS_OK);
   /* eigenvalues of K_global are k_bisector and k_chord (invariants) */
-  cr_assert_lt(rel(f[0], sqrt(b.k_bisector / r.mass) / (2.0 * M_PI)), 1e-9);
-  cr_assert_lt(rel(f[1], sqrt(b.k_chord / r.mass) / (2.0 * M_PI)), 1e-9);
+  cr_assert_lt(helpers_relerr(f[0], sqrt(b.k_bisector / r.mass) / (2.0 * M_PI)), 1e-9);
+  cr_assert_lt(helpers_relerr(f[1], sqrt(b.k_chord / r.mass) / (2.0 * M_PI)), 1e-9);
 }
 
 Test(ring_errors, refused)

@@ -6,6 +6,7 @@
  * Coarse settings keep the suite short (slices 4, rtol 1e-4, 25.6 kHz,
  * 1-2 measured revolutions); convergence is `gesopt simulate --convergence`.
  */
+#include "helpers.h"
 #include "io/config.h"
 #include "solve/sim.h"
 #include "solve/qs.h"
@@ -191,8 +192,7 @@ Test(sim_run, forced_failures_are_results, .timeout = 60)
  * and a bad option to 2. */
 Test(sim_cli, exit_status, .timeout = 60)
 {
-  const char *g = getenv("GESOPT");
-  if (!g) g = "./build/gesopt_test";
+  const char *g = helpers_gesopt();
   cr_assert_eq(access(g, X_OK), 0, "GESOPT binary %s not found", g);
   char cmd[1024];
   snprintf(cmd, sizeof cmd,

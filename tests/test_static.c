@@ -3,6 +3,7 @@
  * residual and symmetry, rotation of the load, the GES on a rigid ring
  * against the closed-form support stiffness, the whole envelope on both
  * supports, the `gesopt static` command, and the failure path. */
+#include "helpers.h"
 #include "io/config.h"
 #include "physics/contact.h"
 #include "physics/ges.h"
@@ -315,8 +316,7 @@ Test(static_initial_state, layout_and_speeds)
 /* `gesopt static` answers with JSON over the envelope corners, exit 0. */
 Test(static_cli, json_and_exit_status, .timeout = 60)
 {
-  const char *g = getenv("GESOPT");
-  if (!g) g = "./build/gesopt_test";
+  const char *g = helpers_gesopt();
   cr_assert_eq(access(g, X_OK), 0, "GESOPT binary %s not found", g);
   static const char *cases[] = {"--fr 200 --speed 2000 --support rigid",
                                 "--fr 2000 --speed 14000 --support ges"};

@@ -1,0 +1,101 @@
+/*
+ * helpers.c - the test files' shared helpers (contract: helpers.h).
+ */
+#include "helpers.h"
+
+#include <criterion/criterion.h>
+#include <fcntl.h>
+#include <math.h>
+#include <signal.h>
+#include <spawn.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+extern char **environ;
+
+double helpers_relerr(double a, double b) { return fabs(a - b) / fabs(b); }
+
+const char *helpers_gesopt(void)
+{
+  const char *g = getenv("GESOPT");
+  return g && *g ? g : "./build/gesopt_test";
+}
+
+char *helpers_slurp(const char *path, size_t *len)
+{
+  FILE *f = fopen(path, "rb");
+  if (!f) {
+    if (len) *len = 0;
+    return NULL;
+  }
+  size_t cap = 1 << 16, n = 0, got;
+  char *b = malloc(cap + 1);
+  cr_assert_not_null(b);
+  while ((got = fread(b + n, 1, cap - n, f)) > 0) {
+    n += got;
+    if (n == cap) {
+      cap *= 2;
+      b = realloc(b, cap + 1);
+      cr_assert_not_null(b);
+    }
+  }
+  fclose(f);
+  b[n] = '\0';
+  if (len) *len = n;
+  return b;
+}
+
+pid_t helpers_spawn(const char *dir, const char *const *args)
+{
+  const char *bin = helpers_gesopt();
+  cr_assert_eq(access(bin, X_OK), 0,
+               "gesopt binary '%s' not found or not executable: build it (make build/gesopt_test) "
+               "or set GESOPT",
+               bin);
+  const char *argv[64];
+  int n = 0;
+  argv[n++] = bin;
+  for (int i = 0; args[i]; i++) {
+    cr_assert_lt(n, 63);
+    argv[n++] = args[i];
+  }
+  argv[n] = NULL;
+  char o[512], e[512];
+  snprintf(o, sizeof o, "%s/stdout", dir);
+  snprintf(e, sizeof e, "%s/stderr", dir);
+  posix_spawn_file_actions_t fa;
+  cr_assert_eq(posix_spawn_file_actions_init(&fa), 0);
+  posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_addopen(&fa, 1, o, O_WRONLY | O_CREAT | O_TRUNC, 0600);
+  posix_spawn_file_actions_addopen(&fa, 2, e, O_WRONLY | O_CREAT | O_TRUNC, 0600);
+  pid_t pid;
+  int rc = posix_spawn(&pid, bin, &fa, NULL, (char *const *)argv, environ);
+  posix_spawn_file_actions_destroy(&fa);
+  cr_assert_eq(rc, 0, "posix_spawn %s: %s", bin, strerror(rc));
+  return pid;
+}
+
+int helpers_wait(pid_t pid, double limit_s, int *timed_out)
+{
+  int ws = 0;
+  double waited = 0.0;
+  const struct timespec tick = {0, 10 * 1000 * 1000};
+  pid_t w;
+  *timed_out = 0;
+  while ((w = waitpid(pid, &ws, WNOHANG)) == 0) {
+    if (waited > limit_s) {
+      kill(pid, SIGKILL);
+      *timed_out = 1;
+      w = waitpid(pid, &ws, 0);
+      break;
+    }
+    nanosleep(&tick, NULL);
+    waited += 0.01;
+  }
+  cr_assert_eq(w, pid);
+  return WIFEXITED(ws) ? WEXITSTATUS(ws) : 128 + (WIFSIGNALED(ws) ? WTERMSIG(ws) : 0);
+}

@@ -1,0 +1,41 @@
+/*
+ * helpers.h - what several test files share: the relative error of a
+ * computed value against a known answer, and a runner of the gesopt binary
+ * (posix_spawn, stdin from /dev/null, stdout and stderr into DIR/stdout and
+ * DIR/stderr, killed after a time limit so that a hang fails the test
+ * instead of leaving an orphan behind).
+ *
+ * The binary is $GESOPT (set by `make test` to the test build,
+ * build/gesopt_test), else ./build/gesopt_test; tests run from the
+ * repository root.  Failures inside the helpers are Criterion assertions
+ * of the calling test.
+ */
+#ifndef GS_TESTS_HELPERS_H
+#define GS_TESTS_HELPERS_H
+
+#include <stddef.h>
+#include <sys/types.h>
+
+/* |a - b| / |b|: the relative error of a against the reference b (b != 0). */
+double helpers_relerr(double a, double b);
+
+/* The gesopt binary under test: $GESOPT when set and non-empty, else
+ * ./build/gesopt_test.  Not checked for existence. */
+const char *helpers_gesopt(void);
+
+/* The whole of PATH, NUL-terminated, malloc'ed (the caller frees); *len
+ * (when len != NULL) its length.  NULL when PATH cannot be opened. */
+char *helpers_slurp(const char *path, size_t *len);
+
+/* Start the gesopt binary with ARGS (NULL-terminated, without argv[0], at
+ * most 62) with stdout and stderr into DIR/stdout and DIR/stderr (made or
+ * truncated, mode 0600).  Asserts that the binary exists and started;
+ * returns its pid. */
+pid_t helpers_spawn(const char *dir, const char *const *args);
+
+/* Wait for PID, killing it (SIGKILL) once it has run LIMIT_S seconds.
+ * Returns the exit status, or 128 + the signal number for a killed or
+ * crashed process; *timed_out = 1 when it was killed here, else 0. */
+int helpers_wait(pid_t pid, double limit_s, int *timed_out);
+
+#endif
