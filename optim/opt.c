@@ -4,6 +4,7 @@
  * strategies, and the run's outputs (see opt.h; shared/MODEL.md section 13).
  */
 #include "optim/opt.h"
+#include "base/alloc.h"
 #include "base/util.h"
 
 #include "optim/objective.h"
@@ -107,7 +108,7 @@ gs_status opt_create(const opt_setup *s, opt_run **out, gs_error *err)
 {
   gs_status st = GS_OK;
   *out = NULL;
-  opt_run *o = calloc(1, sizeof *o);
+  opt_run *o = gs_calloc(1, sizeof *o);
   if (!o) return gs_error_set(err, GS_ENOMEM, "optimise: out of memory");
   o->s = *s;
   o->base = *s->base;
@@ -171,11 +172,11 @@ gs_status opt_create(const opt_setup *s, opt_run **out, gs_error *err)
   o->max_evals = d->max_evaluations > 0 ? d->max_evaluations : 200;
   o->max_calls = 50L * o->max_evals + 1000L;
 
-  o->dp = malloc(sizeof *o->dp);
-  o->res = malloc(GS_MAX_ENVELOPE * sizeof *o->res);
-  o->sp = malloc(GS_MAX_ENVELOPE * sizeof *o->sp);
+  o->dp = gs_malloc(sizeof *o->dp);
+  o->res = gs_malloc(GS_MAX_ENVELOPE * sizeof *o->res);
+  o->sp = gs_malloc(GS_MAX_ENVELOPE * sizeof *o->sp);
   o->cap = 256;
-  o->evals = malloc((size_t)o->cap * sizeof *o->evals);
+  o->evals = gs_malloc((size_t)o->cap * sizeof *o->evals);
   if (!o->dp || !o->res || !o->sp || !o->evals) {
     st = gs_error_set(err, GS_ENOMEM, "optimise: out of memory");
     goto cleanup;
@@ -195,11 +196,11 @@ void opt_destroy(opt_run *o)
 {
   if (!o) return;
   par_destroy(o->par);
-  free(o->dp);
-  free(o->res);
-  free(o->sp);
-  free(o->evals);
-  free(o);
+  gs_free(o->dp);
+  gs_free(o->res);
+  gs_free(o->sp);
+  gs_free(o->evals);
+  gs_free(o);
 }
 
 static int cancelled(const opt_run *o)
@@ -254,7 +255,7 @@ static int run_points(opt_run *o, int count, const opt_key *keys)
     }
   }
   if (ntodo == 0) return 1;
-  par_result *tr = malloc((size_t)ntodo * sizeof *tr);
+  par_result *tr = gs_malloc((size_t)ntodo * sizeof *tr);
   if (!tr) {
     gs_error_set(&e, GS_ENOMEM, "optimise: out of memory");
     set_fatal(o, GS_ENOMEM, &e);
@@ -264,7 +265,7 @@ static int run_points(opt_run *o, int count, const opt_key *keys)
   gs_status st = par_evaluate(o->par, ntodo, todo_items, tr, &e);
   o->sim_wall += gs_monotonic_s() - t0;
   if (st != GS_OK) {
-    free(tr);
+    gs_free(tr);
     set_fatal(o, st, &e);
     return 0;
   }
@@ -302,7 +303,7 @@ static int run_points(opt_run *o, int count, const opt_key *keys)
     wall += r->wall_s;
     o->simulations++;
   }
-  free(tr);
+  gs_free(tr);
   o->sim_time += wall / par_workers(o->par);
   if (o->s.store && nput > 0) {
     st = store_put_points(o->s.store, o->sp, nput, &e);
@@ -494,7 +495,7 @@ static double eval_design(opt_run *o, const opt_design *raw)
 
   if (o->nevals == o->cap) {
     int cap = 2 * o->cap;
-    opt_eval_rec *n = realloc(o->evals, (size_t)cap * sizeof *n);
+    opt_eval_rec *n = gs_realloc(o->evals, (size_t)cap * sizeof *n);
     if (!n) {
       gs_error_set(&e, GS_ENOMEM, "optimise: out of memory");
       set_fatal(o, GS_ENOMEM, &e);
@@ -725,9 +726,9 @@ static void strategy_sweep(opt_run *o)
   sweep_memo mm;
   mm.n0 = (int)sp->lo[OPT_N];
   mm.N = (int)sp->hi[OPT_N] - mm.n0 + 1;
-  mm.solved = calloc((size_t)mm.N, sizeof *mm.solved);
-  mm.f = calloc((size_t)mm.N, sizeof *mm.f);
-  mm.x = calloc((size_t)mm.N * OPT_NVAR, sizeof *mm.x);
+  mm.solved = gs_calloc((size_t)mm.N, sizeof *mm.solved);
+  mm.f = gs_calloc((size_t)mm.N, sizeof *mm.f);
+  mm.x = gs_calloc((size_t)mm.N * OPT_NVAR, sizeof *mm.x);
   if (!mm.solved || !mm.f || !mm.x) {
     gs_error e;
     gs_error_set(&e, GS_ENOMEM, "optimise: out of memory");
@@ -769,9 +770,9 @@ static void strategy_sweep(opt_run *o)
   }
 
 cleanup:
-  free(mm.solved);
-  free(mm.f);
-  free(mm.x);
+  gs_free(mm.solved);
+  gs_free(mm.f);
+  gs_free(mm.x);
 }
 
 static void strategy_global(opt_run *o)

@@ -3,6 +3,7 @@
  * (see par.h).
  */
 #include "optim/par.h"
+#include "base/alloc.h"
 #include "base/util.h"
 
 #include <mpi.h>
@@ -64,11 +65,11 @@ gs_status par_create(const gs_params *base, par_point_fn fn, void *fn_ctx, int j
                      volatile int *cancel, par_ctx **out, gs_error *err)
 {
   *out = NULL;
-  par_ctx *c = calloc(1, sizeof *c);
+  par_ctx *c = gs_calloc(1, sizeof *c);
   if (!c) return gs_error_set(err, GS_ENOMEM, "par: out of memory");
-  c->work = malloc(GS_MAX_ENVELOPE * sizeof *c->work);
+  c->work = gs_malloc(GS_MAX_ENVELOPE * sizeof *c->work);
   if (!c->work) {
-    free(c);
+    gs_free(c);
     return gs_error_set(err, GS_ENOMEM, "par: out of memory");
   }
   c->base = base;
@@ -93,8 +94,8 @@ gs_status par_create(const gs_params *base, par_point_fn fn, void *fn_ctx, int j
 void par_destroy(par_ctx *c)
 {
   if (!c) return;
-  free(c->work);
-  free(c);
+  gs_free(c->work);
+  gs_free(c);
 }
 
 int par_workers(const par_ctx *c)
@@ -206,7 +207,7 @@ gs_status par_mpi_worker(const gs_params *base, par_point_fn fn, void *fn_ctx,
                          volatile int *cancel, gs_error *err)
 {
   (void)cancel; /* passed to the evaluator through fn_ctx (sim_options) */
-  gs_params *p = malloc(sizeof *p);
+  gs_params *p = gs_malloc(sizeof *p);
   if (!p) return gs_error_set(err, GS_ENOMEM, "par: out of memory");
   gs_status status = GS_OK;
   for (;;) {
@@ -227,7 +228,7 @@ gs_status par_mpi_worker(const gs_params *base, par_point_fn fn, void *fn_ctx,
       break;
     }
   }
-  free(p);
+  gs_free(p);
   return status;
 }
 

@@ -3,6 +3,7 @@
  * store.h for the schema and the safety rules).
  */
 #include "optim/store.h"
+#include "base/alloc.h"
 
 #include <math.h>
 #include <sqlite3.h>
@@ -127,7 +128,7 @@ gs_status store_open(const char *path, int must_exist, unsigned long long model_
   gs_status status = GS_OK;
   int rc;
   *out = NULL;
-  opt_store *s = calloc(1, sizeof *s);
+  opt_store *s = gs_calloc(1, sizeof *s);
   if (!s) return gs_error_set(err, GS_ENOMEM, "store: out of memory");
   snprintf(s->path, sizeof s->path, "%s", path);
   snprintf(s->hash, sizeof s->hash, "%016llx", model_hash);
@@ -273,7 +274,7 @@ void store_destroy(opt_store *s)
   sqlite3_finalize(s->put_eval);
   sqlite3_finalize(s->find_eval);
   sqlite3_close(s->db);
-  free(s);
+  gs_free(s);
 }
 
 gs_status store_find_point(opt_store *s, const opt_key *key, double load, double speed,

@@ -17,6 +17,7 @@
  * (NaN for an unloaded roller).
  */
 #include "report/report.h"
+#include "base/alloc.h"
 #include "base/util.h"
 
 #include "io/config.h"
@@ -77,9 +78,9 @@ static void csv_free(csv_table *t)
 {
   if (!t) return;
   if (t->cell)
-    for (long i = 0; i < (long)(t->nrows + 1) * t->ncols; i++) free(t->cell[i]);
-  free(t->cell);
-  free(t);
+    for (long i = 0; i < (long)(t->nrows + 1) * t->ncols; i++) gs_free(t->cell[i]);
+  gs_free(t->cell);
+  gs_free(t);
 }
 
 static char *read_file(const char *path, size_t *len)
@@ -87,15 +88,15 @@ static char *read_file(const char *path, size_t *len)
   FILE *f = fopen(path, "rb");
   if (!f) return NULL;
   size_t cap = 65536, n = 0;
-  char *buf = malloc(cap + 1);
+  char *buf = gs_malloc(cap + 1);
   while (buf) {
     size_t got = fread(buf + n, 1, cap - n, f);
     n += got;
     if (n < cap) break;
     cap *= 2;
-    char *nb = realloc(buf, cap + 1);
+    char *nb = gs_realloc(buf, cap + 1);
     if (!nb) {
-      free(buf);
+      gs_free(buf);
       buf = NULL;
     }
     buf = nb;
@@ -137,7 +138,7 @@ static int csv_split(const char *line, char **out, int max)
       }
     }
     field[k] = '\0';
-    if (n < max) out[n++] = strdup(field);
+    if (n < max) out[n++] = fileio_strdup(field);
     if (*s != ',') break;
     s++;
   }
@@ -148,7 +149,7 @@ static csv_table *csv_load(const char *path)
 {
   char *buf = read_file(path, NULL);
   if (!buf) return NULL;
-  csv_table *t = calloc(1, sizeof *t);
+  csv_table *t = gs_calloc(1, sizeof *t);
   long cap = 0;
   char *line = buf;
   int ok = t != NULL;
@@ -164,22 +165,22 @@ static csv_table *csv_load(const char *path)
       long row = t->cell ? t->nrows + 1 : 0;
       if ((row + 1) * t->ncols > cap) {
         cap = 2 * (row + 1) * t->ncols + 64;
-        char **nc = realloc(t->cell, (size_t)cap * sizeof *nc);
+        char **nc = gs_realloc(t->cell, (size_t)cap * sizeof *nc);
         if (!nc) {
-          for (int i = 0; i < n; i++) free(f[i]);
+          for (int i = 0; i < n; i++) gs_free(f[i]);
           ok = 0;
           break;
         }
         t->cell = nc;
       }
-      for (int i = 0; i < t->ncols; i++) t->cell[row * t->ncols + i] = i < n ? f[i] : strdup("");
-      for (int i = t->ncols; i < n; i++) free(f[i]);
+      for (int i = 0; i < t->ncols; i++) t->cell[row * t->ncols + i] = i < n ? f[i] : fileio_strdup("");
+      for (int i = t->ncols; i < n; i++) gs_free(f[i]);
       if (row > 0) t->nrows++;
     }
     if (!nl) break;
     line = nl + 1;
   }
-  free(buf);
+  gs_free(buf);
   if (!ok || !t || t->ncols == 0) {
     csv_free(t);
     return NULL;
@@ -413,7 +414,7 @@ static void inline_svg(FILE *h, const char *path)
   if (!s) return;
   char *start = strstr(s, "<svg");
   if (start) fputs(start, h);
-  free(s);
+  gs_free(s);
 }
 
 static void fig_finish(rp_ctx *c, FILE *g, const char *name, const char *caption)
@@ -688,8 +689,8 @@ static void section_optimise(rp_ctx *c, json_t *best)
     const json_t *pts = json_object_get(best, "points");
     size_t np = json_array_size(pts);
     if (np > 0 && np <= GS_MAX_ENVELOPE) {
-      char (*lab)[48] = calloc(np, sizeof *lab);
-      double *lg = calloc(np, sizeof *lg), *lr = calloc(np, sizeof *lr);
+      char (*lab)[48] = gs_calloc(np, sizeof *lab);
+      double *lg = gs_calloc(np, sizeof *lg), *lr = gs_calloc(np, sizeof *lr);
       if (lab && lg && lr) {
         fputs("<h3>Level per envelope point</h3>\n<table class=\"data\"><tr><th>load (N)</th>"
               "<th>speed (rpm)</th><th>weight</th><th>GES (dB)</th><th>rigid (dB)</th>"
@@ -713,9 +714,9 @@ static void section_optimise(rp_ctx *c, json_t *best)
         bar_chart(c, "points", "Level per envelope point: rigid support against the GES", (int)np,
                   lab, lr, lg, "rigid", "GES", "level (dB)");
       }
-      free(lab);
-      free(lg);
-      free(lr);
+      gs_free(lab);
+      gs_free(lg);
+      gs_free(lr);
     }
   }
   if (hist) {
@@ -792,7 +793,7 @@ static void section_sweep(rp_ctx *c)
       int ncurve = 0, too_many = 0, numeric = 1;
       for (int r = 0; r < t->nrows; r++)
         if (!isfinite(csv_val(t, r, xcol))) numeric = 0;
-      int *curve = malloc((size_t)(t->nrows > 0 ? t->nrows : 1) * sizeof *curve);
+      int *curve = gs_malloc((size_t)(t->nrows > 0 ? t->nrows : 1) * sizeof *curve);
       for (int r = 0; curve && r < t->nrows; r++) {
         char k[256];
         int len = snprintf(k, sizeof k, "%s", csv_at(t, r, cs));
@@ -873,7 +874,7 @@ static void section_sweep(rp_ctx *c)
           fig_finish(c, g, "sweep", cap);
         }
       }
-      free(curve);
+      gs_free(curve);
     }
   }
   csv_html(h, t, "sweep.csv");
@@ -958,8 +959,8 @@ static void section_envelope(rp_ctx *c)
                "rgbformulae 7,5,15");
       fputs("</div>\n", h);
       if (t->nrows <= 64) {
-        char (*lab)[48] = calloc((size_t)t->nrows, sizeof *lab);
-        double *a = calloc((size_t)t->nrows, sizeof *a), *b = calloc((size_t)t->nrows, sizeof *b);
+        char (*lab)[48] = gs_calloc((size_t)t->nrows, sizeof *lab);
+        double *a = gs_calloc((size_t)t->nrows, sizeof *a), *b = gs_calloc((size_t)t->nrows, sizeof *b);
         if (lab && a && b) {
           for (int r = 0; r < t->nrows; r++) {
             snprintf(lab[r], sizeof lab[r], "%.0f N %.0f rpm", csv_val(t, r, cl), csv_val(t, r, cs));
@@ -969,9 +970,9 @@ static void section_envelope(rp_ctx *c)
           bar_chart(c, "env_bars", "Level per envelope point: rigid support against the GES", t->nrows,
                     lab, a, b, "rigid", "GES", "level (dB)");
         }
-        free(lab);
-        free(a);
-        free(b);
+        gs_free(lab);
+        gs_free(a);
+        gs_free(b);
       }
     }
   }
@@ -1007,7 +1008,7 @@ static void section_robust(rp_ctx *c)
   if (t) {
     int co = csv_col(t, "objective_dB");
     int n = 0;
-    double *v = malloc((size_t)(t->nrows > 0 ? t->nrows : 1) * sizeof *v);
+    double *v = gs_malloc((size_t)(t->nrows > 0 ? t->nrows : 1) * sizeof *v);
     double nominal = t->nrows > 0 ? csv_val(t, 0, co) : (double)NAN;
     for (int r = 1; v && r < t->nrows; r++) {
       double x = csv_val(t, r, co);
@@ -1053,7 +1054,7 @@ static void section_robust(rp_ctx *c)
     } else if (!c->gnuplot) {
       no_figures_note(c, "objective histogram");
     }
-    free(v);
+    gs_free(v);
   }
   if (st) {
     fputs("<h3>Statistics (samples, nominal excluded)</h3>\n", h);
@@ -1233,7 +1234,7 @@ static int slices_from_static(const gs_params *p, support_kind support, const ch
 {
   gs_params q = *p;
   q.model.support = support;
-  qs_result *r = calloc(1, sizeof *r);
+  qs_result *r = gs_calloc(1, sizeof *r);
   int ok = 0;
   gs_error e;
   gs_error_clear(&e);
@@ -1248,7 +1249,7 @@ static int slices_from_static(const gs_params *p, support_kind support, const ch
     out->rib_N = (double)NAN;
     ok = 1;
   }
-  free(r);
+  gs_free(r);
   return ok;
 }
 
@@ -1298,7 +1299,7 @@ static void slice_row(FILE *h, const char *name, const char *unit, const rp_slic
 
 static void section_slices(rp_ctx *c)
 {
-  rp_slice_set *set = calloc(3, sizeof *set);
+  rp_slice_set *set = gs_calloc(3, sizeof *set);
   if (!set) return;
   int ns = 0, dynamic = 1;
   const char *subs[3] = {"ges", "rigid", ""};
@@ -1319,7 +1320,7 @@ static void section_slices(rp_ctx *c)
     if (slices_from_static(&c->p, SUPPORT_RIGID, "rigid", &set[ns])) ns++;
   }
   if (ns == 0) {
-    free(set);
+    gs_free(set);
     return;
   }
   FILE *h = c->h;
@@ -1434,7 +1435,7 @@ static void section_slices(rp_ctx *c)
   }
   fputs("</table></div>\n", h);
   fputs("</section>\n", h);
-  free(set);
+  gs_free(set);
 }
 
 /* ------------------------------------------------------------------------ */
@@ -1473,7 +1474,7 @@ static void json_section_table(FILE *h, const json_t *cfg, const char *section)
     fputs("</td><td>", h);
     esc(h, s ? s : "?");
     fputs("</td></tr>\n", h);
-    free(s);
+    free(s); /* jansson: malloc */
   }
 }
 
@@ -1499,7 +1500,7 @@ static void section_repro(rp_ctx *c)
     while ((de = readdir(d)) != NULL && nn < 64) {
       size_t L = strlen(de->d_name);
       if (strncmp(de->d_name, "store", 5) == 0 && L > 7 && strcmp(de->d_name + L - 7, ".sqlite") == 0)
-        names[nn++] = strdup(de->d_name);
+        names[nn++] = fileio_strdup(de->d_name);
     }
     closedir(d);
   }
@@ -1515,7 +1516,7 @@ static void section_repro(rp_ctx *c)
     esc(h, names[i]);
     if (report_file_hash(path, &hv, &e) == GS_OK) fprintf(h, "</th><td><code>%016llx</code></td></tr>\n", hv);
     else fputs("</th><td>unreadable</td></tr>\n", h);
-    free(names[i]);
+    gs_free(names[i]);
   }
   if (nn == 0) fputs("<tr><th>evaluation store</th><td>none in this folder</td></tr>\n", h);
   time_t now = time(NULL);
@@ -1535,7 +1536,7 @@ static void section_repro(rp_ctx *c)
     fputs(")</h3>\n<pre class=\"cfg\">", h);
     char *s = json_dumps(cfg, JSON_INDENT(2) | JSON_REAL_PRECISION(10));
     if (s) esc(h, s);
-    free(s);
+    free(s); /* jansson: malloc */
     fputs("</pre>\n", h);
     json_decref(cfg);
   } else {
@@ -1562,7 +1563,7 @@ static char *store_config(const char *dir, char *source, size_t size)
                                "ORDER BY id DESC LIMIT 1", -1, &st, NULL) == SQLITE_OK &&
         sqlite3_step(st) == SQLITE_ROW) {
       const unsigned char *t = sqlite3_column_text(st, 0);
-      if (t) out = strdup((const char *)t);
+      if (t) out = fileio_strdup((const char *)t);
     }
     sqlite3_finalize(st);
   }
@@ -1599,7 +1600,7 @@ static const char css[] =
 gs_status report_write(const char *dir, gs_error *err)
 {
   gs_status st = GS_OK;
-  rp_ctx *c = calloc(1, sizeof *c);
+  rp_ctx *c = gs_calloc(1, sizeof *c);
   json_t *best = NULL;
   char path[RP_PATH];
   fileio_atomic *ha = NULL;
@@ -1712,7 +1713,7 @@ cleanup:
   if (c)
     for (size_t i = 0; i < sizeof c->fig_a / sizeof c->fig_a[0]; i++) fileio_abort(c->fig_a[i]);
   json_decref(best);
-  if (c) free(c->config_text);
-  free(c);
+  if (c) gs_free(c->config_text);
+  gs_free(c);
   return st;
 }

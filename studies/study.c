@@ -17,6 +17,7 @@
  *   & Saltelli 2007), sigma = sample std of EE.
  */
 #include "studies/study.h"
+#include "base/alloc.h"
 #include "base/util.h"
 
 #include "io/config.h"
@@ -124,12 +125,12 @@ static gs_status eval_group(const study_setup *s, unsigned long long hash,
   gs_status st = GS_OK;
   opt_store *store = NULL;
   par_ctx *par = NULL;
-  opt_key *key = malloc((size_t)m * sizeof *key);
-  int *rep = malloc((size_t)m * sizeof *rep);      /* representative (local index) */
-  int *uniq = malloc((size_t)m * sizeof *uniq);    /* local indices to simulate     */
-  par_item *items = malloc(GS_MAX_ENVELOPE * sizeof *items);
-  par_result *res = malloc(GS_MAX_ENVELOPE * sizeof *res);
-  store_point *pts = malloc(GS_MAX_ENVELOPE * sizeof *pts);
+  opt_key *key = gs_malloc((size_t)m * sizeof *key);
+  int *rep = gs_malloc((size_t)m * sizeof *rep);      /* representative (local index) */
+  int *uniq = gs_malloc((size_t)m * sizeof *uniq);    /* local indices to simulate     */
+  par_item *items = gs_malloc(GS_MAX_ENVELOPE * sizeof *items);
+  par_result *res = gs_malloc(GS_MAX_ENVELOPE * sizeof *res);
+  store_point *pts = gs_malloc(GS_MAX_ENVELOPE * sizeof *pts);
   char *cfg_json = NULL;
   if (!key || !rep || !uniq || !items || !res || !pts) {
     st = gs_error_set(err, GS_ENOMEM, "study: out of memory");
@@ -254,13 +255,13 @@ static gs_status eval_group(const study_setup *s, unsigned long long hash,
 cleanup:
   par_destroy(par);
   store_destroy(store);
-  free(cfg_json);
-  free(key);
-  free(rep);
-  free(uniq);
-  free(items);
-  free(res);
-  free(pts);
+  free(cfg_json); /* jansson: malloc */
+  gs_free(key);
+  gs_free(rep);
+  gs_free(uniq);
+  gs_free(items);
+  gs_free(res);
+  gs_free(pts);
   return st;
 }
 
@@ -270,9 +271,9 @@ gs_status study_evaluate(const study_setup *s, unsigned long long base_hash, con
   if (count <= 0) return GS_OK;
   gs_status st = GS_OK;
   double t0 = gs_monotonic_s();
-  unsigned long long *h = malloc((size_t)count * sizeof *h);
-  int *grouped = calloc((size_t)count, sizeof *grouped);
-  int *idx = malloc((size_t)count * sizeof *idx);
+  unsigned long long *h = gs_malloc((size_t)count * sizeof *h);
+  int *grouped = gs_calloc((size_t)count, sizeof *grouped);
+  int *idx = gs_malloc((size_t)count * sizeof *idx);
   if (!h || !grouped || !idx) {
     st = gs_error_set(err, GS_ENOMEM, "study: out of memory");
     goto cleanup;
@@ -295,9 +296,9 @@ gs_status study_evaluate(const study_setup *s, unsigned long long base_hash, con
     st = eval_group(s, h[i], base_hash, phase, count, req, idx, m, t0, err);
   }
 cleanup:
-  free(h);
-  free(grouped);
-  free(idx);
+  gs_free(h);
+  gs_free(grouped);
+  gs_free(idx);
   return st;
 }
 
@@ -548,9 +549,9 @@ static void req_reason(const study_req *q, char *out, size_t size)
 void study_sweep_destroy(study_sweep *sw)
 {
   if (!sw) return;
-  free(sw->axis);
-  free(sw->row);
-  free(sw);
+  gs_free(sw->axis);
+  gs_free(sw->row);
+  gs_free(sw);
 }
 
 gs_status study_sweep_run(const gs_params *base, const study_axis *ax, int naxes, int supports,
@@ -583,12 +584,12 @@ gs_status study_sweep_run(const gs_params *base, const study_axis *ax, int naxes
         return gs_error_set(err, GS_EINPUT, "%s", e.msg);
     }
 
-  sw = calloc(1, sizeof *sw);
-  if (sw) sw->axis = malloc((size_t)naxes * sizeof *sw->axis);
-  if (sw) sw->row = calloc((size_t)(npts * nsup), sizeof *sw->row);
-  pp = malloc((size_t)npts * sizeof *pp);
-  req = calloc((size_t)(npts * nsup), sizeof *req);
-  link = malloc((size_t)(npts * nsup) * sizeof *link);
+  sw = gs_calloc(1, sizeof *sw);
+  if (sw) sw->axis = gs_malloc((size_t)naxes * sizeof *sw->axis);
+  if (sw) sw->row = gs_calloc((size_t)(npts * nsup), sizeof *sw->row);
+  pp = gs_malloc((size_t)npts * sizeof *pp);
+  req = gs_calloc((size_t)(npts * nsup), sizeof *req);
+  link = gs_malloc((size_t)(npts * nsup) * sizeof *link);
   if (!sw || !sw->axis || !sw->row || !pp || !req || !link) {
     st = gs_error_set(err, GS_ENOMEM, "sweep: out of memory (%ld points)", npts);
     goto cleanup;
@@ -651,9 +652,9 @@ gs_status study_sweep_run(const gs_params *base, const study_axis *ax, int naxes
 
 cleanup:
   study_sweep_destroy(sw);
-  free(pp);
-  free(req);
-  free(link);
+  gs_free(pp);
+  gs_free(req);
+  gs_free(link);
   return st;
 }
 
@@ -774,9 +775,9 @@ static int distinct(const double *v, int n, double *out, int max)
 void study_envelope_destroy(study_envelope *e)
 {
   if (!e) return;
-  free(e->req[0]);
-  free(e->req[1]);
-  free(e);
+  gs_free(e->req[0]);
+  gs_free(e->req[1]);
+  gs_free(e);
 }
 
 gs_status study_envelope_run(const gs_params *base, const double *loads, int nl,
@@ -787,7 +788,7 @@ gs_status study_envelope_run(const gs_params *base, const double *loads, int nl,
   gs_params *pp = NULL;
   study_req *all = NULL;
   *out = NULL;
-  study_envelope *e = calloc(1, sizeof *e);
+  study_envelope *e = gs_calloc(1, sizeof *e);
   if (!e) return gs_error_set(err, GS_ENOMEM, "envelope: out of memory");
   double L[GS_MAX_ENVELOPE], S[GS_MAX_ENVELOPE], W[GS_MAX_ENVELOPE];
   int np = study_envelope_points(base, L, S, W);
@@ -812,10 +813,10 @@ gs_status study_envelope_run(const gs_params *base, const double *loads, int nl,
     e->ns = distinct(S, np, e->speed, STUDY_MAX_ENV_AXIS);
   }
   int n = e->nl * e->ns;
-  pp = malloc((size_t)n * sizeof *pp);
-  all = calloc((size_t)(2 * n), sizeof *all);
-  e->req[0] = calloc((size_t)n, sizeof *e->req[0]);
-  e->req[1] = calloc((size_t)n, sizeof *e->req[1]);
+  pp = gs_malloc((size_t)n * sizeof *pp);
+  all = gs_calloc((size_t)(2 * n), sizeof *all);
+  e->req[0] = gs_calloc((size_t)n, sizeof *e->req[0]);
+  e->req[1] = gs_calloc((size_t)n, sizeof *e->req[1]);
   if (!pp || !all || !e->req[0] || !e->req[1]) {
     st = gs_error_set(err, GS_ENOMEM, "envelope: out of memory");
     goto cleanup;
@@ -852,8 +853,8 @@ gs_status study_envelope_run(const gs_params *base, const double *loads, int nl,
   }
 cleanup:
   study_envelope_destroy(e);
-  free(pp);
-  free(all);
+  gs_free(pp);
+  gs_free(all);
   return st;
 }
 
@@ -953,7 +954,7 @@ int study_rng_int(study_rng *r, int n)
 gs_status study_lhs(study_rng *r, int n, int dim, double *u, gs_error *err)
 {
   if (n < 1 || dim < 1) return gs_error_set(err, GS_EINPUT, "lhs: need n >= 1 and dim >= 1");
-  int *perm = malloc((size_t)n * sizeof *perm);
+  int *perm = gs_malloc((size_t)n * sizeof *perm);
   if (!perm) return gs_error_set(err, GS_ENOMEM, "lhs: out of memory");
   for (int j = 0; j < dim; j++) {
     for (int i = 0; i < n; i++) perm[i] = i;
@@ -969,7 +970,7 @@ gs_status study_lhs(study_rng *r, int n, int dim, double *u, gs_error *err)
       u[i * dim + j] = ((double)perm[i] + x) / (double)n;
     }
   }
-  free(perm);
+  gs_free(perm);
   return GS_OK;
 }
 
@@ -1022,7 +1023,7 @@ void study_stats_of(const double *v, int n, study_stats *st)
   const double nan = (double)NAN;
   st->count = 0;
   st->mean = st->std = st->min = st->max = st->p05 = st->p50 = st->p95 = nan;
-  double *s = malloc((size_t)(n > 0 ? n : 1) * sizeof *s);
+  double *s = gs_malloc((size_t)(n > 0 ? n : 1) * sizeof *s);
   if (!s) return;
   int m = 0;
   for (int i = 0; i < n; i++)
@@ -1042,7 +1043,7 @@ void study_stats_of(const double *v, int n, study_stats *st)
     st->p50 = percentile_sorted(s, m, 0.50);
     st->p95 = percentile_sorted(s, m, 0.95);
   }
-  free(s);
+  gs_free(s);
 }
 
 /* ------------------------------------------------------------------------ */
@@ -1062,7 +1063,7 @@ gs_status study_robust_designs(const opt_design *nominal, double tol_H, double t
   if (n < 1) return gs_error_set(err, GS_EINPUT, "robust: --samples must be >= 1");
   if (!(tol_H >= 0.0) || !(tol_Hp >= 0.0) || !(tol_alpha >= 0.0))
     return gs_error_set(err, GS_EINPUT, "robust: tolerances must be >= 0");
-  double *uu = u ? u : malloc((size_t)n * 3 * sizeof *uu);
+  double *uu = u ? u : gs_malloc((size_t)n * 3 * sizeof *uu);
   if (!uu) return gs_error_set(err, GS_ENOMEM, "robust: out of memory");
   study_rng r;
   study_rng_seed(&r, seed);
@@ -1083,7 +1084,7 @@ gs_status study_robust_designs(const opt_design *nominal, double tol_H, double t
       design[i + 1] = quantised(&d);
     }
   }
-  if (!u) free(uu);
+  if (!u) gs_free(uu);
   return st;
 }
 
@@ -1117,10 +1118,10 @@ gs_status study_design_objective(void *ctx, int count, const opt_design *d, doub
   double L[GS_MAX_ENVELOPE], S[GS_MAX_ENVELOPE], W[GS_MAX_ENVELOPE];
   int np = study_envelope_points(base, L, S, W);
   gs_status st = GS_OK;
-  gs_params *pp = malloc((size_t)(count * np) * sizeof *pp);
-  study_req *req = calloc((size_t)(count * np), sizeof *req);
-  int *valid = calloc((size_t)count, sizeof *valid);
-  double *lev = malloc((size_t)np * sizeof *lev);
+  gs_params *pp = gs_malloc((size_t)(count * np) * sizeof *pp);
+  study_req *req = gs_calloc((size_t)(count * np), sizeof *req);
+  int *valid = gs_calloc((size_t)count, sizeof *valid);
+  double *lev = gs_malloc((size_t)np * sizeof *lev);
   if (!pp || !req || !valid || !lev) {
     st = gs_error_set(err, GS_ENOMEM, "sensitivity: out of memory");
     goto cleanup;
@@ -1157,22 +1158,22 @@ gs_status study_design_objective(void *ctx, int count, const opt_design *d, doub
   }
   c->evaluations += count;
 cleanup:
-  free(pp);
-  free(req);
-  free(valid);
-  free(lev);
+  gs_free(pp);
+  gs_free(req);
+  gs_free(valid);
+  gs_free(lev);
   return st;
 }
 
 void study_robust_destroy(study_robust *r)
 {
   if (!r) return;
-  free(r->design);
-  free(r->u);
-  free(r->level);
-  free(r->objective);
-  free(r->pt_stats);
-  free(r);
+  gs_free(r->design);
+  gs_free(r->u);
+  gs_free(r->level);
+  gs_free(r->objective);
+  gs_free(r->pt_stats);
+  gs_free(r);
 }
 
 gs_status study_robust_run(const gs_params *base, int nsamples, uint64_t seed, study_dist dist,
@@ -1186,22 +1187,22 @@ gs_status study_robust_run(const gs_params *base, int nsamples, uint64_t seed, s
   *out = NULL;
   if (nsamples < 1 || nsamples > 4096)
     return gs_error_set(err, GS_EINPUT, "robust: --samples must be in 1..4096, found %d", nsamples);
-  study_robust *r = calloc(1, sizeof *r);
+  study_robust *r = gs_calloc(1, sizeof *r);
   if (!r) return gs_error_set(err, GS_ENOMEM, "robust: out of memory");
   r->nsamples = nsamples;
   r->seed = seed;
   r->dist = dist;
   r->npts = study_envelope_points(base, r->load, r->speed, r->weight);
   int nd = nsamples + 1, np = r->npts;
-  r->design = malloc((size_t)nd * sizeof *r->design);
-  r->u = malloc((size_t)nsamples * 3 * sizeof *r->u);
-  r->level = malloc((size_t)(nd * np) * sizeof *r->level);
-  r->objective = malloc((size_t)nd * sizeof *r->objective);
-  r->pt_stats = calloc((size_t)np, sizeof *r->pt_stats);
-  pp = malloc((size_t)(nd * np + np) * sizeof *pp);
-  req = calloc((size_t)(nd * np + np), sizeof *req);
-  col = malloc((size_t)nd * sizeof *col);
-  first = malloc((size_t)nd * sizeof *first);
+  r->design = gs_malloc((size_t)nd * sizeof *r->design);
+  r->u = gs_malloc((size_t)nsamples * 3 * sizeof *r->u);
+  r->level = gs_malloc((size_t)(nd * np) * sizeof *r->level);
+  r->objective = gs_malloc((size_t)nd * sizeof *r->objective);
+  r->pt_stats = gs_calloc((size_t)np, sizeof *r->pt_stats);
+  pp = gs_malloc((size_t)(nd * np + np) * sizeof *pp);
+  req = gs_calloc((size_t)(nd * np + np), sizeof *req);
+  col = gs_malloc((size_t)nd * sizeof *col);
+  first = gs_malloc((size_t)nd * sizeof *first);
   if (!r->design || !r->u || !r->level || !r->objective || !r->pt_stats || !pp || !req || !col ||
       !first) {
     st = gs_error_set(err, GS_ENOMEM, "robust: out of memory");
@@ -1262,10 +1263,10 @@ gs_status study_robust_run(const gs_params *base, int nsamples, uint64_t seed, s
   }
 cleanup:
   study_robust_destroy(r);
-  free(pp);
-  free(req);
-  free(col);
-  free(first);
+  gs_free(pp);
+  gs_free(req);
+  gs_free(col);
+  gs_free(first);
   return st;
 }
 
@@ -1373,12 +1374,12 @@ gs_status study_morris(const double lo[OPT_NVAR], const double hi[OPT_NVAR], int
     return gs_error_set(err, GS_EINPUT, "morris: need r >= 1 trajectories and an even p >= 2 levels");
   const int K = OPT_NVAR, m = r * (K + 1);
   gs_status st = GS_OK;
-  opt_design *d = malloc((size_t)m * sizeof *d);
-  double *ua = malloc((size_t)m * (size_t)K * sizeof *ua);
-  int *moved = malloc((size_t)m * sizeof *moved);
-  double *J = malloc((size_t)m * sizeof *J);
-  int *ok = malloc((size_t)m * sizeof *ok);
-  double *ee = malloc((size_t)r * (size_t)K * sizeof *ee);
+  opt_design *d = gs_malloc((size_t)m * sizeof *d);
+  double *ua = gs_malloc((size_t)m * (size_t)K * sizeof *ua);
+  int *moved = gs_malloc((size_t)m * sizeof *moved);
+  double *J = gs_malloc((size_t)m * sizeof *J);
+  int *ok = gs_malloc((size_t)m * sizeof *ok);
+  double *ee = gs_malloc((size_t)r * (size_t)K * sizeof *ee);
   if (!d || !ua || !moved || !J || !ok || !ee) {
     st = gs_error_set(err, GS_ENOMEM, "morris: out of memory");
     goto cleanup;
@@ -1440,12 +1441,12 @@ gs_status study_morris(const double lo[OPT_NVAR], const double hi[OPT_NVAR], int
   }
   rank_effects(out);
 cleanup:
-  free(d);
-  free(ua);
-  free(moved);
-  free(J);
-  free(ok);
-  free(ee);
+  gs_free(d);
+  gs_free(ua);
+  gs_free(moved);
+  gs_free(J);
+  gs_free(ok);
+  gs_free(ee);
   return st;
 }
 

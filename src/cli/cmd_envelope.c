@@ -11,6 +11,7 @@
  * Test build: GESOPT_TEST_OBJECTIVE=1 runs the analytic test evaluator
  * (optim/testfn.h; cli_eval in cli.h). */
 #include "cli/cli.h"
+#include "base/alloc.h"
 #include "report/report.h"
 #include "studies/study.h"
 
@@ -65,15 +66,15 @@ int cmd_envelope(int argc, char **argv)
   }
   if (cli_take_file("envelope", usage_line, argc, argv, &c)) return 2;
 
-  gs_params *p = malloc(sizeof *p), *chk = malloc(sizeof *chk);
+  gs_params *p = gs_malloc(sizeof *p), *chk = gs_malloc(sizeof *chk);
   study_envelope *e = NULL;
   cli_study cs;
   memset(&cs, 0, sizeof cs);
   int rc = 0;
   if (!p || !chk) {
     fprintf(stderr, "gesopt envelope: out of memory\n");
-    free(p);
-    free(chk);
+    gs_free(p);
+    gs_free(chk);
     return 1;
   }
   if ((rc = cli_load("envelope", &c, p)) != 0) goto cleanup;
@@ -148,7 +149,7 @@ int cmd_envelope(int argc, char **argv)
 cleanup:
   cli_study_destroy(&cs);
   study_envelope_destroy(e);
-  free(p);
-  free(chk);
+  gs_free(p);
+  gs_free(chk);
   return rc;
 }

@@ -43,6 +43,7 @@
  * level, 2 bad usage or input.
  */
 #include "cli/cli.h"
+#include "base/alloc.h"
 #include "report/report.h"
 #include "studies/study.h"
 #include "optim/opt.h"
@@ -67,8 +68,8 @@ static void design_run(const gs_params *p, const opt_design *best, const char *d
 {
   static const support_kind kinds[2] = {SUPPORT_GES, SUPPORT_RIGID};
   static const char *const subs[2] = {"ges", "rigid"};
-  gs_params *q = malloc(sizeof *q);
-  sim_result *r = malloc(sizeof *r);
+  gs_params *q = gs_malloc(sizeof *q);
+  sim_result *r = gs_malloc(sizeof *r);
   double level[2] = {(double)NAN, (double)NAN};
   int done = 0;
   if (!q || !r) {
@@ -101,8 +102,8 @@ static void design_run(const gs_params *p, const opt_design *best, const char *d
     printf("design run at the operating point: GES %.2f dB, rigid %.2f dB (%s/ges, %s/rigid)\n",
            level[0], level[1], dir, dir);
 cleanup:
-  free(q);
-  free(r);
+  gs_free(q);
+  gs_free(r);
 }
 
 static const char usage_line[] =
@@ -202,8 +203,8 @@ int cmd_optimise(int argc, char **argv)
   }
   c.file = argv[optind];
 
-  gs_params *p = malloc(sizeof *p);
-  opt_result *res = calloc(1, sizeof *res);
+  gs_params *p = gs_malloc(sizeof *p);
+  opt_result *res = gs_calloc(1, sizeof *res);
   opt_store *store = NULL;
   opt_run *run = NULL;
   FILE *logf = NULL;
@@ -242,7 +243,7 @@ int cmd_optimise(int argc, char **argv)
   json_decref(cj);
   snprintf(path, sizeof path, "%s/store.sqlite", dir);
   gs_status st = store_open(path, resume, hash, cjs, STORE_BUSY_MS, &store, &err);
-  free(cjs);
+  free(cjs); /* jansson: malloc */
   if (st != GS_OK) {
     rc = cli_report("optimise", &err);
     goto cleanup;
@@ -325,8 +326,8 @@ cleanup:
   opt_destroy(run);
   store_destroy(store);
   if (logf) fclose(logf);
-  free(res);
-  free(p);
+  gs_free(res);
+  gs_free(p);
 finish:
   if (rank == 0) par_mpi_stop_workers();
   par_mpi_finalize();

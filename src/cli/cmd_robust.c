@@ -20,6 +20,7 @@
  * Test build: GESOPT_TEST_OBJECTIVE=1 runs the analytic test evaluator
  * (optim/testfn.h; cli_eval in cli.h). */
 #include "cli/cli.h"
+#include "base/alloc.h"
 #include "report/report.h"
 #include "studies/study.h"
 
@@ -105,7 +106,7 @@ int cmd_robust(int argc, char **argv)
 
   gs_error err;
   gs_error_clear(&err);
-  gs_params *p = malloc(sizeof *p);
+  gs_params *p = gs_malloc(sizeof *p);
   study_robust *rb = NULL;
   cli_study cs;
   memset(&cs, 0, sizeof cs);
@@ -207,6 +208,6 @@ int cmd_robust(int argc, char **argv)
 cleanup:
   cli_study_destroy(&cs);
   study_robust_destroy(rb);
-  free(p);
+  gs_free(p);
   return rc;
 }

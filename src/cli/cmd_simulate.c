@@ -29,6 +29,7 @@
  * steady: interrupted).
  */
 #include "cli/cli.h"
+#include "base/alloc.h"
 #include "solve/sim.h"
 #include "studies/study.h"
 
@@ -120,7 +121,7 @@ static int convergence(const gs_params *base, const char *label, int progress,
   static const char *const names[] = {"base", "rtol/10", "slices x2", "sample_rate x2",
                                       "measure x2"};
   enum { NREF = 5 };
-  refine *rf = calloc(NREF, sizeof *rf);
+  refine *rf = gs_calloc(NREF, sizeof *rf);
   if (!rf) return 1;
   int rc = 0;
   for (int i = 0; i < NREF; i++) {
@@ -166,7 +167,7 @@ static int convergence(const gs_params *base, const char *label, int progress,
   json_object_set_new(j, "runs", arr);
   json_object_set_new(j, "max_abs_delta_level_dB", valid ? json_real(worst) : json_null());
   *out = j;
-  free(rf);
+  gs_free(rf);
   return rc;
 }
 

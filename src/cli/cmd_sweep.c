@@ -16,6 +16,7 @@
  * simulator by the analytic test function of optim/testfn.h (cli_eval in
  * cli.h). */
 #include "cli/cli.h"
+#include "base/alloc.h"
 #include "report/report.h"
 #include "studies/study.h"
 
@@ -73,8 +74,8 @@ int cmd_sweep(int argc, char **argv)
 
   gs_error err;
   gs_error_clear(&err);
-  study_axis *ax = calloc((size_t)nvary, sizeof *ax);
-  gs_params *p = malloc(sizeof *p);
+  study_axis *ax = gs_calloc((size_t)nvary, sizeof *ax);
+  gs_params *p = gs_malloc(sizeof *p);
   study_sweep *sw = NULL;
   cli_study cs;
   memset(&cs, 0, sizeof cs);
@@ -130,7 +131,7 @@ int cmd_sweep(int argc, char **argv)
 cleanup:
   cli_study_destroy(&cs);
   study_sweep_destroy(sw);
-  free(ax);
-  free(p);
+  gs_free(ax);
+  gs_free(p);
   return rc;
 }

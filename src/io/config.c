@@ -49,6 +49,7 @@
  * changes when a key is added, renamed or its unit changed (as it should).
  */
 #include "io/config.h"
+#include "base/alloc.h"
 #include "base/util.h"
 
 #include <yaml.h>
@@ -1732,7 +1733,7 @@ gs_status cfg_load(const char *path, const char *const *sets, int nsets, gs_para
   for (;;) {
     if (len + 4096 + 1 > cap) {
       size_t ncap = cap ? 2 * cap : 65536;
-      char *nb = realloc(buf, ncap);
+      char *nb = gs_realloc(buf, ncap);
       if (!nb) {
         st = gs_error_set(err, GS_ENOMEM, "%s: out of memory reading the config", path);
         goto cleanup;
@@ -1757,7 +1758,7 @@ gs_status cfg_load(const char *path, const char *const *sets, int nsets, gs_para
   st = cfg_load_buffer(path, buf, len, sets, nsets, p, err);
 cleanup:
   if (f) fclose(f);
-  free(buf);
+  gs_free(buf);
   return st;
 }
 

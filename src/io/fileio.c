@@ -8,6 +8,7 @@
  * value is checked; the first failure is the one reported.
  */
 #include "io/fileio.h"
+#include "base/alloc.h"
 
 #include <errno.h>
 #include <fcntl.h>
@@ -26,19 +27,19 @@ struct fileio_atomic {
 static void atomic_free(fileio_atomic *a)
 {
   if (!a) return;
-  free(a->path);
-  free(a->tmp);
-  free(a);
+  gs_free(a->path);
+  gs_free(a->tmp);
+  gs_free(a);
 }
 
 /* Duplicate the folder part of PATH ("." when it has none). */
 static char *dir_of(const char *path)
 {
   const char *slash = strrchr(path, '/');
-  if (!slash) return strdup(".");
-  if (slash == path) return strdup("/");
+  if (!slash) return fileio_strdup(".");
+  if (slash == path) return fileio_strdup("/");
   size_t n = (size_t)(slash - path);
-  char *d = malloc(n + 1);
+  char *d = gs_malloc(n + 1);
   if (!d) return NULL;
   memcpy(d, path, n);
   d[n] = '\0';
@@ -60,7 +61,7 @@ static int sync_dir(const char *path)
     if (fsync(fd) != 0 && errno != EINVAL && errno != ENOTSUP) e = errno;
     close(fd);
   }
-  free(d);
+  gs_free(d);
   return e;
 }
 
@@ -81,12 +82,12 @@ static fileio_atomic *open_impl(const char *path, FILE *stream, gs_error *err)
     }
     mode = st.st_mode & 07777;
   }
-  a = calloc(1, sizeof *a);
+  a = gs_calloc(1, sizeof *a);
   size_t n = strlen(path);
   if (a) {
     a->tmp_fd = -1;
-    a->path = strdup(path);
-    a->tmp = malloc(n + 8);
+    a->path = fileio_strdup(path);
+    a->tmp = gs_malloc(n + 8);
   }
   if (!a || !a->path || !a->tmp) {
     gs_error_set(err, GS_ENOMEM, "%s: out of memory opening the file", path);
@@ -221,7 +222,7 @@ gs_status fileio_mkdir_p(const char *dir, gs_error *err)
 {
   if (!dir || !*dir) return gs_error_set(err, GS_EIO, "(empty path): cannot create the folder");
   gs_status st = GS_OK;
-  char *buf = strdup(dir);
+  char *buf = fileio_strdup(dir);
   if (!buf) return gs_error_set(err, GS_ENOMEM, "%s: out of memory", dir);
   size_t n = strlen(buf);
   while (n > 1 && buf[n - 1] == '/') buf[--n] = '\0';
@@ -260,6 +261,14 @@ gs_status fileio_mkdir_p(const char *dir, gs_error *err)
     st = gs_error_set(err, GS_EIO, "%s: folder not writable: %s", dir, strerror(errno));
 
 cleanup:
-  free(buf);
+  gs_free(buf);
   return st;
+}
+
+char *fileio_strdup(const char *s)
+{
+  size_t n = strlen(s) + 1;
+  char *d = gs_malloc(n);
+  if (d) memcpy(d, s, n);
+  return d;
 }

@@ -70,4 +70,8 @@ gs_status fileio_write_file(const char *path, const char *data, size_t len, gs_e
  * or "DIR: folder not writable: strerror" otherwise. */
 gs_status fileio_mkdir_p(const char *dir, gs_error *err);
 
+/* A copy of the string s in gs_malloc memory (the caller gs_frees it); NULL
+ * when out of memory. */
+char *fileio_strdup(const char *s);
+
 #endif
