@@ -7,6 +7,9 @@
 #   make SAN=1 ...     build with -fsanitize=address,undefined (check-asan)
 #   make CC=clang ...  build with clang
 #   make OPT=-O0 ...   change the optimisation level
+#   make FAULT=1 ...   fault-injection build (-DGS_FAULT, AddressSanitizer,
+#                      in build-fault/): GS_FAULT_AT=k fails the k-th
+#                      allocation (src/base/alloc.h; make check-fault)
 #   make WERROR=1 ...  warnings are errors (-Werror)
 #   make DEPS=0 ...    skip the package step (deps: no dpkg / apt-get)
 #   make ARCH= ...     a portable binary (default: tuned for the build
@@ -21,6 +24,7 @@ OPT     ?= -O3
 ARCH    ?= -march=native
 BUILD   ?= build
 SAN     ?=
+FAULT   ?=
 WERROR  ?=
 DEPS    ?= 1
 BENCH_ARGS ?=
@@ -45,6 +49,11 @@ ifeq ($(SAN),1)
   CFLAGS  += -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
   LDFLAGS += -fsanitize=address,undefined
   BUILD   := build-asan
+endif
+ifeq ($(FAULT),1)
+  CFLAGS  += -DGS_FAULT -fsanitize=address -fno-omit-frame-pointer
+  LDFLAGS += -fsanitize=address
+  BUILD   := build-fault
 endif
 LDLIBS  := -lsundials_cvode -lsundials_kinsol -lsundials_nvecserial \
            -lsundials_sunlinsoldense -lsundials_sunmatrixdense \
@@ -81,7 +90,7 @@ else
   STAMP := .deps-installed
 endif
 
-.PHONY: all deps run test check-asan check-valgrind bench results fuzz fuzz-short clean
+.PHONY: all deps run test check-asan check-fault check-valgrind bench results fuzz fuzz-short clean
 
 all: $(BUILD)/gesopt
 
@@ -162,6 +171,13 @@ endif
 check-asan:
 	LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp:print_suppressions=0 $(MAKE) SAN=1 test
 
+# Fault injection (Lua's ltests.h): for every k, the k-th allocation of a
+# short simulate and of a config load fails; each run must end with a clean
+# error (exit 1 or 2 and a message, no crash) and leak nothing (LeakSanitizer).
+check-fault:
+	$(MAKE) --no-print-directory FAULT=1 OPT=-O1 build-fault/gesopt
+	GESOPT=./build-fault/gesopt scripts/check_fault.sh
+
 # valgrind on short runs of the binary: no errors, no leaks
 # (a portable build: valgrind 3.19 does not decode AVX-512, which
 # -march=native may emit on this machine)
@@ -176,7 +192,7 @@ results: $(BUILD)/gesopt
 	scripts/results.sh 2
 
 clean:
-	rm -rf build build-asan build-valgrind
+	rm -rf build build-asan build-valgrind build-fault
 
 -include $(LIB_OBJ:.o=.d) $(CLI_OBJ:.o=.d) $(TEST_OBJ:.o=.d) $(BENCH_OBJ:.o=.d) \
          $(TCLI_OBJ:.o=.d) $(TONLY_OBJ:.o=.d)

@@ -83,7 +83,9 @@ static void csv_free(csv_table *t)
   gs_free(t);
 }
 
-static char *read_file(const char *path, size_t *len)
+/* The whole file, NUL-terminated (the caller gs_frees it), or NULL: *oom
+ * is set to 1 when that is for want of memory, else left alone. */
+static char *read_file(const char *path, size_t *len, int *oom)
 {
   FILE *f = fopen(path, "rb");
   if (!f) return NULL;
@@ -102,7 +104,10 @@ static char *read_file(const char *path, size_t *len)
     buf = nb;
   }
   fclose(f);
-  if (!buf) return NULL;
+  if (!buf) {
+    *oom = 1;
+    return NULL;
+  }
   buf[n] = '\0';
   if (len) *len = n;
   return buf;
@@ -145,9 +150,11 @@ static int csv_split(const char *line, char **out, int max)
   return n;
 }
 
-static csv_table *csv_load(const char *path)
+/* The table in PATH, or NULL (missing, empty or unreadable); *oom is set
+ * to 1 when it is NULL for want of memory. */
+static csv_table *csv_load(const char *path, int *oom)
 {
-  char *buf = read_file(path, NULL);
+  char *buf = read_file(path, NULL, oom);
   if (!buf) return NULL;
   csv_table *t = gs_calloc(1, sizeof *t);
   long cap = 0;
@@ -161,6 +168,12 @@ static csv_table *csv_load(const char *path)
     if (*line) {
       char *f[256];
       int n = csv_split(line, f, 256);
+      for (int i = 0; i < n; i++)
+        if (!f[i]) ok = 0;
+      if (!ok) {
+        for (int i = 0; i < n; i++) gs_free(f[i]);
+        break;
+      }
       if (t->ncols == 0) t->ncols = n;
       long row = t->cell ? t->nrows + 1 : 0;
       if ((row + 1) * t->ncols > cap) {
@@ -173,7 +186,10 @@ static csv_table *csv_load(const char *path)
         }
         t->cell = nc;
       }
-      for (int i = 0; i < t->ncols; i++) t->cell[row * t->ncols + i] = i < n ? f[i] : fileio_strdup("");
+      for (int i = 0; i < t->ncols; i++) {
+        t->cell[row * t->ncols + i] = i < n ? f[i] : fileio_strdup("");
+        if (!t->cell[row * t->ncols + i]) ok = 0;
+      }
       for (int i = t->ncols; i < n; i++) gs_free(f[i]);
       if (row > 0) t->nrows++;
     }
@@ -181,7 +197,8 @@ static csv_table *csv_load(const char *path)
     line = nl + 1;
   }
   gs_free(buf);
-  if (!ok || !t || t->ncols == 0) {
+  if (!ok) *oom = 1;
+  if (!ok || t->ncols == 0) {
     csv_free(t);
     return NULL;
   }
@@ -230,6 +247,7 @@ typedef struct rp_ctx {
   char *config_text;       /* the config JSON as read (owned), or NULL      */
   char config_source[64];  /* "config.json" or "store.sqlite (runs table)"  */
   fileio_atomic *fig_a[4];    /* figure files being written (atomic)           */
+  int oom;                 /* 1: an allocation failed: the report is refused */
 } rp_ctx;
 
 static void esc(FILE *h, const char *s)
@@ -272,11 +290,11 @@ static int file_exists(const char *dir, const char *name)
   return stat(path, &sb) == 0 && S_ISREG(sb.st_mode);
 }
 
-static csv_table *load_in(const char *dir, const char *name)
+static csv_table *load_in(rp_ctx *c, const char *dir, const char *name)
 {
   char path[RP_PATH];
   pj(path, sizeof path, "%s/%s", dir, name);
-  return csv_load(path);
+  return csv_load(path, &c->oom);
 }
 
 static json_t *json_in(const char *dir, const char *name)
@@ -376,6 +394,7 @@ static FILE *fig_open(rp_ctx *c, const char *name, const char *ext)
     gs_error e;
     gs_error_clear(&e);
     c->fig_a[i] = fileio_open(path, &e);
+    if (!c->fig_a[i] && e.code == GS_ENOMEM) c->oom = 1;
     return c->fig_a[i] ? fileio_file(c->fig_a[i]) : NULL;
   }
   return NULL;
@@ -389,6 +408,7 @@ static int fig_close(rp_ctx *c, FILE *f)
     gs_error e;
     gs_error_clear(&e);
     gs_status st = fileio_commit(c->fig_a[i], &e);
+    if (st == GS_ENOMEM) c->oom = 1;
     c->fig_a[i] = NULL;
     return st == GS_OK ? 0 : -1;
   }
@@ -408,9 +428,9 @@ static FILE *fig_script(rp_ctx *c, const char *name, int width, int height)
   return g;
 }
 
-static void inline_svg(FILE *h, const char *path)
+static void inline_svg(FILE *h, const char *path, int *oom)
 {
-  char *s = read_file(path, NULL);
+  char *s = read_file(path, NULL, oom);
   if (!s) return;
   char *start = strstr(s, "<svg");
   if (start) fputs(start, h);
@@ -461,7 +481,7 @@ static void fig_finish(rp_ctx *c, FILE *g, const char *name, const char *caption
   FILE *h = c->h;
   fputs("<figure>\n", h);
   if (ok && access(svg, R_OK) == 0) {
-    inline_svg(h, svg);
+    inline_svg(h, svg, &c->oom);
     c->nfig++;
   } else {
     fprintf(h, "<p class=\"warn\">figure %s could not be drawn: see figures/%s.log</p>\n", name, name);
@@ -609,7 +629,9 @@ static void section_design(rp_ctx *c, json_t *best)
   }
   con_values cv;
   gs_error_clear(&e);
-  if (con_evaluate(p, fmax, opt_static_ges, NULL, &cv, &e) == GS_OK) {
+  gs_status cst = con_evaluate(p, fmax, opt_static_ges, NULL, &cv, &e);
+  if (cst == GS_ENOMEM) c->oom = 1;
+  if (cst == GS_OK) {
     fputs("<h3>Constraints (g &le; 0; margin = &minus;g)</h3>\n<table class=\"data\">\n"
           "<tr><th>constraint</th><th>g</th><th>margin</th><th>holds</th></tr>\n", h);
     for (int i = 0; i < CON_COUNT; i++) {
@@ -666,7 +688,7 @@ static void bar_chart(rp_ctx *c, const char *name, const char *caption, int n, c
 static void section_optimise(rp_ctx *c, json_t *best)
 {
   FILE *h = c->h;
-  csv_table *hist = load_in(c->dir, "history.csv");
+  csv_table *hist = load_in(c, c->dir, "history.csv");
   if (!best && !hist) return;
   fputs("<section id=\"optimisation\">\n<h2>Optimisation</h2>\n", h);
   if (best) {
@@ -691,6 +713,7 @@ static void section_optimise(rp_ctx *c, json_t *best)
     if (np > 0 && np <= GS_MAX_ENVELOPE) {
       char (*lab)[48] = gs_calloc(np, sizeof *lab);
       double *lg = gs_calloc(np, sizeof *lg), *lr = gs_calloc(np, sizeof *lr);
+      if (!lab || !lg || !lr) c->oom = 1;
       if (lab && lg && lr) {
         fputs("<h3>Level per envelope point</h3>\n<table class=\"data\"><tr><th>load (N)</th>"
               "<th>speed (rpm)</th><th>weight</th><th>GES (dB)</th><th>rigid (dB)</th>"
@@ -764,7 +787,7 @@ static void section_optimise(rp_ctx *c, json_t *best)
 
 static void section_sweep(rp_ctx *c)
 {
-  csv_table *t = load_in(c->dir, "sweep.csv");
+  csv_table *t = load_in(c, c->dir, "sweep.csv");
   if (!t) return;
   FILE *h = c->h;
   fputs("<section id=\"sweep\">\n<h2>Parameter sweep</h2>\n", h);
@@ -794,6 +817,7 @@ static void section_sweep(rp_ctx *c)
       for (int r = 0; r < t->nrows; r++)
         if (!isfinite(csv_val(t, r, xcol))) numeric = 0;
       int *curve = gs_malloc((size_t)(t->nrows > 0 ? t->nrows : 1) * sizeof *curve);
+      if (!curve) c->oom = 1;
       for (int r = 0; curve && r < t->nrows; r++) {
         char k[256];
         int len = snprintf(k, sizeof k, "%s", csv_at(t, r, cs));
@@ -922,7 +946,7 @@ static void heat_map(rp_ctx *c, const char *name, const char *caption, const csv
 
 static void section_envelope(rp_ctx *c)
 {
-  csv_table *t = load_in(c->dir, "envelope.csv");
+  csv_table *t = load_in(c, c->dir, "envelope.csv");
   if (!t) return;
   FILE *h = c->h;
   fputs("<section id=\"envelope\">\n<h2>Envelope map</h2>\n", h);
@@ -961,6 +985,7 @@ static void section_envelope(rp_ctx *c)
       if (t->nrows <= 64) {
         char (*lab)[48] = gs_calloc((size_t)t->nrows, sizeof *lab);
         double *a = gs_calloc((size_t)t->nrows, sizeof *a), *b = gs_calloc((size_t)t->nrows, sizeof *b);
+        if (!lab || !a || !b) c->oom = 1;
         if (lab && a && b) {
           for (int r = 0; r < t->nrows; r++) {
             snprintf(lab[r], sizeof lab[r], "%.0f N %.0f rpm", csv_val(t, r, cl), csv_val(t, r, cs));
@@ -987,9 +1012,9 @@ static void section_envelope(rp_ctx *c)
 
 static void section_robust(rp_ctx *c)
 {
-  csv_table *t = load_in(c->dir, "robust.csv");
-  csv_table *st = load_in(c->dir, "robust_stats.csv");
-  csv_table *se = load_in(c->dir, "sensitivity.csv");
+  csv_table *t = load_in(c, c->dir, "robust.csv");
+  csv_table *st = load_in(c, c->dir, "robust_stats.csv");
+  csv_table *se = load_in(c, c->dir, "sensitivity.csv");
   if (!t && !st && !se) return;
   FILE *h = c->h;
   fputs("<section id=\"robustness\">\n<h2>Robustness</h2>\n", h);
@@ -1009,6 +1034,7 @@ static void section_robust(rp_ctx *c)
     int co = csv_col(t, "objective_dB");
     int n = 0;
     double *v = gs_malloc((size_t)(t->nrows > 0 ? t->nrows : 1) * sizeof *v);
+    if (!v) c->oom = 1;
     double nominal = t->nrows > 0 ? csv_val(t, 0, co) : (double)NAN;
     for (int r = 1; v && r < t->nrows; r++) {
       double x = csv_val(t, r, co);
@@ -1102,7 +1128,7 @@ static void spectrum_fig(rp_ctx *c, const char *sub, const char *label, double f
 {
   char dir[RP_PATH];
   pj(dir, sizeof dir, "%s%s%s", c->dir, *sub ? "/" : "", sub);
-  csv_table *t = load_in(dir, "spectrum.csv");
+  csv_table *t = load_in(c, dir, "spectrum.csv");
   if (!t) return;
   if (!c->gnuplot) {
     no_figures_note(c, "spectrum");
@@ -1230,7 +1256,7 @@ static int slices_from_summary(const json_t *s, const char *label, rp_slice_set 
 /* Quasi-static slice loads of the design on a support at the operating
  * point (static.h); 0 when it does not converge or has no slices. */
 static int slices_from_static(const gs_params *p, support_kind support, const char *label,
-                              rp_slice_set *out)
+                              rp_slice_set *out, int *oom)
 {
   gs_params q = *p;
   q.model.support = support;
@@ -1238,7 +1264,10 @@ static int slices_from_static(const gs_params *p, support_kind support, const ch
   int ok = 0;
   gs_error e;
   gs_error_clear(&e);
-  if (r && qs_solve(&q, r, &e) == GS_OK && r->converged && r->slices >= 1 && r->slices <= GS_MAX_SLICES) {
+  if (!r) *oom = 1;
+  gs_status qst = r ? qs_solve(&q, r, &e) : GS_ENOMEM;
+  if (qst == GS_ENOMEM) *oom = 1;
+  if (r && qst == GS_OK && r->converged && r->slices >= 1 && r->slices <= GS_MAX_SLICES) {
     memset(out, 0, sizeof *out);
     snprintf(out->label, sizeof out->label, "%s", label);
     out->n = r->slices;
@@ -1300,7 +1329,10 @@ static void slice_row(FILE *h, const char *name, const char *unit, const rp_slic
 static void section_slices(rp_ctx *c)
 {
   rp_slice_set *set = gs_calloc(3, sizeof *set);
-  if (!set) return;
+  if (!set) {
+    c->oom = 1;
+    return;
+  }
   int ns = 0, dynamic = 1;
   const char *subs[3] = {"ges", "rigid", ""};
   const char *labels[3] = {"GES", "rigid", "run"};
@@ -1316,8 +1348,8 @@ static void section_slices(rp_ctx *c)
      * best.json keep none): the quasi-static equilibrium of the chosen
      * design at the operating point */
     dynamic = 0;
-    if (slices_from_static(&c->p, SUPPORT_GES, "GES", &set[ns])) ns++;
-    if (slices_from_static(&c->p, SUPPORT_RIGID, "rigid", &set[ns])) ns++;
+    if (slices_from_static(&c->p, SUPPORT_GES, "GES", &set[ns], &c->oom)) ns++;
+    if (slices_from_static(&c->p, SUPPORT_RIGID, "rigid", &set[ns], &c->oom)) ns++;
   }
   if (ns == 0) {
     gs_free(set);
@@ -1500,7 +1532,7 @@ static void section_repro(rp_ctx *c)
     while ((de = readdir(d)) != NULL && nn < 64) {
       size_t L = strlen(de->d_name);
       if (strncmp(de->d_name, "store", 5) == 0 && L > 7 && strcmp(de->d_name + L - 7, ".sqlite") == 0)
-        names[nn++] = fileio_strdup(de->d_name);
+        if (!(names[nn++] = fileio_strdup(de->d_name))) c->oom = 1;
     }
     closedir(d);
   }
@@ -1549,8 +1581,9 @@ static void section_repro(rp_ctx *c)
 /* The report                                                               */
 /* ------------------------------------------------------------------------ */
 
-/* The newest config JSON recorded in DIR/store.sqlite (read-only), or NULL. */
-static char *store_config(const char *dir, char *source, size_t size)
+/* The newest config JSON recorded in DIR/store.sqlite (read-only), or NULL
+ * (*oom set to 1 when that is for want of memory). */
+static char *store_config(const char *dir, char *source, size_t size, int *oom)
 {
   char path[RP_PATH];
   pj(path, sizeof path, "%s/store.sqlite", dir);
@@ -1563,7 +1596,7 @@ static char *store_config(const char *dir, char *source, size_t size)
                                "ORDER BY id DESC LIMIT 1", -1, &st, NULL) == SQLITE_OK &&
         sqlite3_step(st) == SQLITE_ROW) {
       const unsigned char *t = sqlite3_column_text(st, 0);
-      if (t) out = fileio_strdup((const char *)t);
+      if (t && !(out = fileio_strdup((const char *)t))) *oom = 1;
     }
     sqlite3_finalize(st);
   }
@@ -1632,9 +1665,9 @@ gs_status report_write(const char *dir, gs_error *err)
   /* the config (+ best design): config.json, else the newest config the
    * evaluation store recorded (runs.config_json) */
   pj(path, sizeof path, "%s/config.json", dir);
-  c->config_text = read_file(path, NULL);
+  c->config_text = read_file(path, NULL, &c->oom);
   if (c->config_text) snprintf(c->config_source, sizeof c->config_source, "config.json");
-  else c->config_text = store_config(dir, c->config_source, sizeof c->config_source);
+  else c->config_text = store_config(dir, c->config_source, sizeof c->config_source, &c->oom);
   if (c->config_text) {
     gs_error e;
     gs_error_clear(&e);
@@ -1701,6 +1734,11 @@ gs_status report_write(const char *dir, gs_error *err)
   section_simulation(c);
   section_slices(c);
   section_repro(c);
+  if (c->oom) {
+    /* a section left out for want of memory: no incomplete report */
+    st = gs_error_set(err, GS_ENOMEM, "report: out of memory");
+    goto cleanup;
+  }
   if (c->nfig_failed)
     fprintf(h, "<p class=\"warn\">%d figure(s) could not be drawn by gnuplot (see figures/*.log).</p>\n",
             c->nfig_failed);

@@ -73,8 +73,9 @@
 
 /* Write dir/report.html (and dir/figures/).  GS_EIO when dir cannot be read
  * or the report cannot be written; GS_EINPUT when dir holds none of the
- * files above.  Missing or unreadable optional files become notes in the
- * report, not errors. */
+ * files above; GS_ENOMEM when an allocation failed (no report is written:
+ * an earlier report.html stays whole).  Missing or unreadable optional
+ * files become notes in the report, not errors. */
 gs_status report_write(const char *dir, gs_error *err);
 
 /* FNV-1a 64 of a file's bytes (see top).  GS_EIO when it cannot be read. */

@@ -9,8 +9,10 @@
  * or input.
  */
 #include "cli/cli.h"
+#include "base/alloc.h"
 
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 typedef struct command {
@@ -40,8 +42,20 @@ static void usage(FILE *f)
              "exit status: 0 success, 1 a failed run, 2 bad usage or input\n");
 }
 
+#ifdef GS_FAULT
+/* The fault-injection build (make check-fault) tells its driver how many
+ * allocations a run made, on stderr at exit, when GS_FAULT_COUNT is set. */
+static void print_alloc_count(void)
+{
+  if (getenv("GS_FAULT_COUNT")) fprintf(stderr, "gs_alloc_count %ld\n", gs_alloc_count());
+}
+#endif
+
 int main(int argc, char **argv)
 {
+#ifdef GS_FAULT
+  atexit(print_alloc_count);
+#endif
   if (argc < 2) {
     usage(stderr);
     return 2;

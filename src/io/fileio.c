@@ -181,7 +181,9 @@ gs_status fileio_commit(fileio_atomic *a, gs_error *err)
     goto cleanup;
   }
   e = sync_dir(a->path);
-  if (e) st = gs_error_set(err, GS_EIO, "%s: cannot sync its folder: %s", a->path, strerror(e));
+  if (e)
+    st = gs_error_set(err, e == ENOMEM ? GS_ENOMEM : GS_EIO, "%s: cannot sync its folder: %s",
+                      a->path, strerror(e));
 
 cleanup:
   atomic_free(a);

@@ -54,7 +54,9 @@ const char *fileio_temp_path(const fileio_atomic *a);
 /* Finish: fflush, fsync, fclose, rename over PATH, fsync the folder.
  * Frees a in every case.  GS_OK, or GS_EIO with the temporary removed and
  * PATH untouched ("PATH: cannot write: No space left on device", ...).
- * a == NULL returns GS_EINTERNAL. */
+ * When only the folder sync fails (the rename is done) the code is GS_EIO,
+ * or GS_ENOMEM when that was for want of memory.  a == NULL returns
+ * GS_EINTERNAL. */
 gs_status fileio_commit(fileio_atomic *a, gs_error *err);
 
 /* Give up: close and remove the temporary, PATH untouched, free a.
