@@ -513,7 +513,7 @@ Test(config_errors, inconsistent_geometry)
   cr_assert_eq(cfg_check(&p, &e), GS_EINPUT);
   cr_assert_eq(e.nlines, 4, "%s", e.msg);
   HAS(e, "ges.arc_count: expected an integer in [3, 96], found 97");
-  HAS(e, "ring.modes: expected an integer in [1, 48], found 49");
+  HAS(e, "ring.modes: expected an integer in [2, 48], found 49");
   HAS(e, "design.H_min_mm, design.H_max_mm: H_min 0.9 mm exceeds H_max 0.8 mm");
   HAS(e, "bearing.roller_effective_length_mm, bearing.width_mm: roller length 17 mm exceeds");
 }

@@ -116,11 +116,14 @@ static void rk4(model *m, double t, double h, double *y, int n, double *k1, doub
   for (int i = 0; i < n; i++) y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
 }
 
-static void energy_run(support_kind s, int modes, double *drift, double *exchanged)
+static void energy_run_form(support_kind s, int modes, int flexure, int coupling, double *drift,
+                            double *exchanged)
 {
   gs_params p = defaults(s);
   conservative(&p);
   p.ring.modes = modes;
+  p.ring.flexure = flexure;
+  p.ges.coupling = coupling;
   p.operating.speed = 3217.0 * M_PI / 30.0;
   p.operating.radial_load = 873.0;
   p.model.slices = 5;
@@ -168,6 +171,11 @@ static void energy_run(support_kind s, int modes, double *drift, double *exchang
   model_destroy(m);
 }
 
+static void energy_run(support_kind s, int modes, double *drift, double *exchanged)
+{
+  energy_run_form(s, modes, RING_MODAL, GES_COUPLING_BEAM, drift, exchanged);
+}
+
 /* Undamped, traction-free model (RK4, h = 25 ns, 0.6 ms): kinetic + contact potential (slices,
  * K w/l delta^(19/9)/(19/9)) + pocket + beams + ring strain - load work is
  * conserved; the drift is compared with the energy the potentials exchange. */
@@ -185,6 +193,23 @@ Test(model_energy, conserved_flexible_ring_on_ges, .timeout = 60)
   energy_run(SUPPORT_GES, 6, &drift, &exch);
   cr_assert_gt(exch, 1e-6, "no exchange %g J", exch);
   cr_assert_lt(drift, 2e-6 * exch, "drift %g J of exchanged %g J", drift, exch);
+}
+
+/* The other forms (docs/model.md "Model forms"): the radial and seed
+ * couplings' ring matrices are the Hessian of their beam potential; the
+ * quasi-static ring's flexure minimises the potential at every instant,
+ * so it takes no work and the rest is conserved as before. */
+Test(model_energy, conserved_other_forms, .timeout = 120)
+{
+  const int forms[3][2] = {{RING_MODAL, GES_COUPLING_RADIAL},
+                           {RING_MODAL, GES_COUPLING_SEED},
+                           {RING_QUASI_STATIC, GES_COUPLING_SEED}};
+  for (int f = 0; f < 3; f++) {
+    double drift, exch;
+    energy_run_form(SUPPORT_GES, 6, forms[f][0], forms[f][1], &drift, &exch);
+    cr_assert_gt(exch, 1e-6, "form %d: no exchange %g J", f, exch);
+    cr_assert_lt(drift, 2e-6 * exch, "form %d: drift %g J of exchanged %g J", f, drift, exch);
+  }
 }
 
 /* The inner ring contact stiffness (rollers held) is the Hessian of the

@@ -194,5 +194,6 @@ int cmd_sweep(int argc, char **argv);
 int cmd_envelope(int argc, char **argv);
 int cmd_robust(int argc, char **argv);
 int cmd_report(int argc, char **argv);
+int cmd_forms(int argc, char **argv);
 
 #endif

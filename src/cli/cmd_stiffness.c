@@ -40,7 +40,7 @@ static gs_status stiffness_compute(const gs_params *p, stiffness_report *s, gs_e
   gs_status st = ges_beam_init(g, &s->beam, err);
   if (st != GS_OK) return st;
   ges_support_stiffness(g, &s->beam, s->K);
-  s->k_closed = ges_radial_stiffness_closed(&s->beam, g->arc_count);
+  s->k_closed = ges_support_radial_stiffness(g, &s->beam); /* of the chosen coupling */
   s->k_summed = 0.5 * (s->K[0][0] + s->K[1][1]);
   s->k_rel_diff = fmax(fmax(fabs(s->K[0][0] - s->k_closed), fabs(s->K[1][1] - s->k_closed)),
                        fabs(s->K[0][1])) / s->k_closed;
@@ -102,6 +102,10 @@ static json_t *stiffness_json(const gs_params *p, const stiffness_report *s)
   json_object_set_new(j, "beam", beam);
 
   json_object_set_new(j, "arc_count", json_integer(p->ges.arc_count));
+  static const char *const coupling[] = {"beam", "radial", "seed"};
+  static const char *const flexure[] = {"modal", "quasi_static", "rigid"};
+  json_object_set_new(j, "coupling", json_string(coupling[p->ges.coupling]));
+  json_object_set_new(j, "flexure", json_string(flexure[p->ring.flexure]));
   json_object_set_new(j, "k_radial_N_per_m", json_real(s->k_closed));
   json_object_set_new(j, "k_radial_summed_N_per_m", json_real(s->k_summed));
   json_object_set_new(j, "k_radial_rel_diff", json_real(s->k_rel_diff));

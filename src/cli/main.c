@@ -31,6 +31,7 @@ static const command commands[] = {
   {"envelope", cmd_envelope, "level over a load x speed grid on both supports"},
   {"robust", cmd_robust, "tolerance Monte Carlo and sensitivity ranking"},
   {"report", cmd_report, "self-contained HTML design report of a run folder"},
+  {"forms", cmd_forms, "the design's level under the six model forms and on the rigid support"},
 };
 
 static void usage(FILE *f)

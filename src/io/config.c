@@ -116,6 +116,8 @@ typedef struct cfg_key {
 static const char *const crown_names[] = {"straight", "circular", "logarithmic", NULL};
 static const char *const support_names[] = {"rigid", "ges", NULL};
 static const char *const dof_names[] = {"planar", "spatial", NULL};
+static const char *const flexure_names[] = {"modal", "quasi_static", "rigid", NULL};
+static const char *const coupling_names[] = {"beam", "radial", "seed", NULL};
 static const char *const linsol_names[] = {"dense", "klu", "arrow", NULL};
 static const char *const jac_names[] = {"fd", "structured", NULL};
 static const char *const objective_names[] = {"energy_mean", "worst", "mean", "mean_std", NULL};
@@ -292,10 +294,16 @@ static const cfg_key schema[] = {
   /* spring steel (e.g. 50CrV4, 60Si2Mn) fatigue-rated allowable */
   KD("ges.allowable_stress_MPa", "MPa", MPA, 0, 10000, LO_OPEN, ges.allowable_stress, 800,
      "allowable beam stress (spring steel)"),
+  KE("ges.coupling", coupling_names, 0, ges.coupling, GES_COUPLING_BEAM,
+     "beams on the ring: beam (full 2x2 stiffness) | radial (radial springs) | seed (translation "
+     "by the full beams, flexure by radial springs)"),
 
   /* --- ring: outer ring flexure, MODEL.md section 8 --------------------- */
-  KI("ring.modes", 1, GS_MAX_MODES, 0, ring.modes, 12,
-     "K: flexural modes k = 2..K (1 = rigid ring); K >= n/2 resolves the beams"),
+  KE("ring.flexure", flexure_names, 0, ring.flexure, RING_MODAL,
+     "outer ring flexure: modal (modes with inertia) | quasi_static (condensed on the contact "
+     "loads) | rigid"),
+  KI("ring.modes", 2, GS_MAX_MODES, 0, ring.modes, 12,
+     "K: flexural modes k = 2..K of the modal and quasi_static rings; K >= n/2 resolves the beams"),
   KD("ring.damping_ratio", "", 1.0, 0, 2, 0, ring.damping_ratio, 0.02,
      "modal damping ratio zeta_k of each flexural mode"),
   KD("ring.outer_ring_mass_kg", "kg", 1.0, 0, 1000, 0, ring.outer_ring_mass, 0,

@@ -207,12 +207,44 @@ double ges_radial_stiffness_closed(const ges_beam *b, int n)
   return 0.5 * (double)n * (b->k_chord + b->k_bisector);
 }
 
+void ges_coupling_K(const ges_beam *b, int coupling, int flex, double K[2][2])
+{
+  if (coupling == GES_COUPLING_BEAM || (coupling == GES_COUPLING_SEED && !flex)) {
+    for (int i = 0; i < 2; i++)
+      for (int j = 0; j < 2; j++) K[i][j] = b->K_rt[i][j];
+    return;
+  }
+  K[0][0] = b->K_rt[0][0];
+  K[0][1] = K[1][0] = K[1][1] = 0.0;
+}
+
+void ges_coupling_end(int coupling, double urt, double utt, double w, double v, double *ur,
+                      double *ut)
+{
+  *ur = urt + w;
+  *ut = coupling == GES_COUPLING_BEAM ? utt + v : coupling == GES_COUPLING_SEED ? utt : 0.0;
+}
+
+double ges_support_radial_stiffness(const ges_params *g, const ges_beam *b)
+{
+  if (g->coupling == GES_COUPLING_RADIAL) return 0.5 * (double)g->arc_count * b->K_rt[0][0];
+  return ges_radial_stiffness_closed(b, g->arc_count);
+}
+
 void ges_support_stiffness(const ges_params *g, const ges_beam *b, double K[2][2])
 {
   K[0][0] = K[0][1] = K[1][0] = K[1][1] = 0.0;
   for (int p = 0; p < g->arc_count; p++) {
     double Kp[2][2];
-    ges_beam_stiffness_global(b, ges_beam_azimuth(g, p), Kp);
+    if (g->coupling == GES_COUPLING_RADIAL) {
+      /* Q diag(K_rr, 0) Q^T, Q = [e_r e_t] at eps_p */
+      const double e = ges_beam_azimuth(g, p), c = cos(e), s = sin(e), kr = b->K_rt[0][0];
+      Kp[0][0] = kr * c * c;
+      Kp[0][1] = Kp[1][0] = kr * c * s;
+      Kp[1][1] = kr * s * s;
+    } else {
+      ges_beam_stiffness_global(b, ges_beam_azimuth(g, p), Kp);
+    }
     for (int i = 0; i < 2; i++)
       for (int j = 0; j < 2; j++) K[i][j] += Kp[i][j];
   }
@@ -247,7 +279,7 @@ gs_status ges_static_load(const ges_params *g, double Fr, double load_angle, ges
   const double F[2] = {Fr * cos(load_angle), Fr * sin(load_angle)};
   out->u[0] = (K[1][1] * F[0] - K[0][1] * F[1]) / det;
   out->u[1] = (K[0][0] * F[1] - K[1][0] * F[0]) / det;
-  out->k_radial = ges_radial_stiffness_closed(&b, g->arc_count);
+  out->k_radial = ges_support_radial_stiffness(g, &b);
   out->deflection = hypot(out->u[0], out->u[1]);
   out->travel_margin = 1.0 - out->deflection / g->groove_gap;
   out->stress_max = 0.0;
@@ -256,7 +288,7 @@ gs_status ges_static_load(const ges_params *g, double Fr, double load_angle, ges
   for (int p = 0; p < g->arc_count; p++) {
     const double e = ges_beam_azimuth(g, p);
     const double ur = out->u[0] * cos(e) + out->u[1] * sin(e);
-    const double ut = -out->u[0] * sin(e) + out->u[1] * cos(e);
+    const double ut = g->coupling == GES_COUPLING_RADIAL ? 0.0 : -out->u[0] * sin(e) + out->u[1] * cos(e);
     ges_forces f;
     ges_beam_internal(&b, g, ur, ut, &f);
     if (f.stress_max > out->stress_max) {

@@ -134,12 +134,39 @@ double ges_beam_stress_max(const ges_beam *b, double u_r, double u_t);
  * (n/2)(k_chord + k_bisector), N/m. */
 double ges_radial_stiffness_closed(const ges_beam *b, int n);
 
-/* Sum of the n rotated beam matrices (rigid ring), Y-Z frame, N/m. */
+/* Couplings (params.h ges_coupling; docs/model.md "Model forms").  The
+ * ring coordinates are its translation (y, z) and its flexure; one beam's
+ * force on the ring is -K [u_r, u_t] at B in B's radial/tangential frame,
+ * with a K that depends on which coordinates the row and the column
+ * belong to:
+ *   beam:   K_rt everywhere (section 9);
+ *   radial: [[K_rr, 0], [0, 0]] everywhere (the radial spring of MODEL.md
+ *           section 17, K_rr = k_chord sin^2(phi/2) + k_bisector cos^2(phi/2));
+ *   seed:   K_rt in the translation-translation block, the radial spring in
+ *           every block that involves the flexure.
+ * ges_coupling_K writes K for the translation block (flex = 0) or for the
+ * flexure blocks (flex = 1). */
+void ges_coupling_K(const ges_beam *b, int coupling, int flex, double K[2][2]);
+
+/* The end-B displacement (u_r, u_t) that the coupling imposes on a beam,
+ * for the stress, from the ring's translation part (urt, utt) and flexure
+ * part (w, v) at B: beam (urt + w, utt + v); radial (urt + w, 0); seed
+ * (urt + w, utt).  The groove closing always sees urt + w. */
+void ges_coupling_end(int coupling, double urt, double utt, double w, double v, double *ur,
+                      double *ut);
+
+/* Radial stiffness of the support of g->arc_count >= 3 beams on a rigid
+ * ring under g->coupling, N/m: (n/2)(k_chord + k_bisector) for beam and
+ * seed, (n/2) K_rr for radial. */
+double ges_support_radial_stiffness(const ges_params *g, const ges_beam *b);
+
+/* Sum of the n rotated beam matrices (rigid ring), Y-Z frame, N/m, under
+ * g->coupling (the translation block of ges_coupling_K). */
 void ges_support_stiffness(const ges_params *g, const ges_beam *b, double K[2][2]);
 
 /* Quasi-static rigid ring on the n beams under a radial load. */
 typedef struct ges_static {
-  double k_radial;       /* closed-form (n/2)(k_x + k_y), N/m              */
+  double k_radial;       /* ges_support_radial_stiffness, N/m             */
   double u[2];           /* ring displacement (Y, Z), m                    */
   double deflection;     /* |u|, m                                         */
   double stress_max;     /* largest beam stress over all beams, Pa         */

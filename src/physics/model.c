@@ -160,6 +160,20 @@ void model_destroy(model *m)
   gs_free(m->jy);
   gs_free(m->jf0);
   gs_free(m->jf1);
+  gs_free(m->kff_i);
+  gs_free(m->kff_j);
+  gs_free(m->kff_v);
+  gs_free(m->kft_i);
+  gs_free(m->kft_j);
+  gs_free(m->kft_v);
+  gs_free(m->qs_q);
+  gs_free(m->qs_J);
+  gs_free(m->qs_R);
+  gs_free(m->qs_dq);
+  gs_free(m->qs_phi);
+  gs_free(m->qs_del0);
+  gs_free(m->qs_tilt);
+  gs_free(m->qs_ym);
   gs_free(m);
 }
 
@@ -190,14 +204,20 @@ static gs_status build_ring_matrices(model *m, gs_error *err)
     st = GS_FAIL(err, GS_ENOMEM, "model: out of memory (ring matrices)");
     goto cleanup;
   }
+  /* the coupling's beam matrix: Kt in the translation block, Kx in every
+   * block that involves the flexure (ges_coupling_K) */
+  double Kt[2][2], Kx[2][2];
+  ges_coupling_K(&m->beam, m->coupling, 0, Kt);
+  ges_coupling_K(&m->beam, m->coupling, 1, Kx);
   for (int p = 0; p < m->nbeam; p++) {
     ring_map_row(m, m->beam_eps[p], 0, B);
     ring_map_row(m, m->beam_eps[p], 1, B + d);
     for (int i = 0; i < d; i++)
       for (int j = 0; j < d; j++) {
+        const double(*Kb)[2] = i < 2 && j < 2 ? Kt : Kx;
         double v = 0.0;
         for (int a = 0; a < 2; a++)
-          for (int b = 0; b < 2; b++) v += B[a * d + i] * m->beam.K_rt[a][b] * B[b * d + j];
+          for (int b = 0; b < 2; b++) v += B[a * d + i] * Kb[a][b] * B[b * d + j];
         Kd[i * d + j] += v;
       }
   }
@@ -238,6 +258,34 @@ static gs_status build_ring_matrices(model *m, gs_error *err)
         m->nkc++;
       }
     }
+  if (m->qsr) {
+    /* the flexure rows of the same (thresholded) matrix, for qs_flexure */
+    const size_t nz = (size_t)(cnt > 0 ? cnt : 1);
+    m->kff_i = gs_malloc(nz * sizeof(int));
+    m->kff_j = gs_malloc(nz * sizeof(int));
+    m->kff_v = gs_malloc(nz * sizeof(double));
+    m->kft_i = gs_malloc(nz * sizeof(int));
+    m->kft_j = gs_malloc(nz * sizeof(int));
+    m->kft_v = gs_malloc(nz * sizeof(double));
+    if (!m->kff_i || !m->kff_j || !m->kff_v || !m->kft_i || !m->kft_j || !m->kft_v) {
+      st = GS_FAIL(err, GS_ENOMEM, "model: out of memory (ring matrices)");
+      goto cleanup;
+    }
+    m->nkff = m->nkft = 0;
+    for (int e = 0; e < m->nkc; e++) {
+      const ring_entry *E = &m->kc[e];
+      if (E->i < 2 || E->k == 0.0) continue;
+      if (E->j >= 2) {
+        m->kff_i[m->nkff] = E->i - 2;
+        m->kff_j[m->nkff] = E->j - 2;
+        m->kff_v[m->nkff++] = E->k;
+      } else {
+        m->kft_i[m->nkft] = E->i - 2;
+        m->kft_j[m->nkft] = E->j;
+        m->kft_v[m->nkft++] = E->k;
+      }
+    }
+  }
 cleanup:
   gs_free(Kd);
   gs_free(Cd);
@@ -386,10 +434,13 @@ static gs_status create_support(model *m, gs_error *err)
       return GS_FAIL(err, GS_EINPUT, "model: arc count %d above %d", m->nbeam, GS_MAX_ARCS);
     }
     m->dimr = 2 + 2 * m->nm;
+    m->coupling = p->ges.coupling;
+    m->qsr = p->ring.flexure == RING_QUASI_STATIC && m->nm > 0;
+    const int nst = m->qsr ? 0 : m->nm; /* integrated modes */
     L->outer = L->inner + 4;
-    L->modes = m->nm > 0 ? L->outer + 4 : -1;
-    L->nmodes = m->nm;
-    L->n = L->outer + 4 + 4 * m->nm;
+    L->modes = nst > 0 ? L->outer + 4 : -1;
+    L->nmodes = nst;
+    L->n = L->outer + 4 + 4 * nst;
     ms->outer = m->ring.mass;
     for (int k = 2; k <= m->K; k++) ms->modal[k] = m->ring.M[k];
     for (int q = 0; q < m->nbeam; q++) m->beam_eps[q] = ges_beam_azimuth(&p->ges, q);
@@ -397,7 +448,7 @@ static gs_status create_support(model *m, gs_error *err)
      * zeta / omega_s with omega_s = sqrt(k_radial / m_o), the rigid ring's
      * translation frequency on the support, which then has damping ratio
      * zeta exactly (c = 2 zeta sqrt(k m)). */
-    const double krad = ges_radial_stiffness_closed(&m->beam, m->nbeam);
+    const double krad = ges_support_radial_stiffness(&p->ges, &m->beam);
     m->beta = (krad > 0.0 && ms->outer > 0.0)
                   ? 2.0 * p->ges.damping_ratio / sqrt(krad / ms->outer)
                   : 0.0;
@@ -413,6 +464,20 @@ static gs_status create_support(model *m, gs_error *err)
       m->ends_sin1[e] = sin(az);
       trig_fill(m->ends_cos1[e], m->ends_sin1[e], m->nm, m->ends_c + e * nmm,
                 m->ends_s + e * nmm);
+    }
+    if (m->qsr) {
+      const size_t dq = (size_t)(2 * m->nm), Z = (size_t)m->Z;
+      m->qs_q = gs_calloc(dq, sizeof(double));
+      m->qs_J = gs_calloc(dq * dq, sizeof(double));
+      m->qs_R = gs_calloc(dq, sizeof(double));
+      m->qs_dq = gs_calloc(dq, sizeof(double));
+      m->qs_phi = gs_calloc(Z * dq, sizeof(double));
+      m->qs_del0 = gs_calloc(Z, sizeof(double));
+      m->qs_tilt = gs_calloc(Z, sizeof(double));
+      m->qs_ym = gs_calloc(2 * dq, sizeof(double));
+      if (!m->qs_q || !m->qs_J || !m->qs_R || !m->qs_dq || !m->qs_phi || !m->qs_del0 ||
+          !m->qs_tilt || !m->qs_ym)
+        return GS_FAIL(err, GS_ENOMEM, "model: out of memory (quasi-static ring)");
     }
     if ((st = build_ring_matrices(m, err)) != GS_OK) return st;
   } else {
@@ -973,7 +1038,7 @@ void model_fill_border(model *m, const double *y, border *B)
     B->co_z = m->xr[1] = yo[1];
     B->vo_y = m->vr[0] = yo[2];
     B->vo_z = m->vr[1] = yo[3];
-    for (int q = 0; q < m->nm; q++) {
+    for (int q = 0; q < L->nmodes; q++) { /* the quasi-static flexure: qs_flexure */
       const double *ym = y + L->modes + 4 * q;
       m->xr[2 + 2 * q] = ym[0];
       m->xr[3 + 2 * q] = ym[1];
@@ -990,6 +1055,236 @@ typedef struct body_sums {
   double Fc_y, Fc_z;   /* force on the cage, N                     */
   double Mc;           /* torque on the cage, N m                  */
 } body_sums;
+
+/* The flexural mode states the ring functions read (ring.h packed layout,
+ * stride 4): the integrated ones, or the quasi-static solution (rates 0)
+ * left by the last qs_flexure. */
+static const double *mode_state(const model *m, const double *y)
+{
+  return m->qsr ? m->qs_ym : y + m->L.modes;
+}
+
+/* Elastic outer load Q (N) and its slope dQ/ddelta (N/m) of roller j at
+ * the outer approach delta (the planar or tilted law of the rhs). */
+static double qs_outer_load(const model *m, double delta, double tilt, double *k)
+{
+  *k = 0.0;
+  if (m->sp) {
+    slice_sums ss;
+    slice_eval(&m->line, delta, tilt, &ss, NULL);
+    if (!(ss.Q > 0.0)) return 0.0;
+    *k = ss.A;
+    return ss.Q;
+  }
+  if (!(delta > m->line.onset)) return 0.0;
+  return contact_line_load(&m->line, delta, k, NULL);
+}
+
+#define QS_RING_TOL 1e-11   /* Newton update of the flexure, m          */
+#define QS_RING_MAX_IT 40   /* Newton iterations of one condensation    */
+#define QS_RING_CHORD 4     /* chord iterations before a refactorisation */
+
+/* R = K_ff q + K_ft x_t - sum_j Q_j phi_j at q, its largest |entry|
+ * (returned), and, when J is not NULL, J = K_ff + sum_j k_j phi_j phi_j^T
+ * (lower triangle). */
+static double qs_residual(model *m, const double *q, const double *xt, double *R, double *J)
+{
+  const int d = 2 * m->nm, Z = m->Z;
+  for (int i = 0; i < d; i++) R[i] = 0.0;
+  for (int e = 0; e < m->nkff; e++) R[m->kff_i[e]] += m->kff_v[e] * q[m->kff_j[e]];
+  for (int e = 0; e < m->nkft; e++) R[m->kft_i[e]] += m->kft_v[e] * xt[m->kft_j[e]];
+  if (J) {
+    for (int i = 0; i < d * d; i++) J[i] = 0.0;
+    for (int e = 0; e < m->nkff; e++) J[m->kff_i[e] * d + m->kff_j[e]] = m->kff_v[e];
+  }
+  for (int j = 0; j < Z; j++) {
+    const double *ph = m->qs_phi + (size_t)j * (size_t)d;
+    double w = 0.0;
+    for (int k = 0; k < d; k++) w += ph[k] * q[k];
+    double kj;
+    const double Q = qs_outer_load(m, m->qs_del0[j] - w, m->qs_tilt[j], &kj);
+    if (!(Q > 0.0)) continue;
+    for (int i = 0; i < d; i++) R[i] -= Q * ph[i];
+    if (J)
+      for (int i = 0; i < d; i++) {
+        const double kp = kj * ph[i];
+        double *Ji = J + i * d;
+        for (int k = 0; k <= i; k++) Ji[k] += kp * ph[k];
+      }
+  }
+  double rn = 0.0;
+  for (int i = 0; i < d; i++) rn = fmax(rn, fabs(R[i]));
+  return rn;
+}
+
+/* Cholesky factorisation in place (lower triangle of row-major A);
+ * 1 when a pivot is not positive. */
+static int chol_factor(double *A, int n)
+{
+  for (int j = 0; j < n; j++) {
+    double *Aj = A + j * n;
+    double dd = Aj[j];
+    for (int k = 0; k < j; k++) dd -= Aj[k] * Aj[k];
+    if (!(dd > 0.0)) return 1;
+    dd = sqrt(dd);
+    Aj[j] = dd;
+    const double inv = 1.0 / dd;
+    for (int i = j + 1; i < n; i++) {
+      double *Ai = A + i * n;
+      double sum = Ai[j];
+      for (int k = 0; k < j; k++) sum -= Ai[k] * Aj[k];
+      Ai[j] = sum * inv;
+    }
+  }
+  return 0;
+}
+
+/* Solve L L^T x = b in place with the factor of chol_factor. */
+static void chol_solve(const double *L, int n, double *b)
+{
+  for (int i = 0; i < n; i++) {
+    const double *Li = L + i * n;
+    double sum = b[i];
+    for (int k = 0; k < i; k++) sum -= Li[k] * b[k];
+    b[i] = sum / Li[i];
+  }
+  for (int i = n - 1; i >= 0; i--) {
+    double sum = b[i];
+    for (int k = i + 1; k < n; k++) sum -= L[k * n + i] * b[k];
+    b[i] = sum / L[i * n + i];
+  }
+}
+
+/* The quasi-static flexure at the state y (MODEL.md section 17): the
+ * amplitudes q of the modes k = 2..K solve
+ *
+ *   R(q) = K_ff q + K_ft x_t - sum_j Q_j(delta0_j - phi_j^T q) phi_j = 0,
+ *
+ * x_t the ring translation, delta0_j roller j's outer approach without
+ * flexure, phi_j = (cos 2 th_j, sin 2 th_j, .., sin K th_j), Q_j the
+ * elastic outer contact load (the law of the rhs, no damping): the static
+ * condensation of the modal equations on the beams.  R is the gradient of
+ * the convex potential (1/2) q^T K_ff q + q^T K_ft x_t + sum_j V_j(delta_j),
+ * whose Hessian J = K_ff + sum_j k_j phi_j phi_j^T is SPD.  Newton starts
+ * from the last solution (consecutive evaluations are close), factorises
+ * J once and then iterates with that factor (chord steps: J changes by
+ * the relative change of the contact slopes, ~1e-5 per step, so each
+ * chord step gains about five digits), refactorising after QS_RING_CHORD
+ * chord steps, and halves a step that raises |R| (line search).  It stops
+ * after an update below QS_RING_TOL: the error left is then of the order
+ * of that update times the contraction, far below 1e-15 m, against
+ * approaches of ~1e-5 m.  The result goes to m->xr[2..] (rates m->vr[2..]
+ * = 0) and m->qs_ym.  Returns 0, or 1 when it does not converge or meets
+ * a non-finite value (recoverable). */
+static int qs_flexure(model *m, const double *y, const border *B)
+{
+  const model_layout *L = &m->L;
+  const int nm = m->nm, d = 2 * nm, Z = m->Z;
+  double *q = m->qs_q, *R = m->qs_R, *J = m->qs_J, *dq = m->qs_dq;
+  for (int j = 0; j < Z; j++) {
+    const double *yr = y + L->roller0 + m->stride * j;
+    const double r = yr[0], th = yr[2];
+    const double c = cos(th), s = sin(th);
+    const double dy = r * c - B->co_y, dz = r * s - B->co_z;
+    m->qs_del0[j] = sqrt(dy * dy + dz * dz) + m->halfD - m->R_or;
+    m->qs_tilt[j] = m->sp ? yr[5] : 0.0;
+    double *ph = m->qs_phi + (size_t)j * (size_t)d;
+    trig_fill(c, s, nm, m->ck, m->sk);
+    for (int k = 0; k < nm; k++) {
+      ph[2 * k] = m->ck[k];
+      ph[2 * k + 1] = m->sk[k];
+    }
+  }
+  const double xt[2] = {B->co_y, B->co_z};
+  double rnorm = INFINITY;
+  int ok = 0, chord = QS_RING_CHORD; /* refactorise at the first step */
+  m->qs_solves++;
+  for (int it = 0; it < QS_RING_MAX_IT; it++) {
+    m->qs_iters++;
+    const int refactor = chord >= QS_RING_CHORD;
+    const double rn = qs_residual(m, q, xt, R, refactor ? J : NULL);
+    if (!isfinite(rn)) return 1;
+    if (rn > rnorm) {
+      /* the step went uphill: go back halfway (line search) */
+      double dmax = 0.0;
+      for (int i = 0; i < d; i++) {
+        dq[i] *= 0.5;
+        q[i] -= dq[i];
+        dmax = fmax(dmax, fabs(dq[i]));
+      }
+      if (dmax <= 1e-3 * QS_RING_TOL) return 1;
+      chord = QS_RING_CHORD;
+      continue;
+    }
+    rnorm = rn;
+    if (refactor) {
+      if (chol_factor(J, d)) return 1;
+      chord = 0;
+    } else {
+      chord++;
+    }
+    for (int i = 0; i < d; i++) dq[i] = -R[i];
+    chol_solve(J, d, dq);
+    double dmax = 0.0;
+    for (int i = 0; i < d; i++) {
+      q[i] += dq[i];
+      dmax = fmax(dmax, fabs(dq[i]));
+    }
+    if (dmax <= QS_RING_TOL) {
+      ok = 1;
+      break;
+    }
+  }
+  if (!ok) return 1;
+  for (int i = 0; i < d; i++) {
+    m->xr[2 + i] = q[i];
+    m->vr[2 + i] = 0.0;
+  }
+  for (int k = 0; k < nm; k++) {
+    m->qs_ym[4 * k] = q[2 * k];
+    m->qs_ym[4 * k + 1] = q[2 * k + 1];
+    m->qs_ym[4 * k + 2] = m->qs_ym[4 * k + 3] = 0.0;
+  }
+  return 0;
+}
+
+/* model_impl.h */
+int model_fill_border_flexure(model *m, const double *y, border *B)
+{
+  model_fill_border(m, y, B);
+  return m->qsr ? qs_flexure(m, y, B) : 0;
+}
+
+int model_flexure(model *m, const double *y, double *a, double *b)
+{
+  for (int k = 0; k <= GS_MAX_MODES; k++) a[k] = b[k] = 0.0;
+  if (!m->ges || m->nm == 0) return 0;
+  if (m->qsr) {
+    border B;
+    if (model_fill_border_flexure(m, y, &B)) return 1;
+  }
+  const double *ms = mode_state(m, y);
+  for (int q = 0; q < m->nm; q++) {
+    a[q + 2] = ms[4 * q];
+    b[q + 2] = ms[4 * q + 1];
+  }
+  return 0;
+}
+
+void model_seed_flexure(model *m, const double *a, const double *b)
+{
+  if (!m->qsr) return;
+  for (int q = 0; q < m->nm; q++) {
+    m->qs_q[2 * q] = a[q + 2];
+    m->qs_q[2 * q + 1] = b[q + 2];
+  }
+}
+
+void model_flexure_counters(const model *m, long *solves, long *iterations)
+{
+  *solves = m->qs_solves;
+  *iterations = m->qs_iters;
+}
 
 /* The probe's maxima and counters, reset before the roller loop. */
 static void probe_reset(const model *m, model_probe *pr)
@@ -1160,7 +1455,7 @@ static void outer_rhs(model *m, const border *B, double *yd)
   ydo[1] = B->vo_z;
   ydo[2] = fr[0] / m->mass.outer;
   ydo[3] = fr[1] / m->mass.outer;
-  for (int q = 0; q < nm; q++) {
+  for (int q = 0; q < L->nmodes; q++) {
     double *ydm = yd + L->modes + 4 * q;
     const double M = m->mass.modal[q + 2];
     ydm[0] = vr[2 + 2 * q];
@@ -1179,7 +1474,7 @@ int model_eval(model *m, double t, const double *y, double *yd, model_probe *pr)
 
   if (!all_finite(y, L->n)) return 1;
   border B;
-  model_fill_border(m, y, &B);
+  if (model_fill_border_flexure(m, y, &B)) return 1;
   double *fr = m->fr;
   for (int i = 0; i < dimr; i++) fr[i] = 0.0;
   body_sums S = {0.0, 0.0, 0.0, 0.0, 0.0};
@@ -1225,7 +1520,10 @@ int model_ring_forces(model *m, double t, const double *y, double *f)
   const int rc = model_eval(m, t, y, m->ydot_ws, NULL);
   f[0] = m->inner_force[0];
   f[1] = m->inner_force[1];
-  for (int i = 0; i < m->dimr; i++) f[2 + i] = m->fr[i];
+  /* the translation and the integrated modes (none on the quasi-static ring,
+   * whose flexure is in balance by construction) */
+  const int nf = m->ges ? 2 + 2 * m->L.nmodes : 0;
+  for (int i = 0; i < nf; i++) f[2 + i] = m->fr[i];
   return rc;
 }
 
@@ -1242,9 +1540,10 @@ static double outer_raceway(model *m, const double *y, double c, double s, doubl
   *oy = y[L->outer];
   *oz = y[L->outer + 1];
   if (m->nm > 0) {
+    const double *ms = mode_state(m, y);
     trig_fill(c, s, m->nm, m->ck, m->sk);
     for (int q = 0; q < m->nm; q++) {
-      const double *ym = y + L->modes + 4 * q;
+      const double *ym = ms + 4 * q;
       w += ym[0] * m->ck[q] + ym[1] * m->sk[q];
     }
   }
@@ -1367,7 +1666,10 @@ void model_roller_tilt_balance(model *m, const double *y, int j, double g[2], do
   }
 }
 
-/* Sleeve displacement (u_r, u_t) at azimuth e from the GES ring state. */
+/* Sleeve displacement (u_r, u_t) at azimuth e from the GES ring state
+ * (the quasi-static flexure: the last qs_flexure), as the coupling imposes
+ * it on a beam end there (ges_coupling_end; u_r is the full radial
+ * displacement in every coupling). */
 static void sleeve_displacement(const model *m, const double *y, double e, double *ur,
                                 double *ut)
 {
@@ -1375,9 +1677,8 @@ static void sleeve_displacement(const model *m, const double *y, double e, doubl
   const double c = cos(e), s = sin(e);
   const double oy = y[L->outer], oz = y[L->outer + 1];
   double w = 0.0, v = 0.0;
-  if (m->nm > 0) ring_displacement_state(&m->ring, y + L->modes, e, &w, &v);
-  *ur = oy * c + oz * s + w;
-  *ut = -oy * s + oz * c + v;
+  if (m->nm > 0) ring_displacement_state(&m->ring, mode_state(m, y), e, &w, &v);
+  ges_coupling_end(m->coupling, oy * c + oz * s, -oy * s + oz * c, w, v, ur, ut);
 }
 
 void model_probe_state(model *m, double t, const double *y, model_probe *out)
@@ -1408,7 +1709,7 @@ void model_probe_state(model *m, double t, const double *y, model_probe *out)
     }
     out->beam_stress_max = smax;
     out->flexure_max =
-        m->nm > 0 ? ring_flexure_max_state(&m->ring, y + L->modes, m->flex_ns, m->flex_tab) : 0.0;
+        m->nm > 0 ? ring_flexure_max_state(&m->ring, mode_state(m, y), m->flex_ns, m->flex_tab) : 0.0;
   }
 }
 
@@ -1424,6 +1725,11 @@ void model_energy(model *m, const double *y, double *kinetic, double *potential)
   const model_layout *L = &m->L;
   const model_masses *ms = &m->mass;
   double T = 0.0, V = 0.0;
+  if (m->qsr) {
+    /* the flexure that goes with y (a failure leaves the last one) */
+    border B;
+    (void)model_fill_border_flexure(m, y, &B);
+  }
   for (int j = 0; j < m->Z; j++) {
     const double *yr = y + L->roller0 + m->stride * j;
     const double r = yr[0], rd = yr[1], th = yr[2], thd = yr[3], om = yr[4];
@@ -1453,7 +1759,7 @@ void model_energy(model *m, const double *y, double *kinetic, double *potential)
     if (m->ges) {
       oy = y[L->outer];
       oz = y[L->outer + 1];
-      if (m->nm > 0) w = ring_radial_state(&m->ring, y + L->modes, th);
+      if (m->nm > 0) w = ring_radial_state(&m->ring, mode_state(m, y), th);
     }
     const double dout = hypot(py - oy, pz - oz) + m->halfD - m->R_or - w;
     /* the potential of the same exact per-slice law as the forces */
@@ -1485,18 +1791,33 @@ void model_energy(model *m, const double *y, double *kinetic, double *potential)
     oz = yo[1];
     T += 0.5 * ms->outer * (yo[2] * yo[2] + yo[3] * yo[3]);
     V -= ms->outer * (m->g_y * oy + m->g_z * oz);
+    const double *mst = m->nm > 0 ? mode_state(m, y) : NULL;
     for (int q = 0; q < m->nm; q++) {
-      const double *ym = y + L->modes + 4 * q;
+      const double *ym = mst + 4 * q;
       const int k = q + 2;
       T += 0.5 * ms->modal[k] * (ym[2] * ym[2] + ym[3] * ym[3]);
-      V += 0.5 * m->ring.Kk[k] * (ym[0] * ym[0] + ym[1] * ym[1]);
+      if (m->coupling == GES_COUPLING_BEAM)
+        V += 0.5 * m->ring.Kk[k] * (ym[0] * ym[0] + ym[1] * ym[1]);
+    }
+    if (m->coupling != GES_COUPLING_BEAM) {
+      /* ring and beams: (1/2) x^T K x of the assembled ring matrix (its
+       * blocks mix the full and the radial beam matrix) */
+      double *x = m->fr; /* scratch: the ring coordinates */
+      x[0] = oy;
+      x[1] = oz;
+      for (int q = 0; q < m->nm; q++) {
+        x[2 + 2 * q] = mst[4 * q];
+        x[3 + 2 * q] = mst[4 * q + 1];
+      }
+      for (int e = 0; e < m->nkc; e++) V += 0.5 * m->kc[e].k * x[m->kc[e].i] * x[m->kc[e].j];
     }
     const double Hp = m->p.ges.groove_gap, ks = m->p.ges.stop_stiffness;
     for (int p = 0; p < m->nbeam; p++) {
       double ur, ut;
       sleeve_displacement(m, y, m->beam_eps[p], &ur, &ut);
       const double (*K)[2] = m->beam.K_rt;
-      V += 0.5 * (K[0][0] * ur * ur + 2.0 * K[0][1] * ur * ut + K[1][1] * ut * ut);
+      if (m->coupling == GES_COUPLING_BEAM)
+        V += 0.5 * (K[0][0] * ur * ur + 2.0 * K[0][1] * ur * ut + K[1][1] * ut * ut);
       for (int e = 0; e < 2; e++) {
         double u = ur, dummy;
         if (e == 1) sleeve_displacement(m, y, m->beam_eps[p] + m->beam.phi, &u, &dummy);

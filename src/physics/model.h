@@ -126,6 +126,21 @@ unsigned model_get_flags(const model *m);
  * default 1). */
 void model_set_load_scale(model *m, double s);
 
+/* The ring flexure at the state y: a[k], b[k] (m, k = 2..K, the rest 0):
+ * the mode states of the modal ring, the static condensation on the outer
+ * contact loads at y of the quasi-static ring (RING_QUASI_STATIC), zero on
+ * a rigid ring or the rigid support.  Returns 0, or 1 when the
+ * condensation does not converge. */
+int model_flexure(model *m, const double *y, double *a, double *b);
+
+/* Start the quasi-static ring's next condensation from a[k], b[k] (e.g.
+ * the static solution); no effect on the other forms. */
+void model_seed_flexure(model *m, const double *a, const double *b);
+
+/* Condensations of the quasi-static ring so far and their Newton
+ * iterations (0 on the other forms). */
+void model_flexure_counters(const model *m, long *solves, long *iterations);
+
 /* Generalized forces on the rings at the state y (what model_rhs divides by
  * the masses), N: f[0..1] inner ring (y, z); on the GES support f[2..3]
  * outer ring (y, z) and f[4 + 2 (k-2)], f[5 + 2 (k-2)] the modal forces of

@@ -85,6 +85,20 @@ struct model {
   double *flex_tab;            /* their cos/sin k theta [2 nm flex_ns]    */
   double inner_force[2];       /* last total force on the inner ring, N   */
   double *jy, *jf0, *jf1;      /* Jacobian workspace [n]                  */
+  /* quasi-static ring (RING_QUASI_STATIC): the flexure q = (a_2, b_2, ..,
+   * a_K, b_K) is no state but the solution of K_ff q + K_ft x_t =
+   * sum_j Q_j phi(theta_j) at every evaluation (model.c qs_flexure) */
+  int qsr;                     /* 1: quasi-static ring                    */
+  int coupling;                /* ges_coupling                            */
+  int nkff, nkft;              /* nonzeros of the flexure blocks K_ff and */
+  int *kff_i, *kff_j, *kft_i, *kft_j; /* K_ft of the ring matrix (rows and */
+  double *kff_v, *kft_v;       /* columns from 0 = a_2), N/m              */
+  double *qs_q;                /* the last solution q [d], m (warm start) */
+  double *qs_J, *qs_R, *qs_dq; /* Newton workspace [d][d], [d], [d]       */
+  double *qs_phi;              /* phi(theta_j) of every roller [Z][d]      */
+  double *qs_del0, *qs_tilt;   /* approach without flexure, tilt [Z]      */
+  double *qs_ym;               /* q packed as mode states (rates 0) [4 nm] */
+  long qs_solves, qs_iters;    /* condensations and Newton iterations     */
 };
 
 /* cos k th, sin k th for k = 2..K+... into c[k-2], s[k-2] by the Chebyshev
@@ -131,6 +145,11 @@ typedef struct roller_res {
 
 /* Fill the border states from y (the ring coordinates into m->xr, m->vr). */
 void model_fill_border(model *m, const double *y, border *B);
+
+/* model_fill_border, and on the quasi-static ring the flexure that goes
+ * with y (into m->xr[2..], rates 0).  Returns 0, or 1 (recoverable) when
+ * the condensation does not converge. */
+int model_fill_border_flexure(model *m, const double *y, border *B);
 
 /* Roller j with state yr[0..stride-1] against the border states B.  qm
  * (2 nm, written) receives its generalized loads on the outer ring modes.

@@ -31,6 +31,24 @@ typedef enum crown_profile {
 typedef enum support_kind { SUPPORT_RIGID = 0, SUPPORT_GES } support_kind;
 typedef enum dof_kind { DOF_PLANAR = 0, DOF_SPATIAL } dof_kind;
 
+/* Outer ring flexure (docs/model.md, "Model forms"). */
+typedef enum ring_flexure {
+  RING_MODAL = 0,       /* modes k = 2..K with inertia (MODEL.md section 8)   */
+  RING_QUASI_STATIC,    /* the same modes condensed statically on the current
+                           outer contact loads at every evaluation (MODEL.md
+                           section 17): no flexural states                   */
+  RING_RIGID            /* no flexure: the ring translates on the support    */
+} ring_flexure;
+
+/* How the GES beams act on the outer ring (docs/model.md, "Model forms"). */
+typedef enum ges_coupling {
+  GES_COUPLING_BEAM = 0, /* full 2x2 beam stiffness K_rt at end B (section 9) */
+  GES_COUPLING_RADIAL,   /* radial springs K_rr at eps_p on translation and
+                            flexure, no tangential coupling (section 17)      */
+  GES_COUPLING_SEED      /* translation by the full beam forces, flexure by
+                            the radial springs (the seed's literal text)      */
+} ges_coupling;
+
 typedef struct bearing_params {
   int roller_count;          /* Z                                          */
   double roller_diameter;    /* D, m                                       */
@@ -113,10 +131,13 @@ typedef struct ges_params {
   double damping_ratio;      /* structural damping of the beams            */
   double stop_stiffness;     /* travel stop contact stiffness, N/m         */
   double allowable_stress;   /* Pa                                         */
+  int coupling;              /* ges_coupling                               */
 } ges_params;
 
 typedef struct ring_params {
-  int modes;                 /* K: flexural modes 2..K; 1 = rigid ring     */
+  int flexure;               /* ring_flexure                               */
+  int modes;                 /* K: flexural modes 2..K of the flexible
+                                forms (ring_init uses K = 1 for RING_RIGID) */
   double damping_ratio;      /* zeta_k of each flexural mode               */
   double outer_ring_mass;    /* kg; 0 = from geometry                      */
   int sleeve_integrated;     /* 1: GES sleeve adds to the ring section     */

@@ -34,7 +34,7 @@
 gs_status ring_init(const gs_params *p, ring_modes *r, gs_error *err)
 {
   const bearing_params *bp = &p->bearing;
-  const int K = p->ring.modes;
+  const int K = p->ring.flexure == RING_RIGID ? 1 : p->ring.modes;
   if (K < 1 || K > GS_MAX_MODES)
     return GS_FAIL(err, GS_EINPUT, "ring: modes K = %d outside 1..%d", K, GS_MAX_MODES);
   if (!(bp->width > 0.0) || !(bp->E > 0.0) || !(bp->density > 0.0))
@@ -253,11 +253,18 @@ gs_status ring_supported_modes(const ring_modes *r, const ges_params *g, const g
       Gt[i] = -t.s1 / (double)k;
       Gt[i + 1] = t.c1 / (double)k;
     }
-    /* K += G^T K_rt G with G = [Gr; Gt]. */
+    /* K += G^T K_c G with G = [Gr; Gt], K_c the coupling's beam matrix
+     * for the block of row i and column j (ges_coupling_K) */
+    double Kt[2][2], Kx[2][2];
+    ges_coupling_K(b, g->coupling, 0, Kt);
+    ges_coupling_K(b, g->coupling, 1, Kx);
     for (int j = 0; j < nd; j++) {
-      const double fr = b->K_rt[0][0] * Gr[j] + b->K_rt[0][1] * Gt[j];
-      const double ft = b->K_rt[1][0] * Gr[j] + b->K_rt[1][1] * Gt[j];
-      for (int i = 0; i < nd; i++) Km[j * nd + i] += Gr[i] * fr + Gt[i] * ft;
+      const double fr = Kt[0][0] * Gr[j] + Kt[0][1] * Gt[j];
+      const double ft = Kt[1][0] * Gr[j] + Kt[1][1] * Gt[j];
+      const double fxr = Kx[0][0] * Gr[j] + Kx[0][1] * Gt[j];
+      const double fxt = Kx[1][0] * Gr[j] + Kx[1][1] * Gt[j];
+      for (int i = 0; i < nd; i++)
+        Km[j * nd + i] += i < 2 && j < 2 ? Gr[i] * fr + Gt[i] * ft : Gr[i] * fxr + Gt[i] * fxt;
     }
   }
   lapack_int info = LAPACKE_dsygv(LAPACK_COL_MAJOR, 1, 'N', 'U', (lapack_int)nd, Km,

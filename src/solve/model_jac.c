@@ -115,7 +115,7 @@ static int roller_columns(model *m, int j, const double *y, const border *B,
                           const roller_res *base, double *J)
 {
   const model_layout *L = &m->L;
-  const int n = L->n, nm = m->nm;
+  const int n = L->n;
   const int qs = (m->flags & MODEL_QUASISTATIC) != 0;
   const double mi = m->mass.inner, mc = m->mass.cage, Jc = m->mass.cage_inertia;
   const double mo = m->mass.outer;
@@ -152,7 +152,7 @@ static int roller_columns(model *m, int j, const double *y, const border *B,
     if (m->ges) {
       col[L->outer + 2] = (o.fo[0] - base->fo[0]) / (h * mo);
       col[L->outer + 3] = (o.fo[1] - base->fo[1]) / (h * mo);
-      for (int q = 0; q < nm; q++) {
+      for (int q = 0; q < L->nmodes; q++) {
         const double M = m->mass.modal[q + 2];
         col[L->modes + 4 * q + 2] = (m->qm2[2 * q] - m->qm[2 * q]) / (h * M);
         col[L->modes + 4 * q + 3] = (m->qm2[2 * q + 1] - m->qm[2 * q + 1]) / (h * M);
@@ -302,24 +302,26 @@ static int full_columns(model *m, double t, const double *y, const double *fb, d
 int model_jacobian(model *m, double t, const double *y, const double *f0, double *J)
 {
   const model_layout *L = &m->L;
-  const int n = L->n, Z = m->Z, nm = m->nm;
+  const int n = L->n, Z = m->Z;
   double *fb = m->jf0;
   int rc = 0;
   if (f0) memcpy(fb, f0, (size_t)n * sizeof *fb);
   else if ((rc = model_eval(m, t, y, fb, NULL)) != 0) return rc;
   for (int i = 0; i < n * n; i++) J[i] = 0.0;
 
-  /* roller columns: only roller j's own contribution changes */
+  /* roller columns: only roller j's own contribution changes (on the
+   * quasi-static ring with the flexure of y held: an inexact Newton
+   * matrix that keeps the arrowhead, docs/model.md section 13) */
   border B;
-  model_fill_border(m, y, &B);
+  if (model_fill_border_flexure(m, y, &B)) return 1;
   const int sr = m->stride;
   for (int j = 0; j < Z; j++) {
     const int r0 = L->roller0 + sr * j;
     roller_res base;
     if (model_roller_eval(m, j, y + r0, &B, &base, m->qm, NULL)) return 1;
     if (roller_columns(m, j, y, &B, &base, J)) return 1;
-    if (nm > 0 && roller_mode_columns(m, j, y, &B, &base, J)) return 1;
+    if (L->nmodes > 0 && roller_mode_columns(m, j, y, &B, &base, J)) return 1;
   }
-  if (nm > 0) ring_mode_columns(m, y, J);
+  if (L->nmodes > 0) ring_mode_columns(m, y, J);
   return full_columns(m, t, y, fb, J);
 }

@@ -307,7 +307,13 @@ gs_status qs_solve(const gs_params *p, qs_result *r, gs_error *err)
   qs_ctx c;
   memset(&c, 0, sizeof c);
   double *x0 = NULL;
-  if ((st = model_create(p, &c.m, err)) != GS_OK) return st;
+  /* The quasi-static ring's flexure is the static condensation of the
+   * modal ring (model.c qs_flexure): at equilibrium the two forms agree,
+   * so the modal form with the same coupling is solved, its modal
+   * amplitudes being the quasi-static flexure of the answer. */
+  gs_params pm = *p;
+  if (pm.ring.flexure == RING_QUASI_STATIC) pm.ring.flexure = RING_MODAL;
+  if ((st = model_create(&pm, &c.m, err)) != GS_OK) return st;
   model_set_flags(c.m, MODEL_QUASISTATIC);
   c.L = model_get_layout(c.m);
   const model_layout *L = c.L;

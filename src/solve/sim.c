@@ -275,6 +275,7 @@ static gs_status setup_cvode(run *R, sim_result *r, gs_error *err)
   if (!R->yi || !R->atol) return GS_FAIL(err, GS_ENOMEM, "simulate: out of memory");
   gs_status st = qs_initial_state(R->m, &R->qs, N_VGetArrayPointer(R->y), err);
   if (st) return st;
+  model_seed_flexure(R->m, R->qs.modes_a, R->qs.modes_b);
   fill_atol(R, N_VGetArrayPointer(R->atol));
   R->cv = CVodeCreate(CV_BDF, R->sun);
   if (!R->cv) return GS_FAIL(err, GS_ENOMEM, "simulate: CVodeCreate failed");
@@ -465,6 +466,7 @@ static void fill_counters(run *R, sim_result *r)
   }
   r->time_rhs_s = rhs_t;
   r->time_jac_s = jac_t;
+  model_flexure_counters(R->m, &r->flexure_solves, &r->flexure_iterations);
   r->time_linsol_s = R->t_lin;
   r->time_sample_s = R->t_sample;
 }

@@ -82,6 +82,8 @@ typedef struct sim_result {
   double time_linsol_s;        /* linear solver setups and solves, s       */
   double time_sample_s;        /* dense output and probes of the samples, s*/
   long jac_rhs_equiv;          /* Jacobian cost in full rhs evaluations    */
+  long flexure_solves;         /* quasi-static ring: condensations, and    */
+  long flexure_iterations;     /* their Newton iterations (0 otherwise)    */
   /* spatial model (model.dof = spatial; zero in the planar model) */
   double max_roller_tilt;      /* largest |beta_j| in the window, rad      */
   double max_roller_skew;      /* largest |psi_j| in the window, rad       */

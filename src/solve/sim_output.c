@@ -161,6 +161,10 @@ json_t *sim_result_json(const sim_result *r)
   json_object_set_new(c, "nonlin_fails", json_integer(r->nonlin_fails));
   json_object_set_new(c, "err_test_fails", json_integer(r->err_test_fails));
   json_object_set_new(c, "jac_rhs_equiv", json_integer(r->jac_rhs_equiv));
+  if (r->flexure_solves > 0) {
+    json_object_set_new(c, "flexure_solves", json_integer(r->flexure_solves));
+    json_object_set_new(c, "flexure_newton_iters", json_integer(r->flexure_iterations));
+  }
   json_object_set_new(j, "cvode", c);
   json_t *tm = json_object();
   json_object_set_new(tm, "rhs_s", json_real(r->time_rhs_s));

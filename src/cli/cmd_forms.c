@@ -1,0 +1,156 @@
+/* cmd_forms.c - `gesopt forms FILE [--fr NEWTON] [--speed RPM] [--out DIR]
+ * [--jobs N] [--set key=value ...] [--json]`: the model-form spread of the
+ * config's design (studies/forms.h): its level at the operating point
+ * under the six model forms (ring.flexure modal | quasi_static x
+ * ges.coupling beam | radial | seed) and on the rigid support.  Writes
+ * DIR/forms.json (default DIR forms) and keeps the simulations in
+ * DIR/store*.sqlite (a second run re-simulates nothing).  Exit 0 when the
+ * seven runs were answered (a run that is not steady is a result), 1 for a
+ * failed or interrupted run, 2 for bad usage. */
+#include "cli/cli.h"
+#include "io/fileio.h"
+#include "studies/forms.h"
+
+#include <getopt.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static const char usage_line[] =
+    "gesopt forms FILE [--fr NEWTON] [--speed RPM] [--out DIR] [--jobs N] [--set key=value ...] "
+    "[--json]";
+
+typedef struct forms_args {
+  cli_common c;
+  const char *out_dir;
+  long jobs;
+  double fr, rpm; /* NAN: the config's operating point */
+} forms_args;
+
+/* 0: go on; otherwise the exit status. */
+static int forms_parse(int argc, char **argv, forms_args *a)
+{
+  static const struct option opts[] = {
+    {"fr", required_argument, NULL, 'F'},
+    {"speed", required_argument, NULL, 'R'},
+    {"out", required_argument, NULL, 'o'},
+    {"jobs", required_argument, NULL, 'J'},
+    CLI_COMMON_LONGOPTS,
+  };
+  memset(a, 0, sizeof *a);
+  a->out_dir = "forms";
+  a->jobs = 1;
+  a->fr = a->rpm = NAN;
+  int ch, rc;
+  optind = 1;
+  opterr = 0;
+  while ((ch = getopt_long(argc, argv, "F:R:o:J:" CLI_COMMON_SHORTOPTS, opts, NULL)) != -1) {
+    switch (ch) {
+    case 'F': {
+      char *end = NULL;
+      a->fr = strtod(optarg, &end);
+      if (!end || *end || !(a->fr >= 0.0))
+        return cli_usage_error("forms", usage_line, "--fr: expected a load >= 0 N, found '%s'",
+                               optarg);
+      break;
+    }
+    case 'R': {
+      char *end = NULL;
+      a->rpm = strtod(optarg, &end);
+      if (!end || *end || !(a->rpm > 0.0))
+        return cli_usage_error("forms", usage_line, "--speed: expected a speed > 0 r/min, found '%s'",
+                               optarg);
+      break;
+    }
+    case 'o': a->out_dir = optarg; break;
+    case 'J':
+      if (cli_parse_count("forms", NULL, "--jobs", optarg, 1, 4096, &a->jobs)) return 2;
+      break;
+    default:
+      rc = cli_common_option("forms", usage_line, ch, argv, &a->c);
+      if (rc != CLI_GO) return rc;
+    }
+  }
+  if (cli_take_file("forms", usage_line, argc, argv, &a->c)) return 2;
+  return CLI_GO;
+}
+
+static void forms_print(const forms_spread *f, const char *out_dir)
+{
+  printf("model-form spread at %.0f N, %.0f r/min (levels in dB re 9.81e-3 m/s^2)\n", f->load_N,
+         f->speed_rpm);
+  if (f->rigid_steady) printf("  rigid support                %8.2f dB\n", f->rigid_dB);
+  else printf("  rigid support                not steady\n");
+  for (int i = 0; i < FORMS_COUNT; i++) {
+    const forms_row *r = &f->row[i];
+    char name[64];
+    snprintf(name, sizeof name, "%s / %s%s", forms_flexure_name(r->flexure),
+             forms_coupling_name(r->coupling), i == f->default_row ? " (config)" : "");
+    if (!r->steady) {
+      printf("  %-28s not steady: %s\n", name, r->reason);
+      continue;
+    }
+    if (fabs(r->reduction_dB) <= FORMS_SCATTER_DB)
+      printf("  %-28s %8.2f dB  no difference from the rigid support beyond the level's scatter "
+             "(%+.2f dB)\n", name, r->level_dB, -r->reduction_dB);
+    else
+      printf("  %-28s %8.2f dB  %s the rigid support by %.2f dB\n", name, r->level_dB,
+             r->reduction_dB > 0.0 ? "quieter than" : "louder than", fabs(r->reduction_dB));
+  }
+  printf("wrote %s/forms.json\n", out_dir);
+}
+
+int cmd_forms(int argc, char **argv)
+{
+  forms_args a;
+  int rc = forms_parse(argc, argv, &a);
+  if (rc != CLI_GO) return rc;
+  gs_error err;
+  gs_error_clear(&err);
+  gs_params *p = malloc(sizeof *p);
+  cli_study cs;
+  memset(&cs, 0, sizeof cs);
+  json_t *j = NULL;
+  rc = 0;
+  if (!p) {
+    fprintf(stderr, "gesopt forms: out of memory\n");
+    rc = 1;
+    goto cleanup;
+  }
+  if ((rc = cli_load("forms", &a.c, p)) != 0) goto cleanup;
+  if (!isnan(a.fr)) p->operating.radial_load = a.fr;
+  if (!isnan(a.rpm)) p->operating.speed = a.rpm * M_PI / 30.0;
+  if ((rc = cli_study_begin("forms", &cs, p, a.out_dir, (int)a.jobs, &argc, &argv)) != 0 ||
+      cs.worker)
+    goto cleanup;
+  /* the forms change the model hash: the workers of an MPI run cannot
+   * take them, so the spread runs on this process's threads */
+  cs.s.mpi_base = NULL;
+  forms_spread f;
+  gs_status st = forms_spread_run(p, &cs.s, &f, &err);
+  if (st != GS_OK) {
+    rc = st == GS_EINTR ? cli_study_interrupted("forms", st, a.out_dir, argc, argv, 1)
+                        : cli_report("forms", &err);
+    goto cleanup;
+  }
+  j = forms_spread_json(&f);
+  char path[4096];
+  snprintf(path, sizeof path, "%s/forms.json", a.out_dir);
+  char *text = json_dumps(j, JSON_INDENT(2) | JSON_REAL_PRECISION(10));
+  const gs_status ws = text ? fio_write_file(path, text, strlen(text), &err)
+                            : gs_error_set(&err, GS_ENOMEM, "%s: out of memory", path);
+  free(text);
+  if (ws != GS_OK) {
+    rc = cli_report("forms", &err);
+    goto cleanup;
+  }
+  if (a.c.json) rc = cli_print_json(json_incref(j)) ? 1 : 0;
+  else forms_print(&f, a.out_dir);
+
+cleanup:
+  json_decref(j);
+  cli_study_close(&cs);
+  free(p);
+  return rc;
+}

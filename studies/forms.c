@@ -1,0 +1,104 @@
+/*
+ * forms.c - the model-form spread of one design (forms.h).
+ */
+#include "studies/forms.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+static const char *const flexure_names[] = {"modal", "quasi_static", "rigid"};
+static const char *const coupling_names[] = {"beam", "radial", "seed"};
+
+const char *forms_flexure_name(int flexure)
+{
+  return flexure >= 0 && flexure <= RING_RIGID ? flexure_names[flexure] : "?";
+}
+
+const char *forms_coupling_name(int coupling)
+{
+  return coupling >= 0 && coupling <= GES_COUPLING_SEED ? coupling_names[coupling] : "?";
+}
+
+gs_status forms_spread_run(const gs_params *p, const study_setup *s, forms_spread *out,
+                           gs_error *err)
+{
+  memset(out, 0, sizeof *out);
+  gs_params ps[FORMS_COUNT + 1];
+  study_req req[FORMS_COUNT + 1];
+  memset(req, 0, sizeof req);
+  out->default_row = -1;
+  for (int i = 0; i < FORMS_COUNT; i++) {
+    ps[i] = *p;
+    ps[i].ring.flexure = i < 3 ? RING_MODAL : RING_QUASI_STATIC;
+    ps[i].ges.coupling = i % 3;
+    ps[i].model.support = SUPPORT_GES;
+    req[i].p = &ps[i];
+    req[i].support = SUPPORT_GES;
+    out->row[i].flexure = ps[i].ring.flexure;
+    out->row[i].coupling = ps[i].ges.coupling;
+    if (p->ring.flexure == ps[i].ring.flexure && p->ges.coupling == ps[i].ges.coupling)
+      out->default_row = i;
+  }
+  ps[FORMS_COUNT] = *p;
+  ps[FORMS_COUNT].model.support = SUPPORT_RIGID;
+  req[FORMS_COUNT].p = &ps[FORMS_COUNT];
+  req[FORMS_COUNT].support = SUPPORT_RIGID;
+  out->load_N = p->operating.radial_load;
+  out->speed_rpm = p->operating.speed * 30.0 / M_PI;
+  const gs_status st = study_evaluate(s, study_hash(p), "forms", FORMS_COUNT + 1, req, err);
+  if (st != GS_OK) return st;
+  const study_req *rr = &req[FORMS_COUNT];
+  out->rigid_steady = rr->status == GS_OK && rr->r.steady;
+  out->rigid_dB = out->rigid_steady ? rr->r.level_dB : (double)NAN;
+  for (int i = 0; i < FORMS_COUNT; i++) {
+    forms_row *f = &out->row[i];
+    const study_req *q = &req[i];
+    f->steady = q->status == GS_OK && q->r.steady;
+    f->level_dB = f->steady ? q->r.level_dB : (double)NAN;
+    f->reduction_dB = f->steady && out->rigid_steady ? out->rigid_dB - f->level_dB : (double)NAN;
+    f->cage_slip = f->steady ? q->r.cage_slip : (double)NAN;
+    f->f_vc = f->steady ? q->r.f_vc : (double)NAN;
+    f->beam_stress_max = f->steady ? q->r.beam_stress_max : (double)NAN;
+    if (!f->steady)
+      snprintf(f->reason, sizeof f->reason, "%s",
+               q->status != GS_OK ? q->msg : q->r.reason);
+  }
+  return GS_OK;
+}
+
+static json_t *num(double v) { return isfinite(v) ? json_real(v) : json_null(); }
+
+json_t *forms_spread_json(const forms_spread *f)
+{
+  json_t *j = json_object();
+  json_object_set_new(j, "radial_load_N", json_real(f->load_N));
+  json_object_set_new(j, "speed_rpm", json_real(f->speed_rpm));
+  json_object_set_new(j, "level_reference", json_string("dB re 9.81e-3 m/s^2"));
+  json_object_set_new(j, "rigid_level_dB", num(f->rigid_dB));
+  json_t *rows = json_array();
+  for (int i = 0; i < FORMS_COUNT; i++) {
+    const forms_row *r = &f->row[i];
+    json_t *o = json_object();
+    json_object_set_new(o, "ring_flexure", json_string(forms_flexure_name(r->flexure)));
+    json_object_set_new(o, "ges_coupling", json_string(forms_coupling_name(r->coupling)));
+    json_object_set_new(o, "default", json_boolean(i == f->default_row));
+    json_object_set_new(o, "steady", json_boolean(r->steady));
+    json_object_set_new(o, "level_dB", num(r->level_dB));
+    json_object_set_new(o, "reduction_dB", num(r->reduction_dB));
+    json_object_set_new(o, "cage_slip", num(r->cage_slip));
+    json_object_set_new(o, "f_vc_Hz", num(r->f_vc));
+    json_object_set_new(o, "beam_stress_max_MPa", num(r->beam_stress_max * 1e-6));
+    if (!r->steady) json_object_set_new(o, "reason", json_string(r->reason));
+    json_array_append_new(rows, o);
+  }
+  json_object_set_new(j, "forms", rows);
+  double lo = INFINITY, hi = -INFINITY;
+  for (int i = 0; i < FORMS_COUNT; i++)
+    if (f->row[i].steady) {
+      lo = fmin(lo, f->row[i].level_dB);
+      hi = fmax(hi, f->row[i].level_dB);
+    }
+  json_object_set_new(j, "spread_dB", isfinite(lo) ? json_real(hi - lo) : json_null());
+  return j;
+}

@@ -1,0 +1,61 @@
+/*
+ * forms.h - the model-form spread of one design: its level at one
+ * operating point under every model form of the outer ring and the GES
+ * coupling (ring.flexure modal | quasi_static, ges.coupling beam | radial
+ * | seed: six forms; docs/model.md section 13) and on the rigid support,
+ * so that a designer sees how much the answer depends on the form.
+ *
+ * The seven simulations go through the study engine (study.h): the store
+ * of the study folder serves what it holds, the rest runs in parallel.
+ * Nothing here prints.
+ */
+#ifndef GS_FORMS_H
+#define GS_FORMS_H
+
+#include "base/err.h"
+#include "physics/params.h"
+#include "studies/study.h"
+
+#include <jansson.h>
+
+#define FORMS_COUNT 6
+/* The scatter of one level (dB): a level moves by up to this much under
+ * a perturbation far below the model's accuracy (docs/validation.md
+ * section 1.2: 0.1-0.3 dB); differences within it are no difference. */
+#define FORMS_SCATTER_DB 0.3
+
+typedef struct forms_row {
+  int flexure;            /* ring_flexure                                  */
+  int coupling;           /* ges_coupling                                  */
+  int steady;             /* 1: level_dB is valid                          */
+  double level_dB;        /* inner ring level, dB re 9.81e-3 m/s^2         */
+  double reduction_dB;    /* rigid level - level_dB (> 0: quieter)         */
+  double cage_slip;       /* fraction                                      */
+  double f_vc;            /* Hz                                            */
+  double beam_stress_max; /* Pa                                            */
+  char reason[160];       /* why not steady, "" if steady                  */
+} forms_row;
+
+typedef struct forms_spread {
+  forms_row row[FORMS_COUNT]; /* modal beam, radial, seed, quasi_static ... */
+  int default_row;        /* the row of the given config's own form, -1 if
+                             its form (e.g. a rigid ring) is not one of six */
+  int rigid_steady;
+  double rigid_dB;        /* the rigid support's level, dB                  */
+  double load_N, speed_rpm;
+} forms_spread;
+
+/* Simulate p's design at p->operating under the six forms and on the rigid
+ * support.  GS_OK when every request was answered (see each row's steady),
+ * else as study_evaluate. */
+gs_status forms_spread_run(const gs_params *p, const study_setup *s, forms_spread *out,
+                           gs_error *err);
+
+/* The spread as JSON (new reference). */
+json_t *forms_spread_json(const forms_spread *f);
+
+/* The names of a form's two keys ("modal", "beam", ...). */
+const char *forms_flexure_name(int flexure);
+const char *forms_coupling_name(int coupling);
+
+#endif
