@@ -7,6 +7,7 @@
  * DIR/store*.sqlite (a second run re-simulates nothing).  Exit 0 when the
  * seven runs were answered (a run that is not steady is a result), 1 for a
  * failed or interrupted run, 2 for bad usage. */
+#include "base/alloc.h"
 #include "cli/cli.h"
 #include "io/fileio.h"
 #include "studies/forms.h"
@@ -108,7 +109,7 @@ int cmd_forms(int argc, char **argv)
   if (rc != CLI_GO) return rc;
   gs_error err;
   gs_error_clear(&err);
-  gs_params *p = malloc(sizeof *p);
+  gs_params *p = gs_malloc(sizeof *p);
   cli_study cs;
   memset(&cs, 0, sizeof cs);
   json_t *j = NULL;
@@ -138,7 +139,7 @@ int cmd_forms(int argc, char **argv)
   char path[4096];
   snprintf(path, sizeof path, "%s/forms.json", a.out_dir);
   char *text = json_dumps(j, JSON_INDENT(2) | JSON_REAL_PRECISION(10));
-  const gs_status ws = text ? fio_write_file(path, text, strlen(text), &err)
+  const gs_status ws = text ? fileio_write_file(path, text, strlen(text), &err)
                             : gs_error_set(&err, GS_ENOMEM, "%s: out of memory", path);
   free(text);
   if (ws != GS_OK) {
@@ -150,7 +151,7 @@ int cmd_forms(int argc, char **argv)
 
 cleanup:
   json_decref(j);
-  cli_study_close(&cs);
-  free(p);
+  cli_study_destroy(&cs);
+  gs_free(p);
   return rc;
 }

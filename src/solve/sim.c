@@ -732,6 +732,9 @@ gs_status sim_run(const gs_params *p, const sim_options *opt, sim_result *r, gs_
   r->status = GS_EINTERNAL;
   r->last_change = (double)NAN;
   r->last_change_metric = -1;
+  r->support = p->model.support;
+  r->ring_flexure = p->ring.flexure;
+  r->ges_coupling = p->ges.coupling;
   R.p = p;
   R.opt = opt;
   R.t0_wall = gs_monotonic_s();

@@ -82,6 +82,8 @@ typedef struct sim_result {
   double time_linsol_s;        /* linear solver setups and solves, s       */
   double time_sample_s;        /* dense output and probes of the samples, s*/
   long jac_rhs_equiv;          /* Jacobian cost in full rhs evaluations    */
+  int support;                 /* the run's support_kind, ring_flexure and */
+  int ring_flexure, ges_coupling; /* ges_coupling (params.h): its model form */
   long flexure_solves;         /* quasi-static ring: condensations, and    */
   long flexure_iterations;     /* their Newton iterations (0 otherwise)    */
   /* spatial model (model.dof = spatial; zero in the planar model) */
