@@ -33,7 +33,7 @@ PACKAGES := build-essential pkg-config libnlopt-dev libsundials-dev \
             libsuitesparse-dev liblapack-dev liblapacke-dev libfftw3-dev \
             libyaml-dev libjansson-dev libsqlite3-dev libcriterion-dev \
             gnuplot-nox libopenmpi-dev openmpi-bin clang libclang-rt-14-dev \
-            valgrind python3
+            valgrind python3 libgsl-dev
 
 WARN    := -Wall -Wextra -Wshadow -Wconversion -Wdouble-promotion \
            -Wstrict-prototypes -Wmissing-prototypes \
@@ -60,7 +60,7 @@ LDLIBS  := -lsundials_cvode -lsundials_kinsol -lsundials_nvecserial \
            -lsundials_sunlinsolklu -lsundials_sunmatrixsparse \
            -lsundials_sunnonlinsolnewton -lklu -lamd -lcolamd -lbtf \
            -lsuitesparseconfig \
-           -lnlopt -lfftw3 -lyaml -ljansson -lsqlite3 -llapacke -llapack \
+           -lnlopt -lgsl -lgslcblas -lfftw3 -lyaml -ljansson -lsqlite3 -llapacke -llapack \
            -lm -fopenmp
 
 ENGINE   := base io physics solve signal
@@ -150,16 +150,22 @@ fuzz: build/fuzz_config
 	@mkdir -p build/fuzz-corpus
 	./build/fuzz_config -max_total_time=$(FUZZ_TIME) build/fuzz-corpus tests/fuzz/corpus
 
-# The main job: the default optimisation, on a budget a new user waits for
-# (RUN_EVALS designs, a few minutes on 2 cores); the full study is
-# `gesopt optimise configs/default.yaml --jobs N` (design.max_evaluations
-# from the config) or the same under mpirun (README).
+# The main job: the default staged optimisation (docs/optimiser.md) on a
+# budget a new user waits for: RUN_SCREEN Sobol designs over every n at the
+# screening fidelity, RUN_SEARCH GP expected-improvement designs, RUN_CONFIRM
+# candidates confirmed at full fidelity with a 12-revolution window, the
+# seed's design, the rigid runs and the design run: about 8 minutes on 2 idle
+# cores (estimated from CPU time; docs/optimiser.md says how).  The full
+# study is `gesopt optimise configs/default.yaml --jobs N` (the config's
+# stage budgets: 48 + 24 + 3) or the same under mpirun (README).
 # scripts/run.sh resumes an earlier runs/default.
-RUN_EVALS ?= 12
-RUN_JOBS  ?= 2
+RUN_SCREEN  ?= 20
+RUN_SEARCH  ?= 8
+RUN_CONFIRM ?= 2
+RUN_JOBS    ?= 2
 
 run: $(BUILD)/gesopt
-	scripts/run.sh ./$(BUILD)/gesopt $(RUN_EVALS) $(RUN_JOBS)
+	scripts/run.sh ./$(BUILD)/gesopt $(RUN_SCREEN) $(RUN_SEARCH) $(RUN_CONFIRM) $(RUN_JOBS)
 
 test: $(BUILD)/gesopt $(BUILD)/gesopt_test $(BUILD)/gesopt_tests
 	GESOPT=./$(BUILD)/gesopt_test ./$(BUILD)/gesopt_tests --jobs 2

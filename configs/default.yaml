@@ -144,7 +144,7 @@ design:
   fix_H: false                               # keep H at ges.beam_thickness_mm
   fix_Hp: false                              # keep H' at ges.groove_gap_mm
   fix_alpha: false                           # keep alpha at ges.transition_angle_deg
-  objective: energy_mean                     # objective over the envelope: energy_mean | worst | mean | mean_std
+  objective: energy_mean                     # objective over the envelope: energy_mean | worst | mean | mean_std | robust (energy mean, averaged over design.tol_* at the staged confirmation)
   kappa: 1                                   # kappa of the mean_std objective (mean + kappa std) [-]
   relative_to_rigid: false                   # objective relative to the same bearing on a rigid support
   safety_factor: 1.5                         # beam stress must stay below ges.allowable_stress / safety_factor [-]
@@ -157,7 +157,7 @@ design:
   min_thickness_mm: 0.2                      # smallest manufacturable beam thickness H [mm]
   algorithm: LN_SBPLX                        # NLopt algorithm name
   local_algorithm: LN_BOBYQA                 # local NLopt algorithm for MLSL / AUGLAG
-  strategy: sweep                            # integer n: sweep (one continuous problem per n) | global (n rounded)
+  strategy: staged                           # search: staged (screening, GP search, confirmation) | sweep (one continuous problem per n) | global (n rounded)
   max_evaluations: 200                       # objective evaluation budget [-]
   max_time_s: 0                              # wall-time budget (0 = none) [s]
   xtol_rel: 0.001                            # relative tolerance on the design variables [-]
@@ -168,4 +168,19 @@ design:
   tol_H_mm: 0.01                             # manufacturing tolerance of H (1 sigma), robustness studies [mm]
   tol_Hp_mm: 0.02                            # manufacturing tolerance of H' (1 sigma) [mm]
   tol_alpha_deg: 0.1                         # manufacturing tolerance of alpha (1 sigma) [deg]
-  robust_samples: 8                          # samples per design in robustness studies [-]
+  robust_samples: 8                          # samples per design in robustness studies and the robust objective [-]
+  # staged strategy (docs/optimiser.md): budget and fidelity of each stage;
+  # a fidelity of 0 keeps the config's own model.slices / steady.* value
+  screen_designs: 48                         # staged: screening sample size (Sobol, every n) [-]
+  screen_sample: sobol                       # staged: screening sample: sobol (design.screen_designs points) | grid (full factorial)
+  grid_levels_n: 0                           # staged grid: values of n, evenly spread over n_min..n_max (0 = every n) [-]
+  grid_levels: 5                             # staged grid: values of each free continuous variable, bounds included [-]
+  screen_slices: 6                           # staged: slices at screening and search (0 = model.slices) [-]
+  screen_measure_revolutions: 2              # staged: measurement window at screening (0 = steady's) [revolutions]
+  screen_max_revolutions: 20                 # staged: simulated-time cap at screening (0 = steady's) [revolutions]
+  search_designs: 24                         # staged: designs of the GP expected-improvement search [-]
+  confirm_count: 3                           # staged: k best candidates re-simulated at full fidelity [-]
+  confirm_slices: 0                          # staged: slices at confirmation (0 = model.slices) [-]
+  confirm_measure_revolutions: 12            # staged: measurement window at confirmation (0 = steady's) [revolutions]
+  confirm_max_revolutions: 0                 # staged: simulated-time cap at confirmation (0 = steady's + the longer window) [revolutions]
+  level_scatter_dB: 0.3                      # scatter (1 sigma) of one simulated level over an 8-revolution window, for the verdict (docs/validation.md) [dB]

@@ -28,6 +28,7 @@ gs_status obj_aggregate(objective_kind kind, double kappa, int count, const doub
     *out = lmax;
     return GS_OK;
   case OBJ_ENERGY_MEAN:
+  case OBJ_ROBUST:
     for (int i = 0; i < count; i++)
       if (w[i] > 0.0) acc += w[i] * pow(10.0, (L[i] - lmax) / 10.0);
     *out = lmax + 10.0 * log10(acc / wsum);
@@ -56,6 +57,7 @@ const char *obj_kind_name(objective_kind kind)
   case OBJ_WORST: return "worst";
   case OBJ_MEAN: return "mean";
   case OBJ_MEAN_STD: return "mean_std";
+  case OBJ_ROBUST: return "robust";
   }
   return "unknown";
 }

@@ -8,6 +8,7 @@
 #include "base/util.h"
 
 #include "optim/objective.h"
+#include "optim/fidelity.h"
 #include "io/fileio.h"
 
 #include <jansson.h>
@@ -22,6 +23,8 @@
 typedef struct opt_eval_rec {
   store_eval e;             /* what goes into the store                      */
   opt_design d;             /* the key's design                              */
+  double lev[GS_MAX_ENVELOPE]; /* GES level per point, dB (NaN: failed)      */
+  int ok[GS_MAX_ENVELOPE];     /* 1: that point was steady                   */
 } opt_eval_rec;
 
 enum { STOP_NONE = 0, STOP_BUDGET, STOP_TIME, STOP_CANCEL, STOP_FATAL, STOP_CALLS };
@@ -70,6 +73,7 @@ struct opt_run {
 
 
 static void logf_(opt_run *o, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+static const char *stop_text(int stop);
 static void logf_(opt_run *o, const char *fmt, ...)
 {
   if (!o->s.log) return;
@@ -112,6 +116,7 @@ gs_status opt_create(const opt_setup *s, opt_run **out, gs_error *err)
   if (!o) return gs_error_set(err, GS_ENOMEM, "optimise: out of memory");
   o->s = *s;
   o->base = *s->base;
+  fidelity_apply(&o->base, &s->fid);
   o->s.base = &o->base;
   o->best = -1;
   const design_params *d = &o->base.design;
@@ -325,6 +330,7 @@ static gs_status rigid_baseline(opt_run *o)
     o->items[i].load = o->pts[i].radial_load;
     o->items[i].speed = o->pts[i].speed;
     o->items[i].support = SUPPORT_RIGID;
+    o->items[i].fid = o->s.fid;
     memset(&keys[i], 0, sizeof keys[i]);
   }
   if (!run_points(o, o->npts, keys)) return o->stop == STOP_FATAL ? o->fatal : GS_EINTR;
@@ -395,6 +401,7 @@ static double eval_points(opt_run *o, const opt_design *d, const opt_key *k, cha
     o->items[i].load = o->pts[i].radial_load;
     o->items[i].speed = o->pts[i].speed;
     o->items[i].support = SUPPORT_GES;
+    o->items[i].fid = o->s.fid;
     keys[i] = *k;
   }
   *complete = run_points(o, o->npts, keys);
@@ -514,6 +521,10 @@ static double eval_design(opt_run *o, const opt_design *raw)
   rec->e.feasible = feasible;
   snprintf(rec->e.status, sizeof rec->e.status, "%s", status);
   rec->e.wall_s = gs_monotonic_s() - t0;
+  for (int i = 0; i < o->npts; i++) {
+    rec->lev[i] = feasible ? o->lev[i] : (double)NAN;
+    rec->ok[i] = feasible ? o->ok[i] : 0;
+  }
   o->nevals++;
   if (o->s.store) {
     st = store_put_eval(o->s.store, &rec->e, &e);
@@ -789,6 +800,93 @@ static void strategy_global(opt_run *o)
   run_nlopt(o, o->alg, sp->nfree, sp->free_var, -1, x, &f);
 }
 
+/* ---- one design at a time, for the staged strategy (optim/stage.h) ---- */
+
+gs_status opt_begin(opt_run *o, gs_error *err)
+{
+  o->t0 = gs_monotonic_s();
+  gs_status st = rigid_baseline(o);
+  if (st != GS_OK && err) {
+    if (o->stop == STOP_FATAL) *err = o->ferr;
+    else gs_error_set(err, GS_EINTR, "optimise: interrupted");
+  }
+  return st;
+}
+
+void opt_set_budget(opt_run *o, int designs)
+{
+  o->max_evals = o->sim_designs + (designs > 0 ? designs : 0);
+}
+
+void opt_set_phase(opt_run *o, const char *phase)
+{
+  snprintf(o->phase, sizeof o->phase, "%s", phase);
+}
+
+gs_status opt_evaluate(opt_run *o, const opt_design *d, opt_eval_info *info, gs_error *err)
+{
+  memset(info, 0, sizeof *info);
+  int before = o->nevals;
+  double f = eval_design(o, d);
+  opt_key k = design_key(d);
+  const opt_eval_rec *r = find_eval(o, &k);
+  if (!r) {
+    info->objective = f;
+    if (o->stop == STOP_FATAL) {
+      if (err) *err = o->ferr;
+      return o->fatal != GS_OK ? o->fatal : GS_EINTERNAL;
+    }
+    if (o->stop == STOP_CANCEL || cancelled(o))
+      return gs_error_set(err, GS_EINTR, "optimise: interrupted");
+    return gs_error_set(err, GS_EINTERNAL, "optimise: %s before the design was evaluated",
+                        stop_text(o->stop));
+  }
+  info->complete = 1;
+  info->is_new = o->nevals > before;
+  info->d = r->d;
+  info->objective = r->e.objective;
+  info->feasible = r->e.feasible;
+  info->con = r->e.con;
+  snprintf(info->status, sizeof info->status, "%s", r->e.status);
+  for (int i = 0; i < o->npts; i++) {
+    info->level_dB[i] = r->lev[i];
+    info->steady[i] = r->ok[i];
+  }
+  return GS_OK;
+}
+
+int opt_points(const opt_run *o, envelope_point *pts, double *rigid_level, int *rigid_steady)
+{
+  for (int i = 0; i < o->npts; i++) {
+    if (pts) pts[i] = o->pts[i];
+    if (rigid_level) rigid_level[i] = o->rigid_level[i];
+    if (rigid_steady) rigid_steady[i] = o->rigid_steady[i];
+  }
+  return o->npts;
+}
+
+const double *opt_weights(const opt_run *o)
+{
+  return o->w;
+}
+
+const opt_space *opt_get_space(const opt_run *o)
+{
+  return &o->space;
+}
+
+const gs_params *opt_get_params(const opt_run *o)
+{
+  return &o->base;
+}
+
+void opt_counts(const opt_run *o, int *simulations, int *served, double *sim_wall_s)
+{
+  if (simulations) *simulations = o->simulations;
+  if (served) *served = o->served;
+  if (sim_wall_s) *sim_wall_s = o->sim_wall;
+}
+
 static const char *stop_text(int stop)
 {
   switch (stop) {
@@ -860,31 +958,44 @@ static void csv_real(FILE *f, double v)
   else fputs(",", f);
 }
 
+void opt_history_header(FILE *f)
+{
+  fputs("index,n,H_mm,Hp_mm,alpha_deg,objective_dB", f);
+  for (int i = 0; i < CON_COUNT; i++) fprintf(f, ",g_%s", con_name(i));
+  fputs(",k_radial_N_per_m,deflection_um,stress_MPa,feasible,status", f);
+}
+
+void opt_history_row(FILE *f, int index, const opt_design *d, double objective,
+                     const con_values *con, int feasible, const char *status)
+{
+  fprintf(f, "%d,%d,%.4f,%.4f,%.4f", index, d->n, d->H * 1e3, d->Hp * 1e3,
+          d->alpha * 180.0 / M_PI);
+  csv_real(f, objective);
+  for (int i = 0; i < CON_COUNT; i++) csv_real(f, con->set[i] ? con->g[i] : (double)NAN);
+  const opt_static *s = &con->st;
+  csv_real(f, con->static_done ? s->k_radial : (double)NAN);
+  csv_real(f, con->static_done ? s->deflection * 1e6 : (double)NAN);
+  csv_real(f, con->static_done ? s->stress_max * 1e-6 : (double)NAN);
+  fprintf(f, ",%d,\"", feasible);
+  for (const char *c = status; *c; c++) {
+    if (*c == '"') fputc('"', f);
+    fputc(*c == '\n' ? ' ' : *c, f);
+  }
+  fputc('"', f);
+}
+
 gs_status opt_write_history(const opt_run *o, const char *path, gs_error *err)
 {
   /* atomic (src/io/fileio.h): a failed write leaves the previous file whole */
   fileio_atomic *a = fileio_open(path, err);
   if (!a) return err ? err->code : GS_EIO;
   FILE *f = fileio_file(a);
-  fputs("index,n,H_mm,Hp_mm,alpha_deg,objective_dB", f);
-  for (int i = 0; i < CON_COUNT; i++) fprintf(f, ",g_%s", con_name(i));
-  fputs(",k_radial_N_per_m,deflection_um,stress_MPa,feasible,status\n", f);
+  opt_history_header(f);
+  fputc('\n', f);
   for (int k = 0; k < o->nevals; k++) {
     const opt_eval_rec *r = &o->evals[k];
-    fprintf(f, "%d,%d,%.4f,%.4f,%.4f", r->e.index, r->d.n, r->d.H * 1e3, r->d.Hp * 1e3,
-            r->d.alpha * 180.0 / M_PI);
-    csv_real(f, r->e.objective);
-    for (int i = 0; i < CON_COUNT; i++) csv_real(f, r->e.con.set[i] ? r->e.con.g[i] : (double)NAN);
-    const opt_static *s = &r->e.con.st;
-    csv_real(f, r->e.con.static_done ? s->k_radial : (double)NAN);
-    csv_real(f, r->e.con.static_done ? s->deflection * 1e6 : (double)NAN);
-    csv_real(f, r->e.con.static_done ? s->stress_max * 1e-6 : (double)NAN);
-    fprintf(f, ",%d,\"", r->e.feasible);
-    for (const char *c = r->e.status; *c; c++) {
-      if (*c == '"') fputc('"', f);
-      fputc(*c == '\n' ? ' ' : *c, f);
-    }
-    fputs("\"\n", f);
+    opt_history_row(f, r->e.index, &r->d, r->e.objective, &r->e.con, r->e.feasible, r->e.status);
+    fputc('\n', f);
   }
   return fileio_commit(a, err);
 }
@@ -917,7 +1028,9 @@ gs_status opt_write_best(const opt_run *o, const opt_result *res, const char *pa
   json_object_set_new(j, "interrupted", json_boolean(res->interrupted));
   json_object_set_new(j, "stop_reason", json_string(res->stop_reason));
   json_object_set_new(j, "strategy",
-                      json_string(o->base.design.strategy == INT_GLOBAL ? "global" : "sweep"));
+                      json_string(o->base.design.strategy == INT_GLOBAL   ? "global"
+                                  : o->base.design.strategy == INT_STAGED ? "staged"
+                                                                          : "sweep"));
   json_object_set_new(j, "algorithm", json_string(nlopt_algorithm_to_string(o->alg)));
   json_t *pts = json_array();
   for (int i = 0; i < res->point_count; i++) {

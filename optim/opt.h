@@ -47,6 +47,8 @@
  *     is free, every n is evaluated (a scan).
  *   INT_GLOBAL: one global NLopt problem over all free variables with n
  *     decoded from its unit coordinate inside the objective (equal cells).
+ *   INT_STAGED (the config default): driven by optim/stage.h through
+ *     opt_begin / opt_evaluate below; opt_solve runs it as INT_SWEEP.
  * Algorithms: design.algorithm (default LN_SBPLX for INT_SWEEP, GN_DIRECT_L
  * for INT_GLOBAL), design.local_algorithm for MLSL / AUGLAG (default
  * LN_SBPLX), names as NLopt writes them (nlopt_algorithm_from_string);
@@ -73,10 +75,13 @@
 
 #include "optim/constraints.h"
 #include "optim/design.h"
+#include "optim/fidelity.h"
 #include "base/err.h"
 #include "optim/par.h"
 #include "physics/params.h"
 #include "optim/store.h"
+
+#include <stdio.h>
 
 #define OPT_PENALTY_DB 200.0        /* objective floor of infeasible designs, dB */
 #define OPT_PENALTY_SLOPE_DB 100.0  /* dB per unit of normalised violation       */
@@ -113,6 +118,9 @@ typedef struct opt_setup {
   opt_progress_fn progress; /* may be NULL; called after every evaluation     */
   opt_log_fn log;           /* may be NULL; one line per event                */
   void *cb_ctx;             /* for progress and log                           */
+  opt_fidelity fid;         /* simulation fidelity (zeros: the base config's);
+                               applied to the private copy of base and sent
+                               with every work item                          */
 } opt_setup;
 
 typedef struct opt_point_report {
@@ -154,9 +162,54 @@ void opt_destroy(opt_run *o);
  * status for a failure that is not a result (store, memory, MPI). */
 gs_status opt_solve(opt_run *o, opt_result *res, gs_error *err);
 
+/* ---- one design at a time (the staged strategy, optim/stage.h) ----------
+ * opt_begin simulates (or serves) the rigid support at every envelope point;
+ * opt_evaluate then evaluates one design exactly as the built-in strategies
+ * do (key rounding, constraints, store, parallel points, aggregation) and
+ * returns what was found.  The budget design.max_evaluations of the run's
+ * config still applies (GS_EINTERNAL when it is used up). */
+typedef struct opt_eval_info {
+  int complete;             /* 1 when the design has a result               */
+  int is_new;               /* 1 when first evaluated by this call          */
+  opt_design d;             /* the key's design                              */
+  double objective;         /* dB, penalised where infeasible or failed     */
+  int feasible;
+  char status[128];
+  con_values con;
+  double level_dB[GS_MAX_ENVELOPE]; /* per envelope point, NaN where failed */
+  int steady[GS_MAX_ENVELOPE];
+} opt_eval_info;
+
+/* GS_OK, GS_EINTR (cancelled) or the fatal status. */
+gs_status opt_begin(opt_run *o, gs_error *err);
+/* GS_OK with *info; GS_EINTR when cancelled; another status when fatal. */
+gs_status opt_evaluate(opt_run *o, const opt_design *d, opt_eval_info *info, gs_error *err);
+/* Allow `designs` more simulated designs from now (progress lines and the
+ * budget stop use it). */
+void opt_set_budget(opt_run *o, int designs);
+/* The phase named in progress and log lines ("screen", "search", ...). */
+void opt_set_phase(opt_run *o, const char *phase);
+/* Envelope points, rigid levels (after opt_begin) and their count; any
+ * output may be NULL. */
+int opt_points(const opt_run *o, envelope_point *pts, double *rigid_level, int *rigid_steady);
+/* The weights used in the objective (a relative objective drops points
+ * whose rigid run failed). */
+const double *opt_weights(const opt_run *o);
+const opt_space *opt_get_space(const opt_run *o);
+/* The run's parameters (base config with its fidelity applied). */
+const gs_params *opt_get_params(const opt_run *o);
+/* Point simulations run, served from the store, wall s in simulations. */
+void opt_counts(const opt_run *o, int *simulations, int *served, double *sim_wall_s);
+
 /* history.csv: every evaluation of this run in order (index, n, H_mm,
  * Hp_mm, alpha_deg, objective_dB, g_<constraint>..., feasible, status). */
 gs_status opt_write_history(const opt_run *o, const char *path, gs_error *err);
+
+/* One history.csv header (no newline) and one row (no newline), for the
+ * staged strategy's history, which appends its own columns. */
+void opt_history_header(FILE *f);
+void opt_history_row(FILE *f, int index, const opt_design *d, double objective,
+                     const con_values *con, int feasible, const char *status);
 
 /* best.json: design, objective, counts, per point level and rigid level,
  * constraint values and margins. */

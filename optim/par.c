@@ -41,6 +41,7 @@ void par_item_params(const gs_params *base, const par_item *it, gs_params *out)
 {
   if (it->support == SUPPORT_GES) design_apply(base, &it->d, out);
   else *out = *base;
+  fidelity_apply(out, &it->fid);
   out->model.support = (support_kind)it->support;
   out->operating.radial_load = it->load;
   out->operating.speed = it->speed;

@@ -1,9 +1,10 @@
 /*
  * par.h - parallel evaluation of the operating points of one design.
  *
- * A work item is (design, radial load, speed, support); the point's
+ * A work item is (design, radial load, speed, support, fidelity); the point's
  * parameters are the base config with the design applied (GES support only;
- * the rigid support ignores the design) and the operating point written into
+ * the rigid support ignores the design), the fidelity (fidelity.h) and the
+ * operating point written into
  * p->operating (par_item_params, the one place that does this, used by every
  * path).  Three dispatchers give the same results in the same order:
  *
@@ -25,6 +26,7 @@
 #define GS_PAR_H
 
 #include "optim/design.h"
+#include "optim/fidelity.h"
 #include "base/err.h"
 #include "physics/params.h"
 #include "solve/sim.h"
@@ -41,6 +43,7 @@ typedef struct par_item {
   double load;          /* radial load, N                                   */
   double speed;         /* inner ring speed, rad/s                          */
   int support;          /* support_kind                                     */
+  opt_fidelity fid;     /* stage fidelity (zeros: the base config's)        */
 } par_item;
 
 typedef struct par_result {

@@ -707,6 +707,21 @@ static void section_optimise(rp_ctx *c, json_t *best)
       esc(h, json_string_value(v));
       fputs("</td></tr>\n", h);
     }
+    /* the staged strategy's verdict (optim/stage.h, optim/verdict.h) */
+    const char *vrows[][3] = {{"verdict", "words", "against the rigid support"},
+                              {"verdict", "against_seed", "against the seed's design"},
+                              {"seed_reference", "words", "seed's design (n 24, H 0.4, H' 1.2, alpha 2.5)"},
+                              {"coverage", NULL, "explored"}};
+    for (size_t i = 0; i < sizeof vrows / sizeof vrows[0]; i++) {
+      const json_t *v = json_object_get(best, vrows[i][0]);
+      if (vrows[i][1]) v = json_object_get(v, vrows[i][1]);
+      if (!json_is_string(v)) continue;
+      fputs("<tr><th>", h);
+      esc(h, vrows[i][2]);
+      fputs("</th><td colspan=\"2\">", h);
+      esc(h, json_string_value(v));
+      fputs("</td></tr>\n", h);
+    }
     fputs("</table>\n", h);
     const json_t *pts = json_object_get(best, "points");
     size_t np = json_array_size(pts);

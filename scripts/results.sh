@@ -4,8 +4,11 @@
 # with the paper's trends), optionally the default optimisation.
 # Usage: scripts/results.sh [JOBS]   (make results)
 #   CONVERGENCE=0  skip the convergence study (about 15 min on one core)
-#   OPTIMISE=1     also run the default optimisation (hours: 200 evaluations
-#                  x 9 envelope points)
+#   OPTIMISE=1     also run the default optimisation at the config's stage
+#                  budgets (48 + 24 + 3 designs x 9 envelope points, about
+#                  half an hour on 2 idle cores)
+#   DENSE=1        the dense map around results/optimise's chosen design
+#                  (scripts/dense_map.sh, about an hour on 2 cores)
 #   FULL=1         the denser grids (about 3x the points)
 #   EXTRA=0        skip results/extra (perturbations, spectra, softer GES)
 #   GESOPT=path    another gesopt binary
@@ -73,5 +76,10 @@ fi
 find $R -name 'store*.sqlite*' -size +5M -print -delete
 if [ "${OPTIMISE:-0}" = 1 ]; then
   run $G optimise $CFG --out $R/optimise --jobs "$J"
+fi
+# the dense map of the envelope objective around the chosen design
+# (scripts/dense_map.sh; about an hour on 2 cores)
+if [ "${DENSE:-0}" = 1 ]; then
+  run env GESOPT=$G JOBS="$J" scripts/dense_map.sh $R/optimise/best.json $R/dense_map
 fi
 echo "results/ regenerated in $(( $(date +%s) - start )) s" >&2

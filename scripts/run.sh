@@ -1,18 +1,22 @@
 #!/usr/bin/env bash
-# usage: scripts/run.sh BIN EVALS JOBS   (what `make run` runs, from the
-# checkout root)
+# usage: scripts/run.sh BIN SCREEN SEARCH CONFIRM JOBS   (what `make run`
+# runs, from the checkout root)
 #
-# The main job: the stiffness of the default design, then the default
-# optimisation on a budget a new user waits for (EVALS designs, JOBS
-# threads) into runs/default.  An earlier runs/default is resumed; one made
+# The main job: the stiffness of the default design, then the default staged
+# optimisation on a budget a new user waits for (SCREEN screening designs,
+# SEARCH search designs, CONFIRM confirmed candidates, JOBS threads;
+# docs/optimiser.md) into runs/default.  An earlier runs/default is resumed; one made
 # with another model (its store refuses this config) is moved aside to
 # runs/default.old, not lost.  Exit status: that of the failing command.
 set -u
-BIN=${1:?usage: scripts/run.sh BIN EVALS JOBS}
-EVALS=${2:-12}
-JOBS=${3:-2}
+BIN=${1:?usage: scripts/run.sh BIN SCREEN SEARCH CONFIRM JOBS}
+SCREEN=${2:-20}
+SEARCH=${3:-8}
+CONFIRM=${4:-2}
+JOBS=${5:-2}
 opt=("$BIN" optimise configs/default.yaml --out runs/default --jobs "$JOBS"
-     --set "design.max_evaluations=$EVALS")
+     --set "design.screen_designs=$SCREEN" --set "design.search_designs=$SEARCH"
+     --set "design.confirm_count=$CONFIRM")
 
 echo "$BIN" stiffness configs/default.yaml
 "$BIN" stiffness configs/default.yaml || exit

@@ -265,6 +265,21 @@ cleanup:
   return st;
 }
 
+/* The group hash of a request.  The rigid support reads no ges.* value
+ * (src/physics/model.c builds the support only on the GES), so its hash is
+ * taken with the ges section of the first request (ges0): a sweep of any ges
+ * key (beam width, modulus, ...) simulates the rigid bearing once per
+ * operating point, not once per grid row, and where the ges keys are not
+ * hashed (the design variables) the rigid runs stay in the first request's
+ * group and store. */
+static unsigned long long req_hash(const study_req *q, const ges_params *ges0, gs_params *tmp)
+{
+  if (q->support != SUPPORT_RIGID) return study_hash(q->p);
+  *tmp = *q->p;
+  tmp->ges = *ges0;
+  return study_hash(tmp);
+}
+
 gs_status study_evaluate(const study_setup *s, unsigned long long base_hash, const char *phase,
                          int count, study_req *req, gs_error *err)
 {
@@ -274,7 +289,8 @@ gs_status study_evaluate(const study_setup *s, unsigned long long base_hash, con
   unsigned long long *h = gs_malloc((size_t)count * sizeof *h);
   int *grouped = gs_calloc((size_t)count, sizeof *grouped);
   int *idx = gs_malloc((size_t)count * sizeof *idx);
-  if (!h || !grouped || !idx) {
+  gs_params *tmp = gs_malloc(sizeof *tmp);
+  if (!h || !grouped || !idx || !tmp) {
     st = gs_error_set(err, GS_ENOMEM, "study: out of memory");
     goto cleanup;
   }
@@ -283,7 +299,7 @@ gs_status study_evaluate(const study_setup *s, unsigned long long base_hash, con
     req[i].served = 0;
     req[i].status = GS_OK;
     req[i].msg[0] = '\0';
-    h[i] = study_hash(req[i].p);
+    h[i] = req_hash(&req[i], &req[0].p->ges, tmp);
   }
   for (int i = 0; i < count && st == GS_OK; i++) {
     if (grouped[i]) continue;
@@ -299,6 +315,7 @@ cleanup:
   gs_free(h);
   gs_free(grouped);
   gs_free(idx);
+  gs_free(tmp);
   return st;
 }
 

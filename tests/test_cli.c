@@ -571,6 +571,13 @@ Test(cli_optimise, design_run_reproduces_the_stored_levels, .timeout = 120)
   cli_exec_limit(&r,
                  ARGS("optimise", "configs/quick.yaml", "--out", out, "--jobs", "2", "--set",
                       "design.max_evaluations=1", "--set", "model.slices=4", "--set",
+                      /* staged: two screening designs, one confirmed, every stage at the
+                       * config's fidelity */
+                      "design.screen_designs=2", "--set", "design.search_designs=0", "--set",
+                      "design.confirm_count=1", "--set", "design.screen_slices=0", "--set",
+                      "design.screen_measure_revolutions=0", "--set",
+                      "design.screen_max_revolutions=0", "--set",
+                      "design.confirm_measure_revolutions=0", "--set",
                       "solver.rtol=1e-4", "--set", "steady.measure_revolutions=1", "--set",
                       "steady.max_revolutions=12", "--set", "steady.sample_rate_Hz=25600"),
                  100.0);

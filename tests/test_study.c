@@ -276,6 +276,33 @@ Test(study_sweep, rows_store_and_rigid_once)
   free(ax);
 }
 
+/* A ges key outside the design vector (it changes the model hash) gives
+ * every GES row its own group, but the rigid support reads no ges.* value:
+ * it is simulated once per operating point, not once per row (issue 16). */
+Test(study_sweep, rigid_once_per_point_over_a_hashed_ges_key)
+{
+  gs_params p;
+  cfg_defaults(&p);
+  char dir[64];
+  tmpdir(dir, sizeof dir);
+  study_axis *ax = calloc(2, sizeof *ax);
+  gs_error e;
+  gs_error_clear(&e);
+  cr_assert_eq(study_parse_vary("ges.width_mm=14.3,16,17.9", &ax[0], &e), GS_OK);
+  cr_assert_eq(study_parse_vary("operating.radial_load_N=700,1300", &ax[1], &e), GS_OK);
+  count_ctx cc = {0};
+  study_setup s;
+  setup_for(&s, &cc, dir, 1);
+  study_sweep *sw = NULL;
+  cr_assert_eq(study_sweep_run(&p, ax, 2, STUDY_BOTH, &s, &sw, &e), GS_OK, "%s", e.msg);
+  cr_assert_eq(sw->nrows, 12);
+  /* 6 GES rows + the rigid bearing at 2 loads */
+  cr_assert_eq(cc.calls, 8, "evaluator calls %d, expected 8", cc.calls);
+  for (int i = 0; i < sw->nrows; i++) cr_assert(sw->row[i].valid && sw->row[i].r.steady);
+  study_sweep_destroy(sw);
+  free(ax);
+}
+
 Test(study_sweep, invalid_points_are_recorded_not_run)
 {
   gs_params p;

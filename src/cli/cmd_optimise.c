@@ -44,6 +44,7 @@
  */
 #include "cli/cli.h"
 #include "base/alloc.h"
+#include "cli/optimise_staged.h"
 #include "report/report.h"
 #include "studies/study.h"
 #include "optim/opt.h"
@@ -63,8 +64,8 @@
 /* The chosen design at p's operating point on the GES and the rigid
  * support, written to DIR/ges and DIR/rigid by sim_run.  A failure is told
  * on stderr and in the log, not fatal: the optimisation's results stand. */
-static void design_run(const gs_params *p, const opt_design *best, const char *dir,
-                       volatile int *stop, FILE *logf)
+void optimise_design_run(const gs_params *p, const opt_design *best, const char *dir,
+                         volatile int *stop, FILE *logf)
 {
   static const support_kind kinds[2] = {SUPPORT_GES, SUPPORT_RIGID};
   static const char *const subs[2] = {"ges", "rigid"};
@@ -243,8 +244,8 @@ int cmd_optimise(int argc, char **argv)
   json_decref(cj);
   snprintf(path, sizeof path, "%s/store.sqlite", dir);
   gs_status st = store_open(path, resume, hash, cjs, STORE_BUSY_MS, &store, &err);
-  free(cjs); /* jansson: malloc */
   if (st != GS_OK) {
+    free(cjs); /* jansson: malloc */
     rc = cli_report("optimise", &err);
     goto cleanup;
   }
@@ -252,6 +253,7 @@ int cmd_optimise(int argc, char **argv)
   logf = fopen(path, resume ? "a" : "w");
   if (!logf) {
     fprintf(stderr, "gesopt optimise: %s: cannot write: %s\n", path, strerror(errno));
+    free(cjs);
     rc = 1;
     goto cleanup;
   }
@@ -260,6 +262,16 @@ int cmd_optimise(int argc, char **argv)
           size > 1 ? "MPI worker ranks" : "OpenMP threads");
 
   cb_ctx cb = {logf, isatty(STDERR_FILENO)};
+  if (p->design.strategy == INT_STAGED) { /* optim/stage.h */
+    optimise_ctx x = {p, &c, dir, store, cjs, logf, jobs, stop, point_fn, point_ctx,
+                      ev.static_fn,
+                      use_test ? 0x7e57f00d7e57f00dULL : 0ULL, use_test, on_progress, on_log,
+                      &cb, cb.tty};
+    rc = optimise_staged(&x);
+    free(cjs);
+    goto cleanup;
+  }
+  free(cjs);
   opt_setup setup;
   memset(&setup, 0, sizeof setup);
   setup.base = p;
@@ -286,7 +298,7 @@ int cmd_optimise(int argc, char **argv)
   snprintf(path, sizeof path, "%s/best.json", dir);
   if (wst == GS_OK && res->found) wst = opt_write_best(run, res, path, &werr);
   if (wst == GS_OK) wst = study_write_config(p, dir, &werr);
-  if (wst == GS_OK && st == GS_OK && res->found && !use_test) design_run(p, &res->best, dir, stop, logf);
+  if (wst == GS_OK && st == GS_OK && res->found && !use_test) optimise_design_run(p, &res->best, dir, stop, logf);
   if (wst == GS_OK && res->found) {
     /* the report is a convenience: a failure to draw it is told, not fatal */
     gs_error rerr;

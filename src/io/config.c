@@ -120,8 +120,10 @@ static const char *const flexure_names[] = {"modal", "quasi_static", "rigid", NU
 static const char *const coupling_names[] = {"beam", "radial", "seed", NULL};
 static const char *const linsol_names[] = {"dense", "klu", "arrow", NULL};
 static const char *const jac_names[] = {"fd", "structured", NULL};
-static const char *const objective_names[] = {"energy_mean", "worst", "mean", "mean_std", NULL};
-static const char *const strategy_names[] = {"sweep", "global", NULL};
+static const char *const objective_names[] = {"energy_mean", "worst", "mean", "mean_std",
+                                              "robust", NULL};
+static const char *const strategy_names[] = {"sweep", "global", "staged", NULL};
+static const char *const screen_names[] = {"sobol", "grid", NULL};
 
 /* Field access with a compile-time type check: a row whose field does not
  * have the C type of its key type does not compile (negative array size). */
@@ -395,7 +397,8 @@ static const cfg_key schema[] = {
   KB("design.fix_Hp", NOHASH, design.fix_Hp, 0, "keep H' at ges.groove_gap_mm"),
   KB("design.fix_alpha", NOHASH, design.fix_alpha, 0, "keep alpha at ges.transition_angle_deg"),
   KE("design.objective", objective_names, NOHASH, design.objective, OBJ_ENERGY_MEAN,
-     "objective over the envelope: energy_mean | worst | mean | mean_std"),
+     "objective over the envelope: energy_mean | worst | mean | mean_std | robust (energy "
+     "mean, averaged over design.tol_* at the staged confirmation)"),
   KD("design.kappa", "", 1.0, 0, 100, NOHASH, design.kappa, 1,
      "kappa of the mean_std objective (mean + kappa std)"),
   KB("design.relative_to_rigid", NOHASH, design.relative_to_rigid, 0,
@@ -419,8 +422,9 @@ static const cfg_key schema[] = {
   KS("design.algorithm", NOHASH, design.algorithm, "LN_SBPLX", "NLopt algorithm name"),
   KS("design.local_algorithm", NOHASH, design.local_algorithm, "LN_BOBYQA",
      "local NLopt algorithm for MLSL / AUGLAG"),
-  KE("design.strategy", strategy_names, NOHASH, design.strategy, INT_SWEEP,
-     "integer n: sweep (one continuous problem per n) | global (n rounded)"),
+  KE("design.strategy", strategy_names, NOHASH, design.strategy, INT_STAGED,
+     "search: staged (screening, GP search, confirmation) | sweep (one continuous problem "
+     "per n) | global (n rounded)"),
   KI("design.max_evaluations", 1, 1000000000, NOHASH, design.max_evaluations, 200,
      "objective evaluation budget"),
   KD("design.max_time_s", "s", 1.0, 0, 1e9, NOHASH, design.max_time, 0,
@@ -441,7 +445,35 @@ static const cfg_key schema[] = {
   KD("design.tol_alpha_deg", "deg", DEG, 0, 10, NOHASH, design.tol_alpha, 0.1,
      "manufacturing tolerance of alpha (1 sigma)"),
   KI("design.robust_samples", 0, 100000, NOHASH, design.robust_samples, 8,
-     "samples per design in robustness studies"),
+     "samples per design in robustness studies and the robust objective"),
+  /* staged strategy (optim/stage.h) */
+  KI("design.screen_designs", 0, 100000, NOHASH, design.screen_designs, 48,
+     "staged: screening sample size (Sobol, every n)"),
+  KE("design.screen_sample", screen_names, NOHASH, design.screen_grid, 0,
+     "staged: screening sample: sobol (design.screen_designs points) | grid (full factorial)"),
+  KI("design.grid_levels_n", 0, 1000, NOHASH, design.grid_levels_n, 0,
+     "staged grid: values of n, evenly spread over n_min..n_max (0 = every n)"),
+  KI("design.grid_levels", 2, 1000, NOHASH, design.grid_levels, 5,
+     "staged grid: values of each free continuous variable, bounds included"),
+  KI("design.screen_slices", 0, GS_MAX_SLICES, NOHASH, design.screen_slices, 6,
+     "staged: slices at screening and search (0 = model.slices)"),
+  KD("design.screen_measure_revolutions", "revolutions", 1.0, 0, 1e4, NOHASH,
+     design.screen_measure_revolutions, 2, "staged: measurement window at screening (0 = steady's)"),
+  KD("design.screen_max_revolutions", "revolutions", 1.0, 0, 1e5, NOHASH,
+     design.screen_max_revolutions, 20, "staged: simulated-time cap at screening (0 = steady's)"),
+  KI("design.search_designs", 0, 100000, NOHASH, design.search_designs, 24,
+     "staged: designs of the GP expected-improvement search"),
+  KI("design.confirm_count", 0, 1000, NOHASH, design.confirm_count, 3,
+     "staged: k best candidates re-simulated at full fidelity"),
+  KI("design.confirm_slices", 0, GS_MAX_SLICES, NOHASH, design.confirm_slices, 0,
+     "staged: slices at confirmation (0 = model.slices)"),
+  KD("design.confirm_measure_revolutions", "revolutions", 1.0, 0, 1e4, NOHASH,
+     design.confirm_measure_revolutions, 12, "staged: measurement window at confirmation (0 = steady's)"),
+  KD("design.confirm_max_revolutions", "revolutions", 1.0, 0, 1e5, NOHASH,
+     design.confirm_max_revolutions, 0, "staged: simulated-time cap at confirmation (0 = steady's + "
+     "the longer window)"),
+  KD("design.level_scatter_dB", "dB", 1.0, 0, 100, NOHASH, design.level_scatter, 0.3,
+     "scatter (1 sigma) of one simulated level over an 8-revolution window, for the verdict (docs/validation.md)"),
 };
 
 #define NKEYS (sizeof schema / sizeof schema[0])

@@ -199,12 +199,17 @@ typedef enum objective_kind {
   OBJ_ENERGY_MEAN = 0,       /* 10 log10(sum w 10^(L/10) / sum w)          */
   OBJ_WORST,                 /* max L                                      */
   OBJ_MEAN,                  /* sum w L / sum w                            */
-  OBJ_MEAN_STD               /* mean + kappa std                           */
+  OBJ_MEAN_STD,              /* mean + kappa std                           */
+  OBJ_ROBUST                 /* energy mean; at the staged confirmation the
+                                mean of it over the tolerances design.tol_*
+                                (optim/stage.h)                            */
 } objective_kind;
 
 typedef enum integer_strategy {
   INT_SWEEP = 0,             /* one continuous problem per n, warm-started */
-  INT_GLOBAL                 /* global algorithm, n rounded in objective   */
+  INT_GLOBAL,                /* global algorithm, n rounded in objective   */
+  INT_STAGED                 /* screening, GP search, confirmation
+                                (optim/stage.h)                            */
 } integer_strategy;
 
 typedef struct design_params {
@@ -240,6 +245,19 @@ typedef struct design_params {
   /* tolerances for robustness studies (1-sigma or half-range, SI) */
   double tol_H, tol_Hp, tol_alpha;
   int robust_samples;
+  /* staged strategy (optim/stage.h): budgets and fidelities of the stages;
+   * a fidelity of 0 means the config's own model.slices / steady.* value */
+  int screen_designs;        /* screening sample size (Sobol)              */
+  int screen_grid;           /* 1: a full-factorial grid instead of Sobol  */
+  int grid_levels_n;         /* grid values of n (0 = every n)             */
+  int grid_levels;           /* grid values of each continuous variable    */
+  int screen_slices;
+  double screen_measure_revolutions, screen_max_revolutions;
+  int search_designs;        /* GP / expected-improvement designs          */
+  int confirm_count;         /* k candidates confirmed                     */
+  int confirm_slices;
+  double confirm_measure_revolutions, confirm_max_revolutions;
+  double level_scatter;      /* dB, 1 sigma of one simulated level         */
 } design_params;
 
 typedef struct gs_params {

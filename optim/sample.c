@@ -1,0 +1,83 @@
+/*
+ * sample.c - Sobol screening sample with n stratified by rank, normal
+ * tolerance samples (sample.h).
+ */
+#include "optim/sample.h"
+
+#include "base/alloc.h"
+#include <gsl/gsl_cdf.h>
+#include <gsl/gsl_qrng.h>
+#include <stdlib.h>
+#include <string.h>
+
+typedef struct rank_item {
+  double u;
+  int i;
+} rank_item;
+
+static int rank_cmp(const void *a, const void *b)
+{
+  const rank_item *x = a, *y = b;
+  if (x->u < y->u) return -1;
+  if (x->u > y->u) return 1;
+  return x->i - y->i;
+}
+
+gs_status sample_screen(const opt_space *s, int count, double *u, gs_error *err)
+{
+  int d = s->nfree;
+  if (count < 1 || d < 1) return GS_OK;
+  gsl_qrng *q = gsl_qrng_alloc(gsl_qrng_sobol, (unsigned)d);
+  rank_item *r = gs_malloc((size_t)count * sizeof *r);
+  gs_status st = GS_OK;
+  if (!q || !r) {
+    st = gs_error_set(err, GS_ENOMEM, "sample: out of memory");
+    goto cleanup;
+  }
+  double x[OPT_NVAR];
+  gsl_qrng_get(q, x); /* the first point is the centre: skipped */
+  for (int i = 0; i < count; i++) {
+    gsl_qrng_get(q, x);
+    memcpy(&u[i * d], x, (size_t)d * sizeof *x);
+  }
+  int jn = -1;
+  for (int j = 0; j < d; j++)
+    if (s->free_var[j] == OPT_N) jn = j;
+  if (jn >= 0) {
+    int N = (int)(s->hi[OPT_N] - s->lo[OPT_N]) + 1;
+    for (int i = 0; i < count; i++) {
+      r[i].u = u[i * d + jn];
+      r[i].i = i;
+    }
+    qsort(r, (size_t)count, sizeof *r, rank_cmp);
+    for (int k = 0; k < count; k++) {
+      long cell = (long)k * N / count;
+      u[r[k].i * d + jn] = ((double)cell + 0.5) / N;
+    }
+  }
+
+cleanup:
+  gsl_qrng_free(q);
+  gs_free(r);
+  return st;
+}
+
+gs_status sample_normal3(int count, double *z, gs_error *err)
+{
+  if (count < 1) return GS_OK;
+  gsl_qrng *q = gsl_qrng_alloc(gsl_qrng_sobol, 3);
+  if (!q) return gs_error_set(err, GS_ENOMEM, "sample: out of memory");
+  double x[3];
+  gsl_qrng_get(q, x); /* (0, 0, 0): skipped (the inverse CDF is -inf there) */
+  for (int i = 0; i < count; i++) {
+    gsl_qrng_get(q, x);
+    for (int j = 0; j < 3; j++) {
+      double p = x[j];
+      if (p < 1e-6) p = 1e-6;
+      if (p > 1.0 - 1e-6) p = 1.0 - 1e-6;
+      z[i * 3 + j] = gsl_cdf_ugaussian_Pinv(p);
+    }
+  }
+  gsl_qrng_free(q);
+  return GS_OK;
+}

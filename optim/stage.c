@@ -1,0 +1,1106 @@
+/*
+ * stage.c - the staged outer loop: screening, Gaussian-process search,
+ * confirmation, the verdict against the rigid support (see stage.h).
+ */
+#include "optim/stage.h"
+
+#include "base/alloc.h"
+#include "base/util.h"
+#include "io/config.h"
+#include "io/fileio.h"
+#include "optim/gp.h"
+#include "optim/objective.h"
+#include "optim/sample.h"
+
+#include <jansson.h>
+#include <math.h>
+#include <nlopt.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+enum { RUN_SCREEN = 0, RUN_CONFIRM = 1 };
+enum { ST_SCREEN = 0, ST_SEARCH = 1, ST_CONFIRM = 2 };
+
+static const char *const stage_names[STAGE_COUNT] = {"screen", "search", "confirm"};
+
+typedef struct hist_rec {
+  int stage;                /* ST_*                                           */
+  int run;                  /* RUN_*                                          */
+  char role[40];            /* "sample 3", "EI 0.41 dB", "candidate 1", ...   */
+  opt_eval_info info;
+} hist_rec;
+
+struct stage_run {
+  stage_setup s;
+  gs_params *base;          /* private copy                                   */
+  gs_params *tmp;           /* workspace                                      */
+  opt_run *run[2];
+  opt_store *own[2];        /* stores opened here (NULL: none or s.store)     */
+  opt_fidelity fid[2];
+  char fid_text[2][96];
+  opt_space space;
+  hist_rec *h;
+  int nh, cap;
+  opt_eval_info cinfo[STAGE_MAX_CONFIRM]; /* nominal confirmation of each cand */
+  opt_eval_info seed_info;
+  int have_seed;
+};
+
+static void slog(stage_run *r, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+static void slog(stage_run *r, const char *fmt, ...)
+{
+  if (!r->s.log) return;
+  char line[1024];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(line, sizeof line, fmt, ap);
+  va_end(ap);
+  r->s.log(r->s.cb_ctx, line);
+}
+
+const gs_params *stage_confirm_params(const stage_run *r)
+{
+  return opt_get_params(r->run[RUN_CONFIRM]);
+}
+
+opt_design stage_seed_design(void)
+{
+  opt_design d = {24, 0.4e-3, 1.2e-3, 2.5 * M_PI / 180.0};
+  return d;
+}
+
+/* The store of fidelity f: the one handed in when the hash is the config's,
+ * else DIR/store-<hash>.sqlite. */
+static gs_status open_store(stage_run *r, int which, opt_store **out, gs_error *err)
+{
+  *out = NULL;
+  unsigned long long h_cfg = cfg_model_hash(r->base) ^ r->s.hash_salt;
+  *r->tmp = *r->base;
+  fidelity_apply(r->tmp, &r->fid[which]);
+  unsigned long long h = cfg_model_hash(r->tmp) ^ r->s.hash_salt;
+  if (h == h_cfg) {
+    *out = r->s.store;
+    return GS_OK;
+  }
+  if (!r->s.store_dir) return GS_OK;
+  char path[4096];
+  snprintf(path, sizeof path, "%s/store-%016llx.sqlite", r->s.store_dir, h);
+  /* a store of an earlier start of this run is continued (the config's
+   * store, handed in, decides whether this is a resume) */
+  int exists = access(path, F_OK) == 0;
+  gs_status st = store_open(path, exists, h, r->s.config_json, STORE_BUSY_MS, &r->own[which], err);
+  *out = r->own[which];
+  return st;
+}
+
+gs_status stage_create(const stage_setup *s, stage_run **out, gs_error *err)
+{
+  *out = NULL;
+  gs_status st = GS_OK;
+  stage_run *r = gs_calloc(1, sizeof *r);
+  if (!r) return gs_error_set(err, GS_ENOMEM, "optimise: out of memory");
+  r->s = *s;
+  r->base = gs_malloc(sizeof *r->base);
+  r->tmp = gs_malloc(sizeof *r->tmp);
+  r->cap = 128;
+  r->h = gs_malloc((size_t)r->cap * sizeof *r->h);
+  if (!r->base || !r->tmp || !r->h) {
+    st = gs_error_set(err, GS_ENOMEM, "optimise: out of memory");
+    goto cleanup;
+  }
+  *r->base = *s->base;
+  r->s.base = r->base;
+  const design_params *d = &r->base->design;
+  if (d->confirm_count > STAGE_MAX_CONFIRM) {
+    st = gs_error_set(err, GS_EINPUT, "design.confirm_count: %d (at most %d)", d->confirm_count,
+                      STAGE_MAX_CONFIRM);
+    goto cleanup;
+  }
+  r->fid[RUN_SCREEN].slices = d->screen_slices;
+  r->fid[RUN_SCREEN].measure_revolutions = d->screen_measure_revolutions;
+  r->fid[RUN_SCREEN].max_revolutions = d->screen_max_revolutions;
+  r->fid[RUN_CONFIRM].slices = d->confirm_slices;
+  r->fid[RUN_CONFIRM].measure_revolutions = d->confirm_measure_revolutions;
+  r->fid[RUN_CONFIRM].max_revolutions = d->confirm_max_revolutions;
+  /* a longer window keeps the config's settling allowance */
+  double m_cfg = r->base->steady.measure_revolutions;
+  if (d->confirm_max_revolutions <= 0.0 && d->confirm_measure_revolutions > m_cfg)
+    r->fid[RUN_CONFIRM].max_revolutions =
+        r->base->steady.max_revolutions + d->confirm_measure_revolutions - m_cfg;
+
+  for (int k = 0; k < 2; k++) {
+    opt_store *store = NULL;
+    st = open_store(r, k, &store, err);
+    if (st != GS_OK) goto cleanup;
+    *r->tmp = *r->base;
+    /* the stages keep their own budgets (opt_set_budget below) */
+    r->tmp->design.max_evaluations = 1000000000;
+    r->tmp->design.max_time = 0.0;
+    opt_setup os;
+    memset(&os, 0, sizeof os);
+    os.base = r->tmp;
+    os.point_fn = s->point_fn;
+    os.point_ctx = s->point_ctx;
+    os.static_fn = s->static_fn;
+    os.static_ctx = s->static_ctx;
+    os.store = store;
+    os.jobs = s->jobs;
+    os.cancel = s->cancel;
+    os.progress = s->progress;
+    os.log = s->log;
+    os.cb_ctx = s->cb_ctx;
+    os.fid = r->fid[k];
+    st = opt_create(&os, &r->run[k], err);
+    if (st != GS_OK) goto cleanup;
+    fidelity_describe(opt_get_params(r->run[k]), r->fid_text[k], sizeof r->fid_text[k]);
+  }
+  r->space = *opt_get_space(r->run[RUN_SCREEN]);
+
+cleanup:
+  if (st != GS_OK) {
+    stage_destroy(r);
+    return st;
+  }
+  *out = r;
+  return GS_OK;
+}
+
+void stage_destroy(stage_run *r)
+{
+  if (!r) return;
+  for (int k = 0; k < 2; k++) {
+    opt_destroy(r->run[k]);
+    store_destroy(r->own[k]);
+  }
+  gs_free(r->base);
+  gs_free(r->tmp);
+  gs_free(r->h);
+  gs_free(r);
+}
+
+/* ---- evaluation bookkeeping ------------------------------------------- */
+
+static gs_status evaluate(stage_run *r, int run, int stage, const char *role, const opt_design *d,
+                          opt_eval_info *info, gs_error *err)
+{
+  gs_status st = opt_evaluate(r->run[run], d, info, err);
+  if (st != GS_OK || !info->is_new) return st;
+  if (r->nh == r->cap) {
+    int cap = 2 * r->cap;
+    hist_rec *n = gs_realloc(r->h, (size_t)cap * sizeof *n);
+    if (!n) return gs_error_set(err, GS_ENOMEM, "optimise: out of memory");
+    r->h = n;
+    r->cap = cap;
+  }
+  hist_rec *h = &r->h[r->nh++];
+  h->stage = stage;
+  h->run = run;
+  snprintf(h->role, sizeof h->role, "%s", role);
+  h->info = *info;
+  return GS_OK;
+}
+
+static int simulated(const opt_eval_info *i)
+{
+  return i->feasible && i->objective < OPT_PENALTY_DB;
+}
+
+/* Unit coordinates of the free variables of d. */
+static void to_unit(const opt_space *s, const opt_design *d, double *x)
+{
+  for (int j = 0; j < s->nfree; j++)
+    x[j] = design_to_unit(s, s->free_var[j], design_get(d, s->free_var[j]));
+}
+
+static opt_design from_unit(const opt_space *s, const double *x)
+{
+  opt_design d = s->start;
+  for (int j = 0; j < s->nfree; j++)
+    design_set(&d, s->free_var[j], design_from_unit(s, s->free_var[j], x[j]));
+  return d;
+}
+
+/* The screening-run data for the surrogate: x (nfree per row), y (dB) of
+ * the simulated designs.  Returns the row count. */
+static int gather(const stage_run *r, double *x, double *y, int *row_rec)
+{
+  int m = 0;
+  for (int i = 0; i < r->nh; i++) {
+    const hist_rec *h = &r->h[i];
+    if (h->run != RUN_SCREEN || !simulated(&h->info)) continue;
+    to_unit(&r->space, &h->info.d, &x[m * r->space.nfree]);
+    y[m] = h->info.objective;
+    if (row_rec) row_rec[m] = i;
+    m++;
+  }
+  return m;
+}
+
+/* ---- stage 1: screening ------------------------------------------------ */
+
+/* Levels of free variable j of the grid (design.screen_sample: grid). */
+static int grid_levels(const stage_run *r, int j)
+{
+  const opt_space *sp = &r->space;
+  const design_params *dp = &r->base->design;
+  if (sp->free_var[j] == OPT_N) {
+    int N = (int)(sp->hi[OPT_N] - sp->lo[OPT_N]) + 1;
+    return dp->grid_levels_n > 0 && dp->grid_levels_n < N ? dp->grid_levels_n : N;
+  }
+  return dp->grid_levels >= 2 ? dp->grid_levels : 2;
+}
+
+/* The full-factorial grid in unit coordinates (the last free variable
+ * changes fastest); n's values are spread evenly over n_min..n_max and
+ * rounded (n 16..32 with 5 levels: 16, 20, 24, 28, 32). */
+static void grid_fill(const stage_run *r, int count, double *u)
+{
+  const opt_space *sp = &r->space;
+  int d = sp->nfree;
+  for (int i = 0; i < count; i++) {
+    int rest = i;
+    for (int j = d - 1; j >= 0; j--) {
+      int L = grid_levels(r, j), k = rest % L;
+      rest /= L;
+      double t = (double)k / (double)(L - 1);
+      if (sp->free_var[j] == OPT_N) {
+        double n = sp->lo[OPT_N] + round(t * (sp->hi[OPT_N] - sp->lo[OPT_N]));
+        u[i * d + j] = design_to_unit(sp, OPT_N, n);
+      } else {
+        u[i * d + j] = t;
+      }
+    }
+  }
+}
+
+static gs_status screen(stage_run *r, stage_report *rep, gs_error *err)
+{
+  const opt_space *sp = &r->space;
+  int grid = r->base->design.screen_grid && sp->nfree > 0;
+  int count = r->base->design.screen_designs;
+  if (grid) {
+    long c = 1;
+    for (int j = 0; j < sp->nfree; j++) c *= grid_levels(r, j);
+    if (c > 100000) return gs_error_set(err, GS_EINPUT, "design.screen_sample grid: %ld designs "
+                                        "(at most 100000)", c);
+    count = (int)c;
+  }
+  if (sp->nfree == 0) count = 1;
+  if (count < 1) count = 1;
+  rep->budget = count;
+  opt_set_budget(r->run[RUN_SCREEN], count);
+  double *u = gs_malloc((size_t)count * (size_t)(sp->nfree > 0 ? sp->nfree : 1) * sizeof *u);
+  if (!u) return gs_error_set(err, GS_ENOMEM, "optimise: out of memory");
+  gs_status st = GS_OK;
+  if (grid) grid_fill(r, count, u);
+  else if (sp->nfree > 0) st = sample_screen(sp, count, u, err);
+  for (int i = 0; i < count && st == GS_OK; i++) {
+    opt_design d = sp->nfree > 0 ? from_unit(sp, &u[i * sp->nfree]) : sp->start;
+    char role[40];
+    snprintf(role, sizeof role, "%s %d", grid ? "grid" : "sobol", i + 1);
+    opt_eval_info info;
+    st = evaluate(r, RUN_SCREEN, ST_SCREEN, role, &d, &info, err);
+  }
+  gs_free(u);
+  if (st == GS_OK)
+    snprintf(rep->note, sizeof rep->note,
+             grid ? "%d-design full-factorial grid" : "%d-point Sobol sample, n stratified", count);
+  return st;
+}
+
+/* ---- stage 2: GP / expected-improvement search ------------------------- */
+
+typedef struct ei_ctx {
+  const stage_run *r;
+  const gp_model *g;
+  const gp_model *gc;       /* constraint surrogate, or NULL                */
+  double fmin;
+  int evals;
+} ei_ctx;
+
+/* The largest normalised constraint value of an evaluation (g <= 0 holds),
+ * clipped to STAGE_G_CLIP so far-off designs do not dominate the fit; 0
+ * when none was evaluated. */
+static double gmax(const con_values *c)
+{
+  double g = -HUGE_VAL;
+  for (int i = 0; i < CON_COUNT; i++)
+    if (c->set[i] && c->g[i] > g) g = c->g[i];
+  if (!(g > -HUGE_VAL)) return 0.0;
+  return g > STAGE_G_CLIP ? STAGE_G_CLIP : g;
+}
+
+/* n's coordinate snapped to its cell centre: the GP sees the integer. */
+static void snap(const opt_space *s, double *x)
+{
+  for (int j = 0; j < s->nfree; j++)
+    if (s->free_var[j] == OPT_N) {
+      double N = s->hi[OPT_N] - s->lo[OPT_N] + 1.0;
+      double c = floor(x[j] * N);
+      if (c > N - 1.0) c = N - 1.0;
+      if (c < 0.0) c = 0.0;
+      x[j] = (c + 0.5) / N;
+    }
+}
+
+/* 1 when x is (within STAGE_MIN_DIST, same n) a design already evaluated. */
+static int known(const stage_run *r, const double *x)
+{
+  const opt_space *s = &r->space;
+  double y[OPT_NVAR];
+  for (int i = 0; i < r->nh; i++) {
+    if (r->h[i].run != RUN_SCREEN) continue;
+    to_unit(s, &r->h[i].info.d, y);
+    double d2 = 0.0;
+    int same_n = 1;
+    for (int j = 0; j < s->nfree; j++) {
+      double t = x[j] - y[j];
+      if (s->free_var[j] == OPT_N) same_n = fabs(t) < 1e-9;
+      d2 += t * t;
+    }
+    if (same_n && d2 < STAGE_MIN_DIST * STAGE_MIN_DIST) return 1;
+  }
+  return 0;
+}
+
+static double neg_ei(unsigned dim, const double *x, double *grad, void *data)
+{
+  (void)grad;
+  ei_ctx *c = data;
+  c->evals++;
+  double z[OPT_NVAR];
+  memcpy(z, x, dim * sizeof *z);
+  snap(&c->r->space, z);
+  if (known(c->r, z)) return 0.0;
+  double ei = gp_ei(c->g, z, c->fmin);
+  if (c->gc) {
+    double mu, sd;
+    gp_predict(c->gc, z, &mu, &sd);
+    ei *= sd > 1e-12 ? gp_norm_cdf(-mu / sd) : (mu <= 0.0 ? 1.0 : 0.0);
+  }
+  return -ei;
+}
+
+typedef struct rank_ent {
+  double v;
+  int i;
+} rank_ent;
+
+static int rank_cmp(const void *a, const void *b)
+{
+  const rank_ent *x = a, *y = b;
+  if (x->v < y->v) return -1;
+  if (x->v > y->v) return 1;
+  return x->i - y->i;
+}
+
+/* Fit the surrogate to the screening-run data.  NULL (no error) when there
+ * are too few feasible designs. */
+static gs_status fit(stage_run *r, gp_model **g, double **xo, double **yo, int **rec, int *rows,
+                     gs_error *err)
+{
+  int d = r->space.nfree;
+  *g = NULL;
+  *xo = gs_malloc((size_t)(r->nh + 1) * (size_t)d * sizeof **xo);
+  *yo = gs_malloc((size_t)(r->nh + 1) * sizeof **yo);
+  *rec = gs_malloc((size_t)(r->nh + 1) * sizeof **rec);
+  if (!*xo || !*yo || !*rec) return gs_error_set(err, GS_ENOMEM, "optimise: out of memory");
+  *rows = gather(r, *xo, *yo, *rec);
+  if (*rows < 3 || d < 1) return GS_OK;
+  const gs_params *ps = opt_get_params(r->run[RUN_SCREEN]);
+  double s = verdict_level_scatter(r->base->design.level_scatter, VERDICT_REF_WINDOW,
+                                   ps->steady.measure_revolutions);
+  /* the floor is half the scatter of one level: the aggregate over the
+   * envelope scatters less than one point; the fit may raise it */
+  return gp_fit(*rows, d, *xo, *yo, 0.5 * s, g, err);
+}
+
+/* The constraint surrogate: a GP of gmax over every screening-run design
+ * whose constraints were evaluated (feasible or not).  NULL (no error) when
+ * every design was feasible (nothing to learn) or there are too few. */
+static gs_status fit_constraint(const stage_run *r, gp_model **gc, gs_error *err)
+{
+  *gc = NULL;
+  int d = r->space.nfree, m = 0, bad = 0;
+  double *x = gs_malloc((size_t)(r->nh + 1) * (size_t)d * sizeof *x);
+  double *y = gs_malloc((size_t)(r->nh + 1) * sizeof *y);
+  gs_status st = GS_OK;
+  if (!x || !y) {
+    st = gs_error_set(err, GS_ENOMEM, "optimise: out of memory");
+    goto cleanup;
+  }
+  for (int i = 0; i < r->nh; i++) {
+    const hist_rec *h = &r->h[i];
+    if (h->run != RUN_SCREEN) continue;
+    if (strncmp(h->info.status, "static failed", 13) == 0) continue;
+    to_unit(&r->space, &h->info.d, &x[m * d]);
+    y[m] = gmax(&h->info.con);
+    bad += !h->info.feasible;
+    m++;
+  }
+  if (bad > 0 && m >= 3) st = gp_fit(m, d, x, y, 1e-3, gc, err);
+cleanup:
+  gs_free(x);
+  gs_free(y);
+  return st;
+}
+
+static gs_status search(stage_run *r, stage_report *rep, gs_error *err)
+{
+  const opt_space *sp = &r->space;
+  int budget = r->base->design.search_designs;
+  rep->budget = budget;
+  int d = sp->nfree;
+  gs_status st = GS_OK;
+  int done = 0, proposals = 0, max_prop = 3 * budget + 10, tiny = 0;
+  snprintf(rep->note, sizeof rep->note, "budget used");
+  if (d == 0 || budget <= 0) {
+    snprintf(rep->note, sizeof rep->note, d == 0 ? "nothing free to search" : "no budget");
+    return GS_OK;
+  }
+  while (done < budget && proposals < max_prop && st == GS_OK) {
+    gp_model *g = NULL, *gc = NULL;
+    double *x = NULL, *y = NULL;
+    int *rec = NULL, rows = 0;
+    nlopt_opt opt = NULL;
+    st = fit(r, &g, &x, &y, &rec, &rows, err);
+    if (st == GS_OK && g) {
+      /* without a constraint surrogate the search goes on unweighted */
+      gs_status sc = fit_constraint(r, &gc, err);
+      if (sc == GS_ESOLVER || sc == GS_EINPUT) {
+        if (err) gs_error_clear(err);
+        gc = NULL;
+      } else {
+        st = sc;
+      }
+    }
+    int fitfail = st == GS_ESOLVER || st == GS_EINPUT;
+    if (fitfail) {
+      /* a surrogate that cannot be fitted ends the search, not the run */
+      snprintf(rep->note, sizeof rep->note, "surrogate failed: %.150s", err ? err->msg : "");
+      slog(r, "search: %s", rep->note);
+      if (err) gs_error_clear(err);
+      st = GS_OK;
+      gp_destroy(g);
+      g = NULL;
+    }
+    if (st != GS_OK || !g) {
+      if (st == GS_OK && !fitfail)
+        snprintf(rep->note, sizeof rep->note, "fewer than 3 feasible designs: no surrogate");
+      gs_free(x);
+      gs_free(y);
+      gs_free(rec);
+      gp_destroy(g);
+      gp_destroy(gc);
+      break;
+    }
+    /* incumbent and promising box from the posterior mean at the data */
+    rank_ent *rk = gs_malloc((size_t)rows * sizeof *rk);
+    double lo[OPT_NVAR], hi[OPT_NVAR], xb[OPT_NVAR];
+    double fmin = HUGE_VAL;
+    int nr = 0;
+    if (!rk) {
+      st = gs_error_set(err, GS_ENOMEM, "optimise: out of memory");
+      goto next;
+    }
+    for (int i = 0; i < rows; i++) {
+      if (!simulated(&r->h[rec[i]].info)) continue;
+      double mu, sd;
+      gp_predict(g, &x[i * d], &mu, &sd);
+      rk[nr].v = mu;
+      rk[nr++].i = i;
+      if (mu < fmin) fmin = mu;
+    }
+    qsort(rk, (size_t)nr, sizeof *rk, rank_cmp);
+    int top = nr / 4 < 4 ? (nr < 4 ? nr : 4) : nr / 4;
+    for (int j = 0; j < d; j++) {
+      lo[j] = HUGE_VAL;
+      hi[j] = -HUGE_VAL;
+    }
+    for (int k = 0; k < top; k++)
+      for (int j = 0; j < d; j++) {
+        double v = x[rk[k].i * d + j];
+        if (v < lo[j]) lo[j] = v;
+        if (v > hi[j]) hi[j] = v;
+      }
+    /* every third proposal over the whole space: the level has narrow
+     * resonance dips that the best quarter's box need not contain */
+    int whole = proposals % 3 == 2 || tiny > 0;
+    for (int j = 0; j < d; j++) {
+      lo[j] = whole || lo[j] - STAGE_BOX_MARGIN < 0.0 ? 0.0 : lo[j] - STAGE_BOX_MARGIN;
+      hi[j] = whole || hi[j] + STAGE_BOX_MARGIN > 1.0 ? 1.0 : hi[j] + STAGE_BOX_MARGIN;
+      xb[j] = x[rk[0].i * d + j];
+    }
+    ei_ctx c = {r, g, gc, fmin, 0};
+    double f = 0.0;
+    opt = nlopt_create(NLOPT_GN_DIRECT_L, (unsigned)d);
+    if (!opt) {
+      st = gs_error_set(err, GS_ENOMEM, "optimise: nlopt_create failed");
+      goto next;
+    }
+    nlopt_set_lower_bounds(opt, lo);
+    nlopt_set_upper_bounds(opt, hi);
+    nlopt_set_min_objective(opt, neg_ei, &c);
+    nlopt_set_maxeval(opt, 300 * d + 200);
+    nlopt_optimize(opt, xb, &f);
+    nlopt_destroy(opt);
+    opt = nlopt_create(NLOPT_LN_BOBYQA, (unsigned)d);
+    if (opt) {
+      nlopt_set_lower_bounds(opt, lo);
+      nlopt_set_upper_bounds(opt, hi);
+      nlopt_set_min_objective(opt, neg_ei, &c);
+      nlopt_set_maxeval(opt, 60 * d);
+      nlopt_set_xtol_abs1(opt, 1e-4);
+      double xp[OPT_NVAR], fp = 0.0;
+      memcpy(xp, xb, sizeof xp);
+      nlopt_optimize(opt, xp, &fp);
+      if (fp < f) {
+        f = fp;
+        memcpy(xb, xp, sizeof xb);
+      }
+    }
+    snap(sp, xb);
+    double ei = known(r, xb) ? 0.0 : -f;
+    /* the search ends when both the promising box and the whole space have
+     * nothing worth a simulation, one after the other */
+    tiny = ei > STAGE_EI_STOP_DB ? 0 : tiny + 1;
+    if (tiny == 1) {
+      proposals++;
+      goto next;
+    }
+    if (tiny >= 2) {
+      snprintf(rep->note, sizeof rep->note,
+               "ended early: expected improvement %.2g dB below %.0e dB", ei, STAGE_EI_STOP_DB);
+      done = budget;
+      goto next;
+    }
+    {
+      opt_design dd = from_unit(sp, xb);
+      char role[40];
+      snprintf(role, sizeof role, "EI %.3f dB%s", ei, whole ? " (whole space)" : "");
+      opt_eval_info info;
+      double l[GP_MAX_DIM], sig = 0.0, noi = 0.0;
+      gp_hyper(g, l, &sig, &noi);
+      slog(r, "search: GP on %d designs (signal %.2f dB, noise %.2f dB), incumbent %.3f dB, "
+           "EI %.4f dB", rows, sig, noi, fmin, ei);
+      st = evaluate(r, RUN_SCREEN, ST_SEARCH, role, &dd, &info, err);
+      proposals++;
+      if (st == GS_OK && info.is_new && simulated(&info)) done++;
+      else if (st == GS_OK && !info.is_new) done = budget; /* cannot happen: known() */
+      if (st == GS_OK && !simulated(&info))
+        slog(r, "search: proposal infeasible (%s): the surrogate now knows", info.status);
+    }
+  next:
+    nlopt_destroy(opt);
+    gs_free(rk);
+    gs_free(x);
+    gs_free(y);
+    gs_free(rec);
+    gp_destroy(g);
+    gp_destroy(gc);
+  }
+  if (st == GS_OK && proposals >= max_prop && done < budget)
+    snprintf(rep->note, sizeof rep->note, "stopped after %d proposals (%d infeasible)", proposals,
+             proposals - done);
+  return st;
+}
+
+/* ---- stage 3: confirmation --------------------------------------------- */
+
+static gs_status pick_candidates(stage_run *r, stage_result *res, gs_error *err)
+{
+  int k = r->base->design.confirm_count > 0 ? r->base->design.confirm_count : 1;
+  gp_model *g = NULL;
+  double *x = NULL, *y = NULL;
+  int *rec = NULL, rows = 0;
+  rank_ent *rk = NULL;
+  gs_status st = fit(r, &g, &x, &y, &rec, &rows, err);
+  if (st == GS_ESOLVER || st == GS_EINPUT) { /* rank by the observed levels */
+    if (err) gs_error_clear(err);
+    st = GS_OK;
+    g = NULL;
+  }
+  if (st != GS_OK) goto cleanup;
+  rk = gs_malloc((size_t)(rows + 1) * sizeof *rk);
+  if (!rk) {
+    st = gs_error_set(err, GS_ENOMEM, "optimise: out of memory");
+    goto cleanup;
+  }
+  int nr = 0;
+  for (int i = 0; i < rows; i++) {
+    const hist_rec *h = &r->h[rec[i]];
+    if (!simulated(&h->info)) continue;
+    double mu = h->info.objective, sd = 0.0;
+    if (g && r->base->design.search_designs > 0) gp_predict(g, &x[i * r->space.nfree], &mu, &sd);
+    rk[nr].v = mu;
+    rk[nr++].i = i;
+  }
+  qsort(rk, (size_t)nr, sizeof *rk, rank_cmp);
+  res->ncand = 0;
+  for (int j = 0; j < nr && res->ncand < k; j++) {
+    const hist_rec *h = &r->h[rec[rk[j].i]];
+    stage_candidate *c = &res->cand[res->ncand++];
+    memset(c, 0, sizeof *c);
+    c->d = h->info.d;
+    c->search_mean = rk[j].v;
+    c->observed = h->info.objective;
+  }
+  /* the best observed design is always confirmed (it may be a lucky noise
+   * draw, but the confirmation says so) */
+  int ib = -1;
+  for (int i = 0; i < r->nh; i++)
+    if (r->h[i].run == RUN_SCREEN && simulated(&r->h[i].info) &&
+        (ib < 0 || r->h[i].info.objective < r->h[ib].info.objective))
+      ib = i;
+  if (ib >= 0) {
+    opt_key kb = design_key(&r->h[ib].info.d);
+    int present = 0;
+    for (int j = 0; j < res->ncand; j++) {
+      opt_key kc = design_key(&res->cand[j].d);
+      present |= design_key_equal(&kb, &kc);
+    }
+    if (!present) {
+      int j = res->ncand < k ? res->ncand++ : res->ncand - 1;
+      stage_candidate *c = &res->cand[j];
+      memset(c, 0, sizeof *c);
+      c->d = r->h[ib].info.d;
+      c->observed = r->h[ib].info.objective;
+      c->search_mean = c->observed;
+      if (g) {
+        double u[OPT_NVAR], sd;
+        to_unit(&r->space, &c->d, u);
+        gp_predict(g, u, &c->search_mean, &sd);
+      }
+    }
+  }
+cleanup:
+  gs_free(rk);
+  gs_free(x);
+  gs_free(y);
+  gs_free(rec);
+  gp_destroy(g);
+  return st;
+}
+
+static gs_status confirm(stage_run *r, stage_result *res, stage_report *rep, gs_error *err)
+{
+  const design_params *dp = &r->base->design;
+  int robust = dp->objective == OBJ_ROBUST;
+  int S = robust ? dp->robust_samples : 0;
+  double *z = NULL;
+  gs_status st = GS_OK;
+  if (S > 0) {
+    z = gs_malloc((size_t)S * 3 * sizeof *z);
+    if (!z) return gs_error_set(err, GS_ENOMEM, "optimise: out of memory");
+    st = sample_normal3(S, z, err);
+  }
+  rep->budget = res->ncand * (1 + S) + 1;
+  for (int j = 0; j < res->ncand && st == GS_OK; j++) {
+    stage_candidate *c = &res->cand[j];
+    char role[40];
+    snprintf(role, sizeof role, "candidate %d", j + 1);
+    st = evaluate(r, RUN_CONFIRM, ST_CONFIRM, role, &c->d, &r->cinfo[j], err);
+    if (st != GS_OK) break;
+    c->nominal = r->cinfo[j].objective;
+    c->feasible = r->cinfo[j].feasible;
+    snprintf(c->status, sizeof c->status, "%s", r->cinfo[j].status);
+    double sum = c->nominal, sum2 = c->nominal * c->nominal;
+    int m = 1;
+    for (int i = 0; i < S && st == GS_OK && simulated(&r->cinfo[j]); i++) {
+      opt_design d = c->d;
+      d.H += dp->tol_H * z[i * 3 + 0];
+      d.Hp += dp->tol_Hp * z[i * 3 + 1];
+      d.alpha += dp->tol_alpha * z[i * 3 + 2];
+      snprintf(role, sizeof role, "candidate %d tolerance %d", j + 1, i + 1);
+      opt_eval_info info;
+      st = evaluate(r, RUN_CONFIRM, ST_CONFIRM, role, &d, &info, err);
+      if (st != GS_OK) break;
+      if (simulated(&info)) {
+        sum += info.objective;
+        sum2 += info.objective * info.objective;
+        m++;
+      } else {
+        c->infeasible_samples++;
+      }
+    }
+    if (st != GS_OK) break;
+    c->samples = m - 1;
+    c->confirmed = sum / m;
+    double var = sum2 / m - c->confirmed * c->confirmed;
+    c->sd = m > 1 && var > 0.0 ? sqrt(var) : 0.0;
+    /* more than half the tolerance samples infeasible: not a robust design */
+    if (robust && S > 0 && 2 * c->infeasible_samples > S)
+      c->confirmed = OPT_PENALTY_DB + OPT_PENALTY_SLOPE_DB * c->infeasible_samples / S;
+    slog(r, "confirm: candidate %d n=%d H=%.4f mm H'=%.4f mm alpha=%.4f deg: %.4f dB (screening "
+         "%.4f dB, surrogate %.4f dB)%s", j + 1, c->d.n, c->d.H * 1e3, c->d.Hp * 1e3,
+         c->d.alpha * 180.0 / M_PI, c->confirmed, c->observed, c->search_mean,
+         robust ? " robust mean" : "");
+  }
+  gs_free(z);
+  if (st != GS_OK) return st;
+  opt_design seed = stage_seed_design();
+  res->seed = seed;
+  st = evaluate(r, RUN_CONFIRM, ST_CONFIRM, "seed reference", &seed, &r->seed_info, err);
+  if (st == GS_OK) r->have_seed = 1;
+  snprintf(rep->note, sizeof rep->note, "%d candidate(s)%s", res->ncand,
+           robust ? ", robust: mean over tolerance samples" : "");
+  return st;
+}
+
+/* ---- the verdict -------------------------------------------------------- */
+
+static double aggregate(const stage_run *r, const double *L, const int *ok, int npts,
+                        const double *w0)
+{
+  double LL[GS_MAX_ENVELOPE], w[GS_MAX_ENVELOPE];
+  int any = 0;
+  for (int i = 0; i < npts; i++) {
+    w[i] = ok[i] && isfinite(L[i]) ? w0[i] : 0.0;
+    LL[i] = w[i] > 0.0 ? L[i] : 0.0;
+    any |= w[i] > 0.0;
+  }
+  if (!any) return (double)NAN;
+  objective_kind k = r->base->design.objective;
+  if (k == OBJ_ROBUST) k = OBJ_ENERGY_MEAN;
+  double f = (double)NAN;
+  gs_error e;
+  gs_error_clear(&e);
+  if (obj_aggregate(k, r->base->design.kappa, npts, LL, w, &f, &e) != GS_OK) return (double)NAN;
+  return f;
+}
+
+static void verdict(stage_run *r, stage_result *res)
+{
+  const opt_run *cr = r->run[RUN_CONFIRM];
+  envelope_point pts[GS_MAX_ENVELOPE];
+  double rigid[GS_MAX_ENVELOPE];
+  int rok[GS_MAX_ENVELOPE];
+  int npts = opt_points(cr, pts, rigid, rok);
+  const opt_eval_info *ci = &r->cinfo[res->chosen];
+  const double *w = opt_weights(cr);
+  double both_w[GS_MAX_ENVELOPE];
+  int both[GS_MAX_ENVELOPE];
+  const gs_params *pc = opt_get_params(cr);
+  double s = verdict_level_scatter(r->base->design.level_scatter, VERDICT_REF_WINDOW,
+                                   pc->steady.measure_revolutions);
+  res->scatter_dB = sqrt(2.0) * s;
+  res->npts = npts;
+  for (int i = 0; i < npts; i++) {
+    stage_point_verdict *p = &res->point[i];
+    p->load = pts[i].radial_load;
+    p->speed = pts[i].speed;
+    p->weight = pts[i].weight;
+    p->level_dB = ci->steady[i] ? ci->level_dB[i] : (double)NAN;
+    p->rigid_dB = rok[i] ? rigid[i] : (double)NAN;
+    p->seed_dB = r->have_seed && r->seed_info.steady[i] ? r->seed_info.level_dB[i] : (double)NAN;
+    p->diff_dB = p->level_dB - p->rigid_dB;
+    p->kind = verdict_words(p->diff_dB, res->scatter_dB, "the rigid support", p->words,
+                            sizeof p->words);
+    both[i] = ci->steady[i] && rok[i];
+    both_w[i] = pts[i].weight > 0.0 ? pts[i].weight : 0.0;
+    (void)w;
+  }
+  double fg = aggregate(r, ci->level_dB, both, npts, both_w);
+  double fr = aggregate(r, rigid, both, npts, both_w);
+  res->rigid_objective = fr;
+  res->diff_dB = fg - fr;
+  res->kind = verdict_words(res->diff_dB, res->scatter_dB, "the rigid support", res->words,
+                            sizeof res->words);
+  res->seed_objective = (double)NAN;
+  res->seed_kind = VERDICT_NA;
+  snprintf(res->seed_words, sizeof res->seed_words, "not available");
+  snprintf(res->seed_vs_best, sizeof res->seed_vs_best, "not available");
+  if (r->have_seed) {
+    res->seed_feasible = r->seed_info.feasible;
+    snprintf(res->seed_status, sizeof res->seed_status, "%s", r->seed_info.status);
+    if (simulated(&r->seed_info)) {
+      int sb[GS_MAX_ENVELOPE];
+      for (int i = 0; i < npts; i++) sb[i] = r->seed_info.steady[i] && rok[i] && ci->steady[i];
+      double fs = aggregate(r, r->seed_info.level_dB, sb, npts, both_w);
+      double fr2 = aggregate(r, rigid, sb, npts, both_w);
+      double fg2 = aggregate(r, ci->level_dB, sb, npts, both_w);
+      res->seed_objective = fs;
+      res->seed_kind = verdict_words(fs - fr2, res->scatter_dB, "the rigid support",
+                                     res->seed_words, sizeof res->seed_words);
+      verdict_words(fg2 - fs, res->scatter_dB, "the seed's design", res->seed_vs_best,
+                    sizeof res->seed_vs_best);
+    } else {
+      snprintf(res->seed_words, sizeof res->seed_words, "the seed's design is %s here",
+               r->seed_info.feasible ? "not simulated (failed)" : "infeasible");
+    }
+  }
+  /* coverage over every simulated design of every stage */
+  opt_design *ds = gs_malloc((size_t)(r->nh + 1) * sizeof *ds);
+  int m = 0;
+  for (int i = 0; ds && i < r->nh; i++)
+    if (simulated(&r->h[i].info) && strcmp(r->h[i].role, "seed reference") != 0)
+      ds[m++] = r->h[i].info.d;
+  res->unexplored = verdict_coverage(&r->space, ds ? ds : &r->space.start, m, res->coverage,
+                                     sizeof res->coverage);
+  gs_free(ds);
+}
+
+/* ---- the driver --------------------------------------------------------- */
+
+static void begin_stage(stage_run *r, int k, int run, stage_report *rep, int *sim0, int *srv0,
+                        double *t0)
+{
+  rep->name = stage_names[k];
+  snprintf(rep->fidelity, sizeof rep->fidelity, "%s", r->fid_text[run]);
+  opt_set_phase(r->run[run], stage_names[k]);
+  opt_counts(r->run[run], sim0, srv0, NULL);
+  *t0 = gs_monotonic_s();
+  slog(r, "stage %s: %s", stage_names[k], r->fid_text[run]);
+}
+
+static void end_stage(stage_run *r, int k, int run, stage_report *rep, int sim0, int srv0,
+                      double t0)
+{
+  int sim, srv;
+  opt_counts(r->run[run], &sim, &srv, NULL);
+  rep->simulations = sim - sim0;
+  rep->served = srv - srv0;
+  rep->wall_s = gs_monotonic_s() - t0;
+  rep->designs = 0;
+  rep->simulated = 0;
+  for (int i = 0; i < r->nh; i++)
+    if (r->h[i].stage == k) {
+      rep->designs++;
+      rep->simulated += simulated(&r->h[i].info);
+    }
+  slog(r, "stage %s: %d designs (%d simulated), %d simulations, %d served, %.1f s: %s",
+       rep->name, rep->designs, rep->simulated, rep->simulations, rep->served, rep->wall_s,
+       rep->note);
+}
+
+gs_status stage_solve(stage_run *r, stage_result *res, gs_error *err)
+{
+  memset(res, 0, sizeof *res);
+  gs_status st;
+  int sim0 = 0, srv0 = 0;
+  double t0 = 0.0;
+  const design_params *dp = &r->base->design;
+
+  begin_stage(r, ST_SCREEN, RUN_SCREEN, &res->stage[ST_SCREEN], &sim0, &srv0, &t0);
+  st = opt_begin(r->run[RUN_SCREEN], err);
+  opt_set_phase(r->run[RUN_SCREEN], stage_names[ST_SCREEN]);
+  if (st == GS_OK) st = screen(r, &res->stage[ST_SCREEN], err);
+  end_stage(r, ST_SCREEN, RUN_SCREEN, &res->stage[ST_SCREEN], sim0, srv0, t0);
+  if (st != GS_OK) goto out;
+
+  begin_stage(r, ST_SEARCH, RUN_SCREEN, &res->stage[ST_SEARCH], &sim0, &srv0, &t0);
+  opt_set_budget(r->run[RUN_SCREEN], 3 * dp->search_designs + 10);
+  st = search(r, &res->stage[ST_SEARCH], err);
+  end_stage(r, ST_SEARCH, RUN_SCREEN, &res->stage[ST_SEARCH], sim0, srv0, t0);
+  if (st != GS_OK) goto out;
+
+  begin_stage(r, ST_CONFIRM, RUN_CONFIRM, &res->stage[ST_CONFIRM], &sim0, &srv0, &t0);
+  st = pick_candidates(r, res, err);
+  if (st == GS_OK && res->ncand == 0) {
+    snprintf(res->stage[ST_CONFIRM].note, sizeof res->stage[ST_CONFIRM].note,
+             "no feasible design to confirm");
+    end_stage(r, ST_CONFIRM, RUN_CONFIRM, &res->stage[ST_CONFIRM], sim0, srv0, t0);
+    goto out;
+  }
+  if (st == GS_OK) {
+    int S = dp->objective == OBJ_ROBUST ? dp->robust_samples : 0;
+    opt_set_budget(r->run[RUN_CONFIRM], res->ncand * (1 + S) + 1);
+    st = opt_begin(r->run[RUN_CONFIRM], err);
+    opt_set_phase(r->run[RUN_CONFIRM], stage_names[ST_CONFIRM]);
+  }
+  if (st == GS_OK) st = confirm(r, res, &res->stage[ST_CONFIRM], err);
+  end_stage(r, ST_CONFIRM, RUN_CONFIRM, &res->stage[ST_CONFIRM], sim0, srv0, t0);
+  if (st != GS_OK) goto out;
+
+  res->chosen = 0;
+  for (int j = 1; j < res->ncand; j++)
+    if (res->cand[j].confirmed < res->cand[res->chosen].confirmed) res->chosen = j;
+  const stage_candidate *c = &res->cand[res->chosen];
+  const opt_eval_info *ci = &r->cinfo[res->chosen];
+  res->found = 1;
+  res->best = c->d;
+  res->objective = c->confirmed;
+  res->nominal = c->nominal;
+  res->feasible = ci->feasible;
+  res->con = ci->con;
+  snprintf(res->status, sizeof res->status, "%s", ci->status);
+  verdict(r, res);
+  for (int j = 0; j < res->ncand; j++)
+    if (j != res->chosen && res->cand[j].confirmed - c->confirmed <= res->scatter_dB) res->ties++;
+  slog(r, "chosen: n=%d H=%.4f mm H'=%.4f mm alpha=%.4f deg, %.4f dB: %s", c->d.n, c->d.H * 1e3,
+       c->d.Hp * 1e3, c->d.alpha * 180.0 / M_PI, c->confirmed, res->words);
+
+out:
+  if (st == GS_EINTR) res->interrupted = 1;
+  return st;
+}
+
+/* ---- outputs ------------------------------------------------------------ */
+
+static void csv_text(FILE *f, const char *s)
+{
+  fputs(",\"", f);
+  for (const char *c = s; *c; c++) {
+    if (*c == '"') fputc('"', f);
+    fputc(*c == '\n' ? ' ' : *c, f);
+  }
+  fputc('"', f);
+}
+
+gs_status stage_write_history(const stage_run *r, const char *path, gs_error *err)
+{
+  fileio_atomic *a = fileio_open(path, err);
+  if (!a) return err ? err->code : GS_EIO;
+  FILE *f = fileio_file(a);
+  opt_history_header(f);
+  fputs(",stage,fidelity,role\n", f);
+  for (int k = 0; k < r->nh; k++) {
+    const hist_rec *h = &r->h[k];
+    const opt_eval_info *e = &h->info;
+    opt_history_row(f, k, &e->d, e->objective, &e->con, e->feasible, e->status);
+    fprintf(f, ",%s", stage_names[h->stage]);
+    csv_text(f, r->fid_text[h->run]);
+    csv_text(f, h->role);
+    fputc('\n', f);
+  }
+  return fileio_commit(a, err);
+}
+
+static json_t *jreal(double v)
+{
+  return isfinite(v) ? json_real(v) : json_null();
+}
+
+static json_t *jdesign(const opt_design *d)
+{
+  json_t *o = json_object();
+  json_object_set_new(o, "arc_count", json_integer(d->n));
+  json_object_set_new(o, "beam_thickness_mm", json_real(d->H * 1e3));
+  json_object_set_new(o, "groove_gap_mm", json_real(d->Hp * 1e3));
+  json_object_set_new(o, "transition_angle_deg", json_real(d->alpha * 180.0 / M_PI));
+  return o;
+}
+
+gs_status stage_write_best(const stage_run *r, const stage_result *res, const char *path,
+                           gs_error *err)
+{
+  const opt_run *cr = r->run[RUN_CONFIRM];
+  opt_result *o = gs_calloc(1, sizeof *o);
+  if (!o) return gs_error_set(err, GS_ENOMEM, "optimise: out of memory");
+  o->found = res->found;
+  o->best = res->best;
+  o->objective = res->objective;
+  o->feasible = res->feasible;
+  o->con = res->con;
+  snprintf(o->status, sizeof o->status, "%s", res->status);
+  for (int k = 0; k < STAGE_COUNT; k++) {
+    o->evaluations += res->stage[k].designs;
+    o->simulated_designs += res->stage[k].simulated;
+    o->simulations += res->stage[k].simulations;
+    o->served += res->stage[k].served;
+  }
+  o->interrupted = res->interrupted;
+  snprintf(o->stop_reason, sizeof o->stop_reason, "staged: screening, search and confirmation "
+           "finished");
+  o->point_count = res->npts;
+  for (int i = 0; i < res->npts; i++) {
+    o->point[i].load = res->point[i].load;
+    o->point[i].speed = res->point[i].speed;
+    o->point[i].weight = res->point[i].weight;
+    o->point[i].level_dB = res->point[i].level_dB;
+    o->point[i].steady = isfinite(res->point[i].level_dB);
+    o->point[i].rigid_level_dB = res->point[i].rigid_dB;
+    o->point[i].rigid_steady = isfinite(res->point[i].rigid_dB);
+  }
+  gs_status st = opt_write_best(cr, o, path, err);
+  gs_free(o);
+  if (st != GS_OK) return st;
+
+  json_error_t je;
+  json_t *j = json_load_file(path, 0, &je);
+  if (!j) return gs_error_set(err, GS_EIO, "%s: cannot read back: %s", path, je.text);
+  json_object_set_new(j, "objective_nominal_dB", jreal(res->nominal));
+  json_object_set_new(j, "fidelity", json_string(r->fid_text[RUN_CONFIRM]));
+  json_t *v = json_object();
+  json_object_set_new(v, "kind", json_string(verdict_name(res->kind)));
+  json_object_set_new(v, "words", json_string(res->words));
+  json_object_set_new(v, "difference_dB", jreal(res->diff_dB));
+  json_object_set_new(v, "scatter_dB", jreal(res->scatter_dB));
+  json_object_set_new(v, "rigid_objective_dB", jreal(res->rigid_objective));
+  json_object_set_new(v, "against_seed", json_string(res->seed_vs_best));
+  json_t *pv = json_array();
+  for (int i = 0; i < res->npts; i++) {
+    const stage_point_verdict *p = &res->point[i];
+    json_t *q = json_object();
+    json_object_set_new(q, "radial_load_N", json_real(p->load));
+    json_object_set_new(q, "speed_rpm", json_real(p->speed * 60.0 / (2.0 * M_PI)));
+    json_object_set_new(q, "level_dB", jreal(p->level_dB));
+    json_object_set_new(q, "rigid_level_dB", jreal(p->rigid_dB));
+    json_object_set_new(q, "seed_level_dB", jreal(p->seed_dB));
+    json_object_set_new(q, "difference_dB", jreal(p->diff_dB));
+    json_object_set_new(q, "kind", json_string(verdict_name(p->kind)));
+    json_object_set_new(q, "words", json_string(p->words));
+    json_array_append_new(pv, q);
+  }
+  json_object_set_new(v, "points", pv);
+  json_object_set_new(j, "verdict", v);
+  json_t *sd = json_object();
+  json_object_set_new(sd, "design", jdesign(&res->seed));
+  json_object_set_new(sd, "feasible", json_boolean(res->seed_feasible));
+  json_object_set_new(sd, "status", json_string(res->seed_status));
+  json_object_set_new(sd, "objective_dB", jreal(res->seed_objective));
+  json_object_set_new(sd, "kind", json_string(verdict_name(res->seed_kind)));
+  json_object_set_new(sd, "words", json_string(res->seed_words));
+  json_object_set_new(j, "seed_reference", sd);
+  json_t *sa = json_array();
+  for (int k = 0; k < STAGE_COUNT; k++) {
+    const stage_report *p = &res->stage[k];
+    json_t *q = json_object();
+    json_object_set_new(q, "stage", json_string(stage_names[k]));
+    json_object_set_new(q, "fidelity", json_string(p->fidelity));
+    json_object_set_new(q, "budget", json_integer(p->budget));
+    json_object_set_new(q, "designs", json_integer(p->designs));
+    json_object_set_new(q, "simulated_designs", json_integer(p->simulated));
+    json_object_set_new(q, "simulations_run", json_integer(p->simulations));
+    json_object_set_new(q, "served_from_store", json_integer(p->served));
+    json_object_set_new(q, "wall_s", jreal(p->wall_s));
+    json_object_set_new(q, "note", json_string(p->note));
+    json_array_append_new(sa, q);
+  }
+  json_object_set_new(j, "stages", sa);
+  json_t *ca = json_array();
+  for (int k = 0; k < res->ncand; k++) {
+    const stage_candidate *c = &res->cand[k];
+    json_t *q = json_object();
+    json_object_set_new(q, "design", jdesign(&c->d));
+    json_object_set_new(q, "screening_dB", jreal(c->observed));
+    json_object_set_new(q, "surrogate_dB", jreal(c->search_mean));
+    json_object_set_new(q, "confirmed_dB", jreal(c->confirmed));
+    json_object_set_new(q, "nominal_dB", jreal(c->nominal));
+    json_object_set_new(q, "robust_sd_dB", jreal(c->sd));
+    json_object_set_new(q, "tolerance_samples", json_integer(c->samples));
+    json_object_set_new(q, "infeasible_samples", json_integer(c->infeasible_samples));
+    json_object_set_new(q, "chosen", json_boolean(k == res->chosen));
+    json_array_append_new(ca, q);
+  }
+  json_object_set_new(j, "candidates", ca);
+  json_object_set_new(j, "ties_within_scatter", json_integer(res->ties));
+  json_object_set_new(j, "coverage", json_string(res->coverage));
+  json_object_set_new(j, "unexplored_variables", json_integer(res->unexplored));
+
+  fileio_atomic *a = fileio_open(path, err);
+  if (!a) {
+    json_decref(j);
+    return err ? err->code : GS_EIO;
+  }
+  int rc = json_dumpf(j, fileio_file(a), JSON_INDENT(2) | JSON_REAL_PRECISION(17));
+  json_decref(j);
+  if (rc != 0 || fputc('\n', fileio_file(a)) == EOF) {
+    fileio_abort(a);
+    return gs_error_set(err, GS_EIO, "%s: cannot write", path);
+  }
+  return fileio_commit(a, err);
+}

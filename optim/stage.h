@@ -1,0 +1,200 @@
+/*
+ * stage.h - the staged outer loop (design.strategy: staged, the default): a
+ * global strategy for an expensive, noisy, jagged, mixed-integer objective.
+ *
+ *   1. screening   a space-filling sample of design.screen_designs designs
+ *                  over every n in [n_min, n_max] and the free ones of
+ *                  (H, H', alpha) (sample.h: Sobol, n stratified by rank) at
+ *                  the screening fidelity design.screen_slices,
+ *                  design.screen_measure_revolutions,
+ *                  design.screen_max_revolutions (fidelity.h);
+ *                  With design.screen_sample: grid, a full-factorial grid
+ *                  instead (design.grid_levels_n values of n, evenly spread
+ *                  and rounded, design.grid_levels values of each free
+ *                  continuous variable, bounds included): the brute force
+ *                  that the staged search is checked against, and the
+ *                  dense map of scripts/dense_map.sh;
+ *   2. search      design.search_designs designs, one at a time, each the
+ *                  maximiser of the expected improvement (gp.h) of a
+ *                  Gaussian process fitted to every design simulated so far
+ *                  at the screening fidelity, over the
+ *                  promising region: the box of the best quarter of the
+ *                  designs by posterior mean, widened by STAGE_BOX_MARGIN of
+ *                  each range (every third proposal over the whole space:
+ *                  a narrow resonance dip need not lie in that box).  EI is maximised with NLopt GN_DIRECT_L and
+ *                  polished with LN_BOBYQA; designs already evaluated (same
+ *                  n and within STAGE_MIN_DIST in unit coordinates) have
+ *                  EI 0.  Constraints: the level surrogate is fitted to
+ *                  simulated designs only (imputing a level for infeasible
+ *                  ones puts a cliff into it that a stationary GP fits as
+ *                  noise); a second GP models the largest normalised
+ *                  constraint value g_max (constraints.h, clipped at
+ *                  STAGE_G_CLIP) of every evaluated design, and EI is
+ *                  weighted by the probability of feasibility
+ *                  Phi(-mu_g / s_g) (constrained EI: Schonlau, Welch &
+ *                  Jones 1998; Gardner et al. 2014).  The search ends early when the largest EI falls
+ *                  below STAGE_EI_STOP_DB;
+ *   3. confirmation the design.confirm_count best designs by posterior mean
+ *                  (distinct, feasible; by their screening level when there
+ *                  was no search stage, design.search_designs: 0) are simulated again at the
+ *                  confirmation fidelity design.confirm_slices,
+ *                  design.confirm_measure_revolutions (a longer window than
+ *                  the config's: less scatter), design.confirm_max_revolutions;
+ *                  with design.objective: robust, each also at
+ *                  design.robust_samples tolerance samples (H, H', alpha
+ *                  normal with 1-sigma design.tol_*: the manufactured part
+ *                  scatters around a fixed variable too), and its value is
+ *                  the mean of the energy-mean objective over the nominal
+ *                  and the feasible samples.  The chosen design is the one
+ *                  with the smallest confirmed value; candidates within the
+ *                  value's scatter of it are reported as ties.
+ * Then the seed's design (n 24, H 0.4 mm, H' 1.2 mm, alpha 2.5 deg) is
+ * evaluated at the confirmation fidelity as a reference row, and the verdict
+ * (verdict.h) compares the chosen design and the seed's with the rigid
+ * support at every envelope point and overall (the same aggregation of the
+ * rigid levels).
+ *
+ * Each fidelity has its own opt_run (opt.h: rigid baseline, constraints,
+ * store, parallel points; the fidelity travels with every work item, so MPI
+ * ranks use it) and its own store: the store handed in when its model hash
+ * (cfg_model_hash of the base config with the fidelity applied, xor
+ * hash_salt) is the config's, else store_dir/store-<16 hex>.sqlite (as
+ * studies do).  fix_* flags hold a variable at the config's value in every
+ * stage (opt_space).
+ *
+ * Resume: every stage is deterministic (Sobol sample; the GP fit and the EI
+ * maximisation depend only on the data, in order; NLopt's DIRECT and BOBYQA
+ * are deterministic), so a killed run replayed against its stores asks for
+ * the same designs in the same order, serves every stored point and
+ * continues simulating in the stage where it was killed.
+ *
+ * Budgets: design.max_evaluations and design.max_time_s do not apply to
+ * the staged strategy (each stage has its own budget); infeasible designs
+ * are free (no simulation), as in opt.h.
+ */
+#ifndef GS_STAGE_H
+#define GS_STAGE_H
+
+#include "optim/opt.h"
+#include "optim/verdict.h"
+
+#define STAGE_COUNT 3
+#define STAGE_MAX_CONFIRM 16
+#define STAGE_BOX_MARGIN 0.15     /* widening of the promising box (unit coords) */
+#define STAGE_MIN_DIST 0.01       /* designs closer than this are the same       */
+#define STAGE_EI_STOP_DB 1e-3     /* search ends below this expected improvement */
+#define STAGE_G_CLIP 2.0          /* clip of g_max in the constraint surrogate   */
+
+typedef struct stage_setup {
+  const gs_params *base;    /* config (copied)                                */
+  par_point_fn point_fn;
+  void *point_ctx;
+  opt_static_fn static_fn;
+  void *static_ctx;
+  opt_store *store;         /* the config's store (its model hash), or NULL   */
+  const char *store_dir;    /* folder of the other stores; NULL: memory only  */
+  unsigned long long hash_salt; /* xor-ed into every model hash (test objective) */
+  const char *config_json;  /* recorded in the stores it opens (may be NULL)  */
+  int jobs;
+  volatile int *cancel;
+  opt_progress_fn progress;
+  opt_log_fn log;
+  void *cb_ctx;
+} stage_setup;
+
+typedef struct stage_report {
+  const char *name;         /* "screen", "search", "confirm"                  */
+  char fidelity[96];        /* fidelity_describe                              */
+  int budget;               /* designs asked for                              */
+  int designs;              /* distinct designs evaluated in the stage        */
+  int simulated;            /* of those feasible (simulated or served)        */
+  int simulations;          /* point simulations run (this process)           */
+  int served;               /* point results served from the store            */
+  double wall_s;            /* wall time of the stage, s                      */
+  char note[200];           /* how it ended                                   */
+} stage_report;
+
+typedef struct stage_candidate {
+  opt_design d;
+  double search_mean;       /* GP posterior mean at the screening fidelity, dB */
+  double observed;          /* its screening-fidelity objective, dB           */
+  double confirmed;         /* confirmed value (nominal or robust mean), dB   */
+  double nominal;           /* nominal objective at confirmation, dB          */
+  double sd;                /* robust: std over nominal + samples, dB (0 else)*/
+  int samples;              /* robust: feasible tolerance samples used        */
+  int infeasible_samples;
+  int feasible;
+  char status[128];
+} stage_candidate;
+
+typedef struct stage_point_verdict {
+  double load, speed, weight;   /* N, rad/s                                   */
+  double level_dB;              /* chosen design, confirmation fidelity       */
+  double rigid_dB;              /* rigid support, confirmation fidelity       */
+  double seed_dB;               /* seed's design                              */
+  double diff_dB;               /* level - rigid                              */
+  verdict_kind kind;
+  char words[160];
+} stage_point_verdict;
+
+typedef struct stage_result {
+  int found;                    /* 1 when a design was confirmed              */
+  int interrupted;
+  opt_design best;
+  double objective;             /* confirmed value, dB                        */
+  double nominal;               /* its nominal objective at confirmation, dB  */
+  int feasible;
+  con_values con;
+  char status[128];
+  stage_report stage[STAGE_COUNT];
+  int ncand;
+  stage_candidate cand[STAGE_MAX_CONFIRM];
+  int chosen;                   /* index into cand                            */
+  int ties;                     /* other candidates within the scatter        */
+  /* the verdict */
+  double scatter_dB;            /* difference scatter S (verdict.h), dB       */
+  double rigid_objective;       /* the rigid levels aggregated alike, dB      */
+  double diff_dB;               /* nominal - rigid_objective                  */
+  verdict_kind kind;
+  char words[200];
+  opt_design seed;
+  int seed_feasible;
+  double seed_objective;        /* dB (NaN when infeasible or failed)          */
+  char seed_status[128];
+  verdict_kind seed_kind;
+  char seed_words[200];
+  char seed_vs_best[200];       /* the chosen design against the seed's      */
+  int npts;
+  stage_point_verdict point[GS_MAX_ENVELOPE];
+  char coverage[600];
+  int unexplored;               /* free variables left unexplored             */
+} stage_result;
+
+typedef struct stage_run stage_run;
+
+gs_status stage_create(const stage_setup *s, stage_run **out, gs_error *err);
+void stage_destroy(stage_run *r);
+
+/* Run the stages.  GS_OK at the end, GS_EINTR when cancelled (resumable:
+ * res holds what was done), another status for a failure that is not a
+ * result (store, memory, MPI). */
+gs_status stage_solve(stage_run *r, stage_result *res, gs_error *err);
+
+/* history.csv: every design evaluated by any stage, in order, with the
+ * columns of opt_write_history and then stage, fidelity, role. */
+gs_status stage_write_history(const stage_run *r, const char *path, gs_error *err);
+
+/* best.json: opt_write_best's fields for the chosen design (levels and
+ * rigid levels at the confirmation fidelity) plus "verdict", "seed_reference",
+ * "stages", "candidates" and "coverage". */
+gs_status stage_write_best(const stage_run *r, const stage_result *res, const char *path,
+                           gs_error *err);
+
+/* The config with the confirmation fidelity applied (the design run uses
+ * it, so its levels are the ones in best.json). */
+const gs_params *stage_confirm_params(const stage_run *r);
+
+/* The seed's design (n 24, H 0.4 mm, H' 1.2 mm, alpha 2.5 deg). */
+opt_design stage_seed_design(void);
+
+#endif

@@ -1,0 +1,141 @@
+/*
+ * optimise_staged.c - `gesopt optimise` with design.strategy: staged
+ * (optim/stage.h): the stages, the outputs and the terminal summary with the
+ * verdict against the rigid support.
+ */
+#include "cli/optimise_staged.h"
+
+#include "base/alloc.h"
+#include "optim/objective.h"
+#include "optim/stage.h"
+#include "report/report.h"
+#include "studies/study.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+static void print_summary(const stage_result *r, const char *dir)
+{
+  printf("\nstages:\n");
+  for (int k = 0; k < STAGE_COUNT; k++) {
+    const stage_report *s = &r->stage[k];
+    printf("  %-8s %-36s budget %3d: %3d designs (%3d simulated), %4d simulations, %4d served, "
+           "%6.1f s; %s\n",
+           s->name ? s->name : "-", s->fidelity, s->budget, s->designs, s->simulated,
+           s->simulations, s->served, s->wall_s, s->note);
+  }
+  if (!r->found) return;
+  printf("candidates at confirmation:\n");
+  for (int j = 0; j < r->ncand; j++) {
+    const stage_candidate *c = &r->cand[j];
+    printf("  %s n = %2d, H = %.4f mm, H' = %.4f mm, alpha = %.3f deg: confirmed %.2f dB",
+           j == r->chosen ? "*" : " ", c->d.n, c->d.H * 1e3, c->d.Hp * 1e3,
+           c->d.alpha * 180.0 / M_PI, c->confirmed);
+    if (c->samples > 0 || c->infeasible_samples > 0)
+      printf(" (robust: +-%.2f dB over %d samples, %d infeasible)", c->sd, c->samples,
+             c->infeasible_samples);
+    printf(" (screening %.2f dB, surrogate %.2f dB)\n", c->observed, c->search_mean);
+  }
+  if (r->ties > 0)
+    printf("  %d other candidate(s) within the scatter (%.2f dB) of the chosen one: not "
+           "resolved\n", r->ties, r->scatter_dB);
+  printf("verdict at every envelope point (chosen design; seed's design n 24, H 0.4, H' 1.2, "
+         "alpha 2.5 as reference):\n");
+  printf("  %8s %8s %9s %9s %9s  %s\n", "load N", "rpm", "GES dB", "rigid dB", "seed dB",
+         "chosen design");
+  for (int i = 0; i < r->npts; i++) {
+    const stage_point_verdict *p = &r->point[i];
+    printf("  %8.0f %8.0f %9.2f %9.2f %9.2f  %s\n", p->load, p->speed * 60.0 / (2.0 * M_PI),
+           p->level_dB, p->rigid_dB, p->seed_dB, p->words);
+  }
+  printf("VERDICT over the envelope: the chosen design: %s (objective %.2f dB, rigid support "
+         "%.2f dB, same aggregation)\n", r->words, r->nominal, r->rigid_objective);
+  printf("seed's design: %s (objective %.2f dB); chosen design against it: %s\n", r->seed_words,
+         r->seed_objective, r->seed_vs_best);
+  printf("explored: %s\n", r->coverage);
+  if (r->unexplored > 0)
+    printf("NOTE: the budget left %d free variable(s) unexplored; raise design.screen_designs "
+           "or design.search_designs\n", r->unexplored);
+  (void)dir;
+}
+
+int optimise_staged(const optimise_ctx *x)
+{
+  int rc = 0;
+  gs_error err, werr;
+  gs_error_clear(&err);
+  gs_error_clear(&werr);
+  stage_run *run = NULL;
+  stage_result *res = gs_calloc(1, sizeof *res);
+  if (!res) {
+    fprintf(stderr, "gesopt optimise: out of memory\n");
+    return 1;
+  }
+  stage_setup s;
+  memset(&s, 0, sizeof s);
+  s.base = x->p;
+  s.point_fn = x->point_fn;
+  s.point_ctx = x->point_ctx;
+  s.static_fn = x->static_fn;
+  s.store = x->store;
+  s.store_dir = x->dir;
+  s.hash_salt = x->hash_salt;
+  s.config_json = x->config_json;
+  s.jobs = x->jobs;
+  s.cancel = x->stop;
+  s.progress = x->progress;
+  s.log = x->on_log;
+  s.cb_ctx = x->cb_ctx;
+  gs_status st = stage_create(&s, &run, &err);
+  if (st != GS_OK) {
+    rc = cli_report("optimise", &err);
+    goto cleanup;
+  }
+  st = stage_solve(run, res, &err);
+  if (x->tty) fputc('\n', stderr);
+  char path[4200];
+  snprintf(path, sizeof path, "%s/history.csv", x->dir);
+  gs_status wst = stage_write_history(run, path, &werr);
+  snprintf(path, sizeof path, "%s/best.json", x->dir);
+  if (wst == GS_OK && res->found) wst = stage_write_best(run, res, path, &werr);
+  if (wst == GS_OK) wst = study_write_config(x->p, x->dir, &werr);
+  if (wst == GS_OK && st == GS_OK && res->found && !x->use_test)
+    optimise_design_run(stage_confirm_params(run), &res->best, x->dir, x->stop, x->log);
+  if (wst == GS_OK && res->found) {
+    gs_error rerr;
+    gs_error_clear(&rerr);
+    if (report_write(x->dir, &rerr) != GS_OK) cli_report("optimise", &rerr);
+  }
+  if (wst != GS_OK) cli_report("optimise", &werr);
+  print_summary(res, x->dir);
+  if (res->found) {
+    printf("best design: n = %d, H = %.4f mm, H' = %.4f mm, alpha = %.4f deg%s\n", res->best.n,
+           res->best.H * 1e3, res->best.Hp * 1e3, res->best.alpha * 180.0 / M_PI,
+           res->feasible ? "" : " (INFEASIBLE: no feasible design found)");
+    printf("objective: %.4f dB (%s, confirmed at %s)\n", res->objective,
+           obj_kind_name(x->p->design.objective), res->stage[2].fidelity);
+    printf("results in %s/\n", x->dir);
+  }
+  if (st == GS_EINTR) {
+    fprintf(stderr, "gesopt optimise: interrupted; everything done so far is in %s/store*.sqlite\n"
+                    "gesopt optimise: resume with: gesopt optimise %s --out %s --resume",
+            x->dir, x->c->file, x->dir);
+    for (int i = 0; i < x->c->nsets; i++) fprintf(stderr, " --set '%s'", x->c->sets[i]);
+    if (x->jobs > 1) fprintf(stderr, " --jobs %d", x->jobs);
+    fputc('\n', stderr);
+    rc = 1;
+  } else if (st != GS_OK) {
+    rc = cli_report("optimise", &err);
+  } else if (wst != GS_OK) {
+    rc = 1;
+  } else if (!res->found || !res->feasible) {
+    fprintf(stderr, "gesopt optimise: no feasible design produced a steady level; see "
+                    "%s/log.txt\n", x->dir);
+    rc = 1;
+  }
+cleanup:
+  stage_destroy(run);
+  gs_free(res);
+  return rc;
+}
