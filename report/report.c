@@ -18,6 +18,7 @@
  */
 #include "report/report.h"
 #include "base/alloc.h"
+#include "report/summary.h"
 #include "base/util.h"
 
 #include "io/config.h"
@@ -1639,6 +1640,9 @@ static const char css[] =
     "pre.cfg{font-size:.75em;background:#f7f7f7;border:1px solid #ddd;padding:.5em;"
     "max-height:30em;overflow:auto}\n"
     "nav a{margin-right:1em}\n"
+    ".verdict{border-left:5px solid #888;padding:.4em .8em;background:#f7f7f7}"
+    ".verdict.pass{border-color:#2e8b57}.verdict.fail{border-color:#c0392b}"
+    "td.pass{color:#2e8b57}td.fail{color:#c0392b;font-weight:bold}\n"
     "@media print{body{max-width:none;margin:0;font-size:10pt}nav{display:none}"
     ".scroll,pre.cfg{max-height:none;overflow:visible}"
     "section{page-break-inside:auto}h2{page-break-after:avoid}"
@@ -1730,17 +1734,32 @@ gs_status report_write(const char *dir, gs_error *err)
   for (size_t i = 0; i < sizeof kinds / sizeof kinds[0]; i++)
     if (file_exists(dir, kinds[i][0])) fprintf(h, " %s;", kinds[i][1]);
   fputs(" gesopt " GESOPT_VERSION ".</p>\n", h);
-  fputs("<nav><a href=\"#design\">design</a><a href=\"#optimisation\">optimisation</a>"
-        "<a href=\"#sweep\">sweep</a><a href=\"#envelope\">envelope</a>"
-        "<a href=\"#robustness\">robustness</a><a href=\"#simulation\">simulation</a>"
-        "<a href=\"#slices\">slice loads</a>"
-        "<a href=\"#reproducibility\">reproducibility</a></nav>\n", h);
+  /* links only to the sections this folder has */
+  int has_sim = file_exists(dir, "summary.json") || file_exists(dir, "spectrum.csv") ||
+                file_exists(dir, "ges/summary.json") || file_exists(dir, "rigid/summary.json");
+  const struct { const char *id, *label; int on; } links[] = {
+    {"summary", "summary", 1},
+    {"design", "design", 1},
+    {"optimisation", "optimisation", file_exists(dir, "best.json") || file_exists(dir, "history.csv")},
+    {"sweep", "sweep", file_exists(dir, "sweep.csv")},
+    {"envelope", "envelope", file_exists(dir, "envelope.csv")},
+    {"robustness", "robustness", file_exists(dir, "robust.csv") || file_exists(dir, "sensitivity.csv")},
+    {"simulation", "simulation", has_sim},
+    {"slices", "slice loads", has_sim || c->have_params},
+    {"reproducibility", "reproducibility", 1}};
+  fputs("<nav>", h);
+  for (size_t i = 0; i < sizeof links / sizeof links[0]; i++)
+    if (links[i].on) fprintf(h, "<a href=\"#%s\">%s</a>", links[i].id, links[i].label);
+  fputs("</nav>\n", h);
   if (!c->gnuplot) {
     fputs("<p class=\"warn\"><b>Warning:</b> no gnuplot figures in this report: ", h);
     esc(h, c->gnuplot_note);
     fputs(". Tables and the design drawing are complete.</p>\n", h);
   }
   fputs("</header>\n", h);
+  json_t *cfg_json = c->config_text ? json_loads(c->config_text, 0, NULL) : NULL;
+  report_summary_section(h, dir, c->have_params ? &c->p : NULL, cfg_json, best);
+  json_decref(cfg_json);
   section_design(c, best);
   section_optimise(c, best);
   section_sweep(c);
