@@ -36,7 +36,7 @@ gs_status con_evaluate(const gs_params *p, double max_load, opt_static_fn fn, vo
   c->feasible = 1;
   c->static_done = 0;
   c->violation = 0.0;
-  c->st.k_radial = c->st.deflection = c->st.stress_max = 0.0;
+  c->st = (opt_static){0};
 
   /* geometry first: the static model needs phi > 0 and a beam that fits */
   double R = g->bore / 2.0 + g->sleeve_thickness + g->groove_gap + g->beam_thickness / 2.0;
@@ -83,6 +83,8 @@ gs_status opt_static_ges(void *ctx, const gs_params *p, double load, opt_static 
   s->k_radial = gst.k_radial;
   s->deflection = gst.deflection;
   s->stress_max = gst.stress_max;
+  s->deflection_rigid_ring = gst.deflection;
+  s->stress_rigid_ring = gst.stress_max;
 
   gs_params q = *p;
   q.operating.radial_load = load;
@@ -96,6 +98,8 @@ gs_status opt_static_ges(void *ctx, const gs_params *p, double load, opt_static 
   /* largest groove closing: ring translation plus its largest flexure (an
    * upper bound of the radial sleeve displacement at any beam end) */
   const double closing = r.ges_deflection + r.flexure_max;
+  s->closing_flexible_ring = closing;
+  s->stress_flexible_ring = r.beam_stress_max;
   if (closing > s->deflection) s->deflection = closing;
   if (r.beam_stress_max > s->stress_max) s->stress_max = r.beam_stress_max;
   return GS_OK;

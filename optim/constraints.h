@@ -38,10 +38,19 @@ typedef enum con_index {
   CON_GAP, CON_THICKNESS, CON_COUNT
 } con_index;
 
+/* The names are those of docs/model.md section "Beam stress and static
+ * deflection" and of every output (stiffness, best.json, the report):
+ * stress_max is beam_stress_checked, deflection static_deflection. */
 typedef struct opt_static {
   double k_radial;     /* support radial stiffness, N/m                     */
-  double deflection;   /* static deflection under the load, m               */
-  double stress_max;   /* quasi-static beam stress (no dynamic factor), Pa  */
+  double deflection;   /* static deflection (checked): max of the two below, m */
+  double stress_max;   /* checked beam stress (no dynamic factor): max of
+                          the rigid-ring and flexible-ring stresses, Pa      */
+  double deflection_rigid_ring;  /* n beams on a rigid ring, m (0: unknown) */
+  double closing_flexible_ring;  /* ring translation + largest flexure on
+                                    the flexible ring, m (0: unknown)       */
+  double stress_rigid_ring;      /* beam_stress_rigid_ring, Pa (0: unknown) */
+  double stress_flexible_ring;   /* beam_stress_flexible_ring, Pa (0: unknown) */
 } opt_static;
 
 /* Static response of the design in p (p->ges) to a radial load (N) along

@@ -962,7 +962,8 @@ void opt_history_header(FILE *f)
 {
   fputs("index,n,H_mm,Hp_mm,alpha_deg,objective_dB", f);
   for (int i = 0; i < CON_COUNT; i++) fprintf(f, ",g_%s", con_name(i));
-  fputs(",k_radial_N_per_m,deflection_um,stress_MPa,feasible,status", f);
+  /* names of docs/model.md section 14 */
+  fputs(",k_radial_N_per_m,static_deflection_um,beam_stress_checked_MPa,feasible,status", f);
 }
 
 void opt_history_row(FILE *f, int index, const opt_design *d, double objective,
@@ -1058,7 +1059,10 @@ gs_status opt_write_best(const opt_run *o, const opt_result *res, const char *pa
   if (res->con.static_done) {
     json_object_set_new(c, "k_radial_N_per_m", jreal(res->con.st.k_radial));
     json_object_set_new(c, "static_deflection_um", jreal(res->con.st.deflection * 1e6));
-    json_object_set_new(c, "quasi_static_stress_MPa", jreal(res->con.st.stress_max * 1e-6));
+    /* names of docs/model.md section "Beam stress and deflection" */
+    json_object_set_new(c, "beam_stress_checked_MPa", jreal(res->con.st.stress_max * 1e-6));
+    json_object_set_new(c, "design_stress_MPa",
+                        jreal(res->con.st.stress_max * o->base.design.dynamic_factor * 1e-6));
   }
   json_object_set_new(j, "constraints", c);
   /* atomic (src/io/fileio.h): an earlier best.json stays whole when this

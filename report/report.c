@@ -592,7 +592,7 @@ static void section_design(rp_ctx *c, json_t *best)
   double R = 0.5 * g->bore + g->sleeve_thickness + g->groove_gap + 0.5 * g->beam_thickness;
   double phi = 2.0 * RP_PI / g->arc_count - g->transition_angle;
   fputs("<div class=\"row\"><div>\n<table class=\"kv\">\n", h);
-  kv_row(h, "arc count n", "", (double)g->arc_count, "%.0f");
+  kv_row(h, "arc count n", "-", (double)g->arc_count, "%.0f");
   kv_row(h, "beam thickness H", "mm", g->beam_thickness * 1e3, "%.4f");
   kv_row(h, "groove gap H'", "mm", g->groove_gap * 1e3, "%.4f");
   kv_row(h, "transition angle alpha", "deg", g->transition_angle * RP_DEG, "%.4f");
@@ -604,37 +604,38 @@ static void section_design(rp_ctx *c, json_t *best)
   kv_row(h, "sleeve thickness t_s", "mm", g->sleeve_thickness * 1e3, "%.3f");
   fputs("</table>\n", h);
 
-  /* static response and constraints at the largest envelope load */
+  /* static response and constraints at the largest envelope load: the
+   * optimiser's own check (con_evaluate, opt_static_ges), so the numbers
+   * are those of stiffness and best.json (docs/model.md, "Beam stress and
+   * static deflection") */
   double fmax = p->operating.radial_load;
   for (int i = 0; i < p->envelope.count; i++)
     if (p->envelope.point[i].radial_load > fmax) fmax = p->envelope.point[i].radial_load;
   gs_error e;
   gs_error_clear(&e);
-  ges_static gst;
   ges_beam beam;
-  if (ges_beam_init(g, &beam, &e) == GS_OK && ges_static_load(g, fmax, p->operating.load_angle, &gst, &e) == GS_OK) {
-    fprintf(h, "<h3>Support at the largest envelope load (%.0f N)</h3>\n<table class=\"kv\">\n", fmax);
-    kv_row(h, "radial stiffness k", "N/m", gst.k_radial, "%.4g");
+  con_values cv;
+  gs_status cst = ges_beam_init(g, &beam, &e);
+  if (cst == GS_OK) cst = con_evaluate(p, fmax, opt_static_ges, NULL, &cv, &e);
+  if (cst == GS_ENOMEM) c->oom = 1;
+  if (cst == GS_OK && cv.static_done) {
+    const opt_static *st = &cv.st;
+    fprintf(h, "<h3>Support at the largest envelope load (%.0f N)</h3>\n<table class=\"kv\">\n"
+               "<tr><th>quantity</th><th>value</th><th>unit</th></tr>\n", fmax);
+    kv_row(h, "radial stiffness k", "N/m", st->k_radial, "%.4g");
     kv_row(h, "beam chord stiffness", "N/m", beam.k_chord, "%.4g");
     kv_row(h, "beam bisector stiffness", "N/m", beam.k_bisector, "%.4g");
-    kv_row(h, "static deflection", "um", gst.deflection * 1e6, "%.3f");
-    kv_row(h, "travel margin 1 - delta/H'", "", gst.travel_margin, "%.3f");
-    kv_row(h, "quasi-static beam stress", "MPa", gst.stress_max * 1e-6, "%.2f");
-    kv_row(h, "design stress (x dynamic factor)", "MPa", gst.stress_max * p->design.dynamic_factor * 1e-6, "%.2f");
+    kv_row(h, "deflection, rigid ring", "um", st->deflection_rigid_ring * 1e6, "%.3f");
+    kv_row(h, "groove closing, flexible ring", "um", st->closing_flexible_ring * 1e6, "%.3f");
+    kv_row(h, "static deflection (checked)", "um", st->deflection * 1e6, "%.3f");
+    kv_row(h, "beam stress, rigid ring", "MPa", st->stress_rigid_ring * 1e-6, "%.2f");
+    kv_row(h, "beam stress, flexible ring", "MPa", st->stress_flexible_ring * 1e-6, "%.2f");
+    kv_row(h, "beam stress (checked)", "MPa", st->stress_max * 1e-6, "%.2f");
+    kv_row(h, "design stress (x dynamic factor)", "MPa", st->stress_max * p->design.dynamic_factor * 1e-6, "%.2f");
     kv_row(h, "allowable / safety factor", "MPa", g->allowable_stress / p->design.safety_factor * 1e-6, "%.2f");
     fputs("</table>\n", h);
-  } else {
-    fputs("<p class=\"warn\">static GES calculation failed: ", h);
-    esc(h, e.msg);
-    fputs("</p>\n", h);
-  }
-  con_values cv;
-  gs_error_clear(&e);
-  gs_status cst = con_evaluate(p, fmax, opt_static_ges, NULL, &cv, &e);
-  if (cst == GS_ENOMEM) c->oom = 1;
-  if (cst == GS_OK) {
     fputs("<h3>Constraints (g &le; 0; margin = &minus;g)</h3>\n<table class=\"data\">\n"
-          "<tr><th>constraint</th><th>g</th><th>margin</th><th>holds</th></tr>\n", h);
+          "<tr><th>constraint</th><th>g (&ndash;)</th><th>margin (&ndash;)</th><th>holds</th></tr>\n", h);
     for (int i = 0; i < CON_COUNT; i++) {
       if (!cv.set[i]) continue;
       fputs("<tr><td>", h);
@@ -642,9 +643,13 @@ static void section_design(rp_ctx *c, json_t *best)
       fputs("</td>", h);
       num_cell(h, cv.g[i], "%.4f");
       num_cell(h, -cv.g[i], "%.4f");
-      fprintf(h, "<td>%s</td></tr>\n", cv.g[i] <= 0.0 ? "yes" : "<b>no</b>");
+      fprintf(h, "<td>%s</td></tr>\n", cv.g[i] <= 0.0 ? "pass" : "<b>FAIL</b>");
     }
     fprintf(h, "</table>\n<p>Design %s.</p>\n", cv.feasible ? "feasible" : "<b>infeasible</b>");
+  } else {
+    fputs("<p class=\"warn\">static GES calculation failed: ", h);
+    esc(h, e.msg);
+    fputs("</p>\n", h);
   }
   fputs("</div><div>\n", h);
   svg_cross_section(h, p);
@@ -1207,14 +1212,26 @@ static void section_simulation(rp_ctx *c)
     double f_vc = (double)NAN;
     if (s) {
       f_vc = jget(s, "f_vc_Hz");
-      const char *keys[] = {"acceleration_level_dB", "a_rms_m_s2", "housing_acceleration_level_dB",
-                            "cage_speed_rpm", "cage_slip", "f_vc_Hz", "q_max_N", "p_max_MPa",
-                            "film_min_um", "ges_deflection_um", "beam_stress_max_MPa", "simulated_s",
-                            "wall_s"};
+      /* summary.json key, label, unit (docs/model.md for the definitions) */
+      static const char *const keys[][3] = {
+        {"acceleration_level_dB", "inner ring acceleration level", "dB re 9.81e-3 m/s²"},
+        {"a_rms_m_s2", "inner ring a_rms", "m/s²"},
+        {"housing_acceleration_level_dB", "housing acceleration level", "dB re 9.81e-3 m/s²"},
+        {"cage_speed_rpm", "cage speed", "r/min"},
+        {"cage_slip", "cage slip", "-"},
+        {"f_vc_Hz", "roller pass frequency f_vc", "Hz"},
+        {"q_max_N", "largest roller load q_max", "N"},
+        {"p_max_MPa", "largest Hertz pressure p_max", "MPa"},
+        {"film_min_um", "thinnest film", "um"},
+        {"ges_deflection_um", "GES deflection (outer ring translation, dynamic)", "um"},
+        {"beam_stress_max_MPa", "beam stress, dynamic (max over the window)", "MPa"},
+        {"simulated_s", "simulated time", "s"},
+        {"wall_s", "wall time", "s"}};
       fputs("<table class=\"kv\">\n", h);
       const json_t *sj = json_object_get(s, "steady");
       fprintf(h, "<tr><th>steady</th><td colspan=\"2\">%s</td></tr>\n", json_is_true(sj) ? "yes" : "no");
-      for (size_t k = 0; k < sizeof keys / sizeof keys[0]; k++) kv_row(h, keys[k], "", jget(s, keys[k]), "%.6g");
+      for (size_t k = 0; k < sizeof keys / sizeof keys[0]; k++)
+        kv_row(h, keys[k][1], keys[k][2], jget(s, keys[k][0]), "%.6g");
       const json_t *re = json_object_get(s, "reason");
       if (json_is_string(re)) {
         fputs("<tr><th>reason</th><td colspan=\"2\">", h);

@@ -23,6 +23,7 @@
  *   and exits 1.
  */
 #include "cli/cli.h"
+#include "io/config_ranges.h"
 #include "io/fileio.h"
 #include "optim/par.h"
 
@@ -78,6 +79,7 @@ int cli_load(const char *cmd, const cli_common *c, gs_params *p)
   gs_error err;
   gs_error_clear(&err);
   if (cfg_load(c->file, c->sets, c->nsets, p, &err) != GS_OK) return cli_report(cmd, &err);
+  if (cfg_check_plausible(p, &err) != GS_OK) return cli_report(cmd, &err);
   return 0;
 }
 
@@ -141,6 +143,7 @@ int cli_check(const char *cmd, const gs_params *p)
   gs_error err;
   gs_error_clear(&err);
   if (cfg_check(p, &err) != GS_OK) return cli_report(cmd, &err);
+  if (cfg_check_plausible(p, &err) != GS_OK) return cli_report(cmd, &err);
   return 0;
 }
 

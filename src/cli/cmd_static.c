@@ -49,7 +49,7 @@ static json_t *result_json(const gs_params *p, const qs_result *r)
   json_object_set_new(j, "film_thickness_um", json_real(r->film_min * 1e6));
   json_object_set_new(j, "outer_ring_flexure_um", json_real(r->flexure_max * 1e6));
   json_object_set_new(j, "ges_deflection_um", json_real(r->ges_deflection * 1e6));
-  json_object_set_new(j, "beam_stress_MPa", json_real(r->beam_stress_max * 1e-6));
+  json_object_set_new(j, "beam_stress_flexible_ring_MPa", json_real(r->beam_stress_max * 1e-6));
   json_object_set_new(j, "cage_speed_rpm", json_real(r->cage_speed * 30.0 / M_PI));
   json_object_set_new(j, "f_vc_Hz", json_real(r->f_vc));
   json_object_set_new(j, "rollers", rollers);
@@ -71,7 +71,7 @@ static void result_table(const gs_params *p, const qs_result *r)
   printf("  thinnest film (DH)      %10.4f um\n", r->film_min * 1e6);
   printf("  GES deflection          %10.4f um\n", r->ges_deflection * 1e6);
   printf("  outer ring flexure      %10.4f um (largest |w|)\n", r->flexure_max * 1e6);
-  printf("  beam stress             %10.2f MPa\n", r->beam_stress_max * 1e-6);
+  printf("  beam stress (flex. ring)%10.2f MPa (beam_stress_flexible_ring, docs/model.md)\n", r->beam_stress_max * 1e-6);
   printf("  cage speed (kinematic)  %10.2f rpm, f_vc = %.2f Hz\n", r->cage_speed * 30.0 / M_PI,
          r->f_vc);
   printf("\n  roller  azimuth_deg   q_inner_N   q_outer_N\n");

@@ -6,8 +6,19 @@
  * deflection, beam stress and travel margin at the operating load and at the
  * largest envelope load, the free and the beam-supported ring frequencies,
  * and the nominal roller pass frequency f_vc = Z f_c at the operating speed
- * (f_c = (f_i/2)(1 - D/d_m)), so the modes can be read against f_vc. */
+ * (f_c = (f_i/2)(1 - D/d_m)), so the modes can be read against f_vc.
+ *
+ * Beam stress and deflection carry the names of docs/model.md ("Beam
+ * stress and static deflection"): beam_stress_rigid_ring (n beams on a
+ * rigid ring), beam_stress_flexible_ring (the bearing's quasi-static
+ * equilibrium on the flexible ring, static's value), beam_stress_checked
+ * (the larger, what the constraint checks, best.json's value),
+ * design_stress = dynamic_factor x checked; deflection_rigid_ring and
+ * static_deflection (checked: the larger of it and the flexible ring's
+ * groove closing).  The constraints at the largest envelope load are
+ * those of the optimiser (con_evaluate), each with PASS or FAIL. */
 #include "cli/cli.h"
+#include "optim/constraints.h"
 #include "physics/ges.h"
 #include "physics/ring.h"
 
@@ -25,8 +36,10 @@ typedef struct stiffness_report {
   double k_rel_diff;       /* largest |K - k_closed I| / k_closed */
   double load_op;          /* N                                   */
   ges_static op;
+  opt_static op_chk;       /* checked values at load_op           */
   double load_max;         /* largest envelope load, N            */
   ges_static env;
+  con_values con;          /* constraints at load_max             */
   ring_modes ring;
   double free_Hz[GS_MAX_MODES + 1]; /* index k                     */
   double supported_Hz[2 * GS_MAX_MODES];
@@ -53,6 +66,10 @@ static gs_status stiffness_compute(const gs_params *p, stiffness_report *s, gs_e
     if (p->envelope.point[i].radial_load > s->load_max) s->load_max = p->envelope.point[i].radial_load;
   st = ges_static_load(g, s->load_max, p->operating.load_angle, &s->env, err);
   if (st != GS_OK) return st;
+  st = opt_static_ges(NULL, p, s->load_op, &s->op_chk, err);
+  if (st != GS_OK) return st;
+  st = con_evaluate(p, s->load_max, opt_static_ges, NULL, &s->con, err);
+  if (st != GS_OK) return st;
 
   st = ring_init(p, &s->ring, err);
   if (st != GS_OK) return st;
@@ -66,17 +83,21 @@ static gs_status stiffness_compute(const gs_params *p, stiffness_report *s, gs_e
   return GS_OK;
 }
 
-static json_t *static_json(double load, const ges_static *st, const gs_params *p)
+/* The stress and deflection of one load under their docs/model.md names. */
+static void stress_json(json_t *o, double load, const ges_static *rr, const opt_static *chk,
+                        const gs_params *p)
 {
-  json_t *o = json_object();
   json_object_set_new(o, "load_N", json_real(load));
-  json_object_set_new(o, "deflection_um", json_real(st->deflection * 1e6));
-  json_object_set_new(o, "max_stress_MPa", json_real(st->stress_max * 1e-6));
+  json_object_set_new(o, "deflection_rigid_ring_um", json_real(rr->deflection * 1e6));
+  json_object_set_new(o, "beam_stress_rigid_ring_MPa", json_real(rr->stress_max * 1e-6));
+  json_object_set_new(o, "travel_margin", json_real(rr->travel_margin));
+  json_object_set_new(o, "closing_max_um", json_real(rr->closing_max * 1e6));
+  if (!chk) return;
+  json_object_set_new(o, "beam_stress_flexible_ring_MPa", json_real(chk->stress_flexible_ring * 1e-6));
+  json_object_set_new(o, "beam_stress_checked_MPa", json_real(chk->stress_max * 1e-6));
   json_object_set_new(o, "design_stress_MPa",
-                      json_real(st->stress_max * p->design.dynamic_factor * 1e-6));
-  json_object_set_new(o, "travel_margin", json_real(st->travel_margin));
-  json_object_set_new(o, "closing_max_um", json_real(st->closing_max * 1e6));
-  return o;
+                      json_real(chk->stress_max * p->design.dynamic_factor * 1e-6));
+  json_object_set_new(o, "static_deflection_um", json_real(chk->deflection * 1e6));
 }
 
 static json_t *stiffness_json(const gs_params *p, const stiffness_report *s)
@@ -110,13 +131,24 @@ static json_t *stiffness_json(const gs_params *p, const stiffness_report *s)
   json_object_set_new(j, "k_radial_summed_N_per_m", json_real(s->k_summed));
   json_object_set_new(j, "k_radial_rel_diff", json_real(s->k_rel_diff));
   json_object_set_new(j, "groove_gap_um", json_real(p->ges.groove_gap * 1e6));
-  json_object_set_new(j, "load_N", json_real(s->load_op));
-  json_object_set_new(j, "deflection_um", json_real(s->op.deflection * 1e6));
-  json_object_set_new(j, "max_stress_MPa", json_real(s->op.stress_max * 1e-6));
-  json_object_set_new(j, "travel_margin", json_real(s->op.travel_margin));
-  json_object_set_new(j, "closing_max_um", json_real(s->op.closing_max * 1e6));
-  json_object_set_new(j, "at_max_envelope_load", static_json(s->load_max, &s->env, p));
+  stress_json(j, s->load_op, &s->op, &s->op_chk, p);
+  json_t *env = json_object();
+  stress_json(env, s->load_max, &s->env, &s->con.st, p);
+  json_t *cons = json_object();
+  for (int i = 0; i < CON_COUNT; i++) {
+    if (!s->con.set[i]) continue;
+    json_t *q = json_object();
+    json_object_set_new(q, "g", json_real(s->con.g[i]));
+    json_object_set_new(q, "margin", json_real(-s->con.g[i]));
+    json_object_set_new(q, "pass", json_boolean(s->con.g[i] <= 0.0 && (i != CON_SPAN || s->con.g[i] < 0.0)));
+    json_object_set_new(cons, con_name(i), q);
+  }
+  json_object_set_new(env, "constraints", cons);
+  json_object_set_new(env, "feasible", json_boolean(s->con.feasible));
+  json_object_set_new(j, "at_max_envelope_load", env);
   json_object_set_new(j, "allowable_stress_MPa", json_real(p->ges.allowable_stress * 1e-6));
+  json_object_set_new(j, "stress_limit_MPa",
+                      json_real(p->ges.allowable_stress / p->design.safety_factor * 1e-6));
 
   json_t *ring = json_object();
   json_object_set_new(ring, "modes", json_integer(s->ring.K));
@@ -152,16 +184,30 @@ static void stiffness_print(const gs_params *p, const stiffness_report *s)
   printf("support (rigid ring)\n");
   printf("  k_radial closed form   %12.4e N/m\n", s->k_closed);
   printf("  k_radial summed        %12.4e N/m (rel. diff %.1e)\n", s->k_summed, s->k_rel_diff);
-  printf("  %-22s %10s %10s %10s %10s\n", "load", "defl um", "close um", "sigma MPa", "margin");
-  printf("  operating %8.1f N   %10.3f %10.3f %10.2f %10.4f\n", s->load_op,
-         s->op.deflection * 1e6, s->op.closing_max * 1e6, s->op.stress_max * 1e-6,
-         s->op.travel_margin);
-  printf("  envelope max %5.1f N   %10.3f %10.3f %10.2f %10.4f\n", s->load_max,
-         s->env.deflection * 1e6, s->env.closing_max * 1e6, s->env.stress_max * 1e-6,
-         s->env.travel_margin);
+  printf("  %-22s %10s %10s %10s %10s %10s %10s\n", "load", "defl_rr um", "defl um",
+         "sig_rr MPa", "sig_fr MPa", "sig_chk MPa", "design MPa");
+  const struct { const char *name; double load; const ges_static *rr; const opt_static *chk; } rows[2] = {
+    {"operating", s->load_op, &s->op, &s->op_chk}, {"envelope max", s->load_max, &s->env, &s->con.st}};
+  for (int i = 0; i < 2; i++)
+    printf("  %-12s %7.1f N %10.3f %10.3f %10.2f %10.2f %10.2f %10.2f\n", rows[i].name, rows[i].load,
+           rows[i].rr->deflection * 1e6, rows[i].chk->deflection * 1e6, rows[i].rr->stress_max * 1e-6,
+           rows[i].chk->stress_flexible_ring * 1e-6, rows[i].chk->stress_max * 1e-6,
+           rows[i].chk->stress_max * p->design.dynamic_factor * 1e-6);
+  printf("  (rr: n beams on a rigid ring; fr: the bearing on the flexible ring at %.0f r/min;\n"
+         "   chk: the larger, as the optimiser checks; design = dynamic factor %.2f x chk;\n"
+         "   docs/model.md, \"Beam stress and static deflection\")\n",
+         p->operating.speed * 60.0 / (2.0 * M_PI), p->design.dynamic_factor);
+  printf("constraints at the largest envelope load, %.1f N (g <= 0; margin = -g)\n", s->load_max);
+  for (int i = 0; i < CON_COUNT; i++) {
+    if (!s->con.set[i]) continue;
+    int pass = s->con.g[i] <= 0.0 && (i != CON_SPAN || s->con.g[i] < 0.0);
+    printf("  %-12s margin %+10.4f  %s\n", con_name(i), -s->con.g[i], pass ? "pass" : "FAIL");
+  }
   if (p->ges.allowable_stress > 0.0)
-    printf("  allowable stress       %12.1f MPa (x dynamic factor %.2f, safety factor %.2f)\n",
-           p->ges.allowable_stress * 1e-6, p->design.dynamic_factor, p->design.safety_factor);
+    printf("  stress limit           %12.1f MPa (allowable %.1f MPa / safety factor %.2f)\n",
+           p->ges.allowable_stress / p->design.safety_factor * 1e-6, p->ges.allowable_stress * 1e-6,
+           p->design.safety_factor);
+  printf("  design %s\n", s->con.feasible ? "feasible" : "INFEASIBLE (FAIL above)");
   printf("outer ring: R_m = %.3f mm, h = %.3f mm, mass = %.4f kg, K = %d\n", s->ring.Rm * 1e3,
          s->ring.h * 1e3, s->ring.mass, s->ring.K);
   printf("  free modes (Hz)       ");
