@@ -7,7 +7,8 @@
  * (MODEL.md section 9): beam thickness and groove gap 0.05..10 mm (wire-EDM
  * slots of tenths of a mm to thick sleeves), transition angle 0.1..30 deg,
  * allowable stress 50..3000 MPa (mild steel to maraging steel).  Operating
- * point: 10..200000 r/min, up to 1 MN radial.
+ * point: 10..200000 r/min (the radial load has no plausible range: a
+ * failing load is a result, not a slip).
  */
 #include "io/config_ranges.h"
 #include "io/config.h"
@@ -38,7 +39,6 @@ static const cfg_range table[] = {
   {"ges.width_mm", 2, 300, "mm"},
   {"ges.elastic_modulus_GPa", 50, 450, "GPa"},
   {"ges.allowable_stress_MPa", 50, 3000, "MPa"},
-  {"operating.radial_load_N", 0, 1e6, "N"},
   {"operating.speed_rpm", 10, 200000, "rpm"},
   {"design.H_min_mm", 0.05, 10, "mm"},
   {"design.H_max_mm", 0.05, 10, "mm"},
