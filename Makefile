@@ -90,7 +90,7 @@ else
   STAMP := .deps-installed
 endif
 
-.PHONY: all deps run test check-asan check-fault check-valgrind bench results fuzz fuzz-short clean
+.PHONY: all deps run test check-asan check-fault check-valgrind bench results fuzz fuzz-short clean man install uninstall FORCE
 
 all: $(BUILD)/gesopt
 
@@ -117,6 +117,16 @@ $(BUILD)/%.o: %.c | $(STAMP)
 	$(CC) $(CPPFLAGS) $(MPI_CFLAGS) $(CFLAGS) -MMD -MP -c $< -o $@
 
 $(TEST_OBJ): CPPFLAGS += -DGS_TESTING
+
+# The commit goes into src/base/version.c only; the stamp changes only when
+# the commit does, so a new commit rebuilds one file.
+GIT_COMMIT := $(shell git describe --always --dirty 2>/dev/null || echo unknown)
+$(BUILD)/commit.stamp: FORCE
+	@mkdir -p $(BUILD)
+	@echo '$(GIT_COMMIT)' | cmp -s - $@ || echo '$(GIT_COMMIT)' > $@
+$(BUILD)/src/base/version.o: $(BUILD)/commit.stamp
+$(BUILD)/src/base/version.o: CPPFLAGS += -DGESOPT_COMMIT='"$(GIT_COMMIT)"'
+FORCE:
 
 # tests drive the commands too (cmd_* from src/cli/cli.h, included as cli/cli.h)
 
@@ -196,6 +206,29 @@ bench: $(BUILD)/gesopt_bench
 
 results: $(BUILD)/gesopt
 	scripts/results.sh 2
+
+# The man page, from the same text as `gesopt help` (src/cli/help.c).
+man: $(BUILD)/gesopt.1
+$(BUILD)/gesopt.1: $(BUILD)/gesopt
+	./$(BUILD)/gesopt help --man > $@
+
+# make install PREFIX=/opt/gesopt DESTDIR=/tmp/stage: the binary, the man
+# page, the example configs and the docs.
+PREFIX  ?= /usr/local
+DESTDIR ?=
+install: $(BUILD)/gesopt $(BUILD)/gesopt.1
+	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/man/man1 \
+	  $(DESTDIR)$(PREFIX)/share/gesopt/configs $(DESTDIR)$(PREFIX)/share/doc/gesopt
+	install -m 755 $(BUILD)/gesopt $(DESTDIR)$(PREFIX)/bin/gesopt
+	install -m 644 $(BUILD)/gesopt.1 $(DESTDIR)$(PREFIX)/share/man/man1/gesopt.1
+	install -m 644 configs/*.yaml $(DESTDIR)$(PREFIX)/share/gesopt/configs/
+	install -m 644 README.md docs/*.md $(DESTDIR)$(PREFIX)/share/doc/gesopt/
+	@echo "installed: $(DESTDIR)$(PREFIX)/bin/gesopt, $(DESTDIR)$(PREFIX)/share/man/man1/gesopt.1, \
+	$(DESTDIR)$(PREFIX)/share/gesopt/configs/, $(DESTDIR)$(PREFIX)/share/doc/gesopt/"
+
+uninstall:
+	rm -f $(DESTDIR)$(PREFIX)/bin/gesopt $(DESTDIR)$(PREFIX)/share/man/man1/gesopt.1
+	rm -rf $(DESTDIR)$(PREFIX)/share/gesopt $(DESTDIR)$(PREFIX)/share/doc/gesopt
 
 clean:
 	rm -rf build build-asan build-valgrind build-fault

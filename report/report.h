@@ -67,9 +67,7 @@
 
 #include "base/err.h"
 
-#ifndef GESOPT_VERSION
-#define GESOPT_VERSION "0.1.0"
-#endif
+#include "base/version.h"
 
 /* Write dir/report.html (and dir/figures/).  GS_EIO when dir cannot be read
  * or the report cannot be written; GS_EINPUT when dir holds none of the

@@ -105,6 +105,16 @@ report_verdict report_verdict_words(double diff_dB, double scatter_dB, char *buf
   return REPORT_VERDICT_SAME;
 }
 
+const char *report_verdict_name(report_verdict k)
+{
+  switch (k) {
+  case REPORT_VERDICT_QUIETER: return "quieter";
+  case REPORT_VERDICT_LOUDER: return "louder";
+  case REPORT_VERDICT_SAME: return "no_difference";
+  default: return "not_available";
+  }
+}
+
 static const char *verdict_class(report_verdict k)
 {
   switch (k) {
@@ -128,6 +138,7 @@ static double sm_level_scatter(const json_t *cfg)
 /* ------------------------------------------------------------------------ */
 
 typedef struct sm_spectrum {
+  const char *label; /* legend                  */
   int n;
   double *f;   /* Hz                         */
   double *db;  /* dB re SIG_A0 (NaN for 0)   */
@@ -236,8 +247,8 @@ static void sm_spectra_figure(FILE *h, const sm_spectrum *ges, const sm_spectrum
   double lx = x0 + w - 150;
   if (ges->n)
     fprintf(h, "<line x1=\"%.1f\" x2=\"%.1f\" y1=\"%.1f\" y2=\"%.1f\" stroke=\"#2a6fb0\" "
-               "stroke-width=\"2\"/><text x=\"%.1f\" y=\"%.1f\">GES</text>\n",
-            lx, lx + 24, y0 + 26, y0 + 26, lx + 30, y0 + 30);
+               "stroke-width=\"2\"/><text x=\"%.1f\" y=\"%.1f\">%s</text>\n",
+            lx, lx + 24, y0 + 26, y0 + 26, lx + 30, y0 + 30, ges->label ? ges->label : "GES");
   if (rig->n)
     fprintf(h, "<line x1=\"%.1f\" x2=\"%.1f\" y1=\"%.1f\" y2=\"%.1f\" stroke=\"#c0392b\" "
                "stroke-width=\"2\"/><text x=\"%.1f\" y=\"%.1f\">rigid support</text>\n",
@@ -604,9 +615,10 @@ void report_summary_section(FILE *h, const char *dir, const gs_params *p, const 
   sm_spectrum ges = {0}, rig = {0};
   int hg = sm_spectrum_load(dir, "ges", &ges) == 0;
   int hr = sm_spectrum_load(dir, "rigid", &rig) == 0;
-  if (!hg && !hr && p) {
-    if (p->model.support == SUPPORT_RIGID) hr = sm_spectrum_load(dir, "", &rig) == 0;
+  if (!hg && !hr) { /* a single run in dir itself (an older simulate --out) */
+    if (p && p->model.support == SUPPORT_RIGID) hr = sm_spectrum_load(dir, "", &rig) == 0;
     else hg = sm_spectrum_load(dir, "", &ges) == 0;
+    if (hg && !p) ges.label = "run";
   }
   if (hg || hr) {
     json_t *s = sm_json_in(dir, hg ? "ges" : "rigid", "summary.json");

@@ -59,6 +59,9 @@ typedef enum report_verdict {
  * reference): "quieter than the rigid support by 2.31 dB". */
 report_verdict report_verdict_words(double diff_dB, double scatter_dB, char *buf, size_t len);
 
+/* "quieter", "louder", "no_difference", "not_available" (JSON). */
+const char *report_verdict_name(report_verdict k);
+
 /* Write <section id="summary"> for the run folder dir to h.  p: the
  * design's parameters (best.json's design applied), or NULL when the folder
  * has no config; config: the config as JSON (its sections), or NULL; best:

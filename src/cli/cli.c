@@ -24,6 +24,7 @@
  */
 #include "cli/cli.h"
 #include "io/config_ranges.h"
+#include "cli/help.h"
 #include "io/fileio.h"
 #include "optim/par.h"
 
@@ -78,7 +79,13 @@ int cli_load(const char *cmd, const cli_common *c, gs_params *p)
 {
   gs_error err;
   gs_error_clear(&err);
-  if (cfg_load(c->file, c->sets, c->nsets, p, &err) != GS_OK) return cli_report(cmd, &err);
+  if (cfg_load(c->file, c->sets, c->nsets, p, &err) != GS_OK) {
+    /* a unit slip is usually what broke the consistency checks: say it first */
+    gs_error slip;
+    gs_error_clear(&slip);
+    if (err.code == GS_EINPUT && cfg_check_plausible(p, &slip) != GS_OK) cli_report(cmd, &slip);
+    return cli_report(cmd, &err);
+  }
   if (cfg_check_plausible(p, &err) != GS_OK) return cli_report(cmd, &err);
   return 0;
 }
@@ -221,7 +228,7 @@ int cli_common_option(const char *cmd, const char *usage, int ch, char **argv, c
   switch (ch) {
   case 's': return cli_add_set(cmd, c, optarg) ? 2 : CLI_GO;
   case 'j': c->json = 1; return CLI_GO;
-  case 'h': printf("usage: %s\n", usage); return 0;
+  case 'h': return cli_help_command_print(stdout, cmd) ? 2 : 0;
   default: return cli_bad_option(cmd, usage, argv);
   }
 }

@@ -44,6 +44,7 @@
  */
 #include "cli/cli.h"
 #include "base/alloc.h"
+#include "cli/help.h"
 #include "cli/optimise_staged.h"
 #include "report/report.h"
 #include "studies/study.h"
@@ -191,7 +192,7 @@ int cmd_optimise(int argc, char **argv)
       }
       break;
     case 'h':
-      if (rank == 0) printf("usage: %s\n", usage_line);
+      if (rank == 0) cli_help_command_print(stdout, "optimise");
       goto finish;
     default:
       rc = cli_bad_option("optimise", usage_line, argv);

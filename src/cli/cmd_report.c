@@ -5,6 +5,7 @@
  * figures, the report says so).  Exit 0, 1 (cannot write), 2 (not a run
  * folder, bad usage). */
 #include "cli/cli.h"
+#include "cli/help.h"
 #include "report/report.h"
 
 #include <getopt.h>
@@ -24,7 +25,7 @@ int cmd_report(int argc, char **argv)
   opterr = 0;
   while ((ch = getopt_long(argc, argv, "h", opts, NULL)) != -1) {
     switch (ch) {
-    case 'h': printf("usage: %s\n", usage_line); return 0;
+    case 'h': return cli_help_command_print(stdout, "report") ? 2 : 0;
     default:
       return cli_usage_error("report", usage_line, "unknown option '%s'", argv[optind - 1]);
     }

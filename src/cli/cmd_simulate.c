@@ -30,6 +30,8 @@
  */
 #include "cli/cli.h"
 #include "base/alloc.h"
+#include "report/report.h"
+#include "report/summary.h"
 #include "solve/sim.h"
 #include "studies/study.h"
 
@@ -43,7 +45,7 @@
 #include <unistd.h>
 
 static const char usage_line[] =
-    "gesopt simulate FILE [--fr N] [--speed RPM] [--support rigid|ges|both] [--out DIR] "
+    "gesopt simulate FILE [--fr NEWTON] [--speed RPM] [--support rigid|ges|both] [--out DIR] "
     "[--set key=value ...] [--json] [--convergence]";
 
 typedef struct prog_ctx {
@@ -91,12 +93,13 @@ static void print_text(const char *label, const sim_result *r)
   if (!r->steady) {
     printf("  not steady: %s\n", r->reason);
   } else {
-    printf("  acceleration level    %.2f dB (a_rms %.4g m/s^2)\n", r->level_dB, r->a_rms);
-    printf("  housing level         %.2f dB\n", r->housing_level_dB);
+    printf("  acceleration level    %.2f dB re 9.81e-3 m/s^2 (a_rms %.4g m/s^2)\n", r->level_dB, r->a_rms);
+    printf("  housing level         %.2f dB re 9.81e-3 m/s^2\n", r->housing_level_dB);
     printf("  cage speed            %.1f rpm (slip %.3f %%)\n", r->cage_speed_rpm, 100.0 * r->cage_slip);
     printf("  f_vc                  %.1f Hz\n", r->f_vc);
     printf("  peaks at k f_vc       ");
-    for (int k = 0; k < SIM_PEAKS; k++) printf("%.4g%s", r->peaks[k], k + 1 < SIM_PEAKS ? ", " : " m/s^2\n");
+    for (int k = 0; k < SIM_PEAKS; k++)
+      printf("k=%d %.4g%s", k + 1, r->peaks[k], k + 1 < SIM_PEAKS ? ", " : " m/s^2\n");
     printf("  mean q_max            %.1f N (quasi-static %.1f N)\n", r->mean_q_max, r->qs_q_max);
     printf("  loaded rollers        %.2f\n", r->loaded_mean);
   }
@@ -254,7 +257,7 @@ int cmd_simulate(int argc, char **argv)
     }
     char dir[4096];
     const char *od = out_dir;
-    if (out_dir && both) {
+    if (out_dir) { /* one layout: DIR/ges, DIR/rigid, whichever ran */
       snprintf(dir, sizeof dir, "%s/%s", out_dir, labels[i]);
       od = dir;
     }
@@ -272,6 +275,23 @@ int cmd_simulate(int argc, char **argv)
     json_decref(js[1]);
     return rc;
   }
+  const double scatter2 = sqrt(2.0) * REPORT_LEVEL_SCATTER_DB;
+  char words[256] = "";
+  report_verdict verdict = REPORT_VERDICT_NA;
+  if (nrun == 2 && !conv)
+    verdict = report_verdict_words(res[0].steady && res[1].steady ? res[1].level_dB - res[0].level_dB
+                                                                  : (double)NAN,
+                                   scatter2, words, sizeof words);
+  if (out_dir && !conv) {
+    gs_error rerr;
+    gs_error_clear(&rerr);
+    if (report_write(out_dir, &rerr) != GS_OK) fprintf(stderr, "gesopt simulate: %s\n", rerr.msg);
+    fprintf(stderr, "wrote %s/config.json", out_dir);
+    for (int i = 0; i < nrun; i++)
+      fprintf(stderr, ", %s/%s/{summary.json,spectrum.csv,timeseries.csv,rollers.csv,cage_orbit.csv}",
+              out_dir, labels[i]);
+    fprintf(stderr, ", %s/report.html\n", out_dir);
+  }
   if (conv || c.json) {
     json_t *out;
     if (nrun == 1) {
@@ -285,12 +305,17 @@ int cmd_simulate(int argc, char **argv)
         json_object_set_new(out, "reduction_dB", cli_jnum(ok ? res[0].level_dB - res[1].level_dB : (double)NAN));
         json_object_set_new(out, "reduction_percent",
                             cli_jnum(ok ? 100.0 * (res[0].a_rms - res[1].a_rms) / res[0].a_rms : (double)NAN));
+        json_object_set_new(out, "verdict", json_string(words));
+        json_object_set_new(out, "verdict_kind", json_string(report_verdict_name(verdict)));
       }
     }
     if (cli_print_json(out)) return 1;
   } else if (nrun == 2 && res[0].steady && res[1].steady) {
-    printf("reduction of the GES against the rigid support: %.2f dB (a_rms %.1f %%)\n",
-           res[0].level_dB - res[1].level_dB, 100.0 * (res[0].a_rms - res[1].a_rms) / res[0].a_rms);
+    printf("at F_r = %.6g N, %.6g r/min the GES is %s (L_GES - L_rigid = %+.2f dB re 9.81e-3 m/s^2; a_rms %+.1f %%; "
+           "scatter of a difference %.2f dB)\n",
+           p.operating.radial_load, p.operating.speed * 30.0 / M_PI, words,
+           res[1].level_dB - res[0].level_dB, 100.0 * (res[1].a_rms - res[0].a_rms) / res[0].a_rms,
+           scatter2);
   }
   return all_steady ? 0 : 1;
 }

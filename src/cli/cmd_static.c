@@ -13,7 +13,7 @@
 #include <stdio.h>
 
 static const char usage_line[] =
-    "gesopt static FILE [--fr N] [--speed RPM] [--support rigid|ges] "
+    "gesopt static FILE [--fr NEWTON] [--speed RPM] [--support rigid|ges] "
     "[--set key=value ...] [--json]";
 
 static json_t *result_json(const gs_params *p, const qs_result *r)

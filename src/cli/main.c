@@ -10,6 +10,7 @@
  */
 #include "cli/cli.h"
 #include "base/alloc.h"
+#include "cli/help.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -18,30 +19,16 @@
 typedef struct command {
   const char *name;
   int (*run)(int argc, char **argv);
-  const char *summary;
 } command;
 
+/* the summaries and options are in help.c (one text for help, --help and
+ * the man page) */
 static const command commands[] = {
-  {"config", cmd_config, "print the resolved config (defaults filled) as JSON"},
-  {"stiffness", cmd_stiffness, "GES beam and support stiffness, stress, ring modes"},
-  {"static", cmd_static, "quasi-static equilibrium of the bearing at one operating point"},
-  {"simulate", cmd_simulate, "dynamic simulation to steady state: level, spectrum, cage slip"},
-  {"optimise", cmd_optimise, "optimise n, H, H', alpha over the duty envelope"},
-  {"sweep", cmd_sweep, "one-factor and grid studies of any config key"},
-  {"envelope", cmd_envelope, "level over a load x speed grid on both supports"},
-  {"robust", cmd_robust, "tolerance Monte Carlo and sensitivity ranking"},
-  {"report", cmd_report, "self-contained HTML design report of a run folder"},
-  {"forms", cmd_forms, "the design's level under the six model forms and on the rigid support"},
+  {"config", cmd_config},     {"stiffness", cmd_stiffness}, {"static", cmd_static},
+  {"simulate", cmd_simulate}, {"optimise", cmd_optimise},   {"sweep", cmd_sweep},
+  {"envelope", cmd_envelope}, {"robust", cmd_robust},       {"report", cmd_report},
+  {"forms", cmd_forms},
 };
-
-static void usage(FILE *f)
-{
-  fprintf(f, "usage: gesopt COMMAND FILE [options]\n\ncommands:\n");
-  for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
-    fprintf(f, "  %-10s %s\n", commands[i].name, commands[i].summary);
-  fprintf(f, "\n`gesopt COMMAND --help` for the options of one command.\n"
-             "exit status: 0 success, 1 a failed run, 2 bad usage or input\n");
-}
 
 #ifdef GS_FAULT
 /* The fault-injection build (make check-fault) tells its driver how many
@@ -58,17 +45,26 @@ int main(int argc, char **argv)
   atexit(print_alloc_count);
 #endif
   if (argc < 2) {
-    usage(stderr);
+    cli_help_overview(stderr);
     return 2;
   }
-  if (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0 ||
-      strcmp(argv[1], "help") == 0) {
-    usage(stdout);
+  const char *a1 = argv[1];
+  if (strcmp(a1, "--version") == 0 || strcmp(a1, "-V") == 0 || strcmp(a1, "version") == 0) {
+    cli_help_version(stdout);
+    return 0;
+  }
+  if (strcmp(a1, "--help") == 0 || strcmp(a1, "-h") == 0 || strcmp(a1, "help") == 0) {
+    if (argc >= 3 && strcmp(argv[2], "--man") == 0) {
+      cli_help_man(stdout);
+      return 0;
+    }
+    if (argc >= 3) return cli_help_command_print(stdout, argv[2]);
+    cli_help_overview(stdout);
     return 0;
   }
   for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
-    if (strcmp(argv[1], commands[i].name) == 0) return commands[i].run(argc - 1, argv + 1);
-  fprintf(stderr, "gesopt: unknown command '%s'\n", argv[1]);
-  usage(stderr);
+    if (strcmp(a1, commands[i].name) == 0) return commands[i].run(argc - 1, argv + 1);
+  fprintf(stderr, "gesopt: unknown command '%s'\n", a1);
+  cli_help_overview(stderr);
   return 2;
 }

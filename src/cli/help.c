@@ -1,0 +1,256 @@
+/*
+ * help.c - the help table of help.h and its three printers (terminal help,
+ * overview, man page).
+ */
+#include "cli/help.h"
+#include "base/version.h"
+
+#include <stdio.h>
+#include <string.h>
+
+
+#define OPT_SET {"--set", "KEY=VALUE", "set any config key in its own unit (the unit is in the key's name: " \
+                 "ges.beam_thickness_mm=0.45); validated like the file; repeatable", "none"}
+#define OPT_JSON {"--json", NULL, "print the command's results as JSON on stdout (messages stay on stderr)", \
+                  "human-readable text"}
+#define OPT_HELP {"--help", NULL, "print this help and exit 0", ""}
+#define OPT_FR {"--fr", "NEWTON", "radial load F_r on the inner ring, N (operating.radial_load_N)", \
+                "the config's operating.radial_load_N (1000 N in configs/default.yaml)"}
+#define OPT_SPEED {"--speed", "RPM", "inner ring speed, r/min (operating.speed_rpm)", \
+                   "the config's operating.speed_rpm (10000 r/min in configs/default.yaml)"}
+#define OPT_JOBS(def) {"--jobs", "N", "simulations run in parallel (OpenMP threads, one SUNDIALS " \
+                       "context each); a warning when N exceeds the cores", def}
+#define OPT_OUT(def) {"--out", "DIR", "run folder the results are written to (created with its parents); " \
+                      "every path written is printed", def}
+
+static const cli_help_command commands[] = {
+  {"config", "FILE [--set KEY=VALUE ...] [--json]",
+   "print the resolved config (defaults filled) as JSON",
+   "Loads FILE over the built-in defaults, applies every --set and checks the result (ranges, "
+   "plausible ranges, physical consistency). Prints the resolved config in the config's own units "
+   "as JSON (always JSON; --json is accepted for uniformity).",
+   {OPT_SET, OPT_JSON, OPT_HELP}},
+  {"stiffness", "FILE [--set KEY=VALUE ...] [--json]",
+   "GES beam and support stiffness, beam stress, constraints, ring modes",
+   "One GES beam (radius, span, elastic centre, flexibilities, chord and bisector stiffness), the "
+   "support of n beams (closed form and summed matrices), deflection and beam stress (rigid-ring, "
+   "flexible-ring, checked and design stress, docs/model.md section 13) at the operating load and "
+   "at the largest envelope load, each design constraint with pass or FAIL, and the outer ring's "
+   "free and beam-supported flexural frequencies against f_vc. Exit 0 also for an infeasible "
+   "design (FAIL is a result).",
+   {OPT_SET, OPT_JSON, OPT_HELP}},
+  {"static", "FILE [--fr NEWTON] [--speed RPM] [--support rigid|ges] [--set KEY=VALUE ...] [--json]",
+   "quasi-static equilibrium of the bearing at one operating point",
+   "Ring displacements, roller loads by azimuth, q_max, loaded rollers, p_max, film thickness, ring "
+   "flexure, GES deflection and beam stress (beam_stress_flexible_ring), kinematic cage speed and "
+   "f_vc. Exit 1 when the equilibrium does not converge.",
+   {OPT_FR, OPT_SPEED,
+    {"--support", "rigid|ges", "the outer ring on a rigid housing or on the groove elastic support",
+     "the config's model.support (ges)"},
+    OPT_SET, OPT_JSON, OPT_HELP}},
+  {"simulate", "FILE [--fr NEWTON] [--speed RPM] [--support rigid|ges|both] [--out DIR] "
+               "[--convergence] [--set KEY=VALUE ...] [--json]",
+   "dynamic simulation to steady state: level, spectrum, cage slip",
+   "One CVODE run from the quasi-static equilibrium to steady state: inner ring acceleration level "
+   "(dB re 9.81e-3 m/s^2), a_rms, housing level, cage speed and slip, f_vc, spectrum peaks at k f_vc, "
+   "loads, solver counters. `both` runs both supports and states the GES against the rigid support "
+   "(quieter / louder by X dB, or no difference beyond the level's scatter). With --out: DIR/ges and/or "
+   "DIR/rigid (timeseries.csv, spectrum.csv, rollers.csv, cage_orbit.csv, summary.json), "
+   "DIR/config.json and DIR/report.html. Exit 1 when a run fails or is not steady.",
+   {OPT_FR, OPT_SPEED,
+    {"--support", "rigid|ges|both", "which support(s) to simulate", "the config's model.support (ges)"},
+    OPT_OUT("no files written"),
+    {"--convergence", NULL, "run the point again with tighter solver, window and slice settings and "
+                            "report how far the level moves (dB)", "off"},
+    OPT_SET, OPT_JSON, OPT_HELP}},
+  {"optimise", "FILE [--out DIR] [--resume] [--jobs N] [--set KEY=VALUE ...]",
+   "optimise n, H, H', alpha over the duty envelope",
+   "The NLopt outer loop over the design variables within the design.* bounds, minimising "
+   "design.objective of the level over the envelope under the stress, deflection, stiffness and fit "
+   "constraints; every simulation goes through DIR/store.sqlite. Ends with a design run of the "
+   "chosen design at the operating point on both supports (DIR/ges, DIR/rigid). Writes best.json, "
+   "best.yaml, history.csv, log.txt, config.json and report.html in DIR. Under mpirun the ranks share "
+   "the simulations.",
+   {OPT_OUT("runs/<config file name without .yaml>"),
+    {"--resume", NULL, "continue an interrupted run in DIR (SIGKILL included) without re-simulating "
+                       "anything stored", "start afresh (a store of the same model is still reused)"},
+    OPT_JOBS("1"), OPT_SET, OPT_HELP}},
+  {"sweep", "FILE --vary KEY=V1,V2,..|FROM:TO:STEP [--vary ...] [--support rigid|ges|both] "
+            "[--out DIR] [--jobs N] [--set KEY=VALUE ...] [--json]",
+   "one-factor and grid studies of any config key",
+   "Every grid point (the cartesian product of the --vary lists, the last fastest) simulated on the "
+   "chosen supports through DIR's store. Writes DIR/config.json, sweep.csv, sweep.json, report.html.",
+   {{"--vary", "KEY=LIST", "a key and its values, in the key's unit: a comma list or FROM:TO:STEP; "
+                           "repeat for a grid (at most 4 keys)", "required"},
+    {"--support", "rigid|ges|both", "which support(s) to simulate at each point", "both"},
+    OPT_OUT("sweep"), OPT_JOBS("1"), OPT_SET, OPT_JSON, OPT_HELP}},
+  {"envelope", "FILE [--loads LIST] [--speeds LIST] [--out DIR] [--jobs N] [--set KEY=VALUE ...] "
+               "[--json]",
+   "level over a load x speed grid on both supports",
+   "The config's design over --loads x --speeds on the rigid support and on the GES, and the "
+   "reduction L_rigid - L_GES (dB). Writes DIR/config.json, envelope.csv, report.html (heat maps).",
+   {{"--loads", "LIST", "radial loads, N: a comma list or FROM:TO:STEP",
+     "the distinct loads of the config's envelope"},
+    {"--speeds", "LIST", "inner ring speeds, r/min: a comma list or FROM:TO:STEP",
+     "the distinct speeds of the config's envelope"},
+    OPT_OUT("envelope"), OPT_JOBS("1"), OPT_SET, OPT_JSON, OPT_HELP}},
+  {"robust", "FILE [--samples N] [--seed S] [--dist normal|uniform] [--method morris|fd|none] "
+             "[--trajectories R] [--out DIR] [--jobs N] [--set KEY=VALUE ...] [--json]",
+   "tolerance Monte Carlo and sensitivity ranking",
+   "Manufacturing tolerances design.tol_H_mm, tol_Hp_mm, tol_alpha_deg on the config's design "
+   "(Latin hypercube), each sample over the envelope, and the sensitivity ranking of n, H, H', "
+   "alpha. Writes DIR/config.json, robust.csv, robust_stats.csv, sensitivity.csv, report.html.",
+   {{"--samples", "N", "tolerance samples, 1..4096", "design.robust_samples (8)"},
+    {"--seed", "S", "seed of the Latin hypercube and the Morris trajectories", "design.seed (1)"},
+    {"--dist", "normal|uniform", "tolerance = 1 sigma of a normal, or the half-range of a uniform "
+                                 "distribution", "normal"},
+    {"--method", "morris|fd|none", "sensitivity: Morris elementary effects over the design box, "
+                                   "central differences at the design, or none", "morris"},
+    {"--trajectories", "R", "Morris trajectories (R x 5 designs)", "4"},
+    OPT_OUT("robust"), OPT_JOBS("1"), OPT_SET, OPT_JSON, OPT_HELP}},
+  {"report", "DIR",
+   "self-contained HTML design report of a run folder",
+   "Writes DIR/report.html (and DIR/figures/) from the files in DIR: it opens with the summary "
+   "(design, operating point or envelope, the verdict against the rigid support, the constraints, "
+   "what was not explored), then design, optimisation, studies, simulation, slice loads and "
+   "reproducibility. Exit 2 when DIR does not exist or holds no run files.",
+   {OPT_HELP}},
+};
+
+#define NCOMMANDS ((int)(sizeof commands / sizeof commands[0]))
+
+const cli_help_command *cli_help_commands(int *count)
+{
+  if (count) *count = NCOMMANDS;
+  return commands;
+}
+
+const cli_help_command *cli_help_find(const char *name)
+{
+  for (int i = 0; name && i < NCOMMANDS; i++)
+    if (strcmp(commands[i].name, name) == 0) return &commands[i];
+  return NULL;
+}
+
+
+void cli_help_version(FILE *f)
+{
+  fprintf(f, "gesopt %s (commit %s)\n", gs_version(), gs_commit());
+}
+
+static const char exit_text[] =
+    "exit status: 0 success, 1 a run that failed (not steady, solver failure, interrupted), "
+    "2 bad usage or bad input";
+
+void cli_help_overview(FILE *f)
+{
+  fprintf(f, "usage: gesopt COMMAND FILE [options]\n       gesopt help [COMMAND]\n"
+             "       gesopt --version\n\ncommands:\n");
+  for (int i = 0; i < NCOMMANDS; i++) fprintf(f, "  %-10s %s\n", commands[i].name, commands[i].summary);
+  fprintf(f, "\n`gesopt help COMMAND` (or `gesopt COMMAND --help`) for the options of one command;\n"
+             "`man gesopt` once installed.\n%s\n", exit_text);
+}
+
+/* Print text wrapped at width, each line after the first indented. */
+static void wrap(FILE *f, const char *text, int indent, int width)
+{
+  int col = indent;
+  const char *s = text;
+  while (*s) {
+    const char *e = s;
+    while (*e && *e != ' ') e++;
+    int len = (int)(e - s);
+    if (col > indent && col + 1 + len > width) {
+      fprintf(f, "\n%*s", indent, "");
+      col = indent;
+    } else if (col > indent) {
+      fputc(' ', f);
+      col++;
+    }
+    fwrite(s, 1, (size_t)len, f);
+    col += len;
+    s = *e ? e + 1 : e;
+  }
+  fputc('\n', f);
+}
+
+int cli_help_command_print(FILE *f, const char *name)
+{
+  const cli_help_command *c = cli_help_find(name);
+  if (!c) {
+    fprintf(stderr, "gesopt help: unknown command '%s' (gesopt help lists them)\n", name ? name : "");
+    return 2;
+  }
+  fprintf(f, "usage: gesopt %s %s\n\n", c->name, c->synopsis);
+  fprintf(f, "  ");
+  wrap(f, c->details, 2, 78);
+  fprintf(f, "\noptions:\n");
+  for (int i = 0; i < CLI_HELP_MAX_OPTIONS && c->opt[i].name; i++) {
+    const cli_help_option *o = &c->opt[i];
+    char head[64];
+    snprintf(head, sizeof head, "%s%s%s", o->name, o->arg ? " " : "", o->arg ? o->arg : "");
+    fprintf(f, "  %s\n      ", head);
+    char line[512];
+    if (o->def && *o->def) snprintf(line, sizeof line, "%s. Default: %s.", o->meaning, o->def);
+    else snprintf(line, sizeof line, "%s.", o->meaning);
+    wrap(f, line, 6, 78);
+  }
+  fprintf(f, "\n%s\n", exit_text);
+  return 0;
+}
+
+/* roff: escape backslashes and leading dots / quotes */
+static void roff(FILE *f, const char *s)
+{
+  if (*s == '.' || *s == '\'') fputs("\\&", f);
+  for (; *s; s++) {
+    if (*s == '\\') fputs("\\e", f);
+    else if (*s == '-') fputs("\\-", f);
+    else fputc(*s, f);
+  }
+}
+
+void cli_help_man(FILE *f)
+{
+  fprintf(f, ".TH GESOPT 1 \"\" \"gesopt %s\" \"User Commands\"\n", gs_version());
+  fputs(".SH NAME\ngesopt \\- design the groove elastic support of a high-speed cylindrical roller "
+        "bearing\n.SH SYNOPSIS\n", f);
+  for (int i = 0; i < NCOMMANDS; i++) {
+    fprintf(f, ".B gesopt %s\n", commands[i].name);
+    roff(f, commands[i].synopsis);
+    fputs("\n.br\n", f);
+  }
+  fputs(".B gesopt help\n[COMMAND]\n.br\n.B gesopt \\-\\-version\n", f);
+  fputs(".SH DESCRIPTION\ngesopt simulates a cylindrical roller bearing on a groove elastic support (GES) "
+        "with SUNDIALS CVODE and optimises the support's arc number n, beam thickness H, groove gap H' "
+        "and transition angle alpha with NLopt over a duty envelope. Every command reads a YAML config "
+        "over the built-in defaults; every key names its unit. Levels are in dB re 9.81e-3 m/s^2.\n", f);
+  fputs(".SH COMMANDS\n", f);
+  for (int i = 0; i < NCOMMANDS; i++) {
+    const cli_help_command *c = &commands[i];
+    fprintf(f, ".SS %s\n", c->name);
+    roff(f, c->details);
+    fputc('\n', f);
+    for (int k = 0; k < CLI_HELP_MAX_OPTIONS && c->opt[k].name; k++) {
+      const cli_help_option *o = &c->opt[k];
+      fputs(".TP\n.B ", f);
+      roff(f, o->name);
+      if (o->arg) {
+        fputs(" \\fI", f);
+        roff(f, o->arg);
+        fputs("\\fR", f);
+      }
+      fputc('\n', f);
+      roff(f, o->meaning);
+      if (o->def && *o->def) {
+        fputs(". Default: ", f);
+        roff(f, o->def);
+      }
+      fputs(".\n", f);
+    }
+  }
+  fputs(".SH EXIT STATUS\n0 success; 1 a run that failed (not steady, solver failure, interrupted); "
+        "2 bad usage or bad input (every error names file:line:col and the key, or the option).\n", f);
+  fputs(".SH FILES\nshare/gesopt/configs/default.yaml, quick.yaml: example configs; share/doc/gesopt: "
+        "model.md, validation.md, performance.md.\n", f);
+}
