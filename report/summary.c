@@ -11,6 +11,7 @@
  */
 #include "report/summary.h"
 
+#include "base/version.h"
 #include "optim/constraints.h"
 #include "signal/sig.h"
 
@@ -18,6 +19,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
+#include <unistd.h>
 
 #define SM_PATH 4096
 #define SM_MAX_BINS 65536        /* spectrum bins drawn per support          */
@@ -588,6 +591,44 @@ static void sm_not_explored(FILE *h, const char *dir, const gs_params *p, const 
         "(docs/model.md).</li>\n</ul>\n", h);
 }
 
+/* What produced the folder (DIR/provenance.json, cli/provenance.h) and
+ * this report. */
+static void sm_provenance(FILE *h, const char *dir)
+{
+  json_t *pv = sm_json_in(dir, "", "provenance.json");
+  fputs("<h3>Provenance</h3>\n<table class=\"kv\">\n", h);
+  if (pv) {
+    const char *keys[][2] = {{"command_line", "command line"}, {"version", "gesopt version"},
+                             {"commit", "commit"}, {"date_utc", "date (UTC)"}, {"host", "host"},
+                             {"config_hash", "config hash (FNV-1a 64 of the resolved config)"},
+                             {"model_hash", "model hash"}};
+    for (size_t i = 0; i < sizeof keys / sizeof keys[0]; i++) {
+      const char *v = sm_str(pv, keys[i][0]);
+      if (!v) continue;
+      fputs("<tr><th>run: ", h);
+      sm_esc(h, keys[i][1]);
+      fputs("</th><td><code>", h);
+      sm_esc(h, v);
+      fputs("</code></td></tr>\n", h);
+    }
+    json_decref(pv);
+  } else {
+    fputs("<tr><th>run</th><td>no provenance.json in this folder (written before provenance was "
+          "recorded)</td></tr>\n", h);
+  }
+  char date[32] = "?", host[256] = "?";
+  time_t now = time(NULL);
+  struct tm tm;
+  if (gmtime_r(&now, &tm)) strftime(date, sizeof date, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  if (gethostname(host, sizeof host - 1) != 0) snprintf(host, sizeof host, "?");
+  host[sizeof host - 1] = '\0';
+  fprintf(h, "<tr><th>this report</th><td>gesopt %s (commit %s), ", gs_version(), gs_commit());
+  sm_esc(h, date);
+  fputs(", host ", h);
+  sm_esc(h, host);
+  fputs("</td></tr>\n</table>\n", h);
+}
+
 /* ------------------------------------------------------------------------ */
 /* The section                                                              */
 /* ------------------------------------------------------------------------ */
@@ -628,6 +669,7 @@ void report_summary_section(FILE *h, const char *dir, const gs_params *p, const 
   }
   sm_spectrum_free(&ges);
   sm_spectrum_free(&rig);
+  sm_provenance(h, dir);
   fputs("<p class=\"note\">Levels: L = 20 log10(a_rms / a0), a0 = 9.81e-3 m/s&sup2; (seed paper eq. 7), "
         "written " REPORT_DB_UNIT ".</p>\n</section>\n", h);
 }

@@ -12,7 +12,11 @@
  *   help:         --version, `help COMMAND`, every option of every command
  *                  with its default, the man page;
  *   exit_codes:   0 / 2 of every command on --help, bad options, missing
- *                  files and unit slips (README).
+ *                  files and unit slips (README);
+ *   progress:     one line format with count, rate and ETA on stderr, line
+ *                  by line when not a terminal, --quiet, the --jobs warning;
+ *   provenance:   version, commit, date, host, the full command line and
+ *                  the config hash in log.txt, provenance.json, the report.
  * No level the model decides is pinned: only names, units, identities and
  * exit codes.
  */
@@ -414,4 +418,71 @@ Test(exit_codes, every_command, .timeout = 60)
   run(&r, "");
   cr_expect_eq(r.status, 2);
   run_free(&r);
+}
+
+/* ------------------------------------------------------------------------ */
+
+Test(progress, lines_when_not_a_terminal_quiet_and_jobs_warning, .timeout = 60)
+{
+  char dir[] = "/tmp/gesopt_progress_XXXXXX";
+  cr_assert_not_null(mkdtemp(dir));
+  char args[512];
+  setenv("GESOPT_TEST_OBJECTIVE", "1", 1);
+  snprintf(args, sizeof args, "sweep configs/quick.yaml --vary ges.arc_count=20,24 --out %s/a --jobs 99", dir);
+  run_out r;
+  run(&r, args);
+  cr_expect_eq(r.status, 0, "%s", r.err);
+  cr_expect(strstr(r.err, "gesopt sweep: sweep 4/4 (100 %)") != NULL, "%s", r.err);
+  cr_expect(strstr(r.err, " s each  ETA ") != NULL, "%s", r.err);
+  cr_expect(strstr(r.err, "\r") == NULL, "a pipe gets whole lines");
+  cr_expect(strstr(r.err, "--jobs 99 exceeds the") != NULL, "%s", r.err);
+  run_free(&r);
+  snprintf(args, sizeof args, "sweep configs/quick.yaml --vary ges.arc_count=20,24 --out %s/b --quiet", dir);
+  run(&r, args);
+  cr_expect_eq(r.status, 0, "%s", r.err);
+  cr_expect(strstr(r.err, "ETA") == NULL, "%s", r.err);
+  run_free(&r);
+  unsetenv("GESOPT_TEST_OBJECTIVE");
+  rm_rf(dir);
+}
+
+Test(provenance, log_json_and_report, .timeout = 120)
+{
+  char dir[] = "/tmp/gesopt_prov_XXXXXX";
+  cr_assert_not_null(mkdtemp(dir));
+  char args[512], path[600];
+  setenv("GESOPT_TEST_OBJECTIVE", "1", 1);
+  setenv("GESOPT_GNUPLOT", "none", 1);
+  snprintf(args, sizeof args, "optimise configs/quick.yaml --out %s/o --set design.max_evaluations=4 --quiet", dir);
+  run_out r;
+  run(&r, args);
+  cr_expect_eq(r.status, 0, "%s", r.err);
+  cr_expect(strstr(r.err, "wrote ") != NULL, "optimise says what it wrote: %s", r.err);
+  snprintf(path, sizeof path, "%s/o/log.txt", dir);
+  char *log = slurp_file(path);
+  cr_assert_not_null(log);
+  cr_expect(strstr(log, "provenance: gesopt ") != NULL, "%s", log);
+  cr_expect(strstr(log, "(commit ") != NULL, "%s", log);
+  cr_expect(strstr(log, "--set design.max_evaluations=4") != NULL, "%s", log);
+  char out[256];
+  snprintf(out, sizeof out, "--out %s/o", dir);
+  cr_expect(strstr(log, out) != NULL, "%s", log);
+  cr_expect(strstr(log, "config hash ") != NULL, "%s", log);
+  free(log);
+  snprintf(path, sizeof path, "%s/o/provenance.json", dir);
+  json_t *pv = json_load_file(path, 0, NULL);
+  cr_assert_not_null(pv);
+  const char *keys[] = {"version", "commit", "date_utc", "host", "command_line", "config_hash"};
+  for (size_t i = 0; i < sizeof keys / sizeof keys[0]; i++)
+    cr_expect(json_is_string(json_object_get(pv, keys[i])), "provenance.json lacks %s", keys[i]);
+  json_decref(pv);
+  snprintf(path, sizeof path, "%s/o/report.html", dir);
+  char *h = slurp_file(path);
+  cr_assert_not_null(h);
+  cr_expect(strstr(h, "<h3>Provenance</h3>") != NULL);
+  cr_expect(strstr(h, "--set design.max_evaluations=4") != NULL);
+  free(h);
+  run_free(&r);
+  unsetenv("GESOPT_TEST_OBJECTIVE");
+  rm_rf(dir);
 }

@@ -188,7 +188,8 @@ Test(report_html, simulate_folder_spectrum)
   assert_balanced(html);
   cr_assert(strstr(html, "<section id=\"simulation\">"));
   cr_assert(strstr(html, "No config.json in this folder"));
-  cr_assert_eq(count(html, "<svg"), 1);
+  /* the summary's spectra figure (drawn here) and the gnuplot spectrum */
+  cr_assert_eq(count(html, "<svg"), 2);
   char *gp = NULL;
   char path[512];
   snprintf(path, sizeof path, "%s/figures/spectrum.gp", dir);
@@ -262,7 +263,7 @@ Test(report_errors, not_a_run_folder)
   gs_error_clear(&e);
   cr_assert_eq(report_write(dir, &e), GS_EINPUT);
   cr_assert(strstr(e.msg, "no run files"));
-  cr_assert_eq(report_write("/nonexistent/folder", &e), GS_EIO);
+  cr_assert_eq(report_write("/nonexistent/folder", &e), GS_EINPUT); /* bad input: exit 2 */
   char *a1[] = {"report", NULL};
   cr_assert_eq(cmd_report(1, a1), 2);
   char *a2[] = {"report", dir, NULL};

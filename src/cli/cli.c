@@ -25,6 +25,7 @@
 #include "cli/cli.h"
 #include "io/config_ranges.h"
 #include "cli/help.h"
+#include "cli/provenance.h"
 #include "io/fileio.h"
 #include "optim/par.h"
 
@@ -228,6 +229,7 @@ int cli_common_option(const char *cmd, const char *usage, int ch, char **argv, c
   switch (ch) {
   case 's': return cli_add_set(cmd, c, optarg) ? 2 : CLI_GO;
   case 'j': c->json = 1; return CLI_GO;
+  case 'q': c->quiet = 1; return CLI_GO;
   case 'h': return cli_help_command_print(stdout, cmd) ? 2 : 0;
   default: return cli_bad_option(cmd, usage, argv);
   }
@@ -298,10 +300,11 @@ volatile int *cli_catch_stop(void)
 
 static void print_study_progress(void *ctx, const study_progress *p)
 {
-  (void)ctx;
-  fprintf(stderr, "\r%s: %d/%d answered (%d from the store, %d simulated, %d not steady)  %.1f s   ",
-          p->phase, p->done, p->total, p->served, p->simulated, p->failed, p->elapsed_s);
-  if (p->done == p->total) fputc('\n', stderr);
+  char tail[128];
+  snprintf(tail, sizeof tail, "[%d from the store, %d simulated, %d not steady]", p->served,
+           p->simulated, p->failed);
+  cli_progress_update(ctx, p->phase, p->done, p->total,
+                      p->simulated > 0 ? p->elapsed_s / p->simulated : (double)NAN, (double)NAN, tail);
 }
 
 void cli_eval_choose(cli_eval *e, volatile int *stop)
@@ -333,7 +336,10 @@ int cli_study_begin(const char *cmd, cli_study *st, const gs_params *p, const ch
   s->out_dir = out_dir;
   s->jobs = jobs;
   s->cancel = stop;
-  s->progress = isatty(STDERR_FILENO) ? print_study_progress : NULL;
+  cli_progress_init(&st->pg, cmd, st->quiet);
+  s->progress = st->quiet ? NULL : print_study_progress;
+  s->cb_ctx = &st->pg;
+  cli_warn_jobs(cmd, jobs);
 
   /* under mpirun: ranks >= 1 evaluate what rank 0 sends and write nothing */
   gs_error err;
@@ -352,7 +358,9 @@ int cli_study_begin(const char *cmd, cli_study *st, const gs_params *p, const ch
   int rc = cli_prepare_out(cmd, out_dir);
   if (rc) return rc;
   if (study_write_config(p, out_dir, &err) != GS_OK) return cli_report(cmd, &err);
-  return 0;
+  cli_provenance pv;
+  cli_provenance_capture(&pv, *argc, *argv, p);
+  return cli_provenance_write(cmd, &pv, out_dir);
 }
 
 int cli_study_interrupted(const char *cmd, gs_status status, const char *out_dir, int argc,

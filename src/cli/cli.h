@@ -18,6 +18,7 @@
 #ifdef GS_TESTING
 #include "optim/testfn.h"
 #endif
+#include "cli/progress.h"
 
 #include <getopt.h>
 #include <jansson.h>
@@ -30,6 +31,7 @@ typedef struct cli_common {
   const char *sets[CLI_MAX_SETS];   /* --set dotted.key=value              */
   int nsets;
   int json;                         /* --json                              */
+  int quiet;                        /* --quiet: no progress lines          */
 } cli_common;
 
 /* Report an error on stderr as "gesopt CMD: line" for each of its lines.
@@ -97,13 +99,15 @@ int cli_bad_option(const char *cmd, const char *usage, char **argv);
  * its short-option string. */
 #define CLI_COMMON_LONGOPTS                                                    \
   {"set", required_argument, NULL, 's'}, {"json", no_argument, NULL, 'j'},     \
-      {"help", no_argument, NULL, 'h'}, { NULL, 0, NULL, 0 }
-#define CLI_COMMON_SHORTOPTS "s:jh"
+      {"help", no_argument, NULL, 'h'}, {"quiet", no_argument, NULL, 'q'},      \
+      { NULL, 0, NULL, 0 }
+#define CLI_COMMON_SHORTOPTS "s:jhq"
 
 /* The options every config-reading command shares, for the default branch
  * of its getopt_long switch (short names 's' --set, 'j' --json, 'h'
- * --help): --set is added (cli_add_set), --json sets c->json, --help prints
- * the usage line on stdout, anything else is cli_bad_option.  Returns
+ * --help, 'q' --quiet): --set is added (cli_add_set), --json sets c->json,
+ * --quiet c->quiet, --help prints the command's help (cli/help.h) on
+ * stdout, anything else is cli_bad_option.  Returns
  * CLI_GO to go on parsing, else the exit status to return at once (0 after
  * --help, 2 for bad usage). */
 #define CLI_GO (-1)
@@ -161,11 +165,14 @@ typedef struct cli_study {
   study_setup s;     /* what study_*_run gets                              */
   int worker;        /* 1: this was an MPI rank >= 1; its work is done      */
   int mpi_root;      /* 1: rank 0 of several ranks (cli_study_destroy stops) */
+  int quiet;         /* set before cli_study_begin: no progress lines       */
+  cli_progress pg;   /* the progress line (cli/progress.h)                  */
 } cli_study;
 
 /* Begin a study of config p into out_dir with jobs threads: catch SIGINT /
- * SIGTERM (cli_catch_stop), choose the evaluator (cli_eval_choose), a progress line on stderr
- * when it is a terminal, MPI (par_mpi_init with argc / argv; a rank >= 1
+ * SIGTERM (cli_catch_stop), choose the evaluator (cli_eval_choose), the
+ * progress line of cli/progress.h unless st->quiet (set it before the
+ * call), the --jobs warning, MPI (par_mpi_init with argc / argv; a rank >= 1
  * serves rank 0 until told to stop, then st->worker = 1), then, on rank 0,
  * --out made usable (cli_prepare_out) and DIR/config.json written.
  * Returns 0 or the exit status after printing; the caller stops (to its

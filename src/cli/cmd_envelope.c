@@ -23,7 +23,7 @@
 
 static const char usage_line[] =
     "gesopt envelope FILE [--loads N1,N2,..|FROM:TO:STEP] [--speeds RPM1,..|FROM:TO:STEP] "
-    "[--out DIR] [--jobs N] [--set key=value ...] [--json]";
+    "[--out DIR] [--jobs N] [--set key=value ...] [--json] [--quiet]";
 
 int cmd_envelope(int argc, char **argv)
 {
@@ -96,6 +96,7 @@ int cmd_envelope(int argc, char **argv)
   }
   if (rc) goto cleanup;
   for (int i = 0; i < ns; i++) speeds[i] *= M_PI / 30.0; /* rpm -> rad/s */
+  cs.quiet = c.quiet;
   if ((rc = cli_study_begin("envelope", &cs, p, out_dir, (int)jobs, &argc, &argv)) != 0 || cs.worker)
     goto cleanup;
 

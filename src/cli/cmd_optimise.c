@@ -46,6 +46,8 @@
 #include "base/alloc.h"
 #include "cli/help.h"
 #include "cli/optimise_staged.h"
+#include "cli/progress.h"
+#include "cli/provenance.h"
 #include "report/report.h"
 #include "studies/study.h"
 #include "optim/opt.h"
@@ -87,6 +89,9 @@ void optimise_design_run(const gs_params *p, const opt_design *best, const char 
     memset(&o, 0, sizeof o);
     o.out_dir = out;
     o.cancel = stop;
+    fprintf(stderr, "gesopt optimise: design run %d/2: the chosen design on the %s support at "
+                    "F_r = %.6g N, %.6g r/min\n", i + 1, subs[i], q->operating.radial_load,
+            q->operating.speed * 30.0 / M_PI);
     gs_error e;
     gs_error_clear(&e);
     if (sim_run(q, &o, r, &e) != GS_OK) {
@@ -101,19 +106,19 @@ void optimise_design_run(const gs_params *p, const opt_design *best, const char 
     done++;
   }
   if (done == 2)
-    printf("design run at the operating point: GES %.2f dB, rigid %.2f dB (%s/ges, %s/rigid)\n",
-           level[0], level[1], dir, dir);
+    printf("design run at the operating point: GES %.2f dB, rigid %.2f dB re 9.81e-3 m/s^2 "
+           "(%s/ges, %s/rigid)\n", level[0], level[1], dir, dir);
 cleanup:
   gs_free(q);
   gs_free(r);
 }
 
 static const char usage_line[] =
-    "gesopt optimise FILE [--out DIR] [--resume] [--jobs N] [--set key=value ...]";
+    "gesopt optimise FILE [--out DIR] [--resume] [--jobs N] [--set key=value ...] [--quiet]";
 
 typedef struct cb_ctx {
   FILE *log;
-  int tty;
+  cli_progress pg;
 } cb_ctx;
 
 static void on_log(void *ctx, const char *line)
@@ -128,15 +133,16 @@ static void on_log(void *ctx, const char *line)
 static void on_progress(void *ctx, const opt_progress *p)
 {
   cb_ctx *c = ctx;
-  double left = p->time_left_s;
-  fprintf(stderr,
-          "%s[%s] eval %d (%d/%d simulated)  best %.4f dB%s (n=%d H=%.4f H'=%.4f alpha=%.3f)  "
-          "last %.4f  %.2f s/eval  ~%.0f min left%s",
-          c->tty ? "\r" : "", p->phase, p->evaluations, p->simulated_designs, p->max_evaluations,
-          p->best, p->best_feasible ? "" : " (infeasible)", p->best_design.n,
-          p->best_design.H * 1e3, p->best_design.Hp * 1e3, p->best_design.alpha * 180.0 / M_PI,
-          p->last, p->sec_per_eval, left / 60.0, c->tty ? "   " : "\n");
-  fflush(stderr);
+  char tail[256];
+  snprintf(tail, sizeof tail, "[%d designs evaluated; best %.4f dB%s at n=%d H=%.4f H'=%.4f alpha=%.3f; "
+           "last %.4f dB]", p->evaluations, p->best, p->best_feasible ? "" : " (infeasible)",
+           p->best_design.n, p->best_design.H * 1e3, p->best_design.Hp * 1e3,
+           p->best_design.alpha * 180.0 / M_PI, p->last);
+  /* s per design simulated by this process (0 after a resume that has
+   * simulated nothing yet: not known, so no ETA rather than 0 s) */
+  int known = p->sec_per_eval > 0.0 && p->simulations > 0;
+  cli_progress_update(&c->pg, p->phase, p->simulated_designs, p->max_evaluations,
+                      known ? p->sec_per_eval : (double)NAN, known ? p->time_left_s : (double)NAN, tail);
 }
 
 static void default_out(const char *file, char *out, size_t len)
@@ -158,6 +164,7 @@ int cmd_optimise(int argc, char **argv)
     {"jobs", required_argument, NULL, 'j'},
     {"set", required_argument, NULL, 's'},
     {"help", no_argument, NULL, 'h'},
+    {"quiet", no_argument, NULL, 'q'},
     {NULL, 0, NULL, 0},
   };
   int rank = 0, size = 1;
@@ -167,13 +174,14 @@ int cmd_optimise(int argc, char **argv)
 
   cli_common c = {0};
   const char *out = NULL;
-  int resume = 0, jobs = 1, rc = 0, ch;
+  int resume = 0, jobs = 1, rc = 0, ch, quiet = 0;
   optind = 1;
   opterr = 0;
-  while ((ch = getopt_long(argc, argv, "o:rj:s:h", opts, NULL)) != -1) {
+  while ((ch = getopt_long(argc, argv, "o:rj:s:hq", opts, NULL)) != -1) {
     switch (ch) {
     case 'o': out = optarg; break;
     case 'r': resume = 1; break;
+    case 'q': quiet = 1; break;
     case 'j': {
       char *end = NULL;
       long v = strtol(optarg, &end, 10);
@@ -183,6 +191,7 @@ int cmd_optimise(int argc, char **argv)
         goto finish;
       }
       jobs = (int)v;
+      if (rank == 0) cli_warn_jobs("optimise", v);
       break;
     }
     case 's':
@@ -261,13 +270,22 @@ int cmd_optimise(int argc, char **argv)
   fprintf(logf, "gesopt optimise %s%s: model hash %016llx, %d %s\n", c.file,
           resume ? " --resume" : "", hash, size > 1 ? size - 1 : jobs,
           size > 1 ? "MPI worker ranks" : "OpenMP threads");
+  cli_provenance pv;
+  cli_provenance_capture(&pv, argc, argv, p);
+  cli_provenance_log(logf, &pv);
+  if (cli_provenance_write("optimise", &pv, dir)) {
+    rc = 1;
+    goto cleanup;
+  }
 
-  cb_ctx cb = {logf, isatty(STDERR_FILENO)};
+  cb_ctx cb;
+  cb.log = logf;
+  cli_progress_init(&cb.pg, "optimise", quiet);
   if (p->design.strategy == INT_STAGED) { /* optim/stage.h */
     optimise_ctx x = {p, &c, dir, store, cjs, logf, jobs, stop, point_fn, point_ctx,
                       ev.static_fn,
                       use_test ? 0x7e57f00d7e57f00dULL : 0ULL, use_test, on_progress, on_log,
-                      &cb, cb.tty};
+                      &cb, cb.pg.tty && cb.pg.enabled};
     rc = optimise_staged(&x);
     free(cjs);
     goto cleanup;
@@ -291,7 +309,7 @@ int cmd_optimise(int argc, char **argv)
     goto cleanup;
   }
   st = opt_solve(run, res, &err);
-  if (cb.tty) fputc('\n', stderr);
+  cli_progress_end(&cb.pg);
   gs_error werr;
   gs_error_clear(&werr);
   snprintf(path, sizeof path, "%s/history.csv", dir);
@@ -315,6 +333,10 @@ int cmd_optimise(int argc, char **argv)
     printf("objective: %.4f dB (%s); %d evaluations, %d simulations, %d served from the store\n",
            res->objective, res->stop_reason, res->evaluations, res->simulations, res->served);
     printf("results in %s/\n", dir);
+    static const char *const written[] = {"best.json", "best.yaml", "history.csv", "store.sqlite",
+                                          "log.txt", "config.json", "provenance.json", "report.html",
+                                          "ges/summary.json", "rigid/summary.json", NULL};
+    cli_print_written(dir, written);
   }
   if (st == GS_EINTR) {
     fprintf(stderr, "gesopt optimise: interrupted; everything done so far is in %s/store.sqlite\n"

@@ -33,7 +33,7 @@
 static const char usage_line[] =
     "gesopt robust FILE [--samples N] [--seed S] [--dist normal|uniform] "
     "[--method morris|fd|none] [--trajectories R] [--out DIR] [--jobs N] "
-    "[--set key=value ...] [--json]";
+    "[--set key=value ...] [--json] [--quiet]";
 
 static json_t *stats_json(const study_stats *s)
 {
@@ -122,6 +122,7 @@ int cmd_robust(int argc, char **argv)
     rc = cli_usage_error("robust", usage_line, "--samples: design.robust_samples is %ld; give --samples N >= 1", samples);
     goto cleanup;
   }
+  cs.quiet = c.quiet;
   if ((rc = cli_study_begin("robust", &cs, p, out_dir, (int)jobs, &argc, &argv)) != 0 || cs.worker)
     goto cleanup;
 

@@ -30,6 +30,8 @@
  */
 #include "cli/cli.h"
 #include "base/alloc.h"
+#include "cli/progress.h"
+#include "cli/provenance.h"
 #include "report/report.h"
 #include "report/summary.h"
 #include "solve/sim.h"
@@ -46,22 +48,26 @@
 
 static const char usage_line[] =
     "gesopt simulate FILE [--fr NEWTON] [--speed RPM] [--support rigid|ges|both] [--out DIR] "
-    "[--set key=value ...] [--json] [--convergence]";
+    "[--set key=value ...] [--json] [--convergence] [--quiet]";
 
 typedef struct prog_ctx {
   const char *label;
+  cli_progress pg;
 } prog_ctx;
 
+/* count: measurement windows closed (the total is not known before the
+ * level settles) */
 static void print_progress(void *ctx, const sim_progress *p)
 {
-  const prog_ctx *c = ctx;
-  fprintf(stderr, "\r%s t = %.4f s  window %d%s  a_rms %.4g m/s^2  change %s%.2g%%  cage %.1f rpm  "
-                  "steps %ld  %.1f s   ",
-          c->label, p->t, p->window, p->measuring ? " (measuring)" : "", p->a_rms,
-          isfinite(p->change) ? "" : "-", isfinite(p->change) ? 100.0 * p->change : 0.0,
-          p->cage_speed_rpm, p->steps, p->wall_s);
-  if (p->measuring && p->a_rms > 0.0) fputc('\n', stderr);
-  fflush(stderr);
+  prog_ctx *c = ctx;
+  char tail[256], phase[64];
+  snprintf(phase, sizeof phase, "%s window", c->label);
+  snprintf(tail, sizeof tail, "[t = %.4f s%s, a_rms %.4g m/s^2, change %s%.2g %%, cage %.1f r/min, "
+           "%ld steps, %.1f s]", p->t, p->measuring ? " measuring" : "", p->a_rms,
+           isfinite(p->change) ? "" : "-", isfinite(p->change) ? 100.0 * p->change : 0.0,
+           p->cage_speed_rpm, p->steps, p->wall_s);
+  cli_progress_update(&c->pg, phase, p->window, 0, p->window > 0 ? p->wall_s / p->window : (double)NAN,
+                      (double)NAN, tail);
 }
 
 /* Run one point; returns the exit status of sim_run's own error (0 when the
@@ -71,7 +77,9 @@ static int run_one(const gs_params *p, const char *label, const char *out_dir, i
 {
   sim_options o;
   memset(&o, 0, sizeof o);
-  prog_ctx pc = {label};
+  prog_ctx pc;
+  pc.label = label;
+  cli_progress_init(&pc.pg, "simulate", !progress);
   o.out_dir = out_dir;
   o.progress = progress;
   o.cancel = stop;
@@ -82,7 +90,7 @@ static int run_one(const gs_params *p, const char *label, const char *out_dir, i
   gs_error err;
   gs_error_clear(&err);
   gs_status st = sim_run(p, &o, r, &err);
-  if (progress) fputc('\n', stderr);
+  cli_progress_end(&pc.pg);
   if (st != GS_OK) return cli_report("simulate", &err);
   return 0;
 }
@@ -231,9 +239,12 @@ int cmd_simulate(int argc, char **argv)
      * the geometry (roller length, model, misalignment) from it */
     gs_error werr = {0};
     if (study_write_config(&p, out_dir, &werr) != GS_OK) return cli_report("simulate", &werr);
+    cli_provenance pv;
+    cli_provenance_capture(&pv, argc, argv, &p);
+    if (cli_provenance_write("simulate", &pv, out_dir)) return 1;
   }
 
-  int progress = isatty(STDERR_FILENO);
+  int progress = !c.quiet;
   volatile int *stop = cli_catch_stop(); /* SIGINT / SIGTERM stop the run */
 
   support_kind kinds[2] = {support, SUPPORT_GES};
@@ -286,7 +297,7 @@ int cmd_simulate(int argc, char **argv)
     gs_error rerr;
     gs_error_clear(&rerr);
     if (report_write(out_dir, &rerr) != GS_OK) fprintf(stderr, "gesopt simulate: %s\n", rerr.msg);
-    fprintf(stderr, "wrote %s/config.json", out_dir);
+    fprintf(stderr, "wrote %s/config.json, %s/provenance.json", out_dir, out_dir);
     for (int i = 0; i < nrun; i++)
       fprintf(stderr, ", %s/%s/{summary.json,spectrum.csv,timeseries.csv,rollers.csv,cage_orbit.csv}",
               out_dir, labels[i]);

@@ -27,7 +27,7 @@
 
 static const char usage_line[] =
     "gesopt sweep FILE --vary KEY=V1,V2,..|FROM:TO:STEP [--vary ...] [--support rigid|ges|both] "
-    "[--out DIR] [--jobs N] [--set key=value ...] [--json]";
+    "[--out DIR] [--jobs N] [--set key=value ...] [--json] [--quiet]";
 
 int cmd_sweep(int argc, char **argv)
 {
@@ -90,6 +90,7 @@ int cmd_sweep(int argc, char **argv)
   if (rc) goto cleanup;
   if ((rc = cli_load("sweep", &c, p)) != 0) goto cleanup;
 
+  cs.quiet = c.quiet;
   if ((rc = cli_study_begin("sweep", &cs, p, out_dir, (int)jobs, &argc, &argv)) != 0 || cs.worker)
     goto cleanup;
 

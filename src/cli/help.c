@@ -14,6 +14,8 @@
 #define OPT_JSON {"--json", NULL, "print the command's results as JSON on stdout (messages stay on stderr)", \
                   "human-readable text"}
 #define OPT_HELP {"--help", NULL, "print this help and exit 0", ""}
+#define OPT_QUIET {"--quiet", NULL, "no progress lines on stderr (warnings and errors still print)", \
+                   "progress lines: rewritten in place on a terminal, one every 5 s otherwise"}
 #define OPT_FR {"--fr", "NEWTON", "radial load F_r on the inner ring, N (operating.radial_load_N)", \
                 "the config's operating.radial_load_N (1000 N in configs/default.yaml)"}
 #define OPT_SPEED {"--speed", "RPM", "inner ring speed, r/min (operating.speed_rpm)", \
@@ -29,7 +31,7 @@ static const cli_help_command commands[] = {
    "Loads FILE over the built-in defaults, applies every --set and checks the result (ranges, "
    "plausible ranges, physical consistency). Prints the resolved config in the config's own units "
    "as JSON (always JSON; --json is accepted for uniformity).",
-   {OPT_SET, OPT_JSON, OPT_HELP}},
+   {OPT_SET, OPT_JSON, OPT_QUIET, OPT_HELP}},
   {"stiffness", "FILE [--set KEY=VALUE ...] [--json]",
    "GES beam and support stiffness, beam stress, constraints, ring modes",
    "One GES beam (radius, span, elastic centre, flexibilities, chord and bisector stiffness), the "
@@ -38,7 +40,7 @@ static const cli_help_command commands[] = {
    "at the largest envelope load, each design constraint with pass or FAIL, and the outer ring's "
    "free and beam-supported flexural frequencies against f_vc. Exit 0 also for an infeasible "
    "design (FAIL is a result).",
-   {OPT_SET, OPT_JSON, OPT_HELP}},
+   {OPT_SET, OPT_JSON, OPT_QUIET, OPT_HELP}},
   {"static", "FILE [--fr NEWTON] [--speed RPM] [--support rigid|ges] [--set KEY=VALUE ...] [--json]",
    "quasi-static equilibrium of the bearing at one operating point",
    "Ring displacements, roller loads by azimuth, q_max, loaded rollers, p_max, film thickness, ring "
@@ -47,9 +49,9 @@ static const cli_help_command commands[] = {
    {OPT_FR, OPT_SPEED,
     {"--support", "rigid|ges", "the outer ring on a rigid housing or on the groove elastic support",
      "the config's model.support (ges)"},
-    OPT_SET, OPT_JSON, OPT_HELP}},
+    OPT_SET, OPT_JSON, OPT_QUIET, OPT_HELP}},
   {"simulate", "FILE [--fr NEWTON] [--speed RPM] [--support rigid|ges|both] [--out DIR] "
-               "[--convergence] [--set KEY=VALUE ...] [--json]",
+               "[--convergence] [--set KEY=VALUE ...] [--json] [--quiet]",
    "dynamic simulation to steady state: level, spectrum, cage slip",
    "One CVODE run from the quasi-static equilibrium to steady state: inner ring acceleration level "
    "(dB re 9.81e-3 m/s^2), a_rms, housing level, cage speed and slip, f_vc, spectrum peaks at k f_vc, "
@@ -62,8 +64,8 @@ static const cli_help_command commands[] = {
     OPT_OUT("no files written"),
     {"--convergence", NULL, "run the point again with tighter solver, window and slice settings and "
                             "report how far the level moves (dB)", "off"},
-    OPT_SET, OPT_JSON, OPT_HELP}},
-  {"optimise", "FILE [--out DIR] [--resume] [--jobs N] [--set KEY=VALUE ...]",
+    OPT_SET, OPT_JSON, OPT_QUIET, OPT_HELP}},
+  {"optimise", "FILE [--out DIR] [--resume] [--jobs N] [--set KEY=VALUE ...] [--quiet]",
    "optimise n, H, H', alpha over the duty envelope",
    "The NLopt outer loop over the design variables within the design.* bounds, minimising "
    "design.objective of the level over the envelope under the stress, deflection, stiffness and fit "
@@ -74,18 +76,18 @@ static const cli_help_command commands[] = {
    {OPT_OUT("runs/<config file name without .yaml>"),
     {"--resume", NULL, "continue an interrupted run in DIR (SIGKILL included) without re-simulating "
                        "anything stored", "start afresh (a store of the same model is still reused)"},
-    OPT_JOBS("1"), OPT_SET, OPT_HELP}},
+    OPT_JOBS("1"), OPT_SET, OPT_QUIET, OPT_HELP}},
   {"sweep", "FILE --vary KEY=V1,V2,..|FROM:TO:STEP [--vary ...] [--support rigid|ges|both] "
-            "[--out DIR] [--jobs N] [--set KEY=VALUE ...] [--json]",
+            "[--out DIR] [--jobs N] [--set KEY=VALUE ...] [--json] [--quiet]",
    "one-factor and grid studies of any config key",
    "Every grid point (the cartesian product of the --vary lists, the last fastest) simulated on the "
    "chosen supports through DIR's store. Writes DIR/config.json, sweep.csv, sweep.json, report.html.",
    {{"--vary", "KEY=LIST", "a key and its values, in the key's unit: a comma list or FROM:TO:STEP; "
                            "repeat for a grid (at most 4 keys)", "required"},
     {"--support", "rigid|ges|both", "which support(s) to simulate at each point", "both"},
-    OPT_OUT("sweep"), OPT_JOBS("1"), OPT_SET, OPT_JSON, OPT_HELP}},
+    OPT_OUT("sweep"), OPT_JOBS("1"), OPT_SET, OPT_JSON, OPT_QUIET, OPT_HELP}},
   {"envelope", "FILE [--loads LIST] [--speeds LIST] [--out DIR] [--jobs N] [--set KEY=VALUE ...] "
-               "[--json]",
+               "[--json] [--quiet]",
    "level over a load x speed grid on both supports",
    "The config's design over --loads x --speeds on the rigid support and on the GES, and the "
    "reduction L_rigid - L_GES (dB). Writes DIR/config.json, envelope.csv, report.html (heat maps).",
@@ -93,9 +95,9 @@ static const cli_help_command commands[] = {
      "the distinct loads of the config's envelope"},
     {"--speeds", "LIST", "inner ring speeds, r/min: a comma list or FROM:TO:STEP",
      "the distinct speeds of the config's envelope"},
-    OPT_OUT("envelope"), OPT_JOBS("1"), OPT_SET, OPT_JSON, OPT_HELP}},
+    OPT_OUT("envelope"), OPT_JOBS("1"), OPT_SET, OPT_JSON, OPT_QUIET, OPT_HELP}},
   {"robust", "FILE [--samples N] [--seed S] [--dist normal|uniform] [--method morris|fd|none] "
-             "[--trajectories R] [--out DIR] [--jobs N] [--set KEY=VALUE ...] [--json]",
+             "[--trajectories R] [--out DIR] [--jobs N] [--set KEY=VALUE ...] [--json] [--quiet]",
    "tolerance Monte Carlo and sensitivity ranking",
    "Manufacturing tolerances design.tol_H_mm, tol_Hp_mm, tol_alpha_deg on the config's design "
    "(Latin hypercube), each sample over the envelope, and the sensitivity ranking of n, H, H', "
@@ -107,7 +109,7 @@ static const cli_help_command commands[] = {
     {"--method", "morris|fd|none", "sensitivity: Morris elementary effects over the design box, "
                                    "central differences at the design, or none", "morris"},
     {"--trajectories", "R", "Morris trajectories (R x 5 designs)", "4"},
-    OPT_OUT("robust"), OPT_JOBS("1"), OPT_SET, OPT_JSON, OPT_HELP}},
+    OPT_OUT("robust"), OPT_JOBS("1"), OPT_SET, OPT_JSON, OPT_QUIET, OPT_HELP}},
   {"report", "DIR",
    "self-contained HTML design report of a run folder",
    "Writes DIR/report.html (and DIR/figures/) from the files in DIR: it opens with the summary "

@@ -1,0 +1,70 @@
+/* progress.c - the progress line of progress.h. */
+#include "cli/progress.h"
+#include "base/util.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <unistd.h>
+
+void cli_progress_init(cli_progress *pg, const char *cmd, int quiet)
+{
+  pg->cmd = cmd;
+  pg->enabled = !quiet;
+  pg->tty = isatty(STDERR_FILENO);
+  pg->last_line = -1e300;
+  pg->open = 0;
+}
+
+static void hms(char *buf, size_t len, double s)
+{
+  if (!isfinite(s) || s < 0.0) {
+    snprintf(buf, len, "?");
+    return;
+  }
+  long t = lround(s);
+  if (t >= 3600) snprintf(buf, len, "%ld:%02ld:%02ld", t / 3600, (t / 60) % 60, t % 60);
+  else snprintf(buf, len, "%ld:%02ld", t / 60, t % 60);
+}
+
+void cli_progress_update(cli_progress *pg, const char *phase, int done, int total, double sec_each,
+                         double eta_s, const char *extra)
+{
+  if (!pg->enabled) return;
+  double now = gs_monotonic_s();
+  int last = total > 0 && done >= total;
+  if (!pg->tty && !last && now - pg->last_line < CLI_PROGRESS_PERIOD_S) return;
+  pg->last_line = now;
+  char count[64], each[48], eta[32];
+  if (total > 0)
+    snprintf(count, sizeof count, "%d/%d (%.0f %%)", done, total, 100.0 * done / total);
+  else
+    snprintf(count, sizeof count, "%d", done);
+  int known = isfinite(sec_each) && sec_each > 0.0;
+  if (known) snprintf(each, sizeof each, "%.3g s each", sec_each);
+  else snprintf(each, sizeof each, "? s each");
+  if (!isfinite(eta_s) && known && total > 0) eta_s = (total - done) * sec_each;
+  hms(eta, sizeof eta, total > 0 || isfinite(eta_s) ? eta_s : (double)NAN);
+  fprintf(stderr, "%sgesopt %s: %s %s  %s  ETA %s%s%s%s", pg->tty ? "\r" : "", pg->cmd, phase, count,
+          each, eta, extra ? "  " : "", extra ? extra : "", pg->tty ? "   " : "\n");
+  pg->open = pg->tty;
+  if (pg->tty && last) {
+    fputc('\n', stderr);
+    pg->open = 0;
+  }
+  fflush(stderr);
+}
+
+void cli_progress_end(cli_progress *pg)
+{
+  if (pg->open) fputc('\n', stderr);
+  pg->open = 0;
+  fflush(stderr);
+}
+
+void cli_warn_jobs(const char *cmd, long jobs)
+{
+  long cores = sysconf(_SC_NPROCESSORS_ONLN);
+  if (cores > 0 && jobs > cores)
+    fprintf(stderr, "gesopt %s: warning: --jobs %ld exceeds the %ld cores of this machine: the "
+                    "simulations share them (each one slower, the run no faster)\n", cmd, jobs, cores);
+}

@@ -1,0 +1,144 @@
+/* provenance.c - cli_provenance (provenance.h). */
+#include "cli/provenance.h"
+#include "base/util.h"
+#include "base/version.h"
+#include "io/config.h"
+#include "io/fileio.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
+
+/* append s to out (size len) shell-quoted when it needs it */
+static void append_arg(char *out, size_t len, const char *s)
+{
+  size_t n = strlen(out);
+  int quote = *s == '\0' || strpbrk(s, " \t\n'\"\\$`*?[]{}()<>|&;#~!") != NULL;
+  if (n && n + 1 < len) out[n++] = ' ';
+  if (quote && n + 1 < len) out[n++] = '\'';
+  for (; *s && n + 5 < len; s++) {
+    if (*s == '\'') {
+      memcpy(out + n, "'\\''", 4);
+      n += 4;
+    } else {
+      out[n++] = *s;
+    }
+  }
+  if (quote && n + 1 < len) out[n++] = '\'';
+  out[n < len ? n : len - 1] = '\0';
+}
+
+static void command_line(char *out, size_t len, int argc, char **argv)
+{
+  out[0] = '\0';
+  FILE *f = fopen("/proc/self/cmdline", "rb");
+  if (f) {
+    static const size_t cap = 65536;
+    char *buf = malloc(cap);
+    size_t n = buf ? fread(buf, 1, cap - 1, f) : 0;
+    fclose(f);
+    if (buf && n > 0) {
+      buf[n] = '\0';
+      for (size_t i = 0; i < n; i += strlen(buf + i) + 1) append_arg(out, len, buf + i);
+      free(buf);
+      return;
+    }
+    free(buf);
+  }
+  append_arg(out, len, "gesopt");
+  for (int i = 0; i < argc; i++) append_arg(out, len, argv[i]);
+}
+
+void cli_provenance_capture(cli_provenance *pv, int argc, char **argv, const gs_params *p)
+{
+  memset(pv, 0, sizeof *pv);
+  snprintf(pv->version, sizeof pv->version, "%s", gs_version());
+  snprintf(pv->commit, sizeof pv->commit, "%s", gs_commit());
+  time_t now = time(NULL);
+  struct tm tm;
+  if (gmtime_r(&now, &tm)) strftime(pv->date_utc, sizeof pv->date_utc, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  if (gethostname(pv->host, sizeof pv->host - 1) != 0) snprintf(pv->host, sizeof pv->host, "unknown");
+  command_line(pv->command_line, sizeof pv->command_line, argc, argv);
+  if (p) {
+    json_t *j = cfg_to_json(p);
+    char *s = j ? json_dumps(j, JSON_COMPACT | JSON_SORT_KEYS | JSON_REAL_PRECISION(17)) : NULL;
+    json_decref(j);
+    if (s) {
+      pv->config_hash = gs_fnv1a(GS_FNV_OFFSET, s, strlen(s));
+      pv->model_hash = cfg_model_hash(p);
+      pv->have_config = 1;
+      free(s);
+    }
+  }
+}
+
+json_t *cli_provenance_json(const cli_provenance *pv)
+{
+  json_t *j = json_object();
+  char h[32];
+  json_object_set_new(j, "version", json_string(pv->version));
+  json_object_set_new(j, "commit", json_string(pv->commit));
+  json_object_set_new(j, "date_utc", json_string(pv->date_utc));
+  json_object_set_new(j, "host", json_string(pv->host));
+  json_object_set_new(j, "command_line", json_string(pv->command_line));
+  if (pv->have_config) {
+    snprintf(h, sizeof h, "%016llx", pv->config_hash);
+    json_object_set_new(j, "config_hash", json_string(h));
+    snprintf(h, sizeof h, "%016llx", pv->model_hash);
+    json_object_set_new(j, "model_hash", json_string(h));
+  }
+  return j;
+}
+
+void cli_provenance_log(FILE *f, const cli_provenance *pv)
+{
+  if (!f) return;
+  fprintf(f, "provenance: gesopt %s (commit %s), %s, host %s\n", pv->version, pv->commit, pv->date_utc,
+          pv->host);
+  fprintf(f, "provenance: command line: %s\n", pv->command_line);
+  if (pv->have_config)
+    fprintf(f, "provenance: config hash %016llx, model hash %016llx\n", pv->config_hash, pv->model_hash);
+  fflush(f);
+}
+
+int cli_provenance_write(const char *cmd, const cli_provenance *pv, const char *dir)
+{
+  char path[4200];
+  snprintf(path, sizeof path, "%s/provenance.json", dir);
+  gs_error err;
+  gs_error_clear(&err);
+  fio_atomic *a = fio_open(path, &err);
+  if (!a) {
+    fprintf(stderr, "gesopt %s: %s\n", cmd, err.msg);
+    return 1;
+  }
+  json_t *j = cli_provenance_json(pv);
+  int rc = json_dumpf(j, fio_file(a), JSON_INDENT(2));
+  json_decref(j);
+  if (rc != 0 || fputc('\n', fio_file(a)) == EOF) {
+    fio_abort(a);
+    fprintf(stderr, "gesopt %s: %s: cannot write\n", cmd, path);
+    return 1;
+  }
+  if (fio_commit(a, &err) != GS_OK) {
+    fprintf(stderr, "gesopt %s: %s\n", cmd, err.msg);
+    return 1;
+  }
+  return 0;
+}
+
+void cli_print_written(const char *dir, const char *const *names)
+{
+  int n = 0;
+  for (int i = 0; names[i]; i++) {
+    char path[4200];
+    struct stat sb;
+    snprintf(path, sizeof path, "%s/%s", dir, names[i]);
+    if (stat(path, &sb) != 0) continue;
+    fprintf(stderr, "%s%s", n++ ? ", " : "wrote ", path);
+  }
+  if (n) fputc('\n', stderr);
+}

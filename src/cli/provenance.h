@@ -1,0 +1,53 @@
+/*
+ * provenance.h - what produced an output: program version and commit, date
+ * (UTC), host, the full command line and the config's hashes.  Written to
+ * log.txt (optimise) and DIR/provenance.json (every command that writes a
+ * run folder); the report shows it (report/summary.c).
+ *
+ * The command line is read from /proc/self/cmdline, which keeps the order
+ * the user typed (getopt_long permutes argv's pointers, not the strings),
+ * so every option is kept, --set and --out included; outside Linux the
+ * argv given is joined instead.  Arguments with spaces or shell
+ * metacharacters are single-quoted, so the line can be pasted back.
+ *
+ * config_hash: FNV-1a 64 of the resolved config as compact JSON with sorted
+ * keys (cfg_to_json), i.e. of every key, design and operating point
+ * included; model_hash: cfg_model_hash (the model keys only, the store's).
+ */
+#ifndef GS_CLI_PROVENANCE_H
+#define GS_CLI_PROVENANCE_H
+
+#include "physics/params.h"
+
+#include <jansson.h>
+#include <stdio.h>
+
+typedef struct cli_provenance {
+  char version[32];
+  char commit[64];
+  char date_utc[32];        /* "2026-12-18T01:36:12Z"                   */
+  char host[256];
+  char command_line[8192];
+  unsigned long long config_hash;
+  unsigned long long model_hash;
+  int have_config;          /* hashes set                              */
+} cli_provenance;
+
+/* Fill pv for this process now (argc / argv: the fallback command line);
+ * p may be NULL (no hashes). */
+void cli_provenance_capture(cli_provenance *pv, int argc, char **argv, const gs_params *p);
+
+/* The provenance as a JSON object (new reference). */
+json_t *cli_provenance_json(const cli_provenance *pv);
+
+/* Lines "provenance: key: value" for log.txt. */
+void cli_provenance_log(FILE *f, const cli_provenance *pv);
+
+/* "wrote DIR/a, DIR/b, ..." on stderr for those of the NULL-terminated
+ * names (relative to dir) that exist, so a command says what it wrote. */
+void cli_print_written(const char *dir, const char *const *names);
+
+/* DIR/provenance.json (atomic); 0, or 1 after a message on stderr. */
+int cli_provenance_write(const char *cmd, const cli_provenance *pv, const char *dir);
+
+#endif
