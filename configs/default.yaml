@@ -1,9 +1,11 @@
-# gesopt default configuration: the NU1010-class CRB of shared/MODEL.md
-# section 14 on the seed's best groove elastic support (n = 24, H = 0.4 mm,
-# H' = 1.2 mm, alpha = 2.5 deg), design box of section 13.
+# gesopt default configuration: the NU1010-class CRB of the seed model
+# (section 14 of the project's model brief) on the seed's best groove
+# elastic support (n = 24, H = 0.4 mm, H' = 1.2 mm, alpha = 2.5 deg), design
+# box of its section 13.  The model as implemented: docs/model.md (installed
+# in share/doc/gesopt/).
 #
 # Every key names its unit (_mm, _um, _deg, _rpm, _N, _GPa, ...); the loader
-# converts to SI in one place (src/config.c).  This file loads to exactly the
+# converts to SI in one place (src/io/config.c).  This file loads to exactly the
 # built-in defaults (tests/test_config.c checks it); a config only needs the
 # keys it changes.  Units in [brackets]; [-] is dimensionless.
 

@@ -2,7 +2,7 @@
 # (configs/default.yaml lists every key with its meaning and unit), a
 # two-point envelope and coarse settings, so that a whole optimisation runs
 # in minutes.  Levels from it are for smoke tests, not for ranking designs
-# (shared/MODEL.md section 16: converge slices and windows first).
+# (docs/validation.md: converge slices and windows first).
 
 envelope:
   points:

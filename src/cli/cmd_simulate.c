@@ -119,6 +119,25 @@ static void print_text(const char *label, const sim_result *r)
          r->err_test_fails);
 }
 
+#define CONV_TOLERANCE_DB 0.1 /* level convergence needed to rank designs, dB */
+
+/* --convergence without --json: the runs and the verdict as text. */
+static void print_convergence(const char *label, const json_t *j)
+{
+  printf("%s: convergence of the level (dB re 9.81e-3 m/s^2)\n", label);
+  printf("  %-16s %8s %12s %10s %10s\n", "run", "steady", "level dB", "delta dB", "wall s");
+  const json_t *runs = json_object_get(j, "runs");
+  for (size_t i = 0; i < json_array_size(runs); i++) {
+    const json_t *r = json_array_get(runs, i);
+    printf("  %-16s %8s %12.4f %10.4f %10.2f\n", json_string_value(json_object_get(r, "run")),
+           json_is_true(json_object_get(r, "steady")) ? "yes" : "NO",
+           json_number_value(json_object_get(r, "acceleration_level_dB")),
+           json_number_value(json_object_get(r, "delta_level_dB")),
+           json_number_value(json_object_get(r, "wall_s")));
+  }
+  printf("  %s\n", json_string_value(json_object_get(j, "verdict")));
+}
+
 typedef struct refine {
   const char *name;
   gs_params p;
@@ -177,6 +196,18 @@ static int convergence(const gs_params *base, const char *label, int progress,
   json_t *j = json_object();
   json_object_set_new(j, "runs", arr);
   json_object_set_new(j, "max_abs_delta_level_dB", valid ? json_real(worst) : json_null());
+  /* a level used to rank designs must be converged within about 0.1 dB
+   * (docs/validation.md) */
+  char words[160];
+  if (!valid) snprintf(words, sizeof words, "not assessed: a run was not steady");
+  else if (worst <= CONV_TOLERANCE_DB)
+    snprintf(words, sizeof words, "converged: the level moves by at most %.3f dB (<= %.2f dB)", worst,
+             CONV_TOLERANCE_DB);
+  else
+    snprintf(words, sizeof words, "NOT converged: the level moves by %.3f dB (> %.2f dB); refine the "
+             "settings whose delta is largest", worst, CONV_TOLERANCE_DB);
+  json_object_set_new(j, "converged", valid ? json_boolean(worst <= CONV_TOLERANCE_DB) : json_null());
+  json_object_set_new(j, "verdict", json_string(words));
   *out = j;
   gs_free(rf);
   return rc;
@@ -303,7 +334,12 @@ int cmd_simulate(int argc, char **argv)
               out_dir, labels[i]);
     fprintf(stderr, ", %s/report.html\n", out_dir);
   }
-  if (conv || c.json) {
+  if (conv && !c.json) {
+    for (int i = 0; i < nrun; i++) {
+      print_convergence(labels[i], js[i]);
+      json_decref(js[i]);
+    }
+  } else if (conv || c.json) {
     json_t *out;
     if (nrun == 1) {
       out = js[0];
