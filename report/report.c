@@ -675,6 +675,19 @@ static void bar_chart(rp_ctx *c, const char *name, const char *caption, int n, c
   fig_close(c, d);
   FILE *g = fig_script(c, name, 760, 400);
   if (!g) return;
+  /* the axis starts below the lowest bar (not at it, which hides it): at 0
+   * for non-negative quantities, 3 dB under the lowest level rounded to 5 dB
+   * for levels (which start at no natural zero) */
+  double lo = INFINITY;
+  for (int i = 0; i < n; i++) {
+    if (isfinite(a[i])) lo = fmin(lo, a[i]);
+    if (b && isfinite(b[i])) lo = fmin(lo, b[i]);
+  }
+  int levels = strstr(ylabel, "dB") != NULL && strstr(ylabel, "effect") == NULL;
+  if (isfinite(lo)) {
+    if (levels) fprintf(g, "set yrange [%.10g:*]\n", 5.0 * floor((lo - 3.0) / 5.0));
+    else if (lo >= 0.0) fputs("set yrange [0:*]\n", g);
+  }
   fprintf(g, "set style data histograms\nset style histogram clustered gap 1\n"
              "set style fill solid 0.8 border -1\nset boxwidth 0.9\nset xtics rotate by -30\n"
              "set ylabel ");
@@ -756,7 +769,7 @@ static void section_optimise(rp_ctx *c, json_t *best)
         }
         fputs("</table>\n", h);
         bar_chart(c, "points", "Level per envelope point: rigid support against the GES", (int)np,
-                  lab, lr, lg, "rigid", "GES", "level (dB)");
+                  lab, lr, lg, "rigid", "GES", "level (dB re 9.81e-3 m/s^2)");
       }
       gs_free(lab);
       gs_free(lg);
@@ -938,8 +951,11 @@ static int index_of(const double *v, int n, double x)
   return -1;
 }
 
+/* cb_lo, cb_hi: the colour scale (NaN: the map's own), so that maps of the
+ * same quantity share one */
 static void heat_map(rp_ctx *c, const char *name, const char *caption, const csv_table *t, int col,
-                     const double *loads, int nl, const double *speeds, int ns, const char *palette)
+                     const double *loads, int nl, const double *speeds, int ns, const char *palette,
+                     double cb_lo, double cb_hi)
 {
   FILE *d = fig_open(c, name, "dat");
   if (!d) return;
@@ -957,10 +973,14 @@ static void heat_map(rp_ctx *c, const char *name, const char *caption, const csv
   for (int i = 0; i < ns; i++) fprintf(g, "%s'%.0f' %d", i ? ", " : "", speeds[i], i);
   fputs(")\nset ytics (", g);
   for (int i = 0; i < nl; i++) fprintf(g, "%s'%.0f' %d", i ? ", " : "", loads[i], i);
-  fprintf(g, ")\nset xrange [-0.5:%g]\nset yrange [-0.5:%g]\nset grid noxtics noytics\n"
+  fputs(")\n", g);
+  if (isfinite(cb_lo) && isfinite(cb_hi) && cb_hi > cb_lo) fprintf(g, "set cbrange [%.10g:%.10g]\n", cb_lo, cb_hi);
+  /* values on white boxes: readable on the darkest cells */
+  fprintf(g, "set xrange [-0.5:%g]\nset yrange [-0.5:%g]\nset grid noxtics noytics\n"
              "set palette %s\nset cblabel 'dB'\nunset key\nset style fill solid 1.0 noborder\n"
+             "set style textbox opaque fillcolor rgb 'white' noborder\n"
              "plot '%s.dat' using 1:2:(0.5):(0.5):3 with boxxyerror lc palette, "
-             "'' using 1:2:(($3 == $3) ? sprintf('%%.1f', $3) : 'failed') with labels font ',10'\n",
+             "'' using 1:2:(($3 == $3) ? sprintf('%%.1f', $3) : 'failed') with labels boxed font ',10'\n",
           ns - 0.5, nl - 0.5, palette, name);
   fig_finish(c, g, name, caption);
 }
@@ -996,12 +1016,22 @@ static void section_envelope(rp_ctx *c)
       no_figures_note(c, "envelope maps");
     } else {
       fputs("<div class=\"row\">\n", h);
-      heat_map(c, "env_rigid", "Level on the rigid support (dB)", t, cr, loads, nl, speeds, ns,
-               "rgbformulae 22,13,-31");
-      heat_map(c, "env_ges", "Level on the GES (dB)", t, cg, loads, nl, speeds, ns,
-               "rgbformulae 22,13,-31");
-      heat_map(c, "env_reduction", "Reduction L_rigid - L_GES (dB)", t, cd, loads, nl, speeds, ns,
-               "rgbformulae 7,5,15");
+      /* one colour scale for the two level maps */
+      double lo = INFINITY, hi = -INFINITY;
+      for (int r = 0; r < t->nrows; r++)
+        for (int k = 0; k < 2; k++) {
+          double v = csv_val(t, r, k ? cg : cr);
+          if (isfinite(v)) {
+            lo = fmin(lo, v);
+            hi = fmax(hi, v);
+          }
+        }
+      heat_map(c, "env_rigid", "Level on the rigid support (dB re 9.81e-3 m/s²; same colour scale as the GES map)",
+               t, cr, loads, nl, speeds, ns, "rgbformulae 22,13,-31", lo, hi);
+      heat_map(c, "env_ges", "Level on the GES (dB re 9.81e-3 m/s²)", t, cg, loads, nl, speeds, ns,
+               "rgbformulae 22,13,-31", lo, hi);
+      heat_map(c, "env_reduction", "Reduction L_rigid - L_GES (dB; positive: the GES is quieter)", t, cd,
+               loads, nl, speeds, ns, "rgbformulae 7,5,15", (double)NAN, (double)NAN);
       fputs("</div>\n", h);
       if (t->nrows <= 64) {
         char (*lab)[48] = gs_calloc((size_t)t->nrows, sizeof *lab);
@@ -1014,7 +1044,7 @@ static void section_envelope(rp_ctx *c)
             b[r] = csv_val(t, r, cg);
           }
           bar_chart(c, "env_bars", "Level per envelope point: rigid support against the GES", t->nrows,
-                    lab, a, b, "rigid", "GES", "level (dB)");
+                    lab, a, b, "rigid", "GES", "level (dB re 9.81e-3 m/s^2)");
         }
         gs_free(lab);
         gs_free(a);
@@ -1664,6 +1694,7 @@ static const char css[] =
     ".scroll,pre.cfg{max-height:none;overflow:visible}"
     "section{page-break-inside:auto}h2{page-break-after:avoid}"
     "figure,table.kv,tr{page-break-inside:avoid}.warn{border:1px solid #999}"
+    "table{font-size:6.5pt;max-width:100%}th,td{padding:0 .15em}"
     "a{color:inherit;text-decoration:none}}\n";
 
 gs_status report_write(const char *dir, gs_error *err)

@@ -486,3 +486,36 @@ Test(provenance, log_json_and_report, .timeout = 120)
   unsetenv("GESOPT_TEST_OBJECTIVE");
   rm_rf(dir);
 }
+
+/* the two level maps of an envelope share one colour scale, and the level
+ * bar charts start below the lowest bar */
+Test(summary, envelope_maps_share_a_colour_scale)
+{
+  if (system("command -v gnuplot >/dev/null 2>&1") != 0) cr_skip_test("gnuplot is not installed");
+  char dir[] = "/tmp/gesopt_summary_XXXXXX";
+  copy_fixture("studies", dir);
+  setenv("GESOPT_GNUPLOT", "gnuplot", 1);
+  gs_error e;
+  cr_assert_eq(report_write(dir, &e), GS_OK, "%s", e.msg);
+  char path[256];
+  snprintf(path, sizeof path, "%s/figures/env_rigid.gp", dir);
+  char *a = slurp_file(path);
+  snprintf(path, sizeof path, "%s/figures/env_ges.gp", dir);
+  char *b = slurp_file(path);
+  cr_assert_not_null(a);
+  cr_assert_not_null(b);
+  const char *ra = strstr(a, "set cbrange ["), *rb = strstr(b, "set cbrange [");
+  cr_assert_not_null(ra);
+  cr_assert_not_null(rb);
+  cr_expect(strncmp(ra, rb, (size_t)(strchr(ra, '\n') - ra)) == 0, "different scales");
+  cr_expect(strstr(a, "with labels boxed") != NULL);
+  snprintf(path, sizeof path, "%s/figures/env_bars.gp", dir);
+  char *bars = slurp_file(path);
+  cr_assert_not_null(bars);
+  cr_expect(strstr(bars, "set yrange [") != NULL, "%s", bars);
+  free(a);
+  free(b);
+  free(bars);
+  unsetenv("GESOPT_GNUPLOT");
+  rm_rf(dir);
+}

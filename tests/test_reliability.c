@@ -256,7 +256,7 @@ Test(rel_signal, sigterm_stops_a_sweep_cleanly_and_it_resumes, .timeout = 120)
   json_t *j = json_loads(r.out, 0, &je);
   cr_assert_not_null(j, "%s:\n%s", je.text, r.out);
   cr_expect_eq(json_integer_value(json_object_get(j, "served_from_store")), npts);
-  cr_expect_eq(json_integer_value(json_object_get(j, "rows")), 16);
+  cr_expect_eq(json_array_size(json_object_get(j, "rows")), 16);
   cr_expect(json_is_false(json_object_get(j, "interrupted")));
   json_decref(j);
   rel_free(&r);

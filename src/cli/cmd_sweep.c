@@ -113,10 +113,15 @@ int cmd_sweep(int argc, char **argv)
     served += r->served;
   }
   if (c.json) {
-    json_t *j = json_object();
+    /* the results (sweep.json: axes, rows with their levels) and the
+     * counters, as every command's --json gives its results */
+    char path[4200];
+    snprintf(path, sizeof path, "%s/sweep.json", out_dir);
+    json_t *j = json_load_file(path, 0, NULL);
+    if (!j) j = json_object();
     json_object_set_new(j, "out", json_string(out_dir));
     json_object_set_new(j, "points", json_integer(sw->npoints));
-    json_object_set_new(j, "rows", json_integer(sw->nrows));
+    json_object_set_new(j, "row_count", json_integer(sw->nrows));
     json_object_set_new(j, "valid", json_integer(valid));
     json_object_set_new(j, "steady", json_integer(steady));
     json_object_set_new(j, "served_from_store", json_integer(served));
