@@ -1806,7 +1806,7 @@ gs_status report_write(const char *dir, gs_error *err)
   }
   fputs("</header>\n", h);
   json_t *cfg_json = c->config_text ? json_loads(c->config_text, 0, NULL) : NULL;
-  report_summary_section(h, dir, c->have_params ? &c->p : NULL, cfg_json, best);
+  if (report_summary_section(h, dir, c->have_params ? &c->p : NULL, cfg_json, best) != 0) c->oom = 1;
   json_decref(cfg_json);
   section_design(c, best);
   section_optimise(c, best);

@@ -11,6 +11,7 @@
  */
 #include "report/summary.h"
 
+#include "base/alloc.h"
 #include "base/version.h"
 #include "optim/constraints.h"
 #include "signal/sig.h"
@@ -149,22 +150,23 @@ typedef struct sm_spectrum {
 
 static void sm_spectrum_free(sm_spectrum *s)
 {
-  free(s->f);
-  free(s->db);
+  gs_free(s->f);
+  gs_free(s->db);
   s->f = s->db = NULL;
   s->n = 0;
 }
 
-/* spectrum.csv: header "f_Hz,amplitude_m_s2" then rows; 0 on success */
+/* spectrum.csv: header "f_Hz,amplitude_m_s2" then rows; 0 on success, 1
+ * when there is none, -1 out of memory */
 static int sm_spectrum_load(const char *dir, const char *sub, sm_spectrum *s)
 {
   char path[SM_PATH];
   snprintf(path, sizeof path, "%s%s%s/spectrum.csv", dir, *sub ? "/" : "", sub);
   memset(s, 0, sizeof *s);
   FILE *f = fopen(path, "r");
-  if (!f) return -1;
-  s->f = malloc(SM_MAX_BINS * sizeof *s->f);
-  s->db = malloc(SM_MAX_BINS * sizeof *s->db);
+  if (!f) return 1;
+  s->f = gs_malloc(SM_MAX_BINS * sizeof *s->f);
+  s->db = gs_malloc(SM_MAX_BINS * sizeof *s->db);
   if (!s->f || !s->db) {
     fclose(f);
     sm_spectrum_free(s);
@@ -183,7 +185,7 @@ static int sm_spectrum_load(const char *dir, const char *sub, sm_spectrum *s)
   fclose(f);
   if (s->n == 0) {
     sm_spectrum_free(s);
-    return -1;
+    return 1;
   }
   return 0;
 }
@@ -633,8 +635,8 @@ static void sm_provenance(FILE *h, const char *dir)
 /* The section                                                              */
 /* ------------------------------------------------------------------------ */
 
-void report_summary_section(FILE *h, const char *dir, const gs_params *p, const json_t *config,
-                            const json_t *best)
+int report_summary_section(FILE *h, const char *dir, const gs_params *p, const json_t *config,
+                           const json_t *best)
 {
   const double scatter2 = sqrt(2.0) * sm_level_scatter(config);
   fputs("<section id=\"summary\">\n<h2>Summary</h2>\n", h);
@@ -654,13 +656,14 @@ void report_summary_section(FILE *h, const char *dir, const gs_params *p, const 
   sm_not_explored(h, dir, p, config, best);
 
   sm_spectrum ges = {0}, rig = {0};
-  int hg = sm_spectrum_load(dir, "ges", &ges) == 0;
-  int hr = sm_spectrum_load(dir, "rigid", &rig) == 0;
-  if (!hg && !hr) { /* a single run in dir itself (an older simulate --out) */
-    if (p && p->model.support == SUPPORT_RIGID) hr = sm_spectrum_load(dir, "", &rig) == 0;
-    else hg = sm_spectrum_load(dir, "", &ges) == 0;
-    if (hg && !p) ges.label = "run";
+  int lg = sm_spectrum_load(dir, "ges", &ges), lr = sm_spectrum_load(dir, "rigid", &rig);
+  if (lg > 0 && lr > 0) { /* a single run in dir itself (an older simulate --out) */
+    if (p && p->model.support == SUPPORT_RIGID) lr = sm_spectrum_load(dir, "", &rig);
+    else lg = sm_spectrum_load(dir, "", &ges);
+    if (lg == 0 && !p) ges.label = "run";
   }
+  int oom = lg < 0 || lr < 0;
+  int hg = lg == 0, hr = lr == 0;
   if (hg || hr) {
     json_t *s = sm_json_in(dir, hg ? "ges" : "rigid", "summary.json");
     if (!s) s = sm_json_in(dir, "", "summary.json");
@@ -672,4 +675,5 @@ void report_summary_section(FILE *h, const char *dir, const gs_params *p, const 
   sm_provenance(h, dir);
   fputs("<p class=\"note\">Levels: L = 20 log10(a_rms / a0), a0 = 9.81e-3 m/s&sup2; (seed paper eq. 7), "
         "written " REPORT_DB_UNIT ".</p>\n</section>\n", h);
+  return oom ? -1 : 0;
 }

@@ -66,8 +66,9 @@ const char *report_verdict_name(report_verdict k);
  * design's parameters (best.json's design applied), or NULL when the folder
  * has no config; config: the config as JSON (its sections), or NULL; best:
  * best.json, or NULL.  Reads dir's summary.json, ges/ and rigid/
- * summary.json and spectrum.csv itself.  Prints nothing else. */
-void report_summary_section(FILE *h, const char *dir, const gs_params *p, const json_t *config,
+ * summary.json and spectrum.csv itself.  Prints nothing else.  0, or -1
+ * when an allocation failed (the caller refuses the report, GS_ENOMEM). */
+int report_summary_section(FILE *h, const char *dir, const gs_params *p, const json_t *config,
                             const json_t *best);
 
 #endif

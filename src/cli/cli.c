@@ -359,7 +359,7 @@ int cli_study_begin(const char *cmd, cli_study *st, const gs_params *p, const ch
   if (rc) return rc;
   if (study_write_config(p, out_dir, &err) != GS_OK) return cli_report(cmd, &err);
   cli_provenance pv;
-  cli_provenance_capture(&pv, *argc, *argv, p);
+  if (cli_provenance_capture(cmd, &pv, *argc, *argv, p)) return 1;
   return cli_provenance_write(cmd, &pv, out_dir);
 }
 

@@ -271,7 +271,10 @@ int cmd_optimise(int argc, char **argv)
           resume ? " --resume" : "", hash, size > 1 ? size - 1 : jobs,
           size > 1 ? "MPI worker ranks" : "OpenMP threads");
   cli_provenance pv;
-  cli_provenance_capture(&pv, argc, argv, p);
+  if (cli_provenance_capture("optimise", &pv, argc, argv, p)) {
+    rc = 1;
+    goto cleanup;
+  }
   cli_provenance_log(logf, &pv);
   if (cli_provenance_write("optimise", &pv, dir)) {
     rc = 1;

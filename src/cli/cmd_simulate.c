@@ -271,8 +271,9 @@ int cmd_simulate(int argc, char **argv)
     gs_error werr = {0};
     if (study_write_config(&p, out_dir, &werr) != GS_OK) return cli_report("simulate", &werr);
     cli_provenance pv;
-    cli_provenance_capture(&pv, argc, argv, &p);
-    if (cli_provenance_write("simulate", &pv, out_dir)) return 1;
+    if (cli_provenance_capture("simulate", &pv, argc, argv, &p) ||
+        cli_provenance_write("simulate", &pv, out_dir))
+      return 1;
   }
 
   int progress = !c.quiet;
@@ -327,7 +328,12 @@ int cmd_simulate(int argc, char **argv)
   if (out_dir && !conv) {
     gs_error rerr;
     gs_error_clear(&rerr);
-    if (report_write(out_dir, &rerr) != GS_OK) fprintf(stderr, "gesopt simulate: %s\n", rerr.msg);
+    if (report_write(out_dir, &rerr) != GS_OK) {
+      /* the results are written; a report that cannot be is told, and the
+       * run counts as failed only for want of memory (as any other step) */
+      fprintf(stderr, "gesopt simulate: %s\n", rerr.msg);
+      if (rerr.code == GS_ENOMEM) all_steady = 0;
+    }
     fprintf(stderr, "wrote %s/config.json, %s/provenance.json", out_dir, out_dir);
     for (int i = 0; i < nrun; i++)
       fprintf(stderr, ", %s/%s/{summary.json,spectrum.csv,timeseries.csv,rollers.csv,cage_orbit.csv}",

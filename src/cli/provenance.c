@@ -1,5 +1,6 @@
 /* provenance.c - cli_provenance (provenance.h). */
 #include "cli/provenance.h"
+#include "base/alloc.h"
 #include "base/util.h"
 #include "base/version.h"
 #include "io/config.h"
@@ -31,28 +32,35 @@ static void append_arg(char *out, size_t len, const char *s)
   out[n < len ? n : len - 1] = '\0';
 }
 
-static void command_line(char *out, size_t len, int argc, char **argv)
+/* 0, or -1 out of memory */
+static int command_line(char *out, size_t len, int argc, char **argv)
 {
   out[0] = '\0';
   FILE *f = fopen("/proc/self/cmdline", "rb");
   if (f) {
     static const size_t cap = 65536;
-    char *buf = malloc(cap);
+    char *buf = gs_malloc(cap);
+    if (!buf) {
+      fclose(f);
+      return -1;
+    }
     size_t n = buf ? fread(buf, 1, cap - 1, f) : 0;
     fclose(f);
     if (buf && n > 0) {
       buf[n] = '\0';
       for (size_t i = 0; i < n; i += strlen(buf + i) + 1) append_arg(out, len, buf + i);
-      free(buf);
-      return;
+      gs_free(buf);
+      return 0;
     }
-    free(buf);
+    gs_free(buf);
   }
   append_arg(out, len, "gesopt");
   for (int i = 0; i < argc; i++) append_arg(out, len, argv[i]);
+  return 0;
 }
 
-void cli_provenance_capture(cli_provenance *pv, int argc, char **argv, const gs_params *p)
+int cli_provenance_capture(const char *cmd, cli_provenance *pv, int argc, char **argv,
+                           const gs_params *p)
 {
   memset(pv, 0, sizeof *pv);
   snprintf(pv->version, sizeof pv->version, "%s", gs_version());
@@ -61,8 +69,8 @@ void cli_provenance_capture(cli_provenance *pv, int argc, char **argv, const gs_
   struct tm tm;
   if (gmtime_r(&now, &tm)) strftime(pv->date_utc, sizeof pv->date_utc, "%Y-%m-%dT%H:%M:%SZ", &tm);
   if (gethostname(pv->host, sizeof pv->host - 1) != 0) snprintf(pv->host, sizeof pv->host, "unknown");
-  command_line(pv->command_line, sizeof pv->command_line, argc, argv);
-  if (p) {
+  int bad = command_line(pv->command_line, sizeof pv->command_line, argc, argv) != 0;
+  if (p && !bad) {
     json_t *j = cfg_to_json(p);
     char *s = j ? json_dumps(j, JSON_COMPACT | JSON_SORT_KEYS | JSON_REAL_PRECISION(17)) : NULL;
     json_decref(j);
@@ -70,9 +78,13 @@ void cli_provenance_capture(cli_provenance *pv, int argc, char **argv, const gs_
       pv->config_hash = gs_fnv1a(GS_FNV_OFFSET, s, strlen(s));
       pv->model_hash = cfg_model_hash(p);
       pv->have_config = 1;
-      free(s);
+      free(s); /* jansson's */
+    } else {
+      bad = 1;
     }
   }
+  if (bad) fprintf(stderr, "gesopt %s: out of memory (provenance)\n", cmd);
+  return bad;
 }
 
 json_t *cli_provenance_json(const cli_provenance *pv)
@@ -110,20 +122,20 @@ int cli_provenance_write(const char *cmd, const cli_provenance *pv, const char *
   snprintf(path, sizeof path, "%s/provenance.json", dir);
   gs_error err;
   gs_error_clear(&err);
-  fio_atomic *a = fio_open(path, &err);
+  fileio_atomic *a = fileio_open(path, &err);
   if (!a) {
     fprintf(stderr, "gesopt %s: %s\n", cmd, err.msg);
     return 1;
   }
   json_t *j = cli_provenance_json(pv);
-  int rc = json_dumpf(j, fio_file(a), JSON_INDENT(2));
+  int rc = json_dumpf(j, fileio_file(a), JSON_INDENT(2));
   json_decref(j);
-  if (rc != 0 || fputc('\n', fio_file(a)) == EOF) {
-    fio_abort(a);
+  if (rc != 0 || fputc('\n', fileio_file(a)) == EOF) {
+    fileio_abort(a);
     fprintf(stderr, "gesopt %s: %s: cannot write\n", cmd, path);
     return 1;
   }
-  if (fio_commit(a, &err) != GS_OK) {
+  if (fileio_commit(a, &err) != GS_OK) {
     fprintf(stderr, "gesopt %s: %s\n", cmd, err.msg);
     return 1;
   }

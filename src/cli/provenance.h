@@ -34,8 +34,9 @@ typedef struct cli_provenance {
 } cli_provenance;
 
 /* Fill pv for this process now (argc / argv: the fallback command line);
- * p may be NULL (no hashes). */
-void cli_provenance_capture(cli_provenance *pv, int argc, char **argv, const gs_params *p);
+ * p may be NULL (no hashes).  0, or 1 after "gesopt CMD: out of memory"
+ * on stderr. */
+int cli_provenance_capture(const char *cmd, cli_provenance *pv, int argc, char **argv, const gs_params *p);
 
 /* The provenance as a JSON object (new reference). */
 json_t *cli_provenance_json(const cli_provenance *pv);
