@@ -288,6 +288,11 @@ int cmd_simulate(int argc, char **argv)
     nrun = 2;
   }
 
+  if (!c.json)
+    printf("operating point: F_r = %.6g N at %.6g deg, inner ring %.6g r/min; design n = %d, H = %.4g mm, "
+           "H' = %.4g mm, alpha = %.4g deg\n", p.operating.radial_load, p.operating.load_angle * 180.0 / M_PI,
+           p.operating.speed * 30.0 / M_PI, p.ges.arc_count, p.ges.beam_thickness * 1e3,
+           p.ges.groove_gap * 1e3, p.ges.transition_angle * 180.0 / M_PI);
   sim_result res[2];
   json_t *js[2] = {NULL, NULL};
   int all_steady = 1;
