@@ -4,7 +4,7 @@
  *   consistency:  one value per quantity: the same design and load give the
  *                  same beam stress and static deflection in stiffness,
  *                  static, the constraint check (best.json, history.csv)
- *                  and the report (docs/model.md section 13);
+ *                  and the report (docs/model.md section 14);
  *   ranges:       a unit slip (metres into a mm key) exits 2 naming the
  *                  range and the slip;
  *   summary:      the report opens with id="summary" and states the

@@ -36,7 +36,7 @@ static const cli_help_command commands[] = {
    "GES beam and support stiffness, beam stress, constraints, ring modes",
    "One GES beam (radius, span, elastic centre, flexibilities, chord and bisector stiffness), the "
    "support of n beams (closed form and summed matrices), deflection and beam stress (rigid-ring, "
-   "flexible-ring, checked and design stress, docs/model.md section 13) at the operating load and "
+   "flexible-ring, checked and design stress, docs/model.md section 14) at the operating load and "
    "at the largest envelope load, each design constraint with pass or FAIL, and the outer ring's "
    "free and beam-supported flexural frequencies against f_vc. Exit 0 also for an infeasible "
    "design (FAIL is a result).",
@@ -110,6 +110,13 @@ static const cli_help_command commands[] = {
                                    "central differences at the design, or none", "morris"},
     {"--trajectories", "R", "Morris trajectories (R x 5 designs)", "4"},
     OPT_OUT("robust"), OPT_JOBS("1"), OPT_SET, OPT_JSON, OPT_QUIET, OPT_HELP}},
+  {"forms", "FILE [--fr NEWTON] [--speed RPM] [--out DIR] [--jobs N] [--set KEY=VALUE ...] [--json]",
+   "the design's level under the six model forms and on the rigid support",
+   "The model-form spread of the config's design at the operating point: its level (dB re 9.81e-3 "
+   "m/s^2) under ring.flexure modal | quasi_static x ges.coupling beam | radial | seed and on the "
+   "rigid support, and whether the forms agree within the level's scatter. Writes DIR/forms.json "
+   "and keeps the simulations in DIR's store (a second run re-simulates nothing).",
+   {OPT_FR, OPT_SPEED, OPT_OUT("forms"), OPT_JOBS("1"), OPT_SET, OPT_JSON, OPT_QUIET, OPT_HELP}},
   {"report", "DIR",
    "self-contained HTML design report of a run folder",
    "Writes DIR/report.html (and DIR/figures/) from the files in DIR: it opens with the summary "
