@@ -1628,7 +1628,12 @@ static void section_repro(rp_ctx *c)
     json_section_table(h, cfg, "steady");
     fputs("</table>\n<h3>Resolved configuration (", h);
     esc(h, c->config_source);
-    fputs(")</h3>\n<pre class=\"cfg\">", h);
+    fputs(")</h3>\n", h);
+    if (file_exists(c->dir, "best.json"))
+      fputs("<p class=\"note\">The configuration the run started from: its ges.arc_count, "
+            "beam_thickness_mm, groove_gap_mm and transition_angle_deg are the start design. The chosen "
+            "design is in best.json, and best.yaml (where written) re-runs it as it is.</p>\n", h);
+    fputs("<pre class=\"cfg\">", h);
     char *s = json_dumps(cfg, JSON_INDENT(2) | JSON_REAL_PRECISION(10));
     if (s) esc(h, s);
     free(s); /* jansson: malloc */

@@ -458,7 +458,8 @@ static void sm_constraint_row(FILE *h, const char *name, double g, const gs_para
           what, value, limit, unit, -100.0 * g, pass ? "pass" : "fail", pass ? "pass" : "FAIL");
 }
 
-static void sm_constraints(FILE *h, const gs_params *p, const json_t *best)
+/* 0, or -1 when the constraint check ran out of memory */
+static int sm_constraints(FILE *h, const gs_params *p, const json_t *best)
 {
   const json_t *cj = best ? json_object_get(best, "constraints") : NULL;
   con_values cv;
@@ -470,9 +471,11 @@ static void sm_constraints(FILE *h, const gs_params *p, const json_t *best)
       if (p->envelope.point[i].radial_load > fmax) fmax = p->envelope.point[i].radial_load;
     gs_error e;
     gs_error_clear(&e);
-    have_cv = con_evaluate(p, fmax, opt_static_ges, NULL, &cv, &e) == GS_OK;
+    gs_status cst = con_evaluate(p, fmax, opt_static_ges, NULL, &cv, &e);
+    if (cst == GS_ENOMEM) return -1;
+    have_cv = cst == GS_OK;
   }
-  if (!json_is_object(cj) && !have_cv) return;
+  if (!json_is_object(cj) && !have_cv) return 0;
   fputs("<h3>Constraints</h3>\n<table class=\"data\">\n<tr><th>constraint</th><th>requirement</th>"
         "<th>value</th><th>limit</th><th>unit</th><th>margin (% of limit)</th><th>result</th></tr>\n", h);
   int nfail = 0;
@@ -499,6 +502,7 @@ static void sm_constraints(FILE *h, const gs_params *p, const json_t *best)
             fmax);
   fprintf(h, "<p class=\"verdict %s\"><b>%s</b></p>\n", nfail ? "fail" : "pass",
           nfail ? "The design FAILS at least one constraint." : "Every constraint passes.");
+  return 0;
 }
 
 /* Spread of the simulated designs over the bounds (history.csv). */
@@ -652,7 +656,7 @@ int report_summary_section(FILE *h, const char *dir, const gs_params *p, const j
   if (!said)
     fputs("<p class=\"verdict note\"><b>No level against the rigid support in this folder</b> "
           "(a study: see its section below for the levels on each support).</p>\n", h);
-  sm_constraints(h, p, best);
+  int oom = sm_constraints(h, p, best) != 0;
   sm_not_explored(h, dir, p, config, best);
 
   sm_spectrum ges = {0}, rig = {0};
@@ -662,7 +666,7 @@ int report_summary_section(FILE *h, const char *dir, const gs_params *p, const j
     else lg = sm_spectrum_load(dir, "", &ges);
     if (lg == 0 && !p) ges.label = "run";
   }
-  int oom = lg < 0 || lr < 0;
+  oom |= lg < 0 || lr < 0;
   int hg = lg == 0, hr = lr == 0;
   if (hg || hr) {
     json_t *s = sm_json_in(dir, hg ? "ges" : "rigid", "summary.json");
