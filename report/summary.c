@@ -355,9 +355,14 @@ static void sm_verdict_optimise(FILE *h, const json_t *best, double scatter2)
   const json_t *seed = json_object_get(best, "seed_reference");
   const char *sw = sm_str(seed, "words");
   if (sw) {
-    fputs("<p>Against the seed's design: ", h);
+    fputs("<p>The seed's design, as a reference row: ", h);
     sm_esc(h, sw);
-    fputs("</p>\n", h);
+    const char *aw = sm_str(json_object_get(best, "verdict"), "against_seed");
+    if (aw) {
+      fputs("; the chosen design against it: ", h);
+      sm_esc(h, aw);
+    }
+    fputs(".</p>\n", h);
   }
 }
 
@@ -570,8 +575,20 @@ static void sm_not_explored(FILE *h, const char *dir, const gs_params *p, const 
     }
     double ev = sm_num(best, "evaluations");
     const char *stop = sm_str(best, "stop_reason");
+    const json_t *stages = json_object_get(best, "stages");
     fprintf(h, "<li>Budget: %.0f evaluations", ev);
-    if (p) fprintf(h, " of design.max_evaluations = %d", p->design.max_evaluations);
+    if (json_is_array(stages) && json_array_size(stages) > 0) {
+      fputs(" (", h);
+      for (size_t i = 0; i < json_array_size(stages); i++) {
+        const json_t *sg = json_array_get(stages, i);
+        const char *nm = sm_str(sg, "stage");
+        fprintf(h, "%s%s %.0f of %.0f", i ? ", " : "", nm ? nm : "stage", sm_num(sg, "designs"),
+                sm_num(sg, "budget"));
+      }
+      fputs(")", h);
+    } else if (p) {
+      fprintf(h, " of design.max_evaluations = %d", p->design.max_evaluations);
+    }
     if (stop) {
       fputs("; stopped: ", h);
       sm_esc(h, stop);

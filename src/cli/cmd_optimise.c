@@ -64,6 +64,12 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+/* What a finished optimisation may have written in DIR (those present are
+ * printed). */
+static const char *const optimise_written[] = {
+  "best.json", "best.yaml", "history.csv", "store.sqlite", "log.txt", "config.json",
+  "provenance.json", "report.html", "ges/summary.json", "rigid/summary.json", NULL};
+
 /* The chosen design at p's operating point on the GES and the rigid
  * support, written to DIR/ges and DIR/rigid by sim_run.  A failure is told
  * on stderr and in the log, not fatal: the optimisation's results stand. */
@@ -291,6 +297,7 @@ int cmd_optimise(int argc, char **argv)
                       &cb, cb.pg.tty && cb.pg.enabled};
     rc = optimise_staged(&x);
     free(cjs);
+    if (rc == 0) cli_print_written(dir, optimise_written);
     goto cleanup;
   }
   free(cjs);
@@ -336,10 +343,7 @@ int cmd_optimise(int argc, char **argv)
     printf("objective: %.4f dB (%s); %d evaluations, %d simulations, %d served from the store\n",
            res->objective, res->stop_reason, res->evaluations, res->simulations, res->served);
     printf("results in %s/\n", dir);
-    static const char *const written[] = {"best.json", "best.yaml", "history.csv", "store.sqlite",
-                                          "log.txt", "config.json", "provenance.json", "report.html",
-                                          "ges/summary.json", "rigid/summary.json", NULL};
-    cli_print_written(dir, written);
+    cli_print_written(dir, optimise_written);
   }
   if (st == GS_EINTR) {
     fprintf(stderr, "gesopt optimise: interrupted; everything done so far is in %s/store.sqlite\n"
