@@ -146,6 +146,7 @@ design:
   fix_H: false                               # keep H at ges.beam_thickness_mm
   fix_Hp: false                              # keep H' at ges.groove_gap_mm
   fix_alpha: false                           # keep alpha at ges.transition_angle_deg
+  form_spread: true                          # end with the chosen design under the six model forms and on the rigid support (DIR/forms)
   objective: energy_mean                     # objective over the envelope: energy_mean | worst | mean | mean_std | robust (energy mean, averaged over design.tol_* at the staged confirmation)
   kappa: 1                                   # kappa of the mean_std objective (mean + kappa std) [-]
   relative_to_rigid: false                   # objective relative to the same bearing on a rigid support

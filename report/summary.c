@@ -616,6 +616,42 @@ static void sm_not_explored(FILE *h, const char *dir, const gs_params *p, const 
 
 /* What produced the folder (DIR/provenance.json, cli/provenance.h) and
  * this report. */
+/* The model-form spread of DIR/forms/forms.json (gesopt forms, or the
+ * optimise run's spread of its chosen design): the six forms' levels and
+ * the rigid level side by side. */
+static void sm_forms(FILE *h, const char *dir)
+{
+  json_t *f = sm_json_in(dir, "forms", "forms.json");
+  if (!f) f = sm_json_in(dir, "", "forms.json");
+  if (!f) return;
+  const json_t *rows = json_object_get(f, "forms");
+  fprintf(h, "<h3 id=\"forms\">Model-form spread</h3>\n<p>The design at %.0f N, %.0f r/min "
+             "under the six model forms of the outer ring and the GES coupling (docs/model.md "
+             "section 13) and on the rigid support: how much the answer depends on the form.</p>\n"
+             "<table><tr><th>ring flexure</th><th>GES coupling</th><th>level (dB re 9.81e-3 "
+             "m/s&sup2;)</th><th>rigid &minus; GES (dB)</th><th>cage slip (%%)</th></tr>\n",
+          sm_num(f, "radial_load_N"), sm_num(f, "speed_rpm"));
+  size_t i;
+  const json_t *r;
+  json_array_foreach(rows, i, r) {
+    const int def = json_is_true(json_object_get(r, "default"));
+    fputs(def ? "<tr><td><b>" : "<tr><td>", h);
+    sm_esc(h, sm_str(r, "ring_flexure"));
+    fputs(def ? " (this run)</b></td><td>" : "</td><td>", h);
+    sm_esc(h, sm_str(r, "ges_coupling"));
+    if (json_is_true(json_object_get(r, "steady")))
+      fprintf(h, "</td><td>%.2f</td><td>%+.2f</td><td>%.3f</td></tr>\n", sm_num(r, "level_dB"),
+              sm_num(r, "reduction_dB"), 100.0 * sm_num(r, "cage_slip"));
+    else
+      fputs("</td><td colspan=\"3\">not steady</td></tr>\n", h);
+  }
+  const double rl = sm_num(f, "rigid_level_dB");
+  if (isfinite(rl)) fprintf(h, "<tr><td colspan=\"2\">rigid support</td><td>%.2f</td><td></td><td></td></tr>\n", rl);
+  fprintf(h, "</table>\n<p class=\"note\">Spread over the six forms: %.2f dB.</p>\n",
+          sm_num(f, "spread_dB"));
+  json_decref(f);
+}
+
 static void sm_provenance(FILE *h, const char *dir)
 {
   json_t *pv = sm_json_in(dir, "", "provenance.json");
@@ -693,6 +729,7 @@ int report_summary_section(FILE *h, const char *dir, const gs_params *p, const j
   }
   sm_spectrum_free(&ges);
   sm_spectrum_free(&rig);
+  sm_forms(h, dir);
   sm_provenance(h, dir);
   fputs("<p class=\"note\">Levels: L = 20 log10(a_rms / a0), a0 = 9.81e-3 m/s&sup2; (seed paper eq. 7), "
         "written " REPORT_DB_UNIT ".</p>\n</section>\n", h);

@@ -49,6 +49,9 @@
 #include "cli/progress.h"
 #include "cli/provenance.h"
 #include "report/report.h"
+#include "io/fileio.h"
+#include "optim/design.h"
+#include "studies/forms.h"
 #include "studies/study.h"
 #include "optim/opt.h"
 #include "optim/par.h"
@@ -117,6 +120,65 @@ void optimise_design_run(const gs_params *p, const opt_design *best, const char 
 cleanup:
   gs_free(q);
   gs_free(r);
+}
+
+void optimise_forms_spread(const gs_params *p, const opt_design *best, const char *dir, int jobs,
+                           volatile int *stop, FILE *logf)
+{
+  gs_params *q = gs_malloc(sizeof *q);
+  if (!q) {
+    fprintf(stderr, "gesopt optimise: model-form spread: out of memory\n");
+    return;
+  }
+  design_apply(p, best, q);
+  char out[4096];
+  snprintf(out, sizeof out, "%s/forms", dir);
+  sim_options so;
+  memset(&so, 0, sizeof so);
+  so.cancel = stop;
+  study_setup s;
+  memset(&s, 0, sizeof s);
+  s.point_fn = par_point_sim;
+  s.point_ctx = &so;
+  s.out_dir = out;
+  s.jobs = jobs > 0 ? jobs : 1;
+  s.cancel = stop;
+  fprintf(stderr, "gesopt optimise: model-form spread: the chosen design under the six model "
+                  "forms and on the rigid support (%s)\n", out);
+  gs_error e;
+  gs_error_clear(&e);
+  forms_spread f;
+  json_t *j = NULL;
+  char *text = NULL;
+  gs_status st = fileio_mkdir_p(out, &e);
+  if (st == GS_OK) st = forms_spread_run(q, &s, &f, &e);
+  if (st == GS_OK) {
+    j = forms_spread_json(&f);
+    text = j ? json_dumps(j, JSON_INDENT(2) | JSON_REAL_PRECISION(10)) : NULL;
+    char path[4200];
+    snprintf(path, sizeof path, "%s/forms.json", out);
+    st = text ? fileio_write_file(path, text, strlen(text), &e)
+              : GS_FAIL(&e, GS_ENOMEM, "%s: out of memory", path);
+  }
+  if (st != GS_OK) {
+    fprintf(stderr, "gesopt optimise: model-form spread: %s\n", e.msg);
+    if (logf) fprintf(logf, "model-form spread: failed: %s\n", e.msg);
+  } else {
+    printf("model-form spread at the operating point (%s/forms/forms.json):", dir);
+    for (int i = 0; i < FORMS_COUNT; i++)
+      if (f.row[i].steady)
+        printf(" %s/%s %.2f dB;", forms_flexure_name(f.row[i].flexure),
+               forms_coupling_name(f.row[i].coupling), f.row[i].level_dB);
+    printf(" rigid %.2f dB\n", f.rigid_dB);
+    if (logf)
+      for (int i = 0; i < FORMS_COUNT; i++)
+        fprintf(logf, "model-form spread %s/%s: %s %.4f dB\n", forms_flexure_name(f.row[i].flexure),
+                forms_coupling_name(f.row[i].coupling), f.row[i].steady ? "steady" : "not steady",
+                f.row[i].level_dB);
+  }
+  free(text);
+  json_decref(j);
+  gs_free(q);
 }
 
 static const char usage_line[] =
@@ -327,7 +389,10 @@ int cmd_optimise(int argc, char **argv)
   snprintf(path, sizeof path, "%s/best.json", dir);
   if (wst == GS_OK && res->found) wst = opt_write_best(run, res, path, &werr);
   if (wst == GS_OK) wst = study_write_config(p, dir, &werr);
-  if (wst == GS_OK && st == GS_OK && res->found && !use_test) optimise_design_run(p, &res->best, dir, stop, logf);
+  if (wst == GS_OK && st == GS_OK && res->found && !use_test) {
+    optimise_design_run(p, &res->best, dir, stop, logf);
+    if (p->design.form_spread) optimise_forms_spread(p, &res->best, dir, (int)jobs, stop, logf);
+  }
   if (wst == GS_OK && res->found) {
     /* the report is a convenience: a failure to draw it is told, not fatal */
     gs_error rerr;

@@ -100,8 +100,11 @@ int optimise_staged(const optimise_ctx *x)
   snprintf(path, sizeof path, "%s/best.json", x->dir);
   if (wst == GS_OK && res->found) wst = stage_write_best(run, res, path, &werr);
   if (wst == GS_OK) wst = study_write_config(x->p, x->dir, &werr);
-  if (wst == GS_OK && st == GS_OK && res->found && !x->use_test)
+  if (wst == GS_OK && st == GS_OK && res->found && !x->use_test) {
     optimise_design_run(stage_confirm_params(run), &res->best, x->dir, x->stop, x->log);
+    if (x->p->design.form_spread)
+      optimise_forms_spread(x->p, &res->best, x->dir, x->jobs, x->stop, x->log);
+  }
   if (wst == GS_OK && res->found) {
     gs_error rerr;
     gs_error_clear(&rerr);

@@ -40,4 +40,11 @@ int optimise_staged(const optimise_ctx *x);
 void optimise_design_run(const gs_params *p, const opt_design *best, const char *dir,
                          volatile int *stop, FILE *logf);
 
+/* The chosen design under the six model forms and on the rigid support at
+ * p's operating point (studies/forms.h), into DIR/forms (forms.json and
+ * its stores), on jobs threads; defined in cmd_optimise.c.  A failure is
+ * told, not fatal. */
+void optimise_forms_spread(const gs_params *p, const opt_design *best, const char *dir, int jobs,
+                           volatile int *stop, FILE *logf);
+
 #endif

@@ -396,6 +396,8 @@ static const cfg_key schema[] = {
   KB("design.fix_H", NOHASH, design.fix_H, 0, "keep H at ges.beam_thickness_mm"),
   KB("design.fix_Hp", NOHASH, design.fix_Hp, 0, "keep H' at ges.groove_gap_mm"),
   KB("design.fix_alpha", NOHASH, design.fix_alpha, 0, "keep alpha at ges.transition_angle_deg"),
+  KB("design.form_spread", NOHASH, design.form_spread, 1,
+     "end with the chosen design under the six model forms and on the rigid support (DIR/forms)"),
   KE("design.objective", objective_names, NOHASH, design.objective, OBJ_ENERGY_MEAN,
      "objective over the envelope: energy_mean | worst | mean | mean_std | robust (energy "
      "mean, averaged over design.tol_* at the staged confirmation)"),
