@@ -4,10 +4,19 @@
  */
 #include "optim/design.h"
 
+#include "base/units.h"
+
 #include <math.h>
 
-#define DESIGN_LEN_Q   1e-7                    /* 0.1 um, m              */
-#define DESIGN_ANG_Q   (1e-4 * M_PI / 180.0)   /* 1e-4 deg, rad          */
+/* The decimal grid of the design variables (docs/optimiser.md): H and H'
+ * in steps of 1e-4 mm (0.1 um), alpha in steps of 1e-4 deg.  A key holds
+ * the number of steps; its value in the config's unit is steps / 10^4,
+ * which is the double strtod gives for that decimal (the quotient of two
+ * exactly representable numbers is correctly rounded), and its SI value is
+ * that times the config's unit factor, the very expression the config
+ * loader evaluates.  So a design printed as a decimal and read back (best.
+ * yaml, --set, a sweep's value list) is the same double as the key's. */
+#define DESIGN_STEPS 1e4        /* grid steps per mm and per degree     */
 
 static double clampd(double v, double lo, double hi)
 {
@@ -65,20 +74,47 @@ opt_key design_key(const opt_design *d)
 {
   opt_key k;
   k.n = d->n;
-  k.H = llround(d->H / DESIGN_LEN_Q);
-  k.Hp = llround(d->Hp / DESIGN_LEN_Q);
-  k.alpha = llround(d->alpha / DESIGN_ANG_Q);
+  /* from the config unit's value, so a grid value maps to its own key */
+  k.H = llround(d->H / GS_MM * DESIGN_STEPS);
+  k.Hp = llround(d->Hp / GS_MM * DESIGN_STEPS);
+  k.alpha = llround(d->alpha / GS_DEG * DESIGN_STEPS);
   return k;
+}
+
+double design_key_value(const opt_key *k, int var)
+{
+  switch (var) {
+  case OPT_N: return (double)k->n;
+  case OPT_H: return (double)k->H / DESIGN_STEPS;
+  case OPT_HP: return (double)k->Hp / DESIGN_STEPS;
+  default: return (double)k->alpha / DESIGN_STEPS;
+  }
 }
 
 opt_design design_from_key(const opt_key *k)
 {
   opt_design d;
   d.n = k->n;
-  d.H = (double)k->H * DESIGN_LEN_Q;
-  d.Hp = (double)k->Hp * DESIGN_LEN_Q;
-  d.alpha = (double)k->alpha * DESIGN_ANG_Q;
+  d.H = design_key_value(k, OPT_H) * GS_MM;
+  d.Hp = design_key_value(k, OPT_HP) * GS_MM;
+  d.alpha = design_key_value(k, OPT_ALPHA) * GS_DEG;
   return d;
+}
+
+opt_design design_quantise(const opt_design *d)
+{
+  opt_key k = design_key(d);
+  return design_from_key(&k);
+}
+
+void design_quantise_params(gs_params *p)
+{
+  opt_design d = {p->ges.arc_count, p->ges.beam_thickness, p->ges.groove_gap,
+                  p->ges.transition_angle};
+  opt_design q = design_quantise(&d);
+  p->ges.beam_thickness = q.H;
+  p->ges.groove_gap = q.Hp;
+  p->ges.transition_angle = q.alpha;
 }
 
 int design_key_equal(const opt_key *a, const opt_key *b)

@@ -6,7 +6,8 @@
  * Three representations:
  *   opt_design   SI values (m, rad) as they go into gs_params.ges;
  *   opt_key      the quantised design, the evaluation store's key:
- *                n, H and H' in units of 0.1 um, alpha in units of 1e-4 deg.
+ *                n, H and H' in steps of 1e-4 mm, alpha in steps of
+ *                1e-4 deg (the decimal grid of docs/optimiser.md).
  *                Every design the optimiser evaluates is first rounded to its
  *                key and evaluated AT the key's value (design_from_key), so a
  *                stored result stands for exactly the design it was computed
@@ -60,9 +61,19 @@ typedef struct opt_space {
  * GS_EINPUT for inverted or non-finite bounds, n_min < 1. */
 gs_status design_space_init(const gs_params *p, opt_space *s, gs_error *err);
 
-/* Quantise / de-quantise (round half away from zero). */
+/* Quantise / de-quantise (round half away from zero).  design_from_key
+ * builds value = (steps / 10^4) x unit factor, the double the config
+ * loader makes of the printed decimal, so every path that builds a design
+ * (optimiser, sweep, studies, simulate from best.yaml) gets the same bits. */
 opt_key design_key(const opt_design *d);
 opt_design design_from_key(const opt_key *k);
+/* The key's value of variable var in the config's unit (n; mm; mm; deg):
+ * the decimal best.json and best.yaml print. */
+double design_key_value(const opt_key *k, int var);
+/* design_from_key(design_key(d)) */
+opt_design design_quantise(const opt_design *d);
+/* Snap p->ges's H, H' and alpha to the grid (n is an integer already). */
+void design_quantise_params(gs_params *p);
 int design_key_equal(const opt_key *a, const opt_key *b);
 
 /* Value of variable var of d (n as a double), and setting it (n rounded). */

@@ -1010,10 +1010,13 @@ gs_status opt_write_best(const opt_run *o, const opt_result *res, const char *pa
 {
   json_t *j = json_object();
   json_t *d = json_object();
+  /* the grid decimals (design.h): read back by the config loader they give
+   * the very doubles the design was evaluated at */
+  opt_key bk = design_key(&res->best);
   json_object_set_new(d, "arc_count", json_integer(res->best.n));
-  json_object_set_new(d, "beam_thickness_mm", json_real(res->best.H * 1e3));
-  json_object_set_new(d, "groove_gap_mm", json_real(res->best.Hp * 1e3));
-  json_object_set_new(d, "transition_angle_deg", json_real(res->best.alpha * 180.0 / M_PI));
+  json_object_set_new(d, "beam_thickness_mm", json_real(design_key_value(&bk, OPT_H)));
+  json_object_set_new(d, "groove_gap_mm", json_real(design_key_value(&bk, OPT_HP)));
+  json_object_set_new(d, "transition_angle_deg", json_real(design_key_value(&bk, OPT_ALPHA)));
   json_object_set_new(j, "design", d);
   json_object_set_new(j, "found", json_boolean(res->found));
   json_object_set_new(j, "objective_dB", jreal(res->objective));

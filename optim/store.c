@@ -4,6 +4,7 @@
  */
 #include "optim/store.h"
 #include "base/alloc.h"
+#include "optim/store_diff.h"
 
 #include <math.h>
 #include <sqlite3.h>
@@ -11,6 +12,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 struct opt_store {
@@ -22,6 +24,7 @@ struct opt_store {
   char hash[17];          /* model hash, 16 hex digits                      */
   char path[1024];
   int busy_ms;
+  int opened;             /* 1 once store_open succeeded                   */
 };
 
 static gs_status store_fail(const opt_store *s, sqlite3 *db, int rc, gs_error *err,
@@ -34,10 +37,18 @@ static gs_status store_fail(const opt_store *s, sqlite3 *db, int rc, gs_error *e
                         "store %s: %s: locked by another process (waited %d ms); is another "
                         "`gesopt optimise` using this run folder?",
                         s->path, what, s->busy_ms);
-  if (prim == SQLITE_NOTADB || prim == SQLITE_CORRUPT)
-    return gs_error_set(err, GS_ESTORE,
+  /* a damaged store is bad input (exit 2); opening writes nothing before
+   * the file has passed the checks, so "unchanged" is true there, and only
+   * there */
+  if ((prim == SQLITE_NOTADB || prim == SQLITE_CORRUPT) && !s->opened)
+    return gs_error_set(err, GS_EINPUT,
                         "store %s: %s: not a valid evaluation store (corrupt or not an SQLite "
                         "file: %s); it was left unchanged - move it away or choose another --out",
+                        s->path, what, msg);
+  if (prim == SQLITE_NOTADB || prim == SQLITE_CORRUPT)
+    return gs_error_set(err, GS_ESTORE,
+                        "store %s: %s: the store is damaged (%s); this run stopped, and its "
+                        "results were not written - move the store away and start afresh",
                         s->path, what, msg);
   return gs_error_set(err, GS_ESTORE, "store %s: %s: %s", s->path, what, msg);
 }
@@ -122,6 +133,33 @@ static void bind_real(sqlite3_stmt *st, int i, double v)
   else sqlite3_bind_null(st, i);
 }
 
+/* SQLite's integrity check, read only: a store with damaged pages is
+ * refused before anything is written to it.  Its first message is quoted. */
+static gs_status check_integrity(opt_store *s, gs_error *err)
+{
+  sqlite3_stmt *st = NULL;
+  int rc = sqlite3_prepare_v2(s->db, "PRAGMA integrity_check(8)", -1, &st, NULL);
+  if (rc != SQLITE_OK) return store_fail(s, s->db, rc, err, "checking its integrity");
+  char first[256] = "";
+  int rows = 0, ok = 0;
+  while ((rc = sqlite3_step(st)) == SQLITE_ROW) {
+    const unsigned char *t = sqlite3_column_text(st, 0);
+    if (rows == 0) {
+      snprintf(first, sizeof first, "%s", t ? (const char *)t : "");
+      ok = t && strcmp((const char *)t, "ok") == 0;
+    }
+    rows++;
+  }
+  sqlite3_finalize(st);
+  if (rc != SQLITE_DONE) return store_fail(s, s->db, rc, err, "checking its integrity");
+  if (ok && rows == 1) return GS_OK;
+  return gs_error_set(err, GS_EINPUT,
+                      "store %s: damaged (SQLite's integrity check: %.200s%s); it was left "
+                      "unchanged and nothing in its folder was written - move it away or "
+                      "choose another --out",
+                      s->path, first, rows > 1 ? " ..." : "");
+}
+
 gs_status store_open(const char *path, int must_exist, unsigned long long model_hash,
                      const char *config_json, int busy_ms, opt_store **out, gs_error *err)
 {
@@ -133,13 +171,19 @@ gs_status store_open(const char *path, int must_exist, unsigned long long model_
   snprintf(s->path, sizeof s->path, "%s", path);
   snprintf(s->hash, sizeof s->hash, "%016llx", model_hash);
   s->busy_ms = busy_ms;
+  /* a refused store is left as found: the WAL index and log that reading
+   * a WAL database creates are removed again when they were not there */
+  char wal[1100], shm[1100];
+  snprintf(wal, sizeof wal, "%s-wal", path);
+  snprintf(shm, sizeof shm, "%s-shm", path);
+  const int had_wal = access(wal, F_OK) == 0, had_shm = access(shm, F_OK) == 0;
 
   if (must_exist && access(path, F_OK) != 0) {
-    status = gs_error_set(err, GS_ESTORE, "store %s: not found: nothing to resume", path);
+    status = gs_error_set(err, GS_EINPUT, "store %s: not found: nothing to resume", path);
     goto cleanup;
   }
   if (!must_exist && access(path, F_OK) == 0) {
-    status = gs_error_set(err, GS_ESTORE,
+    status = gs_error_set(err, GS_EINPUT,
                           "store %s: already exists; pass --resume to continue that run or "
                           "choose another --out",
                           path);
@@ -153,6 +197,9 @@ gs_status store_open(const char *path, int must_exist, unsigned long long model_
   }
   sqlite3_extended_result_codes(s->db, 1);
   sqlite3_busy_timeout(s->db, busy_ms);
+  /* a refused file must stay as it was: no checkpoint of a leftover WAL
+   * into it when it is closed (set back once the checks have passed) */
+  sqlite3_db_config(s->db, SQLITE_DBCONFIG_NO_CKPT_ON_CLOSE, 1, (int *)NULL);
 
   /* read-only probe: nothing is written until the file is known to be ours */
   long long ntables = 0, version = 0;
@@ -168,7 +215,7 @@ gs_status store_open(const char *path, int must_exist, unsigned long long model_
   }
   if (ntables == 0) {
     if (must_exist) {
-      status = gs_error_set(err, GS_ESTORE, "store %s: empty (no run recorded): nothing to resume",
+      status = gs_error_set(err, GS_EINPUT, "store %s: empty (no run recorded): nothing to resume",
                             path);
       goto cleanup;
     }
@@ -186,7 +233,7 @@ gs_status store_open(const char *path, int must_exist, unsigned long long model_
     }
   } else {
     if (version != STORE_SCHEMA_VERSION) {
-      status = gs_error_set(err, GS_ESTORE,
+      status = gs_error_set(err, GS_EINPUT,
                             "store %s: schema version %lld, this gesopt reads version %d; it "
                             "was left unchanged - start a new run with another --out",
                             path, version, STORE_SCHEMA_VERSION);
@@ -207,14 +254,29 @@ gs_status store_open(const char *path, int must_exist, unsigned long long model_
     snprintf(found, sizeof found, "%s", h ? (const char *)h : "(none)");
     sqlite3_finalize(st);
     if (!same) {
-      status = gs_error_set(err, GS_ESTORE,
+      /* say what changed: the config of the store's last run against this one */
+      char diff[600] = "";
+      sqlite3_stmt *cs = NULL;
+      if (config_json &&
+          sqlite3_prepare_v2(s->db, "SELECT config_json FROM runs ORDER BY id DESC LIMIT 1", -1,
+                             &cs, NULL) == SQLITE_OK &&
+          sqlite3_step(cs) == SQLITE_ROW) {
+        const unsigned char *old = sqlite3_column_text(cs, 0);
+        int n = store_config_diff(old ? (const char *)old : NULL, config_json, 4, diff,
+                                  sizeof diff);
+        if (n > 4) snprintf(diff + strlen(diff), sizeof diff - strlen(diff), "; and %d more", n - 4);
+      }
+      sqlite3_finalize(cs);
+      status = gs_error_set(err, GS_EINPUT,
                             "store %s: was made with another model (model hash %s, this config "
-                            "has %s): its results do not apply; it was left unchanged - start a "
-                            "new run with another --out",
-                            path, found, s->hash);
+                            "has %s%s%s): its results do not apply; it was left unchanged - "
+                            "start a new run with another --out",
+                            path, found, s->hash, diff[0] ? "; changed: " : "", diff);
       goto cleanup;
     }
   }
+  if (ntables > 0 && (status = check_integrity(s, err)) != GS_OK) goto cleanup;
+  sqlite3_db_config(s->db, SQLITE_DBCONFIG_NO_CKPT_ON_CLOSE, 0, (int *)NULL);
   rc = exec_sql(s->db, "PRAGMA journal_mode=WAL");
   if (rc == SQLITE_OK) rc = exec_sql(s->db, "PRAGMA synchronous=NORMAL");
   if (rc != SQLITE_OK) {
@@ -260,8 +322,14 @@ gs_status store_open(const char *path, int must_exist, unsigned long long model_
 cleanup:
   if (status != GS_OK) {
     store_destroy(s);
+    if (!had_wal) {
+      struct stat sb;
+      if (stat(wal, &sb) == 0 && sb.st_size == 0) unlink(wal);
+    }
+    if (!had_shm) unlink(shm);
     return status;
   }
+  s->opened = 1;
   *out = s;
   return GS_OK;
 }

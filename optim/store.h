@@ -22,9 +22,15 @@
  *                           REAL), the support kind and the model hash.
  *
  * Safety: opening never writes before the file is known to be an SQLite
- * database of this schema and model, so a corrupt or foreign file is left
- * untouched and refused with GS_ESTORE and a message that says what to do.
- * A store locked by another process is waited for busy_ms, then refused.
+ * database of this schema and model that passes SQLite's integrity check,
+ * so a damaged or foreign file is left untouched (no checkpoint on close,
+ * no WAL or SHM file left behind) and refused with a message that says
+ * what to do and, for another model, which config keys changed.  These
+ * refusals (exists without resume, nothing to resume, another schema or
+ * model, damaged) are bad input: GS_EINPUT, exit 2.  The model hash is
+ * cfg_sim_hash (io/sim_hash.h), the one hash of every input that changes a
+ * simulation.  A store locked by another process is waited for busy_ms,
+ * then refused with GS_ESTORE; damage found after opening is GS_ESTORE.
  */
 #ifndef GS_STORE_H
 #define GS_STORE_H

@@ -1656,7 +1656,7 @@ gs_status report_write(const char *dir, gs_error *err)
   c->dir = dir;
   struct stat sb;
   if (stat(dir, &sb) != 0 || !S_ISDIR(sb.st_mode)) {
-    st = gs_error_set(err, GS_EIO, "report: %s is not a readable folder", dir);
+    st = gs_error_set(err, GS_EINPUT, "report: %s is not a readable folder", dir);
     goto cleanup;
   }
   const char *known[] = {"config.json", "best.json",    "history.csv",  "sweep.csv",

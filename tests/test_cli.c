@@ -362,8 +362,9 @@ Test(cli_options, steady_cap_too_short_for_the_window_is_caught_by_the_config, .
 static void bad_number(const char *cmd, const char *opt, const char *val)
 {
   char want[128];
-  snprintf(want, sizeof want, "gesopt %s: %s: expected a positive number, found '%s'", cmd, opt,
-           val);
+  /* --fr 0 is a load (none), as radial_load_N: 0 in the file; --speed 0 is not */
+  snprintf(want, sizeof want, "gesopt %s: %s: expected %s, found '%s'", cmd, opt,
+           strcmp(opt, "--fr") == 0 ? "a number >= 0" : "a positive number", val);
   bad_case(ARGS(cmd, DEFAULT_CFG, opt, val), ARGS(want));
 }
 
@@ -374,7 +375,8 @@ Test(cli_options, bad_fr_and_speed, .timeout = 60)
   static const char *const opts[] = {"--fr", "--speed"};
   for (size_t c = 0; c < 2; c++)
     for (size_t o = 0; o < 2; o++)
-      for (size_t v = 0; v < sizeof vals / sizeof vals[0]; v++) bad_number(cmds[c], opts[o], vals[v]);
+      for (size_t v = 0; v < sizeof vals / sizeof vals[0]; v++)
+        if (!(o == 0 && strcmp(vals[v], "0") == 0)) bad_number(cmds[c], opts[o], vals[v]);
 }
 
 /* --fr / --speed finite and positive, but beyond operating.speed_rpm /

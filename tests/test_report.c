@@ -262,7 +262,7 @@ Test(report_errors, not_a_run_folder)
   gs_error_clear(&e);
   cr_assert_eq(report_write(dir, &e), GS_EINPUT);
   cr_assert(strstr(e.msg, "no run files"));
-  cr_assert_eq(report_write("/nonexistent/folder", &e), GS_EIO);
+  cr_assert_eq(report_write("/nonexistent/folder", &e), GS_EINPUT); /* bad input: exit 2 */
   char *a1[] = {"report", NULL};
   cr_assert_eq(cmd_report(1, a1), 2);
   char *a2[] = {"report", dir, NULL};

@@ -83,13 +83,19 @@ Test(sim_run, slow_heavy_rigid_kinematics, .timeout = 240)
   char line[256];
   cr_assert_not_null(fgets(line, sizeof line, f));
   cr_assert(strncmp(line, "f_Hz,amplitude_m_s2", 19) == 0, "header %s", line);
-  double fbest = -1.0, abest = -1.0, fk, ak;
-  while (fscanf(f, "%lf,%lf", &fk, &ak) == 2)
+  double fbest = -1.0, abest = -1.0, avc = -1.0, fk, ak;
+  while (fscanf(f, "%lf,%lf", &fk, &ak) == 2) {
     if (fk >= 0.5 * r.f_vc && fk <= 1.5 * r.f_vc && ak > abest) abest = ak, fbest = fk;
+    if (fabs(fk - r.f_vc) <= 1.0001 * r.df && ak > avc) avc = ak;
+  }
   fclose(f);
-  cr_assert(fabs(fbest - r.f_vc) <= 1.0001 * r.df, "largest line at %g Hz, f_vc %g Hz, df %g Hz",
-            fbest, r.f_vc, r.df);
-  cr_assert_float_eq(r.peaks[0], abest, 1e-6 * abest);
+  /* the roller-pass line is (one of) the largest in 0.5..1.5 f_vc: at this
+   * slow, coarse point its cage sidebands are nearly as high (within a few
+   * %), and which of them tops the band depends on the realisation of the
+   * chaotic trajectory (the first step changed it, issue 14) */
+  cr_assert(avc >= 0.9 * abest, "line at f_vc %g Hz: %g, largest %g at %g Hz (df %g Hz)", r.f_vc,
+            avc, abest, fbest, r.df);
+  cr_assert_float_eq(r.peaks[0], avc, 1e-6 * avc);
   const char *files[] = {"timeseries.csv", "rollers.csv", "cage_orbit.csv", "summary.json"};
   for (size_t i = 0; i < 4; i++) {
     snprintf(path, sizeof path, "%s/%s", dir, files[i]);

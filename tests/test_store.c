@@ -119,23 +119,23 @@ Test(store_refuse, other_model_hash_and_schema)
   gs_error e;
   cr_assert_eq(store_open(path, 0, 0x1111222233334444ULL, NULL, 1000, &s, &e), GS_OK);
   store_destroy(s);
-  cr_assert_eq(store_open(path, 1, 0x1111222233334445ULL, NULL, 1000, &s, &e), GS_ESTORE);
+  cr_assert_eq(store_open(path, 1, 0x1111222233334445ULL, NULL, 1000, &s, &e), GS_EINPUT);
   cr_assert_null(s);
   cr_assert(strstr(e.msg, "another model"), "%s", e.msg);
   cr_assert(strstr(e.msg, "1111222233334444"), "%s", e.msg);
   /* an existing store is not silently reused without --resume */
-  cr_assert_eq(store_open(path, 0, 0x1111222233334444ULL, NULL, 1000, &s, &e), GS_ESTORE);
+  cr_assert_eq(store_open(path, 0, 0x1111222233334444ULL, NULL, 1000, &s, &e), GS_EINPUT);
   cr_assert(strstr(e.msg, "--resume"), "%s", e.msg);
   /* resume of nothing */
   char none[600];
   snprintf(none, sizeof none, "%s/none.sqlite", dir);
-  cr_assert_eq(store_open(none, 1, 1ULL, NULL, 1000, &s, &e), GS_ESTORE);
+  cr_assert_eq(store_open(none, 1, 1ULL, NULL, 1000, &s, &e), GS_EINPUT);
   /* another schema version */
   sqlite3 *db = NULL;
   cr_assert_eq(sqlite3_open(path, &db), SQLITE_OK);
   cr_assert_eq(sqlite3_exec(db, "PRAGMA user_version=99", NULL, NULL, NULL), SQLITE_OK);
   sqlite3_close(db);
-  cr_assert_eq(store_open(path, 1, 0x1111222233334444ULL, NULL, 1000, &s, &e), GS_ESTORE);
+  cr_assert_eq(store_open(path, 1, 0x1111222233334444ULL, NULL, 1000, &s, &e), GS_EINPUT);
   cr_assert(strstr(e.msg, "schema version 99"), "%s", e.msg);
   free(dir);
 }
@@ -158,7 +158,7 @@ Test(store_corrupt, garbage_file_refused_and_unchanged)
   fclose(f);
   opt_store *s = NULL;
   gs_error e;
-  cr_assert_eq(store_open(path, 1, 42ULL, NULL, 500, &s, &e), GS_ESTORE);
+  cr_assert_eq(store_open(path, 1, 42ULL, NULL, 500, &s, &e), GS_EINPUT);
   cr_assert_null(s);
   cr_assert(strstr(e.msg, "not a valid evaluation store"), "%s", e.msg);
   cr_assert(strstr(e.msg, "left unchanged"), "%s", e.msg);

@@ -15,6 +15,13 @@
  *   regular file, not writable, ...) is bad usage: "gesopt CMD: --out DIR:
  *   why", exit 2.
  *
+ *   optimise and the studies lock their --out folder (io/lock.h) right
+ *   after making it; a second gesopt there exits 2 with the owner's PID.
+ *   Before anything simulates, cli_check_run refuses tolerances too loose
+ *   for a meaningful level and runs whose memory estimate exceeds the
+ *   limit (solve/sim_limits.h), exit 2.  Messages go out with control
+ *   bytes escaped (\xNN): a key may hold terminal escapes.
+ *
  *   SIGINT / SIGTERM stop the current simulation (cli_catch_stop: one flag
  *   per process, given as sim_options.cancel and the par/study/opt cancel
  *   flag); what was answered is already in DIR's store and
@@ -23,8 +30,10 @@
  *   and exits 1.
  */
 #include "cli/cli.h"
+#include "base/alloc.h"
 #include "io/fileio.h"
 #include "optim/par.h"
+#include "solve/sim_limits.h"
 
 #include <errno.h>
 #include <getopt.h>
@@ -36,6 +45,17 @@
 #include <string.h>
 #include <unistd.h>
 
+/* One message line, with control bytes (terminal escapes from a key or a
+ * value the user wrote) shown as \xNN instead of reaching the terminal. */
+static void print_safe(FILE *f, const char *s, int len)
+{
+  for (int i = 0; i < len; i++) {
+    unsigned char ch = (unsigned char)s[i];
+    if ((ch < 0x20 && ch != '\t') || ch == 0x7f) fprintf(f, "\\x%02x", ch);
+    else fputc(ch, f);
+  }
+}
+
 int cli_report(const char *cmd, const gs_error *e)
 {
   const char *s = e->msg;
@@ -45,7 +65,9 @@ int cli_report(const char *cmd, const gs_error *e)
   while (*s) {
     const char *nl = strchr(s, '\n');
     int len = nl ? (int)(nl - s) : (int)strlen(s);
-    fprintf(stderr, "gesopt %s: %.*s\n", cmd, len, s);
+    fprintf(stderr, "gesopt %s: ", cmd);
+    print_safe(stderr, s, len);
+    fputc('\n', stderr);
     s += len;
     if (*s == '\n') s++;
   }
@@ -78,6 +100,54 @@ int cli_load(const char *cmd, const cli_common *c, gs_params *p)
   gs_error err;
   gs_error_clear(&err);
   if (cfg_load(c->file, c->sets, c->nsets, p, &err) != GS_OK) return cli_report(cmd, &err);
+  /* the design on its decimal grid (optim/design.h), as every study and
+   * the optimiser build it: one design, one set of doubles, one trajectory */
+  design_quantise_params(p);
+  return 0;
+}
+
+double cli_memory_limit(void)
+{
+  const char *v = getenv("GESOPT_MAX_MEMORY_GB");
+  if (!v || !*v) return 0.0;
+  char *end = NULL;
+  double gb = strtod(v, &end);
+  if (end == v || *end || !isfinite(gb) || gb <= 0.0) return 0.0;
+  return gb * 1024.0 * 1024.0 * 1024.0;
+}
+
+int cli_check_run(const char *cmd, const gs_params *p, int envelope)
+{
+  gs_error err;
+  gs_error_clear(&err);
+  char warn[1024];
+  gs_status st = sim_check_tolerances(p, warn, sizeof warn, &err);
+  if (st != GS_OK) return cli_report(cmd, &err);
+  for (const char *s = warn; *s;) {
+    const char *nl = strchr(s, '\n');
+    int len = nl ? (int)(nl - s) : (int)strlen(s);
+    fprintf(stderr, "gesopt %s: warning: %.*s\n", cmd, len, s);
+    s += len + (nl ? 1 : 0);
+  }
+  /* the memory estimate at the operating point and, for the commands that
+   * run it, at every envelope point (the slowest speed reserves most) */
+  double limit = cli_memory_limit();
+  gs_params *q = gs_malloc(sizeof *q);
+  if (!q) {
+    fprintf(stderr, "gesopt %s: out of memory\n", cmd);
+    return 1;
+  }
+  *q = *p;
+  int n = envelope ? p->envelope.count : 0;
+  for (int i = -1; i < n && st == GS_OK; i++) {
+    if (i >= 0) {
+      q->operating.radial_load = p->envelope.point[i].radial_load;
+      q->operating.speed = p->envelope.point[i].speed;
+    }
+    st = sim_check_memory(q, limit, &err);
+  }
+  gs_free(q);
+  if (st != GS_OK) return cli_report(cmd, &err);
   return 0;
 }
 
@@ -121,6 +191,19 @@ int cli_parse_positive(const char *cmd, const char *option, const char *arg,
   return 0;
 }
 
+int cli_parse_nonnegative(const char *cmd, const char *option, const char *arg, double *value)
+{
+  char *end = NULL;
+  errno = 0;
+  double v = strtod(arg, &end);
+  if (end == arg || *end != '\0' || errno == ERANGE || !isfinite(v) || v < 0.0) {
+    fprintf(stderr, "gesopt %s: %s: expected a number >= 0, found '%s'\n", cmd, option, arg);
+    return 2;
+  }
+  *value = v;
+  return 0;
+}
+
 int cli_apply_option(const char *cmd, gs_params *p, const char *option, const char *key,
                      const char *value)
 {
@@ -152,6 +235,24 @@ int cli_prepare_out(const char *cmd, const char *dir)
     fprintf(stderr, "gesopt %s: --out: expected a folder name, found ''\n", cmd);
     return 2;
   }
+  /* SQLite opens at most 512-byte paths (its unix VFS): a longer run
+   * folder would be created and then fail inside the store; refuse it
+   * first.  The longest name written there: store-<16 hex>.sqlite-journal */
+  {
+    static const char longest[] = "/store-0123456789abcdef.sqlite-journal";
+    size_t total = strlen(dir) + sizeof longest - 1;
+    if (dir[0] != '/') {
+      char cwd[4096];
+      total += getcwd(cwd, sizeof cwd) ? strlen(cwd) + 1 : sizeof cwd;
+    }
+    if (total > 511) {
+      fprintf(stderr,
+              "gesopt %s: --out %.80s...: path too long (%zu characters as an absolute path "
+              "with the store's file name; at most 511): choose a shorter --out\n",
+              cmd, dir, total);
+      return 2;
+    }
+  }
   if (fileio_mkdir_p(dir, &err) == GS_OK) return 0;
   /* fio's message starts with "DIR: " already */
   size_t dl = strlen(dir);
@@ -175,25 +276,6 @@ int cli_parse_support_choice(const char *cmd, const char *arg, support_kind *sup
   return 0;
 }
 
-/* Print one word for a POSIX shell (single quotes when needed). */
-static void print_shell_word(FILE *f, const char *w)
-{
-  int plain = *w != '\0';
-  for (const char *s = w; *s && plain; s++)
-    if (!strchr("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-+=.,:/@%", *s))
-      plain = 0;
-  if (plain) {
-    fputs(w, f);
-    return;
-  }
-  fputc('\'', f);
-  for (const char *s = w; *s; s++) {
-    if (*s == '\'') fputs("'\\''", f);
-    else fputc(*s, f);
-  }
-  fputc('\'', f);
-}
-
 void cli_print_resume(const char *cmd, const char *dir, int argc, char **argv)
 {
   fprintf(stderr,
@@ -203,7 +285,7 @@ void cli_print_resume(const char *cmd, const char *dir, int argc, char **argv)
           cmd, dir, cmd);
   for (int i = 0; i < argc; i++) {
     fputc(' ', stderr);
-    print_shell_word(stderr, argv[i]);
+    cli_print_shell_word(stderr, argv[i]);
   }
   fputc('\n', stderr);
 }
@@ -298,6 +380,7 @@ void cli_eval_choose(cli_eval *e, volatile int *stop)
 {
   memset(e, 0, sizeof *e);
   e->so.cancel = stop;
+  e->so.max_memory_bytes = cli_memory_limit();
   e->point_fn = par_point_sim;
   e->point_ctx = &e->so;
   e->static_fn = opt_static_ges;
@@ -338,9 +421,19 @@ int cli_study_begin(const char *cmd, cli_study *st, const gs_params *p, const ch
   }
   st->mpi_root = size > 1;
   s->mpi_base = st->mpi_root ? p : NULL;
-  /* --out is made usable before anything is simulated (see the top of this file) */
-  int rc = cli_prepare_out(cmd, out_dir);
+  int rc = cli_check_run(cmd, p, 0);
   if (rc) return rc;
+  /* --out is made usable before anything is simulated (see the top of this file) */
+  rc = cli_prepare_out(cmd, out_dir);
+  if (rc) return rc;
+  /* one process per run folder (io/lock.h); stale temporaries go */
+  char what[64];
+  snprintf(what, sizeof what, "gesopt %s", cmd);
+  int stale = 0;
+  if (run_lock_acquire(out_dir, what, &st->lock, &stale, &err) != GS_OK) return cli_report(cmd, &err);
+  if (stale > 0)
+    fprintf(stderr, "gesopt %s: removed %d temporary file%s left in %s by a killed run\n", cmd,
+            stale, stale == 1 ? "" : "s", out_dir);
   if (study_write_config(p, out_dir, &err) != GS_OK) return cli_report(cmd, &err);
   return 0;
 }
@@ -357,7 +450,10 @@ int cli_study_interrupted(const char *cmd, gs_status status, const char *out_dir
 
 void cli_study_destroy(cli_study *st)
 {
-  if (!st || !st->mpi_root) return;
+  if (!st) return;
+  run_lock_release(st->lock);
+  st->lock = NULL;
+  if (!st->mpi_root) return;
   par_mpi_stop_workers();
   par_mpi_finalize();
   st->mpi_root = 0;

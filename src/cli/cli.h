@@ -18,6 +18,7 @@
 #ifdef GS_TESTING
 #include "optim/testfn.h"
 #endif
+#include "io/lock.h"
 
 #include <getopt.h>
 #include <jansson.h>
@@ -68,6 +69,10 @@ int cli_parse_positive(const char *cmd, const char *option, const char *arg,
  * with OPTION as the origin, so the value meets the key's own range and its
  * message names both ("--speed operating.speed_rpm=3e6: operating.speed_rpm:
  * expected ..."); run cli_check afterwards.  0, or 2 after printing. */
+/* As cli_parse_positive, 0 allowed (--fr 0: no radial load, as the
+ * config's radial_load_N: 0 allows). */
+int cli_parse_nonnegative(const char *cmd, const char *option, const char *arg, double *value);
+
 int cli_apply_option(const char *cmd, gs_params *p, const char *option, const char *key,
                      const char *value);
 
@@ -161,6 +166,7 @@ typedef struct cli_study {
   study_setup s;     /* what study_*_run gets                              */
   int worker;        /* 1: this was an MPI rank >= 1; its work is done      */
   int mpi_root;      /* 1: rank 0 of several ranks (cli_study_destroy stops) */
+  run_lock *lock;    /* the out folder's lock (io/lock.h), rank 0          */
 } cli_study;
 
 /* Begin a study of config p into out_dir with jobs threads: catch SIGINT /
@@ -185,6 +191,32 @@ int cli_study_interrupted(const char *cmd, gs_status status, const char *out_dir
 void cli_study_destroy(cli_study *st);
 
 /* Commands. */
+/* The memory limit of one simulation (sim_options.max_memory_bytes): the
+ * environment's GESOPT_MAX_MEMORY_GB in bytes, or 0 (the default, half the
+ * physical memory, solve/sim_limits.h) when unset or not a positive
+ * number. */
+double cli_memory_limit(void);
+
+/* Before a command simulates: the tolerance sanity check (refused: exit 2;
+ * loose: a warning on stderr) and the memory estimate at the operating
+ * point and, when envelope, every envelope point (exit 2 with the
+ * estimate).  0 when the run may go ahead. */
+int cli_check_run(const char *cmd, const gs_params *p, int envelope);
+
+/* ---- results of a run folder (cli_results.c) ---- */
+
+/* DIR/best.yaml: the resolved config base with design d in ges.*, every
+ * number with the fewest digits that read back to the same double, so
+ * `gesopt simulate best.yaml` reproduces the design's level to the bit. */
+gs_status cli_write_design_yaml(const gs_params *base, const opt_design *d, const char *path,
+                                gs_error *err);
+
+/* 1 when DIR/best.json is the result of a completed (not interrupted) run. */
+int cli_has_complete_result(const char *dir);
+
+/* One word for a POSIX shell (single-quoted when it needs it). */
+void cli_print_shell_word(FILE *f, const char *w);
+
 int cmd_config(int argc, char **argv);
 int cmd_stiffness(int argc, char **argv);
 int cmd_static(int argc, char **argv);

@@ -8,6 +8,9 @@
  *                 transition_angle_deg), objective_dB, counts, per envelope
  *                 point the level of the best design and of the rigid
  *                 support, constraint values and margins;
+ *   best.yaml     the resolved config with the chosen design: `gesopt
+ *                 simulate best.yaml` reproduces its level to the bit
+ *                 (grid decimals, optim/design.h; cli_results.c);
  *   history.csv   every evaluation in order;
  *   store.sqlite  the evaluation store (optim/store.h);
  *   log.txt       one line per evaluation and event (appended on resume);
@@ -23,7 +26,16 @@
  * --resume replays the run from the start against DIR/store.sqlite; every
  * stored result is served from it (nothing is simulated twice), so the run
  * ends as an uninterrupted one would.  Without --resume an existing store is
- * refused (nothing is overwritten).
+ * refused (nothing is overwritten).  The store is keyed by the one
+ * simulation hash (io/sim_hash.h): a resume whose config changes any
+ * simulation input is refused as another model, naming the keys.
+ *
+ * The folder is locked for the run (io/lock.h: a second gesopt there exits
+ * 2 naming this one's PID), log.txt is appended to, and best.json,
+ * best.yaml, history.csv and report.html are replaced only by a run that
+ * completed (an interrupted one writes them only into a folder without a
+ * completed result); the design run uses the config's own settings and a
+ * cold start.
  *
  * --jobs N: N OpenMP threads over the envelope points of one design.
  * MPI: under `mpirun -np N gesopt optimise ...` rank 0 drives the optimiser
@@ -51,6 +63,8 @@
 #include "optim/par.h"
 #include "solve/sim.h"
 #include "optim/store.h"
+#include "io/lock.h"
+#include "io/sim_hash.h"
 
 #include <errno.h>
 #include <getopt.h>
@@ -86,6 +100,7 @@ void optimise_design_run(const gs_params *p, const opt_design *best, const char 
     memset(&o, 0, sizeof o);
     o.out_dir = out;
     o.cancel = stop;
+    o.max_memory_bytes = cli_memory_limit();
     gs_error e;
     gs_error_clear(&e);
     if (sim_run(q, &o, r, &e) != GS_OK) {
@@ -208,6 +223,7 @@ int cmd_optimise(int argc, char **argv)
   opt_result *res = gs_calloc(1, sizeof *res);
   opt_store *store = NULL;
   opt_run *run = NULL;
+  run_lock *lock = NULL;
   FILE *logf = NULL;
   if (!p || !res) {
     fprintf(stderr, "gesopt optimise: out of memory\n");
@@ -232,12 +248,30 @@ int cmd_optimise(int argc, char **argv)
     goto cleanup;
   }
 
+  if (!use_test && (rc = cli_check_run("optimise", p, 1)) != 0) goto cleanup;
   char dir[1024], path[1200];
   if (out) snprintf(dir, sizeof dir, "%s", out);
   else default_out(c.file, dir, sizeof dir);
+  /* a resume of nothing creates no folder */
+  snprintf(path, sizeof path, "%s/store.sqlite", dir);
+  if (resume && access(path, F_OK) != 0) {
+    fprintf(stderr, "gesopt optimise: store %s: not found: nothing to resume\n", path);
+    rc = 2;
+    goto cleanup;
+  }
   /* made usable before anything runs; unusable is bad usage (cli.c) */
   if ((rc = cli_prepare_out("optimise", dir)) != 0) goto cleanup;
-  unsigned long long hash = cfg_model_hash(p);
+  /* one process per run folder (io/lock.h); stale temporaries go */
+  int stale = 0;
+  if (run_lock_acquire(dir, "gesopt optimise", &lock, &stale, &err) != GS_OK) {
+    rc = cli_report("optimise", &err);
+    goto cleanup;
+  }
+  if (stale > 0)
+    fprintf(stderr, "gesopt optimise: removed %d temporary file%s left in %s by a killed run\n",
+            stale, stale == 1 ? "" : "s", dir);
+  /* the one simulation hash (io/sim_hash.h), as the studies use it */
+  unsigned long long hash = cfg_sim_hash(p);
   if (use_test) hash ^= 0x7e57f00d7e57f00dULL;
   json_t *cj = cfg_to_json(p);
   char *cjs = cj ? json_dumps(cj, JSON_COMPACT | JSON_SORT_KEYS) : NULL;
@@ -250,7 +284,8 @@ int cmd_optimise(int argc, char **argv)
     goto cleanup;
   }
   snprintf(path, sizeof path, "%s/log.txt", dir);
-  logf = fopen(path, resume ? "a" : "w");
+  /* appended to, always: a refused or earlier run's lines stay */
+  logf = fopen(path, "a");
   if (!logf) {
     fprintf(stderr, "gesopt optimise: %s: cannot write: %s\n", path, strerror(errno));
     free(cjs);
@@ -291,21 +326,35 @@ int cmd_optimise(int argc, char **argv)
   }
   st = opt_solve(run, res, &err);
   if (cb.tty) fputc('\n', stderr);
+  /* Outputs are replaced only by a run that completed (or, interrupted, when
+   * DIR holds no completed result yet): a failed or interrupted resume
+   * never clobbers a finished best.json, history.csv or report.html. */
+  int complete = st == GS_OK;
+  int write_out = res->found && (complete || (st == GS_EINTR && !cli_has_complete_result(dir)));
   gs_error werr;
   gs_error_clear(&werr);
-  snprintf(path, sizeof path, "%s/history.csv", dir);
-  gs_status wst = opt_write_history(run, path, &werr);
-  snprintf(path, sizeof path, "%s/best.json", dir);
-  if (wst == GS_OK && res->found) wst = opt_write_best(run, res, path, &werr);
-  if (wst == GS_OK) wst = study_write_config(p, dir, &werr);
-  if (wst == GS_OK && st == GS_OK && res->found && !use_test) optimise_design_run(p, &res->best, dir, stop, logf);
-  if (wst == GS_OK && res->found) {
+  gs_status wst = GS_OK;
+  if (write_out) {
+    snprintf(path, sizeof path, "%s/history.csv", dir);
+    wst = opt_write_history(run, path, &werr);
+    snprintf(path, sizeof path, "%s/best.json", dir);
+    if (wst == GS_OK) wst = opt_write_best(run, res, path, &werr);
+    snprintf(path, sizeof path, "%s/best.yaml", dir);
+    if (wst == GS_OK) wst = cli_write_design_yaml(p, &res->best, path, &werr);
+    if (wst == GS_OK) wst = study_write_config(p, dir, &werr);
+  }
+  if (write_out && wst == GS_OK && complete && !use_test) optimise_design_run(p, &res->best, dir, stop, logf);
+  if (write_out && wst == GS_OK) {
     /* the report is a convenience: a failure to draw it is told, not fatal */
     gs_error rerr;
     gs_error_clear(&rerr);
     if (report_write(dir, &rerr) != GS_OK) cli_report("optimise", &rerr);
   }
-  if (wst != GS_OK) cli_report("optimise", &werr);
+  if (wst != GS_OK) {
+    cli_report("optimise", &werr);
+    fprintf(stderr, "gesopt optimise: the results were not written completely; the store %s/"
+                    "store.sqlite holds every evaluation (resume to write them)\n", dir);
+  }
 
   if (res->found) {
     printf("best design: n = %d, H = %.4f mm, H' = %.4f mm, alpha = %.4f deg%s\n", res->best.n,
@@ -313,18 +362,27 @@ int cmd_optimise(int argc, char **argv)
            res->feasible ? "" : " (INFEASIBLE: no feasible design found)");
     printf("objective: %.4f dB (%s); %d evaluations, %d simulations, %d served from the store\n",
            res->objective, res->stop_reason, res->evaluations, res->simulations, res->served);
-    printf("results in %s/\n", dir);
+    if (write_out && wst == GS_OK) printf("results in %s/\n", dir);
+    else if (!write_out) printf("results in %s/ left as they were (this run did not complete)\n", dir);
   }
   if (st == GS_EINTR) {
     fprintf(stderr, "gesopt optimise: interrupted; everything done so far is in %s/store.sqlite\n"
-                    "gesopt optimise: resume with: gesopt optimise %s --out %s --resume",
-            dir, c.file, dir);
-    for (int i = 0; i < c.nsets; i++) fprintf(stderr, " --set '%s'", c.sets[i]);
+                    "gesopt optimise: resume with: gesopt optimise ",
+            dir);
+    cli_print_shell_word(stderr, c.file);
+    fputs(" --out ", stderr);
+    cli_print_shell_word(stderr, dir);
+    fputs(" --resume", stderr);
+    for (int i = 0; i < c.nsets; i++) {
+      fputs(" --set ", stderr);
+      cli_print_shell_word(stderr, c.sets[i]);
+    }
     if (jobs > 1) fprintf(stderr, " --jobs %d", jobs);
     fputc('\n', stderr);
     rc = 1;
   } else if (st != GS_OK) {
     rc = cli_report("optimise", &err);
+    fprintf(stderr, "gesopt optimise: the run failed; the results in %s/ were not replaced\n", dir);
   } else if (wst != GS_OK) {
     rc = 1;
   } else if (!res->found || strncmp(res->status, "failed", 6) == 0 ||
@@ -338,6 +396,7 @@ cleanup:
   opt_destroy(run);
   store_destroy(store);
   if (logf) fclose(logf);
+  run_lock_release(lock);
   gs_free(res);
   gs_free(p);
 finish:

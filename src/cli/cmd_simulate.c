@@ -73,6 +73,7 @@ static int run_one(const gs_params *p, const char *label, const char *out_dir, i
   o.out_dir = out_dir;
   o.progress = progress;
   o.cancel = stop;
+  o.max_memory_bytes = cli_memory_limit();
   if (progress) {
     o.on_progress = print_progress;
     o.progress_ctx = &pc;
@@ -194,7 +195,7 @@ int cmd_simulate(int argc, char **argv)
   while ((ch = getopt_long(argc, argv, "f:n:S:o:c" CLI_COMMON_SHORTOPTS, opts, NULL)) != -1) {
     switch (ch) {
     case 'f':
-      if (cli_parse_positive("simulate", "--fr", optarg, &fr)) return 2;
+      if (cli_parse_nonnegative("simulate", "--fr", optarg, &fr)) return 2;
       fr_arg = optarg;
       break;
     case 'n':
@@ -222,6 +223,7 @@ int cmd_simulate(int argc, char **argv)
     return 2;
   if (!have_support) support = p.model.support;
   if ((fr_arg || speed_arg) && cli_check("simulate", &p)) return 2;
+  if ((rc = cli_check_run("simulate", &p, 0)) != 0) return rc;
   if (out_dir && cli_prepare_out("simulate", out_dir)) return 2;
   if (out_dir) {
     /* the resolved config beside the results: `gesopt report DIR` reads

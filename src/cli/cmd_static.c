@@ -101,7 +101,7 @@ int cmd_static(int argc, char **argv)
   while ((ch = getopt_long(argc, argv, "f:n:S:" CLI_COMMON_SHORTOPTS, opts, NULL)) != -1) {
     switch (ch) {
     case 'f':
-      if (cli_parse_positive("static", "--fr", optarg, &fr)) return 2;
+      if (cli_parse_nonnegative("static", "--fr", optarg, &fr)) return 2;
       fr_arg = optarg;
       break;
     case 'n':

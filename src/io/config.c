@@ -50,6 +50,7 @@
  */
 #include "io/config.h"
 #include "base/alloc.h"
+#include "io/yaml_limits.h"
 #include "base/util.h"
 
 #include <yaml.h>
@@ -1359,6 +1360,16 @@ static void load_text(ctx *c, const char *buf, size_t len)
   yaml_parser_t ps;
   yaml_document_t doc, extra;
   int have_doc = 0;
+  /* depth and size caps before libyaml, whose time grows with depth^2 */
+  {
+    char why[200];
+    unsigned long line, col;
+    if (yaml_check_limits(buf, len, why, sizeof why, &line, &col) != 0) {
+      yaml_mark_t m = {0, line, col};
+      report(c, &m, "%s", why);
+      return;
+    }
+  }
   if (!yaml_parser_initialize(&ps)) {
     gs_error_add(c->err, GS_ENOMEM, "%s: out of memory", c->file);
     c->nerr++;
@@ -1435,6 +1446,14 @@ static void set_one(ctx *c, const char *assignment, const char *origin)
     goto cleanup;
   }
   const char *val = eq + 1;
+  {
+    char why[200];
+    unsigned long line, col;
+    if (yaml_check_limits(val, strlen(val), why, sizeof why, &line, &col) != 0) {
+      report(c, NULL, "value: %s", why);
+      goto cleanup;
+    }
+  }
   if (!yaml_parser_initialize(&ps)) {
     gs_error_add(c->err, GS_ENOMEM, "%s: out of memory", c->origin);
     c->nerr++;

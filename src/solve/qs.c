@@ -370,6 +370,21 @@ gs_status qs_solve(const gs_params *p, qs_result *r, gs_error *err)
     }
     model_set_load_scale(c.m, 1.0);
   }
+  if (!ok && last <= QS_TOL_X) {
+    /* The residual is relative to F_ref = max(F_r, 1 N).  With a small
+     * F_r (none at all, with preload or with the rollers held on the outer
+     * race by their centrifugal force) the forces in balance are the
+     * roller loads, and the roundoff of a residual of 20-100 N loads
+     * exceeds 1e-9 N: a step that has converged is then judged relative to
+     * the largest roller load, inner or outer race.  At an ordinary F_r
+     * this test is never reached. */
+    model_probe pq;
+    (void)residual(&c, c.x, c.R);
+    model_probe_state(c.m, 0.0, c.y, &pq);
+    double qref = pq.q_max;
+    for (int j = 0; j < c.Z; j++) qref = fmax(qref, fmax(pq.q_inner[j], pq.q_outer[j]));
+    if (qref > c.Fref && res * c.Fref <= QS_TOL_F * qref) ok = 1;
+  }
   r->iterations = iters;
   r->residual = res;
   r->converged = ok;

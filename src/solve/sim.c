@@ -88,6 +88,7 @@
  */
 #include "solve/sim.h"
 #include "solve/sim_impl.h"
+#include "solve/sim_limits.h"
 
 #include "base/alloc.h"
 #include "base/units.h"
@@ -497,7 +498,7 @@ typedef enum phase { PH_SETTLE, PH_MEASURE, PH_DONE } phase;
 typedef struct loop_state {
   steady_detector det;  /* the settling windows' steady detector          */
   int max_windows;      /* settling windows allowed                       */
-  double t_cap;         /* CVODE's stop time, s                           */
+  double tout;          /* CVODE's tout, s (one cage revolution: below)   */
   long k;               /* next sample index: t_k = k / f_s               */
   long cur_window;      /* settling window of the last sample             */
   int windows;          /* settling windows closed                        */
@@ -514,6 +515,10 @@ static gs_status run_prepare(run *R, sim_result *r, gs_error *err, int *go)
   const gs_params *p = R->p;
   *go = 0;
   gs_status st = check_params(p, err);
+  /* the sample buffers' size from the settings, before any allocation, and
+   * tolerances too loose for a meaningful level (sim_limits.h) */
+  if (!st) st = sim_check_memory(p, R->opt ? R->opt->max_memory_bytes : 0.0, err);
+  if (!st) st = sim_check_tolerances(p, NULL, 0, err);
   if (st) return st;
   R->omega_c0 = sim_nominal_cage_speed(p);
   R->Tc = 2.0 * GS_PI / R->omega_c0;
@@ -556,7 +561,12 @@ static void loop_init(const run *R, loop_state *S)
   /* steady.max_revolutions caps the whole simulated time, measurement
    * window included (as config.c checks it) */
   S->max_windows = (int)floor(p->steady.max_revolutions - p->steady.measure_revolutions + 1e-9);
-  S->t_cap = (p->steady.max_revolutions + 1.0) * R->Tc;
+  /* CV_ONE_STEP: tout only sets the first step's estimate (CVODE's cvHin
+   * bounds h0 by |tout - t0|), so it must be a quantity every run uses, one
+   * nominal cage revolution, never the cap steady.max_revolutions, which
+   * changed the trajectory of runs that never reach it (docs/optimiser.md,
+   * the decimal grid) */
+  S->tout = R->Tc;
   S->k = 0;
   S->cur_window = 0;
   S->windows = 0;
@@ -570,13 +580,16 @@ static void not_steady_reason(const run *R, sim_result *r, const loop_state *S)
   const gs_params *p = R->p;
   const steady_detector *det = &S->det;
   const int windows = S->windows;
-  if (det->worst_metric >= 0)
+  /* the metric that failed by the largest factor, not the one that moved
+   * most (steady.h) */
+  if (det->failed_metric >= 0)
     snprintf(r->reason, sizeof r->reason,
              "not steady after %d cage revolutions: %s differs by %.3g%% between the last "
              "two blocks of %d windows (allowed %.3g%%: tolerance %.3g%% or the scatter; "
              "cap %g revolutions incl. %g measured)",
-             windows, steady_metric_name(det->worst_metric), 100.0 * det->worst,
-             p->steady.windows, 100.0 * det->allowance[det->worst_metric],
+             windows, steady_metric_name(det->failed_metric),
+             100.0 * det->change[det->failed_metric], p->steady.windows,
+             100.0 * det->allowance[det->failed_metric],
              100.0 * p->steady.tolerance, p->steady.max_revolutions,
              p->steady.measure_revolutions);
   else
@@ -665,7 +678,7 @@ static void integrate(run *R, sim_result *r, loop_state *S)
   const gs_params *p = R->p;
   const sim_options *opt = R->opt;
   while (S->ph != PH_DONE) {
-    int flag = CVode(R->cv, S->t_cap, R->y, &S->t, CV_ONE_STEP);
+    int flag = CVode(R->cv, S->tout, R->y, &S->t, CV_ONE_STEP);
     if (flag < 0) {
       char *name = CVodeGetReturnFlagName(flag);
       r->status = (flag == CV_RHSFUNC_FAIL || flag == CV_FIRST_RHSFUNC_ERR ||

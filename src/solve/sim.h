@@ -126,6 +126,8 @@ typedef struct sim_options {
    * Called from the thread that runs sim_run. */
   void (*on_progress)(void *ctx, const sim_progress *p);
   void *progress_ctx;
+  double max_memory_bytes;     /* refuse a run estimated above this (bytes;
+                                  0: half the physical memory), sim_limits.h */
 } sim_options;
 
 /* Run one simulation.  Returns GS_OK when the run produced a result (steady

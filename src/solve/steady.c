@@ -19,6 +19,7 @@ void steady_init(steady_detector *d, int k, double tol, const double *floor)
   d->head = 0;
   d->worst = NAN;
   d->worst_metric = -1;
+  d->failed_metric = -1;
   d->steady = 0;
 }
 
@@ -29,8 +30,10 @@ static int two_block_test(steady_detector *d)
 {
   const int k = d->k, n = 2 * k;
   int pass = 1;
+  double worst_ratio = 0.0;
   d->worst = 0.0;
   d->worst_metric = 0;
+  d->failed_metric = -1;
   for (int j = 0; j < STEADY_METRICS; j++) {
     double a = 0.0, b = 0.0;
     /* slot (head + i) mod n holds the i-th oldest window */
@@ -52,7 +55,14 @@ static int two_block_test(steady_detector *d)
     double allow = fmax(d->tol * den, STEADY_Z * s * sqrt(2.0 / k));
     d->change[j] = den > 0.0 ? diff / den : 0.0;
     d->allowance[j] = den > 0.0 ? allow / den : 0.0;
-    if (diff > allow) pass = 0;
+    if (diff > allow) {
+      pass = 0;
+      double ratio = allow > 0.0 ? diff / allow : (double)INFINITY;
+      if (d->failed_metric < 0 || ratio > worst_ratio) {
+        worst_ratio = ratio;
+        d->failed_metric = j;
+      }
+    }
     if (d->change[j] > d->worst) {
       d->worst = d->change[j];
       d->worst_metric = j;

@@ -30,7 +30,11 @@
  * restarts the count.
  *
  * `worst` is the largest relative difference |B - A| / max(|A|, |B|,
- * floor) of the last test, `worst_metric` its index, for messages.
+ * floor) of the last test, `worst_metric` its index (progress lines).
+ * `failed_metric` is the metric that failed the last test by the largest
+ * factor |B - A| / allowance (-1 when every metric passed): the one a
+ * not-steady message must name, which need not be the one that moved most
+ * (a noisy metric can move more and still be within its scatter).
  */
 #ifndef GS_STEADY_H
 #define GS_STEADY_H
@@ -50,6 +54,7 @@ typedef struct steady_detector {
   double allowance[STEADY_METRICS]; /* relative allowance of that test   */
   double worst;                   /* largest change of the last test     */
   int worst_metric;               /* its index (-1 before 2k windows)    */
+  int failed_metric;              /* the most failing one, -1: none      */
   int steady;                     /* 1 once steady                       */
 } steady_detector;
 

@@ -1,0 +1,19 @@
+/*
+ * store_diff.h - which config keys differ between the run that made a store
+ * and the config that now opens it, for the "made with another model"
+ * refusal (store.c): the user learns what changed, not only that a hash
+ * did.
+ */
+#ifndef GS_STORE_DIFF_H
+#define GS_STORE_DIFF_H
+
+#include <stddef.h>
+
+/* Compare two cfg_to_json documents (JSON text) section by section and
+ * write "key: old -> new; ..." for at most max keys that differ into out
+ * (size bytes), "" when none differ or either text does not parse.
+ * Returns the number of differing keys. */
+int store_config_diff(const char *old_json, const char *new_json, int max, char *out,
+                      size_t size);
+
+#endif

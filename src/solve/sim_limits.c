@@ -1,0 +1,91 @@
+/*
+ * sim_limits.c - the memory estimate of one simulation (see sim_limits.h).
+ */
+#include "solve/sim_limits.h"
+
+#include "base/units.h"
+#include "solve/sim.h"
+
+#include <math.h>
+#include <unistd.h>
+
+/* Upper bound of the state length (20 rollers x 6 + rings, cage, ring
+ * modes, spatial dofs): only the small CVODE term depends on it. */
+#define SIM_STATE_MAX 512.0
+
+double sim_default_memory_limit(void)
+{
+  long pages = sysconf(_SC_PHYS_PAGES), size = sysconf(_SC_PAGESIZE);
+  if (pages <= 0 || size <= 0) return 1024.0 * 1024.0 * 1024.0;
+  return 0.5 * (double)pages * (double)size;
+}
+
+sim_estimate sim_estimate_memory(const gs_params *p, double limit_bytes)
+{
+  sim_estimate e;
+  double wc = sim_nominal_cage_speed(p);
+  double Tc = wc > 0.0 ? 2.0 * GS_PI / wc : (double)INFINITY;
+  double fs = p->steady.sample_rate;
+  e.samples = floor(p->steady.measure_revolutions * Tc * fs);
+  e.window = ceil(Tc * fs) + 2.0;
+  double n = SIM_STATE_MAX;
+  double cvode = (6.0 + 10.0) * n * 8.0 + n * n * 8.0;
+  e.bytes = 144.0 * e.samples + 16.0 * e.window + cvode;
+  e.limit = limit_bytes > 0.0 ? limit_bytes : sim_default_memory_limit();
+  return e;
+}
+
+typedef struct tol_rule {
+  const char *key;
+  double refuse;        /* above this: refused                            */
+  double value;
+} tol_rule;
+
+gs_status sim_check_tolerances(const gs_params *p, char *warn, size_t warn_size, gs_error *err)
+{
+  const tol_rule rules[] = {
+    {"solver.rtol", 1e-2, p->solver.rtol},
+    {"solver.atol_position_m", 1e-6, p->solver.atol_position},
+    {"solver.atol_velocity_m_s", 1e-2, p->solver.atol_velocity},
+    {"solver.atol_angle_rad", 1e-4, p->solver.atol_angle},
+    {"solver.atol_rate_rad_s", 1.0, p->solver.atol_rate},
+    {"steady.tolerance", 0.5, p->steady.tolerance},
+  };
+  size_t wn = 0;
+  if (warn && warn_size) warn[0] = '\0';
+  gs_status st = GS_OK;
+  for (size_t i = 0; i < sizeof rules / sizeof rules[0]; i++) {
+    const tol_rule *r = &rules[i];
+    if (r->value > r->refuse) {
+      gs_error_add(err, GS_EINPUT,
+                   "%s = %g: too loose for a meaningful level (at most %g; the level measures "
+                   "motions of micrometres, which such a tolerance does not resolve)",
+                   r->key, r->value, r->refuse);
+      st = GS_EINPUT;
+    } else if (r->value > 0.1 * r->refuse && warn && wn + 1 < warn_size) {
+      int n = snprintf(warn + wn, warn_size - wn,
+                       "%s%s = %g is loose (above %g): expect the level to move by tenths of a "
+                       "dB or more with tighter settings (simulate --convergence)",
+                       wn ? "\n" : "", r->key, r->value, 0.1 * r->refuse);
+      if (n > 0) wn += (size_t)n < warn_size - wn ? (size_t)n : warn_size - wn - 1;
+    }
+  }
+  return st;
+}
+
+gs_status sim_check_memory(const gs_params *p, double limit_bytes, gs_error *err)
+{
+  sim_estimate e = sim_estimate_memory(p, limit_bytes);
+  if (e.bytes <= e.limit) return GS_OK;
+  const double GB = 1024.0 * 1024.0 * 1024.0;
+  double rpm = p->operating.speed / GS_RPM;
+  return gs_error_set(err, GS_EINPUT,
+                      "this run would reserve about %.3g GB (%.3g measurement samples: "
+                      "steady.measure_revolutions %g x the cage period %.3g s at %g rpm x "
+                      "steady.sample_rate_Hz %g), more than the limit of %.3g GB; lower the "
+                      "sample rate or the measured revolutions, or raise the limit with "
+                      "GESOPT_MAX_MEMORY_GB",
+                      e.bytes / GB, e.samples, p->steady.measure_revolutions,
+                      e.window / (p->steady.sample_rate > 0.0 ? p->steady.sample_rate : 1.0), rpm,
+                      p->steady.sample_rate, e.limit / GB);
+}
