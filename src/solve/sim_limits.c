@@ -7,6 +7,7 @@
 #include "solve/sim.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <unistd.h>
 
 /* Upper bound of the state length (20 rollers x 6 + rings, cage, ring
@@ -38,18 +39,21 @@ sim_estimate sim_estimate_memory(const gs_params *p, double limit_bytes)
 typedef struct tol_rule {
   const char *key;
   double refuse;        /* above this: refused                            */
+  double warn;          /* above this: a warning                          */
   double value;
 } tol_rule;
 
 gs_status sim_check_tolerances(const gs_params *p, char *warn, size_t warn_size, gs_error *err)
 {
   const tol_rule rules[] = {
-    {"solver.rtol", 1e-2, p->solver.rtol},
-    {"solver.atol_position_m", 1e-6, p->solver.atol_position},
-    {"solver.atol_velocity_m_s", 1e-2, p->solver.atol_velocity},
-    {"solver.atol_angle_rad", 1e-4, p->solver.atol_angle},
-    {"solver.atol_rate_rad_s", 1.0, p->solver.atol_rate},
-    {"steady.tolerance", 0.5, p->steady.tolerance},
+    {"solver.rtol", 1e-2, 1e-3, p->solver.rtol},
+    {"solver.atol_position_m", 1e-6, 1e-7, p->solver.atol_position},
+    {"solver.atol_velocity_m_s", 1e-2, 1e-3, p->solver.atol_velocity},
+    {"solver.atol_angle_rad", 1e-4, 1e-5, p->solver.atol_angle},
+    {"solver.atol_rate_rad_s", 1.0, 0.1, p->solver.atol_rate},
+    /* a loose steady test measures a transient: a biased level, not a
+     * meaningless one (short check runs use it on purpose) */
+    {"steady.tolerance", (double)INFINITY, 0.2, p->steady.tolerance},
   };
   size_t wn = 0;
   if (warn && warn_size) warn[0] = '\0';
@@ -62,11 +66,11 @@ gs_status sim_check_tolerances(const gs_params *p, char *warn, size_t warn_size,
                    "motions of micrometres, which such a tolerance does not resolve)",
                    r->key, r->value, r->refuse);
       st = GS_EINPUT;
-    } else if (r->value > 0.1 * r->refuse && warn && wn + 1 < warn_size) {
+    } else if (r->value > r->warn && warn && wn + 1 < warn_size) {
       int n = snprintf(warn + wn, warn_size - wn,
                        "%s%s = %g is loose (above %g): expect the level to move by tenths of a "
                        "dB or more with tighter settings (simulate --convergence)",
-                       wn ? "\n" : "", r->key, r->value, 0.1 * r->refuse);
+                       wn ? "\n" : "", r->key, r->value, r->warn);
       if (n > 0) wn += (size_t)n < warn_size - wn ? (size_t)n : warn_size - wn - 1;
     }
   }

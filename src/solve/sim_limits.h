@@ -53,11 +53,12 @@ gs_status sim_check_memory(const gs_params *p, double limit_bytes, gs_error *err
  * about 74.5 dB is right).  Refused (GS_EINPUT), with the reason:
  *   solver.rtol > 1e-2;  solver.atol_position_m > 1e-6 (the Hertz
  *   deflection and the clearance are a few um);  solver.atol_velocity_m_s
- *   > 1e-2;  solver.atol_angle_rad > 1e-4;  solver.atol_rate_rad_s > 1;
- *   steady.tolerance > 0.5 (windows that differ by more than half pass).
+ *   > 1e-2;  solver.atol_angle_rad > 1e-4;  solver.atol_rate_rad_s > 1.
  * Warned (text in warn): ten times tighter than each of those bounds
  * (rtol > 1e-3, ...), where the level still moves by tenths of a dB or
- * more (docs/validation.md, convergence). */
+ * more (docs/validation.md, convergence), and steady.tolerance > 0.2 (the
+ * measurement may start on a transient: a biased level, not a meaningless
+ * one, so never refused; short check runs use 0.9). */
 gs_status sim_check_tolerances(const gs_params *p, char *warn, size_t warn_size, gs_error *err);
 
 #endif
