@@ -154,6 +154,16 @@ Test(h14_store, one_hash_covers_every_key_group)
     cr_expect_neq(cfg_sim_hash(&q), h0, "%s does not change the store key", group_keys[i]);
     cr_expect_eq(study_hash(&q), cfg_sim_hash(&q));
   }
+  /* the model-form keys (enums) */
+  static const char *const forms[] = {"ring.flexure=quasi_static", "ges.coupling=radial",
+                                      "model.dof=spatial", "solver.linear_solver=dense"};
+  for (size_t i = 0; i < sizeof forms / sizeof forms[0]; i++) {
+    gs_params q = p;
+    gs_error e;
+    gs_error_clear(&e);
+    cr_assert_eq(cfg_set(&q, forms[i], "test", &e), GS_OK, "%s: %s", forms[i], e.msg);
+    cr_expect_neq(cfg_sim_hash(&q), h0, "%s does not change the store key", forms[i]);
+  }
   /* the coordinates of a point key its row by themselves, not the hash */
   gs_params q = p;
   q.operating.radial_load = 1234.5;
