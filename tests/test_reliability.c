@@ -215,11 +215,26 @@ Test(rel_signal, sigterm_stops_a_sweep_cleanly_and_it_resumes, .timeout = 120)
   const char *const *args =
       RARGS("sweep", CFG, "--vary", "operating.speed_rpm=6000:9750:250", SWEEP_SETS, "--out", out,
             "--json");
-  /* about 0.2-0.25 s per coarse point on this machine: 16 points take
-   * 3.5-4 s, so the signal at 1.6 s falls well inside the sweep (8 points
-   * finished in 1.7-2.0 s, a race with the signal) */
+  /* about 0.2-0.25 s per coarse point on an idle machine: 16 points take
+   * 3.5-4 s, so the signal at 1.6 s falls well inside the sweep.  On a
+   * loaded machine a point takes several times that: the wait is scaled by
+   * the time a one-point sweep of the same settings takes now (2.5 of
+   * them: start-up and a few points, far from all 16). */
+  char one[600];
+  snprintf(one, sizeof one, "%s/one", dir);
+  struct timespec t0, t1;
+  clock_gettime(CLOCK_MONOTONIC, &t0);
+  rel_run r1;
+  rel_exec(&r1, dir,
+           RARGS("sweep", CFG, "--vary", "operating.speed_rpm=6000", SWEEP_SETS, "--out", one),
+           60.0);
+  clock_gettime(CLOCK_MONOTONIC, &t1);
+  cr_assert_eq(r1.status, 0, "one-point sweep: %s", r1.err);
+  rel_free(&r1);
+  double t_one = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
+  double w = fmin(fmax(1.6, 2.5 * t_one), 20.0);
   pid_t pid = helpers_spawn(dir, args);
-  const struct timespec wait = {1, 600000000};
+  const struct timespec wait = {(time_t)w, (long)((w - floor(w)) * 1e9)};
   nanosleep(&wait, NULL);
   cr_assert_eq(kill(pid, SIGTERM), 0);
   rel_run r;
