@@ -974,13 +974,15 @@ static json_t *jreal(double v)
   return isfinite(v) ? json_real(v) : json_null();
 }
 
+/* The grid decimals (design.h), which read back as the design's doubles. */
 static json_t *jdesign(const opt_design *d)
 {
   json_t *o = json_object();
+  opt_key k = design_key(d);
   json_object_set_new(o, "arc_count", json_integer(d->n));
-  json_object_set_new(o, "beam_thickness_mm", json_real(d->H * 1e3));
-  json_object_set_new(o, "groove_gap_mm", json_real(d->Hp * 1e3));
-  json_object_set_new(o, "transition_angle_deg", json_real(d->alpha * 180.0 / M_PI));
+  json_object_set_new(o, "beam_thickness_mm", json_real(design_key_value(&k, OPT_H)));
+  json_object_set_new(o, "groove_gap_mm", json_real(design_key_value(&k, OPT_HP)));
+  json_object_set_new(o, "transition_angle_deg", json_real(design_key_value(&k, OPT_ALPHA)));
   return o;
 }
 
