@@ -441,7 +441,6 @@ Test(h14_failsafe, a_damaged_store_is_refused_before_anything_is_written, .timeo
   for (size_t i = 0; i < sizeof kept / sizeof kept[0]; i++) {
     snprintf(a, sizeof a, "%s/%s", out, kept[i]);
     snprintf(b, sizeof b, "%s/B/%s", dir, kept[i]);
-    if (access(b, F_OK) != 0) continue; /* the staged strategy writes no best.yaml yet */
     cr_expect(h_same_file(a, b), "%s was replaced", kept[i]);
   }
   unsetenv("GESOPT_TEST_OBJECTIVE");

@@ -95,14 +95,24 @@ int optimise_staged(const optimise_ctx *x)
   st = stage_solve(run, res, &err);
   if (x->tty) fputc('\n', stderr);
   char path[4200];
-  snprintf(path, sizeof path, "%s/history.csv", x->dir);
-  gs_status wst = stage_write_history(run, path, &werr);
-  snprintf(path, sizeof path, "%s/best.json", x->dir);
-  if (wst == GS_OK && res->found) wst = stage_write_best(run, res, path, &werr);
-  if (wst == GS_OK) wst = study_write_config(x->p, x->dir, &werr);
-  if (wst == GS_OK && st == GS_OK && res->found && !x->use_test)
+  /* outputs are replaced only by a run that completed (or, interrupted,
+   * in a folder without a completed result), as cmd_optimise.c */
+  int complete = st == GS_OK;
+  int write_out =
+      res->found && (complete || (st == GS_EINTR && !cli_has_complete_result(x->dir)));
+  gs_status wst = GS_OK;
+  if (write_out) {
+    snprintf(path, sizeof path, "%s/history.csv", x->dir);
+    wst = stage_write_history(run, path, &werr);
+    snprintf(path, sizeof path, "%s/best.json", x->dir);
+    if (wst == GS_OK) wst = stage_write_best(run, res, path, &werr);
+    snprintf(path, sizeof path, "%s/best.yaml", x->dir);
+    if (wst == GS_OK) wst = cli_write_design_yaml(x->p, &res->best, path, &werr);
+    if (wst == GS_OK) wst = study_write_config(x->p, x->dir, &werr);
+  }
+  if (write_out && wst == GS_OK && complete && !x->use_test)
     optimise_design_run(stage_confirm_params(run), &res->best, x->dir, x->stop, x->log);
-  if (wst == GS_OK && res->found) {
+  if (write_out && wst == GS_OK) {
     gs_error rerr;
     gs_error_clear(&rerr);
     if (report_write(x->dir, &rerr) != GS_OK) cli_report("optimise", &rerr);
@@ -115,18 +125,28 @@ int optimise_staged(const optimise_ctx *x)
            res->feasible ? "" : " (INFEASIBLE: no feasible design found)");
     printf("objective: %.4f dB (%s, confirmed at %s)\n", res->objective,
            obj_kind_name(x->p->design.objective), res->stage[2].fidelity);
-    printf("results in %s/\n", x->dir);
+    if (write_out && wst == GS_OK) printf("results in %s/\n", x->dir);
+    else if (!write_out) printf("results in %s/ left as they were (this run did not complete)\n", x->dir);
   }
   if (st == GS_EINTR) {
     fprintf(stderr, "gesopt optimise: interrupted; everything done so far is in %s/store*.sqlite\n"
-                    "gesopt optimise: resume with: gesopt optimise %s --out %s --resume",
-            x->dir, x->c->file, x->dir);
-    for (int i = 0; i < x->c->nsets; i++) fprintf(stderr, " --set '%s'", x->c->sets[i]);
+                    "gesopt optimise: resume with: gesopt optimise ",
+            x->dir);
+    cli_print_shell_word(stderr, x->c->file);
+    fputs(" --out ", stderr);
+    cli_print_shell_word(stderr, x->dir);
+    fputs(" --resume", stderr);
+    for (int i = 0; i < x->c->nsets; i++) {
+      fputs(" --set ", stderr);
+      cli_print_shell_word(stderr, x->c->sets[i]);
+    }
     if (x->jobs > 1) fprintf(stderr, " --jobs %d", x->jobs);
     fputc('\n', stderr);
     rc = 1;
   } else if (st != GS_OK) {
     rc = cli_report("optimise", &err);
+    fprintf(stderr, "gesopt optimise: the run failed; the results in %s/ were not replaced\n",
+            x->dir);
   } else if (wst != GS_OK) {
     rc = 1;
   } else if (!res->found || !res->feasible) {
