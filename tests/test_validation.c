@@ -9,11 +9,12 @@
  *    midpoint rule of (K_l / l) int <delta - c(x)>^(10/9) dx with the
  *    logarithmic crown c = c_e ln(1 / (1 - (1 - 1/e) u^2)), u = 2|x|/l.
  *    Its rms deviation over the approaches of the reference point
- *    (0.05..1.1 um) falls only like 1/N (every slice that engages adds
- *    a near-step of stiffness): this is why the level needs many slices
- *    (docs/validation.md section 1).  Independent numbers, from
+ *    (0.05..1.1 um) falls faster than first order in 1/N: the exact
+ *    per-slice integral (contact.h) leaves only the linear crown across a
+ *    slice.  At N = 10 it stays below a quarter of the centre-point slice
+ *    rule's, whose first-order numbers come independently from
  *    results/convergence/slice_stiffness.py: 0.143 (N = 10), 0.055 (24),
- *    0.019 (64).
+ *    0.019 (64) (docs/validation.md section 1).
  * 2. The GES stiffness trends (src/physics/ges.h, MODEL.md section 9) used to
  *    explain the H, H', alpha studies: H' enters only through the beam
  *    radius R = D_i/2 + t_s + H' + H/2 (moving H' by d and D_i by -2 d

@@ -81,7 +81,6 @@ static int run_one(const gs_params *p, const char *label, const char *out_dir, i
   pc.label = label;
   cli_progress_init(&pc.pg, "simulate", !progress);
   o.out_dir = out_dir;
-  o.progress = progress;
   o.cancel = stop;
   if (progress) {
     o.on_progress = print_progress;

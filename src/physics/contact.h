@@ -30,10 +30,7 @@
  *   the crown slope needs no case.  Both q_k and dq_k/ddelta are
  *   continuous as a slice engages (no stiffness step; docs/validation.md
  *   section 1.3): near first touch q_k ~ <delta - c_min>^(19/9).  One
- *   x^(1/9) per node, shared by the two slices that meet there.  (The
- *   former rule, the crown at the slice centre,
- *   q_k = (w/l) K_l <delta - c(x_k)>^(10/9), switched each slice on with a
- *   stiffness step.)
+ *   x^(1/9) per node, shared by the two slices that meet there.
  *   Node values: the chord of c lies above a convex crown (mean excess
  *   ~ c'' w^2/12, an 11 % load deficit at 6 slices), so each node is
  *   lowered by the mean chord excess of its two slices,

@@ -96,7 +96,7 @@ int model_rhs(model *m, double t, const double *y, double *ydot);
 /* Loads, accelerations and report quantities at a state. */
 void model_probe_state(model *m, double t, const double *y, model_probe *out);
 
-/* ---- additions for the quasi-static solver, tests and the inner loop ---- */
+/* ---- masses, evaluation modes, ring forces, quasi-static balances, energy ---- */
 
 /* Masses the model uses (from geometry unless given in the parameters). */
 typedef struct model_masses {

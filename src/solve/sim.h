@@ -40,25 +40,26 @@ typedef struct sim_result {
   int steady;                  /* 1 only when the level below is valid     */
   gs_status status;            /* GS_OK, GS_ENOTSTEADY, GS_ESOLVER, ...    */
   char reason[256];            /* why not steady / why it failed           */
-  double level_dB;             /* inner ring acceleration level (seed eq 7)*/
+  double level_dB;             /* inner ring acceleration level, dB re
+                                  9.81e-3 m/s^2 (seed eq 7)                */
   double a_rms;                /* m/s^2                                    */
-  double housing_level_dB;     /* outer ring / housing level               */
-  double cage_speed_rpm;
+  double housing_level_dB;     /* housing level, dB re 9.81e-3 m/s^2       */
+  double cage_speed_rpm;       /* mean cage speed, rpm                     */
   double cage_slip;            /* fraction                                 */
   double f_vc;                 /* Z x simulated cage frequency, Hz         */
   double peaks[SIM_PEAKS];     /* spectrum amplitude at k f_vc, m/s^2      */
   double mean_q_max;           /* N                                        */
-  double loaded_mean;
+  double loaded_mean;          /* mean number of loaded rollers            */
   double p_max;                /* Pa                                       */
   double film_min;             /* m                                        */
   double ges_deflection;       /* mean outer ring displacement, m          */
   double beam_stress_max;      /* Pa                                       */
-  double simulated_s;
-  double wall_s;
+  double simulated_s;          /* simulated time, s                        */
+  double wall_s;               /* wall time of the run, s                  */
   int windows;                 /* steady-state windows integrated          */
-  long steps, rhs_evals, jac_evals, lin_setups, lin_solves;
-  long nonlin_iters, nonlin_fails, err_test_fails;
-  /* added by the inner-loop task (fields below; see sim.c for definitions) */
+  long steps, rhs_evals, jac_evals, lin_setups, lin_solves; /* CVODE      */
+  long nonlin_iters, nonlin_fails, err_test_fails;          /* counters   */
+  /* derived results and counters (definitions in sim.c's header) */
   long lin_rhs_evals;          /* rhs evals of the FD Jacobian (included in
                                   rhs_evals)                               */
   double outer_level_dB;       /* outer ring acceleration level; NaN on BRS */
@@ -76,7 +77,7 @@ typedef struct sim_result {
   int    last_change_metric;   /* which (steady.h order), -1 if none       */
   int    samples;              /* samples in the measurement window        */
   char linear_solver[96];      /* what ran, e.g. "dense, CVODE DQ Jacobian"*/
-  /* added by the performance task: where the wall time went (sim.c) */
+  /* where the wall time went (monotonic clock; sim.c's header) */
   double time_rhs_s;           /* right-hand sides outside the Jacobian, s */
   double time_jac_s;           /* Jacobian evaluations (their rhs incl.), s*/
   double time_linsol_s;        /* linear solver setups and solves, s       */
@@ -119,8 +120,6 @@ typedef struct sim_progress {
 
 typedef struct sim_options {
   const char *out_dir;         /* write CSV/JSON files here, NULL = none   */
-  int progress;                /* kept for the CLI: sim_run ignores it and
-                                  calls on_progress whenever that is set   */
   volatile int *cancel;        /* set non-zero to stop (signals), or NULL  */
   /* Progress callback (nothing below the CLI prints: the CLI prints).
    * Called from the thread that runs sim_run. */

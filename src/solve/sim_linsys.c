@@ -67,7 +67,7 @@ static int eval_jacobian(run *R, double t, N_Vector y, N_Vector fy)
   } else {
     rc = model_jacobian(R->m, t, N_VGetArrayPointer(y), N_VGetArrayPointer(fy), R->Jd);
     /* full evaluations: cage, inner and outer translation columns; the
-     * roller columns cost about 9 roller sweeps (model.h) */
+     * roller columns cost about 9 roller sweeps (model_jac.h) */
     R->jac_rhs_equiv += (R->L->modes > 0 ? R->L->modes : R->L->n) - R->L->cage + 9;
   }
   if (rc == 0 && R->sparse) {
