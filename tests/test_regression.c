@@ -1,0 +1,68 @@
+/*
+ * test_regression.c - pinned answers, in the manner of the SUNDIALS
+ * examples' stored outputs: the acceleration level of the coarse reference
+ * point must stay where it was when it was pinned.
+ *
+ * The point: cfg_defaults() (the default bearing and support,
+ * shared/MODEL.md section 14), 10000 rpm, F_r = 1000 N, at the coarse settings
+ * of tests/test_sim.c (6 slices, rtol 1e-4, 25.6 kHz, 1 measured
+ * revolution, steady after 2 windows within 15 %, at most 20 revolutions).
+ *
+ * How the stored levels were produced: this test's two runs, once, on the
+ * code of issue 13's layout redesign (whose results are bit-identical to
+ * the code before it), built by `make` (gcc 12.2, -O3 -march=native
+ * -ffp-contract=off, x86-64); the levels printed with %.10g (GES
+ * 74.69694035 dB, rigid 74.23712884 dB) and stored rounded to 4 decimals.
+ * The run is deterministic, so a drift beyond the tolerance (0.05 dB) is a
+ * change of the model, the solver or their floating-point order: one made
+ * on purpose re-pins the values here and says why.
+ */
+#include "base/units.h"
+#include "io/config.h"
+#include "solve/sim.h"
+
+#include <criterion/criterion.h>
+#include <math.h>
+#include <string.h>
+
+#define REG_TOL_DB 0.05
+
+static sim_result coarse_reference(support_kind s)
+{
+  gs_params p;
+  cfg_defaults(&p);
+  p.model.support = s;
+  p.model.slices = 6;
+  p.operating.speed = 10000.0 * GS_RPM;
+  p.operating.radial_load = 1000.0;
+  p.solver.rtol = 1e-4;
+  p.steady.sample_rate = 25600.0;
+  p.steady.measure_revolutions = 1.0;
+  p.steady.max_revolutions = 20.0;
+  p.steady.windows = 2;
+  p.steady.tolerance = 0.15;
+  sim_result r;
+  gs_error e;
+  gs_error_clear(&e);
+  sim_options o;
+  memset(&o, 0, sizeof o);
+  cr_assert_eq(sim_run(&p, &o, &r, &e), GS_OK, "sim_run: %s", e.msg);
+  cr_assert(r.steady, "not steady: %s", r.reason);
+  return r;
+}
+
+Test(regression, coarse_reference_point_ges_level, .timeout = 300)
+{
+  const double stored = 74.6969; /* dB */
+  sim_result r = coarse_reference(SUPPORT_GES);
+  cr_expect_lt(fabs(r.level_dB - stored), REG_TOL_DB, "GES level %.10g dB, stored %.4f dB",
+               r.level_dB, stored);
+}
+
+Test(regression, coarse_reference_point_rigid_level, .timeout = 300)
+{
+  const double stored = 74.2371; /* dB */
+  sim_result r = coarse_reference(SUPPORT_RIGID);
+  cr_expect_lt(fabs(r.level_dB - stored), REG_TOL_DB, "rigid level %.10g dB, stored %.4f dB",
+               r.level_dB, stored);
+}
