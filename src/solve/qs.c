@@ -300,6 +300,109 @@ static gs_status initial_guess(qs_ctx *c, const gs_params *p, double *x, gs_erro
   return GS_OK;
 }
 
+/* The work arrays (x0: the initial guess, caller frees) and the start
+ * state: rollers on the pitch circle at their no-slip speeds, the cage at
+ * the kinematic speed. */
+static gs_status ctx_start(qs_ctx *c, const gs_params *p, double **x0, gs_error *err)
+{
+  const model_layout *L = c->L;
+  const int n = c->nx;
+  c->y = gs_calloc((size_t)L->n, sizeof(double));
+  c->x = gs_calloc((size_t)n, sizeof(double));
+  c->R = gs_calloc((size_t)(2 + n), sizeof(double));
+  c->Rt = gs_calloc((size_t)(2 + n), sizeof(double));
+  c->J = gs_calloc((size_t)(n * n), sizeof(double));
+  c->dx = gs_calloc((size_t)n, sizeof(double));
+  c->xt = gs_calloc((size_t)n, sizeof(double));
+  *x0 = gs_calloc((size_t)n, sizeof(double));
+  if (!c->y || !c->x || !c->R || !c->Rt || !c->J || !c->dx || !c->xt || !*x0) {
+    return GS_FAIL(err, GS_ENOMEM, "static: out of memory");
+  }
+  const bearing_params *b = &p->bearing;
+  c->w_i = p->operating.speed;
+  c->D = b->roller_diameter;
+  c->R_ir = geometry_inner_raceway_radius(b);
+  model_masses ms;
+  model_get_masses(c->m, &ms);
+  c->mb = ms.roller;
+  c->Fref = p->operating.radial_load > 1.0 ? p->operating.radial_load : 1.0;
+
+  const double la = p->operating.load_angle;
+  const double wc = c->w_i * c->R_ir / (2.0 * c->R_ir + c->D);
+  for (int j = 0; j < c->Z; j++) {
+    double *yr = c->y + L->roller0 + c->stride * j;
+    yr[0] = 0.5 * b->pitch_diameter;
+    yr[2] = la + 2.0 * GS_PI * (double)j / (double)c->Z;
+    yr[3] = wc;
+    yr[4] = -c->w_i * c->R_ir / c->D;
+  }
+  c->y[L->cage + 4] = la;
+  c->y[L->cage + 5] = wc;
+  return GS_OK;
+}
+
+/* Newton from x0, and when it fails the load continuation from 0.1 x0;
+ * returns 1 when converged (iterations, residual and last step out). */
+static int solve_newton(qs_ctx *c, const double *x0, int *iters, double *res, double *last)
+{
+  const int n = c->nx;
+  int ok = newton(c, iters, res, last);
+  if (!ok) {
+    /* continuation in the load from the scaled initial guess */
+    static const double ramp[] = {0.1, 0.25, 0.5, 0.75, 1.0};
+    for (int i = 0; i < n; i++) c->x[i] = 0.1 * x0[i];
+    ok = 1;
+    for (size_t s = 0; s < sizeof ramp / sizeof ramp[0] && ok; s++) {
+      model_set_load_scale(c->m, ramp[s]);
+      ok = newton(c, iters, res, last);
+    }
+    model_set_load_scale(c->m, 1.0);
+  }
+  return ok;
+}
+
+/* The result from the final state (also when not converged). */
+static void fill_result(qs_ctx *c, const gs_params *p, qs_result *r)
+{
+  const model_layout *L = c->L;
+  const bearing_params *b = &p->bearing;
+  (void)residual(c, c->x, c->R);
+  model_probe pr;
+  model_probe_state(c->m, 0.0, c->y, &pr);
+  r->inner_disp[0] = c->y[L->inner];
+  r->inner_disp[1] = c->y[L->inner + 1];
+  if (L->outer >= 0) {
+    r->outer_disp[0] = c->y[L->outer];
+    r->outer_disp[1] = c->y[L->outer + 1];
+    for (int q = 0; q < L->nmodes; q++) {
+      r->modes_a[q + 2] = c->y[L->modes + 4 * q];
+      r->modes_b[q + 2] = c->y[L->modes + 4 * q + 1];
+    }
+  }
+  for (int j = 0; j < c->Z; j++) {
+    r->roller_r[j] = c->y[L->roller0 + c->stride * j];
+    r->roller_theta[j] = c->y[L->roller0 + c->stride * j + 2];
+    if (c->stride > 5) {
+      r->roller_tilt[j] = c->y[L->roller0 + c->stride * j + 5];
+      r->tilt_max = fmax(r->tilt_max, fabs(r->roller_tilt[j]));
+    }
+    r->q_inner[j] = pr.q_inner[j];
+    r->q_outer[j] = pr.q_outer[j];
+  }
+  r->q_max = pr.q_max;
+  r->slice_roller = pr.slice_roller;
+  r->slices = pr.slices;
+  memcpy(r->q_slices, pr.q_slices, sizeof r->q_slices);
+  r->loaded = pr.loaded;
+  r->p_max = pr.p_max;
+  r->film_min = pr.film_min;
+  r->flexure_max = pr.flexure_max;
+  r->ges_deflection = pr.ges_deflection;
+  r->beam_stress_max = pr.beam_stress_max;
+  r->cage_speed = 0.5 * c->w_i * (1.0 - b->roller_diameter / b->pitch_diameter);
+  r->f_vc = (double)c->Z * r->cage_speed / (2.0 * GS_PI);
+}
+
 gs_status qs_solve(const gs_params *p, qs_result *r, gs_error *err)
 {
   gs_status st = GS_OK;
@@ -321,55 +424,13 @@ gs_status qs_solve(const gs_params *p, qs_result *r, gs_error *err)
   c.stride = L->roller_stride;
   c.nx = 2 + (L->outer >= 0 ? 2 + 2 * L->nmodes : 0);
   const int n = c.nx;
-  c.y = gs_calloc((size_t)L->n, sizeof(double));
-  c.x = gs_calloc((size_t)n, sizeof(double));
-  c.R = gs_calloc((size_t)(2 + n), sizeof(double));
-  c.Rt = gs_calloc((size_t)(2 + n), sizeof(double));
-  c.J = gs_calloc((size_t)(n * n), sizeof(double));
-  c.dx = gs_calloc((size_t)n, sizeof(double));
-  c.xt = gs_calloc((size_t)n, sizeof(double));
-  x0 = gs_calloc((size_t)n, sizeof(double));
-  if (!c.y || !c.x || !c.R || !c.Rt || !c.J || !c.dx || !c.xt || !x0) {
-    st = GS_FAIL(err, GS_ENOMEM, "static: out of memory");
-    goto cleanup;
-  }
-  const bearing_params *b = &p->bearing;
-  c.w_i = p->operating.speed;
-  c.D = b->roller_diameter;
-  c.R_ir = geometry_inner_raceway_radius(b);
-  model_masses ms;
-  model_get_masses(c.m, &ms);
-  c.mb = ms.roller;
-  c.Fref = p->operating.radial_load > 1.0 ? p->operating.radial_load : 1.0;
-
-  const double la = p->operating.load_angle;
-  const double wc = c.w_i * c.R_ir / (2.0 * c.R_ir + c.D);
-  for (int j = 0; j < c.Z; j++) {
-    double *yr = c.y + L->roller0 + c.stride * j;
-    yr[0] = 0.5 * b->pitch_diameter;
-    yr[2] = la + 2.0 * GS_PI * (double)j / (double)c.Z;
-    yr[3] = wc;
-    yr[4] = -c.w_i * c.R_ir / c.D;
-  }
-  c.y[L->cage + 4] = la;
-  c.y[L->cage + 5] = wc;
+  if ((st = ctx_start(&c, p, &x0, err)) != GS_OK) goto cleanup;
 
   if ((st = initial_guess(&c, p, x0, err)) != GS_OK) goto cleanup;
   memcpy(c.x, x0, (size_t)n * sizeof *x0);
   int iters = 0;
   double res = INFINITY, last = INFINITY;
-  int ok = newton(&c, &iters, &res, &last);
-  if (!ok) {
-    /* continuation in the load from the scaled initial guess */
-    static const double ramp[] = {0.1, 0.25, 0.5, 0.75, 1.0};
-    for (int i = 0; i < n; i++) c.x[i] = 0.1 * x0[i];
-    ok = 1;
-    for (size_t s = 0; s < sizeof ramp / sizeof ramp[0] && ok; s++) {
-      model_set_load_scale(c.m, ramp[s]);
-      ok = newton(&c, &iters, &res, &last);
-    }
-    model_set_load_scale(c.m, 1.0);
-  }
+  int ok = solve_newton(&c, x0, &iters, &res, &last);
   r->iterations = iters;
   r->residual = res;
   r->converged = ok;
@@ -381,42 +442,7 @@ gs_status qs_solve(const gs_params *p, qs_result *r, gs_error *err)
                  p->operating.radial_load, p->operating.speed * 30.0 / GS_PI,
                  L->outer >= 0 ? "GES" : "rigid", iters, res, QS_TOL_F, last, QS_TOL_X);
   }
-  /* fill the result from the final state (also when not converged) */
-  (void)residual(&c, c.x, c.R);
-  model_probe pr;
-  model_probe_state(c.m, 0.0, c.y, &pr);
-  r->inner_disp[0] = c.y[L->inner];
-  r->inner_disp[1] = c.y[L->inner + 1];
-  if (L->outer >= 0) {
-    r->outer_disp[0] = c.y[L->outer];
-    r->outer_disp[1] = c.y[L->outer + 1];
-    for (int q = 0; q < L->nmodes; q++) {
-      r->modes_a[q + 2] = c.y[L->modes + 4 * q];
-      r->modes_b[q + 2] = c.y[L->modes + 4 * q + 1];
-    }
-  }
-  for (int j = 0; j < c.Z; j++) {
-    r->roller_r[j] = c.y[L->roller0 + c.stride * j];
-    r->roller_theta[j] = c.y[L->roller0 + c.stride * j + 2];
-    if (c.stride > 5) {
-      r->roller_tilt[j] = c.y[L->roller0 + c.stride * j + 5];
-      r->tilt_max = fmax(r->tilt_max, fabs(r->roller_tilt[j]));
-    }
-    r->q_inner[j] = pr.q_inner[j];
-    r->q_outer[j] = pr.q_outer[j];
-  }
-  r->q_max = pr.q_max;
-  r->slice_roller = pr.slice_roller;
-  r->slices = pr.slices;
-  memcpy(r->q_slices, pr.q_slices, sizeof r->q_slices);
-  r->loaded = pr.loaded;
-  r->p_max = pr.p_max;
-  r->film_min = pr.film_min;
-  r->flexure_max = pr.flexure_max;
-  r->ges_deflection = pr.ges_deflection;
-  r->beam_stress_max = pr.beam_stress_max;
-  r->cage_speed = 0.5 * c.w_i * (1.0 - b->roller_diameter / b->pitch_diameter);
-  r->f_vc = (double)c.Z * r->cage_speed / (2.0 * GS_PI);
+  fill_result(&c, p, r);
 
 cleanup:
   gs_free(x0);
