@@ -1024,12 +1024,9 @@ gs_status opt_write_best(const opt_run *o, const opt_result *res, const char *pa
   json_object_set_new(j, "objective", json_string(obj_kind_name(o->base.design.objective)));
   json_object_set_new(j, "relative_to_rigid", json_boolean(o->base.design.relative_to_rigid));
   {
-    static const char *const flex[] = {"modal", "quasi_static", "rigid"};
-    static const char *const coup[] = {"beam", "radial", "seed"};
-    const int fl = o->base.ring.flexure, cp = o->base.ges.coupling;
     json_t *mf = json_object();
-    json_object_set_new(mf, "ring_flexure", json_string(fl >= 0 && fl <= RING_RIGID ? flex[fl] : "?"));
-    json_object_set_new(mf, "ges_coupling", json_string(cp >= 0 && cp <= GES_COUPLING_SEED ? coup[cp] : "?"));
+    json_object_set_new(mf, "ring_flexure", json_string(ring_flexure_name(o->base.ring.flexure)));
+    json_object_set_new(mf, "ges_coupling", json_string(ges_coupling_name(o->base.ges.coupling)));
     json_object_set_new(j, "model_form", mf);
   }
   json_object_set_new(j, "feasible", json_boolean(res->feasible));

@@ -3,22 +3,11 @@
  */
 #include "studies/forms.h"
 
+#include "io/fileio.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
-
-static const char *const flexure_names[] = {"modal", "quasi_static", "rigid"};
-static const char *const coupling_names[] = {"beam", "radial", "seed"};
-
-const char *forms_flexure_name(int flexure)
-{
-  return flexure >= 0 && flexure <= RING_RIGID ? flexure_names[flexure] : "?";
-}
-
-const char *forms_coupling_name(int coupling)
-{
-  return coupling >= 0 && coupling <= GES_COUPLING_SEED ? coupling_names[coupling] : "?";
-}
 
 gs_status forms_spread_run(const gs_params *p, const study_setup *s, forms_spread *out,
                            gs_error *err)
@@ -80,8 +69,8 @@ json_t *forms_spread_json(const forms_spread *f)
   for (int i = 0; i < FORMS_COUNT; i++) {
     const forms_row *r = &f->row[i];
     json_t *o = json_object();
-    json_object_set_new(o, "ring_flexure", json_string(forms_flexure_name(r->flexure)));
-    json_object_set_new(o, "ges_coupling", json_string(forms_coupling_name(r->coupling)));
+    json_object_set_new(o, "ring_flexure", json_string(ring_flexure_name(r->flexure)));
+    json_object_set_new(o, "ges_coupling", json_string(ges_coupling_name(r->coupling)));
     json_object_set_new(o, "default", json_boolean(i == f->default_row));
     json_object_set_new(o, "steady", json_boolean(r->steady));
     json_object_set_new(o, "level_dB", num(r->level_dB));
@@ -101,4 +90,17 @@ json_t *forms_spread_json(const forms_spread *f)
     }
   json_object_set_new(j, "spread_dB", isfinite(lo) ? json_real(hi - lo) : json_null());
   return j;
+}
+
+gs_status forms_spread_write(const forms_spread *f, const char *dir, gs_error *err)
+{
+  char path[4200];
+  snprintf(path, sizeof path, "%s/forms.json", dir);
+  json_t *j = forms_spread_json(f);
+  char *text = j ? json_dumps(j, JSON_INDENT(2) | JSON_REAL_PRECISION(10)) : NULL;
+  const gs_status st = text ? fileio_write_file(path, text, strlen(text), err)
+                            : GS_FAIL(err, GS_ENOMEM, "%s: out of memory", path);
+  free(text); /* jansson's allocation */
+  json_decref(j);
+  return st;
 }

@@ -54,8 +54,8 @@ gs_status forms_spread_run(const gs_params *p, const study_setup *s, forms_sprea
 /* The spread as JSON (new reference). */
 json_t *forms_spread_json(const forms_spread *f);
 
-/* The names of a form's two keys ("modal", "beam", ...). */
-const char *forms_flexure_name(int flexure);
-const char *forms_coupling_name(int coupling);
+/* Write forms_spread_json(f) to DIR/forms.json atomically (io/fileio.h).
+ * GS_ENOMEM, or fileio's errors. */
+gs_status forms_spread_write(const forms_spread *f, const char *dir, gs_error *err);
 
 #endif

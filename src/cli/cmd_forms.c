@@ -9,7 +9,6 @@
  * failed or interrupted run, 2 for bad usage. */
 #include "base/alloc.h"
 #include "cli/cli.h"
-#include "io/fileio.h"
 #include "studies/forms.h"
 
 #include <getopt.h>
@@ -86,8 +85,8 @@ static void forms_print(const forms_spread *f, const char *out_dir)
   for (int i = 0; i < FORMS_COUNT; i++) {
     const forms_row *r = &f->row[i];
     char name[64];
-    snprintf(name, sizeof name, "%s / %s%s", forms_flexure_name(r->flexure),
-             forms_coupling_name(r->coupling), i == f->default_row ? " (config)" : "");
+    snprintf(name, sizeof name, "%s / %s%s", ring_flexure_name(r->flexure),
+             ges_coupling_name(r->coupling), i == f->default_row ? " (config)" : "");
     if (!r->steady) {
       printf("  %-28s not steady: %s\n", name, r->reason);
       continue;
@@ -112,7 +111,6 @@ int cmd_forms(int argc, char **argv)
   gs_params *p = gs_malloc(sizeof *p);
   cli_study cs;
   memset(&cs, 0, sizeof cs);
-  json_t *j = NULL;
   rc = 0;
   if (!p) {
     fprintf(stderr, "gesopt forms: out of memory\n");
@@ -135,22 +133,14 @@ int cmd_forms(int argc, char **argv)
                         : cli_report("forms", &err);
     goto cleanup;
   }
-  j = forms_spread_json(&f);
-  char path[4096];
-  snprintf(path, sizeof path, "%s/forms.json", a.out_dir);
-  char *text = json_dumps(j, JSON_INDENT(2) | JSON_REAL_PRECISION(10));
-  const gs_status ws = text ? fileio_write_file(path, text, strlen(text), &err)
-                            : gs_error_set(&err, GS_ENOMEM, "%s: out of memory", path);
-  free(text);
-  if (ws != GS_OK) {
+  if (forms_spread_write(&f, a.out_dir, &err) != GS_OK) {
     rc = cli_report("forms", &err);
     goto cleanup;
   }
-  if (a.c.json) rc = cli_print_json(json_incref(j)) ? 1 : 0;
+  if (a.c.json) rc = cli_print_json(forms_spread_json(&f)) ? 1 : 0;
   else forms_print(&f, a.out_dir);
 
 cleanup:
-  json_decref(j);
   cli_study_destroy(&cs);
   gs_free(p);
   return rc;

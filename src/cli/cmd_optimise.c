@@ -163,18 +163,9 @@ void optimise_forms_spread(const gs_params *p, const opt_design *best, const cha
   gs_error e;
   gs_error_clear(&e);
   forms_spread f;
-  json_t *j = NULL;
-  char *text = NULL;
   gs_status st = fileio_mkdir_p(out, &e);
   if (st == GS_OK) st = forms_spread_run(q, &s, &f, &e);
-  if (st == GS_OK) {
-    j = forms_spread_json(&f);
-    text = j ? json_dumps(j, JSON_INDENT(2) | JSON_REAL_PRECISION(10)) : NULL;
-    char path[4200];
-    snprintf(path, sizeof path, "%s/forms.json", out);
-    st = text ? fileio_write_file(path, text, strlen(text), &e)
-              : GS_FAIL(&e, GS_ENOMEM, "%s: out of memory", path);
-  }
+  if (st == GS_OK) st = forms_spread_write(&f, out, &e);
   if (st != GS_OK) {
     fprintf(stderr, "gesopt optimise: model-form spread: %s\n", e.msg);
     if (logf) fprintf(logf, "model-form spread: failed: %s\n", e.msg);
@@ -182,17 +173,15 @@ void optimise_forms_spread(const gs_params *p, const opt_design *best, const cha
     printf("model-form spread at the operating point (%s/forms/forms.json):", dir);
     for (int i = 0; i < FORMS_COUNT; i++)
       if (f.row[i].steady)
-        printf(" %s/%s %.2f dB;", forms_flexure_name(f.row[i].flexure),
-               forms_coupling_name(f.row[i].coupling), f.row[i].level_dB);
+        printf(" %s/%s %.2f dB;", ring_flexure_name(f.row[i].flexure),
+               ges_coupling_name(f.row[i].coupling), f.row[i].level_dB);
     printf(" rigid %.2f dB\n", f.rigid_dB);
     if (logf)
       for (int i = 0; i < FORMS_COUNT; i++)
-        fprintf(logf, "model-form spread %s/%s: %s %.4f dB\n", forms_flexure_name(f.row[i].flexure),
-                forms_coupling_name(f.row[i].coupling), f.row[i].steady ? "steady" : "not steady",
+        fprintf(logf, "model-form spread %s/%s: %s %.4f dB\n", ring_flexure_name(f.row[i].flexure),
+                ges_coupling_name(f.row[i].coupling), f.row[i].steady ? "steady" : "not steady",
                 f.row[i].level_dB);
   }
-  free(text);
-  json_decref(j);
   gs_free(q);
 }
 

@@ -123,10 +123,8 @@ static json_t *stiffness_json(const gs_params *p, const stiffness_report *s)
   json_object_set_new(j, "beam", beam);
 
   json_object_set_new(j, "arc_count", json_integer(p->ges.arc_count));
-  static const char *const coupling[] = {"beam", "radial", "seed"};
-  static const char *const flexure[] = {"modal", "quasi_static", "rigid"};
-  json_object_set_new(j, "coupling", json_string(coupling[p->ges.coupling]));
-  json_object_set_new(j, "flexure", json_string(flexure[p->ring.flexure]));
+  json_object_set_new(j, "coupling", json_string(ges_coupling_name(p->ges.coupling)));
+  json_object_set_new(j, "flexure", json_string(ring_flexure_name(p->ring.flexure)));
   json_object_set_new(j, "k_radial_N_per_m", json_real(s->k_closed));
   json_object_set_new(j, "k_radial_summed_N_per_m", json_real(s->k_summed));
   json_object_set_new(j, "k_radial_rel_diff", json_real(s->k_rel_diff));

@@ -49,6 +49,19 @@ typedef enum ges_coupling {
                             the radial springs (the seed's literal text)      */
 } ges_coupling;
 
+/* The config names of the two forms ("?" outside the enums), as the
+ * config keys ring.flexure and ges.coupling spell them. */
+static inline const char *ring_flexure_name(int f)
+{
+  static const char *const n[] = {"modal", "quasi_static", "rigid"};
+  return f >= RING_MODAL && f <= RING_RIGID ? n[f] : "?";
+}
+static inline const char *ges_coupling_name(int c)
+{
+  static const char *const n[] = {"beam", "radial", "seed"};
+  return c >= GES_COUPLING_BEAM && c <= GES_COUPLING_SEED ? n[c] : "?";
+}
+
 typedef struct bearing_params {
   int roller_count;          /* Z                                          */
   double roller_diameter;    /* D, m                                       */

@@ -115,14 +115,11 @@ json_t *sim_result_json(const sim_result *r)
   json_object_set_new(j, "steady", json_boolean(r->steady));
   json_object_set_new(j, "status", json_string(gs_status_name(r->status)));
   {
-    static const char *const flex[] = {"modal", "quasi_static", "rigid"};
-    static const char *const coup[] = {"beam", "radial", "seed"};
     json_t *f = json_object();
     json_object_set_new(f, "support", json_string(r->support == SUPPORT_GES ? "ges" : "rigid"));
-    if (r->support == SUPPORT_GES && r->ring_flexure >= 0 && r->ring_flexure <= RING_RIGID &&
-        r->ges_coupling >= 0 && r->ges_coupling <= GES_COUPLING_SEED) {
-      json_object_set_new(f, "ring_flexure", json_string(flex[r->ring_flexure]));
-      json_object_set_new(f, "ges_coupling", json_string(coup[r->ges_coupling]));
+    if (r->support == SUPPORT_GES) {
+      json_object_set_new(f, "ring_flexure", json_string(ring_flexure_name(r->ring_flexure)));
+      json_object_set_new(f, "ges_coupling", json_string(ges_coupling_name(r->ges_coupling)));
     }
     json_object_set_new(j, "model_form", f);
   }
