@@ -5,6 +5,7 @@
 #include "optim/constraints.h"
 #include "solve/qs.h"
 
+#include "physics/geometry.h"
 #include "physics/ges.h"
 
 #include <math.h>
@@ -39,7 +40,7 @@ gs_status con_evaluate(const gs_params *p, double max_load, opt_static_fn fn, vo
   c->st = (opt_static){0};
 
   /* geometry first: the static model needs phi > 0 and a beam that fits */
-  double R = g->bore / 2.0 + g->sleeve_thickness + g->groove_gap + g->beam_thickness / 2.0;
+  double R = geometry_beam_radius(g);
   double room = (g->outside_diameter - g->bore) / 2.0;
   if (room <= 0.0) room = 1.0;
   con_put(c, CON_FIT, (R + g->beam_thickness / 2.0 + g->groove_gap -

@@ -19,11 +19,13 @@
 #include "report/report.h"
 #include "base/alloc.h"
 #include "report/summary.h"
+#include "base/units.h"
 #include "base/util.h"
 
 #include "io/config.h"
 #include "optim/constraints.h"
 #include "io/fileio.h"
+#include "physics/geometry.h"
 #include "physics/ges.h"
 #include "physics/params.h"
 #include "solve/qs.h"
@@ -48,8 +50,6 @@
 
 extern char **environ;
 
-#define RP_PI 3.14159265358979323846
-#define RP_DEG (180.0 / RP_PI)
 #define RP_MAX_TABLE_ROWS 400   /* rows of a CSV shown in the HTML          */
 #define RP_MAX_CURVES 24        /* curves of one sweep figure               */
 #define RP_PATH 4096
@@ -525,7 +525,7 @@ static void pt(FILE *h, double r, double th)
 /* Annular sector r_in..r_out, azimuth t0..t1 (t1 > t0). */
 static void sector(FILE *h, double ri, double ro, double t0, double t1, const char *fill)
 {
-  int large = t1 - t0 > RP_PI;
+  int large = t1 - t0 > GS_PI;
   fputs("<path d=\"M", h);
   pt(h, ro, t0);
   fprintf(h, " A%.3f,%.3f 0 %d 1 ", ro, ro, large);
@@ -541,7 +541,7 @@ static void svg_cross_section(FILE *h, const gs_params *p)
 {
   const ges_params *g = &p->ges;
   int n = g->arc_count;
-  double phi = 2.0 * RP_PI / n - g->transition_angle;
+  double phi = 2.0 * GS_PI / n - g->transition_angle;
   /* drawing radii: outer ring 45..60, sleeve 60..R1, groove band R1..R4
    * (exaggerated), body R4..100 */
   const double Rr = 45.0, R0 = 60.0, R1 = g->sleeve_thickness > 0.0 ? 63.0 : 60.0, R4 = 88.0;
@@ -561,7 +561,7 @@ static void svg_cross_section(FILE *h, const gs_params *p)
   if (n >= 1 && n <= GS_MAX_ARCS && phi > 0.0) {
     double jw = 0.4 * g->transition_angle;
     for (int q = 0; q < n; q++) {
-      double e = g->first_azimuth + 2.0 * RP_PI * q / n;
+      double e = g->first_azimuth + 2.0 * GS_PI * q / n;
       sector(h, R2, R3, e, e + phi, metal);                 /* beam           */
       sector(h, R1, R3, e - jw, e, metal);                  /* B: to sleeve   */
       sector(h, R2, R4, e + phi, e + phi + jw, metal);      /* A: to body     */
@@ -589,15 +589,15 @@ static void section_design(rp_ctx *c, json_t *best)
   gs_params *p = &c->p;
   const ges_params *g = &p->ges;
   if (best) fputs("<p>Design from best.json (the optimiser's best), other settings from config.json.</p>\n", h);
-  double R = 0.5 * g->bore + g->sleeve_thickness + g->groove_gap + 0.5 * g->beam_thickness;
-  double phi = 2.0 * RP_PI / g->arc_count - g->transition_angle;
+  double R = geometry_beam_radius(g);
+  double phi = 2.0 * GS_PI / g->arc_count - g->transition_angle;
   fputs("<div class=\"row\"><div>\n<table class=\"kv\">\n", h);
   kv_row(h, "arc count n", "-", (double)g->arc_count, "%.0f");
   kv_row(h, "beam thickness H", "mm", g->beam_thickness * 1e3, "%.4f");
   kv_row(h, "groove gap H'", "mm", g->groove_gap * 1e3, "%.4f");
-  kv_row(h, "transition angle alpha", "deg", g->transition_angle * RP_DEG, "%.4f");
+  kv_row(h, "transition angle alpha", "deg", g->transition_angle * GS_DEG_PER_RAD, "%.4f");
   kv_row(h, "beam mean radius R", "mm", R * 1e3, "%.4f");
-  kv_row(h, "free span phi = 2 pi/n - alpha", "deg", phi * RP_DEG, "%.4f");
+  kv_row(h, "free span phi = 2 pi/n - alpha", "deg", phi * GS_DEG_PER_RAD, "%.4f");
   kv_row(h, "GES bore D_i", "mm", g->bore * 1e3, "%.3f");
   kv_row(h, "GES outside diameter D_o", "mm", g->outside_diameter * 1e3, "%.3f");
   kv_row(h, "width b", "mm", g->width * 1e3, "%.3f");
@@ -1074,7 +1074,7 @@ static void section_robust(rp_ctx *c)
     const design_params *d = &c->p.design;
     const json_t *tm = json_object_get(rj, "tolerance_meaning");
     fprintf(h, "<p>Manufacturing tolerances: H %.4g mm, H' %.4g mm, alpha %.4g deg (", d->tol_H * 1e3,
-            d->tol_Hp * 1e3, d->tol_alpha * RP_DEG);
+            d->tol_Hp * 1e3, d->tol_alpha * GS_DEG_PER_RAD);
     esc(h, json_is_string(tm) ? json_string_value(tm) : "distribution not recorded");
     fputs(")", h);
     if (rj) fprintf(h, "; Latin hypercube, seed %.0f", jget(rj, "seed"));
@@ -1335,7 +1335,7 @@ static int slices_from_static(const gs_params *p, support_kind support, const ch
     snprintf(out->label, sizeof out->label, "%s", label);
     out->n = r->slices;
     memcpy(out->q, r->q_slices, (size_t)r->slices * sizeof out->q[0]);
-    out->tilt_deg = q.model.dof == DOF_SPATIAL ? r->tilt_max * RP_DEG : 0.0;
+    out->tilt_deg = q.model.dof == DOF_SPATIAL ? r->tilt_max * GS_DEG_PER_RAD : 0.0;
     out->skew_deg = (double)NAN; /* skew is a dynamic quantity */
     out->axial_um = (double)NAN; /* so are axial travel and rib force */
     out->rib_N = (double)NAN;
@@ -1429,7 +1429,7 @@ static void section_slices(rp_ctx *c)
     fprintf(h, "Inner-race slice loads q<sub>k</sub> of the most loaded roller in the quasi-static "
                "equilibrium of the design above at the operating point (%.6g N, %.6g rpm; no dynamic "
                "slice loads are stored in this folder",
-            c->p.operating.radial_load, c->p.operating.speed * 30.0 / RP_PI);
+            c->p.operating.radial_load, c->p.operating.speed * 30.0 / GS_PI);
   fputs("); slice k of N<sub>s</sub> at x<sub>k</sub> = &minus;l/2 + (k + 1/2) l/N<sub>s</sub>", h);
   if (have_l) fprintf(h, ", l = %.4g mm.", l * 1e3);
   else fputs(" (roller length l unknown without a config: x in units of l).", h);
@@ -1437,7 +1437,7 @@ static void section_slices(rp_ctx *c)
         "roller end carries more than the average slice, because the crown is too small or the rings "
         "are misaligned.</p>\n<p>", h);
   if (c->have_params) {
-    double mis = c->p.operating.misalignment * RP_DEG;
+    double mis = c->p.operating.misalignment * GS_DEG_PER_RAD;
     if (c->p.model.dof == DOF_SPATIAL)
       fprintf(h, "Model: spatial (roller tilt and skew), inner ring misalignment %.4g deg (%s).", mis,
               c->config_source);
@@ -1760,7 +1760,7 @@ gs_status report_write(const char *dir, gs_error *err)
       c->p.ges.arc_count = (int)lround(n);
       c->p.ges.beam_thickness = H * 1e-3;
       c->p.ges.groove_gap = Hp * 1e-3;
-      c->p.ges.transition_angle = a / RP_DEG;
+      c->p.ges.transition_angle = a / GS_DEG_PER_RAD;
     }
   }
 

@@ -19,6 +19,7 @@
 #include "studies/study.h"
 #include "base/alloc.h"
 #include "io/sim_hash.h"
+#include "base/units.h"
 #include "base/util.h"
 
 #include "io/config.h"
@@ -34,10 +35,6 @@
 #include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
-
-#define STUDY_PI 3.14159265358979323846
-#define RPM_PER_RAD_S (30.0 / STUDY_PI)
-
 
 /* ------------------------------------------------------------------------ */
 /* Hash and engine                                                          */
@@ -875,7 +872,7 @@ gs_status study_envelope_write(const study_envelope *e, const char *dir, gs_erro
       int k = il * e->ns + is;
       const study_req *r = &e->req[0][k], *g = &e->req[1][k];
       double lr = req_level(r), lg = req_level(g);
-      fprintf(f, "%.10g,%.10g", e->load[il], e->speed[is] * RPM_PER_RAD_S);
+      fprintf(f, "%.10g,%.10g", e->load[il], e->speed[is] * GS_RPM_PER_RAD_S);
       csv_num(f, lr);
       csv_num(f, lg);
       csv_num(f, lr - lg);
@@ -999,7 +996,7 @@ double study_norm_inv(double p)
   }
   /* one Halley step on Phi(x) - p, Phi(x) = erfc(-x/sqrt 2)/2 */
   double e = 0.5 * erfc(-x / sqrt(2.0)) - p;
-  double u = e * sqrt(2.0 * STUDY_PI) * exp(0.5 * x * x);
+  double u = e * sqrt(2.0 * GS_PI) * exp(0.5 * x * x);
   return x - u / (1.0 + 0.5 * x * u);
 }
 
@@ -1288,7 +1285,7 @@ gs_status study_robust_write(const study_robust *r, const char *dir, gs_error *e
   fputc('\n', f);
   for (int i = 0; i <= r->nsamples; i++) {
     const opt_design *d = &r->design[i];
-    fprintf(f, "%d,%d,%.4f,%.4f,%.4f", i, d->n, d->H * 1e3, d->Hp * 1e3, d->alpha * 180.0 / STUDY_PI);
+    fprintf(f, "%d,%d,%.4f,%.4f,%.4f", i, d->n, d->H * 1e3, d->Hp * 1e3, d->alpha * 180.0 / GS_PI);
     csv_num(f, r->objective[i]);
     for (int k = 0; k < r->npts; k++) csv_num(f, r->level[i * r->npts + k]);
     fputc('\n', f);
@@ -1301,7 +1298,7 @@ gs_status study_robust_write(const study_robust *r, const char *dir, gs_error *e
   stats_row(f, "objective", &r->obj_stats);
   for (int k = 0; k < r->npts; k++) {
     char name[128];
-    snprintf(name, sizeof name, "L%d (%.0f N; %.0f rpm)", k, r->load[k], r->speed[k] * RPM_PER_RAD_S);
+    snprintf(name, sizeof name, "L%d (%.0f N; %.0f rpm)", k, r->load[k], r->speed[k] * GS_RPM_PER_RAD_S);
     stats_row(f, name, &r->pt_stats[k]);
   }
   st = close_file(fa, err);
@@ -1449,7 +1446,7 @@ void study_fd_default_steps(double h[OPT_NVAR])
   h[OPT_N] = 2.0;
   h[OPT_H] = 0.05e-3;
   h[OPT_HP] = 0.2e-3;
-  h[OPT_ALPHA] = 0.5 * STUDY_PI / 180.0;
+  h[OPT_ALPHA] = 0.5 * GS_PI / 180.0;
 }
 
 gs_status study_fd(const opt_design *center, const double h[OPT_NVAR], study_design_fn fn,
@@ -1508,7 +1505,7 @@ gs_status study_sens_write(const study_sens *s, const char *dir, gs_error *err)
         step *= 1e3;
         unit = " mm";
       } else if (i == OPT_ALPHA) {
-        step *= 180.0 / STUDY_PI;
+        step *= 180.0 / GS_PI;
         unit = " deg";
       } else {
         unit = " arcs";

@@ -61,6 +61,8 @@ Test(base_units, factors)
   cr_assert_eq(GS_PI, M_PI);
   cr_assert_eq(GS_RPM_PER_RAD_S, 60.0 / (2.0 * M_PI)); /* 60/(2 pi) = 30/pi exactly */
   cr_assert_eq(GS_RPM, 2.0 * M_PI / 60.0);             /* 2 pi/60 = pi/30 exactly */
+  cr_assert_eq(GS_DEG_PER_RAD, 180.0 / M_PI);
+  cr_assert_float_eq(0.0416261026 * GS_DEG_PER_RAD, 2.385, 1e-8);
   cr_assert_float_eq(3000.0 * GS_RPM, 314.159265358979, 1e-9);
   cr_assert_float_eq(2.385 * GS_DEG, 0.0416261026, 1e-10);
   cr_assert_eq(1.0 / GS_MPA, 1e-6);

@@ -22,7 +22,10 @@
 #define GS_GPA 1e9  /* Pa per GPa */
 #define GS_MPA 1e6  /* Pa per MPa */
 
-#define GS_DEG (GS_PI / 180.0) /* rad per degree */
+/* Angles: rad per degree and its inverse, degrees per rad (x / GS_DEG and
+ * x * GS_DEG_PER_RAD may differ in the last bit: each use keeps its own). */
+#define GS_DEG         (GS_PI / 180.0)
+#define GS_DEG_PER_RAD (180.0 / GS_PI)
 
 /* Shaft speed: rad/s per rpm (2 pi / 60) and its inverse, rpm per rad/s.
  * 30/pi and 60/(2 pi) are the same double: scaling by 2 is exact. */
