@@ -1,0 +1,367 @@
+/*
+ * sweep.c - the parameter sweep: --vary axes (FROM:TO:STEP ranges or
+ * lists, in the key's config unit), their row-major grid (study.h: grid
+ * order) on the selected supports, sweep.csv and sweep.json.
+ */
+#include "studies/study_impl.h"
+#include "base/alloc.h"
+#include "io/config.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* ------------------------------------------------------------------------ */
+/* Parsing                                                                  */
+/* ------------------------------------------------------------------------ */
+
+static int parse_double(const char *s, double *v)
+{
+  char *end = NULL;
+  errno = 0;
+  double x = strtod(s, &end);
+  if (end == s || *end != '\0' || errno == ERANGE || !isfinite(x)) return 0;
+  *v = x;
+  return 1;
+}
+
+/* Split "FROM:TO:STEP" into numbers v (at most max); 1 ok, 0 bad (msg set). */
+static int expand_range(const char *text, double *v, int max, int *count, char *msg,
+                        size_t msgsize)
+{
+  char buf[256];
+  if (strlen(text) >= sizeof buf) {
+    snprintf(msg, msgsize, "range too long");
+    return 0;
+  }
+  snprintf(buf, sizeof buf, "%s", text);
+  char *c1 = strchr(buf, ':');
+  char *c2 = c1 ? strchr(c1 + 1, ':') : NULL;
+  if (!c1 || !c2 || strchr(c2 + 1, ':')) {
+    snprintf(msg, msgsize, "expected FROM:TO:STEP");
+    return 0;
+  }
+  *c1 = '\0';
+  *c2 = '\0';
+  double from, to, step;
+  if (!parse_double(buf, &from) || !parse_double(c1 + 1, &to) || !parse_double(c2 + 1, &step)) {
+    snprintf(msg, msgsize, "FROM, TO and STEP must be numbers");
+    return 0;
+  }
+  if (step == 0.0) {
+    snprintf(msg, msgsize, "STEP must not be 0");
+    return 0;
+  }
+  if ((to - from) * step < 0.0) {
+    snprintf(msg, msgsize, "STEP %g goes away from TO (FROM %g, TO %g)", step, from, to);
+    return 0;
+  }
+  double nsteps = (to - from) / step;
+  if (nsteps + 1.0 > (double)max) {
+    snprintf(msg, msgsize, "more than %d values", max);
+    return 0;
+  }
+  int n = (int)floor(nsteps + 1e-9) + 1;
+  for (int i = 0; i < n; i++) {
+    double x = from + (double)i * step;
+    if (fabs(x) < 1e-12 * fabs(step)) x = 0.0;
+    v[i] = x;
+  }
+  *count = n;
+  return 1;
+}
+
+gs_status study_parse_vary(const char *arg, study_axis *ax, gs_error *err)
+{
+  memset(ax, 0, sizeof *ax);
+  const char *eq = strchr(arg, '=');
+  if (!eq) return gs_error_set(err, GS_EINPUT, "--vary %s: expected KEY=LIST or KEY=FROM:TO:STEP", arg);
+  size_t klen = (size_t)(eq - arg);
+  if (klen == 0) return gs_error_set(err, GS_EINPUT, "--vary %s: empty key", arg);
+  if (klen >= STUDY_KEY_LEN) return gs_error_set(err, GS_EINPUT, "--vary %s: key too long", arg);
+  memcpy(ax->key, arg, klen);
+  ax->key[klen] = '\0';
+  const char *list = eq + 1;
+  if (!*list) return gs_error_set(err, GS_EINPUT, "--vary %s: no values", arg);
+  if (strchr(list, ':')) {
+    double v[STUDY_MAX_VALUES];
+    char msg[160];
+    int n = 0;
+    if (!expand_range(list, v, STUDY_MAX_VALUES, &n, msg, sizeof msg))
+      return gs_error_set(err, GS_EINPUT, "--vary %s: %s", arg, msg);
+    for (int i = 0; i < n; i++) {
+      snprintf(ax->value[i], STUDY_VALUE_LEN, "%.10g", v[i]);
+      ax->num[i] = v[i];
+    }
+    ax->count = n;
+    return GS_OK;
+  }
+  const char *s = list;
+  while (1) {
+    const char *c = strchr(s, ',');
+    size_t len = c ? (size_t)(c - s) : strlen(s);
+    if (len == 0) return gs_error_set(err, GS_EINPUT, "--vary %s: empty value in the list", arg);
+    if (len >= STUDY_VALUE_LEN)
+      return gs_error_set(err, GS_EINPUT, "--vary %s: value longer than %d characters", arg,
+                          STUDY_VALUE_LEN - 1);
+    if (ax->count >= STUDY_MAX_VALUES)
+      return gs_error_set(err, GS_EINPUT, "--vary %s: more than %d values", arg, STUDY_MAX_VALUES);
+    memcpy(ax->value[ax->count], s, len);
+    ax->value[ax->count][len] = '\0';
+    double x;
+    ax->num[ax->count] = parse_double(ax->value[ax->count], &x) ? x : (double)NAN;
+    ax->count++;
+    if (!c) break;
+    s = c + 1;
+  }
+  return GS_OK;
+}
+
+gs_status study_parse_numbers(const char *option, const char *arg, double *v, int max,
+                              int *count, gs_error *err)
+{
+  *count = 0;
+  if (!*arg) return gs_error_set(err, GS_EINPUT, "%s: no values", option);
+  if (strchr(arg, ':')) {
+    char msg[160];
+    if (!expand_range(arg, v, max, count, msg, sizeof msg))
+      return gs_error_set(err, GS_EINPUT, "%s %s: %s", option, arg, msg);
+  } else {
+    const char *s = arg;
+    while (1) {
+      const char *c = strchr(s, ',');
+      size_t len = c ? (size_t)(c - s) : strlen(s);
+      char buf[64];
+      if (len == 0 || len >= sizeof buf)
+        return gs_error_set(err, GS_EINPUT, "%s %s: empty or too long value", option, arg);
+      if (*count >= max) return gs_error_set(err, GS_EINPUT, "%s %s: more than %d values", option, arg, max);
+      memcpy(buf, s, len);
+      buf[len] = '\0';
+      if (!parse_double(buf, &v[*count]))
+        return gs_error_set(err, GS_EINPUT, "%s %s: '%s' is not a number", option, arg, buf);
+      (*count)++;
+      if (!c) break;
+      s = c + 1;
+    }
+  }
+  for (int i = 0; i < *count; i++)
+    if (!(v[i] > 0.0))
+      return gs_error_set(err, GS_EINPUT, "%s %s: values must be positive, found %g", option, arg, v[i]);
+  return GS_OK;
+}
+
+gs_status study_grid_count(const study_axis *ax, int naxes, long limit, long *count,
+                           gs_error *err)
+{
+  long n = 1;
+  for (int i = 0; i < naxes; i++) {
+    if (ax[i].count < 1) return gs_error_set(err, GS_EINPUT, "--vary %s: no values", ax[i].key);
+    if (n > limit / ax[i].count)
+      return gs_error_set(err, GS_EINPUT, "sweep: the grid has more than %ld points", limit);
+    n *= ax[i].count;
+  }
+  *count = n;
+  return GS_OK;
+}
+
+void study_grid_index(const study_axis *ax, int naxes, long k, int *idx)
+{
+  for (int i = naxes - 1; i >= 0; i--) {
+    idx[i] = (int)(k % ax[i].count);
+    k /= ax[i].count;
+  }
+}
+
+/* ------------------------------------------------------------------------ */
+/* Sweep                                                                    */
+/* ------------------------------------------------------------------------ */
+
+void study_sweep_destroy(study_sweep *sw)
+{
+  if (!sw) return;
+  gs_free(sw->axis);
+  gs_free(sw->row);
+  gs_free(sw);
+}
+
+gs_status study_sweep_run(const gs_params *base, const study_axis *ax, int naxes, int supports,
+                          const study_setup *s, study_sweep **out, gs_error *err)
+{
+  gs_status st = GS_OK;
+  gs_params *pp = NULL;
+  study_req *req = NULL;
+  study_sweep *sw = NULL;
+  int *link = NULL; /* row -> its request, -1 for invalid points */
+  *out = NULL;
+  if (naxes < 1 || naxes > STUDY_MAX_AXES)
+    return gs_error_set(err, GS_EINPUT, "sweep: expected 1 to %d --vary options, found %d",
+                        STUDY_MAX_AXES, naxes);
+  if (!(supports & STUDY_BOTH)) return gs_error_set(err, GS_EINPUT, "sweep: no support selected");
+  long npts = 0;
+  if ((st = study_grid_count(ax, naxes, STUDY_MAX_POINTS, &npts, err)) != GS_OK) return st;
+  int nsup = (supports & STUDY_RIGID ? 1 : 0) + (supports & STUDY_GES ? 1 : 0);
+
+  /* every value must be accepted by cfg_set on its own: a bad key or value
+   * is a usage error, not an invalid grid point */
+  for (int a = 0; a < naxes; a++)
+    for (int v = 0; v < ax[a].count; v++) {
+      gs_params q = *base;
+      char assign[STUDY_KEY_LEN + STUDY_VALUE_LEN + 2];
+      snprintf(assign, sizeof assign, "%s=%s", ax[a].key, ax[a].value[v]);
+      gs_error e;
+      gs_error_clear(&e);
+      if (cfg_set(&q, assign, "--vary", &e) != GS_OK)
+        return gs_error_set(err, GS_EINPUT, "%s", e.msg);
+    }
+
+  sw = gs_calloc(1, sizeof *sw);
+  if (sw) sw->axis = gs_malloc((size_t)naxes * sizeof *sw->axis);
+  if (sw) sw->row = gs_calloc((size_t)(npts * nsup), sizeof *sw->row);
+  pp = gs_malloc((size_t)npts * sizeof *pp);
+  req = gs_calloc((size_t)(npts * nsup), sizeof *req);
+  link = gs_malloc((size_t)(npts * nsup) * sizeof *link);
+  if (!sw || !sw->axis || !sw->row || !pp || !req || !link) {
+    st = gs_error_set(err, GS_ENOMEM, "sweep: out of memory (%ld points)", npts);
+    goto cleanup;
+  }
+  memcpy(sw->axis, ax, (size_t)naxes * sizeof *ax);
+  sw->naxes = naxes;
+  sw->supports = supports;
+  sw->npoints = npts;
+  sw->nrows = (int)(npts * nsup);
+
+  int nreq = 0;
+  for (long k = 0; k < npts; k++) {
+    int idx[STUDY_MAX_AXES];
+    study_grid_index(ax, naxes, k, idx);
+    pp[k] = *base;
+    gs_error e;
+    gs_error_clear(&e);
+    int valid = 1;
+    for (int a = 0; a < naxes && valid; a++) {
+      char assign[STUDY_KEY_LEN + STUDY_VALUE_LEN + 2];
+      snprintf(assign, sizeof assign, "%s=%s", ax[a].key, ax[a].value[idx[a]]);
+      if (cfg_set(&pp[k], assign, "--vary", &e) != GS_OK) valid = 0;
+    }
+    if (valid && cfg_check(&pp[k], &e) != GS_OK) valid = 0;
+    int r0 = (int)(k * nsup);
+    for (int j = 0; j < nsup; j++) {
+      study_row *row = &sw->row[r0 + j];
+      row->point = k;
+      memcpy(row->idx, idx, sizeof idx);
+      row->support = (nsup == 2 ? (j == 0 ? SUPPORT_RIGID : SUPPORT_GES)
+                                : (supports & STUDY_GES ? SUPPORT_GES : SUPPORT_RIGID));
+      row->valid = valid;
+      link[r0 + j] = -1;
+      if (!valid) {
+        const char *nl = strchr(e.msg, '\n');
+        int len = nl ? (int)(nl - e.msg) : (int)strlen(e.msg);
+        snprintf(row->reason, sizeof row->reason, "invalid: %.*s", len > 240 ? 240 : len, e.msg);
+        continue;
+      }
+      req[nreq].p = &pp[k];
+      req[nreq].support = row->support;
+      link[r0 + j] = nreq++;
+    }
+  }
+  st = study_evaluate(s, study_hash(base), "sweep", nreq, req, err);
+  for (int i = 0; i < sw->nrows; i++) {
+    study_row *row = &sw->row[i];
+    row->status = GS_OK;
+    if (link[i] < 0) continue;
+    const study_req *q = &req[link[i]];
+    row->status = q->done ? q->status : GS_EINTR;
+    row->served = q->served;
+    row->r = q->r;
+    study_req_reason(q, row->reason, sizeof row->reason);
+  }
+  if (st == GS_OK || st == GS_EINTR) {
+    *out = sw;
+    sw = NULL;
+  }
+
+cleanup:
+  study_sweep_destroy(sw);
+  gs_free(pp);
+  gs_free(req);
+  gs_free(link);
+  return st;
+}
+
+gs_status study_sweep_write(const study_sweep *sw, const char *dir, gs_error *err)
+{
+  char path[4096];
+  fileio_atomic *fa = NULL;
+  FILE *f = study_open_out(dir, "sweep.csv", path, sizeof path, &fa, err);
+  if (!f) return GS_EIO;
+  fputs("point", f);
+  for (int a = 0; a < sw->naxes; a++) fprintf(f, ",%s", sw->axis[a].key);
+  fputs(",support,valid,steady,served,level_dB,housing_level_dB,a_rms_m_s2,cage_slip,f_vc_Hz", f);
+  for (int k = 0; k < SIM_PEAKS; k++) fprintf(f, ",peak%d_m_s2", k + 1);
+  fputs(",reason\n", f);
+  json_t *rows = json_array();
+  for (int i = 0; i < sw->nrows; i++) {
+    const study_row *row = &sw->row[i];
+    int ok = row->valid && row->status == GS_OK && row->r.steady;
+    fprintf(f, "%ld", row->point);
+    json_t *jr = json_object();
+    json_t *jv = json_object();
+    json_object_set_new(jr, "point", json_integer(row->point));
+    for (int a = 0; a < sw->naxes; a++) {
+      const study_axis *ax = &sw->axis[a];
+      fprintf(f, ",%s", ax->value[row->idx[a]]);
+      double x = ax->num[row->idx[a]];
+      json_object_set_new(jv, ax->key, isfinite(x) ? json_real(x) : json_string(ax->value[row->idx[a]]));
+    }
+    json_object_set_new(jr, "values", jv);
+    fprintf(f, ",%s,%d,%d,%d", study_support_name(row->support), row->valid, ok, row->served);
+    const double nan = (double)NAN;
+    study_csv_num(f, ok ? row->r.level_dB : nan);
+    study_csv_num(f, ok ? row->r.housing_level_dB : nan);
+    study_csv_num(f, ok ? row->r.a_rms : nan);
+    study_csv_num(f, ok ? row->r.cage_slip : nan);
+    study_csv_num(f, ok ? row->r.f_vc : nan);
+    json_t *jp = json_array();
+    for (int k = 0; k < SIM_PEAKS; k++) {
+      study_csv_num(f, ok ? row->r.peaks[k] : nan);
+      json_array_append_new(jp, study_json_num(ok ? row->r.peaks[k] : nan));
+    }
+    study_csv_text(f, row->reason);
+    fputc('\n', f);
+    json_object_set_new(jr, "support", json_string(study_support_name(row->support)));
+    json_object_set_new(jr, "valid", json_boolean(row->valid));
+    json_object_set_new(jr, "steady", json_boolean(ok));
+    json_object_set_new(jr, "served_from_store", json_boolean(row->served));
+    json_object_set_new(jr, "level_dB", study_json_num(ok ? row->r.level_dB : nan));
+    json_object_set_new(jr, "housing_level_dB", study_json_num(ok ? row->r.housing_level_dB : nan));
+    json_object_set_new(jr, "a_rms_m_s2", study_json_num(ok ? row->r.a_rms : nan));
+    json_object_set_new(jr, "cage_slip", study_json_num(ok ? row->r.cage_slip : nan));
+    json_object_set_new(jr, "f_vc_Hz", study_json_num(ok ? row->r.f_vc : nan));
+    json_object_set_new(jr, "peaks_m_s2", jp);
+    json_object_set_new(jr, "reason", json_string(row->reason));
+    json_array_append_new(rows, jr);
+  }
+  gs_status st = study_close_out(fa, err);
+  if (st != GS_OK) {
+    json_decref(rows);
+    return st;
+  }
+  json_t *j = json_object();
+  json_t *axes = json_array();
+  for (int a = 0; a < sw->naxes; a++) {
+    json_t *ja = json_object();
+    json_t *vals = json_array();
+    for (int v = 0; v < sw->axis[a].count; v++) json_array_append_new(vals, json_string(sw->axis[a].value[v]));
+    json_object_set_new(ja, "key", json_string(sw->axis[a].key));
+    json_object_set_new(ja, "values", vals);
+    json_array_append_new(axes, ja);
+  }
+  json_object_set_new(j, "study", json_string("sweep"));
+  json_object_set_new(j, "axes", axes);
+  json_object_set_new(j, "supports", json_string(sw->supports == STUDY_BOTH ? "both" : study_support_name(sw->supports == STUDY_GES ? SUPPORT_GES : SUPPORT_RIGID)));
+  json_object_set_new(j, "points", json_integer(sw->npoints));
+  json_object_set_new(j, "rows", rows);
+  return study_write_json(j, dir, "sweep.json", err);
+}
