@@ -161,16 +161,19 @@ fuzz: build/fuzz_config
 	./build/fuzz_config -max_total_time=$(FUZZ_TIME) build/fuzz-corpus tests/fuzz/corpus
 
 # The main job: the default staged optimisation (docs/optimiser.md) on a
-# budget a new user waits for: RUN_SCREEN Sobol designs over every n at the
-# screening fidelity, RUN_SEARCH GP expected-improvement designs, RUN_CONFIRM
-# candidates confirmed at full fidelity with a 12-revolution window, the
-# seed's design, the rigid runs and the design run: about 8 minutes on 2 idle
-# cores (estimated from CPU time; docs/optimiser.md says how).  The full
-# study is `gesopt optimise configs/default.yaml --jobs N` (the config's
-# stage budgets: 48 + 24 + 3) or the same under mpirun (README).
+# budget a new user waits for: RUN_SCREEN screening designs (a sliced Latin
+# hypercube, one design per n for 17: every n from 16 to 32, infeasible
+# samples moved to the constraint boundary) at the screening fidelity,
+# RUN_SEARCH GP expected-improvement designs, RUN_CONFIRM candidates of
+# distinct n confirmed at full fidelity with a 12-revolution window, the
+# seed's design, the rigid runs, the design run at the config's fidelity and
+# the model-form spread: measured end to end in docs/optimiser.md (CPU time
+# / 2 under 10 minutes).  The full study is `gesopt optimise
+# configs/default.yaml --jobs N` (the config's stage budgets: 48 (rounded up
+# to 51, 3 per n) + 24 + 3) or the same under mpirun (README).
 # scripts/run.sh resumes an earlier runs/default.
-RUN_SCREEN  ?= 20
-RUN_SEARCH  ?= 8
+RUN_SCREEN  ?= 17
+RUN_SEARCH  ?= 11
 RUN_CONFIRM ?= 2
 RUN_JOBS    ?= 2
 

@@ -813,6 +813,29 @@ gs_status opt_begin(opt_run *o, gs_error *err)
   return st;
 }
 
+gs_status opt_check(opt_run *o, const opt_design *d, int *feasible, gs_error *err)
+{
+  *feasible = 0;
+  opt_key k = design_key(d);
+  const opt_eval_rec *prev = find_eval(o, &k);
+  if (prev) {
+    *feasible = prev->e.feasible;
+    return GS_OK;
+  }
+  opt_design q = design_from_key(&k);
+  design_apply(&o->base, &q, o->dp);
+  con_values con;
+  gs_error e;
+  gs_error_clear(&e);
+  gs_status st = con_evaluate(o->dp, o->max_load, o->s.static_fn, o->s.static_ctx, &con, &e);
+  if (st != GS_OK && !is_result_failure(st)) {
+    if (err) *err = e;
+    return st;
+  }
+  *feasible = st == GS_OK && con.feasible;
+  return GS_OK;
+}
+
 void opt_set_budget(opt_run *o, int designs)
 {
   o->max_evals = o->sim_designs + (designs > 0 ? designs : 0);

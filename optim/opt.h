@@ -184,6 +184,11 @@ typedef struct opt_eval_info {
 gs_status opt_begin(opt_run *o, gs_error *err);
 /* GS_OK with *info; GS_EINTR when cancelled; another status when fatal. */
 gs_status opt_evaluate(opt_run *o, const opt_design *d, opt_eval_info *info, gs_error *err);
+/* Whether the design at d's key satisfies the constraints (constraints.h:
+ * geometry and the static model), without simulating or recording it:
+ * *feasible 1 or 0 (0 also when the static model fails for it).  GS_OK, or
+ * a fatal status of the static evaluator. */
+gs_status opt_check(opt_run *o, const opt_design *d, int *feasible, gs_error *err);
 /* Allow `designs` more simulated designs from now (progress lines and the
  * budget stop use it). */
 void opt_set_budget(opt_run *o, int designs);

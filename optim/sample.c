@@ -7,6 +7,8 @@
 #include "base/alloc.h"
 #include <gsl/gsl_cdf.h>
 #include <gsl/gsl_qrng.h>
+#include <gsl/gsl_randist.h>
+#include <gsl/gsl_rng.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -59,6 +61,52 @@ gs_status sample_screen(const opt_space *s, int count, double *u, gs_error *err)
 cleanup:
   gsl_qrng_free(q);
   gs_free(r);
+  return st;
+}
+
+gs_status sample_screen_sliced(const opt_space *s, int count_per_n, unsigned seed, double *u,
+                               gs_error *err)
+{
+  int d = s->nfree, m = count_per_n, jn = -1;
+  for (int j = 0; j < d; j++)
+    if (s->free_var[j] == OPT_N) jn = j;
+  if (jn < 0 || m < 1)
+    return gs_error_set(err, GS_EINPUT, "sample: sliced design needs n free and m >= 1");
+  int N = (int)(s->hi[OPT_N] - s->lo[OPT_N]) + 1, T = N * m;
+  gsl_rng *g = gsl_rng_alloc(gsl_rng_mt19937);
+  int *perm = gs_malloc((size_t)(N > m ? N : m) * sizeof *perm);
+  int *lev = gs_malloc((size_t)T * sizeof *lev);
+  gs_status st = GS_OK;
+  if (!g || !perm || !lev) {
+    st = gs_error_set(err, GS_ENOMEM, "sample: out of memory");
+    goto cleanup;
+  }
+  gsl_rng_set(g, seed);
+  for (int c = 0; c < N; c++)
+    for (int k = 0; k < m; k++) u[(c * m + k) * d + jn] = ((double)c + 0.5) / N;
+  for (int j = 0; j < d; j++) {
+    if (j == jn) continue;
+    /* lev[c * m + k]: slice c's level from coarse stratum k */
+    for (int k = 0; k < m; k++) {
+      for (int c = 0; c < N; c++) perm[c] = c;
+      gsl_ran_shuffle(g, perm, (size_t)N, sizeof *perm);
+      for (int c = 0; c < N; c++) lev[c * m + k] = k * N + perm[c];
+    }
+    /* pair the levels of a slice across variables at random */
+    for (int c = 0; c < N; c++) {
+      for (int k = 0; k < m; k++) perm[k] = k;
+      gsl_ran_shuffle(g, perm, (size_t)m, sizeof *perm);
+      for (int k = 0; k < m; k++) {
+        int i = lev[c * m + perm[k]];
+        u[(c * m + k) * d + j] = T > 1 ? (double)i / (double)(T - 1) : 0.5;
+      }
+    }
+  }
+
+cleanup:
+  gsl_rng_free(g);
+  gs_free(perm);
+  gs_free(lev);
   return st;
 }
 

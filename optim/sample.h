@@ -13,6 +13,24 @@
  * and the other coordinates stay Sobol's.  The first point of the sequence
  * (the centre) is skipped, as usual.
  *
+ * Sliced Latin hypercube (sample_screen_sliced, the staged screening when n
+ * is free and the budget gives every n a sample): the design is cut into N
+ * slices, one per admissible n, of m designs each (Qian, "Sliced Latin
+ * hypercube designs", JASA 107, 2012).  Every continuous variable takes T =
+ * N m levels t_i = i / (T - 1), i = 0..T-1, bounds included, each once over
+ * the whole design (the union is a Latin hypercube: T distinct values per
+ * variable), and every slice takes one level from each of the m coarse
+ * strata {k N .. k N + N - 1}, k = 0..m-1 (each n alone is a Latin
+ * hypercube with m strata: no n has all its samples in one half of a
+ * range).  The fine levels of a coarse stratum are dealt to the slices by a
+ * random permutation, and the levels of a slice are paired across variables
+ * by random permutations (GSL mt19937 seeded with `seed`: deterministic, so
+ * a resumed run asks for the same designs).  Why not Sobol for this: a
+ * Sobol sequence ranked into N cells of n gives each n ~count/N points
+ * whose continuous coordinates are whatever the sequence had there (issue 16:
+ * both of n = 16's samples in the upper 60% of H, the optimum at its lower
+ * edge).
+ *
  * Tolerances: `count` standard-normal triples from a 3-dimensional Sobol
  * sequence mapped through the inverse normal CDF (gsl_cdf_ugaussian_Pinv),
  * deterministic, so a resumed run asks for the same designs.
@@ -26,6 +44,13 @@
 /* u[i * s->nfree + j]: sample i, free variable j (s->free_var order), in
  * [0, 1]; n's coordinate is the centre of its cell. */
 gs_status sample_screen(const opt_space *s, int count, double *u, gs_error *err);
+
+/* The sliced Latin hypercube above with m = count_per_n designs for each
+ * of the N values of n (N m rows): u[i * s->nfree + j], n's coordinate the
+ * centre of its cell; rows of one n are consecutive, n ascending.  n must be
+ * free. */
+gs_status sample_screen_sliced(const opt_space *s, int count_per_n, unsigned seed, double *u,
+                               gs_error *err);
 
 /* z[i * 3 + j], j = H, H', alpha: standard normal, i < count. */
 gs_status sample_normal3(int count, double *z, gs_error *err);

@@ -47,7 +47,18 @@ struct stage_run {
   opt_eval_info cinfo[STAGE_MAX_CONFIRM]; /* nominal confirmation of each cand */
   opt_eval_info seed_info;
   int have_seed;
+  double t_start;           /* monotonic s at stage_solve's start            */
+  int out_of_time;          /* 1 once design.max_time_s has been reached     */
 };
+
+/* design.max_time_s (0: none) is checked between designs, never inside one:
+ * a stage that reaches it ends there and says so. */
+static int time_up(stage_run *r)
+{
+  double T = r->base->design.max_time;
+  if (T > 0.0 && gs_monotonic_s() - r->t_start >= T) r->out_of_time = 1;
+  return r->out_of_time;
+}
 
 static void slog(stage_run *r, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 static void slog(stage_run *r, const char *fmt, ...)
@@ -276,11 +287,81 @@ static void grid_fill(const stage_run *r, int count, double *u)
   }
 }
 
+/* The screening samples that the constraints refuse carry no level: each is
+ * moved, by bisection on the segment to the nearest feasible sample of the
+ * same n (or, when that n has none, to the centre of the continuous box at
+ * that n, if feasible; static model only: no simulation), to the feasible
+ * side of the constraint boundary.  The optimum of a constrained problem lies on its
+ * active constraints as often as inside, and the thinnest feasible beam of
+ * an n is its softest support: a boundary sample is worth a simulation
+ * there, an infeasible one is worth nothing.  Samples with no feasible
+ * end point stay as they are (evaluated and refused: free).  Returns the
+ * count moved in *moved. */
+static gs_status to_boundary(stage_run *r, int count, double *u, int *moved, gs_error *err)
+{
+  const opt_space *sp = &r->space;
+  int d = sp->nfree, jn = -1;
+  *moved = 0;
+  for (int j = 0; j < d; j++)
+    if (sp->free_var[j] == OPT_N) jn = j;
+  int *feas = gs_malloc((size_t)count * sizeof *feas);
+  if (!feas) return gs_error_set(err, GS_ENOMEM, "optimise: out of memory");
+  gs_status st = GS_OK;
+  for (int i = 0; i < count && st == GS_OK; i++) {
+    opt_design dd = from_unit(sp, &u[i * d]);
+    st = opt_check(r->run[RUN_SCREEN], &dd, &feas[i], err);
+  }
+  for (int i = 0; i < count && st == GS_OK; i++) {
+    if (feas[i]) continue;
+    int best = -1;
+    double bd = HUGE_VAL;
+    for (int k = 0; k < count; k++) {
+      if (!feas[k] || (jn >= 0 && fabs(u[k * d + jn] - u[i * d + jn]) > 1e-9)) continue;
+      double d2 = 0.0;
+      for (int j = 0; j < d; j++) {
+        double t = u[k * d + j] - u[i * d + j];
+        d2 += t * t;
+      }
+      if (d2 < bd) {
+        bd = d2;
+        best = k;
+      }
+    }
+    double a[OPT_NVAR], b[OPT_NVAR], m[OPT_NVAR];
+    memcpy(a, &u[i * d], (size_t)d * sizeof *a);
+    if (best >= 0) {
+      memcpy(b, &u[best * d], (size_t)d * sizeof *b);
+    } else {
+      /* no feasible sample of this n: the centre of the continuous box at
+       * this n, when it is feasible */
+      int f = 0;
+      for (int j = 0; j < d; j++) b[j] = j == jn ? a[j] : 0.5;
+      opt_design dc = from_unit(sp, b);
+      st = opt_check(r->run[RUN_SCREEN], &dc, &f, err);
+      if (st != GS_OK || !f) continue;
+    }
+    /* 12 halvings: 1/4096 of the segment, below the key's grid for H */
+    for (int it = 0; it < 12 && st == GS_OK; it++) {
+      for (int j = 0; j < d; j++) m[j] = 0.5 * (a[j] + b[j]);
+      opt_design dm = from_unit(sp, m);
+      int f = 0;
+      st = opt_check(r->run[RUN_SCREEN], &dm, &f, err);
+      memcpy(f ? b : a, m, (size_t)d * sizeof *m);
+    }
+    memcpy(&u[i * d], b, (size_t)d * sizeof *b);
+    (*moved)++;
+  }
+  gs_free(feas);
+  return st;
+}
+
 static gs_status screen(stage_run *r, stage_report *rep, gs_error *err)
 {
   const opt_space *sp = &r->space;
   int grid = r->base->design.screen_grid && sp->nfree > 0;
   int count = r->base->design.screen_designs;
+  int N = (int)(sp->hi[OPT_N] - sp->lo[OPT_N]) + 1, n_free = 0;
+  for (int j = 0; j < sp->nfree; j++) n_free |= sp->free_var[j] == OPT_N;
   if (grid) {
     long c = 1;
     for (int j = 0; j < sp->nfree; j++) c *= grid_levels(r, j);
@@ -288,6 +369,10 @@ static gs_status screen(stage_run *r, stage_report *rep, gs_error *err)
                                         "(at most 100000)", c);
     count = (int)c;
   }
+  /* every n the same number of samples: the budget rounded up to a
+   * multiple of the number of n values */
+  int per_n = !grid && n_free && count >= N ? (count + N - 1) / N : 0;
+  if (per_n > 0) count = per_n * N;
   if (sp->nfree == 0) count = 1;
   if (count < 1) count = 1;
   rep->budget = count;
@@ -295,19 +380,33 @@ static gs_status screen(stage_run *r, stage_report *rep, gs_error *err)
   double *u = gs_malloc((size_t)count * (size_t)(sp->nfree > 0 ? sp->nfree : 1) * sizeof *u);
   if (!u) return gs_error_set(err, GS_ENOMEM, "optimise: out of memory");
   gs_status st = GS_OK;
+  int moved = 0, i = 0;
   if (grid) grid_fill(r, count, u);
+  else if (per_n > 0) st = sample_screen_sliced(sp, per_n, r->base->design.seed, u, err);
   else if (sp->nfree > 0) st = sample_screen(sp, count, u, err);
-  for (int i = 0; i < count && st == GS_OK; i++) {
+  if (st == GS_OK && !grid && sp->nfree > 0) st = to_boundary(r, count, u, &moved, err);
+  for (; i < count && st == GS_OK && !time_up(r); i++) {
     opt_design d = sp->nfree > 0 ? from_unit(sp, &u[i * sp->nfree]) : sp->start;
     char role[40];
-    snprintf(role, sizeof role, "%s %d", grid ? "grid" : "sobol", i + 1);
+    snprintf(role, sizeof role, "%s %d", grid ? "grid" : per_n ? "lhs" : "sobol", i + 1);
     opt_eval_info info;
     st = evaluate(r, RUN_SCREEN, ST_SCREEN, role, &d, &info, err);
   }
   gs_free(u);
-  if (st == GS_OK)
-    snprintf(rep->note, sizeof rep->note,
-             grid ? "%d-design full-factorial grid" : "%d-point Sobol sample, n stratified", count);
+  if (st == GS_OK) {
+    int len;
+    if (grid) len = snprintf(rep->note, sizeof rep->note, "%d-design full-factorial grid", count);
+    else if (per_n > 0)
+      len = snprintf(rep->note, sizeof rep->note, "%d-design sliced Latin hypercube, %d per n, "
+                     "bounds included; %d infeasible sample(s) moved to the constraint boundary",
+                     count, per_n, moved);
+    else
+      len = snprintf(rep->note, sizeof rep->note, "%d-point Sobol sample, n stratified; %d "
+                     "infeasible sample(s) moved to the constraint boundary", count, moved);
+    if (i < count && len > 0 && (size_t)len < sizeof rep->note)
+      snprintf(rep->note + len, sizeof rep->note - (size_t)len,
+               "; ENDED by design.max_time_s after %d of %d designs", i, count);
+  }
   return st;
 }
 
@@ -461,7 +560,7 @@ static gs_status search(stage_run *r, stage_report *rep, gs_error *err)
     snprintf(rep->note, sizeof rep->note, d == 0 ? "nothing free to search" : "no budget");
     return GS_OK;
   }
-  while (done < budget && proposals < max_prop && st == GS_OK) {
+  while (done < budget && proposals < max_prop && st == GS_OK && !time_up(r)) {
     gp_model *g = NULL, *gc = NULL;
     double *x = NULL, *y = NULL;
     int *rec = NULL, rows = 0;
@@ -605,6 +704,9 @@ static gs_status search(stage_run *r, stage_report *rep, gs_error *err)
   if (st == GS_OK && proposals >= max_prop && done < budget)
     snprintf(rep->note, sizeof rep->note, "stopped after %d proposals (%d infeasible)", proposals,
              proposals - done);
+  if (st == GS_OK && r->out_of_time && done < budget)
+    snprintf(rep->note, sizeof rep->note, "ENDED by design.max_time_s after %d of %d designs",
+             done, budget);
   return st;
 }
 
@@ -640,14 +742,24 @@ static gs_status pick_candidates(stage_run *r, stage_result *res, gs_error *err)
   }
   qsort(rk, (size_t)nr, sizeof *rk, rank_cmp);
   res->ncand = 0;
-  for (int j = 0; j < nr && res->ncand < k; j++) {
-    const hist_rec *h = &r->h[rec[rk[j].i]];
-    stage_candidate *c = &res->cand[res->ncand++];
-    memset(c, 0, sizeof *c);
-    c->d = h->info.d;
-    c->search_mean = rk[j].v;
-    c->observed = h->info.objective;
-  }
+  /* first the best of each n, then (when fewer n than k) the next best:
+   * the level is jagged in n (neighbouring n differ by more than its
+   * scatter), so k candidates of one n test one hypothesis k times */
+  for (int pass = 0; pass < 2; pass++)
+    for (int j = 0; j < nr && res->ncand < k; j++) {
+      const hist_rec *h = &r->h[rec[rk[j].i]];
+      int dup = 0;
+      for (int q = 0; q < res->ncand; q++) {
+        opt_key ka = design_key(&h->info.d), kb = design_key(&res->cand[q].d);
+        dup |= pass == 0 ? res->cand[q].d.n == h->info.d.n : design_key_equal(&ka, &kb);
+      }
+      if (dup) continue;
+      stage_candidate *c = &res->cand[res->ncand++];
+      memset(c, 0, sizeof *c);
+      c->d = h->info.d;
+      c->search_mean = rk[j].v;
+      c->observed = h->info.objective;
+    }
   /* the best observed design is always confirmed (it may be a lucky noise
    * draw, but the confirmation says so) */
   int ib = -1;
@@ -699,6 +811,10 @@ static gs_status confirm(stage_run *r, stage_result *res, stage_report *rep, gs_
   }
   rep->budget = res->ncand * (1 + S) + 1;
   for (int j = 0; j < res->ncand && st == GS_OK; j++) {
+    if (j > 0 && time_up(r)) { /* the first candidate is the result: always confirmed */
+      res->ncand = j;
+      break;
+    }
     stage_candidate *c = &res->cand[j];
     char role[40];
     snprintf(role, sizeof role, "candidate %d", j + 1);
@@ -743,10 +859,14 @@ static gs_status confirm(stage_run *r, stage_result *res, stage_report *rep, gs_
   if (st != GS_OK) return st;
   opt_design seed = stage_seed_design();
   res->seed = seed;
-  st = evaluate(r, RUN_CONFIRM, ST_CONFIRM, "seed reference", &seed, &r->seed_info, err);
-  if (st == GS_OK) r->have_seed = 1;
-  snprintf(rep->note, sizeof rep->note, "%d candidate(s)%s", res->ncand,
-           robust ? ", robust: mean over tolerance samples" : "");
+  if (!time_up(r)) {
+    st = evaluate(r, RUN_CONFIRM, ST_CONFIRM, "seed reference", &seed, &r->seed_info, err);
+    if (st == GS_OK) r->have_seed = 1;
+  }
+  snprintf(rep->note, sizeof rep->note, "%d candidate(s)%s%s", res->ncand,
+           robust ? ", robust: mean over tolerance samples" : "",
+           r->out_of_time ? "; ENDED by design.max_time_s (further candidates and the seed's "
+                            "design not simulated)" : "");
   return st;
 }
 
@@ -879,6 +999,8 @@ static void end_stage(stage_run *r, int k, int run, stage_report *rep, int sim0,
 gs_status stage_solve(stage_run *r, stage_result *res, gs_error *err)
 {
   memset(res, 0, sizeof *res);
+  r->t_start = gs_monotonic_s();
+  r->out_of_time = 0;
   gs_status st;
   int sim0 = 0, srv0 = 0;
   double t0 = 0.0;
@@ -935,6 +1057,7 @@ gs_status stage_solve(stage_run *r, stage_result *res, gs_error *err)
 
 out:
   if (st == GS_EINTR) res->interrupted = 1;
+  res->out_of_time = r->out_of_time;
   return st;
 }
 
@@ -1005,8 +1128,9 @@ gs_status stage_write_best(const stage_run *r, const stage_result *res, const ch
     o->served += res->stage[k].served;
   }
   o->interrupted = res->interrupted;
-  snprintf(o->stop_reason, sizeof o->stop_reason, "staged: screening, search and confirmation "
-           "finished");
+  snprintf(o->stop_reason, sizeof o->stop_reason, "%s",
+           res->out_of_time ? "staged: time budget (design.max_time_s) used up: stages ended early"
+                            : "staged: screening, search and confirmation finished");
   o->point_count = res->npts;
   for (int i = 0; i < res->npts; i++) {
     o->point[i].load = res->point[i].load;

@@ -68,9 +68,15 @@
  * the same designs in the same order, serves every stored point and
  * continues simulating in the stage where it was killed.
  *
- * Budgets: design.max_evaluations and design.max_time_s do not apply to
- * the staged strategy (each stage has its own budget); infeasible designs
- * are free (no simulation), as in opt.h.
+ * Budgets: design.max_evaluations does not apply to the staged strategy
+ * (each stage has its own budget); infeasible designs are free (no
+ * simulation), as in opt.h.  design.max_time_s (wall s from stage_solve's
+ * start, 0 = none) is checked between designs: once reached, screening and
+ * search end, confirmation confirms its first candidate only and skips the
+ * seed's design, each stage's note says so and res->out_of_time is set (the
+ * command line then skips the design run and the model-form spread).  A
+ * time-budgeted run is not replayed exactly by --resume (the budget's end
+ * depends on the machine).
  */
 #ifndef GS_STAGE_H
 #define GS_STAGE_H
@@ -140,6 +146,7 @@ typedef struct stage_point_verdict {
 typedef struct stage_result {
   int found;                    /* 1 when a design was confirmed              */
   int interrupted;
+  int out_of_time;              /* 1 when design.max_time_s ended a stage      */
   opt_design best;
   double objective;             /* confirmed value, dB                        */
   double nominal;               /* its nominal objective at confirmation, dB  */
@@ -190,8 +197,8 @@ gs_status stage_write_history(const stage_run *r, const char *path, gs_error *er
 gs_status stage_write_best(const stage_run *r, const stage_result *res, const char *path,
                            gs_error *err);
 
-/* The config with the confirmation fidelity applied (the design run uses
- * it, so its levels are the ones in best.json). */
+/* The config with the confirmation fidelity applied (the levels of
+ * best.json are at it). */
 const gs_params *stage_confirm_params(const stage_run *r);
 
 /* The seed's design (n 24, H 0.4 mm, H' 1.2 mm, alpha 2.5 deg). */

@@ -10,8 +10,8 @@
 # runs/default.old, not lost.  Exit status: that of the failing command.
 set -u
 BIN=${1:?usage: scripts/run.sh BIN SCREEN SEARCH CONFIRM JOBS}
-SCREEN=${2:-20}
-SEARCH=${3:-8}
+SCREEN=${2:-17}
+SEARCH=${3:-11}
 CONFIRM=${4:-2}
 JOBS=${5:-2}
 opt=("$BIN" optimise configs/default.yaml --out runs/default --jobs "$JOBS"

@@ -242,7 +242,8 @@ Test(stage, fix_flags_hold_in_every_stage_and_history_has_every_stage)
     rows[2] += strstr(line, ",confirm,\"16 slices, 12 rev window") != NULL;
   }
   fclose(f);
-  cr_expect_eq(rows[0], 24);
+  /* 24 rounded up to 2 per n (sliced Latin hypercube over 17 values of n) */
+  cr_expect_eq(rows[0], 34);
   cr_expect_gt(rows[1], 0);
   cr_expect_eq(rows[2], r.res->ncand + 1, "candidates and the seed's design");
   free(r.res);
@@ -263,9 +264,10 @@ Test(stage, killed_in_search_resumes_there_and_simulates_nothing_stored)
 
   char *dir = tmpdir();
   volatile int cancel = 0;
-  /* 2 rigid + about 24 x 2 screening points, then the search stage */
+  /* 2 rigid + 34 x 2 screening points (24 rounded up to 2 per n), then
+   * the search stage */
   testfn_ctx t1 = {0};
-  t1.cancel_after = 60;
+  t1.cancel_after = 80;
   t1.cancel = &cancel;
   srun a;
   run_stage(&p, dir, 1, &t1, &cancel, &a);
@@ -395,6 +397,60 @@ Test(stage_sample, every_n_gets_a_sample)
     seen[(int)design_from_unit(&s, OPT_N, u[i * 4]) - 16]++;
   }
   for (int k = 0; k < 17; k++) cr_expect(seen[k] == 1 || seen[k] == 2, "n %d: %d", 16 + k, seen[k]);
+}
+
+/* The sliced Latin hypercube (sample.h): m designs for every n; each
+ * continuous variable takes all T = 17 m levels i / (T - 1), bounds
+ * included, once; each n takes one level from each of the m coarse
+ * strata. */
+Test(stage_sample, sliced_latin_hypercube_strata)
+{
+  gs_params p;
+  stage_params(&p);
+  opt_space s;
+  gs_error e;
+  cr_assert_eq(design_space_init(&p, &s, &e), GS_OK);
+  enum { M = 3, T = 17 * M };
+  double u[T * 4];
+  cr_assert_eq(sample_screen_sliced(&s, M, 7u, u, &e), GS_OK, "%s", e.msg);
+  for (int j = 1; j < 4; j++) {
+    int used[T] = {0};
+    for (int i = 0; i < T; i++) {
+      int lev = (int)lround(u[i * 4 + j] * (T - 1));
+      cr_assert_float_eq(u[i * 4 + j], (double)lev / (T - 1), 1e-12);
+      used[lev]++;
+      int n = (int)design_from_unit(&s, OPT_N, u[i * 4]);
+      cr_assert_eq(n, 16 + i / M, "rows of one n are consecutive");
+    }
+    for (int l = 0; l < T; l++) cr_expect_eq(used[l], 1, "variable %d level %d", j, l);
+    for (int c = 0; c < 17; c++) {
+      int strata[M] = {0};
+      for (int k = 0; k < M; k++) strata[(int)lround(u[(c * M + k) * 4 + j] * (T - 1)) / 17]++;
+      for (int k = 0; k < M; k++) cr_expect_eq(strata[k], 1, "n %d variable %d", 16 + c, j);
+    }
+  }
+  /* deterministic */
+  double v[T * 4];
+  cr_assert_eq(sample_screen_sliced(&s, M, 7u, v, &e), GS_OK);
+  cr_assert_eq(memcmp(u, v, sizeof u), 0);
+}
+
+/* design.max_time_s ends the stages between designs and says so */
+Test(stage, time_budget_ends_the_stages_and_says_so)
+{
+  gs_params p;
+  stage_params(&p);
+  p.design.max_time = 1e-9;
+  testfn_ctx tc = {0};
+  srun r;
+  run_stage(&p, NULL, 1, &tc, NULL, &r);
+  cr_assert_eq(r.status, GS_OK, "%s", r.err.msg);
+  cr_assert(r.res->out_of_time);
+  cr_expect_not_null(strstr(r.res->stage[0].note, "ENDED by design.max_time_s"), "%s",
+                     r.res->stage[0].note);
+  cr_expect_eq(r.res->stage[0].designs, 0);
+  cr_expect_eq(r.res->stage[1].designs, 0);
+  free(r.res);
 }
 
 Test(stage_verdict, words)

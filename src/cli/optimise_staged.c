@@ -54,6 +54,9 @@ static void print_summary(const stage_result *r, const char *dir)
   printf("seed's design: %s (objective %.2f dB); chosen design against it: %s\n", r->seed_words,
          r->seed_objective, r->seed_vs_best);
   printf("explored: %s\n", r->coverage);
+  if (r->out_of_time)
+    printf("NOTE: the time budget design.max_time_s ended the run before its stage budgets "
+           "(see the stages above)\n");
   if (r->unexplored > 0)
     printf("NOTE: the budget left %d free variable(s) unexplored; raise design.screen_designs "
            "or design.search_designs\n", r->unexplored);
@@ -110,10 +113,20 @@ int optimise_staged(const optimise_ctx *x)
     if (wst == GS_OK) wst = cli_write_design_yaml(x->p, &res->best, path, &werr);
     if (wst == GS_OK) wst = study_write_config(x->p, x->dir, &werr);
   }
-  if (write_out && wst == GS_OK && complete && !x->use_test) {
-    optimise_design_run(stage_confirm_params(run), &res->best, x->dir, x->stop, x->log);
+  /* the design run at the config's own fidelity (its slices and window:
+   * what `gesopt simulate DIR/best.yaml` gives), not the confirmation's */
+  if (write_out && wst == GS_OK && complete && !x->use_test && !res->out_of_time) {
+    optimise_design_run(x->p, &res->best, x->dir, x->stop, x->log);
     if (x->p->design.form_spread)
       optimise_forms_spread(x->p, &res->best, x->dir, x->jobs, x->stop, x->log);
+  }
+  if (res->out_of_time) {
+    fprintf(stderr, "gesopt optimise: the time budget design.max_time_s (%g s) ended the run "
+                    "early; the design run and the model-form spread were skipped\n",
+            x->p->design.max_time);
+    if (x->log)
+      fprintf(x->log, "time budget design.max_time_s %g s reached: stages ended early, design "
+                      "run and model-form spread skipped\n", x->p->design.max_time);
   }
   if (write_out && wst == GS_OK) {
     gs_error rerr;
