@@ -4,10 +4,18 @@
  *
  *   1. screening   a space-filling sample of design.screen_designs designs
  *                  over every n in [n_min, n_max] and the free ones of
- *                  (H, H', alpha) (sample.h: Sobol, n stratified by rank) at
- *                  the screening fidelity design.screen_slices,
- *                  design.screen_measure_revolutions,
- *                  design.screen_max_revolutions (fidelity.h);
+ *                  (H, H', alpha) at the screening fidelity
+ *                  design.screen_slices, design.screen_measure_revolutions,
+ *                  design.screen_max_revolutions (fidelity.h): with n free
+ *                  and a budget of at least one design per n, a sliced
+ *                  Latin hypercube (sample.h: every n the same number m of
+ *                  designs, the budget rounded up to a multiple of the n
+ *                  count; each n a Latin hypercube of its own, the whole
+ *                  one over N m levels, bounds included); else a Sobol
+ *                  sample with n stratified by rank.  Samples the
+ *                  constraints refuse are moved to the constraint boundary
+ *                  first (bisection on the static model, opt_check: no
+ *                  simulation), where constrained optima lie;
  *                  With design.screen_sample: grid, a full-factorial grid
  *                  instead (design.grid_levels_n values of n, evenly spread
  *                  and rounded, design.grid_levels values of each free
@@ -34,9 +42,11 @@
  *                  Phi(-mu_g / s_g) (constrained EI: Schonlau, Welch &
  *                  Jones 1998; Gardner et al. 2014).  The search ends early when the largest EI falls
  *                  below STAGE_EI_STOP_DB;
- *   3. confirmation the design.confirm_count best designs by posterior mean
- *                  (distinct, feasible; by their screening level when there
- *                  was no search stage, design.search_designs: 0) are simulated again at the
+ *   3. confirmation the design.confirm_count best designs by posterior mean,
+ *                  the best of each n first (distinct n: the level is
+ *                  jagged in n), feasible, by their screening level when
+ *                  there was no search stage (design.search_designs: 0),
+ *                  and the best observed design, are simulated again at the
  *                  confirmation fidelity design.confirm_slices,
  *                  design.confirm_measure_revolutions (a longer window than
  *                  the config's: less scatter), design.confirm_max_revolutions;

@@ -536,7 +536,7 @@ Test(stage_cli, summary_best_json_and_history, .timeout = 120)
     st[2] += strstr(buf, ",confirm,") != NULL;
   }
   fclose(f);
-  cr_expect_eq(st[0], 20);
+  cr_expect_eq(st[0], 34, "20 rounded up to 2 per n");
   cr_expect_gt(st[1], 0);
   cr_expect_eq(st[2], 3, "two candidates and the seed's design");
   free(dir);
