@@ -6,8 +6,10 @@ set -euo pipefail
 cd "$(dirname "$0")/../.."
 G=${GESOPT:-./build/gesopt}; CFG=${CFG:-configs/default.yaml}; R=results/extra
 one() { local name=$1; shift; local a=(); for s in "$@"; do a+=(--set "$s"); done
+  rm -rf $R/mode_$name
   $G simulate $CFG --support rigid --json --out $R/mode_$name "${a[@]}" > $R/mode_$name.json
-  rm -f $R/mode_$name/timeseries.csv $R/mode_$name/rollers.csv $R/mode_$name/cage_orbit.csv; }
+  rm -rf $R/mode_$name/report.html $R/mode_$name/figures
+  rm -f $R/mode_$name/rigid/timeseries.csv $R/mode_$name/rigid/rollers.csv $R/mode_$name/rigid/cage_orbit.csv; }
 one base
 one cage_x2 cage.mass_kg=0.06 cage.inertia_kg_m2=6.3375e-05
 one inner_x2 bearing.inner_ring_mass_kg=0.1482
@@ -18,7 +20,7 @@ with open(os.path.join(R, "modes_bands.csv"), "w") as out:
     out.write("run,level_dB,f_vc_Hz,top_lines_Hz,bands_pct\n")
     for name in ("base", "cage_x2", "inner_x2"):
         js = json.load(open(os.path.join(R, "mode_%s.json" % name)))
-        rows = [(float(a), float(b)) for a, b in list(csv.reader(open(os.path.join(R, "mode_%s/spectrum.csv" % name))))[1:]]
+        rows = [(float(a), float(b)) for a, b in list(csv.reader(open(os.path.join(R, "mode_%s/rigid/spectrum.csv" % name))))[1:]]
         tot = sum(a * a for f, a in rows)
         bands = [0.0] * 16
         for f, a in rows:

@@ -19,8 +19,11 @@ done
 spec() { # name support sets...
   local name=$1 sup=$2; shift 2
   local args=(); for a in "$@"; do args+=(--set "$a"); done
+  rm -rf $R/spec_$name
   $G simulate $CFG --support $sup --json --out $R/spec_$name "${args[@]}" > $R/spec_$name.json
-  rm -f $R/spec_$name/timeseries.csv $R/spec_$name/rollers.csv $R/spec_$name/cage_orbit.csv
+  # keep the spectrum, the summary, the config and the provenance (DIR/SUPPORT/)
+  rm -rf $R/spec_$name/report.html $R/spec_$name/figures
+  rm -f $R/spec_$name/$sup/timeseries.csv $R/spec_$name/$sup/rollers.csv $R/spec_$name/$sup/cage_orbit.csv
 }
 spec rigid rigid
 spec ges_n24 ges
@@ -33,8 +36,8 @@ import csv, glob, json, os
 R = "results/extra"
 out = open(os.path.join(R, "spectrum_bands.csv"), "w")
 out.write("run,level_dB,f_vc_Hz," + ",".join("band_%d_%d_kHz_pct" % (b, b + 1) for b in range(16)) + ",top_lines_Hz\n")
-for d in sorted(glob.glob(os.path.join(R, "spec_*/spectrum.csv"))):
-    name = d.split("/")[-2][5:]
+for d in sorted(glob.glob(os.path.join(R, "spec_*/*/spectrum.csv"))):
+    name = d.split("/")[-3][5:]
     js = json.load(open(os.path.join(R, "spec_%s.json" % name)))
     rows = [(float(a), float(b)) for a, b in list(csv.reader(open(d)))[1:]]
     bands = [0.0] * 16
@@ -49,5 +52,6 @@ P
 for F in 950 1050; do
   $G static $CFG --support rigid --fr $F --json > $R/static_rigid_${F}N.json
 done
-# (3) rigid support against F_r, fine
+# (3) rigid support against F_r, fine (afresh: a stored run would be served)
+rm -rf $R/sweep_Fr_rigid_fine
 $G sweep $CFG --vary operating.radial_load_N=600:1500:50 --support rigid --out $R/sweep_Fr_rigid_fine --jobs ${J:-1}

@@ -6,6 +6,13 @@
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 G=${GESOPT:-./build/gesopt}; CFG=${CFG:-configs/default.yaml}; R=results/extra
+# every command refuses a GES modulus outside its plausible range (50..450
+# GPa): then this what-if cannot run, and soft_ges.csv stays as it is (the
+# old-law run docs/validation.md quotes)
+if ! $G stiffness $CFG --json --set ges.elastic_modulus_GPa=2.06 > /dev/null 2>&1; then
+  echo "soft.sh: not run: ges.elastic_modulus_GPa 20.6 and 2.06 are outside the plausible range; $R/soft_ges.csv left unchanged" >&2
+  exit 0
+fi
 echo "E_ges_GPa,speed_rpm,k_radial_N_per_m,level_dB,cage_slip,f_vc_Hz,loaded_rollers" > $R/soft_ges.csv.tmp
 for sp in 10000 14000; do
   for E in 206 20.6 2.06; do
