@@ -34,9 +34,10 @@
  *                   (MODEL.md section 4): from the summary.json files above
  *                   (slice_loads_N, max_roller_tilt_deg, max_roller_skew_deg
  *                   of the dynamic run), else, with a config, the
- *                   quasi-static equilibrium (static.h) of the design on the
- *                   GES and on the rigid support at the operating point (the
- *                   evaluation store and best.json keep no slice loads).
+ *                   quasi-static equilibrium (qs_solve, solve/qs.h) of the
+ *                   design on the GES and on the rigid support at the
+ *                   operating point (the evaluation store and best.json keep
+ *                   no slice loads).
  *                   Table: N_s, mean, largest and end slice loads, the
  *                   edge-to-mean ratio max(q_0, q_{N_s-1}) / mean, max tilt
  *                   and skew; the model dof and misalignment of the config;

@@ -10,8 +10,10 @@
  * sum w) (the energy_mean objective, optim/objective.c).
  */
 #include "report/summary.h"
+#include "report/report_impl.h"
 
 #include "base/alloc.h"
+#include "base/units.h"
 #include "base/version.h"
 #include "optim/constraints.h"
 #include "signal/sig.h"
@@ -28,24 +30,9 @@
 #define SM_FLOOR_DB 60.0         /* figure floor below the highest bin, dB   */
 #define SM_HARMONICS 6           /* k f_vc marked, k = 1..SM_HARMONICS      */
 
-static const double sm_pi = 3.14159265358979323846;
-
 /* ------------------------------------------------------------------------ */
 /* Small helpers                                                            */
 /* ------------------------------------------------------------------------ */
-
-static void sm_esc(FILE *h, const char *s)
-{
-  for (; *s; s++) {
-    switch (*s) {
-    case '<': fputs("&lt;", h); break;
-    case '>': fputs("&gt;", h); break;
-    case '&': fputs("&amp;", h); break;
-    case '"': fputs("&quot;", h); break;
-    default: fputc(*s, h);
-    }
-  }
-}
 
 static double sm_num(const json_t *o, const char *key)
 {
@@ -278,7 +265,7 @@ static void sm_design(FILE *h, const gs_params *p, const json_t *cfg, const json
   fprintf(h, "<table class=\"kv\">\n<tr><th>design%s</th><td>n = %d, H = %.4g mm, H&prime; = %.4g mm, "
              "&alpha; = %.4g deg</td></tr>\n",
           best ? " (chosen, best.json)" : "", g->arc_count, g->beam_thickness * 1e3,
-          g->groove_gap * 1e3, g->transition_angle * 180.0 / sm_pi);
+          g->groove_gap * 1e3, g->transition_angle * 180.0 / GS_PI);
   const char *dof = sm_cfg_text(cfg, "model", "dof", b1, sizeof b1);
   const char *flex = sm_cfg_text(cfg, "ring", "flexure", b2, sizeof b2);
   const char *coup = sm_cfg_text(cfg, "ges", "coupling", b3, sizeof b3);
@@ -288,13 +275,13 @@ static void sm_design(FILE *h, const gs_params *p, const json_t *cfg, const json
           coup ? coup : "beam (only form of this version)", p->ring.modes, p->model.slices);
   fprintf(h, "<tr><th>operating point</th><td>F_r = %.6g N, n_i = %.6g r/min, load angle %.4g deg, "
              "misalignment %.4g deg</td></tr>\n",
-          p->operating.radial_load, p->operating.speed * 30.0 / sm_pi,
-          p->operating.load_angle * 180.0 / sm_pi, p->operating.misalignment * 180.0 / sm_pi);
+          p->operating.radial_load, p->operating.speed * 30.0 / GS_PI,
+          p->operating.load_angle * 180.0 / GS_PI, p->operating.misalignment * 180.0 / GS_PI);
   if (p->envelope.count > 0) {
     fprintf(h, "<tr><th>envelope</th><td>%d points (F_r N @ r/min, weight):", p->envelope.count);
     for (int i = 0; i < p->envelope.count; i++)
       fprintf(h, "%s %.6g @ %.6g (%.3g)", i ? ";" : "", p->envelope.point[i].radial_load,
-              p->envelope.point[i].speed * 30.0 / sm_pi, p->envelope.point[i].weight);
+              p->envelope.point[i].speed * 30.0 / GS_PI, p->envelope.point[i].weight);
     fputs("</td></tr>\n", h);
   }
   fputs("</table>\n", h);
@@ -333,7 +320,7 @@ static void sm_verdict_optimise(FILE *h, const json_t *best, double scatter2)
   }
   fprintf(h, "<p class=\"verdict %s\"><b>Verdict over the envelope: the chosen design is ",
           verdict_class(kind));
-  sm_esc(h, words);
+  rp_esc(h, words);
   fprintf(h, "</b> (energy mean of the envelope's levels: GES %.2f, rigid %.2f " REPORT_DB_UNIT
              "; D = L_GES &minus; L_rigid = %+.2f dB; scatter of a difference %.2f dB).</p>\n",
           l_ges, l_rig, diff, scatter2);
@@ -348,7 +335,7 @@ static void sm_verdict_optimise(FILE *h, const json_t *best, double scatter2)
     fprintf(h, "<tr><td>%.6g</td><td>%.6g</td><td>%.3g</td><td>%.2f</td><td>%.2f</td><td>%+.2f</td>"
                "<td class=\"%s\">", sm_num(q, "radial_load_N"), sm_num(q, "speed_rpm"),
             sm_num(q, "weight"), lg, lr, lg - lr, verdict_class(k));
-    sm_esc(h, words);
+    rp_esc(h, words);
     fputs("</td></tr>\n", h);
   }
   fputs("</table>\n", h);
@@ -356,11 +343,11 @@ static void sm_verdict_optimise(FILE *h, const json_t *best, double scatter2)
   const char *sw = sm_str(seed, "words");
   if (sw) {
     fputs("<p>The seed's design, as a reference row: ", h);
-    sm_esc(h, sw);
+    rp_esc(h, sw);
     const char *aw = sm_str(json_object_get(best, "verdict"), "against_seed");
     if (aw) {
       fputs("; the chosen design against it: ", h);
-      sm_esc(h, aw);
+      rp_esc(h, aw);
     }
     fputs(".</p>\n", h);
   }
@@ -379,14 +366,14 @@ static int sm_verdict_point(FILE *h, const char *dir, const gs_params *p, double
   char op[160] = "the operating point";
   if (p)
     snprintf(op, sizeof op, "the operating point (F_r = %.6g N, %.6g r/min)",
-             p->operating.radial_load, p->operating.speed * 30.0 / sm_pi);
+             p->operating.radial_load, p->operating.speed * 30.0 / GS_PI);
   if (sg && sr) {
     double lg = sm_num(sg, "acceleration_level_dB"), lr = sm_num(sr, "acceleration_level_dB");
     report_verdict k = report_verdict_words(lg - lr, scatter2, words, sizeof words);
     fprintf(h, "<p class=\"verdict %s\"><b>%s at %s: ", verdict_class(k),
             is_design_run ? "Design run" : "Verdict", op);
     fputs(is_design_run ? "the chosen design is " : "the GES is ", h);
-    sm_esc(h, words);
+    rp_esc(h, words);
     fprintf(h, "</b> (GES %.2f, rigid %.2f " REPORT_DB_UNIT "; D = %+.2f dB; scatter of a "
                "difference %.2f dB).</p>\n", lg, lr, lg - lr, scatter2);
     fputs("<table class=\"data\">\n<tr><th>support</th><th>steady</th><th>level (" REPORT_DB_UNIT
@@ -458,7 +445,7 @@ static void sm_constraint_row(FILE *h, const char *name, double g, const gs_para
   }
   int pass = !strcmp(name, "span") ? g < 0.0 : g <= 0.0;
   fputs("<tr><td>", h);
-  sm_esc(h, name);
+  rp_esc(h, name);
   fprintf(h, "</td><td>%s</td><td>%.4g</td><td>%.4g</td><td>%s</td><td>%+.1f</td><td class=\"%s\">%s</td></tr>\n",
           what, value, limit, unit, -100.0 * g, pass ? "pass" : "fail", pass ? "pass" : "FAIL");
 }
@@ -543,7 +530,7 @@ static void sm_coverage_history(FILE *h, const char *dir, const gs_params *p)
   if (!rows) return;
   const design_params *d = &p->design;
   double range[3] = {(d->H_max - d->H_min) * 1e3, (d->Hp_max - d->Hp_min) * 1e3,
-                     (d->alpha_max - d->alpha_min) * 180.0 / sm_pi};
+                     (d->alpha_max - d->alpha_min) * 180.0 / GS_PI};
   const char *nm[3] = {"H", "H&prime;", "&alpha;"};
   fprintf(h, "<li>%d designs in history.csv: n took %d of %d values (%d..%d)", rows, ndistinct,
           d->n_max - d->n_min + 1, d->n_min, d->n_max);
@@ -568,7 +555,7 @@ static void sm_not_explored(FILE *h, const char *dir, const gs_params *p, const 
     const char *cov = sm_str(best, "coverage");
     if (cov) {
       fputs("<li>Coverage of the design space: ", h);
-      sm_esc(h, cov);
+      rp_esc(h, cov);
       fputs(".</li>\n", h);
     } else if (p) {
       sm_coverage_history(h, dir, p);
@@ -591,7 +578,7 @@ static void sm_not_explored(FILE *h, const char *dir, const gs_params *p, const 
     }
     if (stop) {
       fputs("; stopped: ", h);
-      sm_esc(h, stop);
+      rp_esc(h, stop);
     }
     fputs(". A local optimum on this budget; a larger budget may find a quieter design.</li>\n", h);
   } else if (!sm_exists(dir, "sweep.csv") && !sm_exists(dir, "envelope.csv")) {
@@ -636,9 +623,9 @@ static void sm_forms(FILE *h, const char *dir)
   json_array_foreach(rows, i, r) {
     const int def = json_is_true(json_object_get(r, "default"));
     fputs(def ? "<tr><td><b>" : "<tr><td>", h);
-    sm_esc(h, sm_str(r, "ring_flexure"));
+    rp_esc(h, sm_str(r, "ring_flexure"));
     fputs(def ? " (this run)</b></td><td>" : "</td><td>", h);
-    sm_esc(h, sm_str(r, "ges_coupling"));
+    rp_esc(h, sm_str(r, "ges_coupling"));
     if (json_is_true(json_object_get(r, "steady")))
       fprintf(h, "</td><td>%.2f</td><td>%+.2f</td><td>%.3f</td></tr>\n", sm_num(r, "level_dB"),
               sm_num(r, "reduction_dB"), 100.0 * sm_num(r, "cage_slip"));
@@ -665,9 +652,9 @@ static void sm_provenance(FILE *h, const char *dir)
       const char *v = sm_str(pv, keys[i][0]);
       if (!v) continue;
       fputs("<tr><th>run: ", h);
-      sm_esc(h, keys[i][1]);
+      rp_esc(h, keys[i][1]);
       fputs("</th><td><code>", h);
-      sm_esc(h, v);
+      rp_esc(h, v);
       fputs("</code></td></tr>\n", h);
     }
     json_decref(pv);
@@ -682,9 +669,9 @@ static void sm_provenance(FILE *h, const char *dir)
   if (gethostname(host, sizeof host - 1) != 0) snprintf(host, sizeof host, "?");
   host[sizeof host - 1] = '\0';
   fprintf(h, "<tr><th>this report</th><td>gesopt %s (commit %s), ", gs_version(), gs_commit());
-  sm_esc(h, date);
+  rp_esc(h, date);
   fputs(", host ", h);
-  sm_esc(h, host);
+  rp_esc(h, host);
   fputs("</td></tr>\n</table>\n", h);
 }
 

@@ -24,7 +24,7 @@ struct fileio_atomic {
   char *tmp;    /* PATH.XXXXXX                                */
 };
 
-static void atomic_free(fileio_atomic *a)
+static void atomic_destroy(fileio_atomic *a)
 {
   if (!a) return;
   gs_free(a->path);
@@ -122,7 +122,7 @@ fail_unlink:
   unlink(a->tmp);
 fail:
   if (stream) fclose(stream);
-  atomic_free(a);
+  atomic_destroy(a);
   return NULL;
 }
 
@@ -186,7 +186,7 @@ gs_status fileio_commit(fileio_atomic *a, gs_error *err)
                       a->path, strerror(e));
 
 cleanup:
-  atomic_free(a);
+  atomic_destroy(a);
   return st;
 }
 
@@ -196,7 +196,7 @@ void fileio_abort(fileio_atomic *a)
   if (a->f) fclose(a->f);
   if (a->tmp_fd >= 0) close(a->tmp_fd);
   unlink(a->tmp);
-  atomic_free(a);
+  atomic_destroy(a);
 }
 
 gs_status fileio_write_file(const char *path, const char *data, size_t len, gs_error *err)

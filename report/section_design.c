@@ -1,0 +1,166 @@
+/*
+ * section_design.c - the design section: n, H, H', alpha, beam radius R,
+ * span phi, the GES cross-section drawing, support stiffness, static
+ * deflection, beam stress and constraint margins.
+ *
+ * Geometry of the GES drawing (shared/MODEL.md section 9): the band between
+ * the sleeve radius r1 = D_i/2 + t_s and the body radius r4 = r1 + 2 H' + H
+ * holds the inner groove (r1 .. r1 + H'), the beams (mean radius R = r1 + H'
+ * + H/2, thickness H) and the outer groove; beam p spans eps_p .. eps_p +
+ * phi, phi = 2 pi / n - alpha, eps_p = eps_1 + 2 pi p / n; its end B (at
+ * eps_p) is joined to the sleeve, its end A (at eps_p + phi) to the body,
+ * each joint drawn over 0.4 alpha of the transition zone.  Azimuth from +Y
+ * (drawn up) towards +Z (drawn right).
+ */
+#include "report/report_impl.h"
+#include "base/units.h"
+#include "optim/constraints.h"
+#include "physics/geometry.h"
+#include "physics/ges.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+/* ------------------------------------------------------------------------ */
+/* Design section                                                           */
+/* ------------------------------------------------------------------------ */
+
+static void pt(FILE *h, double r, double th)
+{
+  fprintf(h, "%.3f,%.3f", r * sin(th), -r * cos(th));
+}
+
+/* Annular sector r_in..r_out, azimuth t0..t1 (t1 > t0). */
+static void sector(FILE *h, double ri, double ro, double t0, double t1, const char *fill)
+{
+  int large = t1 - t0 > GS_PI;
+  fputs("<path d=\"M", h);
+  pt(h, ro, t0);
+  fprintf(h, " A%.3f,%.3f 0 %d 1 ", ro, ro, large);
+  pt(h, ro, t1);
+  fputs(" L", h);
+  pt(h, ri, t1);
+  fprintf(h, " A%.3f,%.3f 0 %d 0 ", ri, ri, large);
+  pt(h, ri, t0);
+  fprintf(h, " Z\" fill=\"%s\" stroke=\"none\"/>\n", fill);
+}
+
+static void svg_cross_section(FILE *h, const gs_params *p)
+{
+  const ges_params *g = &p->ges;
+  int n = g->arc_count;
+  double phi = 2.0 * GS_PI / n - g->transition_angle;
+  /* drawing radii: outer ring 45..60, sleeve 60..R1, groove band R1..R4
+   * (exaggerated), body R4..100 */
+  const double Rr = 45.0, R0 = 60.0, R1 = g->sleeve_thickness > 0.0 ? 63.0 : 60.0, R4 = 88.0;
+  double band = 2.0 * g->groove_gap + g->beam_thickness;
+  double s = (R4 - R1) / band;
+  double R2 = R1 + s * g->groove_gap, R3 = R2 + s * g->beam_thickness;
+  const char *metal = "#8c9bab", *ring = "#c5d3e2";
+  fputs("<figure>\n<svg class=\"xs\" viewBox=\"-110 -110 220 220\" width=\"420\" height=\"420\" "
+        "role=\"img\">\n<title>GES cross-section</title>\n", h);
+  /* painter's order: body disc, groove band (white), sleeve, outer ring,
+   * bore; then the beams and their joints on top */
+  fprintf(h, "<circle cx=\"0\" cy=\"0\" r=\"100\" fill=\"%s\"/>\n", metal);
+  fprintf(h, "<circle cx=\"0\" cy=\"0\" r=\"%.3f\" fill=\"#ffffff\"/>\n", R4);
+  if (R1 > R0) fprintf(h, "<circle cx=\"0\" cy=\"0\" r=\"%.3f\" fill=\"%s\"/>\n", R1, metal);
+  fprintf(h, "<circle cx=\"0\" cy=\"0\" r=\"%.3f\" fill=\"%s\"/>\n", R0, ring);
+  fprintf(h, "<circle cx=\"0\" cy=\"0\" r=\"%.3f\" fill=\"#ffffff\"/>\n", Rr);
+  if (n >= 1 && n <= GS_MAX_ARCS && phi > 0.0) {
+    double jw = 0.4 * g->transition_angle;
+    for (int q = 0; q < n; q++) {
+      double e = g->first_azimuth + 2.0 * GS_PI * q / n;
+      sector(h, R2, R3, e, e + phi, metal);                 /* beam           */
+      sector(h, R1, R3, e - jw, e, metal);                  /* B: to sleeve   */
+      sector(h, R2, R4, e + phi, e + phi + jw, metal);      /* A: to body     */
+    }
+  }
+  fprintf(h, "<text x=\"0\" y=\"-%.1f\" font-size=\"7\" text-anchor=\"middle\">+Y</text>\n", 103.0);
+  fputs("<text x=\"0\" y=\"3\" font-size=\"7\" text-anchor=\"middle\">outer ring bore</text>\n", h);
+  fputs("</svg>\n<figcaption>GES cross-section (drawn here): outer ring (light), sleeve and body "
+        "(dark), ", h);
+  fprintf(h, "%d beams with their joints to the sleeve (end B) and the body (end A); grooves white. "
+             "The groove band is drawn %.0f times its radial scale.</figcaption>\n</figure>\n",
+          n, s / (100.0 / (0.5 * g->outside_diameter)));
+}
+
+void rp_section_design(rp_ctx *c, json_t *best)
+{
+  FILE *h = c->h;
+  fputs("<section id=\"design\">\n<h2>Design</h2>\n", h);
+  if (!c->have_params) {
+    fputs("<p class=\"note\">", h);
+    rp_esc(h, c->config_note);
+    fputs("</p>\n</section>\n", h);
+    return;
+  }
+  gs_params *p = &c->p;
+  const ges_params *g = &p->ges;
+  if (best) fputs("<p>Design from best.json (the optimiser's best), other settings from config.json.</p>\n", h);
+  double R = geometry_beam_radius(g);
+  double phi = 2.0 * GS_PI / g->arc_count - g->transition_angle;
+  fputs("<div class=\"row\"><div>\n<table class=\"kv\">\n", h);
+  rp_kv_row(h, "arc count n", "-", (double)g->arc_count, "%.0f");
+  rp_kv_row(h, "beam thickness H", "mm", g->beam_thickness * 1e3, "%.4f");
+  rp_kv_row(h, "groove gap H'", "mm", g->groove_gap * 1e3, "%.4f");
+  rp_kv_row(h, "transition angle alpha", "deg", g->transition_angle * GS_DEG_PER_RAD, "%.4f");
+  rp_kv_row(h, "beam mean radius R", "mm", R * 1e3, "%.4f");
+  rp_kv_row(h, "free span phi = 2 pi/n - alpha", "deg", phi * GS_DEG_PER_RAD, "%.4f");
+  rp_kv_row(h, "GES bore D_i", "mm", g->bore * 1e3, "%.3f");
+  rp_kv_row(h, "GES outside diameter D_o", "mm", g->outside_diameter * 1e3, "%.3f");
+  rp_kv_row(h, "width b", "mm", g->width * 1e3, "%.3f");
+  rp_kv_row(h, "sleeve thickness t_s", "mm", g->sleeve_thickness * 1e3, "%.3f");
+  fputs("</table>\n", h);
+
+  /* static response and constraints at the largest envelope load: the
+   * optimiser's own check (con_evaluate, opt_static_ges), so the numbers
+   * are those of stiffness and best.json (docs/model.md, "Beam stress and
+   * static deflection") */
+  double fmax = p->operating.radial_load;
+  for (int i = 0; i < p->envelope.count; i++)
+    if (p->envelope.point[i].radial_load > fmax) fmax = p->envelope.point[i].radial_load;
+  gs_error e;
+  gs_error_clear(&e);
+  ges_beam beam;
+  con_values cv;
+  gs_status cst = ges_beam_init(g, &beam, &e);
+  if (cst == GS_OK) cst = con_evaluate(p, fmax, opt_static_ges, NULL, &cv, &e);
+  if (cst == GS_ENOMEM) c->oom = 1;
+  if (cst == GS_OK && cv.static_done) {
+    const opt_static *st = &cv.st;
+    fprintf(h, "<h3>Support at the largest envelope load (%.0f N)</h3>\n<table class=\"kv\">\n"
+               "<tr><th>quantity</th><th>value</th><th>unit</th></tr>\n", fmax);
+    rp_kv_row(h, "radial stiffness k", "N/m", st->k_radial, "%.4g");
+    rp_kv_row(h, "beam chord stiffness", "N/m", beam.k_chord, "%.4g");
+    rp_kv_row(h, "beam bisector stiffness", "N/m", beam.k_bisector, "%.4g");
+    rp_kv_row(h, "deflection, rigid ring", "um", st->deflection_rigid_ring * 1e6, "%.3f");
+    rp_kv_row(h, "groove closing, flexible ring", "um", st->closing_flexible_ring * 1e6, "%.3f");
+    rp_kv_row(h, "static deflection (checked)", "um", st->deflection * 1e6, "%.3f");
+    rp_kv_row(h, "beam stress, rigid ring", "MPa", st->stress_rigid_ring * 1e-6, "%.2f");
+    rp_kv_row(h, "beam stress, flexible ring", "MPa", st->stress_flexible_ring * 1e-6, "%.2f");
+    rp_kv_row(h, "beam stress (checked)", "MPa", st->stress_max * 1e-6, "%.2f");
+    rp_kv_row(h, "design stress (x dynamic factor)", "MPa", st->stress_max * p->design.dynamic_factor * 1e-6, "%.2f");
+    rp_kv_row(h, "allowable / safety factor", "MPa", g->allowable_stress / p->design.safety_factor * 1e-6, "%.2f");
+    fputs("</table>\n", h);
+    fputs("<h3>Constraints (g &le; 0; margin = &minus;g)</h3>\n<table class=\"data\">\n"
+          "<tr><th>constraint</th><th>g (&ndash;)</th><th>margin (&ndash;)</th><th>holds</th></tr>\n", h);
+    for (int i = 0; i < CON_COUNT; i++) {
+      if (!cv.set[i]) continue;
+      fputs("<tr><td>", h);
+      rp_esc(h, con_name(i));
+      fputs("</td>", h);
+      rp_num_cell(h, cv.g[i], "%.4f");
+      rp_num_cell(h, -cv.g[i], "%.4f");
+      fprintf(h, "<td>%s</td></tr>\n", cv.g[i] <= 0.0 ? "pass" : "<b>FAIL</b>");
+    }
+    fprintf(h, "</table>\n<p>Design %s.</p>\n", cv.feasible ? "feasible" : "<b>infeasible</b>");
+  } else {
+    fputs("<p class=\"warn\">static GES calculation failed: ", h);
+    rp_esc(h, e.msg);
+    fputs("</p>\n", h);
+  }
+  fputs("</div><div>\n", h);
+  svg_cross_section(h, p);
+  fputs("</div></div>\n</section>\n", h);
+}

@@ -1,0 +1,115 @@
+/*
+ * section_simulation.c - the simulation section: summary.json and the
+ * spectrum with the k f_vc harmonics marked, for the run folder and its
+ * rigid/ and ges/ subfolders.
+ */
+#include "report/report_impl.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+/* ------------------------------------------------------------------------ */
+/* Simulation folders                                                       */
+/* ------------------------------------------------------------------------ */
+
+static void spectrum_fig(rp_ctx *c, const char *sub, const char *label, double f_vc)
+{
+  char dir[RP_PATH];
+  rp_pj(dir, sizeof dir, "%s%s%s", c->dir, *sub ? "/" : "", sub);
+  csv_table *t = rp_load_in(c, dir, "spectrum.csv");
+  if (!t) return;
+  if (!c->gnuplot) {
+    rp_no_figures_note(c, "spectrum");
+    rp_csv_destroy(t);
+    return;
+  }
+  char name[64];
+  snprintf(name, sizeof name, "spectrum%s%s", *sub ? "_" : "", sub);
+  FILE *d = rp_fig_open(c, name, "dat");
+  double fmax = 0.0;
+  if (d) {
+    fputs("# f_Hz amplitude_m_s2\n", d);
+    for (int r = 0; r < t->nrows; r++) {
+      double f = rp_csv_val(t, r, 0), a = rp_csv_val(t, r, 1);
+      fprintf(d, "%.10g %.10g\n", f, a);
+      if (f > fmax) fmax = f;
+    }
+    rp_fig_close(c, d);
+  }
+  rp_csv_destroy(t);
+  if (!d) return;
+  FILE *g = rp_fig_script(c, name, 800, 400);
+  if (!g) return;
+  double xmax = isfinite(f_vc) && f_vc > 0.0 ? fmin(fmax, 6.5 * f_vc) : fmax;
+  fprintf(g, "set xlabel 'frequency (Hz)'\nset ylabel 'amplitude (m/s^2)'\nset xrange [0:%.10g]\n", xmax);
+  if (isfinite(f_vc) && f_vc > 0.0)
+    for (int k = 1; k <= 6; k++)
+      fprintf(g, "set arrow from %.10g, graph 0 to %.10g, graph 1 nohead dt 2 lc rgb '#c0392b'\n"
+                 "set label '%d f_vc' at %.10g, graph 0.96 left offset 0.3,0 tc rgb '#c0392b' font ',9'\n",
+              k * f_vc, k * f_vc, k, k * f_vc);
+  fprintf(g, "plot '%s.dat' using 1:2 with lines lc rgb '#2a6fb0' title ", name);
+  rp_gq(g, label);
+  fputc('\n', g);
+  char cap[256];
+  snprintf(cap, sizeof cap, "Acceleration spectrum (%s), roller pass harmonics k f_vc marked", label);
+  rp_fig_finish(c, g, name, cap);
+}
+
+void rp_section_simulation(rp_ctx *c)
+{
+  const char *subs[3] = {"", "rigid", "ges"};
+  int any = 0;
+  for (int i = 0; i < 3; i++) {
+    char dir[RP_PATH];
+    rp_pj(dir, sizeof dir, "%s%s%s", c->dir, *subs[i] ? "/" : "", subs[i]);
+    if (rp_file_exists(dir, "summary.json") || rp_file_exists(dir, "spectrum.csv")) any = 1;
+  }
+  if (!any) return;
+  FILE *h = c->h;
+  fputs("<section id=\"simulation\">\n<h2>Simulation</h2>\n", h);
+  for (int i = 0; i < 3; i++) {
+    char dir[RP_PATH];
+    rp_pj(dir, sizeof dir, "%s%s%s", c->dir, *subs[i] ? "/" : "", subs[i]);
+    json_t *s = rp_json_in(dir, "summary.json");
+    if (!s && !rp_file_exists(dir, "spectrum.csv")) continue;
+    const char *label = *subs[i] ? subs[i] : "run";
+    fputs("<h3>", h);
+    rp_esc(h, label);
+    fputs("</h3>\n", h);
+    double f_vc = (double)NAN;
+    if (s) {
+      f_vc = rp_jget(s, "f_vc_Hz");
+      /* summary.json key, label, unit (docs/model.md for the definitions) */
+      static const char *const keys[][3] = {
+        {"acceleration_level_dB", "inner ring acceleration level", "dB re 9.81e-3 m/s²"},
+        {"a_rms_m_s2", "inner ring a_rms", "m/s²"},
+        {"housing_acceleration_level_dB", "housing acceleration level", "dB re 9.81e-3 m/s²"},
+        {"cage_speed_rpm", "cage speed", "r/min"},
+        {"cage_slip", "cage slip", "-"},
+        {"f_vc_Hz", "roller pass frequency f_vc", "Hz"},
+        {"q_max_N", "largest roller load q_max", "N"},
+        {"p_max_MPa", "largest Hertz pressure p_max", "MPa"},
+        {"film_min_um", "thinnest film", "um"},
+        {"ges_deflection_um", "GES deflection (outer ring translation, dynamic)", "um"},
+        {"beam_stress_max_MPa", "beam stress, dynamic (max over the window)", "MPa"},
+        {"simulated_s", "simulated time", "s"},
+        {"wall_s", "wall time", "s"}};
+      fputs("<table class=\"kv\">\n", h);
+      const json_t *sj = json_object_get(s, "steady");
+      fprintf(h, "<tr><th>steady</th><td colspan=\"2\">%s</td></tr>\n", json_is_true(sj) ? "yes" : "no");
+      for (size_t k = 0; k < sizeof keys / sizeof keys[0]; k++)
+        rp_kv_row(h, keys[k][1], keys[k][2], rp_jget(s, keys[k][0]), "%.6g");
+      const json_t *re = json_object_get(s, "reason");
+      if (json_is_string(re)) {
+        fputs("<tr><th>reason</th><td colspan=\"2\">", h);
+        rp_esc(h, json_string_value(re));
+        fputs("</td></tr>\n", h);
+      }
+      fputs("</table>\n", h);
+      json_decref(s);
+    }
+    spectrum_fig(c, subs[i], label, f_vc);
+  }
+  fputs("</section>\n", h);
+}
