@@ -19,8 +19,8 @@
  * after the other, each in parallel.
  *
  * Study hash.  The store key is (design key, load, speed, support, model
- * hash), and cfg_model_hash leaves out all of operating.* (config.c).  A
- * sweep over operating.unbalance_g_mm, load_angle, gravity or misalignment
+ * hash), and cfg_model_hash leaves out all of operating.* (config_schema.c).
+ * A sweep over operating.unbalance_g_mm, load_angle, gravity or misalignment
  * would therefore be served wrong results; the study hash is
  * cfg_model_hash(p) when those five operating values are zero and else the
  * FNV-1a 64 mix of cfg_model_hash with their IEEE-754 bit patterns.  Keys

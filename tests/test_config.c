@@ -1,5 +1,5 @@
 /*
- * test_config.c - the YAML config loader (src/io/config.c).
+ * test_config.c - the YAML config loader (src/io/config_*.c).
  *
  * Known answers: unit conversions against hand-computed SI values, the
  * default file against the built-in defaults (bit for bit), the JSON dump

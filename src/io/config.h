@@ -4,7 +4,7 @@
  * A config is a YAML mapping of sections (bearing, cage, lube, ges, ring,
  * operating, model, solver, steady, envelope, design).  Every key names its
  * engineering unit (_mm, _um, _deg, _rpm, _N, _GPa, ...); the schema table in
- * config.c is the single place where units are converted to SI.
+ * config_schema.c is the single place where units are converted to SI.
  *
  * Errors: every problem found in a file is reported, one line each, as
  *   FILE:LINE:COL: KEY.PATH: expected WHAT, found WHAT

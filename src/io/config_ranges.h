@@ -2,7 +2,7 @@
  * config_ranges.h - plausible physical ranges of the config keys a unit slip
  * is likely to hit.
  *
- * The schema's range (config.c) is what the model can compute; this table
+ * The schema's range (config_schema.c) is what the model can compute; this table
  * is what a bearing and a groove elastic support of this class are made of
  * (a miniature bearing to a large aero main-shaft bearing).  A value inside
  * the schema's range but outside the plausible one is almost always a unit
