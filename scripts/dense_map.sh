@@ -41,7 +41,7 @@ print("N=%d H=%.4f HP=%.4f A=%.4f" % (d["arc_count"], d["beam_thickness_mm"],
 PY
 )"
 echo "dense_map: chosen design n $N, H $H mm, H' $HP mm, alpha $A deg (from $BEST)"
-GRID="--set design.strategy=staged --set design.screen_sample=grid --set design.search_designs=0 \
+GRID="--set design.strategy=staged --set design.screen_sample=grid --set design.search_designs=0 --set design.form_spread=false \
  --set design.confirm_count=1"
 run() { # DIR SETS...
   dir=$1; shift
