@@ -386,55 +386,76 @@ static int ar_setup(SUNLinearSolver S, SUNMatrix A)
   return SUNLS_SUCCESS;
 }
 
+/* Forward pass over block j: z = D_j^-1 (b_j - B_j[:, P] bP) into xj and
+ * bT += C_j[T, :] z.  The block's values live in locals while they are
+ * accumulated: a store to x or bT followed by a wider load of the same
+ * words stalls on store forwarding, and the pointers may alias. */
+static inline __attribute__((always_inline)) void block_forward(const arrow *a, int j,
+                                                                double *restrict xj,
+                                                                const double *restrict bP,
+                                                                double *restrict bT)
+{
+  const int bs = a->bs, nr = a->nr, nt = a->nt, np = a->np;
+  const double *restrict BP = a->BP + (size_t)j * (size_t)(nr * np);
+  const double *restrict Di = a->Di + (size_t)j * (size_t)(bs * bs);
+  const double *restrict CT = a->CT + (size_t)j * (size_t)(nt * bs);
+  double t5[16], z[16];
+  for (int l = 0; l < bs; l++) t5[l] = xj[l];
+  for (int r = 0; r < nr; r++) t5[a->R[r]] -= dot(BP + (size_t)r * (size_t)np, bP, np);
+  for (int l = 0; l < bs; l++) z[l] = 0.0;
+  for (int c = 0; c < bs; c++) {
+    const double *restrict col = Di + (size_t)c * (size_t)bs;
+    const double tc = t5[c];
+    for (int l = 0; l < bs; l++) z[l] += col[l] * tc;
+  }
+  for (int l = 0; l < bs; l++) xj[l] = z[l];
+  /* bT += C_j[T, :] z_j, column by column (an axpy: vectorises) */
+  for (int l = 0; l < bs; l++) {
+    const double zl = z[l];
+    if (zl == 0.0) continue;
+    const double *restrict col = CT + (size_t)l * (size_t)nt;
+    for (int t = 0; t < nt; t++) bT[t] += col[t] * zl;
+  }
+}
+
+/* Backward pass over block j: x_j = z_j - Di_j[:, R] (BR_j x_V). */
+static inline __attribute__((always_inline)) void block_backward(const arrow *a, int j,
+                                                                 double *restrict xj,
+                                                                 const double *restrict xV)
+{
+  const int bs = a->bs, nv = a->nv, nr = a->nr;
+  const double *restrict BR = a->BR + (size_t)j * (size_t)(nr * nv);
+  const double *restrict Di = a->Di + (size_t)j * (size_t)(bs * bs);
+  double z[16];
+  for (int l = 0; l < bs; l++) z[l] = xj[l];
+  for (int r = 0; r < nr; r++) {
+    const double acc = dot(BR + (size_t)r * (size_t)nv, xV, nv);
+    const double *restrict e = Di + (size_t)a->R[r] * (size_t)bs;
+    for (int l = 0; l < bs; l++) z[l] -= e[l] * acc;
+  }
+  for (int l = 0; l < bs; l++) xj[l] = z[l];
+}
+
 static int ar_solve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, sunrealtype tol)
 {
   (void)A;
   (void)tol;
   arrow *a = AR(S);
-  const int bs = a->bs, nv = a->nv, nr = a->nr, nt = a->nt, np = a->np;
+  const int bs = a->bs, nv = a->nv, nt = a->nt, np = a->np;
   const double *bb = N_VGetArrayPointer(b);
   double *xx = N_VGetArrayPointer(x);
   if (xx != bb) memcpy(xx, bb, (size_t)a->n * sizeof *xx);
   /* x holds the right-hand side from here on, and the solution at the end */
-  double *bP = a->bP, *bV = a->bV, *bT = a->bT;
+  double *restrict bP = a->bP, *restrict bV = a->bV, *restrict bT = a->bT;
   for (int q = 0; q < np; q++) bP[q] = xx[a->sidx[a->P[q]]] / a->dP[q];
   for (int v = 0; v < nv; v++)
     bV[v] = xx[a->sidx[a->V[v]]] - dot(a->SVP + (size_t)v * (size_t)np, bP, np);
   for (int t = 0; t < nt; t++) bT[t] = 0.0;
-  double t5[16];
-  for (int j = 0; j < a->nb; j++) {
-    double *xj = xx + a->b0 + bs * j;
-    const double *BP = a->BP + (size_t)j * (size_t)(nr * np);
-    for (int l = 0; l < bs; l++) t5[l] = xj[l];
-    for (int r = 0; r < nr; r++) t5[a->R[r]] -= dot(BP + (size_t)r * (size_t)np, bP, np);
-    const double *Di = a->Di + (size_t)j * (size_t)(bs * bs);
-    for (int l = 0; l < bs; l++) xj[l] = 0.0;
-    for (int c = 0; c < bs; c++) {
-      const double *col = Di + (size_t)c * (size_t)bs;
-      for (int l = 0; l < bs; l++) xj[l] += col[l] * t5[c];
-    }
-    /* bT += C_j[T, :] z_j, column by column (an axpy: vectorises) */
-    const double *CT = a->CT + (size_t)j * (size_t)(nt * bs);
-    for (int l = 0; l < bs; l++) {
-      const double zl = xj[l];
-      if (zl == 0.0) continue;
-      const double *col = CT + (size_t)l * (size_t)nt;
-      for (int t = 0; t < nt; t++) bT[t] += col[t] * zl;
-    }
-  }
+  for (int j = 0; j < a->nb; j++) block_forward(a, j, xx + a->b0 + bs * j, bP, bT);
   for (int t = 0; t < nt; t++) bV[a->tpos[t]] -= bT[t];
   lu_solve(a->Sv, nv, a->pivv, bV);
   for (int v = 0; v < nv; v++) xx[a->sidx[a->V[v]]] = bV[v];
-  for (int j = 0; j < a->nb; j++) {
-    double *xj = xx + a->b0 + bs * j;
-    const double *BR = a->BR + (size_t)j * (size_t)(nr * nv);
-    const double *Di = a->Di + (size_t)j * (size_t)(bs * bs);
-    for (int r = 0; r < nr; r++) {
-      const double acc = dot(BR + (size_t)r * (size_t)nv, bV, nv);
-      const double *e = Di + (size_t)a->R[r] * (size_t)bs;
-      for (int l = 0; l < bs; l++) xj[l] -= e[l] * acc;
-    }
-  }
+  for (int j = 0; j < a->nb; j++) block_backward(a, j, xx + a->b0 + bs * j, bV);
   for (int q = 0; q < np; q++) {
     const int i = a->sidx[a->P[q]], k = a->sidx[a->kP[q]];
     xx[i] = (xx[i] - a->aP[q] * xx[k]) / a->dP[q];
