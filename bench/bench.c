@@ -213,6 +213,40 @@ static int reference(int quick)
   return bad;
 }
 
+/* 1b. The GES reference point in each model form (docs/model.md, "Model
+ * forms") on the fast path, one run each: the default form (modal ring,
+ * beam coupling) against the seed's quasi-static ring and its couplings. */
+static int forms(void)
+{
+  static const struct {
+    int flexure, coupling;
+  } F[] = {{RING_MODAL, GES_COUPLING_BEAM},
+           {RING_MODAL, GES_COUPLING_SEED},
+           {RING_QUASI_STATIC, GES_COUPLING_BEAM},
+           {RING_QUASI_STATIC, GES_COUPLING_RADIAL},
+           {RING_QUASI_STATIC, GES_COUPLING_SEED}};
+  int bad = 0;
+  gs_params d;
+  cfg_defaults(&d);
+  printf("\n1b. GES reference point per model form (ring.flexure / ges.coupling), arrow+struct, "
+         "one run each; * = the default form\n");
+  ref_header();
+  for (size_t k = 0; k < sizeof F / sizeof F[0]; k++) {
+    gs_params p = d;
+    p.model.support = SUPPORT_GES;
+    p.ring.flexure = F[k].flexure;
+    p.ges.coupling = F[k].coupling;
+    char name[32];
+    const int dflt = F[k].flexure == d.ring.flexure && F[k].coupling == d.ges.coupling;
+    snprintf(name, sizeof name, "%s/%s%s", F[k].flexure == RING_MODAL ? "modal" : "qs",
+             ges_coupling_name(F[k].coupling), dflt ? "*" : "");
+    bench_run b = run_one(&p);
+    bad |= !b.ok;
+    ref_row("GES", name, &b);
+  }
+  return bad;
+}
+
 typedef struct scale_pt {
   const char *what;
   int value;
@@ -378,6 +412,7 @@ int main(int argc, char **argv)
          "failures; f/J/ls/smp/oth = share of wall time in the rhs, the Jacobian, the linear\n"
          "solver, the sampling (dense output and probes) and the rest (CVODE itself)\n");
   int bad = reference(quick);
+  if (!quick) bad |= forms();
   bad |= scaling(quick);
   bad |= envelope(quick);
   return bad ? 1 : 0;

@@ -3,7 +3,6 @@
  * compliance by quadrature, isotropy of the assembled support, the static
  * load case and the error paths. */
 #include "helpers.h"
-#include "base/units.h"
 #include "physics/ges.h"
 
 #include <criterion/criterion.h>
@@ -245,31 +244,6 @@ Test(ges_beam, stress_scan_equals_internal_forces)
   const double X3 = b.k_bisector * uy;
   const double ref = X3 * s * (1.0 / b.A + b.R * 0.5 * b.H / b.Isec);
   cr_assert_lt(helpers_relerr(ges_beam_stress_max(&b, c * uy, s * uy), ref), 1e-10);
-}
-
-/* The stress bound that lets the probe skip a beam's scan: never below
- * the scanned maximum (over a spread of end displacements, every
- * direction and four decades of size), and tight within the factor its
- * derivation allows: for a pure bisector translation the stations reach
- * |N| = rho sin(phi/2) (hand calculation in the test above), so
- * bound / max <= 1 / sin(phi/2) there. */
-Test(ges_beam, stress_bound_never_below_scan)
-{
-  ges_params g = default_design();
-  ges_beam b;
-  gs_error e;
-  cr_assert_eq(ges_beam_init(&g, &b, &e), GS_OK);
-  for (int k = 0; k < 360; k++) {
-    const double th = 2.0 * GS_PI * (double)k / 360.0, a = 1e-8 * pow(10.0, (double)(k % 4));
-    const double ur = a * cos(th), ut = a * sin(th);
-    const double smax = ges_beam_stress_max(&b, ur, ut), bound = ges_beam_stress_bound(&b, ur, ut);
-    cr_assert_geq(bound, smax, "k %d: bound %.17g below the scan %.17g", k, bound, smax);
-    cr_assert_gt(smax, 0.0);
-  }
-  const double uy = 4.33e-5, c = cos(0.5 * b.phi), s = sin(0.5 * b.phi);
-  const double ratio = ges_beam_stress_bound(&b, c * uy, s * uy) / ges_beam_stress_max(&b, c * uy, s * uy);
-  cr_assert_leq(ratio, (1.0 + 1e-9) / s + 1e-12, "ratio %g", ratio);
-  cr_assert_eq(ges_beam_stress_bound(&b, 0.0, 0.0), 0.0);
 }
 
 /* For n >= 3 the summed matrix is isotropic and equals (n/2)(k_x + k_y). */

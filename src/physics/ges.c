@@ -116,8 +116,6 @@ gs_status ges_beam_init(const ges_params *g, ges_beam *b, gs_error *err)
   b->K_rt[0][1] = (b->k_bisector - b->k_chord) * s2 * c2;
   b->K_rt[1][0] = b->K_rt[0][1];
   b->K_rt[1][1] = b->k_chord * c2 * c2 + b->k_bisector * s2 * s2;
-  b->c_half = cos(0.5 * b->phi);
-  b->s_half = sin(0.5 * b->phi);
   for (int i = 0; i < GES_SAMPLES; i++) {
     const double psi = -0.5 * b->phi + b->phi * (double)i / (double)(GES_SAMPLES - 1);
     b->cpsi[i] = cos(psi);
@@ -147,7 +145,7 @@ void ges_beam_stiffness_global(const ges_beam *b, double eps_p, double K[2][2])
  * e_t(mid), X3 along the bisector e_r(mid), N. */
 static void end_forces(const ges_beam *b, double u_r, double u_t, double *X2, double *X3)
 {
-  const double c = b->c_half, s = b->s_half;
+  const double c = cos(0.5 * b->phi), s = sin(0.5 * b->phi);
   const double ux = -s * u_r + c * u_t; /* along e_t(mid), the chord */
   const double uy = c * u_r + s * u_t;  /* along e_r(mid), the bisector */
   *X2 = ux * b->k_chord;
@@ -202,15 +200,6 @@ double ges_beam_stress_max(const ges_beam *b, double u_r, double u_t)
     smax = sigma > smax ? sigma : smax;
   }
   return smax;
-}
-
-double ges_beam_stress_bound(const ges_beam *b, double u_r, double u_t)
-{
-  double X2, X3;
-  end_forces(b, u_r, u_t, &X2, &X3);
-  const double rho = hypot(X2, X3);
-  const double s = rho / b->A + (b->R * rho + fabs(X2 * b->ys)) * (0.5 * b->H) / b->Isec;
-  return s * (1.0 + 1e-9);
 }
 
 double ges_radial_stiffness_closed(const ges_beam *b, int n)

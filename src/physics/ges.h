@@ -85,7 +85,6 @@ typedef struct ges_beam {
    *   K_rt = K_tr = (k_bisector - k_chord) s c
    *   K_tt = k_chord c^2 + k_bisector s^2                                 */
   double K_rt[2][2];
-  double c_half, s_half; /* cos(phi/2), sin(phi/2)                       */
   /* cos and sin of the GES_SAMPLES stations psi_i in [-phi/2, phi/2] where
    * ges_beam_internal scans the internal forces (built once by
    * ges_beam_init: the scan runs at every output sample of a simulation) */
@@ -130,15 +129,6 @@ void ges_beam_internal(const ges_beam *b, const ges_params *g, double u_r,
  * a branch-free scan for the outputs that need only the stress (the
  * simulation's probe, at every output sample). */
 double ges_beam_stress_max(const ges_beam *b, double u_r, double u_t);
-
-/* An upper bound (Pa) of ges_beam_stress_max(b, u_r, u_t) that costs no
- * scan: with (X2, X3) the end forces and rho = hypot(X2, X3), every
- * station has |N| <= rho and |M| <= R rho + |X2 ys|, so the stress is at
- * most rho/A + (R rho + |X2 ys|)(H/2)/I; a relative margin of 1e-9 covers
- * the rounding of both sides.  A beam whose bound does not exceed the
- * largest stress found so far cannot change the maximum, and its scan can
- * be skipped without changing the result's last bit. */
-double ges_beam_stress_bound(const ges_beam *b, double u_r, double u_t);
 
 /* Closed-form isotropic stiffness of n >= 3 beams on a rigid ring,
  * (n/2)(k_chord + k_bisector), N/m. */

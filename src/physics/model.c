@@ -1681,29 +1681,6 @@ static void sleeve_displacement(const model *m, const double *y, double e, doubl
   ges_coupling_end(m->coupling, oy * c + oz * s, -oy * s + oz * c, w, v, ur, ut);
 }
 
-/* The largest beam stress over the n beams: the beams in the order of
- * their stress bound (ges_beam_stress_bound), each scanned only while its
- * bound exceeds the largest stress so far.  The maximum of a set does not
- * depend on the order, so this equals the scan of every beam to the bit. */
-static double beam_stress_max(const model *m, const double *y)
-{
-  double ur[GS_MAX_ARCS], ut[GS_MAX_ARCS], bound[GS_MAX_ARCS];
-  const int nb = m->nbeam;
-  int first = 0;
-  for (int p = 0; p < nb; p++) {
-    sleeve_displacement(m, y, m->beam_eps[p], &ur[p], &ut[p]);
-    bound[p] = ges_beam_stress_bound(&m->beam, ur[p], ut[p]);
-    if (bound[p] > bound[first]) first = p;
-  }
-  double smax = nb > 0 ? ges_beam_stress_max(&m->beam, ur[first], ut[first]) : 0.0;
-  for (int p = 0; p < nb; p++) {
-    if (p == first || !(bound[p] > smax)) continue;
-    const double sb = ges_beam_stress_max(&m->beam, ur[p], ut[p]);
-    if (sb > smax) smax = sb;
-  }
-  return smax;
-}
-
 void model_probe_state(model *m, double t, const double *y, model_probe *out)
 {
   const model_layout *L = &m->L;
@@ -1723,7 +1700,14 @@ void model_probe_state(model *m, double t, const double *y, model_probe *out)
     out->outer_pos[0] = y[L->outer];
     out->outer_pos[1] = y[L->outer + 1];
     out->ges_deflection = hypot(y[L->outer], y[L->outer + 1]);
-    out->beam_stress_max = beam_stress_max(m, y);
+    double smax = 0.0;
+    for (int p = 0; p < m->nbeam; p++) {
+      double ur, ut;
+      sleeve_displacement(m, y, m->beam_eps[p], &ur, &ut);
+      const double sb = ges_beam_stress_max(&m->beam, ur, ut);
+      if (sb > smax) smax = sb;
+    }
+    out->beam_stress_max = smax;
     out->flexure_max =
         m->nm > 0 ? ring_flexure_max_state(&m->ring, mode_state(m, y), m->flex_ns, m->flex_tab) : 0.0;
   }
