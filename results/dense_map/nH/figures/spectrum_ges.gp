@@ -1,0 +1,29 @@
+# spectrum_ges: written by gesopt report; run `gnuplot spectrum_ges.gp` in this folder
+set terminal svg size 800,400 noenhanced font 'Helvetica,12' background rgb 'white'
+set output 'spectrum_ges.svg'
+set datafile missing NaN
+set grid lc rgb '#dddddd'
+set key outside right top
+set xlabel 'frequency (Hz)'
+set ylabel 'amplitude (m/s^2)'
+set xrange [0:9445.131995]
+set arrow from 1453.09723, graph 0 to 1453.09723, graph 1 nohead dt 2 lc rgb '#c0392b'
+set label '1 f_vc' at 1453.09723, graph 0.96 left offset 0.3,0 tc rgb '#c0392b' font ',9'
+set arrow from 2906.19446, graph 0 to 2906.19446, graph 1 nohead dt 2 lc rgb '#c0392b'
+set label '2 f_vc' at 2906.19446, graph 0.96 left offset 0.3,0 tc rgb '#c0392b' font ',9'
+set arrow from 4359.29169, graph 0 to 4359.29169, graph 1 nohead dt 2 lc rgb '#c0392b'
+set label '3 f_vc' at 4359.29169, graph 0.96 left offset 0.3,0 tc rgb '#c0392b' font ',9'
+set arrow from 5812.38892, graph 0 to 5812.38892, graph 1 nohead dt 2 lc rgb '#c0392b'
+set label '4 f_vc' at 5812.38892, graph 0.96 left offset 0.3,0 tc rgb '#c0392b' font ',9'
+set arrow from 7265.48615, graph 0 to 7265.48615, graph 1 nohead dt 2 lc rgb '#c0392b'
+set label '5 f_vc' at 7265.48615, graph 0.96 left offset 0.3,0 tc rgb '#c0392b' font ',9'
+set arrow from 8718.58338, graph 0 to 8718.58338, graph 1 nohead dt 2 lc rgb '#c0392b'
+set label '6 f_vc' at 8718.58338, graph 0.96 left offset 0.3,0 tc rgb '#c0392b' font ',9'
+plot 'spectrum_ges.dat' using 1:2 with lines lc rgb '#2a6fb0' title 'ges'
+set output
+if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) {
+  set terminal pngcairo size 960,560 noenhanced font 'Helvetica,11' background rgb 'white'
+  set output 'spectrum_ges.png'
+  replot
+  set output
+}
