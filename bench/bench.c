@@ -324,6 +324,7 @@ static int envelope(int quick)
   }
   const int count = base.envelope.count;
   par_item items[GS_MAX_ENVELOPE];
+  memset(items, 0, sizeof items); /* fid all zero: the base config's fidelity */
   opt_design d = {base.ges.arc_count, base.ges.beam_thickness, base.ges.groove_gap,
                   base.ges.transition_angle};
   for (int i = 0; i < count; i++) {
