@@ -12,11 +12,11 @@
  * (optim/testfn.h; cli_eval in cli.h). */
 #include "cli/cli.h"
 #include "base/alloc.h"
+#include "base/units.h"
 #include "report/report.h"
 #include "studies/study.h"
 
 #include <getopt.h>
-#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -25,7 +25,31 @@ static const char usage_line[] =
     "gesopt envelope FILE [--loads N1,N2,..|FROM:TO:STEP] [--speeds RPM1,..|FROM:TO:STEP] "
     "[--out DIR] [--jobs N] [--set key=value ...] [--json] [--quiet]";
 
-int cmd_envelope(int argc, char **argv)
+/* The options of one envelope map (envelope_parse). */
+typedef struct envelope_req {
+  cli_common c;                       /* FILE, --set, --json, --quiet     */
+  double loads[STUDY_MAX_ENV_AXIS];   /* --loads, N                       */
+  double speeds[STUDY_MAX_ENV_AXIS];  /* --speeds, rpm (rad/s after the
+                                         checks of envelope_run)          */
+  int nl, ns;                         /* how many loads and speeds (0: the
+                                         config's envelope)               */
+  long jobs;                          /* --jobs                           */
+  const char *out_dir;                /* --out (default "envelope")       */
+} envelope_req;
+
+/* What envelope_run made and holds; released by cmd_envelope.  cs lives
+ * here, in cmd_envelope's frame (cli_study: s points into ev). */
+typedef struct envelope_out {
+  gs_params *p;      /* the loaded config                         */
+  gs_params *chk;    /* scratch: the config at one --loads/--speeds */
+  cli_study cs;      /* the study set-up (cli_study_begin)        */
+  study_envelope *e; /* the map                                   */
+  gs_status st;      /* study_envelope_run: GS_OK or GS_EINTR     */
+} envelope_out;
+
+/* Options into *q; CLI_GO to go on, else the exit status (0 after --help,
+ * 2 for bad usage). */
+static int envelope_parse(int argc, char **argv, envelope_req *q)
 {
   static const struct option opts[] = {
     {"loads", required_argument, NULL, 'L'},
@@ -34,12 +58,9 @@ int cmd_envelope(int argc, char **argv)
     {"jobs", required_argument, NULL, 'J'},
     CLI_COMMON_LONGOPTS,
   };
-  cli_common c;
-  memset(&c, 0, sizeof c);
-  double loads[STUDY_MAX_ENV_AXIS], speeds[STUDY_MAX_ENV_AXIS];
-  int nl = 0, ns = 0;
-  long jobs = 1;
-  const char *out_dir = "envelope";
+  memset(q, 0, sizeof *q);
+  q->jobs = 1;
+  q->out_dir = "envelope";
   gs_error err;
   gs_error_clear(&err);
   int ch, opt_rc;
@@ -48,72 +69,89 @@ int cmd_envelope(int argc, char **argv)
   while ((ch = getopt_long(argc, argv, "L:N:o:J:" CLI_COMMON_SHORTOPTS, opts, NULL)) != -1) {
     switch (ch) {
     case 'L':
-      if (study_parse_numbers("--loads", optarg, loads, STUDY_MAX_ENV_AXIS, &nl, &err) != GS_OK)
+      if (study_parse_numbers("--loads", optarg, q->loads, STUDY_MAX_ENV_AXIS, &q->nl, &err) != GS_OK)
         return cli_report("envelope", &err);
       break;
     case 'N':
-      if (study_parse_numbers("--speeds", optarg, speeds, STUDY_MAX_ENV_AXIS, &ns, &err) != GS_OK)
+      if (study_parse_numbers("--speeds", optarg, q->speeds, STUDY_MAX_ENV_AXIS, &q->ns, &err) != GS_OK)
         return cli_report("envelope", &err);
       break;
-    case 'o': out_dir = optarg; break;
+    case 'o': q->out_dir = optarg; break;
     case 'J':
-      if (cli_parse_count("envelope", usage_line, "--jobs", optarg, 1, 4096, &jobs)) return 2;
+      if (cli_parse_count("envelope", usage_line, "--jobs", optarg, 1, 4096, &q->jobs)) return 2;
       break;
     default: /* --set, --json, --help, unknown */
-      opt_rc = cli_common_option("envelope", usage_line, ch, argv, &c);
+      opt_rc = cli_common_option("envelope", usage_line, ch, argv, &q->c);
       if (opt_rc != CLI_GO) return opt_rc;
     }
   }
-  if (cli_take_file("envelope", usage_line, argc, argv, &c)) return 2;
+  if (cli_take_file("envelope", usage_line, argc, argv, &q->c)) return 2;
+  return CLI_GO;
+}
 
-  gs_params *p = gs_malloc(sizeof *p), *chk = gs_malloc(sizeof *chk);
-  study_envelope *e = NULL;
-  cli_study cs;
-  memset(&cs, 0, sizeof cs);
+/* --loads / --speeds are operating.radial_load_N / speed_rpm values: the
+ * same ranges and checks as in the config (bad input, exit 2).  0 or the
+ * exit status after printing. */
+static int envelope_check_axes(const envelope_req *q, const gs_params *p, gs_params *chk)
+{
   int rc = 0;
-  if (!p || !chk) {
-    fprintf(stderr, "gesopt envelope: out of memory\n");
-    gs_free(p);
-    gs_free(chk);
-    return 1;
-  }
-  if ((rc = cli_load("envelope", &c, p)) != 0) goto cleanup;
-  /* --loads / --speeds are operating.radial_load_N / speed_rpm values: the
-   * same ranges and checks as in the config (bad input, exit 2) */
-  for (int i = 0; i < nl && rc == 0; i++) {
+  for (int i = 0; i < q->nl && rc == 0; i++) {
     char v[64];
-    snprintf(v, sizeof v, "%.17g", loads[i]);
+    snprintf(v, sizeof v, "%.17g", q->loads[i]);
     *chk = *p;
     rc = cli_apply_option("envelope", chk, "--loads", "operating.radial_load_N", v);
     if (rc == 0) rc = cli_check("envelope", chk);
   }
-  for (int i = 0; i < ns && rc == 0; i++) {
+  for (int i = 0; i < q->ns && rc == 0; i++) {
     char v[64];
-    snprintf(v, sizeof v, "%.17g", speeds[i]);
+    snprintf(v, sizeof v, "%.17g", q->speeds[i]);
     *chk = *p;
     rc = cli_apply_option("envelope", chk, "--speeds", "operating.speed_rpm", v);
     if (rc == 0) rc = cli_check("envelope", chk);
   }
-  if (rc) goto cleanup;
-  for (int i = 0; i < ns; i++) speeds[i] *= M_PI / 30.0; /* rpm -> rad/s */
-  cs.quiet = c.quiet;
-  if ((rc = cli_study_begin("envelope", &cs, p, out_dir, (int)jobs, &argc, &argv)) != 0 || cs.worker)
-    goto cleanup;
+  return rc;
+}
 
-  gs_status st = study_envelope_run(p, loads, nl, speeds, ns, &cs.s, &e, &err);
-  if (st != GS_OK && st != GS_EINTR) {
-    rc = cli_report("envelope", &err);
-    goto cleanup;
+/* The config, the checks of the axes, the study set-up, the map and its
+ * outputs (DIR/envelope.csv, report.html) into *o (zeroed by the caller);
+ * q->speeds goes to rad/s.  0 or the exit status after printing; on an MPI
+ * rank >= 1 it returns 0 with o->cs.worker set and nothing to print. */
+static int envelope_run(envelope_req *q, int *argc, char ***argv, envelope_out *o)
+{
+  gs_error err;
+  gs_error_clear(&err);
+  o->p = gs_malloc(sizeof *o->p);
+  o->chk = gs_malloc(sizeof *o->chk);
+  int rc = 0;
+  if (!o->p || !o->chk) {
+    fprintf(stderr, "gesopt envelope: out of memory\n");
+    return 1;
   }
+  if ((rc = cli_load("envelope", &q->c, o->p)) != 0) return rc;
+  if ((rc = envelope_check_axes(q, o->p, o->chk)) != 0) return rc;
+  for (int i = 0; i < q->ns; i++) q->speeds[i] *= GS_PI / 30.0; /* rpm -> rad/s */
+  o->cs.quiet = q->c.quiet;
+  if ((rc = cli_study_begin("envelope", &o->cs, o->p, q->out_dir, (int)q->jobs, argc, argv)) != 0 ||
+      o->cs.worker)
+    return rc;
+
+  o->st = study_envelope_run(o->p, q->loads, q->nl, q->speeds, q->ns, &o->cs.s, &o->e, &err);
+  if (o->st != GS_OK && o->st != GS_EINTR) return cli_report("envelope", &err);
   gs_error e2;
   gs_error_clear(&e2);
-  if (study_envelope_write(e, out_dir, &e2) != GS_OK || report_write(out_dir, &e2) != GS_OK) {
-    rc = cli_report("envelope", &e2);
-    goto cleanup;
-  }
+  if (study_envelope_write(o->e, q->out_dir, &e2) != GS_OK || report_write(q->out_dir, &e2) != GS_OK)
+    return cli_report("envelope", &e2);
+  return 0;
+}
+
+/* The mean reduction over the points steady on both supports (and with
+ * --json every point) on stdout; 0 or 1 when the JSON cannot be printed. */
+static int envelope_print(const envelope_req *q, const envelope_out *o)
+{
+  const study_envelope *e = o->e;
   int n = e->nl * e->ns, both = 0;
   double sum = 0.0;
-  json_t *pts = c.json ? json_array() : NULL;
+  json_t *pts = q->c.json ? json_array() : NULL;
   for (int k = 0; k < n; k++) {
     const study_req *r = &e->req[0][k], *g = &e->req[1][k];
     int ok_r = r->done && r->status == GS_OK && r->r.steady;
@@ -123,34 +161,46 @@ int cmd_envelope(int argc, char **argv)
       sum += r->r.level_dB - g->r.level_dB;
     }
     if (pts) {
-      json_t *q = json_object();
-      json_object_set_new(q, "radial_load_N", json_real(e->load[k / e->ns]));
-      json_object_set_new(q, "speed_rpm", json_real(e->speed[k % e->ns] * 30.0 / M_PI));
-      json_object_set_new(q, "rigid_level_dB", ok_r ? json_real(r->r.level_dB) : json_null());
-      json_object_set_new(q, "ges_level_dB", ok_g ? json_real(g->r.level_dB) : json_null());
-      json_object_set_new(q, "reduction_dB", ok_r && ok_g ? json_real(r->r.level_dB - g->r.level_dB) : json_null());
-      json_array_append_new(pts, q);
+      json_t *pt = json_object();
+      json_object_set_new(pt, "radial_load_N", json_real(e->load[k / e->ns]));
+      json_object_set_new(pt, "speed_rpm", json_real(e->speed[k % e->ns] * 30.0 / GS_PI));
+      json_object_set_new(pt, "rigid_level_dB", ok_r ? json_real(r->r.level_dB) : json_null());
+      json_object_set_new(pt, "ges_level_dB", ok_g ? json_real(g->r.level_dB) : json_null());
+      json_object_set_new(pt, "reduction_dB", ok_r && ok_g ? json_real(r->r.level_dB - g->r.level_dB) : json_null());
+      json_array_append_new(pts, pt);
     }
   }
-  if (c.json) {
-    json_t *j = json_object();
-    json_object_set_new(j, "out", json_string(out_dir));
-    json_object_set_new(j, "loads", json_integer(e->nl));
-    json_object_set_new(j, "speeds", json_integer(e->ns));
-    json_object_set_new(j, "mean_reduction_dB", both ? json_real(sum / both) : json_null());
-    json_object_set_new(j, "interrupted", json_boolean(st == GS_EINTR));
-    json_object_set_new(j, "points", pts);
-    if (cli_print_json(j)) rc = 1;
-  } else {
+  if (!q->c.json) {
     printf("envelope: %d loads x %d speeds, %d points steady on both supports", e->nl, e->ns, both);
     if (both) printf(", mean reduction %.2f dB", sum / both);
-    printf("\nwrote %s/envelope.csv, report.html\n", out_dir);
+    printf("\nwrote %s/envelope.csv, report.html\n", q->out_dir);
+    return 0;
   }
-  rc = cli_study_interrupted("envelope", st, out_dir, argc, argv, rc);
-cleanup:
-  cli_study_destroy(&cs);
-  study_envelope_destroy(e);
-  gs_free(p);
-  gs_free(chk);
+  json_t *j = json_object();
+  json_object_set_new(j, "out", json_string(q->out_dir));
+  json_object_set_new(j, "loads", json_integer(e->nl));
+  json_object_set_new(j, "speeds", json_integer(e->ns));
+  json_object_set_new(j, "mean_reduction_dB", both ? json_real(sum / both) : json_null());
+  json_object_set_new(j, "interrupted", json_boolean(o->st == GS_EINTR));
+  json_object_set_new(j, "points", pts);
+  return cli_print_json(j);
+}
+
+int cmd_envelope(int argc, char **argv)
+{
+  envelope_req q;
+  int rc = envelope_parse(argc, argv, &q);
+  if (rc != CLI_GO) return rc;
+  envelope_out o;
+  memset(&o, 0, sizeof o);
+  rc = envelope_run(&q, &argc, &argv, &o);
+  if (rc == 0 && !o.cs.worker) {
+    rc = envelope_print(&q, &o);
+    rc = cli_study_interrupted("envelope", o.st, q.out_dir, argc, argv, rc);
+  }
+  cli_study_destroy(&o.cs);
+  study_envelope_destroy(o.e);
+  gs_free(o.p);
+  gs_free(o.chk);
   return rc;
 }

@@ -49,7 +49,34 @@ static json_t *stats_json(const study_stats *s)
   return o;
 }
 
-int cmd_robust(int argc, char **argv)
+static const char *const var_names[OPT_NVAR] = {"n", "H", "H'", "alpha"};
+
+/* The options of one robustness study (robust_parse). */
+typedef struct robust_req {
+  cli_common c;        /* FILE, --set, --json, --quiet                     */
+  long samples;        /* --samples; -1: design.robust_samples (robust_run) */
+  long seed;           /* --seed; -1: design.seed (robust_run)             */
+  long traj;           /* --trajectories (Morris)                          */
+  long jobs;           /* --jobs                                           */
+  study_dist dist;     /* --dist                                           */
+  int method;          /* --method: 0 morris, 1 fd, 2 none                 */
+  const char *out_dir; /* --out (default "robust")                         */
+} robust_req;
+
+/* What robust_run made and holds; released by cmd_robust.  cs lives here,
+ * in cmd_robust's frame (cli_study: s points into ev). */
+typedef struct robust_out {
+  gs_params *p;     /* the loaded config                                  */
+  cli_study cs;     /* the study set-up (cli_study_begin)                 */
+  study_robust *rb; /* the samples and their statistics                   */
+  gs_status st;     /* the last study's status: GS_OK or GS_EINTR         */
+  study_sens sens;  /* the sensitivity ranking, when have_sens            */
+  int have_sens;    /* 1: sens holds a completed ranking                  */
+} robust_out;
+
+/* Options into *q; CLI_GO to go on, else the exit status (0 after --help,
+ * 2 for bad usage). */
+static int robust_parse(int argc, char **argv, robust_req *q)
 {
   static const struct option opts[] = {
     {"samples", required_argument, NULL, 'n'},
@@ -61,154 +88,175 @@ int cmd_robust(int argc, char **argv)
     {"jobs", required_argument, NULL, 'J'},
     CLI_COMMON_LONGOPTS,
   };
-  static const char *const var_names[OPT_NVAR] = {"n", "H", "H'", "alpha"};
-  cli_common c;
-  memset(&c, 0, sizeof c);
-  long samples = -1, seed = -1, traj = 4, jobs = 1;
-  study_dist dist = STUDY_NORMAL;
-  int method = 0; /* 0 morris, 1 fd, 2 none */
-  const char *out_dir = "robust";
+  memset(q, 0, sizeof *q);
+  q->samples = -1;
+  q->seed = -1;
+  q->traj = 4;
+  q->jobs = 1;
+  q->dist = STUDY_NORMAL;
+  q->method = 0;
+  q->out_dir = "robust";
   int ch, opt_rc;
   optind = 1;
   opterr = 0;
   while ((ch = getopt_long(argc, argv, "n:r:d:m:t:o:J:" CLI_COMMON_SHORTOPTS, opts, NULL)) != -1) {
     switch (ch) {
     case 'n':
-      if (cli_parse_count("robust", NULL, "--samples", optarg, 1, 4096, &samples)) return 2;
+      if (cli_parse_count("robust", NULL, "--samples", optarg, 1, 4096, &q->samples)) return 2;
       break;
     case 'r':
-      if (cli_parse_count("robust", NULL, "--seed", optarg, 0, 2147483647L, &seed)) return 2;
+      if (cli_parse_count("robust", NULL, "--seed", optarg, 0, 2147483647L, &q->seed)) return 2;
       break;
     case 'd':
-      if (strcmp(optarg, "normal") == 0) dist = STUDY_NORMAL;
-      else if (strcmp(optarg, "uniform") == 0) dist = STUDY_UNIFORM;
+      if (strcmp(optarg, "normal") == 0) q->dist = STUDY_NORMAL;
+      else if (strcmp(optarg, "uniform") == 0) q->dist = STUDY_UNIFORM;
       else return cli_usage_error("robust", usage_line, "--dist: expected normal or uniform, found '%s'", optarg);
       break;
     case 'm':
-      if (strcmp(optarg, "morris") == 0) method = 0;
-      else if (strcmp(optarg, "fd") == 0) method = 1;
-      else if (strcmp(optarg, "none") == 0) method = 2;
+      if (strcmp(optarg, "morris") == 0) q->method = 0;
+      else if (strcmp(optarg, "fd") == 0) q->method = 1;
+      else if (strcmp(optarg, "none") == 0) q->method = 2;
       else return cli_usage_error("robust", usage_line, "--method: expected morris, fd or none, found '%s'", optarg);
       break;
     case 't':
-      if (cli_parse_count("robust", NULL, "--trajectories", optarg, 1, 200, &traj)) return 2;
+      if (cli_parse_count("robust", NULL, "--trajectories", optarg, 1, 200, &q->traj)) return 2;
       break;
-    case 'o': out_dir = optarg; break;
+    case 'o': q->out_dir = optarg; break;
     case 'J':
-      if (cli_parse_count("robust", NULL, "--jobs", optarg, 1, 4096, &jobs)) return 2;
+      if (cli_parse_count("robust", NULL, "--jobs", optarg, 1, 4096, &q->jobs)) return 2;
       break;
     default: /* --set, --json, --help, unknown */
-      opt_rc = cli_common_option("robust", usage_line, ch, argv, &c);
+      opt_rc = cli_common_option("robust", usage_line, ch, argv, &q->c);
       if (opt_rc != CLI_GO) return opt_rc;
     }
   }
-  if (cli_take_file("robust", usage_line, argc, argv, &c)) return 2;
+  if (cli_take_file("robust", usage_line, argc, argv, &q->c)) return 2;
+  return CLI_GO;
+}
 
+/* The sensitivity ranking (--method morris or fd) of a completed sample
+ * study into o->sens and DIR/sensitivity.csv; o->st becomes its status.
+ * 0 or the exit status after printing. */
+static int robust_sensitivity(const robust_req *q, robust_out *o)
+{
+  const gs_params *p = o->p;
   gs_error err;
   gs_error_clear(&err);
-  gs_params *p = gs_malloc(sizeof *p);
-  study_robust *rb = NULL;
-  cli_study cs;
-  memset(&cs, 0, sizeof cs);
+  study_design_ctx dc = {p, &o->cs.s, o->rb->rigid, 0};
+  if (q->method == 0) {
+    const double lo[OPT_NVAR] = {(double)p->design.n_min, p->design.H_min, p->design.Hp_min, p->design.alpha_min};
+    const double hi[OPT_NVAR] = {(double)p->design.n_max, p->design.H_max, p->design.Hp_max, p->design.alpha_max};
+    o->st = study_morris(lo, hi, (int)q->traj, 4, (uint64_t)q->seed, study_design_objective, &dc, &o->sens,
+                         &err);
+  } else {
+    double h[OPT_NVAR];
+    study_fd_default_steps(h);
+    o->st = study_fd(&o->rb->design[0], h, study_design_objective, &dc, &o->sens, &err);
+  }
+  if (o->st != GS_OK && o->st != GS_EINTR) return cli_report("robust", &err);
+  if (o->st == GS_OK) {
+    o->have_sens = 1;
+    if (study_sens_write(&o->sens, q->out_dir, &err) != GS_OK) return cli_report("robust", &err);
+  }
+  return 0;
+}
+
+/* The config (q->samples and q->seed default from it), the study set-up,
+ * the sample study, the sensitivity ranking and the outputs (DIR/robust.csv,
+ * robust_stats.csv, sensitivity.csv, report.html) into *o (zeroed by the
+ * caller).  0 or the exit status after printing; on an MPI rank >= 1 it
+ * returns 0 with o->cs.worker set and nothing to print. */
+static int robust_run(robust_req *q, int *argc, char ***argv, robust_out *o)
+{
+  gs_error err;
+  gs_error_clear(&err);
+  o->p = gs_malloc(sizeof *o->p);
   int rc = 0;
-  if (!p) {
+  if (!o->p) {
     fprintf(stderr, "gesopt robust: out of memory\n");
     return 1;
   }
-  if ((rc = cli_load("robust", &c, p)) != 0) goto cleanup;
-  if (samples < 0) samples = p->design.robust_samples;
-  if (seed < 0) seed = (long)p->design.seed;
-  if (samples < 1) {
-    rc = cli_usage_error("robust", usage_line, "--samples: design.robust_samples is %ld; give --samples N >= 1", samples);
-    goto cleanup;
-  }
-  cs.quiet = c.quiet;
-  if ((rc = cli_study_begin("robust", &cs, p, out_dir, (int)jobs, &argc, &argv)) != 0 || cs.worker)
-    goto cleanup;
+  if ((rc = cli_load("robust", &q->c, o->p)) != 0) return rc;
+  if (q->samples < 0) q->samples = o->p->design.robust_samples;
+  if (q->seed < 0) q->seed = (long)o->p->design.seed;
+  if (q->samples < 1)
+    return cli_usage_error("robust", usage_line, "--samples: design.robust_samples is %ld; give --samples N >= 1",
+                           q->samples);
+  o->cs.quiet = q->c.quiet;
+  if ((rc = cli_study_begin("robust", &o->cs, o->p, q->out_dir, (int)q->jobs, argc, argv)) != 0 ||
+      o->cs.worker)
+    return rc;
 
-  gs_status st = study_robust_run(p, (int)samples, (uint64_t)seed, dist, &cs.s, &rb, &err);
-  if (st != GS_OK && st != GS_EINTR) {
-    rc = cli_report("robust", &err);
-    goto cleanup;
-  }
+  o->st = study_robust_run(o->p, (int)q->samples, (uint64_t)q->seed, q->dist, &o->cs.s, &o->rb, &err);
+  if (o->st != GS_OK && o->st != GS_EINTR) return cli_report("robust", &err);
   gs_error e2;
   gs_error_clear(&e2);
-  if (study_robust_write(rb, out_dir, &e2) != GS_OK) {
-    rc = cli_report("robust", &e2);
-    goto cleanup;
-  }
-  study_sens sens;
-  memset(&sens, 0, sizeof sens);
-  int have_sens = 0;
-  if (st == GS_OK && method != 2) {
-    study_design_ctx dc = {p, &cs.s, rb->rigid, 0};
-    if (method == 0) {
-      const double lo[OPT_NVAR] = {(double)p->design.n_min, p->design.H_min, p->design.Hp_min, p->design.alpha_min};
-      const double hi[OPT_NVAR] = {(double)p->design.n_max, p->design.H_max, p->design.Hp_max, p->design.alpha_max};
-      st = study_morris(lo, hi, (int)traj, 4, (uint64_t)seed, study_design_objective, &dc, &sens, &err);
-    } else {
-      double h[OPT_NVAR];
-      study_fd_default_steps(h);
-      st = study_fd(&rb->design[0], h, study_design_objective, &dc, &sens, &err);
-    }
-    if (st != GS_OK && st != GS_EINTR) {
-      rc = cli_report("robust", &err);
-      goto cleanup;
-    }
-    if (st == GS_OK) {
-      have_sens = 1;
-      if (study_sens_write(&sens, out_dir, &e2) != GS_OK) {
-        rc = cli_report("robust", &e2);
-        goto cleanup;
-      }
-    }
-  }
-  if (report_write(out_dir, &e2) != GS_OK) {
-    rc = cli_report("robust", &e2);
-    goto cleanup;
-  }
-  if (c.json) {
-    json_t *j = json_object();
-    json_object_set_new(j, "out", json_string(out_dir));
-    json_object_set_new(j, "samples", json_integer(rb->nsamples));
-    json_object_set_new(j, "seed", json_integer(seed));
-    json_object_set_new(j, "distribution", json_string(dist == STUDY_UNIFORM ? "uniform" : "normal"));
-    json_object_set_new(j, "failed_samples", json_integer(rb->failed));
-    json_object_set_new(j, "nominal_objective_dB", cli_jnum(rb->objective[0]));
-    json_object_set_new(j, "objective", stats_json(&rb->obj_stats));
-    if (have_sens) {
-      json_t *rk = json_array();
-      for (int k = 0; k < OPT_NVAR; k++) {
-        json_t *q = json_object();
-        int v = sens.rank[k];
-        json_object_set_new(q, "variable", json_string(var_names[v]));
-        json_object_set_new(q, "effect_dB", cli_jnum(sens.effect[v]));
-        json_array_append_new(rk, q);
-      }
-      json_object_set_new(j, "sensitivity_method", json_string(sens.method == STUDY_FD ? "fd" : "morris"));
-      json_object_set_new(j, "ranking", rk);
-    }
-    json_object_set_new(j, "interrupted", json_boolean(st == GS_EINTR));
-    if (cli_print_json(j)) rc = 1;
-  } else {
-    const study_stats *o = &rb->obj_stats;
-    printf("robust: %d samples (%s, seed %ld), %d failed\n", rb->nsamples,
-           dist == STUDY_UNIFORM ? "uniform" : "normal", seed, rb->failed);
+  if (study_robust_write(o->rb, q->out_dir, &e2) != GS_OK) return cli_report("robust", &e2);
+  if (o->st == GS_OK && q->method != 2 && (rc = robust_sensitivity(q, o)) != 0) return rc;
+  if (report_write(q->out_dir, &e2) != GS_OK) return cli_report("robust", &e2);
+  return 0;
+}
+
+/* The objective's statistics and the ranking on stdout, as text or JSON;
+ * 0 or 1 when the JSON cannot be printed. */
+static int robust_print(const robust_req *q, const robust_out *o)
+{
+  const study_robust *rb = o->rb;
+  const study_sens *sens = &o->sens;
+  const char *dist = q->dist == STUDY_UNIFORM ? "uniform" : "normal";
+  if (!q->c.json) {
+    const study_stats *s = &rb->obj_stats;
+    printf("robust: %d samples (%s, seed %ld), %d failed\n", rb->nsamples, dist, q->seed, rb->failed);
     printf("objective: nominal %.3f dB; mean %.3f, std %.3f, min %.3f, max %.3f, p05 %.3f, p95 %.3f dB\n",
-           rb->objective[0], o->mean, o->std, o->min, o->max, o->p05, o->p95);
-    if (have_sens) {
-      printf("sensitivity (%s):", sens.method == STUDY_FD ? "central differences" : "Morris mu*");
+           rb->objective[0], s->mean, s->std, s->min, s->max, s->p05, s->p95);
+    if (o->have_sens) {
+      printf("sensitivity (%s):", sens->method == STUDY_FD ? "central differences" : "Morris mu*");
       for (int k = 0; k < OPT_NVAR; k++)
-        printf("%s%s %.3g dB", k ? " > " : " ", var_names[sens.rank[k]], sens.effect[sens.rank[k]]);
+        printf("%s%s %.3g dB", k ? " > " : " ", var_names[sens->rank[k]], sens->effect[sens->rank[k]]);
       printf("\n");
     }
-    printf("wrote %s/robust.csv, robust_stats.csv%s, report.html\n", out_dir,
-           have_sens ? ", sensitivity.csv" : "");
+    printf("wrote %s/robust.csv, robust_stats.csv%s, report.html\n", q->out_dir,
+           o->have_sens ? ", sensitivity.csv" : "");
+    return 0;
   }
-  rc = cli_study_interrupted("robust", st, out_dir, argc, argv, rc);
-cleanup:
-  cli_study_destroy(&cs);
-  study_robust_destroy(rb);
-  gs_free(p);
+  json_t *j = json_object();
+  json_object_set_new(j, "out", json_string(q->out_dir));
+  json_object_set_new(j, "samples", json_integer(rb->nsamples));
+  json_object_set_new(j, "seed", json_integer(q->seed));
+  json_object_set_new(j, "distribution", json_string(dist));
+  json_object_set_new(j, "failed_samples", json_integer(rb->failed));
+  json_object_set_new(j, "nominal_objective_dB", cli_jnum(rb->objective[0]));
+  json_object_set_new(j, "objective", stats_json(&rb->obj_stats));
+  if (o->have_sens) {
+    json_t *rk = json_array();
+    for (int k = 0; k < OPT_NVAR; k++) {
+      json_t *v = json_object();
+      int i = sens->rank[k];
+      json_object_set_new(v, "variable", json_string(var_names[i]));
+      json_object_set_new(v, "effect_dB", cli_jnum(sens->effect[i]));
+      json_array_append_new(rk, v);
+    }
+    json_object_set_new(j, "sensitivity_method", json_string(sens->method == STUDY_FD ? "fd" : "morris"));
+    json_object_set_new(j, "ranking", rk);
+  }
+  json_object_set_new(j, "interrupted", json_boolean(o->st == GS_EINTR));
+  return cli_print_json(j);
+}
+
+int cmd_robust(int argc, char **argv)
+{
+  robust_req q;
+  int rc = robust_parse(argc, argv, &q);
+  if (rc != CLI_GO) return rc;
+  robust_out o;
+  memset(&o, 0, sizeof o);
+  rc = robust_run(&q, &argc, &argv, &o);
+  if (rc == 0 && !o.cs.worker) {
+    rc = robust_print(&q, &o);
+    rc = cli_study_interrupted("robust", o.st, q.out_dir, argc, argv, rc);
+  }
+  cli_study_destroy(&o.cs);
+  study_robust_destroy(o.rb);
+  gs_free(o.p);
   return rc;
 }

@@ -30,6 +30,7 @@
  */
 #include "cli/cli.h"
 #include "base/alloc.h"
+#include "base/units.h"
 #include "cli/progress.h"
 #include "cli/provenance.h"
 #include "report/report.h"
@@ -213,7 +214,32 @@ static int convergence(const gs_params *base, const char *label, int progress,
   return rc;
 }
 
-int cmd_simulate(int argc, char **argv)
+/* The options of one simulate (simulate_parse). */
+typedef struct simulate_req {
+  cli_common c;          /* FILE, --set, --json, --quiet                     */
+  const char *fr_arg;    /* --fr as given (N), or NULL                       */
+  const char *speed_arg; /* --speed as given (rpm), or NULL                  */
+  int conv;              /* --convergence                                    */
+  int both;              /* --support both                                   */
+  int have_support;      /* --support given; else the config's model.support */
+  support_kind support;  /* --support rigid or ges (simulate_prepare: the
+                            config's when not given)                         */
+  const char *out_dir;   /* --out, or NULL                                   */
+} simulate_req;
+
+/* The runs of one simulate and their results (simulate_run). */
+typedef struct simulate_out {
+  int nrun;                /* 1, or 2 for --support both            */
+  support_kind kinds[2];   /* the support of each run               */
+  const char *labels[2];   /* "rigid" / "ges": names and subfolders */
+  sim_result res[2];       /* each run's result (not --convergence) */
+  json_t *js[2];           /* each run's JSON (--json or --convergence) */
+  int all_steady;          /* 0: a run was not steady               */
+} simulate_out;
+
+/* Options into *q; CLI_GO to go on, else the exit status (0 after --help,
+ * 2 for bad usage). */
+static int simulate_parse(int argc, char **argv, simulate_req *q)
 {
   static const struct option opts[] = {
     {"fr", required_argument, NULL, 'f'},
@@ -223,143 +249,167 @@ int cmd_simulate(int argc, char **argv)
     {"convergence", no_argument, NULL, 'c'},
     CLI_COMMON_LONGOPTS,
   };
-  cli_common c;
-  memset(&c, 0, sizeof c);
-  double fr = 0.0, rpm = 0.0;
-  const char *fr_arg = NULL, *speed_arg = NULL;
-  int conv = 0, both = 0, have_support = 0;
-  support_kind support = SUPPORT_RIGID;
-  const char *out_dir = NULL;
+  memset(q, 0, sizeof *q);
+  q->support = SUPPORT_RIGID;
+  double v; /* --fr / --speed checked here, applied through the schema */
   int ch, opt_rc;
   optind = 1;
   opterr = 0;
   while ((ch = getopt_long(argc, argv, "f:n:S:o:c" CLI_COMMON_SHORTOPTS, opts, NULL)) != -1) {
     switch (ch) {
     case 'f':
-      if (cli_parse_nonnegative("simulate", "--fr", optarg, &fr)) return 2;
-      fr_arg = optarg;
+      if (cli_parse_nonnegative("simulate", "--fr", optarg, &v)) return 2;
+      q->fr_arg = optarg;
       break;
     case 'n':
-      if (cli_parse_positive("simulate", "--speed", optarg, &rpm)) return 2;
-      speed_arg = optarg;
+      if (cli_parse_positive("simulate", "--speed", optarg, &v)) return 2;
+      q->speed_arg = optarg;
       break;
     case 'S':
-      if (cli_parse_support_choice("simulate", optarg, &support, &both)) return 2;
-      have_support = 1;
+      if (cli_parse_support_choice("simulate", optarg, &q->support, &q->both)) return 2;
+      q->have_support = 1;
       break;
-    case 'o': out_dir = optarg; break;
-    case 'c': conv = 1; break;
+    case 'o': q->out_dir = optarg; break;
+    case 'c': q->conv = 1; break;
     default: /* --set, --json, --help, unknown */
-      opt_rc = cli_common_option("simulate", usage_line, ch, argv, &c);
+      opt_rc = cli_common_option("simulate", usage_line, ch, argv, &q->c);
       if (opt_rc != CLI_GO) return opt_rc;
     }
   }
-  if (cli_take_file("simulate", usage_line, argc, argv, &c)) return 2;
-  gs_params p;
-  int rc = cli_load("simulate", &c, &p);
+  if (cli_take_file("simulate", usage_line, argc, argv, &q->c)) return 2;
+  return CLI_GO;
+}
+
+/* The config with --fr / --speed into *p, checked; --out DIR made, with
+ * DIR/config.json and provenance.json; the runs planned into *o.  0 or the
+ * exit status after printing. */
+static int simulate_prepare(simulate_req *q, int argc, char **argv, gs_params *p, simulate_out *o)
+{
+  int rc = cli_load("simulate", &q->c, p);
   if (rc) return rc;
-  if (fr_arg && cli_apply_option("simulate", &p, "--fr", "operating.radial_load_N", fr_arg))
+  if (q->fr_arg && cli_apply_option("simulate", p, "--fr", "operating.radial_load_N", q->fr_arg))
     return 2;
-  if (speed_arg && cli_apply_option("simulate", &p, "--speed", "operating.speed_rpm", speed_arg))
+  if (q->speed_arg && cli_apply_option("simulate", p, "--speed", "operating.speed_rpm", q->speed_arg))
     return 2;
-  if (!have_support) support = p.model.support;
-  if ((fr_arg || speed_arg) && cli_check("simulate", &p)) return 2;
-  if ((rc = cli_check_run("simulate", &p, 0)) != 0) return rc;
-  if (out_dir && cli_prepare_out("simulate", out_dir)) return 2;
-  if (out_dir) {
+  if (!q->have_support) q->support = p->model.support;
+  if ((q->fr_arg || q->speed_arg) && cli_check("simulate", p)) return 2;
+  if ((rc = cli_check_run("simulate", p, 0)) != 0) return rc;
+  if (q->out_dir && cli_prepare_out("simulate", q->out_dir)) return 2;
+  if (q->out_dir) {
     /* the resolved config beside the results: `gesopt report DIR` reads
      * the geometry (roller length, model, misalignment) from it */
     gs_error werr = {0};
-    if (study_write_config(&p, out_dir, &werr) != GS_OK) return cli_report("simulate", &werr);
+    if (study_write_config(p, q->out_dir, &werr) != GS_OK) return cli_report("simulate", &werr);
     cli_provenance pv;
-    if (cli_provenance_capture("simulate", &pv, argc, argv, &p) ||
-        cli_provenance_write("simulate", &pv, out_dir))
+    if (cli_provenance_capture("simulate", &pv, argc, argv, p) ||
+        cli_provenance_write("simulate", &pv, q->out_dir))
       return 1;
   }
 
-  int progress = !c.quiet;
-  volatile int *stop = cli_catch_stop(); /* SIGINT / SIGTERM stop the run */
-
-  support_kind kinds[2] = {support, SUPPORT_GES};
-  const char *labels[2] = {support == SUPPORT_RIGID ? "rigid" : "ges", "ges"};
-  int nrun = 1;
-  if (both) {
-    kinds[0] = SUPPORT_RIGID;
-    labels[0] = "rigid";
-    nrun = 2;
+  memset(o, 0, sizeof *o);
+  o->kinds[0] = q->support;
+  o->kinds[1] = SUPPORT_GES;
+  o->labels[0] = q->support == SUPPORT_RIGID ? "rigid" : "ges";
+  o->labels[1] = "ges";
+  o->nrun = 1;
+  if (q->both) {
+    o->kinds[0] = SUPPORT_RIGID;
+    o->labels[0] = "rigid";
+    o->nrun = 2;
   }
+  o->all_steady = 1;
+  return 0;
+}
 
-  if (!c.json)
-    printf("operating point: F_r = %.6g N at %.6g deg, inner ring %.6g r/min; design n = %d, H = %.4g mm, "
-           "H' = %.4g mm, alpha = %.4g deg\n", p.operating.radial_load, p.operating.load_angle * 180.0 / M_PI,
-           p.operating.speed * 30.0 / M_PI, p.ges.arc_count, p.ges.beam_thickness * 1e3,
-           p.ges.groove_gap * 1e3, p.ges.transition_angle * 180.0 / M_PI);
-  sim_result res[2];
-  json_t *js[2] = {NULL, NULL};
-  int all_steady = 1;
-  for (int i = 0; i < nrun && rc == 0; i++) {
-    gs_params q = p;
-    q.model.support = kinds[i];
-    if (conv) {
-      rc = convergence(&q, labels[i], progress, stop, &js[i], &all_steady);
+/* Without --json: the operating point and the design, before the runs. */
+static void print_operating_point(const gs_params *p)
+{
+  printf("operating point: F_r = %.6g N at %.6g deg, inner ring %.6g r/min; design n = %d, H = %.4g mm, "
+         "H' = %.4g mm, alpha = %.4g deg\n", p->operating.radial_load, p->operating.load_angle * 180.0 / GS_PI,
+         p->operating.speed * 30.0 / GS_PI, p->ges.arc_count, p->ges.beam_thickness * 1e3,
+         p->ges.groove_gap * 1e3, p->ges.transition_angle * 180.0 / GS_PI);
+}
+
+/* The runs (or the convergence study at each support) into *o.  Without
+ * --json each run's text is printed as soon as it is done, so that the
+ * first support's result shows while the second runs.  0 or the exit status
+ * of a failed run (printed). */
+static int simulate_run(const simulate_req *q, const gs_params *p, simulate_out *o)
+{
+  int progress = !q->c.quiet;
+  volatile int *stop = cli_catch_stop(); /* SIGINT / SIGTERM stop the run */
+  int rc = 0;
+  for (int i = 0; i < o->nrun && rc == 0; i++) {
+    gs_params run_p = *p;
+    run_p.model.support = o->kinds[i];
+    if (q->conv) {
+      rc = convergence(&run_p, o->labels[i], progress, stop, &o->js[i], &o->all_steady);
       continue;
     }
     char dir[4096];
-    const char *od = out_dir;
-    if (out_dir) { /* one layout: DIR/ges, DIR/rigid, whichever ran */
-      snprintf(dir, sizeof dir, "%s/%s", out_dir, labels[i]);
+    const char *od = q->out_dir;
+    if (q->out_dir) { /* one layout: DIR/ges, DIR/rigid, whichever ran */
+      snprintf(dir, sizeof dir, "%s/%s", q->out_dir, o->labels[i]);
       od = dir;
     }
-    rc = run_one(&q, labels[i], od, progress, stop, &res[i]);
+    rc = run_one(&run_p, o->labels[i], od, progress, stop, &o->res[i]);
     if (rc) break;
-    if (!res[i].steady) {
-      all_steady = 0;
-      fprintf(stderr, "gesopt simulate: %s: not steady: %s\n", labels[i], res[i].reason);
+    if (!o->res[i].steady) {
+      o->all_steady = 0;
+      fprintf(stderr, "gesopt simulate: %s: not steady: %s\n", o->labels[i], o->res[i].reason);
     }
-    if (c.json) js[i] = sim_result_json(&res[i]);
-    else print_text(labels[i], &res[i]);
+    if (q->c.json) o->js[i] = sim_result_json(&o->res[i]);
+    else print_text(o->labels[i], &o->res[i]);
   }
-  if (rc) {
-    json_decref(js[0]);
-    json_decref(js[1]);
-    return rc;
+  return rc;
+}
+
+/* --out DIR (not --convergence): DIR/report.html over the written results
+ * and the list of what was written, on stderr.  A report that cannot be
+ * written is told; the run counts as failed (o->all_steady = 0) only for
+ * want of memory, as any other step. */
+static void simulate_report(const simulate_req *q, simulate_out *o)
+{
+  gs_error rerr;
+  gs_error_clear(&rerr);
+  if (report_write(q->out_dir, &rerr) != GS_OK) {
+    fprintf(stderr, "gesopt simulate: %s\n", rerr.msg);
+    if (rerr.code == GS_ENOMEM) o->all_steady = 0;
   }
+  fprintf(stderr, "wrote %s/config.json, %s/provenance.json", q->out_dir, q->out_dir);
+  for (int i = 0; i < o->nrun; i++)
+    fprintf(stderr, ", %s/%s/{summary.json,spectrum.csv,timeseries.csv,rollers.csv,cage_orbit.csv}",
+            q->out_dir, o->labels[i]);
+  fprintf(stderr, ", %s/report.html\n", q->out_dir);
+}
+
+/* After the runs: the convergence tables, the JSON (with the reduction of
+ * --support both), or the comparison line of --support both.  Takes the
+ * JSON in o->js.  0, or 1 when the JSON cannot be printed. */
+static int simulate_print(const simulate_req *q, const gs_params *p, simulate_out *o)
+{
+  const sim_result *res = o->res;
   const double scatter2 = sqrt(2.0) * REPORT_LEVEL_SCATTER_DB;
   char words[256] = "";
   report_verdict verdict = REPORT_VERDICT_NA;
-  if (nrun == 2 && !conv)
+  if (o->nrun == 2 && !q->conv)
     verdict = report_verdict_words(res[0].steady && res[1].steady ? res[1].level_dB - res[0].level_dB
                                                                   : (double)NAN,
                                    scatter2, words, sizeof words);
-  if (out_dir && !conv) {
-    gs_error rerr;
-    gs_error_clear(&rerr);
-    if (report_write(out_dir, &rerr) != GS_OK) {
-      /* the results are written; a report that cannot be is told, and the
-       * run counts as failed only for want of memory (as any other step) */
-      fprintf(stderr, "gesopt simulate: %s\n", rerr.msg);
-      if (rerr.code == GS_ENOMEM) all_steady = 0;
+  if (q->conv && !q->c.json) {
+    for (int i = 0; i < o->nrun; i++) {
+      print_convergence(o->labels[i], o->js[i]);
+      json_decref(o->js[i]);
     }
-    fprintf(stderr, "wrote %s/config.json, %s/provenance.json", out_dir, out_dir);
-    for (int i = 0; i < nrun; i++)
-      fprintf(stderr, ", %s/%s/{summary.json,spectrum.csv,timeseries.csv,rollers.csv,cage_orbit.csv}",
-              out_dir, labels[i]);
-    fprintf(stderr, ", %s/report.html\n", out_dir);
-  }
-  if (conv && !c.json) {
-    for (int i = 0; i < nrun; i++) {
-      print_convergence(labels[i], js[i]);
-      json_decref(js[i]);
-    }
-  } else if (conv || c.json) {
+  } else if (q->conv || q->c.json) {
     json_t *out;
-    if (nrun == 1) {
-      out = js[0];
+    if (o->nrun == 1) {
+      out = o->js[0];
     } else {
       out = json_object();
-      json_object_set_new(out, "rigid", js[0]);
-      json_object_set_new(out, "ges", js[1]);
-      if (!conv) {
+      json_object_set_new(out, "rigid", o->js[0]);
+      json_object_set_new(out, "ges", o->js[1]);
+      if (!q->conv) {
         int ok = res[0].steady && res[1].steady;
         json_object_set_new(out, "reduction_dB", cli_jnum(ok ? res[0].level_dB - res[1].level_dB : (double)NAN));
         json_object_set_new(out, "reduction_percent",
@@ -369,12 +419,31 @@ int cmd_simulate(int argc, char **argv)
       }
     }
     if (cli_print_json(out)) return 1;
-  } else if (nrun == 2 && res[0].steady && res[1].steady) {
+  } else if (o->nrun == 2 && res[0].steady && res[1].steady) {
     printf("at F_r = %.6g N, %.6g r/min the GES is %s (L_GES - L_rigid = %+.2f dB re 9.81e-3 m/s^2; a_rms %+.1f %%; "
            "scatter of a difference %.2f dB)\n",
-           p.operating.radial_load, p.operating.speed * 30.0 / M_PI, words,
+           p->operating.radial_load, p->operating.speed * 30.0 / GS_PI, words,
            res[1].level_dB - res[0].level_dB, 100.0 * (res[1].a_rms - res[0].a_rms) / res[0].a_rms,
            scatter2);
   }
-  return all_steady ? 0 : 1;
+  return 0;
+}
+
+int cmd_simulate(int argc, char **argv)
+{
+  simulate_req q;
+  int rc = simulate_parse(argc, argv, &q);
+  if (rc != CLI_GO) return rc;
+  gs_params p;
+  simulate_out o;
+  if ((rc = simulate_prepare(&q, argc, argv, &p, &o)) != 0) return rc;
+  if (!q.c.json) print_operating_point(&p);
+  if ((rc = simulate_run(&q, &p, &o)) != 0) {
+    json_decref(o.js[0]);
+    json_decref(o.js[1]);
+    return rc;
+  }
+  if (q.out_dir && !q.conv) simulate_report(&q, &o);
+  if (simulate_print(&q, &p, &o)) return 1;
+  return o.all_steady ? 0 : 1;
 }

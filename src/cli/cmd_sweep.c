@@ -29,7 +29,29 @@ static const char usage_line[] =
     "gesopt sweep FILE --vary KEY=V1,V2,..|FROM:TO:STEP [--vary ...] [--support rigid|ges|both] "
     "[--out DIR] [--jobs N] [--set key=value ...] [--json] [--quiet]";
 
-int cmd_sweep(int argc, char **argv)
+/* The options of one sweep (sweep_parse). */
+typedef struct sweep_req {
+  cli_common c;                     /* FILE, --set, --json, --quiet         */
+  const char *vary[STUDY_MAX_AXES]; /* --vary KEY=VALUES, as given          */
+  int nvary;                        /* how many --vary                      */
+  int supports;                     /* STUDY_BOTH, STUDY_RIGID or STUDY_GES */
+  long jobs;                        /* --jobs                               */
+  const char *out_dir;              /* --out (default "sweep")              */
+} sweep_req;
+
+/* What sweep_run made and holds; released by sweep_done.  cs lives here,
+ * in cmd_sweep's frame (cli_study: s points into ev). */
+typedef struct sweep_out {
+  study_axis *ax;  /* the parsed --vary axes (nvary)                  */
+  gs_params *p;    /* the loaded config                                */
+  cli_study cs;    /* the study set-up (cli_study_begin)               */
+  study_sweep *sw; /* the sweep's rows                                 */
+  gs_status st;    /* study_sweep_run: GS_OK or GS_EINTR               */
+} sweep_out;
+
+/* Options into *q; CLI_GO to go on, else the exit status (0 after --help,
+ * 2 for bad usage). */
+static int sweep_parse(int argc, char **argv, sweep_req *q)
 {
   static const struct option opts[] = {
     {"vary", required_argument, NULL, 'v'},
@@ -38,73 +60,79 @@ int cmd_sweep(int argc, char **argv)
     {"jobs", required_argument, NULL, 'J'},
     CLI_COMMON_LONGOPTS,
   };
-  cli_common c;
-  memset(&c, 0, sizeof c);
-  const char *vary[STUDY_MAX_AXES];
-  int nvary = 0, supports = STUDY_BOTH;
-  long jobs = 1;
-  const char *out_dir = "sweep";
+  memset(q, 0, sizeof *q);
+  q->supports = STUDY_BOTH;
+  q->jobs = 1;
+  q->out_dir = "sweep";
   int ch, opt_rc;
   optind = 1;
   opterr = 0;
   while ((ch = getopt_long(argc, argv, "v:S:o:J:" CLI_COMMON_SHORTOPTS, opts, NULL)) != -1) {
     switch (ch) {
     case 'v':
-      if (nvary >= STUDY_MAX_AXES)
+      if (q->nvary >= STUDY_MAX_AXES)
         return cli_usage_error("sweep", usage_line, "--vary: at most %d keys", STUDY_MAX_AXES);
-      vary[nvary++] = optarg;
+      q->vary[q->nvary++] = optarg;
       break;
     case 'S':
-      if (strcmp(optarg, "both") == 0) supports = STUDY_BOTH;
-      else if (strcmp(optarg, "rigid") == 0) supports = STUDY_RIGID;
-      else if (strcmp(optarg, "ges") == 0) supports = STUDY_GES;
+      if (strcmp(optarg, "both") == 0) q->supports = STUDY_BOTH;
+      else if (strcmp(optarg, "rigid") == 0) q->supports = STUDY_RIGID;
+      else if (strcmp(optarg, "ges") == 0) q->supports = STUDY_GES;
       else return cli_usage_error("sweep", usage_line, "--support: expected rigid, ges or both, found '%s'", optarg);
       break;
-    case 'o': out_dir = optarg; break;
+    case 'o': q->out_dir = optarg; break;
     case 'J':
-      if (cli_parse_count("sweep", NULL, "--jobs", optarg, 1, 4096, &jobs)) return 2;
+      if (cli_parse_count("sweep", NULL, "--jobs", optarg, 1, 4096, &q->jobs)) return 2;
       break;
     default: /* --set, --json, --help, unknown */
-      opt_rc = cli_common_option("sweep", usage_line, ch, argv, &c);
+      opt_rc = cli_common_option("sweep", usage_line, ch, argv, &q->c);
       if (opt_rc != CLI_GO) return opt_rc;
     }
   }
-  if (cli_take_file("sweep", usage_line, argc, argv, &c)) return 2;
-  if (nvary == 0) return cli_usage_error("sweep", usage_line, "expected at least one --vary KEY=VALUES");
+  if (cli_take_file("sweep", usage_line, argc, argv, &q->c)) return 2;
+  if (q->nvary == 0) return cli_usage_error("sweep", usage_line, "expected at least one --vary KEY=VALUES");
+  return CLI_GO;
+}
 
+/* The axes, the config, the study set-up, the sweep and its outputs
+ * (DIR/sweep.csv, sweep.json, report.html) into *o (zeroed by the caller).
+ * 0 or the exit status after printing; on an MPI rank >= 1 it returns 0
+ * with o->cs.worker set and nothing to print. */
+static int sweep_run(const sweep_req *q, int *argc, char ***argv, sweep_out *o)
+{
   gs_error err;
   gs_error_clear(&err);
-  study_axis *ax = gs_calloc((size_t)nvary, sizeof *ax);
-  gs_params *p = gs_malloc(sizeof *p);
-  study_sweep *sw = NULL;
-  cli_study cs;
-  memset(&cs, 0, sizeof cs);
+  o->ax = gs_calloc((size_t)q->nvary, sizeof *o->ax);
+  o->p = gs_malloc(sizeof *o->p);
   int rc = 0;
-  if (!ax || !p) {
+  if (!o->ax || !o->p) {
     fprintf(stderr, "gesopt sweep: out of memory\n");
-    rc = 1;
-    goto cleanup;
+    return 1;
   }
-  for (int i = 0; i < nvary && rc == 0; i++)
-    if (study_parse_vary(vary[i], &ax[i], &err) != GS_OK) rc = cli_report("sweep", &err);
-  if (rc) goto cleanup;
-  if ((rc = cli_load("sweep", &c, p)) != 0) goto cleanup;
+  for (int i = 0; i < q->nvary && rc == 0; i++)
+    if (study_parse_vary(q->vary[i], &o->ax[i], &err) != GS_OK) rc = cli_report("sweep", &err);
+  if (rc) return rc;
+  if ((rc = cli_load("sweep", &q->c, o->p)) != 0) return rc;
 
-  cs.quiet = c.quiet;
-  if ((rc = cli_study_begin("sweep", &cs, p, out_dir, (int)jobs, &argc, &argv)) != 0 || cs.worker)
-    goto cleanup;
+  o->cs.quiet = q->c.quiet;
+  if ((rc = cli_study_begin("sweep", &o->cs, o->p, q->out_dir, (int)q->jobs, argc, argv)) != 0 ||
+      o->cs.worker)
+    return rc;
 
-  gs_status st = study_sweep_run(p, ax, nvary, supports, &cs.s, &sw, &err);
-  if (st != GS_OK && st != GS_EINTR) {
-    rc = cli_report("sweep", &err);
-    goto cleanup;
-  }
+  o->st = study_sweep_run(o->p, o->ax, q->nvary, q->supports, &o->cs.s, &o->sw, &err);
+  if (o->st != GS_OK && o->st != GS_EINTR) return cli_report("sweep", &err);
   gs_error e2;
   gs_error_clear(&e2);
-  if (study_sweep_write(sw, out_dir, &e2) != GS_OK || report_write(out_dir, &e2) != GS_OK) {
-    rc = cli_report("sweep", &e2);
-    goto cleanup;
-  }
+  if (study_sweep_write(o->sw, q->out_dir, &e2) != GS_OK || report_write(q->out_dir, &e2) != GS_OK)
+    return cli_report("sweep", &e2);
+  return 0;
+}
+
+/* The counters (and with --json the results of DIR/sweep.json) on stdout;
+ * 0 or 1 when the JSON cannot be printed. */
+static int sweep_print(const sweep_req *q, const sweep_out *o)
+{
+  const study_sweep *sw = o->sw;
   int valid = 0, steady = 0, served = 0;
   for (int i = 0; i < sw->nrows; i++) {
     const study_row *r = &sw->row[i];
@@ -112,32 +140,43 @@ int cmd_sweep(int argc, char **argv)
     steady += r->valid && r->status == GS_OK && r->r.steady;
     served += r->served;
   }
-  if (c.json) {
-    /* the results (sweep.json: axes, rows with their levels) and the
-     * counters, as every command's --json gives its results */
-    char path[4200];
-    snprintf(path, sizeof path, "%s/sweep.json", out_dir);
-    json_t *j = json_load_file(path, 0, NULL);
-    if (!j) j = json_object();
-    json_object_set_new(j, "out", json_string(out_dir));
-    json_object_set_new(j, "points", json_integer(sw->npoints));
-    json_object_set_new(j, "row_count", json_integer(sw->nrows));
-    json_object_set_new(j, "valid", json_integer(valid));
-    json_object_set_new(j, "steady", json_integer(steady));
-    json_object_set_new(j, "served_from_store", json_integer(served));
-    json_object_set_new(j, "interrupted", json_boolean(st == GS_EINTR));
-    if (cli_print_json(j)) rc = 1;
-  } else {
+  if (!q->c.json) {
     printf("sweep: %ld grid points, %d rows: %d valid, %d steady, %d from the store\n"
            "wrote %s/sweep.csv, sweep.json, report.html\n",
-           sw->npoints, sw->nrows, valid, steady, served, out_dir);
+           sw->npoints, sw->nrows, valid, steady, served, q->out_dir);
+    return 0;
   }
-  rc = cli_study_interrupted("sweep", st, out_dir, argc, argv, rc);
+  /* the results (sweep.json: axes, rows with their levels) and the
+   * counters, as every command's --json gives its results */
+  char path[4200];
+  snprintf(path, sizeof path, "%s/sweep.json", q->out_dir);
+  json_t *j = json_load_file(path, 0, NULL);
+  if (!j) j = json_object();
+  json_object_set_new(j, "out", json_string(q->out_dir));
+  json_object_set_new(j, "points", json_integer(sw->npoints));
+  json_object_set_new(j, "row_count", json_integer(sw->nrows));
+  json_object_set_new(j, "valid", json_integer(valid));
+  json_object_set_new(j, "steady", json_integer(steady));
+  json_object_set_new(j, "served_from_store", json_integer(served));
+  json_object_set_new(j, "interrupted", json_boolean(o->st == GS_EINTR));
+  return cli_print_json(j);
+}
 
-cleanup:
-  cli_study_destroy(&cs);
-  study_sweep_destroy(sw);
-  gs_free(ax);
-  gs_free(p);
+int cmd_sweep(int argc, char **argv)
+{
+  sweep_req q;
+  int rc = sweep_parse(argc, argv, &q);
+  if (rc != CLI_GO) return rc;
+  sweep_out o;
+  memset(&o, 0, sizeof o);
+  rc = sweep_run(&q, &argc, &argv, &o);
+  if (rc == 0 && !o.cs.worker) {
+    rc = sweep_print(&q, &o);
+    rc = cli_study_interrupted("sweep", o.st, q.out_dir, argc, argv, rc);
+  }
+  cli_study_destroy(&o.cs);
+  study_sweep_destroy(o.sw);
+  gs_free(o.ax);
+  gs_free(o.p);
   return rc;
 }
