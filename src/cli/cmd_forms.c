@@ -8,6 +8,7 @@
  * seven runs were answered (a run that is not steady is a result), 1 for a
  * failed or interrupted run, 2 for bad usage. */
 #include "base/alloc.h"
+#include "base/units.h"
 #include "cli/cli.h"
 #include "studies/forms.h"
 
@@ -119,7 +120,7 @@ int cmd_forms(int argc, char **argv)
   }
   if ((rc = cli_load("forms", &a.c, p)) != 0) goto cleanup;
   if (!isnan(a.fr)) p->operating.radial_load = a.fr;
-  if (!isnan(a.rpm)) p->operating.speed = a.rpm * M_PI / 30.0;
+  if (!isnan(a.rpm)) p->operating.speed = a.rpm * GS_PI / 30.0;
   if ((rc = cli_study_begin("forms", &cs, p, a.out_dir, (int)a.jobs, &argc, &argv)) != 0 ||
       cs.worker)
     goto cleanup;

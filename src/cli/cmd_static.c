@@ -5,6 +5,7 @@
  * --fr and --speed are operating.radial_load_N and operating.speed_rpm set
  * through the config schema (cli_apply_option), so they meet the same
  * ranges and checks as the file. */
+#include "base/units.h"
 #include "cli/cli.h"
 #include "solve/qs.h"
 
@@ -23,17 +24,17 @@ static json_t *result_json(const gs_params *p, const qs_result *r)
   json_t *j = json_object();
   json_t *rollers = json_array();
   for (int k = 0; k < p->bearing.roller_count; k++) {
-    double a = fmod(r->roller_theta[k], 2.0 * M_PI);
-    if (a < 0.0) a += 2.0 * M_PI;
+    double a = fmod(r->roller_theta[k], 2.0 * GS_PI);
+    if (a < 0.0) a += 2.0 * GS_PI;
     json_array_append_new(rollers, json_pack("{s:f, s:f, s:f, s:f}", "azimuth_deg",
-                                             a * 180.0 / M_PI, "q_inner_N", r->q_inner[k],
+                                             a * 180.0 / GS_PI, "q_inner_N", r->q_inner[k],
                                              "q_outer_N", r->q_outer[k], "radius_mm",
                                              r->roller_r[k] * 1e3));
   }
   json_object_set_new(j, "support",
                       json_string(p->model.support == SUPPORT_GES ? "ges" : "rigid"));
   json_object_set_new(j, "radial_load_N", json_real(p->operating.radial_load));
-  json_object_set_new(j, "speed_rpm", json_real(p->operating.speed * 30.0 / M_PI));
+  json_object_set_new(j, "speed_rpm", json_real(p->operating.speed * 30.0 / GS_PI));
   json_object_set_new(j, "converged", json_boolean(r->converged));
   json_object_set_new(j, "iterations", json_integer(r->iterations));
   json_object_set_new(j, "residual", json_real(r->residual));
@@ -50,7 +51,7 @@ static json_t *result_json(const gs_params *p, const qs_result *r)
   json_object_set_new(j, "outer_ring_flexure_um", json_real(r->flexure_max * 1e6));
   json_object_set_new(j, "ges_deflection_um", json_real(r->ges_deflection * 1e6));
   json_object_set_new(j, "beam_stress_flexible_ring_MPa", json_real(r->beam_stress_max * 1e-6));
-  json_object_set_new(j, "cage_speed_rpm", json_real(r->cage_speed * 30.0 / M_PI));
+  json_object_set_new(j, "cage_speed_rpm", json_real(r->cage_speed * 30.0 / GS_PI));
   json_object_set_new(j, "f_vc_Hz", json_real(r->f_vc));
   json_object_set_new(j, "rollers", rollers);
   return j;
@@ -61,7 +62,7 @@ static void result_table(const gs_params *p, const qs_result *r)
   const double la = p->operating.load_angle;
   printf("quasi-static equilibrium: %s support, F_r = %.6g N, %.6g rpm\n",
          p->model.support == SUPPORT_GES ? "GES" : "rigid", p->operating.radial_load,
-         p->operating.speed * 30.0 / M_PI);
+         p->operating.speed * 30.0 / GS_PI);
   printf("  converged               %s (%d iterations, residual %.3g of F_r)\n",
          r->converged ? "yes" : "NO", r->iterations, r->residual);
   printf("  inner ring displacement %10.4f um along the load\n",
@@ -72,13 +73,13 @@ static void result_table(const gs_params *p, const qs_result *r)
   printf("  GES deflection          %10.4f um\n", r->ges_deflection * 1e6);
   printf("  outer ring flexure      %10.4f um (largest |w|)\n", r->flexure_max * 1e6);
   printf("  beam stress (flex. ring)%10.2f MPa (beam_stress_flexible_ring, docs/model.md)\n", r->beam_stress_max * 1e-6);
-  printf("  cage speed (kinematic)  %10.2f rpm, f_vc = %.2f Hz\n", r->cage_speed * 30.0 / M_PI,
+  printf("  cage speed (kinematic)  %10.2f rpm, f_vc = %.2f Hz\n", r->cage_speed * 30.0 / GS_PI,
          r->f_vc);
   printf("\n  roller  azimuth_deg   q_inner_N   q_outer_N\n");
   for (int k = 0; k < p->bearing.roller_count; k++) {
-    double a = fmod(r->roller_theta[k], 2.0 * M_PI);
-    if (a < 0.0) a += 2.0 * M_PI;
-    printf("  %6d  %11.2f  %10.3f  %10.3f\n", k, a * 180.0 / M_PI, r->q_inner[k], r->q_outer[k]);
+    double a = fmod(r->roller_theta[k], 2.0 * GS_PI);
+    if (a < 0.0) a += 2.0 * GS_PI;
+    printf("  %6d  %11.2f  %10.3f  %10.3f\n", k, a * 180.0 / GS_PI, r->q_inner[k], r->q_outer[k]);
   }
 }
 

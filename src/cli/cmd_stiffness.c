@@ -17,6 +17,7 @@
  * static_deflection (checked: the larger of it and the flexible ring's
  * groove closing).  The constraints at the largest envelope load are
  * those of the optimiser (con_evaluate), each with PASS or FAIL. */
+#include "base/units.h"
 #include "cli/cli.h"
 #include "optim/constraints.h"
 #include "physics/ges.h"
@@ -73,11 +74,11 @@ static gs_status stiffness_compute(const gs_params *p, stiffness_report *s, gs_e
 
   st = ring_init(p, &s->ring, err);
   if (st != GS_OK) return st;
-  for (int k = 0; k <= GS_MAX_MODES; k++) s->free_Hz[k] = s->ring.omega_free[k] / (2.0 * M_PI);
+  for (int k = 0; k <= GS_MAX_MODES; k++) s->free_Hz[k] = s->ring.omega_free[k] / (2.0 * GS_PI);
   st = ring_supported_modes(&s->ring, g, &s->beam, s->supported_Hz, &s->nsupported, err);
   if (st != GS_OK) return st;
 
-  const double f_i = p->operating.speed / (2.0 * M_PI);
+  const double f_i = p->operating.speed / (2.0 * GS_PI);
   s->f_c = 0.5 * f_i * (1.0 - p->bearing.roller_diameter / p->bearing.pitch_diameter);
   s->f_vc = p->bearing.roller_count * s->f_c;
   return GS_OK;
@@ -106,7 +107,7 @@ static json_t *stiffness_json(const gs_params *p, const stiffness_report *s)
   json_t *j = json_object();
   json_t *beam = json_object();
   json_object_set_new(beam, "radius_mm", json_real(b->R * 1e3));
-  json_object_set_new(beam, "span_deg", json_real(b->phi * 180.0 / M_PI));
+  json_object_set_new(beam, "span_deg", json_real(b->phi * 180.0 / GS_PI));
   json_object_set_new(beam, "elastic_centre_mm", json_real(b->ys * 1e3));
   json_object_set_new(beam, "d11_per_N_m", json_real(b->d11));
   json_object_set_new(beam, "d22_m_per_N", json_real(b->d22));
@@ -170,10 +171,10 @@ static void stiffness_print(const gs_params *p, const stiffness_report *s)
   const ges_beam *b = &s->beam;
   printf("GES: n = %d, H = %.3f mm, H' = %.3f mm, alpha = %.3f deg, b = %.2f mm\n",
          p->ges.arc_count, p->ges.beam_thickness * 1e3, p->ges.groove_gap * 1e3,
-         p->ges.transition_angle * 180.0 / M_PI, p->ges.width * 1e3);
+         p->ges.transition_angle * 180.0 / GS_PI, p->ges.width * 1e3);
   printf("beam\n");
   printf("  radius                 %12.4f mm\n", b->R * 1e3);
-  printf("  span                   %12.4f deg\n", b->phi * 180.0 / M_PI);
+  printf("  span                   %12.4f deg\n", b->phi * 180.0 / GS_PI);
   printf("  elastic centre         %12.4f mm\n", b->ys * 1e3);
   printf("  d11 d22 d33            %12.4e 1/(N m) %.4e m/N %.4e m/N\n", b->d11, b->d22, b->d33);
   printf("  k_chord k_bisector     %12.4e %.4e N/m\n", b->k_chord, b->k_bisector);
@@ -194,7 +195,7 @@ static void stiffness_print(const gs_params *p, const stiffness_report *s)
   printf("  (rr: n beams on a rigid ring; fr: the bearing on the flexible ring at %.0f r/min;\n"
          "   chk: the larger, as the optimiser checks; design = dynamic factor %.2f x chk;\n"
          "   docs/model.md, \"Beam stress and static deflection\")\n",
-         p->operating.speed * 60.0 / (2.0 * M_PI), p->design.dynamic_factor);
+         p->operating.speed * 60.0 / (2.0 * GS_PI), p->design.dynamic_factor);
   printf("constraints at the largest envelope load, %.1f N (g <= 0; margin = -g)\n", s->load_max);
   for (int i = 0; i < CON_COUNT; i++) {
     if (!s->con.set[i]) continue;
@@ -215,7 +216,7 @@ static void stiffness_print(const gs_params *p, const stiffness_report *s)
   for (int i = 0; i < s->nsupported && i < 10; i++) printf(" %.0f", s->supported_Hz[i]);
   printf("%s\n", s->nsupported > 10 ? " ..." : "");
   printf("f_c = %.2f Hz, f_vc = Z f_c = %.1f Hz at %.0f r/min\n", s->f_c, s->f_vc,
-         p->operating.speed * 60.0 / (2.0 * M_PI));
+         p->operating.speed * 60.0 / (2.0 * GS_PI));
 }
 
 int cmd_stiffness(int argc, char **argv)

@@ -1,10 +1,11 @@
 /*
  * params.h - validated model parameters, all in SI units.
  *
- * This is the contract between the config loader (src/io/config.c), which fills
- * it from YAML and converts engineering units to SI in one place, and every
- * physics module, which reads it and never writes it.  Lengths are metres,
- * angles radians, speeds rad/s, forces newtons, moduli pascals, masses kg.
+ * This is the contract between the config loader (src/io/config_yaml.c, through
+ * the key table of config_schema.c), which fills it from YAML and converts
+ * engineering units to SI in one place, and every physics module, which reads
+ * it and never writes it.  Lengths are metres, angles radians, speeds rad/s,
+ * forces newtons, moduli pascals, masses kg.
  *
  * A design change (optimiser, sweep) is applied to a *copy* of a gs_params;
  * nothing holds a pointer into a shared one while it changes.

@@ -559,7 +559,7 @@ static void loop_init(const run *R, loop_state *S)
     steady_init(&S->det, p->steady.windows, p->steady.tolerance, fl);
   }
   /* steady.max_revolutions caps the whole simulated time, measurement
-   * window included (as config.c checks it) */
+   * window included (as config_check.c checks it) */
   S->max_windows = (int)floor(p->steady.max_revolutions - p->steady.measure_revolutions + 1e-9);
   /* CV_ONE_STEP: tout only sets the first step's estimate (CVODE's cvHin
    * bounds h0 by |tout - t0|), so it must be a quantity every run uses, one
