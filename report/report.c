@@ -79,44 +79,34 @@ static const char css[] =
     "table{font-size:6.5pt;max-width:100%}th,td{padding:0 .15em}"
     "a{color:inherit;text-decoration:none}}\n";
 
-gs_status report_write(const char *dir, gs_error *err)
+/* DIR is a folder that holds at least one run file; else GS_EINPUT. */
+static gs_status check_folder(const char *dir, gs_error *err)
 {
-  gs_status st = GS_OK;
-  rp_ctx *c = gs_calloc(1, sizeof *c);
-  json_t *best = NULL;
-  char path[RP_PATH];
-  fileio_atomic *ha = NULL;
-  if (!c) return gs_error_set(err, GS_ENOMEM, "report: out of memory");
-  c->dir = dir;
   struct stat sb;
-  if (stat(dir, &sb) != 0 || !S_ISDIR(sb.st_mode)) {
-    st = gs_error_set(err, GS_EINPUT, "report: %s is not a readable folder", dir);
-    goto cleanup;
-  }
+  if (stat(dir, &sb) != 0 || !S_ISDIR(sb.st_mode))
+    return gs_error_set(err, GS_EINPUT, "report: %s is not a readable folder", dir);
   const char *known[] = {"config.json", "best.json",    "history.csv",  "sweep.csv",
                          "envelope.csv", "robust.csv", "sensitivity.csv", "summary.json",
                          "spectrum.csv", "rigid/summary.json", "ges/summary.json"};
   int any = 0;
   for (size_t i = 0; i < sizeof known / sizeof known[0]; i++) any |= rp_file_exists(dir, known[i]);
-  if (!any) {
-    st = gs_error_set(err, GS_EINPUT,
-                      "report: %s holds no run files (config.json, best.json, history.csv, "
-                      "sweep.csv, envelope.csv, robust.csv, summary.json, spectrum.csv)", dir);
-    goto cleanup;
-  }
-  rp_pj(c->figdir, sizeof c->figdir, "%s/figures", dir);
-  rp_gnuplot_init(c);
-  if (c->gnuplot && mkdir(c->figdir, 0777) != 0 && errno != EEXIST) {
-    c->gnuplot = 0;
-    snprintf(c->gnuplot_note, sizeof c->gnuplot_note, "cannot create %.400s", c->figdir);
-  }
+  if (!any)
+    return gs_error_set(err, GS_EINPUT,
+                        "report: %s holds no run files (config.json, best.json, history.csv, "
+                        "sweep.csv, envelope.csv, robust.csv, summary.json, spectrum.csv)", dir);
+  return GS_OK;
+}
 
-  /* the config (+ best design): config.json, else the newest config the
-   * evaluation store recorded (runs.config_json) */
-  rp_pj(path, sizeof path, "%s/config.json", dir);
+/* The config into c->config_text and c->p (c->have_params): config.json,
+ * else the newest config the evaluation store recorded (runs.config_json);
+ * with best.json's design (best, may be NULL) applied over it. */
+static void load_config(rp_ctx *c, const json_t *best)
+{
+  char path[RP_PATH];
+  rp_pj(path, sizeof path, "%s/config.json", c->dir);
   c->config_text = rp_read_file(path, NULL, &c->oom);
   if (c->config_text) snprintf(c->config_source, sizeof c->config_source, "config.json");
-  else c->config_text = store_config(dir, c->config_source, sizeof c->config_source, &c->oom);
+  else c->config_text = store_config(c->dir, c->config_source, sizeof c->config_source, &c->oom);
   if (c->config_text) {
     gs_error e;
     gs_error_clear(&e);
@@ -128,7 +118,6 @@ gs_status report_write(const char *dir, gs_error *err)
     snprintf(c->config_note, sizeof c->config_note,
              "No config.json in this folder (a simulate --out folder has none): no design data.");
   }
-  best = rp_json_in(dir, "best.json");
   if (best && c->have_params) {
     const json_t *d = json_object_get(best, "design");
     double n = rp_jget(d, "arc_count"), H = rp_jget(d, "beam_thickness_mm"), Hp = rp_jget(d, "groove_gap_mm"),
@@ -140,17 +129,14 @@ gs_status report_write(const char *dir, gs_error *err)
       c->p.ges.transition_angle = a / GS_DEG_PER_RAD;
     }
   }
+}
 
-  rp_pj(path, sizeof path, "%s/report.html", dir);
-  /* atomic (src/io/fileio.h): an earlier report.html stays whole until the
-   * new one is complete and synced */
-  ha = fileio_open(path, err);
-  if (!ha) {
-    st = err ? err->code : GS_EIO;
-    goto cleanup;
-  }
-  c->h = fileio_file(ha);
+/* The page head: title, style, the folder's contents, the links to the
+ * sections it has and the gnuplot warning. */
+static void write_header(rp_ctx *c)
+{
   FILE *h = c->h;
+  const char *dir = c->dir;
   fputs("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>gesopt report: ", h);
   rp_esc(h, dir);
   fprintf(h, "</title>\n<style>\n%s</style>\n</head>\n<body>\n<header>\n<h1>gesopt design report</h1>\n"
@@ -187,6 +173,38 @@ gs_status report_write(const char *dir, gs_error *err)
     fputs(". Tables and the design drawing are complete.</p>\n", h);
   }
   fputs("</header>\n", h);
+}
+
+gs_status report_write(const char *dir, gs_error *err)
+{
+  gs_status st = GS_OK;
+  rp_ctx *c = gs_calloc(1, sizeof *c);
+  json_t *best = NULL;
+  char path[RP_PATH];
+  fileio_atomic *ha = NULL;
+  if (!c) return gs_error_set(err, GS_ENOMEM, "report: out of memory");
+  c->dir = dir;
+  if ((st = check_folder(dir, err)) != GS_OK) goto cleanup;
+  rp_pj(c->figdir, sizeof c->figdir, "%s/figures", dir);
+  rp_gnuplot_init(c);
+  if (c->gnuplot && mkdir(c->figdir, 0777) != 0 && errno != EEXIST) {
+    c->gnuplot = 0;
+    snprintf(c->gnuplot_note, sizeof c->gnuplot_note, "cannot create %.400s", c->figdir);
+  }
+  best = rp_json_in(dir, "best.json");
+  load_config(c, best);
+
+  rp_pj(path, sizeof path, "%s/report.html", dir);
+  /* atomic (src/io/fileio.h): an earlier report.html stays whole until the
+   * new one is complete and synced */
+  ha = fileio_open(path, err);
+  if (!ha) {
+    st = err ? err->code : GS_EIO;
+    goto cleanup;
+  }
+  c->h = fileio_file(ha);
+  FILE *h = c->h;
+  write_header(c);
   json_t *cfg_json = c->config_text ? json_loads(c->config_text, 0, NULL) : NULL;
   if (report_summary_section(h, dir, c->have_params ? &c->p : NULL, cfg_json, best) != 0) c->oom = 1;
   json_decref(cfg_json);

@@ -10,6 +10,121 @@
 #include <stdio.h>
 #include <string.h>
 
+/* best.json's objective, counts, strategy and verdicts as a key-value
+ * table. */
+static void optimise_summary(FILE *h, const json_t *best)
+{
+  fputs("<table class=\"kv\">\n", h);
+  rp_kv_row(h, "objective", "dB", rp_jget(best, "objective_dB"), "%.4f");
+  rp_kv_row(h, "designs evaluated", "", rp_jget(best, "evaluations"), "%.0f");
+  rp_kv_row(h, "simulations run", "", rp_jget(best, "simulations_run"), "%.0f");
+  rp_kv_row(h, "served from the store", "", rp_jget(best, "served_from_store"), "%.0f");
+  const char *strs[] = {"objective", "algorithm", "strategy", "status", "stop_reason"};
+  for (size_t i = 0; i < sizeof strs / sizeof strs[0]; i++) {
+    const json_t *v = json_object_get(best, strs[i]);
+    if (!json_is_string(v)) continue;
+    fputs("<tr><th>", h);
+    rp_esc(h, strs[i]);
+    fputs("</th><td colspan=\"2\">", h);
+    rp_esc(h, json_string_value(v));
+    fputs("</td></tr>\n", h);
+  }
+  /* the staged strategy's verdict (optim/stage.h, optim/verdict.h) */
+  const char *vrows[][3] = {{"verdict", "words", "against the rigid support"},
+                            {"verdict", "against_seed", "against the seed's design"},
+                            {"seed_reference", "words", "seed's design (n 24, H 0.4, H' 1.2, alpha 2.5)"},
+                            {"coverage", NULL, "explored"}};
+  for (size_t i = 0; i < sizeof vrows / sizeof vrows[0]; i++) {
+    const json_t *v = json_object_get(best, vrows[i][0]);
+    if (vrows[i][1]) v = json_object_get(v, vrows[i][1]);
+    if (!json_is_string(v)) continue;
+    fputs("<tr><th>", h);
+    rp_esc(h, vrows[i][2]);
+    fputs("</th><td colspan=\"2\">", h);
+    rp_esc(h, json_string_value(v));
+    fputs("</td></tr>\n", h);
+  }
+  fputs("</table>\n", h);
+}
+
+/* best.json's level per envelope point on both supports: a table and a bar
+ * chart. */
+static void optimise_points(rp_ctx *c, const json_t *best)
+{
+  FILE *h = c->h;
+  const json_t *pts = json_object_get(best, "points");
+  size_t np = json_array_size(pts);
+  if (np > 0 && np <= GS_MAX_ENVELOPE) {
+    char (*lab)[48] = gs_calloc(np, sizeof *lab);
+    double *lg = gs_calloc(np, sizeof *lg), *lr = gs_calloc(np, sizeof *lr);
+    if (!lab || !lg || !lr) c->oom = 1;
+    if (lab && lg && lr) {
+      fputs("<h3>Level per envelope point</h3>\n<table class=\"data\"><tr><th>load (N)</th>"
+            "<th>speed (rpm)</th><th>weight</th><th>GES (dB)</th><th>rigid (dB)</th>"
+            "<th>reduction (dB)</th></tr>\n", h);
+      for (size_t i = 0; i < np; i++) {
+        const json_t *q = json_array_get(pts, i);
+        double L = rp_jget(q, "radial_load_N"), S = rp_jget(q, "speed_rpm");
+        lg[i] = rp_jget(q, "level_dB");
+        lr[i] = rp_jget(q, "rigid_level_dB");
+        snprintf(lab[i], sizeof lab[i], "%.0f N %.0f rpm", L, S);
+        fputs("<tr>", h);
+        rp_num_cell(h, L, "%.0f");
+        rp_num_cell(h, S, "%.0f");
+        rp_num_cell(h, rp_jget(q, "weight"), "%.3g");
+        rp_num_cell(h, lg[i], "%.3f");
+        rp_num_cell(h, lr[i], "%.3f");
+        rp_num_cell(h, lr[i] - lg[i], "%.3f");
+        fputs("</tr>\n", h);
+      }
+      fputs("</table>\n", h);
+      rp_bar_chart(c, "points", "Level per envelope point: rigid support against the GES", (int)np,
+                lab, lr, lg, "rigid", "GES", "level (dB re 9.81e-3 m/s^2)");
+    }
+    gs_free(lab);
+    gs_free(lg);
+    gs_free(lr);
+  }
+}
+
+/* history.csv: the objective against evaluation, with the best so far. */
+static void optimise_history(rp_ctx *c, const csv_table *hist)
+{
+  FILE *h = c->h;
+  int ci = rp_csv_col(hist, "index"), co = rp_csv_col(hist, "objective_dB"), cf = rp_csv_col(hist, "feasible");
+  fprintf(h, "<h3>Convergence</h3>\n<p>%d designs in history.csv.</p>\n", hist->nrows);
+  if (ci >= 0 && co >= 0 && c->gnuplot) {
+    FILE *d = rp_fig_open(c, "history", "dat");
+    int shown = 0, left = 0;
+    if (d) {
+      double bestv = (double)INFINITY;
+      fputs("# index objective_dB best_so_far_dB\n", d);
+      for (int r = 0; r < hist->nrows; r++) {
+        double v = rp_csv_val(hist, r, co);
+        int feas = cf < 0 || rp_csv_val(hist, r, cf) != 0.0;
+        if (!isfinite(v) || !feas) {
+          left++;
+          continue;
+        }
+        if (v < bestv) bestv = v;
+        fprintf(d, "%.10g %.10g %.10g\n", rp_csv_val(hist, r, ci), v, bestv);
+        shown++;
+      }
+      rp_fig_close(c, d);
+    }
+    if (left) fprintf(h, "<p class=\"note\">%d infeasible or failed designs (penalised) are not plotted.</p>\n", left);
+    FILE *g = shown > 0 ? rp_fig_script(c, "history", 760, 400) : NULL;
+    if (g) {
+      fputs("set xlabel 'evaluation'\nset ylabel 'objective (dB)'\n"
+            "plot 'history.dat' using 1:2 with points pt 7 ps 0.6 lc rgb '#9aa7b5' title 'design', "
+            "'' using 1:3 with steps lw 2 lc rgb '#2a6fb0' title 'best so far'\n", g);
+      rp_fig_finish(c, g, "history", "Objective against evaluation, with the best so far");
+    }
+  } else if (!c->gnuplot) {
+    rp_no_figures_note(c, "convergence history");
+  }
+}
+
 void rp_section_optimise(rp_ctx *c, json_t *best)
 {
   FILE *h = c->h;
@@ -17,104 +132,11 @@ void rp_section_optimise(rp_ctx *c, json_t *best)
   if (!best && !hist) return;
   fputs("<section id=\"optimisation\">\n<h2>Optimisation</h2>\n", h);
   if (best) {
-    fputs("<table class=\"kv\">\n", h);
-    rp_kv_row(h, "objective", "dB", rp_jget(best, "objective_dB"), "%.4f");
-    rp_kv_row(h, "designs evaluated", "", rp_jget(best, "evaluations"), "%.0f");
-    rp_kv_row(h, "simulations run", "", rp_jget(best, "simulations_run"), "%.0f");
-    rp_kv_row(h, "served from the store", "", rp_jget(best, "served_from_store"), "%.0f");
-    const char *strs[] = {"objective", "algorithm", "strategy", "status", "stop_reason"};
-    for (size_t i = 0; i < sizeof strs / sizeof strs[0]; i++) {
-      const json_t *v = json_object_get(best, strs[i]);
-      if (!json_is_string(v)) continue;
-      fputs("<tr><th>", h);
-      rp_esc(h, strs[i]);
-      fputs("</th><td colspan=\"2\">", h);
-      rp_esc(h, json_string_value(v));
-      fputs("</td></tr>\n", h);
-    }
-    /* the staged strategy's verdict (optim/stage.h, optim/verdict.h) */
-    const char *vrows[][3] = {{"verdict", "words", "against the rigid support"},
-                              {"verdict", "against_seed", "against the seed's design"},
-                              {"seed_reference", "words", "seed's design (n 24, H 0.4, H' 1.2, alpha 2.5)"},
-                              {"coverage", NULL, "explored"}};
-    for (size_t i = 0; i < sizeof vrows / sizeof vrows[0]; i++) {
-      const json_t *v = json_object_get(best, vrows[i][0]);
-      if (vrows[i][1]) v = json_object_get(v, vrows[i][1]);
-      if (!json_is_string(v)) continue;
-      fputs("<tr><th>", h);
-      rp_esc(h, vrows[i][2]);
-      fputs("</th><td colspan=\"2\">", h);
-      rp_esc(h, json_string_value(v));
-      fputs("</td></tr>\n", h);
-    }
-    fputs("</table>\n", h);
-    const json_t *pts = json_object_get(best, "points");
-    size_t np = json_array_size(pts);
-    if (np > 0 && np <= GS_MAX_ENVELOPE) {
-      char (*lab)[48] = gs_calloc(np, sizeof *lab);
-      double *lg = gs_calloc(np, sizeof *lg), *lr = gs_calloc(np, sizeof *lr);
-      if (!lab || !lg || !lr) c->oom = 1;
-      if (lab && lg && lr) {
-        fputs("<h3>Level per envelope point</h3>\n<table class=\"data\"><tr><th>load (N)</th>"
-              "<th>speed (rpm)</th><th>weight</th><th>GES (dB)</th><th>rigid (dB)</th>"
-              "<th>reduction (dB)</th></tr>\n", h);
-        for (size_t i = 0; i < np; i++) {
-          const json_t *q = json_array_get(pts, i);
-          double L = rp_jget(q, "radial_load_N"), S = rp_jget(q, "speed_rpm");
-          lg[i] = rp_jget(q, "level_dB");
-          lr[i] = rp_jget(q, "rigid_level_dB");
-          snprintf(lab[i], sizeof lab[i], "%.0f N %.0f rpm", L, S);
-          fputs("<tr>", h);
-          rp_num_cell(h, L, "%.0f");
-          rp_num_cell(h, S, "%.0f");
-          rp_num_cell(h, rp_jget(q, "weight"), "%.3g");
-          rp_num_cell(h, lg[i], "%.3f");
-          rp_num_cell(h, lr[i], "%.3f");
-          rp_num_cell(h, lr[i] - lg[i], "%.3f");
-          fputs("</tr>\n", h);
-        }
-        fputs("</table>\n", h);
-        rp_bar_chart(c, "points", "Level per envelope point: rigid support against the GES", (int)np,
-                  lab, lr, lg, "rigid", "GES", "level (dB re 9.81e-3 m/s^2)");
-      }
-      gs_free(lab);
-      gs_free(lg);
-      gs_free(lr);
-    }
+    optimise_summary(h, best);
+    optimise_points(c, best);
   }
   if (hist) {
-    int ci = rp_csv_col(hist, "index"), co = rp_csv_col(hist, "objective_dB"), cf = rp_csv_col(hist, "feasible");
-    fprintf(h, "<h3>Convergence</h3>\n<p>%d designs in history.csv.</p>\n", hist->nrows);
-    if (ci >= 0 && co >= 0 && c->gnuplot) {
-      FILE *d = rp_fig_open(c, "history", "dat");
-      int shown = 0, left = 0;
-      if (d) {
-        double bestv = (double)INFINITY;
-        fputs("# index objective_dB best_so_far_dB\n", d);
-        for (int r = 0; r < hist->nrows; r++) {
-          double v = rp_csv_val(hist, r, co);
-          int feas = cf < 0 || rp_csv_val(hist, r, cf) != 0.0;
-          if (!isfinite(v) || !feas) {
-            left++;
-            continue;
-          }
-          if (v < bestv) bestv = v;
-          fprintf(d, "%.10g %.10g %.10g\n", rp_csv_val(hist, r, ci), v, bestv);
-          shown++;
-        }
-        rp_fig_close(c, d);
-      }
-      if (left) fprintf(h, "<p class=\"note\">%d infeasible or failed designs (penalised) are not plotted.</p>\n", left);
-      FILE *g = shown > 0 ? rp_fig_script(c, "history", 760, 400) : NULL;
-      if (g) {
-        fputs("set xlabel 'evaluation'\nset ylabel 'objective (dB)'\n"
-              "plot 'history.dat' using 1:2 with points pt 7 ps 0.6 lc rgb '#9aa7b5' title 'design', "
-              "'' using 1:3 with steps lw 2 lc rgb '#2a6fb0' title 'best so far'\n", g);
-        rp_fig_finish(c, g, "history", "Objective against evaluation, with the best so far");
-      }
-    } else if (!c->gnuplot) {
-      rp_no_figures_note(c, "convergence history");
-    }
+    optimise_history(c, hist);
     rp_csv_html(h, hist, "history.csv");
     rp_csv_destroy(hist);
   }

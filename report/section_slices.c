@@ -130,14 +130,13 @@ static void slice_row(FILE *h, const char *name, const char *unit, const rp_slic
   fputs("</td></tr>\n", h);
 }
 
-void rp_section_slices(rp_ctx *c)
+/* The slice-load sets of this folder into set[0..2]: the dynamic runs'
+ * (ges/, rigid/, the folder itself), else the quasi-static equilibrium of
+ * the design on both supports (*dynamic = 0).  Returns how many. */
+static int slices_collect(rp_ctx *c, rp_slice_set *set, int *dynamic)
 {
-  rp_slice_set *set = gs_calloc(3, sizeof *set);
-  if (!set) {
-    c->oom = 1;
-    return;
-  }
-  int ns = 0, dynamic = 1;
+  int ns = 0;
+  *dynamic = 1;
   const char *subs[3] = {"ges", "rigid", ""};
   const char *labels[3] = {"GES", "rigid", "run"};
   for (int i = 0; i < 3; i++) {
@@ -151,17 +150,18 @@ void rp_section_slices(rp_ctx *c)
     /* no simulation results with slice loads here (the evaluation store and
      * best.json keep none): the quasi-static equilibrium of the chosen
      * design at the operating point */
-    dynamic = 0;
+    *dynamic = 0;
     if (slices_from_static(&c->p, SUPPORT_GES, "GES", &set[ns], &c->oom)) ns++;
     if (slices_from_static(&c->p, SUPPORT_RIGID, "rigid", &set[ns], &c->oom)) ns++;
   }
-  if (ns == 0) {
-    gs_free(set);
-    return;
-  }
+  return ns;
+}
+
+/* The section's opening: where the loads come from, the slice positions,
+ * the model, and the table of each set's summary quantities. */
+static void slices_summary(rp_ctx *c, const rp_slice_set *set, int ns, int dynamic, double l, int have_l)
+{
   FILE *h = c->h;
-  double l = c->have_params ? c->p.bearing.roller_length : 0.0;
-  int have_l = isfinite(l) && l > 0.0;
   fputs("<section id=\"slices\">\n<h2>Slice loads along the roller</h2>\n<p>", h);
   if (dynamic)
     fputs("Inner-race slice loads q<sub>k</sub> of the most loaded roller at the largest roller load "
@@ -208,49 +208,48 @@ void rp_section_slices(rp_ctx *c)
   slice_row(h, "max roller end / rib force", "N", set, ns, 9, "%.4g");
   fputs("</table>\n", h);
   if (!dynamic) fputs("<p class=\"note\">Skew is a dynamic quantity: none in the quasi-static equilibrium.</p>\n", h);
+}
 
-  /* the chart: the sets with the first one's slice count */
-  int nn = set[0].n, nsame = 0;
-  for (int i = 0; i < ns; i++) nsame += set[i].n == nn;
-  if (!c->gnuplot) {
-    rp_no_figures_note(c, "slice loads");
-  } else {
-    FILE *d = rp_fig_open(c, "slices", "dat");
-    if (d) {
-      fputs("# x_mm x_over_l", d);
-      for (int i = 0; i < ns; i++)
-        if (set[i].n == nn) fprintf(d, " q_%s_N", set[i].label);
-      fputc('\n', d);
-      for (int k = 0; k < nn; k++) {
-        double xl = -0.5 + (k + 0.5) / nn;
-        fprintf(d, "%.10g %.10g", have_l ? xl * l * 1e3 : (double)NAN, xl);
-        for (int i = 0; i < ns; i++)
-          if (set[i].n == nn) fprintf(d, " %.10g", set[i].q[k]);
-        fputc('\n', d);
-      }
-      FILE *g = rp_fig_close(c, d) == 0 ? rp_fig_script(c, "slices", 760, 400) : NULL;
-      if (g) {
-        static const char *const colour[3] = {"#2a6fb0", "#555555", "#c0392b"};
-        double half = have_l ? 0.5 * l * 1e3 : 0.5;
-        fprintf(g, "set xlabel '%s'\nset ylabel 'slice load q_k (N)'\nset xrange [%.10g:%.10g]\n"
-                   "set yrange [0:*]\nplot ",
-                have_l ? "axial position x (mm)" : "axial position x / l", -half, half);
-        int col = 3, np = 0;
-        for (int i = 0; i < ns; i++) {
-          if (set[i].n != nn) continue;
-          fprintf(g, "%s'slices.dat' using %d:%d with linespoints pt 7 ps 0.7 lw 2 lc rgb '%s' title '%s', "
-                     "%.10g with lines dt 2 lc rgb '%s' title '%s mean'",
-                  np++ ? ", " : "", have_l ? 1 : 2, col, colour[i % 3], set[i].label, slice_mean(&set[i]),
-                  colour[i % 3], set[i].label);
-          col++;
-        }
-        fputc('\n', g);
-        rp_fig_finish(c, g, "slices", "Slice loads q_k along the roller (the most loaded roller), with the mean slice load (dashed)");
-      }
-    }
+/* The chart of the sets with nn slices (the first set's count), each with
+ * its mean slice load. */
+static void slices_chart(rp_ctx *c, const rp_slice_set *set, int ns, int nn, double l, int have_l)
+{
+  FILE *d = rp_fig_open(c, "slices", "dat");
+  if (!d) return;
+  fputs("# x_mm x_over_l", d);
+  for (int i = 0; i < ns; i++)
+    if (set[i].n == nn) fprintf(d, " q_%s_N", set[i].label);
+  fputc('\n', d);
+  for (int k = 0; k < nn; k++) {
+    double xl = -0.5 + (k + 0.5) / nn;
+    fprintf(d, "%.10g %.10g", have_l ? xl * l * 1e3 : (double)NAN, xl);
+    for (int i = 0; i < ns; i++)
+      if (set[i].n == nn) fprintf(d, " %.10g", set[i].q[k]);
+    fputc('\n', d);
   }
-  if (nsame < ns) fputs("<p class=\"note\">Sets with another slice count are not plotted.</p>\n", h);
-  /* every slice */
+  FILE *g = rp_fig_close(c, d) == 0 ? rp_fig_script(c, "slices", 760, 400) : NULL;
+  if (!g) return;
+  static const char *const colour[3] = {"#2a6fb0", "#555555", "#c0392b"};
+  double half = have_l ? 0.5 * l * 1e3 : 0.5;
+  fprintf(g, "set xlabel '%s'\nset ylabel 'slice load q_k (N)'\nset xrange [%.10g:%.10g]\n"
+             "set yrange [0:*]\nplot ",
+          have_l ? "axial position x (mm)" : "axial position x / l", -half, half);
+  int col = 3, np = 0;
+  for (int i = 0; i < ns; i++) {
+    if (set[i].n != nn) continue;
+    fprintf(g, "%s'slices.dat' using %d:%d with linespoints pt 7 ps 0.7 lw 2 lc rgb '%s' title '%s', "
+               "%.10g with lines dt 2 lc rgb '%s' title '%s mean'",
+            np++ ? ", " : "", have_l ? 1 : 2, col, colour[i % 3], set[i].label, slice_mean(&set[i]),
+            colour[i % 3], set[i].label);
+    col++;
+  }
+  fputc('\n', g);
+  rp_fig_finish(c, g, "slices", "Slice loads q_k along the roller (the most loaded roller), with the mean slice load (dashed)");
+}
+
+/* Every slice of the sets with nn slices, one row each. */
+static void slices_table(FILE *h, const rp_slice_set *set, int ns, int nn, double l, int have_l)
+{
   fputs("<div class=\"scroll\"><table class=\"data\">\n<tr><th>k</th><th>x_k / l</th>", h);
   if (have_l) fputs("<th>x_k (mm)</th>", h);
   for (int i = 0; i < ns; i++) {
@@ -270,6 +269,32 @@ void rp_section_slices(rp_ctx *c)
     fputs("</tr>\n", h);
   }
   fputs("</table></div>\n", h);
+}
+
+void rp_section_slices(rp_ctx *c)
+{
+  rp_slice_set *set = gs_calloc(3, sizeof *set);
+  if (!set) {
+    c->oom = 1;
+    return;
+  }
+  int dynamic;
+  int ns = slices_collect(c, set, &dynamic);
+  if (ns == 0) {
+    gs_free(set);
+    return;
+  }
+  FILE *h = c->h;
+  double l = c->have_params ? c->p.bearing.roller_length : 0.0;
+  int have_l = isfinite(l) && l > 0.0;
+  slices_summary(c, set, ns, dynamic, l, have_l);
+  /* the chart and the table: the sets with the first one's slice count */
+  int nn = set[0].n, nsame = 0;
+  for (int i = 0; i < ns; i++) nsame += set[i].n == nn;
+  if (!c->gnuplot) rp_no_figures_note(c, "slice loads");
+  else slices_chart(c, set, ns, nn, l, have_l);
+  if (nsame < ns) fputs("<p class=\"note\">Sets with another slice count are not plotted.</p>\n", h);
+  slices_table(h, set, ns, nn, l, have_l);
   fputs("</section>\n", h);
   gs_free(set);
 }

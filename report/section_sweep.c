@@ -13,6 +13,122 @@
 /* Sweep                                                                    */
 /* ------------------------------------------------------------------------ */
 
+typedef char rp_curve_key[256]; /* a curve's name: support, other axes */
+
+/* The curve of each row into curve[r]: distinct (support, other axes)
+ * combinations, in the order met; at most RP_MAX_CURVES (*too_many set,
+ * the rows of the others get -1).  Returns the number of curves. */
+static int sweep_curves(const csv_table *t, int cs, int naxes, rp_curve_key *keys, int *curve, int *too_many)
+{
+  int ncurve = 0;
+  for (int r = 0; r < t->nrows; r++) {
+    char k[256];
+    int len = snprintf(k, sizeof k, "%s", rp_csv_at(t, r, cs));
+    for (int a = 1; a < naxes && len < (int)sizeof k; a++)
+      len += snprintf(k + len, sizeof k - (size_t)len, ", %s=%s", rp_csv_at(t, -1, a), rp_csv_at(t, r, a));
+    int f = -1;
+    for (int i = 0; i < ncurve; i++)
+      if (strcmp(keys[i], k) == 0) f = i;
+    if (f < 0) {
+      if (ncurve == RP_MAX_CURVES) {
+        *too_many = 1;
+        curve[r] = -1;
+        continue;
+      }
+      snprintf(keys[ncurve], sizeof keys[ncurve], "%s", k);
+      f = ncurve++;
+    }
+    curve[r] = f;
+  }
+  return ncurve;
+}
+
+/* Rigid curves that repeat the first rigid curve (the other keys are
+ * design variables, which the rigid support ignores) are merged: their key
+ * is emptied (written to the data file, not plotted) and the first is
+ * named "rigid". */
+static void sweep_merge_rigid(const csv_table *t, int cl, rp_curve_key *keys, int ncurve, const int *curve)
+{
+  int first_rigid = -1;
+  for (int i = 0; i < ncurve; i++) {
+    if (strncmp(keys[i], "rigid", 5) != 0) continue;
+    if (first_rigid < 0) {
+      first_rigid = i;
+      continue;
+    }
+    int same = 1, ra = 0, rb = 0;
+    while (same) {
+      while (ra < t->nrows && curve[ra] != first_rigid) ra++;
+      while (rb < t->nrows && curve[rb] != i) rb++;
+      if (ra >= t->nrows || rb >= t->nrows) {
+        same = ra >= t->nrows && rb >= t->nrows;
+        break;
+      }
+      double ya = rp_csv_val(t, ra, cl), yb = rp_csv_val(t, rb, cl);
+      if (!(ya == yb || (!isfinite(ya) && !isfinite(yb)))) same = 0;
+      ra++;
+      rb++;
+    }
+    if (same) {
+      keys[i][0] = '\0';
+      snprintf(keys[first_rigid], sizeof keys[first_rigid], "rigid");
+    }
+  }
+}
+
+/* The figure: level against the last varied key, one curve per support and
+ * combination of the other keys. */
+static void sweep_figure(rp_ctx *c, const csv_table *t, int cs, int cl, int naxes)
+{
+  int xcol = naxes; /* last axis */
+  rp_curve_key keys[RP_MAX_CURVES];
+  int ncurve = 0, too_many = 0, numeric = 1;
+  for (int r = 0; r < t->nrows; r++)
+    if (!isfinite(rp_csv_val(t, r, xcol))) numeric = 0;
+  int *curve = gs_malloc((size_t)(t->nrows > 0 ? t->nrows : 1) * sizeof *curve);
+  if (!curve) {
+    c->oom = 1;
+    return;
+  }
+  ncurve = sweep_curves(t, cs, naxes, keys, curve, &too_many);
+  sweep_merge_rigid(t, cl, keys, ncurve, curve);
+  FILE *d = rp_fig_open(c, "sweep", "dat");
+  if (d) {
+    for (int i = 0; i < ncurve; i++) {
+      fprintf(d, "# curve %d: %s\n", i, keys[i]);
+      int k = 0;
+      for (int r = 0; r < t->nrows; r++) {
+        if (curve[r] != i) continue;
+        double y = rp_csv_val(t, r, cl);
+        fprintf(d, "%.10g %.10g\n", numeric ? rp_csv_val(t, r, xcol) : (double)k, isfinite(y) ? y : (double)NAN);
+        k++;
+      }
+      fputs("\n\n", d);
+    }
+    rp_fig_close(c, d);
+    FILE *g = rp_fig_script(c, "sweep", 800, 440);
+    if (g) {
+      fputs("set xlabel ", g);
+      rp_gq(g, rp_csv_at(t, -1, xcol));
+      fputs("\nset ylabel 'inner ring acceleration level (dB)'\nplot ", g);
+      int np = 0;
+      for (int i = 0; i < ncurve; i++) {
+        if (!keys[i][0]) continue;
+        fprintf(g, "%s'sweep.dat' index %d using 1:2 with linespoints pt 7 ps 0.7 %s title ",
+                np++ ? ", " : "", i, strncmp(keys[i], "rigid", 5) == 0 ? "dt 2 lw 2 lc rgb 'black'" : "dt 1");
+        rp_gq(g, keys[i]);
+      }
+      fputc('\n', g);
+      char cap[512];
+      snprintf(cap, sizeof cap, "Level against %s%s%s", rp_csv_at(t, -1, xcol),
+               numeric ? "" : " (point order: non-numeric values)",
+               too_many ? " (only the first 24 curves)" : "");
+      rp_fig_finish(c, g, "sweep", cap);
+    }
+  }
+  gs_free(curve);
+}
+
 void rp_section_sweep(rp_ctx *c)
 {
   csv_table *t = rp_load_in(c, c->dir, "sweep.csv");
@@ -35,99 +151,8 @@ void rp_section_sweep(rp_ctx *c)
   }
   fputs(".</p>\n", h);
   if (naxes >= 1 && cl >= 0 && cs >= 0) {
-    if (!c->gnuplot) {
-      rp_no_figures_note(c, "sweep");
-    } else {
-      /* curves: distinct (support, other axes) combinations, in order met */
-      int xcol = naxes; /* last axis */
-      char keys[RP_MAX_CURVES][256];
-      int ncurve = 0, too_many = 0, numeric = 1;
-      for (int r = 0; r < t->nrows; r++)
-        if (!isfinite(rp_csv_val(t, r, xcol))) numeric = 0;
-      int *curve = gs_malloc((size_t)(t->nrows > 0 ? t->nrows : 1) * sizeof *curve);
-      if (!curve) c->oom = 1;
-      for (int r = 0; curve && r < t->nrows; r++) {
-        char k[256];
-        int len = snprintf(k, sizeof k, "%s", rp_csv_at(t, r, cs));
-        for (int a = 1; a < naxes && len < (int)sizeof k; a++)
-          len += snprintf(k + len, sizeof k - (size_t)len, ", %s=%s", rp_csv_at(t, -1, a), rp_csv_at(t, r, a));
-        int f = -1;
-        for (int i = 0; i < ncurve; i++)
-          if (strcmp(keys[i], k) == 0) f = i;
-        if (f < 0) {
-          if (ncurve == RP_MAX_CURVES) {
-            too_many = 1;
-            curve[r] = -1;
-            continue;
-          }
-          snprintf(keys[ncurve], sizeof keys[ncurve], "%s", k);
-          f = ncurve++;
-        }
-        curve[r] = f;
-      }
-      /* rigid curves that repeat the first rigid curve (the other keys are
-       * design variables, which the rigid support ignores) are merged */
-      int first_rigid = -1;
-      for (int i = 0; curve && i < ncurve; i++) {
-        if (strncmp(keys[i], "rigid", 5) != 0) continue;
-        if (first_rigid < 0) {
-          first_rigid = i;
-          continue;
-        }
-        int same = 1, ra = 0, rb = 0;
-        while (same) {
-          while (ra < t->nrows && curve[ra] != first_rigid) ra++;
-          while (rb < t->nrows && curve[rb] != i) rb++;
-          if (ra >= t->nrows || rb >= t->nrows) {
-            same = ra >= t->nrows && rb >= t->nrows;
-            break;
-          }
-          double ya = rp_csv_val(t, ra, cl), yb = rp_csv_val(t, rb, cl);
-          if (!(ya == yb || (!isfinite(ya) && !isfinite(yb)))) same = 0;
-          ra++;
-          rb++;
-        }
-        if (same) {
-          keys[i][0] = '\0'; /* written to the data file, not plotted */
-          snprintf(keys[first_rigid], sizeof keys[first_rigid], "rigid");
-        }
-      }
-      FILE *d = curve ? rp_fig_open(c, "sweep", "dat") : NULL;
-      if (d) {
-        for (int i = 0; i < ncurve; i++) {
-          fprintf(d, "# curve %d: %s\n", i, keys[i]);
-          int k = 0;
-          for (int r = 0; r < t->nrows; r++) {
-            if (curve[r] != i) continue;
-            double y = rp_csv_val(t, r, cl);
-            fprintf(d, "%.10g %.10g\n", numeric ? rp_csv_val(t, r, xcol) : (double)k, isfinite(y) ? y : (double)NAN);
-            k++;
-          }
-          fputs("\n\n", d);
-        }
-        rp_fig_close(c, d);
-        FILE *g = rp_fig_script(c, "sweep", 800, 440);
-        if (g) {
-          fputs("set xlabel ", g);
-          rp_gq(g, rp_csv_at(t, -1, xcol));
-          fputs("\nset ylabel 'inner ring acceleration level (dB)'\nplot ", g);
-          int np = 0;
-          for (int i = 0; i < ncurve; i++) {
-            if (!keys[i][0]) continue;
-            fprintf(g, "%s'sweep.dat' index %d using 1:2 with linespoints pt 7 ps 0.7 %s title ",
-                    np++ ? ", " : "", i, strncmp(keys[i], "rigid", 5) == 0 ? "dt 2 lw 2 lc rgb 'black'" : "dt 1");
-            rp_gq(g, keys[i]);
-          }
-          fputc('\n', g);
-          char cap[512];
-          snprintf(cap, sizeof cap, "Level against %s%s%s", rp_csv_at(t, -1, xcol),
-                   numeric ? "" : " (point order: non-numeric values)",
-                   too_many ? " (only the first 24 curves)" : "");
-          rp_fig_finish(c, g, "sweep", cap);
-        }
-      }
-      gs_free(curve);
-    }
+    if (!c->gnuplot) rp_no_figures_note(c, "sweep");
+    else sweep_figure(c, t, cs, cl, naxes);
   }
   rp_csv_html(h, t, "sweep.csv");
   rp_csv_destroy(t);
