@@ -74,47 +74,52 @@ static void report_progress(const study_setup *s, const char *phase, int count,
   s->progress(s->cb_ctx, &pr);
 }
 
-/* Answer the requests idx[0..m-1] (one group, same study hash). */
-static gs_status eval_group(const study_setup *s, unsigned long long hash,
-                            unsigned long long base_hash, const char *phase, int count,
-                            study_req *req, const int *idx, int m, double t0, gs_error *err)
+/* The workspace of one group of requests (eval_group); local indices
+ * j = 0..m-1 stand for the requests req[idx[j]]. */
+typedef struct group_ws {
+  opt_key *key;     /* each request's design key                        */
+  int *rep;         /* each request's representative (an equal request) */
+  int *uniq;        /* the requests to simulate, nu of them             */
+  int nu;
+  par_item *items;  /* one batch's items (GS_MAX_ENVELOPE)              */
+  par_result *res;  /* one batch's results                              */
+  store_point *pts; /* one batch's points to store                      */
+  opt_store *store; /* the group's evaluation store, or NULL            */
+  char *cfg_json;   /* the group's config as JSON (store_open)          */
+} group_ws;
+
+/* With an out folder: the group's store, DIR/store.sqlite for the
+ * command's own config (hash == base_hash), else DIR/store-HASH.sqlite. */
+static gs_status group_open_store(const study_setup *s, unsigned long long hash,
+                                  unsigned long long base_hash, const gs_params *gbase, group_ws *w,
+                                  gs_error *err)
 {
-  gs_status st = GS_OK;
-  opt_store *store = NULL;
-  par_ctx *par = NULL;
-  opt_key *key = gs_malloc((size_t)m * sizeof *key);
-  int *rep = gs_malloc((size_t)m * sizeof *rep);      /* representative (local index) */
-  int *uniq = gs_malloc((size_t)m * sizeof *uniq);    /* local indices to simulate     */
-  par_item *items = gs_malloc(GS_MAX_ENVELOPE * sizeof *items);
-  par_result *res = gs_malloc(GS_MAX_ENVELOPE * sizeof *res);
-  store_point *pts = gs_malloc(GS_MAX_ENVELOPE * sizeof *pts);
-  char *cfg_json = NULL;
-  if (!key || !rep || !uniq || !items || !res || !pts) {
-    st = gs_error_set(err, GS_ENOMEM, "study: out of memory");
-    goto cleanup;
-  }
-  const gs_params *gbase = req[idx[0]].p;
-  if (s->out_dir) {
-    char path[4096];
-    if (hash == base_hash) snprintf(path, sizeof path, "%s/store.sqlite", s->out_dir);
-    else snprintf(path, sizeof path, "%s/store-%016llx.sqlite", s->out_dir, hash);
-    json_t *cj = cfg_to_json(gbase);
-    if (cj) cfg_json = json_dumps(cj, JSON_COMPACT);
-    json_decref(cj);
-    st = store_open(path, access(path, F_OK) == 0, hash, cfg_json, STORE_BUSY_MS, &store, err);
-    if (st != GS_OK) goto cleanup;
-  }
-  int nu = 0;
+  if (!s->out_dir) return GS_OK;
+  char path[4096];
+  if (hash == base_hash) snprintf(path, sizeof path, "%s/store.sqlite", s->out_dir);
+  else snprintf(path, sizeof path, "%s/store-%016llx.sqlite", s->out_dir, hash);
+  json_t *cj = cfg_to_json(gbase);
+  if (cj) w->cfg_json = json_dumps(cj, JSON_COMPACT);
+  json_decref(cj);
+  return store_open(path, access(path, F_OK) == 0, hash, w->cfg_json, STORE_BUSY_MS, &w->store, err);
+}
+
+/* Each request answered from the store where it holds it; of the rest,
+ * identical requests share one representative (w->rep) and the
+ * representatives go to w->uniq. */
+static gs_status group_serve(group_ws *w, study_req *req, const int *idx, int m, gs_error *err)
+{
+  w->nu = 0;
   for (int j = 0; j < m; j++) {
     study_req *q = &req[idx[j]];
-    key[j] = req_key(q);
-    rep[j] = j;
-    if (store) {
+    w->key[j] = req_key(q);
+    w->rep[j] = j;
+    if (w->store) {
       store_point sp;
       int found = 0;
-      st = store_find_point(store, &key[j], q->p->operating.radial_load, q->p->operating.speed,
-                            q->support, &sp, &found, err);
-      if (st != GS_OK) goto cleanup;
+      gs_status st = store_find_point(w->store, &w->key[j], q->p->operating.radial_load,
+                                      q->p->operating.speed, q->support, &sp, &found, err);
+      if (st != GS_OK) return st;
       if (found) {
         q->done = 1;
         q->served = 1;
@@ -125,82 +130,122 @@ static gs_status eval_group(const study_setup *s, unsigned long long hash,
         continue;
       }
     }
-    for (int u = 0; u < nu; u++)
-      if (same_request(&key[uniq[u]], &req[idx[uniq[u]]], &key[j], q)) {
-        rep[j] = uniq[u];
+    for (int u = 0; u < w->nu; u++)
+      if (same_request(&w->key[w->uniq[u]], &req[idx[w->uniq[u]]], &w->key[j], q)) {
+        w->rep[j] = w->uniq[u];
         break;
       }
-    if (rep[j] == j) uniq[nu++] = j;
+    if (w->rep[j] == j) w->uniq[w->nu++] = j;
   }
+  return GS_OK;
+}
+
+/* Simulate the representatives w->uniq[b0 .. b0+nb-1] (nb <= GS_MAX_ENVELOPE)
+ * in parallel, answer them and store the successful runs. */
+static gs_status group_batch(par_ctx *par, group_ws *w, study_req *req, const int *idx, int b0, int nb,
+                             gs_error *err)
+{
+  par_item *items = w->items;
+  par_result *res = w->res;
+  for (int i = 0; i < nb; i++) {
+    const study_req *q = &req[idx[w->uniq[b0 + i]]];
+    memset(&items[i], 0, sizeof items[i]);
+    if (q->support == SUPPORT_GES) items[i].d = design_from_key(&w->key[w->uniq[b0 + i]]);
+    items[i].load = q->p->operating.radial_load;
+    items[i].speed = q->p->operating.speed;
+    items[i].support = q->support;
+  }
+  gs_status st = par_evaluate(par, nb, items, res, err);
+  if (st != GS_OK) return st;
+  int np = 0;
+  for (int i = 0; i < nb; i++) {
+    study_req *q = &req[idx[w->uniq[b0 + i]]];
+    /* a run stopped by the cancel flag is no result: leave it unanswered
+     * (not stored), so that re-running the study simulates it */
+    if (!res[i].done || res[i].status == GS_EINTR || res[i].r.status == GS_EINTR) continue;
+    q->done = 1;
+    q->served = 0;
+    q->status = res[i].status;
+    q->r = res[i].r;
+    q->wall_s = res[i].wall_s;
+    snprintf(q->msg, sizeof q->msg, "%.255s", res[i].msg);
+    if (res[i].status == GS_OK && w->store) {
+      store_point *sp = &w->pts[np++];
+      memset(sp, 0, sizeof *sp);
+      sp->key = w->key[w->uniq[b0 + i]];
+      sp->load = items[i].load;
+      sp->speed = items[i].speed;
+      sp->support = items[i].support;
+      sp->r = res[i].r;
+      sp->wall_s = res[i].wall_s;
+    }
+  }
+  if (w->store && np > 0) return store_put_points(w->store, w->pts, np, err);
+  return GS_OK;
+}
+
+/* The answered representatives' results copied to the requests equal to
+ * them (simulated once, wall time 0). */
+static void group_copy_duplicates(const group_ws *w, study_req *req, const int *idx, int m)
+{
+  for (int j = 0; j < m; j++) {
+    if (w->rep[j] == j) continue;
+    const study_req *r0 = &req[idx[w->rep[j]]];
+    study_req *q = &req[idx[j]];
+    if (!r0->done || q->done) continue;
+    q->done = 1;
+    q->served = 0;
+    q->status = r0->status;
+    q->r = r0->r;
+    q->wall_s = 0.0;
+    memcpy(q->msg, r0->msg, sizeof q->msg);
+  }
+}
+
+/* Answer the requests idx[0..m-1] (one group, same study hash). */
+static gs_status eval_group(const study_setup *s, unsigned long long hash,
+                            unsigned long long base_hash, const char *phase, int count,
+                            study_req *req, const int *idx, int m, double t0, gs_error *err)
+{
+  gs_status st = GS_OK;
+  par_ctx *par = NULL;
+  group_ws w;
+  memset(&w, 0, sizeof w);
+  w.key = gs_malloc((size_t)m * sizeof *w.key);
+  w.rep = gs_malloc((size_t)m * sizeof *w.rep);
+  w.uniq = gs_malloc((size_t)m * sizeof *w.uniq);
+  w.items = gs_malloc(GS_MAX_ENVELOPE * sizeof *w.items);
+  w.res = gs_malloc(GS_MAX_ENVELOPE * sizeof *w.res);
+  w.pts = gs_malloc(GS_MAX_ENVELOPE * sizeof *w.pts);
+  if (!w.key || !w.rep || !w.uniq || !w.items || !w.res || !w.pts) {
+    st = gs_error_set(err, GS_ENOMEM, "study: out of memory");
+    goto cleanup;
+  }
+  const gs_params *gbase = req[idx[0]].p;
+  if ((st = group_open_store(s, hash, base_hash, gbase, &w, err)) != GS_OK) goto cleanup;
+  if ((st = group_serve(&w, req, idx, m, err)) != GS_OK) goto cleanup;
   report_progress(s, phase, count, req, t0);
 
-  if (nu > 0 && s->mpi_base && hash != study_hash(s->mpi_base)) {
+  if (w.nu > 0 && s->mpi_base && hash != study_hash(s->mpi_base)) {
     st = gs_error_set(err, GS_EINPUT,
                       "%s: under MPI the worker ranks hold the config as loaded, so only design "
                       "variables, radial load and speed may vary; run this study without mpirun",
                       phase);
     goto cleanup;
   }
-  if (nu > 0) {
+  if (w.nu > 0) {
     st = par_create(s->mpi_base ? s->mpi_base : gbase, s->point_fn, s->point_ctx, s->jobs,
                     s->cancel, &par, err);
     if (st != GS_OK) goto cleanup;
   }
-  for (int b0 = 0; b0 < nu; b0 += GS_MAX_ENVELOPE) {
+  for (int b0 = 0; b0 < w.nu; b0 += GS_MAX_ENVELOPE) {
     if (s->cancel && *s->cancel) {
       st = gs_error_set(err, GS_EINTR, "%s: interrupted; run it again to resume", phase);
       goto cleanup;
     }
-    int nb = nu - b0 < GS_MAX_ENVELOPE ? nu - b0 : GS_MAX_ENVELOPE;
-    for (int i = 0; i < nb; i++) {
-      const study_req *q = &req[idx[uniq[b0 + i]]];
-      memset(&items[i], 0, sizeof items[i]);
-      if (q->support == SUPPORT_GES) items[i].d = design_from_key(&key[uniq[b0 + i]]);
-      items[i].load = q->p->operating.radial_load;
-      items[i].speed = q->p->operating.speed;
-      items[i].support = q->support;
-    }
-    st = par_evaluate(par, nb, items, res, err);
-    if (st != GS_OK) goto cleanup;
-    int np = 0;
-    for (int i = 0; i < nb; i++) {
-      study_req *q = &req[idx[uniq[b0 + i]]];
-      /* a run stopped by the cancel flag is no result: leave it unanswered
-       * (not stored), so that re-running the study simulates it */
-      if (!res[i].done || res[i].status == GS_EINTR || res[i].r.status == GS_EINTR) continue;
-      q->done = 1;
-      q->served = 0;
-      q->status = res[i].status;
-      q->r = res[i].r;
-      q->wall_s = res[i].wall_s;
-      snprintf(q->msg, sizeof q->msg, "%.255s", res[i].msg);
-      if (res[i].status == GS_OK && store) {
-        store_point *sp = &pts[np++];
-        memset(sp, 0, sizeof *sp);
-        sp->key = key[uniq[b0 + i]];
-        sp->load = items[i].load;
-        sp->speed = items[i].speed;
-        sp->support = items[i].support;
-        sp->r = res[i].r;
-        sp->wall_s = res[i].wall_s;
-      }
-    }
-    if (store && np > 0) {
-      st = store_put_points(store, pts, np, err);
-      if (st != GS_OK) goto cleanup;
-    }
-    for (int j = 0; j < m; j++) {
-      if (rep[j] == j) continue;
-      const study_req *r0 = &req[idx[rep[j]]];
-      study_req *q = &req[idx[j]];
-      if (!r0->done || q->done) continue;
-      q->done = 1;
-      q->served = 0;
-      q->status = r0->status;
-      q->r = r0->r;
-      q->wall_s = 0.0;
-      memcpy(q->msg, r0->msg, sizeof q->msg);
-    }
+    int nb = w.nu - b0 < GS_MAX_ENVELOPE ? w.nu - b0 : GS_MAX_ENVELOPE;
+    if ((st = group_batch(par, &w, req, idx, b0, nb, err)) != GS_OK) goto cleanup;
+    group_copy_duplicates(&w, req, idx, m);
     report_progress(s, phase, count, req, t0);
   }
   for (int j = 0; j < m; j++)
@@ -211,14 +256,14 @@ static gs_status eval_group(const study_setup *s, unsigned long long hash,
 
 cleanup:
   par_destroy(par);
-  store_destroy(store);
-  free(cfg_json); /* jansson: malloc */
-  gs_free(key);
-  gs_free(rep);
-  gs_free(uniq);
-  gs_free(items);
-  gs_free(res);
-  gs_free(pts);
+  store_destroy(w.store);
+  free(w.cfg_json); /* jansson: malloc */
+  gs_free(w.key);
+  gs_free(w.rep);
+  gs_free(w.uniq);
+  gs_free(w.items);
+  gs_free(w.res);
+  gs_free(w.pts);
   return st;
 }
 
