@@ -754,6 +754,13 @@ static gs_status pick_candidates(stage_run *r, stage_result *res, gs_error *err)
         dup |= pass == 0 ? res->cand[q].d.n == h->info.d.n : design_key_equal(&ka, &kb);
       }
       if (dup) continue;
+      /* the constraints' static model depends on the fidelity (its
+       * slices): a design on the screening boundary can be refused at the
+       * confirmation fidelity; it is passed over for the next one */
+      int ok = 0;
+      st = opt_check(r->run[RUN_CONFIRM], &h->info.d, &ok, err);
+      if (st != GS_OK) goto cleanup;
+      if (!ok) continue;
       stage_candidate *c = &res->cand[res->ncand++];
       memset(c, 0, sizeof *c);
       c->d = h->info.d;
@@ -774,7 +781,10 @@ static gs_status pick_candidates(stage_run *r, stage_result *res, gs_error *err)
       opt_key kc = design_key(&res->cand[j].d);
       present |= design_key_equal(&kb, &kc);
     }
-    if (!present) {
+    int ok = 0;
+    if (!present) st = opt_check(r->run[RUN_CONFIRM], &r->h[ib].info.d, &ok, err);
+    if (st != GS_OK) goto cleanup;
+    if (!present && ok) {
       int j = res->ncand < k ? res->ncand++ : res->ncand - 1;
       stage_candidate *c = &res->cand[j];
       memset(c, 0, sizeof *c);

@@ -46,7 +46,9 @@
  *                  the best of each n first (distinct n: the level is
  *                  jagged in n), feasible, by their screening level when
  *                  there was no search stage (design.search_designs: 0),
- *                  and the best observed design, are simulated again at the
+ *                  and the best observed design, each passed over when the
+ *                  constraints refuse it at the confirmation fidelity (the
+ *                  static model's slices), are simulated again at the
  *                  confirmation fidelity design.confirm_slices,
  *                  design.confirm_measure_revolutions (a longer window than
  *                  the config's: less scatter), design.confirm_max_revolutions;
