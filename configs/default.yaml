@@ -174,8 +174,8 @@ design:
   robust_samples: 8                          # samples per design in robustness studies and the robust objective [-]
   # staged strategy (docs/optimiser.md): budget and fidelity of each stage;
   # a fidelity of 0 keeps the config's own model.slices / steady.* value
-  screen_designs: 48                         # staged: screening sample size (Sobol, every n) [-]
-  screen_sample: sobol                       # staged: screening sample: sobol (design.screen_designs points) | grid (full factorial)
+  screen_designs: 48                         # staged: screening sample size (sliced Latin hypercube over every n; Sobol below one per n) [-]
+  screen_sample: sobol                       # staged: screening sample: sobol (space-filling, design.screen_designs points) | grid (full factorial)
   grid_levels_n: 0                           # staged grid: values of n, evenly spread over n_min..n_max (0 = every n) [-]
   grid_levels: 5                             # staged grid: values of each free continuous variable, bounds included [-]
   screen_slices: 6                           # staged: slices at screening and search (0 = model.slices) [-]

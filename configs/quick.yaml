@@ -18,6 +18,6 @@ steady:
 
 design:
   max_evaluations: 12       # objective evaluation budget of the sweep / global strategies (default 200)
-  screen_designs: 20        # staged: Sobol screening designs (default 48)
+  screen_designs: 20        # staged: screening designs (default 48)
   search_designs: 8         # staged: GP expected-improvement designs (default 24)
   confirm_count: 2          # staged: candidates confirmed (default 3)

@@ -380,9 +380,11 @@ const cfg_key cfg_schema[] = {
      "samples per design in robustness studies and the robust objective"),
   /* staged strategy (optim/stage.h) */
   KI("design.screen_designs", 0, 100000, NOHASH, design.screen_designs, 48,
-     "staged: screening sample size (Sobol, every n)"),
+     "staged: screening sample size (a sliced Latin hypercube over every n, rounded up to a "
+     "multiple of the n count; a Sobol sample below one design per n)"),
   KE("design.screen_sample", screen_names, NOHASH, design.screen_grid, 0,
-     "staged: screening sample: sobol (design.screen_designs points) | grid (full factorial)"),
+     "staged: screening sample: sobol (the space-filling design of design.screen_designs "
+     "points) | grid (full factorial)"),
   KI("design.grid_levels_n", 0, 1000, NOHASH, design.grid_levels_n, 0,
      "staged grid: values of n, evenly spread over n_min..n_max (0 = every n)"),
   KI("design.grid_levels", 2, 1000, NOHASH, design.grid_levels, 5,
