@@ -228,7 +228,40 @@ static void default_out(const char *file, char *out, size_t len)
   snprintf(out, len, "runs/%s", stem);
 }
 
-int cmd_optimise(int argc, char **argv)
+/* The options of one optimisation (optimise_parse). */
+typedef struct optimise_req {
+  cli_common c;    /* FILE and --set                       */
+  const char *out; /* --out (NULL: runs/<config stem>)     */
+  int resume;      /* --resume                             */
+  int jobs;        /* --jobs                               */
+  int quiet;       /* --quiet                              */
+} optimise_req;
+
+/* What optimise_run made and holds; released by optimise_done.  It lives in
+ * cmd_optimise's frame: ev.point_ctx and the run's callbacks point into it. */
+typedef struct optimise_out {
+  gs_params *p;         /* the loaded config                                */
+  opt_result *res;      /* the NLopt run's result                           */
+  opt_store *store;     /* DIR/store.sqlite                                 */
+  opt_run *run;         /* the NLopt run                                    */
+  run_lock *lock;       /* the folder's lock                                */
+  FILE *logf;           /* DIR/log.txt                                      */
+  char *cjs;            /* the config as compact JSON (jansson: malloc)     */
+  volatile int *stop;   /* the process's stop flag                          */
+  cli_eval ev;          /* the evaluators                                   */
+  cb_ctx cb;            /* log and progress line                            */
+  char dir[1024];       /* the run folder                                   */
+  unsigned long long hash; /* the store's model hash                        */
+  gs_status st;         /* opt_solve                                        */
+  gs_status wst;        /* writing the outputs                              */
+  int write_out;        /* 1: the outputs were (to be) replaced             */
+  gs_error err;         /* the run's error                                  */
+  gs_error werr;        /* the outputs' error                               */
+} optimise_out;
+
+/* Options into *q (rank 0 alone prints help and the --jobs warning);
+ * CLI_GO to go on, else the exit status (0 after --help, 2 for bad usage). */
+static int optimise_parse(int argc, char **argv, int rank, optimise_req *q)
 {
   static const struct option opts[] = {
     {"out", required_argument, NULL, 'o'},
@@ -239,254 +272,274 @@ int cmd_optimise(int argc, char **argv)
     {"quiet", no_argument, NULL, 'q'},
     {NULL, 0, NULL, 0},
   };
-  int rank = 0, size = 1;
-  gs_error err;
-  gs_error_clear(&err);
-  if (par_mpi_init(&argc, &argv, &rank, &size, &err) != GS_OK) return cli_report("optimise", &err);
-
-  cli_common c = {0};
-  const char *out = NULL;
-  int resume = 0, jobs = 1, rc = 0, ch, quiet = 0;
+  memset(q, 0, sizeof *q);
+  q->jobs = 1;
+  int ch;
   optind = 1;
   opterr = 0;
   while ((ch = getopt_long(argc, argv, "o:rj:s:hq", opts, NULL)) != -1) {
     switch (ch) {
-    case 'o': out = optarg; break;
-    case 'r': resume = 1; break;
-    case 'q': quiet = 1; break;
+    case 'o': q->out = optarg; break;
+    case 'r': q->resume = 1; break;
+    case 'q': q->quiet = 1; break;
     case 'j': {
       char *end = NULL;
       long v = strtol(optarg, &end, 10);
-      if (end == optarg || *end || v < 1 || v > 1024) {
-        rc = cli_usage_error("optimise", usage_line, "--jobs: expected 1..1024, found '%s'",
-                             optarg);
-        goto finish;
-      }
-      jobs = (int)v;
+      if (end == optarg || *end || v < 1 || v > 1024)
+        return cli_usage_error("optimise", usage_line, "--jobs: expected 1..1024, found '%s'",
+                               optarg);
+      q->jobs = (int)v;
       if (rank == 0) cli_warn_jobs("optimise", v);
       break;
     }
     case 's':
-      if (cli_add_set("optimise", &c, optarg)) {
-        rc = 2;
-        goto finish;
-      }
+      if (cli_add_set("optimise", &q->c, optarg)) return 2;
       break;
     case 'h':
       if (rank == 0) cli_help_command_print(stdout, "optimise");
-      goto finish;
+      return 0;
     default:
-      rc = cli_bad_option("optimise", usage_line, argv);
-      goto finish;
+      return cli_bad_option("optimise", usage_line, argv);
     }
   }
-  if (optind != argc - 1) {
-    rc = cli_usage_error("optimise", usage_line, "expected one config FILE");
-    goto finish;
-  }
-  c.file = argv[optind];
+  if (optind != argc - 1) return cli_usage_error("optimise", usage_line, "expected one config FILE");
+  q->c.file = argv[optind];
+  return CLI_GO;
+}
 
-  gs_params *p = gs_malloc(sizeof *p);
-  opt_result *res = gs_calloc(1, sizeof *res);
-  opt_store *store = NULL;
-  opt_run *run = NULL;
-  run_lock *lock = NULL;
-  FILE *logf = NULL;
-  if (!p || !res) {
-    fprintf(stderr, "gesopt optimise: out of memory\n");
-    rc = 1;
-    goto cleanup;
-  }
-  rc = cli_load("optimise", &c, p);
-  if (rc) goto cleanup;
-
-  /* SIGINT / SIGTERM: passed down as sim_options.cancel / opt_setup.cancel */
-  volatile int *stop = cli_catch_stop();
-
-  cli_eval ev;
-  cli_eval_choose(&ev, stop);
-  int use_test = ev.test;
-  par_point_fn point_fn = ev.point_fn;
-  void *point_ctx = ev.point_ctx;
-
-  if (rank != 0) {
-    gs_status st = par_mpi_worker(p, point_fn, point_ctx, stop, &err);
-    if (st != GS_OK) rc = cli_report("optimise", &err);
-    goto cleanup;
-  }
-
-  if (!use_test && (rc = cli_check_run("optimise", p, 1)) != 0) goto cleanup;
-  char dir[1024], path[1200];
-  if (out) snprintf(dir, sizeof dir, "%s", out);
-  else default_out(c.file, dir, sizeof dir);
+/* The run folder made ready: o->dir, its lock, DIR/store.sqlite, DIR/log.txt
+ * with the run's first line and the provenance (log and provenance.json).
+ * 0 or the exit status after printing. */
+static int optimise_open(const optimise_req *q, int argc, char **argv, int size, optimise_out *o)
+{
+  char path[1200];
+  if (q->out) snprintf(o->dir, sizeof o->dir, "%s", q->out);
+  else default_out(q->c.file, o->dir, sizeof o->dir);
   /* a resume of nothing creates no folder */
-  snprintf(path, sizeof path, "%s/store.sqlite", dir);
-  if (resume && access(path, F_OK) != 0) {
+  snprintf(path, sizeof path, "%s/store.sqlite", o->dir);
+  if (q->resume && access(path, F_OK) != 0) {
     fprintf(stderr, "gesopt optimise: store %s: not found: nothing to resume\n", path);
-    rc = 2;
-    goto cleanup;
+    return 2;
   }
+  int rc;
   /* made usable before anything runs; unusable is bad usage (cli.c) */
-  if ((rc = cli_prepare_out("optimise", dir)) != 0) goto cleanup;
+  if ((rc = cli_prepare_out("optimise", o->dir)) != 0) return rc;
   /* one process per run folder (io/lock.h); stale temporaries go */
   int stale = 0;
-  if (run_lock_acquire(dir, "gesopt optimise", &lock, &stale, &err) != GS_OK) {
-    rc = cli_report("optimise", &err);
-    goto cleanup;
-  }
+  if (run_lock_acquire(o->dir, "gesopt optimise", &o->lock, &stale, &o->err) != GS_OK)
+    return cli_report("optimise", &o->err);
   if (stale > 0)
     fprintf(stderr, "gesopt optimise: removed %d temporary file%s left in %s by a killed run\n",
-            stale, stale == 1 ? "" : "s", dir);
+            stale, stale == 1 ? "" : "s", o->dir);
   /* the one simulation hash (io/sim_hash.h), as the studies use it */
-  unsigned long long hash = cfg_sim_hash(p);
-  if (use_test) hash ^= 0x7e57f00d7e57f00dULL;
-  json_t *cj = cfg_to_json(p);
-  char *cjs = cj ? json_dumps(cj, JSON_COMPACT | JSON_SORT_KEYS) : NULL;
+  o->hash = cfg_sim_hash(o->p);
+  if (o->ev.test) o->hash ^= 0x7e57f00d7e57f00dULL;
+  json_t *cj = cfg_to_json(o->p);
+  o->cjs = cj ? json_dumps(cj, JSON_COMPACT | JSON_SORT_KEYS) : NULL;
   json_decref(cj);
-  snprintf(path, sizeof path, "%s/store.sqlite", dir);
-  gs_status st = store_open(path, resume, hash, cjs, STORE_BUSY_MS, &store, &err);
-  if (st != GS_OK) {
-    free(cjs); /* jansson: malloc */
-    rc = cli_report("optimise", &err);
-    goto cleanup;
-  }
-  snprintf(path, sizeof path, "%s/log.txt", dir);
+  snprintf(path, sizeof path, "%s/store.sqlite", o->dir);
+  if (store_open(path, q->resume, o->hash, o->cjs, STORE_BUSY_MS, &o->store, &o->err) != GS_OK)
+    return cli_report("optimise", &o->err);
+  snprintf(path, sizeof path, "%s/log.txt", o->dir);
   /* appended to, always: a refused or earlier run's lines stay */
-  logf = fopen(path, "a");
-  if (!logf) {
+  o->logf = fopen(path, "a");
+  if (!o->logf) {
     fprintf(stderr, "gesopt optimise: %s: cannot write: %s\n", path, strerror(errno));
-    free(cjs);
-    rc = 1;
-    goto cleanup;
+    return 1;
   }
-  fprintf(logf, "gesopt optimise %s%s: model hash %016llx, %d %s\n", c.file,
-          resume ? " --resume" : "", hash, size > 1 ? size - 1 : jobs,
+  fprintf(o->logf, "gesopt optimise %s%s: model hash %016llx, %d %s\n", q->c.file,
+          q->resume ? " --resume" : "", o->hash, size > 1 ? size - 1 : q->jobs,
           size > 1 ? "MPI worker ranks" : "OpenMP threads");
   cli_provenance pv;
-  if (cli_provenance_capture("optimise", &pv, argc, argv, p)) {
-    rc = 1;
-    goto cleanup;
-  }
-  cli_provenance_log(logf, &pv);
-  if (cli_provenance_write("optimise", &pv, dir)) {
-    rc = 1;
-    goto cleanup;
-  }
+  if (cli_provenance_capture("optimise", &pv, argc, argv, o->p)) return 1;
+  cli_provenance_log(o->logf, &pv);
+  if (cli_provenance_write("optimise", &pv, o->dir)) return 1;
+  return 0;
+}
 
-  cb_ctx cb;
-  cb.log = logf;
-  cli_progress_init(&cb.pg, "optimise", quiet);
-  if (p->design.strategy == INT_STAGED) { /* optim/stage.h */
-    optimise_ctx x = {p, &c, dir, store, cjs, logf, jobs, stop, point_fn, point_ctx,
-                      ev.static_fn,
-                      use_test ? 0x7e57f00d7e57f00dULL : 0ULL, use_test, on_progress, on_log,
-                      &cb, cb.pg.tty && cb.pg.enabled};
-    rc = optimise_staged(&x);
-    free(cjs);
-    if (rc == 0) cli_print_written(dir, optimise_written);
-    goto cleanup;
-  }
-  free(cjs);
+/* The NLopt strategy: the run, then history.csv, best.json, best.yaml and
+ * config.json, the design run, the model-form spread and the report, into
+ * o (o->st, o->wst, o->write_out).  0, or the exit status after printing
+ * when the run cannot be set up. */
+static int optimise_nlopt(const optimise_req *q, optimise_out *o)
+{
   opt_setup setup;
   memset(&setup, 0, sizeof setup);
-  setup.base = p;
-  setup.point_fn = point_fn;
-  setup.point_ctx = point_ctx;
-  setup.static_fn = ev.static_fn;
-  setup.store = store;
-  setup.jobs = jobs;
-  setup.cancel = stop;
+  setup.base = o->p;
+  setup.point_fn = o->ev.point_fn;
+  setup.point_ctx = o->ev.point_ctx;
+  setup.static_fn = o->ev.static_fn;
+  setup.store = o->store;
+  setup.jobs = q->jobs;
+  setup.cancel = o->stop;
   setup.progress = on_progress;
   setup.log = on_log;
-  setup.cb_ctx = &cb;
-  st = opt_create(&setup, &run, &err);
-  if (st != GS_OK) {
-    rc = cli_report("optimise", &err);
-    goto cleanup;
-  }
-  st = opt_solve(run, res, &err);
-  cli_progress_end(&cb.pg);
+  setup.cb_ctx = &o->cb;
+  if (opt_create(&setup, &o->run, &o->err) != GS_OK) return cli_report("optimise", &o->err);
+  o->st = opt_solve(o->run, o->res, &o->err);
+  cli_progress_end(&o->cb.pg);
   /* Outputs are replaced only by a run that completed (or, interrupted, when
    * DIR holds no completed result yet): a failed or interrupted resume
    * never clobbers a finished best.json, history.csv or report.html. */
-  int complete = st == GS_OK;
-  int write_out = res->found && (complete || (st == GS_EINTR && !cli_has_complete_result(dir)));
-  gs_error werr;
-  gs_error_clear(&werr);
-  gs_status wst = GS_OK;
-  if (write_out) {
+  const opt_result *res = o->res;
+  const char *dir = o->dir;
+  char path[1200];
+  int complete = o->st == GS_OK;
+  o->write_out = res->found && (complete || (o->st == GS_EINTR && !cli_has_complete_result(dir)));
+  o->wst = GS_OK;
+  if (o->write_out) {
     snprintf(path, sizeof path, "%s/history.csv", dir);
-    wst = opt_write_history(run, path, &werr);
+    o->wst = opt_write_history(o->run, path, &o->werr);
     snprintf(path, sizeof path, "%s/best.json", dir);
-    if (wst == GS_OK) wst = opt_write_best(run, res, path, &werr);
+    if (o->wst == GS_OK) o->wst = opt_write_best(o->run, res, path, &o->werr);
     snprintf(path, sizeof path, "%s/best.yaml", dir);
-    if (wst == GS_OK) wst = cli_write_design_yaml(p, &res->best, path, &werr);
-    if (wst == GS_OK) wst = study_write_config(p, dir, &werr);
+    if (o->wst == GS_OK) o->wst = cli_write_design_yaml(o->p, &res->best, path, &o->werr);
+    if (o->wst == GS_OK) o->wst = study_write_config(o->p, dir, &o->werr);
   }
-  if (write_out && wst == GS_OK && complete && !use_test) {
-    optimise_design_run(p, &res->best, dir, stop, logf);
-    if (p->design.form_spread) optimise_forms_spread(p, &res->best, dir, (int)jobs, stop, logf);
+  if (o->write_out && o->wst == GS_OK && complete && !o->ev.test) {
+    optimise_design_run(o->p, &res->best, dir, o->stop, o->logf);
+    if (o->p->design.form_spread)
+      optimise_forms_spread(o->p, &res->best, dir, q->jobs, o->stop, o->logf);
   }
-  if (write_out && wst == GS_OK) {
+  if (o->write_out && o->wst == GS_OK) {
     /* the report is a convenience: a failure to draw it is told, not fatal */
     gs_error rerr;
     gs_error_clear(&rerr);
     if (report_write(dir, &rerr) != GS_OK) cli_report("optimise", &rerr);
   }
-  if (wst != GS_OK) {
-    cli_report("optimise", &werr);
+  if (o->wst != GS_OK) {
+    cli_report("optimise", &o->werr);
     fprintf(stderr, "gesopt optimise: the results were not written completely; the store %s/"
                     "store.sqlite holds every evaluation (resume to write them)\n", dir);
   }
+  return 0;
+}
 
+/* The config, the evaluators, the run folder and the run of the design
+ * strategy into *o (zeroed by the caller).  CLI_GO when an NLopt run's
+ * result is to be printed (optimise_print), else the exit status: the
+ * staged strategy prints its own, an MPI rank >= 1 prints nothing. */
+static int optimise_run(const optimise_req *q, int argc, char **argv, int rank, int size,
+                        optimise_out *o)
+{
+  gs_error_clear(&o->err);
+  gs_error_clear(&o->werr);
+  o->p = gs_malloc(sizeof *o->p);
+  o->res = gs_calloc(1, sizeof *o->res);
+  if (!o->p || !o->res) {
+    fprintf(stderr, "gesopt optimise: out of memory\n");
+    return 1;
+  }
+  int rc = cli_load("optimise", &q->c, o->p);
+  if (rc) return rc;
+
+  /* SIGINT / SIGTERM: passed down as sim_options.cancel / opt_setup.cancel */
+  o->stop = cli_catch_stop();
+  cli_eval_choose(&o->ev, o->stop);
+
+  if (rank != 0) {
+    gs_status st = par_mpi_worker(o->p, o->ev.point_fn, o->ev.point_ctx, o->stop, &o->err);
+    return st != GS_OK ? cli_report("optimise", &o->err) : 0;
+  }
+
+  if (!o->ev.test && (rc = cli_check_run("optimise", o->p, 1)) != 0) return rc;
+  if ((rc = optimise_open(q, argc, argv, size, o)) != 0) return rc;
+
+  o->cb.log = o->logf;
+  cli_progress_init(&o->cb.pg, "optimise", q->quiet);
+  if (o->p->design.strategy == INT_STAGED) { /* optim/stage.h */
+    int use_test = o->ev.test;
+    optimise_ctx x = {o->p, &q->c, o->dir, o->store, o->cjs, o->logf, q->jobs, o->stop,
+                      o->ev.point_fn, o->ev.point_ctx, o->ev.static_fn,
+                      use_test ? 0x7e57f00d7e57f00dULL : 0ULL, use_test, on_progress, on_log,
+                      &o->cb, o->cb.pg.tty && o->cb.pg.enabled};
+    rc = optimise_staged(&x);
+    if (rc == 0) cli_print_written(o->dir, optimise_written);
+    return rc;
+  }
+  if ((rc = optimise_nlopt(q, o)) != 0) return rc;
+  return CLI_GO;
+}
+
+/* The NLopt run's best design and counts on stdout, and on stderr the
+ * resume command or why the run failed; the exit status. */
+static int optimise_print(const optimise_req *q, optimise_out *o)
+{
+  const opt_result *res = o->res;
+  const char *dir = o->dir;
+  int write_ok = o->write_out && o->wst == GS_OK;
   if (res->found) {
     printf("best design: n = %d, H = %.4f mm, H' = %.4f mm, alpha = %.4f deg%s\n", res->best.n,
            res->best.H * 1e3, res->best.Hp * 1e3, res->best.alpha * 180.0 / M_PI,
            res->feasible ? "" : " (INFEASIBLE: no feasible design found)");
     printf("objective: %.4f dB (%s); %d evaluations, %d simulations, %d served from the store\n",
            res->objective, res->stop_reason, res->evaluations, res->simulations, res->served);
-    if (write_out && wst == GS_OK) {
+    if (write_ok) {
       printf("results in %s/\n", dir);
       cli_print_written(dir, optimise_written);
-    } else if (!write_out) {
+    } else if (!o->write_out) {
       printf("results in %s/ left as they were (this run did not complete)\n", dir);
     }
   }
-  if (st == GS_EINTR) {
+  if (o->st == GS_EINTR) {
     fprintf(stderr, "gesopt optimise: interrupted; everything done so far is in %s/store.sqlite\n"
                     "gesopt optimise: resume with: gesopt optimise ",
             dir);
-    cli_print_shell_word(stderr, c.file);
+    cli_print_shell_word(stderr, q->c.file);
     fputs(" --out ", stderr);
     cli_print_shell_word(stderr, dir);
     fputs(" --resume", stderr);
-    for (int i = 0; i < c.nsets; i++) {
+    for (int i = 0; i < q->c.nsets; i++) {
       fputs(" --set ", stderr);
-      cli_print_shell_word(stderr, c.sets[i]);
+      cli_print_shell_word(stderr, q->c.sets[i]);
     }
-    if (jobs > 1) fprintf(stderr, " --jobs %d", jobs);
+    if (q->jobs > 1) fprintf(stderr, " --jobs %d", q->jobs);
     fputc('\n', stderr);
-    rc = 1;
-  } else if (st != GS_OK) {
-    rc = cli_report("optimise", &err);
+    return 1;
+  }
+  if (o->st != GS_OK) {
+    int rc = cli_report("optimise", &o->err);
     fprintf(stderr, "gesopt optimise: the run failed; the results in %s/ were not replaced\n", dir);
-  } else if (wst != GS_OK) {
-    rc = 1;
-  } else if (!res->found || strncmp(res->status, "failed", 6) == 0 ||
-             strncmp(res->status, "static failed", 13) == 0) {
+    return rc;
+  }
+  if (o->wst != GS_OK) return 1;
+  if (!res->found || strncmp(res->status, "failed", 6) == 0 ||
+      strncmp(res->status, "static failed", 13) == 0) {
     fprintf(stderr, "gesopt optimise: no design produced a steady level (best: %s); see %s/log.txt\n",
             res->found ? res->status : "nothing evaluated", dir);
-    rc = 1;
+    return 1;
   }
+  return 0;
+}
 
-cleanup:
-  opt_destroy(run);
-  store_destroy(store);
-  if (logf) fclose(logf);
-  run_lock_release(lock);
-  gs_free(res);
-  gs_free(p);
-finish:
+/* Release what optimise_run made (each may be NULL); the lock goes last. */
+static void optimise_done(optimise_out *o)
+{
+  opt_destroy(o->run);
+  store_destroy(o->store);
+  if (o->logf) fclose(o->logf);
+  run_lock_release(o->lock);
+  free(o->cjs); /* jansson: malloc */
+  gs_free(o->res);
+  gs_free(o->p);
+}
+
+int cmd_optimise(int argc, char **argv)
+{
+  int rank = 0, size = 1;
+  gs_error err;
+  gs_error_clear(&err);
+  if (par_mpi_init(&argc, &argv, &rank, &size, &err) != GS_OK) return cli_report("optimise", &err);
+
+  optimise_req q;
+  int rc = optimise_parse(argc, argv, rank, &q);
+  if (rc == CLI_GO) {
+    optimise_out o;
+    memset(&o, 0, sizeof o);
+    rc = optimise_run(&q, argc, argv, rank, size, &o);
+    if (rc == CLI_GO) rc = optimise_print(&q, &o);
+    optimise_done(&o);
+  }
   if (rank == 0) par_mpi_stop_workers();
   par_mpi_finalize();
   return rc;
