@@ -63,59 +63,49 @@ static void print_summary(const stage_result *r, const char *dir)
   (void)dir;
 }
 
-int optimise_staged(const optimise_ctx *x)
+/* The stage_setup of x's run. */
+static void staged_setup(const optimise_ctx *x, stage_setup *s)
 {
-  int rc = 0;
-  gs_error err, werr;
-  gs_error_clear(&err);
-  gs_error_clear(&werr);
-  stage_run *run = NULL;
-  stage_result *res = gs_calloc(1, sizeof *res);
-  if (!res) {
-    fprintf(stderr, "gesopt optimise: out of memory\n");
-    return 1;
-  }
-  stage_setup s;
-  memset(&s, 0, sizeof s);
-  s.base = x->p;
-  s.point_fn = x->point_fn;
-  s.point_ctx = x->point_ctx;
-  s.static_fn = x->static_fn;
-  s.store = x->store;
-  s.store_dir = x->dir;
-  s.hash_salt = x->hash_salt;
-  s.config_json = x->config_json;
-  s.jobs = x->jobs;
-  s.cancel = x->stop;
-  s.progress = x->progress;
-  s.log = x->on_log;
-  s.cb_ctx = x->cb_ctx;
-  gs_status st = stage_create(&s, &run, &err);
-  if (st != GS_OK) {
-    rc = cli_report("optimise", &err);
-    goto cleanup;
-  }
-  st = stage_solve(run, res, &err);
-  if (x->tty) fputc('\n', stderr);
+  memset(s, 0, sizeof *s);
+  s->base = x->p;
+  s->point_fn = x->point_fn;
+  s->point_ctx = x->point_ctx;
+  s->static_fn = x->static_fn;
+  s->store = x->store;
+  s->store_dir = x->dir;
+  s->hash_salt = x->hash_salt;
+  s->config_json = x->config_json;
+  s->jobs = x->jobs;
+  s->cancel = x->stop;
+  s->progress = x->progress;
+  s->log = x->on_log;
+  s->cb_ctx = x->cb_ctx;
+}
+
+/* After stage_solve returned st: history.csv, best.json, best.yaml and
+ * config.json when *write_out (a completed run, or an interrupted one in a
+ * folder without a completed result, as cmd_optimise.c), the design run and
+ * the model-form spread, the time budget's notice and the report.  The
+ * outputs' status; a failure is in *werr, told here. */
+static gs_status staged_write(const optimise_ctx *x, const stage_run *run,
+                              const stage_result *res, gs_status st, int *write_out, gs_error *werr)
+{
   char path[4200];
-  /* outputs are replaced only by a run that completed (or, interrupted,
-   * in a folder without a completed result), as cmd_optimise.c */
   int complete = st == GS_OK;
-  int write_out =
-      res->found && (complete || (st == GS_EINTR && !cli_has_complete_result(x->dir)));
+  *write_out = res->found && (complete || (st == GS_EINTR && !cli_has_complete_result(x->dir)));
   gs_status wst = GS_OK;
-  if (write_out) {
+  if (*write_out) {
     snprintf(path, sizeof path, "%s/history.csv", x->dir);
-    wst = stage_write_history(run, path, &werr);
+    wst = stage_write_history(run, path, werr);
     snprintf(path, sizeof path, "%s/best.json", x->dir);
-    if (wst == GS_OK) wst = stage_write_best(run, res, path, &werr);
+    if (wst == GS_OK) wst = stage_write_best(run, res, path, werr);
     snprintf(path, sizeof path, "%s/best.yaml", x->dir);
-    if (wst == GS_OK) wst = cli_write_design_yaml(x->p, &res->best, path, &werr);
-    if (wst == GS_OK) wst = study_write_config(x->p, x->dir, &werr);
+    if (wst == GS_OK) wst = cli_write_design_yaml(x->p, &res->best, path, werr);
+    if (wst == GS_OK) wst = study_write_config(x->p, x->dir, werr);
   }
   /* the design run at the config's own fidelity (its slices and window:
    * what `gesopt simulate DIR/best.yaml` gives), not the confirmation's */
-  if (write_out && wst == GS_OK && complete && !x->use_test && !res->out_of_time) {
+  if (*write_out && wst == GS_OK && complete && !x->use_test && !res->out_of_time) {
     optimise_design_run(x->p, &res->best, x->dir, x->stop, x->log);
     if (x->p->design.form_spread)
       optimise_forms_spread(x->p, &res->best, x->dir, x->jobs, x->stop, x->log);
@@ -128,22 +118,34 @@ int optimise_staged(const optimise_ctx *x)
       fprintf(x->log, "time budget design.max_time_s %g s reached: stages ended early, design "
                       "run and model-form spread skipped\n", x->p->design.max_time);
   }
-  if (write_out && wst == GS_OK) {
+  if (*write_out && wst == GS_OK) {
     gs_error rerr;
     gs_error_clear(&rerr);
     if (report_write(x->dir, &rerr) != GS_OK) cli_report("optimise", &rerr);
   }
-  if (wst != GS_OK) cli_report("optimise", &werr);
-  print_summary(res, x->dir);
-  if (res->found) {
-    printf("best design: n = %d, H = %.4f mm, H' = %.4f mm, alpha = %.4f deg%s\n", res->best.n,
-           res->best.H * 1e3, res->best.Hp * 1e3, res->best.alpha * 180.0 / M_PI,
-           res->feasible ? "" : " (INFEASIBLE: no feasible design found)");
-    printf("objective: %.4f dB (%s, confirmed at %s)\n", res->objective,
-           obj_kind_name(x->p->design.objective), res->stage[2].fidelity);
-    if (write_out && wst == GS_OK) printf("results in %s/\n", x->dir);
-    else if (!write_out) printf("results in %s/ left as they were (this run did not complete)\n", x->dir);
-  }
+  if (wst != GS_OK) cli_report("optimise", werr);
+  return wst;
+}
+
+/* The best design and its objective on stdout, after the summary. */
+static void print_best(const optimise_ctx *x, const stage_result *res, int write_out,
+                       gs_status wst)
+{
+  if (!res->found) return;
+  printf("best design: n = %d, H = %.4f mm, H' = %.4f mm, alpha = %.4f deg%s\n", res->best.n,
+         res->best.H * 1e3, res->best.Hp * 1e3, res->best.alpha * 180.0 / M_PI,
+         res->feasible ? "" : " (INFEASIBLE: no feasible design found)");
+  printf("objective: %.4f dB (%s, confirmed at %s)\n", res->objective,
+         obj_kind_name(x->p->design.objective), res->stage[2].fidelity);
+  if (write_out && wst == GS_OK) printf("results in %s/\n", x->dir);
+  else if (!write_out) printf("results in %s/ left as they were (this run did not complete)\n", x->dir);
+}
+
+/* The exit status of a run that ended with st (err) and wrote its outputs
+ * with wst; on stderr the resume command or why the run failed. */
+static int staged_exit(const optimise_ctx *x, const stage_result *res, gs_status st,
+                       const gs_error *err, gs_status wst)
+{
   if (st == GS_EINTR) {
     fprintf(stderr, "gesopt optimise: interrupted; everything done so far is in %s/store*.sqlite\n"
                     "gesopt optimise: resume with: gesopt optimise ",
@@ -158,18 +160,49 @@ int optimise_staged(const optimise_ctx *x)
     }
     if (x->jobs > 1) fprintf(stderr, " --jobs %d", x->jobs);
     fputc('\n', stderr);
-    rc = 1;
-  } else if (st != GS_OK) {
-    rc = cli_report("optimise", &err);
+    return 1;
+  }
+  if (st != GS_OK) {
+    int rc = cli_report("optimise", err);
     fprintf(stderr, "gesopt optimise: the run failed; the results in %s/ were not replaced\n",
             x->dir);
-  } else if (wst != GS_OK) {
-    rc = 1;
-  } else if (!res->found || !res->feasible) {
+    return rc;
+  }
+  if (wst != GS_OK) return 1;
+  if (!res->found || !res->feasible) {
     fprintf(stderr, "gesopt optimise: no feasible design produced a steady level; see "
                     "%s/log.txt\n", x->dir);
-    rc = 1;
+    return 1;
   }
+  return 0;
+}
+
+int optimise_staged(const optimise_ctx *x)
+{
+  int rc = 0;
+  gs_error err, werr;
+  gs_error_clear(&err);
+  gs_error_clear(&werr);
+  stage_run *run = NULL;
+  stage_result *res = gs_calloc(1, sizeof *res);
+  if (!res) {
+    fprintf(stderr, "gesopt optimise: out of memory\n");
+    return 1;
+  }
+  stage_setup s;
+  staged_setup(x, &s);
+  gs_status st = stage_create(&s, &run, &err);
+  if (st != GS_OK) {
+    rc = cli_report("optimise", &err);
+    goto cleanup;
+  }
+  st = stage_solve(run, res, &err);
+  if (x->tty) fputc('\n', stderr);
+  int write_out = 0;
+  gs_status wst = staged_write(x, run, res, st, &write_out, &werr);
+  print_summary(res, x->dir);
+  print_best(x, res, write_out, wst);
+  rc = staged_exit(x, res, st, &err, wst);
 cleanup:
   stage_destroy(run);
   gs_free(res);
