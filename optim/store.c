@@ -160,11 +160,163 @@ static gs_status check_integrity(opt_store *s, gs_error *err)
                       s->path, first, rows > 1 ? " ..." : "");
 }
 
+/* A new store's schema and meta rows, in one transaction (rolled back on
+ * failure). */
+static gs_status create_schema(opt_store *s, gs_error *err)
+{
+  char sql[sizeof schema_sql + 256];
+  snprintf(sql, sizeof sql,
+           "BEGIN IMMEDIATE;%sPRAGMA user_version=%d;"
+           "INSERT INTO meta VALUES('schema_version','%d');"
+           "INSERT INTO meta VALUES('model_hash','%s');COMMIT;",
+           schema_sql, STORE_SCHEMA_VERSION, STORE_SCHEMA_VERSION, s->hash);
+  int rc = exec_sql(s->db, sql);
+  if (rc != SQLITE_OK) {
+    gs_status status = store_fail(s, s->db, rc, err, "creating the schema");
+    exec_sql(s->db, "ROLLBACK");
+    return status;
+  }
+  return GS_OK;
+}
+
+/* An existing store (schema version already read, read only): refused as
+ * bad input unless its schema version and model hash are this gesopt's and
+ * this config's; a changed model names the changed config keys (against the
+ * config_json of the store's last run). */
+static gs_status check_existing(opt_store *s, const char *path, long long version,
+                                const char *config_json, gs_error *err)
+{
+  if (version != STORE_SCHEMA_VERSION)
+    return gs_error_set(err, GS_EINPUT,
+                        "store %s: schema version %lld, this gesopt reads version %d; it "
+                        "was left unchanged - start a new run with another --out",
+                        path, version, STORE_SCHEMA_VERSION);
+  sqlite3_stmt *st = NULL;
+  int rc = sqlite3_prepare_v2(s->db, "SELECT value FROM meta WHERE key='model_hash'", -1, &st, NULL);
+  if (rc == SQLITE_OK) rc = sqlite3_step(st);
+  if (rc != SQLITE_ROW) {
+    if (rc == SQLITE_DONE) rc = SQLITE_CORRUPT;
+    gs_status status = store_fail(s, s->db, rc, err, "reading the model hash");
+    sqlite3_finalize(st);
+    return status;
+  }
+  const unsigned char *h = sqlite3_column_text(st, 0);
+  int same = h && strcmp((const char *)h, s->hash) == 0;
+  char found[64];
+  snprintf(found, sizeof found, "%s", h ? (const char *)h : "(none)");
+  sqlite3_finalize(st);
+  if (same) return GS_OK;
+  /* say what changed: the config of the store's last run against this one */
+  char diff[600] = "";
+  sqlite3_stmt *cs = NULL;
+  if (config_json &&
+      sqlite3_prepare_v2(s->db, "SELECT config_json FROM runs ORDER BY id DESC LIMIT 1", -1,
+                         &cs, NULL) == SQLITE_OK &&
+      sqlite3_step(cs) == SQLITE_ROW) {
+    const unsigned char *old = sqlite3_column_text(cs, 0);
+    int n = store_config_diff(old ? (const char *)old : NULL, config_json, 4, diff,
+                              sizeof diff);
+    if (n > 4) snprintf(diff + strlen(diff), sizeof diff - strlen(diff), "; and %d more", n - 4);
+  }
+  sqlite3_finalize(cs);
+  return gs_error_set(err, GS_EINPUT,
+                      "store %s: was made with another model (model hash %s, this config "
+                      "has %s%s%s): its results do not apply; it was left unchanged - "
+                      "start a new run with another --out",
+                      path, found, s->hash, diff[0] ? "; changed: " : "", diff);
+}
+
+/* One row of the runs table for this run (UTC start time, model hash,
+ * schema version, config_json or NULL, resumed = must_exist). */
+static gs_status record_run(opt_store *s, const char *config_json, int must_exist,
+                            gs_error *err)
+{
+  sqlite3_stmt *st = NULL;
+  int rc = sqlite3_prepare_v2(s->db,
+                              "INSERT INTO runs(started, model_hash, schema_version, config_json,"
+                              " resumed) VALUES(?1, ?2, ?3, ?4, ?5)",
+                              -1, &st, NULL);
+  if (rc == SQLITE_OK) {
+    char when[64];
+    time_t now = time(NULL);
+    struct tm tmv;
+    gmtime_r(&now, &tmv);
+    strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%SZ", &tmv);
+    sqlite3_bind_text(st, 1, when, -1, SQLITE_TRANSIENT);
+    sqlite3_bind_text(st, 2, s->hash, -1, SQLITE_TRANSIENT);
+    sqlite3_bind_int(st, 3, STORE_SCHEMA_VERSION);
+    if (config_json) sqlite3_bind_text(st, 4, config_json, -1, SQLITE_TRANSIENT);
+    else sqlite3_bind_null(st, 4);
+    sqlite3_bind_int(st, 5, must_exist);
+    rc = sqlite3_step(st);
+    if (rc == SQLITE_DONE) rc = SQLITE_OK;
+  }
+  sqlite3_finalize(st);
+  if (rc != SQLITE_OK) return store_fail(s, s->db, rc, err, "recording the run");
+  return GS_OK;
+}
+
+/* The four statements of the store's lookups and inserts. */
+static gs_status prepare_statements(opt_store *s, gs_error *err)
+{
+  int rc = sqlite3_prepare_v2(s->db, find_point_sql, -1, &s->find_point, NULL);
+  if (rc == SQLITE_OK) rc = sqlite3_prepare_v2(s->db, put_point_sql, -1, &s->put_point, NULL);
+  if (rc == SQLITE_OK) rc = sqlite3_prepare_v2(s->db, put_eval_sql, -1, &s->put_eval, NULL);
+  if (rc == SQLITE_OK) rc = sqlite3_prepare_v2(s->db, find_eval_sql, -1, &s->find_eval, NULL);
+  if (rc != SQLITE_OK) return store_fail(s, s->db, rc, err, "preparing statements");
+  return GS_OK;
+}
+
+/* The file at path opened (created when !must_exist) and made this run's
+ * store: read-only probe and checks first, then the WAL journal, the run's
+ * row and the statements.  On failure s is as far as it got (the caller
+ * destroys it). */
+static gs_status open_checked(opt_store *s, const char *path, int must_exist,
+                              const char *config_json, int busy_ms, gs_error *err)
+{
+  gs_status status;
+  if (must_exist && access(path, F_OK) != 0)
+    return gs_error_set(err, GS_EINPUT, "store %s: not found: nothing to resume", path);
+  if (!must_exist && access(path, F_OK) == 0)
+    return gs_error_set(err, GS_EINPUT,
+                        "store %s: already exists; pass --resume to continue that run or "
+                        "choose another --out",
+                        path);
+  int rc = sqlite3_open_v2(path, &s->db,
+                           SQLITE_OPEN_READWRITE | (must_exist ? 0 : SQLITE_OPEN_CREATE), NULL);
+  if (rc != SQLITE_OK) return store_fail(s, s->db, rc, err, "open");
+  sqlite3_extended_result_codes(s->db, 1);
+  sqlite3_busy_timeout(s->db, busy_ms);
+  /* a refused file must stay as it was: no checkpoint of a leftover WAL
+   * into it when it is closed (set back once the checks have passed) */
+  sqlite3_db_config(s->db, SQLITE_DBCONFIG_NO_CKPT_ON_CLOSE, 1, (int *)NULL);
+
+  /* read-only probe: nothing is written until the file is known to be ours */
+  long long ntables = 0, version = 0;
+  rc = query_int(s->db, "SELECT count(*) FROM sqlite_master WHERE type='table'", &ntables);
+  if (rc != SQLITE_OK) return store_fail(s, s->db, rc, err, "reading the schema");
+  rc = query_int(s->db, "PRAGMA user_version", &version);
+  if (rc != SQLITE_OK) return store_fail(s, s->db, rc, err, "reading the schema version");
+  if (ntables == 0) {
+    if (must_exist)
+      return gs_error_set(err, GS_EINPUT, "store %s: empty (no run recorded): nothing to resume",
+                          path);
+    if ((status = create_schema(s, err)) != GS_OK) return status;
+  } else {
+    if ((status = check_existing(s, path, version, config_json, err)) != GS_OK) return status;
+  }
+  if (ntables > 0 && (status = check_integrity(s, err)) != GS_OK) return status;
+  sqlite3_db_config(s->db, SQLITE_DBCONFIG_NO_CKPT_ON_CLOSE, 0, (int *)NULL);
+  rc = exec_sql(s->db, "PRAGMA journal_mode=WAL");
+  if (rc == SQLITE_OK) rc = exec_sql(s->db, "PRAGMA synchronous=NORMAL");
+  if (rc != SQLITE_OK) return store_fail(s, s->db, rc, err, "setting the journal");
+  if ((status = record_run(s, config_json, must_exist, err)) != GS_OK) return status;
+  return prepare_statements(s, err);
+}
+
 gs_status store_open(const char *path, int must_exist, unsigned long long model_hash,
                      const char *config_json, int busy_ms, opt_store **out, gs_error *err)
 {
-  gs_status status = GS_OK;
-  int rc;
   *out = NULL;
   opt_store *s = gs_calloc(1, sizeof *s);
   if (!s) return gs_error_set(err, GS_ENOMEM, "store: out of memory");
@@ -178,148 +330,7 @@ gs_status store_open(const char *path, int must_exist, unsigned long long model_
   snprintf(shm, sizeof shm, "%s-shm", path);
   const int had_wal = access(wal, F_OK) == 0, had_shm = access(shm, F_OK) == 0;
 
-  if (must_exist && access(path, F_OK) != 0) {
-    status = gs_error_set(err, GS_EINPUT, "store %s: not found: nothing to resume", path);
-    goto cleanup;
-  }
-  if (!must_exist && access(path, F_OK) == 0) {
-    status = gs_error_set(err, GS_EINPUT,
-                          "store %s: already exists; pass --resume to continue that run or "
-                          "choose another --out",
-                          path);
-    goto cleanup;
-  }
-  rc = sqlite3_open_v2(path, &s->db,
-                       SQLITE_OPEN_READWRITE | (must_exist ? 0 : SQLITE_OPEN_CREATE), NULL);
-  if (rc != SQLITE_OK) {
-    status = store_fail(s, s->db, rc, err, "open");
-    goto cleanup;
-  }
-  sqlite3_extended_result_codes(s->db, 1);
-  sqlite3_busy_timeout(s->db, busy_ms);
-  /* a refused file must stay as it was: no checkpoint of a leftover WAL
-   * into it when it is closed (set back once the checks have passed) */
-  sqlite3_db_config(s->db, SQLITE_DBCONFIG_NO_CKPT_ON_CLOSE, 1, (int *)NULL);
-
-  /* read-only probe: nothing is written until the file is known to be ours */
-  long long ntables = 0, version = 0;
-  rc = query_int(s->db, "SELECT count(*) FROM sqlite_master WHERE type='table'", &ntables);
-  if (rc != SQLITE_OK) {
-    status = store_fail(s, s->db, rc, err, "reading the schema");
-    goto cleanup;
-  }
-  rc = query_int(s->db, "PRAGMA user_version", &version);
-  if (rc != SQLITE_OK) {
-    status = store_fail(s, s->db, rc, err, "reading the schema version");
-    goto cleanup;
-  }
-  if (ntables == 0) {
-    if (must_exist) {
-      status = gs_error_set(err, GS_EINPUT, "store %s: empty (no run recorded): nothing to resume",
-                            path);
-      goto cleanup;
-    }
-    char sql[sizeof schema_sql + 256];
-    snprintf(sql, sizeof sql,
-             "BEGIN IMMEDIATE;%sPRAGMA user_version=%d;"
-             "INSERT INTO meta VALUES('schema_version','%d');"
-             "INSERT INTO meta VALUES('model_hash','%s');COMMIT;",
-             schema_sql, STORE_SCHEMA_VERSION, STORE_SCHEMA_VERSION, s->hash);
-    rc = exec_sql(s->db, sql);
-    if (rc != SQLITE_OK) {
-      status = store_fail(s, s->db, rc, err, "creating the schema");
-      exec_sql(s->db, "ROLLBACK");
-      goto cleanup;
-    }
-  } else {
-    if (version != STORE_SCHEMA_VERSION) {
-      status = gs_error_set(err, GS_EINPUT,
-                            "store %s: schema version %lld, this gesopt reads version %d; it "
-                            "was left unchanged - start a new run with another --out",
-                            path, version, STORE_SCHEMA_VERSION);
-      goto cleanup;
-    }
-    sqlite3_stmt *st = NULL;
-    rc = sqlite3_prepare_v2(s->db, "SELECT value FROM meta WHERE key='model_hash'", -1, &st, NULL);
-    if (rc == SQLITE_OK) rc = sqlite3_step(st);
-    if (rc != SQLITE_ROW) {
-      if (rc == SQLITE_DONE) rc = SQLITE_CORRUPT;
-      status = store_fail(s, s->db, rc, err, "reading the model hash");
-      sqlite3_finalize(st);
-      goto cleanup;
-    }
-    const unsigned char *h = sqlite3_column_text(st, 0);
-    int same = h && strcmp((const char *)h, s->hash) == 0;
-    char found[64];
-    snprintf(found, sizeof found, "%s", h ? (const char *)h : "(none)");
-    sqlite3_finalize(st);
-    if (!same) {
-      /* say what changed: the config of the store's last run against this one */
-      char diff[600] = "";
-      sqlite3_stmt *cs = NULL;
-      if (config_json &&
-          sqlite3_prepare_v2(s->db, "SELECT config_json FROM runs ORDER BY id DESC LIMIT 1", -1,
-                             &cs, NULL) == SQLITE_OK &&
-          sqlite3_step(cs) == SQLITE_ROW) {
-        const unsigned char *old = sqlite3_column_text(cs, 0);
-        int n = store_config_diff(old ? (const char *)old : NULL, config_json, 4, diff,
-                                  sizeof diff);
-        if (n > 4) snprintf(diff + strlen(diff), sizeof diff - strlen(diff), "; and %d more", n - 4);
-      }
-      sqlite3_finalize(cs);
-      status = gs_error_set(err, GS_EINPUT,
-                            "store %s: was made with another model (model hash %s, this config "
-                            "has %s%s%s): its results do not apply; it was left unchanged - "
-                            "start a new run with another --out",
-                            path, found, s->hash, diff[0] ? "; changed: " : "", diff);
-      goto cleanup;
-    }
-  }
-  if (ntables > 0 && (status = check_integrity(s, err)) != GS_OK) goto cleanup;
-  sqlite3_db_config(s->db, SQLITE_DBCONFIG_NO_CKPT_ON_CLOSE, 0, (int *)NULL);
-  rc = exec_sql(s->db, "PRAGMA journal_mode=WAL");
-  if (rc == SQLITE_OK) rc = exec_sql(s->db, "PRAGMA synchronous=NORMAL");
-  if (rc != SQLITE_OK) {
-    status = store_fail(s, s->db, rc, err, "setting the journal");
-    goto cleanup;
-  }
-  {
-    sqlite3_stmt *st = NULL;
-    rc = sqlite3_prepare_v2(s->db,
-                            "INSERT INTO runs(started, model_hash, schema_version, config_json,"
-                            " resumed) VALUES(?1, ?2, ?3, ?4, ?5)",
-                            -1, &st, NULL);
-    if (rc == SQLITE_OK) {
-      char when[64];
-      time_t now = time(NULL);
-      struct tm tmv;
-      gmtime_r(&now, &tmv);
-      strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%SZ", &tmv);
-      sqlite3_bind_text(st, 1, when, -1, SQLITE_TRANSIENT);
-      sqlite3_bind_text(st, 2, s->hash, -1, SQLITE_TRANSIENT);
-      sqlite3_bind_int(st, 3, STORE_SCHEMA_VERSION);
-      if (config_json) sqlite3_bind_text(st, 4, config_json, -1, SQLITE_TRANSIENT);
-      else sqlite3_bind_null(st, 4);
-      sqlite3_bind_int(st, 5, must_exist);
-      rc = sqlite3_step(st);
-      if (rc == SQLITE_DONE) rc = SQLITE_OK;
-    }
-    sqlite3_finalize(st);
-    if (rc != SQLITE_OK) {
-      status = store_fail(s, s->db, rc, err, "recording the run");
-      goto cleanup;
-    }
-  }
-  rc = sqlite3_prepare_v2(s->db, find_point_sql, -1, &s->find_point, NULL);
-  if (rc == SQLITE_OK) rc = sqlite3_prepare_v2(s->db, put_point_sql, -1, &s->put_point, NULL);
-  if (rc == SQLITE_OK) rc = sqlite3_prepare_v2(s->db, put_eval_sql, -1, &s->put_eval, NULL);
-  if (rc == SQLITE_OK) rc = sqlite3_prepare_v2(s->db, find_eval_sql, -1, &s->find_eval, NULL);
-  if (rc != SQLITE_OK) {
-    status = store_fail(s, s->db, rc, err, "preparing statements");
-    goto cleanup;
-  }
-
-cleanup:
+  gs_status status = open_checked(s, path, must_exist, config_json, busy_ms, err);
   if (status != GS_OK) {
     store_destroy(s);
     if (!had_wal) {
