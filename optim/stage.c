@@ -547,6 +547,147 @@ cleanup:
   return st;
 }
 
+/* The surrogates of one proposal: the level GP *g over the data fit()
+ * gathered (*x, *y, *rec, *rows; the caller frees them) and the constraint
+ * GP *gc.  *g NULL (rep->note says why) when there are too few feasible
+ * designs or it cannot be fitted; *gc NULL when not needed or not fittable
+ * (the search goes on unweighted).  GS_OK, or an error that ends the run. */
+static gs_status search_fit(stage_run *r, stage_report *rep, gp_model **g, gp_model **gc,
+                            double **x, double **y, int **rec, int *rows, gs_error *err)
+{
+  *gc = NULL;
+  gs_status st = fit(r, g, x, y, rec, rows, err);
+  if (st == GS_OK && *g) {
+    /* without a constraint surrogate the search goes on unweighted */
+    gs_status sc = fit_constraint(r, gc, err);
+    if (sc == GS_ESOLVER || sc == GS_EINPUT) {
+      if (err) gs_error_clear(err);
+      *gc = NULL;
+    } else {
+      st = sc;
+    }
+  }
+  int fitfail = st == GS_ESOLVER || st == GS_EINPUT;
+  if (fitfail) {
+    /* a surrogate that cannot be fitted ends the search, not the run */
+    snprintf(rep->note, sizeof rep->note, "surrogate failed: %.150s", err ? err->msg : "");
+    slog(r, "search: %s", rep->note);
+    if (err) gs_error_clear(err);
+    st = GS_OK;
+    gp_destroy(*g);
+    *g = NULL;
+  }
+  if (st == GS_OK && !*g && !fitfail)
+    snprintf(rep->note, sizeof rep->note, "fewer than 3 feasible designs: no surrogate");
+  return st;
+}
+
+/* The incumbent *fmin (the least posterior mean of g at a simulated design
+ * of the rows x), the box [lo, hi] of the best quarter of them (at least 4)
+ * widened by STAGE_BOX_MARGIN, or the whole unit cube when whole, and the
+ * best of them in xb.  GS_OK or GS_ENOMEM. */
+static gs_status search_box(const stage_run *r, const gp_model *g, const double *x,
+                            const int *rec, int rows, int whole, double *lo, double *hi,
+                            double *xb, double *fmin, gs_error *err)
+{
+  int d = r->space.nfree;
+  rank_ent *rk = gs_malloc((size_t)rows * sizeof *rk);
+  int nr = 0;
+  *fmin = HUGE_VAL;
+  if (!rk) return gs_error_set(err, GS_ENOMEM, "optimise: out of memory");
+  for (int i = 0; i < rows; i++) {
+    if (!simulated(&r->h[rec[i]].info)) continue;
+    double mu, sd;
+    gp_predict(g, &x[i * d], &mu, &sd);
+    rk[nr].v = mu;
+    rk[nr++].i = i;
+    if (mu < *fmin) *fmin = mu;
+  }
+  qsort(rk, (size_t)nr, sizeof *rk, rank_cmp);
+  int top = nr / 4 < 4 ? (nr < 4 ? nr : 4) : nr / 4;
+  for (int j = 0; j < d; j++) {
+    lo[j] = HUGE_VAL;
+    hi[j] = -HUGE_VAL;
+  }
+  for (int k = 0; k < top; k++)
+    for (int j = 0; j < d; j++) {
+      double v = x[rk[k].i * d + j];
+      if (v < lo[j]) lo[j] = v;
+      if (v > hi[j]) hi[j] = v;
+    }
+  for (int j = 0; j < d; j++) {
+    lo[j] = whole || lo[j] - STAGE_BOX_MARGIN < 0.0 ? 0.0 : lo[j] - STAGE_BOX_MARGIN;
+    hi[j] = whole || hi[j] + STAGE_BOX_MARGIN > 1.0 ? 1.0 : hi[j] + STAGE_BOX_MARGIN;
+    xb[j] = x[rk[0].i * d + j];
+  }
+  gs_free(rk);
+  return GS_OK;
+}
+
+/* The point of [lo, hi] with the largest expected improvement over fmin
+ * (weighted by the chance of feasibility when gc): DIRECT-L from xb, then
+ * BOBYQA polishing; into xb, its negative EI into *f.  GS_OK or GS_ENOMEM. */
+static gs_status search_max_ei(stage_run *r, const gp_model *g, const gp_model *gc,
+                               double fmin, const double *lo, const double *hi, double *xb,
+                               double *f, gs_error *err)
+{
+  int d = r->space.nfree;
+  ei_ctx c = {r, g, gc, fmin, 0};
+  *f = 0.0;
+  nlopt_opt opt = nlopt_create(NLOPT_GN_DIRECT_L, (unsigned)d);
+  if (!opt) return gs_error_set(err, GS_ENOMEM, "optimise: nlopt_create failed");
+  nlopt_set_lower_bounds(opt, lo);
+  nlopt_set_upper_bounds(opt, hi);
+  nlopt_set_min_objective(opt, neg_ei, &c);
+  nlopt_set_maxeval(opt, 300 * d + 200);
+  nlopt_optimize(opt, xb, f);
+  nlopt_destroy(opt);
+  opt = nlopt_create(NLOPT_LN_BOBYQA, (unsigned)d);
+  if (opt) {
+    nlopt_set_lower_bounds(opt, lo);
+    nlopt_set_upper_bounds(opt, hi);
+    nlopt_set_min_objective(opt, neg_ei, &c);
+    nlopt_set_maxeval(opt, 60 * d);
+    nlopt_set_xtol_abs1(opt, 1e-4);
+    double xp[OPT_NVAR], fp = 0.0;
+    memcpy(xp, xb, OPT_NVAR * sizeof *xp);
+    nlopt_optimize(opt, xp, &fp);
+    if (fp < *f) {
+      *f = fp;
+      memcpy(xb, xp, OPT_NVAR * sizeof *xb);
+    }
+  }
+  nlopt_destroy(opt);
+  return GS_OK;
+}
+
+/* The proposal xb (expected improvement ei, over the whole space when
+ * whole) simulated on the screening run; *done counts a new simulated
+ * design (set to budget when it was not new). */
+static gs_status search_evaluate(stage_run *r, const gp_model *g, const double *xb, double ei,
+                                 int whole, int rows, double fmin, int budget, int *done,
+                                 gs_error *err)
+{
+  opt_design dd = from_unit(&r->space, xb);
+  char role[40];
+  snprintf(role, sizeof role, "EI %.3f dB%s", ei, whole ? " (whole space)" : "");
+  opt_eval_info info;
+  double l[GP_MAX_DIM], sig = 0.0, noi = 0.0;
+  gp_hyper(g, l, &sig, &noi);
+  slog(r, "search: GP on %d designs (signal %.2f dB, noise %.2f dB), incumbent %.3f dB, "
+       "EI %.4f dB", rows, sig, noi, fmin, ei);
+  gs_status st = evaluate(r, RUN_SCREEN, ST_SEARCH, role, &dd, &info, err);
+  if (st == GS_OK && info.is_new && simulated(&info)) (*done)++;
+  else if (st == GS_OK && !info.is_new) *done = budget; /* cannot happen: known() */
+  if (st == GS_OK && !simulated(&info))
+    slog(r, "search: proposal infeasible (%s): the surrogate now knows", info.status);
+  return st;
+}
+
+/* Stage 2: up to design.search_designs new designs, each the maximum of the
+ * expected improvement of a GP fitted to the screening run, in the best
+ * quarter's box (every third proposal, and after one with nothing to gain,
+ * the whole space); rep->note says how it ended. */
 static gs_status search(stage_run *r, stage_report *rep, gs_error *err)
 {
   const opt_space *sp = &r->space;
@@ -564,31 +705,8 @@ static gs_status search(stage_run *r, stage_report *rep, gs_error *err)
     gp_model *g = NULL, *gc = NULL;
     double *x = NULL, *y = NULL;
     int *rec = NULL, rows = 0;
-    nlopt_opt opt = NULL;
-    st = fit(r, &g, &x, &y, &rec, &rows, err);
-    if (st == GS_OK && g) {
-      /* without a constraint surrogate the search goes on unweighted */
-      gs_status sc = fit_constraint(r, &gc, err);
-      if (sc == GS_ESOLVER || sc == GS_EINPUT) {
-        if (err) gs_error_clear(err);
-        gc = NULL;
-      } else {
-        st = sc;
-      }
-    }
-    int fitfail = st == GS_ESOLVER || st == GS_EINPUT;
-    if (fitfail) {
-      /* a surrogate that cannot be fitted ends the search, not the run */
-      snprintf(rep->note, sizeof rep->note, "surrogate failed: %.150s", err ? err->msg : "");
-      slog(r, "search: %s", rep->note);
-      if (err) gs_error_clear(err);
-      st = GS_OK;
-      gp_destroy(g);
-      g = NULL;
-    }
+    st = search_fit(r, rep, &g, &gc, &x, &y, &rec, &rows, err);
     if (st != GS_OK || !g) {
-      if (st == GS_OK && !fitfail)
-        snprintf(rep->note, sizeof rep->note, "fewer than 3 feasible designs: no surrogate");
       gs_free(x);
       gs_free(y);
       gs_free(rec);
@@ -596,105 +714,31 @@ static gs_status search(stage_run *r, stage_report *rep, gs_error *err)
       gp_destroy(gc);
       break;
     }
-    /* incumbent and promising box from the posterior mean at the data */
-    rank_ent *rk = gs_malloc((size_t)rows * sizeof *rk);
-    double lo[OPT_NVAR], hi[OPT_NVAR], xb[OPT_NVAR];
-    double fmin = HUGE_VAL;
-    int nr = 0;
-    if (!rk) {
-      st = gs_error_set(err, GS_ENOMEM, "optimise: out of memory");
-      goto next;
-    }
-    for (int i = 0; i < rows; i++) {
-      if (!simulated(&r->h[rec[i]].info)) continue;
-      double mu, sd;
-      gp_predict(g, &x[i * d], &mu, &sd);
-      rk[nr].v = mu;
-      rk[nr++].i = i;
-      if (mu < fmin) fmin = mu;
-    }
-    qsort(rk, (size_t)nr, sizeof *rk, rank_cmp);
-    int top = nr / 4 < 4 ? (nr < 4 ? nr : 4) : nr / 4;
-    for (int j = 0; j < d; j++) {
-      lo[j] = HUGE_VAL;
-      hi[j] = -HUGE_VAL;
-    }
-    for (int k = 0; k < top; k++)
-      for (int j = 0; j < d; j++) {
-        double v = x[rk[k].i * d + j];
-        if (v < lo[j]) lo[j] = v;
-        if (v > hi[j]) hi[j] = v;
-      }
-    /* every third proposal over the whole space: the level has narrow
+    /* incumbent and promising box from the posterior mean at the data;
+     * every third proposal over the whole space: the level has narrow
      * resonance dips that the best quarter's box need not contain */
+    double lo[OPT_NVAR], hi[OPT_NVAR], xb[OPT_NVAR];
+    double fmin = HUGE_VAL, f = 0.0;
     int whole = proposals % 3 == 2 || tiny > 0;
-    for (int j = 0; j < d; j++) {
-      lo[j] = whole || lo[j] - STAGE_BOX_MARGIN < 0.0 ? 0.0 : lo[j] - STAGE_BOX_MARGIN;
-      hi[j] = whole || hi[j] + STAGE_BOX_MARGIN > 1.0 ? 1.0 : hi[j] + STAGE_BOX_MARGIN;
-      xb[j] = x[rk[0].i * d + j];
-    }
-    ei_ctx c = {r, g, gc, fmin, 0};
-    double f = 0.0;
-    opt = nlopt_create(NLOPT_GN_DIRECT_L, (unsigned)d);
-    if (!opt) {
-      st = gs_error_set(err, GS_ENOMEM, "optimise: nlopt_create failed");
-      goto next;
-    }
-    nlopt_set_lower_bounds(opt, lo);
-    nlopt_set_upper_bounds(opt, hi);
-    nlopt_set_min_objective(opt, neg_ei, &c);
-    nlopt_set_maxeval(opt, 300 * d + 200);
-    nlopt_optimize(opt, xb, &f);
-    nlopt_destroy(opt);
-    opt = nlopt_create(NLOPT_LN_BOBYQA, (unsigned)d);
-    if (opt) {
-      nlopt_set_lower_bounds(opt, lo);
-      nlopt_set_upper_bounds(opt, hi);
-      nlopt_set_min_objective(opt, neg_ei, &c);
-      nlopt_set_maxeval(opt, 60 * d);
-      nlopt_set_xtol_abs1(opt, 1e-4);
-      double xp[OPT_NVAR], fp = 0.0;
-      memcpy(xp, xb, sizeof xp);
-      nlopt_optimize(opt, xp, &fp);
-      if (fp < f) {
-        f = fp;
-        memcpy(xb, xp, sizeof xb);
+    st = search_box(r, g, x, rec, rows, whole, lo, hi, xb, &fmin, err);
+    if (st == GS_OK) st = search_max_ei(r, g, gc, fmin, lo, hi, xb, &f, err);
+    if (st == GS_OK) {
+      snap(sp, xb);
+      double ei = known(r, xb) ? 0.0 : -f;
+      /* the search ends when both the promising box and the whole space
+       * have nothing worth a simulation, one after the other */
+      tiny = ei > STAGE_EI_STOP_DB ? 0 : tiny + 1;
+      if (tiny == 1) {
+        proposals++;
+      } else if (tiny >= 2) {
+        snprintf(rep->note, sizeof rep->note,
+                 "ended early: expected improvement %.2g dB below %.0e dB", ei, STAGE_EI_STOP_DB);
+        done = budget;
+      } else {
+        st = search_evaluate(r, g, xb, ei, whole, rows, fmin, budget, &done, err);
+        proposals++;
       }
     }
-    snap(sp, xb);
-    double ei = known(r, xb) ? 0.0 : -f;
-    /* the search ends when both the promising box and the whole space have
-     * nothing worth a simulation, one after the other */
-    tiny = ei > STAGE_EI_STOP_DB ? 0 : tiny + 1;
-    if (tiny == 1) {
-      proposals++;
-      goto next;
-    }
-    if (tiny >= 2) {
-      snprintf(rep->note, sizeof rep->note,
-               "ended early: expected improvement %.2g dB below %.0e dB", ei, STAGE_EI_STOP_DB);
-      done = budget;
-      goto next;
-    }
-    {
-      opt_design dd = from_unit(sp, xb);
-      char role[40];
-      snprintf(role, sizeof role, "EI %.3f dB%s", ei, whole ? " (whole space)" : "");
-      opt_eval_info info;
-      double l[GP_MAX_DIM], sig = 0.0, noi = 0.0;
-      gp_hyper(g, l, &sig, &noi);
-      slog(r, "search: GP on %d designs (signal %.2f dB, noise %.2f dB), incumbent %.3f dB, "
-           "EI %.4f dB", rows, sig, noi, fmin, ei);
-      st = evaluate(r, RUN_SCREEN, ST_SEARCH, role, &dd, &info, err);
-      proposals++;
-      if (st == GS_OK && info.is_new && simulated(&info)) done++;
-      else if (st == GS_OK && !info.is_new) done = budget; /* cannot happen: known() */
-      if (st == GS_OK && !simulated(&info))
-        slog(r, "search: proposal infeasible (%s): the surrogate now knows", info.status);
-    }
-  next:
-    nlopt_destroy(opt);
-    gs_free(rk);
     gs_free(x);
     gs_free(y);
     gs_free(rec);
@@ -1119,8 +1163,11 @@ static json_t *jdesign(const opt_design *d)
   return o;
 }
 
-gs_status stage_write_best(const stage_run *r, const stage_result *res, const char *path,
-                           gs_error *err)
+/* The confirmation run's best.json (opt_write_best) of the staged result:
+ * the counts summed over the stages and the envelope points with the rigid
+ * support's levels. */
+static gs_status write_base_best(const stage_run *r, const stage_result *res, const char *path,
+                                 gs_error *err)
 {
   const opt_run *cr = r->run[RUN_CONFIRM];
   opt_result *o = gs_calloc(1, sizeof *o);
@@ -1153,13 +1200,13 @@ gs_status stage_write_best(const stage_run *r, const stage_result *res, const ch
   }
   gs_status st = opt_write_best(cr, o, path, err);
   gs_free(o);
-  if (st != GS_OK) return st;
+  return st;
+}
 
-  json_error_t je;
-  json_t *j = json_load_file(path, 0, &je);
-  if (!j) return gs_error_set(err, GS_EIO, "%s: cannot read back: %s", path, je.text);
-  json_object_set_new(j, "objective_nominal_dB", jreal(res->nominal));
-  json_object_set_new(j, "fidelity", json_string(r->fid_text[RUN_CONFIRM]));
+/* best.json's "verdict": the chosen design against the rigid support and
+ * the seed's design, over the envelope and at each point. */
+static json_t *jverdict(const stage_result *res)
+{
   json_t *v = json_object();
   json_object_set_new(v, "kind", json_string(verdict_name(res->kind)));
   json_object_set_new(v, "words", json_string(res->words));
@@ -1182,7 +1229,12 @@ gs_status stage_write_best(const stage_run *r, const stage_result *res, const ch
     json_array_append_new(pv, q);
   }
   json_object_set_new(v, "points", pv);
-  json_object_set_new(j, "verdict", v);
+  return v;
+}
+
+/* best.json's "seed_reference": the seed's design and its verdict. */
+static json_t *jseed(const stage_result *res)
+{
   json_t *sd = json_object();
   json_object_set_new(sd, "design", jdesign(&res->seed));
   json_object_set_new(sd, "feasible", json_boolean(res->seed_feasible));
@@ -1190,7 +1242,12 @@ gs_status stage_write_best(const stage_run *r, const stage_result *res, const ch
   json_object_set_new(sd, "objective_dB", jreal(res->seed_objective));
   json_object_set_new(sd, "kind", json_string(verdict_name(res->seed_kind)));
   json_object_set_new(sd, "words", json_string(res->seed_words));
-  json_object_set_new(j, "seed_reference", sd);
+  return sd;
+}
+
+/* best.json's "stages": budget, counts, time and note of each stage. */
+static json_t *jstages(const stage_result *res)
+{
   json_t *sa = json_array();
   for (int k = 0; k < STAGE_COUNT; k++) {
     const stage_report *p = &res->stage[k];
@@ -1206,7 +1263,13 @@ gs_status stage_write_best(const stage_run *r, const stage_result *res, const ch
     json_object_set_new(q, "note", json_string(p->note));
     json_array_append_new(sa, q);
   }
-  json_object_set_new(j, "stages", sa);
+  return sa;
+}
+
+/* best.json's "candidates": each confirmed candidate's levels, the chosen
+ * one marked. */
+static json_t *jcandidates(const stage_result *res)
+{
   json_t *ca = json_array();
   for (int k = 0; k < res->ncand; k++) {
     const stage_candidate *c = &res->cand[k];
@@ -1222,11 +1285,13 @@ gs_status stage_write_best(const stage_run *r, const stage_result *res, const ch
     json_object_set_new(q, "chosen", json_boolean(k == res->chosen));
     json_array_append_new(ca, q);
   }
-  json_object_set_new(j, "candidates", ca);
-  json_object_set_new(j, "ties_within_scatter", json_integer(res->ties));
-  json_object_set_new(j, "coverage", json_string(res->coverage));
-  json_object_set_new(j, "unexplored_variables", json_integer(res->unexplored));
+  return ca;
+}
 
+/* j written to path atomically (fileio.h), indented, reals to 17 digits;
+ * j is released. */
+static gs_status write_json(json_t *j, const char *path, gs_error *err)
+{
   fileio_atomic *a = fileio_open(path, err);
   if (!a) {
     json_decref(j);
@@ -1239,4 +1304,25 @@ gs_status stage_write_best(const stage_run *r, const stage_result *res, const ch
     return gs_error_set(err, GS_EIO, "%s: cannot write", path);
   }
   return fileio_commit(a, err);
+}
+
+gs_status stage_write_best(const stage_run *r, const stage_result *res, const char *path,
+                           gs_error *err)
+{
+  gs_status st = write_base_best(r, res, path, err);
+  if (st != GS_OK) return st;
+  /* the staged fields added to what opt_write_best wrote, read back */
+  json_error_t je;
+  json_t *j = json_load_file(path, 0, &je);
+  if (!j) return gs_error_set(err, GS_EIO, "%s: cannot read back: %s", path, je.text);
+  json_object_set_new(j, "objective_nominal_dB", jreal(res->nominal));
+  json_object_set_new(j, "fidelity", json_string(r->fid_text[RUN_CONFIRM]));
+  json_object_set_new(j, "verdict", jverdict(res));
+  json_object_set_new(j, "seed_reference", jseed(res));
+  json_object_set_new(j, "stages", jstages(res));
+  json_object_set_new(j, "candidates", jcandidates(res));
+  json_object_set_new(j, "ties_within_scatter", json_integer(res->ties));
+  json_object_set_new(j, "coverage", json_string(res->coverage));
+  json_object_set_new(j, "unexplored_variables", json_integer(res->unexplored));
+  return write_json(j, path, err);
 }
