@@ -186,25 +186,12 @@ void study_sweep_destroy(study_sweep *sw)
   gs_free(sw);
 }
 
-gs_status study_sweep_run(const gs_params *base, const study_axis *ax, int naxes, int supports,
-                          const study_setup *s, study_sweep **out, gs_error *err)
+/* Every value of every axis accepted by cfg_set on its own (on a copy of
+ * base): a bad key or value is a usage error (GS_EINPUT), not an invalid
+ * grid point. */
+static gs_status check_values(const gs_params *base, const study_axis *ax, int naxes,
+                              gs_error *err)
 {
-  gs_status st = GS_OK;
-  gs_params *pp = NULL;
-  study_req *req = NULL;
-  study_sweep *sw = NULL;
-  int *link = NULL; /* row -> its request, -1 for invalid points */
-  *out = NULL;
-  if (naxes < 1 || naxes > STUDY_MAX_AXES)
-    return gs_error_set(err, GS_EINPUT, "sweep: expected 1 to %d --vary options, found %d",
-                        STUDY_MAX_AXES, naxes);
-  if (!(supports & STUDY_BOTH)) return gs_error_set(err, GS_EINPUT, "sweep: no support selected");
-  long npts = 0;
-  if ((st = study_grid_count(ax, naxes, STUDY_MAX_POINTS, &npts, err)) != GS_OK) return st;
-  int nsup = (supports & STUDY_RIGID ? 1 : 0) + (supports & STUDY_GES ? 1 : 0);
-
-  /* every value must be accepted by cfg_set on its own: a bad key or value
-   * is a usage error, not an invalid grid point */
   for (int a = 0; a < naxes; a++)
     for (int v = 0; v < ax[a].count; v++) {
       gs_params q = *base;
@@ -215,23 +202,17 @@ gs_status study_sweep_run(const gs_params *base, const study_axis *ax, int naxes
       if (cfg_set(&q, assign, "--vary", &e) != GS_OK)
         return gs_error_set(err, GS_EINPUT, "%s", e.msg);
     }
+  return GS_OK;
+}
 
-  sw = gs_calloc(1, sizeof *sw);
-  if (sw) sw->axis = gs_malloc((size_t)naxes * sizeof *sw->axis);
-  if (sw) sw->row = gs_calloc((size_t)(npts * nsup), sizeof *sw->row);
-  pp = gs_malloc((size_t)npts * sizeof *pp);
-  req = gs_calloc((size_t)(npts * nsup), sizeof *req);
-  link = gs_malloc((size_t)(npts * nsup) * sizeof *link);
-  if (!sw || !sw->axis || !sw->row || !pp || !req || !link) {
-    st = gs_error_set(err, GS_ENOMEM, "sweep: out of memory (%ld points)", npts);
-    goto cleanup;
-  }
-  memcpy(sw->axis, ax, (size_t)naxes * sizeof *ax);
-  sw->naxes = naxes;
-  sw->supports = supports;
-  sw->npoints = npts;
-  sw->nrows = (int)(npts * nsup);
-
+/* The rows of the npts grid points (nsup supports each, rigid first) into
+ * sw->row, each point's config into pp, and one request per valid row into
+ * req, with link[row] its request or -1 (an invalid point: the reason is in
+ * the row).  The number of requests. */
+static int grid_requests(const gs_params *base, const study_axis *ax, int naxes, int supports,
+                         int nsup, long npts, study_sweep *sw, gs_params *pp, study_req *req,
+                         int *link)
+{
   int nreq = 0;
   for (long k = 0; k < npts; k++) {
     int idx[STUDY_MAX_AXES];
@@ -266,7 +247,13 @@ gs_status study_sweep_run(const gs_params *base, const study_axis *ax, int naxes
       link[r0 + j] = nreq++;
     }
   }
-  st = study_evaluate(s, study_hash(base), "sweep", nreq, req, err);
+  return nreq;
+}
+
+/* The answered requests back into their rows (status, served, result,
+ * reason); a request not answered reads GS_EINTR. */
+static void collect_rows(study_sweep *sw, const study_req *req, const int *link)
+{
   for (int i = 0; i < sw->nrows; i++) {
     study_row *row = &sw->row[i];
     row->status = GS_OK;
@@ -277,6 +264,45 @@ gs_status study_sweep_run(const gs_params *base, const study_axis *ax, int naxes
     row->r = q->r;
     study_req_reason(q, row->reason, sizeof row->reason);
   }
+}
+
+gs_status study_sweep_run(const gs_params *base, const study_axis *ax, int naxes, int supports,
+                          const study_setup *s, study_sweep **out, gs_error *err)
+{
+  gs_status st = GS_OK;
+  gs_params *pp = NULL;
+  study_req *req = NULL;
+  study_sweep *sw = NULL;
+  int *link = NULL; /* row -> its request, -1 for invalid points */
+  *out = NULL;
+  if (naxes < 1 || naxes > STUDY_MAX_AXES)
+    return gs_error_set(err, GS_EINPUT, "sweep: expected 1 to %d --vary options, found %d",
+                        STUDY_MAX_AXES, naxes);
+  if (!(supports & STUDY_BOTH)) return gs_error_set(err, GS_EINPUT, "sweep: no support selected");
+  long npts = 0;
+  if ((st = study_grid_count(ax, naxes, STUDY_MAX_POINTS, &npts, err)) != GS_OK) return st;
+  int nsup = (supports & STUDY_RIGID ? 1 : 0) + (supports & STUDY_GES ? 1 : 0);
+  if ((st = check_values(base, ax, naxes, err)) != GS_OK) return st;
+
+  sw = gs_calloc(1, sizeof *sw);
+  if (sw) sw->axis = gs_malloc((size_t)naxes * sizeof *sw->axis);
+  if (sw) sw->row = gs_calloc((size_t)(npts * nsup), sizeof *sw->row);
+  pp = gs_malloc((size_t)npts * sizeof *pp);
+  req = gs_calloc((size_t)(npts * nsup), sizeof *req);
+  link = gs_malloc((size_t)(npts * nsup) * sizeof *link);
+  if (!sw || !sw->axis || !sw->row || !pp || !req || !link) {
+    st = gs_error_set(err, GS_ENOMEM, "sweep: out of memory (%ld points)", npts);
+    goto cleanup;
+  }
+  memcpy(sw->axis, ax, (size_t)naxes * sizeof *ax);
+  sw->naxes = naxes;
+  sw->supports = supports;
+  sw->npoints = npts;
+  sw->nrows = (int)(npts * nsup);
+
+  int nreq = grid_requests(base, ax, naxes, supports, nsup, npts, sw, pp, req, link);
+  st = study_evaluate(s, study_hash(base), "sweep", nreq, req, err);
+  collect_rows(sw, req, link);
   if (st == GS_OK || st == GS_EINTR) {
     *out = sw;
     sw = NULL;
