@@ -3,6 +3,7 @@
  * constraints.h for the normalised forms).
  */
 #include "optim/constraints.h"
+#include "base/units.h"
 #include "solve/qs.h"
 
 #include "physics/geometry.h"
@@ -45,7 +46,7 @@ gs_status con_evaluate(const gs_params *p, double max_load, opt_static_fn fn, vo
   if (room <= 0.0) room = 1.0;
   con_put(c, CON_FIT, (R + g->beam_thickness / 2.0 + g->groove_gap -
                        (g->outside_diameter / 2.0 - d->min_wall)) / room);
-  con_put(c, CON_SPAN, g->arc_count > 0 ? g->transition_angle * g->arc_count / (2.0 * M_PI) - 1.0
+  con_put(c, CON_SPAN, g->arc_count > 0 ? g->transition_angle * g->arc_count / (2.0 * GS_PI) - 1.0
                                         : 1.0);
   if (d->min_gap > 0.0) con_put(c, CON_GAP, 1.0 - g->groove_gap / d->min_gap);
   if (d->min_thickness > 0.0) con_put(c, CON_THICKNESS, 1.0 - g->beam_thickness / d->min_thickness);

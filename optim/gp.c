@@ -3,6 +3,7 @@
  * (see gp.h for the model and its sources).
  */
 #include "optim/gp.h"
+#include "base/units.h"
 
 #include "base/alloc.h"
 #include <lapacke.h>
@@ -79,7 +80,7 @@ static double neg_lml(unsigned nth, const double *th, double *grad, void *data)
     q += g->y[i] * g->alpha[i];
     ld += log(g->L[(size_t)i + (size_t)i * (size_t)g->n]);
   }
-  return 0.5 * q + ld + 0.5 * g->n * log(2.0 * M_PI);
+  return 0.5 * q + ld + 0.5 * g->n * log(2.0 * GS_PI);
 }
 
 gs_status gp_fit(int n, int dim, const double *x, const double *y, double noise_floor,
@@ -213,7 +214,7 @@ void gp_predict(const gp_model *g, const double *x, double *mean, double *sd)
 
 double gp_norm_pdf(double z)
 {
-  return exp(-0.5 * z * z) / sqrt(2.0 * M_PI);
+  return exp(-0.5 * z * z) / sqrt(2.0 * GS_PI);
 }
 
 double gp_norm_cdf(double z)

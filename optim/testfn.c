@@ -3,6 +3,7 @@
  * a known optimum (see testfn.h).
  */
 #include "optim/testfn.h"
+#include "base/units.h"
 
 #include <math.h>
 #include <string.h>
@@ -17,7 +18,7 @@ double testfn_level(int n, double H, double Hp, double alpha, double load, doubl
   double dn = (double)n - 23.0;
   double dH = (H - 0.43e-3) / 0.1e-3;
   double dHp = (Hp - 0.9e-3) / 0.4e-3;
-  double da = (alpha - 2.7 * M_PI / 180.0) / (M_PI / 180.0);
+  double da = (alpha - 2.7 * GS_PI / 180.0) / (GS_PI / 180.0);
   return 70.0 + 0.05 * dn * dn + dH * dH + 0.5 * dHp * dHp + 0.3 * da * da + load_term(load) +
          2.0 * speed / 1000.0;
 }

@@ -135,7 +135,7 @@ typedef struct sm_spectrum {
   double *db;  /* dB re SIG_A0 (NaN for 0)   */
 } sm_spectrum;
 
-static void sm_spectrum_free(sm_spectrum *s)
+static void sm_spectrum_destroy(sm_spectrum *s)
 {
   gs_free(s->f);
   gs_free(s->db);
@@ -156,7 +156,7 @@ static int sm_spectrum_load(const char *dir, const char *sub, sm_spectrum *s)
   s->db = gs_malloc(SM_MAX_BINS * sizeof *s->db);
   if (!s->f || !s->db) {
     fclose(f);
-    sm_spectrum_free(s);
+    sm_spectrum_destroy(s);
     return -1;
   }
   char line[256];
@@ -171,7 +171,7 @@ static int sm_spectrum_load(const char *dir, const char *sub, sm_spectrum *s)
   }
   fclose(f);
   if (s->n == 0) {
-    sm_spectrum_free(s);
+    sm_spectrum_destroy(s);
     return 1;
   }
   return 0;
@@ -714,8 +714,8 @@ int report_summary_section(FILE *h, const char *dir, const gs_params *p, const j
     sm_spectra_figure(h, &ges, &rig, sm_num(s, "f_vc_Hz"));
     json_decref(s);
   }
-  sm_spectrum_free(&ges);
-  sm_spectrum_free(&rig);
+  sm_spectrum_destroy(&ges);
+  sm_spectrum_destroy(&rig);
   sm_forms(h, dir);
   sm_provenance(h, dir);
   fputs("<p class=\"note\">Levels: L = 20 log10(a_rms / a0), a0 = 9.81e-3 m/s&sup2; (seed paper eq. 7), "

@@ -55,6 +55,7 @@
  * level, 2 bad usage or input.
  */
 #include "cli/cli.h"
+#include "base/units.h"
 #include "base/alloc.h"
 #include "cli/help.h"
 #include "cli/optimise_staged.h"
@@ -115,7 +116,7 @@ void optimise_design_run(const gs_params *p, const opt_design *best, const char 
     o.max_memory_bytes = cli_memory_limit();
     fprintf(stderr, "gesopt optimise: design run %d/2: the chosen design on the %s support at "
                     "F_r = %.6g N, %.6g r/min\n", i + 1, subs[i], q->operating.radial_load,
-            q->operating.speed * 30.0 / M_PI);
+            q->operating.speed * 30.0 / GS_PI);
     gs_error e;
     gs_error_clear(&e);
     if (sim_run(q, &o, r, &e) != GS_OK) {
@@ -209,7 +210,7 @@ static void on_progress(void *ctx, const opt_progress *p)
   snprintf(tail, sizeof tail, "[%d designs evaluated; best %.4f dB%s at n=%d H=%.4f H'=%.4f alpha=%.3f; "
            "last %.4f dB]", p->evaluations, p->best, p->best_feasible ? "" : " (infeasible)",
            p->best_design.n, p->best_design.H * 1e3, p->best_design.Hp * 1e3,
-           p->best_design.alpha * 180.0 / M_PI, p->last);
+           p->best_design.alpha * 180.0 / GS_PI, p->last);
   /* s per design simulated by this process (0 after a resume that has
    * simulated nothing yet: not known, so no ETA rather than 0 s) */
   int known = p->sec_per_eval > 0.0 && p->simulations > 0;
@@ -470,7 +471,7 @@ static int optimise_print(const optimise_req *q, optimise_out *o)
   int write_ok = o->write_out && o->wst == GS_OK;
   if (res->found) {
     printf("best design: n = %d, H = %.4f mm, H' = %.4f mm, alpha = %.4f deg%s\n", res->best.n,
-           res->best.H * 1e3, res->best.Hp * 1e3, res->best.alpha * 180.0 / M_PI,
+           res->best.H * 1e3, res->best.Hp * 1e3, res->best.alpha * 180.0 / GS_PI,
            res->feasible ? "" : " (INFEASIBLE: no feasible design found)");
     printf("objective: %.4f dB (%s); %d evaluations, %d simulations, %d served from the store\n",
            res->objective, res->stop_reason, res->evaluations, res->simulations, res->served);

@@ -4,6 +4,7 @@
  * verdict against the rigid support.
  */
 #include "cli/optimise_staged.h"
+#include "base/units.h"
 
 #include "base/alloc.h"
 #include "optim/objective.h"
@@ -31,7 +32,7 @@ static void print_summary(const stage_result *r, const char *dir)
     const stage_candidate *c = &r->cand[j];
     printf("  %s n = %2d, H = %.4f mm, H' = %.4f mm, alpha = %.3f deg: confirmed %.2f dB",
            j == r->chosen ? "*" : " ", c->d.n, c->d.H * 1e3, c->d.Hp * 1e3,
-           c->d.alpha * 180.0 / M_PI, c->confirmed);
+           c->d.alpha * 180.0 / GS_PI, c->confirmed);
     if (c->samples > 0 || c->infeasible_samples > 0)
       printf(" (robust: +-%.2f dB over %d samples, %d infeasible)", c->sd, c->samples,
              c->infeasible_samples);
@@ -46,7 +47,7 @@ static void print_summary(const stage_result *r, const char *dir)
          "chosen design");
   for (int i = 0; i < r->npts; i++) {
     const stage_point_verdict *p = &r->point[i];
-    printf("  %8.0f %8.0f %9.2f %9.2f %9.2f  %s\n", p->load, p->speed * 60.0 / (2.0 * M_PI),
+    printf("  %8.0f %8.0f %9.2f %9.2f %9.2f  %s\n", p->load, p->speed * 60.0 / (2.0 * GS_PI),
            p->level_dB, p->rigid_dB, p->seed_dB, p->words);
   }
   printf("VERDICT over the envelope: the chosen design: %s (objective %.2f dB, rigid support "
@@ -133,7 +134,7 @@ static void print_best(const optimise_ctx *x, const stage_result *res, int write
 {
   if (!res->found) return;
   printf("best design: n = %d, H = %.4f mm, H' = %.4f mm, alpha = %.4f deg%s\n", res->best.n,
-         res->best.H * 1e3, res->best.Hp * 1e3, res->best.alpha * 180.0 / M_PI,
+         res->best.H * 1e3, res->best.Hp * 1e3, res->best.alpha * 180.0 / GS_PI,
          res->feasible ? "" : " (INFEASIBLE: no feasible design found)");
   printf("objective: %.4f dB (%s, confirmed at %s)\n", res->objective,
          obj_kind_name(x->p->design.objective), res->stage[2].fidelity);
