@@ -142,6 +142,13 @@ void design_set(opt_design *d, int var, double value)
   }
 }
 
+int design_free_index(const opt_space *s, int var)
+{
+  for (int j = 0; j < s->nfree; j++)
+    if (s->free_var[j] == var) return j;
+  return -1;
+}
+
 double design_to_unit(const opt_space *s, int var, double value)
 {
   double w = s->hi[var] - s->lo[var];

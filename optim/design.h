@@ -60,6 +60,9 @@ typedef struct opt_space {
 /* Design space from p->design (bounds, fixed flags) and p->ges (start).
  * GS_EINPUT for inverted or non-finite bounds, n_min < 1. */
 gs_status design_space_init(const gs_params *p, opt_space *s, gs_error *err);
+/* The position of variable var (opt_var) among s's free variables, -1
+ * when it is fixed. */
+int design_free_index(const opt_space *s, int var);
 
 /* Quantise / de-quantise (round half away from zero).  design_from_key
  * builds value = (steps / 10^4) x unit factor, the double the config

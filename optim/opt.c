@@ -4,6 +4,7 @@
  * strategies, and the run's outputs (see opt.h; shared/MODEL.md section 13).
  */
 #include "optim/opt.h"
+#include "base/units.h"
 #include "base/alloc.h"
 #include "base/util.h"
 
@@ -541,7 +542,7 @@ static double eval_design(opt_run *o, const opt_design *raw)
     }
   }
   logf_(o, "eval %d [%s] n=%d H=%.4f mm H'=%.4f mm alpha=%.4f deg: %.6f dB (%s)", rec->e.index,
-        o->phase, d.n, d.H * 1e3, d.Hp * 1e3, d.alpha * 180.0 / M_PI, f, status);
+        o->phase, d.n, d.H * 1e3, d.Hp * 1e3, d.alpha * 180.0 / GS_PI, f, status);
   report_progress(o, rec);
   if (cancelled(o) && o->stop == STOP_NONE) o->stop = STOP_CANCEL;
   return f;
@@ -993,7 +994,7 @@ void opt_history_row(FILE *f, int index, const opt_design *d, double objective,
                      const con_values *con, int feasible, const char *status)
 {
   fprintf(f, "%d,%d,%.4f,%.4f,%.4f", index, d->n, d->H * 1e3, d->Hp * 1e3,
-          d->alpha * 180.0 / M_PI);
+          d->alpha * 180.0 / GS_PI);
   csv_real(f, objective);
   for (int i = 0; i < CON_COUNT; i++) csv_real(f, con->set[i] ? con->g[i] : (double)NAN);
   const opt_static *s = &con->st;
@@ -1024,26 +1025,45 @@ gs_status opt_write_history(const opt_run *o, const char *path, gs_error *err)
   return fileio_commit(a, err);
 }
 
-static json_t *jreal(double v)
+json_t *opt_json_real(double v)
 {
   return isfinite(v) ? json_real(v) : json_null();
+}
+
+json_t *opt_json_design(const opt_design *d)
+{
+  json_t *o = json_object();
+  opt_key k = design_key(d);
+  json_object_set_new(o, "arc_count", json_integer(d->n));
+  json_object_set_new(o, "beam_thickness_mm", json_real(design_key_value(&k, OPT_H)));
+  json_object_set_new(o, "groove_gap_mm", json_real(design_key_value(&k, OPT_HP)));
+  json_object_set_new(o, "transition_angle_deg", json_real(design_key_value(&k, OPT_ALPHA)));
+  return o;
+}
+
+gs_status opt_json_write(json_t *j, const char *path, gs_error *err)
+{
+  fileio_atomic *a = fileio_open(path, err);
+  if (!a) {
+    json_decref(j);
+    return err ? err->code : GS_EIO;
+  }
+  int rc = json_dumpf(j, fileio_file(a), JSON_INDENT(2) | JSON_REAL_PRECISION(17));
+  json_decref(j);
+  if (rc != 0 || fputc('\n', fileio_file(a)) == EOF) {
+    fileio_abort(a);
+    return gs_error_set(err, GS_EIO, "%s: cannot write", path);
+  }
+  return fileio_commit(a, err);
 }
 
 gs_status opt_write_best(const opt_run *o, const opt_result *res, const char *path,
                          gs_error *err)
 {
   json_t *j = json_object();
-  json_t *d = json_object();
-  /* the grid decimals (design.h): read back by the config loader they give
-   * the very doubles the design was evaluated at */
-  opt_key bk = design_key(&res->best);
-  json_object_set_new(d, "arc_count", json_integer(res->best.n));
-  json_object_set_new(d, "beam_thickness_mm", json_real(design_key_value(&bk, OPT_H)));
-  json_object_set_new(d, "groove_gap_mm", json_real(design_key_value(&bk, OPT_HP)));
-  json_object_set_new(d, "transition_angle_deg", json_real(design_key_value(&bk, OPT_ALPHA)));
-  json_object_set_new(j, "design", d);
+  json_object_set_new(j, "design", opt_json_design(&res->best));
   json_object_set_new(j, "found", json_boolean(res->found));
-  json_object_set_new(j, "objective_dB", jreal(res->objective));
+  json_object_set_new(j, "objective_dB", opt_json_real(res->objective));
   json_object_set_new(j, "objective", json_string(obj_kind_name(o->base.design.objective)));
   json_object_set_new(j, "relative_to_rigid", json_boolean(o->base.design.relative_to_rigid));
   {
@@ -1070,13 +1090,13 @@ gs_status opt_write_best(const opt_run *o, const opt_result *res, const char *pa
     const opt_point_report *p = &res->point[i];
     json_t *q = json_object();
     json_object_set_new(q, "radial_load_N", json_real(p->load));
-    json_object_set_new(q, "speed_rpm", json_real(p->speed * 60.0 / (2.0 * M_PI)));
+    json_object_set_new(q, "speed_rpm", json_real(p->speed * 60.0 / (2.0 * GS_PI)));
     json_object_set_new(q, "weight", json_real(p->weight));
-    json_object_set_new(q, "level_dB", jreal(p->level_dB));
+    json_object_set_new(q, "level_dB", opt_json_real(p->level_dB));
     json_object_set_new(q, "steady", json_boolean(p->steady));
-    json_object_set_new(q, "rigid_level_dB", jreal(p->rigid_level_dB));
+    json_object_set_new(q, "rigid_level_dB", opt_json_real(p->rigid_level_dB));
     json_object_set_new(q, "rigid_steady", json_boolean(p->rigid_steady));
-    json_object_set_new(q, "reduction_dB", jreal(p->rigid_level_dB - p->level_dB));
+    json_object_set_new(q, "reduction_dB", opt_json_real(p->rigid_level_dB - p->level_dB));
     json_array_append_new(pts, q);
   }
   json_object_set_new(j, "points", pts);
@@ -1084,31 +1104,18 @@ gs_status opt_write_best(const opt_run *o, const opt_result *res, const char *pa
   for (int i = 0; i < CON_COUNT; i++) {
     if (!res->con.set[i]) continue;
     json_t *q = json_object();
-    json_object_set_new(q, "g", jreal(res->con.g[i]));
-    json_object_set_new(q, "margin", jreal(-res->con.g[i]));
+    json_object_set_new(q, "g", opt_json_real(res->con.g[i]));
+    json_object_set_new(q, "margin", opt_json_real(-res->con.g[i]));
     json_object_set_new(c, con_name(i), q);
   }
   if (res->con.static_done) {
-    json_object_set_new(c, "k_radial_N_per_m", jreal(res->con.st.k_radial));
-    json_object_set_new(c, "static_deflection_um", jreal(res->con.st.deflection * 1e6));
+    json_object_set_new(c, "k_radial_N_per_m", opt_json_real(res->con.st.k_radial));
+    json_object_set_new(c, "static_deflection_um", opt_json_real(res->con.st.deflection * 1e6));
     /* names of docs/model.md section "Beam stress and deflection" */
-    json_object_set_new(c, "beam_stress_checked_MPa", jreal(res->con.st.stress_max * 1e-6));
+    json_object_set_new(c, "beam_stress_checked_MPa", opt_json_real(res->con.st.stress_max * 1e-6));
     json_object_set_new(c, "design_stress_MPa",
-                        jreal(res->con.st.stress_max * o->base.design.dynamic_factor * 1e-6));
+                        opt_json_real(res->con.st.stress_max * o->base.design.dynamic_factor * 1e-6));
   }
   json_object_set_new(j, "constraints", c);
-  /* atomic (src/io/fileio.h): an earlier best.json stays whole when this
-   * write fails (full disk, unwritable folder, a folder in the way) */
-  fileio_atomic *a = fileio_open(path, err);
-  if (!a) {
-    json_decref(j);
-    return err ? err->code : GS_EIO;
-  }
-  int rc = json_dumpf(j, fileio_file(a), JSON_INDENT(2) | JSON_REAL_PRECISION(17));
-  json_decref(j);
-  if (rc != 0 || fputc('\n', fileio_file(a)) == EOF) {
-    fileio_abort(a);
-    return gs_error_set(err, GS_EIO, "%s: cannot write", path);
-  }
-  return fileio_commit(a, err);
+  return opt_json_write(j, path, err);
 }

@@ -81,6 +81,7 @@
 #include "physics/params.h"
 #include "optim/store.h"
 
+#include <jansson.h>
 #include <stdio.h>
 
 #define OPT_PENALTY_DB 200.0        /* objective floor of infeasible designs, dB */
@@ -189,6 +190,15 @@ gs_status opt_evaluate(opt_run *o, const opt_design *d, opt_eval_info *info, gs_
  * *feasible 1 or 0 (0 also when the static model fails for it).  GS_OK, or
  * a fatal status of the static evaluator. */
 gs_status opt_check(opt_run *o, const opt_design *d, int *feasible, gs_error *err);
+/* best.json pieces shared by the optimisers (opt.c, stage.c): a real, or
+ * null when it is not finite; a design as its grid decimals (design.h:
+ * read back by the config loader they give the very doubles the design
+ * was evaluated at); j written to path atomically (fileio.h: an earlier
+ * file stays whole when the write fails), indented, reals to 17 digits,
+ * with a final newline; j is released. */
+json_t *opt_json_real(double v);
+json_t *opt_json_design(const opt_design *d);
+gs_status opt_json_write(json_t *j, const char *path, gs_error *err);
 /* Allow `designs` more simulated designs from now (progress lines and the
  * budget stop use it). */
 void opt_set_budget(opt_run *o, int designs);

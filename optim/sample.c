@@ -42,9 +42,7 @@ gs_status sample_screen(const opt_space *s, int count, double *u, gs_error *err)
     gsl_qrng_get(q, x);
     memcpy(&u[i * d], x, (size_t)d * sizeof *x);
   }
-  int jn = -1;
-  for (int j = 0; j < d; j++)
-    if (s->free_var[j] == OPT_N) jn = j;
+  const int jn = design_free_index(s, OPT_N);
   if (jn >= 0) {
     int N = (int)(s->hi[OPT_N] - s->lo[OPT_N]) + 1;
     for (int i = 0; i < count; i++) {
@@ -67,9 +65,7 @@ cleanup:
 gs_status sample_screen_sliced(const opt_space *s, int count_per_n, unsigned seed, double *u,
                                gs_error *err)
 {
-  int d = s->nfree, m = count_per_n, jn = -1;
-  for (int j = 0; j < d; j++)
-    if (s->free_var[j] == OPT_N) jn = j;
+  const int d = s->nfree, m = count_per_n, jn = design_free_index(s, OPT_N);
   if (jn < 0 || m < 1)
     return gs_error_set(err, GS_EINPUT, "sample: sliced design needs n free and m >= 1");
   int N = (int)(s->hi[OPT_N] - s->lo[OPT_N]) + 1, T = N * m;

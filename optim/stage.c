@@ -3,6 +3,7 @@
  * confirmation, the verdict against the rigid support (see stage.h).
  */
 #include "optim/stage.h"
+#include "base/units.h"
 
 #include "base/alloc.h"
 #include "base/util.h"
@@ -79,7 +80,7 @@ const gs_params *stage_confirm_params(const stage_run *r)
 
 opt_design stage_seed_design(void)
 {
-  opt_design d = {24, 0.4e-3, 1.2e-3, 2.5 * M_PI / 180.0};
+  opt_design d = {24, 0.4e-3, 1.2e-3, 2.5 * GS_PI / 180.0};
   return d;
 }
 
@@ -300,10 +301,8 @@ static void grid_fill(const stage_run *r, int count, double *u)
 static gs_status to_boundary(stage_run *r, int count, double *u, int *moved, gs_error *err)
 {
   const opt_space *sp = &r->space;
-  int d = sp->nfree, jn = -1;
+  const int d = sp->nfree, jn = design_free_index(sp, OPT_N);
   *moved = 0;
-  for (int j = 0; j < d; j++)
-    if (sp->free_var[j] == OPT_N) jn = j;
   int *feas = gs_malloc((size_t)count * sizeof *feas);
   if (!feas) return gs_error_set(err, GS_ENOMEM, "optimise: out of memory");
   gs_status st = GS_OK;
@@ -360,8 +359,8 @@ static gs_status screen(stage_run *r, stage_report *rep, gs_error *err)
   const opt_space *sp = &r->space;
   int grid = r->base->design.screen_grid && sp->nfree > 0;
   int count = r->base->design.screen_designs;
-  int N = (int)(sp->hi[OPT_N] - sp->lo[OPT_N]) + 1, n_free = 0;
-  for (int j = 0; j < sp->nfree; j++) n_free |= sp->free_var[j] == OPT_N;
+  const int N = (int)(sp->hi[OPT_N] - sp->lo[OPT_N]) + 1;
+  const int n_free = design_free_index(sp, OPT_N) >= 0;
   if (grid) {
     long c = 1;
     for (int j = 0; j < sp->nfree; j++) c *= grid_levels(r, j);
@@ -906,7 +905,7 @@ static gs_status confirm(stage_run *r, stage_result *res, stage_report *rep, gs_
       c->confirmed = OPT_PENALTY_DB + OPT_PENALTY_SLOPE_DB * c->infeasible_samples / S;
     slog(r, "confirm: candidate %d n=%d H=%.4f mm H'=%.4f mm alpha=%.4f deg: %.4f dB (screening "
          "%.4f dB, surrogate %.4f dB)%s", j + 1, c->d.n, c->d.H * 1e3, c->d.Hp * 1e3,
-         c->d.alpha * 180.0 / M_PI, c->confirmed, c->observed, c->search_mean,
+         c->d.alpha * 180.0 / GS_PI, c->confirmed, c->observed, c->search_mean,
          robust ? " robust mean" : "");
   }
   gs_free(z);
@@ -1107,7 +1106,7 @@ gs_status stage_solve(stage_run *r, stage_result *res, gs_error *err)
   for (int j = 0; j < res->ncand; j++)
     if (j != res->chosen && res->cand[j].confirmed - c->confirmed <= res->scatter_dB) res->ties++;
   slog(r, "chosen: n=%d H=%.4f mm H'=%.4f mm alpha=%.4f deg, %.4f dB: %s", c->d.n, c->d.H * 1e3,
-       c->d.Hp * 1e3, c->d.alpha * 180.0 / M_PI, c->confirmed, res->words);
+       c->d.Hp * 1e3, c->d.alpha * 180.0 / GS_PI, c->confirmed, res->words);
 
 out:
   if (st == GS_EINTR) res->interrupted = 1;
@@ -1144,23 +1143,6 @@ gs_status stage_write_history(const stage_run *r, const char *path, gs_error *er
     fputc('\n', f);
   }
   return fileio_commit(a, err);
-}
-
-static json_t *jreal(double v)
-{
-  return isfinite(v) ? json_real(v) : json_null();
-}
-
-/* The grid decimals (design.h), which read back as the design's doubles. */
-static json_t *jdesign(const opt_design *d)
-{
-  json_t *o = json_object();
-  opt_key k = design_key(d);
-  json_object_set_new(o, "arc_count", json_integer(d->n));
-  json_object_set_new(o, "beam_thickness_mm", json_real(design_key_value(&k, OPT_H)));
-  json_object_set_new(o, "groove_gap_mm", json_real(design_key_value(&k, OPT_HP)));
-  json_object_set_new(o, "transition_angle_deg", json_real(design_key_value(&k, OPT_ALPHA)));
-  return o;
 }
 
 /* The confirmation run's best.json (opt_write_best) of the staged result:
@@ -1210,20 +1192,20 @@ static json_t *jverdict(const stage_result *res)
   json_t *v = json_object();
   json_object_set_new(v, "kind", json_string(verdict_name(res->kind)));
   json_object_set_new(v, "words", json_string(res->words));
-  json_object_set_new(v, "difference_dB", jreal(res->diff_dB));
-  json_object_set_new(v, "scatter_dB", jreal(res->scatter_dB));
-  json_object_set_new(v, "rigid_objective_dB", jreal(res->rigid_objective));
+  json_object_set_new(v, "difference_dB", opt_json_real(res->diff_dB));
+  json_object_set_new(v, "scatter_dB", opt_json_real(res->scatter_dB));
+  json_object_set_new(v, "rigid_objective_dB", opt_json_real(res->rigid_objective));
   json_object_set_new(v, "against_seed", json_string(res->seed_vs_best));
   json_t *pv = json_array();
   for (int i = 0; i < res->npts; i++) {
     const stage_point_verdict *p = &res->point[i];
     json_t *q = json_object();
     json_object_set_new(q, "radial_load_N", json_real(p->load));
-    json_object_set_new(q, "speed_rpm", json_real(p->speed * 60.0 / (2.0 * M_PI)));
-    json_object_set_new(q, "level_dB", jreal(p->level_dB));
-    json_object_set_new(q, "rigid_level_dB", jreal(p->rigid_dB));
-    json_object_set_new(q, "seed_level_dB", jreal(p->seed_dB));
-    json_object_set_new(q, "difference_dB", jreal(p->diff_dB));
+    json_object_set_new(q, "speed_rpm", json_real(p->speed * 60.0 / (2.0 * GS_PI)));
+    json_object_set_new(q, "level_dB", opt_json_real(p->level_dB));
+    json_object_set_new(q, "rigid_level_dB", opt_json_real(p->rigid_dB));
+    json_object_set_new(q, "seed_level_dB", opt_json_real(p->seed_dB));
+    json_object_set_new(q, "difference_dB", opt_json_real(p->diff_dB));
     json_object_set_new(q, "kind", json_string(verdict_name(p->kind)));
     json_object_set_new(q, "words", json_string(p->words));
     json_array_append_new(pv, q);
@@ -1236,10 +1218,10 @@ static json_t *jverdict(const stage_result *res)
 static json_t *jseed(const stage_result *res)
 {
   json_t *sd = json_object();
-  json_object_set_new(sd, "design", jdesign(&res->seed));
+  json_object_set_new(sd, "design", opt_json_design(&res->seed));
   json_object_set_new(sd, "feasible", json_boolean(res->seed_feasible));
   json_object_set_new(sd, "status", json_string(res->seed_status));
-  json_object_set_new(sd, "objective_dB", jreal(res->seed_objective));
+  json_object_set_new(sd, "objective_dB", opt_json_real(res->seed_objective));
   json_object_set_new(sd, "kind", json_string(verdict_name(res->seed_kind)));
   json_object_set_new(sd, "words", json_string(res->seed_words));
   return sd;
@@ -1259,7 +1241,7 @@ static json_t *jstages(const stage_result *res)
     json_object_set_new(q, "simulated_designs", json_integer(p->simulated));
     json_object_set_new(q, "simulations_run", json_integer(p->simulations));
     json_object_set_new(q, "served_from_store", json_integer(p->served));
-    json_object_set_new(q, "wall_s", jreal(p->wall_s));
+    json_object_set_new(q, "wall_s", opt_json_real(p->wall_s));
     json_object_set_new(q, "note", json_string(p->note));
     json_array_append_new(sa, q);
   }
@@ -1274,36 +1256,18 @@ static json_t *jcandidates(const stage_result *res)
   for (int k = 0; k < res->ncand; k++) {
     const stage_candidate *c = &res->cand[k];
     json_t *q = json_object();
-    json_object_set_new(q, "design", jdesign(&c->d));
-    json_object_set_new(q, "screening_dB", jreal(c->observed));
-    json_object_set_new(q, "surrogate_dB", jreal(c->search_mean));
-    json_object_set_new(q, "confirmed_dB", jreal(c->confirmed));
-    json_object_set_new(q, "nominal_dB", jreal(c->nominal));
-    json_object_set_new(q, "robust_sd_dB", jreal(c->sd));
+    json_object_set_new(q, "design", opt_json_design(&c->d));
+    json_object_set_new(q, "screening_dB", opt_json_real(c->observed));
+    json_object_set_new(q, "surrogate_dB", opt_json_real(c->search_mean));
+    json_object_set_new(q, "confirmed_dB", opt_json_real(c->confirmed));
+    json_object_set_new(q, "nominal_dB", opt_json_real(c->nominal));
+    json_object_set_new(q, "robust_sd_dB", opt_json_real(c->sd));
     json_object_set_new(q, "tolerance_samples", json_integer(c->samples));
     json_object_set_new(q, "infeasible_samples", json_integer(c->infeasible_samples));
     json_object_set_new(q, "chosen", json_boolean(k == res->chosen));
     json_array_append_new(ca, q);
   }
   return ca;
-}
-
-/* j written to path atomically (fileio.h), indented, reals to 17 digits;
- * j is released. */
-static gs_status write_json(json_t *j, const char *path, gs_error *err)
-{
-  fileio_atomic *a = fileio_open(path, err);
-  if (!a) {
-    json_decref(j);
-    return err ? err->code : GS_EIO;
-  }
-  int rc = json_dumpf(j, fileio_file(a), JSON_INDENT(2) | JSON_REAL_PRECISION(17));
-  json_decref(j);
-  if (rc != 0 || fputc('\n', fileio_file(a)) == EOF) {
-    fileio_abort(a);
-    return gs_error_set(err, GS_EIO, "%s: cannot write", path);
-  }
-  return fileio_commit(a, err);
 }
 
 gs_status stage_write_best(const stage_run *r, const stage_result *res, const char *path,
@@ -1315,7 +1279,7 @@ gs_status stage_write_best(const stage_run *r, const stage_result *res, const ch
   json_error_t je;
   json_t *j = json_load_file(path, 0, &je);
   if (!j) return gs_error_set(err, GS_EIO, "%s: cannot read back: %s", path, je.text);
-  json_object_set_new(j, "objective_nominal_dB", jreal(res->nominal));
+  json_object_set_new(j, "objective_nominal_dB", opt_json_real(res->nominal));
   json_object_set_new(j, "fidelity", json_string(r->fid_text[RUN_CONFIRM]));
   json_object_set_new(j, "verdict", jverdict(res));
   json_object_set_new(j, "seed_reference", jseed(res));
@@ -1324,5 +1288,5 @@ gs_status stage_write_best(const stage_run *r, const stage_result *res, const ch
   json_object_set_new(j, "ties_within_scatter", json_integer(res->ties));
   json_object_set_new(j, "coverage", json_string(res->coverage));
   json_object_set_new(j, "unexplored_variables", json_integer(res->unexplored));
-  return write_json(j, path, err);
+  return opt_json_write(j, path, err);
 }

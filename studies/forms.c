@@ -2,6 +2,7 @@
  * forms.c - the model-form spread of one design (forms.h).
  */
 #include "studies/forms.h"
+#include "base/units.h"
 
 #include "io/fileio.h"
 
@@ -34,7 +35,7 @@ gs_status forms_spread_run(const gs_params *p, const study_setup *s, forms_sprea
   req[FORMS_COUNT].p = &ps[FORMS_COUNT];
   req[FORMS_COUNT].support = SUPPORT_RIGID;
   out->load_N = p->operating.radial_load;
-  out->speed_rpm = p->operating.speed * 30.0 / M_PI;
+  out->speed_rpm = p->operating.speed * 30.0 / GS_PI;
   const gs_status st = study_evaluate(s, study_hash(p), "forms", FORMS_COUNT + 1, req, err);
   if (st != GS_OK) return st;
   const study_req *rr = &req[FORMS_COUNT];
