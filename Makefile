@@ -33,7 +33,7 @@ PACKAGES := build-essential pkg-config libnlopt-dev libsundials-dev \
             libsuitesparse-dev liblapack-dev liblapacke-dev libfftw3-dev \
             libyaml-dev libjansson-dev libsqlite3-dev libcriterion-dev \
             gnuplot-nox libopenmpi-dev openmpi-bin clang libclang-rt-14-dev \
-            valgrind python3 libgsl-dev
+            valgrind python3 libgsl-dev time
 
 WARN    := -Wall -Wextra -Wshadow -Wconversion -Wdouble-promotion \
            -Wstrict-prototypes -Wmissing-prototypes \
