@@ -84,7 +84,7 @@ ges:
 
 ring:
   flexure: modal                             # outer ring flexure: modal (modes with inertia) | quasi_static (condensed on the contact loads) | rigid [-]
-  modes: 12                                  # K: flexural modes k = 2..K of the modal and quasi_static rings; K >= n/2 resolves the beams [-]
+  modes: 12                                  # K: flexural modes k = 2..K of the modal and quasi_static rings; the model raises it to ceil(n/2) for n beams (K >= n/2 resolves the beams) [-]
   damping_ratio: 0.02                        # modal damping ratio zeta_k of each flexural mode [-]
   outer_ring_mass_kg: 0                      # outer ring (plus sleeve) mass (0 = from the geometry) [kg]
   sleeve_integrated: true                    # the GES sleeve adds to the ring section (no effect when t_s = 0)

@@ -16,6 +16,7 @@
 #include "base/units.h"
 #include "base/version.h"
 #include "optim/constraints.h"
+#include "physics/ring.h"
 #include "signal/sig.h"
 
 #include <math.h>
@@ -271,8 +272,10 @@ static void sm_design(FILE *h, const gs_params *p, const json_t *cfg, const json
   const char *coup = sm_cfg_text(cfg, "ges", "coupling", b3, sizeof b3);
   fprintf(h, "<tr><th>model form</th><td>model.dof = %s", dof ? dof : "planar");
   fprintf(h, ", ring.flexure = %s", flex ? flex : "modal (only form of this version)");
-  fprintf(h, ", ges.coupling = %s, ring.modes = %d, model.slices = %d</td></tr>\n",
-          coup ? coup : "beam (only form of this version)", p->ring.modes, p->model.slices);
+  fprintf(h, ", ges.coupling = %s, ring modes K = %d (ring.modes = %d, at least n/2), "
+             "model.slices = %d</td></tr>\n",
+          coup ? coup : "beam (only form of this version)", ring_mode_count(p), p->ring.modes,
+          p->model.slices);
   fprintf(h, "<tr><th>operating point</th><td>F_r = %.6g N, n_i = %.6g r/min, load angle %.4g deg, "
              "misalignment %.4g deg</td></tr>\n",
           p->operating.radial_load, p->operating.speed * 30.0 / GS_PI,

@@ -6,6 +6,7 @@
  * test_lube.c, test_cage.c, test_ges.c and test_ring.c. */
 #include "io/config.h"
 #include "physics/model.h"
+#include "physics/ring.h"
 #include "solve/model_jac.h"
 #include "solve/qs.h"
 
@@ -405,6 +406,7 @@ Test(model_layout, rigid_and_ges)
   model_destroy(m);
   p = defaults(SUPPORT_GES);
   p.ring.modes = 7;
+  p.ges.arc_count = 12; /* K = 7 >= n/2 = 6: kept (ring_mode_count) */
   cr_assert_eq(model_create(&p, &m, &e), GS_OK, "%s", e.msg);
   L = model_get_layout(m);
   cr_assert_eq(L->n, 5 * Z + 6 + 4 + 4 + 4 * 6);
@@ -420,6 +422,33 @@ Test(model_layout, rigid_and_ges)
   model_destroy(m);
 }
 
+/* MODEL.md section 8: the flexure must resolve the support spacing,
+ * K >= n/2.  ring.modes is raised to ceil(n/2) (ring_mode_count), never
+ * lowered; the layout carries 4 (K - 1) modal states; a rigid ring has
+ * none whatever n. */
+Test(model_layout, ring_modes_follow_the_beams)
+{
+  static const struct { int n, modes, K; } c[] = {
+      {16, 12, 12}, {24, 12, 12}, {25, 12, 13}, {26, 12, 13}, {32, 12, 16},
+      {32, 20, 20}, {96, 2, 48}, {3, 2, 2}};
+  for (size_t i = 0; i < sizeof c / sizeof c[0]; i++) {
+    gs_params p = defaults(SUPPORT_GES);
+    p.ges.arc_count = c[i].n;
+    p.ges.transition_angle = 0.25 * (2.0 * M_PI / c[i].n); /* a beam span > 0 at any n */
+    p.ring.modes = c[i].modes;
+    cr_assert_eq(ring_mode_count(&p), c[i].K, "n %d, ring.modes %d", c[i].n, c[i].modes);
+    model *m = NULL;
+    gs_error e;
+    cr_assert_eq(model_create(&p, &m, &e), GS_OK, "n %d: %s", c[i].n, e.msg);
+    const model_layout *L = model_get_layout(m);
+    cr_assert_eq(L->nmodes, c[i].K - 1, "n %d", c[i].n);
+    cr_assert_eq(L->n, L->outer + 4 + 4 * (c[i].K - 1), "n %d", c[i].n);
+    model_destroy(m);
+    p.ring.flexure = RING_RIGID;
+    cr_assert_eq(ring_mode_count(&p), 1, "rigid ring, n %d", c[i].n);
+  }
+}
+
 /* The structured Jacobian (per-roller contributions, modal columns by the
  * chain rule, stop and beams analytic) equals the plain
  * forward-difference Jacobian of model_rhs with the same increments
@@ -430,7 +459,7 @@ Test(model_assembly, structured_jacobian_matches_plain_fd, .timeout = 60)
 {
   for (int s = 0; s < 3; s++) {
     gs_params p = defaults(s ? SUPPORT_GES : SUPPORT_RIGID);
-    p.ring.modes = 5;
+    p.ring.modes = 12; /* K = n/2 for the default n = 24 (ring_mode_count) */
     if (s == 2) p.ges.groove_gap = 1.3e-6; /* the travel stop engages */
     p.cage.hydrodynamic_pocket = 1;
     model *m = NULL;
@@ -492,7 +521,11 @@ Test(model_assembly, structured_jacobian_matches_plain_fd, .timeout = 60)
       }
     }
     cr_log_info("support %d: worst %g at (%d, %d)", s, worst, wi, wc);
-    cr_assert_lt(worst, 1e-5, "support %d: largest column-relative difference %g at (%d, %d): %g vs %g",
+    /* modal columns: the structured Jacobian differentiates along w by the
+     * chain rule, the plain one perturbs a_k, b_k; the two increments
+     * differ, so their truncation errors do (measured at K = 12: 1.0e-5
+     * on the GES, 1.5e-5 with the stop; a wrong entry is off by O(1)) */
+    cr_assert_lt(worst, 2e-5, "support %d: largest column-relative difference %g at (%d, %d): %g vs %g",
                  s, worst, wi, wc, wj, wd);
     free(in);
     free(rows);

@@ -72,7 +72,7 @@ static gs_status stiffness_compute(const gs_params *p, stiffness_report *s, gs_e
   st = con_evaluate(p, s->load_max, opt_static_ges, NULL, &s->con, err);
   if (st != GS_OK) return st;
 
-  st = ring_init(p, &s->ring, err);
+  st = ring_init_model(p, &s->ring, err);
   if (st != GS_OK) return st;
   for (int k = 0; k <= GS_MAX_MODES; k++) s->free_Hz[k] = s->ring.omega_free[k] / (2.0 * GS_PI);
   st = ring_supported_modes(&s->ring, g, &s->beam, s->supported_Hz, &s->nsupported, err);

@@ -56,6 +56,13 @@ gs_status cfg_get(const gs_params *p, const char *key, double *value,
  * (new reference). */
 json_t *cfg_to_json(const gs_params *p);
 
+/* The model's revision, hashed into cfg_model_hash: bumped by a change of
+ * the code that gives a design other results under the same config keys.
+ *   1  up to 2026-12-20
+ *   2  the ring keeps at least ceil(n/2) modes (ring_mode_count): designs
+ *      with n > 2 ring.modes (n > 24 at the defaults) changed */
+#define GS_MODEL_REVISION 2
+
 /* A stable 64-bit hash of every model and solver setting that changes a
  * simulation result (everything but the design variables, the operating
  * point, the support kind, the envelope and the optimiser settings).  Used by

@@ -28,6 +28,9 @@
  * two's complement, strings with their terminating NUL, all little-endian,
  * in table order - so the hash is stable across runs and machines, and it
  * changes when a key is added, renamed or its unit changed (as it should).
+ * GS_MODEL_REVISION (config.h) is hashed first: a change of the model that
+ * gives a design other results under the same keys bumps it, so a store
+ * written before it is refused instead of serving the old levels.
  */
 #include "io/config_impl.h"
 #include "base/units.h"
@@ -235,7 +238,8 @@ const cfg_key cfg_schema[] = {
      "outer ring flexure: modal (modes with inertia) | quasi_static (condensed on the contact "
      "loads) | rigid"),
   KI("ring.modes", 2, GS_MAX_MODES, 0, ring.modes, 12,
-     "K: flexural modes k = 2..K of the modal and quasi_static rings; K >= n/2 resolves the beams"),
+     "K: flexural modes k = 2..K of the modal and quasi_static rings; the model raises it to "
+     "ceil(n/2) for n beams (K >= n/2 resolves the beams)"),
   KD("ring.damping_ratio", "", 1.0, 0, 2, 0, ring.damping_ratio, 0.02,
      "modal damping ratio zeta_k of each flexural mode"),
   KD("ring.outer_ring_mass_kg", "kg", 1.0, 0, 1000, 0, ring.outer_ring_mass, 0,
@@ -782,6 +786,7 @@ static unsigned long long fnv_u64(unsigned long long h, uint64_t v)
 unsigned long long cfg_model_hash(const gs_params *p)
 {
   unsigned long long h = 14695981039346656037ULL;
+  h = fnv_u64(h, (uint64_t)GS_MODEL_REVISION);
   for (size_t i = 0; i < cfg_nkeys; i++) {
     const cfg_key *k = &cfg_schema[i];
     if (k->flags & NOHASH) continue;

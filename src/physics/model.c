@@ -425,7 +425,7 @@ static gs_status create_support(model *m, gs_error *err)
   L->cage = m->stride * m->Z;
   L->inner = L->cage + 6;
   if (m->ges) {
-    if ((st = ring_init(p, &m->ring, err)) != GS_OK) return st;
+    if ((st = ring_init_model(p, &m->ring, err)) != GS_OK) return st;
     if ((st = ges_beam_init(&p->ges, &m->beam, err)) != GS_OK) return st;
     m->K = m->ring.K;
     m->nm = m->K - 1;

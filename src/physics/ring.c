@@ -31,6 +31,14 @@
 #include <math.h>
 #include <stdlib.h>
 
+int ring_mode_count(const gs_params *p)
+{
+  if (p->ring.flexure == RING_RIGID) return 1;
+  if (p->ring.modes < 2) return p->ring.modes; /* 1: rigid ring; < 1: refused */
+  const int half = (p->ges.arc_count + 1) / 2;
+  return p->ring.modes > half ? p->ring.modes : half;
+}
+
 gs_status ring_init(const gs_params *p, ring_modes *r, gs_error *err)
 {
   const bearing_params *bp = &p->bearing;
@@ -106,6 +114,13 @@ static void trig_next(ring_trig *t)
   t->s0 = t->s1;
   t->c1 = c2;
   t->s1 = s2;
+}
+
+gs_status ring_init_model(const gs_params *p, ring_modes *r, gs_error *err)
+{
+  gs_params q = *p;
+  q.ring.modes = ring_mode_count(p);
+  return ring_init(&q, r, err);
 }
 
 void ring_modal_load(const ring_modes *r, double theta, double Fr, double Ft, double *Qa,

@@ -748,6 +748,7 @@ gs_status sim_run(const gs_params *p, const sim_options *opt, sim_result *r, gs_
   r->support = p->model.support;
   r->ring_flexure = p->ring.flexure;
   r->ges_coupling = p->ges.coupling;
+  r->ring_modes = ring_mode_count(p);
   R.p = p;
   R.opt = opt;
   R.t0_wall = gs_monotonic_s();

@@ -85,6 +85,7 @@ typedef struct sim_result {
   long jac_rhs_equiv;          /* Jacobian cost in full rhs evaluations    */
   int support;                 /* the run's support_kind, ring_flexure and */
   int ring_flexure, ges_coupling; /* ges_coupling (params.h): its model form */
+  int ring_modes;              /* K used (ring_mode_count; 1 rigid ring)    */
   long flexure_solves;         /* quasi-static ring: condensations, and    */
   long flexure_iterations;     /* their Newton iterations (0 otherwise)    */
   /* spatial model (model.dof = spatial; zero in the planar model) */

@@ -120,6 +120,7 @@ json_t *sim_result_json(const sim_result *r)
     if (r->support == SUPPORT_GES) {
       json_object_set_new(f, "ring_flexure", json_string(ring_flexure_name(r->ring_flexure)));
       json_object_set_new(f, "ges_coupling", json_string(ges_coupling_name(r->ges_coupling)));
+      json_object_set_new(f, "ring_modes", json_integer(r->ring_modes));
     }
     json_object_set_new(j, "model_form", f);
   }
