@@ -18,7 +18,8 @@
  *      (one nominal cage revolution, about 13.7 ms: not steady, on
  *      purpose) in the rollers Z (10, 20, 40, roller diameter 4 mm so that
  *      40 fit on the pitch circle), the slices N_s (5, 10, 20) and the ring
- *      modes K (4, 12, 24), each against the default;
+ *      modes K (12, 16, 24: the model keeps K >= n/2 = 12, ring_mode_count),
+ *      each against the smallest of its series;
  *   3. the default envelope (9 points, GES, the default design) on 1 and 2
  *      OpenMP threads (par_evaluate): wall times, parallel efficiency
  *      T1 / (2 T2), and the objective of the default optimisation
@@ -261,7 +262,7 @@ static int scaling(int quick)
          "us/step", "us/rhs", "ratio/step");
   static const scale_pt pts[] = {{"Z (D = 4 mm)", 10}, {"Z (D = 4 mm)", 20}, {"Z (D = 4 mm)", 40},
                                  {"N_s slices", 5},    {"N_s slices", 10},   {"N_s slices", 20},
-                                 {"K ring modes", 4},  {"K ring modes", 12}, {"K ring modes", 24}};
+                                 {"K ring modes", 12}, {"K ring modes", 16}, {"K ring modes", 24}};
   double ref = (double)NAN;
   for (size_t i = 0; i < sizeof pts / sizeof pts[0]; i++) {
     if (quick && pts[i].what[0] == 'N') continue;
