@@ -246,6 +246,40 @@ Test(ges_beam, stress_scan_equals_internal_forces)
   cr_assert_lt(helpers_relerr(ges_beam_stress_max(&b, c * uy, s * uy), ref), 1e-10);
 }
 
+/* The stress bound the probe prunes with is an upper bound of the scan
+ * for end displacements in every direction, on three designs (the box's
+ * corners in n, H, alpha), and it is attained for the pure bisector
+ * translation (N and M both largest at the span's ends: the bound is
+ * exact there, up to its 1e-9 rounding allowance); the skip only pays
+ * when it is tight, so its worst ratio to the scan is asserted too. */
+Test(ges_beam, stress_bound_is_an_upper_bound)
+{
+  static const double d[][3] = {{24, 0.4e-3, 2.5}, {16, 0.2e-3, 1.0}, {32, 0.8e-3, 5.0}};
+  for (int c = 0; c < 3; c++) {
+    ges_params g = default_design();
+    g.arc_count = (int)d[c][0];
+    g.beam_thickness = d[c][1];
+    g.transition_angle = d[c][2] * M_PI / 180.0;
+    ges_beam b;
+    gs_error e;
+    cr_assert_eq(ges_beam_init(&g, &b, &e), GS_OK, "%s", e.msg);
+    double worst = 0.0;
+    for (int k = 0; k < 360; k++) {
+      const double a = (double)k * M_PI / 180.0, u = 1e-6 * (1.0 + 0.5 * sin(7.0 * a));
+      const double ur = u * cos(a), ut = u * sin(a);
+      const double smax = ges_beam_stress_max(&b, ur, ut), bound = ges_beam_stress_bound(&b, ur, ut);
+      cr_assert_geq(bound, smax, "design %d, direction %d deg: bound %.17g < %.17g", c, k, bound,
+                    smax);
+      worst = fmax(worst, bound / smax);
+    }
+    cr_log_info("design %d: bound / scan at most %.3f", c, worst);
+    cr_assert_lt(worst, 1.05, "design %d: bound %.3f x the scan", c, worst);
+    const double uy = 4.33e-5;
+    const double smax = ges_beam_stress_max(&b, b.chalf * uy, b.shalf * uy);
+    cr_assert_lt(ges_beam_stress_bound(&b, b.chalf * uy, b.shalf * uy) / smax - 1.0, 2e-9);
+  }
+}
+
 /* For n >= 3 the summed matrix is isotropic and equals (n/2)(k_x + k_y). */
 Test(ges_support, isotropy_and_closed_form)
 {

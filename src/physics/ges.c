@@ -92,6 +92,8 @@ gs_status ges_beam_init(const ges_params *g, ges_beam *b, gs_error *err)
   b->n = g->arc_count;
   b->R = R;
   b->phi = phi;
+  b->chalf = cos(0.5 * phi);
+  b->shalf = sin(0.5 * phi);
   b->H = H;
   b->A = A;
   b->Isec = I;
@@ -145,7 +147,7 @@ void ges_beam_stiffness_global(const ges_beam *b, double eps_p, double K[2][2])
  * e_t(mid), X3 along the bisector e_r(mid), N. */
 static void end_forces(const ges_beam *b, double u_r, double u_t, double *X2, double *X3)
 {
-  const double c = cos(0.5 * b->phi), s = sin(0.5 * b->phi);
+  const double c = b->chalf, s = b->shalf;
   const double ux = -s * u_r + c * u_t; /* along e_t(mid), the chord */
   const double uy = c * u_r + s * u_t;  /* along e_r(mid), the bisector */
   *X2 = ux * b->k_chord;
@@ -200,6 +202,17 @@ double ges_beam_stress_max(const ges_beam *b, double u_r, double u_t)
     smax = sigma > smax ? sigma : smax;
   }
   return smax;
+}
+
+double ges_beam_stress_bound(const ges_beam *b, double u_r, double u_t)
+{
+  double X2, X3;
+  end_forces(b, u_r, u_t, &X2, &X3);
+  const double ch = b->cpsi[0], sh = fabs(b->spsi[0]); /* psi = -phi/2 */
+  const double a2 = fabs(X2), a3 = fabs(X3);
+  const double arm = fmax(fabs(b->R - b->ys), fabs(b->R * ch - b->ys));
+  const double Nmax = a2 + a3 * sh, Mmax = a2 * arm + a3 * b->R * sh;
+  return (Nmax / b->A + Mmax * (0.5 * b->H) / b->Isec) * (1.0 + 1e-9);
 }
 
 double ges_radial_stiffness_closed(const ges_beam *b, int n)

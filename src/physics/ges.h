@@ -85,6 +85,7 @@ typedef struct ges_beam {
    *   K_rt = K_tr = (k_bisector - k_chord) s c
    *   K_tt = k_chord c^2 + k_bisector s^2                                 */
   double K_rt[2][2];
+  double chalf, shalf; /* cos(phi/2), sin(phi/2): the chord and bisector  */
   /* cos and sin of the GES_SAMPLES stations psi_i in [-phi/2, phi/2] where
    * ges_beam_internal scans the internal forces (built once by
    * ges_beam_init: the scan runs at every output sample of a simulation) */
@@ -129,6 +130,15 @@ void ges_beam_internal(const ges_beam *b, const ges_params *g, double u_r,
  * a branch-free scan for the outputs that need only the stress (the
  * simulation's probe, at every output sample). */
 double ges_beam_stress_max(const ges_beam *b, double u_r, double u_t);
+
+/* An upper bound of ges_beam_stress_max(b, u_r, u_t), Pa: each term of the
+ * station stress |N|/A + |M| (H/2)/I at its largest over the span
+ * (cos psi in [cos(phi/2), 1], |sin psi| <= sin(phi/2), the stations' own
+ * cos/sin), plus 1e-9 relative for rounding.  A scan for the largest
+ * stress over many beams skips a beam whose bound does not exceed the
+ * maximum so far: the same maximum, to the last bit, for a fraction of the
+ * stations (the probe's scan over the n beams). */
+double ges_beam_stress_bound(const ges_beam *b, double u_r, double u_t);
 
 /* Closed-form isotropic stiffness of n >= 3 beams on a rigid ring,
  * (n/2)(k_chord + k_bisector), N/m. */

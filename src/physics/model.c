@@ -1704,6 +1704,7 @@ void model_probe_state(model *m, double t, const double *y, model_probe *out)
     for (int p = 0; p < m->nbeam; p++) {
       double ur, ut;
       sleeve_displacement(m, y, m->beam_eps[p], &ur, &ut);
+      if (ges_beam_stress_bound(&m->beam, ur, ut) <= smax) continue; /* cannot raise it */
       const double sb = ges_beam_stress_max(&m->beam, ur, ut);
       if (sb > smax) smax = sb;
     }
