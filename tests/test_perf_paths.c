@@ -43,10 +43,12 @@ typedef struct fixture {
 
 /* model at its quasi-static initial state, some rollers moving radially
  * and slipping so that damping and traction terms are non-zero */
-static void fixture_make(fixture *f, support_kind s)
+/* arcs > 0: that many beams (K follows, ring_mode_count) */
+static void fixture_make_arcs(fixture *f, support_kind s, int arcs)
 {
   cfg_defaults(&f->p);
   f->p.model.support = s;
+  if (arcs > 0) f->p.ges.arc_count = arcs;
   gs_error e;
   gs_error_clear(&e);
   cr_assert_eq(model_create(&f->p, &f->m, &e), GS_OK, "%s", e.msg);
@@ -61,6 +63,8 @@ static void fixture_make(fixture *f, support_kind s)
     f->y[f->L->roller0 + 5 * j + 4] *= 1.0 + 0.0137 * cos(j);
   }
 }
+
+static void fixture_make(fixture *f, support_kind s) { fixture_make_arcs(f, s, 0); }
 
 static void fixture_free(fixture *f)
 {
@@ -129,10 +133,10 @@ static void dense_solve(const double *M, int n, const double *b, double *x)
   free(a);
 }
 
-static void arrow_vs_dense(support_kind s, int expect_p, int expect_v)
+static void arrow_vs_dense(support_kind s, int expect_p, int expect_v, int arcs)
 {
   fixture f;
-  fixture_make(&f, s);
+  fixture_make_arcs(&f, s, arcs);
   const int n = f.n;
   double *J = calloc((size_t)n * (size_t)n, sizeof *J);
   cr_assert_eq(model_jacobian(f.m, 0.0, f.y, NULL, J), 0);
@@ -198,13 +202,21 @@ static void arrow_vs_dense(support_kind s, int expect_p, int expect_v)
 
 Test(perf_paths, arrow_solves_like_dense_lu_rigid, .timeout = 60)
 {
-  arrow_vs_dense(SUPPORT_RIGID, 5, 5);
+  arrow_vs_dense(SUPPORT_RIGID, 5, 5, 0);
 }
 
 Test(perf_paths, arrow_solves_like_dense_lu_ges, .timeout = 60)
 {
-  /* default K = 12: 11 modes; P = 3 + 2 + 2 + 22, V the same number */
-  arrow_vs_dense(SUPPORT_GES, 29, 29);
+  /* default K = 12: 11 modes; P = 3 + 2 + 2 + 22, V the same number;
+   * |T| = 29 <= AR_TPAD: the solve's register-accumulated path */
+  arrow_vs_dense(SUPPORT_GES, 29, 29, 0);
+}
+
+Test(perf_paths, arrow_solves_like_dense_lu_ges_many_modes, .timeout = 60)
+{
+  /* n = 32: K = 16, 15 modes; P = 3 + 2 + 2 + 30; |T| = 37 > AR_TPAD:
+   * the solve's general path */
+  arrow_vs_dense(SUPPORT_GES, 37, 37, 32);
 }
 
 /* A pattern entry between two blocks is an input error, not a wrong solve. */

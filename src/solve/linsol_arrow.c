@@ -63,6 +63,8 @@ typedef struct arrow {
    *   CT_j  nt x bs     C_j[T, :]  (row-major)
    * SVP nv x np = S[V, P] (row-major); tpos[t] = position of T[t] in V */
   double *Di, *BR, *BP, *CT, *SVP;
+  int ldt;                   /* leading dimension of CT's columns: AR_TPAD
+                                (zero-padded) when nt <= AR_TPAD, else nt  */
   int *tpos;
   int *pivv;
   const sunindextype *seen_ptr; /* last sparse pattern verified (pointer)  */
@@ -70,6 +72,10 @@ typedef struct arrow {
 } arrow;
 
 #define AR(S) ((arrow *)(S)->content)
+
+/* The shared rows T the solve accumulates in registers when |T| <= this
+ * (29 at the default: cage, rings and 11 ring modes' velocity rows). */
+#define AR_TPAD 32
 
 static SUNLinearSolver_Type ar_gettype(SUNLinearSolver S)
 {
@@ -358,16 +364,17 @@ static int ar_setup(SUNLinearSolver S, SUNMatrix A)
       }
     }
     const double *Cj = a->C + (size_t)j * (size_t)(ns * bs);
-    double *CT = a->CT + (size_t)j * (size_t)(nt * bs); /* column-major nt x bs */
+    const int ldt = a->ldt;
+    double *CT = a->CT + (size_t)j * (size_t)(ldt * bs); /* column-major nt x bs */
     for (int l = 0; l < bs; l++)
       for (int t = 0; t < nt; t++)
-        CT[(size_t)l * (size_t)nt + (size_t)t] = Cj[(size_t)l * (size_t)ns + (size_t)a->T[t]];
+        CT[(size_t)l * (size_t)ldt + (size_t)t] = Cj[(size_t)l * (size_t)ns + (size_t)a->T[t]];
     /* W[t][j nr + r] = C_j[T_t, :] . D_j^-1[:, R_r] */
     for (int t = 0; t < nt; t++)
       for (int r = 0; r < nr; r++) {
         const double *e = Di + (size_t)a->R[r] * (size_t)bs;
         double w = 0.0;
-        for (int l = 0; l < bs; l++) w += CT[(size_t)l * (size_t)nt + (size_t)t] * e[l];
+        for (int l = 0; l < bs; l++) w += CT[(size_t)l * (size_t)ldt + (size_t)t] * e[l];
         a->W[(size_t)t * (size_t)K + (size_t)(j * nr + r)] = w;
       }
   }
@@ -387,19 +394,18 @@ static int ar_setup(SUNLinearSolver S, SUNMatrix A)
 }
 
 /* Forward pass over block j: z = D_j^-1 (b_j - B_j[:, P] bP) into xj and
- * bT += C_j[T, :] z.  The block's values live in locals while they are
- * accumulated: a store to x or bT followed by a wider load of the same
- * words stalls on store forwarding, and the pointers may alias. */
+ * z.  The block's values live in locals while they are accumulated: a
+ * store to x followed by a wider load of the same words stalls on store
+ * forwarding, and the pointers may alias. */
 static inline __attribute__((always_inline)) void block_forward(const arrow *a, int j,
                                                                 double *restrict xj,
                                                                 const double *restrict bP,
-                                                                double *restrict bT)
+                                                                double *restrict z)
 {
-  const int bs = a->bs, nr = a->nr, nt = a->nt, np = a->np;
+  const int bs = a->bs, nr = a->nr, np = a->np;
   const double *restrict BP = a->BP + (size_t)j * (size_t)(nr * np);
   const double *restrict Di = a->Di + (size_t)j * (size_t)(bs * bs);
-  const double *restrict CT = a->CT + (size_t)j * (size_t)(nt * bs);
-  double t5[16], z[16];
+  double t5[16];
   for (int l = 0; l < bs; l++) t5[l] = xj[l];
   for (int r = 0; r < nr; r++) t5[a->R[r]] -= dot(BP + (size_t)r * (size_t)np, bP, np);
   for (int l = 0; l < bs; l++) z[l] = 0.0;
@@ -409,12 +415,28 @@ static inline __attribute__((always_inline)) void block_forward(const arrow *a, 
     for (int l = 0; l < bs; l++) z[l] += col[l] * tc;
   }
   for (int l = 0; l < bs; l++) xj[l] = z[l];
-  /* bT += C_j[T, :] z_j, column by column (an axpy: vectorises) */
-  for (int l = 0; l < bs; l++) {
-    const double zl = z[l];
-    if (zl == 0.0) continue;
-    const double *restrict col = CT + (size_t)l * (size_t)nt;
-    for (int t = 0; t < nt; t++) bT[t] += col[t] * zl;
+}
+
+/* bT[0..m) += C_j[T, :] z_j over every block, column by column (axpys in
+ * the order block, column: the same sums whatever m).  With m = AR_TPAD a
+ * compile-time length, bT is a local array the compiler keeps in vector
+ * registers across the blocks (CT zero-padded to AR_TPAD rows); the
+ * general path accumulates in memory. */
+static inline __attribute__((always_inline)) void forward_all(const arrow *a, double *restrict xx,
+                                                              const double *restrict bP,
+                                                              double *restrict bT, int m)
+{
+  const int bs = a->bs, ldt = a->ldt;
+  for (int j = 0; j < a->nb; j++) {
+    double z[16];
+    block_forward(a, j, xx + a->b0 + bs * j, bP, z);
+    const double *restrict CT = a->CT + (size_t)j * (size_t)(ldt * bs);
+    for (int l = 0; l < bs; l++) {
+      const double zl = z[l];
+      if (zl == 0.0) continue;
+      const double *restrict col = CT + (size_t)l * (size_t)ldt;
+      for (int t = 0; t < m; t++) bT[t] += col[t] * zl;
+    }
   }
 }
 
@@ -450,9 +472,16 @@ static int ar_solve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, sunr
   for (int q = 0; q < np; q++) bP[q] = xx[a->sidx[a->P[q]]] / a->dP[q];
   for (int v = 0; v < nv; v++)
     bV[v] = xx[a->sidx[a->V[v]]] - dot(a->SVP + (size_t)v * (size_t)np, bP, np);
-  for (int t = 0; t < nt; t++) bT[t] = 0.0;
-  for (int j = 0; j < a->nb; j++) block_forward(a, j, xx + a->b0 + bs * j, bP, bT);
-  for (int t = 0; t < nt; t++) bV[a->tpos[t]] -= bT[t];
+  if (a->ldt == AR_TPAD) {
+    double acc[AR_TPAD];
+    for (int t = 0; t < AR_TPAD; t++) acc[t] = 0.0;
+    forward_all(a, xx, bP, acc, AR_TPAD);
+    for (int t = 0; t < nt; t++) bV[a->tpos[t]] -= acc[t];
+  } else {
+    for (int t = 0; t < nt; t++) bT[t] = 0.0;
+    forward_all(a, xx, bP, bT, nt);
+    for (int t = 0; t < nt; t++) bV[a->tpos[t]] -= bT[t];
+  }
   lu_solve(a->Sv, nv, a->pivv, bV);
   for (int v = 0; v < nv; v++) xx[a->sidx[a->V[v]]] = bV[v];
   for (int j = 0; j < a->nb; j++) block_backward(a, j, xx + a->b0 + bs * j, bV);
@@ -602,7 +631,8 @@ gs_status linsol_arrow_create(N_Vector y, int n, int nblk, int bs, int b0, const
   a->Di = gs_malloc(nb1 * (size_t)(bs * bs) * sizeof *a->Di);
   a->BR = gs_malloc(nb1 * (size_t)bs * ns1 * sizeof *a->BR);
   a->BP = gs_malloc(nb1 * (size_t)bs * ns1 * sizeof *a->BP);
-  a->CT = gs_malloc(nb1 * (size_t)bs * ns1 * sizeof *a->CT);
+  /* zeroed: the padding rows of CT (ldt > nt) are never written */
+  a->CT = gs_calloc(nb1 * (size_t)bs * (ns1 > AR_TPAD ? ns1 : AR_TPAD), sizeof *a->CT);
   a->SVP = gs_malloc(ns1 * ns1 * sizeof *a->SVP);
   a->tpos = gs_malloc(ns1 * sizeof *a->tpos);
   a->bT = gs_malloc(ns1 * sizeof *a->bT);
@@ -636,6 +666,7 @@ gs_status linsol_arrow_create(N_Vector y, int n, int nblk, int bs, int b0, const
     }
   }
   if ((st = analyse(a, err))) goto cleanup;
+  a->ldt = a->nt <= AR_TPAD ? AR_TPAD : a->nt;
   S = SUNLinSolNewEmpty(sun);
   if (!S) {
     st = GS_FAIL(err, GS_ENOMEM, "linsol_arrow: SUNLinSolNewEmpty failed");
