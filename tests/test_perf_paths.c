@@ -208,15 +208,16 @@ Test(perf_paths, arrow_solves_like_dense_lu_rigid, .timeout = 60)
 Test(perf_paths, arrow_solves_like_dense_lu_ges, .timeout = 60)
 {
   /* default K = 12: 11 modes; P = 3 + 2 + 2 + 22, V the same number;
-   * |T| = 29 <= AR_TPAD: the solve's register-accumulated path */
+   * |T| = 29, padded to 32: the solve's register-accumulated path */
   arrow_vs_dense(SUPPORT_GES, 29, 29, 0);
 }
 
 Test(perf_paths, arrow_solves_like_dense_lu_ges_many_modes, .timeout = 60)
 {
-  /* n = 32: K = 16, 15 modes; P = 3 + 2 + 2 + 30; |T| = 37 > AR_TPAD:
-   * the solve's general path */
+  /* n = 32: K = 16, 15 modes; P = 3 + 2 + 2 + 30; |T| = 37, padded to
+   * 40; n = 64: K = 32, |T| = 69 > AR_TPAD: the solve's general path */
   arrow_vs_dense(SUPPORT_GES, 37, 37, 32);
+  arrow_vs_dense(SUPPORT_GES, 69, 69, 64);
 }
 
 /* A pattern entry between two blocks is an input error, not a wrong solve. */

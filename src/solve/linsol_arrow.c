@@ -63,8 +63,9 @@ typedef struct arrow {
    *   CT_j  nt x bs     C_j[T, :]  (row-major)
    * SVP nv x np = S[V, P] (row-major); tpos[t] = position of T[t] in V */
   double *Di, *BR, *BP, *CT, *SVP;
-  int ldt;                   /* leading dimension of CT's columns: AR_TPAD
-                                (zero-padded) when nt <= AR_TPAD, else nt  */
+  int ldt;                   /* leading dimension of CT's columns: nt
+                                rounded up to a multiple of 8 (zero-padded)
+                                when nt <= AR_TPAD, else nt                 */
   int *tpos;
   int *pivv;
   const sunindextype *seen_ptr; /* last sparse pattern verified (pointer)  */
@@ -73,9 +74,11 @@ typedef struct arrow {
 
 #define AR(S) ((arrow *)(S)->content)
 
-/* The shared rows T the solve accumulates in registers when |T| <= this
- * (29 at the default: cage, rings and 11 ring modes' velocity rows). */
-#define AR_TPAD 32
+/* The solve accumulates the shared rows T in registers when |T| <= this,
+ * padded to the next multiple of 8 (one AVX-512 vector): 29 -> 32 at the
+ * default (cage, rings and the 11 ring modes' velocity rows), 5 -> 8 on
+ * the rigid support, up to 37 -> 40 at n = 32 (K = 16). */
+#define AR_TPAD 48
 
 static SUNLinearSolver_Type ar_gettype(SUNLinearSolver S)
 {
@@ -418,10 +421,10 @@ static inline __attribute__((always_inline)) void block_forward(const arrow *a, 
 }
 
 /* bT[0..m) += C_j[T, :] z_j over every block, column by column (axpys in
- * the order block, column: the same sums whatever m).  With m = AR_TPAD a
- * compile-time length, bT is a local array the compiler keeps in vector
- * registers across the blocks (CT zero-padded to AR_TPAD rows); the
- * general path accumulates in memory. */
+ * the order block, column: the same sums whatever m).  With m a
+ * compile-time length (the padded ldt), bT is a local array the compiler
+ * keeps in vector registers across the blocks (CT zero-padded to ldt
+ * rows); the general path accumulates in memory. */
 static inline __attribute__((always_inline)) void forward_all(const arrow *a, double *restrict xx,
                                                               const double *restrict bP,
                                                               double *restrict bT, int m)
@@ -472,10 +475,17 @@ static int ar_solve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, sunr
   for (int q = 0; q < np; q++) bP[q] = xx[a->sidx[a->P[q]]] / a->dP[q];
   for (int v = 0; v < nv; v++)
     bV[v] = xx[a->sidx[a->V[v]]] - dot(a->SVP + (size_t)v * (size_t)np, bP, np);
-  if (a->ldt == AR_TPAD) {
+  if (a->ldt <= AR_TPAD && a->ldt % 8 == 0) {
     double acc[AR_TPAD];
     for (int t = 0; t < AR_TPAD; t++) acc[t] = 0.0;
-    forward_all(a, xx, bP, acc, AR_TPAD);
+    switch (a->ldt) { /* a compile-time length per case: acc stays in registers */
+    case 8: forward_all(a, xx, bP, acc, 8); break;
+    case 16: forward_all(a, xx, bP, acc, 16); break;
+    case 24: forward_all(a, xx, bP, acc, 24); break;
+    case 32: forward_all(a, xx, bP, acc, 32); break;
+    case 40: forward_all(a, xx, bP, acc, 40); break;
+    default: forward_all(a, xx, bP, acc, 48); break;
+    }
     for (int t = 0; t < nt; t++) bV[a->tpos[t]] -= acc[t];
   } else {
     for (int t = 0; t < nt; t++) bT[t] = 0.0;
@@ -666,7 +676,7 @@ gs_status linsol_arrow_create(N_Vector y, int n, int nblk, int bs, int b0, const
     }
   }
   if ((st = analyse(a, err))) goto cleanup;
-  a->ldt = a->nt <= AR_TPAD ? AR_TPAD : a->nt;
+  a->ldt = a->nt <= AR_TPAD ? (a->nt + 7) / 8 * 8 : a->nt;
   S = SUNLinSolNewEmpty(sun);
   if (!S) {
     st = GS_FAIL(err, GS_ENOMEM, "linsol_arrow: SUNLinSolNewEmpty failed");
