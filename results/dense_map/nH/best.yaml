@@ -55,8 +55,8 @@ lube:
 ges:
   arc_count: 17
   beam_thickness_mm: 0.35
-  groove_gap_mm: 1.5846
-  transition_angle_deg: 1.0309
+  groove_gap_mm: 1.5571
+  transition_angle_deg: 1.0023
   bore_mm: 80
   outside_diameter_mm: 100
   width_mm: 16
