@@ -39,10 +39,10 @@ int ring_mode_count(const gs_params *p)
   return p->ring.modes > half ? p->ring.modes : half;
 }
 
-gs_status ring_init(const gs_params *p, ring_modes *r, gs_error *err)
+/* ring_init and ring_init_model: the ring with K modes. */
+static gs_status ring_build(const gs_params *p, int K, ring_modes *r, gs_error *err)
 {
   const bearing_params *bp = &p->bearing;
-  const int K = p->ring.flexure == RING_RIGID ? 1 : p->ring.modes;
   if (K < 1 || K > GS_MAX_MODES)
     return GS_FAIL(err, GS_EINPUT, "ring: modes K = %d outside 1..%d", K, GS_MAX_MODES);
   if (!(bp->width > 0.0) || !(bp->E > 0.0) || !(bp->density > 0.0))
@@ -116,11 +116,14 @@ static void trig_next(ring_trig *t)
   t->s1 = s2;
 }
 
+gs_status ring_init(const gs_params *p, ring_modes *r, gs_error *err)
+{
+  return ring_build(p, p->ring.flexure == RING_RIGID ? 1 : p->ring.modes, r, err);
+}
+
 gs_status ring_init_model(const gs_params *p, ring_modes *r, gs_error *err)
 {
-  gs_params q = *p;
-  q.ring.modes = ring_mode_count(p);
-  return ring_init(&q, r, err);
+  return ring_build(p, ring_mode_count(p), r, err);
 }
 
 void ring_modal_load(const ring_modes *r, double theta, double Fr, double Ft, double *Qa,

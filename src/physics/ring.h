@@ -62,20 +62,20 @@ typedef struct ring_modes {
   double omega_free[GS_MAX_MODES + 1]; /* free ring frequency, rad/s       */
 } ring_modes;
 
-/* Ring properties from the parameters (bearing, ring, ges sections).
- * GS_EINPUT for K outside 1..GS_MAX_MODES, h <= 0, non-positive width,
- * modulus or density. */
 /* The number K of ring modes the model uses (modes k = 2..K): 1 for a
  * rigid ring (ring.flexure = rigid, or ring.modes = 1), else ring.modes
  * raised to ceil(n/2) for the n = ges.arc_count beams, so that the
  * flexure resolves the support spacing (shared/MODEL.md section 8,
  * K >~ n/2).  At n = 32, K = 12 instead of 16 puts the level 0.27 dB
- * (6.6 SE) low (docs/model.md section 8).  The model and the stiffness
+ * (6.6 SE) low (docs/model.md section 13).  The model and the stiffness
  * command build their ring with it (ring_init_model). */
 int ring_mode_count(const gs_params *p);
 
-/* The ring with exactly K = p->ring.modes (1 for ring.flexure = rigid):
- * the ring module's own contract, which its tests use below n/2. */
+/* Ring properties from the parameters (bearing, ring, ges sections) with
+ * exactly K = p->ring.modes (1 for ring.flexure = rigid): the ring
+ * module's own contract, which its tests use below n/2.  GS_EINPUT for K
+ * outside 1..GS_MAX_MODES, h <= 0, non-positive width, modulus or
+ * density. */
 gs_status ring_init(const gs_params *p, ring_modes *r, gs_error *err);
 
 /* The ring of the model: ring_init with K = ring_mode_count(p). */

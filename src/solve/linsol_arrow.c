@@ -368,7 +368,7 @@ static int ar_setup(SUNLinearSolver S, SUNMatrix A)
     }
     const double *Cj = a->C + (size_t)j * (size_t)(ns * bs);
     const int ldt = a->ldt;
-    double *CT = a->CT + (size_t)j * (size_t)(ldt * bs); /* column-major nt x bs */
+    double *CT = a->CT + (size_t)j * (size_t)(ldt * bs); /* column-major nt x bs, ld ldt */
     for (int l = 0; l < bs; l++)
       for (int t = 0; t < nt; t++)
         CT[(size_t)l * (size_t)ldt + (size_t)t] = Cj[(size_t)l * (size_t)ns + (size_t)a->T[t]];
@@ -475,7 +475,7 @@ static int ar_solve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, sunr
   for (int q = 0; q < np; q++) bP[q] = xx[a->sidx[a->P[q]]] / a->dP[q];
   for (int v = 0; v < nv; v++)
     bV[v] = xx[a->sidx[a->V[v]]] - dot(a->SVP + (size_t)v * (size_t)np, bP, np);
-  if (a->ldt <= AR_TPAD && a->ldt % 8 == 0) {
+  if (a->ldt <= AR_TPAD) { /* padded to a multiple of 8 (linsol_arrow_create) */
     double acc[AR_TPAD];
     for (int t = 0; t < AR_TPAD; t++) acc[t] = 0.0;
     switch (a->ldt) { /* a compile-time length per case: acc stays in registers */
