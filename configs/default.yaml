@@ -80,10 +80,10 @@ ges:
   damping_ratio: 0.02                        # structural damping ratio of the beams [-]
   stop_stiffness_N_per_m: 1e+09              # contact stiffness of the travel stop (groove closed) [N/m]
   allowable_stress_MPa: 800                  # allowable beam stress (spring steel) [MPa]
-  coupling: beam                             # beams on the ring: beam (full 2x2 stiffness) | radial (radial springs) | seed (translation by the full beams, flexure by radial springs) [-]
+  coupling: seed                             # beams on the ring: beam (full 2x2 stiffness) | radial (radial springs) | seed (translation by the full beams, flexure by radial springs) [-]
 
 ring:
-  flexure: modal                             # outer ring flexure: modal (modes with inertia) | quasi_static (condensed on the contact loads) | rigid [-]
+  flexure: quasi_static                      # outer ring flexure: modal (modes with inertia) | quasi_static (condensed on the contact loads) | rigid [-]
   modes: 12                                  # K: flexural modes k = 2..K of the modal and quasi_static rings; the model raises it to ceil(n/2) for n beams (K >= n/2 resolves the beams) [-]
   damping_ratio: 0.02                        # modal damping ratio zeta_k of each flexural mode [-]
   outer_ring_mass_kg: 0                      # outer ring (plus sleeve) mass (0 = from the geometry) [kg]

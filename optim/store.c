@@ -207,7 +207,7 @@ static gs_status check_existing(opt_store *s, const char *path, long long versio
   sqlite3_finalize(st);
   if (same) return GS_OK;
   /* say what changed: the config of the store's last run against this one */
-  char diff[600] = "";
+  char diff[600] = "", dflt[400] = "";
   sqlite3_stmt *cs = NULL;
   if (config_json &&
       sqlite3_prepare_v2(s->db, "SELECT config_json FROM runs ORDER BY id DESC LIMIT 1", -1,
@@ -217,8 +217,15 @@ static gs_status check_existing(opt_store *s, const char *path, long long versio
     int n = store_config_diff(old ? (const char *)old : NULL, config_json, 4, diff,
                               sizeof diff);
     if (n > 4) snprintf(diff + strlen(diff), sizeof diff - strlen(diff), "; and %d more", n - 4);
+    store_default_change(old ? (const char *)old : NULL, config_json, dflt, sizeof dflt);
   }
   sqlite3_finalize(cs);
+  if (dflt[0])
+    return gs_error_set(err, GS_EINPUT,
+                        "store %s: was made with the project's earlier default model; the "
+                        "default model changed: %s; its results do not apply; it was left "
+                        "unchanged - start a new run with another --out",
+                        path, dflt);
   return gs_error_set(err, GS_EINPUT,
                       "store %s: was made with another model (model hash %s, this config "
                       "has %s%s%s): its results do not apply; it was left unchanged - "

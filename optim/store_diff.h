@@ -16,4 +16,11 @@
 int store_config_diff(const char *old_json, const char *new_json, int max, char *out,
                       size_t size);
 
+/* The project default changes (a table in store_diff.c, by model revision)
+ * that turn old_json's resolved model into new_json's: "ring.flexure modal
+ * -> quasi_static, ges.coupling beam -> seed (model revision 3); ..." into
+ * out, "" when the store's config was not made under an earlier default
+ * that new_json now replaces.  Returns the number of such keys. */
+int store_default_change(const char *old_json, const char *new_json, char *out, size_t size);
+
 #endif

@@ -15,6 +15,16 @@ and DIR/table.md (the table of docs/validation.md section 2.4), and prints
 the table.  A run that fails or is not steady counts its trend as not
 reproduced.  Nothing is tuned: the forms run with the same constants.
 
+The rule that picks the project's default form (docs/validation.md section
+2.5): the default form must reproduce the seed's headline, each part beyond
+the scatter of a difference of two levels (sqrt(2) x SCATTER_DB): T5 (BES
+below BRS at 1000, 1400 and 2000 N) and BES below BRS at 10k, 12k and 14k
+r/min at 1000 N.  Among the forms that do, the default is the one that
+reproduces the most of T1-T9; on a tie, the cheaper one (the wall time of
+its sweeps).  The script prints the rule's table (a `headline` column), the
+form it picks and whether that is the form `gesopt config` resolves by
+default; it exits 1 when they disagree (or no form passes the headline).
+
 Environment: GESOPT (binary, default ./build/gesopt), RESUME=1 keeps the
 sweep folders (their stores serve what they hold).
 """
@@ -228,6 +238,9 @@ def main():
             "sweep_wall_s": wall,
             "series": {s: {str(k): v["L"] for k, v in d.items()} for s, d in ges.items()},
         }
+    for ring, coup in forms:
+        f = result["forms"][f"{ring}:{coup}"]
+        f["headline"], f["headline_words"] = headline(f["series"], result["rigid"])
     rref = rig["Fr"].get(1000.0, {}).get("L")
     lines = ["| trend | " + " | ".join(f"{r} / {c}" for r, c in forms) + " |",
              "|---|" + "---|" * len(forms)]
@@ -248,13 +261,83 @@ def main():
         fmt(result["forms"][f"{r}:{c}"]["reference_level_dB"]) + " dB" for r, c in forms) + " |")
     lines.append("| wall time of its sweeps | " + " | ".join(
         f"{result['forms'][f'{r}:{c}']['sweep_wall_s']:.0f} s" for r, c in forms) + " |")
+    lines.append("| headline (the rule) | " + " | ".join(
+        ("**yes**: " if result["forms"][f"{r}:{c}"]["headline"] else "no: ")
+        + result["forms"][f"{r}:{c}"]["headline_words"] for r, c in forms) + " |")
+    pick, rule_lines = apply_rule(result["forms"], forms)
+    result["rule"] = {"pick": pick, "text": RULE}
+    lines += ["", "Rule: " + RULE, "", "| form | headline | reproduced | beyond the scatter "
+              "| wall time of its sweeps | default by the rule |", "|---|---|---|---|---|---|"]
+    lines += rule_lines
     table = "\n".join(lines) + "\n"
     with open(os.path.join(a.out, "table.md"), "w") as f:
         f.write(table)
     with open(os.path.join(a.out, "trends.json"), "w") as f:
         json.dump(result, f, indent=1)
     print(table)
+    dflt = project_default(g)
+    if pick is None:
+        print("trends: no form reproduces the seed's headline beyond the scatter", file=sys.stderr)
+        return 1
+    agree = dflt == pick
+    print(f"rule picks {pick[0]} / {pick[1]}; the project default (gesopt config) is "
+          f"{dflt[0]} / {dflt[1]}: " + ("agrees" if agree else "DISAGREES"))
+    return 0 if agree else 1
+
+
+RULE = ("the default form reproduces the seed's headline, T5 and BES below BRS at 10k, 12k and "
+        "14k r/min at 1000 N, each beyond the scatter of a difference (sqrt(2) x "
+        f"{SCATTER_DB} dB); among those, the most of T1-T9; on a tie, the cheaper one")
+
+
+def headline(series, rigid):
+    """(passes, words): BRS - BES at 1000, 1400, 2000 N and at 10k, 12k, 14k r/min, each
+    beyond sqrt(2) x SCATTER_DB.  series: the form's GES levels by sweep; rigid: by sweep."""
+    s2 = 2 ** 0.5 * SCATTER_DB
+    parts, ok = [], True
+    for sw, pts, unit in (("Fr", (1000.0, 1400.0, 2000.0), "N"),
+                          ("speed", (10000.0, 12000.0, 14000.0), "r/min")):
+        d = []
+        for x in pts:
+            g = series.get(sw, {}).get(str(x))
+            r = rigid.get(sw, {}).get(str(x), {})
+            if g is None or not r.get("ok"):
+                ok = False
+                d.append(None)
+                continue
+            d.append(r["L"] - g)
+            ok = ok and r["L"] - g > s2
+        parts.append(", ".join(fmt(v, 1) if v is not None else "failed" for v in d)
+                     + f" dB at {', '.join(f'{x:g}' for x in pts)} {unit}")
+    return ok, "BRS - BES " + "; ".join(parts) + f" (beyond {s2:.2f} dB each?)"
+
+
+def apply_rule(res, forms):
+    """The form the rule picks (or None) and the rule table's rows."""
+    cand = [(r, c) for r, c in forms if res[f"{r}:{c}"]["headline"]]
+    pick = None
+    if cand:
+        pick = max(cand, key=lambda f: (res[f"{f[0]}:{f[1]}"]["reproduced"],
+                                        -res[f"{f[0]}:{f[1]}"]["sweep_wall_s"]))
+    rows_ = []
+    for r, c in forms:
+        f = res[f"{r}:{c}"]
+        rows_.append(f"| {r} / {c} | {'yes' if f['headline'] else 'no'} | {f['reproduced']} / 9 "
+                     f"| {f['reproduced_beyond_scatter']} / 9 | {f['sweep_wall_s']:.0f} s | "
+                     + ("**default**" if pick == (r, c) else "") + " |")
+    return pick, rows_
+
+
+def project_default(g):
+    """(ring.flexure, ges.coupling) that `gesopt config` resolves from the built-in defaults."""
+    import tempfile
+    with tempfile.NamedTemporaryFile("w", suffix=".yaml") as t:
+        t.write("model: {}\n")  # nothing set: every key at its built-in default
+        t.flush()
+        out = subprocess.run([g, "config", t.name, "--json"], capture_output=True, text=True)
+    d = json.loads(out.stdout)
+    return (d["ring"]["flexure"], d["ges"]["coupling"])
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

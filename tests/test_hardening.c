@@ -155,7 +155,7 @@ Test(h14_store, one_hash_covers_every_key_group)
     cr_expect_eq(study_hash(&q), cfg_sim_hash(&q));
   }
   /* the model-form keys (enums) */
-  static const char *const forms[] = {"ring.flexure=quasi_static", "ges.coupling=radial",
+  static const char *const forms[] = {"ring.flexure=modal", "ges.coupling=radial",
                                       "model.dof=spatial", "solver.linear_solver=dense"};
   for (size_t i = 0; i < sizeof forms / sizeof forms[0]; i++) {
     gs_params q = p;

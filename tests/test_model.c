@@ -23,6 +23,19 @@ static gs_params defaults(support_kind s)
   return p;
 }
 
+/* The defaults in the ring-dynamics extension (ring.flexure modal,
+ * ges.coupling beam): its ring carries 2 (K - 1) modal states and its
+ * structured Jacobian is exact, which the layout and Jacobian tests below
+ * check; the default form (quasi_static / seed) condenses the flexure (no
+ * ring states) and its Newton matrix holds the flexure fixed. */
+static gs_params modal_defaults(support_kind s)
+{
+  gs_params p = defaults(s);
+  p.ring.flexure = RING_MODAL;
+  p.ges.coupling = GES_COUPLING_BEAM;
+  return p;
+}
+
 /* Everything that dissipates or feeds energy switched off. */
 static void conservative(gs_params *p)
 {
@@ -309,7 +322,7 @@ Test(model_assembly, rhs_at_static_state)
  * sorted column-major. */
 Test(model_assembly, jacobian_pattern_covers_fd)
 {
-  gs_params p = defaults(SUPPORT_GES);
+  gs_params p = modal_defaults(SUPPORT_GES);
   p.ring.modes = 4;
   p.cage.hydrodynamic_pocket = 1;
   model *m = NULL;
@@ -404,7 +417,7 @@ Test(model_layout, rigid_and_ges)
   cr_assert_eq(L->outer, -1);
   cr_assert_eq(L->n, 5 * Z + 6 + 4);
   model_destroy(m);
-  p = defaults(SUPPORT_GES);
+  p = modal_defaults(SUPPORT_GES);
   p.ring.modes = 7;
   p.ges.arc_count = 12; /* K = 7 >= n/2 = 6: kept (ring_mode_count) */
   cr_assert_eq(model_create(&p, &m, &e), GS_OK, "%s", e.msg);
@@ -432,7 +445,7 @@ Test(model_layout, ring_modes_follow_the_beams)
       {16, 12, 12}, {24, 12, 12}, {25, 12, 13}, {26, 12, 13}, {32, 12, 16},
       {32, 20, 20}, {96, 2, 48}, {3, 2, 2}};
   for (size_t i = 0; i < sizeof c / sizeof c[0]; i++) {
-    gs_params p = defaults(SUPPORT_GES);
+    gs_params p = modal_defaults(SUPPORT_GES);
     p.ges.arc_count = c[i].n;
     p.ges.transition_angle = 0.25 * (2.0 * M_PI / c[i].n); /* a beam span > 0 at any n */
     p.ring.modes = c[i].modes;
@@ -458,7 +471,7 @@ Test(model_layout, ring_modes_follow_the_beams)
 Test(model_assembly, structured_jacobian_matches_plain_fd, .timeout = 60)
 {
   for (int s = 0; s < 3; s++) {
-    gs_params p = defaults(s ? SUPPORT_GES : SUPPORT_RIGID);
+    gs_params p = modal_defaults(s ? SUPPORT_GES : SUPPORT_RIGID);
     p.ring.modes = 12; /* K = n/2 for the default n = 24 (ring_mode_count) */
     if (s == 2) p.ges.groove_gap = 1.3e-6; /* the travel stop engages */
     p.cage.hydrodynamic_pocket = 1;

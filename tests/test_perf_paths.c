@@ -47,6 +47,11 @@ typedef struct fixture {
 static void fixture_make_arcs(fixture *f, support_kind s, int arcs)
 {
   cfg_defaults(&f->p);
+  /* the ring-dynamics extension (modal / beam): the fast paths' exact
+   * Jacobian and the ring's modal rows are what these tests check; the
+   * default quasi_static ring has no ring rows */
+  f->p.ring.flexure = RING_MODAL;
+  f->p.ges.coupling = GES_COUPLING_BEAM;
   f->p.model.support = s;
   if (arcs > 0) f->p.ges.arc_count = arcs;
   gs_error e;

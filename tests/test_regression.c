@@ -17,6 +17,12 @@
  * trajectory on purpose (CVODE's first step from one cage revolution
  * instead of the unused revolution cap; designs on one decimal grid): GES
  * 74.86366365 dB, rigid 73.88681444 dB.
+ * The default form became the seed's own (quasi_static / seed, model
+ * revision 3): the GES pin is now that form's level (68.35903479 dB,
+ * pinned on this code), and the ring-dynamics extension (modal / beam)
+ * keeps its earlier pin in its own test.  These pin a regression; they
+ * are not a validation of the level (tests/test_validation.c and the
+ * analytic checks are).
  * The run is deterministic, so a drift beyond the tolerance (0.05 dB) is a
  * change of the model, the solver or their floating-point order: one made
  * on purpose re-pins the values here and says why.
@@ -31,10 +37,14 @@
 
 #define REG_TOL_DB 0.05
 
-static sim_result coarse_reference(support_kind s)
+static sim_result coarse_reference_form(support_kind s, int modal)
 {
   gs_params p;
   cfg_defaults(&p);
+  if (modal) {
+    p.ring.flexure = RING_MODAL;
+    p.ges.coupling = GES_COUPLING_BEAM;
+  }
   p.model.support = s;
   p.model.slices = 6;
   p.operating.speed = 10000.0 * GS_RPM;
@@ -55,10 +65,23 @@ static sim_result coarse_reference(support_kind s)
   return r;
 }
 
+static sim_result coarse_reference(support_kind s)
+{
+  return coarse_reference_form(s, 0);
+}
+
 Test(regression, coarse_reference_point_ges_level, .timeout = 300)
 {
-  const double stored = 74.8637; /* dB */
+  const double stored = 68.3590; /* dB: the default form, quasi_static / seed */
   sim_result r = coarse_reference(SUPPORT_GES);
+  cr_expect_lt(fabs(r.level_dB - stored), REG_TOL_DB, "GES level %.10g dB, stored %.4f dB",
+               r.level_dB, stored);
+}
+
+Test(regression, coarse_reference_point_ges_level_modal_beam, .timeout = 300)
+{
+  const double stored = 74.8637; /* dB: the ring-dynamics extension, modal / beam */
+  sim_result r = coarse_reference_form(SUPPORT_GES, 1);
   cr_expect_lt(fabs(r.level_dB - stored), REG_TOL_DB, "GES level %.10g dB, stored %.4f dB",
                r.level_dB, stored);
 }

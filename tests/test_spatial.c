@@ -31,6 +31,11 @@ static gs_params sp_defaults(support_kind s, dof_kind d)
 {
   gs_params p;
   cfg_defaults(&p);
+  /* the ring-dynamics extension (modal / beam): the spatial model's
+   * Jacobian, flange and planar-agreement checks were made on its ring
+   * states; the default quasi_static ring is checked in the planar tests */
+  p.ring.flexure = RING_MODAL;
+  p.ges.coupling = GES_COUPLING_BEAM;
   p.model.support = s;
   p.model.dof = d;
   return p;

@@ -27,6 +27,17 @@ static gs_params defaults(support_kind s)
   return p;
 }
 
+/* The defaults in the ring-dynamics extension (modal / beam): the tests
+ * that check the beams' full 2x2 stiffness and the ring's modal states
+ * (the default quasi_static / seed ring has none) use it. */
+static gs_params modal_defaults(support_kind s)
+{
+  gs_params p = defaults(s);
+  p.ring.flexure = RING_MODAL;
+  p.ges.coupling = GES_COUPLING_BEAM;
+  return p;
+}
+
 static qs_result solve(const gs_params *p)
 {
   qs_result r;
@@ -202,7 +213,7 @@ Test(static_ges, rigid_ring_closed_form_stiffness)
  * flexure (ring_radial / ring_tangential), and the modal stiffness K_k. */
 Test(static_ges, flexible_ring_equilibrium_independent)
 {
-  gs_params p = defaults(SUPPORT_GES);
+  gs_params p = modal_defaults(SUPPORT_GES);
   p.ring.modes = 9;
   p.ges.first_azimuth = 0.1933;
   p.operating.radial_load = 1187.0;
@@ -289,7 +300,7 @@ Test(static_errors, not_converged_is_reported)
  * cage centred on the outer ring at the rollers' mean orbital speed. */
 Test(static_initial_state, layout_and_speeds)
 {
-  gs_params p = defaults(SUPPORT_GES);
+  gs_params p = modal_defaults(SUPPORT_GES);
   qs_result r = solve(&p);
   model *m = NULL;
   gs_error e;

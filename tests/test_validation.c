@@ -137,6 +137,10 @@ Test(validation_ges, first_supported_mode_rises_with_n)
 {
   gs_params p;
   cfg_defaults(&p);
+  /* the full 2x2 beam coupling (the seed coupling's radial springs give
+   * other frequencies); the values pin `gesopt stiffness --set
+   * ges.coupling=beam`, a regression, and the rise with n is the check */
+  p.ges.coupling = GES_COUPLING_BEAM;
   ring_modes r;
   gs_error e;
   cr_assert_eq(ring_init(&p, &r, &e), GS_OK, "%s", e.msg);

@@ -60,8 +60,11 @@ json_t *cfg_to_json(const gs_params *p);
  * the code that gives a design other results under the same config keys.
  *   1  up to 2026-12-20
  *   2  the ring keeps at least ceil(n/2) modes (ring_mode_count): designs
- *      with n > 2 ring.modes (n > 24 at the defaults) changed */
-#define GS_MODEL_REVISION 2
+ *      with n > 2 ring.modes (n > 24 at the defaults) changed
+ *   3  the default model form is the seed's own, ring.flexure quasi_static
+ *      and ges.coupling seed (was modal / beam); a store made under the old
+ *      default is refused saying so (optim/store_diff.c) */
+#define GS_MODEL_REVISION 3
 
 /* A stable 64-bit hash of every model and solver setting that changes a
  * simulation result (everything but the design variables, the operating

@@ -229,12 +229,12 @@ const cfg_key cfg_schema[] = {
   /* spring steel (e.g. 50CrV4, 60Si2Mn) fatigue-rated allowable */
   KD("ges.allowable_stress_MPa", "MPa", GS_MPA, 0, 10000, LO_OPEN, ges.allowable_stress, 800,
      "allowable beam stress (spring steel)"),
-  KE("ges.coupling", coupling_names, 0, ges.coupling, GES_COUPLING_BEAM,
+  KE("ges.coupling", coupling_names, 0, ges.coupling, GES_COUPLING_SEED,
      "beams on the ring: beam (full 2x2 stiffness) | radial (radial springs) | seed (translation "
      "by the full beams, flexure by radial springs)"),
 
   /* --- ring: outer ring flexure, MODEL.md section 8 --------------------- */
-  KE("ring.flexure", flexure_names, 0, ring.flexure, RING_MODAL,
+  KE("ring.flexure", flexure_names, 0, ring.flexure, RING_QUASI_STATIC,
      "outer ring flexure: modal (modes with inertia) | quasi_static (condensed on the contact "
      "loads) | rigid"),
   KI("ring.modes", 2, GS_MAX_MODES, 0, ring.modes, 12,
