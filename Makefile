@@ -33,7 +33,7 @@ PACKAGES := build-essential pkg-config libnlopt-dev libsundials-dev \
             libsuitesparse-dev liblapack-dev liblapacke-dev libfftw3-dev \
             libyaml-dev libjansson-dev libsqlite3-dev libcriterion-dev \
             gnuplot-nox libopenmpi-dev openmpi-bin clang libclang-rt-14-dev \
-            valgrind python3 libgsl-dev time
+            valgrind python3 libgsl-dev time libblas3 liblapack3
 
 WARN    := -Wall -Wextra -Wshadow -Wconversion -Wdouble-promotion \
            -Wstrict-prototypes -Wmissing-prototypes \
@@ -55,6 +55,18 @@ ifeq ($(FAULT),1)
   LDFLAGS += -fsanitize=address
   BUILD   := build-fault
 endif
+# The reference BLAS and LAPACK, pinned: Debian chooses libblas.so.3 and
+# liblapack.so.3 by update-alternatives, and a machine where a package pulled
+# in OpenBLAS gets its multithreaded kernels, whose last bits follow the
+# thread count (mpirun binds each rank to one core): the GP surrogate's
+# Cholesky, and with it the optimiser's proposals, then differ between a
+# serial and an MPI run and between machines (docs/optimiser.md).  The
+# executables look in the reference implementation's own folders first
+# (DT_RPATH, which also serves liblapacke's own liblapack.so.3), so every
+# Debian 12 machine computes the same doubles.
+MULTIARCH := $(shell gcc -print-multiarch 2>/dev/null || echo x86_64-linux-gnu)
+REFLAPACK := /usr/lib/$(MULTIARCH)/lapack:/usr/lib/$(MULTIARCH)/blas
+LDFLAGS += -Wl,--disable-new-dtags,-rpath,$(REFLAPACK)
 LDLIBS  := -lsundials_cvode -lsundials_kinsol -lsundials_nvecserial \
            -lsundials_sunlinsoldense -lsundials_sunmatrixdense \
            -lsundials_sunlinsolklu -lsundials_sunmatrixsparse \

@@ -444,6 +444,51 @@ static void snap(const opt_space *s, double *x)
     }
 }
 
+/* v rounded to a multiple of m (half away from zero). */
+static long long round_multiple(long long v, long long m)
+{
+  return (v >= 0 ? (v + m / 2) / m : -((-v + m / 2) / m)) * m;
+}
+
+/* x (unit coordinates) moved onto the proposal grid (STAGE_PROPOSAL_H_STEPS,
+ * STAGE_PROPOSAL_ALPHA_STEPS of the store's key, stage.h), inside the
+ * bounds.  The expected improvement's maximiser ends anywhere in a cell of
+ * the store's fine grid, and a last-bit difference of the surrogate (a
+ * platform's math library) moves it by about 1e-5 of the range: on a grid
+ * of 1 um and 0.01 deg such a move changes the proposal only when it
+ * straddles a cell edge, about ten times less often than on the store's
+ * grid.  The rounding is integer arithmetic on the key, so it adds no
+ * platform dependence of its own.  A variable whose range is narrower
+ * than a proposal step keeps the store's grid. */
+static void to_proposal_grid(const opt_space *s, double *x)
+{
+  opt_design d = from_unit(s, x);
+  opt_key k = design_key(&d);
+  const long long m[OPT_NVAR] = {1, STAGE_PROPOSAL_H_STEPS, STAGE_PROPOSAL_H_STEPS,
+                                 STAGE_PROPOSAL_ALPHA_STEPS};
+  long long *kv[OPT_NVAR] = {NULL, &k.H, &k.Hp, &k.alpha};
+  for (int j = 0; j < s->nfree; j++) {
+    int v = s->free_var[j];
+    if (v == OPT_N) continue;
+    const long long fine = *kv[v];
+    long long r = round_multiple(fine, m[v]);
+    for (int tries = 0; tries < 2; tries++) {
+      *kv[v] = r;
+      opt_design t = design_from_key(&k);
+      double val = design_get(&t, v);
+      if (val < s->lo[v]) r += m[v];
+      else if (val > s->hi[v]) r -= m[v];
+      else break;
+    }
+    *kv[v] = r;
+    opt_design t = design_from_key(&k);
+    double val = design_get(&t, v);
+    if (val < s->lo[v] || val > s->hi[v]) *kv[v] = fine;
+  }
+  d = design_from_key(&k);
+  to_unit(s, &d, x);
+}
+
 /* 1 when x is (within STAGE_MIN_DIST, same n) a design already evaluated. */
 static int known(const stage_run *r, const double *x)
 {
@@ -723,7 +768,13 @@ static gs_status search(stage_run *r, stage_report *rep, gs_error *err)
     if (st == GS_OK) st = search_max_ei(r, g, gc, fmin, lo, hi, xb, &f, err);
     if (st == GS_OK) {
       snap(sp, xb);
-      double ei = known(r, xb) ? 0.0 : -f;
+      to_proposal_grid(sp, xb);
+      double ei = 0.0;
+      if (!known(r, xb)) {
+        /* the EI of the proposal as it will be evaluated, on the grid */
+        ei_ctx c = {r, g, gc, fmin, 0};
+        ei = -neg_ei((unsigned)d, xb, NULL, &c);
+      }
       /* the search ends when both the promising box and the whole space
        * have nothing worth a simulation, one after the other */
       tiny = ei > STAGE_EI_STOP_DB ? 0 : tiny + 1;

@@ -102,6 +102,10 @@
 #define STAGE_MIN_DIST 0.01       /* designs closer than this are the same       */
 #define STAGE_EI_STOP_DB 1e-3     /* search ends below this expected improvement */
 #define STAGE_G_CLIP 2.0          /* clip of g_max in the constraint surrogate   */
+/* the search's proposals on a grid coarser than the store's key (steps of
+ * 1e-4 mm and 1e-4 deg): 1 um for H and H', 0.01 deg for alpha */
+#define STAGE_PROPOSAL_H_STEPS 10
+#define STAGE_PROPOSAL_ALPHA_STEPS 100
 
 typedef struct stage_setup {
   const gs_params *base;    /* config (copied)                                */

@@ -5,6 +5,8 @@
  * aggregation -> NLopt); objective forms on hand-worked examples;
  * constraints; penalties; resume; OpenMP = serial; the CLI under mpirun.
  */
+#include "cli/provenance.h"
+
 #include <criterion/criterion.h>
 
 #include "optim/constraints.h"
@@ -563,6 +565,19 @@ Test(optim_output, history_and_best_files)
 
 /* `mpirun -np 2 gesopt optimise` equals the serial run (needs the binary in
  * $GESOPT, mpirun, and the config loader; skipped otherwise). */
+/* The build pins Debian's reference LAPACK (Makefile REFLAPACK): a machine
+ * whose alternatives select OpenBLAS would otherwise give the surrogate's
+ * Cholesky other last bits under other thread counts, and an MPI run other
+ * proposals than a serial one (docs/optimiser.md).  This binary is linked
+ * like gesopt, so it must have loaded the reference library too. */
+Test(platform, reference_lapack_is_loaded)
+{
+  char lib[512];
+  cli_lapack_library(lib, sizeof lib);
+  cr_assert(strstr(lib, "/lapack/liblapack.so") != NULL, "LAPACK from %s", lib);
+  cr_assert(strstr(lib, "openblas") == NULL && strstr(lib, "blis") == NULL, "LAPACK from %s", lib);
+}
+
 Test(optim_cli, mpirun_equals_serial, .timeout = 120)
 {
   const char *bin = getenv("GESOPT");

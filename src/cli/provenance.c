@@ -1,4 +1,5 @@
 /* provenance.c - cli_provenance (provenance.h). */
+#define _GNU_SOURCE /* dladdr */
 #include "cli/provenance.h"
 #include "base/alloc.h"
 #include "base/util.h"
@@ -6,6 +7,7 @@
 #include "io/config.h"
 #include "io/fileio.h"
 
+#include <dlfcn.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -59,6 +61,19 @@ static int command_line(char *out, size_t len, int argc, char **argv)
   return 0;
 }
 
+const char *cli_lapack_library(char *buf, size_t len)
+{
+  void *sym = dlsym(RTLD_DEFAULT, "dpotrf_");
+  Dl_info info;
+  snprintf(buf, len, "unknown");
+  if (sym && dladdr(sym, &info) && info.dli_fname) {
+    char *real = realpath(info.dli_fname, NULL);
+    snprintf(buf, len, "%s", real ? real : info.dli_fname);
+    free(real); /* realpath's */
+  }
+  return buf;
+}
+
 int cli_provenance_capture(const char *cmd, cli_provenance *pv, int argc, char **argv,
                            const gs_params *p)
 {
@@ -69,6 +84,7 @@ int cli_provenance_capture(const char *cmd, cli_provenance *pv, int argc, char *
   struct tm tm;
   if (gmtime_r(&now, &tm)) strftime(pv->date_utc, sizeof pv->date_utc, "%Y-%m-%dT%H:%M:%SZ", &tm);
   if (gethostname(pv->host, sizeof pv->host - 1) != 0) snprintf(pv->host, sizeof pv->host, "unknown");
+  cli_lapack_library(pv->lapack, sizeof pv->lapack);
   int bad = command_line(pv->command_line, sizeof pv->command_line, argc, argv) != 0;
   if (p && !bad) {
     json_t *j = cfg_to_json(p);
@@ -96,6 +112,7 @@ json_t *cli_provenance_json(const cli_provenance *pv)
   json_object_set_new(j, "date_utc", json_string(pv->date_utc));
   json_object_set_new(j, "host", json_string(pv->host));
   json_object_set_new(j, "command_line", json_string(pv->command_line));
+  json_object_set_new(j, "lapack", json_string(pv->lapack));
   if (pv->have_config) {
     snprintf(h, sizeof h, "%016llx", pv->config_hash);
     json_object_set_new(j, "config_hash", json_string(h));
@@ -111,6 +128,7 @@ void cli_provenance_log(FILE *f, const cli_provenance *pv)
   fprintf(f, "provenance: gesopt %s (commit %s), %s, host %s\n", pv->version, pv->commit, pv->date_utc,
           pv->host);
   fprintf(f, "provenance: command line: %s\n", pv->command_line);
+  fprintf(f, "provenance: LAPACK %s\n", pv->lapack);
   if (pv->have_config)
     fprintf(f, "provenance: config hash %016llx, model hash %016llx\n", pv->config_hash, pv->model_hash);
   fflush(f);

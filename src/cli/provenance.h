@@ -28,6 +28,7 @@ typedef struct cli_provenance {
   char date_utc[32];        /* "2026-12-18T01:36:12Z"                   */
   char host[256];
   char command_line[8192];
+  char lapack[512];         /* the file that provides LAPACK's dpotrf   */
   unsigned long long config_hash;
   unsigned long long model_hash;
   int have_config;          /* hashes set                              */
@@ -37,6 +38,10 @@ typedef struct cli_provenance {
  * p may be NULL (no hashes).  0, or 1 after "gesopt CMD: out of memory"
  * on stderr. */
 int cli_provenance_capture(const char *cmd, cli_provenance *pv, int argc, char **argv, const gs_params *p);
+
+/* The real path of the library that provides LAPACK's dpotrf_ into buf
+ * ("unknown" when it cannot be found); returns buf. */
+const char *cli_lapack_library(char *buf, size_t len);
 
 /* The provenance as a JSON object (new reference). */
 json_t *cli_provenance_json(const cli_provenance *pv);
