@@ -393,6 +393,54 @@ static void report_progress(opt_run *o, const opt_eval_rec *last)
   o->s.progress(o->s.cb_ctx, &p);
 }
 
+/* The objective of levels level[i] (ok[i]: steady) at o's points, with the
+ * rigid levels, weights and failure penalty of o (opt.h
+ * opt_levels_objective); L: npts workspace.  GS_OK or obj_aggregate's
+ * error. */
+static gs_status objective_of_levels(const opt_run *o, const double *level, const int *ok,
+                                     const char *const *why, double *L, double *f, char *status,
+                                     size_t status_len, gs_error *err)
+{
+  const design_params *dp = &o->base.design;
+  int nfail = 0, first_fail = -1;
+  double lmax = -(double)INFINITY;
+  for (int i = 0; i < o->npts; i++) {
+    if (o->w[i] <= 0.0) continue;
+    if (ok[i]) {
+      L[i] = dp->relative_to_rigid ? level[i] - o->rigid_level[i] : level[i];
+      if (L[i] > lmax) lmax = L[i];
+    } else {
+      nfail++;
+      if (first_fail < 0) first_fail = i;
+    }
+  }
+  if (lmax == -(double)INFINITY) {
+    snprintf(status, status_len, "failed: no point steady (point %d: %.80s)", first_fail + 1,
+             why && first_fail >= 0 ? why[first_fail] : "");
+    *f = OPT_PENALTY_DB + dp->failure_penalty;
+    return GS_OK;
+  }
+  for (int i = 0; i < o->npts; i++)
+    if (o->w[i] > 0.0 && !ok[i]) L[i] = lmax + dp->failure_penalty;
+    else if (o->w[i] <= 0.0) L[i] = 0.0;
+  gs_status st = obj_aggregate(dp->objective, dp->kappa, o->npts, L, o->w, f, err);
+  if (st != GS_OK) return st;
+  if (nfail > 0)
+    snprintf(status, status_len, "partial: %d point(s) not steady (point %d: %.60s)", nfail,
+             first_fail + 1, why ? why[first_fail] : "");
+  else
+    snprintf(status, status_len, "ok");
+  return GS_OK;
+}
+
+gs_status opt_levels_objective(const opt_run *o, const double *level, const int *ok,
+                               const char *const *why, double *f, char *status,
+                               size_t status_len, gs_error *err)
+{
+  double L[GS_MAX_ENVELOPE];
+  return objective_of_levels(o, level, ok, why, L, f, status, status_len, err);
+}
+
 static double eval_points(opt_run *o, const opt_design *d, const opt_key *k, char *status,
                           size_t status_len, int *complete)
 {
@@ -407,43 +455,21 @@ static double eval_points(opt_run *o, const opt_design *d, const opt_key *k, cha
   }
   *complete = run_points(o, o->npts, keys);
   if (!*complete) return OPT_PENALTY_DB;
-  const design_params *dp = &o->base.design;
-  int nfail = 0, first_fail = -1;
-  double lmax = -(double)INFINITY;
+  const char *why[GS_MAX_ENVELOPE];
   for (int i = 0; i < o->npts; i++) {
     const sim_result *r = &o->res[i].r;
     o->ok[i] = r->steady && isfinite(r->level_dB);
     o->lev[i] = o->ok[i] ? r->level_dB : (double)NAN;
-    if (o->w[i] <= 0.0) continue;
-    if (o->ok[i]) {
-      o->L[i] = dp->relative_to_rigid ? r->level_dB - o->rigid_level[i] : r->level_dB;
-      if (o->L[i] > lmax) lmax = o->L[i];
-    } else {
-      nfail++;
-      if (first_fail < 0) first_fail = i;
-    }
+    why[i] = r->reason;
   }
-  if (lmax == -(double)INFINITY) {
-    snprintf(status, status_len, "failed: no point steady (point %d: %.80s)", first_fail + 1,
-             o->res[first_fail].r.reason);
-    return OPT_PENALTY_DB + dp->failure_penalty;
-  }
-  for (int i = 0; i < o->npts; i++)
-    if (o->w[i] > 0.0 && !o->ok[i]) o->L[i] = lmax + dp->failure_penalty;
-    else if (o->w[i] <= 0.0) o->L[i] = 0.0;
-  double f = 0.0;
   gs_error e;
   gs_error_clear(&e);
-  if (obj_aggregate(dp->objective, dp->kappa, o->npts, o->L, o->w, &f, &e) != GS_OK) {
+  double f = 0.0;
+  if (objective_of_levels(o, o->lev, o->ok, why, o->L, &f, status, status_len, &e) != GS_OK) {
     set_fatal(o, e.code, &e);
     *complete = 0;
     return OPT_PENALTY_DB;
   }
-  if (nfail > 0)
-    snprintf(status, status_len, "partial: %d point(s) not steady (point %d: %.60s)", nfail,
-             first_fail + 1, o->res[first_fail].r.reason);
-  else
-    snprintf(status, status_len, "ok");
   return f;
 }
 

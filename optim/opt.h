@@ -181,6 +181,18 @@ typedef struct opt_eval_info {
   int steady[GS_MAX_ENVELOPE];
 } opt_eval_info;
 
+/* The objective, as the optimiser computes it for a design, of the levels
+ * level[i] (ok[i] 1: steady) at o's envelope points: relative to o's rigid
+ * levels when design.relative_to_rigid, a point that is not steady at the
+ * largest steady one plus design.failure_penalty_dB, none steady
+ * OPT_PENALTY_DB + the penalty; why[i] (or NULL) the reason a point is not
+ * steady, for status ("ok", "partial: ...", "failed: ...").  Used by the
+ * evaluation itself and by the model-form spread over the envelope, which
+ * must aggregate alike.  GS_OK, or obj_aggregate's error. */
+gs_status opt_levels_objective(const opt_run *o, const double *level, const int *ok,
+                               const char *const *why, double *f, char *status,
+                               size_t status_len, gs_error *err);
+
 /* GS_OK, GS_EINTR (cancelled) or the fatal status. */
 gs_status opt_begin(opt_run *o, gs_error *err);
 /* GS_OK with *info; GS_EINTR when cancelled; another status when fatal. */

@@ -1238,6 +1238,131 @@ static gs_status write_base_best(const stage_run *r, const stage_result *res, co
 
 /* best.json's "verdict": the chosen design against the rigid support and
  * the seed's design, over the envelope and at each point. */
+/* ---- the model-form spread over the envelope ---------------------------- */
+
+void stage_form_kind(int f, int *flexure, int *coupling)
+{
+  *flexure = f < 3 ? RING_MODAL : RING_QUASI_STATIC;
+  *coupling = f % 3;
+}
+
+gs_status stage_form_set(const stage_run *r, stage_result *res, int f, const double *level,
+                         const int *steady, const char *const *why, double stress_max,
+                         int stress_ok, gs_error *err)
+{
+  if (f < 0 || f >= STAGE_FORMS) return gs_error_set(err, GS_EINTERNAL, "stage: form %d", f);
+  stage_form *o = &res->form[f];
+  gs_params dflt;
+  cfg_defaults(&dflt);
+  memset(o, 0, sizeof *o);
+  stage_form_kind(f, &o->flexure, &o->coupling);
+  o->own = r->base->ring.flexure == o->flexure && r->base->ges.coupling == o->coupling;
+  o->project_default = dflt.ring.flexure == o->flexure && dflt.ges.coupling == o->coupling;
+  o->stress_max = stress_max;
+  o->stress_ok = stress_ok;
+  double f_obj = (double)NAN;
+  gs_status st = opt_levels_objective(r->run[RUN_CONFIRM], level, steady, why, &f_obj, o->status,
+                                      sizeof o->status, err);
+  if (st != GS_OK) return st;
+  o->done = 1;
+  for (int i = 0; i < res->npts; i++) o->nsteady += steady[i] != 0;
+  o->objective_dB = f_obj;
+  o->rigid_objective_dB = res->rigid_objective;
+  o->diff_dB = o->objective_dB - o->rigid_objective_dB;
+  char w[200];
+  o->kind = verdict_words(o->diff_dB, res->scatter_dB, "the rigid support", w, sizeof w);
+  if (o->nsteady < res->npts)
+    snprintf(o->words, sizeof o->words, "%s; %d of %d point(s) not steady: the failure penalty "
+             "is in its objective", w, res->npts - o->nsteady, res->npts);
+  else
+    snprintf(o->words, sizeof o->words, "%s", w);
+  res->nforms = STAGE_FORMS; /* the spread is present (slots with done = 0: not run) */
+  return GS_OK;
+}
+
+int stage_form_own(const stage_run *r, stage_result *res, double stress_max, int stress_ok,
+                   gs_error *err)
+{
+  for (int f = 0; f < STAGE_FORMS; f++) {
+    int fl, cp;
+    stage_form_kind(f, &fl, &cp);
+    if (fl != r->base->ring.flexure || cp != r->base->ges.coupling) continue;
+    const opt_eval_info *ci = &r->cinfo[res->chosen];
+    double lev[GS_MAX_ENVELOPE];
+    int ok[GS_MAX_ENVELOPE];
+    for (int i = 0; i < res->npts; i++) {
+      ok[i] = ci->steady[i] && isfinite(ci->level_dB[i]);
+      lev[i] = ok[i] ? ci->level_dB[i] : (double)NAN;
+    }
+    if (stage_form_set(r, res, f, lev, ok, NULL, stress_max, stress_ok, err) != GS_OK) return -1;
+    return f;
+  }
+  return -1;
+}
+
+void stage_forms_summary(stage_result *res)
+{
+  int n = 0, agree = 0;
+  char dis[400] = "";
+  size_t used = 0;
+  for (int f = 0; f < STAGE_FORMS; f++) {
+    const stage_form *o = &res->form[f];
+    if (!o->done) continue;
+    n++;
+    if (o->kind == res->kind) {
+      agree++;
+      continue;
+    }
+    if (used + 1 < sizeof dis) {
+      int k = snprintf(dis + used, sizeof dis - used, "%s%s / %s %s (%+.2f dB)", used ? "; " : "",
+                       ring_flexure_name(o->flexure), ges_coupling_name(o->coupling),
+                       verdict_name(o->kind), o->diff_dB);
+      if (k > 0) used += (size_t)k < sizeof dis - used ? (size_t)k : sizeof dis - used - 1;
+    }
+  }
+  if (n == 0) {
+    snprintf(res->forms_words, sizeof res->forms_words, "the model-form spread was not run");
+    return;
+  }
+  const char *what = res->kind == VERDICT_QUIETER  ? "quieter than the rigid support"
+                     : res->kind == VERDICT_LOUDER ? "louder than the rigid support"
+                     : res->kind == VERDICT_SAME   ? "no difference from the rigid support"
+                                                   : "not available";
+  if (agree == n)
+    snprintf(res->forms_words, sizeof res->forms_words, "%s under %d of %d model forms: the "
+             "verdict holds under every form", what, agree, n);
+  else
+    snprintf(res->forms_words, sizeof res->forms_words, "%s under %d of %d model forms; the "
+             "others disagree: %s", what, agree, n, dis);
+}
+
+static json_t *jforms(const stage_result *res)
+{
+  json_t *a = json_array();
+  for (int f = 0; f < STAGE_FORMS; f++) {
+    const stage_form *o = &res->form[f];
+    if (!o->done) continue;
+    json_t *q = json_object();
+    json_object_set_new(q, "ring_flexure", json_string(ring_flexure_name(o->flexure)));
+    json_object_set_new(q, "ges_coupling", json_string(ges_coupling_name(o->coupling)));
+    json_object_set_new(q, "default", json_boolean(o->project_default));
+    json_object_set_new(q, "config", json_boolean(o->own));
+    json_object_set_new(q, "objective_dB", opt_json_real(o->objective_dB));
+    json_object_set_new(q, "rigid_objective_dB", opt_json_real(o->rigid_objective_dB));
+    json_object_set_new(q, "difference_dB", opt_json_real(o->diff_dB));
+    json_t *v = json_object();
+    json_object_set_new(v, "kind", json_string(verdict_name(o->kind)));
+    json_object_set_new(v, "words", json_string(o->words));
+    json_object_set_new(q, "verdict", v);
+    json_object_set_new(q, "status", json_string(o->status));
+    json_object_set_new(q, "steady_points", json_integer(o->nsteady));
+    json_object_set_new(q, "beam_stress_static_MPa", opt_json_real(o->stress_max * 1e-6));
+    json_object_set_new(q, "stress_constraint_holds", json_boolean(o->stress_ok));
+    json_array_append_new(a, q);
+  }
+  return a;
+}
+
 static json_t *jverdict(const stage_result *res)
 {
   json_t *v = json_object();
@@ -1333,6 +1458,10 @@ gs_status stage_write_best(const stage_run *r, const stage_result *res, const ch
   json_object_set_new(j, "objective_nominal_dB", opt_json_real(res->nominal));
   json_object_set_new(j, "fidelity", json_string(r->fid_text[RUN_CONFIRM]));
   json_object_set_new(j, "verdict", jverdict(res));
+  if (res->nforms > 0) {
+    json_object_set_new(j, "form_spread", jforms(res));
+    json_object_set_new(j, "form_spread_words", json_string(res->forms_words));
+  }
   json_object_set_new(j, "seed_reference", jseed(res));
   json_object_set_new(j, "stages", jstages(res));
   json_object_set_new(j, "candidates", jcandidates(res));

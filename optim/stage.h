@@ -159,6 +159,29 @@ typedef struct stage_point_verdict {
   char words[160];
 } stage_point_verdict;
 
+/* The chosen design's envelope objective under one model form
+ * (ring.flexure x ges.coupling), aggregated like the optimiser's objective
+ * (opt_levels_objective) at the confirmation fidelity, against the rigid
+ * objective of the verdict (the rigid support has neither ring flexure nor
+ * beams: one rigid objective serves every form). */
+#define STAGE_FORMS 6
+typedef struct stage_form {
+  int flexure, coupling;        /* ring_flexure, ges_coupling                 */
+  int own;                      /* 1: the config's form (the optimised one)   */
+  int project_default;          /* 1: the project's default form              */
+  int done;                     /* 1 when simulated (or the own form's)       */
+  double objective_dB;          /* penalised where a point is not steady, dB  */
+  double rigid_objective_dB;    /* the verdict's rigid objective, dB          */
+  double diff_dB;               /* objective_dB - rigid_objective_dB          */
+  verdict_kind kind;
+  char words[300];
+  char status[128];             /* "ok", "partial: ...", "failed: ..."        */
+  int nsteady;                  /* steady points of npts                      */
+  double stress_max;            /* quasi-static beam stress at the largest
+                                   envelope load under this form, Pa           */
+  int stress_ok;                /* 1 when the stress constraint holds         */
+} stage_form;
+
 typedef struct stage_result {
   int found;                    /* 1 when a design was confirmed              */
   int interrupted;
@@ -191,6 +214,11 @@ typedef struct stage_result {
   stage_point_verdict point[GS_MAX_ENVELOPE];
   char coverage[600];
   int unexplored;               /* free variables left unexplored             */
+  /* the model-form spread over the envelope (stage_form_set; nforms 0 when
+   * it was not run) and its sentence (stage_forms_summary) */
+  int nforms;
+  stage_form form[STAGE_FORMS];
+  char forms_words[400];
 } stage_result;
 
 typedef struct stage_run stage_run;
@@ -216,6 +244,29 @@ gs_status stage_write_best(const stage_run *r, const stage_result *res, const ch
 /* The config with the confirmation fidelity applied (the levels of
  * best.json are at it). */
 const gs_params *stage_confirm_params(const stage_run *r);
+
+/* Form f of res->form (0..STAGE_FORMS-1: modal x beam, radial, seed, then
+ * quasi_static x the same) from the chosen design's levels level[i]
+ * (steady[i]; why[i] or NULL) at the confirmation run's envelope points
+ * (res->point[i]), with its stress stress_max (Pa) and whether the stress
+ * constraint holds.  The objective is aggregated as the optimiser's, the
+ * difference to res->rigid_objective classified and put in words by the
+ * verdict (verdict.h), with the points that were not steady named.  The
+ * config's own form takes the confirmed levels (stage_form_own).  GS_OK or
+ * obj_aggregate's error. */
+gs_status stage_form_set(const stage_run *r, stage_result *res, int f, const double *level,
+                         const int *steady, const char *const *why, double stress_max,
+                         int stress_ok, gs_error *err);
+/* The form (ring_flexure, ges_coupling) of slot f. */
+void stage_form_kind(int f, int *flexure, int *coupling);
+/* The slot of the config's own form, -1 when it is none of the six (a
+ * rigid ring); fills it from the confirmed levels of the chosen design. */
+int stage_form_own(const stage_run *r, stage_result *res, double stress_max, int stress_ok,
+                   gs_error *err);
+/* res->forms_words: whether the verdict holds under every form ("quieter
+ * than the rigid support under 6 of 6 model forms", or which forms
+ * disagree and what they say). */
+void stage_forms_summary(stage_result *res);
 
 /* The seed's design (n 24, H 0.4 mm, H' 1.2 mm, alpha 2.5 deg). */
 opt_design stage_seed_design(void);

@@ -623,3 +623,55 @@ Test(optim_cli, mpirun_equals_serial, .timeout = 120)
   free(dir);
   free(abs);
 }
+
+/* The model-form spread over the envelope (issue 24): the synthetic
+ * objective does not depend on the model form, so the spread's own path
+ * (the study engine's simulations of five other forms, aggregated by
+ * opt_levels_objective against the verdict's rigid objective) must give
+ * every form the optimiser's own objective to the bit, and the same
+ * verdict; exactly one form is the project default (quasi_static / seed)
+ * and the difference is objective - rigid. */
+Test(optim_cli, form_spread_over_the_envelope, .timeout = 120)
+{
+  const char *bin = getenv("GESOPT");
+  if (!bin || access(bin, X_OK) != 0) cr_skip_test("GESOPT binary not available");
+  char *abs = realpath(bin, NULL);
+  cr_assert_not_null(abs);
+  char *dir = tmpdir();
+  char cmd[4096], path[700];
+  snprintf(cmd, sizeof cmd,
+           "cd %s && printf 'design:\\n  max_evaluations: 40\\n' > t.yaml && "
+           "GESOPT_TEST_OBJECTIVE=1 %s optimise t.yaml --out run >run.out 2>&1",
+           dir, abs);
+  free(abs);
+  cr_assert_eq(system(cmd), 0, "%s", cmd);
+  snprintf(path, sizeof path, "%s/run/best.json", dir);
+  json_error_t je;
+  json_t *j = json_load_file(path, 0, &je);
+  cr_assert_not_null(j, "%s: %s", path, je.text);
+  const double obj = json_real_value(json_object_get(j, "objective_nominal_dB"));
+  const double rig =
+      json_real_value(json_object_get(json_object_get(j, "verdict"), "rigid_objective_dB"));
+  const char *vkind =
+      json_string_value(json_object_get(json_object_get(j, "verdict"), "kind"));
+  json_t *fs = json_object_get(j, "form_spread");
+  cr_assert_eq(json_array_size(fs), 6);
+  int defaults = 0;
+  for (size_t i = 0; i < 6; i++) {
+    json_t *o = json_array_get(fs, i);
+    const double fo = json_real_value(json_object_get(o, "objective_dB"));
+    cr_assert_eq(fo, obj, "form %zu: %.17g against %.17g", i, fo, obj);
+    cr_assert_eq(json_real_value(json_object_get(o, "difference_dB")), fo - rig);
+    cr_assert_str_eq(json_string_value(json_object_get(json_object_get(o, "verdict"), "kind")),
+                     vkind);
+    if (json_is_true(json_object_get(o, "default"))) {
+      defaults++;
+      cr_assert_str_eq(json_string_value(json_object_get(o, "ring_flexure")), "quasi_static");
+      cr_assert_str_eq(json_string_value(json_object_get(o, "ges_coupling")), "seed");
+    }
+  }
+  cr_assert_eq(defaults, 1);
+  cr_assert(strstr(json_string_value(json_object_get(j, "form_spread_words")), "6 of 6"));
+  json_decref(j);
+  free(dir);
+}

@@ -89,12 +89,23 @@ static void staged_setup(const optimise_ctx *x, stage_setup *s)
  * the model-form spread, the time budget's notice and the report.  The
  * outputs' status; a failure is in *werr, told here. */
 static gs_status staged_write(const optimise_ctx *x, const stage_run *run,
-                              const stage_result *res, gs_status st, int *write_out, gs_error *werr)
+                              stage_result *res, gs_status st, int *write_out, gs_error *werr)
 {
   char path[4200];
   int complete = st == GS_OK;
   *write_out = res->found && (complete || (st == GS_EINTR && !cli_has_complete_result(x->dir)));
   gs_status wst = GS_OK;
+  /* the model-form spread over the envelope belongs to the result: it runs
+   * before best.json is written, which records it */
+  if (*write_out && complete && res->found && !res->out_of_time && x->p->design.form_spread) {
+    gs_error ferr;
+    gs_error_clear(&ferr);
+    gs_status fs = optimise_envelope_spread(x, run, res, &ferr);
+    if (fs != GS_OK) {
+      fprintf(stderr, "gesopt optimise: model-form spread over the envelope: %s\n", ferr.msg);
+      if (x->log) fprintf(x->log, "model-form spread over the envelope: failed: %s\n", ferr.msg);
+    }
+  }
   if (*write_out) {
     snprintf(path, sizeof path, "%s/history.csv", x->dir);
     wst = stage_write_history(run, path, werr);
@@ -202,6 +213,7 @@ int optimise_staged(const optimise_ctx *x)
   int write_out = 0;
   gs_status wst = staged_write(x, run, res, st, &write_out, &werr);
   print_summary(res, x->dir);
+  optimise_print_envelope_spread(res);
   print_best(x, res, write_out, wst);
   rc = staged_exit(x, res, st, &err, wst);
 cleanup:

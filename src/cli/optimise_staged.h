@@ -6,6 +6,7 @@
 #ifndef GS_OPTIMISE_STAGED_H
 #define GS_OPTIMISE_STAGED_H
 
+#include "optim/stage.h"
 #include "cli/cli.h"
 #include "optim/opt.h"
 #include "optim/store.h"
@@ -46,5 +47,15 @@ void optimise_design_run(const gs_params *p, const opt_design *best, const char 
  * told, not fatal. */
 void optimise_forms_spread(const gs_params *p, const opt_design *best, const char *dir, int jobs,
                            volatile int *stop, FILE *logf);
+
+/* The chosen design's envelope objective and verdict under each of the six
+ * model forms into res->form (optimise_forms.c): the config's own form from
+ * the confirmed levels, the others simulated at the confirmation fidelity
+ * into DIR/forms.  GS_OK, GS_EINTR, or the study engine's error (res->nforms
+ * is then 0). */
+gs_status optimise_envelope_spread(const optimise_ctx *x, const stage_run *run, stage_result *res,
+                                   gs_error *err);
+/* Its table and sentence on stdout (nothing when it was not run). */
+void optimise_print_envelope_spread(const stage_result *res);
 
 #endif

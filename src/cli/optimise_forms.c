@@ -1,0 +1,161 @@
+/*
+ * optimise_forms.c - the model-form spread over the whole envelope, the last
+ * step of a staged optimise (optimise_staged.h): the chosen design's
+ * envelope objective and verdict under each of the six model forms
+ * (ring.flexure modal | quasi_static x ges.coupling beam | radial | seed,
+ * docs/model.md section 13), so that best.json and the report say whether
+ * the verdict depends on the form.
+ *
+ * The simulations are the confirmation's: the same envelope points, the
+ * same fidelity (stage_confirm_params), the design applied by design_apply
+ * exactly as the evaluation engine applies it.  The config's own form is
+ * not simulated again: its levels are the confirmed ones, so its objective
+ * in the spread is best.json's objective to the bit.  The rigid support has
+ * neither ring flexure nor beams, so the verdict's rigid objective serves
+ * every form.  The five other forms go through the study engine into
+ * DIR/forms (its store serves a resumed run).  Each form's quasi-static
+ * beam stress at the largest envelope load (its coupling changes the beams'
+ * loads) is checked against the stress constraint.
+ */
+#include "cli/optimise_staged.h"
+
+#include "base/alloc.h"
+#include "io/fileio.h"
+#include "optim/constraints.h"
+#include "optim/design.h"
+#include "optim/stage.h"
+#include "studies/study.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+/* The stress of design d under params pf (form applied) at the largest
+ * envelope load: *stress (Pa, NaN when the static model fails) and whether
+ * the stress constraint holds. */
+static void form_stress(const optimise_ctx *x, const gs_params *pf, double max_load,
+                        double *stress, int *ok)
+{
+  con_values c;
+  gs_error e;
+  gs_error_clear(&e);
+  *stress = (double)NAN;
+  *ok = 0;
+  if (con_evaluate(pf, max_load, x->static_fn, NULL, &c, &e) != GS_OK || !c.static_done) return;
+  *stress = c.st.stress_max;
+  *ok = !c.set[CON_STRESS] || c.g[CON_STRESS] <= 0.0;
+}
+
+gs_status optimise_envelope_spread(const optimise_ctx *x, const stage_run *run, stage_result *res,
+                                   gs_error *err)
+{
+  const gs_params *pc = stage_confirm_params(run);
+  const int npts = res->npts, nother = STAGE_FORMS - 1;
+  gs_params *ps = gs_malloc((size_t)(nother * npts + STAGE_FORMS) * sizeof *ps);
+  study_req *req = gs_calloc((size_t)(nother * npts + 1), sizeof *req);
+  int slot[STAGE_FORMS];
+  gs_status st = GS_OK;
+  if (!ps || !req) {
+    st = gs_error_set(err, GS_ENOMEM, "optimise: model-form spread: out of memory");
+    goto cleanup;
+  }
+  double max_load = 0.0;
+  for (int i = 0; i < npts; i++) max_load = fmax(max_load, res->point[i].load);
+  /* the forms' parameters, the stress of each, the requests of the others */
+  gs_params *pf = &ps[nother * npts];
+  int nreq = 0, k = 0, own = -1;
+  double stress[STAGE_FORMS];
+  int stress_ok[STAGE_FORMS];
+  for (int f = 0; f < STAGE_FORMS; f++) {
+    int fl, cp;
+    stage_form_kind(f, &fl, &cp);
+    design_apply(pc, &res->best, &pf[f]);
+    pf[f].ring.flexure = fl;
+    pf[f].ges.coupling = cp;
+    pf[f].model.support = SUPPORT_GES;
+    form_stress(x, &pf[f], max_load, &stress[f], &stress_ok[f]);
+    slot[f] = -1;
+    if (fl == pc->ring.flexure && cp == pc->ges.coupling) {
+      own = f;
+      continue;
+    }
+    slot[f] = k++;
+    for (int i = 0; i < npts; i++) {
+      gs_params *q = &ps[slot[f] * npts + i];
+      *q = pf[f];
+      q->operating.radial_load = res->point[i].load;
+      q->operating.speed = res->point[i].speed;
+      req[nreq].p = q;
+      req[nreq++].support = SUPPORT_GES;
+    }
+  }
+  if (own >= 0 && stage_form_own(run, res, stress[own], stress_ok[own], err) < 0) {
+    st = err->code;
+    goto cleanup;
+  }
+  char out[4200];
+  snprintf(out, sizeof out, "%s/forms", x->dir);
+  st = fileio_mkdir_p(out, err);
+  if (st != GS_OK) goto cleanup;
+  study_setup s;
+  memset(&s, 0, sizeof s);
+  s.point_fn = x->point_fn;
+  s.point_ctx = x->point_ctx;
+  s.out_dir = out;
+  s.jobs = x->jobs > 0 ? x->jobs : 1;
+  s.cancel = x->stop;
+  /* the other forms change model keys, which the MPI workers' config does
+   * not hold: they run on this rank's threads (s.mpi_base NULL) */
+  fprintf(stderr, "gesopt optimise: model-form spread over the envelope: the chosen design "
+                  "under %d other model forms at %d points (%s)\n", nother, npts, out);
+  st = study_evaluate(&s, study_hash(pc), "form spread", nreq, req, err);
+  if (st != GS_OK) goto cleanup;
+  for (int f = 0; f < STAGE_FORMS; f++) {
+    if (slot[f] < 0) continue;
+    double lev[GS_MAX_ENVELOPE];
+    int ok[GS_MAX_ENVELOPE];
+    const char *why[GS_MAX_ENVELOPE];
+    for (int i = 0; i < npts; i++) {
+      const study_req *q = &req[slot[f] * npts + i];
+      ok[i] = q->status == GS_OK && q->r.steady && isfinite(q->r.level_dB);
+      lev[i] = ok[i] ? q->r.level_dB : (double)NAN;
+      why[i] = q->status != GS_OK ? q->msg : q->r.reason;
+    }
+    st = stage_form_set(run, res, f, lev, ok, why, stress[f], stress_ok[f], err);
+    if (st != GS_OK) goto cleanup;
+  }
+  stage_forms_summary(res);
+  if (x->log) {
+    for (int f = 0; f < STAGE_FORMS; f++) {
+      const stage_form *o = &res->form[f];
+      if (o->done)
+        fprintf(x->log, "form spread %s/%s: objective %.4f dB, rigid %.4f dB: %s\n",
+                ring_flexure_name(o->flexure), ges_coupling_name(o->coupling), o->objective_dB,
+                o->rigid_objective_dB, o->words);
+    }
+    fprintf(x->log, "form spread: %s\n", res->forms_words);
+  }
+cleanup:
+  if (st != GS_OK) res->nforms = 0;
+  gs_free(ps);
+  gs_free(req);
+  return st;
+}
+
+void optimise_print_envelope_spread(const stage_result *res)
+{
+  if (res->nforms <= 0) return;
+  printf("model-form spread over the envelope (objective at the confirmation fidelity, against "
+         "the rigid support's %.2f dB):\n", res->rigid_objective);
+  printf("  %-13s %-7s %12s %12s  %s\n", "ring.flexure", "coupling", "objective dB", "GES-rigid dB",
+         "verdict");
+  for (int f = 0; f < STAGE_FORMS; f++) {
+    const stage_form *o = &res->form[f];
+    if (!o->done) continue;
+    printf("  %-13s %-7s %12.2f %+12.2f  %s%s%s%s\n", ring_flexure_name(o->flexure),
+           ges_coupling_name(o->coupling), o->objective_dB, o->diff_dB, o->words,
+           o->project_default ? " [default]" : "", o->own && !o->project_default ? " [config]" : "",
+           o->stress_ok ? "" : " [STRESS above the allowable under this form]");
+  }
+  printf("FORMS: %s\n", res->forms_words);
+}
