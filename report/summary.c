@@ -356,6 +356,40 @@ static void sm_verdict_optimise(FILE *h, const json_t *best, double scatter2)
   }
 }
 
+/* best.json's model-form spread over the envelope (optimise, issue 24):
+ * whether the verdict holds under every form, in best.json's words, and
+ * each form's envelope objective against the rigid support. */
+static void sm_form_spread(FILE *h, const json_t *best)
+{
+  const json_t *fs = json_object_get(best, "form_spread");
+  const char *words = sm_str(best, "form_spread_words");
+  if (!json_is_array(fs) || !words) return;
+  fputs("<p class=\"verdict note\"><b>Under the other model forms: the chosen design is ", h);
+  rp_esc(h, words);
+  fputs("</b> (the envelope objective under each form at the confirmation fidelity; "
+        "docs/validation.md section 2.5 says why the default form is the default).</p>\n"
+        "<table class=\"data\">\n<tr><th>ring flexure</th><th>GES coupling</th><th>objective ("
+        REPORT_DB_UNIT ")</th><th>D = GES &minus; rigid (dB)</th><th>verdict</th>"
+        "<th>beam stress (MPa, static, largest load)</th></tr>\n", h);
+  size_t i;
+  const json_t *r;
+  json_array_foreach(fs, i, r) {
+    const int def = json_is_true(json_object_get(r, "default"));
+    const int own = json_is_true(json_object_get(r, "config"));
+    fputs("<tr><td>", h);
+    rp_esc(h, sm_str(r, "ring_flexure"));
+    fputs("</td><td>", h);
+    rp_esc(h, sm_str(r, "ges_coupling"));
+    fprintf(h, "%s%s</td><td>%.2f</td><td>%+.2f</td><td>", def ? " (default)" : "",
+            own && !def ? " (config)" : "", sm_num(r, "objective_dB"), sm_num(r, "difference_dB"));
+    rp_esc(h, sm_str(json_object_get(r, "verdict"), "words"));
+    fprintf(h, "</td><td>%.1f%s</td></tr>\n", sm_num(r, "beam_stress_static_MPa"),
+            json_is_false(json_object_get(r, "stress_constraint_holds"))
+                ? " <b>above the allowable</b>" : "");
+  }
+  fputs("</table>\n", h);
+}
+
 /* The verdict at the operating point from ges/ and rigid/ summary.json
  * (simulate --support both, optimise's design run). */
 static int sm_verdict_point(FILE *h, const char *dir, const gs_params *p, double scatter2,
@@ -691,6 +725,7 @@ int report_summary_section(FILE *h, const char *dir, const gs_params *p, const j
   int said = 0;
   if (best) {
     sm_verdict_optimise(h, best, scatter2);
+    sm_form_spread(h, best);
     said = 1;
     sm_verdict_point(h, dir, p, scatter2, 1);
   } else {

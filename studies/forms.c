@@ -4,7 +4,9 @@
 #include "studies/forms.h"
 #include "base/units.h"
 
+#include "io/config.h"
 #include "io/fileio.h"
+#include "optim/verdict.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -18,6 +20,9 @@ gs_status forms_spread_run(const gs_params *p, const study_setup *s, forms_sprea
   study_req req[FORMS_COUNT + 1];
   memset(req, 0, sizeof req);
   out->default_row = -1;
+  out->project_row = -1;
+  gs_params dflt;
+  cfg_defaults(&dflt);
   for (int i = 0; i < FORMS_COUNT; i++) {
     ps[i] = *p;
     ps[i].ring.flexure = i < 3 ? RING_MODAL : RING_QUASI_STATIC;
@@ -29,6 +34,8 @@ gs_status forms_spread_run(const gs_params *p, const study_setup *s, forms_sprea
     out->row[i].coupling = ps[i].ges.coupling;
     if (p->ring.flexure == ps[i].ring.flexure && p->ges.coupling == ps[i].ges.coupling)
       out->default_row = i;
+    if (dflt.ring.flexure == ps[i].ring.flexure && dflt.ges.coupling == ps[i].ges.coupling)
+      out->project_row = i;
   }
   ps[FORMS_COUNT] = *p;
   ps[FORMS_COUNT].model.support = SUPPORT_RIGID;
@@ -57,6 +64,44 @@ gs_status forms_spread_run(const gs_params *p, const study_setup *s, forms_sprea
   return GS_OK;
 }
 
+int forms_spread_words(const forms_spread *f, double scatter_dB, char *buf, size_t len)
+{
+  const int ref = f->default_row >= 0 ? f->default_row : f->project_row;
+  if (ref < 0 || !f->row[ref].steady || !f->rigid_steady) {
+    snprintf(buf, len, "no verdict: the reference form or the rigid support is not steady");
+    return 0;
+  }
+  char w[200], dis[600] = "";
+  size_t used = 0;
+  const verdict_kind k = verdict_words(f->row[ref].level_dB - f->rigid_dB, scatter_dB,
+                                       "the rigid support", w, sizeof w);
+  int agree = 0;
+  for (int i = 0; i < FORMS_COUNT; i++) {
+    const forms_row *r = &f->row[i];
+    verdict_kind ki = r->steady ? verdict_classify(r->level_dB - f->rigid_dB, scatter_dB)
+                                : VERDICT_NA;
+    if (ki == k) {
+      agree++;
+      continue;
+    }
+    if (used + 1 < sizeof dis) {
+      int n = snprintf(dis + used, sizeof dis - used, "%s%s / %s %s", used ? "; " : "",
+                       ring_flexure_name(r->flexure), ges_coupling_name(r->coupling),
+                       r->steady ? verdict_name(ki) : "not steady");
+      if (n > 0 && r->steady && (size_t)n < sizeof dis - used)
+        n += snprintf(dis + used + (size_t)n, sizeof dis - used - (size_t)n, " (%+.2f dB)",
+                      r->level_dB - f->rigid_dB);
+      if (n > 0) used += (size_t)n < sizeof dis - used ? (size_t)n : sizeof dis - used - 1;
+    }
+  }
+  if (agree == FORMS_COUNT)
+    snprintf(buf, len, "%s; it holds under %d of %d model forms", w, agree, FORMS_COUNT);
+  else
+    snprintf(buf, len, "%s; it holds under %d of %d model forms, the others disagree: %s", w,
+             agree, FORMS_COUNT, dis);
+  return agree;
+}
+
 static json_t *num(double v) { return isfinite(v) ? json_real(v) : json_null(); }
 
 json_t *forms_spread_json(const forms_spread *f)
@@ -72,7 +117,8 @@ json_t *forms_spread_json(const forms_spread *f)
     json_t *o = json_object();
     json_object_set_new(o, "ring_flexure", json_string(ring_flexure_name(r->flexure)));
     json_object_set_new(o, "ges_coupling", json_string(ges_coupling_name(r->coupling)));
-    json_object_set_new(o, "default", json_boolean(i == f->default_row));
+    json_object_set_new(o, "default", json_boolean(i == f->project_row));
+    json_object_set_new(o, "config", json_boolean(i == f->default_row));
     json_object_set_new(o, "steady", json_boolean(r->steady));
     json_object_set_new(o, "level_dB", num(r->level_dB));
     json_object_set_new(o, "reduction_dB", num(r->reduction_dB));

@@ -17,6 +17,7 @@
 #include "studies/study.h"
 
 #include <jansson.h>
+#include <stddef.h>
 
 #define FORMS_COUNT 6
 /* The scatter of one level (dB): a level moves by up to this much under
@@ -40,6 +41,8 @@ typedef struct forms_spread {
   forms_row row[FORMS_COUNT]; /* modal beam, radial, seed, quasi_static ... */
   int default_row;        /* the row of the given config's own form, -1 if
                              its form (e.g. a rigid ring) is not one of six */
+  int project_row;        /* the row of the project's default form
+                             (cfg_defaults: quasi_static / seed)           */
   int rigid_steady;
   double rigid_dB;        /* the rigid support's level, dB                  */
   double load_N, speed_rpm;
@@ -50,6 +53,13 @@ typedef struct forms_spread {
  * else as study_evaluate. */
 gs_status forms_spread_run(const gs_params *p, const study_setup *s, forms_spread *out,
                            gs_error *err);
+
+/* In words into buf: what the config's form says against the rigid
+ * support (verdict.h, difference scatter scatter_dB) and under how many of
+ * the six forms that holds ("quieter than the rigid support under 6 of 6
+ * model forms", or which forms disagree).  Returns the number of forms
+ * that agree. */
+int forms_spread_words(const forms_spread *f, double scatter_dB, char *buf, size_t len);
 
 /* The spread as JSON (new reference). */
 json_t *forms_spread_json(const forms_spread *f);

@@ -10,6 +10,7 @@
 #include "base/alloc.h"
 #include "base/units.h"
 #include "cli/cli.h"
+#include "optim/verdict.h"
 #include "studies/forms.h"
 
 #include <getopt.h>
@@ -77,28 +78,32 @@ static int forms_parse(int argc, char **argv, forms_args *a)
   return CLI_GO;
 }
 
-static void forms_print(const forms_spread *f, const char *out_dir)
+static void forms_print(const forms_spread *f, double scatter, const char *out_dir)
 {
-  printf("model-form spread at %.0f N, %.0f r/min (levels in dB re 9.81e-3 m/s^2)\n", f->load_N,
-         f->speed_rpm);
+  printf("model-form spread at %.0f N, %.0f r/min (levels in dB re 9.81e-3 m/s^2; a "
+         "difference within %.2f dB is no difference)\n", f->load_N, f->speed_rpm, scatter);
   if (f->rigid_steady) printf("  rigid support                %8.2f dB\n", f->rigid_dB);
   else printf("  rigid support                not steady\n");
   for (int i = 0; i < FORMS_COUNT; i++) {
     const forms_row *r = &f->row[i];
-    char name[64];
-    snprintf(name, sizeof name, "%s / %s%s", ring_flexure_name(r->flexure),
-             ges_coupling_name(r->coupling), i == f->default_row ? " (config)" : "");
+    char name[64], w[200];
+    snprintf(name, sizeof name, "%s / %s%s%s", ring_flexure_name(r->flexure),
+             ges_coupling_name(r->coupling), i == f->project_row ? " (default)" : "",
+             i == f->default_row && i != f->project_row ? " (config)" : "");
     if (!r->steady) {
-      printf("  %-28s not steady: %s\n", name, r->reason);
+      printf("  %-36s not steady: %s\n", name, r->reason);
       continue;
     }
-    if (fabs(r->reduction_dB) <= FORMS_SCATTER_DB)
-      printf("  %-28s %8.2f dB  no difference from the rigid support beyond the level's scatter "
-             "(%+.2f dB)\n", name, r->level_dB, -r->reduction_dB);
-    else
-      printf("  %-28s %8.2f dB  %s the rigid support by %.2f dB\n", name, r->level_dB,
-             r->reduction_dB > 0.0 ? "quieter than" : "louder than", fabs(r->reduction_dB));
+    verdict_words(r->level_dB - f->rigid_dB, scatter, "the rigid support", w, sizeof w);
+    printf("  %-36s %8.2f dB  %s\n", name, r->level_dB, w);
   }
+  char words[900];
+  forms_spread_words(f, scatter, words, sizeof words);
+  printf("FORMS: the %s form: %s\n", f->default_row >= 0 ? "config's" : "default", words);
+  printf("the default form is quasi_static / seed by the rule of docs/validation.md section "
+         "2.5: of the forms that reproduce the seed's headline (the GES quieter than the rigid "
+         "support at 1000-2000 N and at 10-14 krpm, beyond the scatter), the one with the most "
+         "of the seed's trends T1-T9\n");
   printf("wrote %s/forms.json\n", out_dir);
 }
 
@@ -139,7 +144,11 @@ int cmd_forms(int argc, char **argv)
     goto cleanup;
   }
   if (a.c.json) rc = cli_print_json(forms_spread_json(&f)) ? 1 : 0;
-  else forms_print(&f, a.out_dir);
+  else
+    forms_print(&f,
+                sqrt(2.0) * verdict_level_scatter(p->design.level_scatter, VERDICT_REF_WINDOW,
+                                                  p->steady.measure_revolutions),
+                a.out_dir);
 
 cleanup:
   cli_study_destroy(&cs);
