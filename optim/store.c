@@ -222,9 +222,9 @@ static gs_status check_existing(opt_store *s, const char *path, long long versio
   sqlite3_finalize(cs);
   if (dflt[0])
     return gs_error_set(err, GS_EINPUT,
-                        "store %s: was made with the project's earlier default model; the "
-                        "default model changed: %s; its results do not apply; it was left "
-                        "unchanged - start a new run with another --out",
+                        "store %s: was made with another model, the project's earlier "
+                        "default: the default model changed: %s; its results do not apply; it "
+                        "was left unchanged - start a new run with another --out",
                         path, dflt);
   return gs_error_set(err, GS_EINPUT,
                       "store %s: was made with another model (model hash %s, this config "

@@ -195,3 +195,33 @@ Test(store_locked, busy_then_clear_error)
   store_destroy(s);
   free(dir);
 }
+
+/* A store made under the project's earlier default form (modal / beam,
+ * model revision 2) opened by a config that now resolves to the default
+ * quasi_static / seed: refused as another model, and the message says
+ * that the default model changed and which keys; a store of a config that
+ * chose another form itself gets the plain "changed:" list instead. */
+Test(store_refuse, earlier_default_model_is_named)
+{
+  char path[512];
+  char *dir = store_tmp(path, sizeof path);
+  static const char old_cfg[] =
+      "{\"ring\": {\"flexure\": \"modal\"}, \"ges\": {\"coupling\": \"beam\"}}";
+  static const char new_cfg[] =
+      "{\"ring\": {\"flexure\": \"quasi_static\"}, \"ges\": {\"coupling\": \"seed\"}}";
+  static const char other_cfg[] =
+      "{\"ring\": {\"flexure\": \"modal\"}, \"ges\": {\"coupling\": \"radial\"}}";
+  opt_store *s = NULL;
+  gs_error e;
+  cr_assert_eq(store_open(path, 0, 0x2222ULL, old_cfg, 1000, &s, &e), GS_OK, "%s", e.msg);
+  store_destroy(s);
+  cr_assert_eq(store_open(path, 1, 0x3333ULL, new_cfg, 1000, &s, &e), GS_EINPUT);
+  cr_assert(strstr(e.msg, "another model"), "%s", e.msg);
+  cr_assert(strstr(e.msg, "default model changed"), "%s", e.msg);
+  cr_assert(strstr(e.msg, "ring.flexure modal -> quasi_static"), "%s", e.msg);
+  cr_assert(strstr(e.msg, "ges.coupling beam -> seed"), "%s", e.msg);
+  cr_assert_eq(store_open(path, 1, 0x4444ULL, other_cfg, 1000, &s, &e), GS_EINPUT);
+  cr_assert(strstr(e.msg, "another model") && !strstr(e.msg, "default model changed"), "%s",
+            e.msg);
+  free(dir);
+}
