@@ -10,6 +10,7 @@
 #include "physics/ges.h"
 
 #include <math.h>
+#include <stdio.h>
 
 const char *con_name(int i)
 {
@@ -105,4 +106,81 @@ gs_status opt_static_ges(void *ctx, const gs_params *p, double load, opt_static 
   if (closing > s->deflection) s->deflection = closing;
   if (r.beam_stress_max > s->stress_max) s->stress_max = r.beam_stress_max;
   return GS_OK;
+}
+
+double con_max_load(const gs_params *p)
+{
+  if (p->envelope.count <= 0) return p->operating.radial_load;
+  double fmax = 0.0;
+  for (int i = 0; i < p->envelope.count; i++)
+    if (p->envelope.point[i].weight > 0.0 && p->envelope.point[i].radial_load > fmax)
+      fmax = p->envelope.point[i].radial_load;
+  return fmax;
+}
+
+int con_describe(const gs_params *p, double max_load, const con_values *c, int i, con_desc *d)
+{
+  if (i < 0 || i >= CON_COUNT || !c->set[i]) return 0;
+  const design_params *dp = &p->design;
+  const ges_params *g = &p->ges;
+  const double allow = dp->safety_factor > 0.0 ? g->allowable_stress / dp->safety_factor
+                                               : g->allowable_stress;
+  const double dyn = dp->dynamic_factor > 0.0 ? dp->dynamic_factor : 1.0;
+  const double travel = g->groove_gap * (1.0 - dp->deflection_margin);
+  *d = (con_desc){.name = con_name(i), .unit = "-", .upper = 1};
+  int stat = 0;
+  switch ((con_index)i) {
+  case CON_STRESS:
+    d->requirement = "design beam stress (dynamic factor x checked beam stress) <= allowable / "
+                     "safety factor";
+    d->unit = "MPa", d->value = dyn * c->st.stress_max * 1e-6, d->limit = allow * 1e-6;
+    stat = 1;
+    break;
+  case CON_DEFLECTION:
+    d->requirement = "static deflection (checked) <= H' (1 - deflection margin)";
+    d->unit = "um", d->value = c->st.deflection * 1e6, d->limit = travel * 1e6;
+    stat = 1;
+    break;
+  case CON_K_MIN:
+    d->requirement = "radial stiffness >= design.k_min";
+    d->unit = "N/m", d->value = c->st.k_radial, d->limit = dp->k_min, d->upper = 0;
+    stat = 1;
+    break;
+  case CON_K_MAX:
+    d->requirement = "radial stiffness <= design.k_max";
+    d->unit = "N/m", d->value = c->st.k_radial, d->limit = dp->k_max;
+    stat = 1;
+    break;
+  case CON_FIT:
+    d->requirement = "outer radius of the groove band R + H/2 + H' <= D_o/2 - min wall";
+    d->unit = "mm";
+    d->value = (geometry_beam_radius(g) + g->beam_thickness / 2.0 + g->groove_gap) * 1e3;
+    d->limit = (g->outside_diameter / 2.0 - dp->min_wall) * 1e3;
+    break;
+  case CON_SPAN:
+    d->requirement = "alpha n / 2 pi < 1 (free span phi > 0)";
+    d->value = c->g[i] + 1.0, d->limit = 1.0;
+    break;
+  case CON_GAP:
+    d->requirement = "H' >= design.min_gap";
+    d->unit = "mm", d->value = g->groove_gap * 1e3, d->limit = dp->min_gap * 1e3, d->upper = 0;
+    break;
+  case CON_THICKNESS:
+    d->requirement = "H >= design.min_thickness";
+    d->unit = "mm", d->value = g->beam_thickness * 1e3, d->limit = dp->min_thickness * 1e3,
+    d->upper = 0;
+    break;
+  case CON_COUNT: return 0;
+  }
+  d->pass = i == CON_SPAN ? c->g[i] < 0.0 : c->g[i] <= 0.0;
+  d->margin_pct = d->limit != 0.0 ? 100.0 * (d->upper ? d->limit - d->value : d->value - d->limit) /
+                                        fabs(d->limit)
+                                  : -100.0 * c->g[i];
+  d->active = !(d->margin_pct >= CON_ACTIVE_PCT);
+  if (stat)
+    snprintf(d->load_case, sizeof d->load_case, "static, F_r = %.6g N (largest envelope load), "
+             "%.6g r/min, %d slices", max_load, p->operating.speed * 30.0 / GS_PI, p->model.slices);
+  else
+    snprintf(d->load_case, sizeof d->load_case, "geometry (no load)");
+  return 1;
 }

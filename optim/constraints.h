@@ -77,6 +77,43 @@ gs_status con_evaluate(const gs_params *p, double max_load, opt_static_fn fn, vo
  * "gap", "thickness". */
 const char *con_name(int i);
 
+/* A constraint as every output states it (best.json, the report, stiffness,
+ * static): the quantity checked, its limit, the unit both are in, the load
+ * case it is taken at, pass / fail, and one margin convention:
+ *   margin = 100 (limit - value) / limit  %  for an upper limit (value <= limit)
+ *   margin = 100 (value - limit) / limit  %  for a lower limit (value >= limit)
+ * negative when violated; active when the margin is below CON_ACTIVE_PCT
+ * (the design sits on the constraint).  For every constraint but fit the
+ * margin is -100 g (the normalisations above divide by the limit); fit
+ * compares the outer radius of the groove band R + H/2 + H' with
+ * D_o/2 - min_wall. */
+#define CON_ACTIVE_PCT 1.0
+#define CON_LOAD_CASE 128
+
+typedef struct con_desc {
+  const char *name;         /* con_name                                     */
+  const char *requirement;  /* plain text, "design beam stress <= allowable
+                               / safety factor"                             */
+  const char *unit;         /* "MPa", "um", "N/m", "mm", "-"                */
+  double value, limit;      /* in unit                                      */
+  int upper;                /* 1: value <= limit; 0: value >= limit         */
+  int pass;
+  double margin_pct;        /* as above                                     */
+  int active;               /* margin_pct < CON_ACTIVE_PCT                  */
+  char load_case[CON_LOAD_CASE]; /* "static, F_r = 1400 N (largest envelope
+                               load), 10000 r/min" or "geometry"            */
+} con_desc;
+
+/* Describe constraint i of c (con_evaluate of p at max_load).  0 when
+ * constraint i was not evaluated (limit unset, or the static check did not
+ * run), else 1 with *d filled. */
+int con_describe(const gs_params *p, double max_load, const con_values *c, int i, con_desc *d);
+
+/* The load the static constraints are checked at, as the optimiser takes
+ * it (opt.c): the largest radial load of p's envelope points with a weight
+ * > 0, the operating point's when the envelope is empty. */
+double con_max_load(const gs_params *p);
+
 /* The real static evaluator: ges_static_load() on p->ges (ctx unused). */
 gs_status opt_static_ges(void *ctx, const gs_params *p, double load, opt_static *s,
                          gs_error *err);

@@ -10,6 +10,7 @@
 
 #include "optim/objective.h"
 #include "optim/fidelity.h"
+#include "optim/verdict.h"
 #include "io/fileio.h"
 
 #include <jansson.h>
@@ -1083,6 +1084,152 @@ gs_status opt_json_write(json_t *j, const char *path, gs_error *err)
   return fileio_commit(a, err);
 }
 
+/* best.json's "constraints": each evaluated constraint as con_describe
+ * states it, and the static response with the load case it is taken at. */
+json_t *opt_json_constraints(const gs_params *base, const opt_design *d, const con_values *cv)
+{
+  json_t *c = json_object();
+  gs_params *p = gs_malloc(sizeof *p);
+  if (!c || !p) {
+    gs_free(p);
+    return c;
+  }
+  design_apply(base, d, p);
+  const double fmax = con_max_load(p);
+  for (int i = 0; i < CON_COUNT; i++) {
+    con_desc cd;
+    if (!con_describe(p, fmax, cv, i, &cd)) continue;
+    json_t *q = json_object();
+    json_object_set_new(q, "requirement", json_string(cd.requirement));
+    json_object_set_new(q, "value", opt_json_real(cd.value));
+    json_object_set_new(q, "limit", opt_json_real(cd.limit));
+    json_object_set_new(q, "unit", json_string(cd.unit));
+    json_object_set_new(q, "limit_kind", json_string(cd.upper ? "upper" : "lower"));
+    json_object_set_new(q, "load_case", json_string(cd.load_case));
+    json_object_set_new(q, "pass", json_boolean(cd.pass));
+    json_object_set_new(q, "margin_percent", opt_json_real(cd.margin_pct));
+    json_object_set_new(q, "active", json_boolean(cd.active));
+    json_object_set_new(q, "g", opt_json_real(cv->g[i]));
+    json_object_set_new(c, con_name(i), q);
+  }
+  if (cv->static_done) {
+    json_t *s = json_object();
+    char lc[CON_LOAD_CASE];
+    snprintf(lc, sizeof lc, "static, F_r = %.6g N (largest envelope load), %.6g r/min, %d slices",
+             fmax, p->operating.speed * 30.0 / GS_PI, p->model.slices);
+    json_object_set_new(s, "load_case", json_string(lc));
+    json_object_set_new(s, "k_radial_N_per_m", opt_json_real(cv->st.k_radial));
+    json_object_set_new(s, "static_deflection_um", opt_json_real(cv->st.deflection * 1e6));
+    /* names of docs/model.md section "Beam stress and deflection" */
+    json_object_set_new(s, "beam_stress_checked_MPa", opt_json_real(cv->st.stress_max * 1e-6));
+    json_object_set_new(s, "design_stress_MPa",
+                        opt_json_real(cv->st.stress_max * p->design.dynamic_factor * 1e-6));
+    json_object_set_new(c, "static", s);
+  }
+  gs_free(p);
+  return c;
+}
+
+/* The objective's aggregation of L over the points where ok (NaN when none
+ * or it fails); a robust objective aggregates its nominal levels as the
+ * energy mean. */
+static double agg_levels(const gs_params *p, int n, const double *L, const int *ok,
+                         const double *w0)
+{
+  double LL[GS_MAX_ENVELOPE], w[GS_MAX_ENVELOPE];
+  int any = 0;
+  for (int i = 0; i < n; i++) {
+    w[i] = ok[i] && isfinite(L[i]) && w0[i] > 0.0 ? w0[i] : 0.0;
+    LL[i] = w[i] > 0.0 ? L[i] : 0.0;
+    any |= w[i] > 0.0;
+  }
+  if (!any) return (double)NAN;
+  objective_kind k = p->design.objective == OBJ_ROBUST ? OBJ_ENERGY_MEAN : p->design.objective;
+  double f = (double)NAN;
+  gs_error e;
+  gs_error_clear(&e);
+  return obj_aggregate(k, p->design.kappa, n, LL, w, &f, &e) == GS_OK ? f : (double)NAN;
+}
+
+/* best.json's "verdict" of any strategy (the staged one writes its own,
+ * the same fields, with the seed's design): the objective's aggregation of
+ * the GES and of the rigid levels over the points steady on both, and each
+ * point, decided by verdict_make at the run's window. */
+static json_t *opt_json_verdict(const opt_run *o, const opt_result *res)
+{
+  const gs_params *p = &o->base;
+  const int n = res->point_count < GS_MAX_ENVELOPE ? res->point_count : GS_MAX_ENVELOPE;
+  double lg[GS_MAX_ENVELOPE], lr[GS_MAX_ENVELOPE], w[GS_MAX_ENVELOPE];
+  int ok[GS_MAX_ENVELOPE];
+  for (int i = 0; i < n; i++) {
+    const opt_point_report *q = &res->point[i];
+    lg[i] = q->steady ? q->level_dB : (double)NAN;
+    lr[i] = q->rigid_steady ? q->rigid_level_dB : (double)NAN;
+    w[i] = q->weight;
+    ok[i] = q->steady && q->rigid_steady;
+  }
+  const double S = verdict_difference_scatter(p->design.level_scatter, p->steady.measure_revolutions);
+  const double fg = agg_levels(p, n, lg, ok, w), fr = agg_levels(p, n, lr, ok, w);
+  verdict v;
+  verdict_make(fg - fr, S, "the rigid support", &v);
+  json_t *j = verdict_json(&v);
+  if (!j) return NULL;
+  json_object_set_new(j, "window_revolutions", opt_json_real(p->steady.measure_revolutions));
+  json_object_set_new(j, "rigid_objective_dB", opt_json_real(fr));
+  json_t *pv = json_array();
+  for (int i = 0; i < n; i++) {
+    verdict vp;
+    verdict_make(lg[i] - lr[i], S, "the rigid support", &vp);
+    json_t *q = verdict_json(&vp);
+    if (!q) continue;
+    json_object_set_new(q, "radial_load_N", json_real(res->point[i].load));
+    json_object_set_new(q, "speed_rpm", json_real(res->point[i].speed * 60.0 / (2.0 * GS_PI)));
+    json_object_set_new(q, "level_dB", opt_json_real(lg[i]));
+    json_object_set_new(q, "rigid_level_dB", opt_json_real(lr[i]));
+    json_array_append_new(pv, q);
+  }
+  json_object_set_new(j, "points", pv);
+  return j;
+}
+
+/* best.json's "at_bound": the free variables within VERDICT_BOUND_FRAC of
+ * a bound (verdict_at_bound), each with the bound and the words. */
+json_t *opt_json_at_bound(const opt_space *sp, const opt_design *d)
+{
+  verdict_bound b[OPT_NVAR];
+  int m = verdict_at_bound(sp, d, b);
+  json_t *a = json_array();
+  for (int i = 0; a && i < m; i++) {
+    char w[VERDICT_WORDS];
+    verdict_bound_words(&b[i], w, sizeof w);
+    json_t *q = json_object();
+    json_object_set_new(q, "variable", json_string(b[i].name));
+    json_object_set_new(q, "side", json_string(b[i].side < 0 ? "lower" : "upper"));
+    json_object_set_new(q, "value", opt_json_real(b[i].value));
+    json_object_set_new(q, "bound", opt_json_real(b[i].bound));
+    json_object_set_new(q, "unit", json_string(b[i].unit));
+    json_object_set_new(q, "key", json_string(b[i].key));
+    json_object_set_new(q, "words", json_string(w));
+    json_array_append_new(a, q);
+  }
+  return a;
+}
+
+gs_status opt_json_amend(const char *path, const char *key, json_t *val, gs_error *err)
+{
+  json_error_t je;
+  json_t *j = json_load_file(path, 0, &je);
+  if (!j) {
+    json_decref(val);
+    return gs_error_set(err, GS_EIO, "%s: cannot read back: %s", path, je.text);
+  }
+  if (json_object_set_new(j, key, val) != 0) {
+    json_decref(j);
+    return gs_error_set(err, GS_ENOMEM, "%s: out of memory", path);
+  }
+  return opt_json_write(j, path, err);
+}
+
 gs_status opt_write_best(const opt_run *o, const opt_result *res, const char *path,
                          gs_error *err)
 {
@@ -1122,26 +1269,12 @@ gs_status opt_write_best(const opt_run *o, const opt_result *res, const char *pa
     json_object_set_new(q, "steady", json_boolean(p->steady));
     json_object_set_new(q, "rigid_level_dB", opt_json_real(p->rigid_level_dB));
     json_object_set_new(q, "rigid_steady", json_boolean(p->rigid_steady));
-    json_object_set_new(q, "reduction_dB", opt_json_real(p->rigid_level_dB - p->level_dB));
+    json_object_set_new(q, "difference_dB", opt_json_real(p->level_dB - p->rigid_level_dB));
     json_array_append_new(pts, q);
   }
   json_object_set_new(j, "points", pts);
-  json_t *c = json_object();
-  for (int i = 0; i < CON_COUNT; i++) {
-    if (!res->con.set[i]) continue;
-    json_t *q = json_object();
-    json_object_set_new(q, "g", opt_json_real(res->con.g[i]));
-    json_object_set_new(q, "margin", opt_json_real(-res->con.g[i]));
-    json_object_set_new(c, con_name(i), q);
-  }
-  if (res->con.static_done) {
-    json_object_set_new(c, "k_radial_N_per_m", opt_json_real(res->con.st.k_radial));
-    json_object_set_new(c, "static_deflection_um", opt_json_real(res->con.st.deflection * 1e6));
-    /* names of docs/model.md section "Beam stress and deflection" */
-    json_object_set_new(c, "beam_stress_checked_MPa", opt_json_real(res->con.st.stress_max * 1e-6));
-    json_object_set_new(c, "design_stress_MPa",
-                        opt_json_real(res->con.st.stress_max * o->base.design.dynamic_factor * 1e-6));
-  }
-  json_object_set_new(j, "constraints", c);
+  if (res->point_count > 0) json_object_set_new(j, "verdict", opt_json_verdict(o, res));
+  json_object_set_new(j, "constraints", opt_json_constraints(&o->base, &res->best, &res->con));
+  json_object_set_new(j, "at_bound", opt_json_at_bound(&o->space, &res->best));
   return opt_json_write(j, path, err);
 }

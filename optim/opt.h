@@ -211,6 +211,10 @@ gs_status opt_check(opt_run *o, const opt_design *d, int *feasible, gs_error *er
 json_t *opt_json_real(double v);
 json_t *opt_json_design(const opt_design *d);
 gs_status opt_json_write(json_t *j, const char *path, gs_error *err);
+/* Set key to val (taken) in the JSON file at path and write it back
+ * atomically (opt_json_write): what a step after the optimisation adds to
+ * best.json (the design run, the model-form spread). */
+gs_status opt_json_amend(const char *path, const char *key, json_t *val, gs_error *err);
 /* Allow `designs` more simulated designs from now (progress lines and the
  * budget stop use it). */
 void opt_set_budget(opt_run *o, int designs);
@@ -238,8 +242,16 @@ void opt_history_header(FILE *f);
 void opt_history_row(FILE *f, int index, const opt_design *d, double objective,
                      const con_values *con, int feasible, const char *status);
 
-/* best.json: design, objective, counts, per point level and rigid level,
- * constraint values and margins. */
+/* best.json's "constraints" (each one as con_describe states it: value,
+ * limit, unit, load case, pass, margin_percent, active, g; and "static":
+ * the static response with its load case) of design d on base, and its
+ * "at_bound" list (verdict_at_bound: variable, side, value, bound, unit,
+ * key, words).  New references. */
+json_t *opt_json_constraints(const gs_params *base, const opt_design *d, const con_values *cv);
+json_t *opt_json_at_bound(const opt_space *sp, const opt_design *d);
+
+/* best.json: design, objective, counts, per point level and rigid level
+ * and difference_dB = L_GES - L_rigid, constraints, at_bound. */
 gs_status opt_write_best(const opt_run *o, const opt_result *res, const char *path,
                          gs_error *err);
 

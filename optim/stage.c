@@ -996,7 +996,7 @@ static double aggregate(const stage_run *r, const double *L, const int *ok, int 
   return f;
 }
 
-static void verdict(stage_run *r, stage_result *res)
+static void decide_verdict(stage_run *r, stage_result *res)
 {
   const opt_run *cr = r->run[RUN_CONFIRM];
   envelope_point pts[GS_MAX_ENVELOPE];
@@ -1008,9 +1008,9 @@ static void verdict(stage_run *r, stage_result *res)
   double both_w[GS_MAX_ENVELOPE];
   int both[GS_MAX_ENVELOPE];
   const gs_params *pc = opt_get_params(cr);
-  double s = verdict_level_scatter(r->base->design.level_scatter, VERDICT_REF_WINDOW,
-                                   pc->steady.measure_revolutions);
-  res->scatter_dB = sqrt(2.0) * s;
+  res->scatter_dB = verdict_difference_scatter(r->base->design.level_scatter,
+                                              pc->steady.measure_revolutions);
+  res->window = pc->steady.measure_revolutions;
   res->npts = npts;
   for (int i = 0; i < npts; i++) {
     stage_point_verdict *p = &res->point[i];
@@ -1153,7 +1153,7 @@ gs_status stage_solve(stage_run *r, stage_result *res, gs_error *err)
   res->feasible = ci->feasible;
   res->con = ci->con;
   snprintf(res->status, sizeof res->status, "%s", ci->status);
-  verdict(r, res);
+  decide_verdict(r, res);
   for (int j = 0; j < res->ncand; j++)
     if (j != res->chosen && res->cand[j].confirmed - c->confirmed <= res->scatter_dB) res->ties++;
   slog(r, "chosen: n=%d H=%.4f mm H'=%.4f mm alpha=%.4f deg, %.4f dB: %s", c->d.n, c->d.H * 1e3,
@@ -1370,6 +1370,7 @@ static json_t *jverdict(const stage_result *res)
   json_object_set_new(v, "words", json_string(res->words));
   json_object_set_new(v, "difference_dB", opt_json_real(res->diff_dB));
   json_object_set_new(v, "scatter_dB", opt_json_real(res->scatter_dB));
+  json_object_set_new(v, "window_revolutions", opt_json_real(res->window));
   json_object_set_new(v, "rigid_objective_dB", opt_json_real(res->rigid_objective));
   json_object_set_new(v, "against_seed", json_string(res->seed_vs_best));
   json_t *pv = json_array();

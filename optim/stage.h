@@ -156,7 +156,7 @@ typedef struct stage_point_verdict {
   double seed_dB;               /* seed's design                              */
   double diff_dB;               /* level - rigid                              */
   verdict_kind kind;
-  char words[160];
+  char words[VERDICT_WORDS];
 } stage_point_verdict;
 
 /* The chosen design's envelope objective under one model form
@@ -199,17 +199,18 @@ typedef struct stage_result {
   int ties;                     /* other candidates within the scatter        */
   /* the verdict */
   double scatter_dB;            /* difference scatter S (verdict.h), dB       */
+  double window;                /* the confirmation's window, cage revolutions */
   double rigid_objective;       /* the rigid levels aggregated alike, dB      */
   double diff_dB;               /* nominal - rigid_objective                  */
   verdict_kind kind;
-  char words[200];
+  char words[VERDICT_WORDS];
   opt_design seed;
   int seed_feasible;
   double seed_objective;        /* dB (NaN when infeasible or failed)          */
   char seed_status[128];
   verdict_kind seed_kind;
-  char seed_words[200];
-  char seed_vs_best[200];       /* the chosen design against the seed's      */
+  char seed_words[VERDICT_WORDS];
+  char seed_vs_best[VERDICT_WORDS];      /* the chosen design against the seed's      */
   int npts;
   stage_point_verdict point[GS_MAX_ENVELOPE];
   char coverage[600];

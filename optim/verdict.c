@@ -4,6 +4,7 @@
 #include "optim/verdict.h"
 
 #include "base/alloc.h"
+#include "base/units.h"
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -40,11 +41,11 @@ verdict_kind verdict_words(double diff_dB, double scatter_dB, const char *what, 
     snprintf(buf, len, "louder than %s by %.2f dB", what, diff_dB);
     break;
   case VERDICT_SAME:
-    snprintf(buf, len, "no difference from %s beyond the level's scatter (%+.2f dB, scatter "
-             "%.2f dB)", what, diff_dB, scatter_dB);
+    snprintf(buf, len, "indistinguishable from %s (%+.2f dB, within the %.2f dB scatter of a "
+             "difference)", what, diff_dB, scatter_dB);
     break;
   case VERDICT_NA:
-    snprintf(buf, len, "not available against %s (a run failed)", what);
+    snprintf(buf, len, "not comparable with %s (a level is missing: a run failed or was not made)", what);
     break;
   }
   return k;
@@ -54,6 +55,77 @@ double verdict_level_scatter(double scatter_cfg, double window_cfg, double windo
 {
   if (!(window > 0.0) || !(window_cfg > 0.0)) return scatter_cfg;
   return scatter_cfg * sqrt(window_cfg / window);
+}
+
+double verdict_difference_scatter(double level_scatter_cfg, double window)
+{
+  return sqrt(2.0) * verdict_level_scatter(level_scatter_cfg, VERDICT_REF_WINDOW, window);
+}
+
+void verdict_make(double diff_dB, double scatter_dB, const char *what, verdict *v)
+{
+  v->difference_dB = diff_dB;
+  v->scatter_dB = scatter_dB;
+  v->kind = verdict_words(diff_dB, scatter_dB, what, v->words, sizeof v->words);
+}
+
+static json_t *vnum(double x)
+{
+  return isfinite(x) ? json_real(x) : json_null();
+}
+
+json_t *verdict_json(const verdict *v)
+{
+  json_t *o = json_object();
+  if (!o) return NULL;
+  if (json_object_set_new(o, "kind", json_string(verdict_name(v->kind))) ||
+      json_object_set_new(o, "words", json_string(v->words)) ||
+      json_object_set_new(o, "difference_dB", vnum(v->difference_dB)) ||
+      json_object_set_new(o, "scatter_dB", vnum(v->scatter_dB))) {
+    json_decref(o);
+    return NULL;
+  }
+  return o;
+}
+
+verdict_kind verdict_kind_from_name(const char *name)
+{
+  const verdict_kind all[] = {VERDICT_QUIETER, VERDICT_LOUDER, VERDICT_SAME};
+  for (size_t i = 0; name && i < sizeof all / sizeof all[0]; i++)
+    if (!strcmp(name, verdict_name(all[i]))) return all[i];
+  return VERDICT_NA;
+}
+
+int verdict_from_json(const json_t *o, verdict *v)
+{
+  const json_t *w = json_object_get(o, "words");
+  if (!json_is_string(w)) return 0;
+  snprintf(v->words, sizeof v->words, "%s", json_string_value(w));
+  const json_t *k = json_object_get(o, "kind"), *d = json_object_get(o, "difference_dB"),
+               *s = json_object_get(o, "scatter_dB");
+  v->difference_dB = json_is_number(d) ? json_number_value(d) : (double)NAN;
+  v->scatter_dB = json_is_number(s) ? json_number_value(s) : (double)NAN;
+  v->kind = json_is_string(k) ? verdict_kind_from_name(json_string_value(k))
+                              : verdict_classify(v->difference_dB, v->scatter_dB);
+  return 1;
+}
+
+void verdict_count_words(const verdict_kind *k, int n, const char *what, char *buf, size_t len)
+{
+  int c[4] = {0, 0, 0, 0};
+  for (int i = 0; i < n; i++)
+    if (k[i] >= VERDICT_NA && k[i] <= VERDICT_SAME) c[k[i]]++;
+  int at = snprintf(buf, len, "quieter than the rigid support under %d of %d %s", c[VERDICT_QUIETER],
+                    n, what);
+  const char *sep = " (";
+  const struct { verdict_kind k; const char *w; } rest[] = {
+    {VERDICT_LOUDER, "louder"}, {VERDICT_SAME, "indistinguishable"}, {VERDICT_NA, "not comparable"}};
+  for (size_t i = 0; i < sizeof rest / sizeof rest[0]; i++) {
+    if (!c[rest[i].k] || at < 0 || (size_t)at >= len) continue;
+    at += snprintf(buf + at, len - (size_t)at, "%s%s under %d", sep, rest[i].w, c[rest[i].k]);
+    sep = ", ";
+  }
+  if (at >= 0 && (size_t)at < len && sep[0] == ',') snprintf(buf + at, len - (size_t)at, ")");
 }
 
 static const char *const var_name[OPT_NVAR] = {"n", "H", "H'", "alpha"};
@@ -104,4 +176,38 @@ int verdict_coverage(const opt_space *s, const opt_design *d, int count, char *b
     if (at >= len) break;
   }
   return unexplored;
+}
+
+int verdict_at_bound(const opt_space *s, const opt_design *d, verdict_bound *b)
+{
+  static const char *const units[OPT_NVAR] = {"", "mm", "mm", "deg"};
+  static const double scale[OPT_NVAR] = {1.0, 1e3, 1e3, 180.0 / GS_PI};
+  static const char *const keys[OPT_NVAR][2] = {{"design.n_min", "design.n_max"},
+                                                {"design.H_min_mm", "design.H_max_mm"},
+                                                {"design.Hp_min_mm", "design.Hp_max_mm"},
+                                                {"design.alpha_min_deg", "design.alpha_max_deg"}};
+  int m = 0;
+  for (int v = 0; v < OPT_NVAR; v++) {
+    if (s->fixed[v]) continue;
+    const double x = design_get(d, v), w = s->hi[v] - s->lo[v];
+    if (!(w > 0.0)) continue;
+    const double tol = v == OPT_N ? 0.5 : VERDICT_BOUND_FRAC * w;
+    int side = x - s->lo[v] <= tol ? -1 : s->hi[v] - x <= tol ? 1 : 0;
+    if (!side) continue;
+    b[m++] = (verdict_bound){.var = v, .side = side, .value = x * scale[v],
+                             .bound = (side < 0 ? s->lo[v] : s->hi[v]) * scale[v],
+                             .name = var_name[v], .unit = units[v],
+                             .key = keys[v][side < 0 ? 0 : 1]};
+  }
+  return m;
+}
+
+void verdict_bound_words(const verdict_bound *b, char *buf, size_t len)
+{
+  const char *side = b->side < 0 ? "lower" : "upper";
+  if (b->var == OPT_N)
+    snprintf(buf, len, "n = %.0f is the %s bound: widen %s to look further", b->value, side, b->key);
+  else
+    snprintf(buf, len, "%s = %.4g %s is at the %s bound %.4g %s: widen %s to look further", b->name,
+             b->value, b->unit, side, b->bound, b->unit, b->key);
 }

@@ -71,6 +71,8 @@ static const char css[] =
     "nav a{margin-right:1em}\n"
     ".verdict{border-left:5px solid #888;padding:.4em .8em;background:#f7f7f7}"
     ".verdict.pass{border-color:#2e8b57}.verdict.fail{border-color:#c0392b}"
+    ".verdict.headline{font-size:1.3em;border-left-width:8px;padding:.6em 1em}"
+    ".verdict.headline .note{font-size:.7em}"
     "td.pass{color:#2e8b57}td.fail{color:#c0392b;font-weight:bold}\n"
     "@media print{body{max-width:none;margin:0;font-size:10pt}nav{display:none}"
     ".scroll,pre.cfg{max-height:none;overflow:visible}"
@@ -131,6 +133,62 @@ static void load_config(rp_ctx *c, const json_t *best)
   }
 }
 
+/* ------------------------------------------------------------------------ */
+/* The section registry                                                     */
+/* ------------------------------------------------------------------------ */
+
+static int has_always(const rp_ctx *c)
+{
+  (void)c;
+  return 1;
+}
+
+static int has_optimise(const rp_ctx *c)
+{
+  return c->best || rp_file_exists(c->dir, "history.csv");
+}
+
+static int has_sweep(const rp_ctx *c) { return rp_file_exists(c->dir, "sweep.csv"); }
+
+static int has_envelope(const rp_ctx *c) { return rp_file_exists(c->dir, "envelope.csv"); }
+
+static int has_robust(const rp_ctx *c)
+{
+  return rp_file_exists(c->dir, "robust.csv") || rp_file_exists(c->dir, "robust_stats.csv") ||
+         rp_file_exists(c->dir, "sensitivity.csv");
+}
+
+static int has_simulation(const rp_ctx *c)
+{
+  const char *subs[3] = {"", "rigid", "ges"};
+  for (int i = 0; i < 3; i++) {
+    char dir[RP_PATH];
+    rp_pj(dir, sizeof dir, "%s%s%s", c->dir, *subs[i] ? "/" : "", subs[i]);
+    if (rp_file_exists(dir, "summary.json") || rp_file_exists(dir, "spectrum.csv")) return 1;
+  }
+  return 0;
+}
+
+static int has_slices(const rp_ctx *c) { return has_simulation(c) || c->have_params; }
+
+static const rp_section sections[] = {
+  {"summary", "summary", "Summary", has_always, rp_section_summary},
+  {"design", "design", "Design", has_always, rp_section_design},
+  {"optimisation", "optimisation", "Optimisation", has_optimise, rp_section_optimise},
+  {"sweep", "sweep", "Parameter sweep", has_sweep, rp_section_sweep},
+  {"envelope", "envelope", "Envelope map", has_envelope, rp_section_envelope},
+  {"robustness", "robustness", "Robustness", has_robust, rp_section_robust},
+  {"simulation", "simulation", "Simulation", has_simulation, rp_section_simulation},
+  {"slices", "slice loads", "Slice loads along the roller", has_slices, rp_section_slices},
+  {"reproducibility", "reproducibility", "Reproducibility", has_always, rp_section_repro},
+};
+
+const rp_section *rp_sections(size_t *count)
+{
+  *count = sizeof sections / sizeof sections[0];
+  return sections;
+}
+
 /* The page head: title, style, the folder's contents, the links to the
  * sections it has and the gnuplot warning. */
 static void write_header(rp_ctx *c)
@@ -150,22 +208,12 @@ static void write_header(rp_ctx *c)
   for (size_t i = 0; i < sizeof kinds / sizeof kinds[0]; i++)
     if (rp_file_exists(dir, kinds[i][0])) fprintf(h, " %s;", kinds[i][1]);
   fputs(" gesopt " GESOPT_VERSION ".</p>\n", h);
-  /* links only to the sections this folder has */
-  int has_sim = rp_file_exists(dir, "summary.json") || rp_file_exists(dir, "spectrum.csv") ||
-                rp_file_exists(dir, "ges/summary.json") || rp_file_exists(dir, "rigid/summary.json");
-  const struct { const char *id, *label; int on; } links[] = {
-    {"summary", "summary", 1},
-    {"design", "design", 1},
-    {"optimisation", "optimisation", rp_file_exists(dir, "best.json") || rp_file_exists(dir, "history.csv")},
-    {"sweep", "sweep", rp_file_exists(dir, "sweep.csv")},
-    {"envelope", "envelope", rp_file_exists(dir, "envelope.csv")},
-    {"robustness", "robustness", rp_file_exists(dir, "robust.csv") || rp_file_exists(dir, "sensitivity.csv")},
-    {"simulation", "simulation", has_sim},
-    {"slices", "slice loads", has_sim || c->have_params},
-    {"reproducibility", "reproducibility", 1}};
+  /* links only to the sections this folder has: the registry's */
+  size_t ns;
+  const rp_section *sec = rp_sections(&ns);
   fputs("<nav>", h);
-  for (size_t i = 0; i < sizeof links / sizeof links[0]; i++)
-    if (links[i].on) fprintf(h, "<a href=\"#%s\">%s</a>", links[i].id, links[i].label);
+  for (size_t i = 0; i < ns; i++)
+    if (sec[i].has_data(c)) fprintf(h, "<a href=\"#%s\">%s</a>", sec[i].id, sec[i].label);
   fputs("</nav>\n", h);
   if (!c->gnuplot) {
     fputs("<p class=\"warn\"><b>Warning:</b> no gnuplot figures in this report: ", h);
@@ -204,18 +252,20 @@ gs_status report_write(const char *dir, gs_error *err)
   }
   c->h = fileio_file(ha);
   FILE *h = c->h;
+  c->best = best;
   write_header(c);
   json_t *cfg_json = c->config_text ? json_loads(c->config_text, 0, NULL) : NULL;
-  if (report_summary_section(h, dir, c->have_params ? &c->p : NULL, cfg_json, best) != 0) c->oom = 1;
+  c->cfg_json = cfg_json;
+  size_t ns;
+  const rp_section *sec = rp_sections(&ns);
+  for (size_t i = 0; i < ns && !c->oom; i++) {
+    if (!sec[i].has_data(c)) continue;
+    fprintf(h, "<section id=\"%s\">\n<h2>%s</h2>\n", sec[i].id, sec[i].heading);
+    sec[i].write(c);
+    fputs("</section>\n", h);
+  }
+  c->cfg_json = NULL;
   json_decref(cfg_json);
-  rp_section_design(c, best);
-  rp_section_optimise(c, best);
-  rp_section_sweep(c);
-  rp_section_envelope(c);
-  rp_section_robust(c);
-  rp_section_simulation(c);
-  rp_section_slices(c);
-  rp_section_repro(c);
   if (c->oom) {
     /* a section left out for want of memory: no incomplete report */
     st = gs_error_set(err, GS_ENOMEM, "report: out of memory");

@@ -21,7 +21,7 @@
  *   sweep           sweep.csv: level vs the last varied key, one curve per
  *                   support and combination of the other keys; table;
  *   envelope        envelope.csv: heat maps of the rigid and GES levels and
- *                   of the reduction L_rigid - L_GES over load x speed, bar
+ *                   of the difference L_GES - L_rigid over load x speed, bar
  *                   chart per point, table;
  *   robustness      robust.csv, robust_stats.csv, robust.json (histogram of
  *                   the objective with the nominal marked, statistics, the

@@ -2,7 +2,9 @@
  * report_impl.h - what the files of the HTML report share; private to
  * report/ (the public contract, sections and figure pipeline: report.h).
  *
- *   report.c             report_write: the context, the sections in order
+ *   report.c             report_write: the context, the section registry
+ *                        (rp_sections: id, label, has-data test, writer)
+ *   summary.c            the summary section (summary.h)
  *   csv.c                the small CSV reader (whole file, quoted cells)
  *   html.c               HTML escaping, table rows, files of the run folder
  *   gnuplot.c            figures: .dat + .gp files, gnuplot run, SVG inlined
@@ -57,7 +59,24 @@ typedef struct rp_ctx {
   char config_source[64];  /* "config.json" or "store.sqlite (runs table)"  */
   fileio_atomic *fig_a[4];    /* figure files being written (atomic)           */
   int oom;                 /* 1: an allocation failed: the report is refused */
+  const json_t *best;      /* best.json, or NULL                            */
+  const json_t *cfg_json;  /* the config as JSON, or NULL                   */
 } rp_ctx;
+
+/* The report's sections, in report order: the navigation and the page
+ * both come from this one table (report.c), so they cannot drift.  The
+ * table writes <section id="ID"><h2>HEADING</h2> ... </section> around a
+ * section's writer, and only when its has_data test holds. */
+typedef struct rp_section {
+  const char *id;       /* the anchor                                     */
+  const char *label;    /* the navigation's link text                     */
+  const char *heading;  /* the section's <h2>                             */
+  int (*has_data)(const rp_ctx *c);
+  void (*write)(rp_ctx *c);
+} rp_section;
+
+/* The table and its length. */
+const rp_section *rp_sections(size_t *count);
 
 /* --- csv.c -------------------------------------------------------------- */
 
@@ -121,8 +140,9 @@ void rp_bar_chart(rp_ctx *c, const char *name, const char *caption, int n, char 
 
 /* --- the sections (section_*.c), in report order ------------------------ */
 
-void rp_section_design(rp_ctx *c, json_t *best);
-void rp_section_optimise(rp_ctx *c, json_t *best);
+void rp_section_summary(rp_ctx *c);   /* summary.c */
+void rp_section_design(rp_ctx *c);
+void rp_section_optimise(rp_ctx *c);
 void rp_section_sweep(rp_ctx *c);
 void rp_section_envelope(rp_ctx *c);
 void rp_section_robust(rp_ctx *c);

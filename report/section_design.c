@@ -85,14 +85,14 @@ static void svg_cross_section(FILE *h, const gs_params *p)
           n, s / (100.0 / (0.5 * g->outside_diameter)));
 }
 
-void rp_section_design(rp_ctx *c, json_t *best)
+void rp_section_design(rp_ctx *c)
 {
+  const json_t *best = c->best;
   FILE *h = c->h;
-  fputs("<section id=\"design\">\n<h2>Design</h2>\n", h);
   if (!c->have_params) {
     fputs("<p class=\"note\">", h);
     rp_esc(h, c->config_note);
-    fputs("</p>\n</section>\n", h);
+    fputs("</p>\n", h);
     return;
   }
   gs_params *p = &c->p;
@@ -117,9 +117,7 @@ void rp_section_design(rp_ctx *c, json_t *best)
    * optimiser's own check (con_evaluate, opt_static_ges), so the numbers
    * are those of stiffness and best.json (docs/model.md, "Beam stress and
    * static deflection") */
-  double fmax = p->operating.radial_load;
-  for (int i = 0; i < p->envelope.count; i++)
-    if (p->envelope.point[i].radial_load > fmax) fmax = p->envelope.point[i].radial_load;
+  const double fmax = con_max_load(p);
   gs_error e;
   gs_error_clear(&e);
   ges_beam beam;
@@ -129,8 +127,10 @@ void rp_section_design(rp_ctx *c, json_t *best)
   if (cst == GS_ENOMEM) c->oom = 1;
   if (cst == GS_OK && cv.static_done) {
     const opt_static *st = &cv.st;
-    fprintf(h, "<h3>Support at the largest envelope load (%.0f N)</h3>\n<table class=\"kv\">\n"
-               "<tr><th>quantity</th><th>value</th><th>unit</th></tr>\n", fmax);
+    fprintf(h, "<h3>Support at the largest envelope load (static, F_r = %.0f N, %.6g r/min)</h3>\n"
+               "<table class=\"kv\">\n"
+               "<tr><th>quantity</th><th>value</th><th>unit</th></tr>\n", fmax,
+            p->operating.speed * 30.0 / GS_PI);
     rp_kv_row(h, "radial stiffness k", "N/m", st->k_radial, "%.4g");
     rp_kv_row(h, "beam chord stiffness", "N/m", beam.k_chord, "%.4g");
     rp_kv_row(h, "beam bisector stiffness", "N/m", beam.k_bisector, "%.4g");
@@ -143,16 +143,27 @@ void rp_section_design(rp_ctx *c, json_t *best)
     rp_kv_row(h, "design stress (x dynamic factor)", "MPa", st->stress_max * p->design.dynamic_factor * 1e-6, "%.2f");
     rp_kv_row(h, "allowable / safety factor", "MPa", g->allowable_stress / p->design.safety_factor * 1e-6, "%.2f");
     fputs("</table>\n", h);
-    fputs("<h3>Constraints (g &le; 0; margin = &minus;g)</h3>\n<table class=\"data\">\n"
-          "<tr><th>constraint</th><th>g (&ndash;)</th><th>margin (&ndash;)</th><th>holds</th></tr>\n", h);
+    fprintf(h, "<h3>Constraints</h3>\n<p class=\"note\">At the config's own settings "
+               "(model.slices = %d)%s; margin = 100 (limit &minus; value) / limit for an upper "
+               "limit, 100 (value &minus; limit) / limit for a lower one, %%, negative when "
+               "violated.</p>\n<table class=\"data\">\n<tr><th>constraint</th><th>value</th>"
+               "<th>limit</th><th>unit</th><th>load case</th><th>margin (%%)</th><th>holds</th></tr>\n",
+            p->model.slices, best ? "; the summary's table is the optimiser's own check (best.json)" : "");
     for (int i = 0; i < CON_COUNT; i++) {
-      if (!cv.set[i]) continue;
+      con_desc d;
+      if (!con_describe(p, fmax, &cv, i, &d)) continue;
       fputs("<tr><td>", h);
-      rp_esc(h, con_name(i));
+      rp_esc(h, d.name);
       fputs("</td>", h);
-      rp_num_cell(h, cv.g[i], "%.4f");
-      rp_num_cell(h, -cv.g[i], "%.4f");
-      fprintf(h, "<td>%s</td></tr>\n", cv.g[i] <= 0.0 ? "pass" : "<b>FAIL</b>");
+      rp_num_cell(h, d.value, "%.4g");
+      rp_num_cell(h, d.limit, "%.4g");
+      fputs("<td>", h);
+      rp_esc(h, d.unit);
+      fputs("</td><td>", h);
+      rp_esc(h, d.load_case);
+      fputs("</td>", h);
+      rp_num_cell(h, d.margin_pct, "%+.2f");
+      fprintf(h, "<td>%s%s</td></tr>\n", d.pass ? "pass" : "<b>FAIL</b>", d.active ? " (active)" : "");
     }
     fprintf(h, "</table>\n<p>Design %s.</p>\n", cv.feasible ? "feasible" : "<b>infeasible</b>");
   } else {
@@ -162,5 +173,5 @@ void rp_section_design(rp_ctx *c, json_t *best)
   }
   fputs("</div><div>\n", h);
   svg_cross_section(h, p);
-  fputs("</div></div>\n</section>\n", h);
+  fputs("</div></div>\n", h);
 }

@@ -1,6 +1,7 @@
 /*
  * section_envelope.c - the envelope section: heat maps of the rigid and
- * GES levels and of the reduction over load x speed, bars per point.
+ * GES levels and of the difference L_GES - L_rigid over load x speed, bars
+ * per point.
  */
 #include "report/report_impl.h"
 #include "base/alloc.h"
@@ -60,9 +61,8 @@ void rp_section_envelope(rp_ctx *c)
   csv_table *t = rp_load_in(c, c->dir, "envelope.csv");
   if (!t) return;
   FILE *h = c->h;
-  fputs("<section id=\"envelope\">\n<h2>Envelope map</h2>\n", h);
   int cl = rp_csv_col(t, "radial_load_N"), cs = rp_csv_col(t, "speed_rpm"), cr = rp_csv_col(t, "rigid_level_dB"),
-      cg = rp_csv_col(t, "ges_level_dB"), cd = rp_csv_col(t, "reduction_dB");
+      cg = rp_csv_col(t, "ges_level_dB"), cd = rp_csv_col(t, "difference_dB");
   double loads[GS_MAX_ENVELOPE], speeds[GS_MAX_ENVELOPE];
   int nl = 0, ns = 0;
   double sum = 0.0;
@@ -77,9 +77,9 @@ void rp_section_envelope(rp_ctx *c)
       nred++;
     }
   }
-  fprintf(h, "<p>%d loads x %d speeds; mean reduction L<sub>rigid</sub> &minus; L<sub>GES</sub> "
+  fprintf(h, "<p>%d loads x %d speeds; mean difference D = L<sub>GES</sub> &minus; L<sub>rigid</sub> "
              "over the %d points where both are steady: ", nl, ns, nred);
-  if (nred) fprintf(h, "%.2f dB.</p>\n", sum / nred);
+  if (nred) fprintf(h, "%+.2f dB (negative: the GES is quieter).</p>\n", sum / nred);
   else fputs("&ndash;.</p>\n", h);
   if (cl >= 0 && cs >= 0 && cr >= 0 && cg >= 0 && cd >= 0) {
     if (!c->gnuplot) {
@@ -100,7 +100,7 @@ void rp_section_envelope(rp_ctx *c)
                t, cr, loads, nl, speeds, ns, "rgbformulae 22,13,-31", lo, hi);
       heat_map(c, "env_ges", "Level on the GES (dB re 9.81e-3 m/s²)", t, cg, loads, nl, speeds, ns,
                "rgbformulae 22,13,-31", lo, hi);
-      heat_map(c, "env_reduction", "Reduction L_rigid - L_GES (dB; positive: the GES is quieter)", t, cd,
+      heat_map(c, "env_difference", "Difference L_GES - L_rigid (dB; negative: the GES is quieter)", t, cd,
                loads, nl, speeds, ns, "rgbformulae 7,5,15", (double)NAN, (double)NAN);
       fputs("</div>\n", h);
       if (t->nrows <= 64) {
@@ -124,5 +124,4 @@ void rp_section_envelope(rp_ctx *c)
   }
   rp_csv_html(h, t, "envelope.csv");
   rp_csv_destroy(t);
-  fputs("</section>\n", h);
 }

@@ -61,7 +61,7 @@ static void optimise_points(rp_ctx *c, const json_t *best)
     if (lab && lg && lr) {
       fputs("<h3>Level per envelope point</h3>\n<table class=\"data\"><tr><th>load (N)</th>"
             "<th>speed (rpm)</th><th>weight</th><th>GES (dB)</th><th>rigid (dB)</th>"
-            "<th>reduction (dB)</th></tr>\n", h);
+            "<th>D = GES &minus; rigid (dB)</th></tr>\n", h);
       for (size_t i = 0; i < np; i++) {
         const json_t *q = json_array_get(pts, i);
         double L = rp_jget(q, "radial_load_N"), S = rp_jget(q, "speed_rpm");
@@ -74,7 +74,7 @@ static void optimise_points(rp_ctx *c, const json_t *best)
         rp_num_cell(h, rp_jget(q, "weight"), "%.3g");
         rp_num_cell(h, lg[i], "%.3f");
         rp_num_cell(h, lr[i], "%.3f");
-        rp_num_cell(h, lr[i] - lg[i], "%.3f");
+        rp_num_cell(h, lg[i] - lr[i], "%+.3f");
         fputs("</tr>\n", h);
       }
       fputs("</table>\n", h);
@@ -87,18 +87,28 @@ static void optimise_points(rp_ctx *c, const json_t *best)
   }
 }
 
-/* history.csv: the objective against evaluation, with the best so far. */
+/* history.csv: the objective against evaluation.  The best-so-far line
+ * joins like with like: in a staged run (a stage column) only the
+ * confirmed designs (stage confirm, the seed's reference row left out),
+ * whose best is best.json's objective; the screening and search designs,
+ * at a lower fidelity, are points of their own. */
 static void optimise_history(rp_ctx *c, const csv_table *hist)
 {
   FILE *h = c->h;
-  int ci = rp_csv_col(hist, "index"), co = rp_csv_col(hist, "objective_dB"), cf = rp_csv_col(hist, "feasible");
-  fprintf(h, "<h3>Convergence</h3>\n<p>%d designs in history.csv.</p>\n", hist->nrows);
+  int ci = rp_csv_col(hist, "index"), co = rp_csv_col(hist, "objective_dB"), cf = rp_csv_col(hist, "feasible"),
+      cs = rp_csv_col(hist, "stage"), cr = rp_csv_col(hist, "role");
+  fprintf(h, "<h3>Convergence</h3>\n<p>%d designs in history.csv.%s</p>\n", hist->nrows,
+          cs >= 0 ? " The best-so-far line is over the confirmed designs only (one fidelity: "
+                    "the confirmation's); screening and search designs are at lower fidelities "
+                    "and are drawn as points, not joined to it." : "");
   if (ci >= 0 && co >= 0 && c->gnuplot) {
     FILE *d = rp_fig_open(c, "history", "dat");
     int shown = 0, left = 0;
     if (d) {
       double bestv = (double)INFINITY;
-      fputs("# index objective_dB best_so_far_dB\n", d);
+      /* columns: index, objective (lower fidelity), objective (confirmed),
+       * best so far over the series of the line */
+      fputs("# index screening_dB confirmed_dB best_so_far_dB\n", d);
       for (int r = 0; r < hist->nrows; r++) {
         double v = rp_csv_val(hist, r, co);
         int feas = cf < 0 || rp_csv_val(hist, r, cf) != 0.0;
@@ -106,8 +116,12 @@ static void optimise_history(rp_ctx *c, const csv_table *hist)
           left++;
           continue;
         }
-        if (v < bestv) bestv = v;
-        fprintf(d, "%.10g %.10g %.10g\n", rp_csv_val(hist, r, ci), v, bestv);
+        int confirmed = cs < 0 || (strcmp(rp_csv_at(hist, r, cs), "confirm") == 0 &&
+                                   (cr < 0 || strcmp(rp_csv_at(hist, r, cr), "seed reference") != 0));
+        if (confirmed && v < bestv) bestv = v;
+        fprintf(d, "%.10g %.10g %.10g %.10g\n", rp_csv_val(hist, r, ci),
+                confirmed ? (double)NAN : v, confirmed ? v : (double)NAN,
+                isfinite(bestv) ? bestv : (double)NAN);
         shown++;
       }
       rp_fig_close(c, d);
@@ -115,22 +129,31 @@ static void optimise_history(rp_ctx *c, const csv_table *hist)
     if (left) fprintf(h, "<p class=\"note\">%d infeasible or failed designs (penalised) are not plotted.</p>\n", left);
     FILE *g = shown > 0 ? rp_fig_script(c, "history", 760, 400) : NULL;
     if (g) {
-      fputs("set xlabel 'evaluation'\nset ylabel 'objective (dB)'\n"
-            "plot 'history.dat' using 1:2 with points pt 7 ps 0.6 lc rgb '#9aa7b5' title 'design', "
-            "'' using 1:3 with steps lw 2 lc rgb '#2a6fb0' title 'best so far'\n", g);
-      rp_fig_finish(c, g, "history", "Objective against evaluation, with the best so far");
+      if (cs >= 0)
+        fputs("set xlabel 'evaluation'\nset ylabel 'objective (dB)'\nset datafile missing 'nan'\n"
+              "plot 'history.dat' using 1:2 with points pt 7 ps 0.6 lc rgb '#9aa7b5' title "
+              "'screening / search (lower fidelity)', '' using 1:3 with points pt 5 ps 0.9 lc rgb "
+              "'#2a6fb0' title 'confirmed', '' using 1:4 with steps lw 2 lc rgb '#2a6fb0' title "
+              "'best confirmed so far'\n", g);
+      else
+        fputs("set xlabel 'evaluation'\nset ylabel 'objective (dB)'\nset datafile missing 'nan'\n"
+              "plot 'history.dat' using 1:3 with points pt 7 ps 0.6 lc rgb '#9aa7b5' title 'design', "
+              "'' using 1:4 with steps lw 2 lc rgb '#2a6fb0' title 'best so far'\n", g);
+      rp_fig_finish(c, g, "history", cs >= 0 ? "Objective against evaluation; the line is the best "
+                                               "confirmed design so far (confirmed against confirmed)"
+                                             : "Objective against evaluation, with the best so far");
     }
   } else if (!c->gnuplot) {
     rp_no_figures_note(c, "convergence history");
   }
 }
 
-void rp_section_optimise(rp_ctx *c, json_t *best)
+void rp_section_optimise(rp_ctx *c)
 {
+  const json_t *best = c->best;
   FILE *h = c->h;
   csv_table *hist = rp_load_in(c, c->dir, "history.csv");
   if (!best && !hist) return;
-  fputs("<section id=\"optimisation\">\n<h2>Optimisation</h2>\n", h);
   if (best) {
     optimise_summary(h, best);
     optimise_points(c, best);
@@ -140,5 +163,4 @@ void rp_section_optimise(rp_ctx *c, json_t *best)
     rp_csv_html(h, hist, "history.csv");
     rp_csv_destroy(hist);
   }
-  fputs("</section>\n", h);
 }

@@ -65,7 +65,7 @@ static int cmp_str(const void *a, const void *b)
 void rp_section_repro(rp_ctx *c)
 {
   FILE *h = c->h;
-  fputs("<section id=\"reproducibility\">\n<h2>Reproducibility</h2>\n<table class=\"kv\">\n", h);
+  fputs("<table class=\"kv\">\n", h);
   fputs("<tr><th>program</th><td>gesopt " GESOPT_VERSION "</td></tr>\n", h);
   if (c->have_params)
     fprintf(h, "<tr><th>model hash (cfg_model_hash)</th><td><code>%016llx</code></td></tr>\n",
@@ -126,5 +126,4 @@ void rp_section_repro(rp_ctx *c)
   } else {
     fputs("<p class=\"note\">No config.json in this folder (and no config recorded in a store).</p>\n", h);
   }
-  fputs("</section>\n", h);
 }

@@ -112,7 +112,6 @@ void rp_section_robust(rp_ctx *c)
   csv_table *se = rp_load_in(c, c->dir, "sensitivity.csv");
   if (!t && !st && !se) return;
   FILE *h = c->h;
-  fputs("<section id=\"robustness\">\n<h2>Robustness</h2>\n", h);
   json_t *rj = rp_json_in(c->dir, "robust.json");
   if (c->have_params) {
     const design_params *d = &c->p.design;
@@ -138,5 +137,4 @@ void rp_section_robust(rp_ctx *c)
   rp_csv_destroy(t);
   rp_csv_destroy(st);
   rp_csv_destroy(se);
-  fputs("</section>\n", h);
 }

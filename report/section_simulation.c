@@ -67,7 +67,6 @@ void rp_section_simulation(rp_ctx *c)
   }
   if (!any) return;
   FILE *h = c->h;
-  fputs("<section id=\"simulation\">\n<h2>Simulation</h2>\n", h);
   for (int i = 0; i < 3; i++) {
     char dir[RP_PATH];
     rp_pj(dir, sizeof dir, "%s%s%s", c->dir, *subs[i] ? "/" : "", subs[i]);
@@ -111,5 +110,4 @@ void rp_section_simulation(rp_ctx *c)
     }
     spectrum_fig(c, subs[i], label, f_vc);
   }
-  fputs("</section>\n", h);
 }

@@ -162,7 +162,7 @@ static int slices_collect(rp_ctx *c, rp_slice_set *set, int *dynamic)
 static void slices_summary(rp_ctx *c, const rp_slice_set *set, int ns, int dynamic, double l, int have_l)
 {
   FILE *h = c->h;
-  fputs("<section id=\"slices\">\n<h2>Slice loads along the roller</h2>\n<p>", h);
+  fputs("<p>", h);
   if (dynamic)
     fputs("Inner-race slice loads q<sub>k</sub> of the most loaded roller at the largest roller load "
           "of the measurement window of the dynamic run (summary.json", h);
@@ -282,6 +282,8 @@ void rp_section_slices(rp_ctx *c)
   int ns = slices_collect(c, set, &dynamic);
   if (ns == 0) {
     gs_free(set);
+    fputs("<p class=\"note\">No slice loads: no summary.json with slice_loads_N here, and the "
+          "quasi-static equilibrium of the config's design did not give any.</p>\n", c->h);
     return;
   }
   FILE *h = c->h;
@@ -295,6 +297,5 @@ void rp_section_slices(rp_ctx *c)
   else slices_chart(c, set, ns, nn, l, have_l);
   if (nsame < ns) fputs("<p class=\"note\">Sets with another slice count are not plotted.</p>\n", h);
   slices_table(h, set, ns, nn, l, have_l);
-  fputs("</section>\n", h);
   gs_free(set);
 }

@@ -4,6 +4,7 @@
  */
 #include "report/report_impl.h"
 #include "base/alloc.h"
+#include "io/config.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -76,6 +77,79 @@ static void sweep_merge_rigid(const csv_table *t, int cl, rp_curve_key *keys, in
   }
 }
 
+/* "radial beam thickness H (design variable) (mm) [ges.beam_thickness_mm]":
+ * the key's meaning and unit from the config schema, the key itself last. */
+static void sweep_axis_label(const char *key, char *buf, size_t len)
+{
+  const char *unit = "", *help = cfg_key_help(key, &unit);
+  if (help && *unit) snprintf(buf, len, "%s (%s) [%s]", help, unit, key);
+  else if (help) snprintf(buf, len, "%s [%s]", help, key);
+  else snprintf(buf, len, "%s", key);
+}
+
+/* Each swept design against the rigid support at its point, with its
+ * constraints: sweep.csv's GES rows (difference_dB, verdict of
+ * optim/verdict.h, feasible, smallest margin of con_describe). */
+static void sweep_compare_table(FILE *h, const csv_table *t, int naxes)
+{
+  int cs = rp_csv_col(t, "support"), cl = rp_csv_col(t, "level_dB"), cd = rp_csv_col(t, "difference_dB"),
+      cv = rp_csv_col(t, "verdict"), cf = rp_csv_col(t, "feasible"), cm = rp_csv_col(t, "min_margin_percent"),
+      cc = rp_csv_col(t, "min_margin_constraint"), cp = rp_csv_col(t, "point");
+  if (cs < 0 || cl < 0 || cd < 0) return;
+  int nges = 0, nq = 0, nl = 0, nfail = 0;
+  for (int r = 0; r < t->nrows; r++) {
+    if (strcmp(rp_csv_at(t, r, cs), "ges") != 0) continue;
+    nges++;
+    const char *w = rp_csv_at(t, r, cv);
+    nq += strncmp(w, "quieter", 7) == 0;
+    nl += strncmp(w, "louder", 6) == 0;
+    nfail += cf >= 0 && strcmp(rp_csv_at(t, r, cf), "0") == 0;
+  }
+  if (!nges) return;
+  fprintf(h, "<h3>Against the rigid support</h3>\n<p>%d swept designs: %d quieter than the rigid "
+             "support at their point, %d louder, %d within the scatter or not comparable; %d "
+             "fail a constraint (optim/constraints.h, at the largest envelope load of each "
+             "design's config).</p>\n<table class=\"data\"><tr><th>point</th>", nges, nq, nl,
+          nges - nq - nl, nfail);
+  for (int a = 0; a < naxes; a++) {
+    fputs("<th>", h);
+    rp_esc(h, rp_csv_at(t, -1, 1 + a));
+    fputs("</th>", h);
+  }
+  fputs("<th>rigid (" "dB re 9.81e-3 m/s&sup2;" ")</th><th>GES (dB re 9.81e-3 m/s&sup2;)</th>"
+        "<th>D = GES &minus; rigid (dB)</th><th>verdict</th><th>constraints</th>"
+        "<th>least margin (% of limit)</th></tr>\n", h);
+  for (int r = 0; r < t->nrows; r++) {
+    if (strcmp(rp_csv_at(t, r, cs), "ges") != 0) continue;
+    double rig = (double)NAN;
+    for (int q = 0; q < t->nrows; q++)
+      if (strcmp(rp_csv_at(t, q, cs), "rigid") == 0 && strcmp(rp_csv_at(t, q, cp), rp_csv_at(t, r, cp)) == 0)
+        rig = rp_csv_val(t, q, cl);
+    fputs("<tr>", h);
+    fputs("<td>", h);
+    rp_esc(h, rp_csv_at(t, r, cp));
+    fputs("</td>", h);
+    for (int a = 0; a < naxes; a++) {
+      fputs("<td>", h);
+      rp_esc(h, rp_csv_at(t, r, 1 + a));
+      fputs("</td>", h);
+    }
+    rp_num_cell(h, rig, "%.2f");
+    rp_num_cell(h, rp_csv_val(t, r, cl), "%.2f");
+    rp_num_cell(h, rp_csv_val(t, r, cd), "%+.2f");
+    fputs("<td>", h);
+    rp_esc(h, rp_csv_at(t, r, cv));
+    const char *fe = rp_csv_at(t, r, cf);
+    fprintf(h, "</td><td class=\"%s\">%s</td><td>", *fe == '0' ? "fail" : "pass",
+            *fe == '0' ? "FAIL" : *fe == '1' ? "pass" : "&ndash;");
+    rp_esc(h, rp_csv_at(t, r, cc));
+    double m = rp_csv_val(t, r, cm);
+    if (isfinite(m)) fprintf(h, " %+.2f", m);
+    fputs("</td></tr>\n", h);
+  }
+  fputs("</table>\n", h);
+}
+
 /* The figure: level against the last varied key, one curve per support and
  * combination of the other keys. */
 static void sweep_figure(rp_ctx *c, const csv_table *t, int cs, int cl, int naxes)
@@ -108,8 +182,10 @@ static void sweep_figure(rp_ctx *c, const csv_table *t, int cs, int cl, int naxe
     rp_fig_close(c, d);
     FILE *g = rp_fig_script(c, "sweep", 800, 440);
     if (g) {
+      char xl[512];
+      sweep_axis_label(rp_csv_at(t, -1, xcol), xl, sizeof xl);
       fputs("set xlabel ", g);
-      rp_gq(g, rp_csv_at(t, -1, xcol));
+      rp_gq(g, xl);
       fputs("\nset ylabel 'inner ring acceleration level (dB)'\nplot ", g);
       int np = 0;
       for (int i = 0; i < ncurve; i++) {
@@ -119,8 +195,8 @@ static void sweep_figure(rp_ctx *c, const csv_table *t, int cs, int cl, int naxe
         rp_gq(g, keys[i]);
       }
       fputc('\n', g);
-      char cap[512];
-      snprintf(cap, sizeof cap, "Level against %s%s%s", rp_csv_at(t, -1, xcol),
+      char cap[768];
+      snprintf(cap, sizeof cap, "Level against %s%s%s", xl,
                numeric ? "" : " (point order: non-numeric values)",
                too_many ? " (only the first 24 curves)" : "");
       rp_fig_finish(c, g, "sweep", cap);
@@ -134,7 +210,6 @@ void rp_section_sweep(rp_ctx *c)
   csv_table *t = rp_load_in(c, c->dir, "sweep.csv");
   if (!t) return;
   FILE *h = c->h;
-  fputs("<section id=\"sweep\">\n<h2>Parameter sweep</h2>\n", h);
   int cs = rp_csv_col(t, "support"), cl = rp_csv_col(t, "level_dB"), cv = rp_csv_col(t, "valid"),
       cst = rp_csv_col(t, "steady");
   int naxes = cs - 1; /* columns 1..cs-1 are the varied keys */
@@ -154,7 +229,7 @@ void rp_section_sweep(rp_ctx *c)
     if (!c->gnuplot) rp_no_figures_note(c, "sweep");
     else sweep_figure(c, t, cs, cl, naxes);
   }
+  sweep_compare_table(h, t, naxes);
   rp_csv_html(h, t, "sweep.csv");
   rp_csv_destroy(t);
-  fputs("</section>\n", h);
 }

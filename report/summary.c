@@ -16,6 +16,7 @@
 #include "base/units.h"
 #include "base/version.h"
 #include "optim/constraints.h"
+#include "optim/verdict.h"
 #include "physics/ring.h"
 #include "signal/sig.h"
 
@@ -78,51 +79,20 @@ static int sm_exists(const char *dir, const char *name)
   return 1;
 }
 
-report_verdict report_verdict_words(double diff_dB, double scatter_dB, char *buf, size_t len)
-{
-  if (!isfinite(diff_dB)) {
-    snprintf(buf, len, "not available (a run failed or is missing)");
-    return REPORT_VERDICT_NA;
-  }
-  double s = isfinite(scatter_dB) && scatter_dB > 0.0 ? scatter_dB : 0.0;
-  if (diff_dB < -s) {
-    snprintf(buf, len, "quieter than the rigid support by %.2f dB", -diff_dB);
-    return REPORT_VERDICT_QUIETER;
-  }
-  if (diff_dB > s) {
-    snprintf(buf, len, "louder than the rigid support by %.2f dB", diff_dB);
-    return REPORT_VERDICT_LOUDER;
-  }
-  snprintf(buf, len, "no difference beyond the level's scatter (|%.2f| dB <= %.2f dB)", diff_dB, s);
-  return REPORT_VERDICT_SAME;
-}
-
-const char *report_verdict_name(report_verdict k)
+static const char *verdict_class(verdict_kind k)
 {
   switch (k) {
-  case REPORT_VERDICT_QUIETER: return "quieter";
-  case REPORT_VERDICT_LOUDER: return "louder";
-  case REPORT_VERDICT_SAME: return "no_difference";
-  default: return "not_available";
-  }
-}
-
-static const char *verdict_class(report_verdict k)
-{
-  switch (k) {
-  case REPORT_VERDICT_QUIETER: return "pass";
-  case REPORT_VERDICT_LOUDER: return "fail";
+  case VERDICT_QUIETER: return "pass";
+  case VERDICT_LOUDER: return "fail";
   default: return "note";
   }
 }
 
-/* scatter of one level (dB): design.level_scatter_dB of the config, else
+/* scatter of one level (dB): the config's design.level_scatter_dB, else
  * the default */
-static double sm_level_scatter(const json_t *cfg)
+static double sm_level_scatter(const gs_params *p)
 {
-  const json_t *d = cfg ? json_object_get(cfg, "design") : NULL;
-  double s = sm_num(d, "level_scatter_dB");
-  return isfinite(s) && s >= 0.0 ? s : REPORT_LEVEL_SCATTER_DB;
+  return p ? p->design.level_scatter : VERDICT_LEVEL_SCATTER_DB;
 }
 
 /* ------------------------------------------------------------------------ */
@@ -290,66 +260,99 @@ static void sm_design(FILE *h, const gs_params *p, const json_t *cfg, const json
   fputs("</table>\n", h);
 }
 
-/* The envelope verdict of an optimisation from best.json. */
-static void sm_verdict_optimise(FILE *h, const json_t *best, double scatter2)
+/* The headline of an optimisation: best.json's envelope verdict, its
+ * words as they are.  1 when shown. */
+static int sm_headline(FILE *h, const json_t *best)
 {
-  const json_t *v = json_object_get(best, "verdict");
+  verdict v;
+  if (!verdict_from_json(json_object_get(best, "verdict"), &v)) return 0;
   const json_t *pts = json_object_get(best, "points");
-  char words[256];
-  const char *given = sm_str(v, "words");
-  double diff = sm_num(v, "difference_dB");
-  report_verdict kind;
-  double sum_w = 0.0, e_ges = 0.0, e_rig = 0.0;
-  size_t n = json_is_array(pts) ? json_array_size(pts) : 0;
-  int complete = n > 0;
-  for (size_t i = 0; i < n; i++) {
-    const json_t *q = json_array_get(pts, i);
-    double w = sm_num(q, "weight"), lg = sm_num(q, "level_dB"), lr = sm_num(q, "rigid_level_dB");
-    if (!isfinite(w)) w = 1.0;
-    if (!isfinite(lg) || !isfinite(lr)) complete = 0;
-    sum_w += w;
-    e_ges += w * pow(10.0, lg / 10.0);
-    e_rig += w * pow(10.0, lr / 10.0);
+  const char *fid = sm_str(best, "fidelity");
+  const double wc = sm_num(json_object_get(best, "verdict"), "window_revolutions");
+  fprintf(h, "<p class=\"verdict headline %s\" id=\"verdict\"><b>Over the envelope (%zu operating "
+             "points", verdict_class(v.kind), json_array_size(pts));
+  if (isfinite(wc)) fprintf(h, ", %.4g-revolution window", wc);
+  fputs(") the chosen design is ", h);
+  rp_esc(h, v.words);
+  fputs(".</b><br>", h);
+  const double lr = sm_num(json_object_get(best, "verdict"), "rigid_objective_dB");
+  fprintf(h, "<span class=\"note\">Objective (%s) of the envelope's levels: GES %.2f, rigid support "
+             "%.2f " REPORT_DB_UNIT "; D = L<sub>GES</sub> &minus; L<sub>rigid</sub> = %+.2f dB "
+             "against the %.2f dB scatter of a difference",
+          sm_str(best, "objective") ? sm_str(best, "objective") : "aggregate", lr + v.difference_dB,
+          lr, v.difference_dB, v.scatter_dB);
+  if (fid) {
+    fputs("; confirmation fidelity: ", h);
+    rp_esc(h, fid);
   }
-  double l_ges = complete ? 10.0 * log10(e_ges / sum_w) : (double)NAN;
-  double l_rig = complete ? 10.0 * log10(e_rig / sum_w) : (double)NAN;
-  if (given && isfinite(diff)) {
-    snprintf(words, sizeof words, "%s", given);
-    kind = diff < 0.0 ? REPORT_VERDICT_QUIETER : REPORT_VERDICT_LOUDER;
-    if (strstr(given, "no difference")) kind = REPORT_VERDICT_SAME;
-  } else {
-    diff = l_ges - l_rig;
-    kind = report_verdict_words(diff, scatter2, words, sizeof words);
+  fputs(" (best.json).</span></p>\n", h);
+  return 1;
+}
+
+/* What the run found at an edge: active constraints and variables at a
+ * bound, in words (best.json's constraints and at_bound). */
+static void sm_edges(FILE *h, const json_t *best)
+{
+  const json_t *cj = json_object_get(best, "constraints"), *ab = json_object_get(best, "at_bound");
+  int any = 0;
+  const char *key;
+  const json_t *val;
+  json_object_foreach((json_t *)cj, key, val) {
+    if (!json_is_true(json_object_get(val, "active"))) continue;
+    fprintf(h, "%s", any++ ? "" : "<ul class=\"edges\">\n");
+    fputs("<li>The design sits on the <b>", h);
+    rp_esc(h, key);
+    fprintf(h, "</b> constraint: %.4g against the limit %.4g ", sm_num(val, "value"),
+            sm_num(val, "limit"));
+    rp_esc(h, sm_str(val, "unit"));
+    fprintf(h, " (margin %.2f %%, %s); the optimum is held by it, not by the level.</li>\n",
+            sm_num(val, "margin_percent"), json_is_true(json_object_get(val, "pass")) ? "passes" : "FAILS");
   }
-  fprintf(h, "<p class=\"verdict %s\"><b>Verdict over the envelope: the chosen design is ",
-          verdict_class(kind));
-  rp_esc(h, words);
-  fprintf(h, "</b> (energy mean of the envelope's levels: GES %.2f, rigid %.2f " REPORT_DB_UNIT
-             "; D = L_GES &minus; L_rigid = %+.2f dB; scatter of a difference %.2f dB).</p>\n",
-          l_ges, l_rig, diff, scatter2);
+  size_t i;
+  json_array_foreach((json_t *)ab, i, val) {
+    const char *w = sm_str(val, "words");
+    if (!w) continue;
+    fprintf(h, "%s", any++ ? "" : "<ul class=\"edges\">\n");
+    fputs("<li>", h);
+    rp_esc(h, w);
+    fputs(".</li>\n", h);
+  }
+  if (any) fputs("</ul>\n", h);
+}
+
+/* best.json's verdict at each envelope point: its words as they are (else,
+ * for a best.json without a verdict, the verdict module's on its points). */
+static void sm_points(FILE *h, const json_t *best, const gs_params *p)
+{
+  const json_t *vp = json_object_get(json_object_get(best, "verdict"), "points");
+  const json_t *pts = json_is_array(vp) ? vp : json_object_get(best, "points");
+  size_t n = json_array_size(pts);
   if (!n) return;
-  fputs("<table class=\"data\">\n<tr><th>F_r (N)</th><th>speed (r/min)</th><th>weight (&ndash;)</th>"
+  const double S = verdict_difference_scatter(sm_level_scatter(p), p ? p->steady.measure_revolutions
+                                                                       : VERDICT_REF_WINDOW);
+  fputs("<table class=\"data\">\n<tr><th>F_r (N)</th><th>speed (r/min)</th>"
         "<th>GES level (" REPORT_DB_UNIT ")</th><th>rigid level (" REPORT_DB_UNIT ")</th>"
-        "<th>D = GES &minus; rigid (dB)</th><th>verdict</th></tr>\n", h);
+        "<th>D = GES &minus; rigid (dB)</th><th>verdict at the point</th></tr>\n", h);
   for (size_t i = 0; i < n; i++) {
     const json_t *q = json_array_get(pts, i);
     double lg = sm_num(q, "level_dB"), lr = sm_num(q, "rigid_level_dB");
-    report_verdict k = report_verdict_words(lg - lr, scatter2, words, sizeof words);
-    fprintf(h, "<tr><td>%.6g</td><td>%.6g</td><td>%.3g</td><td>%.2f</td><td>%.2f</td><td>%+.2f</td>"
-               "<td class=\"%s\">", sm_num(q, "radial_load_N"), sm_num(q, "speed_rpm"),
-            sm_num(q, "weight"), lg, lr, lg - lr, verdict_class(k));
-    rp_esc(h, words);
+    verdict v;
+    if (!verdict_from_json(q, &v)) verdict_make(lg - lr, S, "the rigid support", &v);
+    fprintf(h, "<tr><td>%.6g</td><td>%.6g</td><td>%.2f</td><td>%.2f</td><td>%+.2f</td>"
+               "<td class=\"%s\">", sm_num(q, "radial_load_N"), sm_num(q, "speed_rpm"), lg, lr,
+            lg - lr, verdict_class(v.kind));
+    rp_esc(h, v.words);
     fputs("</td></tr>\n", h);
   }
   fputs("</table>\n", h);
   const json_t *seed = json_object_get(best, "seed_reference");
   const char *sw = sm_str(seed, "words");
   if (sw) {
-    fputs("<p>The seed's design, as a reference row: ", h);
+    fputs("<p>The seed's design (n 24, H 0.4 mm, H&prime; 1.2 mm, &alpha; 2.5&deg;, the reference) is ", h);
     rp_esc(h, sw);
     const char *aw = sm_str(json_object_get(best, "verdict"), "against_seed");
     if (aw) {
-      fputs("; the chosen design against it: ", h);
+      fputs("; the chosen design is ", h);
       rp_esc(h, aw);
     }
     fputs(".</p>\n", h);
@@ -390,29 +393,79 @@ static void sm_form_spread(FILE *h, const json_t *best)
   fputs("</table>\n", h);
 }
 
-/* The verdict at the operating point from ges/ and rigid/ summary.json
- * (simulate --support both, optimise's design run). */
-static int sm_verdict_point(FILE *h, const char *dir, const gs_params *p, double scatter2,
-                            int is_design_run)
+/* The model-form sentence: best.json's form_spread (the envelope under
+ * each form), else forms.json's (the operating point), counted by
+ * verdict_count_words. */
+static void sm_forms_sentence(FILE *h, const char *dir, const json_t *best)
 {
+  const json_t *fs = json_object_get(best, "form_spread");
+  if (json_is_object(fs)) fs = json_object_get(fs, "forms");
+  json_t *fj = NULL;
+  const char *where = "over the envelope";
+  if (!json_is_array(fs)) {
+    fj = sm_json_in(dir, "forms", "forms.json");
+    if (!fj) fj = sm_json_in(dir, "", "forms.json");
+    fs = json_object_get(fj, "forms");
+    where = "at the operating point";
+  }
+  verdict_kind k[16];
+  int n = 0, over = 0;
+  size_t i;
+  const json_t *r;
+  json_array_foreach((json_t *)fs, i, r) {
+    verdict v;
+    if (n >= 16 || !verdict_from_json(json_object_get(r, "verdict"), &v)) continue;
+    k[n++] = v.kind;
+    over += json_is_true(json_object_get(r, "over_allowable_stress"));
+  }
+  if (n > 0) {
+    char w[VERDICT_WORDS];
+    verdict_count_words(k, n, "model forms", w, sizeof w);
+    fprintf(h, "<p class=\"verdict note\"><b>Model forms %s: the chosen design is ", where);
+    rp_esc(h, w);
+    fputs(".</b>", h);
+    if (over)
+      fprintf(h, " Under %d form(s) its beam stress is <b>above the allowable stress</b>.", over);
+    fputs(" (<a href=\"#forms\">model-form spread</a>)</p>\n", h);
+  }
+  json_decref(fj);
+}
+
+/* The verdict at the operating point from ges/ and rigid/ summary.json
+ * (simulate --support both, optimise's design run), by the verdict module
+ * at the config's window. */
+static int sm_verdict_point(FILE *h, const char *dir, const gs_params *p, const json_t *best)
+{
+  const int is_design_run = best != NULL;
   json_t *sg = sm_json_in(dir, "ges", "summary.json");
   json_t *sr = sm_json_in(dir, "rigid", "summary.json");
   json_t *s1 = (!sg && !sr) ? sm_json_in(dir, "", "summary.json") : NULL;
   int shown = 0;
-  char words[256];
-  char op[160] = "the operating point";
+  char op[200] = "one operating point";
   if (p)
-    snprintf(op, sizeof op, "the operating point (F_r = %.6g N, %.6g r/min)",
-             p->operating.radial_load, p->operating.speed * 30.0 / GS_PI);
+    snprintf(op, sizeof op, "one operating point, F_r = %.6g N, %.6g r/min, %.4g-revolution "
+             "window, %d slices", p->operating.radial_load, p->operating.speed * 30.0 / GS_PI,
+             p->steady.measure_revolutions, p->model.slices);
   if (sg && sr) {
     double lg = sm_num(sg, "acceleration_level_dB"), lr = sm_num(sr, "acceleration_level_dB");
-    report_verdict k = report_verdict_words(lg - lr, scatter2, words, sizeof words);
-    fprintf(h, "<p class=\"verdict %s\"><b>%s at %s: ", verdict_class(k),
-            is_design_run ? "Design run" : "Verdict", op);
-    fputs(is_design_run ? "the chosen design is " : "the GES is ", h);
-    rp_esc(h, words);
-    fprintf(h, "</b> (GES %.2f, rigid %.2f " REPORT_DB_UNIT "; D = %+.2f dB; scatter of a "
-               "difference %.2f dB).</p>\n", lg, lr, lg - lr, scatter2);
+    verdict v;
+    /* best.json's design_run verdict as written by optimise, else the
+     * verdict module on these levels at the config's window */
+    if (!verdict_from_json(json_object_get(json_object_get(best, "design_run"), "verdict"), &v))
+      verdict_make(lg - lr, verdict_difference_scatter(sm_level_scatter(p), p ? p->steady.measure_revolutions
+                                                                             : VERDICT_REF_WINDOW),
+                   "the rigid support", &v);
+    fprintf(h, "<p class=\"verdict %s%s\"><b>%s (%s): %s ", verdict_class(v.kind),
+            is_design_run ? "" : " headline", is_design_run ? "Design run" : "Verdict", op,
+            is_design_run ? "the chosen design is" : "the GES is");
+    rp_esc(h, v.words);
+    fprintf(h, ".</b> (GES %.2f, rigid %.2f " REPORT_DB_UNIT "; D = %+.2f dB; scatter of a "
+               "difference %.2f dB", lg, lr, v.difference_dB, v.scatter_dB);
+    const double wc = sm_num(json_object_get(best, "verdict"), "window_revolutions");
+    if (is_design_run && p && isfinite(wc) && wc != p->steady.measure_revolutions)
+      fprintf(h, "; the envelope rows above are at the confirmation's %.4g-revolution window, so "
+                 "the same point's levels differ by their scatter", wc);
+    fputs(").</p>\n", h);
     fputs("<table class=\"data\">\n<tr><th>support</th><th>steady</th><th>level (" REPORT_DB_UNIT
           ")</th><th>a_rms (m/s&sup2;)</th><th>housing level (" REPORT_DB_UNIT ")</th>"
           "<th>cage slip (&ndash;)</th><th>f_vc (Hz)</th><th>q_max (N)</th></tr>\n", h);
@@ -443,92 +496,111 @@ static int sm_verdict_point(FILE *h, const char *dir, const gs_params *p, double
   return shown;
 }
 
-/* One constraint row: value and limit recovered from the normalised g
- * (constraints.h), so the numbers are those the optimiser checked. */
-static void sm_constraint_row(FILE *h, const char *name, double g, const gs_params *p)
+/* A sweep folder's answer: its swept designs against the rigid support,
+ * counted from sweep.csv's verdict words (the verdict module's). */
+static void sm_sweep_sentence(FILE *h, const char *dir)
 {
-  double value = (double)NAN, limit = (double)NAN;
-  const char *unit = "&ndash;", *what = name;
-  if (p) {
-    const design_params *d = &p->design;
-    const ges_params *ge = &p->ges;
-    double allow = ge->allowable_stress / (d->safety_factor > 0.0 ? d->safety_factor : 1.0);
-    double travel = ge->groove_gap * (1.0 - d->deflection_margin);
-    if (!strcmp(name, "stress")) {
-      what = "design beam stress = dynamic factor &times; checked beam stress &le; allowable / safety";
-      value = (g + 1.0) * allow * 1e-6, limit = allow * 1e-6, unit = "MPa";
-    } else if (!strcmp(name, "deflection")) {
-      what = "static deflection (checked) &le; H&prime; (1 &minus; margin)";
-      value = (g + 1.0) * travel * 1e6, limit = travel * 1e6, unit = "&micro;m";
-    } else if (!strcmp(name, "k_min")) {
-      what = "k_radial &ge; k_min";
-      value = (1.0 - g) * d->k_min, limit = d->k_min, unit = "N/m";
-    } else if (!strcmp(name, "k_max")) {
-      what = "k_radial &le; k_max";
-      value = (g + 1.0) * d->k_max, limit = d->k_max, unit = "N/m";
-    } else if (!strcmp(name, "span")) {
-      what = "&alpha; n / 2&pi; &lt; 1 (free span &phi; &gt; 0)";
-      value = g + 1.0, limit = 1.0;
-    } else if (!strcmp(name, "gap")) {
-      what = "H&prime; &ge; smallest manufacturable gap";
-      value = (1.0 - g) * d->min_gap * 1e3, limit = d->min_gap * 1e3, unit = "mm";
-    } else if (!strcmp(name, "thickness")) {
-      what = "H &ge; smallest manufacturable thickness";
-      value = (1.0 - g) * d->min_thickness * 1e3, limit = d->min_thickness * 1e3, unit = "mm";
-    } else if (!strcmp(name, "fit")) {
-      what = "beams and wall inside D_o (overlap / radial room)";
-      value = g, limit = 0.0;
-    }
+  char path[SM_PATH];
+  snprintf(path, sizeof path, "%s/sweep.csv", dir);
+  int oom = 0;
+  csv_table *t = rp_csv_load(path, &oom);
+  if (!t) return;
+  int cs = rp_csv_col(t, "support"), cv = rp_csv_col(t, "verdict");
+  verdict_kind k[1024];
+  int n = 0;
+  for (int r = 0; cs >= 0 && cv >= 0 && r < t->nrows && n < 1024; r++) {
+    if (strcmp(rp_csv_at(t, r, cs), "ges") != 0) continue;
+    const char *w = rp_csv_at(t, r, cv);
+    k[n++] = !strncmp(w, "quieter", 7) ? VERDICT_QUIETER : !strncmp(w, "louder", 6) ? VERDICT_LOUDER
+             : !strncmp(w, "indistinguishable", 17) ? VERDICT_SAME : VERDICT_NA;
   }
-  int pass = !strcmp(name, "span") ? g < 0.0 : g <= 0.0;
-  fputs("<tr><td>", h);
-  rp_esc(h, name);
-  fprintf(h, "</td><td>%s</td><td>%.4g</td><td>%.4g</td><td>%s</td><td>%+.1f</td><td class=\"%s\">%s</td></tr>\n",
-          what, value, limit, unit, -100.0 * g, pass ? "pass" : "fail", pass ? "pass" : "FAIL");
+  rp_csv_destroy(t);
+  if (!n) return;
+  char w[VERDICT_WORDS];
+  verdict_count_words(k, n, "swept designs", w, sizeof w);
+  fputs("<p class=\"verdict headline note\"><b>Sweep: the GES is ", h);
+  rp_esc(h, w);
+  fputs(", each at its own point.</b><br><span class=\"note\">Each design's levels, difference "
+        "and constraints: <a href=\"#sweep\">the sweep section</a>.</span></p>\n", h);
 }
 
-/* 0, or -1 when the constraint check ran out of memory */
-static int sm_constraints(FILE *h, const gs_params *p, const json_t *best)
+/* One constraint row in the one convention (constraints.h, con_desc). */
+static void sm_constraint_row(FILE *h, const char *name, const char *req, double value,
+                              double limit, const char *unit, const char *load_case,
+                              double margin, int pass, int active)
 {
+  fputs("<tr><td>", h);
+  rp_esc(h, name);
+  fputs("</td><td>", h);
+  rp_esc(h, req);
+  fprintf(h, "</td><td>%.4g</td><td>%.4g</td><td>", value, limit);
+  rp_esc(h, unit);
+  fputs("</td><td>", h);
+  rp_esc(h, load_case);
+  fprintf(h, "</td><td>%+.2f%s</td><td class=\"%s\">%s</td></tr>\n", margin,
+          active ? " (<b>active</b>)" : "", pass ? "pass" : "fail", pass ? "pass" : "FAIL");
+}
+
+/* best.json's constraints as written (con_describe of the run), else
+ * con_describe of the design at the largest envelope load.  0, or -1 when
+ * the constraint check ran out of memory. */
+static int sm_constraints(FILE *h, const char *dir, const gs_params *p, const json_t *best)
+{
+  const int sweep = sm_exists(dir, "sweep.csv");
   const json_t *cj = best ? json_object_get(best, "constraints") : NULL;
   con_values cv;
   int have_cv = 0;
+  /* best.json's own statement of each constraint (con_describe); an
+   * older best.json without it is checked here */
+  int from_best = 0;
+  {
+    const char *key;
+    const json_t *val;
+    json_object_foreach((json_t *)cj, key, val) from_best |= json_is_boolean(json_object_get(val, "pass"));
+  }
   double fmax = 0.0;
-  if (!json_is_object(cj) && p) {
-    fmax = p->operating.radial_load;
-    for (int i = 0; i < p->envelope.count; i++)
-      if (p->envelope.point[i].radial_load > fmax) fmax = p->envelope.point[i].radial_load;
+  if (!from_best && p) {
+    fmax = con_max_load(p);
     gs_error e;
     gs_error_clear(&e);
     gs_status cst = con_evaluate(p, fmax, opt_static_ges, NULL, &cv, &e);
     if (cst == GS_ENOMEM) return -1;
     have_cv = cst == GS_OK;
   }
-  if (!json_is_object(cj) && !have_cv) return 0;
+  if (!from_best && !have_cv) return 0;
   fputs("<h3>Constraints</h3>\n<table class=\"data\">\n<tr><th>constraint</th><th>requirement</th>"
-        "<th>value</th><th>limit</th><th>unit</th><th>margin (% of limit)</th><th>result</th></tr>\n", h);
+        "<th>value</th><th>limit</th><th>unit</th><th>load case</th><th>margin (% of limit; "
+        "active below 1 %)</th><th>result</th></tr>\n", h);
   int nfail = 0;
-  if (json_is_object(cj)) {
+  if (from_best) {
     const char *key;
     const json_t *val;
     json_object_foreach((json_t *)cj, key, val) {
-      double g = sm_num(val, "g");
-      if (!json_is_object(val) || !isfinite(g)) continue;
-      sm_constraint_row(h, key, g, p);
-      nfail += strcmp(key, "span") ? g > 0.0 : g >= 0.0;
+      if (!json_is_boolean(json_object_get(val, "pass"))) continue;
+      int pass = json_is_true(json_object_get(val, "pass"));
+      const char *req = sm_str(val, "requirement"), *unit = sm_str(val, "unit"),
+                 *lc = sm_str(val, "load_case");
+      sm_constraint_row(h, key, req ? req : "", sm_num(val, "value"), sm_num(val, "limit"),
+                        unit ? unit : "", lc ? lc : "", sm_num(val, "margin_percent"), pass,
+                        json_is_true(json_object_get(val, "active")));
+      nfail += !pass;
     }
   } else {
     for (int i = 0; i < CON_COUNT; i++) {
-      if (!cv.set[i]) continue;
-      sm_constraint_row(h, con_name(i), cv.g[i], p);
-      nfail += i == CON_SPAN ? cv.g[i] >= 0.0 : cv.g[i] > 0.0;
+      con_desc d;
+      if (!con_describe(p, fmax, &cv, i, &d)) continue;
+      sm_constraint_row(h, d.name, d.requirement, d.value, d.limit, d.unit, d.load_case,
+                        d.margin_pct, d.pass, d.active);
+      nfail += !d.pass;
     }
   }
   fputs("</table>\n", h);
-  if (have_cv)
-    fprintf(h, "<p>Checked at the largest envelope load, %.6g N (optim/constraints.h; beam stress and "
-               "deflection: the larger of the rigid-ring and flexible-ring estimates, docs/model.md).</p>\n",
-            fmax);
+  fprintf(h, "<p>%s (optim/constraints.h; beam stress and deflection: the larger of the "
+             "rigid-ring and flexible-ring estimates, docs/model.md).</p>\n",
+          from_best ? "As the optimiser checked them (best.json)"
+          : sweep ? "The config's base design, checked here; each swept design's constraints "
+                    "are in the sweep section"
+                  : "Checked here");
   fprintf(h, "<p class=\"verdict %s\"><b>%s</b></p>\n", nfail ? "fail" : "pass",
           nfail ? "The design FAILS at least one constraint." : "Every constraint passes.");
   return 0;
@@ -629,8 +701,11 @@ static void sm_not_explored(FILE *h, const char *dir, const gs_params *p, const 
   const char *dof = sm_cfg_text(cfg, "model", "dof", b, sizeof b);
   if (!dof || !strcmp(dof, "planar"))
     fputs("<li>Roller tilt, skew and rib contacts (model.dof = spatial), misalignment: not simulated.</li>\n", h);
-  if (sm_cfg_text(cfg, "ring", "flexure", b, sizeof b))
-    fputs("<li>Other model forms (ring.flexure, ges.coupling): one form only here; "
+  if (sm_exists(dir, "forms/forms.json") || sm_exists(dir, "forms.json") ||
+      json_object_get(best, "form_spread"))
+    ;  /* the model-form spread is in this folder: no note */
+  else if (sm_cfg_text(cfg, "ring", "flexure", b, sizeof b))
+    fputs("<li>Other model forms (ring.flexure, ges.coupling): one form only in this folder; "
           "<code>gesopt forms FILE</code> gives the spread.</li>\n", h);
   else
     fputs("<li>Model-form uncertainty (other ring and support models): not assessed.</li>\n", h);
@@ -649,12 +724,15 @@ static void sm_forms(FILE *h, const char *dir)
   if (!f) f = sm_json_in(dir, "", "forms.json");
   if (!f) return;
   const json_t *rows = json_object_get(f, "forms");
-  fprintf(h, "<h3 id=\"forms\">Model-form spread</h3>\n<p>The design at %.0f N, %.0f r/min "
-             "under the six model forms of the outer ring and the GES coupling (docs/model.md "
-             "section 13) and on the rigid support: how much the answer depends on the form.</p>\n"
-             "<table><tr><th>ring flexure</th><th>GES coupling</th><th>level (dB re 9.81e-3 "
-             "m/s&sup2;)</th><th>rigid &minus; GES (dB)</th><th>cage slip (%%)</th></tr>\n",
-          sm_num(f, "radial_load_N"), sm_num(f, "speed_rpm"));
+  fprintf(h, "<h3 id=\"forms\">Model-form spread</h3>\n<p>The design at one operating point, "
+             "%.0f N, %.0f r/min, under the six model forms of the outer ring and the GES coupling "
+             "(docs/model.md section 13) and on the rigid support: how much the answer depends on "
+             "the form. Beam stress: the largest of the dynamic run, against the allowable %.0f MPa "
+             "(ges.allowable_stress).</p>\n"
+             "<table><tr><th>ring flexure</th><th>GES coupling</th><th>level (" REPORT_DB_UNIT
+             ")</th><th>D = GES &minus; rigid (dB)</th><th>verdict</th><th>beam stress (MPa)</th>"
+             "<th>cage slip (%%)</th></tr>\n",
+          sm_num(f, "radial_load_N"), sm_num(f, "speed_rpm"), sm_num(f, "allowable_stress_MPa"));
   size_t i;
   const json_t *r;
   json_array_foreach(rows, i, r) {
@@ -663,14 +741,22 @@ static void sm_forms(FILE *h, const char *dir)
     rp_esc(h, sm_str(r, "ring_flexure"));
     fputs(def ? " (this run)</b></td><td>" : "</td><td>", h);
     rp_esc(h, sm_str(r, "ges_coupling"));
-    if (json_is_true(json_object_get(r, "steady")))
-      fprintf(h, "</td><td>%.2f</td><td>%+.2f</td><td>%.3f</td></tr>\n", sm_num(r, "level_dB"),
-              sm_num(r, "reduction_dB"), 100.0 * sm_num(r, "cage_slip"));
-    else
-      fputs("</td><td colspan=\"3\">not steady</td></tr>\n", h);
+    verdict v;
+    if (json_is_true(json_object_get(r, "steady"))) {
+      const int over = json_is_true(json_object_get(r, "over_allowable_stress"));
+      fprintf(h, "</td><td>%.2f</td><td>%+.2f</td><td>", sm_num(r, "level_dB"),
+              sm_num(r, "difference_dB"));
+      if (verdict_from_json(json_object_get(r, "verdict"), &v)) rp_esc(h, v.words);
+      fprintf(h, "</td><td class=\"%s\">%.0f%s</td><td>%.3f</td></tr>\n", over ? "fail" : "pass",
+              sm_num(r, "beam_stress_max_MPa"), over ? " ABOVE the allowable" : "",
+              100.0 * sm_num(r, "cage_slip"));
+    } else {
+      fputs("</td><td colspan=\"5\">not steady</td></tr>\n", h);
+    }
   }
   const double rl = sm_num(f, "rigid_level_dB");
-  if (isfinite(rl)) fprintf(h, "<tr><td colspan=\"2\">rigid support</td><td>%.2f</td><td></td><td></td></tr>\n", rl);
+  if (isfinite(rl))
+    fprintf(h, "<tr><td colspan=\"2\">rigid support</td><td>%.2f</td><td colspan=\"4\"></td></tr>\n", rl);
   fprintf(h, "</table>\n<p class=\"note\">Spread over the six forms: %.2f dB.</p>\n",
           sm_num(f, "spread_dB"));
   json_decref(f);
@@ -716,25 +802,37 @@ static void sm_provenance(FILE *h, const char *dir)
 /* The section                                                              */
 /* ------------------------------------------------------------------------ */
 
+void rp_section_summary(rp_ctx *c)
+{
+  if (report_summary_section(c->h, c->dir, c->have_params ? &c->p : NULL, c->cfg_json, c->best) != 0)
+    c->oom = 1;
+}
+
 int report_summary_section(FILE *h, const char *dir, const gs_params *p, const json_t *config,
                            const json_t *best)
 {
-  const double scatter2 = sqrt(2.0) * sm_level_scatter(config);
-  fputs("<section id=\"summary\">\n<h2>Summary</h2>\n", h);
-  sm_design(h, p, config, best);
+  /* the answer first: the envelope verdict of best.json, then the one
+   * operating point of the design run, labelled as one point */
   int said = 0;
   if (best) {
-    sm_verdict_optimise(h, best, scatter2);
-    sm_form_spread(h, best);
-    said = 1;
-    sm_verdict_point(h, dir, p, scatter2, 1);
+    said = sm_headline(h, best);
+    sm_edges(h, best);
+    /* the model forms: best.json's spread over the envelope (its words),
+     * else forms.json's at the operating point */
+    if (json_is_array(json_object_get(best, "form_spread"))) sm_form_spread(h, best);
+    else sm_forms_sentence(h, dir, best);
+    sm_points(h, best, p);
+    said |= sm_verdict_point(h, dir, p, best);
   } else {
-    said = sm_verdict_point(h, dir, p, scatter2, 0);
+    said = sm_verdict_point(h, dir, p, NULL);
+    sm_forms_sentence(h, dir, NULL);
   }
-  if (!said)
+  if (!best) sm_sweep_sentence(h, dir);
+  if (!said && !sm_exists(dir, "sweep.csv"))
     fputs("<p class=\"verdict note\"><b>No level against the rigid support in this folder</b> "
           "(a study: see its section below for the levels on each support).</p>\n", h);
-  int oom = sm_constraints(h, p, best) != 0;
+  sm_design(h, p, config, best);
+  int oom = sm_constraints(h, dir, p, best) != 0;
   sm_not_explored(h, dir, p, config, best);
 
   sm_spectrum ges = {0}, rig = {0};
@@ -757,6 +855,6 @@ int report_summary_section(FILE *h, const char *dir, const gs_params *p, const j
   sm_forms(h, dir);
   sm_provenance(h, dir);
   fputs("<p class=\"note\">Levels: L = 20 log10(a_rms / a0), a0 = 9.81e-3 m/s&sup2; (seed paper eq. 7), "
-        "written " REPORT_DB_UNIT ".</p>\n</section>\n", h);
+        "written " REPORT_DB_UNIT ".</p>\n", h);
   return oom ? -1 : 0;
 }

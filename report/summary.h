@@ -9,22 +9,23 @@
  *     ges.coupling when the config has them);
  *   - the operating point (simulate, the design run of optimise) or the
  *     envelope (optimise, envelope);
- *   - the verdict: the level against the rigid support in words and in dB.
- *     A difference D = L_GES - L_rigid (dB re SIG_A0 = 9.81e-3 m/s^2,
- *     seed paper eq. 7; negative = quieter) is resolved only beyond
- *     S = sqrt(2) s, s = design.level_scatter_dB of the config (the 1-sigma
- *     scatter of one simulated level) or REPORT_LEVEL_SCATTER_DB when the
- *     config has no such key:
- *        D < -S  "quieter than the rigid support by |D| dB"
- *        D > +S  "louder than the rigid support by D dB"
- *        else    "no difference beyond the level's scatter"
- *     best.json's own verdict (verdict.words, verdict.difference_dB of the
- *     staged optimiser) is shown as it is when present; otherwise the
- *     verdict of an optimisation is computed here from its points: the
- *     weighted energy means 10 log10(sum w 10^(L/10) / sum w) of the GES
- *     and rigid levels;
- *   - pass / FAIL of each constraint (best.json's constraints, else
- *     con_evaluate of the design at the largest envelope load);
+ *   - first, in the most prominent place, the envelope verdict of an
+ *     optimisation: best.json's verdict.words as they are (optim/verdict.h
+ *     decides kind, words and scatter; nothing here re-derives them), then
+ *     the constraints that are active and the variables at a bound
+ *     (best.json's constraints.*.active and at_bound, in words), the
+ *     model-form sentence (best.json's form_spread, else forms.json: "the
+ *     chosen design is quieter than the rigid support under K of 6 model
+ *     forms"), the verdict at each envelope point (best.json's
+ *     verdict.points[].words), and second the design run at one operating
+ *     point, labelled with its window and slices.  A folder without
+ *     best.json (simulate --support both) has the operating point's
+ *     verdict, decided by verdict_make at the config's
+ *     design.level_scatter_dB and steady.measure_revolutions (what
+ *     simulate prints);
+ *   - each constraint's value, limit, unit, load case, margin (% of the
+ *     limit) and pass / FAIL: best.json's constraints as written, else
+ *     con_describe of the design at the largest envelope load;
  *   - what was not explored (fixed variables, budget, single operating
  *     point, model form, best.json's coverage when present);
  *   - the GES and rigid spectra in one figure (inline SVG drawn here, in
@@ -39,28 +40,8 @@
 #include <stddef.h>
 #include <stdio.h>
 
-/* 1-sigma scatter of one simulated level when the config names none (dB):
- * the spread of the level over repeated measurement windows of the default
- * length (docs/validation.md section 1.2). */
-#define REPORT_LEVEL_SCATTER_DB 0.3
-
 /* "dB re 9.81e-3 m/s²" in HTML, the unit of every level. */
 #define REPORT_DB_UNIT "dB re 9.81e-3 m/s&sup2;"
-
-typedef enum report_verdict {
-  REPORT_VERDICT_NA = 0,  /* no finite difference                      */
-  REPORT_VERDICT_QUIETER,
-  REPORT_VERDICT_LOUDER,
-  REPORT_VERDICT_SAME
-} report_verdict;
-
-/* The verdict of D = L_GES - L_rigid (dB) against the difference scatter
- * S (dB, >= 0), and its words into buf (plain text, "dB" without the
- * reference): "quieter than the rigid support by 2.31 dB". */
-report_verdict report_verdict_words(double diff_dB, double scatter_dB, char *buf, size_t len);
-
-/* "quieter", "louder", "no_difference", "not_available" (JSON). */
-const char *report_verdict_name(report_verdict k);
 
 /* Write <section id="summary"> for the run folder dir to h.  p: the
  * design's parameters (best.json's design applied), or NULL when the folder

@@ -1,7 +1,7 @@
 /*
  * envelope.c - the envelope map: the level on both supports over the
  * distinct loads x distinct speeds of the config's envelope (or of the
- * command line), the reduction L_rigid - L_GES per point, envelope.csv.
+ * command line), the difference L_GES - L_rigid per point, envelope.csv.
  */
 #include "studies/study_impl.h"
 #include "base/alloc.h"
@@ -137,7 +137,7 @@ gs_status study_envelope_write(const study_envelope *e, const char *dir, gs_erro
   fileio_atomic *fa = NULL;
   FILE *f = study_open_out(dir, "envelope.csv", path, sizeof path, &fa, err);
   if (!f) return GS_EIO;
-  fputs("radial_load_N,speed_rpm,rigid_level_dB,ges_level_dB,reduction_dB,"
+  fputs("radial_load_N,speed_rpm,rigid_level_dB,ges_level_dB,difference_dB,"
         "rigid_housing_level_dB,ges_housing_level_dB,rigid_steady,ges_steady,reason\n", f);
   for (int il = 0; il < e->nl; il++)
     for (int is = 0; is < e->ns; is++) {
@@ -147,7 +147,7 @@ gs_status study_envelope_write(const study_envelope *e, const char *dir, gs_erro
       fprintf(f, "%.10g,%.10g", e->load[il], e->speed[is] * GS_RPM_PER_RAD_S);
       study_csv_num(f, lr);
       study_csv_num(f, lg);
-      study_csv_num(f, lr - lg);
+      study_csv_num(f, lg - lr);
       study_csv_num(f, study_req_housing(r));
       study_csv_num(f, study_req_housing(g));
       fprintf(f, ",%d,%d", isfinite(lr), isfinite(lg));

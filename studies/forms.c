@@ -48,15 +48,22 @@ gs_status forms_spread_run(const gs_params *p, const study_setup *s, forms_sprea
   const study_req *rr = &req[FORMS_COUNT];
   out->rigid_steady = rr->status == GS_OK && rr->r.steady;
   out->rigid_dB = out->rigid_steady ? rr->r.level_dB : (double)NAN;
+  out->scatter_dB = verdict_difference_scatter(p->design.level_scatter, p->steady.measure_revolutions);
+  out->allowable_stress = p->ges.allowable_stress;
+  out->over_allowable = 0;
   for (int i = 0; i < FORMS_COUNT; i++) {
     forms_row *f = &out->row[i];
     const study_req *q = &req[i];
     f->steady = q->status == GS_OK && q->r.steady;
     f->level_dB = f->steady ? q->r.level_dB : (double)NAN;
-    f->reduction_dB = f->steady && out->rigid_steady ? out->rigid_dB - f->level_dB : (double)NAN;
+    f->difference_dB = f->steady && out->rigid_steady ? f->level_dB - out->rigid_dB : (double)NAN;
+    verdict_make(f->difference_dB, out->scatter_dB, "the rigid support", &f->v);
     f->cage_slip = f->steady ? q->r.cage_slip : (double)NAN;
     f->f_vc = f->steady ? q->r.f_vc : (double)NAN;
     f->beam_stress_max = f->steady ? q->r.beam_stress_max : (double)NAN;
+    f->over_allowable = f->steady && out->allowable_stress > 0.0 &&
+                        f->beam_stress_max > out->allowable_stress;
+    out->over_allowable += f->over_allowable;
     if (!f->steady)
       snprintf(f->reason, sizeof f->reason, "%s",
                q->status != GS_OK ? q->msg : q->r.reason);
@@ -111,6 +118,9 @@ json_t *forms_spread_json(const forms_spread *f)
   json_object_set_new(j, "speed_rpm", json_real(f->speed_rpm));
   json_object_set_new(j, "level_reference", json_string("dB re 9.81e-3 m/s^2"));
   json_object_set_new(j, "rigid_level_dB", num(f->rigid_dB));
+  json_object_set_new(j, "scatter_dB", num(f->scatter_dB));
+  json_object_set_new(j, "allowable_stress_MPa", num(f->allowable_stress * 1e-6));
+  json_object_set_new(j, "forms_over_allowable_stress", json_integer(f->over_allowable));
   json_t *rows = json_array();
   for (int i = 0; i < FORMS_COUNT; i++) {
     const forms_row *r = &f->row[i];
@@ -121,10 +131,12 @@ json_t *forms_spread_json(const forms_spread *f)
     json_object_set_new(o, "config", json_boolean(i == f->default_row));
     json_object_set_new(o, "steady", json_boolean(r->steady));
     json_object_set_new(o, "level_dB", num(r->level_dB));
-    json_object_set_new(o, "reduction_dB", num(r->reduction_dB));
+    json_object_set_new(o, "difference_dB", num(r->difference_dB));
+    json_object_set_new(o, "verdict", verdict_json(&r->v));
     json_object_set_new(o, "cage_slip", num(r->cage_slip));
     json_object_set_new(o, "f_vc_Hz", num(r->f_vc));
     json_object_set_new(o, "beam_stress_max_MPa", num(r->beam_stress_max * 1e-6));
+    json_object_set_new(o, "over_allowable_stress", json_boolean(r->over_allowable));
     if (!r->steady) json_object_set_new(o, "reason", json_string(r->reason));
     json_array_append_new(rows, o);
   }

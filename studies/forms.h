@@ -13,6 +13,7 @@
 #define GS_FORMS_H
 
 #include "base/err.h"
+#include "optim/verdict.h"
 #include "physics/params.h"
 #include "studies/study.h"
 
@@ -20,17 +21,15 @@
 #include <stddef.h>
 
 #define FORMS_COUNT 6
-/* The scatter of one level (dB): a level moves by up to this much under
- * a perturbation far below the model's accuracy (docs/validation.md
- * section 1.2: 0.1-0.3 dB); differences within it are no difference. */
-#define FORMS_SCATTER_DB 0.3
 
 typedef struct forms_row {
   int flexure;            /* ring_flexure                                  */
   int coupling;           /* ges_coupling                                  */
   int steady;             /* 1: level_dB is valid                          */
   double level_dB;        /* inner ring level, dB re 9.81e-3 m/s^2         */
-  double reduction_dB;    /* rigid level - level_dB (> 0: quieter)         */
+  double difference_dB;   /* level_dB - rigid level (< 0: quieter)         */
+  verdict v;              /* against the rigid support (optim/verdict.h)   */
+  int over_allowable;     /* 1: beam_stress_max > ges.allowable_stress     */
   double cage_slip;       /* fraction                                      */
   double f_vc;            /* Hz                                            */
   double beam_stress_max; /* Pa                                            */
@@ -46,6 +45,9 @@ typedef struct forms_spread {
   int rigid_steady;
   double rigid_dB;        /* the rigid support's level, dB                  */
   double load_N, speed_rpm;
+  double scatter_dB;      /* of a difference, at the run's window (verdict.h) */
+  double allowable_stress; /* ges.allowable_stress, Pa                      */
+  int over_allowable;     /* forms whose beam stress exceeds it             */
 } forms_spread;
 
 /* Simulate p's design at p->operating under the six forms and on the rigid

@@ -1,7 +1,7 @@
 /*
  * study.h - design studies around the simulator: parameter sweeps (one
  * factor or full grid over any config key), envelope maps (level over load
- * x speed on both supports and the reduction L_rigid - L_GES), tolerance
+ * x speed on both supports and the difference L_GES - L_rigid), tolerance
  * Monte Carlo (Latin hypercube over H, H', alpha) and sensitivity ranking of
  * the four design variables (Morris elementary effects or central finite
  * differences).
@@ -53,6 +53,7 @@
 #include "optim/design.h"
 #include "base/err.h"
 #include "optim/par.h"
+#include "optim/verdict.h"
 #include "physics/params.h"
 #include "solve/sim.h"
 
@@ -167,6 +168,16 @@ typedef struct study_row {
   gs_status status;       /* evaluator status                               */
   sim_result r;           /* result (valid && status == GS_OK)              */
   char reason[256];       /* why invalid / failed / not steady, "" if steady*/
+  /* GES rows of a sweep on both supports: against the same point's rigid
+   * row, by the verdict module (optim/verdict.h; NaN / VERDICT_NA when a
+   * level is missing), and the design's constraints (con_evaluate at the
+   * largest envelope load of the point's config) */
+  double difference_dB;   /* L_GES - L_rigid, dB                           */
+  verdict v;
+  int con_checked;        /* 1: the constraints below were evaluated        */
+  int feasible;
+  double min_margin_pct;  /* smallest margin (con_describe), %              */
+  const char *min_margin_con; /* its constraint's name                      */
 } study_row;
 
 typedef struct study_sweep {
@@ -177,6 +188,13 @@ typedef struct study_sweep {
   int nrows;              /* npoints x number of supports                    */
   study_row *row;         /* owned; order: point-major, rigid before GES    */
 } study_sweep;
+
+/* Every value of every axis set on base on its own: a key or value that
+ * cfg_set refuses, or outside the key's plausible range (with its
+ * unit-slip hint, config_ranges.h), is GS_EINPUT.  study_sweep_run checks
+ * this first; the command line calls it before it creates the run folder. */
+gs_status study_sweep_check(const gs_params *base, const study_axis *ax, int naxes,
+                            gs_error *err);
 
 /* Run a sweep over the axes ax[0..naxes-1] (copied) of base.  *out is
  * allocated (study_sweep_destroy).  Status as study_evaluate; GS_EINPUT for a
@@ -212,7 +230,7 @@ gs_status study_envelope_run(const gs_params *base, const double *loads, int nl,
 void study_envelope_destroy(study_envelope *e);
 
 /* DIR/envelope.csv: radial_load_N, speed_rpm, rigid_level_dB, ges_level_dB,
- * reduction_dB (= rigid - GES), rigid_housing_level_dB,
+ * difference_dB (= GES - rigid), rigid_housing_level_dB,
  * ges_housing_level_dB, rigid_steady, ges_steady, reason (quoted). */
 gs_status study_envelope_write(const study_envelope *e, const char *dir, gs_error *err);
 

@@ -6,6 +6,9 @@
 #include "studies/study_impl.h"
 #include "base/alloc.h"
 #include "io/config.h"
+#include "io/config_ranges.h"
+#include "io/sim_hash.h"
+#include "optim/constraints.h"
 
 #include <errno.h>
 #include <math.h>
@@ -187,10 +190,11 @@ void study_sweep_destroy(study_sweep *sw)
 }
 
 /* Every value of every axis accepted by cfg_set on its own (on a copy of
- * base): a bad key or value is a usage error (GS_EINPUT), not an invalid
- * grid point. */
-static gs_status check_values(const gs_params *base, const study_axis *ax, int naxes,
-                              gs_error *err)
+ * base) and inside the key's plausible range (cfg_check_plausible, with its
+ * unit-slip hint, as --set and the config get): a bad key or value is a
+ * usage error (GS_EINPUT), not an invalid grid point. */
+gs_status study_sweep_check(const gs_params *base, const study_axis *ax, int naxes,
+                            gs_error *err)
 {
   for (int a = 0; a < naxes; a++)
     for (int v = 0; v < ax[a].count; v++) {
@@ -201,19 +205,44 @@ static gs_status check_values(const gs_params *base, const study_axis *ax, int n
       gs_error_clear(&e);
       if (cfg_set(&q, assign, "--vary", &e) != GS_OK)
         return gs_error_set(err, GS_EINPUT, "%s", e.msg);
+      if (cfg_check_plausible(&q, &e) != GS_OK)
+        return gs_error_set(err, GS_EINPUT, "--vary %s: %s", assign, e.msg);
     }
   return GS_OK;
+}
+
+/* The key of a rigid-support simulation: the rigid support has no beams and
+ * no ring modes (physics/model.c: create_support), so the ges.* and
+ * design.* keys do not change it; with them set back to base's, two points
+ * whose keys match are one simulation (cfg_sim_hash and the store's own
+ * coordinates, load and speed). */
+typedef struct rigid_key {
+  unsigned long long hash;
+  double load, speed;
+  int req;
+} rigid_key;
+
+static rigid_key rigid_key_of(const gs_params *base, const gs_params *p)
+{
+  gs_params q = *p;
+  q.ges = base->ges;
+  q.design = base->design;
+  return (rigid_key){.hash = cfg_sim_hash(&q), .load = q.operating.radial_load,
+                     .speed = q.operating.speed, .req = -1};
 }
 
 /* The rows of the npts grid points (nsup supports each, rigid first) into
  * sw->row, each point's config into pp, and one request per valid row into
  * req, with link[row] its request or -1 (an invalid point: the reason is in
- * the row).  The number of requests. */
+ * the row).  A rigid row whose simulation an earlier rigid row already
+ * asks for (rigid_key) shares that request: each distinct rigid
+ * configuration is simulated once.  The number of requests. */
 static int grid_requests(const gs_params *base, const study_axis *ax, int naxes, int supports,
                          int nsup, long npts, study_sweep *sw, gs_params *pp, study_req *req,
                          int *link)
 {
-  int nreq = 0;
+  int nreq = 0, nrk = 0;
+  rigid_key *rk = gs_malloc((size_t)(npts > 0 ? npts : 1) * sizeof *rk);
   for (long k = 0; k < npts; k++) {
     int idx[STUDY_MAX_AXES];
     study_grid_index(ax, naxes, k, idx);
@@ -242,11 +271,25 @@ static int grid_requests(const gs_params *base, const study_axis *ax, int naxes,
         snprintf(row->reason, sizeof row->reason, "invalid: %.*s", len > 240 ? 240 : len, e.msg);
         continue;
       }
+      if (row->support == SUPPORT_RIGID && rk) {
+        rigid_key key = rigid_key_of(base, &pp[k]);
+        int same = -1;
+        for (int i = 0; i < nrk && same < 0; i++)
+          if (rk[i].hash == key.hash && rk[i].load == key.load && rk[i].speed == key.speed)
+            same = rk[i].req;
+        if (same >= 0) {
+          link[r0 + j] = same;
+          continue;
+        }
+        key.req = nreq;
+        rk[nrk++] = key;
+      }
       req[nreq].p = &pp[k];
       req[nreq].support = row->support;
       link[r0 + j] = nreq++;
     }
   }
+  gs_free(rk);
   return nreq;
 }
 
@@ -266,6 +309,47 @@ static void collect_rows(study_sweep *sw, const study_req *req, const int *link)
   }
 }
 
+/* Each GES row against its point's rigid row (verdict_make at the point's
+ * window) and its design's constraints (con_describe's smallest margin). */
+static void sweep_compare(study_sweep *sw, const gs_params *base, const gs_params *pp)
+{
+  for (int i = 0; i < sw->nrows; i++) {
+    study_row *row = &sw->row[i];
+    row->difference_dB = (double)NAN;
+    row->v = (verdict){.kind = VERDICT_NA, .difference_dB = (double)NAN, .scatter_dB = (double)NAN};
+    row->con_checked = 0;
+    if (row->support != SUPPORT_GES || !row->valid) continue;
+    const gs_params *p = &pp[row->point];
+    const study_row *rig = NULL;
+    for (int j = 0; j < sw->nrows && !rig; j++)
+      if (sw->row[j].point == row->point && sw->row[j].support == SUPPORT_RIGID) rig = &sw->row[j];
+    const int ok = row->status == GS_OK && row->r.steady;
+    const int rok = rig && rig->valid && rig->status == GS_OK && rig->r.steady;
+    if (rig) {
+      row->difference_dB = ok && rok ? row->r.level_dB - rig->r.level_dB : (double)NAN;
+      verdict_make(row->difference_dB,
+                   verdict_difference_scatter(base->design.level_scatter, p->steady.measure_revolutions),
+                   "the rigid support", &row->v);
+    }
+    con_values cv;
+    gs_error e;
+    gs_error_clear(&e);
+    const double fmax = con_max_load(p);
+    if (con_evaluate(p, fmax, opt_static_ges, NULL, &cv, &e) != GS_OK) continue;
+    row->con_checked = 1;
+    row->feasible = cv.feasible;
+    row->min_margin_pct = (double)INFINITY;
+    row->min_margin_con = "";
+    for (int c = 0; c < CON_COUNT; c++) {
+      con_desc d;
+      if (con_describe(p, fmax, &cv, c, &d) && d.margin_pct < row->min_margin_pct) {
+        row->min_margin_pct = d.margin_pct;
+        row->min_margin_con = d.name;
+      }
+    }
+  }
+}
+
 gs_status study_sweep_run(const gs_params *base, const study_axis *ax, int naxes, int supports,
                           const study_setup *s, study_sweep **out, gs_error *err)
 {
@@ -282,7 +366,7 @@ gs_status study_sweep_run(const gs_params *base, const study_axis *ax, int naxes
   long npts = 0;
   if ((st = study_grid_count(ax, naxes, STUDY_MAX_POINTS, &npts, err)) != GS_OK) return st;
   int nsup = (supports & STUDY_RIGID ? 1 : 0) + (supports & STUDY_GES ? 1 : 0);
-  if ((st = check_values(base, ax, naxes, err)) != GS_OK) return st;
+  if ((st = study_sweep_check(base, ax, naxes, err)) != GS_OK) return st;
 
   sw = gs_calloc(1, sizeof *sw);
   if (sw) sw->axis = gs_malloc((size_t)naxes * sizeof *sw->axis);
@@ -303,6 +387,7 @@ gs_status study_sweep_run(const gs_params *base, const study_axis *ax, int naxes
   int nreq = grid_requests(base, ax, naxes, supports, nsup, npts, sw, pp, req, link);
   st = study_evaluate(s, study_hash(base), "sweep", nreq, req, err);
   collect_rows(sw, req, link);
+  sweep_compare(sw, base, pp);
   if (st == GS_OK || st == GS_EINTR) {
     *out = sw;
     sw = NULL;
@@ -326,7 +411,7 @@ gs_status study_sweep_write(const study_sweep *sw, const char *dir, gs_error *er
   for (int a = 0; a < sw->naxes; a++) fprintf(f, ",%s", sw->axis[a].key);
   fputs(",support,valid,steady,served,level_dB,housing_level_dB,a_rms_m_s2,cage_slip,f_vc_Hz", f);
   for (int k = 0; k < SIM_PEAKS; k++) fprintf(f, ",peak%d_m_s2", k + 1);
-  fputs(",reason\n", f);
+  fputs(",difference_dB,verdict,feasible,min_margin_percent,min_margin_constraint,reason\n", f);
   json_t *rows = json_array();
   for (int i = 0; i < sw->nrows; i++) {
     const study_row *row = &sw->row[i];
@@ -354,6 +439,15 @@ gs_status study_sweep_write(const study_sweep *sw, const char *dir, gs_error *er
       study_csv_num(f, ok ? row->r.peaks[k] : nan);
       json_array_append_new(jp, study_json_num(ok ? row->r.peaks[k] : nan));
     }
+    study_csv_num(f, row->difference_dB);
+    study_csv_text(f, row->support == SUPPORT_GES ? row->v.words : "");
+    if (row->con_checked) {
+      fprintf(f, ",%d", row->feasible);
+      study_csv_num(f, row->min_margin_pct);
+      fprintf(f, ",%s", row->min_margin_con);
+    } else {
+      fputs(",,,", f);
+    }
     study_csv_text(f, row->reason);
     fputc('\n', f);
     json_object_set_new(jr, "support", json_string(study_support_name(row->support)));
@@ -366,6 +460,15 @@ gs_status study_sweep_write(const study_sweep *sw, const char *dir, gs_error *er
     json_object_set_new(jr, "cage_slip", study_json_num(ok ? row->r.cage_slip : nan));
     json_object_set_new(jr, "f_vc_Hz", study_json_num(ok ? row->r.f_vc : nan));
     json_object_set_new(jr, "peaks_m_s2", jp);
+    if (row->support == SUPPORT_GES) {
+      json_object_set_new(jr, "difference_dB", study_json_num(row->difference_dB));
+      json_object_set_new(jr, "verdict", verdict_json(&row->v));
+    }
+    if (row->con_checked) {
+      json_object_set_new(jr, "feasible", json_boolean(row->feasible));
+      json_object_set_new(jr, "min_margin_percent", study_json_num(row->min_margin_pct));
+      json_object_set_new(jr, "min_margin_constraint", json_string(row->min_margin_con));
+    }
     json_object_set_new(jr, "reason", json_string(row->reason));
     json_array_append_new(rows, jr);
   }

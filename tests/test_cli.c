@@ -294,7 +294,24 @@ Test(cli_options, no_command, .timeout = 30)
 
 Test(cli_options, unknown_command, .timeout = 30)
 {
-  bad_case(ARGS("simulat", DEFAULT_CFG), ARGS("gesopt: unknown command 'simulat'", "usage:"));
+  bad_case(ARGS("simulat", DEFAULT_CFG),
+           ARGS("gesopt: unknown command 'simulat'; did you mean 'simulate'?", "usage:"));
+  bad_case(ARGS("optimze", DEFAULT_CFG), ARGS("did you mean 'optimise'?"));
+  /* a word that is no near miss gets no suggestion */
+  cli_run r;
+  cli_exec(&r, ARGS("frobnicate", DEFAULT_CFG));
+  expect_bad(&r, ARGS("gesopt: unknown command 'frobnicate'\n"));
+  cli_free(&r);
+}
+
+/* --vary values meet the plausible ranges and their unit-slip hint, as
+ * --set and the config do: exit 2 before anything runs */
+Test(cli_options, sweep_vary_values_in_metres_get_the_hint, .timeout = 30)
+{
+  bad_case(ARGS("sweep", DEFAULT_CFG, "--vary", "ges.beam_thickness_mm=0.0003,0.0004", "--out",
+                "/tmp/gesopt_never_made_sweep"),
+           ARGS("--vary ges.beam_thickness_mm=0.0003", "expected 0.05", "a value in metres?"));
+  cr_expect_neq(access("/tmp/gesopt_never_made_sweep", F_OK), 0, "the run folder was made");
 }
 
 Test(cli_options, unknown_option_for_every_command, .timeout = 30)
@@ -584,7 +601,7 @@ Test(cli_optimise, design_run_reproduces_the_stored_levels, .timeout = 120)
                       "steady.max_revolutions=12", "--set", "steady.sample_rate_Hz=25600"),
                  100.0);
   cr_assert_eq(r.status, 0, "exit %d:\n%s", r.status, r.err);
-  cr_expect_not_null(strstr(r.out, "design run at the operating point: GES "), "%s", r.out);
+  cr_expect_not_null(strstr(r.out, "design run at one operating point (F_r = "), "%s", r.out);
   json_error_t je;
   snprintf(path, sizeof path, "%s/best.json", out);
   json_t *best = json_load_file(path, 0, &je);

@@ -225,18 +225,6 @@ Test(ranges, every_slip_in_one_message)
 
 /* ------------------------------------------------------------------------ */
 
-Test(summary, verdict_words)
-{
-  char b[256];
-  cr_expect_eq(report_verdict_words(-2.385, 0.424, b, sizeof b), REPORT_VERDICT_QUIETER);
-  cr_expect_str_eq(b, "quieter than the rigid support by 2.38 dB");
-  cr_expect_eq(report_verdict_words(1.7321, 0.424, b, sizeof b), REPORT_VERDICT_LOUDER);
-  cr_expect_str_eq(b, "louder than the rigid support by 1.73 dB");
-  cr_expect_eq(report_verdict_words(0.311, 0.424, b, sizeof b), REPORT_VERDICT_SAME);
-  cr_expect(strstr(b, "no difference beyond the level's scatter") == b, "%s", b);
-  cr_expect_eq(report_verdict_words((double)NAN, 0.424, b, sizeof b), REPORT_VERDICT_NA);
-}
-
 /* copy the fixture folder FIX into a fresh folder; returns its path */
 static void copy_fixture(const char *fix, char *dir)
 {
@@ -267,8 +255,12 @@ Test(summary, optimise_report_opens_with_the_verdict)
   const char *first = strstr(h, "<section");
   cr_assert_not_null(first);
   cr_expect(strncmp(first, "<section id=\"summary\">", 22) == 0, "first section: %.60s", first);
-  cr_expect(strstr(h, "Verdict over the envelope") != NULL);
-  cr_expect(strstr(h, " than the rigid support by ") || strstr(h, "no difference beyond the level"));
+  /* the headline is best.json's envelope verdict, as written */
+  const char *v = strstr(first, "class=\"verdict");
+  cr_assert_not_null(v);
+  cr_expect(strncmp(v, "class=\"verdict headline pass\"", 29) == 0, "%.60s", v);
+  cr_expect(strstr(v, "Over the envelope (4 operating points, 8-revolution window) the chosen "
+                      "design is quieter than the rigid support by 5.10 dB.") != NULL, "%.300s", v);
   cr_expect(strstr(h, "dB re 9.81e-3 m/s&sup2;") != NULL);
   cr_expect(strstr(h, "<h3>Constraints</h3>") != NULL);
   cr_expect(strstr(h, "<h3>Not explored</h3>") != NULL);
@@ -432,7 +424,9 @@ Test(progress, lines_when_not_a_terminal_quiet_and_jobs_warning, .timeout = 60)
   run_out r;
   run(&r, args);
   cr_expect_eq(r.status, 0, "%s", r.err);
-  cr_expect(strstr(r.err, "gesopt sweep: sweep 4/4 (100 %)") != NULL, "%s", r.err);
+  /* two GES points and one rigid run: the rigid support is the same at
+   * both arc counts, so it is asked for once */
+  cr_expect(strstr(r.err, "gesopt sweep: sweep 3/3 (100 %)") != NULL, "%s", r.err);
   cr_expect(strstr(r.err, " s each  ETA ") != NULL, "%s", r.err);
   cr_expect(strstr(r.err, "\r") == NULL, "a pipe gets whole lines");
   cr_expect(strstr(r.err, "--jobs 99 exceeds the") != NULL, "%s", r.err);

@@ -163,7 +163,7 @@ Test(report_html, studies_folder_sweep_envelope_robust)
   cr_assert_eq(count(html, "class=\"warn\""), 0, "unexpected warning in a complete report");
   /* xs + sweep + 3 heat maps + bars + histogram + sensitivity + slices */
   cr_assert_eq(count(html, "<svg"), 9, "%d svgs", count(html, "<svg"));
-  const char *figs[] = {"sweep", "env_rigid", "env_ges", "env_reduction", "env_bars", "robust_hist",
+  const char *figs[] = {"sweep", "env_rigid", "env_ges", "env_difference", "env_bars", "robust_hist",
                         "sensitivity"};
   for (size_t i = 0; i < sizeof figs / sizeof figs[0]; i++) {
     char name[64];
@@ -172,8 +172,9 @@ Test(report_html, studies_folder_sweep_envelope_robust)
   }
   /* 5 grid points x 2 supports, one not steady */
   cr_assert(strstr(html, "10 rows (grid points x supports), 10 valid, 9 steady"));
-  /* mean reduction over the 5 points steady on both: 4.2 + 0.1 k, k = 0..4 */
-  cr_assert(strstr(html, "over the 5 points where both are steady: 4.40 dB"));
+  /* mean difference L_GES - L_rigid over the 5 points steady on both:
+   * -(4.2 + 0.1 k), k = 0..4 */
+  cr_assert(strstr(html, "over the 5 points where both are steady: -4.40 dB"));
   free(html);
 }
 

@@ -15,6 +15,7 @@
 #include "optim/stage.h"
 #include "optim/testfn.h"
 #include "optim/verdict.h"
+#include "helpers.h"
 
 #include <jansson.h>
 #include <math.h>
@@ -461,9 +462,56 @@ Test(stage_verdict, words)
   cr_assert_eq(verdict_words(0.61, 0.35, "the rigid support", b, sizeof b), VERDICT_LOUDER);
   cr_assert_str_eq(b, "louder than the rigid support by 0.61 dB");
   cr_assert_eq(verdict_words(-0.2, 0.35, "the rigid support", b, sizeof b), VERDICT_SAME);
-  cr_assert_not_null(strstr(b, "no difference from the rigid support beyond the level's scatter"));
+  cr_assert_str_eq(b, "indistinguishable from the rigid support (-0.20 dB, within the 0.35 dB "
+                      "scatter of a difference)");
   cr_assert_eq(verdict_words((double)NAN, 0.35, "the rigid support", b, sizeof b), VERDICT_NA);
   cr_assert_float_eq(verdict_level_scatter(0.3, 8.0, 2.0), 0.6, 1e-12);
+  /* the scatter of a difference: sqrt(2) x 0.3 x sqrt(8 / 12) = 0.34641 */
+  cr_assert_float_eq(verdict_difference_scatter(0.3, 12.0), 0.3464101615137755, 1e-12);
+  /* a verdict survives its JSON: what the report reads is what was decided */
+  verdict v, w;
+  verdict_make(0.61, 0.35, "the rigid support", &v);
+  json_t *j = verdict_json(&v);
+  cr_assert_not_null(j);
+  cr_assert(verdict_from_json(j, &w));
+  cr_expect_eq(w.kind, VERDICT_LOUDER);
+  cr_expect_str_eq(w.words, v.words);
+  cr_expect_float_eq(w.difference_dB, 0.61, 1e-15);
+  json_decref(j);
+}
+
+Test(stage_verdict, count_in_one_sentence)
+{
+  const verdict_kind k[6] = {VERDICT_QUIETER, VERDICT_SAME, VERDICT_QUIETER,
+                             VERDICT_LOUDER, VERDICT_SAME, VERDICT_SAME};
+  char b[VERDICT_WORDS];
+  verdict_count_words(k, 6, "model forms", b, sizeof b);
+  cr_expect_str_eq(b, "quieter than the rigid support under 2 of 6 model forms (louder under 1, "
+                      "indistinguishable under 3)");
+  verdict_count_words(k, 1, "model forms", b, sizeof b);
+  cr_expect_str_eq(b, "quieter than the rigid support under 1 of 1 model forms");
+}
+
+/* a design within 0.5 % of a variable's range from a bound is at it; n at
+ * its smallest value is at the lower bound; a fixed variable never is */
+Test(stage_verdict, at_bound)
+{
+  opt_space s = {.lo = {16, 0.2e-3, 0.3e-3, 0.01}, .hi = {32, 0.6e-3, 2.0e-3, 0.05},
+                 .fixed = {0, 0, 0, 1}};
+  /* H: 0.5 % of 0.4 mm is 2 um; 0.5985 mm is 1.5 um from 0.6 mm */
+  opt_design d = {.n = 16, .H = 0.5985e-3, .Hp = 1.0e-3, .alpha = 0.01};
+  verdict_bound b[OPT_NVAR];
+  int m = verdict_at_bound(&s, &d, b);
+  cr_assert_eq(m, 2);
+  char w[VERDICT_WORDS];
+  verdict_bound_words(&b[0], w, sizeof w);
+  cr_expect_str_eq(w, "n = 16 is the lower bound: widen design.n_min to look further");
+  verdict_bound_words(&b[1], w, sizeof w);
+  cr_expect_str_eq(w, "H = 0.5985 mm is at the upper bound 0.6 mm: widen design.H_max_mm to look "
+                      "further");
+  d.n = 17;
+  d.H = 0.5975e-3; /* 2.5 um from the bound: not at it */
+  cr_expect_eq(verdict_at_bound(&s, &d, b), 0);
 }
 
 Test(stage_verdict, coverage_says_what_was_left_unexplored)
@@ -509,9 +557,9 @@ Test(stage_cli, summary_best_json_and_history, .timeout = 120)
   size_t n = fread(buf, 1, sizeof buf - 1, f);
   buf[n] = '\0';
   fclose(f);
-  cr_expect_not_null(strstr(buf, "VERDICT over the envelope: the chosen design: quieter than the "
+  cr_expect_not_null(strstr(buf, "VERDICT over the envelope: the chosen design is quieter than the "
                                  "rigid support by"), "%s", buf);
-  cr_expect_not_null(strstr(buf, "seed's design: quieter than the rigid support"), "%s", buf);
+  cr_expect_not_null(strstr(buf, "the seed's design is quieter than the rigid support"), "%s", buf);
   cr_expect_not_null(strstr(buf, "explored: n 17 of 17 values"), "%s", buf);
   snprintf(path, sizeof path, "%s/run/best.json", dir);
   json_error_t je;
@@ -525,6 +573,43 @@ Test(stage_cli, summary_best_json_and_history, .timeout = 120)
   cr_expect_str_eq(json_string_value(json_object_get(j, "strategy")), "staged");
   cr_expect(json_is_object(json_object_get(j, "seed_reference")));
   cr_expect_eq(json_integer_value(json_object_get(j, "unexplored_variables")), 0);
+  /* one verdict, told once: each point's words of best.json appear in
+   * report.html as they are, and the summary's first verdict is
+   * best.json's verdict.words */
+  snprintf(path, sizeof path, "%s/run/report.html", dir);
+  size_t hl = 0;
+  char *html = helpers_slurp(path, &hl);
+  cr_assert_not_null(html, "%s", path);
+  const char *sum = strstr(html, "<section id=\"summary\">");
+  cr_assert_not_null(sum);
+  const char *first = strstr(sum, "class=\"verdict");
+  cr_assert_not_null(first);
+  const char *end = strstr(first, "</p>");
+  cr_assert_not_null(end);
+  const char *words = json_string_value(json_object_get(v, "words"));
+  cr_assert_not_null(words);
+  const char *at = strstr(first, words);
+  cr_expect(at && at < end, "the first verdict of the summary is not best.json's '%s'", words);
+  size_t i;
+  const json_t *q;
+  json_array_foreach(json_object_get(v, "points"), i, q) {
+    const char *pw = json_string_value(json_object_get(q, "words"));
+    cr_assert_not_null(pw);
+    cr_expect_not_null(strstr(sum, pw), "point %zu: '%s' not in the summary", i, pw);
+  }
+  /* constraints describe themselves; at_bound is there; one sign */
+  const char *key;
+  json_object_foreach(json_object_get(j, "constraints"), key, q) {
+    if (!strcmp(key, "static")) continue;
+    cr_expect(json_is_boolean(json_object_get(q, "active")), "%s: no active", key);
+    cr_expect(json_is_number(json_object_get(q, "margin_percent")), "%s", key);
+  }
+  cr_expect(json_is_array(json_object_get(j, "at_bound")));
+  cr_expect_null(strstr(html, "reduction_dB"));
+  char *bj = json_dumps(j, 0);
+  cr_expect_null(strstr(bj, "reduction"), "best.json still says reduction");
+  free(bj);
+  free(html);
   json_decref(j);
   snprintf(path, sizeof path, "%s/run/history.csv", dir);
   f = fopen(path, "r");

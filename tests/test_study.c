@@ -17,6 +17,7 @@
 #include "cli/cli.h"
 #include "io/config.h"
 #include "studies/study.h"
+#include "optim/constraints.h"
 #include "optim/testfn.h"
 
 #include <dirent.h>
@@ -244,6 +245,20 @@ Test(study_sweep, rows_store_and_rigid_once)
     cr_assert(r->valid && r->r.steady);
     cr_assert_float_eq(r->r.level_dB, analytic_level(&q), 1e-9);
     cr_assert_eq(r->support, i % 2 == 0 ? SUPPORT_RIGID : SUPPORT_GES);
+    if (r->support != SUPPORT_GES) continue;
+    /* against its point's rigid row: D = L_GES - L_rigid of the analytic
+     * levels, classified against sqrt(2) x 0.3 x sqrt(8 / window) */
+    gs_params qr = q;
+    qr.model.support = SUPPORT_RIGID;
+    const double D = analytic_level(&q) - analytic_level(&qr);
+    cr_assert_float_eq(r->difference_dB, D, 1e-9);
+    const double S = sqrt(2.0) * 0.3 * sqrt(8.0 / p.steady.measure_revolutions);
+    cr_assert_eq(r->v.kind, D < -S ? VERDICT_QUIETER : D > S ? VERDICT_LOUDER : VERDICT_SAME);
+    /* the design's own constraints, checked at its config */
+    con_values cv;
+    cr_assert_eq(con_evaluate(&q, con_max_load(&q), opt_static_ges, NULL, &cv, &e), GS_OK);
+    cr_assert(r->con_checked);
+    cr_assert_eq(r->feasible, cv.feasible);
   }
   cr_assert_eq(study_sweep_write(sw, dir, &e), GS_OK);
   char path[256];
@@ -258,8 +273,10 @@ Test(study_sweep, rows_store_and_rigid_once)
                     80) == 0, "header: %s", head);
   int commas = 0;
   for (char *c = head; *c; c++) commas += *c == ',';
-  /* point, 2 keys, support valid steady served, 5 results, 5 peaks, reason */
-  cr_assert_eq(commas, 1 + 2 + 4 + 5 + 5 + 1 - 1, "columns: %d commas", commas);
+  /* point, 2 keys, support valid steady served, 5 results, 5 peaks,
+   * difference_dB verdict feasible min_margin_percent min_margin_constraint,
+   * reason */
+  cr_assert_eq(commas, 1 + 2 + 4 + 5 + 5 + 5 + 1 - 1, "columns: %d commas", commas);
   cr_assert(exists(dir, "sweep.json"));
   cr_assert(exists(dir, "store.sqlite"));
   study_sweep_destroy(sw);
@@ -598,7 +615,7 @@ Test(study_sens, central_differences_known_values)
 
 /* ---- envelope and robust through the engine --------------------------------- */
 
-Test(study_envelope, map_and_reduction)
+Test(study_envelope, map_and_difference)
 {
   gs_params p;
   cfg_defaults(&p);
@@ -692,7 +709,7 @@ Test(study_cli, sweep_envelope_robust_end_to_end)
   cr_assert_eq(cmd_envelope(8, a2), 0);
   snprintf(path, sizeof path, "%s/envelope.csv", edir);
   cr_assert_eq(count_lines(path), 1 + 2 * 3);
-  if (gnuplot_on_path()) cr_assert(exists(edir, "figures/env_reduction.svg"));
+  if (gnuplot_on_path()) cr_assert(exists(edir, "figures/env_difference.svg"));
 
   char *a3[] = {"robust", "configs/default.yaml", "--samples", "8", "--seed", "3", "--method", "fd",
                 "--out", rdir, NULL};

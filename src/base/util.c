@@ -1,6 +1,8 @@
 /* util.c - monotonic clock and FNV-1a hash (see util.h). */
 #include "base/util.h"
 
+#include <string.h>
+
 #include <time.h>
 
 double gs_monotonic_s(void)
@@ -18,4 +20,26 @@ unsigned long long gs_fnv1a(unsigned long long h, const void *data, size_t n)
     h *= 1099511628211ULL;
   }
   return h;
+}
+
+size_t gs_edit_distance(const char *a, const char *b)
+{
+  size_t la = strlen(a), lb = strlen(b);
+  if (la > GS_EDIT_MAX) la = GS_EDIT_MAX;
+  if (lb > GS_EDIT_MAX) lb = GS_EDIT_MAX;
+  size_t row[GS_EDIT_MAX + 1];
+  for (size_t j = 0; j <= lb; j++) row[j] = j;
+  for (size_t i = 1; i <= la; i++) {
+    size_t diag = row[0];
+    row[0] = i;
+    for (size_t j = 1; j <= lb; j++) {
+      size_t up = row[j];
+      size_t best = diag + (a[i - 1] != b[j - 1]);
+      if (up + 1 < best) best = up + 1;
+      if (row[j - 1] + 1 < best) best = row[j - 1] + 1;
+      row[j] = best;
+      diag = up;
+    }
+  }
+  return row[lb];
 }

@@ -1,8 +1,9 @@
 /*
- * util.h - two small helpers several modules share: a monotonic wall clock
- * (timings in results and progress lines) and the FNV-1a 64-bit hash (model
+ * util.h - small helpers several modules share: a monotonic wall clock
+ * (timings in results and progress lines), the FNV-1a 64-bit hash (model
  * hashes of configs, design keys of studies, fingerprints of store files in
- * reports).  Pure, thread-safe, no allocation.
+ * reports) and an edit distance (suggestions).  Pure, thread-safe, no
+ * allocation.
  */
 #ifndef GS_UTIL_H
 #define GS_UTIL_H
@@ -16,5 +17,10 @@ double gs_monotonic_s(void);
 
 /* FNV-1a 64 of n bytes, continuing from h (start with GS_FNV_OFFSET). */
 unsigned long long gs_fnv1a(unsigned long long h, const void *data, size_t n);
+
+/* Levenshtein distance of a and b (each taken to its first
+ * GS_EDIT_MAX characters): the "did you mean" of config keys and commands. */
+#define GS_EDIT_MAX 128
+size_t gs_edit_distance(const char *a, const char *b);
 
 #endif

@@ -1,7 +1,7 @@
 /* cmd_envelope.c - `gesopt envelope FILE [--loads LIST] [--speeds LIST]
  * [--out DIR] [--jobs N] [--set key=value ...] [--json]`: the level of the
  * config's design over a load x speed grid on both supports and the
- * reduction map L_rigid - L_GES (studies/study.h).
+ * difference map L_GES - L_rigid (studies/study.h).
  *
  * The grid is --loads (N) x --speeds (rpm), each a comma list or
  * FROM:TO:STEP, or else the distinct loads and speeds of the config's
@@ -144,7 +144,7 @@ static int envelope_run(envelope_req *q, int *argc, char ***argv, envelope_out *
   return 0;
 }
 
-/* The mean reduction over the points steady on both supports (and with
+/* The mean difference L_GES - L_rigid over the points steady on both supports (and with
  * --json every point) on stdout; 0 or 1 when the JSON cannot be printed. */
 static int envelope_print(const envelope_req *q, const envelope_out *o)
 {
@@ -158,7 +158,7 @@ static int envelope_print(const envelope_req *q, const envelope_out *o)
     int ok_g = g->done && g->status == GS_OK && g->r.steady;
     if (ok_r && ok_g) {
       both++;
-      sum += r->r.level_dB - g->r.level_dB;
+      sum += g->r.level_dB - r->r.level_dB;
     }
     if (pts) {
       json_t *pt = json_object();
@@ -166,13 +166,13 @@ static int envelope_print(const envelope_req *q, const envelope_out *o)
       json_object_set_new(pt, "speed_rpm", json_real(e->speed[k % e->ns] * 30.0 / GS_PI));
       json_object_set_new(pt, "rigid_level_dB", ok_r ? json_real(r->r.level_dB) : json_null());
       json_object_set_new(pt, "ges_level_dB", ok_g ? json_real(g->r.level_dB) : json_null());
-      json_object_set_new(pt, "reduction_dB", ok_r && ok_g ? json_real(r->r.level_dB - g->r.level_dB) : json_null());
+      json_object_set_new(pt, "difference_dB", ok_r && ok_g ? json_real(g->r.level_dB - r->r.level_dB) : json_null());
       json_array_append_new(pts, pt);
     }
   }
   if (!q->c.json) {
     printf("envelope: %d loads x %d speeds, %d points steady on both supports", e->nl, e->ns, both);
-    if (both) printf(", mean reduction %.2f dB", sum / both);
+    if (both) printf(", mean difference L_GES - L_rigid %+.2f dB (negative: the GES is quieter)", sum / both);
     printf("\nwrote %s/envelope.csv, report.html\n", q->out_dir);
     return 0;
   }
@@ -180,7 +180,7 @@ static int envelope_print(const envelope_req *q, const envelope_out *o)
   json_object_set_new(j, "out", json_string(q->out_dir));
   json_object_set_new(j, "loads", json_integer(e->nl));
   json_object_set_new(j, "speeds", json_integer(e->ns));
-  json_object_set_new(j, "mean_reduction_dB", both ? json_real(sum / both) : json_null());
+  json_object_set_new(j, "mean_difference_dB", both ? json_real(sum / both) : json_null());
   json_object_set_new(j, "interrupted", json_boolean(o->st == GS_EINTR));
   json_object_set_new(j, "points", pts);
   return cli_print_json(j);

@@ -94,12 +94,18 @@ static void forms_print(const forms_spread *f, double scatter, const char *out_d
       printf("  %-36s not steady: %s\n", name, r->reason);
       continue;
     }
-    verdict_words(r->level_dB - f->rigid_dB, scatter, "the rigid support", w, sizeof w);
-    printf("  %-36s %8.2f dB  %s\n", name, r->level_dB, w);
+    printf("  %-36s %8.2f dB  %s", name, r->level_dB, r->v.words);
+    if (r->over_allowable)
+      printf("; beam stress %.0f MPa ABOVE the allowable %.0f MPa", r->beam_stress_max * 1e-6,
+             f->allowable_stress * 1e-6);
+    putchar('\n');
   }
   char words[900];
   forms_spread_words(f, scatter, words, sizeof words);
   printf("FORMS: the %s form: %s\n", f->default_row >= 0 ? "config's" : "default", words);
+  if (f->over_allowable)
+    printf("NOTE: under %d form(s) the beam stress exceeds the allowable %.0f MPa "
+           "(ges.allowable_stress)\n", f->over_allowable, f->allowable_stress * 1e-6);
   printf("the default form is quasi_static / seed by the rule of docs/validation.md section "
          "2.5: of the forms that reproduce the seed's headline (the GES quieter than the rigid "
          "support at 1000-2000 N and at 10-14 krpm, beyond the scatter), the one with the most "
@@ -145,10 +151,7 @@ int cmd_forms(int argc, char **argv)
   }
   if (a.c.json) rc = cli_print_json(forms_spread_json(&f)) ? 1 : 0;
   else
-    forms_print(&f,
-                sqrt(2.0) * verdict_level_scatter(p->design.level_scatter, VERDICT_REF_WINDOW,
-                                                  p->steady.measure_revolutions),
-                a.out_dir);
+    forms_print(&f, f.scatter_dB, a.out_dir);
 
 cleanup:
   cli_study_destroy(&cs);

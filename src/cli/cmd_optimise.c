@@ -64,6 +64,7 @@
 #include "report/report.h"
 #include "io/fileio.h"
 #include "optim/design.h"
+#include "optim/verdict.h"
 #include "studies/forms.h"
 #include "studies/study.h"
 #include "optim/opt.h"
@@ -130,9 +131,33 @@ void optimise_design_run(const gs_params *p, const opt_design *best, const char 
               r->level_dB);
     done++;
   }
-  if (done == 2)
-    printf("design run at the operating point: GES %.2f dB, rigid %.2f dB re 9.81e-3 m/s^2 "
-           "(%s/ges, %s/rigid)\n", level[0], level[1], dir, dir);
+  if (done == 2) {
+    /* the one operating point at the config's window: its verdict by the
+     * verdict module, into best.json's design_run (the report shows it
+     * second, labelled as one point) */
+    verdict v;
+    verdict_make(level[0] - level[1],
+                 verdict_difference_scatter(q->design.level_scatter, q->steady.measure_revolutions),
+                 "the rigid support", &v);
+    printf("design run at one operating point (F_r = %.6g N, %.6g r/min, %.4g-revolution window): "
+           "GES %.2f dB, rigid %.2f dB re 9.81e-3 m/s^2: the chosen design is %s (%s/ges, %s/rigid)\n",
+           q->operating.radial_load, q->operating.speed * 30.0 / GS_PI,
+           q->steady.measure_revolutions, level[0], level[1], v.words, dir, dir);
+    json_t *dr = json_object();
+    json_object_set_new(dr, "radial_load_N", json_real(q->operating.radial_load));
+    json_object_set_new(dr, "speed_rpm", json_real(q->operating.speed * 30.0 / GS_PI));
+    json_object_set_new(dr, "window_revolutions", json_real(q->steady.measure_revolutions));
+    json_object_set_new(dr, "slices", json_integer(q->model.slices));
+    json_object_set_new(dr, "level_dB", opt_json_real(level[0]));
+    json_object_set_new(dr, "rigid_level_dB", opt_json_real(level[1]));
+    json_object_set_new(dr, "verdict", verdict_json(&v));
+    char path[4200];
+    snprintf(path, sizeof path, "%s/best.json", dir);
+    gs_error e;
+    gs_error_clear(&e);
+    if (opt_json_amend(path, "design_run", dr, &e) != GS_OK)
+      fprintf(stderr, "gesopt optimise: design run: %s\n", e.msg);
+  }
 cleanup:
   gs_free(q);
   gs_free(r);
@@ -177,6 +202,15 @@ void optimise_forms_spread(const gs_params *p, const opt_design *best, const cha
         printf(" %s/%s %.2f dB;", ring_flexure_name(f.row[i].flexure),
                ges_coupling_name(f.row[i].coupling), f.row[i].level_dB);
     printf(" rigid %.2f dB\n", f.rigid_dB);
+    verdict_kind k[FORMS_COUNT];
+    for (int i = 0; i < FORMS_COUNT; i++) k[i] = f.row[i].v.kind;
+    char w[VERDICT_WORDS];
+    verdict_count_words(k, FORMS_COUNT, "model forms", w, sizeof w);
+    printf("model forms at the operating point: the chosen design is %s\n", w);
+    if (f.over_allowable)
+      printf("NOTE: under %d model form(s) the beam stress exceeds the allowable %.0f MPa "
+             "(ges.allowable_stress; %s/forms/forms.json)\n", f.over_allowable,
+             f.allowable_stress * 1e-6, dir);
     if (logf)
       for (int i = 0; i < FORMS_COUNT; i++)
         fprintf(logf, "model-form spread %s/%s: %s %.4f dB\n", ring_flexure_name(f.row[i].flexure),

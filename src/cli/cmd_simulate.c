@@ -6,10 +6,13 @@
  * (shared/MODEL.md sections 11, 12; src/solve/sim.h).
  *
  * --support both runs the rigid (BRS) and the GES (BES) support at the same
- * point and reports the reduction of the GES against the rigid support:
- *   reduction_dB      = L_rigid - L_ges                (positive: GES quieter)
- *   reduction_percent = 100 (a_rms_rigid - a_rms_ges) / a_rms_rigid
- * (the seed's "16.4 %" is a reduction of this percent kind).
+ * point and reports the GES against the rigid support, in the sign of every
+ * output:
+ *   difference_dB      = L_GES - L_rigid               (negative: GES quieter)
+ *   difference_percent = 100 (a_rms_GES - a_rms_rigid) / a_rms_rigid
+ * (the seed's "16.4 %" reduction is a difference_percent of -16.4) and the
+ * verdict of optim/verdict.h in words (kind, words, difference_dB,
+ * scatter_dB: the scatter of a difference at this run's window).
  *
  * --convergence runs the point at the given settings and once each with
  * rtol / 10, twice the slices, twice the sample rate and twice the
@@ -34,7 +37,7 @@
 #include "cli/progress.h"
 #include "cli/provenance.h"
 #include "report/report.h"
-#include "report/summary.h"
+#include "optim/verdict.h"
 #include "solve/sim.h"
 #include "studies/study.h"
 
@@ -383,19 +386,16 @@ static void simulate_report(const simulate_req *q, simulate_out *o)
   fprintf(stderr, ", %s/report.html\n", q->out_dir);
 }
 
-/* After the runs: the convergence tables, the JSON (with the reduction of
- * --support both), or the comparison line of --support both.  Takes the
- * JSON in o->js.  0, or 1 when the JSON cannot be printed. */
+/* After the runs: the convergence tables, the JSON (with the difference
+ * and verdict of --support both), or the comparison line of --support both.
+ * Takes the JSON in o->js.  0, or 1 when the JSON cannot be printed. */
 static int simulate_print(const simulate_req *q, const gs_params *p, simulate_out *o)
 {
   const sim_result *res = o->res;
-  const double scatter2 = sqrt(2.0) * REPORT_LEVEL_SCATTER_DB;
-  char words[256] = "";
-  report_verdict verdict = REPORT_VERDICT_NA;
-  if (o->nrun == 2 && !q->conv)
-    verdict = report_verdict_words(res[0].steady && res[1].steady ? res[1].level_dB - res[0].level_dB
-                                                                  : (double)NAN,
-                                   scatter2, words, sizeof words);
+  verdict v;
+  verdict_make(res[0].steady && res[1].steady ? res[1].level_dB - res[0].level_dB : (double)NAN,
+               verdict_difference_scatter(p->design.level_scatter, p->steady.measure_revolutions),
+               "the rigid support", &v);
   if (q->conv && !q->c.json) {
     for (int i = 0; i < o->nrun; i++) {
       print_convergence(o->labels[i], o->js[i]);
@@ -411,20 +411,20 @@ static int simulate_print(const simulate_req *q, const gs_params *p, simulate_ou
       json_object_set_new(out, "ges", o->js[1]);
       if (!q->conv) {
         int ok = res[0].steady && res[1].steady;
-        json_object_set_new(out, "reduction_dB", cli_jnum(ok ? res[0].level_dB - res[1].level_dB : (double)NAN));
-        json_object_set_new(out, "reduction_percent",
-                            cli_jnum(ok ? 100.0 * (res[0].a_rms - res[1].a_rms) / res[0].a_rms : (double)NAN));
-        json_object_set_new(out, "verdict", json_string(words));
-        json_object_set_new(out, "verdict_kind", json_string(report_verdict_name(verdict)));
+        json_object_set_new(out, "difference_dB", cli_jnum(v.difference_dB));
+        json_object_set_new(out, "difference_percent",
+                            cli_jnum(ok ? 100.0 * (res[1].a_rms - res[0].a_rms) / res[0].a_rms : (double)NAN));
+        json_object_set_new(out, "window_revolutions", json_real(p->steady.measure_revolutions));
+        json_object_set_new(out, "verdict", verdict_json(&v));
       }
     }
     if (cli_print_json(out)) return 1;
   } else if (o->nrun == 2 && res[0].steady && res[1].steady) {
-    printf("at F_r = %.6g N, %.6g r/min the GES is %s (L_GES - L_rigid = %+.2f dB re 9.81e-3 m/s^2; a_rms %+.1f %%; "
-           "scatter of a difference %.2f dB)\n",
-           p->operating.radial_load, p->operating.speed * 30.0 / GS_PI, words,
-           res[1].level_dB - res[0].level_dB, 100.0 * (res[1].a_rms - res[0].a_rms) / res[0].a_rms,
-           scatter2);
+    printf("at F_r = %.6g N, %.6g r/min (one point, %.4g-revolution window) the GES is %s "
+           "(L_GES - L_rigid = %+.2f dB re 9.81e-3 m/s^2; a_rms %+.1f %%)\n",
+           p->operating.radial_load, p->operating.speed * 30.0 / GS_PI,
+           p->steady.measure_revolutions, v.words, v.difference_dB,
+           100.0 * (res[1].a_rms - res[0].a_rms) / res[0].a_rms);
   }
   return 0;
 }

@@ -62,9 +62,7 @@ static gs_status stiffness_compute(const gs_params *p, stiffness_report *s, gs_e
   s->load_op = p->operating.radial_load;
   st = ges_static_load(g, s->load_op, p->operating.load_angle, &s->op, err);
   if (st != GS_OK) return st;
-  s->load_max = s->load_op;
-  for (int i = 0; i < p->envelope.count; i++)
-    if (p->envelope.point[i].radial_load > s->load_max) s->load_max = p->envelope.point[i].radial_load;
+  s->load_max = con_max_load(p); /* as the optimiser checks the constraints */
   st = ges_static_load(g, s->load_max, p->operating.load_angle, &s->env, err);
   if (st != GS_OK) return st;
   st = opt_static_ges(NULL, p, s->load_op, &s->op_chk, err);
@@ -135,11 +133,19 @@ static json_t *stiffness_json(const gs_params *p, const stiffness_report *s)
   stress_json(env, s->load_max, &s->env, &s->con.st, p);
   json_t *cons = json_object();
   for (int i = 0; i < CON_COUNT; i++) {
-    if (!s->con.set[i]) continue;
+    con_desc d;
+    if (!con_describe(p, s->load_max, &s->con, i, &d)) continue;
     json_t *q = json_object();
+    json_object_set_new(q, "requirement", json_string(d.requirement));
+    json_object_set_new(q, "value", json_real(d.value));
+    json_object_set_new(q, "limit", json_real(d.limit));
+    json_object_set_new(q, "unit", json_string(d.unit));
+    json_object_set_new(q, "limit_kind", json_string(d.upper ? "upper" : "lower"));
+    json_object_set_new(q, "load_case", json_string(d.load_case));
+    json_object_set_new(q, "pass", json_boolean(d.pass));
+    json_object_set_new(q, "margin_percent", json_real(d.margin_pct));
+    json_object_set_new(q, "active", json_boolean(d.active));
     json_object_set_new(q, "g", json_real(s->con.g[i]));
-    json_object_set_new(q, "margin", json_real(-s->con.g[i]));
-    json_object_set_new(q, "pass", json_boolean(s->con.g[i] <= 0.0 && (i != CON_SPAN || s->con.g[i] < 0.0)));
     json_object_set_new(cons, con_name(i), q);
   }
   json_object_set_new(env, "constraints", cons);
@@ -196,11 +202,14 @@ static void stiffness_print(const gs_params *p, const stiffness_report *s)
          "   chk: the larger, as the optimiser checks; design = dynamic factor %.2f x chk;\n"
          "   docs/model.md, \"Beam stress and static deflection\")\n",
          p->operating.speed * 60.0 / (2.0 * GS_PI), p->design.dynamic_factor);
-  printf("constraints at the largest envelope load, %.1f N (g <= 0; margin = -g)\n", s->load_max);
+  printf("constraints at the largest envelope load, %.1f N (margin = 100 (limit - value) / limit "
+         "%%, value above a lower limit likewise; negative when violated)\n", s->load_max);
   for (int i = 0; i < CON_COUNT; i++) {
-    if (!s->con.set[i]) continue;
-    int pass = s->con.g[i] <= 0.0 && (i != CON_SPAN || s->con.g[i] < 0.0);
-    printf("  %-12s margin %+10.4f  %s\n", con_name(i), -s->con.g[i], pass ? "pass" : "FAIL");
+    con_desc d;
+    if (!con_describe(p, s->load_max, &s->con, i, &d)) continue;
+    printf("  %-12s %12.4g %-3s %s %-10.4g margin %+8.2f %%  %s%s  (%s)\n", d.name, d.value,
+           d.unit, d.upper ? "<=" : ">=", d.limit, d.margin_pct, d.pass ? "pass" : "FAIL",
+           d.active ? ", active" : "", d.load_case);
   }
   if (p->ges.allowable_stress > 0.0)
     printf("  stress limit           %12.1f MPa (allowable %.1f MPa / safety factor %.2f)\n",

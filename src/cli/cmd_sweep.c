@@ -21,6 +21,7 @@
 #include "studies/study.h"
 
 #include <getopt.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -113,6 +114,8 @@ static int sweep_run(const sweep_req *q, int *argc, char ***argv, sweep_out *o)
     if (study_parse_vary(q->vary[i], &o->ax[i], &err) != GS_OK) rc = cli_report("sweep", &err);
   if (rc) return rc;
   if ((rc = cli_load("sweep", &q->c, o->p)) != 0) return rc;
+  /* a bad value is bad usage: told before the run folder is made */
+  if (study_sweep_check(o->p, o->ax, q->nvary, &err) != GS_OK) return cli_report("sweep", &err);
 
   o->cs.quiet = q->c.quiet;
   if ((rc = cli_study_begin("sweep", &o->cs, o->p, q->out_dir, (int)q->jobs, argc, argv)) != 0 ||
@@ -128,6 +131,45 @@ static int sweep_run(const sweep_req *q, int *argc, char ***argv, sweep_out *o)
   return 0;
 }
 
+/* The table of levels on the terminal: one line per grid point, the
+ * varied values, the level on each support, D = L_GES - L_rigid, the
+ * design's constraints (smallest margin) and the verdict's words. */
+static void sweep_table(const study_sweep *sw)
+{
+  int w[STUDY_MAX_AXES];
+  for (int a = 0; a < sw->naxes; a++) {
+    size_t n = strlen(sw->axis[a].key);
+    w[a] = n > 8 ? (int)n : 8;
+  }
+  printf("\n");
+  for (int a = 0; a < sw->naxes; a++) printf("%-*s ", w[a], sw->axis[a].key);
+  printf("%9s %9s %8s  %-24s %s\n", "rigid dB", "GES dB", "D dB", "constraints (least margin)",
+         "verdict");
+  for (long k = 0; k < sw->npoints; k++) {
+    const study_row *rig = NULL, *ges = NULL;
+    for (int i = 0; i < sw->nrows; i++)
+      if (sw->row[i].point == k) {
+        if (sw->row[i].support == SUPPORT_RIGID) rig = &sw->row[i];
+        else ges = &sw->row[i];
+      }
+    const study_row *any = ges ? ges : rig;
+    if (!any) continue;
+    for (int a = 0; a < sw->naxes; a++) printf("%-*s ", w[a], sw->axis[a].value[any->idx[a]]);
+    double L[2] = {(double)NAN, (double)NAN};
+    const study_row *r2[2] = {rig, ges};
+    for (int j = 0; j < 2; j++)
+      if (r2[j] && r2[j]->valid && r2[j]->status == GS_OK && r2[j]->r.steady) L[j] = r2[j]->r.level_dB;
+    char c[64] = "-";
+    if (ges && ges->con_checked)
+      snprintf(c, sizeof c, "%s %s %+.1f %%", ges->feasible ? "pass," : "FAIL,", ges->min_margin_con,
+               ges->min_margin_pct);
+    printf("%9.2f %9.2f %+8.2f  %-24s %s\n", L[0], L[1], L[1] - L[0], c,
+           !any->valid ? any->reason : (ges && rig) ? ges->v.words : "");
+  }
+  printf("(levels dB re 9.81e-3 m/s^2; D = L_GES - L_rigid, negative: the GES is quieter; nan: "
+         "not steady or not simulated)\n");
+}
+
 /* The counters (and with --json the results of DIR/sweep.json) on stdout;
  * 0 or 1 when the JSON cannot be printed. */
 static int sweep_print(const sweep_req *q, const sweep_out *o)
@@ -141,6 +183,7 @@ static int sweep_print(const sweep_req *q, const sweep_out *o)
     served += r->served;
   }
   if (!q->c.json) {
+    sweep_table(sw);
     printf("sweep: %ld grid points, %d rows: %d valid, %d steady, %d from the store\n"
            "wrote %s/sweep.csv, sweep.json, report.html\n",
            sw->npoints, sw->nrows, valid, steady, served, q->out_dir);

@@ -56,7 +56,9 @@ static const cli_help_command commands[] = {
    "One CVODE run from the quasi-static equilibrium to steady state: inner ring acceleration level "
    "(dB re 9.81e-3 m/s^2), a_rms, housing level, cage speed and slip, f_vc, spectrum peaks at k f_vc, "
    "loads, solver counters. `both` runs both supports and states the GES against the rigid support "
-   "(quieter / louder by X dB, or no difference beyond the level's scatter). With --out: DIR/ges and/or "
+   "in the words of every output (quieter / louder than the rigid support by X dB, or "
+   "indistinguishable within the scatter of a difference at the run's window; difference_dB = "
+   "L_GES - L_rigid). With --out: DIR/ges and/or "
    "DIR/rigid (timeseries.csv, spectrum.csv, rollers.csv, cage_orbit.csv, summary.json), "
    "DIR/config.json and DIR/report.html. Exit 1 when a run fails or is not steady.",
    {OPT_FR, OPT_SPEED,
@@ -81,7 +83,10 @@ static const cli_help_command commands[] = {
             "[--out DIR] [--jobs N] [--set KEY=VALUE ...] [--json] [--quiet]",
    "one-factor and grid studies of any config key",
    "Every grid point (the cartesian product of the --vary lists, the last fastest) simulated on the "
-   "chosen supports through DIR's store. Writes DIR/config.json, sweep.csv, sweep.json, report.html.",
+   "chosen supports through DIR's store (each distinct rigid-support configuration once); every "
+   "value must lie in its key's plausible range. Prints the table of levels, D = L_GES - L_rigid, "
+   "the verdict and each design's constraints. Writes DIR/config.json, sweep.csv, sweep.json, "
+   "report.html.",
    {{"--vary", "KEY=LIST", "a key and its values, in the key's unit: a comma list or FROM:TO:STEP; "
                            "repeat for a grid (at most 4 keys)", "required"},
     {"--support", "rigid|ges|both", "which support(s) to simulate at each point", "both"},
@@ -90,7 +95,7 @@ static const cli_help_command commands[] = {
                "[--json] [--quiet]",
    "level over a load x speed grid on both supports",
    "The config's design over --loads x --speeds on the rigid support and on the GES, and the "
-   "reduction L_rigid - L_GES (dB). Writes DIR/config.json, envelope.csv, report.html (heat maps).",
+   "difference L_GES - L_rigid (dB; negative: the GES is quieter). Writes DIR/config.json, envelope.csv, report.html (heat maps).",
    {{"--loads", "LIST", "radial loads, N: a comma list or FROM:TO:STEP",
      "the distinct loads of the config's envelope"},
     {"--speeds", "LIST", "inner ring speeds, r/min: a comma list or FROM:TO:STEP",
@@ -114,7 +119,8 @@ static const cli_help_command commands[] = {
    "the design's level under the six model forms and on the rigid support",
    "The model-form spread of the config's design at the operating point: its level (dB re 9.81e-3 "
    "m/s^2) under ring.flexure modal | quasi_static x ges.coupling beam | radial | seed and on the "
-   "rigid support, and whether the forms agree within the level's scatter. Writes DIR/forms.json "
+   "rigid support, each form's verdict against the rigid support, their count in one sentence and "
+   "any form whose beam stress exceeds ges.allowable_stress. Writes DIR/forms.json "
    "and keeps the simulations in DIR's store (a second run re-simulates nothing).",
    {OPT_FR, OPT_SPEED, OPT_OUT("forms"), OPT_JOBS("1"), OPT_SET, OPT_JSON, OPT_QUIET, OPT_HELP}},
   {"report", "DIR",

@@ -11,6 +11,7 @@
 #include "cli/cli.h"
 #include "base/alloc.h"
 #include "cli/help.h"
+#include "base/util.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -64,7 +65,17 @@ int main(int argc, char **argv)
   }
   for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
     if (strcmp(a1, commands[i].name) == 0) return commands[i].run(argc - 1, argv + 1);
-  fprintf(stderr, "gesopt: unknown command '%s'\n", a1);
+  /* the nearest command, when one is close (a typo, not another word) */
+  const char *near = NULL;
+  size_t nd = (size_t)-1;
+  for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++) {
+    size_t d = gs_edit_distance(a1, commands[i].name);
+    if (d < nd) nd = d, near = commands[i].name;
+  }
+  if (near && nd <= 2 + strlen(a1) / 4)
+    fprintf(stderr, "gesopt: unknown command '%s'; did you mean '%s'?\n", a1, near);
+  else
+    fprintf(stderr, "gesopt: unknown command '%s'\n", a1);
   cli_help_overview(stderr);
   return 2;
 }

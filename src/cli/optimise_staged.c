@@ -50,9 +50,9 @@ static void print_summary(const stage_result *r, const char *dir)
     printf("  %8.0f %8.0f %9.2f %9.2f %9.2f  %s\n", p->load, p->speed * 60.0 / (2.0 * GS_PI),
            p->level_dB, p->rigid_dB, p->seed_dB, p->words);
   }
-  printf("VERDICT over the envelope: the chosen design: %s (objective %.2f dB, rigid support "
+  printf("VERDICT over the envelope: the chosen design is %s (objective %.2f dB, rigid support "
          "%.2f dB, same aggregation)\n", r->words, r->nominal, r->rigid_objective);
-  printf("seed's design: %s (objective %.2f dB); chosen design against it: %s\n", r->seed_words,
+  printf("the seed's design is %s (objective %.2f dB); the chosen design is %s\n", r->seed_words,
          r->seed_objective, r->seed_vs_best);
   printf("explored: %s\n", r->coverage);
   if (r->out_of_time)
@@ -139,6 +139,35 @@ static gs_status staged_write(const optimise_ctx *x, const stage_run *run,
   return wst;
 }
 
+/* The active constraints and the variables at a bound of the chosen
+ * design, in the words best.json stores (con_describe, verdict_at_bound). */
+static void print_edges(const gs_params *base, const stage_result *res)
+{
+  gs_params *p = gs_malloc(sizeof *p);
+  opt_space sp;
+  gs_error e;
+  gs_error_clear(&e);
+  if (!p) return;
+  design_apply(base, &res->best, p);
+  const double fmax = con_max_load(p);
+  for (int i = 0; i < CON_COUNT; i++) {
+    con_desc d;
+    if (con_describe(p, fmax, &res->con, i, &d) && d.active)
+      printf("NOTE: the design sits on the %s constraint: %.4g against the limit %.4g %s (margin "
+             "%.2f %%, %s)\n", d.name, d.value, d.limit, d.unit, d.margin_pct, d.load_case);
+  }
+  if (design_space_init(base, &sp, &e) == GS_OK) {
+    verdict_bound b[OPT_NVAR];
+    int m = verdict_at_bound(&sp, &res->best, b);
+    for (int i = 0; i < m; i++) {
+      char w[VERDICT_WORDS];
+      verdict_bound_words(&b[i], w, sizeof w);
+      printf("NOTE: %s\n", w);
+    }
+  }
+  gs_free(p);
+}
+
 /* The best design and its objective on stdout, after the summary. */
 static void print_best(const optimise_ctx *x, const stage_result *res, int write_out,
                        gs_status wst)
@@ -149,6 +178,7 @@ static void print_best(const optimise_ctx *x, const stage_result *res, int write
          res->feasible ? "" : " (INFEASIBLE: no feasible design found)");
   printf("objective: %.4f dB (%s, confirmed at %s)\n", res->objective,
          obj_kind_name(x->p->design.objective), res->stage[2].fidelity);
+  print_edges(x->p, res);
   if (write_out && wst == GS_OK) printf("results in %s/\n", x->dir);
   else if (!write_out) printf("results in %s/ left as they were (this run did not complete)\n", x->dir);
 }

@@ -72,4 +72,9 @@ json_t *cfg_to_json(const gs_params *p);
  * the evaluation store to refuse mixing results from different models. */
 unsigned long long cfg_model_hash(const gs_params *p);
 
+/* A config key's one-line meaning and its config unit ("" for none), for
+ * axis labels: "radial beam thickness H (design variable)", "mm".  NULL
+ * (and *unit "") for a key the schema does not have. */
+const char *cfg_key_help(const char *key, const char **unit);
+
 #endif

@@ -524,6 +524,13 @@ double cfg_key_value(const gs_params *p, const cfg_key *k)
   return k->type == KT_DOUBLE ? cfg_to_config_units(v, k->scale) : v;
 }
 
+const char *cfg_key_help(const char *key, const char **unit)
+{
+  const cfg_key *k = key ? cfg_find_key(key) : NULL;
+  if (unit) *unit = k && k->unit ? k->unit : "";
+  return k ? k->help : NULL;
+}
+
 const cfg_key *cfg_find_key(const char *name)
 {
   for (size_t i = 0; i < cfg_nkeys; i++)
@@ -581,28 +588,6 @@ void cfg_expect_text(const cfg_key *k, char *b, size_t size)
 /* Suggestions                                                              */
 /* ------------------------------------------------------------------------ */
 
-static size_t levenshtein(const char *a, const char *b)
-{
-  size_t la = strlen(a), lb = strlen(b);
-  if (la > MAX_KEY) la = MAX_KEY;
-  if (lb > MAX_KEY) lb = MAX_KEY;
-  size_t row[MAX_KEY + 1];
-  for (size_t j = 0; j <= lb; j++) row[j] = j;
-  for (size_t i = 1; i <= la; i++) {
-    size_t diag = row[0];
-    row[0] = i;
-    for (size_t j = 1; j <= lb; j++) {
-      size_t up = row[j];
-      size_t best = diag + (a[i - 1] != b[j - 1]);
-      if (up + 1 < best) best = up + 1;
-      if (row[j - 1] + 1 < best) best = row[j - 1] + 1;
-      row[j] = best;
-      diag = up;
-    }
-  }
-  return row[lb];
-}
-
 static const char *after_dot(const char *s)
 {
   const char *d = strchr(s, '.');
@@ -620,8 +605,8 @@ static int same_section(const char *a, const char *b)
  * bearing.arc_count finds ges.arc_count). */
 static size_t key_distance(const char *name, const char *cand)
 {
-  size_t d = levenshtein(name, cand);
-  size_t dk = levenshtein(after_dot(name), after_dot(cand)) + (same_section(name, cand) ? 0 : 2);
+  size_t d = gs_edit_distance(name, cand);
+  size_t dk = gs_edit_distance(after_dot(name), after_dot(cand)) + (same_section(name, cand) ? 0 : 2);
   return dk < d ? dk : d;
 }
 
@@ -648,7 +633,7 @@ const char *cfg_suggest_in(const char *name, const char *const *list)
   const char *best = NULL;
   size_t bd = (size_t)-1;
   for (size_t i = 0; list[i]; i++) {
-    size_t d = levenshtein(name, list[i]);
+    size_t d = gs_edit_distance(name, list[i]);
     if (d < bd) bd = d, best = list[i];
   }
   size_t limit = strlen(name) / 2 > 2 ? strlen(name) / 2 : 2;
