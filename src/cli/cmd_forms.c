@@ -86,7 +86,7 @@ static void forms_print(const forms_spread *f, double scatter, const char *out_d
   else printf("  rigid support                not steady\n");
   for (int i = 0; i < FORMS_COUNT; i++) {
     const forms_row *r = &f->row[i];
-    char name[64], w[200];
+    char name[64];
     snprintf(name, sizeof name, "%s / %s%s%s", ring_flexure_name(r->flexure),
              ges_coupling_name(r->coupling), i == f->project_row ? " (default)" : "",
              i == f->default_row && i != f->project_row ? " (config)" : "");
