@@ -5,6 +5,7 @@
 #include "optim/constraints.h"
 #include "base/units.h"
 #include "solve/qs.h"
+#include "solve/rotor_chain.h"
 
 #include "physics/geometry.h"
 #include "physics/ges.h"
@@ -14,7 +15,8 @@
 const char *con_name(int i)
 {
   static const char *const names[CON_COUNT] = {"stress", "deflection", "k_min", "k_max",
-                                               "fit", "span", "gap", "thickness"};
+                                               "fit", "span", "gap", "thickness",
+                                               "critical_speed"};
   return (i >= 0 && i < CON_COUNT) ? names[i] : "unknown";
 }
 
@@ -39,6 +41,8 @@ gs_status con_evaluate(const gs_params *p, double max_load, opt_static_fn fn, vo
   c->static_done = 0;
   c->violation = 0.0;
   c->st = (opt_static){0};
+  c->critical_margin = (double)NAN;
+  c->critical_worst = -1;
 
   /* geometry first: the static model needs phi > 0 and a beam that fits */
   double R = geometry_beam_radius(g);
@@ -64,6 +68,18 @@ gs_status con_evaluate(const gs_params *p, double max_load, opt_static_fn fn, vo
   else con_put(c, CON_DEFLECTION, 1.0);
   if (d->k_min > 0.0) con_put(c, CON_K_MIN, 1.0 - c->st.k_radial / d->k_min);
   if (d->k_max > 0.0) con_put(c, CON_K_MAX, c->st.k_radial / d->k_max - 1.0);
+  if (d->critical_speed_margin > 0.0 && p->rotor.mass > 0.0) {
+    /* the GES damping of the chain, scaled to the static evaluator's k
+     * (c_g = 2 zeta sqrt(k m_o) grows as sqrt(k)) */
+    double k_ges, c_ges;
+    st = rotor_chain_ges(p, &k_ges, &c_ges, err);
+    if (st != GS_OK) return st;
+    if (k_ges > 0.0) c_ges *= sqrt(c->st.k_radial / k_ges);
+    st = rotor_chain_worst_margin(p, c->st.k_radial, c_ges, &c->critical_margin,
+                                  &c->critical_worst, err);
+    if (st != GS_OK) return st;
+    con_put(c, CON_CRITICAL, 1.0 - fmin(c->critical_margin, 10.0) / d->critical_speed_margin);
+  }
   return GS_OK;
 }
 

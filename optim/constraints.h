@@ -13,6 +13,14 @@
  *                   one must be strictly negative)
  *   CON_GAP         1 - H'/min_gap                   (when min_gap > 0)
  *   CON_THICKNESS   1 - H/min_thickness              (when min_thickness > 0)
+ *   CON_CRITICAL    1 - min(s, 10) / s_req           (when the config has a
+ *                   rotor and design.critical_speed_margin_pct > 0): s the
+ *                   smallest separation margin |N_c - N|/N of a forward
+ *                   critical speed of the rotor from an envelope speed,
+ *                   each envelope point with its own bearing stiffness in
+ *                   series with the static evaluator's k_radial
+ *                   (solve/rotor_chain.h); s_req the required margin
+ *                   (API 684's separation margin, docs/model.md)
  *
  * F_max is the largest radial load of the envelope.  The geometric ones
  * (fit, span, gap, thickness) are checked first; only when they hold is the
@@ -35,8 +43,13 @@
 
 typedef enum con_index {
   CON_STRESS = 0, CON_DEFLECTION, CON_K_MIN, CON_K_MAX, CON_FIT, CON_SPAN,
-  CON_GAP, CON_THICKNESS, CON_COUNT
+  CON_GAP, CON_THICKNESS, CON_CRITICAL, CON_COUNT
 } con_index;
+
+/* The constraints with a column of their own in the store's evaluations
+ * table (optim/store.h, schema 1): all but CON_CRITICAL, whose refusals the
+ * store records in the status text ("infeasible: critical_speed"). */
+#define CON_STORED CON_CRITICAL
 
 /* The names are those of docs/model.md section "Beam stress and static
  * deflection" and of every output (stiffness, best.json, the report):
@@ -65,6 +78,10 @@ typedef struct con_values {
   int static_done;      /* 1 when the static evaluator ran                   */
   double violation;     /* sum of max(0, g) over the evaluated ones          */
   opt_static st;        /* static response (valid when static_done)          */
+  double critical_margin; /* CON_CRITICAL: the smallest separation margin s,
+                             fraction (valid when set[CON_CRITICAL];
+                             INFINITY: no forward critical speed)            */
+  int critical_worst;   /* its envelope point (0-based)                      */
 } con_values;
 
 /* Evaluate the constraints of the design in p (already applied to p->ges)
@@ -74,7 +91,7 @@ gs_status con_evaluate(const gs_params *p, double max_load, opt_static_fn fn, vo
                        con_values *c, gs_error *err);
 
 /* Short name: "stress", "deflection", "k_min", "k_max", "fit", "span",
- * "gap", "thickness". */
+ * "gap", "thickness", "critical_speed". */
 const char *con_name(int i);
 
 /* The real static evaluator: ges_static_load() on p->ges (ctx unused). */

@@ -4,6 +4,7 @@
  * strategies, and the run's outputs (see opt.h; shared/MODEL.md section 13).
  */
 #include "optim/opt.h"
+#include "solve/rotor_chain.h"
 #include "base/units.h"
 #include "base/alloc.h"
 #include "base/util.h"
@@ -1008,21 +1009,28 @@ static void csv_real(FILE *f, double v)
   else fputs(",", f);
 }
 
-void opt_history_header(FILE *f)
+int opt_history_critical(const gs_params *p)
+{
+  return p->design.critical_speed_margin > 0.0 && p->rotor.mass > 0.0;
+}
+
+void opt_history_header(FILE *f, int critical)
 {
   fputs("index,n,H_mm,Hp_mm,alpha_deg,objective_dB", f);
-  for (int i = 0; i < CON_COUNT; i++) fprintf(f, ",g_%s", con_name(i));
+  for (int i = 0; i < CON_STORED; i++) fprintf(f, ",g_%s", con_name(i));
+  if (critical) fprintf(f, ",g_%s", con_name(CON_CRITICAL));
   /* names of docs/model.md section 14 */
   fputs(",k_radial_N_per_m,static_deflection_um,beam_stress_checked_MPa,feasible,status", f);
 }
 
 void opt_history_row(FILE *f, int index, const opt_design *d, double objective,
-                     const con_values *con, int feasible, const char *status)
+                     const con_values *con, int critical, int feasible, const char *status)
 {
   fprintf(f, "%d,%d,%.4f,%.4f,%.4f", index, d->n, d->H * 1e3, d->Hp * 1e3,
           d->alpha * 180.0 / GS_PI);
   csv_real(f, objective);
-  for (int i = 0; i < CON_COUNT; i++) csv_real(f, con->set[i] ? con->g[i] : (double)NAN);
+  for (int i = 0; i < CON_STORED; i++) csv_real(f, con->set[i] ? con->g[i] : (double)NAN);
+  if (critical) csv_real(f, con->set[CON_CRITICAL] ? con->g[CON_CRITICAL] : (double)NAN);
   const opt_static *s = &con->st;
   csv_real(f, con->static_done ? s->k_radial : (double)NAN);
   csv_real(f, con->static_done ? s->deflection * 1e6 : (double)NAN);
@@ -1041,11 +1049,13 @@ gs_status opt_write_history(const opt_run *o, const char *path, gs_error *err)
   fileio_atomic *a = fileio_open(path, err);
   if (!a) return err ? err->code : GS_EIO;
   FILE *f = fileio_file(a);
-  opt_history_header(f);
+  const int critical = opt_history_critical(&o->base);
+  opt_history_header(f, critical);
   fputc('\n', f);
   for (int k = 0; k < o->nevals; k++) {
     const opt_eval_rec *r = &o->evals[k];
-    opt_history_row(f, r->e.index, &r->d, r->e.objective, &r->e.con, r->e.feasible, r->e.status);
+    opt_history_row(f, r->e.index, &r->d, r->e.objective, &r->e.con, critical, r->e.feasible,
+                    r->e.status);
     fputc('\n', f);
   }
   return fileio_commit(a, err);
@@ -1143,5 +1153,22 @@ gs_status opt_write_best(const opt_run *o, const opt_result *res, const char *pa
                         opt_json_real(res->con.st.stress_max * o->base.design.dynamic_factor * 1e-6));
   }
   json_object_set_new(j, "constraints", c);
+  if (res->found && o->base.rotor.mass > 0.0) {
+    /* the chosen design's stiffness chain and critical speeds at every
+     * envelope point (solve/rotor_chain.h); a chain that cannot be
+     * computed is named, not fatal */
+    gs_params q;
+    design_apply(&o->base, &res->best, &q);
+    json_t *rj = NULL;
+    gs_error re;
+    gs_error_clear(&re);
+    gs_status rst = rotor_chain_json(&q, 0, &rj, &re);
+    if (rst == GS_ENOMEM) {
+      json_decref(j);
+      return gs_error_set(err, GS_ENOMEM, "best.json: out of memory");
+    }
+    if (rst != GS_OK) rj = json_pack("{s:s}", "error", re.msg);
+    json_object_set_new(j, "rotor", rj);
+  }
   return opt_json_write(j, path, err);
 }

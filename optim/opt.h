@@ -233,10 +233,14 @@ void opt_counts(const opt_run *o, int *simulations, int *served, double *sim_wal
 gs_status opt_write_history(const opt_run *o, const char *path, gs_error *err);
 
 /* One history.csv header (no newline) and one row (no newline), for the
- * staged strategy's history, which appends its own columns. */
-void opt_history_header(FILE *f);
+ * staged strategy's history, which appends its own columns.  critical: 1
+ * adds the g_critical_speed column (opt_history_critical: only when the
+ * config's rotor constraint is on, so that other histories keep their
+ * columns). */
+int opt_history_critical(const gs_params *p);
+void opt_history_header(FILE *f, int critical);
 void opt_history_row(FILE *f, int index, const opt_design *d, double objective,
-                     const con_values *con, int feasible, const char *status);
+                     const con_values *con, int critical, int feasible, const char *status);
 
 /* best.json: design, objective, counts, per point level and rigid level,
  * constraint values and margins. */

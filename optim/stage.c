@@ -1182,12 +1182,13 @@ gs_status stage_write_history(const stage_run *r, const char *path, gs_error *er
   fileio_atomic *a = fileio_open(path, err);
   if (!a) return err ? err->code : GS_EIO;
   FILE *f = fileio_file(a);
-  opt_history_header(f);
+  const int critical = opt_history_critical(opt_get_params(r->run[RUN_SCREEN]));
+  opt_history_header(f, critical);
   fputs(",stage,fidelity,role\n", f);
   for (int k = 0; k < r->nh; k++) {
     const hist_rec *h = &r->h[k];
     const opt_eval_info *e = &h->info;
-    opt_history_row(f, k, &e->d, e->objective, &e->con, e->feasible, e->status);
+    opt_history_row(f, k, &e->d, e->objective, &e->con, critical, e->feasible, e->status);
     fprintf(f, ",%s", stage_names[h->stage]);
     csv_text(f, r->fid_text[h->run]);
     csv_text(f, h->role);

@@ -476,7 +476,7 @@ gs_status store_put_eval(opt_store *s, const store_eval *e, gs_error *err)
   sqlite3_bind_int64(st, 4, (sqlite3_int64)e->key.Hp);
   sqlite3_bind_int64(st, 5, (sqlite3_int64)e->key.alpha);
   bind_real(st, 6, e->objective);
-  for (int i = 0; i < CON_COUNT; i++) {
+  for (int i = 0; i < CON_STORED; i++) {
     if (e->con.set[i]) bind_real(st, 7 + i, e->con.g[i]);
     else sqlite3_bind_null(st, 7 + i);
   }
@@ -517,7 +517,7 @@ gs_status store_find_eval(opt_store *s, const opt_key *key, store_eval *out, int
   out->index = sqlite3_column_int(st, 0);
   out->objective = col_double(st, 1);
   out->con.feasible = 1;
-  for (int i = 0; i < CON_COUNT; i++) {
+  for (int i = 0; i < CON_STORED; i++) {
     out->con.set[i] = sqlite3_column_type(st, 2 + i) != SQLITE_NULL;
     out->con.g[i] = out->con.set[i] ? sqlite3_column_double(st, 2 + i) : 0.0;
   }

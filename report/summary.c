@@ -475,6 +475,11 @@ static void sm_constraint_row(FILE *h, const char *name, double g, const gs_para
     } else if (!strcmp(name, "thickness")) {
       what = "H &ge; smallest manufacturable thickness";
       value = (1.0 - g) * d->min_thickness * 1e3, limit = d->min_thickness * 1e3, unit = "mm";
+    } else if (!strcmp(name, "critical_speed")) {
+      what = "separation of every forward critical speed from every envelope speed &ge; "
+             "required margin (API 684)";
+      value = (1.0 - g) * d->critical_speed_margin * 100.0,
+      limit = d->critical_speed_margin * 100.0, unit = "%";
     } else if (!strcmp(name, "fit")) {
       what = "beams and wall inside D_o (overlap / radial room)";
       value = g, limit = 0.0;

@@ -141,6 +141,7 @@ Test(config_defaults, every_field_has_a_key)
   static gs_params a, b, d;
   gs_error e;
   cfg_defaults(&d);
+  d.rotor.mass = 12.5; /* a rotor, so that the dump has the rotor keys too */
   memset(&a, 0x00, sizeof a);
   memset(&b, 0xff, sizeof b);
   json_t *j = cfg_to_json(&d);

@@ -16,17 +16,28 @@
  * design_stress = dynamic_factor x checked; deflection_rigid_ring and
  * static_deflection (checked: the larger of it and the flexible ring's
  * groove closing).  The constraints at the largest envelope load are
- * those of the optimiser (con_evaluate), each with PASS or FAIL. */
+ * those of the optimiser (con_evaluate), each with PASS or FAIL.
+ *
+ * With a rotor section (rotor_params): the stiffness chain (bearing contact
+ * stiffness in series with the GES) and the rotor's forward and backward
+ * critical speeds at the operating point and at every envelope point, with
+ * their separation margins (solve/rotor_chain.h; JSON: `rotor`).  --ross
+ * FILE.toml writes the GES bearing as a ROSS BearingElement (works without
+ * a rotor section too: it needs only the bearing and the GES). */
 #include "base/units.h"
 #include "cli/cli.h"
 #include "optim/constraints.h"
 #include "physics/ges.h"
 #include "physics/ring.h"
+#include "solve/rotor_chain.h"
+
+#include <getopt.h>
 
 #include <math.h>
 #include <stdio.h>
 
-static const char usage_line[] = "gesopt stiffness FILE [--set key=value ...] [--json]";
+static const char usage_line[] =
+  "gesopt stiffness FILE [--set key=value ...] [--json] [--ross FILE.toml]";
 
 /* Everything the command reports, in SI. */
 typedef struct stiffness_report {
@@ -46,11 +57,13 @@ typedef struct stiffness_report {
   double supported_Hz[2 * GS_MAX_MODES];
   int nsupported;
   double f_c, f_vc;        /* Hz                                  */
+  json_t *rotor;           /* rotor_chain_json, or NULL (no rotor) */
 } stiffness_report;
 
 static gs_status stiffness_compute(const gs_params *p, stiffness_report *s, gs_error *err)
 {
   const ges_params *g = &p->ges;
+  s->rotor = NULL;
   gs_status st = ges_beam_init(g, &s->beam, err);
   if (st != GS_OK) return st;
   ges_support_stiffness(g, &s->beam, s->K);
@@ -81,6 +94,7 @@ static gs_status stiffness_compute(const gs_params *p, stiffness_report *s, gs_e
   const double f_i = p->operating.speed / (2.0 * GS_PI);
   s->f_c = 0.5 * f_i * (1.0 - p->bearing.roller_diameter / p->bearing.pitch_diameter);
   s->f_vc = p->bearing.roller_count * s->f_c;
+  if (p->rotor.mass > 0.0) return rotor_chain_json(p, 1, &s->rotor, err);
   return GS_OK;
 }
 
@@ -163,7 +177,62 @@ static json_t *stiffness_json(const gs_params *p, const stiffness_report *s)
   json_object_set_new(j, "ring_supported_modes_Hz", fs);
   json_object_set_new(j, "f_c_Hz", json_real(s->f_c));
   json_object_set_new(j, "f_vc_Hz", json_real(s->f_vc));
+  if (s->rotor) json_object_set(j, "rotor", s->rotor);
   return j;
+}
+
+/* "a, b, c r/min" of a JSON list of numbers, or "none" */
+static void print_rpm_list(const json_t *a)
+{
+  size_t i, n = json_array_size(a);
+  if (n == 0) fputs(" none", stdout);
+  for (i = 0; i < n; i++)
+    printf("%s %.0f", i ? "," : "", json_real_value(json_array_get(a, i)));
+  if (n) fputs(" r/min", stdout);
+}
+
+static double jnum(const json_t *o, const char *k)
+{
+  const json_t *v = json_object_get(o, k);
+  return json_is_number(v) ? json_number_value(v) : (double)NAN;
+}
+
+/* The rotor part of the text output (the figures of rotor_chain_json). */
+static void rotor_print(const json_t *r)
+{
+  printf("rotor: m = %.4g kg, I_d = %.4g, I_p = %.4g kg m^2, GES at %+.4g m, other support at "
+         "%+.4g m (%.4g N/m, %.4g N s/m)\n", jnum(r, "mass_kg"), jnum(r, "transverse_inertia_kg_m2"),
+         jnum(r, "polar_inertia_kg_m2"), jnum(r, "ges_position_m"), jnum(r, "other_position_m"),
+         jnum(r, "other_stiffness_N_per_m"), jnum(r, "other_damping_N_s_per_m"));
+  printf("  GES k_radial %.4e N/m, damping %.4g N s/m; at the operating point bearing %.4e N/m, "
+         "in series %.4e N/m\n", jnum(r, "ges_stiffness_N_per_m"), jnum(r, "ges_damping_N_s_per_m"),
+         jnum(r, "bearing_stiffness_N_per_m"), jnum(r, "ges_support_stiffness_N_per_m"));
+  fputs("  forward critical speeds ", stdout);
+  print_rpm_list(json_object_get(r, "critical_speeds_rpm"));
+  fputs("\n  backward critical speeds", stdout);
+  print_rpm_list(json_object_get(r, "backward_critical_speeds_rpm"));
+  fputs("\n", stdout);
+  printf("  %-9s %9s %12s %12s  %-26s %s\n", "load N", "speed rpm", "k_b N/m", "series N/m",
+         "forward critical r/min", "margin");
+  const json_t *pts = json_object_get(r, "envelope");
+  for (size_t i = 0; i < json_array_size(pts); i++) {
+    const json_t *q = json_array_get(pts, i);
+    printf("  %-9.1f %9.0f %12.4e %12.4e ", jnum(q, "radial_load_N"), jnum(q, "speed_rpm"),
+           jnum(q, "bearing_stiffness_N_per_m"), jnum(q, "ges_support_stiffness_N_per_m"));
+    char b[64] = "";
+    const json_t *c = json_object_get(q, "critical_speeds_rpm");
+    size_t len = 0;
+    for (size_t k = 0; k < json_array_size(c) && len < sizeof b; k++)
+      len += (size_t)snprintf(b + len, sizeof b - len, "%s%.0f", k ? ", " : "",
+                              json_real_value(json_array_get(c, k)));
+    const double m = jnum(q, "margin_pct");
+    if (isfinite(m)) printf(" %-26s %.1f %%\n", len ? b : "none", m);
+    else printf(" %-26s none\n", len ? b : "none");
+  }
+  const double req = jnum(r, "required_margin_pct"), worst = jnum(r, "envelope_min_margin_pct");
+  if (req > 0.0)
+    printf("  required separation margin %.1f %% (design.critical_speed_margin_pct): %s\n", req,
+           !(worst < req) ? "met" : "NOT MET");
 }
 
 static void stiffness_print(const gs_params *p, const stiffness_report *s)
@@ -221,16 +290,45 @@ static void stiffness_print(const gs_params *p, const stiffness_report *s)
 
 int cmd_stiffness(int argc, char **argv)
 {
+  static const struct option opts[] = {
+    {"ross", required_argument, NULL, 'r'},
+    CLI_COMMON_LONGOPTS,
+  };
   cli_common c = {0};
+  const char *ross = NULL;
+  int ch, rc;
+  optind = 1;
+  opterr = 0;
+  while ((ch = getopt_long(argc, argv, "r:" CLI_COMMON_SHORTOPTS, opts, NULL)) != -1) {
+    if (ch == 'r') {
+      ross = optarg;
+      continue;
+    }
+    if ((rc = cli_common_option("stiffness", usage_line, ch, argv, &c)) != CLI_GO) return rc;
+  }
+  if (cli_take_file("stiffness", usage_line, argc, argv, &c)) return 2;
   gs_params p;
-  int rc = cli_parse_config_only("stiffness", usage_line, argc, argv, &c, &p);
-  if (rc != CLI_GO) return rc;
+  if ((rc = cli_load("stiffness", &c, &p)) != 0) return rc;
 
   stiffness_report s;
   gs_error err;
   gs_error_clear(&err);
-  if (stiffness_compute(&p, &s, &err) != GS_OK) return cli_report("stiffness", &err);
-  if (c.json) return cli_print_json(stiffness_json(&p, &s));
+  if (stiffness_compute(&p, &s, &err) != GS_OK) {
+    json_decref(s.rotor);
+    return cli_report("stiffness", &err);
+  }
+  if (ross && rotor_chain_ross_write(&p, ross, &err) != GS_OK) {
+    json_decref(s.rotor);
+    return cli_report("stiffness", &err);
+  }
+  if (c.json) {
+    rc = cli_print_json(stiffness_json(&p, &s));
+    json_decref(s.rotor);
+    return rc;
+  }
   stiffness_print(&p, &s);
+  if (s.rotor) rotor_print(s.rotor);
+  if (ross) printf("ROSS bearing element written to %s\n", ross);
+  json_decref(s.rotor);
   return fflush(stdout) == 0 ? 0 : 1;
 }

@@ -276,6 +276,31 @@ static void check_envelope(cfg_ctx *c, const gs_params *p)
   }
 }
 
+/* rotor (optional, rotor.mass_kg = 0: absent): a positive mass and
+ * transverse inertia, two supports at distinct positions, a stiff other
+ * support; and design.critical_speed_margin_pct only with a rotor. */
+static void check_rotor(cfg_ctx *c, const gs_params *p)
+{
+  const rotor_params *r = &p->rotor;
+  if (r->mass == 0.0) {
+    CHK(c, r->transverse_inertia == 0.0 && r->polar_inertia == 0.0 && r->ges_position == 0.0 &&
+               r->other_position == 0.0 && r->other_stiffness == 0.0 && r->other_damping == 0.0,
+        "rotor.mass_kg: expected a positive mass when the rotor section is given, found 0");
+    CHK(c, p->design.critical_speed_margin == 0.0,
+        "design.critical_speed_margin_pct: needs a rotor (rotor.mass_kg > 0), found %.6g %% "
+        "without one", p->design.critical_speed_margin * 100.0);
+    return;
+  }
+  CHK(c, r->transverse_inertia > 0.0,
+      "rotor.transverse_inertia_kg_m2: expected a positive I_d, found %.6g", r->transverse_inertia);
+  CHK(c, r->ges_position != r->other_position,
+      "rotor.ges_position_m, rotor.other_position_m: expected two distinct support positions, "
+      "found both at %.6g m", r->ges_position);
+  CHK(c, r->other_stiffness > 0.0,
+      "rotor.other_stiffness_N_per_m: expected a positive stiffness, found %.6g",
+      r->other_stiffness);
+}
+
 void cfg_check_all(cfg_ctx *c, const gs_params *p)
 {
   check_ranges(c, p);
@@ -286,6 +311,7 @@ void cfg_check_all(cfg_ctx *c, const gs_params *p)
   check_lube(c, p);
   check_design(c, p);
   check_envelope(c, p);
+  check_rotor(c, p);
 }
 
 gs_status cfg_check(const gs_params *p, gs_error *err)

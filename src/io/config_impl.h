@@ -38,7 +38,10 @@ typedef enum key_type {
 enum {
   LO_OPEN = 1, /* range excludes lo                                         */
   HI_OPEN = 2, /* range excludes hi                                         */
-  NOHASH = 4   /* not part of cfg_model_hash (design/operating/...)         */
+  NOHASH = 4,  /* not part of cfg_model_hash (design/operating/...)         */
+  ROTOR = 8    /* of the optional rotor feature: not in cfg_to_json when the
+                  config has no rotor (rotor.mass_kg = 0), so that a config
+                  without one gives the JSON and hashes it gave before      */
 };
 
 typedef struct cfg_key {
@@ -47,7 +50,7 @@ typedef struct cfg_key {
   const char *unit;          /* config unit as printed, "" if none          */
   double scale;              /* SI = config value x scale                   */
   double lo, hi;             /* range in config units                       */
-  int flags;                 /* LO_OPEN | HI_OPEN | NOHASH                  */
+  int flags;                 /* LO_OPEN | HI_OPEN | NOHASH | ROTOR          */
   size_t offset;             /* offsetof(gs_params, field)                  */
   size_t size;               /* sizeof the field                            */
   const char *const *names;  /* KT_ENUM: NULL-terminated, index = value     */

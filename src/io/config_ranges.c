@@ -46,6 +46,12 @@ static const cfg_range table[] = {
   {"design.Hp_max_mm", 0.05, 10, "mm"},
   {"design.alpha_min_deg", 0.1, 30, "deg"},
   {"design.alpha_max_deg", 0.1, 30, "deg"},
+  /* rotor (only when there is one): a shaft of 0.1 kg to 10 t, supports
+   * within 10 m of its centre of mass, 1e5..1e11 N/m */
+  {"rotor.mass_kg", 0.1, 1e4, "kg"},
+  {"rotor.ges_position_m", -10, 10, "m"},
+  {"rotor.other_position_m", -10, 10, "m"},
+  {"rotor.other_stiffness_N_per_m", 1e5, 1e11, "N/m"},
 };
 
 #define NRANGES (sizeof table / sizeof table[0])
@@ -93,6 +99,7 @@ gs_status cfg_check_plausible(const gs_params *p, gs_error *err)
     const cfg_range *r = &table[i];
     double v;
     gs_error e;
+    if (strncmp(r->key, "rotor.", 6) == 0 && p->rotor.mass == 0.0) continue; /* no rotor */
     if (cfg_get(p, r->key, &v, &e) != GS_OK || !isfinite(v)) continue;
     if (v >= r->lo && v <= r->hi) continue;
     gs_error_add(err, GS_EINPUT, "%s = %.6g: expected %.6g–%.6g %s; %s", r->key, v, r->lo, r->hi,

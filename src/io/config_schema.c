@@ -412,6 +412,29 @@ const cfg_key cfg_schema[] = {
      "the longer window)"),
   KD("design.level_scatter_dB", "dB", 1.0, 0, 100, NOHASH, design.level_scatter, 0.3,
      "scatter (1 sigma) of one simulated level over an 8-revolution window, for the verdict (docs/validation.md)"),
+  KD("design.critical_speed_margin_pct", "%", 0.01, 0, 100, NOHASH | ROTOR,
+     design.critical_speed_margin, 0,
+     "required separation |N_c - N|/N of every forward critical speed of the rotor from every "
+     "envelope speed (0 = off; needs the rotor section; API 684 convention)"),
+
+  /* --- rotor: the rigid rotor on the GES bearing and one other support
+   * (src/physics/rotor.h, docs/model.md "Rotor critical speeds").  The
+   * section is optional: rotor.mass_kg = 0 (the default) means no rotor,
+   * and then none of these keys is used, printed or hashed (ROTOR flag). */
+  KD("rotor.mass_kg", "kg", 1.0, 0, 1e5, NOHASH | ROTOR, rotor.mass, 0,
+     "rotor mass m (0 = no rotor)"),
+  KD("rotor.transverse_inertia_kg_m2", "kg m^2", 1.0, 0, 1e5, NOHASH | ROTOR,
+     rotor.transverse_inertia, 0, "transverse moment of inertia I_d about the centre of mass"),
+  KD("rotor.polar_inertia_kg_m2", "kg m^2", 1.0, 0, 1e5, NOHASH | ROTOR, rotor.polar_inertia, 0,
+     "polar moment of inertia I_p about the spin axis"),
+  KD("rotor.ges_position_m", "m", 1.0, -100, 100, NOHASH | ROTOR, rotor.ges_position, 0,
+     "signed axial distance of the GES bearing from the centre of mass"),
+  KD("rotor.other_position_m", "m", 1.0, -100, 100, NOHASH | ROTOR, rotor.other_position, 0,
+     "signed axial distance of the other support from the centre of mass"),
+  KD("rotor.other_stiffness_N_per_m", "N/m", 1.0, 0, 1e13, NOHASH | ROTOR, rotor.other_stiffness,
+     0, "radial stiffness of the other support (isotropic)"),
+  KD("rotor.other_damping_N_s_per_m", "N s/m", 1.0, 0, 1e9, NOHASH | ROTOR, rotor.other_damping,
+     0, "viscous damping of the other support"),
 };
 
 const size_t cfg_nkeys = sizeof cfg_schema / sizeof cfg_schema[0];
@@ -728,6 +751,9 @@ json_t *cfg_to_json(const gs_params *p)
   if (!root) return NULL;
   for (size_t i = 0; i < cfg_nkeys; i++) {
     const cfg_key *k = &cfg_schema[i];
+    /* without a rotor its keys are left out: the JSON (and so the config
+     * hash of provenance.json) is that of a config written before them */
+    if ((k->flags & ROTOR) && p->rotor.mass == 0.0) continue;
     json_t *sec = section_object(root, k->name);
     if (!sec) goto fail;
     json_t *v;

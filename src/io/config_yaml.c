@@ -40,7 +40,7 @@
 /* The sections of a config, in the order configs/default.yaml lists them. */
 static const char *const sections[] = {"bearing", "cage",   "lube",   "ges",
                                        "ring",    "operating", "model", "solver",
-                                       "steady",  "envelope", "design", NULL};
+                                       "steady",  "envelope", "design", "rotor", NULL};
 
 /* ------------------------------------------------------------------------ */
 /* Error collection                                                         */
@@ -601,7 +601,7 @@ static void apply_root(cfg_ctx *c, const yaml_node_t *root)
       else
         cfg_report(c, &kn->start_mark,
                    "unknown section '%s', expected one of bearing, cage, lube, ges, ring, "
-                   "operating, model, solver, steady, envelope, design",
+                   "operating, model, solver, steady, envelope, design, rotor",
                    t);
       continue;
     }

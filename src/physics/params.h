@@ -274,7 +274,24 @@ typedef struct design_params {
   int confirm_slices;
   double confirm_measure_revolutions, confirm_max_revolutions;
   double level_scatter;      /* dB, 1 sigma of one simulated level         */
+  double critical_speed_margin; /* required separation |N_c - N|/N of every
+                                   forward critical speed from every envelope
+                                   speed, fraction (0 = off; rotor.h)      */
 } design_params;
+
+/* The rigid rotor carried by the GES bearing and one other support
+ * (src/physics/rotor.h, docs/model.md "Rotor critical speeds").  Optional:
+ * mass = 0 means the config has no rotor section and nothing uses it. */
+typedef struct rotor_params {
+  double mass;               /* kg (0: no rotor)                           */
+  double transverse_inertia; /* I_d about the centre of mass, kg m^2       */
+  double polar_inertia;      /* I_p about the spin axis, kg m^2            */
+  double ges_position;       /* signed axial distance of the GES bearing
+                                from the centre of mass, m                 */
+  double other_position;     /* the other support's, m                     */
+  double other_stiffness;    /* the other support's radial stiffness, N/m  */
+  double other_damping;      /* its viscous damping, N s/m                 */
+} rotor_params;
 
 typedef struct gs_params {
   bearing_params bearing;
@@ -288,6 +305,7 @@ typedef struct gs_params {
   steady_params steady;
   envelope_params envelope;
   design_params design;
+  rotor_params rotor;
 } gs_params;
 
 #endif

@@ -514,3 +514,38 @@ gs_status qs_initial_state(const model *m, const qs_result *r, double *y, gs_err
   }
   return GS_OK;
 }
+
+/* delta along the load direction of the rigid-support solution at load F */
+static gs_status rigid_deflection(const gs_params *p, double F, double *delta, gs_error *err)
+{
+  gs_params q = *p;
+  q.operating.radial_load = F;
+  qs_result r;
+  gs_status st = qs_solve(&q, &r, err);
+  if (st != GS_OK) return st;
+  if (!r.converged)
+    return gs_error_set(err, GS_ESOLVER, "bearing stiffness: the quasi-static solution at %.6g N "
+                        "did not converge", F);
+  const double la = p->operating.load_angle;
+  *delta = r.inner_disp[0] * cos(la) + r.inner_disp[1] * sin(la);
+  return GS_OK;
+}
+
+gs_status qs_bearing_stiffness(const gs_params *p, double load, double speed, double *k,
+                               gs_error *err)
+{
+  gs_params q = *p;
+  q.model.support = SUPPORT_RIGID;
+  q.operating.speed = speed;
+  const double h = 5e-3 * fmax(load, 1.0);
+  const double lo = load - h >= 0.0 ? load - h : load, hi = load + h;
+  double d_lo = 0.0, d_hi = 0.0;
+  gs_status st = rigid_deflection(&q, lo, &d_lo, err);
+  if (st == GS_OK) st = rigid_deflection(&q, hi, &d_hi, err);
+  if (st != GS_OK) return st;
+  if (!(d_hi > d_lo))
+    return gs_error_set(err, GS_ESOLVER, "bearing stiffness: the deflection does not grow with "
+                        "the load at %.6g N (%.6g to %.6g um)", load, d_lo * 1e6, d_hi * 1e6);
+  *k = (hi - lo) / (d_hi - d_lo);
+  return GS_OK;
+}

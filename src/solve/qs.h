@@ -50,6 +50,18 @@ typedef struct qs_result {
  * a reason when it does not converge (r->converged = 0). */
 gs_status qs_solve(const gs_params *p, qs_result *r, gs_error *err);
 
+/* The bearing's radial contact stiffness dF_r/d delta (N/m) at radial load
+ * `load` (N) and inner ring speed `speed` (rad/s), the other settings of p:
+ * a central finite difference of the quasi-static solution on the rigid
+ * support (outer ring fixed, so delta is the bearing's own deflection, the
+ * inner ring's displacement along the load), at F (1 +- 5e-3) (forward
+ * difference from F when F < 5e-3 x 1 N).  It carries the centrifugal
+ * loading of the rollers at that speed, the clearance and the crown.
+ * Errors: those of qs_solve, GS_ESOLVER when a solve does not converge or
+ * the displacement does not grow with the load. */
+gs_status qs_bearing_stiffness(const gs_params *p, double load, double speed, double *k,
+                               gs_error *err);
+
 /* Write the dynamic initial state of model m from a converged result. */
 gs_status qs_initial_state(const model *m, const qs_result *r, double *y,
                            gs_error *err);

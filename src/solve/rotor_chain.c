@@ -1,0 +1,270 @@
+/*
+ * rotor_chain.c - the stiffness chain from the bearing to the rotor and the
+ * critical speeds at every envelope point (rotor_chain.h).
+ */
+#include "solve/rotor_chain.h"
+
+#include "base/units.h"
+#include "io/fileio.h"
+#include "physics/ges.h"
+#include "physics/ring.h"
+#include "solve/qs.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#define RPM_PER_RAD_S (60.0 / (2.0 * GS_PI))
+
+gs_status rotor_chain_ges(const gs_params *p, double *k_ges, double *c_ges, gs_error *err)
+{
+  ges_beam b;
+  gs_status st = ges_beam_init(&p->ges, &b, err);
+  if (st != GS_OK) return st;
+  *k_ges = ges_support_radial_stiffness(&p->ges, &b);
+  ring_modes ring;
+  st = ring_init_model(p, &ring, err);
+  if (st != GS_OK) return st;
+  /* model.c: beta = 2 zeta / sqrt(k / m_o), c = beta k */
+  *c_ges = (*k_ges > 0.0 && ring.mass > 0.0)
+               ? 2.0 * p->ges.damping_ratio * sqrt(*k_ges * ring.mass)
+               : 0.0;
+  return GS_OK;
+}
+
+void rotor_chain_model(const gs_params *p, double k_bearing, double k_ges, double c_ges,
+                       rotor_model *m)
+{
+  const rotor_params *r = &p->rotor;
+  memset(m, 0, sizeof *m);
+  m->mass = r->mass;
+  m->I_d = r->transverse_inertia;
+  m->I_p = r->polar_inertia;
+  m->a[0] = r->ges_position;
+  m->a[1] = r->other_position;
+  m->k_b = k_bearing;
+  m->k_g = k_ges;
+  m->c_g = c_ges;
+  m->k_o = r->other_stiffness;
+  m->c_o = r->other_damping;
+}
+
+double rotor_chain_top_speed(const gs_params *p)
+{
+  double top = p->operating.speed;
+  for (int i = 0; i < p->envelope.count; i++)
+    if (p->envelope.point[i].speed > top) top = p->envelope.point[i].speed;
+  return 1.2 * top;
+}
+
+gs_status rotor_chain_point_eval(const gs_params *p, double k_ges, double c_ges, double load,
+                                 double speed, rotor_chain_point *out, gs_error *err)
+{
+  memset(out, 0, sizeof *out);
+  out->load = load;
+  out->speed = speed;
+  gs_status st = qs_bearing_stiffness(p, load, speed, &out->k_bearing, err);
+  if (st != GS_OK) return st;
+  rotor_model m;
+  rotor_chain_model(p, out->k_bearing, k_ges, c_ges, &m);
+  out->k_support = rotor_series(out->k_bearing, k_ges);
+  rotor_ges_support(&m, speed, &out->k_sync, &out->c_sync);
+  st = rotor_critical_speeds(&m, rotor_chain_top_speed(p), &out->crit, err);
+  if (st != GS_OK) return st;
+  out->margin = rotor_margin(&out->crit, speed);
+  return GS_OK;
+}
+
+gs_status rotor_chain_worst_margin(const gs_params *p, double k_ges, double c_ges,
+                                   double *margin, int *worst, gs_error *err)
+{
+  *margin = INFINITY;
+  *worst = -1;
+  for (int i = 0; i < p->envelope.count; i++) {
+    rotor_chain_point pt;
+    const envelope_point *e = &p->envelope.point[i];
+    gs_status st = rotor_chain_point_eval(p, k_ges, c_ges, e->radial_load, e->speed, &pt, err);
+    if (st != GS_OK) return st;
+    if (*worst < 0 || pt.margin < *margin) {
+      *margin = pt.margin;
+      *worst = i;
+    }
+  }
+  return GS_OK;
+}
+
+static json_t *rpm_list(const double *v, int n)
+{
+  json_t *a = json_array();
+  for (int i = 0; a && i < n; i++)
+    if (json_array_append_new(a, json_real(v[i] * RPM_PER_RAD_S))) {
+      json_decref(a);
+      return NULL;
+    }
+  return a;
+}
+
+json_t *rotor_chain_point_json(const rotor_chain_point *pt)
+{
+  json_t *o = json_object();
+  if (!o) return NULL;
+  int bad = 0;
+  bad |= json_object_set_new(o, "radial_load_N", json_real(pt->load));
+  bad |= json_object_set_new(o, "speed_rpm", json_real(pt->speed * RPM_PER_RAD_S));
+  bad |= json_object_set_new(o, "bearing_stiffness_N_per_m", json_real(pt->k_bearing));
+  bad |= json_object_set_new(o, "ges_support_stiffness_N_per_m", json_real(pt->k_support));
+  bad |= json_object_set_new(o, "support_stiffness_at_speed_N_per_m", json_real(pt->k_sync));
+  bad |= json_object_set_new(o, "support_damping_at_speed_N_s_per_m", json_real(pt->c_sync));
+  bad |= json_object_set_new(o, "critical_speeds_rpm", rpm_list(pt->crit.forward, pt->crit.nforward));
+  bad |= json_object_set_new(o, "backward_critical_speeds_rpm",
+                             rpm_list(pt->crit.backward, pt->crit.nbackward));
+  bad |= json_object_set_new(o, "margin_pct",
+                             isfinite(pt->margin) ? json_real(pt->margin * 100.0) : json_null());
+  bad |= json_object_set_new(o, "campbell_top_rpm", json_real(pt->crit.speed_max * RPM_PER_RAD_S));
+  if (bad) {
+    json_decref(o);
+    return NULL;
+  }
+  return o;
+}
+
+gs_status rotor_chain_json(const gs_params *p, int with_operating, json_t **out, gs_error *err)
+{
+  *out = NULL;
+  double k_ges, c_ges;
+  gs_status st = rotor_chain_ges(p, &k_ges, &c_ges, err);
+  if (st != GS_OK) return st;
+  const rotor_params *r = &p->rotor;
+  json_t *o = json_object();
+  json_t *pts = json_array();
+  if (!o || !pts) goto oom;
+  int bad = 0;
+  bad |= json_object_set_new(o, "mass_kg", json_real(r->mass));
+  bad |= json_object_set_new(o, "transverse_inertia_kg_m2", json_real(r->transverse_inertia));
+  bad |= json_object_set_new(o, "polar_inertia_kg_m2", json_real(r->polar_inertia));
+  bad |= json_object_set_new(o, "ges_position_m", json_real(r->ges_position));
+  bad |= json_object_set_new(o, "other_position_m", json_real(r->other_position));
+  bad |= json_object_set_new(o, "other_stiffness_N_per_m", json_real(r->other_stiffness));
+  bad |= json_object_set_new(o, "other_damping_N_s_per_m", json_real(r->other_damping));
+  bad |= json_object_set_new(o, "ges_stiffness_N_per_m", json_real(k_ges));
+  bad |= json_object_set_new(o, "ges_damping_N_s_per_m", json_real(c_ges));
+  bad |= json_object_set_new(o, "required_margin_pct",
+                             json_real(p->design.critical_speed_margin * 100.0));
+  if (bad) goto oom;
+  rotor_chain_point pt;
+  if (with_operating) {
+    st = rotor_chain_point_eval(p, k_ges, c_ges, p->operating.radial_load, p->operating.speed, &pt,
+                                err);
+    if (st != GS_OK) goto fail;
+    /* the operating point's figures at the top level, as the issue names them */
+    json_t *op = rotor_chain_point_json(&pt);
+    if (!op) goto oom;
+    const char *key;
+    json_t *v;
+    json_object_foreach(op, key, v) {
+      if (json_object_set(o, key, v)) {
+        json_decref(op);
+        goto oom;
+      }
+    }
+    json_decref(op);
+  }
+  double worst = INFINITY;
+  for (int i = 0; i < p->envelope.count; i++) {
+    const envelope_point *e = &p->envelope.point[i];
+    st = rotor_chain_point_eval(p, k_ges, c_ges, e->radial_load, e->speed, &pt, err);
+    if (st != GS_OK) goto fail;
+    if (pt.margin < worst) worst = pt.margin;
+    json_t *q = rotor_chain_point_json(&pt);
+    if (!q || json_array_append_new(pts, q)) goto oom;
+  }
+  bad |= json_object_set_new(o, "envelope_min_margin_pct",
+                             isfinite(worst) ? json_real(worst * 100.0) : json_null());
+  if (p->design.critical_speed_margin > 0.0)
+    bad |= json_object_set_new(o, "margin_met",
+                               json_boolean(worst >= p->design.critical_speed_margin));
+  bad |= json_object_set_new(o, "envelope", pts);
+  pts = NULL;
+  if (bad) goto oom;
+  *out = o;
+  return GS_OK;
+oom:
+  st = gs_error_set(err, GS_ENOMEM, "rotor: out of memory");
+fail:
+  json_decref(pts);
+  json_decref(o);
+  return st;
+}
+
+/* A TOML float: %.17g, with ".0" where it would read as an integer. */
+static void toml_real(FILE *f, double v)
+{
+  char b[40];
+  snprintf(b, sizeof b, "%.17g", v);
+  fputs(b, f);
+  if (!strpbrk(b, ".eEn")) fputs(".0", f);
+}
+
+static void toml_list(FILE *f, const char *name, const double *v, int n)
+{
+  fprintf(f, "%s = [", name);
+  for (int i = 0; i < n; i++) {
+    if (i) fputs(", ", f);
+    toml_real(f, v[i]);
+  }
+  fputs("]\n", f);
+}
+
+gs_status rotor_chain_ross_write(const gs_params *p, const char *path, gs_error *err)
+{
+  double k_ges, c_ges;
+  gs_status st = rotor_chain_ges(p, &k_ges, &c_ges, err);
+  if (st != GS_OK) return st;
+  /* the distinct envelope speeds, ascending, at the operating load */
+  double w[GS_MAX_ENVELOPE], k[GS_MAX_ENVELOPE], c[GS_MAX_ENVELOPE], zero[GS_MAX_ENVELOPE];
+  int n = 0;
+  for (int i = 0; i < p->envelope.count; i++) {
+    const double s = p->envelope.point[i].speed;
+    int j = 0;
+    while (j < n && w[j] < s) j++;
+    if (j < n && w[j] == s) continue;
+    memmove(&w[j + 1], &w[j], (size_t)(n - j) * sizeof w[0]);
+    w[j] = s;
+    n++;
+  }
+  for (int i = 0; i < n; i++) {
+    double kb;
+    st = qs_bearing_stiffness(p, p->operating.radial_load, w[i], &kb, err);
+    if (st != GS_OK) return st;
+    rotor_model m;
+    rotor_chain_model(p, kb, k_ges, c_ges, &m);
+    rotor_ges_support(&m, w[i], &k[i], &c[i]);
+    zero[i] = 0.0;
+  }
+  fileio_atomic *a = fileio_open(path, err);
+  if (!a) return err ? err->code : GS_EIO;
+  FILE *f = fileio_file(a);
+  fprintf(f, "# The GES bearing of gesopt (bearing contact stiffness in series with the\n"
+             "# groove elastic support), one ROSS BearingElement: coefficients over\n"
+             "# frequency (rad/s, the envelope speeds) at the operating load %.6g N.\n"
+             "# Load: bearing = ross.BearingElement.load(\"THIS_FILE.toml\"); set\n"
+             "# bearing.n to the shaft node of the bearing (docs/model.md, \"Rotor\n"
+             "# critical speeds\").\n",
+          p->operating.radial_load);
+  fprintf(f, "[BearingElement_GES]\nn = 0\n");
+  toml_list(f, "kxx", k, n);
+  toml_list(f, "kyy", k, n);
+  toml_list(f, "kxy", zero, n);
+  toml_list(f, "kyx", zero, n);
+  toml_list(f, "cxx", c, n);
+  toml_list(f, "cyy", c, n);
+  toml_list(f, "cxy", zero, n);
+  toml_list(f, "cyx", zero, n);
+  toml_list(f, "frequency", w, n);
+  fprintf(f, "tag = \"GES\"\n");
+  if (ferror(f)) {
+    fileio_abort(a);
+    return gs_error_set(err, GS_EIO, "%s: cannot write", path);
+  }
+  return fileio_commit(a, err);
+}
