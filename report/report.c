@@ -156,6 +156,7 @@ static void write_header(rp_ctx *c)
   const struct { const char *id, *label; int on; } links[] = {
     {"summary", "summary", 1},
     {"design", "design", 1},
+    {"rotor", "rotor", c->have_params && c->p.rotor.mass > 0.0},
     {"optimisation", "optimisation", rp_file_exists(dir, "best.json") || rp_file_exists(dir, "history.csv")},
     {"sweep", "sweep", rp_file_exists(dir, "sweep.csv")},
     {"envelope", "envelope", rp_file_exists(dir, "envelope.csv")},
@@ -209,6 +210,7 @@ gs_status report_write(const char *dir, gs_error *err)
   if (report_summary_section(h, dir, c->have_params ? &c->p : NULL, cfg_json, best) != 0) c->oom = 1;
   json_decref(cfg_json);
   rp_section_design(c, best);
+  rp_section_rotor(c);
   rp_section_optimise(c, best);
   rp_section_sweep(c);
   rp_section_envelope(c);

@@ -13,6 +13,7 @@
  *   section_robust.c     robust*.csv, robust.json, sensitivity.csv
  *   section_simulation.c summary.json and spectrum.csv
  *   section_slices.c     slice loads along the roller
+ *   section_rotor.c      rotor critical speeds, Campbell diagram (rotor configs)
  *   section_repro.c      reproducibility: config, versions, store hashes
  *
  * Invariant: nothing here fails the report for a missing or unreadable
@@ -128,6 +129,7 @@ void rp_section_envelope(rp_ctx *c);
 void rp_section_robust(rp_ctx *c);
 void rp_section_simulation(rp_ctx *c);
 void rp_section_slices(rp_ctx *c);
+void rp_section_rotor(rp_ctx *c);
 void rp_section_repro(rp_ctx *c);
 
 #endif

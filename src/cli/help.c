@@ -32,15 +32,21 @@ static const cli_help_command commands[] = {
    "plausible ranges, physical consistency). Prints the resolved config in the config's own units "
    "as JSON (always JSON; --json is accepted for uniformity).",
    {OPT_SET, OPT_JSON, OPT_QUIET, OPT_HELP}},
-  {"stiffness", "FILE [--set KEY=VALUE ...] [--json]",
-   "GES beam and support stiffness, beam stress, constraints, ring modes",
+  {"stiffness", "FILE [--set KEY=VALUE ...] [--json] [--ross FILE.toml]",
+   "GES beam and support stiffness, beam stress, constraints, ring modes, rotor critical speeds",
    "One GES beam (radius, span, elastic centre, flexibilities, chord and bisector stiffness), the "
    "support of n beams (closed form and summed matrices), deflection and beam stress (rigid-ring, "
    "flexible-ring, checked and design stress, docs/model.md section 14) at the operating load and "
    "at the largest envelope load, each design constraint with pass or FAIL, and the outer ring's "
-   "free and beam-supported flexural frequencies against f_vc. Exit 0 also for an infeasible "
-   "design (FAIL is a result).",
-   {OPT_SET, OPT_JSON, OPT_QUIET, OPT_HELP}},
+   "free and beam-supported flexural frequencies against f_vc. With a rotor section: the "
+   "stiffness chain (bearing contact stiffness in series with the GES) and the rotor's forward and "
+   "backward critical speeds with their separation margins at the operating point and at every "
+   "envelope point (docs/model.md section 15). Exit 0 also for an infeasible design (FAIL is a "
+   "result).",
+   {{"--ross", "FILE.toml", "write the GES bearing (bearing in series with the GES) as one ROSS "
+     "BearingElement over the envelope speeds; load it with ross.BearingElement.load(FILE.toml)",
+     "none written"},
+    OPT_SET, OPT_JSON, OPT_QUIET, OPT_HELP}},
   {"static", "FILE [--fr NEWTON] [--speed RPM] [--support rigid|ges] [--set KEY=VALUE ...] [--json]",
    "quasi-static equilibrium of the bearing at one operating point",
    "Ring displacements, roller loads by azimuth, q_max, loaded rollers, p_max, film thickness, ring "

@@ -92,7 +92,7 @@ gs_status rotor_whirl_at(const rotor_model *r, double speed, rotor_whirl *w, gs_
     for (int j = 0; j < 2; j++) {
       A[(2 + i) + 4 * j] = -minv[i] * K[i][j];
       double complex D = C[i][j];
-      if (i == 1 && j == 1) D -= I * speed * r->I_p;
+      if (i == 1 && j == 1) D -= CMPLX(0.0, speed * r->I_p);
       A[(2 + i) + 4 * (2 + j)] = -minv[i] * D;
     }
   double complex ev[4], vl[1], vr[1];
