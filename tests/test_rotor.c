@@ -192,7 +192,7 @@ Test(rotor, bearing_stiffness_is_the_sum_of_the_roller_contacts)
     const double c = cos(r.roller_theta[j] - p.operating.load_angle);
     ksum += ki * ko / (ki + ko) * c * c;
   }
-  cr_assert_lt(helpers_relerr(kfd, ksum), 5e-3, "finite difference %.6e, contact sum %.6e", kfd,
+  cr_assert_lt(helpers_relerr(kfd, ksum), 1e-3, "finite difference %.6e, contact sum %.6e", kfd,
                ksum);
 }
 
