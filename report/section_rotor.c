@@ -70,7 +70,7 @@ static void campbell(rp_ctx *c, const rotor_model *m, const rotor_chain_point *w
   const double xmax = top * GS_RPM_PER_RAD_S;
   const double ymax = 1.05 * fmax(wmax * GS_RPM_PER_RAD_S, xmax);
   fprintf(g, "set xlabel 'rotor speed (r/min)'\nset ylabel 'whirl frequency (c/min)'\n"
-             "set xrange [0:%.8g]\nset yrange [0:%.8g]\nset key bottom right box opaque\n"
+             "set xrange [0:%.8g]\nset yrange [0:%.8g]\nset key inside bottom right box opaque\n"
              "set grid\n", xmax, ymax);
   /* the envelope speeds (lines) and the required margin around each */
   int obj = 1;
@@ -98,13 +98,18 @@ static void campbell(rp_ctx *c, const rotor_model *m, const rotor_chain_point *w
         "title 'forward critical speed', "
         "'' index 1 using 1:($3 > 0 ? 1/0 : $2) with points pt 6 ps 1.4 lc rgb '#2e8b57' "
         "title 'backward critical speed'\n", g);
-  char cap[600];
+  char shade[96], cap[700];
+  if (req > 0.0)
+    snprintf(shade, sizeof shade, "shaded: the required separation margin (%.0f %%) around each",
+             req * 100.0);
+  else
+    snprintf(shade, sizeof shade, "no separation margin required, none shaded");
   snprintf(cap, sizeof cap,
            "Campbell diagram of the rotor on the chosen support at the envelope point of the "
            "smallest margin (%.0f N, %.0f r/min: bearing %.3g N/m in series with the GES). "
-           "Dashed red lines: the envelope speeds; shaded: the required separation margin "
-           "(%.0f %%) around each; points: the critical speeds (whirl frequency = speed).",
-           worst->load, worst->speed * GS_RPM_PER_RAD_S, worst->k_bearing, req * 100.0);
+           "Dashed red lines: the envelope speeds; %s; points: the critical speeds (whirl "
+           "frequency = speed).",
+           worst->load, worst->speed * GS_RPM_PER_RAD_S, worst->k_bearing, shade);
   rp_fig_finish(c, g, "campbell", cap);
 }
 
