@@ -5,6 +5,7 @@
 #include "optim/constraints.h"
 #include "base/units.h"
 #include "solve/qs.h"
+#include "solve/rotor_chain.h"
 
 #include "physics/geometry.h"
 #include "physics/ges.h"
@@ -15,7 +16,8 @@
 const char *con_name(int i)
 {
   static const char *const names[CON_COUNT] = {"stress", "deflection", "k_min", "k_max",
-                                               "fit", "span", "gap", "thickness"};
+                                               "fit", "span", "gap", "thickness",
+                                               "critical_speed"};
   return (i >= 0 && i < CON_COUNT) ? names[i] : "unknown";
 }
 
@@ -40,6 +42,8 @@ gs_status con_evaluate(const gs_params *p, double max_load, opt_static_fn fn, vo
   c->static_done = 0;
   c->violation = 0.0;
   c->st = (opt_static){0};
+  c->critical_margin = (double)NAN;
+  c->critical_worst = -1;
 
   /* geometry first: the static model needs phi > 0 and a beam that fits */
   double R = geometry_beam_radius(g);
@@ -65,6 +69,18 @@ gs_status con_evaluate(const gs_params *p, double max_load, opt_static_fn fn, vo
   else con_put(c, CON_DEFLECTION, 1.0);
   if (d->k_min > 0.0) con_put(c, CON_K_MIN, 1.0 - c->st.k_radial / d->k_min);
   if (d->k_max > 0.0) con_put(c, CON_K_MAX, c->st.k_radial / d->k_max - 1.0);
+  if (d->critical_speed_margin > 0.0 && p->rotor.mass > 0.0) {
+    /* the GES damping of the chain, scaled to the static evaluator's k
+     * (c_g = 2 zeta sqrt(k m_o) grows as sqrt(k)) */
+    double k_ges, c_ges;
+    st = rotor_chain_ges(p, &k_ges, &c_ges, err);
+    if (st != GS_OK) return st;
+    if (k_ges > 0.0) c_ges *= sqrt(c->st.k_radial / k_ges);
+    st = rotor_chain_worst_margin(p, c->st.k_radial, c_ges, &c->critical_margin,
+                                  &c->critical_worst, err);
+    if (st != GS_OK) return st;
+    con_put(c, CON_CRITICAL, 1.0 - fmin(c->critical_margin, 10.0) / d->critical_speed_margin);
+  }
   return GS_OK;
 }
 
@@ -170,6 +186,13 @@ int con_describe(const gs_params *p, double max_load, const con_values *c, int i
     d->unit = "mm", d->value = g->beam_thickness * 1e3, d->limit = dp->min_thickness * 1e3,
     d->upper = 0;
     break;
+  case CON_CRITICAL:
+    d->requirement = "separation of every forward critical speed from every envelope speed >= "
+                     "design.critical_speed_margin_pct (API 684)";
+    d->unit = "%", d->value = c->critical_margin * 100.0,
+    d->limit = dp->critical_speed_margin * 100.0, d->upper = 0;
+    stat = 2;
+    break;
   case CON_COUNT: return 0;
   }
   d->pass = i == CON_SPAN ? c->g[i] < 0.0 : c->g[i] <= 0.0;
@@ -177,7 +200,10 @@ int con_describe(const gs_params *p, double max_load, const con_values *c, int i
                                         fabs(d->limit)
                                   : -100.0 * c->g[i];
   d->active = !(d->margin_pct >= CON_ACTIVE_PCT);
-  if (stat)
+  if (stat == 2)
+    snprintf(d->load_case, sizeof d->load_case, "rigid rotor on the stiffness chain (bearing at "
+             "each envelope point in series with the GES)");
+  else if (stat)
     snprintf(d->load_case, sizeof d->load_case, "static, F_r = %.6g N (largest envelope load), "
              "%.6g r/min, %d slices", max_load, p->operating.speed * 30.0 / GS_PI, p->model.slices);
   else

@@ -171,9 +171,12 @@ static int has_simulation(const rp_ctx *c)
 
 static int has_slices(const rp_ctx *c) { return has_simulation(c) || c->have_params; }
 
+static int has_rotor(const rp_ctx *c) { return c->have_params && c->p.rotor.mass > 0.0; }
+
 static const rp_section sections[] = {
   {"summary", "summary", "Summary", has_always, rp_section_summary},
   {"design", "design", "Design", has_always, rp_section_design},
+  {"rotor", "rotor", "Rotor critical speeds", has_rotor, rp_section_rotor},
   {"optimisation", "optimisation", "Optimisation", has_optimise, rp_section_optimise},
   {"sweep", "sweep", "Parameter sweep", has_sweep, rp_section_sweep},
   {"envelope", "envelope", "Envelope map", has_envelope, rp_section_envelope},
