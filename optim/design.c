@@ -62,9 +62,14 @@ gs_status design_space_init(const gs_params *p, opt_space *s, gs_error *err)
   s->start.alpha = p->ges.transition_angle;
   s->nfree = 0;
   for (int v = 0; v < OPT_NVAR; v++) {
-    if (!s->fixed[v] && s->lo[v] == s->hi[v]) s->fixed[v] = 1;
     if (s->fixed[v]) continue;
+    /* equal bounds fix the variable at the bound, not at the config's
+     * ges.* value: clamped first, then marked fixed */
     design_set(&s->start, v, clampd(design_get(&s->start, v), s->lo[v], s->hi[v]));
+    if (s->lo[v] == s->hi[v]) {
+      s->fixed[v] = 1;
+      continue;
+    }
     s->free_var[s->nfree++] = v;
   }
   return GS_OK;

@@ -20,9 +20,9 @@
  * Bounds come from design_params; min_thickness and min_gap (manufacturing
  * minima) are simple bounds, so they are folded into the lower bounds of H
  * and H' here (and still reported as constraints).  A variable is fixed when
- * its fix_ flag is set or its bounds coincide; a fixed variable keeps the
- * base config's value (p->ges), a free one starts from it, clamped into its
- * bounds.
+ * its fix_ flag is set (it keeps the base config's value, p->ges) or its
+ * bounds coincide (it is held at that bound); a free one starts from
+ * p->ges, clamped into its bounds.
  */
 #ifndef GS_DESIGN_H
 #define GS_DESIGN_H

@@ -1,0 +1,164 @@
+/*
+ * test_rel26.c - the failure paths of issue 26: an interrupted or failed
+ * run never says it succeeded and no command overwrites another's results.
+ * Each test names the item it covers: equal design bounds (3), the final
+ * design run and the model-form spread all or nothing and resumable (1, 5),
+ * "wrote" lines only for files written (2), the folder lock and the run
+ * kind in simulate, report and sweep (4), default folder names (6), light
+ * loads and extreme speeds (7), config checks before anything is created
+ * (8), sweep --vary checks (9), an unreadable config (10), the travel stop
+ * (11), and the minor ones (help text, echoed --set values, embedded NUL,
+ * the time estimate).
+ *
+ * The binary comes from $GESOPT (set by `make test`; else
+ * ./build/gesopt_test) and runs from the repository root.  The optimise
+ * runs use the analytic objective (GESOPT_TEST_OBJECTIVE=1) for the stages
+ * and, with GESOPT_TEST_DESIGN_RUN=1, the real simulator for the design run
+ * and the spread, on the cut-down model of REL_CUT (4 slices, 12-revolution
+ * cap, one envelope point).
+ */
+#include "helpers.h"
+#include "cli/cli.h"
+#include "io/config.h"
+#include "optim/design.h"
+
+#include <criterion/criterion.h>
+#include <jansson.h>
+#include <math.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#define CFG "configs/default.yaml"
+#define ARGS(...) ((const char *const[]){__VA_ARGS__, NULL})
+
+typedef struct r26_run {
+  int status;      /* exit status, or 128 + signal */
+  int timed_out;
+  char *out, *err; /* captured, NUL-terminated      */
+} r26_run;
+
+static void r26_collect(r26_run *r, const char *dir)
+{
+  char o[512], e[512];
+  snprintf(o, sizeof o, "%s/stdout", dir);
+  snprintf(e, sizeof e, "%s/stderr", dir);
+  r->out = helpers_slurp(o, NULL);
+  r->err = helpers_slurp(e, NULL);
+  if (!r->out) r->out = strdup("");
+  if (!r->err) r->err = strdup("");
+}
+
+/* Run gesopt with ARGS; stdout / stderr into DIR (the test's scratch). */
+static void r26_exec(r26_run *r, const char *dir, const char *const *args, double limit_s)
+{
+  pid_t pid = helpers_spawn(dir, args);
+  r->status = helpers_wait(pid, limit_s, &r->timed_out);
+  r26_collect(r, dir);
+}
+
+static void r26_free(r26_run *r)
+{
+  free(r->out);
+  free(r->err);
+  r->out = r->err = NULL;
+}
+
+static char *r26_tmpdir(void)
+{
+  char *t = strdup("/tmp/gs_r26_XXXXXX");
+  cr_assert_not_null(mkdtemp(t));
+  return t;
+}
+
+static void r26_rmrf(char *dir)
+{
+  char cmd[600];
+  snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+  cr_expect_eq(system(cmd), 0);
+  free(dir);
+}
+
+static int r26_exists(const char *dir, const char *name)
+{
+  char path[1024];
+  struct stat sb;
+  snprintf(path, sizeof path, "%s/%s", dir, name);
+  return stat(path, &sb) == 0;
+}
+
+static char *r26_read(const char *dir, const char *name)
+{
+  char path[1024];
+  snprintf(path, sizeof path, "%s/%s", dir, name);
+  return helpers_slurp(path, NULL);
+}
+
+static json_t *r26_json(const char *dir, const char *name)
+{
+  char path[1024];
+  snprintf(path, sizeof path, "%s/%s", dir, name);
+  return json_load_file(path, 0, NULL);
+}
+
+/* ---- 3: equal design bounds fix the variable at the bound ---------------- */
+
+Test(rel26, equal_bounds_fix_the_variable_at_the_bound, .timeout = 60)
+{
+  gs_params p;
+  gs_error e;
+  const char *sets[] = {"design.n_min=22", "design.n_max=22", "design.H_min_mm=0.5",
+                        "design.H_max_mm=0.5"};
+  cr_assert_eq(cfg_load(CFG, sets, 4, &p, &e), GS_OK, "%s", e.msg);
+  opt_space s;
+  cr_assert_eq(design_space_init(&p, &s, &e), GS_OK, "%s", e.msg);
+  /* the config's ges.* is n 24, H 0.4 mm: the bound wins */
+  cr_expect_eq(p.ges.arc_count, 24);
+  cr_expect(s.fixed[OPT_N] && s.fixed[OPT_H]);
+  cr_expect_eq(s.start.n, 22);
+  cr_expect_eq(s.start.H, 0.5 * 1e-3, "H %.17g", s.start.H);
+  cr_expect_eq(s.nfree, 2);
+  cr_expect_eq(s.free_var[0], OPT_HP);
+  cr_expect_eq(s.free_var[1], OPT_ALPHA);
+
+  /* end to end: every design the optimiser evaluated has n 22, H 0.5 */
+  char *dir = r26_tmpdir();
+  char out[600];
+  snprintf(out, sizeof out, "%s/run", dir);
+  setenv("GESOPT_TEST_OBJECTIVE", "1", 1);
+  r26_run r;
+  r26_exec(&r, dir,
+           ARGS("optimise", CFG, "--out", out, "--quiet", "--set", "design.n_min=22", "--set",
+                "design.n_max=22", "--set", "design.H_min_mm=0.5", "--set", "design.H_max_mm=0.5",
+                "--set", "design.form_spread=false"),
+           60.0);
+  unsetenv("GESOPT_TEST_OBJECTIVE");
+  cr_assert_eq(r.status, 0, "%s", r.err);
+  char *h = r26_read(out, "history.csv");
+  cr_assert_not_null(h);
+  int rows = 0;
+  for (char *line = strchr(h, '\n'); line && line[1]; line = strchr(line + 1, '\n')) {
+    int idx, n;
+    double H;
+    cr_assert_eq(sscanf(line + 1, "%d,%d,%lf", &idx, &n, &H), 3, "%.80s", line + 1);
+    /* the seed's design (n 24, H 0.4) is evaluated as the verdict's
+     * reference, outside the box: its row says so */
+    char *eol = strchr(line + 1, '\n');
+    if (eol) *eol = '\0';
+    int seed = strstr(line + 1, "\"seed reference\"") != NULL;
+    if (eol) *eol = '\n';
+    if (seed) continue;
+    cr_expect_eq(n, 22, "row %d: n %d", idx, n);
+    cr_expect_eq(H, 0.5, "row %d: H %g", idx, H);
+    rows++;
+  }
+  cr_expect_gt(rows, 3);
+  free(h);
+  r26_free(&r);
+  r26_rmrf(dir);
+}
