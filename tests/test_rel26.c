@@ -162,3 +162,23 @@ Test(rel26, equal_bounds_fix_the_variable_at_the_bound, .timeout = 60)
   r26_free(&r);
   r26_rmrf(dir);
 }
+
+/* ---- 6: default folder names stay inside runs/ ----------------------------- */
+
+Test(rel26, default_folder_is_sanitised, .timeout = 10)
+{
+  char out[512];
+  cli_default_out("configs/default.yaml", out, sizeof out);
+  cr_expect_str_eq(out, "runs/default");
+  /* "...yaml": the stem ".." named the current folder */
+  cli_default_out("...yaml", out, sizeof out);
+  cr_expect_str_eq(out, "runs/__");
+  cli_default_out("/tmp/..yaml", out, sizeof out);
+  cr_expect_str_eq(out, "runs/_");
+  cli_default_out("a b;c$(x).yaml", out, sizeof out);
+  cr_expect_str_eq(out, "runs/a_b_c__x_");
+  cli_default_out(".hidden.yaml", out, sizeof out);
+  cr_expect_str_eq(out, "runs/_hidden");
+  cli_default_out("dir/", out, sizeof out);
+  cr_expect_str_eq(out, "runs/run");
+}

@@ -38,6 +38,7 @@
 #include "optim/par.h"
 #include "solve/sim_limits.h"
 
+#include <ctype.h>
 #include <errno.h>
 #include <getopt.h>
 #include <math.h>
@@ -271,6 +272,22 @@ int cli_prepare_out(const char *cmd, const char *dir)
   if (strncmp(why, dir, dl) == 0 && strncmp(why + dl, ": ", 2) == 0) why += dl + 2;
   fprintf(stderr, "gesopt %s: --out %s: %s\n", cmd, dir, why);
   return 2;
+}
+
+void cli_default_out(const char *file, char *out, size_t len)
+{
+  const char *base = strrchr(file, '/');
+  base = base ? base + 1 : file;
+  char stem[256];
+  snprintf(stem, sizeof stem, "%s", base);
+  char *dot = strrchr(stem, '.');
+  if (dot && dot != stem) *dot = '\0';
+  /* one plain name inside runs/: a leading dot ("..", a hidden name)
+   * and anything but letters, digits and "._+-" become '_' */
+  for (char *c = stem; *c; c++)
+    if (!isalnum((unsigned char)*c) && !strchr("._+-", *c)) *c = '_';
+  for (char *c = stem; *c == '.'; c++) *c = '_';
+  snprintf(out, len, "runs/%s", stem[0] ? stem : "run");
 }
 
 int cli_parse_support_choice(const char *cmd, const char *arg, support_kind *support, int *both)

@@ -85,6 +85,12 @@ int cli_check(const char *cmd, const gs_params *p);
  * An unusable DIR is bad usage: "gesopt CMD: --out DIR: why", returns 2. */
 int cli_prepare_out(const char *cmd, const char *dir);
 
+/* optimise's default run folder for config FILE: runs/<file name without
+ * its extension>, the name made safe: a leading dot (so "..." or ".." never
+ * names runs/ itself or its parent) and every character but letters,
+ * digits and "._+-" become '_'; an empty name becomes "run". */
+void cli_default_out(const char *file, char *out, size_t len);
+
 /* --support with the choices of one command: "rigid" | "ges", and "both"
  * when both != NULL (*both set to 1 for it, else 0).  The message lists
  * exactly the command's choices.  0 ok, 2 after printing. */

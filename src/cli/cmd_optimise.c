@@ -252,17 +252,6 @@ static void on_progress(void *ctx, const opt_progress *p)
                       known ? p->sec_per_eval : (double)NAN, known ? p->time_left_s : (double)NAN, tail);
 }
 
-static void default_out(const char *file, char *out, size_t len)
-{
-  const char *base = strrchr(file, '/');
-  base = base ? base + 1 : file;
-  char stem[256];
-  snprintf(stem, sizeof stem, "%s", base);
-  char *dot = strrchr(stem, '.');
-  if (dot && dot != stem) *dot = '\0';
-  snprintf(out, len, "runs/%s", stem);
-}
-
 /* The options of one optimisation (optimise_parse). */
 typedef struct optimise_req {
   cli_common c;    /* FILE and --set                       */
@@ -349,7 +338,7 @@ static int optimise_open(const optimise_req *q, int argc, char **argv, int size,
 {
   char path[1200];
   if (q->out) snprintf(o->dir, sizeof o->dir, "%s", q->out);
-  else default_out(q->c.file, o->dir, sizeof o->dir);
+  else cli_default_out(q->c.file, o->dir, sizeof o->dir);
   /* a resume of nothing creates no folder */
   snprintf(path, sizeof path, "%s/store.sqlite", o->dir);
   if (q->resume && access(path, F_OK) != 0) {
