@@ -182,3 +182,33 @@ Test(rel26, default_folder_is_sanitised, .timeout = 10)
   cli_default_out("dir/", out, sizeof out);
   cr_expect_str_eq(out, "runs/run");
 }
+
+/* ---- 10: an unreadable config gives one error: the file and why ------------ */
+
+Test(rel26, unreadable_config_one_error, .timeout = 30)
+{
+  char *dir = r26_tmpdir();
+  static const struct {
+    const char *file, *why;
+  } cases[] = {
+    {"/nonexistent.yaml", "gesopt config: /nonexistent.yaml: cannot read: No such file or directory\n"},
+    {"/tmp", "gesopt config: /tmp: cannot read: Is a directory\n"},
+    {"/dev/zero", "gesopt config: /dev/zero: not a regular file (a character device)\n"},
+  };
+  for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+    r26_run r;
+    r26_exec(&r, dir, ARGS("config", cases[i].file), 20.0);
+    cr_expect_eq(r.status, 2, "%s: %d", cases[i].file, r.status);
+    cr_expect_str_eq(r.err, cases[i].why);
+    cr_expect_str_eq(r.out, "");
+    r26_free(&r);
+  }
+  /* the same through simulate's loader (with a --set) */
+  r26_run r;
+  r26_exec(&r, dir, ARGS("simulate", "/nonexistent.yaml", "--set", "model.slices=4"), 20.0);
+  cr_expect_eq(r.status, 2);
+  cr_expect_str_eq(r.err, "gesopt simulate: /nonexistent.yaml: cannot read: No such file or "
+                          "directory\n");
+  r26_free(&r);
+  r26_rmrf(dir);
+}

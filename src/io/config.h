@@ -26,8 +26,9 @@ void cfg_defaults(gs_params *p);
 
 /* Load a YAML file over the defaults, then apply the `dotted.key=value`
  * overrides in sets[0..nsets-1] (validated the same way; errors name the
- * option), then check physical consistency.  On error p is left unspecified
- * and err lists every problem found. */
+ * option), then check physical consistency.  On error err lists every
+ * problem found; p holds the built-in defaults when the file cannot be read
+ * (one error: the file and why), else whatever was read. */
 gs_status cfg_load(const char *path, const char *const *sets, int nsets,
                    gs_params *p, gs_error *err);
 

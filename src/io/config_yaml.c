@@ -800,6 +800,9 @@ gs_status cfg_load(const char *path, const char *const *sets, int nsets, gs_para
                    gs_error *err)
 {
   gs_error_clear(err);
+  /* *p is defined whatever fails: a file that cannot be read leaves the
+   * defaults, so no check that follows reports on unset values */
+  cfg_defaults(p);
   gs_status st = GS_OK;
   char *buf = NULL;
   size_t len = 0, cap = 0;
