@@ -111,6 +111,33 @@ static gs_status parse_alg(const char *name, const char *what, nlopt_algorithm *
   return GS_OK;
 }
 
+/* The NLopt algorithms of design d: design.algorithm (default by the
+ * strategy) and design.local_algorithm, which must be a local one. */
+static gs_status choose_algs(const design_params *d, nlopt_algorithm *alg,
+                             nlopt_algorithm *local_alg, gs_error *err)
+{
+  const char *name = d->algorithm[0] ? d->algorithm
+                                     : (d->strategy == INT_GLOBAL ? "GN_DIRECT_L" : "LN_SBPLX");
+  const char *local = d->local_algorithm[0] ? d->local_algorithm : "LN_SBPLX";
+  gs_status st = parse_alg(name, "algorithm", alg, err);
+  if (st == GS_OK) st = parse_alg(local, "local_algorithm", local_alg, err);
+  if (st == GS_OK && strncmp(local, "G", 1) == 0)
+    st = gs_error_set(err, GS_EINPUT,
+                      "design.local_algorithm: '%s' is not a local algorithm (an LN_* one, "
+                      "e.g. LN_BOBYQA or LN_SBPLX)",
+                      local);
+  return st;
+}
+
+gs_status opt_check_params(const gs_params *p, gs_error *err)
+{
+  opt_space sp;
+  gs_status st = design_space_init(p, &sp, err);
+  nlopt_algorithm a, l;
+  if (st == GS_OK) st = choose_algs(&p->design, &a, &l, err);
+  return st;
+}
+
 gs_status opt_create(const opt_setup *s, opt_run **out, gs_error *err)
 {
   gs_status st = GS_OK;
@@ -129,17 +156,8 @@ gs_status opt_create(const opt_setup *s, opt_run **out, gs_error *err)
   }
   st = design_space_init(&o->base, &o->space, err);
   if (st != GS_OK) goto cleanup;
-  const char *alg = d->algorithm[0] ? d->algorithm
-                                    : (d->strategy == INT_GLOBAL ? "GN_DIRECT_L" : "LN_SBPLX");
-  const char *local = d->local_algorithm[0] ? d->local_algorithm : "LN_SBPLX";
-  st = parse_alg(alg, "algorithm", &o->alg, err);
-  if (st == GS_OK) st = parse_alg(local, "local_algorithm", &o->local_alg, err);
+  st = choose_algs(d, &o->alg, &o->local_alg, err);
   if (st != GS_OK) goto cleanup;
-  if (strncmp(local, "G", 1) == 0) {
-    st = gs_error_set(err, GS_EINPUT, "design.local_algorithm: '%s' is not a local algorithm",
-                      local);
-    goto cleanup;
-  }
 
   /* envelope */
   const envelope_params *env = &o->base.envelope;

@@ -156,6 +156,12 @@ typedef struct opt_run opt_run;
 /* Validate the design space, algorithm names and envelope; allocate.
  * GS_EINPUT for bad settings. */
 gs_status opt_create(const opt_setup *s, opt_run **out, gs_error *err);
+
+/* The design section's checks of opt_create without a run: the design
+ * box (design_space_init) and the NLopt algorithms (known, derivative-free,
+ * the local one local).  GS_EINPUT naming the key; for a command to refuse
+ * a config before it creates anything on disk. */
+gs_status opt_check_params(const gs_params *p, gs_error *err);
 void opt_destroy(opt_run *o);
 
 /* Run the optimisation.  GS_OK at a normal end (budget, tolerance),

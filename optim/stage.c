@@ -108,6 +108,35 @@ static gs_status open_store(stage_run *r, int which, opt_store **out, gs_error *
   return st;
 }
 
+/* The values of free variable j in the full-factorial screening grid. */
+static int space_grid_levels(const opt_space *sp, const design_params *dp, int j)
+{
+  if (sp->free_var[j] == OPT_N) {
+    int N = (int)(sp->hi[OPT_N] - sp->lo[OPT_N]) + 1;
+    return dp->grid_levels_n > 0 && dp->grid_levels_n < N ? dp->grid_levels_n : N;
+  }
+  return dp->grid_levels >= 2 ? dp->grid_levels : 2;
+}
+
+gs_status stage_check_params(const gs_params *p, gs_error *err)
+{
+  gs_status st = opt_check_params(p, err);
+  const design_params *d = &p->design;
+  if (st == GS_OK && d->confirm_count > STAGE_MAX_CONFIRM)
+    st = gs_error_set(err, GS_EINPUT, "design.confirm_count: %d (at most %d)", d->confirm_count,
+                      STAGE_MAX_CONFIRM);
+  opt_space sp;
+  if (st == GS_OK && d->screen_grid && design_space_init(p, &sp, err) == GS_OK) {
+    /* the full-factorial screening's size, as grid_levels counts it */
+    double c = 1.0;
+    for (int j = 0; j < sp.nfree; j++) c *= space_grid_levels(&sp, d, j);
+    if (c > 100000.0)
+      st = gs_error_set(err, GS_EINPUT, "design.screen_sample grid: %.0f designs (at most "
+                        "100000)", c);
+  }
+  return st;
+}
+
 gs_status stage_create(const stage_setup *s, stage_run **out, gs_error *err)
 {
   *out = NULL;
@@ -126,11 +155,8 @@ gs_status stage_create(const stage_setup *s, stage_run **out, gs_error *err)
   *r->base = *s->base;
   r->s.base = r->base;
   const design_params *d = &r->base->design;
-  if (d->confirm_count > STAGE_MAX_CONFIRM) {
-    st = gs_error_set(err, GS_EINPUT, "design.confirm_count: %d (at most %d)", d->confirm_count,
-                      STAGE_MAX_CONFIRM);
-    goto cleanup;
-  }
+  st = stage_check_params(r->base, err);
+  if (st != GS_OK) goto cleanup;
   r->fid[RUN_SCREEN].slices = d->screen_slices;
   r->fid[RUN_SCREEN].measure_revolutions = d->screen_measure_revolutions;
   r->fid[RUN_SCREEN].max_revolutions = d->screen_max_revolutions;
@@ -256,13 +282,7 @@ static int gather(const stage_run *r, double *x, double *y, int *row_rec)
 /* Levels of free variable j of the grid (design.screen_sample: grid). */
 static int grid_levels(const stage_run *r, int j)
 {
-  const opt_space *sp = &r->space;
-  const design_params *dp = &r->base->design;
-  if (sp->free_var[j] == OPT_N) {
-    int N = (int)(sp->hi[OPT_N] - sp->lo[OPT_N]) + 1;
-    return dp->grid_levels_n > 0 && dp->grid_levels_n < N ? dp->grid_levels_n : N;
-  }
-  return dp->grid_levels >= 2 ? dp->grid_levels : 2;
+  return space_grid_levels(&r->space, &r->base->design, j);
 }
 
 /* The full-factorial grid in unit coordinates (the last free variable

@@ -225,6 +225,10 @@ typedef struct stage_result {
 typedef struct stage_run stage_run;
 
 gs_status stage_create(const stage_setup *s, stage_run **out, gs_error *err);
+
+/* opt_check_params and the staged budget (design.confirm_count at most
+ * STAGE_MAX_CONFIRM): what stage_create refuses, without a run. */
+gs_status stage_check_params(const gs_params *p, gs_error *err);
 void stage_destroy(stage_run *r);
 
 /* Run the stages.  GS_OK at the end, GS_EINTR when cancelled (resumable:

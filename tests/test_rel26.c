@@ -212,3 +212,46 @@ Test(rel26, unreadable_config_one_error, .timeout = 30)
   r26_free(&r);
   r26_rmrf(dir);
 }
+
+/* ---- 8: config checks run before anything is created on disk --------------- */
+
+Test(rel26, config_errors_before_anything_on_disk, .timeout = 60)
+{
+  char *dir = r26_tmpdir();
+  r26_run r;
+  /* gesopt config refuses what the optimiser would */
+  r26_exec(&r, dir, ARGS("config", CFG, "--set", "design.algorithm=LN_NOPE"), 20.0);
+  cr_expect_eq(r.status, 2);
+  cr_expect_not_null(strstr(r.err, "design.algorithm: unknown NLopt algorithm 'LN_NOPE'"), "%s",
+                     r.err);
+  r26_free(&r);
+  r26_exec(&r, dir, ARGS("config", CFG, "--set", "design.local_algorithm=GN_DIRECT_L"), 20.0);
+  cr_expect_eq(r.status, 2);
+  cr_expect_not_null(strstr(r.err, "design.local_algorithm: 'GN_DIRECT_L' is not a local"), "%s",
+                     r.err);
+  r26_free(&r);
+  r26_exec(&r, dir, ARGS("config", CFG, "--set", "design.screen_sample=grid", "--set",
+                         "design.grid_levels=20"), 20.0);
+  cr_expect_eq(r.status, 2);
+  /* 17 values of n x 20^3 = 136000 */
+  cr_expect_not_null(strstr(r.err, "grid: 136000 designs (at most 100000)"), "%s", r.err);
+  r26_free(&r);
+
+  /* optimise: refused with nothing created, and the corrected rerun runs */
+  char out[600];
+  snprintf(out, sizeof out, "%s/run", dir);
+  setenv("GESOPT_TEST_OBJECTIVE", "1", 1);
+  r26_exec(&r, dir, ARGS("optimise", CFG, "--out", out, "--quiet", "--set",
+                         "design.algorithm=LN_NOPE"), 20.0);
+  cr_expect_eq(r.status, 2);
+  struct stat sb;
+  cr_expect_neq(stat(out, &sb), 0, "%s was created", out);
+  r26_free(&r);
+  r26_exec(&r, dir, ARGS("optimise", CFG, "--out", out, "--quiet", "--set",
+                         "design.form_spread=false"), 60.0);
+  unsetenv("GESOPT_TEST_OBJECTIVE");
+  cr_expect_eq(r.status, 0, "%s", r.err);
+  cr_expect(r26_exists(out, "best.json"));
+  r26_free(&r);
+  r26_rmrf(dir);
+}

@@ -36,6 +36,7 @@
 #include "base/alloc.h"
 #include "io/fileio.h"
 #include "optim/par.h"
+#include "optim/stage.h"
 #include "solve/sim_limits.h"
 
 #include <ctype.h>
@@ -111,6 +112,9 @@ int cli_load(const char *cmd, const cli_common *c, gs_params *p)
     return cli_report(cmd, &err);
   }
   if (cfg_check_plausible(p, &err) != GS_OK) return cli_report(cmd, &err);
+  /* the design section as the optimiser would refuse it (algorithms,
+   * bounds, budgets), before any command creates anything on disk */
+  if (stage_check_params(p, &err) != GS_OK) return cli_report(cmd, &err);
   /* the design on its decimal grid (optim/design.h), as every study and
    * the optimiser build it: one design, one set of doubles, one trajectory */
   design_quantise_params(p);
