@@ -149,6 +149,12 @@ gs_status study_parse_numbers(const char *option, const char *arg, double *v, in
 
 /* Number of grid points (product of the axis counts); GS_EINPUT when it
  * exceeds limit. */
+/* The axes of one sweep as a whole: no key varied twice (only the last
+ * would be simulated), and every key one a simulation reads: design.*
+ * (the optimiser's settings) and envelope.* (the optimiser's duty points)
+ * are not.  GS_EINPUT naming the --vary. */
+gs_status study_check_axes(const study_axis *ax, int naxes, gs_error *err);
+
 gs_status study_grid_count(const study_axis *ax, int naxes, long limit, long *count,
                            gs_error *err);
 

@@ -155,6 +155,23 @@ gs_status study_parse_numbers(const char *option, const char *arg, double *v, in
   return GS_OK;
 }
 
+gs_status study_check_axes(const study_axis *ax, int naxes, gs_error *err)
+{
+  gs_error_clear(err);
+  for (int i = 0; i < naxes; i++) {
+    for (int j = 0; j < i; j++)
+      if (strcmp(ax[i].key, ax[j].key) == 0)
+        gs_error_add(err, GS_EINPUT, "--vary %s: the key is varied twice (--vary %d and %d); "
+                     "give its values in one --vary", ax[i].key, j + 1, i + 1);
+    if (strncmp(ax[i].key, "design.", 7) == 0 || strncmp(ax[i].key, "envelope.", 9) == 0)
+      gs_error_add(err, GS_EINPUT, "--vary %s: no simulation reads %s.* (the optimiser's "
+                   "settings); vary a key of the model or the operating point (e.g. "
+                   "ges.beam_thickness_mm, operating.speed_rpm)", ax[i].key,
+                   ax[i].key[0] == 'd' ? "design" : "envelope");
+  }
+  return err ? err->code : GS_OK;
+}
+
 gs_status study_grid_count(const study_axis *ax, int naxes, long limit, long *count,
                            gs_error *err)
 {

@@ -255,3 +255,43 @@ Test(rel26, config_errors_before_anything_on_disk, .timeout = 60)
   r26_free(&r);
   r26_rmrf(dir);
 }
+
+/* ---- 9: the sweep refuses a key varied twice and a key no simulation reads - */
+
+Test(rel26, sweep_vary_checks, .timeout = 60)
+{
+  char *dir = r26_tmpdir();
+  char out[600];
+  snprintf(out, sizeof out, "%s/sweep", dir);
+  setenv("GESOPT_TEST_OBJECTIVE", "1", 1);
+  r26_run r;
+  r26_exec(&r, dir, ARGS("sweep", CFG, "--out", out, "--quiet", "--vary", "ges.arc_count=24",
+                         "--vary", "ges.arc_count=25"), 20.0);
+  cr_expect_eq(r.status, 2, "%s", r.err);
+  cr_expect_not_null(strstr(r.err, "--vary ges.arc_count: the key is varied twice (--vary 1 and "
+                                   "2)"), "%s", r.err);
+  struct stat sb;
+  cr_expect_neq(stat(out, &sb), 0, "%s was created", out);
+  r26_free(&r);
+  r26_exec(&r, dir, ARGS("sweep", CFG, "--out", out, "--quiet", "--vary", "design.n_min=10,12"),
+           20.0);
+  cr_expect_eq(r.status, 2, "%s", r.err);
+  cr_expect_not_null(strstr(r.err, "--vary design.n_min: no simulation reads design.*"), "%s",
+                     r.err);
+  cr_expect_neq(stat(out, &sb), 0, "%s was created", out);
+  r26_free(&r);
+  /* two different keys still run: 2 x 2 points */
+  r26_exec(&r, dir, ARGS("sweep", CFG, "--out", out, "--quiet", "--support", "ges", "--vary",
+                         "ges.arc_count=24,25", "--vary", "ges.beam_thickness_mm=0.4,0.5"),
+           60.0);
+  unsetenv("GESOPT_TEST_OBJECTIVE");
+  cr_expect_eq(r.status, 0, "%s", r.err);
+  char *csv = r26_read(out, "sweep.csv");
+  cr_assert_not_null(csv);
+  int lines = 0;
+  for (const char *c = csv; *c; c++) lines += *c == '\n';
+  cr_expect_eq(lines, 5, "%s", csv); /* header + 4 points */
+  free(csv);
+  r26_free(&r);
+  r26_rmrf(dir);
+}

@@ -113,6 +113,7 @@ static int sweep_run(const sweep_req *q, int *argc, char ***argv, sweep_out *o)
   for (int i = 0; i < q->nvary && rc == 0; i++)
     if (study_parse_vary(q->vary[i], &o->ax[i], &err) != GS_OK) rc = cli_report("sweep", &err);
   if (rc) return rc;
+  if (study_check_axes(o->ax, q->nvary, &err) != GS_OK) return cli_report("sweep", &err);
   if ((rc = cli_load("sweep", &q->c, o->p)) != 0) return rc;
   /* a bad value is bad usage: told before the run folder is made */
   if (study_sweep_check(o->p, o->ax, q->nvary, &err) != GS_OK) return cli_report("sweep", &err);
