@@ -99,6 +99,20 @@ void rp_section_simulation(rp_ctx *c)
       fprintf(h, "<tr><th>steady</th><td colspan=\"2\">%s</td></tr>\n", json_is_true(sj) ? "yes" : "no");
       for (size_t k = 0; k < sizeof keys / sizeof keys[0]; k++)
         rp_kv_row(h, keys[k][1], keys[k][2], rp_jget(s, keys[k][0]), "%.6g");
+      /* the travel stop: a design resting on it is not a spring support */
+      const json_t *ts = json_object_get(s, "travel_stop_contact");
+      if (json_is_boolean(ts)) {
+        double cl = rp_jget(s, "groove_closing_max_um"), gap = rp_jget(s, "groove_gap_um");
+        fputs("<tr><th>travel stop</th><td colspan=\"2\">", h);
+        if (json_is_true(ts))
+          fprintf(h, "<b>contact</b>: the largest groove closing %.1f um exceeds H' = %.1f um; "
+                     "the stop, not the beams, carries the load", cl, gap);
+        else if (isfinite(cl))
+          fprintf(h, "no contact (largest groove closing %.1f um, H' = %.1f um)", cl, gap);
+        else
+          fputs("no contact", h);
+        fputs("</td></tr>\n", h);
+      }
       const json_t *re = json_object_get(s, "reason");
       if (json_is_string(re)) {
         fputs("<tr><th>reason</th><td colspan=\"2\">", h);

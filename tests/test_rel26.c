@@ -106,6 +106,25 @@ static json_t *r26_json(const char *dir, const char *name)
   return json_load_file(path, 0, NULL);
 }
 
+/* The cut-down config of the issue: one envelope point, 4 slices, a
+ * 12-revolution cap and a 2-revolution window; a small staged budget. */
+static const char REL_CUT[] =
+    "model:\n  slices: 4\n"
+    "steady:\n  max_revolutions: 12\n  measure_revolutions: 2\n"
+    "envelope:\n  points:\n    - {radial_load_N: 1000, speed_rpm: 10000, weight: 1}\n"
+    "design:\n  n_min: 20\n  n_max: 23\n  screen_designs: 4\n  search_designs: 2\n"
+    "  confirm_count: 1\n  confirm_measure_revolutions: 2\n";
+
+/* DIR/cut.yaml with REL_CUT; its path in path. */
+static void r26_cut(const char *dir, char *path, size_t len)
+{
+  snprintf(path, len, "%s/cut.yaml", dir);
+  FILE *f = fopen(path, "w");
+  cr_assert_not_null(f);
+  fputs(REL_CUT, f);
+  cr_assert_eq(fclose(f), 0);
+}
+
 /* ---- 3: equal design bounds fix the variable at the bound ---------------- */
 
 Test(rel26, equal_bounds_fix_the_variable_at_the_bound, .timeout = 60)
@@ -292,6 +311,51 @@ Test(rel26, sweep_vary_checks, .timeout = 60)
   for (const char *c = csv; *c; c++) lines += *c == '\n';
   cr_expect_eq(lines, 5, "%s", csv); /* header + 4 points */
   free(csv);
+  r26_free(&r);
+  r26_rmrf(dir);
+}
+
+/* ---- 11: contact with the travel stop is reported ------------------------- */
+
+Test(rel26, travel_stop_contact_is_reported, .timeout = 120)
+{
+  char *dir = r26_tmpdir();
+  char cut[600], out[600];
+  r26_cut(dir, cut, sizeof cut);
+  snprintf(out, sizeof out, "%s/sim", dir);
+  r26_run r;
+  /* n = 4 beams at 1000 N: the groove closes (stop stiffness 1e9 N/m) */
+  r26_exec(&r, dir, ARGS("simulate", cut, "--quiet", "--set", "ges.arc_count=4", "--out", out),
+           100.0);
+  cr_expect_eq(r.status, 0, "%s", r.err);
+  cr_expect_not_null(strstr(r.err, "ges: warning: the design rests on its travel stop"), "%s",
+                     r.err);
+  json_t *s = r26_json(out, "ges/summary.json");
+  cr_assert_not_null(s);
+  cr_expect(json_is_true(json_object_get(s, "travel_stop_contact")));
+  double cl = json_real_value(json_object_get(s, "groove_closing_max_um"));
+  double gap = json_real_value(json_object_get(s, "groove_gap_um"));
+  cr_expect_eq(gap, 1200.0, "H' %g um", gap); /* ges.groove_gap_mm 1.2 */
+  /* past H' by about F_r / k_stop = 1000 N / 1e9 N/m = 1 um, not more
+   * than a few (the stop is stiff: it is what carries the load) */
+  cr_expect(cl > gap && cl < gap + 5.0, "closing %g um, H' %g um", cl, gap);
+  json_decref(s);
+  char *html = r26_read(out, "report.html");
+  cr_assert_not_null(html);
+  cr_expect_not_null(strstr(html, "<th>travel stop</th><td colspan=\"2\"><b>contact</b>"));
+  free(html);
+  r26_free(&r);
+
+  /* the seed's design n = 24: no contact, and no warning */
+  r26_exec(&r, dir, ARGS("simulate", cut, "--quiet", "--json"), 100.0);
+  cr_expect_eq(r.status, 0, "%s", r.err);
+  cr_expect_null(strstr(r.err, "travel stop"), "%s", r.err);
+  json_t *j = json_loads(r.out, 0, NULL);
+  cr_assert_not_null(j, "%s", r.out);
+  cr_expect(json_is_false(json_object_get(j, "travel_stop_contact")));
+  double cl24 = json_real_value(json_object_get(j, "groove_closing_max_um"));
+  cr_expect(cl24 > 0.0 && cl24 < 100.0, "closing %g um", cl24);
+  json_decref(j);
   r26_free(&r);
   r26_rmrf(dir);
 }

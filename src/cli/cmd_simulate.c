@@ -361,6 +361,11 @@ static int simulate_run(const simulate_req *q, const gs_params *p, simulate_out 
       o->all_steady = 0;
       fprintf(stderr, "gesopt simulate: %s: not steady: %s\n", o->labels[i], o->res[i].reason);
     }
+    if (o->res[i].travel_stop_contact)
+      fprintf(stderr, "gesopt simulate: %s: warning: the design rests on its travel stop: the "
+                      "largest groove closing %.1f um exceeds H' = %.1f um (the stop, not the "
+                      "beams, carries the load)\n", o->labels[i],
+              o->res[i].groove_closing_max * 1e6, o->res[i].groove_gap * 1e6);
     if (q->c.json) o->js[i] = sim_result_json(&o->res[i]);
     else print_text(o->labels[i], &o->res[i]);
   }

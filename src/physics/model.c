@@ -1700,15 +1700,19 @@ void model_probe_state(model *m, double t, const double *y, model_probe *out)
     out->outer_pos[0] = y[L->outer];
     out->outer_pos[1] = y[L->outer + 1];
     out->ges_deflection = hypot(y[L->outer], y[L->outer + 1]);
-    double smax = 0.0;
+    double smax = 0.0, cmax = 0.0;
     for (int p = 0; p < m->nbeam; p++) {
-      double ur, ut;
+      double ur, ut, ua, uta;
       sleeve_displacement(m, y, m->beam_eps[p], &ur, &ut);
+      /* both ends of the beam meet the travel stop (model_eval) */
+      sleeve_displacement(m, y, m->beam_eps[p] + m->beam.phi, &ua, &uta);
+      cmax = fmax(cmax, fmax(ges_groove_closing(ur), ges_groove_closing(ua)));
       if (ges_beam_stress_bound(&m->beam, ur, ut) <= smax) continue; /* cannot raise it */
       const double sb = ges_beam_stress_max(&m->beam, ur, ut);
       if (sb > smax) smax = sb;
     }
     out->beam_stress_max = smax;
+    out->groove_closing_max = cmax;
     out->flexure_max =
         m->nm > 0 ? ring_flexure_max_state(&m->ring, mode_state(m, y), m->flex_ns, m->flex_tab) : 0.0;
   }

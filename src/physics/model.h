@@ -66,6 +66,8 @@ typedef struct model_probe {
   double p_max;               /* largest Hertz peak pressure, Pa           */
   double film_min;            /* smallest Dowson-Higginson h_min, m        */
   double ges_deflection;      /* outer ring centre displacement, m         */
+  double groove_closing_max;  /* largest groove closing at a beam end, m
+                                 (the travel stop bears beyond H'; 0 BRS)  */
   double beam_stress_max;     /* largest beam stress from deflection, Pa   */
   double flexure_max;         /* largest |w_o| of the ring flexure, m      */
   double pocket_force_max;    /* largest roller-cage force, N              */

@@ -385,6 +385,7 @@ static void measure_sample(run *R, double t, const double *y)
   R->sum_defl += pr->ges_deflection;
   R->max_stress = fmax(R->max_stress, pr->beam_stress_max);
   R->max_flex = fmax(R->max_flex, pr->flexure_max);
+  R->max_closing = fmax(R->max_closing, pr->groove_closing_max);
 }
 
 /* Mean square of a component, in the band when one is set. */
@@ -429,6 +430,8 @@ static void finish_measurement(run *R, sim_result *r)
   r->ges_deflection = R->sum_defl / (double)n;
   r->beam_stress_max = R->max_stress;
   r->flexure_max = R->max_flex;
+  r->groove_closing_max = R->max_closing;
+  r->travel_stop_contact = R->max_closing > R->p->ges.groove_gap;
   r->max_roller_tilt = R->max_tilt;
   r->max_roller_skew = R->max_skew;
   r->max_roller_axial = R->max_axial;
@@ -749,6 +752,7 @@ gs_status sim_run(const gs_params *p, const sim_options *opt, sim_result *r, gs_
   r->ring_flexure = p->ring.flexure;
   r->ges_coupling = p->ges.coupling;
   r->ring_modes = ring_mode_count(p);
+  r->groove_gap = p->model.support == SUPPORT_GES ? p->ges.groove_gap : 0.0;
   R.p = p;
   R.opt = opt;
   R.t0_wall = gs_monotonic_s();

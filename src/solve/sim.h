@@ -71,6 +71,11 @@ typedef struct sim_result {
   double qs_q_max;             /* quasi-static q_max at the same point, N  */
   int qs_loaded;               /* quasi-static loaded rollers              */
   double flexure_max;          /* largest |w_o| in the window, m           */
+  double groove_closing_max;   /* largest groove closing at a beam end in
+                                  the window, m (0 on BRS)                 */
+  double groove_gap;           /* the run's H', m (0 on BRS)               */
+  int travel_stop_contact;     /* 1: groove_closing_max > H': the design
+                                  rested on its travel stop in the window  */
   double measure_s;            /* measurement window length, s             */
   double df;                   /* spectrum bin spacing, Hz                 */
   double last_change;          /* largest relative window change at the end*/

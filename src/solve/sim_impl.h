@@ -71,6 +71,7 @@ typedef struct run {
   double bin_qi[SIM_AZIMUTH_BINS], bin_qo[SIM_AZIMUTH_BINS];
   long bin_n[SIM_AZIMUTH_BINS];
   double sum_qmax, sum_loaded, max_qmax, max_pmax, min_film, sum_defl, max_stress, max_flex;
+  double max_closing; /* largest groove closing in the window, m */
   double max_tilt, max_skew;      /* spatial model, rad                     */
   double max_axial, max_flange;   /* spatial model, m and N                 */
   double qsl[GS_MAX_SLICES];      /* slice loads at the largest q_max, N    */

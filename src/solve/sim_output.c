@@ -147,6 +147,17 @@ json_t *sim_result_json(const sim_result *r)
   json_object_set_new(j, "ges_deflection_um", num(r->ges_deflection * 1e6, ok));
   json_object_set_new(j, "beam_stress_max_MPa", num(r->beam_stress_max * 1e-6, ok));
   json_object_set_new(j, "flexure_max_um", num(r->flexure_max * 1e6, ok));
+  /* the travel stop: the largest groove closing against H' (a window was
+   * measured: ok or not steady) */
+  {
+    int measured = r->samples > 0;
+    json_object_set_new(j, "travel_stop_contact",
+                        measured ? json_boolean(r->travel_stop_contact) : json_null());
+    if (r->support == SUPPORT_GES) {
+      json_object_set_new(j, "groove_closing_max_um", num(r->groove_closing_max * 1e6, measured));
+      json_object_set_new(j, "groove_gap_um", num(r->groove_gap * 1e6, 1));
+    }
+  }
   json_object_set_new(j, "max_roller_tilt_deg", num(r->max_roller_tilt * 180.0 / GS_PI, ok));
   json_object_set_new(j, "max_roller_skew_deg", num(r->max_roller_skew * 180.0 / GS_PI, ok));
   json_object_set_new(j, "max_roller_axial_um", num(r->max_roller_axial * 1e6, ok));
