@@ -21,6 +21,7 @@
 #include "cli/cli.h"
 #include "io/config.h"
 #include "optim/design.h"
+#include "io/lock.h"
 
 #include <criterion/criterion.h>
 #include <jansson.h>
@@ -357,5 +358,73 @@ Test(rel26, travel_stop_contact_is_reported, .timeout = 120)
   cr_expect(cl24 > 0.0 && cl24 < 100.0, "closing %g um", cl24);
   json_decref(j);
   r26_free(&r);
+  r26_rmrf(dir);
+}
+
+/* ---- 4: every command that writes a folder takes its lock and keeps to its
+ * own kind of run ------------------------------------------------------------ */
+
+Test(rel26, folder_lock_and_run_kind, .timeout = 120)
+{
+  char *dir = r26_tmpdir();
+  char out[600];
+  snprintf(out, sizeof out, "%s/opt", dir);
+  setenv("GESOPT_TEST_OBJECTIVE", "1", 1);
+  r26_run r;
+  r26_exec(&r, dir, ARGS("optimise", CFG, "--out", out, "--quiet", "--set",
+                         "design.form_spread=false"), 60.0);
+  cr_assert_eq(r.status, 0, "%s", r.err);
+  r26_free(&r);
+  json_t *pv = r26_json(out, "provenance.json");
+  cr_assert_not_null(pv);
+  cr_expect_str_eq(json_string_value(json_object_get(pv, "command")), "optimise");
+  json_decref(pv);
+  static const char *const kept[] = {"config.json", "provenance.json", "best.json",
+                                     "history.csv", "report.html", NULL};
+  char *before[8];
+  for (int k = 0; kept[k]; k++) cr_assert_not_null(before[k] = r26_read(out, kept[k]));
+
+  /* another kind of run into the optimise folder: refused, nothing written */
+  r26_exec(&r, dir, ARGS("simulate", CFG, "--quiet", "--out", out, "--set", "model.slices=4"),
+           60.0);
+  cr_expect_eq(r.status, 2, "%s", r.err);
+  cr_expect_not_null(strstr(r.err, "holds a gesopt optimise run"), "%s", r.err);
+  cr_expect_not_null(strstr(r.err, "name a fresh folder"), "%s", r.err);
+  r26_free(&r);
+  r26_exec(&r, dir, ARGS("sweep", CFG, "--quiet", "--out", out, "--vary", "ges.arc_count=24,25"),
+           60.0);
+  cr_expect_eq(r.status, 2, "%s", r.err);
+  cr_expect_not_null(strstr(r.err, "holds a gesopt optimise run"), "%s", r.err);
+  r26_free(&r);
+  cr_expect(!r26_exists(out, "sweep.json") && !r26_exists(out, "ges/summary.json"));
+
+  /* while another gesopt holds the folder: report and simulate refused */
+  run_lock *held = NULL;
+  gs_error e;
+  cr_assert_eq(run_lock_acquire(out, "gesopt optimise", &held, NULL, &e), GS_OK, "%s", e.msg);
+  r26_exec(&r, dir, ARGS("report", out), 30.0);
+  cr_expect_eq(r.status, 2, "%s", r.err);
+  cr_expect_not_null(strstr(r.err, "in use by another gesopt"), "%s", r.err);
+  r26_free(&r);
+  r26_exec(&r, dir, ARGS("simulate", CFG, "--quiet", "--out", out), 30.0);
+  cr_expect_eq(r.status, 2, "%s", r.err);
+  cr_expect_not_null(strstr(r.err, "in use by another gesopt"), "%s", r.err);
+  r26_free(&r);
+  run_lock_release(held);
+
+  /* free again: report DIR rewrites its own report from its own results */
+  r26_exec(&r, dir, ARGS("report", out), 30.0);
+  cr_expect_eq(r.status, 0, "%s", r.err);
+  r26_free(&r);
+  unsetenv("GESOPT_TEST_OBJECTIVE");
+  for (int k = 0; kept[k]; k++) {
+    char *now = r26_read(out, kept[k]);
+    cr_assert_not_null(now);
+    /* the report is drawn again; its results part is the same */
+    if (strcmp(kept[k], "report.html") != 0)
+      cr_expect_str_eq(now, before[k], "%s changed", kept[k]);
+    free(now);
+    free(before[k]);
+  }
   r26_rmrf(dir);
 }

@@ -294,6 +294,61 @@ void cli_default_out(const char *file, char *out, size_t len)
   snprintf(out, len, "runs/%s", stem[0] ? stem : "run");
 }
 
+void cli_folder_kind(const char *dir, char *kind, size_t len)
+{
+  static const char *const commands[] = {"simulate", "optimise", "sweep", "envelope",
+                                         "robust",   "forms",    NULL};
+  kind[0] = '\0';
+  char path[4200];
+  snprintf(path, sizeof path, "%s/provenance.json", dir);
+  json_t *j = json_load_file(path, 0, NULL);
+  if (!j) return;
+  const char *c = json_string_value(json_object_get(j, "command"));
+  if (c) {
+    snprintf(kind, len, "%s", c);
+  } else if ((c = json_string_value(json_object_get(j, "command_line"))) != NULL) {
+    /* the first word that is a command that writes a folder */
+    for (const char *w = c; *w && !kind[0];) {
+      while (*w == ' ' || *w == '\'') w++;
+      size_t n = strcspn(w, " '");
+      for (int k = 0; commands[k] && !kind[0]; k++)
+        if (n == strlen(commands[k]) && strncmp(w, commands[k], n) == 0)
+          snprintf(kind, len, "%s", commands[k]);
+      w += n;
+    }
+  }
+  json_decref(j);
+}
+
+int cli_claim_folder(const char *cmd, const char *dir, int check_kind, run_lock **lock)
+{
+  *lock = NULL;
+  int rc = cli_prepare_out(cmd, dir);
+  if (rc) return rc;
+  char what[64];
+  snprintf(what, sizeof what, "gesopt %s", cmd);
+  gs_error err;
+  gs_error_clear(&err);
+  int stale = 0;
+  if (run_lock_acquire(dir, what, lock, &stale, &err) != GS_OK) return cli_report(cmd, &err);
+  /* with the lock held no other gesopt writes the provenance */
+  char kind[32];
+  cli_folder_kind(dir, kind, sizeof kind);
+  if (check_kind && kind[0] && strcmp(kind, cmd) != 0) {
+    run_lock_release(*lock);
+    *lock = NULL;
+    fprintf(stderr,
+            "gesopt %s: %s holds a gesopt %s run (its provenance.json): %s would mix its "
+            "results with that run's; name a fresh folder (--out)\n",
+            cmd, dir, kind, cmd);
+    return 2;
+  }
+  if (stale > 0)
+    fprintf(stderr, "gesopt %s: removed %d temporary file%s left in %s by a killed run\n", cmd,
+            stale, stale == 1 ? "" : "s", dir);
+  return 0;
+}
+
 int cli_parse_support_choice(const char *cmd, const char *arg, support_kind *support, int *both)
 {
   if (both) *both = 0;
@@ -460,17 +515,10 @@ int cli_study_begin(const char *cmd, cli_study *st, const gs_params *p, const ch
   s->mpi_base = st->mpi_root ? p : NULL;
   int rc = cli_check_run(cmd, p, 0);
   if (rc) return rc;
-  /* --out is made usable before anything is simulated (see the top of this file) */
-  rc = cli_prepare_out(cmd, out_dir);
+  /* --out made usable and locked before anything is simulated (see the
+   * top of this file); a folder of another kind of run is refused */
+  rc = cli_claim_folder(cmd, out_dir, 1, &st->lock);
   if (rc) return rc;
-  /* one process per run folder (io/lock.h); stale temporaries go */
-  char what[64];
-  snprintf(what, sizeof what, "gesopt %s", cmd);
-  int stale = 0;
-  if (run_lock_acquire(out_dir, what, &st->lock, &stale, &err) != GS_OK) return cli_report(cmd, &err);
-  if (stale > 0)
-    fprintf(stderr, "gesopt %s: removed %d temporary file%s left in %s by a killed run\n", cmd,
-            stale, stale == 1 ? "" : "s", out_dir);
   if (study_write_config(p, out_dir, &err) != GS_OK) return cli_report(cmd, &err);
   cli_provenance pv;
   if (cli_provenance_capture(cmd, &pv, *argc, *argv, p)) return 1;

@@ -91,6 +91,21 @@ int cli_prepare_out(const char *cmd, const char *dir);
  * digits and "._+-" become '_'; an empty name becomes "run". */
 void cli_default_out(const char *file, char *out, size_t len);
 
+/* The kind of run folder DIR holds: the command that wrote it (DIR/
+ * provenance.json's "command", or, in a folder written before that field,
+ * the first gesopt command named in its command_line) into kind (size len;
+ * "" when DIR holds no provenance.json). */
+void cli_folder_kind(const char *dir, char *kind, size_t len);
+
+/* Claim run folder DIR for command cmd before it writes there: DIR made
+ * usable (cli_prepare_out), its lock taken into *lock (io/lock.h: refused,
+ * exit 2, while another gesopt holds it), and, when check_kind, refused
+ * (exit 2) when DIR holds another command's run ("DIR holds a gesopt
+ * optimise run ...: name a fresh folder"), so no command mixes its results
+ * with another's.  Stale temporaries are removed and said.  0, or the exit
+ * status after printing (the lock is then released). */
+int cli_claim_folder(const char *cmd, const char *dir, int check_kind, run_lock **lock);
+
 /* --support with the choices of one command: "rigid" | "ges", and "both"
  * when both != NULL (*both set to 1 for it, else 0).  The message lists
  * exactly the command's choices.  0 ok, 2 after printing. */

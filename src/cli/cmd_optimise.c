@@ -346,15 +346,9 @@ static int optimise_open(const optimise_req *q, int argc, char **argv, int size,
     return 2;
   }
   int rc;
-  /* made usable before anything runs; unusable is bad usage (cli.c) */
-  if ((rc = cli_prepare_out("optimise", o->dir)) != 0) return rc;
-  /* one process per run folder (io/lock.h); stale temporaries go */
-  int stale = 0;
-  if (run_lock_acquire(o->dir, "gesopt optimise", &o->lock, &stale, &o->err) != GS_OK)
-    return cli_report("optimise", &o->err);
-  if (stale > 0)
-    fprintf(stderr, "gesopt optimise: removed %d temporary file%s left in %s by a killed run\n",
-            stale, stale == 1 ? "" : "s", o->dir);
+  /* made usable and locked before anything runs (unusable is bad usage,
+   * cli.c); a folder of another kind of run is refused */
+  if ((rc = cli_claim_folder("optimise", o->dir, 1, &o->lock)) != 0) return rc;
   /* the one simulation hash (io/sim_hash.h), as the studies use it */
   o->hash = cfg_sim_hash(o->p);
   if (o->ev.test) o->hash ^= 0x7e57f00d7e57f00dULL;

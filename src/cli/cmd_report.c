@@ -2,8 +2,10 @@
  * self-contained offline design report of any run folder (optimise, sweep,
  * envelope, robust, simulate --out), with gnuplot figures in DIR/figures
  * (report/report.h).  GESOPT_GNUPLOT names the gnuplot program ("none": no
- * figures, the report says so).  Exit 0, 1 (cannot write), 2 (not a run
- * folder, bad usage). */
+ * figures, the report says so).  The folder's lock is taken (io/lock.h):
+ * while another gesopt writes there the report is refused (exit 2), and
+ * only DIR/report.html and its figures are written, from DIR's own results.
+ * Exit 0, 1 (cannot write), 2 (not a run folder, in use, bad usage). */
 #include "cli/cli.h"
 #include "cli/help.h"
 #include "report/report.h"
@@ -11,6 +13,7 @@
 #include <getopt.h>
 #include <stdio.h>
 #include <string.h>
+#include <sys/stat.h>
 
 static const char usage_line[] = "gesopt report DIR";
 
@@ -31,9 +34,20 @@ int cmd_report(int argc, char **argv)
     }
   }
   if (optind != argc - 1) return cli_usage_error("report", usage_line, "expected one run folder DIR");
+  const char *dir = argv[optind];
   gs_error err;
   gs_error_clear(&err);
-  if (report_write(argv[optind], &err) != GS_OK) return cli_report("report", &err);
-  printf("wrote %s/report.html\n", argv[optind]);
-  return 0;
+  /* an existing folder is locked first (a missing one is report_write's
+   * "not a run folder") */
+  run_lock *lock = NULL;
+  struct stat sb;
+  if (stat(dir, &sb) == 0 && S_ISDIR(sb.st_mode)) {
+    int rc = cli_claim_folder("report", dir, 0, &lock);
+    if (rc) return rc;
+  }
+  int rc = 0;
+  if (report_write(dir, &err) != GS_OK) rc = cli_report("report", &err);
+  else printf("wrote %s/report.html\n", dir);
+  run_lock_release(lock);
+  return rc;
 }

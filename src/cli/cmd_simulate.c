@@ -238,6 +238,8 @@ typedef struct simulate_out {
   sim_result res[2];       /* each run's result (not --convergence) */
   json_t *js[2];           /* each run's JSON (--json or --convergence) */
   int all_steady;          /* 0: a run was not steady               */
+  int write_failed;        /* 1: an output file was not written     */
+  run_lock *lock;          /* --out DIR's lock (io/lock.h)          */
 } simulate_out;
 
 /* Options into *q; CLI_GO to go on, else the exit status (0 after --help,
@@ -288,6 +290,7 @@ static int simulate_parse(int argc, char **argv, simulate_req *q)
  * exit status after printing. */
 static int simulate_prepare(simulate_req *q, int argc, char **argv, gs_params *p, simulate_out *o)
 {
+  memset(o, 0, sizeof *o);
   int rc = cli_load("simulate", &q->c, p);
   if (rc) return rc;
   if (q->fr_arg && cli_apply_option("simulate", p, "--fr", "operating.radial_load_N", q->fr_arg))
@@ -297,7 +300,8 @@ static int simulate_prepare(simulate_req *q, int argc, char **argv, gs_params *p
   if (!q->have_support) q->support = p->model.support;
   if ((q->fr_arg || q->speed_arg) && cli_check("simulate", p)) return 2;
   if ((rc = cli_check_run("simulate", p, 0)) != 0) return rc;
-  if (q->out_dir && cli_prepare_out("simulate", q->out_dir)) return 2;
+  /* --out: made usable and locked, a folder of another kind refused */
+  if (q->out_dir && (rc = cli_claim_folder("simulate", q->out_dir, 1, &o->lock)) != 0) return rc;
   if (q->out_dir) {
     /* the resolved config beside the results: `gesopt report DIR` reads
      * the geometry (roller length, model, misalignment) from it */
@@ -309,7 +313,6 @@ static int simulate_prepare(simulate_req *q, int argc, char **argv, gs_params *p
       return 1;
   }
 
-  memset(o, 0, sizeof *o);
   o->kinds[0] = q->support;
   o->kinds[1] = SUPPORT_GES;
   o->labels[0] = q->support == SUPPORT_RIGID ? "rigid" : "ges";
@@ -373,22 +376,24 @@ static int simulate_run(const simulate_req *q, const gs_params *p, simulate_out 
 }
 
 /* --out DIR (not --convergence): DIR/report.html over the written results
- * and the list of what was written, on stderr.  A report that cannot be
- * written is told; the run counts as failed (o->all_steady = 0) only for
- * want of memory, as any other step. */
+ * and, after it, the list of what was written, on stderr: a file that was
+ * not written is not listed.  A report that cannot be written is told and
+ * fails the run (o->write_failed). */
 static void simulate_report(const simulate_req *q, simulate_out *o)
 {
   gs_error rerr;
   gs_error_clear(&rerr);
-  if (report_write(q->out_dir, &rerr) != GS_OK) {
+  int report_ok = report_write(q->out_dir, &rerr) == GS_OK;
+  if (!report_ok) {
     fprintf(stderr, "gesopt simulate: %s\n", rerr.msg);
-    if (rerr.code == GS_ENOMEM) o->all_steady = 0;
+    o->write_failed = 1;
   }
   fprintf(stderr, "wrote %s/config.json, %s/provenance.json", q->out_dir, q->out_dir);
   for (int i = 0; i < o->nrun; i++)
     fprintf(stderr, ", %s/%s/{summary.json,spectrum.csv,timeseries.csv,rollers.csv,cage_orbit.csv}",
             q->out_dir, o->labels[i]);
-  fprintf(stderr, ", %s/report.html\n", q->out_dir);
+  if (report_ok) fprintf(stderr, ", %s/report.html", q->out_dir);
+  fputc('\n', stderr);
 }
 
 /* After the runs: the convergence tables, the JSON (with the difference
@@ -441,14 +446,19 @@ int cmd_simulate(int argc, char **argv)
   if (rc != CLI_GO) return rc;
   gs_params p;
   simulate_out o;
-  if ((rc = simulate_prepare(&q, argc, argv, &p, &o)) != 0) return rc;
+  if ((rc = simulate_prepare(&q, argc, argv, &p, &o)) != 0) {
+    run_lock_release(o.lock);
+    return rc;
+  }
   if (!q.c.json) print_operating_point(&p);
   if ((rc = simulate_run(&q, &p, &o)) != 0) {
     json_decref(o.js[0]);
     json_decref(o.js[1]);
+    run_lock_release(o.lock);
     return rc;
   }
   if (q.out_dir && !q.conv) simulate_report(&q, &o);
-  if (simulate_print(&q, &p, &o)) return 1;
-  return o.all_steady ? 0 : 1;
+  rc = simulate_print(&q, &p, &o) ? 1 : (o.all_steady && !o.write_failed ? 0 : 1);
+  run_lock_release(o.lock);
+  return rc;
 }

@@ -78,6 +78,7 @@ int cli_provenance_capture(const char *cmd, cli_provenance *pv, int argc, char *
                            const gs_params *p)
 {
   memset(pv, 0, sizeof *pv);
+  snprintf(pv->command, sizeof pv->command, "%s", cmd);
   snprintf(pv->version, sizeof pv->version, "%s", gs_version());
   snprintf(pv->commit, sizeof pv->commit, "%s", gs_commit());
   time_t now = time(NULL);
@@ -107,6 +108,7 @@ json_t *cli_provenance_json(const cli_provenance *pv)
 {
   json_t *j = json_object();
   char h[32];
+  json_object_set_new(j, "command", json_string(pv->command));
   json_object_set_new(j, "version", json_string(pv->version));
   json_object_set_new(j, "commit", json_string(pv->commit));
   json_object_set_new(j, "date_utc", json_string(pv->date_utc));

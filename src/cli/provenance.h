@@ -10,6 +10,9 @@
  * argv given is joined instead.  Arguments with spaces or shell
  * metacharacters are single-quoted, so the line can be pasted back.
  *
+ * command: the gesopt command that wrote the folder, the folder's run kind
+ * (cli_claim_folder refuses another kind's writes).
+ *
  * config_hash: FNV-1a 64 of the resolved config as compact JSON with sorted
  * keys (cfg_to_json), i.e. of every key, design and operating point
  * included; model_hash: cfg_model_hash (the model keys only, the store's).
@@ -23,6 +26,7 @@
 #include <stdio.h>
 
 typedef struct cli_provenance {
+  char command[32];         /* the gesopt command: "optimise", "sweep"  */
   char version[32];
   char commit[64];
   char date_utc[32];        /* "2026-12-18T01:36:12Z"                   */
