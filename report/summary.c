@@ -715,14 +715,39 @@ static void sm_not_explored(FILE *h, const char *dir, const gs_params *p, const 
 
 /* What produced the folder (DIR/provenance.json, cli/provenance.h) and
  * this report. */
+/* 1 when design objects a and b (arc_count and the three values on the
+ * design grid of optim/design.h, 1e-4 of the config unit) are the same. */
+static int sm_same_design(const json_t *a, const json_t *b)
+{
+  if (!json_is_object(a) || !json_is_object(b)) return 0;
+  static const char *const keys[] = {"beam_thickness_mm", "groove_gap_mm", "transition_angle_deg"};
+  if (json_integer_value(json_object_get(a, "arc_count")) !=
+      json_integer_value(json_object_get(b, "arc_count")))
+    return 0;
+  for (int k = 0; k < 3; k++)
+    if (llround(json_number_value(json_object_get(a, keys[k])) * 1e4) !=
+        llround(json_number_value(json_object_get(b, keys[k])) * 1e4))
+      return 0;
+  return 1;
+}
+
 /* The model-form spread of DIR/forms/forms.json (gesopt forms, or the
  * optimise run's spread of its chosen design): the six forms' levels and
- * the rigid level side by side. */
-static void sm_forms(FILE *h, const char *dir)
+ * the rigid level side by side.  Beside an optimisation's best.json only
+ * the spread of its chosen design is shown (forms.json's "design"). */
+static void sm_forms(FILE *h, const char *dir, const json_t *best)
 {
   json_t *f = sm_json_in(dir, "forms", "forms.json");
   if (!f) f = sm_json_in(dir, "", "forms.json");
   if (!f) return;
+  const json_t *bd = best ? json_object_get(best, "design") : NULL;
+  if (bd && !sm_same_design(json_object_get(f, "design"), bd)) {
+    fputs("<p class=\"note\">The model-form spread in forms/forms.json is not of this run's "
+          "chosen design; it is not shown (resume the run to compute the chosen design's).</p>\n",
+          h);
+    json_decref(f);
+    return;
+  }
   const json_t *rows = json_object_get(f, "forms");
   fprintf(h, "<h3 id=\"forms\">Model-form spread</h3>\n<p>The design at one operating point, "
              "%.0f N, %.0f r/min, under the six model forms of the outer ring and the GES coupling "
@@ -852,7 +877,7 @@ int report_summary_section(FILE *h, const char *dir, const gs_params *p, const j
   }
   sm_spectrum_destroy(&ges);
   sm_spectrum_destroy(&rig);
-  sm_forms(h, dir);
+  sm_forms(h, dir, best);
   sm_provenance(h, dir);
   fputs("<p class=\"note\">Levels: L = 20 log10(a_rms / a0), a0 = 9.81e-3 m/s&sup2; (seed paper eq. 7), "
         "written " REPORT_DB_UNIT ".</p>\n", h);

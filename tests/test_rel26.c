@@ -428,3 +428,211 @@ Test(rel26, folder_lock_and_run_kind, .timeout = 120)
   }
   r26_rmrf(dir);
 }
+
+/* ---- 1, 5: the design run and the spread: all or nothing, resumable, and
+ * a spread only beside its own design --------------------------------------- */
+
+/* Start gesopt with ARGS, wait until its stderr holds needle (or it ended),
+ * then send it SIGTERM; wait for it and collect.  1 when the signal was
+ * sent while it ran. */
+static int r26_term_at(r26_run *r, const char *dir, const char *const *args, const char *needle,
+                       double limit_s)
+{
+  pid_t pid = helpers_spawn(dir, args);
+  char e[512];
+  snprintf(e, sizeof e, "%s/stderr", dir);
+  int sent = 0;
+  const struct timespec tick = {0, 5 * 1000 * 1000};
+  for (double waited = 0.0; waited < limit_s; waited += 0.005) {
+    int ws;
+    if (waitpid(pid, &ws, WNOHANG) == pid) {
+      r->status = WIFEXITED(ws) ? WEXITSTATUS(ws) : 128 + WTERMSIG(ws);
+      r->timed_out = 0;
+      r26_collect(r, dir);
+      return 0;
+    }
+    char *t = helpers_slurp(e, NULL);
+    int seen = t && strstr(t, needle);
+    free(t);
+    if (seen) {
+      kill(pid, SIGTERM);
+      sent = 1;
+      break;
+    }
+    nanosleep(&tick, NULL);
+  }
+  r->status = helpers_wait(pid, limit_s, &r->timed_out);
+  r26_collect(r, dir);
+  return sent;
+}
+
+static char *r26_design_of(const char *dir, const char *name)
+{
+  json_t *j = r26_json(dir, name);
+  char *s = j ? json_dumps(json_object_get(j, "design"), JSON_COMPACT | JSON_SORT_KEYS) : NULL;
+  json_decref(j);
+  return s;
+}
+
+Test(rel26, final_runs_all_or_nothing_and_resumable, .timeout = 400)
+{
+  char *dir = r26_tmpdir();
+  char cut[600], out[600];
+  r26_cut(dir, cut, sizeof cut);
+  snprintf(out, sizeof out, "%s/opt", dir);
+  setenv("GESOPT_TEST_OBJECTIVE", "1", 1);
+  setenv("GESOPT_TEST_DESIGN_RUN", "1", 1);
+  r26_run r;
+
+  /* a fresh run stopped in its design run (the rigid support's, or at the
+   * latest in the spread): exit 1, interrupted, nothing of it in place */
+  int sent = r26_term_at(&r, dir, ARGS("optimise", cut, "--out", out, "--quiet"),
+                         "design run 2/2", 200.0);
+  cr_assert(sent, "the run ended before its design run: %d %s", r.status, r.err);
+  cr_expect_eq(r.status, 1, "%s", r.err);
+  cr_expect_not_null(strstr(r.err, "interrupted"), "%s", r.err);
+  cr_expect_not_null(strstr(r.out, "(incomplete"), "%s", r.out);
+  json_t *b = r26_json(out, "best.json");
+  cr_assert_not_null(b);
+  cr_expect(json_is_true(json_object_get(b, "interrupted")));
+  json_decref(b);
+  cr_expect(!r26_exists(out, "ges") && !r26_exists(out, "rigid"));
+  cr_expect(!r26_exists(out, "forms/forms.json"));
+  cr_expect(r26_exists(out, "design-run.part/ges/run_key.json"));
+  r26_free(&r);
+
+  /* resumed: the staged GES run is served, the rest runs; complete */
+  r26_exec(&r, dir, ARGS("optimise", cut, "--out", out, "--quiet", "--resume"), 200.0);
+  cr_assert_eq(r.status, 0, "%s", r.err);
+  cr_expect_not_null(strstr(r.err, "design run 1/2 (ges): served from"), "%s", r.err);
+  cr_expect_null(strstr(r.err, "design run 1/2: the chosen design"), "%s", r.err);
+  b = r26_json(out, "best.json");
+  cr_expect(json_is_false(json_object_get(b, "interrupted")));
+  json_decref(b);
+  cr_expect(!r26_exists(out, "design-run.part"));
+  char *d_best = r26_design_of(out, "best.json");
+  char *d_forms = r26_design_of(out, "forms/forms.json");
+  cr_assert(d_best && d_forms);
+  cr_expect_str_eq(d_forms, d_best);
+  r26_free(&r);
+  char *sum = r26_read(out, "ges/summary.json"), *ts = r26_read(out, "ges/timeseries.csv");
+  char *forms = r26_read(out, "forms/forms.json"), *best = r26_read(out, "best.json");
+  cr_assert(sum && ts && forms && best);
+
+  /* resumed once more: nothing simulated, the design runs left as they are */
+  r26_exec(&r, dir, ARGS("optimise", cut, "--out", out, "--quiet", "--resume"), 200.0);
+  cr_assert_eq(r.status, 0, "%s", r.err);
+  cr_expect_not_null(strstr(r.err, "design run 1/2 (ges): served from"), "%s", r.err);
+  cr_expect_not_null(strstr(r.err, "design run 2/2 (rigid): served from"), "%s", r.err);
+  char *t = r26_read(out, "ges/summary.json");
+  cr_expect_str_eq(t, sum);
+  free(t);
+  t = r26_read(out, "ges/timeseries.csv");
+  cr_expect_str_eq(t, ts);
+  free(t);
+  t = r26_read(out, "forms/forms.json");
+  cr_expect_str_eq(t, forms);
+  free(t);
+  cr_expect_null(strstr(r.err, "wrote " ) ? strstr(strstr(r.err, "wrote "), "ges/summary.json")
+                                          : NULL, "%s", r.err);
+  r26_free(&r);
+  /* best.json is rewritten by every completed resume (its stage timings) */
+  free(best);
+  best = r26_read(out, "best.json");
+  cr_assert_not_null(best);
+
+  /* another design (n fixed at 20) stopped in its design run: the
+   * completed outputs stay as they were, byte for byte */
+  sent = r26_term_at(&r, dir, ARGS("optimise", cut, "--out", out, "--quiet", "--resume", "--set",
+                                   "design.n_min=20", "--set", "design.n_max=20"),
+                     "design run 1/2: the chosen design", 200.0);
+  cr_assert(sent, "%d %s", r.status, r.err);
+  cr_expect_eq(r.status, 1, "%s", r.err);
+  cr_expect_not_null(strstr(r.out, "left as they were"), "%s", r.out);
+  static const char *const names[] = {"ges/summary.json", "forms/forms.json", "best.json"};
+  char *const was[] = {sum, forms, best};
+  for (int k = 0; k < 3; k++) {
+    t = r26_read(out, names[k]);
+    cr_expect(t && strcmp(t, was[k]) == 0, "%s replaced by an interrupted run", names[k]);
+    free(t);
+  }
+  r26_free(&r);
+
+  /* that design completed without a spread: the old design's spread goes
+   * and the report shows none */
+  r26_exec(&r, dir, ARGS("optimise", cut, "--out", out, "--quiet", "--resume", "--set",
+                         "design.n_min=20", "--set", "design.n_max=20", "--set",
+                         "design.form_spread=false"), 200.0);
+  cr_expect_eq(r.status, 0, "%s", r.err);
+  b = r26_json(out, "best.json");
+  cr_expect_eq(json_integer_value(json_object_get(json_object_get(b, "design"), "arc_count")), 20);
+  json_decref(b);
+  cr_expect(!r26_exists(out, "forms/forms.json"), "a stale spread was left");
+  t = r26_read(out, "ges/run_key.json");
+  cr_expect(t && strstr(t, "\"arc_count\":20"), "%s", t);
+  free(t);
+  t = r26_read(out, "report.html");
+  cr_expect(t && !strstr(t, "<h3 id=\"forms\">"), "the report shows a spread");
+  free(t);
+  r26_free(&r);
+  unsetenv("GESOPT_TEST_DESIGN_RUN");
+  unsetenv("GESOPT_TEST_OBJECTIVE");
+  free(sum);
+  free(ts);
+  free(forms);
+  free(best);
+  free(d_best);
+  free(d_forms);
+  r26_rmrf(dir);
+}
+
+/* ---- 2: a failed write exits 1 and the "wrote" line names only what was
+ * written ------------------------------------------------------------------- */
+
+/* The "wrote ..." line of err (NUL-terminated copy, malloc'ed), or NULL. */
+static char *r26_wrote_line(const char *err)
+{
+  const char *w = strstr(err, "wrote ");
+  if (!w) return NULL;
+  size_t n = strcspn(w, "\n");
+  char *s = malloc(n + 1);
+  cr_assert_not_null(s);
+  memcpy(s, w, n);
+  s[n] = '\0';
+  return s;
+}
+
+Test(rel26, failed_write_exits_1_and_is_not_listed, .timeout = 120)
+{
+  char *dir = r26_tmpdir();
+  char out[600], path[700];
+  snprintf(out, sizeof out, "%s/opt", dir);
+  setenv("GESOPT_TEST_OBJECTIVE", "1", 1);
+  r26_run r;
+  r26_exec(&r, dir, ARGS("optimise", CFG, "--out", out, "--quiet", "--set",
+                         "design.form_spread=false"), 60.0);
+  cr_assert_eq(r.status, 0, "%s", r.err);
+  char *w = r26_wrote_line(r.err);
+  cr_assert_not_null(w, "%s", r.err);
+  cr_expect_not_null(strstr(w, "/best.json"), "%s", w);
+  cr_expect_not_null(strstr(w, "/report.html"), "%s", w);
+  free(w);
+  r26_free(&r);
+  /* report.html cannot be replaced (a folder of that name) */
+  snprintf(path, sizeof path, "%s/report.html", out);
+  cr_assert_eq(unlink(path), 0);
+  cr_assert_eq(mkdir(path, 0700), 0);
+  r26_exec(&r, dir, ARGS("optimise", CFG, "--out", out, "--quiet", "--resume", "--set",
+                         "design.form_spread=false"), 60.0);
+  cr_expect_eq(r.status, 1, "%s", r.err);
+  cr_expect_not_null(strstr(r.err, "report.html"), "%s", r.err);
+  w = r26_wrote_line(r.err);
+  cr_assert_not_null(w, "%s", r.err);
+  cr_expect_null(strstr(w, "report.html"), "%s", w);
+  cr_expect_null(strstr(w, "summary.json"), "%s", w); /* no design run here */
+  cr_expect_not_null(strstr(w, "/best.json"), "%s", w);
+  free(w);
+  r26_free(&r);
+  unsetenv("GESOPT_TEST_OBJECTIVE");
+  r26_rmrf(dir);
+}

@@ -83,96 +83,166 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-/* What a finished optimisation may have written in DIR (those present are
- * printed). */
-static const char *const optimise_written[] = {
-  "best.json", "best.yaml", "history.csv", "store.sqlite", "log.txt", "config.json",
-  "provenance.json", "report.html", "ges/summary.json", "rigid/summary.json", NULL};
+/* The staging folder of the final runs (optimise_final_run). */
+#define FINAL_PART "design-run.part"
 
-/* The chosen design at p's operating point on the GES and the rigid
- * support, written to DIR/ges and DIR/rigid by sim_run.  A failure is told
- * on stderr and in the log, not fatal: the optimisation's results stand. */
-void optimise_design_run(const gs_params *p, const opt_design *best, const char *dir,
-                         volatile int *stop, FILE *logf)
+static const char *const final_subs[2] = {"ges", "rigid"};
+static const char *const final_summaries[2] = {"ges/summary.json", "rigid/summary.json"};
+
+/* The key of one design run: what makes its results (the design, the
+ * support, the operating point and every other simulation input through
+ * the one simulation hash), as compact JSON with sorted keys (malloc'ed by
+ * jansson; NULL out of memory). */
+static char *final_key(const gs_params *q, const opt_design *d)
+{
+  json_t *k = json_object();
+  char h[32];
+  snprintf(h, sizeof h, "%016llx", cfg_sim_hash(q));
+  json_object_set_new(k, "design", opt_json_design(d));
+  json_object_set_new(k, "support", json_string(q->model.support == SUPPORT_GES ? "ges" : "rigid"));
+  json_object_set_new(k, "radial_load_N", json_real(q->operating.radial_load));
+  json_object_set_new(k, "speed_rad_s", json_real(q->operating.speed));
+  json_object_set_new(k, "sim_hash", json_string(h));
+  char *text = json_dumps(k, JSON_COMPACT | JSON_SORT_KEYS | JSON_REAL_PRECISION(17));
+  json_decref(k);
+  return text;
+}
+
+/* 1 when folder sub holds a complete design run of key: its run_key.json
+ * (written after the run's files) says so and summary.json is there. */
+static int final_key_matches(const char *sub, const char *key)
+{
+  char path[4400];
+  snprintf(path, sizeof path, "%s/summary.json", sub);
+  if (access(path, F_OK) != 0) return 0;
+  snprintf(path, sizeof path, "%s/run_key.json", sub);
+  size_t n = strlen(key);
+  char *have = gs_malloc(n + 2);
+  if (!have) return 0;
+  FILE *f = fopen(path, "rb");
+  size_t got = f ? fread(have, 1, n + 1, f) : 0;
+  if (f) fclose(f);
+  int same = got == n && memcmp(have, key, n) == 0;
+  gs_free(have);
+  return same;
+}
+
+/* The level of a design run's summary.json, NaN when not steady. */
+static double final_level(const char *sub)
+{
+  char path[4400];
+  snprintf(path, sizeof path, "%s/summary.json", sub);
+  json_t *j = json_load_file(path, 0, NULL);
+  double v = json_is_number(json_object_get(j, "acceleration_level_dB"))
+                 ? json_number_value(json_object_get(j, "acceleration_level_dB"))
+                 : (double)NAN;
+  json_decref(j);
+  return v;
+}
+
+/* 1 when the design object dj (best.json's or forms.json's "design") is d
+ * on the design grid. */
+static int final_design_is(const json_t *dj, const opt_design *d)
+{
+  if (!json_is_object(dj)) return 0;
+  opt_key k = design_key(d);
+  const json_t *n = json_object_get(dj, "arc_count");
+  double v[3] = {json_number_value(json_object_get(dj, "beam_thickness_mm")),
+                 json_number_value(json_object_get(dj, "groove_gap_mm")),
+                 json_number_value(json_object_get(dj, "transition_angle_deg"))};
+  return json_is_integer(n) && json_integer_value(n) == k.n && llround(v[0] * 1e4) == k.H &&
+         llround(v[1] * 1e4) == k.Hp && llround(v[2] * 1e4) == k.alpha;
+}
+
+/* The design run: the chosen design at p's operating point on the GES and
+ * the rigid support.  A support whose DIR/SUB already holds this design's
+ * run (its run_key.json) or whose staged run DIR/design-run.part/SUB does
+ * is served; the others are simulated into the staging folder. */
+static gs_status final_design_run(const gs_params *p, const opt_design *best, const char *dir,
+                                  volatile int *stop, FILE *logf, optimise_final *f, gs_error *err)
 {
   static const support_kind kinds[2] = {SUPPORT_GES, SUPPORT_RIGID};
-  static const char *const subs[2] = {"ges", "rigid"};
+  gs_status st = GS_OK;
   gs_params *q = gs_malloc(sizeof *q);
   sim_result *r = gs_malloc(sizeof *r);
-  double level[2] = {(double)NAN, (double)NAN};
-  int done = 0;
+  char *key = NULL;
   if (!q || !r) {
-    fprintf(stderr, "gesopt optimise: design run: out of memory\n");
+    st = gs_error_set(err, GS_ENOMEM, "design run: out of memory");
     goto cleanup;
   }
   design_apply(p, best, q);
-  for (int i = 0; i < 2 && !(stop && *stop); i++) {
-    char out[4096];
-    snprintf(out, sizeof out, "%s/%s", dir, subs[i]);
+  f->load = q->operating.radial_load;
+  f->speed_rpm = q->operating.speed * 30.0 / GS_PI;
+  f->window = q->steady.measure_revolutions;
+  f->slices = q->model.slices;
+  f->level_scatter = q->design.level_scatter;
+  for (int i = 0; i < 2 && st == GS_OK; i++) {
+    char final[4200], part[4200];
+    snprintf(final, sizeof final, "%s/%s", dir, final_subs[i]);
+    snprintf(part, sizeof part, "%s/" FINAL_PART "/%s", dir, final_subs[i]);
     q->model.support = kinds[i];
+    free(key); /* jansson: malloc */
+    key = final_key(q, best);
+    if (!key) {
+      st = gs_error_set(err, GS_ENOMEM, "design run: out of memory");
+      break;
+    }
+    if (final_key_matches(final, key) || final_key_matches(part, key)) {
+      f->current[i] = final_key_matches(final, key);
+      f->staged[i] = !f->current[i];
+      f->level[i] = final_level(f->current[i] ? final : part);
+      fprintf(stderr, "gesopt optimise: design run %d/2 (%s): served from %s\n", i + 1,
+              final_subs[i], f->current[i] ? final : part);
+      if (logf) fprintf(logf, "design run %s: served from %s\n", final_subs[i], f->current[i] ? final : part);
+      continue;
+    }
+    if ((st = fileio_remove_tree(part, err)) != GS_OK) break;
+    if ((st = fileio_mkdir_p(part, err)) != GS_OK) break;
     sim_options o;
     memset(&o, 0, sizeof o);
-    o.out_dir = out;
+    o.out_dir = part;
     o.cancel = stop;
     o.max_memory_bytes = cli_memory_limit();
     fprintf(stderr, "gesopt optimise: design run %d/2: the chosen design on the %s support at "
-                    "F_r = %.6g N, %.6g r/min\n", i + 1, subs[i], q->operating.radial_load,
+                    "F_r = %.6g N, %.6g r/min\n", i + 1, final_subs[i], q->operating.radial_load,
             q->operating.speed * 30.0 / GS_PI);
     gs_error e;
     gs_error_clear(&e);
     if (sim_run(q, &o, r, &e) != GS_OK) {
-      fprintf(stderr, "gesopt optimise: design run (%s): %s\n", subs[i], e.msg);
-      if (logf) fprintf(logf, "design run %s: failed: %s\n", subs[i], e.msg);
-      goto cleanup;
+      st = gs_error_set(err, e.code, "design run (%s): %s", final_subs[i], e.msg);
+      break;
     }
-    if (r->steady) level[i] = r->level_dB;
+    if (r->status == GS_EINTR || (stop && *stop)) {
+      st = gs_error_set(err, GS_EINTR, "design run (%s): interrupted", final_subs[i]);
+      break;
+    }
     if (logf)
-      fprintf(logf, "design run %s: %s, level %.4f dB\n", subs[i], r->steady ? "steady" : r->reason,
-              r->level_dB);
-    done++;
-  }
-  if (done == 2) {
-    /* the one operating point at the config's window: its verdict by the
-     * verdict module, into best.json's design_run (the report shows it
-     * second, labelled as one point) */
-    verdict v;
-    verdict_make(level[0] - level[1],
-                 verdict_difference_scatter(q->design.level_scatter, q->steady.measure_revolutions),
-                 "the rigid support", &v);
-    printf("design run at one operating point (F_r = %.6g N, %.6g r/min, %.4g-revolution window): "
-           "GES %.2f dB, rigid %.2f dB re 9.81e-3 m/s^2: the chosen design is %s (%s/ges, %s/rigid)\n",
-           q->operating.radial_load, q->operating.speed * 30.0 / GS_PI,
-           q->steady.measure_revolutions, level[0], level[1], v.words, dir, dir);
-    json_t *dr = json_object();
-    json_object_set_new(dr, "radial_load_N", json_real(q->operating.radial_load));
-    json_object_set_new(dr, "speed_rpm", json_real(q->operating.speed * 30.0 / GS_PI));
-    json_object_set_new(dr, "window_revolutions", json_real(q->steady.measure_revolutions));
-    json_object_set_new(dr, "slices", json_integer(q->model.slices));
-    json_object_set_new(dr, "level_dB", opt_json_real(level[0]));
-    json_object_set_new(dr, "rigid_level_dB", opt_json_real(level[1]));
-    json_object_set_new(dr, "verdict", verdict_json(&v));
-    char path[4200];
-    snprintf(path, sizeof path, "%s/best.json", dir);
-    gs_error e;
-    gs_error_clear(&e);
-    if (opt_json_amend(path, "design_run", dr, &e) != GS_OK)
-      fprintf(stderr, "gesopt optimise: design run: %s\n", e.msg);
+      fprintf(logf, "design run %s: %s, level %.4f dB\n", final_subs[i],
+              r->steady ? "steady" : r->reason, r->level_dB);
+    /* the key last: a folder without it is an unfinished run */
+    char kpath[4300];
+    snprintf(kpath, sizeof kpath, "%s/run_key.json", part);
+    if ((st = fileio_write_file(kpath, key, strlen(key), err)) != GS_OK) break;
+    f->staged[i] = 1;
+    f->level[i] = r->steady ? r->level_dB : (double)NAN;
   }
 cleanup:
+  free(key); /* jansson: malloc */
   gs_free(q);
   gs_free(r);
+  return st;
 }
 
-void optimise_forms_spread(const gs_params *p, const opt_design *best, const char *dir, int jobs,
-                           volatile int *stop, FILE *logf)
+/* The model-form spread of the chosen design (studies/forms.h) on the
+ * stores of DIR/forms, into f->forms with its "design". */
+static gs_status final_forms_spread(const gs_params *p, const opt_design *best, const char *dir,
+                                    int jobs, volatile int *stop, FILE *logf, optimise_final *f,
+                                    gs_error *err)
 {
   gs_params *q = gs_malloc(sizeof *q);
-  if (!q) {
-    fprintf(stderr, "gesopt optimise: model-form spread: out of memory\n");
-    return;
-  }
+  if (!q) return gs_error_set(err, GS_ENOMEM, "model-form spread: out of memory");
   design_apply(p, best, q);
-  char out[4096];
+  char out[4200];
   snprintf(out, sizeof out, "%s/forms", dir);
   sim_options so;
   memset(&so, 0, sizeof so);
@@ -186,38 +256,146 @@ void optimise_forms_spread(const gs_params *p, const opt_design *best, const cha
   s.cancel = stop;
   fprintf(stderr, "gesopt optimise: model-form spread: the chosen design under the six model "
                   "forms and on the rigid support (%s)\n", out);
-  gs_error e;
-  gs_error_clear(&e);
-  forms_spread f;
-  gs_status st = fileio_mkdir_p(out, &e);
-  if (st == GS_OK) st = forms_spread_run(q, &s, &f, &e);
-  if (st == GS_OK) st = forms_spread_write(&f, out, &e);
-  if (st != GS_OK) {
-    fprintf(stderr, "gesopt optimise: model-form spread: %s\n", e.msg);
-    if (logf) fprintf(logf, "model-form spread: failed: %s\n", e.msg);
-  } else {
-    printf("model-form spread at the operating point (%s/forms/forms.json):", dir);
-    for (int i = 0; i < FORMS_COUNT; i++)
-      if (f.row[i].steady)
-        printf(" %s/%s %.2f dB;", ring_flexure_name(f.row[i].flexure),
-               ges_coupling_name(f.row[i].coupling), f.row[i].level_dB);
-    printf(" rigid %.2f dB\n", f.rigid_dB);
+  forms_spread fs;
+  gs_status st = fileio_mkdir_p(out, err);
+  if (st == GS_OK) st = forms_spread_run(q, &s, &fs, err);
+  if (st == GS_OK && stop && *stop)
+    st = gs_error_set(err, GS_EINTR, "model-form spread: interrupted");
+  if (st == GS_OK) {
+    f->forms = forms_spread_json(&fs);
+    if (!f->forms) st = gs_error_set(err, GS_ENOMEM, "model-form spread: out of memory");
+    else json_object_set_new(f->forms, "design", opt_json_design(best));
+  }
+  if (st == GS_OK) {
+    size_t n = (size_t)snprintf(f->forms_line, sizeof f->forms_line,
+                                "model-form spread at the operating point (%s/forms/forms.json):",
+                                dir);
+    for (int i = 0; i < FORMS_COUNT && n < sizeof f->forms_line; i++)
+      if (fs.row[i].steady)
+        n += (size_t)snprintf(f->forms_line + n, sizeof f->forms_line - n, " %s/%s %.2f dB;",
+                              ring_flexure_name(fs.row[i].flexure),
+                              ges_coupling_name(fs.row[i].coupling), fs.row[i].level_dB);
+    if (n < sizeof f->forms_line)
+      n += (size_t)snprintf(f->forms_line + n, sizeof f->forms_line - n, " rigid %.2f dB\n",
+                            fs.rigid_dB);
     verdict_kind k[FORMS_COUNT];
-    for (int i = 0; i < FORMS_COUNT; i++) k[i] = f.row[i].v.kind;
+    for (int i = 0; i < FORMS_COUNT; i++) k[i] = fs.row[i].v.kind;
     char w[VERDICT_WORDS];
     verdict_count_words(k, FORMS_COUNT, "model forms", w, sizeof w);
-    printf("model forms at the operating point: the chosen design is %s\n", w);
-    if (f.over_allowable)
-      printf("NOTE: under %d model form(s) the beam stress exceeds the allowable %.0f MPa "
-             "(ges.allowable_stress; %s/forms/forms.json)\n", f.over_allowable,
-             f.allowable_stress * 1e-6, dir);
+    if (n < sizeof f->forms_line)
+      n += (size_t)snprintf(f->forms_line + n, sizeof f->forms_line - n,
+                            "model forms at the operating point: the chosen design is %s\n", w);
+    if (fs.over_allowable && n < sizeof f->forms_line)
+      snprintf(f->forms_line + n, sizeof f->forms_line - n,
+               "NOTE: under %d model form(s) the beam stress exceeds the allowable %.0f MPa "
+               "(ges.allowable_stress; %s/forms/forms.json)\n", fs.over_allowable,
+               fs.allowable_stress * 1e-6, dir);
     if (logf)
       for (int i = 0; i < FORMS_COUNT; i++)
-        fprintf(logf, "model-form spread %s/%s: %s %.4f dB\n", ring_flexure_name(f.row[i].flexure),
-                ges_coupling_name(f.row[i].coupling), f.row[i].steady ? "steady" : "not steady",
-                f.row[i].level_dB);
+        fprintf(logf, "model-form spread %s/%s: %s %.4f dB\n", ring_flexure_name(fs.row[i].flexure),
+                ges_coupling_name(fs.row[i].coupling), fs.row[i].steady ? "steady" : "not steady",
+                fs.row[i].level_dB);
+  } else if (logf) {
+    fprintf(logf, "model-form spread: %s: %s\n", st == GS_EINTR ? "interrupted" : "failed",
+            err ? err->msg : "");
   }
   gs_free(q);
+  return st;
+}
+
+gs_status optimise_final_run(const gs_params *p, const opt_design *best, const char *dir, int jobs,
+                             volatile int *stop, FILE *logf, optimise_final *f, gs_error *err)
+{
+  memset(f, 0, sizeof *f);
+  f->level[0] = f->level[1] = (double)NAN;
+  f->ran = 1;
+  gs_status st = final_design_run(p, best, dir, stop, logf, f, err);
+  if (st == GS_OK && p->design.form_spread)
+    st = final_forms_spread(p, best, dir, jobs, stop, logf, f, err);
+  return st;
+}
+
+gs_status optimise_final_commit(const opt_design *best, const char *dir, optimise_final *f,
+                                FILE *logf, cli_wrote *w, gs_error *err)
+{
+  char part[4200], old[4300], final[4300], path[4400];
+  snprintf(part, sizeof part, "%s/" FINAL_PART, dir);
+  gs_status st = GS_OK;
+  for (int i = 0; i < 2 && st == GS_OK; i++) {
+    snprintf(final, sizeof final, "%s/%s", dir, final_subs[i]);
+    if (f->staged[i]) {
+      char src[4300];
+      snprintf(src, sizeof src, "%s/%s", part, final_subs[i]);
+      snprintf(old, sizeof old, "%s/old-%s", part, final_subs[i]);
+      st = fileio_replace_dir(src, final, old, err);
+      if (st == GS_OK) cli_wrote_add(w, final_summaries[i]);
+    } else if (!f->current[i]) {
+      /* no design run now (a test objective, the time budget): a run of
+       * another design is removed, not left beside this one's results */
+      snprintf(path, sizeof path, "%s/run_key.json", final);
+      if (access(path, F_OK) == 0) {
+        st = fileio_remove_tree(final, err);
+        if (st == GS_OK && logf) fprintf(logf, "design run %s: removed (another design's)\n", final_subs[i]);
+      }
+    }
+  }
+  snprintf(path, sizeof path, "%s/forms/forms.json", dir);
+  if (st == GS_OK && f->forms) {
+    st = opt_json_write(f->forms, path, err); /* releases it */
+    f->forms = NULL;
+    if (st == GS_OK) cli_wrote_add(w, "forms/forms.json");
+  } else if (st == GS_OK && access(path, F_OK) == 0) {
+    /* a spread that is not this design's goes; this design's stays */
+    json_t *j = json_load_file(path, 0, NULL);
+    int own = j && final_design_is(json_object_get(j, "design"), best);
+    json_decref(j);
+    if (!own) {
+      if (unlink(path) != 0)
+        st = gs_error_set(err, GS_EIO, "%s: cannot remove: %s", path, strerror(errno));
+      else if (logf)
+        fprintf(logf, "model-form spread: removed %s (another design's)\n", path);
+    }
+  }
+  if (st == GS_OK) st = fileio_remove_tree(part, err);
+  if (st == GS_OK && f->ran && (f->staged[0] || f->current[0])) {
+    /* the one operating point at the config's window: its verdict by the
+     * verdict module, into best.json's design_run (the report shows it
+     * second, labelled as one point) */
+    verdict v;
+    verdict_make(f->level[0] - f->level[1],
+                 verdict_difference_scatter(f->level_scatter, f->window), "the rigid support", &v);
+    printf("design run at one operating point (F_r = %.6g N, %.6g r/min, %.4g-revolution window): "
+           "GES %.2f dB, rigid %.2f dB re 9.81e-3 m/s^2: the chosen design is %s (%s/ges, %s/rigid)\n",
+           f->load, f->speed_rpm, f->window, f->level[0], f->level[1], v.words, dir, dir);
+    json_t *dr = json_object();
+    json_object_set_new(dr, "radial_load_N", json_real(f->load));
+    json_object_set_new(dr, "speed_rpm", json_real(f->speed_rpm));
+    json_object_set_new(dr, "window_revolutions", json_real(f->window));
+    json_object_set_new(dr, "slices", json_integer(f->slices));
+    json_object_set_new(dr, "level_dB", opt_json_real(f->level[0]));
+    json_object_set_new(dr, "rigid_level_dB", opt_json_real(f->level[1]));
+    json_object_set_new(dr, "verdict", verdict_json(&v));
+    snprintf(path, sizeof path, "%s/best.json", dir);
+    st = opt_json_amend(path, "design_run", dr, err);
+  }
+  if (st == GS_OK && f->ran && f->forms_line[0]) fputs(f->forms_line, stdout);
+  return st;
+}
+
+void optimise_final_free(optimise_final *f)
+{
+  json_decref(f->forms);
+  f->forms = NULL;
+}
+
+int optimise_test_design_run(void)
+{
+#ifdef GS_TESTING
+  const char *v = getenv("GESOPT_TEST_DESIGN_RUN");
+  return v && strcmp(v, "1") == 0;
+#else
+  return 0;
+#endif
 }
 
 static const char usage_line[] =
@@ -279,8 +457,10 @@ typedef struct optimise_out {
   gs_status st;         /* opt_solve                                        */
   gs_status wst;        /* writing the outputs                              */
   int write_out;        /* 1: the outputs were (to be) replaced             */
+  int design_run;       /* 1: the final runs (optimise_final_run)           */
   gs_error err;         /* the run's error                                  */
   gs_error werr;        /* the outputs' error                               */
+  cli_wrote wrote;      /* what this run wrote (the "wrote" line)           */
 } optimise_out;
 
 /* Options into *q (rank 0 alone prints help and the --jobs warning);
@@ -358,6 +538,7 @@ static int optimise_open(const optimise_req *q, int argc, char **argv, int size,
   snprintf(path, sizeof path, "%s/store.sqlite", o->dir);
   if (store_open(path, q->resume, o->hash, o->cjs, STORE_BUSY_MS, &o->store, &o->err) != GS_OK)
     return cli_report("optimise", &o->err);
+  cli_wrote_add(&o->wrote, "store.sqlite");
   snprintf(path, sizeof path, "%s/log.txt", o->dir);
   /* appended to, always: a refused or earlier run's lines stay */
   o->logf = fopen(path, "a");
@@ -365,6 +546,7 @@ static int optimise_open(const optimise_req *q, int argc, char **argv, int size,
     fprintf(stderr, "gesopt optimise: %s: cannot write: %s\n", path, strerror(errno));
     return 1;
   }
+  cli_wrote_add(&o->wrote, "log.txt");
   fprintf(o->logf, "gesopt optimise %s%s: model hash %016llx, %d %s\n", q->c.file,
           q->resume ? " --resume" : "", o->hash, size > 1 ? size - 1 : q->jobs,
           size > 1 ? "MPI worker ranks" : "OpenMP threads");
@@ -372,6 +554,7 @@ static int optimise_open(const optimise_req *q, int argc, char **argv, int size,
   if (cli_provenance_capture("optimise", &pv, argc, argv, o->p)) return 1;
   cli_provenance_log(o->logf, &pv);
   if (cli_provenance_write("optimise", &pv, o->dir)) return 1;
+  cli_wrote_add(&o->wrote, "provenance.json");
   return 0;
 }
 
@@ -396,35 +579,49 @@ static int optimise_nlopt(const optimise_req *q, optimise_out *o)
   if (opt_create(&setup, &o->run, &o->err) != GS_OK) return cli_report("optimise", &o->err);
   o->st = opt_solve(o->run, o->res, &o->err);
   cli_progress_end(&o->cb.pg);
-  /* Outputs are replaced only by a run that completed (or, interrupted, when
-   * DIR holds no completed result yet): a failed or interrupted resume
-   * never clobbers a finished best.json, history.csv or report.html. */
-  const opt_result *res = o->res;
+  /* Outputs are replaced only by a run that completed (or, not completed,
+   * when DIR holds no completed result yet): a failed or interrupted resume
+   * never clobbers a finished best.json, history.csv or report.html.  The
+   * final runs (design run, spread) are part of the run: interrupted or
+   * failed there, the run is (optimise_staged.c does the same). */
+  opt_result *res = o->res;
   const char *dir = o->dir;
   char path[1200];
-  int complete = o->st == GS_OK;
-  o->write_out = res->found && (complete || (o->st == GS_EINTR && !cli_has_complete_result(dir)));
+  optimise_final fin;
+  memset(&fin, 0, sizeof fin);
+  int complete = o->st == GS_OK, final_failed = 0;
+  if (complete && res->found && o->design_run) {
+    gs_status fs = optimise_final_run(o->p, &res->best, dir, q->jobs, o->stop, o->logf, &fin, &o->err);
+    if (fs != GS_OK) {
+      o->st = fs;
+      complete = 0;
+      final_failed = fs != GS_EINTR;
+      res->interrupted = 1; /* best.json: not a completed result */
+    }
+  }
+  o->write_out = res->found && (complete || ((o->st == GS_EINTR || final_failed) &&
+                                             !cli_has_complete_result(dir)));
   o->wst = GS_OK;
   if (o->write_out) {
     snprintf(path, sizeof path, "%s/history.csv", dir);
-    o->wst = opt_write_history(o->run, path, &o->werr);
+    if ((o->wst = opt_write_history(o->run, path, &o->werr)) == GS_OK)
+      cli_wrote_add(&o->wrote, "history.csv");
     snprintf(path, sizeof path, "%s/best.json", dir);
-    if (o->wst == GS_OK) o->wst = opt_write_best(o->run, res, path, &o->werr);
+    if (o->wst == GS_OK && (o->wst = opt_write_best(o->run, res, path, &o->werr)) == GS_OK)
+      cli_wrote_add(&o->wrote, "best.json");
     snprintf(path, sizeof path, "%s/best.yaml", dir);
-    if (o->wst == GS_OK) o->wst = cli_write_design_yaml(o->p, &res->best, path, &o->werr);
-    if (o->wst == GS_OK) o->wst = study_write_config(o->p, dir, &o->werr);
+    if (o->wst == GS_OK &&
+        (o->wst = cli_write_design_yaml(o->p, &res->best, path, &o->werr)) == GS_OK)
+      cli_wrote_add(&o->wrote, "best.yaml");
+    if (o->wst == GS_OK && (o->wst = study_write_config(o->p, dir, &o->werr)) == GS_OK)
+      cli_wrote_add(&o->wrote, "config.json");
   }
-  if (o->write_out && o->wst == GS_OK && complete && !o->ev.test) {
-    optimise_design_run(o->p, &res->best, dir, o->stop, o->logf);
-    if (o->p->design.form_spread)
-      optimise_forms_spread(o->p, &res->best, dir, q->jobs, o->stop, o->logf);
-  }
-  if (o->write_out && o->wst == GS_OK) {
-    /* the report is a convenience: a failure to draw it is told, not fatal */
-    gs_error rerr;
-    gs_error_clear(&rerr);
-    if (report_write(dir, &rerr) != GS_OK) cli_report("optimise", &rerr);
-  }
+  if (o->write_out && o->wst == GS_OK && complete)
+    o->wst = optimise_final_commit(&res->best, dir, &fin, o->logf, &o->wrote, &o->werr);
+  optimise_final_free(&fin);
+  if (o->write_out && o->wst == GS_OK &&
+      (o->wst = report_write(dir, &o->werr)) == GS_OK)
+    cli_wrote_add(&o->wrote, "report.html");
   if (o->wst != GS_OK) {
     cli_report("optimise", &o->werr);
     fprintf(stderr, "gesopt optimise: the results were not written completely; the store %s/"
@@ -465,15 +662,16 @@ static int optimise_run(const optimise_req *q, int argc, char **argv, int rank, 
 
   o->cb.log = o->logf;
   cli_progress_init(&o->cb.pg, "optimise", q->quiet);
+  /* the final runs simulate: not on the analytic objective (unless a test
+   * asks for them, optimise_test_design_run) */
+  o->design_run = !o->ev.test || optimise_test_design_run();
   if (o->p->design.strategy == INT_STAGED) { /* optim/stage.h */
     int use_test = o->ev.test;
     optimise_ctx x = {o->p, &q->c, o->dir, o->store, o->cjs, o->logf, q->jobs, o->stop,
                       o->ev.point_fn, o->ev.point_ctx, o->ev.static_fn,
-                      use_test ? 0x7e57f00d7e57f00dULL : 0ULL, use_test, on_progress, on_log,
-                      &o->cb, o->cb.pg.tty && o->cb.pg.enabled};
-    rc = optimise_staged(&x);
-    if (rc == 0) cli_print_written(o->dir, optimise_written);
-    return rc;
+                      use_test ? 0x7e57f00d7e57f00dULL : 0ULL, use_test, o->design_run,
+                      &o->wrote, on_progress, on_log, &o->cb, o->cb.pg.tty && o->cb.pg.enabled};
+    return optimise_staged(&x);
   }
   if ((rc = optimise_nlopt(q, o)) != 0) return rc;
   return CLI_GO;
@@ -493,12 +691,13 @@ static int optimise_print(const optimise_req *q, optimise_out *o)
     printf("objective: %.4f dB (%s); %d evaluations, %d simulations, %d served from the store\n",
            res->objective, res->stop_reason, res->evaluations, res->simulations, res->served);
     if (write_ok) {
-      printf("results in %s/\n", dir);
-      cli_print_written(dir, optimise_written);
+      printf("results in %s/%s\n", dir,
+             o->st == GS_OK ? "" : " (incomplete: this run did not finish; resume it)");
     } else if (!o->write_out) {
       printf("results in %s/ left as they were (this run did not complete)\n", dir);
     }
   }
+  cli_wrote_print(dir, &o->wrote);
   if (o->st == GS_EINTR) {
     fprintf(stderr, "gesopt optimise: interrupted; everything done so far is in %s/store.sqlite\n"
                     "gesopt optimise: resume with: gesopt optimise ",

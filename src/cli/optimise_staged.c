@@ -4,6 +4,7 @@
  * verdict against the rigid support.
  */
 #include "cli/optimise_staged.h"
+#include "cli/provenance.h"
 #include "base/units.h"
 
 #include "base/alloc.h"
@@ -83,45 +84,69 @@ static void staged_setup(const optimise_ctx *x, stage_setup *s)
   s->cb_ctx = x->cb_ctx;
 }
 
-/* After stage_solve returned st: history.csv, best.json, best.yaml and
- * config.json when *write_out (a completed run, or an interrupted one in a
- * folder without a completed result, as cmd_optimise.c), the design run and
- * the model-form spread, the time budget's notice and the report.  The
- * outputs' status; a failure is in *werr, told here. */
-static gs_status staged_write(const optimise_ctx *x, const stage_run *run,
-                              stage_result *res, gs_status st, int *write_out, gs_error *werr)
+/* After stage_solve returned *st: the final runs of a completed search
+ * (the design run and the model-form spread: an interruption or failure
+ * there makes the run interrupted or failed, *st and *err), then, when
+ * *write_out (a completed run, or one that did not complete in a folder
+ * without a completed result, as cmd_optimise.c), history.csv, best.json,
+ * best.yaml and config.json, the final runs put in place (a completed run
+ * only) and the report.  The outputs' status; a failure is in *werr, told
+ * here.  Each file is added to x->wrote once written. */
+static gs_status staged_write(const optimise_ctx *x, const stage_run *run, stage_result *res,
+                              gs_status *st, gs_error *err, int *write_out, gs_error *werr)
 {
   char path[4200];
-  int complete = st == GS_OK;
-  *write_out = res->found && (complete || (st == GS_EINTR && !cli_has_complete_result(x->dir)));
-  gs_status wst = GS_OK;
+  optimise_final fin;
+  memset(&fin, 0, sizeof fin);
+  int complete = *st == GS_OK, final_failed = 0;
   /* the model-form spread over the envelope belongs to the result: it runs
-   * before best.json is written, which records it */
-  if (*write_out && complete && res->found && !res->out_of_time && x->p->design.form_spread) {
+   * before best.json is written, which records it; interrupted, the run is
+   * (its simulations are in the stores of DIR/forms for the resume) */
+  if (complete && res->found && !res->out_of_time && x->p->design.form_spread) {
     gs_error ferr;
     gs_error_clear(&ferr);
     gs_status fs = optimise_envelope_spread(x, run, res, &ferr);
-    if (fs != GS_OK) {
+    if (fs == GS_EINTR || (x->stop && *x->stop)) {
+      *st = GS_EINTR;
+      *err = ferr;
+      complete = 0;
+      res->interrupted = 1; /* best.json: not a completed result */
+    } else if (fs != GS_OK) {
       fprintf(stderr, "gesopt optimise: model-form spread over the envelope: %s\n", ferr.msg);
       if (x->log) fprintf(x->log, "model-form spread over the envelope: failed: %s\n", ferr.msg);
     }
   }
+  /* the design run at the config's own fidelity (its slices and window:
+   * what `gesopt simulate DIR/best.yaml` gives), not the confirmation's */
+  if (complete && res->found && x->design_run && !res->out_of_time) {
+    gs_status fs = optimise_final_run(x->p, &res->best, x->dir, x->jobs, x->stop, x->log, &fin, err);
+    if (fs != GS_OK) {
+      *st = fs;
+      complete = 0;
+      final_failed = fs != GS_EINTR;
+      res->interrupted = 1; /* best.json: not a completed result */
+    }
+  }
+  *write_out = res->found && (complete || ((*st == GS_EINTR || final_failed) &&
+                                           !cli_has_complete_result(x->dir)));
+  gs_status wst = GS_OK;
   if (*write_out) {
     snprintf(path, sizeof path, "%s/history.csv", x->dir);
     wst = stage_write_history(run, path, werr);
+    if (wst == GS_OK) cli_wrote_add(x->wrote, "history.csv");
     snprintf(path, sizeof path, "%s/best.json", x->dir);
-    if (wst == GS_OK) wst = stage_write_best(run, res, path, werr);
+    if (wst == GS_OK && (wst = stage_write_best(run, res, path, werr)) == GS_OK)
+      cli_wrote_add(x->wrote, "best.json");
     snprintf(path, sizeof path, "%s/best.yaml", x->dir);
-    if (wst == GS_OK) wst = cli_write_design_yaml(x->p, &res->best, path, werr);
-    if (wst == GS_OK) wst = study_write_config(x->p, x->dir, werr);
+    if (wst == GS_OK && (wst = cli_write_design_yaml(x->p, &res->best, path, werr)) == GS_OK)
+      cli_wrote_add(x->wrote, "best.yaml");
+    if (wst == GS_OK && (wst = study_write_config(x->p, x->dir, werr)) == GS_OK)
+      cli_wrote_add(x->wrote, "config.json");
   }
-  /* the design run at the config's own fidelity (its slices and window:
-   * what `gesopt simulate DIR/best.yaml` gives), not the confirmation's */
-  if (*write_out && wst == GS_OK && complete && !x->use_test && !res->out_of_time) {
-    optimise_design_run(x->p, &res->best, x->dir, x->stop, x->log);
-    if (x->p->design.form_spread)
-      optimise_forms_spread(x->p, &res->best, x->dir, x->jobs, x->stop, x->log);
-  }
+  /* the final runs go in only beside the results they belong to */
+  if (*write_out && wst == GS_OK && complete)
+    wst = optimise_final_commit(&res->best, x->dir, &fin, x->log, x->wrote, werr);
+  optimise_final_free(&fin);
   if (res->out_of_time) {
     fprintf(stderr, "gesopt optimise: the time budget design.max_time_s (%g s) ended the run "
                     "early; the design run and the model-form spread were skipped\n",
@@ -131,9 +156,7 @@ static gs_status staged_write(const optimise_ctx *x, const stage_run *run,
                       "run and model-form spread skipped\n", x->p->design.max_time);
   }
   if (*write_out && wst == GS_OK) {
-    gs_error rerr;
-    gs_error_clear(&rerr);
-    if (report_write(x->dir, &rerr) != GS_OK) cli_report("optimise", &rerr);
+    if ((wst = report_write(x->dir, werr)) == GS_OK) cli_wrote_add(x->wrote, "report.html");
   }
   if (wst != GS_OK) cli_report("optimise", werr);
   return wst;
@@ -169,8 +192,8 @@ static void print_edges(const gs_params *base, const stage_result *res)
 }
 
 /* The best design and its objective on stdout, after the summary. */
-static void print_best(const optimise_ctx *x, const stage_result *res, int write_out,
-                       gs_status wst)
+static void print_best(const optimise_ctx *x, const stage_result *res, gs_status st,
+                       int write_out, gs_status wst)
 {
   if (!res->found) return;
   printf("best design: n = %d, H = %.4f mm, H' = %.4f mm, alpha = %.4f deg%s\n", res->best.n,
@@ -179,7 +202,9 @@ static void print_best(const optimise_ctx *x, const stage_result *res, int write
   printf("objective: %.4f dB (%s, confirmed at %s)\n", res->objective,
          obj_kind_name(x->p->design.objective), res->stage[2].fidelity);
   print_edges(x->p, res);
-  if (write_out && wst == GS_OK) printf("results in %s/\n", x->dir);
+  if (write_out && wst == GS_OK)
+    printf("results in %s/%s\n", x->dir,
+           st == GS_OK ? "" : " (incomplete: this run did not finish; resume it)");
   else if (!write_out) printf("results in %s/ left as they were (this run did not complete)\n", x->dir);
 }
 
@@ -241,10 +266,11 @@ int optimise_staged(const optimise_ctx *x)
   st = stage_solve(run, res, &err);
   if (x->tty) fputc('\n', stderr);
   int write_out = 0;
-  gs_status wst = staged_write(x, run, res, st, &write_out, &werr);
+  gs_status wst = staged_write(x, run, res, &st, &err, &write_out, &werr);
   print_summary(res, x->dir);
   optimise_print_envelope_spread(res);
-  print_best(x, res, write_out, wst);
+  print_best(x, res, st, write_out, wst);
+  cli_wrote_print(x->dir, x->wrote);
   rc = staged_exit(x, res, st, &err, wst);
 cleanup:
   stage_destroy(run);

@@ -162,15 +162,15 @@ int cli_provenance_write(const char *cmd, const cli_provenance *pv, const char *
   return 0;
 }
 
-void cli_print_written(const char *dir, const char *const *names)
+void cli_wrote_add(cli_wrote *w, const char *name)
 {
-  int n = 0;
-  for (int i = 0; names[i]; i++) {
-    char path[4200];
-    struct stat sb;
-    snprintf(path, sizeof path, "%s/%s", dir, names[i]);
-    if (stat(path, &sb) != 0) continue;
-    fprintf(stderr, "%s%s", n++ ? ", " : "wrote ", path);
-  }
-  if (n) fputc('\n', stderr);
+  for (int i = 0; i < w->n; i++)
+    if (strcmp(w->name[i], name) == 0) return;
+  if (w->n < CLI_WROTE_MAX) w->name[w->n++] = name;
+}
+
+void cli_wrote_print(const char *dir, const cli_wrote *w)
+{
+  for (int i = 0; i < w->n; i++) fprintf(stderr, "%s%s/%s", i ? ", " : "wrote ", dir, w->name[i]);
+  if (w->n) fputc('\n', stderr);
 }

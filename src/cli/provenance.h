@@ -53,9 +53,20 @@ json_t *cli_provenance_json(const cli_provenance *pv);
 /* Lines "provenance: key: value" for log.txt. */
 void cli_provenance_log(FILE *f, const cli_provenance *pv);
 
-/* "wrote DIR/a, DIR/b, ..." on stderr for those of the NULL-terminated
- * names (relative to dir) that exist, so a command says what it wrote. */
-void cli_print_written(const char *dir, const char *const *names);
+/* What a command wrote in its folder, in order: each name (relative to
+ * the folder, a string that outlives the list) is added after its file was
+ * written, so the list never names a file that was not. */
+#define CLI_WROTE_MAX 24
+typedef struct cli_wrote {
+  const char *name[CLI_WROTE_MAX];
+  int n;
+} cli_wrote;
+
+/* Add name (once; beyond CLI_WROTE_MAX names are dropped). */
+void cli_wrote_add(cli_wrote *w, const char *name);
+
+/* "wrote DIR/a, DIR/b, ..." on stderr; nothing when w is empty. */
+void cli_wrote_print(const char *dir, const cli_wrote *w);
 
 /* DIR/provenance.json (atomic); 0, or 1 after a message on stderr. */
 int cli_provenance_write(const char *cmd, const cli_provenance *pv, const char *dir);

@@ -7,11 +7,14 @@
  * folder so that the rename itself survives a crash.  Each step's return
  * value is checked; the first failure is the one reported.
  */
+#define _XOPEN_SOURCE 700 /* nftw (fileio_remove_tree) */
 #include "io/fileio.h"
 #include "base/alloc.h"
 
 #include <errno.h>
 #include <fcntl.h>
+#include <ftw.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -273,4 +276,60 @@ char *fileio_strdup(const char *s)
   char *d = gs_malloc(n);
   if (d) memcpy(d, s, n);
   return d;
+}
+
+/* nftw: remove each entry after its contents (FTW_DEPTH) */
+static int remove_entry(const char *path, const struct stat *sb, int flag, struct FTW *ftw)
+{
+  (void)sb;
+  (void)ftw;
+  return (flag == FTW_DP ? rmdir(path) : unlink(path)) != 0 ? errno : 0;
+}
+
+gs_status fileio_remove_tree(const char *path, gs_error *err)
+{
+  struct stat sb;
+  if (lstat(path, &sb) != 0) {
+    if (errno == ENOENT) return GS_OK;
+    return gs_error_set(err, GS_EIO, "%s: cannot remove: %s", path, strerror(errno));
+  }
+  int e = nftw(path, remove_entry, 16, FTW_DEPTH | FTW_PHYS);
+  if (e != 0) {
+    if (e < 0) e = errno;
+    return gs_error_set(err, GS_EIO, "%s: cannot remove: %s", path, strerror(e));
+  }
+  return GS_OK;
+}
+
+/* fsync the folder that holds path */
+static void sync_parent(const char *path)
+{
+  char *d = fileio_strdup(path);
+  if (!d) return;
+  char *slash = strrchr(d, '/');
+  if (slash && slash != d) *slash = '\0';
+  else snprintf(d, strlen(d) + 1, "%s", slash ? "/" : ".");
+  int fd = open(d, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd >= 0) {
+    (void)fsync(fd);
+    close(fd);
+  }
+  gs_free(d);
+}
+
+gs_status fileio_replace_dir(const char *src, const char *dst, const char *old, gs_error *err)
+{
+  gs_status st = fileio_remove_tree(old, err);
+  if (st != GS_OK) return st;
+  struct stat sb;
+  int had = lstat(dst, &sb) == 0;
+  if (had && rename(dst, old) != 0)
+    return gs_error_set(err, GS_EIO, "%s: cannot move aside to %s: %s", dst, old, strerror(errno));
+  if (rename(src, dst) != 0) {
+    int e = errno;
+    if (had) (void)rename(old, dst);
+    return gs_error_set(err, GS_EIO, "%s: cannot move to %s: %s", src, dst, strerror(e));
+  }
+  sync_parent(dst);
+  return had ? fileio_remove_tree(old, err) : GS_OK;
 }

@@ -72,6 +72,17 @@ gs_status fileio_write_file(const char *path, const char *data, size_t len, gs_e
  * or "DIR: folder not writable: strerror" otherwise. */
 gs_status fileio_mkdir_p(const char *dir, gs_error *err);
 
+/* Remove PATH and, when it is a folder, everything below it (links are
+ * removed, not followed).  GS_OK when PATH is gone (absent already
+ * included); GS_EIO "PATH: cannot remove ...: strerror" otherwise. */
+gs_status fileio_remove_tree(const char *path, gs_error *err);
+
+/* Replace folder DST by folder SRC: DST (when present) is renamed to OLD,
+ * SRC to DST, then OLD removed; the parent is fsynced.  SRC, DST and OLD
+ * are in one file system.  GS_EIO naming the step otherwise (DST is put
+ * back when SRC cannot take its place). */
+gs_status fileio_replace_dir(const char *src, const char *dst, const char *old, gs_error *err);
+
 /* A copy of the string s in gs_malloc memory (the caller gs_frees it); NULL
  * when out of memory. */
 char *fileio_strdup(const char *s);
