@@ -1025,8 +1025,8 @@ static void decide_verdict(stage_run *r, stage_result *res)
   int npts = opt_points(cr, pts, rigid, rok);
   const opt_eval_info *ci = &r->cinfo[res->chosen];
   const double *w = opt_weights(cr);
-  double both_w[GS_MAX_ENVELOPE];
-  int both[GS_MAX_ENVELOPE];
+  double both_w[GS_MAX_ENVELOPE] = {0};
+  int both[GS_MAX_ENVELOPE] = {0};
   const gs_params *pc = opt_get_params(cr);
   res->scatter_dB = verdict_difference_scatter(r->base->design.level_scatter,
                                               pc->steady.measure_revolutions);
@@ -1050,6 +1050,19 @@ static void decide_verdict(stage_run *r, stage_result *res)
   double fg = aggregate(r, ci->level_dB, both, npts, both_w);
   double fr = aggregate(r, rigid, both, npts, both_w);
   res->rigid_objective = fr;
+  res->verdict_objective = fg;
+  /* a point not steady on either support is penalised in the objective
+   * and left out of the verdict: say which */
+  res->left_out = 0;
+  res->left_out_points[0] = '\0';
+  for (int i = 0; i < npts; i++) {
+    if (both[i] || !(pts[i].weight > 0.0)) continue;
+    size_t n = strlen(res->left_out_points);
+    snprintf(res->left_out_points + n, sizeof res->left_out_points - n, "%s%.6g N / %.6g r/min (%s)",
+             res->left_out ? ", " : "", pts[i].radial_load, pts[i].speed * 60.0 / (2.0 * GS_PI),
+             !ci->steady[i] && !rok[i] ? "both supports" : (!ci->steady[i] ? "GES" : "rigid"));
+    res->left_out++;
+  }
   res->diff_dB = fg - fr;
   res->kind = verdict_words(res->diff_dB, res->scatter_dB, "the rigid support", res->words,
                             sizeof res->words);
@@ -1393,6 +1406,8 @@ static json_t *jverdict(const stage_result *res)
   json_object_set_new(v, "scatter_dB", opt_json_real(res->scatter_dB));
   json_object_set_new(v, "window_revolutions", opt_json_real(res->window));
   json_object_set_new(v, "rigid_objective_dB", opt_json_real(res->rigid_objective));
+  json_object_set_new(v, "objective_dB", opt_json_real(res->verdict_objective));
+  json_object_set_new(v, "left_out_points", json_string(res->left_out_points));
   json_object_set_new(v, "against_seed", json_string(res->seed_vs_best));
   json_t *pv = json_array();
   for (int i = 0; i < res->npts; i++) {

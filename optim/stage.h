@@ -201,6 +201,12 @@ typedef struct stage_result {
   double scatter_dB;            /* difference scatter S (verdict.h), dB       */
   double window;                /* the confirmation's window, cage revolutions */
   double rigid_objective;       /* the rigid levels aggregated alike, dB      */
+  double verdict_objective;     /* the chosen design's levels over the points
+                                   steady on both supports (the verdict's,
+                                   like with like with rigid_objective), dB */
+  int left_out;                 /* points not steady on a support: penalised
+                                   in the objective, left out of the verdict */
+  char left_out_points[256];    /* "1 N / 10000 r/min (GES), ..." or ""      */
   double diff_dB;               /* nominal - rigid_objective                  */
   verdict_kind kind;
   char words[VERDICT_WORDS];

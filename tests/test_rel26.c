@@ -22,6 +22,8 @@
 #include "io/config.h"
 #include "optim/design.h"
 #include "io/lock.h"
+#include "optim/stage.h"
+#include "optim/testfn.h"
 
 #include <criterion/criterion.h>
 #include <jansson.h>
@@ -634,5 +636,97 @@ Test(rel26, failed_write_exits_1_and_is_not_listed, .timeout = 120)
   free(w);
   r26_free(&r);
   unsetenv("GESOPT_TEST_OBJECTIVE");
+  r26_rmrf(dir);
+}
+
+/* ---- 7: light loads and speeds the start cannot solve are refused at
+ * input; a point penalised in the objective is named in the verdict, which
+ * compares like with like ---------------------------------------------------- */
+
+Test(rel26, unsolvable_point_refused_at_input, .timeout = 200)
+{
+  char *dir = r26_tmpdir();
+  char cut[600];
+  r26_cut(dir, cut, sizeof cut);
+  r26_run r;
+  /* 5 N at 10000 r/min: Newton of the start does not converge ("residual
+   * 0.1 of F_r" before); refused with the lowest load that solves */
+  r26_exec(&r, dir, ARGS("simulate", cut, "--quiet", "--fr", "5"), 120.0);
+  cr_expect_eq(r.status, 2, "%s", r.err);
+  const char *m = strstr(r.err, "the lowest load it solves at this speed is about ");
+  cr_expect_not_null(m, "%s", r.err);
+  if (m) {
+    double f = strtod(m + strlen("the lowest load it solves at this speed is about "), NULL);
+    /* on the 25 % ladder from 5 N, and solving there: `static` converges */
+    cr_expect(f > 5.0 && f < 1000.0, "%g", f);
+    char fa[32];
+    snprintf(fa, sizeof fa, "%.3g", f);
+    r26_run s;
+    r26_exec(&s, dir, ARGS("static", cut, "--fr", fa), 60.0);
+    cr_expect_eq(s.status, 0, "static at %s N: %s", fa, s.err);
+    r26_free(&s);
+  }
+  cr_expect_null(strstr(r.err, "Newton did not converge"), "%s", r.err);
+  r26_free(&r);
+  /* a speed too high for the start: refused with the highest that solves */
+  r26_exec(&r, dir, ARGS("simulate", cut, "--quiet", "--speed", "200000"), 120.0);
+  cr_expect_eq(r.status, 2, "%s", r.err);
+  cr_expect_not_null(strstr(r.err, "200000 r/min (GES support): the model's start"), "%s", r.err);
+  r26_free(&r);
+  r26_rmrf(dir);
+}
+
+Test(rel26, verdict_names_penalised_points_like_with_like, .timeout = 60)
+{
+  gs_params p;
+  gs_error e;
+  const char *sets[] = {"design.n_min=20", "design.n_max=23", "design.screen_designs=4",
+                        "design.search_designs=2", "design.confirm_count=1"};
+  cr_assert_eq(cfg_load(CFG, sets, 5, &p, &e), GS_OK, "%s", e.msg);
+  p.envelope.count = 2;
+  p.envelope.point[0] = (envelope_point){1000.0, 6000.0 * M_PI / 30.0, 1.0};
+  p.envelope.point[1] = (envelope_point){1000.0, 14000.0 * M_PI / 30.0, 1.0};
+  /* the GES is not steady above 10000 r/min (every design) */
+  testfn_ctx tc;
+  memset(&tc, 0, sizeof tc);
+  tc.fail_Hp_above = 1e-9;
+  tc.fail_speed_above = 10000.0 * M_PI / 30.0;
+  char *dir = r26_tmpdir();
+  stage_setup s;
+  memset(&s, 0, sizeof s);
+  s.base = &p;
+  s.point_fn = testfn_point;
+  s.point_ctx = &tc;
+  s.static_fn = testfn_static;
+  s.store_dir = dir;
+  s.jobs = 1;
+  stage_run *run = NULL;
+  cr_assert_eq(stage_create(&s, &run, &e), GS_OK, "%s", e.msg);
+  stage_result *res = calloc(1, sizeof *res);
+  cr_assert_not_null(res);
+  cr_assert_eq(stage_solve(run, res, &e), GS_OK, "%s", e.msg);
+  cr_assert(res->found);
+  cr_expect_eq(res->left_out, 1);
+  cr_expect_str_eq(res->left_out_points, "1000 N / 14000 r/min (GES)");
+  /* like with like: the chosen design and the rigid support over the one
+   * point steady on both, each the level itself (energy mean of one) */
+  const opt_design *b = &res->best;
+  double g = testfn_level(b->n, b->H, b->Hp, b->alpha, 1000.0, 6000.0 * M_PI / 30.0);
+  gs_params q = p;
+  q.model.support = SUPPORT_RIGID;
+  q.operating.radial_load = 1000.0;
+  q.operating.speed = 6000.0 * M_PI / 30.0;
+  sim_result sr;
+  testfn_ctx t2;
+  memset(&t2, 0, sizeof t2);
+  cr_assert_eq(testfn_point(&t2, &q, &sr, &e), GS_OK);
+  cr_expect(fabs(res->verdict_objective - g) < 1e-9, "%.12g vs %.12g", res->verdict_objective, g);
+  cr_expect(fabs(res->rigid_objective - sr.level_dB) < 1e-9, "%.12g vs %.12g",
+            res->rigid_objective, sr.level_dB);
+  cr_expect(fabs(res->diff_dB - (g - sr.level_dB)) < 1e-9);
+  /* the objective carries the penalty: above the like-with-like level */
+  cr_expect_gt(res->nominal, res->verdict_objective + 1.0);
+  stage_destroy(run);
+  free(res);
   r26_rmrf(dir);
 }

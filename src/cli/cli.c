@@ -38,6 +38,8 @@
 #include "optim/par.h"
 #include "optim/stage.h"
 #include "solve/sim_limits.h"
+#include "solve/qs.h"
+#include "base/units.h"
 
 #include <ctype.h>
 #include <errno.h>
@@ -131,6 +133,54 @@ double cli_memory_limit(void)
   return gb * 1024.0 * 1024.0 * 1024.0;
 }
 
+/* The quasi-static start (solve/qs.h) of q at load F and speed w on
+ * support s: 1 converged, 0 did not (GS_ESOLVER), -1 another error (left
+ * to the run to report).  q is scratch. */
+static int qs_converges(gs_params *q, qs_result *r, double F, double w, support_kind s)
+{
+  q->operating.radial_load = F;
+  q->operating.speed = w;
+  q->model.support = s;
+  gs_error e;
+  gs_error_clear(&e);
+  gs_status st = qs_solve(q, r, &e);
+  return st == GS_OK ? 1 : (st == GS_ESOLVER ? 0 : -1);
+}
+
+/* Refuse a point whose start cannot be solved: the model begins every run
+ * from the quasi-static equilibrium, and a load too light (the roller loads
+ * below the Newton solver's force resolution) or a speed too high for it
+ * ends the run as a solver failure.  The lowest load that solves at the
+ * point's speed (upward in steps of 25 %), else the highest speed that
+ * solves at its load (downward), is named.  0, or GS_EINPUT in err. */
+static gs_status check_solvable(const gs_params *p, gs_params *q, qs_result *r, double F,
+                                double w, support_kind s, const char *what, gs_error *err)
+{
+  *q = *p;
+  if (qs_converges(q, r, F, w, s) != 0) return GS_OK;
+  const double rpm = w * GS_RPM_PER_RAD_S;
+  const char *sup = s == SUPPORT_GES ? "GES" : "rigid";
+  for (double f = (F > 1.0 ? F : 1.0) * 1.25; f <= 1e7; f *= 1.25)
+    if (qs_converges(q, r, f, w, s) == 1)
+      return gs_error_add(err, GS_EINPUT,
+                          "%s: %.6g N at %.6g r/min (%s support): the model's start, the "
+                          "quasi-static equilibrium, does not converge: the roller loads are "
+                          "below the solver's force resolution; the lowest load it solves at "
+                          "this speed is about %.3g N",
+                          what, F, rpm, sup, f);
+  for (double v = w / 1.25; v * GS_RPM_PER_RAD_S >= 10.0; v /= 1.25)
+    if (qs_converges(q, r, F, v, s) == 1)
+      return gs_error_add(err, GS_EINPUT,
+                          "%s: %.6g N at %.6g r/min (%s support): the model's start, the "
+                          "quasi-static equilibrium, does not converge at this speed; the "
+                          "highest speed it solves at this load is about %.4g r/min",
+                          what, F, rpm, sup, v * GS_RPM_PER_RAD_S);
+  return gs_error_add(err, GS_EINPUT,
+                      "%s: %.6g N at %.6g r/min (%s support): the model's start, the "
+                      "quasi-static equilibrium, does not converge",
+                      what, F, rpm, sup);
+}
+
 int cli_check_run(const char *cmd, const gs_params *p, int envelope)
 {
   gs_error err;
@@ -161,6 +211,27 @@ int cli_check_run(const char *cmd, const gs_params *p, int envelope)
     }
     st = sim_check_memory(q, limit, &err);
   }
+  /* every point's start solves (on both supports where the command runs
+   * both: the optimiser's envelope) */
+  qs_result *qr = gs_malloc(sizeof *qr);
+  if (st == GS_OK && !qr) st = gs_error_set(&err, GS_ENOMEM, "out of memory");
+  for (int i = -1; i < n && st == GS_OK; i++) {
+    char what[64];
+    double F = p->operating.radial_load, w = p->operating.speed;
+    if (i >= 0) {
+      F = p->envelope.point[i].radial_load;
+      w = p->envelope.point[i].speed;
+      snprintf(what, sizeof what, "envelope point %d", i + 1);
+    } else {
+      snprintf(what, sizeof what, "operating point (operating.radial_load_N, speed_rpm)");
+    }
+    gs_error_clear(&err);
+    check_solvable(p, q, qr, F, w, p->model.support, what, &err);
+    if (envelope && p->model.support != SUPPORT_RIGID && err.code == GS_OK)
+      check_solvable(p, q, qr, F, w, SUPPORT_RIGID, what, &err);
+    st = err.code;
+  }
+  gs_free(qr);
   gs_free(q);
   if (st != GS_OK) return cli_report(cmd, &err);
   return 0;

@@ -51,8 +51,14 @@ static void print_summary(const stage_result *r, const char *dir)
     printf("  %8.0f %8.0f %9.2f %9.2f %9.2f  %s\n", p->load, p->speed * 60.0 / (2.0 * GS_PI),
            p->level_dB, p->rigid_dB, p->seed_dB, p->words);
   }
-  printf("VERDICT over the envelope: the chosen design is %s (objective %.2f dB, rigid support "
-         "%.2f dB, same aggregation)\n", r->words, r->nominal, r->rigid_objective);
+  if (r->left_out == 0)
+    printf("VERDICT over the envelope: the chosen design is %s (objective %.2f dB, rigid support "
+           "%.2f dB, same aggregation)\n", r->words, r->nominal, r->rigid_objective);
+  else
+    printf("VERDICT over the envelope points steady on both supports: the chosen design is %s "
+           "(%.2f dB, rigid support %.2f dB, same aggregation); not steady, so left out of the "
+           "verdict and penalised in the objective (%.2f dB): %s\n",
+           r->words, r->verdict_objective, r->rigid_objective, r->nominal, r->left_out_points);
   printf("the seed's design is %s (objective %.2f dB); the chosen design is %s\n", r->seed_words,
          r->seed_objective, r->seed_vs_best);
   printf("explored: %s\n", r->coverage);
