@@ -76,24 +76,27 @@ static int expand_range(const char *text, double *v, int max, int *count, char *
   return 1;
 }
 
+/* An argument in a message: at most 60 characters, then "..." */
+#define VARY_CLIP(s) 60, (s), (strlen(s) > 60 ? "..." : "")
+
 gs_status study_parse_vary(const char *arg, study_axis *ax, gs_error *err)
 {
   memset(ax, 0, sizeof *ax);
   const char *eq = strchr(arg, '=');
-  if (!eq) return gs_error_set(err, GS_EINPUT, "--vary %s: expected KEY=LIST or KEY=FROM:TO:STEP", arg);
+  if (!eq) return gs_error_set(err, GS_EINPUT, "--vary %.*s%s: expected KEY=LIST or KEY=FROM:TO:STEP", VARY_CLIP(arg));
   size_t klen = (size_t)(eq - arg);
-  if (klen == 0) return gs_error_set(err, GS_EINPUT, "--vary %s: empty key", arg);
-  if (klen >= STUDY_KEY_LEN) return gs_error_set(err, GS_EINPUT, "--vary %s: key too long", arg);
+  if (klen == 0) return gs_error_set(err, GS_EINPUT, "--vary %.*s%s: empty key", VARY_CLIP(arg));
+  if (klen >= STUDY_KEY_LEN) return gs_error_set(err, GS_EINPUT, "--vary %.*s%s: key too long", VARY_CLIP(arg));
   memcpy(ax->key, arg, klen);
   ax->key[klen] = '\0';
   const char *list = eq + 1;
-  if (!*list) return gs_error_set(err, GS_EINPUT, "--vary %s: no values", arg);
+  if (!*list) return gs_error_set(err, GS_EINPUT, "--vary %.*s%s: no values", VARY_CLIP(arg));
   if (strchr(list, ':')) {
     double v[STUDY_MAX_VALUES];
     char msg[160];
     int n = 0;
     if (!expand_range(list, v, STUDY_MAX_VALUES, &n, msg, sizeof msg))
-      return gs_error_set(err, GS_EINPUT, "--vary %s: %s", arg, msg);
+      return gs_error_set(err, GS_EINPUT, "--vary %.*s%s: %s", VARY_CLIP(arg), msg);
     for (int i = 0; i < n; i++) {
       snprintf(ax->value[i], STUDY_VALUE_LEN, "%.10g", v[i]);
       ax->num[i] = v[i];
@@ -105,12 +108,12 @@ gs_status study_parse_vary(const char *arg, study_axis *ax, gs_error *err)
   while (1) {
     const char *c = strchr(s, ',');
     size_t len = c ? (size_t)(c - s) : strlen(s);
-    if (len == 0) return gs_error_set(err, GS_EINPUT, "--vary %s: empty value in the list", arg);
+    if (len == 0) return gs_error_set(err, GS_EINPUT, "--vary %.*s%s: empty value in the list", VARY_CLIP(arg));
     if (len >= STUDY_VALUE_LEN)
-      return gs_error_set(err, GS_EINPUT, "--vary %s: value longer than %d characters", arg,
+      return gs_error_set(err, GS_EINPUT, "--vary %.*s%s: value longer than %d characters", VARY_CLIP(arg),
                           STUDY_VALUE_LEN - 1);
     if (ax->count >= STUDY_MAX_VALUES)
-      return gs_error_set(err, GS_EINPUT, "--vary %s: more than %d values", arg, STUDY_MAX_VALUES);
+      return gs_error_set(err, GS_EINPUT, "--vary %.*s%s: more than %d values", VARY_CLIP(arg), STUDY_MAX_VALUES);
     memcpy(ax->value[ax->count], s, len);
     ax->value[ax->count][len] = '\0';
     double x;

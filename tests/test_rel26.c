@@ -657,7 +657,7 @@ Test(rel26, unsolvable_point_refused_at_input, .timeout = 200)
   cr_expect_not_null(m, "%s", r.err);
   if (m) {
     double f = strtod(m + strlen("the lowest load it solves at this speed is about "), NULL);
-    /* on the 25 % ladder from 5 N, and solving there: `static` converges */
+    /* on the 50 % ladder from 5 N, and solving there: `static` converges */
     cr_expect(f > 5.0 && f < 1000.0, "%g", f);
     char fa[32];
     snprintf(fa, sizeof fa, "%.3g", f);
@@ -728,5 +728,65 @@ Test(rel26, verdict_names_penalised_points_like_with_like, .timeout = 60)
   cr_expect_gt(res->nominal, res->verdict_objective + 1.0);
   stage_destroy(run);
   free(res);
+  r26_rmrf(dir);
+}
+
+/* ---- minor: help text, long values, embedded NUL, the time estimate ------- */
+
+Test(rel26, minor_items, .timeout = 60)
+{
+  char *dir = r26_tmpdir();
+  r26_run r;
+  /* --help says what a store without --resume does: it is refused */
+  r26_exec(&r, dir, ARGS("optimise", "--help"), 10.0);
+  cr_expect_eq(r.status, 0);
+  cr_expect_null(strstr(r.out, "still reused"), "%s", r.out);
+  cr_expect_not_null(strstr(r.out, "store is refused"), "%s", r.out);
+  r26_free(&r);
+
+  /* a 100 KB value is echoed clipped, once */
+  char *big = malloc(100001);
+  cr_assert_not_null(big);
+  memset(big, 'x', 100000);
+  big[100000] = '\0';
+  char *vary = malloc(100020);
+  cr_assert_not_null(vary);
+  snprintf(vary, 100020, "ges.arc_count=%s", big);
+  static const char *const cmds[][3] = {{"simulate", "--fr", NULL}, {"sweep", "--vary", NULL}};
+  for (int k = 0; k < 2; k++) {
+    r26_exec(&r, dir, ARGS(cmds[k][0], CFG, cmds[k][1], k ? vary : big), 20.0);
+    cr_expect_eq(r.status, 2, "%s", cmds[k][0]);
+    cr_expect_lt(strlen(r.err), 600, "%s: %zu bytes on stderr", cmds[k][0], strlen(r.err));
+    cr_expect_not_null(strstr(r.err, "xxx..."), "%.300s", r.err);
+    r26_free(&r);
+  }
+  free(big);
+  free(vary);
+
+  /* a key with an embedded NUL is not the key before it */
+  static const char nulkey[] = "model:\n  \"support\\0junk\": rigid\n";
+  gs_params p;
+  gs_error e;
+  cr_expect_eq(cfg_load_buffer("nul.yaml", nulkey, sizeof nulkey - 1, NULL, 0, &p, &e),
+               GS_EINPUT);
+  cr_expect_not_null(strstr(e.msg, "embedded NUL"), "%s", e.msg);
+  static const char nulval[] = "model:\n  support: \"ges\\0junk\"\n";
+  cr_expect_eq(cfg_load_buffer("nul.yaml", nulval, sizeof nulval - 1, NULL, 0, &p, &e),
+               GS_EINPUT);
+  cr_expect_not_null(strstr(e.msg, "a string with an embedded NUL"), "%s", e.msg);
+
+  /* 10 r/min: the cap is 1000 times the simulated time at 10000 r/min
+   * (the cage revolution scales with 1 / speed); said before the run */
+  r26_exec(&r, dir, ARGS("simulate", CFG, "--quiet", "--speed", "10", "--set",
+                         "steady.max_revolutions=1.5", "--set", "steady.measure_revolutions=0.5",
+                         "--set", "solver.max_steps=10"),
+           30.0);
+  cr_expect_not_null(strstr(r.err, "note: at 10 r/min a run may simulate up to"), "%s", r.err);
+  cr_expect_not_null(strstr(r.err, "1000 times the"), "%s", r.err);
+  r26_free(&r);
+  r26_exec(&r, dir, ARGS("simulate", CFG, "--quiet", "--speed", "9000", "--set",
+                         "solver.max_steps=10"), 30.0);
+  cr_expect_null(strstr(r.err, "note: at"), "%s", r.err);
+  r26_free(&r);
   r26_rmrf(dir);
 }

@@ -147,12 +147,15 @@ static int qs_converges(gs_params *q, qs_result *r, double F, double w, support_
   return st == GS_OK ? 1 : (st == GS_ESOLVER ? 0 : -1);
 }
 
-/* Refuse a point whose start cannot be solved: the model begins every run
- * from the quasi-static equilibrium, and a load too light (the roller loads
- * below the Newton solver's force resolution) or a speed too high for it
- * ends the run as a solver failure.  The lowest load that solves at the
- * point's speed (upward in steps of 25 %), else the highest speed that
- * solves at its load (downward), is named.  0, or GS_EINPUT in err. */
+/* Refuse a point whose start cannot be solved for want of load or for
+ * too much speed: the model begins every run from the quasi-static
+ * equilibrium, and a load too light (the roller loads below the Newton
+ * solver's force resolution) or a speed too high for it ends the run as a
+ * solver failure.  The lowest load that solves at the point's speed (up to
+ * 100 times the load, in steps of 50 %), else the highest speed that solves
+ * at its load (down to a tenth), is named.  A point that solves at neither
+ * (an overload, say) is left to the run, whose result says why.  0, or
+ * GS_EINPUT in err. */
 static gs_status check_solvable(const gs_params *p, gs_params *q, qs_result *r, double F,
                                 double w, support_kind s, const char *what, gs_error *err)
 {
@@ -160,7 +163,8 @@ static gs_status check_solvable(const gs_params *p, gs_params *q, qs_result *r, 
   if (qs_converges(q, r, F, w, s) != 0) return GS_OK;
   const double rpm = w * GS_RPM_PER_RAD_S;
   const char *sup = s == SUPPORT_GES ? "GES" : "rigid";
-  for (double f = (F > 1.0 ? F : 1.0) * 1.25; f <= 1e7; f *= 1.25)
+  const double F0 = F > 1.0 ? F : 1.0;
+  for (double f = F0 * 1.5; f <= 1e7 && f <= 100.0 * F0; f *= 1.5)
     if (qs_converges(q, r, f, w, s) == 1)
       return gs_error_add(err, GS_EINPUT,
                           "%s: %.6g N at %.6g r/min (%s support): the model's start, the "
@@ -168,17 +172,14 @@ static gs_status check_solvable(const gs_params *p, gs_params *q, qs_result *r, 
                           "below the solver's force resolution; the lowest load it solves at "
                           "this speed is about %.3g N",
                           what, F, rpm, sup, f);
-  for (double v = w / 1.25; v * GS_RPM_PER_RAD_S >= 10.0; v /= 1.25)
+  for (double v = w / 1.5; v * GS_RPM_PER_RAD_S >= 10.0 && v >= 0.1 * w; v /= 1.5)
     if (qs_converges(q, r, F, v, s) == 1)
       return gs_error_add(err, GS_EINPUT,
                           "%s: %.6g N at %.6g r/min (%s support): the model's start, the "
                           "quasi-static equilibrium, does not converge at this speed; the "
                           "highest speed it solves at this load is about %.4g r/min",
                           what, F, rpm, sup, v * GS_RPM_PER_RAD_S);
-  return gs_error_add(err, GS_EINPUT,
-                      "%s: %.6g N at %.6g r/min (%s support): the model's start, the "
-                      "quasi-static equilibrium, does not converge",
-                      what, F, rpm, sup);
+  return GS_OK;
 }
 
 int cli_check_run(const char *cmd, const gs_params *p, int envelope)
@@ -210,6 +211,27 @@ int cli_check_run(const char *cmd, const gs_params *p, int envelope)
       q->operating.speed = p->envelope.point[i].speed;
     }
     st = sim_check_memory(q, limit, &err);
+  }
+  /* a run that will take long says so first: the integration steps with
+   * the simulated time, and the steady-state cap is a number of cage
+   * revolutions, so the slowest point sets it (against 10000 r/min, the
+   * default operating speed) */
+  if (st == GS_OK) {
+    double w_min = p->operating.speed;
+    for (int i = 0; i < n; i++)
+      if (p->envelope.point[i].speed < w_min) w_min = p->envelope.point[i].speed;
+    *q = *p;
+    q->operating.speed = w_min;
+    double cap = p->steady.max_revolutions * 2.0 * GS_PI / sim_nominal_cage_speed(q);
+    q->operating.speed = 10000.0 / GS_RPM_PER_RAD_S;
+    double cap_ref = p->steady.max_revolutions * 2.0 * GS_PI / sim_nominal_cage_speed(q);
+    if (isfinite(cap) && cap > 10.0 * cap_ref)
+      fprintf(stderr,
+              "gesopt %s: note: at %.6g r/min a run may simulate up to %.4g s (steady."
+              "max_revolutions %g cage revolutions of %.4g s), %.0f times the %.3g s at 10000 "
+              "r/min; its wall time grows about in proportion\n",
+              cmd, w_min * GS_RPM_PER_RAD_S, cap, p->steady.max_revolutions,
+              cap / p->steady.max_revolutions, cap / cap_ref, cap_ref);
   }
   /* every point's start solves (on both supports where the command runs
    * both: the optimiser's envelope) */
@@ -256,7 +278,8 @@ int cli_parse_support(const char *cmd, const char *arg, support_kind *support)
   if (strcmp(arg, "rigid") == 0) *support = SUPPORT_RIGID;
   else if (strcmp(arg, "ges") == 0) *support = SUPPORT_GES;
   else {
-    fprintf(stderr, "gesopt %s: --support: expected rigid or ges, found '%s'\n", cmd, arg);
+    fprintf(stderr, "gesopt %s: --support: expected rigid or ges, found '%.*s%s'\n", cmd,
+            GS_CLIP(arg));
     return 2;
   }
   return 0;
@@ -269,8 +292,8 @@ int cli_parse_positive(const char *cmd, const char *option, const char *arg,
   errno = 0;
   double v = strtod(arg, &end);
   if (end == arg || *end != '\0' || errno == ERANGE || !isfinite(v) || v <= 0.0) {
-    fprintf(stderr, "gesopt %s: %s: expected a positive number, found '%s'\n",
-            cmd, option, arg);
+    fprintf(stderr, "gesopt %s: %s: expected a positive number, found '%.*s%s'\n",
+            cmd, option, GS_CLIP(arg));
     return 2;
   }
   *value = v;
@@ -283,7 +306,8 @@ int cli_parse_nonnegative(const char *cmd, const char *option, const char *arg, 
   errno = 0;
   double v = strtod(arg, &end);
   if (end == arg || *end != '\0' || errno == ERANGE || !isfinite(v) || v < 0.0) {
-    fprintf(stderr, "gesopt %s: %s: expected a number >= 0, found '%s'\n", cmd, option, arg);
+    fprintf(stderr, "gesopt %s: %s: expected a number >= 0, found '%.*s%s'\n", cmd, option,
+            GS_CLIP(arg));
     return 2;
   }
   *value = v;
@@ -495,10 +519,10 @@ int cli_parse_count(const char *cmd, const char *usage, const char *option, cons
   long v = strtol(arg, &end, 10);
   if (end == arg || *end || errno || v < lo || v > hi) {
     if (usage)
-      return cli_usage_error(cmd, usage, "%s: expected a whole number %ld..%ld, found '%s'",
-                             option, lo, hi, arg);
-    fprintf(stderr, "gesopt %s: %s: expected a whole number %ld..%ld, found '%s'\n", cmd, option,
-            lo, hi, arg);
+      return cli_usage_error(cmd, usage, "%s: expected a whole number %ld..%ld, found '%.*s%s'",
+                             option, lo, hi, GS_CLIP(arg));
+    fprintf(stderr, "gesopt %s: %s: expected a whole number %ld..%ld, found '%.*s%s'\n", cmd, option,
+            lo, hi, GS_CLIP(arg));
     return 2;
   }
   *value = v;

@@ -26,6 +26,10 @@
 
 #define CLI_MAX_SETS 128
 
+/* An argument echoed in a message: at most 60 characters, then "..." (a
+ * 100 KB value is not printed whole): "%.*s%s" with GS_CLIP(s). */
+#define GS_CLIP(s) 60, (s), (strlen(s) > 60 ? "..." : "")
+
 /* Options every config-reading command accepts. */
 typedef struct cli_common {
   const char *file;                 /* FILE operand                        */

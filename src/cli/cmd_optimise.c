@@ -490,8 +490,8 @@ static int optimise_parse(int argc, char **argv, int rank, optimise_req *q)
       char *end = NULL;
       long v = strtol(optarg, &end, 10);
       if (end == optarg || *end || v < 1 || v > 1024)
-        return cli_usage_error("optimise", usage_line, "--jobs: expected 1..1024, found '%s'",
-                               optarg);
+        return cli_usage_error("optimise", usage_line, "--jobs: expected 1..1024, found '%.*s%s'",
+                               GS_CLIP(optarg));
       q->jobs = (int)v;
       if (rank == 0) cli_warn_jobs("optimise", v);
       break;

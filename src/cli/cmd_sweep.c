@@ -79,7 +79,7 @@ static int sweep_parse(int argc, char **argv, sweep_req *q)
       if (strcmp(optarg, "both") == 0) q->supports = STUDY_BOTH;
       else if (strcmp(optarg, "rigid") == 0) q->supports = STUDY_RIGID;
       else if (strcmp(optarg, "ges") == 0) q->supports = STUDY_GES;
-      else return cli_usage_error("sweep", usage_line, "--support: expected rigid, ges or both, found '%s'", optarg);
+      else return cli_usage_error("sweep", usage_line, "--support: expected rigid, ges or both, found '%.*s%s'", GS_CLIP(optarg));
       break;
     case 'o': q->out_dir = optarg; break;
     case 'J':

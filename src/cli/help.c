@@ -83,7 +83,8 @@ static const cli_help_command commands[] = {
    "the simulations.",
    {OPT_OUT("runs/<config file name without .yaml>"),
     {"--resume", NULL, "continue an interrupted run in DIR (SIGKILL included) without re-simulating "
-                       "anything stored", "start afresh (a store of the same model is still reused)"},
+                       "anything stored", "a new run: a DIR that already holds a store is refused (nothing is "
+                       "overwritten); resume it or name another --out"},
     OPT_JOBS("1"), OPT_SET, OPT_QUIET, OPT_HELP}},
   {"sweep", "FILE --vary KEY=V1,V2,..|FROM:TO:STEP [--vary ...] [--support rigid|ges|both] "
             "[--out DIR] [--jobs N] [--set KEY=VALUE ...] [--json] [--quiet]",

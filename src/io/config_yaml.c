@@ -125,7 +125,9 @@ static void found_text(const yaml_node_t *n, char *b, size_t size)
   switch (n->type) {
   case YAML_SCALAR_NODE:
     sanitize(scalar_text(n), t, sizeof t);
-    if (is_null(n)) snprintf(b, size, "nothing");
+    if (strlen(scalar_text(n)) != n->data.scalar.length)
+      snprintf(b, size, "a string with an embedded NUL (\\0) after \"%s\"", t);
+    else if (is_null(n)) snprintf(b, size, "nothing");
     else if (is_quoted(n)) snprintf(b, size, "the quoted string \"%s\"", t);
     else snprintf(b, size, "'%s'", t);
     break;
@@ -265,7 +267,7 @@ static const char *pair_key(cfg_ctx *c, const yaml_node_t *map, const yaml_node_
 {
   yaml_node_t *kn = node_of(c, pair->key);
   if (!kn) return NULL;
-  if (kn->type != YAML_SCALAR_NODE) {
+  if (kn->type != YAML_SCALAR_NODE || strlen(scalar_text(kn)) != kn->data.scalar.length) {
     char found[120];
     found_text(kn, found, sizeof found);
     cfg_report(c, &kn->start_mark, "%s%skeys must be plain names, found %s", prefix,
