@@ -89,6 +89,8 @@
 
 /* -- small helpers -------------------------------------------------- */
 
+static double qs_load(void *ctx, int j, double delta, double *k);
+
 static int all_finite(const double *v, int n)
 {
   for (int i = 0; i < n; i++)
@@ -166,13 +168,10 @@ void model_destroy(model *m)
   gs_free(m->kft_i);
   gs_free(m->kft_j);
   gs_free(m->kft_v);
-  gs_free(m->qs_q);
-  gs_free(m->qs_J);
-  gs_free(m->qs_R);
-  gs_free(m->qs_dq);
-  gs_free(m->qs_phi);
-  gs_free(m->qs_del0);
+  qsr_free(&m->qs);
+  gs_free(m->qs_ft);
   gs_free(m->qs_tilt);
+  gs_free(m->qs_cs);
   gs_free(m->qs_ym);
   gs_free(m);
 }
@@ -467,19 +466,23 @@ static gs_status create_support(model *m, gs_error *err)
     }
     if (m->qsr) {
       const size_t dq = (size_t)(2 * m->nm), Z = (size_t)m->Z;
-      m->qs_q = gs_calloc(dq, sizeof(double));
-      m->qs_J = gs_calloc(dq * dq, sizeof(double));
-      m->qs_R = gs_calloc(dq, sizeof(double));
-      m->qs_dq = gs_calloc(dq, sizeof(double));
-      m->qs_phi = gs_calloc(Z * dq, sizeof(double));
-      m->qs_del0 = gs_calloc(Z, sizeof(double));
+      const int bad = qsr_init(&m->qs, (int)dq, m->Z);
+      m->qs.load = qs_load;
+      m->qs.ctx = m;
+      m->qs_ft = gs_calloc(dq, sizeof(double));
       m->qs_tilt = gs_calloc(Z, sizeof(double));
+      m->qs_cs = gs_calloc(2 * Z, sizeof(double));
       m->qs_ym = gs_calloc(2 * dq, sizeof(double));
-      if (!m->qs_q || !m->qs_J || !m->qs_R || !m->qs_dq || !m->qs_phi || !m->qs_del0 ||
-          !m->qs_tilt || !m->qs_ym)
+      if (bad || !m->qs_ft || !m->qs_tilt || !m->qs_cs || !m->qs_ym)
         return GS_FAIL(err, GS_ENOMEM, "model: out of memory (quasi-static ring)");
     }
     if ((st = build_ring_matrices(m, err)) != GS_OK) return st;
+    if (m->qsr) {
+      m->qs.nkff = m->nkff;
+      m->qs.kff_i = m->kff_i;
+      m->qs.kff_j = m->kff_j;
+      m->qs.kff_v = m->kff_v;
+    }
   } else {
     m->K = 1;
     m->nm = 0;
@@ -643,6 +646,7 @@ typedef struct roller_kin {
   double py, pz, vy, vz;       /* centre (m) and its velocity (m/s)      */
   int qs;                      /* 1: MODEL_QUASISTATIC                   */
   double zeta;                 /* film damping ratio (0 quasi-static)    */
+  int j;                       /* the roller's index                     */
 } roller_kin;
 
 /* The generalized forces on one roller, summed by the sections in a fixed
@@ -753,7 +757,16 @@ static void outer_race(model *m, const roller_kin *rk, const border *B, roller_r
   const double py = rk->py, pz = rk->pz, vy = rk->vy, vz = rk->vz;
   double w = 0.0, wp = 0.0, wd = 0.0, vd = 0.0;
   if (nm > 0) {
-    trig_fill(c, s, nm, m->ck, m->sk);
+    if (B->qsl) {
+      /* phi_j of the quasi-static ring's solve: the same cos/sin k theta */
+      const double *ph = B->qsl->phi + (size_t)rk->j * (size_t)(2 * nm);
+      for (int q = 0; q < nm; q++) {
+        m->ck[q] = ph[2 * q];
+        m->sk[q] = ph[2 * q + 1];
+      }
+    } else {
+      trig_fill(c, s, nm, m->ck, m->sk);
+    }
     for (int q = 0; q < nm; q++) {
       const double k = (double)(q + 2);
       const double a = xr[2 + 2 * q], bb = xr[3 + 2 * q];
@@ -794,8 +807,15 @@ static void outer_race(model *m, const roller_kin *rk, const border *B, roller_r
       acc->Fx += ro.Tx;
       acc->Mp += ro.Ms;
     } else {
-      double kl;
-      const double Q = contact_line_load(&m->line, o->del_o, &kl, NULL);
+      double kl, Q;
+      const qsr *S = B->qsl;
+      if (S && S->Q[rk->j] > 0.0) {
+        /* the quasi-static ring's solution carries this load already */
+        kl = S->k[rk->j];
+        Q = S->Q[rk->j] + kl * (o->del_o - S->del[rk->j]);
+      } else {
+        Q = contact_line_load(&m->line, o->del_o, &kl, NULL);
+      }
       F = contact_damped(Q, kl, o->del_o - m->line.onset, ddot, mb, zeta, m->smooth);
       if (!qs && F > 0.0) T = lube_traction(lu, lube_slide_roll(ur - ub, o->ubar_o, umin)) * F;
     }
@@ -970,11 +990,13 @@ int model_roller_eval(model *m, int j, const double *yr, const border *B, roller
   if (sp && !(fabs(be) <= MODEL_ANGLE_MAX && fabs(ps) <= MODEL_ANGLE_MAX &&
               fabs(xa) <= 0.5 * m->len))
     return 1;
-  const double c = cos(th), s = sin(th);
+  /* cos, sin theta: those of the quasi-static ring's solve of this y */
+  const double c = B->qsl ? m->qs_cs[2 * j] : cos(th);
+  const double s = B->qsl ? m->qs_cs[2 * j + 1] : sin(th);
   const double py = r * c, pz = r * s;
   const double vy = rd * c - r * thd * s, vz = rd * s + r * thd * c;
   const roller_kin rk = {r, rd, th, thd, om, be, bed, ps, psd, xa, xad,
-                         c, s, py, pz, vy, vz, qs, zeta};
+                         c, s, py, pz, vy, vz, qs, zeta, j};
 
   inner_race(m, &rk, B, o, acc);
   outer_race(m, &rk, B, o, acc, qm, ds);
@@ -1065,13 +1087,15 @@ static const double *mode_state(const model *m, const double *y)
 }
 
 /* Elastic outer load Q (N) and its slope dQ/ddelta (N/m) of roller j at
- * the outer approach delta (the planar or tilted law of the rhs). */
-static double qs_outer_load(const model *m, double delta, double tilt, double *k)
+ * the outer approach delta (the planar or tilted law of the rhs): the
+ * contact law of the quasi-static ring's solver (qs_ring.h). */
+static double qs_load(void *ctx, int j, double delta, double *k)
 {
+  const model *m = ctx;
   *k = 0.0;
   if (m->sp) {
     slice_sums ss;
-    slice_eval(&m->line, delta, tilt, &ss, NULL);
+    slice_eval(&m->line, delta, m->qs_tilt[j], &ss, NULL);
     if (!(ss.Q > 0.0)) return 0.0;
     *k = ss.A;
     return ss.Q;
@@ -1080,115 +1104,28 @@ static double qs_outer_load(const model *m, double delta, double tilt, double *k
   return contact_line_load(&m->line, delta, k, NULL);
 }
 
-#define QS_RING_TOL 1e-11   /* Newton update of the flexure, m          */
-#define QS_RING_MAX_IT 40   /* Newton iterations of one condensation    */
-#define QS_RING_CHORD 4     /* chord iterations before a refactorisation */
-
-/* R = K_ff q + K_ft x_t - sum_j Q_j phi_j at q, its largest |entry|
- * (returned), and, when J is not NULL, J = K_ff + sum_j k_j phi_j phi_j^T
- * (lower triangle). */
-static double qs_residual(model *m, const double *q, const double *xt, double *R, double *J)
-{
-  const int d = 2 * m->nm, Z = m->Z;
-  for (int i = 0; i < d; i++) R[i] = 0.0;
-  for (int e = 0; e < m->nkff; e++) R[m->kff_i[e]] += m->kff_v[e] * q[m->kff_j[e]];
-  for (int e = 0; e < m->nkft; e++) R[m->kft_i[e]] += m->kft_v[e] * xt[m->kft_j[e]];
-  if (J) {
-    for (int i = 0; i < d * d; i++) J[i] = 0.0;
-    for (int e = 0; e < m->nkff; e++) J[m->kff_i[e] * d + m->kff_j[e]] = m->kff_v[e];
-  }
-  for (int j = 0; j < Z; j++) {
-    const double *ph = m->qs_phi + (size_t)j * (size_t)d;
-    double w = 0.0;
-    for (int k = 0; k < d; k++) w += ph[k] * q[k];
-    double kj;
-    const double Q = qs_outer_load(m, m->qs_del0[j] - w, m->qs_tilt[j], &kj);
-    if (!(Q > 0.0)) continue;
-    for (int i = 0; i < d; i++) R[i] -= Q * ph[i];
-    if (J)
-      for (int i = 0; i < d; i++) {
-        const double kp = kj * ph[i];
-        double *Ji = J + i * d;
-        for (int k = 0; k <= i; k++) Ji[k] += kp * ph[k];
-      }
-  }
-  double rn = 0.0;
-  for (int i = 0; i < d; i++) rn = fmax(rn, fabs(R[i]));
-  return rn;
-}
-
-/* Cholesky factorisation in place (lower triangle of row-major A);
- * 1 when a pivot is not positive. */
-static int chol_factor(double *A, int n)
-{
-  for (int j = 0; j < n; j++) {
-    double *Aj = A + j * n;
-    double dd = Aj[j];
-    for (int k = 0; k < j; k++) dd -= Aj[k] * Aj[k];
-    if (!(dd > 0.0)) return 1;
-    dd = sqrt(dd);
-    Aj[j] = dd;
-    const double inv = 1.0 / dd;
-    for (int i = j + 1; i < n; i++) {
-      double *Ai = A + i * n;
-      double sum = Ai[j];
-      for (int k = 0; k < j; k++) sum -= Ai[k] * Aj[k];
-      Ai[j] = sum * inv;
-    }
-  }
-  return 0;
-}
-
-/* Solve L L^T x = b in place with the factor of chol_factor. */
-static void chol_solve(const double *L, int n, double *b)
-{
-  for (int i = 0; i < n; i++) {
-    const double *Li = L + i * n;
-    double sum = b[i];
-    for (int k = 0; k < i; k++) sum -= Li[k] * b[k];
-    b[i] = sum / Li[i];
-  }
-  for (int i = n - 1; i >= 0; i--) {
-    double sum = b[i];
-    for (int k = i + 1; k < n; k++) sum -= L[k * n + i] * b[k];
-    b[i] = sum / L[i * n + i];
-  }
-}
-
 /* The quasi-static flexure at the state y (MODEL.md section 17): the
- * amplitudes q of the modes k = 2..K solve
- *
- *   R(q) = K_ff q + K_ft x_t - sum_j Q_j(delta0_j - phi_j^T q) phi_j = 0,
- *
- * x_t the ring translation, delta0_j roller j's outer approach without
- * flexure, phi_j = (cos 2 th_j, sin 2 th_j, .., sin K th_j), Q_j the
- * elastic outer contact load (the law of the rhs, no damping): the static
- * condensation of the modal equations on the beams.  R is the gradient of
- * the convex potential (1/2) q^T K_ff q + q^T K_ft x_t + sum_j V_j(delta_j),
- * whose Hessian J = K_ff + sum_j k_j phi_j phi_j^T is SPD.  Newton starts
- * from the last solution (consecutive evaluations are close), factorises
- * J once and then iterates with that factor (chord steps: J changes by
- * the relative change of the contact slopes, ~1e-5 per step, so each
- * chord step gains about five digits), refactorising after QS_RING_CHORD
- * chord steps, and halves a step that raises |R| (line search).  It stops
- * after an update below QS_RING_TOL: the error left is then of the order
- * of that update times the contraction, far below 1e-15 m, against
- * approaches of ~1e-5 m.  The result goes to m->xr[2..] (rates m->vr[2..]
- * = 0) and m->qs_ym.  Returns 0, or 1 when it does not converge or meets
- * a non-finite value (recoverable). */
+ * static condensation of the modal equations on the beams and the
+ * contacts, solved by src/solve/qs_ring.c for phi_j = (cos 2 th_j, ..,
+ * sin K th_j), delta0_j roller j's outer approach without flexure and
+ * f_t = K_ft x_t.  The result goes to m->xr[2..] (rates m->vr[2..] = 0)
+ * and m->qs_ym.  Returns 0, or 1 when it does not converge or meets a
+ * non-finite value (recoverable). */
 static int qs_flexure(model *m, const double *y, const border *B)
 {
   const model_layout *L = &m->L;
   const int nm = m->nm, d = 2 * nm, Z = m->Z;
-  double *q = m->qs_q, *R = m->qs_R, *J = m->qs_J, *dq = m->qs_dq;
+  qsr *S = &m->qs;
   for (int j = 0; j < Z; j++) {
     const double *yr = y + L->roller0 + m->stride * j;
     const double r = yr[0], th = yr[2];
     const double c = cos(th), s = sin(th);
+    m->qs_cs[2 * j] = c;
+    m->qs_cs[2 * j + 1] = s;
     const double dy = r * c - B->co_y, dz = r * s - B->co_z;
-    m->qs_del0[j] = sqrt(dy * dy + dz * dz) + m->halfD - m->R_or;
+    S->del0[j] = sqrt(dy * dy + dz * dz) + m->halfD - m->R_or;
     m->qs_tilt[j] = m->sp ? yr[5] : 0.0;
-    double *ph = m->qs_phi + (size_t)j * (size_t)d;
+    double *ph = S->phi + (size_t)j * (size_t)d;
     trig_fill(c, s, nm, m->ck, m->sk);
     for (int k = 0; k < nm; k++) {
       ph[2 * k] = m->ck[k];
@@ -1196,46 +1133,10 @@ static int qs_flexure(model *m, const double *y, const border *B)
     }
   }
   const double xt[2] = {B->co_y, B->co_z};
-  double rnorm = INFINITY;
-  int ok = 0, chord = QS_RING_CHORD; /* refactorise at the first step */
-  m->qs_solves++;
-  for (int it = 0; it < QS_RING_MAX_IT; it++) {
-    m->qs_iters++;
-    const int refactor = chord >= QS_RING_CHORD;
-    const double rn = qs_residual(m, q, xt, R, refactor ? J : NULL);
-    if (!isfinite(rn)) return 1;
-    if (rn > rnorm) {
-      /* the step went uphill: go back halfway (line search) */
-      double dmax = 0.0;
-      for (int i = 0; i < d; i++) {
-        dq[i] *= 0.5;
-        q[i] -= dq[i];
-        dmax = fmax(dmax, fabs(dq[i]));
-      }
-      if (dmax <= 1e-3 * QS_RING_TOL) return 1;
-      chord = QS_RING_CHORD;
-      continue;
-    }
-    rnorm = rn;
-    if (refactor) {
-      if (chol_factor(J, d)) return 1;
-      chord = 0;
-    } else {
-      chord++;
-    }
-    for (int i = 0; i < d; i++) dq[i] = -R[i];
-    chol_solve(J, d, dq);
-    double dmax = 0.0;
-    for (int i = 0; i < d; i++) {
-      q[i] += dq[i];
-      dmax = fmax(dmax, fabs(dq[i]));
-    }
-    if (dmax <= QS_RING_TOL) {
-      ok = 1;
-      break;
-    }
-  }
-  if (!ok) return 1;
+  for (int i = 0; i < d; i++) m->qs_ft[i] = 0.0;
+  for (int e = 0; e < m->nkft; e++) m->qs_ft[m->kft_i[e]] += m->kft_v[e] * xt[m->kft_j[e]];
+  if (qsr_solve(S, m->qs_ft)) return 1;
+  const double *q = S->q;
   for (int i = 0; i < d; i++) {
     m->xr[2 + i] = q[i];
     m->vr[2 + i] = 0.0;
@@ -1274,16 +1175,18 @@ int model_flexure(model *m, const double *y, double *a, double *b)
 void model_seed_flexure(model *m, const double *a, const double *b)
 {
   if (!m->qsr) return;
+  double q0[2 * GS_MAX_MODES + 2];
   for (int q = 0; q < m->nm; q++) {
-    m->qs_q[2 * q] = a[q + 2];
-    m->qs_q[2 * q + 1] = b[q + 2];
+    q0[2 * q] = a[q + 2];
+    q0[2 * q + 1] = b[q + 2];
   }
+  qsr_seed(&m->qs, q0);
 }
 
 void model_flexure_counters(const model *m, long *solves, long *iterations)
 {
-  *solves = m->qs_solves;
-  *iterations = m->qs_iters;
+  *solves = m->qs.solves;
+  *iterations = m->qs.iters;
 }
 
 /* The probe's maxima and counters, reset before the roller loop. */
@@ -1475,6 +1378,7 @@ int model_eval(model *m, double t, const double *y, double *yd, model_probe *pr)
   if (!all_finite(y, L->n)) return 1;
   border B;
   if (model_fill_border_flexure(m, y, &B)) return 1;
+  if (m->qsr) B.qsl = &m->qs;
   double *fr = m->fr;
   for (int i = 0; i < dimr; i++) fr[i] = 0.0;
   body_sums S = {0.0, 0.0, 0.0, 0.0, 0.0};

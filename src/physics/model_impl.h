@@ -23,6 +23,7 @@
 #include "physics/ges.h"
 #include "physics/model.h"
 #include "physics/ring.h"
+#include "solve/qs_ring.h"
 
 /* A nonzero of the constant ring stiffness / damping matrices. */
 typedef struct ring_entry {
@@ -93,12 +94,11 @@ struct model {
   int nkff, nkft;              /* nonzeros of the flexure blocks K_ff and */
   int *kff_i, *kff_j, *kft_i, *kft_j; /* K_ft of the ring matrix (rows and */
   double *kff_v, *kft_v;       /* columns from 0 = a_2), N/m              */
-  double *qs_q;                /* the last solution q [d], m (warm start) */
-  double *qs_J, *qs_R, *qs_dq; /* Newton workspace [d][d], [d], [d]       */
-  double *qs_phi;              /* phi(theta_j) of every roller [Z][d]      */
-  double *qs_del0, *qs_tilt;   /* approach without flexure, tilt [Z]      */
+  qsr qs;                      /* its solver (src/solve/qs_ring.h)       */
+  double *qs_ft;               /* K_ft x_t [d], N                          */
+  double *qs_tilt;             /* roller tilts [Z] (the spatial law)       */
+  double *qs_cs;               /* cos, sin theta_j of that solve [Z][2]    */
   double *qs_ym;               /* q packed as mode states (rates 0) [4 nm] */
-  long qs_solves, qs_iters;    /* condensations and Newton iterations     */
 };
 
 /* cos k th, sin k th for k = 2..K+... into c[k-2], s[k-2] by the Chebyshev
@@ -125,6 +125,9 @@ typedef struct border {
   double cc_y, cc_z, vc_y, vc_z;   /* cage centre and velocity           */
   double thcd, cthc, sthc;         /* cage speed, cos/sin theta_c        */
   const double *xr, *vr;           /* ring coordinates and rates [dimr]  */
+  const qsr *qsl;                  /* NULL, or the quasi-static ring's
+                                      solution whose outer loads the rhs
+                                      reuses (model_eval only)          */
 } border;
 
 /* What one roller does: its derivatives and the loads it puts on the

@@ -1,0 +1,67 @@
+/*
+ * qs_ring.h - the quasi-static flexure of the outer ring (MODEL.md
+ * section 17, docs/model.md): the amplitudes q of the modes k = 2..K solve
+ *
+ *   R(q) = K_ff q + f_t - sum_j Q_j(delta0_j - phi_j^T q) phi_j = 0,
+ *
+ * f_t = K_ft x_t the translation's load on the modes, delta0_j roller j's
+ * outer approach without flexure, phi_j = (cos 2 th_j, sin 2 th_j, ..,
+ * sin K th_j), Q_j the elastic outer contact load with slope k_j >= 0.  R
+ * is the gradient of a convex potential; its Hessian J = K_ff + sum_j k_j
+ * phi_j phi_j^T is SPD.  The solver belongs to one model (one thread) and
+ * keeps between calls the last solution and its loads: the warm start, the
+ * tangent predictor and the loads the right-hand side reuses.
+ */
+#ifndef GS_SOLVE_QS_RING_H
+#define GS_SOLVE_QS_RING_H
+
+/* Elastic load Q (N) of roller j at the approach delta (m), its slope
+ * dQ/ddelta (N/m) into *k; 0 (and *k = 0) out of contact. */
+typedef double (*qsr_load_fn)(void *ctx, int j, double delta, double *k);
+
+typedef struct qsr {
+  int d, Z;                    /* unknowns (2 (K-1)), rollers             */
+  int nkff;                    /* nonzeros of K_ff (both triangles)       */
+  const int *kff_i, *kff_j;    /* their rows and columns                  */
+  const double *kff_v;         /* their values, N/m                       */
+  qsr_load_fn load;            /* the contact law                         */
+  void *ctx;
+  /* inputs of one solve, set by the caller */
+  double *phi;                 /* phi_j [Z][d]                            */
+  double *del0;                /* delta0_j [Z], m                         */
+  /* the solution and its loads (valid after a solve that returned 0) */
+  double *q;                   /* q [d], m                                */
+  double *Q, *k, *del;         /* Q_j, k_j, delta0_j - phi_j^T q [Z]       */
+  /* workspace and state */
+  double *J, *dinv, *R, *dq, *Qe, *ke, *de;
+  int have;                    /* 1: the last solution and loads are valid */
+  int fact;                    /* 1: J holds a Cholesky factor            */
+  int age;                     /* solves since that factorisation         */
+  long solves, iters, evals, factors; /* counters                        */
+} qsr;
+
+/* Allocate the workspace for d unknowns and Z rollers (K_ff, load, ctx
+ * set by the caller afterwards); 0, or 1 when out of memory. */
+int qsr_init(qsr *s, int d, int Z);
+void qsr_free(qsr *s);
+
+/* Set the warm start q (the loads are unknown: no predictor next). */
+void qsr_seed(qsr *s, const double *q);
+
+/* Solve R(q) = 0 for the phi and del0 in s and the load f_t [d] (N).
+ * Starts from the tangent prediction of the last solution (its loads and
+ * slopes carried to the new phi and del0; the last solution itself at the
+ * first solve), then chord Newton with a Cholesky factor of J that is
+ * kept across solves and renewed when a chord step does not converge at
+ * once, after QSR_AGE solves, or after a step that raised |R| (halved:
+ * line search).  Stops after an update below QSR_TOL (m); the loads of
+ * the solution are then the evaluated ones carried linearly by that
+ * update.  Returns 0, or 1 when it does not converge or meets a
+ * non-finite value. */
+int qsr_solve(qsr *s, const double *ft);
+
+#define QSR_TOL 1e-11   /* Newton update of the flexure, m               */
+#define QSR_MAX_IT 40   /* iterations of one solve                       */
+#define QSR_AGE 8       /* solves on one factorisation at most           */
+
+#endif
