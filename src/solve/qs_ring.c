@@ -15,6 +15,9 @@
 
 #include <math.h>
 #include <string.h>
+#ifdef QSR_DEBUG
+#include <stdio.h>
+#endif
 
 #include "base/alloc.h"
 
@@ -113,6 +116,7 @@ static double residual(qsr *s, const double *q, const double *ft)
     s->de[j] = s->del0[j] - dot(ph, q, d);
     double kj = 0.0;
     const double Q = s->load(s->ctx, j, s->de[j], &kj);
+    if (isnan(Q)) return NAN;
     if (!(Q > 0.0)) {
       s->Qe[j] = s->ke[j] = 0.0;
       continue;
@@ -216,6 +220,9 @@ int qsr_solve(qsr *s, const double *ft)
   for (int it = 0; it < QSR_MAX_IT; it++) {
     s->iters++;
     const double rn = residual(s, q, ft);
+#ifdef QSR_DEBUG
+    fprintf(stderr, "it %d rn %g rnorm %g fact %d\n", it, rn, rnorm, s->fact);
+#endif
     if (!isfinite(rn)) return 1;
     if (rn > rnorm) {
       /* the step went uphill: go back halfway (line search) */
