@@ -4,16 +4,21 @@
  *
  * Sections (built-in defaults = configs/default.yaml, the NU1010-class
  * bearing on the seed's best GES):
- *   1. the reference point (10000 rpm, 1000 N) on the rigid and the GES
- *      support from the quasi-static start through steady state and the
- *      measurement window, for each linear solver / Jacobian path, in this
- *      process one after the other: wall time to steady state and of the
- *      measurement window, thread CPU time, simulated seconds per wall
- *      second, CVODE counters, and the shares of f, J, linear solver and
- *      sampling (sim_result.time_*); the fast path (arrow + structured)
- *      five times (three with --quick): the machine's speed drifts, so
- *      min / median / max, and the speed-up of the median against the
- *      baseline (dense LU, CVODE's difference-quotient Jacobian);
+ *   1. the reference point (10000 rpm, 1000 N) on the rigid support, the
+ *      GES in the default model form and the GES with the ring-dynamics
+ *      extension (modal ring, beam coupling) beside it, from the
+ *      quasi-static start through steady state and the measurement window,
+ *      for each linear solver / Jacobian path (modal / beam: the fast path
+ *      and the baseline), in this process one after the other: wall time
+ *      to steady state and of the measurement window, thread CPU time,
+ *      simulated seconds per wall second, CVODE counters, and the shares
+ *      of f, J, linear solver and sampling (sim_result.time_*); the fast
+ *      path (arrow + structured) five times (three with --quick): the
+ *      machine's speed drifts, so min / median / max, the steps and the
+ *      CPU time per step of the median, and the speed-up of the median
+ *      against the baseline (dense LU, CVODE's difference-quotient
+ *      Jacobian) with both levels;
+ *   1b. the GES reference point in each model form, one run each;
  *   2. scaling of the cost per step and per rhs at a fixed simulated time
  *      (one nominal cage revolution, about 13.7 ms: not steady, on
  *      purpose) in the rollers Z (10, 20, 40, roller diameter 4 mm so that
@@ -21,12 +26,13 @@
  *      modes K (12, 16, 24: the model keeps K >= n/2 = 12, ring_mode_count),
  *      each against the smallest of its series;
  *   3. the default envelope (9 points, GES, the default design) on 1 and 2
- *      OpenMP threads (par_evaluate): wall times, parallel efficiency
- *      T1 / (2 T2), and the objective of the default optimisation
- *      (energy mean over the envelope) from the 1-thread evaluation.
+ *      OpenMP threads (par_evaluate) in the default form, 3b the same in
+ *      modal / beam: wall times, parallel efficiency T1 / (2 T2), and the
+ *      objective of the default optimisation (energy mean over the
+ *      envelope) from the 1-thread evaluation.
  * --quick: section 1 for the fast path and the rigid baseline only, section
- * 2 with Z and K only, section 3 on coarse settings (slices 4, rtol 1e-4,
- * 1 measured revolution).
+ * 2 with Z and K only, sections 3 and 3b on coarse settings (slices 4, rtol
+ * 1e-4, 1 measured revolution).
  *
  * Prints a table to stdout; exit status 0, or 1 when a run failed to run.
  */
@@ -159,24 +165,41 @@ static int cmp_double(const void *a, const void *b)
   return (x > y) - (x < y);
 }
 
+/* The reference point's cases: the rigid support, the GES in the default
+ * model form, and the GES with the ring-dynamics extension (modal ring,
+ * beam coupling) beside it. */
+typedef struct ref_case {
+  const char *sup;
+  int ges, modal_beam;
+} ref_case;
+
 static int reference(int quick)
 {
   int bad = 0;
   gs_params d;
   cfg_defaults(&d);
   printf("\n1. reference point %.0f rpm / %.0f N, %d slices, quasi-static start -> steady -> %g "
-         "measured revolutions (times in s)\n",
+         "measured revolutions (times in s); GES = the default form (%s / %s), GESm/b = modal / "
+         "beam\n",
          d.operating.speed / GS_RPM, d.operating.radial_load, d.model.slices,
-         d.steady.measure_revolutions);
+         d.steady.measure_revolutions, ring_flexure_name(d.ring.flexure),
+         ges_coupling_name(d.ges.coupling));
   ref_header();
-  for (int s = 0; s < 2; s++) {
+  static const ref_case cases[] = {{"rigid", 0, 0}, {"GES", 1, 0}, {"GESm/b", 1, 1}};
+  for (size_t s = 0; s < sizeof cases / sizeof cases[0]; s++) {
     gs_params p;
     cfg_defaults(&p);
-    p.model.support = s ? SUPPORT_GES : SUPPORT_RIGID;
-    const char *sup = s ? "GES" : "rigid";
-    double fast = (double)NAN, fast_cpu = (double)NAN;
+    p.model.support = cases[s].ges ? SUPPORT_GES : SUPPORT_RIGID;
+    if (cases[s].modal_beam) {
+      p.ring.flexure = RING_MODAL;
+      p.ges.coupling = GES_COUPLING_BEAM;
+    }
+    const char *sup = cases[s].sup;
+    double fast = (double)NAN, fast_cpu = (double)NAN, fast_level = (double)NAN;
     for (size_t k = 0; k < sizeof PATHS / sizeof PATHS[0]; k++) {
       if (quick && k != 0 && !(k == 3 && s == 0)) continue;
+      /* the modal / beam form: the fast path and the baseline only */
+      if (cases[s].modal_beam && k != 0 && k != 3) continue;
       p.solver.linear_solver = PATHS[k].linsol;
       p.solver.jacobian = PATHS[k].jac;
       bench_run b = run_one(&p);
@@ -203,20 +226,23 @@ static int reference(int quick)
         qsort(cr, (size_t)nrep, sizeof cr[0], cmp_double);
         fast = wr[nrep / 2];
         fast_cpu = cr[nrep / 2];
-        printf("%-6s arrow+struct %d runs, identical results: wall min %.2f median %.2f max %.2f s\n",
-               sup, nrep, wr[0], fast, wr[nrep - 1]);
+        fast_level = b.r.level_dB;
+        printf("%-6s arrow+struct %d runs, identical results: wall min %.2f median %.2f max %.2f s; "
+               "%ld steps, %.2f us per step (median CPU)\n",
+               sup, nrep, wr[0], fast, wr[nrep - 1], b.r.steps,
+               1e6 * fast_cpu / (double)(b.r.steps > 0 ? b.r.steps : 1));
       }
       if (k == 3)
-        printf("%-6s speed-up of arrow+struct (median) over the baseline: %.1fx wall, %.1fx cpu\n",
-               sup, b.wall / fast, b.cpu / fast_cpu);
+        printf("%-6s speed-up of arrow+struct (median) over the baseline: %.1fx wall, %.1fx cpu "
+               "(levels %.2f / %.2f dB)\n",
+               sup, b.wall / fast, b.cpu / fast_cpu, fast_level, b.r.level_dB);
     }
   }
   return bad;
 }
 
 /* 1b. The GES reference point in each model form (docs/model.md, "Model
- * forms") on the fast path, one run each: the default form (modal ring,
- * beam coupling) against the seed's quasi-static ring and its couplings. */
+ * forms") on the fast path, one run each (* marks the default form). */
 static int forms(void)
 {
   static const struct {
@@ -305,12 +331,18 @@ static int scaling(int quick)
   return bad;
 }
 
-static int envelope(int quick)
+static int envelope(int quick, int modal_beam)
 {
-  printf("\n3. default envelope (9 points, GES, default design), arrow+struct%s\n",
-         quick ? ", coarse settings" : "");
   gs_params base;
   cfg_defaults(&base);
+  if (modal_beam) {
+    base.ring.flexure = RING_MODAL;
+    base.ges.coupling = GES_COUPLING_BEAM;
+  }
+  printf("\n3%s. default envelope (9 points, GES, default design), %s / %s%s, arrow+struct%s\n",
+         modal_beam ? "b" : "", ring_flexure_name(base.ring.flexure),
+         ges_coupling_name(base.ges.coupling), modal_beam ? "" : " (the default form)",
+         quick ? ", coarse settings" : "");
   base.model.support = SUPPORT_GES;
   base.solver.linear_solver = SIM_LINSOL_ARROW;
   base.solver.jacobian = 1;
@@ -416,6 +448,7 @@ int main(int argc, char **argv)
   int bad = reference(quick);
   if (!quick) bad |= forms();
   bad |= scaling(quick);
-  bad |= envelope(quick);
+  bad |= envelope(quick, 0);
+  bad |= envelope(quick, 1);
   return bad ? 1 : 0;
 }

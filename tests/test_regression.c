@@ -20,7 +20,13 @@
  * The default form became the seed's own (quasi_static / seed, model
  * revision 3): the GES pin is now that form's level (68.35903479 dB,
  * pinned on this code), and the ring-dynamics extension (modal / beam)
- * keeps its earlier pin in its own test.  These pin a regression; they
+ * keeps its earlier pin in its own test.  Re-pinned after the quasi-static
+ * ring's condensation became cheaper (model revision 4: tangent predictor,
+ * kept factor, the rhs reusing the solve's loads), which moves that form's
+ * trajectory in the last bits: 68.35903479 -> 68.17181577 dB at these
+ * coarse settings; the 30-run ensemble at the default fidelity keeps the
+ * level (docs/performance.md); modal / beam and rigid are bit-identical.
+ * These pin a regression; they
  * are not a validation of the level (tests/test_validation.c and the
  * analytic checks are).
  * The run is deterministic, so a drift beyond the tolerance (0.05 dB) is a
@@ -72,7 +78,7 @@ static sim_result coarse_reference(support_kind s)
 
 Test(regression, coarse_reference_point_ges_level, .timeout = 300)
 {
-  const double stored = 68.3590; /* dB: the default form, quasi_static / seed */
+  const double stored = 68.1718; /* dB: the default form, quasi_static / seed */
   sim_result r = coarse_reference(SUPPORT_GES);
   cr_expect_lt(fabs(r.level_dB - stored), REG_TOL_DB, "GES level %.10g dB, stored %.4f dB",
                r.level_dB, stored);
