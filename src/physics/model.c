@@ -742,6 +742,32 @@ static void inner_race(model *m, const roller_kin *rk, const border *B, roller_r
  * its derivatives at theta_j (plus ds, model_roller_eval), the normal
  * force along the flexed raceway's normal, traction; o gets the force on
  * the outer ring translation, qm the modal loads (2 nm). */
+/* cos/sin k theta_j of the quasi-static ring's solve (its phi_j) into
+ * m->ck, m->sk: the values trig_fill gives for the same theta_j.  Kept out
+ * of line (with qs_outer_elastic) so that the modal form's outer race
+ * compiles as before. */
+static __attribute__((noinline)) void qs_trig(model *m, const qsr *S, int j)
+{
+  const int nm = m->nm;
+  const double *ph = S->phi + (size_t)j * (size_t)(2 * nm);
+  for (int q = 0; q < nm; q++) {
+    m->ck[q] = ph[2 * q];
+    m->sk[q] = ph[2 * q + 1];
+  }
+}
+
+/* Roller j's elastic outer load at the approach delta and its slope: the
+ * quasi-static ring's solution carries it already (carried linearly to
+ * delta, which differs from the solve's by rounding), or the law when the
+ * solve found the roller out of contact. */
+static __attribute__((noinline)) double qs_outer_elastic(const model *m, const qsr *S, int j,
+                                                         double delta, double *k)
+{
+  if (!(S->Q[j] > 0.0)) return contact_line_load(&m->line, delta, k, NULL);
+  *k = S->k[j];
+  return S->Q[j] + S->k[j] * (delta - S->del[j]);
+}
+
 static void outer_race(model *m, const roller_kin *rk, const border *B, roller_res *o,
                        roller_sum *acc, double *qm, const double *ds)
 {
@@ -757,16 +783,8 @@ static void outer_race(model *m, const roller_kin *rk, const border *B, roller_r
   const double py = rk->py, pz = rk->pz, vy = rk->vy, vz = rk->vz;
   double w = 0.0, wp = 0.0, wd = 0.0, vd = 0.0;
   if (nm > 0) {
-    if (B->qsl) {
-      /* phi_j of the quasi-static ring's solve: the same cos/sin k theta */
-      const double *ph = B->qsl->phi + (size_t)rk->j * (size_t)(2 * nm);
-      for (int q = 0; q < nm; q++) {
-        m->ck[q] = ph[2 * q];
-        m->sk[q] = ph[2 * q + 1];
-      }
-    } else {
-      trig_fill(c, s, nm, m->ck, m->sk);
-    }
+    if (B->qsl) qs_trig(m, B->qsl, rk->j); /* the quasi-static solve's phi_j */
+    else trig_fill(c, s, nm, m->ck, m->sk);
     for (int q = 0; q < nm; q++) {
       const double k = (double)(q + 2);
       const double a = xr[2 + 2 * q], bb = xr[3 + 2 * q];
@@ -807,15 +825,9 @@ static void outer_race(model *m, const roller_kin *rk, const border *B, roller_r
       acc->Fx += ro.Tx;
       acc->Mp += ro.Ms;
     } else {
-      double kl, Q;
-      const qsr *S = B->qsl;
-      if (S && S->Q[rk->j] > 0.0) {
-        /* the quasi-static ring's solution carries this load already */
-        kl = S->k[rk->j];
-        Q = S->Q[rk->j] + kl * (o->del_o - S->del[rk->j]);
-      } else {
-        Q = contact_line_load(&m->line, o->del_o, &kl, NULL);
-      }
+      double kl;
+      const double Q = B->qsl ? qs_outer_elastic(m, B->qsl, rk->j, o->del_o, &kl)
+                              : contact_line_load(&m->line, o->del_o, &kl, NULL);
       F = contact_damped(Q, kl, o->del_o - m->line.onset, ddot, mb, zeta, m->smooth);
       if (!qs && F > 0.0) T = lube_traction(lu, lube_slide_roll(ur - ub, o->ubar_o, umin)) * F;
     }
@@ -990,9 +1002,16 @@ int model_roller_eval(model *m, int j, const double *yr, const border *B, roller
   if (sp && !(fabs(be) <= MODEL_ANGLE_MAX && fabs(ps) <= MODEL_ANGLE_MAX &&
               fabs(xa) <= 0.5 * m->len))
     return 1;
-  /* cos, sin theta: those of the quasi-static ring's solve of this y */
-  const double c = B->qsl ? m->qs_cs[2 * j] : cos(th);
-  const double s = B->qsl ? m->qs_cs[2 * j + 1] : sin(th);
+  /* cos, sin theta (one sincos), or those of the quasi-static ring's solve
+   * of this y */
+  double c, s;
+  if (B->qsl) {
+    c = m->qs_cs[2 * j];
+    s = m->qs_cs[2 * j + 1];
+  } else {
+    c = cos(th);
+    s = sin(th);
+  }
   const double py = r * c, pz = r * s;
   const double vy = rd * c - r * thd * s, vz = rd * s + r * thd * c;
   const roller_kin rk = {r, rd, th, thd, om, be, bed, ps, psd, xa, xad,

@@ -88,7 +88,8 @@ struct model {
   double *jy, *jf0, *jf1;      /* Jacobian workspace [n]                  */
   /* quasi-static ring (RING_QUASI_STATIC): the flexure q = (a_2, b_2, ..,
    * a_K, b_K) is no state but the solution of K_ff q + K_ft x_t =
-   * sum_j Q_j phi(theta_j) at every evaluation (model.c qs_flexure) */
+   * sum_j Q_j phi(theta_j) at every evaluation (model.c qs_flexure, solved
+   * by src/solve/qs_ring.c) */
   int qsr;                     /* 1: quasi-static ring                    */
   int coupling;                /* ges_coupling                            */
   int nkff, nkft;              /* nonzeros of the flexure blocks K_ff and */
