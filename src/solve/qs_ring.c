@@ -8,16 +8,13 @@
  * predicted q then corrects the second-order remainder, typically below
  * QSR_TOL at once; the loads of the solution are those of that
  * evaluation carried linearly by the last update (second-order error
- * k'/2 |phi^T dq|^2, ~1e-9 N at dq = 1e-11 m), so the right-hand side
+ * k'/2 |phi^T dq|^2, below 1e-8 N at dq <= 1e-11 m), so the right-hand side
  * needs no contact law of its own on the outer race.
  */
 #include "solve/qs_ring.h"
 
 #include <math.h>
 #include <string.h>
-#ifdef QSR_DEBUG
-#include <stdio.h>
-#endif
 
 #include "base/alloc.h"
 
@@ -220,9 +217,6 @@ int qsr_solve(qsr *s, const double *ft)
   for (int it = 0; it < QSR_MAX_IT; it++) {
     s->iters++;
     const double rn = residual(s, q, ft);
-#ifdef QSR_DEBUG
-    fprintf(stderr, "it %d rn %g rnorm %g fact %d\n", it, rn, rnorm, s->fact);
-#endif
     if (!isfinite(rn)) return 1;
     if (rn > rnorm) {
       /* the step went uphill: go back halfway (line search) */
