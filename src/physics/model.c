@@ -171,7 +171,6 @@ void model_destroy(model *m)
   qsr_free(&m->qs);
   gs_free(m->qs_ft);
   gs_free(m->qs_tilt);
-  gs_free(m->qs_cs);
   gs_free(m->qs_ym);
   gs_free(m);
 }
@@ -471,9 +470,8 @@ static gs_status create_support(model *m, gs_error *err)
       m->qs.ctx = m;
       m->qs_ft = gs_calloc(dq, sizeof(double));
       m->qs_tilt = gs_calloc(Z, sizeof(double));
-      m->qs_cs = gs_calloc(2 * Z, sizeof(double));
       m->qs_ym = gs_calloc(2 * dq, sizeof(double));
-      if (bad || !m->qs_ft || !m->qs_tilt || !m->qs_cs || !m->qs_ym)
+      if (bad || !m->qs_ft || !m->qs_tilt || !m->qs_ym)
         return GS_FAIL(err, GS_ENOMEM, "model: out of memory (quasi-static ring)");
     }
     if ((st = build_ring_matrices(m, err)) != GS_OK) return st;
@@ -646,7 +644,6 @@ typedef struct roller_kin {
   double py, pz, vy, vz;       /* centre (m) and its velocity (m/s)      */
   int qs;                      /* 1: MODEL_QUASISTATIC                   */
   double zeta;                 /* film damping ratio (0 quasi-static)    */
-  int j;                       /* the roller's index                     */
 } roller_kin;
 
 /* The generalized forces on one roller, summed by the sections in a fixed
@@ -768,8 +765,9 @@ static __attribute__((noinline)) double qs_outer_elastic(const model *m, const q
   return S->Q[j] + S->k[j] * (delta - S->del[j]);
 }
 
-static void outer_race(model *m, const roller_kin *rk, const border *B, roller_res *o,
-                       roller_sum *acc, double *qm, const double *ds)
+static inline __attribute__((always_inline)) void
+outer_race(model *m, int j, const roller_kin *rk, const border *B, roller_res *o, roller_sum *acc,
+           double *qm, const double *ds, const qsr *S)
 {
   const int nm = m->nm;
   const double hD = m->halfD, mb = m->mass.roller;
@@ -783,7 +781,7 @@ static void outer_race(model *m, const roller_kin *rk, const border *B, roller_r
   const double py = rk->py, pz = rk->pz, vy = rk->vy, vz = rk->vz;
   double w = 0.0, wp = 0.0, wd = 0.0, vd = 0.0;
   if (nm > 0) {
-    if (B->qsl) qs_trig(m, B->qsl, rk->j); /* the quasi-static solve's phi_j */
+    if (S) qs_trig(m, S, j); /* the quasi-static solve's phi_j */
     else trig_fill(c, s, nm, m->ck, m->sk);
     for (int q = 0; q < nm; q++) {
       const double k = (double)(q + 2);
@@ -826,7 +824,7 @@ static void outer_race(model *m, const roller_kin *rk, const border *B, roller_r
       acc->Mp += ro.Ms;
     } else {
       double kl;
-      const double Q = B->qsl ? qs_outer_elastic(m, B->qsl, rk->j, o->del_o, &kl)
+      const double Q = S ? qs_outer_elastic(m, S, j, o->del_o, &kl)
                               : contact_line_load(&m->line, o->del_o, &kl, NULL);
       F = contact_damped(Q, kl, o->del_o - m->line.onset, ddot, mb, zeta, m->smooth);
       if (!qs && F > 0.0) T = lube_traction(lu, lube_slide_roll(ur - ub, o->ubar_o, umin)) * F;
@@ -1004,21 +1002,16 @@ int model_roller_eval(model *m, int j, const double *yr, const border *B, roller
     return 1;
   /* cos, sin theta (one sincos), or those of the quasi-static ring's solve
    * of this y */
-  double c, s;
-  if (B->qsl) {
-    c = m->qs_cs[2 * j];
-    s = m->qs_cs[2 * j + 1];
-  } else {
-    c = cos(th);
-    s = sin(th);
-  }
+  const double c = cos(th), s = sin(th);
   const double py = r * c, pz = r * s;
   const double vy = rd * c - r * thd * s, vz = rd * s + r * thd * c;
   const roller_kin rk = {r, rd, th, thd, om, be, bed, ps, psd, xa, xad,
-                         c, s, py, pz, vy, vz, qs, zeta, j};
+                         c, s, py, pz, vy, vz, qs, zeta};
 
   inner_race(m, &rk, B, o, acc);
-  outer_race(m, &rk, B, o, acc, qm, ds);
+  /* two copies: the modal and rigid forms' without the quasi-static tests */
+  if (B->qsl) outer_race(m, j, &rk, B, o, acc, qm, ds, B->qsl);
+  else outer_race(m, j, &rk, B, o, acc, qm, ds, NULL);
   if (sp) flange_ends(m, &rk, B, o, acc);
   if (!qs) cage_pocket(m, j, &rk, B, o, acc);
 
@@ -1139,8 +1132,6 @@ static int qs_flexure(model *m, const double *y, const border *B)
     const double *yr = y + L->roller0 + m->stride * j;
     const double r = yr[0], th = yr[2];
     const double c = cos(th), s = sin(th);
-    m->qs_cs[2 * j] = c;
-    m->qs_cs[2 * j + 1] = s;
     const double dy = r * c - B->co_y, dz = r * s - B->co_z;
     S->del0[j] = sqrt(dy * dy + dz * dz) + m->halfD - m->R_or;
     m->qs_tilt[j] = m->sp ? yr[5] : 0.0;

@@ -98,7 +98,6 @@ struct model {
   qsr qs;                      /* its solver (src/solve/qs_ring.h)       */
   double *qs_ft;               /* K_ft x_t [d], N                          */
   double *qs_tilt;             /* roller tilts [Z] (the spatial law)       */
-  double *qs_cs;               /* cos, sin theta_j of that solve [Z][2]    */
   double *qs_ym;               /* q packed as mode states (rates 0) [4 nm] */
 };
 
