@@ -5,11 +5,13 @@ roller pitch, and the acceleration lines it implies at k f_vc.
 The static model puts a roller on the load line, and turning the load turns
 the rollers with it.  To turn the load against the rollers by gamma, the
 load P is split: F_r = P cos(gamma) along 0 (rollers at 360 j / Z) and
-P sin(gamma) across it by gravity on the inner ring
-(bearing.inner_ring_mass_kg = 1 kg, operating.gravity_m_s2 = P sin(gamma),
-gravity_angle_deg = 90).  Gravity then also acts on the rollers
-(3.0e-3 kg x g: at most 0.93 N each at 1000 N) and, on the GES, on the
-outer ring.  On the GES the beams' azimuth does not matter
+P sin(gamma) across it by gravity on a heavy inner ring
+(bearing.inner_ring_mass_kg = M = 100 kg, operating.gravity_m_s2 =
+P sin(gamma) / M at gravity_angle_deg = 90).  Gravity then also acts on
+the rollers and, on the GES, on the outer ring, but at most 3.1 m/s^2:
+0.009 N per roller, 0.33 N on the outer ring at 1000 N.  (With M = 1 kg,
+g up to 309 m/s^2, those loads moved the GES's a_k by up to a factor 3 at
+single n; the rigid support's by 5 %.)  On the GES the beams' azimuth does not matter
 (beam_phase_1000N.csv), so gamma is the rollers' phase against the load.
 gamma = 0:0.5:18 deg (one pitch, Z = 20).
 
@@ -23,9 +25,11 @@ simulated values at 1000 and 800 N within 0.1 %.  Writes qs_excitation.csv.
 import cmath, csv, json, math, os, subprocess
 
 R = os.path.dirname(os.path.abspath(__file__))
-CASES = [("rigid", 400, None), ("rigid", 800, None), ("rigid", 1000, None),
+CASES = [("rigid", 400, None), ("rigid", 800, None), ("rigid", 850, None), ("rigid", 900, None),
+         ("rigid", 950, None), ("rigid", 1000, None),
          ("ges", 400, 16), ("ges", 400, 20)] + [("ges", 1000, n) for n in range(16, 33, 2)]
 STEPS = 36
+M = 100.0  # kg: the inner ring mass that carries the transverse share as gravity
 rows = []
 for sup, F, n in CASES:
     along, across = [], []
@@ -33,8 +37,8 @@ for sup, F, n in CASES:
         g = 18.0 * i / STEPS
         cmd = ["./build/gesopt", "static", "configs/default.yaml", "--support", sup,
                "--fr", repr(F * math.cos(math.radians(g))), "--json",
-               "--set", "bearing.inner_ring_mass_kg=1.0",
-               "--set", "operating.gravity_m_s2=%r" % (F * math.sin(math.radians(g))),
+               "--set", "bearing.inner_ring_mass_kg=%r" % M,
+               "--set", "operating.gravity_m_s2=%r" % (F * math.sin(math.radians(g)) / M),
                "--set", "operating.gravity_angle_deg=90"]
         if n:
             cmd += ["--set", "ges.arc_count=%d" % n]
