@@ -10,7 +10,7 @@ set -euo pipefail
 cd "$(dirname "$0")/../.."
 G=${GESOPT:-./build/gesopt}; CFG=configs/default.yaml; R=results/mechanisms
 T=${TMPDIR:-/tmp}/mech_spec; mkdir -p $T $R/spectra
-run() { local name=$1 sup=$2; shift 2
+run() { local name=$1 sup=$2; shift 2; rm -rf $T/$name
   $G simulate $CFG --support $sup --quiet --out $T/$name "$@" > $T/$name.txt; }
 export -f run; export G CFG T
 { for n in 16 18 20 22 24 26 28 30 32; do echo "n$n ges --set ges.arc_count=$n"; done
