@@ -30,3 +30,7 @@ python3 $R/spec.py $R/spectra_ref.csv rigid800=$T/rigid800/rigid rigid1000=$T/ri
 for k in rigid400/rigid ges400_n16/ges ges400_n20/ges rigid800/rigid n24/ges n28/ges; do
   awk -F, 'NR == 1 || $1 <= 12000' $T/$k/spectrum.csv > $R/spectra/$(echo $k | tr / _).csv
 done
+# the mean roller loads by azimuth of the GES n = 16, 24, 32 and rigid 800 N runs
+for k in n16/ges n24/ges n32/ges rigid800/rigid; do
+  cp $T/$k/rollers.csv $R/spectra/$(echo $k | tr / _)_rollers.csv
+done
