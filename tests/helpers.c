@@ -4,7 +4,9 @@
 #include "helpers.h"
 
 #include <criterion/criterion.h>
+#include <errno.h>
 #include <fcntl.h>
+#include <grp.h>
 #include <math.h>
 #include <signal.h>
 #include <spawn.h>
@@ -98,4 +100,17 @@ int helpers_wait(pid_t pid, double limit_s, int *timed_out)
   }
   cr_assert_eq(w, pid);
   return WIFEXITED(ws) ? WEXITSTATUS(ws) : 128 + (WIFSIGNALED(ws) ? WTERMSIG(ws) : 0);
+}
+
+int helpers_drop_root(void)
+{
+  if (geteuid() != 0) return 0;
+  const gid_t nogroup = 65534;
+  const uid_t nobody = 65534;
+  cr_assert_eq(setgroups(1, &nogroup), 0, "setgroups: %s", strerror(errno));
+  cr_assert_eq(setgid(nogroup), 0, "setgid: %s", strerror(errno));
+  cr_assert_eq(setuid(nobody), 0, "setuid: %s", strerror(errno));
+  cr_assert_eq(geteuid(), nobody);
+  cr_assert_neq(setuid(0), 0, "root could be regained after dropping it");
+  return 1;
 }

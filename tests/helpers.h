@@ -38,4 +38,13 @@ pid_t helpers_spawn(const char *dir, const char *const *args);
  * crashed process; *timed_out = 1 when it was killed here, else 0. */
 int helpers_wait(pid_t pid, double limit_s, int *timed_out);
 
+/* Run the rest of the calling test as an unprivileged user, so that mode
+ * bits are enforced also when the suite runs as root (as CI and containers
+ * run it).  Root drops to uid/gid 65534 (nobody) for good: setgroups,
+ * setgid, setuid, then checks that it cannot get root back.  This is safe
+ * because Criterion runs each test in its own worker process.  Asserts
+ * that the drop worked; a no-op for a user that is not root.  Returns 1
+ * when it dropped privileges, 0 when there were none to drop. */
+int helpers_drop_root(void);
+
 #endif

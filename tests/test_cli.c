@@ -14,8 +14,8 @@
  * asserted below are those of the offending node in the fixture, counted
  * by hand (see each fixture's comment).
  *
- * The unreadable-file case (chmod 000) is skipped when the tests run as
- * root, since root reads such a file anyway.
+ * The unreadable-file case (chmod 000) runs as nobody when the tests run
+ * as root, since root reads such a file anyway (helpers_drop_root).
  */
 #include "helpers.h"
 
@@ -255,10 +255,25 @@ Test(cli_files, directory_as_file, .timeout = 30)
 
 Test(cli_files, unreadable_file, .timeout = 30)
 {
-  if (geteuid() == 0)
-    cr_skip_test("running as root: chmod 000 does not stop root from reading the file");
-  char dir[] = "/tmp/gs_cli_unread_XXXXXX", path[64];
-  cr_assert_not_null(mkdtemp(dir));
+  /* root reads a mode-000 file anyway: run the case as nobody, with a copy
+   * of the binary that nobody can execute (the checkout may be private) */
+  size_t bin_len = 0;
+  char *bin = geteuid() == 0 ? helpers_slurp(helpers_gesopt(), &bin_len) : NULL;
+  char dir[] = "/tmp/gs_cli_unread_XXXXXX", path[64], binp[64];
+  if (helpers_drop_root()) {
+    cr_assert_not_null(bin, "cannot read %s", helpers_gesopt());
+    cr_assert_not_null(mkdtemp(dir));
+    snprintf(binp, sizeof binp, "%s/gesopt", dir);
+    int fd = open(binp, O_WRONLY | O_CREAT | O_EXCL, 0755);
+    cr_assert_geq(fd, 0);
+    cr_assert_eq(write(fd, bin, bin_len), (ssize_t)bin_len);
+    close(fd);
+    free(bin);
+    cr_assert_eq(setenv("GESOPT", binp, 1), 0);
+  } else {
+    cr_assert_not_null(mkdtemp(dir));
+    binp[0] = '\0';
+  }
   snprintf(path, sizeof path, "%s/locked.yaml", dir);
   FILE *f = fopen(path, "w");
   cr_assert_not_null(f);
@@ -267,6 +282,7 @@ Test(cli_files, unreadable_file, .timeout = 30)
   cr_assert_eq(chmod(path, 0), 0);
   bad_case(ARGS("config", path), ARGS(path, "cannot read: Permission denied"));
   unlink(path);
+  if (binp[0]) unlink(binp);
   rmdir(dir);
 }
 

@@ -6,9 +6,10 @@
  * no temporary is left behind, and every failure is GS_EIO with a message
  * naming the path and the system's reason.  A full disk is simulated with
  * the fileio_open_stream hook on /dev/full.  The "folder not writable" case of
- * fileio_mkdir_p needs a non-root user (root ignores the mode bits) and is
- * skipped as root.
+ * fileio_mkdir_p needs a non-root user (root ignores the mode bits): as
+ * root it runs as nobody (helpers_drop_root).
  */
+#include "helpers.h"
 #include "io/fileio.h"
 
 #include <criterion/criterion.h>
@@ -288,7 +289,7 @@ Test(fileio, mkdir_p_under_a_file_or_onto_a_file_is_a_clear_error)
 
 Test(fileio, mkdir_p_refuses_a_folder_that_is_not_writable)
 {
-  if (geteuid() == 0) cr_skip_test("running as root: mode bits do not stop root from writing");
+  helpers_drop_root(); /* as root, mode bits would not stop the write */
   tdir t;
   tdir_make(&t);
   char p[300];

@@ -200,23 +200,27 @@ Test(sim_cli, exit_status, .timeout = 60)
 {
   const char *g = helpers_gesopt();
   cr_assert_eq(access(g, X_OK), 0, "GESOPT binary %s not found", g);
+  char dir[] = "/tmp/gesopt_sim_cli_XXXXXX", outp[64], errp[64];
+  cr_assert_not_null(mkdtemp(dir));
+  snprintf(outp, sizeof outp, "%s/out", dir);
+  snprintf(errp, sizeof errp, "%s/err", dir);
   char cmd[1024];
   snprintf(cmd, sizeof cmd,
            "%s simulate configs/default.yaml --set steady.max_revolutions=2 "
            "--set steady.measure_revolutions=1 --set model.slices=6 "
-           "--json >/tmp/gesopt_sim_cli.out 2>/tmp/gesopt_sim_cli.err",
-           g);
+           "--json >%s 2>%s",
+           g, outp, errp);
   int st = system(cmd);
   cr_assert(WIFEXITED(st));
   cr_assert_eq(WEXITSTATUS(st), 1);
-  FILE *f = fopen("/tmp/gesopt_sim_cli.err", "r");
+  FILE *f = fopen(errp, "r");
   cr_assert_not_null(f);
   char buf[1024] = {0};
   size_t n = fread(buf, 1, sizeof buf - 1, f);
   fclose(f);
   cr_assert(n > 0 && strstr(buf, "not steady") != NULL, "stderr: %s", buf);
   json_error_t je;
-  json_t *j = json_load_file("/tmp/gesopt_sim_cli.out", 0, &je);
+  json_t *j = json_load_file(outp, 0, &je);
   cr_assert_not_null(j, "stdout is not JSON: %s", je.text);
   cr_assert(json_is_null(json_object_get(j, "acceleration_level_dB")));
   json_decref(j);
@@ -224,6 +228,7 @@ Test(sim_cli, exit_status, .timeout = 60)
   st = system(cmd);
   cr_assert(WIFEXITED(st));
   cr_assert_eq(WEXITSTATUS(st), 2);
-  remove("/tmp/gesopt_sim_cli.out");
-  remove("/tmp/gesopt_sim_cli.err");
+  remove(outp);
+  remove(errp);
+  rmdir(dir);
 }

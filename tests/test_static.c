@@ -329,17 +329,19 @@ Test(static_cli, json_and_exit_status, .timeout = 60)
 {
   const char *g = helpers_gesopt();
   cr_assert_eq(access(g, X_OK), 0, "GESOPT binary %s not found", g);
+  char dir[] = "/tmp/gesopt_static_XXXXXX", outp[64];
+  cr_assert_not_null(mkdtemp(dir));
+  snprintf(outp, sizeof outp, "%s/out", dir);
   static const char *cases[] = {"--fr 200 --speed 2000 --support rigid",
                                 "--fr 2000 --speed 14000 --support ges"};
   for (int i = 0; i < 2; i++) {
     char cmd[1024];
-    snprintf(cmd, sizeof cmd, "%s static configs/default.yaml %s --json >/tmp/gesopt_static.out",
-             g, cases[i]);
+    snprintf(cmd, sizeof cmd, "%s static configs/default.yaml %s --json >%s", g, cases[i], outp);
     int st = system(cmd);
     cr_assert(WIFEXITED(st));
     cr_assert_eq(WEXITSTATUS(st), 0, "%s", cmd);
     json_error_t je;
-    json_t *j = json_load_file("/tmp/gesopt_static.out", 0, &je);
+    json_t *j = json_load_file(outp, 0, &je);
     cr_assert_not_null(j, "not JSON: %s", je.text);
     cr_assert(json_is_true(json_object_get(j, "converged")));
     cr_assert_gt(json_real_value(json_object_get(j, "q_max_N")), 0.0);
@@ -355,5 +357,6 @@ Test(static_cli, json_and_exit_status, .timeout = 60)
   snprintf(cmd, sizeof cmd, "%s static configs/default.yaml --fr -3 >/dev/null 2>&1", g);
   st = system(cmd);
   cr_assert_eq(WEXITSTATUS(st), 2);
-  remove("/tmp/gesopt_static.out");
+  remove(outp);
+  rmdir(dir);
 }
