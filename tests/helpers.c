@@ -114,3 +114,52 @@ int helpers_drop_root(void)
   cr_assert_neq(setuid(0), 0, "root could be regained after dropping it");
   return 1;
 }
+
+void helpers_series_read(helpers_series *s, const char *dir)
+{
+  char path[512];
+  snprintf(path, sizeof path, "%s/timeseries.csv", dir);
+  FILE *f = fopen(path, "r");
+  cr_assert_not_null(f, "cannot open %s", path);
+  char line[1024];
+  cr_assert_not_null(fgets(line, sizeof line, f));
+  cr_assert(strncmp(line, "t_s,inner_acc_y_m_s2,inner_acc_z_m_s2,", 38) == 0, "header %s", line);
+  size_t cap = 4096;
+  memset(s, 0, sizeof *s);
+  for (int j = 0; j < HS_COLS; j++) cr_assert_not_null(s->c[j] = malloc(cap * sizeof(double)));
+  while (fgets(line, sizeof line, f)) {
+    if (s->n == cap) {
+      cap *= 2;
+      for (int j = 0; j < HS_COLS; j++)
+        cr_assert_not_null(s->c[j] = realloc(s->c[j], cap * sizeof(double)));
+    }
+    char *p = line;
+    for (int j = 0; j < HS_COLS; j++) {
+      char *e;
+      s->c[j][s->n] = strtod(p, &e);
+      cr_assert(e != p, "bad field %d in %s", j, line);
+      p = *e == ',' ? e + 1 : e;
+    }
+    s->n++;
+  }
+  fclose(f);
+  cr_assert_gt(s->n, 16, "%s: %zu rows", path, s->n);
+}
+
+void helpers_series_free(helpers_series *s)
+{
+  for (int j = 0; j < HS_COLS; j++) free(s->c[j]);
+}
+
+double helpers_series_level_dB(const helpers_series *s)
+{
+  double my = 0.0, mz = 0.0, ms = 0.0;
+  for (size_t i = 0; i < s->n; i++) my += s->c[HS_AY][i], mz += s->c[HS_AZ][i];
+  my /= (double)s->n;
+  mz /= (double)s->n;
+  for (size_t i = 0; i < s->n; i++) {
+    const double dy = s->c[HS_AY][i] - my, dz = s->c[HS_AZ][i] - mz;
+    ms += dy * dy + dz * dz;
+  }
+  return 20.0 * log10(sqrt(ms / (double)s->n) / 9.81e-3);
+}

@@ -38,6 +38,29 @@ pid_t helpers_spawn(const char *dir, const char *const *args);
  * crashed process; *timed_out = 1 when it was killed here, else 0. */
 int helpers_wait(pid_t pid, double limit_s, int *timed_out);
 
+/* The columns of a run's timeseries.csv (src/solve/sim_output.c), in
+ * order: time (s), inner ring acceleration y, z (m/s^2), inner ring
+ * displacement y, z (um), outer ring acceleration and displacement, housing
+ * acceleration y, z, cage speed (rpm), cage centre y, z (um). */
+enum {
+  HS_T, HS_AY, HS_AZ, HS_IY, HS_IZ, HS_OAY, HS_OAZ, HS_OY, HS_OZ, HS_HY, HS_HZ, HS_CAGE,
+  HS_CY, HS_CZ, HS_COLS
+};
+
+typedef struct helpers_series {
+  size_t n;              /* samples                        */
+  double *c[HS_COLS];    /* the columns, n values each     */
+} helpers_series;
+
+/* Read DIR/timeseries.csv (asserts that it is there, has the expected
+ * header and more than 16 rows). */
+void helpers_series_read(helpers_series *s, const char *dir);
+void helpers_series_free(helpers_series *s);
+
+/* Level (dB re 9.81e-3 m/s^2) of the inner ring acceleration vector of the
+ * samples, computed here: 20 log10(sqrt(mean |a - mean a|^2) / a0). */
+double helpers_series_level_dB(const helpers_series *s);
+
 /* Run the rest of the calling test as an unprivileged user, so that mode
  * bits are enforced also when the suite runs as root (as CI and containers
  * run it).  Root drops to uid/gid 65534 (nobody) for good: setgroups,

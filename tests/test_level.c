@@ -42,61 +42,17 @@
 
 static const double complex J = CMPLX(0.0, 1.0); /* the imaginary unit, double */
 
-/* ---- reading a run's files --------------------------------------------- */
-
-enum { TS_T, TS_AY, TS_AZ, TS_IY, TS_IZ, TS_OAY, TS_OAZ, TS_OY, TS_OZ, TS_HY, TS_HZ, TS_COLS = 14 };
-
-typedef struct series {
-  size_t n;
-  double *c[TS_COLS]; /* columns of timeseries.csv */
-} series;
-
-static void series_read(series *s, const char *dir)
-{
-  char path[256];
-  snprintf(path, sizeof path, "%s/timeseries.csv", dir);
-  FILE *f = fopen(path, "r");
-  cr_assert_not_null(f, "cannot open %s", path);
-  char line[1024];
-  cr_assert_not_null(fgets(line, sizeof line, f));
-  cr_assert(strncmp(line, "t_s,inner_acc_y_m_s2,inner_acc_z_m_s2,", 38) == 0, "header %s", line);
-  size_t cap = 4096;
-  memset(s, 0, sizeof *s);
-  for (int j = 0; j < TS_COLS; j++) cr_assert_not_null(s->c[j] = malloc(cap * sizeof(double)));
-  while (fgets(line, sizeof line, f)) {
-    if (s->n == cap) {
-      cap *= 2;
-      for (int j = 0; j < TS_COLS; j++) cr_assert_not_null(s->c[j] = realloc(s->c[j], cap * sizeof(double)));
-    }
-    char *p = line;
-    for (int j = 0; j < TS_COLS; j++) {
-      char *e;
-      s->c[j][s->n] = strtod(p, &e);
-      cr_assert(e != p, "bad field %d in %s", j, line);
-      p = *e == ',' ? e + 1 : e;
-    }
-    s->n++;
-  }
-  fclose(f);
-  cr_assert_gt(s->n, 16);
-}
-
-static void series_free(series *s)
-{
-  for (int j = 0; j < TS_COLS; j++) free(s->c[j]);
-}
-
 /* Complex amplitude P of x at angular frequency w: x(t) ~ Re(P e^{iwt}),
  * Hann-windowed over the samples (amplitude-corrected: 2 / sum w), t the
  * absolute simulated time so that the phase is that of the unbalance. */
-static double complex phasor(const series *s, int col, double w)
+static double complex phasor(const helpers_series *s, int col, double w)
 {
   double complex acc = 0.0;
   double sw = 0.0;
   const double n = (double)s->n;
   for (size_t i = 0; i < s->n; i++) {
     const double h = 0.5 - 0.5 * cos(2.0 * M_PI * (double)i / n);
-    acc += h * s->c[col][i] * cexp(-J * w * s->c[TS_T][i]);
+    acc += h * s->c[col][i] * cexp(-J * w * s->c[HS_T][i]);
     sw += h;
   }
   return 2.0 * acc / sw;
@@ -259,11 +215,11 @@ Test(level_linear, unbalance_response_matches_spring_mass_at_1x, .timeout = 240)
   char *dir = tmpdir();
   sim_result r = run(&u.p, dir);
   cr_assert(r.steady, "not steady: %s", r.reason);
-  series s;
-  series_read(&s, dir);
+  helpers_series s;
+  helpers_series_read(&s, dir);
 
   double ey, ez, py, pz;
-  const double complex Ay = phasor(&s, TS_AY, u.w), Az = phasor(&s, TS_AZ, u.w);
+  const double complex Ay = phasor(&s, HS_AY, u.w), Az = phasor(&s, HS_AZ, u.w);
   phasor_err(Ay, u.Ay, &ey, &py);
   phasor_err(Az, u.Az, &ez, &pz);
   cr_log_info("K_yy %.4g K_zz %.4g N/m, m %.4g kg, F_u %.4g N: |A_y| %.4g (spring-mass %.4g, "
@@ -275,7 +231,7 @@ Test(level_linear, unbalance_response_matches_spring_mass_at_1x, .timeout = 240)
 
   /* the housing receives K x = F_u K / (K - m w^2): the force through the
    * rollers, divided by m_o */
-  const double complex Hy = phasor(&s, TS_HY, u.w), Hz = phasor(&s, TS_HZ, u.w);
+  const double complex Hy = phasor(&s, HS_HY, u.w), Hz = phasor(&s, HS_HZ, u.w);
   phasor_err(Hy, u.Hy, &ey, &py);
   phasor_err(Hz, u.Hz, &ez, &pz);
   cr_log_info("housing 1x: |H_y| %.4g (%.4g, %+.2f %%, %+.2f deg), |H_z| %.4g (%.4g, %+.2f %%, "
@@ -284,7 +240,7 @@ Test(level_linear, unbalance_response_matches_spring_mass_at_1x, .timeout = 240)
   cr_expect(fabs(ez) < 0.02 && fabs(pz) < 2.0, "housing 1x z: %+.2f %%, %+.2f deg", 100 * ez, pz);
   cr_expect(fabs(ey) < 0.06 && fabs(py) < 3.0, "housing 1x y: %+.2f %%, %+.2f deg", 100 * ey, py);
 
-  series_free(&s);
+  helpers_series_free(&s);
   rmtree(dir);
 }
 
@@ -332,10 +288,10 @@ static void reference_rigid(gs_params *p)
 
 /* Level (dB) of the written inner ring acceleration in [lo, hi] Hz by the
  * direct DFT. */
-static double series_band_dB(const series *s, double fs, double lo, double hi)
+static double series_band_dB(const helpers_series *s, double fs, double lo, double hi)
 {
-  const double ms = band_ms_direct(s->c[TS_AY], s->n, fs, lo, hi) +
-                    band_ms_direct(s->c[TS_AZ], s->n, fs, lo, hi);
+  const double ms = band_ms_direct(s->c[HS_AY], s->n, fs, lo, hi) +
+                    band_ms_direct(s->c[HS_AZ], s->n, fs, lo, hi);
   return 20.0 * log10(sqrt(ms) / 9.81e-3);
 }
 
@@ -353,19 +309,13 @@ Test(level_band, band_level_is_the_parseval_sum_of_the_samples, .timeout = 240)
   char *dir = tmpdir();
   sim_result r0 = run(&p, dir);
   cr_assert(r0.steady, "not steady: %s", r0.reason);
-  series s;
-  series_read(&s, dir);
+  helpers_series s;
+  helpers_series_read(&s, dir);
   cr_assert_eq((size_t)r0.samples, s.n);
   const double fs = p.steady.sample_rate, fvc = r0.f_vc;
 
   /* no band: the time-domain rms of the samples */
-  double my = 0.0, mz = 0.0, ms = 0.0;
-  for (size_t i = 0; i < s.n; i++) my += s.c[TS_AY][i], mz += s.c[TS_AZ][i];
-  my /= (double)s.n;
-  mz /= (double)s.n;
-  for (size_t i = 0; i < s.n; i++)
-    ms += pow(s.c[TS_AY][i] - my, 2) + pow(s.c[TS_AZ][i] - mz, 2);
-  const double L_time = 20.0 * log10(sqrt(ms / (double)s.n) / 9.81e-3);
+  const double L_time = helpers_series_level_dB(&s);
   cr_expect(fabs(r0.level_dB - L_time) < 1e-5, "level %.9f dB, rms of the samples %.9f dB",
             r0.level_dB, L_time);
 
@@ -397,7 +347,7 @@ Test(level_band, band_level_is_the_parseval_sum_of_the_samples, .timeout = 240)
             Lb[0], r0.level_dB);
   cr_expect(Lb[1] < r0.level_dB - 15.0, "band without a harmonic %.3f dB, whole %.3f dB", Lb[1],
             r0.level_dB);
-  series_free(&s);
+  helpers_series_free(&s);
   rmtree(dir);
 }
 

@@ -3,6 +3,11 @@
  * examples' stored outputs: the acceleration level of the coarse reference
  * point must stay where it was when it was pinned.
  *
+ * These values pin a regression; they are not a validation: they are the
+ * program's own earlier output, and only say that the level has not moved.
+ * The level is checked against independent answers in tests/test_level.c
+ * (the spring-mass response to an unbalance, Parseval sums, determinism).
+ *
  * The point: cfg_defaults() (the default bearing and support,
  * shared/MODEL.md section 14), 10000 rpm, F_r = 1000 N, at the coarse settings
  * of tests/test_sim.c (6 slices, rtol 1e-4, 25.6 kHz, 1 measured
@@ -27,8 +32,8 @@
  * coarse settings; the 30-run ensemble at the default fidelity keeps the
  * level (docs/performance.md); modal / beam and rigid are bit-identical.
  * These pin a regression; they
- * are not a validation of the level (tests/test_validation.c and the
- * analytic checks are).
+ * are not a validation of the level (tests/test_level.c, test_validation.c
+ * and the analytic checks are).
  * The run is deterministic, so a drift beyond the tolerance (0.05 dB) is a
  * change of the model, the solver or their floating-point order: one made
  * on purpose re-pins the values here and says why.
@@ -78,7 +83,8 @@ static sim_result coarse_reference(support_kind s)
 
 Test(regression, coarse_reference_point_ges_level, .timeout = 300)
 {
-  const double stored = 68.1718; /* dB: the default form, quasi_static / seed */
+  /* dB: the default form, quasi_static / seed; pins a regression, not a validation */
+  const double stored = 68.1718;
   sim_result r = coarse_reference(SUPPORT_GES);
   cr_expect_lt(fabs(r.level_dB - stored), REG_TOL_DB, "GES level %.10g dB, stored %.4f dB",
                r.level_dB, stored);
@@ -86,7 +92,8 @@ Test(regression, coarse_reference_point_ges_level, .timeout = 300)
 
 Test(regression, coarse_reference_point_ges_level_modal_beam, .timeout = 300)
 {
-  const double stored = 74.8637; /* dB: the ring-dynamics extension, modal / beam */
+  /* dB: the ring-dynamics extension, modal / beam; pins a regression, not a validation */
+  const double stored = 74.8637;
   sim_result r = coarse_reference_form(SUPPORT_GES, 1);
   cr_expect_lt(fabs(r.level_dB - stored), REG_TOL_DB, "GES level %.10g dB, stored %.4f dB",
                r.level_dB, stored);
@@ -94,7 +101,7 @@ Test(regression, coarse_reference_point_ges_level_modal_beam, .timeout = 300)
 
 Test(regression, coarse_reference_point_rigid_level, .timeout = 300)
 {
-  const double stored = 73.8868; /* dB */
+  const double stored = 73.8868; /* dB: pins a regression, not a validation */
   sim_result r = coarse_reference(SUPPORT_RIGID);
   cr_expect_lt(fabs(r.level_dB - stored), REG_TOL_DB, "rigid level %.10g dB, stored %.4f dB",
                r.level_dB, stored);

@@ -133,21 +133,45 @@ Test(sim_regression, four_slices_low_speed_runs, .timeout = 120)
             r.mean_q_max, q.q_max);
 }
 
-/* Both supports at the reference point reach steady state, with finite
- * levels and the cage near its nominal speed. */
+/* Both supports at the reference point reach steady state, with the cage
+ * near its nominal speed; the level is that of the samples the run wrote
+ * (the rms of the inner ring acceleration vector over the window,
+ * recomputed here from timeseries.csv: 1e-5 dB, the file has 9 digits),
+ * the window holds measure_revolutions nominal cage revolutions of samples
+ * at the sample rate, and the spectrum's largest line is at most the
+ * whole signal (a tone's Hann amplitude A carries A^2 / 2 of the mean
+ * square). */
 Test(sim_run, reference_point_both_supports_steady, .timeout = 300)
 {
   support_kind s[2] = {SUPPORT_RIGID, SUPPORT_GES};
   for (int i = 0; i < 2; i++) {
     gs_params p;
     coarse(&p, s[i], 10000.0, 1000.0);
-    sim_result r = run(&p, NULL);
+    p.ring.flexure = RING_MODAL;
+    p.ges.coupling = GES_COUPLING_BEAM;
+    char dir[] = "/tmp/gesopt_test_sim_XXXXXX";
+    cr_assert_not_null(mkdtemp(dir));
+    sim_result r = run(&p, dir);
     cr_assert(r.steady, "support %d not steady: %s", i, r.reason);
-    cr_assert(isfinite(r.level_dB) && r.level_dB > 0.0, "level %g", r.level_dB);
     cr_assert(fabs(r.cage_slip) < 0.2, "cage slip %g", r.cage_slip);
     cr_assert(r.windows >= p.steady.windows + 1);
     cr_assert(r.steps > 0 && r.rhs_evals >= r.steps && r.jac_evals > 0);
-    cr_assert_float_eq(r.level_dB, 20.0 * log10(r.a_rms / 9.81e-3), 1e-9);
+    helpers_series ts;
+    helpers_series_read(&ts, dir);
+    const double L = helpers_series_level_dB(&ts);
+    cr_expect(fabs(r.level_dB - L) < 1e-5, "support %d: level %.9f dB, the samples' %.9f dB", i,
+              r.level_dB, L);
+    const double T = p.steady.measure_revolutions * 2.0 * M_PI / sim_nominal_cage_speed(&p);
+    cr_expect(fabs((double)ts.n - T * p.steady.sample_rate) <= 1.0, "%zu samples in %g s at %g Hz",
+              ts.n, T, p.steady.sample_rate);
+    cr_expect(fabs(ts.c[HS_T][1] - ts.c[HS_T][0] - 1.0 / p.steady.sample_rate) < 1e-9);
+    double pk = 0.0;
+    for (int k = 0; k < SIM_PEAKS; k++) pk = fmax(pk, r.peaks[k]);
+    cr_expect(pk > 0.0 && pk * pk / 2.0 <= r.a_rms * r.a_rms, "peak %g, a_rms %g", pk, r.a_rms);
+    helpers_series_free(&ts);
+    char cmd[128];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    cr_expect_eq(system(cmd), 0);
   }
 }
 

@@ -119,7 +119,9 @@ Test(validation_ges, groove_gap_acts_through_the_radius_only)
 Test(validation_ges, stiffness_ranking_H_alpha_Hp)
 {
   /* ratio of the radial stiffness between the ends of each design range,
-   * the others at the default design (results/stiffness.csv) */
+   * the others at the default design.  The expected ratios are copied from
+   * results/stiffness.csv, the program's own output: they pin a regression
+   * and are not a validation (the ranking below is the seed's claim) */
   const double D = 80e-3;
   const double rH = k_radial(design(0.8e-3, 1.2e-3, 2.5, 24, D)) / k_radial(design(0.2e-3, 1.2e-3, 2.5, 24, D));
   const double ra = k_radial(design(0.4e-3, 1.2e-3, 5.0, 24, D)) / k_radial(design(0.4e-3, 1.2e-3, 1.0, 24, D));
@@ -146,7 +148,9 @@ Test(validation_ges, first_supported_mode_rises_with_n)
   cr_assert_eq(ring_init(&p, &r, &e), GS_OK, "%s", e.msg);
   double prev = 0.0;
   const int ns[] = {16, 20, 24, 28, 32};
-  const double expect[] = {4834.0, 7195.0, 9213.0, 11254.0, 12881.0}; /* gesopt stiffness */
+  /* gesopt stiffness's own output: these pin a regression and are not a
+   * validation (the rise with n is the check) */
+  const double expect[] = {4834.0, 7195.0, 9213.0, 11254.0, 12881.0};
   for (int i = 0; i < 5; i++) {
     ges_params g = p.ges;
     g.arc_count = ns[i];
