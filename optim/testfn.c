@@ -23,6 +23,14 @@ double testfn_level(int n, double H, double Hp, double alpha, double load, doubl
          2.0 * speed / 1000.0;
 }
 
+double testfn_fidelity_dB(const testfn_ctx *t, int slices, double measure_revolutions)
+{
+  double b = 0.0;
+  if (t->fidelity_dB != 0.0 && slices > 0) b += t->fidelity_dB * 6.0 / (double)slices;
+  if (t->window_dB != 0.0 && measure_revolutions > 0.0) b += t->window_dB * 2.0 / measure_revolutions;
+  return b;
+}
+
 gs_status testfn_point(void *ctx, const gs_params *p, sim_result *r, gs_error *err)
 {
   (void)err;
@@ -33,10 +41,16 @@ gs_status testfn_point(void *ctx, const gs_params *p, sim_result *r, gs_error *e
   memset(r, 0, sizeof *r);
   const operating_params *op = &p->operating;
   const ges_params *g = &p->ges;
+  if (t->log && c <= t->log_cap)
+    t->log[c - 1] = (testfn_call){(int)p->model.support, g->arc_count, g->beam_thickness,
+                                  g->groove_gap, g->transition_angle, op->radial_load, op->speed,
+                                  p->model.slices, p->steady.measure_revolutions,
+                                  p->steady.max_revolutions};
+  const double fid = testfn_fidelity_dB(t, p->model.slices, p->steady.measure_revolutions);
   r->status = GS_OK;
   r->steady = 1;
   if (p->model.support == SUPPORT_RIGID) {
-    r->level_dB = 75.0 + load_term(op->radial_load) + 2.0 * op->speed / 1000.0;
+    r->level_dB = 75.0 + load_term(op->radial_load) + 2.0 * op->speed / 1000.0 + fid;
   } else if (t->fail_Hp_above > 0.0 && g->groove_gap > t->fail_Hp_above &&
              op->speed > t->fail_speed_above) {
     r->steady = 0;
@@ -45,7 +59,7 @@ gs_status testfn_point(void *ctx, const gs_params *p, sim_result *r, gs_error *e
     strcpy(r->reason, "test: not steady above the H' limit");
   } else {
     r->level_dB = testfn_level(g->arc_count, g->beam_thickness, g->groove_gap,
-                                 g->transition_angle, op->radial_load, op->speed);
+                                 g->transition_angle, op->radial_load, op->speed) + fid;
   }
   r->a_rms = isfinite(r->level_dB) ? 9.81e-3 * pow(10.0, r->level_dB / 20.0) : 0.0;
   r->steps = 100 + (long)g->arc_count;
@@ -56,7 +70,7 @@ gs_status testfn_point(void *ctx, const gs_params *p, sim_result *r, gs_error *e
 gs_status testfn_static(void *ctx, const gs_params *p, double load, opt_static *s,
                           gs_error *err)
 {
-  (void)ctx;
+  const testfn_ctx *t = ctx;
   const ges_params *g = &p->ges;
   if (g->arc_count < 1 || g->beam_thickness <= 0.0)
     return gs_error_set(err, GS_EINPUT, "test static: bad design");
@@ -64,5 +78,7 @@ gs_status testfn_static(void *ctx, const gs_params *p, double load, opt_static *
   s->k_radial = 1e7 * ((double)g->arc_count / 24.0) * h * h * h;
   s->deflection = load / s->k_radial;
   s->stress_max = 100e6 * (load / 1000.0) * (24.0 / (double)g->arc_count) / (h * h);
+  if (t && t->stress_fidelity != 0.0)
+    s->stress_max *= 1.0 + t->stress_fidelity * ((double)p->model.slices - 6.0) / 10.0;
   return GS_OK;
 }

@@ -19,6 +19,18 @@
  * so a stress limit S at F_max gives H >= 0.4 mm sqrt(100 MPa F_max 24 /
  * (1000 N n S)), which moves the optimum (e.g. S = 100 MPa, F_max = 1500 N:
  * H_c(n) = 2.4 mm / sqrt(n), best n = 24, H = 0.48990 mm).
+ *
+ * Fidelity (optional, off when the fields below are 0, so that the default
+ * function ignores the fidelity): with N_s = model.slices and
+ * W = steady.measure_revolutions of the parameter set a call gets,
+ *   L_GES += fidelity_dB (6 / N_s) + window_dB (2 / W)   (both supports' GES
+ *            level; the rigid level gets the same terms, so the difference
+ *            to the rigid support does not depend on the fidelity)
+ *   stress *= 1 + stress_fidelity (N_s - 6) / 10
+ * so that a design on the stress boundary at 6 slices is refused at 16
+ * (H_c grows by sqrt(1 + stress_fidelity)).  With log != NULL each point
+ * call is recorded (testfn_call, in call order; calls beyond log_cap are
+ * counted but not recorded).
  */
 #ifndef GS_TESTFN_H
 #define GS_TESTFN_H
@@ -28,8 +40,23 @@
 #include "physics/params.h"
 #include "solve/sim.h"
 
+/* What one point call was asked for. */
+typedef struct testfn_call {
+  int support;             /* support_kind                                  */
+  int n;                   /* design (p->ges)                               */
+  double H, Hp, alpha;     /* m, m, rad                                     */
+  double load, speed;      /* N, rad/s                                      */
+  int slices;              /* the fidelity: model.slices,                   */
+  double measure_revolutions, max_revolutions; /* steady.*                  */
+} testfn_call;
+
 typedef struct testfn_ctx {
   long calls;              /* point evaluations so far (atomic)             */
+  double fidelity_dB;      /* level term fidelity_dB * 6 / slices (0: off)   */
+  double window_dB;        /* level term window_dB * 2 / measure_rev (0: off)*/
+  double stress_fidelity;  /* stress factor 1 + this (slices - 6) / 10      */
+  testfn_call *log;        /* NULL, or room for log_cap records             */
+  long log_cap;
   long cancel_after;       /* > 0: set *cancel after this many calls        */
   volatile int *cancel;
   double fail_Hp_above;    /* m, > 0: GES points with H' above are not steady */
@@ -42,5 +69,9 @@ gs_status testfn_static(void *ctx, const gs_params *p, double load, opt_static *
 
 /* The analytic GES level (the formula above) for a design and point. */
 double testfn_level(int n, double H, double Hp, double alpha, double load, double speed);
+
+/* The fidelity term of ctx's level for slices and measured revolutions
+ * (0 when ctx's fidelity_dB and window_dB are 0). */
+double testfn_fidelity_dB(const testfn_ctx *ctx, int slices, double measure_revolutions);
 
 #endif

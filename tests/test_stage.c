@@ -125,6 +125,7 @@ static void run_stage(const gs_params *p, const char *dir, int jobs, testfn_ctx 
   s.point_fn = testfn_point;
   s.point_ctx = tc;
   s.static_fn = testfn_static;
+  s.static_ctx = tc; /* its stress_fidelity, 0 in most tests */
   s.store_dir = dir;
   s.jobs = jobs;
   s.cancel = cancel;
@@ -626,4 +627,363 @@ Test(stage_cli, summary_best_json_and_history, .timeout = 120)
   cr_expect_eq(st[2], 3, "two candidates and the seed's design");
   free(dir);
   free(abs);
+}
+
+/* ---- fidelities, stores, the confirmation's re-check, the boundary move -- */
+
+/* One history.csv row split into its fields (quotes removed); returns the
+ * count. */
+static int csv_fields(char *line, char **f, int max)
+{
+  int n = 0;
+  char *p = line;
+  while (*p && *p != '\n' && n < max) {
+    if (*p == '"') {
+      char *w = ++p;
+      f[n++] = w;
+      while (*p && !(*p == '"' && p[1] != '"')) {
+        if (*p == '"') p++; /* "" inside quotes */
+        *w++ = *p++;
+      }
+      if (*p == '"') p++;
+      *w = '\0';
+      if (*p == ',') p++;
+      else if (*p == '\n') *p = '\0';
+    } else {
+      f[n++] = p;
+      while (*p && *p != ',' && *p != '\n') p++;
+      if (*p) *p++ = '\0';
+    }
+  }
+  return n;
+}
+
+/* The history's columns (opt_history_header + stage, fidelity, role). */
+enum { HC_N = 1, HC_H, HC_HP, HC_ALPHA, HC_OBJ, HC_FEAS = 6 + CON_COUNT + 3, HC_STAGE = HC_FEAS + 2,
+       HC_FID, HC_ROLE, HC_COUNT };
+
+typedef struct hrow {
+  opt_design d;
+  double objective;
+  int feasible;
+  char stage[16], role[40];
+} hrow;
+
+static int read_history(const char *path, hrow *rows, int max)
+{
+  FILE *f = fopen(path, "r");
+  cr_assert_not_null(f, "%s", path);
+  char line[4096];
+  cr_assert_not_null(fgets(line, sizeof line, f));
+  int n = 0;
+  while (fgets(line, sizeof line, f) && n < max) {
+    char *fl[64];
+    cr_assert_eq(csv_fields(line, fl, 64), HC_COUNT, "history row: %s", line);
+    hrow *r = &rows[n++];
+    r->d.n = atoi(fl[HC_N]);
+    r->d.H = atof(fl[HC_H]) * 1e-3;
+    r->d.Hp = atof(fl[HC_HP]) * 1e-3;
+    r->d.alpha = atof(fl[HC_ALPHA]) * DEG;
+    r->objective = *fl[HC_OBJ] ? atof(fl[HC_OBJ]) : (double)NAN;
+    r->feasible = atoi(fl[HC_FEAS]);
+    snprintf(r->stage, sizeof r->stage, "%s", fl[HC_STAGE]);
+    snprintf(r->role, sizeof r->role, "%s", fl[HC_ROLE]);
+  }
+  fclose(f);
+  return n;
+}
+
+/* The analytic constraints of stage_params() with the test static model
+ * (testfn.h) at F_max = 1500 N: the largest of the stress and deflection
+ * g (the geometric ones cannot bind in its box: 2 H' + H <= 4 mm of the
+ * 9 mm the fit allows, alpha n / 2 pi <= 0.44), with the stress factor
+ * 1 + sf (slices - 6) / 10. */
+static double analytic_gmax(const gs_params *p, const opt_design *d, double sf, int slices)
+{
+  const double F = 1500.0, h = d->H / 0.4e-3;
+  const double stress = 100e6 * (F / 1000.0) * (24.0 / d->n) / (h * h) * (1.0 + sf * (slices - 6) / 10.0);
+  const double k = 1e7 * (d->n / 24.0) * h * h * h;
+  const double gs = stress / p->ges.allowable_stress - 1.0;
+  const double gd = (F / k) / (d->Hp * (1.0 - p->design.deflection_margin)) - 1.0;
+  return fmax(gs, gd);
+}
+
+static int same_design(const opt_design *a, const opt_design *b)
+{
+  opt_key ka = design_key(a), kb = design_key(b);
+  return design_key_equal(&ka, &kb);
+}
+
+static int count_stores(const char *dir)
+{
+  char cmd[600];
+  snprintf(cmd, sizeof cmd, "ls '%s' | grep -c '^store-.*\\.sqlite$'", dir);
+  FILE *f = popen(cmd, "r");
+  cr_assert_not_null(f);
+  int n = -1;
+  cr_assert_eq(fscanf(f, "%d", &n), 1);
+  pclose(f);
+  return n;
+}
+
+/* With a level that depends on the fidelity (testfn.h: + 1 dB x 6 / slices
+ * + 0.5 dB x 2 / window), every point call is at the screening fidelity
+ * (6 slices, 2 rev window, cap 20) or the confirmation one (16 slices, 12,
+ * cap 44); the confirmation fidelity simulates exactly the candidates and
+ * the seed's design; each candidate's screening level and confirmed level
+ * are the analytic ones plus their own fidelity's term (a level served
+ * across fidelities would carry the other's); the rigid baseline is the
+ * confirmation's.  Each fidelity has its own store: a second run simulates
+ * nothing, and one with another confirmation window serves the whole
+ * screening and search from their store and simulates only at the new
+ * confirmation fidelity, into a third store. */
+Test(stage_fidelity, each_stage_runs_at_its_fidelity_with_its_own_store, .timeout = 60)
+{
+  gs_params p;
+  stage_params(&p);
+  p.design.screen_designs = 24;
+  p.design.search_designs = 8;
+  p.design.confirm_count = 2;
+  enum { CAP = 4096 };
+  testfn_call *log = calloc(CAP, sizeof *log);
+  cr_assert_not_null(log);
+  testfn_ctx tc = {0};
+  tc.fidelity_dB = 1.0;
+  tc.window_dB = 0.5;
+  tc.log = log;
+  tc.log_cap = CAP;
+  char *dir = tmpdir();
+  srun r;
+  run_stage(&p, dir, 1, &tc, NULL, &r);
+  cr_assert_eq(r.status, GS_OK, "%s", r.err.msg);
+  cr_assert(r.res->found);
+  cr_assert_leq(tc.calls, CAP);
+  const double fs = testfn_fidelity_dB(&tc, 6, 2.0), fc = testfn_fidelity_dB(&tc, 16, 12.0);
+  cr_assert_float_eq(fs, 1.5, 1e-12);
+  cr_assert_float_eq(fc, 1.0 * 6.0 / 16.0 + 0.5 * 2.0 / 12.0, 1e-12);
+
+  int nscreen = 0, nconfirm = 0;
+  for (long i = 0; i < tc.calls; i++) {
+    const testfn_call *c = &log[i];
+    const int at_screen = c->slices == 6 && c->measure_revolutions == 2.0 && c->max_revolutions == 20.0;
+    /* the confirmation cap keeps the config's settling allowance:
+     * 40 + 12 - 8 revolutions (stage.h) */
+    const int at_confirm = c->slices == 16 && c->measure_revolutions == 12.0 && c->max_revolutions == 44.0;
+    cr_assert(at_screen || at_confirm, "call %ld at %d slices, %g rev window, cap %g", i, c->slices,
+              c->measure_revolutions, c->max_revolutions);
+    nscreen += at_screen;
+    nconfirm += at_confirm;
+    if (!at_confirm || c->support != SUPPORT_GES) continue;
+    const opt_design d = {c->n, c->H, c->Hp, c->alpha};
+    int known = r.res->seed_feasible && same_design(&d, &r.res->seed);
+    for (int j = 0; j < r.res->ncand; j++) known |= same_design(&d, &r.res->cand[j].d);
+    cr_expect(known, "confirmation-fidelity call %ld for n %d H %.4f mm: not a candidate", i, c->n,
+              c->H * 1e3);
+  }
+  cr_expect_gt(nscreen, 0);
+  cr_expect_gt(nconfirm, 0);
+  for (int j = 0; j < r.res->ncand; j++) {
+    const stage_candidate *c = &r.res->cand[j];
+    const double a = analytic_energy_mean(&p, c->d.n, c->d.H, c->d.Hp, c->d.alpha);
+    cr_expect_float_eq(c->nominal, a + fc, 1e-9, "candidate %d confirmed %.9f, analytic %.9f + %.4f",
+                       j, c->nominal, a, fc);
+    cr_expect_float_eq(c->observed, a + fs, 1e-9, "candidate %d screened %.9f, analytic %.9f + %.4f",
+                       j, c->observed, a, fs);
+  }
+  /* the rigid levels at the confirmation fidelity: 75 dB + the load and
+   * speed terms + fc, aggregated like the design's */
+  double num = 0.0, den = 0.0;
+  for (int i = 0; i < p.envelope.count; i++) {
+    const envelope_point *e = &p.envelope.point[i];
+    num += e->weight * pow(10.0, (75.0 + 10.0 * log10(e->radial_load / 1000.0) + 2.0 * e->speed / 1000.0 + fc) / 10.0);
+    den += e->weight;
+  }
+  cr_expect_float_eq(r.res->rigid_objective, 10.0 * log10(num / den), 1e-9);
+  cr_expect_eq(count_stores(dir), 2, "one store per fidelity");
+
+  /* the same run again: everything from the stores */
+  testfn_ctx t2 = tc;
+  t2.calls = 0;
+  srun b;
+  run_stage(&p, dir, 1, &t2, NULL, &b);
+  cr_assert_eq(b.status, GS_OK, "%s", b.err.msg);
+  cr_expect_eq(t2.calls, 0, "%ld simulations on a replay", t2.calls);
+  cr_expect(same_design(&b.res->best, &r.res->best));
+  cr_expect_eq(b.res->objective, r.res->objective);
+
+  /* another confirmation window: screening and search served, the
+   * confirmation simulated at its new fidelity only */
+  p.design.confirm_measure_revolutions = 10.0;
+  testfn_ctx t3 = tc;
+  t3.calls = 0;
+  srun c3;
+  run_stage(&p, dir, 1, &t3, NULL, &c3);
+  cr_assert_eq(c3.status, GS_OK, "%s", c3.err.msg);
+  cr_expect_gt(t3.calls, 0);
+  for (long i = 0; i < t3.calls && i < CAP; i++)
+    cr_expect(log[i].slices == 16 && log[i].measure_revolutions == 10.0 && log[i].max_revolutions == 42.0,
+              "call %ld at %d slices, %g rev window, cap %g", i, log[i].slices,
+              log[i].measure_revolutions, log[i].max_revolutions);
+  cr_expect_eq(c3.res->stage[0].simulations, 0);
+  cr_expect_eq(c3.res->stage[1].simulations, 0);
+  cr_expect_gt(c3.res->stage[0].served, 0);
+  cr_expect_eq(count_stores(dir), 3);
+  free(r.res);
+  free(b.res);
+  free(c3.res);
+  free(log);
+  char cmd[600];
+  snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+  cr_expect_eq(system(cmd), 0);
+  free(dir);
+}
+
+/* The test static model's stress grows with the slices (stress_fidelity
+ * 0.1: 10 % more at 16 slices than at 6), so the stress boundary at the
+ * confirmation fidelity lies at H_c = 2.4 mm sqrt(1.1 / n), above the
+ * screening one.  Every candidate the confirmation simulates is feasible at
+ * its own fidelity (analytic), and so is the chosen design; designs that
+ * the screening and search found feasible and better than the chosen
+ * design's screening level, but that the confirmation fidelity refuses,
+ * exist: they were passed over. */
+Test(stage_fidelity, confirmation_rechecks_the_constraints_at_its_fidelity, .timeout = 60)
+{
+  gs_params p;
+  stage_params(&p);
+  p.ges.allowable_stress = 100e6;
+  p.design.screen_designs = 34;
+  p.design.search_designs = 12;
+  p.design.confirm_count = 3;
+  testfn_ctx tc = {0};
+  tc.stress_fidelity = 0.1;
+  srun r;
+  run_stage(&p, NULL, 1, &tc, NULL, &r);
+  cr_assert_eq(r.status, GS_OK, "%s", r.err.msg);
+  cr_assert(r.res->found);
+  cr_assert_gt(r.res->ncand, 0);
+  for (int j = 0; j < r.res->ncand; j++) {
+    const stage_candidate *c = &r.res->cand[j];
+    cr_expect_leq(analytic_gmax(&p, &c->d, 0.1, 16), 0.0, "candidate %d (n %d, H %.4f mm) refused at 16 slices",
+                  j, c->d.n, c->d.H * 1e3);
+  }
+  cr_assert_leq(analytic_gmax(&p, &r.res->best, 0.1, 16), 0.0);
+  cr_assert(r.res->best.H >= 2.4e-3 * sqrt(1.1 / r.res->best.n) - 1e-10, "H %.5f mm",
+            r.res->best.H * 1e3);
+  const double chosen_screen = r.res->cand[r.res->chosen].observed;
+  hrow *rows = calloc(2048, sizeof *rows);
+  cr_assert_not_null(rows);
+  const int nr = read_history(r.history, rows, 2048);
+  int passed_over = 0;
+  for (int i = 0; i < nr; i++) {
+    const hrow *h = &rows[i];
+    if (strcmp(h->stage, "screen") && strcmp(h->stage, "search")) continue;
+    if (!h->feasible || !(h->objective < chosen_screen)) continue;
+    cr_expect_leq(analytic_gmax(&p, &h->d, 0.1, 6), 1e-9, "history row %d feasible at 6 slices", i);
+    passed_over += analytic_gmax(&p, &h->d, 0.1, 16) > 0.0;
+  }
+  cr_log_info("%d screening/search designs better than the chosen one's %.4f dB refused at 16 slices",
+              passed_over, chosen_screen);
+  cr_expect_gt(passed_over, 0, "no better design was refused at the confirmation fidelity");
+  free(rows);
+  free(r.res);
+}
+
+/* Screening with a stress limit (100 MPa: H_c = 2.4 mm / sqrt(n)): the
+ * sliced Latin hypercube is rebuilt here (sample_screen_sliced, the
+ * config's seed); each sample the analytic constraints accept is screened
+ * as it is; each one they refuse is moved (same n) to a design that they
+ * accept and that lies within the bisection's tolerance of the boundary:
+ * the point 6e-4 further towards the original sample in unit coordinates
+ * (the 12 halvings of a segment at most sqrt(3) long, 4.2e-4, plus the
+ * key's rounding) is refused.  A refused sample stays where it is only when
+ * its n has no feasible end point (no feasible sample of that n, and the
+ * centre of the continuous box refused).  At least one sample is moved. */
+Test(stage_screen, moved_samples_are_feasible_and_at_the_boundary, .timeout = 60)
+{
+  gs_params p;
+  stage_params(&p);
+  p.ges.allowable_stress = 100e6;
+  p.design.screen_designs = 34;
+  p.design.search_designs = 0;
+  p.design.confirm_count = 1;
+  testfn_ctx tc = {0};
+  srun r;
+  run_stage(&p, NULL, 1, &tc, NULL, &r);
+  cr_assert_eq(r.status, GS_OK, "%s", r.err.msg);
+
+  opt_space sp;
+  gs_error e;
+  cr_assert_eq(design_space_init(&p, &sp, &e), GS_OK, "%s", e.msg);
+  cr_assert_eq(sp.nfree, 4);
+  enum { PER_N = 2, COUNT = 34 };
+  double u[COUNT * 4];
+  cr_assert_eq(sample_screen_sliced(&sp, PER_N, p.design.seed, u, &e), GS_OK, "%s", e.msg);
+  hrow *rows = calloc(2048, sizeof *rows);
+  cr_assert_not_null(rows);
+  const int nr = read_history(r.history, rows, 2048);
+  int k = 0, moved = 0, kept = 0;
+  for (int i = 0; i < nr; i++) {
+    const hrow *h = &rows[i];
+    if (strcmp(h->stage, "screen") || strncmp(h->role, "lhs ", 4)) continue;
+    const int s = atoi(h->role + 4) - 1;
+    cr_assert(s >= 0 && s < COUNT, "%s", h->role);
+    k++;
+    opt_design a;
+    double ua[4];
+    for (int j = 0; j < 4; j++) ua[j] = u[s * 4 + j];
+    a.n = (int)design_from_unit(&sp, OPT_N, ua[0]);
+    a.H = design_from_unit(&sp, OPT_H, ua[1]);
+    a.Hp = design_from_unit(&sp, OPT_HP, ua[2]);
+    a.alpha = design_from_unit(&sp, OPT_ALPHA, ua[3]);
+    cr_expect_eq(h->d.n, a.n, "sample %d moved to another n", s + 1);
+    if (analytic_gmax(&p, &a, 0.0, 6) <= 0.0) {
+      cr_expect(same_design(&h->d, &a), "feasible sample %d moved: H %.4f -> %.4f mm", s + 1,
+                a.H * 1e3, h->d.H * 1e3);
+      continue;
+    }
+    if (same_design(&h->d, &a) && !h->feasible) {
+      /* left as it was: only when nothing feasible lies on its n, neither
+       * another sample nor the centre of the continuous box */
+      const opt_design c = {a.n, 0.5e-3, 1.0e-3, 3.0 * DEG};
+      int any = analytic_gmax(&p, &c, 0.0, 6) <= 0.0;
+      for (int q = 0; q < COUNT; q++) {
+        const opt_design o = {(int)design_from_unit(&sp, OPT_N, u[q * 4]),
+                              design_from_unit(&sp, OPT_H, u[q * 4 + 1]),
+                              design_from_unit(&sp, OPT_HP, u[q * 4 + 2]),
+                              design_from_unit(&sp, OPT_ALPHA, u[q * 4 + 3])};
+        any |= o.n == a.n && analytic_gmax(&p, &o, 0.0, 6) <= 0.0;
+      }
+      cr_expect(!any, "sample %d (n %d) refused and not moved, though its n has a feasible end point",
+                s + 1, a.n);
+      kept++;
+      continue;
+    }
+    moved++;
+    const double g = analytic_gmax(&p, &h->d, 0.0, 6);
+    cr_expect_leq(g, 0.0, "moved sample %d (n %d, H %.4f, H' %.4f mm) refused: g %g", s + 1, h->d.n,
+                  h->d.H * 1e3, h->d.Hp * 1e3, g);
+    cr_expect(h->feasible, "moved sample %d: history says infeasible", s + 1);
+    /* a step of 6e-4 back towards the original sample crosses the boundary */
+    const double ud[4] = {ua[0], (h->d.H - sp.lo[OPT_H]) / (sp.hi[OPT_H] - sp.lo[OPT_H]),
+                          (h->d.Hp - sp.lo[OPT_HP]) / (sp.hi[OPT_HP] - sp.lo[OPT_HP]),
+                          (h->d.alpha - sp.lo[OPT_ALPHA]) / (sp.hi[OPT_ALPHA] - sp.lo[OPT_ALPHA])};
+    double len = 0.0;
+    for (int j = 1; j < 4; j++) len += (ua[j] - ud[j]) * (ua[j] - ud[j]);
+    len = sqrt(len);
+    const double t = len > 6e-4 ? 6e-4 / len : 1.0;
+    opt_design b = h->d;
+    b.H = design_from_unit(&sp, OPT_H, ud[1] + t * (ua[1] - ud[1]));
+    b.Hp = design_from_unit(&sp, OPT_HP, ud[2] + t * (ua[2] - ud[2]));
+    b.alpha = design_from_unit(&sp, OPT_ALPHA, ud[3] + t * (ua[3] - ud[3]));
+    cr_expect_gt(analytic_gmax(&p, &b, 0.0, 6), 0.0,
+                 "moved sample %d (n %d, H %.4f mm) is not at the boundary: %g of the way back "
+                 "towards H %.4f mm is still feasible",
+                 s + 1, h->d.n, h->d.H * 1e3, t, a.H * 1e3);
+  }
+  cr_expect_eq(k, COUNT, "%d screening rows", k);
+  cr_log_info("%d of %d screening samples moved to the boundary, %d refused ones left (no feasible "
+              "end point on their n)", moved, k, kept);
+  cr_expect_gt(moved, 0);
+  free(rows);
+  free(r.res);
 }
