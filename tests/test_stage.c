@@ -694,6 +694,7 @@ static int read_history(const char *path, hrow *rows, int max)
 }
 
 /* The analytic constraints of stage_params() with the test static model
+ * (feasible: <= 1e-12, the rounding of the program's own g)
  * (testfn.h) at F_max = 1500 N: the largest of the stress and deflection
  * g (the geometric ones cannot bind in its box: 2 H' + H <= 4 mm of the
  * 9 mm the fit allows, alpha n / 2 pi <= 0.44), with the stress factor
@@ -863,10 +864,10 @@ Test(stage_fidelity, confirmation_rechecks_the_constraints_at_its_fidelity, .tim
   cr_assert_gt(r.res->ncand, 0);
   for (int j = 0; j < r.res->ncand; j++) {
     const stage_candidate *c = &r.res->cand[j];
-    cr_expect_leq(analytic_gmax(&p, &c->d, 0.1, 16), 0.0, "candidate %d (n %d, H %.4f mm) refused at 16 slices",
+    cr_expect_leq(analytic_gmax(&p, &c->d, 0.1, 16), 1e-12, "candidate %d (n %d, H %.4f mm) refused at 16 slices",
                   j, c->d.n, c->d.H * 1e3);
   }
-  cr_assert_leq(analytic_gmax(&p, &r.res->best, 0.1, 16), 0.0);
+  cr_assert_leq(analytic_gmax(&p, &r.res->best, 0.1, 16), 1e-12);
   cr_assert(r.res->best.H >= 2.4e-3 * sqrt(1.1 / r.res->best.n) - 1e-10, "H %.5f mm",
             r.res->best.H * 1e3);
   const double chosen_screen = r.res->cand[r.res->chosen].observed;
@@ -936,7 +937,7 @@ Test(stage_screen, moved_samples_are_feasible_and_at_the_boundary, .timeout = 60
     a.Hp = design_from_unit(&sp, OPT_HP, ua[2]);
     a.alpha = design_from_unit(&sp, OPT_ALPHA, ua[3]);
     cr_expect_eq(h->d.n, a.n, "sample %d moved to another n", s + 1);
-    if (analytic_gmax(&p, &a, 0.0, 6) <= 0.0) {
+    if (analytic_gmax(&p, &a, 0.0, 6) <= 1e-12) {
       cr_expect(same_design(&h->d, &a), "feasible sample %d moved: H %.4f -> %.4f mm", s + 1,
                 a.H * 1e3, h->d.H * 1e3);
       continue;
@@ -960,7 +961,7 @@ Test(stage_screen, moved_samples_are_feasible_and_at_the_boundary, .timeout = 60
     }
     moved++;
     const double g = analytic_gmax(&p, &h->d, 0.0, 6);
-    cr_expect_leq(g, 0.0, "moved sample %d (n %d, H %.4f, H' %.4f mm) refused: g %g", s + 1, h->d.n,
+    cr_expect_leq(g, 1e-12, "moved sample %d (n %d, H %.4f, H' %.4f mm) refused: g %g", s + 1, h->d.n,
                   h->d.H * 1e3, h->d.Hp * 1e3, g);
     cr_expect(h->feasible, "moved sample %d: history says infeasible", s + 1);
     /* a step of 6e-4 back towards the original sample crosses the boundary */
