@@ -143,6 +143,13 @@ void rp_section_design(rp_ctx *c)
     rp_kv_row(h, "design stress (x dynamic factor)", "MPa", st->stress_max * p->design.dynamic_factor * 1e-6, "%.2f");
     rp_kv_row(h, "allowable / safety factor", "MPa", g->allowable_stress / p->design.safety_factor * 1e-6, "%.2f");
     fputs("</table>\n", h);
+  }
+  if (cst == GS_OK) {
+    /* the geometric constraints are checked first; the static model runs
+     * only when they hold (constraints.h), so a design that fails one has
+     * its table without the static rows */
+    if (!cv.static_done)
+      fputs("<p>Static model not evaluated: a geometric constraint fails.</p>\n", h);
     fprintf(h, "<h3>Constraints</h3>\n<p class=\"note\">At the config's own settings "
                "(model.slices = %d)%s; margin = 100 (limit &minus; value) / limit for an upper "
                "limit, 100 (value &minus; limit) / limit for a lower one, %%, negative when "

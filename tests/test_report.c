@@ -15,6 +15,7 @@
 #include "report/report.h"
 #include "optim/store.h"
 
+#include <jansson.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -447,4 +448,86 @@ Test(report_slices, quasi_static_planar_symmetric)
   cr_assert(row[0][2] < sum_g / n && row[0][3] < row[4][3]);
   free(dat);
   free(html);
+}
+
+/* ---- the constraint tables ---------------------------------------------- */
+
+static double cfg_num(const json_t *cfg, const char *sec, const char *key)
+{
+  const json_t *v = json_object_get(json_object_get(cfg, sec), key);
+  cr_assert(json_is_number(v), "config.json %s.%s", sec, key);
+  return json_number_value(v);
+}
+
+/* Rewrite DIR/best.json with its design's H' and the stress g replaced. */
+static void edit_best(const char *dir, double Hp_mm, double g_stress)
+{
+  char path[512];
+  snprintf(path, sizeof path, "%s/best.json", dir);
+  json_error_t je;
+  json_t *b = json_load_file(path, 0, &je);
+  cr_assert_not_null(b, "%s", je.text);
+  json_object_set_new(json_object_get(b, "design"), "groove_gap_mm", json_real(Hp_mm));
+  json_t *s = json_object_get(json_object_get(b, "constraints"), "stress");
+  json_object_set_new(s, "g", json_real(g_stress));
+  json_object_set_new(s, "margin", json_real(-g_stress));
+  cr_assert_eq(json_dump_file(b, path, JSON_INDENT(2)), 0);
+  json_decref(b);
+}
+
+/* The design section's table: the geometric constraints of the fixture's
+ * best design (n 22, H 0.4512 mm, H' 1.0875 mm, alpha 2.6125 deg) against
+ * their closed forms (constraints.h) from config.json's values, worked out
+ * here: span alpha n / 2 pi - 1, fit (R + H/2 + H' - (D_o/2 - min_wall)) /
+ * ((D_o - D_i)/2) with R = D_i/2 + t_s + H' + H/2, gap 1 - H'/min_gap,
+ * thickness 1 - H/min_thickness.  The summary's table recovers the value
+ * and limit from best.json's g: stress (g + 1) allowable / safety and the
+ * margin -100 g %.  Then an H' below min_gap and a stress g of +0.25: the
+ * gap row and the design FAIL, the stress value is 1.25 x the limit. */
+Test(report_constraints, tables_against_hand_values)
+{
+  const char *files[] = {"config.json", "best.json", "history.csv"};
+  char dir[64];
+  fixture("optimise", files, 3, dir, sizeof dir);
+  setenv("GESOPT_GNUPLOT", "/nonexistent/gnuplot", 1);
+  char cpath[128];
+  snprintf(cpath, sizeof cpath, "%s/config.json", dir);
+  json_error_t je;
+  json_t *cfg = json_load_file(cpath, 0, &je);
+  cr_assert_not_null(cfg, "%s", je.text);
+  const double n = 22, H = 0.4512, a = 2.6125 * M_PI / 180.0;
+  const double Di = cfg_num(cfg, "ges", "bore_mm"), Do = cfg_num(cfg, "ges", "outside_diameter_mm");
+  const double ts = cfg_num(cfg, "ges", "sleeve_thickness_mm");
+  const double wall = cfg_num(cfg, "design", "min_wall_mm"), gap = cfg_num(cfg, "design", "min_gap_mm");
+  const double thick = cfg_num(cfg, "design", "min_thickness_mm");
+  const double allow = cfg_num(cfg, "ges", "allowable_stress_MPa") / cfg_num(cfg, "design", "safety_factor");
+  json_decref(cfg);
+
+  for (int pass = 0; pass < 2; pass++) {
+    const double Hp = pass == 0 ? 1.0875 : 0.25, gst = pass == 0 ? -0.41 : 0.25;
+    if (pass == 1) edit_best(dir, Hp, gst);
+    char *html = report_of(dir);
+    const double R = Di / 2 + ts + Hp + H / 2;
+    const double g[4] = {a * n / (2 * M_PI) - 1, (R + H / 2 + Hp - (Do / 2 - wall)) / ((Do - Di) / 2),
+                         1 - Hp / gap, 1 - H / thick};
+    const char *name[4] = {"span", "fit", "gap", "thickness"};
+    for (int i = 0; i < 4; i++) {
+      char row[256];
+      snprintf(row, sizeof row,
+               "<tr><td>%s</td><td class=\"n\">%.4f</td><td class=\"n\">%.4f</td><td>%s</td></tr>",
+               name[i], g[i], -g[i], g[i] <= 0.0 ? "pass" : "<b>FAIL</b>");
+      cr_expect_not_null(strstr(html, row), "design section lacks %s", row);
+    }
+    cr_expect_not_null(strstr(html, pass == 0 ? "<p>Design feasible.</p>" : "<p>Design <b>infeasible</b>.</p>"));
+    char row[512];
+    snprintf(row, sizeof row,
+             "<td>%.4g</td><td>%.4g</td><td>MPa</td><td>%+.1f</td><td class=\"%s\">%s</td></tr>",
+             (gst + 1) * allow, allow, -100 * gst, gst <= 0 ? "pass" : "fail", gst <= 0 ? "pass" : "FAIL");
+    cr_expect_not_null(strstr(html, row), "summary lacks the stress row %s", row);
+    cr_expect_not_null(strstr(html, pass == 0 ? "Every constraint passes." : "The design FAILS at least one constraint."));
+    free(html);
+  }
+  char cmd[128];
+  snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+  cr_expect_eq(system(cmd), 0);
 }
