@@ -10,7 +10,10 @@
  *   - the seed coupling carries the translation by the full beams:
  *     (n/2)(k_chord + k_bisector);
  *   - a slow, heavily loaded quasi-static run has the static mean roller
- *     load (5 %).
+ *     load (5 %);
+ *   - forms_spread_run (studies/forms.h) asks for each form once, in its
+ *     row order, and reports a stand-in simulator's levels, reductions,
+ *     the config's own row, an unsteady row and the spread.
  * Energy conservation of every form: test_model.c.
  */
 #include "io/config.h"
@@ -18,9 +21,11 @@
 #include "physics/model.h"
 #include "solve/sim.h"
 #include "solve/qs.h"
+#include "studies/forms.h"
 
 #include <criterion/criterion.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -166,4 +171,120 @@ Test(forms, quasi_static_slow_heavy_mean_loads, .timeout = 240)
   cr_assert(fabs(r.mean_q_max - q.q_max) < 0.05 * q.q_max, "mean q_max %g, quasi-static %g",
             r.mean_q_max, q.q_max);
   cr_assert(r.flexure_max > 0.0, "the ring flexes");
+}
+
+/* ---- forms_spread_run (studies/forms.h) ---------------------------------- */
+
+typedef struct form_calls {
+  int n;
+  int flexure[16], coupling[16], support[16];
+} form_calls;
+
+/* A stand-in simulator whose level says which form it was given:
+ * GES 70 + 2 flexure + 0.5 coupling dB, rigid 76 dB; (quasi_static, seed)
+ * is not steady. */
+static gs_status form_point(void *ctx, const gs_params *p, sim_result *r, gs_error *err)
+{
+  (void)err;
+  form_calls *c = ctx;
+  if (c->n < 16) {
+    c->flexure[c->n] = p->ring.flexure;
+    c->coupling[c->n] = p->ges.coupling;
+    c->support[c->n] = (int)p->model.support;
+  }
+  c->n++;
+  memset(r, 0, sizeof *r);
+  r->status = GS_OK;
+  r->steady = 1;
+  if (p->model.support == SUPPORT_RIGID) {
+    r->level_dB = 76.0;
+  } else if (p->ring.flexure == RING_QUASI_STATIC && p->ges.coupling == GES_COUPLING_SEED) {
+    r->steady = 0;
+    r->status = GS_ENOTSTEADY;
+    r->level_dB = (double)NAN;
+    snprintf(r->reason, sizeof r->reason, "test: not steady");
+  } else {
+    r->level_dB = 70.0 + 2.0 * p->ring.flexure + 0.5 * p->ges.coupling;
+  }
+  r->a_rms = isfinite(r->level_dB) ? 9.81e-3 * pow(10.0, r->level_dB / 20.0) : 0.0;
+  r->cage_slip = 0.01 * (1 + p->ges.coupling);
+  r->f_vc = 1000.0 + p->ring.flexure;
+  r->beam_stress_max = 1e6 * (1 + p->ges.coupling);
+  return GS_OK;
+}
+
+/* Seven requests (six forms on the GES, the config's form on the rigid
+ * support), each simulated with its own form; the rows in the order modal
+ * beam, radial, seed, quasi_static beam, radial, seed, with the stand-in's
+ * levels, reductions rigid - level, the config's own row marked; the
+ * unsteady form has no level and its reason; the JSON's spread is the
+ * largest minus the smallest steady level (72.5 - 70 dB); a second run in
+ * the same folder is served by the store. */
+Test(forms_spread, rows_levels_and_store, .timeout = 60)
+{
+  gs_params p;
+  form(&p, RING_QUASI_STATIC, GES_COUPLING_RADIAL);
+  char dir[] = "/tmp/gesopt_forms_XXXXXX";
+  cr_assert_not_null(mkdtemp(dir));
+  form_calls calls = {0};
+  study_setup s;
+  memset(&s, 0, sizeof s);
+  s.point_fn = form_point;
+  s.point_ctx = &calls;
+  s.out_dir = dir;
+  s.jobs = 1;
+  forms_spread f;
+  gs_error e;
+  gs_error_clear(&e);
+  cr_assert_eq(forms_spread_run(&p, &s, &f, &e), GS_OK, "%s", e.msg);
+  cr_assert_eq(calls.n, FORMS_COUNT + 1);
+  int seen[2][3] = {{0}}, rigid = 0;
+  for (int i = 0; i < calls.n; i++) {
+    if (calls.support[i] == SUPPORT_RIGID) {
+      rigid++;
+      continue;
+    }
+    cr_assert(calls.flexure[i] >= 0 && calls.flexure[i] < 2 && calls.coupling[i] >= 0 && calls.coupling[i] < 3);
+    seen[calls.flexure[i]][calls.coupling[i]]++;
+  }
+  cr_expect_eq(rigid, 1);
+  for (int i = 0; i < 2; i++)
+    for (int j = 0; j < 3; j++) cr_expect_eq(seen[i][j], 1, "form %d/%d simulated %d times", i, j, seen[i][j]);
+  cr_expect(f.rigid_steady && f.rigid_dB == 76.0);
+  cr_expect_eq(f.default_row, 4, "the config's (quasi_static, radial) row");
+  for (int i = 0; i < FORMS_COUNT; i++) {
+    const forms_row *r = &f.row[i];
+    cr_expect_eq(r->flexure, i < 3 ? RING_MODAL : RING_QUASI_STATIC);
+    cr_expect_eq(r->coupling, i % 3);
+    if (i == 5) {
+      cr_expect(!r->steady && isnan(r->level_dB) && isnan(r->reduction_dB));
+      cr_expect_str_eq(r->reason, "test: not steady");
+      continue;
+    }
+    const double L = 70.0 + 2.0 * r->flexure + 0.5 * r->coupling;
+    cr_expect(r->steady);
+    cr_expect_eq(r->level_dB, L, "row %d: %g dB", i, r->level_dB);
+    cr_expect_eq(r->reduction_dB, 76.0 - L);
+    cr_expect_eq(r->beam_stress_max, 1e6 * (1 + r->coupling));
+  }
+  json_t *j = forms_spread_json(&f);
+  cr_assert_not_null(j);
+  cr_expect_float_eq(json_real_value(json_object_get(j, "spread_dB")), 72.5 - 70.0, 1e-12);
+  json_t *rows = json_object_get(j, "forms");
+  cr_assert_eq(json_array_size(rows), FORMS_COUNT);
+  cr_expect(json_is_true(json_object_get(json_array_get(rows, 4), "default")));
+  cr_expect(json_is_null(json_object_get(json_array_get(rows, 5), "level_dB")));
+  cr_expect_str_eq(json_string_value(json_object_get(json_array_get(rows, 2), "ges_coupling")), "seed");
+  json_decref(j);
+
+  form_calls again = {0};
+  s.point_ctx = &again;
+  forms_spread f2;
+  cr_assert_eq(forms_spread_run(&p, &s, &f2, &e), GS_OK, "%s", e.msg);
+  cr_expect_eq(again.n, 0, "%d simulations with everything stored", again.n);
+  for (int i = 0; i < FORMS_COUNT; i++)
+    if (f.row[i].steady) cr_expect_eq(f2.row[i].level_dB, f.row[i].level_dB);
+  char cmd[128];
+  snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+  cr_expect_eq(system(cmd), 0);
 }
