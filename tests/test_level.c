@@ -247,7 +247,8 @@ Test(level_linear, unbalance_response_matches_spring_mass_at_1x, .timeout = 240)
 /* The same case with the level's band around 1x (0.5x to 1.5x): the level
  * and the housing level are those of the rotating 1x vector of the
  * spring-mass system, 20 log10(sqrt((|A_y|^2 + |A_z|^2) / 2) / a0), within
- * 0.3 dB (measured: see the log line). */
+ * 0.15 dB (measured: 40.07 dB against 40.05 dB, housing 78.73 against
+ * 78.70 dB). */
 Test(level_linear, band_level_at_1x_matches_spring_mass, .timeout = 240)
 {
   unbalance_case u;
@@ -261,8 +262,8 @@ Test(level_linear, band_level_at_1x_matches_spring_mass, .timeout = 240)
   const double H = 20.0 * log10(sqrt(0.5 * (pow(cabs(u.Hy), 2) + pow(cabs(u.Hz), 2))) / 9.81e-3);
   cr_log_info("1x band: level %.3f dB (spring-mass %.3f dB), housing %.3f dB (%.3f dB)", r.level_dB,
               L, r.housing_level_dB, H);
-  cr_expect(fabs(r.level_dB - L) < 0.3, "level %.3f dB, spring-mass %.3f dB", r.level_dB, L);
-  cr_expect(fabs(r.housing_level_dB - H) < 0.3, "housing level %.3f dB, spring-mass %.3f dB",
+  cr_expect(fabs(r.level_dB - L) < 0.15, "level %.3f dB, spring-mass %.3f dB", r.level_dB, L);
+  cr_expect(fabs(r.housing_level_dB - H) < 0.15, "housing level %.3f dB, spring-mass %.3f dB",
             r.housing_level_dB, H);
 }
 
@@ -301,7 +302,7 @@ static double series_band_dB(const helpers_series *s, double fs, double lo, doub
  * around 3 f_vc (the largest line here) and a band below f_vc that holds
  * no harmonic of f_vc are the direct DFT's sums over the same bins
  * (1e-5 dB: the samples are written with 9 digits); the latter is more
- * than 15 dB below the whole level (measured: about 24 dB). */
+ * than 15 dB below the whole level (measured: 22.8 dB). */
 Test(level_band, band_level_is_the_parseval_sum_of_the_samples, .timeout = 240)
 {
   gs_params p;
