@@ -13,7 +13,8 @@
  *     load (5 %);
  *   - forms_spread_run (studies/forms.h) asks for each form once, in its
  *     row order, and reports a stand-in simulator's levels, reductions,
- *     the config's own row, an unsteady row and the spread.
+ *     the config's own row, the project's default row, an unsteady row
+ *     and the spread.
  * Energy conservation of every form: test_model.c.
  */
 #include "io/config.h"
@@ -216,7 +217,8 @@ static gs_status form_point(void *ctx, const gs_params *p, sim_result *r, gs_err
 /* Seven requests (six forms on the GES, the config's form on the rigid
  * support), each simulated with its own form; the rows in the order modal
  * beam, radial, seed, quasi_static beam, radial, seed, with the stand-in's
- * levels, reductions rigid - level, the config's own row marked; the
+ * levels, reductions rigid - level, the config's own row and the
+ * project's default (quasi_static, seed) marked; the
  * unsteady form has no level and its reason; the JSON's spread is the
  * largest minus the smallest steady level (72.5 - 70 dB); a second run in
  * the same folder is served by the store. */
@@ -252,6 +254,7 @@ Test(forms_spread, rows_levels_and_store, .timeout = 60)
     for (int j = 0; j < 3; j++) cr_expect_eq(seen[i][j], 1, "form %d/%d simulated %d times", i, j, seen[i][j]);
   cr_expect(f.rigid_steady && f.rigid_dB == 76.0);
   cr_expect_eq(f.default_row, 4, "the config's (quasi_static, radial) row");
+  cr_expect_eq(f.project_row, 5, "the project's default (quasi_static, seed) row");
   for (int i = 0; i < FORMS_COUNT; i++) {
     const forms_row *r = &f.row[i];
     cr_expect_eq(r->flexure, i < 3 ? RING_MODAL : RING_QUASI_STATIC);
@@ -272,7 +275,11 @@ Test(forms_spread, rows_levels_and_store, .timeout = 60)
   cr_expect_float_eq(json_real_value(json_object_get(j, "spread_dB")), 72.5 - 70.0, 1e-12);
   json_t *rows = json_object_get(j, "forms");
   cr_assert_eq(json_array_size(rows), FORMS_COUNT);
-  cr_expect(json_is_true(json_object_get(json_array_get(rows, 4), "default")));
+  for (int i = 0; i < FORMS_COUNT; i++) {
+    const json_t *o = json_array_get(rows, (size_t)i);
+    cr_expect_eq(json_is_true(json_object_get(o, "config")), i == 4, "row %d config", i);
+    cr_expect_eq(json_is_true(json_object_get(o, "default")), i == 5, "row %d default", i);
+  }
   cr_expect(json_is_null(json_object_get(json_array_get(rows, 5), "level_dB")));
   cr_expect_str_eq(json_string_value(json_object_get(json_array_get(rows, 2), "ges_coupling")), "seed");
   json_decref(j);
