@@ -12,7 +12,7 @@
  *   - a slow, heavily loaded quasi-static run has the static mean roller
  *     load (5 %);
  *   - forms_spread_run (studies/forms.h) asks for each form once, in its
- *     row order, and reports a stand-in simulator's levels, reductions,
+ *     row order, and reports a stand-in simulator's levels, differences,
  *     the config's own row, the project's default row, an unsteady row
  *     and the spread.
  * Energy conservation of every form: test_model.c.
@@ -217,8 +217,9 @@ static gs_status form_point(void *ctx, const gs_params *p, sim_result *r, gs_err
 /* Seven requests (six forms on the GES, the config's form on the rigid
  * support), each simulated with its own form; the rows in the order modal
  * beam, radial, seed, quasi_static beam, radial, seed, with the stand-in's
- * levels, reductions rigid - level, the config's own row and the
- * project's default (quasi_static, seed) marked; the
+ * levels, differences level - rigid (all quieter), the rows above the
+ * allowable stress, the config's own row and the project's default
+ * (quasi_static, seed) marked; the
  * unsteady form has no level and its reason; the JSON's spread is the
  * largest minus the smallest steady level (72.5 - 70 dB); a second run in
  * the same folder is served by the store. */
@@ -226,6 +227,7 @@ Test(forms_spread, rows_levels_and_store, .timeout = 60)
 {
   gs_params p;
   form(&p, RING_QUASI_STATIC, GES_COUPLING_RADIAL);
+  p.ges.allowable_stress = 2.5e6; /* between the stand-in's 2 and 3 MPa */
   char dir[] = "/tmp/gesopt_forms_XXXXXX";
   cr_assert_not_null(mkdtemp(dir));
   form_calls calls = {0};
@@ -253,6 +255,7 @@ Test(forms_spread, rows_levels_and_store, .timeout = 60)
   for (int i = 0; i < 2; i++)
     for (int j = 0; j < 3; j++) cr_expect_eq(seen[i][j], 1, "form %d/%d simulated %d times", i, j, seen[i][j]);
   cr_expect(f.rigid_steady && f.rigid_dB == 76.0);
+  cr_expect_eq(f.over_allowable, 1, "only the steady seed-coupling form is above 2.5 MPa");
   cr_expect_eq(f.default_row, 4, "the config's (quasi_static, radial) row");
   cr_expect_eq(f.project_row, 5, "the project's default (quasi_static, seed) row");
   for (int i = 0; i < FORMS_COUNT; i++) {
@@ -260,15 +263,18 @@ Test(forms_spread, rows_levels_and_store, .timeout = 60)
     cr_expect_eq(r->flexure, i < 3 ? RING_MODAL : RING_QUASI_STATIC);
     cr_expect_eq(r->coupling, i % 3);
     if (i == 5) {
-      cr_expect(!r->steady && isnan(r->level_dB) && isnan(r->reduction_dB));
+      cr_expect(!r->steady && isnan(r->level_dB) && isnan(r->difference_dB) && !r->over_allowable);
       cr_expect_str_eq(r->reason, "test: not steady");
       continue;
     }
     const double L = 70.0 + 2.0 * r->flexure + 0.5 * r->coupling;
     cr_expect(r->steady);
     cr_expect_eq(r->level_dB, L, "row %d: %g dB", i, r->level_dB);
-    cr_expect_eq(r->reduction_dB, 76.0 - L);
+    cr_expect_eq(r->difference_dB, L - 76.0);
+    /* every steady form is more than its scatter below 76 dB: quieter */
+    cr_expect_eq(r->v.kind, VERDICT_QUIETER, "row %d: %s", i, r->v.words);
     cr_expect_eq(r->beam_stress_max, 1e6 * (1 + r->coupling));
+    cr_expect_eq(r->over_allowable, r->coupling == GES_COUPLING_SEED, "row %d", i);
   }
   json_t *j = forms_spread_json(&f);
   cr_assert_not_null(j);

@@ -459,8 +459,10 @@ static double cfg_num(const json_t *cfg, const char *sec, const char *key)
   return json_number_value(v);
 }
 
-/* Rewrite DIR/best.json with its design's H' and the stress g replaced. */
-static void edit_best(const char *dir, double Hp_mm, double g_stress)
+/* Rewrite DIR/best.json with its design's H' and its stress constraint
+ * stated at value (MPa) against its own limit: margin, pass and g as
+ * con_describe writes them. */
+static void edit_best(const char *dir, double Hp_mm, double value)
 {
   char path[512];
   snprintf(path, sizeof path, "%s/best.json", dir);
@@ -469,8 +471,11 @@ static void edit_best(const char *dir, double Hp_mm, double g_stress)
   cr_assert_not_null(b, "%s", je.text);
   json_object_set_new(json_object_get(b, "design"), "groove_gap_mm", json_real(Hp_mm));
   json_t *s = json_object_get(json_object_get(b, "constraints"), "stress");
-  json_object_set_new(s, "g", json_real(g_stress));
-  json_object_set_new(s, "margin", json_real(-g_stress));
+  const double limit = json_number_value(json_object_get(s, "limit"));
+  json_object_set_new(s, "value", json_real(value));
+  json_object_set_new(s, "margin_percent", json_real(100.0 * (limit - value) / limit));
+  json_object_set_new(s, "pass", json_boolean(value <= limit));
+  json_object_set_new(s, "g", json_real(value / limit - 1.0));
   cr_assert_eq(json_dump_file(b, path, JSON_INDENT(2)), 0);
   json_decref(b);
 }
@@ -478,12 +483,14 @@ static void edit_best(const char *dir, double Hp_mm, double g_stress)
 /* The design section's table: the geometric constraints of the fixture's
  * best design (n 22, H 0.4512 mm, H' 1.0875 mm, alpha 2.6125 deg) against
  * their closed forms (constraints.h) from config.json's values, worked out
- * here: span alpha n / 2 pi - 1, fit (R + H/2 + H' - (D_o/2 - min_wall)) /
- * ((D_o - D_i)/2) with R = D_i/2 + t_s + H' + H/2, gap 1 - H'/min_gap,
- * thickness 1 - H/min_thickness.  The summary's table recovers the value
- * and limit from best.json's g: stress (g + 1) allowable / safety and the
- * margin -100 g %.  Then an H' below min_gap and a stress g of +0.25: the
- * gap row and the design FAIL, the stress value is 1.25 x the limit. */
+ * here: span alpha n / 2 pi against 1, fit R + H/2 + H' against D_o/2 -
+ * min_wall with R = D_i/2 + t_s + H' + H/2, gap H' against min_gap,
+ * thickness H against min_thickness; margins 100 (limit - value) / limit
+ * for an upper limit, 100 (value - limit) / limit for a lower one.  The
+ * summary's table states best.json's own check: its stress limit is the
+ * config's allowable / safety factor, its margin 100 (limit - value) /
+ * limit of the stated value.  Then an H' below min_gap and a stated stress
+ * of 1.25 x the limit: the gap row, the design and the summary FAIL. */
 Test(report_constraints, tables_against_hand_values)
 {
   const char *files[] = {"config.json", "best.json", "history.csv"};
@@ -504,26 +511,33 @@ Test(report_constraints, tables_against_hand_values)
   json_decref(cfg);
 
   for (int pass = 0; pass < 2; pass++) {
-    const double Hp = pass == 0 ? 1.0875 : 0.25, gst = pass == 0 ? -0.41 : 0.25;
-    if (pass == 1) edit_best(dir, Hp, gst);
+    const double Hp = pass == 0 ? 1.0875 : 0.25, sv = pass == 0 ? 314.6667 : 1.25 * allow;
+    if (pass == 1) edit_best(dir, Hp, sv);
     char *html = report_of(dir);
     const double R = Di / 2 + ts + Hp + H / 2;
-    const double g[4] = {a * n / (2 * M_PI) - 1, (R + H / 2 + Hp - (Do / 2 - wall)) / ((Do - Di) / 2),
-                         1 - Hp / gap, 1 - H / thick};
-    const char *name[4] = {"span", "fit", "gap", "thickness"};
+    const double value[4] = {a * n / (2 * M_PI), R + H / 2 + Hp, Hp, H};
+    const double limit[4] = {1.0, Do / 2 - wall, gap, thick};
+    const int upper[4] = {1, 1, 0, 0};
+    const char *name[4] = {"span", "fit", "gap", "thickness"}, *unit[4] = {"-", "mm", "mm", "mm"};
     for (int i = 0; i < 4; i++) {
-      char row[256];
+      const double m = 100.0 * (upper[i] ? limit[i] - value[i] : value[i] - limit[i]) / limit[i];
+      char row[512];
       snprintf(row, sizeof row,
-               "<tr><td>%s</td><td class=\"n\">%.4f</td><td class=\"n\">%.4f</td><td>%s</td></tr>",
-               name[i], g[i], -g[i], g[i] <= 0.0 ? "pass" : "<b>FAIL</b>");
+               "<tr><td>%s</td><td class=\"n\">%.4g</td><td class=\"n\">%.4g</td><td>%s</td>"
+               "<td>geometry (no load)</td><td class=\"n\">%+.2f</td><td>%s",
+               name[i], value[i], limit[i], unit[i], m, m >= 0.0 ? "pass" : "<b>FAIL</b>");
       cr_expect_not_null(strstr(html, row), "design section lacks %s", row);
     }
     cr_expect_not_null(strstr(html, pass == 0 ? "<p>Design feasible.</p>" : "<p>Design <b>infeasible</b>.</p>"));
     char row[512];
-    snprintf(row, sizeof row,
-             "<td>%.4g</td><td>%.4g</td><td>MPa</td><td>%+.1f</td><td class=\"%s\">%s</td></tr>",
-             (gst + 1) * allow, allow, -100 * gst, gst <= 0 ? "pass" : "fail", gst <= 0 ? "pass" : "FAIL");
-    cr_expect_not_null(strstr(html, row), "summary lacks the stress row %s", row);
+    snprintf(row, sizeof row, "<td>%.4g</td><td>%.4g</td><td>MPa</td><td>static, ", sv, allow);
+    const char *at = strstr(html, row);
+    cr_expect_not_null(at, "summary lacks the stress row %s", row);
+    const double ms = 100.0 * (allow - sv) / allow;
+    snprintf(row, sizeof row, "</td><td>%+.2f</td><td class=\"%s\">%s</td></tr>", ms,
+             ms >= 0 ? "pass" : "fail", ms >= 0 ? "pass" : "FAIL");
+    cr_expect(at && strstr(at, row) && strstr(at, row) < strstr(at, "</table>"),
+              "summary's stress row lacks %s", row);
     cr_expect_not_null(strstr(html, pass == 0 ? "Every constraint passes." : "The design FAILS at least one constraint."));
     free(html);
   }
