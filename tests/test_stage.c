@@ -658,10 +658,6 @@ static int csv_fields(char *line, char **f, int max)
   return n;
 }
 
-/* The history's columns (opt_history_header + stage, fidelity, role). */
-enum { HC_N = 1, HC_H, HC_HP, HC_ALPHA, HC_OBJ, HC_FEAS = 6 + CON_COUNT + 3, HC_STAGE = HC_FEAS + 2,
-       HC_FID, HC_ROLE, HC_COUNT };
-
 typedef struct hrow {
   opt_design d;
   double objective;
@@ -669,25 +665,41 @@ typedef struct hrow {
   char stage[16], role[40];
 } hrow;
 
+/* The rows of a staged history.csv, its columns found by their header
+ * names (opt_history_header + stage, fidelity, role). */
 static int read_history(const char *path, hrow *rows, int max)
 {
   FILE *f = fopen(path, "r");
   cr_assert_not_null(f, "%s", path);
   char line[4096];
   cr_assert_not_null(fgets(line, sizeof line, f));
+  static const char *const want[] = {"n", "H_mm", "Hp_mm", "alpha_deg", "objective_dB",
+                                     "feasible", "stage", "role"};
+  enum { W = sizeof want / sizeof want[0] };
+  int col[W], ncol;
+  {
+    char *fl[64];
+    ncol = csv_fields(line, fl, 64);
+    for (int w = 0; w < W; w++) {
+      col[w] = -1;
+      for (int i = 0; i < ncol; i++)
+        if (!strcmp(fl[i], want[w])) col[w] = i;
+      cr_assert_geq(col[w], 0, "history.csv has no column %s", want[w]);
+    }
+  }
   int n = 0;
   while (fgets(line, sizeof line, f) && n < max) {
     char *fl[64];
-    cr_assert_eq(csv_fields(line, fl, 64), HC_COUNT, "history row: %s", line);
+    cr_assert_eq(csv_fields(line, fl, 64), ncol, "history row: %s", line);
     hrow *r = &rows[n++];
-    r->d.n = atoi(fl[HC_N]);
-    r->d.H = atof(fl[HC_H]) * 1e-3;
-    r->d.Hp = atof(fl[HC_HP]) * 1e-3;
-    r->d.alpha = atof(fl[HC_ALPHA]) * DEG;
-    r->objective = *fl[HC_OBJ] ? atof(fl[HC_OBJ]) : (double)NAN;
-    r->feasible = atoi(fl[HC_FEAS]);
-    snprintf(r->stage, sizeof r->stage, "%s", fl[HC_STAGE]);
-    snprintf(r->role, sizeof r->role, "%s", fl[HC_ROLE]);
+    r->d.n = atoi(fl[col[0]]);
+    r->d.H = atof(fl[col[1]]) * 1e-3;
+    r->d.Hp = atof(fl[col[2]]) * 1e-3;
+    r->d.alpha = atof(fl[col[3]]) * DEG;
+    r->objective = *fl[col[4]] ? atof(fl[col[4]]) : (double)NAN;
+    r->feasible = atoi(fl[col[5]]);
+    snprintf(r->stage, sizeof r->stage, "%s", fl[col[6]]);
+    snprintf(r->role, sizeof r->role, "%s", fl[col[7]]);
   }
   fclose(f);
   return n;
