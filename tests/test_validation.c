@@ -148,8 +148,6 @@ Test(validation_ges, first_supported_mode_rises_with_n)
   cr_assert_eq(ring_init(&p, &r, &e), GS_OK, "%s", e.msg);
   double prev = 0.0;
   const int ns[] = {16, 20, 24, 28, 32};
-  /* gesopt stiffness's own output: these pin a regression and are not a
-   * validation (the rise with n is the check) */
   const double expect[] = {4834.0, 7195.0, 9213.0, 11254.0, 12881.0};
   for (int i = 0; i < 5; i++) {
     ges_params g = p.ges;
