@@ -4,7 +4,7 @@ set output 'sweep.svg'
 set datafile missing NaN
 set grid lc rgb '#dddddd'
 set key outside right top
-set xlabel 'ges.beam_thickness_mm'
+set xlabel 'radial beam thickness H (design variable) (mm) [ges.beam_thickness_mm]'
 set ylabel 'inner ring acceleration level (dB)'
 plot 'sweep.dat' index 0 using 1:2 with linespoints pt 7 ps 0.7 dt 1 title 'ges, ges.arc_count=20', 'sweep.dat' index 1 using 1:2 with linespoints pt 7 ps 0.7 dt 1 title 'ges, ges.arc_count=24', 'sweep.dat' index 2 using 1:2 with linespoints pt 7 ps 0.7 dt 1 title 'ges, ges.arc_count=28'
 set output

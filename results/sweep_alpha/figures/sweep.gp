@@ -4,7 +4,7 @@ set output 'sweep.svg'
 set datafile missing NaN
 set grid lc rgb '#dddddd'
 set key outside right top
-set xlabel 'ges.transition_angle_deg'
+set xlabel 'transition zone angle alpha between beams (design variable) (deg) [ges.transition_angle_deg]'
 set ylabel 'inner ring acceleration level (dB)'
 plot 'sweep.dat' index 0 using 1:2 with linespoints pt 7 ps 0.7 dt 1 title 'ges'
 set output

@@ -4,7 +4,7 @@ set output 'sweep.svg'
 set datafile missing NaN
 set grid lc rgb '#dddddd'
 set key outside right top
-set xlabel 'operating.speed_rpm'
+set xlabel 'inner ring speed (rpm) [operating.speed_rpm]'
 set ylabel 'inner ring acceleration level (dB)'
 plot 'sweep.dat' index 0 using 1:2 with linespoints pt 7 ps 0.7 dt 2 lw 2 lc rgb 'black' title 'rigid, ges.arc_count=24', 'sweep.dat' index 1 using 1:2 with linespoints pt 7 ps 0.7 dt 1 title 'ges, ges.arc_count=24'
 set output
