@@ -27,8 +27,8 @@ run() { echo "+ $*" >&2; "$@"; }
 # a sweep's store belongs to the model settings it was made with (the store
 # refuses another model): start each study afresh unless RESUME=1
 fresh() { if [ "${RESUME:-0}" != 1 ]; then rm -rf "$@"; fi; }
-fresh $R/sweep_n $R/sweep_H $R/sweep_Hp $R/sweep_alpha $R/sweep_Fr $R/sweep_speed \
-      $R/extra/sweep_Fr_rigid_fine
+fresh $R/sweep_n $R/sweep_H $R/sweep_Hp $R/sweep_alpha $R/sweep_Fr $R/sweep_speed
+# results/extra/run.sh makes (and removes) its own folders: EXTRA=0 keeps them
 if [ "${FULL:-0}" = 1 ]; then
   N=16:32:2; NS=16,20,24,28,32; H=0.2:0.8:0.1; HP=0.4:1.6:0.2; AL=1:5:0.5
   FR=200:2000:200; SP=2000:14000:2000; NSP=16,20,24,28,32
