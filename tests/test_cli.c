@@ -614,7 +614,11 @@ Test(cli_optimise, design_run_reproduces_the_stored_levels, .timeout = 120)
                       "design.screen_max_revolutions=0", "--set",
                       "design.confirm_measure_revolutions=0", "--set",
                       "solver.rtol=1e-4", "--set", "steady.measure_revolutions=1", "--set",
-                      "steady.max_revolutions=12", "--set", "steady.sample_rate_Hz=25600"),
+                      "steady.max_revolutions=12", "--set", "steady.sample_rate_Hz=25600",
+                      /* the model-form spreads are tested elsewhere
+                       * (optim_cli/form_spread_over_the_envelope, rel26): here they
+                       * would only triple the run (the sanitizer build's limit) */
+                      "--set", "design.form_spread=false"),
                  100.0);
   cr_assert_eq(r.status, 0, "exit %d:\n%s", r.status, r.err);
   cr_expect_not_null(strstr(r.out, "design run at one operating point (F_r = "), "%s", r.out);
