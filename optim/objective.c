@@ -6,6 +6,52 @@
 
 #include <math.h>
 
+static double agg_worst(double kappa, int count, const double *L, const double *w, double wsum,
+                        double lmax)
+{
+  (void)kappa, (void)count, (void)L, (void)w, (void)wsum;
+  return lmax;
+}
+
+static double agg_energy_mean(double kappa, int count, const double *L, const double *w,
+                              double wsum, double lmax)
+{
+  (void)kappa;
+  double acc = 0.0;
+  for (int i = 0; i < count; i++)
+    if (w[i] > 0.0) acc += w[i] * pow(10.0, (L[i] - lmax) / 10.0);
+  return lmax + 10.0 * log10(acc / wsum);
+}
+
+static double agg_mean(double kappa, int count, const double *L, const double *w, double wsum,
+                       double lmax)
+{
+  (void)kappa, (void)lmax;
+  double mean = 0.0;
+  for (int i = 0; i < count; i++)
+    if (w[i] > 0.0) mean += w[i] * L[i];
+  return mean / wsum;
+}
+
+static double agg_mean_std(double kappa, int count, const double *L, const double *w,
+                           double wsum, double lmax)
+{
+  const double mean = agg_mean(kappa, count, L, w, wsum, lmax);
+  double var = 0.0;
+  for (int i = 0; i < count; i++)
+    if (w[i] > 0.0) var += w[i] * (L[i] - mean) * (L[i] - mean);
+  return mean + kappa * sqrt(var / wsum);
+}
+
+const obj_kind_form obj_kinds[OBJ_KIND_COUNT] = {
+  [OBJ_ENERGY_MEAN] = {"energy_mean", "", agg_energy_mean},
+  [OBJ_WORST] = {"worst", "", agg_worst},
+  [OBJ_MEAN] = {"mean", "", agg_mean},
+  [OBJ_MEAN_STD] = {"mean_std", "", agg_mean_std},
+  [OBJ_ROBUST] = {"robust", "energy mean, averaged over design.tol_* at the staged confirmation",
+                  agg_energy_mean},
+};
+
 gs_status obj_aggregate(objective_kind kind, double kappa, int count, const double *L,
                         const double *w, double *out, gs_error *err)
 {
@@ -22,42 +68,13 @@ gs_status obj_aggregate(objective_kind kind, double kappa, int count, const doub
   if (!(wsum > 0.0))
     return gs_error_set(err, GS_EINPUT, "objective: no envelope point with a positive weight");
 
-  double acc = 0.0, mean = 0.0, var = 0.0;
-  switch (kind) {
-  case OBJ_WORST:
-    *out = lmax;
-    return GS_OK;
-  case OBJ_ENERGY_MEAN:
-  case OBJ_ROBUST:
-    for (int i = 0; i < count; i++)
-      if (w[i] > 0.0) acc += w[i] * pow(10.0, (L[i] - lmax) / 10.0);
-    *out = lmax + 10.0 * log10(acc / wsum);
-    return GS_OK;
-  case OBJ_MEAN:
-  case OBJ_MEAN_STD:
-    for (int i = 0; i < count; i++)
-      if (w[i] > 0.0) mean += w[i] * L[i];
-    mean /= wsum;
-    if (kind == OBJ_MEAN) {
-      *out = mean;
-      return GS_OK;
-    }
-    for (int i = 0; i < count; i++)
-      if (w[i] > 0.0) var += w[i] * (L[i] - mean) * (L[i] - mean);
-    *out = mean + kappa * sqrt(var / wsum);
-    return GS_OK;
-  }
-  return gs_error_set(err, GS_EINTERNAL, "objective: unknown kind %d", (int)kind);
+  if ((int)kind < 0 || (int)kind >= OBJ_KIND_COUNT)
+    return gs_error_set(err, GS_EINTERNAL, "objective: unknown kind %d", (int)kind);
+  *out = obj_kinds[kind].aggregate(kappa, count, L, w, wsum, lmax);
+  return GS_OK;
 }
 
 const char *obj_kind_name(objective_kind kind)
 {
-  switch (kind) {
-  case OBJ_ENERGY_MEAN: return "energy_mean";
-  case OBJ_WORST: return "worst";
-  case OBJ_MEAN: return "mean";
-  case OBJ_MEAN_STD: return "mean_std";
-  case OBJ_ROBUST: return "robust";
-  }
-  return "unknown";
+  return (int)kind >= 0 && (int)kind < OBJ_KIND_COUNT ? obj_kinds[kind].name : "unknown";
 }

@@ -26,7 +26,19 @@
 gs_status obj_aggregate(objective_kind kind, double kappa, int count, const double *L,
                         const double *w, double *out, gs_error *err);
 
-/* "energy_mean", "worst", "mean", "mean_std". */
+/* The objectives, one row per objective_kind (params.h), in enum order:
+ * design.objective's spelling, its help and its aggregation over the
+ * points with w > 0 (wsum their weight sum > 0, lmax their largest level;
+ * obj_aggregate has checked the weights and levels). */
+typedef struct obj_kind_form {
+  const char *name; /* design.objective's spelling                         */
+  const char *help; /* a few words beyond the name ("" when it says it)     */
+  double (*aggregate)(double kappa, int count, const double *L, const double *w, double wsum,
+                      double lmax);
+} obj_kind_form;
+extern const obj_kind_form obj_kinds[OBJ_KIND_COUNT];
+
+/* obj_kinds[kind].name ("unknown" outside the table). */
 const char *obj_kind_name(objective_kind kind);
 
 #endif

@@ -1274,12 +1274,6 @@ static gs_status write_base_best(const stage_run *r, const stage_result *res, co
  * the seed's design, over the envelope and at each point. */
 /* ---- the model-form spread over the envelope ---------------------------- */
 
-void stage_form_kind(int f, int *flexure, int *coupling)
-{
-  *flexure = f < 3 ? RING_MODAL : RING_QUASI_STATIC;
-  *coupling = f % 3;
-}
-
 gs_status stage_form_set(const stage_run *r, stage_result *res, int f, const double *level,
                          const int *steady, const char *const *why, double stress_max,
                          int stress_ok, gs_error *err)
@@ -1289,7 +1283,7 @@ gs_status stage_form_set(const stage_run *r, stage_result *res, int f, const dou
   gs_params dflt;
   cfg_defaults(&dflt);
   memset(o, 0, sizeof *o);
-  stage_form_kind(f, &o->flexure, &o->coupling);
+  ges_form_kind(f, &o->flexure, &o->coupling);
   o->own = r->base->ring.flexure == o->flexure && r->base->ges.coupling == o->coupling;
   o->project_default = dflt.ring.flexure == o->flexure && dflt.ges.coupling == o->coupling;
   o->stress_max = stress_max;
@@ -1319,7 +1313,7 @@ int stage_form_own(const stage_run *r, stage_result *res, double stress_max, int
 {
   for (int f = 0; f < STAGE_FORMS; f++) {
     int fl, cp;
-    stage_form_kind(f, &fl, &cp);
+    ges_form_kind(f, &fl, &cp);
     if (fl != r->base->ring.flexure || cp != r->base->ges.coupling) continue;
     const opt_eval_info *ci = &r->cinfo[res->chosen];
     double lev[GS_MAX_ENVELOPE];

@@ -164,7 +164,7 @@ typedef struct stage_point_verdict {
  * (opt_levels_objective) at the confirmation fidelity, against the rigid
  * objective of the verdict (the rigid support has neither ring flexure nor
  * beams: one rigid objective serves every form). */
-#define STAGE_FORMS 6
+#define STAGE_FORMS GES_FORM_COUNT /* params.h: every spread flexure x coupling */
 typedef struct stage_form {
   int flexure, coupling;        /* ring_flexure, ges_coupling                 */
   int own;                      /* 1: the config's form (the optimised one)   */
@@ -268,8 +268,6 @@ const gs_params *stage_confirm_params(const stage_run *r);
 gs_status stage_form_set(const stage_run *r, stage_result *res, int f, const double *level,
                          const int *steady, const char *const *why, double stress_max,
                          int stress_ok, gs_error *err);
-/* The form (ring_flexure, ges_coupling) of slot f. */
-void stage_form_kind(int f, int *flexure, int *coupling);
 /* The slot of the config's own form, -1 when it is none of the six (a
  * rigid ring); fills it from the confirmed levels of the chosen design. */
 int stage_form_own(const stage_run *r, stage_result *res, double stress_max, int stress_ok,

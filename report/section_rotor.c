@@ -14,6 +14,7 @@
 #include "report/report_impl.h"
 
 #include "base/units.h"
+#include "base/util.h"
 #include "physics/ges.h"
 #include "solve/rotor_chain.h"
 
@@ -180,12 +181,15 @@ void rp_section_rotor(rp_ctx *c)
   }
 
   /* the same under each coupling: k_radial differs ~70x between them */
-  fputs("<h3>Under each model form</h3>\n<p>The GES stiffness of the chain is the rigid ring's "
-        "k_radial under the coupling (the ring flexure, modal or quasi_static, does not enter it), "
-        "so the six model forms give three chains.</p>\n<table class=\"data\">\n<tr><th>coupling</th>"
+  char nf[16], nc[16];
+  fprintf(h, "<h3>Under each model form</h3>\n<p>The GES stiffness of the chain is the rigid ring's "
+          "k_radial under the coupling (the ring flexure, modal or quasi_static, does not enter it), "
+          "so the %s model forms give %s chains.</p>\n", gs_count_words(GES_FORM_COUNT, nf, sizeof nf),
+          gs_count_words(GES_COUPLING_COUNT, nc, sizeof nc));
+  fputs("<table class=\"data\">\n<tr><th>coupling</th>"
         "<th>GES k_radial (N/m)</th><th>smallest margin (%)</th><th>at (N, r/min)</th>"
         "<th>forward critical speeds there (r/min)</th></tr>\n", h);
-  for (int cp = 0; cp < 3; cp++) {
+  for (int cp = 0; cp < GES_COUPLING_COUNT; cp++) {
     gs_params q = *p;
     q.ges.coupling = cp;
     double kq, cq;

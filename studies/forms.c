@@ -25,8 +25,7 @@ gs_status forms_spread_run(const gs_params *p, const study_setup *s, forms_sprea
   cfg_defaults(&dflt);
   for (int i = 0; i < FORMS_COUNT; i++) {
     ps[i] = *p;
-    ps[i].ring.flexure = i < 3 ? RING_MODAL : RING_QUASI_STATIC;
-    ps[i].ges.coupling = i % 3;
+    ges_form_kind(i, &ps[i].ring.flexure, &ps[i].ges.coupling);
     ps[i].model.support = SUPPORT_GES;
     req[i].p = &ps[i];
     req[i].support = SUPPORT_GES;

@@ -20,7 +20,7 @@
 #include <jansson.h>
 #include <stddef.h>
 
-#define FORMS_COUNT 6
+#define FORMS_COUNT GES_FORM_COUNT /* params.h: every spread flexure x coupling */
 
 typedef struct forms_row {
   int flexure;            /* ring_flexure                                  */

@@ -1,6 +1,7 @@
 /* util.c - monotonic clock and FNV-1a hash (see util.h). */
 #include "base/util.h"
 
+#include <stdio.h>
 #include <string.h>
 
 #include <time.h>
@@ -42,4 +43,13 @@ size_t gs_edit_distance(const char *a, const char *b)
     }
   }
   return row[lb];
+}
+
+const char *gs_count_words(int n, char *b, size_t size)
+{
+  static const char *const w[] = {"zero", "one", "two",   "three",  "four",  "five",  "six",
+                                  "seven", "eight", "nine", "ten", "eleven", "twelve"};
+  if (n >= 0 && n <= 12) snprintf(b, size, "%s", w[n]);
+  else snprintf(b, size, "%d", n);
+  return b;
 }

@@ -23,4 +23,8 @@ unsigned long long gs_fnv1a(unsigned long long h, const void *data, size_t n);
 #define GS_EDIT_MAX 128
 size_t gs_edit_distance(const char *a, const char *b);
 
+/* n in words for 0 <= n <= 12 ("six"), else its digits, into b (size >= 12);
+ * returns b: counts in sentences that follow a table (the model forms). */
+const char *gs_count_words(int n, char *b, size_t size);
+
 #endif

@@ -3,7 +3,10 @@
  * overview, man page).
  */
 #include "cli/help.h"
+#include "base/util.h"
 #include "base/version.h"
+#include "physics/ges.h"
+#include "physics/ring.h"
 
 #include <stdio.h>
 #include <string.h>
@@ -123,9 +126,9 @@ static const cli_help_command commands[] = {
     {"--trajectories", "R", "Morris trajectories (R x 5 designs)", "4"},
     OPT_OUT("robust"), OPT_JOBS("1"), OPT_SET, OPT_JSON, OPT_QUIET, OPT_HELP}},
   {"forms", "FILE [--fr NEWTON] [--speed RPM] [--out DIR] [--jobs N] [--set KEY=VALUE ...] [--json]",
-   "the design's level under the six model forms and on the rigid support",
+   "the design's level under the {nforms} model forms and on the rigid support",
    "The model-form spread of the config's design at the operating point: its level (dB re 9.81e-3 "
-   "m/s^2) under ring.flexure modal | quasi_static x ges.coupling beam | radial | seed and on the "
+   "m/s^2) under {forms} and on the "
    "rigid support, each form's verdict against the rigid support, their count in one sentence and "
    "any form whose beam stress exceeds ges.allowable_stress. Writes DIR/forms.json "
    "and keeps the simulations in DIR's store (a second run re-simulates nothing).",
@@ -160,6 +163,35 @@ void cli_help_version(FILE *f)
   fprintf(f, "gesopt %s (commit %s)\n", gs_version(), gs_commit());
 }
 
+/* The model forms in help texts, from the form tables (ring.c, ges.c):
+ * "{forms}" becomes "ring.flexure modal | quasi_static x ges.coupling beam |
+ * radial | seed", "{nforms}" their count in words.  Returns s expanded into
+ * b (size n). */
+static const char *forms_text(const char *s, char *b, size_t n)
+{
+  size_t j = 0;
+  b[0] = '\0';
+  while (*s && j + 1 < n) {
+    if (!strncmp(s, "{nforms}", 8)) {
+      char w[16];
+      j += (size_t)snprintf(b + j, n - j, "%s", gs_count_words(GES_FORM_COUNT, w, sizeof w));
+      s += 8;
+    } else if (!strncmp(s, "{forms}", 7)) {
+      j += (size_t)snprintf(b + j, n - j, "ring.flexure");
+      for (int i = 0; i < RING_SPREAD_FLEXURES && j < n; i++)
+        j += (size_t)snprintf(b + j, n - j, "%s%s", i ? " | " : " ", ring_flexures[i].name);
+      j += j < n ? (size_t)snprintf(b + j, n - j, " x ges.coupling") : 0;
+      for (int i = 0; i < GES_COUPLING_COUNT && j < n; i++)
+        j += (size_t)snprintf(b + j, n - j, "%s%s", i ? " | " : " ", ges_couplings[i].name);
+      s += 7;
+    } else {
+      b[j++] = *s++;
+      b[j] = '\0';
+    }
+  }
+  return b;
+}
+
 static const char exit_text[] =
     "exit status: 0 success, 1 a run that failed (not steady, solver failure, interrupted), "
     "2 bad usage or bad input";
@@ -168,7 +200,9 @@ void cli_help_overview(FILE *f)
 {
   fprintf(f, "usage: gesopt COMMAND FILE [options]\n       gesopt help [COMMAND]\n"
              "       gesopt --version\n\ncommands:\n");
-  for (int i = 0; i < NCOMMANDS; i++) fprintf(f, "  %-10s %s\n", commands[i].name, commands[i].summary);
+  char b[256];
+  for (int i = 0; i < NCOMMANDS; i++)
+    fprintf(f, "  %-10s %s\n", commands[i].name, forms_text(commands[i].summary, b, sizeof b));
   fprintf(f, "\n`gesopt help COMMAND` (or `gesopt COMMAND --help`) for the options of one command;\n"
              "`man gesopt` once installed.\n%s\n", exit_text);
 }
@@ -205,7 +239,8 @@ int cli_help_command_print(FILE *f, const char *name)
   }
   fprintf(f, "usage: gesopt %s %s\n\n", c->name, c->synopsis);
   fprintf(f, "  ");
-  wrap(f, c->details, 2, 78);
+  char b[4096];
+  wrap(f, forms_text(c->details, b, sizeof b), 2, 78);
   fprintf(f, "\noptions:\n");
   for (int i = 0; i < CLI_HELP_MAX_OPTIONS && c->opt[i].name; i++) {
     const cli_help_option *o = &c->opt[i];
@@ -251,7 +286,8 @@ void cli_help_man(FILE *f)
   for (int i = 0; i < NCOMMANDS; i++) {
     const cli_help_command *c = &commands[i];
     fprintf(f, ".SS %s\n", c->name);
-    roff(f, c->details);
+    char b[4096];
+    roff(f, forms_text(c->details, b, sizeof b));
     fputc('\n', f);
     for (int k = 0; k < CLI_HELP_MAX_OPTIONS && c->opt[k].name; k++) {
       const cli_help_option *o = &c->opt[k];

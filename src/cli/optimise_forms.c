@@ -68,7 +68,7 @@ gs_status optimise_envelope_spread(const optimise_ctx *x, const stage_run *run, 
   int stress_ok[STAGE_FORMS];
   for (int f = 0; f < STAGE_FORMS; f++) {
     int fl, cp;
-    stage_form_kind(f, &fl, &cp);
+    ges_form_kind(f, &fl, &cp);
     design_apply(pc, &res->best, &pf[f]);
     pf[f].ring.flexure = fl;
     pf[f].ges.coupling = cp;

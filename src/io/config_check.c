@@ -39,8 +39,8 @@ static void check_ranges(cfg_ctx *c, const gs_params *p)
     double v = cfg_key_value(p, k);
     int ok;
     if (k->type == KT_ENUM) {
-      int n = 0;
-      while (k->names[n]) n++;
+      const char *nm[CFG_MAX_ENUM + 1];
+      const int n = cfg_enum_names(k, nm);
       ok = v >= 0 && v < n;
     } else {
       ok = cfg_in_range(k, v);

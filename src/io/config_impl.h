@@ -54,6 +54,9 @@ typedef struct cfg_key {
   size_t offset;             /* offsetof(gs_params, field)                  */
   size_t size;               /* sizeof the field                            */
   const char *const *names;  /* KT_ENUM: NULL-terminated, index = value     */
+  /* KT_ENUM from a form table instead of names: row i's name and help
+   * (0 past the last row); the key's help is then `help`: name (help) | ... */
+  int (*rows)(int i, const char **name, const char **help);
   double def;                /* default, config units (bool 0/1, enum idx)  */
   const char *def_str;       /* KT_STRING default                           */
   const char *help;          /* one line: meaning (the unit is in `unit`)   */
@@ -96,6 +99,10 @@ int cfg_valid_name(const char *s, size_t size);
 void cfg_expect_text(const cfg_key *k, char *b, size_t size);
 /* Nearest valid key to name (table and envelope keys), or NULL. */
 const char *cfg_suggest_key(const char *name);
+/* The names of enum key k into nm (NULL-terminated, CFG_MAX_ENUM + 1
+ * slots); returns their count. */
+#define CFG_MAX_ENUM 16
+int cfg_enum_names(const cfg_key *k, const char **nm);
 /* Nearest entry of a NULL-terminated list, or NULL when nothing is close. */
 const char *cfg_suggest_in(const char *name, const char *const *list);
 /* e = the load-major grid loads x speeds (SI), weights 1. */

@@ -35,6 +35,9 @@
 #include "io/config_impl.h"
 #include "base/units.h"
 #include "base/util.h"
+#include "optim/objective.h"
+#include "physics/ges.h"
+#include "physics/ring.h"
 
 #include <math.h>
 #include <stdint.h>
@@ -49,12 +52,31 @@
 static const char *const crown_names[] = {"straight", "circular", "logarithmic", NULL};
 static const char *const support_names[] = {"rigid", "ges", NULL};
 static const char *const dof_names[] = {"planar", "spatial", NULL};
-static const char *const flexure_names[] = {"modal", "quasi_static", "rigid", NULL};
-static const char *const coupling_names[] = {"beam", "radial", "seed", NULL};
 static const char *const linsol_names[] = {"dense", "klu", "arrow", NULL};
 static const char *const jac_names[] = {"fd", "structured", NULL};
-static const char *const objective_names[] = {"energy_mean", "worst", "mean", "mean_std",
-                                              "robust", NULL};
+/* The enum keys whose values are rows of a form table (ges.c, ring.c,
+ * optim/objective.c): a new form is a new row there, not a new name here. */
+static int coupling_rows(int i, const char **name, const char **help)
+{
+  if (i < 0 || i >= GES_COUPLING_COUNT) return 0;
+  *name = ges_couplings[i].name;
+  *help = ges_couplings[i].help;
+  return 1;
+}
+static int flexure_rows(int i, const char **name, const char **help)
+{
+  if (i < 0 || i >= RING_FLEXURE_COUNT) return 0;
+  *name = ring_flexures[i].name;
+  *help = ring_flexures[i].help;
+  return 1;
+}
+static int objective_rows(int i, const char **name, const char **help)
+{
+  if (i < 0 || i >= OBJ_KIND_COUNT) return 0;
+  *name = obj_kinds[i].name;
+  *help = obj_kinds[i].help;
+  return 1;
+}
 static const char *const strategy_names[] = {"sweep", "global", "staged", NULL};
 static const char *const screen_names[] = {"sobol", "grid", NULL};
 
@@ -65,19 +87,21 @@ static const char *const screen_names[] = {"sobol", "grid", NULL};
 #define SIZED(f) (offsetof(gs_params, f) + 0 * sizeof(char[sizeof(FLD(f)) == sizeof(int) ? 1 : -1]))
 
 #define KD(n, u, s, lo, hi, fl, f, d, h) \
-  {n, KT_DOUBLE, u, s, lo, hi, fl, TYPED(f, double), sizeof(FLD(f)), NULL, d, NULL, h}
+  {n, KT_DOUBLE, u, s, lo, hi, fl, TYPED(f, double), sizeof(FLD(f)), NULL, NULL, d, NULL, h}
 #define KI(n, lo, hi, fl, f, d, h) \
-  {n, KT_INT, "", 1.0, lo, hi, fl, TYPED(f, int), sizeof(FLD(f)), NULL, d, NULL, h}
+  {n, KT_INT, "", 1.0, lo, hi, fl, TYPED(f, int), sizeof(FLD(f)), NULL, NULL, d, NULL, h}
 #define KL(n, lo, hi, fl, f, d, h) \
-  {n, KT_LONG, "", 1.0, lo, hi, fl, TYPED(f, long), sizeof(FLD(f)), NULL, d, NULL, h}
+  {n, KT_LONG, "", 1.0, lo, hi, fl, TYPED(f, long), sizeof(FLD(f)), NULL, NULL, d, NULL, h}
 #define KU(n, lo, hi, fl, f, d, h) \
-  {n, KT_UINT, "", 1.0, lo, hi, fl, TYPED(f, unsigned), sizeof(FLD(f)), NULL, d, NULL, h}
+  {n, KT_UINT, "", 1.0, lo, hi, fl, TYPED(f, unsigned), sizeof(FLD(f)), NULL, NULL, d, NULL, h}
 #define KB(n, fl, f, d, h) \
-  {n, KT_BOOL, "", 1.0, 0, 1, fl, TYPED(f, int), sizeof(FLD(f)), NULL, d, NULL, h}
+  {n, KT_BOOL, "", 1.0, 0, 1, fl, TYPED(f, int), sizeof(FLD(f)), NULL, NULL, d, NULL, h}
 #define KE(n, names, fl, f, d, h) \
-  {n, KT_ENUM, "", 1.0, 0, 0, fl, SIZED(f), sizeof(FLD(f)), names, d, NULL, h}
+  {n, KT_ENUM, "", 1.0, 0, 0, fl, SIZED(f), sizeof(FLD(f)), names, NULL, d, NULL, h}
+#define KF(n, rows, fl, f, d, h) \
+  {n, KT_ENUM, "", 1.0, 0, 0, fl, SIZED(f), sizeof(FLD(f)), NULL, rows, d, NULL, h}
 #define KS(n, fl, f, d, h) \
-  {n, KT_STRING, "", 1.0, 0, 0, fl, TYPED(f, char *), sizeof(FLD(f)), NULL, 0, d, h}
+  {n, KT_STRING, "", 1.0, 0, 0, fl, TYPED(f, char *), sizeof(FLD(f)), NULL, NULL, 0, d, h}
 
 const cfg_key cfg_schema[] = {
   /* --- bearing: NU1010-class CRB, MODEL.md section 14 ------------------- */
@@ -229,14 +253,10 @@ const cfg_key cfg_schema[] = {
   /* spring steel (e.g. 50CrV4, 60Si2Mn) fatigue-rated allowable */
   KD("ges.allowable_stress_MPa", "MPa", GS_MPA, 0, 10000, LO_OPEN, ges.allowable_stress, 800,
      "allowable beam stress (spring steel)"),
-  KE("ges.coupling", coupling_names, 0, ges.coupling, GES_COUPLING_SEED,
-     "beams on the ring: beam (full 2x2 stiffness) | radial (radial springs) | seed (translation "
-     "by the full beams, flexure by radial springs)"),
+  KF("ges.coupling", coupling_rows, 0, ges.coupling, GES_COUPLING_SEED, "beams on the ring"),
 
   /* --- ring: outer ring flexure, MODEL.md section 8 --------------------- */
-  KE("ring.flexure", flexure_names, 0, ring.flexure, RING_QUASI_STATIC,
-     "outer ring flexure: modal (modes with inertia) | quasi_static (condensed on the contact "
-     "loads) | rigid"),
+  KF("ring.flexure", flexure_rows, 0, ring.flexure, RING_QUASI_STATIC, "outer ring flexure"),
   KI("ring.modes", 2, GS_MAX_MODES, 0, ring.modes, 12,
      "K: flexural modes k = 2..K of the modal and quasi_static rings; the model raises it to "
      "ceil(n/2) for n beams (K >= n/2 resolves the beams)"),
@@ -332,9 +352,8 @@ const cfg_key cfg_schema[] = {
   KB("design.fix_alpha", NOHASH, design.fix_alpha, 0, "keep alpha at ges.transition_angle_deg"),
   KB("design.form_spread", NOHASH, design.form_spread, 1,
      "end with the chosen design under the six model forms and on the rigid support (DIR/forms)"),
-  KE("design.objective", objective_names, NOHASH, design.objective, OBJ_ENERGY_MEAN,
-     "objective over the envelope: energy_mean | worst | mean | mean_std | robust (energy "
-     "mean, averaged over design.tol_* at the staged confirmation)"),
+  KF("design.objective", objective_rows, NOHASH, design.objective, OBJ_ENERGY_MEAN,
+     "objective over the envelope"),
   KD("design.kappa", "", 1.0, 0, 100, NOHASH, design.kappa, 1,
      "kappa of the mean_std objective (mean + kappa std)"),
   KB("design.relative_to_rigid", NOHASH, design.relative_to_rigid, 0,
@@ -440,12 +459,12 @@ const cfg_key cfg_schema[] = {
 const size_t cfg_nkeys = sizeof cfg_schema / sizeof cfg_schema[0];
 
 const cfg_key cfg_env_load_key = {"envelope.radial_load_N", KT_DOUBLE, "N", 1.0, 0, 1e7, NOHASH,
-                                     0, 0, NULL, 0, NULL, "radial load of an envelope point"};
+                                     0, 0, NULL, NULL, 0, NULL, "radial load of an envelope point"};
 const cfg_key cfg_env_speed_key = {"envelope.speed_rpm", KT_DOUBLE, "rpm", GS_RPM, 0, 1e6,
-                                      LO_OPEN | NOHASH, 0, 0, NULL, 0, NULL,
+                                      LO_OPEN | NOHASH, 0, 0, NULL, NULL, 0, NULL,
                                       "inner ring speed of an envelope point"};
 const cfg_key cfg_env_weight_key = {"envelope.weight", KT_DOUBLE, "", 1.0, 0, 1e6, NOHASH,
-                                       0, 0, NULL, 0, NULL, "relative weight of a point"};
+                                       0, 0, NULL, NULL, 0, NULL, "relative weight of a point"};
 
 static const double default_loads_N[] = {600, 1000, 1400};
 static const double default_speeds_rpm[] = {6000, 10000, 14000};
@@ -547,11 +566,31 @@ double cfg_key_value(const gs_params *p, const cfg_key *k)
   return k->type == KT_DOUBLE ? cfg_to_config_units(v, k->scale) : v;
 }
 
+int cfg_enum_names(const cfg_key *k, const char **nm)
+{
+  int n = 0;
+  const char *h;
+  if (k->rows)
+    while (n < CFG_MAX_ENUM && k->rows(n, &nm[n], &h)) n++;
+  else
+    while (n < CFG_MAX_ENUM && k->names[n]) nm[n] = k->names[n], n++;
+  nm[n] = NULL;
+  return n;
+}
+
 const char *cfg_key_help(const char *key, const char **unit)
 {
   const cfg_key *k = key ? cfg_find_key(key) : NULL;
   if (unit) *unit = k && k->unit ? k->unit : "";
-  return k ? k->help : NULL;
+  if (!k || !k->rows) return k ? k->help : NULL;
+  /* a form table's key: "help: name (help) | name | ..." */
+  static _Thread_local char b[800];
+  size_t j = (size_t)snprintf(b, sizeof b, "%s: ", k->help);
+  const char *name, *h;
+  for (int i = 0; j < sizeof b && k->rows(i, &name, &h); i++)
+    j += (size_t)snprintf(b + j, sizeof b - j, "%s%s%s%s%s", i ? " | " : "", name,
+                          *h ? " (" : "", h, *h ? ")" : "");
+  return b;
 }
 
 const cfg_key *cfg_find_key(const char *name)
@@ -597,8 +636,10 @@ void cfg_expect_text(const cfg_key *k, char *b, size_t size)
   case KT_ENUM: {
     size_t j = 0;
     j += (size_t)snprintf(b, size, "one of ");
-    for (size_t i = 0; k->names[i] && j < size; i++)
-      j += (size_t)snprintf(b + j, size - j, "%s%s", i ? "|" : "", k->names[i]);
+    const char *nm[CFG_MAX_ENUM + 1];
+    cfg_enum_names(k, nm);
+    for (size_t i = 0; nm[i] && j < size; i++)
+      j += (size_t)snprintf(b + j, size - j, "%s%s", i ? "|" : "", nm[i]);
     break;
   }
   case KT_STRING:
@@ -747,9 +788,9 @@ json_t *cfg_to_json(const gs_params *p)
     case KT_DOUBLE: v = json_real(x); break;
     case KT_BOOL: v = json_boolean(x != 0); break;
     case KT_ENUM: {
-      int n = 0;
-      while (k->names[n]) n++;
-      v = (x >= 0 && x < n) ? json_string(k->names[(int)x]) : json_integer((json_int_t)x);
+      const char *nm[CFG_MAX_ENUM + 1];
+      int n = cfg_enum_names(k, nm);
+      v = (x >= 0 && x < n) ? json_string(nm[(int)x]) : json_integer((json_int_t)x);
       break;
     }
     case KT_STRING: {

@@ -216,11 +216,13 @@ static int parse_scalar(cfg_ctx *c, const char *path, const cfg_key *k, const ya
     if (!strcmp(t, "true") || !strcmp(t, "True") || !strcmp(t, "TRUE")) *v = 1, ok = 1;
     else if (!strcmp(t, "false") || !strcmp(t, "False") || !strcmp(t, "FALSE")) *v = 0, ok = 1;
     break;
-  case KT_ENUM:
-    for (int i = 0; k->names[i]; i++)
-      if (!strcmp(t, k->names[i])) *v = i, ok = 1;
+  case KT_ENUM: {
+    const char *nm[CFG_MAX_ENUM + 1];
+    cfg_enum_names(k, nm);
+    for (int i = 0; nm[i]; i++)
+      if (!strcmp(t, nm[i])) *v = i, ok = 1;
     if (!ok) {
-      const char *sug = cfg_suggest_in(t, k->names);
+      const char *sug = cfg_suggest_in(t, nm);
       if (sug) {
         cfg_report(c, m, "%s: expected %s, found %s (did you mean '%s'?)", path, expect, found,
                    sug);
@@ -228,6 +230,7 @@ static int parse_scalar(cfg_ctx *c, const char *path, const cfg_key *k, const ya
       }
     }
     break;
+  }
   case KT_STRING:
     if (cfg_valid_name(t, k->size) && strlen(t) < ssize) {
       strcpy(s, t);

@@ -220,28 +220,93 @@ double ges_radial_stiffness_closed(const ges_beam *b, int n)
   return 0.5 * (double)n * (b->k_chord + b->k_bisector);
 }
 
-void ges_coupling_K(const ges_beam *b, int coupling, int flex, double K[2][2])
+/* beam: K_rt everywhere; the end moves with the translation and the flexure */
+static void beam_K(const ges_beam *b, int flex, double K[2][2])
 {
-  if (coupling == GES_COUPLING_BEAM || (coupling == GES_COUPLING_SEED && !flex)) {
-    for (int i = 0; i < 2; i++)
-      for (int j = 0; j < 2; j++) K[i][j] = b->K_rt[i][j];
-    return;
-  }
+  (void)flex;
+  for (int i = 0; i < 2; i++)
+    for (int j = 0; j < 2; j++) K[i][j] = b->K_rt[i][j];
+}
+
+static void beam_end(double urt, double utt, double w, double v, double *ur, double *ut)
+{
+  *ur = urt + w;
+  *ut = utt + v;
+}
+
+/* radial: the radial spring K_rr everywhere, no tangential displacement */
+static void radial_K(const ges_beam *b, int flex, double K[2][2])
+{
+  (void)flex;
   K[0][0] = b->K_rt[0][0];
   K[0][1] = K[1][0] = K[1][1] = 0.0;
+}
+
+static void radial_end(double urt, double utt, double w, double v, double *ur, double *ut)
+{
+  (void)utt;
+  (void)v;
+  *ur = urt + w;
+  *ut = 0.0;
+}
+
+/* Q diag(K_rr, 0) Q^T, Q = [e_r e_t] at e */
+static void radial_support(const ges_beam *b, double e, double Kp[2][2])
+{
+  const double c = cos(e), s = sin(e), kr = b->K_rt[0][0];
+  Kp[0][0] = kr * c * c;
+  Kp[0][1] = Kp[1][0] = kr * c * s;
+  Kp[1][1] = kr * s * s;
+}
+
+static double radial_radial_stiffness(const ges_beam *b, int n)
+{
+  return 0.5 * (double)n * b->K_rt[0][0];
+}
+
+/* seed: K_rt in the translation block, the radial spring on the flexure */
+static void seed_K(const ges_beam *b, int flex, double K[2][2])
+{
+  if (flex) radial_K(b, flex, K);
+  else beam_K(b, flex, K);
+}
+
+static void seed_end(double urt, double utt, double w, double v, double *ur, double *ut)
+{
+  (void)v;
+  *ur = urt + w;
+  *ut = utt;
+}
+
+const ges_coupling_form ges_couplings[GES_COUPLING_COUNT] = {
+  [GES_COUPLING_BEAM] = {"beam", "full 2x2 stiffness", beam_K, beam_end,
+                         ges_beam_stiffness_global, ges_radial_stiffness_closed, 1},
+  [GES_COUPLING_RADIAL] = {"radial", "radial springs", radial_K, radial_end, radial_support,
+                           radial_radial_stiffness, 0},
+  [GES_COUPLING_SEED] = {"seed", "translation by the full beams, flexure by radial springs",
+                         seed_K, seed_end, ges_beam_stiffness_global,
+                         ges_radial_stiffness_closed, 0},
+};
+
+const char *ges_coupling_name(int c)
+{
+  return c >= 0 && c < GES_COUPLING_COUNT ? ges_couplings[c].name : "?";
+}
+
+void ges_coupling_K(const ges_beam *b, int coupling, int flex, double K[2][2])
+{
+  ges_couplings[coupling].stiffness(b, flex, K);
 }
 
 void ges_coupling_end(int coupling, double urt, double utt, double w, double v, double *ur,
                       double *ut)
 {
-  *ur = urt + w;
-  *ut = coupling == GES_COUPLING_BEAM ? utt + v : coupling == GES_COUPLING_SEED ? utt : 0.0;
+  ges_couplings[coupling].end(urt, utt, w, v, ur, ut);
 }
 
 double ges_support_radial_stiffness(const ges_params *g, const ges_beam *b)
 {
-  if (g->coupling == GES_COUPLING_RADIAL) return 0.5 * (double)g->arc_count * b->K_rt[0][0];
-  return ges_radial_stiffness_closed(b, g->arc_count);
+  return ges_couplings[g->coupling].radial_stiffness(b, g->arc_count);
 }
 
 void ges_support_stiffness(const ges_params *g, const ges_beam *b, double K[2][2])
@@ -249,15 +314,7 @@ void ges_support_stiffness(const ges_params *g, const ges_beam *b, double K[2][2
   K[0][0] = K[0][1] = K[1][0] = K[1][1] = 0.0;
   for (int p = 0; p < g->arc_count; p++) {
     double Kp[2][2];
-    if (g->coupling == GES_COUPLING_RADIAL) {
-      /* Q diag(K_rr, 0) Q^T, Q = [e_r e_t] at eps_p */
-      const double e = ges_beam_azimuth(g, p), c = cos(e), s = sin(e), kr = b->K_rt[0][0];
-      Kp[0][0] = kr * c * c;
-      Kp[0][1] = Kp[1][0] = kr * c * s;
-      Kp[1][1] = kr * s * s;
-    } else {
-      ges_beam_stiffness_global(b, ges_beam_azimuth(g, p), Kp);
-    }
+    ges_couplings[g->coupling].support(b, ges_beam_azimuth(g, p), Kp);
     for (int i = 0; i < 2; i++)
       for (int j = 0; j < 2; j++) K[i][j] += Kp[i][j];
   }
@@ -300,8 +357,9 @@ gs_status ges_static_load(const ges_params *g, double Fr, double load_angle, ges
   out->closing_max = 0.0;
   for (int p = 0; p < g->arc_count; p++) {
     const double e = ges_beam_azimuth(g, p);
-    const double ur = out->u[0] * cos(e) + out->u[1] * sin(e);
-    const double ut = g->coupling == GES_COUPLING_RADIAL ? 0.0 : -out->u[0] * sin(e) + out->u[1] * cos(e);
+    double ur, ut; /* the end mapping of the coupling on a rigid ring (no flexure) */
+    ges_coupling_end(g->coupling, out->u[0] * cos(e) + out->u[1] * sin(e),
+                     -out->u[0] * sin(e) + out->u[1] * cos(e), 0.0, 0.0, &ur, &ut);
     ges_forces f;
     ges_beam_internal(&b, g, ur, ut, &f);
     if (f.stress_max > out->stress_max) {

@@ -154,14 +154,35 @@ double ges_radial_stiffness_closed(const ges_beam *b, int n);
  *           section 17, K_rr = k_chord sin^2(phi/2) + k_bisector cos^2(phi/2));
  *   seed:   K_rt in the translation-translation block, the radial spring in
  *           every block that involves the flexure.
- * ges_coupling_K writes K for the translation block (flex = 0) or for the
- * flexure blocks (flex = 1). */
+ * Each coupling is one row of ges_couplings[] (in enum order); the model,
+ * the config schema (ges.coupling), the help and the model-form spread
+ * iterate the table. */
+typedef struct ges_coupling_form {
+  const char *name; /* ges.coupling's spelling                              */
+  const char *help; /* what the beams do, a few words (the key's help)      */
+  /* K for the translation block (flex = 0) or the flexure blocks (flex = 1) */
+  void (*stiffness)(const ges_beam *b, int flex, double K[2][2]);
+  /* the end-B displacement (u_r, u_t) the coupling imposes on a beam, for the
+   * stress, from the ring's translation part (urt, utt) and flexure part
+   * (w, v) at B; the groove closing always sees urt + w */
+  void (*end)(double urt, double utt, double w, double v, double *ur, double *ut);
+  /* one beam's translation matrix on a rigid ring at azimuth e, Y-Z, N/m */
+  void (*support)(const ges_beam *b, double e, double K[2][2]);
+  /* radial stiffness of n >= 3 beams on a rigid ring, N/m */
+  double (*radial_stiffness)(const ges_beam *b, int n);
+  /* energy term of the beams (model_energy): 1 their own quadratic form
+   * (1/2) u^T K_rt u at B plus the ring's own bending; 0 (1/2) x^T K x of
+   * the assembled ring matrix */
+  int own_energy;
+} ges_coupling_form;
+extern const ges_coupling_form ges_couplings[GES_COUPLING_COUNT];
+
+/* ges_couplings[coupling].stiffness: K of the translation block (flex = 0)
+ * or of the flexure blocks (flex = 1). */
 void ges_coupling_K(const ges_beam *b, int coupling, int flex, double K[2][2]);
 
-/* The end-B displacement (u_r, u_t) that the coupling imposes on a beam,
- * for the stress, from the ring's translation part (urt, utt) and flexure
- * part (w, v) at B: beam (urt + w, utt + v); radial (urt + w, 0); seed
- * (urt + w, utt).  The groove closing always sees urt + w. */
+/* ges_couplings[coupling].end: beam (urt + w, utt + v); radial (urt + w, 0);
+ * seed (urt + w, utt). */
 void ges_coupling_end(int coupling, double urt, double utt, double w, double v, double *ur,
                       double *ut);
 

@@ -1694,15 +1694,17 @@ static void energy_roller(model *m, const double *y, int j, double *T, double *V
 }
 
 /* The outer ring on the GES: translation, the modes (kinetic energy and
- * ring bending), the beams (full coupling: their own quadratic form;
- * radial and seed couplings: the assembled ring matrix) and the travel
- * stops at both ends of every beam.  Adds to *T and *V in a fixed order. */
+ * ring bending), the beams (the coupling's energy term, ges_couplings[]
+ * own_energy: their own quadratic form, or the assembled ring matrix) and
+ * the travel stops at both ends of every beam.  Adds to *T and *V in a
+ * fixed order. */
 static void energy_outer(model *m, const double *y, double *T, double *V)
 {
   const model_layout *L = &m->L;
   const model_masses *ms = &m->mass;
   const double *yo = y + L->outer;
   const double oy = yo[0], oz = yo[1];
+  const int own = ges_couplings[m->coupling].own_energy;
   *T += 0.5 * ms->outer * (yo[2] * yo[2] + yo[3] * yo[3]);
   *V -= ms->outer * (m->g_y * oy + m->g_z * oz);
   const double *mst = m->nm > 0 ? mode_state(m, y) : NULL;
@@ -1710,10 +1712,10 @@ static void energy_outer(model *m, const double *y, double *T, double *V)
     const double *ym = mst + 4 * q;
     const int k = q + 2;
     *T += 0.5 * ms->modal[k] * (ym[2] * ym[2] + ym[3] * ym[3]);
-    if (m->coupling == GES_COUPLING_BEAM)
+    if (own)
       *V += 0.5 * m->ring.Kk[k] * (ym[0] * ym[0] + ym[1] * ym[1]);
   }
-  if (m->coupling != GES_COUPLING_BEAM) {
+  if (!own) {
     /* ring and beams: (1/2) x^T K x of the assembled ring matrix (its
      * blocks mix the full and the radial beam matrix) */
     double *x = m->fr; /* scratch: the ring coordinates */
@@ -1730,7 +1732,7 @@ static void energy_outer(model *m, const double *y, double *T, double *V)
     double ur, ut;
     sleeve_displacement(m, y, m->beam_eps[p], &ur, &ut);
     const double (*K)[2] = m->beam.K_rt;
-    if (m->coupling == GES_COUPLING_BEAM)
+    if (own)
       *V += 0.5 * (K[0][0] * ur * ur + 2.0 * K[0][1] * ur * ut + K[1][1] * ut * ut);
     for (int e = 0; e < 2; e++) {
       double u = ur, dummy;

@@ -32,36 +32,50 @@ typedef enum crown_profile {
 typedef enum support_kind { SUPPORT_RIGID = 0, SUPPORT_GES } support_kind;
 typedef enum dof_kind { DOF_PLANAR = 0, DOF_SPATIAL } dof_kind;
 
-/* Outer ring flexure (docs/model.md, "Model forms"). */
+/* Outer ring flexure (docs/model.md, "Model forms").  Each value is a row
+ * of ring_flexures[] (src/physics/ring.c: name, help, whether it is a form
+ * of the model-form spread); the spread's flexures come first. */
 typedef enum ring_flexure {
   RING_MODAL = 0,       /* modes k = 2..K with inertia (MODEL.md section 8)   */
   RING_QUASI_STATIC,    /* the same modes condensed statically on the current
                            outer contact loads at every evaluation (MODEL.md
                            section 17): no flexural states                   */
-  RING_RIGID            /* no flexure: the ring translates on the support    */
+  RING_RIGID,           /* no flexure: the ring translates on the support    */
+  RING_FLEXURE_COUNT
 } ring_flexure;
 
-/* How the GES beams act on the outer ring (docs/model.md, "Model forms"). */
+/* The flexures of the model-form spread: the first RING_SPREAD_FLEXURES of
+ * ring_flexure (rigid is no GES form). */
+#define RING_SPREAD_FLEXURES 2
+
+/* How the GES beams act on the outer ring (docs/model.md, "Model forms").
+ * Each value is a row of ges_couplings[] (src/physics/ges.c: name, help,
+ * stiffness, end mapping, radial stiffness, energy term): a new coupling is
+ * one value here, one row there and its physics functions. */
 typedef enum ges_coupling {
   GES_COUPLING_BEAM = 0, /* full 2x2 beam stiffness K_rt at end B (section 9) */
   GES_COUPLING_RADIAL,   /* radial springs K_rr at eps_p on translation and
                             flexure, no tangential coupling (section 17)      */
-  GES_COUPLING_SEED      /* translation by the full beam forces, flexure by
+  GES_COUPLING_SEED,     /* translation by the full beam forces, flexure by
                             the radial springs (the seed's literal text)      */
+  GES_COUPLING_COUNT
 } ges_coupling;
 
+/* The model-form spread: every spread flexure x every coupling, form f =
+ * flexure * GES_COUPLING_COUNT + coupling (modal x beam, radial, seed, then
+ * quasi_static x the same). */
+#define GES_FORM_COUNT (RING_SPREAD_FLEXURES * GES_COUPLING_COUNT)
+static inline void ges_form_kind(int f, int *flexure, int *coupling)
+{
+  *flexure = f / GES_COUPLING_COUNT;
+  *coupling = f % GES_COUPLING_COUNT;
+}
+
 /* The config names of the two forms ("?" outside the enums), as the
- * config keys ring.flexure and ges.coupling spell them. */
-static inline const char *ring_flexure_name(int f)
-{
-  static const char *const n[] = {"modal", "quasi_static", "rigid"};
-  return f >= RING_MODAL && f <= RING_RIGID ? n[f] : "?";
-}
-static inline const char *ges_coupling_name(int c)
-{
-  static const char *const n[] = {"beam", "radial", "seed"};
-  return c >= GES_COUPLING_BEAM && c <= GES_COUPLING_SEED ? n[c] : "?";
-}
+ * config keys ring.flexure and ges.coupling spell them (the tables'
+ * name column; ring.c, ges.c). */
+const char *ring_flexure_name(int f);
+const char *ges_coupling_name(int c);
 
 typedef struct bearing_params {
   int roller_count;          /* Z                                          */
@@ -209,14 +223,18 @@ typedef struct envelope_params {
   envelope_point point[GS_MAX_ENVELOPE];
 } envelope_params;
 
+/* Each value is a row of obj_kinds[] (optim/objective.c: name, help,
+ * aggregation); a new objective is one value here, one row there and its
+ * aggregation function. */
 typedef enum objective_kind {
   OBJ_ENERGY_MEAN = 0,       /* 10 log10(sum w 10^(L/10) / sum w)          */
   OBJ_WORST,                 /* max L                                      */
   OBJ_MEAN,                  /* sum w L / sum w                            */
   OBJ_MEAN_STD,              /* mean + kappa std                           */
-  OBJ_ROBUST                 /* energy mean; at the staged confirmation the
+  OBJ_ROBUST,                /* energy mean; at the staged confirmation the
                                 mean of it over the tolerances design.tol_*
                                 (optim/stage.h)                            */
+  OBJ_KIND_COUNT
 } objective_kind;
 
 typedef enum integer_strategy {

@@ -31,6 +31,17 @@
 #include <math.h>
 #include <stdlib.h>
 
+const ring_flexure_form ring_flexures[RING_FLEXURE_COUNT] = {
+  [RING_MODAL] = {"modal", "modes with inertia"},
+  [RING_QUASI_STATIC] = {"quasi_static", "condensed on the contact loads"},
+  [RING_RIGID] = {"rigid", ""},
+};
+
+const char *ring_flexure_name(int f)
+{
+  return f >= 0 && f < RING_FLEXURE_COUNT ? ring_flexures[f].name : "?";
+}
+
 int ring_mode_count(const gs_params *p)
 {
   if (p->ring.flexure == RING_RIGID) return 1;

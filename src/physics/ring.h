@@ -62,6 +62,16 @@ typedef struct ring_modes {
   double omega_free[GS_MAX_MODES + 1]; /* free ring frequency, rad/s       */
 } ring_modes;
 
+/* The ring flexure forms, one row per ring_flexure (params.h), in enum
+ * order: the config name of ring.flexure and its meaning (the key's help
+ * lists them).  The physics of each form is in model.c / src/solve/qs_ring.c
+ * (the spread: params.h ges_form_kind). */
+typedef struct ring_flexure_form {
+  const char *name;  /* ring.flexure's spelling                            */
+  const char *help;  /* what the form is, a few words ("" when the name says it) */
+} ring_flexure_form;
+extern const ring_flexure_form ring_flexures[RING_FLEXURE_COUNT];
+
 /* The number K of ring modes the model uses (modes k = 2..K): 1 for a
  * rigid ring (ring.flexure = rigid, or ring.modes = 1), else ring.modes
  * raised to ceil(n/2) for the n = ges.arc_count beams, so that the
