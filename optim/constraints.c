@@ -112,8 +112,8 @@ gs_status opt_static_ges(void *ctx, const gs_params *p, double load, opt_static 
   st = qs_solve(&q, &r, err);
   if (st != GS_OK) return st;
   if (!r.converged)
-    return gs_error_set(err, GS_ESOLVER, "static constraint check: quasi-static equilibrium at "
-                        "%.6g N did not converge", load);
+    return GS_FAIL(err, GS_ESOLVER, "static constraint check: quasi-static equilibrium at "
+                   "%.6g N did not converge", load);
   /* largest groove closing: ring translation plus its largest flexure (an
    * upper bound of the radial sleeve displacement at any beam end) */
   const double closing = r.ges_deflection + r.flexure_max;

@@ -88,15 +88,15 @@ gs_status gp_fit(int n, int dim, const double *x, const double *y, double noise_
 {
   *out = NULL;
   if (n < 2 || dim < 1 || dim > GP_MAX_DIM || !(noise_floor >= 0.0))
-    return gs_error_set(err, GS_EINPUT, "gp: need n >= 2 points and 1..%d inputs (n %d, dim %d)",
-                        GP_MAX_DIM, n, dim);
+    return GS_FAIL(err, GS_EINPUT, "gp: need n >= 2 points and 1..%d inputs (n %d, dim %d)",
+                   GP_MAX_DIM, n, dim);
   for (int i = 0; i < n; i++)
     if (!isfinite(y[i]))
-      return gs_error_set(err, GS_EINPUT, "gp: output %d is not finite", i);
+      return GS_FAIL(err, GS_EINPUT, "gp: output %d is not finite", i);
   gs_status st = GS_OK;
   nlopt_opt opt = NULL;
   gp_model *g = gs_calloc(1, sizeof *g);
-  if (!g) return gs_error_set(err, GS_ENOMEM, "gp: out of memory");
+  if (!g) return GS_FAIL(err, GS_ENOMEM, "gp: out of memory");
   g->n = n;
   g->dim = dim;
   g->x = gs_malloc((size_t)n * (size_t)dim * sizeof *g->x);
@@ -105,7 +105,7 @@ gs_status gp_fit(int n, int dim, const double *x, const double *y, double noise_
   g->alpha = gs_malloc((size_t)n * sizeof *g->alpha);
   g->kv = gs_malloc((size_t)n * sizeof *g->kv);
   if (!g->x || !g->y || !g->L || !g->alpha || !g->kv) {
-    st = gs_error_set(err, GS_ENOMEM, "gp: out of memory");
+    st = GS_FAIL(err, GS_ENOMEM, "gp: out of memory");
     goto cleanup;
   }
   memcpy(g->x, x, (size_t)n * (size_t)dim * sizeof *g->x);
@@ -133,7 +133,7 @@ gs_status gp_fit(int n, int dim, const double *x, const double *y, double noise_
   hi[dim + 1] = log(GP_SN2_MAX);
   opt = nlopt_create(NLOPT_LN_BOBYQA, (unsigned)nth);
   if (!opt) {
-    st = gs_error_set(err, GS_ENOMEM, "gp: nlopt_create failed");
+    st = GS_FAIL(err, GS_ENOMEM, "gp: nlopt_create failed");
     goto cleanup;
   }
   nlopt_set_lower_bounds(opt, lo);
@@ -164,7 +164,7 @@ gs_status gp_fit(int n, int dim, const double *x, const double *y, double noise_
   }
   set_theta(g, best);
   if (factorise(g)) {
-    st = gs_error_set(err, GS_ESOLVER, "gp: the covariance matrix is not positive definite");
+    st = GS_FAIL(err, GS_ESOLVER, "gp: the covariance matrix is not positive definite");
     goto cleanup;
   }
 

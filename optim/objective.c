@@ -58,18 +58,18 @@ gs_status obj_aggregate(objective_kind kind, double kappa, int count, const doub
   double wsum = 0.0, lmax = -(double)INFINITY;
   for (int i = 0; i < count; i++) {
     if (!(w[i] >= 0.0) || !isfinite(w[i]))
-      return gs_error_set(err, GS_EINPUT, "objective: weight %d is %g (must be >= 0)", i, w[i]);
+      return GS_FAIL(err, GS_EINPUT, "objective: weight %d is %g (must be >= 0)", i, w[i]);
     if (w[i] == 0.0) continue;
     if (!isfinite(L[i]))
-      return gs_error_set(err, GS_EINPUT, "objective: level %d is not finite", i);
+      return GS_FAIL(err, GS_EINPUT, "objective: level %d is not finite", i);
     wsum += w[i];
     if (L[i] > lmax) lmax = L[i];
   }
   if (!(wsum > 0.0))
-    return gs_error_set(err, GS_EINPUT, "objective: no envelope point with a positive weight");
+    return GS_FAIL(err, GS_EINPUT, "objective: no envelope point with a positive weight");
 
   if ((int)kind < 0 || (int)kind >= OBJ_KIND_COUNT)
-    return gs_error_set(err, GS_EINTERNAL, "objective: unknown kind %d", (int)kind);
+    return GS_FAIL(err, GS_EINTERNAL, "objective: unknown kind %d", (int)kind);
   *out = obj_kinds[kind].aggregate(kappa, count, L, w, wsum, lmax);
   return GS_OK;
 }

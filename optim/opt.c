@@ -98,15 +98,15 @@ static gs_status parse_alg(const char *name, const char *what, nlopt_algorithm *
 {
   int a = (int)nlopt_algorithm_from_string(name);
   if (a < 0)
-    return gs_error_set(err, GS_EINPUT,
-                        "design.%s: unknown NLopt algorithm '%s' (e.g. LN_SBPLX, LN_COBYLA, "
-                        "LN_BOBYQA, LN_NELDERMEAD, GN_DIRECT_L, GN_CRS2_LM, GN_ISRES, G_MLSL_LDS)",
-                        what, name);
+    return GS_FAIL(err, GS_EINPUT,
+                   "design.%s: unknown NLopt algorithm '%s' (e.g. LN_SBPLX, LN_COBYLA, "
+                   "LN_BOBYQA, LN_NELDERMEAD, GN_DIRECT_L, GN_CRS2_LM, GN_ISRES, G_MLSL_LDS)",
+                   what, name);
   if (is_gradient_alg(name))
-    return gs_error_set(err, GS_EINPUT,
-                        "design.%s: '%s' needs gradients; the simulated level has none (use a "
-                        "derivative-free LN_* or GN_* algorithm)",
-                        what, name);
+    return GS_FAIL(err, GS_EINPUT,
+                   "design.%s: '%s' needs gradients; the simulated level has none (use a "
+                   "derivative-free LN_* or GN_* algorithm)",
+                   what, name);
   *out = (nlopt_algorithm)a;
   return GS_OK;
 }
@@ -122,10 +122,10 @@ static gs_status choose_algs(const design_params *d, nlopt_algorithm *alg,
   gs_status st = parse_alg(name, "algorithm", alg, err);
   if (st == GS_OK) st = parse_alg(local, "local_algorithm", local_alg, err);
   if (st == GS_OK && strncmp(local, "G", 1) == 0)
-    st = gs_error_set(err, GS_EINPUT,
-                      "design.local_algorithm: '%s' is not a local algorithm (an LN_* one, "
-                      "e.g. LN_BOBYQA or LN_SBPLX)",
-                      local);
+    st = GS_FAIL(err, GS_EINPUT,
+                 "design.local_algorithm: '%s' is not a local algorithm (an LN_* one, "
+                 "e.g. LN_BOBYQA or LN_SBPLX)",
+                 local);
   return st;
 }
 
@@ -143,7 +143,7 @@ gs_status opt_create(const opt_setup *s, opt_run **out, gs_error *err)
   gs_status st = GS_OK;
   *out = NULL;
   opt_run *o = gs_calloc(1, sizeof *o);
-  if (!o) return gs_error_set(err, GS_ENOMEM, "optimise: out of memory");
+  if (!o) return GS_FAIL(err, GS_ENOMEM, "optimise: out of memory");
   o->s = *s;
   o->base = *s->base;
   fidelity_apply(&o->base, &s->fid);
@@ -151,7 +151,7 @@ gs_status opt_create(const opt_setup *s, opt_run **out, gs_error *err)
   o->best = -1;
   const design_params *d = &o->base.design;
   if (!s->point_fn || !s->static_fn) {
-    st = gs_error_set(err, GS_EINTERNAL, "optimise: no point or static evaluator");
+    st = GS_FAIL(err, GS_EINTERNAL, "optimise: no point or static evaluator");
     goto cleanup;
   }
   st = design_space_init(&o->base, &o->space, err);
@@ -162,8 +162,8 @@ gs_status opt_create(const opt_setup *s, opt_run **out, gs_error *err)
   /* envelope */
   const envelope_params *env = &o->base.envelope;
   if (env->count < 0 || env->count > GS_MAX_ENVELOPE) {
-    st = gs_error_set(err, GS_EINPUT, "envelope: %d points (at most %d)", env->count,
-                      GS_MAX_ENVELOPE);
+    st = GS_FAIL(err, GS_EINPUT, "envelope: %d points (at most %d)", env->count,
+                 GS_MAX_ENVELOPE);
     goto cleanup;
   }
   if (env->count == 0) {
@@ -192,7 +192,7 @@ gs_status opt_create(const opt_setup *s, opt_run **out, gs_error *err)
     goto cleanup;
   }
   if (!(wsum > 0.0)) {
-    st = gs_error_set(err, GS_EINPUT, "envelope: no point with a positive weight");
+    st = GS_FAIL(err, GS_EINPUT, "envelope: no point with a positive weight");
     goto cleanup;
   }
   o->max_evals = d->max_evaluations > 0 ? d->max_evaluations : 200;
@@ -204,7 +204,7 @@ gs_status opt_create(const opt_setup *s, opt_run **out, gs_error *err)
   o->cap = 256;
   o->evals = gs_malloc((size_t)o->cap * sizeof *o->evals);
   if (!o->dp || !o->res || !o->sp || !o->evals) {
-    st = gs_error_set(err, GS_ENOMEM, "optimise: out of memory");
+    st = GS_FAIL(err, GS_ENOMEM, "optimise: out of memory");
     goto cleanup;
   }
   st = par_create(&o->base, s->point_fn, s->point_ctx, s->jobs, s->cancel, &o->par, err);
@@ -283,7 +283,7 @@ static int run_points(opt_run *o, int count, const opt_key *keys)
   if (ntodo == 0) return 1;
   par_result *tr = gs_malloc((size_t)ntodo * sizeof *tr);
   if (!tr) {
-    gs_error_set(&e, GS_ENOMEM, "optimise: out of memory");
+    GS_FAIL(&e, GS_ENOMEM, "optimise: out of memory");
     set_fatal(o, GS_ENOMEM, &e);
     return 0;
   }
@@ -305,8 +305,8 @@ static int run_points(opt_run *o, int count, const opt_key *keys)
       continue;
     }
     if (r->status != GS_OK && !is_result_failure(r->status)) {
-      gs_error_set(&e, r->status, "point %d (load %g N, speed %g rad/s): %s", i + 1,
-                   todo_items[j].load, todo_items[j].speed, r->msg);
+      GS_FAIL(&e, r->status, "point %d (load %g N, speed %g rad/s): %s", i + 1,
+              todo_items[j].load, todo_items[j].speed, r->msg);
       set_fatal(o, r->status, &e);
       complete = 0;
       continue;
@@ -368,9 +368,9 @@ static gs_status rigid_baseline(opt_run *o)
   }
   if (!any) {
     gs_error e;
-    gs_error_set(&e, GS_ESOLVER,
-                 "optimise: the rigid-support run failed at every envelope point, so the "
-                 "relative objective is undefined (see log.txt)");
+    GS_FAIL(&e, GS_ESOLVER,
+            "optimise: the rigid-support run failed at every envelope point, so the "
+            "relative objective is undefined (see log.txt)");
     set_fatal(o, GS_ESOLVER, &e);
     return GS_ESOLVER;
   }
@@ -413,6 +413,24 @@ static void report_progress(opt_run *o, const opt_eval_rec *last)
   o->s.progress(o->s.cb_ctx, &p);
 }
 
+/* The first words of the status of each opt_outcome, as opt_levels_objective
+ * and eval_design write them. */
+static const char *const outcome_words[] = {
+  [OPT_OUTCOME_OK] = "ok",
+  [OPT_OUTCOME_PARTIAL] = "partial:",
+  [OPT_OUTCOME_FAILED] = "failed:",
+  [OPT_OUTCOME_STATIC_FAILED] = "static failed:",
+  [OPT_OUTCOME_INFEASIBLE] = "infeasible:",
+};
+
+opt_outcome opt_outcome_of(const char *status)
+{
+  if (!strcmp(status, outcome_words[OPT_OUTCOME_OK])) return OPT_OUTCOME_OK;
+  for (int i = OPT_OUTCOME_PARTIAL; i <= OPT_OUTCOME_INFEASIBLE; i++)
+    if (!strncmp(status, outcome_words[i], strlen(outcome_words[i]))) return (opt_outcome)i;
+  return OPT_OUTCOME_FAILED;
+}
+
 /* The objective of levels level[i] (ok[i]: steady) at o's points, with the
  * rigid levels, weights and failure penalty of o (opt.h
  * opt_levels_objective); L: npts workspace.  GS_OK or obj_aggregate's
@@ -435,7 +453,8 @@ static gs_status objective_of_levels(const opt_run *o, const double *level, cons
     }
   }
   if (lmax == -(double)INFINITY) {
-    snprintf(status, status_len, "failed: no point steady (point %d: %.80s)", first_fail + 1,
+    snprintf(status, status_len, "%s no point steady (point %d: %.80s)",
+             outcome_words[OPT_OUTCOME_FAILED], first_fail + 1,
              why && first_fail >= 0 ? why[first_fail] : "");
     *f = OPT_PENALTY_DB + dp->failure_penalty;
     return GS_OK;
@@ -446,10 +465,10 @@ static gs_status objective_of_levels(const opt_run *o, const double *level, cons
   gs_status st = obj_aggregate(dp->objective, dp->kappa, o->npts, L, o->w, f, err);
   if (st != GS_OK) return st;
   if (nfail > 0)
-    snprintf(status, status_len, "partial: %d point(s) not steady (point %d: %.60s)", nfail,
-             first_fail + 1, why ? why[first_fail] : "");
+    snprintf(status, status_len, "%s %d point(s) not steady (point %d: %.60s)",
+             outcome_words[OPT_OUTCOME_PARTIAL], nfail, first_fail + 1, why ? why[first_fail] : "");
   else
-    snprintf(status, status_len, "ok");
+    snprintf(status, status_len, "%s", outcome_words[OPT_OUTCOME_OK]);
   return GS_OK;
 }
 
@@ -522,10 +541,10 @@ static double eval_design(opt_run *o, const opt_design *raw)
     return OPT_PENALTY_DB;
   }
   if (st != GS_OK) {
-    snprintf(status, sizeof status, "static failed: %.100s", e.msg);
+    snprintf(status, sizeof status, "%s %.100s", outcome_words[OPT_OUTCOME_STATIC_FAILED], e.msg);
     f = OPT_PENALTY_DB + o->base.design.failure_penalty;
   } else if (!con.feasible) {
-    int len = snprintf(status, sizeof status, "infeasible:");
+    int len = snprintf(status, sizeof status, "%s", outcome_words[OPT_OUTCOME_INFEASIBLE]);
     for (int i = 0; i < CON_COUNT && len < (int)sizeof status; i++)
       if (con.set[i] && (con.g[i] > 0.0 || (i == CON_SPAN && con.g[i] >= 0.0)))
         len += snprintf(status + len, sizeof status - (size_t)len, " %s", con_name(i));
@@ -551,7 +570,7 @@ static double eval_design(opt_run *o, const opt_design *raw)
     int cap = 2 * o->cap;
     opt_eval_rec *n = gs_realloc(o->evals, (size_t)cap * sizeof *n);
     if (!n) {
-      gs_error_set(&e, GS_ENOMEM, "optimise: out of memory");
+      GS_FAIL(&e, GS_ENOMEM, "optimise: out of memory");
       set_fatal(o, GS_ENOMEM, &e);
       return OPT_PENALTY_DB;
     }
@@ -639,7 +658,7 @@ static gs_status run_nlopt(opt_run *o, nlopt_algorithm alg, int dim, const int *
   nlopt_opt local = NULL;
   if (!opt) {
     gs_error e;
-    gs_error_set(&e, GS_ENOMEM, "optimise: nlopt_create failed");
+    GS_FAIL(&e, GS_ENOMEM, "optimise: nlopt_create failed");
     set_fatal(o, GS_ENOMEM, &e);
     return GS_ENOMEM;
   }
@@ -789,7 +808,7 @@ static void strategy_sweep(opt_run *o)
   mm.x = gs_calloc((size_t)mm.N * OPT_NVAR, sizeof *mm.x);
   if (!mm.solved || !mm.f || !mm.x) {
     gs_error e;
-    gs_error_set(&e, GS_ENOMEM, "optimise: out of memory");
+    GS_FAIL(&e, GS_ENOMEM, "optimise: out of memory");
     set_fatal(o, GS_ENOMEM, &e);
     goto cleanup;
   }
@@ -855,7 +874,7 @@ gs_status opt_begin(opt_run *o, gs_error *err)
   gs_status st = rigid_baseline(o);
   if (st != GS_OK && err) {
     if (o->stop == STOP_FATAL) *err = o->ferr;
-    else gs_error_set(err, GS_EINTR, "optimise: interrupted");
+    else GS_FAIL(err, GS_EINTR, "optimise: interrupted");
   }
   return st;
 }
@@ -907,9 +926,9 @@ gs_status opt_evaluate(opt_run *o, const opt_design *d, opt_eval_info *info, gs_
       return o->fatal != GS_OK ? o->fatal : GS_EINTERNAL;
     }
     if (o->stop == STOP_CANCEL || cancelled(o))
-      return gs_error_set(err, GS_EINTR, "optimise: interrupted");
-    return gs_error_set(err, GS_EINTERNAL, "optimise: %s before the design was evaluated",
-                        stop_text(o->stop));
+      return GS_FAIL(err, GS_EINTR, "optimise: interrupted");
+    return GS_FAIL(err, GS_EINTERNAL, "optimise: %s before the design was evaluated",
+                   stop_text(o->stop));
   }
   info->complete = 1;
   info->is_new = o->nevals > before;
@@ -918,6 +937,7 @@ gs_status opt_evaluate(opt_run *o, const opt_design *d, opt_eval_info *info, gs_
   info->feasible = r->e.feasible;
   info->con = r->e.con;
   snprintf(info->status, sizeof info->status, "%s", r->e.status);
+  info->outcome = opt_outcome_of(r->e.status);
   for (int i = 0; i < o->npts; i++) {
     info->level_dB[i] = r->lev[i];
     info->steady[i] = r->ok[i];
@@ -1016,7 +1036,7 @@ gs_status opt_solve(opt_run *o, opt_result *res, gs_error *err)
     if (err) *err = o->ferr;
     return o->fatal != GS_OK ? o->fatal : GS_EINTERNAL;
   }
-  if (o->stop == STOP_CANCEL) return gs_error_set(err, GS_EINTR, "optimise: interrupted");
+  if (o->stop == STOP_CANCEL) return GS_FAIL(err, GS_EINTR, "optimise: interrupted");
   return GS_OK;
 }
 
@@ -1107,7 +1127,7 @@ gs_status opt_json_write(json_t *j, const char *path, gs_error *err)
   json_decref(j);
   if (rc != 0 || fputc('\n', fileio_file(a)) == EOF) {
     fileio_abort(a);
-    return gs_error_set(err, GS_EIO, "%s: cannot write", path);
+    return GS_FAIL(err, GS_EIO, "%s: cannot write", path);
   }
   return fileio_commit(a, err);
 }
@@ -1249,11 +1269,11 @@ gs_status opt_json_amend(const char *path, const char *key, json_t *val, gs_erro
   json_t *j = json_load_file(path, 0, &je);
   if (!j) {
     json_decref(val);
-    return gs_error_set(err, GS_EIO, "%s: cannot read back: %s", path, je.text);
+    return GS_FAIL(err, GS_EIO, "%s: cannot read back: %s", path, je.text);
   }
   if (json_object_set_new(j, key, val) != 0) {
     json_decref(j);
-    return gs_error_set(err, GS_ENOMEM, "%s: out of memory", path);
+    return GS_FAIL(err, GS_ENOMEM, "%s: out of memory", path);
   }
   return opt_json_write(j, path, err);
 }
@@ -1316,7 +1336,7 @@ gs_status opt_write_best(const opt_run *o, const opt_result *res, const char *pa
     gs_status rst = rotor_chain_json(&q, 0, &rj, &re);
     if (rst == GS_ENOMEM) {
       json_decref(j);
-      return gs_error_set(err, GS_ENOMEM, "best.json: out of memory");
+      return GS_FAIL(err, GS_ENOMEM, "best.json: out of memory");
     }
     if (rst != GS_OK) rj = json_pack("{s:s}", "error", re.msg);
     json_object_set_new(j, "rotor", rj);

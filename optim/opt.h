@@ -175,12 +175,28 @@ gs_status opt_solve(opt_run *o, opt_result *res, gs_error *err);
  * do (key rounding, constraints, store, parallel points, aggregation) and
  * returns what was found.  The budget design.max_evaluations of the run's
  * config still applies (GS_EINTERNAL when it is used up). */
+/* How an evaluation ended; its status words (history.csv, the store) begin
+ * with the outcome's word: "ok", "partial: ...", "failed: ...", "static
+ * failed: ...", "infeasible: ...". */
+typedef enum opt_outcome {
+  OPT_OUTCOME_OK = 0,        /* every point steady                           */
+  OPT_OUTCOME_PARTIAL,       /* some points not steady (penalised)           */
+  OPT_OUTCOME_FAILED,        /* no point steady                              */
+  OPT_OUTCOME_STATIC_FAILED, /* the static constraint evaluation failed      */
+  OPT_OUTCOME_INFEASIBLE     /* a constraint violated: not simulated         */
+} opt_outcome;
+
+/* The outcome of status words (a store written by an earlier run keeps only
+ * the words); OPT_OUTCOME_FAILED for words of none of the forms. */
+opt_outcome opt_outcome_of(const char *status);
+
 typedef struct opt_eval_info {
   int complete;             /* 1 when the design has a result               */
   int is_new;               /* 1 when first evaluated by this call          */
   opt_design d;             /* the key's design                              */
   double objective;         /* dB, penalised where infeasible or failed     */
   int feasible;
+  opt_outcome outcome;      /* how it ended (the first word of status)       */
   char status[128];
   con_values con;
   double level_dB[GS_MAX_ENVELOPE]; /* per envelope point, NaN where failed */

@@ -67,11 +67,11 @@ gs_status par_create(const gs_params *base, par_point_fn fn, void *fn_ctx, int j
 {
   *out = NULL;
   par_ctx *c = gs_calloc(1, sizeof *c);
-  if (!c) return gs_error_set(err, GS_ENOMEM, "par: out of memory");
+  if (!c) return GS_FAIL(err, GS_ENOMEM, "par: out of memory");
   c->work = gs_malloc(GS_MAX_ENVELOPE * sizeof *c->work);
   if (!c->work) {
     gs_free(c);
-    return gs_error_set(err, GS_ENOMEM, "par: out of memory");
+    return GS_FAIL(err, GS_ENOMEM, "par: out of memory");
   }
   c->base = base;
   c->fn = fn;
@@ -119,7 +119,7 @@ static gs_status evaluate_mpi(par_ctx *c, int count, const par_item *items, par_
     m.index = next;
     m.item = items[next++];
     if (MPI_Send(&m, (int)sizeof m, MPI_BYTE, w, PAR_TAG_WORK, MPI_COMM_WORLD) != MPI_SUCCESS)
-      return gs_error_set(err, GS_EINTERNAL, "par: MPI_Send to rank %d failed", w);
+      return GS_FAIL(err, GS_EINTERNAL, "par: MPI_Send to rank %d failed", w);
     outstanding++;
   }
   while (outstanding > 0) {
@@ -127,11 +127,11 @@ static gs_status evaluate_mpi(par_ctx *c, int count, const par_item *items, par_
     MPI_Status st;
     if (MPI_Recv(&m, (int)sizeof m, MPI_BYTE, MPI_ANY_SOURCE, PAR_TAG_RESULT, MPI_COMM_WORLD,
                  &st) != MPI_SUCCESS)
-      return gs_error_set(err, GS_EINTERNAL, "par: MPI_Recv failed");
+      return GS_FAIL(err, GS_EINTERNAL, "par: MPI_Recv failed");
     outstanding--;
     if (m.index < 0 || m.index >= count)
-      return gs_error_set(err, GS_EINTERNAL, "par: rank %d answered for item %d of %d",
-                          st.MPI_SOURCE, m.index, count);
+      return GS_FAIL(err, GS_EINTERNAL, "par: rank %d answered for item %d of %d",
+                     st.MPI_SOURCE, m.index, count);
     res[m.index] = m.res;
     if (next < count && !cancelled(c)) {
       par_msg_work w;
@@ -140,7 +140,7 @@ static gs_status evaluate_mpi(par_ctx *c, int count, const par_item *items, par_
       w.item = items[next++];
       if (MPI_Send(&w, (int)sizeof w, MPI_BYTE, st.MPI_SOURCE, PAR_TAG_WORK, MPI_COMM_WORLD) !=
           MPI_SUCCESS)
-        return gs_error_set(err, GS_EINTERNAL, "par: MPI_Send to rank %d failed", st.MPI_SOURCE);
+        return GS_FAIL(err, GS_EINTERNAL, "par: MPI_Send to rank %d failed", st.MPI_SOURCE);
       outstanding++;
     }
   }
@@ -151,7 +151,7 @@ gs_status par_evaluate(par_ctx *c, int count, const par_item *items, par_result 
                        gs_error *err)
 {
   if (count < 0 || count > GS_MAX_ENVELOPE)
-    return gs_error_set(err, GS_EINTERNAL, "par: %d items (at most %d)", count, GS_MAX_ENVELOPE);
+    return GS_FAIL(err, GS_EINTERNAL, "par: %d items (at most %d)", count, GS_MAX_ENVELOPE);
   for (int i = 0; i < count; i++) {
     res[i].done = 0;
     res[i].status = GS_OK;
@@ -190,7 +190,7 @@ gs_status par_mpi_init(int *argc, char ***argv, int *rank, int *size, gs_error *
   int init = 0, provided = 0;
   MPI_Initialized(&init);
   if (!init && MPI_Init_thread(argc, argv, MPI_THREAD_FUNNELED, &provided) != MPI_SUCCESS)
-    return gs_error_set(err, GS_EINTERNAL, "MPI_Init failed");
+    return GS_FAIL(err, GS_EINTERNAL, "MPI_Init failed");
   MPI_Comm_rank(MPI_COMM_WORLD, rank);
   MPI_Comm_size(MPI_COMM_WORLD, size);
   return GS_OK;
@@ -209,14 +209,14 @@ gs_status par_mpi_worker(const gs_params *base, par_point_fn fn, void *fn_ctx,
 {
   (void)cancel; /* passed to the evaluator through fn_ctx (sim_options) */
   gs_params *p = gs_malloc(sizeof *p);
-  if (!p) return gs_error_set(err, GS_ENOMEM, "par: out of memory");
+  if (!p) return GS_FAIL(err, GS_ENOMEM, "par: out of memory");
   gs_status status = GS_OK;
   for (;;) {
     par_msg_work m;
     MPI_Status st;
     if (MPI_Recv(&m, (int)sizeof m, MPI_BYTE, 0, PAR_TAG_WORK, MPI_COMM_WORLD, &st) !=
         MPI_SUCCESS) {
-      status = gs_error_set(err, GS_EINTERNAL, "par: worker MPI_Recv failed");
+      status = GS_FAIL(err, GS_EINTERNAL, "par: worker MPI_Recv failed");
       break;
     }
     if (m.index < 0) break;
@@ -225,7 +225,7 @@ gs_status par_mpi_worker(const gs_params *base, par_point_fn fn, void *fn_ctx,
     r.index = m.index;
     eval_one(fn, fn_ctx, base, &m.item, p, &r.res);
     if (MPI_Send(&r, (int)sizeof r, MPI_BYTE, 0, PAR_TAG_RESULT, MPI_COMM_WORLD) != MPI_SUCCESS) {
-      status = gs_error_set(err, GS_EINTERNAL, "par: worker MPI_Send failed");
+      status = GS_FAIL(err, GS_EINTERNAL, "par: worker MPI_Send failed");
       break;
     }
   }

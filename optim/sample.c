@@ -33,7 +33,7 @@ gs_status sample_screen(const opt_space *s, int count, double *u, gs_error *err)
   rank_item *r = gs_malloc((size_t)count * sizeof *r);
   gs_status st = GS_OK;
   if (!q || !r) {
-    st = gs_error_set(err, GS_ENOMEM, "sample: out of memory");
+    st = GS_FAIL(err, GS_ENOMEM, "sample: out of memory");
     goto cleanup;
   }
   double x[OPT_NVAR];
@@ -67,14 +67,14 @@ gs_status sample_screen_sliced(const opt_space *s, int count_per_n, unsigned see
 {
   const int d = s->nfree, m = count_per_n, jn = design_free_index(s, OPT_N);
   if (jn < 0 || m < 1)
-    return gs_error_set(err, GS_EINPUT, "sample: sliced design needs n free and m >= 1");
+    return GS_FAIL(err, GS_EINPUT, "sample: sliced design needs n free and m >= 1");
   int N = (int)(s->hi[OPT_N] - s->lo[OPT_N]) + 1, T = N * m;
   gsl_rng *g = gsl_rng_alloc(gsl_rng_mt19937);
   int *perm = gs_malloc((size_t)(N > m ? N : m) * sizeof *perm);
   int *lev = gs_malloc((size_t)T * sizeof *lev);
   gs_status st = GS_OK;
   if (!g || !perm || !lev) {
-    st = gs_error_set(err, GS_ENOMEM, "sample: out of memory");
+    st = GS_FAIL(err, GS_ENOMEM, "sample: out of memory");
     goto cleanup;
   }
   gsl_rng_set(g, seed);
@@ -110,7 +110,7 @@ gs_status sample_normal3(int count, double *z, gs_error *err)
 {
   if (count < 1) return GS_OK;
   gsl_qrng *q = gsl_qrng_alloc(gsl_qrng_sobol, 3);
-  if (!q) return gs_error_set(err, GS_ENOMEM, "sample: out of memory");
+  if (!q) return GS_FAIL(err, GS_ENOMEM, "sample: out of memory");
   double x[3];
   gsl_qrng_get(q, x); /* (0, 0, 0): skipped (the inverse CDF is -inf there) */
   for (int i = 0; i < count; i++) {

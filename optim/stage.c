@@ -80,7 +80,10 @@ const gs_params *stage_confirm_params(const stage_run *r)
 
 opt_design stage_seed_design(void)
 {
-  opt_design d = {24, 0.4e-3, 1.2e-3, 2.5 * GS_PI / 180.0};
+  gs_params dflt;
+  cfg_defaults(&dflt);
+  opt_design d = {dflt.ges.arc_count, dflt.ges.beam_thickness, dflt.ges.groove_gap,
+                  dflt.ges.transition_angle};
   return d;
 }
 
@@ -123,16 +126,16 @@ gs_status stage_check_params(const gs_params *p, gs_error *err)
   gs_status st = opt_check_params(p, err);
   const design_params *d = &p->design;
   if (st == GS_OK && d->confirm_count > STAGE_MAX_CONFIRM)
-    st = gs_error_set(err, GS_EINPUT, "design.confirm_count: %d (at most %d)", d->confirm_count,
-                      STAGE_MAX_CONFIRM);
+    st = GS_FAIL(err, GS_EINPUT, "design.confirm_count: %d (at most %d)", d->confirm_count,
+                 STAGE_MAX_CONFIRM);
   opt_space sp;
   if (st == GS_OK && d->screen_grid && design_space_init(p, &sp, err) == GS_OK) {
     /* the full-factorial screening's size, as grid_levels counts it */
     double c = 1.0;
     for (int j = 0; j < sp.nfree; j++) c *= space_grid_levels(&sp, d, j);
     if (c > 100000.0)
-      st = gs_error_set(err, GS_EINPUT, "design.screen_sample grid: %.0f designs (at most "
-                        "100000)", c);
+      st = GS_FAIL(err, GS_EINPUT, "design.screen_sample grid: %.0f designs (at most "
+                   "100000)", c);
   }
   return st;
 }
@@ -142,14 +145,14 @@ gs_status stage_create(const stage_setup *s, stage_run **out, gs_error *err)
   *out = NULL;
   gs_status st = GS_OK;
   stage_run *r = gs_calloc(1, sizeof *r);
-  if (!r) return gs_error_set(err, GS_ENOMEM, "optimise: out of memory");
+  if (!r) return GS_FAIL(err, GS_ENOMEM, "optimise: out of memory");
   r->s = *s;
   r->base = gs_malloc(sizeof *r->base);
   r->tmp = gs_malloc(sizeof *r->tmp);
   r->cap = 128;
   r->h = gs_malloc((size_t)r->cap * sizeof *r->h);
   if (!r->base || !r->tmp || !r->h) {
-    st = gs_error_set(err, GS_ENOMEM, "optimise: out of memory");
+    st = GS_FAIL(err, GS_ENOMEM, "optimise: out of memory");
     goto cleanup;
   }
   *r->base = *s->base;
@@ -229,7 +232,7 @@ static gs_status evaluate(stage_run *r, int run, int stage, const char *role, co
   if (r->nh == r->cap) {
     int cap = 2 * r->cap;
     hist_rec *n = gs_realloc(r->h, (size_t)cap * sizeof *n);
-    if (!n) return gs_error_set(err, GS_ENOMEM, "optimise: out of memory");
+    if (!n) return GS_FAIL(err, GS_ENOMEM, "optimise: out of memory");
     r->h = n;
     r->cap = cap;
   }
@@ -324,7 +327,7 @@ static gs_status to_boundary(stage_run *r, int count, double *u, int *moved, gs_
   const int d = sp->nfree, jn = design_free_index(sp, OPT_N);
   *moved = 0;
   int *feas = gs_malloc((size_t)count * sizeof *feas);
-  if (!feas) return gs_error_set(err, GS_ENOMEM, "optimise: out of memory");
+  if (!feas) return GS_FAIL(err, GS_ENOMEM, "optimise: out of memory");
   gs_status st = GS_OK;
   for (int i = 0; i < count && st == GS_OK; i++) {
     opt_design dd = from_unit(sp, &u[i * d]);
@@ -384,8 +387,8 @@ static gs_status screen(stage_run *r, stage_report *rep, gs_error *err)
   if (grid) {
     long c = 1;
     for (int j = 0; j < sp->nfree; j++) c *= grid_levels(r, j);
-    if (c > 100000) return gs_error_set(err, GS_EINPUT, "design.screen_sample grid: %ld designs "
-                                        "(at most 100000)", c);
+    if (c > 100000) return GS_FAIL(err, GS_EINPUT, "design.screen_sample grid: %ld designs "
+                                   "(at most 100000)", c);
     count = (int)c;
   }
   /* every n the same number of samples: the budget rounded up to a
@@ -397,7 +400,7 @@ static gs_status screen(stage_run *r, stage_report *rep, gs_error *err)
   rep->budget = count;
   opt_set_budget(r->run[RUN_SCREEN], count);
   double *u = gs_malloc((size_t)count * (size_t)(sp->nfree > 0 ? sp->nfree : 1) * sizeof *u);
-  if (!u) return gs_error_set(err, GS_ENOMEM, "optimise: out of memory");
+  if (!u) return GS_FAIL(err, GS_ENOMEM, "optimise: out of memory");
   gs_status st = GS_OK;
   int moved = 0, i = 0;
   if (grid) grid_fill(r, count, u);
@@ -570,7 +573,7 @@ static gs_status fit(stage_run *r, gp_model **g, double **xo, double **yo, int *
   *xo = gs_malloc((size_t)(r->nh + 1) * (size_t)d * sizeof **xo);
   *yo = gs_malloc((size_t)(r->nh + 1) * sizeof **yo);
   *rec = gs_malloc((size_t)(r->nh + 1) * sizeof **rec);
-  if (!*xo || !*yo || !*rec) return gs_error_set(err, GS_ENOMEM, "optimise: out of memory");
+  if (!*xo || !*yo || !*rec) return GS_FAIL(err, GS_ENOMEM, "optimise: out of memory");
   *rows = gather(r, *xo, *yo, *rec);
   if (*rows < 3 || d < 1) return GS_OK;
   const gs_params *ps = opt_get_params(r->run[RUN_SCREEN]);
@@ -592,13 +595,13 @@ static gs_status fit_constraint(const stage_run *r, gp_model **gc, gs_error *err
   double *y = gs_malloc((size_t)(r->nh + 1) * sizeof *y);
   gs_status st = GS_OK;
   if (!x || !y) {
-    st = gs_error_set(err, GS_ENOMEM, "optimise: out of memory");
+    st = GS_FAIL(err, GS_ENOMEM, "optimise: out of memory");
     goto cleanup;
   }
   for (int i = 0; i < r->nh; i++) {
     const hist_rec *h = &r->h[i];
     if (h->run != RUN_SCREEN) continue;
-    if (strncmp(h->info.status, "static failed", 13) == 0) continue;
+    if (h->info.outcome == OPT_OUTCOME_STATIC_FAILED) continue;
     to_unit(&r->space, &h->info.d, &x[m * d]);
     y[m] = gmax(&h->info.con);
     bad += !h->info.feasible;
@@ -658,7 +661,7 @@ static gs_status search_box(const stage_run *r, const gp_model *g, const double 
   rank_ent *rk = gs_malloc((size_t)rows * sizeof *rk);
   int nr = 0;
   *fmin = HUGE_VAL;
-  if (!rk) return gs_error_set(err, GS_ENOMEM, "optimise: out of memory");
+  if (!rk) return GS_FAIL(err, GS_ENOMEM, "optimise: out of memory");
   for (int i = 0; i < rows; i++) {
     if (!simulated(&r->h[rec[i]].info)) continue;
     double mu, sd;
@@ -699,7 +702,7 @@ static gs_status search_max_ei(stage_run *r, const gp_model *g, const gp_model *
   ei_ctx c = {r, g, gc, fmin, 0};
   *f = 0.0;
   nlopt_opt opt = nlopt_create(NLOPT_GN_DIRECT_L, (unsigned)d);
-  if (!opt) return gs_error_set(err, GS_ENOMEM, "optimise: nlopt_create failed");
+  if (!opt) return GS_FAIL(err, GS_ENOMEM, "optimise: nlopt_create failed");
   nlopt_set_lower_bounds(opt, lo);
   nlopt_set_upper_bounds(opt, hi);
   nlopt_set_min_objective(opt, neg_ei, &c);
@@ -842,7 +845,7 @@ static gs_status pick_candidates(stage_run *r, stage_result *res, gs_error *err)
   if (st != GS_OK) goto cleanup;
   rk = gs_malloc((size_t)(rows + 1) * sizeof *rk);
   if (!rk) {
-    st = gs_error_set(err, GS_ENOMEM, "optimise: out of memory");
+    st = GS_FAIL(err, GS_ENOMEM, "optimise: out of memory");
     goto cleanup;
   }
   int nr = 0;
@@ -930,7 +933,7 @@ static gs_status confirm(stage_run *r, stage_result *res, stage_report *rep, gs_
   gs_status st = GS_OK;
   if (S > 0) {
     z = gs_malloc((size_t)S * 3 * sizeof *z);
-    if (!z) return gs_error_set(err, GS_ENOMEM, "optimise: out of memory");
+    if (!z) return GS_FAIL(err, GS_ENOMEM, "optimise: out of memory");
     st = sample_normal3(S, z, err);
   }
   rep->budget = res->ncand * (1 + S) + 1;
@@ -1238,7 +1241,7 @@ static gs_status write_base_best(const stage_run *r, const stage_result *res, co
 {
   const opt_run *cr = r->run[RUN_CONFIRM];
   opt_result *o = gs_calloc(1, sizeof *o);
-  if (!o) return gs_error_set(err, GS_ENOMEM, "optimise: out of memory");
+  if (!o) return GS_FAIL(err, GS_ENOMEM, "optimise: out of memory");
   o->found = res->found;
   o->best = res->best;
   o->objective = res->objective;
@@ -1278,7 +1281,7 @@ gs_status stage_form_set(const stage_run *r, stage_result *res, int f, const dou
                          const int *steady, const char *const *why, double stress_max,
                          int stress_ok, gs_error *err)
 {
-  if (f < 0 || f >= STAGE_FORMS) return gs_error_set(err, GS_EINTERNAL, "stage: form %d", f);
+  if (f < 0 || f >= STAGE_FORMS) return GS_FAIL(err, GS_EINTERNAL, "stage: form %d", f);
   stage_form *o = &res->form[f];
   gs_params dflt;
   cfg_defaults(&dflt);
@@ -1485,7 +1488,7 @@ gs_status stage_write_best(const stage_run *r, const stage_result *res, const ch
   /* the staged fields added to what opt_write_best wrote, read back */
   json_error_t je;
   json_t *j = json_load_file(path, 0, &je);
-  if (!j) return gs_error_set(err, GS_EIO, "%s: cannot read back: %s", path, je.text);
+  if (!j) return GS_FAIL(err, GS_EIO, "%s: cannot read back: %s", path, je.text);
   json_object_set_new(j, "objective_nominal_dB", opt_json_real(res->nominal));
   json_object_set_new(j, "fidelity", json_string(r->fid_text[RUN_CONFIRM]));
   json_object_set_new(j, "verdict", jverdict(res));

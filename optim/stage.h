@@ -277,7 +277,9 @@ int stage_form_own(const stage_run *r, stage_result *res, double stress_max, int
  * disagree and what they say). */
 void stage_forms_summary(stage_result *res);
 
-/* The seed's design (n 24, H 0.4 mm, H' 1.2 mm, alpha 2.5 deg). */
+/* The seed's design: the config schema's default design (ges.arc_count,
+ * ges.beam_thickness_mm, ges.groove_gap_mm, ges.transition_angle_deg: n 24,
+ * H 0.4 mm, H' 1.2 mm, alpha 2.5 deg). */
 opt_design stage_seed_design(void);
 
 #endif

@@ -33,24 +33,24 @@ static gs_status store_fail(const opt_store *s, sqlite3 *db, int rc, gs_error *e
   int prim = rc & 0xff;
   const char *msg = db ? sqlite3_errmsg(db) : sqlite3_errstr(rc);
   if (prim == SQLITE_BUSY || prim == SQLITE_LOCKED)
-    return gs_error_set(err, GS_ESTORE,
-                        "store %s: %s: locked by another process (waited %d ms); is another "
-                        "`gesopt optimise` using this run folder?",
-                        s->path, what, s->busy_ms);
+    return GS_FAIL(err, GS_ESTORE,
+                   "store %s: %s: locked by another process (waited %d ms); is another "
+                   "`gesopt optimise` using this run folder?",
+                   s->path, what, s->busy_ms);
   /* a damaged store is bad input (exit 2); opening writes nothing before
    * the file has passed the checks, so "unchanged" is true there, and only
    * there */
   if ((prim == SQLITE_NOTADB || prim == SQLITE_CORRUPT) && !s->opened)
-    return gs_error_set(err, GS_EINPUT,
-                        "store %s: %s: not a valid evaluation store (corrupt or not an SQLite "
-                        "file: %s); it was left unchanged - move it away or choose another --out",
-                        s->path, what, msg);
+    return GS_FAIL(err, GS_EINPUT,
+                   "store %s: %s: not a valid evaluation store (corrupt or not an SQLite "
+                   "file: %s); it was left unchanged - move it away or choose another --out",
+                   s->path, what, msg);
   if (prim == SQLITE_NOTADB || prim == SQLITE_CORRUPT)
-    return gs_error_set(err, GS_ESTORE,
-                        "store %s: %s: the store is damaged (%s); this run stopped, and its "
-                        "results were not written - move the store away and start afresh",
-                        s->path, what, msg);
-  return gs_error_set(err, GS_ESTORE, "store %s: %s: %s", s->path, what, msg);
+    return GS_FAIL(err, GS_ESTORE,
+                   "store %s: %s: the store is damaged (%s); this run stopped, and its "
+                   "results were not written - move the store away and start afresh",
+                   s->path, what, msg);
+  return GS_FAIL(err, GS_ESTORE, "store %s: %s: %s", s->path, what, msg);
 }
 
 static int exec_sql(sqlite3 *db, const char *sql)
@@ -153,11 +153,11 @@ static gs_status check_integrity(opt_store *s, gs_error *err)
   sqlite3_finalize(st);
   if (rc != SQLITE_DONE) return store_fail(s, s->db, rc, err, "checking its integrity");
   if (ok && rows == 1) return GS_OK;
-  return gs_error_set(err, GS_EINPUT,
-                      "store %s: damaged (SQLite's integrity check: %.200s%s); it was left "
-                      "unchanged and nothing in its folder was written - move it away or "
-                      "choose another --out",
-                      s->path, first, rows > 1 ? " ..." : "");
+  return GS_FAIL(err, GS_EINPUT,
+                 "store %s: damaged (SQLite's integrity check: %.200s%s); it was left "
+                 "unchanged and nothing in its folder was written - move it away or "
+                 "choose another --out",
+                 s->path, first, rows > 1 ? " ..." : "");
 }
 
 /* A new store's schema and meta rows, in one transaction (rolled back on
@@ -187,10 +187,10 @@ static gs_status check_existing(opt_store *s, const char *path, long long versio
                                 const char *config_json, gs_error *err)
 {
   if (version != STORE_SCHEMA_VERSION)
-    return gs_error_set(err, GS_EINPUT,
-                        "store %s: schema version %lld, this gesopt reads version %d; it "
-                        "was left unchanged - start a new run with another --out",
-                        path, version, STORE_SCHEMA_VERSION);
+    return GS_FAIL(err, GS_EINPUT,
+                   "store %s: schema version %lld, this gesopt reads version %d; it "
+                   "was left unchanged - start a new run with another --out",
+                   path, version, STORE_SCHEMA_VERSION);
   sqlite3_stmt *st = NULL;
   int rc = sqlite3_prepare_v2(s->db, "SELECT value FROM meta WHERE key='model_hash'", -1, &st, NULL);
   if (rc == SQLITE_OK) rc = sqlite3_step(st);
@@ -221,16 +221,16 @@ static gs_status check_existing(opt_store *s, const char *path, long long versio
   }
   sqlite3_finalize(cs);
   if (dflt[0])
-    return gs_error_set(err, GS_EINPUT,
-                        "store %s: was made with another model, the project's earlier "
-                        "default: the default model changed: %s; its results do not apply; it "
-                        "was left unchanged - start a new run with another --out",
-                        path, dflt);
-  return gs_error_set(err, GS_EINPUT,
-                      "store %s: was made with another model (model hash %s, this config "
-                      "has %s%s%s): its results do not apply; it was left unchanged - "
-                      "start a new run with another --out",
-                      path, found, s->hash, diff[0] ? "; changed: " : "", diff);
+    return GS_FAIL(err, GS_EINPUT,
+                   "store %s: was made with another model, the project's earlier "
+                   "default: the default model changed: %s; its results do not apply; it "
+                   "was left unchanged - start a new run with another --out",
+                   path, dflt);
+  return GS_FAIL(err, GS_EINPUT,
+                 "store %s: was made with another model (model hash %s, this config "
+                 "has %s%s%s): its results do not apply; it was left unchanged - "
+                 "start a new run with another --out",
+                 path, found, s->hash, diff[0] ? "; changed: " : "", diff);
 }
 
 /* One row of the runs table for this run (UTC start time, model hash,
@@ -283,12 +283,12 @@ static gs_status open_checked(opt_store *s, const char *path, int must_exist,
 {
   gs_status status;
   if (must_exist && access(path, F_OK) != 0)
-    return gs_error_set(err, GS_EINPUT, "store %s: not found: nothing to resume", path);
+    return GS_FAIL(err, GS_EINPUT, "store %s: not found: nothing to resume", path);
   if (!must_exist && access(path, F_OK) == 0)
-    return gs_error_set(err, GS_EINPUT,
-                        "store %s: already exists; pass --resume to continue that run or "
-                        "choose another --out",
-                        path);
+    return GS_FAIL(err, GS_EINPUT,
+                   "store %s: already exists; pass --resume to continue that run or "
+                   "choose another --out",
+                   path);
   int rc = sqlite3_open_v2(path, &s->db,
                            SQLITE_OPEN_READWRITE | (must_exist ? 0 : SQLITE_OPEN_CREATE), NULL);
   if (rc != SQLITE_OK) return store_fail(s, s->db, rc, err, "open");
@@ -306,8 +306,8 @@ static gs_status open_checked(opt_store *s, const char *path, int must_exist,
   if (rc != SQLITE_OK) return store_fail(s, s->db, rc, err, "reading the schema version");
   if (ntables == 0) {
     if (must_exist)
-      return gs_error_set(err, GS_EINPUT, "store %s: empty (no run recorded): nothing to resume",
-                          path);
+      return GS_FAIL(err, GS_EINPUT, "store %s: empty (no run recorded): nothing to resume",
+                     path);
     if ((status = create_schema(s, err)) != GS_OK) return status;
   } else {
     if ((status = check_existing(s, path, version, config_json, err)) != GS_OK) return status;
@@ -326,7 +326,7 @@ gs_status store_open(const char *path, int must_exist, unsigned long long model_
 {
   *out = NULL;
   opt_store *s = gs_calloc(1, sizeof *s);
-  if (!s) return gs_error_set(err, GS_ENOMEM, "store: out of memory");
+  if (!s) return GS_FAIL(err, GS_ENOMEM, "store: out of memory");
   snprintf(s->path, sizeof s->path, "%s", path);
   snprintf(s->hash, sizeof s->hash, "%016llx", model_hash);
   s->busy_ms = busy_ms;

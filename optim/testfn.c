@@ -73,7 +73,7 @@ gs_status testfn_static(void *ctx, const gs_params *p, double load, opt_static *
   const testfn_ctx *t = ctx;
   const ges_params *g = &p->ges;
   if (g->arc_count < 1 || g->beam_thickness <= 0.0)
-    return gs_error_set(err, GS_EINPUT, "test static: bad design");
+    return GS_FAIL(err, GS_EINPUT, "test static: bad design");
   double h = g->beam_thickness / 0.4e-3;
   s->k_radial = 1e7 * ((double)g->arc_count / 24.0) * h * h * h;
   s->deflection = load / s->k_radial;

@@ -42,8 +42,9 @@ static void print_summary(const stage_result *r, const char *dir)
   if (r->ties > 0)
     printf("  %d other candidate(s) within the scatter (%.2f dB) of the chosen one: not "
            "resolved\n", r->ties, r->scatter_dB);
-  printf("verdict at every envelope point (chosen design; seed's design n 24, H 0.4, H' 1.2, "
-         "alpha 2.5 as reference):\n");
+  printf("verdict at every envelope point (chosen design; seed's design n %d, H %g, H' %g, "
+         "alpha %g as reference):\n", r->seed.n, r->seed.H / GS_MM, r->seed.Hp / GS_MM,
+         r->seed.alpha * GS_DEG_PER_RAD);
   printf("  %8s %8s %9s %9s %9s  %s\n", "load N", "rpm", "GES dB", "rigid dB", "seed dB",
          "chosen design");
   for (int i = 0; i < r->npts; i++) {
