@@ -224,7 +224,7 @@ gs_status opt_evaluate(opt_run *o, const opt_design *d, opt_eval_info *info, gs_
  * *feasible 1 or 0 (0 also when the static model fails for it).  GS_OK, or
  * a fatal status of the static evaluator. */
 gs_status opt_check(opt_run *o, const opt_design *d, int *feasible, gs_error *err);
-/* best.json pieces shared by the optimisers (opt.c, stage.c): a real, or
+/* best.json pieces shared by the optimisers (opt_io.c, stage.c): a real, or
  * null when it is not finite; a design as its grid decimals (design.h:
  * read back by the config loader they give the very doubles the design
  * was evaluated at); j written to path atomically (fileio.h: an earlier

@@ -1,0 +1,89 @@
+/*
+ * opt_impl.h - what the files of the NLopt outer loop share (opt.c: the run
+ * and opt_solve; eval.c: the evaluation engine; nlopt_strategy.c: the sweep
+ * and global strategies; opt_io.c: history, best.json and the JSON
+ * helpers).  Not for use outside optim/opt*.c, eval.c, nlopt_strategy.c.
+ */
+#ifndef GS_OPT_IMPL_H
+#define GS_OPT_IMPL_H
+
+#include "optim/opt.h"
+#include "optim/par.h"
+
+#include <nlopt.h>
+
+typedef struct opt_eval_rec {
+  store_eval e;             /* what goes into the store                      */
+  opt_design d;             /* the key's design                              */
+  double lev[GS_MAX_ENVELOPE]; /* GES level per point, dB (NaN: failed)      */
+  int ok[GS_MAX_ENVELOPE];     /* 1: that point was steady                   */
+} opt_eval_rec;
+
+enum { STOP_NONE = 0, STOP_BUDGET, STOP_TIME, STOP_CANCEL, STOP_FATAL, STOP_CALLS };
+
+struct opt_run {
+  opt_setup s;
+  gs_params base;           /* private copy of the base config               */
+  opt_space space;
+  par_ctx *par;
+  nlopt_algorithm alg, local_alg;
+  int npts;
+  envelope_point pts[GS_MAX_ENVELOPE];
+  double w[GS_MAX_ENVELOPE];      /* weights used in the objective          */
+  double max_load;                /* N                                      */
+  double rigid_level[GS_MAX_ENVELOPE];
+  int rigid_steady[GS_MAX_ENVELOPE];
+  /* evaluations of this run, in order */
+  opt_eval_rec *evals;
+  int nevals, cap;
+  int best;                       /* index into evals, -1 none              */
+  double best_level[GS_MAX_ENVELOPE];
+  int best_steady[GS_MAX_ENVELOPE];
+  /* workspaces (allocated once) */
+  gs_params *dp;
+  par_item items[GS_MAX_ENVELOPE];
+  int todo[GS_MAX_ENVELOPE];
+  par_result *res;
+  store_point *sp;
+  double lev[GS_MAX_ENVELOPE];    /* absolute GES levels of the design      */
+  int ok[GS_MAX_ENVELOPE];
+  double L[GS_MAX_ENVELOPE];      /* levels that enter the objective        */
+  /* budgets and counters */
+  int max_evals;
+  int sim_designs;
+  double sim_time;                /* s, sum of point wall times / workers   */
+  long calls, max_calls;
+  int simulations, served;
+  int sub_start, sub_budget, sub_stop;
+  int stop;
+  gs_status fatal;
+  gs_error ferr;
+  double t0, sim_wall;
+  char phase[64];
+  nlopt_opt cur;
+};
+
+/* opt.c: a log line through o->s.log (nothing without one). */
+void opt_log(opt_run *o, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+/* opt.c: why the run stopped, in words (STOP_*). */
+const char *opt_stop_text(int stop);
+
+/* eval.c: the evaluation engine. */
+int opt_cancelled(const opt_run *o);
+/* The first fatal status and its error win; the run stops (STOP_FATAL). */
+void opt_set_fatal(opt_run *o, gs_status st, const gs_error *e);
+/* A status that is a property of the design or point (recorded as a failed
+ * result) rather than of the run. */
+int opt_is_result_failure(gs_status st);
+/* The rigid support's level at every envelope point (o->rigid_level). */
+gs_status opt_rigid_baseline(opt_run *o);
+/* The objective of design raw (quantised, looked up, constraints, then the
+ * points), dB, penalised where infeasible or failed; records it. */
+double opt_eval_design(opt_run *o, const opt_design *raw);
+
+/* nlopt_strategy.c: INT_SWEEP (one continuous problem per n) and
+ * INT_GLOBAL (n rounded in the objective). */
+void opt_strategy_sweep(opt_run *o);
+void opt_strategy_global(opt_run *o);
+
+#endif
