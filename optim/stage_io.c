@@ -1,0 +1,232 @@
+/*
+ * stage_io.c - the staged strategy's outputs: history.csv (every design of
+ * every stage with its stage, fidelity and role) and best.json (the base
+ * optimiser's plus the verdict, the seed's reference, the stages, the
+ * candidates and the model-form spread; see stage.h).
+ */
+#include "optim/stage_impl.h"
+#include "base/units.h"
+#include "base/alloc.h"
+
+#include "io/fileio.h"
+#include "optim/objective.h"
+
+#include <jansson.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* ---- outputs ------------------------------------------------------------ */
+
+static void csv_text(FILE *f, const char *s)
+{
+  fputs(",\"", f);
+  for (const char *c = s; *c; c++) {
+    if (*c == '"') fputc('"', f);
+    fputc(*c == '\n' ? ' ' : *c, f);
+  }
+  fputc('"', f);
+}
+
+gs_status stage_write_history(const stage_run *r, const char *path, gs_error *err)
+{
+  fileio_atomic *a = fileio_open(path, err);
+  if (!a) return err ? err->code : GS_EIO;
+  FILE *f = fileio_file(a);
+  const int critical = opt_history_critical(opt_get_params(r->run[RUN_SCREEN]));
+  opt_history_header(f, critical);
+  fputs(",stage,fidelity,role\n", f);
+  for (int k = 0; k < r->nh; k++) {
+    const hist_rec *h = &r->h[k];
+    const opt_eval_info *e = &h->info;
+    opt_history_row(f, k, &e->d, e->objective, &e->con, critical, e->feasible, e->status);
+    fprintf(f, ",%s", stage_names[h->stage]);
+    csv_text(f, r->fid_text[h->run]);
+    csv_text(f, h->role);
+    fputc('\n', f);
+  }
+  return fileio_commit(a, err);
+}
+
+/* The confirmation run's best.json (opt_write_best) of the staged result:
+ * the counts summed over the stages and the envelope points with the rigid
+ * support's levels. */
+static gs_status write_base_best(const stage_run *r, const stage_result *res, const char *path,
+                                 gs_error *err)
+{
+  const opt_run *cr = r->run[RUN_CONFIRM];
+  opt_result *o = gs_calloc(1, sizeof *o);
+  if (!o) return GS_FAIL(err, GS_ENOMEM, "optimise: out of memory");
+  o->found = res->found;
+  o->best = res->best;
+  o->objective = res->objective;
+  o->feasible = res->feasible;
+  o->con = res->con;
+  snprintf(o->status, sizeof o->status, "%s", res->status);
+  for (int k = 0; k < STAGE_COUNT; k++) {
+    o->evaluations += res->stage[k].designs;
+    o->simulated_designs += res->stage[k].simulated;
+    o->simulations += res->stage[k].simulations;
+    o->served += res->stage[k].served;
+  }
+  o->interrupted = res->interrupted;
+  snprintf(o->stop_reason, sizeof o->stop_reason, "%s",
+           res->out_of_time ? "staged: time budget (design.max_time_s) used up: stages ended early"
+                            : "staged: screening, search and confirmation finished");
+  o->point_count = res->npts;
+  for (int i = 0; i < res->npts; i++) {
+    o->point[i].load = res->point[i].load;
+    o->point[i].speed = res->point[i].speed;
+    o->point[i].weight = res->point[i].weight;
+    o->point[i].level_dB = res->point[i].level_dB;
+    o->point[i].steady = isfinite(res->point[i].level_dB);
+    o->point[i].rigid_level_dB = res->point[i].rigid_dB;
+    o->point[i].rigid_steady = isfinite(res->point[i].rigid_dB);
+  }
+  gs_status st = opt_write_best(cr, o, path, err);
+  gs_free(o);
+  return st;
+}
+
+/* best.json's "verdict": the chosen design against the rigid support and
+ * the seed's design, over the envelope and at each point. */
+
+static json_t *jforms(const stage_result *res)
+{
+  json_t *a = json_array();
+  for (int f = 0; f < STAGE_FORMS; f++) {
+    const stage_form *o = &res->form[f];
+    if (!o->done) continue;
+    json_t *q = json_object();
+    json_object_set_new(q, "ring_flexure", json_string(ring_flexure_name(o->flexure)));
+    json_object_set_new(q, "ges_coupling", json_string(ges_coupling_name(o->coupling)));
+    json_object_set_new(q, "default", json_boolean(o->project_default));
+    json_object_set_new(q, "config", json_boolean(o->own));
+    json_object_set_new(q, "objective_dB", opt_json_real(o->objective_dB));
+    json_object_set_new(q, "rigid_objective_dB", opt_json_real(o->rigid_objective_dB));
+    json_object_set_new(q, "difference_dB", opt_json_real(o->diff_dB));
+    json_t *v = json_object();
+    json_object_set_new(v, "kind", json_string(verdict_name(o->kind)));
+    json_object_set_new(v, "words", json_string(o->words));
+    json_object_set_new(q, "verdict", v);
+    json_object_set_new(q, "status", json_string(o->status));
+    json_object_set_new(q, "steady_points", json_integer(o->nsteady));
+    json_object_set_new(q, "beam_stress_static_MPa", opt_json_real(o->stress_max * 1e-6));
+    json_object_set_new(q, "stress_constraint_holds", json_boolean(o->stress_ok));
+    json_array_append_new(a, q);
+  }
+  return a;
+}
+
+static json_t *jverdict(const stage_result *res)
+{
+  json_t *v = json_object();
+  json_object_set_new(v, "kind", json_string(verdict_name(res->kind)));
+  json_object_set_new(v, "words", json_string(res->words));
+  json_object_set_new(v, "difference_dB", opt_json_real(res->diff_dB));
+  json_object_set_new(v, "scatter_dB", opt_json_real(res->scatter_dB));
+  json_object_set_new(v, "window_revolutions", opt_json_real(res->window));
+  json_object_set_new(v, "rigid_objective_dB", opt_json_real(res->rigid_objective));
+  json_object_set_new(v, "objective_dB", opt_json_real(res->verdict_objective));
+  json_object_set_new(v, "left_out_points", json_string(res->left_out_points));
+  json_object_set_new(v, "against_seed", json_string(res->seed_vs_best));
+  json_t *pv = json_array();
+  for (int i = 0; i < res->npts; i++) {
+    const stage_point_verdict *p = &res->point[i];
+    json_t *q = json_object();
+    json_object_set_new(q, "radial_load_N", json_real(p->load));
+    json_object_set_new(q, "speed_rpm", json_real(p->speed * 60.0 / (2.0 * GS_PI)));
+    json_object_set_new(q, "level_dB", opt_json_real(p->level_dB));
+    json_object_set_new(q, "rigid_level_dB", opt_json_real(p->rigid_dB));
+    json_object_set_new(q, "seed_level_dB", opt_json_real(p->seed_dB));
+    json_object_set_new(q, "difference_dB", opt_json_real(p->diff_dB));
+    json_object_set_new(q, "kind", json_string(verdict_name(p->kind)));
+    json_object_set_new(q, "words", json_string(p->words));
+    json_array_append_new(pv, q);
+  }
+  json_object_set_new(v, "points", pv);
+  return v;
+}
+
+/* best.json's "seed_reference": the seed's design and its verdict. */
+static json_t *jseed(const stage_result *res)
+{
+  json_t *sd = json_object();
+  json_object_set_new(sd, "design", opt_json_design(&res->seed));
+  json_object_set_new(sd, "feasible", json_boolean(res->seed_feasible));
+  json_object_set_new(sd, "status", json_string(res->seed_status));
+  json_object_set_new(sd, "objective_dB", opt_json_real(res->seed_objective));
+  json_object_set_new(sd, "kind", json_string(verdict_name(res->seed_kind)));
+  json_object_set_new(sd, "words", json_string(res->seed_words));
+  return sd;
+}
+
+/* best.json's "stages": budget, counts, time and note of each stage. */
+static json_t *jstages(const stage_result *res)
+{
+  json_t *sa = json_array();
+  for (int k = 0; k < STAGE_COUNT; k++) {
+    const stage_report *p = &res->stage[k];
+    json_t *q = json_object();
+    json_object_set_new(q, "stage", json_string(stage_names[k]));
+    json_object_set_new(q, "fidelity", json_string(p->fidelity));
+    json_object_set_new(q, "budget", json_integer(p->budget));
+    json_object_set_new(q, "designs", json_integer(p->designs));
+    json_object_set_new(q, "simulated_designs", json_integer(p->simulated));
+    json_object_set_new(q, "simulations_run", json_integer(p->simulations));
+    json_object_set_new(q, "served_from_store", json_integer(p->served));
+    json_object_set_new(q, "wall_s", opt_json_real(p->wall_s));
+    json_object_set_new(q, "note", json_string(p->note));
+    json_array_append_new(sa, q);
+  }
+  return sa;
+}
+
+/* best.json's "candidates": each confirmed candidate's levels, the chosen
+ * one marked. */
+static json_t *jcandidates(const stage_result *res)
+{
+  json_t *ca = json_array();
+  for (int k = 0; k < res->ncand; k++) {
+    const stage_candidate *c = &res->cand[k];
+    json_t *q = json_object();
+    json_object_set_new(q, "design", opt_json_design(&c->d));
+    json_object_set_new(q, "screening_dB", opt_json_real(c->observed));
+    json_object_set_new(q, "surrogate_dB", opt_json_real(c->search_mean));
+    json_object_set_new(q, "confirmed_dB", opt_json_real(c->confirmed));
+    json_object_set_new(q, "nominal_dB", opt_json_real(c->nominal));
+    json_object_set_new(q, "robust_sd_dB", opt_json_real(c->sd));
+    json_object_set_new(q, "tolerance_samples", json_integer(c->samples));
+    json_object_set_new(q, "infeasible_samples", json_integer(c->infeasible_samples));
+    json_object_set_new(q, "chosen", json_boolean(k == res->chosen));
+    json_array_append_new(ca, q);
+  }
+  return ca;
+}
+
+gs_status stage_write_best(const stage_run *r, const stage_result *res, const char *path,
+                           gs_error *err)
+{
+  gs_status st = write_base_best(r, res, path, err);
+  if (st != GS_OK) return st;
+  /* the staged fields added to what opt_write_best wrote, read back */
+  json_error_t je;
+  json_t *j = json_load_file(path, 0, &je);
+  if (!j) return GS_FAIL(err, GS_EIO, "%s: cannot read back: %s", path, je.text);
+  json_object_set_new(j, "objective_nominal_dB", opt_json_real(res->nominal));
+  json_object_set_new(j, "fidelity", json_string(r->fid_text[RUN_CONFIRM]));
+  json_object_set_new(j, "verdict", jverdict(res));
+  if (res->nforms > 0) {
+    json_object_set_new(j, "form_spread", jforms(res));
+    json_object_set_new(j, "form_spread_words", json_string(res->forms_words));
+  }
+  json_object_set_new(j, "seed_reference", jseed(res));
+  json_object_set_new(j, "stages", jstages(res));
+  json_object_set_new(j, "candidates", jcandidates(res));
+  json_object_set_new(j, "ties_within_scatter", json_integer(res->ties));
+  json_object_set_new(j, "coverage", json_string(res->coverage));
+  json_object_set_new(j, "unexplored_variables", json_integer(res->unexplored));
+  return opt_json_write(j, path, err);
+}
+
