@@ -64,6 +64,12 @@
  * construction.  model_rhs allocates nothing and does no I/O; it returns
  * 1 (recoverable) for non-finite states or results and for a roller that
  * left the bearing (|r - d_m/2| > D/2).
+ *
+ * Files: this one holds the physics (construction, the rollers, rings and
+ * cage, the quasi-static balances of src/solve/qs.c); the diagnostics
+ * probe is in model_probe.c, the energy in model_energy.c, the
+ * quasi-static ring's flexure solver in src/solve/qs_ring.c, the inside
+ * they share (and the warm-start contract) in model_impl.h.
  */
 #include "physics/model.h"
 #include "physics/geometry.h"
@@ -99,40 +105,6 @@ static int all_finite(const double *v, int n)
 }
 
 /* -- spatial slices ------------------------------------------------- */
-
-/* Sums over the slices of one tilted contact: slice approach
- * d_k = delta + tau x_k - c(x_k), q_k = f <d_k>^(10/9), f = K_l/N_s. */
-typedef struct slice_sums {
-  double Q;   /* sum q_k, N                                          */
-  double M;   /* sum q_k x_k, N m (dQ/dtau)                           */
-  double A;   /* sum dq_k/dd_k, N/m (dQ/ddelta)                       */
-  double B;   /* sum dq_k/dd_k x_k, N (dM/ddelta = dQ/dtau)            */
-  double C;   /* sum dq_k/dd_k x_k^2, N m (dM/dtau)                    */
-} slice_sums;
-
-/* The odd sums (M, B) are taken pairwise over mirrored slices
- * (x_{N-1-k} = -x_k exactly, contact_line_init), so an untilted, aligned
- * contact gives M = B = 0 exactly and the spatial model reduces to the
- * planar one.  q (NULL or N_s values) gets the slice loads. */
-static void slice_eval(const contact_line *c, double delta, double tau, slice_sums *o, double *q)
-{
-  /* The load, its approach derivative and the tilting moment come from the
-   * exact per-slice integral of the contact law (contact.h), the same law as
-   * the planar model, so a spatial roller at zero tilt carries exactly the
-   * planar load.  The tilt derivatives B = dQ/dtau = dM/ddelta and
-   * C = dM/dtau by central differences in tau (the law is C1 in tau; h x
-   * stays below 1e-5 of a typical approach). */
-  double A = 0.0, M = 0.0, Mp = 0.0, Mm = 0.0, dummy = 0.0;
-  const double Q = contact_line_load_tilt(c, delta, tau, &A, &M, q);
-  const double h = 1e-9;
-  const double Qp = contact_line_load_tilt(c, delta, tau + h, &dummy, &Mp, NULL);
-  const double Qm = contact_line_load_tilt(c, delta, tau - h, &dummy, &Mm, NULL);
-  o->Q = Q;
-  o->M = M;
-  o->A = A;
-  o->B = (Qp - Qm) / (2.0 * h);
-  o->C = (Mp - Mm) / (2.0 * h);
-}
 
 /* -- construction --------------------------------------------------- */
 
@@ -547,27 +519,6 @@ cleanup:
 }
 
 /* -- the force evaluation ------------------------------------------- */
-
-/* Hertz peak pressure of the most loaded slice and the film of a contact. */
-static void probe_contact(const model *m, model_probe *pr, double delta, double tau, double F,
-                          double Rx, double ubar)
-{
-  if (!(F > 0.0)) return;
-  double q[GS_MAX_SLICES];
-  if (m->sp) {
-    slice_sums ss;
-    slice_eval(&m->line, delta, tau, &ss, q);
-  } else {
-    (void)contact_line_load(&m->line, delta, NULL, q);
-  }
-  double qmax = 0.0;
-  for (int k = 0; k < m->line.slices; k++) qmax = fmax(qmax, q[k]);
-  double pmax = 0.0;
-  lube_hertz_line(qmax / m->line.width, Rx, m->line.Eprime, NULL, &pmax);
-  if (pmax > pr->p_max) pr->p_max = pmax;
-  const double h = lube_film_dh(&m->p.lube, ubar, Rx, m->line.Eprime, F / m->len);
-  if (h > 0.0 && (pr->film_min <= 0.0 || h < pr->film_min)) pr->film_min = h;
-}
 
 
 /* One race of a roller in the spatial model. */
@@ -1090,14 +1041,6 @@ typedef struct body_sums {
   double Mc;           /* torque on the cage, N m                  */
 } body_sums;
 
-/* The flexural mode states the ring functions read (ring.h packed layout,
- * stride 4): the integrated ones, or the quasi-static solution (rates 0)
- * left by the last qs_flexure. */
-static const double *mode_state(const model *m, const double *y)
-{
-  return m->qsr ? m->qs_ym : y + m->L.modes;
-}
-
 /* Elastic outer load Q (N) and its slope dQ/ddelta (N/m) of roller j at
  * the outer approach delta (the planar or tilted law of the rhs): the
  * contact law of the quasi-static ring's solver (qs_ring.h). */
@@ -1197,64 +1140,6 @@ void model_flexure_counters(const model *m, long *solves, long *iterations)
 {
   *solves = m->qs.solves;
   *iterations = m->qs.iters;
-}
-
-/* The probe's maxima and counters, reset before the roller loop. */
-static void probe_reset(const model *m, model_probe *pr)
-{
-  pr->q_max = 0.0;
-  pr->loaded = 0;
-  pr->p_max = 0.0;
-  pr->film_min = 0.0;
-  pr->pocket_force_max = 0.0;
-  pr->max_roller_tilt = 0.0;
-  pr->max_roller_skew = 0.0;
-  pr->max_roller_axial = 0.0;
-  pr->flange_force_max = 0.0;
-  pr->slice_roller = 0;
-  pr->slices = m->line.slices;
-}
-
-/* Roller j's loads, azimuth, angles and contacts into the probe; the
- * approach and tilt of the most loaded inner contact so far into
- * *del_top, *tilt_top. */
-static void probe_roller(const model *m, model_probe *pr, int j, const double *y,
-                         const roller_res *o, double *del_top, double *tilt_top)
-{
-  const model_layout *L = &m->L;
-  const int sr = m->stride;
-  pr->q_inner[j] = o->Fin;
-  pr->q_outer[j] = o->Fon;
-  double a = fmod(y[L->roller0 + sr * j + 2], 2.0 * GS_PI);
-  if (a < 0.0) a += 2.0 * GS_PI;
-  pr->roller_azimuth[j] = a;
-  if (o->Fin > pr->q_max || j == 0) {
-    pr->slice_roller = j;
-    *del_top = o->del_i;
-    *tilt_top = o->tilt_i;
-  }
-  if (o->Fin > pr->q_max) pr->q_max = o->Fin;
-  if (m->sp) {
-    pr->max_roller_tilt = fmax(pr->max_roller_tilt, fabs(y[L->roller0 + sr * j + 5]));
-    pr->max_roller_skew = fmax(pr->max_roller_skew, fabs(y[L->roller0 + sr * j + 7]));
-    pr->max_roller_axial = fmax(pr->max_roller_axial, fabs(y[L->roller0 + sr * j + 9]));
-    pr->flange_force_max = fmax(pr->flange_force_max, o->flange);
-  }
-  if (o->Fin > 0.0) pr->loaded++;
-  if (o->pocket > pr->pocket_force_max) pr->pocket_force_max = o->pocket;
-  probe_contact(m, pr, o->del_i, o->tilt_i, o->Fin, m->Rx_i, o->ubar_i);
-  probe_contact(m, pr, o->del_o, o->tilt_o, o->Fon, m->Rx_o, o->ubar_o);
-}
-
-/* Elastic slice loads of the most loaded roller's inner contact. */
-static void probe_slices(const model *m, model_probe *pr, double del_top, double tilt_top)
-{
-  if (m->sp) {
-    slice_sums ss;
-    slice_eval(&m->line, del_top, tilt_top, &ss, pr->q_slices);
-  } else {
-    (void)contact_line_load(&m->line, del_top, NULL, pr->q_slices);
-  }
 }
 
 /* Cage: land guidance relative to the outer ring (its reaction on the
@@ -1393,7 +1278,7 @@ int model_eval(model *m, double t, const double *y, double *yd, model_probe *pr)
   for (int i = 0; i < dimr; i++) fr[i] = 0.0;
   body_sums S = {0.0, 0.0, 0.0, 0.0, 0.0};
 
-  if (pr) probe_reset(m, pr);
+  if (pr) model_probe_reset(m, pr);
   const int sr = m->stride;
   double del_top = -INFINITY, tilt_top = 0.0; /* inner contact of the most loaded */
 
@@ -1411,10 +1296,10 @@ int model_eval(model *m, double t, const double *y, double *yd, model_probe *pr)
       fr[1] += o.fo[1];
       for (int q = 0; q < 2 * nm; q++) fr[2 + q] += m->qm[q];
     }
-    if (pr) probe_roller(m, pr, j, y, &o, &del_top, &tilt_top);
+    if (pr) model_probe_roller(m, pr, j, y, &o, &del_top, &tilt_top);
   }
 
-  if (pr) probe_slices(m, pr, del_top, tilt_top);
+  if (pr) model_probe_slices(m, pr, del_top, tilt_top);
 
   cage_rhs(m, &B, yd, &S);
   inner_rhs(m, t, &B, yd, &S);
@@ -1578,199 +1463,4 @@ void model_roller_tilt_balance(model *m, const double *y, int j, double g[2], do
     H[0][1] = H[1][0] = Frb;
     H[1][1] = Mbb;
   }
-}
-
-/* Sleeve displacement (u_r, u_t) at azimuth e from the GES ring state
- * (the quasi-static flexure: the last qs_flexure), as the coupling imposes
- * it on a beam end there (ges_coupling_end; u_r is the full radial
- * displacement in every coupling). */
-static void sleeve_displacement(const model *m, const double *y, double e, double *ur,
-                                double *ut)
-{
-  const model_layout *L = &m->L;
-  const double c = cos(e), s = sin(e);
-  const double oy = y[L->outer], oz = y[L->outer + 1];
-  double w = 0.0, v = 0.0;
-  if (m->nm > 0) ring_displacement_state(&m->ring, mode_state(m, y), e, &w, &v);
-  ges_coupling_end(m->coupling, oy * c + oz * s, -oy * s + oz * c, w, v, ur, ut);
-}
-
-void model_probe_state(model *m, double t, const double *y, model_probe *out)
-{
-  const model_layout *L = &m->L;
-  memset(out, 0, sizeof *out);
-  (void)model_eval(m, t, y, m->ydot_ws, out);
-  const double *yd = m->ydot_ws;
-  out->inner_acc[0] = yd[L->inner + 2];
-  out->inner_acc[1] = yd[L->inner + 3];
-  out->inner_pos[0] = y[L->inner];
-  out->inner_pos[1] = y[L->inner + 1];
-  out->cage_pos[0] = y[L->cage];
-  out->cage_pos[1] = y[L->cage + 1];
-  out->cage_speed = y[L->cage + 5];
-  if (m->ges) {
-    out->outer_acc[0] = yd[L->outer + 2];
-    out->outer_acc[1] = yd[L->outer + 3];
-    out->outer_pos[0] = y[L->outer];
-    out->outer_pos[1] = y[L->outer + 1];
-    out->ges_deflection = hypot(y[L->outer], y[L->outer + 1]);
-    double smax = 0.0, cmax = 0.0;
-    for (int p = 0; p < m->nbeam; p++) {
-      double ur, ut, ua, uta;
-      sleeve_displacement(m, y, m->beam_eps[p], &ur, &ut);
-      /* both ends of the beam meet the travel stop (model_eval) */
-      sleeve_displacement(m, y, m->beam_eps[p] + m->beam.phi, &ua, &uta);
-      cmax = fmax(cmax, fmax(ges_groove_closing(ur), ges_groove_closing(ua)));
-      if (ges_beam_stress_bound(&m->beam, ur, ut) <= smax) continue; /* cannot raise it */
-      const double sb = ges_beam_stress_max(&m->beam, ur, ut);
-      if (sb > smax) smax = sb;
-    }
-    out->beam_stress_max = smax;
-    out->groove_closing_max = cmax;
-    out->flexure_max =
-        m->nm > 0 ? ring_flexure_max_state(&m->ring, mode_state(m, y), m->flex_ns, m->flex_tab) : 0.0;
-  }
-}
-
-/* x^(19/9) / (19/9): the potential of the 10/9 law. */
-static double pot109(double x)
-{
-  if (!(x > 0.0)) return 0.0;
-  return x * x * exp(log(x) / 9.0) * (9.0 / 19.0);
-}
-
-/* Roller j's share of the energy: its kinetic energy (planar and, in the
- * spatial model, tilt, skew and axial), the gyroscopic stiffness and rib
- * potential of the spatial model, gravity, the two race contacts (the
- * same exact per-slice law as the forces) and the cage pocket.  Adds to
- * *T and *V in a fixed order (the order is part of the result). */
-static void energy_roller(model *m, const double *y, int j, double *T, double *V)
-{
-  const model_layout *L = &m->L;
-  const model_masses *ms = &m->mass;
-  const double *yr = y + L->roller0 + m->stride * j;
-  const double r = yr[0], rd = yr[1], th = yr[2], thd = yr[3], om = yr[4];
-  *T += 0.5 * ms->roller * (rd * rd + r * r * thd * thd) + 0.5 * ms->roller_inertia * om * om;
-  double ti = 0.0, to = 0.0, ps = 0.0, dsh = 0.0;
-  if (m->sp) {
-    const double Jd = ms->roller_inertia_diametral, be = yr[5], bed = yr[6];
-    const double psd = yr[8], xa = yr[9], xad = yr[10];
-    ps = yr[7];
-    const double kg = Jd * thd * thd - ms->roller_inertia * om * thd;
-    const double cl = cos(th) * m->cla + sin(th) * m->sla;
-    *T += 0.5 * Jd * (bed * bed + psd * psd) + 0.5 * ms->roller * xad * xad;
-    *V -= 0.5 * kg * (be * be + ps * ps);
-    ti = m->mis * cl - be;
-    to = be;
-    dsh = m->mis * cl * xa;
-    const double u = xa - m->hf * be;
-    for (int e = -1; e <= 1; e += 2)
-      for (int k = -1; k <= 1; k += 2)
-        *V += flange_potential(0.5 * m->Kf, flange_depth((double)e, u, (double)k * m->bf, ps, m->se2));
-  }
-  const double py = r * cos(th), pz = r * sin(th);
-  *V -= ms->roller * (m->g_y * py + m->g_z * pz);
-  const double di = m->R_ir + m->halfD - hypot(py - y[L->inner], pz - y[L->inner + 1]) + dsh;
-  double oy = 0.0, oz = 0.0, w = 0.0;
-  if (m->ges) {
-    oy = y[L->outer];
-    oz = y[L->outer + 1];
-    if (m->nm > 0) w = ring_radial_state(&m->ring, mode_state(m, y), th);
-  }
-  const double dout = hypot(py - oy, pz - oz) + m->halfD - m->R_or - w;
-  if (m->sp)
-    *V += contact_line_potential(&m->line, di, ti) + contact_line_potential(&m->line, dout, to);
-  else
-    *V += contact_line_potential(&m->line, di, 0.0) + contact_line_potential(&m->line, dout, 0.0);
-  /* pocket */
-  const double psi = y[L->cage + 4] + 2.0 * GS_PI * (double)j / (double)m->Z;
-  const double sj = -(py - y[L->cage]) * sin(psi) + (pz - y[L->cage + 1]) * cos(psi);
-  if (m->sp) {
-    const double hl = 0.5 * m->len, hc = 0.5 * m->p.cage.pocket_clearance;
-    *V += 0.5 * m->Kp * (pot109(fabs(sj + hl * ps) - hc) + pot109(fabs(sj - hl * ps) - hc));
-  } else {
-    *V += m->Kp * pot109(fabs(sj) - 0.5 * m->p.cage.pocket_clearance);
-  }
-}
-
-/* The outer ring on the GES: translation, the modes (kinetic energy and
- * ring bending), the beams (the coupling's energy term, ges_couplings[]
- * own_energy: their own quadratic form, or the assembled ring matrix) and
- * the travel stops at both ends of every beam.  Adds to *T and *V in a
- * fixed order. */
-static void energy_outer(model *m, const double *y, double *T, double *V)
-{
-  const model_layout *L = &m->L;
-  const model_masses *ms = &m->mass;
-  const double *yo = y + L->outer;
-  const double oy = yo[0], oz = yo[1];
-  const int own = ges_couplings[m->coupling].own_energy;
-  *T += 0.5 * ms->outer * (yo[2] * yo[2] + yo[3] * yo[3]);
-  *V -= ms->outer * (m->g_y * oy + m->g_z * oz);
-  const double *mst = m->nm > 0 ? mode_state(m, y) : NULL;
-  for (int q = 0; q < m->nm; q++) {
-    const double *ym = mst + 4 * q;
-    const int k = q + 2;
-    *T += 0.5 * ms->modal[k] * (ym[2] * ym[2] + ym[3] * ym[3]);
-    if (own)
-      *V += 0.5 * m->ring.Kk[k] * (ym[0] * ym[0] + ym[1] * ym[1]);
-  }
-  if (!own) {
-    /* ring and beams: (1/2) x^T K x of the assembled ring matrix (its
-     * blocks mix the full and the radial beam matrix) */
-    double *x = m->fr; /* scratch: the ring coordinates */
-    x[0] = oy;
-    x[1] = oz;
-    for (int q = 0; q < m->nm; q++) {
-      x[2 + 2 * q] = mst[4 * q];
-      x[3 + 2 * q] = mst[4 * q + 1];
-    }
-    for (int e = 0; e < m->nkc; e++) *V += 0.5 * m->kc[e].k * x[m->kc[e].i] * x[m->kc[e].j];
-  }
-  const double Hp = m->p.ges.groove_gap, ks = m->p.ges.stop_stiffness;
-  for (int p = 0; p < m->nbeam; p++) {
-    double ur, ut;
-    sleeve_displacement(m, y, m->beam_eps[p], &ur, &ut);
-    const double (*K)[2] = m->beam.K_rt;
-    if (own)
-      *V += 0.5 * (K[0][0] * ur * ur + 2.0 * K[0][1] * ur * ut + K[1][1] * ut * ut);
-    for (int e = 0; e < 2; e++) {
-      double u = ur, dummy;
-      if (e == 1) sleeve_displacement(m, y, m->beam_eps[p] + m->beam.phi, &u, &dummy);
-      const double over = ges_groove_closing(u) - Hp;
-      if (over > 0.0) *V += 0.5 * ks * over * over;
-    }
-  }
-}
-
-void model_energy(model *m, const double *y, double *kinetic, double *potential)
-{
-  const model_layout *L = &m->L;
-  const model_masses *ms = &m->mass;
-  double T = 0.0, V = 0.0;
-  if (m->qsr) {
-    /* the flexure that goes with y (a failure leaves the last one) */
-    border B;
-    (void)model_fill_border_flexure(m, y, &B);
-  }
-  for (int j = 0; j < m->Z; j++) energy_roller(m, y, j, &T, &V);
-  const double *yc = y + L->cage;
-  T += 0.5 * ms->cage * (yc[2] * yc[2] + yc[3] * yc[3]) + 0.5 * ms->cage_inertia * yc[5] * yc[5];
-  V -= ms->cage * (m->g_y * yc[0] + m->g_z * yc[1]);
-  const double *yi = y + L->inner;
-  T += 0.5 * ms->inner * (yi[2] * yi[2] + yi[3] * yi[3]);
-  V -= (m->load_scale * m->Fr_y + ms->inner * m->g_y) * yi[0] +
-       (m->load_scale * m->Fr_z + ms->inner * m->g_z) * yi[1];
-  double oy = 0.0, oz = 0.0;
-  if (m->ges) {
-    oy = y[L->outer];
-    oz = y[L->outer + 1];
-    energy_outer(m, y, &T, &V);
-  }
-  /* land contact */
-  const double cg = 0.5 * m->p.cage.guide_clearance;
-  const double d = hypot(yc[0] - oy, yc[1] - oz) - cg;
-  if (d > 0.0) V += 0.5 * m->p.cage.land_contact_stiffness * d * d;
-  *kinetic = T;
-  *potential = V;
 }

@@ -1,15 +1,27 @@
 /*
  * model_impl.h - the inside of a model, shared by the right-hand side
- * (src/physics/model.c) and its finite-difference Jacobian
+ * (src/physics/model.c), its probe (model_probe.c), its energy
+ * (model_energy.c) and its finite-difference Jacobian
  * (src/solve/model_jac.c).  Nothing else includes it.
  *
  * The invariant: model_create() fills every field once from the validated
  * parameters, and after that only the workspace block at the end changes
  * (ring coordinates and forces, the cos/sin k theta and modal-load scratch
  * of one roller, the scratch derivative vectors, the last inner ring
- * force).  An evaluation therefore depends on (t, y), the flags and the
- * load scale alone, never on an earlier evaluation; but two threads must
- * not evaluate one model at the same time (each simulation builds its own).
+ * force) and, on the quasi-static ring (ring.flexure = quasi_static), the
+ * flexure solver's state (qs: src/solve/qs_ring.h).  Under every other
+ * form an evaluation depends on (t, y), the flags and the load scale
+ * alone.  The quasi-static ring's evaluation does depend on the earlier
+ * ones: its flexure solve starts from the tangent prediction of the last
+ * solution, keeps a Cholesky factor across solves and stops at an update
+ * below QSR_TOL, so the flexure it returns for a given y is the solution
+ * to within that tolerance, and the bits of it (and of the derivatives)
+ * depend on which states were evaluated before.  A run is still
+ * reproducible to the bit (the same sequence of evaluations gives the same
+ * bits), but the same state evaluated in another order (a Jacobian column,
+ * a probe, a second simulation on the same model) can differ in the last
+ * digits.  Two threads must not evaluate one model at the same time (each
+ * simulation builds its own).
  *
  * The roller evaluation model_roller_eval() is the seam both files use: a
  * roller's derivatives depend on its own state and on the border states
@@ -167,5 +179,66 @@ int model_roller_eval(model *m, int j, const double *yr, const border *B, roller
  * report values.  Returns 0, or 1 for a non-finite state/result or a
  * roller outside the bearing. */
 int model_eval(model *m, double t, const double *y, double *yd, model_probe *pr);
+
+/* -- shared by model.c, model_probe.c and model_energy.c -------------- */
+
+/* Sums over the slices of one tilted contact: slice approach
+ * d_k = delta + tau x_k - c(x_k), q_k = f <d_k>^(10/9), f = K_l/N_s. */
+typedef struct slice_sums {
+  double Q;   /* sum q_k, N                                          */
+  double M;   /* sum q_k x_k, N m (dQ/dtau)                           */
+  double A;   /* sum dq_k/dd_k, N/m (dQ/ddelta)                       */
+  double B;   /* sum dq_k/dd_k x_k, N (dM/ddelta = dQ/dtau)            */
+  double C;   /* sum dq_k/dd_k x_k^2, N m (dM/dtau)                    */
+} slice_sums;
+
+/* The odd sums (M, B) are taken pairwise over mirrored slices
+ * (x_{N-1-k} = -x_k exactly, contact_line_init), so an untilted, aligned
+ * contact gives M = B = 0 exactly and the spatial model reduces to the
+ * planar one.  q (NULL or N_s values) gets the slice loads. */
+static inline void slice_eval(const contact_line *c, double delta, double tau, slice_sums *o, double *q)
+{
+  /* The load, its approach derivative and the tilting moment come from the
+   * exact per-slice integral of the contact law (contact.h), the same law as
+   * the planar model, so a spatial roller at zero tilt carries exactly the
+   * planar load.  The tilt derivatives B = dQ/dtau = dM/ddelta and
+   * C = dM/dtau by central differences in tau (the law is C1 in tau; h x
+   * stays below 1e-5 of a typical approach). */
+  double A = 0.0, M = 0.0, Mp = 0.0, Mm = 0.0, dummy = 0.0;
+  const double Q = contact_line_load_tilt(c, delta, tau, &A, &M, q);
+  const double h = 1e-9;
+  const double Qp = contact_line_load_tilt(c, delta, tau + h, &dummy, &Mp, NULL);
+  const double Qm = contact_line_load_tilt(c, delta, tau - h, &dummy, &Mm, NULL);
+  o->Q = Q;
+  o->M = M;
+  o->A = A;
+  o->B = (Qp - Qm) / (2.0 * h);
+  o->C = (Mp - Mm) / (2.0 * h);
+}
+
+/* The flexural mode states the ring functions read (ring.h packed layout,
+ * stride 4): the integrated ones, or the quasi-static solution (rates 0)
+ * left by the last qs_flexure. */
+static inline const double *mode_state(const model *m, const double *y)
+{
+  return m->qsr ? m->qs_ym : y + m->L.modes;
+}
+
+/* The probe (model_probe.c), filled by model_eval when its pr is not NULL:
+ * the maxima and counters reset before the roller loop; roller j's loads,
+ * azimuth, angles and contacts (the approach and tilt of the most loaded
+ * inner contact so far into *del_top, *tilt_top); the elastic slice loads
+ * of the most loaded roller's inner contact. */
+void model_probe_reset(const model *m, model_probe *pr);
+void model_probe_roller(const model *m, model_probe *pr, int j, const double *y,
+                        const roller_res *o, double *del_top, double *tilt_top);
+void model_probe_slices(const model *m, model_probe *pr, double del_top, double tilt_top);
+
+/* Sleeve displacement (u_r, u_t) at azimuth e from the GES ring state
+ * (the quasi-static flexure: the last qs_flexure), as the coupling imposes
+ * it on a beam end there (ges_coupling_end; u_r is the full radial
+ * displacement in every coupling); model_probe.c, used by the energy. */
+void model_sleeve_displacement(const model *m, const double *y, double e, double *ur,
+                               double *ut);
 
 #endif
