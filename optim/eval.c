@@ -308,6 +308,62 @@ static double eval_points(opt_run *o, const opt_design *d, const opt_key *k, cha
   return f;
 }
 
+/* Append the evaluation of d (key k; objective f, constraints con,
+ * feasible, status, begun at monotonic t0) to o->evals, put it into the
+ * store and update the best design.  Returns its record, or NULL after a
+ * fatal error (memory, store) with what opt_eval_design returns then in
+ * *ret. */
+static opt_eval_rec *record_eval(opt_run *o, const opt_design *d, const opt_key *k, double f,
+                                 const con_values *con, int feasible, const char *status,
+                                 double t0, double *ret)
+{
+  gs_error e;
+  gs_error_clear(&e);
+  if (o->nevals == o->cap) {
+    int cap = 2 * o->cap;
+    opt_eval_rec *n = gs_realloc(o->evals, (size_t)cap * sizeof *n);
+    if (!n) {
+      GS_FAIL(&e, GS_ENOMEM, "optimise: out of memory");
+      opt_set_fatal(o, GS_ENOMEM, &e);
+      *ret = OPT_PENALTY_DB;
+      return NULL;
+    }
+    o->evals = n;
+    o->cap = cap;
+  }
+  opt_eval_rec *rec = &o->evals[o->nevals];
+  memset(rec, 0, sizeof *rec);
+  rec->d = *d;
+  rec->e.index = o->nevals;
+  rec->e.key = *k;
+  rec->e.objective = f;
+  rec->e.con = *con;
+  rec->e.feasible = feasible;
+  snprintf(rec->e.status, sizeof rec->e.status, "%s", status);
+  rec->e.wall_s = gs_monotonic_s() - t0;
+  for (int i = 0; i < o->npts; i++) {
+    rec->lev[i] = feasible ? o->lev[i] : (double)NAN;
+    rec->ok[i] = feasible ? o->ok[i] : 0;
+  }
+  o->nevals++;
+  if (o->s.store) {
+    gs_status st = store_put_eval(o->s.store, &rec->e, &e);
+    if (st != GS_OK) {
+      opt_set_fatal(o, st, &e);
+      *ret = f;
+      return NULL;
+    }
+  }
+  if (o->best < 0 || f < o->evals[o->best].e.objective) {
+    o->best = o->nevals - 1;
+    for (int i = 0; i < o->npts; i++) {
+      o->best_level[i] = feasible ? o->lev[i] : (double)NAN;
+      o->best_steady[i] = feasible ? o->ok[i] : 0;
+    }
+  }
+  return rec;
+}
+
 /* The objective of one design (raw: not yet quantised). */
 double opt_eval_design(opt_run *o, const opt_design *raw)
 {
@@ -362,48 +418,10 @@ double opt_eval_design(opt_run *o, const opt_design *raw)
   }
   if (!isfinite(f)) f = OPT_PENALTY_DB + o->base.design.failure_penalty;
 
-  if (o->nevals == o->cap) {
-    int cap = 2 * o->cap;
-    opt_eval_rec *n = gs_realloc(o->evals, (size_t)cap * sizeof *n);
-    if (!n) {
-      GS_FAIL(&e, GS_ENOMEM, "optimise: out of memory");
-      opt_set_fatal(o, GS_ENOMEM, &e);
-      return OPT_PENALTY_DB;
-    }
-    o->evals = n;
-    o->cap = cap;
-  }
-  opt_eval_rec *rec = &o->evals[o->nevals];
-  memset(rec, 0, sizeof *rec);
-  rec->d = d;
-  rec->e.index = o->nevals;
-  rec->e.key = k;
-  rec->e.objective = f;
-  rec->e.con = con;
-  rec->e.feasible = feasible;
-  snprintf(rec->e.status, sizeof rec->e.status, "%s", status);
-  rec->e.wall_s = gs_monotonic_s() - t0;
-  for (int i = 0; i < o->npts; i++) {
-    rec->lev[i] = feasible ? o->lev[i] : (double)NAN;
-    rec->ok[i] = feasible ? o->ok[i] : 0;
-  }
-  o->nevals++;
-  if (o->s.store) {
-    st = store_put_eval(o->s.store, &rec->e, &e);
-    if (st != GS_OK) {
-      opt_set_fatal(o, st, &e);
-      return f;
-    }
-  }
-  if (o->best < 0 || f < o->evals[o->best].e.objective) {
-    o->best = o->nevals - 1;
-    for (int i = 0; i < o->npts; i++) {
-      o->best_level[i] = feasible ? o->lev[i] : (double)NAN;
-      o->best_steady[i] = feasible ? o->ok[i] : 0;
-    }
-  }
+  opt_eval_rec *rec = record_eval(o, &d, &k, f, &con, feasible, status, t0, &f);
+  if (!rec) return f;
   opt_log(o, "eval %d [%s] n=%d H=%.4f mm H'=%.4f mm alpha=%.4f deg: %.6f dB (%s)", rec->e.index,
-        o->phase, d.n, d.H * 1e3, d.Hp * 1e3, d.alpha * 180.0 / GS_PI, f, status);
+          o->phase, d.n, d.H * 1e3, d.Hp * 1e3, d.alpha * 180.0 / GS_PI, f, status);
   report_progress(o, rec);
   if (opt_cancelled(o) && o->stop == STOP_NONE) o->stop = STOP_CANCEL;
   return f;

@@ -803,6 +803,46 @@ static gs_status search(stage_run *r, stage_report *rep, gs_error *err)
   return st;
 }
 
+/* The best observed screening design among the res->ncand candidates (of
+ * at most k): it takes a free slot, else the last one, unless it is there
+ * already or the confirmation's constraints refuse it; its search mean from
+ * g when there is one.  GS_OK or opt_check's fatal status. */
+static gs_status add_best_observed(stage_run *r, stage_result *res, int k, const gp_model *g,
+                                   gs_error *err)
+{
+  int ib = -1;
+  for (int i = 0; i < r->nh; i++)
+    if (r->h[i].run == RUN_SCREEN && simulated(&r->h[i].info) &&
+        (ib < 0 || r->h[i].info.objective < r->h[ib].info.objective))
+      ib = i;
+  if (ib >= 0) {
+    opt_key kb = design_key(&r->h[ib].info.d);
+    int present = 0;
+    for (int j = 0; j < res->ncand; j++) {
+      opt_key kc = design_key(&res->cand[j].d);
+      present |= design_key_equal(&kb, &kc);
+    }
+    int ok = 0;
+    gs_status st = GS_OK;
+    if (!present) st = opt_check(r->run[RUN_CONFIRM], &r->h[ib].info.d, &ok, err);
+    if (st != GS_OK) return st;
+    if (!present && ok) {
+      int j = res->ncand < k ? res->ncand++ : res->ncand - 1;
+      stage_candidate *c = &res->cand[j];
+      memset(c, 0, sizeof *c);
+      c->d = r->h[ib].info.d;
+      c->observed = r->h[ib].info.objective;
+      c->search_mean = c->observed;
+      if (g) {
+        double u[OPT_NVAR], sd;
+        to_unit(&r->space, &c->d, u);
+        gp_predict(g, u, &c->search_mean, &sd);
+      }
+    }
+  }
+  return GS_OK;
+}
+
 /* ---- stage 3: confirmation --------------------------------------------- */
 
 static gs_status pick_candidates(stage_run *r, stage_result *res, gs_error *err)
@@ -862,35 +902,7 @@ static gs_status pick_candidates(stage_run *r, stage_result *res, gs_error *err)
     }
   /* the best observed design is always confirmed (it may be a lucky noise
    * draw, but the confirmation says so) */
-  int ib = -1;
-  for (int i = 0; i < r->nh; i++)
-    if (r->h[i].run == RUN_SCREEN && simulated(&r->h[i].info) &&
-        (ib < 0 || r->h[i].info.objective < r->h[ib].info.objective))
-      ib = i;
-  if (ib >= 0) {
-    opt_key kb = design_key(&r->h[ib].info.d);
-    int present = 0;
-    for (int j = 0; j < res->ncand; j++) {
-      opt_key kc = design_key(&res->cand[j].d);
-      present |= design_key_equal(&kb, &kc);
-    }
-    int ok = 0;
-    if (!present) st = opt_check(r->run[RUN_CONFIRM], &r->h[ib].info.d, &ok, err);
-    if (st != GS_OK) goto cleanup;
-    if (!present && ok) {
-      int j = res->ncand < k ? res->ncand++ : res->ncand - 1;
-      stage_candidate *c = &res->cand[j];
-      memset(c, 0, sizeof *c);
-      c->d = r->h[ib].info.d;
-      c->observed = r->h[ib].info.objective;
-      c->search_mean = c->observed;
-      if (g) {
-        double u[OPT_NVAR], sd;
-        to_unit(&r->space, &c->d, u);
-        gp_predict(g, u, &c->search_mean, &sd);
-      }
-    }
-  }
+  st = add_best_observed(r, res, k, g, err);
 cleanup:
   gs_free(rk);
   gs_free(x);
@@ -995,6 +1007,52 @@ static double aggregate(const stage_run *r, const double *L, const int *ok, int 
   return f;
 }
 
+/* The seed's design against the rigid support and the chosen design
+ * against it, over the points where all three are steady (rigid[i],
+ * rok[i]: the rigid levels; both_w the verdict's weights). */
+static void seed_verdict(stage_run *r, stage_result *res, int npts, const double *rigid,
+                         const int *rok, const double *both_w)
+{
+  const opt_eval_info *ci = &r->cinfo[res->chosen];
+  res->seed_objective = (double)NAN;
+  res->seed_kind = VERDICT_NA;
+  snprintf(res->seed_words, sizeof res->seed_words, "not available");
+  snprintf(res->seed_vs_best, sizeof res->seed_vs_best, "not available");
+  if (r->have_seed) {
+    res->seed_feasible = r->seed_info.feasible;
+    snprintf(res->seed_status, sizeof res->seed_status, "%s", r->seed_info.status);
+    if (simulated(&r->seed_info)) {
+      int sb[GS_MAX_ENVELOPE];
+      for (int i = 0; i < npts; i++) sb[i] = r->seed_info.steady[i] && rok[i] && ci->steady[i];
+      double fs = aggregate(r, r->seed_info.level_dB, sb, npts, both_w);
+      double fr2 = aggregate(r, rigid, sb, npts, both_w);
+      double fg2 = aggregate(r, ci->level_dB, sb, npts, both_w);
+      res->seed_objective = fs;
+      res->seed_kind = verdict_words(fs - fr2, res->scatter_dB, "the rigid support",
+                                     res->seed_words, sizeof res->seed_words);
+      verdict_words(fg2 - fs, res->scatter_dB, "the seed's design", res->seed_vs_best,
+                    sizeof res->seed_vs_best);
+    } else {
+      snprintf(res->seed_words, sizeof res->seed_words, "the seed's design is %s here",
+               r->seed_info.feasible ? "not simulated (failed)" : "infeasible");
+    }
+  }
+}
+
+/* res->coverage: how much of the box the simulated designs of every stage
+ * explored (the seed's reference left out). */
+static void stage_coverage(stage_run *r, stage_result *res)
+{
+  opt_design *ds = gs_malloc((size_t)(r->nh + 1) * sizeof *ds);
+  int m = 0;
+  for (int i = 0; ds && i < r->nh; i++)
+    if (simulated(&r->h[i].info) && strcmp(r->h[i].role, "seed reference") != 0)
+      ds[m++] = r->h[i].info.d;
+  res->unexplored = verdict_coverage(&r->space, ds ? ds : &r->space.start, m, res->coverage,
+                                     sizeof res->coverage);
+  gs_free(ds);
+}
+
 static void decide_verdict(stage_run *r, stage_result *res)
 {
   const opt_run *cr = r->run[RUN_CONFIRM];
@@ -1045,38 +1103,8 @@ static void decide_verdict(stage_run *r, stage_result *res)
   res->diff_dB = fg - fr;
   res->kind = verdict_words(res->diff_dB, res->scatter_dB, "the rigid support", res->words,
                             sizeof res->words);
-  res->seed_objective = (double)NAN;
-  res->seed_kind = VERDICT_NA;
-  snprintf(res->seed_words, sizeof res->seed_words, "not available");
-  snprintf(res->seed_vs_best, sizeof res->seed_vs_best, "not available");
-  if (r->have_seed) {
-    res->seed_feasible = r->seed_info.feasible;
-    snprintf(res->seed_status, sizeof res->seed_status, "%s", r->seed_info.status);
-    if (simulated(&r->seed_info)) {
-      int sb[GS_MAX_ENVELOPE];
-      for (int i = 0; i < npts; i++) sb[i] = r->seed_info.steady[i] && rok[i] && ci->steady[i];
-      double fs = aggregate(r, r->seed_info.level_dB, sb, npts, both_w);
-      double fr2 = aggregate(r, rigid, sb, npts, both_w);
-      double fg2 = aggregate(r, ci->level_dB, sb, npts, both_w);
-      res->seed_objective = fs;
-      res->seed_kind = verdict_words(fs - fr2, res->scatter_dB, "the rigid support",
-                                     res->seed_words, sizeof res->seed_words);
-      verdict_words(fg2 - fs, res->scatter_dB, "the seed's design", res->seed_vs_best,
-                    sizeof res->seed_vs_best);
-    } else {
-      snprintf(res->seed_words, sizeof res->seed_words, "the seed's design is %s here",
-               r->seed_info.feasible ? "not simulated (failed)" : "infeasible");
-    }
-  }
-  /* coverage over every simulated design of every stage */
-  opt_design *ds = gs_malloc((size_t)(r->nh + 1) * sizeof *ds);
-  int m = 0;
-  for (int i = 0; ds && i < r->nh; i++)
-    if (simulated(&r->h[i].info) && strcmp(r->h[i].role, "seed reference") != 0)
-      ds[m++] = r->h[i].info.d;
-  res->unexplored = verdict_coverage(&r->space, ds ? ds : &r->space.start, m, res->coverage,
-                                     sizeof res->coverage);
-  gs_free(ds);
+  seed_verdict(r, res, npts, rigid, rok, both_w);
+  stage_coverage(r, res);
 }
 
 /* ---- the driver --------------------------------------------------------- */
