@@ -30,6 +30,44 @@
 #include <stdio.h>
 #include <string.h>
 
+/* The other forms' envelope levels from their requests (slot[f]: their
+ * rows in req, -1 for the config's own form) into res (stage_form_set).
+ * GS_OK or its error. */
+static gs_status set_forms(const stage_run *run, stage_result *res, const study_req *req,
+                           const int *slot, const double *stress, const int *stress_ok,
+                           gs_error *err)
+{
+  const int npts = res->npts;
+  for (int f = 0; f < STAGE_FORMS; f++) {
+    if (slot[f] < 0) continue;
+    double lev[GS_MAX_ENVELOPE];
+    int ok[GS_MAX_ENVELOPE];
+    const char *why[GS_MAX_ENVELOPE];
+    for (int i = 0; i < npts; i++) {
+      const study_req *q = &req[slot[f] * npts + i];
+      ok[i] = q->status == GS_OK && q->r.steady && isfinite(q->r.level_dB);
+      lev[i] = ok[i] ? q->r.level_dB : (double)NAN;
+      why[i] = q->status != GS_OK ? q->msg : q->r.reason;
+    }
+    gs_status st = stage_form_set(run, res, f, lev, ok, why, stress[f], stress_ok[f], err);
+    if (st != GS_OK) return st;
+  }
+  return GS_OK;
+}
+
+/* The spread's lines in the run's log. */
+static void log_forms(FILE *log, const stage_result *res)
+{
+  for (int f = 0; f < STAGE_FORMS; f++) {
+    const stage_form *o = &res->form[f];
+    if (o->done)
+      fprintf(log, "form spread %s/%s: objective %.4f dB, rigid %.4f dB: %s\n",
+            ring_flexure_name(o->flexure), ges_coupling_name(o->coupling), o->objective_dB,
+            o->rigid_objective_dB, o->words);
+  }
+  fprintf(log, "form spread: %s\n", res->forms_words);
+}
+
 /* The stress of design d under params pf (form applied) at the largest
  * envelope load: *stress (Pa, NaN when the static model fails) and whether
  * the stress constraint holds. */
@@ -110,31 +148,10 @@ gs_status optimise_envelope_spread(const optimise_ctx *x, const stage_run *run, 
                   "under %d other model forms at %d points (%s)\n", nother, npts, out);
   st = study_evaluate(&s, study_hash(pc), "form spread", nreq, req, err);
   if (st != GS_OK) goto cleanup;
-  for (int f = 0; f < STAGE_FORMS; f++) {
-    if (slot[f] < 0) continue;
-    double lev[GS_MAX_ENVELOPE];
-    int ok[GS_MAX_ENVELOPE];
-    const char *why[GS_MAX_ENVELOPE];
-    for (int i = 0; i < npts; i++) {
-      const study_req *q = &req[slot[f] * npts + i];
-      ok[i] = q->status == GS_OK && q->r.steady && isfinite(q->r.level_dB);
-      lev[i] = ok[i] ? q->r.level_dB : (double)NAN;
-      why[i] = q->status != GS_OK ? q->msg : q->r.reason;
-    }
-    st = stage_form_set(run, res, f, lev, ok, why, stress[f], stress_ok[f], err);
-    if (st != GS_OK) goto cleanup;
-  }
+  st = set_forms(run, res, req, slot, stress, stress_ok, err);
+  if (st != GS_OK) goto cleanup;
   stage_forms_summary(res);
-  if (x->log) {
-    for (int f = 0; f < STAGE_FORMS; f++) {
-      const stage_form *o = &res->form[f];
-      if (o->done)
-        fprintf(x->log, "form spread %s/%s: objective %.4f dB, rigid %.4f dB: %s\n",
-                ring_flexure_name(o->flexure), ges_coupling_name(o->coupling), o->objective_dB,
-                o->rigid_objective_dB, o->words);
-    }
-    fprintf(x->log, "form spread: %s\n", res->forms_words);
-  }
+  if (x->log) log_forms(x->log, res);
 cleanup:
   if (st != GS_OK) res->nforms = 0;
   gs_free(ps);
