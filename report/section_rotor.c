@@ -114,6 +114,52 @@ static void campbell(rp_ctx *c, const rotor_model *m, const rotor_chain_point *w
   rp_fig_finish(c, g, "campbell", cap);
 }
 
+/* The chain under each coupling (k_radial differs ~70x between them): the
+ * smallest margin over the envelope and where. */
+static void forms_table(FILE *h, const gs_params *p)
+{
+  gs_error e;
+  gs_error_clear(&e);
+  char nf[16], nc[16];
+  fprintf(h, "<h3>Under each model form</h3>\n<p>The GES stiffness of the chain is the rigid ring's "
+          "k_radial under the coupling (the ring flexure, modal or quasi_static, does not enter it), "
+          "so the %s model forms give %s chains.</p>\n", gs_count_words(GES_FORM_COUNT, nf, sizeof nf),
+          gs_count_words(GES_COUPLING_COUNT, nc, sizeof nc));
+  fputs("<table class=\"data\">\n<tr><th>coupling</th>"
+        "<th>GES k_radial (N/m)</th><th>smallest margin (%)</th><th>at (N, r/min)</th>"
+        "<th>forward critical speeds there (r/min)</th></tr>\n", h);
+  for (int cp = 0; cp < GES_COUPLING_COUNT; cp++) {
+    gs_params q = *p;
+    q.ges.coupling = cp;
+    double kq, cq;
+    fprintf(h, "<tr><td>%s%s</td>", ges_coupling_name(cp), cp == (int)p->ges.coupling ? " (config)" : "");
+    if (rotor_chain_ges(&q, &kq, &cq, &e) != GS_OK) {
+      fputs("<td colspan=\"4\">", h);
+      rp_esc(h, e.msg);
+      fputs("</td></tr>\n", h);
+      continue;
+    }
+    rotor_chain_point wq;
+    int have = 0;
+    for (int i = 0; i < q.envelope.count; i++) {
+      rotor_chain_point pt;
+      const envelope_point *ep = &q.envelope.point[i];
+      if (rotor_chain_point_eval(&q, kq, cq, ep->radial_load, ep->speed, &pt, &e) != GS_OK) continue;
+      if (!have || pt.margin < wq.margin) wq = pt, have = 1;
+    }
+    fprintf(h, "<td>%.4g</td>", kq);
+    if (!have) {
+      fputs("<td colspan=\"3\">not computed</td></tr>\n", h);
+      continue;
+    }
+    rp_num_cell(h, isfinite(wq.margin) ? wq.margin * 100.0 : (double)NAN, "%.1f");
+    fprintf(h, "<td>%.0f, %.0f</td>", wq.load, wq.speed * GS_RPM_PER_RAD_S);
+    rpm_cells(h, wq.crit.forward, wq.crit.nforward);
+    fputs("</tr>\n", h);
+  }
+  fputs("</table>\n", h);
+}
+
 void rp_section_rotor(rp_ctx *c)
 {
   if (!c->have_params || c->p.rotor.mass <= 0.0) return;
@@ -180,43 +226,5 @@ void rp_section_rotor(rp_ctx *c)
     }
   }
 
-  /* the same under each coupling: k_radial differs ~70x between them */
-  char nf[16], nc[16];
-  fprintf(h, "<h3>Under each model form</h3>\n<p>The GES stiffness of the chain is the rigid ring's "
-          "k_radial under the coupling (the ring flexure, modal or quasi_static, does not enter it), "
-          "so the %s model forms give %s chains.</p>\n", gs_count_words(GES_FORM_COUNT, nf, sizeof nf),
-          gs_count_words(GES_COUPLING_COUNT, nc, sizeof nc));
-  fputs("<table class=\"data\">\n<tr><th>coupling</th>"
-        "<th>GES k_radial (N/m)</th><th>smallest margin (%)</th><th>at (N, r/min)</th>"
-        "<th>forward critical speeds there (r/min)</th></tr>\n", h);
-  for (int cp = 0; cp < GES_COUPLING_COUNT; cp++) {
-    gs_params q = *p;
-    q.ges.coupling = cp;
-    double kq, cq;
-    fprintf(h, "<tr><td>%s%s</td>", ges_coupling_name(cp), cp == (int)p->ges.coupling ? " (config)" : "");
-    if (rotor_chain_ges(&q, &kq, &cq, &e) != GS_OK) {
-      fputs("<td colspan=\"4\">", h);
-      rp_esc(h, e.msg);
-      fputs("</td></tr>\n", h);
-      continue;
-    }
-    rotor_chain_point wq;
-    int have = 0;
-    for (int i = 0; i < q.envelope.count; i++) {
-      rotor_chain_point pt;
-      const envelope_point *ep = &q.envelope.point[i];
-      if (rotor_chain_point_eval(&q, kq, cq, ep->radial_load, ep->speed, &pt, &e) != GS_OK) continue;
-      if (!have || pt.margin < wq.margin) wq = pt, have = 1;
-    }
-    fprintf(h, "<td>%.4g</td>", kq);
-    if (!have) {
-      fputs("<td colspan=\"3\">not computed</td></tr>\n", h);
-      continue;
-    }
-    rp_num_cell(h, isfinite(wq.margin) ? wq.margin * 100.0 : (double)NAN, "%.1f");
-    fprintf(h, "<td>%.0f, %.0f</td>", wq.load, wq.speed * GS_RPM_PER_RAD_S);
-    rpm_cells(h, wq.crit.forward, wq.crit.nforward);
-    fputs("</tr>\n", h);
-  }
-  fputs("</table>\n", h);
+  forms_table(h, p);
 }
