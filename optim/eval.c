@@ -46,15 +46,14 @@ int opt_is_result_failure(gs_status st)
   return st == GS_EINPUT || st == GS_ESOLVER || st == GS_ENOTSTEADY || st == GS_EMODEL;
 }
 
-/* Run items[0..count-1] (after a store lookup each), store what was
- * simulated.  Returns 1 when every item has a result, 0 when interrupted or
- * failed fatally (o->stop says which). */
-static int run_points(opt_run *o, int count, const opt_key *keys)
+/* Serve what the store holds of items[0..count-1] into o->res; the others
+ * into todo_items and o->todo.  Returns their count, or -1 after a fatal
+ * store error. */
+static int serve_points(opt_run *o, int count, const opt_key *keys, par_item *todo_items)
 {
   gs_error e;
   gs_error_clear(&e);
   int ntodo = 0;
-  par_item todo_items[GS_MAX_ENVELOPE];
   for (int i = 0; i < count; i++) {
     int found = 0;
     if (o->s.store) {
@@ -62,7 +61,7 @@ static int run_points(opt_run *o, int count, const opt_key *keys)
                                       o->items[i].support, &o->sp[i], &found, &e);
       if (st != GS_OK) {
         opt_set_fatal(o, st, &e);
-        return 0;
+        return -1;
       }
     }
     if (found) {
@@ -76,6 +75,19 @@ static int run_points(opt_run *o, int count, const opt_key *keys)
       todo_items[ntodo++] = o->items[i];
     }
   }
+  return ntodo;
+}
+
+/* Run items[0..count-1] (after a store lookup each), store what was
+ * simulated.  Returns 1 when every item has a result, 0 when interrupted or
+ * failed fatally (o->stop says which). */
+static int run_points(opt_run *o, int count, const opt_key *keys)
+{
+  gs_error e;
+  gs_error_clear(&e);
+  par_item todo_items[GS_MAX_ENVELOPE];
+  const int ntodo = serve_points(o, count, keys, todo_items);
+  if (ntodo < 0) return 0;
   if (ntodo == 0) return 1;
   par_result *tr = gs_malloc((size_t)ntodo * sizeof *tr);
   if (!tr) {
