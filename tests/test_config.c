@@ -674,3 +674,39 @@ Test(config_defaults, quick_yaml)
   /* coarser slices change the model hash; the envelope and design do not */
   cr_assert_neq(cfg_model_hash(&p), cfg_model_hash(&d));
 }
+
+/* The enum keys read from a form table (ges.coupling, ring.flexure,
+ * design.objective): every row's name sets the key to that row, an unknown
+ * name is refused, and the key's help names every row. */
+Test(config, form_table_keys)
+{
+  static const struct {
+    const char *key;
+    const char *const names[8];
+  } K[] = {{"ges.coupling", {"beam", "radial", "seed"}},
+           {"ring.flexure", {"modal", "quasi_static", "rigid"}},
+           {"design.objective", {"energy_mean", "worst", "mean", "mean_std", "robust"}}};
+  for (size_t k = 0; k < sizeof K / sizeof K[0]; k++) {
+    const char *help = cfg_key_help(K[k].key, NULL);
+    cr_assert_not_null(help, "%s", K[k].key);
+    for (int i = 0; K[k].names[i]; i++) {
+      gs_params p;
+      cfg_defaults(&p);
+      gs_error e;
+      char a[96];
+      snprintf(a, sizeof a, "%s=%s", K[k].key, K[k].names[i]);
+      cr_assert_eq(cfg_set(&p, a, "--set", &e), GS_OK, "%s: %s", a, e.msg);
+      double v = -1.0;
+      cr_assert_eq(cfg_get(&p, K[k].key, &v, &e), GS_OK, "%s", e.msg);
+      cr_assert_eq((int)v, i, "%s: value %g", a, v);
+      cr_assert(strstr(help, K[k].names[i]) != NULL, "%s's help '%s' lacks %s", K[k].key, help,
+                K[k].names[i]);
+    }
+    gs_params p;
+    cfg_defaults(&p);
+    gs_error e;
+    char a[96];
+    snprintf(a, sizeof a, "%s=no_such_form", K[k].key);
+    cr_assert_eq(cfg_set(&p, a, "--set", &e), GS_EINPUT, "%s accepted", a);
+  }
+}

@@ -1,7 +1,8 @@
 /* test_ges.c - GES beam and support (src/physics/ges.c) against the MODEL.md
  * section 9 check values, straight-beam limits, an independent cantilever
  * compliance by quadrature, isotropy of the assembled support, the static
- * load case and the error paths. */
+ * load case, the error paths and the coupling table (every row's support,
+ * translation block and radial stiffness agree). */
 #include "helpers.h"
 #include "physics/ges.h"
 
@@ -380,4 +381,64 @@ Test(ges_errors, refused_geometry)
   g.groove_gap = -1e-3;
   ges_static s;
   cr_assert_eq(ges_static_load(&g, 1000.0, 0.0, &s, &e), GS_EINPUT);
+}
+
+/* Every row of the coupling table against itself: on a rigid ring the
+ * support of n beams is isotropic, so the summed one-beam matrices (the
+ * row's support) must be k_radial I with the row's closed-form radial
+ * stiffness, and each summed matrix must be the row's translation block K
+ * rotated into Y-Z (Q K Q^T, Q = [e_r e_t] at eps_p).  A new row whose
+ * columns disagree fails here. */
+Test(ges_coupling, table_rows_consistent)
+{
+  ges_params g = default_design();
+  ges_beam b;
+  gs_error e;
+  cr_assert_eq(ges_beam_init(&g, &b, &e), GS_OK, "%s", e.msg);
+  for (int c = 0; c < GES_COUPLING_COUNT; c++) {
+    const ges_coupling_form *f = &ges_couplings[c];
+    cr_assert_not_null(f->name);
+    cr_assert_str_eq(ges_coupling_name(c), f->name);
+    double S[2][2] = {{0, 0}, {0, 0}}, R[2][2] = {{0, 0}, {0, 0}}, K[2][2];
+    f->stiffness(&b, 0, K);
+    for (int p = 0; p < g.arc_count; p++) {
+      const double ep = ges_beam_azimuth(&g, p), cs = cos(ep), sn = sin(ep);
+      const double Q[2][2] = {{cs, -sn}, {sn, cs}};
+      double Kp[2][2];
+      f->support(&b, ep, Kp);
+      for (int i = 0; i < 2; i++)
+        for (int j = 0; j < 2; j++) {
+          S[i][j] += Kp[i][j];
+          for (int k = 0; k < 2; k++)
+            for (int l = 0; l < 2; l++) R[i][j] += Q[i][k] * K[k][l] * Q[j][l];
+        }
+    }
+    const double kr = f->radial_stiffness(&b, g.arc_count);
+    cr_assert(kr > 0.0, "%s: k_radial %g", f->name, kr);
+    for (int i = 0; i < 2; i++)
+      for (int j = 0; j < 2; j++) {
+        cr_assert(fabs(S[i][j] - (i == j ? kr : 0.0)) <= 1e-9 * kr, "%s: S[%d][%d] %.12g, k_radial %.12g",
+                  f->name, i, j, S[i][j], kr);
+        cr_assert(fabs(S[i][j] - R[i][j]) <= 1e-9 * kr, "%s: support %.12g, rotated K %.12g",
+                  f->name, S[i][j], R[i][j]);
+      }
+    /* the end mapping: u_r always sees translation plus flexure */
+    double ur, ut;
+    f->end(1e-6, 2e-6, 3e-6, 4e-6, &ur, &ut);
+    cr_assert_float_eq(ur, 4e-6, 1e-18, "%s", f->name);
+    /* the translation block's tangential coupling goes with the end's u_t */
+    cr_assert((K[1][1] != 0.0) == (ut != 0.0), "%s: K_tt %g, u_t %g", f->name, K[1][1], ut);
+  }
+  /* the three rows of docs/model.md section 13 against their closed forms */
+  double ur, ut;
+  ges_couplings[GES_COUPLING_BEAM].end(1e-6, 2e-6, 3e-6, 4e-6, &ur, &ut);
+  cr_assert_float_eq(ut, 6e-6, 1e-18);
+  ges_couplings[GES_COUPLING_SEED].end(1e-6, 2e-6, 3e-6, 4e-6, &ur, &ut);
+  cr_assert_float_eq(ut, 2e-6, 1e-18);
+  ges_couplings[GES_COUPLING_RADIAL].end(1e-6, 2e-6, 3e-6, 4e-6, &ur, &ut);
+  cr_assert_eq(ut, 0.0);
+  cr_assert_float_eq(ges_couplings[GES_COUPLING_RADIAL].radial_stiffness(&b, 24),
+                     12.0 * b.K_rt[0][0], 1e-6 * b.K_rt[0][0]);
+  cr_assert_float_eq(ges_couplings[GES_COUPLING_BEAM].radial_stiffness(&b, 24),
+                     12.0 * (b.k_chord + b.k_bisector), 1e-6 * b.k_chord);
 }
