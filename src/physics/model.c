@@ -162,20 +162,13 @@ static void ring_map_row(const model *m, double e, int r, double *row)
   }
 }
 
-/* Constant ring + beam matrices as a list of nonzeros. */
-static gs_status build_ring_matrices(model *m, gs_error *err)
+/* The dense ring stiffness Kd and damping Cd (d x d, zeroed; B: 2 d
+ * scratch): the coupling's beam matrix, Kt in the translation block and Kx
+ * in every block that involves the flexure (ges_coupling_K), mapped by the
+ * ends of every beam, beta times it as damping, plus the modes' own. */
+static void assemble_ring(model *m, double *Kd, double *Cd, double *B)
 {
-  gs_status st = GS_OK;
   const int d = m->dimr;
-  double *Kd = gs_calloc((size_t)(d * d), sizeof *Kd);
-  double *Cd = gs_calloc((size_t)(d * d), sizeof *Cd);
-  double *B = gs_calloc((size_t)(2 * d), sizeof *B);
-  if (!Kd || !Cd || !B) {
-    st = GS_FAIL(err, GS_ENOMEM, "model: out of memory (ring matrices)");
-    goto cleanup;
-  }
-  /* the coupling's beam matrix: Kt in the translation block, Kx in every
-   * block that involves the flexure (ges_coupling_K) */
   double Kt[2][2], Kx[2][2];
   ges_coupling_K(&m->beam, m->coupling, 0, Kt);
   ges_coupling_K(&m->beam, m->coupling, 1, Kx);
@@ -200,6 +193,52 @@ static gs_status build_ring_matrices(model *m, gs_error *err)
       Cd[i * d + i] += m->ring.C[k];
     }
   }
+}
+
+/* The flexure rows of the thresholded ring matrix m->kc (cnt entries at
+ * most), for qs_flexure: K_ff (flexure-flexure) and K_ft (flexure-
+ * translation). */
+static gs_status flexure_rows(model *m, int cnt, gs_error *err)
+{
+  const size_t nz = (size_t)(cnt > 0 ? cnt : 1);
+  m->kff_i = gs_malloc(nz * sizeof(int));
+  m->kff_j = gs_malloc(nz * sizeof(int));
+  m->kff_v = gs_malloc(nz * sizeof(double));
+  m->kft_i = gs_malloc(nz * sizeof(int));
+  m->kft_j = gs_malloc(nz * sizeof(int));
+  m->kft_v = gs_malloc(nz * sizeof(double));
+  if (!m->kff_i || !m->kff_j || !m->kff_v || !m->kft_i || !m->kft_j || !m->kft_v)
+    return GS_FAIL(err, GS_ENOMEM, "model: out of memory (ring matrices)");
+  m->nkff = m->nkft = 0;
+  for (int e = 0; e < m->nkc; e++) {
+    const ring_entry *E = &m->kc[e];
+    if (E->i < 2 || E->k == 0.0) continue;
+    if (E->j >= 2) {
+      m->kff_i[m->nkff] = E->i - 2;
+      m->kff_j[m->nkff] = E->j - 2;
+      m->kff_v[m->nkff++] = E->k;
+    } else {
+      m->kft_i[m->nkft] = E->i - 2;
+      m->kft_j[m->nkft] = E->j;
+      m->kft_v[m->nkft++] = E->k;
+    }
+  }
+  return GS_OK;
+}
+
+/* Constant ring + beam matrices as a list of nonzeros. */
+static gs_status build_ring_matrices(model *m, gs_error *err)
+{
+  gs_status st = GS_OK;
+  const int d = m->dimr;
+  double *Kd = gs_calloc((size_t)(d * d), sizeof *Kd);
+  double *Cd = gs_calloc((size_t)(d * d), sizeof *Cd);
+  double *B = gs_calloc((size_t)(2 * d), sizeof *B);
+  if (!Kd || !Cd || !B) {
+    st = GS_FAIL(err, GS_ENOMEM, "model: out of memory (ring matrices)");
+    goto cleanup;
+  }
+  assemble_ring(m, Kd, Cd, B);
   /* entries that vanish by the symmetry of the equally spaced beams come
    * out as rounding noise: drop them relative to the largest entry */
   double kmax = 0.0, cmax = 0.0;
@@ -228,34 +267,7 @@ static gs_status build_ring_matrices(model *m, gs_error *err)
         m->nkc++;
       }
     }
-  if (m->qsr) {
-    /* the flexure rows of the same (thresholded) matrix, for qs_flexure */
-    const size_t nz = (size_t)(cnt > 0 ? cnt : 1);
-    m->kff_i = gs_malloc(nz * sizeof(int));
-    m->kff_j = gs_malloc(nz * sizeof(int));
-    m->kff_v = gs_malloc(nz * sizeof(double));
-    m->kft_i = gs_malloc(nz * sizeof(int));
-    m->kft_j = gs_malloc(nz * sizeof(int));
-    m->kft_v = gs_malloc(nz * sizeof(double));
-    if (!m->kff_i || !m->kff_j || !m->kff_v || !m->kft_i || !m->kft_j || !m->kft_v) {
-      st = GS_FAIL(err, GS_ENOMEM, "model: out of memory (ring matrices)");
-      goto cleanup;
-    }
-    m->nkff = m->nkft = 0;
-    for (int e = 0; e < m->nkc; e++) {
-      const ring_entry *E = &m->kc[e];
-      if (E->i < 2 || E->k == 0.0) continue;
-      if (E->j >= 2) {
-        m->kff_i[m->nkff] = E->i - 2;
-        m->kff_j[m->nkff] = E->j - 2;
-        m->kff_v[m->nkff++] = E->k;
-      } else {
-        m->kft_i[m->nkft] = E->i - 2;
-        m->kft_j[m->nkft] = E->j;
-        m->kft_v[m->nkft++] = E->k;
-      }
-    }
-  }
+  if (m->qsr) st = flexure_rows(m, cnt, err);
 cleanup:
   gs_free(Kd);
   gs_free(Cd);
