@@ -1275,9 +1275,13 @@ void stage_forms_summary(stage_result *res)
       continue;
     }
     if (used + 1 < sizeof dis) {
+      const char *said = o->kind == VERDICT_QUIETER  ? "quieter"
+                         : o->kind == VERDICT_LOUDER ? "louder"
+                         : o->kind == VERDICT_SAME   ? "indistinguishable"
+                                                     : "not available";
       int k = snprintf(dis + used, sizeof dis - used, "%s%s / %s %s (%+.2f dB)", used ? "; " : "",
-                       ring_flexure_name(o->flexure), ges_coupling_name(o->coupling),
-                       verdict_name(o->kind), o->diff_dB);
+                       ring_flexure_name(o->flexure), ges_coupling_name(o->coupling), said,
+                       o->diff_dB);
       if (k > 0) used += (size_t)k < sizeof dis - used ? (size_t)k : sizeof dis - used - 1;
     }
   }
@@ -1287,7 +1291,7 @@ void stage_forms_summary(stage_result *res)
   }
   const char *what = res->kind == VERDICT_QUIETER  ? "quieter than the rigid support"
                      : res->kind == VERDICT_LOUDER ? "louder than the rigid support"
-                     : res->kind == VERDICT_SAME   ? "no difference from the rigid support"
+                     : res->kind == VERDICT_SAME   ? "indistinguishable from the rigid support"
                                                    : "not available";
   if (agree == n)
     snprintf(res->forms_words, sizeof res->forms_words, "%s under %d of %d model forms: the "
