@@ -135,8 +135,10 @@ double cli_memory_limit(void)
 
 /* The quasi-static start (solve/qs.h) of q at load F and speed w on
  * support s: 1 converged, 0 did not (GS_ESOLVER), -1 another error (left
- * to the run to report).  q is scratch. */
-static int qs_converges(gs_params *q, qs_result *r, double F, double w, support_kind s)
+ * to the run to report), -2 out of memory (its message in *oom: nothing
+ * is left to a run that could not be checked).  q is scratch. */
+static int qs_converges(gs_params *q, qs_result *r, double F, double w, support_kind s,
+                        gs_error *oom)
 {
   q->operating.radial_load = F;
   q->operating.speed = w;
@@ -144,6 +146,10 @@ static int qs_converges(gs_params *q, qs_result *r, double F, double w, support_
   gs_error e;
   gs_error_clear(&e);
   gs_status st = qs_solve(q, r, &e);
+  if (st == GS_ENOMEM) {
+    *oom = e;
+    return -2;
+  }
   return st == GS_OK ? 1 : (st == GS_ESOLVER ? 0 : -1);
 }
 
@@ -160,12 +166,15 @@ static gs_status check_solvable(const gs_params *p, gs_params *q, qs_result *r, 
                                 double w, support_kind s, const char *what, gs_error *err)
 {
   *q = *p;
-  if (qs_converges(q, r, F, w, s) != 0) return GS_OK;
+  int c = qs_converges(q, r, F, w, s, err);
+  if (c == -2) return err->code;
+  if (c != 0) return GS_OK;
   const double rpm = w * GS_RPM_PER_RAD_S;
   const char *sup = s == SUPPORT_GES ? "GES" : "rigid";
   const double F0 = F > 1.0 ? F : 1.0;
   for (double f = F0 * 1.5; f <= 1e7 && f <= 100.0 * F0; f *= 1.5)
-    if (qs_converges(q, r, f, w, s) == 1)
+    if ((c = qs_converges(q, r, f, w, s, err)) == -2) return err->code;
+    else if (c == 1)
       return gs_error_add(err, GS_EINPUT,
                           "%s: %.6g N at %.6g r/min (%s support): the model's start, the "
                           "quasi-static equilibrium, does not converge: the roller loads are "
@@ -173,7 +182,8 @@ static gs_status check_solvable(const gs_params *p, gs_params *q, qs_result *r, 
                           "this speed is about %.3g N",
                           what, F, rpm, sup, f);
   for (double v = w / 1.5; v * GS_RPM_PER_RAD_S >= 10.0 && v >= 0.1 * w; v /= 1.5)
-    if (qs_converges(q, r, F, v, s) == 1)
+    if ((c = qs_converges(q, r, F, v, s, err)) == -2) return err->code;
+    else if (c == 1)
       return gs_error_add(err, GS_EINPUT,
                           "%s: %.6g N at %.6g r/min (%s support): the model's start, the "
                           "quasi-static equilibrium, does not converge at this speed; the "
