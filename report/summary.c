@@ -497,14 +497,16 @@ static int sm_verdict_point(FILE *h, const char *dir, const gs_params *p, const 
 }
 
 /* A sweep folder's answer: its swept designs against the rigid support,
- * counted from sweep.csv's verdict words (the verdict module's). */
-static void sm_sweep_sentence(FILE *h, const char *dir)
+ * counted from sweep.csv's verdict words (the verdict module's).  1 when
+ * sweep.csv could not be read for want of memory (the report is then
+ * incomplete), else 0. */
+static int sm_sweep_sentence(FILE *h, const char *dir)
 {
   char path[SM_PATH];
   snprintf(path, sizeof path, "%s/sweep.csv", dir);
   int oom = 0;
   csv_table *t = rp_csv_load(path, &oom);
-  if (!t) return;
+  if (!t) return oom != 0;
   int cs = rp_csv_col(t, "support"), cv = rp_csv_col(t, "verdict");
   verdict_kind k[1024];
   int n = 0;
@@ -515,13 +517,14 @@ static void sm_sweep_sentence(FILE *h, const char *dir)
              : !strncmp(w, "indistinguishable", 17) ? VERDICT_SAME : VERDICT_NA;
   }
   rp_csv_destroy(t);
-  if (!n) return;
+  if (!n) return 0;
   char w[VERDICT_WORDS];
   verdict_count_words(k, n, "swept designs", w, sizeof w);
   fputs("<p class=\"verdict headline note\"><b>Sweep: the GES is ", h);
   rp_esc(h, w);
   fputs(", each at its own point.</b><br><span class=\"note\">Each design's levels, difference "
         "and constraints: <a href=\"#sweep\">the sweep section</a>.</span></p>\n", h);
+  return 0;
 }
 
 /* One constraint row in the one convention (constraints.h, con_desc). */
@@ -852,12 +855,12 @@ int report_summary_section(FILE *h, const char *dir, const gs_params *p, const j
     said = sm_verdict_point(h, dir, p, NULL);
     sm_forms_sentence(h, dir, NULL);
   }
-  if (!best) sm_sweep_sentence(h, dir);
+  int oom = !best && sm_sweep_sentence(h, dir);
   if (!said && !sm_exists(dir, "sweep.csv"))
     fputs("<p class=\"verdict note\"><b>No level against the rigid support in this folder</b> "
           "(a study: see its section below for the levels on each support).</p>\n", h);
   sm_design(h, p, config, best);
-  int oom = sm_constraints(h, dir, p, best) != 0;
+  oom |= sm_constraints(h, dir, p, best) != 0;
   sm_not_explored(h, dir, p, config, best);
 
   sm_spectrum ges = {0}, rig = {0};
