@@ -1263,28 +1263,21 @@ int stage_form_own(const stage_run *r, stage_result *res, double stress_max, int
 
 void stage_forms_summary(stage_result *res)
 {
-  int n = 0, agree = 0;
-  char dis[400] = "";
-  size_t used = 0;
+  int n = 0;
+  char names[STAGE_FORMS][48], dis[300];
+  const char *np[STAGE_FORMS];
+  verdict_kind k[STAGE_FORMS];
+  double d[STAGE_FORMS];
   for (int f = 0; f < STAGE_FORMS; f++) {
     const stage_form *o = &res->form[f];
     if (!o->done) continue;
-    n++;
-    if (o->kind == res->kind) {
-      agree++;
-      continue;
-    }
-    if (used + 1 < sizeof dis) {
-      const char *said = o->kind == VERDICT_QUIETER  ? "quieter"
-                         : o->kind == VERDICT_LOUDER ? "louder"
-                         : o->kind == VERDICT_SAME   ? "indistinguishable"
-                                                     : "not available";
-      int k = snprintf(dis + used, sizeof dis - used, "%s%s / %s %s (%+.2f dB)", used ? "; " : "",
-                       ring_flexure_name(o->flexure), ges_coupling_name(o->coupling), said,
-                       o->diff_dB);
-      if (k > 0) used += (size_t)k < sizeof dis - used ? (size_t)k : sizeof dis - used - 1;
-    }
+    snprintf(names[n], sizeof names[n], "%s / %s", ring_flexure_name(o->flexure),
+             ges_coupling_name(o->coupling));
+    np[n] = names[n];
+    k[n] = o->kind;
+    d[n++] = o->diff_dB;
   }
+  const int agree = verdict_disagreement(res->kind, n, k, d, np, "not available", dis, sizeof dis);
   if (n == 0) {
     snprintf(res->forms_words, sizeof res->forms_words, "the model-form spread was not run");
     return;

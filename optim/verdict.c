@@ -128,6 +128,35 @@ void verdict_count_words(const verdict_kind *k, int n, const char *what, char *b
   if (at >= 0 && (size_t)at < len && sep[0] == ',') snprintf(buf + at, len - (size_t)at, ")");
 }
 
+const char *verdict_word(verdict_kind k)
+{
+  return k == VERDICT_QUIETER  ? "quieter"
+         : k == VERDICT_LOUDER ? "louder"
+         : k == VERDICT_SAME   ? "indistinguishable"
+                               : "not available";
+}
+
+int verdict_disagreement(verdict_kind ref, int n, const verdict_kind *k, const double *diff,
+                         const char *const *names, const char *na_word, char *buf, size_t len)
+{
+  int agree = 0;
+  size_t used = 0;
+  if (len) buf[0] = '\0';
+  for (int i = 0; i < n; i++) {
+    if (k[i] == ref) {
+      agree++;
+      continue;
+    }
+    if (used + 1 >= len) continue;
+    int m = isfinite(diff[i])
+                ? snprintf(buf + used, len - used, "%s%s %s (%+.2f dB)", used ? "; " : "",
+                           names[i], verdict_word(k[i]), diff[i])
+                : snprintf(buf + used, len - used, "%s%s %s", used ? "; " : "", names[i], na_word);
+    if (m > 0) used += (size_t)m < len - used ? (size_t)m : len - used - 1;
+  }
+  return agree;
+}
+
 static const char *const var_name[OPT_NVAR] = {"n", "H", "H'", "alpha"};
 static const char *const fix_key[OPT_NVAR] = {"design.fix_n", "design.fix_H", "design.fix_Hp",
                                               "design.fix_alpha"};

@@ -96,6 +96,17 @@ verdict_kind verdict_kind_from_name(const char *name);
  * indistinguishable under 3)", what = "model forms". */
 void verdict_count_words(const verdict_kind *k, int n, const char *what, char *buf, size_t len);
 
+/* The kind in one word: "quieter", "louder", "indistinguishable",
+ * "not available". */
+const char *verdict_word(verdict_kind k);
+
+/* Of the n entries (kind k[i], difference diff[i] dB, name names[i]), those
+ * whose kind is not ref, as "name word (+d.dd dB); ..." into buf (word:
+ * verdict_word; an entry with a non-finite difference as "name na_word");
+ * "" when all agree.  Returns the number that agree with ref. */
+int verdict_disagreement(verdict_kind ref, int n, const verdict_kind *k, const double *diff,
+                         const char *const *names, const char *na_word, char *buf, size_t len);
+
 /* Coverage of count designs over the space s, in words into buf ("n: 17
  * values of 17; H: 96% of its range; alpha: fixed (design.fix_alpha)"), and
  * the number of free variables left unexplored (0 when all were). */

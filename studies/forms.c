@@ -77,29 +77,21 @@ int forms_spread_words(const forms_spread *f, double scatter_dB, char *buf, size
     snprintf(buf, len, "no verdict: the reference form or the rigid support is not steady");
     return 0;
   }
-  char w[200], dis[600] = "";
-  size_t used = 0;
+  char w[200], dis[600], names[FORMS_COUNT][48];
+  const char *np[FORMS_COUNT];
+  verdict_kind ki[FORMS_COUNT];
+  double d[FORMS_COUNT];
   const verdict_kind k = verdict_words(f->row[ref].level_dB - f->rigid_dB, scatter_dB,
                                        "the rigid support", w, sizeof w);
-  int agree = 0;
   for (int i = 0; i < FORMS_COUNT; i++) {
     const forms_row *r = &f->row[i];
-    verdict_kind ki = r->steady ? verdict_classify(r->level_dB - f->rigid_dB, scatter_dB)
-                                : VERDICT_NA;
-    if (ki == k) {
-      agree++;
-      continue;
-    }
-    if (used + 1 < sizeof dis) {
-      int n = snprintf(dis + used, sizeof dis - used, "%s%s / %s %s", used ? "; " : "",
-                       ring_flexure_name(r->flexure), ges_coupling_name(r->coupling),
-                       r->steady ? verdict_name(ki) : "not steady");
-      if (n > 0 && r->steady && (size_t)n < sizeof dis - used)
-        n += snprintf(dis + used + (size_t)n, sizeof dis - used - (size_t)n, " (%+.2f dB)",
-                      r->level_dB - f->rigid_dB);
-      if (n > 0) used += (size_t)n < sizeof dis - used ? (size_t)n : sizeof dis - used - 1;
-    }
+    snprintf(names[i], sizeof names[i], "%s / %s", ring_flexure_name(r->flexure),
+             ges_coupling_name(r->coupling));
+    np[i] = names[i];
+    d[i] = r->steady ? r->level_dB - f->rigid_dB : (double)NAN;
+    ki[i] = r->steady ? verdict_classify(d[i], scatter_dB) : VERDICT_NA;
   }
+  const int agree = verdict_disagreement(k, FORMS_COUNT, ki, d, np, "not steady", dis, sizeof dis);
   if (agree == FORMS_COUNT)
     snprintf(buf, len, "%s; it holds under %d of %d model forms", w, agree, FORMS_COUNT);
   else
