@@ -33,7 +33,8 @@ PACKAGES := build-essential pkg-config libnlopt-dev libsundials-dev \
             libsuitesparse-dev liblapack-dev liblapacke-dev libfftw3-dev \
             libyaml-dev libjansson-dev libsqlite3-dev libcriterion-dev \
             gnuplot-nox libopenmpi-dev openmpi-bin clang libclang-rt-14-dev \
-            valgrind python3 libgsl-dev time libblas3 liblapack3
+            valgrind python3 libgsl-dev time libblas3 liblapack3 \
+            libarpack2-dev
 
 WARN    := -Wall -Wextra -Wshadow -Wconversion -Wdouble-promotion \
            -Wstrict-prototypes -Wmissing-prototypes \
@@ -71,11 +72,11 @@ LDLIBS  := -lsundials_cvode -lsundials_kinsol -lsundials_nvecserial \
            -lsundials_sunlinsoldense -lsundials_sunmatrixdense \
            -lsundials_sunlinsolklu -lsundials_sunmatrixsparse \
            -lsundials_sunnonlinsolnewton -lklu -lamd -lcolamd -lbtf \
-           -lsuitesparseconfig \
+           -lcholmod -lsuitesparseconfig -larpack \
            -lnlopt -lgsl -lgslcblas -lfftw3 -lyaml -ljansson -lsqlite3 -llapacke -llapack \
            -lm -fopenmp
 
-ENGINE   := base io physics solve signal
+ENGINE   := base io physics fe solve signal
 # test-only code (the analytic test problem) is in the test build only
 TESTONLY_SRC := optim/testfn.c
 LIB_SRC  := $(filter-out $(TESTONLY_SRC), \

@@ -17,7 +17,7 @@ const char *con_name(int i)
 {
   static const char *const names[CON_COUNT] = {"stress", "deflection", "k_min", "k_max",
                                                "fit", "span", "gap", "thickness",
-                                               "critical_speed"};
+                                               "critical_speed", "post"};
   return (i >= 0 && i < CON_COUNT) ? names[i] : "unknown";
 }
 
@@ -55,6 +55,11 @@ gs_status con_evaluate(const gs_params *p, double max_load, opt_static_fn fn, vo
                                         : 1.0);
   if (d->min_gap > 0.0) con_put(c, CON_GAP, 1.0 - g->groove_gap / d->min_gap);
   if (d->min_thickness > 0.0) con_put(c, CON_THICKNESS, 1.0 - g->beam_thickness / d->min_thickness);
+  if (d->min_post > 0.0) {
+    double w_A, w_B;
+    geometry_post_widths(g, &w_A, &w_B);
+    con_put(c, CON_POST, 1.0 - fmin(w_A, w_B) / d->min_post);
+  }
   if (!c->feasible) return GS_OK;
 
   gs_status st = fn(ctx, p, max_load, &c->st, err);
@@ -186,6 +191,14 @@ int con_describe(const gs_params *p, double max_load, const con_values *c, int i
     d->unit = "mm", d->value = g->beam_thickness * 1e3, d->limit = dp->min_thickness * 1e3,
     d->upper = 0;
     break;
+  case CON_POST: {
+    double w_A, w_B;
+    geometry_post_widths(g, &w_A, &w_B);
+    d->requirement = "narrower post beside the slot, min(w_A, w_B) with w = share of "
+                     "(alpha R - slot width), >= design.min_post";
+    d->unit = "mm", d->value = fmin(w_A, w_B) * 1e3, d->limit = dp->min_post * 1e3, d->upper = 0;
+    break;
+  }
   case CON_CRITICAL:
     d->requirement = "separation of every forward critical speed from every envelope speed >= "
                      "design.critical_speed_margin_pct (API 684)";

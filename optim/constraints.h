@@ -13,6 +13,13 @@
  *                   one must be strictly negative)
  *   CON_GAP         1 - H'/min_gap                   (when min_gap > 0)
  *   CON_THICKNESS   1 - H/min_thickness              (when min_thickness > 0)
+ *   CON_POST        1 - min(w_A, w_B) / min_post     (when min_post > 0): the
+ *                   narrower of the two posts the slot leaves in each
+ *                   transition zone, w_A = slot_position (alpha R - slot),
+ *                   w_B = (1 - slot_position)(alpha R - slot), slot the
+ *                   slot width (H' unless ges.slot_width_mm is set;
+ *                   physics/geometry.h); a slot that does not fit gives
+ *                   w < 0 and g > 1
  *   CON_CRITICAL    1 - min(s, 10) / s_req           (when the config has a
  *                   rotor and design.critical_speed_margin_pct > 0): s the
  *                   smallest separation margin |N_c - N|/N of a forward
@@ -23,7 +30,7 @@
  *                   (API 684's separation margin, docs/model.md)
  *
  * F_max is the largest radial load of the envelope.  The geometric ones
- * (fit, span, gap, thickness) are checked first; only when they hold is the
+ * (fit, span, gap, thickness, post) are checked first; only when they hold is the
  * static evaluator called (quasi-static rigid ring on the n beams,
  * ges_static_load), which gives k_radial, delta_static and sigma_qs.  All of
  * them are checked before any simulation: an infeasible design is never
@@ -43,12 +50,12 @@
 
 typedef enum con_index {
   CON_STRESS = 0, CON_DEFLECTION, CON_K_MIN, CON_K_MAX, CON_FIT, CON_SPAN,
-  CON_GAP, CON_THICKNESS, CON_CRITICAL, CON_COUNT
+  CON_GAP, CON_THICKNESS, CON_CRITICAL, CON_POST, CON_COUNT
 } con_index;
 
 /* The constraints with a column of their own in the store's evaluations
- * table (optim/store.h, schema 1): all but CON_CRITICAL, whose refusals the
- * store records in the status text ("infeasible: critical_speed"). */
+ * table (optim/store.h, schema 1): all but CON_CRITICAL and CON_POST, whose
+ * refusals the store records in the status text ("infeasible: post"). */
 #define CON_STORED CON_CRITICAL
 
 /* The names are those of docs/model.md section "Beam stress and static
@@ -91,7 +98,7 @@ gs_status con_evaluate(const gs_params *p, double max_load, opt_static_fn fn, vo
                        con_values *c, gs_error *err);
 
 /* Short name: "stress", "deflection", "k_min", "k_max", "fit", "span",
- * "gap", "thickness", "critical_speed". */
+ * "gap", "thickness", "critical_speed", "post". */
 const char *con_name(int i);
 
 /* A constraint as every output states it (best.json, the report, stiffness,

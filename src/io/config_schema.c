@@ -254,6 +254,13 @@ const cfg_key cfg_schema[] = {
   KD("ges.allowable_stress_MPa", "MPa", GS_MPA, 0, 10000, LO_OPEN, ges.allowable_stress, 800,
      "allowable beam stress (spring steel)"),
   KF("ges.coupling", coupling_rows, 0, ges.coupling, GES_COUPLING_SEED, "beams on the ring"),
+  /* the slot of each transition zone (docs/model.md "Finite-element
+   * reference"): read by the post constraint and the FE model only, no
+   * simulation sees it, so it stays out of the simulation hash */
+  KD("ges.slot_width_mm", "mm", GS_MM, 0, 100, NOHASH, ges.slot_width, 0,
+     "width of the radial slot across each transition zone (0: equal to the groove gap H')"),
+  KD("ges.slot_position", "", 1.0, 0, 1, NOHASH, ges.slot_position, 0.5,
+     "slot position across the transition zone, 0 (body side) to 1 (0.5: centred)"),
 
   /* --- ring: outer ring flexure, MODEL.md section 8 --------------------- */
   KF("ring.flexure", flexure_rows, 0, ring.flexure, RING_QUASI_STATIC, "outer ring flexure"),
@@ -374,6 +381,8 @@ const cfg_key cfg_schema[] = {
      "smallest manufacturable groove gap H'"),
   KD("design.min_thickness_mm", "mm", GS_MM, 0, 100, NOHASH, design.min_thickness, 0.2,
      "smallest manufacturable beam thickness H"),
+  KD("design.min_post_mm", "mm", GS_MM, 0, 100, NOHASH, design.min_post, 0.25,
+     "narrowest post beside a slot (a wire-EDM web; 0 = no check)"),
   KS("design.algorithm", NOHASH, design.algorithm, "LN_SBPLX", "NLopt algorithm name"),
   KS("design.local_algorithm", NOHASH, design.local_algorithm, "LN_BOBYQA",
      "local NLopt algorithm for MLSL / AUGLAG"),

@@ -36,4 +36,24 @@ static inline double geometry_beam_radius(const ges_params *g)
   return 0.5 * g->bore + g->sleeve_thickness + g->groove_gap + 0.5 * g->beam_thickness;
 }
 
+/* Width of the radial slot across each transition zone, m: ges.slot_width,
+ * or the groove gap H' when that is 0 (one wire-EDM cut forms both grooves
+ * and the slot). */
+static inline double geometry_slot_width(const ges_params *g)
+{
+  return g->slot_width > 0.0 ? g->slot_width : g->groove_gap;
+}
+
+/* The two posts of a transition zone, m, at the beam radius R: the slot
+ * splits the zone's arc alpha R into w_A = slot_position (alpha R - slot)
+ * on the body's side (end A of the beam before it) and w_B =
+ * (1 - slot_position)(alpha R - slot) on the sleeve's (end B of the beam
+ * after it).  Negative when the slot does not fit. */
+static inline void geometry_post_widths(const ges_params *g, double *w_A, double *w_B)
+{
+  const double room = g->transition_angle * geometry_beam_radius(g) - geometry_slot_width(g);
+  *w_A = g->slot_position * room;
+  *w_B = (1.0 - g->slot_position) * room;
+}
+
 #endif

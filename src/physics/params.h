@@ -160,6 +160,10 @@ typedef struct ges_params {
   double stop_stiffness;     /* travel stop contact stiffness, N/m         */
   double allowable_stress;   /* Pa                                         */
   int coupling;              /* ges_coupling                               */
+  double slot_width;         /* radial slot across each transition zone, m
+                                (0: equal to the groove gap H')            */
+  double slot_position;      /* the slot's place across the transition
+                                zone, 0..1 (0.5: centred)                  */
 } ges_params;
 
 typedef struct ring_params {
@@ -265,6 +269,7 @@ typedef struct design_params {
   double min_wall;           /* m, body wall outside the outer groove      */
   double min_gap;            /* manufacturable minimum H', m               */
   double min_thickness;      /* manufacturable minimum H, m                */
+  double min_post;           /* narrowest post beside a slot, m (0 = none) */
   /* optimiser */
   char algorithm[32];        /* NLopt algorithm name, e.g. "LN_SBPLX"      */
   char local_algorithm[32];  /* local solver for MLSL / AUGLAG             */
