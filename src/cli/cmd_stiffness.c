@@ -26,6 +26,7 @@
  * a rotor section too: it needs only the bearing and the GES). */
 #include "base/units.h"
 #include "cli/cli.h"
+#include "cli/stiffness_fe.h"
 #include "optim/constraints.h"
 #include "physics/ges.h"
 #include "physics/ring.h"
@@ -35,9 +36,11 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <string.h>
 
 static const char usage_line[] =
-  "gesopt stiffness FILE [--set key=value ...] [--json] [--ross FILE.toml]";
+  "gesopt stiffness FILE [--set key=value ...] [--json] [--quiet] [--ross FILE.toml] [--fe] "
+  "[--fe-levels 1|2]";
 
 /* Everything the command reports, in SI. */
 typedef struct stiffness_report {
@@ -301,16 +304,31 @@ int cmd_stiffness(int argc, char **argv)
 {
   static const struct option opts[] = {
     {"ross", required_argument, NULL, 'r'},
+    {"fe", no_argument, NULL, 'F'},
+    {"fe-levels", required_argument, NULL, 'L'},
     CLI_COMMON_LONGOPTS,
   };
   cli_common c = {0};
   const char *ross = NULL;
-  int ch, rc;
+  int ch, rc, fe = 0, fe_levels = 2;
   optind = 1;
   opterr = 0;
   while ((ch = getopt_long(argc, argv, "r:" CLI_COMMON_SHORTOPTS, opts, NULL)) != -1) {
     if (ch == 'r') {
       ross = optarg;
+      continue;
+    }
+    if (ch == 'F') {
+      fe = 1;
+      continue;
+    }
+    if (ch == 'L') {
+      if (strcmp(optarg, "1") != 0 && strcmp(optarg, "2") != 0)
+        return cli_usage_error("stiffness", usage_line,
+                               "--fe-levels: expected 1 (the product's mesh) or 2 (and the "
+                               "convergence check), got '%.*s%s'", GS_CLIP(optarg));
+      fe = 1;
+      fe_levels = optarg[0] - '0';
       continue;
     }
     if ((rc = cli_common_option("stiffness", usage_line, ch, argv, &c)) != CLI_GO) return rc;
@@ -326,17 +344,27 @@ int cmd_stiffness(int argc, char **argv)
     json_decref(s.rotor);
     return cli_report("stiffness", &err);
   }
-  if (ross && rotor_chain_ross_write(&p, ross, &err) != GS_OK) {
+  json_t *fej = NULL;
+  if (fe && stiffness_fe_compute(&p, fe_levels, &fej, &err) != GS_OK) {
     json_decref(s.rotor);
     return cli_report("stiffness", &err);
   }
+  if (ross && rotor_chain_ross_write(&p, ross, &err) != GS_OK) {
+    json_decref(s.rotor);
+    json_decref(fej);
+    return cli_report("stiffness", &err);
+  }
   if (c.json) {
-    rc = cli_print_json(stiffness_json(&p, &s));
+    json_t *j = stiffness_json(&p, &s);
+    if (fej) json_object_set_new(j, "fe", fej);
+    rc = cli_print_json(j);
     json_decref(s.rotor);
     return rc;
   }
   stiffness_print(&p, &s);
   if (s.rotor) rotor_print(s.rotor);
+  if (fej) stiffness_fe_print(fej);
+  json_decref(fej);
   if (ross) printf("ROSS bearing element written to %s\n", ross);
   json_decref(s.rotor);
   return fflush(stdout) == 0 ? 0 : 1;

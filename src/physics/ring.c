@@ -248,6 +248,13 @@ void ring_modal_rhs(const ring_modes *r, const double *ym, const double *Q, doub
 gs_status ring_supported_modes(const ring_modes *r, const ges_params *g, const ges_beam *b,
                                double *freq_Hz, int *count, gs_error *err)
 {
+  return ring_supported_modes_k(r, g, b, g->coupling, freq_Hz, NULL, count, err);
+}
+
+gs_status ring_supported_modes_k(const ring_modes *r, const ges_params *g, const ges_beam *b,
+                                 int coupling, double *freq_Hz, int *k_of, int *count,
+                                 gs_error *err)
+{
   const int nd = 2 * r->K; /* y, z and (a_k, b_k) for k = 2..K */
   gs_status st = GS_OK;
   double *Km = gs_calloc((size_t)(nd * nd), sizeof *Km);
@@ -285,8 +292,8 @@ gs_status ring_supported_modes(const ring_modes *r, const ges_params *g, const g
     /* K += G^T K_c G with G = [Gr; Gt], K_c the coupling's beam matrix
      * for the block of row i and column j (ges_coupling_K) */
     double Kt[2][2], Kx[2][2];
-    ges_coupling_K(b, g->coupling, 0, Kt);
-    ges_coupling_K(b, g->coupling, 1, Kx);
+    ges_coupling_K(b, coupling, 0, Kt);
+    ges_coupling_K(b, coupling, 1, Kx);
     for (int j = 0; j < nd; j++) {
       const double fr = Kt[0][0] * Gr[j] + Kt[0][1] * Gt[j];
       const double ft = Kt[1][0] * Gr[j] + Kt[1][1] * Gt[j];
@@ -296,13 +303,32 @@ gs_status ring_supported_modes(const ring_modes *r, const ges_params *g, const g
         Km[j * nd + i] += i < 2 && j < 2 ? Gr[i] * fr + Gt[i] * ft : Gr[i] * fxr + Gt[i] * fxt;
     }
   }
-  lapack_int info = LAPACKE_dsygv(LAPACK_COL_MAJOR, 1, 'N', 'U', (lapack_int)nd, Km,
+  lapack_int info = LAPACKE_dsygv(LAPACK_COL_MAJOR, 1, k_of ? 'V' : 'N', 'U', (lapack_int)nd, Km,
                                   (lapack_int)nd, Mm, (lapack_int)nd, lam);
   if (info != 0) {
     st = GS_FAIL(err, GS_ESOLVER, "ring: LAPACKE_dsygv failed (info %d)", (int)info);
     goto cleanup;
   }
   for (int i = 0; i < nd; i++) freq_Hz[i] = sqrt(lam[i] > 0.0 ? lam[i] : 0.0) / (2.0 * GS_PI);
+  if (k_of)
+    for (int m = 0; m < nd; m++) {
+      /* the wave number holding most of the mode's kinetic energy: the
+       * translation (y, z) is k = 1, (a_k, b_k) is k; Km now holds the
+       * M-normalised eigenvectors (column m); the masses come from r, since
+       * dsygv has overwritten Mm with its Cholesky factor */
+      double best = -1.0;
+      k_of[m] = 1;
+      for (int k = 1; k <= r->K; k++) {
+        const int i = 2 * (k - 1);
+        const double mk = k == 1 ? r->mass : r->M[k];
+        const double v0 = Km[m * nd + i], v1 = Km[m * nd + i + 1];
+        const double e = mk * (v0 * v0 + v1 * v1);
+        if (e > best) {
+          best = e;
+          k_of[m] = k;
+        }
+      }
+    }
   *count = nd;
 cleanup:
   gs_free(Km);

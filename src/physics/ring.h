@@ -134,4 +134,12 @@ gs_status ring_supported_modes(const ring_modes *r, const ges_params *g,
                                const ges_beam *b, double *freq_Hz, int *count,
                                gs_error *err);
 
+/* ring_supported_modes under the coupling `coupling` (ges_coupling), and,
+ * when k_of is not NULL, each mode's wave number: the k whose coordinates
+ * (the translation for k = 1, a_k and b_k for k >= 2) hold most of its
+ * kinetic energy.  k_of needs room for 2 K values. */
+gs_status ring_supported_modes_k(const ring_modes *r, const ges_params *g,
+                                 const ges_beam *b, int coupling, double *freq_Hz,
+                                 int *k_of, int *count, gs_error *err);
+
 #endif
