@@ -113,16 +113,20 @@ typedef struct fe_system {
   int *eq;               /* 2 nnode: equation of a free dof, -1 constrained */
   int neq;
   int ndof;              /* 2 nnode                                     */
+  double shift;          /* the factorised matrix is K - shift M        */
   void *chol;            /* CHOLMOD common, factor and mass (fe_system.c) */
 } fe_system;
 
-/* Element matrices, assembly and the factorisation of K over the dofs not
- * marked in constrained (2 nnode flags, 1: constrained; NULL: none).
- * with_mass: also assemble M for fe_system_modes.  GS_EINPUT for a bad
- * material, GS_ESOLVER when K is not positive definite (the free part of
- * the mesh can move as a rigid body), GS_ENOMEM. */
+/* Element matrices, assembly and the factorisation of K - shift M over the
+ * dofs not marked in constrained (2 nnode flags, 1: constrained; NULL:
+ * none).  shift (rad^2/s^2) is 0 for every structure that is held; a
+ * negative shift lets fe_system_modes find the modes of a free one (its
+ * rigid-body modes at lambda = 0), and then fe_system_solve solves with
+ * K - shift M.  GS_EINPUT for a bad material, GS_ESOLVER when the
+ * factorised matrix is not positive definite (the free part of the mesh can
+ * move as a rigid body), GS_ENOMEM. */
 gs_status fe_system_create(fe_system *s, const fe_mesh *m, const fe_material mat[FE_REGION_COUNT],
-                           const unsigned char *constrained, int with_mass, gs_error *err);
+                           const unsigned char *constrained, double shift, gs_error *err);
 void fe_system_destroy(fe_system *s);
 
 /* Solve K u = f for the free dofs with u = up at the constrained ones
@@ -132,8 +136,8 @@ void fe_system_destroy(fe_system *s);
 gs_status fe_system_solve(const fe_system *s, const double *f, const double *up, double *u,
                           double *reaction, gs_error *err);
 
-/* The nev lowest eigenpairs of K x = lambda M x (lambda = omega^2, rad^2/s^2,
- * ascending), vectors 2 nnode long each (zero at constrained dofs),
+/* The nev eigenpairs of K x = lambda M x nearest above the shift
+ * (lambda = omega^2, rad^2/s^2, ascending: the lowest for shift <= 0), vectors 2 nnode long each (zero at constrained dofs),
  * mass-normalised.  *found receives how many converged (<= nev).
  * GS_ESOLVER when ARPACK fails. */
 gs_status fe_system_modes(const fe_system *s, int nev, double *lambda, double *vec, int *found,

@@ -217,7 +217,7 @@ gs_status fe_ges_beam_stiffness(const fe_ges_layout *L, fe_ges_part part, int le
     if (move || fixed) con[2 * q] = con[2 * q + 1] = 1;
     moved[q] = (unsigned char)move;
   }
-  st = fe_system_create(&s, &m, L->mat, con, 0, err);
+  st = fe_system_create(&s, &m, L->mat, con, 0.0, err);
   if (st != GS_OK) goto cleanup;
   const double er[2] = {cos(L->eps1), sin(L->eps1)}, et[2] = {-sin(L->eps1), cos(L->eps1)};
   for (int j = 0; j < 2 && st == GS_OK; j++) {
@@ -418,7 +418,7 @@ gs_status fe_ges_analyse(const fe_ges_layout *L, int level, double load_angle,
   }
   for (int q = 0; q < m.nnode; q++)
     if (m.grow[q] == m.gr - 1) con[2 * q] = con[2 * q + 1] = 1; /* D_o / 2 fixed */
-  st = fe_system_create(&s, &m, L->mat, con, 1, err);
+  st = fe_system_create(&s, &m, L->mat, con, 0.0, err);
   if (st != GS_OK) goto cleanup;
   res->elements = m.nelem;
   res->nodes = m.nnode;

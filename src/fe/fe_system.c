@@ -156,10 +156,10 @@ static gs_status material_check(const fe_material mat[FE_REGION_COUNT], const fe
 }
 
 gs_status fe_system_create(fe_system *s, const fe_mesh *m, const fe_material mat[FE_REGION_COUNT],
-                           const unsigned char *constrained, int with_mass, gs_error *err)
+                           const unsigned char *constrained, double shift, gs_error *err)
 {
-  (void)with_mass; /* the element mass matrices are always kept (fe_mass_mean) */
   memset(s, 0, sizeof *s);
+  s->shift = shift;
   s->mesh = m;
   memcpy(s->mat, mat, sizeof s->mat);
   gs_status st = material_check(mat, m, err);
@@ -219,6 +219,8 @@ gs_status fe_system_create(fe_system *s, const fe_mesh *m, const fe_material mat
         Ti[k] = qi;
         Tj[k] = qj;
         Tx[k] = Ke[i * 18 + j];
+        if (shift != 0.0 && i % 2 == j % 2)
+          Tx[k] -= shift * s->Me[(size_t)e * 81 + 9 * (size_t)(i / 2) + (size_t)(j / 2)];
         k++;
       }
     }
@@ -389,7 +391,7 @@ gs_status fe_system_modes(const fe_system *s, int nev, double *lambda, double *v
     st = GS_FAIL(err, GS_ESOLVER, "fe: ARPACK dsaupd failed (info %d)", info);
     goto cleanup;
   }
-  dseupd_c(1, "A", select, d, Z, n, 0.0, "G", n, "LM", nev, tol, resid, ncv, V, n, iparam, ipntr,
+  dseupd_c(1, "A", select, d, Z, n, s->shift, "G", n, "LM", nev, tol, resid, ncv, V, n, iparam, ipntr,
            workd, workl, lworkl, &info);
   if (info != 0) {
     st = GS_FAIL(err, GS_ESOLVER, "fe: ARPACK dseupd failed (info %d)", info);
