@@ -81,6 +81,8 @@ ges:
   stop_stiffness_N_per_m: 1e+09              # contact stiffness of the travel stop (groove closed) [N/m]
   allowable_stress_MPa: 800                  # allowable beam stress (spring steel) [MPa]
   coupling: seed                             # beams on the ring: beam (full 2x2 stiffness) | radial (radial springs) | seed (translation by the full beams, flexure by radial springs) [-]
+  slot_width_mm: 0                           # width of the radial slot across each transition zone (0: equal to the groove gap H') [mm]
+  slot_position: 0.5                         # slot position across the transition zone, 0 (body side) to 1 (0.5: centred) [-]
 
 ring:
   flexure: quasi_static                      # outer ring flexure: modal (modes with inertia) | quasi_static (condensed on the contact loads) | rigid [-]
@@ -158,6 +160,7 @@ design:
   min_wall_mm: 1                             # body wall left outside the outer groove [mm]
   min_gap_mm: 0.3                            # smallest manufacturable groove gap H' [mm]
   min_thickness_mm: 0.2                      # smallest manufacturable beam thickness H [mm]
+  min_post_mm: 0.25                          # narrowest post beside a slot (a wire-EDM web; 0 = no check) [mm]
   algorithm: LN_SBPLX                        # NLopt algorithm name
   local_algorithm: LN_BOBYQA                 # local NLopt algorithm for MLSL / AUGLAG
   strategy: staged                           # search: staged (screening, GP search, confirmation) | sweep (one continuous problem per n) | global (n rounded)

@@ -35,7 +35,8 @@ static const cli_help_command commands[] = {
    "plausible ranges, physical consistency). Prints the resolved config in the config's own units "
    "as JSON (always JSON; --json is accepted for uniformity).",
    {OPT_SET, OPT_JSON, OPT_QUIET, OPT_HELP}},
-  {"stiffness", "FILE [--set KEY=VALUE ...] [--json] [--ross FILE.toml]",
+  {"stiffness", "FILE [--set KEY=VALUE ...] [--json] [--quiet] [--ross FILE.toml] [--fe] "
+                "[--fe-levels 1|2]",
    "GES beam and support stiffness, beam stress, constraints, ring modes, rotor critical speeds",
    "One GES beam (radius, span, elastic centre, flexibilities, chord and bisector stiffness), the "
    "support of n beams (closed form and summed matrices), deflection and beam stress (rigid-ring, "
@@ -44,11 +45,19 @@ static const cli_help_command commands[] = {
    "free and beam-supported flexural frequencies against f_vc. With a rotor section: the "
    "stiffness chain (bearing contact stiffness in series with the GES) and the rotor's forward and "
    "backward critical speeds with their separation margins at the operating point and at every "
-   "envelope point (docs/model.md section 15). Exit 0 also for an infeasible design (FAIL is a "
-   "result).",
+   "envelope point (docs/model.md section 15). With --fe: the finite-element reference of the "
+   "outer ring and the GES with its slots and posts (plane stress; docs/model.md section 16) "
+   "beside the beam, radial and seed couplings: radial stiffness, one beam with its posts, the "
+   "lowest mode of each wave number, the raceway under the rollers and its change as the rollers "
+   "pass the beams, the stresses in beams and posts, the mesh and its convergence. Exit 0 also "
+   "for an infeasible design (FAIL is a result); --fe on a design whose slot leaves no post "
+   "exits 2.",
    {{"--ross", "FILE.toml", "write the GES bearing (bearing in series with the GES) as one ROSS "
      "BearingElement over the envelope speeds; load it with ross.BearingElement.load(FILE.toml)",
      "none written"},
+    {"--fe", NULL, "add the finite-element reference (JSON: the object fe)", "off"},
+    {"--fe-levels", "1|2", "mesh levels of --fe: 1 the product's mesh (about 2 s), 2 also the "
+     "convergence check on the mesh with every division doubled (about 10 s more)", "2"},
     OPT_SET, OPT_JSON, OPT_QUIET, OPT_HELP}},
   {"static", "FILE [--fr NEWTON] [--speed RPM] [--support rigid|ges] [--set KEY=VALUE ...] [--json]",
    "quasi-static equilibrium of the bearing at one operating point",
