@@ -46,6 +46,59 @@ static void sector(FILE *h, double ri, double ro, double t0, double t1, const ch
   fprintf(h, " Z\" fill=\"%s\" stroke=\"none\"/>\n", fill);
 }
 
+/* A developed view of one transition zone, dimensioned: the end of beam p
+ * on post A (standing on the body), the slot, post B (hanging from the
+ * sleeve) carrying beam p+1; widths at R, radii to scale within the band. */
+static void svg_transition_detail(FILE *h, const ges_params *g, double w_A, double w_B)
+{
+  const double slot = geometry_slot_width(g), Hp = g->groove_gap, H = g->beam_thickness;
+  const double zone = g->transition_angle * geometry_beam_radius(g);
+  const double span = fmax(zone, 1e-6) * 0.6; /* the beams' ends drawn either side */
+  const double W = 2.0 * span + fmax(zone, slot), Ht = 2.0 * Hp + H;
+  const double sx = 300.0 / W, sy = 120.0 / Ht; /* px per m */
+  const char *metal = "#8c9bab";
+  fputs("<figure>\n<svg class=\"xs\" viewBox=\"-10 -30 330 200\" width=\"495\" height=\"300\" "
+        "role=\"img\">\n<title>One transition zone, developed</title>\n", h);
+  /* y: body at the top (0), sleeve at the bottom (Ht) */
+  const double yb = 0.0, yB = Hp * sy, yT = (Hp + H) * sy, ys = Ht * sy;
+  fprintf(h, "<rect x=\"0\" y=\"-12\" width=\"300\" height=\"12\" fill=\"%s\"/>\n", metal);
+  fprintf(h, "<rect x=\"0\" y=\"%.2f\" width=\"300\" height=\"12\" fill=\"%s\"/>\n", ys, metal);
+  const double x0 = span * sx;                 /* end A of beam p */
+  const double xA = x0 + (w_A > 0.0 ? w_A : 0.0) * sx, xS = xA + slot * sx;
+  const double x1 = x0 + zone * sx;            /* end B of beam p+1 */
+  /* beam p up to post A, post A to the body; post B to the sleeve, beam p+1 */
+  fprintf(h, "<rect x=\"0\" y=\"%.2f\" width=\"%.2f\" height=\"%.2f\" fill=\"%s\"/>\n", yB,
+          xA, yT - yB, metal);
+  if (w_A > 0.0)
+    fprintf(h, "<rect x=\"%.2f\" y=\"%.2f\" width=\"%.2f\" height=\"%.2f\" fill=\"%s\"/>\n", x0,
+            yb, xA - x0, yB - yb, metal);
+  if (w_B > 0.0) {
+    fprintf(h, "<rect x=\"%.2f\" y=\"%.2f\" width=\"%.2f\" height=\"%.2f\" fill=\"%s\"/>\n", xS,
+            yB, 300.0 - xS, yT - yB, metal);
+    fprintf(h, "<rect x=\"%.2f\" y=\"%.2f\" width=\"%.2f\" height=\"%.2f\" fill=\"%s\"/>\n", xS,
+            yT, x1 - xS, ys - yT, metal);
+  }
+  /* dimensions */
+  fprintf(h, "<g font-size=\"8\" text-anchor=\"middle\">\n");
+  fprintf(h, "<text x=\"%.2f\" y=\"-16\">w_A %.3f mm</text>\n", 0.5 * (x0 + xA), w_A * 1e3);
+  fprintf(h, "<text x=\"%.2f\" y=\"-22\">slot %.3f mm</text>\n", 0.5 * (xA + xS), slot * 1e3);
+  fprintf(h, "<text x=\"%.2f\" y=\"%.2f\">w_B %.3f mm</text>\n", 0.5 * (xS + x1), ys + 22.0, w_B * 1e3);
+  fprintf(h, "<text x=\"%.2f\" y=\"%.2f\">alpha R = %.3f mm</text>\n", 0.5 * (x0 + x1), ys + 32.0,
+          zone * 1e3);
+  fprintf(h, "<text x=\"%.2f\" y=\"%.2f\" text-anchor=\"start\">H' %.3f mm</text>\n", 302.0 - 52.0,
+          0.5 * (yb + yB) + 3.0, Hp * 1e3);
+  fprintf(h, "<text x=\"%.2f\" y=\"%.2f\" text-anchor=\"start\">H %.3f mm</text>\n", 302.0 - 52.0,
+          0.5 * (yB + yT) + 3.0, H * 1e3);
+  fprintf(h, "<text x=\"%.2f\" y=\"%.2f\">body</text>\n<text x=\"%.2f\" y=\"%.2f\">sleeve</text>\n",
+          20.0, -3.0, 20.0, ys + 9.0);
+  fprintf(h, "<text x=\"%.2f\" y=\"%.2f\">beam p (end A)</text>\n", 0.5 * x0, yT + 10.0);
+  fprintf(h, "<text x=\"%.2f\" y=\"%.2f\">beam p+1 (end B)</text>\n", 0.5 * (x1 + 300.0), yB - 3.0);
+  fputs("</g>\n</svg>\n<figcaption>One transition zone, developed (azimuth to the right, radius "
+        "upwards, to scale): the slot splits the zone alpha R into the post on the body's side "
+        "(w_A) and the post on the sleeve's side (w_B); ges.slot_width_mm, ges.slot_position, "
+        "checked by the post constraint (design.min_post_mm).</figcaption>\n</figure>\n", h);
+}
+
 static void svg_cross_section(FILE *h, const gs_params *p)
 {
   const ges_params *g = &p->ges;
@@ -67,22 +120,32 @@ static void svg_cross_section(FILE *h, const gs_params *p)
   if (R1 > R0) fprintf(h, "<circle cx=\"0\" cy=\"0\" r=\"%.3f\" fill=\"%s\"/>\n", R1, metal);
   fprintf(h, "<circle cx=\"0\" cy=\"0\" r=\"%.3f\" fill=\"%s\"/>\n", R0, ring);
   fprintf(h, "<circle cx=\"0\" cy=\"0\" r=\"%.3f\" fill=\"#ffffff\"/>\n", Rr);
+  double w_A, w_B;
+  geometry_post_widths(g, &w_A, &w_B);
+  const double Rb = geometry_beam_radius(g);
+  const int fits = w_A > 0.0 && w_B > 0.0;
   if (n >= 1 && n <= GS_MAX_ARCS && phi > 0.0) {
-    double jw = 0.4 * g->transition_angle;
+    /* the posts beside each slot at their angular widths at R (the FE's
+     * geometry, docs/model.md section 16); when the slot does not fit, the
+     * transition zone is drawn split in two halves */
+    const double aA = fits ? w_A / Rb : 0.5 * g->transition_angle;
+    const double aB = fits ? w_B / Rb : 0.5 * g->transition_angle;
     for (int q = 0; q < n; q++) {
       double e = g->first_azimuth + 2.0 * GS_PI * q / n;
       sector(h, R2, R3, e, e + phi, metal);                 /* beam           */
-      sector(h, R1, R3, e - jw, e, metal);                  /* B: to sleeve   */
-      sector(h, R2, R4, e + phi, e + phi + jw, metal);      /* A: to body     */
+      sector(h, R1, R3, e - aB, e, metal);                  /* post B: sleeve */
+      sector(h, R2, R4, e + phi, e + phi + aA, metal);      /* post A: body   */
     }
   }
   fprintf(h, "<text x=\"0\" y=\"-%.1f\" font-size=\"7\" text-anchor=\"middle\">+Y</text>\n", 103.0);
   fputs("<text x=\"0\" y=\"3\" font-size=\"7\" text-anchor=\"middle\">outer ring bore</text>\n", h);
   fputs("</svg>\n<figcaption>GES cross-section (drawn here): outer ring (light), sleeve and body "
         "(dark), ", h);
-  fprintf(h, "%d beams with their joints to the sleeve (end B) and the body (end A); grooves white. "
+  fprintf(h, "%d beams, each hanging between a post on the body (end A) and a post on the sleeve "
+             "(end B), the two posts of a transition zone split by the radial slot; grooves white. "
              "The groove band is drawn %.0f times its radial scale.</figcaption>\n</figure>\n",
           n, s / (100.0 / (0.5 * g->outside_diameter)));
+  svg_transition_detail(h, g, w_A, w_B);
 }
 
 void rp_section_design(rp_ctx *c)
@@ -111,6 +174,12 @@ void rp_section_design(rp_ctx *c)
   rp_kv_row(h, "GES outside diameter D_o", "mm", g->outside_diameter * 1e3, "%.3f");
   rp_kv_row(h, "width b", "mm", g->width * 1e3, "%.3f");
   rp_kv_row(h, "sleeve thickness t_s", "mm", g->sleeve_thickness * 1e3, "%.3f");
+  double w_A, w_B;
+  geometry_post_widths(g, &w_A, &w_B);
+  rp_kv_row(h, "slot width", "mm", geometry_slot_width(g) * 1e3, "%.4f");
+  rp_kv_row(h, "slot position (0 body side, 1 sleeve side)", "-", g->slot_position, "%.3f");
+  rp_kv_row(h, "post width w_A (body side)", "mm", w_A * 1e3, "%.4f");
+  rp_kv_row(h, "post width w_B (sleeve side)", "mm", w_B * 1e3, "%.4f");
   fputs("</table>\n", h);
 
   /* static response and constraints at the largest envelope load: the

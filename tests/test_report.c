@@ -136,9 +136,10 @@ Test(report_html, optimise_folder_sections_and_figures)
   /* the best design replaces the config's: n = 22 from best.json */
   cr_assert(strstr(html, "Design from best.json"));
   cr_assert(strstr(html, "<th>arc count n</th><td class=\"n\">22</td>"));
-  /* the cross-section + the points bar chart + the convergence plot + the
-   * slice loads */
-  cr_assert_eq(count(html, "<svg"), 4, "%d svgs", count(html, "<svg"));
+  /* the cross-section and its transition-zone detail + the points bar
+   * chart + the convergence plot + the slice loads */
+  cr_assert_eq(count(html, "<svg"), 5, "%d svgs", count(html, "<svg"));
+  cr_assert(strstr(html, "<th>post width w_A (body side)</th>"));
   cr_assert(strstr(html, "<svg class=\"xs\""));
   cr_assert(exists(dir, "figures/points.svg") && exists(dir, "figures/history.svg"));
   cr_assert(exists(dir, "figures/history.gp") && exists(dir, "figures/history.dat"));
@@ -162,8 +163,9 @@ Test(report_html, studies_folder_sweep_envelope_robust)
   cr_assert(strstr(html, "<section id=\"envelope\">"));
   cr_assert(strstr(html, "<section id=\"robustness\">"));
   cr_assert_eq(count(html, "class=\"warn\""), 0, "unexpected warning in a complete report");
-  /* xs + sweep + 3 heat maps + bars + histogram + sensitivity + slices */
-  cr_assert_eq(count(html, "<svg"), 9, "%d svgs", count(html, "<svg"));
+  /* xs and its transition-zone detail + sweep + 3 heat maps + bars +
+   * histogram + sensitivity + slices */
+  cr_assert_eq(count(html, "<svg"), 10, "%d svgs", count(html, "<svg"));
   const char *figs[] = {"sweep", "env_rigid", "env_ges", "env_difference", "env_bars", "robust_hist",
                         "sensitivity"};
   for (size_t i = 0; i < sizeof figs / sizeof figs[0]; i++) {
@@ -214,7 +216,7 @@ Test(report_html, without_gnuplot_tables_and_warning)
   assert_balanced(html);
   cr_assert(strstr(html, "<b>Warning:</b> no gnuplot figures"));
   cr_assert(strstr(html, "GESOPT_GNUPLOT=none"));
-  cr_assert_eq(count(html, "<svg"), 1, "only the drawing made without gnuplot");
+  cr_assert_eq(count(html, "<svg"), 2, "only the drawings made without gnuplot");
   cr_assert(count(html, "<table") >= 4);
   cr_assert(strstr(html, "<td>ges.arc_count</td>") || strstr(html, "<th>ges.arc_count</th>"));
   cr_assert(!exists(dir, "figures/sweep.svg"));
