@@ -7,6 +7,7 @@
  * ranges and checks as the file. */
 #include "base/units.h"
 #include "cli/cli.h"
+#include "physics/ring.h"
 #include "solve/qs.h"
 
 #include <getopt.h>
@@ -17,8 +18,29 @@ static const char usage_line[] =
     "gesopt static FILE [--fr NEWTON] [--speed RPM] [--support rigid|ges] "
     "[--set key=value ...] [--json]";
 
+/* The outer raceway's radial displacement at each roller (m): the ring's
+ * translation along e_r plus its flexure w at the roller's azimuth (the
+ * ring model of the config's form: rigid has none), 0 on the rigid
+ * support (the outer ring is fixed); NAN when the ring cannot be built. */
+static void outer_raceway(const gs_params *p, const qs_result *r, double *u)
+{
+  ring_modes ring;
+  gs_error e;
+  const int have_ring = ring_init_model(p, &ring, &e) == GS_OK;
+  for (int k = 0; k < p->bearing.roller_count; k++) {
+    const double th = r->roller_theta[k];
+    if (p->model.support != SUPPORT_GES) u[k] = 0.0;
+    else if (!have_ring) u[k] = (double)NAN;
+    else
+      u[k] = r->outer_disp[0] * cos(th) + r->outer_disp[1] * sin(th) +
+             ring_radial(&ring, r->modes_a, r->modes_b, th);
+  }
+}
+
 static json_t *result_json(const gs_params *p, const qs_result *r)
 {
+  double ur[GS_MAX_ROLLERS];
+  outer_raceway(p, r, ur);
   const double la = p->operating.load_angle;
   const double ey = cos(la), ez = sin(la);
   json_t *j = json_object();
@@ -26,10 +48,11 @@ static json_t *result_json(const gs_params *p, const qs_result *r)
   for (int k = 0; k < p->bearing.roller_count; k++) {
     double a = fmod(r->roller_theta[k], 2.0 * GS_PI);
     if (a < 0.0) a += 2.0 * GS_PI;
-    json_array_append_new(rollers, json_pack("{s:f, s:f, s:f, s:f}", "azimuth_deg",
-                                             a * 180.0 / GS_PI, "q_inner_N", r->q_inner[k],
-                                             "q_outer_N", r->q_outer[k], "radius_mm",
-                                             r->roller_r[k] * 1e3));
+    json_t *e = json_pack("{s:f, s:f, s:f, s:f}", "azimuth_deg", a * 180.0 / GS_PI, "q_inner_N",
+                          r->q_inner[k], "q_outer_N", r->q_outer[k], "radius_mm",
+                          r->roller_r[k] * 1e3);
+    json_object_set_new(e, "outer_raceway_displacement_um", cli_jnum(ur[k] * 1e6));
+    json_array_append_new(rollers, e);
   }
   json_object_set_new(j, "support",
                       json_string(p->model.support == SUPPORT_GES ? "ges" : "rigid"));
@@ -75,12 +98,17 @@ static void result_table(const gs_params *p, const qs_result *r)
   printf("  beam stress (flex. ring)%10.2f MPa (beam_stress_flexible_ring, docs/model.md)\n", r->beam_stress_max * 1e-6);
   printf("  cage speed (kinematic)  %10.2f rpm, f_vc = %.2f Hz\n", r->cage_speed * 30.0 / GS_PI,
          r->f_vc);
-  printf("\n  roller  azimuth_deg   q_inner_N   q_outer_N\n");
+  double ur[GS_MAX_ROLLERS];
+  outer_raceway(p, r, ur);
+  printf("\n  roller  azimuth_deg   q_inner_N   q_outer_N  outer_race_um\n");
   for (int k = 0; k < p->bearing.roller_count; k++) {
     double a = fmod(r->roller_theta[k], 2.0 * GS_PI);
     if (a < 0.0) a += 2.0 * GS_PI;
-    printf("  %6d  %11.2f  %10.3f  %10.3f\n", k, a * 180.0 / GS_PI, r->q_inner[k], r->q_outer[k]);
+    printf("  %6d  %11.2f  %10.3f  %10.3f  %13.4f\n", k, a * 180.0 / GS_PI, r->q_inner[k],
+           r->q_outer[k], ur[k] * 1e6);
   }
+  printf("  (outer_race: the outer raceway's radial displacement at the roller, translation plus "
+         "flexure, outward +)\n");
 }
 
 int cmd_static(int argc, char **argv)

@@ -1,0 +1,158 @@
+/* test_fe_cli.c - the FE reference and the raceway displacement through the
+ * command line: `stiffness --fe` (the FE feels the rollers passing the
+ * beams, the couplings with K = 12 harmonics do not; the post constraint
+ * refuses a slot that does not fit), and `static --json`'s outer raceway
+ * displacement at each roller against the hand projection of the ring's
+ * translation. */
+#include "helpers.h"
+
+#include <criterion/criterion.h>
+#include <jansson.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#define ARGS(...) ((const char *const[]){__VA_ARGS__, NULL})
+
+typedef struct fe_run {
+  int status;
+  char *out, *err;
+  char dir[64];
+} fe_run;
+
+static void fe_exec(fe_run *r, const char *const *args)
+{
+  memset(r, 0, sizeof *r);
+  snprintf(r->dir, sizeof r->dir, "/tmp/gs_fecli_XXXXXX");
+  cr_assert_not_null(mkdtemp(r->dir));
+  int timed_out = 0;
+  r->status = helpers_wait(helpers_spawn(r->dir, args), 120.0, &timed_out);
+  cr_assert_not(timed_out);
+  char path[96];
+  snprintf(path, sizeof path, "%s/stdout", r->dir);
+  r->out = helpers_slurp(path, NULL);
+  snprintf(path, sizeof path, "%s/stderr", r->dir);
+  r->err = helpers_slurp(path, NULL);
+  cr_assert(r->out && r->err);
+}
+
+static void fe_free(fe_run *r)
+{
+  char cmd[128];
+  snprintf(cmd, sizeof cmd, "rm -rf '%s'", r->dir);
+  cr_expect_eq(system(cmd), 0);
+  free(r->out);
+  free(r->err);
+}
+
+static double num(const json_t *o, const char *k)
+{
+  const json_t *v = json_object_get(o, k);
+  cr_assert(json_is_number(v), "%s missing", k);
+  return json_number_value(v);
+}
+
+Test(fe_cli, stiffness_fe_sees_the_beams_passing_that_the_couplings_do_not, .timeout = 150)
+{
+  fe_run r;
+  fe_exec(&r, ARGS("stiffness", "configs/default.yaml", "--fe-levels", "1", "--json"));
+  cr_assert_eq(r.status, 0, "%s", r.err);
+  json_error_t je;
+  json_t *j = json_loads(r.out, 0, &je);
+  cr_assert_not_null(j, "%s", je.text);
+  const json_t *fe = json_object_get(j, "fe");
+  cr_assert_not_null(fe);
+  /* the support an order of magnitude below the beam coupling's */
+  const double k_fe = num(fe, "k_radial_N_per_m");
+  const json_t *cp = json_object_get(fe, "couplings");
+  const double k_beam = num(json_object_get(cp, "beam"), "k_radial_N_per_m");
+  cr_assert_lt(k_fe, 0.1 * k_beam, "FE %g, beam %g", k_fe, k_beam);
+  cr_assert_gt(k_fe, num(json_object_get(cp, "radial"), "k_radial_N_per_m"));
+  /* the rollers: the FE's raceway moves as the beams pass (> 5 nm under
+   * some loaded roller), no coupling's does (< 0.1 nm) */
+  double fe_change = 0.0;
+  const json_t *rl = json_object_get(fe, "rollers");
+  cr_assert_eq(json_array_size(rl), 20);
+  for (size_t i = 0; i < json_array_size(rl); i++) {
+    const json_t *e = json_array_get(rl, i);
+    if (num(e, "load_N") > 50.0) fe_change = fmax(fe_change, fabs(num(e, "change_um")));
+  }
+  cr_assert_gt(fe_change, 5e-3, "FE change %g um", fe_change);
+  const char *names[3] = {"beam", "radial", "seed"};
+  for (int c = 0; c < 3; c++) {
+    const json_t *cr = json_object_get(json_object_get(cp, names[c]), "rollers");
+    for (size_t i = 0; i < json_array_size(cr); i++)
+      cr_assert_lt(fabs(num(json_array_get(cr, i), "change_um")), 1e-4, "%s roller %zu", names[c], i);
+  }
+  /* modes: the lowest supported k = 1..4 modes lie among the roller-pass
+   * harmonics, 1.5 to 10 kHz */
+  const json_t *modes = json_object_get(fe, "modes");
+  int seen = 0;
+  for (size_t i = 0; i < json_array_size(modes); i++) {
+    const json_t *m = json_array_get(modes, i);
+    const json_int_t k = json_integer_value(json_object_get(m, "k"));
+    if (k >= 1 && k <= 4) {
+      seen++;
+      cr_assert_gt(num(m, "frequency_Hz"), 1.5e3);
+      cr_assert_lt(num(m, "frequency_Hz"), 1e4);
+    }
+  }
+  cr_assert_eq(seen, 4);
+  cr_assert(json_is_null(json_object_get(json_object_get(fe, "mesh"), "change_percent")));
+  json_decref(j);
+  fe_free(&r);
+}
+
+Test(fe_cli, a_slot_that_does_not_fit_is_the_post_constraint, .timeout = 60)
+{
+  fe_run r;
+  fe_exec(&r, ARGS("stiffness", "configs/default.yaml", "--set", "ges.transition_angle_deg=1",
+                   "--set", "ges.groove_gap_mm=1.0"));
+  cr_assert_eq(r.status, 0, "%s", r.err);
+  cr_assert(strstr(r.out, "  post ") && strstr(r.out, "FAIL"), "%s", r.out);
+  cr_assert(strstr(r.out, "INFEASIBLE"));
+  fe_free(&r);
+  fe_exec(&r, ARGS("stiffness", "configs/default.yaml", "--fe", "--set",
+                   "ges.transition_angle_deg=1", "--set", "ges.groove_gap_mm=1.0"));
+  cr_assert_eq(r.status, 2, "%s", r.err);
+  cr_assert(strstr(r.err, "post constraint"), "%s", r.err);
+  cr_assert_eq(r.out[0], '\0', "printed %s", r.out);
+  fe_free(&r);
+  fe_exec(&r, ARGS("stiffness", "configs/default.yaml", "--fe-levels", "3"));
+  cr_assert_eq(r.status, 2);
+  cr_assert(strstr(r.err, "--fe-levels"), "%s", r.err);
+  fe_free(&r);
+}
+
+Test(fe_cli, static_outer_raceway_is_the_translation_on_a_rigid_ring, .timeout = 60)
+{
+  fe_run r;
+  fe_exec(&r, ARGS("static", "configs/default.yaml", "--support", "ges", "--json", "--set",
+                   "ring.flexure=rigid", "--set", "ges.coupling=beam"));
+  cr_assert_eq(r.status, 0, "%s", r.err);
+  json_t *j = json_loads(r.out, 0, NULL);
+  cr_assert_not_null(j);
+  const json_t *yz = json_object_get(j, "outer_ring_yz_um");
+  const double y = json_number_value(json_array_get(yz, 0)), z = json_number_value(json_array_get(yz, 1));
+  cr_assert_gt(y, 0.1);
+  const json_t *rl = json_object_get(j, "rollers");
+  for (size_t i = 0; i < json_array_size(rl); i++) {
+    const json_t *e = json_array_get(rl, i);
+    const double th = num(e, "azimuth_deg") * M_PI / 180.0;
+    cr_assert_lt(fabs(num(e, "outer_raceway_displacement_um") - (y * cos(th) + z * sin(th))),
+                 1e-6 * y, "roller %zu", i);
+  }
+  json_decref(j);
+  fe_free(&r);
+  /* on the rigid support the outer ring does not move */
+  fe_exec(&r, ARGS("static", "configs/default.yaml", "--support", "rigid", "--json"));
+  cr_assert_eq(r.status, 0, "%s", r.err);
+  j = json_loads(r.out, 0, NULL);
+  rl = json_object_get(j, "rollers");
+  for (size_t i = 0; i < json_array_size(rl); i++)
+    cr_assert_eq(num(json_array_get(rl, i), "outer_raceway_displacement_um"), 0.0);
+  json_decref(j);
+  fe_free(&r);
+}
