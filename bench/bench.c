@@ -36,6 +36,7 @@
  *
  * Prints a table to stdout; exit status 0, or 1 when a run failed to run.
  */
+#include "bench/bench_fe.h"
 #include "base/alloc.h"
 #include "base/units.h"
 #include "io/config.h"
@@ -430,14 +431,16 @@ static int envelope(int quick, int modal_beam)
 
 int main(int argc, char **argv)
 {
-  int quick = 0;
+  int quick = 0, fe_only = 0;
   for (int i = 1; i < argc; i++) {
     if (strcmp(argv[i], "--quick") == 0) quick = 1;
+    else if (strcmp(argv[i], "--fe") == 0) fe_only = 1; /* section 4 alone */
     else {
-      fprintf(stderr, "usage: %s [--quick]\n", argv[0]);
+      fprintf(stderr, "usage: %s [--quick] [--fe]\n", argv[0]);
       return 2;
     }
   }
+  if (fe_only) return bench_fe(quick ? 1 : 3);
   setvbuf(stdout, NULL, _IOLBF, 0); /* line by line, also into a file */
   printf("gesopt_bench%s\n", quick ? " --quick" : "");
   machine();
@@ -450,5 +453,6 @@ int main(int argc, char **argv)
   bad |= scaling(quick);
   bad |= envelope(quick, 0);
   bad |= envelope(quick, 1);
+  bad |= bench_fe(quick ? 1 : 3);
   return bad ? 1 : 0;
 }

@@ -373,7 +373,7 @@ gs_status fe_system_modes(const fe_system *s, int nev, double *lambda, double *v
   iparam[0] = 1;    /* exact shifts */
   iparam[2] = 3000; /* iterations */
   iparam[6] = 3;    /* shift-invert */
-  const double tol = 1e-9; /* relative, on the Ritz values of OP */
+  const double tol = 1e-7; /* relative, on the Ritz values of OP: frequencies to ~1e-7, far inside the mesh error */
   for (;;) {
     dsaupd_c(&ido, "G", n, "LM", nev, tol, resid, ncv, V, n, iparam, ipntr, workd, workl, lworkl,
              &info);
