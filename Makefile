@@ -34,7 +34,7 @@ PACKAGES := build-essential pkg-config libnlopt-dev libsundials-dev \
             libyaml-dev libjansson-dev libsqlite3-dev libcriterion-dev \
             gnuplot-nox libopenmpi-dev openmpi-bin clang libclang-rt-14-dev \
             valgrind python3 libgsl-dev time libblas3 liblapack3 \
-            libarpack2-dev
+            libblas-dev libarpack2-dev
 
 WARN    := -Wall -Wextra -Wshadow -Wconversion -Wdouble-promotion \
            -Wstrict-prototypes -Wmissing-prototypes \
@@ -68,7 +68,14 @@ endif
 MULTIARCH := $(shell gcc -print-multiarch 2>/dev/null || echo x86_64-linux-gnu)
 REFLAPACK := /usr/lib/$(MULTIARCH)/lapack:/usr/lib/$(MULTIARCH)/blas
 LDFLAGS += -Wl,--disable-new-dtags,-rpath,$(REFLAPACK)
-LDLIBS  := -lsundials_cvode -lsundials_kinsol -lsundials_nvecserial \
+# liblapack.so.3 and libblas.so.3 are the executables' own first NEEDED
+# entries (not left to --as-needed): CHOLMOD and ARPACK need them too, and
+# libcholmod.so.3 carries RUNPATH $ORIGIN, under which the loader ignores
+# the executable's RPATH and would take the alternatives' choice (OpenBLAS
+# where a package pulled it in); loaded first from REFLAPACK, the reference
+# libraries are the ones every later request gets.
+LDLIBS  := -Wl,--push-state,--no-as-needed -llapack -lblas -Wl,--pop-state \
+           -lsundials_cvode -lsundials_kinsol -lsundials_nvecserial \
            -lsundials_sunlinsoldense -lsundials_sunmatrixdense \
            -lsundials_sunlinsolklu -lsundials_sunmatrixsparse \
            -lsundials_sunnonlinsolnewton -lklu -lamd -lcolamd -lbtf \
