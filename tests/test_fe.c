@@ -329,3 +329,47 @@ Test(fe, mesh_converges_from_above_and_the_modes_are_classified)
       pairs++;
   cr_assert_geq(pairs, 3);
 }
+
+/* The FE condensed onto K = n + Z/2 raceway harmonics with the tangential
+ * displacement free (fe_ges_reduce) reproduces its own FE on the FE's
+ * measures: the cos-law stiffness, the lowest mode of each k = 1..6 within
+ * 3 %, the raceway at the most loaded roller within 5 %, its largest change
+ * as the beams pass within 20 % (docs/model.md section 16). */
+#include "solve/qs.h"
+
+Test(fe, reduction_onto_the_raceway_harmonics_reproduces_its_fe, .timeout = 120)
+{
+  gs_params p;
+  default_params(&p);
+  p.model.support = SUPPORT_GES;
+  qs_result q;
+  gs_error e;
+  cr_assert_eq(qs_solve(&p, &q, &e), GS_OK, "%s", e.msg);
+  fe_ges_loads ld = {0};
+  ld.count = p.bearing.roller_count;
+  for (int j = 0; j < ld.count; j++) {
+    ld.theta[j] = q.roller_theta[j];
+    ld.q[j] = q.q_outer[j];
+  }
+  ld.roller_radius = 0.5 * p.bearing.roller_diameter;
+  ld.roller_length = p.bearing.roller_length;
+  fe_ges_layout L;
+  cr_assert_eq(fe_ges_layout_init(&p, &L, &e), GS_OK, "%s", e.msg);
+  fe_ges_result fe;
+  fe_ges_reduced rd;
+  cr_assert_eq(fe_ges_analyse(&L, 1, 0.0, &ld, NULL, 40, &fe, &e), GS_OK, "%s", e.msg);
+  cr_assert_eq(fe_ges_reduce(&L, 1, 24 + 10, 1, &ld, &rd, &e), GS_OK, "%s", e.msg);
+  cr_assert_eq(rd.d, 68);
+  cr_assert_lt(helpers_relerr(rd.k_radial_cos, fe.k_radial_cos), 0.01);
+  for (int k = 1; k <= 6; k++)
+    cr_assert_lt(helpers_relerr(rd.lowest_Hz[k], fe.lowest_Hz[k]), 0.03, "k = %d: %.0f against %.0f Hz",
+                 k, rd.lowest_Hz[k], fe.lowest_Hz[k]);
+  int jm = 0, jc = 0;
+  for (int j = 1; j < ld.count; j++)
+    if (ld.q[j] > ld.q[jm]) jm = j;
+  for (int j = 1; j < ld.count; j++)
+    if (fabs(fe.w_roller_turned[j] - fe.w_roller[j]) > fabs(fe.w_roller_turned[jc] - fe.w_roller[jc])) jc = j;
+  cr_assert_lt(helpers_relerr(rd.w_roller[jm], fe.w_roller[jm]), 0.05);
+  cr_assert_lt(helpers_relerr(rd.w_roller_turned[jc] - rd.w_roller[jc],
+                              fe.w_roller_turned[jc] - fe.w_roller[jc]), 0.20);
+}

@@ -237,6 +237,58 @@ static gs_status coupling_json(const gs_params *p, int c, const qs_result *r0, j
   return GS_OK;
 }
 
+/* The reduced model against its FE (the reduction a coupling of the
+ * dynamics would carry, fe_ges_reduce): deviations in % of the FE. */
+static json_t *reduced_json(const fe_ges_result *r, const fe_ges_reduced *rd, const fe_ges_loads *ld)
+{
+  json_t *o = json_object();
+  json_object_set_new(o, "basis", json_string("raceway radial harmonics k = 1..K (translation and "
+                                              "flexure), tangential displacement free"));
+  json_object_set_new(o, "K", json_integer(rd->K));
+  json_object_set_new(o, "coordinates", json_integer(rd->d));
+  json_object_set_new(o, "k_radial_cos_law_N_per_m", json_real(rd->k_radial_cos));
+  json_object_set_new(o, "k_radial_flexure_free_N_per_m", json_real(rd->k_radial));
+  json_t *ma = json_array();
+  double dm = 0.0;
+  for (int k = 1; k <= FE_GES_KMAX; k++) {
+    if (isnan(rd->lowest_Hz[k])) continue;
+    json_t *m = json_object();
+    json_object_set_new(m, "k", json_integer(k));
+    json_object_set_new(m, "frequency_Hz", json_real(rd->lowest_Hz[k]));
+    json_array_append_new(ma, m);
+    const double e = pct(rd->lowest_Hz[k], r->lowest_Hz[k]);
+    if (k <= 6 && isfinite(e) && e > dm) dm = e;
+  }
+  json_object_set_new(o, "modes", ma);
+  int jm = 0, jc = 0;
+  double cmax = -1.0;
+  json_t *ra = json_array();
+  for (int j = 0; j < ld->count; j++) {
+    json_t *e = json_object();
+    json_object_set_new(e, "raceway_displacement_um", json_real(rd->w_roller[j] * 1e6));
+    json_object_set_new(e, "change_um", json_real((rd->w_roller_turned[j] - rd->w_roller[j]) * 1e6));
+    json_array_append_new(ra, e);
+    if (ld->q[j] > ld->q[jm]) jm = j;
+    const double c = fabs(r->w_roller_turned[j] - r->w_roller[j]);
+    if (ld->q[j] > 0.0 && c > cmax) {
+      cmax = c;
+      jc = j;
+    }
+  }
+  json_object_set_new(o, "rollers", ra);
+  json_t *dv = json_object();
+  json_object_set_new(dv, "k_radial_cos_law", jnum_or_null(pct(rd->k_radial_cos, r->k_radial_cos)));
+  json_object_set_new(dv, "modes_k1_to_6", jnum_or_null(dm));
+  json_object_set_new(dv, "raceway_at_most_loaded_roller",
+                      jnum_or_null(pct(rd->w_roller[jm], r->w_roller[jm])));
+  json_object_set_new(dv, "largest_change_as_the_beams_pass",
+                      jnum_or_null(pct(rd->w_roller_turned[jc] - rd->w_roller[jc],
+                                       r->w_roller_turned[jc] - r->w_roller[jc])));
+  json_object_set_new(o, "deviation_from_fe_percent", dv);
+  json_object_set_new(o, "wall_s", json_real(rd->wall_s));
+  return o;
+}
+
 static json_t *result_json(const fe_ges_result *r)
 {
   json_t *o = json_object();
@@ -269,8 +321,13 @@ gs_status stiffness_fe_compute(const gs_params *p, int levels, json_t **fe, gs_e
   loads_of(p, &rmax, &lmax);
 
   fe_ges_result r1, r2;
+  fe_ges_reduced rd;
   double K1[2][2], K2[2][2], Ks[2][2];
+  /* the basis of the reduction resolves the beam spacing: K >= n + Z/2 */
+  int Kred = p->ges.arc_count + (p->bearing.roller_count + 1) / 2;
+  if (Kred > GS_MAX_MODES) Kred = GS_MAX_MODES;
   st = fe_ges_analyse(&L, 1, p->operating.load_angle, &lop, &lmax, FE_NMODES, &r1, err);
+  if (st == GS_OK) st = fe_ges_reduce(&L, 1, Kred, 1, &lop, &rd, err);
   if (st == GS_OK) st = fe_ges_beam_stiffness(&L, FE_GES_ONE_BEAM, 1, K1, err);
   if (st == GS_OK) st = fe_ges_beam_stiffness(&L, FE_GES_BEAM_STRIP, 1, Ks, err);
   if (st == GS_OK && levels >= 2) {
@@ -346,6 +403,8 @@ gs_status stiffness_fe_compute(const gs_params *p, int levels, json_t **fe, gs_e
   json_object_set_new(o, "mesh", mesh);
   json_object_set_new(o, "wall_s", json_real(r1.wall_s));
   if (levels >= 2) json_object_set_new(o, "wall_fine_s", json_real(r2.wall_s));
+
+  json_object_set_new(o, "reduced", reduced_json(&r1, &rd, &lop));
 
   json_t *cp = json_object();
   for (int c = 0; c < GES_COUPLING_COUNT; c++) {
@@ -456,6 +515,15 @@ void stiffness_fe_print(const json_t *fe)
   printf("  (stress under the static model's roller loads at %.1f N, %.0f r/min; the posts' "
          "figure sits at\n   sharp re-entrant corners and grows with the mesh; raceway "
          "displacement on the ring's centre line)\n", jv(sm, "load_N"), jv(sm, "speed_rpm"));
+  const json_t *rdj = json_object_get(fe, "reduced"), *dv = json_object_get(rdj, "deviation_from_fe_percent");
+  printf("  reduced model (the FE condensed onto K = %d raceway harmonics, %d coordinates, tangential "
+         "free; %.2f s):\n    k_radial (cos law) %.4e N/m (%.2f %% from the FE), modes k = 1..6 within "
+         "%.2f %%, raceway at the most\n    loaded roller %.2f %% off, its largest change as the beams "
+         "pass %.1f %% off\n",
+         (int)json_integer_value(json_object_get(rdj, "K")),
+         (int)json_integer_value(json_object_get(rdj, "coordinates")), jv(rdj, "wall_s"),
+         jv(rdj, "k_radial_cos_law_N_per_m"), jv(dv, "k_radial_cos_law"), jv(dv, "modes_k1_to_6"),
+         jv(dv, "raceway_at_most_loaded_roller"), jv(dv, "largest_change_as_the_beams_pass"));
   printf("  rollers (operating point): azimuth deg, load N, FE raceway um and its change um "
          "with the beams turned\n");
   for (size_t j = 0; j < json_array_size(fr); j++) {

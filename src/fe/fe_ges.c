@@ -9,6 +9,8 @@
 #include "base/units.h"
 #include "physics/geometry.h"
 
+#include <lapacke.h>
+
 #include <math.h>
 #include <string.h>
 #include <time.h>
@@ -482,5 +484,313 @@ cleanup:
   gs_free(u);
   gs_free(lam);
   gs_free(vec);
+  return st;
+}
+
+/* --- the reduction onto the ring coordinates ---------------------------- */
+
+/* Shape i of the ring coordinates on the raceway at azimuth theta:
+ * (u_r, u_t).  The coordinates are those of the thin ring's centre line
+ * (w = cos k theta, v = -sin k theta / k, inextensional); on the raceway, a
+ * distance e = R_m - R_or inside the centre line, the section's rotation
+ * chi = (w' - v)/R_m adds e chi to the tangential displacement, so the
+ * raceway follows the ring's bending without stretching its surface
+ * (constraining it to v alone stretches it and makes the ring k^2 (R/h)^2
+ * times stiffer).  eR = e / R_m. */
+static void ring_shape(int i, double theta, double eR, double *ur, double *ut);
+
+/* Shape i of the tangent-free basis of K harmonics: i < d the radial
+ * shapes alone (u_t = 0: translation y, z as k = 1, then a_k, b_k), then
+ * the tangential shapes u_t = -sin k theta, cos k theta for k = 1..K, the
+ * rotation u_t = 1 and the breathing u_r = 1, condensed away afterwards so
+ * that the raceway's tangential displacement is free within the basis. */
+static void free_shape(int i, int K, double theta, double *ur, double *ut)
+{
+  const int d = 2 + 2 * (K - 1);
+  *ur = *ut = 0.0;
+  if (i < d) {
+    const double k = i < 2 ? 1.0 : (double)((i - 2) / 2 + 2);
+    const int sn = i < 2 ? i : (i - 2) % 2;
+    *ur = sn ? sin(k * theta) : cos(k * theta);
+    return;
+  }
+  const int e = i - d;
+  if (e < 2 * K) {
+    const double k = (double)(e / 2 + 1);
+    *ut = e % 2 ? cos(k * theta) : -sin(k * theta);
+  } else if (e == 2 * K) *ut = 1.0;
+  else *ur = 1.0;
+}
+
+static void ring_shape(int i, double theta, double eR, double *ur, double *ut)
+{
+  if (i < 2) {
+    const double c = cos(theta), s = sin(theta);
+    *ur = i == 0 ? c : s;
+    *ut = i == 0 ? -s : c;
+    return;
+  }
+  const double k = (double)((i - 2) / 2 + 2);
+  const double c = cos(k * theta), s = sin(k * theta);
+  const double g = 1.0 / k + eR * (k - 1.0 / k);
+  if ((i - 2) % 2 == 0) {
+    *ur = c;
+    *ut = -s * g;
+  } else {
+    *ur = s;
+    *ut = c * g;
+  }
+}
+
+/* y = M x over all dofs (element sums; x, y 2 nnode). */
+static void mass_full(const fe_system *s, const double *x, double *y)
+{
+  const fe_mesh *m = s->mesh;
+  for (int q = 0; q < s->ndof; q++) y[q] = 0.0;
+  for (int e = 0; e < m->nelem; e++) {
+    const double *Me = s->Me + (size_t)e * 81;
+    for (int i = 0; i < 9; i++) {
+      const int a = m->conn[9 * e + i];
+      double sx = 0.0, sy = 0.0;
+      for (int j = 0; j < 9; j++) {
+        const int b = m->conn[9 * e + j];
+        sx += Me[9 * i + j] * x[2 * b];
+        sy += Me[9 * i + j] * x[2 * b + 1];
+      }
+      y[2 * a] += sx;
+      y[2 * a + 1] += sy;
+    }
+  }
+}
+
+static double centre_line_w(const fe_mesh *m, const double *u, double r, double th)
+{
+  double v[2];
+  fe_eval(m, u, r, th, v);
+  return v[0] * cos(th) + v[1] * sin(th);
+}
+
+gs_status fe_ges_reduce(const fe_ges_layout *L, int level, int K, int tangent_free,
+                        const fe_ges_loads *op, fe_ges_reduced *out, gs_error *err)
+{
+  const double t0 = now_s();
+  memset(out, 0, sizeof *out);
+  for (int k = 0; k <= FE_GES_KMAX; k++) out->lowest_Hz[k] = (double)NAN;
+  if (K < 1 || K > GS_MAX_MODES)
+    return GS_FAIL(err, GS_EINPUT, "fe: reduction to K = %d harmonics outside 1..%d", K, GS_MAX_MODES);
+  const int d = 2 + 2 * (K - 1), nb = tangent_free ? d + 2 * K + 2 : d, ne = nb - d;
+  const double eR = (L->r_mid - L->r[0]) / L->r_mid;
+  out->K = K;
+  out->d = d;
+  fe_mesh m;
+  fe_system s = {0};
+  gs_status st = fe_ges_mesh(L, FE_GES_WHOLE, level, &m, err);
+  if (st != GS_OK) return st;
+  const int nd = 2 * m.nnode;
+  const size_t nbd = (size_t)nb * (size_t)nd, nbb = (size_t)nb * (size_t)nb;
+  unsigned char *con = gs_calloc((size_t)nd, 1);
+  double *psi = gs_malloc(nbd * sizeof *psi), *R = gs_malloc(nbd * sizeof *R);
+  double *up = gs_malloc((size_t)nd * sizeof *up), *my = gs_malloc((size_t)nd * sizeof *my);
+  double *u = gs_malloc((size_t)nd * sizeof *u);
+  double *Kf = gs_malloc(nbb * sizeof *Kf), *Mf = gs_malloc(nbb * sizeof *Mf);
+  double *T = gs_malloc(nbb * sizeof *T), *W = gs_malloc(nbb * sizeof *W);
+  double *Kr = gs_malloc((size_t)(d * d) * sizeof *Kr), *Mr = gs_malloc((size_t)(d * d) * sizeof *Mr);
+  double *A = gs_malloc(nbb * sizeof *A), *B = gs_malloc(nbb * sizeof *B);
+  double *lam = gs_malloc((size_t)nb * sizeof *lam), *rhs = gs_malloc((size_t)nb * sizeof *rhs);
+  if (!con || !psi || !R || !up || !my || !u || !Kf || !Mf || !T || !W || !Kr || !Mr || !A || !B ||
+      !lam || !rhs) {
+    st = GS_FAIL(err, GS_ENOMEM, "fe: out of memory for the reduction to %d coordinates", nb);
+    goto cleanup;
+  }
+  for (int q = 0; q < m.nnode; q++)
+    if (m.grow[q] == m.gr - 1 || m.grow[q] == 0) con[2 * q] = con[2 * q + 1] = 1;
+  if ((st = fe_system_create(&s, &m, L->mat, con, 0.0, err)) != GS_OK) goto cleanup;
+  /* the constraint modes of the raceway shapes and their reactions */
+  for (int i = 0; i < nb && st == GS_OK; i++) {
+    for (int q = 0; q < nd; q++) up[q] = 0.0;
+    for (int q = 0; q < m.nnode; q++) {
+      if (m.grow[q] != 0) continue;
+      const double th = atan2(m.y[q], m.x[q]);
+      double ur, ut;
+      if (tangent_free) free_shape(i, K, th, &ur, &ut);
+      else ring_shape(i, th, eR, &ur, &ut);
+      up[2 * q] = ur * cos(th) - ut * sin(th);
+      up[2 * q + 1] = ur * sin(th) + ut * cos(th);
+    }
+    st = fe_system_solve(&s, NULL, up, psi + (size_t)i * (size_t)nd, R + (size_t)i * (size_t)nd, err);
+  }
+  if (st != GS_OK) goto cleanup;
+  /* K_full[j][i] = psi_j . R_i (R_i on the constrained raceway, where psi_j
+   * is the prescribed shape), M_full = psi^T M psi; symmetrised */
+  for (int i = 0; i < nb; i++) {
+    const double *Ri = R + (size_t)i * (size_t)nd;
+    mass_full(&s, psi + (size_t)i * (size_t)nd, my);
+    for (int j = 0; j < nb; j++) {
+      const double *pj = psi + (size_t)j * (size_t)nd;
+      double kv = 0.0, mv = 0.0;
+      for (int q = 0; q < nd; q++) {
+        kv += pj[q] * Ri[q];
+        mv += pj[q] * my[q];
+      }
+      Kf[(size_t)j * (size_t)nb + (size_t)i] = kv;
+      Mf[(size_t)j * (size_t)nb + (size_t)i] = mv;
+    }
+  }
+  for (int i = 0; i < nb; i++)
+    for (int j = 0; j < i; j++) {
+      const double k = 0.5 * (Kf[i * nb + j] + Kf[j * nb + i]), mm = 0.5 * (Mf[i * nb + j] + Mf[j * nb + i]);
+      Kf[i * nb + j] = Kf[j * nb + i] = k;
+      Mf[i * nb + j] = Mf[j * nb + i] = mm;
+    }
+  /* T (nb x d): the coordinates' fields with the extra (tangential)
+   * coordinates condensed statically, x_e = -K_ee^-1 K_er x_r */
+  for (size_t q = 0; q < nbb; q++) T[q] = 0.0;
+  for (int i = 0; i < d; i++) T[(size_t)i * (size_t)d + (size_t)i] = 1.0;
+  if (ne > 0) {
+    for (int a = 0; a < ne; a++)
+      for (int b = 0; b < ne; b++) A[a * ne + b] = Kf[(d + a) * nb + d + b];
+    for (int a = 0; a < ne; a++)
+      for (int c = 0; c < d; c++) B[a * d + c] = -Kf[(d + a) * nb + c];
+    if (LAPACKE_dposv(LAPACK_ROW_MAJOR, 'U', ne, d, A, ne, B, d) != 0) {
+      st = GS_FAIL(err, GS_ESOLVER, "fe: the tangential block of the reduction is not positive definite");
+      goto cleanup;
+    }
+    for (int a = 0; a < ne; a++)
+      for (int c = 0; c < d; c++) T[(size_t)(d + a) * (size_t)d + (size_t)c] = B[a * d + c];
+  }
+  /* Kred = T^T Kf T, Mred = T^T Mf T */
+  for (int pass = 0; pass < 2; pass++) {
+    const double *F = pass ? Mf : Kf;
+    double *O = pass ? Mr : Kr;
+    for (int a = 0; a < nb; a++)
+      for (int c = 0; c < d; c++) {
+        double v = 0.0;
+        for (int b = 0; b < nb; b++) v += F[a * nb + b] * T[(size_t)b * (size_t)d + (size_t)c];
+        W[(size_t)a * (size_t)d + (size_t)c] = v;
+      }
+    for (int r = 0; r < d; r++)
+      for (int c = 0; c < d; c++) {
+        double v = 0.0;
+        for (int a = 0; a < nb; a++) v += T[(size_t)a * (size_t)d + (size_t)r] * W[(size_t)a * (size_t)d + (size_t)c];
+        O[r * d + c] = v;
+      }
+  }
+  /* radial stiffness: the translation block with the flexure condensed */
+  if (d > 2) {
+    const int f = d - 2;
+    for (int i = 0; i < f; i++)
+      for (int j = 0; j < f; j++) A[i * f + j] = Kr[(i + 2) * d + (j + 2)];
+    for (int i = 0; i < f; i++)
+      for (int c = 0; c < 2; c++) B[i * 2 + c] = Kr[(i + 2) * d + c];
+    if (LAPACKE_dposv(LAPACK_ROW_MAJOR, 'U', f, 2, A, f, B, 2) != 0) {
+      st = GS_FAIL(err, GS_ESOLVER, "fe: the reduced flexure stiffness is not positive definite");
+      goto cleanup;
+    }
+    double S[2][2];
+    for (int a = 0; a < 2; a++)
+      for (int b = 0; b < 2; b++) {
+        double v = Kr[a * d + b];
+        for (int i = 0; i < f; i++) v -= Kr[a * d + (i + 2)] * B[i * 2 + b];
+        S[a][b] = v;
+      }
+    out->k_radial = 0.5 * (S[0][0] + S[1][1]);
+  } else {
+    out->k_radial = 0.5 * (Kr[0] + Kr[3]);
+  }
+  /* modes of (Kred, Mred), the dominant wave number by the diagonal mass */
+  memcpy(A, Kr, (size_t)(d * d) * sizeof *A);
+  memcpy(B, Mr, (size_t)(d * d) * sizeof *B);
+  if (LAPACKE_dsygv(LAPACK_ROW_MAJOR, 1, 'V', 'U', d, A, d, B, d, lam) != 0) {
+    st = GS_FAIL(err, GS_ESOLVER, "fe: the reduced eigenproblem failed");
+    goto cleanup;
+  }
+  for (int mo = 0; mo < d; mo++) {
+    int kb = 1;
+    double eb = -1.0;
+    for (int k = 1; k <= K; k++) {
+      const int i = 2 * (k - 1);
+      const double e = Mr[i * d + i] * A[i * d + mo] * A[i * d + mo] +
+                       Mr[(i + 1) * d + i + 1] * A[(i + 1) * d + mo] * A[(i + 1) * d + mo];
+      if (e > eb) {
+        eb = e;
+        kb = k;
+      }
+    }
+    if (kb <= FE_GES_KMAX && isnan(out->lowest_Hz[kb]))
+      out->lowest_Hz[kb] = sqrt(lam[mo] > 0.0 ? lam[mo] : 0.0) / (2.0 * GS_PI);
+  }
+  /* the cos-law raceway load of fe_ges_analyse (resultant 1 kN along +x,
+   * p0 cos theta over the loaded half, 1440 points), then the roller
+   * loads as radial point loads on the raceway, as they are and turned;
+   * the field is the coordinates' fields summed */
+  const int nt = op && op->count > 0 ? 3 : 1;
+  for (int t = 0; t < nt && st == GS_OK; t++) {
+    {
+      const double turn = t == 2 ? GS_PI / op->count : 0.0;
+      for (int i = 0; i < d; i++) rhs[i] = 0.0;
+      if (t == 0) {
+        const int npt = 1440;
+        for (int j = 0; j < npt; j++) {
+          const double th = -0.5 * GS_PI + GS_PI * (j + 0.5) / npt;
+          const double Fj = 1000.0 / (0.5 * GS_PI) * cos(th) * (GS_PI / npt); /* p0 r0 b dtheta */
+          for (int i = 0; i < d; i++) {
+            double ur, ut;
+            if (tangent_free) free_shape(i, K, th, &ur, &ut);
+            else ring_shape(i, th, eR, &ur, &ut);
+            rhs[i] += Fj * ur;
+          }
+        }
+      } else
+        for (int j = 0; j < op->count; j++) {
+          if (!(op->q[j] > 0.0)) continue;
+          for (int i = 0; i < d; i++) {
+            double ur, ut;
+            if (tangent_free) free_shape(i, K, op->theta[j] + turn, &ur, &ut);
+            else ring_shape(i, op->theta[j] + turn, eR, &ur, &ut);
+            rhs[i] += op->q[j] * ur;
+          }
+        }
+      memcpy(A, Kr, (size_t)(d * d) * sizeof *A);
+      if (LAPACKE_dposv(LAPACK_ROW_MAJOR, 'U', d, 1, A, d, rhs, 1) != 0) {
+        st = GS_FAIL(err, GS_ESOLVER, "fe: the reduced stiffness is not positive definite");
+        break;
+      }
+      for (int q = 0; q < nd; q++) u[q] = 0.0;
+      for (int a = 0; a < nb; a++) {
+        double xa = 0.0;
+        for (int c = 0; c < d; c++) xa += T[(size_t)a * (size_t)d + (size_t)c] * rhs[c];
+        const double *pa = psi + (size_t)a * (size_t)nd;
+        for (int q = 0; q < nd; q++) u[q] += xa * pa[q];
+      }
+      if (t == 0) {
+        double mean[2];
+        fe_mass_mean(&s, FE_MASK_RING, u, mean);
+        out->k_radial_cos = 1000.0 / mean[0];
+        continue;
+      }
+      double *w = t == 2 ? out->w_roller_turned : out->w_roller;
+      for (int j = 0; j < op->count; j++) w[j] = centre_line_w(&m, u, L->r_mid, op->theta[j] + turn);
+    }
+  }
+  out->wall_s = now_s() - t0;
+cleanup:
+  fe_system_destroy(&s);
+  fe_mesh_free(&m);
+  gs_free(con);
+  gs_free(psi);
+  gs_free(R);
+  gs_free(up);
+  gs_free(my);
+  gs_free(u);
+  gs_free(Kf);
+  gs_free(Mf);
+  gs_free(T);
+  gs_free(W);
+  gs_free(Kr);
+  gs_free(Mr);
+  gs_free(A);
+  gs_free(B);
+  gs_free(lam);
+  gs_free(rhs);
   return st;
 }

@@ -151,4 +151,31 @@ gs_status fe_ges_analyse(const fe_ges_layout *L, int level, double load_angle,
                          const fe_ges_loads *op, const fe_ges_loads *stress_loads, int nmodes,
                          fe_ges_result *res, gs_error *err);
 
+/* The FE condensed onto the ring coordinates the rollers see (the
+ * reduction a coupling of the dynamics would carry): the raceway's
+ * displacement constrained to each shape of the basis in turn, the rest of
+ * the structure free (static constraint modes), d = 2 + 2 (K - 1)
+ * coordinates in the model's order (translation y, z; a_k, b_k for k =
+ * 2..K, each with the inextensional tangential companion of physics/ring.h:
+ * u_r = cos k theta, u_t = -sin k theta / k and u_r = sin k theta, u_t =
+ * cos k theta / k).  Kred = Psi^T K Psi (by the reactions), Mred =
+ * Psi^T M Psi (Guyan), both d x d row-major.  The check compares the
+ * reduced model with the FE it came from on the FE's own measures. */
+typedef struct fe_ges_reduced {
+  int K, d;
+  double k_radial;                  /* translation block with the flexure
+                                       condensed, mean of the diagonal, N/m */
+  double k_radial_cos;              /* under fe_ges_analyse's cos-law
+                                       raceway load, by the same measure
+                                       (mass-weighted mean ring translation) */
+  double lowest_Hz[FE_GES_KMAX + 1];  /* (Kred, Mred) modes, lowest per k   */
+  double w_roller[GS_MAX_ROLLERS];  /* centre-line radial displacement at
+                                       each roller under point loads, m     */
+  double w_roller_turned[GS_MAX_ROLLERS];
+  double wall_s;
+} fe_ges_reduced;
+
+gs_status fe_ges_reduce(const fe_ges_layout *L, int level, int K, int tangent_free,
+                        const fe_ges_loads *op, fe_ges_reduced *out, gs_error *err);
+
 #endif
