@@ -187,3 +187,7 @@ design:
   confirm_measure_revolutions: 12            # staged: measurement window at confirmation (0 = steady's) [revolutions]
   confirm_max_revolutions: 0                 # staged: simulated-time cap at confirmation (0 = steady's + the longer window) [revolutions]
   level_scatter_dB: 0.3                      # scatter (1 sigma) of one simulated level over an 8-revolution window, for the verdict (docs/validation.md) [dB]
+  damping_break_even: true                   # model-form spreads also search each form's break-even support damping ratio over damping_low..damping_high (ges.damping_ratio and ring.damping_ratio together)
+  damping_low: 0.005                         # low end of the plausible support damping ratio (a one-piece steel part) [-]
+  damping_high: 0.1                          # high end of the plausible support damping ratio (jointed steel assemblies and above) [-]
+  damping_tolerance: 0.1                     # break-even bisection stops when the bracket's ratio hi/lo is at most 1 + this [-]

@@ -1277,7 +1277,8 @@ void stage_forms_summary(stage_result *res)
     k[n] = o->kind;
     d[n++] = o->diff_dB;
   }
-  const int agree = verdict_disagreement(res->kind, n, k, d, np, "not available", dis, sizeof dis);
+  const int agree = verdict_disagreement(res->kind, n, k, d, np, NULL, "not available", dis,
+                                         sizeof dis);
   if (n == 0) {
     snprintf(res->forms_words, sizeof res->forms_words, "the model-form spread was not run");
     return;

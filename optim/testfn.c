@@ -31,6 +31,13 @@ double testfn_fidelity_dB(const testfn_ctx *t, int slices, double measure_revolu
   return b;
 }
 
+double testfn_damping_dB(const testfn_ctx *t, const gs_params *p)
+{
+  if (t->damping_dB == 0.0 || p->ring.flexure != RING_MODAL || !(p->ges.damping_ratio > 0.0))
+    return 0.0;
+  return t->damping_dB * (t->damping_ref / p->ges.damping_ratio - 1.0);
+}
+
 gs_status testfn_point(void *ctx, const gs_params *p, sim_result *r, gs_error *err)
 {
   (void)err;
@@ -59,7 +66,8 @@ gs_status testfn_point(void *ctx, const gs_params *p, sim_result *r, gs_error *e
     strcpy(r->reason, "test: not steady above the H' limit");
   } else {
     r->level_dB = testfn_level(g->arc_count, g->beam_thickness, g->groove_gap,
-                                 g->transition_angle, op->radial_load, op->speed) + fid;
+                                 g->transition_angle, op->radial_load, op->speed) + fid +
+                  testfn_damping_dB(t, p);
   }
   r->a_rms = isfinite(r->level_dB) ? 9.81e-3 * pow(10.0, r->level_dB / 20.0) : 0.0;
   r->steps = 100 + (long)g->arc_count;

@@ -31,6 +31,17 @@
  * (H_c grows by sqrt(1 + stress_fidelity)).  With log != NULL each point
  * call is recorded (testfn_call, in call order; calls beyond log_cap are
  * counted but not recorded).
+ *
+ * Support damping (optional, off when damping_dB is 0): under the ring
+ * forms with flexural inertia (ring.flexure modal), with zeta =
+ * ges.damping_ratio,
+ *   L_GES += damping_dB (damping_ref / zeta - 1)
+ * so that D = L_GES - L_rigid = D0 + damping_dB (damping_ref / zeta - 1)
+ * has the known zero zeta* = damping_dB damping_ref / (damping_dB - D0)
+ * (D0 < 0: the damping-free difference), the break-even damping of
+ * optim/breakeven.h; the quasi-static forms keep D = D0 at every zeta.
+ * The test build's commands take it from GESOPT_TEST_DAMPING_DB (with
+ * damping_ref 0.04).
  */
 #ifndef GS_TESTFN_H
 #define GS_TESTFN_H
@@ -61,6 +72,8 @@ typedef struct testfn_ctx {
   volatile int *cancel;
   double fail_Hp_above;    /* m, > 0: GES points with H' above are not steady */
   double fail_speed_above; /* rad/s: ... and speed above this (0: any)       */
+  double damping_dB;       /* dB, the support-damping term above (0: off)    */
+  double damping_ref;      /* its zeta at which the term is 0                */
 } testfn_ctx;
 
 gs_status testfn_point(void *ctx, const gs_params *p, sim_result *r, gs_error *err);
@@ -69,6 +82,10 @@ gs_status testfn_static(void *ctx, const gs_params *p, double load, opt_static *
 
 /* The analytic GES level (the formula above) for a design and point. */
 double testfn_level(int n, double H, double Hp, double alpha, double load, double speed);
+
+/* The support-damping term of ctx's GES level for a parameter set (0 when
+ * off or under a quasi-static ring), dB. */
+double testfn_damping_dB(const testfn_ctx *ctx, const gs_params *p);
 
 /* The fidelity term of ctx's level for slices and measured revolutions
  * (0 when ctx's fidelity_dB and window_dB are 0). */

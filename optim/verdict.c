@@ -137,7 +137,8 @@ const char *verdict_word(verdict_kind k)
 }
 
 int verdict_disagreement(verdict_kind ref, int n, const verdict_kind *k, const double *diff,
-                         const char *const *names, const char *na_word, char *buf, size_t len)
+                         const char *const *names, const char *const *notes,
+                         const char *na_word, char *buf, size_t len)
 {
   int agree = 0;
   size_t used = 0;
@@ -153,6 +154,10 @@ int verdict_disagreement(verdict_kind ref, int n, const verdict_kind *k, const d
                            names[i], verdict_word(k[i]), diff[i])
                 : snprintf(buf + used, len - used, "%s%s %s", used ? "; " : "", names[i], na_word);
     if (m > 0) used += (size_t)m < len - used ? (size_t)m : len - used - 1;
+    if (notes && notes[i] && notes[i][0] && used + 1 < len) {
+      m = snprintf(buf + used, len - used, " %s", notes[i]);
+      if (m > 0) used += (size_t)m < len - used ? (size_t)m : len - used - 1;
+    }
   }
   return agree;
 }

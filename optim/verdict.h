@@ -102,10 +102,13 @@ const char *verdict_word(verdict_kind k);
 
 /* Of the n entries (kind k[i], difference diff[i] dB, name names[i]), those
  * whose kind is not ref, as "name word (+d.dd dB); ..." into buf (word:
- * verdict_word; an entry with a non-finite difference as "name na_word");
- * "" when all agree.  Returns the number that agree with ref. */
+ * verdict_word; an entry with a non-finite difference as "name na_word"),
+ * each followed by " notes[i]" where notes (may be NULL) has a non-empty
+ * one (the break-even damping phrase); "" when all agree.  Returns the
+ * number that agree with ref. */
 int verdict_disagreement(verdict_kind ref, int n, const verdict_kind *k, const double *diff,
-                         const char *const *names, const char *na_word, char *buf, size_t len);
+                         const char *const *names, const char *const *notes,
+                         const char *na_word, char *buf, size_t len);
 
 /* Coverage of count designs over the space s, in words into buf ("n: 17
  * values of 17; H: 96% of its range; alpha: fixed (design.fix_alpha)"), and

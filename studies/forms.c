@@ -77,8 +77,8 @@ int forms_spread_words(const forms_spread *f, double scatter_dB, char *buf, size
     snprintf(buf, len, "no verdict: the reference form or the rigid support is not steady");
     return 0;
   }
-  char w[200], dis[600], names[FORMS_COUNT][48];
-  const char *np[FORMS_COUNT];
+  char w[200], dis[1800], names[FORMS_COUNT][48], notes[FORMS_COUNT][320];
+  const char *np[FORMS_COUNT], *nt[FORMS_COUNT];
   verdict_kind ki[FORMS_COUNT];
   double d[FORMS_COUNT];
   const verdict_kind k = verdict_words(f->row[ref].level_dB - f->rigid_dB, scatter_dB,
@@ -90,8 +90,20 @@ int forms_spread_words(const forms_spread *f, double scatter_dB, char *buf, size
     np[i] = names[i];
     d[i] = r->steady ? r->level_dB - f->rigid_dB : (double)NAN;
     ki[i] = r->steady ? verdict_classify(d[i], scatter_dB) : VERDICT_NA;
+    nt[i] = notes[i];
+    notes[i][0] = '\0';
+    if (f->damping_searched && r->steady) {
+      char ph[240];
+      breakeven_phrase(&r->damping, scatter_dB, ph, sizeof ph);
+      if (f->damping_ges == f->damping_ring)
+        snprintf(notes[i], sizeof notes[i], "at the assumed damping %.3g, %s", f->damping_ges, ph);
+      else
+        snprintf(notes[i], sizeof notes[i], "at the config's damping (ges %.3g, ring %.3g), %s",
+                 f->damping_ges, f->damping_ring, ph);
+    }
   }
-  const int agree = verdict_disagreement(k, FORMS_COUNT, ki, d, np, "not steady", dis, sizeof dis);
+  const int agree = verdict_disagreement(k, FORMS_COUNT, ki, d, np, nt, "not steady", dis,
+                                         sizeof dis);
   if (agree == FORMS_COUNT)
     snprintf(buf, len, "%s; it holds under %d of %d model forms", w, agree, FORMS_COUNT);
   else
@@ -129,6 +141,21 @@ json_t *forms_spread_json(const forms_spread *f)
     json_object_set_new(o, "beam_stress_max_MPa", num(r->beam_stress_max * 1e-6));
     json_object_set_new(o, "over_allowable_stress", json_boolean(r->over_allowable));
     if (!r->steady) json_object_set_new(o, "reason", json_string(r->reason));
+    if (f->damping_searched) {
+      const breakeven *b = &r->damping;
+      char dw[600];
+      breakeven_words(b, f->scatter_dB, dw, sizeof dw);
+      json_object_set_new(o, "damping_break_even", num(b->zeta));
+      json_object_set_new(o, "damping_break_even_state", json_string(breakeven_state_name(b->state)));
+      json_t *br = json_array();
+      json_array_append_new(br, num(b->bracket_lo));
+      json_array_append_new(br, num(b->bracket_hi));
+      json_object_set_new(o, "damping_bracket", br);
+      json_object_set_new(o, "difference_at_damping_low_dB", num(b->d_low));
+      json_object_set_new(o, "difference_at_damping_high_dB", num(b->d_high));
+      json_object_set_new(o, "damping_runs", json_integer(b->evaluations));
+      json_object_set_new(o, "damping_words", json_string(dw));
+    }
     json_array_append_new(rows, o);
   }
   json_object_set_new(j, "forms", rows);
@@ -139,6 +166,27 @@ json_t *forms_spread_json(const forms_spread *f)
       hi = fmax(hi, f->row[i].level_dB);
     }
   json_object_set_new(j, "spread_dB", isfinite(lo) ? json_real(hi - lo) : json_null());
+  if (f->damping_searched) {
+    json_t *dm = json_object();
+    json_object_set_new(dm, "damping_low", json_real(f->damping_low));
+    json_object_set_new(dm, "damping_high", json_real(f->damping_high));
+    json_object_set_new(dm, "tolerance", json_real(f->damping_tolerance));
+    json_object_set_new(dm, "assumed_ges_damping_ratio", json_real(f->damping_ges));
+    json_object_set_new(dm, "assumed_ring_damping_ratio", json_real(f->damping_ring));
+    json_object_set_new(dm, "runs", json_integer(f->damping_runs));
+    json_object_set_new(dm, "served_from_store", json_integer(f->damping_served));
+    json_object_set_new(dm, "simulated", json_integer(f->damping_runs - f->damping_served));
+    json_object_set_new(dm, "batches", json_integer(f->damping_batches));
+    json_object_set_new(dm, "what",
+                        json_string("under each form, D = L_GES - L_rigid with ges.damping_ratio = "
+                                    "ring.damping_ratio = zeta at the operating point and the "
+                                    "config's fidelity; damping_break_even: the zeta where D "
+                                    "crosses zero (bisection in ln zeta), null where D has one "
+                                    "sign over the range; the rigid level does not depend on zeta"));
+    json_object_set_new(j, "damping", dm);
+  } else {
+    json_object_set_new(j, "damping", json_null());
+  }
   return j;
 }
 

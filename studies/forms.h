@@ -13,6 +13,7 @@
 #define GS_FORMS_H
 
 #include "base/err.h"
+#include "optim/breakeven.h"
 #include "optim/verdict.h"
 #include "physics/params.h"
 #include "studies/study.h"
@@ -34,6 +35,8 @@ typedef struct forms_row {
   double f_vc;            /* Hz                                            */
   double beam_stress_max; /* Pa                                            */
   char reason[160];       /* why not steady, "" if steady                  */
+  breakeven damping;      /* break-even support damping (forms_spread_damping;
+                             state BREAKEVEN_NOT_RUN when not searched)    */
 } forms_row;
 
 typedef struct forms_spread {
@@ -48,6 +51,13 @@ typedef struct forms_spread {
   double scatter_dB;      /* of a difference, at the run's window (verdict.h) */
   double allowable_stress; /* ges.allowable_stress, Pa                      */
   int over_allowable;     /* forms whose beam stress exceeds it             */
+  /* the break-even support damping search (forms_spread_damping) */
+  int damping_searched;   /* 1: every row's damping was searched             */
+  double damping_low, damping_high, damping_tolerance; /* design.damping_*   */
+  double damping_ges, damping_ring; /* the config's ges. / ring.damping_ratio */
+  int damping_runs;       /* extra simulations asked for (rows x dampings)   */
+  int damping_served;     /* of them, served from the store                  */
+  int damping_batches;    /* study_evaluate calls (ends, then each bisection) */
 } forms_spread;
 
 /* Simulate p's design at p->operating under the six forms and on the rigid
@@ -56,11 +66,26 @@ typedef struct forms_spread {
 gs_status forms_spread_run(const gs_params *p, const study_setup *s, forms_spread *out,
                            gs_error *err);
 
+/* The break-even support damping of every row of f (forms_spread_run's
+ * result for p): under each form, D = L_GES - L_rigid at design.damping_low
+ * and design.damping_high and the zero between them (optim/breakeven.h),
+ * with ges.damping_ratio = ring.damping_ratio = zeta, at p's operating
+ * point and fidelity.  The rigid level is f's: the rigid support has
+ * neither beams nor ring modes, so the damping does not change it (checked
+ * to the bit at the default point).  The runs go through the study engine
+ * into s->out_dir/damping (created; a second run re-simulates nothing).
+ * Sets f->damping_* and each row's damping.  GS_OK, or study_evaluate's
+ * error (GS_EINTR when interrupted). */
+gs_status forms_spread_damping(const gs_params *p, const study_setup *s, forms_spread *f,
+                               gs_error *err);
+
 /* In words into buf: what the config's form says against the rigid
  * support (verdict.h, difference scatter scatter_dB) and under how many of
  * the six forms that holds ("quieter than the rigid support under 6 of 6
- * model forms", or which forms disagree).  Returns the number of forms
- * that agree. */
+ * model forms", or which forms disagree, each with its break-even phrase
+ * "at the assumed damping 0.02; quieter above a support damping ratio of
+ * 0.041" when f->damping_searched).  Returns the number of forms that
+ * agree. */
 int forms_spread_words(const forms_spread *f, double scatter_dB, char *buf, size_t len);
 
 /* The spread as JSON (new reference). */

@@ -585,6 +585,11 @@ void cli_eval_choose(cli_eval *e, volatile int *stop)
     e->point_ctx = &e->tc;
     e->static_fn = testfn_static;
     e->test = 1;
+    const char *dd = getenv("GESOPT_TEST_DAMPING_DB");
+    if (dd) {
+      e->tc.damping_dB = strtod(dd, NULL);
+      e->tc.damping_ref = 0.04;
+    }
   }
 #endif
 }

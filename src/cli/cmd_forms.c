@@ -4,7 +4,9 @@
  * under the six model forms (ring.flexure modal | quasi_static x
  * ges.coupling beam | radial | seed) and on the rigid support.  Writes
  * DIR/forms.json (default DIR forms) and keeps the simulations in
- * DIR/store*.sqlite (a second run re-simulates nothing).  Exit 0 when the
+ * DIR/store*.sqlite (a second run re-simulates nothing).  With
+ * design.damping_break_even (default) it also searches each form's
+ * break-even support damping (forms_spread_damping; DIR/damping).  Exit 0 when the
  * seven runs were answered (a run that is not steady is a result), 1 for a
  * failed or interrupted run, 2 for bad usage. */
 #include "base/alloc.h"
@@ -78,6 +80,31 @@ static int forms_parse(int argc, char **argv, forms_args *a)
   return CLI_GO;
 }
 
+/* The break-even support damping table (studies/forms.h). */
+static void forms_print_damping(const forms_spread *f, double scatter)
+{
+  printf("support damping ratio zeta over %.3g-%.3g (ges.damping_ratio = ring.damping_ratio; "
+         "the config's: ges %.3g, ring %.3g), D = L_GES - L_rigid:\n", f->damping_low,
+         f->damping_high, f->damping_ges, f->damping_ring);
+  printf("  %-22s %13s %13s %11s  %s\n", "form", "D at low dB", "D at high dB", "break-even",
+         "verdict");
+  for (int i = 0; i < FORMS_COUNT; i++) {
+    const forms_row *r = &f->row[i];
+    const breakeven *b = &r->damping;
+    char name[64], ze[32], ph[320];
+    snprintf(name, sizeof name, "%s / %s", ring_flexure_name(r->flexure),
+             ges_coupling_name(r->coupling));
+    if (isfinite(b->zeta)) snprintf(ze, sizeof ze, "%.3g", b->zeta);
+    else snprintf(ze, sizeof ze, "none");
+    breakeven_phrase(b, scatter, ph, sizeof ph);
+    printf("  %-22s %+13.2f %+13.2f %11s  %s\n", name, b->d_low, b->d_high, ze, ph);
+  }
+  printf("break-even search: %d extra runs at the operating point and the config's fidelity "
+         "(%d simulated, %d served from the store; bisection in ln zeta to a bracket ratio of "
+         "1 + %.3g)\n", f->damping_runs, f->damping_runs - f->damping_served, f->damping_served,
+         f->damping_tolerance);
+}
+
 static void forms_print(const forms_spread *f, double scatter, const char *out_dir)
 {
   printf("model-form spread at %.0f N, %.0f r/min (levels in dB re 9.81e-3 m/s^2; a "
@@ -100,7 +127,8 @@ static void forms_print(const forms_spread *f, double scatter, const char *out_d
              f->allowable_stress * 1e-6);
     putchar('\n');
   }
-  char words[900];
+  if (f->damping_searched) forms_print_damping(f, scatter);
+  char words[2400];
   forms_spread_words(f, scatter, words, sizeof words);
   printf("FORMS: the %s form: %s\n", f->default_row >= 0 ? "config's" : "default", words);
   if (f->over_allowable)
@@ -144,6 +172,14 @@ int cmd_forms(int argc, char **argv)
     rc = st == GS_EINTR ? cli_study_interrupted("forms", st, a.out_dir, argc, argv, 1)
                         : cli_report("forms", &err);
     goto cleanup;
+  }
+  if (p->design.damping_break_even) {
+    st = forms_spread_damping(p, &cs.s, &f, &err);
+    if (st != GS_OK) {
+      rc = st == GS_EINTR ? cli_study_interrupted("forms", st, a.out_dir, argc, argv, 1)
+                          : cli_report("forms", &err);
+      goto cleanup;
+    }
   }
   if (forms_spread_write(&f, a.out_dir, &err) != GS_OK) {
     rc = cli_report("forms", &err);

@@ -259,6 +259,7 @@ static gs_status final_forms_spread(const gs_params *p, const opt_design *best, 
   forms_spread fs;
   gs_status st = fileio_mkdir_p(out, err);
   if (st == GS_OK) st = forms_spread_run(q, &s, &fs, err);
+  if (st == GS_OK && q->design.damping_break_even) st = forms_spread_damping(q, &s, &fs, err);
   if (st == GS_OK && stop && *stop)
     st = gs_error_set(err, GS_EINTR, "model-form spread: interrupted");
   if (st == GS_OK) {

@@ -245,6 +245,9 @@ static void check_design(cfg_ctx *c, const gs_params *p)
   CHK(c, d->alpha_min <= d->alpha_max,
       "design.alpha_min_deg, design.alpha_max_deg: alpha_min %.6g deg exceeds alpha_max %.6g deg",
       d->alpha_min / GS_DEG, d->alpha_max / GS_DEG);
+  CHK(c, d->damping_low < d->damping_high,
+      "design.damping_low, design.damping_high: damping_low %.6g is not below damping_high %.6g",
+      d->damping_low, d->damping_high);
   if (d->k_max > 0)
     CHK(c, d->k_min <= d->k_max,
         "design.k_min_N_per_m, design.k_max_N_per_m: k_min %.6g N/m exceeds k_max %.6g N/m",

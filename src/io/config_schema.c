@@ -431,6 +431,15 @@ const cfg_key cfg_schema[] = {
      "the longer window)"),
   KD("design.level_scatter_dB", "dB", 1.0, 0, 100, NOHASH, design.level_scatter, 0.3,
      "scatter (1 sigma) of one simulated level over an 8-revolution window, for the verdict (docs/validation.md)"),
+  KB("design.damping_break_even", NOHASH, design.damping_break_even, 1,
+     "model-form spreads also search each form's break-even support damping ratio over "
+     "design.damping_low..design.damping_high (ges.damping_ratio and ring.damping_ratio set together)"),
+  KD("design.damping_low", "", 1.0, 0, 2, LO_OPEN | NOHASH, design.damping_low, 0.005,
+     "low end of the plausible support damping ratio (a one-piece steel part)"),
+  KD("design.damping_high", "", 1.0, 0, 2, LO_OPEN | NOHASH, design.damping_high, 0.1,
+     "high end of the plausible support damping ratio (jointed steel assemblies and above)"),
+  KD("design.damping_tolerance", "", 1.0, 0, 10, LO_OPEN | NOHASH, design.damping_tolerance, 0.1,
+     "break-even bisection stops when the bracket's ratio hi/lo is at most 1 + this"),
   KD("design.critical_speed_margin_pct", "%", 0.01, 0, 100, NOHASH | ROTOR,
      design.critical_speed_margin, 0,
      "required separation |N_c - N|/N of every forward critical speed of the rotor from every "

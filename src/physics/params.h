@@ -292,6 +292,12 @@ typedef struct design_params {
   int confirm_slices;
   double confirm_measure_revolutions, confirm_max_revolutions;
   double level_scatter;      /* dB, 1 sigma of one simulated level         */
+  /* break-even support damping of the model-form spreads (forms.h,
+   * breakeven.h): the plausible range of ges.damping_ratio =
+   * ring.damping_ratio, set together */
+  int damping_break_even;    /* 1: search it                               */
+  double damping_low, damping_high; /* damping ratios, 0 < low < high      */
+  double damping_tolerance;  /* bisection stops at hi/lo <= 1 + this       */
   double critical_speed_margin; /* required separation |N_c - N|/N of every
                                    forward critical speed from every envelope
                                    speed, fraction (0 = off; rotor.h)      */
