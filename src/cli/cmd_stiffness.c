@@ -26,6 +26,7 @@
  * a rotor section too: it needs only the bearing and the GES). */
 #include "base/units.h"
 #include "cli/cli.h"
+#include "cli/stiffness_harmonics.h"
 #include "optim/constraints.h"
 #include "physics/ges.h"
 #include "physics/ring.h"
@@ -330,12 +331,27 @@ int cmd_stiffness(int argc, char **argv)
     json_decref(s.rotor);
     return cli_report("stiffness", &err);
   }
-  if (c.json) {
-    rc = cli_print_json(stiffness_json(&p, &s));
+  harmonics *hm = NULL; /* the resonances against k f_vc (solve/harmonics.h) */
+  if (harmonics_compute(&p, &hm, &err) != GS_OK) {
     json_decref(s.rotor);
+    return cli_report("stiffness", &err);
+  }
+  if (c.json) {
+    json_t *j = stiffness_json(&p, &s);
+    if (!j || stiffness_harmonics_json(j, hm) != 0) {
+      json_decref(j);
+      fprintf(stderr, "gesopt stiffness: out of memory\n");
+      rc = 1;
+    } else {
+      rc = cli_print_json(j);
+    }
+    json_decref(s.rotor);
+    harmonics_destroy(hm);
     return rc;
   }
   stiffness_print(&p, &s);
+  stiffness_harmonics_print(hm);
+  harmonics_destroy(hm);
   if (s.rotor) rotor_print(s.rotor);
   if (ross) printf("ROSS bearing element written to %s\n", ross);
   json_decref(s.rotor);
