@@ -54,6 +54,11 @@ const gs_params *stage_confirm_params(const stage_run *r)
   return opt_get_params(r->run[RUN_CONFIRM]);
 }
 
+const gs_params *stage_screen_params(const stage_run *r)
+{
+  return opt_get_params(r->run[RUN_SCREEN]);
+}
+
 opt_design stage_seed_design(void)
 {
   gs_params dflt;
@@ -1264,7 +1269,7 @@ int stage_form_own(const stage_run *r, stage_result *res, double stress_max, int
 void stage_forms_summary(stage_result *res)
 {
   int n = 0;
-  char names[STAGE_FORMS][48], dis[300];
+  char names[STAGE_FORMS][48], dis[1800];
   const char *np[STAGE_FORMS];
   verdict_kind k[STAGE_FORMS];
   double d[STAGE_FORMS];
@@ -1277,7 +1282,25 @@ void stage_forms_summary(stage_result *res)
     k[n] = o->kind;
     d[n++] = o->diff_dB;
   }
-  const int agree = verdict_disagreement(res->kind, n, k, d, np, NULL, "not available", dis,
+  char notes[STAGE_FORMS][320];
+  const char *nt[STAGE_FORMS];
+  for (int i = 0, f = 0; f < STAGE_FORMS; f++) {
+    const stage_form *o = &res->form[f];
+    if (!o->done) continue;
+    nt[i] = notes[i];
+    notes[i][0] = '\0';
+    if (res->damping_searched) {
+      char ph[240];
+      breakeven_phrase(&o->damping, res->damping_scatter_dB, ph, sizeof ph);
+      if (isfinite(res->damping_assumed))
+        snprintf(notes[i], sizeof notes[i], "at the assumed damping %.3g; %s (screening fidelity)",
+                 res->damping_assumed, ph);
+      else
+        snprintf(notes[i], sizeof notes[i], "at the config's damping; %s (screening fidelity)", ph);
+    }
+    i++;
+  }
+  const int agree = verdict_disagreement(res->kind, n, k, d, np, nt, "not available", dis,
                                          sizeof dis);
   if (n == 0) {
     snprintf(res->forms_words, sizeof res->forms_words, "the model-form spread was not run");

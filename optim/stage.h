@@ -94,6 +94,7 @@
 #define GS_STAGE_H
 
 #include "optim/opt.h"
+#include "optim/breakeven.h"
 #include "optim/verdict.h"
 
 #define STAGE_COUNT 3
@@ -180,6 +181,8 @@ typedef struct stage_form {
   double stress_max;            /* quasi-static beam stress at the largest
                                    envelope load under this form, Pa           */
   int stress_ok;                /* 1 when the stress constraint holds         */
+  breakeven damping;            /* its break-even support damping over the
+                                   envelope (stage_result.damping_searched)   */
 } stage_form;
 
 typedef struct stage_result {
@@ -225,7 +228,19 @@ typedef struct stage_result {
    * it was not run) and its sentence (stage_forms_summary) */
   int nforms;
   stage_form form[STAGE_FORMS];
-  char forms_words[400];
+  char forms_words[2000];
+  /* the break-even support damping of every form over the envelope
+   * (optim/breakeven.h; run by the command line after the spread, at the
+   * fidelity named in damping_fidelity, against the rigid objective at
+   * that fidelity; damping_searched 0 when it was not run) */
+  int damping_searched;
+  double damping_low, damping_high, damping_tolerance; /* design.damping_*  */
+  double damping_assumed;       /* ges.damping_ratio when it equals
+                                   ring.damping_ratio, else NaN             */
+  double damping_rigid_objective; /* dB, at the search's fidelity           */
+  double damping_scatter_dB;    /* difference scatter at its window         */
+  int damping_runs, damping_served; /* simulations asked for, of them stored */
+  char damping_fidelity[96];    /* "6 slices, 2 rev window, cap 20 rev"     */
 } stage_result;
 
 typedef struct stage_run stage_run;
@@ -255,6 +270,8 @@ gs_status stage_write_best(const stage_run *r, const stage_result *res, const ch
 /* The config with the confirmation fidelity applied (the levels of
  * best.json are at it). */
 const gs_params *stage_confirm_params(const stage_run *r);
+/* The config with the screening fidelity applied. */
+const gs_params *stage_screen_params(const stage_run *r);
 
 /* Form f of res->form (0..STAGE_FORMS-1: modal x beam, radial, seed, then
  * quasi_static x the same) from the chosen design's levels level[i]

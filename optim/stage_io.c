@@ -114,6 +114,18 @@ static json_t *jforms(const stage_result *res)
     json_object_set_new(q, "steady_points", json_integer(o->nsteady));
     json_object_set_new(q, "beam_stress_static_MPa", opt_json_real(o->stress_max * 1e-6));
     json_object_set_new(q, "stress_constraint_holds", json_boolean(o->stress_ok));
+    if (res->damping_searched) {
+      const breakeven *b = &o->damping;
+      char dw[600];
+      breakeven_words(b, res->damping_scatter_dB, dw, sizeof dw);
+      json_object_set_new(q, "damping_break_even", opt_json_real(b->zeta));
+      json_object_set_new(q, "damping_break_even_state",
+                          json_string(breakeven_state_name(b->state)));
+      json_object_set_new(q, "difference_at_damping_low_dB", opt_json_real(b->d_low));
+      json_object_set_new(q, "difference_at_damping_high_dB", opt_json_real(b->d_high));
+      json_object_set_new(q, "damping_runs", json_integer(b->evaluations));
+      json_object_set_new(q, "damping_words", json_string(dw));
+    }
     json_array_append_new(a, q);
   }
   return a;
@@ -220,6 +232,25 @@ gs_status stage_write_best(const stage_run *r, const stage_result *res, const ch
   if (res->nforms > 0) {
     json_object_set_new(j, "form_spread", jforms(res));
     json_object_set_new(j, "form_spread_words", json_string(res->forms_words));
+    if (res->damping_searched) {
+      json_t *dm = json_object();
+      json_object_set_new(dm, "damping_low", json_real(res->damping_low));
+      json_object_set_new(dm, "damping_high", json_real(res->damping_high));
+      json_object_set_new(dm, "tolerance", json_real(res->damping_tolerance));
+      json_object_set_new(dm, "assumed", opt_json_real(res->damping_assumed));
+      json_object_set_new(dm, "fidelity", json_string(res->damping_fidelity));
+      json_object_set_new(dm, "rigid_objective_dB", opt_json_real(res->damping_rigid_objective));
+      json_object_set_new(dm, "scatter_dB", opt_json_real(res->damping_scatter_dB));
+      json_object_set_new(dm, "runs", json_integer(res->damping_runs));
+      json_object_set_new(dm, "served_from_store", json_integer(res->damping_served));
+      json_object_set_new(dm, "simulated", json_integer(res->damping_runs - res->damping_served));
+      json_object_set_new(dm, "what", json_string(
+          "under each form, D = J_GES - J_rigid of the envelope objective with ges.damping_ratio "
+          "= ring.damping_ratio = zeta, both at the screening fidelity (fidelity); "
+          "damping_break_even: the zeta where D crosses zero (bisection in ln zeta), null where "
+          "D has one sign over the range"));
+      json_object_set_new(j, "form_spread_damping", dm);
+    }
   }
   json_object_set_new(j, "seed_reference", jseed(res));
   json_object_set_new(j, "stages", jstages(res));

@@ -78,6 +78,8 @@ typedef struct rp_section {
 
 /* The table and its length. */
 const rp_section *rp_sections(size_t *count);
+/* The design section's resonances against k f_vc (section_harmonics.c). */
+void rp_design_harmonics(rp_ctx *c);
 
 /* --- csv.c -------------------------------------------------------------- */
 

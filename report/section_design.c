@@ -181,4 +181,5 @@ void rp_section_design(rp_ctx *c)
   fputs("</div><div>\n", h);
   svg_cross_section(h, p);
   fputs("</div></div>\n", h);
+  rp_design_harmonics(c);
 }

@@ -173,9 +173,9 @@ json_t *forms_spread_json(const forms_spread *f)
     json_object_set_new(dm, "tolerance", json_real(f->damping_tolerance));
     json_object_set_new(dm, "assumed_ges_damping_ratio", json_real(f->damping_ges));
     json_object_set_new(dm, "assumed_ring_damping_ratio", json_real(f->damping_ring));
+    /* the runs asked for; how many the store served goes to the terminal
+     * only, so that a resumed run writes the same file */
     json_object_set_new(dm, "runs", json_integer(f->damping_runs));
-    json_object_set_new(dm, "served_from_store", json_integer(f->damping_served));
-    json_object_set_new(dm, "simulated", json_integer(f->damping_runs - f->damping_served));
     json_object_set_new(dm, "batches", json_integer(f->damping_batches));
     json_object_set_new(dm, "what",
                         json_string("under each form, D = L_GES - L_rigid with ges.damping_ratio = "

@@ -174,5 +174,23 @@ void optimise_print_envelope_spread(const stage_result *res)
            o->project_default ? " [default]" : "", o->own && !o->project_default ? " [config]" : "",
            o->stress_ok ? "" : " [STRESS above the allowable under this form]");
   }
+  if (res->damping_searched) {
+    printf("break-even support damping over the envelope (ges.damping_ratio = ring.damping_ratio "
+           "= zeta over %.3g-%.3g; %s, against the rigid objective %.2f dB there; %d runs, %d "
+           "from the store):\n", res->damping_low, res->damping_high, res->damping_fidelity,
+           res->damping_rigid_objective, res->damping_runs, res->damping_served);
+    printf("  %-13s %-7s %13s %13s %11s  %s\n", "ring.flexure", "coupling", "D at low dB",
+           "D at high dB", "break-even", "verdict");
+    for (int f = 0; f < STAGE_FORMS; f++) {
+      const stage_form *o = &res->form[f];
+      if (!o->done) continue;
+      char ze[32], ph[320];
+      if (isfinite(o->damping.zeta)) snprintf(ze, sizeof ze, "%.3g", o->damping.zeta);
+      else snprintf(ze, sizeof ze, "none");
+      breakeven_phrase(&o->damping, res->damping_scatter_dB, ph, sizeof ph);
+      printf("  %-13s %-7s %+13.2f %+13.2f %11s  %s\n", ring_flexure_name(o->flexure),
+             ges_coupling_name(o->coupling), o->damping.d_low, o->damping.d_high, ze, ph);
+    }
+  }
   printf("FORMS: %s\n", res->forms_words);
 }

@@ -123,6 +123,24 @@ static gs_status staged_write(const optimise_ctx *x, const stage_run *run, stage
       if (x->log) fprintf(x->log, "model-form spread over the envelope: failed: %s\n", ferr.msg);
     }
   }
+  /* its break-even support damping (design.damping_break_even): a failure
+   * leaves the spread without it, an interrupt is resumable */
+  if (complete && res->nforms > 0 && x->p->design.damping_break_even) {
+    gs_error derr;
+    gs_error_clear(&derr);
+    gs_status ds = optimise_envelope_damping(x, run, res, &derr);
+    if (ds == GS_EINTR || (x->stop && *x->stop)) {
+      *st = GS_EINTR;
+      *err = derr;
+      complete = 0;
+      res->interrupted = 1;
+    } else if (ds != GS_OK) {
+      res->damping_searched = 0;
+      stage_forms_summary(res);
+      fprintf(stderr, "gesopt optimise: break-even support damping: %s\n", derr.msg);
+      if (x->log) fprintf(x->log, "break-even support damping: failed: %s\n", derr.msg);
+    }
+  }
   /* the design run at the config's own fidelity (its slices and window:
    * what `gesopt simulate DIR/best.yaml` gives), not the confirmation's */
   if (complete && res->found && x->design_run && !res->out_of_time) {

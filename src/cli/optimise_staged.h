@@ -96,4 +96,12 @@ gs_status optimise_envelope_spread(const optimise_ctx *x, const stage_run *run, 
 /* Its table and sentence on stdout (nothing when it was not run). */
 void optimise_print_envelope_spread(const stage_result *res);
 
+/* After optimise_envelope_spread (res->nforms > 0): the break-even support
+ * damping of every form over the envelope at the screening fidelity
+ * (optimise_damping.c), into res->form[].damping and res->damping_*, and
+ * the spread's sentence again with it.  GS_OK, GS_EINTR, or the study
+ * engine's error (res->damping_searched 0). */
+gs_status optimise_envelope_damping(const optimise_ctx *x, const stage_run *run,
+                                    stage_result *res, gs_error *err);
+
 #endif
