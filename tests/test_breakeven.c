@@ -16,7 +16,11 @@
  *     break-even, "quieter over the whole support damping range"; the
  *     FORMS sentence names each disagreeing form's break-even; a second
  *     run in the folder simulates nothing;
- *   - `gesopt forms --json` (test build) gives damping_break_even per form.
+ *   - `gesopt forms --json` (test build) gives damping_break_even per form;
+ *   - optimise (test build) gives best.json form_spread damping_break_even
+ *     of the envelope objective at the known zero, D at both ends to 1e-9,
+ *     and the run count (the rigid points once, both ends of six forms, the
+ *     modal forms' bisections, each over the 9 points).
  */
 #include "helpers.h"
 #include "io/config.h"
@@ -270,6 +274,77 @@ Test(forms_damping, cli_json_break_even, .timeout = 60)
     cr_expect(json_is_real(json_object_get(o, "difference_at_damping_low_dB")));
     cr_expect(json_is_real(json_object_get(o, "difference_at_damping_high_dB")));
   }
+  json_decref(j);
+  char cmd[300];
+  snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+  cr_expect_eq(system(cmd), 0);
+}
+
+/* ---- the envelope objective's break-even (optimise, best.json) ----------- */
+
+/* The synthetic objective's damping term shifts every GES level of a modal
+ * form by the same c (zr / zeta - 1), so the energy mean over the envelope
+ * shifts by exactly that: D(zeta) = D0 + c (zr / zeta - 1) with D0 the
+ * quasi-static forms' difference (the synthetic levels do not depend on
+ * the form or the fidelity), known zero c zr / (c - D0).  The runs: the
+ * rigid points once, both ends of six forms, and the bisections of the
+ * three modal forms, each over the 9 envelope points. */
+Test(forms_damping, optimise_envelope_break_even, .timeout = 120)
+{
+  char dir[] = "/tmp/gesopt_fdopt_XXXXXX";
+  cr_assert_not_null(mkdtemp(dir));
+  char cfg[300], out[300], path[400];
+  snprintf(cfg, sizeof cfg, "%s/t.yaml", dir);
+  snprintf(out, sizeof out, "%s/run", dir);
+  FILE *f = fopen(cfg, "w");
+  cr_assert_not_null(f);
+  fputs("design:\n  max_evaluations: 40\n", f);
+  cr_assert_eq(fclose(f), 0);
+  setenv("GESOPT_TEST_OBJECTIVE", "1", 1);
+  setenv("GESOPT_TEST_DAMPING_DB", "6", 1);
+  const char *args[] = {"optimise", cfg, "--out", out, "--quiet", NULL};
+  int to = 0;
+  const int rc = helpers_wait(helpers_spawn(dir, args), 100.0, &to);
+  unsetenv("GESOPT_TEST_DAMPING_DB");
+  cr_assert_eq(rc, 0, "exit %d (%s/stderr)", rc, dir);
+  snprintf(path, sizeof path, "%s/best.json", out);
+  json_error_t je;
+  json_t *j = json_load_file(path, 0, &je);
+  cr_assert_not_null(j, "%s", je.text);
+  const json_t *fs = json_object_get(j, "form_spread");
+  cr_assert_eq(json_array_size(fs), FORMS_COUNT);
+  double D0 = NAN;
+  for (size_t i = 0; i < FORMS_COUNT; i++) {
+    const json_t *o = json_array_get(fs, i);
+    if (!strcmp(json_string_value(json_object_get(o, "ring_flexure")), "quasi_static"))
+      D0 = json_real_value(json_object_get(o, "difference_dB"));
+  }
+  cr_assert(isfinite(D0) && D0 < 0.0, "D0 %g", D0);
+  const double zstar = 6.0 * 0.04 / (6.0 - D0), tol = 0.1;
+  for (size_t i = 0; i < FORMS_COUNT; i++) {
+    const json_t *o = json_array_get(fs, i);
+    const int modal = !strcmp(json_string_value(json_object_get(o, "ring_flexure")), "modal");
+    const json_t *z = json_object_get(o, "damping_break_even");
+    const double lo = json_real_value(json_object_get(o, "difference_at_damping_low_dB"));
+    const double hi = json_real_value(json_object_get(o, "difference_at_damping_high_dB"));
+    if (modal) {
+      cr_expect(json_is_real(z) && fabs(json_real_value(z) / zstar - 1.0) <= tol, "row %zu: %g, known %g",
+                i, json_real_value(z), zstar);
+      cr_expect(fabs(lo - (D0 + 6.0 * (0.04 / 0.005 - 1.0))) <= 1e-9, "row %zu: %.12g", i, lo);
+      cr_expect(fabs(hi - (D0 + 6.0 * (0.04 / 0.1 - 1.0))) <= 1e-9, "row %zu: %.12g", i, hi);
+    } else {
+      cr_expect(json_is_null(z), "row %zu", i);
+      cr_expect(fabs(lo - D0) <= 1e-9 && fabs(hi - D0) <= 1e-9, "row %zu: %g %g", i, lo, hi);
+    }
+  }
+  const json_t *dm = json_object_get(j, "form_spread_damping");
+  cr_assert(json_is_object(dm));
+  cr_expect_eq(json_integer_value(json_object_get(dm, "runs")),
+               9 * (1 + 2 * FORMS_COUNT + 3 * bisections(0.1 / 0.005, tol)));
+  cr_expect(strstr(json_string_value(json_object_get(dm, "fidelity")), "2 rev window") != NULL);
+  const char *w = json_string_value(json_object_get(j, "form_spread_words"));
+  cr_expect(strstr(w, "modal / beam louder") && strstr(w, "quieter above a support damping ratio of"),
+            "%s", w);
   json_decref(j);
   char cmd[300];
   snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
