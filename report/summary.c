@@ -373,7 +373,15 @@ static void sm_form_spread(FILE *h, const json_t *best)
         "docs/validation.md section 2.5 says why the default form is the default).</p>\n"
         "<table class=\"data\">\n<tr><th>ring flexure</th><th>GES coupling</th><th>objective ("
         REPORT_DB_UNIT ")</th><th>D = GES &minus; rigid (dB)</th><th>verdict</th>"
-        "<th>beam stress (MPa, static, largest load)</th></tr>\n", h);
+        "<th>beam stress (MPa, static, largest load)</th>", h);
+  /* the break-even support damping (best.json form_spread_damping) */
+  const json_t *dm = json_object_get(best, "form_spread_damping");
+  if (json_is_object(dm)) {
+    fputs("<th>support damping ", h);
+    rp_esc(h, sm_str(dm, "fidelity") ? sm_str(dm, "fidelity") : "");
+    fputs(": D at its ends and the break-even</th>", h);
+  }
+  fputs("</tr>\n", h);
   size_t i;
   const json_t *r;
   json_array_foreach(fs, i, r) {
@@ -386,9 +394,15 @@ static void sm_form_spread(FILE *h, const json_t *best)
     fprintf(h, "%s%s</td><td>%.2f</td><td>%+.2f</td><td>", def ? " (default)" : "",
             own && !def ? " (config)" : "", sm_num(r, "objective_dB"), sm_num(r, "difference_dB"));
     rp_esc(h, sm_str(json_object_get(r, "verdict"), "words"));
-    fprintf(h, "</td><td>%.1f%s</td></tr>\n", sm_num(r, "beam_stress_static_MPa"),
+    fprintf(h, "</td><td>%.1f%s</td>", sm_num(r, "beam_stress_static_MPa"),
             json_is_false(json_object_get(r, "stress_constraint_holds"))
                 ? " <b>above the allowable</b>" : "");
+    if (json_is_object(dm)) {
+      fputs("<td>", h);
+      rp_esc(h, sm_str(r, "damping_words") ? sm_str(r, "damping_words") : "-");
+      fputs("</td>", h);
+    }
+    fputs("</tr>\n", h);
   }
   fputs("</table>\n", h);
 }
@@ -759,8 +773,10 @@ static void sm_forms(FILE *h, const char *dir, const json_t *best)
              "(ges.allowable_stress).</p>\n"
              "<table><tr><th>ring flexure</th><th>GES coupling</th><th>level (" REPORT_DB_UNIT
              ")</th><th>D = GES &minus; rigid (dB)</th><th>verdict</th><th>beam stress (MPa)</th>"
-             "<th>cage slip (%%)</th></tr>\n",
+             "<th>cage slip (%%)</th>",
           sm_num(f, "radial_load_N"), sm_num(f, "speed_rpm"), sm_num(f, "allowable_stress_MPa"));
+  const int damp = json_is_object(json_object_get(f, "damping"));
+  fputs(damp ? "<th>support damping: D at its ends and the break-even</th></tr>\n" : "</tr>\n", h);
   size_t i;
   const json_t *r;
   json_array_foreach(rows, i, r) {
@@ -775,11 +791,17 @@ static void sm_forms(FILE *h, const char *dir, const json_t *best)
       fprintf(h, "</td><td>%.2f</td><td>%+.2f</td><td>", sm_num(r, "level_dB"),
               sm_num(r, "difference_dB"));
       if (verdict_from_json(json_object_get(r, "verdict"), &v)) rp_esc(h, v.words);
-      fprintf(h, "</td><td class=\"%s\">%.0f%s</td><td>%.3f</td></tr>\n", over ? "fail" : "pass",
+      fprintf(h, "</td><td class=\"%s\">%.0f%s</td><td>%.3f</td>", over ? "fail" : "pass",
               sm_num(r, "beam_stress_max_MPa"), over ? " ABOVE the allowable" : "",
               100.0 * sm_num(r, "cage_slip"));
+      if (damp) {
+        fputs("<td>", h);
+        rp_esc(h, sm_str(r, "damping_words") ? sm_str(r, "damping_words") : "-");
+        fputs("</td>", h);
+      }
+      fputs("</tr>\n", h);
     } else {
-      fputs("</td><td colspan=\"5\">not steady</td></tr>\n", h);
+      fprintf(h, "</td><td colspan=\"%d\">not steady</td></tr>\n", damp ? 6 : 5);
     }
   }
   const double rl = sm_num(f, "rigid_level_dB");

@@ -129,3 +129,44 @@ Test(harmonics, rigid_resonance_against_validation_estimate, .timeout = 30)
   cr_expect_eq(hit3, 1);
   harmonics_destroy(h);
 }
+
+/* The report's design section lists the same coincidences: one table row
+ * per harmonics_compute hit of the folder's config (here the default's,
+ * through a synthetic `gesopt forms` run folder). */
+Test(harmonics, report_design_section_lists_them, .timeout = 60)
+{
+  char dir[] = "/tmp/gesopt_harmrep_XXXXXX";
+  cr_assert_not_null(mkdtemp(dir));
+  char out[300];
+  snprintf(out, sizeof out, "%s/f", dir);
+  setenv("GESOPT_TEST_OBJECTIVE", "1", 1);
+  const char *a1[] = {"forms", "configs/default.yaml", "--out", out, "--quiet", NULL};
+  int to = 0;
+  cr_assert_eq(helpers_wait(helpers_spawn(dir, a1), 50.0, &to), 0);
+  const char *a2[] = {"report", out, NULL};
+  cr_assert_eq(helpers_wait(helpers_spawn(dir, a2), 50.0, &to), 0);
+  char path[400];
+  snprintf(path, sizeof path, "%s/report.html", out);
+  char *html = helpers_slurp(path, NULL);
+  cr_assert_not_null(html);
+  const char *sec = strstr(html, "Resonances at the roller-pass harmonics");
+  cr_assert_not_null(sec, "no resonance table in the report");
+  gs_params p;
+  cfg_defaults(&p);
+  harmonics *h = NULL;
+  gs_error e;
+  gs_error_clear(&e);
+  cr_assert_eq(harmonics_compute(&p, &h, &e), GS_OK, "%s", e.msg);
+  const char *end = strstr(sec, "</table>");
+  cr_assert_not_null(end);
+  int rows = 0;
+  for (const char *q = strstr(sec, "<tr><td class=\"n\">"); q && q < end;
+       q = strstr(q + 1, "<tr><td class=\"n\">"))
+    rows++;
+  cr_expect_eq(rows, h->nhits, "%d rows, %d coincidences", rows, h->nhits);
+  harmonics_destroy(h);
+  free(html);
+  char cmd[300];
+  snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+  cr_expect_eq(system(cmd), 0);
+}
