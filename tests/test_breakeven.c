@@ -345,6 +345,33 @@ Test(forms_damping, optimise_envelope_break_even, .timeout = 120)
   const char *w = json_string_value(json_object_get(j, "form_spread_words"));
   cr_expect(strstr(w, "modal / beam louder") && strstr(w, "quieter above a support damping ratio of"),
             "%s", w);
+  /* best.json's harmonic coincidences are those of stiffness DIR/best.yaml */
+  char yaml[400];
+  snprintf(yaml, sizeof yaml, "%s/best.yaml", out);
+  const char *a2[] = {"stiffness", yaml, "--json", NULL};
+  cr_assert_eq(helpers_wait(helpers_spawn(dir, a2), 50.0, &to), 0);
+  snprintf(path, sizeof path, "%s/stdout", dir);
+  json_t *sj = json_load_file(path, 0, &je);
+  cr_assert_not_null(sj, "%s", je.text);
+  const json_t *hb = json_object_get(j, "harmonic_coincidences");
+  cr_expect(json_array_size(hb) > 0);
+  /* the same list; the numbers to stiffness's 10 printed digits */
+  const json_t *hs = json_object_get(sj, "harmonic_coincidences");
+  cr_assert_eq(json_array_size(hb), json_array_size(hs));
+  for (size_t i = 0; i < json_array_size(hb); i++) {
+    const json_t *x = json_array_get(hb, i), *y = json_array_get(hs, i);
+    cr_expect_str_eq(json_string_value(json_object_get(x, "what")),
+                     json_string_value(json_object_get(y, "what")));
+    cr_expect_eq(json_integer_value(json_object_get(x, "k")),
+                 json_integer_value(json_object_get(y, "k")));
+    static const char *const keys[] = {"speed_rpm", "mode_Hz", "harmonic_Hz"};
+    for (int q = 0; q < 3; q++) {
+      const double a = json_real_value(json_object_get(x, keys[q]));
+      const double b = json_real_value(json_object_get(y, keys[q]));
+      cr_expect(fabs(a - b) <= 1e-9 * fabs(b), "%zu %s: %.17g vs %.17g", i, keys[q], a, b);
+    }
+  }
+  json_decref(sj);
   json_decref(j);
   char cmd[300];
   snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);

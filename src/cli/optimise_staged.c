@@ -4,6 +4,8 @@
  * verdict against the rigid support.
  */
 #include "cli/optimise_staged.h"
+#include "optim/design.h"
+#include "solve/harmonics.h"
 #include "cli/provenance.h"
 #include "base/units.h"
 
@@ -99,6 +101,25 @@ static void staged_setup(const optimise_ctx *x, stage_setup *s)
  * best.yaml and config.json, the final runs put in place (a completed run
  * only) and the report.  The outputs' status; a failure is in *werr, told
  * here.  Each file is added to x->wrote once written. */
+/* best.json's harmonic_coincidences: the chosen design's resonances
+ * against k f_vc at every envelope point (solve/harmonics.h), as
+ * `gesopt stiffness DIR/best.yaml --json` lists them. */
+static gs_status best_harmonics(const gs_params *p, const opt_design *best, const char *path,
+                                gs_error *err)
+{
+  gs_params *q = gs_malloc(sizeof *q);
+  if (!q) return GS_FAIL(err, GS_ENOMEM, "optimise: out of memory");
+  design_apply(p, best, q);
+  harmonics *h = NULL;
+  gs_status st = harmonics_compute(q, &h, err);
+  gs_free(q);
+  if (st != GS_OK) return st;
+  json_t *j = harmonics_json(h);
+  harmonics_destroy(h);
+  if (!j) return GS_FAIL(err, GS_ENOMEM, "optimise: out of memory");
+  return opt_json_amend(path, "harmonic_coincidences", j, err);
+}
+
 static gs_status staged_write(const optimise_ctx *x, const stage_run *run, stage_result *res,
                               gs_status *st, gs_error *err, int *write_out, gs_error *werr)
 {
@@ -162,6 +183,7 @@ static gs_status staged_write(const optimise_ctx *x, const stage_run *run, stage
     snprintf(path, sizeof path, "%s/best.json", x->dir);
     if (wst == GS_OK && (wst = stage_write_best(run, res, path, werr)) == GS_OK)
       cli_wrote_add(x->wrote, "best.json");
+    if (wst == GS_OK) wst = best_harmonics(x->p, &res->best, path, werr);
     snprintf(path, sizeof path, "%s/best.yaml", x->dir);
     if (wst == GS_OK && (wst = cli_write_design_yaml(x->p, &res->best, path, werr)) == GS_OK)
       cli_wrote_add(x->wrote, "best.yaml");
