@@ -377,3 +377,28 @@ Test(forms_damping, optimise_envelope_break_even, .timeout = 120)
   snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
   cr_expect_eq(system(cmd), 0);
 }
+
+/* Bad damping settings are bad input: exit 2 naming the keys. */
+Test(forms_damping, bad_range_is_exit_2, .timeout = 30)
+{
+  char dir[] = "/tmp/gesopt_fdbad_XXXXXX";
+  cr_assert_not_null(mkdtemp(dir));
+  const char *sets[][2] = {{"design.damping_low=0.2", "design.damping_low, design.damping_high"},
+                           {"design.damping_low=0", "design.damping_low"},
+                           {"design.damping_tolerance=-1", "design.damping_tolerance"}};
+  for (int i = 0; i < 3; i++) {
+    const char *args[] = {"forms", "configs/default.yaml", "--set", sets[i][0], "--out", dir, NULL};
+    int to = 0;
+    const int rc = helpers_wait(helpers_spawn(dir, args), 20.0, &to);
+    cr_expect_eq(rc, 2, "%s: exit %d", sets[i][0], rc);
+    char path[300];
+    snprintf(path, sizeof path, "%s/stderr", dir);
+    char *err = helpers_slurp(path, NULL);
+    cr_assert_not_null(err);
+    cr_expect(strstr(err, sets[i][1]) != NULL, "%s: %s", sets[i][0], err);
+    free(err);
+  }
+  char cmd[300];
+  snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+  cr_expect_eq(system(cmd), 0);
+}
