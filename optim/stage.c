@@ -1293,10 +1293,10 @@ void stage_forms_summary(stage_result *res)
       char ph[240];
       breakeven_phrase(&o->damping, res->damping_scatter_dB, ph, sizeof ph);
       if (isfinite(res->damping_assumed))
-        snprintf(notes[i], sizeof notes[i], "at the assumed damping %.3g; %s (screening fidelity)",
+        snprintf(notes[i], sizeof notes[i], "at the assumed damping %.3g, %s (screening fidelity)",
                  res->damping_assumed, ph);
       else
-        snprintf(notes[i], sizeof notes[i], "at the config's damping; %s (screening fidelity)", ph);
+        snprintf(notes[i], sizeof notes[i], "at the config's damping, %s (screening fidelity)", ph);
     }
     i++;
   }

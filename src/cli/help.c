@@ -41,7 +41,10 @@ static const cli_help_command commands[] = {
    "support of n beams (closed form and summed matrices), deflection and beam stress (rigid-ring, "
    "flexible-ring, checked and design stress, docs/model.md section 14) at the operating load and "
    "at the largest envelope load, each design constraint with pass or FAIL, and the outer ring's "
-   "free and beam-supported flexural frequencies against f_vc. With a rotor section: the "
+   "free and beam-supported flexural frequencies against f_vc, and every resonance within "
+   "+-10 percent of k f_vc (k = 1..6) at every envelope point: the ring's modes on the beams under each "
+   "GES coupling (flagged where the quasi-static form cannot show them) and the rigid support's "
+   "inner ring on its rollers (JSON: harmonic_coincidences). With a rotor section: the "
    "stiffness chain (bearing contact stiffness in series with the GES) and the rotor's forward and "
    "backward critical speeds with their separation margins at the operating point and at every "
    "envelope point (docs/model.md section 15). Exit 0 also for an infeasible design (FAIL is a "
@@ -130,7 +133,10 @@ static const cli_help_command commands[] = {
    "The model-form spread of the config's design at the operating point: its level (dB re 9.81e-3 "
    "m/s^2) under {forms} and on the "
    "rigid support, each form's verdict against the rigid support, their count in one sentence and "
-   "any form whose beam stress exceeds ges.allowable_stress. Writes DIR/forms.json "
+   "any form whose beam stress exceeds ges.allowable_stress; with design.damping_break_even "
+   "(default) each form's difference at design.damping_low and design.damping_high "
+   "(ges.damping_ratio = ring.damping_ratio) and the break-even damping ratio where it crosses "
+   "zero (DIR/damping). Writes DIR/forms.json "
    "and keeps the simulations in DIR's store (a second run re-simulates nothing).",
    {OPT_FR, OPT_SPEED, OPT_OUT("forms"), OPT_JOBS("1"), OPT_SET, OPT_JSON, OPT_QUIET, OPT_HELP}},
   {"report", "DIR",
