@@ -15,8 +15,10 @@
  * window by default) against the rigid levels at the same fidelity, which
  * keeps it to a few minutes of CPU at the make-run budget; the words say
  * so, and the verdict's scatter is that of the screening window.  The
- * runs go through the study engine into DIR/forms/damping (a resumed run
- * serves every stored point and asks for the same dampings again).  The
+ * runs go through the study engine into DIR/forms/damping-envelope (apart
+ * from the operating point's DIR/forms/damping, whose base hash differs;
+ * a resumed run serves every stored point and asks for the same dampings
+ * again).  The
  * assumed damping's difference is not used to narrow the brackets: it is
  * at the confirmation fidelity.
  */
@@ -157,7 +159,7 @@ gs_status optimise_envelope_damping(const optimise_ctx *x, const stage_run *run,
   c.ps = ps;
   c.res = res;
   char out[4200];
-  snprintf(out, sizeof out, "%s/forms/damping", x->dir);
+  snprintf(out, sizeof out, "%s/forms/damping-envelope", x->dir);
   gs_status st = fileio_mkdir_p(out, err);
   if (st != GS_OK) goto cleanup;
   c.s.point_fn = x->point_fn;
