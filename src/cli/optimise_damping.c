@@ -44,7 +44,7 @@ typedef struct env_damping {
   double rigid[GS_MAX_ENVELOPE];
   int rigid_ok[GS_MAX_ENVELOPE];
   double rigid_objective;     /* dB                                          */
-  int runs, served;
+  int runs, served, failed;
 } env_damping;
 
 /* The verdict's aggregate of levels L over the points ok (weights of res). */
@@ -105,9 +105,14 @@ static gs_status env_batch(env_damping *c, int count, const int *item, const dou
   for (int r = 0; r < nreq; r++) {
     c->runs++;
     c->served += req[r].served;
+    c->failed += !(req[r].status == GS_OK && req[r].r.steady);
     ok[r] = req[r].status == GS_OK && req[r].r.steady && isfinite(req[r].r.level_dB);
     lev[r] = ok[r] ? req[r].r.level_dB : (double)NAN;
   }
+  /* one line per batch (the ends, then each bisection step): the search
+   * is long at the make-run budget, and its batches are few */
+  fprintf(stderr, "gesopt optimise: break-even damping: %d runs done (%d from the store, %d not "
+                  "steady)\n", c->runs, c->served, c->failed);
 cleanup:
   gs_free(q);
   gs_free(req);
