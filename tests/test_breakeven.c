@@ -275,6 +275,16 @@ Test(forms_damping, cli_json_break_even, .timeout = 60)
     cr_expect(json_is_real(json_object_get(o, "difference_at_damping_high_dB")));
   }
   json_decref(j);
+  /* design.damping_break_even: false: no search, "damping" null */
+  const char *off[] = {"forms", "configs/default.yaml", "--out", out, "--json", "--quiet",
+                       "--set", "design.damping_break_even=false", NULL};
+  cr_assert_eq(helpers_wait(helpers_spawn(dir, off), 50.0, &to), 0);
+  j = json_load_file(path, 0, &je);
+  cr_assert_not_null(j, "%s", je.text);
+  cr_expect(json_is_null(json_object_get(j, "damping")));
+  cr_expect_null(json_object_get(json_array_get(json_object_get(j, "forms"), 0),
+                                 "damping_break_even"));
+  json_decref(j);
   char cmd[300];
   snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
   cr_expect_eq(system(cmd), 0);
