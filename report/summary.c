@@ -377,9 +377,9 @@ static void sm_form_spread(FILE *h, const json_t *best)
   /* the break-even support damping (best.json form_spread_damping) */
   const json_t *dm = json_object_get(best, "form_spread_damping");
   if (json_is_object(dm)) {
-    fputs("<th>support damping ", h);
+    fputs("<th>support damping: D at its ends and the break-even (", h);
     rp_esc(h, sm_str(dm, "fidelity") ? sm_str(dm, "fidelity") : "");
-    fputs(": D at its ends and the break-even</th>", h);
+    fputs(")</th>", h);
   }
   fputs("</tr>\n", h);
   size_t i;
