@@ -27,6 +27,7 @@
 #include "base/units.h"
 #include "cli/cli.h"
 #include "cli/stiffness_fe.h"
+#include "cli/stiffness_harmonics.h"
 #include "optim/constraints.h"
 #include "physics/ges.h"
 #include "physics/ring.h"
@@ -354,14 +355,30 @@ int cmd_stiffness(int argc, char **argv)
     json_decref(fej);
     return cli_report("stiffness", &err);
   }
+  harmonics *hm = NULL; /* the resonances against k f_vc (solve/harmonics.h) */
+  if (harmonics_compute(&p, &hm, &err) != GS_OK) {
+    json_decref(s.rotor);
+    json_decref(fej);
+    return cli_report("stiffness", &err);
+  }
   if (c.json) {
     json_t *j = stiffness_json(&p, &s);
-    if (fej) json_object_set_new(j, "fe", fej);
-    rc = cli_print_json(j);
+    if (!j || stiffness_harmonics_json(j, hm) != 0) {
+      json_decref(j);
+      json_decref(fej);
+      fprintf(stderr, "gesopt stiffness: out of memory\n");
+      rc = 1;
+    } else {
+      if (fej) json_object_set_new(j, "fe", fej);
+      rc = cli_print_json(j);
+    }
     json_decref(s.rotor);
+    harmonics_destroy(hm);
     return rc;
   }
   stiffness_print(&p, &s);
+  stiffness_harmonics_print(hm);
+  harmonics_destroy(hm);
   if (s.rotor) rotor_print(s.rotor);
   if (fej) stiffness_fe_print(fej);
   json_decref(fej);

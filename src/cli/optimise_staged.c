@@ -4,6 +4,8 @@
  * verdict against the rigid support.
  */
 #include "cli/optimise_staged.h"
+#include "optim/design.h"
+#include "solve/harmonics.h"
 #include "cli/provenance.h"
 #include "base/units.h"
 
@@ -99,6 +101,25 @@ static void staged_setup(const optimise_ctx *x, stage_setup *s)
  * best.yaml and config.json, the final runs put in place (a completed run
  * only) and the report.  The outputs' status; a failure is in *werr, told
  * here.  Each file is added to x->wrote once written. */
+/* best.json's harmonic_coincidences: the chosen design's resonances
+ * against k f_vc at every envelope point (solve/harmonics.h), as
+ * `gesopt stiffness DIR/best.yaml --json` lists them. */
+static gs_status best_harmonics(const gs_params *p, const opt_design *best, const char *path,
+                                gs_error *err)
+{
+  gs_params *q = gs_malloc(sizeof *q);
+  if (!q) return GS_FAIL(err, GS_ENOMEM, "optimise: out of memory");
+  design_apply(p, best, q);
+  harmonics *h = NULL;
+  gs_status st = harmonics_compute(q, &h, err);
+  gs_free(q);
+  if (st != GS_OK) return st;
+  json_t *j = harmonics_json(h);
+  harmonics_destroy(h);
+  if (!j) return GS_FAIL(err, GS_ENOMEM, "optimise: out of memory");
+  return opt_json_amend(path, "harmonic_coincidences", j, err);
+}
+
 static gs_status staged_write(const optimise_ctx *x, const stage_run *run, stage_result *res,
                               gs_status *st, gs_error *err, int *write_out, gs_error *werr)
 {
@@ -123,6 +144,24 @@ static gs_status staged_write(const optimise_ctx *x, const stage_run *run, stage
       if (x->log) fprintf(x->log, "model-form spread over the envelope: failed: %s\n", ferr.msg);
     }
   }
+  /* its break-even support damping (design.damping_break_even): a failure
+   * leaves the spread without it, an interrupt is resumable */
+  if (complete && res->nforms > 0 && x->p->design.damping_break_even) {
+    gs_error derr;
+    gs_error_clear(&derr);
+    gs_status ds = optimise_envelope_damping(x, run, res, &derr);
+    if (ds == GS_EINTR || (x->stop && *x->stop)) {
+      *st = GS_EINTR;
+      *err = derr;
+      complete = 0;
+      res->interrupted = 1;
+    } else if (ds != GS_OK) {
+      res->damping_searched = 0;
+      stage_forms_summary(res);
+      fprintf(stderr, "gesopt optimise: break-even support damping: %s\n", derr.msg);
+      if (x->log) fprintf(x->log, "break-even support damping: failed: %s\n", derr.msg);
+    }
+  }
   /* the design run at the config's own fidelity (its slices and window:
    * what `gesopt simulate DIR/best.yaml` gives), not the confirmation's */
   if (complete && res->found && x->design_run && !res->out_of_time) {
@@ -144,6 +183,7 @@ static gs_status staged_write(const optimise_ctx *x, const stage_run *run, stage
     snprintf(path, sizeof path, "%s/best.json", x->dir);
     if (wst == GS_OK && (wst = stage_write_best(run, res, path, werr)) == GS_OK)
       cli_wrote_add(x->wrote, "best.json");
+    if (wst == GS_OK) wst = best_harmonics(x->p, &res->best, path, werr);
     snprintf(path, sizeof path, "%s/best.yaml", x->dir);
     if (wst == GS_OK && (wst = cli_write_design_yaml(x->p, &res->best, path, werr)) == GS_OK)
       cli_wrote_add(x->wrote, "best.yaml");
