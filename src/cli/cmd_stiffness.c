@@ -23,9 +23,15 @@
  * critical speeds at the operating point and at every envelope point, with
  * their separation margins (solve/rotor_chain.h; JSON: `rotor`).  --ross
  * FILE.toml writes the GES bearing as a ROSS BearingElement (works without
- * a rotor section too: it needs only the bearing and the GES). */
+ * a rotor section too: it needs only the bearing and the GES).  The path is
+ * claimed before anything is computed, as the --out options are: a new or
+ * an existing plain file only, never the config being read, a device, a
+ * FIFO or a folder, in a folder that exists and takes a file; anything
+ * else is bad usage (exit 2, "--ross PATH: why").  The file is written
+ * atomically (io/fileio.h): a failed run leaves PATH as it was. */
 #include "base/units.h"
 #include "cli/cli.h"
+#include "io/fileio.h"
 #include "optim/constraints.h"
 #include "physics/ges.h"
 #include "physics/ring.h"
@@ -35,6 +41,8 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <string.h>
+#include <sys/stat.h>
 
 static const char usage_line[] =
   "gesopt stiffness FILE [--set key=value ...] [--json] [--ross FILE.toml]";
@@ -297,6 +305,39 @@ static void stiffness_print(const gs_params *p, const stiffness_report *s)
          p->operating.speed * 60.0 / (2.0 * GS_PI));
 }
 
+/* Claim --ross PATH before any work: refused (2, "--ross PATH: why") when
+ * it is empty, is the config FILE itself (the same file, by device and
+ * inode, under whatever name), or cannot take an atomic write (the
+ * temporary is created here: a missing or read-only folder, a folder, a
+ * device, a FIFO); *out holds the open writer.  Out of memory: 1. */
+static int ross_claim(const char *ross, const char *config, fileio_atomic **out)
+{
+  *out = NULL;
+  if (!*ross) {
+    fprintf(stderr, "gesopt stiffness: --ross: expected a file name, found ''\n");
+    return 2;
+  }
+  struct stat sr, sc;
+  if (stat(ross, &sr) == 0 && stat(config, &sc) == 0 && sr.st_dev == sc.st_dev &&
+      sr.st_ino == sc.st_ino) {
+    fprintf(stderr,
+            "gesopt stiffness: --ross %s: is the config being read (%s); name another file\n",
+            ross, config);
+    return 2;
+  }
+  gs_error err;
+  gs_error_clear(&err);
+  *out = fileio_open(ross, &err);
+  if (*out) return 0;
+  if (err.code == GS_ENOMEM) return cli_report("stiffness", &err);
+  /* fileio's message starts with "PATH: " already */
+  const char *why = err.msg;
+  size_t n = strlen(ross);
+  if (strncmp(why, ross, n) == 0 && strncmp(why + n, ": ", 2) == 0) why += n + 2;
+  fprintf(stderr, "gesopt stiffness: --ross %s: %s\n", ross, why);
+  return 2;
+}
+
 int cmd_stiffness(int argc, char **argv)
 {
   static const struct option opts[] = {
@@ -318,17 +359,27 @@ int cmd_stiffness(int argc, char **argv)
   if (cli_take_file("stiffness", usage_line, argc, argv, &c)) return 2;
   gs_params p;
   if ((rc = cli_load("stiffness", &c, &p)) != 0) return rc;
+  fileio_atomic *toml = NULL;
+  if (ross && (rc = ross_claim(ross, c.file, &toml)) != 0) return rc;
 
   stiffness_report s;
   gs_error err;
   gs_error_clear(&err);
   if (stiffness_compute(&p, &s, &err) != GS_OK) {
     json_decref(s.rotor);
+    fileio_abort(toml);
     return cli_report("stiffness", &err);
   }
-  if (ross && rotor_chain_ross_write(&p, ross, &err) != GS_OK) {
-    json_decref(s.rotor);
-    return cli_report("stiffness", &err);
+  if (toml) {
+    /* the commit frees the writer in every case, the abort after a failed
+     * computation */
+    gs_status ws = rotor_chain_ross_write(&p, fileio_file(toml), &err);
+    if (ws == GS_OK) ws = fileio_commit(toml, &err);
+    else fileio_abort(toml);
+    if (ws != GS_OK) {
+      json_decref(s.rotor);
+      return cli_report("stiffness", &err);
+    }
   }
   if (c.json) {
     rc = cli_print_json(stiffness_json(&p, &s));

@@ -47,7 +47,10 @@ static const cli_help_command commands[] = {
    "envelope point (docs/model.md section 15). Exit 0 also for an infeasible design (FAIL is a "
    "result).",
    {{"--ross", "FILE.toml", "write the GES bearing (bearing in series with the GES) as one ROSS "
-     "BearingElement over the envelope speeds; load it with ross.BearingElement.load(FILE.toml)",
+     "BearingElement over the envelope speeds; load it with ross.BearingElement.load(FILE.toml). "
+     "Written atomically, a new or an existing plain file only: the config being read, a folder, a "
+     "device or a FIFO, a missing or read-only folder are refused (exit 2) before anything is "
+     "computed",
      "none written"},
     OPT_SET, OPT_JSON, OPT_QUIET, OPT_HELP}},
   {"static", "FILE [--fr NEWTON] [--speed RPM] [--support rigid|ges] [--set KEY=VALUE ...] [--json]",

@@ -83,6 +83,17 @@ static fileio_atomic *open_impl(const char *path, FILE *stream, gs_error *err)
       gs_error_set(err, GS_EIO, "%s: cannot write: %s", path, strerror(EISDIR));
       goto fail;
     }
+    /* the rename would put a plain file in place of a device node, a FIFO
+     * or a socket (or of what a link points at, through the link): a
+     * result file is only ever a plain file */
+    if (!S_ISREG(st.st_mode)) {
+      gs_error_set(err, GS_EIO, "%s: not a plain file (%s): refusing to replace it", path,
+                   S_ISCHR(st.st_mode) || S_ISBLK(st.st_mode) ? "a device"
+                   : S_ISFIFO(st.st_mode)                     ? "a FIFO"
+                   : S_ISSOCK(st.st_mode)                     ? "a socket"
+                                                              : "not a regular file");
+      goto fail;
+    }
     mode = st.st_mode & 07777;
   }
   a = gs_calloc(1, sizeof *a);

@@ -17,7 +17,9 @@
  * without changing it, which is not thread-safe).
  *
  * A symbolic link at PATH is replaced by the new file (rename(2) does not
- * follow it).
+ * follow it).  Only a plain file is ever replaced: a PATH that is (or links
+ * to) a folder, a device node, a FIFO or a socket is refused (GS_EIO,
+ * "PATH: not a plain file (a device): refusing to replace it").
  *
  * Nothing here prints or exits.  The functions are safe to call from
  * several threads on different paths (no shared state).
@@ -34,8 +36,9 @@ typedef struct fileio_atomic fileio_atomic;
 
 /* Start writing PATH atomically: creates PATH.XXXXXX in PATH's folder and
  * returns a handle whose stream (fileio_file) writes to it.  NULL on failure,
- * with GS_EIO ("PATH: cannot create a temporary file ...: strerror", also
- * when PATH is a directory) or GS_ENOMEM in *err.  The handle must be
+ * with GS_EIO ("PATH: cannot create a temporary file ...: strerror"; also
+ * when PATH is a folder or anything but a plain file) or GS_ENOMEM in
+ * *err.  The handle must be
  * finished by exactly one of fileio_commit or fileio_abort. */
 fileio_atomic *fileio_open(const char *path, gs_error *err);
 

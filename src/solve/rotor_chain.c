@@ -5,7 +5,6 @@
 #include "solve/rotor_chain.h"
 
 #include "base/units.h"
-#include "io/fileio.h"
 #include "physics/ges.h"
 #include "physics/ring.h"
 #include "solve/qs.h"
@@ -215,7 +214,7 @@ static void toml_list(FILE *f, const char *name, const double *v, int n)
   fputs("]\n", f);
 }
 
-gs_status rotor_chain_ross_write(const gs_params *p, const char *path, gs_error *err)
+gs_status rotor_chain_ross_write(const gs_params *p, FILE *f, gs_error *err)
 {
   double k_ges, c_ges;
   gs_status st = rotor_chain_ges(p, &k_ges, &c_ges, err);
@@ -241,9 +240,6 @@ gs_status rotor_chain_ross_write(const gs_params *p, const char *path, gs_error 
     rotor_ges_support(&m, w[i], &k[i], &c[i]);
     zero[i] = 0.0;
   }
-  fileio_atomic *a = fileio_open(path, err);
-  if (!a) return err ? err->code : GS_EIO;
-  FILE *f = fileio_file(a);
   fprintf(f, "# The GES bearing of gesopt (bearing contact stiffness in series with the\n"
              "# groove elastic support), one ROSS BearingElement: coefficients over\n"
              "# frequency (rad/s, the envelope speeds) at the operating load %.6g N.\n"
@@ -262,9 +258,7 @@ gs_status rotor_chain_ross_write(const gs_params *p, const char *path, gs_error 
   toml_list(f, "cyx", zero, n);
   toml_list(f, "frequency", w, n);
   fprintf(f, "tag = \"GES\"\n");
-  if (ferror(f)) {
-    fileio_abort(a);
-    return gs_error_set(err, GS_EIO, "%s: cannot write", path);
-  }
-  return fileio_commit(a, err);
+  /* a write error stays in the stream's error flag: the caller's commit
+   * (io/fileio.h) reports it */
+  return GS_OK;
 }

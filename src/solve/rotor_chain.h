@@ -29,6 +29,7 @@
 #include "physics/rotor.h"
 
 #include <jansson.h>
+#include <stdio.h>
 
 typedef struct rotor_chain_point {
   double load;            /* N                                              */
@@ -76,8 +77,10 @@ gs_status rotor_chain_json(const gs_params *p, int with_operating, json_t **out,
 /* The GES bearing as one ROSS BearingElement in ROSS's TOML layout
  * (table [BearingElement_GES]: n, kxx, kyy, kxy, kyx, cxx, cyy, cxy, cyx as
  * lists over frequency (rad/s, the envelope speeds ascending, the support
- * at w = each speed with that point's k_b), frequency, tag), written
- * atomically to path.  Errors: the chain's, GS_EIO. */
-gs_status rotor_chain_ross_write(const gs_params *p, const char *path, gs_error *err);
+ * at w = each speed with that point's k_b), frequency, tag), written to
+ * stream f.  The caller opens f (io/fileio.h's atomic writer, before any
+ * work, so a bad path is refused first) and commits it: a write error is
+ * left in f's error flag.  Errors: the chain's, with nothing written. */
+gs_status rotor_chain_ross_write(const gs_params *p, FILE *f, gs_error *err);
 
 #endif
