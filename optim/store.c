@@ -6,6 +6,7 @@
 #include "base/alloc.h"
 #include "optim/store_diff.h"
 
+#include <errno.h>
 #include <math.h>
 #include <sqlite3.h>
 #include <stdio.h>
@@ -25,6 +26,8 @@ struct opt_store {
   char path[1024];
   int busy_ms;
   int opened;             /* 1 once store_open succeeded                   */
+  int afresh;             /* 1 when a file held no recorded run and was
+                             started over (store_started_afresh)           */
 };
 
 static gs_status store_fail(const opt_store *s, sqlite3 *db, int rc, gs_error *err,
@@ -274,29 +277,99 @@ static gs_status prepare_statements(opt_store *s, gs_error *err)
   return GS_OK;
 }
 
-/* The file at path opened (created when !must_exist) and made this run's
- * store: read-only probe and checks first, then the WAL journal, the run's
- * row and the statements.  On failure s is as far as it got (the caller
- * destroys it). */
+/* 1 when the open database holds no recorded run: no table, or only this
+ * schema's tables (a subset of them: a creation cut short) with no row in
+ * runs, evaluations or points - what a kill or a full disk while the store
+ * was being created leaves (the schema and the run's row are two
+ * transactions).  Such a file stands for no run: a fresh
+ * run and a resume both start it over (nothing in it can be lost).  Any
+ * other table, or a query that fails (a damaged or foreign file), is 0:
+ * the checks that follow refuse it as before. */
+static int holds_no_run(sqlite3 *db)
+{
+  static const char *const ours[] = {"meta", "runs", "evaluations", "points", "sqlite_sequence"};
+  sqlite3_stmt *st = NULL;
+  if (sqlite3_prepare_v2(db, "SELECT name FROM sqlite_master WHERE type='table'", -1, &st, NULL) !=
+      SQLITE_OK)
+    return 0;
+  int only_ours = 1, has_runs = 0, has_eval = 0, has_points = 0, rc;
+  while (only_ours && (rc = sqlite3_step(st)) == SQLITE_ROW) {
+    const char *name = (const char *)sqlite3_column_text(st, 0);
+    int known = 0;
+    for (size_t i = 0; name && i < sizeof ours / sizeof ours[0]; i++)
+      if (strcmp(name, ours[i]) == 0) known = 1;
+    only_ours = known;
+    if (known && strcmp(name, "runs") == 0) has_runs = 1;
+    if (known && strcmp(name, "evaluations") == 0) has_eval = 1;
+    if (known && strcmp(name, "points") == 0) has_points = 1;
+  }
+  sqlite3_finalize(st);
+  if (!only_ours) return 0;
+  long long n = 0;
+  if (has_runs && (query_int(db, "SELECT count(*) FROM runs", &n) != SQLITE_OK || n > 0))
+    return 0;
+  if (has_eval && (query_int(db, "SELECT count(*) FROM evaluations", &n) != SQLITE_OK || n > 0))
+    return 0;
+  if (has_points && (query_int(db, "SELECT count(*) FROM points", &n) != SQLITE_OK || n > 0))
+    return 0;
+  return 1;
+}
+
+/* Remove the store file at path and its journals (a file that holds no
+ * run, holds_no_run); 0 or the errno of the first removal that failed. */
+static int remove_store_files(const char *path)
+{
+  static const char *const suffix[] = {"", "-wal", "-shm", "-journal"};
+  char name[1100];
+  for (size_t i = 0; i < sizeof suffix / sizeof suffix[0]; i++) {
+    snprintf(name, sizeof name, "%s%s", path, suffix[i]);
+    if (unlink(name) != 0 && errno != ENOENT) return errno;
+  }
+  return 0;
+}
+
+/* The file at path opened (created when absent; refused when absent and
+ * must_exist) and made this run's store: read-only probe and checks first,
+ * then the WAL journal, the run's row and the statements.  A file that
+ * holds no recorded run (holds_no_run) is started over, whatever
+ * must_exist says.  On failure s is as far as it got (the caller destroys
+ * it). */
 static gs_status open_checked(opt_store *s, const char *path, int must_exist,
                               const char *config_json, int busy_ms, gs_error *err)
 {
   gs_status status;
-  if (must_exist && access(path, F_OK) != 0)
+  const int exists = access(path, F_OK) == 0;
+  if (must_exist && !exists)
     return GS_FAIL(err, GS_EINPUT, "store %s: not found: nothing to resume", path);
-  if (!must_exist && access(path, F_OK) == 0)
-    return GS_FAIL(err, GS_EINPUT,
-                   "store %s: already exists; pass --resume to continue that run or "
-                   "choose another --out",
-                   path);
-  int rc = sqlite3_open_v2(path, &s->db,
-                           SQLITE_OPEN_READWRITE | (must_exist ? 0 : SQLITE_OPEN_CREATE), NULL);
+  int rc = sqlite3_open_v2(path, &s->db, SQLITE_OPEN_READWRITE | (exists ? 0 : SQLITE_OPEN_CREATE),
+                           NULL);
   if (rc != SQLITE_OK) return store_fail(s, s->db, rc, err, "open");
   sqlite3_extended_result_codes(s->db, 1);
   sqlite3_busy_timeout(s->db, busy_ms);
   /* a refused file must stay as it was: no checkpoint of a leftover WAL
    * into it when it is closed (set back once the checks have passed) */
   sqlite3_db_config(s->db, SQLITE_DBCONFIG_NO_CKPT_ON_CLOSE, 1, (int *)NULL);
+
+  if (exists && holds_no_run(s->db)) {
+    /* left by a start that was cut short: it stands for no run */
+    sqlite3_close(s->db);
+    s->db = NULL;
+    int e = remove_store_files(path);
+    if (e)
+      return GS_FAIL(err, GS_EIO, "store %s: holds no recorded run but cannot be removed: %s",
+                     path, strerror(e));
+    s->afresh = 1;
+    rc = sqlite3_open_v2(path, &s->db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, NULL);
+    if (rc != SQLITE_OK) return store_fail(s, s->db, rc, err, "open");
+    sqlite3_extended_result_codes(s->db, 1);
+    sqlite3_busy_timeout(s->db, busy_ms);
+    must_exist = 0;
+  } else if (exists && !must_exist) {
+    return GS_FAIL(err, GS_EINPUT,
+                   "store %s: already exists; pass --resume to continue that run or "
+                   "choose another --out",
+                   path);
+  }
 
   /* read-only probe: nothing is written until the file is known to be ours */
   long long ntables = 0, version = 0;
@@ -305,9 +378,6 @@ static gs_status open_checked(opt_store *s, const char *path, int must_exist,
   rc = query_int(s->db, "PRAGMA user_version", &version);
   if (rc != SQLITE_OK) return store_fail(s, s->db, rc, err, "reading the schema version");
   if (ntables == 0) {
-    if (must_exist)
-      return GS_FAIL(err, GS_EINPUT, "store %s: empty (no run recorded): nothing to resume",
-                     path);
     if ((status = create_schema(s, err)) != GS_OK) return status;
   } else {
     if ((status = check_existing(s, path, version, config_json, err)) != GS_OK) return status;
@@ -319,6 +389,11 @@ static gs_status open_checked(opt_store *s, const char *path, int must_exist,
   if (rc != SQLITE_OK) return store_fail(s, s->db, rc, err, "setting the journal");
   if ((status = record_run(s, config_json, must_exist, err)) != GS_OK) return status;
   return prepare_statements(s, err);
+}
+
+int store_started_afresh(const opt_store *s)
+{
+  return s ? s->afresh : 0;
 }
 
 gs_status store_open(const char *path, int must_exist, unsigned long long model_hash,

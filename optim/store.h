@@ -71,6 +71,12 @@ typedef struct store_eval {
 gs_status store_open(const char *path, int must_exist, unsigned long long model_hash,
                      const char *config_json, int busy_ms, opt_store **out, gs_error *err);
 
+/* A file at path that holds no recorded run (empty, or this schema's
+ * tables with no row in runs, evaluations or points: a creation cut short
+ * by a kill or a full disk) counts as absent: it is removed and created anew, by a
+ * fresh open and by a resume alike, and store_started_afresh says so. */
+int store_started_afresh(const opt_store *s);
+
 /* NULL is a no-op. */
 void store_destroy(opt_store *s);
 

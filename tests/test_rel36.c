@@ -11,12 +11,14 @@
  * config of the repository).
  */
 #include "helpers.h"
+#include "optim/store.h"
 
 #include <criterion/criterion.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <sqlite3.h>
 #include <unistd.h>
 
 #define ARGS(...) ((const char *const[]){__VA_ARGS__, NULL})
@@ -145,5 +147,121 @@ Test(rel36, ross_read_only_folder)
   cr_expect_not_null(strstr(r.err, "--ross"), "%s", r.err);
   cr_expect_eq(r.out[0], '\0', "%s", r.out);
   r36_free(&r);
+  r36_rmrf(dir);
+}
+
+/* Write LEN bytes of DATA to PATH (a test fixture). */
+static void r36_put(const char *path, const char *data, size_t len)
+{
+  FILE *f = fopen(path, "w");
+  cr_assert_not_null(f, "%s", path);
+  cr_assert_eq(fwrite(data, 1, len, f), len);
+  cr_assert_eq(fclose(f), 0);
+}
+
+/* Item 2: a store that holds no recorded run (an empty file, or the schema
+ * with no evaluation and no point: a start cut short) counts as absent for
+ * a fresh open and for a resume; a store with a point is still refused
+ * without a resume, a foreign database is still refused and left as it
+ * was. */
+Test(rel36, store_without_a_run_counts_as_absent)
+{
+  char *dir = r36_tmpdir();
+  char path[512];
+  snprintf(path, sizeof path, "%s/store.sqlite", dir);
+  const unsigned long long h = 0x5eed0fa11edc0deULL;
+  gs_error e;
+  opt_store *s = NULL;
+  for (int resume = 0; resume < 2; resume++) {
+    r36_put(path, "", 0);
+    cr_assert_eq(store_open(path, resume, h, "{}", 1000, &s, &e), GS_OK, "empty, resume %d: %s",
+                 resume, e.msg);
+    cr_expect_eq(store_started_afresh(s), 1);
+    store_destroy(s);
+    /* the schema without the run's row: a start cut short between the two */
+    sqlite3 *db = NULL;
+    cr_assert_eq(sqlite3_open(path, &db), SQLITE_OK);
+    cr_assert_eq(sqlite3_exec(db, "DELETE FROM runs;", NULL, NULL, NULL), SQLITE_OK);
+    sqlite3_close(db);
+    cr_assert_eq(store_open(path, resume, h, "{}", 1000, &s, &e), GS_OK,
+                 "schema only, resume %d: %s", resume, e.msg);
+    cr_expect_eq(store_started_afresh(s), 1);
+    store_point pt;
+    memset(&pt, 0, sizeof pt);
+    pt.key.n = 24;
+    pt.load = 1000.0;
+    pt.speed = 1047.1975511965977;
+    pt.support = SUPPORT_GES;
+    pt.r.level_dB = 71.25;
+    pt.r.steady = 1;
+    cr_assert_eq(store_put_points(s, &pt, 1, &e), GS_OK, "%s", e.msg);
+    store_destroy(s);
+    /* a point recorded: a fresh open is refused, a resume continues it */
+    cr_expect_eq(store_open(path, 0, h, "{}", 1000, &s, &e), GS_EINPUT);
+    cr_expect_not_null(strstr(e.msg, "already exists"), "%s", e.msg);
+    cr_assert_eq(store_open(path, 1, h, "{}", 1000, &s, &e), GS_OK, "%s", e.msg);
+    cr_expect_eq(store_started_afresh(s), 0);
+    store_point back;
+    int found = 0;
+    cr_expect_eq(store_find_point(s, &pt.key, pt.load, pt.speed, SUPPORT_GES, &back, &found, &e),
+                 GS_OK);
+    cr_expect(found && back.r.level_dB == 71.25);
+    store_destroy(s);
+    cr_assert_eq(unlink(path), 0);
+  }
+  /* a database with another table is not a store of ours: refused,
+   * unchanged */
+  sqlite3 *db = NULL;
+  cr_assert_eq(sqlite3_open(path, &db), SQLITE_OK);
+  cr_assert_eq(sqlite3_exec(db, "CREATE TABLE other(x);", NULL, NULL, NULL), SQLITE_OK);
+  sqlite3_close(db);
+  size_t n0;
+  char *before = helpers_slurp(path, &n0);
+  cr_expect_eq(store_open(path, 1, h, "{}", 1000, &s, &e), GS_EINPUT);
+  size_t n1;
+  char *after = helpers_slurp(path, &n1);
+  cr_expect(n0 == n1 && memcmp(before, after, n0) == 0, "the foreign database was changed");
+  free(before);
+  free(after);
+  r36_rmrf(dir);
+}
+
+/* Item 2 end to end: optimise (fresh and --resume) and a sweep into a
+ * folder whose store.sqlite is an empty file start afresh (exit 0). */
+Test(rel36, commands_start_afresh_over_an_empty_store, .timeout = 120)
+{
+  char *dir = r36_tmpdir();
+  char out[512], store[600];
+  setenv("GESOPT_TEST_OBJECTIVE", "1", 1);
+  const char *modes[] = {NULL, "--resume"};
+  for (int k = 0; k < 2; k++) {
+    snprintf(out, sizeof out, "%s/opt%d", dir, k);
+    cr_assert_eq(mkdir(out, 0755), 0);
+    snprintf(store, sizeof store, "%s/store.sqlite", out);
+    r36_put(store, "", 0);
+    r36_run r;
+    r36_exec(&r, dir,
+             ARGS("optimise", "configs/quick.yaml", "--out", out, "--quiet", "--set",
+                  "design.form_spread=false", modes[k]),
+             60.0);
+    cr_expect_eq(r.status, 0, "optimise %s: exit %d: %s", modes[k] ? modes[k] : "", r.status, r.err);
+    cr_expect_not_null(strstr(r.err, "started afresh"), "%s", r.err);
+    r36_free(&r);
+    char best[700];
+    snprintf(best, sizeof best, "%s/best.json", out);
+    cr_expect_eq(access(best, F_OK), 0, "no best.json after optimise %s", modes[k] ? modes[k] : "");
+  }
+  snprintf(out, sizeof out, "%s/sweep", dir);
+  cr_assert_eq(mkdir(out, 0755), 0);
+  snprintf(store, sizeof store, "%s/store.sqlite", out);
+  r36_put(store, "", 0);
+  r36_run r;
+  r36_exec(&r, dir,
+           ARGS("sweep", "configs/quick.yaml", "--vary", "ges.arc_count=20,22", "--out", out,
+                "--quiet"),
+           60.0);
+  cr_expect_eq(r.status, 0, "sweep: exit %d: %s", r.status, r.err);
+  r36_free(&r);
+  unsetenv("GESOPT_TEST_OBJECTIVE");
   r36_rmrf(dir);
 }

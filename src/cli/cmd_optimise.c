@@ -538,6 +538,11 @@ static int optimise_open(const optimise_req *q, int argc, char **argv, int size,
   snprintf(path, sizeof path, "%s/store.sqlite", o->dir);
   if (store_open(path, q->resume, o->hash, o->cjs, STORE_BUSY_MS, &o->store, &o->err) != GS_OK)
     return cli_report("optimise", &o->err);
+  if (store_started_afresh(o->store))
+    fprintf(stderr,
+            "gesopt optimise: %s held no recorded run (left by a start cut short): started "
+            "afresh\n",
+            path);
   cli_wrote_add(&o->wrote, "store.sqlite");
   snprintf(path, sizeof path, "%s/log.txt", o->dir);
   /* appended to, always: a refused or earlier run's lines stay */
