@@ -14,11 +14,13 @@
 #include "optim/store.h"
 
 #include <criterion/criterion.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <sqlite3.h>
+#include <time.h>
 #include <unistd.h>
 
 #define ARGS(...) ((const char *const[]){__VA_ARGS__, NULL})
@@ -262,6 +264,192 @@ Test(rel36, commands_start_afresh_over_an_empty_store, .timeout = 120)
            60.0);
   cr_expect_eq(r.status, 0, "sweep: exit %d: %s", r.status, r.err);
   r36_free(&r);
+  unsetenv("GESOPT_TEST_OBJECTIVE");
+  r36_rmrf(dir);
+}
+
+/* The md5 of every file under DIR but the lock and the stores (what a
+ * run's result files are), as one string "path sum\n..." (malloc'ed). */
+static char *r36_sums(const char *dir)
+{
+  char cmd[1200], out[700];
+  snprintf(out, sizeof out, "%s.sums", dir);
+  snprintf(cmd, sizeof cmd,
+           "cd %s && find . -type f ! -name gesopt.lock ! -name 'store*.sqlite*' | sort | "
+           "xargs md5sum > %s",
+           dir, out);
+  cr_assert_eq(system(cmd), 0, "%s", cmd);
+  char *s = helpers_slurp(out, NULL);
+  cr_assert_not_null(s);
+  unlink(out);
+  return s;
+}
+
+/* Item 3: a study refused after its folder was claimed (the store of
+ * another model, exit 2) replaces no file of the completed run there: a
+ * sweep, an envelope and a robust run each. */
+Test(rel36, refused_studies_replace_nothing, .timeout = 120)
+{
+  char *dir = r36_tmpdir();
+  setenv("GESOPT_TEST_OBJECTIVE", "1", 1);
+  struct {
+    const char *name;
+    const char *const *first, *const *again;
+  } cases[] = {
+    {"sweep", ARGS("sweep", "configs/quick.yaml", "--vary", "ges.arc_count=20,22", "--quiet"),
+     ARGS("sweep", "configs/quick.yaml", "--vary", "ges.arc_count=20,22", "--quiet", "--set",
+          "model.slices=8")},
+    {"envelope", ARGS("envelope", "configs/quick.yaml", "--loads", "800,1200", "--speeds",
+                      "8000", "--quiet"),
+     ARGS("envelope", "configs/quick.yaml", "--loads", "800,1200", "--speeds", "8000", "--quiet",
+          "--set", "model.slices=8")},
+    {"robust", ARGS("robust", "configs/quick.yaml", "--samples", "3", "--method", "none", "--quiet"),
+     ARGS("robust", "configs/quick.yaml", "--samples", "3", "--method", "none", "--quiet", "--set",
+          "model.slices=8")},
+  };
+  for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+    char out[512];
+    snprintf(out, sizeof out, "%s/%s", dir, cases[i].name);
+    const char *args[40];
+    int n = 0;
+    for (const char *const *a = cases[i].first; *a; a++) args[n++] = *a;
+    args[n++] = "--out";
+    args[n++] = out;
+    args[n] = NULL;
+    r36_run r;
+    r36_exec(&r, dir, args, 60.0);
+    cr_assert_eq(r.status, 0, "%s: %s", cases[i].name, r.err);
+    r36_free(&r);
+    char *before = r36_sums(out);
+    n = 0;
+    for (const char *const *a = cases[i].again; *a; a++) args[n++] = *a;
+    args[n++] = "--out";
+    args[n++] = out;
+    args[n] = NULL;
+    r36_exec(&r, dir, args, 60.0);
+    cr_expect_eq(r.status, 2, "%s again: exit %d: %s", cases[i].name, r.status, r.err);
+    cr_expect_not_null(strstr(r.err, "another model"), "%s: %s", cases[i].name, r.err);
+    r36_free(&r);
+    char *after = r36_sums(out);
+    cr_expect_str_eq(after, before, "%s: the completed run's files changed", cases[i].name);
+    free(before);
+    free(after);
+  }
+  unsetenv("GESOPT_TEST_OBJECTIVE");
+  r36_rmrf(dir);
+}
+
+#define SIM_CUT "--set", "model.slices=4", "--set", "steady.max_revolutions=12", "--set", \
+                "steady.measure_revolutions=2"
+
+/* Items 3 and 4 for simulate --out: a run stopped by SIGINT (not steady,
+ * exit 1) replaces no file of the completed run in the folder; a GES run
+ * at another operating point removes the rigid run it would otherwise be
+ * paired with; a GES run at the same point keeps it. */
+Test(rel36, simulate_out_all_or_nothing_and_no_stale_pair, .timeout = 180)
+{
+  char *dir = r36_tmpdir();
+  char out[512], rigid[600];
+  snprintf(out, sizeof out, "%s/sim", dir);
+  snprintf(rigid, sizeof rigid, "%s/rigid/summary.json", out);
+  r36_run r;
+  r36_exec(&r, dir, ARGS("simulate", "configs/default.yaml", SIM_CUT, "--support", "both", "--out", out, "--quiet"), 90.0);
+  cr_assert_eq(r.status, 0, "%s", r.err);
+  r36_free(&r);
+  /* the same point on the GES alone: the rigid run stays and is paired */
+  r36_exec(&r, dir, ARGS("simulate", "configs/default.yaml", SIM_CUT, "--support", "ges", "--out", out, "--quiet"), 90.0);
+  cr_assert_eq(r.status, 0, "%s", r.err);
+  cr_expect_not_null(strstr(r.err, "of this point"), "%s", r.err);
+  r36_free(&r);
+  cr_expect_eq(access(rigid, F_OK), 0, "the rigid run of the same point was removed");
+  char *before = r36_sums(out);
+  /* stopped early: a longer run, SIGINT after a second */
+  pid_t pid = helpers_spawn(dir, ARGS("simulate", "configs/default.yaml", "--set",
+                                      "model.slices=4", "--set", "steady.max_revolutions=60",
+                                      "--support", "both", "--out", out, "--quiet"));
+  const struct timespec wait = {1, 0};
+  nanosleep(&wait, NULL);
+  kill(pid, SIGINT);
+  int to;
+  int status = helpers_wait(pid, 60.0, &to);
+  cr_expect(status == 1 || status == 128 + SIGINT, "exit %d after SIGINT", status);
+  char *after = r36_sums(out);
+  cr_expect_str_eq(after, before, "an interrupted simulate changed the completed run's files");
+  free(before);
+  free(after);
+  /* another operating point on the GES: the rigid run is not left beside it */
+  r36_exec(&r, dir, ARGS("simulate", "configs/default.yaml", SIM_CUT, "--support", "ges", "--fr", "1400", "--out", out, "--quiet"), 90.0);
+  cr_assert_eq(r.status, 0, "%s", r.err);
+  r36_free(&r);
+  cr_expect_neq(access(rigid, F_OK), 0, "the rigid run of 1000 N was left beside the GES run of 1400 N");
+  r36_rmrf(dir);
+}
+
+/* Item 4: forms --out DIR refuses a config whose design is not DIR's
+ * (exit 2, nothing changed); the same design is re-run. */
+Test(rel36, forms_refuses_another_design, .timeout = 120)
+{
+  char *dir = r36_tmpdir();
+  char out[512];
+  snprintf(out, sizeof out, "%s/forms", dir);
+  setenv("GESOPT_TEST_OBJECTIVE", "1", 1);
+  r36_run r;
+  r36_exec(&r, dir, ARGS("forms", "configs/quick.yaml", "--out", out, "--quiet"), 60.0);
+  cr_assert_eq(r.status, 0, "%s", r.err);
+  r36_free(&r);
+  char *before = r36_sums(out);
+  r36_exec(&r, dir, ARGS("forms", "configs/quick.yaml", "--out", out, "--quiet", "--set", "ges.arc_count=20"), 60.0);
+  cr_expect_eq(r.status, 2, "exit %d: %s", r.status, r.err);
+  cr_expect_not_null(strstr(r.err, "another design"), "%s", r.err);
+  r36_free(&r);
+  char *after = r36_sums(out);
+  cr_expect_str_eq(after, before, "a refused forms run changed the folder");
+  free(before);
+  free(after);
+  r36_exec(&r, dir, ARGS("forms", "configs/quick.yaml", "--out", out, "--quiet"), 60.0);
+  cr_expect_eq(r.status, 0, "the same design again: %s", r.err);
+  r36_free(&r);
+  unsetenv("GESOPT_TEST_OBJECTIVE");
+  r36_rmrf(dir);
+}
+
+/* Item 5: the folders an optimise run owns (DIR/ges, DIR/rigid, DIR/forms,
+ * DIR/design-run.part and what is in it) are refused as --out of simulate,
+ * forms and the studies (exit 2, naming --out), and nothing is created. */
+Test(rel36, optimise_subfolders_are_refused_as_out, .timeout = 120)
+{
+  char *dir = r36_tmpdir();
+  char opt[512];
+  snprintf(opt, sizeof opt, "%s/opt", dir);
+  setenv("GESOPT_TEST_OBJECTIVE", "1", 1);
+  r36_run r;
+  r36_exec(&r, dir, ARGS("optimise", "configs/quick.yaml", "--out", opt, "--quiet", "--set", "design.form_spread=false"), 60.0);
+  cr_assert_eq(r.status, 0, "%s", r.err);
+  r36_free(&r);
+  const char *subs[] = {"ges", "rigid", "forms", "design-run.part", "design-run.part/ges", "ges/"};
+  for (size_t i = 0; i < sizeof subs / sizeof subs[0]; i++) {
+    char out[700];
+    snprintf(out, sizeof out, "%s/%s", opt, subs[i]);
+    char *before = r36_sums(opt);
+    const char *const *cmds[] = {
+        ARGS("simulate", "configs/quick.yaml", "--out", out, "--quiet"),
+        ARGS("forms", "configs/quick.yaml", "--out", out, "--quiet"),
+        ARGS("sweep", "configs/quick.yaml", "--vary", "ges.arc_count=20", "--out", out, "--quiet"),
+        ARGS("envelope", "configs/quick.yaml", "--loads", "800", "--speeds", "8000", "--out", out, "--quiet"),
+        ARGS("robust", "configs/quick.yaml", "--samples", "2", "--method", "none", "--out", out, "--quiet"),
+    };
+    for (size_t k = 0; k < sizeof cmds / sizeof cmds[0]; k++) {
+      r36_exec(&r, dir, cmds[k], 30.0);
+      cr_expect_eq(r.status, 2, "%s --out %s: exit %d: %s", cmds[k][0], subs[i], r.status, r.err);
+      cr_expect_not_null(strstr(r.err, "--out"), "%s: %s", cmds[k][0], r.err);
+      r36_free(&r);
+    }
+    char *after = r36_sums(opt);
+    cr_expect_str_eq(after, before, "--out %s: the optimise folder changed", subs[i]);
+    cr_expect_neq(access(out, F_OK), 0, "--out %s was created", subs[i]);
+    free(before);
+    free(after);
+  }
   unsetenv("GESOPT_TEST_OBJECTIVE");
   r36_rmrf(dir);
 }

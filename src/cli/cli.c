@@ -33,6 +33,7 @@
 #include "io/config_ranges.h"
 #include "cli/help.h"
 #include "cli/provenance.h"
+#include "report/report.h"
 #include "base/alloc.h"
 #include "io/fileio.h"
 #include "optim/par.h"
@@ -425,9 +426,56 @@ void cli_folder_kind(const char *dir, char *kind, size_t len)
   json_decref(j);
 }
 
+/* The folders an optimise run owns inside its own (the design run on
+ * each support, the model-form spread, their staging folder). */
+static const char *const optimise_subs[] = {"ges", "rigid", "forms", "design-run.part"};
+
+/* 1 when PATH names one of the folders an optimise run owns (optimise_subs)
+ * inside a folder that holds an optimise run (its provenance.json), or a
+ * folder inside design-run.part; *owner gets that run's folder. */
+static int inside_optimise_run(const char *path, char *owner, size_t len)
+{
+  char p[4096];
+  /* the folder as it is on disk when it exists (".", "..", links) */
+  char *real = realpath(path, NULL);
+  snprintf(p, sizeof p, "%s", real ? real : path);
+  free(real); /* realpath's */
+  for (int up = 0; up < 2; up++) {
+    size_t n = strlen(p);
+    while (n > 1 && p[n - 1] == '/') p[--n] = '\0';
+    char *slash = strrchr(p, '/');
+    const char *base = slash ? slash + 1 : p;
+    int owned = 0;
+    for (size_t i = 0; i < sizeof optimise_subs / sizeof optimise_subs[0]; i++)
+      if (strcmp(base, optimise_subs[i]) == 0 && (up == 0 || i == 3)) owned = 1;
+    if (!owned) return 0;
+    char parent[4096];
+    if (!slash) snprintf(parent, sizeof parent, ".");
+    else if (slash == p) snprintf(parent, sizeof parent, "/");
+    else snprintf(parent, sizeof parent, "%.*s", (int)(slash - p), p);
+    char kind[32];
+    cli_folder_kind(parent, kind, sizeof kind);
+    if (strcmp(kind, "optimise") == 0) {
+      snprintf(owner, len, "%s", parent);
+      return 1;
+    }
+    snprintf(p, sizeof p, "%s", parent); /* DIR/design-run.part/SUB */
+  }
+  return 0;
+}
+
 int cli_claim_folder(const char *cmd, const char *dir, int check_kind, run_lock **lock)
 {
   *lock = NULL;
+  char owner[4096];
+  if (strcmp(cmd, "optimise") != 0 && dir && *dir && inside_optimise_run(dir, owner, sizeof owner)) {
+    fprintf(stderr,
+            "gesopt %s: --out %s is a folder of the optimise run in %s (its design run, "
+            "model-form spread or their staging): %s would mix its results with that run's; "
+            "name a fresh folder\n",
+            cmd, dir, owner, cmd);
+    return 2;
+  }
   int rc = cli_prepare_out(cmd, dir);
   if (rc) return rc;
   char what[64];
@@ -624,10 +672,48 @@ int cli_study_begin(const char *cmd, cli_study *st, const gs_params *p, const ch
    * top of this file); a folder of another kind of run is refused */
   rc = cli_claim_folder(cmd, out_dir, 1, &st->lock);
   if (rc) return rc;
-  if (study_write_config(p, out_dir, &err) != GS_OK) return cli_report(cmd, &err);
-  cli_provenance pv;
-  if (cli_provenance_capture(cmd, &pv, *argc, *argv, p)) return 1;
-  return cli_provenance_write(cmd, &pv, out_dir);
+  if ((rc = cli_stage_open(cmd, out_dir, &st->stage)) != 0) return rc;
+  if (cli_provenance_capture(cmd, &st->pv, *argc, *argv, p)) return 1;
+  /* the folder's run kind, before its store fills; never over the
+   * provenance of a completed run (cli_study_finish replaces it) */
+  char path[4200];
+  snprintf(path, sizeof path, "%s/provenance.json", out_dir);
+  if (access(path, F_OK) != 0) {
+    st->pv.outcome = CLI_RUN_INCOMPLETE;
+    return cli_provenance_write(cmd, &st->pv, out_dir);
+  }
+  return 0;
+}
+
+int cli_study_finish(const char *cmd, cli_study *st, const gs_params *p, gs_status status,
+                     int with_report)
+{
+  gs_error err;
+  gs_error_clear(&err);
+  const char *stage = st->stage.dir;
+  st->pv.outcome = status == GS_OK ? CLI_RUN_COMPLETED : CLI_RUN_INCOMPLETE;
+  if (study_write_config(p, stage, &err) != GS_OK ||
+      (with_report && report_write(stage, &err) != GS_OK))
+    return cli_report(cmd, &err);
+  if (cli_provenance_write(cmd, &st->pv, stage)) return 1;
+  if (status != GS_OK && cli_folder_complete(st->stage.out)) {
+    st->kept = 1; /* the stage goes in cli_study_destroy, after --json read it */
+    return 0;
+  }
+  if (cli_stage_commit(&st->stage, &err) != GS_OK) return cli_report(cmd, &err);
+  return 0;
+}
+
+void cli_study_wrote(const char *cmd, const cli_study *st, const char *files)
+{
+  if (st->stage.committed) {
+    fprintf(stdout, "wrote %s/%s\n", st->stage.out, files);
+    return;
+  }
+  fprintf(stderr,
+          "gesopt %s: %s holds a completed %s run: its files were left as they were (this "
+          "run's points are in its store)\n",
+          cmd, st->stage.out, cmd);
 }
 
 int cli_study_interrupted(const char *cmd, gs_status status, const char *out_dir, int argc,
@@ -643,6 +729,7 @@ int cli_study_interrupted(const char *cmd, gs_status status, const char *out_dir
 void cli_study_destroy(cli_study *st)
 {
   if (!st) return;
+  cli_stage_discard(&st->stage);
   run_lock_release(st->lock);
   st->lock = NULL;
   if (!st->mpi_root) return;

@@ -19,6 +19,7 @@
 #include "optim/testfn.h"
 #endif
 #include "cli/progress.h"
+#include "cli/provenance.h"
 #include "io/lock.h"
 
 #include <getopt.h>
@@ -106,7 +107,11 @@ void cli_folder_kind(const char *dir, char *kind, size_t len);
  * exit 2, while another gesopt holds it), and, when check_kind, refused
  * (exit 2) when DIR holds another command's run ("DIR holds a gesopt
  * optimise run ...: name a fresh folder"), so no command mixes its results
- * with another's.  Stale temporaries are removed and said.  0, or the exit
+ * with another's.  A folder an optimise run owns inside its own (DIR/ges,
+ * DIR/rigid, DIR/forms, DIR/design-run.part and what is in that, where DIR
+ * holds an optimise run) is refused (exit 2) to every other command,
+ * whether that run is going or not, before anything is created.  Stale
+ * temporaries are removed and said.  0, or the exit
  * status after printing (the lock is then released). */
 int cli_claim_folder(const char *cmd, const char *dir, int check_kind, run_lock **lock);
 
@@ -188,6 +193,48 @@ typedef struct cli_eval {
 /* Zero e and choose its evaluators (above); stop becomes so.cancel. */
 void cli_eval_choose(cli_eval *e, volatile int *stop);
 
+/* ---- staged outputs: all or nothing (cli_stage.c) ----
+ *
+ * A command's result files go to stage.dir (DIR/.staged-run) and reach DIR
+ * only through cli_stage_commit, when the run completed or DIR holds no
+ * completed run (cli_folder_complete); else cli_stage_discard removes them
+ * and DIR keeps its files.  A failed or refused run commits nothing. */
+#define CLI_STAGE_MAX_DROP 2
+typedef struct cli_stage {
+  char out[4096];   /* the run folder DIR                                 */
+  char dir[4200];   /* DIR/.staged-run, where the result files are written */
+  const char *drop[CLI_STAGE_MAX_DROP]; /* DIR entries removed by the commit */
+  int ndrop;
+  int open;         /* 1 while stage.dir exists                           */
+  int committed;    /* 1 once the files are in DIR                        */
+} cli_stage;
+
+/* The stage of run folder OUT made (a leftover of a killed run removed
+ * first).  0, or the exit status after printing. */
+int cli_stage_open(const char *cmd, const char *out, cli_stage *sg);
+
+/* Have the commit remove DIR/NAME (a string that outlives sg) after the
+ * staged entries are in place: a result that does not belong beside
+ * them. */
+void cli_stage_drop(cli_stage *sg, const char *name);
+
+/* 1 when DIR holds a completed run: DIR/provenance.json says "completed":
+ * true, or has no such field (a folder written before it). */
+int cli_folder_complete(const char *dir);
+
+/* Move the staged entries into DIR (folders by fileio_replace_dir),
+ * remove the drop list, report.html and provenance.json last, then the
+ * stage.  GS_OK or GS_EIO naming the step. */
+gs_status cli_stage_commit(cli_stage *sg, gs_error *err);
+
+/* Remove the stage and what is in it; DIR untouched.  A closed or zeroed
+ * stage is a no-op. */
+void cli_stage_discard(cli_stage *sg);
+
+/* Where this run's result files are now: DIR once committed, else the
+ * stage (for --json, read before the discard). */
+const char *cli_stage_results(const cli_stage *sg);
+
 /* The set-up every study command (sweep, envelope, robust) shares.  Lives
  * in the caller's frame: s points into ev. */
 typedef struct cli_study {
@@ -198,6 +245,9 @@ typedef struct cli_study {
   int quiet;         /* set before cli_study_begin: no progress lines       */
   cli_progress pg;   /* the progress line (cli/progress.h)                  */
   run_lock *lock;    /* the out folder's lock (io/lock.h), rank 0          */
+  cli_stage stage;   /* where the result files are written (rank 0)       */
+  cli_provenance pv; /* this run's provenance (cli_study_finish writes it) */
+  int kept;          /* 1: not committed, DIR's completed run kept          */
 } cli_study;
 
 /* Begin a study of config p into out_dir with jobs threads: catch SIGINT /
@@ -205,12 +255,30 @@ typedef struct cli_study {
  * progress line of cli/progress.h unless st->quiet (set it before the
  * call), the --jobs warning, MPI (par_mpi_init with argc / argv; a rank >= 1
  * serves rank 0 until told to stop, then st->worker = 1), then, on rank 0,
- * --out made usable (cli_prepare_out) and DIR/config.json written.
+ * --out made usable and locked (cli_claim_folder), the stage opened
+ * (cli_stage_open) and the provenance captured; a folder without
+ * provenance.json gets one that marks it as this command's, not completed
+ * (the run kind of cli_claim_folder).  No result file of DIR is touched
+ * before cli_study_finish.
  * Returns 0 or the exit status after printing; the caller stops (to its
  * cleanup, which calls cli_study_destroy) on non-zero or st->worker.  st must
  * be zeroed before the call (memset) so that cli_study_destroy is safe. */
 int cli_study_begin(const char *cmd, cli_study *st, const gs_params *p, const char *out_dir,
                     int jobs, int *argc, char ***argv);
+
+/* After a study ran (status GS_OK, or GS_EINTR for SIGINT / SIGTERM) and
+ * its result files were written into st->stage.dir: config.json and
+ * provenance.json (completed or not) staged, report.html made there (when
+ * with_report), and
+ * everything committed into DIR when the run completed or DIR holds no
+ * completed run; else discarded and st->kept set (DIR's completed run
+ * stays as it was).  0, or the exit status after printing. */
+int cli_study_finish(const char *cmd, cli_study *st, const gs_params *p, gs_status status,
+                     int with_report);
+
+/* The line after a study: "wrote DIR/a, b, report.html" when committed,
+ * else that DIR's completed run was kept. */
+void cli_study_wrote(const char *cmd, const cli_study *st, const char *files);
 
 /* End of a study run whose outputs are written: status GS_EINTR (SIGINT /
  * SIGTERM; the answered points are in the store, the outputs hold them)

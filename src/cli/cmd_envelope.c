@@ -137,11 +137,11 @@ static int envelope_run(envelope_req *q, int *argc, char ***argv, envelope_out *
 
   o->st = study_envelope_run(o->p, q->loads, q->nl, q->speeds, q->ns, &o->cs.s, &o->e, &err);
   if (o->st != GS_OK && o->st != GS_EINTR) return cli_report("envelope", &err);
+  /* all or nothing (cli.h, staged outputs) */
   gs_error e2;
   gs_error_clear(&e2);
-  if (study_envelope_write(o->e, q->out_dir, &e2) != GS_OK || report_write(q->out_dir, &e2) != GS_OK)
-    return cli_report("envelope", &e2);
-  return 0;
+  if (study_envelope_write(o->e, o->cs.stage.dir, &e2) != GS_OK) return cli_report("envelope", &e2);
+  return cli_study_finish("envelope", &o->cs, o->p, o->st, 1);
 }
 
 /* The mean difference L_GES - L_rigid over the points steady on both supports (and with
@@ -173,7 +173,8 @@ static int envelope_print(const envelope_req *q, const envelope_out *o)
   if (!q->c.json) {
     printf("envelope: %d loads x %d speeds, %d points steady on both supports", e->nl, e->ns, both);
     if (both) printf(", mean difference L_GES - L_rigid %+.2f dB (negative: the GES is quieter)", sum / both);
-    printf("\nwrote %s/envelope.csv, report.html\n", q->out_dir);
+    printf("\n");
+    cli_study_wrote("envelope", &o->cs, "envelope.csv, report.html");
     return 0;
   }
   json_t *j = json_object();

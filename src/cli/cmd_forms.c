@@ -18,6 +18,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 static const char usage_line[] =
     "gesopt forms FILE [--fr NEWTON] [--speed RPM] [--out DIR] [--jobs N] [--set key=value ...] "
@@ -113,6 +114,36 @@ static void forms_print(const forms_spread *f, double scatter, const char *out_d
   printf("wrote %s/forms.json\n", out_dir);
 }
 
+/* forms --out DIR pairs no spread with another design's: a DIR that holds
+ * a forms run (forms.json) of another design (its config.json's ges.*
+ * design variables, compared on the design grid of 1e-4 of their unit)
+ * is refused.  0, or 2 after printing. */
+static int forms_same_design(const char *dir, const gs_params *p)
+{
+  char path[4200];
+  snprintf(path, sizeof path, "%s/forms.json", dir);
+  if (access(path, F_OK) != 0) return 0;
+  snprintf(path, sizeof path, "%s/config.json", dir);
+  json_t *j = json_load_file(path, 0, NULL);
+  const json_t *g = json_object_get(j, "ges");
+  const double have[4] = {json_number_value(json_object_get(g, "arc_count")),
+                          json_number_value(json_object_get(g, "beam_thickness_mm")),
+                          json_number_value(json_object_get(g, "groove_gap_mm")),
+                          json_number_value(json_object_get(g, "transition_angle_deg"))};
+  const double want[4] = {(double)p->ges.arc_count, p->ges.beam_thickness * 1e3,
+                          p->ges.groove_gap * 1e3, p->ges.transition_angle * 180.0 / GS_PI};
+  int same = json_is_object(g);
+  for (int i = 0; i < 4 && same; i++) same = llround(have[i] * 1e4) == llround(want[i] * 1e4);
+  json_decref(j);
+  if (same) return 0;
+  fprintf(stderr,
+          "gesopt forms: --out %s holds the model-form spread of another design (n = %.0f, "
+          "H = %.4g mm, H' = %.4g mm, alpha = %.4g deg; this config: n = %d, H = %.4g mm, "
+          "H' = %.4g mm, alpha = %.4g deg): name a fresh folder\n",
+          dir, have[0], have[1], have[2], have[3], p->ges.arc_count, want[1], want[2], want[3]);
+  return 2;
+}
+
 int cmd_forms(int argc, char **argv)
 {
   forms_args a;
@@ -132,6 +163,7 @@ int cmd_forms(int argc, char **argv)
   if ((rc = cli_load("forms", &a.c, p)) != 0) goto cleanup;
   if (!isnan(a.fr)) p->operating.radial_load = a.fr;
   if (!isnan(a.rpm)) p->operating.speed = a.rpm * GS_PI / 30.0;
+  if ((rc = forms_same_design(a.out_dir, p)) != 0) goto cleanup;
   if ((rc = cli_study_begin("forms", &cs, p, a.out_dir, (int)a.jobs, &argc, &argv)) != 0 ||
       cs.worker)
     goto cleanup;
@@ -145,10 +177,13 @@ int cmd_forms(int argc, char **argv)
                         : cli_report("forms", &err);
     goto cleanup;
   }
-  if (forms_spread_write(&f, a.out_dir, &err) != GS_OK) {
+  /* all or nothing (cli.h, staged outputs): an interrupted spread wrote
+   * nothing above; a completed one replaces the folder's files at once */
+  if (forms_spread_write(&f, cs.stage.dir, &err) != GS_OK) {
     rc = cli_report("forms", &err);
     goto cleanup;
   }
+  if ((rc = cli_study_finish("forms", &cs, p, GS_OK, 0)) != 0) goto cleanup;
   if (a.c.json) rc = cli_print_json(forms_spread_json(&f)) ? 1 : 0;
   else
     forms_print(&f, f.scatter_dB, a.out_dir);

@@ -156,7 +156,7 @@ static int robust_sensitivity(const robust_req *q, robust_out *o)
   if (o->st != GS_OK && o->st != GS_EINTR) return cli_report("robust", &err);
   if (o->st == GS_OK) {
     o->have_sens = 1;
-    if (study_sens_write(&o->sens, q->out_dir, &err) != GS_OK) return cli_report("robust", &err);
+    if (study_sens_write(&o->sens, o->cs.stage.dir, &err) != GS_OK) return cli_report("robust", &err);
   }
   return 0;
 }
@@ -189,12 +189,14 @@ static int robust_run(robust_req *q, int *argc, char ***argv, robust_out *o)
 
   o->st = study_robust_run(o->p, (int)q->samples, (uint64_t)q->seed, q->dist, &o->cs.s, &o->rb, &err);
   if (o->st != GS_OK && o->st != GS_EINTR) return cli_report("robust", &err);
+  /* all or nothing (cli.h, staged outputs) */
   gs_error e2;
   gs_error_clear(&e2);
-  if (study_robust_write(o->rb, q->out_dir, &e2) != GS_OK) return cli_report("robust", &e2);
+  if (study_robust_write(o->rb, o->cs.stage.dir, &e2) != GS_OK) return cli_report("robust", &e2);
   if (o->st == GS_OK && q->method != 2 && (rc = robust_sensitivity(q, o)) != 0) return rc;
-  if (report_write(q->out_dir, &e2) != GS_OK) return cli_report("robust", &e2);
-  return 0;
+  /* an earlier run's ranking does not stay beside this run's samples */
+  if (!o->have_sens) cli_stage_drop(&o->cs.stage, "sensitivity.csv");
+  return cli_study_finish("robust", &o->cs, o->p, o->st, 1);
 }
 
 /* The objective's statistics and the ranking on stdout, as text or JSON;
@@ -215,8 +217,9 @@ static int robust_print(const robust_req *q, const robust_out *o)
         printf("%s%s %.3g dB", k ? " > " : " ", var_names[sens->rank[k]], sens->effect[sens->rank[k]]);
       printf("\n");
     }
-    printf("wrote %s/robust.csv, robust_stats.csv%s, report.html\n", q->out_dir,
-           o->have_sens ? ", sensitivity.csv" : "");
+    cli_study_wrote("robust", &o->cs,
+                    o->have_sens ? "robust.csv, robust_stats.csv, sensitivity.csv, report.html"
+                                 : "robust.csv, robust_stats.csv, report.html");
     return 0;
   }
   json_t *j = json_object();

@@ -36,6 +36,8 @@
 #include "base/units.h"
 #include "cli/progress.h"
 #include "cli/provenance.h"
+#include "io/fileio.h"
+#include "io/sim_hash.h"
 #include "report/report.h"
 #include "optim/verdict.h"
 #include "solve/sim.h"
@@ -240,6 +242,9 @@ typedef struct simulate_out {
   int all_steady;          /* 0: a run was not steady               */
   int write_failed;        /* 1: an output file was not written     */
   run_lock *lock;          /* --out DIR's lock (io/lock.h)          */
+  cli_stage stage;         /* --out: where this run's files go       */
+  cli_provenance pv;       /* --out: this run's provenance           */
+  const char *kept_other;  /* --out: DIR's other support, of this point */
 } simulate_out;
 
 /* Options into *q; CLI_GO to go on, else the exit status (0 after --help,
@@ -300,17 +305,19 @@ static int simulate_prepare(simulate_req *q, int argc, char **argv, gs_params *p
   if (!q->have_support) q->support = p->model.support;
   if ((q->fr_arg || q->speed_arg) && cli_check("simulate", p)) return 2;
   if ((rc = cli_check_run("simulate", p, 0)) != 0) return rc;
-  /* --out: made usable and locked, a folder of another kind refused */
+  /* --out: made usable and locked, a folder of another kind refused; the
+   * result files go to the stage (cli.h: all or nothing) and reach DIR
+   * after the runs (simulate_commit) */
   if (q->out_dir && (rc = cli_claim_folder("simulate", q->out_dir, 1, &o->lock)) != 0) return rc;
   if (q->out_dir) {
-    /* the resolved config beside the results: `gesopt report DIR` reads
-     * the geometry (roller length, model, misalignment) from it */
-    gs_error werr = {0};
-    if (study_write_config(p, q->out_dir, &werr) != GS_OK) return cli_report("simulate", &werr);
-    cli_provenance pv;
-    if (cli_provenance_capture("simulate", &pv, argc, argv, p) ||
-        cli_provenance_write("simulate", &pv, q->out_dir))
-      return 1;
+    if ((rc = cli_stage_open("simulate", q->out_dir, &o->stage)) != 0) return rc;
+    if (cli_provenance_capture("simulate", &o->pv, argc, argv, p)) return 1;
+    /* the folder's run kind (cli_claim_folder), never over a completed
+     * run's provenance */
+    char path[4200];
+    snprintf(path, sizeof path, "%s/provenance.json", q->out_dir);
+    o->pv.outcome = CLI_RUN_INCOMPLETE;
+    if (access(path, F_OK) != 0 && cli_provenance_write("simulate", &o->pv, q->out_dir)) return 1;
   }
 
   o->kinds[0] = q->support;
@@ -352,10 +359,10 @@ static int simulate_run(const simulate_req *q, const gs_params *p, simulate_out 
       rc = convergence(&run_p, o->labels[i], progress, stop, &o->js[i], &o->all_steady);
       continue;
     }
-    char dir[4096];
+    char dir[4300];
     const char *od = q->out_dir;
     if (q->out_dir) { /* one layout: DIR/ges, DIR/rigid, whichever ran */
-      snprintf(dir, sizeof dir, "%s/%s", q->out_dir, o->labels[i]);
+      snprintf(dir, sizeof dir, "%s/%s", o->stage.dir, o->labels[i]);
       od = dir;
     }
     rc = run_one(&run_p, o->labels[i], od, progress, stop, &o->res[i]);
@@ -375,24 +382,133 @@ static int simulate_run(const simulate_req *q, const gs_params *p, simulate_out 
   return rc;
 }
 
-/* --out DIR (not --convergence): DIR/report.html over the written results
- * and, after it, the list of what was written, on stderr: a file that was
- * not written is not listed.  A report that cannot be written is told and
- * fails the run (o->write_failed). */
-static void simulate_report(const simulate_req *q, simulate_out *o)
+/* The key of one support's run: what makes its result (the support, the
+ * operating point, every other simulation input through the one simulation
+ * hash, io/sim_hash.h, and on the GES the design), compact JSON with
+ * sorted keys (jansson's allocation; NULL out of memory).  simulate --out
+ * writes it as SUPPORT/run_key.json, so a folder never pairs one support's
+ * run with the other support's run of another point or design. */
+static char *support_key(const gs_params *p, support_kind kind)
 {
-  gs_error rerr;
-  gs_error_clear(&rerr);
-  int report_ok = report_write(q->out_dir, &rerr) == GS_OK;
-  if (!report_ok) {
-    fprintf(stderr, "gesopt simulate: %s\n", rerr.msg);
+  json_t *k = json_object();
+  char h[32];
+  snprintf(h, sizeof h, "%016llx", cfg_sim_hash(p));
+  json_object_set_new(k, "support", json_string(kind == SUPPORT_GES ? "ges" : "rigid"));
+  json_object_set_new(k, "radial_load_N", json_real(p->operating.radial_load));
+  json_object_set_new(k, "speed_rad_s", json_real(p->operating.speed));
+  json_object_set_new(k, "sim_hash", json_string(h));
+  if (kind == SUPPORT_GES) {
+    json_t *d = json_object();
+    json_object_set_new(d, "arc_count", json_integer(p->ges.arc_count));
+    json_object_set_new(d, "beam_thickness_m", json_real(p->ges.beam_thickness));
+    json_object_set_new(d, "groove_gap_m", json_real(p->ges.groove_gap));
+    json_object_set_new(d, "transition_angle_rad", json_real(p->ges.transition_angle));
+    json_object_set_new(k, "design", d);
+  }
+  char *text = json_dumps(k, JSON_COMPACT | JSON_SORT_KEYS | JSON_REAL_PRECISION(17));
+  json_decref(k);
+  return text;
+}
+
+/* 1 when folder SUB holds a run whose run_key.json is KEY. */
+static int support_key_matches(const char *sub, const char *key)
+{
+  char path[4500];
+  snprintf(path, sizeof path, "%s/run_key.json", sub);
+  size_t n;
+  FILE *f = fopen(path, "rb");
+  if (!f) return 0;
+  char buf[2048];
+  n = fread(buf, 1, sizeof buf - 1, f);
+  fclose(f);
+  buf[n] = '\0';
+  return strcmp(buf, key) == 0;
+}
+
+/* --out DIR (not --convergence), after the runs: each run's run_key.json,
+ * config.json (the resolved config: `gesopt report DIR` reads the geometry
+ * from it), provenance.json and report.html into the stage, then the stage
+ * committed into DIR when every run was steady or DIR holds no completed
+ * run (cli.h: all or nothing).  DIR's run of the support not run now is
+ * kept and reported beside the new one when it is of this operating point
+ * and design (its run_key.json), else removed by the commit.  The list of
+ * what was written goes to stderr; a file that was not written is not
+ * listed.  A failure is told and fails the run (o->write_failed). */
+static void simulate_commit(const simulate_req *q, const gs_params *p, simulate_out *o)
+{
+  static const char *const other_names[2] = {"rigid", "ges"};
+  gs_error err;
+  gs_error_clear(&err);
+  gs_status st = GS_OK;
+  for (int i = 0; i < o->nrun && st == GS_OK; i++) {
+    gs_params run_p = *p;
+    run_p.model.support = o->kinds[i];
+    char *key = support_key(&run_p, o->kinds[i]);
+    char path[4400];
+    snprintf(path, sizeof path, "%s/%s/run_key.json", o->stage.dir, o->labels[i]);
+    st = key ? fileio_write_file(path, key, strlen(key), &err)
+             : gs_error_set(&err, GS_ENOMEM, "%s: out of memory", path);
+    free(key); /* jansson's */
+  }
+  /* the support not run now (one run only): this point's is kept */
+  char link[4400] = "";
+  if (st == GS_OK && o->nrun == 1) {
+    support_kind other = o->kinds[0] == SUPPORT_GES ? SUPPORT_RIGID : SUPPORT_GES;
+    const char *name = other_names[o->kinds[0] == SUPPORT_GES ? 0 : 1];
+    char sub[4400];
+    snprintf(sub, sizeof sub, "%s/%s", q->out_dir, name);
+    if (access(sub, F_OK) == 0) {
+      gs_params other_p = *p;
+      other_p.model.support = other;
+      char *key = support_key(&other_p, other);
+      if (!key) {
+        st = gs_error_set(&err, GS_ENOMEM, "simulate: out of memory");
+      } else if (support_key_matches(sub, key)) {
+        /* seen by the report through a link, not moved */
+        snprintf(link, sizeof link, "%s/%s", o->stage.dir, name);
+        char target[64];
+        snprintf(target, sizeof target, "../%s", name);
+        if (symlink(target, link) != 0) link[0] = '\0';
+        o->kept_other = name;
+      } else {
+        cli_stage_drop(&o->stage, name);
+      }
+      free(key); /* jansson's */
+    }
+  }
+  if (st == GS_OK) st = study_write_config(p, o->stage.dir, &err);
+  int report_ok = st == GS_OK && report_write(o->stage.dir, &err) == GS_OK;
+  if (link[0]) unlink(link);
+  if (st == GS_OK && !report_ok) st = err.code ? err.code : GS_EIO;
+  o->pv.outcome = o->all_steady ? CLI_RUN_COMPLETED : CLI_RUN_INCOMPLETE;
+  if (st == GS_OK && cli_provenance_write("simulate", &o->pv, o->stage.dir)) {
     o->write_failed = 1;
+    return;
+  }
+  if (st == GS_OK && !o->all_steady && cli_folder_complete(q->out_dir)) {
+    fprintf(stderr,
+            "gesopt simulate: %s holds a completed simulate run: its files were left as they "
+            "were (this run was not steady)\n",
+            q->out_dir);
+    return;
+  }
+  if (st == GS_OK) st = cli_stage_commit(&o->stage, &err);
+  if (st != GS_OK) {
+    fprintf(stderr, "gesopt simulate: %s\n", err.msg);
+    o->write_failed = 1;
+    return;
   }
   fprintf(stderr, "wrote %s/config.json, %s/provenance.json", q->out_dir, q->out_dir);
   for (int i = 0; i < o->nrun; i++)
-    fprintf(stderr, ", %s/%s/{summary.json,spectrum.csv,timeseries.csv,rollers.csv,cage_orbit.csv}",
+    fprintf(stderr,
+            ", %s/%s/{summary.json,spectrum.csv,timeseries.csv,rollers.csv,cage_orbit.csv,"
+            "run_key.json}",
             q->out_dir, o->labels[i]);
-  if (report_ok) fprintf(stderr, ", %s/report.html", q->out_dir);
+  fprintf(stderr, ", %s/report.html", q->out_dir);
+  if (o->kept_other) fprintf(stderr, " (with %s/%s, of this point)", q->out_dir, o->kept_other);
+  for (int i = 0; i < o->stage.ndrop; i++)
+    fprintf(stderr, "; removed %s/%s (another operating point's or design's)", q->out_dir,
+            o->stage.drop[i]);
   fputc('\n', stderr);
 }
 
@@ -447,6 +563,7 @@ int cmd_simulate(int argc, char **argv)
   gs_params p;
   simulate_out o;
   if ((rc = simulate_prepare(&q, argc, argv, &p, &o)) != 0) {
+    cli_stage_discard(&o.stage);
     run_lock_release(o.lock);
     return rc;
   }
@@ -454,11 +571,13 @@ int cmd_simulate(int argc, char **argv)
   if ((rc = simulate_run(&q, &p, &o)) != 0) {
     json_decref(o.js[0]);
     json_decref(o.js[1]);
+    cli_stage_discard(&o.stage);
     run_lock_release(o.lock);
     return rc;
   }
-  if (q.out_dir && !q.conv) simulate_report(&q, &o);
+  if (q.out_dir && !q.conv) simulate_commit(&q, &p, &o);
   rc = simulate_print(&q, &p, &o) ? 1 : (o.all_steady && !o.write_failed ? 0 : 1);
+  cli_stage_discard(&o.stage);
   run_lock_release(o.lock);
   return rc;
 }

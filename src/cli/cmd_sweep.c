@@ -9,7 +9,9 @@
  * (default both) through the evaluation store DIR/store*.sqlite (a second
  * run into the same DIR re-simulates nothing) and in parallel (--jobs
  * OpenMP threads, or MPI ranks under mpirun).  Writes DIR/config.json,
- * DIR/sweep.csv, DIR/sweep.json and DIR/report.html with its figures.
+ * DIR/sweep.csv, DIR/sweep.json and DIR/report.html with its figures, all
+ * or nothing (cli.h, staged outputs): an interrupted sweep replaces no file
+ * of a completed one.
  * Exit 0 when the sweep completed (invalid or non-steady points are
  * results), 1 for a failed or interrupted run (run it again to resume), 2
  * for bad usage.  In the test build, GESOPT_TEST_OBJECTIVE=1 replaces the
@@ -125,11 +127,12 @@ static int sweep_run(const sweep_req *q, int *argc, char ***argv, sweep_out *o)
 
   o->st = study_sweep_run(o->p, o->ax, q->nvary, q->supports, &o->cs.s, &o->sw, &err);
   if (o->st != GS_OK && o->st != GS_EINTR) return cli_report("sweep", &err);
+  /* all or nothing (cli.h, staged outputs): an interrupted sweep replaces
+   * no file of a completed one */
   gs_error e2;
   gs_error_clear(&e2);
-  if (study_sweep_write(o->sw, q->out_dir, &e2) != GS_OK || report_write(q->out_dir, &e2) != GS_OK)
-    return cli_report("sweep", &e2);
-  return 0;
+  if (study_sweep_write(o->sw, o->cs.stage.dir, &e2) != GS_OK) return cli_report("sweep", &e2);
+  return cli_study_finish("sweep", &o->cs, o->p, o->st, 1);
 }
 
 /* The table of levels on the terminal: one line per grid point, the
@@ -185,15 +188,15 @@ static int sweep_print(const sweep_req *q, const sweep_out *o)
   }
   if (!q->c.json) {
     sweep_table(sw);
-    printf("sweep: %ld grid points, %d rows: %d valid, %d steady, %d from the store\n"
-           "wrote %s/sweep.csv, sweep.json, report.html\n",
-           sw->npoints, sw->nrows, valid, steady, served, q->out_dir);
+    printf("sweep: %ld grid points, %d rows: %d valid, %d steady, %d from the store\n",
+           sw->npoints, sw->nrows, valid, steady, served);
+    cli_study_wrote("sweep", &o->cs, "sweep.csv, sweep.json, report.html");
     return 0;
   }
-  /* the results (sweep.json: axes, rows with their levels) and the
-   * counters, as every command's --json gives its results */
-  char path[4200];
-  snprintf(path, sizeof path, "%s/sweep.json", q->out_dir);
+  /* the results (this run's sweep.json: axes, rows with their levels) and
+   * the counters, as every command's --json gives its results */
+  char path[4300];
+  snprintf(path, sizeof path, "%s/sweep.json", cli_stage_results(&o->cs.stage));
   json_t *j = json_load_file(path, 0, NULL);
   if (!j) j = json_object();
   json_object_set_new(j, "out", json_string(q->out_dir));

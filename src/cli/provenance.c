@@ -115,6 +115,8 @@ json_t *cli_provenance_json(const cli_provenance *pv)
   json_object_set_new(j, "host", json_string(pv->host));
   json_object_set_new(j, "command_line", json_string(pv->command_line));
   json_object_set_new(j, "lapack", json_string(pv->lapack));
+  if (pv->outcome != CLI_RUN_UNSAID)
+    json_object_set_new(j, "completed", json_boolean(pv->outcome == CLI_RUN_COMPLETED));
   if (pv->have_config) {
     snprintf(h, sizeof h, "%016llx", pv->config_hash);
     json_object_set_new(j, "config_hash", json_string(h));

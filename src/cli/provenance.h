@@ -36,7 +36,15 @@ typedef struct cli_provenance {
   unsigned long long config_hash;
   unsigned long long model_hash;
   int have_config;          /* hashes set                              */
+  int outcome;              /* CLI_RUN_*: "completed" in the JSON when
+                               not CLI_RUN_UNSAID                      */
 } cli_provenance;
+
+/* What provenance.json says of the run that wrote the folder: nothing
+ * (written before the field), running or stopped short (the folder's
+ * first provenance, written when a run begins in a folder that has none,
+ * and a run that was interrupted or failed), completed. */
+enum { CLI_RUN_UNSAID = 0, CLI_RUN_INCOMPLETE = 1, CLI_RUN_COMPLETED = 2 };
 
 /* Fill pv for this process now (argc / argv: the fallback command line);
  * p may be NULL (no hashes).  0, or 1 after "gesopt CMD: out of memory"
