@@ -81,6 +81,37 @@ static const char css[] =
     "table{font-size:6.5pt;max-width:100%}th,td{padding:0 .15em}"
     "a{color:inherit;text-decoration:none}}\n";
 
+/* The GES and the rigid run of one folder (simulate --out, optimise's
+ * design run) are compared only when they are of one operating point and
+ * one set of simulation inputs: their run_key.json (radial_load_N,
+ * speed_rad_s, sim_hash) agree, or either has none (a folder written
+ * before the key).  Else GS_EINPUT naming both. */
+static gs_status check_pairing(const char *dir, gs_error *err)
+{
+  json_t *g = rp_json_in(dir, "ges/run_key.json");
+  json_t *r = rp_json_in(dir, "rigid/run_key.json");
+  gs_status st = GS_OK;
+  if (g && r) {
+    const double lg = json_number_value(json_object_get(g, "radial_load_N"));
+    const double lr = json_number_value(json_object_get(r, "radial_load_N"));
+    const double wg = json_number_value(json_object_get(g, "speed_rad_s"));
+    const double wr = json_number_value(json_object_get(r, "speed_rad_s"));
+    const char *hg = json_string_value(json_object_get(g, "sim_hash"));
+    const char *hr = json_string_value(json_object_get(r, "sim_hash"));
+    if (lg != lr || wg != wr || !hg || !hr || strcmp(hg, hr) != 0)
+      st = gs_error_set(err, GS_EINPUT,
+                        "report: %s/ges and %s/rigid are runs of different operating points or "
+                        "inputs (GES: %.6g N, %.6g r/min, inputs %s; rigid: %.6g N, %.6g r/min, "
+                        "inputs %s; their run_key.json): they are not compared - run gesopt "
+                        "simulate --support both --out %s again",
+                        dir, dir, lg, wg * 30.0 / 3.14159265358979323846, hg ? hg : "?", lr,
+                        wr * 30.0 / 3.14159265358979323846, hr ? hr : "?", dir);
+  }
+  json_decref(g);
+  json_decref(r);
+  return st;
+}
+
 /* DIR is a folder that holds at least one run file; else GS_EINPUT. */
 static gs_status check_folder(const char *dir, gs_error *err)
 {
@@ -96,7 +127,7 @@ static gs_status check_folder(const char *dir, gs_error *err)
     return gs_error_set(err, GS_EINPUT,
                         "report: %s holds no run files (config.json, best.json, history.csv, "
                         "sweep.csv, envelope.csv, robust.csv, summary.json, spectrum.csv)", dir);
-  return GS_OK;
+  return check_pairing(dir, err);
 }
 
 /* The config into c->config_text and c->p (c->have_params): config.json,

@@ -382,6 +382,18 @@ Test(rel36, simulate_out_all_or_nothing_and_no_stale_pair, .timeout = 180)
   cr_assert_eq(r.status, 0, "%s", r.err);
   r36_free(&r);
   cr_expect_neq(access(rigid, F_OK), 0, "the rigid run of 1000 N was left beside the GES run of 1400 N");
+  /* a folder that pairs runs of two points all the same (put together by
+   * hand): report refuses it */
+  char cmd[3000];
+  snprintf(cmd, sizeof cmd,
+           "cp -r %s/ges %s/rigid && sed -i 's/\"radial_load_N\":1400/\"radial_load_N\":1000/' "
+           "%s/rigid/run_key.json && grep -q '\"radial_load_N\":1000' %s/rigid/run_key.json",
+           out, out, out, out);
+  cr_assert_eq(system(cmd), 0, "%s", cmd);
+  r36_exec(&r, dir, ARGS("report", out), 60.0);
+  cr_expect_eq(r.status, 2, "report of a mixed folder: exit %d: %s", r.status, r.err);
+  cr_expect_not_null(strstr(r.err, "different operating points"), "%s", r.err);
+  r36_free(&r);
   r36_rmrf(dir);
 }
 
