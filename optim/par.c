@@ -110,7 +110,7 @@ static int cancelled(const par_ctx *c)
 }
 
 static gs_status evaluate_mpi(par_ctx *c, int count, const par_item *items, par_result *res,
-                              gs_error *err)
+                              par_done_fn on_done, void *done_ctx, gs_error *err)
 {
   int next = 0, outstanding = 0;
   for (int w = 1; w < c->mpi_size && next < count && !cancelled(c); w++) {
@@ -133,6 +133,7 @@ static gs_status evaluate_mpi(par_ctx *c, int count, const par_item *items, par_
       return GS_FAIL(err, GS_EINTERNAL, "par: rank %d answered for item %d of %d",
                      st.MPI_SOURCE, m.index, count);
     res[m.index] = m.res;
+    if (on_done) on_done(done_ctx, m.index, &res[m.index]);
     if (next < count && !cancelled(c)) {
       par_msg_work w;
       memset(&w, 0, sizeof w);
@@ -147,8 +148,8 @@ static gs_status evaluate_mpi(par_ctx *c, int count, const par_item *items, par_
   return GS_OK;
 }
 
-gs_status par_evaluate(par_ctx *c, int count, const par_item *items, par_result *res,
-                       gs_error *err)
+gs_status par_evaluate_each(par_ctx *c, int count, const par_item *items, par_result *res,
+                            par_done_fn on_done, void *done_ctx, gs_error *err)
 {
   if (count < 0 || count > GS_MAX_ENVELOPE)
     return GS_FAIL(err, GS_EINTERNAL, "par: %d items (at most %d)", count, GS_MAX_ENVELOPE);
@@ -157,10 +158,12 @@ gs_status par_evaluate(par_ctx *c, int count, const par_item *items, par_result 
     res[i].status = GS_OK;
     res[i].msg[0] = '\0';
   }
-  if (c->mpi_size > 1) return evaluate_mpi(c, count, items, res, err);
+  if (c->mpi_size > 1) return evaluate_mpi(c, count, items, res, on_done, done_ctx, err);
   if (c->jobs <= 1 || count <= 1) {
-    for (int i = 0; i < count && !cancelled(c); i++)
+    for (int i = 0; i < count && !cancelled(c); i++) {
       eval_one(c->fn, c->fn_ctx, c->base, &items[i], &c->work[i], &res[i]);
+      if (on_done) on_done(done_ctx, i, &res[i]);
+    }
     return GS_OK;
   }
   int threads = c->jobs < count ? c->jobs : count;
@@ -168,8 +171,19 @@ gs_status par_evaluate(par_ctx *c, int count, const par_item *items, par_result 
   for (int i = 0; i < count; i++) {
     if (cancelled(c)) continue;
     eval_one(c->fn, c->fn_ctx, c->base, &items[i], &c->work[i], &res[i]);
+    /* one item at a time: on_done may write the store */
+    if (on_done) {
+#pragma omp critical(par_on_done)
+      on_done(done_ctx, i, &res[i]);
+    }
   }
   return GS_OK;
+}
+
+gs_status par_evaluate(par_ctx *c, int count, const par_item *items, par_result *res,
+                       gs_error *err)
+{
+  return par_evaluate_each(c, count, items, res, NULL, NULL, err);
 }
 
 gs_status par_point_sim(void *ctx, const gs_params *p, sim_result *r, gs_error *err)

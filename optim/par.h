@@ -11,8 +11,9 @@
  *   serial     jobs = 1;
  *   OpenMP     jobs > 1: `omp parallel for schedule(dynamic, 1)` over the
  *              items; each evaluation owns its parameter copy (and sim_run
- *              its SUNDIALS context); nothing is written to the store inside
- *              the parallel loop (the caller stores after it);
+ *              its SUNDIALS context); the store is written inside the
+ *              loop only through par_evaluate_each's on_done, one item at
+ *              a time;
  *   MPI        when the process runs under an MPI launcher with more than one
  *              rank: rank 0 drives the optimiser and the store and sends
  *              work items (MPI_Send of a packed struct, MPI_BYTE: the ranks
@@ -70,6 +71,17 @@ int par_workers(const par_ctx *c);
  * GS_OK (see res[i].done and .status) or an MPI communication error. */
 gs_status par_evaluate(par_ctx *c, int count, const par_item *items, par_result *res,
                        gs_error *err);
+
+/* Called for each item as soon as its evaluation ends (res->done says
+ * whether it ran), one call at a time (an OpenMP critical section; on the
+ * MPI root as the result arrives), so that it may write the store: a
+ * killed run then loses only the items in flight. */
+typedef void (*par_done_fn)(void *ctx, int index, const par_result *res);
+
+/* par_evaluate with on_done (may be NULL) called for each item as it
+ * finishes. */
+gs_status par_evaluate_each(par_ctx *c, int count, const par_item *items, par_result *res,
+                            par_done_fn on_done, void *done_ctx, gs_error *err);
 
 /* Parameters of one item (see top). */
 void par_item_params(const gs_params *base, const par_item *it, gs_params *out);

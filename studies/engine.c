@@ -83,7 +83,6 @@ typedef struct group_ws {
   int nu;
   par_item *items;  /* one batch's items (GS_MAX_ENVELOPE)              */
   par_result *res;  /* one batch's results                              */
-  store_point *pts; /* one batch's points to store                      */
   opt_store *store; /* the group's evaluation store, or NULL            */
   char *cfg_json;   /* the group's config as JSON (store_open)          */
 } group_ws;
@@ -140,8 +139,36 @@ static gs_status group_serve(group_ws *w, study_req *req, const int *idx, int m,
   return GS_OK;
 }
 
+/* What group_store_one needs: the batch being evaluated. */
+typedef struct batch_ctx {
+  group_ws *w;
+  const par_item *items;
+  int b0;
+  gs_status st;     /* the first store error                 */
+  gs_error err;
+} batch_ctx;
+
+/* par_done_fn: a successful run stored the moment it ends, so a killed
+ * study loses only the points in flight (a re-run serves the rest). */
+static void group_store_one(void *ctx, int i, const par_result *res)
+{
+  batch_ctx *b = ctx;
+  group_ws *w = b->w;
+  if (!w->store || b->st != GS_OK) return;
+  if (!res->done || res->status != GS_OK || res->r.status == GS_EINTR) return;
+  store_point sp;
+  memset(&sp, 0, sizeof sp);
+  sp.key = w->key[w->uniq[b->b0 + i]];
+  sp.load = b->items[i].load;
+  sp.speed = b->items[i].speed;
+  sp.support = b->items[i].support;
+  sp.r = res->r;
+  sp.wall_s = res->wall_s;
+  b->st = store_put_points(w->store, &sp, 1, &b->err);
+}
+
 /* Simulate the representatives w->uniq[b0 .. b0+nb-1] (nb <= GS_MAX_ENVELOPE)
- * in parallel, answer them and store the successful runs. */
+ * in parallel, answer them and store each successful run as it ends. */
 static gs_status group_batch(par_ctx *par, group_ws *w, study_req *req, const int *idx, int b0, int nb,
                              gs_error *err)
 {
@@ -155,9 +182,18 @@ static gs_status group_batch(par_ctx *par, group_ws *w, study_req *req, const in
     items[i].speed = q->p->operating.speed;
     items[i].support = q->support;
   }
-  gs_status st = par_evaluate(par, nb, items, res, err);
+  batch_ctx bc;
+  memset(&bc, 0, sizeof bc);
+  bc.w = w;
+  bc.items = items;
+  bc.b0 = b0;
+  gs_error_clear(&bc.err);
+  gs_status st = par_evaluate_each(par, nb, items, res, group_store_one, &bc, err);
   if (st != GS_OK) return st;
-  int np = 0;
+  if (bc.st != GS_OK) {
+    *err = bc.err;
+    return bc.st;
+  }
   for (int i = 0; i < nb; i++) {
     study_req *q = &req[idx[w->uniq[b0 + i]]];
     /* a run stopped by the cancel flag is no result: leave it unanswered
@@ -169,18 +205,7 @@ static gs_status group_batch(par_ctx *par, group_ws *w, study_req *req, const in
     q->r = res[i].r;
     q->wall_s = res[i].wall_s;
     snprintf(q->msg, sizeof q->msg, "%.255s", res[i].msg);
-    if (res[i].status == GS_OK && w->store) {
-      store_point *sp = &w->pts[np++];
-      memset(sp, 0, sizeof *sp);
-      sp->key = w->key[w->uniq[b0 + i]];
-      sp->load = items[i].load;
-      sp->speed = items[i].speed;
-      sp->support = items[i].support;
-      sp->r = res[i].r;
-      sp->wall_s = res[i].wall_s;
-    }
   }
-  if (w->store && np > 0) return store_put_points(w->store, w->pts, np, err);
   return GS_OK;
 }
 
@@ -216,8 +241,7 @@ static gs_status eval_group(const study_setup *s, unsigned long long hash,
   w.uniq = gs_malloc((size_t)m * sizeof *w.uniq);
   w.items = gs_malloc(GS_MAX_ENVELOPE * sizeof *w.items);
   w.res = gs_malloc(GS_MAX_ENVELOPE * sizeof *w.res);
-  w.pts = gs_malloc(GS_MAX_ENVELOPE * sizeof *w.pts);
-  if (!w.key || !w.rep || !w.uniq || !w.items || !w.res || !w.pts) {
+  if (!w.key || !w.rep || !w.uniq || !w.items || !w.res) {
     st = gs_error_set(err, GS_ENOMEM, "study: out of memory");
     goto cleanup;
   }
@@ -263,7 +287,6 @@ cleanup:
   gs_free(w.uniq);
   gs_free(w.items);
   gs_free(w.res);
-  gs_free(w.pts);
   return st;
 }
 

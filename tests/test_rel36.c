@@ -14,6 +14,7 @@
 #include "optim/store.h"
 
 #include <criterion/criterion.h>
+#include <jansson.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -463,5 +464,60 @@ Test(rel36, optimise_subfolders_are_refused_as_out, .timeout = 120)
     free(after);
   }
   unsetenv("GESOPT_TEST_OBJECTIVE");
+  r36_rmrf(dir);
+}
+
+/* The points of the store at PATH (0 when it cannot be read yet). */
+static int r36_store_points(const char *path)
+{
+  sqlite3 *db = NULL;
+  int n = 0;
+  if (sqlite3_open_v2(path, &db, SQLITE_OPEN_READONLY, NULL) == SQLITE_OK) {
+    sqlite3_busy_timeout(db, 2000);
+    sqlite3_stmt *st = NULL;
+    if (sqlite3_prepare_v2(db, "SELECT count(*) FROM points", -1, &st, NULL) == SQLITE_OK &&
+        sqlite3_step(st) == SQLITE_ROW)
+      n = sqlite3_column_int(st, 0);
+    sqlite3_finalize(st);
+  }
+  sqlite3_close(db);
+  return n;
+}
+
+/* Item 6: a sweep stores each point as it finishes: SIGKILL as soon as the
+ * store holds one finds fewer than all 16 stored, and the re-run serves
+ * them ("from the store") and completes. */
+Test(rel36, sweep_points_stored_as_they_finish, .timeout = 180)
+{
+  char *dir = r36_tmpdir();
+  char out[512], store[600];
+  snprintf(out, sizeof out, "%s/sweep", dir);
+  snprintf(store, sizeof store, "%s/store.sqlite", out);
+  const char *const *args =
+      ARGS("sweep", "configs/default.yaml", "--vary", "operating.speed_rpm=6000:9750:250",
+           "--support", "rigid", "--set", "model.slices=4", "--set", "steady.max_revolutions=3",
+           "--set", "steady.measure_revolutions=1", "--out", out, "--json", "--quiet");
+  pid_t pid = helpers_spawn(dir, args);
+  int stored = 0;
+  const struct timespec tick = {0, 50 * 1000 * 1000};
+  for (int k = 0; k < 2400 && stored == 0; k++) {
+    nanosleep(&tick, NULL);
+    if (access(store, F_OK) == 0) stored = r36_store_points(store);
+  }
+  kill(pid, SIGKILL);
+  int to;
+  helpers_wait(pid, 30.0, &to);
+  cr_expect_gt(stored, 0, "nothing was stored");
+  cr_expect_lt(stored, 16, "the points reached the store only when the whole batch ended");
+  r36_run r;
+  r36_exec(&r, dir, args, 120.0);
+  cr_assert_eq(r.status, 0, "re-run: %s", r.err);
+  json_error_t je;
+  json_t *j = json_loads(r.out, 0, &je);
+  cr_assert_not_null(j, "%s", r.out);
+  cr_expect_geq(json_integer_value(json_object_get(j, "served_from_store")), stored);
+  cr_expect_eq(json_array_size(json_object_get(j, "rows")), 16);
+  json_decref(j);
+  r36_free(&r);
   r36_rmrf(dir);
 }
