@@ -79,6 +79,20 @@ static int query_int(sqlite3 *db, const char *sql, long long *out)
   return rc;
 }
 
+/* The point columns added after schema version 1 was first written (the
+ * spectrum peaks at k f_vc, m/s^2; the travel-stop contact and the largest
+ * groove closing, m): a store of version 1 without them gets them when it
+ * is opened (add_point_columns), its older points reading NULL (NaN, no
+ * contact). */
+static const char *const point_extra[][2] = {
+  {"peak1", "REAL"}, {"peak2", "REAL"}, {"peak3", "REAL"}, {"peak4", "REAL"}, {"peak5", "REAL"},
+  {"travel_stop", "INTEGER"}, {"groove_closing_max", "REAL"},
+};
+#define POINT_EXTRA_DEFS                                                                        \
+  " peak1 REAL, peak2 REAL, peak3 REAL, peak4 REAL, peak5 REAL, travel_stop INTEGER,"          \
+  " groove_closing_max REAL"
+#define POINT_EXTRA_COLS ", peak1, peak2, peak3, peak4, peak5, travel_stop, groove_closing_max"
+
 static const char schema_sql[] =
   "CREATE TABLE meta(key TEXT PRIMARY KEY, value TEXT NOT NULL);"
   "CREATE TABLE runs(id INTEGER PRIMARY KEY AUTOINCREMENT, started TEXT, model_hash TEXT,"
@@ -93,12 +107,12 @@ static const char schema_sql[] =
   " housing_level_dB REAL, cage_speed_rpm REAL, cage_slip REAL, f_vc REAL,"
   " ges_deflection REAL, beam_stress_max REAL, steady INTEGER, status INTEGER, reason TEXT,"
   " simulated_s REAL, wall_s REAL, windows INTEGER, steps INTEGER, rhs_evals INTEGER,"
-  " jac_evals INTEGER, nonlin_fails INTEGER, err_test_fails INTEGER,"
+  " jac_evals INTEGER, nonlin_fails INTEGER, err_test_fails INTEGER," POINT_EXTRA_DEFS ","
   " PRIMARY KEY(n, H_q, Hp_q, alpha_q, load, speed, support, model_hash));";
 
 #define POINT_COLS "level_dB, a_rms, housing_level_dB, cage_speed_rpm, cage_slip, f_vc," \
   " ges_deflection, beam_stress_max, steady, status, reason, simulated_s, wall_s, windows," \
-  " steps, rhs_evals, jac_evals, nonlin_fails, err_test_fails"
+  " steps, rhs_evals, jac_evals, nonlin_fails, err_test_fails" POINT_EXTRA_COLS
 
 static const char find_point_sql[] =
   "SELECT " POINT_COLS " FROM points WHERE n=?1 AND H_q=?2 AND Hp_q=?3 AND alpha_q=?4"
@@ -106,7 +120,7 @@ static const char find_point_sql[] =
 static const char put_point_sql[] =
   "INSERT OR REPLACE INTO points(n, H_q, Hp_q, alpha_q, load, speed, support, model_hash, "
   POINT_COLS ") VALUES(?1,?2,?3,?4,?5,?6,?7,?8,?9,?10,?11,?12,?13,?14,?15,?16,?17,?18,?19,"
-  "?20,?21,?22,?23,?24,?25,?26,?27)";
+  "?20,?21,?22,?23,?24,?25,?26,?27,?28,?29,?30,?31,?32,?33,?34)";
 static const char put_eval_sql[] =
   "INSERT OR IGNORE INTO evaluations(idx, n, H_q, Hp_q, alpha_q, objective, g_stress,"
   " g_deflection, g_k_min, g_k_max, g_fit, g_span, g_gap, g_thickness, k_radial, deflection,"
@@ -277,6 +291,43 @@ static gs_status prepare_statements(opt_store *s, gs_error *err)
   return GS_OK;
 }
 
+/* The columns of point_extra that the points table lacks (a store of
+ * schema version 1 written before them), added in one transaction. */
+static gs_status add_point_columns(opt_store *s, gs_error *err)
+{
+  const size_t n = sizeof point_extra / sizeof point_extra[0];
+  int have[sizeof point_extra / sizeof point_extra[0]] = {0};
+  sqlite3_stmt *st = NULL;
+  int rc = sqlite3_prepare_v2(s->db, "PRAGMA table_info(points)", -1, &st, NULL);
+  while (rc == SQLITE_OK && (rc = sqlite3_step(st)) == SQLITE_ROW) {
+    const char *name = (const char *)sqlite3_column_text(st, 1);
+    for (size_t i = 0; name && i < n; i++)
+      if (strcmp(name, point_extra[i][0]) == 0) have[i] = 1;
+    rc = SQLITE_OK;
+  }
+  sqlite3_finalize(st);
+  if (rc != SQLITE_DONE && rc != SQLITE_OK)
+    return store_fail(s, s->db, rc, err, "reading the points' columns");
+  int missing = 0;
+  for (size_t i = 0; i < n; i++) missing += !have[i];
+  if (!missing) return GS_OK;
+  rc = exec_sql(s->db, "BEGIN IMMEDIATE");
+  for (size_t i = 0; i < n && rc == SQLITE_OK; i++) {
+    if (have[i]) continue;
+    char sql[128];
+    snprintf(sql, sizeof sql, "ALTER TABLE points ADD COLUMN %s %s", point_extra[i][0],
+             point_extra[i][1]);
+    rc = exec_sql(s->db, sql);
+  }
+  if (rc == SQLITE_OK) rc = exec_sql(s->db, "COMMIT");
+  if (rc != SQLITE_OK) {
+    gs_status e = store_fail(s, s->db, rc, err, "adding the points' new columns");
+    exec_sql(s->db, "ROLLBACK");
+    return e;
+  }
+  return GS_OK;
+}
+
 /* 1 when the open database holds no recorded run: no table, or only this
  * schema's tables (a subset of them: a creation cut short) with no row in
  * runs, evaluations or points - what a kill or a full disk while the store
@@ -387,6 +438,7 @@ static gs_status open_checked(opt_store *s, const char *path, int must_exist,
   rc = exec_sql(s->db, "PRAGMA journal_mode=WAL");
   if (rc == SQLITE_OK) rc = exec_sql(s->db, "PRAGMA synchronous=NORMAL");
   if (rc != SQLITE_OK) return store_fail(s, s->db, rc, err, "setting the journal");
+  if ((status = add_point_columns(s, err)) != GS_OK) return status;
   if ((status = record_run(s, config_json, must_exist, err)) != GS_OK) return status;
   return prepare_statements(s, err);
 }
@@ -487,6 +539,9 @@ gs_status store_find_point(opt_store *s, const opt_key *key, double load, double
   r->jac_evals = (long)sqlite3_column_int64(st, 16);
   r->nonlin_fails = (long)sqlite3_column_int64(st, 17);
   r->err_test_fails = (long)sqlite3_column_int64(st, 18);
+  for (int k = 0; k < SIM_PEAKS; k++) r->peaks[k] = col_double(st, 19 + k);
+  r->travel_stop_contact = sqlite3_column_int(st, 24);
+  r->groove_closing_max = col_double(st, 25);
   sqlite3_reset(st);
   *found = 1;
   return GS_OK;
@@ -527,6 +582,9 @@ gs_status store_put_points(opt_store *s, const store_point *pts, int count, gs_e
     sqlite3_bind_int64(st, 25, r->jac_evals);
     sqlite3_bind_int64(st, 26, r->nonlin_fails);
     sqlite3_bind_int64(st, 27, r->err_test_fails);
+    for (int k = 0; k < SIM_PEAKS; k++) bind_real(st, 28 + k, r->peaks[k]);
+    sqlite3_bind_int(st, 33, r->travel_stop_contact);
+    bind_real(st, 34, r->groove_closing_max);
     rc = sqlite3_step(st);
     if (rc == SQLITE_DONE) rc = SQLITE_OK;
   }

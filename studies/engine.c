@@ -123,8 +123,7 @@ static gs_status group_serve(group_ws *w, study_req *req, const int *idx, int m,
         q->done = 1;
         q->served = 1;
         q->status = GS_OK;
-        q->r = sp.r;
-        for (int k = 0; k < SIM_PEAKS; k++) q->r.peaks[k] = (double)NAN;
+        q->r = sp.r; /* the stored subset: the outputs' every column (store.h) */
         q->wall_s = sp.wall_s;
         continue;
       }

@@ -521,3 +521,105 @@ Test(rel36, sweep_points_stored_as_they_finish, .timeout = 180)
   r36_free(&r);
   r36_rmrf(dir);
 }
+
+/* TEXT with the CSV column COL (0-based) of every line blanked (the
+ * "served" flag, the one column that says where a row came from). */
+static void r36_blank_column(char *text, int col)
+{
+  char *out = text;
+  for (const char *s = text; *s;) {
+    int c = 0;
+    int quoted = 0;
+    while (*s && *s != '\n') {
+      if (*s == '"') quoted = !quoted;
+      if (*s == ',' && !quoted) c++;
+      else if (c == col) {
+        s++;
+        continue;
+      }
+      *out++ = *s++;
+    }
+    if (*s == '\n') *out++ = *s++;
+  }
+  *out = '\0';
+}
+
+/* Item 7: what the store serves is what was simulated: a re-run of a
+ * completed sweep (every point served) writes the same sweep.csv, peaks
+ * included, but for the served flag. */
+Test(rel36, served_sweep_rows_equal_simulated_ones, .timeout = 120)
+{
+  char *dir = r36_tmpdir();
+  char out[512], csv[600];
+  snprintf(out, sizeof out, "%s/sweep", dir);
+  snprintf(csv, sizeof csv, "%s/sweep.csv", out);
+  const char *const *args = ARGS("sweep", "configs/default.yaml", "--vary", "operating.speed_rpm=10000,11000",
+                                 "--support", "rigid", SIM_CUT, "--out", out, "--quiet");
+  r36_run r;
+  r36_exec(&r, dir, args, 90.0);
+  cr_assert_eq(r.status, 0, "%s", r.err);
+  r36_free(&r);
+  char *first = helpers_slurp(csv, NULL);
+  cr_assert_not_null(first);
+  r36_exec(&r, dir, args, 90.0);
+  cr_assert_eq(r.status, 0, "%s", r.err);
+  cr_expect_not_null(strstr(r.out, "2 from the store"), "%s", r.out);
+  r36_free(&r);
+  char *second = helpers_slurp(csv, NULL);
+  cr_assert_not_null(second);
+  cr_assert_not_null(strstr(first, "served"), "%s", first);
+  /* point,operating.speed_rpm,support,valid,steady,served,... */
+  r36_blank_column(first, 5);
+  r36_blank_column(second, 5);
+  cr_expect_str_eq(second, first, "the served rows differ from the simulated ones");
+  cr_expect_null(strstr(first, ",,,,,,"), "no peaks simulated: %s", first);
+  free(first);
+  free(second);
+  r36_rmrf(dir);
+}
+
+/* Item 7: a store of schema version 1 written before the peak and
+ * travel-stop columns gets them when opened, and serves them. */
+Test(rel36, an_older_store_gets_the_new_point_columns)
+{
+  char *dir = r36_tmpdir();
+  char path[512];
+  snprintf(path, sizeof path, "%s/store.sqlite", dir);
+  const unsigned long long h = 0x0123456789abcdefULL;
+  opt_store *s = NULL;
+  gs_error e;
+  cr_assert_eq(store_open(path, 0, h, "{}", 1000, &s, &e), GS_OK, "%s", e.msg);
+  store_destroy(s);
+  sqlite3 *db = NULL;
+  cr_assert_eq(sqlite3_open(path, &db), SQLITE_OK);
+  const char *drop =
+      "ALTER TABLE points DROP COLUMN peak1; ALTER TABLE points DROP COLUMN peak2;"
+      "ALTER TABLE points DROP COLUMN peak3; ALTER TABLE points DROP COLUMN peak4;"
+      "ALTER TABLE points DROP COLUMN peak5; ALTER TABLE points DROP COLUMN travel_stop;"
+      "ALTER TABLE points DROP COLUMN groove_closing_max;";
+  cr_assert_eq(sqlite3_exec(db, drop, NULL, NULL, NULL), SQLITE_OK, "%s", sqlite3_errmsg(db));
+  sqlite3_close(db);
+  cr_assert_eq(store_open(path, 1, h, "{}", 1000, &s, &e), GS_OK, "%s", e.msg);
+  store_point pt;
+  memset(&pt, 0, sizeof pt);
+  pt.key.n = 22;
+  pt.load = 1385.25;
+  pt.speed = 1256.6370614359173;
+  pt.support = SUPPORT_GES;
+  pt.r.level_dB = 70.125;
+  pt.r.steady = 1;
+  const double peaks[SIM_PEAKS] = {2.385, 5.125, 39.5, 9.625, 2.0625};
+  for (int k = 0; k < SIM_PEAKS; k++) pt.r.peaks[k] = peaks[k];
+  pt.r.travel_stop_contact = 1;
+  pt.r.groove_closing_max = 1.3125e-3;
+  cr_assert_eq(store_put_points(s, &pt, 1, &e), GS_OK, "%s", e.msg);
+  store_point back;
+  int found = 0;
+  cr_assert_eq(store_find_point(s, &pt.key, pt.load, pt.speed, SUPPORT_GES, &back, &found, &e), GS_OK);
+  cr_assert(found);
+  for (int k = 0; k < SIM_PEAKS; k++) cr_expect_eq(back.r.peaks[k], peaks[k], "peak %d", k + 1);
+  cr_expect_eq(back.r.travel_stop_contact, 1);
+  cr_expect_eq(back.r.groove_closing_max, 1.3125e-3);
+  store_destroy(s);
+  r36_rmrf(dir);
+}
