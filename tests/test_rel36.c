@@ -15,6 +15,7 @@
 
 #include <criterion/criterion.h>
 #include <jansson.h>
+#include <math.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -621,5 +622,57 @@ Test(rel36, an_older_store_gets_the_new_point_columns)
   cr_expect_eq(back.r.travel_stop_contact, 1);
   cr_expect_eq(back.r.groove_closing_max, 1.3125e-3);
   store_destroy(s);
+  r36_rmrf(dir);
+}
+
+/* The cut-down optimise of test_rel26.c (the analytic objective for the
+ * stages, the real simulator for the design run): one envelope point, 4
+ * slices, a 12-revolution cap, a small staged budget, no spread. */
+static const char R36_CUT[] =
+    "model:\n  slices: 4\n"
+    "steady:\n  max_revolutions: 12\n  measure_revolutions: 2\n"
+    "envelope:\n  points:\n    - {radial_load_N: 1000, speed_rpm: 10000, weight: 1}\n"
+    "design:\n  n_min: 20\n  n_max: 23\n  screen_designs: 4\n  search_designs: 2\n"
+    "  confirm_count: 1\n  confirm_measure_revolutions: 2\n  form_spread: false\n";
+
+/* best.json's design_run.KEY of run folder DIR (NaN when absent). */
+static double r36_design_run(const char *dir, const char *key)
+{
+  char path[700];
+  snprintf(path, sizeof path, "%s/best.json", dir);
+  json_t *j = json_load_file(path, 0, NULL);
+  json_t *v = json_object_get(json_object_get(j, "design_run"), key);
+  double x = json_is_number(v) ? json_number_value(v) : (double)NAN;
+  json_decref(j);
+  return x;
+}
+
+/* Item 8: a resume that serves the design run reports its levels to the
+ * bit (from the stored double, not summary.json's 10 digits). */
+Test(rel36, resumed_design_run_levels_are_bit_exact, .timeout = 180)
+{
+  char *dir = r36_tmpdir();
+  char cut[512], out[512];
+  snprintf(cut, sizeof cut, "%s/cut.yaml", dir);
+  snprintf(out, sizeof out, "%s/opt", dir);
+  r36_put(cut, R36_CUT, sizeof R36_CUT - 1);
+  setenv("GESOPT_TEST_OBJECTIVE", "1", 1);
+  setenv("GESOPT_TEST_DESIGN_RUN", "1", 1);
+  r36_run r;
+  r36_exec(&r, dir, ARGS("optimise", cut, "--out", out, "--quiet"), 150.0);
+  cr_assert_eq(r.status, 0, "%s", r.err);
+  r36_free(&r);
+  const double ges = r36_design_run(out, "level_dB"), rigid = r36_design_run(out, "rigid_level_dB");
+  cr_assert(isfinite(ges) && isfinite(rigid), "no design-run levels");
+  r36_exec(&r, dir, ARGS("optimise", cut, "--out", out, "--quiet", "--resume"), 150.0);
+  cr_assert_eq(r.status, 0, "%s", r.err);
+  cr_expect_not_null(strstr(r.err, "served from"), "the design run was not served: %s", r.err);
+  r36_free(&r);
+  cr_expect_eq(r36_design_run(out, "level_dB"), ges, "GES %.17g, served %.17g", ges,
+               r36_design_run(out, "level_dB"));
+  cr_expect_eq(r36_design_run(out, "rigid_level_dB"), rigid, "rigid %.17g, served %.17g", rigid,
+               r36_design_run(out, "rigid_level_dB"));
+  unsetenv("GESOPT_TEST_DESIGN_RUN");
+  unsetenv("GESOPT_TEST_OBJECTIVE");
   r36_rmrf(dir);
 }

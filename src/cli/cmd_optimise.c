@@ -127,17 +127,42 @@ static int final_key_matches(const char *sub, const char *key)
   return same;
 }
 
-/* The level of a design run's summary.json, NaN when not steady. */
+/* The level of a design run as simulated: SUB/level.json's double (17
+ * significant digits, written with the run), so a served design run
+ * reports the bits of the simulated one; a folder written before it falls
+ * back to summary.json's 10-digit text.  NaN when not steady. */
 static double final_level(const char *sub)
 {
   char path[4400];
-  snprintf(path, sizeof path, "%s/summary.json", sub);
+  snprintf(path, sizeof path, "%s/level.json", sub);
   json_t *j = json_load_file(path, 0, NULL);
-  double v = json_is_number(json_object_get(j, "acceleration_level_dB"))
-                 ? json_number_value(json_object_get(j, "acceleration_level_dB"))
-                 : (double)NAN;
+  const char *field = "level_dB";
+  if (!j) {
+    snprintf(path, sizeof path, "%s/summary.json", sub);
+    j = json_load_file(path, 0, NULL);
+    field = "acceleration_level_dB";
+  }
+  double v = json_is_number(json_object_get(j, field)) ? json_number_value(json_object_get(j, field))
+                                                        : (double)NAN;
   json_decref(j);
   return v;
+}
+
+/* SUB/level.json: the design run's level (dB, null when not steady) to
+ * the last bit, for final_level. */
+static gs_status final_level_write(const char *sub, const sim_result *r, gs_error *err)
+{
+  char path[4400];
+  snprintf(path, sizeof path, "%s/level.json", sub);
+  json_t *j = json_object();
+  json_object_set_new(j, "level_dB", r->steady && isfinite(r->level_dB) ? json_real(r->level_dB)
+                                                                        : json_null());
+  char *text = j ? json_dumps(j, JSON_COMPACT | JSON_REAL_PRECISION(17)) : NULL;
+  json_decref(j);
+  gs_status st = text ? fileio_write_file(path, text, strlen(text), err)
+                      : gs_error_set(err, GS_ENOMEM, "%s: out of memory", path);
+  free(text); /* jansson's */
+  return st;
 }
 
 /* 1 when the design object dj (best.json's or forms.json's "design") is d
@@ -220,6 +245,7 @@ static gs_status final_design_run(const gs_params *p, const opt_design *best, co
       fprintf(logf, "design run %s: %s, level %.4f dB\n", final_subs[i],
               r->steady ? "steady" : r->reason, r->level_dB);
     /* the key last: a folder without it is an unfinished run */
+    if ((st = final_level_write(part, r, err)) != GS_OK) break;
     char kpath[4300];
     snprintf(kpath, sizeof kpath, "%s/run_key.json", part);
     if ((st = fileio_write_file(kpath, key, strlen(key), err)) != GS_OK) break;
