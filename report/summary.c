@@ -269,8 +269,13 @@ static int sm_headline(FILE *h, const json_t *best)
   const json_t *pts = json_object_get(best, "points");
   const char *fid = sm_str(best, "fidelity");
   const double wc = sm_num(json_object_get(best, "verdict"), "window_revolutions");
-  fprintf(h, "<p class=\"verdict headline %s\" id=\"verdict\"><b>Over the envelope (%zu operating "
-             "points", verdict_class(v.kind), json_array_size(pts));
+  fprintf(h, "<p class=\"verdict headline %s\" id=\"verdict\">", verdict_class(v.kind));
+  /* a run that did not finish: its best is of the designs evaluated so far
+   * (best.json's interrupted), said before the verdict */
+  if (json_is_true(json_object_get(best, "interrupted")))
+    fputs("<b>Interrupted: the verdict is of the designs evaluated so far</b> (resume the run "
+          "to finish it).<br>", h);
+  fprintf(h, "<b>Over the envelope (%zu operating points", json_array_size(pts));
   if (isfinite(wc)) fprintf(h, ", %.4g-revolution window", wc);
   fputs(") the chosen design is ", h);
   rp_esc(h, v.words);

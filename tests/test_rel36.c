@@ -676,3 +676,40 @@ Test(rel36, resumed_design_run_levels_are_bit_exact, .timeout = 180)
   unsetenv("GESOPT_TEST_OBJECTIVE");
   r36_rmrf(dir);
 }
+
+/* Item 9: the report of an optimise whose best.json says interrupted says
+ * so in its headline, before the verdict; a completed run's does not. */
+Test(rel36, interrupted_optimise_report_says_so, .timeout = 90)
+{
+  char *dir = r36_tmpdir();
+  char out[512], best[600], html[600];
+  snprintf(out, sizeof out, "%s/opt", dir);
+  snprintf(best, sizeof best, "%s/best.json", out);
+  snprintf(html, sizeof html, "%s/report.html", out);
+  setenv("GESOPT_TEST_OBJECTIVE", "1", 1);
+  r36_run r;
+  r36_exec(&r, dir, ARGS("optimise", "configs/quick.yaml", "--out", out, "--quiet", "--set", "design.form_spread=false"), 60.0);
+  cr_assert_eq(r.status, 0, "%s", r.err);
+  r36_free(&r);
+  unsetenv("GESOPT_TEST_OBJECTIVE");
+  const char *words = "Interrupted: the verdict is of the designs evaluated so far";
+  char *h = helpers_slurp(html, NULL);
+  cr_assert_not_null(h);
+  cr_expect_null(strstr(h, words), "a completed run's report says interrupted");
+  free(h);
+  json_t *j = json_load_file(best, 0, NULL);
+  cr_assert_not_null(j);
+  json_object_set_new(j, "interrupted", json_true());
+  cr_assert_eq(json_dump_file(j, best, JSON_INDENT(2) | JSON_REAL_PRECISION(17)), 0);
+  json_decref(j);
+  r36_exec(&r, dir, ARGS("report", out), 60.0);
+  cr_assert_eq(r.status, 0, "%s", r.err);
+  r36_free(&r);
+  h = helpers_slurp(html, NULL);
+  cr_assert_not_null(h);
+  const char *at = strstr(h, words), *verdict = strstr(h, "Over the envelope (");
+  cr_expect_not_null(at, "the interrupted run's report does not say so");
+  cr_expect(at && verdict && at < verdict, "not before the verdict");
+  free(h);
+  r36_rmrf(dir);
+}
