@@ -112,6 +112,90 @@ static gs_status check_pairing(const char *dir, gs_error *err)
   return st;
 }
 
+/* The type a best.json field must have: its JSON type, or any of two. */
+typedef struct best_field {
+  const char *key;
+  json_type type, alt;  /* alt == type: one type only                 */
+  int required;         /* 1: must be there (design: when found)      */
+} best_field;
+
+/* DIR/best.json into *best (NULL when there is none): a best.json that is
+ * not JSON (a truncated or overwritten one), not an object, or whose
+ * fields have the wrong types is refused (GS_EINPUT with the file, the
+ * line and column or the field, and the reason), never read as "no
+ * result": the report would then show the seed design as the run's. */
+static gs_status load_best(const char *dir, json_t **best, gs_error *err)
+{
+  static const best_field fields[] = {
+    {"found", JSON_TRUE, JSON_FALSE, 1},       {"interrupted", JSON_TRUE, JSON_FALSE, 0},
+    {"design", JSON_OBJECT, JSON_OBJECT, 0},   {"verdict", JSON_OBJECT, JSON_OBJECT, 0},
+    {"points", JSON_ARRAY, JSON_ARRAY, 0},     {"constraints", JSON_OBJECT, JSON_OBJECT, 0},
+    {"objective_dB", JSON_REAL, JSON_NULL, 0}, {"design_run", JSON_OBJECT, JSON_OBJECT, 0},
+    {"candidates", JSON_ARRAY, JSON_ARRAY, 0}, {"stages", JSON_ARRAY, JSON_ARRAY, 0},
+  };
+  static const char *const design_keys[] = {"beam_thickness_mm", "groove_gap_mm",
+                                            "transition_angle_deg"};
+  char path[RP_PATH];
+  rp_pj(path, sizeof path, "%s/best.json", dir);
+  *best = NULL;
+  if (access(path, F_OK) != 0) return GS_OK;
+  json_error_t je;
+  json_t *j = json_load_file(path, 0, &je);
+  if (!j)
+    return gs_error_set(err, GS_EINPUT,
+                        "report: %s:%d:%d: not valid JSON (%s): a damaged best.json; run the "
+                        "optimisation again (--resume) to write it",
+                        path, je.line, je.column, je.text);
+  const char *bad = NULL, *want = NULL;
+  if (!json_is_object(j)) {
+    bad = "(the file)";
+    want = "an object";
+  }
+  for (size_t i = 0; !bad && i < sizeof fields / sizeof fields[0]; i++) {
+    const json_t *v = json_object_get(j, fields[i].key);
+    int need = fields[i].required ||
+               (strcmp(fields[i].key, "design") == 0 && json_is_true(json_object_get(j, "found")));
+    if (!v) {
+      if (need) {
+        bad = fields[i].key;
+        want = "present";
+      }
+      continue;
+    }
+    json_type t = json_typeof(v);
+    /* a whole number is a number too */
+    if (fields[i].type == JSON_REAL && t == JSON_INTEGER) t = JSON_REAL;
+    if (t != fields[i].type && t != fields[i].alt) {
+      bad = fields[i].key;
+      want = fields[i].type == JSON_TRUE    ? "true or false"
+             : fields[i].type == JSON_OBJECT ? "an object"
+             : fields[i].type == JSON_ARRAY  ? "an array"
+                                             : "a number or null";
+    }
+  }
+  const json_t *d = json_object_get(j, "design");
+  if (!bad && d) {
+    if (!json_is_integer(json_object_get(d, "arc_count"))) {
+      bad = "design.arc_count";
+      want = "a whole number";
+    }
+    for (size_t i = 0; !bad && i < sizeof design_keys / sizeof design_keys[0]; i++)
+      if (!json_is_number(json_object_get(d, design_keys[i]))) {
+        bad = design_keys[i];
+        want = "a number (design.*)";
+      }
+  }
+  if (bad) {
+    json_decref(j);
+    return gs_error_set(err, GS_EINPUT,
+                        "report: %s: %s: expected %s: a damaged best.json; run the optimisation "
+                        "again (--resume) to write it",
+                        path, bad, want);
+  }
+  *best = j;
+  return GS_OK;
+}
+
 /* DIR is a folder that holds at least one run file; else GS_EINPUT. */
 static gs_status check_folder(const char *dir, gs_error *err)
 {
@@ -273,7 +357,7 @@ gs_status report_write(const char *dir, gs_error *err)
     c->gnuplot = 0;
     snprintf(c->gnuplot_note, sizeof c->gnuplot_note, "cannot create %.400s", c->figdir);
   }
-  best = rp_json_in(dir, "best.json");
+  if ((st = load_best(dir, &best, err)) != GS_OK) goto cleanup;
   load_config(c, best);
 
   rp_pj(path, sizeof path, "%s/report.html", dir);

@@ -713,3 +713,62 @@ Test(rel36, interrupted_optimise_report_says_so, .timeout = 90)
   free(h);
   r36_rmrf(dir);
 }
+
+/* Item 10: report refuses a damaged best.json (truncated, not JSON, not an
+ * object, a field of the wrong type) with exit 2, the file and the reason,
+ * and leaves report.html as it was. */
+Test(rel36, report_refuses_a_damaged_best_json, .timeout = 90)
+{
+  char *dir = r36_tmpdir();
+  char out[512], best[600], html[600];
+  snprintf(out, sizeof out, "%s/opt", dir);
+  snprintf(best, sizeof best, "%s/best.json", out);
+  snprintf(html, sizeof html, "%s/report.html", out);
+  setenv("GESOPT_TEST_OBJECTIVE", "1", 1);
+  r36_run r;
+  r36_exec(&r, dir, ARGS("optimise", "configs/quick.yaml", "--out", out, "--quiet", "--set", "design.form_spread=false"), 60.0);
+  cr_assert_eq(r.status, 0, "%s", r.err);
+  r36_free(&r);
+  unsetenv("GESOPT_TEST_OBJECTIVE");
+  size_t n;
+  char *good = helpers_slurp(best, &n);
+  cr_assert(good && n > 400);
+  char *report0 = helpers_slurp(html, NULL);
+  cr_assert_not_null(report0);
+  /* the design with a string for arc_count */
+  json_t *j = json_loads(good, 0, NULL);
+  cr_assert_not_null(j);
+  json_object_set_new(json_object_get(j, "design"), "arc_count", json_string("24"));
+  char *typed = json_dumps(j, JSON_INDENT(2));
+  json_decref(j);
+  json_t *k = json_loads(good, 0, NULL);
+  json_object_set_new(k, "found", json_string("yes"));
+  char *found = json_dumps(k, JSON_INDENT(2));
+  json_decref(k);
+  struct {
+    const char *what, *data, *needle;
+    size_t len;
+  } cases[] = {
+    {"truncated", good, "not valid JSON", n / 2},
+    {"not JSON", "<html>", "not valid JSON", 6},
+    {"not an object", "[1, 2]", "expected an object", 6},
+    {"arc_count a string", typed, "design.arc_count", strlen(typed)},
+    {"found a string", found, "found", strlen(found)},
+  };
+  for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+    r36_put(best, cases[i].data, cases[i].len);
+    r36_exec(&r, dir, ARGS("report", out), 60.0);
+    cr_expect_eq(r.status, 2, "%s: exit %d: %s", cases[i].what, r.status, r.err);
+    cr_expect_not_null(strstr(r.err, "best.json"), "%s: %s", cases[i].what, r.err);
+    cr_expect_not_null(strstr(r.err, cases[i].needle), "%s: %s", cases[i].what, r.err);
+    r36_free(&r);
+    char *now = helpers_slurp(html, NULL);
+    cr_expect(now && strcmp(now, report0) == 0, "%s: report.html was replaced", cases[i].what);
+    free(now);
+  }
+  free(typed);
+  free(found);
+  free(good);
+  free(report0);
+  r36_rmrf(dir);
+}
