@@ -772,3 +772,33 @@ Test(rel36, report_refuses_a_damaged_best_json, .timeout = 90)
   free(report0);
   r36_rmrf(dir);
 }
+
+/* Item 11: the light-load start check follows the support that runs and
+ * covers F_r = 0: simulate --fr 0 (no roller loads the inner ring) and
+ * --support rigid at 12 N (solvable on the GES, not on the rigid support)
+ * are refused at input, exit 2, with the lowest load that solves. */
+Test(rel36, light_load_check_follows_the_support, .timeout = 120)
+{
+  char *dir = r36_tmpdir();
+  struct {
+    const char *what, *sup;
+    const char *const *args;
+  } cases[] = {
+    {"--fr 0", "GES support", ARGS("simulate", "configs/default.yaml", "--fr", "0", SIM_CUT, "--quiet")},
+    {"--fr 12 --support rigid", "rigid support",
+     ARGS("simulate", "configs/default.yaml", "--fr", "12", "--support", "rigid", SIM_CUT, "--quiet")},
+    {"--fr 12 --support both", "rigid support",
+     ARGS("simulate", "configs/default.yaml", "--fr", "12", "--support", "both", SIM_CUT, "--quiet")},
+  };
+  for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+    r36_run r;
+    r36_exec(&r, dir, cases[i].args, 90.0);
+    cr_expect_eq(r.status, 2, "%s: exit %d: %s", cases[i].what, r.status, r.err);
+    cr_expect_not_null(strstr(r.err, "the lowest load it solves at this speed is about"), "%s: %s",
+                       cases[i].what, r.err);
+    cr_expect_not_null(strstr(r.err, cases[i].sup), "%s: %s", cases[i].what, r.err);
+    cr_expect_not_null(strstr(r.err, "operating.radial_load_N"), "%s: %s", cases[i].what, r.err);
+    r36_free(&r);
+  }
+  r36_rmrf(dir);
+}

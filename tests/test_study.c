@@ -287,7 +287,10 @@ Test(study_sweep, rows_store_and_rigid_once)
   cr_assert_eq(cc.calls, 0, "second run simulated %d points", cc.calls);
   for (int i = 0; i < sw->nrows; i++) {
     cr_assert(sw->row[i].served);
-    cr_assert(isnan(sw->row[i].r.peaks[0]), "peaks are not stored: NaN when served");
+    /* the store serves what was simulated (issue 36 item 7), peaks too */
+    for (int k = 0; k < SIM_PEAKS; k++)
+      cr_assert_eq(sw->row[i].r.peaks[k], 1.0 / (k + 1), "served peak %d: %g", k + 1,
+                   sw->row[i].r.peaks[k]);
   }
   study_sweep_destroy(sw);
   free(ax);

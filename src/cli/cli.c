@@ -135,9 +135,13 @@ double cli_memory_limit(void)
 }
 
 /* The quasi-static start (solve/qs.h) of q at load F and speed w on
- * support s: 1 converged, 0 did not (GS_ESOLVER), -1 another error (left
- * to the run to report), -2 out of memory (its message in *oom: nothing
- * is left to a run that could not be checked).  q is scratch. */
+ * support s: 1 converged with the inner ring carried by a roller, 0 did
+ * not converge (GS_ESOLVER) or converged with no roller loaded on the
+ * inner raceway (no radial load and clearance: the inner ring floats in
+ * its clearance and no run from there settles to a steady state), -1
+ * another error (left to the run to report), -2 out of memory (its
+ * message in *oom: nothing is left to a run that could not be checked).
+ * q is scratch. */
 static int qs_converges(gs_params *q, qs_result *r, double F, double w, support_kind s,
                         gs_error *oom)
 {
@@ -151,7 +155,8 @@ static int qs_converges(gs_params *q, qs_result *r, double F, double w, support_
     *oom = e;
     return -2;
   }
-  return st == GS_OK ? 1 : (st == GS_ESOLVER ? 0 : -1);
+  if (st == GS_OK) return r->loaded > 0 ? 1 : 0;
+  return st == GS_ESOLVER ? 0 : -1;
 }
 
 /* Refuse a point whose start cannot be solved for want of load or for
@@ -170,6 +175,8 @@ static gs_status check_solvable(const gs_params *p, gs_params *q, qs_result *r, 
   int c = qs_converges(q, r, F, w, s, err);
   if (c == -2) return err->code;
   if (c != 0) return GS_OK;
+  /* converged with nothing loaded, or not converged */
+  const int r0_loaded = !(r->converged && r->loaded == 0);
   const double rpm = w * GS_RPM_PER_RAD_S;
   const char *sup = s == SUPPORT_GES ? "GES" : "rigid";
   const double F0 = F > 1.0 ? F : 1.0;
@@ -178,10 +185,14 @@ static gs_status check_solvable(const gs_params *p, gs_params *q, qs_result *r, 
     else if (c == 1)
       return gs_error_add(err, GS_EINPUT,
                           "%s: %.6g N at %.6g r/min (%s support): the model's start, the "
-                          "quasi-static equilibrium, does not converge: the roller loads are "
-                          "below the solver's force resolution; the lowest load it solves at "
-                          "this speed is about %.3g N",
-                          what, F, rpm, sup, f);
+                          "quasi-static equilibrium, %s; the lowest load it solves at this "
+                          "speed is about %.3g N",
+                          what, F, rpm, sup,
+                          r0_loaded ? "does not converge: the roller loads are below the "
+                                      "solver's force resolution"
+                                    : "loads no roller on the inner raceway (the inner ring "
+                                      "floats in its clearance: no run settles from there)",
+                          f);
   for (double v = w / 1.5; v * GS_RPM_PER_RAD_S >= 10.0 && v >= 0.1 * w; v /= 1.5)
     if ((c = qs_converges(q, r, F, v, s, err)) == -2) return err->code;
     else if (c == 1)
@@ -194,6 +205,12 @@ static gs_status check_solvable(const gs_params *p, gs_params *q, qs_result *r, 
 }
 
 int cli_check_run(const char *cmd, const gs_params *p, int envelope)
+{
+  return cli_check_run_on(cmd, p, envelope, p->model.support, envelope);
+}
+
+int cli_check_run_on(const char *cmd, const gs_params *p, int envelope, support_kind support,
+                     int also_rigid)
 {
   gs_error err;
   gs_error_clear(&err);
@@ -259,8 +276,8 @@ int cli_check_run(const char *cmd, const gs_params *p, int envelope)
       snprintf(what, sizeof what, "operating point (operating.radial_load_N, speed_rpm)");
     }
     gs_error_clear(&err);
-    check_solvable(p, q, qr, F, w, p->model.support, what, &err);
-    if (envelope && p->model.support != SUPPORT_RIGID && err.code == GS_OK)
+    check_solvable(p, q, qr, F, w, support, what, &err);
+    if (also_rigid && support != SUPPORT_RIGID && err.code == GS_OK)
       check_solvable(p, q, qr, F, w, SUPPORT_RIGID, what, &err);
     st = err.code;
   }

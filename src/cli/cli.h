@@ -303,6 +303,15 @@ double cli_memory_limit(void);
  * estimate).  0 when the run may go ahead. */
 int cli_check_run(const char *cmd, const gs_params *p, int envelope);
 
+/* cli_check_run with the start checked on the support that runs (support)
+ * and, when also_rigid, on the rigid support too (simulate --support
+ * both, the optimiser's envelope); cli_check_run checks p->model.support
+ * (and the rigid one with envelope).  A point whose start loads no roller
+ * on the inner raceway (no radial load and clearance) is refused like one
+ * that does not converge, with the lowest load that solves. */
+int cli_check_run_on(const char *cmd, const gs_params *p, int envelope, support_kind support,
+                     int also_rigid);
+
 /* ---- results of a run folder (cli_results.c) ---- */
 
 /* DIR/best.yaml: the resolved config base with design d in ges.*, every

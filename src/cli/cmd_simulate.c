@@ -304,7 +304,9 @@ static int simulate_prepare(simulate_req *q, int argc, char **argv, gs_params *p
     return 2;
   if (!q->have_support) q->support = p->model.support;
   if ((q->fr_arg || q->speed_arg) && cli_check("simulate", p)) return 2;
-  if ((rc = cli_check_run("simulate", p, 0)) != 0) return rc;
+  /* the start checked on the support that runs (both with --support both) */
+  if ((rc = cli_check_run_on("simulate", p, 0, q->both ? SUPPORT_GES : q->support, q->both)) != 0)
+    return rc;
   /* --out: made usable and locked, a folder of another kind refused; the
    * result files go to the stage (cli.h: all or nothing) and reach DIR
    * after the runs (simulate_commit) */
