@@ -72,7 +72,18 @@ gs_status study_write_json(json_t *j, const char *dir, const char *name, gs_erro
 
 gs_status study_write_config(const gs_params *base, const char *dir, gs_error *err)
 {
-  return study_write_json(cfg_to_json(base), dir, "config.json", err);
+  /* every double to 17 significant digits: `gesopt simulate DIR/config.json`
+   * reads back the very config (a value like 65.00000000000001 mm stays
+   * itself, not 65) */
+  char path[4096];
+  snprintf(path, sizeof path, "%s/config.json", dir);
+  json_t *j = cfg_to_json(base);
+  char *text = j ? json_dumps(j, JSON_INDENT(2) | JSON_REAL_PRECISION(17)) : NULL;
+  json_decref(j);
+  gs_status st = text ? fileio_write_file(path, text, strlen(text), err)
+                      : gs_error_set(err, GS_ENOMEM, "%s: out of memory", path);
+  free(text); /* jansson's */
+  return st;
 }
 
 const char *study_support_name(int s)

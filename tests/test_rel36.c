@@ -11,6 +11,8 @@
  * config of the repository).
  */
 #include "helpers.h"
+#include "io/config.h"
+#include "io/sim_hash.h"
 #include "optim/store.h"
 
 #include <criterion/criterion.h>
@@ -800,5 +802,32 @@ Test(rel36, light_load_check_follows_the_support, .timeout = 120)
     cr_expect_not_null(strstr(r.err, "operating.radial_load_N"), "%s: %s", cases[i].what, r.err);
     r36_free(&r);
   }
+  r36_rmrf(dir);
+}
+
+/* Item 18: config.json round-trips exactly: a run folder's config.json
+ * loads back to the very doubles of the run's config, also for a value
+ * that 10 digits would round (65.00000000000001 mm). */
+Test(rel36, config_json_round_trips_exactly, .timeout = 60)
+{
+  char *dir = r36_tmpdir();
+  char out[512], cj[600];
+  snprintf(out, sizeof out, "%s/sweep", dir);
+  snprintf(cj, sizeof cj, "%s/config.json", out);
+  const char *set = "bearing.pitch_diameter_mm=65.00000000000001";
+  setenv("GESOPT_TEST_OBJECTIVE", "1", 1);
+  r36_run r;
+  r36_exec(&r, dir, ARGS("sweep", "configs/default.yaml", "--vary", "ges.arc_count=20", "--set", set, "--out", out, "--quiet"), 60.0);
+  unsetenv("GESOPT_TEST_OBJECTIVE");
+  cr_assert_eq(r.status, 0, "%s", r.err);
+  r36_free(&r);
+  gs_params a, b;
+  gs_error e;
+  cr_assert_eq(cfg_load("configs/default.yaml", &set, 1, &a, &e), GS_OK, "%s", e.msg);
+  cr_assert_eq(cfg_load(cj, NULL, 0, &b, &e), GS_OK, "%s", e.msg);
+  cr_expect_neq(a.bearing.pitch_diameter, 65e-3, "the --set value did not take");
+  cr_expect_eq(b.bearing.pitch_diameter, a.bearing.pitch_diameter, "config.json %.17g, run %.17g",
+               b.bearing.pitch_diameter, a.bearing.pitch_diameter);
+  cr_expect_eq(cfg_sim_hash(&b), cfg_sim_hash(&a), "config.json is not the run's config");
   r36_rmrf(dir);
 }

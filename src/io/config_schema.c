@@ -555,7 +555,17 @@ static double get_si(const gs_params *p, const cfg_key *k)
 double cfg_to_config_units(double si, double scale)
 {
   if (scale == 1.0 || !isfinite(si)) return si;
+  /* the shortest of 15, 16 and 17 significant digits that reads back to
+   * the very SI value (value x scale == si): a value written in the config
+   * with 15 digits or fewer is its 15-digit self, as before; one that
+   * needs more (--set bearing.pitch_diameter_mm=65.00000000000001) keeps
+   * them, so config.json and best.yaml read back to the run's config */
   char b[40];
+  for (int digits = 15; digits <= 17; digits++) {
+    snprintf(b, sizeof b, "%.*g", digits, si / scale);
+    const double v = strtod(b, NULL);
+    if (v * scale == si) return v;
+  }
   snprintf(b, sizeof b, "%.15g", si / scale);
   return strtod(b, NULL);
 }
