@@ -171,6 +171,22 @@ gs_status study_check_axes(const study_axis *ax, int naxes, gs_error *err)
                    "settings); vary a key of the model or the operating point (e.g. "
                    "ges.beam_thickness_mm, operating.speed_rpm)", ax[i].key,
                    ax[i].key[0] == 'd' ? "design" : "envelope");
+    /* the rotor is no part of a bearing simulation: its critical speeds
+     * come from gesopt stiffness, a sweep would repeat one level */
+    if (strncmp(ax[i].key, "rotor.", 6) == 0)
+      gs_error_add(err, GS_EINPUT, "--vary %s: no simulation reads rotor.* (the rotor's "
+                   "critical speeds are gesopt stiffness's, at every envelope point); vary a "
+                   "key of the model or the operating point", ax[i].key);
+    /* a value given twice would be simulated once and written twice */
+    for (int a = 0; a < ax[i].count; a++)
+      for (int b = 0; b < a; b++) {
+        const int same = isnan(ax[i].num[a]) || isnan(ax[i].num[b])
+                             ? strcmp(ax[i].value[a], ax[i].value[b]) == 0
+                             : ax[i].num[a] == ax[i].num[b];
+        if (same)
+          gs_error_add(err, GS_EINPUT, "--vary %s: the value %s is given twice (values %d and "
+                       "%d); give each value once", ax[i].key, ax[i].value[a], b + 1, a + 1);
+      }
   }
   return err ? err->code : GS_OK;
 }

@@ -831,3 +831,32 @@ Test(rel36, config_json_round_trips_exactly, .timeout = 60)
   cr_expect_eq(cfg_sim_hash(&b), cfg_sim_hash(&a), "config.json is not the run's config");
   r36_rmrf(dir);
 }
+
+/* Items 15 and 19: sweep refuses rotor.* keys (no simulation reads them)
+ * and a value given twice; envelope refuses a load or a speed given twice;
+ * exit 2, the option named, no folder made. */
+Test(rel36, sweep_and_envelope_refuse_rotor_keys_and_repeated_values, .timeout = 60)
+{
+  char *dir = r36_tmpdir();
+  char out[512];
+  snprintf(out, sizeof out, "%s/never", dir);
+  struct {
+    const char *what, *needle;
+    const char *const *args;
+  } cases[] = {
+    {"rotor key", "rotor.*", ARGS("sweep", "configs/rotor.yaml", "--vary", "rotor.mass_kg=3,4", "--out", out)},
+    {"repeated value", "given twice", ARGS("sweep", "configs/default.yaml", "--vary", "ges.arc_count=16,16", "--out", out)},
+    {"repeated range value", "given twice", ARGS("sweep", "configs/default.yaml", "--vary", "operating.speed_rpm=6000,6000.0", "--out", out)},
+    {"repeated load", "--loads", ARGS("envelope", "configs/default.yaml", "--loads", "1000,1000", "--out", out)},
+    {"repeated speed", "--speeds", ARGS("envelope", "configs/default.yaml", "--speeds", "8000,9000,8000", "--out", out)},
+  };
+  for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+    r36_run r;
+    r36_exec(&r, dir, cases[i].args, 30.0);
+    cr_expect_eq(r.status, 2, "%s: exit %d: %s", cases[i].what, r.status, r.err);
+    cr_expect_not_null(strstr(r.err, cases[i].needle), "%s: %s", cases[i].what, r.err);
+    r36_free(&r);
+    cr_expect_neq(access(out, F_OK), 0, "%s: the folder was made", cases[i].what);
+  }
+  r36_rmrf(dir);
+}

@@ -86,6 +86,20 @@ static int envelope_parse(int argc, char **argv, envelope_req *q)
     }
   }
   if (cli_take_file("envelope", usage_line, argc, argv, &q->c)) return 2;
+  /* a value given twice would be one grid row written twice */
+  const struct {
+    const char *opt;
+    const double *v;
+    int n;
+  } axes[2] = {{"--loads", q->loads, q->nl}, {"--speeds", q->speeds, q->ns}};
+  for (int a = 0; a < 2; a++)
+    for (int i = 0; i < axes[a].n; i++)
+      for (int j = 0; j < i; j++)
+        if (axes[a].v[i] == axes[a].v[j]) {
+          fprintf(stderr, "gesopt envelope: %s: the value %.6g is given twice (values %d and %d); "
+                          "give each value once\n", axes[a].opt, axes[a].v[i], j + 1, i + 1);
+          return 2;
+        }
   return CLI_GO;
 }
 

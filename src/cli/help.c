@@ -101,7 +101,9 @@ static const cli_help_command commands[] = {
    "the verdict and each design's constraints. Writes DIR/config.json, sweep.csv, sweep.json, "
    "report.html.",
    {{"--vary", "KEY=LIST", "a key and its values, in the key's unit: a comma list or FROM:TO:STEP; "
-                           "repeat for a grid (at most 4 keys)", "required"},
+                           "repeat for a grid (at most 4 keys); a key no simulation reads "
+                           "(design.*, envelope.*, rotor.*) and a value given twice are refused",
+     "required"},
     {"--support", "rigid|ges|both", "which support(s) to simulate at each point", "both"},
     OPT_OUT("sweep"), OPT_JOBS("1"), OPT_SET, OPT_JSON, OPT_QUIET, OPT_HELP}},
   {"envelope", "FILE [--loads LIST] [--speeds LIST] [--out DIR] [--jobs N] [--set KEY=VALUE ...] "
@@ -109,7 +111,7 @@ static const cli_help_command commands[] = {
    "level over a load x speed grid on both supports",
    "The config's design over --loads x --speeds on the rigid support and on the GES, and the "
    "difference L_GES - L_rigid (dB; negative: the GES is quieter). Writes DIR/config.json, envelope.csv, report.html (heat maps).",
-   {{"--loads", "LIST", "radial loads, N: a comma list or FROM:TO:STEP",
+   {{"--loads", "LIST", "radial loads, N: a comma list or FROM:TO:STEP (each value once)",
      "the distinct loads of the config's envelope"},
     {"--speeds", "LIST", "inner ring speeds, r/min: a comma list or FROM:TO:STEP",
      "the distinct speeds of the config's envelope"},
