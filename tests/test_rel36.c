@@ -860,3 +860,35 @@ Test(rel36, sweep_and_envelope_refuse_rotor_keys_and_repeated_values, .timeout =
   }
   r36_rmrf(dir);
 }
+
+/* Items 11 and 16: static and stiffness refuse a load at which the static
+ * equilibrium does not converge on the support asked for (exit 2, the
+ * lowest load that solves), and stiffness exits 0 for an infeasible
+ * design (its constraints FAIL). */
+Test(rel36, static_and_stiffness_exit_codes, .timeout = 60)
+{
+  char *dir = r36_tmpdir();
+  struct {
+    const char *what, *needle;
+    int status;
+    const char *const *args;
+  } cases[] = {
+    {"stiffness at 1 N", "lowest load it solves", 2,
+     ARGS("stiffness", "configs/default.yaml", "--set", "operating.radial_load_N=1")},
+    {"static at 12 N, rigid", "rigid support", 2,
+     ARGS("static", "configs/default.yaml", "--fr", "12", "--support", "rigid")},
+    {"static at 1 N", "lowest load it solves", 2, ARGS("static", "configs/default.yaml", "--fr", "1")},
+    {"stiffness, infeasible", "", 0,
+     ARGS("stiffness", "configs/default.yaml", "--set", "ges.beam_thickness_mm=0.1")},
+  };
+  for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+    r36_run r;
+    r36_exec(&r, dir, cases[i].args, 30.0);
+    cr_expect_eq(r.status, cases[i].status, "%s: exit %d: %s", cases[i].what, r.status, r.err);
+    cr_expect_not_null(strstr(r.err, cases[i].needle), "%s: %s", cases[i].what, r.err);
+    if (cases[i].status == 2) cr_expect_eq(r.out[0], '\0', "%s printed: %.200s", cases[i].what, r.out);
+    else cr_expect_not_null(strstr(r.out, "INFEASIBLE"), "%s: %.300s", cases[i].what, r.out);
+    r36_free(&r);
+  }
+  r36_rmrf(dir);
+}

@@ -143,7 +143,7 @@ double cli_memory_limit(void)
  * message in *oom: nothing is left to a run that could not be checked).
  * q is scratch. */
 static int qs_converges(gs_params *q, qs_result *r, double F, double w, support_kind s,
-                        gs_error *oom)
+                        int need_loaded, gs_error *oom)
 {
   q->operating.radial_load = F;
   q->operating.speed = w;
@@ -155,7 +155,7 @@ static int qs_converges(gs_params *q, qs_result *r, double F, double w, support_
     *oom = e;
     return -2;
   }
-  if (st == GS_OK) return r->loaded > 0 ? 1 : 0;
+  if (st == GS_OK) return r->loaded > 0 || !need_loaded ? 1 : 0;
   return st == GS_ESOLVER ? 0 : -1;
 }
 
@@ -169,10 +169,11 @@ static int qs_converges(gs_params *q, qs_result *r, double F, double w, support_
  * (an overload, say) is left to the run, whose result says why.  0, or
  * GS_EINPUT in err. */
 static gs_status check_solvable(const gs_params *p, gs_params *q, qs_result *r, double F,
-                                double w, support_kind s, const char *what, gs_error *err)
+                                double w, support_kind s, int need_loaded, const char *what,
+                                gs_error *err)
 {
   *q = *p;
-  int c = qs_converges(q, r, F, w, s, err);
+  int c = qs_converges(q, r, F, w, s, need_loaded, err);
   if (c == -2) return err->code;
   if (c != 0) return GS_OK;
   /* converged with nothing loaded, or not converged */
@@ -181,7 +182,7 @@ static gs_status check_solvable(const gs_params *p, gs_params *q, qs_result *r, 
   const char *sup = s == SUPPORT_GES ? "GES" : "rigid";
   const double F0 = F > 1.0 ? F : 1.0;
   for (double f = F0 * 1.5; f <= 1e7 && f <= 100.0 * F0; f *= 1.5)
-    if ((c = qs_converges(q, r, f, w, s, err)) == -2) return err->code;
+    if ((c = qs_converges(q, r, f, w, s, need_loaded, err)) == -2) return err->code;
     else if (c == 1)
       return gs_error_add(err, GS_EINPUT,
                           "%s: %.6g N at %.6g r/min (%s support): the model's start, the "
@@ -194,7 +195,7 @@ static gs_status check_solvable(const gs_params *p, gs_params *q, qs_result *r, 
                                       "floats in its clearance: no run settles from there)",
                           f);
   for (double v = w / 1.5; v * GS_RPM_PER_RAD_S >= 10.0 && v >= 0.1 * w; v /= 1.5)
-    if ((c = qs_converges(q, r, F, v, s, err)) == -2) return err->code;
+    if ((c = qs_converges(q, r, F, v, s, need_loaded, err)) == -2) return err->code;
     else if (c == 1)
       return gs_error_add(err, GS_EINPUT,
                           "%s: %.6g N at %.6g r/min (%s support): the model's start, the "
@@ -261,6 +262,23 @@ int cli_check_run_on(const char *cmd, const gs_params *p, int envelope, support_
               cmd, w_min * GS_RPM_PER_RAD_S, cap, p->steady.max_revolutions,
               cap / p->steady.max_revolutions, cap / cap_ref, cap_ref);
   }
+  gs_free(q);
+  if (st != GS_OK) return cli_report(cmd, &err);
+  return cli_check_start(cmd, p, envelope, support, also_rigid, 1);
+}
+
+int cli_check_start(const char *cmd, const gs_params *p, int envelope, support_kind support,
+                    int also_rigid, int need_loaded)
+{
+  gs_error err;
+  gs_error_clear(&err);
+  gs_status st = GS_OK;
+  int n = envelope ? p->envelope.count : 0;
+  gs_params *q = gs_malloc(sizeof *q);
+  if (!q) {
+    fprintf(stderr, "gesopt %s: out of memory\n", cmd);
+    return 1;
+  }
   /* every point's start solves (on both supports where the command runs
    * both: the optimiser's envelope) */
   qs_result *qr = gs_malloc(sizeof *qr);
@@ -276,9 +294,9 @@ int cli_check_run_on(const char *cmd, const gs_params *p, int envelope, support_
       snprintf(what, sizeof what, "operating point (operating.radial_load_N, speed_rpm)");
     }
     gs_error_clear(&err);
-    check_solvable(p, q, qr, F, w, support, what, &err);
+    check_solvable(p, q, qr, F, w, support, need_loaded, what, &err);
     if (also_rigid && support != SUPPORT_RIGID && err.code == GS_OK)
-      check_solvable(p, q, qr, F, w, SUPPORT_RIGID, what, &err);
+      check_solvable(p, q, qr, F, w, SUPPORT_RIGID, need_loaded, what, &err);
     st = err.code;
   }
   gs_free(qr);

@@ -312,6 +312,16 @@ int cli_check_run(const char *cmd, const gs_params *p, int envelope);
 int cli_check_run_on(const char *cmd, const gs_params *p, int envelope, support_kind support,
                      int also_rigid);
 
+/* The start check of cli_check_run_on alone (static, stiffness: no
+ * simulation, so no tolerance or memory check): the quasi-static
+ * equilibrium at the operating point (and every envelope point with
+ * envelope) on support (and the rigid one with also_rigid) converges, and
+ * with need_loaded loads a roller on the inner raceway; else refused
+ * (exit 2) with the lowest load that solves.  0 or the exit status after
+ * printing. */
+int cli_check_start(const char *cmd, const gs_params *p, int envelope, support_kind support,
+                    int also_rigid, int need_loaded);
+
 /* ---- results of a run folder (cli_results.c) ---- */
 
 /* DIR/best.yaml: the resolved config base with design d in ges.*, every

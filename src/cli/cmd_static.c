@@ -127,6 +127,9 @@ int cmd_static(int argc, char **argv)
     return 2;
   if (have_support) p.model.support = support;
   if ((fr_arg || speed_arg) && cli_check("static", &p)) return 2;
+  /* a point whose equilibrium does not converge on the support asked for
+   * is bad input, with the lowest load that solves (cli.h) */
+  if ((rc = cli_check_start("static", &p, 0, p.model.support, 0, 0)) != 0) return rc;
 
   qs_result r;
   gs_error err;

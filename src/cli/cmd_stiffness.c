@@ -359,6 +359,10 @@ int cmd_stiffness(int argc, char **argv)
   if (cli_take_file("stiffness", usage_line, argc, argv, &c)) return 2;
   gs_params p;
   if ((rc = cli_load("stiffness", &c, &p)) != 0) return rc;
+  /* the GES's static deflection and stress are taken at the operating
+   * load and the envelope's: a point whose equilibrium does not converge
+   * is bad input, with the lowest load that solves (exit 2) */
+  if ((rc = cli_check_start("stiffness", &p, 1, SUPPORT_GES, 0, 0)) != 0) return rc;
   fileio_atomic *toml = NULL;
   if (ross && (rc = ross_claim(ross, c.file, &toml)) != 0) return rc;
 

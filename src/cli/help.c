@@ -45,7 +45,8 @@ static const cli_help_command commands[] = {
    "stiffness chain (bearing contact stiffness in series with the GES) and the rotor's forward and "
    "backward critical speeds with their separation margins at the operating point and at every "
    "envelope point (docs/model.md section 15). Exit 0 also for an infeasible design (FAIL is a "
-   "result).",
+   "result); a load at which the static equilibrium does not converge (operating or envelope) is "
+   "bad input, exit 2, with the lowest load that solves.",
    {{"--ross", "FILE.toml", "write the GES bearing (bearing in series with the GES) as one ROSS "
      "BearingElement over the envelope speeds; load it with ross.BearingElement.load(FILE.toml). "
      "Written atomically, a new or an existing plain file only: the config being read, a folder, a "
