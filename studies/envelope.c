@@ -138,7 +138,8 @@ gs_status study_envelope_write(const study_envelope *e, const char *dir, gs_erro
   FILE *f = study_open_out(dir, "envelope.csv", path, sizeof path, &fa, err);
   if (!f) return GS_EIO;
   fputs("radial_load_N,speed_rpm,rigid_level_dB,ges_level_dB,difference_dB,"
-        "rigid_housing_level_dB,ges_housing_level_dB,rigid_steady,ges_steady,reason\n", f);
+        "rigid_housing_level_dB,ges_housing_level_dB,rigid_steady,ges_steady,reason,"
+        "travel_stop_contact\n", f);
   for (int il = 0; il < e->nl; il++)
     for (int is = 0; is < e->ns; is++) {
       int k = il * e->ns + is;
@@ -157,7 +158,8 @@ gs_status study_envelope_write(const study_envelope *e, const char *dir, gs_erro
       snprintf(both, sizeof both, "%s%s%s%s%s", a[0] ? "rigid: " : "", a, a[0] && b[0] ? "; " : "",
                b[0] ? "ges: " : "", b);
       study_csv_text(f, both);
-      fputc('\n', f);
+      /* the GES run rests on its travel stop (simulate's warning), 0 or 1 */
+      fprintf(f, ",%d\n", g->done && g->status == GS_OK && g->r.travel_stop_contact);
     }
   return study_close_out(fa, err);
 }

@@ -60,6 +60,7 @@ gs_status forms_spread_run(const gs_params *p, const study_setup *s, forms_sprea
     f->cage_slip = f->steady ? q->r.cage_slip : (double)NAN;
     f->f_vc = f->steady ? q->r.f_vc : (double)NAN;
     f->beam_stress_max = f->steady ? q->r.beam_stress_max : (double)NAN;
+    f->travel_stop_contact = q->status == GS_OK && q->r.travel_stop_contact;
     f->over_allowable = f->steady && out->allowable_stress > 0.0 &&
                         f->beam_stress_max > out->allowable_stress;
     out->over_allowable += f->over_allowable;
@@ -128,6 +129,7 @@ json_t *forms_spread_json(const forms_spread *f)
     json_object_set_new(o, "f_vc_Hz", num(r->f_vc));
     json_object_set_new(o, "beam_stress_max_MPa", num(r->beam_stress_max * 1e-6));
     json_object_set_new(o, "over_allowable_stress", json_boolean(r->over_allowable));
+    json_object_set_new(o, "travel_stop_contact", json_boolean(r->travel_stop_contact));
     if (!r->steady) json_object_set_new(o, "reason", json_string(r->reason));
     json_array_append_new(rows, o);
   }

@@ -33,6 +33,8 @@ typedef struct forms_row {
   double cage_slip;       /* fraction                                      */
   double f_vc;            /* Hz                                            */
   double beam_stress_max; /* Pa                                            */
+  int travel_stop_contact;/* 1: the design rests on its travel stop under
+                             this form (sim_result.travel_stop_contact)    */
   char reason[160];       /* why not steady, "" if steady                  */
 } forms_row;
 

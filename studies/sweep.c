@@ -447,7 +447,8 @@ gs_status study_sweep_write(const study_sweep *sw, const char *dir, gs_error *er
   for (int a = 0; a < sw->naxes; a++) fprintf(f, ",%s", sw->axis[a].key);
   fputs(",support,valid,steady,served,level_dB,housing_level_dB,a_rms_m_s2,cage_slip,f_vc_Hz", f);
   for (int k = 0; k < SIM_PEAKS; k++) fprintf(f, ",peak%d_m_s2", k + 1);
-  fputs(",difference_dB,verdict,feasible,min_margin_percent,min_margin_constraint,reason\n", f);
+  fputs(",difference_dB,verdict,feasible,min_margin_percent,min_margin_constraint,reason,"
+        "travel_stop_contact\n", f);
   json_t *rows = json_array();
   for (int i = 0; i < sw->nrows; i++) {
     const study_row *row = &sw->row[i];
@@ -485,7 +486,9 @@ gs_status study_sweep_write(const study_sweep *sw, const char *dir, gs_error *er
       fputs(",,,", f);
     }
     study_csv_text(f, row->reason);
-    fputc('\n', f);
+    /* the design rests on its travel stop (simulate's warning), 0 or 1 */
+    const int stop = row->valid && row->status == GS_OK && row->r.travel_stop_contact;
+    fprintf(f, ",%d\n", stop);
     json_object_set_new(jr, "support", json_string(study_support_name(row->support)));
     json_object_set_new(jr, "valid", json_boolean(row->valid));
     json_object_set_new(jr, "steady", json_boolean(ok));
@@ -506,6 +509,7 @@ gs_status study_sweep_write(const study_sweep *sw, const char *dir, gs_error *er
       json_object_set_new(jr, "min_margin_constraint", json_string(row->min_margin_con));
     }
     json_object_set_new(jr, "reason", json_string(row->reason));
+    json_object_set_new(jr, "travel_stop_contact", json_boolean(stop));
     json_array_append_new(rows, jr);
   }
   gs_status st = study_close_out(fa, err);

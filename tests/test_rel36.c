@@ -14,6 +14,8 @@
 #include "io/config.h"
 #include "io/sim_hash.h"
 #include "optim/store.h"
+#include "solve/rotor_chain.h"
+#include "studies/forms.h"
 
 #include <criterion/criterion.h>
 #include <jansson.h>
@@ -709,9 +711,9 @@ Test(rel36, interrupted_optimise_report_says_so, .timeout = 90)
   r36_free(&r);
   h = helpers_slurp(html, NULL);
   cr_assert_not_null(h);
-  const char *at = strstr(h, words), *verdict = strstr(h, "Over the envelope (");
+  const char *at = strstr(h, words), *over = strstr(h, "Over the envelope (");
   cr_expect_not_null(at, "the interrupted run's report does not say so");
-  cr_expect(at && verdict && at < verdict, "not before the verdict");
+  cr_expect(at && over && at < over, "not before the verdict");
   free(h);
   r36_rmrf(dir);
 }
@@ -891,4 +893,128 @@ Test(rel36, static_and_stiffness_exit_codes, .timeout = 60)
     r36_free(&r);
   }
   r36_rmrf(dir);
+}
+
+/* Item 14: rotor supports closer than 1e-6 of the rotor's length scale are
+ * refused (naming both keys); just above it, the 4-DOF rotor has at most
+ * two forward and two backward critical speeds at every envelope point. */
+Test(rel36, rotor_positions_tolerance_and_critical_count)
+{
+  gs_params p;
+  gs_error e;
+  const char *close[] = {"rotor.other_position_m=0.3000000001"};
+  cr_expect_eq(cfg_load("configs/rotor.yaml", close, 1, &p, &e), GS_EINPUT);
+  cr_expect_not_null(strstr(e.msg, "rotor.other_position_m"), "%s", e.msg);
+  cr_expect_not_null(strstr(e.msg, "distinct"), "%s", e.msg);
+  const char *near[] = {"rotor.other_position_m=0.299999"};
+  cr_assert_eq(cfg_load("configs/rotor.yaml", near, 1, &p, &e), GS_OK, "%s", e.msg);
+  json_t *j = NULL;
+  cr_assert_eq(rotor_chain_json(&p, 1, &j, &e), GS_OK, "%s", e.msg);
+  const json_t *env = json_object_get(j, "envelope");
+  cr_assert(json_array_size(env) > 0);
+  for (size_t i = 0; i < json_array_size(env); i++) {
+    const json_t *pt = json_array_get(env, i);
+    cr_expect_leq(json_array_size(json_object_get(pt, "critical_speeds_rpm")), 2);
+    cr_expect_leq(json_array_size(json_object_get(pt, "backward_critical_speeds_rpm")), 2);
+  }
+  json_decref(j);
+}
+
+#define STOP_DESIGN "--set", "ges.groove_gap_mm=0.05", "--set", "ges.beam_thickness_mm=0.1", \
+                    "--set", "ges.arc_count=16"
+
+/* The last CSV field of line LINE (1-based) of FILE's text, as an int. */
+static int r36_last_field(const char *text, int line)
+{
+  const char *s = text;
+  for (int i = 1; i < line && s; i++) {
+    s = strchr(s, '\n');
+    if (s) s++;
+  }
+  cr_assert_not_null(s);
+  const char *end = strchr(s, '\n');
+  const char *comma = s;
+  for (const char *c = s; c < end; c++)
+    if (*c == ',') comma = c;
+  return atoi(comma + 1);
+}
+
+/* Item 12: the travel-stop contact simulate warns about is reported by
+ * sweep (a column and the JSON, also when served) and envelope (a column);
+ * forms: rel36 travel_stop_contact_per_form. */
+Test(rel36, travel_stop_contact_in_sweep_and_envelope, .timeout = 180)
+{
+  char *dir = r36_tmpdir();
+  char sweep[512], env[512], path[700];
+  snprintf(sweep, sizeof sweep, "%s/sweep", dir);
+  snprintf(env, sizeof env, "%s/env", dir);
+  r36_run r;
+  for (int k = 0; k < 2; k++) { /* simulated, then served */
+    r36_exec(&r, dir, ARGS("sweep", "configs/default.yaml", "--vary", "operating.radial_load_N=4000",
+                           "--support", "ges", STOP_DESIGN, SIM_CUT, "--out", sweep, "--quiet"), 120.0);
+    cr_assert_eq(r.status, 0, "%s", r.err);
+    r36_free(&r);
+    snprintf(path, sizeof path, "%s/sweep.csv", sweep);
+    char *csv = helpers_slurp(path, NULL);
+    cr_assert_not_null(csv);
+    cr_expect_not_null(strstr(csv, ",travel_stop_contact\n"), "%s", csv);
+    cr_expect_eq(r36_last_field(csv, 2), 1, "run %d: %s", k, csv);
+    free(csv);
+    snprintf(path, sizeof path, "%s/sweep.json", sweep);
+    json_t *j = json_load_file(path, 0, NULL);
+    cr_expect(json_is_true(json_object_get(json_array_get(json_object_get(j, "rows"), 0),
+                                           "travel_stop_contact")), "run %d: sweep.json", k);
+    json_decref(j);
+  }
+  r36_exec(&r, dir, ARGS("envelope", "configs/default.yaml", "--loads", "4000", "--speeds", "10000",
+                         STOP_DESIGN, SIM_CUT, "--out", env, "--quiet", "--jobs", "2"), 120.0);
+  cr_assert_eq(r.status, 0, "%s", r.err);
+  r36_free(&r);
+  snprintf(path, sizeof path, "%s/envelope.csv", env);
+  char *csv = helpers_slurp(path, NULL);
+  cr_assert_not_null(csv);
+  cr_expect_not_null(strstr(csv, ",travel_stop_contact\n"), "%s", csv);
+  cr_expect_eq(r36_last_field(csv, 2), 1, "%s", csv);
+  free(csv);
+  r36_rmrf(dir);
+}
+
+/* A stand-in simulator: steady everywhere, the GES resting on its travel
+ * stop under the modal forms only. */
+static gs_status r36_stop_point(void *ctx, const gs_params *p, sim_result *r, gs_error *err)
+{
+  (void)ctx;
+  (void)err;
+  memset(r, 0, sizeof *r);
+  r->status = GS_OK;
+  r->steady = 1;
+  r->level_dB = p->model.support == SUPPORT_RIGID ? 76.0 : 70.5;
+  r->a_rms = 9.81e-3 * pow(10.0, r->level_dB / 20.0);
+  r->travel_stop_contact = p->model.support == SUPPORT_GES && p->ring.flexure == RING_MODAL;
+  return GS_OK;
+}
+
+/* Item 12: forms reports the travel-stop contact per form (forms_row and
+ * forms.json). */
+Test(rel36, travel_stop_contact_per_form)
+{
+  gs_params p;
+  gs_error e;
+  cr_assert_eq(cfg_load("configs/default.yaml", NULL, 0, &p, &e), GS_OK, "%s", e.msg);
+  study_setup s;
+  memset(&s, 0, sizeof s);
+  s.point_fn = r36_stop_point;
+  s.jobs = 1;
+  forms_spread f;
+  cr_assert_eq(forms_spread_run(&p, &s, &f, &e), GS_OK, "%s", e.msg);
+  json_t *j = forms_spread_json(&f);
+  const json_t *rows = json_object_get(j, "forms");
+  cr_assert_eq(json_array_size(rows), FORMS_COUNT);
+  for (int i = 0; i < FORMS_COUNT; i++) {
+    const int want = f.row[i].flexure == RING_MODAL;
+    cr_expect_eq(f.row[i].travel_stop_contact, want, "row %d", i);
+    const json_t *t = json_object_get(json_array_get(rows, (size_t)i), "travel_stop_contact");
+    cr_expect(json_is_boolean(t) && json_is_true(t) == want, "forms.json row %d", i);
+  }
+  json_decref(j);
 }

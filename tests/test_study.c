@@ -275,8 +275,8 @@ Test(study_sweep, rows_store_and_rigid_once)
   for (char *c = head; *c; c++) commas += *c == ',';
   /* point, 2 keys, support valid steady served, 5 results, 5 peaks,
    * difference_dB verdict feasible min_margin_percent min_margin_constraint,
-   * reason */
-  cr_assert_eq(commas, 1 + 2 + 4 + 5 + 5 + 5 + 1 - 1, "columns: %d commas", commas);
+   * reason, travel_stop_contact */
+  cr_assert_eq(commas, 1 + 2 + 4 + 5 + 5 + 5 + 1 + 1 - 1, "columns: %d commas", commas);
   cr_assert(exists(dir, "sweep.json"));
   cr_assert(exists(dir, "store.sqlite"));
   study_sweep_destroy(sw);

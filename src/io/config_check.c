@@ -276,6 +276,9 @@ static void check_envelope(cfg_ctx *c, const gs_params *p)
   }
 }
 
+/* Relative distance below which two rotor supports are one (check_rotor). */
+#define ROTOR_POSITION_TOL 1e-6
+
 /* rotor (optional, rotor.mass_kg = 0: absent): a positive mass and
  * transverse inertia, two supports at distinct positions, a stiff other
  * support; and design.critical_speed_margin_pct only with a rotor. */
@@ -293,9 +296,19 @@ static void check_rotor(cfg_ctx *c, const gs_params *p)
   }
   CHK(c, r->transverse_inertia > 0.0,
       "rotor.transverse_inertia_kg_m2: expected a positive I_d, found %.6g", r->transverse_inertia);
-  CHK(c, r->ges_position != r->other_position,
-      "rotor.ges_position_m, rotor.other_position_m: expected two distinct support positions, "
-      "found both at %.6g m", r->ges_position);
+  /* two supports closer than 1e-6 of the rotor's length scale (the
+   * larger of the positions' distance from the centre of mass and the
+   * radius of gyration sqrt(I_d / m)) are one support to the 4-DOF model:
+   * its tilt mode then has no stiffness to speak of and the critical
+   * speeds it gives are rounding */
+  const double gyr = r->mass > 0.0 && r->transverse_inertia > 0.0
+                         ? sqrt(r->transverse_inertia / r->mass)
+                         : 0.0;
+  const double scale = fmax(fmax(fabs(r->ges_position), fabs(r->other_position)), gyr);
+  CHK(c, fabs(r->ges_position - r->other_position) > ROTOR_POSITION_TOL * scale,
+      "rotor.ges_position_m, rotor.other_position_m: expected two distinct support positions "
+      "(at least %.0e of the rotor's length scale %.6g m apart), found %.17g and %.17g m",
+      ROTOR_POSITION_TOL, scale, r->ges_position, r->other_position);
   CHK(c, r->other_stiffness > 0.0,
       "rotor.other_stiffness_N_per_m: expected a positive stiffness, found %.6g",
       r->other_stiffness);
