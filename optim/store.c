@@ -443,6 +443,31 @@ static gs_status open_checked(opt_store *s, const char *path, int must_exist,
   return prepare_statements(s, err);
 }
 
+char *store_last_config(const char *path)
+{
+  sqlite3 *db = NULL;
+  char *out = NULL;
+  if (sqlite3_open_v2(path, &db, SQLITE_OPEN_READONLY, NULL) == SQLITE_OK) {
+    sqlite3_busy_timeout(db, STORE_BUSY_MS);
+    sqlite3_stmt *st = NULL;
+    if (sqlite3_prepare_v2(db,
+                           "SELECT config_json FROM runs WHERE config_json IS NOT NULL "
+                           "ORDER BY id DESC LIMIT 1",
+                           -1, &st, NULL) == SQLITE_OK &&
+        sqlite3_step(st) == SQLITE_ROW) {
+      const char *t = (const char *)sqlite3_column_text(st, 0);
+      if (t) {
+        size_t n = strlen(t);
+        out = gs_malloc(n + 1);
+        if (out) memcpy(out, t, n + 1);
+      }
+    }
+    sqlite3_finalize(st);
+  }
+  sqlite3_close(db);
+  return out;
+}
+
 int store_started_afresh(const opt_store *s)
 {
   return s ? s->afresh : 0;

@@ -83,6 +83,12 @@ gs_status store_open(const char *path, int must_exist, unsigned long long model_
  * fresh open and by a resume alike, and store_started_afresh says so. */
 int store_started_afresh(const opt_store *s);
 
+/* The config_json of the last run recorded in the store file at path
+ * (read only, nothing written; for a resume to say what changed before it
+ * opens the store), in gs_malloc memory the caller gs_frees; NULL when
+ * the file, the table or the field is not there or cannot be read. */
+char *store_last_config(const char *path);
+
 /* NULL is a no-op. */
 void store_destroy(opt_store *s);
 

@@ -1018,3 +1018,40 @@ Test(rel36, travel_stop_contact_per_form)
   }
   json_decref(j);
 }
+
+/* Item 17: --resume with changed design.* settings says which differ and
+ * what that does before running; a change that makes the stored
+ * evaluations wrong (a constraint's safety factor) is refused, exit 2,
+ * the store unchanged. */
+Test(rel36, resume_says_what_design_changes_do, .timeout = 120)
+{
+  char *dir = r36_tmpdir();
+  char cut[512], out[512], store[600];
+  snprintf(cut, sizeof cut, "%s/cut.yaml", dir);
+  snprintf(out, sizeof out, "%s/opt", dir);
+  snprintf(store, sizeof store, "%s/store.sqlite", out);
+  r36_put(cut, R36_CUT, sizeof R36_CUT - 1);
+  setenv("GESOPT_TEST_OBJECTIVE", "1", 1);
+  r36_run r;
+  r36_exec(&r, dir, ARGS("optimise", cut, "--out", out, "--quiet"), 60.0);
+  cr_assert_eq(r.status, 0, "%s", r.err);
+  r36_free(&r);
+  r36_exec(&r, dir, ARGS("optimise", cut, "--out", out, "--quiet", "--resume", "--set", "design.screen_designs=6"), 60.0);
+  cr_expect_eq(r.status, 0, "%s", r.err);
+  cr_expect_not_null(strstr(r.err, "design.screen_designs 4 -> 6: 2 more screening designs"), "%s", r.err);
+  r36_free(&r);
+  size_t n0;
+  char *before = helpers_slurp(store, &n0);
+  r36_exec(&r, dir, ARGS("optimise", cut, "--out", out, "--quiet", "--resume", "--set",
+                         "design.screen_designs=6", "--set", "design.safety_factor=2"), 60.0);
+  cr_expect_eq(r.status, 2, "exit %d: %s", r.status, r.err);
+  cr_expect_not_null(strstr(r.err, "design.safety_factor 1.5 -> 2.0"), "%s", r.err);
+  r36_free(&r);
+  size_t n1;
+  char *after = helpers_slurp(store, &n1);
+  cr_expect(n0 == n1 && memcmp(before, after, n0) == 0, "the refused resume changed the store");
+  free(before);
+  free(after);
+  unsetenv("GESOPT_TEST_OBJECTIVE");
+  r36_rmrf(dir);
+}

@@ -537,6 +537,84 @@ static int optimise_parse(int argc, char **argv, int rank, optimise_req *q)
   return CLI_GO;
 }
 
+/* What a change of design.KEY between the stored run and this resume does:
+ * NULL when it makes the stored evaluations wrong (the objective, the
+ * constraints, the penalty: their stored values were computed with the old
+ * setting), else the words (into buf) of what the resume does. */
+static const char *design_change_effect(const char *key, const json_t *was, const json_t *now,
+                                        char *buf, size_t len)
+{
+  static const char *const invalid[] = {
+    "objective",    "kappa",         "relative_to_rigid", "safety_factor",
+    "dynamic_factor", "deflection_margin", "k_min_N_per_m", "k_max_N_per_m",
+    "min_wall_mm",  "min_gap_mm",    "min_thickness_mm",  "failure_penalty_dB",
+    "critical_speed_margin_pct", "level_scatter_dB"};
+  for (size_t i = 0; i < sizeof invalid / sizeof invalid[0]; i++)
+    if (strcmp(key, invalid[i]) == 0) return NULL;
+  static const struct {
+    const char *key, *what;
+  } counts[] = {{"screen_designs", "screening designs"},
+                {"search_designs", "GP search designs"},
+                {"confirm_count", "confirmed candidates"},
+                {"max_evaluations", "evaluations allowed"},
+                {"robust_samples", "robustness samples"}};
+  for (size_t i = 0; i < sizeof counts / sizeof counts[0]; i++)
+    if (strcmp(key, counts[i].key) == 0 && json_is_integer(was) && json_is_integer(now)) {
+      long long d = (long long)(json_integer_value(now) - json_integer_value(was));
+      snprintf(buf, len, "%lld %s %s%s", d < 0 ? -d : d, d < 0 ? "fewer" : "more", counts[i].what,
+               d < 0 ? " (the stored ones beyond them are not used)" : "");
+      return buf;
+    }
+  snprintf(buf, len, "the search may take another path from here; stored evaluations are served "
+                     "where it meets them");
+  return buf;
+}
+
+/* --resume: the design.* settings that differ from the stored run's (its
+ * last config_json), each with what it does, said before anything runs; a
+ * change that makes the stored evaluations wrong is refused (2).  The
+ * model keys are the store's own check (another model: refused).  0, or
+ * the exit status after printing. */
+static int optimise_resume_changes(const char *path, const char *now_json)
+{
+  char *was_text = store_last_config(path);
+  if (!was_text || !now_json) {
+    gs_free(was_text);
+    return 0;
+  }
+  json_t *was = json_loads(was_text, 0, NULL), *now = json_loads(now_json, 0, NULL);
+  gs_free(was_text);
+  const json_t *dw = json_object_get(was, "design"), *dn = json_object_get(now, "design");
+  int rc = 0;
+  const char *key;
+  const json_t *v;
+  json_object_foreach((json_t *)dn, key, v) {
+    const json_t *old = json_object_get(dw, key);
+    if (!old || json_equal(old, v)) continue;
+    char a[64], b[64], buf[200];
+    char *ta = json_dumps(old, JSON_ENCODE_ANY | JSON_COMPACT | JSON_REAL_PRECISION(10));
+    char *tb = json_dumps(v, JSON_ENCODE_ANY | JSON_COMPACT | JSON_REAL_PRECISION(10));
+    snprintf(a, sizeof a, "%s", ta ? ta : "?");
+    snprintf(b, sizeof b, "%s", tb ? tb : "?");
+    free(ta); /* jansson's */
+    free(tb);
+    const char *effect = design_change_effect(key, old, v, buf, sizeof buf);
+    if (effect) {
+      fprintf(stderr, "gesopt optimise: --resume: design.%s %s -> %s: %s\n", key, a, b, effect);
+    } else {
+      fprintf(stderr,
+              "gesopt optimise: --resume: design.%s %s -> %s: the stored evaluations were "
+              "made with %s (their objective and constraints); resume with design.%s: %s, or "
+              "start a new run with another --out\n",
+              key, a, b, a, key, a);
+      rc = 2;
+    }
+  }
+  json_decref(was);
+  json_decref(now);
+  return rc;
+}
+
 /* The run folder made ready: o->dir, its lock, DIR/store.sqlite, DIR/log.txt
  * with the run's first line and the provenance (log and provenance.json).
  * 0 or the exit status after printing. */
@@ -562,6 +640,9 @@ static int optimise_open(const optimise_req *q, int argc, char **argv, int size,
   o->cjs = cj ? json_dumps(cj, JSON_COMPACT | JSON_SORT_KEYS) : NULL;
   json_decref(cj);
   snprintf(path, sizeof path, "%s/store.sqlite", o->dir);
+  /* what a resume changes in design.*, said (or refused) before the store
+   * records this run */
+  if (q->resume && (rc = optimise_resume_changes(path, o->cjs)) != 0) return rc;
   if (store_open(path, q->resume, o->hash, o->cjs, STORE_BUSY_MS, &o->store, &o->err) != GS_OK)
     return cli_report("optimise", &o->err);
   if (store_started_afresh(o->store))
