@@ -1055,3 +1055,70 @@ Test(rel36, resume_says_what_design_changes_do, .timeout = 120)
   unsetenv("GESOPT_TEST_OBJECTIVE");
   r36_rmrf(dir);
 }
+
+/* Every line of TEXT that starts with "gesopt config: " starts so with
+ * PREFIX after it (1), else 0; *lines counts them. */
+static int r36_all_lines_start(const char *text, const char *prefix, int *lines)
+{
+  *lines = 0;
+  const char *tag = "gesopt config: ";
+  for (const char *s = text; *s;) {
+    const char *nl = strchr(s, '\n');
+    if (strncmp(s, tag, strlen(tag)) == 0) {
+      (*lines)++;
+      if (strncmp(s + strlen(tag), prefix, strlen(prefix)) != 0) return 0;
+    }
+    if (!nl) break;
+    s = nl + 1;
+  }
+  return 1;
+}
+
+/* Item 13: config errors are put where the value came from: a range error
+ * and a consistency error of a --set value on --set KEY=VALUE, of a file
+ * value on FILE:LINE:COL; a section added by --set alone (rotor.mass_kg)
+ * gives one line naming the keys it needs, no error of keys never
+ * written. */
+Test(rel36, config_errors_name_their_origin, .timeout = 60)
+{
+  char *dir = r36_tmpdir();
+  char small[512], thick[512];
+  snprintf(small, sizeof small, "%s/small.yaml", dir);
+  snprintf(thick, sizeof thick, "%s/thick.yaml", dir);
+  const char *small_text = "ges:\n  beam_thickness_mm: 0.0004\n";
+  const char *thick_text = "ges:\n  arc_count: 24\n  beam_thickness_mm: 20\n";
+  r36_put(small, small_text, strlen(small_text));
+  r36_put(thick, thick_text, strlen(thick_text));
+  char small_at[600], thick_at[600];
+  snprintf(small_at, sizeof small_at, "%s:2:22: ges.beam_thickness_mm = 0.0004", small);
+  snprintf(thick_at, sizeof thick_at, "%s:3:22: ", thick);
+  struct {
+    const char *what, *prefix;
+    const char *const *args;
+  } cases[] = {
+    {"range, --set", "--set ges.beam_thickness_mm=0.0004: ges.beam_thickness_mm = 0.0004",
+     ARGS("config", "configs/default.yaml", "--set", "ges.beam_thickness_mm=0.0004")},
+    {"range, file", small_at, ARGS("config", small)},
+    {"consistency, --set", "--set ges.beam_thickness_mm=20: ",
+     ARGS("config", "configs/default.yaml", "--set", "ges.beam_thickness_mm=20")},
+    {"consistency, file", thick_at, ARGS("config", thick)},
+    {"rotor by --set", "--set rotor.mass_kg=3: the rotor section it adds needs",
+     ARGS("config", "configs/default.yaml", "--set", "rotor.mass_kg=3")},
+  };
+  for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+    r36_run r;
+    r36_exec(&r, dir, cases[i].args, 30.0);
+    cr_expect_eq(r.status, 2, "%s: exit %d: %s", cases[i].what, r.status, r.err);
+    int lines = 0;
+    cr_expect(r36_all_lines_start(r.err, cases[i].prefix, &lines), "%s: expected '%s':\n%s",
+              cases[i].what, cases[i].prefix, r.err);
+    cr_expect_gt(lines, 0, "%s: %s", cases[i].what, r.err);
+    if (i == 4) {
+      cr_expect_eq(lines, 1, "%s: %s", cases[i].what, r.err);
+      cr_expect_not_null(strstr(r.err, "rotor.transverse_inertia_kg_m2"), "%s", r.err);
+      cr_expect_null(strstr(r.err, "expected a positive I_d"), "%s", r.err);
+    }
+    r36_free(&r);
+  }
+  r36_rmrf(dir);
+}

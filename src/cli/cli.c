@@ -103,6 +103,140 @@ int cli_add_set(const char *cmd, cli_common *c, const char *assignment)
   return 0;
 }
 
+/* The --set of c that writes KEY ("KEY=..."), or NULL. */
+static const char *set_of(const cli_common *c, const char *key, size_t kl)
+{
+  for (int i = c->nsets - 1; i >= 0; i--)
+    if (strncmp(c->sets[i], key, kl) == 0 && c->sets[i][kl] == '=') return c->sets[i];
+  return NULL;
+}
+
+/* The keys a config message starts with ("k1, k2: ..." or "k = v: ..."):
+ * their offsets and lengths into off / len (at most max); the count. */
+static int message_keys(const char *body, size_t *off, size_t *len, int max)
+{
+  int n = 0;
+  const char *s = body;
+  while (n < max) {
+    size_t l = strspn(s, "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_.");
+    if (l == 0 || !memchr(s, '.', l)) break;
+    off[n] = (size_t)(s - body);
+    len[n++] = l;
+    s += l;
+    if (strncmp(s, ", ", 2) == 0) s += 2;
+    else break;
+  }
+  return n;
+}
+
+/* Config errors as every message should read (README, "Commands"): each
+ * line put where its value came from.  A line that names keys
+ * ("FILE: k1, k2: why" of the consistency checks, "k = v: why" of the
+ * range checks) is blamed on the first of them written by --set ("--set
+ * KEY=VALUE: why") or else in the file (FILE:LINE:COL of its value).  Of a
+ * section that the file does not write and --set adds (--set
+ * rotor.mass_kg=3 alone), the keys never written are not errors of
+ * theirs: one line says the section needs them.  Other lines as they
+ * are.  The exit status of e. */
+static int report_config(const char *cmd, const cli_common *c, const gs_error *e)
+{
+  gs_error out;
+  gs_error_clear(&out);
+  char missing[4][512]; /* per added section: its keys never written */
+  char msec[4][32];
+  const char *mset[4];
+  int nmiss = 0;
+  const size_t fl = c->file ? strlen(c->file) : 0;
+  for (const char *s = e->msg; *s;) {
+    const char *nl = strchr(s, '\n');
+    int n = nl ? (int)(nl - s) : (int)strlen(s);
+    char line[1400];
+    snprintf(line, sizeof line, "%.*s", n, s);
+    s += n + (nl ? 1 : 0);
+    const char *body = line;
+    int from_file = 0;
+    if (fl && strncmp(line, c->file, fl) == 0 && strncmp(line + fl, ": ", 2) == 0) {
+      body = line + fl + 2;
+      from_file = 1;
+    } else if (strncmp(line, "--set ", 6) == 0 || (fl && strncmp(line, c->file, fl) == 0)) {
+      gs_error_add(&out, e->code, "%s", line); /* located already */
+      continue;
+    }
+    size_t off[8], len[8];
+    int nk = message_keys(body, off, len, 8);
+    const char *where = NULL;
+    char mark[700] = "";
+    int written = 0;
+    /* a key of --set first (the value the user just changed), then the
+     * first the file writes */
+    for (int i = 0; i < nk && !where; i++) where = set_of(c, body + off[i], len[i]);
+    for (int i = 0; i < nk && !where && !mark[0]; i++) {
+      char key[128];
+      snprintf(key, sizeof key, "%.*s", (int)len[i], body + off[i]);
+      unsigned long ln, cn;
+      if (c->file && cfg_key_mark(c->file, key, &ln, &cn))
+        snprintf(mark, sizeof mark, "%s:%lu:%lu", c->file, ln, cn);
+    }
+    written = where || mark[0];
+    if (where) {
+      gs_error_add(&out, e->code, "--set %s: %s", where, body);
+      continue;
+    }
+    if (mark[0]) {
+      gs_error_add(&out, e->code, "%s: %s", mark, body);
+      continue;
+    }
+    /* no key of the line written: of a section --set adds, say it once */
+    const char *add = NULL;
+    char sec[32] = "";
+    if (nk > 0 && !written) {
+      const char *dot = memchr(body + off[0], '.', len[0]);
+      snprintf(sec, sizeof sec, "%.*s", (int)(dot - (body + off[0])), body + off[0]);
+      int in_file = 0;
+      for (int i = 0; i < c->nsets && !add; i++)
+        if (strncmp(c->sets[i], sec, strlen(sec)) == 0 && c->sets[i][strlen(sec)] == '.')
+          add = c->sets[i];
+      /* the file writes the section (any of its keys): not an added one */
+      if (add && c->file) {
+        FILE *f = fopen(c->file, "rb");
+        char buf[512];
+        size_t sl = strlen(sec);
+        while (f && !in_file && fgets(buf, sizeof buf, f))
+          if (strncmp(buf, sec, sl) == 0 && buf[sl] == ':') in_file = 1;
+        if (f) fclose(f);
+      }
+      if (in_file) add = NULL;
+    }
+    if (add) {
+      int m = 0;
+      while (m < nmiss && strcmp(msec[m], sec) != 0) m++;
+      if (m == nmiss && nmiss < 4) {
+        snprintf(msec[m], sizeof msec[m], "%s", sec);
+        missing[m][0] = '\0';
+        mset[m] = add;
+        nmiss++;
+      }
+      for (int i = 0; m < nmiss && i < nk; i++) {
+        char key[128];
+        snprintf(key, sizeof key, "%.*s", (int)len[i], body + off[i]);
+        if (!strstr(missing[m], key)) {
+          size_t ml = strlen(missing[m]);
+          snprintf(missing[m] + ml, sizeof missing[m] - ml, "%s%s", ml ? ", " : "", key);
+        }
+      }
+      continue;
+    }
+    gs_error_add(&out, e->code, "%s", from_file ? line : body);
+  }
+  for (int m = 0; m < nmiss; m++)
+    gs_error_add(&out, e->code,
+                 "--set %s: the %s section it adds needs %s as well (not given; set them with "
+                 "--set or in the file)",
+                 mset[m], msec[m], missing[m]);
+  out.code = e->code;
+  return cli_report(cmd, &out);
+}
+
 int cli_load(const char *cmd, const cli_common *c, gs_params *p)
 {
   gs_error err;
@@ -111,10 +245,18 @@ int cli_load(const char *cmd, const cli_common *c, gs_params *p)
     /* a unit slip is usually what broke the consistency checks: say it first */
     gs_error slip;
     gs_error_clear(&slip);
-    if (err.code == GS_EINPUT && cfg_check_plausible(p, &slip) != GS_OK) cli_report(cmd, &slip);
-    return cli_report(cmd, &err);
+    if (err.code == GS_EINPUT && cfg_check_plausible(p, &slip) != GS_OK) {
+      /* one list: the added section's unwritten keys said once */
+      size_t a = strlen(slip.msg), b = strlen(err.msg);
+      if (a + 1 + b < sizeof slip.msg) {
+        slip.msg[a] = '\n';
+        memcpy(slip.msg + a + 1, err.msg, b + 1);
+        memcpy(err.msg, slip.msg, sizeof err.msg);
+      }
+    }
+    return report_config(cmd, c, &err);
   }
-  if (cfg_check_plausible(p, &err) != GS_OK) return cli_report(cmd, &err);
+  if (cfg_check_plausible(p, &err) != GS_OK) return report_config(cmd, c, &err);
   /* the design section as the optimiser would refuse it (algorithms,
    * bounds, budgets), before any command creates anything on disk */
   if (stage_check_params(p, &err) != GS_OK) return cli_report(cmd, &err);

@@ -41,6 +41,13 @@ gs_status cfg_load_buffer(const char *name, const char *buf, size_t len,
 /* Apply one `dotted.key=value` override (value in the key's own unit).
  * `origin` names where it came from in messages (e.g. "--set").  Does not
  * run the consistency check. */
+/* Where config file PATH writes KEY ("section.key"): the 1-based line and
+ * column of its value into *line / *col, 1; 0 when the file does not write
+ * it (the value is the default or came from --set) or cannot be read.
+ * For messages that name keys (cfg_check_plausible's, the consistency
+ * checks'): the command line puts each at its file:line:col. */
+int cfg_key_mark(const char *path, const char *key, unsigned long *line, unsigned long *col);
+
 gs_status cfg_set(gs_params *p, const char *assignment, const char *origin,
                   gs_error *err);
 

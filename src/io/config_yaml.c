@@ -882,3 +882,53 @@ cleanup:
   gs_free(buf);
   return st;
 }
+
+/* The plain scalar of node n, or NULL. */
+static const char *scalar_of(const yaml_node_t *n)
+{
+  return n && n->type == YAML_SCALAR_NODE ? (const char *)n->data.scalar.value : NULL;
+}
+
+int cfg_key_mark(const char *path, const char *key, unsigned long *line, unsigned long *col)
+{
+  const char *dot = key ? strchr(key, '.') : NULL;
+  if (!path || !dot || strchr(dot + 1, '.')) return 0;
+  FILE *f = fopen(path, "rb");
+  if (!f) return 0;
+  /* what the loader accepted already (cfg_load): the caps hold */
+  yaml_parser_t ps;
+  yaml_document_t doc;
+  int found = 0;
+  if (!yaml_parser_initialize(&ps)) {
+    fclose(f);
+    return 0;
+  }
+  yaml_parser_set_input_file(&ps, f);
+  if (yaml_parser_load(&ps, &doc)) {
+    yaml_node_t *root = yaml_document_get_root_node(&doc);
+    const size_t sl = (size_t)(dot - key);
+    if (root && root->type == YAML_MAPPING_NODE)
+      for (yaml_node_pair_t *a = root->data.mapping.pairs.start;
+           !found && a < root->data.mapping.pairs.top; a++) {
+        const char *sec = scalar_of(yaml_document_get_node(&doc, a->key));
+        yaml_node_t *sv = yaml_document_get_node(&doc, a->value);
+        if (!sec || strlen(sec) != sl || strncmp(sec, key, sl) != 0 || !sv ||
+            sv->type != YAML_MAPPING_NODE)
+          continue;
+        for (yaml_node_pair_t *b = sv->data.mapping.pairs.start; b < sv->data.mapping.pairs.top; b++) {
+          const char *k = scalar_of(yaml_document_get_node(&doc, b->key));
+          yaml_node_t *vn = yaml_document_get_node(&doc, b->value);
+          if (k && vn && strcmp(k, dot + 1) == 0) {
+            *line = (unsigned long)vn->start_mark.line + 1;
+            *col = (unsigned long)vn->start_mark.column + 1;
+            found = 1;
+            break;
+          }
+        }
+      }
+    yaml_document_delete(&doc);
+  }
+  yaml_parser_delete(&ps);
+  fclose(f);
+  return found;
+}
