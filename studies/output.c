@@ -92,11 +92,28 @@ const char *study_support_name(int s)
 }
 
 /* The reason text of an answered request ("" when steady). */
+/* PREFIX and TEXT into out (size bytes): whole when they fit, else cut
+ * after the last whole word that fits, with " ..." (never mid-word). */
+static void words_into(char *out, size_t size, const char *prefix, const char *text)
+{
+  if (size == 0) return;
+  int n = snprintf(out, size, "%s%s", prefix, text);
+  if (n < 0 || (size_t)n < size) return;
+  const size_t keep = strlen(prefix);
+  if (size < keep + 8) return; /* no room for a word: as snprintf left it */
+  size_t cut = size - 5;       /* room for " ..." and the NUL */
+  while (cut > keep && out[cut] != ' ') cut--;
+  if (cut == keep) cut = size - 5; /* one word longer than the room */
+  while (cut > keep && out[cut - 1] == ' ') cut--;
+  memcpy(out + cut, " ...", 5);
+}
+
 void study_req_reason(const study_req *q, char *out, size_t size)
 {
   if (!q->done) snprintf(out, size, "not evaluated (interrupted)");
-  else if (q->status != GS_OK) snprintf(out, size, "failed: %.200s", q->msg[0] ? q->msg : gs_status_name(q->status));
-  else if (!q->r.steady) snprintf(out, size, "not steady: %.200s", q->r.reason);
+  else if (q->status != GS_OK)
+    words_into(out, size, "failed: ", q->msg[0] ? q->msg : gs_status_name(q->status));
+  else if (!q->r.steady) words_into(out, size, "not steady: ", q->r.reason);
   else out[0] = '\0';
 }
 

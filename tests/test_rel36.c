@@ -16,6 +16,7 @@
 #include "optim/store.h"
 #include "solve/rotor_chain.h"
 #include "studies/forms.h"
+#include "studies/study_impl.h"
 
 #include <criterion/criterion.h>
 #include <jansson.h>
@@ -1121,4 +1122,61 @@ Test(rel36, config_errors_name_their_origin, .timeout = 60)
     r36_free(&r);
   }
   r36_rmrf(dir);
+}
+
+/* Item 19 (minor): an unknown section is named in UTF-8 ('gés', not
+ * 'g??s'); an empty rotor: section is refused like rotor: {mass_kg: 0};
+ * robust --seed takes design.seed's range; a long reason is cut after a
+ * whole word. */
+Test(rel36, minor_items, .timeout = 60)
+{
+  gs_params p;
+  gs_error e;
+  const char *utf = "g\xc3\xa9s:\n  arc_count: 20\n";
+  cr_expect_eq(cfg_load_buffer("u.yaml", utf, strlen(utf), NULL, 0, &p, &e), GS_EINPUT);
+  cr_expect_not_null(strstr(e.msg, "'g\xc3\xa9s'"), "%s", e.msg);
+  const char *empty = "rotor:\n", *zero = "rotor: {mass_kg: 0}\n";
+  cr_expect_eq(cfg_load_buffer("e.yaml", empty, strlen(empty), NULL, 0, &p, &e), GS_EINPUT);
+  cr_expect_not_null(strstr(e.msg, "rotor.mass_kg"), "%s", e.msg);
+  cr_expect_eq(cfg_load_buffer("z.yaml", zero, strlen(zero), NULL, 0, &p, &e), GS_EINPUT);
+  cr_expect_not_null(strstr(e.msg, "rotor.mass_kg"), "%s", e.msg);
+  const char *none = "ges:\n  arc_count: 24\n";
+  cr_expect_eq(cfg_load_buffer("n.yaml", none, strlen(none), NULL, 0, &p, &e), GS_OK, "no rotor: %s",
+               e.msg);
+
+  char *dir = r36_tmpdir();
+  char out[512];
+  snprintf(out, sizeof out, "%s/rob", dir);
+  setenv("GESOPT_TEST_OBJECTIVE", "1", 1);
+  r36_run r;
+  r36_exec(&r, dir, ARGS("robust", "configs/quick.yaml", "--samples", "2", "--method", "none", "--seed", "4294967295", "--out", out, "--quiet"), 60.0);
+  cr_expect_eq(r.status, 0, "--seed 4294967295 (design.seed's largest): %s", r.err);
+  r36_free(&r);
+  r36_exec(&r, dir, ARGS("robust", "configs/quick.yaml", "--samples", "2", "--seed", "4294967296", "--out", out, "--quiet"), 60.0);
+  cr_expect_eq(r.status, 2, "--seed 4294967296: %s", r.err);
+  cr_expect_not_null(strstr(r.err, "4294967295"), "%s", r.err);
+  r36_free(&r);
+  unsetenv("GESOPT_TEST_OBJECTIVE");
+  r36_rmrf(dir);
+
+  study_req q;
+  memset(&q, 0, sizeof q);
+  q.done = 1;
+  q.status = GS_OK;
+  snprintf(q.r.reason, sizeof q.r.reason, "%s",
+           "not steady after 10 cage revolutions: mean cage speed differs by 5.81% between the "
+           "last two blocks of 3 windows (allowed 3.17%: tolerance 1% or the scatter; cap 12 "
+           "revolutions incl. 2 measured)");
+  char small[64];
+  study_req_reason(&q, small, sizeof small);
+  size_t n = strlen(small);
+  cr_expect(n > 12 && n < sizeof small, "%s", small);
+  cr_expect(n > 4 && strcmp(small + n - 4, " ...") == 0, "not marked as cut: '%s'", small);
+  /* the text before " ..." ends where a word of the reason ends */
+  char head[64];
+  snprintf(head, sizeof head, "%.*s", (int)(n - 4 - strlen("not steady: ")),
+           small + strlen("not steady: "));
+  size_t h = strlen(head);
+  cr_expect(strncmp(q.r.reason, head, h) == 0 && (q.r.reason[h] == ' ' || q.r.reason[h] == '\0'),
+            "cut mid-word: '%s'", small);
 }

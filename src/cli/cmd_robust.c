@@ -105,7 +105,8 @@ static int robust_parse(int argc, char **argv, robust_req *q)
       if (cli_parse_count("robust", NULL, "--samples", optarg, 1, 4096, &q->samples)) return 2;
       break;
     case 'r':
-      if (cli_parse_count("robust", NULL, "--seed", optarg, 0, 2147483647L, &q->seed)) return 2;
+      /* the range of design.seed, which it stands for */
+      if (cli_parse_count("robust", NULL, "--seed", optarg, 0, 4294967295L, &q->seed)) return 2;
       break;
     case 'd':
       if (strcmp(optarg, "normal") == 0) q->dist = STUDY_NORMAL;

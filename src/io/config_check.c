@@ -286,9 +286,13 @@ static void check_rotor(cfg_ctx *c, const gs_params *p)
 {
   const rotor_params *r = &p->rotor;
   if (r->mass == 0.0) {
-    CHK(c, r->transverse_inertia == 0.0 && r->polar_inertia == 0.0 && r->ges_position == 0.0 &&
-               r->other_position == 0.0 && r->other_stiffness == 0.0 && r->other_damping == 0.0,
-        "rotor.mass_kg: expected a positive mass when the rotor section is given, found 0");
+    /* a section given without a rotor (empty, or mass_kg: 0) is a slip,
+     * not "no rotor": refused alike */
+    CHK(c, !c->rotor_given && r->transverse_inertia == 0.0 && r->polar_inertia == 0.0 &&
+               r->ges_position == 0.0 && r->other_position == 0.0 && r->other_stiffness == 0.0 &&
+               r->other_damping == 0.0,
+        "rotor.mass_kg: expected a positive mass when the rotor section is given, found 0 "
+        "(remove the section for no rotor)");
     CHK(c, p->design.critical_speed_margin == 0.0,
         "design.critical_speed_margin_pct: needs a rotor (rotor.mass_kg > 0), found %.6g %% "
         "without one", p->design.critical_speed_margin * 100.0);

@@ -70,6 +70,8 @@ typedef struct cfg_ctx {
   char origin[600];       /* "--set key=value" when file == NULL         */
   yaml_document_t *doc;   /* document being applied                      */
   int nerr;               /* lines reported so far                       */
+  int rotor_given;        /* 1: the file or a --set gives a rotor section
+                             (empty included): it must have a rotor      */
 } cfg_ctx;
 
 /* --- config_schema.c ---------------------------------------------------- */

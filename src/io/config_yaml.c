@@ -103,18 +103,32 @@ static int is_null(const yaml_node_t *n)
          !strcmp(s, "NULL");
 }
 
-/* Printable copy of at most 40 characters. */
+/* Printable copy of at most 40 characters: control bytes become '?'; a
+ * character of more than one byte (libyaml has checked the text is UTF-8:
+ * "gés") is kept whole, never cut. */
 static void sanitize(const char *s, char *out, size_t size)
 {
-  size_t j = 0;
-  for (size_t i = 0; s[i] && j + 4 < size; i++) {
-    if (i == 40) {
+  size_t j = 0, chars = 0;
+  for (size_t i = 0; s[i] && j + 4 < size;) {
+    if (chars == 40) {
       memcpy(out + j, "...", 3);
       j += 3;
       break;
     }
     unsigned char ch = (unsigned char)s[i];
-    out[j++] = (ch >= 32 && ch < 127) ? (char)ch : '?';
+    size_t n = ch < 0x80 ? 1 : (ch & 0xe0) == 0xc0 ? 2 : (ch & 0xf0) == 0xe0 ? 3 : (ch & 0xf8) == 0xf0 ? 4 : 0;
+    size_t k = 1;
+    while (k < n && ((unsigned char)s[i + k] & 0xc0) == 0x80) k++;
+    if (n > 1 && k == n) {
+      if (j + n + 4 >= size) break;
+      memcpy(out + j, s + i, n);
+      j += n;
+      i += n;
+    } else {
+      out[j++] = (ch >= 32 && ch < 127) ? (char)ch : '?';
+      i++;
+    }
+    chars++;
   }
   out[j] = '\0';
 }
@@ -610,6 +624,7 @@ static void apply_root(cfg_ctx *c, const yaml_node_t *root)
                    t);
       continue;
     }
+    if (strcmp(sec, "rotor") == 0) c->rotor_given = 1; /* even empty: check_rotor */
     apply_section(c, sec, node_of(c, pr->value));
   }
 }
@@ -734,6 +749,7 @@ static void set_one(cfg_ctx *c, const char *assignment, const char *origin)
     report_unknown_key(c, NULL, key);
     goto cleanup;
   }
+  if (strncmp(key, "rotor.", 6) == 0) c->rotor_given = 1;
   const char *val = eq + 1;
   {
     char why[200];
