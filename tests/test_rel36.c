@@ -1180,3 +1180,23 @@ Test(rel36, minor_items, .timeout = 60)
   cr_expect(strncmp(q.r.reason, head, h) == 0 && (q.r.reason[h] == ' ' || q.r.reason[h] == '\0'),
             "cut mid-word: '%s'", small);
 }
+
+/* Item 11 for envelope: a map point whose start does not solve (10 N at
+ * 10000 r/min on the rigid support) is refused before anything runs, exit
+ * 2, the point and the lowest load that solves named, no folder made. */
+Test(rel36, envelope_checks_every_map_point, .timeout = 120)
+{
+  char *dir = r36_tmpdir();
+  char out[512];
+  snprintf(out, sizeof out, "%s/env", dir);
+  r36_run r;
+  r36_exec(&r, dir, ARGS("envelope", "configs/default.yaml", "--loads", "10,1000", "--speeds", "10000",
+                         SIM_CUT, "--out", out, "--quiet"), 90.0);
+  cr_expect_eq(r.status, 2, "exit %d: %s", r.status, r.err);
+  cr_expect_not_null(strstr(r.err, "map point 1"), "%s", r.err);
+  cr_expect_not_null(strstr(r.err, "rigid support"), "%s", r.err);
+  cr_expect_not_null(strstr(r.err, "the lowest load it solves at this speed is about"), "%s", r.err);
+  cr_expect_neq(access(out, F_OK), 0, "the folder was made");
+  r36_free(&r);
+  r36_rmrf(dir);
+}

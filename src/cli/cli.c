@@ -425,13 +425,14 @@ int cli_check_start(const char *cmd, const gs_params *p, int envelope, support_k
    * both: the optimiser's envelope) */
   qs_result *qr = gs_malloc(sizeof *qr);
   if (st == GS_OK && !qr) st = gs_error_set(&err, GS_ENOMEM, "out of memory");
-  for (int i = -1; i < n && st == GS_OK; i++) {
-    char what[64];
+  for (int i = envelope == 2 ? 0 : -1; i < n && st == GS_OK; i++) {
+    char what[96];
     double F = p->operating.radial_load, w = p->operating.speed;
     if (i >= 0) {
       F = p->envelope.point[i].radial_load;
       w = p->envelope.point[i].speed;
-      snprintf(what, sizeof what, "envelope point %d", i + 1);
+      if (envelope == 2) snprintf(what, sizeof what, "map point %d (--loads x --speeds)", i + 1);
+      else snprintf(what, sizeof what, "envelope point %d", i + 1);
     } else {
       snprintf(what, sizeof what, "operating point (operating.radial_load_N, speed_rpm)");
     }

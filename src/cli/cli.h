@@ -315,7 +315,8 @@ int cli_check_run_on(const char *cmd, const gs_params *p, int envelope, support_
 /* The start check of cli_check_run_on alone (static, stiffness: no
  * simulation, so no tolerance or memory check): the quasi-static
  * equilibrium at the operating point (and every envelope point with
- * envelope) on support (and the rigid one with also_rigid) converges, and
+ * envelope; envelope == 2: those points only, named "map point N") on
+ * support (and the rigid one with also_rigid) converges, and
  * with need_loaded loads a roller on the inner raceway; else refused
  * (exit 2) with the lowest load that solves.  0 or the exit status after
  * printing. */

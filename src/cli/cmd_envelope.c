@@ -126,6 +126,47 @@ static int envelope_check_axes(const envelope_req *q, const gs_params *p, gs_par
   return rc;
 }
 
+/* The distinct values v[0..n-1] of the config's envelope points (load:
+ * radial loads, else speeds) into out (at most max); their count. */
+static int config_axis(const gs_params *p, int load, double *out, int max)
+{
+  int n = 0;
+  for (int i = 0; i < p->envelope.count; i++) {
+    const double v = load ? p->envelope.point[i].radial_load : p->envelope.point[i].speed;
+    int seen = 0;
+    for (int j = 0; j < n && !seen; j++) seen = out[j] == v;
+    if (!seen && n < max) out[n++] = v;
+  }
+  return n;
+}
+
+/* Every grid point's start solves on both supports (the light-load check
+ * of cli_check_start, with the lowest load that solves), before the run
+ * folder is made: the grid of --loads x --speeds (q->speeds in rad/s),
+ * or of the config's envelope.  chk is scratch.  0 or the exit status. */
+static int envelope_check_starts(const envelope_req *q, const gs_params *p, gs_params *chk)
+{
+  double L[STUDY_MAX_ENV_AXIS], S[STUDY_MAX_ENV_AXIS];
+  int nl = q->nl, ns = q->ns;
+  if (nl > 0) memcpy(L, q->loads, (size_t)nl * sizeof L[0]);
+  else nl = config_axis(p, 1, L, STUDY_MAX_ENV_AXIS);
+  if (ns > 0) memcpy(S, q->speeds, (size_t)ns * sizeof S[0]);
+  else ns = config_axis(p, 0, S, STUDY_MAX_ENV_AXIS);
+  *chk = *p;
+  int k = 0, rc = 0;
+  for (int i = 0; i < nl && rc == 0; i++)
+    for (int j = 0; j < ns && rc == 0; j++) {
+      chk->envelope.point[k++] = (envelope_point){L[i], S[j], 1.0};
+      if (k == GS_MAX_ENVELOPE || (i == nl - 1 && j == ns - 1)) {
+        chk->envelope.count = k;
+        /* the map's points only: the operating point is none of them */
+        rc = cli_check_start("envelope", chk, 2, SUPPORT_GES, 1, 1);
+        k = 0;
+      }
+    }
+  return rc;
+}
+
 /* The config, the checks of the axes, the study set-up, the map and its
  * outputs (DIR/envelope.csv, report.html) into *o (zeroed by the caller);
  * q->speeds goes to rad/s.  0 or the exit status after printing; on an MPI
@@ -144,6 +185,7 @@ static int envelope_run(envelope_req *q, int *argc, char ***argv, envelope_out *
   if ((rc = cli_load("envelope", &q->c, o->p)) != 0) return rc;
   if ((rc = envelope_check_axes(q, o->p, o->chk)) != 0) return rc;
   for (int i = 0; i < q->ns; i++) q->speeds[i] *= GS_PI / 30.0; /* rpm -> rad/s */
+  if ((rc = envelope_check_starts(q, o->p, o->chk)) != 0) return rc;
   o->cs.quiet = q->c.quiet;
   if ((rc = cli_study_begin("envelope", &o->cs, o->p, q->out_dir, (int)q->jobs, argc, argv)) != 0 ||
       o->cs.worker)
