@@ -81,6 +81,19 @@ void rp_section_envelope(rp_ctx *c)
              "over the %d points where both are steady: ", nl, ns, nred);
   if (nred) fprintf(h, "%+.2f dB (negative: the GES is quieter).</p>\n", sum / nred);
   else fputs("&ndash;.</p>\n", h);
+  /* the points where the design rests on its travel stop (envelope.csv's
+   * travel_stop_contact; simulate warns of the same): the stop, not the
+   * beams, carries the load there, whatever the maps show */
+  const int ct = rp_csv_col(t, "travel_stop_contact");
+  int nstop = 0;
+  for (int r = 0; r < t->nrows && ct >= 0 && cl >= 0 && cs >= 0; r++) {
+    if (!(rp_csv_val(t, r, ct) > 0.5)) continue;
+    if (nstop++ == 0)
+      fputs("<p class=\"verdict note\"><b>Travel-stop contact</b> (the groove closes: the stop, "
+            "not the beams, carries the load) at", h);
+    fprintf(h, "%s %.6g N, %.6g r/min", nstop > 1 ? ";" : "", rp_csv_val(t, r, cl), rp_csv_val(t, r, cs));
+  }
+  if (nstop) fputs(".</p>\n", h);
   if (cl >= 0 && cs >= 0 && cr >= 0 && cg >= 0 && cd >= 0) {
     if (!c->gnuplot) {
       rp_no_figures_note(c, "envelope maps");

@@ -977,6 +977,11 @@ Test(rel36, travel_stop_contact_in_sweep_and_envelope, .timeout = 180)
   cr_expect_not_null(strstr(csv, ",travel_stop_contact\n"), "%s", csv);
   cr_expect_eq(r36_last_field(csv, 2), 1, "%s", csv);
   free(csv);
+  /* and the map's section says where */
+  snprintf(path, sizeof path, "%s/report.html", env);
+  char *html = helpers_slurp(path, NULL);
+  cr_expect(html && strstr(html, "Travel-stop contact</b>"), "the envelope report does not say it");
+  free(html);
   r36_rmrf(dir);
 }
 
