@@ -2,7 +2,14 @@
  * test_rel36.c - the failure paths of issue 36: no command destroys what it
  * did not make, every run folder can be continued, and no result is paired
  * with another run's.  Each test names the item it covers: --ross PATH (1),
- * ...
+ * a store without a recorded run (2), all or nothing outputs (3), no
+ * result paired with another run's (4), an optimise run's subfolders
+ * (5), points stored as they finish (6), what the store serves (7), the
+ * design run's bits on resume (8), the interrupted report (9), a damaged
+ * best.json (10), the light-load start check (11), travel-stop contact
+ * (12), config error origins (13), rotor positions (14), sweep of rotor.*
+ * (15), stiffness exit codes (16), resume with changed design settings
+ * (17), config round trip (18) and the minor ones (19).
  *
  * The binary comes from $GESOPT (set by `make test`; else
  * ./build/gesopt_test) and runs from the repository root.  Every test
