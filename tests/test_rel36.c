@@ -334,6 +334,13 @@ Test(rel36, refused_studies_replace_nothing, .timeout = 120)
     r36_exec(&r, dir, args, 60.0);
     cr_assert_eq(r.status, 0, "%s: %s", cases[i].name, r.err);
     r36_free(&r);
+    /* the staged report shows the run's provenance (written before it) */
+    char html[600];
+    snprintf(html, sizeof html, "%s/report.html", out);
+    char *h = helpers_slurp(html, NULL);
+    cr_expect(h && !strstr(h, "no provenance.json"), "%s: the report has no provenance",
+              cases[i].name);
+    free(h);
     char *before = r36_sums(out);
     n = 0;
     for (const char *const *a = cases[i].again; *a; a++) args[n++] = *a;
@@ -370,6 +377,11 @@ Test(rel36, simulate_out_all_or_nothing_and_no_stale_pair, .timeout = 180)
   r36_exec(&r, dir, ARGS("simulate", "configs/default.yaml", SIM_CUT, "--support", "both", "--out", out, "--quiet"), 90.0);
   cr_assert_eq(r.status, 0, "%s", r.err);
   r36_free(&r);
+  char html[600];
+  snprintf(html, sizeof html, "%s/report.html", out);
+  char *h = helpers_slurp(html, NULL);
+  cr_expect(h && !strstr(h, "no provenance.json"), "the simulate report has no provenance");
+  free(h);
   /* the same point on the GES alone: the rigid run stays and is paired */
   r36_exec(&r, dir, ARGS("simulate", "configs/default.yaml", SIM_CUT, "--support", "ges", "--out", out, "--quiet"), 90.0);
   cr_assert_eq(r.status, 0, "%s", r.err);

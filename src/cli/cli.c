@@ -870,10 +870,10 @@ int cli_study_finish(const char *cmd, cli_study *st, const gs_params *p, gs_stat
   gs_error_clear(&err);
   const char *stage = st->stage.dir;
   st->pv.outcome = status == GS_OK ? CLI_RUN_COMPLETED : CLI_RUN_INCOMPLETE;
-  if (study_write_config(p, stage, &err) != GS_OK ||
-      (with_report && report_write(stage, &err) != GS_OK))
-    return cli_report(cmd, &err);
+  /* the provenance before the report, which shows it */
+  if (study_write_config(p, stage, &err) != GS_OK) return cli_report(cmd, &err);
   if (cli_provenance_write(cmd, &st->pv, stage)) return 1;
+  if (with_report && report_write(stage, &err) != GS_OK) return cli_report(cmd, &err);
   if (status != GS_OK && cli_folder_complete(st->stage.out)) {
     st->kept = 1; /* the stage goes in cli_study_destroy, after --json read it */
     return 0;

@@ -479,14 +479,16 @@ static void simulate_commit(const simulate_req *q, const gs_params *p, simulate_
     }
   }
   if (st == GS_OK) st = study_write_config(p, o->stage.dir, &err);
-  int report_ok = st == GS_OK && report_write(o->stage.dir, &err) == GS_OK;
-  if (link[0]) unlink(link);
-  if (st == GS_OK && !report_ok) st = err.code ? err.code : GS_EIO;
+  /* the provenance before the report, which shows it */
   o->pv.outcome = o->all_steady ? CLI_RUN_COMPLETED : CLI_RUN_INCOMPLETE;
   if (st == GS_OK && cli_provenance_write("simulate", &o->pv, o->stage.dir)) {
+    if (link[0]) unlink(link);
     o->write_failed = 1;
     return;
   }
+  int report_ok = st == GS_OK && report_write(o->stage.dir, &err) == GS_OK;
+  if (link[0]) unlink(link);
+  if (st == GS_OK && !report_ok) st = err.code ? err.code : GS_EIO;
   if (st == GS_OK && !o->all_steady && cli_folder_complete(q->out_dir)) {
     fprintf(stderr,
             "gesopt simulate: %s holds a completed simulate run: its files were left as they "
