@@ -447,6 +447,12 @@ char *store_last_config(const char *path)
 {
   sqlite3 *db = NULL;
   char *out = NULL;
+  /* reading a WAL database makes its -shm (and an empty -wal): removed
+   * again when they were not there, so the file is left as found */
+  char wal[1100], shm[1100];
+  snprintf(wal, sizeof wal, "%s-wal", path);
+  snprintf(shm, sizeof shm, "%s-shm", path);
+  const int had_wal = access(wal, F_OK) == 0, had_shm = access(shm, F_OK) == 0;
   if (sqlite3_open_v2(path, &db, SQLITE_OPEN_READONLY, NULL) == SQLITE_OK) {
     sqlite3_busy_timeout(db, STORE_BUSY_MS);
     sqlite3_stmt *st = NULL;
@@ -465,6 +471,11 @@ char *store_last_config(const char *path)
     sqlite3_finalize(st);
   }
   sqlite3_close(db);
+  if (!had_wal) {
+    struct stat sb;
+    if (stat(wal, &sb) == 0 && sb.st_size == 0) unlink(wal);
+  }
+  if (!had_shm) unlink(shm);
   return out;
 }
 

@@ -161,27 +161,27 @@ Test(cli_config, negative_length_is_refused, .timeout = 30)
 Test(cli_config, rollers_that_do_not_fit_are_refused, .timeout = 30)
 {
   bad_case(ARGS("config", FIX "rollers_do_not_fit.yaml"),
-           ARGS(FIX "rollers_do_not_fit.yaml: ", "bearing.roller_count",
+           ARGS(FIX "rollers_do_not_fit.yaml:3:17: ", "bearing.roller_count",
                 "bearing.pitch_diameter_mm", "27 rollers of 8 mm do not fit"));
 }
 
 Test(cli_config, beams_outside_the_outside_diameter_are_refused, .timeout = 30)
 {
   bad_case(ARGS("stiffness", FIX "beams_outside.yaml"),
-           ARGS(FIX "beams_outside.yaml: ", "ges.outside_diameter_mm", "beyond D_o/2 - min_wall"));
+           ARGS(FIX "beams_outside.yaml:3:24: ", "ges.outside_diameter_mm", "beyond D_o/2 - min_wall"));
 }
 
 Test(cli_config, negative_beam_span_is_refused, .timeout = 30)
 {
   bad_case(ARGS("stiffness", FIX "negative_span.yaml"),
-           ARGS(FIX "negative_span.yaml: ges.arc_count, ges.transition_angle_deg: beam span",
+           ARGS(FIX "negative_span.yaml:3:14: ges.arc_count, ges.transition_angle_deg: beam span",
                 "-0.7 deg is not positive"));
 }
 
 Test(cli_config, clearance_making_the_raceway_radius_negative_is_refused, .timeout = 30)
 {
   bad_case(ARGS("static", FIX "clearance.yaml"),
-           ARGS(FIX "clearance.yaml: ", "bearing.diametral_clearance_um",
+           ARGS(FIX "clearance.yaml:6:22: ", "bearing.diametral_clearance_um",
                 "inner raceway radius", "-0.075 mm is not positive"));
 }
 
