@@ -180,7 +180,9 @@ Test(ranges, unit_slip_exits_2_with_range_and_slip)
   /* a slip that also breaks the consistency checks is named first */
   run(&r, "static configs/default.yaml --set bearing.pitch_diameter_mm=0.065");
   cr_expect_eq(r.status, 2);
-  cr_expect(strstr(r.err, "gesopt static: bearing.pitch_diameter_mm = 0.065: expected 10–1000 mm; a value in "
+  /* (the line put on the --set that wrote the value, issue 36 item 13) */
+  cr_expect(strstr(r.err, "gesopt static: --set bearing.pitch_diameter_mm=0.065: "
+                          "bearing.pitch_diameter_mm = 0.065: expected 10–1000 mm; a value in "
                           "metres?") == r.err, "%s", r.err);
   run_free(&r);
   run(&r, "simulate configs/default.yaml --set ges.transition_angle_deg=0.0436 --json");
