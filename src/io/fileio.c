@@ -312,20 +312,23 @@ gs_status fileio_remove_tree(const char *path, gs_error *err)
   return GS_OK;
 }
 
-/* fsync the folder that holds path */
+/* fsync the folder that holds path.  No allocation (a stack copy): a
+ * replace that has renamed cannot then fail for want of memory and leave
+ * a failure unsaid (check-fault); a path longer than PATH_MAX, which no
+ * open(2) takes anyway, is not synced. */
 static void sync_parent(const char *path)
 {
-  char *d = fileio_strdup(path);
-  if (!d) return;
+  char d[4096];
+  if (strlen(path) >= sizeof d) return;
+  snprintf(d, sizeof d, "%s", path);
   char *slash = strrchr(d, '/');
   if (slash && slash != d) *slash = '\0';
-  else snprintf(d, strlen(d) + 1, "%s", slash ? "/" : ".");
+  else snprintf(d, sizeof d, "%s", slash ? "/" : ".");
   int fd = open(d, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   if (fd >= 0) {
     (void)fsync(fd);
     close(fd);
   }
-  gs_free(d);
 }
 
 gs_status fileio_replace_dir(const char *src, const char *dst, const char *old, gs_error *err)
