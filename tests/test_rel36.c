@@ -33,6 +33,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <sqlite3.h>
 #include <time.h>
 #include <unistd.h>
@@ -1222,5 +1223,54 @@ Test(rel36, envelope_checks_every_map_point, .timeout = 120)
   cr_expect_not_null(strstr(r.err, "the lowest load it solves at this speed is about"), "%s", r.err);
   cr_expect_neq(access(out, F_OK), 0, "the folder was made");
   r36_free(&r);
+  r36_rmrf(dir);
+}
+
+/* Item 19 (minor): an optimise whose design run fails (here its staging
+ * folder cannot be replaced: a full disk fails it the same way) writes a
+ * best.json that never says "status": "ok": interrupted, and its status
+ * "incomplete: the design run failed: ...".  The run goes as an
+ * unprivileged user in a child (root cannot be kept out of a folder); the
+ * test's own process removes everything afterwards. */
+Test(rel36, failed_design_run_best_json_not_ok, .timeout = 180)
+{
+  char *dir = r36_tmpdir();
+  char out[512], part[600], keep[700], cut[600], best[600];
+  snprintf(out, sizeof out, "%s/opt", dir);
+  snprintf(part, sizeof part, "%s/design-run.part", out);
+  snprintf(keep, sizeof keep, "%s/keep", part);
+  snprintf(cut, sizeof cut, "%s/cut.yaml", out);
+  snprintf(best, sizeof best, "%s/best.json", out);
+  const int root = geteuid() == 0;
+  cr_assert_eq(chmod(dir, 0755), 0);
+  cr_assert_eq(mkdir(out, 0755), 0);
+  cr_assert_eq(mkdir(part, 0755), 0);
+  r36_put(keep, "x", 1);
+  r36_put(cut, R36_CUT, sizeof R36_CUT - 1);
+  if (root) cr_assert_eq(chown(out, 65534, 65534), 0); /* part stays root's */
+  else cr_assert_eq(chmod(part, 0555), 0);
+  pid_t child = fork();
+  cr_assert(child >= 0);
+  if (child == 0) {
+    if (root) helpers_drop_root();
+    setenv("GESOPT_TEST_OBJECTIVE", "1", 1);
+    setenv("GESOPT_TEST_DESIGN_RUN", "1", 1);
+    int to;
+    int st = helpers_wait(helpers_spawn(out, ARGS("optimise", cut, "--out", out, "--quiet")), 150.0, &to);
+    _exit(st > 250 ? 250 : st);
+  }
+  int ws = 0;
+  cr_assert_eq(waitpid(child, &ws, 0), child);
+  cr_expect(WIFEXITED(ws) && WEXITSTATUS(ws) == 1, "optimise exit %d (expected 1: the design run failed)",
+            WIFEXITED(ws) ? WEXITSTATUS(ws) : -1);
+  json_t *j = json_load_file(best, 0, NULL);
+  cr_assert_not_null(j, "no best.json");
+  const char *status = json_string_value(json_object_get(j, "status"));
+  cr_expect(status && strcmp(status, "ok") != 0, "best.json says status %s", status ? status : "(none)");
+  cr_expect(status && strncmp(status, "incomplete: the design run failed", 33) == 0, "%s",
+            status ? status : "(none)");
+  cr_expect(json_is_true(json_object_get(j, "interrupted")));
+  json_decref(j);
+  chmod(part, 0755);
   r36_rmrf(dir);
 }

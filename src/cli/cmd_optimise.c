@@ -709,6 +709,13 @@ static int optimise_nlopt(const optimise_req *q, optimise_out *o)
       complete = 0;
       final_failed = fs != GS_EINTR;
       res->interrupted = 1; /* best.json: not a completed result */
+      /* nor an "ok" one (a full disk, say, stopped the design run) */
+      if (final_failed) {
+        const char *why = o->err.msg;
+        const size_t nl = strcspn(why, "\n");
+        snprintf(res->status, sizeof res->status, "incomplete: the design run failed: %.*s",
+                 (int)(nl < 80 ? nl : 80), why);
+      }
     }
   }
   o->write_out = res->found && (complete || ((o->st == GS_EINTR || final_failed) &&

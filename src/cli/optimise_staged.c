@@ -132,6 +132,13 @@ static gs_status staged_write(const optimise_ctx *x, const stage_run *run, stage
       complete = 0;
       final_failed = fs != GS_EINTR;
       res->interrupted = 1; /* best.json: not a completed result */
+      /* nor an "ok" one (a full disk, say, stopped the design run) */
+      if (final_failed) {
+        const char *why = err->msg;
+        const size_t nl = strcspn(why, "\n");
+        snprintf(res->status, sizeof res->status, "incomplete: the design run failed: %.*s",
+                 (int)(nl < 80 ? nl : 80), why);
+      }
     }
   }
   *write_out = res->found && (complete || ((*st == GS_EINTR || final_failed) &&
