@@ -6,6 +6,7 @@
 #include "base/alloc.h"
 #include "optim/store_diff.h"
 
+#include <errno.h>
 #include <math.h>
 #include <sqlite3.h>
 #include <stdio.h>
@@ -25,6 +26,8 @@ struct opt_store {
   char path[1024];
   int busy_ms;
   int opened;             /* 1 once store_open succeeded                   */
+  int afresh;             /* 1 when a file held no recorded run and was
+                             started over (store_started_afresh)           */
 };
 
 static gs_status store_fail(const opt_store *s, sqlite3 *db, int rc, gs_error *err,
@@ -76,6 +79,20 @@ static int query_int(sqlite3 *db, const char *sql, long long *out)
   return rc;
 }
 
+/* The point columns added after schema version 1 was first written (the
+ * spectrum peaks at k f_vc, m/s^2; the travel-stop contact and the largest
+ * groove closing, m): a store of version 1 without them gets them when it
+ * is opened (add_point_columns), its older points reading NULL (NaN, no
+ * contact). */
+static const char *const point_extra[][2] = {
+  {"peak1", "REAL"}, {"peak2", "REAL"}, {"peak3", "REAL"}, {"peak4", "REAL"}, {"peak5", "REAL"},
+  {"travel_stop", "INTEGER"}, {"groove_closing_max", "REAL"},
+};
+#define POINT_EXTRA_DEFS                                                                        \
+  " peak1 REAL, peak2 REAL, peak3 REAL, peak4 REAL, peak5 REAL, travel_stop INTEGER,"          \
+  " groove_closing_max REAL"
+#define POINT_EXTRA_COLS ", peak1, peak2, peak3, peak4, peak5, travel_stop, groove_closing_max"
+
 static const char schema_sql[] =
   "CREATE TABLE meta(key TEXT PRIMARY KEY, value TEXT NOT NULL);"
   "CREATE TABLE runs(id INTEGER PRIMARY KEY AUTOINCREMENT, started TEXT, model_hash TEXT,"
@@ -90,12 +107,12 @@ static const char schema_sql[] =
   " housing_level_dB REAL, cage_speed_rpm REAL, cage_slip REAL, f_vc REAL,"
   " ges_deflection REAL, beam_stress_max REAL, steady INTEGER, status INTEGER, reason TEXT,"
   " simulated_s REAL, wall_s REAL, windows INTEGER, steps INTEGER, rhs_evals INTEGER,"
-  " jac_evals INTEGER, nonlin_fails INTEGER, err_test_fails INTEGER,"
+  " jac_evals INTEGER, nonlin_fails INTEGER, err_test_fails INTEGER," POINT_EXTRA_DEFS ","
   " PRIMARY KEY(n, H_q, Hp_q, alpha_q, load, speed, support, model_hash));";
 
 #define POINT_COLS "level_dB, a_rms, housing_level_dB, cage_speed_rpm, cage_slip, f_vc," \
   " ges_deflection, beam_stress_max, steady, status, reason, simulated_s, wall_s, windows," \
-  " steps, rhs_evals, jac_evals, nonlin_fails, err_test_fails"
+  " steps, rhs_evals, jac_evals, nonlin_fails, err_test_fails" POINT_EXTRA_COLS
 
 static const char find_point_sql[] =
   "SELECT " POINT_COLS " FROM points WHERE n=?1 AND H_q=?2 AND Hp_q=?3 AND alpha_q=?4"
@@ -103,7 +120,7 @@ static const char find_point_sql[] =
 static const char put_point_sql[] =
   "INSERT OR REPLACE INTO points(n, H_q, Hp_q, alpha_q, load, speed, support, model_hash, "
   POINT_COLS ") VALUES(?1,?2,?3,?4,?5,?6,?7,?8,?9,?10,?11,?12,?13,?14,?15,?16,?17,?18,?19,"
-  "?20,?21,?22,?23,?24,?25,?26,?27)";
+  "?20,?21,?22,?23,?24,?25,?26,?27,?28,?29,?30,?31,?32,?33,?34)";
 static const char put_eval_sql[] =
   "INSERT OR IGNORE INTO evaluations(idx, n, H_q, Hp_q, alpha_q, objective, g_stress,"
   " g_deflection, g_k_min, g_k_max, g_fit, g_span, g_gap, g_thickness, k_radial, deflection,"
@@ -274,29 +291,136 @@ static gs_status prepare_statements(opt_store *s, gs_error *err)
   return GS_OK;
 }
 
-/* The file at path opened (created when !must_exist) and made this run's
- * store: read-only probe and checks first, then the WAL journal, the run's
- * row and the statements.  On failure s is as far as it got (the caller
- * destroys it). */
+/* The columns of point_extra that the points table lacks (a store of
+ * schema version 1 written before them), added in one transaction. */
+static gs_status add_point_columns(opt_store *s, gs_error *err)
+{
+  const size_t n = sizeof point_extra / sizeof point_extra[0];
+  int have[sizeof point_extra / sizeof point_extra[0]] = {0};
+  sqlite3_stmt *st = NULL;
+  int rc = sqlite3_prepare_v2(s->db, "PRAGMA table_info(points)", -1, &st, NULL);
+  while (rc == SQLITE_OK && (rc = sqlite3_step(st)) == SQLITE_ROW) {
+    const char *name = (const char *)sqlite3_column_text(st, 1);
+    for (size_t i = 0; name && i < n; i++)
+      if (strcmp(name, point_extra[i][0]) == 0) have[i] = 1;
+    rc = SQLITE_OK;
+  }
+  sqlite3_finalize(st);
+  if (rc != SQLITE_DONE && rc != SQLITE_OK)
+    return store_fail(s, s->db, rc, err, "reading the points' columns");
+  int missing = 0;
+  for (size_t i = 0; i < n; i++) missing += !have[i];
+  if (!missing) return GS_OK;
+  rc = exec_sql(s->db, "BEGIN IMMEDIATE");
+  for (size_t i = 0; i < n && rc == SQLITE_OK; i++) {
+    if (have[i]) continue;
+    char sql[128];
+    snprintf(sql, sizeof sql, "ALTER TABLE points ADD COLUMN %s %s", point_extra[i][0],
+             point_extra[i][1]);
+    rc = exec_sql(s->db, sql);
+  }
+  if (rc == SQLITE_OK) rc = exec_sql(s->db, "COMMIT");
+  if (rc != SQLITE_OK) {
+    gs_status e = store_fail(s, s->db, rc, err, "adding the points' new columns");
+    exec_sql(s->db, "ROLLBACK");
+    return e;
+  }
+  return GS_OK;
+}
+
+/* 1 when the open database holds no recorded run: no table, or only this
+ * schema's tables (a subset of them: a creation cut short) with no row in
+ * runs, evaluations or points - what a kill or a full disk while the store
+ * was being created leaves (the schema and the run's row are two
+ * transactions).  Such a file stands for no run: a fresh
+ * run and a resume both start it over (nothing in it can be lost).  Any
+ * other table, or a query that fails (a damaged or foreign file), is 0:
+ * the checks that follow refuse it as before. */
+static int holds_no_run(sqlite3 *db)
+{
+  static const char *const ours[] = {"meta", "runs", "evaluations", "points", "sqlite_sequence"};
+  sqlite3_stmt *st = NULL;
+  if (sqlite3_prepare_v2(db, "SELECT name FROM sqlite_master WHERE type='table'", -1, &st, NULL) !=
+      SQLITE_OK)
+    return 0;
+  int only_ours = 1, has_runs = 0, has_eval = 0, has_points = 0, rc;
+  while (only_ours && (rc = sqlite3_step(st)) == SQLITE_ROW) {
+    const char *name = (const char *)sqlite3_column_text(st, 0);
+    int known = 0;
+    for (size_t i = 0; name && i < sizeof ours / sizeof ours[0]; i++)
+      if (strcmp(name, ours[i]) == 0) known = 1;
+    only_ours = known;
+    if (known && strcmp(name, "runs") == 0) has_runs = 1;
+    if (known && strcmp(name, "evaluations") == 0) has_eval = 1;
+    if (known && strcmp(name, "points") == 0) has_points = 1;
+  }
+  sqlite3_finalize(st);
+  if (!only_ours) return 0;
+  long long n = 0;
+  if (has_runs && (query_int(db, "SELECT count(*) FROM runs", &n) != SQLITE_OK || n > 0))
+    return 0;
+  if (has_eval && (query_int(db, "SELECT count(*) FROM evaluations", &n) != SQLITE_OK || n > 0))
+    return 0;
+  if (has_points && (query_int(db, "SELECT count(*) FROM points", &n) != SQLITE_OK || n > 0))
+    return 0;
+  return 1;
+}
+
+/* Remove the store file at path and its journals (a file that holds no
+ * run, holds_no_run); 0 or the errno of the first removal that failed. */
+static int remove_store_files(const char *path)
+{
+  static const char *const suffix[] = {"", "-wal", "-shm", "-journal"};
+  char name[1100];
+  for (size_t i = 0; i < sizeof suffix / sizeof suffix[0]; i++) {
+    snprintf(name, sizeof name, "%s%s", path, suffix[i]);
+    if (unlink(name) != 0 && errno != ENOENT) return errno;
+  }
+  return 0;
+}
+
+/* The file at path opened (created when absent; refused when absent and
+ * must_exist) and made this run's store: read-only probe and checks first,
+ * then the WAL journal, the run's row and the statements.  A file that
+ * holds no recorded run (holds_no_run) is started over, whatever
+ * must_exist says.  On failure s is as far as it got (the caller destroys
+ * it). */
 static gs_status open_checked(opt_store *s, const char *path, int must_exist,
                               const char *config_json, int busy_ms, gs_error *err)
 {
   gs_status status;
-  if (must_exist && access(path, F_OK) != 0)
+  const int exists = access(path, F_OK) == 0;
+  if (must_exist && !exists)
     return GS_FAIL(err, GS_EINPUT, "store %s: not found: nothing to resume", path);
-  if (!must_exist && access(path, F_OK) == 0)
-    return GS_FAIL(err, GS_EINPUT,
-                   "store %s: already exists; pass --resume to continue that run or "
-                   "choose another --out",
-                   path);
-  int rc = sqlite3_open_v2(path, &s->db,
-                           SQLITE_OPEN_READWRITE | (must_exist ? 0 : SQLITE_OPEN_CREATE), NULL);
+  int rc = sqlite3_open_v2(path, &s->db, SQLITE_OPEN_READWRITE | (exists ? 0 : SQLITE_OPEN_CREATE),
+                           NULL);
   if (rc != SQLITE_OK) return store_fail(s, s->db, rc, err, "open");
   sqlite3_extended_result_codes(s->db, 1);
   sqlite3_busy_timeout(s->db, busy_ms);
   /* a refused file must stay as it was: no checkpoint of a leftover WAL
    * into it when it is closed (set back once the checks have passed) */
   sqlite3_db_config(s->db, SQLITE_DBCONFIG_NO_CKPT_ON_CLOSE, 1, (int *)NULL);
+
+  if (exists && holds_no_run(s->db)) {
+    /* left by a start that was cut short: it stands for no run */
+    sqlite3_close(s->db);
+    s->db = NULL;
+    int e = remove_store_files(path);
+    if (e)
+      return GS_FAIL(err, GS_EIO, "store %s: holds no recorded run but cannot be removed: %s",
+                     path, strerror(e));
+    s->afresh = 1;
+    rc = sqlite3_open_v2(path, &s->db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, NULL);
+    if (rc != SQLITE_OK) return store_fail(s, s->db, rc, err, "open");
+    sqlite3_extended_result_codes(s->db, 1);
+    sqlite3_busy_timeout(s->db, busy_ms);
+    must_exist = 0;
+  } else if (exists && !must_exist) {
+    return GS_FAIL(err, GS_EINPUT,
+                   "store %s: already exists; pass --resume to continue that run or "
+                   "choose another --out",
+                   path);
+  }
 
   /* read-only probe: nothing is written until the file is known to be ours */
   long long ntables = 0, version = 0;
@@ -305,9 +429,6 @@ static gs_status open_checked(opt_store *s, const char *path, int must_exist,
   rc = query_int(s->db, "PRAGMA user_version", &version);
   if (rc != SQLITE_OK) return store_fail(s, s->db, rc, err, "reading the schema version");
   if (ntables == 0) {
-    if (must_exist)
-      return GS_FAIL(err, GS_EINPUT, "store %s: empty (no run recorded): nothing to resume",
-                     path);
     if ((status = create_schema(s, err)) != GS_OK) return status;
   } else {
     if ((status = check_existing(s, path, version, config_json, err)) != GS_OK) return status;
@@ -317,8 +438,50 @@ static gs_status open_checked(opt_store *s, const char *path, int must_exist,
   rc = exec_sql(s->db, "PRAGMA journal_mode=WAL");
   if (rc == SQLITE_OK) rc = exec_sql(s->db, "PRAGMA synchronous=NORMAL");
   if (rc != SQLITE_OK) return store_fail(s, s->db, rc, err, "setting the journal");
+  if ((status = add_point_columns(s, err)) != GS_OK) return status;
   if ((status = record_run(s, config_json, must_exist, err)) != GS_OK) return status;
   return prepare_statements(s, err);
+}
+
+char *store_last_config(const char *path)
+{
+  sqlite3 *db = NULL;
+  char *out = NULL;
+  /* reading a WAL database makes its -shm (and an empty -wal): removed
+   * again when they were not there, so the file is left as found */
+  char wal[1100], shm[1100];
+  snprintf(wal, sizeof wal, "%s-wal", path);
+  snprintf(shm, sizeof shm, "%s-shm", path);
+  const int had_wal = access(wal, F_OK) == 0, had_shm = access(shm, F_OK) == 0;
+  if (sqlite3_open_v2(path, &db, SQLITE_OPEN_READONLY, NULL) == SQLITE_OK) {
+    sqlite3_busy_timeout(db, STORE_BUSY_MS);
+    sqlite3_stmt *st = NULL;
+    if (sqlite3_prepare_v2(db,
+                           "SELECT config_json FROM runs WHERE config_json IS NOT NULL "
+                           "ORDER BY id DESC LIMIT 1",
+                           -1, &st, NULL) == SQLITE_OK &&
+        sqlite3_step(st) == SQLITE_ROW) {
+      const char *t = (const char *)sqlite3_column_text(st, 0);
+      if (t) {
+        size_t n = strlen(t);
+        out = gs_malloc(n + 1);
+        if (out) memcpy(out, t, n + 1);
+      }
+    }
+    sqlite3_finalize(st);
+  }
+  sqlite3_close(db);
+  if (!had_wal) {
+    struct stat sb;
+    if (stat(wal, &sb) == 0 && sb.st_size == 0) unlink(wal);
+  }
+  if (!had_shm) unlink(shm);
+  return out;
+}
+
+int store_started_afresh(const opt_store *s)
+{
+  return s ? s->afresh : 0;
 }
 
 gs_status store_open(const char *path, int must_exist, unsigned long long model_hash,
@@ -412,6 +575,9 @@ gs_status store_find_point(opt_store *s, const opt_key *key, double load, double
   r->jac_evals = (long)sqlite3_column_int64(st, 16);
   r->nonlin_fails = (long)sqlite3_column_int64(st, 17);
   r->err_test_fails = (long)sqlite3_column_int64(st, 18);
+  for (int k = 0; k < SIM_PEAKS; k++) r->peaks[k] = col_double(st, 19 + k);
+  r->travel_stop_contact = sqlite3_column_int(st, 24);
+  r->groove_closing_max = col_double(st, 25);
   sqlite3_reset(st);
   *found = 1;
   return GS_OK;
@@ -452,6 +618,9 @@ gs_status store_put_points(opt_store *s, const store_point *pts, int count, gs_e
     sqlite3_bind_int64(st, 25, r->jac_evals);
     sqlite3_bind_int64(st, 26, r->nonlin_fails);
     sqlite3_bind_int64(st, 27, r->err_test_fails);
+    for (int k = 0; k < SIM_PEAKS; k++) bind_real(st, 28 + k, r->peaks[k]);
+    sqlite3_bind_int(st, 33, r->travel_stop_contact);
+    bind_real(st, 34, r->groove_closing_max);
     rc = sqlite3_step(st);
     if (rc == SQLITE_DONE) rc = SQLITE_OK;
   }

@@ -15,11 +15,17 @@
  *          level_dB, a_rms, housing_level_dB, cage_speed_rpm, cage_slip,
  *          f_vc, ges_deflection, beam_stress_max, steady, status, reason,
  *          simulated_s, wall_s, windows, steps, rhs_evals, jac_evals,
- *          nonlin_fails, err_test_fails)
+ *          nonlin_fails, err_test_fails, peak1..peak5, travel_stop,
+ *          groove_closing_max)
  *                           one row per simulation; the key is the design
  *                           key (0,0,0,0 for the rigid support), the
  *                           operating point (N, rad/s, stored exactly as
  *                           REAL), the support kind and the model hash.
+ *                           Every column a study writes is stored, so a
+ *                           served point reads as the simulated one (the
+ *                           peaks and the travel-stop columns were added
+ *                           to version 1 later: an older store gets them
+ *                           when opened, its older points NULL).
  *
  * Safety: opening never writes before the file is known to be an SQLite
  * database of this schema and model that passes SQLite's integrity check,
@@ -70,6 +76,18 @@ typedef struct store_eval {
  * locked longer than busy_ms, or cannot be written. */
 gs_status store_open(const char *path, int must_exist, unsigned long long model_hash,
                      const char *config_json, int busy_ms, opt_store **out, gs_error *err);
+
+/* A file at path that holds no recorded run (empty, or this schema's
+ * tables with no row in runs, evaluations or points: a creation cut short
+ * by a kill or a full disk) counts as absent: it is removed and created anew, by a
+ * fresh open and by a resume alike, and store_started_afresh says so. */
+int store_started_afresh(const opt_store *s);
+
+/* The config_json of the last run recorded in the store file at path
+ * (read only, nothing written; for a resume to say what changed before it
+ * opens the store), in gs_malloc memory the caller gs_frees; NULL when
+ * the file, the table or the field is not there or cannot be read. */
+char *store_last_config(const char *path);
 
 /* NULL is a no-op. */
 void store_destroy(opt_store *s);

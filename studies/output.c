@@ -72,7 +72,18 @@ gs_status study_write_json(json_t *j, const char *dir, const char *name, gs_erro
 
 gs_status study_write_config(const gs_params *base, const char *dir, gs_error *err)
 {
-  return study_write_json(cfg_to_json(base), dir, "config.json", err);
+  /* every double to 17 significant digits: `gesopt simulate DIR/config.json`
+   * reads back the very config (a value like 65.00000000000001 mm stays
+   * itself, not 65) */
+  char path[4096];
+  snprintf(path, sizeof path, "%s/config.json", dir);
+  json_t *j = cfg_to_json(base);
+  char *text = j ? json_dumps(j, JSON_INDENT(2) | JSON_REAL_PRECISION(17)) : NULL;
+  json_decref(j);
+  gs_status st = text ? fileio_write_file(path, text, strlen(text), err)
+                      : gs_error_set(err, GS_ENOMEM, "%s: out of memory", path);
+  free(text); /* jansson's */
+  return st;
 }
 
 const char *study_support_name(int s)
@@ -81,11 +92,28 @@ const char *study_support_name(int s)
 }
 
 /* The reason text of an answered request ("" when steady). */
+/* PREFIX and TEXT into out (size bytes): whole when they fit, else cut
+ * after the last whole word that fits, with " ..." (never mid-word). */
+static void words_into(char *out, size_t size, const char *prefix, const char *text)
+{
+  if (size == 0) return;
+  int n = snprintf(out, size, "%s%s", prefix, text);
+  if (n < 0 || (size_t)n < size) return;
+  const size_t keep = strlen(prefix);
+  if (size < keep + 8) return; /* no room for a word: as snprintf left it */
+  size_t cut = size - 5;       /* room for " ..." and the NUL */
+  while (cut > keep && out[cut] != ' ') cut--;
+  if (cut == keep) cut = size - 5; /* one word longer than the room */
+  while (cut > keep && out[cut - 1] == ' ') cut--;
+  memcpy(out + cut, " ...", 5);
+}
+
 void study_req_reason(const study_req *q, char *out, size_t size)
 {
   if (!q->done) snprintf(out, size, "not evaluated (interrupted)");
-  else if (q->status != GS_OK) snprintf(out, size, "failed: %.200s", q->msg[0] ? q->msg : gs_status_name(q->status));
-  else if (!q->r.steady) snprintf(out, size, "not steady: %.200s", q->r.reason);
+  else if (q->status != GS_OK)
+    words_into(out, size, "failed: ", q->msg[0] ? q->msg : gs_status_name(q->status));
+  else if (!q->r.steady) words_into(out, size, "not steady: ", q->r.reason);
   else out[0] = '\0';
 }
 

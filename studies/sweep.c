@@ -171,6 +171,22 @@ gs_status study_check_axes(const study_axis *ax, int naxes, gs_error *err)
                    "settings); vary a key of the model or the operating point (e.g. "
                    "ges.beam_thickness_mm, operating.speed_rpm)", ax[i].key,
                    ax[i].key[0] == 'd' ? "design" : "envelope");
+    /* the rotor is no part of a bearing simulation: its critical speeds
+     * come from gesopt stiffness, a sweep would repeat one level */
+    if (strncmp(ax[i].key, "rotor.", 6) == 0)
+      gs_error_add(err, GS_EINPUT, "--vary %s: no simulation reads rotor.* (the rotor's "
+                   "critical speeds are gesopt stiffness's, at every envelope point); vary a "
+                   "key of the model or the operating point", ax[i].key);
+    /* a value given twice would be simulated once and written twice */
+    for (int a = 0; a < ax[i].count; a++)
+      for (int b = 0; b < a; b++) {
+        const int same = isnan(ax[i].num[a]) || isnan(ax[i].num[b])
+                             ? strcmp(ax[i].value[a], ax[i].value[b]) == 0
+                             : ax[i].num[a] == ax[i].num[b];
+        if (same)
+          gs_error_add(err, GS_EINPUT, "--vary %s: the value %s is given twice (values %d and "
+                       "%d); give each value once", ax[i].key, ax[i].value[a], b + 1, a + 1);
+      }
   }
   return err ? err->code : GS_OK;
 }
@@ -431,7 +447,8 @@ gs_status study_sweep_write(const study_sweep *sw, const char *dir, gs_error *er
   for (int a = 0; a < sw->naxes; a++) fprintf(f, ",%s", sw->axis[a].key);
   fputs(",support,valid,steady,served,level_dB,housing_level_dB,a_rms_m_s2,cage_slip,f_vc_Hz", f);
   for (int k = 0; k < SIM_PEAKS; k++) fprintf(f, ",peak%d_m_s2", k + 1);
-  fputs(",difference_dB,verdict,feasible,min_margin_percent,min_margin_constraint,reason\n", f);
+  fputs(",difference_dB,verdict,feasible,min_margin_percent,min_margin_constraint,reason,"
+        "travel_stop_contact\n", f);
   json_t *rows = json_array();
   for (int i = 0; i < sw->nrows; i++) {
     const study_row *row = &sw->row[i];
@@ -469,7 +486,9 @@ gs_status study_sweep_write(const study_sweep *sw, const char *dir, gs_error *er
       fputs(",,,", f);
     }
     study_csv_text(f, row->reason);
-    fputc('\n', f);
+    /* the design rests on its travel stop (simulate's warning), 0 or 1 */
+    const int stop = row->valid && row->status == GS_OK && row->r.travel_stop_contact;
+    fprintf(f, ",%d\n", stop);
     json_object_set_new(jr, "support", json_string(study_support_name(row->support)));
     json_object_set_new(jr, "valid", json_boolean(row->valid));
     json_object_set_new(jr, "steady", json_boolean(ok));
@@ -490,6 +509,7 @@ gs_status study_sweep_write(const study_sweep *sw, const char *dir, gs_error *er
       json_object_set_new(jr, "min_margin_constraint", json_string(row->min_margin_con));
     }
     json_object_set_new(jr, "reason", json_string(row->reason));
+    json_object_set_new(jr, "travel_stop_contact", json_boolean(stop));
     json_array_append_new(rows, jr);
   }
   gs_status st = study_close_out(fa, err);

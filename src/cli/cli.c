@@ -33,6 +33,7 @@
 #include "io/config_ranges.h"
 #include "cli/help.h"
 #include "cli/provenance.h"
+#include "report/report.h"
 #include "base/alloc.h"
 #include "io/fileio.h"
 #include "optim/par.h"
@@ -102,6 +103,140 @@ int cli_add_set(const char *cmd, cli_common *c, const char *assignment)
   return 0;
 }
 
+/* The --set of c that writes KEY ("KEY=..."), or NULL. */
+static const char *set_of(const cli_common *c, const char *key, size_t kl)
+{
+  for (int i = c->nsets - 1; i >= 0; i--)
+    if (strncmp(c->sets[i], key, kl) == 0 && c->sets[i][kl] == '=') return c->sets[i];
+  return NULL;
+}
+
+/* The keys a config message starts with ("k1, k2: ..." or "k = v: ..."):
+ * their offsets and lengths into off / len (at most max); the count. */
+static int message_keys(const char *body, size_t *off, size_t *len, int max)
+{
+  int n = 0;
+  const char *s = body;
+  while (n < max) {
+    size_t l = strspn(s, "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_.");
+    if (l == 0 || !memchr(s, '.', l)) break;
+    off[n] = (size_t)(s - body);
+    len[n++] = l;
+    s += l;
+    if (strncmp(s, ", ", 2) == 0) s += 2;
+    else break;
+  }
+  return n;
+}
+
+/* Config errors as every message should read (README, "Commands"): each
+ * line put where its value came from.  A line that names keys
+ * ("FILE: k1, k2: why" of the consistency checks, "k = v: why" of the
+ * range checks) is blamed on the first of them written by --set ("--set
+ * KEY=VALUE: why") or else in the file (FILE:LINE:COL of its value).  Of a
+ * section that the file does not write and --set adds (--set
+ * rotor.mass_kg=3 alone), the keys never written are not errors of
+ * theirs: one line says the section needs them.  Other lines as they
+ * are.  The exit status of e. */
+static int report_config(const char *cmd, const cli_common *c, const gs_error *e)
+{
+  gs_error out;
+  gs_error_clear(&out);
+  char missing[4][512]; /* per added section: its keys never written */
+  char msec[4][32];
+  const char *mset[4];
+  int nmiss = 0;
+  const size_t fl = c->file ? strlen(c->file) : 0;
+  for (const char *s = e->msg; *s;) {
+    const char *nl = strchr(s, '\n');
+    int n = nl ? (int)(nl - s) : (int)strlen(s);
+    char line[1400];
+    snprintf(line, sizeof line, "%.*s", n, s);
+    s += n + (nl ? 1 : 0);
+    const char *body = line;
+    int from_file = 0;
+    if (fl && strncmp(line, c->file, fl) == 0 && strncmp(line + fl, ": ", 2) == 0) {
+      body = line + fl + 2;
+      from_file = 1;
+    } else if (strncmp(line, "--set ", 6) == 0 || (fl && strncmp(line, c->file, fl) == 0)) {
+      gs_error_add(&out, e->code, "%s", line); /* located already */
+      continue;
+    }
+    size_t off[8], len[8];
+    int nk = message_keys(body, off, len, 8);
+    const char *where = NULL;
+    char mark[700] = "";
+    int written = 0;
+    /* a key of --set first (the value the user just changed), then the
+     * first the file writes */
+    for (int i = 0; i < nk && !where; i++) where = set_of(c, body + off[i], len[i]);
+    for (int i = 0; i < nk && !where && !mark[0]; i++) {
+      char key[128];
+      snprintf(key, sizeof key, "%.*s", (int)len[i], body + off[i]);
+      unsigned long ln, cn;
+      if (c->file && cfg_key_mark(c->file, key, &ln, &cn))
+        snprintf(mark, sizeof mark, "%s:%lu:%lu", c->file, ln, cn);
+    }
+    written = where || mark[0];
+    if (where) {
+      gs_error_add(&out, e->code, "--set %s: %s", where, body);
+      continue;
+    }
+    if (mark[0]) {
+      gs_error_add(&out, e->code, "%s: %s", mark, body);
+      continue;
+    }
+    /* no key of the line written: of a section --set adds, say it once */
+    const char *add = NULL;
+    char sec[32] = "";
+    if (nk > 0 && !written) {
+      const char *dot = memchr(body + off[0], '.', len[0]);
+      snprintf(sec, sizeof sec, "%.*s", (int)(dot - (body + off[0])), body + off[0]);
+      int in_file = 0;
+      for (int i = 0; i < c->nsets && !add; i++)
+        if (strncmp(c->sets[i], sec, strlen(sec)) == 0 && c->sets[i][strlen(sec)] == '.')
+          add = c->sets[i];
+      /* the file writes the section (any of its keys): not an added one */
+      if (add && c->file) {
+        FILE *f = fopen(c->file, "rb");
+        char buf[512];
+        size_t sl = strlen(sec);
+        while (f && !in_file && fgets(buf, sizeof buf, f))
+          if (strncmp(buf, sec, sl) == 0 && buf[sl] == ':') in_file = 1;
+        if (f) fclose(f);
+      }
+      if (in_file) add = NULL;
+    }
+    if (add) {
+      int m = 0;
+      while (m < nmiss && strcmp(msec[m], sec) != 0) m++;
+      if (m == nmiss && nmiss < 4) {
+        snprintf(msec[m], sizeof msec[m], "%s", sec);
+        missing[m][0] = '\0';
+        mset[m] = add;
+        nmiss++;
+      }
+      for (int i = 0; m < nmiss && i < nk; i++) {
+        char key[128];
+        snprintf(key, sizeof key, "%.*s", (int)len[i], body + off[i]);
+        if (!strstr(missing[m], key)) {
+          size_t ml = strlen(missing[m]);
+          snprintf(missing[m] + ml, sizeof missing[m] - ml, "%s%s", ml ? ", " : "", key);
+        }
+      }
+      continue;
+    }
+    gs_error_add(&out, e->code, "%s", from_file ? line : body);
+  }
+  for (int m = 0; m < nmiss; m++)
+    gs_error_add(&out, e->code,
+                 "--set %s: the %s section it adds needs %s as well (not given; set them with "
+                 "--set or in the file)",
+                 mset[m], msec[m], missing[m]);
+  out.code = e->code;
+  return cli_report(cmd, &out);
+}
+
 int cli_load(const char *cmd, const cli_common *c, gs_params *p)
 {
   gs_error err;
@@ -110,10 +245,18 @@ int cli_load(const char *cmd, const cli_common *c, gs_params *p)
     /* a unit slip is usually what broke the consistency checks: say it first */
     gs_error slip;
     gs_error_clear(&slip);
-    if (err.code == GS_EINPUT && cfg_check_plausible(p, &slip) != GS_OK) cli_report(cmd, &slip);
-    return cli_report(cmd, &err);
+    if (err.code == GS_EINPUT && cfg_check_plausible(p, &slip) != GS_OK) {
+      /* one list: the added section's unwritten keys said once */
+      size_t a = strlen(slip.msg), b = strlen(err.msg);
+      if (a + 1 + b < sizeof slip.msg) {
+        slip.msg[a] = '\n';
+        memcpy(slip.msg + a + 1, err.msg, b + 1);
+        memcpy(err.msg, slip.msg, sizeof err.msg);
+      }
+    }
+    return report_config(cmd, c, &err);
   }
-  if (cfg_check_plausible(p, &err) != GS_OK) return cli_report(cmd, &err);
+  if (cfg_check_plausible(p, &err) != GS_OK) return report_config(cmd, c, &err);
   /* the design section as the optimiser would refuse it (algorithms,
    * bounds, budgets), before any command creates anything on disk */
   if (stage_check_params(p, &err) != GS_OK) return cli_report(cmd, &err);
@@ -134,11 +277,15 @@ double cli_memory_limit(void)
 }
 
 /* The quasi-static start (solve/qs.h) of q at load F and speed w on
- * support s: 1 converged, 0 did not (GS_ESOLVER), -1 another error (left
- * to the run to report), -2 out of memory (its message in *oom: nothing
- * is left to a run that could not be checked).  q is scratch. */
+ * support s: 1 converged with the inner ring carried by a roller, 0 did
+ * not converge (GS_ESOLVER) or converged with no roller loaded on the
+ * inner raceway (no radial load and clearance: the inner ring floats in
+ * its clearance and no run from there settles to a steady state), -1
+ * another error (left to the run to report), -2 out of memory (its
+ * message in *oom: nothing is left to a run that could not be checked).
+ * q is scratch. */
 static int qs_converges(gs_params *q, qs_result *r, double F, double w, support_kind s,
-                        gs_error *oom)
+                        int need_loaded, gs_error *oom)
 {
   q->operating.radial_load = F;
   q->operating.speed = w;
@@ -150,7 +297,8 @@ static int qs_converges(gs_params *q, qs_result *r, double F, double w, support_
     *oom = e;
     return -2;
   }
-  return st == GS_OK ? 1 : (st == GS_ESOLVER ? 0 : -1);
+  if (st == GS_OK) return r->loaded > 0 || !need_loaded ? 1 : 0;
+  return st == GS_ESOLVER ? 0 : -1;
 }
 
 /* Refuse a point whose start cannot be solved for want of load or for
@@ -163,26 +311,33 @@ static int qs_converges(gs_params *q, qs_result *r, double F, double w, support_
  * (an overload, say) is left to the run, whose result says why.  0, or
  * GS_EINPUT in err. */
 static gs_status check_solvable(const gs_params *p, gs_params *q, qs_result *r, double F,
-                                double w, support_kind s, const char *what, gs_error *err)
+                                double w, support_kind s, int need_loaded, const char *what,
+                                gs_error *err)
 {
   *q = *p;
-  int c = qs_converges(q, r, F, w, s, err);
+  int c = qs_converges(q, r, F, w, s, need_loaded, err);
   if (c == -2) return err->code;
   if (c != 0) return GS_OK;
+  /* converged with nothing loaded, or not converged */
+  const int r0_loaded = !(r->converged && r->loaded == 0);
   const double rpm = w * GS_RPM_PER_RAD_S;
   const char *sup = s == SUPPORT_GES ? "GES" : "rigid";
   const double F0 = F > 1.0 ? F : 1.0;
   for (double f = F0 * 1.5; f <= 1e7 && f <= 100.0 * F0; f *= 1.5)
-    if ((c = qs_converges(q, r, f, w, s, err)) == -2) return err->code;
+    if ((c = qs_converges(q, r, f, w, s, need_loaded, err)) == -2) return err->code;
     else if (c == 1)
       return gs_error_add(err, GS_EINPUT,
                           "%s: %.6g N at %.6g r/min (%s support): the model's start, the "
-                          "quasi-static equilibrium, does not converge: the roller loads are "
-                          "below the solver's force resolution; the lowest load it solves at "
-                          "this speed is about %.3g N",
-                          what, F, rpm, sup, f);
+                          "quasi-static equilibrium, %s; the lowest load it solves at this "
+                          "speed is about %.3g N",
+                          what, F, rpm, sup,
+                          r0_loaded ? "does not converge: the roller loads are below the "
+                                      "solver's force resolution"
+                                    : "loads no roller on the inner raceway (the inner ring "
+                                      "floats in its clearance: no run settles from there)",
+                          f);
   for (double v = w / 1.5; v * GS_RPM_PER_RAD_S >= 10.0 && v >= 0.1 * w; v /= 1.5)
-    if ((c = qs_converges(q, r, F, v, s, err)) == -2) return err->code;
+    if ((c = qs_converges(q, r, F, v, s, need_loaded, err)) == -2) return err->code;
     else if (c == 1)
       return gs_error_add(err, GS_EINPUT,
                           "%s: %.6g N at %.6g r/min (%s support): the model's start, the "
@@ -193,6 +348,12 @@ static gs_status check_solvable(const gs_params *p, gs_params *q, qs_result *r, 
 }
 
 int cli_check_run(const char *cmd, const gs_params *p, int envelope)
+{
+  return cli_check_run_on(cmd, p, envelope, p->model.support, envelope);
+}
+
+int cli_check_run_on(const char *cmd, const gs_params *p, int envelope, support_kind support,
+                     int also_rigid)
 {
   gs_error err;
   gs_error_clear(&err);
@@ -243,24 +404,42 @@ int cli_check_run(const char *cmd, const gs_params *p, int envelope)
               cmd, w_min * GS_RPM_PER_RAD_S, cap, p->steady.max_revolutions,
               cap / p->steady.max_revolutions, cap / cap_ref, cap_ref);
   }
+  gs_free(q);
+  if (st != GS_OK) return cli_report(cmd, &err);
+  return cli_check_start(cmd, p, envelope, support, also_rigid, 1);
+}
+
+int cli_check_start(const char *cmd, const gs_params *p, int envelope, support_kind support,
+                    int also_rigid, int need_loaded)
+{
+  gs_error err;
+  gs_error_clear(&err);
+  gs_status st = GS_OK;
+  int n = envelope ? p->envelope.count : 0;
+  gs_params *q = gs_malloc(sizeof *q);
+  if (!q) {
+    fprintf(stderr, "gesopt %s: out of memory\n", cmd);
+    return 1;
+  }
   /* every point's start solves (on both supports where the command runs
    * both: the optimiser's envelope) */
   qs_result *qr = gs_malloc(sizeof *qr);
   if (st == GS_OK && !qr) st = gs_error_set(&err, GS_ENOMEM, "out of memory");
-  for (int i = -1; i < n && st == GS_OK; i++) {
-    char what[64];
+  for (int i = envelope == 2 ? 0 : -1; i < n && st == GS_OK; i++) {
+    char what[96];
     double F = p->operating.radial_load, w = p->operating.speed;
     if (i >= 0) {
       F = p->envelope.point[i].radial_load;
       w = p->envelope.point[i].speed;
-      snprintf(what, sizeof what, "envelope point %d", i + 1);
+      if (envelope == 2) snprintf(what, sizeof what, "map point %d (--loads x --speeds)", i + 1);
+      else snprintf(what, sizeof what, "envelope point %d", i + 1);
     } else {
       snprintf(what, sizeof what, "operating point (operating.radial_load_N, speed_rpm)");
     }
     gs_error_clear(&err);
-    check_solvable(p, q, qr, F, w, p->model.support, what, &err);
-    if (envelope && p->model.support != SUPPORT_RIGID && err.code == GS_OK)
-      check_solvable(p, q, qr, F, w, SUPPORT_RIGID, what, &err);
+    check_solvable(p, q, qr, F, w, support, need_loaded, what, &err);
+    if (also_rigid && support != SUPPORT_RIGID && err.code == GS_OK)
+      check_solvable(p, q, qr, F, w, SUPPORT_RIGID, need_loaded, what, &err);
     st = err.code;
   }
   gs_free(qr);
@@ -425,9 +604,56 @@ void cli_folder_kind(const char *dir, char *kind, size_t len)
   json_decref(j);
 }
 
+/* The folders an optimise run owns inside its own (the design run on
+ * each support, the model-form spread, their staging folder). */
+static const char *const optimise_subs[] = {"ges", "rigid", "forms", "design-run.part"};
+
+/* 1 when PATH names one of the folders an optimise run owns (optimise_subs)
+ * inside a folder that holds an optimise run (its provenance.json), or a
+ * folder inside design-run.part; *owner gets that run's folder. */
+static int inside_optimise_run(const char *path, char *owner, size_t len)
+{
+  char p[4096];
+  /* the folder as it is on disk when it exists (".", "..", links) */
+  char *real = realpath(path, NULL);
+  snprintf(p, sizeof p, "%s", real ? real : path);
+  free(real); /* realpath's */
+  for (int up = 0; up < 2; up++) {
+    size_t n = strlen(p);
+    while (n > 1 && p[n - 1] == '/') p[--n] = '\0';
+    char *slash = strrchr(p, '/');
+    const char *base = slash ? slash + 1 : p;
+    int owned = 0;
+    for (size_t i = 0; i < sizeof optimise_subs / sizeof optimise_subs[0]; i++)
+      if (strcmp(base, optimise_subs[i]) == 0 && (up == 0 || i == 3)) owned = 1;
+    if (!owned) return 0;
+    char parent[4096];
+    if (!slash) snprintf(parent, sizeof parent, ".");
+    else if (slash == p) snprintf(parent, sizeof parent, "/");
+    else snprintf(parent, sizeof parent, "%.*s", (int)(slash - p), p);
+    char kind[32];
+    cli_folder_kind(parent, kind, sizeof kind);
+    if (strcmp(kind, "optimise") == 0) {
+      snprintf(owner, len, "%s", parent);
+      return 1;
+    }
+    snprintf(p, sizeof p, "%s", parent); /* DIR/design-run.part/SUB */
+  }
+  return 0;
+}
+
 int cli_claim_folder(const char *cmd, const char *dir, int check_kind, run_lock **lock)
 {
   *lock = NULL;
+  char owner[4096];
+  if (strcmp(cmd, "optimise") != 0 && dir && *dir && inside_optimise_run(dir, owner, sizeof owner)) {
+    fprintf(stderr,
+            "gesopt %s: --out %s is a folder of the optimise run in %s (its design run, "
+            "model-form spread or their staging): %s would mix its results with that run's; "
+            "name a fresh folder\n",
+            cmd, dir, owner, cmd);
+    return 2;
+  }
   int rc = cli_prepare_out(cmd, dir);
   if (rc) return rc;
   char what[64];
@@ -629,10 +855,48 @@ int cli_study_begin(const char *cmd, cli_study *st, const gs_params *p, const ch
    * top of this file); a folder of another kind of run is refused */
   rc = cli_claim_folder(cmd, out_dir, 1, &st->lock);
   if (rc) return rc;
-  if (study_write_config(p, out_dir, &err) != GS_OK) return cli_report(cmd, &err);
-  cli_provenance pv;
-  if (cli_provenance_capture(cmd, &pv, *argc, *argv, p)) return 1;
-  return cli_provenance_write(cmd, &pv, out_dir);
+  if ((rc = cli_stage_open(cmd, out_dir, &st->stage)) != 0) return rc;
+  if (cli_provenance_capture(cmd, &st->pv, *argc, *argv, p)) return 1;
+  /* the folder's run kind, before its store fills; never over the
+   * provenance of a completed run (cli_study_finish replaces it) */
+  char path[4200];
+  snprintf(path, sizeof path, "%s/provenance.json", out_dir);
+  if (access(path, F_OK) != 0) {
+    st->pv.outcome = CLI_RUN_INCOMPLETE;
+    return cli_provenance_write(cmd, &st->pv, out_dir);
+  }
+  return 0;
+}
+
+int cli_study_finish(const char *cmd, cli_study *st, const gs_params *p, gs_status status,
+                     int with_report)
+{
+  gs_error err;
+  gs_error_clear(&err);
+  const char *stage = st->stage.dir;
+  st->pv.outcome = status == GS_OK ? CLI_RUN_COMPLETED : CLI_RUN_INCOMPLETE;
+  /* the provenance before the report, which shows it */
+  if (study_write_config(p, stage, &err) != GS_OK) return cli_report(cmd, &err);
+  if (cli_provenance_write(cmd, &st->pv, stage)) return 1;
+  if (with_report && report_write(stage, &err) != GS_OK) return cli_report(cmd, &err);
+  if (status != GS_OK && cli_folder_complete(st->stage.out)) {
+    st->kept = 1; /* the stage goes in cli_study_destroy, after --json read it */
+    return 0;
+  }
+  if (cli_stage_commit(&st->stage, &err) != GS_OK) return cli_report(cmd, &err);
+  return 0;
+}
+
+void cli_study_wrote(const char *cmd, const cli_study *st, const char *files)
+{
+  if (st->stage.committed) {
+    fprintf(stdout, "wrote %s/%s\n", st->stage.out, files);
+    return;
+  }
+  fprintf(stderr,
+          "gesopt %s: %s holds a completed %s run: its files were left as they were (this "
+          "run's points are in its store)\n",
+          cmd, st->stage.out, cmd);
 }
 
 int cli_study_interrupted(const char *cmd, gs_status status, const char *out_dir, int argc,
@@ -648,6 +912,7 @@ int cli_study_interrupted(const char *cmd, gs_status status, const char *out_dir
 void cli_study_destroy(cli_study *st)
 {
   if (!st) return;
+  cli_stage_discard(&st->stage);
   run_lock_release(st->lock);
   st->lock = NULL;
   if (!st->mpi_root) return;

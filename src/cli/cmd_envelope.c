@@ -86,6 +86,20 @@ static int envelope_parse(int argc, char **argv, envelope_req *q)
     }
   }
   if (cli_take_file("envelope", usage_line, argc, argv, &q->c)) return 2;
+  /* a value given twice would be one grid row written twice */
+  const struct {
+    const char *opt;
+    const double *v;
+    int n;
+  } axes[2] = {{"--loads", q->loads, q->nl}, {"--speeds", q->speeds, q->ns}};
+  for (int a = 0; a < 2; a++)
+    for (int i = 0; i < axes[a].n; i++)
+      for (int j = 0; j < i; j++)
+        if (axes[a].v[i] == axes[a].v[j]) {
+          fprintf(stderr, "gesopt envelope: %s: the value %.6g is given twice (values %d and %d); "
+                          "give each value once\n", axes[a].opt, axes[a].v[i], j + 1, i + 1);
+          return 2;
+        }
   return CLI_GO;
 }
 
@@ -112,6 +126,47 @@ static int envelope_check_axes(const envelope_req *q, const gs_params *p, gs_par
   return rc;
 }
 
+/* The distinct values v[0..n-1] of the config's envelope points (load:
+ * radial loads, else speeds) into out (at most max); their count. */
+static int config_axis(const gs_params *p, int load, double *out, int max)
+{
+  int n = 0;
+  for (int i = 0; i < p->envelope.count; i++) {
+    const double v = load ? p->envelope.point[i].radial_load : p->envelope.point[i].speed;
+    int seen = 0;
+    for (int j = 0; j < n && !seen; j++) seen = out[j] == v;
+    if (!seen && n < max) out[n++] = v;
+  }
+  return n;
+}
+
+/* Every grid point's start solves on both supports (the light-load check
+ * of cli_check_start, with the lowest load that solves), before the run
+ * folder is made: the grid of --loads x --speeds (q->speeds in rad/s),
+ * or of the config's envelope.  chk is scratch.  0 or the exit status. */
+static int envelope_check_starts(const envelope_req *q, const gs_params *p, gs_params *chk)
+{
+  double L[STUDY_MAX_ENV_AXIS], S[STUDY_MAX_ENV_AXIS];
+  int nl = q->nl, ns = q->ns;
+  if (nl > 0) memcpy(L, q->loads, (size_t)nl * sizeof L[0]);
+  else nl = config_axis(p, 1, L, STUDY_MAX_ENV_AXIS);
+  if (ns > 0) memcpy(S, q->speeds, (size_t)ns * sizeof S[0]);
+  else ns = config_axis(p, 0, S, STUDY_MAX_ENV_AXIS);
+  *chk = *p;
+  int k = 0, rc = 0;
+  for (int i = 0; i < nl && rc == 0; i++)
+    for (int j = 0; j < ns && rc == 0; j++) {
+      chk->envelope.point[k++] = (envelope_point){L[i], S[j], 1.0};
+      if (k == GS_MAX_ENVELOPE || (i == nl - 1 && j == ns - 1)) {
+        chk->envelope.count = k;
+        /* the map's points only: the operating point is none of them */
+        rc = cli_check_start("envelope", chk, 2, SUPPORT_GES, 1, 1);
+        k = 0;
+      }
+    }
+  return rc;
+}
+
 /* The config, the checks of the axes, the study set-up, the map and its
  * outputs (DIR/envelope.csv, report.html) into *o (zeroed by the caller);
  * q->speeds goes to rad/s.  0 or the exit status after printing; on an MPI
@@ -130,6 +185,7 @@ static int envelope_run(envelope_req *q, int *argc, char ***argv, envelope_out *
   if ((rc = cli_load("envelope", &q->c, o->p)) != 0) return rc;
   if ((rc = envelope_check_axes(q, o->p, o->chk)) != 0) return rc;
   for (int i = 0; i < q->ns; i++) q->speeds[i] *= GS_PI / 30.0; /* rpm -> rad/s */
+  if ((rc = envelope_check_starts(q, o->p, o->chk)) != 0) return rc;
   o->cs.quiet = q->c.quiet;
   if ((rc = cli_study_begin("envelope", &o->cs, o->p, q->out_dir, (int)q->jobs, argc, argv)) != 0 ||
       o->cs.worker)
@@ -137,11 +193,11 @@ static int envelope_run(envelope_req *q, int *argc, char ***argv, envelope_out *
 
   o->st = study_envelope_run(o->p, q->loads, q->nl, q->speeds, q->ns, &o->cs.s, &o->e, &err);
   if (o->st != GS_OK && o->st != GS_EINTR) return cli_report("envelope", &err);
+  /* all or nothing (cli.h, staged outputs) */
   gs_error e2;
   gs_error_clear(&e2);
-  if (study_envelope_write(o->e, q->out_dir, &e2) != GS_OK || report_write(q->out_dir, &e2) != GS_OK)
-    return cli_report("envelope", &e2);
-  return 0;
+  if (study_envelope_write(o->e, o->cs.stage.dir, &e2) != GS_OK) return cli_report("envelope", &e2);
+  return cli_study_finish("envelope", &o->cs, o->p, o->st, 1);
 }
 
 /* The mean difference L_GES - L_rigid over the points steady on both supports (and with
@@ -173,7 +229,8 @@ static int envelope_print(const envelope_req *q, const envelope_out *o)
   if (!q->c.json) {
     printf("envelope: %d loads x %d speeds, %d points steady on both supports", e->nl, e->ns, both);
     if (both) printf(", mean difference L_GES - L_rigid %+.2f dB (negative: the GES is quieter)", sum / both);
-    printf("\nwrote %s/envelope.csv, report.html\n", q->out_dir);
+    printf("\n");
+    cli_study_wrote("envelope", &o->cs, "envelope.csv, report.html");
     return 0;
   }
   json_t *j = json_object();

@@ -127,17 +127,42 @@ static int final_key_matches(const char *sub, const char *key)
   return same;
 }
 
-/* The level of a design run's summary.json, NaN when not steady. */
+/* The level of a design run as simulated: SUB/level.json's double (17
+ * significant digits, written with the run), so a served design run
+ * reports the bits of the simulated one; a folder written before it falls
+ * back to summary.json's 10-digit text.  NaN when not steady. */
 static double final_level(const char *sub)
 {
   char path[4400];
-  snprintf(path, sizeof path, "%s/summary.json", sub);
+  snprintf(path, sizeof path, "%s/level.json", sub);
   json_t *j = json_load_file(path, 0, NULL);
-  double v = json_is_number(json_object_get(j, "acceleration_level_dB"))
-                 ? json_number_value(json_object_get(j, "acceleration_level_dB"))
-                 : (double)NAN;
+  const char *field = "level_dB";
+  if (!j) {
+    snprintf(path, sizeof path, "%s/summary.json", sub);
+    j = json_load_file(path, 0, NULL);
+    field = "acceleration_level_dB";
+  }
+  double v = json_is_number(json_object_get(j, field)) ? json_number_value(json_object_get(j, field))
+                                                        : (double)NAN;
   json_decref(j);
   return v;
+}
+
+/* SUB/level.json: the design run's level (dB, null when not steady) to
+ * the last bit, for final_level. */
+static gs_status final_level_write(const char *sub, const sim_result *r, gs_error *err)
+{
+  char path[4400];
+  snprintf(path, sizeof path, "%s/level.json", sub);
+  json_t *j = json_object();
+  json_object_set_new(j, "level_dB", r->steady && isfinite(r->level_dB) ? json_real(r->level_dB)
+                                                                        : json_null());
+  char *text = j ? json_dumps(j, JSON_COMPACT | JSON_REAL_PRECISION(17)) : NULL;
+  json_decref(j);
+  gs_status st = text ? fileio_write_file(path, text, strlen(text), err)
+                      : gs_error_set(err, GS_ENOMEM, "%s: out of memory", path);
+  free(text); /* jansson's */
+  return st;
 }
 
 /* 1 when the design object dj (best.json's or forms.json's "design") is d
@@ -220,6 +245,7 @@ static gs_status final_design_run(const gs_params *p, const opt_design *best, co
       fprintf(logf, "design run %s: %s, level %.4f dB\n", final_subs[i],
               r->steady ? "steady" : r->reason, r->level_dB);
     /* the key last: a folder without it is an unfinished run */
+    if ((st = final_level_write(part, r, err)) != GS_OK) break;
     char kpath[4300];
     snprintf(kpath, sizeof kpath, "%s/run_key.json", part);
     if ((st = fileio_write_file(kpath, key, strlen(key), err)) != GS_OK) break;
@@ -512,6 +538,84 @@ static int optimise_parse(int argc, char **argv, int rank, optimise_req *q)
   return CLI_GO;
 }
 
+/* What a change of design.KEY between the stored run and this resume does:
+ * NULL when it makes the stored evaluations wrong (the objective, the
+ * constraints, the penalty: their stored values were computed with the old
+ * setting), else the words (into buf) of what the resume does. */
+static const char *design_change_effect(const char *key, const json_t *was, const json_t *now,
+                                        char *buf, size_t len)
+{
+  static const char *const invalid[] = {
+    "objective",    "kappa",         "relative_to_rigid", "safety_factor",
+    "dynamic_factor", "deflection_margin", "k_min_N_per_m", "k_max_N_per_m",
+    "min_wall_mm",  "min_gap_mm",    "min_thickness_mm",  "failure_penalty_dB",
+    "critical_speed_margin_pct", "level_scatter_dB"};
+  for (size_t i = 0; i < sizeof invalid / sizeof invalid[0]; i++)
+    if (strcmp(key, invalid[i]) == 0) return NULL;
+  static const struct {
+    const char *key, *what;
+  } counts[] = {{"screen_designs", "screening designs"},
+                {"search_designs", "GP search designs"},
+                {"confirm_count", "confirmed candidates"},
+                {"max_evaluations", "evaluations allowed"},
+                {"robust_samples", "robustness samples"}};
+  for (size_t i = 0; i < sizeof counts / sizeof counts[0]; i++)
+    if (strcmp(key, counts[i].key) == 0 && json_is_integer(was) && json_is_integer(now)) {
+      long long d = (long long)(json_integer_value(now) - json_integer_value(was));
+      snprintf(buf, len, "%lld %s %s%s", d < 0 ? -d : d, d < 0 ? "fewer" : "more", counts[i].what,
+               d < 0 ? " (the stored ones beyond them are not used)" : "");
+      return buf;
+    }
+  snprintf(buf, len, "the search may take another path from here; stored evaluations are served "
+                     "where it meets them");
+  return buf;
+}
+
+/* --resume: the design.* settings that differ from the stored run's (its
+ * last config_json), each with what it does, said before anything runs; a
+ * change that makes the stored evaluations wrong is refused (2).  The
+ * model keys are the store's own check (another model: refused).  0, or
+ * the exit status after printing. */
+static int optimise_resume_changes(const char *path, const char *now_json)
+{
+  char *was_text = store_last_config(path);
+  if (!was_text || !now_json) {
+    gs_free(was_text);
+    return 0;
+  }
+  json_t *was = json_loads(was_text, 0, NULL), *now = json_loads(now_json, 0, NULL);
+  gs_free(was_text);
+  const json_t *dw = json_object_get(was, "design"), *dn = json_object_get(now, "design");
+  int rc = 0;
+  const char *key;
+  const json_t *v;
+  json_object_foreach((json_t *)dn, key, v) {
+    const json_t *old = json_object_get(dw, key);
+    if (!old || json_equal(old, v)) continue;
+    char a[64], b[64], buf[200];
+    char *ta = json_dumps(old, JSON_ENCODE_ANY | JSON_COMPACT | JSON_REAL_PRECISION(10));
+    char *tb = json_dumps(v, JSON_ENCODE_ANY | JSON_COMPACT | JSON_REAL_PRECISION(10));
+    snprintf(a, sizeof a, "%s", ta ? ta : "?");
+    snprintf(b, sizeof b, "%s", tb ? tb : "?");
+    free(ta); /* jansson's */
+    free(tb);
+    const char *effect = design_change_effect(key, old, v, buf, sizeof buf);
+    if (effect) {
+      fprintf(stderr, "gesopt optimise: --resume: design.%s %s -> %s: %s\n", key, a, b, effect);
+    } else {
+      fprintf(stderr,
+              "gesopt optimise: --resume: design.%s %s -> %s: the stored evaluations were "
+              "made with %s (their objective and constraints); resume with design.%s: %s, or "
+              "start a new run with another --out\n",
+              key, a, b, a, key, a);
+      rc = 2;
+    }
+  }
+  json_decref(was);
+  json_decref(now);
+  return rc;
+}
+
 /* The run folder made ready: o->dir, its lock, DIR/store.sqlite, DIR/log.txt
  * with the run's first line and the provenance (log and provenance.json).
  * 0 or the exit status after printing. */
@@ -537,8 +641,16 @@ static int optimise_open(const optimise_req *q, int argc, char **argv, int size,
   o->cjs = cj ? json_dumps(cj, JSON_COMPACT | JSON_SORT_KEYS) : NULL;
   json_decref(cj);
   snprintf(path, sizeof path, "%s/store.sqlite", o->dir);
+  /* what a resume changes in design.*, said (or refused) before the store
+   * records this run */
+  if (q->resume && (rc = optimise_resume_changes(path, o->cjs)) != 0) return rc;
   if (store_open(path, q->resume, o->hash, o->cjs, STORE_BUSY_MS, &o->store, &o->err) != GS_OK)
     return cli_report("optimise", &o->err);
+  if (store_started_afresh(o->store))
+    fprintf(stderr,
+            "gesopt optimise: %s held no recorded run (left by a start cut short): started "
+            "afresh\n",
+            path);
   cli_wrote_add(&o->wrote, "store.sqlite");
   snprintf(path, sizeof path, "%s/log.txt", o->dir);
   /* appended to, always: a refused or earlier run's lines stay */
@@ -598,6 +710,13 @@ static int optimise_nlopt(const optimise_req *q, optimise_out *o)
       complete = 0;
       final_failed = fs != GS_EINTR;
       res->interrupted = 1; /* best.json: not a completed result */
+      /* nor an "ok" one (a full disk, say, stopped the design run) */
+      if (final_failed) {
+        const char *why = o->err.msg;
+        const size_t nl = strcspn(why, "\n");
+        snprintf(res->status, sizeof res->status, "incomplete: the design run failed: %.*s",
+                 (int)(nl < 80 ? nl : 80), why);
+      }
     }
   }
   o->write_out = res->found && (complete || ((o->st == GS_EINTR || final_failed) &&

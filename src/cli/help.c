@@ -52,11 +52,16 @@ static const cli_help_command commands[] = {
    "outer ring and the GES with its slots and posts (plane stress; docs/model.md section 16) "
    "beside the beam, radial and seed couplings: radial stiffness, one beam with its posts, the "
    "lowest mode of each wave number, the raceway under the rollers and its change as the rollers "
-   "pass the beams, the stresses in beams and posts, the mesh and its convergence. Exit 0 also "
-   "for an infeasible design (FAIL is a result); --fe on a design whose slot leaves no post "
-   "exits 2.",
+   "pass the beams, the stresses in beams and posts, the mesh and its convergence, and the FE "
+   "condensed onto the raceway harmonics against itself. Exit 0 also for an infeasible design "
+   "(FAIL is a result); a load at which the static equilibrium does not converge (operating or "
+   "envelope) is bad input, exit 2, with the lowest load that solves; --fe on a design whose "
+   "slot leaves no post exits 2.",
    {{"--ross", "FILE.toml", "write the GES bearing (bearing in series with the GES) as one ROSS "
-     "BearingElement over the envelope speeds; load it with ross.BearingElement.load(FILE.toml)",
+     "BearingElement over the envelope speeds; load it with ross.BearingElement.load(FILE.toml). "
+     "Written atomically, a new or an existing plain file only: the config being read, a folder, a "
+     "device or a FIFO, a missing or read-only folder are refused (exit 2) before anything is "
+     "computed",
      "none written"},
     {"--fe", NULL, "add the finite-element reference (JSON: the object fe)", "off"},
     {"--fe-levels", "1|2", "mesh levels of --fe: 1 the product's mesh (about 2 s), 2 also the "
@@ -110,7 +115,9 @@ static const cli_help_command commands[] = {
    "the verdict and each design's constraints. Writes DIR/config.json, sweep.csv, sweep.json, "
    "report.html.",
    {{"--vary", "KEY=LIST", "a key and its values, in the key's unit: a comma list or FROM:TO:STEP; "
-                           "repeat for a grid (at most 4 keys)", "required"},
+                           "repeat for a grid (at most 4 keys); a key no simulation reads "
+                           "(design.*, envelope.*, rotor.*) and a value given twice are refused",
+     "required"},
     {"--support", "rigid|ges|both", "which support(s) to simulate at each point", "both"},
     OPT_OUT("sweep"), OPT_JOBS("1"), OPT_SET, OPT_JSON, OPT_QUIET, OPT_HELP}},
   {"envelope", "FILE [--loads LIST] [--speeds LIST] [--out DIR] [--jobs N] [--set KEY=VALUE ...] "
@@ -118,7 +125,7 @@ static const cli_help_command commands[] = {
    "level over a load x speed grid on both supports",
    "The config's design over --loads x --speeds on the rigid support and on the GES, and the "
    "difference L_GES - L_rigid (dB; negative: the GES is quieter). Writes DIR/config.json, envelope.csv, report.html (heat maps).",
-   {{"--loads", "LIST", "radial loads, N: a comma list or FROM:TO:STEP",
+   {{"--loads", "LIST", "radial loads, N: a comma list or FROM:TO:STEP (each value once)",
      "the distinct loads of the config's envelope"},
     {"--speeds", "LIST", "inner ring speeds, r/min: a comma list or FROM:TO:STEP",
      "the distinct speeds of the config's envelope"},
