@@ -1148,6 +1148,8 @@ void model_seed_flexure(model *m, const double *a, const double *b)
   qsr_seed(&m->qs, q0);
 }
 
+void model_set_exact_flexure(model *m, int on) { m->qs.exact = on != 0; }
+
 void model_flexure_counters(const model *m, long *solves, long *iterations)
 {
   *solves = m->qs.solves;

@@ -143,6 +143,12 @@ void model_seed_flexure(model *m, const double *a, const double *b);
  * iterations (0 on the other forms). */
 void model_flexure_counters(const model *m, long *solves, long *iterations);
 
+/* on = 1: the quasi-static ring's condensation is solved to rounding in
+ * every later evaluation (qsr_solve's exact mode, qs_ring.h), 0: to its
+ * ordinary tolerance.  For difference quotients of the right-hand side
+ * (the dense baseline's CVODE DQ Jacobian); no effect on the other forms. */
+void model_set_exact_flexure(model *m, int on);
+
 /* Generalized forces on the rings at the state y (what model_rhs divides by
  * the masses), N: f[0..1] inner ring (y, z); on the GES support f[2..3]
  * outer ring (y, z) and f[4 + 2 (k-2)], f[5 + 2 (k-2)] the modal forces of

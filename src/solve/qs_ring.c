@@ -13,6 +13,7 @@
  */
 #include "solve/qs_ring.h"
 
+#include <float.h>
 #include <math.h>
 #include <string.h>
 
@@ -201,11 +202,50 @@ static int predict(qsr *s, const double *ft)
   return 0;
 }
 
+/* qsr_solve with s->exact (qs_ring.h): full Newton steps from the last
+ * solution until the update no longer halves after falling below QSR_TOL
+ * (or is below 4 ulp of q), then the loads of the law at that q. */
+static int solve_exact(qsr *s, const double *ft)
+{
+  const int d = s->d;
+  double *q = s->q, *dq = s->dq;
+  double dprev = INFINITY;
+  for (int it = 0; it < QSR_MAX_IT; it++) {
+    s->iters++;
+    if (!isfinite(residual(s, q, ft))) return 1;
+    if (refactor(s, s->ke)) return 1;
+    for (int i = 0; i < d; i++) dq[i] = -s->R[i];
+    chol_solve(s->J, s->dinv, d, dq);
+    double dmax = 0.0, qmax = 0.0;
+    for (int i = 0; i < d; i++) {
+      dmax = fmax(dmax, fabs(dq[i]));
+      qmax = fmax(qmax, fabs(q[i]));
+    }
+    if (!isfinite(dmax)) return 1;
+    const int rounding = dmax <= 4.0 * DBL_EPSILON * qmax || (dprev <= QSR_TOL && dmax > 0.5 * dprev);
+    if (!rounding)
+      for (int i = 0; i < d; i++) q[i] += dq[i];
+    if (rounding || dmax == 0.0) {
+      (void)residual(s, q, ft); /* the loads at the final q */
+      for (int j = 0; j < s->Z; j++) {
+        s->Q[j] = s->Qe[j];
+        s->k[j] = s->ke[j];
+        s->del[j] = s->Qe[j] > 0.0 ? s->de[j] : 0.0;
+      }
+      s->have = 1;
+      return 0;
+    }
+    dprev = dmax;
+  }
+  return 1;
+}
+
 int qsr_solve(qsr *s, const double *ft)
 {
   const int d = s->d;
   double *q = s->q, *dq = s->dq;
   s->solves++;
+  if (s->exact) return solve_exact(s, ft);
   if (s->have) {
     s->have = 0;
     if (predict(s, ft)) return 1;

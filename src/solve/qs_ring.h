@@ -37,6 +37,7 @@ typedef struct qsr {
   int have;                    /* 1: the last solution and loads are valid */
   int fact;                    /* 1: J holds a Cholesky factor            */
   int age;                     /* solves since that factorisation         */
+  int exact;                   /* 1: solve to rounding (qsr_solve)        */
   long solves, iters, evals, factors; /* counters                        */
 } qsr;
 
@@ -59,6 +60,15 @@ void qsr_seed(qsr *s, const double *q);
  * update.  Returns 0, or 1 when it does not converge or meets a
  * non-finite value. */
 int qsr_solve(qsr *s, const double *ft);
+
+/* With s->exact set, qsr_solve iterates full Newton steps (a fresh factor
+ * each) past QSR_TOL until the update stops shrinking (rounding), and the
+ * loads are those of a last evaluation of the law at the final q: the
+ * solution is then a function of the inputs alone, to rounding, not of the
+ * warm start and the stopping rule.  A difference quotient of the
+ * right-hand side (CVODE's DQ Jacobian, increments ~1e-8 of the state)
+ * needs that: the 1e-11 m tolerance of the ordinary solve is larger than
+ * the increments' effect on q. */
 
 #define QSR_TOL 1e-11   /* Newton update of the flexure, m               */
 #define QSR_MAX_IT 40   /* iterations of one solve                       */

@@ -464,7 +464,7 @@ static void fill_counters(run *R, sim_result *r)
     const double share = (double)fels / (double)r->rhs_evals;
     jac_t += share * rhs_t;
     rhs_t -= share * rhs_t;
-    r->jac_rhs_equiv = fels;
+    r->jac_rhs_equiv = fels + R->jac_rhs_equiv; /* + the f(y) of jac_dense_dq */
   } else {
     r->jac_rhs_equiv = R->jac_rhs_equiv;
   }

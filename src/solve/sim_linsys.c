@@ -53,6 +53,33 @@ static int jac_plain_fd(run *R, double t, N_Vector yv, N_Vector fy)
   return 0;
 }
 
+/* CVODE's own difference-quotient Jacobian of a dense matrix (SUNDIALS 6
+ * cvode_ls.c; exported by libsundials_cvode, declared only in its private
+ * cvode_ls_impl.h): the baseline's Jacobian, called as shipped. */
+int cvLsDenseDQJac(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix Jac, void *cvode_mem,
+                   N_Vector tmp1);
+
+/* The dense baseline's Jacobian: CVODE's cvLsDenseDQJac with the model's
+ * inner solves (the quasi-static ring's condensation) to rounding, f(y)
+ * included, so that each column's difference is that of the model and not
+ * of the inner Newton's stopping error (1e-11 m against increments that
+ * move q by ~1e-15 m: the level was 120 dB against 68 dB before).  CVODE
+ * counts the n column evaluations as lin_rhs_evals; the one at y is booked
+ * in the Jacobian's rhs equivalents. */
+static int jac_dense_dq(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *ud, N_Vector t1,
+                        N_Vector t2, N_Vector t3)
+{
+  (void)fy;
+  (void)t3;
+  run *R = ud;
+  model_set_exact_flexure(R->m, 1);
+  int rc = model_rhs(R->m, t, N_VGetArrayPointer(y), N_VGetArrayPointer(t2));
+  if (rc == 0) rc = cvLsDenseDQJac(t, y, t2, J, R->cv, t1);
+  model_set_exact_flexure(R->m, 0);
+  R->jac_rhs_equiv += 1;
+  return rc;
+}
+
 /* J at (t, y) into R->Jd (dense, column-major), and for a sparse A its
  * pattern's values into R->Jv.  solver.jacobian = structured: the structured
  * finite-difference Jacobian of the model (model_jacobian); = fd with a
@@ -289,6 +316,8 @@ gs_status sim_linsys_setup(run *R, sim_result *r, gs_error *err)
   if (!R->LS) return GS_FAIL(err, GS_ENOMEM, "simulate: out of memory (linear solver)");
   if (CVodeSetLinearSolver(R->cv, R->LS, R->A) != CVLS_SUCCESS)
     return GS_FAIL(err, GS_EINTERNAL, "simulate: CVodeSetLinearSolver failed: %s", R->cvmsg);
+  if (R->jac_kind == 0 && CVodeSetJacFn(R->cv, jac_dense_dq) != CVLS_SUCCESS)
+    return GS_FAIL(err, GS_EINTERNAL, "simulate: CVodeSetJacFn failed: %s", R->cvmsg);
   if (R->jac_kind != 0 && CVodeSetLinSysFn(R->cv, linsys_cb) != CVLS_SUCCESS)
     return GS_FAIL(err, GS_EINTERNAL, "simulate: CVodeSetLinSysFn failed: %s", R->cvmsg);
   static const char *const jac_names[] = {"CVODE DQ Jacobian", "structured FD Jacobian (model_jacobian)",
