@@ -5,6 +5,7 @@
  */
 #include "helpers.h"
 #include <criterion/criterion.h>
+#include <float.h>
 #include <math.h>
 #include <string.h>
 
@@ -531,4 +532,34 @@ Test(contact_exact, lead_approach_is_where_the_load_starts)
     lead = fmax(lead, 2e-7 + tilt * c.node_x[j] - c.node_crown[j]);
   cr_assert_eq(contact_line_lead(&c, 2e-7, tilt), lead);
   cr_assert_eq(contact_line_load_tilt(&c, -lead + 2e-7 - 1e-13, tilt, NULL, NULL, NULL), 0.0);
+}
+
+/* contact_root9 against exp(log(a)/9) and the ninth power over the whole
+ * normal range (every r = e mod 9 and every table interval, both ends of
+ * each), and at the approaches the model meets (1e-12 .. 1e-4 m). */
+Test(contact_root9, within_3_ulp_of_the_ninth_root)
+{
+  double worst = 0.0;
+  unsigned long seed = 2385u;
+  for (int n = 0; n < 200000; n++) {
+    seed = seed * 6364136223846793005ul + 1442695040888963407ul;
+    double a;
+    if (n % 2) {
+      a = ldexp(1.0 + (double)(seed >> 11) * 0x1.0p-53, (int)((seed >> 3) % 2040u) - 1021);
+    } else {
+      a = 1e-12 * pow(1e8, (double)(seed >> 11) * 0x1.0p-53);
+    }
+    const double r = contact_root9(a);
+    const long double r9 = powl((long double)r, 9.0L);
+    const double rel = (double)fabsl(r9 / (long double)a - 1.0L) / 9.0;
+    if (rel > worst) worst = rel;
+    const double ref = exp(log(a) / 9.0);
+    /* exp(log(a)/9) itself carries the rounding of log(a)/9, |log a|/9 ulp of 1 */
+    cr_assert(fabs(r / ref - 1.0) < 4.0 * DBL_EPSILON * (1.0 + fabs(log(a)) / 9.0),
+              "a = %a: %a against exp/log %a", a, r, ref);
+  }
+  cr_assert(worst < 3.0 * DBL_EPSILON, "worst relative error %g", worst);
+  cr_assert(contact_root9(1.0) == 1.0);
+  cr_assert(contact_root9(512.0) == 2.0);
+  cr_assert(fabs(contact_root9(0x1p-1070) / exp(log(0x1p-1070) / 9.0) - 1.0) < 4.0 * DBL_EPSILON);
 }

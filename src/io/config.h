@@ -68,8 +68,12 @@ json_t *cfg_to_json(const gs_params *p);
  *   4  the quasi-static ring's condensation (src/solve/qs_ring.c): tangent
  *      predictor, a factor kept across solves, the rhs reusing its loads;
  *      the quasi_static forms' trajectories changed (level within its
- *      scatter, docs/performance.md), modal and rigid ones did not */
-#define GS_MODEL_REVISION 4
+ *      scatter, docs/performance.md), modal and rigid ones did not
+ *   5  issue 39: the slice law's a^(1/9) by contact_root9 (was
+ *      exp(log(a)/9)) and its divided differences by a reciprocal kept per
+ *      design; every form's trajectory changed (levels within their
+ *      scatter, docs/performance.md "Half the cost of a design's envelope") */
+#define GS_MODEL_REVISION 5
 
 /* A stable 64-bit hash of every model and solver setting that changes a
  * simulation result (everything but the design variables, the operating

@@ -25,7 +25,7 @@ double contact_pow109(double x, double *dpow)
     return 0.0;
   }
   /* x^(1/9) once; x^(10/9) = x * x^(1/9). */
-  const double r = exp(log(x) / 9.0);
+  const double r = contact_root9(x);
   if (dpow)
     *dpow = (10.0 / 9.0) * r;
   return x * r;
@@ -140,6 +140,10 @@ void contact_line_init(contact_line *c, const bearing_params *b, int slices,
     c->node_x[nodes - 1 - j] = -xj;
     c->node_crown[nodes - 1 - j] = cj - e;
   }
+  for (int j = 0; j < GS_MAX_SLICES + 2; ++j) {
+    const double dc = j + 1 < nodes ? c->node_crown[j] - c->node_crown[j + 1] : 0.0;
+    c->seg_inv[j] = dc != 0.0 ? 1.0 / dc : 0.0;
+  }
   c->onset = c->node_crown[0];
   for (int j = 1; j < nodes; ++j)
     if (c->node_crown[j] < c->onset)
@@ -161,7 +165,7 @@ double contact_line_lead(const contact_line *c, double delta, double tilt)
 
 /* One node of the exact slice integral at approach a (m):
  * G = <a>^(10/9), D = dG/da = (10/9) <a>^(1/9), P = (9/19) <a>^(19/9)
- * (int G da), U = (9/28) <a>^(28/9) (int a G da).  One log and one exp. */
+ * (int G da), U = (9/28) <a>^(28/9) (int a G da).  One contact_root9. */
 typedef struct node_val {
   double a;                        /* approach, m                          */
   double G;                        /* m^(10/9)                             */
@@ -177,7 +181,7 @@ static void node_eval(double a, node_val *v)
     v->G = v->D = v->P = v->U = 0.0;
     return;
   }
-  const double r = exp(log(a) / 9.0);
+  const double r = contact_root9(a);
   v->G = a * r;
   v->D = (10.0 / 9.0) * r;
   v->P = (9.0 / 19.0) * a * v->G;
@@ -224,27 +228,46 @@ double contact_line_load(const contact_line *c, double delta,
   /* Nodes and crown are exactly mirror-symmetric (contact_line_init), so
    * slices k and N-1-k carry the same load: walk the left half of the
    * nodes, each node evaluated once and shared by its two slices.  The
-   * central slice of an odd N has equal end values (a constant chord). */
+   * central slice of an odd N has equal end values (a constant chord).
+   * First the node values (G, D, P of node_eval) in a branch-free pass,
+   * then the segments. */
   const int n = c->slices, h = n / 2;
   const double f = c->K / (double)n;           /* (w/l) K_l                */
+  double a[GS_MAX_SLICES / 2 + 2], G[GS_MAX_SLICES / 2 + 2], D[GS_MAX_SLICES / 2 + 2],
+      P[GS_MAX_SLICES / 2 + 2];
+  for (int j = 0; j <= h; ++j) {
+    const double aj = delta - c->node_crown[j];
+    /* below 2^-1000 m (and out of contact) the node carries nothing: its
+     * load would be below 1e-330 N */
+    const int on = aj > 0x1p-1000;
+    const double r = contact_root9_normal(on ? aj : 1.0);
+    const double g = on ? aj * r : 0.0;
+    a[j] = aj;
+    G[j] = g;
+    D[j] = on ? (10.0 / 9.0) * r : 0.0;
+    P[j] = (9.0 / 19.0) * aj * g;
+  }
   double Q = 0.0, dQ = 0.0;
-  node_val L, R;
-  node_eval(delta - c->node_crown[0], &L);
   for (int j = 0; j < h; ++j) {
-    node_eval(delta - c->node_crown[j + 1], &R);
+    const double d = a[j + 1] - a[j];
     double mG, mD;
-    seg_mean(&L, &R, &mG, &mD);
+    if (fabs(d) > CONTACT_SEG_TOL * (fabs(a[j]) + fabs(a[j + 1]))) {
+      mG = (P[j + 1] - P[j]) * c->seg_inv[j];
+      mD = (G[j + 1] - G[j]) * c->seg_inv[j];
+    } else {
+      mG = 0.5 * (G[j] + G[j + 1]);
+      mD = 0.5 * (D[j] + D[j + 1]);
+    }
     const double q = f * mG;
     Q += 2.0 * q;
     dQ += 2.0 * f * mD;
     if (q_slices)
       q_slices[j] = q_slices[n - 1 - j] = q;
-    L = R;
   }
   if (n % 2) {
-    const double q = f * L.G;
+    const double q = f * G[h];
     Q += q;
-    dQ += f * L.D;
+    dQ += f * D[h];
     if (q_slices)
       q_slices[h] = q;
   }

@@ -76,6 +76,10 @@
 
 #include "physics/params.h"
 
+#include <math.h>
+#include <stdint.h>
+#include <string.h>
+
 /* Palmgren's line-contact constant in K_l = CONTACT_PALMGREN E' l^(8/9). */
 #define CONTACT_PALMGREN 0.356
 
@@ -86,8 +90,52 @@ double contact_eprime(double E1, double nu1, double E2, double nu2);
 double contact_line_stiffness(double Eprime, double length);
 
 /* x^(10/9) for x > 0, 0 for x <= 0; *dpow (optional, may be NULL) gets the
- * derivative (10/9) x^(1/9).  One log and one exp. */
+ * derivative (10/9) x^(1/9), x^(1/9) by contact_root9. */
 double contact_pow109(double x, double *dpow);
+
+/* a^(1/9) for a > 0 (finite), within 3 ulp (tests/test_contact.c checks it
+ * against exp(log(a)/9) and the ninth power), without a call: the slice
+ * law's power at every node of every contact (model revision 5; before,
+ * exp(log(a)/9), 8 ns a pair and 16 % of a run).  With a = 2^e m, m in
+ * [1, 2), e = 9q + r, i the top 6 bits of m's fraction, c_i = 1 + (i+1/2)/64
+ * and inv_i = fl(1/c_i):
+ *   a^(1/9) = 2^q T[r][i] (1 + u)^(1/9),  u = fl(m inv_i) - 1,  |u| < 1/127,
+ * T[r][i] = (2^r / inv_i)^(1/9) rounded (scripts/gen_root9.py,
+ * contact_root9.c), the last factor its Taylor polynomial of degree 6
+ * (remainder below 3e-17).  Subnormal a (below 2.2e-308 m: no physical
+ * approach) go through exp(log(a)/9).  Branch-free in the normal range and
+ * elementwise, so the same double on every build (no fused operations:
+ * -ffp-contract=off). */
+extern const double contact_root9_inv[64];
+extern const double contact_root9_tab[9 * 64];
+/* contact_root9 for a normal a > 0 only (DBL_MIN <= a < inf): no branch,
+ * so that loops over nodes vectorise. */
+static inline double contact_root9_normal(double a)
+{
+  uint64_t b;
+  memcpy(&b, &a, sizeof b);
+  const uint64_t E3 = (b >> 52) + 3u;                  /* e + 1026, 1026 = 9 * 114 */
+  const uint64_t qb = (E3 * 7282u) >> 16;              /* floor(E3 / 9) for E3 < 2050 */
+  const uint64_t r = E3 - 9u * qb;                     /* q = qb - 114        */
+  const uint64_t i = (b >> 46) & 63u;
+  const uint64_t mb = (b & 0x000FFFFFFFFFFFFFull) | 0x3FF0000000000000ull;
+  const uint64_t pb = (qb + 909u) << 52;               /* 2^q: q + 1023       */
+  double m, p2;
+  memcpy(&m, &mb, sizeof m);
+  memcpy(&p2, &pb, sizeof p2);
+  const double u = m * contact_root9_inv[i] - 1.0;
+  /* (1 + u)^(1/9) = sum binom(1/9, k) u^k */
+  const double c1 = 1.0 / 9.0, c2 = -4.0 / 81.0, c3 = 68.0 / 2187.0, c4 = -442.0 / 19683.0,
+               c5 = 3094.0 / 177147.0, c6 = -68068.0 / 4782969.0;
+  const double poly = 1.0 + u * (c1 + u * (c2 + u * (c3 + u * (c4 + u * (c5 + u * c6)))));
+  return p2 * (contact_root9_tab[r * 64u + i] * poly);
+}
+
+static inline double contact_root9(double a)
+{
+  if (__builtin_expect(!(a >= 0x1p-1022), 0)) return exp(log(a) / 9.0);
+  return contact_root9_normal(a);
+}
 
 /* Crown drop c(x) (m) of the roller in b at axial position x (m) from the
  * roller centre; even in x. */
@@ -107,6 +155,12 @@ typedef struct contact_line {
   int nodes;                       /* N_s + 1                              */
   double node_x[GS_MAX_SLICES + 2];     /* node positions, m              */
   double node_crown[GS_MAX_SLICES + 2]; /* chord crown at node_x, m       */
+  /* 1 / (node_crown_j - node_crown_{j+1}), 1/m (0 where they are equal):
+   * the untilted segment's approach difference a_{j+1} - a_j does not
+   * depend on delta, so contact_line_load's divided differences multiply
+   * by it instead of dividing (relative change ~ eps a / |a_{j+1} - a_j|,
+   * the order of the differences' own cancellation). */
+  double seg_inv[GS_MAX_SLICES + 2];
   /* Least node crown, m: the centre approach at which the first node
    * engages.  Negative when the chord correction lowers a node below the
    * profile (the flat centre of a crowned roller: -1.5e-7 m at 4 slices,

@@ -20,7 +20,7 @@
 static double pot109(double x)
 {
   if (!(x > 0.0)) return 0.0;
-  return x * x * exp(log(x) / 9.0) * (9.0 / 19.0);
+  return x * x * contact_root9(x) * (9.0 / 19.0);
 }
 
 /* Roller j's share of the energy: its kinetic energy (planar and, in the
