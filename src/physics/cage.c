@@ -132,6 +132,10 @@ double cage_windage_coefficient(double Re)
 {
   if (!(Re > 0.0))
     return 0.0;
+  /* the laminar branch alone (t = 0, every roller's spin at the defaults):
+   * Re^(-1/2) by sqrt, no log and exp (model revision 5) */
+  if (Re <= 2.0e5)
+    return 3.87 / sqrt(Re);
   const double lnRe = log(Re);
   const double lo = log(2.0e5), hi = log(4.5e5);
   const double t = contact_fade((lnRe - lo) / (hi - lo));

@@ -205,6 +205,10 @@ typedef struct solver_params {
 typedef struct steady_params {
   double tolerance;          /* relative change allowed between windows    */
   int windows;               /* k windows that must agree                  */
+  int measure_last_block;    /* 1: the measurement window opens at the
+                                start of the steady test's last block of k
+                                windows (their states kept and probed), 0:
+                                after it                                   */
   double max_revolutions;    /* simulated-time cap, nominal cage revs      */
   double measure_revolutions;/* measurement window, cage revolutions       */
   double sample_rate;        /* f_s, Hz                                    */

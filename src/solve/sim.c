@@ -223,6 +223,16 @@ static gs_status alloc_buffers(run *R, gs_error *err)
     ok = ok && *arr[i];
   }
   if (!ok) return GS_FAIL(err, GS_ENOMEM, "simulate: out of memory (%zu samples)", R->mcap);
+  if (R->p->steady.measure_last_block) {
+    const int k = R->p->steady.windows;
+    /* k windows of the block and the one being filled */
+    R->nslot = (k < 1 ? 1 : (k > STEADY_MAX_K ? STEADY_MAX_K : k)) + 1;
+    const size_t ns = (size_t)R->nslot * R->wcap;
+    R->ys = gs_malloc(ns * (size_t)R->L->n * sizeof(double));
+    R->yst = gs_malloc(ns * sizeof(double));
+    if (!R->ys || !R->yst)
+      return GS_FAIL(err, GS_ENOMEM, "simulate: out of memory (%zu settling states)", ns);
+  }
   gs_status st = sig_fft_create(R->mcap, R->fs, &R->fft, err);
   if (st) return st;
   size_t nb = sig_fft_bins(R->fft);
@@ -253,6 +263,8 @@ static void free_run(run *R)
   model_destroy(R->m);
   gs_free(R->wy);
   gs_free(R->wz);
+  gs_free(R->ys);
+  gs_free(R->yst);
   double *arr[] = {R->mt, R->ay, R->az, R->oay, R->oaz, R->iy, R->iz,
                    R->oy, R->oz, R->cs, R->cy, R->cz, R->hy, R->hz};
   for (size_t i = 0; i < sizeof arr / sizeof arr[0]; i++) gs_free(arr[i]);
@@ -603,6 +615,28 @@ static void not_steady_reason(const run *R, sim_result *r, const loop_state *S)
              p->steady.measure_revolutions, steady_min_windows(det));
 }
 
+/* steady.measure_last_block: the measurement opens at the start of the
+ * block of k windows (w - k .. w - 1) that has just passed the steady
+ * test: their kept states are probed in time order (the full probe, as in
+ * the measurement), up to the window's mcap samples; the live samples
+ * follow from t_k on (procedure step 4). */
+static void measure_last_block(run *R, loop_state *S, long w)
+{
+  const size_t n = (size_t)R->L->n;
+  const long k = R->nslot - 1, ns = R->nslot;
+  for (long v = w - k; v < w && R->mn < R->mcap; v++) {
+    if (v < 0) continue;
+    const size_t slot = (size_t)(v % ns);
+    for (size_t i = 0; i < R->ysn[slot] && R->mn < R->mcap; i++) {
+      const size_t at = slot * R->wcap + i;
+      const double *y = R->ys + at * n;
+      model_probe_state(R->m, R->yst[at], y, &R->pr);
+      measure_sample(R, R->yst[at], y);
+    }
+  }
+  if (R->mn >= R->mcap) S->ph = PH_DONE;
+}
+
 /* Procedure step 3: close settling window w (the sample at tk is the first
  * of the next one) and ask the detector; steady starts the measurement,
  * the last allowed window without it ends the run (GS_ENOTSTEADY). */
@@ -617,8 +651,11 @@ static void close_window(run *R, sim_result *r, loop_state *S, double tk, long w
   R->wn = 0;
   R->wcage = R->wiy = R->wiz = 0.0;
   S->cur_window = w;
-  if (s) S->ph = PH_MEASURE;
-  else if (S->windows >= S->max_windows) {
+  if (R->nslot) R->ysn[w % R->nslot] = 0;
+  if (s) {
+    S->ph = PH_MEASURE;
+    if (R->nslot) measure_last_block(R, S, w);
+  } else if (S->windows >= S->max_windows) {
     r->status = GS_ENOTSTEADY;
     not_steady_reason(R, r, S);
     S->ph = PH_DONE;
@@ -649,6 +686,15 @@ static void take_sample(run *R, sim_result *r, loop_state *S, double tk)
     R->wcage += R->pr.cage_speed;
     R->wiy += R->pr.inner_pos[0];
     R->wiz += R->pr.inner_pos[1];
+    if (R->nslot) {
+      const size_t slot = (size_t)(S->cur_window % R->nslot), i = R->ysn[slot];
+      if (i < R->wcap) {
+        const size_t n = (size_t)R->L->n, at = slot * R->wcap + i;
+        memcpy(R->ys + at * n, yi, n * sizeof(double));
+        R->yst[at] = tk;
+        R->ysn[slot] = i + 1;
+      }
+    }
   } else if (S->ph == PH_MEASURE) {
     if (light) model_probe_state(R->m, tk, yi, &R->pr); /* the window just became steady */
     measure_sample(R, tk, yi);

@@ -18,6 +18,7 @@
 #include "signal/sig.h"
 #include "solve/sim.h"
 #include "solve/qs.h"
+#include "solve/steady.h"
 
 #include <sundials/sundials_context.h>
 #include <sundials/sundials_linearsolver.h>
@@ -63,6 +64,12 @@ typedef struct run {
   double *wy, *wz;            /* inner ring acceleration of the window   */
   size_t wcap, wn;
   double wcage, wiy, wiz;     /* sums of cage speed, inner offset y, z   */
+  /* steady.measure_last_block: the states of the last k settling windows
+   * and of the one being filled, slot w mod (k + 1) for window w, wcap
+   * samples each (time, state) */
+  int nslot;                  /* k + 1, or 0 when the states are not kept */
+  double *ys, *yst;           /* [nslot][wcap][n] states, [nslot][wcap] s */
+  size_t ysn[STEADY_MAX_K + 1]; /* samples held per slot                 */
   /* measurement window, mcap samples */
   size_t mcap, mn;
   double *mt, *ay, *az, *oay, *oaz, *iy, *iz, *oy, *oz, *cs, *cy, *cz, *hy, *hz;

@@ -5,6 +5,7 @@
 
 #include "base/units.h"
 #include "solve/sim.h"
+#include "solve/steady.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -32,6 +33,10 @@ sim_estimate sim_estimate_memory(const gs_params *p, double limit_bytes)
   double n = SIM_STATE_MAX;
   double cvode = (6.0 + 10.0) * n * 8.0 + n * n * 8.0;
   e.bytes = 144.0 * e.samples + 16.0 * e.window + cvode;
+  /* steady.measure_last_block: the states of the last k settling windows */
+  if (p->steady.measure_last_block)
+    e.bytes += 8.0 * (n + 1.0) * e.window *
+               (double)((p->steady.windows < STEADY_MAX_K ? p->steady.windows : STEADY_MAX_K) + 1);
   e.limit = limit_bytes > 0.0 ? limit_bytes : sim_default_memory_limit();
   return e;
 }
