@@ -563,3 +563,31 @@ Test(contact_root9, within_3_ulp_of_the_ninth_root)
   cr_assert(contact_root9(512.0) == 2.0);
   cr_assert(fabs(contact_root9(0x1p-1070) / exp(log(0x1p-1070) / 9.0) - 1.0) < 4.0 * DBL_EPSILON);
 }
+
+/* contact_line_max_slice equals the largest slice of contact_line_load
+ * (the central slice for the crowns that fall towards the centre), for
+ * even and odd slice counts, every crown, from first touch to heavy load. */
+Test(contact_line, max_slice_is_the_largest_slice)
+{
+  static const crown_profile crowns[] = {CROWN_LOG, CROWN_CIRCULAR, CROWN_STRAIGHT};
+  static const int ns[] = {1, 4, 7, 16, 17};
+  for (size_t c = 0; c < sizeof crowns / sizeof crowns[0]; c++)
+    for (size_t s = 0; s < sizeof ns / sizeof ns[0]; s++) {
+      bearing_params b = roller(crowns[c]);
+      contact_line ln;
+      contact_line_init(&ln, &b, ns[s], contact_eprime(b.E, b.nu, b.E, b.nu));
+      /* the default log crown falls to the centre (the short cut is taken);
+       * a circular crown at 4 slices does not (the chord correction lowers
+       * its flat centre's edge nodes): the full scan then */
+      if (crowns[c] == CROWN_LOG) cr_assert(ln.centre_max, "%d slices", ns[s]);
+      for (int i = 0; i <= 60; i++) {
+        const double delta = ln.onset + 2.385e-7 * (double)i * (double)i / 36.0;
+        double q[GS_MAX_SLICES];
+        (void)contact_line_load(&ln, delta, NULL, q);
+        double qmax = 0.0;
+        for (int k = 0; k < ns[s]; k++) qmax = fmax(qmax, q[k]);
+        cr_assert(contact_line_max_slice(&ln, delta) == qmax, "crown %d, %d slices, delta %g: %a against %a",
+                  (int)crowns[c], ns[s], delta, contact_line_max_slice(&ln, delta), qmax);
+      }
+    }
+}

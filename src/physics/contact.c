@@ -144,6 +144,10 @@ void contact_line_init(contact_line *c, const bearing_params *b, int slices,
     const double dc = j + 1 < nodes ? c->node_crown[j] - c->node_crown[j + 1] : 0.0;
     c->seg_inv[j] = dc != 0.0 ? 1.0 / dc : 0.0;
   }
+  c->centre_max = 1;
+  for (int j = 0; j < Hn; ++j)
+    if (c->node_crown[j + 1] > c->node_crown[j])
+      c->centre_max = 0;
   c->onset = c->node_crown[0];
   for (int j = 1; j < nodes; ++j)
     if (c->node_crown[j] < c->onset)
@@ -274,6 +278,43 @@ double contact_line_load(const contact_line *c, double delta,
   if (dQ_ddelta)
     *dQ_ddelta = dQ;
   return Q;
+}
+
+/* The node values of contact_line_load's first pass at node j. */
+static void node_vals(const contact_line *c, double delta, int j, double *a, double *G, double *P,
+                      double *D)
+{
+  const double aj = delta - c->node_crown[j];
+  const int on = aj > 0x1p-1000;
+  const double r = contact_root9_normal(on ? aj : 1.0);
+  const double g = on ? aj * r : 0.0;
+  *a = aj;
+  *G = g;
+  *D = on ? (10.0 / 9.0) * r : 0.0;
+  *P = (9.0 / 19.0) * aj * g;
+}
+
+double contact_line_max_slice(const contact_line *c, double delta)
+{
+  const int n = c->slices, h = n / 2;
+  const double f = c->K / (double)n;
+  if (!c->centre_max) {
+    double q[GS_MAX_SLICES];
+    (void)contact_line_load(c, delta, NULL, q);
+    double qmax = 0.0;
+    for (int k = 0; k < n; k++) qmax = fmax(qmax, q[k]);
+    return qmax;
+  }
+  double aR, GR, PR, DR;
+  node_vals(c, delta, h, &aR, &GR, &PR, &DR);
+  if (n % 2) return f * GR;                    /* the central slice        */
+  double aL, GL, PL, DL;
+  node_vals(c, delta, h - 1, &aL, &GL, &PL, &DL);
+  const double d = aR - aL;
+  const double mG = fabs(d) > CONTACT_SEG_TOL * (fabs(aL) + fabs(aR))
+                        ? (PR - PL) * c->seg_inv[h - 1]
+                        : 0.5 * (GL + GR);
+  return fmax(f * mG, 0.0);
 }
 
 double contact_line_load_tilt(const contact_line *c, double delta,

@@ -161,6 +161,10 @@ typedef struct contact_line {
    * by it instead of dividing (relative change ~ eps a / |a_{j+1} - a_j|,
    * the order of the differences' own cancellation). */
   double seg_inv[GS_MAX_SLICES + 2];
+  /* 1 when node_crown does not rise from the ends to the centre, so that
+   * the untilted slice loads do not fall towards the centre and the
+   * central slice carries the most (contact_line_max_slice). */
+  int centre_max;
   /* Least node crown, m: the centre approach at which the first node
    * engages.  Negative when the chord correction lowers a node below the
    * profile (the flat centre of a crowned roller: -1.5e-7 m at 4 slices,
@@ -168,6 +172,12 @@ typedef struct contact_line {
    * onset < delta <= 0. */
   double onset;
 } contact_line;
+
+/* The largest slice load (N) of contact_line_load at approach delta (m):
+ * the central slice's, computed as contact_line_load computes it, when
+ * c->centre_max, else the largest of all slices.  For the probe's peak
+ * pressure, which needs nothing else of the slices. */
+double contact_line_max_slice(const contact_line *c, double delta);
 
 /* Fill c for the roller of b with `slices` slices (clamped to
  * 1..GS_MAX_SLICES) and modulus Eprime (Pa).  x[] and crown[] are made

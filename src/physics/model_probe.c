@@ -23,15 +23,15 @@ static void probe_contact(const model *m, model_probe *pr, double delta, double 
                           double Rx, double ubar)
 {
   if (!(F > 0.0)) return;
-  double q[GS_MAX_SLICES];
+  double qmax = 0.0;
   if (m->sp) {
+    double q[GS_MAX_SLICES];
     slice_sums ss;
     slice_eval(&m->line, delta, tau, &ss, q);
+    for (int k = 0; k < m->line.slices; k++) qmax = fmax(qmax, q[k]);
   } else {
-    (void)contact_line_load(&m->line, delta, NULL, q);
+    qmax = contact_line_max_slice(&m->line, delta);
   }
-  double qmax = 0.0;
-  for (int k = 0; k < m->line.slices; k++) qmax = fmax(qmax, q[k]);
   double pmax = 0.0;
   lube_hertz_line(qmax / m->line.width, Rx, m->line.Eprime, NULL, &pmax);
   if (pmax > pr->p_max) pr->p_max = pmax;
@@ -108,6 +108,30 @@ void model_sleeve_displacement(const model *m, const double *y, double e, double
   ges_coupling_end(m->coupling, oy * c + oz * s, -oy * s + oz * c, w, v, ur, ut);
 }
 
+/* model_sleeve_displacement at beam end e (beam e / 2, end B for even e,
+ * A for odd), from the ends' cos/sin tables of model_create (ends_cos1,
+ * ends_c, ends_s: the same values as ring_displacement_state's recurrence,
+ * summed in the same order, so the same doubles) instead of two sincos and
+ * the recurrence at every probe. */
+static void sleeve_end(const model *m, const double *y, int e, double *ur, double *ut)
+{
+  const model_layout *L = &m->L;
+  const double c = m->ends_cos1[e], s = m->ends_sin1[e];
+  const double oy = y[L->outer], oz = y[L->outer + 1];
+  double w = 0.0, v = 0.0;
+  if (m->nm > 0) {
+    const double *ym = mode_state(m, y);
+    const int nmm = m->nm;
+    const double *ck = m->ends_c + e * nmm, *sk = m->ends_s + e * nmm;
+    for (int q = 0; q < nmm; q++) {
+      const double a = ym[4 * q], b = ym[4 * q + 1];
+      w += a * ck[q] + b * sk[q];
+      v += (-a * sk[q] + b * ck[q]) / (double)(q + 2);
+    }
+  }
+  ges_coupling_end(m->coupling, oy * c + oz * s, -oy * s + oz * c, w, v, ur, ut);
+}
+
 void model_probe_state(model *m, double t, const double *y, model_probe *out)
 {
   const model_layout *L = &m->L;
@@ -130,9 +154,9 @@ void model_probe_state(model *m, double t, const double *y, model_probe *out)
     double smax = 0.0, cmax = 0.0;
     for (int p = 0; p < m->nbeam; p++) {
       double ur, ut, ua, uta;
-      model_sleeve_displacement(m, y, m->beam_eps[p], &ur, &ut);
+      sleeve_end(m, y, 2 * p, &ur, &ut);
       /* both ends of the beam meet the travel stop (model_eval) */
-      model_sleeve_displacement(m, y, m->beam_eps[p] + m->beam.phi, &ua, &uta);
+      sleeve_end(m, y, 2 * p + 1, &ua, &uta);
       cmax = fmax(cmax, fmax(ges_groove_closing(ur), ges_groove_closing(ua)));
       if (ges_beam_stress_bound(&m->beam, ur, ut) <= smax) continue; /* cannot raise it */
       const double sb = ges_beam_stress_max(&m->beam, ur, ut);
