@@ -296,6 +296,13 @@ static gs_status create_geometry(model *m, gs_error *err)
   m->len = b->roller_length;
   m->dm = b->pitch_diameter;
   m->halfD = 0.5 * m->D;
+  {
+    /* -0.5 cm rho w|w| r^5 with cm = 3.87 / sqrt(Re), Re = rho |w| r^2 / mu */
+    const double rho = lube_mixture_density(&p->lube), mu = lube_mixture_viscosity(&p->lube);
+    const double r = m->halfD, r5 = r * r * r * r * r, re1 = rho * r * r / mu;
+    m->wind_lam = re1 > 0.0 ? -0.5 * 3.87 * rho * r5 / sqrt(re1) : 0.0;
+    m->wind_wlam = re1 > 0.0 ? 2.0e5 / re1 : 0.0;
+  }
   if (!(m->D > 0.0) || !(m->len > 0.0) || !(m->dm > m->D) || !(b->E > 0.0) ||
       !(b->density > 0.0) || !(b->clearance > -m->D)) {
     return GS_FAIL(err, GS_EINPUT,
@@ -937,7 +944,8 @@ static void cage_pocket(const model *m, int j, const roller_kin *rk, const borde
   o->fc[2] = Mc - (ay * (Pt * etz) - az * (Pt * ety));
   o->pocket = fabs(P);
   acc->Ft_extra += cage_roller_drag(lu, D, m->len, thd * 0.5 * m->dm);
-  acc->Mz += cage_windage_torque(lu, om, hD, 0.0);
+  const double aw = fabs(om);
+  acc->Mz += aw <= m->wind_wlam ? m->wind_lam * om * sqrt(aw) : cage_windage_torque(lu, om, hD, 0.0);
 }
 
 /* One roller against the border states (contract in model_impl.h). */

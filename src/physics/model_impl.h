@@ -58,6 +58,10 @@ struct model {
   int dimr;                    /* ring coordinates 2 + 2 nm (GES)          */
   /* geometry, m */
   double D, len, dm, R_ir, R_or, halfD;
+  /* a roller's spin windage in its laminar branch (cage_windage_torque with
+   * Re = rho |w| r^2 / mu <= 2e5): M = wind_lam w sqrt|w| for |w| <=
+   * wind_wlam (rad/s); N m s^1.5 and rad/s */
+  double wind_lam, wind_wlam;
   /* masses */
   model_masses mass;
   /* loads */
