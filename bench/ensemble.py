@@ -12,12 +12,14 @@ mean level against the base with its standard error
 sqrt(sd_b^2/K + sd_v^2/K).  A lever keeps the level when |shift| < 2 SE.
 
 usage: bench/ensemble.py [--gesopt BIN] [--config FILE] [--support ges|rigid]
-                         [--runs K] [--jobs J] [--csv OUT]
+                         [--load N] [--speed RPM] [--runs K] [--jobs J] [--csv OUT]
                          NAME=KEY=VALUE[,KEY=VALUE...] ...
        NAME=- is the base (no --set); the first variant is the base when no
        NAME=- is given.
 The binary may also differ per variant: NAME=@BIN runs BIN with no --set
-(a build of another commit: same settings, other code).
+(a build of another commit: same settings, other code), NAME=@BIN:CONFIG
+runs it on its own CONFIG (each commit with its own defaults).  --load and
+--speed choose the operating point (the config's by default).
 """
 import argparse
 import json
@@ -27,9 +29,11 @@ import sys
 from concurrent.futures import ThreadPoolExecutor
 
 
-def one_run(binary, config, support, load, sets):
+def one_run(binary, config, support, load, sets, speed=None):
     cmd = [binary, "simulate", config, "--support", support, "--json", "--quiet",
            "--fr", "%.6f" % load]
+    if speed:
+        cmd += ["--speed", "%g" % speed]
     for s in sets:
         cmd += ["--set", s]
     # the CPU time of this child alone: run it under /usr/bin/time's format
@@ -57,6 +61,7 @@ def main():
     ap.add_argument("--runs", type=int, default=6)
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--load", type=float, default=1000.0)
+    ap.add_argument("--speed", type=float, default=0.0)
     ap.add_argument("--csv")
     ap.add_argument("variants", nargs="+")
     a = ap.parse_args()
@@ -65,24 +70,26 @@ def main():
         if "=" not in v:
             raise SystemExit("ensemble: variant '%s' is not NAME=KEY=VALUE,... or NAME=-" % v)
         name, rest = v.split("=", 1)
-        binary, sets = a.gesopt, []
+        binary, sets, config = a.gesopt, [], a.config
         if rest.startswith("@"):
             binary = rest[1:]
+            if ":" in binary:
+                binary, config = binary.split(":", 1)
         elif rest != "-":
             sets = rest.split(",")
-        variants.append((name, binary, sets))
+        variants.append((name, binary, sets, config))
     jobs = [(i, k) for i in range(len(variants)) for k in range(a.runs)]
     res = {}
     with ThreadPoolExecutor(max_workers=a.jobs) as ex:
-        futs = {ex.submit(one_run, variants[i][1], a.config, a.support,
-                          a.load + 1e-6 * k, variants[i][2]): (i, k) for i, k in jobs}
+        futs = {ex.submit(one_run, variants[i][1], variants[i][3], a.support,
+                          a.load + 1e-6 * k, variants[i][2], a.speed): (i, k) for i, k in jobs}
         for f, key in futs.items():
             res[key] = f.result()
     rows = []
     base = None
     print("%-14s %8s %7s %9s %8s %8s %7s  %s" % ("variant", "level", "sd", "steps", "cpu_s",
                                                 "shift", "SE", "settings"))
-    for i, (name, binary, sets) in enumerate(variants):
+    for i, (name, binary, sets, config) in enumerate(variants):
         lv = [res[(i, k)][0] for k in range(a.runs)]
         st = [res[(i, k)][1] for k in range(a.runs)]
         cp = [res[(i, k)][2] for k in range(a.runs)]
