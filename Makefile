@@ -217,8 +217,23 @@ check-valgrind:
 	$(MAKE) --no-print-directory ARCH= BUILD=build-valgrind build-valgrind/gesopt
 	GESOPT=./build-valgrind/gesopt tests/valgrind.sh
 
-bench: $(BUILD)/gesopt_bench
+# make bench: the in-process benchmark (bench/bench.c), then the same
+# points side by side with commit BENCH_BASE (issue 39's baseline), built
+# once from `git archive` into build-base/ with this Makefile's flags, each
+# binary on its own configs/default.yaml (bench/compare.py; COMPARE_ARGS,
+# e.g. --repeats 3, passed on).  BENCH_BASE= skips the comparison.
+BENCH_BASE ?= 462b5fa
+BENCH_BASE_DIR = build-base/$(BENCH_BASE)
+bench: $(BUILD)/gesopt_bench $(BUILD)/gesopt
 	./$(BUILD)/gesopt_bench $(BENCH_ARGS)
+ifneq ($(BENCH_BASE),)
+	@test -x $(BENCH_BASE_DIR)/build/gesopt || { rm -rf $(BENCH_BASE_DIR) && mkdir -p $(BENCH_BASE_DIR) && \
+	  git archive $(BENCH_BASE) | tar -x -C $(BENCH_BASE_DIR) && \
+	  $(MAKE) --no-print-directory -C $(BENCH_BASE_DIR) build/gesopt >/dev/null; }
+	python3 bench/compare.py --base $(BENCH_BASE_DIR)/build/gesopt \
+	  --base-config $(BENCH_BASE_DIR)/configs/default.yaml --new ./$(BUILD)/gesopt \
+	  --new-config configs/default.yaml $(COMPARE_ARGS)
+endif
 
 results: $(BUILD)/gesopt
 	scripts/results.sh 2

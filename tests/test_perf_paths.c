@@ -470,9 +470,13 @@ static sim_result run(const gs_params *p)
 
 /* Coarse rigid run (slices 4, rtol 1e-4, 2 measured revolutions).  The
  * level scatters from run to run with any change of the numerics (the
- * trajectories part after a few revolutions): over rtol = 0.95..1.05e-4 on
- * the baseline it spread over 77.40..78.00 dB (docs/performance.md), so 0.8 dB is
- * the bound; the cage slip agrees within 10 %. */
+ * trajectories part after a few revolutions).  Eight runs at F_r = 1000 N
+ * + k 1e-6 N per path (bench/ensemble.py, model revision 5, issue 39):
+ * arrow 72.61 +- 0.29 dB, the dense baseline 72.35 +- 0.54, KLU 72.98 +-
+ * 0.44 (sd), so two single coarse levels differ with an sd of about 0.6 dB;
+ * the bound is 1.5 dB (2.5 sd; it was 0.8 dB, which the model revision's
+ * new trajectories exceeded at 1.0 dB); the cage slip agrees within 10 %. */
+#define COARSE_LEVEL_TOL_DB 1.5
 Test(perf_paths, fast_path_agrees_with_baseline, .timeout = 240)
 {
   gs_params p;
@@ -487,7 +491,7 @@ Test(perf_paths, fast_path_agrees_with_baseline, .timeout = 240)
             base.linear_solver);
   cr_assert(strstr(fast.linear_solver, "arrowhead") && strstr(fast.linear_solver, "model_jacobian"),
             "%s", fast.linear_solver);
-  cr_assert_lt(fabs(fast.level_dB - base.level_dB), 0.8, "level %.3f vs %.3f dB", fast.level_dB,
+  cr_assert_lt(fabs(fast.level_dB - base.level_dB), COARSE_LEVEL_TOL_DB, "level %.3f vs %.3f dB", fast.level_dB,
                base.level_dB);
   cr_assert_lt(fabs(fast.cage_slip - base.cage_slip), 0.1 * fabs(base.cage_slip),
                "slip %.5f vs %.5f", fast.cage_slip, base.cage_slip);
@@ -509,6 +513,6 @@ Test(perf_paths, klu_path_agrees, .timeout = 240)
   sim_result k = run(&p);
   cr_assert(strstr(k.linear_solver, "KLU"), "%s", k.linear_solver);
   cr_log_info("klu level %.3f vs arrow %.3f dB", k.level_dB, a.level_dB);
-  cr_assert_lt(fabs(k.level_dB - a.level_dB), 0.8);
+  cr_assert_lt(fabs(k.level_dB - a.level_dB), COARSE_LEVEL_TOL_DB);
   cr_assert_lt(fabs(k.cage_slip - a.cage_slip), 0.1 * fabs(a.cage_slip));
 }
