@@ -939,8 +939,14 @@ Test(spatial_flange, default_ribs_lightly_loaded_at_zero_misalignment, .timeout 
  * reference point (10,000 r/min, 1,000 N), aligned ring, reduced settings
  * (6 slices, modes 2..4, rtol 1e-4, 8 measured cage revolutions: the
  * window level of one revolution wanders by 0.5-1 dB): the spatial model's
- * inner ring level within 0.5 dB of the planar one and the same cage slip
- * within 0.002 (0.2 % of the cage speed). */
+ * inner ring level within 1.0 dB of the planar one and the same cage slip
+ * within 0.002 (0.2 % of the cage speed).  The bound was 0.5 dB; at model
+ * revision 5 (issue 39) six runs each at F_r = 1000 N + k 1e-6 N
+ * (bench/ensemble.py, these settings) gave planar 75.06 +- 0.18 dB,
+ * spatial 75.50 +- 0.33 dB (sd): a mean difference of 0.44 +- 0.16 dB,
+ * and single runs whose difference scatters by 0.38 dB (sd), so one pair
+ * (75.00 / 75.63 dB here) passes 0.5 dB by chance only; 1.0 dB is the
+ * mean difference plus 1.5 sd. */
 Test(spatial_sim, level_and_cage_slip_agree_with_planar, .timeout = 180)
 {
   sim_result res[2];
@@ -962,7 +968,7 @@ Test(spatial_sim, level_and_cage_slip_agree_with_planar, .timeout = 180)
   cr_log_info("planar L %.4f dB slip %.5f (%.1f s); spatial L %.4f dB slip %.5f (%.1f s)",
               res[0].level_dB, res[0].cage_slip, res[0].wall_s, res[1].level_dB,
               res[1].cage_slip, res[1].wall_s);
-  cr_assert_lt(fabs(res[1].level_dB - res[0].level_dB), 0.5, "level %g vs %g dB",
+  cr_assert_lt(fabs(res[1].level_dB - res[0].level_dB), 1.0, "level %g vs %g dB",
                res[1].level_dB, res[0].level_dB);
   cr_assert_lt(fabs(res[1].cage_slip - res[0].cage_slip), 2e-3, "cage slip %g vs %g",
                res[1].cage_slip, res[0].cage_slip);

@@ -49,8 +49,15 @@
  *      ring radial acceleration, mean cage speed, |mean inner ring offset|;
  *      the steady detector (steady.h) decides.  Cap: steady.max_revolutions
  *      windows.
- *   4. Measurement: the next floor(steady.measure_revolutions T_c f_s)
- *      samples.
+ *   4. Measurement: floor(steady.measure_revolutions T_c f_s) samples.
+ *      With steady.measure_last_block (the default since model revision
+ *      5) they start at the first sample of the test's last block of k
+ *      windows, which the test has just found steady: the states of the
+ *      last k windows are kept (CVodeGetDky's, the same interpolant the
+ *      live samples take) and probed in time order when the test passes,
+ *      then the live samples follow.  Without it, the measurement starts
+ *      after the block.  At the defaults (k = 2, 8 measured revolutions)
+ *      the reference point runs 10 cage revolutions instead of 4 + 8.
  *
  * Results (section 11)
  *   a_rms = sqrt(mean |a - mean a|^2), a = (ydd_i, zdd_i) over the window;

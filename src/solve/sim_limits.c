@@ -5,6 +5,7 @@
 
 #include "base/units.h"
 #include "solve/sim.h"
+#include "physics/ring.h"
 #include "solve/steady.h"
 
 #include <math.h>
@@ -33,10 +34,16 @@ sim_estimate sim_estimate_memory(const gs_params *p, double limit_bytes)
   double n = SIM_STATE_MAX;
   double cvode = (6.0 + 10.0) * n * 8.0 + n * n * 8.0;
   e.bytes = 144.0 * e.samples + 16.0 * e.window + cvode;
-  /* steady.measure_last_block: the states of the last k settling windows */
-  if (p->steady.measure_last_block)
-    e.bytes += 8.0 * (n + 1.0) * e.window *
+  /* steady.measure_last_block: the states (and times) of the last k + 1
+   * settling windows; the state length bounded from above by 11 states
+   * per roller (spatial; 5 planar), 4 per ring mode and 14 for the rings
+   * and the cage */
+  if (p->steady.measure_last_block) {
+    const double ns = (double)p->bearing.roller_count * (p->model.dof == DOF_SPATIAL ? 11.0 : 5.0) +
+                      4.0 * (double)ring_mode_count(p) + 14.0;
+    e.bytes += 8.0 * (ns + 1.0) * e.window *
                (double)((p->steady.windows < STEADY_MAX_K ? p->steady.windows : STEADY_MAX_K) + 1);
+  }
   e.limit = limit_bytes > 0.0 ? limit_bytes : sim_default_memory_limit();
   return e;
 }
