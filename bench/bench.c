@@ -30,6 +30,11 @@
  *      modal / beam: wall times, parallel efficiency T1 / (2 T2), and the
  *      objective of the default optimisation (energy mean over the
  *      envelope) from the 1-thread evaluation.
+ *   4. (bench/compare.py, run by `make bench` after this program) the
+ *      reference point and the envelope points of the default form, modal
+ *      / beam and the rigid support, this build against commit BENCH_BASE
+ *      (462b5fa) side by side, each on its own configs/default.yaml: steps,
+ *      us per step, CPU s and the ratio.
  * --quick: section 1 for the fast path and the rigid baseline only, section
  * 2 with Z and K only, sections 3 and 3b on coarse settings (slices 4, rtol
  * 1e-4, 1 measured revolution).
