@@ -119,8 +119,8 @@ solver:
 
 steady:
   tolerance: 0.01                            # relative change allowed between the last windows [-]
-  windows: 2                                 # number k of windows that must agree [-]
-  measure_last_block: true                   # the measurement window opens at the start of the steady test's last block of k windows (true), not after it (false)
+  windows: 3                                 # number k of windows that must agree [-]
+  measure_last_block: false                  # the measurement window opens at the start of the steady test's last block of k windows (true), not after it (false)
   max_revolutions: 40                        # simulated-time cap, in nominal cage revolutions [revolutions]
   measure_revolutions: 8                     # measurement window, in cage revolutions [revolutions]
   sample_rate_Hz: 51200                      # output sample rate f_s [Hz]

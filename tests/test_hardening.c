@@ -609,10 +609,17 @@ Test(h14_bounds, the_memory_estimate_refuses_what_would_not_fit, .timeout = 60)
   p.steady.measure_revolutions = 200;
   p.steady.max_revolutions = 220;
   sim_estimate est = sim_estimate_memory(&p, 0.0);
-  /* 144 B per measured sample (39 GB) and, with steady.measure_last_block,
-   * the states of k + 1 = 3 settling windows (8 B x 163 states x 1.4e6
-   * samples x 3: 5.4 GB) */
-  cr_expect(est.bytes > 30e9 && est.bytes < 50e9, "estimate %.3g bytes", est.bytes);
+  /* 144 B per measured sample (39 GB); with steady.measure_last_block
+   * also the states of k + 1 settling windows (8 B x 163 states x 1.4e6
+   * samples each: 1.8 GB a window) */
+  cr_expect(est.bytes > 30e9 && est.bytes < 45e9, "estimate %.3g bytes", est.bytes);
+  p.steady.measure_last_block = 1;
+  p.steady.windows = 2;
+  const double with_states = sim_estimate_memory(&p, 0.0).bytes;
+  cr_expect(with_states - est.bytes > 4e9 && with_states - est.bytes < 7e9, "kept states %.3g bytes",
+            with_states - est.bytes);
+  p.steady.measure_last_block = 0;
+  p.steady.windows = 3;
   gs_error e;
   gs_error_clear(&e);
   cr_expect_eq(sim_check_memory(&p, 24e9, &e), GS_EINPUT);

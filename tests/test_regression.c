@@ -32,13 +32,12 @@
  * coarse settings; the 30-run ensemble at the default fidelity keeps the
  * level (docs/performance.md); modal / beam and rigid are bit-identical.
  * Re-pinned at model revision 5 (issue 39: the slice law's a^(1/9) by
- * contact_root9, the windage's laminar branch by sqrt, steady.windows 2
- * and steady.measure_last_block), which moves every form's trajectory:
- * default form 68.17181577 -> 68.06380873 dB, modal / beam 74.86366365
- * -> 75.08728313 dB, rigid 73.88681444 -> 73.82990021 dB at these coarse
- * settings (this test sets steady.windows = 2 itself; the last-block
- * measurement is the new default); the 30-run ensembles at the default
- * fidelity keep the levels (docs/performance.md).
+ * contact_root9, the roller windage's laminar branch in closed form),
+ * which moves every form's trajectory: default form 68.17181577 ->
+ * 68.47617451 dB, modal / beam 74.86366365 -> 74.35791504 dB, rigid
+ * 73.88681444 -> 73.60649514 dB at these coarse settings (single runs of
+ * a chaotic level: the 30-run ensembles at the default fidelity keep the
+ * levels, docs/performance.md).
  * These pin a regression; they
  * are not a validation of the level (tests/test_level.c, test_validation.c
  * and the analytic checks are).
@@ -92,7 +91,7 @@ static sim_result coarse_reference(support_kind s)
 Test(regression, coarse_reference_point_ges_level, .timeout = 300)
 {
   /* dB: the default form, quasi_static / seed; pins a regression, not a validation */
-  const double stored = 68.0638;
+  const double stored = 68.4762;
   sim_result r = coarse_reference(SUPPORT_GES);
   cr_expect_lt(fabs(r.level_dB - stored), REG_TOL_DB, "GES level %.10g dB, stored %.4f dB",
                r.level_dB, stored);
@@ -101,7 +100,7 @@ Test(regression, coarse_reference_point_ges_level, .timeout = 300)
 Test(regression, coarse_reference_point_ges_level_modal_beam, .timeout = 300)
 {
   /* dB: the ring-dynamics extension, modal / beam; pins a regression, not a validation */
-  const double stored = 75.0873;
+  const double stored = 74.3579;
   sim_result r = coarse_reference_form(SUPPORT_GES, 1);
   cr_expect_lt(fabs(r.level_dB - stored), REG_TOL_DB, "GES level %.10g dB, stored %.4f dB",
                r.level_dB, stored);
@@ -109,7 +108,7 @@ Test(regression, coarse_reference_point_ges_level_modal_beam, .timeout = 300)
 
 Test(regression, coarse_reference_point_rigid_level, .timeout = 300)
 {
-  const double stored = 73.8299; /* dB: pins a regression, not a validation */
+  const double stored = 73.6065; /* dB: pins a regression, not a validation */
   sim_result r = coarse_reference(SUPPORT_RIGID);
   cr_expect_lt(fabs(r.level_dB - stored), REG_TOL_DB, "rigid level %.10g dB, stored %.4f dB",
                r.level_dB, stored);

@@ -256,3 +256,31 @@ Test(sim_cli, exit_status, .timeout = 60)
   remove(errp);
   rmdir(dir);
 }
+
+/* steady.measure_last_block (sim.c, procedure step 4): the kept states of
+ * the last k settling windows open the measurement, so the run is steady
+ * after the same windows (the kept states do not touch the trajectory up
+ * to the test) and ends k nominal cage revolutions sooner, with the same
+ * number of measured samples; on the quasi-static GES support (the probe's
+ * condensation restarts from an earlier state) and on the rigid one. */
+Test(sim_run, measure_last_block_opens_the_window_k_revolutions_sooner, .timeout = 180)
+{
+  static const support_kind sup[] = {SUPPORT_RIGID, SUPPORT_GES};
+  for (int s = 0; s < 2; s++) {
+    gs_params p;
+    coarse(&p, sup[s], 10000.0, 1000.0);
+    p.steady.measure_revolutions = 2.5;
+    sim_result a = run(&p, NULL);
+    p.steady.measure_last_block = 1;
+    sim_result b = run(&p, NULL);
+    cr_assert(a.steady && b.steady, "%s / %s", a.reason, b.reason);
+    cr_assert_eq(a.windows, b.windows);
+    cr_assert_eq(a.samples, b.samples);
+    const double Tc = 2.0 * M_PI / a.cage_speed_nominal, dt = 1.0 / p.steady.sample_rate;
+    const double sooner = a.simulated_s - b.simulated_s;
+    cr_assert(fabs(sooner - (double)p.steady.windows * Tc) < 3.0 * dt,
+              "support %d: %.6f s sooner, k T_c = %.6f s", s, sooner, (double)p.steady.windows * Tc);
+    cr_assert(isfinite(b.level_dB) && fabs(b.level_dB - a.level_dB) < 3.0, "%.3f vs %.3f dB",
+              b.level_dB, a.level_dB);
+  }
+}

@@ -71,8 +71,10 @@ json_t *cfg_to_json(const gs_params *p);
  *      scatter, docs/performance.md), modal and rigid ones did not
  *   5  issue 39: the slice law's a^(1/9) by contact_root9 (was
  *      exp(log(a)/9)) and its divided differences by a reciprocal kept per
- *      design; every form's trajectory changed (levels within their
- *      scatter, docs/performance.md "Half the cost of a design's envelope") */
+ *      design, the roller windage's laminar branch in closed form; every
+ *      form's trajectory changed (levels within their scatter,
+ *      docs/performance.md "Half the cost of a design's envelope"); the
+ *      new key steady.measure_last_block (default false) is hashed */
 #define GS_MODEL_REVISION 5
 
 /* A stable 64-bit hash of every model and solver setting that changes a

@@ -319,8 +319,8 @@ const cfg_key cfg_schema[] = {
   /* --- steady state, MODEL.md section 12 -------------------------------- */
   KD("steady.tolerance", "", 1.0, 0, 1, LO_OPEN | HI_OPEN, steady.tolerance, 0.01,
      "relative change allowed between the last windows"),
-  KI("steady.windows", 2, 1000, 0, steady.windows, 2, "number k of windows that must agree"),
-  KB("steady.measure_last_block", 0, steady.measure_last_block, 1,
+  KI("steady.windows", 2, 1000, 0, steady.windows, 3, "number k of windows that must agree"),
+  KB("steady.measure_last_block", 0, steady.measure_last_block, 0,
      "the measurement window opens at the start of the steady test's last block of k windows "
      "(true), not after it (false)"),
   KD("steady.max_revolutions", "revolutions", 1.0, 0, 1e5, LO_OPEN, steady.max_revolutions, 40,

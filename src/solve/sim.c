@@ -50,14 +50,15 @@
  *      the steady detector (steady.h) decides.  Cap: steady.max_revolutions
  *      windows.
  *   4. Measurement: floor(steady.measure_revolutions T_c f_s) samples.
- *      With steady.measure_last_block (the default since model revision
- *      5) they start at the first sample of the test's last block of k
- *      windows, which the test has just found steady: the states of the
- *      last k windows are kept (CVodeGetDky's, the same interpolant the
- *      live samples take) and probed in time order when the test passes,
- *      then the live samples follow.  Without it, the measurement starts
- *      after the block.  At the defaults (k = 2, 8 measured revolutions)
- *      the reference point runs 10 cage revolutions instead of 4 + 8.
+ *      By default they follow the window that passed the test.  With
+ *      steady.measure_last_block (off by default: issue 39's ensembles
+ *      found the earlier window biased at two envelope points,
+ *      docs/performance.md) they start at the first sample of the test's
+ *      last block of k windows: the states of the last k windows are kept
+ *      (CVodeGetDky's, the same interpolant the live samples take) and
+ *      probed in time order when the test passes, then the live samples
+ *      follow; with k = 2 and 8 measured revolutions the reference point
+ *      then runs 10 cage revolutions instead of 6 + 8.
  *
  * Results (section 11)
  *   a_rms = sqrt(mean |a - mean a|^2), a = (ydd_i, zdd_i) over the window;
