@@ -1,4 +1,4 @@
-/* bench_fe.c - `make bench` section 4: the cost of the finite-element
+/* bench_fe.c - `make bench` section 5: the cost of the finite-element
  * reference of the outer ring on the GES (src/fe/fe_ges.h) for one design,
  * as `stiffness --fe` runs it: level 1 (the product's mesh) with the
  * radial stiffness, the cos-law stiffness, 48 modes and one beam with its
@@ -45,7 +45,7 @@ static int one(const fe_ges_layout *L, int level, int repeats, double *best, int
 
 int bench_fe(int repeats)
 {
-  printf("\n4. finite-element reference of the ring on the GES (stiffness --fe): one design, "
+  printf("\n5. finite-element reference of the ring on the GES (stiffness --fe): one design, "
          "CPU s of one thread, best of %d\n", repeats);
   printf("%-22s %8s %10s %12s %8s %10s %12s\n", "design", "dof", "level 1 s", "k_radial", "dof",
          "level 2 s", "k_radial");

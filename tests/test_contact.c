@@ -5,6 +5,7 @@
  */
 #include "helpers.h"
 #include <criterion/criterion.h>
+#include <float.h>
 #include <math.h>
 #include <string.h>
 
@@ -531,4 +532,62 @@ Test(contact_exact, lead_approach_is_where_the_load_starts)
     lead = fmax(lead, 2e-7 + tilt * c.node_x[j] - c.node_crown[j]);
   cr_assert_eq(contact_line_lead(&c, 2e-7, tilt), lead);
   cr_assert_eq(contact_line_load_tilt(&c, -lead + 2e-7 - 1e-13, tilt, NULL, NULL, NULL), 0.0);
+}
+
+/* contact_root9 against exp(log(a)/9) and the ninth power over the whole
+ * normal range (every r = e mod 9 and every table interval, both ends of
+ * each), and at the approaches the model meets (1e-12 .. 1e-4 m). */
+Test(contact_root9, within_3_ulp_of_the_ninth_root)
+{
+  double worst = 0.0;
+  unsigned long seed = 2385u;
+  for (int n = 0; n < 200000; n++) {
+    seed = seed * 6364136223846793005ul + 1442695040888963407ul;
+    double a;
+    if (n % 2) {
+      a = ldexp(1.0 + (double)(seed >> 11) * 0x1.0p-53, (int)((seed >> 3) % 2040u) - 1021);
+    } else {
+      a = 1e-12 * pow(1e8, (double)(seed >> 11) * 0x1.0p-53);
+    }
+    const double r = contact_root9(a);
+    const long double r9 = powl((long double)r, 9.0L);
+    const double rel = (double)fabsl(r9 / (long double)a - 1.0L) / 9.0;
+    if (rel > worst) worst = rel;
+    const double ref = exp(log(a) / 9.0);
+    /* exp(log(a)/9) itself carries the rounding of log(a)/9, |log a|/9 ulp of 1 */
+    cr_assert(fabs(r / ref - 1.0) < 4.0 * DBL_EPSILON * (1.0 + fabs(log(a)) / 9.0),
+              "a = %a: %a against exp/log %a", a, r, ref);
+  }
+  cr_assert(worst < 3.0 * DBL_EPSILON, "worst relative error %g", worst);
+  cr_assert(contact_root9(1.0) == 1.0);
+  cr_assert(contact_root9(512.0) == 2.0);
+  cr_assert(fabs(contact_root9(0x1p-1070) / exp(log(0x1p-1070) / 9.0) - 1.0) < 4.0 * DBL_EPSILON);
+}
+
+/* contact_line_max_slice equals the largest slice of contact_line_load
+ * (the central slice for the crowns that fall towards the centre), for
+ * even and odd slice counts, every crown, from first touch to heavy load. */
+Test(contact_line, max_slice_is_the_largest_slice)
+{
+  static const crown_profile crowns[] = {CROWN_LOG, CROWN_CIRCULAR, CROWN_STRAIGHT};
+  static const int ns[] = {1, 4, 7, 16, 17};
+  for (size_t c = 0; c < sizeof crowns / sizeof crowns[0]; c++)
+    for (size_t s = 0; s < sizeof ns / sizeof ns[0]; s++) {
+      bearing_params b = roller(crowns[c]);
+      contact_line ln;
+      contact_line_init(&ln, &b, ns[s], contact_eprime(b.E, b.nu, b.E, b.nu));
+      /* the default log crown falls to the centre (the short cut is taken);
+       * a circular crown at 4 slices does not (the chord correction lowers
+       * its flat centre's edge nodes): the full scan then */
+      if (crowns[c] == CROWN_LOG) cr_assert(ln.centre_max, "%d slices", ns[s]);
+      for (int i = 0; i <= 60; i++) {
+        const double delta = ln.onset + 2.385e-7 * (double)i * (double)i / 36.0;
+        double q[GS_MAX_SLICES];
+        (void)contact_line_load(&ln, delta, NULL, q);
+        double qmax = 0.0;
+        for (int k = 0; k < ns[s]; k++) qmax = fmax(qmax, q[k]);
+        cr_assert(contact_line_max_slice(&ln, delta) == qmax, "crown %d, %d slices, delta %g: %a against %a",
+                  (int)crowns[c], ns[s], delta, contact_line_max_slice(&ln, delta), qmax);
+      }
+    }
 }
