@@ -28,6 +28,7 @@
  *                      beam stress of the constraint (opt_static_ges).
  */
 #include "cli/stiffness_fe.h"
+#include "cli/cli.h"
 #include "base/units.h"
 #include "fe/fe_ges.h"
 #include "optim/constraints.h"
@@ -40,11 +41,6 @@
 #include <string.h>
 
 #define FE_NMODES 48
-
-static json_t *jnum_or_null(double v)
-{
-  return isfinite(v) ? json_real(v) : json_null();
-}
 
 static double jv(const json_t *o, const char *k)
 {
@@ -277,12 +273,12 @@ static json_t *reduced_json(const fe_ges_result *r, const fe_ges_reduced *rd, co
   }
   json_object_set_new(o, "rollers", ra);
   json_t *dv = json_object();
-  json_object_set_new(dv, "k_radial_cos_law", jnum_or_null(pct(rd->k_radial_cos, r->k_radial_cos)));
-  json_object_set_new(dv, "modes_k1_to_6", jnum_or_null(dm));
+  json_object_set_new(dv, "k_radial_cos_law", cli_jnum(pct(rd->k_radial_cos, r->k_radial_cos)));
+  json_object_set_new(dv, "modes_k1_to_6", cli_jnum(dm));
   json_object_set_new(dv, "raceway_at_most_loaded_roller",
-                      jnum_or_null(pct(rd->w_roller[jm], r->w_roller[jm])));
+                      cli_jnum(pct(rd->w_roller[jm], r->w_roller[jm])));
   json_object_set_new(dv, "largest_change_as_the_beams_pass",
-                      jnum_or_null(pct(rd->w_roller_turned[jc] - rd->w_roller[jc],
+                      cli_jnum(pct(rd->w_roller_turned[jc] - rd->w_roller[jc],
                                        r->w_roller_turned[jc] - r->w_roller[jc])));
   json_object_set_new(o, "deviation_from_fe_percent", dv);
   json_object_set_new(o, "wall_s", json_real(rd->wall_s));
@@ -387,12 +383,12 @@ gs_status stiffness_fe_compute(const gs_params *p, int levels, json_t **fe, gs_e
     const double ck = pct(r1.k_radial, r2.k_radial), cc = pct(r1.k_radial_cos, r2.k_radial_cos);
     const double cm = modes_change(&r1, &r2), cb = pct(K1[1][1], K2[1][1]);
     json_t *ch = json_object();
-    json_object_set_new(ch, "k_radial", jnum_or_null(ck));
-    json_object_set_new(ch, "k_radial_cos_law", jnum_or_null(cc));
-    json_object_set_new(ch, "modes_k1_to_6_and_rotation", jnum_or_null(cm));
-    json_object_set_new(ch, "beam_K_tt", jnum_or_null(cb));
+    json_object_set_new(ch, "k_radial", cli_jnum(ck));
+    json_object_set_new(ch, "k_radial_cos_law", cli_jnum(cc));
+    json_object_set_new(ch, "modes_k1_to_6_and_rotation", cli_jnum(cm));
+    json_object_set_new(ch, "beam_K_tt", cli_jnum(cb));
     json_object_set_new(mesh, "changes_percent", ch);
-    json_object_set_new(mesh, "change_percent", jnum_or_null(fmax(fmax(ck, cc), fmax(cm, cb))));
+    json_object_set_new(mesh, "change_percent", cli_jnum(fmax(fmax(ck, cc), fmax(cm, cb))));
     json_t *fine = result_json(&r2);
     json_object_set_new(fine, "level", json_integer(2));
     json_object_set_new(fine, "beam", K_json(K2));

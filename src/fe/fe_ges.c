@@ -7,13 +7,13 @@
 #include "fe/fe_ges.h"
 #include "base/alloc.h"
 #include "base/units.h"
+#include "base/util.h"
 #include "physics/geometry.h"
 
 #include <lapacke.h>
 
 #include <math.h>
 #include <string.h>
-#include <time.h>
 
 const char *fe_ges_mode_kind_name(int kind)
 {
@@ -387,18 +387,11 @@ static void classify(const fe_system *s, const fe_ges_layout *L, const double *x
                                                                 : FE_MODE_FLEXURE;
 }
 
-static double now_s(void)
-{
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 gs_status fe_ges_analyse(const fe_ges_layout *L, int level, double load_angle,
                          const fe_ges_loads *op, const fe_ges_loads *stress_loads, int nmodes,
                          fe_ges_result *res, gs_error *err)
 {
-  const double t0 = now_s();
+  const double t0 = gs_monotonic_s();
   memset(res, 0, sizeof *res);
   res->level = level;
   for (int k = 0; k <= FE_GES_KMAX; k++) res->lowest_Hz[k] = (double)NAN;
@@ -475,7 +468,7 @@ gs_status fe_ges_analyse(const fe_ges_layout *L, int level, double load_angle,
       if (slot && isnan(*slot)) *slot = md->frequency_Hz;
     }
   }
-  res->wall_s = now_s() - t0;
+  res->wall_s = gs_monotonic_s() - t0;
 cleanup:
   fe_system_destroy(&s);
   fe_mesh_free(&m);
@@ -573,7 +566,7 @@ static double centre_line_w(const fe_mesh *m, const double *u, double r, double 
 gs_status fe_ges_reduce(const fe_ges_layout *L, int level, int K, int tangent_free,
                         const fe_ges_loads *op, fe_ges_reduced *out, gs_error *err)
 {
-  const double t0 = now_s();
+  const double t0 = gs_monotonic_s();
   memset(out, 0, sizeof *out);
   for (int k = 0; k <= FE_GES_KMAX; k++) out->lowest_Hz[k] = (double)NAN;
   if (K < 1 || K > GS_MAX_MODES)
@@ -772,7 +765,7 @@ gs_status fe_ges_reduce(const fe_ges_layout *L, int level, int K, int tangent_fr
       for (int j = 0; j < op->count; j++) w[j] = centre_line_w(&m, u, L->r_mid, op->theta[j] + turn);
     }
   }
-  out->wall_s = now_s() - t0;
+  out->wall_s = gs_monotonic_s() - t0;
 cleanup:
   fe_system_destroy(&s);
   fe_mesh_free(&m);
