@@ -80,13 +80,14 @@ ges:
   damping_ratio: 0.02                        # structural damping ratio of the beams [-]
   stop_stiffness_N_per_m: 1e+09              # contact stiffness of the travel stop (groove closed) [N/m]
   allowable_stress_MPa: 800                  # allowable beam stress (spring steel) [MPa]
-  coupling: seed                             # beams on the ring: beam (full 2x2 stiffness) | radial (radial springs) | seed (translation by the full beams, flexure by radial springs) [-]
+  coupling: seed                             # beams on the ring: beam (full 2x2 stiffness) | radial (radial springs) | seed (translation by the full beams, flexure by radial springs) | fe (finite elements of ring, sleeve, beams and posts, reduced) [-]
   slot_width_mm: 0                           # width of the radial slot across each transition zone (0: equal to the groove gap H') [mm]
   slot_position: 0.5                         # slot position across the transition zone, 0 (body side) to 1 (0.5: centred) [-]
+  fe_interior_cutoff: 1.5                    # ges.coupling fe, modal ring: fixed-interface modes below this multiple of the level's band top (steady.band_high_Hz, else half the sample rate) are states (0: none) [-]
 
 ring:
   flexure: quasi_static                      # outer ring flexure: modal (modes with inertia) | quasi_static (condensed on the contact loads) | rigid [-]
-  modes: 12                                  # K: flexural modes k = 2..K of the modal and quasi_static rings; the model raises it to ceil(n/2) for n beams (K >= n/2 resolves the beams) [-]
+  modes: 12                                  # K: flexural modes k = 2..K of the modal and quasi_static rings; the model raises it to ceil(n/2) for n beams (K >= n/2 resolves the beams), under ges.coupling fe to n + ceil(Z/2) [-]
   damping_ratio: 0.02                        # modal damping ratio zeta_k of each flexural mode [-]
   outer_ring_mass_kg: 0                      # outer ring (plus sleeve) mass (0 = from the geometry) [kg]
   sleeve_integrated: true                    # the GES sleeve adds to the ring section (no effect when t_s = 0)

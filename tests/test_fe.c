@@ -358,7 +358,7 @@ Test(fe, reduction_onto_the_raceway_harmonics_reproduces_its_fe, .timeout = 120)
   fe_ges_result fe;
   fe_ges_reduced rd;
   cr_assert_eq(fe_ges_analyse(&L, 1, 0.0, &ld, NULL, 40, &fe, &e), GS_OK, "%s", e.msg);
-  cr_assert_eq(fe_ges_reduce(&L, 1, 24 + 10, 1, &ld, &rd, &e), GS_OK, "%s", e.msg);
+  cr_assert_eq(fe_ges_reduce(&L, 1, 24 + 10, 1, &ld, &rd, NULL, 0, &e), GS_OK, "%s", e.msg);
   cr_assert_eq(rd.d, 68);
   cr_assert_lt(helpers_relerr(rd.k_radial_cos, fe.k_radial_cos), 0.01);
   for (int k = 1; k <= 6; k++)

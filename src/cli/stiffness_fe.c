@@ -323,7 +323,7 @@ gs_status stiffness_fe_compute(const gs_params *p, int levels, json_t **fe, gs_e
   int Kred = p->ges.arc_count + (p->bearing.roller_count + 1) / 2;
   if (Kred > GS_MAX_MODES) Kred = GS_MAX_MODES;
   st = fe_ges_analyse(&L, 1, p->operating.load_angle, &lop, &lmax, FE_NMODES, &r1, err);
-  if (st == GS_OK) st = fe_ges_reduce(&L, 1, Kred, 1, &lop, &rd, err);
+  if (st == GS_OK) st = fe_ges_reduce(&L, 1, Kred, 1, &lop, &rd, NULL, 1, err);
   if (st == GS_OK) st = fe_ges_beam_stiffness(&L, FE_GES_ONE_BEAM, 1, K1, err);
   if (st == GS_OK) st = fe_ges_beam_stiffness(&L, FE_GES_BEAM_STRIP, 1, Ks, err);
   if (st == GS_OK && levels >= 2) {

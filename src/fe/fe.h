@@ -168,4 +168,11 @@ int fe_eval(const fe_mesh *m, const double *u, double r, double theta, double ou
  * regions in mask under u. */
 double fe_stress_vm_max(const fe_system *s, unsigned mask, const double *u);
 
+/* The plane stresses (sigma_x, sigma_y, tau_xy), Pa, at the 9 Gauss points
+ * of element e (point 3 i + j: i radial, j angular) under u. */
+void fe_stress_element(const fe_system *s, int e, const double *u, double sig[9][3]);
+
+/* Von Mises stress of a plane stress state (sigma_x, sigma_y, tau_xy). */
+double fe_von_mises(const double sg[3]);
+
 #endif

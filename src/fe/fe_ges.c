@@ -13,6 +13,7 @@
 #include <lapacke.h>
 
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 const char *fe_ges_mode_kind_name(int kind)
@@ -563,12 +564,154 @@ static double centre_line_w(const fe_mesh *m, const double *u, double r, double 
   return v[0] * cos(th) + v[1] * sin(th);
 }
 
+/* y = K_mask x over the elements of the regions in mask (x, y 2 nnode). */
+static void stiff_mask(const fe_system *s, unsigned mask, const double *x, double *y)
+{
+  const fe_mesh *m = s->mesh;
+  for (int q = 0; q < s->ndof; q++) y[q] = 0.0;
+  for (int e = 0; e < m->nelem; e++) {
+    if (!(mask & FE_MASK(m->ereg[e]))) continue;
+    const double *Ke = s->Ke + (size_t)e * 324;
+    double xe[18];
+    for (int i = 0; i < 9; i++) {
+      const int a = m->conn[9 * e + i];
+      xe[2 * i] = x[2 * a];
+      xe[2 * i + 1] = x[2 * a + 1];
+    }
+    for (int i = 0; i < 18; i++) {
+      double v = 0.0;
+      for (int j = 0; j < 18; j++) v += Ke[18 * i + j] * xe[j];
+      y[2 * m->conn[9 * e + i / 2] + (i & 1)] += v;
+    }
+  }
+}
+
+typedef struct hot_cand {
+  double score;
+  int e, g;
+} hot_cand;
+
+static int hot_cmp(const void *a, const void *b)
+{
+  const hot_cand *x = a, *y = b;
+  if (x->score != y->score) return x->score > y->score ? -1 : 1;
+  if (x->e != y->e) return x->e < y->e ? -1 : 1;
+  return x->g - y->g;
+}
+
+/* The stress influence of the reduction at its hot spots (mx->S): the
+ * Gauss points of the beams and the posts most stressed under the two
+ * boundary fields of the translation (unit y and z, each point scored by
+ * the larger of its two von Mises stresses relative to that field's
+ * largest), the hot_max best of them; for each, the stress components per
+ * unit of each coordinate: the boundary fields sum_b psi_b T[b][c], then
+ * the ni interior modes (vec, mass-normalised). */
+static gs_status hot_spots(const fe_system *s, const double *psi, int nb, const double *T, int d,
+                           const double *vec, fe_ges_matrices *mx, gs_error *err)
+{
+  const fe_mesh *m = s->mesh;
+  const size_t nd = (size_t)s->ndof;
+  const unsigned mask = FE_MASK(FE_BEAM) | FE_MASK_POSTS;
+  int ne = 0;
+  for (int e = 0; e < m->nelem; e++)
+    if (mask & FE_MASK(m->ereg[e])) ne++;
+  const int ncand = 9 * ne, nc = d + mx->ni;
+  hot_cand *cand = gs_malloc((size_t)(ncand > 0 ? ncand : 1) * sizeof *cand);
+  double *u2 = gs_calloc(2 * nd, sizeof *u2);
+  double *vm2 = gs_malloc((size_t)(2 * (ncand > 0 ? ncand : 1)) * sizeof *vm2);
+  gs_status st = GS_OK;
+  if (!cand || !u2 || !vm2) {
+    st = GS_FAIL(err, GS_ENOMEM, "fe: out of memory for the stress hot spots");
+    goto done;
+  }
+  /* the translation fields */
+  for (int c = 0; c < 2; c++)
+    for (int b = 0; b < nb; b++) {
+      const double t = T[(size_t)b * (size_t)d + (size_t)c];
+      if (t == 0.0) continue;
+      const double *pb = psi + (size_t)b * nd;
+      for (size_t q = 0; q < nd; q++) u2[(size_t)c * nd + q] += t * pb[q];
+    }
+  double big[2] = {0.0, 0.0};
+  for (int c = 0; c < 2; c++) {
+    int k = 0;
+    for (int e = 0; e < m->nelem; e++) {
+      if (!(mask & FE_MASK(m->ereg[e]))) continue;
+      double sig[9][3];
+      fe_stress_element(s, e, u2 + (size_t)c * nd, sig);
+      for (int g = 0; g < 9; g++, k++) {
+        vm2[2 * k + c] = fe_von_mises(sig[g]);
+        if (vm2[2 * k + c] > big[c]) big[c] = vm2[2 * k + c];
+      }
+    }
+  }
+  {
+    int k = 0;
+    for (int e = 0; e < m->nelem; e++) {
+      if (!(mask & FE_MASK(m->ereg[e]))) continue;
+      for (int g = 0; g < 9; g++, k++) {
+        const double a = big[0] > 0.0 ? vm2[2 * k] / big[0] : 0.0;
+        const double b = big[1] > 0.0 ? vm2[2 * k + 1] / big[1] : 0.0;
+        cand[k].score = a > b ? a : b;
+        cand[k].e = e;
+        cand[k].g = g;
+      }
+    }
+  }
+  qsort(cand, (size_t)ncand, sizeof *cand, hot_cmp);
+  const int np = mx->hot_max < ncand ? mx->hot_max : ncand;
+  mx->S = gs_calloc((size_t)np * 3 * (size_t)nc, sizeof *mx->S);
+  mx->hot_e = gs_malloc((size_t)(np > 0 ? np : 1) * sizeof *mx->hot_e);
+  if (!mx->S || !mx->hot_e) {
+    st = GS_FAIL(err, GS_ENOMEM, "fe: out of memory for the stress influence (%d points)", np);
+    goto done;
+  }
+  for (int i = 0; i < np; i++) mx->hot_e[i] = cand[i].e;
+  /* boundary: each psi_b's stress at the points, spread by T */
+  for (int b = 0; b < nb + mx->ni; b++) {
+    const double *u = b < nb ? psi + (size_t)b * nd : vec + (size_t)(b - nb) * nd;
+    for (int i = 0; i < np; i++) {
+      double sig[9][3];
+      fe_stress_element(s, cand[i].e, u, sig);
+      const double *sg = sig[cand[i].g];
+      for (int r = 0; r < 3; r++) {
+        double *row = mx->S + ((size_t)i * 3 + (size_t)r) * (size_t)nc;
+        if (b < nb) {
+          for (int c = 0; c < d; c++) row[c] += sg[r] * T[(size_t)b * (size_t)d + (size_t)c];
+        } else {
+          row[d + (b - nb)] = sg[r];
+        }
+      }
+    }
+  }
+  mx->np = np;
+done:
+  if (st != GS_OK) {
+    gs_free(mx->S);
+    gs_free(mx->hot_e);
+    mx->S = NULL;
+    mx->hot_e = NULL;
+    mx->np = 0;
+  }
+  gs_free(cand);
+  gs_free(u2);
+  gs_free(vm2);
+  return st;
+}
+
 gs_status fe_ges_reduce(const fe_ges_layout *L, int level, int K, int tangent_free,
-                        const fe_ges_loads *op, fe_ges_reduced *out, gs_error *err)
+                        const fe_ges_loads *op, fe_ges_reduced *out, fe_ges_matrices *mx,
+                        int interface, gs_error *err)
 {
   const double t0 = gs_monotonic_s();
   memset(out, 0, sizeof *out);
   for (int k = 0; k <= FE_GES_KMAX; k++) out->lowest_Hz[k] = (double)NAN;
+  out->interface_Hz = (double)NAN;
+  if (mx) {
+    mx->ni = mx->capped = mx->np = 0;
+    mx->lam = mx->Mib = mx->S = NULL;
+    mx->hot_e = NULL;
+  }
   if (K < 1 || K > GS_MAX_MODES)
     return GS_FAIL(err, GS_EINPUT, "fe: reduction to K = %d harmonics outside 1..%d", K, GS_MAX_MODES);
   const int d = 2 + 2 * (K - 1), nb = tangent_free ? d + 2 * K + 2 : d, ne = nb - d;
@@ -586,12 +729,14 @@ gs_status fe_ges_reduce(const fe_ges_layout *L, int level, int K, int tangent_fr
   double *up = gs_malloc((size_t)nd * sizeof *up), *my = gs_malloc((size_t)nd * sizeof *my);
   double *u = gs_malloc((size_t)nd * sizeof *u);
   double *Kf = gs_malloc(nbb * sizeof *Kf), *Mf = gs_malloc(nbb * sizeof *Mf);
+  double *Gf = gs_malloc(nbb * sizeof *Gf), *Gr = gs_malloc((size_t)(d * d) * sizeof *Gr);
+  double *ky = gs_malloc((size_t)nd * sizeof *ky);
   double *T = gs_malloc(nbb * sizeof *T), *W = gs_malloc(nbb * sizeof *W);
   double *Kr = gs_malloc((size_t)(d * d) * sizeof *Kr), *Mr = gs_malloc((size_t)(d * d) * sizeof *Mr);
   double *A = gs_malloc(nbb * sizeof *A), *B = gs_malloc(nbb * sizeof *B);
   double *lam = gs_malloc((size_t)nb * sizeof *lam), *rhs = gs_malloc((size_t)nb * sizeof *rhs);
   if (!con || !psi || !R || !up || !my || !u || !Kf || !Mf || !T || !W || !Kr || !Mr || !A || !B ||
-      !lam || !rhs) {
+      !lam || !rhs || !Gf || !Gr || !ky) {
     st = GS_FAIL(err, GS_ENOMEM, "fe: out of memory for the reduction to %d coordinates", nb);
     goto cleanup;
   }
@@ -618,22 +763,28 @@ gs_status fe_ges_reduce(const fe_ges_layout *L, int level, int K, int tangent_fr
   for (int i = 0; i < nb; i++) {
     const double *Ri = R + (size_t)i * (size_t)nd;
     mass_full(&s, psi + (size_t)i * (size_t)nd, my);
+    if (mx) stiff_mask(&s, FE_MASK_RING, psi + (size_t)i * (size_t)nd, ky);
     for (int j = 0; j < nb; j++) {
       const double *pj = psi + (size_t)j * (size_t)nd;
-      double kv = 0.0, mv = 0.0;
+      double kv = 0.0, mv = 0.0, gv = 0.0;
       for (int q = 0; q < nd; q++) {
         kv += pj[q] * Ri[q];
         mv += pj[q] * my[q];
       }
+      if (mx)
+        for (int q = 0; q < nd; q++) gv += pj[q] * ky[q];
       Kf[(size_t)j * (size_t)nb + (size_t)i] = kv;
       Mf[(size_t)j * (size_t)nb + (size_t)i] = mv;
+      Gf[(size_t)j * (size_t)nb + (size_t)i] = gv;
     }
   }
   for (int i = 0; i < nb; i++)
     for (int j = 0; j < i; j++) {
       const double k = 0.5 * (Kf[i * nb + j] + Kf[j * nb + i]), mm = 0.5 * (Mf[i * nb + j] + Mf[j * nb + i]);
+      const double g = 0.5 * (Gf[i * nb + j] + Gf[j * nb + i]);
       Kf[i * nb + j] = Kf[j * nb + i] = k;
       Mf[i * nb + j] = Mf[j * nb + i] = mm;
+      Gf[i * nb + j] = Gf[j * nb + i] = g;
     }
   /* T (nb x d): the coordinates' fields with the extra (tangential)
    * coordinates condensed statically, x_e = -K_ee^-1 K_er x_r */
@@ -651,10 +802,10 @@ gs_status fe_ges_reduce(const fe_ges_layout *L, int level, int K, int tangent_fr
     for (int a = 0; a < ne; a++)
       for (int c = 0; c < d; c++) T[(size_t)(d + a) * (size_t)d + (size_t)c] = B[a * d + c];
   }
-  /* Kred = T^T Kf T, Mred = T^T Mf T */
-  for (int pass = 0; pass < 2; pass++) {
-    const double *F = pass ? Mf : Kf;
-    double *O = pass ? Mr : Kr;
+  /* Kred = T^T Kf T, Mred = T^T Mf T, the ring's share T^T Gf T */
+  for (int pass = 0; pass < (mx ? 3 : 2); pass++) {
+    const double *F = pass == 2 ? Gf : pass ? Mf : Kf;
+    double *O = pass == 2 ? Gr : pass ? Mr : Kr;
     for (int a = 0; a < nb; a++)
       for (int c = 0; c < d; c++) {
         double v = 0.0;
@@ -667,6 +818,66 @@ gs_status fe_ges_reduce(const fe_ges_layout *L, int level, int K, int tangent_fr
         for (int a = 0; a < nb; a++) v += T[(size_t)a * (size_t)d + (size_t)r] * W[(size_t)a * (size_t)d + (size_t)c];
         O[r * d + c] = v;
       }
+  }
+  if (mx) {
+    memcpy(mx->K, Kr, (size_t)(d * d) * sizeof *Kr);
+    memcpy(mx->M, Mr, (size_t)(d * d) * sizeof *Mr);
+    memcpy(mx->Kring, Gr, (size_t)(d * d) * sizeof *Gr);
+  }
+  /* the fixed-interface modes: the system above holds the raceway and the
+   * body already; the lowest (interface), and the interior modes below
+   * mx->f_cut with their mass coupling phi_i^T M (psi T) */
+  {
+    const int want = mx && mx->f_cut > 0.0 && mx->ni_max > 0 ? mx->ni_max : interface ? 1 : 0;
+    if (want > 0) {
+      double *lv = gs_malloc((size_t)want * sizeof *lv);
+      double *vec = gs_malloc((size_t)want * (size_t)nd * sizeof *vec);
+      int found = 0;
+      if (!lv || !vec) {
+        gs_free(lv);
+        gs_free(vec);
+        st = GS_FAIL(err, GS_ENOMEM, "fe: out of memory for %d fixed-interface modes", want);
+        goto cleanup;
+      }
+      st = fe_system_modes(&s, want, lv, vec, &found, err);
+      if (st == GS_OK && found >= 1)
+        out->interface_Hz = sqrt(lv[0] > 0.0 ? lv[0] : 0.0) / (2.0 * GS_PI);
+      if (st == GS_OK && mx && mx->f_cut > 0.0) {
+        const double lcut = (2.0 * GS_PI * mx->f_cut) * (2.0 * GS_PI * mx->f_cut);
+        int ni = 0;
+        while (ni < found && lv[ni] < lcut) ni++;
+        mx->capped = ni == want;
+        if (ni > 0) {
+          mx->lam = gs_malloc((size_t)ni * sizeof *mx->lam);
+          mx->Mib = gs_malloc((size_t)ni * (size_t)d * sizeof *mx->Mib);
+          if (!mx->lam || !mx->Mib)
+            st = GS_FAIL(err, GS_ENOMEM, "fe: out of memory for %d interior modes", ni);
+          for (int i = 0; i < ni && st == GS_OK; i++) {
+            mx->lam[i] = lv[i];
+            mass_full(&s, vec + (size_t)i * (size_t)nd, my);
+            for (int b = 0; b < nb; b++) {
+              const double *pb = psi + (size_t)b * (size_t)nd;
+              double v = 0.0;
+              for (int q = 0; q < nd; q++) v += my[q] * pb[q];
+              rhs[b] = v;
+            }
+            for (int c = 0; c < d; c++) {
+              double v = 0.0;
+              for (int b = 0; b < nb; b++) v += rhs[b] * T[(size_t)b * (size_t)d + (size_t)c];
+              mx->Mib[(size_t)i * (size_t)d + (size_t)c] = v;
+            }
+          }
+          mx->ni = st == GS_OK ? ni : 0;
+        }
+      }
+      if (st == GS_OK && mx && mx->hot_max > 0)
+        st = hot_spots(&s, psi, nb, T, d, vec, mx, err);
+      gs_free(lv);
+      gs_free(vec);
+      if (st != GS_OK) goto cleanup;
+    } else if (mx && mx->hot_max > 0) {
+      if ((st = hot_spots(&s, psi, nb, T, d, NULL, mx, err)) != GS_OK) goto cleanup;
+    }
   }
   /* radial stiffness: the translation block with the flexure condensed */
   if (d > 2) {
@@ -767,6 +978,15 @@ gs_status fe_ges_reduce(const fe_ges_layout *L, int level, int K, int tangent_fr
   }
   out->wall_s = gs_monotonic_s() - t0;
 cleanup:
+  if (st != GS_OK && mx) {
+    gs_free(mx->lam);
+    gs_free(mx->Mib);
+    gs_free(mx->S);
+    gs_free(mx->hot_e);
+    mx->lam = mx->Mib = mx->S = NULL;
+    mx->hot_e = NULL;
+    mx->ni = mx->np = 0;
+  }
   fe_system_destroy(&s);
   fe_mesh_free(&m);
   gs_free(con);
@@ -777,6 +997,9 @@ cleanup:
   gs_free(u);
   gs_free(Kf);
   gs_free(Mf);
+  gs_free(Gf);
+  gs_free(Gr);
+  gs_free(ky);
   gs_free(T);
   gs_free(W);
   gs_free(Kr);

@@ -172,10 +172,48 @@ typedef struct fe_ges_reduced {
   double w_roller[GS_MAX_ROLLERS];  /* centre-line radial displacement at
                                        each roller under point loads, m     */
   double w_roller_turned[GS_MAX_ROLLERS];
+  double interface_Hz;              /* lowest mode with the raceway and the
+                                       body held (the fixed-interface modes
+                                       the reduction leaves out), NAN when
+                                       not asked for                         */
   double wall_s;
 } fe_ges_reduced;
 
+/* The reduced matrices (mx of fe_ges_reduce), each d x d row-major and
+ * allocated by the caller (d = 2 + 2 (K - 1)): the stiffness, its share
+ * in the outer ring and the sleeve (FE_MASK_RING: the energy of the
+ * constraint modes in those elements, so K - Kring is the support's), and
+ * the Guyan mass. */
+typedef struct fe_ges_matrices {
+  double *K, *Kring, *M;
+  /* Craig-Bampton interior (in: f_cut, ni_max; out: the rest): the
+   * fixed-interface modes (raceway and body held, mass-normalised) below
+   * f_cut Hz, at most ni_max of them (0: none); lam[i] = omega_i^2
+   * (rad^2/s^2) and Mib (ni x d row-major, kg) their mass coupling with the
+   * d coordinates, phi_i^T M psi.  lam and Mib are allocated here (gs_free
+   * them; NULL when ni = 0); capped = 1 when ni_max modes were all below
+   * f_cut. */
+  double f_cut;
+  int ni_max;
+  int ni, capped;
+  double *lam, *Mib;
+  /* stress recovery (in: hot_max; out: np, S, hot_e): the np <= hot_max
+   * Gauss points of the beams and the posts most stressed under the ring's
+   * translation, and S (np x 3 x (d + ni) row-major, Pa per unit
+   * coordinate): the stresses (sigma_x, sigma_y, tau_xy) of point i are
+   * S[i][.] . (x_b, q) for the boundary coordinates x_b and the interior
+   * modes' q; hot_e[i] the point's element.  Allocated here (gs_free). */
+  int hot_max;
+  int np;
+  double *S;
+  int *hot_e;
+} fe_ges_matrices;
+
+/* mx (may be NULL) receives the matrices; interface (0/1) asks for the
+ * lowest fixed-interface mode (one more eigen solve, shared with mx's
+ * interior modes). */
 gs_status fe_ges_reduce(const fe_ges_layout *L, int level, int K, int tangent_free,
-                        const fe_ges_loads *op, fe_ges_reduced *out, gs_error *err);
+                        const fe_ges_loads *op, fe_ges_reduced *out, fe_ges_matrices *mx,
+                        int interface, gs_error *err);
 
 #endif

@@ -547,33 +547,47 @@ int fe_eval(const fe_mesh *m, const double *u, double r, double theta, double ou
   return 1;
 }
 
+void fe_stress_element(const fe_system *s, int e, const double *u, double sig[9][3])
+{
+  const fe_mesh *m = s->mesh;
+  double x[9], y[9], D[3][3], ux[9], uy[9];
+  element_xy(m, e, x, y);
+  plane_stress_D(&s->mat[m->ereg[e]], D);
+  for (int i = 0; i < 9; i++) {
+    ux[i] = u[2 * m->conn[9 * e + i]];
+    uy[i] = u[2 * m->conn[9 * e + i] + 1];
+  }
+  for (int gi = 0; gi < 3; gi++)
+    for (int gj = 0; gj < 3; gj++) {
+      double N[9], Nx[9], Ny[9], eps[3] = {0, 0, 0};
+      q9_deriv(x, y, gp3[gi], gp3[gj], N, Nx, Ny);
+      for (int i = 0; i < 9; i++) {
+        eps[0] += Nx[i] * ux[i];
+        eps[1] += Ny[i] * uy[i];
+        eps[2] += Ny[i] * ux[i] + Nx[i] * uy[i];
+      }
+      double *sg = sig[3 * gi + gj];
+      for (int r = 0; r < 3; r++) sg[r] = D[r][0] * eps[0] + D[r][1] * eps[1] + D[r][2] * eps[2];
+    }
+}
+
+double fe_von_mises(const double sg[3])
+{
+  return sqrt(sg[0] * sg[0] - sg[0] * sg[1] + sg[1] * sg[1] + 3.0 * sg[2] * sg[2]);
+}
+
 double fe_stress_vm_max(const fe_system *s, unsigned mask, const double *u)
 {
   const fe_mesh *m = s->mesh;
   double vmax = 0.0;
   for (int e = 0; e < m->nelem; e++) {
     if (!(mask & FE_MASK(m->ereg[e]))) continue;
-    double x[9], y[9], D[3][3], ux[9], uy[9];
-    element_xy(m, e, x, y);
-    plane_stress_D(&s->mat[m->ereg[e]], D);
-    for (int i = 0; i < 9; i++) {
-      ux[i] = u[2 * m->conn[9 * e + i]];
-      uy[i] = u[2 * m->conn[9 * e + i] + 1];
+    double sig[9][3];
+    fe_stress_element(s, e, u, sig);
+    for (int g = 0; g < 9; g++) {
+      const double vm = fe_von_mises(sig[g]);
+      if (vm > vmax) vmax = vm;
     }
-    for (int gi = 0; gi < 3; gi++)
-      for (int gj = 0; gj < 3; gj++) {
-        double N[9], Nx[9], Ny[9], eps[3] = {0, 0, 0};
-        q9_deriv(x, y, gp3[gi], gp3[gj], N, Nx, Ny);
-        for (int i = 0; i < 9; i++) {
-          eps[0] += Nx[i] * ux[i];
-          eps[1] += Ny[i] * uy[i];
-          eps[2] += Ny[i] * ux[i] + Nx[i] * uy[i];
-        }
-        double sg[3];
-        for (int r = 0; r < 3; r++) sg[r] = D[r][0] * eps[0] + D[r][1] * eps[1] + D[r][2] * eps[2];
-        const double vm = sqrt(sg[0] * sg[0] - sg[0] * sg[1] + sg[1] * sg[1] + 3.0 * sg[2] * sg[2]);
-        if (vm > vmax) vmax = vm;
-      }
   }
   return vmax;
 }

@@ -39,9 +39,12 @@ enum {
   LO_OPEN = 1, /* range excludes lo                                         */
   HI_OPEN = 2, /* range excludes hi                                         */
   NOHASH = 4,  /* not part of cfg_model_hash (design/operating/...)         */
-  ROTOR = 8    /* of the optional rotor feature: not in cfg_to_json when the
+  ROTOR = 8,   /* of the optional rotor feature: not in cfg_to_json when the
                   config has no rotor (rotor.mass_kg = 0), so that a config
                   without one gives the JSON and hashes it gave before      */
+  FEHASH = 16  /* with NOHASH: hashed after all when ges.coupling is fe (the
+                  FE-reduced support reads it, no other form does), so the
+                  other forms' hashes stay what they were                   */
 };
 
 typedef struct cfg_key {

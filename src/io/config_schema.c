@@ -23,7 +23,9 @@
  * Model hash.  cfg_model_hash() is FNV-1a 64 over (key name, SI value) of
  * every key EXCEPT: the design variables ges.arc_count, ges.beam_thickness_mm,
  * ges.groove_gap_mm, ges.transition_angle_deg; operating.*; model.support;
- * envelope.*; design.*.  Those rows carry the NOHASH flag.  Doubles are
+ * envelope.*; design.*.  Those rows carry the NOHASH flag.  The keys only
+ * the FE-reduced support reads (the slot, the interior cutoff) carry
+ * NOHASH | FEHASH: hashed under ges.coupling fe alone.  Doubles are
  * hashed as their IEEE-754 bit pattern (-0 taken as +0), integers as 64-bit
  * two's complement, strings with their terminating NUL, all little-endian,
  * in table order - so the hash is stable across runs and machines, and it
@@ -255,18 +257,22 @@ const cfg_key cfg_schema[] = {
      "allowable beam stress (spring steel)"),
   KF("ges.coupling", coupling_rows, 0, ges.coupling, GES_COUPLING_SEED, "beams on the ring"),
   /* the slot of each transition zone (docs/model.md "Finite-element
-   * reference"): read by the post constraint and the FE model only, no
-   * simulation sees it, so it stays out of the simulation hash */
-  KD("ges.slot_width_mm", "mm", GS_MM, 0, 100, NOHASH, ges.slot_width, 0,
+   * reference"): read by the post constraint and the FE model; of the
+   * simulations only ges.coupling fe sees it, so it enters the simulation
+   * hash under fe alone (FEHASH) */
+  KD("ges.slot_width_mm", "mm", GS_MM, 0, 100, NOHASH | FEHASH, ges.slot_width, 0,
      "width of the radial slot across each transition zone (0: equal to the groove gap H')"),
-  KD("ges.slot_position", "", 1.0, 0, 1, NOHASH, ges.slot_position, 0.5,
+  KD("ges.slot_position", "", 1.0, 0, 1, NOHASH | FEHASH, ges.slot_position, 0.5,
      "slot position across the transition zone, 0 (body side) to 1 (0.5: centred)"),
+  KD("ges.fe_interior_cutoff", "", 1.0, 0, 10, NOHASH | FEHASH, ges.fe_interior_cutoff, 1.5,
+     "ges.coupling fe, modal ring: fixed-interface modes below this multiple of the level's "
+     "band top (steady.band_high_Hz, else half the sample rate) are states (0: none)"),
 
   /* --- ring: outer ring flexure, MODEL.md section 8 --------------------- */
   KF("ring.flexure", flexure_rows, 0, ring.flexure, RING_QUASI_STATIC, "outer ring flexure"),
   KI("ring.modes", 2, GS_MAX_MODES, 0, ring.modes, 12,
      "K: flexural modes k = 2..K of the modal and quasi_static rings; the model raises it to "
-     "ceil(n/2) for n beams (K >= n/2 resolves the beams)"),
+     "ceil(n/2) for n beams (K >= n/2 resolves the beams), under ges.coupling fe to n + ceil(Z/2)"),
   KD("ring.damping_ratio", "", 1.0, 0, 2, 0, ring.damping_ratio, 0.02,
      "modal damping ratio zeta_k of each flexural mode"),
   KD("ring.outer_ring_mass_kg", "kg", 1.0, 0, 1000, 0, ring.outer_ring_mass, 0,
@@ -872,7 +878,8 @@ unsigned long long cfg_model_hash(const gs_params *p)
   h = fnv_u64(h, (uint64_t)GS_MODEL_REVISION);
   for (size_t i = 0; i < cfg_nkeys; i++) {
     const cfg_key *k = &cfg_schema[i];
-    if (k->flags & NOHASH) continue;
+    if ((k->flags & NOHASH) && !((k->flags & FEHASH) && p->ges.coupling == GES_COUPLING_FE))
+      continue;
     h = gs_fnv1a(h, k->name, strlen(k->name) + 1);
     if (k->type == KT_DOUBLE) {
       double d = get_si(p, k);

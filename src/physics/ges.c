@@ -280,12 +280,15 @@ static void seed_end(double urt, double utt, double w, double v, double *ur, dou
 
 const ges_coupling_form ges_couplings[GES_COUPLING_COUNT] = {
   [GES_COUPLING_BEAM] = {"beam", "full 2x2 stiffness", beam_K, beam_end,
-                         ges_beam_stiffness_global, ges_radial_stiffness_closed, 1},
+                         ges_beam_stiffness_global, ges_radial_stiffness_closed, 1, 0},
   [GES_COUPLING_RADIAL] = {"radial", "radial springs", radial_K, radial_end, radial_support,
-                           radial_radial_stiffness, 0},
+                           radial_radial_stiffness, 0, 0},
   [GES_COUPLING_SEED] = {"seed", "translation by the full beams, flexure by radial springs",
                          seed_K, seed_end, ges_beam_stiffness_global,
-                         ges_radial_stiffness_closed, 0},
+                         ges_radial_stiffness_closed, 0, 0},
+  [GES_COUPLING_FE] = {"fe", "finite elements of ring, sleeve, beams and posts, reduced",
+                       beam_K, beam_end, ges_beam_stiffness_global, ges_radial_stiffness_closed,
+                       0, 1},
 };
 
 const char *ges_coupling_name(int c)

@@ -174,6 +174,11 @@ typedef struct ges_coupling_form {
    * (1/2) u^T K_rt u at B plus the ring's own bending; 0 (1/2) x^T K x of
    * the assembled ring matrix */
   int own_energy;
+  /* 1: the support is the FE reduction (fe_support.h), which replaces the
+   * ring's own bending and the beams in the model; the analytic members
+   * above are then the beam coupling's and serve only what needs a beam
+   * model (the static start guess, the beam-end stress of the probe) */
+  int reduced;
 } ges_coupling_form;
 extern const ges_coupling_form ges_couplings[GES_COUPLING_COUNT];
 

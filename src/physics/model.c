@@ -144,6 +144,7 @@ void model_destroy(model *m)
   gs_free(m->qs_ft);
   gs_free(m->qs_tilt);
   gs_free(m->qs_ym);
+  fe_support_free(&m->fes);
   gs_free(m);
 }
 
@@ -169,6 +170,44 @@ static void ring_map_row(const model *m, double e, int r, double *row)
 static void assemble_ring(model *m, double *Kd, double *Cd, double *B)
 {
   const int d = m->dimr;
+  if (m->fes.Kd) {
+    /* the reduced support (docs/model.md "The FE-reduced support"): the
+     * boundary's stiffness whole, beta times the support's share as
+     * damping, each flexure coordinate damped as its ring share's mode,
+     * 2 zeta_r sqrt(Kring_ii M_i); the interior modes (unit mass,
+     * lam_i, 2 zeta_g omega_i) in the coordinates qt = q + Mib x_b, in
+     * which the mass is block diagonal: K' = T^T K T with T = [I 0; -Mib I],
+     * the same for C */
+    const fe_support *S = &m->fes;
+    const int db = S->d, ni = m->ni;
+    for (int i = 0; i < db; i++)
+      for (int j = 0; j < db; j++) {
+        Kd[i * d + j] = S->Kd[i * db + j];
+        Cd[i * d + j] = m->beta * (S->Kd[i * db + j] - S->Kring[i * db + j]);
+      }
+    for (int q = 0; q < m->nm; q++)
+      for (int a = 0; a < 2; a++) {
+        const int i = 2 + 2 * q + a;
+        const double kr = S->Kring[i * db + i];
+        Cd[i * d + i] += 2.0 * m->p.ring.damping_ratio * sqrt((kr > 0.0 ? kr : 0.0) * m->mass.modal[q + 2]);
+      }
+    for (int r = 0; r < ni; r++) {
+      const double lam = S->lam[r], cq = 2.0 * m->p.ges.damping_ratio * sqrt(lam > 0.0 ? lam : 0.0);
+      const double *g = S->Mib + (size_t)r * (size_t)db;
+      const int ir = db + r;
+      for (int i = 0; i < db; i++) {
+        for (int j = 0; j < db; j++) {
+          Kd[i * d + j] += g[i] * lam * g[j];
+          Cd[i * d + j] += g[i] * cq * g[j];
+        }
+        Kd[i * d + ir] = Kd[ir * d + i] = -g[i] * lam;
+        Cd[i * d + ir] = Cd[ir * d + i] = -g[i] * cq;
+      }
+      Kd[ir * d + ir] = lam;
+      Cd[ir * d + ir] = cq;
+    }
+    return;
+  }
   double Kt[2][2], Kx[2][2];
   ges_coupling_K(&m->beam, m->coupling, 0, Kt);
   ges_coupling_K(&m->beam, m->coupling, 1, Kx);
@@ -430,14 +469,50 @@ static gs_status create_support(model *m, gs_error *err)
     L->modes = nst > 0 ? L->outer + 4 : -1;
     L->nmodes = nst;
     L->n = L->outer + 4 + 4 * nst;
+    L->interior = -1;
+    L->ninterior = 0;
     ms->outer = m->ring.mass;
     for (int k = 2; k <= m->K; k++) ms->modal[k] = m->ring.M[k];
     for (int q = 0; q < m->nbeam; q++) m->beam_eps[q] = ges_beam_azimuth(&p->ges, q);
-    /* Structural damping proportional to the beam stiffness: beta = 2
+    double krad = ges_support_radial_stiffness(&p->ges, &m->beam);
+    if (m->coupling >= 0 && m->coupling < GES_COUPLING_COUNT && ges_couplings[m->coupling].reduced) {
+      /* the reduced support: the diagonal of its mass (the translation's
+       * and each harmonic's, a_k and b_k averaged), and its radial
+       * stiffness with the flexure condensed (docs/model.md "The
+       * FE-reduced support") */
+      /* the interior modes belong to the modal ring (the quasi-static
+       * and the rigid ring are static condensations) */
+      const int dyn = p->ring.flexure == RING_MODAL && m->nm > 0;
+      if ((st = fe_support_get(p, m->K, dyn ? model_interior_cutoff(p) : 0.0, FE_INTERIOR_MAX, &m->fes,
+                               err)) != GS_OK)
+        return st;
+      const int d = m->fes.d;
+      m->ni = m->fes.ni;
+      /* the boundary's mass in the interior's coordinates qt: M_bb -
+       * Mib^T Mib, of which the diagonal */
+      double mdiag[2 + 2 * GS_MAX_MODES];
+      for (int i = 0; i < d; i++) {
+        double v = m->fes.M[i * d + i];
+        for (int r = 0; r < m->ni; r++) v -= m->fes.Mib[(size_t)r * (size_t)d + (size_t)i] * m->fes.Mib[(size_t)r * (size_t)d + (size_t)i];
+        mdiag[i] = v;
+      }
+      ms->outer = 0.5 * (mdiag[0] + mdiag[1]);
+      for (int k = 2; k <= m->K; k++) {
+        const int i = 2 + 2 * (k - 2);
+        ms->modal[k] = 0.5 * (mdiag[i] + mdiag[i + 1]);
+      }
+      krad = m->fes.k_radial;
+    }
+    if (m->ni > 0) {
+      m->dimr += m->ni;
+      L->interior = L->n;
+      L->ninterior = m->ni;
+      L->n += 2 * m->ni;
+    }
+    /* Structural damping proportional to the support's stiffness: beta = 2
      * zeta / omega_s with omega_s = sqrt(k_radial / m_o), the rigid ring's
      * translation frequency on the support, which then has damping ratio
      * zeta exactly (c = 2 zeta sqrt(k m)). */
-    const double krad = ges_support_radial_stiffness(&p->ges, &m->beam);
     m->beta = (krad > 0.0 && ms->outer > 0.0)
                   ? 2.0 * p->ges.damping_ratio / sqrt(krad / ms->outer)
                   : 0.0;
@@ -479,6 +554,8 @@ static gs_status create_support(model *m, gs_error *err)
     L->outer = -1;
     L->modes = -1;
     L->nmodes = 0;
+    L->interior = -1;
+    L->ninterior = 0;
     L->n = L->inner + 4;
   }
   return GS_OK;
@@ -1050,6 +1127,10 @@ void model_fill_border(model *m, const double *y, border *B)
       m->vr[2 + 2 * q] = ym[2];
       m->vr[3 + 2 * q] = ym[3];
     }
+    for (int r = 0; r < m->ni; r++) {
+      m->xr[2 + 2 * m->nm + r] = y[L->interior + 2 * r];
+      m->vr[2 + 2 * m->nm + r] = y[L->interior + 2 * r + 1];
+    }
   }
 }
 
@@ -1282,6 +1363,43 @@ static void outer_rhs(model *m, const border *B, double *yd)
     ydm[1] = vr[3 + 2 * q];
     ydm[2] = fr[2 + 2 * q] / M;
     ydm[3] = fr[3 + 2 * q] / M;
+  }
+  for (int r = 0; r < m->ni; r++) { /* unit mass */
+    yd[L->interior + 2 * r] = vr[2 + 2 * nm + r];
+    yd[L->interior + 2 * r + 1] = fr[2 + 2 * nm + r];
+  }
+}
+
+void model_reduced_support(const model *m, int *boundary, int *interior, double *interface_Hz,
+                           double *build_s)
+{
+  *boundary = m->fes.Kd ? m->fes.d : 0;
+  *interior = m->fes.Kd ? m->ni : 0;
+  *interface_Hz = m->fes.Kd ? m->fes.interface_Hz : (double)NAN;
+  *build_s = m->fes.Kd ? m->fes.build_s : 0.0;
+}
+
+double model_interior_cutoff(const gs_params *p)
+{
+  const double top = p->steady.band_high > 0.0 ? p->steady.band_high : 0.5 * p->steady.sample_rate;
+  return p->ges.fe_interior_cutoff * top;
+}
+
+void model_interior_static(const model *m, double *y)
+{
+  const model_layout *L = &m->L;
+  if (m->ni <= 0) return;
+  const int d = m->fes.d;
+  for (int r = 0; r < m->ni; r++) {
+    const double *g = m->fes.Mib + (size_t)r * (size_t)d;
+    double q = g[0] * y[L->outer] + g[1] * y[L->outer + 1];
+    double v = g[0] * y[L->outer + 2] + g[1] * y[L->outer + 3];
+    for (int k = 0; k < m->nm; k++) {
+      q += g[2 + 2 * k] * y[L->modes + 4 * k] + g[3 + 2 * k] * y[L->modes + 4 * k + 1];
+      v += g[2 + 2 * k] * y[L->modes + 4 * k + 2] + g[3 + 2 * k] * y[L->modes + 4 * k + 3];
+    }
+    y[L->interior + 2 * r] = q;
+    y[L->interior + 2 * r + 1] = v;
   }
 }
 

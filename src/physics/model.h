@@ -47,6 +47,11 @@ typedef struct model_layout {
   int outer;         /* first outer ring state, -1 on the rigid support  */
   int modes;         /* first flexural mode state, -1 if none            */
   int nmodes;        /* number of flexural modes (K - 1), 0 if none       */
+  int interior;      /* first interior mode state of the FE-reduced
+                        support (ges.coupling fe, modal ring), -1 if none;
+                        mode i: its coordinate at interior + 2 i, its
+                        rate at interior + 2 i + 1                       */
+  int ninterior;     /* number of interior modes, 0 if none             */
   int roller_stride; /* states per roller: 5 planar, 11 spatial           */
 } model_layout;
 
@@ -186,5 +191,25 @@ void model_roller_tilt_balance(model *m, const double *y, int j, double g[2], do
 void model_energy(model *m, const double *y, double *kinetic, double *potential);
 
 /* The Jacobian of model_rhs: src/solve/model_jac.h. */
+
+/* The FE-reduced support's interior (ges.coupling fe under the modal
+ * ring): fixed-interface modes below ges.fe_interior_cutoff times the top
+ * of the level's band (steady.band_high_Hz, else half the sample rate), at
+ * most FE_INTERIOR_MAX of them (docs/model.md "The FE-reduced support").
+ * model_interior_cutoff gives that frequency, Hz. */
+#define FE_INTERIOR_MAX 96
+double model_interior_cutoff(const gs_params *p);
+
+/* Set the interior states of y to their static values for the boundary
+ * states y holds (the interior at rest in its own modes: qt = Mib x_b and
+ * its rate Mib x_b'); nothing without interior modes. */
+void model_interior_static(const model *m, double *y);
+
+/* The FE-reduced support of m (ges.coupling fe): its boundary
+ * coordinates, interior modes, lowest fixed-interface mode (Hz) and build
+ * time (s, 0 when it came from the cache); 0, 0, NAN, 0 under every other
+ * coupling. */
+void model_reduced_support(const model *m, int *boundary, int *interior, double *interface_Hz,
+                           double *build_s);
 
 #endif

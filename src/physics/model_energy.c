@@ -109,6 +109,10 @@ static void energy_outer(model *m, const double *y, double *T, double *V)
       x[2 + 2 * q] = mst[4 * q];
       x[3 + 2 * q] = mst[4 * q + 1];
     }
+    for (int r = 0; r < m->ni; r++) { /* the interior modes: unit mass */
+      x[2 + 2 * m->nm + r] = y[L->interior + 2 * r];
+      *T += 0.5 * y[L->interior + 2 * r + 1] * y[L->interior + 2 * r + 1];
+    }
     for (int e = 0; e < m->nkc; e++) *V += 0.5 * m->kc[e].k * x[m->kc[e].i] * x[m->kc[e].j];
   }
   const double Hp = m->p.ges.groove_gap, ks = m->p.ges.stop_stiffness;

@@ -31,6 +31,7 @@
 #ifndef GS_MODEL_IMPL_H
 #define GS_MODEL_IMPL_H
 
+#include "fe/fe_support.h"
 #include "physics/contact.h"
 #include "physics/ges.h"
 #include "physics/model.h"
@@ -55,7 +56,10 @@ struct model {
   int stride;                  /* states per roller: 5 or 11              */
   double mis;                  /* inner ring misalignment gamma_m, rad    */
   double cla, sla;             /* cos, sin of the load angle lambda       */
-  int dimr;                    /* ring coordinates 2 + 2 nm (GES)          */
+  int dimr;                    /* ring coordinates 2 + 2 nm + ni (GES)     */
+  int ni;                      /* interior modes of the FE-reduced support
+                                  (coordinates 2 + 2 nm .. dimr - 1, unit
+                                  mass; fes)                              */
   /* geometry, m */
   double D, len, dm, R_ir, R_or, halfD;
   /* a roller's spin windage in its laminar branch (cage_windage_torque with
@@ -93,6 +97,10 @@ struct model {
   ring_entry *kc;              /* nonzeros of the ring K and C matrices   */
   int nkc;
   double beta;                 /* stiffness-proportional beam damping, s  */
+  /* ges.coupling fe: the reduced support (its stiffness replaces the
+   * ring's bending and the beams; the diagonal of its mass gives the
+   * translation and modal masses) */
+  fe_support fes;
   /* rhs workspace */
   double *xr, *vr, *fr;        /* ring coordinates, rates, forces [dimr]  */
   double *ck, *sk;             /* cos k th, sin k th of one roller [nm]   */

@@ -132,6 +132,30 @@ static void sleeve_end(const model *m, const double *y, int e, double *ur, doubl
   ges_coupling_end(m->coupling, oy * c + oz * s, -oy * s + oz * c, w, v, ur, ut);
 }
 
+/* The FE-reduced support's largest beam and post stress (fe_support_stress)
+ * for the ring coordinates of y: the boundary (translation, harmonics) and
+ * the interior modes q = qt - Mib x_b (model.c assemble_ring). */
+static double reduced_stress(const model *m, const double *y)
+{
+  const model_layout *L = &m->L;
+  const fe_support *S = &m->fes;
+  double xb[2 + 2 * GS_MAX_MODES], q[FE_INTERIOR_MAX];
+  xb[0] = y[L->outer];
+  xb[1] = y[L->outer + 1];
+  const double *ym = m->nm > 0 ? mode_state(m, y) : NULL;
+  for (int k = 0; k < m->nm; k++) {
+    xb[2 + 2 * k] = ym[4 * k];
+    xb[3 + 2 * k] = ym[4 * k + 1];
+  }
+  for (int r = 0; r < m->ni; r++) {
+    const double *g = S->Mib + (size_t)r * (size_t)S->d;
+    double v = y[L->interior + 2 * r];
+    for (int c = 0; c < S->d; c++) v -= g[c] * xb[c];
+    q[r] = v;
+  }
+  return fe_support_stress(S, xb, m->ni > 0 ? q : NULL);
+}
+
 void model_probe_state(model *m, double t, const double *y, model_probe *out)
 {
   const model_layout *L = &m->L;
@@ -158,10 +182,12 @@ void model_probe_state(model *m, double t, const double *y, model_probe *out)
       /* both ends of the beam meet the travel stop (model_eval) */
       sleeve_end(m, y, 2 * p + 1, &ua, &uta);
       cmax = fmax(cmax, fmax(ges_groove_closing(ur), ges_groove_closing(ua)));
+      if (m->fes.Kd) continue; /* the FE's stress, below */
       if (ges_beam_stress_bound(&m->beam, ur, ut) <= smax) continue; /* cannot raise it */
       const double sb = ges_beam_stress_max(&m->beam, ur, ut);
       if (sb > smax) smax = sb;
     }
+    if (m->fes.Kd) smax = reduced_stress(m, y);
     out->beam_stress_max = smax;
     out->groove_closing_max = cmax;
     out->flexure_max =

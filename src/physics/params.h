@@ -58,6 +58,9 @@ typedef enum ges_coupling {
                             flexure, no tangential coupling (section 17)      */
   GES_COUPLING_SEED,     /* translation by the full beam forces, flexure by
                             the radial springs (the seed's literal text)      */
+  GES_COUPLING_FE,       /* the finite elements of the ring, the sleeve and
+                            the GES (beams on their posts) reduced onto the
+                            ring coordinates (src/fe/fe_support.h)            */
   GES_COUPLING_COUNT
 } ges_coupling;
 
@@ -164,6 +167,9 @@ typedef struct ges_params {
                                 (0: equal to the groove gap H')            */
   double slot_position;      /* the slot's place across the transition
                                 zone, 0..1 (0.5: centred)                  */
+  double fe_interior_cutoff; /* ges.coupling fe under the modal ring: the
+                                interior modes below this multiple of the
+                                level's band top (0: none)                 */
 } ges_params;
 
 typedef struct ring_params {

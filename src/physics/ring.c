@@ -47,7 +47,15 @@ int ring_mode_count(const gs_params *p)
   if (p->ring.flexure == RING_RIGID) return 1;
   if (p->ring.modes < 2) return p->ring.modes; /* 1: rigid ring; < 1: refused */
   const int half = (p->ges.arc_count + 1) / 2;
-  return p->ring.modes > half ? p->ring.modes : half;
+  int K = p->ring.modes > half ? p->ring.modes : half;
+  if (p->ges.coupling == GES_COUPLING_FE) {
+    /* the FE-reduced support couples k with k +- n: the basis resolves
+     * the beam spacing against the load zone's harmonics up to Z/2 */
+    const int kfe = p->ges.arc_count + (p->bearing.roller_count + 1) / 2;
+    if (kfe > K) K = kfe;
+    if (K > GS_MAX_MODES) K = GS_MAX_MODES;
+  }
+  return K;
 }
 
 /* ring_init and ring_init_model: the ring with K modes. */

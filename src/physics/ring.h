@@ -77,8 +77,11 @@ extern const ring_flexure_form ring_flexures[RING_FLEXURE_COUNT];
  * raised to ceil(n/2) for the n = ges.arc_count beams, so that the
  * flexure resolves the support spacing (shared/MODEL.md section 8,
  * K >~ n/2).  At n = 32, K = 12 instead of 16 puts the level 0.27 dB
- * (6.6 SE) low (docs/model.md section 13).  The model and the stiffness
- * command build their ring with it (ring_init_model). */
+ * (6.6 SE) low (docs/model.md section 13).  Under ges.coupling fe it is
+ * raised further to n + ceil(Z/2) (at most GS_MAX_MODES): the reduced
+ * support couples harmonic k with k +- n, and the roller loads' own
+ * harmonics reach Z/2 (docs/model.md "The FE-reduced support").  The model
+ * and the stiffness command build their ring with it (ring_init_model). */
 int ring_mode_count(const gs_params *p);
 
 /* Ring properties from the parameters (bearing, ring, ges sections) with

@@ -13,7 +13,8 @@
 #include <string.h>
 
 /* Group of a state index: 0 roller (and which), 1 cage, 2 inner, 3 outer
- * translation, 4 mode; *local = index inside its body, *body = roller j. */
+ * translation, 4 mode, 5 interior mode of the FE-reduced support; *local
+ * = index inside its body, *body = roller j, mode, interior mode. */
 static int state_group(const model *m, int i, int *local, int *body)
 {
   const model_layout *L = &m->L;
@@ -35,6 +36,11 @@ static int state_group(const model *m, int i, int *local, int *body)
     *local = i - L->outer;
     return 3;
   }
+  if (L->interior >= 0 && i >= L->interior) {
+    *local = (i - L->interior) % 2;
+    *body = (i - L->interior) / 2;
+    return 5;
+  }
   *local = (i - L->modes) % 4;
   *body = (i - L->modes) / 4;
   return 4;
@@ -53,16 +59,19 @@ static int depends(const model *m, int row, int col)
     return gc == 1 && lc == (lr == 4 ? 5 : lr + 2);
   if ((gr == 2 || gr == 3) && lr < 2) return gc == gr && lc == lr + 2;
   if (gr == 4 && lr < 2) return gc == 4 && bc == br && lc == lr + 2;
+  if (gr == 5 && lr == 0) return gc == 5 && bc == br && lc == 1;
   /* dynamic rows */
   switch (gr) {
   case 0: /* roller: itself, cage, inner, outer ring and modes */
-    return gc == 0 ? bc == br : 1;
+    return gc == 0 ? bc == br : gc != 5;
+  case 5: /* interior mode: the ring coordinates (the reduced matrices) */
+    return gc >= 3;
   case 1: /* cage: all rollers, itself, outer translation (land) */
     return gc == 0 || gc == 1 || gc == 3;
   case 2: /* inner ring: all rollers, itself */
     return gc == 0 || gc == 2;
   default: /* outer ring and modes: rollers, cage (land), ring */
-    return gc == 0 || gc == 1 || gc == 3 || gc == 4;
+    return gc == 0 || gc == 1 || gc >= 3;
   }
 }
 
@@ -233,15 +242,25 @@ static void ring_mode_columns(model *m, const double *y, double *J)
   const int n = L->n, nm = m->nm;
   const double mo = m->mass.outer;
   border B;
-  /* ring coordinate i -> its acceleration row and mass */
+  /* ring coordinate i -> its acceleration row and mass: the translation,
+   * the modes, the interior modes of the FE-reduced support (unit mass) */
+  const int fi = 2 + 2 * nm;
   for (int e = 0; e < m->nkc; e++) {
     const ring_entry *E = &m->kc[e];
     if (E->j < 2) continue; /* translation columns: full evaluations below */
-    const int q = (E->j - 2) / 2, ab = (E->j - 2) & 1;
-    const int cpos = L->modes + 4 * q + ab, cvel = cpos + 2;
-    const int row = E->i < 2 ? L->outer + 2 + E->i
-                             : L->modes + 4 * ((E->i - 2) / 2) + 2 + ((E->i - 2) & 1);
-    const double mass = E->i < 2 ? mo : m->mass.modal[(E->i - 2) / 2 + 2];
+    int cpos, cvel;
+    if (E->j < fi) {
+      const int q = (E->j - 2) / 2, ab = (E->j - 2) & 1;
+      cpos = L->modes + 4 * q + ab;
+      cvel = cpos + 2;
+    } else {
+      cpos = L->interior + 2 * (E->j - fi);
+      cvel = cpos + 1;
+    }
+    const int row = E->i < 2    ? L->outer + 2 + E->i
+                    : E->i < fi ? L->modes + 4 * ((E->i - 2) / 2) + 2 + ((E->i - 2) & 1)
+                                : L->interior + 2 * (E->i - fi) + 1;
+    const double mass = E->i < 2 ? mo : E->i < fi ? m->mass.modal[(E->i - 2) / 2 + 2] : 1.0;
     J[(size_t)cpos * (size_t)n + (size_t)row] -= E->k / mass;
     J[(size_t)cvel * (size_t)n + (size_t)row] -= E->c / mass;
   }
@@ -250,6 +269,10 @@ static void ring_mode_columns(model *m, const double *y, double *J)
       const int cpos = L->modes + 4 * q + ab;
       J[(size_t)(cpos + 2) * (size_t)n + (size_t)cpos] = 1.0;
     }
+  for (int r = 0; r < L->ninterior; r++) {
+    const int cpos = L->interior + 2 * r;
+    J[(size_t)(cpos + 1) * (size_t)n + (size_t)cpos] = 1.0;
+  }
   const int ne = 2 * m->nbeam;
   const double *xr = m->xr;
   model_fill_border(m, y, &B);

@@ -75,6 +75,7 @@ static void put_rings(qs_ctx *c, const double *x)
       c->y[L->modes + 4 * q] = x[4 + 2 * q];
       c->y[L->modes + 4 * q + 1] = x[5 + 2 * q];
     }
+    model_interior_static(c->m, c->y);
   }
 }
 
@@ -511,6 +512,7 @@ gs_status qs_initial_state(const model *m, const qs_result *r, double *y, gs_err
       y[L->modes + 4 * q] = r->modes_a[q + 2];
       y[L->modes + 4 * q + 1] = r->modes_b[q + 2];
     }
+    model_interior_static(m, y);
   }
   return GS_OK;
 }

@@ -187,6 +187,18 @@ static void fill_atol(const run *R, double *a)
     a[o + 0] = a[o + 1] = s->atol_position;
     a[o + 2] = a[o + 3] = s->atol_velocity;
   }
+  /* the interior modes' coordinates are mass-normalised (sqrt(kg) m): a
+   * mode of the beams moves about one beam's share of the ring's mass,
+   * m_o / n, so sqrt(m_o / n) turns a displacement into its coordinate */
+  if (L->ninterior > 0) {
+    model_masses ms;
+    model_get_masses(R->m, &ms);
+    const double sc = sqrt(ms.outer / (double)R->p->ges.arc_count);
+    for (int r = 0; r < L->ninterior; r++) {
+      a[L->interior + 2 * r] = s->atol_position * sc;
+      a[L->interior + 2 * r + 1] = s->atol_velocity * sc;
+    }
+  }
 }
 
 static gs_status check_params(const gs_params *p, gs_error *err)
@@ -568,6 +580,8 @@ static gs_status run_prepare(run *R, sim_result *r, gs_error *err, int *go)
 
   if ((st = model_create(p, &R->m, err))) return st;
   R->L = model_get_layout(R->m);
+  model_reduced_support(R->m, &r->reduced_boundary, &r->reduced_interior,
+                        &r->reduced_interface_Hz, &r->reduced_build_s);
   if ((st = alloc_buffers(R, err))) return st;
   if ((st = setup_cvode(R, r, err))) return st;
   *go = 1;

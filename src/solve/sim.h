@@ -91,6 +91,11 @@ typedef struct sim_result {
   int support;                 /* the run's support_kind, ring_flexure and */
   int ring_flexure, ges_coupling; /* ges_coupling (params.h): its model form */
   int ring_modes;              /* K used (ring_mode_count; 1 rigid ring)    */
+  /* the FE-reduced support (ges.coupling fe; model_reduced_support):
+   * boundary coordinates, interior modes, the lowest fixed-interface
+   * mode (Hz) and the build's wall time (0 from the cache), s */
+  int reduced_boundary, reduced_interior;
+  double reduced_interface_Hz, reduced_build_s;
   long flexure_solves;         /* quasi-static ring: condensations, and    */
   long flexure_iterations;     /* their Newton iterations (0 otherwise)    */
   /* spatial model (model.dof = spatial; zero in the planar model) */

@@ -121,6 +121,15 @@ json_t *sim_result_json(const sim_result *r)
       json_object_set_new(f, "ring_flexure", json_string(ring_flexure_name(r->ring_flexure)));
       json_object_set_new(f, "ges_coupling", json_string(ges_coupling_name(r->ges_coupling)));
       json_object_set_new(f, "ring_modes", json_integer(r->ring_modes));
+      if (r->reduced_boundary > 0) {
+        json_t *rm = json_object();
+        json_object_set_new(rm, "boundary_coordinates", json_integer(r->reduced_boundary));
+        json_object_set_new(rm, "interior_modes", json_integer(r->reduced_interior));
+        json_object_set_new(rm, "size", json_integer(r->reduced_boundary + r->reduced_interior));
+        json_object_set_new(rm, "lowest_fixed_interface_Hz", num(r->reduced_interface_Hz, 1));
+        json_object_set_new(rm, "build_s", json_real(r->reduced_build_s));
+        json_object_set_new(f, "reduced_model", rm);
+      }
     }
     json_object_set_new(j, "model_form", f);
   }
