@@ -9,6 +9,7 @@
 
 #include "physics/geometry.h"
 #include "physics/ges.h"
+#include "physics/support.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -94,7 +95,9 @@ gs_status opt_static_ges(void *ctx, const gs_params *p, double load, opt_static 
 {
   (void)ctx;
   /* The support stiffness is the rigid-ring one (the closed form the
-   * stiffness window is written for).  Stress and groove closing are taken
+   * stiffness window is written for; under ges.coupling fe the FE's, and
+   * both stresses the FE's at the hot spots of the beams and posts:
+   * support.h).  Stress and groove closing are taken
    * from the bearing's quasi-static equilibrium on the flexible ring at this
    * load (and the config's speed): the ring bends between the beams, which
    * loads the beams near the load zone well above the rigid-ring share
@@ -102,7 +105,7 @@ gs_status opt_static_ges(void *ctx, const gs_params *p, double load, opt_static 
    * two estimates is used, so the check is never weaker than the rigid-ring
    * one. */
   ges_static gst;
-  gs_status st = ges_static_load(&p->ges, load, p->operating.load_angle, &gst, err);
+  gs_status st = support_static_load(p, load, p->operating.load_angle, &gst, err);
   if (st != GS_OK) return st;
   s->k_radial = gst.k_radial;
   s->deflection = gst.deflection;

@@ -37,6 +37,7 @@
 #include "optim/constraints.h"
 #include "physics/ges.h"
 #include "physics/ring.h"
+#include "physics/support.h"
 #include "solve/rotor_chain.h"
 
 #include <getopt.h>
@@ -78,16 +79,23 @@ static gs_status stiffness_compute(const gs_params *p, stiffness_report *s, gs_e
   gs_status st = ges_beam_init(g, &s->beam, err);
   if (st != GS_OK) return st;
   ges_support_stiffness(g, &s->beam, s->K);
-  s->k_closed = ges_support_radial_stiffness(g, &s->beam); /* of the chosen coupling */
+  /* of the chosen coupling (under fe the FE's: support.h) */
+  if ((st = support_radial_stiffness(p, &s->k_closed, err)) != GS_OK) return st;
+  if (support_is_fe(p)) {
+    /* the FE's translation block with the flexure condensed is isotropic
+     * for n >= 3: its summed matrix is k I */
+    s->K[0][0] = s->K[1][1] = s->k_closed;
+    s->K[0][1] = s->K[1][0] = 0.0;
+  }
   s->k_summed = 0.5 * (s->K[0][0] + s->K[1][1]);
   s->k_rel_diff = fmax(fmax(fabs(s->K[0][0] - s->k_closed), fabs(s->K[1][1] - s->k_closed)),
                        fabs(s->K[0][1])) / s->k_closed;
 
   s->load_op = p->operating.radial_load;
-  st = ges_static_load(g, s->load_op, p->operating.load_angle, &s->op, err);
+  st = support_static_load(p, s->load_op, p->operating.load_angle, &s->op, err);
   if (st != GS_OK) return st;
   s->load_max = con_max_load(p); /* as the optimiser checks the constraints */
-  st = ges_static_load(g, s->load_max, p->operating.load_angle, &s->env, err);
+  st = support_static_load(p, s->load_max, p->operating.load_angle, &s->env, err);
   if (st != GS_OK) return st;
   st = opt_static_ges(NULL, p, s->load_op, &s->op_chk, err);
   if (st != GS_OK) return st;
@@ -97,7 +105,7 @@ static gs_status stiffness_compute(const gs_params *p, stiffness_report *s, gs_e
   st = ring_init_model(p, &s->ring, err);
   if (st != GS_OK) return st;
   for (int k = 0; k <= GS_MAX_MODES; k++) s->free_Hz[k] = s->ring.omega_free[k] / (2.0 * GS_PI);
-  st = ring_supported_modes(&s->ring, g, &s->beam, s->supported_Hz, &s->nsupported, err);
+  st = support_modes(p, g->coupling, s->supported_Hz, NULL, &s->nsupported, err);
   if (st != GS_OK) return st;
 
   const double f_i = p->operating.speed / (2.0 * GS_PI);

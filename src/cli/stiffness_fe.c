@@ -34,6 +34,7 @@
 #include "optim/constraints.h"
 #include "physics/ges.h"
 #include "physics/ring.h"
+#include "physics/support.h"
 #include "solve/qs.h"
 
 #include <math.h>
@@ -152,22 +153,24 @@ static gs_status coupling_json(const gs_params *p, int c, const qs_result *r0, j
   gs_status st = ges_beam_init(&q.ges, &b, err);
   if (st == GS_OK) st = ring_init_model(&q, &ring, err);
   if (st != GS_OK) return st;
+  double kr;
+  if ((st = support_radial_stiffness(&q, &kr, err)) != GS_OK) return st;
   json_t *o = json_object();
   *out = o;
-  json_object_set_new(o, "k_radial_N_per_m", json_real(ges_couplings[c].radial_stiffness(&b, q.ges.arc_count)));
-  double K[2][2];
-  ges_coupling_K(&b, c, 0, K);
-  json_object_set_new(o, "beam", K_json(K));
+  json_object_set_new(o, "k_radial_N_per_m", json_real(kr));
+  if (!ges_couplings[c].reduced) { /* the fe form has no beam of its own */
+    double K[2][2];
+    ges_coupling_K(&b, c, 0, K);
+    json_object_set_new(o, "beam", K_json(K));
+  }
 
   /* modes on the beams, lowest per k (the ring model with K >= 8 modes) */
   gs_params qm = q;
   if (qm.ring.flexure == RING_RIGID) qm.ring.flexure = RING_MODAL;
   if (qm.ring.modes < FE_GES_KMAX) qm.ring.modes = FE_GES_KMAX;
-  ring_modes rm;
   double f[2 * GS_MAX_MODES];
   int kof[2 * GS_MAX_MODES], nf = 0;
-  st = ring_init_model(&qm, &rm, err);
-  if (st == GS_OK) st = ring_supported_modes_k(&rm, &qm.ges, &b, c, f, kof, &nf, err);
+  st = support_modes(&qm, c, f, kof, &nf, err);
   if (st != GS_OK) return st;
   json_t *ma = json_array();
   for (int k = 1; k <= FE_GES_KMAX; k++)
@@ -445,8 +448,10 @@ static size_t most_loaded(const json_t *rollers)
 static void row(const char *name, const char *fmt, double fe, const double *c)
 {
   printf("  %-34s", name);
-  const double v[4] = {fe, c[0], c[1], c[2]};
-  for (int i = 0; i < 4; i++) {
+  double v[1 + GES_COUPLING_COUNT];
+  v[0] = fe;
+  for (int i = 0; i < GES_COUPLING_COUNT; i++) v[1 + i] = c[i];
+  for (int i = 0; i < 1 + GES_COUPLING_COUNT; i++) {
     if (isfinite(v[i])) printf(fmt, v[i]);
     else printf("%12s", "-");
   }
@@ -470,7 +475,9 @@ void stiffness_fe_print(const json_t *fe)
   else printf(")\n");
   printf("  posts: w_A %.3f mm (body side), w_B %.3f mm (sleeve side), slot %.3f mm\n",
          jv(pw, "body_side_A"), jv(pw, "sleeve_side_B"), jv(fe, "slot_width_mm"));
-  printf("  %-34s%12s%12s%12s%12s\n", "", "FE", "beam", "radial", "seed");
+  printf("  %-34s%12s", "", "FE");
+  for (int i = 0; i < GES_COUPLING_COUNT; i++) printf("%12s", ges_coupling_name(i));
+  printf("\n");
   double c[GES_COUPLING_COUNT];
 #define COUPLINGS(expr) for (int i = 0; i < GES_COUPLING_COUNT; i++) { const json_t *o = cj[i]; c[i] = (expr); }
   COUPLINGS(jv(o, "k_radial_N_per_m"));

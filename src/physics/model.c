@@ -87,6 +87,7 @@
 #include "physics/ges.h"
 #include "physics/lube.h"
 #include "physics/ring.h"
+#include "physics/support.h"
 
 /* Tilt or skew beyond which a roller counts as having left the bearing
  * (the pocket clearance allows a few milliradians), rad; likewise an axial
@@ -482,10 +483,7 @@ static gs_status create_support(model *m, gs_error *err)
        * FE-reduced support") */
       /* the interior modes belong to the modal ring (the quasi-static
        * and the rigid ring are static condensations) */
-      const int dyn = p->ring.flexure == RING_MODAL && m->nm > 0;
-      if ((st = fe_support_get(p, m->K, dyn ? model_interior_cutoff(p) : 0.0, FE_INTERIOR_MAX, &m->fes,
-                               err)) != GS_OK)
-        return st;
+      if ((st = support_fe(p, &m->fes, err)) != GS_OK) return st;
       const int d = m->fes.d;
       m->ni = m->fes.ni;
       /* the boundary's mass in the interior's coordinates qt: M_bb -

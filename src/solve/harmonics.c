@@ -9,6 +9,7 @@
 #include "physics/ges.h"
 #include "physics/model.h"
 #include "physics/ring.h"
+#include "physics/support.h"
 #include "solve/qs.h"
 
 #include <math.h>
@@ -22,15 +23,10 @@ static gs_status modes_of(const gs_params *p, int c, double *f, int *n, gs_error
 {
   gs_params q = *p;
   q.ring.flexure = RING_MODAL;
-  q.ges.coupling = c;
-  ring_modes r;
-  ges_beam b;
   double all[2 * GS_MAX_MODES];
   int m = 0;
   *n = 0;
-  gs_status st = ring_init_model(&q, &r, err);
-  if (st == GS_OK) st = ges_beam_init(&q.ges, &b, err);
-  if (st == GS_OK) st = ring_supported_modes(&r, &q.ges, &b, all, &m, err);
+  gs_status st = support_modes(&q, c, all, NULL, &m, err);
   if (st != GS_OK) return st;
   for (int i = 0; i < m; i++) {
     if (!(all[i] > 0.0)) continue;

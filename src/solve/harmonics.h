@@ -44,7 +44,7 @@
 
 #define HARMONICS_K 6            /* harmonics k = 1..6 of f_vc          */
 #define HARMONICS_BAND_PCT 10.0  /* a coincidence: within +-10 %        */
-#define HARMONICS_COUPLINGS 3    /* beam, radial, seed                  */
+#define HARMONICS_COUPLINGS GES_COUPLING_COUNT /* beam, radial, seed, fe */
 
 typedef enum harmonics_what {
   HARMONICS_RING_MODE = 0,       /* a supported ring mode                */

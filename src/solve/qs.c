@@ -43,6 +43,7 @@
 #include "base/alloc.h"
 #include "physics/contact.h"
 #include "physics/ges.h"
+#include "physics/support.h"
 
 #define QS_TOL_F 1e-9     /* residual, relative to F_ref                   */
 #define QS_TOL_X 1e-12    /* Newton step, m                                */
@@ -289,7 +290,7 @@ static gs_status initial_guess(qs_ctx *c, const gs_params *p, double *x, gs_erro
   double oy = 0.0, oz = 0.0;
   if (c->L->outer >= 0) {
     ges_static gsr;
-    gs_status st = ges_static_load(&p->ges, Fr, la, &gsr, err);
+    gs_status st = support_static_load(p, Fr, la, &gsr, err);
     if (st != GS_OK) return st;
     oy = gsr.u[0];
     oz = gsr.u[1];

@@ -7,6 +7,7 @@
 #include "base/units.h"
 #include "physics/ges.h"
 #include "physics/ring.h"
+#include "physics/support.h"
 #include "solve/qs.h"
 
 #include <math.h>
@@ -20,7 +21,8 @@ gs_status rotor_chain_ges(const gs_params *p, double *k_ges, double *c_ges, gs_e
   ges_beam b;
   gs_status st = ges_beam_init(&p->ges, &b, err);
   if (st != GS_OK) return st;
-  *k_ges = ges_support_radial_stiffness(&p->ges, &b);
+  gs_status sk = support_radial_stiffness(p, k_ges, err);
+  if (sk != GS_OK) return sk;
   ring_modes ring;
   st = ring_init_model(p, &ring, err);
   if (st != GS_OK) return st;
