@@ -37,6 +37,9 @@
  *      us per step, CPU s and the ratio.
  *   5. the finite-element reference's cost for one design (bench_fe.c;
  *      --fe runs it alone).
+ * Section 1b holds the fe forms (ges.coupling fe) beside the others, the
+ * reduced model's build timed apart (once per design and form); --forms
+ * runs section 1b alone.
  * --quick: section 1 for the fast path and the rigid baseline only, section
  * 2 with Z and K only, sections 3 and 3b on coarse settings (slices 4, rtol
  * 1e-4, 1 measured revolution).
@@ -46,7 +49,9 @@
 #include "bench/bench_fe.h"
 #include "base/alloc.h"
 #include "base/units.h"
+#include "base/util.h"
 #include "io/config.h"
+#include "physics/support.h"
 #include "optim/objective.h"
 #include "optim/par.h"
 #include "solve/sim.h"
@@ -259,7 +264,9 @@ static int forms(void)
            {RING_MODAL, GES_COUPLING_SEED},
            {RING_QUASI_STATIC, GES_COUPLING_BEAM},
            {RING_QUASI_STATIC, GES_COUPLING_RADIAL},
-           {RING_QUASI_STATIC, GES_COUPLING_SEED}};
+           {RING_QUASI_STATIC, GES_COUPLING_SEED},
+           {RING_MODAL, GES_COUPLING_FE},
+           {RING_QUASI_STATIC, GES_COUPLING_FE}};
   int bad = 0;
   gs_params d;
   cfg_defaults(&d);
@@ -275,9 +282,31 @@ static int forms(void)
     const int dflt = F[k].flexure == d.ring.flexure && F[k].coupling == d.ges.coupling;
     snprintf(name, sizeof name, "%s/%s%s", F[k].flexure == RING_MODAL ? "modal" : "qs",
              ges_coupling_name(F[k].coupling), dflt ? "*" : "");
+    double build = 0.0;
+    int size = 0, interior = 0;
+    if (ges_couplings[F[k].coupling].reduced) {
+      /* the FE-reduced support is built once per design (and form): timed
+       * here, so that the row is the cost of a point with it in the cache */
+      fe_support S;
+      gs_error e;
+      const double t0 = gs_monotonic_s();
+      if (support_fe(&p, &S, &e) != GS_OK) {
+        printf("GES    %-13s FAILED to build: %s\n", name, e.msg);
+        bad = 1;
+        continue;
+      }
+      build = S.cached ? (double)NAN : gs_monotonic_s() - t0;
+      size = S.d;
+      interior = S.ni;
+      fe_support_free(&S);
+    }
     bench_run b = run_one(&p);
     bad |= !b.ok;
     ref_row("GES", name, &b);
+    if (size > 0)
+      printf("       %-13s reduced model %d boundary coordinates + %d interior modes; its build "
+             "%.2f s wall, once per design and form (not in the row)\n",
+             name, size, interior, build);
   }
   return bad;
 }
@@ -438,16 +467,22 @@ static int envelope(int quick, int modal_beam)
 
 int main(int argc, char **argv)
 {
-  int quick = 0, fe_only = 0;
+  int quick = 0, fe_only = 0, forms_only = 0;
   for (int i = 1; i < argc; i++) {
     if (strcmp(argv[i], "--quick") == 0) quick = 1;
-    else if (strcmp(argv[i], "--fe") == 0) fe_only = 1; /* section 5 alone */
+    else if (strcmp(argv[i], "--fe") == 0) fe_only = 1;       /* section 5 alone */
+    else if (strcmp(argv[i], "--forms") == 0) forms_only = 1; /* section 1b alone */
     else {
-      fprintf(stderr, "usage: %s [--quick] [--fe]\n", argv[0]);
+      fprintf(stderr, "usage: %s [--quick] [--fe] [--forms]\n", argv[0]);
       return 2;
     }
   }
   if (fe_only) return bench_fe(quick ? 1 : 3);
+  if (forms_only) {
+    setvbuf(stdout, NULL, _IOLBF, 0);
+    machine();
+    return forms() ? 1 : 0;
+  }
   setvbuf(stdout, NULL, _IOLBF, 0); /* line by line, also into a file */
   printf("gesopt_bench%s\n", quick ? " --quick" : "");
   machine();

@@ -4,7 +4,7 @@
 Usage: scripts/trends.py [--jobs J] [--out DIR] [--forms F1,F2,..] [--score-only]
 
 A form is RING:COUPLING, RING in modal | quasi_static, COUPLING in beam |
-radial | seed (default: all six).  For each form it runs, with
+radial | seed | fe (default: all eight).  For each form it runs, with
 `gesopt sweep` at the default settings (configs/default.yaml: n = 24,
 H = 0.4 mm, H' = 1.2 mm, alpha = 2.5 deg, 10,000 r/min, 1,000 N unless
 varied; one run per point), the GES sweeps that MODEL.md section 15
@@ -19,9 +19,14 @@ The rule that picks the project's default form (docs/validation.md section
 2.5): the default form must reproduce the seed's headline, each part beyond
 the scatter of a difference of two levels (sqrt(2) x SCATTER_DB): T5 (BES
 below BRS at 1000, 1400 and 2000 N) and BES below BRS at 10k, 12k and 14k
-r/min at 1000 N.  Among the forms that do, the default is the one that
-reproduces the most of T1-T9; on a tie, the cheaper one (the wall time of
-its sweeps).  The script prints the rule's table (a `headline` column), the
+r/min at 1000 N.  Among the forms that do, a form whose support matches its
+finite elements (the fe forms) comes before one that does not; then the one
+that reproduces the most of T1-T9; on a tie, the cheaper one (the wall time
+of its sweeps).
+
+A point whose slot does not fit its transition zone (the post constraint:
+the fe forms refuse it, e.g. alpha = 1 deg at H' = 1.2 mm) is left out of
+its sweep for that form, and the table says which.  The script prints the rule's table (a `headline` column), the
 form it picks and whether that is the form `gesopt config` resolves by
 default; it exits 1 when they disagree (or no form passes the headline).
 
@@ -42,7 +47,10 @@ SCORE_ONLY = False
 # the scatter of one level, dB (docs/validation.md section 1.2): a trend
 # decided by less than this is reported as within the scatter
 SCATTER_DB = 0.3
-FORMS = [(r, c) for r in ("modal", "quasi_static") for c in ("beam", "radial", "seed")]
+COUPLINGS = ("beam", "radial", "seed", "fe")
+FORMS = [(r, c) for r in ("modal", "quasi_static") for c in COUPLINGS]
+# the couplings whose support is its finite elements (ges.c ges_couplings[].reduced)
+FE_COUPLINGS = ("fe",)
 GES_SWEEPS = {
     "n": ["--vary", "ges.arc_count=16:32:2"],
     "H": ["--vary", "ges.beam_thickness_mm=0.2,0.3,0.4,0.5,0.6,0.8"],
@@ -80,11 +88,21 @@ def sweep(g, out, args, support, sets, jobs):
     return csvp
 
 
-def rows(csvp, key=None):
-    """{value of key (float) or None: row} of the sweep's GES or rigid rows."""
+def refused(r):
+    """A point the post constraint refuses (the slot does not fit: fe forms)."""
+    return r["steady"] != "1" and "the post constraint" in r.get("reason", "")
+
+
+def rows(csvp, key=None, skipped=None):
+    """{value of key (float) or None: row} of the sweep's GES or rigid rows; points the
+    post constraint refuses are left out (and their values appended to skipped)."""
     out = {}
     with open(csvp) as f:
         for r in csv.DictReader(f):
+            if refused(r):
+                if skipped is not None:
+                    skipped.append(float(r[key]) if key else None)
+                continue
             ok = r["valid"] == "1" and r["steady"] == "1"
             d = {
                 "ok": ok,
@@ -99,8 +117,8 @@ def rows(csvp, key=None):
     return out
 
 
-def series(csvp, key):
-    return {k[0]: v for k, v in rows(csvp, key).items() if k[1] == "ges"}
+def series(csvp, key, skipped=None):
+    return {k[0]: v for k, v in rows(csvp, key, skipped).items() if k[1] == "ges"}
 
 
 def rng(s):
@@ -220,10 +238,13 @@ def main():
     for ring, coup in forms:
         fdir = os.path.join(a.out, f"{ring}-{coup}")
         sets = [f"ring.flexure={ring}", f"ges.coupling={coup}"]
-        ges, wall = {}, 0.0
+        ges, wall, skipped = {}, 0.0, {}
         for name, args in GES_SWEEPS.items():
             p = sweep(g, os.path.join(fdir, name), args, "ges", sets, a.jobs)
-            ges[name] = series(p, keys[name])
+            sk = []
+            ges[name] = series(p, keys[name], sk)
+            if sk:
+                skipped[name] = sk
             w = os.path.join(fdir, name, "wall_s.txt")
             if os.path.exists(w):
                 wall += float(open(w).read())
@@ -236,6 +257,7 @@ def main():
                                              if v[0] and (v[2] is None or abs(v[2]) > SCATTER_DB)),
             "reference_level_dB": ges["Fr"].get(1000.0, {}).get("L"),
             "sweep_wall_s": wall,
+            "skipped_by_post_constraint": {s: v for s, v in skipped.items()},
             "series": {s: {str(k): v["L"] for k, v in d.items()} for s, d in ges.items()},
         }
     for ring, coup in forms:
@@ -261,13 +283,18 @@ def main():
         fmt(result["forms"][f"{r}:{c}"]["reference_level_dB"]) + " dB" for r, c in forms) + " |")
     lines.append("| wall time of its sweeps | " + " | ".join(
         f"{result['forms'][f'{r}:{c}']['sweep_wall_s']:.0f} s" for r, c in forms) + " |")
+    lines.append("| points left out (the slot does not fit: post constraint) | " + " | ".join(
+        (", ".join(f"{s} = {', '.join(f'{x:g}' for x in v)}"
+                   for s, v in result["forms"][f"{r}:{c}"]["skipped_by_post_constraint"].items())
+         or "none") for r, c in forms) + " |")
     lines.append("| headline (the rule) | " + " | ".join(
         ("**yes**: " if result["forms"][f"{r}:{c}"]["headline"] else "no: ")
         + result["forms"][f"{r}:{c}"]["headline_words"] for r, c in forms) + " |")
     pick, rule_lines = apply_rule(result["forms"], forms)
     result["rule"] = {"pick": pick, "text": RULE}
-    lines += ["", "Rule: " + RULE, "", "| form | headline | reproduced | beyond the scatter "
-              "| wall time of its sweeps | default by the rule |", "|---|---|---|---|---|---|"]
+    lines += ["", "Rule: " + RULE, "", "| form | headline | support matches its FE | reproduced "
+              "| beyond the scatter | wall time of its sweeps | default by the rule |",
+              "|---|---|---|---|---|---|---|"]
     lines += rule_lines
     table = "\n".join(lines) + "\n"
     with open(os.path.join(a.out, "table.md"), "w") as f:
@@ -287,7 +314,9 @@ def main():
 
 RULE = ("the default form reproduces the seed's headline, T5 and BES below BRS at 10k, 12k and "
         "14k r/min at 1000 N, each beyond the scatter of a difference (sqrt(2) x "
-        f"{SCATTER_DB} dB); among those, the most of T1-T9; on a tie, the cheaper one")
+        f"{SCATTER_DB} dB); among those, a form whose support matches its finite elements "
+        "(ges.coupling fe) before one that does not; then the most of T1-T9; on a tie, the "
+        "cheaper one")
 
 
 def headline(series, rigid):
@@ -317,12 +346,14 @@ def apply_rule(res, forms):
     cand = [(r, c) for r, c in forms if res[f"{r}:{c}"]["headline"]]
     pick = None
     if cand:
-        pick = max(cand, key=lambda f: (res[f"{f[0]}:{f[1]}"]["reproduced"],
+        pick = max(cand, key=lambda f: (f[1] in FE_COUPLINGS,
+                                        res[f"{f[0]}:{f[1]}"]["reproduced"],
                                         -res[f"{f[0]}:{f[1]}"]["sweep_wall_s"]))
     rows_ = []
     for r, c in forms:
         f = res[f"{r}:{c}"]
-        rows_.append(f"| {r} / {c} | {'yes' if f['headline'] else 'no'} | {f['reproduced']} / 9 "
+        rows_.append(f"| {r} / {c} | {'yes' if f['headline'] else 'no'} | "
+                     f"{'yes' if c in FE_COUPLINGS else 'no'} | {f['reproduced']} / 9 "
                      f"| {f['reproduced_beyond_scatter']} / 9 | {f['sweep_wall_s']:.0f} s | "
                      + ("**default**" if pick == (r, c) else "") + " |")
     return pick, rows_

@@ -223,7 +223,10 @@ Test(forms_damping, synthetic_known_zero_and_store, .timeout = 60)
                               "quieter above a support damping ratio of %.2g",
            f.row[0].difference_dB, f.row[0].damping.zeta);
   cr_expect(strstr(words, want) != NULL, "%s\nnot in\n%s", want, words);
-  cr_expect(strstr(words, "3 of 6") != NULL, "%s", words);
+  /* the quasi-static forms hold, the modal ones do not */
+  char count[32];
+  snprintf(count, sizeof count, "%d of %d", GES_COUPLING_COUNT, GES_FORM_COUNT);
+  cr_expect(strstr(words, count) != NULL, "%s in %s", count, words);
   json_t *j = forms_spread_json(&f);
   json_t *row0 = json_array_get(json_object_get(j, "forms"), 0);
   cr_expect_eq(json_real_value(json_object_get(row0, "damping_break_even")), f.row[0].damping.zeta);
@@ -350,7 +353,7 @@ Test(forms_damping, optimise_envelope_break_even, .timeout = 120)
   const json_t *dm = json_object_get(j, "form_spread_damping");
   cr_assert(json_is_object(dm));
   cr_expect_eq(json_integer_value(json_object_get(dm, "runs")),
-               9 * (1 + 2 * FORMS_COUNT + 3 * bisections(0.1 / 0.005, tol)));
+               9 * (1 + 2 * FORMS_COUNT + GES_COUPLING_COUNT * bisections(0.1 / 0.005, tol)));
   cr_expect(strstr(json_string_value(json_object_get(dm, "fidelity")), "2 rev window") != NULL);
   const char *w = json_string_value(json_object_get(j, "form_spread_words"));
   cr_expect(strstr(w, "modal / beam louder") && strstr(w, "quieter above a support damping ratio of"),

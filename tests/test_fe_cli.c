@@ -156,3 +156,50 @@ Test(fe_cli, static_outer_raceway_is_the_translation_on_a_rigid_ring, .timeout =
   json_decref(j);
   fe_free(&r);
 }
+
+/* ges.coupling fe through simulate: steady under both ring forms, the
+ * verdict and the reduced model's size in the JSON (K = n + Z/2 = 34
+ * harmonics: 68 boundary coordinates; interior modes only under the modal
+ * ring); and a slot that does not fit is refused by simulate and static
+ * with exit 2, naming the post constraint, nothing on stdout. */
+Test(fe_cli, simulate_under_fe_is_steady_and_names_its_reduced_model, .timeout = 300)
+{
+  const char *flex[2] = {"ring.flexure=quasi_static", "ring.flexure=modal"};
+  for (int f = 0; f < 2; f++) {
+    fe_run r;
+    fe_exec(&r, ARGS("simulate", "configs/quick.yaml", "--support", "both", "--json", "--set",
+                     "ges.coupling=fe", "--set", flex[f], "--set", "steady.max_revolutions=12"));
+    cr_assert_eq(r.status, 0, "%s", r.err);
+    json_t *j = json_loads(r.out, 0, NULL);
+    cr_assert_not_null(j);
+    const json_t *g = json_object_get(j, "ges");
+    cr_expect(json_is_true(json_object_get(g, "steady")), "%s", flex[f]);
+    cr_expect(isfinite(num(g, "acceleration_level_dB")));
+    const json_t *v = json_object_get(j, "verdict");
+    cr_expect(json_is_string(json_object_get(v, "kind")));
+    const json_t *rm = json_object_get(json_object_get(g, "model_form"), "reduced_model");
+    cr_assert(json_is_object(rm), "%s", flex[f]);
+    cr_expect_eq(json_integer_value(json_object_get(rm, "boundary_coordinates")), 68);
+    const json_int_t ni = json_integer_value(json_object_get(rm, "interior_modes"));
+    if (f == 0) cr_expect_eq(ni, 0);
+    else cr_expect_gt(ni, 0);
+    cr_expect_eq(json_integer_value(json_object_get(rm, "size")), 68 + ni);
+    /* the fixed-interface modes start above the level's band (25.6 kHz)
+     * times nothing: the interior is what lies below 1.5 x the band top */
+    cr_expect_gt(num(rm, "lowest_fixed_interface_Hz"), 1000.0);
+    /* the FE's beam and post stress, not the analytic beam's */
+    cr_expect_gt(num(g, "beam_stress_max_MPa"), 0.0);
+    json_decref(j);
+    fe_free(&r);
+  }
+  const char *cmds[2] = {"simulate", "static"};
+  for (int c = 0; c < 2; c++) {
+    fe_run r;
+    fe_exec(&r, ARGS(cmds[c], "configs/quick.yaml", "--set", "ges.coupling=fe", "--set",
+                     "ges.transition_angle_deg=1"));
+    cr_expect_eq(r.status, 2, "%s: %s", cmds[c], r.err);
+    cr_expect(strstr(r.err, "post constraint") != NULL, "%s", r.err);
+    cr_expect_eq(r.out[0], '\0', "printed %s", r.out);
+    fe_free(&r);
+  }
+}

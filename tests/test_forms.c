@@ -242,18 +242,18 @@ Test(forms_spread, rows_levels_and_store, .timeout = 60)
   gs_error_clear(&e);
   cr_assert_eq(forms_spread_run(&p, &s, &f, &e), GS_OK, "%s", e.msg);
   cr_assert_eq(calls.n, FORMS_COUNT + 1);
-  int seen[2][3] = {{0}}, rigid = 0;
+  int seen[2][GES_COUPLING_COUNT] = {{0}}, rigid = 0;
   for (int i = 0; i < calls.n; i++) {
     if (calls.support[i] == SUPPORT_RIGID) {
       rigid++;
       continue;
     }
-    cr_assert(calls.flexure[i] >= 0 && calls.flexure[i] < 2 && calls.coupling[i] >= 0 && calls.coupling[i] < 3);
+    cr_assert(calls.flexure[i] >= 0 && calls.flexure[i] < 2 && calls.coupling[i] >= 0 && calls.coupling[i] < GES_COUPLING_COUNT);
     seen[calls.flexure[i]][calls.coupling[i]]++;
   }
   cr_expect_eq(rigid, 1);
   for (int i = 0; i < 2; i++)
-    for (int j = 0; j < 3; j++) cr_expect_eq(seen[i][j], 1, "form %d/%d simulated %d times", i, j, seen[i][j]);
+    for (int j = 0; j < GES_COUPLING_COUNT; j++) cr_expect_eq(seen[i][j], 1, "form %d/%d simulated %d times", i, j, seen[i][j]);
   cr_expect(f.rigid_steady && f.rigid_dB == 76.0);
   cr_expect_eq(f.over_allowable, 1, "only the steady seed-coupling form is above 2.5 MPa");
   cr_expect_eq(f.default_row, 4, "the config's (quasi_static, radial) row");

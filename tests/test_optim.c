@@ -655,9 +655,9 @@ Test(optim_cli, form_spread_over_the_envelope, .timeout = 120)
   const char *vkind =
       json_string_value(json_object_get(json_object_get(j, "verdict"), "kind"));
   json_t *fs = json_object_get(j, "form_spread");
-  cr_assert_eq(json_array_size(fs), 6);
+  cr_assert_eq(json_array_size(fs), GES_FORM_COUNT);
   int defaults = 0;
-  for (size_t i = 0; i < 6; i++) {
+  for (size_t i = 0; i < GES_FORM_COUNT; i++) {
     json_t *o = json_array_get(fs, i);
     const double fo = json_real_value(json_object_get(o, "objective_dB"));
     cr_assert_eq(fo, obj, "form %zu: %.17g against %.17g", i, fo, obj);

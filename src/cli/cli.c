@@ -293,7 +293,9 @@ static int qs_converges(gs_params *q, qs_result *r, double F, double w, support_
   gs_error e;
   gs_error_clear(&e);
   gs_status st = qs_solve(q, r, &e);
-  if (st == GS_ENOMEM) {
+  /* out of memory, or input the model refuses (under ges.coupling fe a
+   * slot that does not fit: the post constraint): said before the run */
+  if (st == GS_ENOMEM || st == GS_EINPUT) {
     *oom = e;
     return -2;
   }

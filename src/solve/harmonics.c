@@ -26,8 +26,21 @@ static gs_status modes_of(const gs_params *p, int c, double *f, int *n, gs_error
   double all[2 * GS_MAX_MODES];
   int m = 0;
   *n = 0;
-  gs_status st = support_modes(&q, c, all, NULL, &m, err);
-  if (st != GS_OK) return st;
+  gs_status st;
+  if (c >= 0 && c < GES_COUPLING_COUNT && ges_couplings[c].reduced) {
+    /* the FE's: none where its layout is refused (the slot does not fit:
+     * the post constraint says so), so the analytic forms still show */
+    gs_error e2;
+    gs_error_clear(&e2);
+    st = support_modes(&q, c, all, NULL, &m, &e2);
+    if (st == GS_EINPUT) return GS_OK;
+    if (st != GS_OK) {
+      *err = e2;
+      return st;
+    }
+  } else if ((st = support_modes(&q, c, all, NULL, &m, err)) != GS_OK) {
+    return st;
+  }
   for (int i = 0; i < m; i++) {
     if (!(all[i] > 0.0)) continue;
     if (*n > 0 && all[i] - f[*n - 1] <= 1e-6 * all[i]) continue;
