@@ -772,8 +772,8 @@ static void sm_forms(FILE *h, const char *dir, const json_t *best)
   }
   const json_t *rows = json_object_get(f, "forms");
   fprintf(h, "<h3 id=\"forms\">Model-form spread</h3>\n<p>The design at one operating point, "
-             "%.0f N, %.0f r/min, under the six model forms of the outer ring and the GES coupling "
-             "(docs/model.md section 13) and on the rigid support: how much the answer depends on "
+             "%.0f N, %.0f r/min, under the model forms of the outer ring and the GES coupling "
+             "(docs/model.md sections 13 and 17) and on the rigid support: how much the answer depends on "
              "the form. Beam stress: the largest of the dynamic run, against the allowable %.0f MPa "
              "(ges.allowable_stress).</p>\n"
              "<table><tr><th>ring flexure</th><th>GES coupling</th><th>level (" REPORT_DB_UNIT
@@ -812,7 +812,7 @@ static void sm_forms(FILE *h, const char *dir, const json_t *best)
   const double rl = sm_num(f, "rigid_level_dB");
   if (isfinite(rl))
     fprintf(h, "<tr><td colspan=\"2\">rigid support</td><td>%.2f</td><td colspan=\"4\"></td></tr>\n", rl);
-  fprintf(h, "</table>\n<p class=\"note\">Spread over the six forms: %.2f dB.</p>\n",
+  fprintf(h, "</table>\n<p class=\"note\">Spread over the forms: %.2f dB.</p>\n",
           sm_num(f, "spread_dB"));
   json_decref(f);
 }

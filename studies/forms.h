@@ -2,7 +2,7 @@
  * forms.h - the model-form spread of one design: its level at one
  * operating point under every model form of the outer ring and the GES
  * coupling (ring.flexure modal | quasi_static, ges.coupling beam | radial
- * | seed: six forms; docs/model.md section 13) and on the rigid support,
+ * | seed | fe: eight forms; docs/model.md section 13) and on the rigid support,
  * so that a designer sees how much the answer depends on the form.
  *
  * The seven simulations go through the study engine (study.h): the store

@@ -7,7 +7,7 @@
  *
  * Each damping is a model key, so each (form, zeta) has its own study hash
  * and store file; they are kept apart from the spread's own in
- * DIR/damping.  Every batch of the search (both ends of all six forms,
+ * DIR/damping.  Every batch of the search (both ends of all eight forms,
  * then one midpoint per open bracket) goes through study_evaluate at once,
  * so it runs on the setup's threads and a resumed run serves every stored
  * point: the bisection asks for the same dampings again, since each

@@ -1,7 +1,7 @@
 /* cmd_forms.c - `gesopt forms FILE [--fr NEWTON] [--speed RPM] [--out DIR]
  * [--jobs N] [--set key=value ...] [--json]`: the model-form spread of the
  * config's design (studies/forms.h): its level at the operating point
- * under the six model forms (ring.flexure modal | quasi_static x
+ * under the eight model forms (ring.flexure modal | quasi_static x
  * ges.coupling beam | radial | seed) and on the rigid support.  Writes
  * DIR/forms.json (default DIR forms) and keeps the simulations in
  * DIR/store*.sqlite (a second run re-simulates nothing).  With

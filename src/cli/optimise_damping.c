@@ -1,7 +1,7 @@
 /*
  * optimise_damping.c - the break-even support damping of the model-form
  * spread over the envelope (optimise_staged.h, optimise_envelope_damping),
- * after optimise_envelope_spread: under each of the six forms, the
+ * after optimise_envelope_spread: under each of the eight forms, the
  * difference D(zeta) = J_GES(zeta) - J_rigid of the chosen design's
  * envelope objective (aggregated like the verdict's: the config's
  * objective over the points steady on both supports, the robust objective
@@ -173,8 +173,8 @@ gs_status optimise_envelope_damping(const optimise_ctx *x, const stage_run *run,
   c.s.jobs = x->jobs > 0 ? x->jobs : 1;
   c.s.cancel = x->stop;
   /* model keys change: this rank's threads, as the spread (s.mpi_base NULL) */
-  fprintf(stderr, "gesopt optimise: break-even support damping over the envelope: six forms "
-                  "over %.3g-%.3g at the screening fidelity (%s)\n", d->damping_low,
+  fprintf(stderr, "gesopt optimise: break-even support damping over the envelope: %d forms "
+                  "over %.3g-%.3g at the screening fidelity (%s)\n", GES_FORM_COUNT, d->damping_low,
           d->damping_high, out);
   double none[1] = {0.0};
   if ((st = env_batch(&c, 0, NULL, none, c.rigid, c.rigid_ok, err)) != GS_OK) goto cleanup;

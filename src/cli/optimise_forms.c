@@ -1,7 +1,7 @@
 /*
  * optimise_forms.c - the model-form spread over the whole envelope, the last
  * step of a staged optimise (optimise_staged.h): the chosen design's
- * envelope objective and verdict under each of the six model forms
+ * envelope objective and verdict under each of the eight model forms
  * (ring.flexure modal | quasi_static x ges.coupling beam | radial | seed,
  * docs/model.md section 13), so that best.json and the report say whether
  * the verdict depends on the form.

@@ -367,7 +367,7 @@ const cfg_key cfg_schema[] = {
   KB("design.fix_Hp", NOHASH, design.fix_Hp, 0, "keep H' at ges.groove_gap_mm"),
   KB("design.fix_alpha", NOHASH, design.fix_alpha, 0, "keep alpha at ges.transition_angle_deg"),
   KB("design.form_spread", NOHASH, design.form_spread, 1,
-     "end with the chosen design under the six model forms and on the rigid support (DIR/forms)"),
+     "end with the chosen design under every model form and on the rigid support (DIR/forms)"),
   KF("design.objective", objective_rows, NOHASH, design.objective, OBJ_ENERGY_MEAN,
      "objective over the envelope"),
   KD("design.kappa", "", 1.0, 0, 100, NOHASH, design.kappa, 1,

@@ -266,7 +266,7 @@ typedef struct design_params {
   double alpha_min, alpha_max;
   int fix_n, fix_H, fix_Hp, fix_alpha;
   int form_spread;            /* 1: optimise ends with the chosen design
-                                 under the six model forms (DIR/forms)    */
+                                 under the eight model forms (DIR/forms)    */
   /* objective */
   objective_kind objective;
   double kappa;
