@@ -12,6 +12,7 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <string.h>
 
 const char *con_name(int i)
 {
@@ -222,4 +223,23 @@ int con_describe(const gs_params *p, double max_load, const con_values *c, int i
   else
     snprintf(d->load_case, sizeof d->load_case, "geometry (no load)");
   return 1;
+}
+
+int con_fail_words(const gs_params *p, double max_load, const con_values *c, char *buf,
+                   size_t len)
+{
+  int n = 0;
+  size_t at = 0;
+  if (len) buf[0] = '\0';
+  for (int i = 0; i < CON_COUNT; i++) {
+    con_desc d;
+    if (!con_describe(p, max_load, c, i, &d) || d.pass) continue;
+    const char *u = strcmp(d.unit, "-") ? d.unit : "";
+    int k = snprintf(buf + at, len > at ? len - at : 0, "%s%s %.4g%s%s %s %.4g%s%s", n ? "; " : "",
+                     d.name, d.value, *u ? " " : "", u, d.upper ? ">" : "<", d.limit, *u ? " " : "",
+                     u);
+    if (k > 0) at = at + (size_t)k < len ? at + (size_t)k : (len ? len - 1 : 0);
+    n++;
+  }
+  return n;
 }

@@ -133,6 +133,13 @@ typedef struct con_desc {
  * run), else 1 with *d filled. */
 int con_describe(const gs_params *p, double max_load, const con_values *c, int i, con_desc *d);
 
+/* The constraints of c that fail, each as "name value unit > limit unit"
+ * (con_describe's quantity, e.g. "stress 577.1 MPa > 533.3 MPa",
+ * "critical_speed 13.7 % < 15 %"), joined by "; " into buf ("" when all
+ * pass).  Returns how many fail. */
+int con_fail_words(const gs_params *p, double max_load, const con_values *c, char *buf,
+                   size_t len);
+
 /* The load the static constraints are checked at, as the optimiser takes
  * it (opt.c): the largest radial load of p's envelope points with a weight
  * > 0, the operating point's when the envelope is empty. */

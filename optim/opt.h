@@ -274,6 +274,12 @@ void opt_history_row(FILE *f, int index, const opt_design *d, double objective,
  * "at_bound" list (verdict_at_bound: variable, side, value, bound, unit,
  * key, words).  New references. */
 json_t *opt_json_constraints(const gs_params *base, const opt_design *d, const con_values *cv);
+
+/* The same object for a design already in p (p->ges), its constraints cv
+ * checked at the load fmax (N): what best.json, forms.json and stiffness
+ * --json write for each constraint (con_describe), and the static
+ * response when cv->static_done. */
+json_t *opt_json_con_values(const gs_params *p, double fmax, const con_values *cv);
 json_t *opt_json_at_bound(const opt_space *sp, const opt_design *d);
 
 /* best.json: design, objective, counts, per point level and rigid level

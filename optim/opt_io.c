@@ -118,14 +118,18 @@ gs_status opt_json_write(json_t *j, const char *path, gs_error *err)
  * states it, and the static response with the load case it is taken at. */
 json_t *opt_json_constraints(const gs_params *base, const opt_design *d, const con_values *cv)
 {
-  json_t *c = json_object();
   gs_params *p = gs_malloc(sizeof *p);
-  if (!c || !p) {
-    gs_free(p);
-    return c;
-  }
+  if (!p) return NULL;
   design_apply(base, d, p);
-  const double fmax = con_max_load(p);
+  json_t *c = opt_json_con_values(p, con_max_load(p), cv);
+  gs_free(p);
+  return c;
+}
+
+json_t *opt_json_con_values(const gs_params *p, double fmax, const con_values *cv)
+{
+  json_t *c = json_object();
+  if (!c) return NULL;
   for (int i = 0; i < CON_COUNT; i++) {
     con_desc cd;
     if (!con_describe(p, fmax, cv, i, &cd)) continue;
@@ -156,7 +160,6 @@ json_t *opt_json_constraints(const gs_params *base, const opt_design *d, const c
                         opt_json_real(cv->st.stress_max * p->design.dynamic_factor * 1e-6));
     json_object_set_new(c, "static", s);
   }
-  gs_free(p);
   return c;
 }
 

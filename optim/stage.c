@@ -1108,6 +1108,7 @@ static void decide_verdict(stage_run *r, stage_result *res)
   res->diff_dB = fg - fr;
   res->kind = verdict_words(res->diff_dB, res->scatter_dB, "the rigid support", res->words,
                             sizeof res->words);
+  verdict_caution(pc, res->caution, sizeof res->caution);
   seed_verdict(r, res, npts, rigid, rok, both_w);
   stage_coverage(r, res);
 }
@@ -1213,8 +1214,8 @@ out:
 /* ---- the model-form spread over the envelope ---------------------------- */
 
 gs_status stage_form_set(const stage_run *r, stage_result *res, int f, const double *level,
-                         const int *steady, const char *const *why, double stress_max,
-                         int stress_ok, gs_error *err)
+                         const int *steady, const char *const *why, const con_values *con,
+                         gs_error *err)
 {
   if (f < 0 || f >= STAGE_FORMS) return GS_FAIL(err, GS_EINTERNAL, "stage: form %d", f);
   stage_form *o = &res->form[f];
@@ -1224,8 +1225,11 @@ gs_status stage_form_set(const stage_run *r, stage_result *res, int f, const dou
   ges_form_kind(f, &o->flexure, &o->coupling);
   o->own = r->base->ring.flexure == o->flexure && r->base->ges.coupling == o->coupling;
   o->project_default = dflt.ring.flexure == o->flexure && dflt.ges.coupling == o->coupling;
-  o->stress_max = stress_max;
-  o->stress_ok = stress_ok;
+  o->con_done = con != NULL;
+  if (con) o->con = *con;
+  o->stress_max = con && con->static_done ? con->st.stress_max : (double)NAN;
+  o->stress_ok = con && con->static_done && (!con->set[CON_STRESS] || con->g[CON_STRESS] <= 0.0);
+  for (int i = 0; i < res->npts; i++) o->level_dB[i] = steady[i] ? level[i] : (double)NAN;
   double f_obj = (double)NAN;
   gs_status st = opt_levels_objective(r->run[RUN_CONFIRM], level, steady, why, &f_obj, o->status,
                                       sizeof o->status, err);
@@ -1246,8 +1250,7 @@ gs_status stage_form_set(const stage_run *r, stage_result *res, int f, const dou
   return GS_OK;
 }
 
-int stage_form_own(const stage_run *r, stage_result *res, double stress_max, int stress_ok,
-                   gs_error *err)
+int stage_form_own(const stage_run *r, stage_result *res, const con_values *con, gs_error *err)
 {
   for (int f = 0; f < STAGE_FORMS; f++) {
     int fl, cp;
@@ -1260,7 +1263,7 @@ int stage_form_own(const stage_run *r, stage_result *res, double stress_max, int
       ok[i] = ci->steady[i] && isfinite(ci->level_dB[i]);
       lev[i] = ok[i] ? ci->level_dB[i] : (double)NAN;
     }
-    if (stage_form_set(r, res, f, lev, ok, NULL, stress_max, stress_ok, err) != GS_OK) return -1;
+    if (stage_form_set(r, res, f, lev, ok, NULL, con, err) != GS_OK) return -1;
     return f;
   }
   return -1;

@@ -181,6 +181,11 @@ typedef struct stage_form {
   double stress_max;            /* quasi-static beam stress at the largest
                                    envelope load under this form, Pa           */
   int stress_ok;                /* 1 when the stress constraint holds         */
+  int con_done;                 /* 1: con holds this form's constraints       */
+  con_values con;               /* every constraint under this form, checked
+                                   as the optimiser checks them (con_evaluate
+                                   at the largest envelope load)             */
+  double level_dB[GS_MAX_ENVELOPE]; /* at res->point[i] (NaN: not steady)   */
   breakeven damping;            /* its break-even support damping over the
                                    envelope (stage_result.damping_searched)   */
 } stage_form;
@@ -213,6 +218,8 @@ typedef struct stage_result {
   double diff_dB;               /* nominal - rigid_objective                  */
   verdict_kind kind;
   char words[VERDICT_WORDS];
+  char caution[400];            /* verdict_caution of the confirmation
+                                   fidelity, "" when it is not coarser      */
   opt_design seed;
   int seed_feasible;
   double seed_objective;        /* dB (NaN when infeasible or failed)          */
@@ -276,19 +283,19 @@ const gs_params *stage_screen_params(const stage_run *r);
 /* Form f of res->form (0..STAGE_FORMS-1: modal x beam, radial, seed, then
  * quasi_static x the same) from the chosen design's levels level[i]
  * (steady[i]; why[i] or NULL) at the confirmation run's envelope points
- * (res->point[i]), with its stress stress_max (Pa) and whether the stress
- * constraint holds.  The objective is aggregated as the optimiser's, the
+ * (res->point[i]), with its constraints con (con_evaluate under the form at
+ * the largest envelope load; NULL when they could not be checked: the
+ * stress then counts as failing).  The objective is aggregated as the optimiser's, the
  * difference to res->rigid_objective classified and put in words by the
  * verdict (verdict.h), with the points that were not steady named.  The
  * config's own form takes the confirmed levels (stage_form_own).  GS_OK or
  * obj_aggregate's error. */
 gs_status stage_form_set(const stage_run *r, stage_result *res, int f, const double *level,
-                         const int *steady, const char *const *why, double stress_max,
-                         int stress_ok, gs_error *err);
+                         const int *steady, const char *const *why, const con_values *con,
+                         gs_error *err);
 /* The slot of the config's own form, -1 when it is none of the six (a
  * rigid ring); fills it from the confirmed levels of the chosen design. */
-int stage_form_own(const stage_run *r, stage_result *res, double stress_max, int stress_ok,
-                   gs_error *err);
+int stage_form_own(const stage_run *r, stage_result *res, const con_values *con, gs_error *err);
 /* res->forms_words: whether the verdict holds under every form ("quieter
  * than the rigid support under 6 of 6 model forms", or which forms
  * disagree and what they say). */

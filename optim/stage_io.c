@@ -92,9 +92,30 @@ static gs_status write_base_best(const stage_run *r, const stage_result *res, co
 /* best.json's "verdict": the chosen design against the rigid support and
  * the seed's design, over the envelope and at each point. */
 
-static json_t *jforms(const stage_result *res)
+/* One form's level at each envelope point against the rigid support's
+ * (best.json form_spread[].points): the one table of every form at every
+ * point. */
+static json_t *jform_points(const stage_result *res, const stage_form *o)
 {
   json_t *a = json_array();
+  for (int i = 0; i < res->npts; i++) {
+    const stage_point_verdict *p = &res->point[i];
+    const double d = o->level_dB[i] - p->rigid_dB;
+    json_t *q = json_object();
+    json_object_set_new(q, "radial_load_N", json_real(p->load));
+    json_object_set_new(q, "speed_rpm", json_real(p->speed * 60.0 / (2.0 * GS_PI)));
+    json_object_set_new(q, "level_dB", opt_json_real(o->level_dB[i]));
+    json_object_set_new(q, "difference_dB", opt_json_real(d));
+    json_object_set_new(q, "kind", json_string(verdict_name(verdict_classify(d, res->scatter_dB))));
+    json_array_append_new(a, q);
+  }
+  return a;
+}
+
+static json_t *jforms(const stage_run *r, const stage_result *res)
+{
+  json_t *a = json_array();
+  gs_params *pf = gs_malloc(sizeof *pf);
   for (int f = 0; f < STAGE_FORMS; f++) {
     const stage_form *o = &res->form[f];
     if (!o->done) continue;
@@ -114,6 +135,14 @@ static json_t *jforms(const stage_result *res)
     json_object_set_new(q, "steady_points", json_integer(o->nsteady));
     json_object_set_new(q, "beam_stress_static_MPa", opt_json_real(o->stress_max * 1e-6));
     json_object_set_new(q, "stress_constraint_holds", json_boolean(o->stress_ok));
+    json_object_set_new(q, "points", jform_points(res, o));
+    if (o->con_done && pf) {
+      design_apply(stage_confirm_params(r), &res->best, pf);
+      pf->ring.flexure = o->flexure;
+      pf->ges.coupling = o->coupling;
+      json_object_set_new(q, "constraints", opt_json_con_values(pf, con_max_load(pf), &o->con));
+      json_object_set_new(q, "feasible", json_boolean(o->con.feasible));
+    }
     if (res->damping_searched) {
       const breakeven *b = &o->damping;
       char dw[600];
@@ -128,6 +157,7 @@ static json_t *jforms(const stage_result *res)
     }
     json_array_append_new(a, q);
   }
+  gs_free(pf);
   return a;
 }
 
@@ -143,6 +173,7 @@ static json_t *jverdict(const stage_result *res)
   json_object_set_new(v, "objective_dB", opt_json_real(res->verdict_objective));
   json_object_set_new(v, "left_out_points", json_string(res->left_out_points));
   json_object_set_new(v, "against_seed", json_string(res->seed_vs_best));
+  json_object_set_new(v, "caution", res->caution[0] ? json_string(res->caution) : json_null());
   json_t *pv = json_array();
   for (int i = 0; i < res->npts; i++) {
     const stage_point_verdict *p = &res->point[i];
@@ -230,7 +261,7 @@ gs_status stage_write_best(const stage_run *r, const stage_result *res, const ch
   json_object_set_new(j, "fidelity", json_string(r->fid_text[RUN_CONFIRM]));
   json_object_set_new(j, "verdict", jverdict(res));
   if (res->nforms > 0) {
-    json_object_set_new(j, "form_spread", jforms(res));
+    json_object_set_new(j, "form_spread", jforms(r, res));
     json_object_set_new(j, "form_spread_words", json_string(res->forms_words));
     if (res->damping_searched) {
       json_t *dm = json_object();

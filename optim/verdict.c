@@ -5,6 +5,7 @@
 
 #include "base/alloc.h"
 #include "base/units.h"
+#include "io/config.h"
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -23,7 +24,7 @@ const char *verdict_name(verdict_kind k)
   switch (k) {
   case VERDICT_QUIETER: return "quieter";
   case VERDICT_LOUDER: return "louder";
-  case VERDICT_SAME: return "no_difference";
+  case VERDICT_SAME: return "indistinguishable";
   case VERDICT_NA: break;
   }
   return "not_available";
@@ -93,6 +94,7 @@ verdict_kind verdict_kind_from_name(const char *name)
   const verdict_kind all[] = {VERDICT_QUIETER, VERDICT_LOUDER, VERDICT_SAME};
   for (size_t i = 0; name && i < sizeof all / sizeof all[0]; i++)
     if (!strcmp(name, verdict_name(all[i]))) return all[i];
+  if (name && !strcmp(name, "no_difference")) return VERDICT_SAME; /* before issue 37 */
   return VERDICT_NA;
 }
 
@@ -244,4 +246,37 @@ void verdict_bound_words(const verdict_bound *b, char *buf, size_t len)
   else
     snprintf(buf, len, "%s = %.4g %s is at the %s bound %.4g %s: widen %s to look further", b->name,
              b->value, b->unit, side, b->bound, b->unit, b->key);
+}
+
+int verdict_caution(const gs_params *p, char *buf, size_t len)
+{
+  gs_params *d = gs_malloc(sizeof *d);
+  if (len) buf[0] = '\0';
+  if (!d) return 0;
+  cfg_defaults(d);
+  char part[4][96];
+  int n = 0;
+  if (p->model.slices < d->model.slices)
+    snprintf(part[n++], sizeof part[0], "%d slices against %d", p->model.slices, d->model.slices);
+  if (p->steady.measure_revolutions < d->steady.measure_revolutions)
+    snprintf(part[n++], sizeof part[0], "a %.4g-revolution window against %.4g",
+             p->steady.measure_revolutions, d->steady.measure_revolutions);
+  if (p->solver.rtol > d->solver.rtol)
+    snprintf(part[n++], sizeof part[0], "rtol %.3g against %.3g", p->solver.rtol, d->solver.rtol);
+  if (p->steady.sample_rate < d->steady.sample_rate)
+    snprintf(part[n++], sizeof part[0], "a sample rate of %.4g Hz against %.4g Hz",
+             p->steady.sample_rate, d->steady.sample_rate);
+  gs_free(d);
+  if (!n) return 0;
+  size_t at = 0;
+  int k = snprintf(buf, len, "coarser than the converged defaults (");
+  if (k > 0) at = (size_t)k;
+  for (int i = 0; i < n && at < len; i++) {
+    k = snprintf(buf + at, len - at, "%s%s", i ? ", " : "", part[i]);
+    if (k > 0) at += (size_t)k;
+  }
+  if (at < len)
+    snprintf(buf + at, len - at, "): the level may move by more than the scatter; check it with "
+             "`gesopt simulate FILE --convergence` or rerun at the defaults");
+  return n;
 }

@@ -59,7 +59,10 @@ typedef struct verdict {
 /* Classify D (dB) against the difference scatter S (dB, >= 0). */
 verdict_kind verdict_classify(double diff_dB, double scatter_dB);
 
-/* "quieter", "louder", "no_difference", "not_available" (best.json). */
+/* "quieter", "louder", "indistinguishable", "not_available" (best.json):
+ * the one word of each kind in every output (verdict_word's, with an
+ * underscore for not_available).  verdict_kind_from_name also reads
+ * "no_difference", the word of a best.json before issue 37. */
 const char *verdict_name(verdict_kind k);
 
 /* The sentence above, with what = "the rigid support", "the seed's design".
@@ -114,6 +117,15 @@ int verdict_disagreement(verdict_kind ref, int n, const verdict_kind *k, const d
  * values of 17; H: 96% of its range; alpha: fixed (design.fix_alpha)"), and
  * the number of free variables left unexplored (0 when all were). */
 int verdict_coverage(const opt_space *s, const opt_design *d, int count, char *buf, size_t len);
+
+/* A caution for a verdict whose run is coarser than the converged
+ * defaults (cfg_defaults: model.slices, steady.measure_revolutions,
+ * solver.rtol, steady.sample_rate, at which docs/validation.md section 1.2
+ * measured the scatter and `simulate --convergence` checks the level):
+ * the settings that are coarser, each against its default, in words into
+ * buf ("" when none).  Returns how many are coarser (0: no caution;
+ * best.json and simulate --json write "caution": null). */
+int verdict_caution(const gs_params *p, char *buf, size_t len);
 
 /* A design variable at a bound: within VERDICT_BOUND_FRAC of its range
  * (one step for n) from the bound, with the bound and the key that widens

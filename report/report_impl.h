@@ -5,6 +5,10 @@
  *   report.c             report_write: the context, the section registry
  *                        (rp_sections: id, label, has-data test, writer)
  *   summary.c            the summary section (summary.h)
+ *   summary_first.c      its first screen after the headline: whose
+ *                        verdict, the spread over the forms and its hinges,
+ *                        the candidates and ties, the constraints under
+ *                        every form, every form at every envelope point
  *   csv.c                the small CSV reader (whole file, quoted cells)
  *   html.c               HTML escaping, table rows, files of the run folder
  *   gnuplot.c            figures: .dat + .gp files, gnuplot run, SVG inlined
@@ -80,6 +84,28 @@ typedef struct rp_section {
 const rp_section *rp_sections(size_t *count);
 /* The design section's resonances against k f_vc (section_harmonics.c). */
 void rp_design_harmonics(rp_ctx *c);
+
+/* --- summary_first.c ---------------------------------------------------- */
+
+/* "ring_flexure / ges_coupling" of a form row (best.json form_spread[],
+ * forms.json forms[]). */
+void rp_form_name(const json_t *row, char *buf, size_t len);
+/* The failing constraints of a best.json-style "constraints" object, each
+ * as "name value unit > limit unit" (the words of con_fail_words,
+ * optim/constraints.h), joined by "; " into buf; their count. */
+int rp_constraint_fails(const json_t *cons, char *buf, size_t len);
+/* Whose verdict (the default form, why it is the one to read), the spread
+ * of D over the forms and what the verdict hinges on (best.json). */
+void rp_summary_reading(FILE *h, const json_t *best);
+/* The confirmed candidates and the ties within the scatter ("not
+ * resolved"). */
+void rp_summary_ties(FILE *h, const json_t *best);
+/* The constraints under every form of a form array (best.json form_spread
+ * or forms.json forms) in one sentence: 0 when the rows carry no
+ * constraints, else 1 + the number of other forms under which one fails. */
+int rp_summary_form_constraints(FILE *h, const json_t *forms);
+/* Every form at every envelope point and its envelope aggregate. */
+void rp_summary_form_points(FILE *h, const json_t *best);
 
 /* --- csv.c -------------------------------------------------------------- */
 

@@ -290,7 +290,14 @@ static int sm_headline(FILE *h, const json_t *best)
     fputs("; confirmation fidelity: ", h);
     rp_esc(h, fid);
   }
-  fputs(" (best.json).</span></p>\n", h);
+  fputs(" (best.json).</span>", h);
+  const char *caution = sm_str(json_object_get(best, "verdict"), "caution");
+  if (caution) {
+    fputs("<br><span class=\"caution\"><b>Caution: the confirmation's settings are ", h);
+    rp_esc(h, caution);
+    fputs(".</b></span>", h);
+  }
+  fputs("</p>\n", h);
   return 1;
 }
 
@@ -364,10 +371,31 @@ static void sm_points(FILE *h, const json_t *best, const gs_params *p)
   }
 }
 
+/* One stress cell by the stress constraint's rule (con_describe): the
+ * design stress (dynamic factor x checked static beam stress) against
+ * allowable / safety factor; from the row's constraints.stress, else (a
+ * best.json before issue 37) from its checked static stress and p's
+ * factors. */
+static void sm_stress_cell(FILE *h, const json_t *con, double checked_MPa, const gs_params *p)
+{
+  double v = sm_num(con, "value"), lim = sm_num(con, "limit");
+  if (!con && p) {
+    v = checked_MPa * p->design.dynamic_factor;
+    lim = p->ges.allowable_stress * 1e-6 / (p->design.safety_factor > 0.0 ? p->design.safety_factor : 1.0);
+  }
+  if (!isfinite(v) || !isfinite(lim)) {
+    fputs("<td class=\"note\">not checked</td>", h);
+    return;
+  }
+  const int pass = con ? json_is_true(json_object_get(con, "pass")) : v <= lim;
+  fprintf(h, "<td class=\"%s\">%.1f %s %.1f%s</td>", pass ? "pass" : "fail", v,
+          pass ? "&le;" : "&gt;", lim, pass ? "" : " <b>FAILS</b>");
+}
+
 /* best.json's model-form spread over the envelope (optimise, issue 24):
  * whether the verdict holds under every form, in best.json's words, and
  * each form's envelope objective against the rigid support. */
-static void sm_form_spread(FILE *h, const json_t *best)
+static void sm_form_spread(FILE *h, const json_t *best, const gs_params *p)
 {
   const json_t *fs = json_object_get(best, "form_spread");
   const char *words = sm_str(best, "form_spread_words");
@@ -378,7 +406,7 @@ static void sm_form_spread(FILE *h, const json_t *best)
         "docs/validation.md section 2.5 says why the default form is the default).</p>\n"
         "<table class=\"data\">\n<tr><th>ring flexure</th><th>GES coupling</th><th>objective ("
         REPORT_DB_UNIT ")</th><th>D = GES &minus; rigid (dB)</th><th>verdict</th>"
-        "<th>beam stress (MPa, static, largest load)</th>", h);
+        "<th>design stress against the limit (MPa; the stress constraint)</th>", h);
   /* the break-even support damping (best.json form_spread_damping) */
   const json_t *dm = json_object_get(best, "form_spread_damping");
   if (json_is_object(dm)) {
@@ -399,9 +427,8 @@ static void sm_form_spread(FILE *h, const json_t *best)
     fprintf(h, "%s%s</td><td>%.2f</td><td>%+.2f</td><td>", def ? " (default)" : "",
             own && !def ? " (config)" : "", sm_num(r, "objective_dB"), sm_num(r, "difference_dB"));
     rp_esc(h, sm_str(json_object_get(r, "verdict"), "words"));
-    fprintf(h, "</td><td>%.1f%s</td>", sm_num(r, "beam_stress_static_MPa"),
-            json_is_false(json_object_get(r, "stress_constraint_holds"))
-                ? " <b>above the allowable</b>" : "");
+    sm_stress_cell(h, json_object_get(json_object_get(r, "constraints"), "stress"),
+                   sm_num(r, "beam_stress_static_MPa"), p);
     if (json_is_object(dm)) {
       fputs("<td>", h);
       rp_esc(h, sm_str(r, "damping_words") ? sm_str(r, "damping_words") : "-");
@@ -414,8 +441,10 @@ static void sm_form_spread(FILE *h, const json_t *best)
 
 /* The model-form sentence: best.json's form_spread (the envelope under
  * each form), else forms.json's (the operating point), counted by
- * verdict_count_words. */
-static void sm_forms_sentence(FILE *h, const char *dir, const json_t *best)
+ * verdict_count_words, with the constraints under every form.  A folder
+ * of `gesopt forms` alone (no best.json) has it as its headline.  1 when
+ * shown. */
+static int sm_forms_sentence(FILE *h, const char *dir, const json_t *best)
 {
   const json_t *fs = json_object_get(best, "form_spread");
   if (json_is_object(fs)) fs = json_object_get(fs, "forms");
@@ -427,27 +456,28 @@ static void sm_forms_sentence(FILE *h, const char *dir, const json_t *best)
     fs = json_object_get(fj, "forms");
     where = "at the operating point";
   }
-  verdict_kind k[16];
-  int n = 0, over = 0;
+  verdict_kind k[64];
+  int n = 0;
   size_t i;
   const json_t *r;
   json_array_foreach((json_t *)fs, i, r) {
     verdict v;
-    if (n >= 16 || !verdict_from_json(json_object_get(r, "verdict"), &v)) continue;
+    if (n >= 64 || !verdict_from_json(json_object_get(r, "verdict"), &v)) continue;
     k[n++] = v.kind;
-    over += json_is_true(json_object_get(r, "over_allowable_stress"));
   }
   if (n > 0) {
     char w[VERDICT_WORDS];
     verdict_count_words(k, n, "model forms", w, sizeof w);
-    fprintf(h, "<p class=\"verdict note\"><b>Model forms %s: the chosen design is ", where);
+    fprintf(h, "<p class=\"verdict note%s\"><b>Model forms %s", best ? "" : " headline", where);
+    if (fj && !best)
+      fprintf(h, " (%.6g N, %.6g r/min)", sm_num(fj, "radial_load_N"), sm_num(fj, "speed_rpm"));
+    fprintf(h, ": %s is ", best ? "the chosen design" : "the design");
     rp_esc(h, w);
-    fputs(".</b>", h);
-    if (over)
-      fprintf(h, " Under %d form(s) its beam stress is <b>above the allowable stress</b>.", over);
-    fputs(" (<a href=\"#forms\">model-form spread</a>)</p>\n", h);
+    fputs(".</b> (<a href=\"#forms\">model-form spread</a>)</p>\n", h);
+    rp_summary_form_constraints(h, fs);
   }
   json_decref(fj);
+  return n > 0;
 }
 
 /* The verdict at the operating point from ges/ and rigid/ summary.json
@@ -484,18 +514,25 @@ static int sm_verdict_point(FILE *h, const char *dir, const gs_params *p, const 
     if (is_design_run && p && isfinite(wc) && wc != p->steady.measure_revolutions)
       fprintf(h, "; the envelope rows above are at the confirmation's %.4g-revolution window, so "
                  "the same point's levels differ by their scatter", wc);
-    fputs(").</p>\n", h);
+    fputs(")", h);
+    char caution[400];
+    if (p && verdict_caution(p, caution, sizeof caution)) {
+      fputs("<br><span class=\"caution\"><b>Caution: these settings are ", h);
+      rp_esc(h, caution);
+      fputs(".</b></span>", h);
+    }
+    fputs("</p>\n", h);
     fputs("<table class=\"data\">\n<tr><th>support</th><th>steady</th><th>level (" REPORT_DB_UNIT
           ")</th><th>a_rms (m/s&sup2;)</th><th>housing level (" REPORT_DB_UNIT ")</th>"
-          "<th>cage slip (&ndash;)</th><th>f_vc (Hz)</th><th>q_max (N)</th></tr>\n", h);
+          "<th>cage slip (%)</th><th>f_vc (Hz)</th><th>q_max (N)</th></tr>\n", h);
     const json_t *s[2] = {sg, sr};
     const char *name[2] = {"GES", "rigid"};
     for (int i = 0; i < 2; i++)
-      fprintf(h, "<tr><td>%s</td><td>%s</td><td>%.2f</td><td>%.4g</td><td>%.2f</td><td>%.4f</td>"
+      fprintf(h, "<tr><td>%s</td><td>%s</td><td>%.2f</td><td>%.4g</td><td>%.2f</td><td>%.3f</td>"
                  "<td>%.2f</td><td>%.2f</td></tr>\n",
               name[i], json_is_true(json_object_get(s[i], "steady")) ? "yes" : "<b>no</b>",
               sm_num(s[i], "acceleration_level_dB"), sm_num(s[i], "a_rms_m_s2"),
-              sm_num(s[i], "housing_acceleration_level_dB"), sm_num(s[i], "cage_slip"),
+              sm_num(s[i], "housing_acceleration_level_dB"), 100.0 * sm_num(s[i], "cage_slip"),
               sm_num(s[i], "f_vc_Hz"), sm_num(s[i], "q_max_N"));
     fputs("</table>\n", h);
     shown = 1;
@@ -623,8 +660,29 @@ static int sm_constraints(FILE *h, const char *dir, const gs_params *p, const js
           : sweep ? "The config's base design, checked here; each swept design's constraints "
                     "are in the sweep section"
                   : "Checked here");
-  fprintf(h, "<p class=\"verdict %s\"><b>%s</b></p>\n", nfail ? "fail" : "pass",
-          nfail ? "The design FAILS at least one constraint." : "Every constraint passes.");
+  /* the sentence agrees with the per-form tables: a form under which a
+   * constraint fails is named (best.json form_spread, else forms.json) */
+  json_t *fj = NULL;
+  const json_t *fs = best ? json_object_get(best, "form_spread") : NULL;
+  if (!json_is_array(fs)) {
+    fj = sm_json_in(dir, "forms", "forms.json");
+    if (!fj) fj = sm_json_in(dir, "", "forms.json");
+    fs = json_object_get(fj, "forms");
+  }
+  int fails_elsewhere = 0;
+  size_t i;
+  const json_t *r;
+  char fw[800];
+  json_array_foreach((json_t *)fs, i, r) {
+    if (json_is_true(json_object_get(r, "config"))) continue;
+    fails_elsewhere += rp_constraint_fails(json_object_get(r, "constraints"), fw, sizeof fw) > 0;
+  }
+  json_decref(fj);
+  fprintf(h, "<p class=\"verdict %s\"><b>%s%s</b></p>\n", nfail ? "fail" : fails_elsewhere ? "note" : "pass",
+          nfail ? "The design FAILS at least one constraint under its own model form"
+                : "Every constraint passes under the design's own model form",
+          fails_elsewhere ? "; under another form one fails (<a href=\"#constraints-forms\">the "
+                            "constraints under every form</a>)." : ".");
   return 0;
 }
 
@@ -771,34 +829,52 @@ static void sm_forms(FILE *h, const char *dir, const json_t *best)
     return;
   }
   const json_t *rows = json_object_get(f, "forms");
-  fprintf(h, "<h3 id=\"forms\">Model-form spread</h3>\n<p>The design at one operating point, "
-             "%.0f N, %.0f r/min, under the six model forms of the outer ring and the GES coupling "
-             "(docs/model.md section 13) and on the rigid support: how much the answer depends on "
-             "the form. Beam stress: the largest of the dynamic run, against the allowable %.0f MPa "
-             "(ges.allowable_stress).</p>\n"
-             "<table><tr><th>ring flexure</th><th>GES coupling</th><th>level (" REPORT_DB_UNIT
-             ")</th><th>D = GES &minus; rigid (dB)</th><th>verdict</th><th>beam stress (MPa)</th>"
-             "<th>cage slip (%%)</th>",
-          sm_num(f, "radial_load_N"), sm_num(f, "speed_rpm"), sm_num(f, "allowable_stress_MPa"));
+  fprintf(h, "<h3 id=\"forms\">Model-form spread at the operating point</h3>\n<p>The design "
+             "at one operating point, %.6g N, %.6g r/min, under the %zu model forms of the outer "
+             "ring and the GES coupling (docs/model.md section 13) and on the rigid support: how "
+             "much the answer depends on the form at this point (forms.json). %s Stress: the "
+             "stress constraint's design stress (dynamic factor &times; checked static beam "
+             "stress at the largest envelope load) against allowable / safety factor, as the "
+             "optimiser checks it; the dynamic run's largest beam stress beside it is shown, not "
+             "flagged.</p>\n"
+             "<table class=\"data compact\"><tr><th>ring flexure</th><th>GES coupling</th><th>level ("
+             REPORT_DB_UNIT ")</th><th>D = GES &minus; rigid (dB)</th><th>verdict</th>"
+             "<th>design stress against the limit (MPa)</th><th>dynamic run's beam stress (MPa)"
+             "</th><th>constraints</th><th>cage slip (%%)</th>",
+          sm_num(f, "radial_load_N"), sm_num(f, "speed_rpm"), json_array_size(json_object_get(f, "forms")),
+          best ? "Its count is of this one point; the verdict's count over the envelope is "
+                 "the one above (best.json form_spread, <a href=\"#form-points\">every form at "
+                 "every point</a>)."
+               : "");
   const int damp = json_is_object(json_object_get(f, "damping"));
   fputs(damp ? "<th>support damping: D at its ends and the break-even</th></tr>\n" : "</tr>\n", h);
   size_t i;
   const json_t *r;
   json_array_foreach(rows, i, r) {
     const int def = json_is_true(json_object_get(r, "default"));
+    const int own = json_is_true(json_object_get(r, "config"));
     fputs(def ? "<tr><td><b>" : "<tr><td>", h);
     rp_esc(h, sm_str(r, "ring_flexure"));
-    fputs(def ? " (this run)</b></td><td>" : "</td><td>", h);
+    fputs(def ? "</b></td><td><b>" : "</td><td>", h);
     rp_esc(h, sm_str(r, "ges_coupling"));
+    fprintf(h, "%s%s%s", def ? " (default)" : "", own && !def ? " (config)" : "", def ? "</b>" : "");
     verdict v;
     if (json_is_true(json_object_get(r, "steady"))) {
-      const int over = json_is_true(json_object_get(r, "over_allowable_stress"));
+      const json_t *cons = json_object_get(r, "constraints");
       fprintf(h, "</td><td>%.2f</td><td>%+.2f</td><td>", sm_num(r, "level_dB"),
               sm_num(r, "difference_dB"));
       if (verdict_from_json(json_object_get(r, "verdict"), &v)) rp_esc(h, v.words);
-      fprintf(h, "</td><td class=\"%s\">%.0f%s</td><td>%.3f</td>", over ? "fail" : "pass",
-              sm_num(r, "beam_stress_max_MPa"), over ? " ABOVE the allowable" : "",
-              100.0 * sm_num(r, "cage_slip"));
+      fputs("</td>", h);
+      sm_stress_cell(h, json_object_get(cons, "stress"), (double)NAN, NULL);
+      fprintf(h, "<td>%.0f</td>", sm_num(r, "beam_stress_max_MPa"));
+      char fw[800];
+      if (!json_is_object(cons)) fputs("<td class=\"note\">not checked in this file</td>", h);
+      else if (rp_constraint_fails(cons, fw, sizeof fw)) {
+        fputs("<td class=\"fail\">FAIL: ", h);
+        rp_esc(h, fw);
+        fputs("</td>", h);
+      } else fputs("<td class=\"pass\">pass</td>", h);
+      fprintf(h, "<td>%.3f</td>", 100.0 * sm_num(r, "cage_slip"));
       if (damp) {
         fputs("<td>", h);
         rp_esc(h, sm_str(r, "damping_words") ? sm_str(r, "damping_words") : "-");
@@ -806,14 +882,15 @@ static void sm_forms(FILE *h, const char *dir, const json_t *best)
       }
       fputs("</tr>\n", h);
     } else {
-      fprintf(h, "</td><td colspan=\"%d\">not steady</td></tr>\n", damp ? 6 : 5);
+      fprintf(h, "</td><td colspan=\"%d\">not steady</td></tr>\n", damp ? 8 : 7);
     }
   }
   const double rl = sm_num(f, "rigid_level_dB");
   if (isfinite(rl))
-    fprintf(h, "<tr><td colspan=\"2\">rigid support</td><td>%.2f</td><td colspan=\"4\"></td></tr>\n", rl);
-  fprintf(h, "</table>\n<p class=\"note\">Spread over the six forms: %.2f dB.</p>\n",
-          sm_num(f, "spread_dB"));
+    fprintf(h, "<tr><td colspan=\"2\">rigid support</td><td>%.2f</td><td colspan=\"%d\">n/a: no "
+               "beams</td></tr>\n", rl, damp ? 7 : 6);
+  fprintf(h, "</table>\n<p class=\"note\">Spread of the level over the %zu forms: %.2f dB.</p>\n",
+          json_array_size(rows), sm_num(f, "spread_dB"));
   json_decref(f);
 }
 
@@ -870,17 +947,27 @@ int report_summary_section(FILE *h, const char *dir, const gs_params *p, const j
    * operating point of the design run, labelled as one point */
   int said = 0;
   if (best) {
+    /* the first screen: the verdict, whose it is and why, the spread and
+     * its hinges, the ties, the constraints under every form */
     said = sm_headline(h, best);
+    const int spread = json_is_array(json_object_get(best, "form_spread"));
+    rp_summary_reading(h, best);
+    rp_summary_ties(h, best);
+    if (spread) rp_summary_form_constraints(h, json_object_get(best, "form_spread"));
     sm_edges(h, best);
     /* the model forms: best.json's spread over the envelope (its words),
      * else forms.json's at the operating point */
-    if (json_is_array(json_object_get(best, "form_spread"))) sm_form_spread(h, best);
-    else sm_forms_sentence(h, dir, best);
+    if (spread) {
+      sm_form_spread(h, best, p);
+      rp_summary_form_points(h, best);
+    } else {
+      sm_forms_sentence(h, dir, best);
+    }
     sm_points(h, best, p);
     said |= sm_verdict_point(h, dir, p, best);
   } else {
     said = sm_verdict_point(h, dir, p, NULL);
-    sm_forms_sentence(h, dir, NULL);
+    said |= sm_forms_sentence(h, dir, NULL);
   }
   int oom = !best && sm_sweep_sentence(h, dir);
   if (!said && !sm_exists(dir, "sweep.csv"))

@@ -6,6 +6,7 @@
 
 #include "io/config.h"
 #include "io/fileio.h"
+#include "optim/opt.h"
 #include "optim/verdict.h"
 
 #include <math.h>
@@ -49,6 +50,10 @@ gs_status forms_spread_run(const gs_params *p, const study_setup *s, forms_sprea
   out->rigid_dB = out->rigid_steady ? rr->r.level_dB : (double)NAN;
   out->scatter_dB = verdict_difference_scatter(p->design.level_scatter, p->steady.measure_revolutions);
   out->allowable_stress = p->ges.allowable_stress;
+  out->stress_limit = p->design.safety_factor > 0.0 ? p->ges.allowable_stress / p->design.safety_factor
+                                                    : p->ges.allowable_stress;
+  out->max_load = con_max_load(p);
+  out->base = *p;
   out->over_allowable = 0;
   for (int i = 0; i < FORMS_COUNT; i++) {
     forms_row *f = &out->row[i];
@@ -61,9 +66,14 @@ gs_status forms_spread_run(const gs_params *p, const study_setup *s, forms_sprea
     f->f_vc = f->steady ? q->r.f_vc : (double)NAN;
     f->beam_stress_max = f->steady ? q->r.beam_stress_max : (double)NAN;
     f->travel_stop_contact = q->status == GS_OK && q->r.travel_stop_contact;
-    f->over_allowable = f->steady && out->allowable_stress > 0.0 &&
-                        f->beam_stress_max > out->allowable_stress;
+    /* the constraints under this form as the optimiser checks them: the
+     * stress flag is the stress constraint's (one rule for every flag) */
+    gs_error ce;
+    gs_error_clear(&ce);
+    f->con_done = con_evaluate(&ps[i], out->max_load, opt_static_ges, NULL, &f->con, &ce) == GS_OK;
+    f->over_allowable = f->con_done && f->con.set[CON_STRESS] && f->con.g[CON_STRESS] > 0.0;
     out->over_allowable += f->over_allowable;
+    out->infeasible += f->con_done && !f->con.feasible;
     if (!f->steady)
       snprintf(f->reason, sizeof f->reason, "%s",
                q->status != GS_OK ? q->msg : q->r.reason);
@@ -124,7 +134,9 @@ json_t *forms_spread_json(const forms_spread *f)
   json_object_set_new(j, "rigid_level_dB", num(f->rigid_dB));
   json_object_set_new(j, "scatter_dB", num(f->scatter_dB));
   json_object_set_new(j, "allowable_stress_MPa", num(f->allowable_stress * 1e-6));
+  json_object_set_new(j, "stress_limit_MPa", num(f->stress_limit * 1e-6));
   json_object_set_new(j, "forms_over_allowable_stress", json_integer(f->over_allowable));
+  json_object_set_new(j, "forms_infeasible", json_integer(f->infeasible));
   json_t *rows = json_array();
   for (int i = 0; i < FORMS_COUNT; i++) {
     const forms_row *r = &f->row[i];
@@ -141,6 +153,12 @@ json_t *forms_spread_json(const forms_spread *f)
     json_object_set_new(o, "f_vc_Hz", num(r->f_vc));
     json_object_set_new(o, "beam_stress_max_MPa", num(r->beam_stress_max * 1e-6));
     json_object_set_new(o, "over_allowable_stress", json_boolean(r->over_allowable));
+    if (r->con_done) {
+      gs_params q = f->base;
+      ges_form_kind(i, &q.ring.flexure, &q.ges.coupling);
+      json_object_set_new(o, "constraints", opt_json_con_values(&q, f->max_load, &r->con));
+      json_object_set_new(o, "feasible", json_boolean(r->con.feasible));
+    }
     json_object_set_new(o, "travel_stop_contact", json_boolean(r->travel_stop_contact));
     if (!r->steady) json_object_set_new(o, "reason", json_string(r->reason));
     if (f->damping_searched) {

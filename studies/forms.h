@@ -14,6 +14,7 @@
 
 #include "base/err.h"
 #include "optim/breakeven.h"
+#include "optim/constraints.h"
 #include "optim/verdict.h"
 #include "physics/params.h"
 #include "studies/study.h"
@@ -30,10 +31,18 @@ typedef struct forms_row {
   double level_dB;        /* inner ring level, dB re 9.81e-3 m/s^2         */
   double difference_dB;   /* level_dB - rigid level (< 0: quieter)         */
   verdict v;              /* against the rigid support (optim/verdict.h)   */
-  int over_allowable;     /* 1: beam_stress_max > ges.allowable_stress     */
+  int over_allowable;     /* 1: the stress constraint fails under this form
+                             (con_describe's rule: dynamic factor x checked
+                             static beam stress > allowable / safety factor,
+                             at the largest envelope load), the one rule of
+                             every stress flag                             */
+  int con_done;           /* 1: con holds this form's constraints          */
+  con_values con;         /* every constraint under this form (con_evaluate
+                             with opt_static_ges at con_max_load)          */
   double cage_slip;       /* fraction                                      */
   double f_vc;            /* Hz                                            */
-  double beam_stress_max; /* Pa                                            */
+  double beam_stress_max; /* largest of the dynamic run, Pa (shown, not
+                             flagged: the flag is the constraint's)        */
   int travel_stop_contact;/* 1: the design rests on its travel stop under
                              this form (sim_result.travel_stop_contact)    */
   char reason[160];       /* why not steady, "" if steady                  */
@@ -52,7 +61,12 @@ typedef struct forms_spread {
   double load_N, speed_rpm;
   double scatter_dB;      /* of a difference, at the run's window (verdict.h) */
   double allowable_stress; /* ges.allowable_stress, Pa                      */
-  int over_allowable;     /* forms whose beam stress exceeds it             */
+  double stress_limit;    /* allowable / design.safety_factor, Pa           */
+  double max_load;        /* N, the load the constraints are checked at     */
+  gs_params base;         /* the config the spread ran (its design, the
+                             constraints' limits)                          */
+  int over_allowable;     /* forms whose stress constraint fails            */
+  int infeasible;         /* forms under which any constraint fails         */
   /* the break-even support damping search (forms_spread_damping) */
   int damping_searched;   /* 1: every row's damping was searched             */
   double damping_low, damping_high, damping_tolerance; /* design.damping_*   */

@@ -2,7 +2,7 @@
  * resolved config, defaults filled, in the config's own units. */
 #include "cli/cli.h"
 
-static const char usage_line[] = "gesopt config FILE [--set key=value ...] [--json]";
+static const char usage_line[] = "gesopt config FILE [--set key=value ...] [--json] [--quiet]";
 
 int cmd_config(int argc, char **argv)
 {

@@ -3,7 +3,7 @@
  * config's design (studies/forms.h): its level at the operating point
  * under the six model forms (ring.flexure modal | quasi_static x
  * ges.coupling beam | radial | seed) and on the rigid support.  Writes
- * DIR/forms.json (default DIR forms) and keeps the simulations in
+ * DIR/forms.json and DIR/report.html (default DIR forms) and keeps the simulations in
  * DIR/store*.sqlite (a second run re-simulates nothing).  With
  * design.damping_break_even (default) it also searches each form's
  * break-even support damping (forms_spread_damping; DIR/damping).  Exit 0 when the
@@ -24,7 +24,7 @@
 
 static const char usage_line[] =
     "gesopt forms FILE [--fr NEWTON] [--speed RPM] [--out DIR] [--jobs N] [--set key=value ...] "
-    "[--json]";
+    "[--json] [--quiet]";
 
 typedef struct forms_args {
   cli_common c;
@@ -123,23 +123,25 @@ static void forms_print(const forms_spread *f, double scatter, const char *out_d
       continue;
     }
     printf("  %-36s %8.2f dB  %s", name, r->level_dB, r->v.words);
-    if (r->over_allowable)
-      printf("; beam stress %.0f MPa ABOVE the allowable %.0f MPa", r->beam_stress_max * 1e-6,
-             f->allowable_stress * 1e-6);
+    char fails[600];
+    if (r->con_done && con_fail_words(&f->base, f->max_load, &r->con, fails, sizeof fails))
+      printf("; FAILS %s", fails);
     putchar('\n');
   }
   if (f->damping_searched) forms_print_damping(f, scatter);
   char words[2400];
   forms_spread_words(f, scatter, words, sizeof words);
   printf("FORMS: the %s form: %s\n", f->default_row >= 0 ? "config's" : "default", words);
-  if (f->over_allowable)
-    printf("NOTE: under %d form(s) the beam stress exceeds the allowable %.0f MPa "
-           "(ges.allowable_stress)\n", f->over_allowable, f->allowable_stress * 1e-6);
+  if (f->infeasible)
+    printf("NOTE: under %d of %d forms a constraint fails (checked as the optimiser checks them, "
+           "at %.6g N; the stress: dynamic factor x checked static beam stress against the "
+           "allowable %.0f MPa / safety factor = %.1f MPa)\n", f->infeasible, FORMS_COUNT,
+           f->max_load, f->allowable_stress * 1e-6, f->stress_limit * 1e-6);
   printf("the default form is quasi_static / seed by the rule of docs/validation.md section "
          "2.5: of the forms that reproduce the seed's headline (the GES quieter than the rigid "
          "support at 1000-2000 N and at 10-14 krpm, beyond the scatter), the one with the most "
          "of the seed's trends T1-T9\n");
-  printf("wrote %s/forms.json\n", out_dir);
+  printf("wrote %s/forms.json, %s/report.html\n", out_dir, out_dir);
 }
 
 /* forms --out DIR pairs no spread with another design's: a DIR that holds
@@ -219,7 +221,7 @@ int cmd_forms(int argc, char **argv)
     rc = cli_report("forms", &err);
     goto cleanup;
   }
-  if ((rc = cli_study_finish("forms", &cs, p, GS_OK, 0)) != 0) goto cleanup;
+  if ((rc = cli_study_finish("forms", &cs, p, GS_OK, 1)) != 0) goto cleanup;
   if (a.c.json) rc = cli_print_json(forms_spread_json(&f)) ? 1 : 0;
   else
     forms_print(&f, f.scatter_dB, a.out_dir);

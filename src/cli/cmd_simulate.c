@@ -545,7 +545,11 @@ static int simulate_print(const simulate_req *q, const gs_params *p, simulate_ou
         json_object_set_new(out, "difference_percent",
                             cli_jnum(ok ? 100.0 * (res[1].a_rms - res[0].a_rms) / res[0].a_rms : (double)NAN));
         json_object_set_new(out, "window_revolutions", json_real(p->steady.measure_revolutions));
-        json_object_set_new(out, "verdict", verdict_json(&v));
+        json_t *vj = verdict_json(&v);
+        char caution[400];
+        verdict_caution(p, caution, sizeof caution);
+        json_object_set_new(vj, "caution", caution[0] ? json_string(caution) : json_null());
+        json_object_set_new(out, "verdict", vj);
       }
     }
     if (cli_print_json(out)) return 1;
@@ -555,6 +559,8 @@ static int simulate_print(const simulate_req *q, const gs_params *p, simulate_ou
            p->operating.radial_load, p->operating.speed * 30.0 / GS_PI,
            p->steady.measure_revolutions, v.words, v.difference_dB,
            100.0 * (res[1].a_rms - res[0].a_rms) / res[0].a_rms);
+    char caution[400];
+    if (verdict_caution(p, caution, sizeof caution)) printf("CAUTION: these settings are %s\n", caution);
   }
   return 0;
 }

@@ -16,7 +16,7 @@
 
 static const char usage_line[] =
     "gesopt static FILE [--fr NEWTON] [--speed RPM] [--support rigid|ges] "
-    "[--set key=value ...] [--json]";
+    "[--set key=value ...] [--json] [--quiet]";
 
 /* The outer raceway's radial displacement at each roller (m): the ring's
  * translation along e_r plus its flexure w at the roller's azimuth (the

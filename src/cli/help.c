@@ -29,7 +29,7 @@
                       "every path written is printed", def}
 
 static const cli_help_command commands[] = {
-  {"config", "FILE [--set KEY=VALUE ...] [--json]",
+  {"config", "FILE [--set KEY=VALUE ...] [--json] [--quiet]",
    "print the resolved config (defaults filled) as JSON",
    "Loads FILE over the built-in defaults, applies every --set and checks the result (ranges, "
    "plausible ranges, physical consistency). Prints the resolved config in the config's own units "
@@ -67,7 +67,8 @@ static const cli_help_command commands[] = {
     {"--fe-levels", "1|2", "mesh levels of --fe: 1 the product's mesh (about 2 s), 2 also the "
      "convergence check on the mesh with every division doubled (about 10 s more)", "2"},
     OPT_SET, OPT_JSON, OPT_QUIET, OPT_HELP}},
-  {"static", "FILE [--fr NEWTON] [--speed RPM] [--support rigid|ges] [--set KEY=VALUE ...] [--json]",
+  {"static", "FILE [--fr NEWTON] [--speed RPM] [--support rigid|ges] [--set KEY=VALUE ...] [--json] "
+             "[--quiet]",
    "quasi-static equilibrium of the bearing at one operating point",
    "Ring displacements, roller loads by azimuth, q_max, loaded rollers, p_max, film thickness, ring "
    "flexure, GES deflection and beam stress (beam_stress_flexible_ring), kinematic cage speed and "
@@ -144,15 +145,19 @@ static const cli_help_command commands[] = {
                                    "central differences at the design, or none", "morris"},
     {"--trajectories", "R", "Morris trajectories (R x 5 designs)", "4"},
     OPT_OUT("robust"), OPT_JOBS("1"), OPT_SET, OPT_JSON, OPT_QUIET, OPT_HELP}},
-  {"forms", "FILE [--fr NEWTON] [--speed RPM] [--out DIR] [--jobs N] [--set KEY=VALUE ...] [--json]",
+  {"forms", "FILE [--fr NEWTON] [--speed RPM] [--out DIR] [--jobs N] [--set KEY=VALUE ...] [--json] "
+            "[--quiet]",
    "the design's level under the {nforms} model forms and on the rigid support",
    "The model-form spread of the config's design at the operating point: its level (dB re 9.81e-3 "
    "m/s^2) under {forms} and on the "
    "rigid support, each form's verdict against the rigid support, their count in one sentence and "
-   "any form whose beam stress exceeds ges.allowable_stress; with design.damping_break_even "
+   "any form under which a constraint fails (the stress constraint's rule: dynamic factor x "
+   "checked static beam stress against ges.allowable_stress / design.safety_factor); with "
+   "design.damping_break_even "
    "(default) each form's difference at design.damping_low and design.damping_high "
    "(ges.damping_ratio = ring.damping_ratio) and the break-even damping ratio where it crosses "
-   "zero (DIR/damping). Writes DIR/forms.json "
+   "zero (DIR/damping). Writes DIR/forms.json (each form's constraints as best.json states "
+   "them) and DIR/report.html, "
    "and keeps the simulations in DIR's store (a second run re-simulates nothing).",
    {OPT_FR, OPT_SPEED, OPT_OUT("forms"), OPT_JOBS("1"), OPT_SET, OPT_JSON, OPT_QUIET, OPT_HELP}},
   {"report", "DIR",

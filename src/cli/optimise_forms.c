@@ -34,7 +34,7 @@
  * rows in req, -1 for the config's own form) into res (stage_form_set).
  * GS_OK or its error. */
 static gs_status set_forms(const stage_run *run, stage_result *res, const study_req *req,
-                           const int *slot, const double *stress, const int *stress_ok,
+                           const int *slot, const con_values *con, const int *con_ok,
                            gs_error *err)
 {
   const int npts = res->npts;
@@ -49,7 +49,7 @@ static gs_status set_forms(const stage_run *run, stage_result *res, const study_
       lev[i] = ok[i] ? q->r.level_dB : (double)NAN;
       why[i] = q->status != GS_OK ? q->msg : q->r.reason;
     }
-    gs_status st = stage_form_set(run, res, f, lev, ok, why, stress[f], stress_ok[f], err);
+    gs_status st = stage_form_set(run, res, f, lev, ok, why, con_ok[f] ? &con[f] : NULL, err);
     if (st != GS_OK) return st;
   }
   return GS_OK;
@@ -68,20 +68,15 @@ static void log_forms(FILE *log, const stage_result *res)
   fprintf(log, "form spread: %s\n", res->forms_words);
 }
 
-/* The stress of design d under params pf (form applied) at the largest
- * envelope load: *stress (Pa, NaN when the static model fails) and whether
- * the stress constraint holds. */
-static void form_stress(const optimise_ctx *x, const gs_params *pf, double max_load,
-                        double *stress, int *ok)
+/* The constraints of the design under params pf (form applied) at the
+ * largest envelope load, as the optimiser checks them: 1 when *c holds
+ * them, 0 when the static model failed under this form. */
+static int form_constraints(const optimise_ctx *x, const gs_params *pf, double max_load,
+                            con_values *c)
 {
-  con_values c;
   gs_error e;
   gs_error_clear(&e);
-  *stress = (double)NAN;
-  *ok = 0;
-  if (con_evaluate(pf, max_load, x->static_fn, NULL, &c, &e) != GS_OK || !c.static_done) return;
-  *stress = c.st.stress_max;
-  *ok = !c.set[CON_STRESS] || c.g[CON_STRESS] <= 0.0;
+  return con_evaluate(pf, max_load, x->static_fn, NULL, c, &e) == GS_OK && c->static_done;
 }
 
 gs_status optimise_envelope_spread(const optimise_ctx *x, const stage_run *run, stage_result *res,
@@ -97,13 +92,13 @@ gs_status optimise_envelope_spread(const optimise_ctx *x, const stage_run *run, 
     st = gs_error_set(err, GS_ENOMEM, "optimise: model-form spread: out of memory");
     goto cleanup;
   }
-  double max_load = 0.0;
-  for (int i = 0; i < npts; i++) max_load = fmax(max_load, res->point[i].load);
+  /* the load the optimiser checks the constraints at (best.json's) */
+  const double max_load = con_max_load(pc);
   /* the forms' parameters, the stress of each, the requests of the others */
   gs_params *pf = &ps[nother * npts];
   int nreq = 0, k = 0, own = -1;
-  double stress[STAGE_FORMS];
-  int stress_ok[STAGE_FORMS];
+  con_values con[STAGE_FORMS];
+  int con_ok[STAGE_FORMS];
   for (int f = 0; f < STAGE_FORMS; f++) {
     int fl, cp;
     ges_form_kind(f, &fl, &cp);
@@ -111,7 +106,7 @@ gs_status optimise_envelope_spread(const optimise_ctx *x, const stage_run *run, 
     pf[f].ring.flexure = fl;
     pf[f].ges.coupling = cp;
     pf[f].model.support = SUPPORT_GES;
-    form_stress(x, &pf[f], max_load, &stress[f], &stress_ok[f]);
+    con_ok[f] = form_constraints(x, &pf[f], max_load, &con[f]);
     slot[f] = -1;
     if (fl == pc->ring.flexure && cp == pc->ges.coupling) {
       own = f;
@@ -127,7 +122,7 @@ gs_status optimise_envelope_spread(const optimise_ctx *x, const stage_run *run, 
       req[nreq++].support = SUPPORT_GES;
     }
   }
-  if (own >= 0 && stage_form_own(run, res, stress[own], stress_ok[own], err) < 0) {
+  if (own >= 0 && stage_form_own(run, res, con_ok[own] ? &con[own] : NULL, err) < 0) {
     st = err->code;
     goto cleanup;
   }
@@ -148,7 +143,7 @@ gs_status optimise_envelope_spread(const optimise_ctx *x, const stage_run *run, 
                   "under %d other model forms at %d points (%s)\n", nother, npts, out);
   st = study_evaluate(&s, study_hash(pc), "form spread", nreq, req, err);
   if (st != GS_OK) goto cleanup;
-  st = set_forms(run, res, req, slot, stress, stress_ok, err);
+  st = set_forms(run, res, req, slot, con, con_ok, err);
   if (st != GS_OK) goto cleanup;
   stage_forms_summary(res);
   if (x->log) log_forms(x->log, res);
@@ -159,7 +154,25 @@ cleanup:
   return st;
 }
 
-void optimise_print_envelope_spread(const stage_result *res)
+/* The constraints that fail under form o, in con_fail_words's words into
+ * buf ("" when all pass or they were not checked). */
+static void form_fail_words(const stage_run *run, const stage_result *res, const stage_form *o,
+                            char *buf, size_t len)
+{
+  buf[0] = '\0';
+  gs_params *q = gs_malloc(sizeof *q);
+  if (!q || !o->con_done) {
+    gs_free(q);
+    return;
+  }
+  design_apply(stage_confirm_params(run), &res->best, q);
+  q->ring.flexure = o->flexure;
+  q->ges.coupling = o->coupling;
+  con_fail_words(q, con_max_load(q), &o->con, buf, len);
+  gs_free(q);
+}
+
+void optimise_print_envelope_spread(const stage_run *run, const stage_result *res)
 {
   if (res->nforms <= 0) return;
   printf("model-form spread over the envelope (objective at the confirmation fidelity, against "
@@ -169,10 +182,12 @@ void optimise_print_envelope_spread(const stage_result *res)
   for (int f = 0; f < STAGE_FORMS; f++) {
     const stage_form *o = &res->form[f];
     if (!o->done) continue;
-    printf("  %-13s %-7s %12.2f %+12.2f  %s%s%s%s\n", ring_flexure_name(o->flexure),
+    char fails[600];
+    form_fail_words(run, res, o, fails, sizeof fails);
+    printf("  %-13s %-7s %12.2f %+12.2f  %s%s%s%s%s%s\n", ring_flexure_name(o->flexure),
            ges_coupling_name(o->coupling), o->objective_dB, o->diff_dB, o->words,
            o->project_default ? " [default]" : "", o->own && !o->project_default ? " [config]" : "",
-           o->stress_ok ? "" : " [STRESS above the allowable under this form]");
+           fails[0] ? " [FAILS under this form: " : "", fails, fails[0] ? "]" : "");
   }
   if (res->damping_searched) {
     printf("break-even support damping over the envelope (ges.damping_ratio = ring.damping_ratio "

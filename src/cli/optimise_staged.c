@@ -62,6 +62,7 @@ static void print_summary(const stage_result *r, const char *dir)
            "(%.2f dB, rigid support %.2f dB, same aggregation); not steady, so left out of the "
            "verdict and penalised in the objective (%.2f dB): %s\n",
            r->words, r->verdict_objective, r->rigid_objective, r->nominal, r->left_out_points);
+  if (r->caution[0]) printf("CAUTION: the confirmation's settings are %s\n", r->caution);
   printf("the seed's design is %s (objective %.2f dB); the chosen design is %s\n", r->seed_words,
          r->seed_objective, r->seed_vs_best);
   printf("explored: %s\n", r->coverage);
@@ -322,7 +323,7 @@ int optimise_staged(const optimise_ctx *x)
   int write_out = 0;
   gs_status wst = staged_write(x, run, res, &st, &err, &write_out, &werr);
   print_summary(res, x->dir);
-  optimise_print_envelope_spread(res);
+  if (run) optimise_print_envelope_spread(run, res);
   print_best(x, res, st, write_out, wst);
   cli_wrote_print(x->dir, x->wrote);
   rc = staged_exit(x, res, st, &err, wst);

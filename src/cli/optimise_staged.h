@@ -93,8 +93,10 @@ int optimise_test_design_run(void);
  * is then 0). */
 gs_status optimise_envelope_spread(const optimise_ctx *x, const stage_run *run, stage_result *res,
                                    gs_error *err);
-/* Its table and sentence on stdout (nothing when it was not run). */
-void optimise_print_envelope_spread(const stage_result *res);
+/* Its table and sentence on stdout (nothing when it was not run), each
+ * form's failing constraints stated as con_describe states them (the
+ * chosen design applied to run's confirmation config under that form). */
+void optimise_print_envelope_spread(const stage_run *run, const stage_result *res);
 
 /* After optimise_envelope_spread (res->nforms > 0): the break-even support
  * damping of every form over the envelope at the screening fidelity
