@@ -25,6 +25,7 @@ rotor:
   other_position_m: -0.25           # the other support [m]
   other_stiffness_N_per_m: 5.0e7    # the other support's radial stiffness [N/m]
   other_damping_N_s_per_m: 3000     # its viscous damping [N s/m]
+  ges_node: 2                       # shaft node of the GES bearing in the ROSS rotor model (stiffness --ross: n)
 
 design:
   # every forward critical speed at least 15 % away from every envelope

@@ -198,8 +198,8 @@ static void report_progress(opt_run *o, const opt_eval_rec *last)
   opt_progress p;
   memset(&p, 0, sizeof p);
   p.evaluations = o->nevals;
-  p.simulated_designs = o->sim_designs;
-  p.max_evaluations = o->max_evals;
+  p.simulated_designs = o->pg_total > 0 ? o->sim_designs - o->pg_base : o->sim_designs;
+  p.max_evaluations = o->pg_total > 0 ? o->pg_total : o->max_evals;
   p.simulations = o->simulations;
   p.served = o->served;
   if (o->best >= 0) {
@@ -212,7 +212,8 @@ static void report_progress(opt_run *o, const opt_eval_rec *last)
   p.elapsed_s = gs_monotonic_s() - o->t0;
   int simulated = o->simulations > 0 ? o->sim_designs : 0;
   p.sec_per_eval = simulated > 0 ? o->sim_wall / simulated : 0.0;
-  double left_evals = (double)(o->max_evals - o->sim_designs) * p.sec_per_eval;
+  double left_evals = (double)(p.max_evaluations - p.simulated_designs) * p.sec_per_eval;
+  if (left_evals < 0.0) left_evals = 0.0;
   double max_time = o->base.design.max_time;
   p.time_left_s = left_evals;
   if (max_time > 0.0 && max_time - o->sim_time < left_evals) p.time_left_s = max_time - o->sim_time;
@@ -478,6 +479,12 @@ gs_status opt_check(opt_run *o, const opt_design *d, int *feasible, gs_error *er
 void opt_set_budget(opt_run *o, int designs)
 {
   o->max_evals = o->sim_designs + (designs > 0 ? designs : 0);
+}
+
+void opt_set_progress(opt_run *o, int designs)
+{
+  o->pg_base = o->sim_designs;
+  o->pg_total = designs > 0 ? designs : 0;
 }
 
 void opt_set_phase(opt_run *o, const char *phase)

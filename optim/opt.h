@@ -242,6 +242,10 @@ gs_status opt_json_amend(const char *path, const char *key, json_t *val, gs_erro
 void opt_set_budget(opt_run *o, int designs);
 /* The phase named in progress and log lines ("screen", "search", ...). */
 void opt_set_phase(opt_run *o, const char *phase);
+/* The progress lines count the designs simulated from now on against
+ * `designs`, a stage's own budget (its count and ETA), not the run's total
+ * or its cap on proposals; designs <= 0: the run's budget again. */
+void opt_set_progress(opt_run *o, int designs);
 /* Envelope points, rigid levels (after opt_begin) and their count; any
  * output may be NULL. */
 int opt_points(const opt_run *o, envelope_point *pts, double *rigid_level, int *rigid_steady);

@@ -60,6 +60,8 @@ struct opt_run {
   gs_error ferr;
   double t0, sim_wall;
   char phase[64];
+  int pg_base, pg_total;   /* progress of a stage: designs from pg_base on
+                              of pg_total (0: the run's own budget)        */
   nlopt_opt cur;
 };
 

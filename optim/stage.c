@@ -380,6 +380,7 @@ static gs_status screen(stage_run *r, stage_report *rep, gs_error *err)
   if (count < 1) count = 1;
   rep->budget = count;
   opt_set_budget(r->run[RUN_SCREEN], count);
+  opt_set_progress(r->run[RUN_SCREEN], count);
   double *u = gs_malloc((size_t)count * (size_t)(sp->nfree > 0 ? sp->nfree : 1) * sizeof *u);
   if (!u) return GS_FAIL(err, GS_ENOMEM, "optimise: out of memory");
   gs_status st = GS_OK;
@@ -1165,6 +1166,8 @@ gs_status stage_solve(stage_run *r, stage_result *res, gs_error *err)
 
   begin_stage(r, ST_SEARCH, RUN_SCREEN, &res->stage[ST_SEARCH], &sim0, &srv0, &t0);
   opt_set_budget(r->run[RUN_SCREEN], 3 * dp->search_designs + 10);
+  /* the count against the stage's budget, not the cap on proposals */
+  opt_set_progress(r->run[RUN_SCREEN], dp->search_designs);
   st = search(r, &res->stage[ST_SEARCH], err);
   end_stage(r, ST_SEARCH, RUN_SCREEN, &res->stage[ST_SEARCH], sim0, srv0, t0);
   if (st != GS_OK) goto out;
@@ -1181,7 +1184,12 @@ gs_status stage_solve(stage_run *r, stage_result *res, gs_error *err)
     int S = dp->objective == OBJ_ROBUST ? dp->robust_samples : 0;
     opt_set_budget(r->run[RUN_CONFIRM], res->ncand * (1 + S) + 1);
     st = opt_begin(r->run[RUN_CONFIRM], err);
-    opt_set_phase(r->run[RUN_CONFIRM], stage_names[ST_CONFIRM]);
+    /* the candidates (each with its tolerance samples) and the seed's
+     * design as the reference, said in the phase */
+    snprintf(r->confirm_phase, sizeof r->confirm_phase, "confirm (%d candidate%s%s + the seed's "
+             "design)", res->ncand, res->ncand == 1 ? "" : "s", S > 0 ? " x tolerance samples" : "");
+    opt_set_phase(r->run[RUN_CONFIRM], r->confirm_phase);
+    opt_set_progress(r->run[RUN_CONFIRM], res->ncand * (1 + S) + 1);
   }
   if (st == GS_OK) st = confirm(r, res, &res->stage[ST_CONFIRM], err);
   end_stage(r, ST_CONFIRM, RUN_CONFIRM, &res->stage[ST_CONFIRM], sim0, srv0, t0);

@@ -24,6 +24,7 @@ typedef struct hist_rec {
 
 struct stage_run {
   stage_setup s;
+  char confirm_phase[64];   /* the confirmation's progress phase            */
   gs_params *base;          /* private copy                                   */
   gs_params *tmp;           /* workspace                                      */
   opt_run *run[2];

@@ -5,6 +5,7 @@
  */
 #include "report/report_impl.h"
 #include "base/alloc.h"
+#include "base/util.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -97,7 +98,8 @@ static void optimise_history(rp_ctx *c, const csv_table *hist)
   FILE *h = c->h;
   int ci = rp_csv_col(hist, "index"), co = rp_csv_col(hist, "objective_dB"), cf = rp_csv_col(hist, "feasible"),
       cs = rp_csv_col(hist, "stage"), cr = rp_csv_col(hist, "role");
-  fprintf(h, "<h3>Convergence</h3>\n<p>%d designs in history.csv.%s</p>\n", hist->nrows,
+  fprintf(h, "<h3>Convergence</h3>\n<p>%d design%s in history.csv.%s</p>\n", hist->nrows,
+          gs_plural(hist->nrows),
           cs >= 0 ? " The best-so-far line is over the confirmed designs only (one fidelity: "
                     "the confirmation's); screening and search designs are at lower fidelities "
                     "and are drawn as points, not joined to it." : "");

@@ -13,6 +13,7 @@
 #include "report/report_impl.h"
 
 #include "base/alloc.h"
+#include "base/util.h"
 #include "base/units.h"
 #include "base/version.h"
 #include "optim/constraints.h"
@@ -251,7 +252,8 @@ static void sm_design(FILE *h, const gs_params *p, const json_t *cfg, const json
           p->operating.radial_load, p->operating.speed * 30.0 / GS_PI,
           p->operating.load_angle * 180.0 / GS_PI, p->operating.misalignment * 180.0 / GS_PI);
   if (p->envelope.count > 0) {
-    fprintf(h, "<tr><th>envelope</th><td>%d points (F_r N @ r/min, weight):", p->envelope.count);
+    fprintf(h, "<tr><th>envelope</th><td>%d point%s (F_r N @ r/min, weight):", p->envelope.count,
+            gs_plural(p->envelope.count));
     for (int i = 0; i < p->envelope.count; i++)
       fprintf(h, "%s %.6g @ %.6g (%.3g)", i ? ";" : "", p->envelope.point[i].radial_load,
               p->envelope.point[i].speed * 30.0 / GS_PI, p->envelope.point[i].weight);
@@ -275,7 +277,8 @@ static int sm_headline(FILE *h, const json_t *best)
   if (json_is_true(json_object_get(best, "interrupted")))
     fputs("<b>Interrupted: the verdict is of the designs evaluated so far</b> (resume the run "
           "to finish it).<br>", h);
-  fprintf(h, "<b>Over the envelope (%zu operating points", json_array_size(pts));
+  fprintf(h, "<b>Over the envelope (%zu operating point%s", json_array_size(pts),
+          gs_plural((long)json_array_size(pts)));
   if (isfinite(wc)) fprintf(h, ", %.4g-revolution window", wc);
   fputs(") the chosen design is ", h);
   rp_esc(h, v.words);
@@ -721,7 +724,7 @@ static void sm_coverage_history(FILE *h, const char *dir, const gs_params *p)
   double range[3] = {(d->H_max - d->H_min) * 1e3, (d->Hp_max - d->Hp_min) * 1e3,
                      (d->alpha_max - d->alpha_min) * 180.0 / GS_PI};
   const char *nm[3] = {"H", "H&prime;", "&alpha;"};
-  fprintf(h, "<li>%d designs in history.csv: n took %d of %d values (%d..%d)", rows, ndistinct,
+  fprintf(h, "<li>%d design%s in history.csv: n took %d of %d values (%d..%d)", rows, gs_plural(rows), ndistinct,
           d->n_max - d->n_min + 1, d->n_min, d->n_max);
   for (int j = 0; j < 3; j++)
     fprintf(h, "; %s spread over %.0f%% of its range", nm[j],

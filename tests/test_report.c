@@ -540,7 +540,9 @@ Test(report_constraints, tables_against_hand_values)
              ms >= 0 ? "pass" : "fail", ms >= 0 ? "pass" : "FAIL");
     cr_expect(at && strstr(at, row) && strstr(at, row) < strstr(at, "</table>"),
               "summary's stress row lacks %s", row);
-    cr_expect_not_null(strstr(html, pass == 0 ? "Every constraint passes." : "The design FAILS at least one constraint."));
+    cr_expect_not_null(strstr(html, pass == 0 ? "Every constraint passes under the design's own model form."
+                                              : "The design FAILS at least one constraint under its own "
+                                                "model form."));
     free(html);
   }
   char cmd[128];

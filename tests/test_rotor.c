@@ -22,6 +22,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 /* A rotor on two undamped supports k1 at a1 and k2 at a2 (the GES side
  * as a plain spring: k_b infinite, c_g 0). */
@@ -291,6 +292,30 @@ Test(rotor, config_errors_name_the_keys)
   cr_assert_not_null(strstr(e.msg, "rotor.mass_kg"), "%s", e.msg);
 }
 
+/* Issue 37: ROSS's n is the shaft node, which only the user's rotor model
+ * knows: --ross without rotor.ges_node is refused before any work (exit
+ * 2, naming the key), and writes no file. */
+Test(rotor, ross_needs_the_node)
+{
+  char dir[] = "/tmp/gesopt_rotor_XXXXXX";
+  cr_assert_not_null(mkdtemp(dir));
+  char toml[256];
+  snprintf(toml, sizeof toml, "%s/ges.toml", dir);
+  const char *args[] = {"stiffness", "configs/rotor.yaml", "--set", "rotor.ges_node=-1", "--ross",
+                        toml, NULL};
+  int to;
+  cr_assert_eq(helpers_wait(helpers_spawn(dir, args), 60.0, &to), 2);
+  char ep[300];
+  snprintf(ep, sizeof ep, "%s/stderr", dir);
+  char *err = helpers_slurp(ep, NULL);
+  cr_expect(err && strstr(err, "rotor.ges_node"), "%s", err ? err : "(none)");
+  free(err);
+  cr_expect_neq(access(toml, F_OK), 0, "a file was written");
+  char rm[300];
+  snprintf(rm, sizeof rm, "rm -rf %s", dir);
+  cr_expect_eq(system(rm), 0);
+}
+
 Test(rotor, ross_toml_reads_back)
 {
   char dir[] = "/tmp/gesopt_rotor_XXXXXX";
@@ -301,29 +326,39 @@ Test(rotor, ross_toml_reads_back)
   int to;
   cr_assert_eq(helpers_wait(helpers_spawn(dir, args), 60.0, &to), 0);
   snprintf(json, sizeof json, "%s/stdout", dir);
-  /* Python's tomllib reads the file; the lists are over the envelope
-   * speeds in rad/s and kxx, cxx are the series support at each
+  /* Python's tomllib reads the file; the frequencies run from 0 to above
+   * 1.2 x the highest forward critical speed of the JSON (issue 37: the
+   * range a Campbell or unbalance analysis in ROSS crosses), with the
+   * envelope speeds among them; n is rotor.ges_node (2 in
+   * configs/rotor.yaml); kxx, cxx are the series support at each
    * frequency, recomputed here from the JSON's chain at the operating
    * load (1000 N: the envelope points of that load) */
-  char cmd[2048];
+  char cmd[3072];
   snprintf(cmd, sizeof cmd,
            "python3 -c \"\n"
            "import tomllib, json, math\n"
            "d = tomllib.load(open('%s', 'rb'))\n"
            "b = d['BearingElement_GES']\n"
            "assert set(b) == {'n','kxx','kyy','kxy','kyx','cxx','cyy','cxy','cyx','frequency','tag'}, b.keys()\n"
-           "assert b['tag'] == 'GES' and b['n'] == 0\n"
+           "assert b['tag'] == 'GES' and b['n'] == 2, b['n']\n"
            "r = json.load(open('%s'))['rotor']\n"
+           "f = b['frequency']\n"
+           "assert f[0] == 0 and all(f[i] < f[i + 1] for i in range(len(f) - 1))\n"
+           "wc = max(max(p['critical_speeds_rpm']) for p in r['envelope'] + [r]) * math.pi / 30\n"
+           "assert f[-1] > 1.2 * wc, (f[-1], wc)\n"
            "pts = [p for p in r['envelope'] if p['radial_load_N'] == 1000]\n"
            "w = [p['speed_rpm'] * math.pi / 30 for p in pts]\n"
-           "assert len(b['frequency']) == 3 and all(abs(x - y) <= 1e-9 * y for x, y in zip(b['frequency'], w))\n"
+           "assert len(w) == 3\n"
            "kg, cg = r['ges_stiffness_N_per_m'], r['ges_damping_N_s_per_m']\n"
            "for i, p in enumerate(pts):\n"
+           "    j = min(range(len(f)), key=lambda j: abs(f[j] - w[i]))\n"
+           "    assert abs(f[j] - w[i]) <= 1e-9 * w[i]\n"
            "    z = 1 / (1 / p['bearing_stiffness_N_per_m'] + 1 / complex(kg, w[i] * cg))\n"
-           "    assert abs(b['kxx'][i] - z.real) <= 1e-8 * z.real, (b['kxx'][i], z.real)\n"
-           "    assert abs(b['cxx'][i] - z.imag / w[i]) <= 1e-6 * z.imag / w[i]\n"
-           "    assert b['kyy'][i] == b['kxx'][i] and b['cyy'][i] == b['cxx'][i]\n"
-           "    assert b['kxy'][i] == 0 and b['kyx'][i] == 0 and b['cxy'][i] == 0 and b['cyx'][i] == 0\n"
+           "    assert abs(b['kxx'][j] - z.real) <= 1e-8 * z.real, (b['kxx'][j], z.real)\n"
+           "    assert abs(b['cxx'][j] - z.imag / w[i]) <= 1e-6 * z.imag / w[i]\n"
+           "for j in range(len(f)):\n"
+           "    assert b['kyy'][j] == b['kxx'][j] and b['cyy'][j] == b['cxx'][j]\n"
+           "    assert b['kxy'][j] == 0 and b['kyx'][j] == 0 and b['cxy'][j] == 0 and b['cyx'][j] == 0\n"
            "\"",
            toml, json);
   cr_assert_eq(system(cmd), 0);

@@ -53,3 +53,8 @@ const char *gs_count_words(int n, char *b, size_t size)
   else snprintf(b, size, "%d", n);
   return b;
 }
+
+const char *gs_plural(long n)
+{
+  return n == 1 ? "" : "s";
+}

@@ -27,4 +27,7 @@ size_t gs_edit_distance(const char *a, const char *b);
  * returns b: counts in sentences that follow a table (the model forms). */
 const char *gs_count_words(int n, char *b, size_t size);
 
+/* "s" unless n is 1: "%d point%s", n, gs_plural(n). */
+const char *gs_plural(long n);
+
 #endif

@@ -787,7 +787,7 @@ volatile int *cli_catch_stop(void)
   return &stop_requested;
 }
 
-static void print_study_progress(void *ctx, const study_progress *p)
+void cli_study_progress_line(void *ctx, const study_progress *p)
 {
   char tail[128];
   snprintf(tail, sizeof tail, "[%d from the store, %d simulated, %d not steady]", p->served,
@@ -832,7 +832,7 @@ int cli_study_begin(const char *cmd, cli_study *st, const gs_params *p, const ch
   s->jobs = jobs;
   s->cancel = stop;
   cli_progress_init(&st->pg, cmd, st->quiet);
-  s->progress = st->quiet ? NULL : print_study_progress;
+  s->progress = st->quiet ? NULL : cli_study_progress_line;
   s->cb_ctx = &st->pg;
   cli_warn_jobs(cmd, jobs);
 

@@ -129,6 +129,10 @@ void cli_print_resume(const char *cmd, const char *dir, int argc, char **argv);
  * incomplete option 'ARG'" (ARG = argv[optind - 1]) and the usage line; 2. */
 int cli_bad_option(const char *cmd, const char *usage, char **argv);
 
+/* A study_progress_fn that prints the progress line of cli/progress.h;
+ * ctx is a cli_progress (count, time per item, ETA of each phase). */
+void cli_study_progress_line(void *ctx, const study_progress *p);
+
 /* Those options in a command's getopt_long tables: CLI_COMMON_LONGOPTS ends
  * its struct option array (terminator included), CLI_COMMON_SHORTOPTS ends
  * its short-option string. */

@@ -262,8 +262,8 @@ cleanup:
 /* The model-form spread of the chosen design (studies/forms.h) on the
  * stores of DIR/forms, into f->forms with its "design". */
 static gs_status final_forms_spread(const gs_params *p, const opt_design *best, const char *dir,
-                                    int jobs, volatile int *stop, FILE *logf, optimise_final *f,
-                                    gs_error *err)
+                                    int jobs, volatile int *stop, FILE *logf, cli_progress *pg,
+                                    optimise_final *f, gs_error *err)
 {
   gs_params *q = gs_malloc(sizeof *q);
   if (!q) return gs_error_set(err, GS_ENOMEM, "model-form spread: out of memory");
@@ -280,8 +280,11 @@ static gs_status final_forms_spread(const gs_params *p, const opt_design *best, 
   s.out_dir = out;
   s.jobs = jobs > 0 ? jobs : 1;
   s.cancel = stop;
-  fprintf(stderr, "gesopt optimise: model-form spread: the chosen design under the six model "
-                  "forms and on the rigid support (%s)\n", out);
+  s.progress = pg ? cli_study_progress_line : NULL;
+  s.cb_ctx = pg;
+  fprintf(stderr, "gesopt optimise: model-form spread: the chosen design under the %d model "
+                  "forms and on the rigid support: %d runs (%s)\n", FORMS_COUNT, FORMS_COUNT + 1,
+          out);
   forms_spread fs;
   gs_status st = fileio_mkdir_p(out, err);
   if (st == GS_OK) st = forms_spread_run(q, &s, &fs, err);
@@ -331,14 +334,15 @@ static gs_status final_forms_spread(const gs_params *p, const opt_design *best, 
 }
 
 gs_status optimise_final_run(const gs_params *p, const opt_design *best, const char *dir, int jobs,
-                             volatile int *stop, FILE *logf, optimise_final *f, gs_error *err)
+                             volatile int *stop, FILE *logf, cli_progress *pg, optimise_final *f,
+                             gs_error *err)
 {
   memset(f, 0, sizeof *f);
   f->level[0] = f->level[1] = (double)NAN;
   f->ran = 1;
   gs_status st = final_design_run(p, best, dir, stop, logf, f, err);
   if (st == GS_OK && p->design.form_spread)
-    st = final_forms_spread(p, best, dir, jobs, stop, logf, f, err);
+    st = final_forms_spread(p, best, dir, jobs, stop, logf, pg, f, err);
   return st;
 }
 
@@ -446,8 +450,9 @@ static void on_progress(void *ctx, const opt_progress *p)
 {
   cb_ctx *c = ctx;
   char tail[256];
-  snprintf(tail, sizeof tail, "[%d designs evaluated; best %.4f dB%s at n=%d H=%.4f H'=%.4f alpha=%.3f; "
-           "last %.4f dB]", p->evaluations, p->best, p->best_feasible ? "" : " (infeasible)",
+  snprintf(tail, sizeof tail, "[%d design%s evaluated; best %.4f dB%s at n=%d H=%.4f H'=%.4f alpha=%.3f; "
+           "last %.4f dB]", p->evaluations, p->evaluations == 1 ? "" : "s", p->best,
+           p->best_feasible ? "" : " (infeasible)",
            p->best_design.n, p->best_design.H * 1e3, p->best_design.Hp * 1e3,
            p->best_design.alpha * 180.0 / GS_PI, p->last);
   /* s per design simulated by this process (0 after a resume that has
@@ -704,7 +709,8 @@ static int optimise_nlopt(const optimise_req *q, optimise_out *o)
   memset(&fin, 0, sizeof fin);
   int complete = o->st == GS_OK, final_failed = 0;
   if (complete && res->found && o->design_run) {
-    gs_status fs = optimise_final_run(o->p, &res->best, dir, q->jobs, o->stop, o->logf, &fin, &o->err);
+    gs_status fs = optimise_final_run(o->p, &res->best, dir, q->jobs, o->stop, o->logf,
+                                      &o->cb.pg, &fin, &o->err);
     if (fs != GS_OK) {
       o->st = fs;
       complete = 0;
@@ -790,7 +796,8 @@ static int optimise_run(const optimise_req *q, int argc, char **argv, int rank, 
     optimise_ctx x = {o->p, &q->c, o->dir, o->store, o->cjs, o->logf, q->jobs, o->stop,
                       o->ev.point_fn, o->ev.point_ctx, o->ev.static_fn,
                       use_test ? 0x7e57f00d7e57f00dULL : 0ULL, use_test, o->design_run,
-                      &o->wrote, on_progress, on_log, &o->cb, o->cb.pg.tty && o->cb.pg.enabled};
+                      &o->wrote, on_progress, on_log, &o->cb, o->cb.pg.tty && o->cb.pg.enabled,
+                      &o->cb.pg};
     return optimise_staged(&x);
   }
   if ((rc = optimise_nlopt(q, o)) != 0) return rc;

@@ -68,9 +68,11 @@ static void print_progress(void *ctx, const sim_progress *p)
   prog_ctx *c = ctx;
   char tail[256], phase[64];
   snprintf(phase, sizeof phase, "%s window", c->label);
-  snprintf(tail, sizeof tail, "[t = %.4f s%s, a_rms %.4g m/s^2, change %s%.2g %%, cage %.1f r/min, "
-           "%ld steps, %.1f s]", p->t, p->measuring ? " measuring" : "", p->a_rms,
-           isfinite(p->change) ? "" : "-", isfinite(p->change) ? 100.0 * p->change : 0.0,
+  char change[32];
+  if (isfinite(p->change)) snprintf(change, sizeof change, "%.2g %%", 100.0 * p->change + 0.0); /* no -0 */
+  else snprintf(change, sizeof change, "n/a (first window)");
+  snprintf(tail, sizeof tail, "[t = %.4f s%s, a_rms %.4g m/s^2, change %s, cage %.1f r/min, "
+           "%ld steps, %.1f s]", p->t, p->measuring ? " measuring" : "", p->a_rms, change,
            p->cage_speed_rpm, p->steps, p->wall_s);
   cli_progress_update(&c->pg, phase, p->window, 0, p->window > 0 ? p->wall_s / p->window : (double)NAN,
                       (double)NAN, tail);

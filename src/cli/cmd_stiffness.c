@@ -382,6 +382,14 @@ int cmd_stiffness(int argc, char **argv)
    * is bad input, with the lowest load that solves (exit 2) */
   if ((rc = cli_check_start("stiffness", &p, 1, SUPPORT_GES, 0, 0)) != 0) return rc;
   fileio_atomic *toml = NULL;
+  /* ROSS's n: the shaft node of the GES bearing, which only the user's
+   * rotor model knows (refused before any work, rather than a guessed 0) */
+  if (ross && p.rotor.mass > 0.0 && p.rotor.ges_node < 0) {
+    fprintf(stderr, "gesopt stiffness: --ross %s: rotor.ges_node is not set: give the shaft node "
+                    "of the GES bearing in your ROSS rotor model (--set rotor.ges_node=N), the "
+                    "BearingElement's n\n", ross);
+    return 2;
+  }
   if (ross && (rc = ross_claim(ross, c.file, &toml)) != 0) return rc;
 
   stiffness_report s;

@@ -172,6 +172,8 @@ gs_status optimise_envelope_damping(const optimise_ctx *x, const stage_run *run,
   c.s.out_dir = out;
   c.s.jobs = x->jobs > 0 ? x->jobs : 1;
   c.s.cancel = x->stop;
+  c.s.progress = x->pg ? cli_study_progress_line : NULL;
+  c.s.cb_ctx = x->pg;
   /* model keys change: this rank's threads, as the spread (s.mpi_base NULL) */
   fprintf(stderr, "gesopt optimise: break-even support damping over the envelope: six forms "
                   "over %.3g-%.3g at the screening fidelity (%s)\n", d->damping_low,

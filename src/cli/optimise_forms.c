@@ -20,6 +20,7 @@
 #include "cli/optimise_staged.h"
 
 #include "base/alloc.h"
+#include "base/util.h"
 #include "io/fileio.h"
 #include "optim/constraints.h"
 #include "optim/design.h"
@@ -137,10 +138,13 @@ gs_status optimise_envelope_spread(const optimise_ctx *x, const stage_run *run, 
   s.out_dir = out;
   s.jobs = x->jobs > 0 ? x->jobs : 1;
   s.cancel = x->stop;
+  s.progress = x->pg ? cli_study_progress_line : NULL;
+  s.cb_ctx = x->pg;
   /* the other forms change model keys, which the MPI workers' config does
    * not hold: they run on this rank's threads (s.mpi_base NULL) */
   fprintf(stderr, "gesopt optimise: model-form spread over the envelope: the chosen design "
-                  "under %d other model forms at %d points (%s)\n", nother, npts, out);
+                  "under %d other model forms at %d point%s: %d runs (%s)\n", nother, npts,
+                  gs_plural(npts), nreq, out);
   st = study_evaluate(&s, study_hash(pc), "form spread", nreq, req, err);
   if (st != GS_OK) goto cleanup;
   st = set_forms(run, res, req, slot, con, con_ok, err);

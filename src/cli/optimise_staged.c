@@ -166,7 +166,8 @@ static gs_status staged_write(const optimise_ctx *x, const stage_run *run, stage
   /* the design run at the config's own fidelity (its slices and window:
    * what `gesopt simulate DIR/best.yaml` gives), not the confirmation's */
   if (complete && res->found && x->design_run && !res->out_of_time) {
-    gs_status fs = optimise_final_run(x->p, &res->best, x->dir, x->jobs, x->stop, x->log, &fin, err);
+    gs_status fs = optimise_final_run(x->p, &res->best, x->dir, x->jobs, x->stop, x->log, x->pg, &fin,
+                                      err);
     if (fs != GS_OK) {
       *st = fs;
       complete = 0;

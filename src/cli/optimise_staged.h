@@ -36,6 +36,8 @@ typedef struct optimise_ctx {
   opt_log_fn on_log;
   void *cb_ctx;
   int tty;
+  cli_progress *pg;         /* the progress line of the runs after the
+                               optimisation (spread, damping, design run)   */
 } optimise_ctx;
 
 /* Exit status as cmd_optimise's. */
@@ -71,7 +73,8 @@ typedef struct optimise_final {
 /* GS_EINTR when the stop flag ended it, GS_ENOMEM / GS_EIO / a solver's
  * error otherwise (err: "design run (ges): ...").  *f is zeroed first. */
 gs_status optimise_final_run(const gs_params *p, const opt_design *best, const char *dir, int jobs,
-                             volatile int *stop, FILE *logf, optimise_final *f, gs_error *err);
+                             volatile int *stop, FILE *logf, cli_progress *pg, optimise_final *f,
+                             gs_error *err);
 
 /* See above; *f as optimise_final_run left it (zeroed when it did not
  * run: then only another design's runs and spread are removed).  Each file

@@ -4,6 +4,7 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <string.h>
 #include <unistd.h>
 
 void cli_progress_init(cli_progress *pg, const char *cmd, int quiet)
@@ -13,6 +14,9 @@ void cli_progress_init(cli_progress *pg, const char *cmd, int quiet)
   pg->tty = isatty(STDERR_FILENO);
   pg->last_line = -1e300;
   pg->open = 0;
+  pg->phase[0] = '\0';
+  pg->t_phase = gs_monotonic_s();
+  pg->done0 = 0;
 }
 
 static void hms(char *buf, size_t len, double s)
@@ -31,21 +35,34 @@ void cli_progress_update(cli_progress *pg, const char *phase, int done, int tota
 {
   if (!pg->enabled) return;
   double now = gs_monotonic_s();
+  if (strncmp(pg->phase, phase, sizeof pg->phase - 1) != 0 || done < pg->done0) {
+    /* a new phase, or a new batch of the same one */
+    snprintf(pg->phase, sizeof pg->phase, "%s", phase);
+    pg->t_phase = now;
+    pg->done0 = done;
+  }
   int last = total > 0 && done >= total;
   if (!pg->tty && !last && now - pg->last_line < CLI_PROGRESS_PERIOD_S) return;
   pg->last_line = now;
-  char count[64], each[48], eta[32];
+  char count[64], each[48] = "", eta[48] = "";
   if (total > 0)
     snprintf(count, sizeof count, "%d/%d (%.0f %%)", done, total, 100.0 * done / total);
   else
     snprintf(count, sizeof count, "%d", done);
   int known = isfinite(sec_each) && sec_each > 0.0;
-  if (known) snprintf(each, sizeof each, "%.3g s each", sec_each);
-  else snprintf(each, sizeof each, "? s each");
+  if (!known && done > pg->done0 && now > pg->t_phase) {
+    sec_each = (now - pg->t_phase) / (done - pg->done0);
+    known = 1;
+  }
+  if (known) snprintf(each, sizeof each, "  %.3g s each", sec_each);
   if (!isfinite(eta_s) && known && total > 0) eta_s = (total - done) * sec_each;
-  hms(eta, sizeof eta, total > 0 || isfinite(eta_s) ? eta_s : (double)NAN);
-  fprintf(stderr, "%sgesopt %s: %s %s  %s  ETA %s%s%s%s", pg->tty ? "\r" : "", pg->cmd, phase, count,
-          each, eta, extra ? "  " : "", extra ? extra : "", pg->tty ? "   " : "\n");
+  if (isfinite(eta_s) && eta_s >= 0.0 && (total > 0 || known)) {
+    char t[32];
+    hms(t, sizeof t, eta_s);
+    snprintf(eta, sizeof eta, "  ETA %s", t);
+  }
+  fprintf(stderr, "%sgesopt %s: %s %s%s%s%s%s%s", pg->tty ? "\r" : "", pg->cmd, phase, count, each,
+          eta, extra ? "  " : "", extra ? extra : "", pg->tty ? "   " : "\n");
   pg->open = pg->tty;
   if (pg->tty && last) {
     fputc('\n', stderr);

@@ -22,14 +22,20 @@ typedef struct cli_progress {
   int tty;             /* stderr is a terminal                         */
   double last_line;    /* monotonic s of the last line (not a tty)     */
   int open;            /* a \r line is open on the terminal            */
+  char phase[64];      /* the phase of the last update                 */
+  double t_phase;      /* monotonic s of its first update              */
+  int done0;           /* its done count then                          */
 } cli_progress;
 
 /* Start: enabled unless quiet; tty from isatty(stderr). */
 void cli_progress_init(cli_progress *pg, const char *cmd, int quiet);
 
 /* One update.  total 0: unknown (no percentage, no ETA); sec_each: wall s
- * per item computed here (NaN or <= 0: not known yet); eta_s: time left
- * (NaN: computed as (total - done) sec_each); extra: a tail or NULL. */
+ * per item computed here (NaN or <= 0: not known yet: then the wall time
+ * of this phase over the items it has done, so that once one item of a
+ * phase is done there is an ETA; before, none is printed, never "?");
+ * eta_s: time left (NaN: computed as (total - done) sec_each); extra: a
+ * tail or NULL. */
 void cli_progress_update(cli_progress *pg, const char *phase, int done, int total, double sec_each,
                          double eta_s, const char *extra);
 

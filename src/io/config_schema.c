@@ -475,6 +475,9 @@ const cfg_key cfg_schema[] = {
      0, "radial stiffness of the other support (isotropic)"),
   KD("rotor.other_damping_N_s_per_m", "N s/m", 1.0, 0, 1e9, NOHASH | ROTOR, rotor.other_damping,
      0, "viscous damping of the other support"),
+  KI("rotor.ges_node", -1, 1000000, NOHASH | ROTOR, rotor.ges_node, -1,
+     "shaft node of the GES bearing in the ROSS rotor model that loads `stiffness --ross`'s "
+     "BearingElement (its n; -1 = not given: --ross is refused until it is set)"),
 };
 
 const size_t cfg_nkeys = sizeof cfg_schema / sizeof cfg_schema[0];

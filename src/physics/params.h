@@ -324,6 +324,9 @@ typedef struct rotor_params {
   double other_position;     /* the other support's, m                     */
   double other_stiffness;    /* the other support's radial stiffness, N/m  */
   double other_damping;      /* its viscous damping, N s/m                 */
+  int ges_node;              /* the shaft node of the GES bearing in a ROSS
+                                rotor model (stiffness --ross: the
+                                BearingElement's n); -1: not given       */
 } rotor_params;
 
 typedef struct gs_params {

@@ -214,26 +214,60 @@ static void toml_list(FILE *f, const char *name, const double *v, int n)
   fputs("]\n", f);
 }
 
+/* The ROSS file's frequencies: 0 to ROSS_TOP x the highest forward
+ * critical speed (of the operating point and every envelope point) in
+ * ROSS_STEPS equal steps, with the envelope speeds merged in, ascending and
+ * distinct.  Their count, or -1 with err set. */
+#define ROSS_STEPS 48
+#define ROSS_TOP 1.25
+#define ROSS_MAX (ROSS_STEPS + 1 + GS_MAX_ENVELOPE)
+static int ross_frequencies(const gs_params *p, double k_ges, double c_ges, double *w,
+                            double *w_crit, gs_error *err)
+{
+  double top = 0.0;
+  for (int i = -1; i < p->envelope.count; i++) {
+    const double load = i < 0 ? p->operating.radial_load : p->envelope.point[i].radial_load;
+    const double speed = i < 0 ? p->operating.speed : p->envelope.point[i].speed;
+    rotor_chain_point pt;
+    if (rotor_chain_point_eval(p, k_ges, c_ges, load, speed, &pt, err) != GS_OK) return -1;
+    for (int k = 0; k < pt.crit.nforward; k++) top = fmax(top, pt.crit.forward[k]);
+  }
+  *w_crit = top;
+  const double w_top = ROSS_TOP * fmax(top, rotor_chain_top_speed(p) / 1.2);
+  int n = 0;
+  for (int i = 0; i <= ROSS_STEPS; i++) w[n++] = w_top * i / ROSS_STEPS;
+  for (int i = 0; i < p->envelope.count; i++) {
+    const double x = p->envelope.point[i].speed;
+    int j = 0;
+    while (j < n && w[j] < x) j++;
+    if (j < n && w[j] == x) continue;
+    memmove(&w[j + 1], &w[j], (size_t)(n - j) * sizeof w[0]);
+    w[j] = x;
+    n++;
+  }
+  return n;
+}
+
 gs_status rotor_chain_ross_write(const gs_params *p, FILE *f, gs_error *err)
 {
   double k_ges, c_ges;
   gs_status st = rotor_chain_ges(p, &k_ges, &c_ges, err);
   if (st != GS_OK) return st;
-  /* the distinct envelope speeds, ascending, at the operating load */
-  double w[GS_MAX_ENVELOPE], k[GS_MAX_ENVELOPE], c[GS_MAX_ENVELOPE], zero[GS_MAX_ENVELOPE];
-  int n = 0;
-  for (int i = 0; i < p->envelope.count; i++) {
-    const double s = p->envelope.point[i].speed;
-    int j = 0;
-    while (j < n && w[j] < s) j++;
-    if (j < n && w[j] == s) continue;
-    memmove(&w[j + 1], &w[j], (size_t)(n - j) * sizeof w[0]);
-    w[j] = s;
-    n++;
-  }
+  if (p->rotor.ges_node < 0)
+    return GS_FAIL(err, GS_EINPUT, "rotor.ges_node is not set: give the shaft node of the GES "
+                   "bearing in the ROSS rotor model (--set rotor.ges_node=N), the BearingElement's n");
+  double w[ROSS_MAX], k[ROSS_MAX], c[ROSS_MAX], zero[ROSS_MAX], w_crit = 0.0;
+  const int n = ross_frequencies(p, k_ges, c_ges, w, &w_crit, err);
+  if (n < 0) return err->code;
+  /* k_b at the operating load and the speed of each frequency (the
+   * frequency of a ROSS bearing is the spin speed); below the lowest
+   * envelope speed it is held at that speed's (the quasi-static model
+   * needs a running cage) */
+  double w_lo = p->operating.speed;
+  for (int i = 0; i < p->envelope.count; i++) w_lo = fmin(w_lo, p->envelope.point[i].speed);
   for (int i = 0; i < n; i++) {
     double kb;
-    st = qs_bearing_stiffness(p, p->operating.radial_load, w[i], &kb, err);
+    st = qs_bearing_stiffness(p, p->operating.radial_load, fmax(w[i], w_lo), &kb, err);
     if (st != GS_OK) return st;
     rotor_model m;
     rotor_chain_model(p, kb, k_ges, c_ges, &m);
@@ -241,13 +275,15 @@ gs_status rotor_chain_ross_write(const gs_params *p, FILE *f, gs_error *err)
     zero[i] = 0.0;
   }
   fprintf(f, "# The GES bearing of gesopt (bearing contact stiffness in series with the\n"
-             "# groove elastic support), one ROSS BearingElement: coefficients over\n"
-             "# frequency (rad/s, the envelope speeds) at the operating load %.6g N.\n"
-             "# Load: bearing = ross.BearingElement.load(\"THIS_FILE.toml\"); set\n"
-             "# bearing.n to the shaft node of the bearing (docs/model.md, \"Rotor\n"
-             "# critical speeds\").\n",
-          p->operating.radial_load);
-  fprintf(f, "[BearingElement_GES]\nn = 0\n");
+             "# damped groove elastic support), one ROSS BearingElement: coefficients over\n"
+             "# frequency, rad/s, 0 to %.6g rad/s (%.3g x the highest forward critical\n"
+             "# speed, %.6g rad/s) with the envelope speeds, at the operating load %.6g N;\n"
+             "# k_b below the lowest envelope speed (%.6g rad/s) is held at that speed's.\n"
+             "# The bearing's EHL film damping is not in the chain (docs/model.md,\n"
+             "# \"Rotor critical speeds\": why).  n: rotor.ges_node.\n"
+             "# Load: bearing = ross.BearingElement.load(\"THIS_FILE.toml\").\n",
+          w[n - 1], ROSS_TOP, w_crit, p->operating.radial_load, w_lo);
+  fprintf(f, "[BearingElement_GES]\nn = %d\n", p->rotor.ges_node);
   toml_list(f, "kxx", k, n);
   toml_list(f, "kyy", k, n);
   toml_list(f, "kxy", zero, n);

@@ -75,12 +75,16 @@ json_t *rotor_chain_point_json(const rotor_chain_point *pt);
 gs_status rotor_chain_json(const gs_params *p, int with_operating, json_t **out, gs_error *err);
 
 /* The GES bearing as one ROSS BearingElement in ROSS's TOML layout
- * (table [BearingElement_GES]: n, kxx, kyy, kxy, kyx, cxx, cyy, cxy, cyx as
- * lists over frequency (rad/s, the envelope speeds ascending, the support
- * at w = each speed with that point's k_b), frequency, tag), written to
- * stream f.  The caller opens f (io/fileio.h's atomic writer, before any
- * work, so a bad path is refused first) and commits it: a write error is
- * left in f's error flag.  Errors: the chain's, with nothing written. */
+ * (table [BearingElement_GES]: n = rotor.ges_node, kxx, kyy, kxy, kyx, cxx,
+ * cyy, cxy, cyx as lists over frequency (rad/s: 0 to 1.25 x the highest
+ * forward critical speed of the operating and envelope points in equal
+ * steps, the envelope speeds merged in; the support at w = each frequency,
+ * k_b at the operating load and that speed, held at the lowest envelope
+ * speed's below it), frequency, tag), written to stream f.  The caller
+ * opens f (io/fileio.h's atomic writer, before any work, so a bad path is
+ * refused first) and commits it: a write error is left in f's error flag.
+ * Errors: GS_EINPUT when rotor.ges_node is not set, the chain's; nothing
+ * is written then. */
 gs_status rotor_chain_ross_write(const gs_params *p, FILE *f, gs_error *err);
 
 #endif
