@@ -81,10 +81,17 @@ double rp_jget(const json_t *o, const char *key)
 /* A CSV as an HTML table (at most RP_MAX_TABLE_ROWS rows). */
 void rp_csv_html(FILE *h, const csv_table *t, const char *name)
 {
-  fputs("<div class=\"scroll\"><table class=\"data\">\n<tr>", h);
+  /* a table that wraps rather than scrolls sideways: headers may break
+   * after an underscore, numbers show 6 significant digits (the file keeps
+   * them all), text wraps at its spaces */
+  fputs("<div class=\"scroll\"><table class=\"data compact\">\n<tr>", h);
   for (int c = 0; c < t->ncols; c++) {
     fputs("<th>", h);
-    rp_esc(h, rp_csv_at(t, -1, c));
+    for (const char *q = rp_csv_at(t, -1, c); *q; q++) {
+      char one[2] = {*q, 0};
+      rp_esc(h, one);
+      if (*q == '_') fputs("<wbr>", h);
+    }
     fputs("</th>", h);
   }
   fputs("</tr>\n", h);
@@ -93,7 +100,11 @@ void rp_csv_html(FILE *h, const csv_table *t, const char *name)
     fputs("<tr>", h);
     for (int c = 0; c < t->ncols; c++) {
       double v = rp_csv_val(t, r, c);
-      fputs(isfinite(v) ? "<td class=\"n\">" : "<td>", h);
+      if (isfinite(v)) {
+        fprintf(h, "<td class=\"n\">%.6g</td>", v);
+        continue;
+      }
+      fputs("<td>", h);
       rp_esc(h, rp_csv_at(t, r, c));
       fputs("</td>", h);
     }

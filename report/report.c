@@ -64,10 +64,10 @@ static const char css[] =
     /* tables wrap rather than scroll sideways: long cells break, rows stay
      * compact */
     "table.data{max-width:100%;font-size:.8em}"
-    "table.data th,table.data td{overflow-wrap:anywhere;padding:.1em .35em;line-height:1.25}"
+    "table.data th,table.data td{overflow-wrap:break-word;padding:.1em .35em;line-height:1.25}"
     "table.compact th,table.compact td{padding:.05em .3em}\n"
     ".reading{border-left:5px solid #2a6fb0;padding:.2em .8em;margin:.6em 0;background:#f4f8fc}"
-    ".reading p{margin:.3em 0}.caution{color:#8a4b00}\n"
+    ".reading p{margin:.3em 0}.caution{color:#8a4b00;font-size:.75em}\n"
     ".row{display:flex;flex-wrap:wrap;gap:1.5em;align-items:flex-start}\n"
     "figure{margin:1em 0}figcaption{font-size:.85em;color:#555;max-width:760px}\n"
     "figure svg{max-width:100%;height:auto}\n"

@@ -108,9 +108,11 @@ static void optimise_history(rp_ctx *c, const csv_table *hist)
     int shown = 0, left = 0;
     if (d) {
       double bestv = (double)INFINITY;
-      /* columns: index, objective (lower fidelity), objective (confirmed),
-       * best so far over the series of the line */
-      fputs("# index screening_dB confirmed_dB best_so_far_dB\n", d);
+      /* one column per kind of design, each drawn with its own marker:
+       * screening, search (both at the lower fidelity), confirmed, the
+       * seed's reference (confirmed, not a candidate), then the best
+       * confirmed so far */
+      fputs("# index screening_dB search_dB confirmed_dB seed_reference_dB best_so_far_dB\n", d);
       for (int r = 0; r < hist->nrows; r++) {
         double v = rp_csv_val(hist, r, co);
         int feas = cf < 0 || rp_csv_val(hist, r, cf) != 0.0;
@@ -118,31 +120,41 @@ static void optimise_history(rp_ctx *c, const csv_table *hist)
           left++;
           continue;
         }
-        int confirmed = cs < 0 || (strcmp(rp_csv_at(hist, r, cs), "confirm") == 0 &&
-                                   (cr < 0 || strcmp(rp_csv_at(hist, r, cr), "seed reference") != 0));
-        if (confirmed && v < bestv) bestv = v;
-        fprintf(d, "%.10g %.10g %.10g %.10g\n", rp_csv_val(hist, r, ci),
-                confirmed ? (double)NAN : v, confirmed ? v : (double)NAN,
-                isfinite(bestv) ? bestv : (double)NAN);
+        const char *stage = cs >= 0 ? rp_csv_at(hist, r, cs) : "confirm";
+        const int seed = cr >= 0 && strcmp(rp_csv_at(hist, r, cr), "seed reference") == 0;
+        const int kind = seed ? 3 : !strcmp(stage, "screen") ? 0 : !strcmp(stage, "search") ? 1 : 2;
+        if (kind == 2 && v < bestv) bestv = v;
+        fprintf(d, "%.10g", rp_csv_val(hist, r, ci));
+        for (int k = 0; k < 4; k++) fprintf(d, " %.10g", k == kind ? v : (double)NAN);
+        fprintf(d, " %.10g\n", isfinite(bestv) ? bestv : (double)NAN);
         shown++;
       }
       rp_fig_close(c, d);
     }
-    if (left) fprintf(h, "<p class=\"note\">%d infeasible or failed designs (penalised) are not plotted.</p>\n", left);
-    FILE *g = shown > 0 ? rp_fig_script(c, "history", 760, 400) : NULL;
+    if (left)
+      fprintf(h, "<p class=\"note\">%d infeasible or failed design%s (penalised) %s not "
+                 "plotted.</p>\n", left, gs_plural(left), left == 1 ? "is" : "are");
+    /* full width, the legend below the plot, outside it */
+    FILE *g = shown > 0 ? rp_fig_script(c, "history", 1060, 420) : NULL;
     if (g) {
+      fputs("set xlabel 'evaluation'\nset ylabel 'objective (dB)'\nset datafile missing 'nan'\n"
+            "set key outside below center horizontal\nset autoscale xfix\nset offsets graph 0.01, graph 0.02, 0, 0\n", g);
       if (cs >= 0)
-        fputs("set xlabel 'evaluation'\nset ylabel 'objective (dB)'\nset datafile missing 'nan'\n"
-              "plot 'history.dat' using 1:2 with points pt 7 ps 0.6 lc rgb '#9aa7b5' title "
-              "'screening / search (lower fidelity)', '' using 1:3 with points pt 5 ps 0.9 lc rgb "
-              "'#2a6fb0' title 'confirmed', '' using 1:4 with steps lw 2 lc rgb '#2a6fb0' title "
-              "'best confirmed so far'\n", g);
+        fputs("plot 'history.dat' using 1:2 with points pt 6 ps 0.8 lc rgb '#7f8c8d' title "
+              "'screening (lower fidelity)', '' using 1:3 with points pt 8 ps 0.9 lc rgb '#d35400' "
+              "title 'search (lower fidelity)', '' using 1:4 with points pt 5 ps 1.0 lc rgb "
+              "'#2a6fb0' title 'confirmed', '' using 1:5 with points pt 13 ps 1.3 lc rgb '#111111' "
+              "title \"seed's design (reference)\", '' using 1:6 with steps lw 2 lc rgb '#2a6fb0' "
+              "title 'best confirmed so far'\n", g);
       else
-        fputs("set xlabel 'evaluation'\nset ylabel 'objective (dB)'\nset datafile missing 'nan'\n"
-              "plot 'history.dat' using 1:3 with points pt 7 ps 0.6 lc rgb '#9aa7b5' title 'design', "
-              "'' using 1:4 with steps lw 2 lc rgb '#2a6fb0' title 'best so far'\n", g);
-      rp_fig_finish(c, g, "history", cs >= 0 ? "Objective against evaluation; the line is the best "
-                                               "confirmed design so far (confirmed against confirmed)"
+        fputs("plot 'history.dat' using 1:4 with points pt 7 ps 0.6 lc rgb '#7f8c8d' title 'design', "
+              "'' using 1:6 with steps lw 2 lc rgb '#2a6fb0' title 'best so far'\n", g);
+      rp_fig_finish(c, g, "history", cs >= 0 ? "Objective against evaluation: screening (open "
+                                               "circles) and search (triangles) at the lower "
+                                               "fidelity, confirmed designs (squares), the seed's "
+                                               "design as the reference (diamond); the line is "
+                                               "the best confirmed design so far (confirmed "
+                                               "against confirmed)"
                                              : "Objective against evaluation, with the best so far");
     }
   } else if (!c->gnuplot) {

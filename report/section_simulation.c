@@ -13,7 +13,26 @@
 /* Simulation folders                                                       */
 /* ------------------------------------------------------------------------ */
 
-static void spectrum_fig(rp_ctx *c, const char *sub, const char *label, double f_vc)
+/* The largest spectral amplitude (m/s^2) of DIR/SUB/spectrum.csv, 0 when
+ * there is none: the shared top of the supports' spectra. */
+static double spectrum_peak(rp_ctx *c, const char *sub)
+{
+  char dir[RP_PATH];
+  rp_pj(dir, sizeof dir, "%s%s%s", c->dir, *sub ? "/" : "", sub);
+  csv_table *t = rp_load_in(c, dir, "spectrum.csv");
+  double top = 0.0;
+  for (int r = 0; t && r < t->nrows; r++) {
+    const double a = rp_csv_val(t, r, 1);
+    if (isfinite(a) && a > top) top = a;
+  }
+  rp_csv_destroy(t);
+  return top;
+}
+
+/* One support's spectrum in dB re a0 = 9.81e-3 m/s^2 (the level's
+ * reference), on the y-range [top - 60, top] dB shared by every support of
+ * the folder, so that two supports' figures read on one scale. */
+static void spectrum_fig(rp_ctx *c, const char *sub, const char *label, double f_vc, double top_dB)
 {
   char dir[RP_PATH];
   rp_pj(dir, sizeof dir, "%s%s%s", c->dir, *sub ? "/" : "", sub);
@@ -29,10 +48,10 @@ static void spectrum_fig(rp_ctx *c, const char *sub, const char *label, double f
   FILE *d = rp_fig_open(c, name, "dat");
   double fmax = 0.0;
   if (d) {
-    fputs("# f_Hz amplitude_m_s2\n", d);
+    fputs("# f_Hz amplitude_dB_re_9.81e-3_m_s2\n", d);
     for (int r = 0; r < t->nrows; r++) {
       double f = rp_csv_val(t, r, 0), a = rp_csv_val(t, r, 1);
-      fprintf(d, "%.10g %.10g\n", f, a);
+      fprintf(d, "%.10g %.10g\n", f, a > 0.0 ? 20.0 * log10(a / 9.81e-3) : top_dB - 60.0);
       if (f > fmax) fmax = f;
     }
     rp_fig_close(c, d);
@@ -42,7 +61,8 @@ static void spectrum_fig(rp_ctx *c, const char *sub, const char *label, double f
   FILE *g = rp_fig_script(c, name, 800, 400);
   if (!g) return;
   double xmax = isfinite(f_vc) && f_vc > 0.0 ? fmin(fmax, 6.5 * f_vc) : fmax;
-  fprintf(g, "set xlabel 'frequency (Hz)'\nset ylabel 'amplitude (m/s^2)'\nset xrange [0:%.10g]\n", xmax);
+  fprintf(g, "set xlabel 'frequency (Hz)'\nset ylabel 'amplitude (dB re 9.81e-3 m/s^2)'\n"
+             "set xrange [0:%.10g]\nset yrange [%.10g:%.10g]\n", xmax, top_dB - 60.0, top_dB);
   if (isfinite(f_vc) && f_vc > 0.0)
     for (int k = 1; k <= 6; k++)
       fprintf(g, "set arrow from %.10g, graph 0 to %.10g, graph 1 nohead dt 2 lc rgb '#c0392b'\n"
@@ -52,7 +72,8 @@ static void spectrum_fig(rp_ctx *c, const char *sub, const char *label, double f
   rp_gq(g, label);
   fputc('\n', g);
   char cap[256];
-  snprintf(cap, sizeof cap, "Acceleration spectrum (%s), roller pass harmonics k f_vc marked", label);
+  snprintf(cap, sizeof cap, "Acceleration spectrum (%s) in dB re 9.81e-3 m/s^2, on the scale "
+           "shared by every support of this folder; roller pass harmonics k f_vc marked", label);
   rp_fig_finish(c, g, name, cap);
 }
 
@@ -67,6 +88,9 @@ void rp_section_simulation(rp_ctx *c)
   }
   if (!any) return;
   FILE *h = c->h;
+  double peak = 0.0;
+  for (int i = 0; i < 3; i++) peak = fmax(peak, spectrum_peak(c, subs[i]));
+  const double top_dB = peak > 0.0 ? 10.0 * ceil(2.0 * log10(peak / 9.81e-3) + 0.05) : 0.0;
   for (int i = 0; i < 3; i++) {
     char dir[RP_PATH];
     rp_pj(dir, sizeof dir, "%s%s%s", c->dir, *subs[i] ? "/" : "", subs[i]);
@@ -85,7 +109,7 @@ void rp_section_simulation(rp_ctx *c)
         {"a_rms_m_s2", "inner ring a_rms", "m/s²"},
         {"housing_acceleration_level_dB", "housing acceleration level", "dB re 9.81e-3 m/s²"},
         {"cage_speed_rpm", "cage speed", "r/min"},
-        {"cage_slip", "cage slip", "-"},
+        {"cage_slip", "cage slip", "%"},
         {"f_vc_Hz", "roller pass frequency f_vc", "Hz"},
         {"q_max_N", "largest roller load q_max", "N"},
         {"p_max_MPa", "largest Hertz pressure p_max", "MPa"},
@@ -97,8 +121,21 @@ void rp_section_simulation(rp_ctx *c)
       fputs("<table class=\"kv\">\n", h);
       const json_t *sj = json_object_get(s, "steady");
       fprintf(h, "<tr><th>steady</th><td colspan=\"2\">%s</td></tr>\n", json_is_true(sj) ? "yes" : "no");
-      for (size_t k = 0; k < sizeof keys / sizeof keys[0]; k++)
-        rp_kv_row(h, keys[k][1], keys[k][2], rp_jget(s, keys[k][0]), "%.6g");
+      /* the rigid support has no beams: their quantities do not apply */
+      const int rigid = !strcmp(subs[i], "rigid") ||
+                        (!*subs[i] && c->have_params && c->p.model.support == SUPPORT_RIGID);
+      for (size_t k = 0; k < sizeof keys / sizeof keys[0]; k++) {
+        const int beams = !strcmp(keys[k][0], "ges_deflection_um") ||
+                          !strcmp(keys[k][0], "beam_stress_max_MPa");
+        if (rigid && beams) {
+          fputs("<tr><th>", h);
+          rp_esc(h, keys[k][1]);
+          fputs("</th><td>n/a (rigid support: no beams)</td><td></td></tr>\n", h);
+          continue;
+        }
+        const double scale = !strcmp(keys[k][0], "cage_slip") ? 100.0 : 1.0;
+        rp_kv_row(h, keys[k][1], keys[k][2], scale * rp_jget(s, keys[k][0]), "%.6g");
+      }
       /* the travel stop: a design resting on it is not a spring support */
       const json_t *ts = json_object_get(s, "travel_stop_contact");
       if (json_is_boolean(ts)) {
@@ -122,6 +159,6 @@ void rp_section_simulation(rp_ctx *c)
       fputs("</table>\n", h);
       json_decref(s);
     }
-    spectrum_fig(c, subs[i], label, f_vc);
+    spectrum_fig(c, subs[i], label, f_vc, top_dB);
   }
 }

@@ -403,11 +403,12 @@ static void sm_form_spread(FILE *h, const json_t *best, const gs_params *p)
   const json_t *fs = json_object_get(best, "form_spread");
   const char *words = sm_str(best, "form_spread_words");
   if (!json_is_array(fs) || !words) return;
-  fputs("<p class=\"verdict note\"><b>Under the other model forms: the chosen design is ", h);
-  rp_esc(h, words);
-  fputs("</b> (the envelope objective under each form at the confirmation fidelity; "
-        "docs/validation.md section 2.5 says why the default form is the default).</p>\n"
-        "<table class=\"data\">\n<tr><th>ring flexure</th><th>GES coupling</th><th>objective ("
+  (void)words; /* said in the first screen's spread (summary_first.c) */
+  fputs("<h3 id=\"forms-envelope\">Model forms over the envelope</h3>\n<p class=\"note\">The "
+        "chosen design's envelope objective under each model form at the confirmation fidelity "
+        "(best.json form_spread), its constraints checked under that form as the optimiser "
+        "checks them.</p>\n"
+        "<table class=\"data compact\">\n<tr><th>ring flexure</th><th>GES coupling</th><th>objective ("
         REPORT_DB_UNIT ")</th><th>D = GES &minus; rigid (dB)</th><th>verdict</th>"
         "<th>design stress against the limit (MPa; the stress constraint)</th>", h);
   /* the break-even support damping (best.json form_spread_damping) */

@@ -173,6 +173,9 @@ void rp_summary_ties(FILE *h, const json_t *best)
                "fidelity the runs cannot tell %s apart, so the choice between them is not "
                "resolved (confirm them at a longer window, design.confirm_*).</p>\n",
             ties, ties == 1 ? " lies" : "s lie", S, ties == 1 ? "the two" : "them");
+  else if (n == 1)
+    fputs("<p class=\"note\" id=\"ties\">One candidate was confirmed (design.confirm_count): "
+          "whether another design ties with it within the scatter is not known.</p>\n", h);
   else
     fprintf(h, "<p class=\"note\" id=\"ties\">The chosen design is quieter than every other "
                "confirmed candidate by more than the %.2f dB scatter of a difference: "
