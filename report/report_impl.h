@@ -107,6 +107,12 @@ int rp_summary_form_constraints(FILE *h, const json_t *forms);
 /* Every form at every envelope point and its envelope aggregate. */
 void rp_summary_form_points(FILE *h, const json_t *best);
 
+/* What a sweep.csv swept, for n rows on the GES: "3 values of
+ * ges.damping_ratio", "6 combinations of ges.arc_count x
+ * operating.radial_load_N" (the columns between "point" and "support"),
+ * into buf (section_sweep.c). */
+void rp_sweep_what(const csv_table *t, int n, char *buf, size_t len);
+
 /* --- csv.c -------------------------------------------------------------- */
 
 /* The whole file, NUL-terminated (the caller gs_frees it), or NULL: *oom

@@ -40,7 +40,7 @@ static void heat_map(rp_ctx *c, const char *name, const char *caption, const csv
   rp_fig_close(c, d);
   FILE *g = rp_fig_script(c, name, 640, 440);
   if (!g) return;
-  fputs("set xlabel 'inner ring speed (rpm)'\nset ylabel 'radial load (N)'\nset xtics (", g);
+  fputs("set xlabel 'inner ring speed (r/min)'\nset ylabel 'radial load (N)'\nset xtics (", g);
   for (int i = 0; i < ns; i++) fprintf(g, "%s'%.0f' %d", i ? ", " : "", speeds[i], i);
   fputs(")\nset ytics (", g);
   for (int i = 0; i < nl; i++) fprintf(g, "%s'%.0f' %d", i ? ", " : "", loads[i], i);
@@ -122,7 +122,7 @@ void rp_section_envelope(rp_ctx *c)
         if (!lab || !a || !b) c->oom = 1;
         if (lab && a && b) {
           for (int r = 0; r < t->nrows; r++) {
-            snprintf(lab[r], sizeof lab[r], "%.0f N %.0f rpm", rp_csv_val(t, r, cl), rp_csv_val(t, r, cs));
+            snprintf(lab[r], sizeof lab[r], "%.0f N %.0f r/min", rp_csv_val(t, r, cl), rp_csv_val(t, r, cs));
             a[r] = rp_csv_val(t, r, cr);
             b[r] = rp_csv_val(t, r, cg);
           }

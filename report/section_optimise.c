@@ -61,14 +61,14 @@ static void optimise_points(rp_ctx *c, const json_t *best)
     if (!lab || !lg || !lr) c->oom = 1;
     if (lab && lg && lr) {
       fputs("<h3>Level per envelope point</h3>\n<table class=\"data\"><tr><th>load (N)</th>"
-            "<th>speed (rpm)</th><th>weight</th><th>GES (dB)</th><th>rigid (dB)</th>"
+            "<th>speed (r/min)</th><th>weight</th><th>GES (dB)</th><th>rigid (dB)</th>"
             "<th>D = GES &minus; rigid (dB)</th></tr>\n", h);
       for (size_t i = 0; i < np; i++) {
         const json_t *q = json_array_get(pts, i);
         double L = rp_jget(q, "radial_load_N"), S = rp_jget(q, "speed_rpm");
         lg[i] = rp_jget(q, "level_dB");
         lr[i] = rp_jget(q, "rigid_level_dB");
-        snprintf(lab[i], sizeof lab[i], "%.0f N %.0f rpm", L, S);
+        snprintf(lab[i], sizeof lab[i], "%.0f N %.0f r/min", L, S);
         fputs("<tr>", h);
         rp_num_cell(h, L, "%.0f");
         rp_num_cell(h, S, "%.0f");

@@ -9,6 +9,7 @@
 #include "io/config.h"
 
 #include <dirent.h>
+#include <sys/stat.h>
 #include <errno.h>
 #include <math.h>
 #include <stdint.h>
@@ -93,7 +94,14 @@ void rp_section_repro(rp_ctx *c)
     gs_error_clear(&e);
     fputs("<tr><th>FNV-1a 64 of ", h);
     rp_esc(h, names[i]);
-    if (report_file_hash(path, &hv, &e) == GS_OK) fprintf(h, "</th><td><code>%016llx</code></td></tr>\n", hv);
+    struct stat sb;
+    char mt[40] = "?";
+    struct tm tmm;
+    if (stat(path, &sb) == 0 && gmtime_r(&sb.st_mtime, &tmm))
+      strftime(mt, sizeof mt, "%Y-%m-%dT%H:%M:%SZ", &tmm);
+    if (report_file_hash(path, &hv, &e) == GS_OK)
+      fprintf(h, "</th><td><code>%016llx</code> (%lld bytes, modified %s)</td></tr>\n", hv,
+              (long long)sb.st_size, mt);
     else fputs("</th><td>unreadable</td></tr>\n", h);
     gs_free(names[i]);
   }
@@ -104,6 +112,11 @@ void rp_section_repro(rp_ctx *c)
   gmtime_r(&now, &tmv);
   strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%SZ", &tmv);
   fprintf(h, "<tr><th>report written</th><td>%s</td></tr>\n</table>\n", when);
+  if (nn > 0)
+    fputs("<p class=\"note\">The hashes are of the store files as they were when this report was "
+          "written. A store changed after it (a resumed run, a later study in the folder) no "
+          "longer matches them: <code>gesopt report DIR</code> writes the report again with the "
+          "hashes of the files as they are.</p>\n", h);
   json_t *cfg = c->config_text ? json_loads(c->config_text, 0, NULL) : NULL;
   if (cfg) {
     fputs("<h3>Solver and steady-state settings</h3>\n<table class=\"kv\">\n", h);

@@ -168,7 +168,7 @@ static void slices_summary(rp_ctx *c, const rp_slice_set *set, int ns, int dynam
           "of the measurement window of the dynamic run (summary.json", h);
   else
     fprintf(h, "Inner-race slice loads q<sub>k</sub> of the most loaded roller in the quasi-static "
-               "equilibrium of the design above at the operating point (%.6g N, %.6g rpm; no dynamic "
+               "equilibrium of the design above at the operating point (%.6g N, %.6g r/min; no dynamic "
                "slice loads are stored in this folder",
             c->p.operating.radial_load, c->p.operating.speed * 30.0 / GS_PI);
   fputs("); slice k of N<sub>s</sub> at x<sub>k</sub> = &minus;l/2 + (k + 1/2) l/N<sub>s</sub>", h);

@@ -106,10 +106,14 @@ static void sweep_compare_table(FILE *h, const csv_table *t, int naxes)
     nfail += cf >= 0 && strcmp(rp_csv_at(t, r, cf), "0") == 0;
   }
   if (!nges) return;
-  fprintf(h, "<h3>Against the rigid support</h3>\n<p>%d swept designs: %d quieter than the rigid "
+  char what[400];
+  rp_sweep_what(t, nges, what, sizeof what);
+  fputs("<h3>Against the rigid support</h3>\n<p>", h);
+  rp_esc(h, what);
+  fprintf(h, ": %d quieter than the rigid "
              "support at their point, %d louder, %d within the scatter or not comparable; %d "
              "fail a constraint (optim/constraints.h, at the largest envelope load of each "
-             "design's config).</p>\n<table class=\"data\"><tr><th>point</th>", nges, nq, nl,
+             "design's config).</p>\n<table class=\"data compact\"><tr><th>point</th>", nq, nl,
           nges - nq - nl, nfail);
   for (int a = 0; a < naxes; a++) {
     fputs("<th>", h);
@@ -232,4 +236,21 @@ void rp_section_sweep(rp_ctx *c)
   sweep_compare_table(h, t, naxes);
   rp_csv_html(h, t, "sweep.csv");
   rp_csv_destroy(t);
+}
+
+void rp_sweep_what(const csv_table *t, int n, char *buf, size_t len)
+{
+  const int cp = rp_csv_col(t, "point"), cs = rp_csv_col(t, "support");
+  size_t at = 0;
+  int keys = 0;
+  if (len) buf[0] = '\0';
+  for (int c = cp + 1; cp >= 0 && c < cs; c++) {
+    int k = snprintf(buf + at, len > at ? len - at : 0, "%s%s", keys ? " x " : "", rp_csv_at(t, -1, c));
+    if (k > 0) at = at + (size_t)k < len ? at + (size_t)k : (len ? len - 1 : 0);
+    keys++;
+  }
+  char names[300];
+  snprintf(names, sizeof names, "%s", keys ? buf : "the swept key");
+  snprintf(buf, len, "%d %s of %s", n, keys > 1 ? (n == 1 ? "combination" : "combinations")
+                                                : (n == 1 ? "value" : "values"), names);
 }

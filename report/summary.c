@@ -576,10 +576,14 @@ static int sm_sweep_sentence(FILE *h, const char *dir)
     k[n++] = !strncmp(w, "quieter", 7) ? VERDICT_QUIETER : !strncmp(w, "louder", 6) ? VERDICT_LOUDER
              : !strncmp(w, "indistinguishable", 17) ? VERDICT_SAME : VERDICT_NA;
   }
+  char what[400];
+  rp_sweep_what(t, n, what, sizeof what);
   rp_csv_destroy(t);
   if (!n) return 0;
   char w[VERDICT_WORDS];
-  verdict_count_words(k, n, "swept designs", w, sizeof w);
+  /* "... under 3 of 3 values of ges.damping_ratio": the count after "of" */
+  const char *of = strstr(what, " ");
+  verdict_count_words(k, n, of ? of + 1 : what, w, sizeof w);
   fputs("<p class=\"verdict headline note\"><b>Sweep: the GES is ", h);
   rp_esc(h, w);
   fputs(", each at its own point.</b><br><span class=\"note\">Each design's levels, difference "
@@ -907,6 +911,22 @@ static void sm_provenance(FILE *h, const char *dir)
                              {"commit", "commit"}, {"date_utc", "date (UTC)"}, {"host", "host"},
                              {"config_hash", "config hash (FNV-1a 64 of the resolved config)"},
                              {"model_hash", "model hash"}};
+    /* a folder moved or copied since the run: say where it was made */
+    const char *cl = sm_str(pv, "command_line"), *o = cl ? strstr(cl, "--out ") : NULL;
+    if (o) {
+      char made[1024];
+      snprintf(made, sizeof made, "%s", o + 6);
+      made[strcspn(made, " ")] = '\0';
+      const size_t lm = strlen(made), ld = strlen(dir);
+      const int same = lm <= ld && !strcmp(dir + ld - lm, made) && (lm == ld || dir[ld - lm - 1] == '/');
+      if (!same) {
+        fputs("<tr><th>run folder</th><td>the run wrote <code>", h);
+        rp_esc(h, made);
+        fputs("</code>; this report is of <code>", h);
+        rp_esc(h, dir);
+        fputs("</code>, where its files were moved or copied since</td></tr>\n", h);
+      }
+    }
     for (size_t i = 0; i < sizeof keys / sizeof keys[0]; i++) {
       const char *v = sm_str(pv, keys[i][0]);
       if (!v) continue;

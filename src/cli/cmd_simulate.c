@@ -557,7 +557,7 @@ static int simulate_print(const simulate_req *q, const gs_params *p, simulate_ou
     if (cli_print_json(out)) return 1;
   } else if (o->nrun == 2 && res[0].steady && res[1].steady) {
     printf("at F_r = %.6g N, %.6g r/min (one point, %.4g-revolution window) the GES is %s "
-           "(L_GES - L_rigid = %+.2f dB re 9.81e-3 m/s^2; a_rms %+.1f %%)\n",
+           "(L_GES - L_rigid = %+.2f dB; a_rms %+.1f %%)\n",
            p->operating.radial_load, p->operating.speed * 30.0 / GS_PI,
            p->steady.measure_revolutions, v.words, v.difference_dB,
            100.0 * (res[1].a_rms - res[0].a_rms) / res[0].a_rms);
