@@ -255,7 +255,13 @@ Test(forms_spread, rows_levels_and_store, .timeout = 60)
   for (int i = 0; i < 2; i++)
     for (int j = 0; j < 3; j++) cr_expect_eq(seen[i][j], 1, "form %d/%d simulated %d times", i, j, seen[i][j]);
   cr_expect(f.rigid_steady && f.rigid_dB == 76.0);
-  cr_expect_eq(f.over_allowable, 1, "only the steady seed-coupling form is above 2.5 MPa");
+  /* one stress rule (issue 37): the flag is the stress constraint's,
+   * dynamic factor x checked static beam stress at the largest envelope
+   * load against allowable / safety factor, not the dynamic run's stress
+   * (the stand-in's 1-3 MPa, which would flag the seed couplings only):
+   * every form's static stress at 1000 N is far above 2.5 MPa / 1.5 */
+  cr_expect_eq(f.over_allowable, FORMS_COUNT, "%d forms flagged", f.over_allowable);
+  cr_expect_eq(f.infeasible, FORMS_COUNT);
   cr_expect_eq(f.default_row, 4, "the config's (quasi_static, radial) row");
   cr_expect_eq(f.project_row, 5, "the project's default (quasi_static, seed) row");
   for (int i = 0; i < FORMS_COUNT; i++) {
@@ -263,7 +269,7 @@ Test(forms_spread, rows_levels_and_store, .timeout = 60)
     cr_expect_eq(r->flexure, i < 3 ? RING_MODAL : RING_QUASI_STATIC);
     cr_expect_eq(r->coupling, i % 3);
     if (i == 5) {
-      cr_expect(!r->steady && isnan(r->level_dB) && isnan(r->difference_dB) && !r->over_allowable);
+      cr_expect(!r->steady && isnan(r->level_dB) && isnan(r->difference_dB) && r->over_allowable);
       cr_expect_str_eq(r->reason, "test: not steady");
       continue;
     }
@@ -274,7 +280,7 @@ Test(forms_spread, rows_levels_and_store, .timeout = 60)
     /* every steady form is more than its scatter below 76 dB: quieter */
     cr_expect_eq(r->v.kind, VERDICT_QUIETER, "row %d: %s", i, r->v.words);
     cr_expect_eq(r->beam_stress_max, 1e6 * (1 + r->coupling));
-    cr_expect_eq(r->over_allowable, r->coupling == GES_COUPLING_SEED, "row %d", i);
+    cr_expect(r->over_allowable && r->con_done, "row %d", i);
   }
   json_t *j = forms_spread_json(&f);
   cr_assert_not_null(j);
@@ -287,6 +293,25 @@ Test(forms_spread, rows_levels_and_store, .timeout = 60)
     cr_expect_eq(json_is_true(json_object_get(o, "default")), i == 5, "row %d default", i);
   }
   cr_expect(json_is_null(json_object_get(json_array_get(rows, 5), "level_dB")));
+  /* forms.json rows carry their constraints as best.json does: the
+   * stress as con_describe states it, from the row's own check
+   * (independently: the static evaluator under that form) */
+  for (int i = 0; i < FORMS_COUNT; i++) {
+    gs_params q = p;
+    ges_form_kind(i, &q.ring.flexure, &q.ges.coupling);
+    con_values cv;
+    gs_error ce;
+    gs_error_clear(&ce);
+    cr_assert_eq(con_evaluate(&q, con_max_load(&q), opt_static_ges, NULL, &cv, &ce), GS_OK, "%s", ce.msg);
+    const json_t *js = json_object_get(json_object_get(json_array_get(rows, (size_t)i), "constraints"),
+                                       "stress");
+    cr_assert_not_null(js, "row %d has no constraints.stress", i);
+    cr_expect_float_eq(json_number_value(json_object_get(js, "value")),
+                       p.design.dynamic_factor * cv.st.stress_max * 1e-6, 1e-9, "row %d", i);
+    cr_expect_float_eq(json_number_value(json_object_get(js, "limit")),
+                       2.5 / p.design.safety_factor, 1e-12, "row %d", i);
+    cr_expect(json_is_false(json_object_get(js, "pass")), "row %d", i);
+  }
   cr_expect_str_eq(json_string_value(json_object_get(json_array_get(rows, 2), "ges_coupling")), "seed");
   json_decref(j);
 

@@ -144,7 +144,7 @@ Test(report_html, optimise_folder_sections_and_figures)
   cr_assert(exists(dir, "figures/points.svg") && exists(dir, "figures/history.svg"));
   cr_assert(exists(dir, "figures/history.gp") && exists(dir, "figures/history.dat"));
   /* the penalised design (objective 231.7 dB) is left out of the plot */
-  cr_assert(strstr(html, "1 infeasible or failed designs"));
+  cr_assert(strstr(html, "1 infeasible or failed design (penalised) is not plotted"));
   cr_assert(strstr(html, "model hash (cfg_model_hash)"));
   free(html);
 }
@@ -218,7 +218,7 @@ Test(report_html, without_gnuplot_tables_and_warning)
   cr_assert(strstr(html, "GESOPT_GNUPLOT=none"));
   cr_assert_eq(count(html, "<svg"), 2, "only the drawings made without gnuplot");
   cr_assert(count(html, "<table") >= 4);
-  cr_assert(strstr(html, "<td>ges.arc_count</td>") || strstr(html, "<th>ges.arc_count</th>"));
+  cr_assert(strstr(html, "<td>ges.arc_count</td>") || strstr(html, "<th>ges.arc_<wbr>count</th>"));
   cr_assert(!exists(dir, "figures/sweep.svg"));
   free(html);
 }
