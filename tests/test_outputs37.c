@@ -70,6 +70,17 @@ static int o37_sh(const char *dir, const char *cmd)
   return WIFEXITED(st) ? WEXITSTATUS(st) : 128;
 }
 
+/* DIR/NAME as JSON (asserted). */
+static json_t *o37_json(const char *dir, const char *name)
+{
+  char p[1600];
+  snprintf(p, sizeof p, "%s/%s", dir, name);
+  json_error_t je;
+  json_t *j = json_load_file(p, 0, &je);
+  cr_assert_not_null(j, "%s: %s", p, je.text);
+  return j;
+}
+
 static char *o37_slurp(const char *dir, const char *name)
 {
   char p[1600];
@@ -119,11 +130,7 @@ Test(issue37, simulate_caution_and_one_spectrum_scale, .timeout = 120)
   cr_assert_eq(o37_sh(dir, "cd - >/dev/null && $G simulate configs/quick.yaml --support both --out "
                            "\"$OLDPWD/s\" --json --quiet >\"$OLDPWD/out.json\" 2>\"$OLDPWD/err\""),
                0);
-  char p[1600];
-  snprintf(p, sizeof p, "%s/out.json", dir);
-  json_error_t je;
-  json_t *j = json_load_file(p, 0, &je);
-  cr_assert_not_null(j, "%s", je.text);
+  json_t *j = o37_json(dir, "out.json");
   const json_t *c = json_object_get(json_object_get(j, "verdict"), "caution");
   cr_assert(json_is_string(c), "verdict.caution is not words");
   cr_expect(strstr(json_string_value(c), "6 slices against 16") != NULL, "%s", json_string_value(c));
@@ -136,9 +143,7 @@ Test(issue37, simulate_caution_and_one_spectrum_scale, .timeout = 120)
   cr_assert_not_null(html);
   cr_expect(strstr(html, "Caution: these settings are coarser") != NULL, "no caution in the report");
   /* cage slip in % of the summary's fraction */
-  snprintf(p, sizeof p, "%s/ges/summary.json", sdir);
-  json_t *sg = json_load_file(p, 0, &je);
-  cr_assert_not_null(sg);
+  json_t *sg = o37_json(sdir, "ges/summary.json");
   char want[128];
   snprintf(want, sizeof want, "<td>%.3f</td>", 100.0 * json_number_value(json_object_get(sg, "cage_slip")));
   cr_expect(strstr(html, "<th>cage slip (%)</th>") != NULL);
@@ -201,11 +206,7 @@ Test(issue37, optimise_form_points_first_screen_and_progress, .timeout = 240)
                0);
   char run[700];
   snprintf(run, sizeof run, "%s/run", dir);
-  char p[1600];
-  snprintf(p, sizeof p, "%s/best.json", run);
-  json_error_t je;
-  json_t *b = json_load_file(p, 0, &je);
-  cr_assert_not_null(b, "%s", je.text);
+  json_t *b = o37_json(run, "best.json");
   const json_t *v = json_object_get(b, "verdict");
   const json_t *vp = json_object_get(v, "points");
   const size_t np = json_array_size(vp);
@@ -218,9 +219,7 @@ Test(issue37, optimise_form_points_first_screen_and_progress, .timeout = 240)
   /* every form at every envelope point */
   const json_t *fs = json_object_get(b, "form_spread");
   cr_assert_geq(json_array_size(fs), 6);
-  snprintf(p, sizeof p, "%s/config.json", run);
-  json_t *cfg = json_load_file(p, 0, &je);
-  cr_assert_not_null(cfg);
+  json_t *cfg = o37_json(run, "config.json");
   const double dyn = o37_num(json_object_get(cfg, "design"), "dynamic_factor");
   json_decref(cfg);
   double dmin = INFINITY, dmax = -INFINITY;
@@ -337,11 +336,7 @@ Test(issue37, forms_writes_its_report, .timeout = 120)
   char *out = o37_slurp(dir, "out");
   cr_expect(out && strstr(out, "/report.html") != NULL, "%s", out ? out : "");
   free(out);
-  char p[1600];
-  snprintf(p, sizeof p, "%s/forms.json", f);
-  json_error_t je;
-  json_t *j = json_load_file(p, 0, &je);
-  cr_assert_not_null(j);
+  json_t *j = o37_json(f, "forms.json");
   size_t i;
   const json_t *r;
   json_array_foreach(json_object_get(j, "forms"), i, r)

@@ -429,7 +429,7 @@ Test(report_slices, quasi_static_planar_symmetric)
   char dir[64];
   fixture("optimise", files, 2, dir, sizeof dir);
   char *html = report_of(dir);
-  cr_assert(strstr(html, "quasi-static equilibrium of the design above at the operating point (1000 N, 10000 rpm"));
+  cr_assert(strstr(html, "quasi-static equilibrium of the design above at the operating point (1000 N, 10000 r/min"));
   cr_assert(strstr(html, "the distribution is symmetric about the roller centre"));
   char path[512];
   snprintf(path, sizeof path, "%s/figures/slices.dat", dir);

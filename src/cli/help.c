@@ -85,7 +85,9 @@ static const cli_help_command commands[] = {
    "loads, solver counters. `both` runs both supports and states the GES against the rigid support "
    "in the words of every output (quieter / louder than the rigid support by X dB, or "
    "indistinguishable within the scatter of a difference at the run's window; difference_dB = "
-   "L_GES - L_rigid). With --out: DIR/ges and/or "
+   "L_GES - L_rigid), with a caution (JSON verdict.caution, null at the defaults) when the "
+   "settings are coarser than the converged defaults (16 slices, an 8-revolution window). With "
+   "--out: DIR/ges and/or "
    "DIR/rigid (timeseries.csv, spectrum.csv, rollers.csv, cage_orbit.csv, summary.json), "
    "DIR/config.json and DIR/report.html. Exit 1 when a run fails or is not steady.",
    {OPT_FR, OPT_SPEED,
@@ -100,7 +102,9 @@ static const cli_help_command commands[] = {
    "design.objective of the level over the envelope under the stress, deflection, stiffness and fit "
    "constraints; every simulation goes through DIR/store.sqlite. Ends with a design run of the "
    "chosen design at the operating point on both supports (DIR/ges, DIR/rigid). Writes best.json, "
-   "best.yaml, history.csv, log.txt, config.json and report.html in DIR. Under mpirun the ranks share "
+   "best.yaml, history.csv, log.txt, config.json and report.html in DIR (best.json: the verdict "
+   "with its caution, the model-form spread over the envelope with each form at each envelope "
+   "point and its constraints, the candidates and their ties). Under mpirun the ranks share "
    "the simulations.",
    {OPT_OUT("runs/<config file name without .yaml>"),
     {"--resume", NULL, "continue an interrupted run in DIR (SIGKILL included) without re-simulating "
