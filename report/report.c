@@ -78,6 +78,7 @@ static const char css[] =
     "nav a{margin-right:1em}\n"
     ".verdict{border-left:5px solid #888;padding:.4em .8em;background:#f7f7f7}"
     ".verdict.pass{border-color:#2e8b57}.verdict.fail{border-color:#c0392b}"
+    ".verdict.cautioned{border-color:#e0a000;background:#fffaf0}"
     ".verdict.headline{font-size:1.3em;border-left-width:8px;padding:.6em 1em}"
     ".verdict.headline .note{font-size:.7em}"
     "td.pass{color:#2e8b57}td.fail{color:#c0392b;font-weight:bold}\n"

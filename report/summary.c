@@ -271,7 +271,11 @@ static int sm_headline(FILE *h, const json_t *best)
   const json_t *pts = json_object_get(best, "points");
   const char *fid = sm_str(best, "fidelity");
   const double wc = sm_num(json_object_get(best, "verdict"), "window_revolutions");
-  fprintf(h, "<p class=\"verdict headline %s\" id=\"verdict\">", verdict_class(v.kind));
+  /* a verdict at settings coarser than the converged defaults is not
+   * drawn as a confident one: its box is the caution's colour */
+  const int cautioned = sm_str(json_object_get(best, "verdict"), "caution") != NULL;
+  fprintf(h, "<p class=\"verdict headline %s%s\" id=\"verdict\">", verdict_class(v.kind),
+          cautioned ? " cautioned" : "");
   /* a run that did not finish: its best is of the designs evaluated so far
    * (best.json's interrupted), said before the verdict */
   if (json_is_true(json_object_get(best, "interrupted")))
@@ -475,7 +479,21 @@ static int sm_forms_sentence(FILE *h, const char *dir, const json_t *best)
     fprintf(h, "<p class=\"verdict note%s\"><b>Model forms %s", best ? "" : " headline", where);
     if (fj && !best)
       fprintf(h, " (%.6g N, %.6g r/min)", sm_num(fj, "radial_load_N"), sm_num(fj, "speed_rpm"));
-    fprintf(h, ": %s is ", best ? "the chosen design" : "the design");
+    /* the config's own form first: the verdict the spread is read against */
+    const json_t *own = NULL;
+    json_array_foreach((json_t *)fs, i, r) if (json_is_true(json_object_get(r, "config"))) own = r;
+    verdict ov;
+    if (!best && own && verdict_from_json(json_object_get(own, "verdict"), &ov)) {
+      char on[96];
+      rp_form_name(own, on, sizeof on);
+      fputs(": under the config's form, ", h);
+      rp_esc(h, on);
+      fputs(", the design is ", h);
+      rp_esc(h, ov.words);
+      fputs("; it is ", h);
+    } else {
+      fprintf(h, ": %s is ", best ? "the chosen design" : "the design");
+    }
     rp_esc(h, w);
     fputs(".</b> (<a href=\"#forms\">model-form spread</a>)</p>\n", h);
     rp_summary_form_constraints(h, fs);
@@ -508,8 +526,11 @@ static int sm_verdict_point(FILE *h, const char *dir, const gs_params *p, const 
       verdict_make(lg - lr, verdict_difference_scatter(sm_level_scatter(p), p ? p->steady.measure_revolutions
                                                                              : VERDICT_REF_WINDOW),
                    "the rigid support", &v);
-    fprintf(h, "<p class=\"verdict %s%s\"><b>%s (%s): %s ", verdict_class(v.kind),
-            is_design_run ? "" : " headline", is_design_run ? "Design run" : "Verdict", op,
+    char caution[400];
+    const int cautioned = p && verdict_caution(p, caution, sizeof caution);
+    fprintf(h, "<p class=\"verdict %s%s%s\"><b>%s (%s): %s ", verdict_class(v.kind),
+            is_design_run ? "" : " headline", cautioned ? " cautioned" : "",
+            is_design_run ? "Design run" : "Verdict", op,
             is_design_run ? "the chosen design is" : "the GES is");
     rp_esc(h, v.words);
     fprintf(h, ".</b> (GES %.2f, rigid %.2f " REPORT_DB_UNIT "; D = %+.2f dB; scatter of a "
@@ -519,8 +540,7 @@ static int sm_verdict_point(FILE *h, const char *dir, const gs_params *p, const 
       fprintf(h, "; the envelope rows above are at the confirmation's %.4g-revolution window, so "
                  "the same point's levels differ by their scatter", wc);
     fputs(")", h);
-    char caution[400];
-    if (p && verdict_caution(p, caution, sizeof caution)) {
+    if (cautioned) {
       fputs("<br><span class=\"caution\"><b>Caution: these settings are ", h);
       rp_esc(h, caution);
       fputs(".</b></span>", h);

@@ -319,7 +319,7 @@ Test(issue37, optimise_form_points_first_screen_and_progress, .timeout = 240)
 Test(issue37, forms_writes_its_report, .timeout = 120)
 {
   char *dir = o37_tmpdir();
-  cr_assert_eq(o37_sh(dir, "cd - >/dev/null && GESOPT_TEST_OBJECTIVE=1 $G forms configs/quick.yaml "
+  cr_assert_eq(o37_sh(dir, "cd - >/dev/null && GESOPT_TEST_OBJECTIVE=1 $G forms configs/rotor.yaml "
                            "--out \"$OLDPWD/f\" --set design.damping_break_even=false --quiet "
                            ">\"$OLDPWD/out\" 2>\"$OLDPWD/err\""),
                0);
@@ -329,20 +329,54 @@ Test(issue37, forms_writes_its_report, .timeout = 120)
   cr_assert_not_null(html, "forms wrote no report.html");
   cr_expect(strstr(html, "No level against the rigid support") == NULL);
   cr_expect(strstr(html, "verdict note headline") != NULL, "the spread is not the headline");
-  cr_expect(strstr(html, ": the design is ") != NULL);
+  cr_expect(strstr(html, "the design is ") != NULL);
   cr_expect(strstr(html, "the chosen design") == NULL, "a design never optimised is 'chosen'");
   cr_expect(strstr(html, "id=\"constraints-forms\"") != NULL);
-  free(html);
   char *out = o37_slurp(dir, "out");
   cr_expect(out && strstr(out, "/report.html") != NULL, "%s", out ? out : "");
   free(out);
   json_t *j = o37_json(f, "forms.json");
   size_t i;
   const json_t *r;
-  json_array_foreach(json_object_get(j, "forms"), i, r)
-    cr_expect(json_is_object(json_object_get(json_object_get(r, "constraints"), "stress")),
-              "row %zu has no constraints", i);
+  /* the summary's constraint sentence names every form under which one
+   * fails, with the value and the limit forms.json states (under the
+   * radial couplings configs/rotor.yaml's design fails its stress and the
+   * rotor's 15 % critical-speed margin) */
+  const char *cf = strstr(html, "id=\"constraints-forms\"");
+  cr_assert_not_null(cf);
+  const char *cf_end = strstr(cf, "</p>");
+  int failing_forms = 0;
+  json_array_foreach(json_object_get(j, "forms"), i, r) {
+    const json_t *cons = json_object_get(r, "constraints");
+    cr_expect(json_is_object(json_object_get(cons, "stress")), "row %zu has no constraints", i);
+    const char *key;
+    const json_t *q;
+    int fails = 0;
+    json_object_foreach((json_t *)cons, key, q) {
+      if (!json_is_false(json_object_get(q, "pass"))) continue;
+      fails++;
+      const char *u = json_string_value(json_object_get(q, "unit"));
+      const int nounit = !strcmp(u, "-");
+      char want[160];
+      snprintf(want, sizeof want, "%s %.4g%s%s %s %.4g%s%s", key,
+               json_number_value(json_object_get(q, "value")), nounit ? "" : " ", nounit ? "" : u,
+               strcmp(json_string_value(json_object_get(q, "limit_kind")), "lower") ? "&gt;" : "&lt;",
+               json_number_value(json_object_get(q, "limit")), nounit ? "" : " ", nounit ? "" : u);
+      const char *at = strstr(cf, want);
+      cr_expect(at && at < cf_end, "the constraint sentence lacks %s", want);
+    }
+    if (fails) {
+      failing_forms++;
+      char name[96];
+      snprintf(name, sizeof name, "%s / %s", json_string_value(json_object_get(r, "ring_flexure")),
+               json_string_value(json_object_get(r, "ges_coupling")));
+      const char *at = strstr(cf, name);
+      cr_expect(at && at < cf_end, "the constraint sentence does not name %s", name);
+    }
+  }
+  cr_expect_gt(failing_forms, 0, "configs/rotor.yaml's design fails under no form");
   json_decref(j);
+  free(html);
   o37_rmrf(dir);
   free(dir);
 }
