@@ -984,7 +984,7 @@ static gs_status confirm(stage_run *r, stage_result *res, stage_report *rep, gs_
     st = evaluate(r, RUN_CONFIRM, ST_CONFIRM, "seed reference", &seed, &r->seed_info, err);
     if (st == GS_OK) r->have_seed = 1;
   }
-  snprintf(rep->note, sizeof rep->note, "%d candidate(s)%s%s", res->ncand,
+  snprintf(rep->note, sizeof rep->note, "%d candidate%s%s%s", res->ncand, gs_plural(res->ncand),
            robust ? ", robust: mean over tolerance samples" : "",
            r->out_of_time ? "; ENDED by design.max_time_s (further candidates and the seed's "
                             "design not simulated)" : "");

@@ -16,6 +16,7 @@
 #include "base/util.h"
 #include "base/units.h"
 #include "base/version.h"
+#include "io/config.h"
 #include "optim/constraints.h"
 #include "optim/verdict.h"
 #include "physics/ring.h"
@@ -546,6 +547,21 @@ static int sm_verdict_point(FILE *h, const char *dir, const gs_params *p, const 
       fputs(".</b></span>", h);
     }
     fputs("</p>\n", h);
+    /* whose verdict: one run is of one model form */
+    if (!is_design_run && p) {
+      gs_params d;
+      cfg_defaults(&d);
+      const int dflt = p->ring.flexure == d.ring.flexure && p->ges.coupling == d.ges.coupling;
+      fprintf(h, "<p class=\"note\"><b>Whose verdict.</b> The config's model form, %s / %s",
+              ring_flexure_name(p->ring.flexure), ges_coupling_name(p->ges.coupling));
+      if (dflt)
+        fputs(", the project's default (docs/validation.md section 2.5: the seed's own form, the "
+              "one to read)", h);
+      else
+        fprintf(h, "; the project's default is %s / %s (docs/validation.md section 2.5)",
+                ring_flexure_name(d.ring.flexure), ges_coupling_name(d.ges.coupling));
+      fputs("; how the verdict depends on the form: <code>gesopt forms FILE</code>.</p>\n", h);
+    }
     fputs("<table class=\"data\">\n<tr><th>support</th><th>steady</th><th>level (" REPORT_DB_UNIT
           ")</th><th>a_rms (m/s&sup2;)</th><th>housing level (" REPORT_DB_UNIT ")</th>"
           "<th>cage slip (%)</th><th>f_vc (Hz)</th><th>q_max (N)</th></tr>\n", h);

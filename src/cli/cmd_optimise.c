@@ -314,12 +314,13 @@ static gs_status final_forms_spread(const gs_params *p, const opt_design *best, 
     verdict_count_words(k, FORMS_COUNT, "model forms", w, sizeof w);
     if (n < sizeof f->forms_line)
       n += (size_t)snprintf(f->forms_line + n, sizeof f->forms_line - n,
-                            "model forms at the operating point: the chosen design is %s\n", w);
-    if (fs.over_allowable && n < sizeof f->forms_line)
+                            "model forms at the operating point: the chosen design is %s (this "
+                            "point's count; the verdict's, over the envelope, is FORMS below)\n", w);
+    if (fs.infeasible && n < sizeof f->forms_line)
       snprintf(f->forms_line + n, sizeof f->forms_line - n,
-               "NOTE: under %d model form(s) the beam stress exceeds the allowable %.0f MPa "
-               "(ges.allowable_stress; %s/forms/forms.json)\n", fs.over_allowable,
-               fs.allowable_stress * 1e-6, dir);
+               "NOTE: under %d of %d model forms a constraint fails (the stress: dynamic factor x "
+               "checked static beam stress against allowable / safety factor = %.1f MPa; "
+               "%s/forms/forms.json)\n", fs.infeasible, FORMS_COUNT, fs.stress_limit * 1e-6, dir);
     if (logf)
       for (int i = 0; i < FORMS_COUNT; i++)
         fprintf(logf, "model-form spread %s/%s: %s %.4f dB\n", ring_flexure_name(fs.row[i].flexure),

@@ -10,6 +10,7 @@
 #include "base/units.h"
 
 #include "base/alloc.h"
+#include "base/util.h"
 #include "optim/objective.h"
 #include "optim/stage.h"
 #include "report/report.h"
@@ -42,12 +43,12 @@ static void print_summary(const stage_result *r, const char *dir)
     printf(" (screening %.2f dB, surrogate %.2f dB)\n", c->observed, c->search_mean);
   }
   if (r->ties > 0)
-    printf("  %d other candidate(s) within the scatter (%.2f dB) of the chosen one: not "
-           "resolved\n", r->ties, r->scatter_dB);
+    printf("  %d other candidate%s within the scatter (%.2f dB) of the chosen one: not "
+           "resolved\n", r->ties, gs_plural(r->ties), r->scatter_dB);
   printf("verdict at every envelope point (chosen design; seed's design n %d, H %g, H' %g, "
          "alpha %g as reference):\n", r->seed.n, r->seed.H / GS_MM, r->seed.Hp / GS_MM,
          r->seed.alpha * GS_DEG_PER_RAD);
-  printf("  %8s %8s %9s %9s %9s  %s\n", "load N", "rpm", "GES dB", "rigid dB", "seed dB",
+  printf("  %8s %8s %9s %9s %9s  %s\n", "load N", "r/min", "GES dB", "rigid dB", "seed dB",
          "chosen design");
   for (int i = 0; i < r->npts; i++) {
     const stage_point_verdict *p = &r->point[i];
