@@ -25,12 +25,16 @@
  *                       line a bad option prints
  *   figures             the spectra of both supports on one dB scale, the
  *                       rigid support's beam quantities n/a, cage slip in %
+ *   ties, constraints   the first screen's blocks on best.json numbers of
+ *                       the make-run (a tie within the scatter) and of the
+ *                       cut-down rotor (13.7 % < 15 % under radial)
  */
 #include "helpers.h"
 #include "cli/help.h"
 #include "cli/progress.h"
 #include "io/config.h"
 #include "optim/verdict.h"
+#include "report/report_impl.h"
 
 #include <criterion/criterion.h>
 #include <fcntl.h>
@@ -447,4 +451,90 @@ Test(issue37, progress_eta_once_one_item_is_done)
   cr_expect(each >= 0.05 && each < 5.0, "%g s each", each);
   cr_expect(strstr(l2, "ETA 0:0") != NULL, "%s", l2);
   free(s);
+}
+
+/* ---- the first screen's blocks on a best.json of known numbers ----------- */
+
+/* What f's writer put out, NUL-terminated (the caller frees). */
+static char *o37_written(FILE *f)
+{
+  fflush(f);
+  long n = ftell(f);
+  cr_assert_geq(n, 0);
+  rewind(f);
+  char *s = calloc((size_t)n + 1, 1);
+  cr_assert_not_null(s);
+  cr_assert_eq(fread(s, 1, (size_t)n, f), (size_t)n);
+  fclose(f);
+  return s;
+}
+
+/* The make-run's tie (best.json ties_within_scatter 1: n 24 at 68.45 dB
+ * against the chosen n 22 at 68.43 dB, within the 0.35 dB scatter) is
+ * "not resolved"; a third candidate 1.07 dB louder is resolved. */
+Test(issue37, ties_within_the_scatter_are_not_resolved)
+{
+  const char *js =
+      "{\"verdict\": {\"scatter_dB\": 0.34641016151377546},"
+      " \"ties_within_scatter\": 1,"
+      " \"candidates\": ["
+      "  {\"design\": {\"arc_count\": 24, \"beam_thickness_mm\": 0.6125, \"groove_gap_mm\": 0.475,"
+      "   \"transition_angle_deg\": 3.25}, \"screening_dB\": 67.96, \"surrogate_dB\": 68.12,"
+      "   \"confirmed_dB\": 68.45453927280955, \"chosen\": false},"
+      "  {\"design\": {\"arc_count\": 22, \"beam_thickness_mm\": 0.65, \"groove_gap_mm\": 1.6,"
+      "   \"transition_angle_deg\": 4.25}, \"screening_dB\": 68.04, \"surrogate_dB\": 68.16,"
+      "   \"confirmed_dB\": 68.42516970153929, \"chosen\": true},"
+      "  {\"design\": {\"arc_count\": 18, \"beam_thickness_mm\": 0.5, \"groove_gap_mm\": 1.0,"
+      "   \"transition_angle_deg\": 3.0}, \"screening_dB\": 69.1, \"surrogate_dB\": 69.2,"
+      "   \"confirmed_dB\": 69.49516970153929, \"chosen\": false}]}";
+  json_error_t je;
+  json_t *b = json_loads(js, 0, &je);
+  cr_assert_not_null(b, "%s", je.text);
+  FILE *f = tmpfile();
+  cr_assert_not_null(f);
+  rp_summary_ties(f, b);
+  char *s = o37_written(f);
+  cr_expect(strstr(s, "Not resolved: 1 other candidate lies within the 0.35 dB scatter") != NULL, "%s", s);
+  /* 68.4545 - 68.4252 = +0.03 within 0.346: not resolved; 69.4952 -
+   * 68.4252 = +1.07 beyond it: resolved */
+  cr_expect(strstr(s, "<td>68.45</td><td>+0.03</td><td class=\"note\">within the scatter: not "
+                      "resolved</td>") != NULL, "%s", s);
+  cr_expect(strstr(s, "<td>69.50</td><td>+1.07</td><td class=\"pass\">louder: resolved</td>") != NULL,
+            "%s", s);
+  cr_expect(strstr(s, "<td>2 (chosen)</td><td>22</td>") != NULL, "%s", s);
+  free(s);
+  json_decref(b);
+}
+
+/* The cut-down configs/rotor.yaml case: the rotor's critical-speed margin
+ * 13.7 % < 15 % under the radial coupling is named in the summary, not
+ * "every constraint passes". */
+Test(issue37, a_form_under_which_a_constraint_fails_is_named)
+{
+  const char *js =
+      "[{\"ring_flexure\": \"quasi_static\", \"ges_coupling\": \"radial\", \"default\": false,"
+      "  \"config\": false, \"constraints\": {"
+      "   \"stress\": {\"value\": 410.2, \"limit\": 533.3333, \"unit\": \"MPa\", \"limit_kind\": \"upper\","
+      "    \"pass\": true},"
+      "   \"critical_speed\": {\"value\": 13.7, \"limit\": 15, \"unit\": \"%\", \"limit_kind\": \"lower\","
+      "    \"pass\": false}}},"
+      " {\"ring_flexure\": \"quasi_static\", \"ges_coupling\": \"seed\", \"default\": true,"
+      "  \"config\": true, \"constraints\": {"
+      "   \"stress\": {\"value\": 214.5, \"limit\": 533.3333, \"unit\": \"MPa\", \"limit_kind\": \"upper\","
+      "    \"pass\": true},"
+      "   \"critical_speed\": {\"value\": 33.46, \"limit\": 15, \"unit\": \"%\", \"limit_kind\": \"lower\","
+      "    \"pass\": true}}}]";
+  json_error_t je;
+  json_t *fs = json_loads(js, 0, &je);
+  cr_assert_not_null(fs, "%s", je.text);
+  FILE *f = tmpfile();
+  cr_assert_not_null(f);
+  cr_expect_eq(rp_summary_form_constraints(f, fs), 2, "1 + the forms under which one fails");
+  char *s = o37_written(f);
+  cr_expect(strstr(s, "every one passes under quasi_static / seed; fails under quasi_static / radial: "
+                      "critical_speed 13.7 % &lt; 15 %") != NULL, "%s", s);
+  cr_expect(strstr(s, "stress 410.2") == NULL, "a passing constraint named: %s", s);
+  cr_expect(strstr(s, "class=\"verdict note\"") != NULL, "%s", s);
+  free(s);
+  json_decref(fs);
 }
