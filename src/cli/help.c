@@ -58,7 +58,9 @@ static const cli_help_command commands[] = {
    "envelope) is bad input, exit 2, with the lowest load that solves; --fe on a design whose "
    "slot leaves no post exits 2.",
    {{"--ross", "FILE.toml", "write the GES bearing (bearing in series with the GES) as one ROSS "
-     "BearingElement over the envelope speeds; load it with ross.BearingElement.load(FILE.toml). "
+     "BearingElement over 0 to 1.25 x the highest forward critical speed (rad/s, the envelope "
+     "speeds among them), its n the shaft node rotor.ges_node (refused, exit 2, until it is set); "
+     "load it with ross.BearingElement.load(FILE.toml). "
      "Written atomically, a new or an existing plain file only: the config being read, a folder, a "
      "device or a FIFO, a missing or read-only folder are refused (exit 2) before anything is "
      "computed",
