@@ -222,7 +222,7 @@ Test(issue37, optimise_form_points_first_screen_and_progress, .timeout = 240)
   cr_expect(strstr(json_string_value(c), "4 slices against 16") != NULL, "%s", json_string_value(c));
   /* every form at every envelope point */
   const json_t *fs = json_object_get(b, "form_spread");
-  cr_assert_geq(json_array_size(fs), 6);
+  cr_assert_eq(json_array_size(fs), (size_t)GES_FORM_COUNT);
   json_t *cfg = o37_json(run, "config.json");
   const double dyn = o37_num(json_object_get(cfg, "design"), "dynamic_factor");
   json_decref(cfg);
@@ -287,7 +287,7 @@ Test(issue37, optimise_form_points_first_screen_and_progress, .timeout = 240)
   free(html);
   /* progress: the search counts against design.search_designs (5), never
    * against the stage's cap on proposals; the spread's runs are counted
-   * (5 other forms x the envelope's points); no "ETA ?", no "-0 %" */
+   * (the other forms x the envelope's points); no "ETA ?", no "-0 %" */
   char *err = o37_slurp(dir, "run.err");
   cr_assert_not_null(err);
   cr_expect(strstr(err, "gesopt optimise: search 5/5 (100 %)") != NULL, "%s", err);
@@ -297,7 +297,8 @@ Test(issue37, optimise_form_points_first_screen_and_progress, .timeout = 240)
       cr_expect(total == 5 && done <= 5, "search %d/%d", done, total);
   }
   cr_expect(strstr(err, "confirm (2 candidates + the seed's design) 3/3 (100 %)") != NULL, "%s", err);
-  snprintf(want, sizeof want, "form spread %zu/%zu (100 %%)", 5 * np, 5 * np);
+  const size_t others = (size_t)(GES_FORM_COUNT - 1) * np;
+  snprintf(want, sizeof want, "form spread %zu/%zu (100 %%)", others, others);
   cr_expect(strstr(err, want) != NULL, "no %s in %s", want, err);
   cr_expect(strstr(err, "ETA ?") == NULL, "%s", err);
   cr_expect(strstr(err, "-0 %") == NULL, "%s", err);
