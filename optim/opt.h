@@ -242,6 +242,10 @@ gs_status opt_json_amend(const char *path, const char *key, json_t *val, gs_erro
 void opt_set_budget(opt_run *o, int designs);
 /* The phase named in progress and log lines ("screen", "search", ...). */
 void opt_set_phase(opt_run *o, const char *phase);
+/* The progress lines count the designs simulated from now on against
+ * `designs`, a stage's own budget (its count and ETA), not the run's total
+ * or its cap on proposals; designs <= 0: the run's budget again. */
+void opt_set_progress(opt_run *o, int designs);
 /* Envelope points, rigid levels (after opt_begin) and their count; any
  * output may be NULL. */
 int opt_points(const opt_run *o, envelope_point *pts, double *rigid_level, int *rigid_steady);
@@ -274,6 +278,12 @@ void opt_history_row(FILE *f, int index, const opt_design *d, double objective,
  * "at_bound" list (verdict_at_bound: variable, side, value, bound, unit,
  * key, words).  New references. */
 json_t *opt_json_constraints(const gs_params *base, const opt_design *d, const con_values *cv);
+
+/* The same object for a design already in p (p->ges), its constraints cv
+ * checked at the load fmax (N): what best.json, forms.json and stiffness
+ * --json write for each constraint (con_describe), and the static
+ * response when cv->static_done. */
+json_t *opt_json_con_values(const gs_params *p, double fmax, const con_values *cv);
 json_t *opt_json_at_bound(const opt_space *sp, const opt_design *d);
 
 /* best.json: design, objective, counts, per point level and rigid level

@@ -380,6 +380,7 @@ static gs_status screen(stage_run *r, stage_report *rep, gs_error *err)
   if (count < 1) count = 1;
   rep->budget = count;
   opt_set_budget(r->run[RUN_SCREEN], count);
+  opt_set_progress(r->run[RUN_SCREEN], count);
   double *u = gs_malloc((size_t)count * (size_t)(sp->nfree > 0 ? sp->nfree : 1) * sizeof *u);
   if (!u) return GS_FAIL(err, GS_ENOMEM, "optimise: out of memory");
   gs_status st = GS_OK;
@@ -983,7 +984,7 @@ static gs_status confirm(stage_run *r, stage_result *res, stage_report *rep, gs_
     st = evaluate(r, RUN_CONFIRM, ST_CONFIRM, "seed reference", &seed, &r->seed_info, err);
     if (st == GS_OK) r->have_seed = 1;
   }
-  snprintf(rep->note, sizeof rep->note, "%d candidate(s)%s%s", res->ncand,
+  snprintf(rep->note, sizeof rep->note, "%d candidate%s%s%s", res->ncand, gs_plural(res->ncand),
            robust ? ", robust: mean over tolerance samples" : "",
            r->out_of_time ? "; ENDED by design.max_time_s (further candidates and the seed's "
                             "design not simulated)" : "");
@@ -1108,6 +1109,7 @@ static void decide_verdict(stage_run *r, stage_result *res)
   res->diff_dB = fg - fr;
   res->kind = verdict_words(res->diff_dB, res->scatter_dB, "the rigid support", res->words,
                             sizeof res->words);
+  verdict_caution(pc, res->caution, sizeof res->caution);
   seed_verdict(r, res, npts, rigid, rok, both_w);
   stage_coverage(r, res);
 }
@@ -1164,6 +1166,8 @@ gs_status stage_solve(stage_run *r, stage_result *res, gs_error *err)
 
   begin_stage(r, ST_SEARCH, RUN_SCREEN, &res->stage[ST_SEARCH], &sim0, &srv0, &t0);
   opt_set_budget(r->run[RUN_SCREEN], 3 * dp->search_designs + 10);
+  /* the count against the stage's budget, not the cap on proposals */
+  opt_set_progress(r->run[RUN_SCREEN], dp->search_designs);
   st = search(r, &res->stage[ST_SEARCH], err);
   end_stage(r, ST_SEARCH, RUN_SCREEN, &res->stage[ST_SEARCH], sim0, srv0, t0);
   if (st != GS_OK) goto out;
@@ -1180,7 +1184,12 @@ gs_status stage_solve(stage_run *r, stage_result *res, gs_error *err)
     int S = dp->objective == OBJ_ROBUST ? dp->robust_samples : 0;
     opt_set_budget(r->run[RUN_CONFIRM], res->ncand * (1 + S) + 1);
     st = opt_begin(r->run[RUN_CONFIRM], err);
-    opt_set_phase(r->run[RUN_CONFIRM], stage_names[ST_CONFIRM]);
+    /* the candidates (each with its tolerance samples) and the seed's
+     * design as the reference, said in the phase */
+    snprintf(r->confirm_phase, sizeof r->confirm_phase, "confirm (%d candidate%s%s + the seed's "
+             "design)", res->ncand, res->ncand == 1 ? "" : "s", S > 0 ? " x tolerance samples" : "");
+    opt_set_phase(r->run[RUN_CONFIRM], r->confirm_phase);
+    opt_set_progress(r->run[RUN_CONFIRM], res->ncand * (1 + S) + 1);
   }
   if (st == GS_OK) st = confirm(r, res, &res->stage[ST_CONFIRM], err);
   end_stage(r, ST_CONFIRM, RUN_CONFIRM, &res->stage[ST_CONFIRM], sim0, srv0, t0);
@@ -1213,8 +1222,8 @@ out:
 /* ---- the model-form spread over the envelope ---------------------------- */
 
 gs_status stage_form_set(const stage_run *r, stage_result *res, int f, const double *level,
-                         const int *steady, const char *const *why, double stress_max,
-                         int stress_ok, gs_error *err)
+                         const int *steady, const char *const *why, const con_values *con,
+                         gs_error *err)
 {
   if (f < 0 || f >= STAGE_FORMS) return GS_FAIL(err, GS_EINTERNAL, "stage: form %d", f);
   stage_form *o = &res->form[f];
@@ -1224,8 +1233,11 @@ gs_status stage_form_set(const stage_run *r, stage_result *res, int f, const dou
   ges_form_kind(f, &o->flexure, &o->coupling);
   o->own = r->base->ring.flexure == o->flexure && r->base->ges.coupling == o->coupling;
   o->project_default = dflt.ring.flexure == o->flexure && dflt.ges.coupling == o->coupling;
-  o->stress_max = stress_max;
-  o->stress_ok = stress_ok;
+  o->con_done = con != NULL;
+  if (con) o->con = *con;
+  o->stress_max = con && con->static_done ? con->st.stress_max : (double)NAN;
+  o->stress_ok = con && con->static_done && (!con->set[CON_STRESS] || con->g[CON_STRESS] <= 0.0);
+  for (int i = 0; i < res->npts; i++) o->level_dB[i] = steady[i] ? level[i] : (double)NAN;
   double f_obj = (double)NAN;
   gs_status st = opt_levels_objective(r->run[RUN_CONFIRM], level, steady, why, &f_obj, o->status,
                                       sizeof o->status, err);
@@ -1246,8 +1258,7 @@ gs_status stage_form_set(const stage_run *r, stage_result *res, int f, const dou
   return GS_OK;
 }
 
-int stage_form_own(const stage_run *r, stage_result *res, double stress_max, int stress_ok,
-                   gs_error *err)
+int stage_form_own(const stage_run *r, stage_result *res, const con_values *con, gs_error *err)
 {
   for (int f = 0; f < STAGE_FORMS; f++) {
     int fl, cp;
@@ -1260,7 +1271,7 @@ int stage_form_own(const stage_run *r, stage_result *res, double stress_max, int
       ok[i] = ci->steady[i] && isfinite(ci->level_dB[i]);
       lev[i] = ok[i] ? ci->level_dB[i] : (double)NAN;
     }
-    if (stage_form_set(r, res, f, lev, ok, NULL, stress_max, stress_ok, err) != GS_OK) return -1;
+    if (stage_form_set(r, res, f, lev, ok, NULL, con, err) != GS_OK) return -1;
     return f;
   }
   return -1;

@@ -13,8 +13,10 @@
 #include "report/report_impl.h"
 
 #include "base/alloc.h"
+#include "base/util.h"
 #include "base/units.h"
 #include "base/version.h"
+#include "io/config.h"
 #include "optim/constraints.h"
 #include "optim/verdict.h"
 #include "physics/ring.h"
@@ -251,7 +253,8 @@ static void sm_design(FILE *h, const gs_params *p, const json_t *cfg, const json
           p->operating.radial_load, p->operating.speed * 30.0 / GS_PI,
           p->operating.load_angle * 180.0 / GS_PI, p->operating.misalignment * 180.0 / GS_PI);
   if (p->envelope.count > 0) {
-    fprintf(h, "<tr><th>envelope</th><td>%d points (F_r N @ r/min, weight):", p->envelope.count);
+    fprintf(h, "<tr><th>envelope</th><td>%d point%s (F_r N @ r/min, weight):", p->envelope.count,
+            gs_plural(p->envelope.count));
     for (int i = 0; i < p->envelope.count; i++)
       fprintf(h, "%s %.6g @ %.6g (%.3g)", i ? ";" : "", p->envelope.point[i].radial_load,
               p->envelope.point[i].speed * 30.0 / GS_PI, p->envelope.point[i].weight);
@@ -269,13 +272,18 @@ static int sm_headline(FILE *h, const json_t *best)
   const json_t *pts = json_object_get(best, "points");
   const char *fid = sm_str(best, "fidelity");
   const double wc = sm_num(json_object_get(best, "verdict"), "window_revolutions");
-  fprintf(h, "<p class=\"verdict headline %s\" id=\"verdict\">", verdict_class(v.kind));
+  /* a verdict at settings coarser than the converged defaults is not
+   * drawn as a confident one: its box is the caution's colour */
+  const int cautioned = sm_str(json_object_get(best, "verdict"), "caution") != NULL;
+  fprintf(h, "<p class=\"verdict headline %s%s\" id=\"verdict\">", verdict_class(v.kind),
+          cautioned ? " cautioned" : "");
   /* a run that did not finish: its best is of the designs evaluated so far
    * (best.json's interrupted), said before the verdict */
   if (json_is_true(json_object_get(best, "interrupted")))
     fputs("<b>Interrupted: the verdict is of the designs evaluated so far</b> (resume the run "
           "to finish it).<br>", h);
-  fprintf(h, "<b>Over the envelope (%zu operating points", json_array_size(pts));
+  fprintf(h, "<b>Over the envelope (%zu operating point%s", json_array_size(pts),
+          gs_plural((long)json_array_size(pts)));
   if (isfinite(wc)) fprintf(h, ", %.4g-revolution window", wc);
   fputs(") the chosen design is ", h);
   rp_esc(h, v.words);
@@ -290,7 +298,14 @@ static int sm_headline(FILE *h, const json_t *best)
     fputs("; confirmation fidelity: ", h);
     rp_esc(h, fid);
   }
-  fputs(" (best.json).</span></p>\n", h);
+  fputs(" (best.json).</span>", h);
+  const char *caution = sm_str(json_object_get(best, "verdict"), "caution");
+  if (caution) {
+    fputs("<br><span class=\"caution\"><b>Caution: the confirmation's settings are ", h);
+    rp_esc(h, caution);
+    fputs(".</b></span>", h);
+  }
+  fputs("</p>\n", h);
   return 1;
 }
 
@@ -364,21 +379,43 @@ static void sm_points(FILE *h, const json_t *best, const gs_params *p)
   }
 }
 
+/* One stress cell by the stress constraint's rule (con_describe): the
+ * design stress (dynamic factor x checked static beam stress) against
+ * allowable / safety factor; from the row's constraints.stress, else (a
+ * best.json before issue 37) from its checked static stress and p's
+ * factors. */
+static void sm_stress_cell(FILE *h, const json_t *con, double checked_MPa, const gs_params *p)
+{
+  double v = sm_num(con, "value"), lim = sm_num(con, "limit");
+  if (!con && p) {
+    v = checked_MPa * p->design.dynamic_factor;
+    lim = p->ges.allowable_stress * 1e-6 / (p->design.safety_factor > 0.0 ? p->design.safety_factor : 1.0);
+  }
+  if (!isfinite(v) || !isfinite(lim)) {
+    fputs("<td class=\"note\">not checked</td>", h);
+    return;
+  }
+  const int pass = con ? json_is_true(json_object_get(con, "pass")) : v <= lim;
+  fprintf(h, "<td class=\"%s\">%.1f %s %.1f%s</td>", pass ? "pass" : "fail", v,
+          pass ? "&le;" : "&gt;", lim, pass ? "" : " <b>FAILS</b>");
+}
+
 /* best.json's model-form spread over the envelope (optimise, issue 24):
  * whether the verdict holds under every form, in best.json's words, and
  * each form's envelope objective against the rigid support. */
-static void sm_form_spread(FILE *h, const json_t *best)
+static void sm_form_spread(FILE *h, const json_t *best, const gs_params *p)
 {
   const json_t *fs = json_object_get(best, "form_spread");
   const char *words = sm_str(best, "form_spread_words");
   if (!json_is_array(fs) || !words) return;
-  fputs("<p class=\"verdict note\"><b>Under the other model forms: the chosen design is ", h);
-  rp_esc(h, words);
-  fputs("</b> (the envelope objective under each form at the confirmation fidelity; "
-        "docs/validation.md section 2.5 says why the default form is the default).</p>\n"
-        "<table class=\"data\">\n<tr><th>ring flexure</th><th>GES coupling</th><th>objective ("
+  (void)words; /* said in the first screen's spread (summary_first.c) */
+  fputs("<h3 id=\"forms-envelope\">Model forms over the envelope</h3>\n<p class=\"note\">The "
+        "chosen design's envelope objective under each model form at the confirmation fidelity "
+        "(best.json form_spread), its constraints checked under that form as the optimiser "
+        "checks them.</p>\n"
+        "<table class=\"data compact\">\n<tr><th>ring flexure</th><th>GES coupling</th><th>objective ("
         REPORT_DB_UNIT ")</th><th>D = GES &minus; rigid (dB)</th><th>verdict</th>"
-        "<th>beam stress (MPa, static, largest load)</th>", h);
+        "<th>design stress against the limit (MPa; the stress constraint)</th>", h);
   /* the break-even support damping (best.json form_spread_damping) */
   const json_t *dm = json_object_get(best, "form_spread_damping");
   if (json_is_object(dm)) {
@@ -399,9 +436,8 @@ static void sm_form_spread(FILE *h, const json_t *best)
     fprintf(h, "%s%s</td><td>%.2f</td><td>%+.2f</td><td>", def ? " (default)" : "",
             own && !def ? " (config)" : "", sm_num(r, "objective_dB"), sm_num(r, "difference_dB"));
     rp_esc(h, sm_str(json_object_get(r, "verdict"), "words"));
-    fprintf(h, "</td><td>%.1f%s</td>", sm_num(r, "beam_stress_static_MPa"),
-            json_is_false(json_object_get(r, "stress_constraint_holds"))
-                ? " <b>above the allowable</b>" : "");
+    sm_stress_cell(h, json_object_get(json_object_get(r, "constraints"), "stress"),
+                   sm_num(r, "beam_stress_static_MPa"), p);
     if (json_is_object(dm)) {
       fputs("<td>", h);
       rp_esc(h, sm_str(r, "damping_words") ? sm_str(r, "damping_words") : "-");
@@ -414,8 +450,10 @@ static void sm_form_spread(FILE *h, const json_t *best)
 
 /* The model-form sentence: best.json's form_spread (the envelope under
  * each form), else forms.json's (the operating point), counted by
- * verdict_count_words. */
-static void sm_forms_sentence(FILE *h, const char *dir, const json_t *best)
+ * verdict_count_words, with the constraints under every form.  A folder
+ * of `gesopt forms` alone (no best.json) has it as its headline.  1 when
+ * shown. */
+static int sm_forms_sentence(FILE *h, const char *dir, const json_t *best)
 {
   const json_t *fs = json_object_get(best, "form_spread");
   if (json_is_object(fs)) fs = json_object_get(fs, "forms");
@@ -427,27 +465,42 @@ static void sm_forms_sentence(FILE *h, const char *dir, const json_t *best)
     fs = json_object_get(fj, "forms");
     where = "at the operating point";
   }
-  verdict_kind k[16];
-  int n = 0, over = 0;
+  verdict_kind k[64];
+  int n = 0;
   size_t i;
   const json_t *r;
   json_array_foreach((json_t *)fs, i, r) {
     verdict v;
-    if (n >= 16 || !verdict_from_json(json_object_get(r, "verdict"), &v)) continue;
+    if (n >= 64 || !verdict_from_json(json_object_get(r, "verdict"), &v)) continue;
     k[n++] = v.kind;
-    over += json_is_true(json_object_get(r, "over_allowable_stress"));
   }
   if (n > 0) {
     char w[VERDICT_WORDS];
     verdict_count_words(k, n, "model forms", w, sizeof w);
-    fprintf(h, "<p class=\"verdict note\"><b>Model forms %s: the chosen design is ", where);
+    fprintf(h, "<p class=\"verdict note%s\"><b>Model forms %s", best ? "" : " headline", where);
+    if (fj && !best)
+      fprintf(h, " (%.6g N, %.6g r/min)", sm_num(fj, "radial_load_N"), sm_num(fj, "speed_rpm"));
+    /* the config's own form first: the verdict the spread is read against */
+    const json_t *own = NULL;
+    json_array_foreach((json_t *)fs, i, r) if (json_is_true(json_object_get(r, "config"))) own = r;
+    verdict ov;
+    if (!best && own && verdict_from_json(json_object_get(own, "verdict"), &ov)) {
+      char on[96];
+      rp_form_name(own, on, sizeof on);
+      fputs(": under the config's form, ", h);
+      rp_esc(h, on);
+      fputs(", the design is ", h);
+      rp_esc(h, ov.words);
+      fputs("; it is ", h);
+    } else {
+      fprintf(h, ": %s is ", best ? "the chosen design" : "the design");
+    }
     rp_esc(h, w);
-    fputs(".</b>", h);
-    if (over)
-      fprintf(h, " Under %d form(s) its beam stress is <b>above the allowable stress</b>.", over);
-    fputs(" (<a href=\"#forms\">model-form spread</a>)</p>\n", h);
+    fputs(".</b> (<a href=\"#forms\">model-form spread</a>)</p>\n", h);
+    rp_summary_form_constraints(h, fs);
   }
   json_decref(fj);
+  return n > 0;
 }
 
 /* The verdict at the operating point from ges/ and rigid/ summary.json
@@ -474,8 +527,11 @@ static int sm_verdict_point(FILE *h, const char *dir, const gs_params *p, const 
       verdict_make(lg - lr, verdict_difference_scatter(sm_level_scatter(p), p ? p->steady.measure_revolutions
                                                                              : VERDICT_REF_WINDOW),
                    "the rigid support", &v);
-    fprintf(h, "<p class=\"verdict %s%s\"><b>%s (%s): %s ", verdict_class(v.kind),
-            is_design_run ? "" : " headline", is_design_run ? "Design run" : "Verdict", op,
+    char caution[400];
+    const int cautioned = p && verdict_caution(p, caution, sizeof caution);
+    fprintf(h, "<p class=\"verdict %s%s%s\"><b>%s (%s): %s ", verdict_class(v.kind),
+            is_design_run ? "" : " headline", cautioned ? " cautioned" : "",
+            is_design_run ? "Design run" : "Verdict", op,
             is_design_run ? "the chosen design is" : "the GES is");
     rp_esc(h, v.words);
     fprintf(h, ".</b> (GES %.2f, rigid %.2f " REPORT_DB_UNIT "; D = %+.2f dB; scatter of a "
@@ -484,18 +540,39 @@ static int sm_verdict_point(FILE *h, const char *dir, const gs_params *p, const 
     if (is_design_run && p && isfinite(wc) && wc != p->steady.measure_revolutions)
       fprintf(h, "; the envelope rows above are at the confirmation's %.4g-revolution window, so "
                  "the same point's levels differ by their scatter", wc);
-    fputs(").</p>\n", h);
+    fputs(")", h);
+    if (cautioned) {
+      fputs("<br><span class=\"caution\"><b>Caution: these settings are ", h);
+      rp_esc(h, caution);
+      fputs(".</b></span>", h);
+    }
+    fputs("</p>\n", h);
+    /* whose verdict: one run is of one model form */
+    if (!is_design_run && p) {
+      gs_params d;
+      cfg_defaults(&d);
+      const int dflt = p->ring.flexure == d.ring.flexure && p->ges.coupling == d.ges.coupling;
+      fprintf(h, "<p class=\"note\"><b>Whose verdict.</b> The config's model form, %s / %s",
+              ring_flexure_name(p->ring.flexure), ges_coupling_name(p->ges.coupling));
+      if (dflt)
+        fputs(", the project's default (docs/validation.md section 2.5: the seed's own form, the "
+              "one to read)", h);
+      else
+        fprintf(h, "; the project's default is %s / %s (docs/validation.md section 2.5)",
+                ring_flexure_name(d.ring.flexure), ges_coupling_name(d.ges.coupling));
+      fputs("; how the verdict depends on the form: <code>gesopt forms FILE</code>.</p>\n", h);
+    }
     fputs("<table class=\"data\">\n<tr><th>support</th><th>steady</th><th>level (" REPORT_DB_UNIT
           ")</th><th>a_rms (m/s&sup2;)</th><th>housing level (" REPORT_DB_UNIT ")</th>"
-          "<th>cage slip (&ndash;)</th><th>f_vc (Hz)</th><th>q_max (N)</th></tr>\n", h);
+          "<th>cage slip (%)</th><th>f_vc (Hz)</th><th>q_max (N)</th></tr>\n", h);
     const json_t *s[2] = {sg, sr};
     const char *name[2] = {"GES", "rigid"};
     for (int i = 0; i < 2; i++)
-      fprintf(h, "<tr><td>%s</td><td>%s</td><td>%.2f</td><td>%.4g</td><td>%.2f</td><td>%.4f</td>"
+      fprintf(h, "<tr><td>%s</td><td>%s</td><td>%.2f</td><td>%.4g</td><td>%.2f</td><td>%.3f</td>"
                  "<td>%.2f</td><td>%.2f</td></tr>\n",
               name[i], json_is_true(json_object_get(s[i], "steady")) ? "yes" : "<b>no</b>",
               sm_num(s[i], "acceleration_level_dB"), sm_num(s[i], "a_rms_m_s2"),
-              sm_num(s[i], "housing_acceleration_level_dB"), sm_num(s[i], "cage_slip"),
+              sm_num(s[i], "housing_acceleration_level_dB"), 100.0 * sm_num(s[i], "cage_slip"),
               sm_num(s[i], "f_vc_Hz"), sm_num(s[i], "q_max_N"));
     fputs("</table>\n", h);
     shown = 1;
@@ -535,10 +612,14 @@ static int sm_sweep_sentence(FILE *h, const char *dir)
     k[n++] = !strncmp(w, "quieter", 7) ? VERDICT_QUIETER : !strncmp(w, "louder", 6) ? VERDICT_LOUDER
              : !strncmp(w, "indistinguishable", 17) ? VERDICT_SAME : VERDICT_NA;
   }
+  char what[400];
+  rp_sweep_what(t, n, what, sizeof what);
   rp_csv_destroy(t);
   if (!n) return 0;
   char w[VERDICT_WORDS];
-  verdict_count_words(k, n, "swept designs", w, sizeof w);
+  /* "... under 3 of 3 values of ges.damping_ratio": the count after "of" */
+  const char *of = strstr(what, " ");
+  verdict_count_words(k, n, of ? of + 1 : what, w, sizeof w);
   fputs("<p class=\"verdict headline note\"><b>Sweep: the GES is ", h);
   rp_esc(h, w);
   fputs(", each at its own point.</b><br><span class=\"note\">Each design's levels, difference "
@@ -623,8 +704,29 @@ static int sm_constraints(FILE *h, const char *dir, const gs_params *p, const js
           : sweep ? "The config's base design, checked here; each swept design's constraints "
                     "are in the sweep section"
                   : "Checked here");
-  fprintf(h, "<p class=\"verdict %s\"><b>%s</b></p>\n", nfail ? "fail" : "pass",
-          nfail ? "The design FAILS at least one constraint." : "Every constraint passes.");
+  /* the sentence agrees with the per-form tables: a form under which a
+   * constraint fails is named (best.json form_spread, else forms.json) */
+  json_t *fj = NULL;
+  const json_t *fs = best ? json_object_get(best, "form_spread") : NULL;
+  if (!json_is_array(fs)) {
+    fj = sm_json_in(dir, "forms", "forms.json");
+    if (!fj) fj = sm_json_in(dir, "", "forms.json");
+    fs = json_object_get(fj, "forms");
+  }
+  int fails_elsewhere = 0;
+  size_t i;
+  const json_t *r;
+  char fw[800];
+  json_array_foreach((json_t *)fs, i, r) {
+    if (json_is_true(json_object_get(r, "config"))) continue;
+    fails_elsewhere += rp_constraint_fails(json_object_get(r, "constraints"), fw, sizeof fw) > 0;
+  }
+  json_decref(fj);
+  fprintf(h, "<p class=\"verdict %s\"><b>%s%s</b></p>\n", nfail ? "fail" : fails_elsewhere ? "note" : "pass",
+          nfail ? "The design FAILS at least one constraint under its own model form"
+                : "Every constraint passes under the design's own model form",
+          fails_elsewhere ? "; under another form one fails (<a href=\"#constraints-forms\">the "
+                            "constraints under every form</a>)." : ".");
   return 0;
 }
 
@@ -663,7 +765,7 @@ static void sm_coverage_history(FILE *h, const char *dir, const gs_params *p)
   double range[3] = {(d->H_max - d->H_min) * 1e3, (d->Hp_max - d->Hp_min) * 1e3,
                      (d->alpha_max - d->alpha_min) * 180.0 / GS_PI};
   const char *nm[3] = {"H", "H&prime;", "&alpha;"};
-  fprintf(h, "<li>%d designs in history.csv: n took %d of %d values (%d..%d)", rows, ndistinct,
+  fprintf(h, "<li>%d design%s in history.csv: n took %d of %d values (%d..%d)", rows, gs_plural(rows), ndistinct,
           d->n_max - d->n_min + 1, d->n_min, d->n_max);
   for (int j = 0; j < 3; j++)
     fprintf(h, "; %s spread over %.0f%% of its range", nm[j],
@@ -771,34 +873,52 @@ static void sm_forms(FILE *h, const char *dir, const json_t *best)
     return;
   }
   const json_t *rows = json_object_get(f, "forms");
-  fprintf(h, "<h3 id=\"forms\">Model-form spread</h3>\n<p>The design at one operating point, "
-             "%.0f N, %.0f r/min, under the model forms of the outer ring and the GES coupling "
-             "(docs/model.md sections 13 and 17) and on the rigid support: how much the answer depends on "
-             "the form. Beam stress: the largest of the dynamic run, against the allowable %.0f MPa "
-             "(ges.allowable_stress).</p>\n"
-             "<table><tr><th>ring flexure</th><th>GES coupling</th><th>level (" REPORT_DB_UNIT
-             ")</th><th>D = GES &minus; rigid (dB)</th><th>verdict</th><th>beam stress (MPa)</th>"
-             "<th>cage slip (%%)</th>",
-          sm_num(f, "radial_load_N"), sm_num(f, "speed_rpm"), sm_num(f, "allowable_stress_MPa"));
+  fprintf(h, "<h3 id=\"forms\">Model-form spread at the operating point</h3>\n<p>The design "
+             "at one operating point, %.6g N, %.6g r/min, under the %zu model forms of the outer "
+             "ring and the GES coupling (docs/model.md sections 13, 17) and on the rigid support: how "
+             "much the answer depends on the form at this point (forms.json). %s Stress: the "
+             "stress constraint's design stress (dynamic factor &times; checked static beam "
+             "stress at the largest envelope load) against allowable / safety factor, as the "
+             "optimiser checks it; the dynamic run's largest beam stress beside it is shown, not "
+             "flagged.</p>\n"
+             "<table class=\"data compact\"><tr><th>ring flexure</th><th>GES coupling</th><th>level ("
+             REPORT_DB_UNIT ")</th><th>D = GES &minus; rigid (dB)</th><th>verdict</th>"
+             "<th>design stress against the limit (MPa)</th><th>dynamic run's beam stress (MPa)"
+             "</th><th>constraints</th><th>cage slip (%%)</th>",
+          sm_num(f, "radial_load_N"), sm_num(f, "speed_rpm"), json_array_size(json_object_get(f, "forms")),
+          best ? "Its count is of this one point; the verdict's count over the envelope is "
+                 "the one above (best.json form_spread, <a href=\"#form-points\">every form at "
+                 "every point</a>)."
+               : "");
   const int damp = json_is_object(json_object_get(f, "damping"));
   fputs(damp ? "<th>support damping: D at its ends and the break-even</th></tr>\n" : "</tr>\n", h);
   size_t i;
   const json_t *r;
   json_array_foreach(rows, i, r) {
     const int def = json_is_true(json_object_get(r, "default"));
+    const int own = json_is_true(json_object_get(r, "config"));
     fputs(def ? "<tr><td><b>" : "<tr><td>", h);
     rp_esc(h, sm_str(r, "ring_flexure"));
-    fputs(def ? " (this run)</b></td><td>" : "</td><td>", h);
+    fputs(def ? "</b></td><td><b>" : "</td><td>", h);
     rp_esc(h, sm_str(r, "ges_coupling"));
+    fprintf(h, "%s%s%s", def ? " (default)" : "", own && !def ? " (config)" : "", def ? "</b>" : "");
     verdict v;
     if (json_is_true(json_object_get(r, "steady"))) {
-      const int over = json_is_true(json_object_get(r, "over_allowable_stress"));
+      const json_t *cons = json_object_get(r, "constraints");
       fprintf(h, "</td><td>%.2f</td><td>%+.2f</td><td>", sm_num(r, "level_dB"),
               sm_num(r, "difference_dB"));
       if (verdict_from_json(json_object_get(r, "verdict"), &v)) rp_esc(h, v.words);
-      fprintf(h, "</td><td class=\"%s\">%.0f%s</td><td>%.3f</td>", over ? "fail" : "pass",
-              sm_num(r, "beam_stress_max_MPa"), over ? " ABOVE the allowable" : "",
-              100.0 * sm_num(r, "cage_slip"));
+      fputs("</td>", h);
+      sm_stress_cell(h, json_object_get(cons, "stress"), (double)NAN, NULL);
+      fprintf(h, "<td>%.0f</td>", sm_num(r, "beam_stress_max_MPa"));
+      char fw[800];
+      if (!json_is_object(cons)) fputs("<td class=\"note\">not checked in this file</td>", h);
+      else if (rp_constraint_fails(cons, fw, sizeof fw)) {
+        fputs("<td class=\"fail\">FAIL: ", h);
+        rp_esc(h, fw);
+        fputs("</td>", h);
+      } else fputs("<td class=\"pass\">pass</td>", h);
+      fprintf(h, "<td>%.3f</td>", 100.0 * sm_num(r, "cage_slip"));
       if (damp) {
         fputs("<td>", h);
         rp_esc(h, sm_str(r, "damping_words") ? sm_str(r, "damping_words") : "-");
@@ -806,14 +926,15 @@ static void sm_forms(FILE *h, const char *dir, const json_t *best)
       }
       fputs("</tr>\n", h);
     } else {
-      fprintf(h, "</td><td colspan=\"%d\">not steady</td></tr>\n", damp ? 6 : 5);
+      fprintf(h, "</td><td colspan=\"%d\">not steady</td></tr>\n", damp ? 8 : 7);
     }
   }
   const double rl = sm_num(f, "rigid_level_dB");
   if (isfinite(rl))
-    fprintf(h, "<tr><td colspan=\"2\">rigid support</td><td>%.2f</td><td colspan=\"4\"></td></tr>\n", rl);
-  fprintf(h, "</table>\n<p class=\"note\">Spread over the forms: %.2f dB.</p>\n",
-          sm_num(f, "spread_dB"));
+    fprintf(h, "<tr><td colspan=\"2\">rigid support</td><td>%.2f</td><td colspan=\"%d\">n/a: no "
+               "beams</td></tr>\n", rl, damp ? 7 : 6);
+  fprintf(h, "</table>\n<p class=\"note\">Spread of the level over the %zu forms: %.2f dB.</p>\n",
+          json_array_size(rows), sm_num(f, "spread_dB"));
   json_decref(f);
 }
 
@@ -826,6 +947,22 @@ static void sm_provenance(FILE *h, const char *dir)
                              {"commit", "commit"}, {"date_utc", "date (UTC)"}, {"host", "host"},
                              {"config_hash", "config hash (FNV-1a 64 of the resolved config)"},
                              {"model_hash", "model hash"}};
+    /* a folder moved or copied since the run: say where it was made */
+    const char *cl = sm_str(pv, "command_line"), *o = cl ? strstr(cl, "--out ") : NULL;
+    if (o) {
+      char made[1024];
+      snprintf(made, sizeof made, "%s", o + 6);
+      made[strcspn(made, " ")] = '\0';
+      const size_t lm = strlen(made), ld = strlen(dir);
+      const int same = lm <= ld && !strcmp(dir + ld - lm, made) && (lm == ld || dir[ld - lm - 1] == '/');
+      if (!same) {
+        fputs("<tr><th>run folder</th><td>the run wrote <code>", h);
+        rp_esc(h, made);
+        fputs("</code>; this report is of <code>", h);
+        rp_esc(h, dir);
+        fputs("</code>, where its files were moved or copied since</td></tr>\n", h);
+      }
+    }
     for (size_t i = 0; i < sizeof keys / sizeof keys[0]; i++) {
       const char *v = sm_str(pv, keys[i][0]);
       if (!v) continue;
@@ -870,17 +1007,27 @@ int report_summary_section(FILE *h, const char *dir, const gs_params *p, const j
    * operating point of the design run, labelled as one point */
   int said = 0;
   if (best) {
+    /* the first screen: the verdict, whose it is and why, the spread and
+     * its hinges, the ties, the constraints under every form */
     said = sm_headline(h, best);
+    const int spread = json_is_array(json_object_get(best, "form_spread"));
+    rp_summary_reading(h, best);
+    rp_summary_ties(h, best);
+    if (spread) rp_summary_form_constraints(h, json_object_get(best, "form_spread"));
     sm_edges(h, best);
     /* the model forms: best.json's spread over the envelope (its words),
      * else forms.json's at the operating point */
-    if (json_is_array(json_object_get(best, "form_spread"))) sm_form_spread(h, best);
-    else sm_forms_sentence(h, dir, best);
+    if (spread) {
+      sm_form_spread(h, best, p);
+      rp_summary_form_points(h, best);
+    } else {
+      sm_forms_sentence(h, dir, best);
+    }
     sm_points(h, best, p);
     said |= sm_verdict_point(h, dir, p, best);
   } else {
     said = sm_verdict_point(h, dir, p, NULL);
-    sm_forms_sentence(h, dir, NULL);
+    said |= sm_forms_sentence(h, dir, NULL);
   }
   int oom = !best && sm_sweep_sentence(h, dir);
   if (!said && !sm_exists(dir, "sweep.csv"))

@@ -144,7 +144,7 @@ Test(report_html, optimise_folder_sections_and_figures)
   cr_assert(exists(dir, "figures/points.svg") && exists(dir, "figures/history.svg"));
   cr_assert(exists(dir, "figures/history.gp") && exists(dir, "figures/history.dat"));
   /* the penalised design (objective 231.7 dB) is left out of the plot */
-  cr_assert(strstr(html, "1 infeasible or failed designs"));
+  cr_assert(strstr(html, "1 infeasible or failed design (penalised) is not plotted"));
   cr_assert(strstr(html, "model hash (cfg_model_hash)"));
   free(html);
 }
@@ -218,7 +218,7 @@ Test(report_html, without_gnuplot_tables_and_warning)
   cr_assert(strstr(html, "GESOPT_GNUPLOT=none"));
   cr_assert_eq(count(html, "<svg"), 2, "only the drawings made without gnuplot");
   cr_assert(count(html, "<table") >= 4);
-  cr_assert(strstr(html, "<td>ges.arc_count</td>") || strstr(html, "<th>ges.arc_count</th>"));
+  cr_assert(strstr(html, "<td>ges.arc_count</td>") || strstr(html, "<th>ges.arc_<wbr>count</th>"));
   cr_assert(!exists(dir, "figures/sweep.svg"));
   free(html);
 }
@@ -429,7 +429,7 @@ Test(report_slices, quasi_static_planar_symmetric)
   char dir[64];
   fixture("optimise", files, 2, dir, sizeof dir);
   char *html = report_of(dir);
-  cr_assert(strstr(html, "quasi-static equilibrium of the design above at the operating point (1000 N, 10000 rpm"));
+  cr_assert(strstr(html, "quasi-static equilibrium of the design above at the operating point (1000 N, 10000 r/min"));
   cr_assert(strstr(html, "the distribution is symmetric about the roller centre"));
   char path[512];
   snprintf(path, sizeof path, "%s/figures/slices.dat", dir);
@@ -540,7 +540,9 @@ Test(report_constraints, tables_against_hand_values)
              ms >= 0 ? "pass" : "fail", ms >= 0 ? "pass" : "FAIL");
     cr_expect(at && strstr(at, row) && strstr(at, row) < strstr(at, "</table>"),
               "summary's stress row lacks %s", row);
-    cr_expect_not_null(strstr(html, pass == 0 ? "Every constraint passes." : "The design FAILS at least one constraint."));
+    cr_expect_not_null(strstr(html, pass == 0 ? "Every constraint passes under the design's own model form."
+                                              : "The design FAILS at least one constraint under its own "
+                                                "model form."));
     free(html);
   }
   char cmd[128];

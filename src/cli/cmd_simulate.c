@@ -68,9 +68,11 @@ static void print_progress(void *ctx, const sim_progress *p)
   prog_ctx *c = ctx;
   char tail[256], phase[64];
   snprintf(phase, sizeof phase, "%s window", c->label);
-  snprintf(tail, sizeof tail, "[t = %.4f s%s, a_rms %.4g m/s^2, change %s%.2g %%, cage %.1f r/min, "
-           "%ld steps, %.1f s]", p->t, p->measuring ? " measuring" : "", p->a_rms,
-           isfinite(p->change) ? "" : "-", isfinite(p->change) ? 100.0 * p->change : 0.0,
+  char change[32];
+  if (isfinite(p->change)) snprintf(change, sizeof change, "%.2g %%", 100.0 * p->change + 0.0); /* no -0 */
+  else snprintf(change, sizeof change, "n/a (first window)");
+  snprintf(tail, sizeof tail, "[t = %.4f s%s, a_rms %.4g m/s^2, change %s, cage %.1f r/min, "
+           "%ld steps, %.1f s]", p->t, p->measuring ? " measuring" : "", p->a_rms, change,
            p->cage_speed_rpm, p->steps, p->wall_s);
   cli_progress_update(&c->pg, phase, p->window, 0, p->window > 0 ? p->wall_s / p->window : (double)NAN,
                       (double)NAN, tail);
@@ -545,16 +547,22 @@ static int simulate_print(const simulate_req *q, const gs_params *p, simulate_ou
         json_object_set_new(out, "difference_percent",
                             cli_jnum(ok ? 100.0 * (res[1].a_rms - res[0].a_rms) / res[0].a_rms : (double)NAN));
         json_object_set_new(out, "window_revolutions", json_real(p->steady.measure_revolutions));
-        json_object_set_new(out, "verdict", verdict_json(&v));
+        json_t *vj = verdict_json(&v);
+        char caution[400];
+        verdict_caution(p, caution, sizeof caution);
+        json_object_set_new(vj, "caution", caution[0] ? json_string(caution) : json_null());
+        json_object_set_new(out, "verdict", vj);
       }
     }
     if (cli_print_json(out)) return 1;
   } else if (o->nrun == 2 && res[0].steady && res[1].steady) {
     printf("at F_r = %.6g N, %.6g r/min (one point, %.4g-revolution window) the GES is %s "
-           "(L_GES - L_rigid = %+.2f dB re 9.81e-3 m/s^2; a_rms %+.1f %%)\n",
+           "(L_GES - L_rigid = %+.2f dB; a_rms %+.1f %%)\n",
            p->operating.radial_load, p->operating.speed * 30.0 / GS_PI,
            p->steady.measure_revolutions, v.words, v.difference_dB,
            100.0 * (res[1].a_rms - res[0].a_rms) / res[0].a_rms);
+    char caution[400];
+    if (verdict_caution(p, caution, sizeof caution)) printf("CAUTION: these settings are %s\n", caution);
   }
   return 0;
 }

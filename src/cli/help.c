@@ -29,7 +29,7 @@
                       "every path written is printed", def}
 
 static const cli_help_command commands[] = {
-  {"config", "FILE [--set KEY=VALUE ...] [--json]",
+  {"config", "FILE [--set KEY=VALUE ...] [--json] [--quiet]",
    "print the resolved config (defaults filled) as JSON",
    "Loads FILE over the built-in defaults, applies every --set and checks the result (ranges, "
    "plausible ranges, physical consistency). Prints the resolved config in the config's own units "
@@ -58,7 +58,9 @@ static const cli_help_command commands[] = {
    "envelope) is bad input, exit 2, with the lowest load that solves; --fe on a design whose "
    "slot leaves no post exits 2.",
    {{"--ross", "FILE.toml", "write the GES bearing (bearing in series with the GES) as one ROSS "
-     "BearingElement over the envelope speeds; load it with ross.BearingElement.load(FILE.toml). "
+     "BearingElement over 0 to 1.25 x the highest forward critical speed (rad/s, the envelope "
+     "speeds among them), its n the shaft node rotor.ges_node (refused, exit 2, until it is set); "
+     "load it with ross.BearingElement.load(FILE.toml). "
      "Written atomically, a new or an existing plain file only: the config being read, a folder, a "
      "device or a FIFO, a missing or read-only folder are refused (exit 2) before anything is "
      "computed",
@@ -67,7 +69,8 @@ static const cli_help_command commands[] = {
     {"--fe-levels", "1|2", "mesh levels of --fe: 1 the product's mesh (about 2 s), 2 also the "
      "convergence check on the mesh with every division doubled (about 10 s more)", "2"},
     OPT_SET, OPT_JSON, OPT_QUIET, OPT_HELP}},
-  {"static", "FILE [--fr NEWTON] [--speed RPM] [--support rigid|ges] [--set KEY=VALUE ...] [--json]",
+  {"static", "FILE [--fr NEWTON] [--speed RPM] [--support rigid|ges] [--set KEY=VALUE ...] [--json] "
+             "[--quiet]",
    "quasi-static equilibrium of the bearing at one operating point",
    "Ring displacements, roller loads by azimuth, q_max, loaded rollers, p_max, film thickness, ring "
    "flexure, GES deflection and beam stress (beam_stress_flexible_ring), kinematic cage speed and "
@@ -84,7 +87,9 @@ static const cli_help_command commands[] = {
    "loads, solver counters. `both` runs both supports and states the GES against the rigid support "
    "in the words of every output (quieter / louder than the rigid support by X dB, or "
    "indistinguishable within the scatter of a difference at the run's window; difference_dB = "
-   "L_GES - L_rigid). With --out: DIR/ges and/or "
+   "L_GES - L_rigid), with a caution (JSON verdict.caution, null at the defaults) when the "
+   "settings are coarser than the converged defaults (16 slices, an 8-revolution window). With "
+   "--out: DIR/ges and/or "
    "DIR/rigid (timeseries.csv, spectrum.csv, rollers.csv, cage_orbit.csv, summary.json), "
    "DIR/config.json and DIR/report.html. Exit 1 when a run fails or is not steady.",
    {OPT_FR, OPT_SPEED,
@@ -99,7 +104,9 @@ static const cli_help_command commands[] = {
    "design.objective of the level over the envelope under the stress, deflection, stiffness and fit "
    "constraints; every simulation goes through DIR/store.sqlite. Ends with a design run of the "
    "chosen design at the operating point on both supports (DIR/ges, DIR/rigid). Writes best.json, "
-   "best.yaml, history.csv, log.txt, config.json and report.html in DIR. Under mpirun the ranks share "
+   "best.yaml, history.csv, log.txt, config.json and report.html in DIR (best.json: the verdict "
+   "with its caution, the model-form spread over the envelope with each form at each envelope "
+   "point and its constraints, the candidates and their ties). Under mpirun the ranks share "
    "the simulations.",
    {OPT_OUT("runs/<config file name without .yaml>"),
     {"--resume", NULL, "continue an interrupted run in DIR (SIGKILL included) without re-simulating "
@@ -144,15 +151,19 @@ static const cli_help_command commands[] = {
                                    "central differences at the design, or none", "morris"},
     {"--trajectories", "R", "Morris trajectories (R x 5 designs)", "4"},
     OPT_OUT("robust"), OPT_JOBS("1"), OPT_SET, OPT_JSON, OPT_QUIET, OPT_HELP}},
-  {"forms", "FILE [--fr NEWTON] [--speed RPM] [--out DIR] [--jobs N] [--set KEY=VALUE ...] [--json]",
+  {"forms", "FILE [--fr NEWTON] [--speed RPM] [--out DIR] [--jobs N] [--set KEY=VALUE ...] [--json] "
+            "[--quiet]",
    "the design's level under the {nforms} model forms and on the rigid support",
    "The model-form spread of the config's design at the operating point: its level (dB re 9.81e-3 "
    "m/s^2) under {forms} and on the "
    "rigid support, each form's verdict against the rigid support, their count in one sentence and "
-   "any form whose beam stress exceeds ges.allowable_stress; with design.damping_break_even "
+   "any form under which a constraint fails (the stress constraint's rule: dynamic factor x "
+   "checked static beam stress against ges.allowable_stress / design.safety_factor); with "
+   "design.damping_break_even "
    "(default) each form's difference at design.damping_low and design.damping_high "
    "(ges.damping_ratio = ring.damping_ratio) and the break-even damping ratio where it crosses "
-   "zero (DIR/damping). Writes DIR/forms.json "
+   "zero (DIR/damping). Writes DIR/forms.json (each form's constraints as best.json states "
+   "them) and DIR/report.html, "
    "and keeps the simulations in DIR's store (a second run re-simulates nothing).",
    {OPT_FR, OPT_SPEED, OPT_OUT("forms"), OPT_JOBS("1"), OPT_SET, OPT_JSON, OPT_QUIET, OPT_HELP}},
   {"report", "DIR",

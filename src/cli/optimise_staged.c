@@ -10,6 +10,7 @@
 #include "base/units.h"
 
 #include "base/alloc.h"
+#include "base/util.h"
 #include "optim/objective.h"
 #include "optim/stage.h"
 #include "report/report.h"
@@ -42,12 +43,12 @@ static void print_summary(const stage_result *r, const char *dir)
     printf(" (screening %.2f dB, surrogate %.2f dB)\n", c->observed, c->search_mean);
   }
   if (r->ties > 0)
-    printf("  %d other candidate(s) within the scatter (%.2f dB) of the chosen one: not "
-           "resolved\n", r->ties, r->scatter_dB);
+    printf("  %d other candidate%s within the scatter (%.2f dB) of the chosen one: not "
+           "resolved\n", r->ties, gs_plural(r->ties), r->scatter_dB);
   printf("verdict at every envelope point (chosen design; seed's design n %d, H %g, H' %g, "
          "alpha %g as reference):\n", r->seed.n, r->seed.H / GS_MM, r->seed.Hp / GS_MM,
          r->seed.alpha * GS_DEG_PER_RAD);
-  printf("  %8s %8s %9s %9s %9s  %s\n", "load N", "rpm", "GES dB", "rigid dB", "seed dB",
+  printf("  %8s %8s %9s %9s %9s  %s\n", "load N", "r/min", "GES dB", "rigid dB", "seed dB",
          "chosen design");
   for (int i = 0; i < r->npts; i++) {
     const stage_point_verdict *p = &r->point[i];
@@ -62,6 +63,7 @@ static void print_summary(const stage_result *r, const char *dir)
            "(%.2f dB, rigid support %.2f dB, same aggregation); not steady, so left out of the "
            "verdict and penalised in the objective (%.2f dB): %s\n",
            r->words, r->verdict_objective, r->rigid_objective, r->nominal, r->left_out_points);
+  if (r->caution[0]) printf("CAUTION: the confirmation's settings are %s\n", r->caution);
   printf("the seed's design is %s (objective %.2f dB); the chosen design is %s\n", r->seed_words,
          r->seed_objective, r->seed_vs_best);
   printf("explored: %s\n", r->coverage);
@@ -165,7 +167,8 @@ static gs_status staged_write(const optimise_ctx *x, const stage_run *run, stage
   /* the design run at the config's own fidelity (its slices and window:
    * what `gesopt simulate DIR/best.yaml` gives), not the confirmation's */
   if (complete && res->found && x->design_run && !res->out_of_time) {
-    gs_status fs = optimise_final_run(x->p, &res->best, x->dir, x->jobs, x->stop, x->log, &fin, err);
+    gs_status fs = optimise_final_run(x->p, &res->best, x->dir, x->jobs, x->stop, x->log, x->pg, &fin,
+                                      err);
     if (fs != GS_OK) {
       *st = fs;
       complete = 0;
@@ -322,7 +325,7 @@ int optimise_staged(const optimise_ctx *x)
   int write_out = 0;
   gs_status wst = staged_write(x, run, res, &st, &err, &write_out, &werr);
   print_summary(res, x->dir);
-  optimise_print_envelope_spread(res);
+  if (run) optimise_print_envelope_spread(run, res);
   print_best(x, res, st, write_out, wst);
   cli_wrote_print(x->dir, x->wrote);
   rc = staged_exit(x, res, st, &err, wst);

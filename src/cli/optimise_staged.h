@@ -36,6 +36,8 @@ typedef struct optimise_ctx {
   opt_log_fn on_log;
   void *cb_ctx;
   int tty;
+  cli_progress *pg;         /* the progress line of the runs after the
+                               optimisation (spread, damping, design run)   */
 } optimise_ctx;
 
 /* Exit status as cmd_optimise's. */
@@ -71,7 +73,8 @@ typedef struct optimise_final {
 /* GS_EINTR when the stop flag ended it, GS_ENOMEM / GS_EIO / a solver's
  * error otherwise (err: "design run (ges): ...").  *f is zeroed first. */
 gs_status optimise_final_run(const gs_params *p, const opt_design *best, const char *dir, int jobs,
-                             volatile int *stop, FILE *logf, optimise_final *f, gs_error *err);
+                             volatile int *stop, FILE *logf, cli_progress *pg, optimise_final *f,
+                             gs_error *err);
 
 /* See above; *f as optimise_final_run left it (zeroed when it did not
  * run: then only another design's runs and spread are removed).  Each file
@@ -93,8 +96,10 @@ int optimise_test_design_run(void);
  * is then 0). */
 gs_status optimise_envelope_spread(const optimise_ctx *x, const stage_run *run, stage_result *res,
                                    gs_error *err);
-/* Its table and sentence on stdout (nothing when it was not run). */
-void optimise_print_envelope_spread(const stage_result *res);
+/* Its table and sentence on stdout (nothing when it was not run), each
+ * form's failing constraints stated as con_describe states them (the
+ * chosen design applied to run's confirmation config under that form). */
+void optimise_print_envelope_spread(const stage_run *run, const stage_result *res);
 
 /* After optimise_envelope_spread (res->nforms > 0): the break-even support
  * damping of every form over the envelope at the screening fidelity
