@@ -214,14 +214,14 @@ static gs_status form_point(void *ctx, const gs_params *p, sim_result *r, gs_err
   return GS_OK;
 }
 
-/* Seven requests (six forms on the GES, the config's form on the rigid
+/* GES_FORM_COUNT + 1 requests (every form on the GES, the config's form on the rigid
  * support), each simulated with its own form; the rows in the order modal
- * beam, radial, seed, quasi_static beam, radial, seed, with the stand-in's
+ * beam, radial, seed, fe, quasi_static beam, radial, seed, fe, with the stand-in's
  * levels, differences level - rigid (all quieter), the rows above the
  * allowable stress, the config's own row and the project's default
  * (quasi_static, seed) marked; the
  * unsteady form has no level and its reason; the JSON's spread is the
- * largest minus the smallest steady level (72.5 - 70 dB); a second run in
+ * largest minus the smallest steady level (73.5 - 70 dB); a second run in
  * the same folder is served by the store. */
 Test(forms_spread, rows_levels_and_store, .timeout = 60)
 {
@@ -262,13 +262,15 @@ Test(forms_spread, rows_levels_and_store, .timeout = 60)
    * every form's static stress at 1000 N is far above 2.5 MPa / 1.5 */
   cr_expect_eq(f.over_allowable, FORMS_COUNT, "%d forms flagged", f.over_allowable);
   cr_expect_eq(f.infeasible, FORMS_COUNT);
-  cr_expect_eq(f.default_row, 4, "the config's (quasi_static, radial) row");
-  cr_expect_eq(f.project_row, 5, "the project's default (quasi_static, seed) row");
+  /* form f = flexure x GES_COUPLING_COUNT + coupling (params.h) */
+  const int C = GES_COUPLING_COUNT, cfg_row = C + GES_COUPLING_RADIAL, seed_row = C + GES_COUPLING_SEED;
+  cr_expect_eq(f.default_row, cfg_row, "the config's (quasi_static, radial) row");
+  cr_expect_eq(f.project_row, seed_row, "the project's default (quasi_static, seed) row");
   for (int i = 0; i < FORMS_COUNT; i++) {
     const forms_row *r = &f.row[i];
-    cr_expect_eq(r->flexure, i < 3 ? RING_MODAL : RING_QUASI_STATIC);
-    cr_expect_eq(r->coupling, i % 3);
-    if (i == 5) {
+    cr_expect_eq(r->flexure, i < C ? RING_MODAL : RING_QUASI_STATIC);
+    cr_expect_eq(r->coupling, i % C);
+    if (i == seed_row) {
       cr_expect(!r->steady && isnan(r->level_dB) && isnan(r->difference_dB) && r->over_allowable);
       cr_expect_str_eq(r->reason, "test: not steady");
       continue;
@@ -284,15 +286,16 @@ Test(forms_spread, rows_levels_and_store, .timeout = 60)
   }
   json_t *j = forms_spread_json(&f);
   cr_assert_not_null(j);
-  cr_expect_float_eq(json_real_value(json_object_get(j, "spread_dB")), 72.5 - 70.0, 1e-12);
+  /* the largest steady level: quasi_static with the last coupling */
+  cr_expect_float_eq(json_real_value(json_object_get(j, "spread_dB")), 2.0 + 0.5 * (C - 1), 1e-12);
   json_t *rows = json_object_get(j, "forms");
   cr_assert_eq(json_array_size(rows), FORMS_COUNT);
   for (int i = 0; i < FORMS_COUNT; i++) {
     const json_t *o = json_array_get(rows, (size_t)i);
-    cr_expect_eq(json_is_true(json_object_get(o, "config")), i == 4, "row %d config", i);
-    cr_expect_eq(json_is_true(json_object_get(o, "default")), i == 5, "row %d default", i);
+    cr_expect_eq(json_is_true(json_object_get(o, "config")), i == cfg_row, "row %d config", i);
+    cr_expect_eq(json_is_true(json_object_get(o, "default")), i == seed_row, "row %d default", i);
   }
-  cr_expect(json_is_null(json_object_get(json_array_get(rows, 5), "level_dB")));
+  cr_expect(json_is_null(json_object_get(json_array_get(rows, (size_t)seed_row), "level_dB")));
   /* forms.json rows carry their constraints as best.json does: the
    * stress as con_describe states it, from the row's own check
    * (independently: the static evaluator under that form) */

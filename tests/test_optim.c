@@ -671,7 +671,10 @@ Test(optim_cli, form_spread_over_the_envelope, .timeout = 120)
     }
   }
   cr_assert_eq(defaults, 1);
-  cr_assert(strstr(json_string_value(json_object_get(j, "form_spread_words")), "6 of 6"));
+  char all[32];
+  snprintf(all, sizeof all, "%d of %d", GES_FORM_COUNT, GES_FORM_COUNT);
+  cr_assert(strstr(json_string_value(json_object_get(j, "form_spread_words")), all), "%s",
+            json_string_value(json_object_get(j, "form_spread_words")));
   json_decref(j);
   free(dir);
 }
