@@ -4,6 +4,7 @@
  * from the group's evaluation store where it holds them, identical requests
  * simulated once, the rest simulated in parallel (par.h) and stored.
  */
+#include "fe/fe_support.h"
 #include "studies/study.h"
 #include "base/alloc.h"
 #include "base/util.h"
@@ -94,6 +95,8 @@ static gs_status group_open_store(const study_setup *s, unsigned long long hash,
                                   gs_error *err)
 {
   if (!s->out_dir) return GS_OK;
+  /* the FE-reduced support's builds beside the store (fe_support.h) */
+  fe_support_set_dir(s->out_dir);
   char path[4096];
   if (hash == base_hash) snprintf(path, sizeof path, "%s/store.sqlite", s->out_dir);
   else snprintf(path, sizeof path, "%s/store-%016llx.sqlite", s->out_dir, hash);

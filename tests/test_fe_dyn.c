@@ -150,12 +150,12 @@ Test(fe_dyn, one_build_per_design_and_form, .timeout = 120)
   fe_params(&p, RING_QUASI_STATIC);
   p.ges.beam_thickness = 0.43e-3; /* a design no other test of this process builds */
   long b0, h0, b1, h1;
-  fe_support_counters(&b0, &h0);
+  fe_support_counters(&b0, &h0, NULL);
   fe_support a, b;
   gs_error e;
   cr_assert_eq(support_fe(&p, &a, &e), GS_OK, "%s", e.msg);
   cr_assert_eq(support_fe(&p, &b, &e), GS_OK, "%s", e.msg);
-  fe_support_counters(&b1, &h1);
+  fe_support_counters(&b1, &h1, NULL);
   cr_expect_eq(b1 - b0, 1);
   cr_expect_eq(h1 - h0, 1);
   cr_expect_eq(a.cached, 0);
@@ -182,4 +182,52 @@ Test(fe_dyn, the_slot_enters_the_hash_under_fe_only)
   q = p;
   q.ges.fe_interior_cutoff = 2.0;
   cr_expect_neq(cfg_model_hash(&p), cfg_model_hash(&q));
+}
+
+/* The copy on disk (fe_support_set_dir): a new process (the cache
+ * emptied) reads the design back instead of building it, the same
+ * doubles; a short file is a miss and is rebuilt. */
+Test(fe_dyn, a_resumed_run_reads_the_reduction_from_its_folder, .timeout = 180)
+{
+  char dir[] = "/tmp/gesopt_fecache_XXXXXX";
+  cr_assert_not_null(mkdtemp(dir));
+  fe_support_set_dir(dir);
+  gs_params p;
+  fe_params(&p, RING_MODAL);
+  p.ges.beam_thickness = 0.47e-3; /* a design no other test builds */
+  long b0, h0, l0, b1, h1, l1;
+  fe_support a, b;
+  gs_error e;
+  fe_support_counters(&b0, &h0, &l0);
+  cr_assert_eq(support_fe(&p, &a, &e), GS_OK, "%s", e.msg);
+  cr_assert_gt(a.ni, 0);
+  fe_support_clear();
+  cr_assert_eq(support_fe(&p, &b, &e), GS_OK, "%s", e.msg);
+  fe_support_counters(&b1, &h1, &l1);
+  cr_expect_eq(b1 - b0, 1, "built once");
+  cr_expect_eq(l1 - l0, 1, "read back once");
+  const size_t dd = (size_t)(a.d * a.d);
+  cr_expect_eq(memcmp(a.Kd, b.Kd, 3 * dd * sizeof *a.Kd), 0);
+  cr_expect_eq(memcmp(a.Mib, b.Mib, (size_t)(a.ni * a.d) * sizeof *a.Mib), 0);
+  cr_expect_eq(memcmp(a.lam, b.lam, (size_t)a.ni * sizeof *a.lam), 0);
+  cr_expect_eq(a.np, b.np);
+  cr_expect_eq(memcmp(a.S, b.S, (size_t)a.np * 3 * (size_t)(a.d + a.ni) * sizeof *a.S), 0);
+  cr_expect_eq(a.k_radial, b.k_radial);
+  fe_support_free(&b);
+  /* a short file: a miss, rebuilt */
+  char cmd[256];
+  snprintf(cmd, sizeof cmd, "for f in %s/fe-cache/fe-*.bin; do truncate -s 100 $f; done", dir);
+  cr_assert_eq(system(cmd), 0);
+  fe_support_clear();
+  cr_assert_eq(support_fe(&p, &b, &e), GS_OK, "%s", e.msg);
+  long b2, h2, l2;
+  fe_support_counters(&b2, &h2, &l2);
+  cr_expect_eq(b2 - b1, 1);
+  cr_expect_eq(l2 - l1, 0);
+  cr_expect_eq(memcmp(a.Kd, b.Kd, 3 * dd * sizeof *a.Kd), 0, "the rebuild gives the same doubles");
+  fe_support_free(&a);
+  fe_support_free(&b);
+  fe_support_set_dir(NULL);
+  snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+  cr_expect_eq(system(cmd), 0);
 }

@@ -54,6 +54,7 @@
  * Exit status: 0 finished, 1 failed, interrupted, or no design with a steady
  * level, 2 bad usage or input.
  */
+#include "fe/fe_support.h"
 #include "cli/cli.h"
 #include "base/units.h"
 #include "base/alloc.h"
@@ -658,6 +659,9 @@ static int optimise_open(const optimise_req *q, int argc, char **argv, int size,
             "afresh\n",
             path);
   cli_wrote_add(&o->wrote, "store.sqlite");
+  /* the FE-reduced support's builds beside the store (ges.coupling fe:
+   * DIR/fe-cache), so a resume or another rank reads them back */
+  fe_support_set_dir(o->dir);
   snprintf(path, sizeof path, "%s/log.txt", o->dir);
   /* appended to, always: a refused or earlier run's lines stay */
   o->logf = fopen(path, "a");

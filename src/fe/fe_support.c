@@ -7,8 +7,14 @@
 #include "base/util.h"
 #include "fe/fe.h"
 #include "fe/fe_ges.h"
+#include "io/config.h"
 
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 typedef struct entry {
   fe_ges_layout L;   /* the key (with K, f_cut, ni_max); zeroed before
@@ -21,7 +27,142 @@ typedef struct entry {
 
 static entry cache[FE_SUPPORT_CACHE];
 static unsigned long clock_;
-static long n_builds, n_hits;
+static long n_builds, n_hits, n_loads;
+static char disk_dir[4096]; /* "" : no copy on disk */
+
+void fe_support_clear(void)
+{
+#pragma omp critical(fe_support)
+  {
+    for (int i = 0; i < FE_SUPPORT_CACHE; i++) {
+      fe_support_free(&cache[i].S);
+      memset(&cache[i], 0, sizeof cache[i]);
+    }
+  }
+}
+
+void fe_support_set_dir(const char *dir)
+{
+#pragma omp critical(fe_support)
+  {
+    disk_dir[0] = '\0';
+    if (dir && dir[0] && strlen(dir) + 16 < sizeof disk_dir)
+      snprintf(disk_dir, sizeof disk_dir, "%s/%s", dir, FE_SUPPORT_DIR);
+  }
+}
+
+/* --- the copy on disk: DIR/fe-cache/fe-HASH.bin ------------------------- *
+ * magic, the key (model revision, the layout's bytes, K, the cap, the
+ * cutoff, the hot-spot count), then d, ni, np, capped, k_radial,
+ * interface_Hz and the arrays as raw doubles: read back, the same doubles.
+ * A file whose key differs (a hash collision, another revision) or that is
+ * short is a miss; a write goes to a temporary file renamed into place
+ * (two ranks writing the same design leave one whole file).  Errors are
+ * misses: the copy is a cache, the build its fallback. */
+static const char disk_magic[8] = {'G', 'S', 'F', 'E', 'S', 'U', 'P', '1'};
+
+typedef struct disk_key {
+  int32_t revision, K, ni_max, hot;
+  double f_cut;
+  fe_ges_layout L;
+} disk_key;
+
+static void key_of(const fe_ges_layout *L, int K, double f_cut, int ni_max, disk_key *k)
+{
+  memset(k, 0, sizeof *k);
+  k->revision = GS_MODEL_REVISION;
+  k->K = K;
+  k->ni_max = ni_max;
+  k->hot = FE_SUPPORT_HOT;
+  k->f_cut = f_cut;
+  k->L = *L;
+}
+
+static void disk_path(const disk_key *k, char *path, size_t n)
+{
+  const unsigned long long h = gs_fnv1a(14695981039346656037ULL, k, sizeof *k);
+  snprintf(path, n, "%s/fe-%016llx.bin", disk_dir, h);
+}
+
+static int disk_load(const disk_key *k, fe_support *S)
+{
+  if (!disk_dir[0]) return 0;
+  char path[4200];
+  disk_path(k, path, sizeof path);
+  FILE *f = fopen(path, "rb");
+  if (!f) return 0;
+  char magic[8];
+  disk_key fk;
+  int32_t hdr[4];
+  double val[3];
+  int ok = fread(magic, 1, 8, f) == 8 && memcmp(magic, disk_magic, 8) == 0 &&
+           fread(&fk, sizeof fk, 1, f) == 1 && memcmp(&fk, k, sizeof fk) == 0 &&
+           fread(hdr, sizeof hdr, 1, f) == 1 && fread(val, sizeof val, 1, f) == 1;
+  memset(S, 0, sizeof *S);
+  if (ok) {
+    S->K = k->K;
+    S->d = hdr[0];
+    S->ni = hdr[1];
+    S->np = hdr[2];
+    S->capped = hdr[3];
+    S->k_radial = val[0];
+    S->interface_Hz = val[1];
+    S->f_cut = val[2];
+    ok = S->d == 2 + 2 * (k->K - 1) && S->ni >= 0 && S->ni <= k->ni_max && S->np >= 0 &&
+         S->np <= FE_SUPPORT_HOT;
+  }
+  if (ok) {
+    const size_t dd = (size_t)S->d * (size_t)S->d, ni = (size_t)S->ni;
+    const size_t ns = (size_t)S->np * 3 * ((size_t)S->d + ni);
+    S->Kd = gs_malloc(3 * dd * sizeof *S->Kd);
+    S->lam = ni ? gs_malloc(ni * sizeof *S->lam) : NULL;
+    S->Mib = ni ? gs_malloc(ni * (size_t)S->d * sizeof *S->Mib) : NULL;
+    S->S = ns ? gs_malloc(ns * sizeof *S->S) : NULL;
+    ok = S->Kd && (!ni || (S->lam && S->Mib)) && (!ns || S->S) &&
+         fread(S->Kd, sizeof *S->Kd, 3 * dd, f) == 3 * dd &&
+         (!ni || (fread(S->lam, sizeof *S->lam, ni, f) == ni &&
+                  fread(S->Mib, sizeof *S->Mib, ni * (size_t)S->d, f) == ni * (size_t)S->d)) &&
+         (!ns || fread(S->S, sizeof *S->S, ns, f) == ns) && fgetc(f) == EOF;
+    if (ok) {
+      S->Kring = S->Kd + dd;
+      S->M = S->Kd + 2 * dd;
+    }
+  }
+  fclose(f);
+  if (!ok) fe_support_free(S);
+  return ok;
+}
+
+static void disk_store(const disk_key *k, const fe_support *S)
+{
+  if (!disk_dir[0]) return;
+  (void)mkdir(disk_dir, 0777);
+  char path[4200], tmp[4300];
+  disk_path(k, path, sizeof path);
+  snprintf(tmp, sizeof tmp, "%s.XXXXXX", path);
+  const int fd = mkstemp(tmp);
+  if (fd < 0) return;
+  (void)fchmod(fd, 0644); /* as the run's other files */
+  FILE *f = fdopen(fd, "wb");
+  if (!f) {
+    close(fd);
+    unlink(tmp);
+    return;
+  }
+  const size_t dd = (size_t)S->d * (size_t)S->d, ni = (size_t)S->ni;
+  const size_t ns = (size_t)S->np * 3 * ((size_t)S->d + ni);
+  const int32_t hdr[4] = {S->d, S->ni, S->np, S->capped};
+  const double val[3] = {S->k_radial, S->interface_Hz, S->f_cut};
+  int ok = fwrite(disk_magic, 1, 8, f) == 8 && fwrite(k, sizeof *k, 1, f) == 1 &&
+           fwrite(hdr, sizeof hdr, 1, f) == 1 && fwrite(val, sizeof val, 1, f) == 1 &&
+           fwrite(S->Kd, sizeof *S->Kd, 3 * dd, f) == 3 * dd &&
+           (!ni || (fwrite(S->lam, sizeof *S->lam, ni, f) == ni &&
+                    fwrite(S->Mib, sizeof *S->Mib, ni * (size_t)S->d, f) == ni * (size_t)S->d)) &&
+           (!ns || fwrite(S->S, sizeof *S->S, ns, f) == ns);
+  ok = fflush(f) == 0 && ok;
+  ok = fclose(f) == 0 && ok;
+  if (!ok || rename(tmp, path) != 0) unlink(tmp);
+}
 
 void fe_support_free(fe_support *s)
 {
@@ -53,16 +194,18 @@ double fe_support_stress(const fe_support *s, const double *xb, const double *q)
   return vmax;
 }
 
-void fe_support_counters(long *builds, long *hits)
+void fe_support_counters(long *builds, long *hits, long *loads)
 {
-  long b, h;
+  long b, h, l;
 #pragma omp critical(fe_support)
   {
     b = n_builds;
     h = n_hits;
+    l = n_loads;
   }
   *builds = b;
   *hits = h;
+  if (loads) *loads = l;
 }
 
 /* A deep copy of a (out's arrays allocated here). */
@@ -150,12 +293,21 @@ gs_status fe_support_get(const gs_params *p, int K, double f_cut, int ni_max, fe
       if (!e->used || (old->used && e->stamp < old->stamp)) old = e;
     }
     int fresh = 0;
+    disk_key dk;
+    key_of(&L, K, f_cut, ni_max, &dk);
     if (hit) {
       n_hits++;
     } else {
       fe_support S;
-      if ((st = build(&L, K, f_cut, ni_max, &S, err)) == GS_OK) {
-        n_builds++;
+      const int loaded = disk_load(&dk, &S);
+      if (loaded || (st = build(&L, K, f_cut, ni_max, &S, err)) == GS_OK) {
+        if (loaded) {
+          n_loads++;
+          S.build_s = 0.0;
+        } else {
+          n_builds++;
+          disk_store(&dk, &S);
+        }
         fe_support_free(&old->S);
         old->S = S;
         old->L = L;

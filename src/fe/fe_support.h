@@ -13,7 +13,8 @@
  * stiffness lam_i = omega_i^2, unit mass, and their mass coupling Mib with
  * the boundary.
  *
- * The cache holds the last FE_SUPPORT_CACHE designs, keyed by the bytes of
+ * The cache holds the last FE_SUPPORT_CACHE designs (and, with
+ * fe_support_set_dir, a copy of each on disk beside the run's store), keyed by the bytes of
  * the layout (every number the FE reads), K, the cutoff and the cap;
  * fe_support_get copies the matrices out, so an entry may be evicted while
  * a copy is in use.  It is safe to call from several threads (one lock
@@ -60,7 +61,21 @@ void fe_support_free(fe_support *s);
  * coordinates xb [d] and the interior modes' q [ni] (NULL: zero). */
 double fe_support_stress(const fe_support *s, const double *xb, const double *q);
 
-/* Builds and cache hits since the start of the process (bench, tests). */
-void fe_support_counters(long *builds, long *hits);
+/* Builds, cache hits and loads from disk since the start of the process
+ * (bench, tests; loads may be NULL). */
+void fe_support_counters(long *builds, long *hits, long *loads);
+
+/* Keep a copy of every reduction built from now on in DIR/fe-cache (the
+ * run folder beside its store), and look there before building: a resumed
+ * run, another MPI rank or a later command on the same folder never
+ * rebuilds a design.  The file's key is the layout's bytes, K, the cutoff,
+ * the cap, the hot-spot count and GS_MODEL_REVISION; a file of another key
+ * is not read.  NULL or "": no copy (the process cache alone).  Best
+ * effort: a folder that cannot be written only costs the build. */
+/* Empty the process cache (what a new process starts with). */
+void fe_support_clear(void);
+
+#define FE_SUPPORT_DIR "fe-cache"
+void fe_support_set_dir(const char *dir);
 
 #endif
