@@ -464,6 +464,15 @@ gs_status calib_check_fit(const gs_params *base, const calib_param *q, int np, g
                         q[j].key);
       break;
     }
+    static const char *const design_keys[] = {"ges.arc_count", "ges.beam_thickness_mm",
+                                              "ges.groove_gap_mm", "ges.transition_angle_deg"};
+    for (int k = 0; k < 4; k++)
+      if (strcmp(q[j].key, design_keys[k]) == 0)
+        st = gs_error_set(err, GS_EINPUT,
+                          "--fit %s: a design variable, which the rig's part has: give it as a "
+                          "column of the data",
+                          q[j].key);
+    if (st != GS_OK) break;
     const double ends[2] = {q[j].lo, q[j].hi};
     for (int e2 = 0; e2 < 2 && st == GS_OK; e2++) {
       char a[STUDY_KEY_LEN + 40];

@@ -57,6 +57,7 @@
 #include "physics/params.h"
 #include "solve/sim.h"
 
+#include <jansson.h>
 #include <stdint.h>
 
 #define STUDY_MAX_AXES 8          /* --vary options of one sweep           */
@@ -399,6 +400,10 @@ gs_status study_sens_write(const study_sens *s, const char *dir, gs_error *err);
 /* Envelope points of base (load, speed, weight): the envelope, or the
  * operating point with weight 1 when it is empty.  Returns the count. */
 int study_envelope_points(const gs_params *base, double *load, double *speed, double *weight);
+
+/* Write j (stolen; NULL = out of memory) to DIR/NAME atomically, numbers
+ * with 10 significant digits (a non-finite one as null). */
+gs_status study_write_json(json_t *j, const char *dir, const char *name, gs_error *err);
 
 /* Write base's resolved config (cfg_to_json) to DIR/config.json. */
 gs_status study_write_config(const gs_params *base, const char *dir, gs_error *err);

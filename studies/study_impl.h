@@ -36,8 +36,6 @@ FILE *study_open_out(const char *dir, const char *name, char *path, size_t size,
 gs_status study_close_out(fileio_atomic *a, gs_error *err);
 /* json_real(v), or json_null() when v is not finite (new reference). */
 json_t *study_json_num(double v);
-/* Write j (stolen; NULL = out of memory) to DIR/NAME atomically. */
-gs_status study_write_json(json_t *j, const char *dir, const char *name, gs_error *err);
 /* "ges" or "rigid". */
 const char *study_support_name(int s);
 /* Why an answered request has no level ("" when steady), into out. */

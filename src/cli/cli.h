@@ -331,6 +331,11 @@ int cli_check_start(const char *cmd, const gs_params *p, int envelope, support_k
 gs_status cli_write_design_yaml(const gs_params *base, const opt_design *d, const char *path,
                                 gs_error *err);
 
+/* PATH: the resolved config q as YAML (every section, numbers as above)
+ * after the comment lines of header ("# ...\n" each); atomic. */
+gs_status cli_write_config_yaml(const gs_params *q, const char *header, const char *path,
+                                gs_error *err);
+
 /* 1 when DIR/best.json is the result of a completed (not interrupted) run. */
 int cli_has_complete_result(const char *dir);
 
@@ -347,5 +352,6 @@ int cmd_envelope(int argc, char **argv);
 int cmd_robust(int argc, char **argv);
 int cmd_report(int argc, char **argv);
 int cmd_forms(int argc, char **argv);
+int cmd_calibrate(int argc, char **argv);
 
 #endif

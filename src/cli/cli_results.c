@@ -43,30 +43,20 @@ static void print_value(FILE *f, const json_t *v)
   }
 }
 
-gs_status cli_write_design_yaml(const gs_params *base, const opt_design *d, const char *path,
+gs_status cli_write_config_yaml(const gs_params *q, const char *header, const char *path,
                                 gs_error *err)
 {
   gs_status st = GS_OK;
-  gs_params *q = gs_malloc(sizeof *q);
-  json_t *j = NULL;
   fileio_atomic *a = NULL;
-  if (!q) return gs_error_set(err, GS_ENOMEM, "%s: out of memory", path);
-  design_apply(base, d, q);
-  j = cfg_to_json(q);
-  if (!j) {
-    st = gs_error_set(err, GS_ENOMEM, "%s: out of memory", path);
-    goto cleanup;
-  }
+  json_t *j = cfg_to_json(q);
+  if (!j) return gs_error_set(err, GS_ENOMEM, "%s: out of memory", path);
   a = fileio_open(path, err);
   if (!a) {
     st = err ? err->code : GS_EIO;
     goto cleanup;
   }
   FILE *f = fileio_file(a);
-  fprintf(f, "# gesopt optimise: the chosen design (n = %d) in the resolved config.\n"
-             "# `gesopt simulate best.yaml` simulates the very design the optimiser\n"
-             "# evaluated (every number reads back to the same double).\n",
-          d->n);
+  fputs(header, f);
   const char *sec;
   json_t *sv;
   json_object_foreach(j, sec, sv) {
@@ -105,6 +95,22 @@ gs_status cli_write_design_yaml(const gs_params *base, const opt_design *d, cons
 cleanup:
   if (a) fileio_abort(a);
   json_decref(j);
+  return st;
+}
+
+gs_status cli_write_design_yaml(const gs_params *base, const opt_design *d, const char *path,
+                                gs_error *err)
+{
+  gs_params *q = gs_malloc(sizeof *q);
+  if (!q) return gs_error_set(err, GS_ENOMEM, "%s: out of memory", path);
+  design_apply(base, d, q);
+  char head[512];
+  snprintf(head, sizeof head,
+           "# gesopt optimise: the chosen design (n = %d) in the resolved config.\n"
+           "# `gesopt simulate best.yaml` simulates the very design the optimiser\n"
+           "# evaluated (every number reads back to the same double).\n",
+           d->n);
+  gs_status st = cli_write_config_yaml(q, head, path, err);
   gs_free(q);
   return st;
 }

@@ -155,6 +155,38 @@ static const cli_help_command commands[] = {
    "zero (DIR/damping). Writes DIR/forms.json "
    "and keeps the simulations in DIR's store (a second run re-simulates nothing).",
    {OPT_FR, OPT_SPEED, OPT_OUT("forms"), OPT_JOBS("1"), OPT_SET, OPT_JSON, OPT_QUIET, OPT_HELP}},
+  {"calibrate", "FILE --data MEASURED.csv --fit KEY=LO:HI [--fit ...] [--forms config|all] "
+                "[--samples N] [--seed S] [--out DIR] [--jobs N] [--set KEY=VALUE ...] [--json]",
+   "fit uncertain parameters to measured levels: estimates, 95 % intervals, residuals, model form",
+   "Weighted least squares of the simulated against the measured levels, r_i = (L_sim,i - "
+   "L_meas,i) / sigma_i with sigma_i^2 = sd_i^2 + the simulated level's scatter "
+   "(design.level_scatter_dB at the window). The chaotic level is fitted through a quadratic "
+   "response surface per row over a Latin hypercube of the --fit box, refined around the first "
+   "estimate, minimised by NLopt; 95 % intervals from the linearised covariance sigma_hat^2 "
+   "(J^T J)^-1 with the t quantile, the correlation, and for a parameter whose interval reaches "
+   "a bound or whose direction is flat the words 'not identified from these data' with the "
+   "profile of the objective (docs/model.md section 17). MEASURED.csv: a header row; columns "
+   "support (ges|rigid), radial_load_N, speed_rpm, level_dB; optional sd_dB (default 0.5 dB) "
+   "and quantity (inner_ring, the default, or transmitted_force: the force passed to the housing "
+   "over the outer ring's mass, which is not an accelerometer reading); any other column whose "
+   "header is a config key sets that key for its row; lines starting with # are comments. A bad "
+   "file is refused with FILE:LINE:COL and the column (exit 2, nothing created). Every "
+   "simulation goes through DIR's evaluation stores (a second run re-simulates nothing; an "
+   "interrupted one resumes); without mpirun. Writes DIR/calibration.json (parameters, rows "
+   "with measured, simulated and residual levels, RSS, dof, sigma, AIC; with --forms all every "
+   "form and the preferred one) and DIR/calibrated.yaml (the config with the estimates and the "
+   "chosen form, for gesopt optimise).",
+   {{"--data", "MEASURED.csv", "the measured levels (above)", "required"},
+    {"--fit", "KEY=LO:HI", "a numeric model key to fit within LO..HI, its config unit "
+     "(ges.damping_ratio=0.005:0.3); a box spanning a decade or more is sampled in ln(value); "
+     "repeatable, up to 4", "required"},
+    {"--forms", "config|all", "fit the config's own model form, or each of the {nforms} forms: "
+     "RSS, sigma, AIC per form and the form the data prefer (within 2 AIC units: not told apart)",
+     "config"},
+    {"--samples", "N", "Latin hypercube points per stage (two stages)", "2 q + 1, q = 1 + p + "
+     "p (p + 1) / 2 the surface's coefficients for p parameters (7 for one)"},
+    {"--seed", "S", "seed of the hypercubes", "35"},
+    OPT_OUT("calibration"), OPT_JOBS("1"), OPT_SET, OPT_JSON, OPT_QUIET, OPT_HELP}},
   {"report", "DIR",
    "self-contained HTML design report of a run folder",
    "Writes DIR/report.html (and DIR/figures/) from the files in DIR: it opens with the summary "

@@ -28,7 +28,7 @@ static const command commands[] = {
   {"config", cmd_config},     {"stiffness", cmd_stiffness}, {"static", cmd_static},
   {"simulate", cmd_simulate}, {"optimise", cmd_optimise},   {"sweep", cmd_sweep},
   {"envelope", cmd_envelope}, {"robust", cmd_robust},       {"report", cmd_report},
-  {"forms", cmd_forms},
+  {"forms", cmd_forms},       {"calibrate", cmd_calibrate},
 };
 
 #ifdef GS_FAULT
