@@ -305,12 +305,23 @@ static gs_status covariance(const calib_problem *pb, const surface *s, const dou
   /* columns whose norm is below 1e-10 of the largest are dependent: GSL
    * zeroes their rows and columns of the inverse */
   gsl_multifit_nlinear_covar(J, 1e-10, C);
+  /* a flat direction: across the whole box the surface moves the weighted
+   * residuals by less than 1e-6 (rounding, not information) */
+  int flatj[CALIB_MAX_PARAMS];
+  for (int j = 0; j < np; j++) {
+    double nrm = 0.0;
+    for (int i = 0; i < n; i++) {
+      double v = gsl_matrix_get(J, (size_t)i, (size_t)j);
+      nrm += v * v;
+    }
+    flatj[j] = sqrt(nrm) * (pb->par[j].hi - pb->par[j].lo) < 1e-6;
+  }
   for (int j = 0; j < np; j++) {
     double cjj = gsl_matrix_get(C, (size_t)j, (size_t)j);
-    int flat = !(cjj > 0.0) || !isfinite(cjj);
+    int flat = flatj[j] || !(cjj > 0.0) || !isfinite(cjj);
     for (int k = 0; k < np; k++) {
       double ckk = gsl_matrix_get(C, (size_t)k, (size_t)k);
-      cov[j * np + k] = flat || !(ckk > 0.0) ? (double)NAN
+      cov[j * np + k] = flat || flatj[k] || !(ckk > 0.0) ? (double)NAN
                                              : sigma2 * gsl_matrix_get(C, (size_t)j, (size_t)k);
     }
     sd_u[j] = flat ? (double)INFINITY : sqrt(sigma2 * cjj) / scale[j];
