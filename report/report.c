@@ -204,7 +204,8 @@ static gs_status check_folder(const char *dir, gs_error *err)
     return gs_error_set(err, GS_EINPUT, "report: %s is not a readable folder", dir);
   const char *known[] = {"config.json", "best.json",    "history.csv",  "sweep.csv",
                          "envelope.csv", "robust.csv", "sensitivity.csv", "summary.json",
-                         "spectrum.csv", "rigid/summary.json", "ges/summary.json"};
+                         "spectrum.csv", "rigid/summary.json", "ges/summary.json",
+                         "calibration.json"};
   int any = 0;
   for (size_t i = 0; i < sizeof known / sizeof known[0]; i++) any |= rp_file_exists(dir, known[i]);
   if (!any)
@@ -273,6 +274,8 @@ static int has_robust(const rp_ctx *c)
          rp_file_exists(c->dir, "sensitivity.csv");
 }
 
+static int has_calibration(const rp_ctx *c) { return rp_file_exists(c->dir, "calibration.json"); }
+
 static int has_simulation(const rp_ctx *c)
 {
   const char *subs[3] = {"", "rigid", "ges"};
@@ -296,6 +299,8 @@ static const rp_section sections[] = {
   {"sweep", "sweep", "Parameter sweep", has_sweep, rp_section_sweep},
   {"envelope", "envelope", "Envelope map", has_envelope, rp_section_envelope},
   {"robustness", "robustness", "Robustness", has_robust, rp_section_robust},
+  {"calibration", "calibration", "Calibration against measured levels", has_calibration,
+   rp_section_calibration},
   {"simulation", "simulation", "Simulation", has_simulation, rp_section_simulation},
   {"slices", "slice loads", "Slice loads along the roller", has_slices, rp_section_slices},
   {"reproducibility", "reproducibility", "Reproducibility", has_always, rp_section_repro},

@@ -149,6 +149,7 @@ void rp_section_optimise(rp_ctx *c);
 void rp_section_sweep(rp_ctx *c);
 void rp_section_envelope(rp_ctx *c);
 void rp_section_robust(rp_ctx *c);
+void rp_section_calibration(rp_ctx *c); /* section_calibration.c */
 void rp_section_simulation(rp_ctx *c);
 void rp_section_slices(rp_ctx *c);
 void rp_section_rotor(rp_ctx *c);

@@ -13,7 +13,8 @@
  * with their 95 % intervals, rows with measured, simulated and residual
  * levels, RSS, AIC, the forms), DIR/calibrated.yaml (the config with the
  * estimates and the chosen form: `gesopt optimise DIR/calibrated.yaml`
- * optimises the calibrated model), DIR/config.json and provenance.json,
+ * optimises the calibrated model), DIR/config.json, provenance.json and
+ * report.html (its calibration section, report/section_calibration.c),
  * all or nothing (cli.h, staged outputs).  Exit 0 when the fit completed,
  * 1 for a failed or interrupted run, 2 for bad usage or bad data (before
  * anything is created).  Under MPI only the config's own parameter point
@@ -521,7 +522,7 @@ static int cal_run(const cal_req *q, int *argc, char ***argv, cal_out *o)
   if ((st = study_write_json(result_json(q, o), o->cs.stage.dir, "calibration.json", &err)) != GS_OK ||
       (st = write_calibrated(o, o->cs.stage.dir, &err)) != GS_OK)
     return cli_report("calibrate", &err);
-  return cli_study_finish("calibrate", &o->cs, o->p, GS_OK, 0);
+  return cli_study_finish("calibrate", &o->cs, o->p, GS_OK, 1);
 }
 
 /* ---- the terminal ------------------------------------------------------------------------ */
@@ -613,7 +614,7 @@ static int cal_print(const cal_req *q, const cal_out *o)
   int sim = 0, served = 0;
   for (int k = 0; k < o->nforms; k++) sim += o->form[k].simulated, served += o->form[k].served;
   printf("calibrate: %d requests, %d simulated, %d from the store\n", sim + served, sim, served);
-  cli_study_wrote("calibrate", &o->cs, "calibration.json, calibrated.yaml");
+  cli_study_wrote("calibrate", &o->cs, "calibration.json, calibrated.yaml, report.html");
   return 0;
 }
 
