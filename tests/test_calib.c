@@ -84,6 +84,16 @@ static gs_status toy_eval(void *ctx, int npts, const double *theta, double *L, g
   return GS_OK;
 }
 
+/* calib_fit of pb, asserted to succeed. */
+static calib_result *fit_ok(const calib_problem *pb)
+{
+  calib_result *r = NULL;
+  gs_error err;
+  gs_error_clear(&err);
+  cr_assert_eq(calib_fit(pb, &r, &err), GS_OK, "%s", err.msg);
+  return r;
+}
+
 /* ---- the linear toys: closed forms ------------------------------------- */
 
 Test(calib, linear_one_parameter_closed_form)
@@ -95,10 +105,7 @@ Test(calib, linear_one_parameter_closed_form)
   toy t = {5, 1, a, x, 0, 0.0, 0};
   calib_param par = {"toy.theta", 0.5, 4.5, 0};
   calib_problem pb = {5, m, s, 1, &par, 0, 7, toy_eval, &t};
-  calib_result *r = NULL;
-  gs_error err;
-  gs_error_clear(&err);
-  cr_assert_eq(calib_fit(&pb, &r, &err), GS_OK, "%s", err.msg);
+  calib_result *r = fit_ok(&pb);
   /* weighted least squares by hand */
   double sxx = 0, sxy = 0;
   for (int i = 0; i < 5; i++) {
@@ -136,10 +143,7 @@ Test(calib, linear_two_parameters_covariance_and_correlation)
   toy t = {7, 2, NULL, x, 1, 0.0, 0};
   calib_param par[2] = {{"toy.b0", 65.0, 75.0, 0}, {"toy.b1", 0.5, 3.5, 0}};
   calib_problem pb = {7, m, s, 2, par, 0, 3, toy_eval, &t};
-  calib_result *r = NULL;
-  gs_error err;
-  gs_error_clear(&err);
-  cr_assert_eq(calib_fit(&pb, &r, &err), GS_OK, "%s", err.msg);
+  calib_result *r = fit_ok(&pb);
   double S = 0, Sx = 0, Sxx = 0, Sy = 0, Sxy = 0;
   for (int i = 0; i < 7; i++) {
     double w = 1.0 / (s[i] * s[i]);
@@ -188,10 +192,7 @@ Test(calib, noisy_recovery_and_coverage, .timeout = 60)
     nl_measure(truth, sd, 1000u + (unsigned)k, m);
     toy t = {8, 1, nl_a, nl_x, 2, chaos_dB, 0};
     calib_problem pb = {8, m, s, 1, &par, 0, 35, toy_eval, &t};
-    calib_result *r = NULL;
-    gs_error err;
-    gs_error_clear(&err);
-    cr_assert_eq(calib_fit(&pb, &r, &err), GS_OK, "%s", err.msg);
+    calib_result *r = fit_ok(&pb);
     cr_expect_eq(t.calls, 2 * 7 + 1, "two stages of 7 points and the estimate");
     int c = r->ci_lo[0] <= truth && truth <= r->ci_hi[0];
     covered += c;
@@ -213,10 +214,7 @@ Test(calib, flat_direction_not_identified)
   toy t = {4, 1, a, NULL, 3, 0.0, 0};
   calib_param par = {"ges.damping_ratio", 0.005, 0.3, 1};
   calib_problem pb = {4, m, s, 1, &par, 0, 5, toy_eval, &t};
-  calib_result *r = NULL;
-  gs_error err;
-  gs_error_clear(&err);
-  cr_assert_eq(calib_fit(&pb, &r, &err), GS_OK, "%s", err.msg);
+  calib_result *r = fit_ok(&pb);
   cr_expect_not(r->identified[0]);
   cr_expect(isinf(r->sd[0]), "sd %g", r->sd[0]);
   /* the profile is flat: its interval is the whole box */
@@ -235,10 +233,7 @@ Test(calib, form_selection_prefers_the_generating_form)
   for (int f = 0; f < 2; f++) {
     toy t = {8, 1, nl_a, nl_x, f == 0 ? 2 : 4, 0.0, 0};
     calib_problem pb = {8, m, s, 1, &par, 0, 35, toy_eval, &t};
-    calib_result *r = NULL;
-    gs_error err;
-    gs_error_clear(&err);
-    cr_assert_eq(calib_fit(&pb, &r, &err), GS_OK, "%s", err.msg);
+    calib_result *r = fit_ok(&pb);
     aic[f] = r->aic;
     calib_result_destroy(r);
   }
