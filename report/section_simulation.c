@@ -83,7 +83,10 @@ void rp_section_simulation(rp_ctx *c)
       static const char *const keys[][3] = {
         {"acceleration_level_dB", "inner ring acceleration level", "dB re 9.81e-3 m/s²"},
         {"a_rms_m_s2", "inner ring a_rms", "m/s²"},
-        {"housing_acceleration_level_dB", "housing acceleration level", "dB re 9.81e-3 m/s²"},
+        {"housing_acceleration_level_dB",
+         "transmitted force level (force to the housing / outer ring mass; no housing "
+         "accelerometer)",
+         "dB re 9.81e-3 m/s²"},
         {"cage_speed_rpm", "cage speed", "r/min"},
         {"cage_slip", "cage slip", "-"},
         {"f_vc_Hz", "roller pass frequency f_vc", "Hz"},

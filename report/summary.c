@@ -486,7 +486,7 @@ static int sm_verdict_point(FILE *h, const char *dir, const gs_params *p, const 
                  "the same point's levels differ by their scatter", wc);
     fputs(").</p>\n", h);
     fputs("<table class=\"data\">\n<tr><th>support</th><th>steady</th><th>level (" REPORT_DB_UNIT
-          ")</th><th>a_rms (m/s&sup2;)</th><th>housing level (" REPORT_DB_UNIT ")</th>"
+          ")</th><th>a_rms (m/s&sup2;)</th><th>transmitted force level, F/m<sub>o</sub> (" REPORT_DB_UNIT ")</th>"
           "<th>cage slip (&ndash;)</th><th>f_vc (Hz)</th><th>q_max (N)</th></tr>\n", h);
     const json_t *s[2] = {sg, sr};
     const char *name[2] = {"GES", "rigid"};

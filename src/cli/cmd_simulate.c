@@ -108,7 +108,11 @@ static void print_text(const char *label, const sim_result *r)
     printf("  not steady: %s\n", r->reason);
   } else {
     printf("  acceleration level    %.2f dB re 9.81e-3 m/s^2 (a_rms %.4g m/s^2)\n", r->level_dB, r->a_rms);
-    printf("  housing level         %.2f dB re 9.81e-3 m/s^2\n", r->housing_level_dB);
+    /* housing_level_dB is the transmitted force over the outer ring's mass
+     * (sim.h), not what an accelerometer on a housing reads: named so */
+    printf("  transmitted force     %.2f dB re 9.81e-3 m/s^2 (force to the housing / outer ring "
+           "mass; no housing accelerometer)\n",
+           r->housing_level_dB);
     printf("  cage speed            %.1f rpm (slip %.3f %%)\n", r->cage_speed_rpm, 100.0 * r->cage_slip);
     printf("  f_vc                  %.1f Hz\n", r->f_vc);
     printf("  peaks at k f_vc       ");
