@@ -430,7 +430,7 @@ gs_status calib_fit(const calib_problem *pb, calib_result **out, gs_error *err)
                         nq + 1, CALIB_MAX_SAMPLES, np);
   gsl_error_handler_t *old = gsl_set_error_handler_off();
   gs_status st = GS_OK;
-  int cap = 2 * m;
+  int cap = CALIB_MAX_STAGES * m;
   double *u = gs_malloc((size_t)(cap * np) * sizeof *u);
   double *theta = gs_malloc((size_t)(cap * np + np) * sizeof *theta);
   double *L = gs_malloc((size_t)(cap * n) * sizeof *L);
@@ -467,27 +467,43 @@ gs_status calib_fit(const calib_problem *pb, calib_result **out, gs_error *err)
   double cov[CALIB_MAX_PARAMS * CALIB_MAX_PARAMS], sd_u[CALIB_MAX_PARAMS];
   if ((st = covariance(pb, &s1, u1, S1 / (double)r->dof, cov, sd_u, err)) != GS_OK) goto cleanup;
 
-  /* stage 2: around the first estimate */
-  double blo[CALIB_MAX_PARAMS], bhi[CALIB_MAX_PARAMS];
-  for (int j = 0; j < np; j++) {
-    double h = 3.0 * sd_u[j];
-    if (!(h > 0.125)) h = 0.125; /* also a NaN */
-    blo[j] = u1[j] - h < 0.0 ? 0.0 : u1[j] - h;
-    bhi[j] = u1[j] + h > 1.0 ? 1.0 : u1[j] + h;
-    r->box_lo[j] = theta_of(&pb->par[j], blo[j]);
-    r->box_hi[j] = theta_of(&pb->par[j], bhi[j]);
+  /* stage 2: around the first estimate; again around the new one while
+   * the minimum sits on a face of the refined box inside the full box
+   * (the surface's minimum lies beyond it), CALIB_MAX_STAGES in all */
+  double blo[CALIB_MAX_PARAMS], bhi[CALIB_MAX_PARAMS], uc[CALIB_MAX_PARAMS], ue[CALIB_MAX_PARAMS];
+  memcpy(uc, u1, (size_t)np * sizeof *uc);
+  int npts = m;
+  for (r->stages = 2;; r->stages++) {
+    for (int j = 0; j < np; j++) {
+      double h = 3.0 * sd_u[j];
+      if (!(h > 0.125)) h = 0.125; /* also a NaN */
+      blo[j] = uc[j] - h < 0.0 ? 0.0 : uc[j] - h;
+      bhi[j] = uc[j] + h > 1.0 ? 1.0 : uc[j] + h;
+      r->box_lo[j] = theta_of(&pb->par[j], blo[j]);
+      r->box_hi[j] = theta_of(&pb->par[j], bhi[j]);
+    }
+    if ((st = sample_stage(pb, &rng, m, blo, bhi, npts, u, theta, L, err)) != GS_OK) goto cleanup;
+    npts += m;
+    surface_free(&s2);
+    if ((st = surface_fit(&s2, np, n, blo, bhi, npts, u, L, err)) != GS_OK) goto cleanup;
+    best_sample(pb, &s2, npts, u, blo, bhi, starts);
+    memcpy(&starts[np], uc, (size_t)np * sizeof *uc);
+    r->rss = minimise(pb, &s2, blo, bhi, -1, 0.0, 2, starts, ue);
+    if (!isfinite(r->rss)) {
+      st = gs_error_set(err, GS_EINTERNAL, "calibrate: the minimiser failed on the stage-%d surface",
+                        r->stages);
+      goto cleanup;
+    }
+    int inner_face = 0;
+    for (int j = 0; j < np; j++)
+      inner_face |= (blo[j] > 0.0 && ue[j] <= blo[j] + 1e-6) ||
+                    (bhi[j] < 1.0 && ue[j] >= bhi[j] - 1e-6);
+    if (!inner_face || r->stages == CALIB_MAX_STAGES) break;
+    if ((st = covariance(pb, &s2, ue, r->rss / (double)r->dof, cov, sd_u, err)) != GS_OK)
+      goto cleanup;
+    memcpy(uc, ue, (size_t)np * sizeof *uc);
   }
-  if ((st = sample_stage(pb, &rng, m, blo, bhi, m, u, theta, L, err)) != GS_OK) goto cleanup;
-  r->points = 2 * m;
-  if ((st = surface_fit(&s2, np, n, blo, bhi, 2 * m, u, L, err)) != GS_OK) goto cleanup;
-  double ue[CALIB_MAX_PARAMS];
-  best_sample(pb, &s2, 2 * m, u, blo, bhi, starts);
-  memcpy(&starts[np], u1, (size_t)np * sizeof *u1);
-  r->rss = minimise(pb, &s2, blo, bhi, -1, 0.0, 2, starts, ue);
-  if (!isfinite(r->rss)) {
-    st = gs_error_set(err, GS_EINTERNAL, "calibrate: the minimiser failed on the stage-2 surface");
-    goto cleanup;
-  }
+  r->points = npts;
   r->surface_rms_dB = s2.rms;
   r->sigma_hat = sqrt(r->rss / (double)r->dof);
   r->aic = (double)n * log(r->rss / (double)n) + 2.0 * (double)(np + 1);
@@ -514,7 +530,7 @@ gs_status calib_fit(const calib_problem *pb, calib_result **out, gs_error *err)
   if ((st = pb->eval(pb->ctx, 1, r->est, r->simulated, err)) != GS_OK) goto cleanup;
 
   /* the profiles, on the surface of every simulation over the whole box */
-  if ((st = surface_fit(&sg, np, n, zero, one, 2 * m, u, L, err)) != GS_OK) goto cleanup;
+  if ((st = surface_fit(&sg, np, n, zero, one, npts, u, L, err)) != GS_OK) goto cleanup;
   for (int j = 0; j < np; j++) profile(pb, &sg, j, r->t_quantile, r->dof, ue, r);
 
 cleanup:

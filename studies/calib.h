@@ -25,7 +25,9 @@
  * linear least squares to the levels simulated at a Latin hypercube of the
  * box (stage 1), then refitted to a second hypercube in a box around the
  * first estimate, half-width max(3 sd, 1/8 of the box) in u, together with
- * the stage-1 points inside it (stage 2).  The weighted sum of squares of
+ * the stage-1 points inside it (stage 2); once more around the new
+ * estimate (stage 3) when it sits on a face of that box inside the
+ * parameter box.  The weighted sum of squares of
  * the surface is minimised in the (stage-2) box by NLopt (SLSQP, bounds,
  * the surface's analytic gradient, started from the best sample and the
  * box centre).  The surface's derivatives are differences over the whole
@@ -67,6 +69,7 @@
 #define CALIB_DEFAULT_SD_DB 0.5 /* sd_dB when the file has no such column    */
 #define CALIB_AIC_TIE 2.0       /* AIC units within which forms are tied     */
 #define CALIB_MAX_SAMPLES 200   /* hypercube points of one stage             */
+#define CALIB_MAX_STAGES 3      /* hypercubes of one fit                     */
 
 /* ---- measured data (calib_data.c) -------------------------------------- */
 
@@ -172,7 +175,9 @@ typedef struct calib_result {
   double *simulated;              /* nrows: the model run at the estimate, dB (NaN:
                                      not steady)                             */
   double surface_rms_dB;          /* rms of the simulations about the surface */
-  int points;                     /* parameter points simulated (both stages) */
+  int points;                     /* parameter points simulated (every stage) */
+  int stages;                     /* hypercubes sampled, 2..CALIB_MAX_STAGES */
+
   double box_lo[CALIB_MAX_PARAMS], box_hi[CALIB_MAX_PARAMS]; /* stage-2 box  */
 } calib_result;
 

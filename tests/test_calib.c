@@ -473,7 +473,7 @@ Test(calib, cli_end_to_end_on_the_test_objective, .timeout = 120)
   snprintf(path, sizeof path, "%s/stdout", dir);
   char *so = helpers_slurp(path, NULL);
   cr_assert_not_null(so);
-  cr_expect(strstr(so, " 0 simulated,") != NULL, "%s", so);
+  cr_expect(strstr(so, " 0 simulated (") != NULL, "%s", so);
   free(so);
   /* --forms all: a modal form preferred, the quasi-static ones (no damping
    * term in the test objective) not identified */

@@ -378,6 +378,7 @@ static json_t *result_json(const cal_req *q, const cal_out *o)
                                                      o->p->steady.measure_revolutions)));
   json_object_set_new(j, "surface_rms_dB", cli_jnum(r->surface_rms_dB));
   json_object_set_new(j, "points_per_form", json_integer(r->points));
+  json_object_set_new(j, "stages", json_integer(r->stages));
   json_t *box = json_array();
   for (int k = 0; k < r->np; k++) {
     json_t *b = json_array();
@@ -613,7 +614,8 @@ static int cal_print(const cal_req *q, const cal_out *o)
   }
   int sim = 0, served = 0;
   for (int k = 0; k < o->nforms; k++) sim += o->form[k].simulated, served += o->form[k].served;
-  printf("calibrate: %d requests, %d simulated, %d from the store\n", sim + served, sim, served);
+  printf("calibrate: %d requests, %d simulated (identical requests once), %d from the store\n",
+         sim + served, sim, served);
   cli_study_wrote("calibrate", &o->cs, "calibration.json, calibrated.yaml, report.html");
   return 0;
 }
