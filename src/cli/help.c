@@ -175,15 +175,17 @@ static const cli_help_command commands[] = {
    "interrupted one resumes); without mpirun. Writes DIR/calibration.json (parameters, rows "
    "with measured, simulated and residual levels, RSS, dof, sigma, AIC; with --forms all every "
    "form and the preferred one) and DIR/calibrated.yaml (the config with the estimates and the "
-   "chosen form, for gesopt optimise).",
+   "chosen form, for gesopt optimise) and report.html (measured against simulated, residuals, "
+   "parameters, forms).",
    {{"--data", "MEASURED.csv", "the measured levels (above)", "required"},
     {"--fit", "KEY=LO:HI", "a numeric model key to fit within LO..HI, its config unit "
      "(ges.damping_ratio=0.005:0.3); a box spanning a decade or more is sampled in ln(value); "
      "repeatable, up to 4", "required"},
-    {"--forms", "config|all", "fit the config's own model form, or each of the {nforms} forms: "
+    {"--forms", "config|all", "fit the config's own model form, or each of the six forms: "
      "RSS, sigma, AIC per form and the form the data prefer (within 2 AIC units: not told apart)",
      "config"},
-    {"--samples", "N", "Latin hypercube points per stage (two stages)", "2 q + 1, q = 1 + p + "
+    {"--samples", "N", "Latin hypercube points per stage (two stages, a third when the minimum sits on a face of "
+     "the refined box)", "2 q + 1, q = 1 + p + "
      "p (p + 1) / 2 the surface's coefficients for p parameters (7 for one)"},
     {"--seed", "S", "seed of the hypercubes", "35"},
     OPT_OUT("calibration"), OPT_JOBS("1"), OPT_SET, OPT_JSON, OPT_QUIET, OPT_HELP}},
