@@ -211,7 +211,8 @@ static gs_status check_folder(const char *dir, gs_error *err)
   if (!any)
     return gs_error_set(err, GS_EINPUT,
                         "report: %s holds no run files (config.json, best.json, history.csv, "
-                        "sweep.csv, envelope.csv, robust.csv, summary.json, spectrum.csv)", dir);
+                        "sweep.csv, envelope.csv, robust.csv, summary.json, spectrum.csv, "
+                        "calibration.json)", dir);
   return check_pairing(dir, err);
 }
 

@@ -429,13 +429,19 @@ static json_t *load_json(const char *dir, const char *name)
   return j;
 }
 
+/* A fresh folder from template dir (mkdtemp), its data file path
+ * DIR/rig.csv and run folder path DIR/cal. */
+static void run_dir(char *dir, char *data, size_t dsize, char *out, size_t osize)
+{
+  cr_assert_not_null(mkdtemp(dir));
+  snprintf(data, dsize, "%s/rig.csv", dir);
+  snprintf(out, osize, "%s/cal", dir);
+}
+
 Test(calib, cli_end_to_end_on_the_test_objective, .timeout = 120)
 {
-  char dir[] = "/tmp/gesopt_calcli_XXXXXX";
-  cr_assert_not_null(mkdtemp(dir));
-  char data[300], out[300];
-  snprintf(data, sizeof data, "%s/rig.csv", dir);
-  snprintf(out, sizeof out, "%s/cal", dir);
+  char dir[] = "/tmp/gesopt_calcli_XXXXXX", data[300], out[300];
+  run_dir(dir, data, sizeof data, out, sizeof out);
   write_rig(data);
   setenv("GESOPT_TEST_OBJECTIVE", "1", 1);
   setenv("GESOPT_TEST_DAMPING_DB", "3", 1);
@@ -504,11 +510,8 @@ Test(calib, cli_end_to_end_on_the_test_objective, .timeout = 120)
 
 Test(calib, cli_bad_data_exit_2_nothing_created, .timeout = 30)
 {
-  char dir[] = "/tmp/gesopt_calbad_XXXXXX";
-  cr_assert_not_null(mkdtemp(dir));
-  char data[300], out[300];
-  snprintf(data, sizeof data, "%s/rig.csv", dir);
-  snprintf(out, sizeof out, "%s/cal", dir);
+  char dir[] = "/tmp/gesopt_calbad_XXXXXX", data[300], out[300];
+  run_dir(dir, data, sizeof data, out, sizeof out);
   write_file(data, "support,radial_load_N,speed_rpm,level_dB\nges,1000,6000,75\nges,1000,nan,75\n");
   const char *args[] = {"calibrate", "configs/default.yaml", "--data", data, "--fit",
                         "ges.damping_ratio=0.005:0.3", "--out", out, NULL};
