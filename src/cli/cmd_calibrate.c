@@ -508,7 +508,9 @@ static int cal_run(const cal_req *q, int *argc, char ***argv, cal_out *o)
   for (int k = 0; k < o->nforms && st == GS_OK; k++) st = fit_form(q, o, &o->form[k], &err);
   if (st != GS_OK) {
     o->st = st;
-    if (st == GS_EINTR) cli_study_finish("calibrate", &o->cs, o->p, st, 0);
+    /* interrupted: the answered points are in the store; the resume hint
+     * (cmd_calibrate, cli_study_interrupted) says the rest */
+    if (st == GS_EINTR) return cli_study_finish("calibrate", &o->cs, o->p, st, 0);
     return cli_report("calibrate", &err);
   }
   double aic[CAL_MAX_FORMS];
@@ -628,7 +630,7 @@ int cmd_calibrate(int argc, char **argv)
   cal_out o;
   memset(&o, 0, sizeof o);
   rc = cal_run(&q, &argc, &argv, &o);
-  if (rc == 0 && !o.cs.worker) rc = cal_print(&q, &o);
+  if (rc == 0 && !o.cs.worker && o.st == GS_OK) rc = cal_print(&q, &o);
   if (o.st == GS_EINTR) rc = cli_study_interrupted("calibrate", o.st, q.out_dir, argc, argv, rc);
   cli_study_destroy(&o.cs);
   for (int k = 0; k < o.nforms; k++) calib_result_destroy(o.form[k].r);
