@@ -490,8 +490,8 @@ gs_status calib_fit(const calib_problem *pb, calib_result **out, gs_error *err)
     memcpy(&starts[np], uc, (size_t)np * sizeof *uc);
     r->rss = minimise(pb, &s2, blo, bhi, -1, 0.0, 2, starts, ue);
     if (!isfinite(r->rss)) {
-      st = gs_error_set(err, GS_EINTERNAL, "calibrate: the minimiser failed on the stage-%d surface",
-                        r->stages);
+      st = gs_error_set(err, GS_EINTERNAL,
+                        "calibrate: the minimiser failed on the stage-%d surface", r->stages);
       goto cleanup;
     }
     int inner_face = 0;

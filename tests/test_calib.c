@@ -178,7 +178,9 @@ static void nl_measure(double theta_true, double sd, unsigned long long seed, do
   toy t = {8, 1, nl_a, nl_x, 2, 0.0, 0};
   study_rng g;
   study_rng_seed(&g, seed);
-  for (int i = 0; i < 8; i++) m[i] = toy_level(&t, i, &theta_true) + sd * study_norm_inv(study_rng_uniform(&g));
+  const double th[2] = {theta_true, 0.0}; /* toy_level reads up to two */
+  for (int i = 0; i < 8; i++)
+    m[i] = toy_level(&t, i, th) + sd * study_norm_inv(study_rng_uniform(&g));
 }
 
 Test(calib, noisy_recovery_and_coverage, .timeout = 60)

@@ -176,7 +176,8 @@ static int cal_parse(int argc, char **argv, cal_req *q)
   }
   if (cli_take_file("calibrate", usage_line, argc, argv, &q->c)) return 2;
   if (!q->data) return cli_usage_error("calibrate", usage_line, "expected --data MEASURED.csv");
-  if (q->nfit == 0) return cli_usage_error("calibrate", usage_line, "expected at least one --fit KEY=LO:HI");
+  if (q->nfit == 0)
+    return cli_usage_error("calibrate", usage_line, "expected at least one --fit KEY=LO:HI");
   return CLI_GO;
 }
 
@@ -488,9 +489,8 @@ static int cal_run(const cal_req *q, int *argc, char ***argv, cal_out *o)
   gs_free(rp);
 
   o->cs.quiet = q->c.quiet;
-  if ((rc = cli_study_begin("calibrate", &o->cs, o->p, q->out_dir, (int)q->jobs, argc, argv)) != 0 ||
-      o->cs.worker)
-    return rc;
+  rc = cli_study_begin("calibrate", &o->cs, o->p, q->out_dir, (int)q->jobs, argc, argv);
+  if (rc != 0 || o->cs.worker) return rc;
   if (o->cs.s.mpi_base) {
     fprintf(stderr, "gesopt calibrate: the fitted parameters change the model of every request, "
                     "which the worker ranks cannot follow: run calibrate without mpirun\n");
@@ -498,7 +498,8 @@ static int cal_run(const cal_req *q, int *argc, char ***argv, cal_out *o)
   }
   if (q->all_forms) {
     o->nforms = GES_FORM_COUNT;
-    for (int k = 0; k < GES_FORM_COUNT; k++) ges_form_kind(k, &o->form[k].flexure, &o->form[k].coupling);
+    for (int k = 0; k < GES_FORM_COUNT; k++)
+      ges_form_kind(k, &o->form[k].flexure, &o->form[k].coupling);
   } else {
     o->nforms = 1;
     o->form[0].flexure = (int)o->p->ring.flexure;
@@ -514,7 +515,8 @@ static int cal_run(const cal_req *q, int *argc, char ***argv, cal_out *o)
     return cli_report("calibrate", &err);
   }
   double aic[CAL_MAX_FORMS];
-  for (int k = 0; k < o->nforms; k++) aic[k] = o->form[k].st == GS_OK ? o->form[k].r->aic : (double)NAN;
+  for (int k = 0; k < o->nforms; k++)
+    aic[k] = o->form[k].st == GS_OK ? o->form[k].r->aic : (double)NAN;
   o->chosen = calib_prefer(aic, o->nforms, o->tied, &o->margin);
   if (o->chosen < 0) {
     for (int k = 0; k < o->nforms; k++)
@@ -522,9 +524,9 @@ static int cal_run(const cal_req *q, int *argc, char ***argv, cal_out *o)
               ges_coupling_name(o->form[k].coupling), o->form[k].why);
     return 1;
   }
-  if ((st = study_write_json(result_json(q, o), o->cs.stage.dir, "calibration.json", &err)) != GS_OK ||
-      (st = write_calibrated(o, o->cs.stage.dir, &err)) != GS_OK)
-    return cli_report("calibrate", &err);
+  st = study_write_json(result_json(q, o), o->cs.stage.dir, "calibration.json", &err);
+  if (st == GS_OK) st = write_calibrated(o, o->cs.stage.dir, &err);
+  if (st != GS_OK) return cli_report("calibrate", &err);
   return cli_study_finish("calibrate", &o->cs, o->p, GS_OK, 1);
 }
 
@@ -566,7 +568,8 @@ static int cal_print(const cal_req *q, const cal_out *o)
     return cli_print_json(j);
   }
   printf("\ncalibration: %d rows of %s, %d parameter%s, form %s / %s\n", o->d->nrows, q->data,
-         r->np, r->np > 1 ? "s" : "", ring_flexure_name(f->flexure), ges_coupling_name(f->coupling));
+         r->np, r->np > 1 ? "s" : "", ring_flexure_name(f->flexure),
+         ges_coupling_name(f->coupling));
   print_params(o, r);
   printf("\n%5s %-6s %8s %8s %10s %10s %9s\n", "line", "support", "load N", "rpm", "measured",
          "simulated", "residual");
