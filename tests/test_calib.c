@@ -494,7 +494,7 @@ Test(calib, cli_end_to_end_on_the_test_objective, .timeout = 120)
   cr_assert_not_null(pf);
   cr_expect(strncmp(pf, "modal /", 7) == 0, "%s", pf);
   json_t *forms = json_object_get(j, "forms");
-  cr_expect_eq(json_array_size(forms), 6);
+  cr_expect_eq(json_array_size(forms), GES_FORM_COUNT);
   for (size_t k = 0; k < json_array_size(forms); k++) {
     json_t *fk = json_array_get(forms, k);
     int modal = strcmp(json_string_value(json_object_get(fk, "ring_flexure")), "modal") == 0;

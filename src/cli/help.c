@@ -167,7 +167,7 @@ static const cli_help_command commands[] = {
    "and keeps the simulations in DIR's store (a second run re-simulates nothing).",
    {OPT_FR, OPT_SPEED, OPT_OUT("forms"), OPT_JOBS("1"), OPT_SET, OPT_JSON, OPT_QUIET, OPT_HELP}},
   {"calibrate", "FILE --data MEASURED.csv --fit KEY=LO:HI [--fit ...] [--forms config|all] "
-                "[--samples N] [--seed S] [--out DIR] [--jobs N] [--set KEY=VALUE ...] [--json]",
+                "[--samples N] [--seed S] [--out DIR] [--jobs N] [--set KEY=VALUE ...] [--json] [--quiet]",
    "fit uncertain parameters to measured levels: estimates, 95 % intervals, residuals, model form",
    "Weighted least squares of the simulated against the measured levels, r_i = (L_sim,i - "
    "L_meas,i) / sigma_i with sigma_i^2 = sd_i^2 + the simulated level's scatter "

@@ -28,8 +28,12 @@ static gs_status modes_of(const gs_params *p, int c, double *f, int *n, gs_error
   *n = 0;
   gs_status st;
   if (c >= 0 && c < GES_COUPLING_COUNT && ges_couplings[c].reduced) {
-    /* the FE's: none where its layout is refused (the slot does not fit:
-     * the post constraint says so), so the analytic forms still show */
+    /* the FE's, when the config's own coupling is fe (every report and
+     * stiffness run would otherwise build the FE: `stiffness --fe` shows
+     * its modes for any config); none where its layout is refused (the
+     * slot does not fit: the post constraint says so), so the analytic
+     * forms still show */
+    if (p->ges.coupling != c) return GS_OK;
     gs_error e2;
     gs_error_clear(&e2);
     st = support_modes(&q, c, all, NULL, &m, &e2);
