@@ -26,6 +26,18 @@ gs_status support_fe(const gs_params *p, fe_support *out, gs_error *err)
   return fe_support_get(p, K, dyn ? model_interior_cutoff(p) : 0.0, FE_INTERIOR_MAX, out, err);
 }
 
+/* The boundary alone, for the static uses (stiffness, a static load,
+ * modes): under the modal ring the quasi-static form's build (the same K,
+ * no interior: the boundary matrices and the hot spots' boundary columns
+ * are the same doubles), so a constraint check or a stiffness run does not
+ * pay for the interior's eigen solve. */
+static gs_status boundary_fe(const gs_params *p, fe_support *out, gs_error *err)
+{
+  gs_params q = *p;
+  if (q.ring.flexure == RING_MODAL) q.ring.flexure = RING_QUASI_STATIC;
+  return support_fe(&q, out, err);
+}
+
 gs_status support_radial_stiffness(const gs_params *p, double *k, gs_error *err)
 {
   *k = (double)NAN;
@@ -37,7 +49,7 @@ gs_status support_radial_stiffness(const gs_params *p, double *k, gs_error *err)
     return GS_OK;
   }
   fe_support S;
-  gs_status st = support_fe(p, &S, err);
+  gs_status st = boundary_fe(p, &S, err);
   if (st != GS_OK) return st;
   *k = S.k_radial;
   fe_support_free(&S);
@@ -50,7 +62,7 @@ gs_status support_static_load(const gs_params *p, double Fr, double load_angle, 
   if (!support_is_fe(p)) return ges_static_load(&p->ges, Fr, load_angle, out, err);
   memset(out, 0, sizeof *out);
   fe_support S;
-  gs_status st = support_fe(p, &S, err);
+  gs_status st = boundary_fe(p, &S, err);
   if (st != GS_OK) return st;
   const int d = S.d;
   const double K00 = S.Kd[0], K01 = S.Kd[1], K10 = S.Kd[d], K11 = S.Kd[d + 1];

@@ -26,7 +26,10 @@ gs_status support_fe(const gs_params *p, fe_support *out, gs_error *err);
 
 /* Radial stiffness of the support on a rigid ring, N/m: the closed form
  * of the analytic couplings (ges_support_radial_stiffness), the FE's
- * translation with the flexure condensed under fe. */
+ * translation with the flexure condensed under fe.  The static uses under
+ * fe (this, support_static_load, support_modes) read the boundary alone:
+ * under the modal ring the quasi-static form's build, the same doubles
+ * without the interior's eigen solve. */
 gs_status support_radial_stiffness(const gs_params *p, double *k, gs_error *err);
 
 /* ges_static_load under p's coupling.  Under fe the raceway translates
