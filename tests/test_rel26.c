@@ -479,7 +479,9 @@ static char *r26_design_of(const char *dir, const char *name)
   return s;
 }
 
-Test(rel26, final_runs_all_or_nothing_and_resumable, .timeout = 400)
+/* The final spread simulates the chosen design under every form for real,
+ * the fe forms with an FE build: under ASan minutes, hence the limits. */
+Test(rel26, final_runs_all_or_nothing_and_resumable, .timeout = 1200)
 {
   char *dir = r26_tmpdir();
   char cut[600], out[600];
@@ -507,8 +509,8 @@ Test(rel26, final_runs_all_or_nothing_and_resumable, .timeout = 400)
   r26_free(&r);
 
   /* resumed: the staged GES run is served, the rest runs; complete */
-  r26_exec(&r, dir, ARGS("optimise", cut, "--out", out, "--quiet", "--resume"), 200.0);
-  cr_assert_eq(r.status, 0, "%s", r.err);
+  r26_exec(&r, dir, ARGS("optimise", cut, "--out", out, "--quiet", "--resume"), 800.0);
+  cr_assert_eq(r.status, 0, "%s%s", r.timed_out ? "timed out: " : "", r.err);
   cr_expect_not_null(strstr(r.err, "design run 1/2 (ges): served from"), "%s", r.err);
   cr_expect_null(strstr(r.err, "design run 1/2: the chosen design"), "%s", r.err);
   b = r26_json(out, "best.json");
