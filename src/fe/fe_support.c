@@ -16,17 +16,26 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-typedef struct entry {
-  fe_ges_layout L;   /* the key (with K, f_cut, ni_max); zeroed before
-                        init, padding too                                  */
-  int K, ni_max, used;
+/* The key of a reduction, in the process cache and on disk: the model
+ * revision, K, the cap, the hot-spot count, the cutoff and the layout's
+ * bytes. */
+typedef struct disk_key {
+  int32_t revision, K, ni_max, hot;
   double f_cut;
+  fe_ges_layout L;
+} disk_key;
+
+/* A cached reduction, under the same key as its copy on disk. */
+typedef struct entry {
+  disk_key key;      /* zeroed before it is filled: padding too            */
+  int used;
   unsigned long stamp;
   fe_support S;      /* its own copy (cached = 0, build_s of the build)    */
 } entry;
 
 static entry cache[FE_SUPPORT_CACHE];
 static unsigned long clock_;
+
 static long n_builds, n_hits, n_loads;
 static char disk_dir[4096]; /* "" : no copy on disk */
 
@@ -61,12 +70,6 @@ void fe_support_set_dir(const char *dir)
  * misses: the copy is a cache, the build its fallback. */
 static const char disk_magic[8] = {'G', 'S', 'F', 'E', 'S', 'U', 'P', '1'};
 
-typedef struct disk_key {
-  int32_t revision, K, ni_max, hot;
-  double f_cut;
-  fe_ges_layout L;
-} disk_key;
-
 static void key_of(const fe_ges_layout *L, int K, double f_cut, int ni_max, disk_key *k)
 {
   memset(k, 0, sizeof *k);
@@ -82,6 +85,25 @@ static void disk_path(const disk_key *k, char *path, size_t n)
 {
   const unsigned long long h = gs_fnv1a(14695981039346656037ULL, k, sizeof *k);
   snprintf(path, n, "%s/fe-%016llx.bin", disk_dir, h);
+}
+
+/* S's arrays for its d, ni and np (Kring and M inside Kd's block);
+ * 0 when out of memory (S's arrays freed). */
+static int alloc_arrays(fe_support *S)
+{
+  const size_t dd = (size_t)S->d * (size_t)S->d, ni = (size_t)S->ni;
+  const size_t ns = (size_t)S->np * 3 * ((size_t)S->d + ni);
+  S->Kd = gs_malloc(3 * dd * sizeof *S->Kd);
+  S->lam = ni ? gs_malloc(ni * sizeof *S->lam) : NULL;
+  S->Mib = ni ? gs_malloc(ni * (size_t)S->d * sizeof *S->Mib) : NULL;
+  S->S = ns ? gs_malloc(ns * sizeof *S->S) : NULL;
+  if (!S->Kd || (ni && (!S->lam || !S->Mib)) || (ns && !S->S)) {
+    fe_support_free(S);
+    return 0;
+  }
+  S->Kring = S->Kd + dd;
+  S->M = S->Kd + 2 * dd;
+  return 1;
 }
 
 static int disk_load(const disk_key *k, fe_support *S)
@@ -114,19 +136,10 @@ static int disk_load(const disk_key *k, fe_support *S)
   if (ok) {
     const size_t dd = (size_t)S->d * (size_t)S->d, ni = (size_t)S->ni;
     const size_t ns = (size_t)S->np * 3 * ((size_t)S->d + ni);
-    S->Kd = gs_malloc(3 * dd * sizeof *S->Kd);
-    S->lam = ni ? gs_malloc(ni * sizeof *S->lam) : NULL;
-    S->Mib = ni ? gs_malloc(ni * (size_t)S->d * sizeof *S->Mib) : NULL;
-    S->S = ns ? gs_malloc(ns * sizeof *S->S) : NULL;
-    ok = S->Kd && (!ni || (S->lam && S->Mib)) && (!ns || S->S) &&
-         fread(S->Kd, sizeof *S->Kd, 3 * dd, f) == 3 * dd &&
+    ok = alloc_arrays(S) && fread(S->Kd, sizeof *S->Kd, 3 * dd, f) == 3 * dd &&
          (!ni || (fread(S->lam, sizeof *S->lam, ni, f) == ni &&
                   fread(S->Mib, sizeof *S->Mib, ni * (size_t)S->d, f) == ni * (size_t)S->d)) &&
          (!ns || fread(S->S, sizeof *S->S, ns, f) == ns) && fgetc(f) == EOF;
-    if (ok) {
-      S->Kring = S->Kd + dd;
-      S->M = S->Kd + 2 * dd;
-    }
   }
   fclose(f);
   if (!ok) fe_support_free(S);
@@ -214,16 +227,7 @@ static gs_status copy(const fe_support *a, fe_support *out, gs_error *err)
   const size_t dd = (size_t)a->d * (size_t)a->d, ni = (size_t)a->ni;
   const size_t ns = (size_t)a->np * 3 * ((size_t)a->d + ni);
   *out = *a;
-  out->Kd = gs_malloc(3 * dd * sizeof *out->Kd);
-  out->lam = ni ? gs_malloc(ni * sizeof *out->lam) : NULL;
-  out->Mib = ni ? gs_malloc(ni * (size_t)a->d * sizeof *out->Mib) : NULL;
-  out->S = ns ? gs_malloc(ns * sizeof *out->S) : NULL;
-  if (!out->Kd || (ni && (!out->lam || !out->Mib)) || (ns && !out->S)) {
-    fe_support_free(out);
-    return GS_FAIL(err, GS_ENOMEM, "fe: out of memory for the reduced support");
-  }
-  out->Kring = out->Kd + dd;
-  out->M = out->Kd + 2 * dd;
+  if (!alloc_arrays(out)) return GS_FAIL(err, GS_ENOMEM, "fe: out of memory for the reduced support");
   memcpy(out->Kd, a->Kd, 3 * dd * sizeof *out->Kd);
   if (ni) {
     memcpy(out->lam, a->lam, ni * sizeof *out->lam);
@@ -280,21 +284,20 @@ gs_status fe_support_get(const gs_params *p, int K, double f_cut, int ni_max, fe
     return GS_FAIL(err, GS_EINPUT, "fe: reduced support with K = %d outside 1..%d", K, GS_MAX_MODES);
   if (!(f_cut >= 0.0)) f_cut = 0.0;
   if (ni_max < 0) ni_max = 0;
+  disk_key dk;
+  key_of(&L, K, f_cut, ni_max, &dk);
 #pragma omp critical(fe_support)
   {
     entry *hit = NULL, *old = &cache[0];
     for (int i = 0; i < FE_SUPPORT_CACHE; i++) {
       entry *e = &cache[i];
-      if (e->used && e->K == K && e->f_cut == f_cut && e->ni_max == ni_max &&
-          memcmp(&e->L, &L, sizeof L) == 0) {
+      if (e->used && memcmp(&e->key, &dk, sizeof dk) == 0) {
         hit = e;
         break;
       }
       if (!e->used || (old->used && e->stamp < old->stamp)) old = e;
     }
     int fresh = 0;
-    disk_key dk;
-    key_of(&L, K, f_cut, ni_max, &dk);
     if (hit) {
       n_hits++;
     } else {
@@ -310,10 +313,7 @@ gs_status fe_support_get(const gs_params *p, int K, double f_cut, int ni_max, fe
         }
         fe_support_free(&old->S);
         old->S = S;
-        old->L = L;
-        old->K = K;
-        old->f_cut = f_cut;
-        old->ni_max = ni_max;
+        old->key = dk;
         old->used = 1;
         hit = old;
         fresh = 1;
