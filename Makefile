@@ -202,7 +202,8 @@ run: $(BUILD)/gesopt
 	scripts/run.sh ./$(BUILD)/gesopt $(RUN_SCREEN) $(RUN_SEARCH) $(RUN_CONFIRM) $(RUN_JOBS)
 
 test: $(BUILD)/gesopt $(BUILD)/gesopt_test $(BUILD)/gesopt_tests
-	GESOPT=./$(BUILD)/gesopt_test ./$(BUILD)/gesopt_tests --jobs 2
+	@rm -rf $(BUILD)/cache && mkdir -p $(BUILD)/cache # one FE build per design per run, never a stale one
+	GESOPT=./$(BUILD)/gesopt_test GESOPT_CACHE_DIR=$(BUILD)/cache ./$(BUILD)/gesopt_tests --jobs 2
 ifneq ($(SAN),1)
 	$(MAKE) --no-print-directory fuzz-short
 endif

@@ -80,7 +80,7 @@ ges:
   damping_ratio: 0.02                        # structural damping ratio of the beams [-]
   stop_stiffness_N_per_m: 1e+09              # contact stiffness of the travel stop (groove closed) [N/m]
   allowable_stress_MPa: 800                  # allowable beam stress (spring steel) [MPa]
-  coupling: seed                             # beams on the ring: beam (full 2x2 stiffness) | radial (radial springs) | seed (translation by the full beams, flexure by radial springs) | fe (finite elements of ring, sleeve, beams and posts, reduced) [-]
+  coupling: fe                               # beams on the ring: beam (full 2x2 stiffness) | radial (radial springs) | seed (translation by the full beams, flexure by radial springs) | fe (finite elements of ring, sleeve, beams and posts, reduced) [-]
   slot_width_mm: 0                           # width of the radial slot across each transition zone (0: equal to the groove gap H') [mm]
   slot_position: 0.5                         # slot position across the transition zone, 0 (body side) to 1 (0.5: centred) [-]
   fe_interior_cutoff: 1.5                    # ges.coupling fe, modal ring: fixed-interface modes below this multiple of the level's band top (steady.band_high_Hz, else half the sample rate) are states (0: none) [-]

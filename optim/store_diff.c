@@ -75,6 +75,7 @@ typedef struct default_change {
 static const default_change default_changes[] = {
   {3, "ring", "flexure", "modal", "quasi_static"},
   {3, "ges", "coupling", "beam", "seed"},
+  {6, "ges", "coupling", "seed", "fe"},
 };
 
 static int has_string(const json_t *doc, const char *sec, const char *key, const char *v)

@@ -12,7 +12,8 @@
 #   - say so on stderr in a "gesopt ..." line, and
 #   - leak nothing and touch no freed memory (LeakSanitizer, ASan).
 # The cases: a config load with --set; a short simulate (2 slices, a
-# 5-revolution window, the GES support, outputs written to a folder); the
+# 5-revolution window, the GES support under the default form with its FE
+# read from a cache built first, outputs written to a folder); the
 # HTML report of a two-point sweep folder (made once, copied for each run).
 # FAULT_JOBS runs go side by side (default 2); FAULT_CASES picks cases
 # (default "cfg sim report").  Exit 0 when every run
@@ -67,6 +68,14 @@ export BIN T
 
 start=$(date +%s)
 fail=0
+# The default form's FE-reduced support (ges.coupling fe) is built once
+# here and read back from $T/cache by every run below (src/cli/main.c
+# GESOPT_CACHE_DIR): each failure path runs the dynamics and the copy's
+# read, not a whole FE build (a fault inside the read falls back to the
+# build, as a damaged copy does).
+export GESOPT_CACHE_DIR="$T/cache"
+"$BIN" static configs/default.yaml >/dev/null 2>"$T/warm.err" ||
+  { echo "check_fault: the FE build for the cache failed:"; cat "$T/warm.err"; exit 1; }
 "$BIN" sweep configs/default.yaml --vary operating.speed_rpm=6000:7000:1000 $SHORT \
   --set model.support=ges --out "$T/sweep" >/dev/null 2>"$T/sweep.err" ||
   { echo "check_fault: the sweep for the report case failed:"; cat "$T/sweep.err"; exit 1; }

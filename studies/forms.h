@@ -55,7 +55,7 @@ typedef struct forms_spread {
   int default_row;        /* the row of the given config's own form, -1 if
                              its form (e.g. a rigid ring) is not one of six */
   int project_row;        /* the row of the project's default form
-                             (cfg_defaults: quasi_static / seed)           */
+                             (cfg_defaults: quasi_static / fe)             */
   int rigid_steady;
   double rigid_dB;        /* the rigid support's level, dB                  */
   double load_N, speed_rpm;

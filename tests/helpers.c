@@ -2,6 +2,7 @@
  * helpers.c - the test files' shared helpers (contract: helpers.h).
  */
 #include "helpers.h"
+#include "fe/fe_support.h"
 
 #include <criterion/criterion.h>
 #include <errno.h>
@@ -162,4 +163,14 @@ double helpers_series_level_dB(const helpers_series *s)
     ms += dy * dy + dz * dz;
   }
   return 20.0 * log10(sqrt(ms / (double)s->n) / 9.81e-3);
+}
+
+/* As the binary's main does (src/cli/main.c): under GESOPT_CACHE_DIR (set
+ * by make test) the in-process tests keep the FE-reduced supports they
+ * build in DIR/fe-cache too, so a design is built once per suite run.
+ * A constructor, since Criterion runs each test in a process of its own. */
+__attribute__((constructor)) static void helpers_cache_dir(void)
+{
+  const char *cache = getenv("GESOPT_CACHE_DIR");
+  if (cache && cache[0]) fe_support_set_dir(cache);
 }

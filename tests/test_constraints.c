@@ -15,6 +15,7 @@ Test(constraints_static, flexible_ring_governs_stress_and_closing)
 {
   gs_params p;
   cfg_defaults(&p);
+  p.ges.coupling = GES_COUPLING_SEED; /* the analytic beams: the closed forms below are theirs */
   const double load = 1337.0;
   opt_static s;
   gs_error e;

@@ -232,6 +232,9 @@ Test(fe, post_widths_and_the_post_constraint_by_hand)
   cr_assert_lt(helpers_relerr(L.w_A, 0.5 * room), 1e-12);
   cr_assert_lt(helpers_relerr(L.w_B, 0.5 * room), 1e-12);
   con_values c;
+  /* feasible under the seed's beams (under fe its post corners fail the
+   * stress limit: docs/validation.md section 2.5a) */
+  p.ges.coupling = GES_COUPLING_SEED;
   cr_assert_eq(con_evaluate(&p, con_max_load(&p), opt_static_ges, NULL, &c, &e), GS_OK, "%s", e.msg);
   cr_assert(c.set[CON_POST]);
   cr_assert_lt(fabs(c.g[CON_POST] - (1.0 - 0.5 * room / 0.25e-3)), 1e-12);

@@ -108,11 +108,20 @@ Test(fe_cli, stiffness_fe_sees_the_beams_passing_that_the_couplings_do_not, .tim
 Test(fe_cli, a_slot_that_does_not_fit_is_the_post_constraint, .timeout = 60)
 {
   fe_run r;
+  /* under the seed's beams the design is only infeasible (exit 0, the
+   * post constraint failing); under the default fe coupling the support
+   * cannot be meshed, and the design is refused as simulate and static
+   * refuse it (exit 2) */
   fe_exec(&r, ARGS("stiffness", "configs/default.yaml", "--set", "ges.transition_angle_deg=1",
-                   "--set", "ges.groove_gap_mm=1.0"));
+                   "--set", "ges.groove_gap_mm=1.0", "--set", "ges.coupling=seed"));
   cr_assert_eq(r.status, 0, "%s", r.err);
   cr_assert(strstr(r.out, "  post ") && strstr(r.out, "FAIL"), "%s", r.out);
   cr_assert(strstr(r.out, "INFEASIBLE"));
+  fe_free(&r);
+  fe_exec(&r, ARGS("stiffness", "configs/default.yaml", "--set", "ges.transition_angle_deg=1",
+                   "--set", "ges.groove_gap_mm=1.0"));
+  cr_assert_eq(r.status, 2, "%s", r.err);
+  cr_assert(strstr(r.err, "post constraint"), "%s", r.err);
   fe_free(&r);
   fe_exec(&r, ARGS("stiffness", "configs/default.yaml", "--fe", "--set",
                    "ges.transition_angle_deg=1", "--set", "ges.groove_gap_mm=1.0"));

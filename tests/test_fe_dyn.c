@@ -174,6 +174,7 @@ Test(fe_dyn, the_slot_enters_the_hash_under_fe_only)
 {
   gs_params p, q;
   cfg_defaults(&p);
+  p.ges.coupling = GES_COUPLING_SEED;
   q = p;
   q.ges.slot_width = 0.9e-3;
   cr_expect_eq(cfg_model_hash(&p), cfg_model_hash(&q), "seed does not read the slot");

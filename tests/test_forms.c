@@ -219,7 +219,7 @@ static gs_status form_point(void *ctx, const gs_params *p, sim_result *r, gs_err
  * beam, radial, seed, fe, quasi_static beam, radial, seed, fe, with the stand-in's
  * levels, differences level - rigid (all quieter), the rows above the
  * allowable stress, the config's own row and the project's default
- * (quasi_static, seed) marked; the
+ * (quasi_static, fe) marked; the
  * unsteady form has no level and its reason; the JSON's spread is the
  * largest minus the smallest steady level (73.5 - 70 dB); a second run in
  * the same folder is served by the store. */
@@ -264,8 +264,9 @@ Test(forms_spread, rows_levels_and_store, .timeout = 60)
   cr_expect_eq(f.infeasible, FORMS_COUNT);
   /* form f = flexure x GES_COUPLING_COUNT + coupling (params.h) */
   const int C = GES_COUPLING_COUNT, cfg_row = C + GES_COUPLING_RADIAL, seed_row = C + GES_COUPLING_SEED;
+  const int dflt_row = C + GES_COUPLING_FE;
   cr_expect_eq(f.default_row, cfg_row, "the config's (quasi_static, radial) row");
-  cr_expect_eq(f.project_row, seed_row, "the project's default (quasi_static, seed) row");
+  cr_expect_eq(f.project_row, dflt_row, "the project's default (quasi_static, fe) row");
   for (int i = 0; i < FORMS_COUNT; i++) {
     const forms_row *r = &f.row[i];
     cr_expect_eq(r->flexure, i < C ? RING_MODAL : RING_QUASI_STATIC);
@@ -293,7 +294,7 @@ Test(forms_spread, rows_levels_and_store, .timeout = 60)
   for (int i = 0; i < FORMS_COUNT; i++) {
     const json_t *o = json_array_get(rows, (size_t)i);
     cr_expect_eq(json_is_true(json_object_get(o, "config")), i == cfg_row, "row %d config", i);
-    cr_expect_eq(json_is_true(json_object_get(o, "default")), i == seed_row, "row %d default", i);
+    cr_expect_eq(json_is_true(json_object_get(o, "default")), i == dflt_row, "row %d default", i);
   }
   cr_expect(json_is_null(json_object_get(json_array_get(rows, (size_t)seed_row), "level_dB")));
   /* forms.json rows carry their constraints as best.json does: the

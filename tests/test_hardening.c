@@ -605,6 +605,7 @@ Test(h14_bounds, the_memory_estimate_refuses_what_would_not_fit, .timeout = 60)
 {
   gs_params p;
   cfg_defaults(&p);
+  p.ges.coupling = GES_COUPLING_SEED; /* the state count below is the seed coupling's (K = 12) */
   p.steady.sample_rate = 1e8;
   p.steady.measure_revolutions = 200;
   p.steady.max_revolutions = 220;

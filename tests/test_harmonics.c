@@ -29,7 +29,7 @@ Test(harmonics, stiffness_json_against_hand_calculation, .timeout = 60)
 {
   char dir[] = "/tmp/gesopt_harm_XXXXXX";
   cr_assert_not_null(mkdtemp(dir));
-  const char *args[] = {"stiffness", "configs/default.yaml", "--json", NULL};
+  const char *args[] = {"stiffness", "configs/default.yaml", "--json", "--set", "ges.coupling=seed", NULL};
   int to = 0;
   cr_assert_eq(helpers_wait(helpers_spawn(dir, args), 50.0, &to), 0);
   char path[300];

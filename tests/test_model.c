@@ -232,6 +232,10 @@ Test(model_energy, conserved_other_forms, .timeout = 120)
 Test(model_assembly, inner_ring_stiffness_symmetric)
 {
   gs_params p = defaults(SUPPORT_GES);
+  /* the seed's beams: under the FE support (ten times softer) the outer
+   * ring's flexure spreads the load zone and the stiffness across the
+   * load is as large as along it, so the last check is the stiff ring's */
+  p.ges.coupling = GES_COUPLING_SEED;
   p.operating.radial_load = 1311.0;
   p.operating.load_angle = 0.4137;
   model *m = NULL;
@@ -280,6 +284,10 @@ Test(model_assembly, rhs_at_static_state)
 {
   for (int s = 0; s < 2; s++) {
     gs_params p = defaults(s ? SUPPORT_GES : SUPPORT_RIGID);
+    /* the seed's beams: under fe the quasi-static ring's 68 flexure
+     * coordinates leave the outer ring's residual at 3e-8 F_r, the inner
+     * Newton's 1e-11 m, above the 1e-8 this test holds */
+    p.ges.coupling = GES_COUPLING_SEED;
     p.operating.radial_load = 1000.0;
     p.operating.speed = 10000.0 * M_PI / 30.0;
     model *m = NULL;

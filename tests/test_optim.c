@@ -667,7 +667,7 @@ Test(optim_cli, form_spread_over_the_envelope, .timeout = 120)
     if (json_is_true(json_object_get(o, "default"))) {
       defaults++;
       cr_assert_str_eq(json_string_value(json_object_get(o, "ring_flexure")), "quasi_static");
-      cr_assert_str_eq(json_string_value(json_object_get(o, "ges_coupling")), "seed");
+      cr_assert_str_eq(json_string_value(json_object_get(o, "ges_coupling")), "fe");
     }
   }
   cr_assert_eq(defaults, 1);

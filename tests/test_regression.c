@@ -38,6 +38,11 @@
  * 73.88681444 -> 73.60649514 dB at these coarse settings (single runs of
  * a chaotic level: the 30-run ensembles at the default fidelity keep the
  * levels, docs/performance.md).
+ * The default form became quasi_static / fe (model revision 6, the rule
+ * of docs/validation.md section 2.5a: a form whose support matches its
+ * finite elements first): the quasi_static / seed pin keeps its own test
+ * (68.47617451 dB, the analytic path unchanged, ges.coupling seed set
+ * here), and the default form's is pinned on this code (69.01982366 dB).
  * These pin a regression; they
  * are not a validation of the level (tests/test_level.c, test_validation.c
  * and the analytic checks are).
@@ -55,14 +60,14 @@
 
 #define REG_TOL_DB 0.05
 
-static sim_result coarse_reference_form(support_kind s, int modal)
+/* The coarse point under cfg_defaults() with the ring flexure and the
+ * coupling given. */
+static sim_result coarse_reference_form(support_kind s, ring_flexure flexure, ges_coupling coupling)
 {
   gs_params p;
   cfg_defaults(&p);
-  if (modal) {
-    p.ring.flexure = RING_MODAL;
-    p.ges.coupling = GES_COUPLING_BEAM;
-  }
+  p.ring.flexure = flexure;
+  p.ges.coupling = coupling;
   p.model.support = s;
   p.model.slices = 6;
   p.operating.speed = 10000.0 * GS_RPM;
@@ -83,16 +88,23 @@ static sim_result coarse_reference_form(support_kind s, int modal)
   return r;
 }
 
-static sim_result coarse_reference(support_kind s)
-{
-  return coarse_reference_form(s, 0);
-}
-
 Test(regression, coarse_reference_point_ges_level, .timeout = 300)
 {
-  /* dB: the default form, quasi_static / seed; pins a regression, not a validation */
+  /* dB: the default form, quasi_static / fe; pins a regression, not a validation */
+  const double stored = 69.0198;
+  gs_params d;
+  cfg_defaults(&d);
+  cr_assert(d.ring.flexure == RING_QUASI_STATIC && d.ges.coupling == GES_COUPLING_FE);
+  sim_result r = coarse_reference_form(SUPPORT_GES, RING_QUASI_STATIC, GES_COUPLING_FE);
+  cr_expect_lt(fabs(r.level_dB - stored), REG_TOL_DB, "GES level %.10g dB, stored %.4f dB",
+               r.level_dB, stored);
+}
+
+Test(regression, coarse_reference_point_ges_level_quasi_static_seed, .timeout = 300)
+{
+  /* dB: the seed's own form, quasi_static / seed; pins a regression, not a validation */
   const double stored = 68.4762;
-  sim_result r = coarse_reference(SUPPORT_GES);
+  sim_result r = coarse_reference_form(SUPPORT_GES, RING_QUASI_STATIC, GES_COUPLING_SEED);
   cr_expect_lt(fabs(r.level_dB - stored), REG_TOL_DB, "GES level %.10g dB, stored %.4f dB",
                r.level_dB, stored);
 }
@@ -101,7 +113,7 @@ Test(regression, coarse_reference_point_ges_level_modal_beam, .timeout = 300)
 {
   /* dB: the ring-dynamics extension, modal / beam; pins a regression, not a validation */
   const double stored = 74.3579;
-  sim_result r = coarse_reference_form(SUPPORT_GES, 1);
+  sim_result r = coarse_reference_form(SUPPORT_GES, RING_MODAL, GES_COUPLING_BEAM);
   cr_expect_lt(fabs(r.level_dB - stored), REG_TOL_DB, "GES level %.10g dB, stored %.4f dB",
                r.level_dB, stored);
 }
@@ -109,7 +121,7 @@ Test(regression, coarse_reference_point_ges_level_modal_beam, .timeout = 300)
 Test(regression, coarse_reference_point_rigid_level, .timeout = 300)
 {
   const double stored = 73.6065; /* dB: pins a regression, not a validation */
-  sim_result r = coarse_reference(SUPPORT_RIGID);
+  sim_result r = coarse_reference_form(SUPPORT_RIGID, RING_QUASI_STATIC, GES_COUPLING_FE);
   cr_expect_lt(fabs(r.level_dB - stored), REG_TOL_DB, "rigid level %.10g dB, stored %.4f dB",
                r.level_dB, stored);
 }

@@ -800,8 +800,9 @@ Test(rel36, report_refuses_a_damaged_best_json, .timeout = 90)
 
 /* Item 11: the light-load start check follows the support that runs and
  * covers F_r = 0: simulate --fr 0 (no roller loads the inner ring) and
- * --support rigid at 12 N (solvable on the GES, not on the rigid support)
- * are refused at input, exit 2, with the lowest load that solves. */
+ * --support rigid at 12 N (solvable on the seed's GES, not on the rigid
+ * support; under fe the GES's lowest load is higher, about 27 N) are
+ * refused at input, exit 2, with the lowest load that solves. */
 Test(rel36, light_load_check_follows_the_support, .timeout = 120)
 {
   char *dir = r36_tmpdir();
@@ -811,9 +812,11 @@ Test(rel36, light_load_check_follows_the_support, .timeout = 120)
   } cases[] = {
     {"--fr 0", "GES support", ARGS("simulate", "configs/default.yaml", "--fr", "0", SIM_CUT, "--quiet")},
     {"--fr 12 --support rigid", "rigid support",
-     ARGS("simulate", "configs/default.yaml", "--fr", "12", "--support", "rigid", SIM_CUT, "--quiet")},
+     ARGS("simulate", "configs/default.yaml", "--fr", "12", "--support", "rigid", SIM_CUT,
+          "--set", "ges.coupling=seed", "--quiet")},
     {"--fr 12 --support both", "rigid support",
-     ARGS("simulate", "configs/default.yaml", "--fr", "12", "--support", "both", SIM_CUT, "--quiet")},
+     ARGS("simulate", "configs/default.yaml", "--fr", "12", "--support", "both", SIM_CUT,
+          "--set", "ges.coupling=seed", "--quiet")},
   };
   for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
     r36_run r;
@@ -1207,8 +1210,9 @@ Test(rel36, minor_items, .timeout = 60)
 }
 
 /* Item 11 for envelope: a map point whose start does not solve (10 N at
- * 10000 r/min on the rigid support) is refused before anything runs, exit
- * 2, the point and the lowest load that solves named, no folder made. */
+ * 10000 r/min on the rigid support, the seed's GES solving it) is refused
+ * before anything runs, exit 2, the point and the lowest load that solves
+ * named, no folder made. */
 Test(rel36, envelope_checks_every_map_point, .timeout = 120)
 {
   char *dir = r36_tmpdir();
@@ -1216,7 +1220,7 @@ Test(rel36, envelope_checks_every_map_point, .timeout = 120)
   snprintf(out, sizeof out, "%s/env", dir);
   r36_run r;
   r36_exec(&r, dir, ARGS("envelope", "configs/default.yaml", "--loads", "10,1000", "--speeds", "10000",
-                         SIM_CUT, "--out", out, "--quiet"), 90.0);
+                         SIM_CUT, "--set", "ges.coupling=seed", "--out", out, "--quiet"), 90.0);
   cr_expect_eq(r.status, 2, "exit %d: %s", r.status, r.err);
   cr_expect_not_null(strstr(r.err, "map point 1"), "%s", r.err);
   cr_expect_not_null(strstr(r.err, "rigid support"), "%s", r.err);

@@ -204,6 +204,9 @@ static void near_critical(gs_params *p, double sep, double req)
 {
   gs_error e;
   cr_assert_eq(cfg_load("configs/rotor.yaml", NULL, 0, p, &e), GS_OK, "%s", e.msg);
+  /* the seed's beams, under which the design meets its stress limit (the
+   * critical speed is the only constraint these tests move) */
+  p->ges.coupling = GES_COUPLING_SEED;
   double k_ges, c_ges;
   cr_assert_eq(rotor_chain_ges(p, &k_ges, &c_ges, &e), GS_OK, "%s", e.msg);
   rotor_chain_point pt;

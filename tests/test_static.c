@@ -179,6 +179,7 @@ Test(static_solution, residual_symmetry_rotation)
 Test(static_ges, rigid_ring_closed_form_stiffness)
 {
   gs_params p = defaults(SUPPORT_GES);
+  p.ges.coupling = GES_COUPLING_SEED; /* the closed form is the analytic beams' */
   p.ring.modes = 1;
   p.operating.radial_load = 1517.0;
   p.operating.speed = 6131.0 * M_PI / 30.0;

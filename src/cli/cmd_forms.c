@@ -137,10 +137,14 @@ static void forms_print(const forms_spread *f, double scatter, const char *out_d
            "at %.6g N; the stress: dynamic factor x checked static beam stress against the "
            "allowable %.0f MPa / safety factor = %.1f MPa)\n", f->infeasible, FORMS_COUNT,
            f->max_load, f->allowable_stress * 1e-6, f->stress_limit * 1e-6);
-  printf("the default form is quasi_static / seed by the rule of docs/validation.md section "
-         "2.5: of the forms that reproduce the seed's headline (the GES quieter than the rigid "
-         "support at 1000-2000 N and at 10-14 krpm, beyond the scatter), the one with the most "
-         "of the seed's trends T1-T9\n");
+  gs_params dflt;
+  cfg_defaults(&dflt);
+  printf("the default form is %s / %s by the rule of docs/validation.md section 2.5: of the "
+         "forms that reproduce the seed's headline (the GES quieter than the rigid support at "
+         "1000-2000 N and at 10-14 krpm, beyond the scatter), a form whose support matches its "
+         "finite elements (ges.coupling fe) first, then the most of the seed's trends T1-T9, "
+         "then the cheaper\n",
+         ring_flexure_name(dflt.ring.flexure), ges_coupling_name(dflt.ges.coupling));
   printf("wrote %s/forms.json, %s/report.html\n", out_dir, out_dir);
 }
 

@@ -82,7 +82,7 @@ json_t *cfg_to_json(const gs_params *p);
  *      form's trajectory changed (levels within their scatter,
  *      docs/performance.md "Half the cost of a design's envelope"); the
  *      new key steady.measure_last_block (default false) is hashed */
-#define GS_MODEL_REVISION 5
+#define GS_MODEL_REVISION 6
 
 /* A stable 64-bit hash of every model and solver setting that changes a
  * simulation result (everything but the design variables, the operating

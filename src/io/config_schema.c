@@ -255,7 +255,7 @@ const cfg_key cfg_schema[] = {
   /* spring steel (e.g. 50CrV4, 60Si2Mn) fatigue-rated allowable */
   KD("ges.allowable_stress_MPa", "MPa", GS_MPA, 0, 10000, LO_OPEN, ges.allowable_stress, 800,
      "allowable beam stress (spring steel)"),
-  KF("ges.coupling", coupling_rows, 0, ges.coupling, GES_COUPLING_SEED, "beams on the ring"),
+  KF("ges.coupling", coupling_rows, 0, ges.coupling, GES_COUPLING_FE, "beams on the ring"),
   /* the slot of each transition zone (docs/model.md "Finite-element
    * reference"): read by the post constraint and the FE model; of the
    * simulations only ges.coupling fe sees it, so it enters the simulation

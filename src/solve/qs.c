@@ -418,6 +418,11 @@ gs_status qs_solve(const gs_params *p, qs_result *r, gs_error *err)
    * amplitudes being the quasi-static flexure of the answer. */
   gs_params pm = *p;
   if (pm.ring.flexure == RING_QUASI_STATIC) pm.ring.flexure = RING_MODAL;
+  /* Under ges.coupling fe the interior modes are at rest at equilibrium
+   * (fixed-interface modes: the constraint modes carry the static field),
+   * so the static model is built on the boundary alone: the same reduced
+   * support as the quasi-static form's (one build, no eigen solve). */
+  if (support_is_fe(&pm)) pm.ges.fe_interior_cutoff = 0.0;
   if ((st = model_create(&pm, &c.m, err)) != GS_OK) return st;
   model_set_flags(c.m, MODEL_QUASISTATIC);
   c.L = model_get_layout(c.m);
