@@ -81,7 +81,11 @@ json_t *cfg_to_json(const gs_params *p);
  *      design, the roller windage's laminar branch in closed form; every
  *      form's trajectory changed (levels within their scatter,
  *      docs/performance.md "Half the cost of a design's envelope"); the
- *      new key steady.measure_last_block (default false) is hashed */
+ *      new key steady.measure_last_block (default false) is hashed
+ *   6  the default form is quasi_static / fe (was quasi_static / seed: a
+ *      store made under the old default is refused saying so); the static
+ *      model under fe is built on the FE boundary alone (the fe forms'
+ *      starts and their trajectories changed; the analytic forms did not) */
 #define GS_MODEL_REVISION 6
 
 /* A stable 64-bit hash of every model and solver setting that changes a
