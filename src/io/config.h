@@ -81,8 +81,15 @@ json_t *cfg_to_json(const gs_params *p);
  *      design, the roller windage's laminar branch in closed form; every
  *      form's trajectory changed (levels within their scatter,
  *      docs/performance.md "Half the cost of a design's envelope"); the
- *      new key steady.measure_last_block (default false) is hashed */
-#define GS_MODEL_REVISION 5
+ *      new key steady.measure_last_block (default false) is hashed
+ *   6  issue 36 (item 20): the spatial model's per-slice sums odd in x
+ *      (the contact's tilt moment, the tractions' skew moment) pairwise
+ *      over mirrored slices (contact_odd_sum), so that at zero
+ *      misalignment no roller tilts, skews or moves axially (the skew
+ *      grew from their rounding residue to the pocket limit) and the
+ *      spatial model equals the planar one; spatial results changed,
+ *      planar ones did not (bit-identical) */
+#define GS_MODEL_REVISION 6
 
 /* A stable 64-bit hash of every model and solver setting that changes a
  * simulation result (everything but the design variables, the operating

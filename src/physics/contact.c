@@ -317,22 +317,33 @@ double contact_line_max_slice(const contact_line *c, double delta)
   return fmax(f * mG, 0.0);
 }
 
+double contact_odd_sum(const double *v, int n)
+{
+  double sum = 0.0;
+  for (int k = 0; k < n / 2; ++k)
+    sum += v[k] + v[n - 1 - k];
+  if (n % 2)
+    sum += v[n / 2];
+  return sum;
+}
+
 double contact_line_load_tilt(const contact_line *c, double delta,
                               double tilt, double *dQ_ddelta, double *moment,
                               double *q_slices)
 {
-  const double f = c->K / (double)c->slices, w = c->width;
-  double Q = 0.0, dQ = 0.0, M = 0.0;
+  const int n = c->slices;
+  const double f = c->K / (double)n, w = c->width;
+  double Q = 0.0, dQ = 0.0, mk[GS_MAX_SLICES];
   node_val L, R;
   node_eval(delta + tilt * c->node_x[0] - c->node_crown[0], &L);
-  for (int k = 0; k < c->slices; ++k) {
+  for (int k = 0; k < n; ++k) {
     node_eval(delta + tilt * c->node_x[k + 1] - c->node_crown[k + 1], &R);
     double mG, mD;
     seg_mean(&L, &R, &mG, &mD);
     const double q = f * mG;
     Q += q;
     dQ += f * mD;
-    M += f * (c->x[k] * mG + seg_moment(&L, &R, w, mD));
+    mk[k] = f * (c->x[k] * mG + seg_moment(&L, &R, w, mD));
     if (q_slices)
       q_slices[k] = q;
     L = R;
@@ -340,7 +351,7 @@ double contact_line_load_tilt(const contact_line *c, double delta,
   if (dQ_ddelta)
     *dQ_ddelta = dQ;
   if (moment)
-    *moment = M;
+    *moment = contact_odd_sum(mk, n);
   return Q;
 }
 

@@ -199,10 +199,22 @@ double contact_line_load(const contact_line *c, double delta,
  * Q (N); *dQ_ddelta (N/m), *moment (N m) = (K_l/l) int x <a(x)>^(10/9) dx
  * (about the roller centre, positive where +x carries more; exact, with a
  * series form for |a_a - a_b| <= 1e-4 (|a_a| + |a_b|)) and q_slices are
- * optional.  Equals contact_line_load at tilt = 0 (to rounding). */
+ * optional.  Equals contact_line_load at tilt = 0 (to rounding).  The
+ * moment is summed pairwise over mirrored slices (contact_odd_sum), so
+ * at tilt = 0 it is 0 exactly. */
 double contact_line_load_tilt(const contact_line *c, double delta,
                               double tilt, double *dQ_ddelta, double *moment,
                               double *q_slices);
+
+/* Sum of v[0..n-1] taken pairwise over mirrored slices, (v_0 + v_{n-1}) +
+ * (v_1 + v_{n-2}) + .. (+ the central v_{n/2} of an odd n): a sum of
+ * per-slice terms odd in x (x_{n-1-k} = -x_k exactly, contact_line_init)
+ * is then 0 exactly whenever the rest of each term is mirror-symmetric,
+ * e.g. a moment sum x_k q_k of an untilted, aligned contact, whatever the
+ * rounding of the terms.  Summing in index order instead leaves a residue
+ * of ~1e-16 of the terms, which the spatial model's unstable skew (and its
+ * tilt) would amplify (docs/model.md section 12). */
+double contact_odd_sum(const double *v, int n);
 
 /* Approach (m) of the deepest node of a contact at centre approach delta
  * (m) and tilt (rad): max_j (delta + tilt x_j - node_crown_j), so that the

@@ -660,9 +660,10 @@ static void spatial_race(const model *m, double delta, double ddot, double tau, 
   const double sc = o->F / ss.Q;
   const double sx = lube_slide_roll(dux, ubar, umin);
   const double slope0 = lube_traction_slope(lu, 0.0);
-  double T = 0.0, Tx = 0.0, Ms = 0.0;
+  double T = 0.0, Tx = 0.0, ms[GS_MAX_SLICES];
   for (int k = 0; k < ln->slices; k++) {
     const double qk = q[k] * sc;
+    ms[k] = 0.0;
     if (!(qk > 0.0)) continue;
     const double st = lube_slide_roll(du - ln->x[k] * psid, ubar, umin);
     const double sn = sqrt(st * st + sx * sx);
@@ -670,11 +671,13 @@ static void spatial_race(const model *m, double delta, double ddot, double tau, 
     const double tk = ratio * st * qk;
     T += tk;
     Tx += ratio * sx * qk;
-    Ms += ln->x[k] * tk;
+    ms[k] = ln->x[k] * tk;
   }
   o->T = T;
   o->Tx = Tx;
-  o->Ms = Ms;
+  /* pairwise over mirrored slices: 0 exactly at zero skew rate on an
+   * untilted, aligned contact (contact_odd_sum) */
+  o->Ms = contact_odd_sum(ms, ln->slices);
 }
 
 /* One roller's state, unpacked once for its contact sections: polar

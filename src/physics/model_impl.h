@@ -204,10 +204,14 @@ typedef struct slice_sums {
   double C;   /* sum dq_k/dd_k x_k^2, N m (dM/dtau)                    */
 } slice_sums;
 
-/* The odd sums (M, B) are taken pairwise over mirrored slices
- * (x_{N-1-k} = -x_k exactly, contact_line_init), so an untilted, aligned
- * contact gives M = B = 0 exactly and the spatial model reduces to the
- * planar one.  q (NULL or N_s values) gets the slice loads. */
+/* The moment M is summed pairwise over mirrored slices (x_{N-1-k} = -x_k
+ * exactly, contact_line_init; contact_odd_sum), so an untilted, aligned
+ * contact gives M = 0 exactly, as the tractions' skew moment in
+ * model.c's spatial_race: at zero misalignment no roller tilts or skews
+ * and the spatial model reduces to the planar one (B, a difference of
+ * two loads, is not 0 exactly there; it enters only the quasi-static
+ * tilt balance's Hessian, whose step is 0 at g = 0 whatever its slope).
+ * q (NULL or N_s values) gets the slice loads. */
 static inline void slice_eval(const contact_line *c, double delta, double tau, slice_sums *o, double *q)
 {
   /* The load, its approach derivative and the tilting moment come from the
