@@ -7,10 +7,12 @@
  * the structured Jacobian of the 11-state roller block, the roller-end /
  * rib contacts (axial traction against the ribs, the skew-guiding couple
  * of the two-point rib band by hand, energy with the ribs engaged) and the
- * spatial model against the planar one at the simulate level. */
+ * spatial model against the planar one at the simulate level, under every
+ * model form at zero misalignment (spatial_forms). */
 #include "io/config.h"
 #include "physics/contact.h"
 #include "physics/flange.h"
+#include "physics/ges.h"
 #include "physics/model.h"
 #include "solve/model_jac.h"
 #include "solve/sim.h"
@@ -946,7 +948,10 @@ Test(spatial_flange, default_ribs_lightly_loaded_at_zero_misalignment, .timeout 
  * spatial 75.50 +- 0.33 dB (sd): a mean difference of 0.44 +- 0.16 dB,
  * and single runs whose difference scatters by 0.38 dB (sd), so one pair
  * (75.00 / 75.63 dB here) passes 0.5 dB by chance only; 1.0 dB is the
- * mean difference plus 1.5 sd. */
+ * mean difference plus 1.5 sd.  That offset was the rounding-seeded skew
+ * (spatial_forms below): since model revision 6 no roller skews here and
+ * the run gives 74.90 against 75.17 dB (-0.27, 1.1 sd of a difference of
+ * two planar draws), slip 0.00836 against 0.00837; the bound is kept. */
 Test(spatial_sim, level_and_cage_slip_agree_with_planar, .timeout = 180)
 {
   sim_result res[2];
@@ -972,4 +977,116 @@ Test(spatial_sim, level_and_cage_slip_agree_with_planar, .timeout = 180)
                res[1].level_dB, res[0].level_dB);
   cr_assert_lt(fabs(res[1].cage_slip - res[0].cage_slip), 2e-3, "cage slip %g vs %g",
                res[1].cage_slip, res[0].cage_slip);
+}
+
+/* Issue 36 (item 20): at zero misalignment the spatial model is the planar
+ * one under every model form.  The state beta = psi = x_a = 0 (and rates)
+ * is invariant there only if every per-slice sum that is odd in x is 0
+ * exactly for an untilted, aligned roller (contact_odd_sum): before the
+ * tilt and skew moments were summed pairwise, their rounding residue
+ * (~1e-16 of the terms) seeded the skew, which is unstable at the load
+ * zone's exit (growth ~1e4 /s, the same with BDF order 2 and with atol
+ * 1e-16 rad, so a property of the equations), and every roller's skew
+ * reached the pocket limit (1.51 deg) within ~12 ms; at the reference
+ * point that moved the default form's level by +1.75 dB and modal / seed's
+ * by +5.2 dB (docs/validation.md, "Planar and spatial").  Here, for each
+ * form, a short run (6 slices, modes 2..4 or ceil(n/2), rtol 1e-4,
+ * 2 measured cage revolutions): no roller tilts, skews or moves axially at
+ * all, and the two levels agree within tol_dB.  The bounds are 4 sd of the
+ * level's scatter at these settings, measured by perturbing F_r by
+ * k 1e-6 N (k = 1..6, planar, this build): the spatial run differs from
+ * the planar one only in the rounding of the slice law against the line
+ * law (q_max to 12 digits), a smaller perturbation than that. */
+/* 5 sd of the planar level at these settings (sd of six runs at F_r =
+ * 1000 N + k 1e-6 N, k = 1..6, this build, 2026-12-25), dB: a difference
+ * of two such draws has sd sqrt(2) sd, so 5 sd is 3.5 of its sd (and
+ * still 2.7 if the six-run sd is 30 % low) */
+#define TOL_QS 0.45 /* quasi_static / seed: sd 0.087 */
+#define TOL_QB 1.40 /* quasi_static / beam: sd 0.273 */
+#define TOL_QR 0.42 /* quasi_static / radial: sd 0.083 */
+#define TOL_QF 0.60 /* quasi_static / fe: sd 0.121 */
+#define TOL_MB 1.30 /* modal / beam: sd 0.253 */
+#define TOL_MR 0.46 /* modal / radial: sd 0.091 */
+#define TOL_MS 0.25 /* modal / seed: sd 0.049 */
+#define TOL_MF 0.66 /* modal / fe: sd 0.132 */
+#define TOL_RS 1.32 /* rigid: sd 0.263 */
+
+/* Cost on the shared 2-core VM (load ~7): 4-10 s per analytic form, 40 s
+ * for quasi_static / fe (its FE build, ~20 s CPU, shared by the two runs)
+ * and 84 s for modal / fe (34 ring modes and the interior modes: planar
+ * 48 s, spatial 36 s); the timeouts leave room for the sanitizer build. */
+static void forms_planar_spatial(ring_flexure fl, ges_coupling cp, double tol_dB)
+{
+  sim_result res[2];
+  for (int d = 0; d < 2; d++) {
+    gs_params p = sp_defaults(SUPPORT_GES, d ? DOF_SPATIAL : DOF_PLANAR);
+    p.ring.flexure = fl;
+    p.ges.coupling = cp;
+    p.model.slices = 6;
+    p.ring.modes = 4;
+    p.solver.rtol = 1e-4;
+    p.steady.sample_rate = 25600.0;
+    p.steady.measure_revolutions = 2.0;
+    p.steady.max_revolutions = 12.0;
+    p.steady.windows = 2;
+    p.steady.tolerance = 0.15;
+    gs_error e;
+    gs_error_clear(&e);
+    cr_assert_eq(sim_run(&p, NULL, &res[d], &e), GS_OK, "%s", e.msg);
+    cr_assert(res[d].steady, "%s not steady: %s", d ? "spatial" : "planar", res[d].reason);
+  }
+  cr_log_info("%s / %s: planar L %.4f dB (%.1f s); spatial L %.4f dB (%.1f s), skew %g rad",
+              ring_flexure_name(fl), ges_coupling_name(cp), res[0].level_dB, res[0].wall_s,
+              res[1].level_dB, res[1].wall_s, res[1].max_roller_skew);
+  cr_assert(res[1].max_roller_skew == 0.0 && res[1].max_roller_tilt == 0.0 &&
+                res[1].max_roller_axial == 0.0,
+            "skew %g rad, tilt %g rad, axial %g m at zero misalignment", res[1].max_roller_skew,
+            res[1].max_roller_tilt, res[1].max_roller_axial);
+  cr_assert_lt(fabs(res[1].level_dB - res[0].level_dB), tol_dB, "level %.4f vs %.4f dB",
+               res[1].level_dB, res[0].level_dB);
+}
+
+Test(spatial_forms, modal_beam_equals_planar, .timeout = 120)
+{
+  forms_planar_spatial(RING_MODAL, GES_COUPLING_BEAM, TOL_MB);
+}
+
+Test(spatial_forms, modal_radial_equals_planar, .timeout = 120)
+{
+  forms_planar_spatial(RING_MODAL, GES_COUPLING_RADIAL, TOL_MR);
+}
+
+Test(spatial_forms, modal_seed_equals_planar, .timeout = 120)
+{
+  forms_planar_spatial(RING_MODAL, GES_COUPLING_SEED, TOL_MS);
+}
+
+Test(spatial_forms, modal_fe_equals_planar, .timeout = 400)
+{
+  forms_planar_spatial(RING_MODAL, GES_COUPLING_FE, TOL_MF);
+}
+
+Test(spatial_forms, quasi_static_beam_equals_planar, .timeout = 120)
+{
+  forms_planar_spatial(RING_QUASI_STATIC, GES_COUPLING_BEAM, TOL_QB);
+}
+
+Test(spatial_forms, quasi_static_radial_equals_planar, .timeout = 120)
+{
+  forms_planar_spatial(RING_QUASI_STATIC, GES_COUPLING_RADIAL, TOL_QR);
+}
+
+Test(spatial_forms, quasi_static_seed_equals_planar, .timeout = 120)
+{
+  forms_planar_spatial(RING_QUASI_STATIC, GES_COUPLING_SEED, TOL_QS);
+}
+
+Test(spatial_forms, quasi_static_fe_equals_planar, .timeout = 300)
+{
+  forms_planar_spatial(RING_QUASI_STATIC, GES_COUPLING_FE, TOL_QF);
+}
+
+Test(spatial_forms, rigid_equals_planar, .timeout = 120)
+{
+  forms_planar_spatial(RING_RIGID, GES_COUPLING_SEED, TOL_RS);
 }
