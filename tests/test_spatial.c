@@ -992,11 +992,12 @@ Test(spatial_sim, level_and_cage_slip_agree_with_planar, .timeout = 180)
  * by +5.2 dB (docs/validation.md, "Planar and spatial").  Here, for each
  * form, a short run (6 slices, modes 2..4 or ceil(n/2), rtol 1e-4,
  * 2 measured cage revolutions): no roller tilts, skews or moves axially at
- * all, and the two levels agree within tol_dB.  The bounds are 4 sd of the
- * level's scatter at these settings, measured by perturbing F_r by
- * k 1e-6 N (k = 1..6, planar, this build): the spatial run differs from
- * the planar one only in the rounding of the slice law against the line
- * law (q_max to 12 digits), a smaller perturbation than that. */
+ * all, and the two levels agree within tol_dB, 5 sd of the level's
+ * scatter at these settings (below): the spatial run differs from the
+ * planar one only in the rounding of the slice law against the line law
+ * (q_max to 12 digits), a perturbation no larger than the ensemble's.
+ * With the index-order sums every one of the nine fails (skew 0.0264 rad;
+ * the levels differ by -0.30 to +5.21 dB, five of them beyond tol_dB). */
 /* 5 sd of the planar level at these settings (sd of six runs at F_r =
  * 1000 N + k 1e-6 N, k = 1..6, this build, 2026-12-25), dB: a difference
  * of two such draws has sd sqrt(2) sd, so 5 sd is 3.5 of its sd (and
