@@ -233,7 +233,10 @@ Test(contact_line, tilt_consistent_and_moment)
   const double Q0 = contact_line_load(&c, d, &dQ0, NULL);
   const double Q1 = contact_line_load_tilt(&c, d, 0.0, &dQ1, &M, NULL);
   cr_assert(helpers_relerr(Q1, Q0) < 1e-13 && helpers_relerr(dQ1, dQ0) < 1e-13);
-  cr_assert(fabs(M) < 1e-12 * Q0 * 3.8e-3);
+  /* the moment is summed pairwise over mirrored slices (contact_odd_sum):
+   * 0 exactly, or the spatial model's roller tilt and skew would start from
+   * its residue at zero misalignment (docs/model.md section 12) */
+  cr_assert(M == 0.0, "moment at zero tilt %g N m", M);
   /* a positive tilt loads the +x end: positive moment, mirror image of -tilt */
   double Mp, Mm;
   const double Qp = contact_line_load_tilt(&c, d, 1.7e-3, NULL, &Mp, NULL);

@@ -989,28 +989,32 @@ Test(spatial_sim, level_and_cage_slip_agree_with_planar, .timeout = 180)
  * 1e-16 rad, so a property of the equations), and every roller's skew
  * reached the pocket limit (1.51 deg) within ~12 ms; at the reference
  * point that moved the default form's level by +1.75 dB and modal / seed's
- * by +5.2 dB (docs/validation.md, "Planar and spatial").  Here, for each
+ * by +5.2 dB (docs/validation.md section 1.9).  Here, for each
  * form, a short run (6 slices, modes 2..4 or ceil(n/2), rtol 1e-4,
  * 2 measured cage revolutions): no roller tilts, skews or moves axially at
- * all, and the two levels agree within tol_dB, 5 sd of the level's
- * scatter at these settings (below): the spatial run differs from the
- * planar one only in the rounding of the slice law against the line law
- * (q_max to 12 digits), a perturbation no larger than the ensemble's.
- * With the index-order sums every one of the nine fails (skew 0.0264 rad;
- * the levels differ by -0.30 to +5.21 dB, five of them beyond tol_dB). */
-/* 5 sd of the planar level at these settings (sd of six runs at F_r =
- * 1000 N + k 1e-6 N, k = 1..6, this build, 2026-12-25), dB: a difference
- * of two such draws has sd sqrt(2) sd, so 5 sd is 3.5 of its sd (and
- * still 2.7 if the six-run sd is 30 % low) */
-#define TOL_QS 0.45 /* quasi_static / seed: sd 0.087 */
-#define TOL_QB 1.40 /* quasi_static / beam: sd 0.273 */
-#define TOL_QR 0.42 /* quasi_static / radial: sd 0.083 */
-#define TOL_QF 0.60 /* quasi_static / fe: sd 0.121 */
-#define TOL_MB 1.30 /* modal / beam: sd 0.253 */
-#define TOL_MR 0.46 /* modal / radial: sd 0.091 */
-#define TOL_MS 0.25 /* modal / seed: sd 0.049 */
-#define TOL_MF 0.66 /* modal / fe: sd 0.132 */
-#define TOL_RS 1.32 /* rigid: sd 0.263 */
+ * all, and the two levels agree within tol_dB, 5 sd of the difference
+ * of two draws of the level at these settings (below): the spatial run
+ * differs from the planar one only in the rounding of the slice law
+ * against the line law (q_max to 12 digits), a perturbation no larger
+ * than the ensemble's.  With the index-order sums all nine fail (skew
+ * 0.0264 rad in each, the pocket limit; the levels differ by -1.59 to
+ * +5.21 dB, five of them beyond tol_dB). */
+/* 5 sd of the difference of two draws of the level at these settings,
+ * 5 sqrt(2) sd = 7 sd, sd that of six planar runs at F_r = 1000 N +
+ * k 1e-6 N, k = 1..6 (this build, 2026-12-25), dB.  The planar model is
+ * the same to the last bit in every build, and with no roller skewed the
+ * spatial one touches no rib (whose friction is where the native and the
+ * portable builds were seen to differ, docs/model.md section 12), so the
+ * other builds should draw the same levels (not checked). */
+#define TOL_QS 0.61 /* quasi_static / seed: sd 0.087 */
+#define TOL_QB 1.91 /* quasi_static / beam: sd 0.273 */
+#define TOL_QR 0.58 /* quasi_static / radial: sd 0.083 */
+#define TOL_QF 0.85 /* quasi_static / fe: sd 0.121 */
+#define TOL_MB 1.77 /* modal / beam: sd 0.253 */
+#define TOL_MR 0.64 /* modal / radial: sd 0.091 */
+#define TOL_MS 0.35 /* modal / seed: sd 0.049 */
+#define TOL_MF 0.92 /* modal / fe: sd 0.132 */
+#define TOL_RS 1.84 /* rigid: sd 0.263 */
 
 /* Cost on the shared 2-core VM (load ~7): 4-10 s per analytic form, 40 s
  * for quasi_static / fe (its FE build, ~20 s CPU, shared by the two runs)
