@@ -85,7 +85,14 @@ json_t *cfg_to_json(const gs_params *p);
  *   6  the default form is quasi_static / fe (was quasi_static / seed: a
  *      store made under the old default is refused saying so); the static
  *      model under fe is built on the FE boundary alone (the fe forms'
- *      starts and their trajectories changed; the analytic forms did not) */
+ *      starts and their trajectories changed); and issue 36 (item 20):
+ *      the spatial model's per-slice sums odd in x (the contact's tilt
+ *      moment, the tractions' skew moment) pairwise over mirrored slices
+ *      (contact_odd_sum), so that at zero misalignment no roller tilts,
+ *      skews or moves axially (the skew grew from their rounding residue
+ *      to the pocket limit) and the spatial model equals the planar one;
+ *      spatial results changed; the analytic forms' planar ones did not
+ *      (bit-identical) */
 #define GS_MODEL_REVISION 6
 
 /* A stable 64-bit hash of every model and solver setting that changes a
