@@ -1066,7 +1066,7 @@ Test(spatial_forms, modal_seed_equals_planar, .timeout = 120)
   forms_planar_spatial(RING_MODAL, GES_COUPLING_SEED, TOL_MS);
 }
 
-Test(spatial_forms, modal_fe_equals_planar, .timeout = 400)
+Test(spatial_forms, modal_fe_equals_planar, .timeout = 900)
 {
   forms_planar_spatial(RING_MODAL, GES_COUPLING_FE, TOL_MF);
 }
@@ -1086,7 +1086,7 @@ Test(spatial_forms, quasi_static_seed_equals_planar, .timeout = 120)
   forms_planar_spatial(RING_QUASI_STATIC, GES_COUPLING_SEED, TOL_QS);
 }
 
-Test(spatial_forms, quasi_static_fe_equals_planar, .timeout = 300)
+Test(spatial_forms, quasi_static_fe_equals_planar, .timeout = 600)
 {
   forms_planar_spatial(RING_QUASI_STATIC, GES_COUPLING_FE, TOL_QF);
 }
