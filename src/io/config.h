@@ -51,6 +51,13 @@ int cfg_key_mark(const char *path, const char *key, unsigned long *line, unsigne
 gs_status cfg_set(gs_params *p, const char *assignment, const char *origin,
                   gs_error *err);
 
+/* Scenario s (0-based) of p->design.scenarios applied over p into out
+ * (out may be p): each override through cfg_set, in order (params.h
+ * design_scenario; the loader has checked them, and the scenario as a
+ * whole, cfg_check and the plausible ranges included).  GS_EINTERNAL for
+ * no such scenario, else cfg_set's status. */
+gs_status cfg_scenario_apply(const gs_params *p, int s, gs_params *out, gs_error *err);
+
 /* Physical consistency of the whole parameter set (rollers fit on the pitch
  * circle, beams inside D_o, span 2 pi / n - alpha > 0, positive raceway
  * radii, ...).  Reports all problems. */

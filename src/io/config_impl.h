@@ -42,9 +42,12 @@ enum {
   ROTOR = 8,   /* of the optional rotor feature: not in cfg_to_json when the
                   config has no rotor (rotor.mass_kg = 0), so that a config
                   without one gives the JSON and hashes it gave before      */
-  FEHASH = 16  /* with NOHASH: hashed after all when ges.coupling is fe (the
+  FEHASH = 16, /* with NOHASH: hashed after all when ges.coupling is fe (the
                   FE-reduced support reads it, no other form does), so the
                   other forms' hashes stay what they were                   */
+  SCEN = 32    /* of design.scenarios: not in cfg_to_json when the config
+                  has none, so that a config without them gives the JSON it
+                  gave before them                                          */
 };
 
 typedef struct cfg_key {
@@ -124,5 +127,20 @@ void cfg_report(cfg_ctx *c, const yaml_mark_t *m, const char *fmt, ...);
 
 /* Report every consistency problem of p into c. */
 void cfg_check_all(cfg_ctx *c, const gs_params *p);
+
+/* --- config_scenario.c -------------------------------------------------- */
+
+/* design.scenarios from node n (a sequence of mappings {name, key: value,
+ * ...}) into c->p->design, every override checked as its key is (type,
+ * range) at its own file:line:col.  Reports into c; leaves the scenarios
+ * as they were after an error. */
+void cfg_apply_scenarios(cfg_ctx *c, const yaml_node_t *n);
+/* Each scenario of p applied over p and checked as a whole config
+ * (cfg_check, cfg_check_plausible), its problems reported at the
+ * scenario's mark; and no two scenarios the same model. */
+void cfg_check_scenarios(cfg_ctx *c, const gs_params *p);
+/* design.scenarios as JSON (cfg_to_json's design.scenarios): a list of
+ * objects {name, key: value text, ...}.  New reference, NULL on memory. */
+json_t *cfg_scenarios_json(const design_params *d);
 
 #endif

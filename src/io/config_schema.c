@@ -81,6 +81,7 @@ static int objective_rows(int i, const char **name, const char **help)
 }
 static const char *const strategy_names[] = {"sweep", "global", "staged", NULL};
 static const char *const screen_names[] = {"sobol", "grid", NULL};
+static const char *const scenario_aggregate_names[] = {"worst", "mean", NULL};
 
 /* Field access with a compile-time type check: a row whose field does not
  * have the C type of its key type does not compile (negative array size). */
@@ -458,6 +459,10 @@ const cfg_key cfg_schema[] = {
      "high end of the plausible support damping ratio (jointed steel assemblies and above)"),
   KD("design.damping_tolerance", "", 1.0, 0, 10, LO_OPEN | NOHASH, design.damping_tolerance, 0.1,
      "break-even bisection stops when the bracket's ratio hi/lo is at most 1 + this"),
+  KE("design.scenario_aggregate", scenario_aggregate_names, NOHASH | SCEN,
+     design.scenario_aggregate, SCEN_WORST,
+     "how the design.scenarios' envelope objectives make a design's objective: the largest or "
+     "their mean"),
   KD("design.critical_speed_margin_pct", "%", 0.01, 0, 100, NOHASH | ROTOR,
      design.critical_speed_margin, 0,
      "required separation |N_c - N|/N of every forward critical speed of the rotor from every "
@@ -820,6 +825,7 @@ json_t *cfg_to_json(const gs_params *p)
     /* without a rotor its keys are left out: the JSON (and so the config
      * hash of provenance.json) is that of a config written before them */
     if ((k->flags & ROTOR) && p->rotor.mass == 0.0) continue;
+    if ((k->flags & SCEN) && p->design.nscenarios == 0) continue;
     json_t *sec = section_object(root, k->name);
     if (!sec) goto fail;
     json_t *v;
@@ -844,6 +850,10 @@ json_t *cfg_to_json(const gs_params *p)
     default: v = json_integer((json_int_t)x); break;
     }
     if (!v || json_object_set_new(sec, after_dot(k->name), v)) goto fail;
+  }
+  if (p->design.nscenarios > 0) {
+    json_t *sec = json_object_get(root, "design");
+    if (!sec || json_object_set_new(sec, "scenarios", cfg_scenarios_json(&p->design))) goto fail;
   }
   {
     /* json_object_set_new() refuses a NULL value and steals it on failure */

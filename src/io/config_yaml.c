@@ -557,6 +557,176 @@ static void apply_envelope(cfg_ctx *c, const yaml_node_t *n)
 }
 
 /* ------------------------------------------------------------------------ */
+/* design.scenarios                                                         */
+/* ------------------------------------------------------------------------ */
+
+/* Why key may not be overridden by a scenario (NULL: it may). */
+static const char *scenario_refusal(const char *key)
+{
+  if (!strncmp(key, "design.", 7) || !strncmp(key, "envelope.", 9))
+    return "a scenario changes the model, not the search or the envelope";
+  if (!strncmp(key, "operating.", 10))
+    return "the envelope sets the operating points (and the store's key leaves operating.* out)";
+  if (!strcmp(key, "model.support")) return "the optimiser runs both supports itself";
+  static const char *const design_vars[] = {"ges.arc_count", "ges.beam_thickness_mm",
+                                            "ges.groove_gap_mm", "ges.transition_angle_deg", NULL};
+  for (int i = 0; design_vars[i]; i++)
+    if (!strcmp(key, design_vars[i])) return "a design variable: the optimiser sets it";
+  return NULL;
+}
+
+/* One scenario mapping (item, the i-th) into *sc, every override applied
+ * to c->p (a scratch copy) so that its type and range are checked at its
+ * own mark.  0, or -1 after reporting. */
+static int parse_scenario(cfg_ctx *c, const yaml_node_t *item, int i, design_scenario *sc)
+{
+  char path[64];
+  snprintf(path, sizeof path, "design.scenarios[%d]", i);
+  memset(sc, 0, sizeof *sc);
+  sc->line = (unsigned long)item->start_mark.line + 1;
+  sc->col = (unsigned long)item->start_mark.column + 1;
+  if (item->type != YAML_MAPPING_NODE) {
+    char found[120];
+    found_text(item, found, sizeof found);
+    cfg_report(c, &item->start_mark, "%s: expected a mapping {name: NAME, key: value, ...}, "
+               "found %s", path, found);
+    return -1;
+  }
+  int bad = 0;
+  for (yaml_node_pair_t *pr = item->data.mapping.pairs.start; pr < item->data.mapping.pairs.top;
+       pr++) {
+    const char *key = pair_key(c, item, pr, path);
+    if (!key) {
+      bad = 1;
+      continue;
+    }
+    const yaml_node_t *kn = node_of(c, pr->key), *vn = node_of(c, pr->value);
+    if (!vn) continue;
+    if (!strcmp(key, "name")) {
+      const char *t = vn->type == YAML_SCALAR_NODE ? scalar_text(vn) : "";
+      size_t len = strlen(t);
+      if (vn->type != YAML_SCALAR_NODE || is_null(vn) || len == 0 || len >= GS_SCENARIO_NAME ||
+          strspn(t, "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789-_") != len) {
+        char found[120];
+        found_text(vn, found, sizeof found);
+        cfg_report(c, &vn->start_mark, "%s.name: expected 1 to %d letters, digits, '-' or '_', "
+                   "found %s", path, GS_SCENARIO_NAME - 1, found);
+        bad = 1;
+        continue;
+      }
+      memcpy(sc->name, t, len + 1);
+      continue;
+    }
+    const cfg_key *k = cfg_find_key(key);
+    const char *why = k ? scenario_refusal(key) : NULL;
+    if (!k) {
+      char full[MAX_KEY + 80];
+      snprintf(full, sizeof full, "%s.%.*s", path, MAX_KEY, key);
+      const char *sg = cfg_suggest_key(key);
+      if (sg) cfg_report(c, &kn->start_mark, "unknown key '%s', did you mean '%s'?", full, sg);
+      else
+        cfg_report(c, &kn->start_mark, "unknown key '%s' (a scenario has a name and dotted config "
+                   "keys, as --set takes them)", full);
+      bad = 1;
+      continue;
+    }
+    if (why) {
+      cfg_report(c, &kn->start_mark, "%s.%s: not a key a scenario may set (%s)", path, key, why);
+      bad = 1;
+      continue;
+    }
+    if (sc->nkeys >= GS_MAX_SCENARIO_KEYS) {
+      cfg_report(c, &kn->start_mark, "%s: expected at most %d keys besides its name, found more",
+                 path, GS_MAX_SCENARIO_KEYS);
+      bad = 1;
+      continue;
+    }
+    char kpath[MAX_KEY + 80];
+    snprintf(kpath, sizeof kpath, "%s.%.*s", path, MAX_KEY, key);
+    double v = 0;
+    char str[64];
+    if (parse_scalar(c, kpath, k, vn, &v, str, sizeof str) != 0) { /* type and range */
+      bad = 1;
+      continue;
+    }
+    const char *t = scalar_text(vn);
+    if (strlen(t) >= GS_SCENARIO_TEXT) {
+      cfg_report(c, &vn->start_mark, "%s.%s: expected a value of at most %d characters", path, key,
+                 GS_SCENARIO_TEXT - 1);
+      bad = 1;
+      continue;
+    }
+    scenario_override *o = &sc->key[sc->nkeys++];
+    snprintf(o->key, sizeof o->key, "%s", k->name);
+    snprintf(o->value, sizeof o->value, "%s", t);
+  }
+  if (!bad && !sc->name[0]) {
+    cfg_report(c, &item->start_mark, "%s: expected a name (name: NAME), found none", path);
+    bad = 1;
+  }
+  return bad ? -1 : 0;
+}
+
+void cfg_apply_scenarios(cfg_ctx *c, const yaml_node_t *n)
+{
+  design_params *dp = &c->p->design;
+  if (is_null(n) || (n->type == YAML_SEQUENCE_NODE &&
+                     n->data.sequence.items.start == n->data.sequence.items.top)) {
+    dp->nscenarios = 0; /* none: the config alone */
+    return;
+  }
+  if (n->type != YAML_SEQUENCE_NODE) {
+    char found[120];
+    found_text(n, found, sizeof found);
+    cfg_report(c, &n->start_mark, "design.scenarios: expected a sequence of {name: NAME, key: "
+               "value, ...}, found %s", found);
+    return;
+  }
+  design_scenario *sc = gs_malloc(GS_MAX_SCENARIOS * sizeof *sc);
+  gs_params *scratch = gs_malloc(sizeof *scratch);
+  if (!sc || !scratch) {
+    gs_error_add(c->err, GS_ENOMEM, "design.scenarios: out of memory");
+    c->nerr++;
+    gs_free(sc);
+    gs_free(scratch);
+    return;
+  }
+  gs_params *keep = c->p;
+  *scratch = *keep;
+  c->p = scratch; /* the overrides are checked on a copy, never applied */
+  int count = 0, bad = 0;
+  for (yaml_node_item_t *it = n->data.sequence.items.start; it < n->data.sequence.items.top; it++) {
+    if (c->nerr > MAX_ERRORS) break;
+    yaml_node_t *item = node_of(c, *it);
+    if (!item) continue;
+    if (count >= GS_MAX_SCENARIOS) {
+      cfg_report(c, &item->start_mark, "design.scenarios: expected at most %d scenarios, found more",
+                 GS_MAX_SCENARIOS);
+      bad = 1;
+      break;
+    }
+    if (parse_scenario(c, item, count, &sc[count]) != 0) bad = 1;
+    for (int j = 0; j < count && sc[count].name[0]; j++)
+      if (!strcmp(sc[j].name, sc[count].name)) {
+        cfg_report(c, &item->start_mark, "design.scenarios[%d]: name '%s' given twice (first at "
+                   "line %lu)", count, sc[count].name, sc[j].line);
+        bad = 1;
+      }
+    count++;
+  }
+  c->p = keep;
+  if (!bad) {
+    dp->nscenarios = count;
+    memcpy(dp->scenario, sc, (size_t)count * sizeof *sc);
+    /* a scenario from --set has no mark in the file */
+    if (!c->file)
+      for (int i = 0; i < count; i++) dp->scenario[i].line = dp->scenario[i].col = 0;
+  }
+  gs_free(sc);
+  gs_free(scratch);
+}
+
+/* ------------------------------------------------------------------------ */
 /* Documents                                                                */
 /* ------------------------------------------------------------------------ */
 
@@ -586,6 +756,10 @@ static void apply_section(cfg_ctx *c, const char *sec, const yaml_node_t *n)
     if (!key) continue;
     char full[2 * MAX_KEY + 2];
     snprintf(full, sizeof full, "%s.%.*s", sec, MAX_KEY, key);
+    if (!strcmp(full, "design.scenarios")) {
+      cfg_apply_scenarios(c, node_of(c, pr->value));
+      continue;
+    }
     const cfg_key *k = cfg_find_key(full);
     if (!k) {
       report_unknown_key(c, &node_of(c, pr->key)->start_mark, full);
@@ -745,7 +919,8 @@ static void set_one(cfg_ctx *c, const char *assignment, const char *origin)
   int env = -1;
   for (int i = 0; cfg_envelope_keys[i]; i++)
     if (!strcmp(key, cfg_envelope_keys[i])) env = i;
-  if (!k && env < 0) {
+  const int scen = !strcmp(key, "design.scenarios");
+  if (!k && env < 0 && !scen) {
     report_unknown_key(c, NULL, key);
     goto cleanup;
   }
@@ -781,6 +956,7 @@ static void set_one(cfg_ctx *c, const char *assignment, const char *origin)
     goto cleanup;
   }
   if (k) apply_key(c, k, root);
+  else if (scen) cfg_apply_scenarios(c, root);
   else if (env == 0) apply_points(c, root);
   else if (env == 1) apply_grid(c, root);
   else if (env == 2) apply_grid_axes(c, root, NULL, NULL);
@@ -813,6 +989,7 @@ gs_status cfg_load_buffer(const char *name, const char *buf, size_t len,
   load_text(&c, buf ? buf : "", buf ? len : 0);
   for (int i = 0; i < nsets; i++) set_one(&c, sets[i], "--set");
   if (c.nerr == 0) cfg_check_all(&c, p);
+  if (c.nerr == 0) cfg_check_scenarios(&c, p);
   if (c.nerr == 0) return GS_OK;
   return err ? err->code : GS_EINPUT;
 }

@@ -258,6 +258,36 @@ typedef enum integer_strategy {
                                 (optim/stage.h)                            */
 } integer_strategy;
 
+/* design.scenarios (optim/stage.h "Scenarios"): a named set of config-key
+ * overrides, kept as the text the config gave (each one a key and value
+ * that cfg_set accepts, checked when the config was loaded), applied over
+ * the config by cfg_scenario_apply.  A scenario changes the model, never
+ * the search: design.*, envelope.*, operating.* and model.support are
+ * refused in one. */
+#define GS_MAX_SCENARIOS 8       /* scenarios of one config                */
+#define GS_MAX_SCENARIO_KEYS 12  /* overrides of one scenario              */
+#define GS_SCENARIO_NAME 32      /* name, letters digits '-' '_'           */
+#define GS_SCENARIO_TEXT 64      /* one key or value as text               */
+typedef struct scenario_override {
+  char key[GS_SCENARIO_TEXT];    /* dotted config key                      */
+  char value[GS_SCENARIO_TEXT];  /* its value in the key's config unit     */
+} scenario_override;
+typedef struct design_scenario {
+  char name[GS_SCENARIO_NAME];
+  int nkeys;
+  scenario_override key[GS_MAX_SCENARIO_KEYS];
+  unsigned long line, col;       /* 1-based mark of its mapping in the file
+                                    (0: it came from --set)                */
+} design_scenario;
+
+/* design.scenario_aggregate: how the scenarios' envelope objectives make a
+ * design's objective. */
+typedef enum scenario_aggregate {
+  SCEN_WORST = 0,                /* the largest                            */
+  SCEN_MEAN,                     /* their arithmetic mean                  */
+  SCEN_AGGREGATE_COUNT
+} scenario_aggregate;
+
 typedef struct design_params {
   /* bounds (SI) and fixed flags of the four design variables */
   int n_min, n_max;
@@ -316,6 +346,10 @@ typedef struct design_params {
   double critical_speed_margin; /* required separation |N_c - N|/N of every
                                    forward critical speed from every envelope
                                    speed, fraction (0 = off; rotor.h)      */
+  /* robust design over plausible models (0 scenarios: the config alone) */
+  int nscenarios;
+  design_scenario scenario[GS_MAX_SCENARIOS];
+  scenario_aggregate scenario_aggregate;
 } design_params;
 
 /* The rigid rotor carried by the GES bearing and one other support
