@@ -150,26 +150,17 @@ static int run_points(opt_run *o, int count, const opt_key *keys)
   return complete;
 }
 
-gs_status opt_rigid_baseline(opt_run *o)
+/* o's weights and log lines from its rigid levels (o->rigid_level,
+ * o->rigid_steady; why[i] the reason a point is not steady): a relative
+ * objective leaves out the points whose rigid run failed.  GS_OK, or
+ * GS_ESOLVER (fatal) when no point is left. */
+static gs_status rigid_weights(opt_run *o, const char *const *why)
 {
-  opt_key keys[GS_MAX_ENVELOPE];
-  snprintf(o->phase, sizeof o->phase, "rigid");
-  for (int i = 0; i < o->npts; i++) {
-    memset(&o->items[i], 0, sizeof o->items[i]);
-    o->items[i].load = o->pts[i].radial_load;
-    o->items[i].speed = o->pts[i].speed;
-    o->items[i].support = SUPPORT_RIGID;
-    o->items[i].fid = o->s.fid;
-    memset(&keys[i], 0, sizeof keys[i]);
-  }
-  if (!run_points(o, o->npts, keys)) return o->stop == STOP_FATAL ? o->fatal : GS_EINTR;
   int any = 0;
   for (int i = 0; i < o->npts; i++) {
-    o->rigid_steady[i] = o->res[i].r.steady;
-    o->rigid_level[i] = o->res[i].r.steady ? o->res[i].r.level_dB : (double)NAN;
     if (!o->rigid_steady[i])
       opt_log(o, "rigid support, point %d (%g N, %g rad/s): not steady: %s", i + 1,
-            o->pts[i].radial_load, o->pts[i].speed, o->res[i].r.reason);
+            o->pts[i].radial_load, o->pts[i].speed, why[i]);
     if (o->base.design.relative_to_rigid && !o->rigid_steady[i]) o->w[i] = 0.0;
     if (o->w[i] > 0.0) any = 1;
     opt_log(o, "rigid support, point %d: level %.4f dB", i + 1, o->rigid_level[i]);
@@ -183,6 +174,46 @@ gs_status opt_rigid_baseline(opt_run *o)
     return GS_ESOLVER;
   }
   return GS_OK;
+}
+
+gs_status opt_rigid_baseline(opt_run *o)
+{
+  opt_key keys[GS_MAX_ENVELOPE];
+  snprintf(o->phase, sizeof o->phase, "rigid");
+  for (int i = 0; i < o->npts; i++) {
+    memset(&o->items[i], 0, sizeof o->items[i]);
+    o->items[i].load = o->pts[i].radial_load;
+    o->items[i].speed = o->pts[i].speed;
+    o->items[i].support = SUPPORT_RIGID;
+    o->items[i].fid = o->s.fid;
+    memset(&keys[i], 0, sizeof keys[i]);
+  }
+  if (!run_points(o, o->npts, keys)) return o->stop == STOP_FATAL ? o->fatal : GS_EINTR;
+  const char *why[GS_MAX_ENVELOPE];
+  for (int i = 0; i < o->npts; i++) {
+    o->rigid_steady[i] = o->res[i].r.steady;
+    o->rigid_level[i] = o->res[i].r.steady ? o->res[i].r.level_dB : (double)NAN;
+    why[i] = o->res[i].r.reason;
+  }
+  return rigid_weights(o, why);
+}
+
+gs_status opt_begin_shared(opt_run *o, const opt_run *from, gs_error *err)
+{
+  o->t0 = gs_monotonic_s();
+  snprintf(o->phase, sizeof o->phase, "rigid");
+  if (from->npts != o->npts)
+    return GS_FAIL(err, GS_EINTERNAL, "optimise: a shared rigid baseline of %d points for %d",
+                   from->npts, o->npts);
+  const char *why[GS_MAX_ENVELOPE];
+  for (int i = 0; i < o->npts; i++) {
+    o->rigid_steady[i] = from->rigid_steady[i];
+    o->rigid_level[i] = from->rigid_level[i];
+    why[i] = "(the shared rigid run's)";
+  }
+  gs_status st = rigid_weights(o, why);
+  if (st != GS_OK && err) *err = o->ferr;
+  return st;
 }
 
 static opt_eval_rec *find_eval(opt_run *o, const opt_key *k)

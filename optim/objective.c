@@ -78,3 +78,31 @@ const char *obj_kind_name(objective_kind kind)
 {
   return (int)kind >= 0 && (int)kind < OBJ_KIND_COUNT ? obj_kinds[kind].name : "unknown";
 }
+
+gs_status obj_scenario_aggregate(scenario_aggregate kind, int K, const double *f, double *out,
+                                 gs_error *err)
+{
+  if (K < 1) return GS_FAIL(err, GS_EINPUT, "objective: no scenario");
+  for (int s = 0; s < K; s++)
+    if (!isfinite(f[s]))
+      return GS_FAIL(err, GS_EINPUT, "objective: scenario %d's objective is not finite", s);
+  double acc = f[0];
+  switch (kind) {
+  case SCEN_WORST:
+    for (int s = 1; s < K; s++)
+      if (f[s] > acc) acc = f[s];
+    break;
+  case SCEN_MEAN:
+    for (int s = 1; s < K; s++) acc += f[s];
+    acc /= K;
+    break;
+  default: return GS_FAIL(err, GS_EINTERNAL, "objective: unknown scenario aggregate %d", (int)kind);
+  }
+  *out = acc;
+  return GS_OK;
+}
+
+const char *obj_scenario_aggregate_name(scenario_aggregate kind)
+{
+  return kind == SCEN_WORST ? "worst" : kind == SCEN_MEAN ? "mean" : "unknown";
+}

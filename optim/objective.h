@@ -38,6 +38,17 @@ typedef struct obj_kind_form {
 } obj_kind_form;
 extern const obj_kind_form obj_kinds[OBJ_KIND_COUNT];
 
+/* The objective of a design over K >= 1 scenarios (design.scenarios) from
+ * their envelope objectives f[0..K-1], dB:
+ *   SCEN_WORST  max_s f_s
+ *   SCEN_MEAN   (f_0 + f_1 + ... + f_{K-1}) / K, summed in order
+ * GS_EINPUT for K < 1 or an f that is not finite, GS_EINTERNAL for an
+ * unknown kind. */
+gs_status obj_scenario_aggregate(scenario_aggregate kind, int K, const double *f, double *out,
+                                 gs_error *err);
+/* design.scenario_aggregate's spelling ("worst", "mean"; "unknown"). */
+const char *obj_scenario_aggregate_name(scenario_aggregate kind);
+
 /* obj_kinds[kind].name ("unknown" outside the table). */
 const char *obj_kind_name(objective_kind kind);
 

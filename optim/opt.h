@@ -217,6 +217,11 @@ gs_status opt_levels_objective(const opt_run *o, const double *level, const int 
 
 /* GS_OK, GS_EINTR (cancelled) or the fatal status. */
 gs_status opt_begin(opt_run *o, gs_error *err);
+/* opt_begin with the rigid levels of from (begun, same envelope) instead
+ * of o's own rigid runs: for a run whose rigid support is the same model
+ * as from's (design.scenarios that change only what the rigid support
+ * does not read).  GS_OK, or GS_ESOLVER when no point is left. */
+gs_status opt_begin_shared(opt_run *o, const opt_run *from, gs_error *err);
 /* GS_OK with *info; GS_EINTR when cancelled; another status when fatal. */
 gs_status opt_evaluate(opt_run *o, const opt_design *d, opt_eval_info *info, gs_error *err);
 /* Whether the design at d's key satisfies the constraints (constraints.h:

@@ -68,16 +68,17 @@ opt_design stage_seed_design(void)
   return d;
 }
 
-/* The store of fidelity f: the one handed in when the hash is the config's,
- * else DIR/store-<hash>.sqlite. */
-static gs_status open_store(stage_run *r, int which, opt_store **out, gs_error *err)
+/* The store of fidelity `which` under the model ps (the config, or a
+ * scenario of it): the one handed in when the hash is the config's, else
+ * DIR/store-<hash>.sqlite, opened into *own. */
+static gs_status open_store(stage_run *r, const gs_params *ps, int which, opt_store **own,
+                            opt_store **out, gs_error *err)
 {
   *out = NULL;
-  unsigned long long h_cfg = cfg_model_hash(r->base) ^ r->s.hash_salt;
-  *r->tmp = *r->base;
+  *r->tmp = *ps;
   fidelity_apply(r->tmp, &r->fid[which]);
   unsigned long long h = cfg_model_hash(r->tmp) ^ r->s.hash_salt;
-  if (h == h_cfg) {
+  if (h == r->cfg_hash) {
     *out = r->s.store;
     return GS_OK;
   }
@@ -87,9 +88,26 @@ static gs_status open_store(stage_run *r, int which, opt_store **out, gs_error *
   /* a store of an earlier start of this run is continued (the config's
    * store, handed in, decides whether this is a resume) */
   int exists = access(path, F_OK) == 0;
-  gs_status st = store_open(path, exists, h, r->s.config_json, STORE_BUSY_MS, &r->own[which], err);
-  *out = r->own[which];
+  gs_status st = store_open(path, exists, h, r->s.config_json, STORE_BUSY_MS, own, err);
+  *out = *own;
   return st;
+}
+
+/* The hash of what the rigid support of ps at fidelity `which` reads: the
+ * model without its ring and ges sections (src/physics/model.c builds the
+ * ring and the beams on the GES support only), as studies/engine.c groups
+ * rigid runs. */
+static unsigned long long rigid_hash(stage_run *r, const gs_params *ps, int which)
+{
+  gs_params *d = gs_malloc(sizeof *d);
+  if (!d) return 0;
+  cfg_defaults(d);
+  *r->tmp = *ps;
+  r->tmp->ring = d->ring;
+  r->tmp->ges = d->ges;
+  gs_free(d);
+  fidelity_apply(r->tmp, &r->fid[which]);
+  return cfg_model_hash(r->tmp) ^ r->s.hash_salt;
 }
 
 /* The values of free variable j in the full-factorial screening grid. */
@@ -109,6 +127,18 @@ gs_status stage_check_params(const gs_params *p, gs_error *err)
   if (st == GS_OK && d->confirm_count > STAGE_MAX_CONFIRM)
     st = GS_FAIL(err, GS_EINPUT, "design.confirm_count: %d (at most %d)", d->confirm_count,
                  STAGE_MAX_CONFIRM);
+  /* the scenarios' table says objective - rigid of each, and best.json's
+   * objective is their aggregate: neither holds for a relative objective
+   * (already a difference) or a robust one (a mean over tolerance samples) */
+  if (st == GS_OK && d->nscenarios > 0 && d->objective == OBJ_ROBUST)
+    st = GS_FAIL(err, GS_EINPUT, "design.scenarios: not with design.objective: robust (the "
+                 "scenarios' aggregate is of nominal objectives; choose one of the two)");
+  if (st == GS_OK && d->nscenarios > 0 && d->relative_to_rigid)
+    st = GS_FAIL(err, GS_EINPUT, "design.scenarios: not with design.relative_to_rigid: true (each "
+                 "scenario is compared with its own rigid support in best.json's scenarios)");
+  if (st == GS_OK && d->nscenarios > 0 && d->strategy != INT_STAGED)
+    st = GS_FAIL(err, GS_EINPUT, "design.scenarios: only with design.strategy: staged (found %s)",
+                 d->strategy == INT_SWEEP ? "sweep" : "global");
   opt_space sp;
   if (st == GS_OK && d->screen_grid && design_space_init(p, &sp, err) == GS_OK) {
     /* the full-factorial screening's size, as grid_levels counts it */
@@ -120,6 +150,9 @@ gs_status stage_check_params(const gs_params *p, gs_error *err)
   }
   return st;
 }
+
+static gs_status stage_run_create(stage_run *r, const gs_params *ps, int sc, int k,
+                                  gs_error *err);
 
 gs_status stage_create(const stage_setup *s, stage_run **out, gs_error *err)
 {
@@ -153,11 +186,58 @@ gs_status stage_create(const stage_setup *s, stage_run **out, gs_error *err)
     r->fid[RUN_CONFIRM].max_revolutions =
         r->base->steady.max_revolutions + d->confirm_measure_revolutions - m_cfg;
 
+  /* one run per scenario and fidelity; without design.scenarios the
+   * config is the one scenario */
+  r->cfg_hash = cfg_model_hash(r->base) ^ s->hash_salt;
+  r->nscen = d->nscenarios > 0 ? d->nscenarios : 1;
+  r->sinfo = gs_malloc((size_t)r->nscen * sizeof *r->sinfo);
+  gs_params *ps = gs_malloc(sizeof *ps);
+  if (!r->sinfo || !ps) {
+    gs_free(ps);
+    st = GS_FAIL(err, GS_ENOMEM, "optimise: out of memory");
+    goto cleanup;
+  }
+  unsigned long long rh[GS_MAX_SCENARIOS][2];
+  for (int sc = 0; sc < r->nscen && st == GS_OK; sc++) {
+    *ps = *s->base;
+    if (d->nscenarios > 0) st = cfg_scenario_apply(s->base, sc, ps, err);
+    /* the first scenario's model is the run's own (verdict, seed, spread) */
+    if (st == GS_OK && sc == 0) *r->base = *ps;
+    for (int k = 0; k < 2 && st == GS_OK; k++) {
+      rh[sc][k] = rigid_hash(r, ps, k);
+      r->rigid_from[sc][k] = sc;
+      for (int t = 0; t < sc; t++)
+        if (rh[t][k] == rh[sc][k] && r->rigid_from[sc][k] == sc) r->rigid_from[sc][k] = t;
+      st = stage_run_create(r, ps, sc, k, err);
+    }
+  }
+  gs_free(ps);
+  if (st != GS_OK) goto cleanup;
   for (int k = 0; k < 2; k++) {
+    r->run[k] = r->srun[0][k];
+    r->own[k] = r->sown[0][k];
+    fidelity_describe(opt_get_params(r->run[k]), r->fid_text[k], sizeof r->fid_text[k]);
+  }
+  r->space = *opt_get_space(r->run[RUN_SCREEN]);
+
+cleanup:
+  if (st != GS_OK) {
+    stage_destroy(r);
+    return st;
+  }
+  *out = r;
+  return GS_OK;
+}
+
+/* Scenario sc's run at fidelity k (model ps) into r->srun[sc][k]. */
+static gs_status stage_run_create(stage_run *r, const gs_params *ps, int sc, int k, gs_error *err)
+{
+  const stage_setup *s = &r->s;
+  {
     opt_store *store = NULL;
-    st = open_store(r, k, &store, err);
-    if (st != GS_OK) goto cleanup;
-    *r->tmp = *r->base;
+    gs_status st = open_store(r, ps, k, &r->sown[sc][k], &store, err);
+    if (st != GS_OK) return st;
+    *r->tmp = *ps;
     /* the stages keep their own budgets (opt_set_budget below) */
     r->tmp->design.max_evaluations = 1000000000;
     r->tmp->design.max_time = 0.0;
@@ -175,28 +255,19 @@ gs_status stage_create(const stage_setup *s, stage_run **out, gs_error *err)
     os.log = s->log;
     os.cb_ctx = s->cb_ctx;
     os.fid = r->fid[k];
-    st = opt_create(&os, &r->run[k], err);
-    if (st != GS_OK) goto cleanup;
-    fidelity_describe(opt_get_params(r->run[k]), r->fid_text[k], sizeof r->fid_text[k]);
+    return opt_create(&os, &r->srun[sc][k], err);
   }
-  r->space = *opt_get_space(r->run[RUN_SCREEN]);
-
-cleanup:
-  if (st != GS_OK) {
-    stage_destroy(r);
-    return st;
-  }
-  *out = r;
-  return GS_OK;
 }
 
 void stage_destroy(stage_run *r)
 {
   if (!r) return;
-  for (int k = 0; k < 2; k++) {
-    opt_destroy(r->run[k]);
-    store_destroy(r->own[k]);
-  }
+  for (int sc = 0; sc < GS_MAX_SCENARIOS; sc++)
+    for (int k = 0; k < 2; k++) {
+      opt_destroy(r->srun[sc][k]);
+      store_destroy(r->sown[sc][k]);
+    }
+  gs_free(r->sinfo);
   gs_free(r->base);
   gs_free(r->tmp);
   gs_free(r->h);
@@ -205,10 +276,75 @@ void stage_destroy(stage_run *r)
 
 /* ---- evaluation bookkeeping ------------------------------------------- */
 
+static double gmax(const con_values *c);
+
+/* Whether d satisfies the constraints under every scenario (opt_check). */
+static gs_status check_all(stage_run *r, int run, const opt_design *d, int *feasible,
+                           gs_error *err)
+{
+  *feasible = 1;
+  for (int sc = 0; sc < r->nscen && *feasible; sc++) {
+    gs_status st = opt_check(r->srun[sc][run], d, feasible, err);
+    if (st != GS_OK) return st;
+  }
+  return GS_OK;
+}
+
+/* Design d at fidelity `run` under every scenario (stage.h "Scenarios"):
+ * infeasible under one, that scenario's evaluation alone (refused there,
+ * never simulated anywhere); else each scenario's (its store, its points)
+ * and the aggregate of their objectives, the worst of them when one is
+ * penalised (a failed or partial design does not average away).  The
+ * levels are the first scenario's, the constraints those of the scenario
+ * closest to violating one (largest g_max), the status the first that is
+ * not "ok", its scenario named. */
+static gs_status evaluate_all(stage_run *r, int run, const opt_design *d, opt_eval_info *info,
+                              gs_error *err)
+{
+  if (r->nscen == 1) return opt_evaluate(r->run[run], d, info, err);
+  const design_params *dp = &r->base->design;
+  for (int sc = 0; sc < r->nscen; sc++) {
+    int ok = 0;
+    gs_status st = opt_check(r->srun[sc][run], d, &ok, err);
+    if (st != GS_OK) return st;
+    if (ok) continue;
+    st = opt_evaluate(r->srun[sc][run], d, info, err);
+    if (st == GS_OK && info->outcome != OPT_OUTCOME_OK) {
+      char w[sizeof info->status];
+      snprintf(w, sizeof w, "%s", info->status);
+      snprintf(info->status, sizeof info->status, "%.90s [scenario %s]", w, dp->scenario[sc].name);
+    }
+    return st;
+  }
+  double f[GS_MAX_SCENARIOS];
+  int is_new = 0, penalised = 0, feasible = 1, bind = 0, bad = -1;
+  for (int sc = 0; sc < r->nscen; sc++) {
+    opt_eval_info *si = &r->sinfo[sc];
+    gs_status st = opt_evaluate(r->srun[sc][run], d, si, err);
+    if (st != GS_OK) return st;
+    f[sc] = si->objective;
+    is_new |= si->is_new;
+    feasible &= si->feasible;
+    penalised |= !si->feasible || si->objective >= OPT_PENALTY_DB;
+    if (gmax(&si->con) > gmax(&r->sinfo[bind].con)) bind = sc;
+    if (bad < 0 && si->outcome != OPT_OUTCOME_OK) bad = sc;
+  }
+  *info = r->sinfo[0];
+  info->is_new = is_new;
+  info->feasible = feasible;
+  info->con = r->sinfo[bind].con;
+  if (bad >= 0)
+    snprintf(info->status, sizeof info->status, "%.90s [scenario %s]", r->sinfo[bad].status,
+             dp->scenario[bad].name);
+  info->outcome = opt_outcome_of(info->status);
+  return obj_scenario_aggregate(penalised ? SCEN_WORST : dp->scenario_aggregate, r->nscen, f,
+                                &info->objective, err);
+}
+
 static gs_status evaluate(stage_run *r, int run, int stage, const char *role, const opt_design *d,
                           opt_eval_info *info, gs_error *err)
 {
-  gs_status st = opt_evaluate(r->run[run], d, info, err);
+  gs_status st = evaluate_all(r, run, d, info, err);
   if (st != GS_OK || !info->is_new) return st;
   if (r->nh == r->cap) {
     int cap = 2 * r->cap;
@@ -223,6 +359,63 @@ static gs_status evaluate(stage_run *r, int run, int stage, const char *role, co
   snprintf(h->role, sizeof h->role, "%s", role);
   h->info = *info;
   return GS_OK;
+}
+
+/* ---- every scenario's run of one fidelity alike ----------------------- */
+
+static void set_budget(stage_run *r, int run, int designs)
+{
+  for (int sc = 0; sc < r->nscen; sc++) opt_set_budget(r->srun[sc][run], designs);
+}
+
+static void set_progress(stage_run *r, int run, int designs)
+{
+  for (int sc = 0; sc < r->nscen; sc++) opt_set_progress(r->srun[sc][run], designs);
+}
+
+/* The phase of the progress and log lines, the scenario named when there
+ * are several. */
+static void set_phase(stage_run *r, int run, const char *phase)
+{
+  if (r->nscen == 1) {
+    opt_set_phase(r->run[run], phase);
+    return;
+  }
+  for (int sc = 0; sc < r->nscen; sc++) {
+    char ph[64];
+    snprintf(ph, sizeof ph, "%.40s [%s]", phase, r->base->design.scenario[sc].name);
+    opt_set_phase(r->srun[sc][run], ph);
+  }
+}
+
+/* Point simulations run and served over the scenarios. */
+static void counts(const stage_run *r, int run, int *sim, int *srv)
+{
+  *sim = *srv = 0;
+  for (int sc = 0; sc < r->nscen; sc++) {
+    int a = 0, b = 0;
+    opt_counts(r->srun[sc][run], &a, &b, NULL);
+    *sim += a;
+    *srv += b;
+  }
+}
+
+/* opt_begin of every scenario: its rigid runs, or those of the earlier
+ * scenario whose rigid support is the same model (rigid_from). */
+static gs_status begin_all(stage_run *r, int run, gs_error *err)
+{
+  gs_status st = GS_OK;
+  for (int sc = 0; sc < r->nscen && st == GS_OK; sc++) {
+    const int t = r->rigid_from[sc][run];
+    if (t == sc) {
+      st = opt_begin(r->srun[sc][run], err);
+    } else {
+      st = opt_begin_shared(r->srun[sc][run], r->srun[t][run], err);
+      slog(r, "scenario %s: the rigid support is the same model as under scenario %s: its rigid "
+           "levels serve", r->base->design.scenario[sc].name, r->base->design.scenario[t].name);
+    }
+  }
+  return st;
 }
 
 static int simulated(const opt_eval_info *i)
@@ -312,7 +505,7 @@ static gs_status to_boundary(stage_run *r, int count, double *u, int *moved, gs_
   gs_status st = GS_OK;
   for (int i = 0; i < count && st == GS_OK; i++) {
     opt_design dd = from_unit(sp, &u[i * d]);
-    st = opt_check(r->run[RUN_SCREEN], &dd, &feas[i], err);
+    st = check_all(r, RUN_SCREEN, &dd, &feas[i], err);
   }
   for (int i = 0; i < count && st == GS_OK; i++) {
     if (feas[i]) continue;
@@ -340,7 +533,7 @@ static gs_status to_boundary(stage_run *r, int count, double *u, int *moved, gs_
       int f = 0;
       for (int j = 0; j < d; j++) b[j] = j == jn ? a[j] : 0.5;
       opt_design dc = from_unit(sp, b);
-      st = opt_check(r->run[RUN_SCREEN], &dc, &f, err);
+      st = check_all(r, RUN_SCREEN, &dc, &f, err);
       if (st != GS_OK || !f) continue;
     }
     /* 12 halvings: 1/4096 of the segment, below the key's grid for H */
@@ -348,7 +541,7 @@ static gs_status to_boundary(stage_run *r, int count, double *u, int *moved, gs_
       for (int j = 0; j < d; j++) m[j] = 0.5 * (a[j] + b[j]);
       opt_design dm = from_unit(sp, m);
       int f = 0;
-      st = opt_check(r->run[RUN_SCREEN], &dm, &f, err);
+      st = check_all(r, RUN_SCREEN, &dm, &f, err);
       memcpy(f ? b : a, m, (size_t)d * sizeof *m);
     }
     memcpy(&u[i * d], b, (size_t)d * sizeof *b);
@@ -379,8 +572,8 @@ static gs_status screen(stage_run *r, stage_report *rep, gs_error *err)
   if (sp->nfree == 0) count = 1;
   if (count < 1) count = 1;
   rep->budget = count;
-  opt_set_budget(r->run[RUN_SCREEN], count);
-  opt_set_progress(r->run[RUN_SCREEN], count);
+  set_budget(r, RUN_SCREEN, count);
+  set_progress(r, RUN_SCREEN, count);
   double *u = gs_malloc((size_t)count * (size_t)(sp->nfree > 0 ? sp->nfree : 1) * sizeof *u);
   if (!u) return GS_FAIL(err, GS_ENOMEM, "optimise: out of memory");
   gs_status st = GS_OK;
@@ -830,7 +1023,7 @@ static gs_status add_best_observed(stage_run *r, stage_result *res, int k, const
     }
     int ok = 0;
     gs_status st = GS_OK;
-    if (!present) st = opt_check(r->run[RUN_CONFIRM], &r->h[ib].info.d, &ok, err);
+    if (!present) st = check_all(r, RUN_CONFIRM, &r->h[ib].info.d, &ok, err);
     if (st != GS_OK) return st;
     if (!present && ok) {
       int j = res->ncand < k ? res->ncand++ : res->ncand - 1;
@@ -897,7 +1090,7 @@ static gs_status pick_candidates(stage_run *r, stage_result *res, gs_error *err)
        * slices): a design on the screening boundary can be refused at the
        * confirmation fidelity; it is passed over for the next one */
       int ok = 0;
-      st = opt_check(r->run[RUN_CONFIRM], &h->info.d, &ok, err);
+      st = check_all(r, RUN_CONFIRM, &h->info.d, &ok, err);
       if (st != GS_OK) goto cleanup;
       if (!ok) continue;
       stage_candidate *c = &res->cand[res->ncand++];
@@ -1114,6 +1307,63 @@ static void decide_verdict(stage_run *r, stage_result *res)
   stage_coverage(r, res);
 }
 
+/* res->scenario: the chosen design under each scenario at the
+ * confirmation fidelity (its evaluation there, answered from memory), its
+ * objective against its own rigid levels aggregated alike over the points
+ * steady on both supports, the verdict of the difference, and
+ * res->scenarios_words.  GS_OK or opt_evaluate's error. */
+static gs_status scenario_verdicts(stage_run *r, stage_result *res, gs_error *err)
+{
+  const design_params *dp = &r->base->design;
+  res->nscenarios = dp->nscenarios;
+  res->aggregate = dp->scenario_aggregate;
+  res->quieter_in = 0;
+  if (dp->nscenarios == 0) return GS_OK;
+  char dis[900];
+  size_t len = 0;
+  dis[0] = '\0';
+  for (int sc = 0; sc < r->nscen; sc++) {
+    stage_scenario *o = &res->scenario[sc];
+    opt_eval_info *si = &r->sinfo[sc];
+    const opt_run *cr = r->srun[sc][RUN_CONFIRM];
+    gs_status st = opt_evaluate(r->srun[sc][RUN_CONFIRM], &res->best, si, err);
+    if (st != GS_OK) return st;
+    envelope_point pts[GS_MAX_ENVELOPE];
+    double rigid[GS_MAX_ENVELOPE], both_w[GS_MAX_ENVELOPE];
+    int rok[GS_MAX_ENVELOPE], both[GS_MAX_ENVELOPE];
+    const int npts = opt_points(cr, pts, rigid, rok);
+    for (int i = 0; i < npts; i++) {
+      both[i] = si->steady[i] && rok[i];
+      both_w[i] = pts[i].weight > 0.0 ? pts[i].weight : 0.0;
+    }
+    snprintf(o->name, sizeof o->name, "%s", dp->scenario[sc].name);
+    snprintf(o->status, sizeof o->status, "%s", si->status);
+    o->rigid_from = r->rigid_from[sc][RUN_CONFIRM];
+    o->objective_dB = si->objective;
+    o->rigid_objective_dB = aggregate(r, rigid, both, npts, both_w);
+    o->diff_dB = o->objective_dB - o->rigid_objective_dB;
+    o->kind = verdict_words(o->diff_dB, res->scatter_dB, "the rigid support", o->words,
+                            sizeof o->words);
+    if (o->kind == VERDICT_QUIETER) res->quieter_in++;
+    else if (len < sizeof dis)
+      len += (size_t)snprintf(dis + len, sizeof dis - len, "%s%s: %s", len ? "; " : "", o->name,
+                              o->words);
+  }
+  if (res->quieter_in == r->nscen)
+    snprintf(res->scenarios_words, sizeof res->scenarios_words, "quieter than the rigid support "
+             "in %d of %d scenarios", res->quieter_in, r->nscen);
+  else
+    snprintf(res->scenarios_words, sizeof res->scenarios_words, "quieter than the rigid support "
+             "in %d of %d scenarios; not in the others (%s)", res->quieter_in, r->nscen, dis);
+  for (int sc = 0; sc < r->nscen; sc++)
+    slog(r, "scenario %s: objective %.4f dB, rigid %.4f dB: %s", res->scenario[sc].name,
+         res->scenario[sc].objective_dB, res->scenario[sc].rigid_objective_dB,
+         res->scenario[sc].words);
+  slog(r, "scenarios (%s aggregate %.4f dB): %s", obj_scenario_aggregate_name(res->aggregate),
+       res->objective, res->scenarios_words);
+  return GS_OK;
+}
+
 /* ---- the driver --------------------------------------------------------- */
 
 static void begin_stage(stage_run *r, int k, int run, stage_report *rep, int *sim0, int *srv0,
@@ -1121,8 +1371,8 @@ static void begin_stage(stage_run *r, int k, int run, stage_report *rep, int *si
 {
   rep->name = stage_names[k];
   snprintf(rep->fidelity, sizeof rep->fidelity, "%s", r->fid_text[run]);
-  opt_set_phase(r->run[run], stage_names[k]);
-  opt_counts(r->run[run], sim0, srv0, NULL);
+  set_phase(r, run, stage_names[k]);
+  counts(r, run, sim0, srv0);
   *t0 = gs_monotonic_s();
   slog(r, "stage %s: %s", stage_names[k], r->fid_text[run]);
 }
@@ -1131,7 +1381,7 @@ static void end_stage(stage_run *r, int k, int run, stage_report *rep, int sim0,
                       double t0)
 {
   int sim, srv;
-  opt_counts(r->run[run], &sim, &srv, NULL);
+  counts(r, run, &sim, &srv);
   rep->simulations = sim - sim0;
   rep->served = srv - srv0;
   rep->wall_s = gs_monotonic_s() - t0;
@@ -1158,16 +1408,16 @@ gs_status stage_solve(stage_run *r, stage_result *res, gs_error *err)
   const design_params *dp = &r->base->design;
 
   begin_stage(r, ST_SCREEN, RUN_SCREEN, &res->stage[ST_SCREEN], &sim0, &srv0, &t0);
-  st = opt_begin(r->run[RUN_SCREEN], err);
-  opt_set_phase(r->run[RUN_SCREEN], stage_names[ST_SCREEN]);
+  st = begin_all(r, RUN_SCREEN, err);
+  set_phase(r, RUN_SCREEN, stage_names[ST_SCREEN]);
   if (st == GS_OK) st = screen(r, &res->stage[ST_SCREEN], err);
   end_stage(r, ST_SCREEN, RUN_SCREEN, &res->stage[ST_SCREEN], sim0, srv0, t0);
   if (st != GS_OK) goto out;
 
   begin_stage(r, ST_SEARCH, RUN_SCREEN, &res->stage[ST_SEARCH], &sim0, &srv0, &t0);
-  opt_set_budget(r->run[RUN_SCREEN], 3 * dp->search_designs + 10);
+  set_budget(r, RUN_SCREEN, 3 * dp->search_designs + 10);
   /* the count against the stage's budget, not the cap on proposals */
-  opt_set_progress(r->run[RUN_SCREEN], dp->search_designs);
+  set_progress(r, RUN_SCREEN, dp->search_designs);
   st = search(r, &res->stage[ST_SEARCH], err);
   end_stage(r, ST_SEARCH, RUN_SCREEN, &res->stage[ST_SEARCH], sim0, srv0, t0);
   if (st != GS_OK) goto out;
@@ -1182,14 +1432,14 @@ gs_status stage_solve(stage_run *r, stage_result *res, gs_error *err)
   }
   if (st == GS_OK) {
     int S = dp->objective == OBJ_ROBUST ? dp->robust_samples : 0;
-    opt_set_budget(r->run[RUN_CONFIRM], res->ncand * (1 + S) + 1);
-    st = opt_begin(r->run[RUN_CONFIRM], err);
+    set_budget(r, RUN_CONFIRM, res->ncand * (1 + S) + 1);
+    st = begin_all(r, RUN_CONFIRM, err);
     /* the candidates (each with its tolerance samples) and the seed's
      * design as the reference, said in the phase */
     snprintf(r->confirm_phase, sizeof r->confirm_phase, "confirm (%d candidate%s%s + the seed's "
              "design)", res->ncand, res->ncand == 1 ? "" : "s", S > 0 ? " x tolerance samples" : "");
-    opt_set_phase(r->run[RUN_CONFIRM], r->confirm_phase);
-    opt_set_progress(r->run[RUN_CONFIRM], res->ncand * (1 + S) + 1);
+    set_phase(r, RUN_CONFIRM, r->confirm_phase);
+    set_progress(r, RUN_CONFIRM, res->ncand * (1 + S) + 1);
   }
   if (st == GS_OK) st = confirm(r, res, &res->stage[ST_CONFIRM], err);
   end_stage(r, ST_CONFIRM, RUN_CONFIRM, &res->stage[ST_CONFIRM], sim0, srv0, t0);
@@ -1208,6 +1458,8 @@ gs_status stage_solve(stage_run *r, stage_result *res, gs_error *err)
   res->con = ci->con;
   snprintf(res->status, sizeof res->status, "%s", ci->status);
   decide_verdict(r, res);
+  st = scenario_verdicts(r, res, err);
+  if (st != GS_OK) goto out;
   for (int j = 0; j < res->ncand; j++)
     if (j != res->chosen && res->cand[j].confirmed - c->confirmed <= res->scatter_dB) res->ties++;
   slog(r, "chosen: n=%d H=%.4f mm H'=%.4f mm alpha=%.4f deg, %.4f dB: %s", c->d.n, c->d.H * 1e3,

@@ -190,6 +190,22 @@ typedef struct stage_form {
                                    envelope (stage_result.damping_searched)   */
 } stage_form;
 
+/* The chosen design under one scenario of design.scenarios, at the
+ * confirmation fidelity (stage_solve; stage.h "Scenarios"). */
+typedef struct stage_scenario {
+  char name[GS_SCENARIO_NAME];
+  double objective_dB;          /* its envelope objective, as the optimiser
+                                   computes it (penalised where not steady) */
+  double rigid_objective_dB;    /* its rigid levels aggregated alike over the
+                                   points steady on both supports, dB         */
+  double diff_dB;               /* objective_dB - rigid_objective_dB          */
+  verdict_kind kind;
+  char words[VERDICT_WORDS];
+  char status[128];             /* "ok", "partial: ...", ...                  */
+  int rigid_from;               /* the scenario whose rigid runs serve it
+                                   (itself: its own)                         */
+} stage_scenario;
+
 typedef struct stage_result {
   int found;                    /* 1 when a design was confirmed              */
   int interrupted;
@@ -248,6 +264,14 @@ typedef struct stage_result {
   double damping_scatter_dB;    /* difference scatter at its window         */
   int damping_runs, damping_served; /* simulations asked for, of them stored */
   char damping_fidelity[96];    /* "6 slices, 2 rev window, cap 20 rev"     */
+  /* design.scenarios (nscenarios 0 without): the chosen design under each;
+   * objective is their aggregate (scenario_aggregate) */
+  int nscenarios;
+  stage_scenario scenario[GS_MAX_SCENARIOS];
+  scenario_aggregate aggregate;
+  int quieter_in;               /* scenarios whose verdict is quieter         */
+  char scenarios_words[1200];   /* "quieter than the rigid support in 1 of 2
+                                   scenarios (ring-dynamics: louder ...)"   */
 } stage_result;
 
 typedef struct stage_run stage_run;

@@ -27,8 +27,18 @@ struct stage_run {
   char confirm_phase[64];   /* the confirmation's progress phase            */
   gs_params *base;          /* private copy                                   */
   gs_params *tmp;           /* workspace                                      */
-  opt_run *run[2];
+  opt_run *run[2];          /* the first scenario's (the config's without
+                               design.scenarios): verdict, seed, form spread */
   opt_store *own[2];        /* stores opened here (NULL: none or s.store)     */
+  /* design.scenarios (stage.h "Scenarios"): nscen runs per fidelity, srun[0]
+   * the run above; rigid_from[s][k]: the scenario whose rigid levels serve
+   * scenario s at fidelity k (s itself: its own rigid runs) */
+  int nscen;
+  opt_run *srun[GS_MAX_SCENARIOS][2];
+  opt_store *sown[GS_MAX_SCENARIOS][2];
+  int rigid_from[GS_MAX_SCENARIOS][2];
+  opt_eval_info *sinfo;     /* nscen workspaces of one evaluation           */
+  unsigned long long cfg_hash; /* the handed-in store's: the config's, salted */
   opt_fidelity fid[2];
   char fid_text[2][96];
   opt_space space;

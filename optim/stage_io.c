@@ -192,6 +192,28 @@ static json_t *jverdict(const stage_result *res)
   return v;
 }
 
+/* best.json's "scenarios": the chosen design under each of
+ * design.scenarios at the confirmation fidelity (stage_result.scenario). */
+static json_t *jscenarios(const stage_result *res)
+{
+  json_t *a = json_array();
+  for (int sc = 0; sc < res->nscenarios; sc++) {
+    const stage_scenario *o = &res->scenario[sc];
+    json_t *q = json_object();
+    json_object_set_new(q, "name", json_string(o->name));
+    json_object_set_new(q, "objective_dB", opt_json_real(o->objective_dB));
+    json_object_set_new(q, "rigid_objective_dB", opt_json_real(o->rigid_objective_dB));
+    json_object_set_new(q, "difference_dB", opt_json_real(o->diff_dB));
+    json_object_set_new(q, "verdict", json_string(verdict_name(o->kind)));
+    json_object_set_new(q, "words", json_string(o->words));
+    json_object_set_new(q, "status", json_string(o->status));
+    json_object_set_new(q, "rigid_reference",
+                        json_string(res->scenario[o->rigid_from].name));
+    json_array_append_new(a, q);
+  }
+  return a;
+}
+
 /* best.json's "seed_reference": the seed's design and its verdict. */
 static json_t *jseed(const stage_result *res)
 {
@@ -282,6 +304,13 @@ gs_status stage_write_best(const stage_run *r, const stage_result *res, const ch
           "D has one sign over the range"));
       json_object_set_new(j, "form_spread_damping", dm);
     }
+  }
+  if (res->nscenarios > 0) {
+    json_object_set_new(j, "scenario_aggregate",
+                        json_string(obj_scenario_aggregate_name(res->aggregate)));
+    json_object_set_new(j, "scenarios", jscenarios(res));
+    json_object_set_new(j, "scenarios_quieter", json_integer(res->quieter_in));
+    json_object_set_new(j, "scenarios_words", json_string(res->scenarios_words));
   }
   json_object_set_new(j, "seed_reference", jseed(res));
   json_object_set_new(j, "stages", jstages(res));

@@ -63,6 +63,21 @@ static void print_summary(const stage_result *r, const char *dir)
            "(%.2f dB, rigid support %.2f dB, same aggregation); not steady, so left out of the "
            "verdict and penalised in the objective (%.2f dB): %s\n",
            r->words, r->verdict_objective, r->rigid_objective, r->nominal, r->left_out_points);
+  if (r->nscenarios > 0) {
+    printf("the chosen design under each scenario (design.scenarios; confirmation fidelity, each "
+           "against its own rigid support):\n");
+    printf("  %-20s %12s %12s %12s  %s\n", "scenario", "objective dB", "rigid dB", "GES-rigid dB",
+           "verdict");
+    for (int s = 0; s < r->nscenarios; s++) {
+      const stage_scenario *o = &r->scenario[s];
+      printf("  %-20s %12.2f %12.2f %+12.2f  %s%s\n", o->name, o->objective_dB,
+             o->rigid_objective_dB, o->diff_dB, o->words,
+             strcmp(o->status, "ok") ? " [not every point steady: penalised]" : "");
+    }
+    printf("VERDICT over the scenarios: the chosen design is %s (objective %.2f dB: the %s of "
+           "the %d scenarios' objectives)\n", r->scenarios_words, r->objective,
+           r->aggregate == SCEN_WORST ? "largest" : "mean", r->nscenarios);
+  }
   if (r->caution[0]) printf("CAUTION: the confirmation's settings are %s\n", r->caution);
   printf("the seed's design is %s (objective %.2f dB); the chosen design is %s\n", r->seed_words,
          r->seed_objective, r->seed_vs_best);
