@@ -448,6 +448,43 @@ static void sm_form_spread(FILE *h, const json_t *best, const gs_params *p)
   fputs("</table>\n", h);
 }
 
+/* best.json's scenarios (design.scenarios): the chosen design's envelope
+ * objective under each scenario at the confirmation fidelity, each against
+ * its own rigid support, and how many say quieter. */
+static void sm_scenarios(FILE *h, const json_t *best)
+{
+  const json_t *sc = json_object_get(best, "scenarios");
+  const char *words = sm_str(best, "scenarios_words");
+  if (!json_is_array(sc) || !words) return;
+  const char *agg = sm_str(best, "scenario_aggregate");
+  fputs("<h3 id=\"scenarios\">Scenarios: the design over plausible models</h3>\n<p "
+        "class=\"verdict\"><b>The chosen design is ", h);
+  rp_esc(h, words);
+  fprintf(h, ".</b> Its objective, %.2f " REPORT_DB_UNIT ", is the %s of the scenarios' "
+          "objectives (design.scenario_aggregate: ", sm_num(best, "objective_dB"),
+          agg && !strcmp(agg, "mean") ? "mean" : "largest");
+  rp_esc(h, agg ? agg : "");
+  fputs(").</p>\n<p class=\"note\">Each scenario is the config with its overrides "
+        "(design.scenarios); the design was optimised with every scenario's envelope objective "
+        "and constraints, at each stage's fidelity; the numbers are at the confirmation fidelity "
+        "(best.json scenarios).</p>\n<table class=\"data compact\">\n<tr><th>scenario</th>"
+        "<th>objective (" REPORT_DB_UNIT ")</th><th>rigid support (" REPORT_DB_UNIT ")</th>"
+        "<th>D = GES &minus; rigid (dB)</th><th>verdict</th><th>rigid runs of</th></tr>\n", h);
+  size_t i;
+  const json_t *r;
+  json_array_foreach(sc, i, r) {
+    fputs("<tr><td>", h);
+    rp_esc(h, sm_str(r, "name"));
+    fprintf(h, "</td><td>%.2f</td><td>%.2f</td><td>%+.2f</td><td>", sm_num(r, "objective_dB"),
+            sm_num(r, "rigid_objective_dB"), sm_num(r, "difference_dB"));
+    rp_esc(h, sm_str(r, "words"));
+    fputs("</td><td>", h);
+    rp_esc(h, sm_str(r, "rigid_reference"));
+    fputs("</td></tr>\n", h);
+  }
+  fputs("</table>\n", h);
+}
+
 /* The model-form sentence: best.json's form_spread (the envelope under
  * each form), else forms.json's (the operating point), counted by
  * verdict_count_words, with the constraints under every form.  A folder
@@ -1023,6 +1060,7 @@ int report_summary_section(FILE *h, const char *dir, const gs_params *p, const j
     } else {
       sm_forms_sentence(h, dir, best);
     }
+    sm_scenarios(h, best);
     sm_points(h, best, p);
     said |= sm_verdict_point(h, dir, p, best);
   } else {

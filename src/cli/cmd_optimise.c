@@ -578,6 +578,38 @@ static const char *design_change_effect(const char *key, const json_t *was, cons
   return buf;
 }
 
+/* The names of a design.scenarios JSON list (NULL: none) and its aggregate,
+ * "[a, b] worst" or "none", into buf. */
+static void scenario_names(const json_t *list, const json_t *agg, char *buf, size_t len)
+{
+  size_t n = (size_t)snprintf(buf, len, "%s", json_array_size(list) ? "[" : "none");
+  size_t i;
+  const json_t *v;
+  json_array_foreach(list, i, v) {
+    const char *nm = json_string_value(json_object_get(v, "name"));
+    if (n < len) n += (size_t)snprintf(buf + n, len - n, "%s%s", i ? ", " : "", nm ? nm : "?");
+  }
+  if (json_array_size(list) && n < len)
+    snprintf(buf + n, len - n, "] %s", json_is_string(agg) ? json_string_value(agg) : "");
+}
+
+/* --resume across a change of design.scenarios or their aggregate: said,
+ * not refused (each scenario's runs have a store of their own model, so
+ * what was stored is served where the new search meets it). */
+static void resume_scenarios(const json_t *dw, const json_t *dn)
+{
+  const json_t *lw = json_object_get(dw, "scenarios"), *ln = json_object_get(dn, "scenarios");
+  const json_t *aw = json_object_get(dw, "scenario_aggregate");
+  const json_t *an = json_object_get(dn, "scenario_aggregate");
+  if ((!lw && !ln) || (lw && ln && json_equal(lw, ln) && json_equal(aw, an))) return;
+  char a[300], b[300];
+  scenario_names(lw, aw, a, sizeof a);
+  scenario_names(ln, an, b, sizeof b);
+  fprintf(stderr, "gesopt optimise: --resume: design.scenarios %s -> %s: the designs' objectives "
+                  "change, so the search may take another path from here; every scenario's "
+                  "simulations are in a store of its own model and are served where met\n", a, b);
+}
+
 /* --resume: the design.* settings that differ from the stored run's (its
  * last config_json), each with what it does, said before anything runs; a
  * change that makes the stored evaluations wrong is refused (2).  The
@@ -596,8 +628,10 @@ static int optimise_resume_changes(const char *path, const char *now_json)
   int rc = 0;
   const char *key;
   const json_t *v;
+  resume_scenarios(dw, dn);
   json_object_foreach((json_t *)dn, key, v) {
     const json_t *old = json_object_get(dw, key);
+    if (!strcmp(key, "scenarios") || !strcmp(key, "scenario_aggregate")) continue;
     if (!old || json_equal(old, v)) continue;
     char a[64], b[64], buf[200];
     char *ta = json_dumps(old, JSON_ENCODE_ANY | JSON_COMPACT | JSON_REAL_PRECISION(10));
