@@ -187,14 +187,18 @@ static double jnum(const json_t *o, const char *key)
 static const char budget[] = "design:\n  screen_designs: 17\n  search_designs: 4\n"
                              "  confirm_count: 2\n  form_spread: false\n";
 
-static const char two[] =
-    "  scenarios:\n    - {name: default}\n"
-    "    - {name: ring-dynamics, ring.flexure: modal, ges.coupling: beam,\n"
-    "       ges.damping_ratio: 0.05, ring.damping_ratio: 0.05}\n";
+/* the two scenarios at support damping zeta ("0.05", "0.03") */
+static void two_scenarios(char *buf, size_t len, const char *head, const char *zeta)
+{
+  snprintf(buf, len, "%s  scenarios:\n    - {name: default}\n"
+           "    - {name: ring-dynamics, ring.flexure: modal, ges.coupling: beam,\n"
+           "       ges.damping_ratio: %s, ring.damping_ratio: %s}\n", head, zeta, zeta);
+}
 
 /* The scenarios of best.json j: two, consistent, against independent
- * values; their objectives into f. */
-static void check_two(const json_t *j, double *f)
+ * values (shift: the second's objective minus the first's, testfn.h);
+ * their objectives into f. */
+static void check_two(const json_t *j, double shift, double *f)
 {
   const json_t *sc = json_object_get(j, "scenarios");
   cr_assert_eq(json_array_size(sc), 2);
@@ -211,20 +215,23 @@ static void check_two(const json_t *j, double *f)
   cr_assert_str_eq(json_string_value(json_object_get(json_array_get(sc, 0), "name")), "default");
   cr_assert(jnum(json_array_get(sc, 0), "rigid_objective_dB") ==
             jnum(json_array_get(sc, 1), "rigid_objective_dB"));
-  /* testfn.h: under modal, L_GES += 6 (0.04 / 0.05 - 1) = -1.2 dB at every
-   * point, so the envelope objective moves by exactly that */
-  cr_assert_float_eq(f[1] - f[0], -1.2, 1e-9, "%.17g", f[1] - f[0]);
+  /* testfn.h: under modal, L_GES += 6 (0.04 / zeta - 1) at every point, so
+   * the envelope objective moves by exactly that */
+  cr_assert_float_eq(f[1] - f[0], shift, 1e-9, "%.17g", f[1] - f[0]);
 }
 
 Test(scenarios, optimise_worst_of_two, .timeout = 90)
 {
   char dir[] = "/tmp/gesopt_scen_XXXXXX";
   cr_assert_not_null(mkdtemp(dir));
-  char text[1200], *out = NULL;
-  snprintf(text, sizeof text, "%s  scenario_aggregate: worst\n%s", budget, two);
+  char head[600], text[1200], *out = NULL;
+  /* zeta 0.03: the ring-dynamics scenario is the louder, 6 (0.04 / 0.03 -
+   * 1) = +2 dB, so the worst is not the first */
+  snprintf(head, sizeof head, "%s  scenario_aggregate: worst\n", budget);
+  two_scenarios(text, sizeof text, head, "0.03");
   json_t *j = run_optimise(dir, text, &out);
   double f[2];
-  check_two(j, f);
+  check_two(j, 2.0, f);
   const double worst = f[0] > f[1] ? f[0] : f[1];
   cr_assert(jnum(j, "objective_dB") == worst, "objective %.17g, the worst is %.17g",
             jnum(j, "objective_dB"), worst);
@@ -258,11 +265,12 @@ Test(scenarios, optimise_mean_of_two, .timeout = 90)
 {
   char dir[] = "/tmp/gesopt_scenm_XXXXXX";
   cr_assert_not_null(mkdtemp(dir));
-  char text[1200];
-  snprintf(text, sizeof text, "%s  scenario_aggregate: mean\n%s", budget, two);
+  char head[600], text[1200];
+  snprintf(head, sizeof head, "%s  scenario_aggregate: mean\n", budget);
+  two_scenarios(text, sizeof text, head, "0.05"); /* 6 (0.04 / 0.05 - 1) = -1.2 dB */
   json_t *j = run_optimise(dir, text, NULL);
   double f[2];
-  check_two(j, f);
+  check_two(j, -1.2, f);
   cr_assert(jnum(j, "objective_dB") == (f[0] + f[1]) / 2.0, "objective %.17g, the mean %.17g",
             jnum(j, "objective_dB"), (f[0] + f[1]) / 2.0);
   json_decref(j);
