@@ -1214,6 +1214,8 @@ static void seed_verdict(stage_run *r, stage_result *res, int npts, const double
 {
   const opt_eval_info *ci = &r->cinfo[res->chosen];
   res->seed_objective = (double)NAN;
+  res->seed_scenarios_objective =
+      r->have_seed && r->nscen > 1 && simulated(&r->seed_info) ? r->seed_info.objective : (double)NAN;
   res->seed_kind = VERDICT_NA;
   snprintf(res->seed_words, sizeof res->seed_words, "not available");
   snprintf(res->seed_vs_best, sizeof res->seed_vs_best, "not available");

@@ -239,6 +239,9 @@ typedef struct stage_result {
   opt_design seed;
   int seed_feasible;
   double seed_objective;        /* dB (NaN when infeasible or failed)          */
+  double seed_scenarios_objective; /* with design.scenarios: the seed's
+                                   objective as the optimiser judged it (the
+                                   scenarios' aggregate), dB; NaN without  */
   char seed_status[128];
   verdict_kind seed_kind;
   char seed_words[VERDICT_WORDS];

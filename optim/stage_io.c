@@ -222,6 +222,8 @@ static json_t *jseed(const stage_result *res)
   json_object_set_new(sd, "feasible", json_boolean(res->seed_feasible));
   json_object_set_new(sd, "status", json_string(res->seed_status));
   json_object_set_new(sd, "objective_dB", opt_json_real(res->seed_objective));
+  if (res->nscenarios > 0)
+    json_object_set_new(sd, "scenarios_objective_dB", opt_json_real(res->seed_scenarios_objective));
   json_object_set_new(sd, "kind", json_string(verdict_name(res->seed_kind)));
   json_object_set_new(sd, "words", json_string(res->seed_words));
   return sd;

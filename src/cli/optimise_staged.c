@@ -55,7 +55,11 @@ static void print_summary(const stage_result *r, const char *dir)
     printf("  %8.0f %8.0f %9.2f %9.2f %9.2f  %s\n", p->load, p->speed * 60.0 / (2.0 * GS_PI),
            p->level_dB, p->rigid_dB, p->seed_dB, p->words);
   }
-  if (r->left_out == 0)
+  if (r->nscenarios > 0)
+    printf("VERDICT over the envelope under scenario %s (the first; its levels above): the "
+           "chosen design is %s (%.2f dB, rigid support %.2f dB, same aggregation)\n",
+           r->scenario[0].name, r->words, r->verdict_objective, r->rigid_objective);
+  else if (r->left_out == 0)
     printf("VERDICT over the envelope: the chosen design is %s (objective %.2f dB, rigid support "
            "%.2f dB, same aggregation)\n", r->words, r->nominal, r->rigid_objective);
   else
@@ -81,6 +85,10 @@ static void print_summary(const stage_result *r, const char *dir)
   if (r->caution[0]) printf("CAUTION: the confirmation's settings are %s\n", r->caution);
   printf("the seed's design is %s (objective %.2f dB); the chosen design is %s\n", r->seed_words,
          r->seed_objective, r->seed_vs_best);
+  if (r->nscenarios > 0)
+    printf("the seed's design over the scenarios: %.2f dB (the %s, as the optimiser judged it; the "
+           "chosen design's %.2f dB)\n", r->seed_scenarios_objective,
+           r->aggregate == SCEN_WORST ? "largest" : "mean", r->objective);
   printf("explored: %s\n", r->coverage);
   if (r->out_of_time)
     printf("NOTE: the time budget design.max_time_s ended the run before its stage budgets "
