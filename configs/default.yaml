@@ -196,3 +196,12 @@ design:
   damping_low: 0.005                         # low end of the plausible support damping ratio (a one-piece steel part) [-]
   damping_high: 0.1                          # high end of the plausible support damping ratio (jointed steel assemblies and above) [-]
   damping_tolerance: 0.1                     # break-even bisection stops when the bracket's ratio hi/lo is at most 1 + this [-]
+  # robust design over plausible models (staged only; docs/optimiser.md): a
+  # list of named scenarios, each a set of config-key overrides (model keys
+  # only: no design.*, envelope.*, operating.*, model.support or design
+  # variable), every design judged under each; none (the default): the
+  # config alone
+  # scenarios:
+  #   - {name: default}
+  #   - {name: ring-dynamics, ring.flexure: modal, ges.coupling: beam, ges.damping_ratio: 0.05, ring.damping_ratio: 0.05}
+  # scenario_aggregate: worst                # a design's objective over the scenarios: worst (the largest) | mean

@@ -812,6 +812,15 @@ static int optimise_run(const optimise_req *q, int argc, char **argv, int rank, 
   }
   int rc = cli_load("optimise", &q->c, o->p);
   if (rc) return rc;
+  /* the worker ranks simulate every item on the config's own model: a
+   * scenario's points would be simulated on the wrong one (every rank
+   * refuses alike, so none is left waiting) */
+  if (size > 1 && o->p->design.nscenarios > 0) {
+    if (rank == 0)
+      fprintf(stderr, "gesopt optimise: design.scenarios: not under mpirun (its worker ranks "
+                      "simulate the config's model, not the scenarios'); use --jobs N\n");
+    return 2;
+  }
 
   /* SIGINT / SIGTERM: passed down as sim_options.cancel / opt_setup.cancel */
   o->stop = cli_catch_stop();
