@@ -288,6 +288,18 @@ static int sm_headline(FILE *h, const json_t *best)
   fputs(") the chosen design is ", h);
   rp_esc(h, v.words);
   fputs(".</b><br>", h);
+  /* design.scenarios: the headline is how many say quieter; the line
+   * above is the first scenario's */
+  const char *sw = sm_str(best, "scenarios_words");
+  if (sw) {
+    const char *s0 = sm_str(json_array_get(json_object_get(best, "scenarios"), 0), "name");
+    fputs("<b>Over the scenarios (design.scenarios) the chosen design is ", h);
+    rp_esc(h, sw);
+    fputs(".</b> (<a href=\"#scenarios\">Scenarios</a>; the line above and the levels below "
+          "are under scenario ", h);
+    rp_esc(h, s0 ? s0 : "?");
+    fputs(".)<br>", h);
+  }
   const double lr = sm_num(json_object_get(best, "verdict"), "rigid_objective_dB");
   fprintf(h, "<span class=\"note\">Objective (%s) of the envelope's levels: GES %.2f, rigid support "
              "%.2f " REPORT_DB_UNIT "; D = L<sub>GES</sub> &minus; L<sub>rigid</sub> = %+.2f dB "

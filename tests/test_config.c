@@ -142,6 +142,9 @@ Test(config_defaults, every_field_has_a_key)
   gs_error e;
   cfg_defaults(&d);
   d.rotor.mass = 12.5; /* a rotor, so that the dump has the rotor keys too */
+  /* a scenario, so that the dump has design.scenarios and its aggregate */
+  cr_assert_eq(cfg_set(&d, "design.scenarios=[{name: x, ring.flexure: modal}]", "--set", &e), GS_OK,
+               "%s", e.msg);
   memset(&a, 0x00, sizeof a);
   memset(&b, 0xff, sizeof b);
   json_t *j = cfg_to_json(&d);

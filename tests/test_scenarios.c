@@ -258,6 +258,8 @@ Test(scenarios, optimise_worst_of_two, .timeout = 90)
   cr_assert_not_null(html);
   cr_assert_not_null(strstr(html, "id=\"scenarios\""));
   cr_assert_not_null(strstr(html, "<td>ring-dynamics</td>"));
+  cr_assert_not_null(strstr(html, "Over the scenarios (design.scenarios) the chosen design is "
+                                  "quieter than the rigid support in 2 of 2 scenarios"));
   free(html);
 }
 

@@ -85,6 +85,24 @@ gs_status cli_write_config_yaml(const gs_params *q, const char *header, const ch
     const char *k;
     json_t *v;
     json_object_foreach(sv, k, v) {
+      if (json_is_array(v) && strcmp(sec, "design") == 0 && strcmp(k, "scenarios") == 0) {
+        /* each override as its text: the plain scalar the loader checked */
+        fputs("  scenarios:\n", f);
+        size_t i;
+        json_t *sc;
+        json_array_foreach(v, i, sc) {
+          const char *ok;
+          json_t *ov;
+          int first = 1;
+          fputs("    - {", f);
+          json_object_foreach(sc, ok, ov) {
+            fprintf(f, "%s%s: %s", first ? "" : ", ", ok, json_string_value(ov));
+            first = 0;
+          }
+          fputs("}\n", f);
+        }
+        continue;
+      }
       fprintf(f, "  %s: ", k);
       print_value(f, v);
       fputc('\n', f);

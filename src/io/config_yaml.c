@@ -717,6 +717,7 @@ void cfg_apply_scenarios(cfg_ctx *c, const yaml_node_t *n)
   c->p = keep;
   if (!bad) {
     dp->nscenarios = count;
+    memset(dp->scenario, 0, sizeof dp->scenario); /* every byte defined */
     memcpy(dp->scenario, sc, (size_t)count * sizeof *sc);
     /* a scenario from --set has no mark in the file */
     if (!c->file)
