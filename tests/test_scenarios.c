@@ -148,8 +148,9 @@ Test(scenarios, config_errors_name_file_line_col)
 /* ---- optimise end to end (test build) ------------------------------------- */
 
 /* best.json of `gesopt optimise` on cfg_text (test objective, damping term
- * 6 dB), in dir; the run's stdout into *out when out != NULL. */
-static json_t *run_optimise(const char *dir, const char *cfg_text, char **out)
+ * 6 dB), in dir (--resume when resume); the run's stdout into *out when out
+ * != NULL. */
+static json_t *run_optimise_in(const char *dir, const char *cfg_text, int resume, char **out)
 {
   char cfg[300], run[300], path[400];
   snprintf(cfg, sizeof cfg, "%s/t.yaml", dir);
@@ -160,7 +161,7 @@ static json_t *run_optimise(const char *dir, const char *cfg_text, char **out)
   cr_assert_eq(fclose(f), 0);
   setenv("GESOPT_TEST_OBJECTIVE", "1", 1);
   setenv("GESOPT_TEST_DAMPING_DB", "6", 1);
-  const char *args[] = {"optimise", cfg, "--out", run, NULL};
+  const char *args[] = {"optimise", cfg, "--out", run, resume ? "--resume" : NULL, NULL};
   int to = 0;
   const int rc = helpers_wait(helpers_spawn(dir, args), 60.0, &to);
   unsetenv("GESOPT_TEST_DAMPING_DB");
@@ -175,6 +176,11 @@ static json_t *run_optimise(const char *dir, const char *cfg_text, char **out)
   json_t *j = json_load_file(path, 0, &je);
   cr_assert_not_null(j, "%s", je.text);
   return j;
+}
+
+static json_t *run_optimise(const char *dir, const char *cfg_text, char **out)
+{
+  return run_optimise_in(dir, cfg_text, 0, out);
 }
 
 static double jnum(const json_t *o, const char *key)
@@ -305,4 +311,36 @@ Test(scenarios, constraints_hold_under_every_scenario, .timeout = 90)
   cr_assert_not_null(strstr(h, "infeasible: stress [scenario weak]"),
                      "no design refused by the weak scenario's stress");
   free(h);
+}
+
+/* A resume serves every scenario's points from their stores (nothing is
+ * simulated, the same objective to the bit) and says a change of the
+ * scenarios' aggregate before it runs. */
+Test(scenarios, resume_serves_and_says_a_change, .timeout = 90)
+{
+  char dir[] = "/tmp/gesopt_scenr_XXXXXX";
+  cr_assert_not_null(mkdtemp(dir));
+  char head[600], text[1200];
+  snprintf(head, sizeof head, "%s  scenario_aggregate: worst\n", budget);
+  two_scenarios(text, sizeof text, head, "0.05");
+  json_t *a = run_optimise(dir, text, NULL);
+  json_t *b = run_optimise_in(dir, text, 1, NULL);
+  cr_assert(jnum(a, "objective_dB") == jnum(b, "objective_dB"));
+  const json_t *stg = json_object_get(b, "stages");
+  for (size_t k = 0; k < json_array_size(stg); k++)
+    cr_assert_eq(json_integer_value(json_object_get(json_array_get(stg, k), "simulations_run")), 0,
+                 "stage %zu simulated on resume", k);
+  json_decref(a);
+  json_decref(b);
+  snprintf(head, sizeof head, "%s  scenario_aggregate: mean\n", budget);
+  two_scenarios(text, sizeof text, head, "0.05");
+  json_t *c = run_optimise_in(dir, text, 1, NULL);
+  json_decref(c);
+  char path[400];
+  snprintf(path, sizeof path, "%s/stderr", dir);
+  char *err = helpers_slurp(path, NULL);
+  cr_assert_not_null(err);
+  cr_assert_not_null(strstr(err, "--resume: design.scenarios [default, ring-dynamics] worst -> "
+                                 "[default, ring-dynamics] mean"), "%s", err);
+  free(err);
 }
