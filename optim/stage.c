@@ -233,30 +233,28 @@ cleanup:
 static gs_status stage_run_create(stage_run *r, const gs_params *ps, int sc, int k, gs_error *err)
 {
   const stage_setup *s = &r->s;
-  {
-    opt_store *store = NULL;
-    gs_status st = open_store(r, ps, k, &r->sown[sc][k], &store, err);
-    if (st != GS_OK) return st;
-    *r->tmp = *ps;
-    /* the stages keep their own budgets (opt_set_budget below) */
-    r->tmp->design.max_evaluations = 1000000000;
-    r->tmp->design.max_time = 0.0;
-    opt_setup os;
-    memset(&os, 0, sizeof os);
-    os.base = r->tmp;
-    os.point_fn = s->point_fn;
-    os.point_ctx = s->point_ctx;
-    os.static_fn = s->static_fn;
-    os.static_ctx = s->static_ctx;
-    os.store = store;
-    os.jobs = s->jobs;
-    os.cancel = s->cancel;
-    os.progress = s->progress;
-    os.log = s->log;
-    os.cb_ctx = s->cb_ctx;
-    os.fid = r->fid[k];
-    return opt_create(&os, &r->srun[sc][k], err);
-  }
+  opt_store *store = NULL;
+  gs_status st = open_store(r, ps, k, &r->sown[sc][k], &store, err);
+  if (st != GS_OK) return st;
+  *r->tmp = *ps;
+  /* the stages keep their own budgets (opt_set_budget below) */
+  r->tmp->design.max_evaluations = 1000000000;
+  r->tmp->design.max_time = 0.0;
+  opt_setup os;
+  memset(&os, 0, sizeof os);
+  os.base = r->tmp;
+  os.point_fn = s->point_fn;
+  os.point_ctx = s->point_ctx;
+  os.static_fn = s->static_fn;
+  os.static_ctx = s->static_ctx;
+  os.store = store;
+  os.jobs = s->jobs;
+  os.cancel = s->cancel;
+  os.progress = s->progress;
+  os.log = s->log;
+  os.cb_ctx = s->cb_ctx;
+  os.fid = r->fid[k];
+  return opt_create(&os, &r->srun[sc][k], err);
 }
 
 void stage_destroy(stage_run *r)

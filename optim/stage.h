@@ -74,6 +74,24 @@
  * studies do).  fix_* flags hold a variable at the config's value in every
  * stage (opt_space).
  *
+ * Scenarios (design.scenarios, K >= 1 named sets of config-key overrides,
+ * io/config.h cfg_scenario_apply; docs/optimiser.md "Robust design over
+ * plausible models"): every scenario has its own opt_run per fidelity, on
+ * its own model (so its own store, as above, and its own rigid baseline,
+ * or that of an earlier scenario whose rigid support is the same model:
+ * the rigid support reads no ring or ges key).  A design is checked
+ * against the constraints under every scenario first (opt_check): refused
+ * by one, it is that scenario's evaluation, infeasible, nothing simulated;
+ * else it is evaluated under each and its objective is the aggregate
+ * (objective.h obj_scenario_aggregate, design.scenario_aggregate: worst |
+ * mean; worst whenever a scenario penalised it).  Every stage works on the
+ * aggregate; the levels kept per design (the verdict's points, the seed's,
+ * the form spread's own form) are the first scenario's, whose model is
+ * also stage_confirm_params'.  After the choice res->scenario holds the
+ * chosen design under each at the confirmation fidelity, against its own
+ * rigid levels.  Without design.scenarios the config is the one scenario
+ * and everything is as before.
+ *
  * Resume: every stage is deterministic (Sobol sample; the GP fit and the EI
  * maximisation depend only on the data, in order; NLopt's DIRECT and BOBYQA
  * are deterministic), so a killed run replayed against its stores asks for

@@ -106,8 +106,11 @@ static const cli_help_command commands[] = {
    "chosen design at the operating point on both supports (DIR/ges, DIR/rigid). Writes best.json, "
    "best.yaml, history.csv, log.txt, config.json and report.html in DIR (best.json: the verdict "
    "with its caution, the model-form spread over the envelope with each form at each envelope "
-   "point and its constraints, the candidates and their ties). Under mpirun the ranks share "
-   "the simulations.",
+   "point and its constraints, the candidates and their ties). With design.scenarios (named "
+   "sets of config-key overrides) every design is judged under each scenario and "
+   "design.scenario_aggregate (worst | mean) makes its objective, at K times the simulations; "
+   "best.json scenarios says the verdict under each (\"quieter in k of K scenarios\"). Under "
+   "mpirun the ranks share the simulations (not with design.scenarios).",
    {OPT_OUT("runs/<config file name without .yaml>"),
     {"--resume", NULL, "continue an interrupted run in DIR (SIGKILL included) without re-simulating "
                        "anything stored", "a new run: a DIR that already holds a store is refused (nothing is "
