@@ -74,6 +74,24 @@
  * studies do).  fix_* flags hold a variable at the config's value in every
  * stage (opt_space).
  *
+ * Scenarios (design.scenarios, K >= 1 named sets of config-key overrides,
+ * io/config.h cfg_scenario_apply; docs/optimiser.md "Robust design over
+ * plausible models"): every scenario has its own opt_run per fidelity, on
+ * its own model (so its own store, as above, and its own rigid baseline,
+ * or that of an earlier scenario whose rigid support is the same model:
+ * the rigid support reads no ring or ges key).  A design is checked
+ * against the constraints under every scenario first (opt_check): refused
+ * by one, it is that scenario's evaluation, infeasible, nothing simulated;
+ * else it is evaluated under each and its objective is the aggregate
+ * (objective.h obj_scenario_aggregate, design.scenario_aggregate: worst |
+ * mean; worst whenever a scenario penalised it).  Every stage works on the
+ * aggregate; the levels kept per design (the verdict's points, the seed's,
+ * the form spread's own form) are the first scenario's, whose model is
+ * also stage_confirm_params'.  After the choice res->scenario holds the
+ * chosen design under each at the confirmation fidelity, against its own
+ * rigid levels.  Without design.scenarios the config is the one scenario
+ * and everything is as before.
+ *
  * Resume: every stage is deterministic (Sobol sample; the GP fit and the EI
  * maximisation depend only on the data, in order; NLopt's DIRECT and BOBYQA
  * are deterministic), so a killed run replayed against its stores asks for
@@ -190,6 +208,22 @@ typedef struct stage_form {
                                    envelope (stage_result.damping_searched)   */
 } stage_form;
 
+/* The chosen design under one scenario of design.scenarios, at the
+ * confirmation fidelity (stage_solve; stage.h "Scenarios"). */
+typedef struct stage_scenario {
+  char name[GS_SCENARIO_NAME];
+  double objective_dB;          /* its envelope objective, as the optimiser
+                                   computes it (penalised where not steady) */
+  double rigid_objective_dB;    /* its rigid levels aggregated alike over the
+                                   points steady on both supports, dB         */
+  double diff_dB;               /* objective_dB - rigid_objective_dB          */
+  verdict_kind kind;
+  char words[VERDICT_WORDS];
+  char status[128];             /* "ok", "partial: ...", ...                  */
+  int rigid_from;               /* the scenario whose rigid runs serve it
+                                   (itself: its own)                         */
+} stage_scenario;
+
 typedef struct stage_result {
   int found;                    /* 1 when a design was confirmed              */
   int interrupted;
@@ -223,6 +257,9 @@ typedef struct stage_result {
   opt_design seed;
   int seed_feasible;
   double seed_objective;        /* dB (NaN when infeasible or failed)          */
+  double seed_scenarios_objective; /* with design.scenarios: the seed's
+                                   objective as the optimiser judged it (the
+                                   scenarios' aggregate), dB; NaN without  */
   char seed_status[128];
   verdict_kind seed_kind;
   char seed_words[VERDICT_WORDS];
@@ -248,6 +285,14 @@ typedef struct stage_result {
   double damping_scatter_dB;    /* difference scatter at its window         */
   int damping_runs, damping_served; /* simulations asked for, of them stored */
   char damping_fidelity[96];    /* "6 slices, 2 rev window, cap 20 rev"     */
+  /* design.scenarios (nscenarios 0 without): the chosen design under each;
+   * objective is their aggregate (scenario_aggregate) */
+  int nscenarios;
+  stage_scenario scenario[GS_MAX_SCENARIOS];
+  scenario_aggregate aggregate;
+  int quieter_in;               /* scenarios whose verdict is quieter         */
+  char scenarios_words[1200];   /* "quieter than the rigid support in 1 of 2
+                                   scenarios (ring-dynamics: louder ...)"   */
 } stage_result;
 
 typedef struct stage_run stage_run;
