@@ -2,7 +2,10 @@
 # (section 14 of the project's model brief) on the seed's best groove
 # elastic support (n = 24, H = 0.4 mm, H' = 1.2 mm, alpha = 2.5 deg), design
 # box of its section 13.  The model as implemented: docs/model.md (installed
-# in share/doc/gesopt/).
+# in share/doc/gesopt/).  The default model form is quasi_static / fe (the
+# support as its finite elements, docs/validation.md section 2.5a): under
+# it this design's posts fail the stress constraint (`gesopt stiffness`
+# says by how much); `make run` finds a design that meets it.
 #
 # Every key names its unit (_mm, _um, _deg, _rpm, _N, _GPa, ...); the loader
 # converts to SI in one place (src/io/config.c).  This file loads to exactly the

@@ -23,7 +23,7 @@ design:
   form_spread: false          # the scenarios below are the model question asked here
   scenario_aggregate: worst   # a design's objective: the larger of the scenarios' objectives
   scenarios:
-    # the project's default form (ring.flexure quasi_static, ges.coupling seed)
+    # the project's default form (ring.flexure quasi_static, ges.coupling fe)
     - {name: default}
     # the ring's own dynamics with beam coupling, at a damping of 0.05 for both
     - {name: ring-dynamics, ring.flexure: modal, ges.coupling: beam,
