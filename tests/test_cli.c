@@ -597,7 +597,7 @@ Test(cli_out, simulate_unwritable_out_fails_before_simulating, .timeout = 30)
  * levels (to the 10 digits summary.json prints) the optimisation stored for that design at the same envelope
  * point (1000 N, 10000 rpm is both the operating point and envelope point
  * 2 of quick.yaml); coarse settings and one design keep it short. */
-Test(cli_optimise, design_run_reproduces_the_stored_levels, .timeout = 120)
+Test(cli_optimise, design_run_reproduces_the_stored_levels, .timeout = 450)
 {
   char base[] = "/tmp/gs_cli_opt_XXXXXX", out[80], path[128];
   cr_assert_not_null(mkdtemp(base));
@@ -619,7 +619,7 @@ Test(cli_optimise, design_run_reproduces_the_stored_levels, .timeout = 120)
                        * (optim_cli/form_spread_over_the_envelope, rel26): here they
                        * would only triple the run (the sanitizer build's limit) */
                       "--set", "design.form_spread=false"),
-                 100.0);
+                 400.0); /* the default fe form: two FE builds, ~20 s each under ASan */
   cr_assert_eq(r.status, 0, "exit %d:\n%s", r.status, r.err);
   cr_expect_not_null(strstr(r.out, "design run at one operating point (F_r = "), "%s", r.out);
   json_error_t je;

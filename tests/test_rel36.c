@@ -891,7 +891,7 @@ Test(rel36, sweep_and_envelope_refuse_rotor_keys_and_repeated_values, .timeout =
  * equilibrium does not converge on the support asked for (exit 2, the
  * lowest load that solves), and stiffness exits 0 for an infeasible
  * design (its constraints FAIL). */
-Test(rel36, static_and_stiffness_exit_codes, .timeout = 60)
+Test(rel36, static_and_stiffness_exit_codes, .timeout = 400)
 {
   char *dir = r36_tmpdir();
   struct {
@@ -909,7 +909,8 @@ Test(rel36, static_and_stiffness_exit_codes, .timeout = 60)
   };
   for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
     r36_run r;
-    r36_exec(&r, dir, cases[i].args, 30.0);
+    /* the default fe form: an FE build per design, ~20 s under ASan */
+    r36_exec(&r, dir, cases[i].args, 90.0);
     cr_expect_eq(r.status, cases[i].status, "%s: exit %d: %s", cases[i].what, r.status, r.err);
     cr_expect_not_null(strstr(r.err, cases[i].needle), "%s: %s", cases[i].what, r.err);
     if (cases[i].status == 2) cr_expect_eq(r.out[0], '\0', "%s printed: %.200s", cases[i].what, r.out);
