@@ -74,8 +74,11 @@ fail=0
 # read, not a whole FE build (a fault inside the read falls back to the
 # build, as a damaged copy does).
 export GESOPT_CACHE_DIR="$T/cache"
+mkdir -p "$GESOPT_CACHE_DIR"
 "$BIN" static configs/default.yaml >/dev/null 2>"$T/warm.err" ||
   { echo "check_fault: the FE build for the cache failed:"; cat "$T/warm.err"; exit 1; }
+ls "$GESOPT_CACHE_DIR"/fe-cache/fe-*.bin >/dev/null 2>&1 ||
+  { echo "check_fault: the FE build left no copy in $GESOPT_CACHE_DIR/fe-cache"; exit 1; }
 "$BIN" sweep configs/default.yaml --vary operating.speed_rpm=6000:7000:1000 $SHORT \
   --set model.support=ges --out "$T/sweep" >/dev/null 2>"$T/sweep.err" ||
   { echo "check_fault: the sweep for the report case failed:"; cat "$T/sweep.err"; exit 1; }

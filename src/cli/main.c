@@ -17,6 +17,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 typedef struct command {
   const char *name;
@@ -54,7 +55,10 @@ int main(int argc, char **argv)
    * builds in DIR/fe-cache and reads them back (optimise and the studies
    * keep theirs in their run folder instead) */
   const char *cache = getenv("GESOPT_CACHE_DIR");
-  if (cache && cache[0]) fe_support_set_dir(cache);
+  if (cache && cache[0]) {
+    (void)mkdir(cache, 0777); /* made when missing; one that cannot be made costs the rebuilds */
+    fe_support_set_dir(cache);
+  }
   const char *a1 = argv[1];
   if (strcmp(a1, "--version") == 0 || strcmp(a1, "-V") == 0 || strcmp(a1, "version") == 0) {
     cli_help_version(stdout);
