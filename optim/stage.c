@@ -1232,8 +1232,12 @@ static void seed_verdict(stage_run *r, stage_result *res, int npts, const double
       verdict_words(fg2 - fs, res->scatter_dB, "the seed's design", res->seed_vs_best,
                     sizeof res->seed_vs_best);
     } else {
-      snprintf(res->seed_words, sizeof res->seed_words, "the seed's design is %s here",
-               r->seed_info.feasible ? "not simulated (failed)" : "infeasible");
+      /* the phrase after "the seed's design is" (optimise_staged.c) */
+      const char *why = r->seed_info.status;
+      if (strncmp(why, "infeasible: ", 12) == 0) why += 12;
+      snprintf(res->seed_words, sizeof res->seed_words, "%s here (%s)",
+               r->seed_info.feasible ? "not simulated" : "infeasible", why);
+      snprintf(res->seed_vs_best, sizeof res->seed_vs_best, "not compared with it");
     }
   }
 }

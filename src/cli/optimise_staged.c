@@ -83,8 +83,11 @@ static void print_summary(const stage_result *r, const char *dir)
            r->aggregate == SCEN_WORST ? "largest" : "mean", r->nscenarios);
   }
   if (r->caution[0]) printf("CAUTION: the confirmation's settings are %s\n", r->caution);
-  printf("the seed's design is %s (objective %.2f dB); the chosen design is %s\n", r->seed_words,
-         r->seed_objective, r->seed_vs_best);
+  if (isfinite(r->seed_objective))
+    printf("the seed's design is %s (objective %.2f dB); the chosen design is %s\n", r->seed_words,
+           r->seed_objective, r->seed_vs_best);
+  else
+    printf("the seed's design is %s; the chosen design is %s\n", r->seed_words, r->seed_vs_best);
   if (r->nscenarios > 0)
     printf("the seed's design over the scenarios: %.2f dB (the %s, as the optimiser judged it; the "
            "chosen design's %.2f dB)\n", r->seed_scenarios_objective,
