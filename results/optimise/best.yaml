@@ -1,4 +1,4 @@
-# gesopt optimise: the chosen design (n = 22) in the resolved config.
+# gesopt optimise: the chosen design (n = 31) in the resolved config.
 # `gesopt simulate best.yaml` simulates the very design the optimiser
 # evaluated (every number reads back to the same double).
 bearing:
@@ -53,10 +53,10 @@ lube:
   film_damping_ratio: 0.08
   roughness_um: 0.1
 ges:
-  arc_count: 22
-  beam_thickness_mm: 0.65
-  groove_gap_mm: 1.6
-  transition_angle_deg: 4.25
+  arc_count: 31
+  beam_thickness_mm: 0.396
+  groove_gap_mm: 0.971
+  transition_angle_deg: 2.49
   bore_mm: 80
   outside_diameter_mm: 100
   width_mm: 16
@@ -69,7 +69,7 @@ ges:
   damping_ratio: 0.02
   stop_stiffness_N_per_m: 1000000000
   allowable_stress_MPa: 800
-  coupling: "seed"
+  coupling: "fe"
   slot_width_mm: 0
   slot_position: 0.5
   fe_interior_cutoff: 1.5
