@@ -106,6 +106,8 @@ static int alloc_arrays(fe_support *S)
   return 1;
 }
 
+/* 1: read; 0: a miss (no file, another key, short or damaged: the build
+ * follows); -1: out of memory for the arrays (an error, as in the build). */
 static int disk_load(const disk_key *k, fe_support *S)
 {
   if (!disk_dir[0]) return 0;
@@ -136,7 +138,11 @@ static int disk_load(const disk_key *k, fe_support *S)
   if (ok) {
     const size_t dd = (size_t)S->d * (size_t)S->d, ni = (size_t)S->ni;
     const size_t ns = (size_t)S->np * 3 * ((size_t)S->d + ni);
-    ok = alloc_arrays(S) && fread(S->Kd, sizeof *S->Kd, 3 * dd, f) == 3 * dd &&
+    if (!alloc_arrays(S)) {
+      fclose(f);
+      return -1;
+    }
+    ok = fread(S->Kd, sizeof *S->Kd, 3 * dd, f) == 3 * dd &&
          (!ni || (fread(S->lam, sizeof *S->lam, ni, f) == ni &&
                   fread(S->Mib, sizeof *S->Mib, ni * (size_t)S->d, f) == ni * (size_t)S->d)) &&
          (!ns || fread(S->S, sizeof *S->S, ns, f) == ns) && fgetc(f) == EOF;
@@ -303,7 +309,9 @@ gs_status fe_support_get(const gs_params *p, int K, double f_cut, int ni_max, fe
     } else {
       fe_support S;
       const int loaded = disk_load(&dk, &S);
-      if (loaded || (st = build(&L, K, f_cut, ni_max, &S, err)) == GS_OK) {
+      if (loaded < 0)
+        st = GS_FAIL(err, GS_ENOMEM, "fe: out of memory reading the reduced support");
+      else if (loaded || (st = build(&L, K, f_cut, ni_max, &S, err)) == GS_OK) {
         if (loaded) {
           n_loads++;
           S.build_s = 0.0;
