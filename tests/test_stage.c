@@ -535,6 +535,45 @@ Test(stage_verdict, coverage_says_what_was_left_unexplored)
   cr_expect_not_null(strstr(b, "alpha fixed"), "%s", b);
 }
 
+/* An infeasible seed design (design.min_thickness_mm above its H = 0.4
+ * mm) is named so, with the reason, and the chosen design is not compared
+ * with it: no doubled sentence, no nan objective (needs $GESOPT). */
+Test(stage_cli, infeasible_seed_design_sentence, .timeout = 120)
+{
+  const char *bin = getenv("GESOPT");
+  if (!bin || access(bin, X_OK) != 0) cr_skip_test("GESOPT binary not available");
+  char *abs = realpath(bin, NULL);
+  cr_assert_not_null(abs);
+  char *dir = tmpdir();
+  char cmd[4096], path[700];
+  snprintf(cmd, sizeof cmd,
+           "cd %s && printf 'ges:\n  coupling: seed\ndesign:\n  screen_designs: 17\n"
+           "  search_designs: 0\n  confirm_count: 1\n  min_thickness_mm: 0.45\n' > t.yaml && "
+           "GESOPT_TEST_OBJECTIVE=1 %s optimise t.yaml --out run --jobs 2 > out.txt 2> err.txt",
+           dir, abs);
+  cr_assert_eq(system(cmd), 0, "%s (see %s)", cmd, dir);
+  snprintf(path, sizeof path, "%s/out.txt", dir);
+  FILE *f = fopen(path, "r");
+  cr_assert_not_null(f);
+  char buf[20000];
+  size_t n = fread(buf, 1, sizeof buf - 1, f);
+  buf[n] = '\0';
+  fclose(f);
+  const char *line = strstr(buf, "the seed's design is ");
+  cr_assert_not_null(line, "%s", buf);
+  const char *end = strchr(line, '\n');
+  char l[400];
+  snprintf(l, sizeof l, "%.*s", end ? (int)(end - line) : 300, line);
+  cr_expect_not_null(strstr(l, "the seed's design is infeasible here (thickness"), "%s", l);
+  cr_expect_not_null(strstr(l, "the chosen design is not compared with it"), "%s", l);
+  cr_expect_null(strstr(l, "nan"), "%s", l);
+  cr_expect_null(strstr(l, "the seed's design is the seed's design"), "%s", l);
+  snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+  cr_expect_eq(system(cmd), 0);
+  free(abs);
+  free(dir);
+}
+
 /* `gesopt optimise` with the analytic objective: the summary, best.json's
  * verdict fields and history.csv's stage columns (needs $GESOPT). */
 Test(stage_cli, summary_best_json_and_history, .timeout = 120)
