@@ -12,11 +12,12 @@
 #   - say so on stderr in a "gesopt ..." line, and
 #   - leak nothing and touch no freed memory (LeakSanitizer, ASan).
 # The cases: a config load with --set; a short simulate (2 slices, a
-# 5-revolution window, the GES support under the default form with its FE
-# read from a cache built first, outputs written to a folder); the
+# 5-revolution window, the GES support on the seed's beams, outputs
+# written to a folder); the default form's (quasi_static / fe) static
+# equilibrium with its FE read from a cache built first; the
 # HTML report of a two-point sweep folder (made once, copied for each run).
 # FAULT_JOBS runs go side by side (default 2); FAULT_CASES picks cases
-# (default "cfg sim report").  Exit 0 when every run
+# (default "cfg sim fe report").  Exit 0 when every run
 # passed; else the failing k with its stderr, exit 1.
 set -u
 BIN=${GESOPT:-./build-fault/gesopt}
@@ -29,7 +30,11 @@ export ASAN_OPTIONS=detect_leaks=1:exitcode=97
 export LSAN_OPTIONS=exitcode=98
 SHORT="--set model.slices=2 --set steady.windows=2 --set steady.tolerance=0.9
        --set steady.max_revolutions=5 --set steady.measure_revolutions=1"
-SIM="simulate configs/default.yaml --support ges $SHORT --json --out"
+# the dynamics on the seed's beams (an fe run's ~2,000 failure paths cost
+# 2-3 s each under ASan, past CI's budget); the default fe form's own
+# paths, the FE copy's read and its static model, in the fe case
+SIM="simulate configs/default.yaml --support ges $SHORT --set ges.coupling=seed --json --out"
+FES="static configs/default.yaml --json"
 CFG="config configs/default.yaml --set ges.arc_count=20 --set operating.speed_rpm=7250"
 
 # one run: case name, k (0: no fault), arguments; prints nothing on success
@@ -82,10 +87,11 @@ ls "$GESOPT_CACHE_DIR"/fe-cache/fe-*.bin >/dev/null 2>&1 ||
 "$BIN" sweep configs/default.yaml --vary operating.speed_rpm=6000:7000:1000 $SHORT \
   --set model.support=ges --out "$T/sweep" >/dev/null 2>"$T/sweep.err" ||
   { echo "check_fault: the sweep for the report case failed:"; cat "$T/sweep.err"; exit 1; }
-for name in ${FAULT_CASES:-cfg sim report}; do
+for name in ${FAULT_CASES:-cfg sim fe report}; do
   case $name in
   cfg) args=($CFG) ;;
   sim) args=($SIM) ;;
+  fe) args=($FES) ;;
   report) args=(report) ;;
   esac
   run_one $name 0 "${args[@]}" || { fail=1; continue; }
