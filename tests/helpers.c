@@ -2,7 +2,7 @@
  * helpers.c - the test files' shared helpers (contract: helpers.h).
  */
 #include "helpers.h"
-#include "fe/fe_support.h"
+#include "cli/cli.h"
 
 #include <criterion/criterion.h>
 #include <errno.h>
@@ -169,8 +169,4 @@ double helpers_series_level_dB(const helpers_series *s)
  * by make test) the in-process tests keep the FE-reduced supports they
  * build in DIR/fe-cache too, so a design is built once per suite run.
  * A constructor, since Criterion runs each test in a process of its own. */
-__attribute__((constructor)) static void helpers_cache_dir(void)
-{
-  const char *cache = getenv("GESOPT_CACHE_DIR");
-  if (cache && cache[0]) fe_support_set_dir(cache);
-}
+__attribute__((constructor)) static void helpers_cache_dir(void) { cli_cache_dir_from_env(); }

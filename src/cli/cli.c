@@ -40,6 +40,7 @@
 #include "optim/stage.h"
 #include "solve/sim_limits.h"
 #include "solve/qs.h"
+#include "fe/fe_support.h"
 #include "base/units.h"
 
 #include <ctype.h>
@@ -51,6 +52,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 /* One message line, with control bytes (terminal escapes from a key or a
@@ -448,6 +450,14 @@ int cli_check_start(const char *cmd, const gs_params *p, int envelope, support_k
   gs_free(q);
   if (st != GS_OK) return cli_report(cmd, &err);
   return 0;
+}
+
+void cli_cache_dir_from_env(void)
+{
+  const char *cache = getenv("GESOPT_CACHE_DIR");
+  if (!cache || !cache[0]) return;
+  (void)mkdir(cache, 0777);
+  fe_support_set_dir(cache);
 }
 
 int cli_print_json(json_t *j)

@@ -60,6 +60,12 @@ int cli_load(const char *cmd, const cli_common *c, gs_params *p);
  * when writing fails. */
 int cli_print_json(json_t *j);
 
+/* GESOPT_CACHE_DIR=DIR: the FE-reduced supports this process builds are
+ * kept in DIR/fe-cache and read back (DIR made when missing; one that
+ * cannot be made costs only the rebuilds).  Optimise and the studies set
+ * their run folder instead.  Called by main and by the tests' setup. */
+void cli_cache_dir_from_env(void);
+
 /* A number for JSON output: json_real(v), or null when v is not finite. */
 json_t *cli_jnum(double v);
 

@@ -12,12 +12,10 @@
 #include "base/alloc.h"
 #include "cli/help.h"
 #include "base/util.h"
-#include "fe/fe_support.h"
 
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 
 typedef struct command {
   const char *name;
@@ -51,14 +49,7 @@ int main(int argc, char **argv)
     cli_help_overview(stderr);
     return 2;
   }
-  /* GESOPT_CACHE_DIR: every command keeps the FE-reduced supports it
-   * builds in DIR/fe-cache and reads them back (optimise and the studies
-   * keep theirs in their run folder instead) */
-  const char *cache = getenv("GESOPT_CACHE_DIR");
-  if (cache && cache[0]) {
-    (void)mkdir(cache, 0777); /* made when missing; one that cannot be made costs the rebuilds */
-    fe_support_set_dir(cache);
-  }
+  cli_cache_dir_from_env();
   const char *a1 = argv[1];
   if (strcmp(a1, "--version") == 0 || strcmp(a1, "-V") == 0 || strcmp(a1, "version") == 0) {
     cli_help_version(stdout);
