@@ -43,6 +43,28 @@ static void print_value(FILE *f, const json_t *v)
   }
 }
 
+/* A list of mappings as YAML flow mappings, "    - {k: v, ...}" a line:
+ * each value by print_value, or (as_text) as its string unquoted, the
+ * plain scalar the loader checked. */
+static void print_flow_list(FILE *f, const json_t *list, int as_text)
+{
+  size_t i;
+  json_t *m;
+  json_array_foreach(list, i, m) {
+    const char *k;
+    json_t *v;
+    int first = 1;
+    fputs("    - {", f);
+    json_object_foreach(m, k, v) {
+      fprintf(f, "%s%s: ", first ? "" : ", ", k);
+      if (as_text) fprintf(f, "%s", json_string_value(v));
+      else print_value(f, v);
+      first = 0;
+    }
+    fputs("}\n", f);
+  }
+}
+
 gs_status cli_write_config_yaml(const gs_params *q, const char *header, const char *path,
                                 gs_error *err)
 {
@@ -65,20 +87,7 @@ gs_status cli_write_config_yaml(const gs_params *q, const char *header, const ch
       json_t *pts = json_object_get(sv, "points");
       if (!json_is_array(pts) || json_array_size(pts) == 0) continue;
       fputs("envelope:\n  points:\n", f);
-      size_t i;
-      json_t *pt;
-      json_array_foreach(pts, i, pt) {
-        const char *k;
-        json_t *v;
-        int first = 1;
-        fputs("    - {", f);
-        json_object_foreach(pt, k, v) {
-          fprintf(f, "%s%s: ", first ? "" : ", ", k);
-          print_value(f, v);
-          first = 0;
-        }
-        fputs("}\n", f);
-      }
+      print_flow_list(f, pts, 0);
       continue;
     }
     fprintf(f, "%s:\n", sec);
@@ -88,19 +97,7 @@ gs_status cli_write_config_yaml(const gs_params *q, const char *header, const ch
       if (json_is_array(v) && strcmp(sec, "design") == 0 && strcmp(k, "scenarios") == 0) {
         /* each override as its text: the plain scalar the loader checked */
         fputs("  scenarios:\n", f);
-        size_t i;
-        json_t *sc;
-        json_array_foreach(v, i, sc) {
-          const char *ok;
-          json_t *ov;
-          int first = 1;
-          fputs("    - {", f);
-          json_object_foreach(sc, ok, ov) {
-            fprintf(f, "%s%s: %s", first ? "" : ", ", ok, json_string_value(ov));
-            first = 0;
-          }
-          fputs("}\n", f);
-        }
+        print_flow_list(f, v, 1);
         continue;
       }
       fprintf(f, "  %s: ", k);
