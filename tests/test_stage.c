@@ -535,10 +535,11 @@ Test(stage_verdict, coverage_says_what_was_left_unexplored)
   cr_expect_not_null(strstr(b, "alpha fixed"), "%s", b);
 }
 
-/* An infeasible seed design (design.min_thickness_mm above its H = 0.4
- * mm) is named so, with the reason, and the chosen design is not compared
- * with it: no doubled sentence, no nan objective (needs $GESOPT). */
-Test(stage_cli, infeasible_seed_design_sentence, .timeout = 120)
+/* `gesopt optimise t.yaml --out run --jobs 2` with the analytic objective
+ * in a new folder, t.yaml written by printf from yaml: its stdout in buf
+ * (n bytes at most); returns the folder (the caller frees it); skips the
+ * test without $GESOPT. */
+static char *run_testobj(const char *yaml, char *buf, size_t n)
 {
   const char *bin = getenv("GESOPT");
   if (!bin || access(bin, X_OK) != 0) cr_skip_test("GESOPT binary not available");
@@ -547,18 +548,29 @@ Test(stage_cli, infeasible_seed_design_sentence, .timeout = 120)
   char *dir = tmpdir();
   char cmd[4096], path[700];
   snprintf(cmd, sizeof cmd,
-           "cd %s && printf 'ges:\n  coupling: seed\ndesign:\n  screen_designs: 17\n"
-           "  search_designs: 0\n  confirm_count: 1\n  min_thickness_mm: 0.45\n' > t.yaml && "
-           "GESOPT_TEST_OBJECTIVE=1 %s optimise t.yaml --out run --jobs 2 > out.txt 2> err.txt",
-           dir, abs);
+           "cd %s && printf '%s' > t.yaml && GESOPT_TEST_OBJECTIVE=1 %s optimise t.yaml "
+           "--out run --jobs 2 > out.txt 2> err.txt",
+           dir, yaml, abs);
+  free(abs);
   cr_assert_eq(system(cmd), 0, "%s (see %s)", cmd, dir);
   snprintf(path, sizeof path, "%s/out.txt", dir);
   FILE *f = fopen(path, "r");
   cr_assert_not_null(f);
-  char buf[20000];
-  size_t n = fread(buf, 1, sizeof buf - 1, f);
-  buf[n] = '\0';
+  size_t got = fread(buf, 1, n - 1, f);
+  buf[got] = '\0';
   fclose(f);
+  return dir;
+}
+
+/* An infeasible seed design (design.min_thickness_mm above its H = 0.4
+ * mm) is named so, with the reason, and the chosen design is not compared
+ * with it: no doubled sentence, no nan objective (needs $GESOPT). */
+Test(stage_cli, infeasible_seed_design_sentence, .timeout = 120)
+{
+  char buf[20000], cmd[700];
+  char *dir = run_testobj("ges:\\n  coupling: seed\\ndesign:\\n  screen_designs: 17\\n"
+                          "  search_designs: 0\\n  confirm_count: 1\\n  min_thickness_mm: 0.45\\n",
+                          buf, sizeof buf);
   const char *line = strstr(buf, "the seed's design is ");
   cr_assert_not_null(line, "%s", buf);
   const char *end = strchr(line, '\n');
@@ -570,7 +582,6 @@ Test(stage_cli, infeasible_seed_design_sentence, .timeout = 120)
   cr_expect_null(strstr(l, "the seed's design is the seed's design"), "%s", l);
   snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
   cr_expect_eq(system(cmd), 0);
-  free(abs);
   free(dir);
 }
 
@@ -578,25 +589,9 @@ Test(stage_cli, infeasible_seed_design_sentence, .timeout = 120)
  * verdict fields and history.csv's stage columns (needs $GESOPT). */
 Test(stage_cli, summary_best_json_and_history, .timeout = 120)
 {
-  const char *bin = getenv("GESOPT");
-  if (!bin || access(bin, X_OK) != 0) cr_skip_test("GESOPT binary not available");
-  char *abs = realpath(bin, NULL);
-  cr_assert_not_null(abs);
-  char *dir = tmpdir();
-  char cmd[4096], path[700];
-  snprintf(cmd, sizeof cmd,
-           "cd %s && printf 'design:\\n  screen_designs: 20\\n  search_designs: 4\\n"
-           "  confirm_count: 2\\n' > t.yaml && GESOPT_TEST_OBJECTIVE=1 %s optimise t.yaml "
-           "--out run --jobs 2 > out.txt 2> err.txt",
-           dir, abs);
-  cr_assert_eq(system(cmd), 0, "%s (see %s)", cmd, dir);
-  snprintf(path, sizeof path, "%s/out.txt", dir);
-  FILE *f = fopen(path, "r");
-  cr_assert_not_null(f);
-  char buf[20000];
-  size_t n = fread(buf, 1, sizeof buf - 1, f);
-  buf[n] = '\0';
-  fclose(f);
+  char buf[20000], path[700];
+  char *dir = run_testobj("design:\\n  screen_designs: 20\\n  search_designs: 4\\n"
+                          "  confirm_count: 2\\n", buf, sizeof buf);
   cr_expect_not_null(strstr(buf, "VERDICT over the envelope: the chosen design is quieter than the "
                                  "rigid support by"), "%s", buf);
   cr_expect_not_null(strstr(buf, "the seed's design is quieter than the rigid support"), "%s", buf);
@@ -652,7 +647,7 @@ Test(stage_cli, summary_best_json_and_history, .timeout = 120)
   free(html);
   json_decref(j);
   snprintf(path, sizeof path, "%s/run/history.csv", dir);
-  f = fopen(path, "r");
+  FILE *f = fopen(path, "r");
   cr_assert_not_null(f);
   int st[3] = {0, 0, 0};
   while (fgets(buf, sizeof buf, f)) {
@@ -665,7 +660,6 @@ Test(stage_cli, summary_best_json_and_history, .timeout = 120)
   cr_expect_gt(st[1], 0);
   cr_expect_eq(st[2], 3, "two candidates and the seed's design");
   free(dir);
-  free(abs);
 }
 
 /* ---- fidelities, stores, the confirmation's re-check, the boundary move -- */
