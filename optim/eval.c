@@ -271,6 +271,15 @@ opt_outcome opt_outcome_of(const char *status)
   return OPT_OUTCOME_FAILED;
 }
 
+const char *opt_outcome_detail(const char *status)
+{
+  for (int i = OPT_OUTCOME_PARTIAL; i <= OPT_OUTCOME_INFEASIBLE; i++) {
+    const size_t n = strlen(outcome_words[i]);
+    if (!strncmp(status, outcome_words[i], n)) return status + n + (status[n] == ' ');
+  }
+  return status;
+}
+
 /* The objective of levels level[i] (ok[i]: steady) at o's points, with the
  * rigid levels, weights and failure penalty of o (opt.h
  * opt_levels_objective); L: npts workspace.  GS_OK or obj_aggregate's

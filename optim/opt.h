@@ -189,6 +189,9 @@ typedef enum opt_outcome {
 /* The outcome of status words (a store written by an earlier run keeps only
  * the words); OPT_OUTCOME_FAILED for words of none of the forms. */
 opt_outcome opt_outcome_of(const char *status);
+/* The status words after the outcome's word ("stress" of "infeasible:
+ * stress"); the whole text for words of none of the forms. */
+const char *opt_outcome_detail(const char *status);
 
 typedef struct opt_eval_info {
   int complete;             /* 1 when the design has a result               */

@@ -1233,8 +1233,7 @@ static void seed_verdict(stage_run *r, stage_result *res, int npts, const double
                     sizeof res->seed_vs_best);
     } else {
       /* the phrase after "the seed's design is" (optimise_staged.c) */
-      const char *why = r->seed_info.status;
-      if (strncmp(why, "infeasible: ", 12) == 0) why += 12;
+      const char *why = opt_outcome_detail(r->seed_info.status);
       snprintf(res->seed_words, sizeof res->seed_words, "%s here (%s)",
                r->seed_info.feasible ? "not simulated" : "infeasible", why);
       snprintf(res->seed_vs_best, sizeof res->seed_vs_best, "not compared with it");

@@ -159,6 +159,25 @@ Test(optim_objective, energy_mean_no_overflow_and_errors)
   cr_assert_eq(obj_aggregate(OBJ_MEAN, 0.0, 2, Ln, w, &f, &e), GS_EINPUT);
 }
 
+/* ---- status words ------------------------------------------------------ */
+
+/* The outcome and its detail read back from the words the store keeps
+ * (the seed's "infeasible here (stress)" sentence reads the detail). */
+Test(optim_status, outcome_and_detail_of_the_words)
+{
+  cr_assert_eq(opt_outcome_of("ok"), OPT_OUTCOME_OK);
+  cr_assert_eq(opt_outcome_of("infeasible: stress"), OPT_OUTCOME_INFEASIBLE);
+  cr_assert_eq(opt_outcome_of("static failed: no equilibrium"), OPT_OUTCOME_STATIC_FAILED);
+  cr_assert_eq(opt_outcome_of("partial: 2 of 9 points not steady"), OPT_OUTCOME_PARTIAL);
+  cr_assert_eq(opt_outcome_of("something else"), OPT_OUTCOME_FAILED);
+  cr_assert_str_eq(opt_outcome_detail("infeasible: stress"), "stress");
+  cr_assert_str_eq(opt_outcome_detail("infeasible:post"), "post");
+  cr_assert_str_eq(opt_outcome_detail("static failed: no equilibrium"), "no equilibrium");
+  cr_assert_str_eq(opt_outcome_detail("failed: no point steady"), "no point steady");
+  cr_assert_str_eq(opt_outcome_detail("ok"), "ok");
+  cr_assert_str_eq(opt_outcome_detail("infeasible"), "infeasible");
+}
+
 /* ---- design vector ----------------------------------------------------- */
 
 Test(optim_design, key_unit_and_copy)

@@ -9,6 +9,7 @@
 #include "base/units.h"
 #include "base/util.h"
 #include "physics/geometry.h"
+#include "physics/ring.h"
 
 #include <lapacke.h>
 
@@ -909,17 +910,7 @@ gs_status fe_ges_reduce(const fe_ges_layout *L, int level, int K, int tangent_fr
     goto cleanup;
   }
   for (int mo = 0; mo < d; mo++) {
-    int kb = 1;
-    double eb = -1.0;
-    for (int k = 1; k <= K; k++) {
-      const int i = 2 * (k - 1);
-      const double e = Mr[i * d + i] * A[i * d + mo] * A[i * d + mo] +
-                       Mr[(i + 1) * d + i + 1] * A[(i + 1) * d + mo] * A[(i + 1) * d + mo];
-      if (e > eb) {
-        eb = e;
-        kb = k;
-      }
-    }
+    const int kb = ring_mode_wave_number(A + mo, d, Mr, d + 1, K);
     if (kb <= FE_GES_KMAX && isnan(out->lowest_Hz[kb]))
       out->lowest_Hz[kb] = sqrt(lam[mo] > 0.0 ? lam[mo] : 0.0) / (2.0 * GS_PI);
   }

@@ -259,6 +259,22 @@ gs_status ring_supported_modes(const ring_modes *r, const ges_params *g, const g
   return ring_supported_modes_k(r, g, b, g->coupling, freq_Hz, NULL, count, err);
 }
 
+int ring_mode_wave_number(const double *v, ptrdiff_t vs, const double *m, ptrdiff_t ms, int K)
+{
+  int kb = 1;
+  double eb = -1.0;
+  for (int k = 1; k <= K; k++) {
+    const ptrdiff_t i = 2 * (k - 1);
+    const double v0 = v[i * vs], v1 = v[(i + 1) * vs];
+    const double e = m[i * ms] * v0 * v0 + m[(i + 1) * ms] * v1 * v1;
+    if (e > eb) {
+      eb = e;
+      kb = k;
+    }
+  }
+  return kb;
+}
+
 gs_status ring_supported_modes_k(const ring_modes *r, const ges_params *g, const ges_beam *b,
                                  int coupling, double *freq_Hz, int *k_of, int *count,
                                  gs_error *err)
@@ -318,25 +334,15 @@ gs_status ring_supported_modes_k(const ring_modes *r, const ges_params *g, const
     goto cleanup;
   }
   for (int i = 0; i < nd; i++) freq_Hz[i] = sqrt(lam[i] > 0.0 ? lam[i] : 0.0) / (2.0 * GS_PI);
-  if (k_of)
-    for (int m = 0; m < nd; m++) {
-      /* the wave number holding most of the mode's kinetic energy: the
-       * translation (y, z) is k = 1, (a_k, b_k) is k; Km now holds the
-       * M-normalised eigenvectors (column m); the masses come from r, since
-       * dsygv has overwritten Mm with its Cholesky factor */
-      double best = -1.0;
-      k_of[m] = 1;
-      for (int k = 1; k <= r->K; k++) {
-        const int i = 2 * (k - 1);
-        const double mk = k == 1 ? r->mass : r->M[k];
-        const double v0 = Km[m * nd + i], v1 = Km[m * nd + i + 1];
-        const double e = mk * (v0 * v0 + v1 * v1);
-        if (e > best) {
-          best = e;
-          k_of[m] = k;
-        }
-      }
-    }
+  if (k_of) {
+    /* Km now holds the M-normalised eigenvectors (column m); the masses
+     * come from r, since dsygv has overwritten Mm with its Cholesky factor
+     * (into Gr, free now) */
+    double *md = Gr;
+    md[0] = md[1] = r->mass;
+    for (int k = 2; k <= r->K; k++) md[2 * (k - 1)] = md[2 * (k - 1) + 1] = r->M[k];
+    for (int m = 0; m < nd; m++) k_of[m] = ring_mode_wave_number(Km + m * nd, 1, md, 1, r->K);
+  }
   *count = nd;
 cleanup:
   gs_free(Km);

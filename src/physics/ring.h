@@ -42,6 +42,8 @@
 #include "physics/ges.h"
 #include "physics/params.h"
 
+#include <stddef.h>
+
 typedef struct ring_modes {
   int K;                           /* highest mode; 1 = rigid ring         */
   double Rm;                       /* mean radius, m                       */
@@ -144,5 +146,14 @@ gs_status ring_supported_modes(const ring_modes *r, const ges_params *g,
 gs_status ring_supported_modes_k(const ring_modes *r, const ges_params *g,
                                  const ges_beam *b, int coupling, double *freq_Hz,
                                  int *k_of, int *count, gs_error *err);
+
+/* The wave number of a mode: the k = 1..K whose coordinate pair
+ * (2 (k - 1), 2 (k - 1) + 1) holds most of its kinetic energy
+ * m_i v_i^2 + m_{i+1} v_{i+1}^2 (the first k on a tie), with v[i * vs] the
+ * mode's coordinate i and m[i * ms] that coordinate's mass.  The one
+ * classification of the analytic supported modes (ring_supported_modes_k),
+ * the reduced FE boundary (support_modes) and the reduced FE body
+ * (fe_ges_reduce). */
+int ring_mode_wave_number(const double *v, ptrdiff_t vs, const double *m, ptrdiff_t ms, int K);
 
 #endif

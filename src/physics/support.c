@@ -116,19 +116,7 @@ static gs_status fe_modes(const gs_params *p, double *freq_Hz, int *k_of, int *c
   }
   for (int i = 0; i < d; i++) freq_Hz[i] = sqrt(lam[i] > 0.0 ? lam[i] : 0.0) / (2.0 * GS_PI);
   if (k_of)
-    for (int mo = 0; mo < d; mo++) {
-      double best = -1.0;
-      k_of[mo] = 1;
-      for (int k = 1; k <= S.K; k++) {
-        const int i = 2 * (k - 1);
-        const double m = S.M[i * d + i];
-        const double e = m * (A[i * d + mo] * A[i * d + mo] + A[(i + 1) * d + mo] * A[(i + 1) * d + mo]);
-        if (e > best) {
-          best = e;
-          k_of[mo] = k;
-        }
-      }
-    }
+    for (int mo = 0; mo < d; mo++) k_of[mo] = ring_mode_wave_number(A + mo, d, S.M, d + 1, S.K);
   *count = d;
 done:
   gs_free(A);
