@@ -82,10 +82,7 @@ static void problem_init(problem *P, double th0, double e)
 
 static void to_solver(const problem *P, qsr *s)
 {
-  s->nkff = P->nk;
-  s->kff_i = P->ki;
-  s->kff_j = P->kj;
-  s->kff_v = P->kv;
+  cr_assert_eq(qsr_set_kff(s, P->nk, P->ki, P->kj, P->kv), 0);
   s->load = law;
   s->ctx = (void *)P;
   for (int j = 0; j < ZR; j++) {

@@ -123,6 +123,8 @@ void model_destroy(model *m)
   gs_free(m->ends_c);
   gs_free(m->ends_s);
   gs_free(m->kc);
+  gs_free(m->kcd_k);
+  gs_free(m->kcd_c);
   gs_free(m->xr);
   gs_free(m->vr);
   gs_free(m->fr);
@@ -307,6 +309,22 @@ static gs_status build_ring_matrices(model *m, gs_error *err)
         m->nkc++;
       }
     }
+  /* the FE-reduced support fills the matrix: outer_rhs then runs down its
+   * columns, so that the rows' sums vectorise (each row still sums its
+   * entries in the list's order, j ascending: the same doubles) */
+  if (4 * cnt > d * d) {
+    m->kcd_k = gs_calloc((size_t)(d * d), sizeof *m->kcd_k);
+    m->kcd_c = gs_calloc((size_t)(d * d), sizeof *m->kcd_c);
+    if (!m->kcd_k || !m->kcd_c) {
+      st = GS_FAIL(err, GS_ENOMEM, "model: out of memory (ring matrices)");
+      goto cleanup;
+    }
+    for (int e = 0; e < m->nkc; e++) {
+      const ring_entry *E = &m->kc[e];
+      m->kcd_k[E->j * d + E->i] = E->k;
+      m->kcd_c[E->j * d + E->i] = E->c;
+    }
+  }
   if (m->qsr) st = flexure_rows(m, cnt, err);
 cleanup:
   gs_free(Kd);
@@ -540,10 +558,8 @@ static gs_status create_support(model *m, gs_error *err)
     }
     if ((st = build_ring_matrices(m, err)) != GS_OK) return st;
     if (m->qsr) {
-      m->qs.nkff = m->nkff;
-      m->qs.kff_i = m->kff_i;
-      m->qs.kff_j = m->kff_j;
-      m->qs.kff_v = m->kff_v;
+      if (qsr_set_kff(&m->qs, m->nkff, m->kff_i, m->kff_j, m->kff_v))
+        return GS_FAIL(err, GS_ENOMEM, "model: out of memory (quasi-static ring)");
     }
   } else {
     m->K = 1;
@@ -1324,12 +1340,21 @@ static void outer_rhs(model *m, const border *B, double *yd)
 {
   const model_layout *L = &m->L;
   const int nm = m->nm;
-  double *fr = m->fr;
+  double *restrict fr = m->fr;
   const double *xr = m->xr, *vr = m->vr;
-  for (int e = 0; e < m->nkc; e++) {
-    const ring_entry *E = &m->kc[e];
-    fr[E->i] -= E->k * xr[E->j] + E->c * vr[E->j];
-  }
+  if (m->kcd_k) {
+    const int d = m->dimr;
+    for (int j = 0; j < d; j++) {
+      const double xj = xr[j], vj = vr[j];
+      const double *restrict kj = m->kcd_k + (size_t)j * (size_t)d;
+      const double *restrict cj = m->kcd_c + (size_t)j * (size_t)d;
+      for (int i = 0; i < d; i++) fr[i] -= kj[i] * xj + cj[i] * vj;
+    }
+  } else
+    for (int e = 0; e < m->nkc; e++) {
+      const ring_entry *E = &m->kc[e];
+      fr[E->i] -= E->k * xr[E->j] + E->c * vr[E->j];
+    }
   fr[0] += m->mass.outer * m->g_y;
   fr[1] += m->mass.outer * m->g_z;
   double flex_bound = 0.0;

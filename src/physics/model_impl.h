@@ -96,6 +96,9 @@ struct model {
   double ends_cos1[2 * GS_MAX_ARCS], ends_sin1[2 * GS_MAX_ARCS];
   ring_entry *kc;              /* nonzeros of the ring K and C matrices   */
   int nkc;
+  double *kcd_k, *kcd_c;       /* kc as dense column-major dimr x dimr
+                                  matrices (dropped entries 0) when it
+                                  fills more than a quarter; else NULL    */
   double beta;                 /* stiffness-proportional beam damping, s  */
   /* ges.coupling fe: the reduced support (its stiffness replaces the
    * ring's bending and the beams; the diagonal of its mass gives the

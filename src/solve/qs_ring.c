@@ -38,8 +38,9 @@ int qsr_init(qsr *s, int d, int Z)
   s->Qe = gs_calloc(zz, sizeof(double));
   s->ke = gs_calloc(zz, sizeof(double));
   s->de = gs_calloc(zz, sizeof(double));
+  s->kphi = gs_calloc(dd, sizeof(double));
   if (!s->phi || !s->del0 || !s->q || !s->Q || !s->k || !s->del || !s->J || !s->dinv || !s->R || !s->dq ||
-      !s->Qe || !s->ke || !s->de)
+      !s->Qe || !s->ke || !s->de || !s->kphi)
     return 1;
   return 0;
 }
@@ -53,6 +54,8 @@ void qsr_free(qsr *s)
   gs_free(s->k);
   gs_free(s->del);
   gs_free(s->J);
+  gs_free(s->kphi);
+  gs_free(s->kffd);
   gs_free(s->dinv);
   gs_free(s->R);
   gs_free(s->dq);
@@ -68,6 +71,20 @@ void qsr_seed(qsr *s, const double *q)
   s->have = 0;
 }
 
+int qsr_set_kff(qsr *s, int nz, const int *i, const int *j, const double *v)
+{
+  const int d = s->d;
+  s->nkff = nz;
+  s->kff_i = i;
+  s->kff_j = j;
+  s->kff_v = v;
+  gs_free(s->kffd);
+  s->kffd = gs_calloc((size_t)(d > 0 ? d * d : 1), sizeof(double));
+  if (!s->kffd) return 1;
+  for (int e = 0; e < nz; e++) s->kffd[j[e] * d + i[e]] = v[e];
+  return 0;
+}
+
 static double dot(const double *a, const double *b, int n)
 {
   double w = 0.0;
@@ -78,25 +95,33 @@ static double dot(const double *a, const double *b, int n)
 /* R = K_ff q + f_t (the constant part of the residual). */
 static void residual_linear(const qsr *s, const double *q, const double *ft, double *R)
 {
-  for (int i = 0; i < s->d; i++) R[i] = ft[i];
-  for (int e = 0; e < s->nkff; e++) R[s->kff_i[e]] += s->kff_v[e] * q[s->kff_j[e]];
+  const int d = s->d;
+  for (int i = 0; i < d; i++) R[i] = ft[i];
+  /* down K_ff's columns: each R_i sums its row in the order of the list
+   * (j ascending), the places the list leaves out adding zeros */
+  for (int j = 0; j < d; j++) {
+    const double qj = q[j];
+    const double *restrict cj = s->kffd + (size_t)j * (size_t)d;
+    for (int i = 0; i < d; i++) R[i] += cj[i] * qj;
+  }
 }
 
-/* J = K_ff + sum_j k_j phi_j phi_j^T (lower triangle) with the slopes k. */
+/* J = K_ff + sum_j k_j phi_j phi_j^T, its lower triangle by columns
+ * (entry (i, c), i >= c, at J[c d + i]: every loop below runs down a
+ * column, so that it vectorises) with the slopes k. */
 static void jacobian(const qsr *s, const double *k)
 {
   const int d = s->d;
-  double *J = s->J;
-  for (int i = 0; i < d * d; i++) J[i] = 0.0;
-  for (int e = 0; e < s->nkff; e++)
-    if (s->kff_j[e] <= s->kff_i[e]) J[s->kff_i[e] * d + s->kff_j[e]] = s->kff_v[e];
+  double *restrict J = s->J, *restrict kp = s->kphi;
+  memcpy(J, s->kffd, (size_t)(d * d) * sizeof *J); /* the lower triangle is read */
   for (int j = 0; j < s->Z; j++) {
     if (!(k[j] > 0.0)) continue;
-    const double *ph = s->phi + (size_t)j * (size_t)d;
-    for (int i = 0; i < d; i++) {
-      const double kp = k[j] * ph[i];
-      double *Ji = J + i * d;
-      for (int c = 0; c <= i; c++) Ji[c] += kp * ph[c];
+    const double *restrict ph = s->phi + (size_t)j * (size_t)d;
+    for (int i = 0; i < d; i++) kp[i] = k[j] * ph[i];
+    for (int c = 0; c < d; c++) {
+      const double pc = ph[c];
+      double *restrict Jc = J + c * d;
+      for (int i = c; i < d; i++) Jc[i] += kp[i] * pc;
     }
   }
 }
@@ -128,44 +153,76 @@ static double residual(qsr *s, const double *q, const double *ft)
   return rn;
 }
 
-/* Cholesky factorisation in place (lower triangle of row-major A), the
- * reciprocal pivots into dinv; 1 when a pivot is not positive. */
-static int chol_factor(double *A, double *dinv, int n)
+/* Cholesky factorisation in place of the lower triangle by columns (entry
+ * (i, j) at A[j n + i], as jacobian builds it), the reciprocal pivots into
+ * dinv; 1 when a pivot is not positive.  Left-looking: column j takes
+ * L(i, k) L(j, k) off every entry for k = 0, 1, .., j - 1 in turn (each
+ * entry's sum in that order, the diagonal's included), loops down the
+ * columns that vectorise.  chol_column: column j with the updates from
+ * k0 on. */
+static int chol_column(double *A, double *dinv, int n, int j, int k0)
 {
-  for (int j = 0; j < n; j++) {
-    double *Aj = A + j * n;
-    double dd = Aj[j];
-    for (int k = 0; k < j; k++) dd -= Aj[k] * Aj[k];
-    if (!(dd > 0.0)) return 1;
-    dd = sqrt(dd);
-    Aj[j] = dd;
-    const double inv = 1.0 / dd;
-    dinv[j] = inv;
-    for (int i = j + 1; i < n; i++) {
-      double *Ai = A + i * n;
-      double sum = Ai[j];
-      for (int k = 0; k < j; k++) sum -= Ai[k] * Aj[k];
-      Ai[j] = sum * inv;
-    }
+  double *restrict cj = A + j * n;
+  for (int k = k0; k < j; k++) {
+    const double *restrict ck = A + k * n;
+    const double a = ck[j];
+    for (int i = j; i < n; i++) cj[i] -= ck[i] * a;
   }
+  double dd = cj[j];
+  if (!(dd > 0.0)) return 1;
+  dd = sqrt(dd);
+  cj[j] = dd;
+  const double inv = 1.0 / dd;
+  dinv[j] = inv;
+  for (int i = j + 1; i < n; i++) cj[i] *= inv;
   return 0;
 }
 
-/* Solve L L^T x = b in place with the factor of chol_factor (both sweeps
- * along the rows of L). */
+static int chol_factor(double *A, double *dinv, int n)
+{
+  int j = 0;
+  /* four columns at a time: the updates from the columns before them
+   * share each load of column k (rows from the first of the four down:
+   * the few places above the diagonal this touches are never read), then
+   * each of the four takes the ones before it within the block */
+  for (; j + 4 <= n; j += 4) {
+    double *restrict c0 = A + j * n, *restrict c1 = c0 + n, *restrict c2 = c1 + n,
+                     *restrict c3 = c2 + n;
+    for (int k = 0; k < j; k++) {
+      const double *restrict ck = A + k * n;
+      const double a0 = ck[j], a1 = ck[j + 1], a2 = ck[j + 2], a3 = ck[j + 3];
+      for (int i = j; i < n; i++) {
+        const double l = ck[i];
+        c0[i] -= l * a0;
+        c1[i] -= l * a1;
+        c2[i] -= l * a2;
+        c3[i] -= l * a3;
+      }
+    }
+    for (int b = 0; b < 4; b++)
+      if (chol_column(A, dinv, n, j + b, j)) return 1;
+  }
+  for (; j < n; j++)
+    if (chol_column(A, dinv, n, j, 0)) return 1;
+  return 0;
+}
+
+/* Solve L L^T x = b in place with the factor of chol_factor: the forward
+ * sweep down L's columns (b_i takes L(i, k) y_k off in the order k = 0,
+ * 1, ..), the backward sweep along its rows (b_k takes L(i, k) x_i off in
+ * the order i = n - 1, n - 2, ..). */
 static void chol_solve(const double *L, const double *dinv, int n, double *b)
 {
-  for (int i = 0; i < n; i++) {
-    const double *Li = L + i * n;
-    double sum = b[i];
-    for (int k = 0; k < i; k++) sum -= Li[k] * b[k];
-    b[i] = sum * dinv[i];
+  for (int k = 0; k < n; k++) {
+    b[k] *= dinv[k];
+    const double yk = b[k];
+    const double *restrict ck = L + k * n;
+    for (int i = k + 1; i < n; i++) b[i] -= ck[i] * yk;
   }
   for (int i = n - 1; i >= 0; i--) {
-    const double *Li = L + i * n;
     const double xi = b[i] * dinv[i];
     b[i] = xi;
-    for (int k = 0; k < i; k++) b[k] -= Li[k] * xi;
+    for (int k = 0; k < i; k++) b[k] -= L[k * n + i] * xi;
   }
 }
 

@@ -24,6 +24,7 @@ typedef struct qsr {
   int nkff;                    /* nonzeros of K_ff (both triangles)       */
   const int *kff_i, *kff_j;    /* their rows and columns                  */
   const double *kff_v;         /* their values, N/m                       */
+  double *kffd;                /* K_ff dense by columns [d][d] (qsr_set_kff) */
   qsr_load_fn load;            /* the contact law                         */
   void *ctx;
   /* inputs of one solve, set by the caller */
@@ -34,6 +35,7 @@ typedef struct qsr {
   double *Q, *k, *del;         /* Q_j, k_j, delta0_j - phi_j^T q [Z]       */
   /* workspace and state */
   double *J, *dinv, *R, *dq, *Qe, *ke, *de;
+  double *kphi;                /* k_j phi_j [d] while J is built           */
   int have;                    /* 1: the last solution and loads are valid */
   int fact;                    /* 1: J holds a Cholesky factor            */
   int age;                     /* solves since that factorisation         */
@@ -45,6 +47,9 @@ typedef struct qsr {
  * set by the caller afterwards); 0, or 1 when out of memory. */
 int qsr_init(qsr *s, int d, int Z);
 void qsr_free(qsr *s);
+/* K_ff: nz entries (i[e], j[e], v[e]) (both triangles, at most one per
+ * place), kept as given and dense; 1 when out of memory. */
+int qsr_set_kff(qsr *s, int nz, const int *i, const int *j, const double *v);
 
 /* Set the warm start q (the loads are unknown: no predictor next). */
 void qsr_seed(qsr *s, const double *q);
