@@ -1128,7 +1128,7 @@ static gs_status confirm(stage_run *r, stage_result *res, stage_report *rep, gs_
       break;
     }
     stage_candidate *c = &res->cand[j];
-    char role[40];
+    char role[48]; /* "candidate %d tolerance %d" for any int */
     snprintf(role, sizeof role, "candidate %d", j + 1);
     st = evaluate(r, RUN_CONFIRM, ST_CONFIRM, role, &c->d, &r->cinfo[j], err);
     if (st != GS_OK) break;

@@ -14,10 +14,12 @@
 # The cases: a config load with --set; a short simulate (2 slices, a
 # 5-revolution window, the GES support on the seed's beams, outputs
 # written to a folder); the default form's (quasi_static / fe) static
-# equilibrium with its FE read from a cache built first; the
-# HTML report of a two-point sweep folder (made once, copied for each run).
-# FAULT_JOBS runs go side by side (default 2); FAULT_CASES picks cases
-# (default "cfg sim fe report").  Exit 0 when every run
+# equilibrium with its FE read from a cache built first; the same short
+# simulate on the default form's FE (fesim: every FAULT_FE_STRIDE-th failure
+# path, default 20, about 100 of its ~1,950: each costs ~3 s under ASan);
+# the HTML report of a two-point sweep folder (made once, copied for each
+# run).  FAULT_JOBS runs go side by side (default 2); FAULT_CASES picks
+# cases (default "cfg sim fe fesim report").  Exit 0 when every run
 # passed; else the failing k with its stderr, exit 1.
 set -u
 BIN=${GESOPT:-./build-fault/gesopt}
@@ -34,6 +36,7 @@ SHORT="--set model.slices=2 --set steady.windows=2 --set steady.tolerance=0.9
 # 2-3 s each under ASan, past CI's budget); the default fe form's own
 # paths, the FE copy's read and its static model, in the fe case
 SIM="simulate configs/default.yaml --support ges $SHORT --set ges.coupling=seed --json --out"
+FESIM="simulate configs/default.yaml --support ges $SHORT --json --out"
 FES="static configs/default.yaml --json"
 CFG="config configs/default.yaml --set ges.arc_count=20 --set operating.speed_rpm=7250"
 
@@ -43,7 +46,7 @@ run_one() {
   local d="$T/$name.$k"
   mkdir -p "$d"
   local args=("$@")
-  [ "$name" = sim ] && args+=("$d/out")
+  case $name in sim | fesim) args+=("$d/out") ;; esac
   if [ "$name" = report ]; then cp -r "$T/sweep" "$d/run" && args+=("$d/run"); fi
   if [ "$k" = 0 ]; then
     GS_FAULT_COUNT=1 "$BIN" "${args[@]}" >"$d/stdout" 2>"$d/stderr"
@@ -87,21 +90,28 @@ ls "$GESOPT_CACHE_DIR"/fe-cache/fe-*.bin >/dev/null 2>&1 ||
 "$BIN" sweep configs/default.yaml --vary operating.speed_rpm=6000:7000:1000 $SHORT \
   --set model.support=ges --out "$T/sweep" >/dev/null 2>"$T/sweep.err" ||
   { echo "check_fault: the sweep for the report case failed:"; cat "$T/sweep.err"; exit 1; }
-for name in ${FAULT_CASES:-cfg sim fe report}; do
+for name in ${FAULT_CASES:-cfg sim fe fesim report}; do
+  stride=1
   case $name in
   cfg) args=($CFG) ;;
   sim) args=($SIM) ;;
+  fesim) args=($FESIM) stride=${FAULT_FE_STRIDE:-20} ;;
   fe) args=($FES) ;;
   report) args=(report) ;;
   esac
   run_one $name 0 "${args[@]}" || { fail=1; continue; }
   n=$(sed -n 's/^gs_alloc_count //p' "$T/$name.0/stderr" | tail -1)
   [ -n "$n" ] && [ "$n" -gt 0 ] || { echo "check_fault: $name: no allocation count"; fail=1; continue; }
-  failed=$(seq 1 "$n" | xargs -P "$JOBS" -I{} bash -c 'run_one "$0" {} "${@}" || echo FAILED' \
+  failed=$(seq 1 "$stride" "$n" | xargs -P "$JOBS" -I{} bash -c 'run_one "$0" {} "${@}" || echo FAILED' \
              "$name" "${args[@]}")
   nf=$(printf '%s\n' "$failed" | grep -c '^FAILED$')
   printf '%s\n' "$failed" | grep -v '^FAILED$' | grep -v '^$'
-  echo "check_fault: $name: $n allocations, $((n - nf)) of $n failure paths clean"
+  nk=$(( (n + stride - 1) / stride ))
+  if [ "$stride" = 1 ]; then
+    echo "check_fault: $name: $n allocations, $((nk - nf)) of $n failure paths clean"
+  else
+    echo "check_fault: $name: $n allocations, every ${stride}th: $((nk - nf)) of $nk failure paths clean"
+  fi
   [ "$nf" = 0 ] || fail=1
 done
 echo "check_fault: $(( $(date +%s) - start )) s"
