@@ -54,7 +54,7 @@ lube:
   roughness_um: 0.1
 ges:
   arc_count: 28
-  beam_thickness_mm: 0.4
+  beam_thickness_mm: 0.7
   groove_gap_mm: 1.2
   transition_angle_deg: 2.5
   bore_mm: 80
@@ -69,7 +69,10 @@ ges:
   damping_ratio: 0.02
   stop_stiffness_N_per_m: 1000000000
   allowable_stress_MPa: 800
-  coupling: "seed"
+  coupling: "fe"
+  slot_width_mm: 0
+  slot_position: 0.5
+  fe_interior_cutoff: 1.5
 ring:
   flexure: "quasi_static"
   modes: 12
@@ -104,6 +107,7 @@ solver:
 steady:
   tolerance: 0.01
   windows: 3
+  measure_last_block: false
   max_revolutions: 20
   measure_revolutions: 2
   sample_rate_Hz: 51200
@@ -134,6 +138,7 @@ design:
   min_wall_mm: 1
   min_gap_mm: 0.3
   min_thickness_mm: 0.2
+  min_post_mm: 0.25
   algorithm: "LN_SBPLX"
   local_algorithm: "LN_BOBYQA"
   strategy: "staged"
@@ -161,6 +166,10 @@ design:
   confirm_measure_revolutions: 8
   confirm_max_revolutions: 40
   level_scatter_dB: 0.3
+  damping_break_even: true
+  damping_low: 0.005
+  damping_high: 0.1
+  damping_tolerance: 0.1
 envelope:
   points:
     - {radial_load_N: 1000, speed_rpm: 6000, weight: 1}

@@ -5,20 +5,21 @@ set datafile missing NaN
 set grid lc rgb '#dddddd'
 set key outside right top
 set xlabel 'frequency (Hz)'
-set ylabel 'amplitude (m/s^2)'
-set xrange [0:9405.944119]
-set arrow from 1447.068326, graph 0 to 1447.068326, graph 1 nohead dt 2 lc rgb '#c0392b'
-set label '1 f_vc' at 1447.068326, graph 0.96 left offset 0.3,0 tc rgb '#c0392b' font ',9'
-set arrow from 2894.136652, graph 0 to 2894.136652, graph 1 nohead dt 2 lc rgb '#c0392b'
-set label '2 f_vc' at 2894.136652, graph 0.96 left offset 0.3,0 tc rgb '#c0392b' font ',9'
-set arrow from 4341.204978, graph 0 to 4341.204978, graph 1 nohead dt 2 lc rgb '#c0392b'
-set label '3 f_vc' at 4341.204978, graph 0.96 left offset 0.3,0 tc rgb '#c0392b' font ',9'
-set arrow from 5788.273304, graph 0 to 5788.273304, graph 1 nohead dt 2 lc rgb '#c0392b'
-set label '4 f_vc' at 5788.273304, graph 0.96 left offset 0.3,0 tc rgb '#c0392b' font ',9'
-set arrow from 7235.34163, graph 0 to 7235.34163, graph 1 nohead dt 2 lc rgb '#c0392b'
-set label '5 f_vc' at 7235.34163, graph 0.96 left offset 0.3,0 tc rgb '#c0392b' font ',9'
-set arrow from 8682.409956, graph 0 to 8682.409956, graph 1 nohead dt 2 lc rgb '#c0392b'
-set label '6 f_vc' at 8682.409956, graph 0.96 left offset 0.3,0 tc rgb '#c0392b' font ',9'
+set ylabel 'amplitude (dB re 9.81e-3 m/s^2)'
+set xrange [0:9406.097825]
+set yrange [20:80]
+set arrow from 1447.091973, graph 0 to 1447.091973, graph 1 nohead dt 2 lc rgb '#c0392b'
+set label '1 f_vc' at 1447.091973, graph 0.96 left offset 0.3,0 tc rgb '#c0392b' font ',9'
+set arrow from 2894.183946, graph 0 to 2894.183946, graph 1 nohead dt 2 lc rgb '#c0392b'
+set label '2 f_vc' at 2894.183946, graph 0.96 left offset 0.3,0 tc rgb '#c0392b' font ',9'
+set arrow from 4341.275919, graph 0 to 4341.275919, graph 1 nohead dt 2 lc rgb '#c0392b'
+set label '3 f_vc' at 4341.275919, graph 0.96 left offset 0.3,0 tc rgb '#c0392b' font ',9'
+set arrow from 5788.367892, graph 0 to 5788.367892, graph 1 nohead dt 2 lc rgb '#c0392b'
+set label '4 f_vc' at 5788.367892, graph 0.96 left offset 0.3,0 tc rgb '#c0392b' font ',9'
+set arrow from 7235.459865, graph 0 to 7235.459865, graph 1 nohead dt 2 lc rgb '#c0392b'
+set label '5 f_vc' at 7235.459865, graph 0.96 left offset 0.3,0 tc rgb '#c0392b' font ',9'
+set arrow from 8682.551838, graph 0 to 8682.551838, graph 1 nohead dt 2 lc rgb '#c0392b'
+set label '6 f_vc' at 8682.551838, graph 0.96 left offset 0.3,0 tc rgb '#c0392b' font ',9'
 plot 'spectrum_rigid.dat' using 1:2 with lines lc rgb '#2a6fb0' title 'rigid'
 set output
 if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) {
