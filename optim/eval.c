@@ -18,7 +18,6 @@
 
 #include <jansson.h>
 #include <math.h>
-#include <nlopt.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>

@@ -1,8 +1,8 @@
 /*
- * opt.c - the NLopt outer loop: the run (setup, algorithms, accessors) and
- * opt_solve, which runs a strategy (nlopt_strategy.c) over the evaluation
- * engine (eval.c); outputs in opt_io.c (see opt.h; shared/MODEL.md section
- * 13).
+ * opt.c - the outer loop's run: setup (design space, envelope, budgets,
+ * workspaces), the log and the accessors.  The evaluation engine is eval.c,
+ * the NLopt strategies and opt_solve nlopt_strategy.c, the outputs opt_io.c
+ * (see opt.h; shared/MODEL.md section 13).  No NLopt here.
  */
 #include "optim/opt_impl.h"
 #include "solve/rotor_chain.h"
@@ -17,7 +17,6 @@
 
 #include <jansson.h>
 #include <math.h>
-#include <nlopt.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -35,54 +34,10 @@ void opt_log(opt_run *o, const char *fmt, ...)
   o->s.log(o->s.cb_ctx, line);
 }
 
-static int is_gradient_alg(const char *name)
-{
-  return strncmp(name, "LD_", 3) == 0 || strncmp(name, "GD_", 3) == 0;
-}
-
-static gs_status parse_alg(const char *name, const char *what, nlopt_algorithm *out,
-                           gs_error *err)
-{
-  int a = (int)nlopt_algorithm_from_string(name);
-  if (a < 0)
-    return GS_FAIL(err, GS_EINPUT,
-                   "design.%s: unknown NLopt algorithm '%s' (e.g. LN_SBPLX, LN_COBYLA, "
-                   "LN_BOBYQA, LN_NELDERMEAD, GN_DIRECT_L, GN_CRS2_LM, GN_ISRES, G_MLSL_LDS)",
-                   what, name);
-  if (is_gradient_alg(name))
-    return GS_FAIL(err, GS_EINPUT,
-                   "design.%s: '%s' needs gradients; the simulated level has none (use a "
-                   "derivative-free LN_* or GN_* algorithm)",
-                   what, name);
-  *out = (nlopt_algorithm)a;
-  return GS_OK;
-}
-
-/* The NLopt algorithms of design d: design.algorithm (default by the
- * strategy) and design.local_algorithm, which must be a local one. */
-static gs_status choose_algs(const design_params *d, nlopt_algorithm *alg,
-                             nlopt_algorithm *local_alg, gs_error *err)
-{
-  const char *name = d->algorithm[0] ? d->algorithm
-                                     : (d->strategy == INT_GLOBAL ? "GN_DIRECT_L" : "LN_SBPLX");
-  const char *local = d->local_algorithm[0] ? d->local_algorithm : "LN_SBPLX";
-  gs_status st = parse_alg(name, "algorithm", alg, err);
-  if (st == GS_OK) st = parse_alg(local, "local_algorithm", local_alg, err);
-  if (st == GS_OK && strncmp(local, "G", 1) == 0)
-    st = GS_FAIL(err, GS_EINPUT,
-                 "design.local_algorithm: '%s' is not a local algorithm (an LN_* one, "
-                 "e.g. LN_BOBYQA or LN_SBPLX)",
-                 local);
-  return st;
-}
-
 gs_status opt_check_params(const gs_params *p, gs_error *err)
 {
   opt_space sp;
-  gs_status st = design_space_init(p, &sp, err);
-  nlopt_algorithm a, l;
-  if (st == GS_OK) st = choose_algs(&p->design, &a, &l, err);
-  return st;
+  return design_space_init(p, &sp, err);
 }
 
 gs_status opt_create(const opt_setup *s, opt_run **out, gs_error *err)
@@ -102,8 +57,6 @@ gs_status opt_create(const opt_setup *s, opt_run **out, gs_error *err)
     goto cleanup;
   }
   st = design_space_init(&o->base, &o->space, err);
-  if (st != GS_OK) goto cleanup;
-  st = choose_algs(d, &o->alg, &o->local_alg, err);
   if (st != GS_OK) goto cleanup;
 
   /* envelope */
@@ -220,54 +173,3 @@ const char *opt_stop_text(int stop)
   }
   return "unknown";
 }
-
-gs_status opt_solve(opt_run *o, opt_result *res, gs_error *err)
-{
-  memset(res, 0, sizeof *res);
-  o->t0 = gs_monotonic_s();
-  gs_status st = opt_rigid_baseline(o);
-  if (st == GS_OK) {
-    if (o->base.design.strategy == INT_GLOBAL) opt_strategy_global(o);
-    else opt_strategy_sweep(o);
-  }
-  if (o->stop == STOP_NONE && opt_cancelled(o)) o->stop = STOP_CANCEL;
-
-  res->evaluations = o->nevals;
-  res->simulated_designs = o->sim_designs;
-  res->simulations = o->simulations;
-  res->served = o->served;
-  res->interrupted = o->stop == STOP_CANCEL;
-  snprintf(res->stop_reason, sizeof res->stop_reason, "%s", opt_stop_text(o->stop));
-  res->point_count = o->npts;
-  for (int i = 0; i < o->npts; i++) {
-    opt_point_report *p = &res->point[i];
-    p->load = o->pts[i].radial_load;
-    p->speed = o->pts[i].speed;
-    p->weight = o->pts[i].weight;
-    p->rigid_level_dB = o->rigid_level[i];
-    p->rigid_steady = o->rigid_steady[i];
-    p->level_dB = (double)NAN;
-  }
-  if (o->best >= 0) {
-    const opt_eval_rec *b = &o->evals[o->best];
-    res->found = 1;
-    res->best = b->d;
-    res->objective = b->e.objective;
-    res->feasible = b->e.feasible;
-    res->con = b->e.con;
-    snprintf(res->status, sizeof res->status, "%s", b->e.status);
-    for (int i = 0; i < o->npts; i++) {
-      res->point[i].level_dB = o->best_level[i];
-      res->point[i].steady = o->best_steady[i];
-    }
-  }
-  opt_log(o, "stop: %s; %d evaluations (%d simulated designs), %d simulations run, %d served "
-        "from the store", res->stop_reason, o->nevals, o->sim_designs, o->simulations, o->served);
-  if (o->stop == STOP_FATAL) {
-    if (err) *err = o->ferr;
-    return o->fatal != GS_OK ? o->fatal : GS_EINTERNAL;
-  }
-  if (o->stop == STOP_CANCEL) return GS_FAIL(err, GS_EINTR, "optimise: interrupted");
-  return GS_OK;
-}
-

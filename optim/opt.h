@@ -149,24 +149,33 @@ typedef struct opt_result {
   char stop_reason[128];
   int point_count;
   opt_point_report point[GS_MAX_ENVELOPE];
+  char algorithm[32];       /* the NLopt algorithm opt_solve ran ("": none,
+                               as for the staged strategy)                  */
 } opt_result;
 
 typedef struct opt_run opt_run;
 
-/* Validate the design space, algorithm names and envelope; allocate.
- * GS_EINPUT for bad settings. */
+/* Validate the design space and envelope; allocate.  GS_EINPUT for bad
+ * settings.  The NLopt algorithms are opt_solve's (opt_nlopt_check). */
 gs_status opt_create(const opt_setup *s, opt_run **out, gs_error *err);
 
 /* The design section's checks of opt_create without a run: the design
- * box (design_space_init) and the NLopt algorithms (known, derivative-free,
- * the local one local).  GS_EINPUT naming the key; for a command to refuse
- * a config before it creates anything on disk. */
+ * box (design_space_init).  GS_EINPUT naming the key; for a command to
+ * refuse a config before it creates anything on disk. */
 gs_status opt_check_params(const gs_params *p, gs_error *err);
+/* nlopt_strategy.c: the NLopt algorithms of an NLopt strategy (sweep,
+ * global): design.algorithm and design.local_algorithm known,
+ * derivative-free, the local one local.  GS_OK for a staged run, which uses
+ * neither (the keys stay accepted); else GS_EINPUT naming the key. */
+gs_status opt_nlopt_check(const gs_params *p, gs_error *err);
 void opt_destroy(opt_run *o);
 
-/* Run the optimisation.  GS_OK at a normal end (budget, tolerance),
- * GS_EINTR when *cancel stopped it (res holds the best so far), another
- * status for a failure that is not a result (store, memory, MPI). */
+/* nlopt_strategy.c: run the optimisation (the NLopt strategy of
+ * design.strategy; INT_STAGED runs as INT_SWEEP).  GS_OK at a normal end
+ * (budget, tolerance), GS_EINPUT for an algorithm opt_nlopt_check refuses
+ * (before anything runs), GS_EINTR when *cancel stopped it (res holds the
+ * best so far), another status for a failure that is not a result (store,
+ * memory, MPI). */
 gs_status opt_solve(opt_run *o, opt_result *res, gs_error *err);
 
 /* ---- one design at a time (the staged strategy, optim/stage.h) ----------

@@ -1,16 +1,16 @@
 /*
- * opt_impl.h - what the files of the NLopt outer loop share (opt.c: the run
- * and opt_solve; eval.c: the evaluation engine; nlopt_strategy.c: the sweep
- * and global strategies; opt_io.c: history, best.json and the JSON
- * helpers).  Not for use outside optim/opt*.c, eval.c, nlopt_strategy.c.
+ * opt_impl.h - what the files of the outer loop share (opt.c: the run;
+ * eval.c: the evaluation engine; nlopt_strategy.c: opt_solve and the sweep
+ * and global strategies, the only NLopt user; opt_io.c: history, best.json
+ * and the JSON helpers).  Not for use outside optim/opt*.c, eval.c,
+ * nlopt_strategy.c.  The files call downward only: nlopt_strategy.c ->
+ * eval.c -> opt.c (opt_log), opt_io.c -> opt.c.
  */
 #ifndef GS_OPT_IMPL_H
 #define GS_OPT_IMPL_H
 
 #include "optim/opt.h"
 #include "optim/par.h"
-
-#include <nlopt.h>
 
 typedef struct opt_eval_rec {
   store_eval e;             /* what goes into the store                      */
@@ -26,7 +26,6 @@ struct opt_run {
   gs_params base;           /* private copy of the base config               */
   opt_space space;
   par_ctx *par;
-  nlopt_algorithm alg, local_alg;
   int npts;
   envelope_point pts[GS_MAX_ENVELOPE];
   double w[GS_MAX_ENVELOPE];      /* weights used in the objective          */
@@ -62,7 +61,6 @@ struct opt_run {
   char phase[64];
   int pg_base, pg_total;   /* progress of a stage: designs from pg_base on
                               of pg_total (0: the run's own budget)        */
-  nlopt_opt cur;
 };
 
 /* opt.c: a log line through o->s.log (nothing without one). */
@@ -82,10 +80,5 @@ gs_status opt_rigid_baseline(opt_run *o);
 /* The objective of design raw (quantised, looked up, constraints, then the
  * points), dB, penalised where infeasible or failed; records it. */
 double opt_eval_design(opt_run *o, const opt_design *raw);
-
-/* nlopt_strategy.c: INT_SWEEP (one continuous problem per n) and
- * INT_GLOBAL (n rounded in the objective). */
-void opt_strategy_sweep(opt_run *o);
-void opt_strategy_global(opt_run *o);
 
 #endif

@@ -15,7 +15,6 @@
 
 #include <jansson.h>
 #include <math.h>
-#include <nlopt.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -290,7 +289,8 @@ gs_status opt_write_best(const opt_run *o, const opt_result *res, const char *pa
                       json_string(o->base.design.strategy == INT_GLOBAL   ? "global"
                                   : o->base.design.strategy == INT_STAGED ? "staged"
                                                                           : "sweep"));
-  json_object_set_new(j, "algorithm", json_string(nlopt_algorithm_to_string(o->alg)));
+  /* the NLopt algorithm that ran: none for the staged strategy */
+  if (res->algorithm[0]) json_object_set_new(j, "algorithm", json_string(res->algorithm));
   json_t *pts = json_array();
   for (int i = 0; i < res->point_count; i++) {
     const opt_point_report *p = &res->point[i];

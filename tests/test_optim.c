@@ -343,13 +343,26 @@ Test(optim_global, mlsl_with_local_and_bad_names)
   s.static_fn = testfn_static;
   opt_run *o = NULL;
   gs_error e;
+  opt_result *res = calloc(1, sizeof *res);
+  cr_assert_not_null(res);
+  /* the NLopt strategy refuses a bad name before it evaluates anything
+   * (opt_nlopt_check, and opt_solve itself) */
   snprintf(p.design.algorithm, sizeof p.design.algorithm, "LN_SBPLEX");
-  cr_assert_eq(opt_create(&s, &o, &e), GS_EINPUT);
+  cr_assert_eq(opt_nlopt_check(&p, &e), GS_EINPUT);
   cr_assert(strstr(e.msg, "unknown NLopt algorithm"), "%s", e.msg);
+  cr_assert_eq(opt_create(&s, &o, &e), GS_OK, "%s", e.msg);
+  cr_assert_eq(opt_solve(o, res, &e), GS_EINPUT);
+  cr_assert(strstr(e.msg, "unknown NLopt algorithm"), "%s", e.msg);
+  cr_assert_eq(res->evaluations, 0);
+  opt_destroy(o);
+  o = NULL;
   snprintf(p.design.algorithm, sizeof p.design.algorithm, "LD_LBFGS");
-  cr_assert_eq(opt_create(&s, &o, &e), GS_EINPUT);
+  cr_assert_eq(opt_nlopt_check(&p, &e), GS_EINPUT);
   cr_assert(strstr(e.msg, "gradients"), "%s", e.msg);
-  cr_assert_null(o);
+  /* a staged run uses no NLopt algorithm: the same names are not checked */
+  p.design.strategy = INT_STAGED;
+  cr_assert_eq(opt_nlopt_check(&p, &e), GS_OK, "%s", e.msg);
+  free(res);
 }
 
 /* All four fixed: exactly one design, so the objective is checkable by hand. */

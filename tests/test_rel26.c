@@ -242,15 +242,22 @@ Test(rel26, config_errors_before_anything_on_disk, .timeout = 60)
   char *dir = r26_tmpdir();
   r26_run r;
   /* gesopt config refuses what the optimiser would */
-  r26_exec(&r, dir, ARGS("config", CFG, "--set", "design.algorithm=LN_NOPE"), 20.0);
+  /* the NLopt strategies' algorithms, where they are used */
+  r26_exec(&r, dir, ARGS("config", CFG, "--set", "design.strategy=sweep", "--set",
+                         "design.algorithm=LN_NOPE"), 20.0);
   cr_expect_eq(r.status, 2);
   cr_expect_not_null(strstr(r.err, "design.algorithm: unknown NLopt algorithm 'LN_NOPE'"), "%s",
                      r.err);
   r26_free(&r);
-  r26_exec(&r, dir, ARGS("config", CFG, "--set", "design.local_algorithm=GN_DIRECT_L"), 20.0);
+  r26_exec(&r, dir, ARGS("config", CFG, "--set", "design.strategy=global", "--set",
+                         "design.local_algorithm=GN_DIRECT_L"), 20.0);
   cr_expect_eq(r.status, 2);
   cr_expect_not_null(strstr(r.err, "design.local_algorithm: 'GN_DIRECT_L' is not a local"), "%s",
                      r.err);
+  r26_free(&r);
+  /* the staged strategy (the default) uses neither: the keys are accepted */
+  r26_exec(&r, dir, ARGS("config", CFG, "--set", "design.algorithm=LN_NOPE"), 20.0);
+  cr_expect_eq(r.status, 0, "%s", r.err);
   r26_free(&r);
   r26_exec(&r, dir, ARGS("config", CFG, "--set", "design.screen_sample=grid", "--set",
                          "design.grid_levels=20"), 20.0);

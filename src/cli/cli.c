@@ -261,7 +261,8 @@ int cli_load(const char *cmd, const cli_common *c, gs_params *p)
   if (cfg_check_plausible(p, &err) != GS_OK) return report_config(cmd, c, &err);
   /* the design section as the optimiser would refuse it (algorithms,
    * bounds, budgets), before any command creates anything on disk */
-  if (stage_check_params(p, &err) != GS_OK) return cli_report(cmd, &err);
+  if (stage_check_params(p, &err) != GS_OK || opt_nlopt_check(p, &err) != GS_OK)
+    return cli_report(cmd, &err);
   /* the design on its decimal grid (optim/design.h), as every study and
    * the optimiser build it: one design, one set of doubles, one trajectory */
   design_quantise_params(p);

@@ -733,7 +733,8 @@ static int optimise_nlopt(const optimise_req *q, optimise_out *o)
   setup.progress = on_progress;
   setup.log = on_log;
   setup.cb_ctx = &o->cb;
-  if (opt_create(&setup, &o->run, &o->err) != GS_OK) return cli_report("optimise", &o->err);
+  if (opt_nlopt_check(o->p, &o->err) != GS_OK || opt_create(&setup, &o->run, &o->err) != GS_OK)
+    return cli_report("optimise", &o->err);
   o->st = opt_solve(o->run, o->res, &o->err);
   cli_progress_end(&o->cb.pg);
   /* Outputs are replaced only by a run that completed (or, not completed,
