@@ -247,10 +247,6 @@ gs_status opt_check(opt_run *o, const opt_design *d, int *feasible, gs_error *er
 json_t *opt_json_real(double v);
 json_t *opt_json_design(const opt_design *d);
 gs_status opt_json_write(json_t *j, const char *path, gs_error *err);
-/* Set key to val (taken) in the JSON file at path and write it back
- * atomically (opt_json_write): what a step after the optimisation adds to
- * best.json (the design run, the model-form spread). */
-gs_status opt_json_amend(const char *path, const char *key, json_t *val, gs_error *err);
 /* Allow `designs` more simulated designs from now (progress lines and the
  * budget stop use it). */
 void opt_set_budget(opt_run *o, int designs);
@@ -300,8 +296,17 @@ json_t *opt_json_constraints(const gs_params *base, const opt_design *d, const c
 json_t *opt_json_con_values(const gs_params *p, double fmax, const con_values *cv);
 json_t *opt_json_at_bound(const opt_space *sp, const opt_design *d);
 
-/* best.json: design, objective, counts, per point level and rigid level
- * and difference_dB = L_GES - L_rigid, constraints, at_bound. */
+/* best.json's object (a new reference; NULL with err out of memory):
+ * design, objective, counts, strategy, the NLopt algorithm when one ran
+ * (res->algorithm), per point level and rigid level and difference_dB =
+ * L_GES - L_rigid, the verdict (own_verdict, taken, when not NULL: the staged
+ * strategy's own; else the objective's aggregation against the rigid
+ * support), constraints, at_bound and, with a rotor, its chain.  The one
+ * builder of best.json: a strategy adds its own fields to it, the tail of
+ * `gesopt optimise` the design run, and it is written once
+ * (opt_json_write). */
+json_t *opt_best_json(const opt_run *o, const opt_result *res, json_t *own_verdict, gs_error *err);
+/* opt_best_json written to path (opt_json_write: atomically). */
 gs_status opt_write_best(const opt_run *o, const opt_result *res, const char *path,
                          gs_error *err);
 

@@ -247,25 +247,14 @@ json_t *opt_json_at_bound(const opt_space *sp, const opt_design *d)
   return a;
 }
 
-gs_status opt_json_amend(const char *path, const char *key, json_t *val, gs_error *err)
-{
-  json_error_t je;
-  json_t *j = json_load_file(path, 0, &je);
-  if (!j) {
-    json_decref(val);
-    return GS_FAIL(err, GS_EIO, "%s: cannot read back: %s", path, je.text);
-  }
-  if (json_object_set_new(j, key, val) != 0) {
-    json_decref(j);
-    return GS_FAIL(err, GS_ENOMEM, "%s: out of memory", path);
-  }
-  return opt_json_write(j, path, err);
-}
-
-gs_status opt_write_best(const opt_run *o, const opt_result *res, const char *path,
-                         gs_error *err)
+json_t *opt_best_json(const opt_run *o, const opt_result *res, json_t *own_verdict, gs_error *err)
 {
   json_t *j = json_object();
+  if (!j) {
+    json_decref(own_verdict);
+    GS_FAIL(err, GS_ENOMEM, "best.json: out of memory");
+    return NULL;
+  }
   json_object_set_new(j, "design", opt_json_design(&res->best));
   json_object_set_new(j, "found", json_boolean(res->found));
   json_object_set_new(j, "objective_dB", opt_json_real(res->objective));
@@ -306,7 +295,8 @@ gs_status opt_write_best(const opt_run *o, const opt_result *res, const char *pa
     json_array_append_new(pts, q);
   }
   json_object_set_new(j, "points", pts);
-  if (res->point_count > 0) json_object_set_new(j, "verdict", opt_json_verdict(o, res));
+  if (own_verdict) json_object_set_new(j, "verdict", own_verdict);
+  else if (res->point_count > 0) json_object_set_new(j, "verdict", opt_json_verdict(o, res));
   json_object_set_new(j, "constraints", opt_json_constraints(&o->base, &res->best, &res->con));
   json_object_set_new(j, "at_bound", opt_json_at_bound(&o->space, &res->best));
   if (res->found && o->base.rotor.mass > 0.0) {
@@ -321,11 +311,19 @@ gs_status opt_write_best(const opt_run *o, const opt_result *res, const char *pa
     gs_status rst = rotor_chain_json(&q, 0, &rj, &re);
     if (rst == GS_ENOMEM) {
       json_decref(j);
-      return GS_FAIL(err, GS_ENOMEM, "best.json: out of memory");
+      GS_FAIL(err, GS_ENOMEM, "best.json: out of memory");
+      return NULL;
     }
     if (rst != GS_OK) rj = json_pack("{s:s}", "error", re.msg);
     json_object_set_new(j, "rotor", rj);
   }
-  return opt_json_write(j, path, err);
+  return j;
+}
+
+gs_status opt_write_best(const opt_run *o, const opt_result *res, const char *path,
+                         gs_error *err)
+{
+  json_t *j = opt_best_json(o, res, NULL, err);
+  return j ? opt_json_write(j, path, err) : (err ? err->code : GS_ENOMEM);
 }
 

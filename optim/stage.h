@@ -313,9 +313,13 @@ gs_status stage_solve(stage_run *r, stage_result *res, gs_error *err);
  * columns of opt_write_history and then stage, fidelity, role. */
 gs_status stage_write_history(const stage_run *r, const char *path, gs_error *err);
 
-/* best.json: opt_write_best's fields for the chosen design (levels and
- * rigid levels at the confirmation fidelity) plus "verdict", "seed_reference",
- * "stages", "candidates" and "coverage". */
+/* best.json's object (a new reference; NULL with err out of memory):
+ * opt_best_json's fields for the chosen design (levels and rigid levels at
+ * the confirmation fidelity, no NLopt algorithm) with the staged "verdict",
+ * plus "seed_reference", "stages", "candidates", "coverage" and, when run,
+ * the model-form spread and the scenarios. */
+json_t *stage_best_json(const stage_run *r, const stage_result *res, gs_error *err);
+/* stage_best_json written to path (opt_json_write: atomically). */
 gs_status stage_write_best(const stage_run *r, const stage_result *res, const char *path,
                            gs_error *err);
 

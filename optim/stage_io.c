@@ -1,8 +1,9 @@
 /*
  * stage_io.c - the staged strategy's outputs: history.csv (every design of
- * every stage with its stage, fidelity and role) and best.json (the base
- * optimiser's plus the verdict, the seed's reference, the stages, the
- * candidates and the model-form spread; see stage.h).
+ * every stage with its stage, fidelity and role) and best.json's object
+ * (opt_best_json's, with the staged verdict in its place, plus the seed's
+ * reference, the stages, the candidates and the model-form spread; see
+ * stage.h), built once.
  */
 #include "optim/stage_impl.h"
 #include "base/units.h"
@@ -49,15 +50,20 @@ gs_status stage_write_history(const stage_run *r, const char *path, gs_error *er
   return fileio_commit(a, err);
 }
 
-/* The confirmation run's best.json (opt_write_best) of the staged result:
- * the counts summed over the stages and the envelope points with the rigid
- * support's levels. */
-static gs_status write_base_best(const stage_run *r, const stage_result *res, const char *path,
-                                 gs_error *err)
+static json_t *jverdict(const stage_result *res);
+
+/* The confirmation run's best.json object (opt_best_json) of the staged
+ * result: the counts summed over the stages, the envelope points with the
+ * rigid support's levels, and the staged verdict (jverdict) in its place;
+ * no NLopt algorithm (none ran).  NULL with err out of memory. */
+static json_t *base_best(const stage_run *r, const stage_result *res, gs_error *err)
 {
   const opt_run *cr = r->run[RUN_CONFIRM];
   opt_result *o = gs_calloc(1, sizeof *o);
-  if (!o) return GS_FAIL(err, GS_ENOMEM, "optimise: out of memory");
+  if (!o) {
+    GS_FAIL(err, GS_ENOMEM, "optimise: out of memory");
+    return NULL;
+  }
   o->found = res->found;
   o->best = res->best;
   o->objective = res->objective;
@@ -84,9 +90,9 @@ static gs_status write_base_best(const stage_run *r, const stage_result *res, co
     o->point[i].rigid_level_dB = res->point[i].rigid_dB;
     o->point[i].rigid_steady = isfinite(res->point[i].rigid_dB);
   }
-  gs_status st = opt_write_best(cr, o, path, err);
+  json_t *j = opt_best_json(cr, o, jverdict(res), err);
   gs_free(o);
-  return st;
+  return j;
 }
 
 /* best.json's "verdict": the chosen design against the rigid support and
@@ -272,18 +278,13 @@ static json_t *jcandidates(const stage_result *res)
   return ca;
 }
 
-gs_status stage_write_best(const stage_run *r, const stage_result *res, const char *path,
-                           gs_error *err)
+json_t *stage_best_json(const stage_run *r, const stage_result *res, gs_error *err)
 {
-  gs_status st = write_base_best(r, res, path, err);
-  if (st != GS_OK) return st;
-  /* the staged fields added to what opt_write_best wrote, read back */
-  json_error_t je;
-  json_t *j = json_load_file(path, 0, &je);
-  if (!j) return GS_FAIL(err, GS_EIO, "%s: cannot read back: %s", path, je.text);
+  json_t *j = base_best(r, res, err);
+  if (!j) return NULL;
+  /* the staged fields after the base ones */
   json_object_set_new(j, "objective_nominal_dB", opt_json_real(res->nominal));
   json_object_set_new(j, "fidelity", json_string(r->fid_text[RUN_CONFIRM]));
-  json_object_set_new(j, "verdict", jverdict(res));
   if (res->nforms > 0) {
     json_object_set_new(j, "form_spread", jforms(r, res));
     json_object_set_new(j, "form_spread_words", json_string(res->forms_words));
@@ -320,6 +321,13 @@ gs_status stage_write_best(const stage_run *r, const stage_result *res, const ch
   json_object_set_new(j, "ties_within_scatter", json_integer(res->ties));
   json_object_set_new(j, "coverage", json_string(res->coverage));
   json_object_set_new(j, "unexplored_variables", json_integer(res->unexplored));
-  return opt_json_write(j, path, err);
+  return j;
+}
+
+gs_status stage_write_best(const stage_run *r, const stage_result *res, const char *path,
+                           gs_error *err)
+{
+  json_t *j = stage_best_json(r, res, err);
+  return j ? opt_json_write(j, path, err) : (err ? err->code : GS_ENOMEM);
 }
 

@@ -570,6 +570,13 @@ Test(optim_output, history_and_best_files)
                res->best.n);
   cr_assert_float_eq(json_real_value(json_object_get(j, "objective_dB")), res->objective, 1e-9);
   cr_assert_eq(json_array_size(json_object_get(j, "points")), 2);
+  /* the NLopt strategy records the algorithm it ran (the sweep's default) */
+  cr_expect_str_eq(json_string_value(json_object_get(j, "algorithm")), "LN_SBPLX");
+  /* the file is the builder's object, as it is */
+  json_t *built = opt_best_json(o, res, NULL, &e);
+  cr_assert_not_null(built, "%s", e.msg);
+  cr_expect(json_equal(built, j), "best.json is not opt_best_json's object");
+  json_decref(built);
   json_decref(j);
   opt_destroy(o);
   free(res);

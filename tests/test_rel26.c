@@ -270,9 +270,12 @@ Test(rel26, config_errors_before_anything_on_disk, .timeout = 60)
   char out[600];
   snprintf(out, sizeof out, "%s/run", dir);
   setenv("GESOPT_TEST_OBJECTIVE", "1", 1);
+  /* (the NLopt strategy's algorithm: a staged run uses none) */
   r26_exec(&r, dir, ARGS("optimise", CFG, "--out", out, "--quiet", "--set",
-                         "design.algorithm=LN_NOPE"), 20.0);
+                         "design.strategy=sweep", "--set", "design.algorithm=LN_NOPE"), 20.0);
   cr_expect_eq(r.status, 2);
+  cr_expect_not_null(strstr(r.err, "design.algorithm: unknown NLopt algorithm 'LN_NOPE'"), "%s",
+                     r.err);
   struct stat sb;
   cr_expect_neq(stat(out, &sb), 0, "%s was created", out);
   r26_free(&r);

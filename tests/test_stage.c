@@ -640,6 +640,21 @@ Test(stage_cli, summary_best_json_and_history, .timeout = 120)
     cr_expect(json_is_number(json_object_get(q, "margin_percent")), "%s", key);
   }
   cr_expect(json_is_array(json_object_get(j, "at_bound")));
+  /* a staged run ran no NLopt algorithm and records none */
+  cr_expect_null(json_object_get(j, "algorithm"), "a staged best.json names an NLopt algorithm");
+  /* best.json built once, then written once and atomically: every part is
+   * in it (the harmonics last, added by the CLI to the builder's object)
+   * and no temporary of the atomic write is left beside it */
+  cr_expect(json_is_object(json_object_get(j, "harmonic_coincidences")) ||
+            json_is_array(json_object_get(j, "harmonic_coincidences")));
+  const char *last = NULL;
+  json_object_foreach(j, key, q) last = key;
+  cr_expect_str_eq(last, "harmonic_coincidences");
+  {
+    char cmd[800];
+    snprintf(cmd, sizeof cmd, "ls '%s'/run/best.json.?????? > /dev/null 2>&1", dir);
+    cr_expect_neq(system(cmd), 0, "a temporary of best.json is left in %s/run", dir);
+  }
   cr_expect_null(strstr(html, "reduction_dB"));
   char *bj = json_dumps(j, 0);
   cr_expect_null(strstr(bj, "reduction"), "best.json still says reduction");

@@ -20,6 +20,10 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* The stores of a staged run (one per fidelity and scenario), as the
+ * messages name them. */
+#define STAGED_STORES "store*.sqlite"
+
 static void print_summary(const stage_result *r, const char *dir)
 {
   printf("\nstages:\n");
@@ -121,18 +125,10 @@ static void staged_setup(const optimise_ctx *x, stage_setup *s)
   s->cb_ctx = x->cb_ctx;
 }
 
-/* After stage_solve returned *st: the final runs of a completed search
- * (the design run and the model-form spread: an interruption or failure
- * there makes the run interrupted or failed, *st and *err), then, when
- * *write_out (a completed run, or one that did not complete in a folder
- * without a completed result, as cmd_optimise.c), history.csv, best.json,
- * best.yaml and config.json, the final runs put in place (a completed run
- * only) and the report.  The outputs' status; a failure is in *werr, told
- * here.  Each file is added to x->wrote once written. */
-/* best.json's harmonic_coincidences: the chosen design's resonances
- * against k f_vc at every envelope point (solve/harmonics.h), as
- * `gesopt stiffness DIR/best.yaml --json` lists them. */
-static gs_status best_harmonics(const gs_params *p, const opt_design *best, const char *path,
+/* best.json's harmonic_coincidences added to j: the chosen design's
+ * resonances against k f_vc at every envelope point (solve/harmonics.h),
+ * as `gesopt stiffness DIR/best.yaml --json` lists them. */
+static gs_status best_harmonics(const gs_params *p, const opt_design *best, json_t *bj,
                                 gs_error *err)
 {
   gs_params *q = gs_malloc(sizeof *q);
@@ -144,17 +140,47 @@ static gs_status best_harmonics(const gs_params *p, const opt_design *best, cons
   if (st != GS_OK) return st;
   json_t *j = harmonics_json(h);
   harmonics_destroy(h);
-  if (!j) return GS_FAIL(err, GS_ENOMEM, "optimise: out of memory");
-  return opt_json_amend(path, "harmonic_coincidences", j, err);
+  if (!j || json_object_set_new(bj, "harmonic_coincidences", j) != 0)
+    return GS_FAIL(err, GS_ENOMEM, "optimise: out of memory");
+  return GS_OK;
 }
+
+/* The staged run, for the tail's history and best.json (optimise_tail). */
+typedef struct staged_out {
+  const optimise_ctx *x;
+  const stage_run *run;
+  const stage_result *res;
+} staged_out;
+
+static gs_status staged_history(const void *ctx, const char *path, gs_error *err)
+{
+  const staged_out *so = ctx;
+  return stage_write_history(so->run, path, err);
+}
+
+/* best.json's object: the staged one (stage_best_json) with the
+ * harmonic coincidences. */
+static json_t *staged_best_json(const void *ctx, gs_error *err)
+{
+  const staged_out *so = ctx;
+  json_t *j = stage_best_json(so->run, so->res, err);
+  if (j && best_harmonics(so->x->p, &so->res->best, j, err) != GS_OK) {
+    json_decref(j);
+    return NULL;
+  }
+  return j;
+}
+
+/* After stage_solve returned *st: the model-form spread over the envelope
+ * and its damping (an interruption there makes the run interrupted, *st
+ * and *err), then the tail of every strategy (optimise_tail_write: the
+ * design run, the outputs, the report).  The outputs' status; a failure is
+ * in *werr, told there. */
 
 static gs_status staged_write(const optimise_ctx *x, const stage_run *run, stage_result *res,
                               gs_status *st, gs_error *err, int *write_out, gs_error *werr)
 {
-  char path[4200];
-  optimise_final fin;
-  memset(&fin, 0, sizeof fin);
-  int complete = *st == GS_OK, final_failed = 0;
+  int complete = *st == GS_OK;
   /* the model-form spread over the envelope belongs to the result: it runs
    * before best.json is written, which records it; interrupted, the run is
    * (its simulations are in the stores of DIR/forms for the resume) */
@@ -191,58 +217,38 @@ static gs_status staged_write(const optimise_ctx *x, const stage_run *run, stage
     }
   }
   /* the design run at the config's own fidelity (its slices and window:
-   * what `gesopt simulate DIR/best.yaml` gives), not the confirmation's */
-  if (complete && res->found && x->design_run && !res->out_of_time) {
-    gs_status fs = optimise_final_run(x->p, &res->best, x->dir, x->jobs, x->stop, x->log, x->pg, &fin,
-                                      err);
-    if (fs != GS_OK) {
-      *st = fs;
-      complete = 0;
-      final_failed = fs != GS_EINTR;
-      res->interrupted = 1; /* best.json: not a completed result */
-      /* nor an "ok" one (a full disk, say, stopped the design run) */
-      if (final_failed) {
-        const char *why = err->msg;
-        const size_t nl = strcspn(why, "\n");
-        snprintf(res->status, sizeof res->status, "incomplete: the design run failed: %.*s",
-                 (int)(nl < 80 ? nl : 80), why);
-      }
-    }
-  }
-  *write_out = res->found && (complete || ((*st == GS_EINTR || final_failed) &&
-                                           !cli_has_complete_result(x->dir)));
-  gs_status wst = GS_OK;
-  if (*write_out) {
-    snprintf(path, sizeof path, "%s/history.csv", x->dir);
-    wst = stage_write_history(run, path, werr);
-    if (wst == GS_OK) cli_wrote_add(x->wrote, "history.csv");
-    snprintf(path, sizeof path, "%s/best.json", x->dir);
-    if (wst == GS_OK && (wst = stage_write_best(run, res, path, werr)) == GS_OK)
-      cli_wrote_add(x->wrote, "best.json");
-    if (wst == GS_OK) wst = best_harmonics(x->p, &res->best, path, werr);
-    snprintf(path, sizeof path, "%s/best.yaml", x->dir);
-    if (wst == GS_OK && (wst = cli_write_design_yaml(x->p, &res->best, path, werr)) == GS_OK)
-      cli_wrote_add(x->wrote, "best.yaml");
-    if (wst == GS_OK && (wst = study_write_config(x->p, x->dir, werr)) == GS_OK)
-      cli_wrote_add(x->wrote, "config.json");
-  }
-  /* the final runs go in only beside the results they belong to */
-  if (*write_out && wst == GS_OK && complete)
-    wst = optimise_final_commit(&res->best, x->dir, &fin, x->log, x->wrote, werr);
-  optimise_final_free(&fin);
-  if (res->out_of_time) {
-    fprintf(stderr, "gesopt optimise: the time budget design.max_time_s (%g s) ended the run "
-                    "early; the design run and the model-form spread were skipped\n",
-            x->p->design.max_time);
-    if (x->log)
-      fprintf(x->log, "time budget design.max_time_s %g s reached: stages ended early, design "
-                      "run and model-form spread skipped\n", x->p->design.max_time);
-  }
-  if (*write_out && wst == GS_OK) {
-    if ((wst = report_write(x->dir, werr)) == GS_OK) cli_wrote_add(x->wrote, "report.html");
-  }
-  if (wst != GS_OK) cli_report("optimise", werr);
-  return wst;
+   * what `gesopt simulate DIR/best.yaml` gives), not the confirmation's;
+   * none when the time budget ended the stages */
+  char skipped[300], skipped_log[300];
+  snprintf(skipped, sizeof skipped, "the time budget design.max_time_s (%g s) ended the run "
+                                    "early; the design run and the model-form spread were "
+                                    "skipped", x->p->design.max_time);
+  snprintf(skipped_log, sizeof skipped_log, "time budget design.max_time_s %g s reached: stages "
+                                            "ended early, design run and model-form spread "
+                                            "skipped", x->p->design.max_time);
+  staged_out so = {.x = x, .run = run, .res = res};
+  const optimise_tail t = {
+    .p = x->p,
+    .dir = x->dir,
+    .best = &res->best,
+    .found = res->found,
+    .final_runs = x->design_run && !res->out_of_time,
+    .jobs = x->jobs,
+    .stop = x->stop,
+    .log = x->log,
+    .pg = x->pg,
+    .wrote = x->wrote,
+    .status = res->status,
+    .status_len = sizeof res->status,
+    .interrupted = &res->interrupted,
+    .write_history = staged_history,
+    .best_json = staged_best_json,
+    .ctx = &so,
+    .skipped = res->out_of_time ? skipped : NULL,
+    .skipped_log = skipped_log,
+    .stores = STAGED_STORES,
+  };
+  return optimise_tail_write(&t, st, err, write_out, werr);
 }
 
 /* The active constraints and the variables at a bound of the chosen
@@ -285,10 +291,7 @@ static void print_best(const optimise_ctx *x, const stage_result *res, gs_status
   printf("objective: %.4f dB (%s, confirmed at %s)\n", res->objective,
          obj_kind_name(x->p->design.objective), res->stage[2].fidelity);
   print_edges(x->p, res);
-  if (write_out && wst == GS_OK)
-    printf("results in %s/%s\n", x->dir,
-           st == GS_OK ? "" : " (incomplete: this run did not finish; resume it)");
-  else if (!write_out) printf("results in %s/ left as they were (this run did not complete)\n", x->dir);
+  optimise_print_results(x->dir, st, write_out, wst);
 }
 
 /* The exit status of a run that ended with st (err) and wrote its outputs
@@ -296,28 +299,8 @@ static void print_best(const optimise_ctx *x, const stage_result *res, gs_status
 static int staged_exit(const optimise_ctx *x, const stage_result *res, gs_status st,
                        const gs_error *err, gs_status wst)
 {
-  if (st == GS_EINTR) {
-    fprintf(stderr, "gesopt optimise: interrupted; everything done so far is in %s/store*.sqlite\n"
-                    "gesopt optimise: resume with: gesopt optimise ",
-            x->dir);
-    cli_print_shell_word(stderr, x->c->file);
-    fputs(" --out ", stderr);
-    cli_print_shell_word(stderr, x->dir);
-    fputs(" --resume", stderr);
-    for (int i = 0; i < x->c->nsets; i++) {
-      fputs(" --set ", stderr);
-      cli_print_shell_word(stderr, x->c->sets[i]);
-    }
-    if (x->jobs > 1) fprintf(stderr, " --jobs %d", x->jobs);
-    fputc('\n', stderr);
-    return 1;
-  }
-  if (st != GS_OK) {
-    int rc = cli_report("optimise", err);
-    fprintf(stderr, "gesopt optimise: the run failed; the results in %s/ were not replaced\n",
-            x->dir);
-    return rc;
-  }
+  int rc = optimise_print_end(x->c, x->dir, x->jobs, STAGED_STORES, st, err);
+  if (rc != CLI_GO) return rc;
   if (wst != GS_OK) return 1;
   if (!res->found || !res->feasible) {
     fprintf(stderr, "gesopt optimise: no feasible design produced a steady level; see "
