@@ -7,7 +7,7 @@
 #include "io/config.h"
 #include "physics/model.h"
 #include "physics/ring.h"
-#include "solve/model_jac.h"
+#include "physics/model_jac.h"
 #include "solve/qs.h"
 
 #include <criterion/criterion.h>

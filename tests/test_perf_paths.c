@@ -18,7 +18,7 @@
 #include "io/config.h"
 #include "solve/linsol_arrow.h"
 #include "physics/model.h"
-#include "solve/model_jac.h"
+#include "physics/model_jac.h"
 #include "solve/sim.h"
 #include "solve/qs.h"
 

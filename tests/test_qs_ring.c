@@ -1,10 +1,10 @@
-/* test_qs_ring.c - the quasi-static flexure's solver (src/solve/qs_ring.c)
+/* test_qs_ring.c - the quasi-static flexure's solver (src/physics/qs_ring.c)
  * against an independent dense solve: GSL's hybridsj (Powell's hybrid
  * method with the analytic dense Jacobian) on the same equations, for a
  * cold solve, a sequence of nearby states (the tangent predictor and the
  * kept factor), a jump that changes the contact set, the loads it hands
  * to the right-hand side, and its failure on a non-finite law. */
-#include "solve/qs_ring.h"
+#include "physics/qs_ring.h"
 
 #include <criterion/criterion.h>
 #include <gsl/gsl_multiroots.h>

@@ -14,7 +14,7 @@
 #include "physics/flange.h"
 #include "physics/ges.h"
 #include "physics/model.h"
-#include "solve/model_jac.h"
+#include "physics/model_jac.h"
 #include "solve/sim.h"
 #include "solve/qs.h"
 

@@ -79,7 +79,7 @@ json_t *cfg_to_json(const gs_params *p);
  *   3  the default model form is the seed's own, ring.flexure quasi_static
  *      and ges.coupling seed (was modal / beam); a store made under the old
  *      default is refused saying so (optim/store_diff.c)
- *   4  the quasi-static ring's condensation (src/solve/qs_ring.c): tangent
+ *   4  the quasi-static ring's condensation (src/physics/qs_ring.c): tangent
  *      predictor, a factor kept across solves, the rhs reusing its loads;
  *      the quasi_static forms' trajectories changed (level within its
  *      scatter, docs/performance.md), modal and rigid ones did not

@@ -68,7 +68,7 @@
  * Files: this one holds the physics (construction, the rollers, rings and
  * cage, the quasi-static balances of src/solve/qs.c); the diagnostics
  * probe is in model_probe.c, the energy in model_energy.c, the
- * quasi-static ring's flexure solver in src/solve/qs_ring.c, the inside
+ * quasi-static ring's flexure solver in src/physics/qs_ring.c, the inside
  * they share (and the warm-start contract) in model_impl.h.
  */
 #include "physics/model.h"
@@ -1163,7 +1163,7 @@ static double qs_load(void *ctx, int j, double delta, double *k)
 
 /* The quasi-static flexure at the state y (MODEL.md section 17): the
  * static condensation of the modal equations on the beams and the
- * contacts, solved by src/solve/qs_ring.c for phi_j = (cos 2 th_j, ..,
+ * contacts, solved by src/physics/qs_ring.c for phi_j = (cos 2 th_j, ..,
  * sin K th_j), delta0_j roller j's outer approach without flexure and
  * f_t = K_ft x_t.  The result goes to m->xr[2..] (rates m->vr[2..] = 0)
  * and m->qs_ym.  Returns 0, or 1 when it does not converge or meets a

@@ -6,10 +6,16 @@
  *
  * A model is built once per simulation from validated gs_params (the
  * operating point and support kind are taken from p->operating and
- * p->model.support).  model_rhs() is a pure function of (t, y) and the
- * parameters: no allocation, no I/O.  It follows the SUNDIALS callback
- * contract: 0 success, > 0 recoverable (non-finite state: the integrator cuts
- * its step), < 0 fatal.
+ * p->model.support).  model_rhs() does no allocation and no I/O.  Under
+ * every ring form but the quasi-static one it is a function of (t, y), the
+ * flags and the parameters alone; on the quasi-static ring (ring.flexure =
+ * quasi_static) it also depends on the evaluation history: the flexure
+ * solve is warm-started from the last solution (physics/qs_ring.h), so the
+ * same state evaluated after other states can differ in its last digits,
+ * while the same sequence of evaluations gives the same bits (the contract
+ * stated in model_impl.h).  One model is evaluated by one thread at a time.
+ * It follows the SUNDIALS callback contract: 0 success, > 0 recoverable
+ * (non-finite state: the integrator cuts its step), < 0 fatal.
  *
  * State layout (SI):
  *   roller j, j = 0..Z-1, at roller0 + roller_stride j (stride 5 planar,
@@ -190,7 +196,7 @@ void model_roller_tilt_balance(model *m, const double *y, int j, double g[2], do
  * second order in the angles otherwise; docs/model.md section 12). */
 void model_energy(model *m, const double *y, double *kinetic, double *potential);
 
-/* The Jacobian of model_rhs: src/solve/model_jac.h. */
+/* The Jacobian of model_rhs: src/physics/model_jac.h. */
 
 /* The FE-reduced support's interior (ges.coupling fe under the modal
  * ring): fixed-interface modes below ges.fe_interior_cutoff times the top

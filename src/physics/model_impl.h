@@ -2,14 +2,14 @@
  * model_impl.h - the inside of a model, shared by the right-hand side
  * (src/physics/model.c), its probe (model_probe.c), its energy
  * (model_energy.c) and its finite-difference Jacobian
- * (src/solve/model_jac.c).  Nothing else includes it.
+ * (src/physics/model_jac.c).  Nothing else includes it.
  *
  * The invariant: model_create() fills every field once from the validated
  * parameters, and after that only the workspace block at the end changes
  * (ring coordinates and forces, the cos/sin k theta and modal-load scratch
  * of one roller, the scratch derivative vectors, the last inner ring
  * force) and, on the quasi-static ring (ring.flexure = quasi_static), the
- * flexure solver's state (qs: src/solve/qs_ring.h).  Under every other
+ * flexure solver's state (qs: src/physics/qs_ring.h).  Under every other
  * form an evaluation depends on (t, y), the flags and the load scale
  * alone.  The quasi-static ring's evaluation does depend on the earlier
  * ones: its flexure solve starts from the tangent prediction of the last
@@ -36,7 +36,7 @@
 #include "physics/ges.h"
 #include "physics/model.h"
 #include "physics/ring.h"
-#include "solve/qs_ring.h"
+#include "physics/qs_ring.h"
 
 /* A nonzero of the constant ring stiffness / damping matrices. */
 typedef struct ring_entry {
@@ -113,13 +113,13 @@ struct model {
   /* quasi-static ring (RING_QUASI_STATIC): the flexure q = (a_2, b_2, ..,
    * a_K, b_K) is no state but the solution of K_ff q + K_ft x_t =
    * sum_j Q_j phi(theta_j) at every evaluation (model.c qs_flexure, solved
-   * by src/solve/qs_ring.c) */
+   * by src/physics/qs_ring.c) */
   int qsr;                     /* 1: quasi-static ring                    */
   int coupling;                /* ges_coupling                            */
   int nkff, nkft;              /* nonzeros of the flexure blocks K_ff and */
   int *kff_i, *kff_j, *kft_i, *kft_j; /* K_ft of the ring matrix (rows and */
   double *kff_v, *kft_v;       /* columns from 0 = a_2), N/m              */
-  qsr qs;                      /* its solver (src/solve/qs_ring.h)       */
+  qsr qs;                      /* its solver (src/physics/qs_ring.h)       */
   double *qs_ft;               /* K_ft x_t [d], N                          */
   double *qs_tilt;             /* roller tilts [Z] (the spatial law)       */
   double *qs_ym;               /* q packed as mode states (rates 0) [4 nm] */

@@ -64,7 +64,7 @@ typedef struct ring_modes {
 
 /* The ring flexure forms, one row per ring_flexure (params.h), in enum
  * order: the config name of ring.flexure and its meaning (the key's help
- * lists them).  The physics of each form is in model.c / src/solve/qs_ring.c
+ * lists them).  The physics of each form is in model.c / src/physics/qs_ring.c
  * (the spread: params.h ges_form_kind). */
 typedef struct ring_flexure_form {
   const char *name;  /* ring.flexure's spelling                            */

@@ -11,7 +11,7 @@
 #include "base/alloc.h"
 #include "base/util.h"
 #include "solve/linsol_arrow.h"
-#include "solve/model_jac.h"
+#include "physics/model_jac.h"
 
 #include <cvode/cvode.h>
 #include <math.h>

@@ -12,8 +12,8 @@
  * keeps between calls the last solution and its loads: the warm start, the
  * tangent predictor and the loads the right-hand side reuses.
  */
-#ifndef GS_SOLVE_QS_RING_H
-#define GS_SOLVE_QS_RING_H
+#ifndef GS_PHYSICS_QS_RING_H
+#define GS_PHYSICS_QS_RING_H
 
 /* Elastic load Q (N) of roller j at the approach delta (m), its slope
  * dQ/ddelta (N/m) into *k; 0 (and *k = 0) out of contact. */

@@ -6,7 +6,7 @@
  * the constant beam and ring matrices enter exactly, and only the cage and
  * ring translation columns take full right-hand sides.
  */
-#include "solve/model_jac.h"
+#include "physics/model_jac.h"
 #include "physics/model_impl.h"
 
 #include <math.h>

@@ -11,7 +11,7 @@
  * k'/2 |phi^T dq|^2, below 1e-8 N at dq <= 1e-11 m), so the right-hand side
  * needs no contact law of its own on the outer race.
  */
-#include "solve/qs_ring.h"
+#include "physics/qs_ring.h"
 
 #include <float.h>
 #include <math.h>
