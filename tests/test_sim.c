@@ -7,6 +7,7 @@
  * 1-2 measured revolutions); convergence is `gesopt simulate --convergence`.
  */
 #include "helpers.h"
+#include "physics/geometry.h"
 #include "io/config.h"
 #include "solve/sim.h"
 #include "solve/qs.h"
@@ -161,7 +162,7 @@ Test(sim_run, reference_point_both_supports_steady, .timeout = 300)
     const double L = helpers_series_level_dB(&ts);
     cr_expect(fabs(r.level_dB - L) < 1e-5, "support %d: level %.9f dB, the samples' %.9f dB", i,
               r.level_dB, L);
-    const double T = p.steady.measure_revolutions * 2.0 * M_PI / sim_nominal_cage_speed(&p);
+    const double T = p.steady.measure_revolutions * 2.0 * M_PI / geometry_cage_speed(&p.bearing, p.operating.speed);
     cr_expect(fabs((double)ts.n - T * p.steady.sample_rate) <= 1.0, "%zu samples in %g s at %g Hz",
               ts.n, T, p.steady.sample_rate);
     cr_expect(fabs(ts.c[HS_T][1] - ts.c[HS_T][0] - 1.0 / p.steady.sample_rate) < 1e-9);

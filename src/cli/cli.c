@@ -30,6 +30,7 @@
  *   and exits 1.
  */
 #include "cli/cli.h"
+#include "physics/geometry.h"
 #include "io/config_ranges.h"
 #include "cli/help.h"
 #include "cli/provenance.h"
@@ -398,9 +399,9 @@ int cli_check_run_on(const char *cmd, const gs_params *p, int envelope, support_
       if (p->envelope.point[i].speed < w_min) w_min = p->envelope.point[i].speed;
     *q = *p;
     q->operating.speed = w_min;
-    double cap = p->steady.max_revolutions * 2.0 * GS_PI / sim_nominal_cage_speed(q);
+    double cap = p->steady.max_revolutions * 2.0 * GS_PI / geometry_cage_speed(&q->bearing, q->operating.speed);
     q->operating.speed = 10000.0 / GS_RPM_PER_RAD_S;
-    double cap_ref = p->steady.max_revolutions * 2.0 * GS_PI / sim_nominal_cage_speed(q);
+    double cap_ref = p->steady.max_revolutions * 2.0 * GS_PI / geometry_cage_speed(&q->bearing, q->operating.speed);
     if (isfinite(cap) && cap > 10.0 * cap_ref)
       fprintf(stderr,
               "gesopt %s: note: at %.6g r/min a run may simulate up to %.4g s (steady."

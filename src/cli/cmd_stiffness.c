@@ -30,6 +30,7 @@
  * else is bad usage (exit 2, "--ross PATH: why").  The file is written
  * atomically (io/fileio.h): a failed run leaves PATH as it was. */
 #include "base/units.h"
+#include "physics/geometry.h"
 #include "cli/cli.h"
 #include "cli/stiffness_fe.h"
 #include "cli/stiffness_harmonics.h"
@@ -109,7 +110,7 @@ static gs_status stiffness_compute(const gs_params *p, stiffness_report *s, gs_e
   if (st != GS_OK) return st;
 
   const double f_i = p->operating.speed / (2.0 * GS_PI);
-  s->f_c = 0.5 * f_i * (1.0 - p->bearing.roller_diameter / p->bearing.pitch_diameter);
+  s->f_c = geometry_cage_speed(&p->bearing, f_i);
   s->f_vc = p->bearing.roller_count * s->f_c;
   if (p->rotor.mass > 0.0) return rotor_chain_json(p, 1, &s->rotor, err);
   return GS_OK;

@@ -169,15 +169,15 @@ static void check_sampling(cfg_ctx *c, const gs_params *p)
   double D = b->roller_diameter, dm = b->pitch_diameter;
   /* sim_run (alloc_buffers) needs >= 8 samples per nominal cage revolution
    * and >= 16 in the measurement window at every speed it is run at: the
-   * operating point and each envelope point.  Nominal cage speed as
-   * sim_nominal_cage_speed: omega_c = omega_i (1 - D/d_m) / 2. */
+   * operating point and each envelope point, at the nominal cage speed
+   * (geometry_cage_speed). */
   if (dm > D && D > 0) {
     const envelope_params *ev = &p->envelope;
     int ne = ev->count >= 0 && ev->count <= GS_MAX_ENVELOPE ? ev->count : 0;
     for (int i = -1; i < ne; i++) {
       double w = i < 0 ? p->operating.speed : ev->point[i].speed;
       if (!(w > 0) || !isfinite(w)) continue; /* refused by its range check */
-      double Tc = 2 * GS_PI / (0.5 * w * (1 - D / dm));
+      double Tc = 2 * GS_PI / geometry_cage_speed(b, w);
       double per_rev = ceil(Tc * s->sample_rate);
       double in_window = floor(s->measure_revolutions * Tc * s->sample_rate);
       char where[64];

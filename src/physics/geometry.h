@@ -56,4 +56,15 @@ static inline void geometry_post_widths(const ges_params *g, double *w_A, double
   *w_B = (1.0 - g->slot_position) * room;
 }
 
+/* Kinematic (no-slip) cage speed of inner ring speed w_i, in w_i's unit
+ * (rad/s, or Hz for a frequency): omega_c = omega_i (1 - D/d_m) / 2, the
+ * epicyclic speed of a roller train on a stationary outer ring (Harris,
+ * Rolling Bearing Analysis, 5th ed., section 7.2).  The one formula of the
+ * nominal cage speed: the cage period of the simulation, the sampling
+ * check, the static result and the stiffness report's f_vc. */
+static inline double geometry_cage_speed(const bearing_params *b, double w_i)
+{
+  return 0.5 * w_i * (1.0 - b->roller_diameter / b->pitch_diameter);
+}
+
 #endif

@@ -401,7 +401,7 @@ static void fill_result(qs_ctx *c, const gs_params *p, qs_result *r)
   r->flexure_max = pr.flexure_max;
   r->ges_deflection = pr.ges_deflection;
   r->beam_stress_max = pr.beam_stress_max;
-  r->cage_speed = 0.5 * c->w_i * (1.0 - b->roller_diameter / b->pitch_diameter);
+  r->cage_speed = geometry_cage_speed(b, c->w_i);
   r->f_vc = (double)c->Z * r->cage_speed / (2.0 * GS_PI);
 }
 

@@ -95,6 +95,7 @@
  * buffers; CVODE's error handler writes into the run, never to stderr.
  */
 #include "solve/sim.h"
+#include "physics/geometry.h"
 #include "solve/sim_impl.h"
 #include "solve/sim_limits.h"
 
@@ -110,11 +111,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-
-double sim_nominal_cage_speed(const gs_params *p)
-{
-  return 0.5 * p->operating.speed * (1.0 - p->bearing.roller_diameter / p->bearing.pitch_diameter);
-}
 
 static int rhs_cb(sunrealtype t, N_Vector y, N_Vector ydot, void *ud)
 {
@@ -555,7 +551,7 @@ static gs_status run_prepare(run *R, sim_result *r, gs_error *err, int *go)
   if (!st) st = sim_check_memory(p, R->opt ? R->opt->max_memory_bytes : 0.0, err);
   if (!st) st = sim_check_tolerances(p, NULL, 0, err);
   if (st) return st;
-  R->omega_c0 = sim_nominal_cage_speed(p);
+  R->omega_c0 = geometry_cage_speed(&p->bearing, p->operating.speed);
   R->Tc = 2.0 * GS_PI / R->omega_c0;
   R->fs = p->steady.sample_rate;
   r->cage_speed_nominal = R->omega_c0;

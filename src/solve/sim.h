@@ -152,8 +152,4 @@ gs_status sim_run(const gs_params *p, const sim_options *opt, sim_result *r,
  * valid (run not steady, or NaN) are JSON null, never numbers. */
 json_t *sim_result_json(const sim_result *r);
 
-/* Nominal (no-slip) cage speed omega_c0 = (omega_i / 2)(1 - D / d_m), rad/s
- * (shared/MODEL.md section 3). */
-double sim_nominal_cage_speed(const gs_params *p);
-
 #endif

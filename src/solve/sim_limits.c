@@ -2,6 +2,7 @@
  * sim_limits.c - the memory estimate of one simulation (see sim_limits.h).
  */
 #include "solve/sim_limits.h"
+#include "physics/geometry.h"
 
 #include "base/units.h"
 #include "solve/sim.h"
@@ -26,7 +27,7 @@ double sim_default_memory_limit(void)
 sim_estimate sim_estimate_memory(const gs_params *p, double limit_bytes)
 {
   sim_estimate e;
-  double wc = sim_nominal_cage_speed(p);
+  double wc = geometry_cage_speed(&p->bearing, p->operating.speed);
   double Tc = wc > 0.0 ? 2.0 * GS_PI / wc : (double)INFINITY;
   double fs = p->steady.sample_rate;
   e.samples = floor(p->steady.measure_revolutions * Tc * fs);

@@ -4,7 +4,7 @@
  *
  * A run's memory is dominated by its sample buffers (sim.c, alloc_buffers):
  * with fs = steady.sample_rate_Hz, T_c the nominal cage period (2 pi /
- * omega_c, sim_nominal_cage_speed) and m = floor(measure_revolutions T_c
+ * omega_c, physics/geometry.h geometry_cage_speed) and m = floor(measure_revolutions T_c
  * fs) measurement samples,
  *   14 channels of m doubles (time, inner/outer ring and housing
  *      accelerations, ring positions, cage speed and orbit)   112 m bytes
