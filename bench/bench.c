@@ -52,7 +52,7 @@
 #include "base/util.h"
 #include "io/config.h"
 #include "physics/support.h"
-#include "optim/objective.h"
+#include "signal/objective.h"
 #include "optim/par.h"
 #include "solve/sim.h"
 

@@ -8,7 +8,7 @@
 #include "base/alloc.h"
 #include "base/util.h"
 
-#include "optim/objective.h"
+#include "signal/objective.h"
 #include "optim/fidelity.h"
 #include "optim/verdict.h"
 #include "io/fileio.h"

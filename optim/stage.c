@@ -12,7 +12,7 @@
 #include "io/config.h"
 #include "io/fileio.h"
 #include "optim/gp.h"
-#include "optim/objective.h"
+#include "signal/objective.h"
 #include "optim/sample.h"
 
 #include <jansson.h>

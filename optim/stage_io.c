@@ -10,7 +10,7 @@
 #include "base/alloc.h"
 
 #include "io/fileio.h"
-#include "optim/objective.h"
+#include "signal/objective.h"
 
 #include <jansson.h>
 #include <math.h>

@@ -7,7 +7,7 @@
  * Levels: L = 20 log10(a / a0), a0 = SIG_A0 = 9.81e-3 m/s^2 (seed paper
  * eq. 7); a spectral amplitude A is drawn as 20 log10(A / a0) on the same
  * reference.  Energy mean of weighted levels: 10 log10(sum w 10^(L/10) /
- * sum w) (the energy_mean objective, optim/objective.c).
+ * sum w) (the energy_mean objective, src/signal/objective.c).
  */
 #include "report/summary.h"
 #include "report/report_impl.h"

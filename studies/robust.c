@@ -8,7 +8,7 @@
 #include "base/alloc.h"
 #include "base/units.h"
 #include "io/config.h"
-#include "optim/objective.h"
+#include "signal/objective.h"
 
 #include <math.h>
 #include <stdio.h>

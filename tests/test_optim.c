@@ -11,7 +11,7 @@
 
 #include "optim/constraints.h"
 #include "optim/design.h"
-#include "optim/objective.h"
+#include "signal/objective.h"
 #include "optim/opt.h"
 #include "optim/store.h"
 #include "optim/testfn.h"

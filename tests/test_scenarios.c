@@ -3,7 +3,7 @@
  * issue 34; docs/optimiser.md "Robust design over plausible models"):
  *
  *   - the aggregate of the scenarios' objectives: worst is their maximum
- *     and mean their mean, to the bit (optim/objective.h);
+ *     and mean their mean, to the bit (signal/objective.h);
  *   - the config: scenarios parsed into names and overrides, applied over
  *     the config as --set would, every bad one refused at its
  *     file:line:col, and no trace of them in the JSON of a config without;
@@ -19,7 +19,7 @@
  */
 #include "helpers.h"
 #include "io/config.h"
-#include "optim/objective.h"
+#include "signal/objective.h"
 
 #include <criterion/criterion.h>
 #include <jansson.h>

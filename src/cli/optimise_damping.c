@@ -29,7 +29,7 @@
 #include "optim/breakeven.h"
 #include "optim/design.h"
 #include "optim/fidelity.h"
-#include "optim/objective.h"
+#include "signal/objective.h"
 #include "optim/stage.h"
 #include "studies/study.h"
 

@@ -11,7 +11,7 @@
 
 #include "base/alloc.h"
 #include "base/util.h"
-#include "optim/objective.h"
+#include "signal/objective.h"
 #include "optim/stage.h"
 #include "report/report.h"
 #include "studies/study.h"

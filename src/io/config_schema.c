@@ -37,7 +37,7 @@
 #include "io/config_impl.h"
 #include "base/units.h"
 #include "base/util.h"
-#include "optim/objective.h"
+#include "signal/objective.h"
 #include "physics/ges.h"
 #include "physics/ring.h"
 
@@ -57,7 +57,7 @@ static const char *const dof_names[] = {"planar", "spatial", NULL};
 static const char *const linsol_names[] = {"dense", "klu", "arrow", NULL};
 static const char *const jac_names[] = {"fd", "structured", NULL};
 /* The enum keys whose values are rows of a form table (ges.c, ring.c,
- * optim/objective.c): a new form is a new row there, not a new name here. */
+ * src/signal/objective.c): a new form is a new row there, not a new name here. */
 static int coupling_rows(int i, const char **name, const char **help)
 {
   if (i < 0 || i >= GES_COUPLING_COUNT) return 0;

@@ -237,7 +237,7 @@ typedef struct envelope_params {
   envelope_point point[GS_MAX_ENVELOPE];
 } envelope_params;
 
-/* Each value is a row of obj_kinds[] (optim/objective.c: name, help,
+/* Each value is a row of obj_kinds[] (src/signal/objective.c: name, help,
  * aggregation); a new objective is one value here, one row there and its
  * aggregation function. */
 typedef enum objective_kind {

@@ -14,6 +14,10 @@
  * L_rigid,i (dB); the formulas are the same.  The energy mean is evaluated
  * as L_max + 10 log10(sum w 10^((L-L_max)/10) / sum w) so it never
  * overflows.
+ *
+ * In src/signal/ (levels in, a level out; it needs only base/ and
+ * physics/params.h), below io/: the config schema reads design.objective's
+ * names from obj_kinds[] without an arrow up to optim/.  Prefix obj_.
  */
 #ifndef GS_OBJECTIVE_H
 #define GS_OBJECTIVE_H

@@ -2,7 +2,7 @@
  * objective.c - envelope aggregation forms (see objective.h; shared/MODEL.md
  * section 13).
  */
-#include "optim/objective.h"
+#include "signal/objective.h"
 
 #include <math.h>
 
