@@ -215,11 +215,101 @@ gs_status opt_begin_shared(opt_run *o, const opt_run *from, gs_error *err)
   return st;
 }
 
+/* ---- design keys to indices ------------------------------------------- */
+
+static size_t key_hash(const opt_key *k, int cap)
+{
+  unsigned long long h = 1469598103934665603ULL; /* FNV-1a over the four */
+  const unsigned long long v[4] = {(unsigned long long)k->n, (unsigned long long)k->H,
+                                   (unsigned long long)k->Hp, (unsigned long long)k->alpha};
+  for (int i = 0; i < 4; i++) {
+    h ^= v[i];
+    h *= 1099511628211ULL;
+  }
+  return (size_t)(h & (unsigned long long)(cap - 1));
+}
+
+/* The index stored for k, or -1. */
+static int map_find(const opt_key_map *m, const opt_key *k)
+{
+  if (m->cap == 0) return -1;
+  for (size_t i = key_hash(k, m->cap);; i = (i + 1) & (size_t)(m->cap - 1)) {
+    if (m->slot[i].idx < 0) return -1;
+    if (design_key_equal(&m->slot[i].key, k)) return m->slot[i].idx;
+  }
+}
+
+/* k -> idx (k not there yet); 0, or 1 out of memory. */
+static int map_put(opt_key_map *m, const opt_key *k, int idx)
+{
+  if (2 * (m->n + 1) > m->cap) {
+    opt_key_map g = {NULL, m->cap ? 2 * m->cap : 256, 0};
+    g.slot = gs_malloc((size_t)g.cap * sizeof *g.slot);
+    if (!g.slot) return 1;
+    for (int i = 0; i < g.cap; i++) g.slot[i].idx = -1;
+    for (int i = 0; i < m->cap; i++)
+      if (m->slot[i].idx >= 0) map_put(&g, &m->slot[i].key, m->slot[i].idx);
+    gs_free(m->slot);
+    *m = g;
+  }
+  size_t i = key_hash(k, m->cap);
+  while (m->slot[i].idx >= 0) i = (i + 1) & (size_t)(m->cap - 1);
+  m->slot[i].key = *k;
+  m->slot[i].idx = idx;
+  m->n++;
+  return 0;
+}
+
+void opt_key_map_free(opt_key_map *m)
+{
+  gs_free(m->slot);
+  m->slot = NULL;
+  m->cap = m->n = 0;
+}
+
 static opt_eval_rec *find_eval(opt_run *o, const opt_key *k)
 {
-  for (int i = o->nevals - 1; i >= 0; i--)
-    if (design_key_equal(&o->evals[i].e.key, k)) return &o->evals[i];
-  return NULL;
+  int i = map_find(&o->eval_map, k);
+  return i >= 0 ? &o->evals[i] : NULL;
+}
+
+/* The constraints of the design at key k (its parameters in o->dp) into
+ * *c, *st and msg: opt_check's when it checked k, else evaluated now (and
+ * kept, when keep, for the evaluation that follows a check).  GS_OK, or a
+ * fatal status of the static evaluator (in *e; nothing kept). */
+static gs_status constraints_of(opt_run *o, const opt_key *k, int keep, con_values *c,
+                                gs_status *st, char *msg, size_t len, gs_error *e)
+{
+  int i = map_find(&o->check_map, k);
+  if (i >= 0) {
+    *c = o->checks[i].con;
+    *st = o->checks[i].st;
+    snprintf(msg, len, "%s", o->checks[i].msg);
+    return GS_OK;
+  }
+  memset(c, 0, sizeof *c);
+  *st = con_evaluate(o->dp, o->max_load, o->s.static_fn, o->s.static_ctx, c, e);
+  if (*st != GS_OK && !opt_is_result_failure(*st)) return *st;
+  /* the status words keep 100 characters of it (truncated on purpose) */
+  const char *w = *st != GS_OK ? e->msg : "";
+  size_t n = strlen(w) < len - 1 ? strlen(w) : len - 1;
+  memcpy(msg, w, n);
+  msg[n] = '\0';
+  if (!keep) return GS_OK;
+  if (o->nchecks == o->check_cap) {
+    int cap = o->check_cap ? 2 * o->check_cap : 64;
+    opt_check_rec *grown = gs_realloc(o->checks, (size_t)cap * sizeof *grown);
+    if (!grown) return GS_OK; /* not kept: evaluated again when needed */
+    o->checks = grown;
+    o->check_cap = cap;
+  }
+  opt_check_rec *r = &o->checks[o->nchecks];
+  r->key = *k;
+  r->st = *st;
+  snprintf(r->msg, sizeof r->msg, "%s", msg);
+  r->con = *c;
+  if (map_put(&o->check_map, k, o->nchecks) == 0) o->nchecks++;
+  return GS_OK;
 }
 
 static void report_progress(opt_run *o, const opt_eval_rec *last)
@@ -388,6 +478,12 @@ static opt_eval_rec *record_eval(opt_run *o, const opt_design *d, const opt_key 
     rec->lev[i] = feasible ? o->lev[i] : (double)NAN;
     rec->ok[i] = feasible ? o->ok[i] : 0;
   }
+  if (map_put(&o->eval_map, k, o->nevals) != 0) {
+    GS_FAIL(&e, GS_ENOMEM, "optimise: out of memory");
+    opt_set_fatal(o, GS_ENOMEM, &e);
+    *ret = OPT_PENALTY_DB;
+    return NULL;
+  }
   o->nevals++;
   if (o->s.store) {
     gs_status st = store_put_eval(o->s.store, &rec->e, &e);
@@ -407,19 +503,22 @@ static opt_eval_rec *record_eval(opt_run *o, const opt_design *d, const opt_key 
   return rec;
 }
 
-/* The objective of one design (raw: not yet quantised). */
-double opt_eval_design(opt_run *o, const opt_design *raw)
+const opt_eval_rec *opt_eval_design(opt_run *o, const opt_design *raw, double *ret)
 {
+  *ret = OPT_PENALTY_DB;
   o->calls++;
   if (o->calls > o->max_calls && o->stop == STOP_NONE) o->stop = STOP_CALLS;
-  if (o->stop != STOP_NONE) return OPT_PENALTY_DB;
+  if (o->stop != STOP_NONE) return NULL;
   opt_key k = design_key(raw);
   opt_design d = design_from_key(&k);
-  opt_eval_rec *prev = find_eval(o, &k);
-  if (prev) return prev->e.objective;
+  const opt_eval_rec *prev = find_eval(o, &k);
+  if (prev) {
+    *ret = prev->e.objective;
+    return prev;
+  }
   if (o->sub_budget > 0 && o->sim_designs - o->sub_start >= o->sub_budget) {
     o->sub_stop = 1;
-    return OPT_PENALTY_DB;
+    return NULL;
   }
 
   double t0 = gs_monotonic_s();
@@ -427,16 +526,17 @@ double opt_eval_design(opt_run *o, const opt_design *raw)
   gs_error_clear(&e);
   design_apply(&o->base, &d, o->dp);
   con_values con;
-  char status[128];
+  char status[128], why[104];
   double f;
   int feasible = 0;
-  gs_status st = con_evaluate(o->dp, o->max_load, o->s.static_fn, o->s.static_ctx, &con, &e);
-  if (st != GS_OK && !opt_is_result_failure(st)) {
-    opt_set_fatal(o, st, &e);
-    return OPT_PENALTY_DB;
+  gs_status st;
+  gs_status fst = constraints_of(o, &k, 0, &con, &st, why, sizeof why, &e);
+  if (fst != GS_OK) {
+    opt_set_fatal(o, fst, &e);
+    return NULL;
   }
   if (st != GS_OK) {
-    snprintf(status, sizeof status, "%s %.100s", outcome_words[OPT_OUTCOME_STATIC_FAILED], e.msg);
+    snprintf(status, sizeof status, "%s %.100s", outcome_words[OPT_OUTCOME_STATIC_FAILED], why);
     f = OPT_PENALTY_DB + o->base.design.failure_penalty;
   } else if (!con.feasible) {
     int len = snprintf(status, sizeof status, "%s", outcome_words[OPT_OUTCOME_INFEASIBLE]);
@@ -447,27 +547,28 @@ double opt_eval_design(opt_run *o, const opt_design *raw)
   } else {
     if (o->sim_designs >= o->max_evals) {
       o->stop = STOP_BUDGET;
-      return OPT_PENALTY_DB;
+      return NULL;
     }
     if (o->base.design.max_time > 0.0 && o->sim_time >= o->base.design.max_time) {
       o->stop = STOP_TIME;
-      return OPT_PENALTY_DB;
+      return NULL;
     }
     int complete = 0;
     f = eval_points(o, &d, &k, status, sizeof status, &complete);
-    if (!complete) return OPT_PENALTY_DB;
+    if (!complete) return NULL;
     feasible = 1;
     o->sim_designs++;
   }
   if (!isfinite(f)) f = OPT_PENALTY_DB + o->base.design.failure_penalty;
 
   opt_eval_rec *rec = record_eval(o, &d, &k, f, &con, feasible, status, t0, &f);
-  if (!rec) return f;
+  *ret = f;
+  if (!rec) return NULL;
   opt_log(o, "eval %d [%s] n=%d H=%.4f mm H'=%.4f mm alpha=%.4f deg: %.6f dB (%s)", rec->e.index,
           o->phase, d.n, d.H * 1e3, d.Hp * 1e3, d.alpha * 180.0 / GS_PI, f, status);
   report_progress(o, rec);
   if (opt_cancelled(o) && o->stop == STOP_NONE) o->stop = STOP_CANCEL;
-  return f;
+  return rec;
 }
 
 /* ---- one design at a time, for the staged strategy (optim/stage.h) ---- */
@@ -497,10 +598,13 @@ gs_status opt_check(opt_run *o, const opt_design *d, int *feasible, gs_error *er
   con_values con;
   gs_error e;
   gs_error_clear(&e);
-  gs_status st = con_evaluate(o->dp, o->max_load, o->s.static_fn, o->s.static_ctx, &con, &e);
-  if (st != GS_OK && !opt_is_result_failure(st)) {
+  gs_status st;
+  char why[104];
+  /* kept: the evaluation of this design that may follow takes them */
+  gs_status fst = constraints_of(o, &k, 1, &con, &st, why, sizeof why, &e);
+  if (fst != GS_OK) {
     if (err) *err = e;
-    return st;
+    return fst;
   }
   *feasible = st == GS_OK && con.feasible;
   return GS_OK;
@@ -526,9 +630,8 @@ gs_status opt_evaluate(opt_run *o, const opt_design *d, opt_eval_info *info, gs_
 {
   memset(info, 0, sizeof *info);
   int before = o->nevals;
-  double f = opt_eval_design(o, d);
-  opt_key k = design_key(d);
-  const opt_eval_rec *r = find_eval(o, &k);
+  double f;
+  const opt_eval_rec *r = opt_eval_design(o, d, &f);
   if (!r) {
     info->objective = f;
     if (o->stop == STOP_FATAL) {

@@ -98,7 +98,8 @@ static double nl_objective(unsigned dim, const double *x, double *grad, void *da
   (void)grad;
   opt_nl *nl = data;
   opt_design d = nl_decode(nl, x);
-  double f = opt_eval_design(nl->o, &d);
+  double f;
+  opt_eval_design(nl->o, &d, &f);
   if (nl->o->stop != STOP_NONE || nl->o->sub_stop) nlopt_force_stop(nl->opt);
   return f;
 }
@@ -185,7 +186,7 @@ static void sweep_local(opt_run *o, const nlopt_algs *algs, int n, const int *cv
   if (m == 0) {
     opt_design d = o->space.start;
     d.n = n;
-    *fbest = opt_eval_design(o, &d);
+    opt_eval_design(o, &d, fbest);
     return;
   }
   o->sub_start = o->sim_designs;
@@ -316,7 +317,8 @@ static void strategy_global(opt_run *o, const nlopt_algs *algs)
   const opt_space *sp = &o->space;
   snprintf(o->phase, sizeof o->phase, "global");
   if (sp->nfree == 0) {
-    opt_eval_design(o, &sp->start);
+    double f;
+    opt_eval_design(o, &sp->start, &f);
     return;
   }
   double x[OPT_NVAR], f;

@@ -126,6 +126,9 @@ void opt_destroy(opt_run *o)
   gs_free(o->res);
   gs_free(o->sp);
   gs_free(o->evals);
+  gs_free(o->checks);
+  opt_key_map_free(&o->eval_map);
+  opt_key_map_free(&o->check_map);
   gs_free(o);
 }
 

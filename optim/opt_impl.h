@@ -19,6 +19,24 @@ typedef struct opt_eval_rec {
   int ok[GS_MAX_ENVELOPE];     /* 1: that point was steady                   */
 } opt_eval_rec;
 
+/* A design's constraints as opt_check found them (the static model run
+ * once per design and run: opt_eval_design takes them from here). */
+typedef struct opt_check_rec {
+  opt_key key;
+  gs_status st;             /* con_evaluate's: GS_OK or a result failure    */
+  char msg[104];            /* its message (the status words keep 100)      */
+  con_values con;
+} opt_check_rec;
+
+/* Design keys to indices (open addressing, at most half full). */
+typedef struct opt_key_map {
+  struct opt_key_slot {
+    opt_key key;
+    int idx;                /* -1: empty                                     */
+  } *slot;
+  int cap, n;
+} opt_key_map;
+
 enum { STOP_NONE = 0, STOP_BUDGET, STOP_TIME, STOP_CANCEL, STOP_FATAL, STOP_CALLS };
 
 struct opt_run {
@@ -36,6 +54,10 @@ struct opt_run {
   opt_eval_rec *evals;
   int nevals, cap;
   int best;                       /* index into evals, -1 none              */
+  opt_key_map eval_map;           /* key -> index into evals                */
+  opt_check_rec *checks;          /* designs checked, not yet evaluated     */
+  int nchecks, check_cap;
+  opt_key_map check_map;          /* key -> index into checks               */
   double best_level[GS_MAX_ENVELOPE];
   int best_steady[GS_MAX_ENVELOPE];
   /* workspaces (allocated once) */
@@ -77,8 +99,13 @@ void opt_set_fatal(opt_run *o, gs_status st, const gs_error *e);
 int opt_is_result_failure(gs_status st);
 /* The rigid support's level at every envelope point (o->rigid_level). */
 gs_status opt_rigid_baseline(opt_run *o);
-/* The objective of design raw (quantised, looked up, constraints, then the
- * points), dB, penalised where infeasible or failed; records it. */
-double opt_eval_design(opt_run *o, const opt_design *raw);
+/* Design raw evaluated (quantised, looked up, constraints (those opt_check
+ * found, else evaluated now), then the points) and recorded: its record
+ * (valid until the next evaluation), or NULL when the run stopped before
+ * it was evaluated; *f its objective, dB, penalised where infeasible or
+ * failed (OPT_PENALTY_DB when not evaluated). */
+const opt_eval_rec *opt_eval_design(opt_run *o, const opt_design *raw, double *f);
+/* The key maps (eval.c): released with the run. */
+void opt_key_map_free(opt_key_map *m);
 
 #endif

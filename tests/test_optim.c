@@ -698,3 +698,63 @@ Test(optim_cli, form_spread_over_the_envelope, .timeout = 120)
   json_decref(j);
   free(dir);
 }
+
+/* ---- the static model once per design and run ------------------------- */
+
+typedef struct counting_static {
+  testfn_ctx tc;
+  long calls;               /* static evaluations                            */
+} counting_static;
+
+static gs_status counting_static_fn(void *ctx, const gs_params *p, double load, opt_static *s,
+                                    gs_error *err)
+{
+  counting_static *c = ctx;
+  c->calls++;
+  return testfn_static(&c->tc, p, load, s, err);
+}
+
+/* A design checked (opt_check, as the staged strategy's screening and
+ * candidates do) and then evaluated runs the static model once; the
+ * evaluation's record is what opt_evaluate reports, and a second check
+ * or evaluation of it runs nothing. */
+Test(optim_design, static_model_once_per_design)
+{
+  gs_params p;
+  test_params(&p);
+  counting_static cs;
+  memset(&cs, 0, sizeof cs);
+  opt_setup s = {0};
+  s.base = &p;
+  s.point_fn = testfn_point;
+  s.point_ctx = &cs.tc;
+  s.static_fn = counting_static_fn;
+  s.static_ctx = &cs;
+  opt_run *o = NULL;
+  gs_error e;
+  cr_assert_eq(opt_create(&s, &o, &e), GS_OK, "%s", e.msg);
+  cr_assert_eq(opt_begin(o, &e), GS_OK, "%s", e.msg);
+  const opt_design d = {23, 0.4317e-3, 0.9083e-3, 2.713 * DEG};
+  int feasible = 0;
+  cr_assert_eq(opt_check(o, &d, &feasible, &e), GS_OK, "%s", e.msg);
+  cr_assert_eq(feasible, 1);
+  cr_expect_eq(cs.calls, 1);
+  cr_assert_eq(opt_check(o, &d, &feasible, &e), GS_OK, "%s", e.msg);
+  cr_expect_eq(cs.calls, 1, "checked twice: %ld static runs", cs.calls);
+  opt_eval_info info;
+  cr_assert_eq(opt_evaluate(o, &d, &info, &e), GS_OK, "%s", e.msg);
+  cr_expect_eq(cs.calls, 1, "checked, then evaluated: %ld static runs", cs.calls);
+  cr_expect_eq(info.is_new, 1);
+  cr_expect_eq(info.feasible, 1);
+  cr_expect(info.con.static_done);
+  opt_eval_info again;
+  cr_assert_eq(opt_evaluate(o, &d, &again, &e), GS_OK, "%s", e.msg);
+  cr_expect_eq(again.is_new, 0);
+  cr_expect_eq(again.objective, info.objective);
+  cr_expect_eq(cs.calls, 1);
+  /* a design evaluated without a check runs it once too */
+  const opt_design d2 = {19, 0.5113e-3, 1.0171e-3, 3.117 * DEG};
+  cr_assert_eq(opt_evaluate(o, &d2, &info, &e), GS_OK, "%s", e.msg);
+  cr_expect_eq(cs.calls, 2);
+  opt_destroy(o);
+}
