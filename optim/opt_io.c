@@ -162,27 +162,6 @@ json_t *opt_json_con_values(const gs_params *p, double fmax, const con_values *c
   return c;
 }
 
-/* The objective's aggregation of L over the points where ok (NaN when none
- * or it fails); a robust objective aggregates its nominal levels as the
- * energy mean. */
-static double agg_levels(const gs_params *p, int n, const double *L, const int *ok,
-                         const double *w0)
-{
-  double LL[GS_MAX_ENVELOPE], w[GS_MAX_ENVELOPE];
-  int any = 0;
-  for (int i = 0; i < n; i++) {
-    w[i] = ok[i] && isfinite(L[i]) && w0[i] > 0.0 ? w0[i] : 0.0;
-    LL[i] = w[i] > 0.0 ? L[i] : 0.0;
-    any |= w[i] > 0.0;
-  }
-  if (!any) return (double)NAN;
-  objective_kind k = p->design.objective == OBJ_ROBUST ? OBJ_ENERGY_MEAN : p->design.objective;
-  double f = (double)NAN;
-  gs_error e;
-  gs_error_clear(&e);
-  return obj_aggregate(k, p->design.kappa, n, LL, w, &f, &e) == GS_OK ? f : (double)NAN;
-}
-
 /* best.json's "verdict" of any strategy (the staged one writes its own,
  * the same fields, with the seed's design): the objective's aggregation of
  * the GES and of the rigid levels over the points steady on both, and each
@@ -201,7 +180,9 @@ static json_t *opt_json_verdict(const opt_run *o, const opt_result *res)
     ok[i] = q->steady && q->rigid_steady;
   }
   const double S = verdict_difference_scatter(p->design.level_scatter, p->steady.measure_revolutions);
-  const double fg = agg_levels(p, n, lg, ok, w), fr = agg_levels(p, n, lr, ok, w);
+  const objective_kind k = p->design.objective;
+  const double fg = obj_aggregate_steady(k, p->design.kappa, n, lg, ok, w);
+  const double fr = obj_aggregate_steady(k, p->design.kappa, n, lr, ok, w);
   verdict v;
   verdict_make(fg - fr, S, "the rigid support", &v);
   json_t *j = verdict_json(&v);

@@ -1184,24 +1184,13 @@ static gs_status confirm(stage_run *r, stage_result *res, stage_report *rep, gs_
 
 /* ---- the verdict -------------------------------------------------------- */
 
+/* The objective's aggregation of L over the points where ok
+ * (obj_aggregate_steady; NaN when none). */
 static double aggregate(const stage_run *r, const double *L, const int *ok, int npts,
                         const double *w0)
 {
-  double LL[GS_MAX_ENVELOPE], w[GS_MAX_ENVELOPE];
-  int any = 0;
-  for (int i = 0; i < npts; i++) {
-    w[i] = ok[i] && isfinite(L[i]) ? w0[i] : 0.0;
-    LL[i] = w[i] > 0.0 ? L[i] : 0.0;
-    any |= w[i] > 0.0;
-  }
-  if (!any) return (double)NAN;
-  objective_kind k = r->base->design.objective;
-  if (k == OBJ_ROBUST) k = OBJ_ENERGY_MEAN;
-  double f = (double)NAN;
-  gs_error e;
-  gs_error_clear(&e);
-  if (obj_aggregate(k, r->base->design.kappa, npts, LL, w, &f, &e) != GS_OK) return (double)NAN;
-  return f;
+  const design_params *d = &r->base->design;
+  return obj_aggregate_steady(d->objective, d->kappa, npts, L, ok, w0);
 }
 
 /* The seed's design against the rigid support and the chosen design

@@ -106,3 +106,22 @@ const char *obj_scenario_aggregate_name(scenario_aggregate kind)
 {
   return kind == SCEN_WORST ? "worst" : kind == SCEN_MEAN ? "mean" : "unknown";
 }
+
+double obj_aggregate_steady(objective_kind kind, double kappa, int count, const double *L,
+                            const int *ok, const double *w0)
+{
+  double LL[GS_MAX_ENVELOPE], w[GS_MAX_ENVELOPE];
+  int any = 0;
+  if (count < 0 || count > GS_MAX_ENVELOPE) return (double)NAN;
+  for (int i = 0; i < count; i++) {
+    w[i] = ok[i] && isfinite(L[i]) && w0[i] > 0.0 ? w0[i] : 0.0;
+    LL[i] = w[i] > 0.0 ? L[i] : 0.0;
+    any |= w[i] > 0.0;
+  }
+  if (!any) return (double)NAN;
+  objective_kind k = kind == OBJ_ROBUST ? OBJ_ENERGY_MEAN : kind;
+  double f = (double)NAN;
+  gs_error e;
+  gs_error_clear(&e);
+  return obj_aggregate(k, kappa, count, LL, w, &f, &e) == GS_OK ? f : (double)NAN;
+}

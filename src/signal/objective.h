@@ -42,6 +42,15 @@ typedef struct obj_kind_form {
 } obj_kind_form;
 extern const obj_kind_form obj_kinds[OBJ_KIND_COUNT];
 
+/* The aggregation kind's value of the levels L over the points where ok[i]
+ * and L[i] is finite and w[i] > 0 (the others left out), a robust
+ * objective (OBJ_ROBUST) of its nominal levels as the energy mean: the
+ * envelope objective of a design's steady points, as the verdicts compare
+ * it with the rigid support's.  NaN when no point is left or the
+ * aggregation fails. */
+double obj_aggregate_steady(objective_kind kind, double kappa, int count, const double *L,
+                            const int *ok, const double *w);
+
 /* The objective of a design over K >= 1 scenarios (design.scenarios) from
  * their envelope objectives f[0..K-1], dB:
  *   SCEN_WORST  max_s f_s
