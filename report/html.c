@@ -78,6 +78,12 @@ double rp_jget(const json_t *o, const char *key)
   return json_is_number(v) ? json_number_value(v) : (double)NAN;
 }
 
+const char *rp_jstr(const json_t *o, const char *key, const char *none)
+{
+  const json_t *v = json_object_get(o, key);
+  return json_is_string(v) ? json_string_value(v) : none;
+}
+
 /* A CSV as an HTML table (at most RP_MAX_TABLE_ROWS rows). */
 void rp_csv_html(FILE *h, const csv_table *t, const char *name)
 {

@@ -147,6 +147,8 @@ csv_table *rp_load_in(rp_ctx *c, const char *dir, const char *name);
 json_t *rp_json_in(const char *dir, const char *name);
 /* The number o[key], or NaN. */
 double rp_jget(const json_t *o, const char *key);
+/* o's string at key, else none (o may be NULL). */
+const char *rp_jstr(const json_t *o, const char *key, const char *none);
 /* A CSV as an HTML table (at most RP_MAX_TABLE_ROWS rows). */
 void rp_csv_html(FILE *h, const csv_table *t, const char *name);
 

@@ -38,18 +38,6 @@
 /* Small helpers                                                            */
 /* ------------------------------------------------------------------------ */
 
-static double sm_num(const json_t *o, const char *key)
-{
-  const json_t *v = o ? json_object_get(o, key) : NULL;
-  return json_is_number(v) ? json_number_value(v) : (double)NAN;
-}
-
-static const char *sm_str(const json_t *o, const char *key)
-{
-  const json_t *v = o ? json_object_get(o, key) : NULL;
-  return json_is_string(v) ? json_string_value(v) : NULL;
-}
-
 /* config section.key as text (string or number), or NULL */
 static const char *sm_cfg_text(const json_t *cfg, const char *sec, const char *key, char *buf,
                                size_t len)
@@ -62,23 +50,6 @@ static const char *sm_cfg_text(const json_t *cfg, const char *sec, const char *k
     return buf;
   }
   return NULL;
-}
-
-static json_t *sm_json_in(const char *dir, const char *sub, const char *name)
-{
-  char path[SM_PATH];
-  snprintf(path, sizeof path, "%s%s%s/%s", dir, *sub ? "/" : "", sub, name);
-  return json_load_file(path, 0, NULL);
-}
-
-static int sm_exists(const char *dir, const char *name)
-{
-  char path[SM_PATH];
-  snprintf(path, sizeof path, "%s/%s", dir, name);
-  FILE *f = fopen(path, "r");
-  if (!f) return 0;
-  fclose(f);
-  return 1;
 }
 
 static const char *verdict_class(verdict_kind k)
@@ -270,11 +241,11 @@ static int sm_headline(FILE *h, const json_t *best)
   verdict v;
   if (!verdict_from_json(json_object_get(best, "verdict"), &v)) return 0;
   const json_t *pts = json_object_get(best, "points");
-  const char *fid = sm_str(best, "fidelity");
-  const double wc = sm_num(json_object_get(best, "verdict"), "window_revolutions");
+  const char *fid = rp_jstr(best, "fidelity", NULL);
+  const double wc = rp_jget(json_object_get(best, "verdict"), "window_revolutions");
   /* a verdict at settings coarser than the converged defaults is not
    * drawn as a confident one: its box is the caution's colour */
-  const int cautioned = sm_str(json_object_get(best, "verdict"), "caution") != NULL;
+  const int cautioned = rp_jstr(json_object_get(best, "verdict"), "caution", NULL) != NULL;
   fprintf(h, "<p class=\"verdict headline %s%s\" id=\"verdict\">", verdict_class(v.kind),
           cautioned ? " cautioned" : "");
   /* a run that did not finish: its best is of the designs evaluated so far
@@ -290,9 +261,9 @@ static int sm_headline(FILE *h, const json_t *best)
   fputs(".</b><br>", h);
   /* design.scenarios: the headline is how many say quieter; the line
    * above is the first scenario's */
-  const char *sw = sm_str(best, "scenarios_words");
+  const char *sw = rp_jstr(best, "scenarios_words", NULL);
   if (sw) {
-    const char *s0 = sm_str(json_array_get(json_object_get(best, "scenarios"), 0), "name");
+    const char *s0 = rp_jstr(json_array_get(json_object_get(best, "scenarios"), 0), "name", NULL);
     fputs("<b>Over the scenarios (design.scenarios) the chosen design is ", h);
     rp_esc(h, sw);
     fputs(".</b> (<a href=\"#scenarios\">Scenarios</a>; the line above and the levels below "
@@ -300,18 +271,18 @@ static int sm_headline(FILE *h, const json_t *best)
     rp_esc(h, s0 ? s0 : "?");
     fputs(".)<br>", h);
   }
-  const double lr = sm_num(json_object_get(best, "verdict"), "rigid_objective_dB");
+  const double lr = rp_jget(json_object_get(best, "verdict"), "rigid_objective_dB");
   fprintf(h, "<span class=\"note\">Objective (%s) of the envelope's levels: GES %.2f, rigid support "
              "%.2f " REPORT_DB_UNIT "; D = L<sub>GES</sub> &minus; L<sub>rigid</sub> = %+.2f dB "
              "against the %.2f dB scatter of a difference",
-          sm_str(best, "objective") ? sm_str(best, "objective") : "aggregate", lr + v.difference_dB,
+          rp_jstr(best, "objective", "aggregate"), lr + v.difference_dB,
           lr, v.difference_dB, v.scatter_dB);
   if (fid) {
     fputs("; confirmation fidelity: ", h);
     rp_esc(h, fid);
   }
   fputs(" (best.json).</span>", h);
-  const char *caution = sm_str(json_object_get(best, "verdict"), "caution");
+  const char *caution = rp_jstr(json_object_get(best, "verdict"), "caution", NULL);
   if (caution) {
     fputs("<br><span class=\"caution\"><b>Caution: the confirmation's settings are ", h);
     rp_esc(h, caution);
@@ -334,15 +305,15 @@ static void sm_edges(FILE *h, const json_t *best)
     fprintf(h, "%s", any++ ? "" : "<ul class=\"edges\">\n");
     fputs("<li>The design sits on the <b>", h);
     rp_esc(h, key);
-    fprintf(h, "</b> constraint: %.4g against the limit %.4g ", sm_num(val, "value"),
-            sm_num(val, "limit"));
-    rp_esc(h, sm_str(val, "unit"));
+    fprintf(h, "</b> constraint: %.4g against the limit %.4g ", rp_jget(val, "value"),
+            rp_jget(val, "limit"));
+    rp_esc(h, rp_jstr(val, "unit", NULL));
     fprintf(h, " (margin %.2f %%, %s); the optimum is held by it, not by the level.</li>\n",
-            sm_num(val, "margin_percent"), json_is_true(json_object_get(val, "pass")) ? "passes" : "FAILS");
+            rp_jget(val, "margin_percent"), json_is_true(json_object_get(val, "pass")) ? "passes" : "FAILS");
   }
   size_t i;
   json_array_foreach((json_t *)ab, i, val) {
-    const char *w = sm_str(val, "words");
+    const char *w = rp_jstr(val, "words", NULL);
     if (!w) continue;
     fprintf(h, "%s", any++ ? "" : "<ul class=\"edges\">\n");
     fputs("<li>", h);
@@ -367,22 +338,22 @@ static void sm_points(FILE *h, const json_t *best, const gs_params *p)
         "<th>D = GES &minus; rigid (dB)</th><th>verdict at the point</th></tr>\n", h);
   for (size_t i = 0; i < n; i++) {
     const json_t *q = json_array_get(pts, i);
-    double lg = sm_num(q, "level_dB"), lr = sm_num(q, "rigid_level_dB");
+    double lg = rp_jget(q, "level_dB"), lr = rp_jget(q, "rigid_level_dB");
     verdict v;
     if (!verdict_from_json(q, &v)) verdict_make(lg - lr, S, "the rigid support", &v);
     fprintf(h, "<tr><td>%.6g</td><td>%.6g</td><td>%.2f</td><td>%.2f</td><td>%+.2f</td>"
-               "<td class=\"%s\">", sm_num(q, "radial_load_N"), sm_num(q, "speed_rpm"), lg, lr,
+               "<td class=\"%s\">", rp_jget(q, "radial_load_N"), rp_jget(q, "speed_rpm"), lg, lr,
             lg - lr, verdict_class(v.kind));
     rp_esc(h, v.words);
     fputs("</td></tr>\n", h);
   }
   fputs("</table>\n", h);
   const json_t *seed = json_object_get(best, "seed_reference");
-  const char *sw = sm_str(seed, "words");
+  const char *sw = rp_jstr(seed, "words", NULL);
   if (sw) {
     fputs("<p>The seed's design (n 24, H 0.4 mm, H&prime; 1.2 mm, &alpha; 2.5&deg;, the reference) is ", h);
     rp_esc(h, sw);
-    const char *aw = sm_str(json_object_get(best, "verdict"), "against_seed");
+    const char *aw = rp_jstr(json_object_get(best, "verdict"), "against_seed", NULL);
     if (aw) {
       fputs("; the chosen design is ", h);
       rp_esc(h, aw);
@@ -398,7 +369,7 @@ static void sm_points(FILE *h, const json_t *best, const gs_params *p)
  * factors. */
 static void sm_stress_cell(FILE *h, const json_t *con, double checked_MPa, const gs_params *p)
 {
-  double v = sm_num(con, "value"), lim = sm_num(con, "limit");
+  double v = rp_jget(con, "value"), lim = rp_jget(con, "limit");
   if (!con && p) {
     v = checked_MPa * p->design.dynamic_factor;
     lim = p->ges.allowable_stress * 1e-6 / (p->design.safety_factor > 0.0 ? p->design.safety_factor : 1.0);
@@ -418,7 +389,7 @@ static void sm_stress_cell(FILE *h, const json_t *con, double checked_MPa, const
 static void sm_form_spread(FILE *h, const json_t *best, const gs_params *p)
 {
   const json_t *fs = json_object_get(best, "form_spread");
-  const char *words = sm_str(best, "form_spread_words");
+  const char *words = rp_jstr(best, "form_spread_words", NULL);
   if (!json_is_array(fs) || !words) return;
   (void)words; /* said in the first screen's spread (summary_first.c) */
   fputs("<h3 id=\"forms-envelope\">Model forms over the envelope</h3>\n<p class=\"note\">The "
@@ -432,7 +403,7 @@ static void sm_form_spread(FILE *h, const json_t *best, const gs_params *p)
   const json_t *dm = json_object_get(best, "form_spread_damping");
   if (json_is_object(dm)) {
     fputs("<th>support damping: D at its ends and the break-even (", h);
-    rp_esc(h, sm_str(dm, "fidelity") ? sm_str(dm, "fidelity") : "");
+    rp_esc(h, rp_jstr(dm, "fidelity", ""));
     fputs(")</th>", h);
   }
   fputs("</tr>\n", h);
@@ -442,17 +413,17 @@ static void sm_form_spread(FILE *h, const json_t *best, const gs_params *p)
     const int def = json_is_true(json_object_get(r, "default"));
     const int own = json_is_true(json_object_get(r, "config"));
     fputs("<tr><td>", h);
-    rp_esc(h, sm_str(r, "ring_flexure"));
+    rp_esc(h, rp_jstr(r, "ring_flexure", NULL));
     fputs("</td><td>", h);
-    rp_esc(h, sm_str(r, "ges_coupling"));
+    rp_esc(h, rp_jstr(r, "ges_coupling", NULL));
     fprintf(h, "%s%s</td><td>%.2f</td><td>%+.2f</td><td>", def ? " (default)" : "",
-            own && !def ? " (config)" : "", sm_num(r, "objective_dB"), sm_num(r, "difference_dB"));
-    rp_esc(h, sm_str(json_object_get(r, "verdict"), "words"));
+            own && !def ? " (config)" : "", rp_jget(r, "objective_dB"), rp_jget(r, "difference_dB"));
+    rp_esc(h, rp_jstr(json_object_get(r, "verdict"), "words", NULL));
     sm_stress_cell(h, json_object_get(json_object_get(r, "constraints"), "stress"),
-                   sm_num(r, "beam_stress_static_MPa"), p);
+                   rp_jget(r, "beam_stress_static_MPa"), p);
     if (json_is_object(dm)) {
       fputs("<td>", h);
-      rp_esc(h, sm_str(r, "damping_words") ? sm_str(r, "damping_words") : "-");
+      rp_esc(h, rp_jstr(r, "damping_words", "-"));
       fputs("</td>", h);
     }
     fputs("</tr>\n", h);
@@ -466,14 +437,14 @@ static void sm_form_spread(FILE *h, const json_t *best, const gs_params *p)
 static void sm_scenarios(FILE *h, const json_t *best)
 {
   const json_t *sc = json_object_get(best, "scenarios");
-  const char *words = sm_str(best, "scenarios_words");
+  const char *words = rp_jstr(best, "scenarios_words", NULL);
   if (!json_is_array(sc) || !words) return;
-  const char *agg = sm_str(best, "scenario_aggregate");
+  const char *agg = rp_jstr(best, "scenario_aggregate", NULL);
   fputs("<h3 id=\"scenarios\">Scenarios: the design over plausible models</h3>\n<p "
         "class=\"verdict\"><b>The chosen design is ", h);
   rp_esc(h, words);
   fprintf(h, ".</b> Its objective, %.2f " REPORT_DB_UNIT ", is the %s of the scenarios' "
-          "objectives (design.scenario_aggregate: ", sm_num(best, "objective_dB"),
+          "objectives (design.scenario_aggregate: ", rp_jget(best, "objective_dB"),
           agg && !strcmp(agg, "mean") ? "mean" : "largest");
   rp_esc(h, agg ? agg : "");
   fputs(").</p>\n<p class=\"note\">Each scenario is the config with its overrides "
@@ -486,12 +457,12 @@ static void sm_scenarios(FILE *h, const json_t *best)
   const json_t *r;
   json_array_foreach(sc, i, r) {
     fputs("<tr><td>", h);
-    rp_esc(h, sm_str(r, "name"));
-    fprintf(h, "</td><td>%.2f</td><td>%.2f</td><td>%+.2f</td><td>", sm_num(r, "objective_dB"),
-            sm_num(r, "rigid_objective_dB"), sm_num(r, "difference_dB"));
-    rp_esc(h, sm_str(r, "words"));
+    rp_esc(h, rp_jstr(r, "name", NULL));
+    fprintf(h, "</td><td>%.2f</td><td>%.2f</td><td>%+.2f</td><td>", rp_jget(r, "objective_dB"),
+            rp_jget(r, "rigid_objective_dB"), rp_jget(r, "difference_dB"));
+    rp_esc(h, rp_jstr(r, "words", NULL));
     fputs("</td><td>", h);
-    rp_esc(h, sm_str(r, "rigid_reference"));
+    rp_esc(h, rp_jstr(r, "rigid_reference", NULL));
     fputs("</td></tr>\n", h);
   }
   fputs("</table>\n", h);
@@ -509,8 +480,8 @@ static int sm_forms_sentence(FILE *h, const char *dir, const json_t *best)
   json_t *fj = NULL;
   const char *where = "over the envelope";
   if (!json_is_array(fs)) {
-    fj = sm_json_in(dir, "forms", "forms.json");
-    if (!fj) fj = sm_json_in(dir, "", "forms.json");
+    fj = rp_json_in(dir, "forms/forms.json");
+    if (!fj) fj = rp_json_in(dir, "forms.json");
     fs = json_object_get(fj, "forms");
     where = "at the operating point";
   }
@@ -528,7 +499,7 @@ static int sm_forms_sentence(FILE *h, const char *dir, const json_t *best)
     verdict_count_words(k, n, "model forms", w, sizeof w);
     fprintf(h, "<p class=\"verdict note%s\"><b>Model forms %s", best ? "" : " headline", where);
     if (fj && !best)
-      fprintf(h, " (%.6g N, %.6g r/min)", sm_num(fj, "radial_load_N"), sm_num(fj, "speed_rpm"));
+      fprintf(h, " (%.6g N, %.6g r/min)", rp_jget(fj, "radial_load_N"), rp_jget(fj, "speed_rpm"));
     /* the config's own form first: the verdict the spread is read against */
     const json_t *own = NULL;
     json_array_foreach((json_t *)fs, i, r) if (json_is_true(json_object_get(r, "config"))) own = r;
@@ -558,9 +529,9 @@ static int sm_forms_sentence(FILE *h, const char *dir, const json_t *best)
 static int sm_verdict_point(FILE *h, const char *dir, const gs_params *p, const json_t *best)
 {
   const int is_design_run = best != NULL;
-  json_t *sg = sm_json_in(dir, "ges", "summary.json");
-  json_t *sr = sm_json_in(dir, "rigid", "summary.json");
-  json_t *s1 = (!sg && !sr) ? sm_json_in(dir, "", "summary.json") : NULL;
+  json_t *sg = rp_json_in(dir, "ges/summary.json");
+  json_t *sr = rp_json_in(dir, "rigid/summary.json");
+  json_t *s1 = (!sg && !sr) ? rp_json_in(dir, "summary.json") : NULL;
   int shown = 0;
   char op[200] = "one operating point";
   if (p)
@@ -568,7 +539,7 @@ static int sm_verdict_point(FILE *h, const char *dir, const gs_params *p, const 
              "window, %d slices", p->operating.radial_load, p->operating.speed * 30.0 / GS_PI,
              p->steady.measure_revolutions, p->model.slices);
   if (sg && sr) {
-    double lg = sm_num(sg, "acceleration_level_dB"), lr = sm_num(sr, "acceleration_level_dB");
+    double lg = rp_jget(sg, "acceleration_level_dB"), lr = rp_jget(sr, "acceleration_level_dB");
     verdict v;
     /* best.json's design_run verdict as written by optimise, else the
      * verdict module on these levels at the config's window */
@@ -585,7 +556,7 @@ static int sm_verdict_point(FILE *h, const char *dir, const gs_params *p, const 
     rp_esc(h, v.words);
     fprintf(h, ".</b> (GES %.2f, rigid %.2f " REPORT_DB_UNIT "; D = %+.2f dB; scatter of a "
                "difference %.2f dB", lg, lr, v.difference_dB, v.scatter_dB);
-    const double wc = sm_num(json_object_get(best, "verdict"), "window_revolutions");
+    const double wc = rp_jget(json_object_get(best, "verdict"), "window_revolutions");
     if (is_design_run && p && isfinite(wc) && wc != p->steady.measure_revolutions)
       fprintf(h, "; the envelope rows above are at the confirmation's %.4g-revolution window, so "
                  "the same point's levels differ by their scatter", wc);
@@ -620,9 +591,9 @@ static int sm_verdict_point(FILE *h, const char *dir, const gs_params *p, const 
       fprintf(h, "<tr><td>%s</td><td>%s</td><td>%.2f</td><td>%.4g</td><td>%.2f</td><td>%.3f</td>"
                  "<td>%.2f</td><td>%.2f</td></tr>\n",
               name[i], json_is_true(json_object_get(s[i], "steady")) ? "yes" : "<b>no</b>",
-              sm_num(s[i], "acceleration_level_dB"), sm_num(s[i], "a_rms_m_s2"),
-              sm_num(s[i], "housing_acceleration_level_dB"), 100.0 * sm_num(s[i], "cage_slip"),
-              sm_num(s[i], "f_vc_Hz"), sm_num(s[i], "q_max_N"));
+              rp_jget(s[i], "acceleration_level_dB"), rp_jget(s[i], "a_rms_m_s2"),
+              rp_jget(s[i], "housing_acceleration_level_dB"), 100.0 * rp_jget(s[i], "cage_slip"),
+              rp_jget(s[i], "f_vc_Hz"), rp_jget(s[i], "q_max_N"));
     fputs("</table>\n", h);
     shown = 1;
   } else if (sg || sr || s1) {
@@ -631,7 +602,7 @@ static int sm_verdict_point(FILE *h, const char *dir, const gs_params *p, const 
     fprintf(h, "<p class=\"verdict note\"><b>At %s on the %s: level %.2f " REPORT_DB_UNIT
                "%s.</b> No run on the other support in this folder, so no verdict against the "
                "rigid support (<code>gesopt simulate FILE --support both --out DIR</code>).</p>\n",
-            op, sup, sm_num(s, "acceleration_level_dB"),
+            op, sup, rp_jget(s, "acceleration_level_dB"),
             json_is_true(json_object_get(s, "steady")) ? "" : " (<b>not steady</b>)");
     shown = 1;
   }
@@ -698,7 +669,7 @@ static void sm_constraint_row(FILE *h, const char *name, const char *req, double
  * the constraint check ran out of memory. */
 static int sm_constraints(FILE *h, const char *dir, const gs_params *p, const json_t *best)
 {
-  const int sweep = sm_exists(dir, "sweep.csv");
+  const int sweep = rp_file_exists(dir, "sweep.csv");
   const json_t *cj = best ? json_object_get(best, "constraints") : NULL;
   con_values cv;
   int have_cv = 0;
@@ -730,10 +701,10 @@ static int sm_constraints(FILE *h, const char *dir, const gs_params *p, const js
     json_object_foreach((json_t *)cj, key, val) {
       if (!json_is_boolean(json_object_get(val, "pass"))) continue;
       int pass = json_is_true(json_object_get(val, "pass"));
-      const char *req = sm_str(val, "requirement"), *unit = sm_str(val, "unit"),
-                 *lc = sm_str(val, "load_case");
-      sm_constraint_row(h, key, req ? req : "", sm_num(val, "value"), sm_num(val, "limit"),
-                        unit ? unit : "", lc ? lc : "", sm_num(val, "margin_percent"), pass,
+      const char *req = rp_jstr(val, "requirement", NULL), *unit = rp_jstr(val, "unit", NULL),
+                 *lc = rp_jstr(val, "load_case", NULL);
+      sm_constraint_row(h, key, req ? req : "", rp_jget(val, "value"), rp_jget(val, "limit"),
+                        unit ? unit : "", lc ? lc : "", rp_jget(val, "margin_percent"), pass,
                         json_is_true(json_object_get(val, "active")));
       nfail += !pass;
     }
@@ -758,8 +729,8 @@ static int sm_constraints(FILE *h, const char *dir, const gs_params *p, const js
   json_t *fj = NULL;
   const json_t *fs = best ? json_object_get(best, "form_spread") : NULL;
   if (!json_is_array(fs)) {
-    fj = sm_json_in(dir, "forms", "forms.json");
-    if (!fj) fj = sm_json_in(dir, "", "forms.json");
+    fj = rp_json_in(dir, "forms/forms.json");
+    if (!fj) fj = rp_json_in(dir, "forms.json");
     fs = json_object_get(fj, "forms");
   }
   int fails_elsewhere = 0;
@@ -834,7 +805,7 @@ static void sm_not_explored(FILE *h, const char *dir, const gs_params *p, const 
       if (fixed[i] && best) fprintf(h, "<li>%s held fixed (design.fix_*).</li>\n", fixed[i]);
   }
   if (best) {
-    const char *cov = sm_str(best, "coverage");
+    const char *cov = rp_jstr(best, "coverage", NULL);
     if (cov) {
       fputs("<li>Coverage of the design space: ", h);
       rp_esc(h, cov);
@@ -842,17 +813,17 @@ static void sm_not_explored(FILE *h, const char *dir, const gs_params *p, const 
     } else if (p) {
       sm_coverage_history(h, dir, p);
     }
-    double ev = sm_num(best, "evaluations");
-    const char *stop = sm_str(best, "stop_reason");
+    double ev = rp_jget(best, "evaluations");
+    const char *stop = rp_jstr(best, "stop_reason", NULL);
     const json_t *stages = json_object_get(best, "stages");
     fprintf(h, "<li>Budget: %.0f evaluations", ev);
     if (json_is_array(stages) && json_array_size(stages) > 0) {
       fputs(" (", h);
       for (size_t i = 0; i < json_array_size(stages); i++) {
         const json_t *sg = json_array_get(stages, i);
-        const char *nm = sm_str(sg, "stage");
-        fprintf(h, "%s%s %.0f of %.0f", i ? ", " : "", nm ? nm : "stage", sm_num(sg, "designs"),
-                sm_num(sg, "budget"));
+        const char *nm = rp_jstr(sg, "stage", NULL);
+        fprintf(h, "%s%s %.0f of %.0f", i ? ", " : "", nm ? nm : "stage", rp_jget(sg, "designs"),
+                rp_jget(sg, "budget"));
       }
       fputs(")", h);
     } else if (p) {
@@ -863,18 +834,18 @@ static void sm_not_explored(FILE *h, const char *dir, const gs_params *p, const 
       rp_esc(h, stop);
     }
     fputs(". A local optimum on this budget; a larger budget may find a quieter design.</li>\n", h);
-  } else if (!sm_exists(dir, "sweep.csv") && !sm_exists(dir, "envelope.csv")) {
+  } else if (!rp_file_exists(dir, "sweep.csv") && !rp_file_exists(dir, "envelope.csv")) {
     fputs("<li>One operating point: no envelope, no design optimisation "
           "(<code>gesopt optimise</code>), no load &times; speed map (<code>gesopt envelope</code>).</li>\n", h);
   }
-  if (!sm_exists(dir, "robust.csv"))
+  if (!rp_file_exists(dir, "robust.csv"))
     fputs("<li>Manufacturing tolerances of H, H&prime;, &alpha; (<code>gesopt robust</code>): not run "
           "in this folder.</li>\n", h);
   char b[64];
   const char *dof = sm_cfg_text(cfg, "model", "dof", b, sizeof b);
   if (!dof || !strcmp(dof, "planar"))
     fputs("<li>Roller tilt, skew and rib contacts (model.dof = spatial), misalignment: not simulated.</li>\n", h);
-  if (sm_exists(dir, "forms/forms.json") || sm_exists(dir, "forms.json") ||
+  if (rp_file_exists(dir, "forms/forms.json") || rp_file_exists(dir, "forms.json") ||
       json_object_get(best, "form_spread"))
     ;  /* the model-form spread is in this folder: no note */
   else if (sm_cfg_text(cfg, "ring", "flexure", b, sizeof b))
@@ -910,8 +881,8 @@ static int sm_same_design(const json_t *a, const json_t *b)
  * the spread of its chosen design is shown (forms.json's "design"). */
 static void sm_forms(FILE *h, const char *dir, const json_t *best)
 {
-  json_t *f = sm_json_in(dir, "forms", "forms.json");
-  if (!f) f = sm_json_in(dir, "", "forms.json");
+  json_t *f = rp_json_in(dir, "forms/forms.json");
+  if (!f) f = rp_json_in(dir, "forms.json");
   if (!f) return;
   const json_t *bd = best ? json_object_get(best, "design") : NULL;
   if (bd && !sm_same_design(json_object_get(f, "design"), bd)) {
@@ -934,7 +905,7 @@ static void sm_forms(FILE *h, const char *dir, const json_t *best)
              REPORT_DB_UNIT ")</th><th>D = GES &minus; rigid (dB)</th><th>verdict</th>"
              "<th>design stress against the limit (MPa)</th><th>dynamic run's beam stress (MPa)"
              "</th><th>constraints</th><th>cage slip (%%)</th>",
-          sm_num(f, "radial_load_N"), sm_num(f, "speed_rpm"), json_array_size(json_object_get(f, "forms")),
+          rp_jget(f, "radial_load_N"), rp_jget(f, "speed_rpm"), json_array_size(json_object_get(f, "forms")),
           best ? "Its count is of this one point; the verdict's count over the envelope is "
                  "the one above (best.json form_spread, <a href=\"#form-points\">every form at "
                  "every point</a>)."
@@ -947,19 +918,19 @@ static void sm_forms(FILE *h, const char *dir, const json_t *best)
     const int def = json_is_true(json_object_get(r, "default"));
     const int own = json_is_true(json_object_get(r, "config"));
     fputs(def ? "<tr><td><b>" : "<tr><td>", h);
-    rp_esc(h, sm_str(r, "ring_flexure"));
+    rp_esc(h, rp_jstr(r, "ring_flexure", NULL));
     fputs(def ? "</b></td><td><b>" : "</td><td>", h);
-    rp_esc(h, sm_str(r, "ges_coupling"));
+    rp_esc(h, rp_jstr(r, "ges_coupling", NULL));
     fprintf(h, "%s%s%s", def ? " (default)" : "", own && !def ? " (config)" : "", def ? "</b>" : "");
     verdict v;
     if (json_is_true(json_object_get(r, "steady"))) {
       const json_t *cons = json_object_get(r, "constraints");
-      fprintf(h, "</td><td>%.2f</td><td>%+.2f</td><td>", sm_num(r, "level_dB"),
-              sm_num(r, "difference_dB"));
+      fprintf(h, "</td><td>%.2f</td><td>%+.2f</td><td>", rp_jget(r, "level_dB"),
+              rp_jget(r, "difference_dB"));
       if (verdict_from_json(json_object_get(r, "verdict"), &v)) rp_esc(h, v.words);
       fputs("</td>", h);
       sm_stress_cell(h, json_object_get(cons, "stress"), (double)NAN, NULL);
-      fprintf(h, "<td>%.0f</td>", sm_num(r, "beam_stress_max_MPa"));
+      fprintf(h, "<td>%.0f</td>", rp_jget(r, "beam_stress_max_MPa"));
       char fw[800];
       if (!json_is_object(cons)) fputs("<td class=\"note\">not checked in this file</td>", h);
       else if (rp_constraint_fails(cons, fw, sizeof fw)) {
@@ -967,10 +938,10 @@ static void sm_forms(FILE *h, const char *dir, const json_t *best)
         rp_esc(h, fw);
         fputs("</td>", h);
       } else fputs("<td class=\"pass\">pass</td>", h);
-      fprintf(h, "<td>%.3f</td>", 100.0 * sm_num(r, "cage_slip"));
+      fprintf(h, "<td>%.3f</td>", 100.0 * rp_jget(r, "cage_slip"));
       if (damp) {
         fputs("<td>", h);
-        rp_esc(h, sm_str(r, "damping_words") ? sm_str(r, "damping_words") : "-");
+        rp_esc(h, rp_jstr(r, "damping_words", "-"));
         fputs("</td>", h);
       }
       fputs("</tr>\n", h);
@@ -978,18 +949,18 @@ static void sm_forms(FILE *h, const char *dir, const json_t *best)
       fprintf(h, "</td><td colspan=\"%d\">not steady</td></tr>\n", damp ? 8 : 7);
     }
   }
-  const double rl = sm_num(f, "rigid_level_dB");
+  const double rl = rp_jget(f, "rigid_level_dB");
   if (isfinite(rl))
     fprintf(h, "<tr><td colspan=\"2\">rigid support</td><td>%.2f</td><td colspan=\"%d\">n/a: no "
                "beams</td></tr>\n", rl, damp ? 7 : 6);
   fprintf(h, "</table>\n<p class=\"note\">Spread of the level over the %zu forms: %.2f dB.</p>\n",
-          json_array_size(rows), sm_num(f, "spread_dB"));
+          json_array_size(rows), rp_jget(f, "spread_dB"));
   json_decref(f);
 }
 
 static void sm_provenance(FILE *h, const char *dir)
 {
-  json_t *pv = sm_json_in(dir, "", "provenance.json");
+  json_t *pv = rp_json_in(dir, "provenance.json");
   fputs("<h3>Provenance</h3>\n<table class=\"kv\">\n", h);
   if (pv) {
     const char *keys[][2] = {{"command_line", "command line"}, {"version", "gesopt version"},
@@ -997,7 +968,7 @@ static void sm_provenance(FILE *h, const char *dir)
                              {"config_hash", "config hash (FNV-1a 64 of the resolved config)"},
                              {"model_hash", "model hash"}};
     /* a folder moved or copied since the run: say where it was made */
-    const char *cl = sm_str(pv, "command_line"), *o = cl ? strstr(cl, "--out ") : NULL;
+    const char *cl = rp_jstr(pv, "command_line", NULL), *o = cl ? strstr(cl, "--out ") : NULL;
     if (o) {
       char made[1024];
       snprintf(made, sizeof made, "%s", o + 6);
@@ -1013,7 +984,7 @@ static void sm_provenance(FILE *h, const char *dir)
       }
     }
     for (size_t i = 0; i < sizeof keys / sizeof keys[0]; i++) {
-      const char *v = sm_str(pv, keys[i][0]);
+      const char *v = rp_jstr(pv, keys[i][0], NULL);
       if (!v) continue;
       fputs("<tr><th>run: ", h);
       rp_esc(h, keys[i][1]);
@@ -1080,7 +1051,7 @@ int report_summary_section(FILE *h, const char *dir, const gs_params *p, const j
     said |= sm_forms_sentence(h, dir, NULL);
   }
   int oom = !best && sm_sweep_sentence(h, dir);
-  if (!said && !sm_exists(dir, "sweep.csv"))
+  if (!said && !rp_file_exists(dir, "sweep.csv"))
     fputs("<p class=\"verdict note\"><b>No level against the rigid support in this folder</b> "
           "(a study: see its section below for the levels on each support).</p>\n", h);
   sm_design(h, p, config, best);
@@ -1097,9 +1068,9 @@ int report_summary_section(FILE *h, const char *dir, const gs_params *p, const j
   oom |= lg < 0 || lr < 0;
   int hg = lg == 0, hr = lr == 0;
   if (hg || hr) {
-    json_t *s = sm_json_in(dir, hg ? "ges" : "rigid", "summary.json");
-    if (!s) s = sm_json_in(dir, "", "summary.json");
-    sm_spectra_figure(h, &ges, &rig, sm_num(s, "f_vc_Hz"));
+    json_t *s = rp_json_in(dir, hg ? "ges/summary.json" : "rigid/summary.json");
+    if (!s) s = rp_json_in(dir, "summary.json");
+    sm_spectra_figure(h, &ges, &rig, rp_jget(s, "f_vc_Hz"));
     json_decref(s);
   }
   sm_spectrum_destroy(&ges);

@@ -23,21 +23,9 @@
 #include <stdio.h>
 #include <string.h>
 
-static double sf_num(const json_t *o, const char *key)
-{
-  const json_t *v = o ? json_object_get(o, key) : NULL;
-  return json_is_number(v) ? json_number_value(v) : (double)NAN;
-}
-
-static const char *sf_str(const json_t *o, const char *key)
-{
-  const json_t *v = o ? json_object_get(o, key) : NULL;
-  return json_is_string(v) ? json_string_value(v) : "";
-}
-
 void rp_form_name(const json_t *row, char *buf, size_t len)
 {
-  snprintf(buf, len, "%s / %s", sf_str(row, "ring_flexure"), sf_str(row, "ges_coupling"));
+  snprintf(buf, len, "%s / %s", rp_jstr(row, "ring_flexure", ""), rp_jstr(row, "ges_coupling", ""));
 }
 
 int rp_constraint_fails(const json_t *cons, char *buf, size_t len)
@@ -49,12 +37,12 @@ int rp_constraint_fails(const json_t *cons, char *buf, size_t len)
   const json_t *c;
   json_object_foreach((json_t *)cons, key, c) {
     if (!json_is_false(json_object_get(c, "pass"))) continue;
-    const char *u = sf_str(c, "unit");
+    const char *u = rp_jstr(c, "unit", "");
     if (!strcmp(u, "-")) u = "";
-    const int upper = strcmp(sf_str(c, "limit_kind"), "lower") != 0;
+    const int upper = strcmp(rp_jstr(c, "limit_kind", ""), "lower") != 0;
     int k = snprintf(buf + at, len > at ? len - at : 0, "%s%s %.4g%s%s %s %.4g%s%s", n ? "; " : "",
-                     key, sf_num(c, "value"), *u ? " " : "", u, upper ? ">" : "<",
-                     sf_num(c, "limit"), *u ? " " : "", u);
+                     key, rp_jget(c, "value"), *u ? " " : "", u, upper ? ">" : "<",
+                     rp_jget(c, "limit"), *u ? " " : "", u);
     if (k > 0) at = at + (size_t)k < len ? at + (size_t)k : (len ? len - 1 : 0);
     n++;
   }
@@ -114,7 +102,7 @@ void rp_summary_reading(FILE *h, const json_t *best)
   size_t i;
   const json_t *r;
   json_array_foreach((json_t *)fs, i, r) {
-    const double d = sf_num(r, "difference_dB");
+    const double d = rp_jget(r, "difference_dB");
     nforms++;
     if (!isfinite(d)) continue;
     if (d < lo) {
@@ -133,19 +121,19 @@ void rp_summary_reading(FILE *h, const json_t *best)
     fprintf(h, ") to %+.2f dB (", hi);
     rp_esc(h, hin);
     fputs("): ", h);
-    rp_esc(h, sf_str(best, "form_spread_words"));
+    rp_esc(h, rp_jstr(best, "form_spread_words", ""));
     fputs(".", h);
   }
   /* what it hinges on: the support damping of the reference form */
   const json_t *dm = json_object_get(best, "form_spread_damping");
-  if (json_is_object(dm) && ref && *sf_str(ref, "damping_words")) {
+  if (json_is_object(dm) && ref && *rp_jstr(ref, "damping_words", "")) {
     fputs("</p>\n<p><b>Hinges.</b> Besides the form, the verdict hinges on the support's "
           "structural damping, which nobody has measured: under ", h);
     rp_esc(h, dname);
     fputs(", ", h);
-    rp_esc(h, sf_str(ref, "damping_words"));
+    rp_esc(h, rp_jstr(ref, "damping_words", ""));
     fputs(" (", h);
-    rp_esc(h, sf_str(dm, "fidelity"));
+    rp_esc(h, rp_jstr(dm, "fidelity", ""));
     fputs("; every form's in the model-form table).", h);
   } else if (!json_is_object(dm)) {
     fputs("</p>\n<p><b>Hinges.</b> The break-even support damping was not searched in this run "
@@ -160,12 +148,12 @@ void rp_summary_ties(FILE *h, const json_t *best)
   const json_t *ca = json_object_get(best, "candidates");
   const size_t n = json_array_size(ca);
   if (!n) return;
-  const double S = sf_num(json_object_get(best, "verdict"), "scatter_dB");
+  const double S = rp_jget(json_object_get(best, "verdict"), "scatter_dB");
   const json_t *chosen = NULL;
   size_t i;
   const json_t *c;
   json_array_foreach((json_t *)ca, i, c) if (json_is_true(json_object_get(c, "chosen"))) chosen = c;
-  const double cc = sf_num(chosen, "confirmed_dB");
+  const double cc = rp_jget(chosen, "confirmed_dB");
   const int ties = (int)json_integer_value(json_object_get(best, "ties_within_scatter"));
   if (ties > 0)
     fprintf(h, "<p class=\"verdict note\" id=\"ties\"><b>Not resolved: %d other candidate%s "
@@ -185,15 +173,15 @@ void rp_summary_ties(FILE *h, const json_t *best)
         "</th><th>confirmed (dB)</th><th>against the chosen (dB)</th><th>status</th></tr>\n", h);
   json_array_foreach((json_t *)ca, i, c) {
     const json_t *d = json_object_get(c, "design");
-    const double cf = sf_num(c, "confirmed_dB"), dd = cf - cc;
+    const double cf = rp_jget(c, "confirmed_dB"), dd = cf - cc;
     const int is = json_is_true(json_object_get(c, "chosen"));
     fprintf(h, "<tr><td>%zu%s</td><td>%lld</td><td>%.4g</td><td>%.4g</td><td>%.4g</td>"
                "<td>%.2f</td><td>%.2f</td><td>%.2f</td><td>%+.2f</td><td class=\"%s\">%s</td>"
                "</tr>\n",
             i + 1, is ? " (chosen)" : "", json_integer_value(json_object_get(d, "arc_count")),
-            sf_num(d, "beam_thickness_mm"), sf_num(d, "groove_gap_mm"),
-            sf_num(d, "transition_angle_deg"), sf_num(c, "screening_dB"),
-            sf_num(c, "surrogate_dB"), cf, dd,
+            rp_jget(d, "beam_thickness_mm"), rp_jget(d, "groove_gap_mm"),
+            rp_jget(d, "transition_angle_deg"), rp_jget(c, "screening_dB"),
+            rp_jget(c, "surrogate_dB"), cf, dd,
             is ? "pass" : dd <= S ? "note" : "pass",
             is ? "chosen" : dd <= S ? "within the scatter: not resolved" : "louder: resolved");
   }
@@ -274,12 +262,12 @@ void rp_summary_form_points(FILE *h, const json_t *best)
   fputs("</tr>\n", h);
   for (i = 0; i < np; i++) {
     const json_t *q = json_array_get(pts, i);
-    fprintf(h, "<tr><td>%.6g</td><td>%.6g</td><td>%.2f</td>", sf_num(q, "radial_load_N"),
-            sf_num(q, "speed_rpm"), sf_num(q, "rigid_level_dB"));
+    fprintf(h, "<tr><td>%.6g</td><td>%.6g</td><td>%.2f</td>", rp_jget(q, "radial_load_N"),
+            rp_jget(q, "speed_rpm"), rp_jget(q, "rigid_level_dB"));
     json_array_foreach((json_t *)fs, k, r) {
       const json_t *fp = json_array_get(json_object_get(r, "points"), i);
-      const verdict_kind vk = verdict_kind_from_name(sf_str(fp, "kind"));
-      const double d = sf_num(fp, "difference_dB");
+      const verdict_kind vk = verdict_kind_from_name(rp_jstr(fp, "kind", ""));
+      const double d = rp_jget(fp, "difference_dB");
       if (isfinite(d))
         fprintf(h, "<td class=\"%s\">%+.2f %s</td>",
                 vk == VERDICT_QUIETER ? "pass" : vk == VERDICT_LOUDER ? "fail" : "note", d,
@@ -292,10 +280,10 @@ void rp_summary_form_points(FILE *h, const json_t *best)
   fputs("<tr><th colspan=\"3\">envelope objective</th>", h);
   json_array_foreach((json_t *)fs, k, r) {
     const json_t *v = json_object_get(r, "verdict");
-    const verdict_kind vk = verdict_kind_from_name(sf_str(v, "kind"));
+    const verdict_kind vk = verdict_kind_from_name(rp_jstr(v, "kind", ""));
     fprintf(h, "<th class=\"%s\">%+.2f %s</th>",
             vk == VERDICT_QUIETER ? "pass" : vk == VERDICT_LOUDER ? "fail" : "note",
-            sf_num(r, "difference_dB"), verdict_word(vk));
+            rp_jget(r, "difference_dB"), verdict_word(vk));
   }
   fputs("</tr>\n</table></div>\n", h);
 }
