@@ -39,10 +39,10 @@ void opt_set_fatal(opt_run *o, gs_status st, const gs_error *e)
 }
 
 /* A status that is a property of the design or point (recorded as a failed
- * result) rather than of the run. */
+ * result) rather than of the run: par.h's rule. */
 int opt_is_result_failure(gs_status st)
 {
-  return st == GS_EINPUT || st == GS_ESOLVER || st == GS_ENOTSTEADY || st == GS_EMODEL;
+  return par_is_result_failure(st);
 }
 
 /* Serve what the store holds of items[0..count-1] into o->res; the others
@@ -118,12 +118,8 @@ static int run_points(opt_run *o, int count, const opt_key *keys)
       complete = 0;
       continue;
     }
-    if (r->status != GS_OK) {
-      /* a result: this design / point cannot be simulated */
-      r->r.steady = 0;
-      r->r.status = r->status;
-      snprintf(r->r.reason, sizeof r->r.reason, "%.255s", r->msg);
-    }
+    /* a result (par.h's rule): this design / point cannot be simulated */
+    r->r = par_result_stored(r);
     o->res[i] = *r;
     store_point *p = &o->sp[nput++];
     memset(p, 0, sizeof *p);

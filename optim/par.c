@@ -13,6 +13,28 @@
 #include <string.h>
 #include <time.h>
 
+int par_is_result_failure(gs_status st)
+{
+  return st == GS_EINPUT || st == GS_ESOLVER || st == GS_ENOTSTEADY || st == GS_EMODEL;
+}
+
+int par_result_is_result(const par_result *res)
+{
+  if (!res->done || res->status == GS_EINTR || res->r.status == GS_EINTR) return 0;
+  return res->status == GS_OK || par_is_result_failure(res->status);
+}
+
+sim_result par_result_stored(const par_result *res)
+{
+  sim_result r = res->r;
+  if (res->status != GS_OK) {
+    r.steady = 0;
+    r.status = res->status;
+    snprintf(r.reason, sizeof r.reason, "%.255s", res->msg);
+  }
+  return r;
+}
+
 #define PAR_TAG_WORK 11
 #define PAR_TAG_RESULT 12
 

@@ -125,9 +125,11 @@ static gs_status group_serve(group_ws *w, study_req *req, const int *idx, int m,
       if (found) {
         q->done = 1;
         q->served = 1;
-        q->status = GS_OK;
         q->r = sp.r; /* the stored subset: the outputs' every column (store.h) */
         q->wall_s = sp.wall_s;
+        /* a stored failed point answers as it did when simulated */
+        q->status = par_is_result_failure(sp.r.status) ? sp.r.status : GS_OK;
+        if (q->status != GS_OK) snprintf(q->msg, sizeof q->msg, "%s", sp.r.reason);
         continue;
       }
     }
@@ -150,21 +152,22 @@ typedef struct batch_ctx {
   gs_error err;
 } batch_ctx;
 
-/* par_done_fn: a successful run stored the moment it ends, so a killed
+/* par_done_fn: a run that is a result (par.h's rule: a failed point
+ * too, with its status and reason) stored the moment it ends, so a killed
  * study loses only the points in flight (a re-run serves the rest). */
 static void group_store_one(void *ctx, int i, const par_result *res)
 {
   batch_ctx *b = ctx;
   group_ws *w = b->w;
   if (!w->store || b->st != GS_OK) return;
-  if (!res->done || res->status != GS_OK || res->r.status == GS_EINTR) return;
+  if (!par_result_is_result(res)) return;
   store_point sp;
   memset(&sp, 0, sizeof sp);
   sp.key = w->key[w->uniq[b->b0 + i]];
   sp.load = b->items[i].load;
   sp.speed = b->items[i].speed;
   sp.support = b->items[i].support;
-  sp.r = res->r;
+  sp.r = par_result_stored(res);
   sp.wall_s = res->wall_s;
   b->st = store_put_points(w->store, &sp, 1, &b->err);
 }

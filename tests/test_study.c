@@ -723,3 +723,56 @@ Test(study_cli, sweep_envelope_robust_end_to_end)
   cr_assert_eq(count_lines(path), 1 + 4);
   if (gnuplot_on_path()) cr_assert(exists(rdir, "figures/robust_hist.svg"));
 }
+
+/* ---- the failed-point rule (optim/par.h), as the optimiser's ------------- */
+
+/* Fails every GES point with GS_ESOLVER (a result failure), counts calls. */
+static gs_status failing_point(void *ctx, const gs_params *p, sim_result *r, gs_error *err)
+{
+  count_ctx *c = ctx;
+#pragma omp atomic
+  c->calls++;
+  memset(r, 0, sizeof *r);
+  if (p->model.support == SUPPORT_GES)
+    return GS_FAIL(err, GS_ESOLVER, "test: CVode failed at t = 0.0137 s");
+  r->steady = 1;
+  r->level_dB = analytic_level(p);
+  return GS_OK;
+}
+
+/* A point whose run failed (GS_ESOLVER) is a result: stored with its
+ * status and reason, served on the next run (not simulated again) and
+ * answered alike; a successful one likewise. */
+Test(study_engine, failed_point_stored_and_served)
+{
+  char dir[256];
+  tmpdir(dir, sizeof dir);
+  gs_params p;
+  cfg_defaults(&p);
+  count_ctx cc = {0};
+  study_setup s;
+  setup_for(&s, &cc, dir, 1);
+  s.point_fn = failing_point;
+  gs_error e;
+  gs_error_clear(&e);
+  for (int pass = 0; pass < 2; pass++) {
+    study_req q[2];
+    memset(q, 0, sizeof q);
+    q[0].p = &p;
+    q[0].support = SUPPORT_GES;
+    q[1].p = &p;
+    q[1].support = SUPPORT_RIGID;
+    cr_assert_eq(study_evaluate(&s, study_hash(&p), "test", 2, q, &e), GS_OK, "%s", e.msg);
+    cr_expect_eq(cc.calls, 2, "pass %d: %d runs (the failed point simulated again?)", pass,
+                 cc.calls);
+    cr_expect_eq(q[0].served, pass);
+    cr_expect_eq(q[0].status, GS_ESOLVER, "pass %d", pass);
+    cr_expect_not_null(strstr(q[0].msg, "CVode failed at t = 0.0137 s"), "pass %d: %s", pass,
+                       q[0].msg);
+    cr_expect_eq(q[1].status, GS_OK);
+    cr_expect_eq(q[1].served, pass);
+  }
+  char cmd[400];
+  snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+  cr_expect_eq(system(cmd), 0);
+}
