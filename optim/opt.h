@@ -69,6 +69,14 @@
  * result found in the store is served from it, so a killed and resumed run
  * ends with the same best design as an uninterrupted one and re-simulates
  * nothing that was stored.
+ *
+ * Prefix opt_: one module in four files, each named here by what it
+ * defines: opt.c (opt_create, opt_destroy, opt_check_params, the
+ * accessors), eval.c (opt_begin, opt_evaluate, opt_check, opt_outcome_of,
+ * opt_levels_objective, opt_set_*), nlopt_strategy.c (opt_solve,
+ * opt_nlopt_check: the only NLopt user of the outer loop) and opt_io.c
+ * (opt_write_history, opt_history_*, opt_best_json, opt_write_best,
+ * opt_json_*).
  */
 #ifndef GS_OPT_H
 #define GS_OPT_H

@@ -27,7 +27,7 @@
  */
 #include "cli/cli.h"
 #include "io/config.h"
-#include "io/lock.h"
+#include "io/run_lock.h"
 #include "io/sim_hash.h"
 #include "io/yaml_limits.h"
 #include "optim/design.h"

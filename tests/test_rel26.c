@@ -21,7 +21,7 @@
 #include "cli/cli.h"
 #include "io/config.h"
 #include "optim/design.h"
-#include "io/lock.h"
+#include "io/run_lock.h"
 #include "optim/stage.h"
 #include "optim/testfn.h"
 

@@ -15,7 +15,7 @@
  *   regular file, not writable, ...) is bad usage: "gesopt CMD: --out DIR:
  *   why", exit 2.
  *
- *   optimise and the studies lock their --out folder (io/lock.h) right
+ *   optimise and the studies lock their --out folder (io/run_lock.h) right
  *   after making it; a second gesopt there exits 2 with the owner's PID.
  *   Before anything simulates, cli_check_run refuses tolerances too loose
  *   for a meaningful level and runs whose memory estimate exceeds the

@@ -20,7 +20,7 @@
 #endif
 #include "cli/progress.h"
 #include "cli/provenance.h"
-#include "io/lock.h"
+#include "io/run_lock.h"
 
 #include <getopt.h>
 #include <jansson.h>
@@ -109,7 +109,7 @@ void cli_default_out(const char *file, char *out, size_t len);
 void cli_folder_kind(const char *dir, char *kind, size_t len);
 
 /* Claim run folder DIR for command cmd before it writes there: DIR made
- * usable (cli_prepare_out), its lock taken into *lock (io/lock.h: refused,
+ * usable (cli_prepare_out), its lock taken into *lock (io/run_lock.h: refused,
  * exit 2, while another gesopt holds it), and, when check_kind, refused
  * (exit 2) when DIR holds another command's run ("DIR holds a gesopt
  * optimise run ...: name a fresh folder"), so no command mixes its results
@@ -254,7 +254,7 @@ typedef struct cli_study {
   int mpi_root;      /* 1: rank 0 of several ranks (cli_study_destroy stops) */
   int quiet;         /* set before cli_study_begin: no progress lines       */
   cli_progress pg;   /* the progress line (cli/progress.h)                  */
-  run_lock *lock;    /* the out folder's lock (io/lock.h), rank 0          */
+  run_lock *lock;    /* the out folder's lock (io/run_lock.h), rank 0          */
   cli_stage stage;   /* where the result files are written (rank 0)       */
   cli_provenance pv; /* this run's provenance (cli_study_finish writes it) */
   int kept;          /* 1: not committed, DIR's completed run kept          */

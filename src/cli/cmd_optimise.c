@@ -30,7 +30,7 @@
  * simulation hash (io/sim_hash.h): a resume whose config changes any
  * simulation input is refused as another model, naming the keys.
  *
- * The folder is locked for the run (io/lock.h: a second gesopt there exits
+ * The folder is locked for the run (io/run_lock.h: a second gesopt there exits
  * 2 naming this one's PID), log.txt is appended to, and best.json,
  * best.yaml, history.csv and report.html are replaced only by a run that
  * completed (an interrupted one writes them only into a folder without a
@@ -72,7 +72,7 @@
 #include "optim/par.h"
 #include "solve/sim.h"
 #include "optim/store.h"
-#include "io/lock.h"
+#include "io/run_lock.h"
 #include "io/sim_hash.h"
 
 #include <errno.h>

@@ -2,7 +2,7 @@
  * self-contained offline design report of any run folder (optimise, sweep,
  * envelope, robust, simulate --out), with gnuplot figures in DIR/figures
  * (report/report.h).  GESOPT_GNUPLOT names the gnuplot program ("none": no
- * figures, the report says so).  The folder's lock is taken (io/lock.h):
+ * figures, the report says so).  The folder's lock is taken (io/run_lock.h):
  * while another gesopt writes there the report is refused (exit 2), and
  * only DIR/report.html and its figures are written, from DIR's own results.
  * Exit 0, 1 (cannot write), 2 (not a run folder, in use, bad usage). */

@@ -1,5 +1,5 @@
 /*
- * lock.h - the exclusive lock of a run folder.
+ * run_lock.h - the exclusive lock of a run folder (prefix run_lock_).
  *
  * optimise and every study (sweep, envelope, robust) write one folder: the
  * store, log.txt, the result files, the report.  Two processes in the same
@@ -20,8 +20,8 @@
  * nothing).  flock locks belong to the open file: a second acquire of the
  * same folder in one process is refused as well.
  */
-#ifndef GS_LOCK_H
-#define GS_LOCK_H
+#ifndef GS_RUN_LOCK_H
+#define GS_RUN_LOCK_H
 
 #include "base/err.h"
 

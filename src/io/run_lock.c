@@ -1,8 +1,8 @@
 /*
- * lock.c - the run folder's flock and the removal of stale temporary files
- * (see lock.h).
+ * run_lock.c - the run folder's flock and the removal of stale temporary files
+ * (see run_lock.h).
  */
-#include "io/lock.h"
+#include "io/run_lock.h"
 
 #include "base/alloc.h"
 
