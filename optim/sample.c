@@ -1,6 +1,7 @@
 /*
- * sample.c - Sobol screening sample with n stratified by rank, normal
- * tolerance samples (sample.h).
+ * sample.c - Sobol screening sample with n stratified by rank, the sliced
+ * and the plain Latin hypercube, normal tolerance samples, and the one
+ * random generator (sample.h).
  */
 #include "optim/sample.h"
 
@@ -69,7 +70,7 @@ gs_status sample_screen_sliced(const opt_space *s, int count_per_n, unsigned see
   if (jn < 0 || m < 1)
     return GS_FAIL(err, GS_EINPUT, "sample: sliced design needs n free and m >= 1");
   int N = (int)(s->hi[OPT_N] - s->lo[OPT_N]) + 1, T = N * m;
-  gsl_rng *g = gsl_rng_alloc(gsl_rng_mt19937);
+  gsl_rng *g = sample_rng(seed);
   int *perm = gs_malloc((size_t)(N > m ? N : m) * sizeof *perm);
   int *lev = gs_malloc((size_t)T * sizeof *lev);
   gs_status st = GS_OK;
@@ -77,7 +78,6 @@ gs_status sample_screen_sliced(const opt_space *s, int count_per_n, unsigned see
     st = GS_FAIL(err, GS_ENOMEM, "sample: out of memory");
     goto cleanup;
   }
-  gsl_rng_set(g, seed);
   for (int c = 0; c < N; c++)
     for (int k = 0; k < m; k++) u[(c * m + k) * d + jn] = ((double)c + 0.5) / N;
   for (int j = 0; j < d; j++) {
@@ -123,5 +123,27 @@ gs_status sample_normal3(int count, double *z, gs_error *err)
     }
   }
   gsl_qrng_free(q);
+  return GS_OK;
+}
+
+gsl_rng *sample_rng(unsigned long seed)
+{
+  gsl_rng *g = gsl_rng_alloc(gsl_rng_mt19937);
+  if (g) gsl_rng_set(g, seed);
+  return g;
+}
+
+gs_status sample_lhs(gsl_rng *g, int n, int dim, double *u, gs_error *err)
+{
+  if (n < 1 || dim < 1) return GS_FAIL(err, GS_EINPUT, "lhs: need n >= 1 and dim >= 1");
+  int *perm = gs_malloc((size_t)n * sizeof *perm);
+  if (!perm) return GS_FAIL(err, GS_ENOMEM, "lhs: out of memory");
+  for (int j = 0; j < dim; j++) {
+    for (int i = 0; i < n; i++) perm[i] = i;
+    gsl_ran_shuffle(g, perm, (size_t)n, sizeof *perm);
+    /* (0, 1): never on a stratum's edge */
+    for (int i = 0; i < n; i++) u[i * dim + j] = ((double)perm[i] + gsl_rng_uniform_pos(g)) / (double)n;
+  }
+  gs_free(perm);
   return GS_OK;
 }

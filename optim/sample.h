@@ -31,6 +31,13 @@
  * both of n = 16's samples in the upper 60% of H, the optimum at its lower
  * edge).
  *
+ * Latin hypercube (sample_lhs, the studies' tolerance samples and
+ * calibration stages): u_ij = (pi_j(i) + U_ij) / N, pi_j a uniform random
+ * permutation of 0..N-1 per dimension (McKay, Beckman & Conover 1979),
+ * U_ij uniform on (0, 1).  Every random number of the optimiser and the
+ * studies comes from one generator, GSL's mt19937 (sample_rng), seeded by
+ * the caller: deterministic, so a resumed run asks for the same designs.
+ *
  * Tolerances: `count` standard-normal triples from a 3-dimensional Sobol
  * sequence mapped through the inverse normal CDF (gsl_cdf_ugaussian_Pinv),
  * deterministic, so a resumed run asks for the same designs.
@@ -40,6 +47,8 @@
 
 #include "optim/design.h"
 #include "base/err.h"
+
+#include <gsl/gsl_rng.h>
 
 /* u[i * s->nfree + j]: sample i, free variable j (s->free_var order), in
  * [0, 1]; n's coordinate is the centre of its cell. */
@@ -51,6 +60,14 @@ gs_status sample_screen(const opt_space *s, int count, double *u, gs_error *err)
  * free. */
 gs_status sample_screen_sliced(const opt_space *s, int count_per_n, unsigned seed, double *u,
                                gs_error *err);
+
+/* The one random generator (GSL mt19937) seeded with seed; NULL out of
+ * memory.  gsl_rng_free releases it. */
+gsl_rng *sample_rng(unsigned long seed);
+
+/* The Latin hypercube above: u[i * dim + j] in (0, 1), i < n, from g.
+ * GS_EINPUT for n < 1 or dim < 1, GS_ENOMEM. */
+gs_status sample_lhs(gsl_rng *g, int n, int dim, double *u, gs_error *err);
 
 /* z[i * 3 + j], j = H, H', alpha: standard normal, i < count. */
 gs_status sample_normal3(int count, double *z, gs_error *err);

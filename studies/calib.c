@@ -13,6 +13,7 @@
  */
 #include "studies/calib.h"
 #include "base/alloc.h"
+#include "optim/sample.h"
 
 #include <gsl/gsl_cdf.h>
 #include <gsl/gsl_errno.h>
@@ -335,14 +336,14 @@ static gs_status covariance(const calib_problem *pb, const surface *s, const dou
 
 /* n hypercube points in [blo, bhi] appended at u[k0 * np ..] and their
  * parameters at theta, then evaluated into L[k0 * nrows ..]. */
-static gs_status sample_stage(const calib_problem *pb, study_rng *rng, int n, const double *blo,
+static gs_status sample_stage(const calib_problem *pb, gsl_rng *rng, int n, const double *blo,
                               const double *bhi, int k0, double *u, double *theta, double *L,
                               gs_error *err)
 {
   int np = pb->np;
   double *w = gs_malloc((size_t)(n * np) * sizeof *w);
   if (!w) return gs_error_set(err, GS_ENOMEM, "calibrate: out of memory");
-  gs_status st = study_lhs(rng, n, np, w, err);
+  gs_status st = sample_lhs(rng, n, np, w, err);
   if (st == GS_OK) {
     for (int k = 0; k < n; k++)
       for (int j = 0; j < np; j++) {
@@ -430,6 +431,7 @@ gs_status calib_fit(const calib_problem *pb, calib_result **out, gs_error *err)
                         nq + 1, CALIB_MAX_SAMPLES, np);
   gsl_error_handler_t *old = gsl_set_error_handler_off();
   gs_status st = GS_OK;
+  gsl_rng *rng = NULL;
   int cap = CALIB_MAX_STAGES * m;
   double *u = gs_malloc((size_t)(cap * np) * sizeof *u);
   double *theta = gs_malloc((size_t)(cap * np + np) * sizeof *theta);
@@ -448,13 +450,16 @@ gs_status calib_fit(const calib_problem *pb, calib_result **out, gs_error *err)
   r->nrows = n;
   r->dof = n - np;
   r->t_quantile = gsl_cdf_tdist_Pinv(0.975, (double)r->dof);
-  study_rng rng;
-  study_rng_seed(&rng, pb->seed);
+  rng = sample_rng((unsigned long)pb->seed);
+  if (!rng) {
+    st = gs_error_set(err, GS_ENOMEM, "calibrate: out of memory");
+    goto cleanup;
+  }
   double zero[CALIB_MAX_PARAMS], one[CALIB_MAX_PARAMS];
   for (int j = 0; j < np; j++) zero[j] = 0.0, one[j] = 1.0;
 
   /* stage 1: the whole box */
-  if ((st = sample_stage(pb, &rng, m, zero, one, 0, u, theta, L, err)) != GS_OK) goto cleanup;
+  if ((st = sample_stage(pb, rng, m, zero, one, 0, u, theta, L, err)) != GS_OK) goto cleanup;
   if ((st = surface_fit(&s1, np, n, zero, one, m, u, L, err)) != GS_OK) goto cleanup;
   double starts[2 * CALIB_MAX_PARAMS], u1[CALIB_MAX_PARAMS];
   best_sample(pb, &s1, m, u, zero, one, starts);
@@ -482,7 +487,7 @@ gs_status calib_fit(const calib_problem *pb, calib_result **out, gs_error *err)
       r->box_lo[j] = theta_of(&pb->par[j], blo[j]);
       r->box_hi[j] = theta_of(&pb->par[j], bhi[j]);
     }
-    if ((st = sample_stage(pb, &rng, m, blo, bhi, npts, u, theta, L, err)) != GS_OK) goto cleanup;
+    if ((st = sample_stage(pb, rng, m, blo, bhi, npts, u, theta, L, err)) != GS_OK) goto cleanup;
     npts += m;
     surface_free(&s2);
     if ((st = surface_fit(&s2, np, n, blo, bhi, npts, u, L, err)) != GS_OK) goto cleanup;
@@ -534,6 +539,7 @@ gs_status calib_fit(const calib_problem *pb, calib_result **out, gs_error *err)
   for (int j = 0; j < np; j++) profile(pb, &sg, j, r->t_quantile, r->dof, ue, r);
 
 cleanup:
+  gsl_rng_free(rng);
   surface_free(&s1);
   surface_free(&s2);
   surface_free(&sg);

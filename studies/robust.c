@@ -9,6 +9,9 @@
 #include "base/units.h"
 #include "io/config.h"
 #include "signal/objective.h"
+#include "optim/sample.h"
+
+#include <gsl/gsl_cdf.h>
 
 #include <math.h>
 #include <stdio.h>
@@ -34,9 +37,9 @@ gs_status study_robust_designs(const opt_design *nominal, double tol_H, double t
     return gs_error_set(err, GS_EINPUT, "robust: tolerances must be >= 0");
   double *uu = u ? u : gs_malloc((size_t)n * 3 * sizeof *uu);
   if (!uu) return gs_error_set(err, GS_ENOMEM, "robust: out of memory");
-  study_rng r;
-  study_rng_seed(&r, seed);
-  gs_status st = study_lhs(&r, n, 3, uu, err);
+  gsl_rng *g = sample_rng((unsigned long)seed);
+  gs_status st = g ? sample_lhs(g, n, 3, uu, err) : gs_error_set(err, GS_ENOMEM, "robust: out of memory");
+  gsl_rng_free(g);
   if (st == GS_OK) {
     design[0] = quantised(nominal);
     const double tol[3] = {tol_H, tol_Hp, tol_alpha};
@@ -44,7 +47,7 @@ gs_status study_robust_designs(const opt_design *nominal, double tol_H, double t
       double z[3];
       for (int j = 0; j < 3; j++) {
         double x = uu[i * 3 + j];
-        z[j] = tol[j] * (dist == STUDY_UNIFORM ? 2.0 * x - 1.0 : study_norm_inv(x));
+        z[j] = tol[j] * (dist == STUDY_UNIFORM ? 2.0 * x - 1.0 : gsl_cdf_ugaussian_Pinv(x));
       }
       opt_design d = *nominal;
       d.H += z[0];

@@ -7,6 +7,7 @@
 #include "studies/study_impl.h"
 #include "base/alloc.h"
 #include "base/units.h"
+#include "optim/sample.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -58,6 +59,7 @@ gs_status study_morris(const double lo[OPT_NVAR], const double hi[OPT_NVAR], int
     return gs_error_set(err, GS_EINPUT, "morris: need r >= 1 trajectories and an even p >= 2 levels");
   const int K = OPT_NVAR, m = r * (K + 1);
   gs_status st = GS_OK;
+  gsl_rng *rng = NULL;
   opt_design *d = gs_malloc((size_t)m * sizeof *d);
   double *ua = gs_malloc((size_t)m * (size_t)K * sizeof *ua);
   int *moved = gs_malloc((size_t)m * sizeof *moved);
@@ -71,15 +73,18 @@ gs_status study_morris(const double lo[OPT_NVAR], const double hi[OPT_NVAR], int
   memset(out, 0, sizeof *out);
   out->method = STUDY_MORRIS;
   const double delta = (double)p / (2.0 * (double)(p - 1));
-  study_rng rng;
-  study_rng_seed(&rng, seed);
+  rng = sample_rng((unsigned long)seed);
+  if (!rng) {
+    st = gs_error_set(err, GS_ENOMEM, "morris: out of memory");
+    goto cleanup;
+  }
   for (int t = 0; t < r; t++) {
     double x[OPT_NVAR];
-    for (int i = 0; i < K; i++) x[i] = (double)study_rng_int(&rng, p) / (double)(p - 1);
+    for (int i = 0; i < K; i++) x[i] = (double)(int)gsl_rng_uniform_int(rng, (unsigned long)p) / (double)(p - 1);
     int order[OPT_NVAR];
     for (int i = 0; i < K; i++) order[i] = i;
     for (int i = K - 1; i > 0; i--) {
-      int k = study_rng_int(&rng, i + 1);
+      int k = (int)gsl_rng_uniform_int(rng, (unsigned long)(i + 1));
       int tmp = order[i];
       order[i] = order[k];
       order[k] = tmp;
@@ -125,6 +130,7 @@ gs_status study_morris(const double lo[OPT_NVAR], const double hi[OPT_NVAR], int
   }
   rank_effects(out);
 cleanup:
+  gsl_rng_free(rng);
   gs_free(d);
   gs_free(ua);
   gs_free(moved);

@@ -243,28 +243,6 @@ gs_status study_envelope_write(const study_envelope *e, const char *dir, gs_erro
 
 /* ---- random numbers and Latin hypercube --------------------------------- */
 
-/* xoshiro256** seeded through splitmix64 (Blackman & Vigna 2018); state in
- * the caller's struct, no globals. */
-typedef struct study_rng {
-  uint64_t s[4];
-} study_rng;
-
-void study_rng_seed(study_rng *r, uint64_t seed);
-uint64_t study_rng_next(study_rng *r);
-/* Uniform in [0, 1) with 53 random bits. */
-double study_rng_uniform(study_rng *r);
-/* Uniform integer in [0, n) (n >= 1), by rejection (no modulo bias). */
-int study_rng_int(study_rng *r, int n);
-
-/* Latin hypercube: u[i * dim + j] in (0, 1), i = 0..n-1 samples, j = 0..dim-1.
- * For every dimension j the strata floor(n u[i*dim+j]) are a permutation of
- * 0..n-1 (Fisher-Yates with r); inside its stratum a sample is uniform.
- * GS_ENOMEM / GS_EINPUT (n < 1, dim < 1). */
-gs_status study_lhs(study_rng *r, int n, int dim, double *u, gs_error *err);
-
-/* Inverse of the standard normal CDF, p in (0, 1) (Acklam's rational
- * approximation with one Halley refinement step; |error| < 1e-12). */
-double study_norm_inv(double p);
 
 /* ---- tolerance study ---------------------------------------------------- */
 

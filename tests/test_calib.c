@@ -18,11 +18,13 @@
  *     with exit 2 and nothing created.
  */
 #include "io/config.h"
+#include "optim/sample.h"
 #include "optim/testfn.h"
 #include "studies/calib.h"
 #include "tests/helpers.h"
 
 #include <criterion/criterion.h>
+#include <gsl/gsl_cdf.h>
 #include <jansson.h>
 #include <math.h>
 #include <stdio.h>
@@ -53,7 +55,7 @@ static double chaos(double theta, int i, double s)
   for (size_t k = 0; k < sizeof b; k++) h = (h ^ b[k]) * 1099511628211ull;
   h = (h ^ (unsigned long long)i) * 1099511628211ull;
   double u = ((double)(h >> 11) + 0.5) / 9007199254740992.0;
-  return s * study_norm_inv(u);
+  return s * gsl_cdf_ugaussian_Pinv(u);
 }
 
 static double toy_level(const toy *t, int i, const double *th)
@@ -176,11 +178,12 @@ static const double nl_x[8] = {1.0, 0.85, 1.2, 0.95, 1.1, 0.7, 1.3, 0.9};
 static void nl_measure(double theta_true, double sd, unsigned long long seed, double *m)
 {
   toy t = {8, 1, nl_a, nl_x, 2, 0.0, 0};
-  study_rng g;
-  study_rng_seed(&g, seed);
+  gsl_rng *g = sample_rng((unsigned long)seed);
+  cr_assert_not_null(g);
   const double th[2] = {theta_true, 0.0}; /* toy_level reads up to two */
   for (int i = 0; i < 8; i++)
-    m[i] = toy_level(&t, i, th) + sd * study_norm_inv(study_rng_uniform(&g));
+    m[i] = toy_level(&t, i, th) + sd * gsl_cdf_ugaussian_Pinv(gsl_rng_uniform_pos(g));
+  gsl_rng_free(g);
 }
 
 Test(calib, noisy_recovery_and_coverage, .timeout = 60)

@@ -18,7 +18,10 @@
 #include "io/config.h"
 #include "studies/study.h"
 #include "optim/constraints.h"
+#include "optim/sample.h"
 #include "optim/testfn.h"
+
+#include <gsl/gsl_cdf.h>
 
 #include <dirent.h>
 #include <math.h>
@@ -399,11 +402,11 @@ Test(study_lhs, stratified_and_seeded)
 {
   const int n = 17, dim = 3;
   double u[17 * 3], w[17 * 3], x[17 * 3];
-  study_rng r;
   gs_error e;
   gs_error_clear(&e);
-  study_rng_seed(&r, 20240611u);
-  cr_assert_eq(study_lhs(&r, n, dim, u, &e), GS_OK);
+  gsl_rng *r = sample_rng(20240611u);
+  cr_assert_eq(sample_lhs(r, n, dim, u, &e), GS_OK);
+  gsl_rng_free(r);
   for (int j = 0; j < dim; j++) {
     int hit[17] = {0};
     for (int i = 0; i < n; i++) {
@@ -413,29 +416,31 @@ Test(study_lhs, stratified_and_seeded)
     }
     for (int k = 0; k < n; k++) cr_assert_eq(hit[k], 1, "dim %d stratum %d hit %d times", j, k, hit[k]);
   }
-  study_rng_seed(&r, 20240611u);
-  cr_assert_eq(study_lhs(&r, n, dim, w, &e), GS_OK);
+  r = sample_rng(20240611u);
+  cr_assert_eq(sample_lhs(r, n, dim, w, &e), GS_OK);
+  gsl_rng_free(r);
   cr_assert_eq(memcmp(u, w, sizeof u), 0, "same seed, different samples");
-  study_rng_seed(&r, 20240612u);
-  cr_assert_eq(study_lhs(&r, n, dim, x, &e), GS_OK);
+  r = sample_rng(20240612u);
+  cr_assert_eq(sample_lhs(r, n, dim, x, &e), GS_OK);
   int same = 0;
   for (int i = 0; i < n * dim; i++) same += u[i] == x[i];
   cr_assert_eq(same, 0, "different seeds share %d values", same);
-  cr_assert_eq(study_lhs(&r, 0, 3, x, &e), GS_EINPUT);
+  cr_assert_eq(sample_lhs(r, 0, 3, x, &e), GS_EINPUT);
+  gsl_rng_free(r);
 }
 
 Test(study_lhs, rng_uniform_moments)
 {
-  study_rng r;
-  study_rng_seed(&r, 7u);
+  gsl_rng *r = sample_rng(7u);
   double s = 0.0, s2 = 0.0;
   const int N = 200000;
   for (int i = 0; i < N; i++) {
-    double v = study_rng_uniform(&r);
+    double v = gsl_rng_uniform(r);
     cr_assert(v >= 0.0 && v < 1.0);
     s += v;
     s2 += v * v;
   }
+  gsl_rng_free(r);
   /* mean 1/2, variance 1/12; 5 standard errors */
   cr_assert(fabs(s / N - 0.5) < 5.0 * sqrt(1.0 / 12.0 / N));
   cr_assert(fabs(s2 / N - s / N * (s / N) - 1.0 / 12.0) < 5.0 * sqrt(1.0 / 180.0 / N));
@@ -443,12 +448,12 @@ Test(study_lhs, rng_uniform_moments)
 
 Test(study_lhs, normal_quantile)
 {
-  /* tabulated standard normal quantiles */
-  cr_assert_float_eq(study_norm_inv(0.975), 1.959963984540054, 1e-12);
-  cr_assert_float_eq(study_norm_inv(0.5), 0.0, 1e-15);
-  cr_assert_float_eq(study_norm_inv(0.8413447460685429), 1.0, 1e-11);
-  cr_assert_float_eq(study_norm_inv(1e-10), -6.361340902404056, 1e-9);
-  cr_assert_float_eq(study_norm_inv(0.0123), -study_norm_inv(1.0 - 0.0123), 1e-12);
+  /* tabulated standard normal quantiles (the robust study's inverse CDF) */
+  cr_assert_float_eq(gsl_cdf_ugaussian_Pinv(0.975), 1.959963984540054, 1e-12);
+  cr_assert_float_eq(gsl_cdf_ugaussian_Pinv(0.5), 0.0, 1e-15);
+  cr_assert_float_eq(gsl_cdf_ugaussian_Pinv(0.8413447460685429), 1.0, 1e-11);
+  cr_assert_float_eq(gsl_cdf_ugaussian_Pinv(1e-10), -6.361340902404056, 1e-9);
+  cr_assert_float_eq(gsl_cdf_ugaussian_Pinv(0.0123), -gsl_cdf_ugaussian_Pinv(1.0 - 0.0123), 1e-12);
 }
 
 Test(study_lhs, robust_designs_reproducible_and_bounded)
