@@ -211,61 +211,9 @@ gs_status opt_begin_shared(opt_run *o, const opt_run *from, gs_error *err)
   return st;
 }
 
-/* ---- design keys to indices ------------------------------------------- */
-
-static size_t key_hash(const opt_key *k, int cap)
-{
-  unsigned long long h = 1469598103934665603ULL; /* FNV-1a over the four */
-  const unsigned long long v[4] = {(unsigned long long)k->n, (unsigned long long)k->H,
-                                   (unsigned long long)k->Hp, (unsigned long long)k->alpha};
-  for (int i = 0; i < 4; i++) {
-    h ^= v[i];
-    h *= 1099511628211ULL;
-  }
-  return (size_t)(h & (unsigned long long)(cap - 1));
-}
-
-/* The index stored for k, or -1. */
-static int map_find(const opt_key_map *m, const opt_key *k)
-{
-  if (m->cap == 0) return -1;
-  for (size_t i = key_hash(k, m->cap);; i = (i + 1) & (size_t)(m->cap - 1)) {
-    if (m->slot[i].idx < 0) return -1;
-    if (design_key_equal(&m->slot[i].key, k)) return m->slot[i].idx;
-  }
-}
-
-/* k -> idx (k not there yet); 0, or 1 out of memory. */
-static int map_put(opt_key_map *m, const opt_key *k, int idx)
-{
-  if (2 * (m->n + 1) > m->cap) {
-    opt_key_map g = {NULL, m->cap ? 2 * m->cap : 256, 0};
-    g.slot = gs_malloc((size_t)g.cap * sizeof *g.slot);
-    if (!g.slot) return 1;
-    for (int i = 0; i < g.cap; i++) g.slot[i].idx = -1;
-    for (int i = 0; i < m->cap; i++)
-      if (m->slot[i].idx >= 0) map_put(&g, &m->slot[i].key, m->slot[i].idx);
-    gs_free(m->slot);
-    *m = g;
-  }
-  size_t i = key_hash(k, m->cap);
-  while (m->slot[i].idx >= 0) i = (i + 1) & (size_t)(m->cap - 1);
-  m->slot[i].key = *k;
-  m->slot[i].idx = idx;
-  m->n++;
-  return 0;
-}
-
-void opt_key_map_free(opt_key_map *m)
-{
-  gs_free(m->slot);
-  m->slot = NULL;
-  m->cap = m->n = 0;
-}
-
 static opt_eval_rec *find_eval(opt_run *o, const opt_key *k)
 {
-  int i = map_find(&o->eval_map, k);
+  int i = opt_key_map_find(&o->eval_map, k);
   return i >= 0 ? &o->evals[i] : NULL;
 }
 
@@ -276,7 +224,7 @@ static opt_eval_rec *find_eval(opt_run *o, const opt_key *k)
 static gs_status constraints_of(opt_run *o, const opt_key *k, int keep, con_values *c,
                                 gs_status *st, char *msg, size_t len, gs_error *e)
 {
-  int i = map_find(&o->check_map, k);
+  int i = opt_key_map_find(&o->check_map, k);
   if (i >= 0) {
     *c = o->checks[i].con;
     *st = o->checks[i].st;
@@ -304,7 +252,7 @@ static gs_status constraints_of(opt_run *o, const opt_key *k, int keep, con_valu
   r->st = *st;
   snprintf(r->msg, sizeof r->msg, "%s", msg);
   r->con = *c;
-  if (map_put(&o->check_map, k, o->nchecks) == 0) o->nchecks++;
+  if (opt_key_map_put(&o->check_map, k, o->nchecks) == 0) o->nchecks++;
   return GS_OK;
 }
 
@@ -474,7 +422,7 @@ static opt_eval_rec *record_eval(opt_run *o, const opt_design *d, const opt_key 
     rec->lev[i] = feasible ? o->lev[i] : (double)NAN;
     rec->ok[i] = feasible ? o->ok[i] : 0;
   }
-  if (map_put(&o->eval_map, k, o->nevals) != 0) {
+  if (opt_key_map_put(&o->eval_map, k, o->nevals) != 0) {
     GS_FAIL(&e, GS_ENOMEM, "optimise: out of memory");
     opt_set_fatal(o, GS_ENOMEM, &e);
     *ret = OPT_PENALTY_DB;

@@ -34,6 +34,56 @@ void opt_log(opt_run *o, const char *fmt, ...)
   o->s.log(o->s.cb_ctx, line);
 }
 
+/* ---- design keys to indices ------------------------------------------- */
+
+static size_t key_hash(const opt_key *k, int cap)
+{
+  unsigned long long h = 1469598103934665603ULL; /* FNV-1a over the four */
+  const unsigned long long v[4] = {(unsigned long long)k->n, (unsigned long long)k->H,
+                                   (unsigned long long)k->Hp, (unsigned long long)k->alpha};
+  for (int i = 0; i < 4; i++) {
+    h ^= v[i];
+    h *= 1099511628211ULL;
+  }
+  return (size_t)(h & (unsigned long long)(cap - 1));
+}
+
+int opt_key_map_find(const opt_key_map *m, const opt_key *k)
+{
+  if (m->cap == 0) return -1;
+  for (size_t i = key_hash(k, m->cap);; i = (i + 1) & (size_t)(m->cap - 1)) {
+    if (m->slot[i].idx < 0) return -1;
+    if (design_key_equal(&m->slot[i].key, k)) return m->slot[i].idx;
+  }
+}
+
+int opt_key_map_put(opt_key_map *m, const opt_key *k, int idx)
+{
+  if (2 * (m->n + 1) > m->cap) {
+    opt_key_map g = {NULL, m->cap ? 2 * m->cap : 256, 0};
+    g.slot = gs_malloc((size_t)g.cap * sizeof *g.slot);
+    if (!g.slot) return 1;
+    for (int i = 0; i < g.cap; i++) g.slot[i].idx = -1;
+    for (int i = 0; i < m->cap; i++)
+      if (m->slot[i].idx >= 0) opt_key_map_put(&g, &m->slot[i].key, m->slot[i].idx);
+    gs_free(m->slot);
+    *m = g;
+  }
+  size_t i = key_hash(k, m->cap);
+  while (m->slot[i].idx >= 0) i = (i + 1) & (size_t)(m->cap - 1);
+  m->slot[i].key = *k;
+  m->slot[i].idx = idx;
+  m->n++;
+  return 0;
+}
+
+void opt_key_map_free(opt_key_map *m)
+{
+  gs_free(m->slot);
+  m->slot = NULL;
+  m->cap = m->n = 0;
+}
+
 gs_status opt_check_params(const gs_params *p, gs_error *err)
 {
   opt_space sp;

@@ -105,7 +105,10 @@ gs_status opt_rigid_baseline(opt_run *o);
  * it was evaluated; *f its objective, dB, penalised where infeasible or
  * failed (OPT_PENALTY_DB when not evaluated). */
 const opt_eval_rec *opt_eval_design(opt_run *o, const opt_design *raw, double *f);
-/* The key maps (eval.c): released with the run. */
+/* opt.c: the key maps: the index stored for k, or -1; k -> idx (k not
+ * there yet): 0, or 1 out of memory; released with the run. */
+int opt_key_map_find(const opt_key_map *m, const opt_key *k);
+int opt_key_map_put(opt_key_map *m, const opt_key *k, int idx);
 void opt_key_map_free(opt_key_map *m);
 
 #endif

@@ -7,7 +7,7 @@
 #include "base/util.h"
 #include "fe/fe.h"
 #include "fe/fe_ges.h"
-#include "io/config.h"
+#include "physics/params.h"
 
 #include <stdint.h>
 #include <stdio.h>

@@ -71,36 +71,9 @@ gs_status cfg_get(const gs_params *p, const char *key, double *value,
  * (new reference). */
 json_t *cfg_to_json(const gs_params *p);
 
-/* The model's revision, hashed into cfg_model_hash: bumped by a change of
- * the code that gives a design other results under the same config keys.
- *   1  up to 2026-12-20
- *   2  the ring keeps at least ceil(n/2) modes (ring_mode_count): designs
- *      with n > 2 ring.modes (n > 24 at the defaults) changed
- *   3  the default model form is the seed's own, ring.flexure quasi_static
- *      and ges.coupling seed (was modal / beam); a store made under the old
- *      default is refused saying so (optim/store_diff.c)
- *   4  the quasi-static ring's condensation (src/physics/qs_ring.c): tangent
- *      predictor, a factor kept across solves, the rhs reusing its loads;
- *      the quasi_static forms' trajectories changed (level within its
- *      scatter, docs/performance.md), modal and rigid ones did not
- *   5  issue 39: the slice law's a^(1/9) by contact_root9 (was
- *      exp(log(a)/9)) and its divided differences by a reciprocal kept per
- *      design, the roller windage's laminar branch in closed form; every
- *      form's trajectory changed (levels within their scatter,
- *      docs/performance.md "Half the cost of a design's envelope"); the
- *      new key steady.measure_last_block (default false) is hashed
- *   6  the default form is quasi_static / fe (was quasi_static / seed: a
- *      store made under the old default is refused saying so); the static
- *      model under fe is built on the FE boundary alone (the fe forms'
- *      starts and their trajectories changed); and issue 36 (item 20):
- *      the spatial model's per-slice sums odd in x (the contact's tilt
- *      moment, the tractions' skew moment) pairwise over mirrored slices
- *      (contact_odd_sum), so that at zero misalignment no roller tilts,
- *      skews or moves axially (the skew grew from their rounding residue
- *      to the pocket limit) and the spatial model equals the planar one;
- *      spatial results changed; the analytic forms' planar ones did not
- *      (bit-identical) */
-#define GS_MODEL_REVISION 6
+/* GS_MODEL_REVISION, the model's revision hashed first into cfg_model_hash,
+ * is physics/params.h's (the FE cache below io/ keys on it too). */
+
 
 /* A stable 64-bit hash of every model and solver setting that changes a
  * simulation result (everything but the design variables, the operating

@@ -119,7 +119,8 @@ void cfg_build_grid(envelope_params *e, const double *loads, int nl, const doubl
 
 /* --- config_yaml.c ------------------------------------------------------ */
 
-/* Add one located error line to c (m may be NULL; at most MAX_ERRORS). */
+/* config_schema.c: add one located error line to c (m may be NULL; at most
+ * MAX_ERRORS). */
 __attribute__((format(printf, 3, 4)))
 void cfg_report(cfg_ctx *c, const yaml_mark_t *m, const char *fmt, ...);
 

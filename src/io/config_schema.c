@@ -42,6 +42,7 @@
 #include "physics/ring.h"
 
 #include <math.h>
+#include <stdarg.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -908,4 +909,34 @@ unsigned long long cfg_model_hash(const gs_params *p)
     }
   }
   return h;
+}
+
+/* ------------------------------------------------------------------------ */
+/* Error collection (the loader's, the checks' and the scenarios': here,   */
+/* below all three, so that config_yaml.c -> config_check.c is one way)     */
+/* ------------------------------------------------------------------------ */
+
+void cfg_report(cfg_ctx *c, const yaml_mark_t *m, const char *fmt, ...)
+{
+  if (c->nerr > MAX_ERRORS) return;
+  const char *where = c->file ? c->file : c->origin;
+  if (c->nerr == MAX_ERRORS) {
+    gs_error_add(c->err, GS_EINPUT, "%s: more than %d errors, the rest not shown", where,
+                 MAX_ERRORS);
+    c->nerr++;
+    return;
+  }
+  char line[1200];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(line, sizeof line, fmt, ap);
+  va_end(ap);
+  if (c->file && m)
+    gs_error_add(c->err, GS_EINPUT, "%s:%lu:%lu: %s", c->file, (unsigned long)m->line + 1,
+                 (unsigned long)m->column + 1, line);
+  else if (where[0])
+    gs_error_add(c->err, GS_EINPUT, "%s: %s", where, line);
+  else
+    gs_error_add(c->err, GS_EINPUT, "%s", line);
+  c->nerr++;
 }

@@ -42,35 +42,6 @@ static const char *const sections[] = {"bearing", "cage",   "lube",   "ges",
                                        "ring",    "operating", "model", "solver",
                                        "steady",  "envelope", "design", "rotor", NULL};
 
-/* ------------------------------------------------------------------------ */
-/* Error collection                                                         */
-/* ------------------------------------------------------------------------ */
-
-void cfg_report(cfg_ctx *c, const yaml_mark_t *m, const char *fmt, ...)
-{
-  if (c->nerr > MAX_ERRORS) return;
-  const char *where = c->file ? c->file : c->origin;
-  if (c->nerr == MAX_ERRORS) {
-    gs_error_add(c->err, GS_EINPUT, "%s: more than %d errors, the rest not shown", where,
-                 MAX_ERRORS);
-    c->nerr++;
-    return;
-  }
-  char line[1200];
-  va_list ap;
-  va_start(ap, fmt);
-  vsnprintf(line, sizeof line, fmt, ap);
-  va_end(ap);
-  if (c->file && m)
-    gs_error_add(c->err, GS_EINPUT, "%s:%lu:%lu: %s", c->file, (unsigned long)m->line + 1,
-                 (unsigned long)m->column + 1, line);
-  else if (where[0])
-    gs_error_add(c->err, GS_EINPUT, "%s: %s", where, line);
-  else
-    gs_error_add(c->err, GS_EINPUT, "%s", line);
-  c->nerr++;
-}
-
 static void report_unknown_key(cfg_ctx *c, const yaml_mark_t *m, const char *name)
 {
   const char *s = cfg_suggest_key(name);
