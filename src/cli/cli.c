@@ -869,7 +869,9 @@ int cli_study_begin(const char *cmd, cli_study *st, const gs_params *p, const ch
    * top of this file); a folder of another kind of run is refused */
   rc = cli_claim_folder(cmd, out_dir, 1, &st->lock);
   if (rc) return rc;
-  if ((rc = cli_stage_open(cmd, out_dir, &st->stage)) != 0) return rc;
+  gs_error serr;
+  gs_error_clear(&serr);
+  if (cli_stage_open(out_dir, &st->stage, &serr) != GS_OK) return cli_report(cmd, &serr);
   if (cli_provenance_capture(cmd, &st->pv, *argc, *argv, p)) return 1;
   /* the folder's run kind, before its store fills; never over the
    * provenance of a completed run (cli_study_finish replaces it) */

@@ -220,8 +220,8 @@ typedef struct cli_stage {
 } cli_stage;
 
 /* The stage of run folder OUT made (a leftover of a killed run removed
- * first).  0, or the exit status after printing. */
-int cli_stage_open(const char *cmd, const char *out, cli_stage *sg);
+ * first).  GS_OK, or fileio's status in err (the caller reports it). */
+gs_status cli_stage_open(const char *out, cli_stage *sg, gs_error *err);
 
 /* Have the commit remove DIR/NAME (a string that outlives sg) after the
  * staged entries are in place: a result that does not belong beside

@@ -32,20 +32,20 @@
 
 #define STAGE_NAME ".staged-run"
 
-int cli_stage_open(const char *cmd, const char *out, cli_stage *sg)
+gs_status cli_stage_open(const char *out, cli_stage *sg, gs_error *err)
 {
   memset(sg, 0, sizeof *sg);
   snprintf(sg->out, sizeof sg->out, "%s", out);
   snprintf(sg->dir, sizeof sg->dir, "%s/" STAGE_NAME, out);
-  gs_error err;
-  gs_error_clear(&err);
   /* what a killed run left: never committed, so not a result */
-  if (fileio_remove_tree(sg->dir, &err) != GS_OK || fileio_mkdir_p(sg->dir, &err) != GS_OK) {
+  gs_status st = fileio_remove_tree(sg->dir, err);
+  if (st == GS_OK) st = fileio_mkdir_p(sg->dir, err);
+  if (st != GS_OK) {
     sg->dir[0] = '\0';
-    return cli_report(cmd, &err);
+    return st;
   }
   sg->open = 1;
-  return 0;
+  return GS_OK;
 }
 
 void cli_stage_drop(cli_stage *sg, const char *name)

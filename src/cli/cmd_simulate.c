@@ -318,7 +318,9 @@ static int simulate_prepare(simulate_req *q, int argc, char **argv, gs_params *p
    * after the runs (simulate_commit) */
   if (q->out_dir && (rc = cli_claim_folder("simulate", q->out_dir, 1, &o->lock)) != 0) return rc;
   if (q->out_dir) {
-    if ((rc = cli_stage_open("simulate", q->out_dir, &o->stage)) != 0) return rc;
+    gs_error serr;
+    gs_error_clear(&serr);
+    if (cli_stage_open(q->out_dir, &o->stage, &serr) != GS_OK) return cli_report("simulate", &serr);
     if (cli_provenance_capture("simulate", &o->pv, argc, argv, p)) return 1;
     /* the folder's run kind (cli_claim_folder), never over a completed
      * run's provenance */

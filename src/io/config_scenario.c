@@ -1,7 +1,7 @@
 /*
  * config_scenario.c - design.scenarios (params.h design_scenario): each
- * scenario applied over the config, checked as a whole config, and written
- * to JSON.  The parse (type and range of every override at its own
+ * scenario applied over the config and checked as a whole config (its
+ * JSON is config_schema.c's cfg_scenarios_json, beside cfg_to_json).  The parse (type and range of every override at its own
  * file:line:col) is the loader's, config_yaml.c cfg_apply_scenarios.
  *
  * A scenario is the config with its overrides applied in the order given,
@@ -81,23 +81,4 @@ void cfg_check_scenarios(cfg_ctx *c, const gs_params *p)
       }
   }
   gs_free(q);
-}
-
-json_t *cfg_scenarios_json(const design_params *d)
-{
-  json_t *a = json_array();
-  for (int s = 0; a && s < d->nscenarios; s++) {
-    const design_scenario *sc = &d->scenario[s];
-    json_t *o = json_object();
-    if (!o || json_array_append_new(a, o) || json_object_set_new(o, "name", json_string(sc->name))) {
-      json_decref(a);
-      return NULL;
-    }
-    for (int i = 0; i < sc->nkeys; i++)
-      if (json_object_set_new(o, sc->key[i].key, json_string(sc->key[i].value))) {
-        json_decref(a);
-        return NULL;
-      }
-  }
-  return a;
 }

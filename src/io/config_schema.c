@@ -911,6 +911,25 @@ unsigned long long cfg_model_hash(const gs_params *p)
   return h;
 }
 
+json_t *cfg_scenarios_json(const design_params *d)
+{
+  json_t *a = json_array();
+  for (int s = 0; a && s < d->nscenarios; s++) {
+    const design_scenario *sc = &d->scenario[s];
+    json_t *o = json_object();
+    if (!o || json_array_append_new(a, o) || json_object_set_new(o, "name", json_string(sc->name))) {
+      json_decref(a);
+      return NULL;
+    }
+    for (int i = 0; i < sc->nkeys; i++)
+      if (json_object_set_new(o, sc->key[i].key, json_string(sc->key[i].value))) {
+        json_decref(a);
+        return NULL;
+      }
+  }
+  return a;
+}
+
 /* ------------------------------------------------------------------------ */
 /* Error collection (the loader's, the checks' and the scenarios': here,   */
 /* below all three, so that config_yaml.c -> config_check.c is one way)     */

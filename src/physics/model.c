@@ -1380,12 +1380,6 @@ void model_reduced_support(const model *m, int *boundary, int *interior, double 
   *build_s = m->fes.Kd ? m->fes.build_s : 0.0;
 }
 
-double model_interior_cutoff(const gs_params *p)
-{
-  const double top = p->steady.band_high > 0.0 ? p->steady.band_high : 0.5 * p->steady.sample_rate;
-  return p->ges.fe_interior_cutoff * top;
-}
-
 void model_interior_static(const model *m, double *y)
 {
   const model_layout *L = &m->L;

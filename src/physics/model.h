@@ -202,9 +202,8 @@ void model_energy(model *m, const double *y, double *kinetic, double *potential)
  * ring): fixed-interface modes below ges.fe_interior_cutoff times the top
  * of the level's band (steady.band_high_Hz, else half the sample rate), at
  * most FE_INTERIOR_MAX of them (docs/model.md "The FE-reduced support").
- * model_interior_cutoff gives that frequency, Hz. */
+ * support_interior_cutoff (physics/support.h) gives that frequency, Hz. */
 #define FE_INTERIOR_MAX 96
-double model_interior_cutoff(const gs_params *p);
 
 /* Set the interior states of y to their static values for the boundary
  * states y holds (the interior at rest in its own modes: qt = Mib x_b and

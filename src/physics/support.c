@@ -13,6 +13,12 @@
 #include <math.h>
 #include <string.h>
 
+double support_interior_cutoff(const gs_params *p)
+{
+  const double top = p->steady.band_high > 0.0 ? p->steady.band_high : 0.5 * p->steady.sample_rate;
+  return p->ges.fe_interior_cutoff * top;
+}
+
 int support_is_fe(const gs_params *p)
 {
   const int c = p->ges.coupling;
@@ -23,7 +29,7 @@ gs_status support_fe(const gs_params *p, fe_support *out, gs_error *err)
 {
   const int K = ring_mode_count(p);
   const int dyn = p->ring.flexure == RING_MODAL && K >= 2;
-  return fe_support_get(p, K, dyn ? model_interior_cutoff(p) : 0.0, FE_INTERIOR_MAX, out, err);
+  return fe_support_get(p, K, dyn ? support_interior_cutoff(p) : 0.0, FE_INTERIOR_MAX, out, err);
 }
 
 /* The boundary alone, for the static uses (stiffness, a static load,

@@ -20,7 +20,7 @@ int support_is_fe(const gs_params *p);
 
 /* The FE-reduced support of p as the model builds it: K =
  * ring_mode_count(p) harmonics, the interior modes below
- * model_interior_cutoff under the modal ring, none under quasi_static and
+ * support_interior_cutoff under the modal ring, none under quasi_static and
  * rigid (one cache entry per form: fe_support.h). */
 gs_status support_fe(const gs_params *p, fe_support *out, gs_error *err);
 
@@ -46,5 +46,10 @@ gs_status support_static_load(const gs_params *p, double Fr, double load_angle, 
  * stiffness and the model's (diagonal) mass. */
 gs_status support_modes(const gs_params *p, int c, double *freq_Hz, int *k_of, int *count,
                         gs_error *err);
+
+/* The cutoff of the FE-reduced support's interior modes, Hz:
+ * ges.fe_interior_cutoff times the top of the level's band
+ * (steady.band_high_Hz, else half the sample rate). */
+double support_interior_cutoff(const gs_params *p);
 
 #endif
