@@ -41,6 +41,9 @@
  * stiffness from the rigid ring on the n beams (ges_static_load), stress and
  * groove closing the larger of that and the bearing's quasi-static solution
  * on the flexible ring (qs_solve), which bends between the beams.
+ *
+ * Prefix con_ (constraints.c); opt_static_fn, the static evaluator's type,
+ * keeps the outer loop's opt_ (opt.h).
  */
 #ifndef GS_CONSTRAINTS_H
 #define GS_CONSTRAINTS_H

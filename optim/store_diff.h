@@ -3,6 +3,8 @@
  * and the config that now opens it, for the "made with another model"
  * refusal (store.c): the user learns what changed, not only that a hash
  * did.
+ *
+ * Prefix store_: part of the store module (store.h).
  */
 #ifndef GS_STORE_DIFF_H
 #define GS_STORE_DIFF_H

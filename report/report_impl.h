@@ -25,6 +25,10 @@
  * Invariant: nothing here fails the report for a missing or unreadable
  * optional file (it becomes a note in the HTML); only a failed allocation
  * does, through rp_ctx.oom, so that no partial report replaces a whole one.
+ *
+ * Prefix rp_: the report's internal helpers over the files of report/
+ * (html.c, csv.c, gnuplot.c, the section_*.c files); report_ is the
+ * public contract (report.h).
  */
 #ifndef GS_REPORT_IMPL_H
 #define GS_REPORT_IMPL_H

@@ -46,6 +46,9 @@
  * grid; a varied model.support key is overridden by it.
  *
  * Nothing here prints; progress goes through the callback.
+ *
+ * Prefix study_: one module over the files of studies/ (engine.c, sweep.c,
+ * envelope.c, robust.c, sensitivity.c, sampling.c, output.c).
  */
 #ifndef GS_STUDY_H
 #define GS_STUDY_H

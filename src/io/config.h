@@ -11,6 +11,9 @@
  * Unknown keys get the nearest valid key suggested; duplicate keys, wrong
  * types, out-of-range values, NaN/inf and physically inconsistent geometry
  * are refused.  All such errors have code GS_EINPUT.
+ *
+ * Prefix cfg_: one module over config_schema.c, config_yaml.c,
+ * config_check.c, config_scenario.c, config_ranges.c and sim_hash.c.
  */
 #ifndef GS_CONFIG_H
 #define GS_CONFIG_H
