@@ -68,7 +68,7 @@ def files(root):
     for d, _, fs in os.walk(root):
         for f in fs:
             p = os.path.relpath(os.path.join(d, f), root)
-            if p.startswith('cache/') or f.endswith('.lock') or '/fe-cache/' in p: continue
+            if p.startswith('cache/') or f.endswith(('.lock', '-shm', '-wal')) or '/fe-cache/' in p: continue
             out.add(p)
     return out
 fa, fb = files(A), files(B)
