@@ -577,6 +577,11 @@ gs_status opt_evaluate(opt_run *o, const opt_design *d, opt_eval_info *info, gs_
   double f;
   const opt_eval_rec *r = opt_eval_design(o, d, &f);
   if (!r) {
+    /* a design evaluated before the run stopped still has its record */
+    opt_key k = design_key(d);
+    r = find_eval(o, &k);
+  }
+  if (!r) {
     info->objective = f;
     if (o->stop == STOP_FATAL) {
       if (err) *err = o->ferr;
