@@ -69,6 +69,14 @@
  * result found in the store is served from it, so a killed and resumed run
  * ends with the same best design as an uninterrupted one and re-simulates
  * nothing that was stored.
+ *
+ * Prefix opt_: one module in four files, each named here by what it
+ * defines: opt.c (opt_create, opt_destroy, opt_check_params, the
+ * accessors), eval.c (opt_begin, opt_evaluate, opt_check, opt_outcome_of,
+ * opt_levels_objective, opt_set_*), nlopt_strategy.c (opt_solve,
+ * opt_nlopt_check: the only NLopt user of the outer loop) and opt_io.c
+ * (opt_write_history, opt_history_*, opt_best_json, opt_write_best,
+ * opt_json_*).
  */
 #ifndef GS_OPT_H
 #define GS_OPT_H
@@ -149,24 +157,33 @@ typedef struct opt_result {
   char stop_reason[128];
   int point_count;
   opt_point_report point[GS_MAX_ENVELOPE];
+  char algorithm[32];       /* the NLopt algorithm opt_solve ran ("": none,
+                               as for the staged strategy)                  */
 } opt_result;
 
 typedef struct opt_run opt_run;
 
-/* Validate the design space, algorithm names and envelope; allocate.
- * GS_EINPUT for bad settings. */
+/* Validate the design space and envelope; allocate.  GS_EINPUT for bad
+ * settings.  The NLopt algorithms are opt_solve's (opt_nlopt_check). */
 gs_status opt_create(const opt_setup *s, opt_run **out, gs_error *err);
 
 /* The design section's checks of opt_create without a run: the design
- * box (design_space_init) and the NLopt algorithms (known, derivative-free,
- * the local one local).  GS_EINPUT naming the key; for a command to refuse
- * a config before it creates anything on disk. */
+ * box (design_space_init).  GS_EINPUT naming the key; for a command to
+ * refuse a config before it creates anything on disk. */
 gs_status opt_check_params(const gs_params *p, gs_error *err);
+/* nlopt_strategy.c: the NLopt algorithms of an NLopt strategy (sweep,
+ * global): design.algorithm and design.local_algorithm known,
+ * derivative-free, the local one local.  GS_OK for a staged run, which uses
+ * neither (the keys stay accepted); else GS_EINPUT naming the key. */
+gs_status opt_nlopt_check(const gs_params *p, gs_error *err);
 void opt_destroy(opt_run *o);
 
-/* Run the optimisation.  GS_OK at a normal end (budget, tolerance),
- * GS_EINTR when *cancel stopped it (res holds the best so far), another
- * status for a failure that is not a result (store, memory, MPI). */
+/* nlopt_strategy.c: run the optimisation (the NLopt strategy of
+ * design.strategy; INT_STAGED runs as INT_SWEEP).  GS_OK at a normal end
+ * (budget, tolerance), GS_EINPUT for an algorithm opt_nlopt_check refuses
+ * (before anything runs), GS_EINTR when *cancel stopped it (res holds the
+ * best so far), another status for a failure that is not a result (store,
+ * memory, MPI). */
 gs_status opt_solve(opt_run *o, opt_result *res, gs_error *err);
 
 /* ---- one design at a time (the staged strategy, optim/stage.h) ----------
@@ -241,10 +258,6 @@ gs_status opt_check(opt_run *o, const opt_design *d, int *feasible, gs_error *er
 json_t *opt_json_real(double v);
 json_t *opt_json_design(const opt_design *d);
 gs_status opt_json_write(json_t *j, const char *path, gs_error *err);
-/* Set key to val (taken) in the JSON file at path and write it back
- * atomically (opt_json_write): what a step after the optimisation adds to
- * best.json (the design run, the model-form spread). */
-gs_status opt_json_amend(const char *path, const char *key, json_t *val, gs_error *err);
 /* Allow `designs` more simulated designs from now (progress lines and the
  * budget stop use it). */
 void opt_set_budget(opt_run *o, int designs);
@@ -294,8 +307,17 @@ json_t *opt_json_constraints(const gs_params *base, const opt_design *d, const c
 json_t *opt_json_con_values(const gs_params *p, double fmax, const con_values *cv);
 json_t *opt_json_at_bound(const opt_space *sp, const opt_design *d);
 
-/* best.json: design, objective, counts, per point level and rigid level
- * and difference_dB = L_GES - L_rigid, constraints, at_bound. */
+/* best.json's object (a new reference; NULL with err out of memory):
+ * design, objective, counts, strategy, the NLopt algorithm when one ran
+ * (res->algorithm), per point level and rigid level and difference_dB =
+ * L_GES - L_rigid, the verdict (own_verdict, taken, when not NULL: the staged
+ * strategy's own; else the objective's aggregation against the rigid
+ * support), constraints, at_bound and, with a rotor, its chain.  The one
+ * builder of best.json: a strategy adds its own fields to it, the tail of
+ * `gesopt optimise` the design run, and it is written once
+ * (opt_json_write). */
+json_t *opt_best_json(const opt_run *o, const opt_result *res, json_t *own_verdict, gs_error *err);
+/* opt_best_json written to path (opt_json_write: atomically). */
 gs_status opt_write_best(const opt_run *o, const opt_result *res, const char *path,
                          gs_error *err);
 

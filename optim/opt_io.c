@@ -8,14 +8,13 @@
 #include "base/alloc.h"
 #include "base/util.h"
 
-#include "optim/objective.h"
+#include "signal/objective.h"
 #include "optim/fidelity.h"
 #include "optim/verdict.h"
 #include "io/fileio.h"
 
 #include <jansson.h>
 #include <math.h>
-#include <nlopt.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -163,27 +162,6 @@ json_t *opt_json_con_values(const gs_params *p, double fmax, const con_values *c
   return c;
 }
 
-/* The objective's aggregation of L over the points where ok (NaN when none
- * or it fails); a robust objective aggregates its nominal levels as the
- * energy mean. */
-static double agg_levels(const gs_params *p, int n, const double *L, const int *ok,
-                         const double *w0)
-{
-  double LL[GS_MAX_ENVELOPE], w[GS_MAX_ENVELOPE];
-  int any = 0;
-  for (int i = 0; i < n; i++) {
-    w[i] = ok[i] && isfinite(L[i]) && w0[i] > 0.0 ? w0[i] : 0.0;
-    LL[i] = w[i] > 0.0 ? L[i] : 0.0;
-    any |= w[i] > 0.0;
-  }
-  if (!any) return (double)NAN;
-  objective_kind k = p->design.objective == OBJ_ROBUST ? OBJ_ENERGY_MEAN : p->design.objective;
-  double f = (double)NAN;
-  gs_error e;
-  gs_error_clear(&e);
-  return obj_aggregate(k, p->design.kappa, n, LL, w, &f, &e) == GS_OK ? f : (double)NAN;
-}
-
 /* best.json's "verdict" of any strategy (the staged one writes its own,
  * the same fields, with the seed's design): the objective's aggregation of
  * the GES and of the rigid levels over the points steady on both, and each
@@ -202,7 +180,9 @@ static json_t *opt_json_verdict(const opt_run *o, const opt_result *res)
     ok[i] = q->steady && q->rigid_steady;
   }
   const double S = verdict_difference_scatter(p->design.level_scatter, p->steady.measure_revolutions);
-  const double fg = agg_levels(p, n, lg, ok, w), fr = agg_levels(p, n, lr, ok, w);
+  const objective_kind k = p->design.objective;
+  const double fg = obj_aggregate_steady(k, p->design.kappa, n, lg, ok, w);
+  const double fr = obj_aggregate_steady(k, p->design.kappa, n, lr, ok, w);
   verdict v;
   verdict_make(fg - fr, S, "the rigid support", &v);
   json_t *j = verdict_json(&v);
@@ -248,25 +228,14 @@ json_t *opt_json_at_bound(const opt_space *sp, const opt_design *d)
   return a;
 }
 
-gs_status opt_json_amend(const char *path, const char *key, json_t *val, gs_error *err)
-{
-  json_error_t je;
-  json_t *j = json_load_file(path, 0, &je);
-  if (!j) {
-    json_decref(val);
-    return GS_FAIL(err, GS_EIO, "%s: cannot read back: %s", path, je.text);
-  }
-  if (json_object_set_new(j, key, val) != 0) {
-    json_decref(j);
-    return GS_FAIL(err, GS_ENOMEM, "%s: out of memory", path);
-  }
-  return opt_json_write(j, path, err);
-}
-
-gs_status opt_write_best(const opt_run *o, const opt_result *res, const char *path,
-                         gs_error *err)
+json_t *opt_best_json(const opt_run *o, const opt_result *res, json_t *own_verdict, gs_error *err)
 {
   json_t *j = json_object();
+  if (!j) {
+    json_decref(own_verdict);
+    GS_FAIL(err, GS_ENOMEM, "best.json: out of memory");
+    return NULL;
+  }
   json_object_set_new(j, "design", opt_json_design(&res->best));
   json_object_set_new(j, "found", json_boolean(res->found));
   json_object_set_new(j, "objective_dB", opt_json_real(res->objective));
@@ -290,7 +259,8 @@ gs_status opt_write_best(const opt_run *o, const opt_result *res, const char *pa
                       json_string(o->base.design.strategy == INT_GLOBAL   ? "global"
                                   : o->base.design.strategy == INT_STAGED ? "staged"
                                                                           : "sweep"));
-  json_object_set_new(j, "algorithm", json_string(nlopt_algorithm_to_string(o->alg)));
+  /* the NLopt algorithm that ran: none for the staged strategy */
+  if (res->algorithm[0]) json_object_set_new(j, "algorithm", json_string(res->algorithm));
   json_t *pts = json_array();
   for (int i = 0; i < res->point_count; i++) {
     const opt_point_report *p = &res->point[i];
@@ -306,7 +276,8 @@ gs_status opt_write_best(const opt_run *o, const opt_result *res, const char *pa
     json_array_append_new(pts, q);
   }
   json_object_set_new(j, "points", pts);
-  if (res->point_count > 0) json_object_set_new(j, "verdict", opt_json_verdict(o, res));
+  if (own_verdict) json_object_set_new(j, "verdict", own_verdict);
+  else if (res->point_count > 0) json_object_set_new(j, "verdict", opt_json_verdict(o, res));
   json_object_set_new(j, "constraints", opt_json_constraints(&o->base, &res->best, &res->con));
   json_object_set_new(j, "at_bound", opt_json_at_bound(&o->space, &res->best));
   if (res->found && o->base.rotor.mass > 0.0) {
@@ -321,11 +292,19 @@ gs_status opt_write_best(const opt_run *o, const opt_result *res, const char *pa
     gs_status rst = rotor_chain_json(&q, 0, &rj, &re);
     if (rst == GS_ENOMEM) {
       json_decref(j);
-      return GS_FAIL(err, GS_ENOMEM, "best.json: out of memory");
+      GS_FAIL(err, GS_ENOMEM, "best.json: out of memory");
+      return NULL;
     }
     if (rst != GS_OK) rj = json_pack("{s:s}", "error", re.msg);
     json_object_set_new(j, "rotor", rj);
   }
-  return opt_json_write(j, path, err);
+  return j;
+}
+
+gs_status opt_write_best(const opt_run *o, const opt_result *res, const char *path,
+                         gs_error *err)
+{
+  json_t *j = opt_best_json(o, res, NULL, err);
+  return j ? opt_json_write(j, path, err) : (err ? err->code : GS_ENOMEM);
 }
 

@@ -25,6 +25,10 @@
  * Invariant: nothing here fails the report for a missing or unreadable
  * optional file (it becomes a note in the HTML); only a failed allocation
  * does, through rp_ctx.oom, so that no partial report replaces a whole one.
+ *
+ * Prefix rp_: the report's internal helpers over the files of report/
+ * (html.c, csv.c, gnuplot.c, the section_*.c files); report_ is the
+ * public contract (report.h).
  */
 #ifndef GS_REPORT_IMPL_H
 #define GS_REPORT_IMPL_H
@@ -147,6 +151,8 @@ csv_table *rp_load_in(rp_ctx *c, const char *dir, const char *name);
 json_t *rp_json_in(const char *dir, const char *name);
 /* The number o[key], or NaN. */
 double rp_jget(const json_t *o, const char *key);
+/* o's string at key, else none (o may be NULL). */
+const char *rp_jstr(const json_t *o, const char *key, const char *none);
 /* A CSV as an HTML table (at most RP_MAX_TABLE_ROWS rows). */
 void rp_csv_html(FILE *h, const csv_table *t, const char *name);
 

@@ -11,7 +11,7 @@
 
 #include "optim/constraints.h"
 #include "optim/design.h"
-#include "optim/objective.h"
+#include "signal/objective.h"
 #include "optim/opt.h"
 #include "optim/store.h"
 #include "optim/testfn.h"
@@ -362,13 +362,26 @@ Test(optim_global, mlsl_with_local_and_bad_names)
   s.static_fn = testfn_static;
   opt_run *o = NULL;
   gs_error e;
+  opt_result *res = calloc(1, sizeof *res);
+  cr_assert_not_null(res);
+  /* the NLopt strategy refuses a bad name before it evaluates anything
+   * (opt_nlopt_check, and opt_solve itself) */
   snprintf(p.design.algorithm, sizeof p.design.algorithm, "LN_SBPLEX");
-  cr_assert_eq(opt_create(&s, &o, &e), GS_EINPUT);
+  cr_assert_eq(opt_nlopt_check(&p, &e), GS_EINPUT);
   cr_assert(strstr(e.msg, "unknown NLopt algorithm"), "%s", e.msg);
+  cr_assert_eq(opt_create(&s, &o, &e), GS_OK, "%s", e.msg);
+  cr_assert_eq(opt_solve(o, res, &e), GS_EINPUT);
+  cr_assert(strstr(e.msg, "unknown NLopt algorithm"), "%s", e.msg);
+  cr_assert_eq(res->evaluations, 0);
+  opt_destroy(o);
+  o = NULL;
   snprintf(p.design.algorithm, sizeof p.design.algorithm, "LD_LBFGS");
-  cr_assert_eq(opt_create(&s, &o, &e), GS_EINPUT);
+  cr_assert_eq(opt_nlopt_check(&p, &e), GS_EINPUT);
   cr_assert(strstr(e.msg, "gradients"), "%s", e.msg);
-  cr_assert_null(o);
+  /* a staged run uses no NLopt algorithm: the same names are not checked */
+  p.design.strategy = INT_STAGED;
+  cr_assert_eq(opt_nlopt_check(&p, &e), GS_OK, "%s", e.msg);
+  free(res);
 }
 
 /* All four fixed: exactly one design, so the objective is checkable by hand. */
@@ -576,6 +589,13 @@ Test(optim_output, history_and_best_files)
                res->best.n);
   cr_assert_float_eq(json_real_value(json_object_get(j, "objective_dB")), res->objective, 1e-9);
   cr_assert_eq(json_array_size(json_object_get(j, "points")), 2);
+  /* the NLopt strategy records the algorithm it ran (the sweep's default) */
+  cr_expect_str_eq(json_string_value(json_object_get(j, "algorithm")), "LN_SBPLX");
+  /* the file is the builder's object, as it is */
+  json_t *built = opt_best_json(o, res, NULL, &e);
+  cr_assert_not_null(built, "%s", e.msg);
+  cr_expect(json_equal(built, j), "best.json is not opt_best_json's object");
+  json_decref(built);
   json_decref(j);
   opt_destroy(o);
   free(res);
@@ -696,4 +716,64 @@ Test(optim_cli, form_spread_over_the_envelope, .timeout = 120)
             json_string_value(json_object_get(j, "form_spread_words")));
   json_decref(j);
   free(dir);
+}
+
+/* ---- the static model once per design and run ------------------------- */
+
+typedef struct counting_static {
+  testfn_ctx tc;
+  long calls;               /* static evaluations                            */
+} counting_static;
+
+static gs_status counting_static_fn(void *ctx, const gs_params *p, double load, opt_static *s,
+                                    gs_error *err)
+{
+  counting_static *c = ctx;
+  c->calls++;
+  return testfn_static(&c->tc, p, load, s, err);
+}
+
+/* A design checked (opt_check, as the staged strategy's screening and
+ * candidates do) and then evaluated runs the static model once; the
+ * evaluation's record is what opt_evaluate reports, and a second check
+ * or evaluation of it runs nothing. */
+Test(optim_design, static_model_once_per_design)
+{
+  gs_params p;
+  test_params(&p);
+  counting_static cs;
+  memset(&cs, 0, sizeof cs);
+  opt_setup s = {0};
+  s.base = &p;
+  s.point_fn = testfn_point;
+  s.point_ctx = &cs.tc;
+  s.static_fn = counting_static_fn;
+  s.static_ctx = &cs;
+  opt_run *o = NULL;
+  gs_error e;
+  cr_assert_eq(opt_create(&s, &o, &e), GS_OK, "%s", e.msg);
+  cr_assert_eq(opt_begin(o, &e), GS_OK, "%s", e.msg);
+  const opt_design d = {23, 0.4317e-3, 0.9083e-3, 2.713 * DEG};
+  int feasible = 0;
+  cr_assert_eq(opt_check(o, &d, &feasible, &e), GS_OK, "%s", e.msg);
+  cr_assert_eq(feasible, 1);
+  cr_expect_eq(cs.calls, 1);
+  cr_assert_eq(opt_check(o, &d, &feasible, &e), GS_OK, "%s", e.msg);
+  cr_expect_eq(cs.calls, 1, "checked twice: %ld static runs", cs.calls);
+  opt_eval_info info;
+  cr_assert_eq(opt_evaluate(o, &d, &info, &e), GS_OK, "%s", e.msg);
+  cr_expect_eq(cs.calls, 1, "checked, then evaluated: %ld static runs", cs.calls);
+  cr_expect_eq(info.is_new, 1);
+  cr_expect_eq(info.feasible, 1);
+  cr_expect(info.con.static_done);
+  opt_eval_info again;
+  cr_assert_eq(opt_evaluate(o, &d, &again, &e), GS_OK, "%s", e.msg);
+  cr_expect_eq(again.is_new, 0);
+  cr_expect_eq(again.objective, info.objective);
+  cr_expect_eq(cs.calls, 1);
+  /* a design evaluated without a check runs it once too */
+  const opt_design d2 = {19, 0.5113e-3, 1.0171e-3, 3.117 * DEG};
+  cr_assert_eq(opt_evaluate(o, &d2, &info, &e), GS_OK, "%s", e.msg);
+  cr_expect_eq(cs.calls, 2);
+  opt_destroy(o);
 }

@@ -18,7 +18,10 @@
 #include "io/config.h"
 #include "studies/study.h"
 #include "optim/constraints.h"
+#include "optim/sample.h"
 #include "optim/testfn.h"
+
+#include <gsl/gsl_cdf.h>
 
 #include <dirent.h>
 #include <math.h>
@@ -399,11 +402,11 @@ Test(study_lhs, stratified_and_seeded)
 {
   const int n = 17, dim = 3;
   double u[17 * 3], w[17 * 3], x[17 * 3];
-  study_rng r;
   gs_error e;
   gs_error_clear(&e);
-  study_rng_seed(&r, 20240611u);
-  cr_assert_eq(study_lhs(&r, n, dim, u, &e), GS_OK);
+  gsl_rng *r = sample_rng(20240611u);
+  cr_assert_eq(sample_lhs(r, n, dim, u, &e), GS_OK);
+  gsl_rng_free(r);
   for (int j = 0; j < dim; j++) {
     int hit[17] = {0};
     for (int i = 0; i < n; i++) {
@@ -413,29 +416,31 @@ Test(study_lhs, stratified_and_seeded)
     }
     for (int k = 0; k < n; k++) cr_assert_eq(hit[k], 1, "dim %d stratum %d hit %d times", j, k, hit[k]);
   }
-  study_rng_seed(&r, 20240611u);
-  cr_assert_eq(study_lhs(&r, n, dim, w, &e), GS_OK);
+  r = sample_rng(20240611u);
+  cr_assert_eq(sample_lhs(r, n, dim, w, &e), GS_OK);
+  gsl_rng_free(r);
   cr_assert_eq(memcmp(u, w, sizeof u), 0, "same seed, different samples");
-  study_rng_seed(&r, 20240612u);
-  cr_assert_eq(study_lhs(&r, n, dim, x, &e), GS_OK);
+  r = sample_rng(20240612u);
+  cr_assert_eq(sample_lhs(r, n, dim, x, &e), GS_OK);
   int same = 0;
   for (int i = 0; i < n * dim; i++) same += u[i] == x[i];
   cr_assert_eq(same, 0, "different seeds share %d values", same);
-  cr_assert_eq(study_lhs(&r, 0, 3, x, &e), GS_EINPUT);
+  cr_assert_eq(sample_lhs(r, 0, 3, x, &e), GS_EINPUT);
+  gsl_rng_free(r);
 }
 
 Test(study_lhs, rng_uniform_moments)
 {
-  study_rng r;
-  study_rng_seed(&r, 7u);
+  gsl_rng *r = sample_rng(7u);
   double s = 0.0, s2 = 0.0;
   const int N = 200000;
   for (int i = 0; i < N; i++) {
-    double v = study_rng_uniform(&r);
+    double v = gsl_rng_uniform(r);
     cr_assert(v >= 0.0 && v < 1.0);
     s += v;
     s2 += v * v;
   }
+  gsl_rng_free(r);
   /* mean 1/2, variance 1/12; 5 standard errors */
   cr_assert(fabs(s / N - 0.5) < 5.0 * sqrt(1.0 / 12.0 / N));
   cr_assert(fabs(s2 / N - s / N * (s / N) - 1.0 / 12.0) < 5.0 * sqrt(1.0 / 180.0 / N));
@@ -443,12 +448,12 @@ Test(study_lhs, rng_uniform_moments)
 
 Test(study_lhs, normal_quantile)
 {
-  /* tabulated standard normal quantiles */
-  cr_assert_float_eq(study_norm_inv(0.975), 1.959963984540054, 1e-12);
-  cr_assert_float_eq(study_norm_inv(0.5), 0.0, 1e-15);
-  cr_assert_float_eq(study_norm_inv(0.8413447460685429), 1.0, 1e-11);
-  cr_assert_float_eq(study_norm_inv(1e-10), -6.361340902404056, 1e-9);
-  cr_assert_float_eq(study_norm_inv(0.0123), -study_norm_inv(1.0 - 0.0123), 1e-12);
+  /* tabulated standard normal quantiles (the robust study's inverse CDF) */
+  cr_assert_float_eq(gsl_cdf_ugaussian_Pinv(0.975), 1.959963984540054, 1e-12);
+  cr_assert_float_eq(gsl_cdf_ugaussian_Pinv(0.5), 0.0, 1e-15);
+  cr_assert_float_eq(gsl_cdf_ugaussian_Pinv(0.8413447460685429), 1.0, 1e-11);
+  cr_assert_float_eq(gsl_cdf_ugaussian_Pinv(1e-10), -6.361340902404056, 1e-9);
+  cr_assert_float_eq(gsl_cdf_ugaussian_Pinv(0.0123), -gsl_cdf_ugaussian_Pinv(1.0 - 0.0123), 1e-12);
 }
 
 Test(study_lhs, robust_designs_reproducible_and_bounded)
@@ -722,4 +727,57 @@ Test(study_cli, sweep_envelope_robust_end_to_end)
   snprintf(path, sizeof path, "%s/sensitivity.csv", rdir);
   cr_assert_eq(count_lines(path), 1 + 4);
   if (gnuplot_on_path()) cr_assert(exists(rdir, "figures/robust_hist.svg"));
+}
+
+/* ---- the failed-point rule (optim/par.h), as the optimiser's ------------- */
+
+/* Fails every GES point with GS_ESOLVER (a result failure), counts calls. */
+static gs_status failing_point(void *ctx, const gs_params *p, sim_result *r, gs_error *err)
+{
+  count_ctx *c = ctx;
+#pragma omp atomic
+  c->calls++;
+  memset(r, 0, sizeof *r);
+  if (p->model.support == SUPPORT_GES)
+    return GS_FAIL(err, GS_ESOLVER, "test: CVode failed at t = 0.0137 s");
+  r->steady = 1;
+  r->level_dB = analytic_level(p);
+  return GS_OK;
+}
+
+/* A point whose run failed (GS_ESOLVER) is a result: stored with its
+ * status and reason, served on the next run (not simulated again) and
+ * answered alike; a successful one likewise. */
+Test(study_engine, failed_point_stored_and_served)
+{
+  char dir[256];
+  tmpdir(dir, sizeof dir);
+  gs_params p;
+  cfg_defaults(&p);
+  count_ctx cc = {0};
+  study_setup s;
+  setup_for(&s, &cc, dir, 1);
+  s.point_fn = failing_point;
+  gs_error e;
+  gs_error_clear(&e);
+  for (int pass = 0; pass < 2; pass++) {
+    study_req q[2];
+    memset(q, 0, sizeof q);
+    q[0].p = &p;
+    q[0].support = SUPPORT_GES;
+    q[1].p = &p;
+    q[1].support = SUPPORT_RIGID;
+    cr_assert_eq(study_evaluate(&s, study_hash(&p), "test", 2, q, &e), GS_OK, "%s", e.msg);
+    cr_expect_eq(cc.calls, 2, "pass %d: %d runs (the failed point simulated again?)", pass,
+                 cc.calls);
+    cr_expect_eq(q[0].served, pass);
+    cr_expect_eq(q[0].status, GS_ESOLVER, "pass %d", pass);
+    cr_expect_not_null(strstr(q[0].msg, "CVode failed at t = 0.0137 s"), "pass %d: %s", pass,
+                       q[0].msg);
+    cr_expect_eq(q[1].status, GS_OK);
+    cr_expect_eq(q[1].served, pass);
+  }
+  char cmd[400];
+  snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+  cr_expect_eq(system(cmd), 0);
 }

@@ -15,7 +15,7 @@
  *   regular file, not writable, ...) is bad usage: "gesopt CMD: --out DIR:
  *   why", exit 2.
  *
- *   optimise and the studies lock their --out folder (io/lock.h) right
+ *   optimise and the studies lock their --out folder (io/run_lock.h) right
  *   after making it; a second gesopt there exits 2 with the owner's PID.
  *   Before anything simulates, cli_check_run refuses tolerances too loose
  *   for a meaningful level and runs whose memory estimate exceeds the
@@ -30,6 +30,7 @@
  *   and exits 1.
  */
 #include "cli/cli.h"
+#include "physics/geometry.h"
 #include "io/config_ranges.h"
 #include "cli/help.h"
 #include "cli/provenance.h"
@@ -261,7 +262,8 @@ int cli_load(const char *cmd, const cli_common *c, gs_params *p)
   if (cfg_check_plausible(p, &err) != GS_OK) return report_config(cmd, c, &err);
   /* the design section as the optimiser would refuse it (algorithms,
    * bounds, budgets), before any command creates anything on disk */
-  if (stage_check_params(p, &err) != GS_OK) return cli_report(cmd, &err);
+  if (stage_check_params(p, &err) != GS_OK || opt_nlopt_check(p, &err) != GS_OK)
+    return cli_report(cmd, &err);
   /* the design on its decimal grid (optim/design.h), as every study and
    * the optimiser build it: one design, one set of doubles, one trajectory */
   design_quantise_params(p);
@@ -397,9 +399,9 @@ int cli_check_run_on(const char *cmd, const gs_params *p, int envelope, support_
       if (p->envelope.point[i].speed < w_min) w_min = p->envelope.point[i].speed;
     *q = *p;
     q->operating.speed = w_min;
-    double cap = p->steady.max_revolutions * 2.0 * GS_PI / sim_nominal_cage_speed(q);
+    double cap = p->steady.max_revolutions * 2.0 * GS_PI / geometry_cage_speed(&q->bearing, q->operating.speed);
     q->operating.speed = 10000.0 / GS_RPM_PER_RAD_S;
-    double cap_ref = p->steady.max_revolutions * 2.0 * GS_PI / sim_nominal_cage_speed(q);
+    double cap_ref = p->steady.max_revolutions * 2.0 * GS_PI / geometry_cage_speed(&q->bearing, q->operating.speed);
     if (isfinite(cap) && cap > 10.0 * cap_ref)
       fprintf(stderr,
               "gesopt %s: note: at %.6g r/min a run may simulate up to %.4g s (steady."
@@ -867,7 +869,9 @@ int cli_study_begin(const char *cmd, cli_study *st, const gs_params *p, const ch
    * top of this file); a folder of another kind of run is refused */
   rc = cli_claim_folder(cmd, out_dir, 1, &st->lock);
   if (rc) return rc;
-  if ((rc = cli_stage_open(cmd, out_dir, &st->stage)) != 0) return rc;
+  gs_error serr;
+  gs_error_clear(&serr);
+  if (cli_stage_open(out_dir, &st->stage, &serr) != GS_OK) return cli_report(cmd, &serr);
   if (cli_provenance_capture(cmd, &st->pv, *argc, *argv, p)) return 1;
   /* the folder's run kind, before its store fills; never over the
    * provenance of a completed run (cli_study_finish replaces it) */

@@ -37,11 +37,12 @@
 #include "io/config_impl.h"
 #include "base/units.h"
 #include "base/util.h"
-#include "optim/objective.h"
+#include "signal/objective.h"
 #include "physics/ges.h"
 #include "physics/ring.h"
 
 #include <math.h>
+#include <stdarg.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -57,7 +58,7 @@ static const char *const dof_names[] = {"planar", "spatial", NULL};
 static const char *const linsol_names[] = {"dense", "klu", "arrow", NULL};
 static const char *const jac_names[] = {"fd", "structured", NULL};
 /* The enum keys whose values are rows of a form table (ges.c, ring.c,
- * optim/objective.c): a new form is a new row there, not a new name here. */
+ * src/signal/objective.c): a new form is a new row there, not a new name here. */
 static int coupling_rows(int i, const char **name, const char **help)
 {
   if (i < 0 || i >= GES_COUPLING_COUNT) return 0;
@@ -908,4 +909,53 @@ unsigned long long cfg_model_hash(const gs_params *p)
     }
   }
   return h;
+}
+
+json_t *cfg_scenarios_json(const design_params *d)
+{
+  json_t *a = json_array();
+  for (int s = 0; a && s < d->nscenarios; s++) {
+    const design_scenario *sc = &d->scenario[s];
+    json_t *o = json_object();
+    if (!o || json_array_append_new(a, o) || json_object_set_new(o, "name", json_string(sc->name))) {
+      json_decref(a);
+      return NULL;
+    }
+    for (int i = 0; i < sc->nkeys; i++)
+      if (json_object_set_new(o, sc->key[i].key, json_string(sc->key[i].value))) {
+        json_decref(a);
+        return NULL;
+      }
+  }
+  return a;
+}
+
+/* ------------------------------------------------------------------------ */
+/* Error collection (the loader's, the checks' and the scenarios': here,   */
+/* below all three, so that config_yaml.c -> config_check.c is one way)     */
+/* ------------------------------------------------------------------------ */
+
+void cfg_report(cfg_ctx *c, const yaml_mark_t *m, const char *fmt, ...)
+{
+  if (c->nerr > MAX_ERRORS) return;
+  const char *where = c->file ? c->file : c->origin;
+  if (c->nerr == MAX_ERRORS) {
+    gs_error_add(c->err, GS_EINPUT, "%s: more than %d errors, the rest not shown", where,
+                 MAX_ERRORS);
+    c->nerr++;
+    return;
+  }
+  char line[1200];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(line, sizeof line, fmt, ap);
+  va_end(ap);
+  if (c->file && m)
+    gs_error_add(c->err, GS_EINPUT, "%s:%lu:%lu: %s", c->file, (unsigned long)m->line + 1,
+                 (unsigned long)m->column + 1, line);
+  else if (where[0])
+    gs_error_add(c->err, GS_EINPUT, "%s: %s", where, line);
+  else
+    gs_error_add(c->err, GS_EINPUT, "%s", line);
+  c->nerr++;
 }

@@ -68,7 +68,7 @@
  * Files: this one holds the physics (construction, the rollers, rings and
  * cage, the quasi-static balances of src/solve/qs.c); the diagnostics
  * probe is in model_probe.c, the energy in model_energy.c, the
- * quasi-static ring's flexure solver in src/solve/qs_ring.c, the inside
+ * quasi-static ring's flexure solver in src/physics/qs_ring.c, the inside
  * they share (and the warm-start contract) in model_impl.h.
  */
 #include "physics/model.h"
@@ -1179,7 +1179,7 @@ static double qs_load(void *ctx, int j, double delta, double *k)
 
 /* The quasi-static flexure at the state y (MODEL.md section 17): the
  * static condensation of the modal equations on the beams and the
- * contacts, solved by src/solve/qs_ring.c for phi_j = (cos 2 th_j, ..,
+ * contacts, solved by src/physics/qs_ring.c for phi_j = (cos 2 th_j, ..,
  * sin K th_j), delta0_j roller j's outer approach without flexure and
  * f_t = K_ft x_t.  The result goes to m->xr[2..] (rates m->vr[2..] = 0)
  * and m->qs_ym.  Returns 0, or 1 when it does not converge or meets a
@@ -1403,12 +1403,6 @@ void model_reduced_support(const model *m, int *boundary, int *interior, double 
   *interior = m->fes.Kd ? m->ni : 0;
   *interface_Hz = m->fes.Kd ? m->fes.interface_Hz : (double)NAN;
   *build_s = m->fes.Kd ? m->fes.build_s : 0.0;
-}
-
-double model_interior_cutoff(const gs_params *p)
-{
-  const double top = p->steady.band_high > 0.0 ? p->steady.band_high : 0.5 * p->steady.sample_rate;
-  return p->ges.fe_interior_cutoff * top;
 }
 
 void model_interior_static(const model *m, double *y)

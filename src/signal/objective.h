@@ -14,6 +14,10 @@
  * L_rigid,i (dB); the formulas are the same.  The energy mean is evaluated
  * as L_max + 10 log10(sum w 10^((L-L_max)/10) / sum w) so it never
  * overflows.
+ *
+ * In src/signal/ (levels in, a level out; it needs only base/ and
+ * physics/params.h), below io/: the config schema reads design.objective's
+ * names from obj_kinds[] without an arrow up to optim/.  Prefix obj_.
  */
 #ifndef GS_OBJECTIVE_H
 #define GS_OBJECTIVE_H
@@ -37,6 +41,15 @@ typedef struct obj_kind_form {
                       double lmax);
 } obj_kind_form;
 extern const obj_kind_form obj_kinds[OBJ_KIND_COUNT];
+
+/* The aggregation kind's value of the levels L over the points where ok[i]
+ * and L[i] is finite and w[i] > 0 (the others left out), a robust
+ * objective (OBJ_ROBUST) of its nominal levels as the energy mean: the
+ * envelope objective of a design's steady points, as the verdicts compare
+ * it with the rigid support's.  NaN when no point is left or the
+ * aggregation fails. */
+double obj_aggregate_steady(objective_kind kind, double kappa, int count, const double *L,
+                            const int *ok, const double *w);
 
 /* The objective of a design over K >= 1 scenarios (design.scenarios) from
  * their envelope objectives f[0..K-1], dB:
