@@ -321,6 +321,38 @@ static void check_rotor(cfg_ctx *c, const gs_params *p)
       r->other_stiffness);
 }
 
+/* sensor (optional): either an SDOF housing with a positive mass and
+ * stiffness, or a measured accelerance that covers the level's band up to
+ * its top (steady.band_high_Hz, else half the sample rate: below its first
+ * row the accelerance is extrapolated along the stiffness line, above its
+ * last it is not known). */
+static void check_sensor(cfg_ctx *c, const gs_params *p)
+{
+  const sensor_params *s = &p->sensor;
+  const int sdof_keys = s->mass != 0.0 || s->stiffness != 0.0 || s->damping_ratio != 0.0;
+  if (s->frf_points > 0) {
+    CHK(c, !sdof_keys,
+        "sensor: expected either an SDOF housing (mass_kg, stiffness_N_per_m, damping_ratio) or "
+        "a measured accelerance (frf_csv), found both");
+    const double top = p->steady.band_high > 0.0 ? p->steady.band_high : 0.5 * p->steady.sample_rate;
+    const double last = s->frf_f[s->frf_points - 1];
+    CHK(c, last >= top,
+        "sensor.frf_csv: %s reaches %.6g Hz, the level's band %.6g Hz (steady.band_high_Hz, "
+        "else half steady.sample_rate_Hz): set steady.band_high_Hz to at most %.6g or give the "
+        "accelerance up to the band's top", s->frf_path, last, top, last);
+    return;
+  }
+  if (!sdof_keys) {
+    CHK(c, !c->sensor_given,
+        "sensor: expected an SDOF housing (mass_kg, stiffness_N_per_m, damping_ratio) or a "
+        "measured accelerance (frf_csv), found neither (remove the section for no sensor)");
+    return;
+  }
+  CHK(c, s->mass > 0.0, "sensor.mass_kg: expected a positive housing mass, found %.6g", s->mass);
+  CHK(c, s->stiffness > 0.0,
+      "sensor.stiffness_N_per_m: expected a positive housing stiffness, found %.6g", s->stiffness);
+}
+
 void cfg_check_all(cfg_ctx *c, const gs_params *p)
 {
   check_ranges(c, p);
@@ -332,6 +364,7 @@ void cfg_check_all(cfg_ctx *c, const gs_params *p)
   check_design(c, p);
   check_envelope(c, p);
   check_rotor(c, p);
+  check_sensor(c, p);
 }
 
 gs_status cfg_check(const gs_params *p, gs_error *err)

@@ -45,10 +45,18 @@ enum {
   FEHASH = 16, /* with NOHASH: hashed after all when ges.coupling is fe (the
                   FE-reduced support reads it, no other form does), so the
                   other forms' hashes stay what they were                   */
-  SCEN = 32    /* of design.scenarios: not in cfg_to_json when the config
+  SCEN = 32,   /* of design.scenarios: not in cfg_to_json when the config
                   has none, so that a config without them gives the JSON it
                   gave before them                                          */
+  SENSOR = 64  /* of the optional sensor (SDOF housing): not in cfg_to_json
+                  without one; hashed apart, only when the config has a
+                  sensor (cfg_model_hash)                                   */
 };
+
+/* The measured accelerance's key: not a table row (its value is a file
+ * whose rows fill sensor_params' table), applied by cfg_apply_frf. */
+#define CFG_FRF_KEY "sensor.frf_csv"
+
 
 typedef struct cfg_key {
   const char *name;          /* "section.key_unit"                         */
@@ -78,6 +86,8 @@ typedef struct cfg_ctx {
   int nerr;               /* lines reported so far                       */
   int rotor_given;        /* 1: the file or a --set gives a rotor section
                              (empty included): it must have a rotor      */
+  int sensor_given;       /* 1: likewise a sensor section: it must be one
+                             of the two sensors                          */
 } cfg_ctx;
 
 /* --- config_schema.c ---------------------------------------------------- */
@@ -122,6 +132,16 @@ void cfg_build_grid(envelope_params *e, const double *loads, int nl, const doubl
 /* Add one located error line to c (m may be NULL; at most MAX_ERRORS). */
 __attribute__((format(printf, 3, 4)))
 void cfg_report(cfg_ctx *c, const yaml_mark_t *m, const char *fmt, ...);
+
+/* --- config_sensor.c ---------------------------------------------------- */
+
+/* sensor.frf_csv from node n: the scalar names a CSV file (relative to the
+ * config file's folder; to the working directory for --set) with a header
+ * row frequency_Hz,magnitude_m_s2_per_N,phase_deg and 2 to GS_MAX_FRF
+ * rows; read into c->p->sensor (frf_path resolved, frf_f, frf_mag).  Every
+ * problem of the file is reported as FRF:LINE:COL: column: why; the table
+ * is left as it was after an error. */
+void cfg_apply_frf(cfg_ctx *c, const yaml_node_t *n);
 
 /* --- config_check.c ----------------------------------------------------- */
 

@@ -489,6 +489,18 @@ const cfg_key cfg_schema[] = {
   KI("rotor.ges_node", -1, 1000000, NOHASH | ROTOR, rotor.ges_node, -1,
      "shaft node of the GES bearing in the ROSS rotor model that loads `stiffness --ross`'s "
      "BearingElement (its n; -1 = not given: --ross is refused until it is set)"),
+
+  /* --- sensor: the accelerometer on the housing (src/signal/sensor.h,
+   * docs/model.md section 18).  Optional: without a sensor section none of
+   * these keys is used, printed or hashed (SENSOR flag), so every result
+   * and hash stays what it was.  The SDOF housing's keys; its other form,
+   * sensor.frf_csv (a measured accelerance), is read by config_sensor.c. */
+  KD("sensor.mass_kg", "kg", 1.0, 0, 1e6, NOHASH | SENSOR, sensor.mass, 0,
+     "SDOF housing: mass m_h carrying the accelerometer (0 = no SDOF housing)"),
+  KD("sensor.stiffness_N_per_m", "N/m", 1.0, 0, 1e13, NOHASH | SENSOR, sensor.stiffness, 0,
+     "SDOF housing: stiffness k_h of the housing to ground"),
+  KD("sensor.damping_ratio", "", 1.0, 0, 10, NOHASH | SENSOR, sensor.damping_ratio, 0,
+     "SDOF housing: damping ratio zeta_h = c_h / (2 sqrt(k_h m_h))"),
 };
 
 const size_t cfg_nkeys = sizeof cfg_schema / sizeof cfg_schema[0];
@@ -732,6 +744,10 @@ const char *cfg_suggest_key(const char *name)
     size_t d = key_distance(name, cfg_envelope_keys[i]);
     if (d < bd) bd = d, best = cfg_envelope_keys[i];
   }
+  {
+    size_t d = key_distance(name, CFG_FRF_KEY);
+    if (d < bd) bd = d, best = CFG_FRF_KEY;
+  }
   size_t len = strlen(after_dot(name));
   size_t limit = len / 2 > 3 ? len / 2 : 3;
   return bd <= limit ? best : NULL;
@@ -826,6 +842,7 @@ json_t *cfg_to_json(const gs_params *p)
      * hash of provenance.json) is that of a config written before them */
     if ((k->flags & ROTOR) && p->rotor.mass == 0.0) continue;
     if ((k->flags & SCEN) && p->design.nscenarios == 0) continue;
+    if ((k->flags & SENSOR) && gs_sensor_kind(&p->sensor) != SENSOR_SDOF) continue;
     json_t *sec = section_object(root, k->name);
     if (!sec) goto fail;
     json_t *v;
@@ -854,6 +871,12 @@ json_t *cfg_to_json(const gs_params *p)
   if (p->design.nscenarios > 0) {
     json_t *sec = json_object_get(root, "design");
     if (!sec || json_object_set_new(sec, "scenarios", cfg_scenarios_json(&p->design))) goto fail;
+  }
+  if (gs_sensor_kind(&p->sensor) == SENSOR_FRF) {
+    /* the measured accelerance by its resolved path (config_sensor.c) */
+    json_t *sen = json_object();
+    if (json_object_set_new(root, "sensor", sen)) goto fail;
+    if (json_object_set_new(sen, "frf_csv", json_string(p->sensor.frf_path))) goto fail;
   }
   {
     /* json_object_set_new() refuses a NULL value and steals it on failure */
@@ -885,6 +908,38 @@ static unsigned long long fnv_u64(unsigned long long h, uint64_t v)
   return gs_fnv1a(h, b, sizeof b);
 }
 
+static unsigned long long fnv_double(unsigned long long h, double d)
+{
+  if (d == 0.0) d = 0.0; /* -0 -> +0 */
+  uint64_t bits;
+  memcpy(&bits, &d, sizeof bits);
+  return fnv_u64(h, bits);
+}
+
+/* The sensor, hashed after every table key and only when the config has
+ * one (a config without gives the hash it gave before the sensor): its
+ * kind, then the SDOF housing's three values in SI, or the measured
+ * accelerance's rows (frequency, magnitude: the file's content, not its
+ * name). */
+static unsigned long long sensor_hash(unsigned long long h, const sensor_params *s)
+{
+  const sensor_kind kind = gs_sensor_kind(s);
+  if (kind == SENSOR_NONE) return h;
+  h = gs_fnv1a(h, "sensor", sizeof "sensor");
+  h = fnv_u64(h, (uint64_t)kind);
+  if (kind == SENSOR_SDOF) {
+    h = fnv_double(h, s->mass);
+    h = fnv_double(h, s->stiffness);
+    return fnv_double(h, s->damping_ratio);
+  }
+  h = fnv_u64(h, (uint64_t)s->frf_points);
+  for (int i = 0; i < s->frf_points && i < GS_MAX_FRF; i++) {
+    h = fnv_double(h, s->frf_f[i]);
+    h = fnv_double(h, s->frf_mag[i]);
+  }
+  return h;
+}
+
 unsigned long long cfg_model_hash(const gs_params *p)
 {
   unsigned long long h = 14695981039346656037ULL;
@@ -907,5 +962,5 @@ unsigned long long cfg_model_hash(const gs_params *p)
       h = fnv_u64(h, (uint64_t)(int64_t)get_si(p, k));
     }
   }
-  return h;
+  return sensor_hash(h, &p->sensor);
 }

@@ -40,7 +40,7 @@
 /* The sections of a config, in the order configs/default.yaml lists them. */
 static const char *const sections[] = {"bearing", "cage",   "lube",   "ges",
                                        "ring",    "operating", "model", "solver",
-                                       "steady",  "envelope", "design", "rotor", NULL};
+                                       "steady",  "envelope", "design", "rotor", "sensor", NULL};
 
 /* ------------------------------------------------------------------------ */
 /* Error collection                                                         */
@@ -761,6 +761,10 @@ static void apply_section(cfg_ctx *c, const char *sec, const yaml_node_t *n)
       cfg_apply_scenarios(c, node_of(c, pr->value));
       continue;
     }
+    if (!strcmp(full, CFG_FRF_KEY)) {
+      cfg_apply_frf(c, node_of(c, pr->value));
+      continue;
+    }
     const cfg_key *k = cfg_find_key(full);
     if (!k) {
       report_unknown_key(c, &node_of(c, pr->key)->start_mark, full);
@@ -795,11 +799,12 @@ static void apply_root(cfg_ctx *c, const yaml_node_t *root)
       else
         cfg_report(c, &kn->start_mark,
                    "unknown section '%s', expected one of bearing, cage, lube, ges, ring, "
-                   "operating, model, solver, steady, envelope, design, rotor",
+                   "operating, model, solver, steady, envelope, design, rotor, sensor",
                    t);
       continue;
     }
     if (strcmp(sec, "rotor") == 0) c->rotor_given = 1; /* even empty: check_rotor */
+    if (strcmp(sec, "sensor") == 0) c->sensor_given = 1; /* even empty: check_sensor */
     apply_section(c, sec, node_of(c, pr->value));
   }
 }
@@ -921,11 +926,13 @@ static void set_one(cfg_ctx *c, const char *assignment, const char *origin)
   for (int i = 0; cfg_envelope_keys[i]; i++)
     if (!strcmp(key, cfg_envelope_keys[i])) env = i;
   const int scen = !strcmp(key, "design.scenarios");
-  if (!k && env < 0 && !scen) {
+  const int frf = !strcmp(key, CFG_FRF_KEY);
+  if (!k && env < 0 && !scen && !frf) {
     report_unknown_key(c, NULL, key);
     goto cleanup;
   }
   if (strncmp(key, "rotor.", 6) == 0) c->rotor_given = 1;
+  if (strncmp(key, "sensor.", 7) == 0) c->sensor_given = 1;
   const char *val = eq + 1;
   {
     char why[200];
@@ -958,6 +965,7 @@ static void set_one(cfg_ctx *c, const char *assignment, const char *origin)
   }
   if (k) apply_key(c, k, root);
   else if (scen) cfg_apply_scenarios(c, root);
+  else if (frf) cfg_apply_frf(c, root);
   else if (env == 0) apply_points(c, root);
   else if (env == 1) apply_grid(c, root);
   else if (env == 2) apply_grid_axes(c, root, NULL, NULL);

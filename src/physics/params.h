@@ -369,6 +369,40 @@ typedef struct rotor_params {
                                 BearingElement's n); -1: not given       */
 } rotor_params;
 
+/* The accelerometer on the housing (src/signal/sensor.h, docs/model.md
+ * section 18, "The sensor"): the transmitted force's spectrum through the
+ * housing's accelerance a/F.  Optional: with no sensor section (mass = 0
+ * and no FRF) nothing reads it, prints it or hashes it.  Either an SDOF
+ * housing (mass, stiffness, damping ratio) or a measured accelerance
+ * (frf_csv: the table below, read by the config loader). */
+#define GS_MAX_FRF 1024        /* rows of a measured accelerance          */
+#define GS_FRF_PATH 512        /* its resolved path, bytes with the NUL    */
+
+typedef enum sensor_kind {
+  SENSOR_NONE = 0,             /* no sensor section                        */
+  SENSOR_SDOF,                 /* single-degree-of-freedom housing         */
+  SENSOR_FRF                   /* measured accelerance (frf_csv)           */
+} sensor_kind;
+
+typedef struct sensor_params {
+  double mass;                 /* SDOF housing mass m_h, kg (0: none)      */
+  double stiffness;            /* its stiffness k_h to ground, N/m         */
+  double damping_ratio;        /* zeta_h = c_h / (2 sqrt(k_h m_h)) [-]     */
+  int frf_points;              /* rows of the measured accelerance (0: none) */
+  char frf_path[GS_FRF_PATH];  /* the file, resolved (absolute)            */
+  double frf_f[GS_MAX_FRF];    /* frequencies, Hz, strictly increasing, > 0 */
+  double frf_mag[GS_MAX_FRF];  /* |a/F|, m/s^2 per N, > 0                  */
+} sensor_params;
+
+/* The section's kind: a measured accelerance when one was read, an SDOF
+ * housing when its mass is set, else none (config_check.c refuses the
+ * mixtures). */
+static inline sensor_kind gs_sensor_kind(const sensor_params *s)
+{
+  if (s->frf_points > 0) return SENSOR_FRF;
+  return s->mass > 0.0 ? SENSOR_SDOF : SENSOR_NONE;
+}
+
 typedef struct gs_params {
   bearing_params bearing;
   cage_params cage;
@@ -382,6 +416,7 @@ typedef struct gs_params {
   envelope_params envelope;
   design_params design;
   rotor_params rotor;
+  sensor_params sensor;
 } gs_params;
 
 #endif

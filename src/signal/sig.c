@@ -152,6 +152,12 @@ void sig_amplitude(sig_fft *f, const double *x, double *amp, int accumulate)
 
 double sig_band_ms(sig_fft *f, const double *x, double f_low, double f_high)
 {
+  return sig_band_ms_gain(f, x, NULL, f_low, f_high);
+}
+
+double sig_band_ms_gain(sig_fft *f, const double *x, const double *g, double f_low,
+                        double f_high)
+{
   transform(f, x, 0);
   double df = sig_fft_df(f);
   double s = 0.0;
@@ -160,7 +166,7 @@ double sig_band_ms(sig_fft *f, const double *x, double f_low, double f_high)
     if (f_low > 0.0 && fk < f_low) continue;
     if (f_high > 0.0 && fk > f_high) continue;
     double re = f->out[k][0], im = f->out[k][1];
-    s += fold(f, k) * (re * re + im * im);
+    s += fold(f, k) * (re * re + im * im) * (g ? g[k] : 1.0);
   }
   return s / ((double)f->n * (double)f->n);
 }

@@ -70,6 +70,14 @@ void sig_amplitude(sig_fft *f, const double *x, double *amp, int accumulate);
  * its root) so that components can be summed: rms = sqrt(sum). */
 double sig_band_ms(sig_fft *f, const double *x, double f_low, double f_high);
 
+/* sig_band_ms of x through a filter of power gain g[k] = |G(f_k)|^2 per
+ * bin (bins values; NULL: 1, i.e. sig_band_ms): the mean-square of the
+ * filtered signal in the band, (1/n^2) sum c_k g_k |X_k|^2 (Parseval on
+ * the unwindowed DFT; the window is one period of a periodic signal, so
+ * this is the filter's steady-state output). */
+double sig_band_ms_gain(sig_fft *f, const double *x, const double *g, double f_low,
+                        double f_high);
+
 /* Amplitude at frequency f0: the largest of amp at the bins nearest f0
  * within +-1 bin (covers the Hann main lobe; scalloping as above).  0 when
  * f0 is outside the spectrum or not finite. */

@@ -73,7 +73,11 @@
  *   is defined on both supports, so BRS and BES compare on the same footing.
  *   It omits the tangential raceway traction (mu ~ 0.01-0.07 of Q) and
  *   the cage land forces.  The plain outer ring acceleration level is
- *   outer_level_dB (NaN on BRS, where the ring does not move).
+ *   outer_level_dB (NaN on BRS, where the ring does not move).  The output
+ *   names it for what it is, the transmitted force level (F / m_o).
+ *   Sensor level (a sensor section only): the acceleration an accelerometer
+ *   on the housing reads, the transmitted force m_o h through the housing's
+ *   accelerance in the level's band (src/signal/sensor.h).
  *   Spectrum: single-sided Hann amplitude of the vector (y, z), combined per
  *   bin; peaks at k f_vc (k = 1..5) with f_vc = Z f_c, f_c the simulated
  *   mean cage speed / 2 pi.  Cage slip S_c = (omega_c0 - mean thetadot_c) /
@@ -102,6 +106,7 @@
 #include "base/units.h"
 #include "base/util.h"
 #include "physics/ring.h"
+#include "signal/sensor.h"
 #include "solve/steady.h"
 
 #include <cvode/cvode.h>
@@ -143,6 +148,7 @@ static void result_nan(sim_result *r)
   r->ges_deflection = r->beam_stress_max = nan;
   for (int k = 0; k < SIM_PEAKS; k++) r->peaks[k] = nan;
   r->outer_level_dB = r->housing_a_rms = r->cage_speed = r->f_c = r->q_max = nan;
+  r->sensor_level_dB = r->sensor_a_rms = nan;
   r->flexure_max = r->df = nan;
 }
 
@@ -259,6 +265,12 @@ static gs_status alloc_buffers(run *R, gs_error *err)
   R->amp = gs_malloc(nb * sizeof(double));
   R->amp_tmp = gs_malloc(nb * sizeof(double));
   if (!R->amp || !R->amp_tmp) return GS_FAIL(err, GS_ENOMEM, "simulate: out of memory");
+  if (gs_sensor_kind(&R->p->sensor) != SENSOR_NONE && isfinite(R->m_outer)) {
+    R->sgain = gs_malloc(nb * sizeof(double));
+    if (!R->sgain) return GS_FAIL(err, GS_ENOMEM, "simulate: out of memory");
+    st = sensor_gains(&R->p->sensor, R->m_outer, nb, sig_fft_df(R->fft), R->sgain, err);
+    if (st) return st;
+  }
   return GS_OK;
 }
 
@@ -290,6 +302,7 @@ static void free_run(run *R)
   for (size_t i = 0; i < sizeof arr / sizeof arr[0]; i++) gs_free(arr[i]);
   gs_free(R->amp);
   gs_free(R->amp_tmp);
+  gs_free(R->sgain);
   sig_fft_destroy(R->fft);
 }
 
@@ -440,6 +453,14 @@ static void finish_measurement(run *R, sim_result *r)
   if (isfinite(R->m_outer)) {
     r->housing_a_rms = sqrt(comp_ms(R, R->hy) + comp_ms(R, R->hz));
     r->housing_level_dB = sig_level_dB(r->housing_a_rms);
+  }
+  if (R->sgain) {
+    /* the accelerometer: the transmitted force m_o h through the housing's
+     * accelerance, in the level's band (sensor.h) */
+    const steady_params *s = &R->p->steady;
+    r->sensor_a_rms = sqrt(sig_band_ms_gain(R->fft, R->hy, R->sgain, s->band_low, s->band_high) +
+                           sig_band_ms_gain(R->fft, R->hz, R->sgain, s->band_low, s->band_high));
+    r->sensor_level_dB = sig_level_dB(r->sensor_a_rms);
   }
   double cs = 0.0;
   for (size_t i = 0; i < n; i++) cs += R->cs[i];
@@ -817,6 +838,7 @@ gs_status sim_run(const gs_params *p, const sim_options *opt, sim_result *r, gs_
   r->last_change = (double)NAN;
   r->last_change_metric = -1;
   r->support = p->model.support;
+  r->has_sensor = gs_sensor_kind(&p->sensor);
   r->ring_flexure = p->ring.flexure;
   r->ges_coupling = p->ges.coupling;
   r->ring_modes = ring_mode_count(p);

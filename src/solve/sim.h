@@ -18,8 +18,12 @@
  *   - housing_level_dB: the force passed to the housing (roller normal loads
  *     on the outer race minus the outer ring's inertia force) divided by the
  *     outer ring mass: defined on both supports (on BRS it is the contact
- *     force resultant / m_o); outer_level_dB is the outer ring's own
+ *     force resultant / m_o), the transmitted force level of the outputs,
+ *     no accelerometer reading; outer_level_dB is the outer ring's own
  *     acceleration (NaN on BRS);
+ *   - sensor_level_dB (a sensor section only): what an accelerometer on the
+ *     housing reads, the transmitted force through the housing's
+ *     accelerance (src/signal/sensor.h), in level_dB's band;
  *   - cage_slip = (omega_c0 - mean thetadot_c) / omega_c0; f_vc = Z f_c;
  *     peaks[k-1] = Hann amplitude of the (y, z) spectrum, combined per bin as
  *     sqrt(A_y^2 + A_z^2), at k f_vc (largest bin within +-1).
@@ -43,7 +47,8 @@ typedef struct sim_result {
   double level_dB;             /* inner ring acceleration level, dB re
                                   9.81e-3 m/s^2 (seed eq 7)                */
   double a_rms;                /* m/s^2                                    */
-  double housing_level_dB;     /* housing level, dB re 9.81e-3 m/s^2       */
+  double housing_level_dB;     /* transmitted force level F / m_o, dB re
+                                  9.81e-3 m/s^2 (no accelerometer)         */
   double cage_speed_rpm;       /* mean cage speed, rpm                     */
   double cage_slip;            /* fraction                                 */
   double f_vc;                 /* Z x simulated cage frequency, Hz         */
@@ -103,6 +108,12 @@ typedef struct sim_result {
   double max_roller_skew;      /* largest |psi_j| in the window, rad       */
   double max_roller_axial;     /* largest |x_a,j| in the window, m         */
   double flange_force_max;     /* largest roller end / rib force, N        */
+  /* the accelerometer on the housing (a sensor section only; sensor.h):
+   * the transmitted force through the housing's accelerance, same band and
+   * reference as level_dB; has_sensor 0 and both NaN without one */
+  int has_sensor;              /* the run's sensor_kind (0: none)          */
+  double sensor_level_dB;      /* dB re 9.81e-3 m/s^2                      */
+  double sensor_a_rms;         /* m/s^2                                    */
   int slices;                  /* slices of the distribution below         */
   double q_slices[GS_MAX_SLICES]; /* inner-race slice loads of the most
                                   loaded roller at the window's largest

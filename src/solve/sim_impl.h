@@ -74,6 +74,9 @@ typedef struct run {
   size_t mcap, mn;
   double *mt, *ay, *az, *oay, *oaz, *iy, *iz, *oy, *oz, *cs, *cy, *cz, *hy, *hz;
   double *amp, *amp_tmp;
+  double *sgain;               /* sensor: (m_o |a/F|)^2 per bin from h to the
+                                  housing's acceleration (sensor.h); NULL
+                                  without a sensor                         */
   sig_fft *fft;
   double bin_qi[SIM_AZIMUTH_BINS], bin_qo[SIM_AZIMUTH_BINS];
   long bin_n[SIM_AZIMUTH_BINS];

@@ -138,6 +138,13 @@ json_t *sim_result_json(const sim_result *r)
   json_object_set_new(j, "a_rms_m_s2", num(r->a_rms, ok));
   json_object_set_new(j, "housing_acceleration_level_dB", num(r->housing_level_dB, ok));
   json_object_set_new(j, "housing_a_rms_m_s2", num(r->housing_a_rms, ok));
+  /* the accelerometer on the housing: only with a sensor section, so that
+   * a config without one gives the JSON it gave before the sensor */
+  if (r->has_sensor) {
+    json_object_set_new(j, "sensor", json_string(r->has_sensor == SENSOR_SDOF ? "sdof" : "frf"));
+    json_object_set_new(j, "sensor_level_dB", num(r->sensor_level_dB, ok));
+    json_object_set_new(j, "sensor_a_rms_m_s2", num(r->sensor_a_rms, ok));
+  }
   json_object_set_new(j, "outer_ring_level_dB", num(r->outer_level_dB, ok));
   json_object_set_new(j, "cage_speed_rpm", num(r->cage_speed_rpm, ok));
   json_object_set_new(j, "cage_speed_nominal_rpm", num(r->cage_speed_nominal * GS_RPM_PER_RAD_S, 1));
