@@ -86,12 +86,13 @@ static int query_int(sqlite3 *db, const char *sql, long long *out)
  * contact). */
 static const char *const point_extra[][2] = {
   {"peak1", "REAL"}, {"peak2", "REAL"}, {"peak3", "REAL"}, {"peak4", "REAL"}, {"peak5", "REAL"},
-  {"travel_stop", "INTEGER"}, {"groove_closing_max", "REAL"},
+  {"travel_stop", "INTEGER"}, {"groove_closing_max", "REAL"}, {"sensor_level_dB", "REAL"},
 };
 #define POINT_EXTRA_DEFS                                                                        \
   " peak1 REAL, peak2 REAL, peak3 REAL, peak4 REAL, peak5 REAL, travel_stop INTEGER,"          \
-  " groove_closing_max REAL"
-#define POINT_EXTRA_COLS ", peak1, peak2, peak3, peak4, peak5, travel_stop, groove_closing_max"
+  " groove_closing_max REAL, sensor_level_dB REAL"
+#define POINT_EXTRA_COLS ", peak1, peak2, peak3, peak4, peak5, travel_stop, groove_closing_max," \
+  " sensor_level_dB"
 
 static const char schema_sql[] =
   "CREATE TABLE meta(key TEXT PRIMARY KEY, value TEXT NOT NULL);"
@@ -120,7 +121,7 @@ static const char find_point_sql[] =
 static const char put_point_sql[] =
   "INSERT OR REPLACE INTO points(n, H_q, Hp_q, alpha_q, load, speed, support, model_hash, "
   POINT_COLS ") VALUES(?1,?2,?3,?4,?5,?6,?7,?8,?9,?10,?11,?12,?13,?14,?15,?16,?17,?18,?19,"
-  "?20,?21,?22,?23,?24,?25,?26,?27,?28,?29,?30,?31,?32,?33,?34)";
+  "?20,?21,?22,?23,?24,?25,?26,?27,?28,?29,?30,?31,?32,?33,?34,?35)";
 static const char put_eval_sql[] =
   "INSERT OR IGNORE INTO evaluations(idx, n, H_q, Hp_q, alpha_q, objective, g_stress,"
   " g_deflection, g_k_min, g_k_max, g_fit, g_span, g_gap, g_thickness, k_radial, deflection,"
@@ -578,6 +579,11 @@ gs_status store_find_point(opt_store *s, const opt_key *key, double load, double
   for (int k = 0; k < SIM_PEAKS; k++) r->peaks[k] = col_double(st, 19 + k);
   r->travel_stop_contact = sqlite3_column_int(st, 24);
   r->groove_closing_max = col_double(st, 25);
+  /* the sensor's level: NULL for a config without a sensor section (its
+   * hash is another store's) and for the points of an older store */
+  r->sensor_level_dB = col_double(st, 26);
+  r->has_sensor = sqlite3_column_type(st, 26) != SQLITE_NULL;
+  r->sensor_a_rms = (double)NAN; /* not stored: the level is */
   sqlite3_reset(st);
   *found = 1;
   return GS_OK;
@@ -621,6 +627,7 @@ gs_status store_put_points(opt_store *s, const store_point *pts, int count, gs_e
     for (int k = 0; k < SIM_PEAKS; k++) bind_real(st, 28 + k, r->peaks[k]);
     sqlite3_bind_int(st, 33, r->travel_stop_contact);
     bind_real(st, 34, r->groove_closing_max);
+    bind_real(st, 35, r->has_sensor ? r->sensor_level_dB : (double)NAN);
     rc = sqlite3_step(st);
     if (rc == SQLITE_DONE) rc = SQLITE_OK;
   }

@@ -16,16 +16,18 @@
  *          f_vc, ges_deflection, beam_stress_max, steady, status, reason,
  *          simulated_s, wall_s, windows, steps, rhs_evals, jac_evals,
  *          nonlin_fails, err_test_fails, peak1..peak5, travel_stop,
- *          groove_closing_max)
+ *          groove_closing_max, sensor_level_dB)
  *                           one row per simulation; the key is the design
  *                           key (0,0,0,0 for the rigid support), the
  *                           operating point (N, rad/s, stored exactly as
  *                           REAL), the support kind and the model hash.
  *                           Every column a study writes is stored, so a
  *                           served point reads as the simulated one (the
- *                           peaks and the travel-stop columns were added
- *                           to version 1 later: an older store gets them
- *                           when opened, its older points NULL).
+ *                           peaks, the travel-stop columns and the
+ *                           sensor's level were added to version 1 later:
+ *                           an older store gets them when opened, its
+ *                           older points NULL; sensor_level_dB is NULL
+ *                           for a config without a sensor section).
  *
  * Safety: opening never writes before the file is known to be an SQLite
  * database of this schema and model that passes SQLite's integrity check,

@@ -138,6 +138,16 @@ void rp_section_simulation(rp_ctx *c)
         }
         const double scale = !strcmp(keys[k][0], "cage_slip") ? 100.0 : 1.0;
         rp_kv_row(h, keys[k][1], keys[k][2], scale * rp_jget(s, keys[k][0]), "%.6g");
+        /* the accelerometer on the housing, beside the proxy it replaces:
+         * only in a run with a sensor section (src/signal/sensor.h) */
+        if (!strcmp(keys[k][0], "housing_acceleration_level_dB") &&
+            json_object_get(s, "sensor_level_dB")) {
+          const char *kind = json_string_value(json_object_get(s, "sensor"));
+          char lab[160];
+          snprintf(lab, sizeof lab, "sensor level (accelerometer on the housing, %s)",
+                   kind && !strcmp(kind, "frf") ? "measured accelerance" : "SDOF housing");
+          rp_kv_row(h, lab, "dB re 9.81e-3 m/s²", rp_jget(s, "sensor_level_dB"), "%.6g");
+        }
       }
       /* the travel stop: a design resting on it is not a spring support */
       const json_t *ts = json_object_get(s, "travel_stop_contact");

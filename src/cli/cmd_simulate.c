@@ -115,6 +115,11 @@ static void print_text(const char *label, const sim_result *r)
     printf("  transmitted force     %.2f dB re 9.81e-3 m/s^2 (force to the housing / outer ring "
            "mass; no housing accelerometer)\n",
            r->housing_level_dB);
+    if (r->has_sensor)
+      printf("  sensor level          %.2f dB re 9.81e-3 m/s^2 (a_rms %.4g m/s^2: accelerometer "
+             "on the housing, %s)\n",
+             r->sensor_level_dB, r->sensor_a_rms,
+             r->has_sensor == SENSOR_SDOF ? "SDOF housing" : "measured accelerance");
     printf("  cage speed            %.1f rpm (slip %.3f %%)\n", r->cage_speed_rpm, 100.0 * r->cage_slip);
     printf("  f_vc                  %.1f Hz\n", r->f_vc);
     printf("  peaks at k f_vc       ");
