@@ -4,6 +4,7 @@
  */
 #include "optim/testfn.h"
 #include "base/units.h"
+#include "signal/sensor.h"
 
 #include <math.h>
 #include <string.h>
@@ -38,6 +39,16 @@ double testfn_damping_dB(const testfn_ctx *t, const gs_params *p)
   return t->damping_dB * (t->damping_ref / p->ges.damping_ratio - 1.0);
 }
 
+double testfn_sensor_dB(const gs_params *p)
+{
+  if (gs_sensor_kind(&p->sensor) == SENSOR_NONE) return 0.0;
+  const double fc = sim_nominal_cage_speed(p) / (2.0 * GS_PI);
+  const double f = p->bearing.roller_count * fc;
+  double g[2] = {0.0, 0.0};
+  if (sensor_gains(&p->sensor, TESTFN_SENSOR_SCALE_KG, 2, f, g, NULL) != GS_OK) return (double)NAN;
+  return 10.0 * log10(g[1]);
+}
+
 gs_status testfn_point(void *ctx, const gs_params *p, sim_result *r, gs_error *err)
 {
   (void)err;
@@ -70,6 +81,8 @@ gs_status testfn_point(void *ctx, const gs_params *p, sim_result *r, gs_error *e
                   testfn_damping_dB(t, p);
   }
   r->a_rms = isfinite(r->level_dB) ? 9.81e-3 * pow(10.0, r->level_dB / 20.0) : 0.0;
+  r->has_sensor = gs_sensor_kind(&p->sensor);
+  r->sensor_level_dB = r->has_sensor ? r->level_dB + testfn_sensor_dB(p) : (double)NAN;
   r->steps = 100 + (long)g->arc_count;
   if (t->cancel_after > 0 && c >= t->cancel_after && t->cancel) *t->cancel = 1;
   return GS_OK;

@@ -87,6 +87,13 @@ double testfn_level(int n, double H, double Hp, double alpha, double load, doubl
  * off or under a quasi-static ring), dB. */
 double testfn_damping_dB(const testfn_ctx *ctx, const gs_params *p);
 
+/* The test objective's sensor (a config with a sensor: section): its
+ * sensor_level_dB is the level plus 20 log10(TESTFN_SENSOR_SCALE_KG |a/F|)
+ * with a/F the config's housing at the roller pass frequency Z f_c
+ * (sensor.h; f_c the nominal cage frequency), dB.  0 without a sensor. */
+#define TESTFN_SENSOR_SCALE_KG 0.1055
+double testfn_sensor_dB(const gs_params *p);
+
 /* The fidelity term of ctx's level for slices and measured revolutions
  * (0 when ctx's fidelity_dB and window_dB are 0). */
 double testfn_fidelity_dB(const testfn_ctx *ctx, int slices, double measure_revolutions);

@@ -10,8 +10,10 @@
  * standard deviation, dB; CALIB_DEFAULT_SD_DB when the column is absent)
  * and quantity (inner_ring: the inner ring's acceleration level of seed
  * eq. 7, the default; transmitted_force: the level of the force the support
- * passes to the housing over the outer ring's mass, today's
- * housing_level_dB, which is no accelerometer reading); any other column
+ * passes to the housing over the outer ring's mass, simulate's
+ * housing_level_dB, which is no accelerometer reading; sensor: the
+ * accelerometer on the housing, sensor_level_dB, which needs the config's
+ * sensor: section, src/signal/sensor.h); any other column
  * whose header is a config key sets that key for its row (rigs test
  * several designs).  Every error names FILE:LINE:COL and the column.
  *
@@ -75,7 +77,9 @@
 
 typedef enum calib_quantity {
   CALIB_INNER_RING = 0,  /* level_dB of seed eq. 7                          */
-  CALIB_TRANSMITTED_FORCE /* housing_level_dB: transmitted force / m_o       */
+  CALIB_TRANSMITTED_FORCE, /* housing_level_dB: transmitted force / m_o      */
+  CALIB_SENSOR           /* sensor_level_dB: the accelerometer on the housing
+                            (the config's sensor: section, sensor.h)        */
 } calib_quantity;
 
 typedef struct calib_row {

@@ -216,6 +216,7 @@ static void read_row(reader *rd, const cells *c, unsigned long line, const int *
   r->line = line;
   r->sd_dB = CALIB_DEFAULT_SD_DB;
   r->quantity = CALIB_INNER_RING;
+  unsigned long sensor_col = 0; /* the quantity cell of a sensor row */
   if (c->n != nh) {
     report(rd, line, c->col[c->n - 1], NULL, "%d cells, the header has %d", c->n, nh);
     return;
@@ -234,13 +235,13 @@ static void read_row(reader *rd, const cells *c, unsigned long line, const int *
     case COL_QUANTITY:
       if (strcmp(t, "inner_ring") == 0) r->quantity = CALIB_INNER_RING;
       else if (strcmp(t, "transmitted_force") == 0) r->quantity = CALIB_TRANSMITTED_FORCE;
-      else if (strcmp(t, "sensor") == 0)
-        report(rd, line, col, name,
-               "sensor: this version has no housing sensor model; use inner_ring, or "
-               "transmitted_force (the force passed to the housing over the outer ring's mass)");
-      else if (!t[0]) report(rd, line, col, name, "empty value");
+      else if (strcmp(t, "sensor") == 0) {
+        r->quantity = CALIB_SENSOR;
+        sensor_col = col; /* checked against the row's config below */
+      } else if (!t[0]) report(rd, line, col, name, "empty value");
       else
-        report(rd, line, col, name, "expected inner_ring or transmitted_force, found '%.*s%s'",
+        report(rd, line, col, name,
+               "expected inner_ring, transmitted_force or sensor, found '%.*s%s'",
                GS_CLIP_DATA(t));
       break;
     case COL_LOAD:
@@ -282,6 +283,12 @@ static void read_row(reader *rd, const cells *c, unsigned long line, const int *
     }
     }
   }
+  /* a sensor's level needs a sensor: the config's, or the row's columns' */
+  if (sensor_col > 0 && gs_sensor_kind(&p->sensor) == SENSOR_NONE)
+    report(rd, line, sensor_col, data_names[COL_QUANTITY],
+           "sensor: the config has no sensor: section (an SDOF housing, sensor.mass_kg, "
+           "stiffness_N_per_m and damping_ratio, or a measured accelerance, sensor.frf_csv; "
+           "docs/model.md section 18)");
   /* the row's config as a whole (geometry of its design, ...) */
   p->model.support = (support_kind)r->support;
   gs_error e;

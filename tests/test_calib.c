@@ -534,3 +534,99 @@ Test(calib, cli_bad_data_exit_2_nothing_created, .timeout = 30)
   snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
   cr_expect_eq(system(cmd), 0);
 }
+
+/* Rows of quantity sensor: data made by the test objective's own sensor
+ * levels (optim/testfn.h testfn_sensor_dB: the level through the config's
+ * SDOF housing at the roller pass frequency) at ges.damping_ratio = 0.06,
+ * mixed with inner-ring rows, are fitted against sensor_level_dB: the
+ * interval covers the truth and every residual is within the noise (the
+ * housing's gain is 8-31 dB here, so reading the wrong level could not fit).
+ * The same rows under a config without a sensor section: exit 2 naming the
+ * row's quantity cell, nothing created. */
+Test(calib, cli_sensor_rows, .timeout = 120)
+{
+  static const double dev[8] = {0.21, -0.34, 0.08, 0.41, -0.17, -0.26, 0.05, 0.29};
+  char dir[] = "/tmp/gesopt_calsen_XXXXXX", data[300], out[300];
+  run_dir(dir, data, sizeof data, out, sizeof out);
+  gs_params p;
+  cfg_defaults(&p);
+  static const char *const sets[] = {"ring.flexure=modal", "ges.coupling=beam",
+                                     "ges.damping_ratio=0.06", "sensor.mass_kg=2.5",
+                                     "sensor.stiffness_N_per_m=2e8", "sensor.damping_ratio=0.05"};
+  for (size_t i = 0; i < sizeof sets / sizeof sets[0]; i++)
+    cr_assert_eq(cfg_set(&p, sets[i], "test", NULL), GS_OK, "%s", sets[i]);
+  testfn_ctx tc;
+  memset(&tc, 0, sizeof tc);
+  tc.damping_dB = 3.0;
+  tc.damping_ref = 0.04;
+  FILE *f = fopen(data, "w");
+  cr_assert_not_null(f);
+  fprintf(f, "support,radial_load_N,speed_rpm,level_dB,sd_dB,quantity\n");
+  int k = 0;
+  double gain_min = INFINITY;
+  for (int s = 0; s < 2; s++)
+    for (int l = 0; l < 3; l++, k++) {
+      p.operating.radial_load = 600.0 + 400.0 * l;
+      p.operating.speed = (6000.0 + 4000.0 * s) * 2.0 * M_PI / 60.0;
+      const int sensor = (k % 2) == 0;
+      double L = testfn_level(p.ges.arc_count, p.ges.beam_thickness, p.ges.groove_gap,
+                              p.ges.transition_angle, p.operating.radial_load, p.operating.speed) +
+                 testfn_damping_dB(&tc, &p);
+      if (sensor) L += testfn_sensor_dB(&p);
+      gain_min = fmin(gain_min, fabs(testfn_sensor_dB(&p)));
+      fprintf(f, "ges,%g,%g,%.4f,0.3,%s\n", p.operating.radial_load, 6000.0 + 4000.0 * s,
+              L + dev[k], sensor ? "sensor" : "inner_ring");
+    }
+  for (int s = 0; s < 2; s++, k++) {
+    p.operating.speed = (6000.0 + 4000.0 * s) * 2.0 * M_PI / 60.0;
+    fprintf(f, "rigid,1000,%g,%.4f,0.3,sensor\n", 6000.0 + 4000.0 * s,
+            75.0 + 2.0 * p.operating.speed / 1000.0 + testfn_sensor_dB(&p) + dev[k]);
+  }
+  fclose(f);
+  cr_assert_gt(gain_min, 5.0, "the housing's gain %.3g dB is too small to tell", gain_min);
+  setenv("GESOPT_TEST_OBJECTIVE", "1", 1);
+  setenv("GESOPT_TEST_DAMPING_DB", "3", 1);
+  const char *args[] = {"calibrate", "configs/default.yaml", "--data", data, "--fit",
+                        "ges.damping_ratio=0.005:0.3", "--set", "ring.flexure=modal", "--set",
+                        "ges.coupling=beam", "--set", "sensor.mass_kg=2.5", "--set",
+                        "sensor.stiffness_N_per_m=2e8", "--set", "sensor.damping_ratio=0.05",
+                        "--out", out, "--quiet", NULL};
+  int to = 0;
+  cr_assert_eq(helpers_wait(helpers_spawn(dir, args), 100.0, &to), 0);
+  json_t *j = load_json(out, "calibration.json");
+  json_t *p0 = json_array_get(json_object_get(j, "parameters"), 0);
+  json_t *ci = json_object_get(p0, "ci95");
+  double lo = json_real_value(json_array_get(ci, 0)), hi = json_real_value(json_array_get(ci, 1));
+  cr_expect(lo <= 0.06 && 0.06 <= hi, "0.06 not in [%g, %g]", lo, hi);
+  json_t *rows = json_object_get(j, "rows");
+  cr_assert_eq(json_array_size(rows), 8);
+  int nsensor = 0;
+  for (size_t i = 0; i < json_array_size(rows); i++) {
+    json_t *r = json_array_get(rows, i);
+    nsensor += strcmp(json_string_value(json_object_get(r, "quantity")), "sensor") == 0;
+    double res = json_real_value(json_object_get(r, "residual_dB"));
+    cr_expect_lt(fabs(res), 1.0, "row %zu: residual %g dB", i, res);
+  }
+  cr_expect_eq(nsensor, 5);
+  json_decref(j);
+  /* no sensor section: the first sensor row's quantity cell (line 2,
+   * column 24: "ges,600,6000,NN.NNNN,0.3,sensor") */
+  char out2[320];
+  snprintf(out2, sizeof out2, "%s/none", dir);
+  const char *none[] = {"calibrate", "configs/default.yaml", "--data", data, "--fit",
+                        "ges.damping_ratio=0.005:0.3", "--out", out2, NULL};
+  cr_assert_eq(helpers_wait(helpers_spawn(dir, none), 25.0, &to), 2);
+  struct stat sb;
+  cr_expect_neq(stat(out2, &sb), 0, "the run folder was created");
+  char path[400], want[400];
+  snprintf(path, sizeof path, "%s/stderr", dir);
+  char *se = helpers_slurp(path, NULL);
+  cr_assert_not_null(se);
+  snprintf(want, sizeof want, "%s:2:%d: column 'quantity': sensor: the config has no sensor: "
+           "section", data, (int)strlen("ges,600,6000,00.0000,0.3,") + 1);
+  cr_expect(strstr(se, want) != NULL, "want '%s' in: %s", want, se);
+  free(se);
+  char cmd[400];
+  snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+  cr_expect_eq(system(cmd), 0);
+}

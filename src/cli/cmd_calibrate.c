@@ -115,8 +115,10 @@ static gs_status cal_levels(void *ctx, int npts, const double *theta, double *L,
     int i = k % n;
     ev->f->served += r->served;
     ev->f->simulated += !r->served;
-    double v = o->d->row[i].quantity == CALIB_TRANSMITTED_FORCE ? r->r.housing_level_dB
-                                                                  : r->r.level_dB;
+    const int qn = o->d->row[i].quantity;
+    double v = qn == CALIB_TRANSMITTED_FORCE ? r->r.housing_level_dB
+               : qn == CALIB_SENSOR          ? r->r.sensor_level_dB
+                                             : r->r.level_dB;
     L[k] = r->status == GS_OK && r->r.steady ? v : (double)NAN;
   }
 cleanup:
@@ -242,7 +244,9 @@ cleanup:
 
 static const char *quantity_name(int qn)
 {
-  return qn == CALIB_TRANSMITTED_FORCE ? "transmitted_force" : "inner_ring";
+  return qn == CALIB_TRANSMITTED_FORCE ? "transmitted_force"
+         : qn == CALIB_SENSOR            ? "sensor"
+                                         : "inner_ring";
 }
 
 /* The rms residual in dB of the surface at the estimate (n - p dof). */
