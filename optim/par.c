@@ -15,6 +15,7 @@
 
 #define PAR_TAG_WORK 11
 #define PAR_TAG_RESULT 12
+#define PAR_TAG_BASE 13   /* the base config of the items that follow      */
 
 struct par_ctx {
   const gs_params *base;
@@ -24,6 +25,7 @@ struct par_ctx {
   int mpi_size;            /* > 1: MPI mode (this is rank 0)               */
   volatile int *cancel;
   gs_params *work;         /* GS_MAX_ENVELOPE parameter copies             */
+  int base_sent;           /* MPI: the workers hold this context's base    */
 };
 
 typedef struct par_msg_work {
@@ -109,10 +111,27 @@ static int cancelled(const par_ctx *c)
   return c->cancel && *c->cancel;
 }
 
+/* The context's base config to every worker, once, before its first
+ * items: a worker evaluates an item on the base it last received, so that
+ * a context may hold any config (a study's group with other model keys, a
+ * calibration's parameter point), not only the one the ranks loaded. */
+static gs_status send_base(par_ctx *c, gs_error *err)
+{
+  if (c->base_sent) return GS_OK;
+  for (int w = 1; w < c->mpi_size; w++)
+    if (MPI_Send(c->base, (int)sizeof *c->base, MPI_BYTE, w, PAR_TAG_BASE, MPI_COMM_WORLD) !=
+        MPI_SUCCESS)
+      return GS_FAIL(err, GS_EINTERNAL, "par: MPI_Send of the config to rank %d failed", w);
+  c->base_sent = 1;
+  return GS_OK;
+}
+
 static gs_status evaluate_mpi(par_ctx *c, int count, const par_item *items, par_result *res,
                               par_done_fn on_done, void *done_ctx, gs_error *err)
 {
   int next = 0, outstanding = 0;
+  gs_status bs = send_base(c, err);
+  if (bs != GS_OK) return bs;
   for (int w = 1; w < c->mpi_size && next < count && !cancelled(c); w++) {
     par_msg_work m;
     memset(&m, 0, sizeof m);
@@ -223,11 +242,29 @@ gs_status par_mpi_worker(const gs_params *base, par_point_fn fn, void *fn_ctx,
 {
   (void)cancel; /* passed to the evaluator through fn_ctx (sim_options) */
   gs_params *p = gs_malloc(sizeof *p);
-  if (!p) return GS_FAIL(err, GS_ENOMEM, "par: out of memory");
+  gs_params *cur = gs_malloc(sizeof *cur); /* the base rank 0 last sent */
+  if (!p || !cur) {
+    gs_free(p);
+    gs_free(cur);
+    return GS_FAIL(err, GS_ENOMEM, "par: out of memory");
+  }
+  *cur = *base;
   gs_status status = GS_OK;
   for (;;) {
-    par_msg_work m;
     MPI_Status st;
+    if (MPI_Probe(0, MPI_ANY_TAG, MPI_COMM_WORLD, &st) != MPI_SUCCESS) {
+      status = GS_FAIL(err, GS_EINTERNAL, "par: worker MPI_Probe failed");
+      break;
+    }
+    if (st.MPI_TAG == PAR_TAG_BASE) {
+      if (MPI_Recv(cur, (int)sizeof *cur, MPI_BYTE, 0, PAR_TAG_BASE, MPI_COMM_WORLD, &st) !=
+          MPI_SUCCESS) {
+        status = GS_FAIL(err, GS_EINTERNAL, "par: worker MPI_Recv of the config failed");
+        break;
+      }
+      continue;
+    }
+    par_msg_work m;
     if (MPI_Recv(&m, (int)sizeof m, MPI_BYTE, 0, PAR_TAG_WORK, MPI_COMM_WORLD, &st) !=
         MPI_SUCCESS) {
       status = GS_FAIL(err, GS_EINTERNAL, "par: worker MPI_Recv failed");
@@ -237,13 +274,14 @@ gs_status par_mpi_worker(const gs_params *base, par_point_fn fn, void *fn_ctx,
     par_msg_result r;
     memset(&r, 0, sizeof r);
     r.index = m.index;
-    eval_one(fn, fn_ctx, base, &m.item, p, &r.res);
+    eval_one(fn, fn_ctx, cur, &m.item, p, &r.res);
     if (MPI_Send(&r, (int)sizeof r, MPI_BYTE, 0, PAR_TAG_RESULT, MPI_COMM_WORLD) != MPI_SUCCESS) {
       status = GS_FAIL(err, GS_EINTERNAL, "par: worker MPI_Send failed");
       break;
     }
   }
   gs_free(p);
+  gs_free(cur);
   return status;
 }
 

@@ -19,6 +19,10 @@
  *              work items (MPI_Send of a packed struct, MPI_BYTE: the ranks
  *              must share one architecture) to ranks 1..N-1, which evaluate
  *              them (par_mpi_worker) and send back the packed result.
+ *              Before a context's first items rank 0 sends its base config
+ *              (the whole gs_params, which holds no pointers), and a
+ *              worker evaluates on the base it last received: a context
+ *              may hold any config, not only the one the ranks loaded.
  *
  * Cancellation: *cancel (set by a signal handler) is checked before each
  * item; items not started are returned with done = 0.
@@ -96,7 +100,7 @@ gs_status par_mpi_init(int *argc, char ***argv, int *rank, int *size, gs_error *
 /* Finalise if initialised (no-op otherwise). */
 void par_mpi_finalize(void);
 /* Worker loop of ranks >= 1: evaluate items from rank 0 until it sends
- * stop.  base must be the same config as rank 0's. */
+ * stop, each on the base config rank 0 last sent (base until the first). */
 gs_status par_mpi_worker(const gs_params *base, par_point_fn fn, void *fn_ctx,
                          volatile int *cancel, gs_error *err);
 /* Rank 0: tell every worker to leave par_mpi_worker (no-op without MPI). */

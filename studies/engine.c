@@ -252,16 +252,10 @@ static gs_status eval_group(const study_setup *s, unsigned long long hash,
   if ((st = group_serve(&w, req, idx, m, err)) != GS_OK) goto cleanup;
   report_progress(s, phase, count, req, t0);
 
-  if (w.nu > 0 && s->mpi_base && hash != study_hash(s->mpi_base)) {
-    st = gs_error_set(err, GS_EINPUT,
-                      "%s: under MPI the worker ranks hold the config as loaded, so only design "
-                      "variables, radial load and speed may vary; run this study without mpirun",
-                      phase);
-    goto cleanup;
-  }
   if (w.nu > 0) {
-    st = par_create(s->mpi_base ? s->mpi_base : gbase, s->point_fn, s->point_ctx, s->jobs,
-                    s->cancel, &par, err);
+    /* under MPI the group's config goes to the worker ranks first (par.h),
+     * so a group of any model keys runs there too */
+    st = par_create(gbase, s->point_fn, s->point_ctx, s->jobs, s->cancel, &par, err);
     if (st != GS_OK) goto cleanup;
   }
   for (int b0 = 0; b0 < w.nu; b0 += GS_MAX_ENVELOPE) {

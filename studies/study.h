@@ -90,12 +90,8 @@ typedef struct study_setup {
   volatile int *cancel;   /* non-zero: stop after the current batch        */
   study_progress_fn progress; /* may be NULL                               */
   void *cb_ctx;
-  /* MPI: the config the worker ranks hold (par_mpi_worker applies each
-   * item's design, load, speed and support to it), or NULL without MPI.
-   * Under MPI only requests whose study hash equals study_hash(mpi_base)
-   * can be sent; others are refused with GS_EINPUT (a sweep of a model
-   * key must run without mpirun). */
-  const gs_params *mpi_base;
+  /* Under MPI (par.h) each group's config is sent to the worker ranks
+   * before its items, so requests of any model keys run there. */
 } study_setup;
 
 /* ---- evaluation engine -------------------------------------------------- */

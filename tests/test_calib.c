@@ -630,3 +630,54 @@ Test(calib, cli_sensor_rows, .timeout = 120)
   snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
   cr_expect_eq(system(cmd), 0);
 }
+
+/* `mpirun -np 2 gesopt calibrate` gives the single-process calibration.json
+ * byte for byte.  Under -np 2 rank 1 runs every simulation, each on the
+ * config of its parameter point that rank 0 sends (par.h): the fitted
+ * ges.damping_ratio moves the test objective's level, so a worker on the
+ * config it loaded would give other levels and another fit.  Needs
+ * mpirun (skipped without). */
+Test(calib, mpirun_equals_single_process, .timeout = 120)
+{
+  const char *bin = getenv("GESOPT");
+  if (!bin || access(bin, X_OK) != 0 || system("command -v mpirun >/dev/null 2>&1") != 0)
+    cr_skip_test("GESOPT binary or mpirun not available");
+  char *abs = realpath(bin, NULL);
+  cr_assert_not_null(abs);
+  char dir[] = "/tmp/gesopt_calmpi_XXXXXX", data[300], out[300];
+  run_dir(dir, data, sizeof data, out, sizeof out);
+  write_rig(data);
+  char *cwd = getcwd(NULL, 0);
+  cr_assert_not_null(cwd);
+  char cmd[4096];
+  snprintf(cmd, sizeof cmd,
+           "cd %s && export GESOPT_TEST_OBJECTIVE=1 GESOPT_TEST_DAMPING_DB=3 && "
+           "%s calibrate %s/configs/default.yaml --data rig.csv --fit ges.damping_ratio=0.005:0.3 "
+           "--set ring.flexure=modal --set ges.coupling=beam --out serial --quiet >serial.out 2>&1 && "
+           "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 ASAN_OPTIONS=detect_leaks=0 "
+           "OMPI_MCA_rmaps_base_oversubscribe=1 mpirun --oversubscribe -np 2 %s calibrate "
+           "%s/configs/default.yaml --data rig.csv --fit ges.damping_ratio=0.005:0.3 "
+           "--set ring.flexure=modal --set ges.coupling=beam --out mpi --quiet >mpi.out 2>&1",
+           dir, abs, cwd, abs, cwd);
+  int rc = system(cmd);
+  cr_assert_eq(rc, 0, "command failed: %s (see %s/*.out)", cmd, dir);
+  char a[400], b[400];
+  snprintf(a, sizeof a, "%s/serial/calibration.json", dir);
+  snprintf(b, sizeof b, "%s/mpi/calibration.json", dir);
+  size_t na = 0, nb = 0;
+  char *ta = helpers_slurp(a, &na), *tb = helpers_slurp(b, &nb);
+  cr_assert(ta && tb);
+  cr_expect(na == nb && memcmp(ta, tb, na) == 0, "%s and %s differ", a, b);
+  /* and the fit is the one the data were made for */
+  json_t *j = load_json(dir, "mpi/calibration.json");
+  json_t *ci = json_object_get(json_array_get(json_object_get(j, "parameters"), 0), "ci95");
+  double lo = json_real_value(json_array_get(ci, 0)), hi = json_real_value(json_array_get(ci, 1));
+  cr_expect(lo <= 0.06 && 0.06 <= hi, "0.06 not in [%g, %g]", lo, hi);
+  json_decref(j);
+  free(ta);
+  free(tb);
+  free(cwd);
+  free(abs);
+  snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+  cr_expect_eq(system(cmd), 0);
+}

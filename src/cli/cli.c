@@ -860,7 +860,6 @@ int cli_study_begin(const char *cmd, cli_study *st, const gs_params *p, const ch
     return ws == GS_OK ? 0 : cli_report(cmd, &err);
   }
   st->mpi_root = size > 1;
-  s->mpi_base = st->mpi_root ? p : NULL;
   int rc = cli_check_run(cmd, p, 0);
   if (rc) return rc;
   /* --out made usable and locked before anything is simulated (see the

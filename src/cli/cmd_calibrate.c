@@ -17,9 +17,10 @@
  * report.html (its calibration section, report/section_calibration.c),
  * all or nothing (cli.h, staged outputs).  Exit 0 when the fit completed,
  * 1 for a failed or interrupted run, 2 for bad usage or bad data (before
- * anything is created).  Under MPI only the config's own parameter point
- * could be sent to the worker ranks (study.h), so calibrate runs without
- * mpirun. */
+ * anything is created).  Under mpirun the simulations are shared over the
+ * ranks as sweep's are: rank 0 fits, writes the store and the outputs, and
+ * sends each request's config with its items to the worker ranks (par.h);
+ * the results are the single-process run's. */
 #include "cli/cli.h"
 #include "base/alloc.h"
 #include "io/fileio.h"
@@ -495,11 +496,6 @@ static int cal_run(const cal_req *q, int *argc, char ***argv, cal_out *o)
   o->cs.quiet = q->c.quiet;
   rc = cli_study_begin("calibrate", &o->cs, o->p, q->out_dir, (int)q->jobs, argc, argv);
   if (rc != 0 || o->cs.worker) return rc;
-  if (o->cs.s.mpi_base) {
-    fprintf(stderr, "gesopt calibrate: the fitted parameters change the model of every request, "
-                    "which the worker ranks cannot follow: run calibrate without mpirun\n");
-    return 2;
-  }
   if (q->all_forms) {
     o->nforms = GES_FORM_COUNT;
     for (int k = 0; k < GES_FORM_COUNT; k++)

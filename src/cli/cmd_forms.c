@@ -201,9 +201,6 @@ int cmd_forms(int argc, char **argv)
   if ((rc = cli_study_begin("forms", &cs, p, a.out_dir, (int)a.jobs, &argc, &argv)) != 0 ||
       cs.worker)
     goto cleanup;
-  /* the forms change the model hash: the workers of an MPI run cannot
-   * take them, so the spread runs on this process's threads */
-  cs.s.mpi_base = NULL;
   forms_spread f;
   gs_status st = forms_spread_run(p, &cs.s, &f, &err);
   if (st != GS_OK) {

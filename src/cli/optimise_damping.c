@@ -174,7 +174,8 @@ gs_status optimise_envelope_damping(const optimise_ctx *x, const stage_run *run,
   c.s.cancel = x->stop;
   c.s.progress = x->pg ? cli_study_progress_line : NULL;
   c.s.cb_ctx = x->pg;
-  /* model keys change: this rank's threads, as the spread (s.mpi_base NULL) */
+  /* model keys change: under MPI each group's config goes to the worker
+   * ranks with its items (par.h) */
   fprintf(stderr, "gesopt optimise: break-even support damping over the envelope: %d forms "
                   "over %.3g-%.3g at the screening fidelity (%s)\n", GES_FORM_COUNT, d->damping_low,
           d->damping_high, out);

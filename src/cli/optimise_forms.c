@@ -140,8 +140,8 @@ gs_status optimise_envelope_spread(const optimise_ctx *x, const stage_run *run, 
   s.cancel = x->stop;
   s.progress = x->pg ? cli_study_progress_line : NULL;
   s.cb_ctx = x->pg;
-  /* the other forms change model keys, which the MPI workers' config does
-   * not hold: they run on this rank's threads (s.mpi_base NULL) */
+  /* the other forms change model keys: under MPI each group's config goes
+   * to the worker ranks with its items (par.h) */
   fprintf(stderr, "gesopt optimise: model-form spread over the envelope: the chosen design "
                   "under %d other model forms at %d point%s: %d runs (%s)\n", nother, npts,
                   gs_plural(npts), nreq, out);
