@@ -65,7 +65,9 @@
  *   with a band (steady.band_low/high) the mean-square of each component is
  *   taken from the spectrum (sig_band_ms, Parseval).  L = 20 log10(a_rms/a0),
  *   a0 = 9.81e-3 m/s^2.
- *   Housing level: the force the support passes to the housing, divided by
+ *   Transmitted force level (housing_level_dB; JSON
+ *   housing_acceleration_level_dB, the name kept for its readers): the
+ *   force the support passes to the housing, divided by
  *   the outer ring mass m_o (ring_init), i.e. h = F_c / m_o - a_o with
  *   F_c = sum_j Q_o,j n_j the roller normal loads on the outer race
  *   (n_j from the outer ring centre to roller j) and a_o the outer ring
