@@ -28,7 +28,14 @@ struct opt_store {
   int opened;             /* 1 once store_open succeeded                   */
   int afresh;             /* 1 when a file held no recorded run and was
                              started over (store_started_afresh)           */
+  int models;             /* 1: a store of many models (store_open_models):
+                             meta model_hash is STORE_MANY_MODELS, each
+                             point carries its own model hash            */
 };
+
+/* meta model_hash of a store of many models */
+#define STORE_MANY_MODELS "many-models"
+
 
 static gs_status store_fail(const opt_store *s, sqlite3 *db, int rc, gs_error *err,
                             const char *what)
@@ -187,7 +194,8 @@ static gs_status create_schema(opt_store *s, gs_error *err)
            "BEGIN IMMEDIATE;%sPRAGMA user_version=%d;"
            "INSERT INTO meta VALUES('schema_version','%d');"
            "INSERT INTO meta VALUES('model_hash','%s');COMMIT;",
-           schema_sql, STORE_SCHEMA_VERSION, STORE_SCHEMA_VERSION, s->hash);
+           schema_sql, STORE_SCHEMA_VERSION, STORE_SCHEMA_VERSION,
+           s->models ? STORE_MANY_MODELS : s->hash);
   int rc = exec_sql(s->db, sql);
   if (rc != SQLITE_OK) {
     gs_status status = store_fail(s, s->db, rc, err, "creating the schema");
@@ -219,11 +227,23 @@ static gs_status check_existing(opt_store *s, const char *path, long long versio
     return status;
   }
   const unsigned char *h = sqlite3_column_text(st, 0);
-  int same = h && strcmp((const char *)h, s->hash) == 0;
+  const int many = h && strcmp((const char *)h, STORE_MANY_MODELS) == 0;
+  int same = h && strcmp((const char *)h, s->models ? STORE_MANY_MODELS : s->hash) == 0;
   char found[64];
   snprintf(found, sizeof found, "%s", h ? (const char *)h : "(none)");
   sqlite3_finalize(st);
   if (same) return GS_OK;
+  if (s->models)
+    return GS_FAIL(err, GS_EINPUT,
+                   "store %s: holds the results of one model (model hash %s: a store of an "
+                   "earlier gesopt, which kept one store file per model), not of many; it was "
+                   "left unchanged - move it away or choose another --out",
+                   path, found);
+  if (many)
+    return GS_FAIL(err, GS_EINPUT,
+                   "store %s: holds the results of many models (a calibration's store), not of "
+                   "one; it was left unchanged - choose another --out",
+                   path);
   /* say what changed: the config of the store's last run against this one */
   char diff[600] = "", dflt[400] = "";
   sqlite3_stmt *cs = NULL;
@@ -485,12 +505,14 @@ int store_started_afresh(const opt_store *s)
   return s ? s->afresh : 0;
 }
 
-gs_status store_open(const char *path, int must_exist, unsigned long long model_hash,
-                     const char *config_json, int busy_ms, opt_store **out, gs_error *err)
+static gs_status open_store(const char *path, int must_exist, unsigned long long model_hash,
+                            int models, const char *config_json, int busy_ms, opt_store **out,
+                            gs_error *err)
 {
   *out = NULL;
   opt_store *s = gs_calloc(1, sizeof *s);
   if (!s) return GS_FAIL(err, GS_ENOMEM, "store: out of memory");
+  s->models = models;
   snprintf(s->path, sizeof s->path, "%s", path);
   snprintf(s->hash, sizeof s->hash, "%016llx", model_hash);
   s->busy_ms = busy_ms;
@@ -514,6 +536,19 @@ gs_status store_open(const char *path, int must_exist, unsigned long long model_
   s->opened = 1;
   *out = s;
   return GS_OK;
+}
+
+gs_status store_open(const char *path, int must_exist, unsigned long long model_hash,
+                     const char *config_json, int busy_ms, opt_store **out, gs_error *err)
+{
+  return open_store(path, must_exist, model_hash, 0, config_json, busy_ms, out, err);
+}
+
+gs_status store_open_models(const char *path, int must_exist, unsigned long long model_hash,
+                            const char *config_json, int busy_ms, opt_store **out,
+                            gs_error *err)
+{
+  return open_store(path, must_exist, model_hash, 1, config_json, busy_ms, out, err);
 }
 
 void store_destroy(opt_store *s)

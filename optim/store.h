@@ -4,7 +4,9 @@
  *
  * Tables (schema STORE_SCHEMA_VERSION, also kept in PRAGMA user_version):
  *   meta(key, value)        schema_version, model_hash (16 hex digits,
- *                           cfg_model_hash of the config that created it)
+ *                           cfg_model_hash of the config that created it;
+ *                           "many-models" for a store of many models,
+ *                           store_open_models)
  *   runs(id, started, model_hash, schema_version, config_json, resumed)
  *                           one row per start or resume of the run
  *   evaluations(idx, n, H_q, Hp_q, alpha_q, objective, g_<constraint>...,
@@ -78,6 +80,17 @@ typedef struct store_eval {
  * locked longer than busy_ms, or cannot be written. */
 gs_status store_open(const char *path, int must_exist, unsigned long long model_hash,
                      const char *config_json, int busy_ms, opt_store **out, gs_error *err);
+
+/* store_open for a store of many models (a calibration's parameter
+ * points, each its own model hash, in one file): meta model_hash is
+ * "many-models", and the points found and put are model_hash's (the
+ * points table's key has always held the model hash); runs gets a row
+ * for each open, with its model's hash and config_json.  A store of one
+ * model is refused here, and a store of many by store_open (GS_EINPUT,
+ * the file left unchanged). */
+gs_status store_open_models(const char *path, int must_exist, unsigned long long model_hash,
+                            const char *config_json, int busy_ms, opt_store **out,
+                            gs_error *err);
 
 /* A file at path that holds no recorded run (empty, or this schema's
  * tables with no row in runs, evaluations or points: a creation cut short

@@ -89,7 +89,9 @@ typedef struct group_ws {
 } group_ws;
 
 /* With an out folder: the group's store, DIR/store.sqlite for the
- * command's own config (hash == base_hash), else DIR/store-HASH.sqlite. */
+ * command's own config (hash == base_hash), else DIR/store-HASH.sqlite;
+ * with s->one_store DIR/store.sqlite for every group, a store of many
+ * models (optim/store.h store_open_models). */
 static gs_status group_open_store(const study_setup *s, unsigned long long hash,
                                   unsigned long long base_hash, const gs_params *gbase, group_ws *w,
                                   gs_error *err)
@@ -98,12 +100,15 @@ static gs_status group_open_store(const study_setup *s, unsigned long long hash,
   /* the FE-reduced support's builds beside the store (fe_support.h) */
   fe_support_set_dir(s->out_dir);
   char path[4096];
-  if (hash == base_hash) snprintf(path, sizeof path, "%s/store.sqlite", s->out_dir);
+  if (hash == base_hash || s->one_store) snprintf(path, sizeof path, "%s/store.sqlite", s->out_dir);
   else snprintf(path, sizeof path, "%s/store-%016llx.sqlite", s->out_dir, hash);
   json_t *cj = cfg_to_json(gbase);
   if (cj) w->cfg_json = json_dumps(cj, JSON_COMPACT);
   json_decref(cj);
-  return store_open(path, access(path, F_OK) == 0, hash, w->cfg_json, STORE_BUSY_MS, &w->store, err);
+  const int exists = access(path, F_OK) == 0;
+  if (s->one_store)
+    return store_open_models(path, exists, hash, w->cfg_json, STORE_BUSY_MS, &w->store, err);
+  return store_open(path, exists, hash, w->cfg_json, STORE_BUSY_MS, &w->store, err);
 }
 
 /* Each request answered from the store where it holds it; of the rest,

@@ -92,6 +92,9 @@ typedef struct study_setup {
   void *cb_ctx;
   /* Under MPI (par.h) each group's config is sent to the worker ranks
    * before its items, so requests of any model keys run there. */
+  int one_store;          /* 1: every group's points in DIR/store.sqlite, a
+                             store of many models (store_open_models),
+                             not one file per study hash (calibrate)       */
 } study_setup;
 
 /* ---- evaluation engine -------------------------------------------------- */

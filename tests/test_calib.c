@@ -23,6 +23,7 @@
 #include "tests/helpers.h"
 
 #include <criterion/criterion.h>
+#include <dirent.h>
 #include <jansson.h>
 #include <math.h>
 #include <stdio.h>
@@ -609,6 +610,17 @@ Test(calib, cli_sensor_rows, .timeout = 120)
   }
   cr_expect_eq(nsensor, 5);
   json_decref(j);
+  /* one store of many models, not one file per parameter point */
+  DIR *dd = opendir(out);
+  cr_assert_not_null(dd);
+  int stores = 0, per_point = 0;
+  for (struct dirent *de; (de = readdir(dd)) != NULL;) {
+    stores += strcmp(de->d_name, "store.sqlite") == 0;
+    per_point += strncmp(de->d_name, "store-", 6) == 0;
+  }
+  closedir(dd);
+  cr_expect_eq(stores, 1);
+  cr_expect_eq(per_point, 0, "%d store-HASH.sqlite files", per_point);
   /* no sensor section: the first sensor row's quantity cell (line 2,
    * column 24: "ges,600,6000,NN.NNNN,0.3,sensor") */
   char out2[320];

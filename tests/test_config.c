@@ -16,6 +16,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #define PI 3.14159265358979323846
 
@@ -145,6 +146,17 @@ Test(config_defaults, every_field_has_a_key)
   /* a scenario, so that the dump has design.scenarios and its aggregate */
   cr_assert_eq(cfg_set(&d, "design.scenarios=[{name: x, ring.flexure: modal}]", "--set", &e), GS_OK,
                "%s", e.msg);
+  /* a measured accelerance, so that the dump has the sensor's keys: its
+   * table (frf_csv) and the SDOF keys beside it */
+  char frf[64];
+  snprintf(frf, sizeof frf, "/tmp/gesopt-frf-%d.csv", (int)getpid());
+  FILE *ff = fopen(frf, "w");
+  cr_assert_not_null(ff);
+  fputs("frequency_Hz,magnitude_m_s2_per_N,phase_deg\n12.5,0.0013,178\n30000,0.27,3\n", ff);
+  fclose(ff);
+  char fs[128];
+  snprintf(fs, sizeof fs, "sensor.frf_csv=%s", frf);
+  cr_assert_eq(cfg_set(&d, fs, "--set", &e), GS_OK, "%s", e.msg);
   memset(&a, 0x00, sizeof a);
   memset(&b, 0xff, sizeof b);
   json_t *j = cfg_to_json(&d);

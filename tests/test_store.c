@@ -225,3 +225,57 @@ Test(store_refuse, earlier_default_model_is_named)
             e.msg);
   free(dir);
 }
+
+/* A store of many models (store_open_models, a calibration's): one file,
+ * each model's points found under its own hash only; the sensor's level
+ * round-trips (NULL, i.e. no sensor, for a point without one); a store of
+ * one model and a store of many refuse each other's opener, unchanged. */
+Test(store_models, many_models_in_one_file)
+{
+  char path[512];
+  char *dir = store_tmp(path, sizeof path);
+  opt_store *s = NULL;
+  gs_error e;
+  const unsigned long long h1 = 0x0123456789abcdefULL, h2 = 0x0123456789abcdeeULL;
+  store_point p = sample_point();
+  cr_assert_eq(store_open_models(path, 0, h1, "{\"a\":1}", 1000, &s, &e), GS_OK, "%s", e.msg);
+  p.r.has_sensor = 1;
+  p.r.sensor_level_dB = 47.318215;
+  cr_assert_eq(store_put_points(s, &p, 1, &e), GS_OK, "%s", e.msg);
+  store_destroy(s);
+  cr_assert_eq(store_open_models(path, 1, h2, "{\"a\":2}", 1000, &s, &e), GS_OK, "%s", e.msg);
+  store_point r;
+  int found = 1;
+  cr_assert_eq(store_find_point(s, &p.key, p.load, p.speed, SUPPORT_GES, &r, &found, &e), GS_OK);
+  cr_assert_eq(found, 0, "h1's point served to h2");
+  store_point q = p;
+  q.r.level_dB = 69.5;
+  q.r.has_sensor = 0;
+  cr_assert_eq(store_put_points(s, &q, 1, &e), GS_OK, "%s", e.msg);
+  cr_assert_eq(store_find_point(s, &p.key, p.load, p.speed, SUPPORT_GES, &r, &found, &e), GS_OK);
+  cr_assert_eq(found, 1);
+  cr_assert_eq(r.r.level_dB, 69.5);
+  cr_assert_eq(r.r.has_sensor, 0);
+  cr_assert(isnan(r.r.sensor_level_dB));
+  int ne = 0, np = 0;
+  cr_assert_eq(store_counts(s, &ne, &np, &e), GS_OK);
+  cr_assert_eq(np, 2, "both models' points in the one file");
+  store_destroy(s);
+  cr_assert_eq(store_open_models(path, 1, h1, NULL, 1000, &s, &e), GS_OK, "%s", e.msg);
+  cr_assert_eq(store_find_point(s, &p.key, p.load, p.speed, SUPPORT_GES, &r, &found, &e), GS_OK);
+  cr_assert_eq(found, 1);
+  cr_assert_eq(r.r.level_dB, p.r.level_dB);
+  cr_assert_eq(r.r.has_sensor, 1);
+  cr_assert_eq(r.r.sensor_level_dB, 47.318215);
+  store_destroy(s);
+  /* the one-model opener refuses it, and the many-model opener a one-model store */
+  cr_assert_eq(store_open(path, 1, h1, NULL, 1000, &s, &e), GS_EINPUT);
+  cr_assert(strstr(e.msg, "many models"), "%s", e.msg);
+  char one[600];
+  snprintf(one, sizeof one, "%s/one.sqlite", dir);
+  cr_assert_eq(store_open(one, 0, h1, NULL, 1000, &s, &e), GS_OK, "%s", e.msg);
+  store_destroy(s);
+  cr_assert_eq(store_open_models(one, 1, h1, NULL, 1000, &s, &e), GS_EINPUT);
+  cr_assert(strstr(e.msg, "one model") && strstr(e.msg, "0123456789abcdef"), "%s", e.msg);
+  free(dir);
+}

@@ -13,6 +13,12 @@ by --seed; seed 1 gave rig.csv).  Rows: the GES at 600, 1000, 1400 N x
 6000, 10000 r/min and the rigid support at 1000 N x 6000, 10000 r/min.
 
   python3 configs/calibration/make_data.py ./build/gesopt --seed 1 > rig.csv
+
+--quantity sensor writes the accelerometer's level on the housing instead
+(simulate's sensor_level_dB; the config needs a sensor: section):
+
+  python3 configs/calibration/make_data.py ./build/gesopt --config configs/sensor.yaml \
+      --quantity sensor --seed 1 > rig_sensor.csv
 """
 import argparse
 import json
@@ -26,7 +32,10 @@ ROWS = [("ges", f, s) for f in (600, 1000, 1400) for s in (6000, 10000)] + \
        [("rigid", 1000, s) for s in (6000, 10000)]
 
 
-def level(gesopt, config, support, load, speed, extra):
+KEYS = {"inner_ring": "acceleration_level_dB", "sensor": "sensor_level_dB"}
+
+
+def level(gesopt, config, support, load, speed, extra, quantity):
     cmd = [gesopt, "simulate", config, "--support", support, "--fr", str(load),
            "--speed", str(speed), "--json", "--quiet"]
     for k, v in {**FORM, **TRUE}.items():
@@ -34,7 +43,7 @@ def level(gesopt, config, support, load, speed, extra):
     for kv in extra:
         cmd += ["--set", kv]
     out = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout
-    return json.loads(out)["acceleration_level_dB"]
+    return json.loads(out)[KEYS[quantity]]
 
 
 def main():
@@ -43,15 +52,17 @@ def main():
     ap.add_argument("--config", default="configs/default.yaml")
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--set", action="append", default=[])
+    ap.add_argument("--quantity", choices=sorted(KEYS), default="inner_ring")
     a = ap.parse_args()
     rng = random.Random(a.seed)
     print(f"# synthetic rig data: gesopt simulate {a.config} under modal / beam at "
           f"ges.damping_ratio = 0.06, plus N(0, {NOISE_SD_DB} dB) noise (seed {a.seed}); "
           f"configs/calibration/README.md")
-    print("support,radial_load_N,speed_rpm,level_dB,sd_dB")
+    q = a.quantity != "inner_ring"
+    print("support,radial_load_N,speed_rpm,level_dB,sd_dB" + (",quantity" if q else ""))
     for sup, f, s in ROWS:
-        L = level(a.gesopt, a.config, sup, f, s, a.set) + rng.gauss(0.0, NOISE_SD_DB)
-        print(f"{sup},{f},{s},{L:.3f},{NOISE_SD_DB}")
+        L = level(a.gesopt, a.config, sup, f, s, a.set, a.quantity) + rng.gauss(0.0, NOISE_SD_DB)
+        print(f"{sup},{f},{s},{L:.3f},{NOISE_SD_DB}" + (f",{a.quantity}" if q else ""))
 
 
 if __name__ == "__main__":

@@ -496,6 +496,8 @@ static int cal_run(const cal_req *q, int *argc, char ***argv, cal_out *o)
   o->cs.quiet = q->c.quiet;
   rc = cli_study_begin("calibrate", &o->cs, o->p, q->out_dir, (int)q->jobs, argc, argv);
   if (rc != 0 || o->cs.worker) return rc;
+  /* every parameter point is its own model: all of them in one store */
+  o->cs.s.one_store = 1;
   if (q->all_forms) {
     o->nforms = GES_FORM_COUNT;
     for (int k = 0; k < GES_FORM_COUNT; k++)

@@ -842,7 +842,7 @@ json_t *cfg_to_json(const gs_params *p)
      * hash of provenance.json) is that of a config written before them */
     if ((k->flags & ROTOR) && p->rotor.mass == 0.0) continue;
     if ((k->flags & SCEN) && p->design.nscenarios == 0) continue;
-    if ((k->flags & SENSOR) && gs_sensor_kind(&p->sensor) != SENSOR_SDOF) continue;
+    if ((k->flags & SENSOR) && gs_sensor_kind(&p->sensor) == SENSOR_NONE) continue;
     json_t *sec = section_object(root, k->name);
     if (!sec) goto fail;
     json_t *v;
@@ -873,10 +873,10 @@ json_t *cfg_to_json(const gs_params *p)
     if (!sec || json_object_set_new(sec, "scenarios", cfg_scenarios_json(&p->design))) goto fail;
   }
   if (gs_sensor_kind(&p->sensor) == SENSOR_FRF) {
-    /* the measured accelerance by its resolved path (config_sensor.c) */
-    json_t *sen = json_object();
-    if (json_object_set_new(root, "sensor", sen)) goto fail;
-    if (json_object_set_new(sen, "frf_csv", json_string(p->sensor.frf_path))) goto fail;
+    /* the measured accelerance by its resolved path (config_sensor.c),
+     * beside the SDOF keys (0: unused) */
+    json_t *sen = json_object_get(root, "sensor");
+    if (!sen || json_object_set_new(sen, "frf_csv", json_string(p->sensor.frf_path))) goto fail;
   }
   {
     /* json_object_set_new() refuses a NULL value and steals it on failure */

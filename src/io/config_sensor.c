@@ -47,7 +47,7 @@ static void frf_report(cfg_ctx *c, const char *path, unsigned long line, unsigne
                        const char *fmt, ...)
 {
   if (c->nerr >= MAX_ERRORS) {
-    cfg_report(c, NULL, "%s", "more errors in the accelerance file");
+    cfg_report(c, NULL, "%s", ""); /* cfg_report's own "more than N errors", once */
     return;
   }
   char msg[600];
