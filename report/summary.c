@@ -613,10 +613,13 @@ static int sm_verdict_point(FILE *h, const char *dir, const gs_params *p, const 
     }
     /* the sensor's column only where the runs have one (a config without a
      * sensor section gives the table it gave before) */
-    const int sensor = json_object_get(sg, "sensor_level_dB") || json_object_get(sr, "sensor_level_dB");
+    const int sensor =
+        json_object_get(sg, "sensor_level_dB") || json_object_get(sr, "sensor_level_dB");
     fputs("<table class=\"data\">\n<tr><th>support</th><th>steady</th><th>level (" REPORT_DB_UNIT
-          ")</th><th>a_rms (m/s&sup2;)</th><th>transmitted force level, F/m<sub>o</sub> (" REPORT_DB_UNIT ")</th>", h);
-    if (sensor) fputs("<th>sensor level, accelerometer on the housing (" REPORT_DB_UNIT ")</th>", h);
+          ")</th><th>a_rms (m/s&sup2;)</th><th>transmitted force level, F/m<sub>o</sub> ("
+          REPORT_DB_UNIT ")</th>", h);
+    if (sensor)
+      fputs("<th>sensor level, accelerometer on the housing (" REPORT_DB_UNIT ")</th>", h);
     fputs("<th>cage slip (%)</th><th>f_vc (Hz)</th><th>q_max (N)</th></tr>\n", h);
     const json_t *s[2] = {sg, sr};
     const char *name[2] = {"GES", "rigid"};
@@ -626,8 +629,8 @@ static int sm_verdict_point(FILE *h, const char *dir, const gs_params *p, const 
               sm_num(s[i], "acceleration_level_dB"), sm_num(s[i], "a_rms_m_s2"),
               sm_num(s[i], "housing_acceleration_level_dB"));
       if (sensor) fprintf(h, "<td>%.2f</td>", sm_num(s[i], "sensor_level_dB"));
-      fprintf(h, "<td>%.3f</td><td>%.2f</td><td>%.2f</td></tr>\n", 100.0 * sm_num(s[i], "cage_slip"),
-              sm_num(s[i], "f_vc_Hz"), sm_num(s[i], "q_max_N"));
+      fprintf(h, "<td>%.3f</td><td>%.2f</td><td>%.2f</td></tr>\n",
+              100.0 * sm_num(s[i], "cage_slip"), sm_num(s[i], "f_vc_Hz"), sm_num(s[i], "q_max_N"));
     }
     fputs("</table>\n", h);
     shown = 1;

@@ -665,7 +665,8 @@ Test(calib, mpirun_equals_single_process, .timeout = 120)
   snprintf(cmd, sizeof cmd,
            "cd %s && export GESOPT_TEST_OBJECTIVE=1 GESOPT_TEST_DAMPING_DB=3 && "
            "%s calibrate %s/configs/default.yaml --data rig.csv --fit ges.damping_ratio=0.005:0.3 "
-           "--set ring.flexure=modal --set ges.coupling=beam --out serial --quiet >serial.out 2>&1 && "
+           "--set ring.flexure=modal --set ges.coupling=beam --out serial --quiet "
+           ">serial.out 2>&1 && "
            "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 ASAN_OPTIONS=detect_leaks=0 "
            "OMPI_MCA_rmaps_base_oversubscribe=1 mpirun --oversubscribe -np 2 %s calibrate "
            "%s/configs/default.yaml --data rig.csv --fit ges.damping_ratio=0.005:0.3 "

@@ -76,7 +76,8 @@ Test(sensor, tone_level_by_hand)
   double *x = malloc(N * sizeof *x), *z = calloc(N, sizeof *z);
   double *g = malloc((N / 2 + 1) * sizeof *g);
   cr_assert(x && z && g);
-  for (size_t i = 0; i < N; i++) x[i] = F0 / m_o * cos(2.0 * M_PI * f0 * (double)i / FS + 0.731) + 4.4;
+  for (size_t i = 0; i < N; i++)
+    x[i] = F0 / m_o * cos(2.0 * M_PI * f0 * (double)i / FS + 0.731) + 4.4;
   sig_fft *f = NULL;
   gs_error e;
   gs_error_clear(&e);
@@ -224,8 +225,10 @@ Test(sensor_config, refusals)
     int line, col;
     const char *why;
   } cases[] = {
-    {"frequency_Hz,magnitude,phase_deg\n10,1,0\n20,2,0\n", 1, 14, "column 2: expected 'magnitude_m_s2_per_N', found 'magnitude'"},
-    {"frequency_Hz,magnitude_m_s2_per_N,phase_deg\n10,1,0\n20, -2 ,0\n", 3, 5, "positive magnitude"},
+    {"frequency_Hz,magnitude,phase_deg\n10,1,0\n20,2,0\n", 1, 14,
+     "column 2: expected 'magnitude_m_s2_per_N', found 'magnitude'"},
+    {"frequency_Hz,magnitude_m_s2_per_N,phase_deg\n10,1,0\n20, -2 ,0\n", 3, 5,
+     "positive magnitude"},
     {"frequency_Hz,magnitude_m_s2_per_N,phase_deg\n10,1,0\n\n10,2,0\n", 4, 1, "increasing order"},
     {"frequency_Hz,magnitude_m_s2_per_N,phase_deg\n10,1,nan\n20,2,0\n", 2, 6, "finite number"},
     {"frequency_Hz,magnitude_m_s2_per_N,phase_deg\n10,1,0\n20,x,0\n", 3, 4, "expected a number"},

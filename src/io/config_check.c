@@ -334,7 +334,8 @@ static void check_sensor(cfg_ctx *c, const gs_params *p)
     CHK(c, !sdof_keys,
         "sensor: expected either an SDOF housing (mass_kg, stiffness_N_per_m, damping_ratio) or "
         "a measured accelerance (frf_csv), found both");
-    const double top = p->steady.band_high > 0.0 ? p->steady.band_high : 0.5 * p->steady.sample_rate;
+    const double top =
+        p->steady.band_high > 0.0 ? p->steady.band_high : 0.5 * p->steady.sample_rate;
     const double last = s->frf_f[s->frf_points - 1];
     CHK(c, last >= top,
         "sensor.frf_csv: %s reaches %.6g Hz, the level's band %.6g Hz (steady.band_high_Hz, "

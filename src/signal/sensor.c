@@ -47,7 +47,8 @@ gs_status sensor_gains(const sensor_params *s, double scale, size_t bins, double
   for (int j = 0; j < n; j++) {
     /* checked here as the loader does (config_sensor.c), so that GSL,
      * whose default error handler aborts, is never handed a bad table */
-    if (!(s->frf_f[j] > 0.0) || !(s->frf_mag[j] > 0.0) || (j > 0 && !(s->frf_f[j] > s->frf_f[j - 1])))
+    if (!(s->frf_f[j] > 0.0) || !(s->frf_mag[j] > 0.0) ||
+        (j > 0 && !(s->frf_f[j] > s->frf_f[j - 1])))
       return GS_FAIL(err, GS_EINPUT, "sensor: accelerance row %d: expected a positive frequency "
                      "above the previous one and a positive magnitude", j + 1);
     lf[j] = log(s->frf_f[j]);
