@@ -162,8 +162,8 @@ static void check_header(cfg_ctx *c, const char *path, unsigned long ln, const c
     if (strcmp(t, frf_header[j]) == 0) continue;
     const char *sug = cfg_suggest_in(t, frf_header);
     frf_report(c, path, ln, (unsigned long)st[j] + 1,
-               "column %d: expected '%s', found '%.40s'%s%s%s", j + 1, frf_header[j], t, sug ? " (did you mean '" : "", sug ? sug : "",
-               sug ? "'?)" : "");
+               "column %d: expected '%s', found '%.40s'%s%s%s", j + 1, frf_header[j], t,
+               sug ? " (did you mean '" : "", sug ? sug : "", sug ? "'?)" : "");
   }
   if (n > FRF_COLUMNS)
     frf_report(c, path, ln, (unsigned long)st[FRF_COLUMNS] + 1,
