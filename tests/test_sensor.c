@@ -368,3 +368,36 @@ Test(sensor_sim, bad_file_exit_2, .timeout = 60)
   struct stat sb;
   cr_expect_neq(stat(out, &sb), 0, "%s was created", out);
 }
+
+/* A measured accelerance survives calibrate's calibrated.yaml (the config
+ * written back as YAML) by its resolved name, even one with a quote in a
+ * folder's name: the file reloads to the same table (the test objective
+ * stands in for the simulator). */
+Test(sensor_sim, frf_config_written_back, .timeout = 60)
+{
+  char dir[300], frf[400], cfg[400], data[400], out[400], yml[450];
+  snprintf(dir, sizeof dir, "%s/q\"d", tmpdir());
+  mkdir(dir, 0700);
+  snprintf(frf, sizeof frf, "%s/frf.csv", dir);
+  snprintf(cfg, sizeof cfg, "%s/c.yaml", dir);
+  snprintf(data, sizeof data, "%s/d.csv", dir);
+  snprintf(out, sizeof out, "%s/cal", dir);
+  write_file(frf, "frequency_Hz,magnitude_m_s2_per_N,phase_deg\n10,1e-3,179\n1000,0.3,120\n"
+                  "30000,0.41,2.5\n");
+  write_file(cfg, "sensor:\n  frf_csv: frf.csv\n");
+  write_file(data, "support,radial_load_N,speed_rpm,level_dB,quantity\nges,1000,6000,60,sensor\n"
+                   "ges,1000,10000,62,sensor\nrigid,1000,6000,55,sensor\n");
+  setenv("GESOPT_TEST_OBJECTIVE", "1", 1);
+  const char *args[] = {"calibrate", cfg, "--data", data, "--fit", "ges.damping_ratio=0.005:0.3",
+                        "--out", out, "--quiet", NULL};
+  int to = 0;
+  cr_assert_eq(helpers_wait(helpers_spawn(dir, args), 50.0, &to), 0);
+  snprintf(yml, sizeof yml, "%s/calibrated.yaml", out);
+  gs_params p, q;
+  gs_error e;
+  cr_assert_eq(cfg_load(cfg, NULL, 0, &p, &e), GS_OK, "%s", e.msg);
+  cr_assert_eq(cfg_load(yml, NULL, 0, &q, &e), GS_OK, "%s", e.msg);
+  cr_expect_str_eq(q.sensor.frf_path, p.sensor.frf_path);
+  cr_expect_eq(q.sensor.frf_points, 3);
+  cr_expect_eq(memcmp(q.sensor.frf_mag, p.sensor.frf_mag, sizeof p.sensor.frf_mag), 0);
+}

@@ -38,7 +38,17 @@ static void print_value(FILE *f, const json_t *v)
   case JSON_REAL: print_real(f, json_real_value(v)); break;
   case JSON_TRUE: fputs("true", f); break;
   case JSON_FALSE: fputs("false", f); break;
-  case JSON_STRING: fprintf(f, "\"%s\"", json_string_value(v)); break; /* [A-Za-z0-9_] */
+  case JSON_STRING: {
+    /* names are [A-Za-z0-9_]; a file name (sensor.frf_csv) may hold a quote
+     * or a backslash: YAML's double-quoted escapes */
+    fputc('"', f);
+    for (const char *c = json_string_value(v); *c; c++) {
+      if (*c == '"' || *c == '\\') fputc('\\', f);
+      fputc(*c, f);
+    }
+    fputc('"', f);
+    break;
+  }
   default: fputs("null", f); break;
   }
 }
