@@ -28,7 +28,14 @@ struct opt_store {
   int opened;             /* 1 once store_open succeeded                   */
   int afresh;             /* 1 when a file held no recorded run and was
                              started over (store_started_afresh)           */
+  int models;             /* 1: a store of many models (store_open_models):
+                             meta model_hash is STORE_MANY_MODELS, each
+                             point carries its own model hash            */
 };
+
+/* meta model_hash of a store of many models */
+#define STORE_MANY_MODELS "many-models"
+
 
 static gs_status store_fail(const opt_store *s, sqlite3 *db, int rc, gs_error *err,
                             const char *what)
@@ -86,12 +93,13 @@ static int query_int(sqlite3 *db, const char *sql, long long *out)
  * contact). */
 static const char *const point_extra[][2] = {
   {"peak1", "REAL"}, {"peak2", "REAL"}, {"peak3", "REAL"}, {"peak4", "REAL"}, {"peak5", "REAL"},
-  {"travel_stop", "INTEGER"}, {"groove_closing_max", "REAL"},
+  {"travel_stop", "INTEGER"}, {"groove_closing_max", "REAL"}, {"sensor_level_dB", "REAL"},
 };
 #define POINT_EXTRA_DEFS                                                                        \
   " peak1 REAL, peak2 REAL, peak3 REAL, peak4 REAL, peak5 REAL, travel_stop INTEGER,"          \
-  " groove_closing_max REAL"
-#define POINT_EXTRA_COLS ", peak1, peak2, peak3, peak4, peak5, travel_stop, groove_closing_max"
+  " groove_closing_max REAL, sensor_level_dB REAL"
+#define POINT_EXTRA_COLS ", peak1, peak2, peak3, peak4, peak5, travel_stop, groove_closing_max," \
+  " sensor_level_dB"
 
 static const char schema_sql[] =
   "CREATE TABLE meta(key TEXT PRIMARY KEY, value TEXT NOT NULL);"
@@ -120,7 +128,7 @@ static const char find_point_sql[] =
 static const char put_point_sql[] =
   "INSERT OR REPLACE INTO points(n, H_q, Hp_q, alpha_q, load, speed, support, model_hash, "
   POINT_COLS ") VALUES(?1,?2,?3,?4,?5,?6,?7,?8,?9,?10,?11,?12,?13,?14,?15,?16,?17,?18,?19,"
-  "?20,?21,?22,?23,?24,?25,?26,?27,?28,?29,?30,?31,?32,?33,?34)";
+  "?20,?21,?22,?23,?24,?25,?26,?27,?28,?29,?30,?31,?32,?33,?34,?35)";
 static const char put_eval_sql[] =
   "INSERT OR IGNORE INTO evaluations(idx, n, H_q, Hp_q, alpha_q, objective, g_stress,"
   " g_deflection, g_k_min, g_k_max, g_fit, g_span, g_gap, g_thickness, k_radial, deflection,"
@@ -186,7 +194,8 @@ static gs_status create_schema(opt_store *s, gs_error *err)
            "BEGIN IMMEDIATE;%sPRAGMA user_version=%d;"
            "INSERT INTO meta VALUES('schema_version','%d');"
            "INSERT INTO meta VALUES('model_hash','%s');COMMIT;",
-           schema_sql, STORE_SCHEMA_VERSION, STORE_SCHEMA_VERSION, s->hash);
+           schema_sql, STORE_SCHEMA_VERSION, STORE_SCHEMA_VERSION,
+           s->models ? STORE_MANY_MODELS : s->hash);
   int rc = exec_sql(s->db, sql);
   if (rc != SQLITE_OK) {
     gs_status status = store_fail(s, s->db, rc, err, "creating the schema");
@@ -218,11 +227,23 @@ static gs_status check_existing(opt_store *s, const char *path, long long versio
     return status;
   }
   const unsigned char *h = sqlite3_column_text(st, 0);
-  int same = h && strcmp((const char *)h, s->hash) == 0;
+  const int many = h && strcmp((const char *)h, STORE_MANY_MODELS) == 0;
+  int same = h && strcmp((const char *)h, s->models ? STORE_MANY_MODELS : s->hash) == 0;
   char found[64];
   snprintf(found, sizeof found, "%s", h ? (const char *)h : "(none)");
   sqlite3_finalize(st);
   if (same) return GS_OK;
+  if (s->models)
+    return GS_FAIL(err, GS_EINPUT,
+                   "store %s: holds the results of one model (model hash %s: a store of an "
+                   "earlier gesopt, which kept one store file per model), not of many; it was "
+                   "left unchanged - move it away or choose another --out",
+                   path, found);
+  if (many)
+    return GS_FAIL(err, GS_EINPUT,
+                   "store %s: holds the results of many models (a calibration's store), not of "
+                   "one; it was left unchanged - choose another --out",
+                   path);
   /* say what changed: the config of the store's last run against this one */
   char diff[600] = "", dflt[400] = "";
   sqlite3_stmt *cs = NULL;
@@ -484,12 +505,14 @@ int store_started_afresh(const opt_store *s)
   return s ? s->afresh : 0;
 }
 
-gs_status store_open(const char *path, int must_exist, unsigned long long model_hash,
-                     const char *config_json, int busy_ms, opt_store **out, gs_error *err)
+static gs_status open_store(const char *path, int must_exist, unsigned long long model_hash,
+                            int models, const char *config_json, int busy_ms, opt_store **out,
+                            gs_error *err)
 {
   *out = NULL;
   opt_store *s = gs_calloc(1, sizeof *s);
   if (!s) return GS_FAIL(err, GS_ENOMEM, "store: out of memory");
+  s->models = models;
   snprintf(s->path, sizeof s->path, "%s", path);
   snprintf(s->hash, sizeof s->hash, "%016llx", model_hash);
   s->busy_ms = busy_ms;
@@ -513,6 +536,19 @@ gs_status store_open(const char *path, int must_exist, unsigned long long model_
   s->opened = 1;
   *out = s;
   return GS_OK;
+}
+
+gs_status store_open(const char *path, int must_exist, unsigned long long model_hash,
+                     const char *config_json, int busy_ms, opt_store **out, gs_error *err)
+{
+  return open_store(path, must_exist, model_hash, 0, config_json, busy_ms, out, err);
+}
+
+gs_status store_open_models(const char *path, int must_exist, unsigned long long model_hash,
+                            const char *config_json, int busy_ms, opt_store **out,
+                            gs_error *err)
+{
+  return open_store(path, must_exist, model_hash, 1, config_json, busy_ms, out, err);
 }
 
 void store_destroy(opt_store *s)
@@ -578,6 +614,11 @@ gs_status store_find_point(opt_store *s, const opt_key *key, double load, double
   for (int k = 0; k < SIM_PEAKS; k++) r->peaks[k] = col_double(st, 19 + k);
   r->travel_stop_contact = sqlite3_column_int(st, 24);
   r->groove_closing_max = col_double(st, 25);
+  /* the sensor's level: NULL for a config without a sensor section (its
+   * hash is another store's) and for the points of an older store */
+  r->sensor_level_dB = col_double(st, 26);
+  r->has_sensor = sqlite3_column_type(st, 26) != SQLITE_NULL;
+  r->sensor_a_rms = (double)NAN; /* not stored: the level is */
   sqlite3_reset(st);
   *found = 1;
   return GS_OK;
@@ -621,6 +662,7 @@ gs_status store_put_points(opt_store *s, const store_point *pts, int count, gs_e
     for (int k = 0; k < SIM_PEAKS; k++) bind_real(st, 28 + k, r->peaks[k]);
     sqlite3_bind_int(st, 33, r->travel_stop_contact);
     bind_real(st, 34, r->groove_closing_max);
+    bind_real(st, 35, r->has_sensor ? r->sensor_level_dB : (double)NAN);
     rc = sqlite3_step(st);
     if (rc == SQLITE_DONE) rc = SQLITE_OK;
   }

@@ -4,7 +4,9 @@
  *
  * Tables (schema STORE_SCHEMA_VERSION, also kept in PRAGMA user_version):
  *   meta(key, value)        schema_version, model_hash (16 hex digits,
- *                           cfg_model_hash of the config that created it)
+ *                           cfg_model_hash of the config that created it;
+ *                           "many-models" for a store of many models,
+ *                           store_open_models)
  *   runs(id, started, model_hash, schema_version, config_json, resumed)
  *                           one row per start or resume of the run
  *   evaluations(idx, n, H_q, Hp_q, alpha_q, objective, g_<constraint>...,
@@ -16,16 +18,18 @@
  *          f_vc, ges_deflection, beam_stress_max, steady, status, reason,
  *          simulated_s, wall_s, windows, steps, rhs_evals, jac_evals,
  *          nonlin_fails, err_test_fails, peak1..peak5, travel_stop,
- *          groove_closing_max)
+ *          groove_closing_max, sensor_level_dB)
  *                           one row per simulation; the key is the design
  *                           key (0,0,0,0 for the rigid support), the
  *                           operating point (N, rad/s, stored exactly as
  *                           REAL), the support kind and the model hash.
  *                           Every column a study writes is stored, so a
  *                           served point reads as the simulated one (the
- *                           peaks and the travel-stop columns were added
- *                           to version 1 later: an older store gets them
- *                           when opened, its older points NULL).
+ *                           peaks, the travel-stop columns and the
+ *                           sensor's level were added to version 1 later:
+ *                           an older store gets them when opened, its
+ *                           older points NULL; sensor_level_dB is NULL
+ *                           for a config without a sensor section).
  *
  * Safety: opening never writes before the file is known to be an SQLite
  * database of this schema and model that passes SQLite's integrity check,
@@ -76,6 +80,17 @@ typedef struct store_eval {
  * locked longer than busy_ms, or cannot be written. */
 gs_status store_open(const char *path, int must_exist, unsigned long long model_hash,
                      const char *config_json, int busy_ms, opt_store **out, gs_error *err);
+
+/* store_open for a store of many models (a calibration's parameter
+ * points, each its own model hash, in one file): meta model_hash is
+ * "many-models", and the points found and put are model_hash's (the
+ * points table's key has always held the model hash); runs gets a row
+ * for each open, with its model's hash and config_json.  A store of one
+ * model is refused here, and a store of many by store_open (GS_EINPUT,
+ * the file left unchanged). */
+gs_status store_open_models(const char *path, int must_exist, unsigned long long model_hash,
+                            const char *config_json, int busy_ms, opt_store **out,
+                            gs_error *err);
 
 /* A file at path that holds no recorded run (empty, or this schema's
  * tables with no row in runs, evaluations or points: a creation cut short

@@ -26,8 +26,10 @@ for f in sorted(glob.glob('src/*/*.[ch]') + glob.glob('optim/*.[ch]') + glob.glo
         if d in LAYER and LAYER[d] > LAYER[layer(f)]:
             print('include up a layer:', f, '->', m.group(1)); bad += 1
 build = sys.argv[1] if len(sys.argv) > 1 else 'build'
+# objects whose source is gone (a file moved since the last build) are stale
 objs = [o for o in glob.glob(build + '/**/*.o', recursive=True)
-        if '/testing/' not in o and '/tests/' not in o and '/bench/' not in o]
+        if '/testing/' not in o and '/tests/' not in o and '/bench/' not in o
+        and os.path.exists(os.path.relpath(o, build)[:-2] + '.c')]
 defs, undef = {}, {}
 for o in objs:
     src = os.path.relpath(o, build)[:-2] + '.c'

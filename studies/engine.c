@@ -89,7 +89,9 @@ typedef struct group_ws {
 } group_ws;
 
 /* With an out folder: the group's store, DIR/store.sqlite for the
- * command's own config (hash == base_hash), else DIR/store-HASH.sqlite. */
+ * command's own config (hash == base_hash), else DIR/store-HASH.sqlite;
+ * with s->one_store DIR/store.sqlite for every group, a store of many
+ * models (optim/store.h store_open_models). */
 static gs_status group_open_store(const study_setup *s, unsigned long long hash,
                                   unsigned long long base_hash, const gs_params *gbase, group_ws *w,
                                   gs_error *err)
@@ -98,12 +100,15 @@ static gs_status group_open_store(const study_setup *s, unsigned long long hash,
   /* the FE-reduced support's builds beside the store (fe_support.h) */
   fe_support_set_dir(s->out_dir);
   char path[4096];
-  if (hash == base_hash) snprintf(path, sizeof path, "%s/store.sqlite", s->out_dir);
+  if (hash == base_hash || s->one_store) snprintf(path, sizeof path, "%s/store.sqlite", s->out_dir);
   else snprintf(path, sizeof path, "%s/store-%016llx.sqlite", s->out_dir, hash);
   json_t *cj = cfg_to_json(gbase);
   if (cj) w->cfg_json = json_dumps(cj, JSON_COMPACT);
   json_decref(cj);
-  return store_open(path, access(path, F_OK) == 0, hash, w->cfg_json, STORE_BUSY_MS, &w->store, err);
+  const int exists = access(path, F_OK) == 0;
+  if (s->one_store)
+    return store_open_models(path, exists, hash, w->cfg_json, STORE_BUSY_MS, &w->store, err);
+  return store_open(path, exists, hash, w->cfg_json, STORE_BUSY_MS, &w->store, err);
 }
 
 /* Each request answered from the store where it holds it; of the rest,
@@ -255,16 +260,10 @@ static gs_status eval_group(const study_setup *s, unsigned long long hash,
   if ((st = group_serve(&w, req, idx, m, err)) != GS_OK) goto cleanup;
   report_progress(s, phase, count, req, t0);
 
-  if (w.nu > 0 && s->mpi_base && hash != study_hash(s->mpi_base)) {
-    st = gs_error_set(err, GS_EINPUT,
-                      "%s: under MPI the worker ranks hold the config as loaded, so only design "
-                      "variables, radial load and speed may vary; run this study without mpirun",
-                      phase);
-    goto cleanup;
-  }
   if (w.nu > 0) {
-    st = par_create(s->mpi_base ? s->mpi_base : gbase, s->point_fn, s->point_ctx, s->jobs,
-                    s->cancel, &par, err);
+    /* under MPI the group's config goes to the worker ranks first (par.h),
+     * so a group of any model keys runs there too */
+    st = par_create(gbase, s->point_fn, s->point_ctx, s->jobs, s->cancel, &par, err);
     if (st != GS_OK) goto cleanup;
   }
   for (int b0 = 0; b0 < w.nu; b0 += GS_MAX_ENVELOPE) {

@@ -17,9 +17,10 @@
  * report.html (its calibration section, report/section_calibration.c),
  * all or nothing (cli.h, staged outputs).  Exit 0 when the fit completed,
  * 1 for a failed or interrupted run, 2 for bad usage or bad data (before
- * anything is created).  Under MPI only the config's own parameter point
- * could be sent to the worker ranks (study.h), so calibrate runs without
- * mpirun. */
+ * anything is created).  Under mpirun the simulations are shared over the
+ * ranks as sweep's are: rank 0 fits, writes the store and the outputs, and
+ * sends each request's config with its items to the worker ranks (par.h);
+ * the results are the single-process run's. */
 #include "cli/cli.h"
 #include "base/alloc.h"
 #include "io/fileio.h"
@@ -115,8 +116,10 @@ static gs_status cal_levels(void *ctx, int npts, const double *theta, double *L,
     int i = k % n;
     ev->f->served += r->served;
     ev->f->simulated += !r->served;
-    double v = o->d->row[i].quantity == CALIB_TRANSMITTED_FORCE ? r->r.housing_level_dB
-                                                                  : r->r.level_dB;
+    const int qn = o->d->row[i].quantity;
+    double v = qn == CALIB_TRANSMITTED_FORCE ? r->r.housing_level_dB
+               : qn == CALIB_SENSOR          ? r->r.sensor_level_dB
+                                             : r->r.level_dB;
     L[k] = r->status == GS_OK && r->r.steady ? v : (double)NAN;
   }
 cleanup:
@@ -242,7 +245,9 @@ cleanup:
 
 static const char *quantity_name(int qn)
 {
-  return qn == CALIB_TRANSMITTED_FORCE ? "transmitted_force" : "inner_ring";
+  return qn == CALIB_TRANSMITTED_FORCE ? "transmitted_force"
+         : qn == CALIB_SENSOR            ? "sensor"
+                                         : "inner_ring";
 }
 
 /* The rms residual in dB of the surface at the estimate (n - p dof). */
@@ -491,11 +496,8 @@ static int cal_run(const cal_req *q, int *argc, char ***argv, cal_out *o)
   o->cs.quiet = q->c.quiet;
   rc = cli_study_begin("calibrate", &o->cs, o->p, q->out_dir, (int)q->jobs, argc, argv);
   if (rc != 0 || o->cs.worker) return rc;
-  if (o->cs.s.mpi_base) {
-    fprintf(stderr, "gesopt calibrate: the fitted parameters change the model of every request, "
-                    "which the worker ranks cannot follow: run calibrate without mpirun\n");
-    return 2;
-  }
+  /* every parameter point is its own model: all of them in one store */
+  o->cs.s.one_store = 1;
   if (q->all_forms) {
     o->nforms = GES_FORM_COUNT;
     for (int k = 0; k < GES_FORM_COUNT; k++)
