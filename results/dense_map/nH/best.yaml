@@ -1,4 +1,4 @@
-# gesopt optimise: the chosen design (n = 22) in the resolved config.
+# gesopt optimise: the chosen design (n = 29) in the resolved config.
 # `gesopt simulate best.yaml` simulates the very design the optimiser
 # evaluated (every number reads back to the same double).
 bearing:
@@ -53,10 +53,10 @@ lube:
   film_damping_ratio: 0.08
   roughness_um: 0.1
 ges:
-  arc_count: 22
-  beam_thickness_mm: 0.65
-  groove_gap_mm: 1.6
-  transition_angle_deg: 4.25
+  arc_count: 29
+  beam_thickness_mm: 0.5
+  groove_gap_mm: 0.971
+  transition_angle_deg: 2.49
   bore_mm: 80
   outside_diameter_mm: 100
   width_mm: 16
@@ -69,7 +69,10 @@ ges:
   damping_ratio: 0.02
   stop_stiffness_N_per_m: 1000000000
   allowable_stress_MPa: 800
-  coupling: "seed"
+  coupling: "fe"
+  slot_width_mm: 0
+  slot_position: 0.5
+  fe_interior_cutoff: 1.5
 ring:
   flexure: "quasi_static"
   modes: 12
@@ -104,6 +107,7 @@ solver:
 steady:
   tolerance: 0.01
   windows: 3
+  measure_last_block: false
   max_revolutions: 40
   measure_revolutions: 8
   sample_rate_Hz: 51200
@@ -134,6 +138,7 @@ design:
   min_wall_mm: 1
   min_gap_mm: 0.3
   min_thickness_mm: 0.2
+  min_post_mm: 0.25
   algorithm: "LN_SBPLX"
   local_algorithm: "LN_BOBYQA"
   strategy: "staged"
@@ -161,6 +166,10 @@ design:
   confirm_measure_revolutions: 12
   confirm_max_revolutions: 0
   level_scatter_dB: 0.3
+  damping_break_even: true
+  damping_low: 0.005
+  damping_high: 0.1
+  damping_tolerance: 0.1
 envelope:
   points:
     - {radial_load_N: 600, speed_rpm: 6000, weight: 1}
