@@ -74,10 +74,6 @@ void qsr_seed(qsr *s, const double *q)
 int qsr_set_kff(qsr *s, int nz, const int *i, const int *j, const double *v)
 {
   const int d = s->d;
-  s->nkff = nz;
-  s->kff_i = i;
-  s->kff_j = j;
-  s->kff_v = v;
   gs_free(s->kffd);
   s->kffd = gs_calloc((size_t)(d > 0 ? d * d : 1), sizeof(double));
   if (!s->kffd) return 1;

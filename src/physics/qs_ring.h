@@ -21,10 +21,7 @@ typedef double (*qsr_load_fn)(void *ctx, int j, double delta, double *k);
 
 typedef struct qsr {
   int d, Z;                    /* unknowns (2 (K-1)), rollers             */
-  int nkff;                    /* nonzeros of K_ff (both triangles)       */
-  const int *kff_i, *kff_j;    /* their rows and columns                  */
-  const double *kff_v;         /* their values, N/m                       */
-  double *kffd;                /* K_ff dense by columns [d][d] (qsr_set_kff) */
+  double *kffd;                /* K_ff dense by columns [d][d], N/m (qsr_set_kff) */
   qsr_load_fn load;            /* the contact law                         */
   void *ctx;
   /* inputs of one solve, set by the caller */
@@ -43,12 +40,12 @@ typedef struct qsr {
   long solves, iters, evals, factors; /* counters                        */
 } qsr;
 
-/* Allocate the workspace for d unknowns and Z rollers (K_ff, load, ctx
+/* Allocate the workspace for d unknowns and Z rollers (K_ff by qsr_set_kff, load, ctx
  * set by the caller afterwards); 0, or 1 when out of memory. */
 int qsr_init(qsr *s, int d, int Z);
 void qsr_free(qsr *s);
-/* K_ff: nz entries (i[e], j[e], v[e]) (both triangles, at most one per
- * place), kept as given and dense; 1 when out of memory. */
+/* K_ff from nz entries (i[e], j[e], v[e]) (both triangles, at most one per
+ * place), kept dense by columns; 1 when out of memory. */
 int qsr_set_kff(qsr *s, int nz, const int *i, const int *j, const double *v);
 
 /* Set the warm start q (the loads are unknown: no predictor next). */
