@@ -48,7 +48,14 @@ static double law(void *ctx, int j, double delta, double *k)
 
 /* K_ff = diag(k_m) + sum_p k_r phi(eps_p) phi(eps_p)^T, both triangles;
  * the rollers at th0 + 2 pi j / Z with del0_j = e cos(th_j - 0.3) - c. */
-static void problem_init(problem *P, double th0, double e)
+static void problem_init_tol(problem *P, double th0, double e, double drop);
+
+static void problem_init(problem *P, double th0, double e) { problem_init_tol(P, th0, e, 0.0); }
+
+/* drop: entries of K_ff below drop times its largest are left out (the
+ * rounding residue of the sums that vanish by the springs' symmetry, as
+ * the model's ring matrices drop them). */
+static void problem_init_tol(problem *P, double th0, double e, double drop)
 {
   memset(P, 0, sizeof *P);
   double K[D][D];
@@ -65,9 +72,12 @@ static void problem_init(problem *P, double th0, double e)
     for (int i = 0; i < D; i++)
       for (int c = 0; c < D; c++) K[i][c] += 3e7 * ph[i] * ph[c];
   }
+  double kmax = 0.0;
+  for (int i = 0; i < D; i++)
+    for (int c = 0; c < D; c++) kmax = fmax(kmax, fabs(K[i][c]));
   for (int i = 0; i < D; i++)
     for (int c = 0; c < D; c++)
-      if (K[i][c] != 0.0) {
+      if (fabs(K[i][c]) > drop * kmax) {
         P->ki[P->nk] = i;
         P->kj[P->nk] = c;
         P->kv[P->nk++] = K[i][c];
@@ -255,6 +265,56 @@ Test(qs_ring, contact_set_change_converges)
   dense_solve(&P, qr);
   cr_assert(max_diff(s.q, qr, D) <= QTOL, "q differs by %g m", max_diff(s.q, qr, D));
   check_loads(&P, &s);
+  qsr_free(&s);
+}
+
+/* Seven equally spaced springs couple harmonics k and k' only where k + k'
+ * or k - k' is a multiple of 7, and cos with sin only through those: with
+ * the residue dropped K_ff splits into {cos 2, sin 2, cos 5, sin 5},
+ * {cos 3, sin 3, cos 4, sin 4}, {cos 6} and {sin 6}.  The solver finds
+ * those four blocks and still solves as the dense reference does, cold and
+ * along a warm sequence. */
+Test(qs_ring, block_inverse_of_equally_spaced_springs)
+{
+  problem P;
+  problem_init_tol(&P, 0.05, 1.5e-5, 1e-12);
+  qsr s;
+  cr_assert_eq(qsr_init(&s, D, ZR), 0);
+  to_solver(&P, &s);
+  cr_assert_eq(s.nblk, 4, "%d blocks of K_ff, 4 expected", s.nblk);
+  const int want[4][4] = {{0, 1, 6, 7}, {2, 3, 4, 5}, {8, -1, -1, -1}, {9, -1, -1, -1}};
+  for (int b = 0; b < 4; b++)
+    for (int p = 0; p < 4 && want[b][p] >= 0; p++)
+      cr_assert_eq(s.bidx[s.boff[b] + p], want[b][p], "block %d place %d: index %d", b, p,
+                   s.bidx[s.boff[b] + p]);
+  cr_assert_eq(qsr_solve(&s, P.ft), 0);
+  double qr[D];
+  dense_solve(&P, qr);
+  cr_assert(max_diff(s.q, qr, D) <= QTOL, "q differs from the dense solve by %g m", max_diff(s.q, qr, D));
+  check_loads(&P, &s);
+  for (int t = 1; t <= 20; t++) {
+    problem_init_tol(&P, 0.05 + 2e-5 * t, 1.5e-5 * (1.0 + 1e-4 * t), 1e-12);
+    to_solver(&P, &s);
+    cr_assert_eq(qsr_solve(&s, P.ft), 0, "solve %d failed", t);
+  }
+  dense_solve(&P, qr);
+  cr_assert(max_diff(s.q, qr, D) <= QTOL, "q differs after the sequence by %g m", max_diff(s.q, qr, D));
+  qsr_free(&s);
+}
+
+/* A K_ff that is not positive definite: every solve fails (recoverable),
+ * none divides by a bad pivot. */
+Test(qs_ring, indefinite_kff_fails)
+{
+  problem P;
+  problem_init(&P, 0.05, 1.5e-5);
+  for (int e = 0; e < P.nk; e++)
+    if (P.ki[e] == 3 && P.kj[e] == 3) P.kv[e] = -P.kv[e];
+  qsr s;
+  cr_assert_eq(qsr_init(&s, D, ZR), 0);
+  to_solver(&P, &s);
+  cr_assert_eq(s.kbad, 1);
+  cr_assert_eq(qsr_solve(&s, P.ft), 1);
   qsr_free(&s);
 }
 

@@ -43,6 +43,14 @@
  * finite elements first): the quasi_static / seed pin keeps its own test
  * (68.47617451 dB, the analytic path unchanged, ges.coupling seed set
  * here), and the default form's is pinned on this code (69.01982366 dB).
+ * Re-pinned at model revision 7 (the quasi-static ring's Newton systems
+ * through K_ff's block inverse and the rollers' capacitance, qs_ring.c:
+ * other rounding, the same equations), which moves the quasi-static
+ * forms' trajectories: default form 69.01982366 -> 69.45086921 dB,
+ * quasi_static / seed 68.47617451 -> 68.18207080 dB at these coarse
+ * settings (single runs; the 30-run ensembles at the default fidelity
+ * keep the levels, docs/performance.md); modal / beam and rigid are
+ * bit-identical.
  * These pin a regression; they
  * are not a validation of the level (tests/test_level.c, test_validation.c
  * and the analytic checks are).
@@ -91,7 +99,7 @@ static sim_result coarse_reference_form(support_kind s, ring_flexure flexure, ge
 Test(regression, coarse_reference_point_ges_level, .timeout = 300)
 {
   /* dB: the default form, quasi_static / fe; pins a regression, not a validation */
-  const double stored = 69.0198;
+  const double stored = 69.4509;
   gs_params d;
   cfg_defaults(&d);
   cr_assert(d.ring.flexure == RING_QUASI_STATIC && d.ges.coupling == GES_COUPLING_FE);
@@ -103,7 +111,7 @@ Test(regression, coarse_reference_point_ges_level, .timeout = 300)
 Test(regression, coarse_reference_point_ges_level_quasi_static_seed, .timeout = 300)
 {
   /* dB: the seed's own form, quasi_static / seed; pins a regression, not a validation */
-  const double stored = 68.4762;
+  const double stored = 68.1821;
   sim_result r = coarse_reference_form(SUPPORT_GES, RING_QUASI_STATIC, GES_COUPLING_SEED);
   cr_expect_lt(fabs(r.level_dB - stored), REG_TOL_DB, "GES level %.10g dB, stored %.4f dB",
                r.level_dB, stored);

@@ -132,6 +132,8 @@ void model_destroy(model *m)
   gs_free(m->qm);
   gs_free(m->qm2);
   gs_free(m->sk);
+  gs_free(m->tab_c);
+  gs_free(m->tab_s);
   gs_free(m->ydot_ws);
   gs_free(m->flex_tab);
   gs_free(m->jy);
@@ -586,13 +588,15 @@ static gs_status create_workspace(model *m, gs_error *err)
   m->fr = gs_calloc(dr, sizeof(double));
   m->ck = gs_calloc(nmm, sizeof(double));
   m->sk = gs_calloc(nmm, sizeof(double));
+  m->tab_c = gs_calloc(nmm * (size_t)m->Z, sizeof(double));
+  m->tab_s = gs_calloc(nmm * (size_t)m->Z, sizeof(double));
   m->qm = gs_calloc(2 * nmm, sizeof(double));
   m->qm2 = gs_calloc(2 * nmm, sizeof(double));
   m->ydot_ws = gs_calloc((size_t)L->n, sizeof(double));
   m->jy = gs_calloc((size_t)L->n, sizeof(double));
   m->jf0 = gs_calloc((size_t)L->n, sizeof(double));
   m->jf1 = gs_calloc((size_t)L->n, sizeof(double));
-  if (!m->xr || !m->vr || !m->fr || !m->ck || !m->sk || !m->qm || !m->qm2 || !m->ydot_ws || !m->jy || !m->jf0 ||
+  if (!m->xr || !m->vr || !m->fr || !m->ck || !m->sk || !m->tab_c || !m->tab_s || !m->qm || !m->qm2 || !m->ydot_ws || !m->jy || !m->jf0 ||
       !m->jf1) {
     return GS_FAIL(err, GS_ENOMEM, "model: out of memory");
   }
@@ -844,17 +848,21 @@ outer_race(model *m, int j, const roller_kin *rk, const border *B, roller_res *o
   const double be = rk->be, bed = rk->bed, ps = rk->ps, psd = rk->psd, xad = rk->xad;
   const double py = rk->py, pz = rk->pz, vy = rk->vy, vz = rk->vz;
   double w = 0.0, wp = 0.0, wd = 0.0, vd = 0.0;
+  const double *ck = m->ck, *sk = m->sk; /* cos, sin k theta_j */
   if (nm > 0) {
     if (S) qs_trig(m, S, j); /* the quasi-static solve's phi_j */
-    else trig_fill(c, s, nm, m->ck, m->sk);
+    else if (B->tc) {        /* model_eval's table of the rollers */
+      ck = B->tc + (size_t)j * (size_t)nm;
+      sk = B->ts + (size_t)j * (size_t)nm;
+    } else trig_fill(c, s, nm, m->ck, m->sk);
     for (int q = 0; q < nm; q++) {
       const double k = (double)(q + 2);
       const double a = xr[2 + 2 * q], bb = xr[3 + 2 * q];
       const double ad = vr[2 + 2 * q], bd = vr[3 + 2 * q];
-      w += a * m->ck[q] + bb * m->sk[q];
-      wp += k * (-a * m->sk[q] + bb * m->ck[q]);
-      wd += ad * m->ck[q] + bd * m->sk[q];
-      vd += (-ad * m->sk[q] + bd * m->ck[q]) / k;
+      w += a * ck[q] + bb * sk[q];
+      wp += k * (-a * sk[q] + bb * ck[q]);
+      wd += ad * ck[q] + bd * sk[q];
+      vd += (-ad * sk[q] + bd * ck[q]) / k;
     }
   }
   if (ds) {
@@ -907,8 +915,8 @@ outer_race(model *m, int j, const roller_kin *rk, const border *B, roller_res *o
     const double Rr = F + Tr;
     for (int q = 0; q < nm; q++) {
       const double k = (double)(q + 2);
-      qm[2 * q] = Rr * m->ck[q] - Tt * m->sk[q] / k;
-      qm[2 * q + 1] = Rr * m->sk[q] + Tt * m->ck[q] / k;
+      qm[2 * q] = Rr * ck[q] - Tt * sk[q] / k;
+      qm[2 * q + 1] = Rr * sk[q] + Tt * ck[q] / k;
     }
   }
 }
@@ -1189,6 +1197,7 @@ static int qs_flexure(model *m, const double *y, const border *B)
   const model_layout *L = &m->L;
   const int nm = m->nm, d = 2 * nm, Z = m->Z;
   qsr *S = &m->qs;
+  double c1[GS_MAX_ROLLERS], s1[GS_MAX_ROLLERS];
   for (int j = 0; j < Z; j++) {
     const double *yr = y + L->roller0 + m->stride * j;
     const double r = yr[0], th = yr[2];
@@ -1196,13 +1205,10 @@ static int qs_flexure(model *m, const double *y, const border *B)
     const double dy = r * c - B->co_y, dz = r * s - B->co_z;
     S->del0[j] = sqrt(dy * dy + dz * dz) + m->halfD - m->R_or;
     m->qs_tilt[j] = m->sp ? yr[5] : 0.0;
-    double *ph = S->phi + (size_t)j * (size_t)d;
-    trig_fill(c, s, nm, m->ck, m->sk);
-    for (int k = 0; k < nm; k++) {
-      ph[2 * k] = m->ck[k];
-      ph[2 * k + 1] = m->sk[k];
-    }
+    c1[j] = c;
+    s1[j] = s;
   }
+  trig_fill_many(Z, c1, s1, nm, S->phi, S->phi + 1, (size_t)d, 2);
   const double xt[2] = {B->co_y, B->co_z};
   for (int i = 0; i < d; i++) m->qs_ft[i] = 0.0;
   for (int e = 0; e < m->nkft; e++) m->qs_ft[m->kft_i[e]] += m->kft_v[e] * xt[m->kft_j[e]];
@@ -1434,6 +1440,18 @@ int model_eval(model *m, double t, const double *y, double *yd, model_probe *pr)
   border B;
   if (model_fill_border_flexure(m, y, &B)) return 1;
   if (m->qsr) B.qsl = &m->qs;
+  else if (nm > 0) {
+    /* the modal ring's cos, sin k theta_j of every roller at once */
+    double c1[GS_MAX_ROLLERS], s1[GS_MAX_ROLLERS];
+    for (int j = 0; j < Z; j++) {
+      const double th = y[L->roller0 + m->stride * j + 2];
+      c1[j] = cos(th);
+      s1[j] = sin(th);
+    }
+    trig_fill_many(Z, c1, s1, nm, m->tab_c, m->tab_s, (size_t)nm, 1);
+    B.tc = m->tab_c;
+    B.ts = m->tab_s;
+  }
   double *fr = m->fr;
   for (int i = 0; i < dimr; i++) fr[i] = 0.0;
   body_sums S = {0.0, 0.0, 0.0, 0.0, 0.0};

@@ -107,6 +107,7 @@ struct model {
   /* rhs workspace */
   double *xr, *vr, *fr;        /* ring coordinates, rates, forces [dimr]  */
   double *ck, *sk;             /* cos k th, sin k th of one roller [nm]   */
+  double *tab_c, *tab_s;       /* cos k th_j, sin k th_j of every roller [Z][nm] (model_eval) */
   double *qm, *qm2;            /* modal loads of one roller [2 nm]        */
   double *ydot_ws;             /* a scratch derivative vector [n]         */
   int flex_ns;                 /* azimuths of the flexure maximum (probe) */
@@ -145,6 +146,34 @@ static inline void trig_fill(double c1, double s1, int nm, double *c, double *s)
   }
 }
 
+/* trig_fill for Z angles side by side: cos k th_j, sin k th_j (k = 2..nm+1)
+ * into oc[j ldj + (k-2) ldk], os[..] from c1[j], s1[j].  The same
+ * operations per angle as trig_fill, so the same doubles; the angles'
+ * recurrences interleave instead of each waiting on its own chain. */
+static inline void trig_fill_many(int Z, const double *c1, const double *s1, int nm, double *oc,
+                                  double *os, size_t ldj, size_t ldk)
+{
+  double cp[GS_MAX_ROLLERS], sp[GS_MAX_ROLLERS], cc[GS_MAX_ROLLERS], sc[GS_MAX_ROLLERS],
+      two[GS_MAX_ROLLERS];
+  for (int j = 0; j < Z; j++) {
+    cp[j] = 1.0;
+    sp[j] = 0.0;
+    cc[j] = c1[j];
+    sc[j] = s1[j];
+    two[j] = 2.0 * c1[j];
+  }
+  for (int q = 0; q < nm; q++)
+    for (int j = 0; j < Z; j++) {
+      const double cn = two[j] * cc[j] - cp[j], sn = two[j] * sc[j] - sp[j];
+      cp[j] = cc[j];
+      sp[j] = sc[j];
+      cc[j] = cn;
+      sc[j] = sn;
+      oc[(size_t)j * ldj + (size_t)q * ldk] = cn;
+      os[(size_t)j * ldj + (size_t)q * ldk] = sn;
+    }
+}
+
 /* The states other than the rollers, as one roller sees them. */
 typedef struct border {
   double ci_y, ci_z, vi_y, vi_z;   /* inner ring centre and velocity     */
@@ -155,6 +184,9 @@ typedef struct border {
   const qsr *qsl;                  /* NULL, or the quasi-static ring's
                                       solution whose outer loads the rhs
                                       reuses (model_eval only)          */
+  const double *tc, *ts;           /* NULL, or cos/sin k theta_j of the
+                                      rollers of y [Z][nm] (trig_fill_many;
+                                      the modal ring, model_eval only)   */
 } border;
 
 /* What one roller does: its derivatives and the loads it puts on the

@@ -447,7 +447,13 @@ typedef struct gs_params {
  *      skews or moves axially (the skew grew from their rounding residue
  *      to the pocket limit) and the spatial model equals the planar one;
  *      spatial results changed; the analytic forms' planar ones did not
- *      (bit-identical) */
-#define GS_MODEL_REVISION 6
+ *      (bit-identical)
+ *   7  the quasi-static ring's Newton systems are solved through K_ff's
+ *      block inverse and the loaded rollers' capacitance (Woodbury,
+ *      qs_ring.c) instead of a dense Cholesky factor of J: the same
+ *      equations and tolerance, other rounding, so the quasi-static forms'
+ *      trajectories moved within their scatter; the modal and rigid forms
+ *      are bit-identical */
+#define GS_MODEL_REVISION 7
 
 #endif

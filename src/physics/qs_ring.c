@@ -31,37 +31,59 @@ int qsr_init(qsr *s, int d, int Z)
   s->Q = gs_calloc(zz, sizeof(double));
   s->k = gs_calloc(zz, sizeof(double));
   s->del = gs_calloc(zz, sizeof(double));
-  s->J = gs_calloc(dd * dd, sizeof(double));
-  s->dinv = gs_calloc(dd, sizeof(double));
+  s->fphi = gs_calloc(zz * dd, sizeof(double));
+  s->fw = gs_calloc(zz * dd, sizeof(double));
+  s->fsk = gs_calloc(zz, sizeof(double));
+  s->fc = gs_calloc(zz * zz, sizeof(double));
+  s->fcd = gs_calloc(zz, sizeof(double));
   s->R = gs_calloc(dd, sizeof(double));
   s->dq = gs_calloc(dd, sizeof(double));
   s->Qe = gs_calloc(zz, sizeof(double));
   s->ke = gs_calloc(zz, sizeof(double));
   s->de = gs_calloc(zz, sizeof(double));
-  s->kphi = gs_calloc(dd, sizeof(double));
-  if (!s->phi || !s->del0 || !s->q || !s->Q || !s->k || !s->del || !s->J || !s->dinv || !s->R || !s->dq ||
-      !s->Qe || !s->ke || !s->de || !s->kphi)
+  s->t = gs_calloc(dd, sizeof(double));
+  s->tz = gs_calloc(zz, sizeof(double));
+  if (!s->phi || !s->del0 || !s->q || !s->Q || !s->k || !s->del || !s->fphi || !s->fw || !s->fsk ||
+      !s->fc || !s->fcd || !s->R || !s->dq || !s->Qe || !s->ke || !s->de || !s->t || !s->tz)
     return 1;
   return 0;
 }
 
+static void free_kff(qsr *s)
+{
+  gs_free(s->kcp);
+  gs_free(s->kri);
+  gs_free(s->kv);
+  gs_free(s->boff);
+  gs_free(s->bidx);
+  gs_free(s->bioff);
+  gs_free(s->binv);
+  s->kcp = s->kri = s->boff = s->bidx = s->bioff = NULL;
+  s->kv = s->binv = NULL;
+  s->nblk = 0;
+}
+
 void qsr_free(qsr *s)
 {
+  free_kff(s);
   gs_free(s->phi);
   gs_free(s->del0);
   gs_free(s->q);
   gs_free(s->Q);
   gs_free(s->k);
   gs_free(s->del);
-  gs_free(s->J);
-  gs_free(s->kphi);
-  gs_free(s->kffd);
-  gs_free(s->dinv);
+  gs_free(s->fphi);
+  gs_free(s->fw);
+  gs_free(s->fsk);
+  gs_free(s->fc);
+  gs_free(s->fcd);
   gs_free(s->R);
   gs_free(s->dq);
   gs_free(s->Qe);
   gs_free(s->ke);
   gs_free(s->de);
+  gs_free(s->t);
+  gs_free(s->tz);
   memset(s, 0, sizeof *s);
 }
 
@@ -71,21 +93,159 @@ void qsr_seed(qsr *s, const double *q)
   s->have = 0;
 }
 
-int qsr_set_kff(qsr *s, int nz, const int *i, const int *j, const double *v)
+/* a^T b in eight interleaved partial sums (a fixed order, so that the
+ * loop vectorises), added pairwise. */
+static inline __attribute__((always_inline)) double dot(const double *restrict a, const double *restrict b, int n)
 {
-  const int d = s->d;
-  gs_free(s->kffd);
-  s->kffd = gs_calloc((size_t)(d > 0 ? d * d : 1), sizeof(double));
-  if (!s->kffd) return 1;
-  for (int e = 0; e < nz; e++) s->kffd[j[e] * d + i[e]] = v[e];
+  double w[8] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+  int i = 0;
+  for (; i + 8 <= n; i += 8)
+    for (int l = 0; l < 8; l++) w[l] += a[i + l] * b[i + l];
+  for (int l = 0; i < n; i++, l++) w[l] += a[i] * b[i];
+  return ((w[0] + w[4]) + (w[2] + w[6])) + ((w[1] + w[5]) + (w[3] + w[7]));
+}
+
+/* Cholesky factorisation in place of the n x n matrix A (row-major, the
+ * lower triangle read and written, by rows: L(j, c) from the dot product
+ * of rows j and c), the reciprocal pivots into rinv; 1 when a pivot is
+ * not positive. */
+static int chol_dense(double *A, double *rinv, int n)
+{
+  for (int j = 0; j < n; j++) {
+    double *restrict rj = A + (size_t)j * (size_t)n;
+    for (int c = 0; c < j; c++) rj[c] = (rj[c] - dot(rj, A + (size_t)c * (size_t)n, c)) * rinv[c];
+    const double v = rj[j] - dot(rj, rj, j);
+    if (!(v > 0.0)) return 1;
+    rj[j] = sqrt(v);
+    rinv[j] = 1.0 / rj[j];
+  }
   return 0;
 }
 
-static double dot(const double *a, const double *b, int n)
+/* Solve L L^T x = b in place with chol_dense's factor: forward by the
+ * rows of L, backward down its columns (row i of L taken off b's first i
+ * entries once x_i is known). */
+static void chol_dense_solve(const double *L, const double *rinv, int n, double *b)
 {
-  double w = 0.0;
-  for (int i = 0; i < n; i++) w += a[i] * b[i];
-  return w;
+  for (int i = 0; i < n; i++) b[i] = (b[i] - dot(L + (size_t)i * (size_t)n, b, i)) * rinv[i];
+  for (int i = n - 1; i >= 0; i--) {
+    const double xi = b[i] * rinv[i];
+    b[i] = xi;
+    const double *restrict ri = L + (size_t)i * (size_t)n;
+    for (int p = 0; p < i; p++) b[p] -= ri[p] * xi;
+  }
+}
+
+/* The root of i in the union-find forest par (path halving). */
+static int uf_root(int *par, int i)
+{
+  while (par[i] != i) {
+    par[i] = par[par[i]];
+    i = par[i];
+  }
+  return i;
+}
+
+/* K_ff's blocks: the connected components of its graph (union-find),
+ * each in ascending index order, in the order of their smallest index;
+ * each block's dense copy, its Cholesky factor and its inverse (boff,
+ * bidx, bioff, binv). */
+static int invert_blocks(qsr *s, int nz, const int *i, const int *j, const double *v)
+{
+  const int d = s->d, dd = d > 0 ? d : 1;
+  int *par = gs_malloc((size_t)dd * sizeof(int));
+  int *pos = gs_malloc((size_t)dd * sizeof(int));  /* place within its block */
+  int *blk = gs_malloc((size_t)dd * sizeof(int));  /* block of a root       */
+  double *A = gs_malloc((size_t)dd * (size_t)dd * sizeof(double));
+  double *e = gs_malloc(2 * (size_t)dd * sizeof(double)); /* a column, the reciprocal pivots */
+  s->boff = gs_calloc((size_t)d + 1, sizeof(int));
+  s->bioff = gs_calloc((size_t)d + 1, sizeof(int));
+  s->bidx = gs_malloc((size_t)dd * sizeof(int));
+  int bad = !par || !pos || !blk || !A || !e || !s->boff || !s->bioff || !s->bidx;
+  if (!bad) {
+    for (int a = 0; a < d; a++) par[a] = a;
+    for (int k = 0; k < nz; k++) {
+      const int ra = uf_root(par, i[k]), rb = uf_root(par, j[k]);
+      if (ra != rb) par[ra > rb ? ra : rb] = ra < rb ? ra : rb; /* the smaller index roots */
+    }
+    int nb = 0;
+    for (int a = 0; a < d; a++)
+      if (uf_root(par, a) == a) blk[a] = nb++;
+    s->nblk = nb;
+    for (int a = 0; a < d; a++) s->boff[blk[uf_root(par, a)] + 1]++;
+    for (int b = 0; b < nb; b++) {
+      const int n = s->boff[b + 1];
+      s->boff[b + 1] += s->boff[b];
+      s->bioff[b + 1] = s->bioff[b] + n * n;
+    }
+    for (int b = 0; b < nb; b++) pos[b] = s->boff[b]; /* the next place while filling */
+    for (int a = 0; a < d; a++) s->bidx[pos[blk[uf_root(par, a)]]++] = a;
+    for (int b = 0; b < nb; b++)
+      for (int p = s->boff[b]; p < s->boff[b + 1]; p++) pos[s->bidx[p]] = p - s->boff[b];
+    s->binv = gs_malloc((size_t)(s->bioff[nb] > 0 ? s->bioff[nb] : 1) * sizeof(double));
+    bad = !s->binv;
+  }
+  for (int b = 0; !bad && b < s->nblk; b++) {
+    const int o = s->boff[b], n = s->boff[b + 1] - o, r = s->bidx[o];
+    memset(A, 0, (size_t)n * (size_t)n * sizeof *A);
+    for (int k = 0; k < nz; k++)
+      if (uf_root(par, i[k]) == r) A[pos[i[k]] * n + pos[j[k]]] = v[k];
+    if (chol_dense(A, e + n, n)) {
+      s->kbad = 1;
+      continue;
+    }
+    double *Ai = s->binv + s->bioff[b];
+    for (int c = 0; c < n; c++) {
+      for (int p = 0; p < n; p++) e[p] = p == c ? 1.0 : 0.0;
+      chol_dense_solve(A, e + n, n, e);
+      for (int p = 0; p < n; p++) Ai[p * n + c] = e[p];
+    }
+  }
+  gs_free(par);
+  gs_free(pos);
+  gs_free(blk);
+  gs_free(A);
+  gs_free(e);
+  return bad;
+}
+
+int qsr_set_kff(qsr *s, int nz, const int *i, const int *j, const double *v)
+{
+  const int d = s->d;
+  free_kff(s);
+  s->kbad = 0;
+  s->fact = 0;
+  s->kcp = gs_calloc((size_t)d + 1, sizeof(int));
+  s->kri = gs_malloc((size_t)(nz > 0 ? nz : 1) * sizeof(int));
+  s->kv = gs_malloc((size_t)(nz > 0 ? nz : 1) * sizeof(double));
+  if (!s->kcp || !s->kri || !s->kv) return 1;
+  /* by columns, each column's rows in the order of the list */
+  for (int e = 0; e < nz; e++) s->kcp[j[e] + 1]++;
+  for (int c = 0; c < d; c++) s->kcp[c + 1] += s->kcp[c];
+  int *fill = gs_malloc((size_t)(d > 0 ? d : 1) * sizeof(int));
+  if (!fill) return 1;
+  for (int c = 0; c < d; c++) fill[c] = s->kcp[c];
+  for (int e = 0; e < nz; e++) {
+    s->kri[fill[j[e]]] = i[e];
+    s->kv[fill[j[e]]++] = v[e];
+  }
+  gs_free(fill);
+  return invert_blocks(s, nz, i, j, v);
+}
+
+/* x = K_ff^-1 b, block by block (x is not b). */
+static void kff_solve(const qsr *s, const double *restrict b, double *restrict x)
+{
+  for (int bl = 0; bl < s->nblk; bl++) {
+    const int o = s->boff[bl], n = s->boff[bl + 1] - o;
+    const int *I = s->bidx + o;
+    const double *restrict A = s->binv + s->bioff[bl];
+    for (int r = 0; r < n; r++) {
+      double v = 0.0;
+      for (int c = 0; c < n; c++) v += A[r * n + c] * b[I[c]];
+      x[I[r]] = v;
+    }
+  }
 }
 
 /* R = K_ff q + f_t (the constant part of the residual). */
@@ -93,32 +253,9 @@ static void residual_linear(const qsr *s, const double *q, const double *ft, dou
 {
   const int d = s->d;
   for (int i = 0; i < d; i++) R[i] = ft[i];
-  /* down K_ff's columns: each R_i sums its row in the order of the list
-   * (j ascending), the places the list leaves out adding zeros */
-  for (int j = 0; j < d; j++) {
-    const double qj = q[j];
-    const double *restrict cj = s->kffd + (size_t)j * (size_t)d;
-    for (int i = 0; i < d; i++) R[i] += cj[i] * qj;
-  }
-}
-
-/* J = K_ff + sum_j k_j phi_j phi_j^T, its lower triangle by columns
- * (entry (i, c), i >= c, at J[c d + i]: every loop below runs down a
- * column, so that it vectorises) with the slopes k. */
-static void jacobian(const qsr *s, const double *k)
-{
-  const int d = s->d;
-  double *restrict J = s->J, *restrict kp = s->kphi;
-  memcpy(J, s->kffd, (size_t)(d * d) * sizeof *J); /* the lower triangle is read */
-  for (int j = 0; j < s->Z; j++) {
-    if (!(k[j] > 0.0)) continue;
-    const double *restrict ph = s->phi + (size_t)j * (size_t)d;
-    for (int i = 0; i < d; i++) kp[i] = k[j] * ph[i];
-    for (int c = 0; c < d; c++) {
-      const double pc = ph[c];
-      double *restrict Jc = J + c * d;
-      for (int i = c; i < d; i++) Jc[i] += kp[i] * pc;
-    }
+  for (int c = 0; c < d; c++) {
+    const double qc = q[c];
+    for (int e = s->kcp[c]; e < s->kcp[c + 1]; e++) R[s->kri[e]] += s->kv[e] * qc;
   }
 }
 
@@ -149,87 +286,51 @@ static double residual(qsr *s, const double *q, const double *ft)
   return rn;
 }
 
-/* Cholesky factorisation in place of the lower triangle by columns (entry
- * (i, j) at A[j n + i], as jacobian builds it), the reciprocal pivots into
- * dinv; 1 when a pivot is not positive.  Left-looking: column j takes
- * L(i, k) L(j, k) off every entry for k = 0, 1, .., j - 1 in turn (each
- * entry's sum in that order, the diagonal's included), loops down the
- * columns that vectorise.  chol_column: column j with the updates from
- * k0 on. */
-static int chol_column(double *A, double *dinv, int n, int j, int k0)
-{
-  double *restrict cj = A + j * n;
-  for (int k = k0; k < j; k++) {
-    const double *restrict ck = A + k * n;
-    const double a = ck[j];
-    for (int i = j; i < n; i++) cj[i] -= ck[i] * a;
-  }
-  double dd = cj[j];
-  if (!(dd > 0.0)) return 1;
-  dd = sqrt(dd);
-  cj[j] = dd;
-  const double inv = 1.0 / dd;
-  dinv[j] = inv;
-  for (int i = j + 1; i < n; i++) cj[i] *= inv;
-  return 0;
-}
-
-static int chol_factor(double *A, double *dinv, int n)
-{
-  int j = 0;
-  /* four columns at a time: the updates from the columns before them
-   * share each load of column k (rows from the first of the four down:
-   * the few places above the diagonal this touches are never read), then
-   * each of the four takes the ones before it within the block */
-  for (; j + 4 <= n; j += 4) {
-    double *restrict c0 = A + j * n, *restrict c1 = c0 + n, *restrict c2 = c1 + n,
-                     *restrict c3 = c2 + n;
-    for (int k = 0; k < j; k++) {
-      const double *restrict ck = A + k * n;
-      const double a0 = ck[j], a1 = ck[j + 1], a2 = ck[j + 2], a3 = ck[j + 3];
-      for (int i = j; i < n; i++) {
-        const double l = ck[i];
-        c0[i] -= l * a0;
-        c1[i] -= l * a1;
-        c2[i] -= l * a2;
-        c3[i] -= l * a3;
-      }
-    }
-    for (int b = 0; b < 4; b++)
-      if (chol_column(A, dinv, n, j + b, j)) return 1;
-  }
-  for (; j < n; j++)
-    if (chol_column(A, dinv, n, j, 0)) return 1;
-  return 0;
-}
-
-/* Solve L L^T x = b in place with the factor of chol_factor: the forward
- * sweep down L's columns (b_i takes L(i, k) y_k off in the order k = 0,
- * 1, ..), the backward sweep along its rows (b_k takes L(i, k) x_i off in
- * the order i = n - 1, n - 2, ..). */
-static void chol_solve(const double *L, const double *dinv, int n, double *b)
-{
-  for (int k = 0; k < n; k++) {
-    b[k] *= dinv[k];
-    const double yk = b[k];
-    const double *restrict ck = L + k * n;
-    for (int i = k + 1; i < n; i++) b[i] -= ck[i] * yk;
-  }
-  for (int i = n - 1; i >= 0; i--) {
-    const double xi = b[i] * dinv[i];
-    b[i] = xi;
-    for (int k = 0; k < i; k++) b[k] -= L[k * n + i] * xi;
-  }
-}
-
-/* Build J with the slopes k and factorise it; 1 when J is not SPD. */
+/* The factor of J = K_ff + sum_a k_a phi_a phi_a^T with the slopes k, at
+ * the present phi (Woodbury: K_ff's block factor and the m x m
+ * capacitance C = I + D^1/2 Phi K_ff^-1 Phi^T D^1/2 of the m loaded
+ * rollers, D = diag k_a); 1 when K_ff or C is not positive definite. */
 static int refactor(qsr *s, const double *k)
 {
-  jacobian(s, k);
+  const int d = s->d;
   s->factors++;
   s->age = 0;
-  s->fact = !chol_factor(s->J, s->dinv, s->d);
-  return !s->fact;
+  s->fact = 0;
+  if (s->kbad) return 1;
+  int m = 0;
+  for (int j = 0; j < s->Z; j++) {
+    if (!(k[j] > 0.0)) continue;
+    double *restrict ph = s->fphi + (size_t)m * (size_t)d, *restrict w = s->fw + (size_t)m * (size_t)d;
+    memcpy(ph, s->phi + (size_t)j * (size_t)d, (size_t)d * sizeof *ph);
+    kff_solve(s, ph, w);
+    s->fsk[m++] = sqrt(k[j]);
+  }
+  s->m = m;
+  for (int a = 0; a < m; a++) {
+    const double *pa = s->fphi + (size_t)a * (size_t)d;
+    for (int b = 0; b <= a; b++)
+      s->fc[a * m + b] = (a == b ? 1.0 : 0.0) + s->fsk[a] * s->fsk[b] * dot(pa, s->fw + (size_t)b * (size_t)d, d);
+  }
+  if (chol_dense(s->fc, s->fcd, m)) return 1;
+  s->fact = 1;
+  return 0;
+}
+
+/* Solve J x = b in place with the factor of refactor:
+ * x = y - W D^1/2 C^-1 D^1/2 Phi y, y = K_ff^-1 b. */
+static void jsolve(qsr *s, double *b)
+{
+  const int d = s->d, m = s->m;
+  double *y = s->t, *t = s->tz;
+  kff_solve(s, b, y);
+  for (int i = 0; i < d; i++) b[i] = y[i];
+  for (int a = 0; a < m; a++) t[a] = s->fsk[a] * dot(s->fphi + (size_t)a * (size_t)d, b, d);
+  chol_dense_solve(s->fc, s->fcd, m, t);
+  for (int a = 0; a < m; a++) {
+    const double ca = s->fsk[a] * t[a];
+    const double *restrict w = s->fw + (size_t)a * (size_t)d;
+    for (int i = 0; i < d; i++) b[i] -= ca * w[i];
+  }
 }
 
 /* The tangent predictor: the last solution's loads carried to the new
@@ -247,7 +348,7 @@ static int predict(qsr *s, const double *ft)
     for (int i = 0; i < d; i++) R[i] -= Ql * ph[i];
   }
   for (int i = 0; i < d; i++) s->dq[i] = -R[i];
-  chol_solve(s->J, s->dinv, d, s->dq);
+  jsolve(s, s->dq);
   for (int i = 0; i < d; i++) {
     if (!isfinite(s->dq[i])) return 1;
     s->q[i] += s->dq[i];
@@ -268,7 +369,7 @@ static int solve_exact(qsr *s, const double *ft)
     if (!isfinite(residual(s, q, ft))) return 1;
     if (refactor(s, s->ke)) return 1;
     for (int i = 0; i < d; i++) dq[i] = -s->R[i];
-    chol_solve(s->J, s->dinv, d, dq);
+    jsolve(s, dq);
     double dmax = 0.0, qmax = 0.0;
     for (int i = 0; i < d; i++) {
       dmax = fmax(dmax, fabs(dq[i]));
@@ -335,7 +436,7 @@ int qsr_solve(qsr *s, const double *ft)
       chord++;
     }
     for (int i = 0; i < d; i++) dq[i] = -s->R[i];
-    chol_solve(s->J, s->dinv, d, dq);
+    jsolve(s, dq);
     double dmax = 0.0;
     for (int i = 0; i < d; i++) {
       q[i] += dq[i];

@@ -21,7 +21,17 @@ typedef double (*qsr_load_fn)(void *ctx, int j, double delta, double *k);
 
 typedef struct qsr {
   int d, Z;                    /* unknowns (2 (K-1)), rollers             */
-  double *kffd;                /* K_ff dense by columns [d][d], N/m (qsr_set_kff) */
+  /* K_ff (qsr_set_kff): its nonzeros by columns for the residual, and its
+   * inverse block by block: the connected blocks of its graph
+   * (under equally spaced beams the harmonics k that differ by multiples
+   * of n couple, nothing else) */
+  int *kcp, *kri;              /* column pointers [d + 1], rows [nnz]     */
+  double *kv;                  /* values [nnz], N/m                       */
+  int nblk;                    /* blocks                                  */
+  int *boff, *bidx;            /* block b: the indices bidx[boff[b] ..]   */
+  int *bioff;                  /* its inverse at binv[bioff[b]], by rows  */
+  double *binv;                /* the blocks' inverses, m/N               */
+  int kbad;                    /* 1: K_ff is not positive definite        */
   qsr_load_fn load;            /* the contact law                         */
   void *ctx;
   /* inputs of one solve, set by the caller */
@@ -30,11 +40,16 @@ typedef struct qsr {
   /* the solution and its loads (valid after a solve that returned 0) */
   double *q;                   /* q [d], m                                */
   double *Q, *k, *del;         /* Q_j, k_j, delta0_j - phi_j^T q [Z]       */
+  /* the factor of J = K_ff + sum_a k_a phi_a phi_a^T over the m loaded
+   * rollers a of its build (Woodbury): their phi_a [m][d], W = K_ff^-1
+   * phi_a [m][d], sqrt k_a [m], and the Cholesky factor of the
+   * capacitance I + D^1/2 Phi K_ff^-1 Phi^T D^1/2 [m][m] */
+  int m;
+  double *fphi, *fw, *fsk, *fc, *fcd; /* fcd: C's reciprocal pivots */
   /* workspace and state */
-  double *J, *dinv, *R, *dq, *Qe, *ke, *de;
-  double *kphi;                /* k_j phi_j [d] while J is built           */
+  double *R, *dq, *Qe, *ke, *de, *t, *tz;
   int have;                    /* 1: the last solution and loads are valid */
-  int fact;                    /* 1: J holds a Cholesky factor            */
+  int fact;                    /* 1: the factor of J is valid             */
   int age;                     /* solves since that factorisation         */
   int exact;                   /* 1: solve to rounding (qsr_solve)        */
   long solves, iters, evals, factors; /* counters                        */
@@ -45,7 +60,8 @@ typedef struct qsr {
 int qsr_init(qsr *s, int d, int Z);
 void qsr_free(qsr *s);
 /* K_ff from nz entries (i[e], j[e], v[e]) (both triangles, at most one per
- * place), kept dense by columns; 1 when out of memory. */
+ * place): kept by columns and inverted by blocks; 1 when out of memory
+ * (a K_ff that is not positive definite makes every solve fail). */
 int qsr_set_kff(qsr *s, int nz, const int *i, const int *j, const double *v);
 
 /* Set the warm start q (the loads are unknown: no predictor next). */
@@ -54,7 +70,7 @@ void qsr_seed(qsr *s, const double *q);
 /* Solve R(q) = 0 for the phi and del0 in s and the load f_t [d] (N).
  * Starts from the tangent prediction of the last solution (its loads and
  * slopes carried to the new phi and del0; the last solution itself at the
- * first solve), then chord Newton with a Cholesky factor of J that is
+ * first solve), then chord Newton with a factor of J (Woodbury, qsr) that is
  * kept across solves and renewed when a chord step does not converge at
  * once, after QSR_AGE solves, or after a step that raised |R| (halved:
  * line search).  Stops after an update below QSR_TOL (m); the loads of
