@@ -18,7 +18,8 @@ usage: bench/ensemble.py [--gesopt BIN] [--config FILE] [--support ges|rigid]
        NAME=- is given.
 The binary may also differ per variant: NAME=@BIN runs BIN with no --set
 (a build of another commit: same settings, other code), NAME=@BIN:CONFIG
-runs it on its own CONFIG (each commit with its own defaults).  --load and
+runs it on its own CONFIG (each commit with its own defaults), and
+NAME=@BIN:CONFIG,KEY=VALUE,... adds those --set to it.  --load and
 --speed choose the operating point (the config's by default).
 """
 import argparse
@@ -73,6 +74,9 @@ def main():
         binary, sets, config = a.gesopt, [], a.config
         if rest.startswith("@"):
             binary = rest[1:]
+            if "," in binary:
+                binary, more = binary.split(",", 1)
+                sets = more.split(",")
             if ":" in binary:
                 binary, config = binary.split(":", 1)
         elif rest != "-":

@@ -198,15 +198,22 @@ double fe_support_stress(const fe_support *s, const double *xb, const double *q)
   const int d = s->d, nc = d + s->ni;
   double vmax = 0.0;
   for (int i = 0; i < s->np; i++) {
-    double sg[3];
-    for (int r = 0; r < 3; r++) {
-      const double *row = s->S + ((size_t)i * 3 + (size_t)r) * (size_t)nc;
-      double v = 0.0;
-      for (int c = 0; c < d; c++) v += row[c] * xb[c];
-      if (q)
-        for (int c = 0; c < s->ni; c++) v += row[d + c] * q[c];
-      sg[r] = v;
+    /* the three stress rows side by side, each summed in column order */
+    const double *restrict r0 = s->S + (size_t)i * 3 * (size_t)nc, *restrict r1 = r0 + nc,
+                           *restrict r2 = r1 + nc;
+    double v0 = 0.0, v1 = 0.0, v2 = 0.0;
+    for (int c = 0; c < d; c++) {
+      v0 += r0[c] * xb[c];
+      v1 += r1[c] * xb[c];
+      v2 += r2[c] * xb[c];
     }
+    if (q)
+      for (int c = 0; c < s->ni; c++) {
+        v0 += r0[d + c] * q[c];
+        v1 += r1[d + c] * q[c];
+        v2 += r2[d + c] * q[c];
+      }
+    const double sg[3] = {v0, v1, v2};
     const double vm = fe_von_mises(sg);
     if (vm > vmax) vmax = vm;
   }

@@ -111,7 +111,7 @@ struct model {
   double *qm, *qm2;            /* modal loads of one roller [2 nm]        */
   double *ydot_ws;             /* a scratch derivative vector [n]         */
   int flex_ns;                 /* azimuths of the flexure maximum (probe) */
-  double *flex_tab;            /* their cos/sin k theta [2 nm flex_ns]    */
+  double *flex_tab;            /* their cos/sin k theta [2 nm][flex_ns]   */
   double inner_force[2];       /* last total force on the inner ring, N   */
   double *jy, *jf0, *jf1;      /* Jacobian workspace [n]                  */
   /* quasi-static ring (RING_QUASI_STATIC): the flexure q = (a_2, b_2, ..,

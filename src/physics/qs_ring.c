@@ -93,6 +93,27 @@ void qsr_seed(qsr *s, const double *q)
   s->have = 0;
 }
 
+/* W_a = K_ff^-1 X_a for the m rows X_a of X [m][d] (the same sums as
+ * kff_solve per row; the blocks outside, the rows inside). */
+static void kff_solve_rows(const qsr *s, const double *restrict X, double *restrict W, int m)
+{
+  const size_t d = (size_t)s->d;
+  for (int bl = 0; bl < s->nblk; bl++) {
+    const int o = s->boff[bl], n = s->boff[bl + 1] - o;
+    const int *I = s->bidx + o;
+    const double *restrict A = s->binv + s->bioff[bl];
+    for (int a = 0; a < m; a++) {
+      const double *restrict x = X + (size_t)a * d;
+      double *restrict w = W + (size_t)a * d;
+      for (int r = 0; r < n; r++) {
+        double v = 0.0;
+        for (int c = 0; c < n; c++) v += A[r * n + c] * x[I[c]];
+        w[I[r]] = v;
+      }
+    }
+  }
+}
+
 /* a^T b in eight interleaved partial sums (a fixed order, so that the
  * loop vectorises), added pairwise. */
 static inline __attribute__((always_inline)) double dot(const double *restrict a, const double *restrict b, int n)
@@ -300,12 +321,11 @@ static int refactor(qsr *s, const double *k)
   int m = 0;
   for (int j = 0; j < s->Z; j++) {
     if (!(k[j] > 0.0)) continue;
-    double *restrict ph = s->fphi + (size_t)m * (size_t)d, *restrict w = s->fw + (size_t)m * (size_t)d;
-    memcpy(ph, s->phi + (size_t)j * (size_t)d, (size_t)d * sizeof *ph);
-    kff_solve(s, ph, w);
+    memcpy(s->fphi + (size_t)m * (size_t)d, s->phi + (size_t)j * (size_t)d, (size_t)d * sizeof(double));
     s->fsk[m++] = sqrt(k[j]);
   }
   s->m = m;
+  kff_solve_rows(s, s->fphi, s->fw, m);
   for (int a = 0; a < m; a++) {
     const double *pa = s->fphi + (size_t)a * (size_t)d;
     for (int b = 0; b <= a; b++)

@@ -202,29 +202,35 @@ double ring_radial_state(const ring_modes *r, const double *ym, double theta)
 
 void ring_azimuth_table(const ring_modes *r, int ns, double *tab)
 {
-  const int nk = r->K - 1;
   for (int i = 0; i < ns; i++) {
     ring_trig t;
     trig_start(&t, 2.0 * GS_PI * (double)i / (double)ns);
-    double *row = tab + (size_t)i * (size_t)(2 * nk);
     for (int k = 2; k <= r->K; k++, trig_next(&t)) {
-      row[2 * (k - 2)] = t.c1;
-      row[2 * (k - 2) + 1] = t.s1;
+      tab[(size_t)(2 * (k - 2)) * (size_t)ns + (size_t)i] = t.c1;
+      tab[(size_t)(2 * (k - 2) + 1) * (size_t)ns + (size_t)i] = t.s1;
     }
   }
 }
 
 double ring_flexure_max_state(const ring_modes *r, const double *ym, int ns, const double *tab)
 {
+  enum { CHUNK = 64 }; /* azimuths summed side by side */
   const int nk = r->K - 1;
   double wmax = 0.0;
-  for (int i = 0; i < ns; i++) {
-    const double *row = tab + (size_t)i * (size_t)(2 * nk);
-    double w = 0.0;
-    for (int q = 0; q < nk; q++)
-      w += ym[4 * q] * row[2 * q] + ym[4 * q + 1] * row[2 * q + 1];
-    const double aw = fabs(w);
-    wmax = aw > wmax ? aw : wmax;
+  for (int i0 = 0; i0 < ns; i0 += CHUNK) {
+    const int nl = ns - i0 < CHUNK ? ns - i0 : CHUNK;
+    double w[CHUNK];
+    for (int l = 0; l < nl; l++) w[l] = 0.0;
+    for (int q = 0; q < nk; q++) {
+      const double a = ym[4 * q], b = ym[4 * q + 1];
+      const double *restrict c = tab + (size_t)(2 * q) * (size_t)ns + (size_t)i0;
+      const double *restrict sn = c + ns;
+      for (int l = 0; l < nl; l++) w[l] += a * c[l] + b * sn[l];
+    }
+    for (int l = 0; l < nl; l++) {
+      const double aw = fabs(w[l]);
+      wmax = aw > wmax ? aw : wmax;
+    }
   }
   return wmax;
 }

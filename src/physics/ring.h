@@ -113,7 +113,8 @@ void ring_displacement_state(const ring_modes *r, const double *ym, double theta
                              double *w, double *v);
 double ring_radial_state(const ring_modes *r, const double *ym, double theta);
 /* The largest |w| over ns equally spaced azimuths 2 pi i / ns, from a
- * table tab (2 (K - 1) ns doubles) filled once by ring_azimuth_table:
+ * table tab (2 (K - 1) ns doubles, by harmonic: cos k theta_i at
+ * [2 (k - 2) ns + i], sin at [(2 (k - 2) + 1) ns + i]) filled once by ring_azimuth_table:
  * equal to the last bit to the largest |ring_radial_state| over the same
  * azimuths (the table holds the same cos/sin values, summed in the same
  * order). */
