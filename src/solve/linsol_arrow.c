@@ -403,9 +403,9 @@ static int ar_setup(SUNLinearSolver S, SUNMatrix A)
 static inline __attribute__((always_inline)) void block_forward(const arrow *a, int j,
                                                                 double *restrict xj,
                                                                 const double *restrict bP,
-                                                                double *restrict z)
+                                                                double *restrict z, int bs)
 {
-  const int bs = a->bs, nr = a->nr, np = a->np;
+  const int nr = a->nr, np = a->np;
   const double *restrict BP = a->BP + (size_t)j * (size_t)(nr * np);
   const double *restrict Di = a->Di + (size_t)j * (size_t)(bs * bs);
   double t5[16];
@@ -427,12 +427,12 @@ static inline __attribute__((always_inline)) void block_forward(const arrow *a, 
  * rows); the general path accumulates in memory. */
 static inline __attribute__((always_inline)) void forward_all(const arrow *a, double *restrict xx,
                                                               const double *restrict bP,
-                                                              double *restrict bT, int m)
+                                                              double *restrict bT, int m, int bs)
 {
-  const int bs = a->bs, ldt = a->ldt;
+  const int ldt = a->ldt;
   for (int j = 0; j < a->nb; j++) {
     double z[16];
-    block_forward(a, j, xx + a->b0 + bs * j, bP, z);
+    block_forward(a, j, xx + a->b0 + bs * j, bP, z, bs);
     const double *restrict CT = a->CT + (size_t)j * (size_t)(ldt * bs);
     for (int l = 0; l < bs; l++) {
       const double zl = z[l];
@@ -446,9 +446,9 @@ static inline __attribute__((always_inline)) void forward_all(const arrow *a, do
 /* Backward pass over block j: x_j = z_j - Di_j[:, R] (BR_j x_V). */
 static inline __attribute__((always_inline)) void block_backward(const arrow *a, int j,
                                                                  double *restrict xj,
-                                                                 const double *restrict xV)
+                                                                 const double *restrict xV, int bs)
 {
-  const int bs = a->bs, nv = a->nv, nr = a->nr;
+  const int nv = a->nv, nr = a->nr;
   const double *restrict BR = a->BR + (size_t)j * (size_t)(nr * nv);
   const double *restrict Di = a->Di + (size_t)j * (size_t)(bs * bs);
   double z[16];
@@ -461,40 +461,53 @@ static inline __attribute__((always_inline)) void block_backward(const arrow *a,
   for (int l = 0; l < bs; l++) xj[l] = z[l];
 }
 
+/* The blocks' forward pass, the Schur solve and the backward pass for
+ * the block size bs (a literal at the call, so that the 5 x 5 products
+ * unroll; the same operations in the same order whatever bs is). */
+static inline __attribute__((always_inline)) void solve_blocks(const arrow *a, double *restrict xx,
+                                                               const double *restrict bP,
+                                                               double *restrict bV, int bs)
+{
+  const int nt = a->nt, nv = a->nv;
+  if (a->ldt <= AR_TPAD) { /* padded to a multiple of 8 (linsol_arrow_create) */
+    double acc[AR_TPAD];
+    for (int t = 0; t < AR_TPAD; t++) acc[t] = 0.0;
+    switch (a->ldt) { /* a compile-time length per case: acc stays in registers */
+    case 8: forward_all(a, xx, bP, acc, 8, bs); break;
+    case 16: forward_all(a, xx, bP, acc, 16, bs); break;
+    case 24: forward_all(a, xx, bP, acc, 24, bs); break;
+    case 32: forward_all(a, xx, bP, acc, 32, bs); break;
+    case 40: forward_all(a, xx, bP, acc, 40, bs); break;
+    default: forward_all(a, xx, bP, acc, 48, bs); break;
+    }
+    for (int t = 0; t < nt; t++) bV[a->tpos[t]] -= acc[t];
+  } else {
+    double *restrict bT = a->bT;
+    for (int t = 0; t < nt; t++) bT[t] = 0.0;
+    forward_all(a, xx, bP, bT, nt, bs);
+    for (int t = 0; t < nt; t++) bV[a->tpos[t]] -= bT[t];
+  }
+  lu_solve(a->Sv, nv, a->pivv, bV);
+  for (int v = 0; v < nv; v++) xx[a->sidx[a->V[v]]] = bV[v];
+  for (int j = 0; j < a->nb; j++) block_backward(a, j, xx + a->b0 + bs * j, bV, bs);
+}
+
 static int ar_solve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, sunrealtype tol)
 {
   (void)A;
   (void)tol;
   arrow *a = AR(S);
-  const int bs = a->bs, nv = a->nv, nt = a->nt, np = a->np;
+  const int bs = a->bs, nv = a->nv, np = a->np;
   const double *bb = N_VGetArrayPointer(b);
   double *xx = N_VGetArrayPointer(x);
   if (xx != bb) memcpy(xx, bb, (size_t)a->n * sizeof *xx);
   /* x holds the right-hand side from here on, and the solution at the end */
-  double *restrict bP = a->bP, *restrict bV = a->bV, *restrict bT = a->bT;
+  double *restrict bP = a->bP, *restrict bV = a->bV;
   for (int q = 0; q < np; q++) bP[q] = xx[a->sidx[a->P[q]]] / a->dP[q];
   for (int v = 0; v < nv; v++)
     bV[v] = xx[a->sidx[a->V[v]]] - dot(a->SVP + (size_t)v * (size_t)np, bP, np);
-  if (a->ldt <= AR_TPAD) { /* padded to a multiple of 8 (linsol_arrow_create) */
-    double acc[AR_TPAD];
-    for (int t = 0; t < AR_TPAD; t++) acc[t] = 0.0;
-    switch (a->ldt) { /* a compile-time length per case: acc stays in registers */
-    case 8: forward_all(a, xx, bP, acc, 8); break;
-    case 16: forward_all(a, xx, bP, acc, 16); break;
-    case 24: forward_all(a, xx, bP, acc, 24); break;
-    case 32: forward_all(a, xx, bP, acc, 32); break;
-    case 40: forward_all(a, xx, bP, acc, 40); break;
-    default: forward_all(a, xx, bP, acc, 48); break;
-    }
-    for (int t = 0; t < nt; t++) bV[a->tpos[t]] -= acc[t];
-  } else {
-    for (int t = 0; t < nt; t++) bT[t] = 0.0;
-    forward_all(a, xx, bP, bT, nt);
-    for (int t = 0; t < nt; t++) bV[a->tpos[t]] -= bT[t];
-  }
-  lu_solve(a->Sv, nv, a->pivv, bV);
-  for (int v = 0; v < nv; v++) xx[a->sidx[a->V[v]]] = bV[v];
-  for (int j = 0; j < a->nb; j++) block_backward(a, j, xx + a->b0 + bs * j, bV);
+  if (bs == 5) solve_blocks(a, xx, bP, bV, 5); /* the planar roller: a compile-time size */
+  else solve_blocks(a, xx, bP, bV, bs);
   for (int q = 0; q < np; q++) {
     const int i = a->sidx[a->P[q]], k = a->sidx[a->kP[q]];
     xx[i] = (xx[i] - a->aP[q] * xx[k]) / a->dP[q];
