@@ -154,7 +154,7 @@ static int ar_free(SUNLinearSolver S)
 
 /* LU with partial pivoting of the m x m column-major a (leading dim m).
  * 0 ok, k + 1 when pivot k is zero. */
-static int lu_factor(double *a, int m, int *piv)
+static inline __attribute__((always_inline)) int lu_factor(double *a, int m, int *piv)
 {
   for (int k = 0; k < m; k++) {
     double *ck = a + (size_t)k * (size_t)m;
@@ -303,6 +303,52 @@ static int scatter(arrow *a, SUNMatrix A)
   return -1;
 }
 
+/* Block j's part of the setup (ar_setup): Di_j, BR_j, BP_j, CT_j and its
+ * columns of W; 0, or the failed pivot + 1 of D_j's LU. */
+static inline __attribute__((always_inline)) int setup_block(arrow *a, int j, int bs)
+{
+  const int ns = a->ns, nv = a->nv, nr = a->nr, nt = a->nt, np = a->np;
+  const int K = a->nb * nr;
+  double lu[256];
+  int piv[16];
+  memcpy(lu, a->D + (size_t)j * (size_t)(bs * bs), (size_t)(bs * bs) * sizeof *lu);
+  const int rc = lu_factor(lu, bs, piv);
+  if (rc) return rc;
+  double *Di = a->Di + (size_t)j * (size_t)(bs * bs);
+  for (int l = 0; l < bs; l++) {
+    double *e = Di + (size_t)l * (size_t)bs;
+    for (int i = 0; i < bs; i++) e[i] = 0.0;
+    e[l] = 1.0;
+    lu_solve(lu, bs, piv, e);
+  }
+  const double *Bj = a->B + (size_t)j * (size_t)(ns * bs);
+  double *BR = a->BR + (size_t)j * (size_t)(nr * nv);
+  double *BP = a->BP + (size_t)j * (size_t)(nr * np);
+  for (int r = 0; r < nr; r++) {
+    double *br = BR + (size_t)r * (size_t)nv, *bp = BP + (size_t)r * (size_t)np;
+    for (int v = 0; v < nv; v++) br[v] = Bj[(size_t)a->V[v] * (size_t)bs + (size_t)a->R[r]];
+    for (int q = 0; q < np; q++) {
+      bp[q] = Bj[(size_t)a->P[q] * (size_t)bs + (size_t)a->R[r]];
+      br[a->vpos[a->kP[q]]] -= bp[q] * a->aP[q] / a->dP[q];
+    }
+  }
+  const double *Cj = a->C + (size_t)j * (size_t)(ns * bs);
+  const int ldt = a->ldt;
+  double *CT = a->CT + (size_t)j * (size_t)(ldt * bs); /* column-major nt x bs, ld ldt */
+  for (int l = 0; l < bs; l++)
+    for (int t = 0; t < nt; t++)
+      CT[(size_t)l * (size_t)ldt + (size_t)t] = Cj[(size_t)l * (size_t)ns + (size_t)a->T[t]];
+  /* W[t][j nr + r] = C_j[T_t, :] . D_j^-1[:, R_r] */
+  for (int t = 0; t < nt; t++)
+    for (int r = 0; r < nr; r++) {
+      const double *e = Di + (size_t)a->R[r] * (size_t)bs;
+      double w = 0.0;
+      for (int l = 0; l < bs; l++) w += CT[(size_t)l * (size_t)ldt + (size_t)t] * e[l];
+      a->W[(size_t)t * (size_t)K + (size_t)(j * nr + r)] = w;
+    }
+  return 0;
+}
+
 static int ar_setup(SUNLinearSolver S, SUNMatrix A)
 {
   arrow *a = AR(S);
@@ -339,47 +385,13 @@ static int ar_setup(SUNLinearSolver S, SUNMatrix A)
   /* ST (nt x nv, row-major) = sum over blocks of C_j[T,:] D_j^-1[:,R] B'_j[R,V]
    *                         = W (nt x nb nr) BR (nb nr x nv), one product */
   const int K = a->nb * nr;
-  double lu[256];
-  int piv[16];
   for (int j = 0; j < a->nb; j++) {
-    memcpy(lu, a->D + (size_t)j * (size_t)(bs * bs), (size_t)(bs * bs) * sizeof *lu);
-    int rc = lu_factor(lu, bs, piv);
+    /* the planar roller's block size as a literal: the 5 x 5 work unrolls */
+    const int rc = bs == 5 ? setup_block(a, j, 5) : setup_block(a, j, bs);
     if (rc) {
       a->lastflag = (long)(a->b0 + bs * j + rc);
       return SUNLS_LUFACT_FAIL;
     }
-    double *Di = a->Di + (size_t)j * (size_t)(bs * bs);
-    for (int l = 0; l < bs; l++) {
-      double *e = Di + (size_t)l * (size_t)bs;
-      for (int i = 0; i < bs; i++) e[i] = 0.0;
-      e[l] = 1.0;
-      lu_solve(lu, bs, piv, e);
-    }
-    const double *Bj = a->B + (size_t)j * (size_t)(ns * bs);
-    double *BR = a->BR + (size_t)j * (size_t)(nr * nv);
-    double *BP = a->BP + (size_t)j * (size_t)(nr * np);
-    for (int r = 0; r < nr; r++) {
-      double *br = BR + (size_t)r * (size_t)nv, *bp = BP + (size_t)r * (size_t)np;
-      for (int v = 0; v < nv; v++) br[v] = Bj[(size_t)a->V[v] * (size_t)bs + (size_t)a->R[r]];
-      for (int q = 0; q < np; q++) {
-        bp[q] = Bj[(size_t)a->P[q] * (size_t)bs + (size_t)a->R[r]];
-        br[a->vpos[a->kP[q]]] -= bp[q] * a->aP[q] / a->dP[q];
-      }
-    }
-    const double *Cj = a->C + (size_t)j * (size_t)(ns * bs);
-    const int ldt = a->ldt;
-    double *CT = a->CT + (size_t)j * (size_t)(ldt * bs); /* column-major nt x bs, ld ldt */
-    for (int l = 0; l < bs; l++)
-      for (int t = 0; t < nt; t++)
-        CT[(size_t)l * (size_t)ldt + (size_t)t] = Cj[(size_t)l * (size_t)ns + (size_t)a->T[t]];
-    /* W[t][j nr + r] = C_j[T_t, :] . D_j^-1[:, R_r] */
-    for (int t = 0; t < nt; t++)
-      for (int r = 0; r < nr; r++) {
-        const double *e = Di + (size_t)a->R[r] * (size_t)bs;
-        double w = 0.0;
-        for (int l = 0; l < bs; l++) w += CT[(size_t)l * (size_t)ldt + (size_t)t] * e[l];
-        a->W[(size_t)t * (size_t)K + (size_t)(j * nr + r)] = w;
-      }
   }
   gemm_rm(nt, nv, K, a->W, a->BR, a->ST);
   for (int t = 0; t < nt; t++) {
