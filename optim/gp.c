@@ -83,32 +83,11 @@ static double neg_lml(unsigned nth, const double *th, double *grad, void *data)
   return 0.5 * q + ld + 0.5 * g->n * log(2.0 * GS_PI);
 }
 
-gs_status gp_fit(int n, int dim, const double *x, const double *y, double noise_floor,
-                 gp_model **out, gs_error *err)
+/* y standardised into g->y (mean g->my, deviation g->sy) and the nugget's
+ * floor g->sn2_min from the noise floor (dB). */
+static void standardise(gp_model *g, const double *y, double noise_floor)
 {
-  *out = NULL;
-  if (n < 2 || dim < 1 || dim > GP_MAX_DIM || !(noise_floor >= 0.0))
-    return GS_FAIL(err, GS_EINPUT, "gp: need n >= 2 points and 1..%d inputs (n %d, dim %d)",
-                   GP_MAX_DIM, n, dim);
-  for (int i = 0; i < n; i++)
-    if (!isfinite(y[i]))
-      return GS_FAIL(err, GS_EINPUT, "gp: output %d is not finite", i);
-  gs_status st = GS_OK;
-  nlopt_opt opt = NULL;
-  gp_model *g = gs_calloc(1, sizeof *g);
-  if (!g) return GS_FAIL(err, GS_ENOMEM, "gp: out of memory");
-  g->n = n;
-  g->dim = dim;
-  g->x = gs_malloc((size_t)n * (size_t)dim * sizeof *g->x);
-  g->y = gs_malloc((size_t)n * sizeof *g->y);
-  g->L = gs_malloc((size_t)n * (size_t)n * sizeof *g->L);
-  g->alpha = gs_malloc((size_t)n * sizeof *g->alpha);
-  g->kv = gs_malloc((size_t)n * sizeof *g->kv);
-  if (!g->x || !g->y || !g->L || !g->alpha || !g->kv) {
-    st = GS_FAIL(err, GS_ENOMEM, "gp: out of memory");
-    goto cleanup;
-  }
-  memcpy(g->x, x, (size_t)n * (size_t)dim * sizeof *g->x);
+  int n = g->n;
   double m = 0.0, v = 0.0;
   for (int i = 0; i < n; i++) m += y[i];
   m /= n;
@@ -120,9 +99,15 @@ gs_status gp_fit(int n, int dim, const double *x, const double *y, double noise_
   double fl = noise_floor / g->sy;
   g->sn2_min = fl * fl > 1e-8 ? fl * fl : 1e-8;
   if (g->sn2_min > 0.5 * GP_SN2_MAX) g->sn2_min = 0.5 * GP_SN2_MAX;
+}
 
-  int nth = dim + 2;
-  double lo[GP_MAX_DIM + 2], hi[GP_MAX_DIM + 2], th[GP_MAX_DIM + 2], best[GP_MAX_DIM + 2];
+/* The hyperparameters theta (set_theta's order) of the least negative log
+ * marginal likelihood over two BOBYQA starts into best[GP_MAX_DIM + 2]; the
+ * largest nugget with medium length scales when neither start converges. */
+static gs_status fit_theta(gp_model *g, double *best, gs_error *err)
+{
+  const int dim = g->dim, nth = dim + 2;
+  double lo[GP_MAX_DIM + 2], hi[GP_MAX_DIM + 2], th[GP_MAX_DIM + 2];
   for (int j = 0; j < dim; j++) {
     lo[j] = log(GP_L_MIN);
     hi[j] = log(GP_L_MAX);
@@ -131,11 +116,8 @@ gs_status gp_fit(int n, int dim, const double *x, const double *y, double noise_
   hi[dim] = log(GP_SF2_MAX);
   lo[dim + 1] = log(g->sn2_min);
   hi[dim + 1] = log(GP_SN2_MAX);
-  opt = nlopt_create(NLOPT_LN_BOBYQA, (unsigned)nth);
-  if (!opt) {
-    st = GS_FAIL(err, GS_ENOMEM, "gp: nlopt_create failed");
-    goto cleanup;
-  }
+  nlopt_opt opt = nlopt_create(NLOPT_LN_BOBYQA, (unsigned)nth);
+  if (!opt) return GS_FAIL(err, GS_ENOMEM, "gp: nlopt_create failed");
   nlopt_set_lower_bounds(opt, lo);
   nlopt_set_upper_bounds(opt, hi);
   nlopt_set_min_objective(opt, neg_lml, g);
@@ -153,15 +135,48 @@ gs_status gp_fit(int n, int dim, const double *x, const double *y, double noise_
     if (r > 0 || r == NLOPT_ROUNDOFF_LIMITED || r == NLOPT_MAXEVAL_REACHED)
       if (f < fbest) {
         fbest = f;
-        memcpy(best, th, sizeof best);
+        memcpy(best, th, sizeof th);
       }
   }
+  nlopt_destroy(opt);
   if (!(fbest < 1e9)) {
     /* fall back: the largest nugget, medium length scales */
     for (int j = 0; j < dim; j++) best[j] = log(0.3);
     best[dim] = 0.0;
     best[dim + 1] = log(GP_SN2_MAX);
   }
+  return GS_OK;
+}
+
+gs_status gp_fit(int n, int dim, const double *x, const double *y, double noise_floor,
+                 gp_model **out, gs_error *err)
+{
+  *out = NULL;
+  if (n < 2 || dim < 1 || dim > GP_MAX_DIM || !(noise_floor >= 0.0))
+    return GS_FAIL(err, GS_EINPUT, "gp: need n >= 2 points and 1..%d inputs (n %d, dim %d)",
+                   GP_MAX_DIM, n, dim);
+  for (int i = 0; i < n; i++)
+    if (!isfinite(y[i]))
+      return GS_FAIL(err, GS_EINPUT, "gp: output %d is not finite", i);
+  gs_status st = GS_OK;
+  gp_model *g = gs_calloc(1, sizeof *g);
+  if (!g) return GS_FAIL(err, GS_ENOMEM, "gp: out of memory");
+  g->n = n;
+  g->dim = dim;
+  g->x = gs_malloc((size_t)n * (size_t)dim * sizeof *g->x);
+  g->y = gs_malloc((size_t)n * sizeof *g->y);
+  g->L = gs_malloc((size_t)n * (size_t)n * sizeof *g->L);
+  g->alpha = gs_malloc((size_t)n * sizeof *g->alpha);
+  g->kv = gs_malloc((size_t)n * sizeof *g->kv);
+  if (!g->x || !g->y || !g->L || !g->alpha || !g->kv) {
+    st = GS_FAIL(err, GS_ENOMEM, "gp: out of memory");
+    goto cleanup;
+  }
+  memcpy(g->x, x, (size_t)n * (size_t)dim * sizeof *g->x);
+  standardise(g, y, noise_floor);
+  double best[GP_MAX_DIM + 2];
+  st = fit_theta(g, best, err);
+  if (st != GS_OK) goto cleanup;
   set_theta(g, best);
   if (factorise(g)) {
     st = GS_FAIL(err, GS_ESOLVER, "gp: the covariance matrix is not positive definite");
@@ -169,7 +184,6 @@ gs_status gp_fit(int n, int dim, const double *x, const double *y, double noise_
   }
 
 cleanup:
-  nlopt_destroy(opt);
   if (st != GS_OK) {
     gp_destroy(g);
     return st;

@@ -148,22 +148,13 @@ static void svg_cross_section(FILE *h, const gs_params *p)
   svg_transition_detail(h, g, w_A, w_B);
 }
 
-void rp_section_design(rp_ctx *c)
+/* The design table: n, H, H', alpha, R, phi, the GES dimensions and the
+ * slot with its posts. */
+static void design_table(FILE *h, const ges_params *g)
 {
-  const json_t *best = c->best;
-  FILE *h = c->h;
-  if (!c->have_params) {
-    fputs("<p class=\"note\">", h);
-    rp_esc(h, c->config_note);
-    fputs("</p>\n", h);
-    return;
-  }
-  gs_params *p = &c->p;
-  const ges_params *g = &p->ges;
-  if (best) fputs("<p>Design from best.json (the optimiser's best), other settings from config.json.</p>\n", h);
   double R = geometry_beam_radius(g);
   double phi = 2.0 * GS_PI / g->arc_count - g->transition_angle;
-  fputs("<div class=\"row\"><div>\n<table class=\"kv\">\n", h);
+  fputs("<table class=\"kv\">\n", h);
   rp_kv_row(h, "arc count n", "-", (double)g->arc_count, "%.0f");
   rp_kv_row(h, "beam thickness H", "mm", g->beam_thickness * 1e3, "%.4f");
   rp_kv_row(h, "groove gap H'", "mm", g->groove_gap * 1e3, "%.4f");
@@ -181,6 +172,81 @@ void rp_section_design(rp_ctx *c)
   rp_kv_row(h, "post width w_A (body side)", "mm", w_A * 1e3, "%.4f");
   rp_kv_row(h, "post width w_B (sleeve side)", "mm", w_B * 1e3, "%.4f");
   fputs("</table>\n", h);
+}
+
+/* The static response table at load fmax: stiffness, deflections, stresses. */
+static void design_static_table(FILE *h, const gs_params *p, double fmax, const ges_beam *beam,
+                                const opt_static *st)
+{
+  const ges_params *g = &p->ges;
+  fprintf(h, "<h3>Support at the largest envelope load (static, F_r = %.0f N, %.6g r/min)</h3>\n"
+             "<table class=\"kv\">\n"
+             "<tr><th>quantity</th><th>value</th><th>unit</th></tr>\n", fmax,
+          p->operating.speed * 30.0 / GS_PI);
+  rp_kv_row(h, "radial stiffness k", "N/m", st->k_radial, "%.4g");
+  rp_kv_row(h, "beam chord stiffness", "N/m", beam->k_chord, "%.4g");
+  rp_kv_row(h, "beam bisector stiffness", "N/m", beam->k_bisector, "%.4g");
+  rp_kv_row(h, "deflection, rigid ring", "um", st->deflection_rigid_ring * 1e6, "%.3f");
+  rp_kv_row(h, "groove closing, flexible ring", "um", st->closing_flexible_ring * 1e6, "%.3f");
+  rp_kv_row(h, "static deflection (checked)", "um", st->deflection * 1e6, "%.3f");
+  rp_kv_row(h, "beam stress, rigid ring", "MPa", st->stress_rigid_ring * 1e-6, "%.2f");
+  rp_kv_row(h, "beam stress, flexible ring", "MPa", st->stress_flexible_ring * 1e-6, "%.2f");
+  rp_kv_row(h, "beam stress (checked)", "MPa", st->stress_max * 1e-6, "%.2f");
+  rp_kv_row(h, "design stress (x dynamic factor)", "MPa", st->stress_max * p->design.dynamic_factor * 1e-6, "%.2f");
+  rp_kv_row(h, "allowable / safety factor", "MPa", g->allowable_stress / p->design.safety_factor * 1e-6, "%.2f");
+  fputs("</table>\n", h);
+}
+
+/* The constraints table at load fmax (one row per constraint that applies)
+ * and the feasibility line. */
+static void design_constraints_table(FILE *h, const gs_params *p, double fmax, const con_values *cv,
+                                     int from_best)
+{
+  /* the geometric constraints are checked first; the static model runs
+   * only when they hold (constraints.h), so a design that fails one has
+   * its table without the static rows */
+  if (!cv->static_done)
+    fputs("<p>Static model not evaluated: a geometric constraint fails.</p>\n", h);
+  fprintf(h, "<h3>Constraints</h3>\n<p class=\"note\">At the config's own settings "
+             "(model.slices = %d)%s; margin = 100 (limit &minus; value) / limit for an upper "
+             "limit, 100 (value &minus; limit) / limit for a lower one, %%, negative when "
+             "violated.</p>\n<table class=\"data\">\n<tr><th>constraint</th><th>value</th>"
+             "<th>limit</th><th>unit</th><th>load case</th><th>margin (%%)</th><th>holds</th></tr>\n",
+          p->model.slices, from_best ? "; the summary's table is the optimiser's own check (best.json)" : "");
+  for (int i = 0; i < CON_COUNT; i++) {
+    con_desc d;
+    if (!con_describe(p, fmax, cv, i, &d)) continue;
+    fputs("<tr><td>", h);
+    rp_esc(h, d.name);
+    fputs("</td>", h);
+    rp_num_cell(h, d.value, "%.4g");
+    rp_num_cell(h, d.limit, "%.4g");
+    fputs("<td>", h);
+    rp_esc(h, d.unit);
+    fputs("</td><td>", h);
+    rp_esc(h, d.load_case);
+    fputs("</td>", h);
+    rp_num_cell(h, d.margin_pct, "%+.2f");
+    fprintf(h, "<td>%s%s</td></tr>\n", d.pass ? "pass" : "<b>FAIL</b>", d.active ? " (active)" : "");
+  }
+  fprintf(h, "</table>\n<p>Design %s.</p>\n", cv->feasible ? "feasible" : "<b>infeasible</b>");
+}
+
+void rp_section_design(rp_ctx *c)
+{
+  const json_t *best = c->best;
+  FILE *h = c->h;
+  if (!c->have_params) {
+    fputs("<p class=\"note\">", h);
+    rp_esc(h, c->config_note);
+    fputs("</p>\n", h);
+    return;
+  }
+  gs_params *p = &c->p;
+  const ges_params *g = &p->ges;
+  if (best) fputs("<p>Design from best.json (the optimiser's best), other settings from config.json.</p>\n", h);
+  fputs("<div class=\"row\"><div>\n", h);
+  design_table(h, g);
 
   /* static response and constraints at the largest envelope load: the
    * optimiser's own check (con_evaluate, opt_static_ges), so the numbers
@@ -194,54 +260,9 @@ void rp_section_design(rp_ctx *c)
   gs_status cst = ges_beam_init(g, &beam, &e);
   if (cst == GS_OK) cst = con_evaluate(p, fmax, opt_static_ges, NULL, &cv, &e);
   if (cst == GS_ENOMEM) c->oom = 1;
-  if (cst == GS_OK && cv.static_done) {
-    const opt_static *st = &cv.st;
-    fprintf(h, "<h3>Support at the largest envelope load (static, F_r = %.0f N, %.6g r/min)</h3>\n"
-               "<table class=\"kv\">\n"
-               "<tr><th>quantity</th><th>value</th><th>unit</th></tr>\n", fmax,
-            p->operating.speed * 30.0 / GS_PI);
-    rp_kv_row(h, "radial stiffness k", "N/m", st->k_radial, "%.4g");
-    rp_kv_row(h, "beam chord stiffness", "N/m", beam.k_chord, "%.4g");
-    rp_kv_row(h, "beam bisector stiffness", "N/m", beam.k_bisector, "%.4g");
-    rp_kv_row(h, "deflection, rigid ring", "um", st->deflection_rigid_ring * 1e6, "%.3f");
-    rp_kv_row(h, "groove closing, flexible ring", "um", st->closing_flexible_ring * 1e6, "%.3f");
-    rp_kv_row(h, "static deflection (checked)", "um", st->deflection * 1e6, "%.3f");
-    rp_kv_row(h, "beam stress, rigid ring", "MPa", st->stress_rigid_ring * 1e-6, "%.2f");
-    rp_kv_row(h, "beam stress, flexible ring", "MPa", st->stress_flexible_ring * 1e-6, "%.2f");
-    rp_kv_row(h, "beam stress (checked)", "MPa", st->stress_max * 1e-6, "%.2f");
-    rp_kv_row(h, "design stress (x dynamic factor)", "MPa", st->stress_max * p->design.dynamic_factor * 1e-6, "%.2f");
-    rp_kv_row(h, "allowable / safety factor", "MPa", g->allowable_stress / p->design.safety_factor * 1e-6, "%.2f");
-    fputs("</table>\n", h);
-  }
+  if (cst == GS_OK && cv.static_done) design_static_table(h, p, fmax, &beam, &cv.st);
   if (cst == GS_OK) {
-    /* the geometric constraints are checked first; the static model runs
-     * only when they hold (constraints.h), so a design that fails one has
-     * its table without the static rows */
-    if (!cv.static_done)
-      fputs("<p>Static model not evaluated: a geometric constraint fails.</p>\n", h);
-    fprintf(h, "<h3>Constraints</h3>\n<p class=\"note\">At the config's own settings "
-               "(model.slices = %d)%s; margin = 100 (limit &minus; value) / limit for an upper "
-               "limit, 100 (value &minus; limit) / limit for a lower one, %%, negative when "
-               "violated.</p>\n<table class=\"data\">\n<tr><th>constraint</th><th>value</th>"
-               "<th>limit</th><th>unit</th><th>load case</th><th>margin (%%)</th><th>holds</th></tr>\n",
-            p->model.slices, best ? "; the summary's table is the optimiser's own check (best.json)" : "");
-    for (int i = 0; i < CON_COUNT; i++) {
-      con_desc d;
-      if (!con_describe(p, fmax, &cv, i, &d)) continue;
-      fputs("<tr><td>", h);
-      rp_esc(h, d.name);
-      fputs("</td>", h);
-      rp_num_cell(h, d.value, "%.4g");
-      rp_num_cell(h, d.limit, "%.4g");
-      fputs("<td>", h);
-      rp_esc(h, d.unit);
-      fputs("</td><td>", h);
-      rp_esc(h, d.load_case);
-      fputs("</td>", h);
-      rp_num_cell(h, d.margin_pct, "%+.2f");
-      fprintf(h, "<td>%s%s</td></tr>\n", d.pass ? "pass" : "<b>FAIL</b>", d.active ? " (active)" : "");
-    }
-    fprintf(h, "</table>\n<p>Design %s.</p>\n", cv.feasible ? "feasible" : "<b>infeasible</b>");
+    design_constraints_table(h, p, fmax, &cv, best != NULL);
   } else {
     fputs("<p class=\"warn\">static GES calculation failed: ", h);
     rp_esc(h, e.msg);

@@ -437,87 +437,93 @@ cleanup:
   return st;
 }
 
-gs_status study_sweep_write(const study_sweep *sw, const char *dir, gs_error *err)
+/* The header line of sweep.csv: the point, one column per axis, then the
+ * response, the verdict and the constraint columns. */
+static void sweep_csv_header(FILE *f, const study_sweep *sw)
 {
-  char path[4096];
-  fileio_atomic *fa = NULL;
-  FILE *f = study_open_out(dir, "sweep.csv", path, sizeof path, &fa, err);
-  if (!f) return GS_EIO;
   fputs("point", f);
   for (int a = 0; a < sw->naxes; a++) fprintf(f, ",%s", sw->axis[a].key);
   fputs(",support,valid,steady,served,level_dB,housing_level_dB,a_rms_m_s2,cage_slip,f_vc_Hz", f);
   for (int k = 0; k < SIM_PEAKS; k++) fprintf(f, ",peak%d_m_s2", k + 1);
   fputs(",difference_dB,verdict,feasible,min_margin_percent,min_margin_constraint,reason,"
         "travel_stop_contact\n", f);
-  json_t *rows = json_array();
-  for (int i = 0; i < sw->nrows; i++) {
-    const study_row *row = &sw->row[i];
-    int ok = row->valid && row->status == GS_OK && row->r.steady;
-    fprintf(f, "%ld", row->point);
-    json_t *jr = json_object();
-    json_t *jv = json_object();
-    json_object_set_new(jr, "point", json_integer(row->point));
-    for (int a = 0; a < sw->naxes; a++) {
-      const study_axis *ax = &sw->axis[a];
-      fprintf(f, ",%s", ax->value[row->idx[a]]);
-      double x = ax->num[row->idx[a]];
-      json_object_set_new(jv, ax->key, isfinite(x) ? json_real(x) : json_string(ax->value[row->idx[a]]));
-    }
-    json_object_set_new(jr, "values", jv);
-    fprintf(f, ",%s,%d,%d,%d", study_support_name(row->support), row->valid, ok, row->served);
-    const double nan = (double)NAN;
-    study_csv_num(f, ok ? row->r.level_dB : nan);
-    study_csv_num(f, ok ? row->r.housing_level_dB : nan);
-    study_csv_num(f, ok ? row->r.a_rms : nan);
-    study_csv_num(f, ok ? row->r.cage_slip : nan);
-    study_csv_num(f, ok ? row->r.f_vc : nan);
-    json_t *jp = json_array();
-    for (int k = 0; k < SIM_PEAKS; k++) {
-      study_csv_num(f, ok ? row->r.peaks[k] : nan);
-      json_array_append_new(jp, study_json_num(ok ? row->r.peaks[k] : nan));
-    }
-    study_csv_num(f, row->difference_dB);
-    study_csv_text(f, row->support == SUPPORT_GES ? row->v.words : "");
-    if (row->con_checked) {
-      fprintf(f, ",%d", row->feasible);
-      study_csv_num(f, row->min_margin_pct);
-      fprintf(f, ",%s", row->min_margin_con);
-    } else {
-      fputs(",,,", f);
-    }
-    study_csv_text(f, row->reason);
-    /* the design rests on its travel stop (simulate's warning), 0 or 1 */
-    const int stop = row->valid && row->status == GS_OK && row->r.travel_stop_contact;
-    fprintf(f, ",%d\n", stop);
-    json_object_set_new(jr, "support", json_string(study_support_name(row->support)));
-    json_object_set_new(jr, "valid", json_boolean(row->valid));
-    json_object_set_new(jr, "steady", json_boolean(ok));
-    json_object_set_new(jr, "served_from_store", json_boolean(row->served));
-    json_object_set_new(jr, "level_dB", study_json_num(ok ? row->r.level_dB : nan));
-    json_object_set_new(jr, "housing_level_dB", study_json_num(ok ? row->r.housing_level_dB : nan));
-    json_object_set_new(jr, "a_rms_m_s2", study_json_num(ok ? row->r.a_rms : nan));
-    json_object_set_new(jr, "cage_slip", study_json_num(ok ? row->r.cage_slip : nan));
-    json_object_set_new(jr, "f_vc_Hz", study_json_num(ok ? row->r.f_vc : nan));
-    json_object_set_new(jr, "peaks_m_s2", jp);
-    if (row->support == SUPPORT_GES) {
-      json_object_set_new(jr, "difference_dB", study_json_num(row->difference_dB));
-      json_object_set_new(jr, "verdict", verdict_json(&row->v));
-    }
-    if (row->con_checked) {
-      json_object_set_new(jr, "feasible", json_boolean(row->feasible));
-      json_object_set_new(jr, "min_margin_percent", study_json_num(row->min_margin_pct));
-      json_object_set_new(jr, "min_margin_constraint", json_string(row->min_margin_con));
-    }
-    json_object_set_new(jr, "reason", json_string(row->reason));
-    json_object_set_new(jr, "travel_stop_contact", json_boolean(stop));
-    json_array_append_new(rows, jr);
+}
+
+/* One row of sweep.csv (sweep_csv_header's columns); the response blank
+ * unless the run was valid and steady. */
+static void sweep_csv_row(FILE *f, const study_sweep *sw, const study_row *row)
+{
+  int ok = row->valid && row->status == GS_OK && row->r.steady;
+  fprintf(f, "%ld", row->point);
+  for (int a = 0; a < sw->naxes; a++) fprintf(f, ",%s", sw->axis[a].value[row->idx[a]]);
+  fprintf(f, ",%s,%d,%d,%d", study_support_name(row->support), row->valid, ok, row->served);
+  const double nan = (double)NAN;
+  study_csv_num(f, ok ? row->r.level_dB : nan);
+  study_csv_num(f, ok ? row->r.housing_level_dB : nan);
+  study_csv_num(f, ok ? row->r.a_rms : nan);
+  study_csv_num(f, ok ? row->r.cage_slip : nan);
+  study_csv_num(f, ok ? row->r.f_vc : nan);
+  for (int k = 0; k < SIM_PEAKS; k++) study_csv_num(f, ok ? row->r.peaks[k] : nan);
+  study_csv_num(f, row->difference_dB);
+  study_csv_text(f, row->support == SUPPORT_GES ? row->v.words : "");
+  if (row->con_checked) {
+    fprintf(f, ",%d", row->feasible);
+    study_csv_num(f, row->min_margin_pct);
+    fprintf(f, ",%s", row->min_margin_con);
+  } else {
+    fputs(",,,", f);
   }
-  gs_status st = study_close_out(fa, err);
-  if (st != GS_OK) {
-    json_decref(rows);
-    return st;
+  study_csv_text(f, row->reason);
+  /* the design rests on its travel stop (simulate's warning), 0 or 1 */
+  const int stop = row->valid && row->status == GS_OK && row->r.travel_stop_contact;
+  fprintf(f, ",%d\n", stop);
+}
+
+/* One row of sweep.json's "rows": the CSV row's fields, the axis values as
+ * numbers where they parse, the verdict for the GES rows. */
+static json_t *sweep_json_row(const study_sweep *sw, const study_row *row)
+{
+  int ok = row->valid && row->status == GS_OK && row->r.steady;
+  json_t *jr = json_object();
+  json_t *jv = json_object();
+  json_object_set_new(jr, "point", json_integer(row->point));
+  for (int a = 0; a < sw->naxes; a++) {
+    const study_axis *ax = &sw->axis[a];
+    double x = ax->num[row->idx[a]];
+    json_object_set_new(jv, ax->key, isfinite(x) ? json_real(x) : json_string(ax->value[row->idx[a]]));
   }
-  json_t *j = json_object();
+  json_object_set_new(jr, "values", jv);
+  const double nan = (double)NAN;
+  json_t *jp = json_array();
+  for (int k = 0; k < SIM_PEAKS; k++) json_array_append_new(jp, study_json_num(ok ? row->r.peaks[k] : nan));
+  const int stop = row->valid && row->status == GS_OK && row->r.travel_stop_contact;
+  json_object_set_new(jr, "support", json_string(study_support_name(row->support)));
+  json_object_set_new(jr, "valid", json_boolean(row->valid));
+  json_object_set_new(jr, "steady", json_boolean(ok));
+  json_object_set_new(jr, "served_from_store", json_boolean(row->served));
+  json_object_set_new(jr, "level_dB", study_json_num(ok ? row->r.level_dB : nan));
+  json_object_set_new(jr, "housing_level_dB", study_json_num(ok ? row->r.housing_level_dB : nan));
+  json_object_set_new(jr, "a_rms_m_s2", study_json_num(ok ? row->r.a_rms : nan));
+  json_object_set_new(jr, "cage_slip", study_json_num(ok ? row->r.cage_slip : nan));
+  json_object_set_new(jr, "f_vc_Hz", study_json_num(ok ? row->r.f_vc : nan));
+  json_object_set_new(jr, "peaks_m_s2", jp);
+  if (row->support == SUPPORT_GES) {
+    json_object_set_new(jr, "difference_dB", study_json_num(row->difference_dB));
+    json_object_set_new(jr, "verdict", verdict_json(&row->v));
+  }
+  if (row->con_checked) {
+    json_object_set_new(jr, "feasible", json_boolean(row->feasible));
+    json_object_set_new(jr, "min_margin_percent", study_json_num(row->min_margin_pct));
+    json_object_set_new(jr, "min_margin_constraint", json_string(row->min_margin_con));
+  }
+  json_object_set_new(jr, "reason", json_string(row->reason));
+  json_object_set_new(jr, "travel_stop_contact", json_boolean(stop));
+  return jr;
+}
+
+/* sweep.json's "axes": each axis's key and its values as given. */
+static json_t *sweep_json_axes(const study_sweep *sw)
+{
   json_t *axes = json_array();
   for (int a = 0; a < sw->naxes; a++) {
     json_t *ja = json_object();
@@ -527,8 +533,29 @@ gs_status study_sweep_write(const study_sweep *sw, const char *dir, gs_error *er
     json_object_set_new(ja, "values", vals);
     json_array_append_new(axes, ja);
   }
+  return axes;
+}
+
+gs_status study_sweep_write(const study_sweep *sw, const char *dir, gs_error *err)
+{
+  char path[4096];
+  fileio_atomic *fa = NULL;
+  FILE *f = study_open_out(dir, "sweep.csv", path, sizeof path, &fa, err);
+  if (!f) return GS_EIO;
+  sweep_csv_header(f, sw);
+  json_t *rows = json_array();
+  for (int i = 0; i < sw->nrows; i++) {
+    sweep_csv_row(f, sw, &sw->row[i]);
+    json_array_append_new(rows, sweep_json_row(sw, &sw->row[i]));
+  }
+  gs_status st = study_close_out(fa, err);
+  if (st != GS_OK) {
+    json_decref(rows);
+    return st;
+  }
+  json_t *j = json_object();
   json_object_set_new(j, "study", json_string("sweep"));
-  json_object_set_new(j, "axes", axes);
+  json_object_set_new(j, "axes", sweep_json_axes(sw));
   json_object_set_new(j, "supports", json_string(sw->supports == STUDY_BOTH ? "both" : study_support_name(sw->supports == STUDY_GES ? SUPPORT_GES : SUPPORT_RIGID)));
   json_object_set_new(j, "points", json_integer(sw->npoints));
   json_object_set_new(j, "rows", rows);
