@@ -148,6 +148,66 @@ void study_robust_destroy(study_robust *r)
   gs_free(r);
 }
 
+/* The requests of a robust study into pp / req: the rigid reference first
+ * (requests 0..npts-1), then every design x point; first[i] is design i's
+ * first request, -1 for a sample whose geometry fails cfg_check (left
+ * unevaluated, NaN).  Returns the number of requests. */
+static int robust_requests(const gs_params *base, const study_robust *r, gs_params *pp,
+                           study_req *req, int *first)
+{
+  const int nd = r->nsamples + 1, np = r->npts;
+  int nreq = 0;
+  for (int k = 0; k < np; k++) {
+    pp[nreq] = *base;
+    pp[nreq].operating.radial_load = r->load[k];
+    pp[nreq].operating.speed = r->speed[k];
+    req[nreq].p = &pp[nreq];
+    req[nreq].support = SUPPORT_RIGID;
+    nreq++;
+  }
+  for (int i = 0; i < nd; i++) {
+    gs_params q;
+    design_apply(base, &r->design[i], &q);
+    gs_error e;
+    gs_error_clear(&e);
+    first[i] = -1;
+    if (cfg_check(&q, &e) != GS_OK) continue;
+    first[i] = nreq;
+    for (int k = 0; k < np; k++) {
+      pp[nreq] = q;
+      pp[nreq].operating.radial_load = r->load[k];
+      pp[nreq].operating.speed = r->speed[k];
+      req[nreq].p = &pp[nreq];
+      req[nreq].support = SUPPORT_GES;
+      nreq++;
+    }
+  }
+  return nreq;
+}
+
+/* The evaluated requests into r: the rigid levels, each design's levels and
+ * objective, the failed count and the statistics over the samples (col is
+ * workspace of nsamples). */
+static void robust_collect(const gs_params *base, study_robust *r, const study_req *req,
+                           const int *first, double *col)
+{
+  const int nsamples = r->nsamples, nd = nsamples + 1, np = r->npts;
+  for (int k = 0; k < np; k++) r->rigid[k] = study_req_level(&req[k]);
+  for (int i = 0; i < nd; i++) {
+    for (int k = 0; k < np; k++)
+      r->level[i * np + k] = first[i] >= 0 ? study_req_level(&req[first[i] + k]) : (double)NAN;
+    r->objective[i] = study_objective(base, np, &r->level[i * np], r->rigid, r->weight);
+  }
+  r->failed = 0;
+  for (int i = 1; i < nd; i++)
+    if (!isfinite(r->objective[i])) r->failed++;
+  study_stats_of(r->objective + 1, nsamples, &r->obj_stats);
+  for (int k = 0; k < np; k++) {
+    for (int i = 0; i < nsamples; i++) col[i] = r->level[(i + 1) * np + k];
+    study_stats_of(col, nsamples, &r->pt_stats[k]);
+  }
+}
+
 gs_status study_robust_run(const gs_params *base, int nsamples, uint64_t seed, study_dist dist,
                            const study_setup *s, study_robust **out, gs_error *err)
 {
@@ -186,49 +246,9 @@ gs_status study_robust_run(const gs_params *base, int nsamples, uint64_t seed, s
                             dist, nsamples, seed, r->design, r->u, err);
   if (st != GS_OK) goto cleanup;
 
-  /* rigid reference first (requests 0..np-1), then every design x point;
-   * a sample whose geometry fails cfg_check is left unevaluated (NaN) */
-  int nreq = 0;
-  for (int k = 0; k < np; k++) {
-    pp[nreq] = *base;
-    pp[nreq].operating.radial_load = r->load[k];
-    pp[nreq].operating.speed = r->speed[k];
-    req[nreq].p = &pp[nreq];
-    req[nreq].support = SUPPORT_RIGID;
-    nreq++;
-  }
-  for (int i = 0; i < nd; i++) {
-    gs_params q;
-    design_apply(base, &r->design[i], &q);
-    gs_error e;
-    gs_error_clear(&e);
-    first[i] = -1;
-    if (cfg_check(&q, &e) != GS_OK) continue;
-    first[i] = nreq;
-    for (int k = 0; k < np; k++) {
-      pp[nreq] = q;
-      pp[nreq].operating.radial_load = r->load[k];
-      pp[nreq].operating.speed = r->speed[k];
-      req[nreq].p = &pp[nreq];
-      req[nreq].support = SUPPORT_GES;
-      nreq++;
-    }
-  }
+  int nreq = robust_requests(base, r, pp, req, first);
   st = study_evaluate(s, study_hash(base), "robust", nreq, req, err);
-  for (int k = 0; k < np; k++) r->rigid[k] = study_req_level(&req[k]);
-  for (int i = 0; i < nd; i++) {
-    for (int k = 0; k < np; k++)
-      r->level[i * np + k] = first[i] >= 0 ? study_req_level(&req[first[i] + k]) : (double)NAN;
-    r->objective[i] = study_objective(base, np, &r->level[i * np], r->rigid, r->weight);
-  }
-  r->failed = 0;
-  for (int i = 1; i < nd; i++)
-    if (!isfinite(r->objective[i])) r->failed++;
-  study_stats_of(r->objective + 1, nsamples, &r->obj_stats);
-  for (int k = 0; k < np; k++) {
-    for (int i = 0; i < nsamples; i++) col[i] = r->level[(i + 1) * np + k];
-    study_stats_of(col, nsamples, &r->pt_stats[k]);
-  }
+  robust_collect(base, r, req, first, col);
   if (st == GS_OK || st == GS_EINTR) {
     *out = r;
     r = NULL;

@@ -107,6 +107,62 @@ static json_t *num(double v, int valid)
   return valid && isfinite(v) ? json_real(v) : json_null();
 }
 
+/* summary.json's "model_form": the support and, for the GES, the ring's
+ * flexure, the coupling, the ring modes and the reduced model's size. */
+static json_t *model_form_json(const sim_result *r)
+{
+  json_t *f = json_object();
+  json_object_set_new(f, "support", json_string(r->support == SUPPORT_GES ? "ges" : "rigid"));
+  if (r->support == SUPPORT_GES) {
+    json_object_set_new(f, "ring_flexure", json_string(ring_flexure_name(r->ring_flexure)));
+    json_object_set_new(f, "ges_coupling", json_string(ges_coupling_name(r->ges_coupling)));
+    json_object_set_new(f, "ring_modes", json_integer(r->ring_modes));
+    if (r->reduced_boundary > 0) {
+      json_t *rm = json_object();
+      json_object_set_new(rm, "boundary_coordinates", json_integer(r->reduced_boundary));
+      json_object_set_new(rm, "interior_modes", json_integer(r->reduced_interior));
+      json_object_set_new(rm, "size", json_integer(r->reduced_boundary + r->reduced_interior));
+      json_object_set_new(rm, "lowest_fixed_interface_Hz", num(r->reduced_interface_Hz, 1));
+      json_object_set_new(rm, "build_s", json_real(r->reduced_build_s));
+      json_object_set_new(f, "reduced_model", rm);
+    }
+  }
+  return f;
+}
+
+/* summary.json's "cvode": the integrator's counters. */
+static json_t *cvode_counts_json(const sim_result *r)
+{
+  json_t *c = json_object();
+  json_object_set_new(c, "steps", json_integer(r->steps));
+  json_object_set_new(c, "rhs_evals", json_integer(r->rhs_evals));
+  json_object_set_new(c, "lin_rhs_evals", json_integer(r->lin_rhs_evals));
+  json_object_set_new(c, "jac_evals", json_integer(r->jac_evals));
+  json_object_set_new(c, "lin_setups", json_integer(r->lin_setups));
+  json_object_set_new(c, "lin_solves", json_integer(r->lin_solves));
+  json_object_set_new(c, "nonlin_iters", json_integer(r->nonlin_iters));
+  json_object_set_new(c, "nonlin_fails", json_integer(r->nonlin_fails));
+  json_object_set_new(c, "err_test_fails", json_integer(r->err_test_fails));
+  json_object_set_new(c, "jac_rhs_equiv", json_integer(r->jac_rhs_equiv));
+  if (r->flexure_solves > 0) {
+    json_object_set_new(c, "flexure_solves", json_integer(r->flexure_solves));
+    json_object_set_new(c, "flexure_newton_iters", json_integer(r->flexure_iterations));
+  }
+  return c;
+}
+
+/* summary.json's "time_shares": wall time in the right-hand side, the
+ * Jacobian, the linear solver and the sampling, s. */
+static json_t *time_shares_json(const sim_result *r)
+{
+  json_t *tm = json_object();
+  json_object_set_new(tm, "rhs_s", json_real(r->time_rhs_s));
+  json_object_set_new(tm, "jacobian_s", json_real(r->time_jac_s));
+  json_object_set_new(tm, "linear_solver_s", json_real(r->time_linsol_s));
+  json_object_set_new(tm, "sampling_s", json_real(r->time_sample_s));
+  return tm;
+}
+
 json_t *sim_result_json(const sim_result *r)
 {
   json_t *j = json_object();
@@ -114,25 +170,7 @@ json_t *sim_result_json(const sim_result *r)
   int ok = r->steady;
   json_object_set_new(j, "steady", json_boolean(r->steady));
   json_object_set_new(j, "status", json_string(gs_status_name(r->status)));
-  {
-    json_t *f = json_object();
-    json_object_set_new(f, "support", json_string(r->support == SUPPORT_GES ? "ges" : "rigid"));
-    if (r->support == SUPPORT_GES) {
-      json_object_set_new(f, "ring_flexure", json_string(ring_flexure_name(r->ring_flexure)));
-      json_object_set_new(f, "ges_coupling", json_string(ges_coupling_name(r->ges_coupling)));
-      json_object_set_new(f, "ring_modes", json_integer(r->ring_modes));
-      if (r->reduced_boundary > 0) {
-        json_t *rm = json_object();
-        json_object_set_new(rm, "boundary_coordinates", json_integer(r->reduced_boundary));
-        json_object_set_new(rm, "interior_modes", json_integer(r->reduced_interior));
-        json_object_set_new(rm, "size", json_integer(r->reduced_boundary + r->reduced_interior));
-        json_object_set_new(rm, "lowest_fixed_interface_Hz", num(r->reduced_interface_Hz, 1));
-        json_object_set_new(rm, "build_s", json_real(r->reduced_build_s));
-        json_object_set_new(f, "reduced_model", rm);
-      }
-    }
-    json_object_set_new(j, "model_form", f);
-  }
+  json_object_set_new(j, "model_form", model_form_json(r));
   if (!r->steady) json_object_set_new(j, "reason", json_string(r->reason));
   json_object_set_new(j, "acceleration_level_dB", num(r->level_dB, ok));
   json_object_set_new(j, "a_rms_m_s2", num(r->a_rms, ok));
@@ -187,28 +225,8 @@ json_t *sim_result_json(const sim_result *r)
   json_object_set_new(j, "measure_s", num(r->measure_s, ok));
   json_object_set_new(j, "simulated_s", json_real(r->simulated_s));
   json_object_set_new(j, "wall_s", json_real(r->wall_s));
-  json_t *c = json_object();
-  json_object_set_new(c, "steps", json_integer(r->steps));
-  json_object_set_new(c, "rhs_evals", json_integer(r->rhs_evals));
-  json_object_set_new(c, "lin_rhs_evals", json_integer(r->lin_rhs_evals));
-  json_object_set_new(c, "jac_evals", json_integer(r->jac_evals));
-  json_object_set_new(c, "lin_setups", json_integer(r->lin_setups));
-  json_object_set_new(c, "lin_solves", json_integer(r->lin_solves));
-  json_object_set_new(c, "nonlin_iters", json_integer(r->nonlin_iters));
-  json_object_set_new(c, "nonlin_fails", json_integer(r->nonlin_fails));
-  json_object_set_new(c, "err_test_fails", json_integer(r->err_test_fails));
-  json_object_set_new(c, "jac_rhs_equiv", json_integer(r->jac_rhs_equiv));
-  if (r->flexure_solves > 0) {
-    json_object_set_new(c, "flexure_solves", json_integer(r->flexure_solves));
-    json_object_set_new(c, "flexure_newton_iters", json_integer(r->flexure_iterations));
-  }
-  json_object_set_new(j, "cvode", c);
-  json_t *tm = json_object();
-  json_object_set_new(tm, "rhs_s", json_real(r->time_rhs_s));
-  json_object_set_new(tm, "jacobian_s", json_real(r->time_jac_s));
-  json_object_set_new(tm, "linear_solver_s", json_real(r->time_linsol_s));
-  json_object_set_new(tm, "sampling_s", json_real(r->time_sample_s));
-  json_object_set_new(j, "time_shares", tm);
+  json_object_set_new(j, "cvode", cvode_counts_json(r));
+  json_object_set_new(j, "time_shares", time_shares_json(r));
   json_object_set_new(j, "linear_solver", json_string(r->linear_solver));
   return j;
 }
