@@ -408,6 +408,58 @@ static void apply_grid(cfg_ctx *c, const yaml_node_t *n)
   apply_grid_axes(c, ln, sn, &n->start_mark);
 }
 
+/* One envelope point (item, a mapping at path) into *pt, the weight 1 when
+ * not given.  1 when something was reported, else 0. */
+static int parse_point(cfg_ctx *c, const yaml_node_t *item, const char *path, envelope_point *pt)
+{
+  *pt = (envelope_point){0, 0, 1.0};
+  int have_load = 0, have_speed = 0, bad = 0;
+  for (yaml_node_pair_t *pr = item->data.mapping.pairs.start; pr < item->data.mapping.pairs.top;
+       pr++) {
+    if (c->nerr > MAX_ERRORS) break;
+    const char *key = pair_key(c, item, pr, path);
+    if (!key) {
+      bad = 1;
+      continue;
+    }
+    yaml_node_t *vn = node_of(c, pr->value);
+    const cfg_key *k = !strcmp(key, "radial_load_N") ? &cfg_env_load_key
+                       : !strcmp(key, "speed_rpm")   ? &cfg_env_speed_key
+                       : !strcmp(key, "weight")      ? &cfg_env_weight_key
+                                                     : NULL;
+    char kpath[2 * MAX_KEY + 160];
+    snprintf(kpath, sizeof kpath, "%s.%.*s", path, MAX_KEY, key);
+    if (!k) {
+      static const char *const names[] = {"radial_load_N", "speed_rpm", "weight", NULL};
+      const char *s = cfg_suggest_in(key, names);
+      if (s)
+        cfg_report(c, &node_of(c, pr->key)->start_mark, "unknown key '%s', did you mean '%s'?",
+                   kpath, s);
+      else
+        cfg_report(c, &node_of(c, pr->key)->start_mark,
+                   "unknown key '%s' (a point has radial_load_N, speed_rpm, weight)", kpath);
+      bad = 1;
+      continue;
+    }
+    double v;
+    if (k == &cfg_env_load_key) have_load = 1;
+    if (k == &cfg_env_speed_key) have_speed = 1;
+    if (parse_scalar(c, kpath, k, vn, &v, NULL, 0)) {
+      bad = 1;
+      continue;
+    }
+    if (k == &cfg_env_load_key) pt->radial_load = v * k->scale;
+    else if (k == &cfg_env_speed_key) pt->speed = v * k->scale;
+    else pt->weight = v * k->scale;
+  }
+  if (!have_load || !have_speed) {
+    cfg_report(c, &item->start_mark, "%s: expected radial_load_N and speed_rpm, found no %s",
+               path, !have_load ? "radial_load_N" : "speed_rpm");
+    bad = 1;
+  }
+  return bad;
+}
+
 static void apply_points(cfg_ctx *c, const yaml_node_t *n)
 {
   if (n->type != YAML_SEQUENCE_NODE || n->data.sequence.items.start == n->data.sequence.items.top) {
@@ -445,51 +497,8 @@ static void apply_points(cfg_ctx *c, const yaml_node_t *n)
       e.count++;
       continue;
     }
-    envelope_point pt = {0, 0, 1.0};
-    int have_load = 0, have_speed = 0;
-    for (yaml_node_pair_t *pr = item->data.mapping.pairs.start; pr < item->data.mapping.pairs.top;
-         pr++) {
-      if (c->nerr > MAX_ERRORS) break;
-      const char *key = pair_key(c, item, pr, path);
-      if (!key) {
-        bad = 1;
-        continue;
-      }
-      yaml_node_t *vn = node_of(c, pr->value);
-      const cfg_key *k = !strcmp(key, "radial_load_N") ? &cfg_env_load_key
-                         : !strcmp(key, "speed_rpm")   ? &cfg_env_speed_key
-                         : !strcmp(key, "weight")      ? &cfg_env_weight_key
-                                                       : NULL;
-      char kpath[2 * MAX_KEY + 160];
-      snprintf(kpath, sizeof kpath, "%s.%.*s", path, MAX_KEY, key);
-      if (!k) {
-        static const char *const names[] = {"radial_load_N", "speed_rpm", "weight", NULL};
-        const char *s = cfg_suggest_in(key, names);
-        if (s)
-          cfg_report(c, &node_of(c, pr->key)->start_mark, "unknown key '%s', did you mean '%s'?",
-                     kpath, s);
-        else
-          cfg_report(c, &node_of(c, pr->key)->start_mark,
-                     "unknown key '%s' (a point has radial_load_N, speed_rpm, weight)", kpath);
-        bad = 1;
-        continue;
-      }
-      double v;
-      if (k == &cfg_env_load_key) have_load = 1;
-      if (k == &cfg_env_speed_key) have_speed = 1;
-      if (parse_scalar(c, kpath, k, vn, &v, NULL, 0)) {
-        bad = 1;
-        continue;
-      }
-      if (k == &cfg_env_load_key) pt.radial_load = v * k->scale;
-      else if (k == &cfg_env_speed_key) pt.speed = v * k->scale;
-      else pt.weight = v * k->scale;
-    }
-    if (!have_load || !have_speed) {
-      cfg_report(c, &item->start_mark, "%s: expected radial_load_N and speed_rpm, found no %s",
-                 path, !have_load ? "radial_load_N" : "speed_rpm");
-      bad = 1;
-    }
+    envelope_point pt;
+    if (parse_point(c, item, path, &pt)) bad = 1;
     e.point[e.count++] = pt;
   }
   if (!bad) c->p->envelope = e;
@@ -974,6 +983,73 @@ gs_status cfg_load_buffer(const char *name, const char *buf, size_t len,
   return err ? err->code : GS_EINPUT;
 }
 
+/* path opened for reading, as a regular file only: a FIFO, a terminal or a
+ * device would block fopen or fread (or never end).  Opened without
+ * blocking (a FIFO with no writer would block in open(2) otherwise), the
+ * very file opened fstat-ed (no race with a rename), then read normally.
+ * NULL with *st set after reporting. */
+static FILE *open_regular(const char *path, gs_status *st, gs_error *err)
+{
+  int fd = path ? open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY) : -1;
+  if (fd < 0) {
+    *st = gs_error_set(err, GS_EINPUT, "%s: cannot read: %s", path ? path : "(null)",
+                       path ? strerror(errno) : "no file name");
+    return NULL;
+  }
+  struct stat sb;
+  if (fstat(fd, &sb) != 0) {
+    *st = gs_error_set(err, GS_EINPUT, "%s: cannot read: %s", path, strerror(errno));
+    close(fd);
+    return NULL;
+  }
+  if (S_ISDIR(sb.st_mode) || !S_ISREG(sb.st_mode)) {
+    if (S_ISDIR(sb.st_mode))
+      *st = gs_error_set(err, GS_EINPUT, "%s: cannot read: %s", path, strerror(EISDIR));
+    else
+      *st = gs_error_set(err, GS_EINPUT, "%s: not a regular file (%s)", path,
+                         S_ISFIFO(sb.st_mode)   ? "a named pipe"
+                         : S_ISCHR(sb.st_mode)  ? "a character device"
+                         : S_ISBLK(sb.st_mode)  ? "a block device"
+                         : S_ISSOCK(sb.st_mode) ? "a socket"
+                                                : "an unknown kind");
+    close(fd);
+    return NULL;
+  }
+  int fl = fcntl(fd, F_GETFL);
+  if (fl >= 0) (void)fcntl(fd, F_SETFL, fl & ~O_NONBLOCK);
+  FILE *f = fdopen(fd, "rb");
+  if (!f) {
+    *st = gs_error_set(err, GS_EINPUT, "%s: cannot read: %s", path, strerror(errno));
+    close(fd);
+  }
+  return f;
+}
+
+/* The whole of f (read from path) into *buf, NUL-terminated, of *len bytes,
+ * at most MAX_FILE_BYTES; *buf is the caller's to free, on failure too. */
+static gs_status read_whole(FILE *f, const char *path, char **buf, size_t *len, gs_error *err)
+{
+  size_t cap = 0;
+  for (;;) {
+    if (*len + 4096 + 1 > cap) {
+      size_t ncap = cap ? 2 * cap : 65536;
+      char *nb = gs_realloc(*buf, ncap);
+      if (!nb) return gs_error_set(err, GS_ENOMEM, "%s: out of memory reading the config", path);
+      *buf = nb;
+      cap = ncap;
+    }
+    size_t got = fread(*buf + *len, 1, cap - *len - 1, f);
+    *len += got;
+    if (got == 0) break;
+    if (*len > MAX_FILE_BYTES)
+      return gs_error_set(err, GS_EINPUT, "%s: cannot read: larger than %u MiB", path,
+                          MAX_FILE_BYTES >> 20);
+  }
+  if (ferror(f)) return gs_error_set(err, GS_EINPUT, "%s: cannot read: %s", path, strerror(errno));
+  (*buf)[*len] = '\0';
+  return GS_OK;
+}
+
 gs_status cfg_load(const char *path, const char *const *sets, int nsets, gs_params *p,
                    gs_error *err)
 {
@@ -983,75 +1059,12 @@ gs_status cfg_load(const char *path, const char *const *sets, int nsets, gs_para
   cfg_defaults(p);
   gs_status st = GS_OK;
   char *buf = NULL;
-  size_t len = 0, cap = 0;
-  FILE *f = NULL;
-  /* Only a regular file is a config: a FIFO, a terminal or a device would
-   * block fopen or fread (or never end).  Open without blocking (a FIFO
-   * with no writer would block in open(2) otherwise), fstat the very file
-   * opened (no race with a rename), then read it normally. */
-  int fd = path ? open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY) : -1;
-  if (fd < 0) {
-    st = gs_error_set(err, GS_EINPUT, "%s: cannot read: %s", path ? path : "(null)",
-                      path ? strerror(errno) : "no file name");
-    goto cleanup;
-  }
-  struct stat sb;
-  if (fstat(fd, &sb) != 0) {
-    st = gs_error_set(err, GS_EINPUT, "%s: cannot read: %s", path, strerror(errno));
-    close(fd);
-    goto cleanup;
-  }
-  if (S_ISDIR(sb.st_mode) || !S_ISREG(sb.st_mode)) {
-    if (S_ISDIR(sb.st_mode))
-      st = gs_error_set(err, GS_EINPUT, "%s: cannot read: %s", path, strerror(EISDIR));
-    else
-      st = gs_error_set(err, GS_EINPUT, "%s: not a regular file (%s)", path,
-                        S_ISFIFO(sb.st_mode)   ? "a named pipe"
-                        : S_ISCHR(sb.st_mode)  ? "a character device"
-                        : S_ISBLK(sb.st_mode)  ? "a block device"
-                        : S_ISSOCK(sb.st_mode) ? "a socket"
-                                               : "an unknown kind");
-    close(fd);
-    goto cleanup;
-  }
-  {
-    int fl = fcntl(fd, F_GETFL);
-    if (fl >= 0) (void)fcntl(fd, F_SETFL, fl & ~O_NONBLOCK);
-  }
-  f = fdopen(fd, "rb");
-  if (!f) {
-    st = gs_error_set(err, GS_EINPUT, "%s: cannot read: %s", path, strerror(errno));
-    close(fd);
-    goto cleanup;
-  }
-  for (;;) {
-    if (len + 4096 + 1 > cap) {
-      size_t ncap = cap ? 2 * cap : 65536;
-      char *nb = gs_realloc(buf, ncap);
-      if (!nb) {
-        st = gs_error_set(err, GS_ENOMEM, "%s: out of memory reading the config", path);
-        goto cleanup;
-      }
-      buf = nb;
-      cap = ncap;
-    }
-    size_t got = fread(buf + len, 1, cap - len - 1, f);
-    len += got;
-    if (got == 0) break;
-    if (len > MAX_FILE_BYTES) {
-      st = gs_error_set(err, GS_EINPUT, "%s: cannot read: larger than %u MiB", path,
-                        MAX_FILE_BYTES >> 20);
-      goto cleanup;
-    }
-  }
-  if (ferror(f)) {
-    st = gs_error_set(err, GS_EINPUT, "%s: cannot read: %s", path, strerror(errno));
-    goto cleanup;
-  }
-  buf[len] = '\0';
-  st = cfg_load_buffer(path, buf, len, sets, nsets, p, err);
-cleanup:
-  if (f) fclose(f);
+  size_t len = 0;
+  FILE *f = open_regular(path, &st, err);
+  if (!f) return st;
+  st = read_whole(f, path, &buf, &len, err);
+  if (st == GS_OK) st = cfg_load_buffer(path, buf, len, sets, nsets, p, err);
+  fclose(f);
   gs_free(buf);
   return st;
 }
