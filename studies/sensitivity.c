@@ -51,6 +51,72 @@ static opt_design unit_design(const double lo[OPT_NVAR], const double hi[OPT_NVA
   return d;
 }
 
+/* r Morris trajectories of K + 1 designs each on a grid of p levels into d
+ * (their unit coordinates, n rounded, into ua, K per design): a random
+ * start, then one variable at a time (random order) moved by +-delta;
+ * moved[j] is the variable design j moved, -1 at a trajectory's start. */
+static void morris_trajectories(const double lo[OPT_NVAR], const double hi[OPT_NVAR], int r, int p,
+                                double delta, gsl_rng *rng, opt_design *d, double *ua, int *moved)
+{
+  const int K = OPT_NVAR;
+  for (int t = 0; t < r; t++) {
+    double x[OPT_NVAR];
+    for (int i = 0; i < K; i++) x[i] = (double)(int)gsl_rng_uniform_int(rng, (unsigned long)p) / (double)(p - 1);
+    int order[OPT_NVAR];
+    for (int i = 0; i < K; i++) order[i] = i;
+    for (int i = K - 1; i > 0; i--) {
+      int k = (int)gsl_rng_uniform_int(rng, (unsigned long)(i + 1));
+      int tmp = order[i];
+      order[i] = order[k];
+      order[k] = tmp;
+    }
+    int b = t * (K + 1);
+    d[b] = unit_design(lo, hi, x, &ua[b * K]);
+    moved[b] = -1;
+    for (int s = 0; s < K; s++) {
+      int v = order[s];
+      x[v] += x[v] + delta <= 1.0 + 1e-12 ? delta : -delta;
+      d[b + s + 1] = unit_design(lo, hi, x, &ua[(b + s + 1) * K]);
+      moved[b + s + 1] = v;
+    }
+  }
+}
+
+/* Each variable's elementary effects from the trajectories' objectives J
+ * (ok where evaluated) into out: mu, mu* (effect), sigma, the count used
+ * and the step; ee is workspace of r. */
+static void morris_effects(int r, double delta, const double *ua, const int *moved, const double *J,
+                           const int *ok, double *ee, study_sens *out)
+{
+  const int K = OPT_NVAR;
+  for (int i = 0; i < K; i++) {
+    double sum = 0.0, sabs = 0.0;
+    int c = 0;
+    for (int t = 0; t < r; t++)
+      for (int s = 1; s <= K; s++) {
+        int j = t * (K + 1) + s;
+        if (moved[j] != i || !ok[j] || !ok[j - 1]) continue;
+        double du = ua[j * K + i] - ua[(j - 1) * K + i];
+        if (fabs(du) < 1e-12) continue;
+        double e = (J[j] - J[j - 1]) / du;
+        ee[c++] = e;
+        sum += e;
+        sabs += fabs(e);
+      }
+    out->used[i] = c;
+    out->step[i] = delta;
+    if (c == 0) {
+      out->effect[i] = out->mu[i] = out->sigma[i] = (double)NAN;
+      continue;
+    }
+    out->mu[i] = sum / c;
+    out->effect[i] = sabs / c;
+    double ss = 0.0;
+    for (int k = 0; k < c; k++) ss += (ee[k] - out->mu[i]) * (ee[k] - out->mu[i]);
+    out->sigma[i] = c > 1 ? sqrt(ss / (c - 1)) : 0.0;
+  }
+}
+
 gs_status study_morris(const double lo[OPT_NVAR], const double hi[OPT_NVAR], int r, int p,
                        uint64_t seed, study_design_fn fn, void *ctx, study_sens *out,
                        gs_error *err)
@@ -78,56 +144,11 @@ gs_status study_morris(const double lo[OPT_NVAR], const double hi[OPT_NVAR], int
     st = gs_error_set(err, GS_ENOMEM, "morris: out of memory");
     goto cleanup;
   }
-  for (int t = 0; t < r; t++) {
-    double x[OPT_NVAR];
-    for (int i = 0; i < K; i++) x[i] = (double)(int)gsl_rng_uniform_int(rng, (unsigned long)p) / (double)(p - 1);
-    int order[OPT_NVAR];
-    for (int i = 0; i < K; i++) order[i] = i;
-    for (int i = K - 1; i > 0; i--) {
-      int k = (int)gsl_rng_uniform_int(rng, (unsigned long)(i + 1));
-      int tmp = order[i];
-      order[i] = order[k];
-      order[k] = tmp;
-    }
-    int b = t * (K + 1);
-    d[b] = unit_design(lo, hi, x, &ua[b * K]);
-    moved[b] = -1;
-    for (int s = 0; s < K; s++) {
-      int v = order[s];
-      x[v] += x[v] + delta <= 1.0 + 1e-12 ? delta : -delta;
-      d[b + s + 1] = unit_design(lo, hi, x, &ua[(b + s + 1) * K]);
-      moved[b + s + 1] = v;
-    }
-  }
+  morris_trajectories(lo, hi, r, p, delta, rng, d, ua, moved);
   st = fn(ctx, m, d, J, ok, err);
   if (st != GS_OK) goto cleanup;
   out->evaluations = m;
-  for (int i = 0; i < K; i++) {
-    double sum = 0.0, sabs = 0.0;
-    int c = 0;
-    for (int t = 0; t < r; t++)
-      for (int s = 1; s <= K; s++) {
-        int j = t * (K + 1) + s;
-        if (moved[j] != i || !ok[j] || !ok[j - 1]) continue;
-        double du = ua[j * K + i] - ua[(j - 1) * K + i];
-        if (fabs(du) < 1e-12) continue;
-        double e = (J[j] - J[j - 1]) / du;
-        ee[c++] = e;
-        sum += e;
-        sabs += fabs(e);
-      }
-    out->used[i] = c;
-    out->step[i] = delta;
-    if (c == 0) {
-      out->effect[i] = out->mu[i] = out->sigma[i] = (double)NAN;
-      continue;
-    }
-    out->mu[i] = sum / c;
-    out->effect[i] = sabs / c;
-    double ss = 0.0;
-    for (int k = 0; k < c; k++) ss += (ee[k] - out->mu[i]) * (ee[k] - out->mu[i]);
-    out->sigma[i] = c > 1 ? sqrt(ss / (c - 1)) : 0.0;
-  }
+  morris_effects(r, delta, ua, moved, J, ok, ee, out);
   rank_effects(out);
 cleanup:
   gsl_rng_free(rng);
