@@ -555,6 +555,24 @@ static const char *scenario_refusal(const char *key)
   return NULL;
 }
 
+/* A scenario's name (vn, at path) into sc->name: 1 to GS_SCENARIO_NAME - 1
+ * letters, digits, '-' or '_'.  0, or -1 after reporting. */
+static int scenario_name(cfg_ctx *c, const yaml_node_t *vn, const char *path, design_scenario *sc)
+{
+  const char *t = vn->type == YAML_SCALAR_NODE ? scalar_text(vn) : "";
+  size_t len = strlen(t);
+  if (vn->type != YAML_SCALAR_NODE || is_null(vn) || len == 0 || len >= GS_SCENARIO_NAME ||
+      strspn(t, "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789-_") != len) {
+    char found[120];
+    found_text(vn, found, sizeof found);
+    cfg_report(c, &vn->start_mark, "%s.name: expected 1 to %d letters, digits, '-' or '_', "
+               "found %s", path, GS_SCENARIO_NAME - 1, found);
+    return -1;
+  }
+  memcpy(sc->name, t, len + 1);
+  return 0;
+}
+
 /* One scenario mapping (item, the i-th) into *sc, every override applied
  * to c->p (a scratch copy) so that its type and range are checked at its
  * own mark.  0, or -1 after reporting. */
@@ -583,18 +601,7 @@ static int parse_scenario(cfg_ctx *c, const yaml_node_t *item, int i, design_sce
     const yaml_node_t *kn = node_of(c, pr->key), *vn = node_of(c, pr->value);
     if (!vn) continue;
     if (!strcmp(key, "name")) {
-      const char *t = vn->type == YAML_SCALAR_NODE ? scalar_text(vn) : "";
-      size_t len = strlen(t);
-      if (vn->type != YAML_SCALAR_NODE || is_null(vn) || len == 0 || len >= GS_SCENARIO_NAME ||
-          strspn(t, "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789-_") != len) {
-        char found[120];
-        found_text(vn, found, sizeof found);
-        cfg_report(c, &vn->start_mark, "%s.name: expected 1 to %d letters, digits, '-' or '_', "
-                   "found %s", path, GS_SCENARIO_NAME - 1, found);
-        bad = 1;
-        continue;
-      }
-      memcpy(sc->name, t, len + 1);
+      if (scenario_name(c, vn, path, sc)) bad = 1;
       continue;
     }
     const cfg_key *k = cfg_find_key(key);
