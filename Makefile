@@ -163,7 +163,7 @@ $(BUILD)/gesopt_bench: $(BENCH_OBJ) $(LIB_OBJ)
 	$(CC) $(LDFLAGS) $^ -o $@ $(LDLIBS) $(MPI_LIBS)
 
 # libFuzzer harness over the config loader and the --set parser.
-FUZZ_SRC := tests/fuzz/fuzz_config.c src/io/config_schema.c src/io/config_yaml.c src/io/config_check.c src/io/config_sensor.c src/io/config_scenario.c src/io/config_ranges.c src/io/yaml_limits.c src/base/err.c src/base/util.c src/base/alloc.c \
+FUZZ_SRC := tests/fuzz/fuzz_config.c src/io/config_schema.c src/io/config_yaml.c src/io/config_check.c src/io/config_sensor.c src/io/csv_cells.c src/io/config_scenario.c src/io/config_ranges.c src/io/yaml_limits.c src/base/err.c src/base/util.c src/base/alloc.c \
             src/physics/ges.c src/physics/ring.c src/signal/objective.c
 FUZZ_TIME ?= 300
 build/fuzz_config: $(FUZZ_SRC) $(wildcard src/*/*.h) | $(STAMP)

@@ -11,6 +11,7 @@
 #include "base/util.h"
 #include "io/config.h"
 #include "io/config_ranges.h"
+#include "io/csv_cells.h"
 #include "optim/design.h"
 
 #include <errno.h>
@@ -41,26 +42,20 @@ typedef struct cells {
   unsigned long col[DATA_MAX_CELLS];
 } cells;
 
-/* Split line (modified in place) into c; -1 when it has more than
- * DATA_MAX_CELLS cells. */
+/* Split line (modified in place: each cell's end NUL-terminated) into c by
+ * csv_split; -1 when it has more than DATA_MAX_CELLS cells. */
 static int split(char *line, cells *c)
 {
-  c->n = 0;
-  char *s = line;
-  for (;;) {
-    if (c->n == DATA_MAX_CELLS) return -1;
-    while (*s == ' ' || *s == '\t') s++;
-    c->text[c->n] = s;
-    c->col[c->n] = (unsigned long)(s - line) + 1;
-    char *e = strchr(s, ',');
-    char *end = e ? e : s + strlen(s);
-    char *t = end;
-    while (t > s && (t[-1] == ' ' || t[-1] == '\t' || t[-1] == '\r')) t--;
-    *t = '\0';
-    c->n++;
-    if (!e) return 0;
-    s = e + 1;
+  csv_cell cell[DATA_MAX_CELLS];
+  int n = csv_split(line, DATA_MAX_CELLS, cell);
+  if (n > DATA_MAX_CELLS) return -1;
+  for (int k = 0; k < n; k++) {
+    line[cell[k].start + cell[k].len] = '\0';
+    c->text[k] = line + cell[k].start;
+    c->col[k] = (unsigned long)cell[k].start + 1;
   }
+  c->n = n;
+  return 0;
 }
 
 /* The reader's state: the file, the errors so far. */
@@ -172,22 +167,17 @@ static void read_header(reader *rd, const gs_params *base, const cells *h, unsig
 static int cell_number(reader *rd, unsigned long line, unsigned long col, const char *name,
                        const char *text, double *v)
 {
-  if (!text[0]) {
-    report(rd, line, col, name, "empty value");
-    return 0;
-  }
-  char *end;
-  errno = 0;
-  *v = strtod(text, &end);
-  if (end == text || *end) {
+  switch (csv_number(text, v)) {
+  case CSV_NUMBER_OK: return 1;
+  case CSV_NUMBER_EMPTY: report(rd, line, col, name, "empty value"); break;
+  case CSV_NUMBER_BAD:
     report(rd, line, col, name, "expected a number, found '%.*s%s'", GS_CLIP_DATA(text));
-    return 0;
-  }
-  if (!isfinite(*v)) {
+    break;
+  case CSV_NUMBER_INFINITE:
     report(rd, line, col, name, "expected a finite number, found '%.*s%s'", GS_CLIP_DATA(text));
-    return 0;
+    break;
   }
-  return 1;
+  return 0;
 }
 
 /* cfg_set of KEY=text on p, its refusal reported at the cell (the
@@ -206,6 +196,30 @@ static int cell_set(reader *rd, gs_params *p, unsigned long line, unsigned long 
   if (nl) *nl = '\0';
   report(rd, line, col, name, "%s", m);
   return 0;
+}
+
+/* Row i's cell (text t at line, col) of config-key column j: its value
+ * kept in d and set onto p, refused when empty, too long or out of the
+ * key's range. */
+static void key_cell(reader *rd, gs_params *p, unsigned long line, unsigned long col,
+                     calib_data *d, int i, int j, const char *t)
+{
+  const char *name = d->key[j];
+  if (strlen(t) >= STUDY_VALUE_LEN) {
+    report(rd, line, col, name, "value longer than %d characters", STUDY_VALUE_LEN - 1);
+    return;
+  }
+  snprintf(d->value[i * d->nkeys + j], STUDY_VALUE_LEN, "%s", t);
+  if (!t[0]) {
+    report(rd, line, col, name, "empty value");
+    return;
+  }
+  if (!cell_set(rd, p, line, col, name, name, t)) return;
+  const cfg_range *rg = cfg_range_of(name);
+  double v;
+  if (rg && cfg_get(p, name, &v, NULL) == GS_OK && (v < rg->lo || v > rg->hi))
+    report(rd, line, col, name, "%s = %.6g: expected %.6g-%.6g %s", name, v, rg->lo, rg->hi,
+           rg->unit);
 }
 
 /* Row i's cells checked and set onto p (base copied by the caller). */
@@ -263,24 +277,8 @@ static void read_row(reader *rd, const cells *c, unsigned long line, const int *
         else r->sd_dB = v;
       }
       break;
-    default: { /* a config key */
-      int j = kind[k] - COL_KEY;
-      name = d->key[j];
-      if (strlen(t) >= STUDY_VALUE_LEN) {
-        report(rd, line, col, name, "value longer than %d characters", STUDY_VALUE_LEN - 1);
-        break;
-      }
-      snprintf(d->value[i * d->nkeys + j], STUDY_VALUE_LEN, "%s", t);
-      if (!t[0]) {
-        report(rd, line, col, name, "empty value");
-        break;
-      }
-      if (!cell_set(rd, p, line, col, name, name, t)) break;
-      const cfg_range *rg = cfg_range_of(name);
-      if (rg && cfg_get(p, name, &v, NULL) == GS_OK && (v < rg->lo || v > rg->hi))
-        report(rd, line, col, name, "%s = %.6g: expected %.6g-%.6g %s", name, v, rg->lo, rg->hi,
-               rg->unit);
-    }
+    default: /* a config key */
+      key_cell(rd, p, line, col, d, i, kind[k] - COL_KEY, t);
     }
   }
   /* a sensor's level needs a sensor: the config's, or the row's columns' */

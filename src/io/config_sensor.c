@@ -25,6 +25,7 @@
  */
 #include "io/config_impl.h"
 #include "base/alloc.h"
+#include "io/csv_cells.h"
 
 #include <errno.h>
 #include <limits.h>
@@ -57,29 +58,6 @@ static void frf_report(cfg_ctx *c, const char *path, unsigned long line, unsigne
   va_end(ap);
   gs_error_add(c->err, GS_EINPUT, "%s:%lu:%lu: %s", path, line, col, msg);
   c->nerr++;
-}
-
-/* The cells of one line: start offsets (after blanks) and lengths (blanks
- * at the end cut); returns the count (at most max, one more means more). */
-static int split_cells(const char *s, int max, size_t *start, size_t *len)
-{
-  int n = 0;
-  size_t i = 0;
-  for (;;) {
-    size_t b = i;
-    while (s[i] && s[i] != ',') i++;
-    size_t e = i;
-    while (b < e && (s[b] == ' ' || s[b] == '\t')) b++;
-    while (e > b && (s[e - 1] == ' ' || s[e - 1] == '\t' || s[e - 1] == '\r')) e--;
-    if (n < max) {
-      start[n] = b;
-      len[n] = e - b;
-    }
-    n++;
-    if (!s[i]) break;
-    i++;
-  }
-  return n;
 }
 
 /* The path the node names, resolved: relative to the config file's folder
@@ -117,26 +95,27 @@ static int resolve(cfg_ctx *c, const yaml_node_t *n, const char *name, char *out
   return 0;
 }
 
-/* A finite number filling the cell, or a report: 0 ok, -1 refused. */
-static int cell_number(cfg_ctx *c, const char *path, unsigned long ln, const char *s, size_t b,
-                       size_t l, int col, double *v)
+/* A finite number filling the cell (of line s, column col), or a report:
+ * 0 ok, -1 refused. */
+static int cell_number(cfg_ctx *c, const char *path, unsigned long ln, const char *s, csv_cell cell,
+                       int col, double *v)
 {
+  const size_t b = cell.start, l = cell.len;
   char t[128];
-  if (l == 0) {
+  snprintf(t, sizeof t, "%.*s", (int)(l < sizeof t - 1 ? l : sizeof t - 1), s + b);
+  double d;
+  const csv_number_kind k = csv_number(t, &d);
+  if (k == CSV_NUMBER_EMPTY) {
     frf_report(c, path, ln, (unsigned long)b + 1, "column '%s': expected a number, found nothing",
                frf_header[col]);
     return -1;
   }
-  snprintf(t, sizeof t, "%.*s", (int)(l < sizeof t - 1 ? l : sizeof t - 1), s + b);
-  char *end;
-  errno = 0;
-  double d = strtod(t, &end);
-  if (end == t || *end || l >= sizeof t - 1) {
+  if (k == CSV_NUMBER_BAD || l >= sizeof t - 1) {
     frf_report(c, path, ln, (unsigned long)b + 1, "column '%s': expected a number, found '%.40s'",
                frf_header[col], t);
     return -1;
   }
-  if (!isfinite(d)) {
+  if (k == CSV_NUMBER_INFINITE) {
     frf_report(c, path, ln, (unsigned long)b + 1,
                "column '%s': expected a finite number, found '%.40s'", frf_header[col], t);
     return -1;
@@ -148,8 +127,8 @@ static int cell_number(cfg_ctx *c, const char *path, unsigned long ln, const cha
 /* The header row: the three columns in their order. */
 static void check_header(cfg_ctx *c, const char *path, unsigned long ln, const char *s)
 {
-  size_t st[FRF_COLUMNS + 1], le[FRF_COLUMNS + 1];
-  int n = split_cells(s, FRF_COLUMNS + 1, st, le);
+  csv_cell cell[FRF_COLUMNS + 1];
+  int n = csv_split(s, FRF_COLUMNS + 1, cell);
   for (int j = 0; j < FRF_COLUMNS; j++) {
     char t[96];
     if (j >= n) {
@@ -158,17 +137,74 @@ static void check_header(cfg_ctx *c, const char *path, unsigned long ln, const c
                  "phase_deg)", frf_header[j]);
       continue;
     }
-    snprintf(t, sizeof t, "%.*s", (int)(le[j] < sizeof t - 1 ? le[j] : sizeof t - 1), s + st[j]);
+    snprintf(t, sizeof t, "%.*s", (int)(cell[j].len < sizeof t - 1 ? cell[j].len : sizeof t - 1),
+             s + cell[j].start);
     if (strcmp(t, frf_header[j]) == 0) continue;
     const char *sug = cfg_suggest_in(t, frf_header);
-    frf_report(c, path, ln, (unsigned long)st[j] + 1,
+    frf_report(c, path, ln, (unsigned long)cell[j].start + 1,
                "column %d: expected '%s', found '%.40s'%s%s%s", j + 1, frf_header[j], t,
                sug ? " (did you mean '" : "", sug ? sug : "", sug ? "'?)" : "");
   }
   if (n > FRF_COLUMNS)
-    frf_report(c, path, ln, (unsigned long)st[FRF_COLUMNS] + 1,
+    frf_report(c, path, ln, (unsigned long)cell[FRF_COLUMNS].start + 1,
                "expected %d columns (frequency_Hz,magnitude_m_s2_per_N,phase_deg), found %d",
                FRF_COLUMNS, n);
+}
+
+/* One data row (line ln, text s) checked into v: three numbers, the
+ * frequency positive and above the last row's (fr[rows - 1]), the
+ * magnitude positive.  1 accepted, 0 refused (reported), -1 the file's
+ * reading stops (reported: more than GS_MAX_FRF rows). */
+static int frf_row(cfg_ctx *c, const char *path, unsigned long ln, const char *s, const double *fr,
+                   int rows, double v[FRF_COLUMNS])
+{
+  csv_cell cell[FRF_COLUMNS + 1];
+  int nc = csv_split(s, FRF_COLUMNS + 1, cell);
+  if (nc != FRF_COLUMNS) {
+    frf_report(c, path, ln, nc > FRF_COLUMNS ? (unsigned long)cell[FRF_COLUMNS].start + 1 : 1,
+               "expected %d cells like the header, found %d", FRF_COLUMNS, nc);
+    return 0;
+  }
+  if (rows >= GS_MAX_FRF) {
+    frf_report(c, path, ln, 1, "more than %d rows (resample the accelerance)", GS_MAX_FRF);
+    return -1;
+  }
+  int bad = 0;
+  for (int j = 0; j < FRF_COLUMNS; j++)
+    bad |= cell_number(c, path, ln, s, cell[j], j, &v[j]) != 0;
+  if (bad) return 0;
+  if (!(v[0] > 0.0)) {
+    frf_report(c, path, ln, (unsigned long)cell[0].start + 1,
+               "column 'frequency_Hz': expected a positive frequency, found %.17g", v[0]);
+    return 0;
+  }
+  if (rows > 0 && !(v[0] > fr[rows - 1])) {
+    frf_report(c, path, ln, (unsigned long)cell[0].start + 1,
+               "column 'frequency_Hz': expected frequencies in increasing order, found %.17g "
+               "after %.17g", v[0], fr[rows - 1]);
+    return 0;
+  }
+  if (!(v[1] > 0.0)) {
+    frf_report(c, path, ln, (unsigned long)cell[1].start + 1,
+               "column 'magnitude_m_s2_per_N': expected a positive magnitude |a/F|, found %.17g",
+               v[1]);
+    return 0;
+  }
+  return 1;
+}
+
+/* The accelerance read (rows lines of fr, mag from path) into the config's
+ * sensor table, every byte of it defined. */
+static void store_frf(cfg_ctx *c, const char *path, const double *fr, const double *mag, int rows)
+{
+  sensor_params *sp = &c->p->sensor;
+  memset(sp->frf_f, 0, sizeof sp->frf_f); /* every byte defined (MPI, hash) */
+  memset(sp->frf_mag, 0, sizeof sp->frf_mag);
+  memset(sp->frf_path, 0, sizeof sp->frf_path);
+  memcpy(sp->frf_f, fr, (size_t)rows * sizeof *fr);
+  memcpy(sp->frf_mag, mag, (size_t)rows * sizeof *mag);
+  memcpy(sp->frf_path, path, strlen(path) + 1);
+  sp->frf_points = rows;
 }
 
 void cfg_apply_frf(cfg_ctx *c, const yaml_node_t *n)
@@ -215,39 +251,10 @@ void cfg_apply_frf(cfg_ctx *c, const yaml_node_t *n)
       header = 1;
       continue;
     }
-    size_t st[FRF_COLUMNS + 1], le[FRF_COLUMNS + 1];
-    int nc = split_cells(s, FRF_COLUMNS + 1, st, le);
-    if (nc != FRF_COLUMNS) {
-      frf_report(c, path, ln, nc > FRF_COLUMNS ? (unsigned long)st[FRF_COLUMNS] + 1 : 1,
-                 "expected %d cells like the header, found %d", FRF_COLUMNS, nc);
-      continue;
-    }
-    if (rows >= GS_MAX_FRF) {
-      frf_report(c, path, ln, 1, "more than %d rows (resample the accelerance)", GS_MAX_FRF);
-      break;
-    }
     double v[FRF_COLUMNS];
-    int bad = 0;
-    for (int j = 0; j < FRF_COLUMNS; j++)
-      bad |= cell_number(c, path, ln, s, st[j], le[j], j, &v[j]) != 0;
-    if (bad) continue;
-    if (!(v[0] > 0.0)) {
-      frf_report(c, path, ln, (unsigned long)st[0] + 1,
-                 "column 'frequency_Hz': expected a positive frequency, found %.17g", v[0]);
-      continue;
-    }
-    if (rows > 0 && !(v[0] > fr[rows - 1])) {
-      frf_report(c, path, ln, (unsigned long)st[0] + 1,
-                 "column 'frequency_Hz': expected frequencies in increasing order, found %.17g "
-                 "after %.17g", v[0], fr[rows - 1]);
-      continue;
-    }
-    if (!(v[1] > 0.0)) {
-      frf_report(c, path, ln, (unsigned long)st[1] + 1,
-                 "column 'magnitude_m_s2_per_N': expected a positive magnitude |a/F|, found %.17g",
-                 v[1]);
-      continue;
-    }
+    const int got = frf_row(c, path, ln, s, fr, rows, v);
+    if (got < 0) break;
+    if (got == 0) continue;
     fr[rows] = v[0];
     mag[rows] = v[1];
     rows++;
@@ -258,16 +265,7 @@ void cfg_apply_frf(cfg_ctx *c, const yaml_node_t *n)
                "expected the header frequency_Hz,magnitude_m_s2_per_N,phase_deg, found no rows");
   else if (c->nerr == nerr0 && rows < 2)
     frf_report(c, path, ln + 1, 1, "expected at least 2 rows of the accelerance, found %d", rows);
-  if (c->nerr == nerr0) {
-    sensor_params *sp = &c->p->sensor;
-    memset(sp->frf_f, 0, sizeof sp->frf_f); /* every byte defined (MPI, hash) */
-    memset(sp->frf_mag, 0, sizeof sp->frf_mag);
-    memset(sp->frf_path, 0, sizeof sp->frf_path);
-    memcpy(sp->frf_f, fr, (size_t)rows * sizeof *fr);
-    memcpy(sp->frf_mag, mag, (size_t)rows * sizeof *mag);
-    memcpy(sp->frf_path, path, strlen(path) + 1);
-    sp->frf_points = rows;
-  }
+  if (c->nerr == nerr0) store_frf(c, path, fr, mag, rows);
 cleanup:
   fclose(f);
   gs_free(fr);
