@@ -4,7 +4,8 @@
 Runs `gesopt simulate` of two binaries, each on its own
 configs/default.yaml (so each with its own defaults), interleaved point by
 point, one process at a time (one core each): the reference point and the
-9 points of the config's envelope grid, for the default form, modal / beam
+9 points of the config's envelope grid, for the default form, quasi_static /
+seed (the baseline's default, named: the settings both share), modal / beam
 and the rigid support.  Per run it takes the child's CPU time (user + sys,
 RUSAGE_CHILDREN before and after), the CVODE steps and the level; per point the best of --repeats
 runs (the machine is shared: the minimum is the least disturbed).  Prints
@@ -14,7 +15,7 @@ with every level.  Exit status 0, or 1 when a run failed.
 
 usage: bench/compare.py --base BIN --base-config FILE [--new BIN]
                         [--new-config FILE] [--repeats N] [--ref-repeats N]
-                        [--cases default,modal,rigid] [--csv OUT]
+                        [--cases default,qs_seed,modal,rigid] [--csv OUT]
 """
 import argparse
 import json
@@ -23,6 +24,12 @@ import sys
 
 CASES = {
     "default": ("default form (GES)", ["--support", "ges"]),
+    # the baseline's default form named explicitly: the settings both
+    # binaries share once the default has moved (issue 39 judges the
+    # bearing's levers there)
+    "qs_seed": ("quasi_static / seed (GES)", ["--support", "ges", "--set",
+                                              "ring.flexure=quasi_static", "--set",
+                                              "ges.coupling=seed"]),
     "modal": ("modal / beam (GES)", ["--support", "ges", "--set", "ring.flexure=modal",
                                      "--set", "ges.coupling=beam"]),
     "rigid": ("rigid support", ["--support", "rigid"]),
@@ -68,7 +75,7 @@ def main():
     ap.add_argument("--new-config", default="configs/default.yaml")
     ap.add_argument("--repeats", type=int, default=1, help="runs per envelope point and binary")
     ap.add_argument("--ref-repeats", type=int, default=3, help="runs of the reference point")
-    ap.add_argument("--cases", default="default,modal,rigid")
+    ap.add_argument("--cases", default="default,qs_seed,modal,rigid")
     ap.add_argument("--csv")
     a = ap.parse_args()
     pts = grid(a.new_config)
