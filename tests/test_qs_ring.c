@@ -90,9 +90,14 @@ static void problem_init_tol(problem *P, double th0, double e, double drop)
   for (int i = 0; i < D; i++) P->ft[i] = 5.0 * sin(1.0 + i);
 }
 
+/* 1: the tests run J's capacitance (Woodbury) path even where the solver
+ * would choose the dense one for these small sizes. */
+static int force_woodbury;
+
 static void to_solver(const problem *P, qsr *s)
 {
   cr_assert_eq(qsr_set_kff(s, P->nk, P->ki, P->kj, P->kv), 0);
+  if (force_woodbury) s->dense = 0;
   s->load = law;
   s->ctx = (void *)P;
   for (int j = 0; j < ZR; j++) {
@@ -200,7 +205,7 @@ static void check_loads(const problem *P, const qsr *s)
   cr_assert(loaded >= 3 && loaded < ZR, "%d rollers loaded: not a mixed contact set", loaded);
 }
 
-Test(qs_ring, cold_solve_matches_dense_hybrid)
+static void cold_solve_matches_dense_hybrid_body(void)
 {
   problem P;
   problem_init(&P, 0.05, 1.5e-5);
@@ -217,10 +222,18 @@ Test(qs_ring, cold_solve_matches_dense_hybrid)
   qsr_free(&s);
 }
 
+Test(qs_ring, cold_solve_matches_dense_hybrid) { cold_solve_matches_dense_hybrid_body(); }
+
+Test(qs_ring, cold_solve_matches_dense_hybrid_woodbury)
+{
+  force_woodbury = 1;
+  cold_solve_matches_dense_hybrid_body();
+}
+
 /* Rollers advancing by small steps (and the ring load changing): every
  * solve agrees with a cold dense solve, and the predictor holds the cost
  * at about one evaluation of the law per solve. */
-Test(qs_ring, warm_sequence_matches_dense_hybrid_at_one_evaluation)
+static void warm_sequence_matches_dense_hybrid_at_one_evaluation_body(void)
 {
   problem P;
   problem_init(&P, 0.05, 1.5e-5);
@@ -248,9 +261,17 @@ Test(qs_ring, warm_sequence_matches_dense_hybrid_at_one_evaluation)
   qsr_free(&s);
 }
 
+Test(qs_ring, warm_sequence_matches_dense_hybrid_at_one_evaluation) { warm_sequence_matches_dense_hybrid_at_one_evaluation_body(); }
+
+Test(qs_ring, warm_sequence_matches_dense_hybrid_at_one_evaluation_woodbury)
+{
+  force_woodbury = 1;
+  warm_sequence_matches_dense_hybrid_at_one_evaluation_body();
+}
+
 /* A jump that adds and removes contacts: the predictor is wrong there,
  * the Newton still converges to the dense solution. */
-Test(qs_ring, contact_set_change_converges)
+static void contact_set_change_converges_body(void)
 {
   problem P;
   problem_init(&P, 0.05, 1.5e-5);
@@ -268,13 +289,21 @@ Test(qs_ring, contact_set_change_converges)
   qsr_free(&s);
 }
 
+Test(qs_ring, contact_set_change_converges) { contact_set_change_converges_body(); }
+
+Test(qs_ring, contact_set_change_converges_woodbury)
+{
+  force_woodbury = 1;
+  contact_set_change_converges_body();
+}
+
 /* Seven equally spaced springs couple harmonics k and k' only where k + k'
  * or k - k' is a multiple of 7, and cos with sin only through those: with
  * the residue dropped K_ff splits into {cos 2, sin 2, cos 5, sin 5},
  * {cos 3, sin 3, cos 4, sin 4}, {cos 6} and {sin 6}.  The solver finds
  * those four blocks and still solves as the dense reference does, cold and
  * along a warm sequence. */
-Test(qs_ring, block_inverse_of_equally_spaced_springs)
+static void block_inverse_of_equally_spaced_springs_body(void)
 {
   problem P;
   problem_init_tol(&P, 0.05, 1.5e-5, 1e-12);
@@ -302,6 +331,14 @@ Test(qs_ring, block_inverse_of_equally_spaced_springs)
   qsr_free(&s);
 }
 
+Test(qs_ring, block_inverse_of_equally_spaced_springs) { block_inverse_of_equally_spaced_springs_body(); }
+
+Test(qs_ring, block_inverse_of_equally_spaced_springs_woodbury)
+{
+  force_woodbury = 1;
+  block_inverse_of_equally_spaced_springs_body();
+}
+
 /* A K_ff that is not positive definite: every solve fails (recoverable),
  * none divides by a bad pivot. */
 Test(qs_ring, indefinite_kff_fails)
@@ -316,6 +353,30 @@ Test(qs_ring, indefinite_kff_fails)
   cr_assert_eq(s.kbad, 1);
   cr_assert_eq(qsr_solve(&s, P.ft), 1);
   qsr_free(&s);
+}
+
+/* The choice of the factorisation: the dense J where the rollers are
+ * about as many as the unknowns (d = 22, Z = 20: K = 12 of the analytic
+ * couplings), the capacitance where they are few (d = 66, Z = 20 on a
+ * block-diagonal K_ff: the FE support). */
+Test(qs_ring, factorisation_chosen_by_size)
+{
+  const int dims[2] = {22, 66};
+  for (int c = 0; c < 2; c++) {
+    const int d = dims[c];
+    int ki[66], kj[66];
+    double kv[66];
+    for (int e = 0; e < d; e++) {
+      ki[e] = kj[e] = e;
+      kv[e] = 1e8;
+    }
+    qsr s;
+    cr_assert_eq(qsr_init(&s, d, 20), 0);
+    cr_assert_eq(qsr_set_kff(&s, d, ki, kj, kv), 0);
+    cr_expect_eq(s.dense, c == 0, "d = %d: dense %d", d, s.dense);
+    cr_expect_eq(s.nblk, d);
+    qsr_free(&s);
+  }
 }
 
 Test(qs_ring, non_finite_law_fails)

@@ -47,7 +47,8 @@
  * through K_ff's block inverse and the rollers' capacitance, qs_ring.c:
  * other rounding, the same equations), which moves the quasi-static
  * forms' trajectories: default form 69.01982366 -> 69.45086921 dB,
- * quasi_static / seed 68.47617451 -> 68.18207080 dB at these coarse
+ * quasi_static / seed 68.47617451 -> 68.24305653 dB (its dense J, the
+ * residual over K_ff's entries and the interleaved dot products) at these coarse
  * settings (single runs; the 30-run ensembles at the default fidelity
  * keep the levels, docs/performance.md); modal / beam and rigid are
  * bit-identical.
@@ -111,7 +112,7 @@ Test(regression, coarse_reference_point_ges_level, .timeout = 300)
 Test(regression, coarse_reference_point_ges_level_quasi_static_seed, .timeout = 300)
 {
   /* dB: the seed's own form, quasi_static / seed; pins a regression, not a validation */
-  const double stored = 68.1821;
+  const double stored = 68.2431;
   sim_result r = coarse_reference_form(SUPPORT_GES, RING_QUASI_STATIC, GES_COUPLING_SEED);
   cr_expect_lt(fabs(r.level_dB - stored), REG_TOL_DB, "GES level %.10g dB, stored %.4f dB",
                r.level_dB, stored);

@@ -58,9 +58,14 @@ static void free_kff(qsr *s)
   gs_free(s->bidx);
   gs_free(s->bioff);
   gs_free(s->binv);
+  gs_free(s->kffd);
+  gs_free(s->J);
+  gs_free(s->dinv);
+  gs_free(s->kphi);
   s->kcp = s->kri = s->boff = s->bidx = s->bioff = NULL;
-  s->kv = s->binv = NULL;
+  s->kv = s->binv = s->kffd = s->J = s->dinv = s->kphi = NULL;
   s->nblk = 0;
+  s->dense = 0;
 }
 
 void qsr_free(qsr *s)
@@ -251,7 +256,24 @@ int qsr_set_kff(qsr *s, int nz, const int *i, const int *j, const double *v)
     s->kv[fill[j[e]]++] = v[e];
   }
   gs_free(fill);
-  return invert_blocks(s, nz, i, j, v);
+  if (invert_blocks(s, nz, i, j, v)) return 1;
+  /* the cheaper factorisation, by multiply-adds per factorisation and its
+   * five solves (the ratio at the reference point) with every roller
+   * loaded: the capacitance where the rollers are few against d (the FE
+   * support, d = 66), the dense J where they are not (d = 22 at K = 12) */
+  const double dd = (double)d, z = (double)s->Z, nk = (double)s->bioff[s->nblk];
+  const double dense = dd * dd * dd / 6.0 + z * dd * dd / 2.0 + 5.0 * dd * dd;
+  const double wood = z * nk + z * z * dd / 2.0 + z * z * z / 6.0 + 5.0 * (nk + 2.0 * z * dd + z * z);
+  s->dense = dense < wood;
+  if (!s->dense) return 0;
+  const size_t d2 = (size_t)(d > 0 ? d * d : 1), d1 = (size_t)(d > 0 ? d : 1);
+  s->kffd = gs_calloc(d2, sizeof(double));
+  s->J = gs_calloc(d2, sizeof(double));
+  s->dinv = gs_calloc(d1, sizeof(double));
+  s->kphi = gs_calloc(d1, sizeof(double));
+  if (!s->kffd || !s->J || !s->dinv || !s->kphi) return 1;
+  for (int e = 0; e < nz; e++) s->kffd[j[e] * d + i[e]] = v[e];
+  return 0;
 }
 
 /* x = K_ff^-1 b, block by block (x is not b). */
@@ -307,6 +329,99 @@ static double residual(qsr *s, const double *q, const double *ft)
   return rn;
 }
 
+/* The dense path (qsr.dense): J = K_ff + sum_j k_j phi_j phi_j^T, its lower triangle by columns
+ * (entry (i, c), i >= c, at J[c d + i]: every loop below runs down a
+ * column, so that it vectorises) with the slopes k. */
+static void dense_jacobian(const qsr *s, const double *k)
+{
+  const int d = s->d;
+  double *restrict J = s->J, *restrict kp = s->kphi;
+  memcpy(J, s->kffd, (size_t)(d * d) * sizeof *J); /* the lower triangle is read */
+  for (int j = 0; j < s->Z; j++) {
+    if (!(k[j] > 0.0)) continue;
+    const double *restrict ph = s->phi + (size_t)j * (size_t)d;
+    for (int i = 0; i < d; i++) kp[i] = k[j] * ph[i];
+    for (int c = 0; c < d; c++) {
+      const double pc = ph[c];
+      double *restrict Jc = J + c * d;
+      for (int i = c; i < d; i++) Jc[i] += kp[i] * pc;
+    }
+  }
+}
+
+/* Cholesky factorisation in place of the lower triangle by columns (entry
+ * (i, j) at A[j n + i], as jacobian builds it), the reciprocal pivots into
+ * dinv; 1 when a pivot is not positive.  Left-looking: column j takes
+ * L(i, k) L(j, k) off every entry for k = 0, 1, .., j - 1 in turn (each
+ * entry's sum in that order, the diagonal's included), loops down the
+ * columns that vectorise.  chol_column: column j with the updates from
+ * k0 on. */
+static int chol_column(double *A, double *dinv, int n, int j, int k0)
+{
+  double *restrict cj = A + j * n;
+  for (int k = k0; k < j; k++) {
+    const double *restrict ck = A + k * n;
+    const double a = ck[j];
+    for (int i = j; i < n; i++) cj[i] -= ck[i] * a;
+  }
+  double dd = cj[j];
+  if (!(dd > 0.0)) return 1;
+  dd = sqrt(dd);
+  cj[j] = dd;
+  const double inv = 1.0 / dd;
+  dinv[j] = inv;
+  for (int i = j + 1; i < n; i++) cj[i] *= inv;
+  return 0;
+}
+
+static int chol_factor(double *A, double *dinv, int n)
+{
+  int j = 0;
+  /* four columns at a time: the updates from the columns before them
+   * share each load of column k (rows from the first of the four down:
+   * the few places above the diagonal this touches are never read), then
+   * each of the four takes the ones before it within the block */
+  for (; j + 4 <= n; j += 4) {
+    double *restrict c0 = A + j * n, *restrict c1 = c0 + n, *restrict c2 = c1 + n,
+                     *restrict c3 = c2 + n;
+    for (int k = 0; k < j; k++) {
+      const double *restrict ck = A + k * n;
+      const double a0 = ck[j], a1 = ck[j + 1], a2 = ck[j + 2], a3 = ck[j + 3];
+      for (int i = j; i < n; i++) {
+        const double l = ck[i];
+        c0[i] -= l * a0;
+        c1[i] -= l * a1;
+        c2[i] -= l * a2;
+        c3[i] -= l * a3;
+      }
+    }
+    for (int b = 0; b < 4; b++)
+      if (chol_column(A, dinv, n, j + b, j)) return 1;
+  }
+  for (; j < n; j++)
+    if (chol_column(A, dinv, n, j, 0)) return 1;
+  return 0;
+}
+
+/* Solve L L^T x = b in place with the factor of chol_factor: the forward
+ * sweep down L's columns (b_i takes L(i, k) y_k off in the order k = 0,
+ * 1, ..), the backward sweep along its rows (b_k takes L(i, k) x_i off in
+ * the order i = n - 1, n - 2, ..). */
+static void chol_solve(const double *L, const double *dinv, int n, double *b)
+{
+  for (int k = 0; k < n; k++) {
+    b[k] *= dinv[k];
+    const double yk = b[k];
+    const double *restrict ck = L + k * n;
+    for (int i = k + 1; i < n; i++) b[i] -= ck[i] * yk;
+  }
+  for (int i = n - 1; i >= 0; i--) {
+    const double xi = b[i] * dinv[i];
+    b[i] = xi;
+    for (int k = 0; k < i; k++) b[k] -= L[k * n + i] * xi;
+  }
+}
+
 /* The factor of J = K_ff + sum_a k_a phi_a phi_a^T with the slopes k, at
  * the present phi (Woodbury: K_ff's block factor and the m x m
  * capacitance C = I + D^1/2 Phi K_ff^-1 Phi^T D^1/2 of the m loaded
@@ -318,6 +433,11 @@ static int refactor(qsr *s, const double *k)
   s->age = 0;
   s->fact = 0;
   if (s->kbad) return 1;
+  if (s->dense) {
+    dense_jacobian(s, k);
+    s->fact = !chol_factor(s->J, s->dinv, d);
+    return !s->fact;
+  }
   int m = 0;
   for (int j = 0; j < s->Z; j++) {
     if (!(k[j] > 0.0)) continue;
@@ -341,6 +461,10 @@ static int refactor(qsr *s, const double *k)
 static void jsolve(qsr *s, double *b)
 {
   const int d = s->d, m = s->m;
+  if (s->dense) {
+    chol_solve(s->J, s->dinv, d, b);
+    return;
+  }
   double *y = s->t, *t = s->tz;
   kff_solve(s, b, y);
   for (int i = 0; i < d; i++) b[i] = y[i];

@@ -32,6 +32,9 @@ typedef struct qsr {
   int *bioff;                  /* its inverse at binv[bioff[b]], by rows  */
   double *binv;                /* the blocks' inverses, m/N               */
   int kbad;                    /* 1: K_ff is not positive definite        */
+  int dense;                   /* 1: J is factorised dense instead (Z close to d) */
+  double *kffd, *J, *dinv, *kphi; /* the dense path: K_ff and J by columns [d][d],
+                                  J's reciprocal pivots, k_j phi_j [d]    */
   qsr_load_fn load;            /* the contact law                         */
   void *ctx;
   /* inputs of one solve, set by the caller */
