@@ -1,9 +1,9 @@
 /*
  * eval.c - the evaluation engine of the outer loop: a design through the
- * constraints, the store and the parallel point simulations to its
- * objective (run_points, eval_points, opt_eval_design), and one design at
- * a time for the staged strategy (opt_begin / opt_evaluate / opt_check; see
- * opt.h).
+ * constraints and its points (the point service, points.h: the store, the
+ * parallel simulations, the failed-point rule) to its objective
+ * (run_points, eval_points, opt_eval_design), and one design at a time for
+ * the staged strategy (opt_begin / opt_evaluate / opt_check; see opt.h).
  */
 #include "optim/opt_impl.h"
 #include "solve/rotor_chain.h"
@@ -45,104 +45,30 @@ int opt_is_result_failure(gs_status st)
   return par_is_result_failure(st);
 }
 
-/* Serve what the store holds of items[0..count-1] into o->res; the others
- * into todo_items and o->todo.  Returns their count, or -1 after a fatal
- * store error. */
-static int serve_points(opt_run *o, int count, const opt_key *keys, par_item *todo_items)
-{
-  gs_error e;
-  gs_error_clear(&e);
-  int ntodo = 0;
-  for (int i = 0; i < count; i++) {
-    int found = 0;
-    if (o->s.store) {
-      gs_status st = store_find_point(o->s.store, &keys[i], o->items[i].load, o->items[i].speed,
-                                      o->items[i].support, &o->sp[i], &found, &e);
-      if (st != GS_OK) {
-        opt_set_fatal(o, st, &e);
-        return -1;
-      }
-    }
-    if (found) {
-      o->served++;
-      o->res[i].done = 1;
-      o->res[i].status = GS_OK;
-      o->res[i].r = o->sp[i].r;
-      o->res[i].wall_s = o->sp[i].wall_s;
-    } else {
-      o->todo[ntodo] = i;
-      todo_items[ntodo++] = o->items[i];
-    }
-  }
-  return ntodo;
-}
-
-/* Run items[0..count-1] (after a store lookup each), store what was
- * simulated.  Returns 1 when every item has a result, 0 when interrupted or
- * failed fatally (o->stop says which). */
+/* Answer o->items[0..count-1] (keys[i]: item i's design key) into o->ans
+ * through the point service (points.h: the store, the parallel runs, the
+ * failed-point rule) and count them.  Returns 1 when every item has an
+ * answer, 0 when interrupted or failed fatally (o->stop says which). */
 static int run_points(opt_run *o, int count, const opt_key *keys)
 {
   gs_error e;
   gs_error_clear(&e);
-  par_item todo_items[GS_MAX_ENVELOPE];
-  const int ntodo = serve_points(o, count, keys, todo_items);
-  if (ntodo < 0) return 0;
-  if (ntodo == 0) return 1;
-  par_result *tr = gs_malloc((size_t)ntodo * sizeof *tr);
-  if (!tr) {
-    GS_FAIL(&e, GS_ENOMEM, "optimise: out of memory");
-    opt_set_fatal(o, GS_ENOMEM, &e);
+  points_stats ps;
+  gs_status st = points_evaluate(o->par, o->s.store, count, o->items, keys, o->ans, &ps, NULL,
+                                 NULL, &e);
+  o->served += ps.served;
+  o->simulations += ps.simulated;
+  o->sim_wall += ps.par_wall_s;
+  o->sim_time += ps.run_wall_s / par_workers(o->par);
+  if (st == GS_EINTR) {
+    if (o->stop == STOP_NONE) o->stop = STOP_CANCEL;
     return 0;
   }
-  double t0 = gs_monotonic_s();
-  gs_status st = par_evaluate(o->par, ntodo, todo_items, tr, &e);
-  o->sim_wall += gs_monotonic_s() - t0;
   if (st != GS_OK) {
-    gs_free(tr);
     opt_set_fatal(o, st, &e);
     return 0;
   }
-  int complete = 1, nput = 0;
-  double wall = 0.0;
-  for (int j = 0; j < ntodo; j++) {
-    int i = o->todo[j];
-    par_result *r = &tr[j];
-    if (!r->done || r->status == GS_EINTR || r->r.status == GS_EINTR) {
-      complete = 0;
-      continue;
-    }
-    if (r->status != GS_OK && !opt_is_result_failure(r->status)) {
-      GS_FAIL(&e, r->status, "point %d (load %g N, speed %g rad/s): %s", i + 1,
-              todo_items[j].load, todo_items[j].speed, r->msg);
-      opt_set_fatal(o, r->status, &e);
-      complete = 0;
-      continue;
-    }
-    /* a result (par.h's rule): this design / point cannot be simulated */
-    r->r = par_result_stored(r);
-    o->res[i] = *r;
-    store_point *p = &o->sp[nput++];
-    memset(p, 0, sizeof *p);
-    p->key = keys[i];
-    p->load = todo_items[j].load;
-    p->speed = todo_items[j].speed;
-    p->support = todo_items[j].support;
-    p->r = r->r;
-    p->wall_s = r->wall_s;
-    wall += r->wall_s;
-    o->simulations++;
-  }
-  gs_free(tr);
-  o->sim_time += wall / par_workers(o->par);
-  if (o->s.store && nput > 0) {
-    st = store_put_points(o->s.store, o->sp, nput, &e);
-    if (st != GS_OK) {
-      opt_set_fatal(o, st, &e);
-      return 0;
-    }
-  }
-  if (!complete && o->stop == STOP_NONE) o->stop = STOP_CANCEL;
-  return complete;
+  return 1;
 }
 
 /* o's weights and log lines from its rigid levels (o->rigid_level,
@@ -186,9 +112,9 @@ gs_status opt_rigid_baseline(opt_run *o)
   if (!run_points(o, o->npts, keys)) return o->stop == STOP_FATAL ? o->fatal : GS_EINTR;
   const char *why[GS_MAX_ENVELOPE];
   for (int i = 0; i < o->npts; i++) {
-    o->rigid_steady[i] = o->res[i].r.steady;
-    o->rigid_level[i] = o->res[i].r.steady ? o->res[i].r.level_dB : (double)NAN;
-    why[i] = o->res[i].r.reason;
+    o->rigid_steady[i] = o->ans[i].r.steady;
+    o->rigid_level[i] = o->ans[i].r.steady ? o->ans[i].r.level_dB : (double)NAN;
+    why[i] = o->ans[i].r.reason;
   }
   return rigid_weights(o, why);
 }
@@ -378,7 +304,7 @@ static double eval_points(opt_run *o, const opt_design *d, const opt_key *k, cha
   if (!*complete) return OPT_PENALTY_DB;
   const char *why[GS_MAX_ENVELOPE];
   for (int i = 0; i < o->npts; i++) {
-    const sim_result *r = &o->res[i].r;
+    const sim_result *r = &o->ans[i].r;
     o->ok[i] = r->steady && isfinite(r->level_dB);
     o->lev[i] = o->ok[i] ? r->level_dB : (double)NAN;
     why[i] = r->reason;

@@ -149,11 +149,10 @@ gs_status opt_create(const opt_setup *s, opt_run **out, gs_error *err)
   o->max_calls = 50L * o->max_evals + 1000L;
 
   o->dp = gs_malloc(sizeof *o->dp);
-  o->res = gs_malloc(GS_MAX_ENVELOPE * sizeof *o->res);
-  o->sp = gs_malloc(GS_MAX_ENVELOPE * sizeof *o->sp);
+  o->ans = gs_malloc(GS_MAX_ENVELOPE * sizeof *o->ans);
   o->cap = 256;
   o->evals = gs_malloc((size_t)o->cap * sizeof *o->evals);
-  if (!o->dp || !o->res || !o->sp || !o->evals) {
+  if (!o->dp || !o->ans || !o->evals) {
     st = GS_FAIL(err, GS_ENOMEM, "optimise: out of memory");
     goto cleanup;
   }
@@ -173,8 +172,7 @@ void opt_destroy(opt_run *o)
   if (!o) return;
   par_destroy(o->par);
   gs_free(o->dp);
-  gs_free(o->res);
-  gs_free(o->sp);
+  gs_free(o->ans);
   gs_free(o->evals);
   gs_free(o->checks);
   opt_key_map_free(&o->eval_map);

@@ -11,6 +11,7 @@
 
 #include "optim/opt.h"
 #include "optim/par.h"
+#include "optim/points.h"
 
 typedef struct opt_eval_rec {
   store_eval e;             /* what goes into the store                      */
@@ -62,10 +63,8 @@ struct opt_run {
   int best_steady[GS_MAX_ENVELOPE];
   /* workspaces (allocated once) */
   gs_params *dp;
-  par_item items[GS_MAX_ENVELOPE];
-  int todo[GS_MAX_ENVELOPE];
-  par_result *res;
-  store_point *sp;
+  par_item items[GS_MAX_ENVELOPE];  /* the points of one call of run_points */
+  points_answer *ans;             /* their answers (GS_MAX_ENVELOPE)        */
   double lev[GS_MAX_ENVELOPE];    /* absolute GES levels of the design      */
   int ok[GS_MAX_ENVELOPE];
   double L[GS_MAX_ENVELOPE];      /* levels that enter the objective        */

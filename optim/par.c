@@ -18,23 +18,6 @@ int par_is_result_failure(gs_status st)
   return st == GS_EINPUT || st == GS_ESOLVER || st == GS_ENOTSTEADY || st == GS_EMODEL;
 }
 
-int par_result_is_result(const par_result *res)
-{
-  if (!res->done || res->status == GS_EINTR || res->r.status == GS_EINTR) return 0;
-  return res->status == GS_OK || par_is_result_failure(res->status);
-}
-
-sim_result par_result_stored(const par_result *res)
-{
-  sim_result r = res->r;
-  if (res->status != GS_OK) {
-    r.steady = 0;
-    r.status = res->status;
-    snprintf(r.reason, sizeof r.reason, "%.255s", res->msg);
-  }
-  return r;
-}
-
 #define PAR_TAG_WORK 11
 #define PAR_TAG_RESULT 12
 #define PAR_TAG_BASE 13   /* the base config of the items that follow      */
@@ -128,7 +111,7 @@ int par_workers(const par_ctx *c)
   return c->mpi_size > 1 ? c->mpi_size - 1 : c->jobs;
 }
 
-static int cancelled(const par_ctx *c)
+int par_cancelled(const par_ctx *c)
 {
   return c->cancel && *c->cancel;
 }
@@ -154,7 +137,7 @@ static gs_status evaluate_mpi(par_ctx *c, int count, const par_item *items, par_
   int next = 0, outstanding = 0;
   gs_status bs = send_base(c, err);
   if (bs != GS_OK) return bs;
-  for (int w = 1; w < c->mpi_size && next < count && !cancelled(c); w++) {
+  for (int w = 1; w < c->mpi_size && next < count && !par_cancelled(c); w++) {
     par_msg_work m;
     memset(&m, 0, sizeof m);
     m.index = next;
@@ -175,7 +158,7 @@ static gs_status evaluate_mpi(par_ctx *c, int count, const par_item *items, par_
                      st.MPI_SOURCE, m.index, count);
     res[m.index] = m.res;
     if (on_done) on_done(done_ctx, m.index, &res[m.index]);
-    if (next < count && !cancelled(c)) {
+    if (next < count && !par_cancelled(c)) {
       par_msg_work w;
       memset(&w, 0, sizeof w);
       w.index = next;
@@ -201,7 +184,7 @@ gs_status par_evaluate_each(par_ctx *c, int count, const par_item *items, par_re
   }
   if (c->mpi_size > 1) return evaluate_mpi(c, count, items, res, on_done, done_ctx, err);
   if (c->jobs <= 1 || count <= 1) {
-    for (int i = 0; i < count && !cancelled(c); i++) {
+    for (int i = 0; i < count && !par_cancelled(c); i++) {
       eval_one(c->fn, c->fn_ctx, c->base, &items[i], &c->work[i], &res[i]);
       if (on_done) on_done(done_ctx, i, &res[i]);
     }
@@ -210,7 +193,7 @@ gs_status par_evaluate_each(par_ctx *c, int count, const par_item *items, par_re
   int threads = c->jobs < count ? c->jobs : count;
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
   for (int i = 0; i < count; i++) {
-    if (cancelled(c)) continue;
+    if (par_cancelled(c)) continue;
     eval_one(c->fn, c->fn_ctx, c->base, &items[i], &c->work[i], &res[i]);
     /* one item at a time: on_done may write the store */
     if (on_done) {

@@ -59,29 +59,12 @@ typedef struct par_result {
   char msg[512];        /* first line(s) of its error message               */
 } par_result;
 
-/* ---- the failed-point rule of both evaluation engines -----------------
- * optim/eval.c (the optimiser) and studies/engine.c (sweep, envelope,
- * robust, forms) store a point's run by one rule: a run that ended (status
- * GS_OK, steady or not, or a result failure: the model refused the point's
- * input, the solver failed, no steady state, a model error) is a result of
- * that design and point, stored with its status and reason (steady 0), so
- * that a resumed or repeated run serves it rather than simulating the same
- * failure again and gives the same objective; a run stopped by the cancel
- * flag or by a fault of the run (memory, I/O, MPI) is no result and is not
- * stored.  Why this one: a failure is deterministic in the point's inputs
- * (the store's key holds every one of them), so simulating it again costs
- * a run and changes nothing, and the optimiser's resume already relied on
- * it. */
-
 /* A status that is a property of the design or point (a failed result:
- * GS_EINPUT, GS_ESOLVER, GS_ENOTSTEADY, GS_EMODEL) rather than of the run. */
+ * GS_EINPUT, GS_ESOLVER, GS_ENOTSTEADY, GS_EMODEL) rather than of the run
+ * (memory, I/O, MPI, an internal error, the cancel flag).  The rule built
+ * on it, what is stored and answered for a failed point, is the point
+ * service's (optim/points.h), the one of the optimiser and the studies. */
 int par_is_result_failure(gs_status st);
-/* 1 when res (done) is a result by the rule above: to be used and stored;
- * 0 when it was cancelled or failed for a reason of the run. */
-int par_result_is_result(const par_result *res);
-/* The sim_result to store for res (a result): res->r, with a result
- * failure's status and message folded in (not steady, status, reason). */
-sim_result par_result_stored(const par_result *res);
 
 typedef struct par_ctx par_ctx;
 
@@ -94,6 +77,9 @@ void par_destroy(par_ctx *c);
 
 /* Number of parallel workers (threads, or MPI worker ranks). */
 int par_workers(const par_ctx *c);
+
+/* 1 when the context's cancel flag is set (0 without one). */
+int par_cancelled(const par_ctx *c);
 
 /* Evaluate count <= GS_MAX_ENVELOPE items into res[0..count-1].  Returns
  * GS_OK (see res[i].done and .status) or an MPI communication error. */
