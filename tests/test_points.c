@@ -7,7 +7,8 @@
  *     the run's doubles to the bit; equal items run once;
  *   - a run that failed for a reason of the run (GS_ENOMEM) is no result:
  *     not stored, not answered, the call fails naming the point;
- *   - the cancel flag leaves the points unanswered and unstored;
+ *   - the cancel flag, set before the call or stopping a run half-way,
+ *     leaves the points unanswered and unstored;
  *   - one store between the two callers: the optimiser serves a study's
  *     points (its failed one too) and a study the optimiser's, with the
  *     same doubles and statuses and no run.
@@ -35,6 +36,8 @@ typedef struct pt_ctx {
   int calls;               /* runs (atomic)                                   */
   gs_status fault;         /* != GS_OK: the run at fault_speed fails with it  */
   double fault_speed;      /* rad/s                                           */
+  double intr_speed;       /* > 0: the run at this speed stops as sim_run does
+                              when the cancel flag is set (r->status GS_EINTR) */
 } pt_ctx;
 
 /* A smooth analytic level; every GES point at 1000 rad/s or faster fails
@@ -47,6 +50,11 @@ static gs_status pt_point(void *ctx, const gs_params *p, sim_result *r, gs_error
   memset(r, 0, sizeof *r);
   if (c->fault != GS_OK && p->operating.speed == c->fault_speed)
     return GS_FAIL(err, c->fault, "test: no memory for the run");
+  if (p->operating.speed == c->intr_speed) {
+    r->status = GS_EINTR;
+    snprintf(r->reason, sizeof r->reason, "interrupted");
+    return GS_OK;
+  }
   if (p->model.support == SUPPORT_GES && p->operating.speed >= 1000.0)
     return GS_FAIL(err, GS_ESOLVER, FAIL_MSG);
   double L = 63.17 + 2.3 * log10(p->operating.radial_load) + 1.13e-3 * p->operating.speed;
@@ -214,7 +222,7 @@ Test(points, run_fault_is_no_result_and_names_the_point, .timeout = 30)
   pt_params(&p);
   char *dir = pt_tmpdir();
   opt_store *store = pt_store(dir, 0, 0x38c0ffeeULL);
-  pt_ctx c = {0, GS_ENOMEM, 1200.0};
+  pt_ctx c = {0, GS_ENOMEM, 1200.0, 0.0};
   par_ctx *par = NULL;
   gs_error e;
   cr_assert_eq(par_create(&p, pt_point, &c, 1, NULL, &par, &e), GS_OK, "%s", e.msg);
@@ -272,6 +280,14 @@ Test(points, cancel_leaves_points_unanswered_and_unstored, .timeout = 30)
   int nev = -1, npt = -1;
   cr_assert_eq(store_counts(store, &nev, &npt, &e), GS_OK, "%s", e.msg);
   cr_expect_eq(npt, 1);
+  /* a run the flag stopped half-way: no answer, not stored */
+  cancel = 0;
+  c.intr_speed = 1200.0;
+  cr_assert_eq(points_evaluate(par, store, PT_NITEMS, it, k, a, &st, NULL, NULL, &e), GS_EINTR);
+  cr_expect_eq(a[1].done, 0, "an interrupted run answered");
+  cr_expect_eq(a[2].done, 1);
+  cr_assert_eq(store_counts(store, &nev, &npt, &e), GS_OK, "%s", e.msg);
+  cr_expect_eq(npt, 2, "%d points stored: the interrupted run too?", npt);
   free(a);
   par_destroy(par);
   store_destroy(store);
