@@ -8,11 +8,12 @@
  *
  * Evaluation path.  Every study turns its points into simulation requests
  * (full parameter set = base config with the point's settings, support
- * kind).  Requests go through the same machinery as the optimiser: the
- * evaluation store (store.h) first, then the parallel evaluator (par.h,
- * OpenMP threads or MPI ranks) with the point function of the setup
- * (par_point_sim for real runs, an analytic one in the tests), then the
- * store again.  Requests are grouped by their "study hash" (below); each
+ * kind).  Requests go through the optimiser's point service
+ * (optim/points.h): the evaluation store (store.h) first, then the
+ * parallel evaluator (par.h, OpenMP threads or MPI ranks) with the point
+ * function of the setup (par_point_sim for real runs, an analytic one in
+ * the tests), each result stored as it ends, one rule for failed points
+ * (points.h).  Requests are grouped by their "study hash" (below); each
  * group shares one par context (base = the group's first parameter set, the
  * items carry the design, load, speed and support) and one store file, and
  * identical requests inside a group are simulated once.  Groups run one
@@ -123,6 +124,7 @@ unsigned long long study_hash(const gs_params *p);
 /* Answer count requests (see top).  Returns GS_OK when every request was
  * answered (see each .status and .r.steady), GS_EINTR when *cancel stopped
  * it (unanswered ones have done = 0), GS_ESTORE / GS_ENOMEM / MPI errors
+ * or the status of a run that failed for a reason of the run (points.h)
  * otherwise.  base_hash: the hash whose store file is DIR/store.sqlite.
  * phase names the progress reports. */
 gs_status study_evaluate(const study_setup *s, unsigned long long base_hash, const char *phase,

@@ -2,7 +2,7 @@
  * study_impl.h - what the study files share; private to studies/ (the
  * public contract is study.h).
  *
- *   engine.c       requests -> store, parallel evaluation, store again
+ *   engine.c       requests by study hash -> the point service (optim/points.h)
  *   sweep.c        --vary parsing and the parameter sweep
  *   envelope.c     level over load x speed on both supports
  *   robust.c       tolerance Monte Carlo and the study objective
