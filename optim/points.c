@@ -207,13 +207,7 @@ gs_status points_evaluate(par_ctx *par, opt_store *store, int count, const par_i
     ans[i].msg[0] = '\0';
   }
   if (count <= 0) return GS_OK;
-  points_ws w;
-  memset(&w, 0, sizeof w);
-  w.store = store;
-  w.items = items;
-  w.keys = keys;
-  w.ans = ans;
-  w.st = st_out;
+  points_ws w = {.store = store, .items = items, .keys = keys, .ans = ans, .st = st_out};
   gs_status st = GS_OK;
   w.rep = gs_malloc((size_t)count * sizeof *w.rep);
   w.uniq = gs_malloc((size_t)count * sizeof *w.uniq);

@@ -103,6 +103,24 @@ int helpers_wait(pid_t pid, double limit_s, int *timed_out)
   return WIFEXITED(ws) ? WEXITSTATUS(ws) : 128 + (WIFSIGNALED(ws) ? WTERMSIG(ws) : 0);
 }
 
+char *helpers_tmpdir(const char *name)
+{
+  char t[256];
+  snprintf(t, sizeof t, "/tmp/%s_XXXXXX", name);
+  cr_assert_not_null(mkdtemp(t), "mkdtemp %s: %s", t, strerror(errno));
+  char *dir = strdup(t);
+  cr_assert_not_null(dir);
+  return dir;
+}
+
+void helpers_rmrf(char *dir)
+{
+  char cmd[600];
+  snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+  cr_expect_eq(system(cmd), 0, "%s", cmd);
+  free(dir);
+}
+
 int helpers_drop_root(void)
 {
   if (geteuid() != 0) return 0;

@@ -27,6 +27,13 @@ const char *helpers_gesopt(void);
  * (when len != NULL) its length.  NULL when PATH cannot be opened. */
 char *helpers_slurp(const char *path, size_t *len);
 
+/* A fresh folder /tmp/NAME_XXXXXX (mkdtemp; malloc'ed, the caller frees it
+ * with helpers_rmrf). */
+char *helpers_tmpdir(const char *name);
+
+/* Remove DIR and everything under it, then free(DIR). */
+void helpers_rmrf(char *dir);
+
 /* Start the gesopt binary with ARGS (NULL-terminated, without argv[0], at
  * most 62) with stdout and stderr into DIR/stdout and DIR/stderr (made or
  * truncated, mode 0600).  Asserts that the binary exists and started;

@@ -15,6 +15,7 @@
  */
 #include <criterion/criterion.h>
 
+#include "helpers.h"
 #include "io/config.h"
 #include "optim/opt.h"
 #include "optim/points.h"
@@ -68,21 +69,6 @@ static gs_status pt_point(void *ctx, const gs_params *p, sim_result *r, gs_error
   r->cage_slip = 0.0213;
   for (int k = 0; k < SIM_PEAKS; k++) r->peaks[k] = 0.313 / (k + 1.7);
   return GS_OK;
-}
-
-static char *pt_tmpdir(void)
-{
-  char *t = strdup("/tmp/gs_points_XXXXXX");
-  cr_assert_not_null(mkdtemp(t));
-  return t;
-}
-
-static void pt_rmrf(char *dir)
-{
-  char cmd[600];
-  snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
-  cr_expect_eq(system(cmd), 0);
-  free(dir);
 }
 
 /* The design, envelope and constraints of test_reliability's failure
@@ -148,32 +134,75 @@ static opt_store *pt_store(const char *dir, int exists, unsigned long long hash)
 
 /* ---- the service ------------------------------------------------------------ */
 
-Test(points, failed_point_stored_then_served_with_its_status, .timeout = 30)
-{
+/* What each test of the service starts from: the items of pt_items in a
+ * fresh store, a par context of pt_point with jobs threads and the cancel
+ * flag (may be NULL), room for two calls' answers. */
+typedef struct pt_fix {
   gs_params p;
-  pt_params(&p);
-  char *dir = pt_tmpdir();
-  opt_store *store = pt_store(dir, 0, 0x38c0ffeeULL);
-  pt_ctx c = {0};
-  par_ctx *par = NULL;
-  gs_error e;
-  cr_assert_eq(par_create(&p, pt_point, &c, 2, NULL, &par, &e), GS_OK, "%s", e.msg);
+  char *dir;
+  opt_store *store;
+  pt_ctx c;
+  par_ctx *par;
   par_item it[PT_NITEMS];
   opt_key k[PT_NITEMS];
-  pt_items(&p, it, k);
-  points_answer *run = calloc(PT_NITEMS, sizeof *run);
-  points_answer *hit = calloc(PT_NITEMS, sizeof *hit);
-  cr_assert(run && hit);
+  points_answer *a, *b;
   points_stats st;
+  int nev, npt;          /* store_counts after pt_count                    */
+  gs_error e;
+} pt_fix;
 
-  cr_assert_eq(points_evaluate(par, store, PT_NITEMS, it, k, run, &st, NULL, NULL, &e), GS_OK,
-               "%s", e.msg);
-  cr_expect_eq(c.calls, 3, "%d runs: the equal item ran twice?", c.calls);
-  cr_expect_eq(st.runs, 3);
-  cr_expect_eq(st.answered, PT_NITEMS);
-  cr_expect_eq(st.simulated, PT_NITEMS);
-  cr_expect_eq(st.served, 0);
-  cr_expect_eq(st.failed, 1);
+static pt_fix *pt_fix_create(pt_ctx c, int jobs, volatile int *cancel)
+{
+  pt_fix *f = calloc(1, sizeof *f);
+  cr_assert_not_null(f);
+  pt_params(&f->p);
+  f->dir = helpers_tmpdir("gs_points");
+  f->store = pt_store(f->dir, 0, 0x38c0ffeeULL);
+  f->c = c;
+  cr_assert_eq(par_create(&f->p, pt_point, &f->c, jobs, cancel, &f->par, &f->e), GS_OK, "%s",
+               f->e.msg);
+  pt_items(&f->p, f->it, f->k);
+  f->a = calloc(PT_NITEMS, sizeof *f->a);
+  f->b = calloc(PT_NITEMS, sizeof *f->b);
+  cr_assert(f->a && f->b);
+  return f;
+}
+
+static void pt_fix_destroy(pt_fix *f)
+{
+  free(f->a);
+  free(f->b);
+  par_destroy(f->par);
+  store_destroy(f->store);
+  helpers_rmrf(f->dir);
+  free(f);
+}
+
+/* The first count items through the service into ans. */
+static gs_status pt_eval(pt_fix *f, int count, points_answer *ans)
+{
+  gs_error_clear(&f->e);
+  return points_evaluate(f->par, f->store, count, f->it, f->k, ans, &f->st, NULL, NULL, &f->e);
+}
+
+/* The points in f's store. */
+static int pt_count(pt_fix *f)
+{
+  cr_assert_eq(store_counts(f->store, &f->nev, &f->npt, &f->e), GS_OK, "%s", f->e.msg);
+  return f->npt;
+}
+
+Test(points, failed_point_stored_then_served_with_its_status, .timeout = 30)
+{
+  pt_fix *f = pt_fix_create((pt_ctx){0}, 2, NULL);
+  const points_answer *run = f->a, *hit = f->b;
+  cr_assert_eq(pt_eval(f, PT_NITEMS, f->a), GS_OK, "%s", f->e.msg);
+  cr_expect_eq(f->c.calls, 3, "%d runs: the equal item ran twice?", f->c.calls);
+  cr_expect_eq(f->st.runs, 3);
+  cr_expect_eq(f->st.answered, PT_NITEMS);
+  cr_expect_eq(f->st.simulated, PT_NITEMS);
+  cr_expect_eq(f->st.served, 0);
+  cr_expect_eq(f->st.failed, 1);
   cr_expect_eq(run[1].status, GS_ESOLVER);
   cr_expect_eq(run[1].r.steady, 0);
   cr_expect_eq(run[1].r.status, GS_ESOLVER);
@@ -183,17 +212,14 @@ Test(points, failed_point_stored_then_served_with_its_status, .timeout = 30)
   cr_expect_eq(run[3].served, 0);
   cr_expect(same_bits(run[3].r.level_dB, run[0].r.level_dB), "the equal item's level");
   cr_expect_eq(run[3].wall_s, 0.0);
-  int nev = -1, npt = -1;
-  cr_assert_eq(store_counts(store, &nev, &npt, &e), GS_OK, "%s", e.msg);
-  cr_expect_eq(npt, 3, "%d points stored (the failed one and each distinct run)", npt);
+  cr_expect_eq(pt_count(f), 3, "%d points stored (the failed one and each distinct run)", f->npt);
 
   /* again: every item from the store, the failed one with its status, no run */
-  cr_assert_eq(points_evaluate(par, store, PT_NITEMS, it, k, hit, &st, NULL, NULL, &e), GS_OK,
-               "%s", e.msg);
-  cr_expect_eq(c.calls, 3, "%d runs: a stored point ran again", c.calls);
-  cr_expect_eq(st.served, PT_NITEMS);
-  cr_expect_eq(st.runs, 0);
-  cr_expect_eq(st.failed, 1);
+  cr_assert_eq(pt_eval(f, PT_NITEMS, f->b), GS_OK, "%s", f->e.msg);
+  cr_expect_eq(f->c.calls, 3, "%d runs: a stored point ran again", f->c.calls);
+  cr_expect_eq(f->st.served, PT_NITEMS);
+  cr_expect_eq(f->st.runs, 0);
+  cr_expect_eq(f->st.failed, 1);
   for (int i = 0; i < PT_NITEMS; i++) {
     cr_expect_eq(hit[i].done, 1);
     cr_expect_eq(hit[i].served, 1, "item %d", i);
@@ -209,89 +235,51 @@ Test(points, failed_point_stored_then_served_with_its_status, .timeout = 30)
       cr_expect(same_bits(hit[i].r.peaks[j], run[i].r.peaks[j]), "item %d peak %d", i, j);
   }
   cr_expect(same_bits(hit[0].wall_s, run[0].wall_s), "the stored wall time");
-  free(run);
-  free(hit);
-  par_destroy(par);
-  store_destroy(store);
-  pt_rmrf(dir);
+  pt_fix_destroy(f);
 }
 
 Test(points, run_fault_is_no_result_and_names_the_point, .timeout = 30)
 {
-  gs_params p;
-  pt_params(&p);
-  char *dir = pt_tmpdir();
-  opt_store *store = pt_store(dir, 0, 0x38c0ffeeULL);
-  pt_ctx c = {0, GS_ENOMEM, 1200.0, 0.0};
-  par_ctx *par = NULL;
-  gs_error e;
-  cr_assert_eq(par_create(&p, pt_point, &c, 1, NULL, &par, &e), GS_OK, "%s", e.msg);
-  par_item it[PT_NITEMS];
-  opt_key k[PT_NITEMS];
-  pt_items(&p, it, k);
-  points_answer *a = calloc(PT_NITEMS, sizeof *a);
-  cr_assert_not_null(a);
-  gs_error_clear(&e);
-  cr_assert_eq(points_evaluate(par, store, PT_NITEMS, it, k, a, NULL, NULL, NULL, &e), GS_ENOMEM);
-  cr_expect_not_null(strstr(e.msg, "point 2 (load 1500 N, speed 1200 rad/s): "
-                                   "test: no memory for the run"), "%s", e.msg);
-  cr_expect_eq(a[1].done, 0, "a fault of the run answered as a result");
-  cr_expect_eq(a[0].done, 1);
+  pt_fix *f = pt_fix_create((pt_ctx){.fault = GS_ENOMEM, .fault_speed = 1200.0}, 1, NULL);
+  cr_assert_eq(pt_eval(f, PT_NITEMS, f->a), GS_ENOMEM);
+  cr_expect_not_null(strstr(f->e.msg, "point 2 (load 1500 N, speed 1200 rad/s): "
+                                      "test: no memory for the run"), "%s", f->e.msg);
+  cr_expect_eq(f->a[1].done, 0, "a fault of the run answered as a result");
+  cr_expect_eq(f->a[0].done, 1);
   store_point sp;
   int found = 1;
-  cr_assert_eq(store_find_point(store, &k[1], 1500.0, 1200.0, SUPPORT_GES, &sp, &found, &e), GS_OK,
-               "%s", e.msg);
+  cr_assert_eq(store_find_point(f->store, &f->k[1], 1500.0, 1200.0, SUPPORT_GES, &sp, &found,
+                                &f->e), GS_OK, "%s", f->e.msg);
   cr_expect_eq(found, 0, "a fault of the run was stored");
-  cr_assert_eq(store_find_point(store, &k[0], 1000.0, 800.0, SUPPORT_GES, &sp, &found, &e), GS_OK,
-               "%s", e.msg);
+  cr_assert_eq(store_find_point(f->store, &f->k[0], 1000.0, 800.0, SUPPORT_GES, &sp, &found,
+                                &f->e), GS_OK, "%s", f->e.msg);
   cr_expect_eq(found, 1, "the result beside the fault was not stored");
-  free(a);
-  par_destroy(par);
-  store_destroy(store);
-  pt_rmrf(dir);
+  pt_fix_destroy(f);
 }
 
 Test(points, cancel_leaves_points_unanswered_and_unstored, .timeout = 30)
 {
-  gs_params p;
-  pt_params(&p);
-  char *dir = pt_tmpdir();
-  opt_store *store = pt_store(dir, 0, 0x38c0ffeeULL);
-  pt_ctx c = {0};
-  volatile int cancel = 0;
-  par_ctx *par = NULL;
-  gs_error e;
-  cr_assert_eq(par_create(&p, pt_point, &c, 2, &cancel, &par, &e), GS_OK, "%s", e.msg);
-  par_item it[PT_NITEMS];
-  opt_key k[PT_NITEMS];
-  pt_items(&p, it, k);
-  points_answer *a = calloc(PT_NITEMS, sizeof *a);
-  cr_assert_not_null(a);
+  static volatile int cancel;
+  cancel = 0;
+  pt_fix *f = pt_fix_create((pt_ctx){0}, 2, &cancel);
   /* the first item stored, then the rest asked for with the flag set */
-  cr_assert_eq(points_evaluate(par, store, 1, it, k, a, NULL, NULL, NULL, &e), GS_OK, "%s", e.msg);
+  cr_assert_eq(pt_eval(f, 1, f->a), GS_OK, "%s", f->e.msg);
   cancel = 1;
-  points_stats st;
-  cr_assert_eq(points_evaluate(par, store, PT_NITEMS, it, k, a, &st, NULL, NULL, &e), GS_EINTR);
-  cr_expect_eq(c.calls, 1);
-  cr_expect_eq(a[0].served, 1);
-  cr_expect_eq(a[3].served, 1, "an item equal to a stored one is served");
-  cr_expect_eq(a[1].done + a[2].done, 0);
-  cr_expect_eq(st.served, 2);
-  int nev = -1, npt = -1;
-  cr_assert_eq(store_counts(store, &nev, &npt, &e), GS_OK, "%s", e.msg);
-  cr_expect_eq(npt, 1);
+  cr_assert_eq(pt_eval(f, PT_NITEMS, f->a), GS_EINTR);
+  cr_expect_eq(f->c.calls, 1);
+  cr_expect_eq(f->a[0].served, 1);
+  cr_expect_eq(f->a[3].served, 1, "an item equal to a stored one is served");
+  cr_expect_eq(f->a[1].done + f->a[2].done, 0);
+  cr_expect_eq(f->st.served, 2);
+  cr_expect_eq(pt_count(f), 1);
   /* a run the flag stopped half-way: no answer, not stored */
   cancel = 0;
-  c.intr_speed = 1200.0;
-  cr_assert_eq(points_evaluate(par, store, PT_NITEMS, it, k, a, &st, NULL, NULL, &e), GS_EINTR);
-  cr_expect_eq(a[1].done, 0, "an interrupted run answered");
-  cr_expect_eq(a[2].done, 1);
-  cr_assert_eq(store_counts(store, &nev, &npt, &e), GS_OK, "%s", e.msg);
-  cr_expect_eq(npt, 2, "%d points stored: the interrupted run too?", npt);
-  free(a);
-  par_destroy(par);
-  store_destroy(store);
-  pt_rmrf(dir);
+  f->c.intr_speed = 1200.0;
+  cr_assert_eq(pt_eval(f, PT_NITEMS, f->a), GS_EINTR);
+  cr_expect_eq(f->a[1].done, 0, "an interrupted run answered");
+  cr_expect_eq(f->a[2].done, 1);
+  cr_expect_eq(pt_count(f), 2, "%d points stored: the interrupted run too?", f->npt);
+  pt_fix_destroy(f);
 }
 
 /* ---- one store, both callers ------------------------------------------------ */
@@ -315,12 +303,7 @@ static void pt_study_reqs(const gs_params *p, gs_params *pp, study_req *q)
 
 static void pt_study(const gs_params *p, const char *dir, pt_ctx *c, study_req *q, gs_params *pp)
 {
-  study_setup s;
-  memset(&s, 0, sizeof s);
-  s.point_fn = pt_point;
-  s.point_ctx = c;
-  s.out_dir = dir;
-  s.jobs = 2;
+  const study_setup s = {.point_fn = pt_point, .point_ctx = c, .out_dir = dir, .jobs = 2};
   pt_study_reqs(p, pp, q);
   gs_error e;
   cr_assert_eq(study_evaluate(&s, study_hash(p), "test", PT_NREQ, q, &e), GS_OK, "%s", e.msg);
@@ -329,14 +312,10 @@ static void pt_study(const gs_params *p, const char *dir, pt_ctx *c, study_req *
 /* The optimiser's evaluation of p's design through store (may be NULL). */
 static void pt_optimise(const gs_params *p, opt_store *store, pt_ctx *c, opt_eval_info *info)
 {
-  opt_setup s;
-  memset(&s, 0, sizeof s);
-  s.base = p;
-  s.point_fn = pt_point;
-  s.point_ctx = c;
-  s.static_fn = testfn_static;
-  s.store = store;
-  s.jobs = 2;
+  const opt_setup s = {
+    .base = p, .point_fn = pt_point, .point_ctx = c, .static_fn = testfn_static,
+    .store = store, .jobs = 2,
+  };
   opt_run *o = NULL;
   gs_error e;
   cr_assert_eq(opt_create(&s, &o, &e), GS_OK, "%s", e.msg);
@@ -362,7 +341,7 @@ Test(points, study_and_optimiser_serve_each_others_points, .timeout = 60)
   cr_expect_eq(fresh.outcome, OPT_OUTCOME_PARTIAL, "%s", fresh.status);
 
   /* a study's store serves the optimiser: no run, the same doubles */
-  char *da = pt_tmpdir();
+  char *da = helpers_tmpdir("gs_points");
   pt_ctx ca = {0};
   pt_study(&p, da, &ca, q, pp);
   cr_expect_eq(ca.calls, 4);
@@ -378,7 +357,7 @@ Test(points, study_and_optimiser_serve_each_others_points, .timeout = 60)
 
   /* the optimiser's store serves a study: no run, the failed point with
    * its status and reason */
-  char *db = pt_tmpdir();
+  char *db = helpers_tmpdir("gs_points");
   pt_ctx cb = {0};
   opt_store *sb = pt_store(db, 0, study_hash(&p));
   pt_optimise(&p, sb, &cb, &info);
@@ -392,6 +371,6 @@ Test(points, study_and_optimiser_serve_each_others_points, .timeout = 60)
   cr_expect_eq(q[0].status, GS_OK);
   cr_expect(same_bits(q[0].r.level_dB, fresh.level_dB[0]), "%.17g, %.17g", q[0].r.level_dB,
             fresh.level_dB[0]);
-  pt_rmrf(da);
-  pt_rmrf(db);
+  helpers_rmrf(da);
+  helpers_rmrf(db);
 }
