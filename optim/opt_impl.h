@@ -4,7 +4,8 @@
  * and global strategies, the only NLopt user; opt_io.c: history, best.json
  * and the JSON helpers).  Not for use outside optim/opt*.c, eval.c,
  * nlopt_strategy.c.  The files call downward only: nlopt_strategy.c ->
- * eval.c -> opt.c (opt_log), opt_io.c -> opt.c.
+ * eval.c -> opt.c (opt_log), opt_io.c -> opt.c; eval.c answers a design's
+ * points through the point service (points.h), which the studies share.
  */
 #ifndef GS_OPT_IMPL_H
 #define GS_OPT_IMPL_H
