@@ -145,7 +145,7 @@ typedef struct pt_fix {
   par_ctx *par;
   par_item it[PT_NITEMS];
   opt_key k[PT_NITEMS];
-  points_answer *a, *b;
+  points_answer *a, *b;  /* two calls' answers (b: a + PT_NITEMS)      */
   points_stats st;
   int nev, npt;          /* store_counts after pt_count                    */
   gs_error e;
@@ -162,16 +162,15 @@ static pt_fix *pt_fix_create(pt_ctx c, int jobs, volatile int *cancel)
   cr_assert_eq(par_create(&f->p, pt_point, &f->c, jobs, cancel, &f->par, &f->e), GS_OK, "%s",
                f->e.msg);
   pt_items(&f->p, f->it, f->k);
-  f->a = calloc(PT_NITEMS, sizeof *f->a);
-  f->b = calloc(PT_NITEMS, sizeof *f->b);
-  cr_assert(f->a && f->b);
+  f->a = calloc(2 * PT_NITEMS, sizeof *f->a);
+  cr_assert_not_null(f->a);
+  f->b = f->a + PT_NITEMS;
   return f;
 }
 
 static void pt_fix_destroy(pt_fix *f)
 {
-  free(f->a);
-  free(f->b);
+  free(f->a); /* and f->b */
   par_destroy(f->par);
   store_destroy(f->store);
   helpers_rmrf(f->dir);
