@@ -4,13 +4,15 @@
  * and global strategies, the only NLopt user; opt_io.c: history, best.json
  * and the JSON helpers).  Not for use outside optim/opt*.c, eval.c,
  * nlopt_strategy.c.  The files call downward only: nlopt_strategy.c ->
- * eval.c -> opt.c (opt_log), opt_io.c -> opt.c.
+ * eval.c -> opt.c (opt_log), opt_io.c -> opt.c; eval.c answers a design's
+ * points through the point service (points.h), which the studies share.
  */
 #ifndef GS_OPT_IMPL_H
 #define GS_OPT_IMPL_H
 
 #include "optim/opt.h"
 #include "optim/par.h"
+#include "optim/points.h"
 
 typedef struct opt_eval_rec {
   store_eval e;             /* what goes into the store                      */
@@ -62,10 +64,8 @@ struct opt_run {
   int best_steady[GS_MAX_ENVELOPE];
   /* workspaces (allocated once) */
   gs_params *dp;
-  par_item items[GS_MAX_ENVELOPE];
-  int todo[GS_MAX_ENVELOPE];
-  par_result *res;
-  store_point *sp;
+  par_item items[GS_MAX_ENVELOPE];  /* the points of one call of run_points */
+  points_answer *ans;             /* their answers (GS_MAX_ENVELOPE)        */
   double lev[GS_MAX_ENVELOPE];    /* absolute GES levels of the design      */
   int ok[GS_MAX_ENVELOPE];
   double L[GS_MAX_ENVELOPE];      /* levels that enter the objective        */
