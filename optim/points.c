@@ -54,15 +54,23 @@ static sim_result stored_of(const par_result *res)
 }
 
 /* What a stored point answers: what it answered when it ran (a stored
- * failed point keeps its status, its reason the message). */
+ * failed point keeps its status, its reason the message).  A point that
+ * did not reach a steady state answers as its run did, a result that is
+ * not steady (status GS_OK): no evaluator returns GS_ENOTSTEADY, the
+ * simulation records it in its result (sim.h), so a stored GS_ENOTSTEADY
+ * is always that.  For GS_ESOLVER and GS_EMODEL the store cannot tell a
+ * failure the evaluator returned from one the result recorded; they
+ * answer as returned failures. */
 static void answer_stored(const store_point *sp, points_answer *a)
 {
   a->done = 1;
   a->served = 1;
   a->r = sp->r; /* the stored subset: every column the outputs read (store.h) */
   a->wall_s = sp->wall_s;
-  a->status = par_is_result_failure(sp->r.status) ? sp->r.status : GS_OK;
+  a->status = par_is_result_failure(sp->r.status) && sp->r.status != GS_ENOTSTEADY ? sp->r.status
+                                                                                    : GS_OK;
   if (a->status != GS_OK) snprintf(a->msg, sizeof a->msg, "%s", sp->r.reason);
+  else a->msg[0] = '\0';
 }
 
 /* What a run that is a result answers: what is stored of it. */

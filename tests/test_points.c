@@ -39,6 +39,9 @@ typedef struct pt_ctx {
   double fault_speed;      /* rad/s                                           */
   double intr_speed;       /* > 0: the run at this speed stops as sim_run does
                               when the cancel flag is set (r->status GS_EINTR) */
+  double nst_speed;        /* > 0: the run at this speed ends without a steady
+                              state, as sim_run records it (GS_OK returned,
+                              r->status GS_ENOTSTEADY) */
 } pt_ctx;
 
 /* A smooth analytic level; every GES point at 1000 rad/s or faster fails
@@ -54,6 +57,12 @@ static gs_status pt_point(void *ctx, const gs_params *p, sim_result *r, gs_error
   if (p->operating.speed == c->intr_speed) {
     r->status = GS_EINTR;
     snprintf(r->reason, sizeof r->reason, "interrupted");
+    return GS_OK;
+  }
+  if (p->operating.speed == c->nst_speed) {
+    r->status = GS_ENOTSTEADY;
+    r->level_dB = (double)NAN;
+    snprintf(r->reason, sizeof r->reason, "test: no steady state in 40 revolutions");
     return GS_OK;
   }
   if (p->model.support == SUPPORT_GES && p->operating.speed >= 1000.0)
@@ -189,6 +198,28 @@ static int pt_count(pt_fix *f)
 {
   cr_assert_eq(store_counts(f->store, &f->nev, &f->npt, &f->e), GS_OK, "%s", f->e.msg);
   return f->npt;
+}
+
+/* A run that ends without a steady state (a result, GS_OK returned) is
+ * served as it ran: status GS_OK, not steady, its reason, no message (a
+ * study then writes "not steady: ..." both times). */
+Test(points, not_steady_point_served_as_it_ran, .timeout = 30)
+{
+  pt_fix *f = pt_fix_create((pt_ctx){.nst_speed = 800.0}, 1, NULL);
+  cr_assert_eq(pt_eval(f, 3, f->a), GS_OK, "%s", f->e.msg);
+  cr_assert_eq(pt_eval(f, 3, f->b), GS_OK, "%s", f->e.msg);
+  cr_expect_eq(f->st.served, 3);
+  for (int i = 0; i < 3; i += 2) { /* the two items at 800 rad/s */
+    const points_answer *run = &f->a[i], *hit = &f->b[i];
+    cr_expect_eq(run->status, GS_OK, "item %d", i);
+    cr_expect_eq(run->r.steady, 0, "item %d", i);
+    cr_expect_eq(hit->status, run->status, "item %d: served status %d", i, (int)hit->status);
+    cr_expect_eq(hit->r.steady, 0, "item %d", i);
+    cr_expect_eq(hit->r.status, GS_ENOTSTEADY, "item %d", i);
+    cr_expect_str_eq(hit->r.reason, run->r.reason, "item %d", i);
+    cr_expect_str_eq(hit->msg, run->msg, "item %d", i);
+  }
+  pt_fix_destroy(f);
 }
 
 Test(points, failed_point_stored_then_served_with_its_status, .timeout = 30)
