@@ -459,13 +459,137 @@ static void create_contacts(model *m)
   }
 }
 
-/* State layout, and on the GES support the ring modes, the beams, their
- * end azimuths and the constant ring matrices. */
-static gs_status create_support(model *m, gs_error *err)
+/* The FE-reduced support's masses (the diagonal of the boundary's mass in
+ * the interior's coordinates) and its condensed radial stiffness *krad. */
+static gs_status reduced_support_masses(model *m, double *krad, gs_error *err)
+{
+  gs_status st;
+  const gs_params *p = &m->p;
+  model_masses *ms = &m->mass;
+  /* the reduced support: the diagonal of its mass (the translation's
+   * and each harmonic's, a_k and b_k averaged), and its radial
+   * stiffness with the flexure condensed (docs/model.md "The
+   * FE-reduced support") */
+  /* the interior modes belong to the modal ring (the quasi-static
+   * and the rigid ring are static condensations) */
+  if ((st = support_fe(p, &m->fes, err)) != GS_OK) return st;
+  const int d = m->fes.d;
+  m->ni = m->fes.ni;
+  /* the boundary's mass in the interior's coordinates qt: M_bb -
+   * Mib^T Mib, of which the diagonal */
+  double mdiag[2 + 2 * GS_MAX_MODES];
+  for (int i = 0; i < d; i++) {
+    double v = m->fes.M[i * d + i];
+    for (int r = 0; r < m->ni; r++) v -= m->fes.Mib[(size_t)r * (size_t)d + (size_t)i] * m->fes.Mib[(size_t)r * (size_t)d + (size_t)i];
+    mdiag[i] = v;
+  }
+  ms->outer = 0.5 * (mdiag[0] + mdiag[1]);
+  for (int k = 2; k <= m->K; k++) {
+    const int i = 2 + 2 * (k - 2);
+    ms->modal[k] = 0.5 * (mdiag[i] + mdiag[i + 1]);
+  }
+  *krad = m->fes.k_radial;
+  return GS_OK;
+}
+
+/* cos, sin of the beam ends' azimuths, and of k times them for each mode
+ * (ends_c, ends_s: 2 nbeam x nm, allocated here). */
+static gs_status beam_end_trig(model *m, gs_error *err)
+{
+  const int ne = 2 * m->nbeam, nmm = m->nm > 0 ? m->nm : 1;
+  m->ends_c = gs_malloc((size_t)(ne * nmm) * sizeof(double));
+  m->ends_s = gs_malloc((size_t)(ne * nmm) * sizeof(double));
+  if (!m->ends_c || !m->ends_s) {
+    return GS_FAIL(err, GS_ENOMEM, "model: out of memory");
+  }
+  for (int e = 0; e < ne; e++) {
+    const double az = m->beam_eps[e / 2] + ((e & 1) ? m->beam.phi : 0.0);
+    m->ends_cos1[e] = cos(az);
+    m->ends_sin1[e] = sin(az);
+    trig_fill(m->ends_cos1[e], m->ends_sin1[e], m->nm, m->ends_c + e * nmm,
+              m->ends_s + e * nmm);
+  }
+  return GS_OK;
+}
+
+/* The quasi-static ring's solver and its workspace (before the ring
+ * matrices; its flexure's stiffness is set after them). */
+static gs_status create_qs_ring(model *m, gs_error *err)
+{
+  const size_t dq = (size_t)(2 * m->nm), Z = (size_t)m->Z;
+  const int bad = qsr_init(&m->qs, (int)dq, m->Z);
+  m->qs.load = qs_load;
+  m->qs.ctx = m;
+  m->qs_ft = gs_calloc(dq, sizeof(double));
+  m->qs_tilt = gs_calloc(Z, sizeof(double));
+  m->qs_ym = gs_calloc(2 * dq, sizeof(double));
+  if (bad || !m->qs_ft || !m->qs_tilt || !m->qs_ym)
+    return GS_FAIL(err, GS_ENOMEM, "model: out of memory (quasi-static ring)");
+  return GS_OK;
+}
+
+/* The GES support: the ring modes, the beams and their end azimuths, the
+ * masses, the structural damping, the state layout past the inner ring
+ * and the constant ring matrices. */
+static gs_status create_ges_support(model *m, gs_error *err)
 {
   gs_status st = GS_OK;
   const gs_params *p = &m->p;
   model_masses *ms = &m->mass;
+  model_layout *L = &m->L;
+  if ((st = ring_init_model(p, &m->ring, err)) != GS_OK) return st;
+  if ((st = ges_beam_init(&p->ges, &m->beam, err)) != GS_OK) return st;
+  m->K = m->ring.K;
+  m->nm = m->K - 1;
+  m->nbeam = p->ges.arc_count;
+  if (m->nbeam > GS_MAX_ARCS) {
+    return GS_FAIL(err, GS_EINPUT, "model: arc count %d above %d", m->nbeam, GS_MAX_ARCS);
+  }
+  m->dimr = 2 + 2 * m->nm;
+  m->coupling = p->ges.coupling;
+  m->qsr = p->ring.flexure == RING_QUASI_STATIC && m->nm > 0;
+  const int nst = m->qsr ? 0 : m->nm; /* integrated modes */
+  L->outer = L->inner + 4;
+  L->modes = nst > 0 ? L->outer + 4 : -1;
+  L->nmodes = nst;
+  L->n = L->outer + 4 + 4 * nst;
+  L->interior = -1;
+  L->ninterior = 0;
+  ms->outer = m->ring.mass;
+  for (int k = 2; k <= m->K; k++) ms->modal[k] = m->ring.M[k];
+  for (int q = 0; q < m->nbeam; q++) m->beam_eps[q] = ges_beam_azimuth(&p->ges, q);
+  double krad = ges_support_radial_stiffness(&p->ges, &m->beam);
+  if (m->coupling >= 0 && m->coupling < GES_COUPLING_COUNT && ges_couplings[m->coupling].reduced) {
+    if ((st = reduced_support_masses(m, &krad, err)) != GS_OK) return st;
+  }
+  if (m->ni > 0) {
+    m->dimr += m->ni;
+    L->interior = L->n;
+    L->ninterior = m->ni;
+    L->n += 2 * m->ni;
+  }
+  /* Structural damping proportional to the support's stiffness: beta = 2
+   * zeta / omega_s with omega_s = sqrt(k_radial / m_o), the rigid ring's
+   * translation frequency on the support, which then has damping ratio
+   * zeta exactly (c = 2 zeta sqrt(k m)). */
+  m->beta = (krad > 0.0 && ms->outer > 0.0)
+                ? 2.0 * p->ges.damping_ratio / sqrt(krad / ms->outer)
+                : 0.0;
+  if ((st = beam_end_trig(m, err)) != GS_OK) return st;
+  if (m->qsr && (st = create_qs_ring(m, err)) != GS_OK) return st;
+  if ((st = build_ring_matrices(m, err)) != GS_OK) return st;
+  if (m->qsr) {
+    if (qsr_set_kff(&m->qs, m->nkff, m->kff_i, m->kff_j, m->kff_v))
+      return GS_FAIL(err, GS_ENOMEM, "model: out of memory (quasi-static ring)");
+  }
+  return GS_OK;
+}
+
+/* State layout, and on the GES support the ring modes, the beams, their
+ * end azimuths and the constant ring matrices. */
+static gs_status create_support(model *m, gs_error *err)
+{
+  const gs_params *p = &m->p;
   m->ges = p->model.support == SUPPORT_GES;
   model_layout *L = &m->L;
   L->rollers = m->Z;
@@ -473,107 +597,17 @@ static gs_status create_support(model *m, gs_error *err)
   L->roller_stride = m->stride;
   L->cage = m->stride * m->Z;
   L->inner = L->cage + 6;
-  if (m->ges) {
-    if ((st = ring_init_model(p, &m->ring, err)) != GS_OK) return st;
-    if ((st = ges_beam_init(&p->ges, &m->beam, err)) != GS_OK) return st;
-    m->K = m->ring.K;
-    m->nm = m->K - 1;
-    m->nbeam = p->ges.arc_count;
-    if (m->nbeam > GS_MAX_ARCS) {
-      return GS_FAIL(err, GS_EINPUT, "model: arc count %d above %d", m->nbeam, GS_MAX_ARCS);
-    }
-    m->dimr = 2 + 2 * m->nm;
-    m->coupling = p->ges.coupling;
-    m->qsr = p->ring.flexure == RING_QUASI_STATIC && m->nm > 0;
-    const int nst = m->qsr ? 0 : m->nm; /* integrated modes */
-    L->outer = L->inner + 4;
-    L->modes = nst > 0 ? L->outer + 4 : -1;
-    L->nmodes = nst;
-    L->n = L->outer + 4 + 4 * nst;
-    L->interior = -1;
-    L->ninterior = 0;
-    ms->outer = m->ring.mass;
-    for (int k = 2; k <= m->K; k++) ms->modal[k] = m->ring.M[k];
-    for (int q = 0; q < m->nbeam; q++) m->beam_eps[q] = ges_beam_azimuth(&p->ges, q);
-    double krad = ges_support_radial_stiffness(&p->ges, &m->beam);
-    if (m->coupling >= 0 && m->coupling < GES_COUPLING_COUNT && ges_couplings[m->coupling].reduced) {
-      /* the reduced support: the diagonal of its mass (the translation's
-       * and each harmonic's, a_k and b_k averaged), and its radial
-       * stiffness with the flexure condensed (docs/model.md "The
-       * FE-reduced support") */
-      /* the interior modes belong to the modal ring (the quasi-static
-       * and the rigid ring are static condensations) */
-      if ((st = support_fe(p, &m->fes, err)) != GS_OK) return st;
-      const int d = m->fes.d;
-      m->ni = m->fes.ni;
-      /* the boundary's mass in the interior's coordinates qt: M_bb -
-       * Mib^T Mib, of which the diagonal */
-      double mdiag[2 + 2 * GS_MAX_MODES];
-      for (int i = 0; i < d; i++) {
-        double v = m->fes.M[i * d + i];
-        for (int r = 0; r < m->ni; r++) v -= m->fes.Mib[(size_t)r * (size_t)d + (size_t)i] * m->fes.Mib[(size_t)r * (size_t)d + (size_t)i];
-        mdiag[i] = v;
-      }
-      ms->outer = 0.5 * (mdiag[0] + mdiag[1]);
-      for (int k = 2; k <= m->K; k++) {
-        const int i = 2 + 2 * (k - 2);
-        ms->modal[k] = 0.5 * (mdiag[i] + mdiag[i + 1]);
-      }
-      krad = m->fes.k_radial;
-    }
-    if (m->ni > 0) {
-      m->dimr += m->ni;
-      L->interior = L->n;
-      L->ninterior = m->ni;
-      L->n += 2 * m->ni;
-    }
-    /* Structural damping proportional to the support's stiffness: beta = 2
-     * zeta / omega_s with omega_s = sqrt(k_radial / m_o), the rigid ring's
-     * translation frequency on the support, which then has damping ratio
-     * zeta exactly (c = 2 zeta sqrt(k m)). */
-    m->beta = (krad > 0.0 && ms->outer > 0.0)
-                  ? 2.0 * p->ges.damping_ratio / sqrt(krad / ms->outer)
-                  : 0.0;
-    const int ne = 2 * m->nbeam, nmm = m->nm > 0 ? m->nm : 1;
-    m->ends_c = gs_malloc((size_t)(ne * nmm) * sizeof(double));
-    m->ends_s = gs_malloc((size_t)(ne * nmm) * sizeof(double));
-    if (!m->ends_c || !m->ends_s) {
-      return GS_FAIL(err, GS_ENOMEM, "model: out of memory");
-    }
-    for (int e = 0; e < ne; e++) {
-      const double az = m->beam_eps[e / 2] + ((e & 1) ? m->beam.phi : 0.0);
-      m->ends_cos1[e] = cos(az);
-      m->ends_sin1[e] = sin(az);
-      trig_fill(m->ends_cos1[e], m->ends_sin1[e], m->nm, m->ends_c + e * nmm,
-                m->ends_s + e * nmm);
-    }
-    if (m->qsr) {
-      const size_t dq = (size_t)(2 * m->nm), Z = (size_t)m->Z;
-      const int bad = qsr_init(&m->qs, (int)dq, m->Z);
-      m->qs.load = qs_load;
-      m->qs.ctx = m;
-      m->qs_ft = gs_calloc(dq, sizeof(double));
-      m->qs_tilt = gs_calloc(Z, sizeof(double));
-      m->qs_ym = gs_calloc(2 * dq, sizeof(double));
-      if (bad || !m->qs_ft || !m->qs_tilt || !m->qs_ym)
-        return GS_FAIL(err, GS_ENOMEM, "model: out of memory (quasi-static ring)");
-    }
-    if ((st = build_ring_matrices(m, err)) != GS_OK) return st;
-    if (m->qsr) {
-      if (qsr_set_kff(&m->qs, m->nkff, m->kff_i, m->kff_j, m->kff_v))
-        return GS_FAIL(err, GS_ENOMEM, "model: out of memory (quasi-static ring)");
-    }
-  } else {
-    m->K = 1;
-    m->nm = 0;
-    m->dimr = 0;
-    L->outer = -1;
-    L->modes = -1;
-    L->nmodes = 0;
-    L->interior = -1;
-    L->ninterior = 0;
-    L->n = L->inner + 4;
-  }
+  if (m->ges) return create_ges_support(m, err);
+  /* the rigid support: the outer ring is the housing */
+  m->K = 1;
+  m->nm = 0;
+  m->dimr = 0;
+  L->outer = -1;
+  L->modes = -1;
+  L->nmodes = 0;
+  L->interior = -1;
+  L->ninterior = 0;
+  L->n = L->inner + 4;
   return GS_OK;
 }
 
