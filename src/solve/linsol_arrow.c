@@ -528,44 +528,31 @@ static int ar_solve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, sunr
   return SUNLS_SUCCESS;
 }
 
-/* Kinematic rows, coupled rows and the scatter map from the pattern. */
-static gs_status analyse(arrow *a, gs_error *err)
+/* The scatter map (pattern entry -> offset in work) with the row counts,
+ * diagonals, partners and the coupled block rows (rmark) and shared rows
+ * (tmark) it meets; fails on a column not ascending or two blocks coupled. */
+static gs_status scatter_map(arrow *a, int *rowcount, int *partner, int *hasdiag, int *rmark,
+                             int *tmark, gs_error *err)
 {
   const int n = a->n, bs = a->bs, ns = a->ns;
-  int *rowcount = gs_calloc((size_t)n, sizeof *rowcount);
-  int *partner = gs_malloc((size_t)n * sizeof *partner);
-  int *hasdiag = gs_calloc((size_t)n, sizeof *hasdiag);
-  int *rmark = gs_calloc((size_t)bs, sizeof *rmark);
-  int *tmark = gs_calloc((size_t)ns, sizeof *tmark);
-  int *cand = gs_calloc((size_t)ns, sizeof *cand);
-  gs_status st = GS_OK;
-  if (!rowcount || !partner || !hasdiag || !rmark || !tmark || !cand) {
-    st = GS_FAIL(err, GS_ENOMEM, "linsol_arrow: out of memory");
-    goto cleanup;
-  }
-  for (int i = 0; i < n; i++) partner[i] = -1;
   const size_t offB = (size_t)a->nb * (size_t)(bs * bs);
   const size_t offC = offB + (size_t)a->nb * (size_t)(bs * ns);
   const size_t offS = offC + (size_t)a->nb * (size_t)(ns * bs);
   for (int c = 0; c < n; c++) {
     for (int k = a->colptr[c]; k < a->colptr[c + 1]; k++) {
       const int r = a->rowind[k];
-      if (r < 0 || r >= n || (k > a->colptr[c] && r <= a->rowind[k - 1])) {
-        st = GS_FAIL(err, GS_EINPUT, "linsol_arrow: pattern column %d is not ascending", c);
-        goto cleanup;
-      }
+      if (r < 0 || r >= n || (k > a->colptr[c] && r <= a->rowind[k - 1]))
+        return GS_FAIL(err, GS_EINPUT, "linsol_arrow: pattern column %d is not ascending", c);
       rowcount[r]++;
       if (r == c) hasdiag[r] = 1;
       else partner[r] = c;
       const int br = a->blk[r], bc = a->blk[c], lr = a->loc[r], lc = a->loc[c];
       size_t d;
       if (br >= 0 && bc >= 0) {
-        if (br != bc) {
-          st = GS_FAIL(err, GS_EINPUT,
-                       "linsol_arrow: pattern couples blocks %d and %d (entry %d, %d)", br, bc,
-                       r, c);
-          goto cleanup;
-        }
+        if (br != bc)
+          return GS_FAIL(err, GS_EINPUT,
+                         "linsol_arrow: pattern couples blocks %d and %d (entry %d, %d)", br, bc,
+                         r, c);
         d = (size_t)br * (size_t)(bs * bs) + (size_t)lc * (size_t)bs + (size_t)lr;
       } else if (br >= 0) {
         d = offB + (size_t)br * (size_t)(bs * ns) + (size_t)lc * (size_t)bs + (size_t)lr;
@@ -579,13 +566,15 @@ static gs_status analyse(arrow *a, gs_error *err)
       a->dst[k] = (long)d;
     }
   }
-  /* kinematic candidates: shared rows with the diagonal and one other
-   * shared entry, no block entry */
-  for (int s = 0; s < ns; s++) {
-    const int i = a->sidx[s];
-    cand[s] = rowcount[i] == 2 && hasdiag[i] && partner[i] >= 0 && a->blk[partner[i]] < 0 &&
-              !tmark[s];
-  }
+  return GS_OK;
+}
+
+/* The shared states sorted into the kinematic rows P (with their partner
+ * kP) and the Schur states V, and the lists R and T of the coupled rows. */
+static void classify_rows(arrow *a, const int *cand, const int *partner, const int *rmark,
+                          const int *tmark)
+{
+  const int bs = a->bs, ns = a->ns;
   a->np = a->nv = 0;
   for (int s = 0; s < ns; s++) {
     const int ks = cand[s] ? a->loc[partner[a->sidx[s]]] : -1;
@@ -608,6 +597,34 @@ static gs_status analyse(arrow *a, gs_error *err)
       a->tpos[a->nt] = a->vpos[s];
       a->T[a->nt++] = s;
     }
+}
+
+/* Kinematic rows, coupled rows and the scatter map from the pattern. */
+static gs_status analyse(arrow *a, gs_error *err)
+{
+  const int n = a->n, bs = a->bs, ns = a->ns;
+  int *rowcount = gs_calloc((size_t)n, sizeof *rowcount);
+  int *partner = gs_malloc((size_t)n * sizeof *partner);
+  int *hasdiag = gs_calloc((size_t)n, sizeof *hasdiag);
+  int *rmark = gs_calloc((size_t)bs, sizeof *rmark);
+  int *tmark = gs_calloc((size_t)ns, sizeof *tmark);
+  int *cand = gs_calloc((size_t)ns, sizeof *cand);
+  gs_status st = GS_OK;
+  if (!rowcount || !partner || !hasdiag || !rmark || !tmark || !cand) {
+    st = GS_FAIL(err, GS_ENOMEM, "linsol_arrow: out of memory");
+    goto cleanup;
+  }
+  for (int i = 0; i < n; i++) partner[i] = -1;
+  if ((st = scatter_map(a, rowcount, partner, hasdiag, rmark, tmark, err)) != GS_OK)
+    goto cleanup;
+  /* kinematic candidates: shared rows with the diagonal and one other
+   * shared entry, no block entry */
+  for (int s = 0; s < ns; s++) {
+    const int i = a->sidx[s];
+    cand[s] = rowcount[i] == 2 && hasdiag[i] && partner[i] >= 0 && a->blk[partner[i]] < 0 &&
+              !tmark[s];
+  }
+  classify_rows(a, cand, partner, rmark, tmark);
   if (a->nr > 8 || bs > 16) {
     st = GS_FAIL(err, GS_EINPUT, "linsol_arrow: blocks of %d states with %d coupled rows "
                  "(at most 16 and 8)", bs, a->nr);
@@ -623,27 +640,11 @@ cleanup:
   return st;
 }
 
-gs_status linsol_arrow_create(N_Vector y, int n, int nblk, int bs, int b0, const int *colptr,
-                              const int *rowind, SUNContext sun, SUNLinearSolver *out,
-                              gs_error *err)
+/* The arrays of the pattern, the scatter target and the setup's and the
+ * solve's copies (sizes from n, nb, bs, ns and nnz, set before). */
+static gs_status arrow_alloc(arrow *a, gs_error *err)
 {
-  *out = NULL;
-  if (n < 1 || nblk < 0 || bs < 1 || b0 < 0 || b0 + nblk * bs > n || !colptr || !rowind ||
-      (y && N_VGetLength(y) != n))
-    return GS_FAIL(err, GS_EINPUT,
-                   "linsol_arrow: inconsistent sizes (n %d, %d blocks of %d from %d)", n, nblk,
-                   bs, b0);
-  arrow *a = gs_calloc(1, sizeof *a);
-  SUNLinearSolver S = NULL;
-  gs_status st = GS_OK;
-  if (!a) return GS_FAIL(err, GS_ENOMEM, "linsol_arrow: out of memory");
-  a->n = n;
-  a->nb = nblk;
-  a->bs = bs;
-  a->b0 = b0;
-  a->ns = n - nblk * bs;
-  a->nnz = colptr[n];
-  const int ns = a->ns, nnz = a->nnz;
+  const int n = a->n, nblk = a->nb, bs = a->bs, ns = a->ns, nnz = a->nnz;
   a->colptr = gs_malloc((size_t)(n + 1) * sizeof *a->colptr);
   a->rowind = gs_malloc((size_t)(nnz > 0 ? nnz : 1) * sizeof *a->rowind);
   a->dst = gs_malloc((size_t)(nnz > 0 ? nnz : 1) * sizeof *a->dst);
@@ -680,12 +681,16 @@ gs_status linsol_arrow_create(N_Vector y, int n, int nblk, int bs, int b0, const
   if (!a->colptr || !a->rowind || !a->dst || !a->blk || !a->loc || !a->sidx || !a->P || !a->kP ||
       !a->V || !a->vpos || !a->R || !a->T || !a->work || !a->dP || !a->aP || !a->bT || !a->ST || !a->W ||
       !a->Sv || !a->bV || !a->bP || !a->pivv || !a->Di || !a->BR ||
-      !a->BP || !a->CT || !a->SVP || !a->tpos) {
-    st = GS_FAIL(err, GS_ENOMEM, "linsol_arrow: out of memory (n = %d)", n);
-    goto cleanup;
-  }
-  memcpy(a->colptr, colptr, (size_t)(n + 1) * sizeof *colptr);
-  memcpy(a->rowind, rowind, (size_t)nnz * sizeof *rowind);
+      !a->BP || !a->CT || !a->SVP || !a->tpos)
+    return GS_FAIL(err, GS_ENOMEM, "linsol_arrow: out of memory (n = %d)", n);
+  return GS_OK;
+}
+
+/* The parts D | B | C | S of work, and each state's block and local index
+ * (blocks b0 .. b0 + nb bs - 1; the rest shared, numbered in index order). */
+static void number_states(arrow *a)
+{
+  const int n = a->n, nblk = a->nb, bs = a->bs, ns = a->ns, b0 = a->b0;
   a->D = a->work;
   a->B = a->D + (size_t)nblk * (size_t)(bs * bs);
   a->C = a->B + (size_t)nblk * (size_t)(bs * ns);
@@ -700,6 +705,32 @@ gs_status linsol_arrow_create(N_Vector y, int n, int nblk, int bs, int b0, const
       a->sidx[s++] = i;
     }
   }
+}
+
+gs_status linsol_arrow_create(N_Vector y, int n, int nblk, int bs, int b0, const int *colptr,
+                              const int *rowind, SUNContext sun, SUNLinearSolver *out,
+                              gs_error *err)
+{
+  *out = NULL;
+  if (n < 1 || nblk < 0 || bs < 1 || b0 < 0 || b0 + nblk * bs > n || !colptr || !rowind ||
+      (y && N_VGetLength(y) != n))
+    return GS_FAIL(err, GS_EINPUT,
+                   "linsol_arrow: inconsistent sizes (n %d, %d blocks of %d from %d)", n, nblk,
+                   bs, b0);
+  arrow *a = gs_calloc(1, sizeof *a);
+  SUNLinearSolver S = NULL;
+  gs_status st = GS_OK;
+  if (!a) return GS_FAIL(err, GS_ENOMEM, "linsol_arrow: out of memory");
+  a->n = n;
+  a->nb = nblk;
+  a->bs = bs;
+  a->b0 = b0;
+  a->ns = n - nblk * bs;
+  a->nnz = colptr[n];
+  if ((st = arrow_alloc(a, err)) != GS_OK) goto cleanup;
+  memcpy(a->colptr, colptr, (size_t)(n + 1) * sizeof *colptr);
+  memcpy(a->rowind, rowind, (size_t)a->nnz * sizeof *rowind);
+  number_states(a);
   if ((st = analyse(a, err))) goto cleanup;
   a->ldt = a->nt <= AR_TPAD ? (a->nt + 7) / 8 * 8 : a->nt;
   S = SUNLinSolNewEmpty(sun);
