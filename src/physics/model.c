@@ -837,10 +837,6 @@ static void inner_race(model *m, const roller_kin *rk, const border *B, roller_r
   }
 }
 
-/* Outer race (contact with the flexed outer raceway): the flexure w_o and
- * its derivatives at theta_j (plus ds, model_roller_eval), the normal
- * force along the flexed raceway's normal, traction; o gets the force on
- * the outer ring translation, qm the modal loads (2 nm). */
 /* cos/sin k theta_j of the quasi-static ring's solve (its phi_j) into
  * m->ck, m->sk: the values trig_fill gives for the same theta_j.  Kept out
  * of line (with qs_outer_elastic) so that the modal form's outer race
@@ -867,20 +863,24 @@ static __attribute__((noinline)) double qs_outer_elastic(const model *m, const q
   return S->Q[j] + S->k[j] * (delta - S->del[j]);
 }
 
+/* The outer raceway's flexure at theta_j, as model_roller_eval's ds
+ * names it (plus ds where given), and the cos, sin k theta_j it used. */
+typedef struct outer_flex {
+  double w, wp;          /* radial flexure w (m), dw/dtheta (m/rad)      */
+  double wd, vd;         /* dw/dt, dv/dt: radial and tangential flexural
+                            speeds (m/s)                                 */
+  const double *ck, *sk; /* cos, sin k theta_j, k = 2..K [nm]            */
+} outer_flex;
+
+/* The flexure w and its derivatives at roller j's azimuth, from the ring
+ * modes (cos, sin k theta_j from the quasi-static solve's phi_j,
+ * model_eval's table or trig_fill) plus ds. */
 static inline __attribute__((always_inline)) void
-outer_race(model *m, int j, const roller_kin *rk, const border *B, roller_res *o, roller_sum *acc,
-           double *qm, const double *ds, const qsr *S)
+outer_flexure(model *m, int j, const roller_kin *rk, const border *B, const double *ds,
+              const qsr *S, outer_flex *f)
 {
   const int nm = m->nm;
-  const double hD = m->halfD, mb = m->mass.roller;
-  const lube_params *lu = &m->p.lube;
-  const double umin = lu->min_entrainment;
-  const int sp = m->sp, qs = rk->qs;
-  const double zeta = rk->zeta;
   const double *xr = B->xr, *vr = B->vr;
-  const double r = rk->r, thd = rk->thd, om = rk->om, c = rk->c, s = rk->s;
-  const double be = rk->be, bed = rk->bed, ps = rk->ps, psd = rk->psd, xad = rk->xad;
-  const double py = rk->py, pz = rk->pz, vy = rk->vy, vz = rk->vz;
   double w = 0.0, wp = 0.0, wd = 0.0, vd = 0.0;
   const double *ck = m->ck, *sk = m->sk; /* cos, sin k theta_j */
   if (nm > 0) {
@@ -888,7 +888,7 @@ outer_race(model *m, int j, const roller_kin *rk, const border *B, roller_res *o
     else if (B->tc) {        /* model_eval's table of the rollers */
       ck = B->tc + (size_t)j * (size_t)nm;
       sk = B->ts + (size_t)j * (size_t)nm;
-    } else trig_fill(c, s, nm, m->ck, m->sk);
+    } else trig_fill(rk->c, rk->s, nm, m->ck, m->sk);
     for (int q = 0; q < nm; q++) {
       const double k = (double)(q + 2);
       const double a = xr[2 + 2 * q], bb = xr[3 + 2 * q];
@@ -905,54 +905,100 @@ outer_race(model *m, int j, const roller_kin *rk, const border *B, roller_res *o
     wd += ds[2];
     vd += ds[3];
   }
-  const double dy = py - B->co_y, dz = pz - B->co_z;
+  f->w = w;
+  f->wp = wp;
+  f->wd = wd;
+  f->vd = vd;
+  f->ck = ck;
+  f->sk = sk;
+}
+
+/* The outer contact's normal force *F (approach o->del_o, its rate ddot)
+ * and traction *T (sliding speed us, entrainment o->ubar_o): the spatial
+ * roller's slices (their tilt moments and axial force into acc), or the
+ * line law (the quasi-static ring's load where it solved) with the
+ * lubricant's traction. */
+static inline __attribute__((always_inline)) void
+outer_normal_traction(model *m, int j, const roller_kin *rk, roller_res *o, roller_sum *acc,
+                      const qsr *S, double ddot, double us, double *F, double *T)
+{
+  const double hD = m->halfD;
+  const int qs = rk->qs;
+  *T = 0.0;
+  if (m->sp) {
+    race_out ro;
+    spatial_race(m, o->del_o, ddot, rk->be, rk->bed, us, o->ubar_o,
+                 hD * (rk->om * rk->ps + rk->bed) - rk->xad, rk->psd, !qs, rk->zeta, &ro);
+    *F = ro.F;
+    *T = ro.T;
+    o->tilt_o = rk->be;
+    acc->Mb -= ro.Mq + hD * ro.Tx;
+    acc->Fx += ro.Tx;
+    acc->Mp += ro.Ms;
+  } else {
+    const lube_params *lu = &m->p.lube;
+    double kl;
+    const double Q = S ? qs_outer_elastic(m, S, j, o->del_o, &kl)
+                            : contact_line_load(&m->line, o->del_o, &kl, NULL);
+    *F = contact_damped(Q, kl, o->del_o - m->line.onset, ddot, m->mass.roller, rk->zeta,
+                        m->smooth);
+    if (!qs && *F > 0.0)
+      *T = lube_traction(lu, lube_slide_roll(us, o->ubar_o, lu->min_entrainment)) * *F;
+  }
+}
+
+/* The modal loads qm (2 nm) of the outer contact: the normal force F
+ * radially at theta (the gradient of delta_o), the traction T (along
+ * (ty, tz)) by its radial and tangential components. */
+static inline __attribute__((always_inline)) void
+outer_modal_loads(int nm, double F, double T, double ty, double tz, double c, double s,
+                  const double *ck, const double *sk, double *qm)
+{
+  const double Tr = -T * (ty * c + tz * s), Tt = -T * (-ty * s + tz * c);
+  const double Rr = F + Tr;
+  for (int q = 0; q < nm; q++) {
+    const double k = (double)(q + 2);
+    qm[2 * q] = Rr * ck[q] - Tt * sk[q] / k;
+    qm[2 * q + 1] = Rr * sk[q] + Tt * ck[q] / k;
+  }
+}
+
+/* Outer race (contact with the flexed outer raceway): the flexure w_o and
+ * its derivatives at theta_j (plus ds, model_roller_eval), the normal
+ * force along the flexed raceway's normal, traction; o gets the force on
+ * the outer ring translation, qm the modal loads (2 nm). */
+static inline __attribute__((always_inline)) void
+outer_race(model *m, int j, const roller_kin *rk, const border *B, roller_res *o, roller_sum *acc,
+           double *qm, const double *ds, const qsr *S)
+{
+  const double hD = m->halfD;
+  const double r = rk->r, thd = rk->thd, om = rk->om, c = rk->c, s = rk->s;
+  const double vy = rk->vy, vz = rk->vz;
+  outer_flex f;
+  outer_flexure(m, j, rk, B, ds, S, &f);
+  const double dy = rk->py - B->co_y, dz = rk->pz - B->co_z;
   const double rho = sqrt(dy * dy + dz * dz);
   const double ny = dy / rho, nz = dz / rho;
-  o->del_o = rho + hD - m->R_or - w;
-  if (o->del_o > m->line.onset || sp) {
-    const double ddot = ny * (vy - B->vo_y) + nz * (vz - B->vo_z) - wd - wp * thd;
-    const double ty = -nz, tz = ny;
-    /* race surface: ring translation plus the tangential flexural speed
-     * v'(th) along e_t */
-    const double ur = (B->vo_y - vy) * ty + (B->vo_z - vz) * tz + vd * (-s * ty + c * tz);
-    const double ub = om * hD;
-    o->ubar_o = 0.5 * (ur + ub);
-    double F, T = 0.0;
-    if (sp) {
-      race_out ro;
-      spatial_race(m, o->del_o, ddot, be, bed, ur - ub, o->ubar_o, hD * (om * ps + bed) - xad,
-                   psd, !qs, zeta, &ro);
-      F = ro.F;
-      T = ro.T;
-      o->tilt_o = be;
-      acc->Mb -= ro.Mq + hD * ro.Tx;
-      acc->Fx += ro.Tx;
-      acc->Mp += ro.Ms;
-    } else {
-      double kl;
-      const double Q = S ? qs_outer_elastic(m, S, j, o->del_o, &kl)
-                              : contact_line_load(&m->line, o->del_o, &kl, NULL);
-      F = contact_damped(Q, kl, o->del_o - m->line.onset, ddot, mb, zeta, m->smooth);
-      if (!qs && F > 0.0) T = lube_traction(lu, lube_slide_roll(ur - ub, o->ubar_o, umin)) * F;
-    }
-    o->Fon = F;
-    const double fy = -F * ny + T * ty, fz = -F * nz + T * tz;
-    acc->Fy += fy;
-    acc->Fz += fz;
-    acc->Ft_extra += F * wp / r;
-    acc->Mz += hD * T;
-    o->fo[0] = -fy;
-    o->fo[1] = -fz;
-    /* modal loads: the normal force radially at th (gradient of
-     * delta_o), the traction by its radial/tangential components */
-    const double Tr = -T * (ty * c + tz * s), Tt = -T * (-ty * s + tz * c);
-    const double Rr = F + Tr;
-    for (int q = 0; q < nm; q++) {
-      const double k = (double)(q + 2);
-      qm[2 * q] = Rr * ck[q] - Tt * sk[q] / k;
-      qm[2 * q + 1] = Rr * sk[q] + Tt * ck[q] / k;
-    }
-  }
+  o->del_o = rho + hD - m->R_or - f.w;
+  if (!(o->del_o > m->line.onset || m->sp)) return;
+  const double ddot = ny * (vy - B->vo_y) + nz * (vz - B->vo_z) - f.wd - f.wp * thd;
+  const double ty = -nz, tz = ny;
+  /* race surface: ring translation plus the tangential flexural speed
+   * v'(th) along e_t */
+  const double ur = (B->vo_y - vy) * ty + (B->vo_z - vz) * tz + f.vd * (-s * ty + c * tz);
+  const double ub = om * hD;
+  o->ubar_o = 0.5 * (ur + ub);
+  double F, T;
+  outer_normal_traction(m, j, rk, o, acc, S, ddot, ur - ub, &F, &T);
+  o->Fon = F;
+  const double fy = -F * ny + T * ty, fz = -F * nz + T * tz;
+  acc->Fy += fy;
+  acc->Fz += fz;
+  acc->Ft_extra += F * f.wp / r;
+  acc->Mz += hD * T;
+  o->fo[0] = -fy;
+  o->fo[1] = -fz;
+  outer_modal_loads(m->nm, F, T, ty, tz, c, s, f.ck, f.sk, qm);
 }
 
 /* roller ends against the outer ring ribs (flange.h): two points per
