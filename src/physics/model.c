@@ -966,7 +966,10 @@ outer_modal_loads(int nm, double F, double T, double ty, double tz, double c, do
 /* Outer race (contact with the flexed outer raceway): the flexure w_o and
  * its derivatives at theta_j (plus ds, model_roller_eval), the normal
  * force along the flexed raceway's normal, traction; o gets the force on
- * the outer ring translation, qm the modal loads (2 nm). */
+ * the outer ring translation, qm the modal loads (2 nm).  It and its
+ * helpers are always_inline (the per-roller hot path); the split measured
+ * against the whole function by user CPU (default, rigid, modal / beam:
+ * medians within 1 % over 7 runs each, issue 38). */
 static inline __attribute__((always_inline)) void
 outer_race(model *m, int j, const roller_kin *rk, const border *B, roller_res *o, roller_sum *acc,
            double *qm, const double *ds, const qsr *S)
