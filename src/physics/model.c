@@ -459,13 +459,137 @@ static void create_contacts(model *m)
   }
 }
 
-/* State layout, and on the GES support the ring modes, the beams, their
- * end azimuths and the constant ring matrices. */
-static gs_status create_support(model *m, gs_error *err)
+/* The FE-reduced support's masses (the diagonal of the boundary's mass in
+ * the interior's coordinates) and its condensed radial stiffness *krad. */
+static gs_status reduced_support_masses(model *m, double *krad, gs_error *err)
+{
+  gs_status st;
+  const gs_params *p = &m->p;
+  model_masses *ms = &m->mass;
+  /* the reduced support: the diagonal of its mass (the translation's
+   * and each harmonic's, a_k and b_k averaged), and its radial
+   * stiffness with the flexure condensed (docs/model.md "The
+   * FE-reduced support") */
+  /* the interior modes belong to the modal ring (the quasi-static
+   * and the rigid ring are static condensations) */
+  if ((st = support_fe(p, &m->fes, err)) != GS_OK) return st;
+  const int d = m->fes.d;
+  m->ni = m->fes.ni;
+  /* the boundary's mass in the interior's coordinates qt: M_bb -
+   * Mib^T Mib, of which the diagonal */
+  double mdiag[2 + 2 * GS_MAX_MODES];
+  for (int i = 0; i < d; i++) {
+    double v = m->fes.M[i * d + i];
+    for (int r = 0; r < m->ni; r++) v -= m->fes.Mib[(size_t)r * (size_t)d + (size_t)i] * m->fes.Mib[(size_t)r * (size_t)d + (size_t)i];
+    mdiag[i] = v;
+  }
+  ms->outer = 0.5 * (mdiag[0] + mdiag[1]);
+  for (int k = 2; k <= m->K; k++) {
+    const int i = 2 + 2 * (k - 2);
+    ms->modal[k] = 0.5 * (mdiag[i] + mdiag[i + 1]);
+  }
+  *krad = m->fes.k_radial;
+  return GS_OK;
+}
+
+/* cos, sin of the beam ends' azimuths, and of k times them for each mode
+ * (ends_c, ends_s: 2 nbeam x nm, allocated here). */
+static gs_status beam_end_trig(model *m, gs_error *err)
+{
+  const int ne = 2 * m->nbeam, nmm = m->nm > 0 ? m->nm : 1;
+  m->ends_c = gs_malloc((size_t)(ne * nmm) * sizeof(double));
+  m->ends_s = gs_malloc((size_t)(ne * nmm) * sizeof(double));
+  if (!m->ends_c || !m->ends_s) {
+    return GS_FAIL(err, GS_ENOMEM, "model: out of memory");
+  }
+  for (int e = 0; e < ne; e++) {
+    const double az = m->beam_eps[e / 2] + ((e & 1) ? m->beam.phi : 0.0);
+    m->ends_cos1[e] = cos(az);
+    m->ends_sin1[e] = sin(az);
+    trig_fill(m->ends_cos1[e], m->ends_sin1[e], m->nm, m->ends_c + e * nmm,
+              m->ends_s + e * nmm);
+  }
+  return GS_OK;
+}
+
+/* The quasi-static ring's solver and its workspace (before the ring
+ * matrices; its flexure's stiffness is set after them). */
+static gs_status create_qs_ring(model *m, gs_error *err)
+{
+  const size_t dq = (size_t)(2 * m->nm), Z = (size_t)m->Z;
+  const int bad = qsr_init(&m->qs, (int)dq, m->Z);
+  m->qs.load = qs_load;
+  m->qs.ctx = m;
+  m->qs_ft = gs_calloc(dq, sizeof(double));
+  m->qs_tilt = gs_calloc(Z, sizeof(double));
+  m->qs_ym = gs_calloc(2 * dq, sizeof(double));
+  if (bad || !m->qs_ft || !m->qs_tilt || !m->qs_ym)
+    return GS_FAIL(err, GS_ENOMEM, "model: out of memory (quasi-static ring)");
+  return GS_OK;
+}
+
+/* The GES support: the ring modes, the beams and their end azimuths, the
+ * masses, the structural damping, the state layout past the inner ring
+ * and the constant ring matrices. */
+static gs_status create_ges_support(model *m, gs_error *err)
 {
   gs_status st = GS_OK;
   const gs_params *p = &m->p;
   model_masses *ms = &m->mass;
+  model_layout *L = &m->L;
+  if ((st = ring_init_model(p, &m->ring, err)) != GS_OK) return st;
+  if ((st = ges_beam_init(&p->ges, &m->beam, err)) != GS_OK) return st;
+  m->K = m->ring.K;
+  m->nm = m->K - 1;
+  m->nbeam = p->ges.arc_count;
+  if (m->nbeam > GS_MAX_ARCS) {
+    return GS_FAIL(err, GS_EINPUT, "model: arc count %d above %d", m->nbeam, GS_MAX_ARCS);
+  }
+  m->dimr = 2 + 2 * m->nm;
+  m->coupling = p->ges.coupling;
+  m->qsr = p->ring.flexure == RING_QUASI_STATIC && m->nm > 0;
+  const int nst = m->qsr ? 0 : m->nm; /* integrated modes */
+  L->outer = L->inner + 4;
+  L->modes = nst > 0 ? L->outer + 4 : -1;
+  L->nmodes = nst;
+  L->n = L->outer + 4 + 4 * nst;
+  L->interior = -1;
+  L->ninterior = 0;
+  ms->outer = m->ring.mass;
+  for (int k = 2; k <= m->K; k++) ms->modal[k] = m->ring.M[k];
+  for (int q = 0; q < m->nbeam; q++) m->beam_eps[q] = ges_beam_azimuth(&p->ges, q);
+  double krad = ges_support_radial_stiffness(&p->ges, &m->beam);
+  if (m->coupling >= 0 && m->coupling < GES_COUPLING_COUNT && ges_couplings[m->coupling].reduced) {
+    if ((st = reduced_support_masses(m, &krad, err)) != GS_OK) return st;
+  }
+  if (m->ni > 0) {
+    m->dimr += m->ni;
+    L->interior = L->n;
+    L->ninterior = m->ni;
+    L->n += 2 * m->ni;
+  }
+  /* Structural damping proportional to the support's stiffness: beta = 2
+   * zeta / omega_s with omega_s = sqrt(k_radial / m_o), the rigid ring's
+   * translation frequency on the support, which then has damping ratio
+   * zeta exactly (c = 2 zeta sqrt(k m)). */
+  m->beta = (krad > 0.0 && ms->outer > 0.0)
+                ? 2.0 * p->ges.damping_ratio / sqrt(krad / ms->outer)
+                : 0.0;
+  if ((st = beam_end_trig(m, err)) != GS_OK) return st;
+  if (m->qsr && (st = create_qs_ring(m, err)) != GS_OK) return st;
+  if ((st = build_ring_matrices(m, err)) != GS_OK) return st;
+  if (m->qsr) {
+    if (qsr_set_kff(&m->qs, m->nkff, m->kff_i, m->kff_j, m->kff_v))
+      return GS_FAIL(err, GS_ENOMEM, "model: out of memory (quasi-static ring)");
+  }
+  return GS_OK;
+}
+
+/* State layout, and on the GES support the ring modes, the beams, their
+ * end azimuths and the constant ring matrices. */
+static gs_status create_support(model *m, gs_error *err)
+{
+  const gs_params *p = &m->p;
   m->ges = p->model.support == SUPPORT_GES;
   model_layout *L = &m->L;
   L->rollers = m->Z;
@@ -473,107 +597,17 @@ static gs_status create_support(model *m, gs_error *err)
   L->roller_stride = m->stride;
   L->cage = m->stride * m->Z;
   L->inner = L->cage + 6;
-  if (m->ges) {
-    if ((st = ring_init_model(p, &m->ring, err)) != GS_OK) return st;
-    if ((st = ges_beam_init(&p->ges, &m->beam, err)) != GS_OK) return st;
-    m->K = m->ring.K;
-    m->nm = m->K - 1;
-    m->nbeam = p->ges.arc_count;
-    if (m->nbeam > GS_MAX_ARCS) {
-      return GS_FAIL(err, GS_EINPUT, "model: arc count %d above %d", m->nbeam, GS_MAX_ARCS);
-    }
-    m->dimr = 2 + 2 * m->nm;
-    m->coupling = p->ges.coupling;
-    m->qsr = p->ring.flexure == RING_QUASI_STATIC && m->nm > 0;
-    const int nst = m->qsr ? 0 : m->nm; /* integrated modes */
-    L->outer = L->inner + 4;
-    L->modes = nst > 0 ? L->outer + 4 : -1;
-    L->nmodes = nst;
-    L->n = L->outer + 4 + 4 * nst;
-    L->interior = -1;
-    L->ninterior = 0;
-    ms->outer = m->ring.mass;
-    for (int k = 2; k <= m->K; k++) ms->modal[k] = m->ring.M[k];
-    for (int q = 0; q < m->nbeam; q++) m->beam_eps[q] = ges_beam_azimuth(&p->ges, q);
-    double krad = ges_support_radial_stiffness(&p->ges, &m->beam);
-    if (m->coupling >= 0 && m->coupling < GES_COUPLING_COUNT && ges_couplings[m->coupling].reduced) {
-      /* the reduced support: the diagonal of its mass (the translation's
-       * and each harmonic's, a_k and b_k averaged), and its radial
-       * stiffness with the flexure condensed (docs/model.md "The
-       * FE-reduced support") */
-      /* the interior modes belong to the modal ring (the quasi-static
-       * and the rigid ring are static condensations) */
-      if ((st = support_fe(p, &m->fes, err)) != GS_OK) return st;
-      const int d = m->fes.d;
-      m->ni = m->fes.ni;
-      /* the boundary's mass in the interior's coordinates qt: M_bb -
-       * Mib^T Mib, of which the diagonal */
-      double mdiag[2 + 2 * GS_MAX_MODES];
-      for (int i = 0; i < d; i++) {
-        double v = m->fes.M[i * d + i];
-        for (int r = 0; r < m->ni; r++) v -= m->fes.Mib[(size_t)r * (size_t)d + (size_t)i] * m->fes.Mib[(size_t)r * (size_t)d + (size_t)i];
-        mdiag[i] = v;
-      }
-      ms->outer = 0.5 * (mdiag[0] + mdiag[1]);
-      for (int k = 2; k <= m->K; k++) {
-        const int i = 2 + 2 * (k - 2);
-        ms->modal[k] = 0.5 * (mdiag[i] + mdiag[i + 1]);
-      }
-      krad = m->fes.k_radial;
-    }
-    if (m->ni > 0) {
-      m->dimr += m->ni;
-      L->interior = L->n;
-      L->ninterior = m->ni;
-      L->n += 2 * m->ni;
-    }
-    /* Structural damping proportional to the support's stiffness: beta = 2
-     * zeta / omega_s with omega_s = sqrt(k_radial / m_o), the rigid ring's
-     * translation frequency on the support, which then has damping ratio
-     * zeta exactly (c = 2 zeta sqrt(k m)). */
-    m->beta = (krad > 0.0 && ms->outer > 0.0)
-                  ? 2.0 * p->ges.damping_ratio / sqrt(krad / ms->outer)
-                  : 0.0;
-    const int ne = 2 * m->nbeam, nmm = m->nm > 0 ? m->nm : 1;
-    m->ends_c = gs_malloc((size_t)(ne * nmm) * sizeof(double));
-    m->ends_s = gs_malloc((size_t)(ne * nmm) * sizeof(double));
-    if (!m->ends_c || !m->ends_s) {
-      return GS_FAIL(err, GS_ENOMEM, "model: out of memory");
-    }
-    for (int e = 0; e < ne; e++) {
-      const double az = m->beam_eps[e / 2] + ((e & 1) ? m->beam.phi : 0.0);
-      m->ends_cos1[e] = cos(az);
-      m->ends_sin1[e] = sin(az);
-      trig_fill(m->ends_cos1[e], m->ends_sin1[e], m->nm, m->ends_c + e * nmm,
-                m->ends_s + e * nmm);
-    }
-    if (m->qsr) {
-      const size_t dq = (size_t)(2 * m->nm), Z = (size_t)m->Z;
-      const int bad = qsr_init(&m->qs, (int)dq, m->Z);
-      m->qs.load = qs_load;
-      m->qs.ctx = m;
-      m->qs_ft = gs_calloc(dq, sizeof(double));
-      m->qs_tilt = gs_calloc(Z, sizeof(double));
-      m->qs_ym = gs_calloc(2 * dq, sizeof(double));
-      if (bad || !m->qs_ft || !m->qs_tilt || !m->qs_ym)
-        return GS_FAIL(err, GS_ENOMEM, "model: out of memory (quasi-static ring)");
-    }
-    if ((st = build_ring_matrices(m, err)) != GS_OK) return st;
-    if (m->qsr) {
-      if (qsr_set_kff(&m->qs, m->nkff, m->kff_i, m->kff_j, m->kff_v))
-        return GS_FAIL(err, GS_ENOMEM, "model: out of memory (quasi-static ring)");
-    }
-  } else {
-    m->K = 1;
-    m->nm = 0;
-    m->dimr = 0;
-    L->outer = -1;
-    L->modes = -1;
-    L->nmodes = 0;
-    L->interior = -1;
-    L->ninterior = 0;
-    L->n = L->inner + 4;
-  }
+  if (m->ges) return create_ges_support(m, err);
+  /* the rigid support: the outer ring is the housing */
+  m->K = 1;
+  m->nm = 0;
+  m->dimr = 0;
+  L->outer = -1;
+  L->modes = -1;
+  L->nmodes = 0;
+  L->interior = -1;
+  L->ninterior = 0;
+  L->n = L->inner + 4;
   return GS_OK;
 }
 
@@ -803,10 +837,6 @@ static void inner_race(model *m, const roller_kin *rk, const border *B, roller_r
   }
 }
 
-/* Outer race (contact with the flexed outer raceway): the flexure w_o and
- * its derivatives at theta_j (plus ds, model_roller_eval), the normal
- * force along the flexed raceway's normal, traction; o gets the force on
- * the outer ring translation, qm the modal loads (2 nm). */
 /* cos/sin k theta_j of the quasi-static ring's solve (its phi_j) into
  * m->ck, m->sk: the values trig_fill gives for the same theta_j.  Kept out
  * of line (with qs_outer_elastic) so that the modal form's outer race
@@ -833,20 +863,24 @@ static __attribute__((noinline)) double qs_outer_elastic(const model *m, const q
   return S->Q[j] + S->k[j] * (delta - S->del[j]);
 }
 
+/* The outer raceway's flexure at theta_j, as model_roller_eval's ds
+ * names it (plus ds where given), and the cos, sin k theta_j it used. */
+typedef struct outer_flex {
+  double w, wp;          /* radial flexure w (m), dw/dtheta (m/rad)      */
+  double wd, vd;         /* dw/dt, dv/dt: radial and tangential flexural
+                            speeds (m/s)                                 */
+  const double *ck, *sk; /* cos, sin k theta_j, k = 2..K [nm]            */
+} outer_flex;
+
+/* The flexure w and its derivatives at roller j's azimuth, from the ring
+ * modes (cos, sin k theta_j from the quasi-static solve's phi_j,
+ * model_eval's table or trig_fill) plus ds. */
 static inline __attribute__((always_inline)) void
-outer_race(model *m, int j, const roller_kin *rk, const border *B, roller_res *o, roller_sum *acc,
-           double *qm, const double *ds, const qsr *S)
+outer_flexure(model *m, int j, const roller_kin *rk, const border *B, const double *ds,
+              const qsr *S, outer_flex *f)
 {
   const int nm = m->nm;
-  const double hD = m->halfD, mb = m->mass.roller;
-  const lube_params *lu = &m->p.lube;
-  const double umin = lu->min_entrainment;
-  const int sp = m->sp, qs = rk->qs;
-  const double zeta = rk->zeta;
   const double *xr = B->xr, *vr = B->vr;
-  const double r = rk->r, thd = rk->thd, om = rk->om, c = rk->c, s = rk->s;
-  const double be = rk->be, bed = rk->bed, ps = rk->ps, psd = rk->psd, xad = rk->xad;
-  const double py = rk->py, pz = rk->pz, vy = rk->vy, vz = rk->vz;
   double w = 0.0, wp = 0.0, wd = 0.0, vd = 0.0;
   const double *ck = m->ck, *sk = m->sk; /* cos, sin k theta_j */
   if (nm > 0) {
@@ -854,7 +888,7 @@ outer_race(model *m, int j, const roller_kin *rk, const border *B, roller_res *o
     else if (B->tc) {        /* model_eval's table of the rollers */
       ck = B->tc + (size_t)j * (size_t)nm;
       sk = B->ts + (size_t)j * (size_t)nm;
-    } else trig_fill(c, s, nm, m->ck, m->sk);
+    } else trig_fill(rk->c, rk->s, nm, m->ck, m->sk);
     for (int q = 0; q < nm; q++) {
       const double k = (double)(q + 2);
       const double a = xr[2 + 2 * q], bb = xr[3 + 2 * q];
@@ -871,54 +905,103 @@ outer_race(model *m, int j, const roller_kin *rk, const border *B, roller_res *o
     wd += ds[2];
     vd += ds[3];
   }
-  const double dy = py - B->co_y, dz = pz - B->co_z;
+  f->w = w;
+  f->wp = wp;
+  f->wd = wd;
+  f->vd = vd;
+  f->ck = ck;
+  f->sk = sk;
+}
+
+/* The outer contact's normal force *F (approach o->del_o, its rate ddot)
+ * and traction *T (sliding speed us, entrainment o->ubar_o): the spatial
+ * roller's slices (their tilt moments and axial force into acc), or the
+ * line law (the quasi-static ring's load where it solved) with the
+ * lubricant's traction. */
+static inline __attribute__((always_inline)) void
+outer_normal_traction(model *m, int j, const roller_kin *rk, roller_res *o, roller_sum *acc,
+                      const qsr *S, double ddot, double us, double *F, double *T)
+{
+  const double hD = m->halfD;
+  const int qs = rk->qs;
+  *T = 0.0;
+  if (m->sp) {
+    race_out ro;
+    spatial_race(m, o->del_o, ddot, rk->be, rk->bed, us, o->ubar_o,
+                 hD * (rk->om * rk->ps + rk->bed) - rk->xad, rk->psd, !qs, rk->zeta, &ro);
+    *F = ro.F;
+    *T = ro.T;
+    o->tilt_o = rk->be;
+    acc->Mb -= ro.Mq + hD * ro.Tx;
+    acc->Fx += ro.Tx;
+    acc->Mp += ro.Ms;
+  } else {
+    const lube_params *lu = &m->p.lube;
+    double kl;
+    const double Q = S ? qs_outer_elastic(m, S, j, o->del_o, &kl)
+                            : contact_line_load(&m->line, o->del_o, &kl, NULL);
+    *F = contact_damped(Q, kl, o->del_o - m->line.onset, ddot, m->mass.roller, rk->zeta,
+                        m->smooth);
+    if (!qs && *F > 0.0)
+      *T = lube_traction(lu, lube_slide_roll(us, o->ubar_o, lu->min_entrainment)) * *F;
+  }
+}
+
+/* The modal loads qm (2 nm) of the outer contact: the normal force F
+ * radially at theta (the gradient of delta_o), the traction T (along
+ * (ty, tz)) by its radial and tangential components. */
+static inline __attribute__((always_inline)) void
+outer_modal_loads(int nm, double F, double T, double ty, double tz, double c, double s,
+                  const double *ck, const double *sk, double *qm)
+{
+  const double Tr = -T * (ty * c + tz * s), Tt = -T * (-ty * s + tz * c);
+  const double Rr = F + Tr;
+  for (int q = 0; q < nm; q++) {
+    const double k = (double)(q + 2);
+    qm[2 * q] = Rr * ck[q] - Tt * sk[q] / k;
+    qm[2 * q + 1] = Rr * sk[q] + Tt * ck[q] / k;
+  }
+}
+
+/* Outer race (contact with the flexed outer raceway): the flexure w_o and
+ * its derivatives at theta_j (plus ds, model_roller_eval), the normal
+ * force along the flexed raceway's normal, traction; o gets the force on
+ * the outer ring translation, qm the modal loads (2 nm).  It and its
+ * helpers are always_inline (the per-roller hot path); the split measured
+ * against the whole function by user CPU (default, rigid, modal / beam:
+ * medians within 1 % over 7 runs each, issue 38). */
+static inline __attribute__((always_inline)) void
+outer_race(model *m, int j, const roller_kin *rk, const border *B, roller_res *o, roller_sum *acc,
+           double *qm, const double *ds, const qsr *S)
+{
+  const double hD = m->halfD;
+  const double r = rk->r, thd = rk->thd, om = rk->om, c = rk->c, s = rk->s;
+  const double vy = rk->vy, vz = rk->vz;
+  outer_flex f;
+  outer_flexure(m, j, rk, B, ds, S, &f);
+  const double dy = rk->py - B->co_y, dz = rk->pz - B->co_z;
   const double rho = sqrt(dy * dy + dz * dz);
   const double ny = dy / rho, nz = dz / rho;
-  o->del_o = rho + hD - m->R_or - w;
-  if (o->del_o > m->line.onset || sp) {
-    const double ddot = ny * (vy - B->vo_y) + nz * (vz - B->vo_z) - wd - wp * thd;
-    const double ty = -nz, tz = ny;
-    /* race surface: ring translation plus the tangential flexural speed
-     * v'(th) along e_t */
-    const double ur = (B->vo_y - vy) * ty + (B->vo_z - vz) * tz + vd * (-s * ty + c * tz);
-    const double ub = om * hD;
-    o->ubar_o = 0.5 * (ur + ub);
-    double F, T = 0.0;
-    if (sp) {
-      race_out ro;
-      spatial_race(m, o->del_o, ddot, be, bed, ur - ub, o->ubar_o, hD * (om * ps + bed) - xad,
-                   psd, !qs, zeta, &ro);
-      F = ro.F;
-      T = ro.T;
-      o->tilt_o = be;
-      acc->Mb -= ro.Mq + hD * ro.Tx;
-      acc->Fx += ro.Tx;
-      acc->Mp += ro.Ms;
-    } else {
-      double kl;
-      const double Q = S ? qs_outer_elastic(m, S, j, o->del_o, &kl)
-                              : contact_line_load(&m->line, o->del_o, &kl, NULL);
-      F = contact_damped(Q, kl, o->del_o - m->line.onset, ddot, mb, zeta, m->smooth);
-      if (!qs && F > 0.0) T = lube_traction(lu, lube_slide_roll(ur - ub, o->ubar_o, umin)) * F;
-    }
-    o->Fon = F;
-    const double fy = -F * ny + T * ty, fz = -F * nz + T * tz;
-    acc->Fy += fy;
-    acc->Fz += fz;
-    acc->Ft_extra += F * wp / r;
-    acc->Mz += hD * T;
-    o->fo[0] = -fy;
-    o->fo[1] = -fz;
-    /* modal loads: the normal force radially at th (gradient of
-     * delta_o), the traction by its radial/tangential components */
-    const double Tr = -T * (ty * c + tz * s), Tt = -T * (-ty * s + tz * c);
-    const double Rr = F + Tr;
-    for (int q = 0; q < nm; q++) {
-      const double k = (double)(q + 2);
-      qm[2 * q] = Rr * ck[q] - Tt * sk[q] / k;
-      qm[2 * q + 1] = Rr * sk[q] + Tt * ck[q] / k;
-    }
-  }
+  o->del_o = rho + hD - m->R_or - f.w;
+  if (!(o->del_o > m->line.onset || m->sp)) return;
+  const double ddot = ny * (vy - B->vo_y) + nz * (vz - B->vo_z) - f.wd - f.wp * thd;
+  const double ty = -nz, tz = ny;
+  /* race surface: ring translation plus the tangential flexural speed
+   * v'(th) along e_t */
+  const double ur = (B->vo_y - vy) * ty + (B->vo_z - vz) * tz + f.vd * (-s * ty + c * tz);
+  const double ub = om * hD;
+  o->ubar_o = 0.5 * (ur + ub);
+  double F, T;
+  outer_normal_traction(m, j, rk, o, acc, S, ddot, ur - ub, &F, &T);
+  o->Fon = F;
+  const double fy = -F * ny + T * ty, fz = -F * nz + T * tz;
+  acc->Fy += fy;
+  acc->Fz += fz;
+  acc->Ft_extra += F * f.wp / r;
+  acc->Mz += hD * T;
+  o->fo[0] = -fy;
+  o->fo[1] = -fz;
+  outer_modal_loads(m->nm, F, T, ty, tz, c, s, f.ck, f.sk, qm);
 }
 
 /* roller ends against the outer ring ribs (flange.h): two points per
