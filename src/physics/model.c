@@ -1156,9 +1156,9 @@ int model_roller_eval(model *m, int j, const double *yr, const border *B, roller
   if (sp && !(fabs(be) <= MODEL_ANGLE_MAX && fabs(ps) <= MODEL_ANGLE_MAX &&
               fabs(xa) <= 0.5 * m->len))
     return 1;
-  /* cos, sin theta (one sincos), or those of the quasi-static ring's solve
-   * of this y */
-  const double c = cos(th), s = sin(th);
+  /* cos, sin theta (one sincos), or those model_eval has for this y (the
+   * same call on the same theta: the same doubles) */
+  const double c = B->c1 ? B->c1[j] : cos(th), s = B->s1 ? B->s1[j] : sin(th);
   const double py = r * c, pz = r * s;
   const double vy = rd * c - r * thd * s, vz = rd * s + r * thd * c;
   const roller_kin rk = {r, rd, th, thd, om, be, bed, ps, psd, xa, xad,
@@ -1280,7 +1280,7 @@ static int qs_flexure(model *m, const double *y, const border *B)
   const model_layout *L = &m->L;
   const int nm = m->nm, d = 2 * nm, Z = m->Z;
   qsr *S = &m->qs;
-  double c1[GS_MAX_ROLLERS], s1[GS_MAX_ROLLERS];
+  double *c1 = m->roll_c, *s1 = m->roll_s; /* cos, sin theta_j of this y */
   for (int j = 0; j < Z; j++) {
     const double *yr = y + L->roller0 + m->stride * j;
     const double r = yr[0], th = yr[2];
@@ -1525,15 +1525,22 @@ int model_eval(model *m, double t, const double *y, double *yd, model_probe *pr)
   if (m->qsr) B.qsl = &m->qs;
   else if (nm > 0) {
     /* the modal ring's cos, sin k theta_j of every roller at once */
-    double c1[GS_MAX_ROLLERS], s1[GS_MAX_ROLLERS];
+    double *c1 = m->roll_c, *s1 = m->roll_s;
     for (int j = 0; j < Z; j++) {
       const double th = y[L->roller0 + m->stride * j + 2];
-      c1[j] = cos(th);
-      s1[j] = sin(th);
+      const double c = cos(th), s = sin(th);
+      c1[j] = c;
+      s1[j] = s;
     }
     trig_fill_many(Z, c1, s1, nm, m->tab_c, m->tab_s, (size_t)nm, 1);
     B.tc = m->tab_c;
     B.ts = m->tab_s;
+  }
+  /* the rollers' cos, sin theta_j of this y, computed above (the
+   * quasi-static ring's solve or the modal table), for model_roller_eval */
+  if (nm > 0) {
+    B.c1 = m->roll_c;
+    B.s1 = m->roll_s;
   }
   double *fr = m->fr;
   for (int i = 0; i < dimr; i++) fr[i] = 0.0;

@@ -108,6 +108,7 @@ struct model {
   double *xr, *vr, *fr;        /* ring coordinates, rates, forces [dimr]  */
   double *ck, *sk;             /* cos k th, sin k th of one roller [nm]   */
   double *tab_c, *tab_s;       /* cos k th_j, sin k th_j of every roller [Z][nm] (model_eval) */
+  double roll_c[GS_MAX_ROLLERS], roll_s[GS_MAX_ROLLERS]; /* cos, sin th_j of the last y */
   double *qm, *qm2;            /* modal loads of one roller [2 nm]        */
   double *ydot_ws;             /* a scratch derivative vector [n]         */
   int flex_ns;                 /* azimuths of the flexure maximum (probe) */
@@ -184,6 +185,8 @@ typedef struct border {
   const qsr *qsl;                  /* NULL, or the quasi-static ring's
                                       solution whose outer loads the rhs
                                       reuses (model_eval only)          */
+  const double *c1, *s1;           /* NULL, or cos/sin theta_j of the
+                                      rollers of y [Z] (model_eval only) */
   const double *tc, *ts;           /* NULL, or cos/sin k theta_j of the
                                       rollers of y [Z][nm] (trig_fill_many;
                                       the modal ring, model_eval only)   */
