@@ -130,27 +130,11 @@ struct model {
   double *qs_ym;               /* q packed as mode states (rates 0) [4 nm] */
 };
 
-/* cos k th, sin k th for k = 2..K+... into c[k-2], s[k-2] by the Chebyshev
- * recurrence from (c1, s1) = (cos th, sin th). */
-static inline void trig_fill(double c1, double s1, int nm, double *c, double *s)
-{
-  double cp = 1.0, sp = 0.0, cc = c1, sc = s1;
-  const double two = 2.0 * c1;
-  for (int q = 0; q < nm; q++) {
-    const double cn = two * cc - cp, sn = two * sc - sp;
-    cp = cc;
-    sp = sc;
-    cc = cn;
-    sc = sn;
-    c[q] = cc;
-    s[q] = sc;
-  }
-}
-
-/* trig_fill for Z angles side by side: cos k th_j, sin k th_j (k = 2..nm+1)
- * into oc[j ldj + (k-2) ldk], os[..] from c1[j], s1[j].  The same
- * operations per angle as trig_fill, so the same doubles; the angles'
- * recurrences interleave instead of each waiting on its own chain. */
+/* cos k th_j, sin k th_j (k = 2..nm+1) of Z angles by the Chebyshev
+ * recurrence from (c1[j], s1[j]) = (cos th_j, sin th_j), into
+ * oc[j ldj + (k-2) ldk], os[..]: the angles side by side, so that their
+ * recurrences interleave instead of each waiting on its own chain (each
+ * angle's operations are those of one alone: the same doubles whatever Z). */
 static inline void trig_fill_many(int Z, const double *c1, const double *s1, int nm, double *oc,
                                   double *os, size_t ldj, size_t ldk)
 {
@@ -173,6 +157,12 @@ static inline void trig_fill_many(int Z, const double *c1, const double *s1, int
       oc[(size_t)j * ldj + (size_t)q * ldk] = cn;
       os[(size_t)j * ldj + (size_t)q * ldk] = sn;
     }
+}
+
+/* One angle: cos k th, sin k th into c[k-2], s[k-2]. */
+static inline void trig_fill(double c1, double s1, int nm, double *c, double *s)
+{
+  trig_fill_many(1, &c1, &s1, nm, c, s, 0, 1);
 }
 
 /* The states other than the rollers, as one roller sees them. */

@@ -98,8 +98,8 @@ void qsr_seed(qsr *s, const double *q)
   s->have = 0;
 }
 
-/* W_a = K_ff^-1 X_a for the m rows X_a of X [m][d] (the same sums as
- * kff_solve per row; the blocks outside, the rows inside). */
+/* W_a = K_ff^-1 X_a for the m rows X_a of X [m][d], block by block (the
+ * blocks outside, the rows inside; W is not X). */
 static void kff_solve_rows(const qsr *s, const double *restrict X, double *restrict W, int m)
 {
   const size_t d = (size_t)s->d;
@@ -274,21 +274,6 @@ int qsr_set_kff(qsr *s, int nz, const int *i, const int *j, const double *v)
   if (!s->kffd || !s->J || !s->dinv || !s->kphi) return 1;
   for (int e = 0; e < nz; e++) s->kffd[j[e] * d + i[e]] = v[e];
   return 0;
-}
-
-/* x = K_ff^-1 b, block by block (x is not b). */
-static void kff_solve(const qsr *s, const double *restrict b, double *restrict x)
-{
-  for (int bl = 0; bl < s->nblk; bl++) {
-    const int o = s->boff[bl], n = s->boff[bl + 1] - o;
-    const int *I = s->bidx + o;
-    const double *restrict A = s->binv + s->bioff[bl];
-    for (int r = 0; r < n; r++) {
-      double v = 0.0;
-      for (int c = 0; c < n; c++) v += A[r * n + c] * b[I[c]];
-      x[I[r]] = v;
-    }
-  }
 }
 
 /* R = K_ff q + f_t (the constant part of the residual). */
@@ -466,7 +451,7 @@ static void jsolve(qsr *s, double *b)
     return;
   }
   double *y = s->t, *t = s->tz;
-  kff_solve(s, b, y);
+  kff_solve_rows(s, b, y, 1);
   for (int i = 0; i < d; i++) b[i] = y[i];
   for (int a = 0; a < m; a++) t[a] = s->fsk[a] * dot(s->fphi + (size_t)a * (size_t)d, b, d);
   chol_dense_solve(s->fc, s->fcd, m, t);
