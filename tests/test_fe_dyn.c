@@ -20,6 +20,7 @@
 #include "physics/model_impl.h"
 #include "physics/support.h"
 #include "solve/qs.h"
+#include "solve/sim.h"
 
 #include <criterion/criterion.h>
 #include <lapacke.h>
@@ -231,4 +232,76 @@ Test(fe_dyn, a_resumed_run_reads_the_reduction_from_its_folder, .timeout = 180)
   fe_support_set_dir(NULL);
   snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
   cr_expect_eq(system(cmd), 0);
+}
+
+/* A build with an interior leaves its boundary alone in the cache: the
+ * static start of a modal run reads it instead of building the design
+ * again, and it is, to the bit, what a build without the interior gives
+ * (the boundary matrices, the hot spots' boundary columns, the radial
+ * stiffness and the interface frequency). */
+Test(fe_dyn, a_modal_build_leaves_the_boundary_build_to_the_bit, .timeout = 180)
+{
+  gs_params p, q;
+  fe_params(&p, RING_MODAL);
+  p.ges.beam_thickness = 0.41e-3; /* a design no other test builds */
+  q = p;
+  q.ring.flexure = RING_QUASI_STATIC;
+  fe_support_set_dir(NULL); /* the process cache alone: the last build a real one */
+  long b0, h0, b1, h1, b2, h2;
+  fe_support a, t, f;
+  gs_error e;
+  fe_support_counters(&b0, &h0, NULL);
+  cr_assert_eq(support_fe(&p, &a, &e), GS_OK, "%s", e.msg);
+  cr_assert_gt(a.ni, 0);
+  cr_assert_eq(support_fe(&q, &t, &e), GS_OK, "%s", e.msg);
+  fe_support_counters(&b1, &h1, NULL);
+  cr_expect_eq(b1 - b0, 1, "one build for both");
+  cr_expect_eq(h1 - h0, 1, "the boundary served from the cache");
+  cr_expect_eq(t.ni, 0);
+  fe_support_clear();
+  cr_assert_eq(support_fe(&q, &f, &e), GS_OK, "%s", e.msg);
+  fe_support_counters(&b2, &h2, NULL);
+  cr_expect_eq(b2 - b1, 1, "the boundary alone built");
+  cr_expect_eq(t.K, f.K);
+  cr_expect_eq(t.d, f.d);
+  cr_expect_eq(t.ni, f.ni);
+  cr_expect_eq(t.capped, f.capped);
+  cr_expect_eq(t.f_cut, f.f_cut);
+  cr_expect_eq(t.k_radial, f.k_radial);
+  cr_expect_eq(t.interface_Hz, f.interface_Hz, "%.17g against %.17g", t.interface_Hz, f.interface_Hz);
+  cr_expect_eq(a.interface_Hz, f.interface_Hz);
+  cr_assert_eq(t.np, f.np);
+  const size_t dd = (size_t)(t.d * t.d);
+  cr_expect_eq(memcmp(t.Kd, f.Kd, 3 * dd * sizeof *t.Kd), 0, "Kd, Kring, M");
+  cr_expect_eq(memcmp(t.S, f.S, (size_t)t.np * 3 * (size_t)t.d * sizeof *t.S), 0, "hot spots");
+  fe_support_free(&a);
+  fe_support_free(&t);
+  fe_support_free(&f);
+}
+
+/* A simulation under modal / fe builds its design once: the dynamics'
+ * reduction first (support_prefetch), whose boundary the static start then
+ * reads (without it the start builds the boundary and the dynamics builds
+ * it again with the interior). */
+Test(fe_dyn, a_modal_run_builds_its_design_once, .timeout = 240)
+{
+  gs_params p;
+  fe_params(&p, RING_MODAL);
+  p.ges.beam_thickness = 0.39e-3; /* a design no other test builds */
+  p.model.slices = 6;
+  p.steady.measure_revolutions = 1.0;
+  p.steady.max_revolutions = 2.0; /* short: steady or not does not matter here */
+  fe_support_set_dir(NULL);
+  long b0, h0, b1, h1;
+  fe_support_counters(&b0, &h0, NULL);
+  sim_options o;
+  memset(&o, 0, sizeof o);
+  sim_result r;
+  gs_error e;
+  gs_error_clear(&e);
+  cr_assert_eq(sim_run(&p, &o, &r, &e), GS_OK, "%s", e.msg);
+  fe_support_counters(&b1, &h1, NULL);
+  cr_expect_eq(b1 - b0, 1, "%ld builds", b1 - b0);
+  cr_expect_gt(r.reduced_interior, 0);
+  cr_expect_gt(r.reduced_build_s, 0.0, "the build's time, though the model was served it");
 }

@@ -42,6 +42,7 @@
 #include "solve/sim_limits.h"
 #include "solve/qs.h"
 #include "fe/fe_support.h"
+#include "physics/support.h"
 #include "base/units.h"
 
 #include <ctype.h>
@@ -426,6 +427,13 @@ int cli_check_start(const char *cmd, const gs_params *p, int envelope, support_k
   if (!q) {
     fprintf(stderr, "gesopt %s: out of memory\n", cmd);
     return 1;
+  }
+  /* a command that simulates under modal / fe: the dynamics' reduction
+   * first, whose boundary the start solves below then read (one build) */
+  if (need_loaded && support != SUPPORT_RIGID) {
+    gs_params pg = *p;
+    pg.model.support = SUPPORT_GES;
+    support_prefetch(&pg);
   }
   /* every point's start solves (on both supports where the command runs
    * both: the optimiser's envelope) */

@@ -25,6 +25,7 @@
 #include "optim/constraints.h"
 #include "optim/design.h"
 #include "optim/stage.h"
+#include "physics/support.h"
 #include "studies/study.h"
 
 #include <math.h>
@@ -77,6 +78,7 @@ static int form_constraints(const optimise_ctx *x, const gs_params *pf, double m
 {
   gs_error e;
   gs_error_clear(&e);
+  support_prefetch(pf); /* under modal / fe: one build for the checks and the runs */
   return con_evaluate(pf, max_load, x->static_fn, NULL, c, &e) == GS_OK && c->static_done;
 }
 

@@ -68,7 +68,9 @@ void fe_support_set_dir(const char *dir)
  * short is a miss; a write goes to a temporary file renamed into place
  * (two ranks writing the same design leave one whole file).  Errors are
  * misses: the copy is a cache, the build its fallback. */
-static const char disk_magic[8] = {'G', 'S', 'F', 'E', 'S', 'U', 'P', '1'};
+/* '2': the interface frequency of a build with an interior is the one-mode
+ * solve's (fe_ges_reduce), as in a build without */
+static const char disk_magic[8] = {'G', 'S', 'F', 'E', 'S', 'U', 'P', '2'};
 
 static void key_of(const fe_ges_layout *L, int K, double f_cut, int ni_max, disk_key *k)
 {
@@ -285,6 +287,63 @@ static gs_status build(const fe_ges_layout *L, int K, double f_cut, int ni_max, 
   return GS_OK;
 }
 
+/* The boundary alone of a reduction a with an interior into b (arrays
+ * allocated here): what a build with the cutoff 0 gives, to the bit.  The
+ * boundary matrices, the hot spots (chosen from the translation fields)
+ * and their boundary columns, k_radial and the interface frequency (a
+ * one-mode solve in both) come from the same computations on the same
+ * system (tests/test_fe_dyn.c checks it).  0 when out of memory. */
+static int boundary_twin(const fe_support *a, fe_support *b)
+{
+  memset(b, 0, sizeof *b);
+  b->K = a->K;
+  b->d = a->d;
+  b->np = a->np;
+  b->k_radial = a->k_radial;
+  b->interface_Hz = a->interface_Hz;
+  if (!alloc_arrays(b)) return 0;
+  const size_t d = (size_t)a->d, nc = d + (size_t)a->ni;
+  memcpy(b->Kd, a->Kd, 3 * d * d * sizeof *b->Kd);
+  for (size_t r = 0; r < 3 * (size_t)a->np; r++) memcpy(b->S + r * d, a->S + r * nc, d * sizeof *b->S);
+  return 1;
+}
+
+/* The least recently used entry of the cache but `keep`. */
+static entry *oldest(const entry *keep)
+{
+  entry *old = NULL;
+  for (int i = 0; i < FE_SUPPORT_CACHE; i++) {
+    entry *e = &cache[i];
+    if (e == keep) continue;
+    if (!e->used) return e;
+    if (!old || e->stamp < old->stamp) old = e;
+  }
+  return old;
+}
+
+/* After the build of a with an interior (key k): its boundary alone under
+ * the key of the cutoff 0 too, in the cache and on disk, unless there, so
+ * that the static start of the same run (qs_solve builds the static model
+ * on the boundary alone) and the static commands never build the design
+ * again (on disk only after a build: a loaded a found its twin there
+ * too).  Best effort: out of memory only costs that build. */
+static void cache_boundary_twin(const entry *a, const disk_key *k, int built)
+{
+  disk_key bk = *k;
+  bk.f_cut = 0.0;
+  for (int i = 0; i < FE_SUPPORT_CACHE; i++)
+    if (cache[i].used && memcmp(&cache[i].key, &bk, sizeof bk) == 0) return;
+  entry *e = oldest(a);
+  fe_support T;
+  if (!e || !boundary_twin(&a->S, &T)) return;
+  if (built) disk_store(&bk, &T);
+  fe_support_free(&e->S);
+  e->S = T;
+  e->key = bk;
+  e->used = 1;
+  e->stamp = ++clock_;
+}
+
 gs_status fe_support_get(const gs_params *p, int K, double f_cut, int ni_max, fe_support *out,
                          gs_error *err)
 {
@@ -310,7 +369,7 @@ gs_status fe_support_get(const gs_params *p, int K, double f_cut, int ni_max, fe
       }
       if (!e->used || (old->used && e->stamp < old->stamp)) old = e;
     }
-    int fresh = 0;
+    int fresh = 0, built = 0;
     if (hit) {
       n_hits++;
     } else {
@@ -324,6 +383,7 @@ gs_status fe_support_get(const gs_params *p, int K, double f_cut, int ni_max, fe
           S.build_s = 0.0;
         } else {
           n_builds++;
+          built = 1;
           disk_store(&dk, &S);
         }
         fe_support_free(&old->S);
@@ -334,13 +394,11 @@ gs_status fe_support_get(const gs_params *p, int K, double f_cut, int ni_max, fe
         fresh = 1;
       }
     }
+    if (hit && fresh && f_cut > 0.0) cache_boundary_twin(hit, &dk, built);
     if (hit) {
       hit->stamp = ++clock_;
       st = copy(&hit->S, out, err);
-      if (st == GS_OK && !fresh) {
-        out->cached = 1;
-        out->build_s = 0.0;
-      }
+      if (st == GS_OK && !fresh) out->cached = 1; /* build_s stays the build's */
     }
   }
   return st;

@@ -45,7 +45,8 @@ typedef struct fe_support {
                           fe_ges_matrices                                   */
   double k_radial;     /* translation with the flexure condensed, N/m       */
   double interface_Hz; /* lowest fixed-interface mode, Hz                   */
-  double build_s;      /* wall time of the build (0 from the cache), s     */
+  double build_s;      /* wall time of its build in this process, served
+                          or not (0: read from disk), s                     */
   int cached;          /* 1: served from the cache                         */
 } fe_support;
 

@@ -373,7 +373,11 @@ gs_status fe_system_modes(const fe_system *s, int nev, double *lambda, double *v
   iparam[0] = 1;    /* exact shifts */
   iparam[2] = 3000; /* iterations */
   iparam[6] = 3;    /* shift-invert */
-  const double tol = 1e-7; /* relative, on the Ritz values of OP: frequencies to ~1e-7, far inside the mesh error */
+  /* relative, on the Ritz values of OP; the lowest fixed-interface
+   * frequency of the default design comes out of a one-mode and a 96-mode
+   * solve 3e-6 apart (14486.40 against 14486.35 Hz): far inside the mesh
+   * error */
+  const double tol = 1e-7;
   for (;;) {
     dsaupd_c(&ido, "G", n, "LM", nev, tol, resid, ncv, V, n, iparam, ipntr, workd, workl, lworkl,
              &info);

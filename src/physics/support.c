@@ -32,6 +32,15 @@ gs_status support_fe(const gs_params *p, fe_support *out, gs_error *err)
   return fe_support_get(p, K, dyn ? support_interior_cutoff(p) : 0.0, FE_INTERIOR_MAX, out, err);
 }
 
+void support_prefetch(const gs_params *p)
+{
+  if (!support_is_fe(p) || p->ring.flexure != RING_MODAL || p->model.support == SUPPORT_RIGID) return;
+  fe_support S;
+  gs_error e;
+  gs_error_clear(&e);
+  if (support_fe(p, &S, &e) == GS_OK) fe_support_free(&S);
+}
+
 /* The boundary alone, for the static uses (stiffness, a static load,
  * modes): under the modal ring the quasi-static form's build (the same K,
  * no interior: the boundary matrices and the hot spots' boundary columns

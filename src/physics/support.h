@@ -24,6 +24,16 @@ int support_is_fe(const gs_params *p);
  * rigid (one cache entry per form: fe_support.h). */
 gs_status support_fe(const gs_params *p, fe_support *out, gs_error *err);
 
+/* Before a simulation under the modal ring on the FE-reduced support:
+ * the dynamics' reduction (support_fe, with its interior) built or found
+ * now, so that the static uses before the dynamics (the start checks, the
+ * constraints, the static start) read its boundary alone (fe_support.c
+ * keeps it: the same doubles as a build without the interior) and the
+ * design is built once, not twice.  Nothing under other forms.  Best
+ * effort: a failure is left to the use that follows (it meets the same
+ * refusal or shortage with its own message). */
+void support_prefetch(const gs_params *p);
+
 /* Radial stiffness of the support on a rigid ring, N/m: the closed form
  * of the analytic couplings (ges_support_radial_stiffness), the FE's
  * translation with the flexure condensed under fe.  The static uses under

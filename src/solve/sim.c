@@ -109,6 +109,7 @@
 #include "base/units.h"
 #include "base/util.h"
 #include "physics/ring.h"
+#include "physics/support.h"
 #include "signal/sensor.h"
 #include "solve/steady.h"
 
@@ -585,6 +586,9 @@ static gs_status run_prepare(run *R, sim_result *r, gs_error *err, int *go)
     if (ring_init(p, &rm, &e2) == GS_OK && rm.mass > 0.0) R->m_outer = rm.mass;
   }
 
+  /* under modal / fe the dynamics' reduction first: the static start
+   * reads its boundary (one build per design) */
+  support_prefetch(p);
   st = qs_solve(p, &R->qs, err);
   if (st == GS_ESOLVER || (st == GS_OK && !R->qs.converged)) {
     r->status = GS_ESOLVER;
