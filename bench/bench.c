@@ -286,9 +286,12 @@ static int forms(void)
     int size = 0, interior = 0;
     if (ges_couplings[F[k].coupling].reduced) {
       /* the FE-reduced support is built once per design (and form): timed
-       * here, so that the row is the cost of a point with it in the cache */
+       * here, so that the row is the cost of a point with it in the cache;
+       * the cache emptied first, since a build with an interior leaves the
+       * boundary-only build in it (fe_support.c), which would not be timed */
       fe_support S;
       gs_error e;
+      fe_support_clear();
       const double t0 = gs_monotonic_s();
       if (support_fe(&p, &S, &e) != GS_OK) {
         printf("GES    %-13s FAILED to build: %s\n", name, e.msg);
