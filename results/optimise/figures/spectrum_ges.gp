@@ -6,20 +6,20 @@ set grid lc rgb '#dddddd'
 set key outside right top
 set xlabel 'frequency (Hz)'
 set ylabel 'amplitude (dB re 9.81e-3 m/s^2)'
-set xrange [0:9440.233673]
+set xrange [0:9436.760391]
 set yrange [20:80]
-set arrow from 1452.343642, graph 0 to 1452.343642, graph 1 nohead dt 2 lc rgb '#c0392b'
-set label '1 f_vc' at 1452.343642, graph 0.96 left offset 0.3,0 tc rgb '#c0392b' font ',9'
-set arrow from 2904.687284, graph 0 to 2904.687284, graph 1 nohead dt 2 lc rgb '#c0392b'
-set label '2 f_vc' at 2904.687284, graph 0.96 left offset 0.3,0 tc rgb '#c0392b' font ',9'
-set arrow from 4357.030926, graph 0 to 4357.030926, graph 1 nohead dt 2 lc rgb '#c0392b'
-set label '3 f_vc' at 4357.030926, graph 0.96 left offset 0.3,0 tc rgb '#c0392b' font ',9'
-set arrow from 5809.374568, graph 0 to 5809.374568, graph 1 nohead dt 2 lc rgb '#c0392b'
-set label '4 f_vc' at 5809.374568, graph 0.96 left offset 0.3,0 tc rgb '#c0392b' font ',9'
-set arrow from 7261.71821, graph 0 to 7261.71821, graph 1 nohead dt 2 lc rgb '#c0392b'
-set label '5 f_vc' at 7261.71821, graph 0.96 left offset 0.3,0 tc rgb '#c0392b' font ',9'
-set arrow from 8714.061852, graph 0 to 8714.061852, graph 1 nohead dt 2 lc rgb '#c0392b'
-set label '6 f_vc' at 8714.061852, graph 0.96 left offset 0.3,0 tc rgb '#c0392b' font ',9'
+set arrow from 1451.809291, graph 0 to 1451.809291, graph 1 nohead dt 2 lc rgb '#c0392b'
+set label '1 f_vc' at 1451.809291, graph 0.96 left offset 0.3,0 tc rgb '#c0392b' font ',9'
+set arrow from 2903.618582, graph 0 to 2903.618582, graph 1 nohead dt 2 lc rgb '#c0392b'
+set label '2 f_vc' at 2903.618582, graph 0.96 left offset 0.3,0 tc rgb '#c0392b' font ',9'
+set arrow from 4355.427873, graph 0 to 4355.427873, graph 1 nohead dt 2 lc rgb '#c0392b'
+set label '3 f_vc' at 4355.427873, graph 0.96 left offset 0.3,0 tc rgb '#c0392b' font ',9'
+set arrow from 5807.237164, graph 0 to 5807.237164, graph 1 nohead dt 2 lc rgb '#c0392b'
+set label '4 f_vc' at 5807.237164, graph 0.96 left offset 0.3,0 tc rgb '#c0392b' font ',9'
+set arrow from 7259.046455, graph 0 to 7259.046455, graph 1 nohead dt 2 lc rgb '#c0392b'
+set label '5 f_vc' at 7259.046455, graph 0.96 left offset 0.3,0 tc rgb '#c0392b' font ',9'
+set arrow from 8710.855746, graph 0 to 8710.855746, graph 1 nohead dt 2 lc rgb '#c0392b'
+set label '6 f_vc' at 8710.855746, graph 0.96 left offset 0.3,0 tc rgb '#c0392b' font ',9'
 plot 'spectrum_ges.dat' using 1:2 with lines lc rgb '#2a6fb0' title 'ges'
 set output
 if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) {
