@@ -1,4 +1,4 @@
-# gesopt optimise: the chosen design (n = 27) in the resolved config.
+# gesopt optimise: the chosen design (n = 32) in the resolved config.
 # `gesopt simulate best.yaml` simulates the very design the optimiser
 # evaluated (every number reads back to the same double).
 bearing:
@@ -53,8 +53,8 @@ lube:
   film_damping_ratio: 0.08
   roughness_um: 0.1
 ges:
-  arc_count: 27
-  beam_thickness_mm: 0.721
+  arc_count: 32
+  beam_thickness_mm: 0.476
   groove_gap_mm: 1.2
   transition_angle_deg: 2.5
   bore_mm: 80

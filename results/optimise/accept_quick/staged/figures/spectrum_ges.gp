@@ -6,20 +6,20 @@ set grid lc rgb '#dddddd'
 set key outside right top
 set xlabel 'frequency (Hz)'
 set ylabel 'amplitude (dB re 9.81e-3 m/s^2)'
-set xrange [0:9456.487495]
+set xrange [0:9455.607122]
 set yrange [20:80]
-set arrow from 1454.84423, graph 0 to 1454.84423, graph 1 nohead dt 2 lc rgb '#c0392b'
-set label '1 f_vc' at 1454.84423, graph 0.96 left offset 0.3,0 tc rgb '#c0392b' font ',9'
-set arrow from 2909.68846, graph 0 to 2909.68846, graph 1 nohead dt 2 lc rgb '#c0392b'
-set label '2 f_vc' at 2909.68846, graph 0.96 left offset 0.3,0 tc rgb '#c0392b' font ',9'
-set arrow from 4364.53269, graph 0 to 4364.53269, graph 1 nohead dt 2 lc rgb '#c0392b'
-set label '3 f_vc' at 4364.53269, graph 0.96 left offset 0.3,0 tc rgb '#c0392b' font ',9'
-set arrow from 5819.37692, graph 0 to 5819.37692, graph 1 nohead dt 2 lc rgb '#c0392b'
-set label '4 f_vc' at 5819.37692, graph 0.96 left offset 0.3,0 tc rgb '#c0392b' font ',9'
-set arrow from 7274.22115, graph 0 to 7274.22115, graph 1 nohead dt 2 lc rgb '#c0392b'
-set label '5 f_vc' at 7274.22115, graph 0.96 left offset 0.3,0 tc rgb '#c0392b' font ',9'
-set arrow from 8729.06538, graph 0 to 8729.06538, graph 1 nohead dt 2 lc rgb '#c0392b'
-set label '6 f_vc' at 8729.06538, graph 0.96 left offset 0.3,0 tc rgb '#c0392b' font ',9'
+set arrow from 1454.708788, graph 0 to 1454.708788, graph 1 nohead dt 2 lc rgb '#c0392b'
+set label '1 f_vc' at 1454.708788, graph 0.96 left offset 0.3,0 tc rgb '#c0392b' font ',9'
+set arrow from 2909.417576, graph 0 to 2909.417576, graph 1 nohead dt 2 lc rgb '#c0392b'
+set label '2 f_vc' at 2909.417576, graph 0.96 left offset 0.3,0 tc rgb '#c0392b' font ',9'
+set arrow from 4364.126364, graph 0 to 4364.126364, graph 1 nohead dt 2 lc rgb '#c0392b'
+set label '3 f_vc' at 4364.126364, graph 0.96 left offset 0.3,0 tc rgb '#c0392b' font ',9'
+set arrow from 5818.835152, graph 0 to 5818.835152, graph 1 nohead dt 2 lc rgb '#c0392b'
+set label '4 f_vc' at 5818.835152, graph 0.96 left offset 0.3,0 tc rgb '#c0392b' font ',9'
+set arrow from 7273.54394, graph 0 to 7273.54394, graph 1 nohead dt 2 lc rgb '#c0392b'
+set label '5 f_vc' at 7273.54394, graph 0.96 left offset 0.3,0 tc rgb '#c0392b' font ',9'
+set arrow from 8728.252728, graph 0 to 8728.252728, graph 1 nohead dt 2 lc rgb '#c0392b'
+set label '6 f_vc' at 8728.252728, graph 0.96 left offset 0.3,0 tc rgb '#c0392b' font ',9'
 plot 'spectrum_ges.dat' using 1:2 with lines lc rgb '#2a6fb0' title 'ges'
 set output
 if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) {
