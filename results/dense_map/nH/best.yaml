@@ -1,4 +1,4 @@
-# gesopt optimise: the chosen design (n = 29) in the resolved config.
+# gesopt optimise: the chosen design (n = 31) in the resolved config.
 # `gesopt simulate best.yaml` simulates the very design the optimiser
 # evaluated (every number reads back to the same double).
 bearing:
@@ -53,10 +53,10 @@ lube:
   film_damping_ratio: 0.08
   roughness_um: 0.1
 ges:
-  arc_count: 29
-  beam_thickness_mm: 0.5
-  groove_gap_mm: 0.971
-  transition_angle_deg: 2.49
+  arc_count: 31
+  beam_thickness_mm: 0.35
+  groove_gap_mm: 0.934
+  transition_angle_deg: 2.48
   bore_mm: 80
   outside_diameter_mm: 100
   width_mm: 16

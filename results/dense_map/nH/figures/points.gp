@@ -4,7 +4,7 @@ set output 'points.svg'
 set datafile missing NaN
 set grid lc rgb '#dddddd'
 set key outside right top
-set yrange [55:*]
+set yrange [60:*]
 set style data histograms
 set style histogram clustered gap 1
 set style fill solid 0.8 border -1

@@ -8,7 +8,7 @@ set xlabel 'axial position x (mm)'
 set ylabel 'slice load q_k (N)'
 set xrange [-3.8:3.8]
 set yrange [0:*]
-plot 'slices.dat' using 1:3 with linespoints pt 7 ps 0.7 lw 2 lc rgb '#2a6fb0' title 'GES', 12.54380371 with lines dt 2 lc rgb '#2a6fb0' title 'GES mean', 'slices.dat' using 1:4 with linespoints pt 7 ps 0.7 lw 2 lc rgb '#555555' title 'rigid', 21.81398407 with lines dt 2 lc rgb '#555555' title 'rigid mean'
+plot 'slices.dat' using 1:3 with linespoints pt 7 ps 0.7 lw 2 lc rgb '#2a6fb0' title 'GES', 12.39317192 with lines dt 2 lc rgb '#2a6fb0' title 'GES mean', 'slices.dat' using 1:4 with linespoints pt 7 ps 0.7 lw 2 lc rgb '#555555' title 'rigid', 21.81398407 with lines dt 2 lc rgb '#555555' title 'rigid mean'
 set output
 if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) {
   set terminal pngcairo size 960,560 noenhanced font 'Helvetica,11' background rgb 'white'

@@ -6,20 +6,20 @@ set grid lc rgb '#dddddd'
 set key outside right top
 set xlabel 'frequency (Hz)'
 set ylabel 'amplitude (dB re 9.81e-3 m/s^2)'
-set xrange [0:9435.072979]
+set xrange [0:9450.272507]
 set yrange [20:80]
-set arrow from 1451.549689, graph 0 to 1451.549689, graph 1 nohead dt 2 lc rgb '#c0392b'
-set label '1 f_vc' at 1451.549689, graph 0.96 left offset 0.3,0 tc rgb '#c0392b' font ',9'
-set arrow from 2903.099378, graph 0 to 2903.099378, graph 1 nohead dt 2 lc rgb '#c0392b'
-set label '2 f_vc' at 2903.099378, graph 0.96 left offset 0.3,0 tc rgb '#c0392b' font ',9'
-set arrow from 4354.649067, graph 0 to 4354.649067, graph 1 nohead dt 2 lc rgb '#c0392b'
-set label '3 f_vc' at 4354.649067, graph 0.96 left offset 0.3,0 tc rgb '#c0392b' font ',9'
-set arrow from 5806.198756, graph 0 to 5806.198756, graph 1 nohead dt 2 lc rgb '#c0392b'
-set label '4 f_vc' at 5806.198756, graph 0.96 left offset 0.3,0 tc rgb '#c0392b' font ',9'
-set arrow from 7257.748445, graph 0 to 7257.748445, graph 1 nohead dt 2 lc rgb '#c0392b'
-set label '5 f_vc' at 7257.748445, graph 0.96 left offset 0.3,0 tc rgb '#c0392b' font ',9'
-set arrow from 8709.298134, graph 0 to 8709.298134, graph 1 nohead dt 2 lc rgb '#c0392b'
-set label '6 f_vc' at 8709.298134, graph 0.96 left offset 0.3,0 tc rgb '#c0392b' font ',9'
+set arrow from 1453.888078, graph 0 to 1453.888078, graph 1 nohead dt 2 lc rgb '#c0392b'
+set label '1 f_vc' at 1453.888078, graph 0.96 left offset 0.3,0 tc rgb '#c0392b' font ',9'
+set arrow from 2907.776156, graph 0 to 2907.776156, graph 1 nohead dt 2 lc rgb '#c0392b'
+set label '2 f_vc' at 2907.776156, graph 0.96 left offset 0.3,0 tc rgb '#c0392b' font ',9'
+set arrow from 4361.664234, graph 0 to 4361.664234, graph 1 nohead dt 2 lc rgb '#c0392b'
+set label '3 f_vc' at 4361.664234, graph 0.96 left offset 0.3,0 tc rgb '#c0392b' font ',9'
+set arrow from 5815.552312, graph 0 to 5815.552312, graph 1 nohead dt 2 lc rgb '#c0392b'
+set label '4 f_vc' at 5815.552312, graph 0.96 left offset 0.3,0 tc rgb '#c0392b' font ',9'
+set arrow from 7269.44039, graph 0 to 7269.44039, graph 1 nohead dt 2 lc rgb '#c0392b'
+set label '5 f_vc' at 7269.44039, graph 0.96 left offset 0.3,0 tc rgb '#c0392b' font ',9'
+set arrow from 8723.328468, graph 0 to 8723.328468, graph 1 nohead dt 2 lc rgb '#c0392b'
+set label '6 f_vc' at 8723.328468, graph 0.96 left offset 0.3,0 tc rgb '#c0392b' font ',9'
 plot 'spectrum_ges.dat' using 1:2 with lines lc rgb '#2a6fb0' title 'ges'
 set output
 if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) {
