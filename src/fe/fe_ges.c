@@ -841,19 +841,19 @@ gs_status fe_ges_reduce(const fe_ges_layout *L, int level, int K, int tangent_fr
         goto cleanup;
       }
       st = fe_system_modes(&s, want, lv, vec, &found, err);
-      if (st == GS_OK && found >= 1)
-        out->interface_Hz = sqrt(lv[0] > 0.0 ? lv[0] : 0.0) / (2.0 * GS_PI);
+      /* the lowest mode: with an interior, as the one-mode solve of a build
+       * without one finds it, to the bit (its own solve, lv and vec kept
+       * for the interior): such a build's every double is then this one's
+       * boundary (fe_support.c, boundary_twin) */
+      double l1 = found >= 1 ? lv[0] : 0.0;
+      int f1 = found;
       if (st == GS_OK && want > 1 && interface) {
-        /* the lowest mode as the one-mode solve of a build without an
-         * interior finds it, to the bit: such a build's every double is
-         * then this one's boundary (fe_support.c, boundary_twin) */
-        double l1 = 0.0, *v1 = gs_malloc((size_t)nd * sizeof *v1);
-        int f1 = 0;
+        double *v1 = gs_malloc((size_t)nd * sizeof *v1);
         if (!v1) st = GS_FAIL(err, GS_ENOMEM, "fe: out of memory for the fixed-interface mode");
-        if (st == GS_OK) st = fe_system_modes(&s, 1, &l1, v1, &f1, err);
-        if (st == GS_OK && f1 >= 1) out->interface_Hz = sqrt(l1 > 0.0 ? l1 : 0.0) / (2.0 * GS_PI);
+        else st = fe_system_modes(&s, 1, &l1, v1, &f1, err);
         gs_free(v1);
       }
+      if (st == GS_OK && f1 >= 1) out->interface_Hz = sqrt(l1 > 0.0 ? l1 : 0.0) / (2.0 * GS_PI);
       if (st == GS_OK && mx && mx->f_cut > 0.0) {
         const double lcut = (2.0 * GS_PI * mx->f_cut) * (2.0 * GS_PI * mx->f_cut);
         int ni = 0;

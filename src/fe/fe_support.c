@@ -308,17 +308,34 @@ static int boundary_twin(const fe_support *a, fe_support *b)
   return 1;
 }
 
-/* The least recently used entry of the cache but `keep`. */
-static entry *oldest(const entry *keep)
+/* The cache's entry under key k, or NULL. */
+static entry *cache_find(const disk_key *k)
 {
-  entry *old = NULL;
+  for (int i = 0; i < FE_SUPPORT_CACHE; i++)
+    if (cache[i].used && memcmp(&cache[i].key, k, sizeof *k) == 0) return &cache[i];
+  return NULL;
+}
+
+/* S (taken over) under key k in a free entry, else in the least recently
+ * used one but `keep` (NULL: any), whose reduction is freed; the entry. */
+static entry *cache_put(const entry *keep, const disk_key *k, const fe_support *S)
+{
+  entry *e = NULL;
   for (int i = 0; i < FE_SUPPORT_CACHE; i++) {
-    entry *e = &cache[i];
-    if (e == keep) continue;
-    if (!e->used) return e;
-    if (!old || e->stamp < old->stamp) old = e;
+    entry *c = &cache[i];
+    if (c == keep) continue;
+    if (!c->used) {
+      e = c;
+      break;
+    }
+    if (!e || c->stamp < e->stamp) e = c;
   }
-  return old;
+  fe_support_free(&e->S);
+  e->S = *S;
+  e->key = *k;
+  e->used = 1;
+  e->stamp = ++clock_;
+  return e;
 }
 
 /* After the build of a with an interior (key k): its boundary alone under
@@ -331,17 +348,10 @@ static void cache_boundary_twin(const entry *a, const disk_key *k, int built)
 {
   disk_key bk = *k;
   bk.f_cut = 0.0;
-  for (int i = 0; i < FE_SUPPORT_CACHE; i++)
-    if (cache[i].used && memcmp(&cache[i].key, &bk, sizeof bk) == 0) return;
-  entry *e = oldest(a);
   fe_support T;
-  if (!e || !boundary_twin(&a->S, &T)) return;
+  if (cache_find(&bk) || !boundary_twin(&a->S, &T)) return;
   if (built) disk_store(&bk, &T);
-  fe_support_free(&e->S);
-  e->S = T;
-  e->key = bk;
-  e->used = 1;
-  e->stamp = ++clock_;
+  cache_put(a, &bk, &T);
 }
 
 gs_status fe_support_get(const gs_params *p, int K, double f_cut, int ni_max, fe_support *out,
@@ -360,15 +370,7 @@ gs_status fe_support_get(const gs_params *p, int K, double f_cut, int ni_max, fe
   key_of(&L, K, f_cut, ni_max, &dk);
 #pragma omp critical(fe_support)
   {
-    entry *hit = NULL, *old = &cache[0];
-    for (int i = 0; i < FE_SUPPORT_CACHE; i++) {
-      entry *e = &cache[i];
-      if (e->used && memcmp(&e->key, &dk, sizeof dk) == 0) {
-        hit = e;
-        break;
-      }
-      if (!e->used || (old->used && e->stamp < old->stamp)) old = e;
-    }
+    entry *hit = cache_find(&dk);
     int fresh = 0, built = 0;
     if (hit) {
       n_hits++;
@@ -386,11 +388,7 @@ gs_status fe_support_get(const gs_params *p, int K, double f_cut, int ni_max, fe
           built = 1;
           disk_store(&dk, &S);
         }
-        fe_support_free(&old->S);
-        old->S = S;
-        old->key = dk;
-        old->used = 1;
-        hit = old;
+        hit = cache_put(NULL, &dk, &S);
         fresh = 1;
       }
     }

@@ -1528,9 +1528,8 @@ int model_eval(model *m, double t, const double *y, double *yd, model_probe *pr)
     double *c1 = m->roll_c, *s1 = m->roll_s;
     for (int j = 0; j < Z; j++) {
       const double th = y[L->roller0 + m->stride * j + 2];
-      const double c = cos(th), s = sin(th);
-      c1[j] = c;
-      s1[j] = s;
+      c1[j] = cos(th);
+      s1[j] = sin(th);
     }
     trig_fill_many(Z, c1, s1, nm, m->tab_c, m->tab_s, (size_t)nm, 1);
     B.tc = m->tab_c;
